@@ -1,0 +1,9 @@
+//! beamlab: a flexible cantilever on a moving hub, its Galerkin models, input
+//! shaping, and a GPU-rendered sandbox to see and teach it.
+//!
+//! Layers, top to bottom (arrows only point down, shared/spec/architecture.md):
+//! `app` (window) → `ui` (egui panels) → `render` (wgpu) → `sim` (runs) →
+//! `scene`, `motion`, `model` (pure numerics).
+
+pub mod model;
+pub mod motion;

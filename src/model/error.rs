@@ -1,0 +1,42 @@
+//! Errors the model layer can report: bad parameters, buckling, divergence.
+
+use thiserror::Error;
+
+/// What can go wrong when building or running a beam model.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// A parameter is outside what the model accepts.
+    #[error("{key} = {value} is not allowed: expected {allowed}")]
+    OutOfRange {
+        /// The parameter's scene key.
+        key: String,
+        /// The offending value as written.
+        value: String,
+        /// What would be accepted.
+        allowed: String,
+    },
+    /// An upright beam at or past its buckling load.
+    #[error(
+        "the upright beam buckles under gravity: ρgL³/EI = {load:.5} is at or above the critical {critical:.5} \
+         (with tip mass {tip_mass_kg} kg); shorten or stiffen the beam, lighten the tip mass, or use gravity = \"hanging\""
+    )]
+    Buckled {
+        /// The beam's self-weight parameter ρgL³/EI (weakest direction).
+        load: f64,
+        /// The critical value of that parameter with the given tip mass.
+        critical: f64,
+        /// Tip mass in kg.
+        tip_mass_kg: f64,
+    },
+    /// The state became non-finite or ran away.
+    #[error("the simulation diverged at t = {time_s:.4} s: {cause}")]
+    Diverged {
+        /// Simulated time of the first bad state.
+        time_s: f64,
+        /// The likely cause, in words.
+        cause: String,
+    },
+    /// A numerical routine failed (an eigen-decomposition, a static solve).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+}

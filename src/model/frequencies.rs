@@ -1,0 +1,148 @@
+//! Natural frequencies and damping ratios per bending direction, as `modes` reports them.
+//!
+//! For the position drive these are the clamped-hub modes of (M_qq, K + K_g);
+//! for the force drive, the free-hub modes of the full (hub + beam) system
+//! without servo, whose rigid-body mode at 0 Hz is reported apart. The damping
+//! ratio of a free-hub mode is its Rayleigh quotient φᵀCφ/(2ω), exact when the
+//! damping is classical and a close estimate otherwise (physics.md §7.2).
+
+use nalgebra::DMatrix;
+
+use super::error::ModelError;
+use super::galerkin::Galerkin;
+use super::modal::generalized_symmetric_eigen;
+use super::params::{Damping, Drive, ModelKind, ModelParams};
+
+/// One natural mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NaturalMode {
+    /// Mode number from 1 (flexible modes only).
+    pub mode: usize,
+    /// Natural frequency in Hz.
+    pub freq_hz: f64,
+    /// Damping ratio.
+    pub damping_ratio: f64,
+}
+
+/// Modes of one bending direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisModes {
+    /// "x" or "y".
+    pub axis: &'static str,
+    /// Flexible modes, lowest first.
+    pub modes: Vec<NaturalMode>,
+    /// The rigid-body frequency of a free hub (Hz, ≈ 0), if the drive has one.
+    pub rigid_body_hz: Option<f64>,
+}
+
+/// The natural modes of the model described by `params`, per direction.
+pub fn natural_modes(params: &ModelParams) -> Result<Vec<AxisModes>, ModelError> {
+    params.validate()?;
+    let b = &params.beam;
+    let g = Galerkin::new(
+        b.length_m,
+        b.linear_density_kg_m,
+        b.tip_mass_kg,
+        params.gravity,
+        b.modes,
+    );
+    let dirs: &[(&'static str, f64, f64)] = match params.kind {
+        ModelKind::Planar => &[("x", b.ei_x_nm2, params.hub.mass_x_kg)],
+        ModelKind::Spatial => &[
+            ("x", b.ei_x_nm2, params.hub.mass_x_kg),
+            ("y", b.ei_y_nm2, params.hub.mass_y_kg),
+        ],
+    };
+    let mut out = Vec::new();
+    for &(axis, ei, hub_mass) in dirs {
+        let k = g.stiffness(ei);
+        out.push(match params.hub.drive {
+            Drive::Position => clamped_modes(axis, &g, &k, &b.damping)?,
+            Drive::Force { .. } => free_hub_modes(axis, &g, &k, &b.damping, hub_mass)?,
+        });
+    }
+    Ok(out)
+}
+
+fn to_hz(lambda: f64) -> f64 {
+    lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
+}
+
+fn clamped_modes(
+    axis: &'static str,
+    g: &Galerkin,
+    k: &DMatrix<f64>,
+    damping: &Damping,
+) -> Result<AxisModes, ModelError> {
+    let (lam, _) = generalized_symmetric_eigen(k, &g.mass)?;
+    let modes = lam
+        .iter()
+        .enumerate()
+        .map(|(r, &l)| NaturalMode {
+            mode: r + 1,
+            freq_hz: to_hz(l),
+            damping_ratio: damping.ratio_for(r, l.max(0.0).sqrt()),
+        })
+        .collect();
+    Ok(AxisModes {
+        axis,
+        modes,
+        rigid_body_hz: None,
+    })
+}
+
+/// Full (hub + beam) mass and stiffness matrices of the free-hub system.
+pub fn free_hub_matrices(g: &Galerkin, k: &DMatrix<f64>, hub_mass_kg: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = g.n();
+    let mut m = DMatrix::zeros(n + 1, n + 1);
+    m[(0, 0)] = hub_mass_kg + g.linear_density_kg_m * g.length_m + g.tip_mass_kg;
+    for i in 0..n {
+        m[(0, i + 1)] = g.coupling[i];
+        m[(i + 1, 0)] = g.coupling[i];
+    }
+    m.view_mut((1, 1), (n, n)).copy_from(&g.mass);
+    let mut kf = DMatrix::zeros(n + 1, n + 1);
+    kf.view_mut((1, 1), (n, n)).copy_from(k);
+    (m, kf)
+}
+
+fn free_hub_modes(
+    axis: &'static str,
+    g: &Galerkin,
+    k: &DMatrix<f64>,
+    damping: &Damping,
+    hub_mass_kg: f64,
+) -> Result<AxisModes, ModelError> {
+    let n = g.n();
+    let (m_full, k_full) = free_hub_matrices(g, k, hub_mass_kg);
+    let (lam, phi) = generalized_symmetric_eigen(&k_full, &m_full)?;
+    // the flexible block's damping, defined on the clamped modes (§8.2)
+    let (lam_c, phi_c) = generalized_symmetric_eigen(k, &g.mass)?;
+    let diag = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            let w = lam_c[i].max(0.0).sqrt();
+            2.0 * damping.ratio_for(i, w) * w
+        } else {
+            0.0
+        }
+    });
+    let mphi = &g.mass * &phi_c;
+    let c_qq = &mphi * diag * mphi.transpose();
+    let mut modes = Vec::with_capacity(n);
+    for r in 1..=n {
+        let v = phi.column(r);
+        let q = v.rows(1, n);
+        let w = lam[r].max(0.0).sqrt();
+        let zeta = if w > 0.0 { q.dot(&(&c_qq * q)) / (2.0 * w) } else { 0.0 };
+        modes.push(NaturalMode {
+            mode: r,
+            freq_hz: to_hz(lam[r]),
+            damping_ratio: zeta,
+        });
+    }
+    Ok(AxisModes {
+        axis,
+        modes,
+        rigid_body_hz: Some(lam[0].abs().sqrt() / (2.0 * std::f64::consts::PI)),
+    })
+}

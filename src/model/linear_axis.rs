@@ -1,0 +1,489 @@
+//! The linear core of one bending direction: exact modal or dense propagation.
+//!
+//! A bending direction (X, or Y in the spatial model) is driven either
+//! kinematically (position drive, eq. 8: decoupled damped modes forced by the
+//! hub acceleration) or by a force on a hub of finite mass (eq. 6, with an
+//! optional PD servo: a small dense system in the free-hub modal basis). Both
+//! advance with the exact first-order-hold propagators of `propagator.rs`, and
+//! both keep their running energy bookkeeping (dissipated energy, work done).
+
+use nalgebra::{DMatrix, DVector};
+
+use super::error::ModelError;
+use super::galerkin::Galerkin;
+use super::modal::generalized_symmetric_eigen;
+use super::params::{Damping, Servo};
+use super::propagator::{DensePropagator, ModePropagator};
+
+/// The input to one direction over a step end point.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AxisInput {
+    /// Hub command position (m).
+    pub pos_m: f64,
+    /// Hub command velocity (m/s).
+    pub vel_m_s: f64,
+    /// Hub command acceleration (m/s²).
+    pub acc_m_s2: f64,
+    /// External force on the hub (N), force drive only.
+    pub force_n: f64,
+}
+
+/// Kinematically driven modes (position drive).
+#[derive(Debug, Clone)]
+pub struct ModalCore {
+    /// Φ with ΦᵀM_qqΦ = I; columns are modes.
+    pub shapes: DMatrix<f64>,
+    /// ω_r in rad/s.
+    pub omega_rad_s: Vec<f64>,
+    /// ζ_r.
+    pub zeta: Vec<f64>,
+    /// ψ = ΦᵀE: modal participation of the hub acceleration.
+    pub participation: Vec<f64>,
+    /// Φᵀφ_L: tip deflection per modal coordinate.
+    pub tip_per_mode: Vec<f64>,
+    props: Vec<ModePropagator>,
+    /// Modal displacements η.
+    pub eta: Vec<f64>,
+    /// Modal velocities η̇.
+    pub eta_dot: Vec<f64>,
+}
+
+/// A force-driven hub with its beam, in balanced free-hub modal coordinates.
+#[derive(Debug, Clone)]
+pub struct DenseCore {
+    /// Φ_f for y = [h, q]: y = Φ_f η.
+    shapes: DMatrix<f64>,
+    /// Velocity scale s_r of the balanced state [η, η̇/s].
+    scale: Vec<f64>,
+    prop: DensePropagator,
+    servo: Option<Servo>,
+    /// Balanced state.
+    z: DVector<f64>,
+    z_next: DVector<f64>,
+    /// Full mass matrix [[J, Eᵀ], [E, M_qq]].
+    mass_full: DMatrix<f64>,
+    /// Flexible damping matrix C_qq.
+    damping_qq: DMatrix<f64>,
+    /// Flexible stiffness K_qq.
+    stiffness_qq: DMatrix<f64>,
+    y: DVector<f64>,
+    y_dot: DVector<f64>,
+    n: usize,
+}
+
+/// Either core.
+#[derive(Debug, Clone)]
+pub enum Core {
+    /// Position drive.
+    Modal(ModalCore),
+    /// Force drive.
+    Dense(DenseCore),
+}
+
+/// One bending direction with its energy bookkeeping.
+#[derive(Debug, Clone)]
+pub struct LinearAxis {
+    /// The propagating core.
+    pub core: Core,
+    /// Tip values φ_L.
+    pub tip: DVector<f64>,
+    /// Coupling vector E.
+    pub coupling: DVector<f64>,
+    /// Dissipated energy so far (J).
+    pub dissipated_j: f64,
+    /// Work done on the beam (and hub) by the drive so far (J).
+    pub work_j: f64,
+    /// ∫F dt on the hub so far (N·s), force drive.
+    pub impulse_n_s: f64,
+    last_input: AxisInput,
+    last_dissipation_w: f64,
+    last_power_w: f64,
+    last_force_n: f64,
+}
+
+/// The damping matrix implied by `damping` in the basis (Φ, ω) of (K, M).
+fn modal_damping_ratios(damping: &Damping, omega: &[f64]) -> Vec<f64> {
+    omega
+        .iter()
+        .enumerate()
+        .map(|(r, &w)| damping.ratio_for(r, w))
+        .collect()
+}
+
+impl LinearAxis {
+    /// Position-driven direction with stiffness `k` (EI·K₁ + K_g).
+    pub fn position(
+        g: &Galerkin,
+        k: &DMatrix<f64>,
+        damping: &Damping,
+        dt_secs: f64,
+    ) -> Result<Self, ModelError> {
+        let (lam, shapes) = generalized_symmetric_eigen(k, &g.mass)?;
+        let omega: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt()).collect();
+        let zeta = modal_damping_ratios(damping, &omega);
+        let props = omega
+            .iter()
+            .zip(&zeta)
+            .map(|(&w, &z)| ModePropagator::new(w, z, dt_secs))
+            .collect();
+        let participation = (shapes.transpose() * &g.coupling).iter().copied().collect();
+        let tip_per_mode = (shapes.transpose() * &g.tip).iter().copied().collect();
+        let n = g.n();
+        Ok(Self {
+            core: Core::Modal(ModalCore {
+                shapes,
+                omega_rad_s: omega,
+                zeta,
+                participation,
+                tip_per_mode,
+                props,
+                eta: vec![0.0; n],
+                eta_dot: vec![0.0; n],
+            }),
+            tip: g.tip.clone(),
+            coupling: g.coupling.clone(),
+            dissipated_j: 0.0,
+            work_j: 0.0,
+            impulse_n_s: 0.0,
+            last_input: AxisInput::default(),
+            last_dissipation_w: 0.0,
+            last_power_w: 0.0,
+            last_force_n: 0.0,
+        })
+    }
+
+    /// Force-driven direction: hub mass `hub_mass_kg`, stiffness `k`, optional servo.
+    pub fn force(
+        g: &Galerkin,
+        k: &DMatrix<f64>,
+        damping: &Damping,
+        hub_mass_kg: f64,
+        servo: Option<Servo>,
+        dt_secs: f64,
+    ) -> Result<Self, ModelError> {
+        let n = g.n();
+        let nf = n + 1;
+        // Damping on the flexible block only, defined by the clamped modes (§8.2).
+        let (lam_c, phi_c) = generalized_symmetric_eigen(k, &g.mass)?;
+        let omega_c: Vec<f64> = lam_c.iter().map(|&l| l.max(0.0).sqrt()).collect();
+        let zeta_c = modal_damping_ratios(damping, &omega_c);
+        let diag = DMatrix::from_diagonal(&DVector::from_iterator(
+            n,
+            omega_c.iter().zip(&zeta_c).map(|(&w, &z)| 2.0 * z * w),
+        ));
+        let mphi = &g.mass * &phi_c;
+        let c_qq = &mphi * diag * mphi.transpose();
+        let total_mass = hub_mass_kg + g.linear_density_kg_m * g.length_m + g.tip_mass_kg;
+        let mut m_full = DMatrix::zeros(nf, nf);
+        m_full[(0, 0)] = total_mass;
+        for i in 0..n {
+            m_full[(0, i + 1)] = g.coupling[i];
+            m_full[(i + 1, 0)] = g.coupling[i];
+        }
+        m_full.view_mut((1, 1), (n, n)).copy_from(&g.mass);
+        let mut k_full = DMatrix::zeros(nf, nf);
+        k_full.view_mut((1, 1), (n, n)).copy_from(k);
+        let mut c_full = DMatrix::zeros(nf, nf);
+        c_full.view_mut((1, 1), (n, n)).copy_from(&c_qq);
+        if let Some(s) = servo {
+            k_full[(0, 0)] += s.kp_n_per_m;
+            c_full[(0, 0)] += s.kd_n_s_per_m;
+        }
+        let (lam, phi) = generalized_symmetric_eigen(&k_full, &m_full)?;
+        let omega: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt()).collect();
+        let scale: Vec<f64> = omega.iter().map(|&w| w.max(1.0)).collect();
+        let d = phi.transpose() * &c_full * &phi;
+        let bin = phi.row(0).transpose();
+        let mut a = DMatrix::zeros(2 * nf, 2 * nf);
+        let mut b = DVector::zeros(2 * nf);
+        for r in 0..nf {
+            a[(r, nf + r)] = scale[r];
+            a[(nf + r, r)] = -lam[r].max(0.0) / scale[r];
+            for s in 0..nf {
+                a[(nf + r, nf + s)] = -d[(r, s)] * scale[s] / scale[r];
+            }
+            b[nf + r] = bin[r] / scale[r];
+        }
+        let prop = DensePropagator::new(&a, &b, dt_secs);
+        Ok(Self {
+            core: Core::Dense(DenseCore {
+                shapes: phi,
+                scale,
+                prop,
+                servo,
+                z: DVector::zeros(2 * nf),
+                z_next: DVector::zeros(2 * nf),
+                mass_full: m_full,
+                damping_qq: c_qq,
+                stiffness_qq: k.clone(),
+                y: DVector::zeros(nf),
+                y_dot: DVector::zeros(nf),
+                n,
+            }),
+            tip: g.tip.clone(),
+            coupling: g.coupling.clone(),
+            dissipated_j: 0.0,
+            work_j: 0.0,
+            impulse_n_s: 0.0,
+            last_input: AxisInput::default(),
+            last_dissipation_w: 0.0,
+            last_power_w: 0.0,
+            last_force_n: 0.0,
+        })
+    }
+
+    /// Starts from rest (beam straight) with the hub at the input's position.
+    pub fn reset(&mut self, input: AxisInput) {
+        self.dissipated_j = 0.0;
+        self.work_j = 0.0;
+        self.impulse_n_s = 0.0;
+        self.last_input = input;
+        match &mut self.core {
+            Core::Modal(c) => {
+                c.eta.iter_mut().for_each(|x| *x = 0.0);
+                c.eta_dot.iter_mut().for_each(|x| *x = 0.0);
+            }
+            Core::Dense(c) => {
+                c.y.fill(0.0);
+                c.y_dot.fill(0.0);
+                c.y[0] = input.pos_m;
+                c.y_dot[0] = input.vel_m_s;
+                c.load_state_from_y();
+            }
+        }
+        self.refresh_rates();
+    }
+
+    /// Sets the Galerkin coordinates q (and q̇) directly, e.g. an initial deflection.
+    pub fn set_galerkin_state(&mut self, q: &DVector<f64>, q_dot: &DVector<f64>) {
+        match &mut self.core {
+            Core::Modal(c) => {
+                // η = Φᵀ M q (M-orthonormal Φ); M is folded into the inverse below.
+                let phi_inv = c
+                    .shapes
+                    .clone()
+                    .try_inverse()
+                    .unwrap_or_else(|| c.shapes.transpose());
+                let eta = &phi_inv * q;
+                let eta_dot = &phi_inv * q_dot;
+                c.eta.copy_from_slice(eta.as_slice());
+                c.eta_dot.copy_from_slice(eta_dot.as_slice());
+            }
+            Core::Dense(c) => {
+                for i in 0..c.n {
+                    c.y[i + 1] = q[i];
+                    c.y_dot[i + 1] = q_dot[i];
+                }
+                c.load_state_from_y();
+            }
+        }
+        self.refresh_rates();
+    }
+
+    /// Replaces the remembered input of the step start and refreshes the rates
+    /// derived from it (used when a predictor step is undone).
+    pub(crate) fn set_last_input(&mut self, input: AxisInput) {
+        self.last_input = input;
+        self.refresh_rates();
+    }
+
+    /// Number of Galerkin modes.
+    pub fn n(&self) -> usize {
+        self.tip.len()
+    }
+
+    /// Hub force from the servo and the external force at the given state and input.
+    fn hub_force(servo: Option<Servo>, input: &AxisInput, h: f64, h_dot: f64) -> f64 {
+        let mut f = input.force_n;
+        if let Some(s) = servo {
+            f += s.kp_n_per_m * (input.pos_m - h) + s.kd_n_s_per_m * (input.vel_m_s - h_dot);
+        }
+        f
+    }
+
+    /// The scalar FOH input u = f_ext + kp·h_cmd + kd·ḣ_cmd of the dense core.
+    fn dense_input(servo: Option<Servo>, input: &AxisInput) -> f64 {
+        let mut u = input.force_n;
+        if let Some(s) = servo {
+            u += s.kp_n_per_m * input.pos_m + s.kd_n_s_per_m * input.vel_m_s;
+        }
+        u
+    }
+
+    fn refresh_rates(&mut self) {
+        let input = self.last_input;
+        match &self.core {
+            Core::Modal(c) => {
+                let mut diss = 0.0;
+                let mut qdot_e = 0.0;
+                for r in 0..c.eta.len() {
+                    diss += 2.0 * c.zeta[r] * c.omega_rad_s[r] * c.eta_dot[r] * c.eta_dot[r];
+                    qdot_e += c.participation[r] * c.eta_dot[r];
+                }
+                self.last_dissipation_w = diss;
+                self.last_power_w = -input.acc_m_s2 * qdot_e;
+            }
+            Core::Dense(c) => {
+                let n = c.n;
+                let mut diss = 0.0;
+                for i in 0..n {
+                    let mut row = 0.0;
+                    for j in 0..n {
+                        row += c.damping_qq[(i, j)] * c.y_dot[j + 1];
+                    }
+                    diss += c.y_dot[i + 1] * row;
+                }
+                self.last_dissipation_w = diss;
+                self.last_force_n = Self::hub_force(c.servo, &input, c.y[0], c.y_dot[0]);
+            }
+        }
+    }
+
+    /// Advances one step to the input `next`, with modal forces `extra0`/`extra1`
+    /// (the cubic terms' projection at the step ends; empty for a linear model).
+    pub fn step(&mut self, next: AxisInput, extra0: &[f64], extra1: &[f64], dt_secs: f64) {
+        let prev = self.last_input;
+        match &mut self.core {
+            Core::Modal(c) => {
+                for r in 0..c.eta.len() {
+                    let psi = c.participation[r];
+                    let mut p0 = -psi * prev.acc_m_s2;
+                    let mut p1 = -psi * next.acc_m_s2;
+                    if !extra0.is_empty() {
+                        p0 += extra0[r];
+                        p1 += extra1[r];
+                    }
+                    let (x, v) = c.props[r].step(c.eta[r], c.eta_dot[r], p0, p1);
+                    c.eta[r] = x;
+                    c.eta_dot[r] = v;
+                }
+            }
+            Core::Dense(c) => {
+                let u0 = Self::dense_input(c.servo, &prev);
+                let u1 = Self::dense_input(c.servo, &next);
+                let h0 = c.y[0];
+                c.prop.step_into(&c.z, u0, u1, &mut c.z_next);
+                std::mem::swap(&mut c.z, &mut c.z_next);
+                c.store_y_from_state();
+                let f0 = self.last_force_n;
+                let f1 = Self::hub_force(c.servo, &next, c.y[0], c.y_dot[0]);
+                // exact for a force held constant over the step
+                self.work_j += 0.5 * (f0 + f1) * (c.y[0] - h0);
+                self.impulse_n_s += 0.5 * (f0 + f1) * dt_secs;
+            }
+        }
+        let (d0, p0) = (self.last_dissipation_w, self.last_power_w);
+        self.last_input = next;
+        self.refresh_rates();
+        self.dissipated_j += 0.5 * dt_secs * (d0 + self.last_dissipation_w);
+        if matches!(self.core, Core::Modal(_)) {
+            self.work_j += 0.5 * dt_secs * (p0 + self.last_power_w);
+        }
+    }
+
+    /// Hub position and velocity: the command for the position drive, the state otherwise.
+    pub fn hub(&self) -> (f64, f64) {
+        match &self.core {
+            Core::Modal(_) => (self.last_input.pos_m, self.last_input.vel_m_s),
+            Core::Dense(c) => (c.y[0], c.y_dot[0]),
+        }
+    }
+
+    /// Tip deflection relative to the hub (m).
+    pub fn tip_deflection_m(&self) -> f64 {
+        match &self.core {
+            Core::Modal(c) => c.tip_per_mode.iter().zip(&c.eta).map(|(a, b)| a * b).sum(),
+            Core::Dense(c) => (0..c.n).map(|i| self.tip[i] * c.y[i + 1]).sum(),
+        }
+    }
+
+    /// Galerkin coordinates q and q̇ into the given buffers (length n).
+    pub fn galerkin_state(&self, q: &mut [f64], q_dot: &mut [f64]) {
+        match &self.core {
+            Core::Modal(c) => {
+                let n = c.eta.len();
+                for i in 0..n {
+                    let (mut a, mut b) = (0.0, 0.0);
+                    for r in 0..n {
+                        a += c.shapes[(i, r)] * c.eta[r];
+                        b += c.shapes[(i, r)] * c.eta_dot[r];
+                    }
+                    q[i] = a;
+                    q_dot[i] = b;
+                }
+            }
+            Core::Dense(c) => {
+                for i in 0..c.n {
+                    q[i] = c.y[i + 1];
+                    q_dot[i] = c.y_dot[i + 1];
+                }
+            }
+        }
+    }
+
+    /// Kinetic energy (J): relative to the hub for the position drive (½q̇ᵀMq̇),
+    /// absolute with the hub for the force drive (½ẏᵀM_fullẏ).
+    pub fn kinetic_j(&self) -> f64 {
+        match &self.core {
+            Core::Modal(c) => 0.5 * c.eta_dot.iter().map(|v| v * v).sum::<f64>(),
+            Core::Dense(c) => 0.5 * c.y_dot.dot(&(&c.mass_full * &c.y_dot)),
+        }
+    }
+
+    /// Elastic plus gravity potential energy of the linear model (J).
+    pub fn potential_j(&self) -> f64 {
+        match &self.core {
+            Core::Modal(c) => {
+                0.5 * c
+                    .eta
+                    .iter()
+                    .zip(&c.omega_rad_s)
+                    .map(|(x, w)| w * w * x * x)
+                    .sum::<f64>()
+            }
+            Core::Dense(c) => {
+                let q = c.y.rows(1, c.n);
+                0.5 * q.dot(&(&c.stiffness_qq * q))
+            }
+        }
+    }
+
+    /// True when any state entry is non-finite.
+    pub fn is_finite(&self) -> bool {
+        match &self.core {
+            Core::Modal(c) => c.eta.iter().chain(&c.eta_dot).all(|x| x.is_finite()),
+            Core::Dense(c) => c.z.iter().all(|x| x.is_finite()),
+        }
+    }
+}
+
+impl DenseCore {
+    fn load_state_from_y(&mut self) {
+        // η = Φ⁻¹ y; Φ is small, invert on demand (only at reset / set-state time).
+        let inv = self
+            .shapes
+            .clone()
+            .try_inverse()
+            .unwrap_or_else(|| self.shapes.transpose());
+        let eta = &inv * &self.y;
+        let eta_dot = &inv * &self.y_dot;
+        let nf = self.n + 1;
+        for r in 0..nf {
+            self.z[r] = eta[r];
+            self.z[nf + r] = eta_dot[r] / self.scale[r];
+        }
+    }
+
+    fn store_y_from_state(&mut self) {
+        let nf = self.n + 1;
+        for i in 0..nf {
+            let (mut a, mut b) = (0.0, 0.0);
+            for r in 0..nf {
+                a += self.shapes[(i, r)] * self.z[r];
+                b += self.shapes[(i, r)] * self.z[nf + r] * self.scale[r];
+            }
+            self.y[i] = a;
+            self.y_dot[i] = b;
+        }
+    }
+}

@@ -1,0 +1,23 @@
+//! The beam's physics: mode shapes, Galerkin matrices, the planar and spatial
+//! models and their exact modal integrator (shared/spec/physics.md).
+//!
+//! Data flows one way: `params` (validated numbers) → `galerkin` (matrices built
+//! on the clamped–free `modes` by `quadrature`) → `modal` (eigen-decomposition) →
+//! `linear_axis` (exact propagation per direction, `propagator`) and `nonlinear`
+//! (cubic coupling) → `beam_model` (what a run steps). No threads, no GPU.
+
+pub mod beam_model;
+pub mod error;
+pub mod frequencies;
+pub mod galerkin;
+pub mod linear_axis;
+pub mod modal;
+pub mod modes;
+pub mod nonlinear;
+pub mod params;
+pub mod propagator;
+pub mod quadrature;
+
+pub use beam_model::{BeamModel, HubInput, Outputs};
+pub use error::ModelError;
+pub use params::{BeamParams, Damping, Drive, Gravity, HubParams, ModelKind, ModelParams, Servo};

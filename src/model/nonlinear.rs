@@ -1,0 +1,276 @@
+//! The cubic inextensional coupling of physics.md eq. (15), in the first m modes.
+//!
+//! Given the subspace coordinates a, b (one per direction), their rates and the
+//! linear part of their accelerations, this module solves the small system
+//! (I + M⁻¹ΔM(q)) q̈ = q̈_lin − M⁻¹ f_rest for the accelerations and returns the
+//! generalized cubic forces f^NL. It also evaluates the quartic energies T₄ and
+//! V₄ used for the energy balance. Everything is on fixed-size stack arrays:
+//! nothing here allocates, so it can run inside the step loop.
+
+use super::galerkin::CubicTensors;
+
+/// Largest subspace the cubic terms may use per direction.
+pub const MAX_NL_MODES: usize = 6;
+const MAX_DIM: usize = 2 * MAX_NL_MODES;
+
+/// Which directions carry the cubic terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coupling {
+    /// Both directions, fully coupled (round or square sections).
+    Spatial,
+    /// Only direction `a` (the weak axis of a strip); `b` stays linear and is
+    /// taken as zero inside the cubic terms.
+    PlanarWeak,
+}
+
+/// Subspace state of both directions: a, b and their rates.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SubState {
+    /// a (m): Galerkin coordinates of the first direction.
+    pub a: [f64; MAX_NL_MODES],
+    /// b (m): Galerkin coordinates of the second direction.
+    pub b: [f64; MAX_NL_MODES],
+    /// ȧ (m/s).
+    pub a_dot: [f64; MAX_NL_MODES],
+    /// ḃ (m/s).
+    pub b_dot: [f64; MAX_NL_MODES],
+}
+
+/// The cubic terms with their precomputed tensors.
+#[derive(Debug, Clone)]
+pub struct CubicTerms {
+    /// Q, Y and R.
+    pub tensors: CubicTensors,
+    /// Z = EĪ·Q + Y.
+    z: Vec<f64>,
+    /// Coupling mode.
+    pub coupling: Coupling,
+    /// (M₀⁻¹) restricted to the subspace, per direction, row-major m×m.
+    minv_a: [f64; MAX_NL_MODES * MAX_NL_MODES],
+    minv_b: [f64; MAX_NL_MODES * MAX_NL_MODES],
+}
+
+/// Forces on both directions (N in Galerkin coordinates), subspace only.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SubForces {
+    /// f^NL on the a-equations.
+    pub a: [f64; MAX_NL_MODES],
+    /// f^NL on the b-equations.
+    pub b: [f64; MAX_NL_MODES],
+}
+
+impl CubicTerms {
+    /// Builds the terms; `ei_nm2` is EĪ (or the weak axis' EI for `PlanarWeak`),
+    /// `minv_*` the subspace blocks of M₀⁻¹ (row-major m×m).
+    pub fn new(
+        tensors: CubicTensors,
+        ei_nm2: f64,
+        coupling: Coupling,
+        minv_a: &[f64],
+        minv_b: &[f64],
+    ) -> Self {
+        let z = tensors
+            .q
+            .iter()
+            .zip(&tensors.y)
+            .map(|(q, y)| ei_nm2 * q + y)
+            .collect();
+        let mut ma = [0.0; MAX_NL_MODES * MAX_NL_MODES];
+        let mut mb = [0.0; MAX_NL_MODES * MAX_NL_MODES];
+        ma[..minv_a.len()].copy_from_slice(minv_a);
+        mb[..minv_b.len()].copy_from_slice(minv_b);
+        Self {
+            tensors,
+            z,
+            coupling,
+            minv_a: ma,
+            minv_b: mb,
+        }
+    }
+
+    /// Subspace size m.
+    pub fn m(&self) -> usize {
+        self.tensors.m
+    }
+
+    fn pairs(&self, s: &SubState) -> ([f64; 36], [f64; 36]) {
+        // A_kl = a_k a_l + b_k b_l and S_kl = ȧ_k ȧ_l + ḃ_k ḃ_l
+        let m = self.m();
+        let mut big_a = [0.0; 36];
+        let mut big_s = [0.0; 36];
+        let use_b = self.coupling == Coupling::Spatial;
+        for k in 0..m {
+            for l in 0..m {
+                let mut av = s.a[k] * s.a[l];
+                let mut sv = s.a_dot[k] * s.a_dot[l];
+                if use_b {
+                    av += s.b[k] * s.b[l];
+                    sv += s.b_dot[k] * s.b_dot[l];
+                }
+                big_a[k * m + l] = av;
+                big_s[k * m + l] = sv;
+            }
+        }
+        (big_a, big_s)
+    }
+
+    /// Solves for the subspace accelerations and returns the cubic forces.
+    ///
+    /// `acc_lin_*` are the accelerations the linear model alone would have
+    /// (q̈_lin = Φ(p_lin − 2ζωη̇ − ω²η) restricted to the subspace).
+    pub fn forces(
+        &self,
+        s: &SubState,
+        acc_lin_a: &[f64; MAX_NL_MODES],
+        acc_lin_b: &[f64; MAX_NL_MODES],
+    ) -> SubForces {
+        let m = self.m();
+        let t = &self.tensors;
+        let (big_a, big_s) = self.pairs(s);
+        let spatial = self.coupling == Coupling::Spatial;
+        let dim = if spatial { 2 * m } else { m };
+        // f_rest and ΔM for each equation row
+        let mut rest = [0.0; MAX_DIM];
+        let mut dm = [0.0; MAX_DIM * MAX_DIM];
+        for p in 0..m {
+            for (side, coord) in [(0usize, &s.a), (1usize, &s.b)] {
+                if side == 1 && !spatial {
+                    continue;
+                }
+                let row = side * m + p;
+                let mut f = 0.0;
+                for j in 0..m {
+                    let cj = coord[j];
+                    if cj == 0.0 {
+                        continue;
+                    }
+                    for k in 0..m {
+                        for l in 0..m {
+                            let idx = t.index(p, j, k, l);
+                            f += cj * (t.r[idx] * big_s[k * m + l] + 0.5 * self.z[idx] * big_a[k * m + l]);
+                        }
+                    }
+                    for l in 0..m {
+                        let (mut ra, mut rb) = (0.0, 0.0);
+                        for k in 0..m {
+                            let r = t.r[t.index(p, j, k, l)];
+                            ra += r * s.a[k];
+                            rb += r * s.b[k];
+                        }
+                        dm[row * dim + l] += cj * ra;
+                        if spatial {
+                            dm[row * dim + m + l] += cj * rb;
+                        }
+                    }
+                }
+                rest[row] = f;
+            }
+        }
+        // (I + W ΔM) q̈ = q̈_lin − W f_rest, with W = blkdiag(M⁻¹_a, M⁻¹_b)
+        let mut sys = [0.0; MAX_DIM * MAX_DIM];
+        let mut rhs = [0.0; MAX_DIM];
+        for i in 0..dim {
+            let (side, ii) = (i / m, i % m);
+            let w = if side == 0 { &self.minv_a } else { &self.minv_b };
+            let mut r = if side == 0 { acc_lin_a[ii] } else { acc_lin_b[ii] };
+            for kk in 0..m {
+                r -= w[ii * m + kk] * rest[side * m + kk];
+            }
+            rhs[i] = r;
+            for j in 0..dim {
+                let mut v = if i == j { 1.0 } else { 0.0 };
+                for kk in 0..m {
+                    v += w[ii * m + kk] * dm[(side * m + kk) * dim + j];
+                }
+                sys[i * dim + j] = v;
+            }
+        }
+        let acc = solve_small(&mut sys, &mut rhs, dim);
+        let mut out = SubForces::default();
+        for i in 0..dim {
+            let mut f = rest[i];
+            for j in 0..dim {
+                f += dm[i * dim + j] * acc[j];
+            }
+            if i < m {
+                out.a[i] = f;
+            } else {
+                out.b[i - m] = f;
+            }
+        }
+        out
+    }
+
+    /// Quartic kinetic energy T₄ = ½ Σ R_jlkm P_jl P_km, P_jl = a_j ȧ_l + b_j ḃ_l (J).
+    pub fn kinetic4_j(&self, s: &SubState) -> f64 {
+        let m = self.m();
+        let spatial = self.coupling == Coupling::Spatial;
+        let mut p = [0.0; 36];
+        for j in 0..m {
+            for l in 0..m {
+                let mut v = s.a[j] * s.a_dot[l];
+                if spatial {
+                    v += s.b[j] * s.b_dot[l];
+                }
+                p[j * m + l] = v;
+            }
+        }
+        let mut e = 0.0;
+        for ij in 0..m * m {
+            for kl in 0..m * m {
+                e += self.tensors.r[ij * m * m + kl] * p[ij] * p[kl];
+            }
+        }
+        0.5 * e
+    }
+
+    /// Quartic potential V₄ = ⅛ Σ Z_ijkl A_ij A_kl (J).
+    pub fn potential4_j(&self, s: &SubState) -> f64 {
+        let m = self.m();
+        let (big_a, _) = self.pairs(s);
+        let mut e = 0.0;
+        for ij in 0..m * m {
+            for kl in 0..m * m {
+                e += self.z[ij * m * m + kl] * big_a[ij] * big_a[kl];
+            }
+        }
+        0.125 * e
+    }
+}
+
+/// Gaussian elimination with partial pivoting on a row-major dim×dim system.
+fn solve_small(a: &mut [f64; MAX_DIM * MAX_DIM], b: &mut [f64; MAX_DIM], dim: usize) -> [f64; MAX_DIM] {
+    for col in 0..dim {
+        let mut piv = col;
+        for r in col + 1..dim {
+            if a[r * dim + col].abs() > a[piv * dim + col].abs() {
+                piv = r;
+            }
+        }
+        if piv != col {
+            for c in 0..dim {
+                a.swap(col * dim + c, piv * dim + c);
+            }
+            b.swap(col, piv);
+        }
+        let d = a[col * dim + col];
+        for r in col + 1..dim {
+            let f = a[r * dim + col] / d;
+            if f != 0.0 {
+                for c in col..dim {
+                    a[r * dim + c] -= f * a[col * dim + c];
+                }
+                b[r] -= f * b[col];
+            }
+        }
+    }
+    let mut x = [0.0; MAX_DIM];
+    for r in (0..dim).rev() {
+        let mut s = b[r];
+        for c in r + 1..dim {
+            s -= a[r * dim + c] * x[c];
+        }
+        x[r] = s / a[r * dim + r];
+    }
+    x
+}

@@ -1,0 +1,307 @@
+//! Physical parameters of the beam, the hub and the model, with their validation.
+//!
+//! These are the plain numbers the model is built from, already in SI units and
+//! already resolved from whatever a scene file said (a section and a material, or
+//! EI and ρ directly). `validate` is the one place that decides what is legal, so
+//! the scene loader, the command line and the UI all refuse the same things with
+//! the same words.
+
+use super::error::ModelError;
+use super::modes::MAX_MODES;
+
+/// Standard gravity in m/s².
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// How the beam stands in the gravity field (physics.md §8.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Gravity {
+    /// No gravity in the plane of bending (a horizontal beam, or gravity ignored).
+    #[default]
+    Off,
+    /// Tip below the hub: gravity stiffens the beam (κ = −1).
+    Hanging,
+    /// Tip above the hub: gravity softens the beam and can buckle it (κ = +1).
+    Upright,
+}
+
+impl Gravity {
+    /// κ of physics.md eq. (10): +1 upright, −1 hanging, 0 off.
+    pub fn kappa(self) -> f64 {
+        match self {
+            Gravity::Off => 0.0,
+            Gravity::Hanging => -1.0,
+            Gravity::Upright => 1.0,
+        }
+    }
+
+    /// The sign of the beam axis along world Z: +1 upright (and off), −1 hanging.
+    pub fn axis_sign(self) -> f64 {
+        match self {
+            Gravity::Hanging => -1.0,
+            _ => 1.0,
+        }
+    }
+}
+
+/// Damping of the flexible coordinates (never of the hub, physics.md §8.2).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Damping {
+    /// One modal damping ratio for every mode.
+    Ratio(f64),
+    /// A modal damping ratio per mode; modes past the end of the list use the last one.
+    Ratios(Vec<f64>),
+    /// Rayleigh damping C = α M_qq + β K on the flexible block.
+    Rayleigh {
+        /// Mass-proportional coefficient α in 1/s.
+        alpha_per_s: f64,
+        /// Stiffness-proportional coefficient β in s.
+        beta_s: f64,
+    },
+}
+
+impl Default for Damping {
+    fn default() -> Self {
+        Damping::Ratio(0.0075)
+    }
+}
+
+impl Damping {
+    /// The damping ratio of a mode with circular frequency `omega_rad_s` (mode index from 0).
+    pub fn ratio_for(&self, mode_index: usize, omega_rad_s: f64) -> f64 {
+        match self {
+            Damping::Ratio(z) => *z,
+            Damping::Ratios(list) => list
+                .get(mode_index)
+                .or(list.last())
+                .copied()
+                .unwrap_or(0.0),
+            Damping::Rayleigh {
+                alpha_per_s,
+                beta_s,
+            } => {
+                if omega_rad_s > 0.0 {
+                    0.5 * (alpha_per_s / omega_rad_s + beta_s * omega_rad_s)
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
+/// The beam: geometry, stiffness, mass and the number of Galerkin modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamParams {
+    /// Length L in m.
+    pub length_m: f64,
+    /// Mass per unit length ρ in kg/m.
+    pub linear_density_kg_m: f64,
+    /// Bending rigidity for deflection along X, in N·m².
+    pub ei_x_nm2: f64,
+    /// Bending rigidity for deflection along Y, in N·m².
+    pub ei_y_nm2: f64,
+    /// Point mass at the tip in kg (its rotary inertia is neglected).
+    pub tip_mass_kg: f64,
+    /// Galerkin modes per bending direction, 1..=30.
+    pub modes: usize,
+    /// Damping of the flexible coordinates.
+    pub damping: Damping,
+}
+
+impl BeamParams {
+    /// The reference beam P0 of physics.md (the seed's strip), clamped-hub model.
+    pub fn p0() -> Self {
+        Self {
+            length_m: 0.45,
+            linear_density_kg_m: 0.2,
+            ei_x_nm2: 0.332714,
+            ei_y_nm2: 0.332714,
+            tip_mass_kg: 0.0,
+            modes: 6,
+            damping: Damping::default(),
+        }
+    }
+
+    /// Dimensionless self-weight parameter ρgL³/EI for bending along X.
+    pub fn self_weight_parameter(&self) -> f64 {
+        self.linear_density_kg_m * STANDARD_GRAVITY * self.length_m.powi(3) / self.ei_x_nm2
+    }
+}
+
+/// Proportional–derivative servo that lets a command drive a force-driven hub.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Servo {
+    /// Proportional gain in N/m.
+    pub kp_n_per_m: f64,
+    /// Derivative gain in N·s/m.
+    pub kd_n_s_per_m: f64,
+}
+
+/// How the hub is driven (physics.md §8.3).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Drive {
+    /// The hub follows its command exactly (clamped frequencies).
+    #[default]
+    Position,
+    /// A force acts on a hub of finite mass (free-hub frequencies); with a servo,
+    /// the force is a PD law on the command error, plus any external force.
+    Force {
+        /// The servo, if the hub follows a command.
+        servo: Option<Servo>,
+    },
+}
+
+/// The hub carriage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HubParams {
+    /// Moving mass along X in kg.
+    pub mass_x_kg: f64,
+    /// Moving mass along Y in kg (gantries differ by axis).
+    pub mass_y_kg: f64,
+    /// Position or force drive.
+    pub drive: Drive,
+}
+
+impl Default for HubParams {
+    fn default() -> Self {
+        Self {
+            mass_x_kg: 1.5,
+            mass_y_kg: 1.5,
+            drive: Drive::Position,
+        }
+    }
+}
+
+/// Which model family to build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ModelKind {
+    /// Hub along X, beam bends along X only.
+    #[default]
+    Planar,
+    /// Vertical beam on an XY hub, bending along X and Y, axial foreshortening.
+    Spatial,
+}
+
+/// Everything that defines a model, apart from the motion it is given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelParams {
+    /// The beam.
+    pub beam: BeamParams,
+    /// The hub.
+    pub hub: HubParams,
+    /// Planar or spatial.
+    pub kind: ModelKind,
+    /// Gravity orientation.
+    pub gravity: Gravity,
+    /// Cubic inextensional coupling (spatial only).
+    pub nonlinear: bool,
+    /// Modes per direction that carry the cubic terms (physics.md §3.4), 1..=6.
+    pub nonlinear_modes: usize,
+}
+
+impl ModelParams {
+    /// P0 on a position-held hub, planar, linear: the seed's experiment.
+    pub fn p0_planar() -> Self {
+        Self {
+            beam: BeamParams::p0(),
+            hub: HubParams::default(),
+            kind: ModelKind::Planar,
+            gravity: Gravity::Off,
+            nonlinear: false,
+            nonlinear_modes: 3,
+        }
+    }
+
+    /// Checks every number; the message names the parameter, the value and what is allowed.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let b = &self.beam;
+        positive("beam.length", b.length_m)?;
+        positive("beam.linear_density", b.linear_density_kg_m)?;
+        positive("beam.ei_x", b.ei_x_nm2)?;
+        positive("beam.ei_y", b.ei_y_nm2)?;
+        non_negative("beam.tip_mass", b.tip_mass_kg)?;
+        positive("hub.mass_x", self.hub.mass_x_kg)?;
+        positive("hub.mass_y", self.hub.mass_y_kg)?;
+        if !(1..=MAX_MODES).contains(&b.modes) {
+            return Err(ModelError::OutOfRange {
+                key: "beam.modes".into(),
+                value: b.modes.to_string(),
+                allowed: format!("an integer in 1..={MAX_MODES}"),
+            });
+        }
+        match &b.damping {
+            Damping::Ratio(z) => non_negative("beam.damping.ratio", *z)?,
+            Damping::Ratios(list) => {
+                if list.is_empty() {
+                    return Err(ModelError::OutOfRange {
+                        key: "beam.damping.ratios".into(),
+                        value: "[]".into(),
+                        allowed: "at least one ratio".into(),
+                    });
+                }
+                for z in list {
+                    non_negative("beam.damping.ratios", *z)?;
+                }
+            }
+            Damping::Rayleigh {
+                alpha_per_s,
+                beta_s,
+            } => {
+                non_negative("beam.damping.rayleigh.alpha", *alpha_per_s)?;
+                non_negative("beam.damping.rayleigh.beta", *beta_s)?;
+            }
+        }
+        if let Drive::Force { servo: Some(s) } = self.hub.drive {
+            non_negative("hub.servo.kp", s.kp_n_per_m)?;
+            non_negative("hub.servo.kd", s.kd_n_s_per_m)?;
+        }
+        if self.nonlinear {
+            if self.kind != ModelKind::Spatial {
+                return Err(ModelError::OutOfRange {
+                    key: "model.nonlinear".into(),
+                    value: "true".into(),
+                    allowed: "true only with model.kind = \"spatial\"".into(),
+                });
+            }
+            if !matches!(self.hub.drive, Drive::Position) {
+                return Err(ModelError::OutOfRange {
+                    key: "model.nonlinear".into(),
+                    value: "true".into(),
+                    allowed: "true only with hub.drive = \"position\" (the cubic model is driven kinematically)".into(),
+                });
+            }
+            if !(1..=super::nonlinear::MAX_NL_MODES).contains(&self.nonlinear_modes) {
+                return Err(ModelError::OutOfRange {
+                    key: "model.nonlinear_modes".into(),
+                    value: self.nonlinear_modes.to_string(),
+                    allowed: format!("an integer in 1..={}", super::nonlinear::MAX_NL_MODES),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+fn positive(key: &str, v: f64) -> Result<(), ModelError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::OutOfRange {
+            key: key.into(),
+            value: v.to_string(),
+            allowed: "a finite number > 0".into(),
+        })
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<(), ModelError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(ModelError::OutOfRange {
+            key: key.into(),
+            value: v.to_string(),
+            allowed: "a finite number ≥ 0".into(),
+        })
+    }
+}
