@@ -5,5 +5,13 @@
 //! `app` (window) → `ui` (egui panels) → `render` (wgpu) → `sim` (runs) →
 //! `scene`, `motion`, `model` (pure numerics).
 
+pub mod app;
+pub mod frame;
+pub mod headless;
 pub mod model;
 pub mod motion;
+pub mod scene;
+pub mod shaping;
+pub mod render;
+pub mod sim;
+pub mod ui;

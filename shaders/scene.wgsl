@@ -1,0 +1,57 @@
+// beamlab scene shader: lit solids (beam, hub, rails) and unlit lines (grid, paths).
+// A vertex whose normal is zero is drawn unlit in its own colour.
+
+struct Globals {
+    // clip_from_world
+    view_proj: mat4x4<f32>,
+    // direction towards the key light, world space (w unused)
+    light_dir: vec4<f32>,
+    // camera position, world space (w unused)
+    eye: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> globals: Globals;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+};
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    var out: VertexOut;
+    out.clip = globals.view_proj * vec4<f32>(v.position, 1.0);
+    out.world = v.position;
+    out.normal = v.normal;
+    out.color = v.color;
+    return out;
+}
+
+@fragment
+fn fs_main(f: VertexOut) -> @location(0) vec4<f32> {
+    let len = length(f.normal);
+    if (len < 0.5) {
+        return vec4<f32>(f.color, 1.0);
+    }
+    var n = f.normal / len;
+    let view_dir = normalize(globals.eye.xyz - f.world);
+    // two-sided lighting: thin strips are seen from both faces
+    if (dot(n, view_dir) < 0.0) {
+        n = -n;
+    }
+    let l = normalize(globals.light_dir.xyz);
+    let diffuse = max(dot(n, l), 0.0);
+    let fill = 0.25 * max(dot(n, normalize(vec3<f32>(-0.4, 0.6, 0.3))), 0.0);
+    let h = normalize(l + view_dir);
+    let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.35;
+    let c = f.color * (0.22 + 0.75 * diffuse + fill) + vec3<f32>(spec);
+    return vec4<f32>(c, 1.0);
+}

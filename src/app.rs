@@ -1,0 +1,426 @@
+//! The window: winit + egui-winit + egui-wgpu around the shared renderer.
+//!
+//! Each frame the app advances the scene's run to the playback clock (on this
+//! thread for now; a dedicated physics thread is planned), builds the picture
+//! from the model's centerline, draws it into the surface with the same
+//! `Renderer` the headless path uses, then draws the egui panels over it.
+//! `--exit-after-frames N` stops after N frames (smoke tests), optionally
+//! writing the last frame, panels included, to a PNG.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::{Context as _, Result};
+use winit::application::ApplicationHandler;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::keyboard::{Key, NamedKey};
+use winit::window::{Window, WindowId};
+
+use crate::frame::{frame_data, scene_camera, static_mode_shape};
+use crate::model::BeamModel;
+use crate::model::frequencies::natural_modes;
+use crate::motion::{Shaped, Trajectory};
+use crate::render::{Camera, Gpu, Offscreen, Renderer};
+use crate::scene::Scene;
+use crate::sim::run::initial_model;
+use crate::sim::{scene_trajectory, shaper_impulses};
+use crate::ui::{ViewState, side_panel_ui};
+
+/// Options of the window.
+#[derive(Debug, Clone, Default)]
+pub struct AppOptions {
+    /// Quit after this many frames.
+    pub exit_after_frames: Option<u64>,
+    /// Write the last frame to this PNG.
+    pub screenshot: Option<PathBuf>,
+    /// Window size in physical pixels.
+    pub size: (u32, u32),
+}
+
+/// Opens the window on `scene` and runs until it is closed.
+pub fn run(scene: Scene, options: AppOptions) -> Result<()> {
+    let event_loop = EventLoop::new().context("cannot connect to a display (is DISPLAY set? under CI use xvfb-run)")?;
+    let mut app = App {
+        scene,
+        options,
+        state: None,
+        error: None,
+    };
+    event_loop.run_app(&mut app).context("event loop failed")?;
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+struct Run {
+    model: BeamModel,
+    command: Shaped<Box<dyn Trajectory>>,
+    sim_time_s: f64,
+    centerline: Vec<[f64; 3]>,
+}
+
+struct Live {
+    window: Arc<Window>,
+    gpu: Gpu,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    renderer: Renderer,
+    egui_ctx: egui::Context,
+    egui_state: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+    camera: Camera,
+    view: ViewState,
+    run: Option<Run>,
+    frames: u64,
+    last_frame: Instant,
+    drag: Option<(MouseButton, (f64, f64))>,
+    cursor: (f64, f64),
+}
+
+struct App {
+    scene: Scene,
+    options: AppOptions,
+    state: Option<Live>,
+    error: Option<anyhow::Error>,
+}
+
+fn build_run(scene: &Scene) -> Result<Run, String> {
+    let impulses = shaper_impulses(scene).map_err(|e| e.to_string())?;
+    let command = Shaped {
+        inner: scene_trajectory(scene),
+        impulses: [
+            impulses[0].iter().map(|i| (i.amplitude, i.t_s)).collect(),
+            impulses[1].iter().map(|i| (i.amplitude, i.t_s)).collect(),
+        ],
+    };
+    let model = initial_model(scene, &command.sample(0.0)).map_err(|e| e.to_string())?;
+    Ok(Run {
+        model,
+        command,
+        sim_time_s: 0.0,
+        centerline: Vec::new(),
+    })
+}
+
+impl App {
+    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<Live> {
+        let (w, h) = if self.options.size.0 > 0 { self.options.size } else { (1280, 800) };
+        let attrs = Window::default_attributes()
+            .with_title(format!("beamlab — {}", self.scene.name))
+            .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
+        let window = Arc::new(event_loop.create_window(attrs).context("cannot open a window")?);
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+            event_loop.owned_display_handle(),
+        )));
+        let surface = instance.create_surface(window.clone()).context("cannot create a drawing surface for the window")?;
+        let gpu = Gpu::with_instance(instance, Some(&surface))?;
+        log::info!("window adapter: {}", gpu.adapter_summary());
+        let caps = surface.get_capabilities(&gpu.adapter);
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| f.is_srgb())
+            .or_else(|| caps.formats.first().copied())
+            .context("the surface offers no colour format")?;
+        let size = window.inner_size();
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: wgpu::PresentMode::AutoVsync,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps.alpha_modes[0],
+            view_formats: vec![],
+            color_space: Default::default(),
+        };
+        surface.configure(&gpu.device, &config);
+        let renderer = Renderer::new(&gpu.device, format);
+        let egui_ctx = egui::Context::default();
+        let egui_state = egui_winit::State::new(
+            egui_ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(gpu.max_texture_side() as usize),
+        );
+        let egui_renderer = egui_wgpu::Renderer::new(&gpu.device, format, Default::default());
+        let view = ViewState::new(self.scene.params.beam.length_m, self.scene.view.exaggeration);
+        let mut live = Live {
+            window,
+            gpu,
+            surface,
+            config,
+            renderer,
+            egui_ctx,
+            egui_state,
+            egui_renderer,
+            camera: scene_camera(&self.scene),
+            view,
+            run: None,
+            frames: 0,
+            last_frame: Instant::now(),
+            drag: None,
+            cursor: (0.0, 0.0),
+        };
+        match build_run(&self.scene) {
+            Ok(r) => live.run = Some(r),
+            Err(e) => live.view.error = Some(e),
+        }
+        live.view.status = mode_lines(&self.scene);
+        Ok(live)
+    }
+}
+
+fn mode_lines(scene: &Scene) -> Vec<String> {
+    match natural_modes(&scene.params) {
+        Ok(axes) => axes
+            .iter()
+            .flat_map(|a| {
+                a.modes
+                    .iter()
+                    .take(3)
+                    .map(move |m| format!("f{}{} = {:8.4} Hz  ζ = {:.4}", m.mode, a.axis, m.freq_hz, m.damping_ratio))
+            })
+            .collect(),
+        Err(e) => vec![e.to_string()],
+    }
+}
+
+impl Live {
+    fn advance(&mut self, scene: &mut Scene) {
+        let now = Instant::now();
+        let wall = (now - self.last_frame).as_secs_f64().min(0.1);
+        self.last_frame = now;
+        if (self.view.length_m - scene.params.beam.length_m).abs() > 1e-9 {
+            scene.params.beam.length_m = self.view.length_m;
+            self.view.status = mode_lines(scene);
+            self.view.reset_request = true;
+        }
+        scene.view.exaggeration = self.view.exaggeration;
+        if self.view.reset_request {
+            self.view.reset_request = false;
+            match build_run(scene) {
+                Ok(r) => {
+                    self.run = Some(r);
+                    self.view.error = None;
+                }
+                Err(e) => self.view.error = Some(e),
+            }
+        }
+        let Some(run) = &mut self.run else { return };
+        if self.view.playing && !self.view.static_shape {
+            let target = run.sim_time_s + wall * self.view.speed;
+            let dt = run.model.dt_secs();
+            while run.model.time_s() + dt <= target + 1e-12 {
+                let k = run.command.sample(run.model.time_s() + dt);
+                let input = crate::model::HubInput {
+                    pos_m: k.pos_m,
+                    vel_m_s: k.vel_m_s,
+                    acc_m_s2: k.acc_m_s2,
+                    force_n: [0.0; 2],
+                };
+                if let Err(e) = run.model.step(&input) {
+                    self.view.error = Some(format!("{e} — press Reset"));
+                    self.view.playing = false;
+                    break;
+                }
+            }
+            run.sim_time_s = target;
+            if run.sim_time_s > scene.duration_s {
+                // loop the scene
+                self.view.reset_request = true;
+            }
+        }
+    }
+
+    fn frame(&self, scene: &Scene) -> crate::render::FrameData {
+        let sign = scene.params.gravity.axis_sign();
+        match (&self.run, self.view.static_shape) {
+            (Some(run), false) => {
+                let mut c = run.centerline.clone();
+                run.model.centerline_into(&mut c);
+                let o = run.model.outputs();
+                frame_data(scene, &c, o.hub_m)
+            }
+            _ => frame_data(scene, &static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign), [0.0; 2]),
+        }
+    }
+
+    fn redraw(&mut self, scene: &mut Scene, screenshot: Option<&PathBuf>) -> Result<()> {
+        self.advance(scene);
+        if let Some(run) = &self.run {
+            self.view.status.truncate(mode_lines(scene).len());
+            let o = run.model.outputs();
+            self.view.status.push(format!("t = {:7.3} s", run.model.time_s()));
+            self.view.status.push(format!("tip = {:+8.3} mm", o.tip_deflection_m[0] * 1e3));
+        }
+        if let Some(p) = self.view.camera_request.take() {
+            self.camera = Camera::preset(p, scene.params.beam.length_m as f32, scene.params.gravity.axis_sign() as f32);
+        }
+        let frame = self.frame(scene);
+        let raw = self.egui_state.take_egui_input(&self.window);
+        let name = scene.name.clone();
+        let view = &mut self.view;
+        let out = self.egui_ctx.run_ui(raw, |ui| side_panel_ui(ui, view, &name));
+        self.egui_state.handle_platform_output(&self.window, out.platform_output);
+        let ppp = out.pixels_per_point;
+        let jobs = self.egui_ctx.tessellate(out.shapes, ppp);
+        for (id, deltas) in &out.textures_delta.set {
+            for delta in deltas {
+                self.egui_renderer.update_texture(&self.gpu.device, &self.gpu.queue, *id, delta);
+            }
+        }
+        let size = (self.config.width, self.config.height);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [size.0, size.1],
+            pixels_per_point: ppp,
+        };
+        let surface_tex = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            other => {
+                log::warn!("surface not ready ({other:?}); reconfiguring");
+                self.surface.configure(&self.gpu.device, &self.config);
+                return Ok(());
+            }
+        };
+        let target = surface_tex.texture.create_view(&Default::default());
+        let shot = screenshot.map(|_| Offscreen::with_format(&self.gpu.device, size.0, size.1, self.config.format));
+        self.renderer.prepare(&self.gpu.device, &self.gpu.queue, &frame, &self.camera, size);
+        let mut enc = self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
+        self.renderer.render(&mut enc, &target, frame.clear_color);
+        let extra = self.egui_renderer.update_buffers(&self.gpu.device, &self.gpu.queue, &mut enc, &jobs, &screen);
+        {
+            let mut pass = egui_pass(&mut enc, &target).forget_lifetime();
+            self.egui_renderer.render(&mut pass, &jobs, &screen);
+        }
+        if let Some(shot) = shot.as_ref() {
+            // the same prepared frame and panels, drawn again into a readable texture
+            self.renderer.render(&mut enc, &shot.view, frame.clear_color);
+            {
+                let mut pass = egui_pass(&mut enc, &shot.view).forget_lifetime();
+                self.egui_renderer.render(&mut pass, &jobs, &screen);
+            }
+            shot.copy_to_buffer(&mut enc);
+        }
+        self.gpu.queue.submit(extra.into_iter().chain([enc.finish()]));
+        self.window.pre_present_notify();
+        self.gpu.queue.present(surface_tex);
+        for id in &out.textures_delta.free {
+            self.egui_renderer.free_texture(id);
+        }
+        if let (Some(shot), Some(path)) = (shot, screenshot) {
+            let img = shot.read(&self.gpu)?;
+            img.save(path).with_context(|| format!("cannot write the screenshot {}", path.display()))?;
+            log::info!("screenshot written to {}", path.display());
+        }
+        self.frames += 1;
+        Ok(())
+    }
+}
+
+fn egui_pass<'a>(enc: &'a mut wgpu::CommandEncoder, target: &'a wgpu::TextureView) -> wgpu::RenderPass<'a> {
+    enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("egui pass"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.state.is_some() {
+            return;
+        }
+        match self.start(event_loop) {
+            Ok(live) => {
+                live.window.request_redraw();
+                self.state = Some(live);
+            }
+            Err(e) => {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(live) = &mut self.state else { return };
+        let consumed = live.egui_state.on_window_event(&live.window, &event).consumed;
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                live.config.width = size.width.max(1);
+                live.config.height = size.height.max(1);
+                live.surface.configure(&live.gpu.device, &live.config);
+            }
+            WindowEvent::RedrawRequested => {
+                let last = self.options.exit_after_frames.is_some_and(|n| live.frames + 1 >= n);
+                let shot = if last { self.options.screenshot.as_ref() } else { None };
+                if let Err(e) = live.redraw(&mut self.scene, shot) {
+                    self.error = Some(e);
+                    event_loop.exit();
+                    return;
+                }
+                if last {
+                    println!("window: {} frames on {}", live.frames, live.gpu.adapter_summary());
+                    event_loop.exit();
+                    return;
+                }
+                live.window.request_redraw();
+            }
+            WindowEvent::KeyboardInput { event: ref k, .. } if !consumed && k.state == ElementState::Pressed => {
+                match &k.logical_key {
+                    Key::Named(NamedKey::Space) => live.view.playing = !live.view.playing,
+                    Key::Character(c) if c.as_str() == "r" => live.view.reset_request = true,
+                    Key::Character(c) if c.as_str() == "=" => live.view.speed = (live.view.speed * 2.0).min(4.0),
+                    Key::Character(c) if c.as_str() == "-" => live.view.speed = (live.view.speed / 2.0).max(1.0 / 128.0),
+                    _ => {}
+                }
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                if state == ElementState::Pressed && !live.egui_ctx.egui_wants_pointer_input() {
+                    live.drag = Some((button, live.cursor));
+                } else if state == ElementState::Released {
+                    live.drag = None;
+                }
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let p = (position.x, position.y);
+                if let Some((button, last)) = live.drag {
+                    let (dx, dy) = ((p.0 - last.0) as f32, (p.1 - last.1) as f32);
+                    match button {
+                        MouseButton::Left => live.camera.orbit(dx, dy),
+                        _ => live.camera.pan(dx, dy),
+                    }
+                    live.drag = Some((button, p));
+                }
+                live.cursor = p;
+            }
+            WindowEvent::MouseWheel { delta, .. } if !consumed => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(d) => d.y as f32 / 50.0,
+                };
+                live.camera.zoom(steps);
+            }
+            _ => {}
+        }
+    }
+}

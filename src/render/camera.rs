@@ -1,0 +1,113 @@
+//! An orbit camera shared by the window and headless renders (world Z is up).
+
+use glam::{Mat4, Vec3};
+
+/// Named viewpoints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CameraPreset {
+    /// Three-quarter view from above.
+    Iso,
+    /// Looking along +Y: the XZ plane, where the planar beam bends.
+    Front,
+    /// Looking along −X: the YZ plane.
+    Side,
+    /// From above.
+    Top,
+}
+
+impl CameraPreset {
+    /// Parses iso | front | side | top.
+    pub fn parse(name: &str) -> Option<Self> {
+        Some(match name {
+            "iso" => Self::Iso,
+            "front" => Self::Front,
+            "side" => Self::Side,
+            "top" => Self::Top,
+            _ => return None,
+        })
+    }
+}
+
+/// Orbit camera: a target, a distance and two angles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// Point looked at (m).
+    pub target: Vec3,
+    /// Distance from the target (m).
+    pub distance_m: f32,
+    /// Azimuth about Z (rad), 0 looks along +Y.
+    pub yaw_rad: f32,
+    /// Elevation (rad), positive looks down.
+    pub pitch_rad: f32,
+    /// Vertical field of view (rad).
+    pub fovy_rad: f32,
+}
+
+impl Camera {
+    /// A preset framing a beam of length `length_m` standing at the origin.
+    pub fn preset(preset: CameraPreset, length_m: f32, axis_sign: f32) -> Self {
+        let (yaw, pitch) = match preset {
+            CameraPreset::Iso => (-0.6, 0.45),
+            CameraPreset::Front => (0.0, 0.08),
+            CameraPreset::Side => (std::f32::consts::FRAC_PI_2, 0.08),
+            CameraPreset::Top => (0.0, 1.5),
+        };
+        Self {
+            target: Vec3::new(0.0, 0.0, 0.45 * length_m * axis_sign),
+            distance_m: 2.6 * length_m,
+            yaw_rad: yaw,
+            pitch_rad: pitch,
+            fovy_rad: 40f32.to_radians(),
+        }
+    }
+
+    /// Eye position (m).
+    pub fn eye(&self) -> Vec3 {
+        let (sy, cy) = self.yaw_rad.sin_cos();
+        let (sp, cp) = self.pitch_rad.sin_cos();
+        self.target + self.distance_m * Vec3::new(sy * cp, -cy * cp, sp)
+    }
+
+    /// clip_from_world for an aspect ratio width/height.
+    pub fn view_proj(&self, aspect: f32) -> Mat4 {
+        let eye = self.eye();
+        let up = if self.pitch_rad.abs() > 1.45 { Vec3::Y } else { Vec3::Z };
+        let view = Mat4::look_at_rh(eye, self.target, up);
+        let near = (self.distance_m * 0.01).max(1e-4);
+        let proj = Mat4::perspective_rh(self.fovy_rad, aspect.max(1e-3), near, self.distance_m * 50.0);
+        proj * view
+    }
+
+    /// Pixel position (x right, y down) of a world point in a width×height image.
+    pub fn project(&self, world: Vec3, width: u32, height: u32) -> Option<(f32, f32)> {
+        let clip = self.view_proj(width as f32 / height as f32) * world.extend(1.0);
+        if clip.w <= 0.0 {
+            return None;
+        }
+        let ndc = clip.truncate() / clip.w;
+        Some((
+            (ndc.x * 0.5 + 0.5) * width as f32,
+            (0.5 - ndc.y * 0.5) * height as f32,
+        ))
+    }
+
+    /// Orbits by pixel drags.
+    pub fn orbit(&mut self, dx: f32, dy: f32) {
+        self.yaw_rad -= dx * 0.008;
+        self.pitch_rad = (self.pitch_rad + dy * 0.008).clamp(-1.5, 1.55);
+    }
+
+    /// Pans the target by pixel drags, scaled with the distance.
+    pub fn pan(&mut self, dx: f32, dy: f32) {
+        let (sy, cy) = self.yaw_rad.sin_cos();
+        let right = Vec3::new(cy, sy, 0.0);
+        let up = Vec3::Z;
+        let s = self.distance_m * 0.0015;
+        self.target += (-dx * right + dy * up) * s;
+    }
+
+    /// Zooms by wheel steps (positive = closer).
+    pub fn zoom(&mut self, steps: f32) {
+        self.distance_m = (self.distance_m * (1.0 - 0.1 * steps).clamp(0.5, 1.5)).clamp(0.02, 100.0);
+    }
+}

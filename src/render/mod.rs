@@ -1,0 +1,21 @@
+//! wgpu rendering of the beam scene from plain data (no egui, no winit).
+//!
+//! `gpu` picks the adapter and opens the device; `camera` turns an orbit camera
+//! into matrices; `mesh` builds vertices from a centerline, a section, the hub and
+//! the grid; `renderer` owns the long-lived pipelines and draws a `FrameData`
+//! into any `wgpu::TextureView`; `offscreen` is a texture target with readback.
+
+pub mod camera;
+pub mod gpu;
+pub mod mesh;
+pub mod offscreen;
+pub mod renderer;
+
+pub use camera::{Camera, CameraPreset};
+pub use gpu::{Gpu, GpuError};
+pub use mesh::{FrameData, SectionShape};
+pub use offscreen::Offscreen;
+pub use renderer::Renderer;
+
+/// The WGSL source of the scene shader (validated by naga in a test).
+pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");

@@ -1,0 +1,525 @@
+//! From a parsed scene file to validated SI parameters, a motion and a shaper.
+
+use super::SceneError;
+use super::file::{MaterialFile, SceneFile};
+use super::locate::locate_key;
+use crate::model::{
+    BeamModel, BeamParams, Damping, Drive, Gravity, HubParams, ModelKind, ModelParams, Servo,
+};
+use crate::motion::Profile;
+use crate::shaping::ShaperKind;
+
+/// The beam's cross-section as drawn (and, with a material, as computed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Section {
+    /// A strip: `width_m` along Y, `thickness_m` along X.
+    Rectangle {
+        /// m, along Y.
+        width_m: f64,
+        /// m, along X.
+        thickness_m: f64,
+    },
+    /// A round rod.
+    Circle {
+        /// m.
+        diameter_m: f64,
+    },
+}
+
+/// The hub command a scene asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MotionSpec {
+    /// The hub stays at `at_m`.
+    Hold {
+        /// m
+        at_m: [f64; 2],
+    },
+    /// A straight rest-to-rest move.
+    Move {
+        /// m
+        from_m: [f64; 2],
+        /// m
+        to_m: [f64; 2],
+        /// s
+        start_s: f64,
+        /// s
+        duration_s: f64,
+        /// Profile in time.
+        profile: Profile,
+    },
+}
+
+/// Frequency or damping of a shaper: the model's own, or given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AutoOr {
+    /// Taken from the model (mode 1 for the scene's drive, per axis).
+    Auto,
+    /// Given.
+    Value(f64),
+}
+
+/// Per-axis or common shaping.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShaperAxes {
+    /// One shaper per axis from that axis' frequency.
+    #[default]
+    PerAxis,
+    /// One shaper for both axes (from the X axis' frequency).
+    Common,
+}
+
+/// The scene's shaper.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShaperChoice {
+    /// None means unshaped.
+    pub kind: Option<ShaperKind>,
+    /// Design frequency.
+    pub freq: AutoOr,
+    /// Design damping.
+    pub damping: AutoOr,
+    /// Modes to shape (convolved).
+    pub modes: usize,
+    /// Per axis or common.
+    pub axes: ShaperAxes,
+}
+
+/// Camera and picture settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewSpec {
+    /// Camera preset name.
+    pub camera: String,
+    /// Deflection scale in the picture.
+    pub exaggeration: f64,
+    /// Static tip deflection (m) for a still picture, if given.
+    pub tip_deflection_m: Option<f64>,
+}
+
+/// A validated scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// Display name.
+    pub name: String,
+    /// What it shows.
+    pub description: String,
+    /// Model parameters.
+    pub params: ModelParams,
+    /// Cross-section for the picture.
+    pub section: Section,
+    /// The unshaped command.
+    pub motion: MotionSpec,
+    /// The shaper.
+    pub shaper: ShaperChoice,
+    /// Initial tip deflection in the first-mode shape [x, y] (m).
+    pub initial_tip_m: [f64; 2],
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Fixed step (s).
+    pub dt_s: f64,
+    /// Output interval (s); the step when absent.
+    pub output_dt_s: f64,
+    /// Picture settings.
+    pub view: ViewSpec,
+}
+
+struct Ctx<'a> {
+    text: &'a str,
+    path: &'a str,
+    overridden: bool,
+    overrides: &'a [String],
+}
+
+impl Ctx<'_> {
+    fn location(&self, key: &str) -> String {
+        if self.overridden {
+            let prefix = format!("{key}=");
+            if self.overrides.iter().any(|o| o.trim_start().starts_with(&prefix)) {
+                return "--set".to_string();
+            }
+        }
+        match locate_key(self.text, key) {
+            Some((l, c)) => format!("{}:{l}:{c}", self.path),
+            None => self.path.to_string(),
+        }
+    }
+
+    fn invalid(&self, key: &str, value: impl ToString, allowed: impl Into<String>) -> SceneError {
+        SceneError::Invalid {
+            location: self.location(key),
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+
+    fn positive(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, SceneError> {
+        let x = v.unwrap_or(default);
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a finite number > 0"))
+        }
+    }
+
+    fn non_negative(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, SceneError> {
+        let x = v.unwrap_or(default);
+        if x.is_finite() && x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a finite number ≥ 0"))
+        }
+    }
+
+    fn point(&self, key: &str, v: &Option<Vec<f64>>, default: [f64; 2]) -> Result<[f64; 2], SceneError> {
+        match v {
+            None => Ok(default),
+            Some(p) if p.len() == 2 && p.iter().all(|x| x.is_finite()) => Ok([p[0], p[1]]),
+            Some(p) => Err(self.invalid(key, format!("{p:?}"), "two finite numbers [x, y] in m")),
+        }
+    }
+}
+
+/// Validates a parsed scene.
+pub fn resolve(
+    f: &SceneFile,
+    text: &str,
+    path: &str,
+    overridden: bool,
+    overrides: &[String],
+) -> Result<Scene, SceneError> {
+    let cx = Ctx {
+        text,
+        path,
+        overridden,
+        overrides,
+    };
+    let b = &f.beam;
+    let length = cx.positive("beam.length", b.length, 0.45)?;
+    let modes_raw = b.modes.unwrap_or(6);
+    if !(1..=30).contains(&modes_raw) {
+        return Err(cx.invalid("beam.modes", modes_raw, "an integer in 1..=30"));
+    }
+    let section = match &b.section {
+        None => None,
+        Some(s) => Some(match s.shape.as_str() {
+            "rectangle" => Section::Rectangle {
+                width_m: cx.positive("beam.section.width", s.width, f64::NAN)?,
+                thickness_m: cx.positive("beam.section.thickness", s.thickness, f64::NAN)?,
+            },
+            "circle" => Section::Circle {
+                diameter_m: cx.positive("beam.section.diameter", s.diameter, f64::NAN)?,
+            },
+            other => return Err(cx.invalid("beam.section.shape", other, "\"rectangle\" or \"circle\"")),
+        }),
+    };
+    let material = match &b.material {
+        None => None,
+        Some(MaterialFile::Named(n)) => Some(match n.as_str() {
+            "steel" => (2.0e11, 7850.0),
+            "aluminium" | "aluminum" => (6.9e10, 2700.0),
+            other => return Err(cx.invalid("beam.material", other, "\"steel\", \"aluminium\" or { youngs_modulus, density }")),
+        }),
+        Some(MaterialFile::Props {
+            youngs_modulus,
+            density,
+        }) => Some((
+            cx.positive("beam.material.youngs_modulus", Some(*youngs_modulus), 0.0)?,
+            cx.positive("beam.material.density", Some(*density), 0.0)?,
+        )),
+    };
+    let (ei_x, ei_y, rho) = match (material, section) {
+        (Some((e, dens)), Some(sec)) => {
+            for key in ["ei_x", "ei_y", "linear_density"] {
+                let given = match key {
+                    "ei_x" => b.ei_x.is_some(),
+                    "ei_y" => b.ei_y.is_some(),
+                    _ => b.linear_density.is_some(),
+                };
+                if given {
+                    return Err(cx.invalid(
+                        &format!("beam.{key}"),
+                        "given",
+                        "either beam.ei_x / ei_y / linear_density, or a section with a material, not both",
+                    ));
+                }
+            }
+            match sec {
+                Section::Rectangle {
+                    width_m: w,
+                    thickness_m: t,
+                } => (e * w * t.powi(3) / 12.0, e * t * w.powi(3) / 12.0, dens * w * t),
+                Section::Circle { diameter_m: d } => {
+                    let i = std::f64::consts::PI * d.powi(4) / 64.0;
+                    (e * i, e * i, dens * std::f64::consts::PI * d * d / 4.0)
+                }
+            }
+        }
+        (Some(_), None) => {
+            return Err(cx.invalid("beam.material", "given", "a material together with beam.section"));
+        }
+        _ => {
+            let ei_x = cx.positive("beam.ei_x", b.ei_x, 0.332714)?;
+            // a strip's stiff direction follows its aspect ratio unless given
+            let default_y = match section {
+                Some(Section::Rectangle {
+                    width_m,
+                    thickness_m,
+                }) => ei_x * (width_m / thickness_m).powi(2),
+                _ => ei_x,
+            };
+            (
+                ei_x,
+                cx.positive("beam.ei_y", b.ei_y, default_y)?,
+                cx.positive("beam.linear_density", b.linear_density, 0.2)?,
+            )
+        }
+    };
+    let section = section.unwrap_or(Section::Circle {
+        diameter_m: length / 60.0,
+    });
+    let damping = match &b.damping {
+        None => Damping::default(),
+        Some(d) => {
+            let given = [d.ratio.is_some(), d.ratios.is_some(), d.rayleigh.is_some()]
+                .iter()
+                .filter(|x| **x)
+                .count();
+            if given > 1 {
+                return Err(cx.invalid("beam.damping", "several forms", "one of ratio, ratios or rayleigh"));
+            }
+            if let Some(r) = &d.rayleigh {
+                Damping::Rayleigh {
+                    alpha_per_s: cx.non_negative("beam.damping.rayleigh.alpha", Some(r.alpha), 0.0)?,
+                    beta_s: cx.non_negative("beam.damping.rayleigh.beta", Some(r.beta), 0.0)?,
+                }
+            } else if let Some(list) = &d.ratios {
+                if list.is_empty() {
+                    return Err(cx.invalid("beam.damping.ratios", "[]", "at least one ratio ≥ 0"));
+                }
+                for &z in list {
+                    cx.non_negative("beam.damping.ratios", Some(z), 0.0)?;
+                }
+                Damping::Ratios(list.clone())
+            } else {
+                Damping::Ratio(cx.non_negative("beam.damping.ratio", d.ratio, 0.0075)?)
+            }
+        }
+    };
+    let tip_mass = cx.non_negative("beam.tip_mass", b.tip_mass, 0.0)?;
+    let initial_tip_m = match &b.initial {
+        None => [0.0; 2],
+        Some(i) => [i.tip_x.unwrap_or(0.0), i.tip_y.unwrap_or(0.0)],
+    };
+    if initial_tip_m.iter().any(|x| !x.is_finite() || x.abs() > 0.5 * length) {
+        return Err(cx.invalid(
+            "beam.initial",
+            format!("{initial_tip_m:?}"),
+            format!("tip deflections within ±{:.3} m (half the length)", 0.5 * length),
+        ));
+    }
+
+    let h = &f.hub;
+    let mass = cx.positive("hub.mass", h.mass, 1.5)?;
+    let mass_x = cx.positive("hub.mass_x", h.mass_x, mass)?;
+    let mass_y = cx.positive("hub.mass_y", h.mass_y, mass)?;
+    let drive = match h.drive.as_deref().unwrap_or("position") {
+        "position" => {
+            if h.servo.is_some() {
+                return Err(cx.invalid("hub.servo", "given", "a servo only with hub.drive = \"force\""));
+            }
+            Drive::Position
+        }
+        "force" => Drive::Force {
+            servo: match &h.servo {
+                None => None,
+                Some(s) => Some(Servo {
+                    kp_n_per_m: cx.non_negative("hub.servo.kp", Some(s.kp), 0.0)?,
+                    kd_n_s_per_m: cx.non_negative("hub.servo.kd", Some(s.kd), 0.0)?,
+                }),
+            },
+        },
+        other => return Err(cx.invalid("hub.drive", other, "\"position\" or \"force\"")),
+    };
+
+    let m = &f.model;
+    let kind = match m.kind.as_deref().unwrap_or("planar") {
+        "planar" => ModelKind::Planar,
+        "spatial" => ModelKind::Spatial,
+        other => return Err(cx.invalid("model.kind", other, "\"planar\" or \"spatial\"")),
+    };
+    let gravity = match m.gravity.as_deref().unwrap_or("off") {
+        "off" => Gravity::Off,
+        "hanging" => Gravity::Hanging,
+        "upright" => Gravity::Upright,
+        other => return Err(cx.invalid("model.gravity", other, "\"off\", \"hanging\" or \"upright\"")),
+    };
+    let nonlinear = m.nonlinear.unwrap_or(false);
+    let nl_modes = m.nonlinear_modes.unwrap_or(3);
+    if !(1..=6).contains(&nl_modes) {
+        return Err(cx.invalid("model.nonlinear_modes", nl_modes, "an integer in 1..=6"));
+    }
+    let params = ModelParams {
+        beam: BeamParams {
+            length_m: length,
+            linear_density_kg_m: rho,
+            ei_x_nm2: ei_x,
+            ei_y_nm2: ei_y,
+            tip_mass_kg: tip_mass,
+            modes: modes_raw as usize,
+            damping,
+        },
+        hub: HubParams {
+            mass_x_kg: mass_x,
+            mass_y_kg: mass_y,
+            drive,
+        },
+        kind,
+        gravity,
+        nonlinear,
+        nonlinear_modes: nl_modes as usize,
+    };
+    params.validate().map_err(|e| SceneError::Model {
+        location: path.to_string(),
+        message: e.to_string(),
+    })?;
+
+    let motion = resolve_motion(&cx, f)?;
+    let shaper = resolve_shaper(&cx, f)?;
+
+    let duration_s = cx.positive("sim.duration", f.sim.duration, 3.0)?;
+    let dt_s = cx.positive("sim.dt", f.sim.dt, 0.001)?;
+    if dt_s > duration_s {
+        return Err(cx.invalid("sim.dt", dt_s, format!("a step no longer than sim.duration = {duration_s} s")));
+    }
+    if let MotionSpec::Move { duration_s: md, .. } = motion {
+        // the model is exact for any step, but the output must resolve the move
+        let limit = md / 20.0;
+        if dt_s > limit {
+            return Err(cx.invalid(
+                "sim.dt",
+                dt_s,
+                format!("a step of at most {limit:.3e} s (1/20 of the {md} s move) so the move is resolved"),
+            ));
+        }
+    }
+    if duration_s / dt_s > 5.0e7 {
+        return Err(cx.invalid("sim.dt", dt_s, "a step giving at most 5e7 steps over sim.duration"));
+    }
+    let output_dt_s = cx.positive("sim.output_dt", f.sim.output_dt, dt_s)?;
+    if output_dt_s < dt_s * (1.0 - 1e-9) {
+        return Err(cx.invalid("sim.output_dt", output_dt_s, format!("at least sim.dt = {dt_s} s")));
+    }
+
+    let v = &f.view;
+    let camera = v.camera.clone().unwrap_or_else(|| "iso".into());
+    if !["iso", "front", "side", "top"].contains(&camera.as_str()) {
+        return Err(cx.invalid("view.camera", &camera, "iso, front, side or top"));
+    }
+    let exaggeration = cx.positive("view.exaggeration", v.exaggeration, 1.0)?;
+    if let Some(d) = v.tip_deflection
+        && (!d.is_finite() || d.abs() > 0.5 * length)
+    {
+        return Err(cx.invalid("view.tip_deflection", d, format!("a deflection within ±{:.3} m", 0.5 * length)));
+    }
+    let scene = Scene {
+        name: f.name.clone().unwrap_or_else(|| "untitled".into()),
+        description: f.description.clone().unwrap_or_default(),
+        params,
+        section,
+        motion,
+        shaper,
+        initial_tip_m,
+        duration_s,
+        dt_s,
+        output_dt_s,
+        view: ViewSpec {
+            camera,
+            exaggeration,
+            tip_deflection_m: v.tip_deflection,
+        },
+    };
+    // the model itself refuses buckled beams; say so with the scene's name
+    BeamModel::new(&scene.params, scene.dt_s).map_err(|e| SceneError::Model {
+        location: path.to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(scene)
+}
+
+fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
+    let mo = &f.motion;
+    let kind = mo.kind.as_deref().unwrap_or("hold");
+    let from = cx.point("motion.from", &mo.from, [0.0, 0.0])?;
+    match kind {
+        "hold" => Ok(MotionSpec::Hold { at_m: from }),
+        "move" => {
+            let to = cx.point("motion.to", &mo.to, [0.05, 0.0])?;
+            if (to[0] - from[0]).hypot(to[1] - from[1]) < 1e-12 {
+                return Err(cx.invalid("motion.to", format!("{to:?}"), "a point different from motion.from (a zero-length move)"));
+            }
+            let profile = match mo.profile.as_deref().unwrap_or("quintic") {
+                "quintic" => Profile::Quintic,
+                "cycloidal" => Profile::Cycloidal,
+                other => {
+                    return Err(cx.invalid("motion.profile", other, "\"quintic\" or \"cycloidal\" (trapezoid and scurve arrive with the shaping work)"));
+                }
+            };
+            Ok(MotionSpec::Move {
+                from_m: from,
+                to_m: to,
+                start_s: cx.non_negative("motion.start", mo.start, 0.0)?,
+                duration_s: cx.positive("motion.duration", mo.duration, 0.1)?,
+                profile,
+            })
+        }
+        "path" | "circle" | "figure8" | "drawn" | "chirp" | "multisine" => Err(cx.invalid(
+            "motion.kind",
+            kind,
+            "\"move\" or \"hold\" in this version (the other kinds are planned)",
+        )),
+        other => Err(cx.invalid("motion.kind", other, "one of move, path, circle, figure8, drawn, chirp, multisine, hold")),
+    }
+}
+
+fn auto_or(cx: &Ctx, key: &str, v: &Option<toml::Value>, lo: f64, hi: f64) -> Result<AutoOr, SceneError> {
+    match v {
+        None => Ok(AutoOr::Auto),
+        Some(toml::Value::String(s)) if s == "auto" => Ok(AutoOr::Auto),
+        Some(toml::Value::Float(x)) if x.is_finite() && *x >= lo && *x < hi => Ok(AutoOr::Value(*x)),
+        Some(toml::Value::Integer(i)) if (*i as f64) >= lo && (*i as f64) < hi => Ok(AutoOr::Value(*i as f64)),
+        Some(other) => Err(cx.invalid(key, other, format!("\"auto\" or a number in [{lo}, {hi})"))),
+    }
+}
+
+fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
+    let s = &f.shaper;
+    let order = s.order.unwrap_or(2);
+    if !(0..=8).contains(&order) {
+        return Err(cx.invalid("shaper.order", order, "an integer in 0..=8"));
+    }
+    let name = s.kind.as_deref().unwrap_or("none");
+    let kind = if name == "none" {
+        None
+    } else {
+        Some(ShaperKind::parse(name, order as u32).ok_or_else(|| {
+            cx.invalid("shaper.kind", name, format!("none, {}", ShaperKind::NAMES))
+        })?)
+    };
+    let freq = auto_or(cx, "shaper.freq", &s.freq, 1e-6, 1e6)?;
+    let damping = auto_or(cx, "shaper.damping", &s.damping, 0.0, 1.0)?;
+    let modes = s.modes.unwrap_or(1);
+    if !(1..=f.beam.modes.unwrap_or(6).max(1)).contains(&modes) {
+        return Err(cx.invalid("shaper.modes", modes, "an integer from 1 to beam.modes"));
+    }
+    let axes = match s.axes.as_deref().unwrap_or("per-axis") {
+        "per-axis" => ShaperAxes::PerAxis,
+        "common" => ShaperAxes::Common,
+        other => return Err(cx.invalid("shaper.axes", other, "\"per-axis\" or \"common\"")),
+    };
+    Ok(ShaperChoice {
+        kind,
+        freq,
+        damping,
+        modes: modes as usize,
+        axes,
+    })
+}

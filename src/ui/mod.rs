@@ -1,0 +1,98 @@
+//! egui panels of the sandbox (no wgpu calls here).
+//!
+//! `ViewState` is what the panels edit; the app reads it each frame to build
+//! the picture. Panels are functions ending in `_ui`.
+
+use crate::render::CameraPreset;
+
+/// What the side panel controls.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewState {
+    /// Show the static first-mode shape instead of the simulated run.
+    pub static_shape: bool,
+    /// Static tip deflection (m).
+    pub tip_deflection_m: f64,
+    /// Beam length (m); changing it rebuilds the model.
+    pub length_m: f64,
+    /// Deflection scale in the picture.
+    pub exaggeration: f64,
+    /// Simulation running.
+    pub playing: bool,
+    /// Playback speed (1 = real time).
+    pub speed: f64,
+    /// A camera preset the user asked for this frame.
+    pub camera_request: Option<CameraPreset>,
+    /// The user asked to restart the run.
+    pub reset_request: bool,
+    /// Status lines shown under the controls (frequencies, time, errors).
+    pub status: Vec<String>,
+    /// An error to show in red.
+    pub error: Option<String>,
+}
+
+impl ViewState {
+    /// Initial state for a beam of `length_m`.
+    pub fn new(length_m: f64, exaggeration: f64) -> Self {
+        Self {
+            static_shape: false,
+            tip_deflection_m: 0.05,
+            length_m,
+            exaggeration,
+            playing: true,
+            speed: 1.0,
+            camera_request: None,
+            reset_request: false,
+            status: Vec::new(),
+            error: None,
+        }
+    }
+}
+
+/// The left side panel: picture and run controls.
+pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
+    egui::Panel::left("controls").resizable(false).default_size(260.0).show(root, |ui| {
+        ui.heading("beamlab");
+        ui.label(scene_name);
+        ui.separator();
+        ui.checkbox(&mut state.static_shape, "static mode shape");
+        ui.add_enabled(
+            state.static_shape,
+            egui::Slider::new(&mut state.tip_deflection_m, -0.15..=0.15)
+                .text("tip deflection (m)")
+                .max_decimals(3),
+        );
+        ui.add(egui::Slider::new(&mut state.length_m, 0.1..=1.5).text("beam length (m)").max_decimals(3));
+        ui.add(egui::Slider::new(&mut state.exaggeration, 1.0..=50.0).text("exaggeration").logarithmic(true));
+        ui.separator();
+        ui.horizontal(|ui| {
+            if ui.button(if state.playing { "Pause" } else { "Play" }).clicked() {
+                state.playing = !state.playing;
+            }
+            if ui.button("Reset").clicked() {
+                state.reset_request = true;
+            }
+        });
+        ui.add(egui::Slider::new(&mut state.speed, 1.0 / 128.0..=4.0).text("speed").logarithmic(true));
+        ui.horizontal(|ui| {
+            for (name, p) in [
+                ("iso", CameraPreset::Iso),
+                ("front", CameraPreset::Front),
+                ("side", CameraPreset::Side),
+                ("top", CameraPreset::Top),
+            ] {
+                if ui.button(name).clicked() {
+                    state.camera_request = Some(p);
+                }
+            }
+        });
+        ui.separator();
+        for line in &state.status {
+            ui.monospace(line);
+        }
+        if let Some(e) = &state.error {
+            ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
+        }
+        ui.separator();
+        ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · R: reset");
+    });
+}
