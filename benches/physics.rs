@@ -1,1 +1,80 @@
-fn main() {}
+//! Physics speed: simulated seconds per wall-clock second for the planar and
+//! spatial models (issue targets: planar n = 6 ≥ 20 000×, spatial linear n = 10
+//! ≥ 10 000×, spatial nonlinear n = 10, n_NL = 3 ≥ 1 000×). Each iteration
+//! steps one simulated second at dt = 1 ms along a quintic move.
+
+use beamlab::model::{BeamModel, HubInput, ModelKind, ModelParams};
+use beamlab::motion::{Move, Profile, Trajectory};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn params(kind: ModelKind, n: usize, nonlinear: bool) -> ModelParams {
+    let mut p = ModelParams::p0_planar();
+    p.kind = kind;
+    p.beam.modes = n;
+    p.nonlinear = nonlinear;
+    p.nonlinear_modes = 3;
+    p
+}
+
+fn one_second(model: &mut BeamModel, inputs: &[HubInput]) {
+    model.reset(0.0, inputs[0]);
+    for i in &inputs[1..] {
+        model.step(i).unwrap();
+    }
+    black_box(model.outputs());
+}
+
+fn bench(c: &mut Criterion) {
+    let dt = 1e-3;
+    let mv = Move {
+        from_m: [0.0; 2],
+        to_m: [0.05, 0.03],
+        start_s: 0.1,
+        duration_s: 0.2,
+        profile: Profile::Quintic,
+    };
+    let inputs: Vec<HubInput> = (0..=1000)
+        .map(|k| {
+            let s = mv.sample(k as f64 * dt);
+            HubInput {
+                pos_m: s.pos_m,
+                vel_m_s: s.vel_m_s,
+                acc_m_s2: s.acc_m_s2,
+                force_n: [0.0; 2],
+            }
+        })
+        .collect();
+    let mut g = c.benchmark_group("simulate 1 s at dt 1 ms");
+    for (name, p) in [
+        ("planar n=6", params(ModelKind::Planar, 6, false)),
+        ("spatial linear n=10", params(ModelKind::Spatial, 10, false)),
+        (
+            "spatial nonlinear n=10 nNL=3",
+            params(ModelKind::Spatial, 10, true),
+        ),
+    ] {
+        let mut m = BeamModel::new(&p, dt).unwrap();
+        g.bench_function(name, |b| b.iter(|| one_second(&mut m, &inputs)));
+    }
+    g.finish();
+    c.bench_function("build model + modes n=30", |b| {
+        b.iter(|| {
+            beamlab::model::frequencies::natural_modes(black_box(&params(
+                ModelKind::Planar,
+                30,
+                false,
+            )))
+            .unwrap()
+        })
+    });
+}
+
+// criterion generates an undocumented `benches` function
+#[allow(missing_docs)]
+mod group {
+    use super::*;
+    criterion_group!(benches, bench);
+}
+use group::benches;
+criterion_main!(benches);

@@ -41,7 +41,8 @@ pub struct AppOptions {
 
 /// Opens the window on `scene` and runs until it is closed.
 pub fn run(scene: Scene, options: AppOptions) -> Result<()> {
-    let event_loop = EventLoop::new().context("cannot connect to a display (is DISPLAY set? under CI use xvfb-run)")?;
+    let event_loop = EventLoop::new()
+        .context("cannot connect to a display (is DISPLAY set? under CI use xvfb-run)")?;
     let mut app = App {
         scene,
         options,
@@ -107,15 +108,26 @@ fn build_run(scene: &Scene) -> Result<Run, String> {
 
 impl App {
     fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<Live> {
-        let (w, h) = if self.options.size.0 > 0 { self.options.size } else { (1280, 800) };
+        let (w, h) = if self.options.size.0 > 0 {
+            self.options.size
+        } else {
+            (1280, 800)
+        };
         let attrs = Window::default_attributes()
             .with_title(format!("beamlab — {}", self.scene.name))
             .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
-        let window = Arc::new(event_loop.create_window(attrs).context("cannot open a window")?);
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
-            event_loop.owned_display_handle(),
-        )));
-        let surface = instance.create_surface(window.clone()).context("cannot create a drawing surface for the window")?;
+        let window = Arc::new(
+            event_loop
+                .create_window(attrs)
+                .context("cannot open a window")?,
+        );
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
+        let surface = instance
+            .create_surface(window.clone())
+            .context("cannot create a drawing surface for the window")?;
         let gpu = Gpu::with_instance(instance, Some(&surface))?;
         log::info!("window adapter: {}", gpu.adapter_summary());
         let caps = surface.get_capabilities(&gpu.adapter);
@@ -150,7 +162,10 @@ impl App {
             Some(gpu.max_texture_side() as usize),
         );
         let egui_renderer = egui_wgpu::Renderer::new(&gpu.device, format, Default::default());
-        let view = ViewState::new(self.scene.params.beam.length_m, self.scene.view.exaggeration);
+        let view = ViewState::new(
+            self.scene.params.beam.length_m,
+            self.scene.view.exaggeration,
+        );
         let mut live = Live {
             window,
             gpu,
@@ -182,10 +197,12 @@ fn mode_lines(scene: &Scene) -> Vec<String> {
         Ok(axes) => axes
             .iter()
             .flat_map(|a| {
-                a.modes
-                    .iter()
-                    .take(3)
-                    .map(move |m| format!("f{}{} = {:8.4} Hz  ζ = {:.4}", m.mode, a.axis, m.freq_hz, m.damping_ratio))
+                a.modes.iter().take(3).map(move |m| {
+                    format!(
+                        "f{}{} = {:8.4} Hz  ζ = {:.4}",
+                        m.mode, a.axis, m.freq_hz, m.damping_ratio
+                    )
+                })
             })
             .collect(),
         Err(e) => vec![e.to_string()],
@@ -248,7 +265,11 @@ impl Live {
                 let o = run.model.outputs();
                 frame_data(scene, &c, o.hub_m)
             }
-            _ => frame_data(scene, &static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign), [0.0; 2]),
+            _ => frame_data(
+                scene,
+                &static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign),
+                [0.0; 2],
+            ),
         }
     }
 
@@ -257,32 +278,48 @@ impl Live {
         if let Some(run) = &self.run {
             self.view.status.truncate(mode_lines(scene).len());
             let o = run.model.outputs();
-            self.view.status.push(format!("t = {:7.3} s", run.model.time_s()));
-            self.view.status.push(format!("tip = {:+8.3} mm", o.tip_deflection_m[0] * 1e3));
+            self.view
+                .status
+                .push(format!("t = {:7.3} s", run.model.time_s()));
+            self.view
+                .status
+                .push(format!("tip = {:+8.3} mm", o.tip_deflection_m[0] * 1e3));
         }
         if let Some(p) = self.view.camera_request.take() {
-            self.camera = Camera::preset(p, scene.params.beam.length_m as f32, scene.params.gravity.axis_sign() as f32);
+            self.camera = Camera::preset(
+                p,
+                scene.params.beam.length_m as f32,
+                scene.params.gravity.axis_sign() as f32,
+            );
         }
         let frame = self.frame(scene);
         let raw = self.egui_state.take_egui_input(&self.window);
         let name = scene.name.clone();
         let view = &mut self.view;
-        let out = self.egui_ctx.run_ui(raw, |ui| side_panel_ui(ui, view, &name));
-        self.egui_state.handle_platform_output(&self.window, out.platform_output);
+        let mut out = self
+            .egui_ctx
+            .run_ui(raw, |ui| side_panel_ui(ui, view, &name));
+        self.egui_state
+            .handle_platform_output(&self.window, out.platform_output);
         let ppp = out.pixels_per_point;
         let jobs = self.egui_ctx.tessellate(out.shapes, ppp);
-        for (id, deltas) in &out.textures_delta.set {
+        let mut textures = std::mem::take(&mut out.textures_delta);
+        for (id, deltas) in &textures.set {
             for delta in deltas {
-                self.egui_renderer.update_texture(&self.gpu.device, &self.gpu.queue, *id, delta);
+                self.egui_renderer
+                    .update_texture(&self.gpu.device, &self.gpu.queue, *id, delta);
             }
         }
+        let to_free = std::mem::take(&mut textures.free);
+        textures.clear();
         let size = (self.config.width, self.config.height);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [size.0, size.1],
             pixels_per_point: ppp,
         };
         let surface_tex = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             other => {
                 log::warn!("surface not ready ({other:?}); reconfiguring");
                 self.surface.configure(&self.gpu.device, &self.config);
@@ -290,33 +327,55 @@ impl Live {
             }
         };
         let target = surface_tex.texture.create_view(&Default::default());
-        let shot = screenshot.map(|_| Offscreen::with_format(&self.gpu.device, size.0, size.1, self.config.format));
-        self.renderer.prepare(&self.gpu.device, &self.gpu.queue, &frame, &self.camera, size);
-        let mut enc = self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
+        let shot = screenshot
+            .map(|_| Offscreen::with_format(&self.gpu.device, size.0, size.1, self.config.format));
+        self.renderer.prepare(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &frame,
+            &self.camera,
+            size,
+        );
+        let mut enc = self
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("window frame"),
+            });
         self.renderer.render(&mut enc, &target, frame.clear_color);
-        let extra = self.egui_renderer.update_buffers(&self.gpu.device, &self.gpu.queue, &mut enc, &jobs, &screen);
+        let extra = self.egui_renderer.update_buffers(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &mut enc,
+            &jobs,
+            &screen,
+        );
         {
             let mut pass = egui_pass(&mut enc, &target).forget_lifetime();
             self.egui_renderer.render(&mut pass, &jobs, &screen);
         }
         if let Some(shot) = shot.as_ref() {
             // the same prepared frame and panels, drawn again into a readable texture
-            self.renderer.render(&mut enc, &shot.view, frame.clear_color);
+            self.renderer
+                .render(&mut enc, &shot.view, frame.clear_color);
             {
                 let mut pass = egui_pass(&mut enc, &shot.view).forget_lifetime();
                 self.egui_renderer.render(&mut pass, &jobs, &screen);
             }
             shot.copy_to_buffer(&mut enc);
         }
-        self.gpu.queue.submit(extra.into_iter().chain([enc.finish()]));
+        self.gpu
+            .queue
+            .submit(extra.into_iter().chain([enc.finish()]));
         self.window.pre_present_notify();
         self.gpu.queue.present(surface_tex);
-        for id in &out.textures_delta.free {
+        for id in &to_free {
             self.egui_renderer.free_texture(id);
         }
         if let (Some(shot), Some(path)) = (shot, screenshot) {
             let img = shot.read(&self.gpu)?;
-            img.save(path).with_context(|| format!("cannot write the screenshot {}", path.display()))?;
+            img.save(path)
+                .with_context(|| format!("cannot write the screenshot {}", path.display()))?;
             log::info!("screenshot written to {}", path.display());
         }
         self.frames += 1;
@@ -324,7 +383,10 @@ impl Live {
     }
 }
 
-fn egui_pass<'a>(enc: &'a mut wgpu::CommandEncoder, target: &'a wgpu::TextureView) -> wgpu::RenderPass<'a> {
+fn egui_pass<'a>(
+    enc: &'a mut wgpu::CommandEncoder,
+    target: &'a wgpu::TextureView,
+) -> wgpu::RenderPass<'a> {
     enc.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("egui pass"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -362,7 +424,10 @@ impl ApplicationHandler for App {
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let Some(live) = &mut self.state else { return };
-        let consumed = live.egui_state.on_window_event(&live.window, &event).consumed;
+        let consumed = live
+            .egui_state
+            .on_window_event(&live.window, &event)
+            .consumed;
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
@@ -371,26 +436,43 @@ impl ApplicationHandler for App {
                 live.surface.configure(&live.gpu.device, &live.config);
             }
             WindowEvent::RedrawRequested => {
-                let last = self.options.exit_after_frames.is_some_and(|n| live.frames + 1 >= n);
-                let shot = if last { self.options.screenshot.as_ref() } else { None };
+                let last = self
+                    .options
+                    .exit_after_frames
+                    .is_some_and(|n| live.frames + 1 >= n);
+                let shot = if last {
+                    self.options.screenshot.as_ref()
+                } else {
+                    None
+                };
                 if let Err(e) = live.redraw(&mut self.scene, shot) {
                     self.error = Some(e);
                     event_loop.exit();
                     return;
                 }
                 if last {
-                    println!("window: {} frames on {}", live.frames, live.gpu.adapter_summary());
+                    println!(
+                        "window: {} frames on {}",
+                        live.frames,
+                        live.gpu.adapter_summary()
+                    );
                     event_loop.exit();
                     return;
                 }
                 live.window.request_redraw();
             }
-            WindowEvent::KeyboardInput { event: ref k, .. } if !consumed && k.state == ElementState::Pressed => {
+            WindowEvent::KeyboardInput { event: ref k, .. }
+                if !consumed && k.state == ElementState::Pressed =>
+            {
                 match &k.logical_key {
                     Key::Named(NamedKey::Space) => live.view.playing = !live.view.playing,
                     Key::Character(c) if c.as_str() == "r" => live.view.reset_request = true,
-                    Key::Character(c) if c.as_str() == "=" => live.view.speed = (live.view.speed * 2.0).min(4.0),
-                    Key::Character(c) if c.as_str() == "-" => live.view.speed = (live.view.speed / 2.0).max(1.0 / 128.0),
+                    Key::Character(c) if c.as_str() == "=" => {
+                        live.view.speed = (live.view.speed * 2.0).min(4.0)
+                    }
+                    Key::Character(c) if c.as_str() == "-" => {
+                        live.view.speed = (live.view.speed / 2.0).max(1.0 / 128.0)
+                    }
                     _ => {}
                 }
             }

@@ -44,7 +44,11 @@ pub fn section_shape(scene: &Scene) -> SectionShape {
 /// The camera preset a scene asks for.
 pub fn scene_camera(scene: &Scene) -> Camera {
     let preset = CameraPreset::parse(&scene.view.camera).unwrap_or(CameraPreset::Iso);
-    Camera::preset(preset, scene.params.beam.length_m as f32, scene.params.gravity.axis_sign() as f32)
+    Camera::preset(
+        preset,
+        scene.params.beam.length_m as f32,
+        scene.params.gravity.axis_sign() as f32,
+    )
 }
 
 /// A frame of the scene with the beam's centerline `centerline_rel` (relative
@@ -67,7 +71,11 @@ pub fn frame_data(scene: &Scene, centerline_rel: &[[f64; 3]], hub_m: [f64; 2]) -
         hub_half,
         rail_x: (scene.params.kind == ModelKind::Planar).then_some((-0.6 * l, 0.6 * l)),
         grid: (l, 0.05),
-        floor_z: if hanging { -1.1 * l } else { -2.0 * hub_half.z - 0.02 * l },
+        floor_z: if hanging {
+            -1.1 * l
+        } else {
+            -2.0 * hub_half.z - 0.02 * l
+        },
         clear_color: palette::BACKGROUND,
     }
 }

@@ -22,17 +22,30 @@ impl Headless {
         let gpu = Gpu::headless()?;
         let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT);
         let target = Offscreen::new(&gpu.device, width, height);
-        Ok(Self { gpu, renderer, target })
+        Ok(Self {
+            gpu,
+            renderer,
+            target,
+        })
     }
 
     /// Renders one frame and reads it back.
-    pub fn render(&mut self, frame: &FrameData, camera: &Camera) -> Result<image::RgbaImage, GpuError> {
+    pub fn render(
+        &mut self,
+        frame: &FrameData,
+        camera: &Camera,
+    ) -> Result<image::RgbaImage, GpuError> {
         let size = self.target.size;
-        self.renderer.prepare(&self.gpu.device, &self.gpu.queue, frame, camera, size);
-        let mut enc = self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("headless frame"),
-        });
-        self.renderer.render(&mut enc, &self.target.view, frame.clear_color);
+        self.renderer
+            .prepare(&self.gpu.device, &self.gpu.queue, frame, camera, size);
+        let mut enc = self
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("headless frame"),
+            });
+        self.renderer
+            .render(&mut enc, &self.target.view, frame.clear_color);
         self.target.copy_to_buffer(&mut enc);
         self.gpu.queue.submit([enc.finish()]);
         self.target.read(&self.gpu)

@@ -5,13 +5,16 @@
 //! `app` (window) → `ui` (egui panels) → `render` (wgpu) → `sim` (runs) →
 //! `scene`, `motion`, `model` (pure numerics).
 
+// Index loops mirror the tensor notation of physics.md (Σ_ijkl); iterator chains would hide it.
+#![allow(clippy::needless_range_loop)]
+
 pub mod app;
 pub mod frame;
 pub mod headless;
 pub mod model;
 pub mod motion;
+pub mod render;
 pub mod scene;
 pub mod shaping;
-pub mod render;
 pub mod sim;
 pub mod ui;

@@ -20,7 +20,11 @@ use beamlab::sim::{scene_trajectory, shaper_impulses};
 const DEFAULT_SCENE: &str = include_str!("../scenes/seed-1d-beam.toml");
 
 #[derive(Parser, Debug)]
-#[command(name = "beamlab", version, about = "A flexible cantilever on a moving hub, and the input shapers that stop it ringing")]
+#[command(
+    name = "beamlab",
+    version,
+    about = "A flexible cantilever on a moving hub, and the input shapers that stop it ringing"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -104,9 +108,17 @@ enum Command {
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("{s}: expected WxH, e.g. 640x480"))?;
-    let w: u32 = w.trim().parse().map_err(|_| format!("{s}: width is not a whole number"))?;
-    let h: u32 = h.trim().parse().map_err(|_| format!("{s}: height is not a whole number"))?;
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{s}: expected WxH, e.g. 640x480"))?;
+    let w: u32 = w
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s}: width is not a whole number"))?;
+    let h: u32 = h
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s}: height is not a whole number"))?;
     if w == 0 || h == 0 {
         return Err(format!("{s}: width and height must be at least 1 pixel"));
     }
@@ -122,9 +134,13 @@ struct Failure {
 impl<E: Into<anyhow::Error>> From<E> for Failure {
     fn from(e: E) -> Self {
         let error = e.into();
-        let code = if error.downcast_ref::<SceneError>().is_some() || error.downcast_ref::<BadInput>().is_some() {
+        let code = if error.downcast_ref::<SceneError>().is_some()
+            || error.downcast_ref::<BadInput>().is_some()
+        {
             2
-        } else if let Some(RunError::Model(beamlab::model::ModelError::OutOfRange { .. })) = error.downcast_ref::<RunError>() {
+        } else if let Some(RunError::Model(beamlab::model::ModelError::OutOfRange { .. })) =
+            error.downcast_ref::<RunError>()
+        {
             2
         } else if let Some(RunError::Shaper(_)) = error.downcast_ref::<RunError>() {
             2
@@ -140,7 +156,10 @@ impl<E: Into<anyhow::Error>> From<E> for Failure {
 struct BadInput(String);
 
 fn main() -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn,beamlab=info")).init();
+    env_logger::Builder::from_env(
+        env_logger::Env::default().default_filter_or("warn,beamlab=info"),
+    )
+    .init();
     let cli = Cli::parse();
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -161,7 +180,9 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
         None => {
             let scene = match &cli.scene {
                 Some(p) => load(p, &o)?,
-                None => scene::load_str(DEFAULT_SCENE, "scenes/seed-1d-beam.toml (built in)", &o.set)?,
+                None => {
+                    scene::load_str(DEFAULT_SCENE, "scenes/seed-1d-beam.toml (built in)", &o.set)?
+                }
             };
             if cli.screenshot.is_some() && cli.exit_after_frames.is_none() {
                 return Err(BadInput("--screenshot needs --exit-after-frames N".into()).into());
@@ -176,7 +197,9 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             )?;
             Ok(())
         }
-        Some(Command::Simulate { scene, csv, json }) => simulate(&load(&scene, &o)?, csv.as_deref(), json),
+        Some(Command::Simulate { scene, csv, json }) => {
+            simulate(&load(&scene, &o)?, csv.as_deref(), json)
+        }
         Some(Command::Modes { scene, json }) => modes(&load(&scene, &o)?, json),
         Some(Command::Shaper {
             kind,
@@ -206,20 +229,49 @@ fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<(), Failure
     };
     if let Some(path) = csv {
         let mut w = std::io::BufWriter::new(
-            std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot create {}", path.display()))?,
         );
-        writeln!(w, "t,cmd_x,cmd_y,ref_x,ref_y,hub_x,hub_y,defl_x,defl_y,defl_z,kinetic_j,potential_j,dissipated_j,work_j")?;
+        writeln!(
+            w,
+            "t,cmd_x,cmd_y,ref_x,ref_y,hub_x,hub_y,defl_x,defl_y,defl_z,kinetic_j,potential_j,dissipated_j,work_j"
+        )?;
         for s in &run.samples {
             writeln!(
                 w,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                s.t_s, s.cmd_m[0], s.cmd_m[1], s.ref_m[0], s.ref_m[1], s.hub_m[0], s.hub_m[1], s.defl_m[0], s.defl_m[1], s.defl_m[2], s.energy_j[0], s.energy_j[1], s.energy_j[2], s.energy_j[3]
+                s.t_s,
+                s.cmd_m[0],
+                s.cmd_m[1],
+                s.ref_m[0],
+                s.ref_m[1],
+                s.hub_m[0],
+                s.hub_m[1],
+                s.defl_m[0],
+                s.defl_m[1],
+                s.defl_m[2],
+                s.energy_j[0],
+                s.energy_j[1],
+                s.energy_j[2],
+                s.energy_j[3]
             )?;
         }
         w.flush()?;
     }
-    let pct = unshaped.map(|u| if u > 0.0 { 100.0 * run.residual_m / u } else { 0.0 }).unwrap_or(100.0);
-    let shaper = scene.shaper.kind.map(|k| format!("{k:?}").to_lowercase()).unwrap_or_else(|| "none".into());
+    let pct = unshaped
+        .map(|u| {
+            if u > 0.0 {
+                100.0 * run.residual_m / u
+            } else {
+                0.0
+            }
+        })
+        .unwrap_or(100.0);
+    let shaper = scene
+        .shaper
+        .kind
+        .map(|k| format!("{k:?}").to_lowercase())
+        .unwrap_or_else(|| "none".into());
     if json {
         let v = serde_json::json!({
             "shaper": shaper,
@@ -233,14 +285,21 @@ fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<(), Failure
     } else {
         println!("{}", scene.name);
         println!("  shaper            {shaper}");
-        println!("  residual          {:.4} mm ({pct:.2} % of unshaped)", run.residual_m * 1e3);
+        println!(
+            "  residual          {:.4} mm ({pct:.2} % of unshaped)",
+            run.residual_m * 1e3
+        );
         println!("  peak deflection   {:.4} mm", run.peak_m * 1e3);
         match run.settling_s {
             Some(s) => println!("  settling (5 %)    {s:.3} s"),
             None => println!("  settling (5 %)    not within the run"),
         }
         println!("  shaper delay      {:.4} s", run.delay_s);
-        println!("  steps             {} at dt = {} s", (scene.duration_s / scene.dt_s).round(), scene.dt_s);
+        println!(
+            "  steps             {} at dt = {} s",
+            (scene.duration_s / scene.dt_s).round(),
+            scene.dt_s
+        );
     }
     Ok(())
 }
@@ -257,7 +316,10 @@ fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
                 .collect();
             obj.insert(a.axis.to_string(), serde_json::Value::Array(list));
         }
-        println!("{}", serde_json::to_string_pretty(&serde_json::Value::Object(obj))?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::Value::Object(obj))?
+        );
     } else {
         for a in &axes {
             println!("direction {}", a.axis);
@@ -265,7 +327,10 @@ fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
                 println!("  rigid body  {f0:.3e} Hz");
             }
             for m in &a.modes {
-                println!("  mode {:2}  {:14.6} Hz   ζ = {:.6}", m.mode, m.freq_hz, m.damping_ratio);
+                println!(
+                    "  mode {:2}  {:14.6} Hz   ζ = {:.6}",
+                    m.mode, m.freq_hz, m.damping_ratio
+                );
             }
         }
     }
@@ -273,10 +338,19 @@ fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
 }
 
 fn shaper(kind: &str, freq: f64, damping: f64, order: u32, json: bool) -> Result<(), Failure> {
-    let k = ShaperKind::parse(kind, order)
-        .ok_or_else(|| BadInput(format!("unknown shaper {kind}: expected one of {}", ShaperKind::NAMES)))?;
-    let imp = k.design(freq, damping).map_err(|e| BadInput(e.to_string()))?;
-    let v: Vec<f64> = [0.9, 1.0, 1.1].iter().map(|r| residual_vibration(&imp, r * freq, damping)).collect();
+    let k = ShaperKind::parse(kind, order).ok_or_else(|| {
+        BadInput(format!(
+            "unknown shaper {kind}: expected one of {}",
+            ShaperKind::NAMES
+        ))
+    })?;
+    let imp = k
+        .design(freq, damping)
+        .map_err(|e| BadInput(e.to_string()))?;
+    let v: Vec<f64> = [0.9, 1.0, 1.1]
+        .iter()
+        .map(|r| residual_vibration(&imp, r * freq, damping))
+        .collect();
     if json {
         let out = serde_json::json!({
             "kind": kind, "freq_hz": freq, "damping_ratio": damping,
@@ -291,12 +365,21 @@ fn shaper(kind: &str, freq: f64, damping: f64, order: u32, json: bool) -> Result
             println!("  t = {:.6} s   A = {:.6}", i.t_s, i.amplitude);
         }
         println!("  duration {:.6} s", duration_s(&imp));
-        println!("  V at 0.9 / 1.0 / 1.1 f: {:.4} / {:.4} / {:.4}", v[0], v[1], v[2]);
+        println!(
+            "  V at 0.9 / 1.0 / 1.1 f: {:.4} / {:.4} / {:.4}",
+            v[0], v[1], v[2]
+        );
     }
     Ok(())
 }
 
-fn render(scene: &Scene, out: &Path, size: (u32, u32), time: Option<f64>, camera: Option<String>) -> Result<(), Failure> {
+fn render(
+    scene: &Scene,
+    out: &Path,
+    size: (u32, u32),
+    time: Option<f64>,
+    camera: Option<String>,
+) -> Result<(), Failure> {
     let mut scene = scene.clone();
     if let Some(c) = camera {
         if beamlab::render::CameraPreset::parse(&c).is_none() {
@@ -307,10 +390,21 @@ fn render(scene: &Scene, out: &Path, size: (u32, u32), time: Option<f64>, camera
     if let Some(t) = time
         && !(t.is_finite() && (0.0..=scene.duration_s).contains(&t))
     {
-        return Err(BadInput(format!("--time {t}: expected a time in [0, {}] s", scene.duration_s)).into());
+        return Err(BadInput(format!(
+            "--time {t}: expected a time in [0, {}] s",
+            scene.duration_s
+        ))
+        .into());
     }
     let (centerline, hub) = if let Some(tip) = scene.view.tip_deflection_m {
-        (static_mode_shape(scene.params.beam.length_m, tip, scene.params.gravity.axis_sign()), [0.0; 2])
+        (
+            static_mode_shape(
+                scene.params.beam.length_m,
+                tip,
+                scene.params.gravity.axis_sign(),
+            ),
+            [0.0; 2],
+        )
     } else {
         let t_frame = match time {
             Some(t) => t,
@@ -318,7 +412,11 @@ fn render(scene: &Scene, out: &Path, size: (u32, u32), time: Option<f64>, camera
                 let run = run_scene(&scene)?;
                 run.samples
                     .iter()
-                    .max_by(|a, b| a.defl_m[0].hypot(a.defl_m[1]).total_cmp(&b.defl_m[0].hypot(b.defl_m[1])))
+                    .max_by(|a, b| {
+                        a.defl_m[0]
+                            .hypot(a.defl_m[1])
+                            .total_cmp(&b.defl_m[0].hypot(b.defl_m[1]))
+                    })
                     .map(|s| s.t_s)
                     .unwrap_or(0.0)
             }
@@ -351,11 +449,22 @@ fn render(scene: &Scene, out: &Path, size: (u32, u32), time: Option<f64>, camera
     };
     let mut h = Headless::new(size.0, size.1)?;
     if size.0 > h.gpu.max_texture_side() || size.1 > h.gpu.max_texture_side() {
-        return Err(BadInput(format!("--size {}x{}: the adapter allows at most {} pixels a side", size.0, size.1, h.gpu.max_texture_side())).into());
+        return Err(BadInput(format!(
+            "--size {}x{}: the adapter allows at most {} pixels a side",
+            size.0,
+            size.1,
+            h.gpu.max_texture_side()
+        ))
+        .into());
     }
     let frame = frame_data(&scene, &centerline, hub);
     let img = h.render(&frame, &scene_camera(&scene))?;
-    let path = save_png(&img, out, "frame_0000.png").with_context(|| format!("cannot write into {}", out.display()))?;
-    println!("rendered 1 frame to {} on {}", path.display(), h.gpu.adapter_summary());
+    let path = save_png(&img, out, "frame_0000.png")
+        .with_context(|| format!("cannot write into {}", out.display()))?;
+    println!(
+        "rendered 1 frame to {} on {}",
+        path.display(),
+        h.gpu.adapter_summary()
+    );
     Ok(())
 }

@@ -4,7 +4,9 @@
 
 use beamlab::model::frequencies::{free_hub_matrices, natural_modes};
 use beamlab::model::galerkin::Galerkin;
-use beamlab::model::modal::{critical_gravity_factor, critical_tip_mass_kg, generalized_symmetric_eigen};
+use beamlab::model::modal::{
+    critical_gravity_factor, critical_tip_mass_kg, generalized_symmetric_eigen,
+};
 use beamlab::model::modes::ClampedFreeMode;
 use beamlab::model::*;
 use beamlab::motion::{PiecewiseJerk, Trajectory};
@@ -25,7 +27,11 @@ fn params(n: usize) -> ModelParams {
 }
 
 fn freqs(p: &ModelParams) -> Vec<f64> {
-    natural_modes(p).unwrap()[0].modes.iter().map(|m| m.freq_hz).collect()
+    natural_modes(p).unwrap()[0]
+        .modes
+        .iter()
+        .map(|m| m.freq_hz)
+        .collect()
 }
 
 #[test]
@@ -51,7 +57,11 @@ fn t01_modal_constants() {
         let tip = m.eval(L, L).phi;
         assert!((tip - m.tip_value()).abs() < 1e-10, "φ(L) mode {}", r + 1);
         let int = g.quad.integrate_table(&g.shapes[r], |s| s.phi);
-        assert!((int - 2.0 * m.sigma / m.beta(L)).abs() < 1e-10, "∫φ mode {}", r + 1);
+        assert!(
+            (int - 2.0 * m.sigma / m.beta(L)).abs() < 1e-10,
+            "∫φ mode {}",
+            r + 1
+        );
     }
     let kdiag: Vec<f64> = g.modes.iter().map(|m| EI * m.beta(L).powi(4) * L).collect();
     for i in 0..30 {
@@ -71,7 +81,14 @@ fn t01_modal_constants() {
     let sum: f64 = g.modes.iter().map(|m| m.participation().powi(2)).sum();
     assert!((sum - 0.98649).abs() < 1e-5, "ΣΓ² = {sum}");
     // slope integrals Ĝ = L∫φ'φ'
-    let gh = [(0, 0, 4.64778), (0, 1, -7.37988), (0, 2, 3.94152), (1, 1, 32.41740), (1, 2, -22.35244), (2, 2, 77.29889)];
+    let gh = [
+        (0, 0, 4.64778),
+        (0, 1, -7.37988),
+        (0, 2, 3.94152),
+        (1, 1, 32.41740),
+        (1, 2, -22.35244),
+        (2, 2, 77.29889),
+    ];
     for (i, j, v) in gh {
         assert!((L * g.slope[(i, j)] - v).abs() < 1e-5, "Ĝ{i}{j}");
     }
@@ -95,7 +112,11 @@ fn t03_free_hub_frequencies() {
         let m = &natural_modes(&p).unwrap()[0];
         assert!(m.rigid_body_hz.unwrap() < 1e-6);
         for (got, want) in m.modes.iter().zip([3.627717, 22.461066, 62.663837]) {
-            assert!(rel(got.freq_hz, want) < 1e-6, "n={n}: {} vs {want}", got.freq_hz);
+            assert!(
+                rel(got.freq_hz, want) < 1e-6,
+                "n={n}: {} vs {want}",
+                got.freq_hz
+            );
         }
         // the condensed M* = M_qq − EEᵀ/J gives the same values
         let g = Galerkin::new(L, RHO, 0.0, Gravity::Off, n);
@@ -143,8 +164,14 @@ fn t05_gravity() {
             p.gravity = grav;
             p.hub.drive = Drive::Force { servo: None };
             let m = &natural_modes(&p).unwrap()[0];
-            assert!(m.rigid_body_hz.unwrap() < 1e-6, "rigid mode stays at 0 Hz with gravity");
-            assert!(rel(m.modes[0].freq_hz, want) < 2e-5, "free hub {grav:?} n={n}");
+            assert!(
+                m.rigid_body_hz.unwrap() < 1e-6,
+                "rigid mode stays at 0 Hz with gravity"
+            );
+            assert!(
+                rel(m.modes[0].freq_hz, want) < 2e-5,
+                "free hub {grav:?} n={n}"
+            );
         }
     }
 }
@@ -155,7 +182,11 @@ fn t06_buckling() {
     let load = RHO * 9.81 * L.powi(3) / EI;
     assert!((load - 0.53736).abs() < 1e-4);
     let mu = critical_gravity_factor(&g, EI).unwrap();
-    assert!(rel(mu * load, 7.8374) < 5e-4, "critical ρgL³/EI = {}", mu * load);
+    assert!(
+        rel(mu * load, 7.8374) < 5e-4,
+        "critical ρgL³/EI = {}",
+        mu * load
+    );
     let mt = critical_tip_mass_kg(&g, EI).unwrap();
     assert!(rel(mt, 0.3864) < 1e-3, "critical tip mass {mt}");
     // the model refuses an upright beam past the limit and names the critical value
@@ -173,7 +204,11 @@ fn t06_buckling() {
 fn t07_constant_acceleration_static_deflection() {
     let exact = -RHO * L.powi(4) / (8.0 * EI);
     assert!((exact * 1e3 + 3.081194).abs() < 1e-6);
-    for (n, want_err, tol) in [(1, 1.34e-2, 0.005e-2), (2, -9.1e-4, 0.05e-4), (3, 1.6e-4, 0.05e-4)] {
+    for (n, want_err, tol) in [
+        (1, 1.34e-2, 0.005e-2),
+        (2, -9.1e-4, 0.05e-4),
+        (3, 1.6e-4, 0.05e-4),
+    ] {
         let g = Galerkin::new(L, RHO, 0.0, Gravity::Off, n);
         let q = g.stiffness(EI).lu().solve(&(-&g.coupling)).unwrap();
         let tip = g.tip.dot(&q);
@@ -241,7 +276,11 @@ fn t09_free_decay() {
     }
     assert!(peaks.len() >= 5);
     for w in peaks.windows(2) {
-        assert!((w[0] / w[1] - 1.04799).abs() < 1e-4, "peak ratio {}", w[0] / w[1]);
+        assert!(
+            (w[0] / w[1] - 1.04799).abs() < 1e-4,
+            "peak ratio {}",
+            w[0] / w[1]
+        );
     }
 }
 
@@ -280,11 +319,19 @@ fn t10_energy_and_momentum_force_drive() {
     }
     let o = m.outputs();
     assert!(rel(o.hub_m[0], 0.8647865) < 1e-6, "h = {}", o.hub_m[0]);
-    assert!(rel(o.hub_vel_m_s[0], 0.3137991) < 1e-6, "ḣ = {}", o.hub_vel_m_s[0]);
+    assert!(
+        rel(o.hub_vel_m_s[0], 0.3137991) < 1e-6,
+        "ḣ = {}",
+        o.hub_vel_m_s[0]
+    );
     assert!(rel(xc_half, 0.0786164) < 1e-6, "X_c(0.5) = {xc_half}");
     assert!(rel(o.work_j, 0.07864494) < 1e-6, "W = {}", o.work_j);
     assert!(rel(o.work_j, h_half) < 1e-12, "W = h(0.5) for a unit force");
-    assert!(rel(o.dissipated_j, 1.82537e-5) < 1e-3, "D = {}", o.dissipated_j);
+    assert!(
+        rel(o.dissipated_j, 1.82537e-5) < 1e-3,
+        "D = {}",
+        o.dissipated_j
+    );
     let balance = (o.kinetic_j + o.potential_j + o.dissipated_j - o.work_j).abs() / o.work_j;
     assert!(balance < 1e-6, "energy balance {balance}");
     m.axes[0].galerkin_state(&mut q, &mut qd);
@@ -329,7 +376,11 @@ fn t11_dt_independence() {
     let scale = coarse.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     for (k, c) in coarse.iter().enumerate() {
         let f = fine[k * 10];
-        assert!((c - f).abs() < 1e-9 * scale, "t={}: {c} vs {f}", k as f64 * 1e-3);
+        assert!(
+            (c - f).abs() < 1e-9 * scale,
+            "t={}: {c} vs {f}",
+            k as f64 * 1e-3
+        );
     }
 }
 
@@ -343,7 +394,10 @@ fn t13_spatial_symmetry() {
     let x_only = PiecewiseJerk::symmetric_scurve([0.0, 0.0], [1.0, 0.0], 0.0, 0.05, 0.05, 0.1, 2.0);
     let diag = PiecewiseJerk::symmetric_scurve(
         [0.0, 0.0],
-        [std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2],
+        [
+            std::f64::consts::FRAC_1_SQRT_2,
+            std::f64::consts::FRAC_1_SQRT_2,
+        ],
         0.0,
         0.05,
         0.05,
@@ -364,7 +418,10 @@ fn t13_spatial_symmetry() {
             .unwrap();
             let d = m.outputs().tip_deflection_m;
             if expect_equal {
-                assert!((d[0] - d[1]).abs() <= 1e-14 * d[0].abs().max(1e-9), "a ≡ b at 45°");
+                assert!(
+                    (d[0] - d[1]).abs() <= 1e-14 * d[0].abs().max(1e-9),
+                    "a ≡ b at 45°"
+                );
             } else {
                 assert_eq!(d[1], 0.0, "b ≡ 0 without Y motion");
             }

@@ -44,7 +44,8 @@ fn t12_zv_shaped_scurve() {
     p.beam.modes = 10;
     p.beam.damping = Damping::Ratio(zeta);
     let dt = 1e-4;
-    let scurve = || PiecewiseJerk::symmetric_scurve([0.0, 0.0], [1.0, 0.0], 0.0, 0.05, 0.15, 0.5, 2.0);
+    let scurve =
+        || PiecewiseJerk::symmetric_scurve([0.0, 0.0], [1.0, 0.0], 0.0, 0.05, 0.15, 0.5, 2.0);
     let (_, tips) = run(&p, &scurve(), dt, 2.0);
     let window = |tips: &[f64], from: f64| {
         let k0 = (from / dt).round() as usize;
@@ -52,7 +53,11 @@ fn t12_zv_shaped_scurve() {
         tips[k0..=k1].iter().fold(0.0f64, |a, b| a.max(b.abs()))
     };
     let unshaped = window(&tips, 1.0);
-    assert!((unshaped * 1e3 - 14.507).abs() < 0.005 * 14.507, "unshaped residual {} mm", unshaped * 1e3);
+    assert!(
+        (unshaped * 1e3 - 14.507).abs() < 0.005 * 14.507,
+        "unshaped residual {} mm",
+        unshaped * 1e3
+    );
     // the two ZV impulses, written here from shaping.md §2
     let k = (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp();
     let (a1, a2) = (1.0 / (1.0 + k), k / (1.0 + k));
@@ -66,10 +71,13 @@ fn t12_zv_shaped_scurve() {
     let residual = window(&tips, 1.0 + t2);
     let ratio = residual / unshaped;
     assert!(ratio < 0.01, "ZV residual ratio {ratio}");
-    let Core::Modal(c) = &m.axes[0].core else { panic!("position drive is modal") };
+    let Core::Modal(c) = &m.axes[0].core else {
+        panic!("position drive is modal")
+    };
     let (w, z) = (c.omega_rad_s[0], c.zeta[0]);
     let wd = w * (1.0 - z * z).sqrt();
-    let amp = c.tip_per_mode[0].abs() * (c.eta[0].powi(2) + ((c.eta_dot[0] + z * w * c.eta[0]) / wd).powi(2)).sqrt();
+    let amp = c.tip_per_mode[0].abs()
+        * (c.eta[0].powi(2) + ((c.eta_dot[0] + z * w * c.eta[0]) / wd).powi(2)).sqrt();
     assert!(amp < 1e-6, "mode-1 residual amplitude {amp} m");
 }
 
@@ -110,12 +118,27 @@ fn static_cubic(accel: f64) -> (f64, f64) {
 fn t14_static_cubic_against_elastica() {
     let (tip, fore) = static_cubic(-14.6047);
     let linear = 45.000e-3;
-    assert!(((tip - 44.645e-3) / 44.645e-3).abs() < 2e-4, "cubic tip {} mm", tip * 1e3);
-    assert!((tip - 44.649e-3).abs() < 0.002e-3, "cubic model value {} mm", tip * 1e3);
-    assert!((fore - 2.530e-3).abs() < 0.01e-3, "foreshortening {} mm", fore * 1e3);
+    assert!(
+        ((tip - 44.645e-3) / 44.645e-3).abs() < 2e-4,
+        "cubic tip {} mm",
+        tip * 1e3
+    );
+    assert!(
+        (tip - 44.649e-3).abs() < 0.002e-3,
+        "cubic model value {} mm",
+        tip * 1e3
+    );
+    assert!(
+        (fore - 2.530e-3).abs() < 0.01e-3,
+        "foreshortening {} mm",
+        fore * 1e3
+    );
     let (half, _) = static_cubic(-14.6047 / 2.0);
     let corr = half / (linear / 2.0) - 1.0;
-    assert!(((corr + 1.987e-3) / 1.987e-3).abs() < 0.02, "half-load correction {corr}");
+    assert!(
+        ((corr + 1.987e-3) / 1.987e-3).abs() < 0.02,
+        "half-load correction {corr}"
+    );
 }
 
 #[test]
@@ -152,7 +175,11 @@ fn t15a_circular_whirl() {
         angle_prev = ang;
     }
     let ww = unwrapped / (steps as f64 * dt);
-    assert!(((ww / w1) - ratio).abs() < 1e-6 * ratio, "ω_w/ω₁ = {}", ww / w1);
+    assert!(
+        ((ww / w1) - ratio).abs() < 1e-6 * ratio,
+        "ω_w/ω₁ = {}",
+        ww / w1
+    );
     assert!(max_dr < 1e-7, "radius drift {max_dr}");
 }
 
@@ -178,7 +205,10 @@ fn t15b_planar_backbone() {
     let periods = (crossings.len() - 1) as f64;
     let w = 2.0 * std::f64::consts::PI * periods / (crossings[crossings.len() - 1] - crossings[0]);
     let shift = w / w1 - 1.0;
-    assert!(((shift - 1.954e-4) / 1.954e-4).abs() < 0.01, "ω/ω₁ − 1 = {shift}");
+    assert!(
+        ((shift - 1.954e-4) / 1.954e-4).abs() < 0.01,
+        "ω/ω₁ − 1 = {shift}"
+    );
 }
 
 #[test]
@@ -241,7 +271,13 @@ fn field_quartic(g: &Galerkin, ei: f64, s: &SubState, m: usize) -> (f64, f64) {
         prev_integrand = integrand;
     }
     for k in 0..=steps {
-        let w = if k == 0 || k == steps { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+        let w = if k == 0 || k == steps {
+            1.0
+        } else if k % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         v4 += w * vals[k];
         t4 += w * 0.5 * g.linear_density_kg_m * wdots[k] * wdots[k];
     }
@@ -271,14 +307,24 @@ fn t15d_tensors_against_field_energy() {
         s.b_dot[1] = 0.4;
         let (t_field, v_field) = field_quartic(&g, EI, &s, m);
         let (t_tens, v_tens) = (terms.kinetic4_j(&s), terms.potential4_j(&s));
-        assert!(((t_tens - t_field) / t_field).abs() < 1e-9, "{grav:?}: T₄ {t_tens} vs {t_field}");
-        assert!(((v_tens - v_field) / v_field).abs() < 1e-9, "{grav:?}: V₄ {v_tens} vs {v_field}");
+        assert!(
+            ((t_tens - t_field) / t_field).abs() < 1e-9,
+            "{grav:?}: T₄ {t_tens} vs {t_field}"
+        );
+        assert!(
+            ((v_tens - v_field) / v_field).abs() < 1e-9,
+            "{grav:?}: V₄ {v_tens} vs {v_field}"
+        );
 
         // RK4 with a tiny step on the tensor equations conserves the field energy
         let k = g.stiffness(EI);
         let energy = |s: &SubState| {
-            let q = DVector::from_iterator(2 * m, (0..m).map(|i| s.a[i]).chain((0..m).map(|i| s.b[i])));
-            let qd = DVector::from_iterator(2 * m, (0..m).map(|i| s.a_dot[i]).chain((0..m).map(|i| s.b_dot[i])));
+            let q =
+                DVector::from_iterator(2 * m, (0..m).map(|i| s.a[i]).chain((0..m).map(|i| s.b[i])));
+            let qd = DVector::from_iterator(
+                2 * m,
+                (0..m).map(|i| s.a_dot[i]).chain((0..m).map(|i| s.b_dot[i])),
+            );
             let mut mm = DMatrix::zeros(2 * m, 2 * m);
             let mut kk = DMatrix::zeros(2 * m, 2 * m);
             mm.view_mut((0, 0), (m, m)).copy_from(&g.mass);
@@ -335,8 +381,10 @@ fn t15d_tensors_against_field_energy() {
             for i in 0..m {
                 s.a[i] += h / 6.0 * (k1.a[i] + 2.0 * k2.a[i] + 2.0 * k3.a[i] + k4.a[i]);
                 s.b[i] += h / 6.0 * (k1.b[i] + 2.0 * k2.b[i] + 2.0 * k3.b[i] + k4.b[i]);
-                s.a_dot[i] += h / 6.0 * (k1.a_dot[i] + 2.0 * k2.a_dot[i] + 2.0 * k3.a_dot[i] + k4.a_dot[i]);
-                s.b_dot[i] += h / 6.0 * (k1.b_dot[i] + 2.0 * k2.b_dot[i] + 2.0 * k3.b_dot[i] + k4.b_dot[i]);
+                s.a_dot[i] +=
+                    h / 6.0 * (k1.a_dot[i] + 2.0 * k2.a_dot[i] + 2.0 * k3.a_dot[i] + k4.a_dot[i]);
+                s.b_dot[i] +=
+                    h / 6.0 * (k1.b_dot[i] + 2.0 * k2.b_dot[i] + 2.0 * k3.b_dot[i] + k4.b_dot[i]);
             }
         }
         let drift = ((energy(&s) - e0) / e0).abs();

@@ -123,7 +123,11 @@ impl BeamModel {
             params.gravity,
             b.modes,
         );
-        let n_axes = if params.kind == ModelKind::Spatial { 2 } else { 1 };
+        let n_axes = if params.kind == ModelKind::Spatial {
+            2
+        } else {
+            1
+        };
         let eis = [b.ei_x_nm2, b.ei_y_nm2];
         if params.gravity == Gravity::Upright {
             check_buckling(params, n_axes, &eis)?;
@@ -275,7 +279,11 @@ impl BeamModel {
                 });
             }
             let d = a.tip_deflection_m();
-            let limit = if self.nonlinear.is_some() { 0.5 * l } else { 10.0 * l };
+            let limit = if self.nonlinear.is_some() {
+                0.5 * l
+            } else {
+                10.0 * l
+            };
             if d.abs() > limit {
                 return Err(ModelError::Diverged {
                     time_s: self.time_s,
@@ -309,19 +317,20 @@ impl BeamModel {
     fn sub_state(&self, nl: &Nonlinear) -> SubState {
         let mut s = SubState::default();
         let m = nl.terms.m();
-        let fill = |axis: &LinearAxis, q: &mut [f64; MAX_NL_MODES], qd: &mut [f64; MAX_NL_MODES]| {
-            if let Core::Modal(c) = &axis.core {
-                for i in 0..m {
-                    let (mut x, mut v) = (0.0, 0.0);
-                    for r in 0..c.eta.len() {
-                        x += c.shapes[(i, r)] * c.eta[r];
-                        v += c.shapes[(i, r)] * c.eta_dot[r];
+        let fill =
+            |axis: &LinearAxis, q: &mut [f64; MAX_NL_MODES], qd: &mut [f64; MAX_NL_MODES]| {
+                if let Core::Modal(c) = &axis.core {
+                    for i in 0..m {
+                        let (mut x, mut v) = (0.0, 0.0);
+                        for r in 0..c.eta.len() {
+                            x += c.shapes[(i, r)] * c.eta[r];
+                            v += c.shapes[(i, r)] * c.eta_dot[r];
+                        }
+                        q[i] = x;
+                        qd[i] = v;
                     }
-                    q[i] = x;
-                    qd[i] = v;
                 }
-            }
-        };
+            };
         fill(&self.axes[nl.axis_a], &mut s.a, &mut s.a_dot);
         if let Some(b) = nl.axis_b {
             fill(&self.axes[b], &mut s.b, &mut s.b_dot);
@@ -450,7 +459,11 @@ impl BeamModel {
             }
             prev_x = slope_sq;
             prev_s = s;
-            let axial = if self.params.kind == ModelKind::Spatial { w } else { 0.0 };
+            let axial = if self.params.kind == ModelKind::Spatial {
+                w
+            } else {
+                0.0
+            };
             out.push([pos[0], pos[1], sign * (s + axial)]);
         }
     }
@@ -479,7 +492,8 @@ fn check_buckling(params: &ModelParams, n_axes: usize, eis: &[f64; 2]) -> Result
     for &ei in eis.iter().take(n_axes) {
         let mu = critical_gravity_factor(&g, ei)?;
         if mu <= 1.0 {
-            let load = b.linear_density_kg_m * super::params::STANDARD_GRAVITY * b.length_m.powi(3) / ei;
+            let load =
+                b.linear_density_kg_m * super::params::STANDARD_GRAVITY * b.length_m.powi(3) / ei;
             let _ = critical_tip_mass_kg(&g, ei);
             return Err(ModelError::Buckled {
                 load,
@@ -506,14 +520,24 @@ fn build_nonlinear(
             "strip section (EI ratio {ratio:.0} > {STRIP_EI_RATIO}): cubic terms on the weak direction only, \
              the stiff direction stays linear (torsion is not modelled)"
         ));
-        (Coupling::PlanarWeak, weak, None, [b.ei_x_nm2, b.ei_y_nm2][weak])
+        (
+            Coupling::PlanarWeak,
+            weak,
+            None,
+            [b.ei_x_nm2, b.ei_y_nm2][weak],
+        )
     } else {
         if ratio > 1.0 + 1e-12 {
             notes.push(format!(
                 "unequal rigidities (ratio {ratio:.3}): cubic curvature terms use the mean EI; the V_Δ correction is neglected"
             ));
         }
-        (Coupling::Spatial, 0, Some(1), 0.5 * (b.ei_x_nm2 + b.ei_y_nm2))
+        (
+            Coupling::Spatial,
+            0,
+            Some(1),
+            0.5 * (b.ei_x_nm2 + b.ei_y_nm2),
+        )
     };
     let tensors = CubicTensors::new(g, m);
     // subspace block of M₀⁻¹ = ΦΦᵀ
@@ -526,7 +550,9 @@ fn build_nonlinear(
         {
             for i in 0..m {
                 for j in 0..m {
-                    out[i * m + j] = (0..c.eta.len()).map(|r| c.shapes[(i, r)] * c.shapes[(j, r)]).sum();
+                    out[i * m + j] = (0..c.eta.len())
+                        .map(|r| c.shapes[(i, r)] * c.shapes[(j, r)])
+                        .sum();
                 }
             }
         }

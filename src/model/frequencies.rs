@@ -92,7 +92,11 @@ fn clamped_modes(
 }
 
 /// Full (hub + beam) mass and stiffness matrices of the free-hub system.
-pub fn free_hub_matrices(g: &Galerkin, k: &DMatrix<f64>, hub_mass_kg: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+pub fn free_hub_matrices(
+    g: &Galerkin,
+    k: &DMatrix<f64>,
+    hub_mass_kg: f64,
+) -> (DMatrix<f64>, DMatrix<f64>) {
     let n = g.n();
     let mut m = DMatrix::zeros(n + 1, n + 1);
     m[(0, 0)] = hub_mass_kg + g.linear_density_kg_m * g.length_m + g.tip_mass_kg;
@@ -133,7 +137,11 @@ fn free_hub_modes(
         let v = phi.column(r);
         let q = v.rows(1, n);
         let w = lam[r].max(0.0).sqrt();
-        let zeta = if w > 0.0 { q.dot(&(&c_qq * q)) / (2.0 * w) } else { 0.0 };
+        let zeta = if w > 0.0 {
+            q.dot(&(&c_qq * q)) / (2.0 * w)
+        } else {
+            0.0
+        };
         modes.push(NaturalMode {
             mode: r,
             freq_hz: to_hz(lam[r]),

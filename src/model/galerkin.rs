@@ -137,7 +137,11 @@ impl Galerkin {
 impl Quadrature {
     /// ∫ f(table value) over the rule, for a table aligned with the nodes.
     pub fn integrate_table<T>(&self, table: &[T], f: impl Fn(&T) -> f64) -> f64 {
-        table.iter().zip(&self.weights).map(|(v, &w)| w * f(v)).sum()
+        table
+            .iter()
+            .zip(&self.weights)
+            .map(|(v, &w)| w * f(v))
+            .sum()
     }
 }
 

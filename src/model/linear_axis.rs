@@ -77,7 +77,7 @@ pub enum Core {
     /// Position drive.
     Modal(ModalCore),
     /// Force drive.
-    Dense(DenseCore),
+    Dense(Box<DenseCore>),
 }
 
 /// One bending direction with its energy bookkeeping.
@@ -206,7 +206,7 @@ impl LinearAxis {
         }
         let prop = DensePropagator::new(&a, &b, dt_secs);
         Ok(Self {
-            core: Core::Dense(DenseCore {
+            core: Core::Dense(Box::new(DenseCore {
                 shapes: phi,
                 scale,
                 prop,
@@ -219,7 +219,7 @@ impl LinearAxis {
                 y: DVector::zeros(nf),
                 y_dot: DVector::zeros(nf),
                 n,
-            }),
+            })),
             tip: g.tip.clone(),
             coupling: g.coupling.clone(),
             dissipated_j: 0.0,

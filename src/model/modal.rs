@@ -44,7 +44,9 @@ pub fn generalized_symmetric_eigen(
             .ok_or_else(|| ModelError::Numerical("singular Cholesky factor".into()))?;
         // Fix the sign so that each mode's tip-most large entry is positive: makes
         // output deterministic across LAPACK-free eigen solvers.
-        let pivot = phi.iter().fold(0.0f64, |acc, &x| if x.abs() > acc.abs() { x } else { acc });
+        let pivot = phi
+            .iter()
+            .fold(0.0f64, |acc, &x| if x.abs() > acc.abs() { x } else { acc });
         let phi = if pivot < 0.0 { -phi } else { phi };
         vectors.set_column(col, &phi);
     }

@@ -147,7 +147,9 @@ impl CubicTerms {
                     for k in 0..m {
                         for l in 0..m {
                             let idx = t.index(p, j, k, l);
-                            f += cj * (t.r[idx] * big_s[k * m + l] + 0.5 * self.z[idx] * big_a[k * m + l]);
+                            f += cj
+                                * (t.r[idx] * big_s[k * m + l]
+                                    + 0.5 * self.z[idx] * big_a[k * m + l]);
                         }
                     }
                     for l in 0..m {
@@ -171,8 +173,16 @@ impl CubicTerms {
         let mut rhs = [0.0; MAX_DIM];
         for i in 0..dim {
             let (side, ii) = (i / m, i % m);
-            let w = if side == 0 { &self.minv_a } else { &self.minv_b };
-            let mut r = if side == 0 { acc_lin_a[ii] } else { acc_lin_b[ii] };
+            let w = if side == 0 {
+                &self.minv_a
+            } else {
+                &self.minv_b
+            };
+            let mut r = if side == 0 {
+                acc_lin_a[ii]
+            } else {
+                acc_lin_b[ii]
+            };
             for kk in 0..m {
                 r -= w[ii * m + kk] * rest[side * m + kk];
             }
@@ -239,7 +249,11 @@ impl CubicTerms {
 }
 
 /// Gaussian elimination with partial pivoting on a row-major dim×dim system.
-fn solve_small(a: &mut [f64; MAX_DIM * MAX_DIM], b: &mut [f64; MAX_DIM], dim: usize) -> [f64; MAX_DIM] {
+fn solve_small(
+    a: &mut [f64; MAX_DIM * MAX_DIM],
+    b: &mut [f64; MAX_DIM],
+    dim: usize,
+) -> [f64; MAX_DIM] {
     for col in 0..dim {
         let mut piv = col;
         for r in col + 1..dim {

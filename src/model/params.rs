@@ -70,11 +70,7 @@ impl Damping {
     pub fn ratio_for(&self, mode_index: usize, omega_rad_s: f64) -> f64 {
         match self {
             Damping::Ratio(z) => *z,
-            Damping::Ratios(list) => list
-                .get(mode_index)
-                .or(list.last())
-                .copied()
-                .unwrap_or(0.0),
+            Damping::Ratios(list) => list.get(mode_index).or(list.last()).copied().unwrap_or(0.0),
             Damping::Rayleigh {
                 alpha_per_s,
                 beta_s,

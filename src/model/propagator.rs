@@ -122,7 +122,8 @@ mod tests {
         }
         let t = 1.0;
         let wd = w * (1.0f64 - z * z).sqrt();
-        let exact = (-z * w * t).exp() * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin());
+        let exact =
+            (-z * w * t).exp() * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin());
         assert!((x - exact).abs() < 1e-12, "{x} vs {exact}");
     }
 

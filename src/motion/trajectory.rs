@@ -100,7 +100,12 @@ pub struct PiecewiseJerk {
 
 impl PiecewiseJerk {
     /// Builds the trajectory from its constant-jerk segments.
-    pub fn new(from_m: [f64; 2], direction: [f64; 2], start_s: f64, segments: Vec<(f64, f64)>) -> Self {
+    pub fn new(
+        from_m: [f64; 2],
+        direction: [f64; 2],
+        start_s: f64,
+        segments: Vec<(f64, f64)>,
+    ) -> Self {
         let mut knots = Vec::with_capacity(segments.len() + 1);
         let (mut s, mut v, mut a) = (0.0, 0.0, 0.0);
         knots.push((s, v, a));
@@ -227,7 +232,10 @@ impl<T: Trajectory> Trajectory for Shaped<T> {
         let mut out: Vec<f64> = self
             .impulses
             .iter()
-            .flat_map(|v| v.iter().flat_map(|&(_, ti)| inner.iter().map(move |b| b + ti)))
+            .flat_map(|v| {
+                v.iter()
+                    .flat_map(|&(_, ti)| inner.iter().map(move |b| b + ti))
+            })
             .collect();
         out.sort_by(f64::total_cmp);
         out.dedup();

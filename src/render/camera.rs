@@ -71,10 +71,19 @@ impl Camera {
     /// clip_from_world for an aspect ratio width/height.
     pub fn view_proj(&self, aspect: f32) -> Mat4 {
         let eye = self.eye();
-        let up = if self.pitch_rad.abs() > 1.45 { Vec3::Y } else { Vec3::Z };
+        let up = if self.pitch_rad.abs() > 1.45 {
+            Vec3::Y
+        } else {
+            Vec3::Z
+        };
         let view = Mat4::look_at_rh(eye, self.target, up);
         let near = (self.distance_m * 0.01).max(1e-4);
-        let proj = Mat4::perspective_rh(self.fovy_rad, aspect.max(1e-3), near, self.distance_m * 50.0);
+        let proj = Mat4::perspective_rh(
+            self.fovy_rad,
+            aspect.max(1e-3),
+            near,
+            self.distance_m * 50.0,
+        );
         proj * view
     }
 
@@ -108,6 +117,7 @@ impl Camera {
 
     /// Zooms by wheel steps (positive = closer).
     pub fn zoom(&mut self, steps: f32) {
-        self.distance_m = (self.distance_m * (1.0 - 0.1 * steps).clamp(0.5, 1.5)).clamp(0.02, 100.0);
+        self.distance_m =
+            (self.distance_m * (1.0 - 0.1 * steps).clamp(0.5, 1.5)).clamp(0.02, 100.0);
     }
 }

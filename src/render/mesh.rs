@@ -118,15 +118,33 @@ pub fn push_beam(frame: &FrameData, tris: &mut Vec<Vertex>) {
                         let (_, n, bn) = frames[k];
                         (n * (a.0 + b.0) + bn * (a.1 + b.1)).normalize()
                     };
-                    let (p00, p01, p10, p11) = (ring(i, a), ring(i, b), ring(i + 1, a), ring(i + 1, b));
+                    let (p00, p01, p10, p11) =
+                        (ring(i, a), ring(i, b), ring(i + 1, a), ring(i + 1, b));
                     let (n0, n1) = (face_n(i), face_n(i + 1));
-                    tris.extend([v(p00, n0, c), v(p10, n1, c), v(p11, n1, c), v(p00, n0, c), v(p11, n1, c), v(p01, n0, c)]);
+                    tris.extend([
+                        v(p00, n0, c),
+                        v(p10, n1, c),
+                        v(p11, n1, c),
+                        v(p00, n0, c),
+                        v(p11, n1, c),
+                        v(p01, n0, c),
+                    ]);
                 }
             }
             let (t, n, bn) = frames[pts.len() - 1];
             let tip = pts[pts.len() - 1];
-            let q: Vec<Vec3> = corners.iter().map(|cr| tip + n * (cr.0 * half_x) + bn * (cr.1 * half_y)).collect();
-            tris.extend([v(q[0], t, c), v(q[1], t, c), v(q[2], t, c), v(q[0], t, c), v(q[2], t, c), v(q[3], t, c)]);
+            let q: Vec<Vec3> = corners
+                .iter()
+                .map(|cr| tip + n * (cr.0 * half_x) + bn * (cr.1 * half_y))
+                .collect();
+            tris.extend([
+                v(q[0], t, c),
+                v(q[1], t, c),
+                v(q[2], t, c),
+                v(q[0], t, c),
+                v(q[2], t, c),
+                v(q[3], t, c),
+            ]);
         }
         SectionShape::Circle { radius } => {
             const SEG: usize = 16;
@@ -137,7 +155,8 @@ pub fn push_beam(frame: &FrameData, tris: &mut Vec<Vertex>) {
             };
             for i in 0..pts.len() - 1 {
                 for s in 0..SEG {
-                    let (d00, d01, d10, d11) = (dir(i, s), dir(i, s + 1), dir(i + 1, s), dir(i + 1, s + 1));
+                    let (d00, d01, d10, d11) =
+                        (dir(i, s), dir(i, s + 1), dir(i + 1, s), dir(i + 1, s + 1));
                     let p = |k: usize, d: Vec3| pts[k] + d * radius;
                     tris.extend([
                         v(p(i, d00), d00, c),
@@ -173,7 +192,14 @@ pub fn push_box(center: Vec3, half: Vec3, color: [f32; 3], tris: &mut Vec<Vertex
             let c0 = center + nn * half[i];
             let (hu, hw) = (u * half[(i + 1) % 3], w * half[(i + 2) % 3]);
             let q = [c0 - hu - hw, c0 + hu - hw, c0 + hu + hw, c0 - hu + hw];
-            tris.extend([v(q[0], nn, color), v(q[1], nn, color), v(q[2], nn, color), v(q[0], nn, color), v(q[2], nn, color), v(q[3], nn, color)]);
+            tris.extend([
+                v(q[0], nn, color),
+                v(q[1], nn, color),
+                v(q[2], nn, color),
+                v(q[0], nn, color),
+                v(q[2], nn, color),
+                v(q[3], nn, color),
+            ]);
         }
     }
 }
@@ -182,7 +208,11 @@ pub fn push_box(center: Vec3, half: Vec3, color: [f32; 3], tris: &mut Vec<Vertex
 pub fn push_grid(half: f32, spacing: f32, z: f32, lines: &mut Vec<Vertex>) {
     let n = (half / spacing).round() as i32;
     for i in -n..=n {
-        let c = if i % 5 == 0 { palette::GRID_MAJOR } else { palette::GRID };
+        let c = if i % 5 == 0 {
+            palette::GRID_MAJOR
+        } else {
+            palette::GRID
+        };
         let s = i as f32 * spacing;
         lines.extend([
             v(Vec3::new(s, -half, z), Vec3::ZERO, c),
@@ -201,9 +231,17 @@ pub fn build_frame(frame: &FrameData, tris: &mut Vec<Vertex>, lines: &mut Vec<Ve
     let hub_center = frame.hub - Vec3::Z * frame.hub_half.z;
     push_box(hub_center, frame.hub_half, palette::HUB, tris);
     if let Some((x0, x1)) = frame.rail_x {
-        let rail_half = Vec3::new(0.5 * (x1 - x0), frame.hub_half.y * 0.25, frame.hub_half.z * 0.15);
+        let rail_half = Vec3::new(
+            0.5 * (x1 - x0),
+            frame.hub_half.y * 0.25,
+            frame.hub_half.z * 0.15,
+        );
         for side in [-1.0f32, 1.0] {
-            let c = Vec3::new(0.5 * (x0 + x1), frame.hub.y + side * frame.hub_half.y * 0.7, frame.hub.z - 2.0 * frame.hub_half.z - rail_half.z);
+            let c = Vec3::new(
+                0.5 * (x0 + x1),
+                frame.hub.y + side * frame.hub_half.y * 0.7,
+                frame.hub.z - 2.0 * frame.hub_half.z - rail_half.z,
+            );
             push_box(c, rail_half, palette::RAIL, tris);
         }
     }

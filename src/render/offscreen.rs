@@ -27,7 +27,12 @@ impl Offscreen {
     }
 
     /// A target in another 8-bit RGBA or BGRA format (e.g. a window surface's).
-    pub fn with_format(device: &wgpu::Device, width: u32, height: u32, format: wgpu::TextureFormat) -> Self {
+    pub fn with_format(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+    ) -> Self {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("offscreen colour"),
             size: wgpu::Extent3d {
@@ -57,7 +62,10 @@ impl Offscreen {
             size: (width, height),
             readback,
             padded_row,
-            bgra: matches!(format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb),
+            bgra: matches!(
+                format,
+                wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+            ),
         }
     }
 
@@ -112,6 +120,7 @@ impl Offscreen {
         if self.bgra {
             pixels.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
         }
-        image::RgbaImage::from_raw(w, h, pixels).ok_or_else(|| GpuError::Wait("readback size mismatch".into()))
+        image::RgbaImage::from_raw(w, h, pixels)
+            .ok_or_else(|| GpuError::Wait("readback size mismatch".into()))
     }
 }

@@ -166,13 +166,34 @@ impl Renderer {
     }
 
     /// Builds and uploads the frame's vertices (the per-frame CPU work).
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: &FrameData, camera: &Camera, size: (u32, u32)) {
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &FrameData,
+        camera: &Camera,
+        size: (u32, u32),
+    ) {
         build_frame(frame, &mut self.tris, &mut self.lines);
-        Self::upload(device, queue, &mut self.tri_buffer, &self.tris, "scene triangles");
-        Self::upload(device, queue, &mut self.line_buffer, &self.lines, "scene lines");
+        Self::upload(
+            device,
+            queue,
+            &mut self.tri_buffer,
+            &self.tris,
+            "scene triangles",
+        );
+        Self::upload(
+            device,
+            queue,
+            &mut self.line_buffer,
+            &self.lines,
+            "scene lines",
+        );
         let eye = camera.eye();
         let g = Globals {
-            view_proj: camera.view_proj(size.0 as f32 / size.1 as f32).to_cols_array_2d(),
+            view_proj: camera
+                .view_proj(size.0 as f32 / size.1 as f32)
+                .to_cols_array_2d(),
             light_dir: [0.35, -0.55, 0.75, 0.0],
             eye: [eye.x, eye.y, eye.z, 1.0],
         };
@@ -197,8 +218,15 @@ impl Renderer {
     }
 
     /// Draws the prepared frame into `target` (cleared to the frame's background).
-    pub fn render(&self, encoder: &mut wgpu::CommandEncoder, target: &wgpu::TextureView, clear: [f32; 3]) {
-        let Some((depth, _)) = &self.depth else { return };
+    pub fn render(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        clear: [f32; 3],
+    ) {
+        let Some((depth, _)) = &self.depth else {
+            return;
+        };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene pass"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {

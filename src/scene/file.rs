@@ -276,9 +276,16 @@ pub fn parse(text: &str, path: &str) -> Result<SceneFile, SceneError> {
 }
 
 /// Parses the text as a table, applies `--set KEY=VALUE` pairs, and deserialises.
-pub fn apply_overrides(text: &str, path: &str, overrides: &[String]) -> Result<SceneFile, SceneError> {
+pub fn apply_overrides(
+    text: &str,
+    path: &str,
+    overrides: &[String],
+) -> Result<SceneFile, SceneError> {
     let mut table: toml::Table = toml::from_str(text).map_err(|e| {
-        let (line, column) = e.span().map(|s| line_column(text, s.start)).unwrap_or((1, 1));
+        let (line, column) = e
+            .span()
+            .map(|s| line_column(text, s.start))
+            .unwrap_or((1, 1));
         SceneError::Parse {
             path: path.to_string(),
             line,
@@ -331,7 +338,9 @@ pub fn apply_overrides(text: &str, path: &str, overrides: &[String]) -> Result<S
 fn parse_override_value(raw: &str) -> toml::Value {
     let doc = format!("v = {raw}");
     match toml::from_str::<toml::Table>(&doc) {
-        Ok(mut t) => t.remove("v").unwrap_or_else(|| toml::Value::String(raw.to_string())),
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(raw.to_string())),
         Err(_) => toml::Value::String(raw.to_string()),
     }
 }

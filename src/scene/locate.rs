@@ -23,7 +23,10 @@ pub fn locate_key(text: &str, dotted: &str) -> Option<(usize, usize)> {
         let Some(eq) = line.find('=') else { continue };
         let key = line[..eq].trim();
         let mut path: Vec<String> = table.clone();
-        path.extend(key.split('.').map(|s| s.trim().trim_matches('"').to_string()));
+        path.extend(
+            key.split('.')
+                .map(|s| s.trim().trim_matches('"').to_string()),
+        );
         let value_col = eq + 1 + (line[eq + 1..].len() - line[eq + 1..].trim_start().len()) + 1;
         if path.len() == parts.len() && path.iter().zip(&parts).all(|(a, b)| a == b) {
             return Some((ln + 1, value_col));
@@ -44,7 +47,8 @@ fn find_inline_key(s: &str, key: &str) -> Option<usize> {
     let mut start = 0;
     while let Some(i) = s[start..].find(key) {
         let at = start + i;
-        let before_ok = at == 0 || !s.as_bytes()[at - 1].is_ascii_alphanumeric() && s.as_bytes()[at - 1] != b'_';
+        let before_ok = at == 0
+            || !s.as_bytes()[at - 1].is_ascii_alphanumeric() && s.as_bytes()[at - 1] != b'_';
         let after = &s[at + key.len()..];
         if before_ok && after.trim_start().starts_with('=') {
             return Some(at);

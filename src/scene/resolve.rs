@@ -132,7 +132,11 @@ impl Ctx<'_> {
     fn location(&self, key: &str) -> String {
         if self.overridden {
             let prefix = format!("{key}=");
-            if self.overrides.iter().any(|o| o.trim_start().starts_with(&prefix)) {
+            if self
+                .overrides
+                .iter()
+                .any(|o| o.trim_start().starts_with(&prefix))
+            {
                 return "--set".to_string();
             }
         }
@@ -169,7 +173,12 @@ impl Ctx<'_> {
         }
     }
 
-    fn point(&self, key: &str, v: &Option<Vec<f64>>, default: [f64; 2]) -> Result<[f64; 2], SceneError> {
+    fn point(
+        &self,
+        key: &str,
+        v: &Option<Vec<f64>>,
+        default: [f64; 2],
+    ) -> Result<[f64; 2], SceneError> {
         match v {
             None => Ok(default),
             Some(p) if p.len() == 2 && p.iter().all(|x| x.is_finite()) => Ok([p[0], p[1]]),
@@ -208,7 +217,9 @@ pub fn resolve(
             "circle" => Section::Circle {
                 diameter_m: cx.positive("beam.section.diameter", s.diameter, f64::NAN)?,
             },
-            other => return Err(cx.invalid("beam.section.shape", other, "\"rectangle\" or \"circle\"")),
+            other => {
+                return Err(cx.invalid("beam.section.shape", other, "\"rectangle\" or \"circle\""));
+            }
         }),
     };
     let material = match &b.material {
@@ -216,7 +227,13 @@ pub fn resolve(
         Some(MaterialFile::Named(n)) => Some(match n.as_str() {
             "steel" => (2.0e11, 7850.0),
             "aluminium" | "aluminum" => (6.9e10, 2700.0),
-            other => return Err(cx.invalid("beam.material", other, "\"steel\", \"aluminium\" or { youngs_modulus, density }")),
+            other => {
+                return Err(cx.invalid(
+                    "beam.material",
+                    other,
+                    "\"steel\", \"aluminium\" or { youngs_modulus, density }",
+                ));
+            }
         }),
         Some(MaterialFile::Props {
             youngs_modulus,
@@ -246,7 +263,11 @@ pub fn resolve(
                 Section::Rectangle {
                     width_m: w,
                     thickness_m: t,
-                } => (e * w * t.powi(3) / 12.0, e * t * w.powi(3) / 12.0, dens * w * t),
+                } => (
+                    e * w * t.powi(3) / 12.0,
+                    e * t * w.powi(3) / 12.0,
+                    dens * w * t,
+                ),
                 Section::Circle { diameter_m: d } => {
                     let i = std::f64::consts::PI * d.powi(4) / 64.0;
                     (e * i, e * i, dens * std::f64::consts::PI * d * d / 4.0)
@@ -254,7 +275,11 @@ pub fn resolve(
             }
         }
         (Some(_), None) => {
-            return Err(cx.invalid("beam.material", "given", "a material together with beam.section"));
+            return Err(cx.invalid(
+                "beam.material",
+                "given",
+                "a material together with beam.section",
+            ));
         }
         _ => {
             let ei_x = cx.positive("beam.ei_x", b.ei_x, 0.332714)?;
@@ -284,11 +309,19 @@ pub fn resolve(
                 .filter(|x| **x)
                 .count();
             if given > 1 {
-                return Err(cx.invalid("beam.damping", "several forms", "one of ratio, ratios or rayleigh"));
+                return Err(cx.invalid(
+                    "beam.damping",
+                    "several forms",
+                    "one of ratio, ratios or rayleigh",
+                ));
             }
             if let Some(r) = &d.rayleigh {
                 Damping::Rayleigh {
-                    alpha_per_s: cx.non_negative("beam.damping.rayleigh.alpha", Some(r.alpha), 0.0)?,
+                    alpha_per_s: cx.non_negative(
+                        "beam.damping.rayleigh.alpha",
+                        Some(r.alpha),
+                        0.0,
+                    )?,
                     beta_s: cx.non_negative("beam.damping.rayleigh.beta", Some(r.beta), 0.0)?,
                 }
             } else if let Some(list) = &d.ratios {
@@ -309,11 +342,17 @@ pub fn resolve(
         None => [0.0; 2],
         Some(i) => [i.tip_x.unwrap_or(0.0), i.tip_y.unwrap_or(0.0)],
     };
-    if initial_tip_m.iter().any(|x| !x.is_finite() || x.abs() > 0.5 * length) {
+    if initial_tip_m
+        .iter()
+        .any(|x| !x.is_finite() || x.abs() > 0.5 * length)
+    {
         return Err(cx.invalid(
             "beam.initial",
             format!("{initial_tip_m:?}"),
-            format!("tip deflections within ±{:.3} m (half the length)", 0.5 * length),
+            format!(
+                "tip deflections within ±{:.3} m (half the length)",
+                0.5 * length
+            ),
         ));
     }
 
@@ -324,7 +363,11 @@ pub fn resolve(
     let drive = match h.drive.as_deref().unwrap_or("position") {
         "position" => {
             if h.servo.is_some() {
-                return Err(cx.invalid("hub.servo", "given", "a servo only with hub.drive = \"force\""));
+                return Err(cx.invalid(
+                    "hub.servo",
+                    "given",
+                    "a servo only with hub.drive = \"force\"",
+                ));
             }
             Drive::Position
         }
@@ -350,7 +393,13 @@ pub fn resolve(
         "off" => Gravity::Off,
         "hanging" => Gravity::Hanging,
         "upright" => Gravity::Upright,
-        other => return Err(cx.invalid("model.gravity", other, "\"off\", \"hanging\" or \"upright\"")),
+        other => {
+            return Err(cx.invalid(
+                "model.gravity",
+                other,
+                "\"off\", \"hanging\" or \"upright\"",
+            ));
+        }
     };
     let nonlinear = m.nonlinear.unwrap_or(false);
     let nl_modes = m.nonlinear_modes.unwrap_or(3);
@@ -388,7 +437,11 @@ pub fn resolve(
     let duration_s = cx.positive("sim.duration", f.sim.duration, 3.0)?;
     let dt_s = cx.positive("sim.dt", f.sim.dt, 0.001)?;
     if dt_s > duration_s {
-        return Err(cx.invalid("sim.dt", dt_s, format!("a step no longer than sim.duration = {duration_s} s")));
+        return Err(cx.invalid(
+            "sim.dt",
+            dt_s,
+            format!("a step no longer than sim.duration = {duration_s} s"),
+        ));
     }
     if let MotionSpec::Move { duration_s: md, .. } = motion {
         // the model is exact for any step, but the output must resolve the move
@@ -402,11 +455,19 @@ pub fn resolve(
         }
     }
     if duration_s / dt_s > 5.0e7 {
-        return Err(cx.invalid("sim.dt", dt_s, "a step giving at most 5e7 steps over sim.duration"));
+        return Err(cx.invalid(
+            "sim.dt",
+            dt_s,
+            "a step giving at most 5e7 steps over sim.duration",
+        ));
     }
     let output_dt_s = cx.positive("sim.output_dt", f.sim.output_dt, dt_s)?;
     if output_dt_s < dt_s * (1.0 - 1e-9) {
-        return Err(cx.invalid("sim.output_dt", output_dt_s, format!("at least sim.dt = {dt_s} s")));
+        return Err(cx.invalid(
+            "sim.output_dt",
+            output_dt_s,
+            format!("at least sim.dt = {dt_s} s"),
+        ));
     }
 
     let v = &f.view;
@@ -418,7 +479,11 @@ pub fn resolve(
     if let Some(d) = v.tip_deflection
         && (!d.is_finite() || d.abs() > 0.5 * length)
     {
-        return Err(cx.invalid("view.tip_deflection", d, format!("a deflection within ±{:.3} m", 0.5 * length)));
+        return Err(cx.invalid(
+            "view.tip_deflection",
+            d,
+            format!("a deflection within ±{:.3} m", 0.5 * length),
+        ));
     }
     let scene = Scene {
         name: f.name.clone().unwrap_or_else(|| "untitled".into()),
@@ -454,7 +519,11 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
         "move" => {
             let to = cx.point("motion.to", &mo.to, [0.05, 0.0])?;
             if (to[0] - from[0]).hypot(to[1] - from[1]) < 1e-12 {
-                return Err(cx.invalid("motion.to", format!("{to:?}"), "a point different from motion.from (a zero-length move)"));
+                return Err(cx.invalid(
+                    "motion.to",
+                    format!("{to:?}"),
+                    "a point different from motion.from (a zero-length move)",
+                ));
             }
             let profile = match mo.profile.as_deref().unwrap_or("quintic") {
                 "quintic" => Profile::Quintic,
@@ -476,16 +545,30 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
             kind,
             "\"move\" or \"hold\" in this version (the other kinds are planned)",
         )),
-        other => Err(cx.invalid("motion.kind", other, "one of move, path, circle, figure8, drawn, chirp, multisine, hold")),
+        other => Err(cx.invalid(
+            "motion.kind",
+            other,
+            "one of move, path, circle, figure8, drawn, chirp, multisine, hold",
+        )),
     }
 }
 
-fn auto_or(cx: &Ctx, key: &str, v: &Option<toml::Value>, lo: f64, hi: f64) -> Result<AutoOr, SceneError> {
+fn auto_or(
+    cx: &Ctx,
+    key: &str,
+    v: &Option<toml::Value>,
+    lo: f64,
+    hi: f64,
+) -> Result<AutoOr, SceneError> {
     match v {
         None => Ok(AutoOr::Auto),
         Some(toml::Value::String(s)) if s == "auto" => Ok(AutoOr::Auto),
-        Some(toml::Value::Float(x)) if x.is_finite() && *x >= lo && *x < hi => Ok(AutoOr::Value(*x)),
-        Some(toml::Value::Integer(i)) if (*i as f64) >= lo && (*i as f64) < hi => Ok(AutoOr::Value(*i as f64)),
+        Some(toml::Value::Float(x)) if x.is_finite() && *x >= lo && *x < hi => {
+            Ok(AutoOr::Value(*x))
+        }
+        Some(toml::Value::Integer(i)) if (*i as f64) >= lo && (*i as f64) < hi => {
+            Ok(AutoOr::Value(*i as f64))
+        }
         Some(other) => Err(cx.invalid(key, other, format!("\"auto\" or a number in [{lo}, {hi})"))),
     }
 }

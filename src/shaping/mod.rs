@@ -97,7 +97,11 @@ impl ShaperKind {
             Self::Ei => {
                 let v = EI_VTOL;
                 (
-                    vec![(1.0 + v) / 4.0, (1.0 - v) / 2.0 * k, (1.0 + v) / 4.0 * k * k],
+                    vec![
+                        (1.0 + v) / 4.0,
+                        (1.0 - v) / 2.0 * k,
+                        (1.0 + v) / 4.0 * k * k,
+                    ],
                     vec![0.0, 0.5 * td, td],
                 )
             }

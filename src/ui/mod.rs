@@ -50,49 +50,67 @@ impl ViewState {
 
 /// The left side panel: picture and run controls.
 pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
-    egui::Panel::left("controls").resizable(false).default_size(260.0).show(root, |ui| {
-        ui.heading("beamlab");
-        ui.label(scene_name);
-        ui.separator();
-        ui.checkbox(&mut state.static_shape, "static mode shape");
-        ui.add_enabled(
-            state.static_shape,
-            egui::Slider::new(&mut state.tip_deflection_m, -0.15..=0.15)
-                .text("tip deflection (m)")
-                .max_decimals(3),
-        );
-        ui.add(egui::Slider::new(&mut state.length_m, 0.1..=1.5).text("beam length (m)").max_decimals(3));
-        ui.add(egui::Slider::new(&mut state.exaggeration, 1.0..=50.0).text("exaggeration").logarithmic(true));
-        ui.separator();
-        ui.horizontal(|ui| {
-            if ui.button(if state.playing { "Pause" } else { "Play" }).clicked() {
-                state.playing = !state.playing;
-            }
-            if ui.button("Reset").clicked() {
-                state.reset_request = true;
-            }
-        });
-        ui.add(egui::Slider::new(&mut state.speed, 1.0 / 128.0..=4.0).text("speed").logarithmic(true));
-        ui.horizontal(|ui| {
-            for (name, p) in [
-                ("iso", CameraPreset::Iso),
-                ("front", CameraPreset::Front),
-                ("side", CameraPreset::Side),
-                ("top", CameraPreset::Top),
-            ] {
-                if ui.button(name).clicked() {
-                    state.camera_request = Some(p);
+    egui::Panel::left("controls")
+        .resizable(false)
+        .default_size(260.0)
+        .show(root, |ui| {
+            ui.heading("beamlab");
+            ui.label(scene_name);
+            ui.separator();
+            ui.checkbox(&mut state.static_shape, "static mode shape");
+            ui.add_enabled(
+                state.static_shape,
+                egui::Slider::new(&mut state.tip_deflection_m, -0.15..=0.15)
+                    .text("tip deflection (m)")
+                    .max_decimals(3),
+            );
+            ui.add(
+                egui::Slider::new(&mut state.length_m, 0.1..=1.5)
+                    .text("beam length (m)")
+                    .max_decimals(3),
+            );
+            ui.add(
+                egui::Slider::new(&mut state.exaggeration, 1.0..=50.0)
+                    .text("exaggeration")
+                    .logarithmic(true),
+            );
+            ui.separator();
+            ui.horizontal(|ui| {
+                if ui
+                    .button(if state.playing { "Pause" } else { "Play" })
+                    .clicked()
+                {
+                    state.playing = !state.playing;
                 }
+                if ui.button("Reset").clicked() {
+                    state.reset_request = true;
+                }
+            });
+            ui.add(
+                egui::Slider::new(&mut state.speed, 1.0 / 128.0..=4.0)
+                    .text("speed")
+                    .logarithmic(true),
+            );
+            ui.horizontal(|ui| {
+                for (name, p) in [
+                    ("iso", CameraPreset::Iso),
+                    ("front", CameraPreset::Front),
+                    ("side", CameraPreset::Side),
+                    ("top", CameraPreset::Top),
+                ] {
+                    if ui.button(name).clicked() {
+                        state.camera_request = Some(p);
+                    }
+                }
+            });
+            ui.separator();
+            for line in &state.status {
+                ui.monospace(line);
             }
+            if let Some(e) = &state.error {
+                ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
+            }
+            ui.separator();
+            ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · R: reset");
         });
-        ui.separator();
-        for line in &state.status {
-            ui.monospace(line);
-        }
-        if let Some(e) = &state.error {
-            ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
-        }
-        ui.separator();
-        ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · R: reset");
-    });
 }

@@ -1,0 +1,212 @@
+//! The binary as a user meets it: scene errors with exit code 2 and
+//! file:line:column, every scene in scenes/ loading and simulating, the
+//! seed experiment's residuals, and the window smoke test under Xvfb.
+
+use std::process::Command;
+
+fn beamlab() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_beamlab"))
+}
+
+fn write(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("beamlab-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn unknown_key_is_exit_2_with_location() {
+    let p = write("typo.toml", "name = \"t\"\n[beam]\nlenght = 0.4\n");
+    let out = beamlab().args(["simulate"]).arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("typo.toml:3:1"), "{err}");
+    assert!(err.contains("lenght") && err.contains("length"), "{err}");
+}
+
+#[test]
+fn malformed_value_is_exit_2_with_location() {
+    let p = write("bad.toml", "[beam]\nlength = \"long\"\n");
+    let out = beamlab().args(["modes"]).arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml:2:10"), "{err}");
+    let p = write("neg.toml", "[beam]\nlength = 0.45\nmodes = 31\n");
+    let out = beamlab().args(["modes"]).arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("neg.toml:3:9") && err.contains("1..=30"),
+        "{err}"
+    );
+}
+
+#[test]
+fn buckled_upright_beam_is_refused() {
+    let p = write(
+        "buckle.toml",
+        "[beam]\ntip_mass = 0.5\n[model]\ngravity = \"upright\"\n",
+    );
+    let out = beamlab().args(["simulate"]).arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("buckles") && err.contains("critical"), "{err}");
+}
+
+#[test]
+fn every_scene_loads_and_simulates() {
+    let mut n = 0;
+    for entry in std::fs::read_dir("scenes").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let out = beamlab()
+                .args(["simulate", "--json"])
+                .arg(&path)
+                .output()
+                .unwrap();
+            assert!(
+                out.status.success(),
+                "{}: {}",
+                path.display(),
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            let r = v["residual_m"].as_f64().unwrap();
+            assert!(r.is_finite() && r >= 0.0);
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "only {n} scenes");
+}
+
+#[test]
+fn seed_experiment_unshaped_and_zv() {
+    let run = |path: &str| -> serde_json::Value {
+        let out = beamlab()
+            .args(["simulate", "--json", path])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let plain = run("scenes/seed-1d-beam.toml");
+    let r = plain["residual_m"].as_f64().unwrap();
+    // shaping.md §7: about 69 mm unshaped, ZV about 2.0 %
+    assert!((r - 0.069).abs() < 0.05 * 0.069, "unshaped residual {r}");
+    let zv = run("scenes/seed-zv-shaped.toml");
+    let pct = zv["residual_pct"].as_f64().unwrap();
+    assert!((pct - 2.0).abs() < 0.05 * 2.0, "ZV residual {pct} %");
+}
+
+#[test]
+fn csv_has_the_documented_columns_and_no_nan() {
+    let csv = std::env::temp_dir().join(format!("beamlab-{}.csv", std::process::id()));
+    let out = beamlab()
+        .args(["simulate", "scenes/3d-round-rod.toml", "--csv"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("t,cmd_x,cmd_y,ref_x,ref_y,hub_x,hub_y,defl_x,defl_y,defl_z")
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 3001);
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+    // foreshortening is never positive in the inextensional model
+    for r in rows {
+        let z: f64 = r.split(',').nth(9).unwrap().parse().unwrap();
+        assert!(z <= 0.0);
+    }
+}
+
+#[test]
+fn render_writes_a_png_and_refuses_bad_sizes() {
+    let dir = std::env::temp_dir().join(format!("beamlab-render-{}", std::process::id()));
+    let out = beamlab()
+        .args([
+            "render",
+            "scenes/seed-1d-beam.toml",
+            "--size",
+            "160x120",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = image::open(dir.join("frame_0000.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (160, 120));
+    let out = beamlab()
+        .args([
+            "render",
+            "scenes/seed-1d-beam.toml",
+            "--size",
+            "0x120",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn window_smoke_under_xvfb() {
+    let have_display = std::env::var_os("DISPLAY").is_some();
+    let xvfb = Command::new("xvfb-run").arg("--help").output().is_ok();
+    if !have_display && !xvfb {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must provide Xvfb for the window test"
+        );
+        eprintln!("skipping the window test: no DISPLAY and no xvfb-run");
+        return;
+    }
+    let shot = std::env::temp_dir().join(format!("beamlab-window-{}.png", std::process::id()));
+    let mut cmd = if have_display {
+        beamlab()
+    } else {
+        let mut c = Command::new("xvfb-run");
+        c.args([
+            "-a",
+            "-s",
+            "-screen 0 1280x800x24",
+            env!("CARGO_BIN_EXE_beamlab"),
+        ]);
+        c
+    };
+    let out = cmd
+        .args([
+            "--exit-after-frames",
+            "10",
+            "--size",
+            "640x400",
+            "--screenshot",
+        ])
+        .arg(&shot)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "window run failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("window: 10 frames"));
+    let img = image::open(&shot).unwrap().to_rgba8();
+    assert_eq!((img.width(), img.height()), (640, 400));
+    // the egui panel (left) and the beam scene (right) are both drawn: not one flat colour
+    let distinct: std::collections::BTreeSet<[u8; 4]> = img.pixels().map(|p| p.0).collect();
+    assert!(distinct.len() > 50, "window screenshot looks blank");
+}
