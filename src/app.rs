@@ -25,7 +25,6 @@ use crate::motion::{Shaped, Trajectory};
 use crate::render::{Camera, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::sim::run::initial_model;
-use crate::sim::{scene_trajectory, shaper_impulses};
 use crate::ui::{ViewState, side_panel_ui};
 
 /// Options of the window.
@@ -89,14 +88,7 @@ struct App {
 }
 
 fn build_run(scene: &Scene) -> Result<Run, String> {
-    let impulses = shaper_impulses(scene).map_err(|e| e.to_string())?;
-    let command = Shaped {
-        inner: scene_trajectory(scene),
-        impulses: [
-            impulses[0].iter().map(|i| (i.amplitude, i.t_s)).collect(),
-            impulses[1].iter().map(|i| (i.amplitude, i.t_s)).collect(),
-        ],
-    };
+    let command = crate::sim::run::shaped_command(scene).map_err(|e| e.to_string())?;
     let model = initial_model(scene, &command.sample(0.0)).map_err(|e| e.to_string())?;
     Ok(Run {
         model,

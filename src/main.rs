@@ -14,7 +14,6 @@ use beamlab::model::frequencies::natural_modes;
 use beamlab::scene::{self, Scene, SceneError};
 use beamlab::shaping::{ShaperKind, duration_s, residual_vibration};
 use beamlab::sim::run::{RunError, initial_model, run_scene};
-use beamlab::sim::{scene_trajectory, shaper_impulses};
 
 /// The built-in default scene (also `scenes/seed-1d-beam.toml`).
 const DEFAULT_SCENE: &str = include_str!("../scenes/seed-1d-beam.toml");
@@ -421,14 +420,7 @@ fn render(
                     .unwrap_or(0.0)
             }
         };
-        let impulses = shaper_impulses(&scene)?;
-        let cmd = beamlab::motion::Shaped {
-            inner: scene_trajectory(&scene),
-            impulses: [
-                impulses[0].iter().map(|i| (i.amplitude, i.t_s)).collect(),
-                impulses[1].iter().map(|i| (i.amplitude, i.t_s)).collect(),
-            ],
-        };
+        let cmd = beamlab::sim::run::shaped_command(&scene)?;
         use beamlab::motion::Trajectory;
         let mut model = initial_model(&scene, &cmd.sample(0.0)).map_err(RunError::from)?;
         let steps = (t_frame / scene.dt_s).round() as usize;

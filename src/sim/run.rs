@@ -133,16 +133,22 @@ pub fn initial_model(scene: &Scene, first: &Kinematics) -> Result<BeamModel, Mod
     Ok(model)
 }
 
-/// Runs the scene to its duration.
-pub fn run_scene(scene: &Scene) -> Result<RunResult, RunError> {
+/// The scene's command convolved with its shaper, per axis.
+pub fn shaped_command(scene: &Scene) -> Result<Shaped<Box<dyn Trajectory>>, RunError> {
     let impulses = shaper_impulses(scene)?;
-    let shaped = Shaped {
+    Ok(Shaped {
         inner: scene_trajectory(scene),
         impulses: [
             impulses[0].iter().map(|i| (i.amplitude, i.t_s)).collect(),
             impulses[1].iter().map(|i| (i.amplitude, i.t_s)).collect(),
         ],
-    };
+    })
+}
+
+/// Runs the scene to its duration.
+pub fn run_scene(scene: &Scene) -> Result<RunResult, RunError> {
+    let impulses = shaper_impulses(scene)?;
+    let shaped = shaped_command(scene)?;
     let first = shaped.sample(0.0);
     let mut model = initial_model(scene, &first)?;
     let steps = (scene.duration_s / scene.dt_s).round() as usize;
