@@ -88,7 +88,7 @@ struct App {
 }
 
 fn build_run(scene: &Scene) -> Result<Run, String> {
-    let command = crate::sim::run::shaped_command(scene).map_err(|e| e.to_string())?;
+    let command = crate::sim::shaped_command(scene).map_err(|e| e.to_string())?;
     let model = initial_model(scene, &command.sample(0.0)).map_err(|e| e.to_string())?;
     Ok(Run {
         model,

@@ -12,7 +12,11 @@ use beamlab::frame::{frame_data, scene_camera, static_mode_shape};
 use beamlab::headless::{Headless, save_png};
 use beamlab::model::frequencies::natural_modes;
 use beamlab::scene::{self, Scene, SceneError};
-use beamlab::shaping::{ShaperKind, duration_s, residual_vibration};
+use beamlab::shaping::design::ShaperOptions;
+use beamlab::shaping::{
+    Impulse, ShaperKind, custom, duration_s, insensitivity, residual_vibration, round_to_period,
+};
+use beamlab::sim::metrics::{Metrics, compare, evaluate};
 use beamlab::sim::run::{RunError, initial_model, run_scene};
 
 /// The built-in default scene (also `scenes/seed-1d-beam.toml`).
@@ -70,20 +74,16 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Design a shaper: impulses, duration, V at 0.9/1.0/1.1 × the design frequency.
-    Shaper {
-        /// zv, zvd, zvdd, zvdn, mzv, ei.
-        kind: String,
-        /// Design frequency (Hz).
-        #[arg(long)]
-        freq: f64,
-        /// Design damping ratio.
-        #[arg(long, default_value_t = 0.0)]
-        damping: f64,
-        /// Order for zvdn.
-        #[arg(long, default_value_t = 2)]
-        order: u32,
-        /// Print JSON instead of text.
+    /// Design a shaper: impulses, duration, insensitivity, V at 0.9/1.0/1.1 × the design frequency.
+    Shaper(ShaperArgs),
+    /// The scene's move under several shapers, one row of metrics each.
+    Compare {
+        /// The scene file.
+        scene: PathBuf,
+        /// Comma-separated shaper kinds (none, zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna).
+        #[arg(long, default_value = "none,zv,zvd,zvdd", value_delimiter = ',')]
+        shapers: Vec<String>,
+        /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
     },
@@ -104,6 +104,40 @@ enum Command {
         #[arg(long)]
         camera: Option<String>,
     },
+}
+
+/// `beamlab shaper` arguments.
+#[derive(Args, Debug)]
+struct ShaperArgs {
+    /// zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna, custom.
+    kind: String,
+    /// Design frequency (Hz); not used by custom.
+    #[arg(long, default_value_t = 1.0)]
+    freq: f64,
+    /// Design damping ratio.
+    #[arg(long, default_value_t = 0.0)]
+    damping: f64,
+    /// Order n for zvdn.
+    #[arg(long, default_value_t = 2)]
+    order: u32,
+    /// Tolerable vibration V_tol of the closed-form EI family, and of the insensitivity band.
+    #[arg(long, default_value_t = beamlab::shaping::EI_VTOL)]
+    tolerance: f64,
+    /// SNA: magnitude of the negative impulse.
+    #[arg(long, default_value_t = 0.5)]
+    negative: f64,
+    /// custom: impulse times (s), comma-separated.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    times: Vec<f64>,
+    /// custom: impulse amplitudes, comma-separated, summing to 1.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    amplitudes: Vec<f64>,
+    /// Round impulse times to this controller period (s).
+    #[arg(long)]
+    rounding: Option<f64>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -141,7 +175,9 @@ impl<E: Into<anyhow::Error>> From<E> for Failure {
             error.downcast_ref::<RunError>()
         {
             2
-        } else if let Some(RunError::Shaper(_)) = error.downcast_ref::<RunError>() {
+        } else if let Some(RunError::Shaper(_) | RunError::Motion(_)) =
+            error.downcast_ref::<RunError>()
+        {
             2
         } else {
             1
@@ -200,13 +236,12 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             simulate(&load(&scene, &o)?, csv.as_deref(), json)
         }
         Some(Command::Modes { scene, json }) => modes(&load(&scene, &o)?, json),
-        Some(Command::Shaper {
-            kind,
-            freq,
-            damping,
-            order,
+        Some(Command::Shaper(args)) => shaper(&args),
+        Some(Command::Compare {
+            scene,
+            shapers,
             json,
-        }) => shaper(&kind, freq, damping, order, json),
+        }) => compare_cmd(&load(&scene, &o)?, &shapers, json),
         Some(Command::Render {
             scene,
             out,
@@ -218,14 +253,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
 }
 
 fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<(), Failure> {
-    let run = run_scene(scene)?;
-    let unshaped = if scene.shaper.kind.is_some() {
-        let mut plain = scene.clone();
-        plain.shaper.kind = None;
-        Some(run_scene(&plain)?.residual_m)
-    } else {
-        None
-    };
+    let (run, m) = evaluate(scene)?;
     if let Some(path) = csv {
         let mut w = std::io::BufWriter::new(
             std::fs::File::create(path)
@@ -257,47 +285,76 @@ fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<(), Failure
         }
         w.flush()?;
     }
-    let pct = unshaped
-        .map(|u| {
-            if u > 0.0 {
-                100.0 * run.residual_m / u
-            } else {
-                0.0
-            }
-        })
-        .unwrap_or(100.0);
-    let shaper = scene
-        .shaper
-        .kind
-        .map(|k| format!("{k:?}").to_lowercase())
-        .unwrap_or_else(|| "none".into());
     if json {
-        let v = serde_json::json!({
-            "shaper": shaper,
-            "residual_m": run.residual_m,
-            "residual_pct": pct,
-            "settling_s": run.settling_s,
-            "delay_s": run.delay_s,
-            "peak_m": run.peak_m,
-        });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        println!("{}", serde_json::to_string_pretty(&m)?);
     } else {
         println!("{}", scene.name);
-        println!("  shaper            {shaper}");
+        println!("  shaper            {}", m.shaper);
         println!(
-            "  residual          {:.4} mm ({pct:.2} % of unshaped)",
-            run.residual_m * 1e3
+            "  residual          {:.4} mm ({:.2} % of unshaped)",
+            m.residual_m * 1e3,
+            m.residual_pct
         );
-        println!("  peak deflection   {:.4} mm", run.peak_m * 1e3);
-        match run.settling_s {
+        println!("  peak deflection   {:.4} mm", m.peak_m * 1e3);
+        match m.settling_s {
             Some(s) => println!("  settling (5 %)    {s:.3} s"),
             None => println!("  settling (5 %)    not within the run"),
         }
-        println!("  shaper delay      {:.4} s", run.delay_s);
+        println!("  shaper delay      {:.4} s", m.delay_s);
+        println!("  move time         {:.4} s", m.move_time_s);
+        println!("  contour error     {:.4} mm", m.contour_error_m * 1e3);
         println!(
             "  steps             {} at dt = {} s",
             (scene.duration_s / scene.dt_s).round(),
             scene.dt_s
+        );
+    }
+    Ok(())
+}
+
+fn compare_cmd(scene: &Scene, names: &[String], json: bool) -> Result<(), Failure> {
+    let opts = ShaperOptions::default();
+    let mut choices = Vec::with_capacity(names.len());
+    for n in names {
+        let n = n.trim();
+        let mut c = scene.shaper.clone();
+        c.kind = if n == "none" {
+            None
+        } else {
+            Some(ShaperKind::parse(n, &opts).ok_or_else(|| {
+                BadInput(format!(
+                    "--shapers: unknown shaper {n}: expected none or one of {} (custom only in a scene)",
+                    ShaperKind::NAMES
+                ))
+            })?)
+        };
+        choices.push(c);
+    }
+    if choices.is_empty() {
+        return Err(BadInput("--shapers: give at least one shaper".into()).into());
+    }
+    let rows: Vec<Metrics> = compare(scene, &choices)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+        return Ok(());
+    }
+    println!("{}", scene.name);
+    println!(
+        "| shaper | residual (mm) | residual (% of unshaped) | settling 5 % (s) | delay (s) | peak (mm) | contour error (mm) |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    for r in &rows {
+        println!(
+            "| {} | {:.3} | {:.2} | {} | {:.4} | {:.3} | {:.3} |",
+            r.shaper,
+            r.residual_m * 1e3,
+            r.residual_pct,
+            r.settling_s
+                .map(|s| format!("{s:.3}"))
+                .unwrap_or_else(|| "—".into()),
+            r.delay_s,
+            r.peak_m * 1e3,
+            r.contour_error_m * 1e3
         );
     }
     Ok(())
@@ -336,34 +393,65 @@ fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-fn shaper(kind: &str, freq: f64, damping: f64, order: u32, json: bool) -> Result<(), Failure> {
-    let k = ShaperKind::parse(kind, order).ok_or_else(|| {
-        BadInput(format!(
-            "unknown shaper {kind}: expected one of {}",
-            ShaperKind::NAMES
+fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
+    let bad = |e: beamlab::shaping::ShaperError| Failure::from(BadInput(e.to_string()));
+    let opts = ShaperOptions {
+        order: a.order,
+        vtol: a.tolerance,
+        negative: a.negative,
+    };
+    if !(a.tolerance.is_finite() && a.tolerance > 0.0 && a.tolerance < 1.0) {
+        return Err(BadInput(format!(
+            "--tolerance {}: expected a tolerable vibration in (0, 1)",
+            a.tolerance
         ))
-    })?;
-    let imp = k
-        .design(freq, damping)
-        .map_err(|e| BadInput(e.to_string()))?;
+        .into());
+    }
+    let kind = if a.kind == "custom" {
+        ShaperKind::Custom(custom(&a.times, &a.amplitudes).map_err(bad)?)
+    } else {
+        if !a.times.is_empty() || !a.amplitudes.is_empty() {
+            return Err(BadInput("--times and --amplitudes go with the custom shaper only".into()).into());
+        }
+        ShaperKind::parse(&a.kind, &opts).ok_or_else(|| {
+            BadInput(format!(
+                "unknown shaper {}: expected one of {}",
+                a.kind,
+                ShaperKind::NAMES
+            ))
+        })?
+    };
+    let (freq, damping) = (a.freq, a.damping);
+    let mut imp: Vec<Impulse> = kind.design(freq, damping).map_err(bad)?;
+    if let Some(p) = a.rounding {
+        imp = round_to_period(&imp, p).map_err(bad)?;
+    }
     let v: Vec<f64> = [0.9, 1.0, 1.1]
         .iter()
         .map(|r| residual_vibration(&imp, r * freq, damping))
         .collect();
-    if json {
+    let ins = insensitivity(&imp, freq, damping, a.tolerance);
+    let name = kind.name();
+    if a.json {
         let out = serde_json::json!({
-            "kind": kind, "freq_hz": freq, "damping_ratio": damping,
+            "kind": name, "freq_hz": freq, "damping_ratio": damping,
             "impulses": imp.iter().map(|i| serde_json::json!({"t": i.t_s, "a": i.amplitude})).collect::<Vec<_>>(),
             "duration_s": duration_s(&imp),
+            "insensitivity": ins,
             "vibration_at": {"0.9": v[0], "1.0": v[1], "1.1": v[2]},
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        println!("{kind} at {freq} Hz, ζ = {damping}");
+        println!("{name} at {freq} Hz, ζ = {damping}");
         for i in &imp {
             println!("  t = {:.6} s   A = {:.6}", i.t_s, i.amplitude);
         }
-        println!("  duration {:.6} s", duration_s(&imp));
+        println!("  duration        {:.6} s", duration_s(&imp));
+        println!(
+            "  insensitivity   {:.4} (band where V ≤ {} %)",
+            ins,
+            100.0 * a.tolerance
+        );
         println!(
             "  V at 0.9 / 1.0 / 1.1 f: {:.4} / {:.4} / {:.4}",
             v[0], v[1], v[2]
@@ -420,7 +508,7 @@ fn render(
                     .unwrap_or(0.0)
             }
         };
-        let cmd = beamlab::sim::run::shaped_command(&scene)?;
+        let cmd = beamlab::sim::shaped_command(&scene)?;
         use beamlab::motion::Trajectory;
         let mut model = initial_model(&scene, &cmd.sample(0.0)).map_err(RunError::from)?;
         let steps = (t_frame / scene.dt_s).round() as usize;

@@ -2,6 +2,7 @@
 //! sequences and shaped (impulse-convolved) commands.
 
 use super::profile::Profile;
+use super::scalar::{Piece, SpeedProfile};
 
 /// Position, velocity and acceleration in the plane at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -81,9 +82,8 @@ impl Trajectory for Move {
     }
 }
 
-/// A straight move whose scalar progress has piecewise-constant jerk: S-curves,
-/// trapezoids (with instantaneous jerk segments omitted), anything built of
-/// constant-jerk pieces. Exact at every breakpoint.
+/// A straight move whose scalar progress is a `SpeedProfile`: S-curves,
+/// trapezoids, anything built of constant-jerk pieces. Exact at every breakpoint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PiecewiseJerk {
     /// Start point (m).
@@ -92,35 +92,46 @@ pub struct PiecewiseJerk {
     pub direction: [f64; 2],
     /// When the motion begins (s).
     pub start_s: f64,
-    /// (duration s, jerk m/s³) segments.
-    pub segments: Vec<(f64, f64)>,
-    /// Scalar state (s, v, a) at each segment start, cached.
-    knots: Vec<(f64, f64, f64)>,
+    /// Progress along the direction.
+    pub profile: SpeedProfile,
 }
 
 impl PiecewiseJerk {
-    /// Builds the trajectory from its constant-jerk segments.
+    /// Builds a rest-to-rest trajectory from (duration s, jerk m/s³) segments.
     pub fn new(
         from_m: [f64; 2],
         direction: [f64; 2],
         start_s: f64,
         segments: Vec<(f64, f64)>,
     ) -> Self {
-        let mut knots = Vec::with_capacity(segments.len() + 1);
-        let (mut s, mut v, mut a) = (0.0, 0.0, 0.0);
-        knots.push((s, v, a));
-        for &(d, j) in &segments {
-            s += v * d + 0.5 * a * d * d + j * d * d * d / 6.0;
-            v += a * d + 0.5 * j * d * d;
-            a += j * d;
-            knots.push((s, v, a));
-        }
+        let mut a = 0.0;
+        let pieces = segments
+            .iter()
+            .map(|&(d, j)| {
+                let p = Piece {
+                    dur_s: d,
+                    a0: a,
+                    jerk: j,
+                };
+                a += j * d;
+                p
+            })
+            .collect();
+        Self::from_profile(from_m, direction, start_s, SpeedProfile::new(0.0, pieces))
+    }
+
+    /// A straight move along `direction` following `profile`.
+    pub fn from_profile(
+        from_m: [f64; 2],
+        direction: [f64; 2],
+        start_s: f64,
+        profile: SpeedProfile,
+    ) -> Self {
         Self {
             from_m,
             direction,
             start_s,
-            segments,
-            knots,
+            profile,
         }
     }
 
@@ -147,33 +158,18 @@ impl PiecewiseJerk {
 
     /// Total distance travelled (m).
     pub fn distance_m(&self) -> f64 {
-        self.knots.last().map(|k| k.0).unwrap_or(0.0)
-    }
-
-    fn scalar(&self, t_s: f64) -> (f64, f64, f64) {
-        let mut t = t_s - self.start_s;
-        if t <= 0.0 {
-            return (0.0, 0.0, 0.0);
-        }
-        for (i, &(d, j)) in self.segments.iter().enumerate() {
-            if t <= d {
-                let (s0, v0, a0) = self.knots[i];
-                return (
-                    s0 + v0 * t + 0.5 * a0 * t * t + j * t * t * t / 6.0,
-                    v0 + a0 * t + 0.5 * j * t * t,
-                    a0 + j * t,
-                );
-            }
-            t -= d;
-        }
-        let (s, v, a) = *self.knots.last().unwrap_or(&(0.0, 0.0, 0.0));
-        (s + v * t + 0.5 * a * t * t, v + a * t, a)
+        self.profile.distance_m()
     }
 }
 
 impl Trajectory for PiecewiseJerk {
     fn sample(&self, t_s: f64) -> Kinematics {
-        let (s, v, a) = self.scalar(t_s);
+        let u = t_s - self.start_s;
+        let (s, v, a) = if u <= 0.0 {
+            (0.0, 0.0, 0.0)
+        } else {
+            self.profile.eval(u)
+        };
         let mut k = Kinematics::default();
         for i in 0..2 {
             k.pos_m[i] = self.from_m[i] + self.direction[i] * s;
@@ -183,16 +179,13 @@ impl Trajectory for PiecewiseJerk {
         k
     }
     fn end_time_s(&self) -> f64 {
-        self.start_s + self.segments.iter().map(|s| s.0).sum::<f64>()
+        self.start_s + self.profile.duration_s()
     }
     fn breakpoints_s(&self) -> Vec<f64> {
-        let mut t = self.start_s;
-        let mut out = vec![t];
-        for s in &self.segments {
-            t += s.0;
-            out.push(t);
-        }
-        out
+        self.profile
+            .breakpoints_s()
+            .map(|t| t + self.start_s)
+            .collect()
     }
 }
 

@@ -211,6 +211,42 @@ pub struct MotionFile {
     pub f1: Option<f64>,
     /// Hz
     pub freqs: Option<Vec<f64>>,
+    /// Chirp sweep: "linear" | "exponential".
+    pub sweep: Option<String>,
+}
+
+impl MotionFile {
+    /// The keys given in the file (for checking they fit the kind).
+    pub fn given_keys(&self) -> Vec<&'static str> {
+        let mut out = Vec::new();
+        let mut add = |given: bool, key: &'static str| {
+            if given {
+                out.push(key);
+            }
+        };
+        add(self.kind.is_some(), "kind");
+        add(self.from.is_some(), "from");
+        add(self.to.is_some(), "to");
+        add(self.duration.is_some(), "duration");
+        add(self.profile.is_some(), "profile");
+        add(self.start.is_some(), "start");
+        add(self.points.is_some(), "points");
+        add(self.max_velocity.is_some(), "max_velocity");
+        add(self.max_acceleration.is_some(), "max_acceleration");
+        add(self.max_jerk.is_some(), "max_jerk");
+        add(self.corner.is_some(), "corner");
+        add(self.center.is_some(), "center");
+        add(self.radius.is_some(), "radius");
+        add(self.laps.is_some(), "laps");
+        add(self.size.is_some(), "size");
+        add(self.axis.is_some(), "axis");
+        add(self.amplitude.is_some(), "amplitude");
+        add(self.f0.is_some(), "f0");
+        add(self.f1.is_some(), "f1");
+        add(self.freqs.is_some(), "freqs");
+        add(self.sweep.is_some(), "sweep");
+        out
+    }
 }
 
 /// `[shaper]`
@@ -231,6 +267,14 @@ pub struct ShaperFile {
     pub order: Option<i64>,
     /// Controller period for impulse-time rounding (s).
     pub rounding: Option<f64>,
+    /// EI closed-form tolerable vibration (fraction).
+    pub tolerance: Option<f64>,
+    /// SNA negative-impulse magnitude.
+    pub negative: Option<f64>,
+    /// Custom impulse times (s).
+    pub times: Option<Vec<f64>>,
+    /// Custom impulse amplitudes.
+    pub amplitudes: Option<Vec<f64>>,
 }
 
 /// `[sim]`

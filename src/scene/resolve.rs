@@ -6,8 +6,9 @@ use super::locate::locate_key;
 use crate::model::{
     BeamModel, BeamParams, Damping, Drive, Gravity, HubParams, ModelKind, ModelParams, Servo,
 };
-use crate::motion::Profile;
-use crate::shaping::ShaperKind;
+pub use crate::motion::MotionSpec;
+use crate::motion::{Corner, CurveShape, Limits, MotionError, MoveProfile, Signal, Sweep, check_limit};
+use crate::shaping::{ShaperKind, ShaperOptions};
 
 /// The beam's cross-section as drawn (and, with a material, as computed).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,29 +24,6 @@ pub enum Section {
     Circle {
         /// m.
         diameter_m: f64,
-    },
-}
-
-/// The hub command a scene asks for.
-#[derive(Debug, Clone, PartialEq)]
-pub enum MotionSpec {
-    /// The hub stays at `at_m`.
-    Hold {
-        /// m
-        at_m: [f64; 2],
-    },
-    /// A straight rest-to-rest move.
-    Move {
-        /// m
-        from_m: [f64; 2],
-        /// m
-        to_m: [f64; 2],
-        /// s
-        start_s: f64,
-        /// s
-        duration_s: f64,
-        /// Profile in time.
-        profile: Profile,
     },
 }
 
@@ -81,6 +59,8 @@ pub struct ShaperChoice {
     pub modes: usize,
     /// Per axis or common.
     pub axes: ShaperAxes,
+    /// Controller period the impulse times are rounded to (s), if any.
+    pub rounding_s: Option<f64>,
 }
 
 /// Camera and picture settings.
@@ -153,6 +133,11 @@ impl Ctx<'_> {
             value: value.to_string(),
             allowed: allowed.into(),
         }
+    }
+
+    /// A motion planning error at its key.
+    fn motion(&self, e: MotionError) -> SceneError {
+        self.invalid(&e.key, e.value, e.allowed)
     }
 
     fn positive(&self, key: &str, v: Option<f64>, default: f64) -> Result<f64, SceneError> {
@@ -443,14 +428,16 @@ pub fn resolve(
             format!("a step no longer than sim.duration = {duration_s} s"),
         ));
     }
-    if let MotionSpec::Move { duration_s: md, .. } = motion {
+    let trajectory = motion.build().map_err(|e| cx.motion(e))?;
+    if let MotionSpec::Move { start_s, .. } = motion {
         // the model is exact for any step, but the output must resolve the move
+        let md = trajectory.end_time_s() - start_s;
         let limit = md / 20.0;
         if dt_s > limit {
             return Err(cx.invalid(
                 "sim.dt",
                 dt_s,
-                format!("a step of at most {limit:.3e} s (1/20 of the {md} s move) so the move is resolved"),
+                format!("a step of at most {limit:.3e} s (1/20 of the {md:.4} s move) so the move is resolved"),
             ));
         }
     }
@@ -514,43 +501,133 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
     let mo = &f.motion;
     let kind = mo.kind.as_deref().unwrap_or("hold");
     let from = cx.point("motion.from", &mo.from, [0.0, 0.0])?;
-    match kind {
-        "hold" => Ok(MotionSpec::Hold { at_m: from }),
+    let start_s = cx.non_negative("motion.start", mo.start, 0.0)?;
+    let limit = |key: &str, v: Option<f64>| check_limit(key, v).map_err(|e| cx.motion(e));
+    let limits = Limits {
+        velocity: limit("motion.max_velocity", mo.max_velocity)?,
+        acceleration: limit("motion.max_acceleration", mo.max_acceleration)?,
+        jerk: limit("motion.max_jerk", mo.max_jerk)?,
+    };
+    let points = |key: &str| -> Result<Vec<[f64; 2]>, SceneError> {
+        let list = mo
+            .points
+            .as_ref()
+            .ok_or_else(|| cx.invalid(key, "missing", "a list of points [[x, y], ...] in m"))?;
+        list.iter()
+            .map(|p| match p.as_slice() {
+                [x, y] => Ok([*x, *y]),
+                _ => Err(cx.invalid(key, format!("{p:?}"), "points of two numbers [x, y] in m")),
+            })
+            .collect()
+    };
+    // keys that belong to other kinds are refused, so a typo'd kind does not go unnoticed
+    let allowed: &[&str] = match kind {
+        "hold" => &["from"],
+        "move" => &["from", "to", "duration", "profile", "start", "max_velocity", "max_acceleration", "max_jerk"],
+        "path" => &["from", "points", "start", "max_velocity", "max_acceleration", "max_jerk", "corner"],
+        "drawn" => &["from", "points", "start", "max_velocity", "max_acceleration"],
+        "circle" => &["from", "center", "radius", "duration", "laps", "start"],
+        "figure8" => &["from", "center", "size", "duration", "laps", "start"],
+        "chirp" => &["from", "axis", "amplitude", "f0", "f1", "duration", "start", "sweep"],
+        "multisine" => &["from", "axis", "amplitude", "freqs", "duration", "start"],
+        other => {
+            return Err(cx.invalid(
+                "motion.kind",
+                other,
+                "one of move, path, circle, figure8, drawn, chirp, multisine, hold",
+            ));
+        }
+    };
+    // (a kind switched by --set may leave the old kind's keys behind: allowed)
+    let kind_overridden = cx.overridden && cx.overrides.iter().any(|o| o.trim_start().starts_with("motion.kind="));
+    for key in mo.given_keys() {
+        if !kind_overridden && key != "kind" && !allowed.contains(&key) {
+            return Err(cx.invalid(
+                &format!("motion.{key}"),
+                "given",
+                format!("only {} with kind = \"{kind}\"", allowed.join(", ")),
+            ));
+        }
+    }
+    let axis = || match mo.axis.as_deref().unwrap_or("x") {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        other => Err(cx.invalid("motion.axis", other, "\"x\" or \"y\"")),
+    };
+    Ok(match kind {
+        "hold" => MotionSpec::Hold { at_m: from },
         "move" => {
-            let to = cx.point("motion.to", &mo.to, [0.05, 0.0])?;
-            if (to[0] - from[0]).hypot(to[1] - from[1]) < 1e-12 {
-                return Err(cx.invalid(
-                    "motion.to",
-                    format!("{to:?}"),
-                    "a point different from motion.from (a zero-length move)",
-                ));
+            let name = mo.profile.as_deref().unwrap_or("quintic");
+            let profile = MoveProfile::parse(name).ok_or_else(|| {
+                cx.invalid("motion.profile", name, "\"quintic\", \"cycloidal\", \"trapezoid\" or \"scurve\"")
+            })?;
+            MotionSpec::Move {
+                from_m: from,
+                to_m: cx.point("motion.to", &mo.to, [0.05, 0.0])?,
+                start_s,
+                duration_s: mo.duration,
+                profile,
+                limits,
             }
-            let profile = match mo.profile.as_deref().unwrap_or("quintic") {
-                "quintic" => Profile::Quintic,
-                "cycloidal" => Profile::Cycloidal,
-                other => {
-                    return Err(cx.invalid("motion.profile", other, "\"quintic\" or \"cycloidal\" (trapezoid and scurve arrive with the shaping work)"));
+        }
+        "path" => {
+            let corner = match &mo.corner {
+                None => Corner::Stop,
+                Some(toml::Value::String(s)) if s == "stop" => Corner::Stop,
+                Some(toml::Value::Float(r)) => Corner::Blend(*r),
+                Some(toml::Value::Integer(r)) => Corner::Blend(*r as f64),
+                Some(other) => {
+                    return Err(cx.invalid("motion.corner", other, "\"stop\" or a blend radius > 0 m"));
                 }
             };
-            Ok(MotionSpec::Move {
-                from_m: from,
-                to_m: to,
-                start_s: cx.non_negative("motion.start", mo.start, 0.0)?,
-                duration_s: cx.positive("motion.duration", mo.duration, 0.1)?,
-                profile,
-            })
+            MotionSpec::Path { points_m: points("motion.points")?, start_s, limits, corner }
         }
-        "path" | "circle" | "figure8" | "drawn" | "chirp" | "multisine" => Err(cx.invalid(
-            "motion.kind",
-            kind,
-            "\"move\" or \"hold\" in this version (the other kinds are planned)",
-        )),
-        other => Err(cx.invalid(
-            "motion.kind",
-            other,
-            "one of move, path, circle, figure8, drawn, chirp, multisine, hold",
-        )),
-    }
+        "drawn" => MotionSpec::Drawn { points_m: points("motion.points")?, start_s, limits },
+        "circle" | "figure8" => {
+            let shape = if kind == "circle" {
+                CurveShape::Circle { radius_m: cx.positive("motion.radius", mo.radius, 0.05)? }
+            } else {
+                let size = cx.point("motion.size", &mo.size, [0.1, 0.05])?;
+                CurveShape::Figure8 { size_m: size }
+            };
+            MotionSpec::Curve {
+                center_m: cx.point("motion.center", &mo.center, from)?,
+                shape,
+                lap_s: cx.positive("motion.duration", mo.duration, if kind == "circle" { 1.0 } else { 2.0 })?,
+                laps: cx.positive("motion.laps", mo.laps, 1.0)?,
+                start_s,
+            }
+        }
+        "chirp" | "multisine" => {
+            let signal = if kind == "chirp" {
+                let sweep = match mo.sweep.as_deref().unwrap_or("linear") {
+                    "linear" => Sweep::Linear,
+                    "exponential" => Sweep::Exponential,
+                    other => return Err(cx.invalid("motion.sweep", other, "\"linear\" or \"exponential\"")),
+                };
+                Signal::Chirp {
+                    f0_hz: cx.non_negative("motion.f0", mo.f0, 0.5)?,
+                    f1_hz: cx.positive("motion.f1", mo.f1, 30.0)?,
+                    sweep,
+                }
+            } else {
+                Signal::Multisine {
+                    freqs_hz: mo.freqs.clone().ok_or_else(|| {
+                        cx.invalid("motion.freqs", "missing", "a list of frequencies in Hz")
+                    })?,
+                }
+            };
+            MotionSpec::Excitation {
+                from_m: from,
+                axis: axis()?,
+                amplitude_m: cx.positive("motion.amplitude", mo.amplitude, 0.002)?,
+                start_s,
+                duration_s: cx.positive("motion.duration", mo.duration, 20.0)?,
+                signal,
+            }
+        }
+        _ => unreachable!("kinds checked above"),
+    })
 }
 
 fn auto_or(
@@ -579,14 +656,46 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
     if !(0..=8).contains(&order) {
         return Err(cx.invalid("shaper.order", order, "an integer in 0..=8"));
     }
-    let name = s.kind.as_deref().unwrap_or("none");
-    let kind = if name == "none" {
-        None
-    } else {
-        Some(ShaperKind::parse(name, order as u32).ok_or_else(|| {
-            cx.invalid("shaper.kind", name, format!("none, {}", ShaperKind::NAMES))
-        })?)
+    let vtol = s.tolerance.unwrap_or(crate::shaping::EI_VTOL);
+    if !(vtol.is_finite() && vtol > 0.0 && vtol <= 0.2) {
+        return Err(cx.invalid("shaper.tolerance", vtol, "a tolerable vibration in (0, 0.2]"));
+    }
+    let negative = s.negative.unwrap_or(0.5);
+    if !(negative.is_finite() && negative > 0.0 && negative <= 2.0) {
+        return Err(cx.invalid("shaper.negative", negative, "a negative-impulse magnitude in (0, 2]"));
+    }
+    let opts = ShaperOptions {
+        order: order as u32,
+        vtol,
+        negative,
     };
+    let name = s.kind.as_deref().unwrap_or("none");
+    let kind = match name {
+        "none" => None,
+        "custom" => {
+            let times = s.times.clone().ok_or_else(|| {
+                cx.invalid("shaper.times", "missing", "impulse times [0, ...] (s) for a custom shaper")
+            })?;
+            let amps = s.amplitudes.clone().ok_or_else(|| {
+                cx.invalid("shaper.amplitudes", "missing", "impulse amplitudes summing to 1 for a custom shaper")
+            })?;
+            let list = crate::shaping::custom(&times, &amps).map_err(|e| match e {
+                crate::shaping::ShaperError::Parameter { name, value, allowed } => {
+                    cx.invalid(&format!("shaper.{name}"), value, allowed)
+                }
+                other => cx.invalid("shaper.times", "given", other.to_string()),
+            })?;
+            Some(ShaperKind::Custom(list))
+        }
+        _ => Some(ShaperKind::parse(name, &opts).ok_or_else(|| {
+            cx.invalid("shaper.kind", name, format!("none, {}", ShaperKind::NAMES))
+        })?),
+    };
+    if kind.as_ref().is_some_and(|k| !matches!(k, ShaperKind::Custom(_)))
+        && (s.times.is_some() || s.amplitudes.is_some())
+    {
+        return Err(cx.invalid("shaper.times", "given", "impulse lists only with kind = \"custom\""));
+    }
     let freq = auto_or(cx, "shaper.freq", &s.freq, 1e-6, 1e6)?;
     let damping = auto_or(cx, "shaper.damping", &s.damping, 0.0, 1.0)?;
     let modes = s.modes.unwrap_or(1);
@@ -598,11 +707,17 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
         "common" => ShaperAxes::Common,
         other => return Err(cx.invalid("shaper.axes", other, "\"per-axis\" or \"common\"")),
     };
+    let rounding_s = match s.rounding {
+        None => None,
+        Some(p) if p.is_finite() && p > 0.0 && p <= 0.1 => Some(p),
+        Some(p) => return Err(cx.invalid("shaper.rounding", p, "a controller period in (0, 0.1] s")),
+    };
     Ok(ShaperChoice {
         kind,
         freq,
         damping,
         modes: modes as usize,
         axes,
+        rounding_s,
     })
 }

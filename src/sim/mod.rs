@@ -1,7 +1,12 @@
-//! Runs of a scene: building the model and the (shaped) command, stepping at the
-//! scene's fixed dt, and the samples and metrics a run produces. The physics
-//! thread of the sandbox builds on the same `run` functions.
+//! Runs of a scene: the (shaped) command (`command`), stepping the model at
+//! the scene's fixed dt and recording samples (`run`), and the metrics a run
+//! produces (`metrics`). The physics thread of the sandbox builds on the same
+//! functions.
 
+pub mod command;
+pub mod metrics;
 pub mod run;
 
-pub use run::{RunResult, Sample, run_scene, scene_trajectory, shaper_impulses};
+pub use command::{scene_trajectory, shaped_command, shaper_impulses};
+pub use metrics::{Metrics, compare, evaluate};
+pub use run::{RunError, RunResult, Sample, initial_model, run_scene, run_with};

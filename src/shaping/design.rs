@@ -1,0 +1,295 @@
+//! The shaper family of shaping.md §2, designed from a frequency (Hz) and a
+//! damping ratio: the zero-vibration family (ZV, ZVD, ZVDD, ZVDⁿ), MZV, the
+//! extra-insensitive family (one, two and three humps, closed form or damped
+//! curve fit), the negative UM-ZV and SNA, and custom lists.
+//!
+//! Default EI form: the closed form (with the damped period and the factor K).
+//! It is exact at ζ = 0 (V = V_tol at the design frequency, zeros either
+//! side), accepts any tolerance, and for the lightly damped beams beamlab is
+//! about (ζ ≲ 0.02) it differs from the curve fit by well under a percent of
+//! V. The curve fit (`ei-fit`, `ei2-fit`, `ei3-fit`) holds the humps near 5 %
+//! at heavier damping, where the closed form's hump sinks (3.55 % at ζ = 0.1),
+//! and is offered for that case.
+
+use super::{Impulse, ShaperError, ei_fit};
+use std::f64::consts::PI;
+
+/// Default tolerable vibration of the EI family (5 %).
+pub const EI_VTOL: f64 = 0.05;
+
+/// How an extra-insensitive shaper is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EiForm {
+    /// The closed form at tolerance `vtol` (a fraction, e.g. 0.05).
+    Closed {
+        /// Tolerable vibration V_tol.
+        vtol: f64,
+    },
+    /// The damped curve fit at V_tol = 5 %.
+    Fit,
+}
+
+/// The shapers beamlab designs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShaperKind {
+    /// Zero vibration, two impulses.
+    Zv,
+    /// Zero vibration and derivative, three impulses.
+    Zvd,
+    /// ZVD with a second derivative, four impulses.
+    Zvdd,
+    /// General ZVDⁿ with n derivative constraints (n = 0 is ZV, 1 ZVD, ...).
+    ZvdN(u32),
+    /// Modified ZV: three positive impulses over 0.75 T_d.
+    Mzv,
+    /// Extra-insensitive with 1, 2 or 3 humps.
+    Ei {
+        /// 1, 2 or 3.
+        humps: u8,
+        /// Closed form or curve fit.
+        form: EiForm,
+    },
+    /// Unity-magnitude negative ZV (1, −1, 1 over T/3), undamped design.
+    UmZv,
+    /// Specified negative amplitude (a, −n, a), undamped design.
+    Sna {
+        /// The magnitude n of the negative impulse, in (0, 2].
+        negative: f64,
+    },
+    /// A user's list (already checked by `ops::custom`); frequency ignored.
+    Custom(Vec<Impulse>),
+}
+
+/// Extra parameters some shapers take.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShaperOptions {
+    /// ZVDⁿ order n.
+    pub order: u32,
+    /// EI closed-form tolerance V_tol.
+    pub vtol: f64,
+    /// SNA's negative amplitude magnitude.
+    pub negative: f64,
+}
+
+impl Default for ShaperOptions {
+    fn default() -> Self {
+        Self {
+            order: 2,
+            vtol: EI_VTOL,
+            negative: 0.5,
+        }
+    }
+}
+
+impl ShaperKind {
+    /// The names `parse` accepts (plus `custom`, which needs a list).
+    pub const NAMES: &'static str = "zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna, custom";
+
+    /// Parses a scene / CLI name. `custom` is not parsed here: it needs its list
+    /// (`ops::custom`).
+    pub fn parse(name: &str, opts: &ShaperOptions) -> Option<Self> {
+        let closed = EiForm::Closed { vtol: opts.vtol };
+        Some(match name {
+            "zv" => Self::Zv,
+            "zvd" => Self::Zvd,
+            "zvdd" => Self::Zvdd,
+            "zvdn" => Self::ZvdN(opts.order),
+            "mzv" => Self::Mzv,
+            "ei" => Self::Ei { humps: 1, form: closed },
+            "ei2" => Self::Ei { humps: 2, form: closed },
+            "ei3" => Self::Ei { humps: 3, form: closed },
+            "ei-fit" => Self::Ei { humps: 1, form: EiForm::Fit },
+            "ei2-fit" => Self::Ei { humps: 2, form: EiForm::Fit },
+            "ei3-fit" => Self::Ei { humps: 3, form: EiForm::Fit },
+            "umzv" => Self::UmZv,
+            "sna" => Self::Sna { negative: opts.negative },
+            _ => return None,
+        })
+    }
+
+    /// The short name (the inverse of `parse`).
+    pub fn name(&self) -> String {
+        match self {
+            Self::Zv => "zv".into(),
+            Self::Zvd => "zvd".into(),
+            Self::Zvdd => "zvdd".into(),
+            Self::ZvdN(n) => format!("zvd{n}"),
+            Self::Mzv => "mzv".into(),
+            Self::Ei { humps, form } => {
+                let base = if *humps == 1 { "ei".to_string() } else { format!("ei{humps}") };
+                match form {
+                    EiForm::Closed { .. } => base,
+                    EiForm::Fit => format!("{base}-fit"),
+                }
+            }
+            Self::UmZv => "umzv".into(),
+            Self::Sna { .. } => "sna".into(),
+            Self::Custom(_) => "custom".into(),
+        }
+    }
+
+    /// Whether the design is undamped only (the negative shapers).
+    pub fn undamped_only(&self) -> bool {
+        matches!(self, Self::UmZv | Self::Sna { .. })
+    }
+
+    /// The damping ratios the design accepts, as [0, max).
+    fn max_damping(&self) -> f64 {
+        match self {
+            Self::Ei { humps: 1, .. } => 0.4,
+            Self::Ei { humps: 2, .. } => 0.3,
+            Self::Ei { .. } => 0.2,
+            _ => 1.0,
+        }
+    }
+
+    /// Designs the shaper for frequency `freq_hz` and damping ratio `zeta`;
+    /// amplitudes normalised to sum to 1, the first time 0.
+    pub fn design(&self, freq_hz: f64, zeta: f64) -> Result<Vec<Impulse>, ShaperError> {
+        if let Self::Custom(list) = self {
+            return Ok(list.clone());
+        }
+        if !(freq_hz.is_finite() && freq_hz > 0.0) {
+            return Err(ShaperError::Frequency(freq_hz));
+        }
+        let damping_err = |allowed: String| ShaperError::Damping {
+            shaper: self.name(),
+            value: zeta,
+            allowed,
+        };
+        if self.undamped_only() {
+            if zeta != 0.0 {
+                return Err(damping_err(
+                    "0 (an undamped design; use zv, zvd or ei for a damped mode)".into(),
+                ));
+            }
+        } else {
+            let max = self.max_damping();
+            if !(zeta.is_finite() && (0.0..max).contains(&zeta)) {
+                return Err(damping_err(format!("a ratio in [0, {max})")));
+            }
+        }
+        let root = (1.0 - zeta * zeta).sqrt();
+        let t_undamped = 1.0 / freq_hz;
+        let td = t_undamped / root;
+        let k = (-zeta * PI / root).exp();
+        let (amps, times): (Vec<f64>, Vec<f64>) = match self {
+            Self::Zv => binomial(1, k, td),
+            Self::Zvd => binomial(2, k, td),
+            Self::Zvdd => binomial(3, k, td),
+            Self::ZvdN(n) => {
+                if *n > 8 {
+                    return Err(ShaperError::Parameter {
+                        name: "order".into(),
+                        value: n.to_string(),
+                        allowed: "an order in 0..=8".into(),
+                    });
+                }
+                binomial(n + 1, k, td)
+            }
+            Self::Mzv => {
+                let kp = (-0.75 * zeta * PI / root).exp();
+                let s = std::f64::consts::FRAC_1_SQRT_2;
+                (
+                    vec![1.0 - s, (2f64.sqrt() - 1.0) * kp, (1.0 - s) * kp * kp],
+                    vec![0.0, 0.375 * td, 0.75 * td],
+                )
+            }
+            Self::Ei { humps, form } => match form {
+                EiForm::Fit => match humps {
+                    1 => ei_fit::ei1(EI_VTOL, zeta, td),
+                    2 => ei_fit::ei2(zeta, t_undamped),
+                    _ => ei_fit::ei3(zeta, t_undamped),
+                },
+                EiForm::Closed { vtol } => {
+                    let v = *vtol;
+                    if !(v.is_finite() && v > 0.0 && v <= 0.2) {
+                        return Err(ShaperError::Parameter {
+                            name: "tolerance".into(),
+                            value: v.to_string(),
+                            allowed: "a tolerable vibration in (0, 0.2]".into(),
+                        });
+                    }
+                    ei_closed(*humps, v, k, td)
+                }
+            },
+            Self::UmZv => (vec![1.0, -1.0, 1.0], vec![0.0, t_undamped / 6.0, t_undamped / 3.0]),
+            Self::Sna { negative } => {
+                let n = *negative;
+                if !(n.is_finite() && n > 0.0 && n <= 2.0) {
+                    return Err(ShaperError::Parameter {
+                        name: "negative".into(),
+                        value: n.to_string(),
+                        allowed: "a negative-impulse magnitude in (0, 2]".into(),
+                    });
+                }
+                let b = -n;
+                let a = (1.0 - b) / 2.0;
+                let w = 2.0 * PI * freq_hz;
+                (
+                    vec![a, b, a],
+                    vec![
+                        0.0,
+                        (-b / (2.0 * a)).acos() / w,
+                        (b * b / (2.0 * a * a) - 1.0).acos() / w,
+                    ],
+                )
+            }
+            Self::Custom(_) => unreachable!("handled above"),
+        };
+        let sum: f64 = amps.iter().sum();
+        Ok(amps
+            .iter()
+            .zip(&times)
+            .map(|(&a, &t)| Impulse {
+                t_s: t,
+                amplitude: a / sum,
+            })
+            .collect())
+    }
+}
+
+/// The closed-form EI family at tolerance `v`, before normalisation.
+fn ei_closed(humps: u8, v: f64, k: f64, td: f64) -> (Vec<f64>, Vec<f64>) {
+    let times = |n: usize| (0..n).map(|i| i as f64 * 0.5 * td).collect::<Vec<_>>();
+    match humps {
+        1 => (
+            vec![(1.0 + v) / 4.0, (1.0 - v) / 2.0 * k, (1.0 + v) / 4.0 * k * k],
+            times(3),
+        ),
+        2 => {
+            let x = (v * v * ((1.0 - v * v).sqrt() + 1.0)).cbrt();
+            let a1 = (3.0 * x * x + 2.0 * x + 3.0 * v * v) / (16.0 * x);
+            (
+                vec![a1, (0.5 - a1) * k, (0.5 - a1) * k * k, a1 * k.powi(3)],
+                times(4),
+            )
+        }
+        _ => {
+            let a1 = (1.0 + 3.0 * v + 2.0 * (2.0 * (v + 1.0) * v).sqrt()) / 16.0;
+            let a2 = (1.0 - v) / 4.0;
+            (
+                vec![
+                    a1,
+                    a2 * k,
+                    ((1.0 + v) / 2.0 - 2.0 * a1) * k * k,
+                    a2 * k.powi(3),
+                    a1 * k.powi(4),
+                ],
+                times(5),
+            )
+        }
+    }
+}
+
+/// ZVDⁿ amplitudes C(m, i) Kⁱ at i·T_d/2, i = 0..=m.
+fn binomial(m: u32, k: f64, td: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut amps = Vec::with_capacity(m as usize + 1);
+    let mut c = 1.0;
+    for i in 0..=m {
+        amps.push(c * k.powi(i as i32));
+        c = c * (m - i) as f64 / (i + 1) as f64;
+    }
+    let times = (0..=m).map(|i| i as f64 * 0.5 * td).collect();
+    (amps, times)
+}

@@ -1,0 +1,98 @@
+//! The command a scene drives the hub with: its unshaped trajectory, the
+//! impulses of its shaper per axis (designed from the model's own modes when
+//! the frequency or damping is `auto`), and the two convolved.
+
+use super::run::RunError;
+use crate::model::frequencies::natural_modes;
+use crate::motion::{Shaped, Trajectory};
+use crate::scene::resolve::{AutoOr, Scene, ShaperAxes, ShaperChoice};
+use crate::shaping::{Impulse, ShaperKind, convolve, round_to_period};
+
+/// The unshaped command of a scene.
+pub fn scene_trajectory(scene: &Scene) -> Result<Box<dyn Trajectory>, RunError> {
+    Ok(scene.motion.build()?)
+}
+
+/// A single unit impulse: no shaping.
+pub fn unit_impulse() -> Vec<Impulse> {
+    vec![Impulse {
+        t_s: 0.0,
+        amplitude: 1.0,
+    }]
+}
+
+/// The impulses the scene's shaper applies to each axis (a single unit
+/// impulse when unshaped).
+pub fn shaper_impulses(scene: &Scene) -> Result<[Vec<Impulse>; 2], RunError> {
+    impulses_for(scene, &scene.shaper)
+}
+
+/// The impulses a shaper choice gives on a scene's model, per axis.
+///
+/// - `freq = auto`: mode k of the axis for the scene's drive; a given frequency
+///   is mode 1's, and higher shaped modes keep the model's ratio to mode 1.
+/// - `damping = auto`: the model's ratio of that mode (0 for the undamped-only
+///   negative shapers), clamped into the shaper's valid range.
+/// - `modes = k`: the designs for modes 1..k convolved.
+/// - `common`: the X axis' shaper on both axes.
+pub fn impulses_for(scene: &Scene, choice: &ShaperChoice) -> Result<[Vec<Impulse>; 2], RunError> {
+    let Some(kind) = &choice.kind else {
+        return Ok([unit_impulse(), unit_impulse()]);
+    };
+    if let ShaperKind::Custom(list) = kind {
+        let l = round(list.clone(), choice.rounding_s)?;
+        return Ok([l.clone(), l]);
+    }
+    let modes = natural_modes(&scene.params)?;
+    let design_axis = |axis: usize| -> Result<Vec<Impulse>, RunError> {
+        let am = &modes[axis.min(modes.len() - 1)];
+        let mut out = unit_impulse();
+        for k in 0..choice.modes.min(am.modes.len()) {
+            let m = am.modes[k];
+            let f = match choice.freq {
+                AutoOr::Auto => m.freq_hz,
+                AutoOr::Value(v) => v * m.freq_hz / am.modes[0].freq_hz,
+            };
+            let z = if kind.undamped_only() {
+                0.0
+            } else {
+                match choice.damping {
+                    // the EI fits are valid to ζ = 0.2 at the least
+                    AutoOr::Auto => m.damping_ratio.min(0.19),
+                    AutoOr::Value(v) => v,
+                }
+            };
+            out = convolve(&out, &kind.design(f, z)?);
+        }
+        round(out, choice.rounding_s)
+    };
+    let x = design_axis(0)?;
+    let y = match choice.axes {
+        ShaperAxes::Common => x.clone(),
+        ShaperAxes::PerAxis => design_axis(1)?,
+    };
+    Ok([x, y])
+}
+
+fn round(list: Vec<Impulse>, period_s: Option<f64>) -> Result<Vec<Impulse>, RunError> {
+    Ok(match period_s {
+        Some(p) => round_to_period(&list, p)?,
+        None => list,
+    })
+}
+
+/// A command convolved with per-axis impulses.
+pub fn shape(inner: Box<dyn Trajectory>, impulses: &[Vec<Impulse>; 2]) -> Shaped<Box<dyn Trajectory>> {
+    Shaped {
+        inner,
+        impulses: [
+            impulses[0].iter().map(|i| (i.amplitude, i.t_s)).collect(),
+            impulses[1].iter().map(|i| (i.amplitude, i.t_s)).collect(),
+        ],
+    }
+}
+
+/// The scene's command convolved with its shaper, per axis.
+pub fn shaped_command(scene: &Scene) -> Result<Shaped<Box<dyn Trajectory>>, RunError> {
+    Ok(shape(scene_trajectory(scene)?, &shaper_impulses(scene)?))
+}
