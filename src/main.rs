@@ -112,10 +112,10 @@ struct ShaperArgs {
     /// zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna, custom.
     kind: String,
     /// Design frequency (Hz); not used by custom.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     freq: f64,
     /// Design damping ratio.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     damping: f64,
     /// Order n for zvdn.
     #[arg(long, default_value_t = 2)]
@@ -411,7 +411,9 @@ fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         ShaperKind::Custom(custom(&a.times, &a.amplitudes).map_err(bad)?)
     } else {
         if !a.times.is_empty() || !a.amplitudes.is_empty() {
-            return Err(BadInput("--times and --amplitudes go with the custom shaper only".into()).into());
+            return Err(
+                BadInput("--times and --amplitudes go with the custom shaper only".into()).into(),
+            );
         }
         ShaperKind::parse(&a.kind, &opts).ok_or_else(|| {
             BadInput(format!(

@@ -16,8 +16,18 @@ fn design(name: &str, f: f64, z: f64) -> Vec<Impulse> {
 fn assert_impulses(name: &str, got: &[Impulse], a: &[f64], t: &[f64]) {
     assert_eq!(got.len(), a.len(), "{name}: impulse count");
     for (i, imp) in got.iter().enumerate() {
-        assert!((imp.amplitude - a[i]).abs() < 1e-5, "{name}: A[{i}] = {} vs {}", imp.amplitude, a[i]);
-        assert!((imp.t_s - t[i]).abs() < 1e-5, "{name}: t[{i}] = {} vs {}", imp.t_s, t[i]);
+        assert!(
+            (imp.amplitude - a[i]).abs() < 1e-5,
+            "{name}: A[{i}] = {} vs {}",
+            imp.amplitude,
+            a[i]
+        );
+        assert!(
+            (imp.t_s - t[i]).abs() < 1e-5,
+            "{name}: t[{i}] = {} vs {}",
+            imp.t_s,
+            t[i]
+        );
     }
     let sum: f64 = got.iter().map(|i| i.amplitude).sum();
     assert!((sum - 1.0).abs() < 1e-12, "{name}: amplitudes sum to {sum}");
@@ -28,15 +38,50 @@ fn reference_amplitudes_and_times() {
     let cases: &[(&str, f64, &[f64], &[f64])] = &[
         ("zv", 0.0, &[0.5, 0.5], &[0.0, 0.5]),
         ("zvd", 0.0, &[0.25, 0.5, 0.25], &[0.0, 0.5, 1.0]),
-        ("zvdd", 0.0, &[0.125, 0.375, 0.375, 0.125], &[0.0, 0.5, 1.0, 1.5]),
-        ("mzv", 0.0, &[0.29289, 0.41421, 0.29289], &[0.0, 0.375, 0.75]),
+        (
+            "zvdd",
+            0.0,
+            &[0.125, 0.375, 0.375, 0.125],
+            &[0.0, 0.5, 1.0, 1.5],
+        ),
+        (
+            "mzv",
+            0.0,
+            &[0.29289, 0.41421, 0.29289],
+            &[0.0, 0.375, 0.75],
+        ),
         ("ei", 0.0, &[0.2625, 0.475, 0.2625], &[0.0, 0.5, 1.0]),
-        ("ei2", 0.0, &[0.15980, 0.34020, 0.34020, 0.15980], &[0.0, 0.5, 1.0, 1.5]),
-        ("ei3", 0.0, &[0.11238, 0.2375, 0.30024, 0.2375, 0.11238], &[0.0, 0.5, 1.0, 1.5, 2.0]),
+        (
+            "ei2",
+            0.0,
+            &[0.15980, 0.34020, 0.34020, 0.15980],
+            &[0.0, 0.5, 1.0, 1.5],
+        ),
+        (
+            "ei3",
+            0.0,
+            &[0.11238, 0.2375, 0.30024, 0.2375, 0.11238],
+            &[0.0, 0.5, 1.0, 1.5, 2.0],
+        ),
         ("zv", 0.1, &[0.57829, 0.42171], &[0.0, 0.50252]),
-        ("zvd", 0.1, &[0.33441, 0.48774, 0.17784], &[0.0, 0.50252, 1.00504]),
-        ("zvdd", 0.1, &[0.19339, 0.42308, 0.30853, 0.07500], &[0.0, 0.50252, 1.00504, 1.50756]),
-        ("mzv", 0.1, &[0.36513, 0.40749, 0.22738], &[0.0, 0.37689, 0.75378]),
+        (
+            "zvd",
+            0.1,
+            &[0.33441, 0.48774, 0.17784],
+            &[0.0, 0.50252, 1.00504],
+        ),
+        (
+            "zvdd",
+            0.1,
+            &[0.19339, 0.42308, 0.30853, 0.07500],
+            &[0.0, 0.50252, 1.00504, 1.50756],
+        ),
+        (
+            "mzv",
+            0.1,
+            &[0.36513, 0.40749, 0.22738],
+            &[0.0, 0.37689, 0.75378],
+        ),
     ];
     for (name, z, a, t) in cases {
         assert_impulses(&format!("{name} ζ={z}"), &design(name, 1.0, *z), a, t);
@@ -51,7 +96,10 @@ fn damping_constants_k_and_td() {
     // ZV: A2/A1 = K and t2 = T_d/2
     for (z, k) in [(0.1, 0.729248), (0.05, 0.854468)] {
         let zv = design("zv", 1.0, z);
-        assert!((zv[1].amplitude / zv[0].amplitude - k).abs() < 1e-6, "K at ζ={z}");
+        assert!(
+            (zv[1].amplitude / zv[0].amplitude - k).abs() < 1e-6,
+            "K at ζ={z}"
+        );
     }
     let zv = design("zv", 1.0, 0.1);
     assert!((2.0 * zv[1].t_s - 1.005038).abs() < 1e-6, "T_d at ζ=0.1");
@@ -73,7 +121,12 @@ fn general_zvdn_contains_the_named_ones() {
 
 #[test]
 fn vibration_with_ten_percent_frequency_error() {
-    for (name, v) in [("zv", 0.1564), ("zvd", 0.0245), ("ei", 0.0243), ("zvdd", 0.0038)] {
+    for (name, v) in [
+        ("zv", 0.1564),
+        ("zvd", 0.0245),
+        ("ei", 0.0243),
+        ("zvdd", 0.0038),
+    ] {
         let got = residual_vibration(&design(name, 1.0, 0.0), 1.1, 0.0);
         assert!((got - v).abs() < 1e-4, "{name}: V(1.1) = {got} vs {v}");
     }
@@ -94,8 +147,16 @@ fn vibration_at_the_design_frequency() {
     let ei = |name: &str, z: f64| residual_vibration(&design(name, 1.0, z), 1.0, z);
     assert!((ei("ei", 0.0) - 0.05).abs() < 1e-12);
     assert!((ei("ei", 0.1) - 0.0355).abs() < 1e-4, "{}", ei("ei", 0.1));
-    assert!((ei("ei-fit", 0.0) - 0.0488).abs() < 1e-4, "{}", ei("ei-fit", 0.0));
-    assert!((ei("ei-fit", 0.1) - 0.0506).abs() < 1e-4, "{}", ei("ei-fit", 0.1));
+    assert!(
+        (ei("ei-fit", 0.0) - 0.0488).abs() < 1e-4,
+        "{}",
+        ei("ei-fit", 0.0)
+    );
+    assert!(
+        (ei("ei-fit", 0.1) - 0.0506).abs() < 1e-4,
+        "{}",
+        ei("ei-fit", 0.1)
+    );
     // the negative shapers cancel the undamped mode too
     assert!(ei("umzv", 0.0) < 1e-12);
     assert!(ei("sna", 0.0) < 1e-12);
@@ -119,7 +180,10 @@ fn insensitivity_at_five_percent() {
     ];
     for (name, z, want) in cases {
         let got = insensitivity(&design(name, 1.0, z), 1.0, z, 0.05);
-        assert!((got - want).abs() < 1e-3, "{name} ζ={z}: I = {got} vs {want}");
+        assert!(
+            (got - want).abs() < 1e-3,
+            "{name} ζ={z}: I = {got} vs {want}"
+        );
     }
     let zvddd = ShaperKind::ZvdN(3).design(1.0, 0.0).unwrap();
     let got = insensitivity(&zvddd, 1.0, 0.0, 0.05);
@@ -143,7 +207,10 @@ fn smoothing_estimate() {
         ("ei3", 0.3278),
     ] {
         let got = smoothing(&design(name, 50.0, 0.1), 5000.0, 5.0);
-        assert!((got - want).abs() < 1e-3, "{name}: smoothing {got} vs {want}");
+        assert!(
+            (got - want).abs() < 1e-3,
+            "{name}: smoothing {got} vs {want}"
+        );
     }
 }
 
@@ -205,7 +272,9 @@ fn sna_generalises_umzv() {
     for n in [0.2, 0.5, 1.5] {
         let s = ShaperKind::Sna { negative: n }.design(2.0, 0.0).unwrap();
         // a, −n, a before normalisation, with a = (1 + n)/2: the sum is 1 already
-        assert!((s[1].amplitude + n).abs() < 1e-12 && (s[0].amplitude - (1.0 + n) / 2.0).abs() < 1e-12);
+        assert!(
+            (s[1].amplitude + n).abs() < 1e-12 && (s[0].amplitude - (1.0 + n) / 2.0).abs() < 1e-12
+        );
         assert!(residual_vibration(&s, 2.0, 0.0) < 1e-12, "sna {n}");
     }
 }
@@ -220,8 +289,15 @@ fn sensitivity_curve_matches_pointwise_vibration() {
         assert_eq!(v, residual_vibration(&imp, r * 3.56, 0.0075));
     }
     // a unit impulse leaves everything: V = 1 at every frequency (undamped)
-    let unit = [Impulse { t_s: 0.0, amplitude: 1.0 }];
-    assert!(sensitivity_curve(&unit, 1.0, 0.0, 0.1, 3.0, 50).iter().all(|p| (p.1 - 1.0).abs() < 1e-15));
+    let unit = [Impulse {
+        t_s: 0.0,
+        amplitude: 1.0,
+    }];
+    assert!(
+        sensitivity_curve(&unit, 1.0, 0.0, 0.1, 3.0, 50)
+            .iter()
+            .all(|p| (p.1 - 1.0).abs() < 1e-15)
+    );
 }
 
 #[test]
@@ -244,23 +320,61 @@ fn rounding_to_a_controller_period() {
 #[test]
 fn invalid_requests_are_errors() {
     for f in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(kind("zv").design(f, 0.0), Err(ShaperError::Frequency(_))), "f = {f}");
+        assert!(
+            matches!(kind("zv").design(f, 0.0), Err(ShaperError::Frequency(_))),
+            "f = {f}"
+        );
     }
     for z in [-0.1, 1.0, 1.5, f64::NAN] {
-        assert!(matches!(kind("zvd").design(1.0, z), Err(ShaperError::Damping { .. })), "ζ = {z}");
+        assert!(
+            matches!(kind("zvd").design(1.0, z), Err(ShaperError::Damping { .. })),
+            "ζ = {z}"
+        );
     }
-    for (name, max) in [("ei-fit", 0.4), ("ei2-fit", 0.3), ("ei3-fit", 0.2), ("ei", 0.4)] {
-        assert!(kind(name).design(1.0, max - 1e-3).is_ok(), "{name} below {max}");
+    for (name, max) in [
+        ("ei-fit", 0.4),
+        ("ei2-fit", 0.3),
+        ("ei3-fit", 0.2),
+        ("ei", 0.4),
+    ] {
+        assert!(
+            kind(name).design(1.0, max - 1e-3).is_ok(),
+            "{name} below {max}"
+        );
         let e = kind(name).design(1.0, max).unwrap_err().to_string();
         assert!(e.contains(&format!("[0, {max})")), "{name}: {e}");
     }
-    assert!(kind("umzv").design(1.0, 0.01).unwrap_err().to_string().contains("undamped"));
+    assert!(
+        kind("umzv")
+            .design(1.0, 0.01)
+            .unwrap_err()
+            .to_string()
+            .contains("undamped")
+    );
     assert!(ShaperKind::Sna { negative: 0.0 }.design(1.0, 0.0).is_err());
-    let opts = ShaperOptions { vtol: 0.5, ..Default::default() };
-    assert!(ShaperKind::parse("ei", &opts).unwrap().design(1.0, 0.0).is_err());
+    let opts = ShaperOptions {
+        vtol: 0.5,
+        ..Default::default()
+    };
+    assert!(
+        ShaperKind::parse("ei", &opts)
+            .unwrap()
+            .design(1.0, 0.0)
+            .is_err()
+    );
     // custom lists
-    assert!(custom(&[0.0, -0.1], &[0.5, 0.5]).unwrap_err().to_string().contains("times ≥ 0"));
-    assert!(custom(&[0.0, 0.1], &[0.5, 0.6]).unwrap_err().to_string().contains("sum to 1"));
+    assert!(
+        custom(&[0.0, -0.1], &[0.5, 0.5])
+            .unwrap_err()
+            .to_string()
+            .contains("times ≥ 0")
+    );
+    assert!(
+        custom(&[0.0, 0.1], &[0.5, 0.6])
+            .unwrap_err()
+            .to_string()
+            .contains("sum to 1")
+    );
     assert!(custom(&[0.0], &[0.5, 0.5]).is_err());
     let ok = custom(&[0.3, 0.1], &[0.4, 0.6]).unwrap();
     assert_eq!(ok[0].t_s, 0.0);

@@ -59,7 +59,11 @@ impl AngleRamp {
             let (th, w, a) = self.up(self.total_s - t);
             return (self.total_angle - th, w, -a);
         }
-        (0.5 * self.omega * self.ramp_s + self.omega * (t - self.ramp_s), self.omega, 0.0)
+        (
+            0.5 * self.omega * self.ramp_s + self.omega * (t - self.ramp_s),
+            self.omega,
+            0.0,
+        )
     }
 }
 
@@ -98,11 +102,13 @@ impl Curve {
     ) -> Result<Self, MotionError> {
         match shape {
             CurveShape::Circle { radius_m } if !(radius_m.is_finite() && radius_m > 0.0) => {
-                return Err(MotionError::new("motion.radius", radius_m, "a radius > 0 m"));
+                return Err(MotionError::new(
+                    "motion.radius",
+                    radius_m,
+                    "a radius > 0 m",
+                ));
             }
-            CurveShape::Figure8 { size_m }
-                if !size_m.iter().all(|s| s.is_finite() && *s > 0.0) =>
-            {
+            CurveShape::Figure8 { size_m } if !size_m.iter().all(|s| s.is_finite() && *s > 0.0) => {
                 return Err(MotionError::new(
                     "motion.size",
                     format!("{size_m:?}"),
@@ -112,10 +118,18 @@ impl Curve {
             _ => {}
         }
         if !(lap_s.is_finite() && lap_s > 0.0) {
-            return Err(MotionError::new("motion.duration", lap_s, "a lap time > 0 s"));
+            return Err(MotionError::new(
+                "motion.duration",
+                lap_s,
+                "a lap time > 0 s",
+            ));
         }
         if !(laps.is_finite() && laps > 0.0 && laps <= 1000.0) {
-            return Err(MotionError::new("motion.laps", laps, "a number of laps in (0, 1000]"));
+            return Err(MotionError::new(
+                "motion.laps",
+                laps,
+                "a number of laps in (0, 1000]",
+            ));
         }
         Ok(Self {
             center_m,
@@ -136,7 +150,11 @@ impl Curve {
                 let (a, b) = (0.5 * size_m[0], 0.5 * size_m[1]);
                 let (s1, c1) = th.sin_cos();
                 let (s2, c2) = (2.0 * th).sin_cos();
-                ([a * s1, b * s2], [a * c1, 2.0 * b * c2], [-a * s1, -4.0 * b * s2])
+                (
+                    [a * s1, b * s2],
+                    [a * c1, 2.0 * b * c2],
+                    [-a * s1, -4.0 * b * s2],
+                )
             }
         }
     }

@@ -38,7 +38,9 @@ impl MotionError {
 /// Checks an optional limit: absent, or finite and > 0.
 pub fn check_limit(key: &str, v: Option<f64>) -> Result<Option<f64>, MotionError> {
     match v {
-        Some(x) if !(x.is_finite() && x > 0.0) => Err(MotionError::new(key, x, "a finite limit > 0")),
+        Some(x) if !(x.is_finite() && x > 0.0) => {
+            Err(MotionError::new(key, x, "a finite limit > 0"))
+        }
         other => Ok(other),
     }
 }

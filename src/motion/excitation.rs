@@ -68,19 +68,39 @@ impl Excitation {
         signal: Signal,
     ) -> Result<Self, MotionError> {
         if !(amplitude_m.is_finite() && amplitude_m > 0.0 && amplitude_m <= 1.0) {
-            return Err(MotionError::new("motion.amplitude", amplitude_m, "an amplitude in (0, 1] m"));
+            return Err(MotionError::new(
+                "motion.amplitude",
+                amplitude_m,
+                "an amplitude in (0, 1] m",
+            ));
         }
         if !(duration_s.is_finite() && duration_s > 0.0) {
-            return Err(MotionError::new("motion.duration", duration_s, "a duration > 0 s"));
+            return Err(MotionError::new(
+                "motion.duration",
+                duration_s,
+                "a duration > 0 s",
+            ));
         }
         let freq_ok = |f: f64| f.is_finite() && (0.0..=1e4).contains(&f);
         match &signal {
-            Signal::Chirp { f0_hz, f1_hz, sweep } => {
+            Signal::Chirp {
+                f0_hz,
+                f1_hz,
+                sweep,
+            } => {
                 if !freq_ok(*f0_hz) {
-                    return Err(MotionError::new("motion.f0", f0_hz, "a frequency in [0, 10000] Hz"));
+                    return Err(MotionError::new(
+                        "motion.f0",
+                        f0_hz,
+                        "a frequency in [0, 10000] Hz",
+                    ));
                 }
                 if !(freq_ok(*f1_hz) && *f1_hz > 0.0) {
-                    return Err(MotionError::new("motion.f1", f1_hz, "a frequency in (0, 10000] Hz"));
+                    return Err(MotionError::new(
+                        "motion.f1",
+                        f1_hz,
+                        "a frequency in (0, 10000] Hz",
+                    ));
                 }
                 if *sweep == Sweep::Exponential && (*f0_hz <= 0.0 || f0_hz == f1_hz) {
                     return Err(MotionError::new(
@@ -115,7 +135,11 @@ impl Excitation {
     fn carrier(&self, t: f64) -> (f64, f64, f64) {
         let big_t = self.duration_s;
         match &self.signal {
-            Signal::Chirp { f0_hz, f1_hz, sweep } => {
+            Signal::Chirp {
+                f0_hz,
+                f1_hz,
+                sweep,
+            } => {
                 let (phi, dphi, ddphi) = match sweep {
                     Sweep::Linear => {
                         let k = (f1_hz - f0_hz) / big_t;
@@ -189,6 +213,11 @@ impl Trajectory for Excitation {
     }
     fn breakpoints_s(&self) -> Vec<f64> {
         let s = self.start_s;
-        vec![s, s + self.taper_s, s + self.duration_s - self.taper_s, s + self.duration_s]
+        vec![
+            s,
+            s + self.taper_s,
+            s + self.duration_s - self.taper_s,
+            s + self.duration_s,
+        ]
     }
 }

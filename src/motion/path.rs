@@ -90,8 +90,15 @@ fn clean(points: &[[f64; 2]], tol_m: f64) -> Vec<[f64; 2]> {
 
 /// Checks the points: at least two distinct ones, all finite.
 fn check_points(points: &[[f64; 2]]) -> Result<Vec<[f64; 2]>, MotionError> {
-    if let Some(p) = points.iter().find(|p| !(p[0].is_finite() && p[1].is_finite())) {
-        return Err(MotionError::new("motion.points", format!("{p:?}"), "finite points [x, y] in m"));
+    if let Some(p) = points
+        .iter()
+        .find(|p| !(p[0].is_finite() && p[1].is_finite()))
+    {
+        return Err(MotionError::new(
+            "motion.points",
+            format!("{p:?}"),
+            "finite points [x, y] in m",
+        ));
     }
     let pts = clean(points, 1e-9);
     if pts.len() < 2 {
@@ -128,17 +135,29 @@ impl Path {
     ) -> Result<Self, MotionError> {
         let pts = check_points(points)?;
         let v_max = limits.velocity.ok_or_else(|| {
-            MotionError::new("motion.max_velocity", "missing", "a velocity limit > 0 m/s for a path")
+            MotionError::new(
+                "motion.max_velocity",
+                "missing",
+                "a velocity limit > 0 m/s for a path",
+            )
         })?;
         let a_max = limits.acceleration.ok_or_else(|| {
-            MotionError::new("motion.max_acceleration", "missing", "an acceleration limit > 0 m/s² for a path")
+            MotionError::new(
+                "motion.max_acceleration",
+                "missing",
+                "an acceleration limit > 0 m/s² for a path",
+            )
         })?;
         let mut segments = Vec::new();
         let mut t = 0.0;
         let mut push = |segments: &mut Vec<Segment>, shape: Shape, speed: SpeedProfile| {
             let d = speed.duration_s();
             if d > 0.0 {
-                segments.push(Segment { t0_s: t, shape, speed });
+                segments.push(Segment {
+                    t0_s: t,
+                    shape,
+                    speed,
+                });
                 t += d;
             }
         };
@@ -147,12 +166,23 @@ impl Path {
                 for w in pts.windows(2) {
                     let delta = sub(w[1], w[0]);
                     let speed = plan_limited(norm(delta), None, limits, limits.jerk.is_some())?;
-                    push(&mut segments, Shape::Line { start: w[0], dir: unit(delta) }, speed);
+                    push(
+                        &mut segments,
+                        Shape::Line {
+                            start: w[0],
+                            dir: unit(delta),
+                        },
+                        speed,
+                    );
                 }
             }
             Corner::Blend(radius) => {
                 if !(radius.is_finite() && radius > 0.0) {
-                    return Err(MotionError::new("motion.corner", radius, "\"stop\" or a blend radius > 0 m"));
+                    return Err(MotionError::new(
+                        "motion.corner",
+                        radius,
+                        "\"stop\" or a blend radius > 0 m",
+                    ));
                 }
                 if limits.jerk.is_some() {
                     return Err(MotionError::new(
@@ -161,9 +191,14 @@ impl Path {
                         "no jerk limit on a blended path (it applies with corner = \"stop\")",
                     ));
                 }
-                Self::blend(&pts, radius, tangent_fraction, v_max, a_max, &mut |shape, speed| {
-                    push(&mut segments, shape, speed)
-                });
+                Self::blend(
+                    &pts,
+                    radius,
+                    tangent_fraction,
+                    v_max,
+                    a_max,
+                    &mut |shape, speed| push(&mut segments, shape, speed),
+                );
             }
         }
         let end_s = start_s + t;
@@ -204,7 +239,13 @@ impl Path {
             let angle = dot.acos();
             if angle > std::f64::consts::PI - 1e-6 {
                 // a reversal: stop there, no arc
-                bends.push(Bend { tangent_m: 0.0, radius_m: 0.0, angle: 0.0, sign: 1.0, speed: 0.0 });
+                bends.push(Bend {
+                    tangent_m: 0.0,
+                    radius_m: 0.0,
+                    angle: 0.0,
+                    sign: 1.0,
+                    speed: 0.0,
+                });
                 continue;
             }
             let half = (0.5 * angle).tan();
@@ -223,7 +264,11 @@ impl Path {
         let straight: Vec<f64> = (0..n - 1)
             .map(|i| {
                 let before = if i >= 1 { bends[i - 1].tangent_m } else { 0.0 };
-                let after = if i + 1 < n - 1 { bends[i].tangent_m } else { 0.0 };
+                let after = if i + 1 < n - 1 {
+                    bends[i].tangent_m
+                } else {
+                    0.0
+                };
                 (legs[i] - before - after).max(0.0)
             })
             .collect();
@@ -243,7 +288,10 @@ impl Path {
             let before = if i >= 1 { bends[i - 1].tangent_m } else { 0.0 };
             let start = add_scaled(pts[i], dirs[i], before);
             emit(
-                Shape::Line { start, dir: dirs[i] },
+                Shape::Line {
+                    start,
+                    dir: dirs[i],
+                },
                 speed_change(v[i], v[i + 1], straight[i], v_max, a_max),
             );
             if i + 1 < n - 1 {
@@ -257,10 +305,19 @@ impl Path {
                     let theta0 = (at[1] - center[1]).atan2(at[0] - center[0]);
                     let length = b.radius_m * b.angle;
                     emit(
-                        Shape::Arc { center, radius: b.radius_m, theta0, sign: b.sign },
+                        Shape::Arc {
+                            center,
+                            radius: b.radius_m,
+                            theta0,
+                            sign: b.sign,
+                        },
                         SpeedProfile::new(
                             v[i + 1],
-                            vec![Piece { dur_s: length / v[i + 1], a0: 0.0, jerk: 0.0 }],
+                            vec![Piece {
+                                dur_s: length / v[i + 1],
+                                a0: 0.0,
+                                jerk: 0.0,
+                            }],
                         ),
                     );
                 }
@@ -332,14 +389,20 @@ impl Path {
 impl Trajectory for Path {
     fn sample(&self, t_s: f64) -> Kinematics {
         let u = t_s - self.start_s;
-        let at_rest = |p: [f64; 2]| Kinematics { pos_m: p, ..Default::default() };
+        let at_rest = |p: [f64; 2]| Kinematics {
+            pos_m: p,
+            ..Default::default()
+        };
         if u <= 0.0 || self.segments.is_empty() {
             return at_rest(self.first_m);
         }
         if t_s >= self.end_s {
             return at_rest(self.last_m);
         }
-        let i = self.segments.partition_point(|s| s.t0_s <= u).saturating_sub(1);
+        let i = self
+            .segments
+            .partition_point(|s| s.t0_s <= u)
+            .saturating_sub(1);
         let seg = &self.segments[i];
         let (s, v, a) = seg.speed.eval(u - seg.t0_s);
         match seg.shape {
@@ -348,7 +411,12 @@ impl Trajectory for Path {
                 vel_m_s: [dir[0] * v, dir[1] * v],
                 acc_m_s2: [dir[0] * a, dir[1] * a],
             },
-            Shape::Arc { center, radius, theta0, sign } => {
+            Shape::Arc {
+                center,
+                radius,
+                theta0,
+                sign,
+            } => {
                 let th = theta0 + sign * s / radius;
                 let (sn, cs) = th.sin_cos();
                 let tan = [-sn * sign, cs * sign];

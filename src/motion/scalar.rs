@@ -128,13 +128,41 @@ fn rest_to_rest(d: f64, vp: f64, a: f64, j: f64) -> SpeedProfile {
     SpeedProfile::new(
         0.0,
         vec![
-            Piece { dur_s: tj, a0: 0.0, jerk: jj },
-            Piece { dur_s: tc, a0: ap, jerk: 0.0 },
-            Piece { dur_s: tj, a0: ap, jerk: -jj },
-            Piece { dur_s: cruise, a0: 0.0, jerk: 0.0 },
-            Piece { dur_s: tj, a0: 0.0, jerk: -jj },
-            Piece { dur_s: tc, a0: -ap, jerk: 0.0 },
-            Piece { dur_s: tj, a0: -ap, jerk: jj },
+            Piece {
+                dur_s: tj,
+                a0: 0.0,
+                jerk: jj,
+            },
+            Piece {
+                dur_s: tc,
+                a0: ap,
+                jerk: 0.0,
+            },
+            Piece {
+                dur_s: tj,
+                a0: ap,
+                jerk: -jj,
+            },
+            Piece {
+                dur_s: cruise,
+                a0: 0.0,
+                jerk: 0.0,
+            },
+            Piece {
+                dur_s: tj,
+                a0: 0.0,
+                jerk: -jj,
+            },
+            Piece {
+                dur_s: tc,
+                a0: -ap,
+                jerk: 0.0,
+            },
+            Piece {
+                dur_s: tj,
+                a0: -ap,
+                jerk: jj,
+            },
         ],
     )
 }
@@ -163,7 +191,11 @@ fn optimal_peak(d: f64, v: f64, a: f64, j: f64) -> f64 {
     if v.is_finite() && dist(v) <= d {
         return v;
     }
-    let hi = if v.is_finite() { v } else { (a * d).sqrt().max((d * d * j).cbrt()).max(1e-300) * 4.0 };
+    let hi = if v.is_finite() {
+        v
+    } else {
+        (a * d).sqrt().max((d * d * j).cbrt()).max(1e-300) * 4.0
+    };
     // dist is increasing in vp: find dist(vp) = d
     solve_decreasing(|x| -dist(x), -d, 0.0, hi)
 }
@@ -216,7 +248,11 @@ pub fn plan_limited(
     };
     let v = need(limits.velocity, "max_velocity")?;
     let a = need(limits.acceleration, "max_acceleration")?;
-    let j = if jerk_limited { need(limits.jerk, "max_jerk")? } else { f64::INFINITY };
+    let j = if jerk_limited {
+        need(limits.jerk, "max_jerk")?
+    } else {
+        f64::INFINITY
+    };
     let vp_opt = optimal_peak(d, v, a, j);
     let t_min = total_time(d, vp_opt, a, j);
     match duration_s {
@@ -241,13 +277,29 @@ pub fn speed_change(v_in: f64, v_out: f64, length_m: f64, v_max: f64, a_max: f64
     let t_down = (vp - v_out) / a;
     let d_up = (vp * vp - v_in * v_in) / (2.0 * a);
     let d_down = (vp * vp - v_out * v_out) / (2.0 * a);
-    let cruise = if vp > 0.0 { ((length_m - d_up - d_down) / vp).max(0.0) } else { 0.0 };
+    let cruise = if vp > 0.0 {
+        ((length_m - d_up - d_down) / vp).max(0.0)
+    } else {
+        0.0
+    };
     SpeedProfile::new(
         v_in,
         vec![
-            Piece { dur_s: t_up, a0: a, jerk: 0.0 },
-            Piece { dur_s: cruise, a0: 0.0, jerk: 0.0 },
-            Piece { dur_s: t_down, a0: -a, jerk: 0.0 },
+            Piece {
+                dur_s: t_up,
+                a0: a,
+                jerk: 0.0,
+            },
+            Piece {
+                dur_s: cruise,
+                a0: 0.0,
+                jerk: 0.0,
+            },
+            Piece {
+                dur_s: t_down,
+                a0: -a,
+                jerk: 0.0,
+            },
         ],
     )
 }

@@ -50,7 +50,11 @@ impl MoveProfile {
     /// (peak v·T/D, peak a·T²/D, peak j·T³/D) of the normalised smooth profiles.
     fn peaks(self) -> (f64, f64, f64) {
         match self {
-            Self::Cycloidal => (2.0, 2.0 * std::f64::consts::PI, 4.0 * std::f64::consts::PI.powi(2)),
+            Self::Cycloidal => (
+                2.0,
+                2.0 * std::f64::consts::PI,
+                4.0 * std::f64::consts::PI.powi(2),
+            ),
             _ => (1.875, 10.0 / 3f64.sqrt(), 60.0),
         }
     }
@@ -261,7 +265,9 @@ pub fn plan_move(
         MoveProfile::Trapezoid | MoveProfile::Scurve => {
             let speed = plan_limited(dist, duration_s, limits, profile == MoveProfile::Scurve)?;
             let dir = [delta[0] / dist, delta[1] / dist];
-            Ok(Box::new(PiecewiseJerk::from_profile(from_m, dir, start_s, speed)))
+            Ok(Box::new(PiecewiseJerk::from_profile(
+                from_m, dir, start_s, speed,
+            )))
         }
     }
 }

@@ -7,7 +7,9 @@ use crate::model::{
     BeamModel, BeamParams, Damping, Drive, Gravity, HubParams, ModelKind, ModelParams, Servo,
 };
 pub use crate::motion::MotionSpec;
-use crate::motion::{Corner, CurveShape, Limits, MotionError, MoveProfile, Signal, Sweep, check_limit};
+use crate::motion::{
+    Corner, CurveShape, Limits, MotionError, MoveProfile, Signal, Sweep, check_limit,
+};
 use crate::shaping::{ShaperKind, ShaperOptions};
 
 /// The beam's cross-section as drawn (and, with a material, as computed).
@@ -523,12 +525,44 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
     // keys that belong to other kinds are refused, so a typo'd kind does not go unnoticed
     let allowed: &[&str] = match kind {
         "hold" => &["from"],
-        "move" => &["from", "to", "duration", "profile", "start", "max_velocity", "max_acceleration", "max_jerk"],
-        "path" => &["from", "points", "start", "max_velocity", "max_acceleration", "max_jerk", "corner"],
-        "drawn" => &["from", "points", "start", "max_velocity", "max_acceleration"],
+        "move" => &[
+            "from",
+            "to",
+            "duration",
+            "profile",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+            "max_jerk",
+        ],
+        "path" => &[
+            "from",
+            "points",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+            "max_jerk",
+            "corner",
+        ],
+        "drawn" => &[
+            "from",
+            "points",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+        ],
         "circle" => &["from", "center", "radius", "duration", "laps", "start"],
         "figure8" => &["from", "center", "size", "duration", "laps", "start"],
-        "chirp" => &["from", "axis", "amplitude", "f0", "f1", "duration", "start", "sweep"],
+        "chirp" => &[
+            "from",
+            "axis",
+            "amplitude",
+            "f0",
+            "f1",
+            "duration",
+            "start",
+            "sweep",
+        ],
         "multisine" => &["from", "axis", "amplitude", "freqs", "duration", "start"],
         other => {
             return Err(cx.invalid(
@@ -539,7 +573,11 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
         }
     };
     // (a kind switched by --set may leave the old kind's keys behind: allowed)
-    let kind_overridden = cx.overridden && cx.overrides.iter().any(|o| o.trim_start().starts_with("motion.kind="));
+    let kind_overridden = cx.overridden
+        && cx
+            .overrides
+            .iter()
+            .any(|o| o.trim_start().starts_with("motion.kind="));
     for key in mo.given_keys() {
         if !kind_overridden && key != "kind" && !allowed.contains(&key) {
             return Err(cx.invalid(
@@ -559,7 +597,11 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
         "move" => {
             let name = mo.profile.as_deref().unwrap_or("quintic");
             let profile = MoveProfile::parse(name).ok_or_else(|| {
-                cx.invalid("motion.profile", name, "\"quintic\", \"cycloidal\", \"trapezoid\" or \"scurve\"")
+                cx.invalid(
+                    "motion.profile",
+                    name,
+                    "\"quintic\", \"cycloidal\", \"trapezoid\" or \"scurve\"",
+                )
             })?;
             MotionSpec::Move {
                 from_m: from,
@@ -577,15 +619,30 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
                 Some(toml::Value::Float(r)) => Corner::Blend(*r),
                 Some(toml::Value::Integer(r)) => Corner::Blend(*r as f64),
                 Some(other) => {
-                    return Err(cx.invalid("motion.corner", other, "\"stop\" or a blend radius > 0 m"));
+                    return Err(cx.invalid(
+                        "motion.corner",
+                        other,
+                        "\"stop\" or a blend radius > 0 m",
+                    ));
                 }
             };
-            MotionSpec::Path { points_m: points("motion.points")?, start_s, limits, corner }
+            MotionSpec::Path {
+                points_m: points("motion.points")?,
+                start_s,
+                limits,
+                corner,
+            }
         }
-        "drawn" => MotionSpec::Drawn { points_m: points("motion.points")?, start_s, limits },
+        "drawn" => MotionSpec::Drawn {
+            points_m: points("motion.points")?,
+            start_s,
+            limits,
+        },
         "circle" | "figure8" => {
             let shape = if kind == "circle" {
-                CurveShape::Circle { radius_m: cx.positive("motion.radius", mo.radius, 0.05)? }
+                CurveShape::Circle {
+                    radius_m: cx.positive("motion.radius", mo.radius, 0.05)?,
+                }
             } else {
                 let size = cx.point("motion.size", &mo.size, [0.1, 0.05])?;
                 CurveShape::Figure8 { size_m: size }
@@ -593,7 +650,11 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
             MotionSpec::Curve {
                 center_m: cx.point("motion.center", &mo.center, from)?,
                 shape,
-                lap_s: cx.positive("motion.duration", mo.duration, if kind == "circle" { 1.0 } else { 2.0 })?,
+                lap_s: cx.positive(
+                    "motion.duration",
+                    mo.duration,
+                    if kind == "circle" { 1.0 } else { 2.0 },
+                )?,
                 laps: cx.positive("motion.laps", mo.laps, 1.0)?,
                 start_s,
             }
@@ -603,7 +664,13 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
                 let sweep = match mo.sweep.as_deref().unwrap_or("linear") {
                     "linear" => Sweep::Linear,
                     "exponential" => Sweep::Exponential,
-                    other => return Err(cx.invalid("motion.sweep", other, "\"linear\" or \"exponential\"")),
+                    other => {
+                        return Err(cx.invalid(
+                            "motion.sweep",
+                            other,
+                            "\"linear\" or \"exponential\"",
+                        ));
+                    }
                 };
                 Signal::Chirp {
                     f0_hz: cx.non_negative("motion.f0", mo.f0, 0.5)?,
@@ -658,11 +725,19 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
     }
     let vtol = s.tolerance.unwrap_or(crate::shaping::EI_VTOL);
     if !(vtol.is_finite() && vtol > 0.0 && vtol <= 0.2) {
-        return Err(cx.invalid("shaper.tolerance", vtol, "a tolerable vibration in (0, 0.2]"));
+        return Err(cx.invalid(
+            "shaper.tolerance",
+            vtol,
+            "a tolerable vibration in (0, 0.2]",
+        ));
     }
     let negative = s.negative.unwrap_or(0.5);
     if !(negative.is_finite() && negative > 0.0 && negative <= 2.0) {
-        return Err(cx.invalid("shaper.negative", negative, "a negative-impulse magnitude in (0, 2]"));
+        return Err(cx.invalid(
+            "shaper.negative",
+            negative,
+            "a negative-impulse magnitude in (0, 2]",
+        ));
     }
     let opts = ShaperOptions {
         order: order as u32,
@@ -674,15 +749,25 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
         "none" => None,
         "custom" => {
             let times = s.times.clone().ok_or_else(|| {
-                cx.invalid("shaper.times", "missing", "impulse times [0, ...] (s) for a custom shaper")
+                cx.invalid(
+                    "shaper.times",
+                    "missing",
+                    "impulse times [0, ...] (s) for a custom shaper",
+                )
             })?;
             let amps = s.amplitudes.clone().ok_or_else(|| {
-                cx.invalid("shaper.amplitudes", "missing", "impulse amplitudes summing to 1 for a custom shaper")
+                cx.invalid(
+                    "shaper.amplitudes",
+                    "missing",
+                    "impulse amplitudes summing to 1 for a custom shaper",
+                )
             })?;
             let list = crate::shaping::custom(&times, &amps).map_err(|e| match e {
-                crate::shaping::ShaperError::Parameter { name, value, allowed } => {
-                    cx.invalid(&format!("shaper.{name}"), value, allowed)
-                }
+                crate::shaping::ShaperError::Parameter {
+                    name,
+                    value,
+                    allowed,
+                } => cx.invalid(&format!("shaper.{name}"), value, allowed),
                 other => cx.invalid("shaper.times", "given", other.to_string()),
             })?;
             Some(ShaperKind::Custom(list))
@@ -691,10 +776,16 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
             cx.invalid("shaper.kind", name, format!("none, {}", ShaperKind::NAMES))
         })?),
     };
-    if kind.as_ref().is_some_and(|k| !matches!(k, ShaperKind::Custom(_)))
+    if kind
+        .as_ref()
+        .is_some_and(|k| !matches!(k, ShaperKind::Custom(_)))
         && (s.times.is_some() || s.amplitudes.is_some())
     {
-        return Err(cx.invalid("shaper.times", "given", "impulse lists only with kind = \"custom\""));
+        return Err(cx.invalid(
+            "shaper.times",
+            "given",
+            "impulse lists only with kind = \"custom\"",
+        ));
     }
     let freq = auto_or(cx, "shaper.freq", &s.freq, 1e-6, 1e6)?;
     let damping = auto_or(cx, "shaper.damping", &s.damping, 0.0, 1.0)?;
@@ -710,7 +801,9 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
     let rounding_s = match s.rounding {
         None => None,
         Some(p) if p.is_finite() && p > 0.0 && p <= 0.1 => Some(p),
-        Some(p) => return Err(cx.invalid("shaper.rounding", p, "a controller period in (0, 0.1] s")),
+        Some(p) => {
+            return Err(cx.invalid("shaper.rounding", p, "a controller period in (0, 0.1] s"));
+        }
     };
     Ok(ShaperChoice {
         kind,

@@ -85,7 +85,8 @@ pub fn insensitivity(impulses: &[Impulse], design_hz: f64, zeta: f64, vtol: f64)
     if residual_vibration(impulses, design_hz, zeta) > vtol * (1.0 + TOL_SLACK) {
         return 0.0;
     }
-    band_edge(impulses, design_hz, zeta, vtol, 1.0) - band_edge(impulses, design_hz, zeta, vtol, -1.0)
+    band_edge(impulses, design_hz, zeta, vtol, 1.0)
+        - band_edge(impulses, design_hz, zeta, vtol, -1.0)
 }
 
 /// The compact smoothing estimate of shaping.md §4 (one firmware's measure of

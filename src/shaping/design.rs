@@ -83,7 +83,8 @@ impl Default for ShaperOptions {
 
 impl ShaperKind {
     /// The names `parse` accepts (plus `custom`, which needs a list).
-    pub const NAMES: &'static str = "zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna, custom";
+    pub const NAMES: &'static str =
+        "zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna, custom";
 
     /// Parses a scene / CLI name. `custom` is not parsed here: it needs its list
     /// (`ops::custom`).
@@ -95,14 +96,34 @@ impl ShaperKind {
             "zvdd" => Self::Zvdd,
             "zvdn" => Self::ZvdN(opts.order),
             "mzv" => Self::Mzv,
-            "ei" => Self::Ei { humps: 1, form: closed },
-            "ei2" => Self::Ei { humps: 2, form: closed },
-            "ei3" => Self::Ei { humps: 3, form: closed },
-            "ei-fit" => Self::Ei { humps: 1, form: EiForm::Fit },
-            "ei2-fit" => Self::Ei { humps: 2, form: EiForm::Fit },
-            "ei3-fit" => Self::Ei { humps: 3, form: EiForm::Fit },
+            "ei" => Self::Ei {
+                humps: 1,
+                form: closed,
+            },
+            "ei2" => Self::Ei {
+                humps: 2,
+                form: closed,
+            },
+            "ei3" => Self::Ei {
+                humps: 3,
+                form: closed,
+            },
+            "ei-fit" => Self::Ei {
+                humps: 1,
+                form: EiForm::Fit,
+            },
+            "ei2-fit" => Self::Ei {
+                humps: 2,
+                form: EiForm::Fit,
+            },
+            "ei3-fit" => Self::Ei {
+                humps: 3,
+                form: EiForm::Fit,
+            },
             "umzv" => Self::UmZv,
-            "sna" => Self::Sna { negative: opts.negative },
+            "sna" => Self::Sna {
+                negative: opts.negative,
+            },
             _ => return None,
         })
     }
@@ -116,7 +137,11 @@ impl ShaperKind {
             Self::ZvdN(n) => format!("zvd{n}"),
             Self::Mzv => "mzv".into(),
             Self::Ei { humps, form } => {
-                let base = if *humps == 1 { "ei".to_string() } else { format!("ei{humps}") };
+                let base = if *humps == 1 {
+                    "ei".to_string()
+                } else {
+                    format!("ei{humps}")
+                };
                 match form {
                     EiForm::Closed { .. } => base,
                     EiForm::Fit => format!("{base}-fit"),
@@ -213,7 +238,10 @@ impl ShaperKind {
                     ei_closed(*humps, v, k, td)
                 }
             },
-            Self::UmZv => (vec![1.0, -1.0, 1.0], vec![0.0, t_undamped / 6.0, t_undamped / 3.0]),
+            Self::UmZv => (
+                vec![1.0, -1.0, 1.0],
+                vec![0.0, t_undamped / 6.0, t_undamped / 3.0],
+            ),
             Self::Sna { negative } => {
                 let n = *negative;
                 if !(n.is_finite() && n > 0.0 && n <= 2.0) {
@@ -254,7 +282,11 @@ fn ei_closed(humps: u8, v: f64, k: f64, td: f64) -> (Vec<f64>, Vec<f64>) {
     let times = |n: usize| (0..n).map(|i| i as f64 * 0.5 * td).collect::<Vec<_>>();
     match humps {
         1 => (
-            vec![(1.0 + v) / 4.0, (1.0 - v) / 2.0 * k, (1.0 + v) / 4.0 * k * k],
+            vec![
+                (1.0 + v) / 4.0,
+                (1.0 - v) / 2.0 * k,
+                (1.0 + v) / 4.0 * k * k,
+            ],
             times(3),
         ),
         2 => {

@@ -68,7 +68,11 @@ pub fn custom(times_s: &[f64], amplitudes: &[f64]) -> Result<Vec<Impulse>, Shape
     if times_s.is_empty() || times_s.len() != amplitudes.len() {
         return Err(bad(
             "impulses",
-            format!("{} times and {} amplitudes", times_s.len(), amplitudes.len()),
+            format!(
+                "{} times and {} amplitudes",
+                times_s.len(),
+                amplitudes.len()
+            ),
             "at least one impulse, as many times as amplitudes",
         ));
     }

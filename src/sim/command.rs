@@ -82,7 +82,10 @@ fn round(list: Vec<Impulse>, period_s: Option<f64>) -> Result<Vec<Impulse>, RunE
 }
 
 /// A command convolved with per-axis impulses.
-pub fn shape(inner: Box<dyn Trajectory>, impulses: &[Vec<Impulse>; 2]) -> Shaped<Box<dyn Trajectory>> {
+pub fn shape(
+    inner: Box<dyn Trajectory>,
+    impulses: &[Vec<Impulse>; 2],
+) -> Shaped<Box<dyn Trajectory>> {
     Shaped {
         inner,
         impulses: [

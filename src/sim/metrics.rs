@@ -45,7 +45,11 @@ pub fn residual_window_s(scene: &Scene) -> Result<f64, RunError> {
         .iter()
         .filter_map(|a| a.modes.first().map(|m| m.freq_hz))
         .fold(f64::INFINITY, f64::min);
-    Ok(if f1.is_finite() { (5.0 / f1).max(1.0) } else { 1.0 })
+    Ok(if f1.is_finite() {
+        (5.0 / f1).max(1.0)
+    } else {
+        1.0
+    })
 }
 
 /// Max |deflection| in [from, from + window].
@@ -100,7 +104,11 @@ pub fn contour_error_m(samples: &[Sample], delay_s: f64) -> f64 {
         let hi = (i + 2).min(samples.len() - 1);
         let mut best = f64::INFINITY;
         for j in lo..hi {
-            best = best.min(point_segment(s.ref_m, samples[j].cmd_m, samples[j + 1].cmd_m));
+            best = best.min(point_segment(
+                s.ref_m,
+                samples[j].cmd_m,
+                samples[j + 1].cmd_m,
+            ));
         }
         if hi == lo {
             best = (s.ref_m[0] - samples[lo].cmd_m[0]).hypot(s.ref_m[1] - samples[lo].cmd_m[1]);
@@ -111,12 +119,7 @@ pub fn contour_error_m(samples: &[Sample], delay_s: f64) -> f64 {
 }
 
 /// The metrics of `run`, against the unshaped run's residual and peak.
-pub fn metrics(
-    name: &str,
-    run: &RunResult,
-    unshaped: &RunResult,
-    window_s: f64,
-) -> Metrics {
+pub fn metrics(name: &str, run: &RunResult, unshaped: &RunResult, window_s: f64) -> Metrics {
     let residual_m = residual(run, window_s);
     let ref_residual = residual(unshaped, window_s);
     let delay_s = run
@@ -168,7 +171,11 @@ pub fn compare(scene: &Scene, choices: &[ShaperChoice]) -> Result<Vec<Metrics>, 
     choices
         .iter()
         .map(|c| {
-            let name = c.kind.as_ref().map(|k| k.name()).unwrap_or_else(|| "none".into());
+            let name = c
+                .kind
+                .as_ref()
+                .map(|k| k.name())
+                .unwrap_or_else(|| "none".into());
             let run = if c.kind.is_none() {
                 unshaped.clone()
             } else {

@@ -1,7 +1,7 @@
 //! A headless run of a scene: the stepping loop at the scene's fixed dt and
 //! the samples it records (the CSV rows of interface.md).
 
-use super::command::{shape, shaper_impulses, scene_trajectory};
+use super::command::{scene_trajectory, shape, shaper_impulses};
 use crate::model::{BeamModel, HubInput, ModelError};
 use crate::motion::{Kinematics, MotionError, Shaped, Trajectory};
 use crate::scene::resolve::Scene;
