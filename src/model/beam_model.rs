@@ -89,7 +89,8 @@ pub struct BeamModel {
     pub galerkin: Galerkin,
     /// One linear core per bending direction: [X] or [X, Y].
     pub axes: Vec<LinearAxis>,
-    nonlinear: Option<Nonlinear>,
+    // boxed: the step moves it out and back, which should cost a pointer, not a kilobyte
+    nonlinear: Option<Box<Nonlinear>>,
     dt_secs: f64,
     time_s: f64,
     input: HubInput,
@@ -146,7 +147,7 @@ impl BeamModel {
         }
         let mut notes = Vec::new();
         let nonlinear = if params.nonlinear {
-            Some(build_nonlinear(params, &g, &axes, &mut notes)?)
+            Some(Box::new(build_nonlinear(params, &g, &axes, &mut notes)?))
         } else {
             None
         };
@@ -317,17 +318,18 @@ impl BeamModel {
     fn sub_state(&self, nl: &Nonlinear) -> SubState {
         let mut s = SubState::default();
         let m = nl.terms.m();
+        // q = Φ η on the first m Galerkin coordinates; Φ is column-major (rows = coordinates)
         let fill =
             |axis: &LinearAxis, q: &mut [f64; MAX_NL_MODES], qd: &mut [f64; MAX_NL_MODES]| {
                 if let Core::Modal(c) = &axis.core {
-                    for i in 0..m {
-                        let (mut x, mut v) = (0.0, 0.0);
-                        for r in 0..c.eta.len() {
-                            x += c.shapes[(i, r)] * c.eta[r];
-                            v += c.shapes[(i, r)] * c.eta_dot[r];
+                    let rows = c.shapes.nrows();
+                    let phi = c.shapes.as_slice();
+                    for (r, (&e, &ed)) in c.eta.iter().zip(&c.eta_dot).enumerate() {
+                        let col = &phi[r * rows..r * rows + m];
+                        for i in 0..m {
+                            q[i] += col[i] * e;
+                            qd[i] += col[i] * ed;
                         }
-                        q[i] = x;
-                        qd[i] = v;
                     }
                 }
             };
@@ -346,16 +348,17 @@ impl BeamModel {
             let mut acc = [0.0; MAX_NL_MODES];
             if let Core::Modal(c) = &self.axes[ai].core {
                 let hacc = self.input.acc_m_s2[ai];
-                for i in 0..m {
-                    let mut x = 0.0;
-                    for r in 0..c.eta.len() {
-                        let w = c.omega_rad_s[r];
-                        let etadd = -c.participation[r] * hacc
-                            - 2.0 * c.zeta[r] * w * c.eta_dot[r]
-                            - w * w * c.eta[r];
-                        x += c.shapes[(i, r)] * etadd;
+                let rows = c.shapes.nrows();
+                let phi = c.shapes.as_slice();
+                for r in 0..c.eta.len() {
+                    let w = c.omega_rad_s[r];
+                    let etadd = -c.participation[r] * hacc
+                        - 2.0 * c.zeta[r] * w * c.eta_dot[r]
+                        - w * w * c.eta[r];
+                    let col = &phi[r * rows..r * rows + m];
+                    for i in 0..m {
+                        acc[i] += col[i] * etadd;
                     }
-                    acc[i] = x;
                 }
             }
             acc
@@ -368,12 +371,11 @@ impl BeamModel {
         }
         let mut project = |ai: usize, forces: &[f64; MAX_NL_MODES]| {
             if let Core::Modal(c) = &self.axes[ai].core {
-                for r in 0..c.eta.len() {
-                    let mut p = 0.0;
-                    for i in 0..m {
-                        p -= c.shapes[(i, r)] * forces[i];
-                    }
-                    out[ai][r] = p;
+                let rows = c.shapes.nrows();
+                let phi = c.shapes.as_slice();
+                for (r, o) in out[ai].iter_mut().enumerate().take(c.eta.len()) {
+                    let col = &phi[r * rows..r * rows + m];
+                    *o = -col.iter().zip(forces).map(|(p, f)| p * f).sum::<f64>();
                 }
             }
         };

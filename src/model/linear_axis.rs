@@ -426,7 +426,7 @@ impl LinearAxis {
     pub fn kinetic_j(&self) -> f64 {
         match &self.core {
             Core::Modal(c) => 0.5 * c.eta_dot.iter().map(|v| v * v).sum::<f64>(),
-            Core::Dense(c) => 0.5 * c.y_dot.dot(&(&c.mass_full * &c.y_dot)),
+            Core::Dense(c) => 0.5 * quadratic_form(&c.mass_full, |i| c.y_dot[i]),
         }
     }
 
@@ -441,10 +441,7 @@ impl LinearAxis {
                     .map(|(x, w)| w * w * x * x)
                     .sum::<f64>()
             }
-            Core::Dense(c) => {
-                let q = c.y.rows(1, c.n);
-                0.5 * q.dot(&(&c.stiffness_qq * q))
-            }
+            Core::Dense(c) => 0.5 * quadratic_form(&c.stiffness_qq, |i| c.y[i + 1]),
         }
     }
 
@@ -455,6 +452,23 @@ impl LinearAxis {
             Core::Dense(c) => c.z.iter().all(|x| x.is_finite()),
         }
     }
+}
+
+/// xᵀ A x with x given by index, without a temporary vector (the outputs are
+/// read every step and must not allocate).
+fn quadratic_form(a: &DMatrix<f64>, x: impl Fn(usize) -> f64) -> f64 {
+    let n = a.nrows();
+    let mut sum = 0.0;
+    for j in 0..n {
+        let xj = x(j);
+        let col = a.column(j);
+        let mut inner = 0.0;
+        for i in 0..n {
+            inner += x(i) * col[i];
+        }
+        sum += inner * xj;
+    }
+    sum
 }
 
 impl DenseCore {

@@ -94,8 +94,19 @@ impl CubicTerms {
     }
 
     fn pairs(&self, s: &SubState) -> ([f64; 36], [f64; 36]) {
+        match self.m() {
+            1 => self.pairs_m::<1>(s),
+            2 => self.pairs_m::<2>(s),
+            3 => self.pairs_m::<3>(s),
+            4 => self.pairs_m::<4>(s),
+            5 => self.pairs_m::<5>(s),
+            _ => self.pairs_m::<MAX_NL_MODES>(s),
+        }
+    }
+
+    fn pairs_m<const M: usize>(&self, s: &SubState) -> ([f64; 36], [f64; 36]) {
         // A_kl = a_k a_l + b_k b_l and S_kl = ȧ_k ȧ_l + ḃ_k ḃ_l
-        let m = self.m();
+        let m = M;
         let mut big_a = [0.0; 36];
         let mut big_s = [0.0; 36];
         let use_b = self.coupling == Coupling::Spatial;
@@ -124,48 +135,81 @@ impl CubicTerms {
         acc_lin_a: &[f64; MAX_NL_MODES],
         acc_lin_b: &[f64; MAX_NL_MODES],
     ) -> SubForces {
-        let m = self.m();
+        // one copy per subspace size, so the loops have constant bounds
+        // (unrolled, no bounds checks): this is the hot path of the spatial model
+        match self.m() {
+            1 => self.forces_m::<1>(s, acc_lin_a, acc_lin_b),
+            2 => self.forces_m::<2>(s, acc_lin_a, acc_lin_b),
+            3 => self.forces_m::<3>(s, acc_lin_a, acc_lin_b),
+            4 => self.forces_m::<4>(s, acc_lin_a, acc_lin_b),
+            5 => self.forces_m::<5>(s, acc_lin_a, acc_lin_b),
+            _ => self.forces_m::<MAX_NL_MODES>(s, acc_lin_a, acc_lin_b),
+        }
+    }
+
+    fn forces_m<const M: usize>(
+        &self,
+        s: &SubState,
+        acc_lin_a: &[f64; MAX_NL_MODES],
+        acc_lin_b: &[f64; MAX_NL_MODES],
+    ) -> SubForces {
+        let m = M;
         let t = &self.tensors;
-        let (big_a, big_s) = self.pairs(s);
+        let (big_a, big_s) = self.pairs_m::<M>(s);
         let spatial = self.coupling == Coupling::Spatial;
         let dim = if spatial { 2 * m } else { m };
-        // f_rest and ΔM for each equation row
+        // Contract the tensors with the state once, shared by both directions:
+        // G_pj = Σ_kl (R_pjkl S_kl + ½ Z_pjkl A_kl), H^a_pjl = Σ_k R_pjkl a_k, H^b likewise.
+        // Then f_rest(p) = Σ_j q_j G_pj and ΔM(p, l) = Σ_j q_j H_pjl: m⁴ work, not 2m⁴ per row.
+        let m2 = m * m;
+        let r = &t.r[..m2 * m2];
+        let z = &self.z[..m2 * m2];
+        let mut g = [0.0; MAX_NL_MODES * MAX_NL_MODES];
+        let mut ha = [0.0; MAX_NL_MODES * MAX_NL_MODES * MAX_NL_MODES];
+        let mut hb = [0.0; MAX_NL_MODES * MAX_NL_MODES * MAX_NL_MODES];
+        for pj in 0..m2 {
+            let rs = &r[pj * m2..(pj + 1) * m2];
+            let zs = &z[pj * m2..(pj + 1) * m2];
+            let mut acc = 0.0;
+            for kl in 0..m2 {
+                acc += rs[kl] * big_s[kl] + 0.5 * zs[kl] * big_a[kl];
+            }
+            g[pj] = acc;
+            for l in 0..m {
+                let (mut xa, mut xb) = (0.0, 0.0);
+                for k in 0..m {
+                    let rv = rs[k * m + l];
+                    xa += rv * s.a[k];
+                    xb += rv * s.b[k];
+                }
+                ha[pj * m + l] = xa;
+                hb[pj * m + l] = xb;
+            }
+        }
         let mut rest = [0.0; MAX_DIM];
         let mut dm = [0.0; MAX_DIM * MAX_DIM];
-        for p in 0..m {
-            for (side, coord) in [(0usize, &s.a), (1usize, &s.b)] {
-                if side == 1 && !spatial {
-                    continue;
-                }
+        let sides = if spatial { 2 } else { 1 };
+        for side in 0..sides {
+            let coord = if side == 0 { &s.a } else { &s.b };
+            for p in 0..m {
                 let row = side * m + p;
                 let mut f = 0.0;
                 for j in 0..m {
-                    let cj = coord[j];
-                    if cj == 0.0 {
-                        continue;
-                    }
-                    for k in 0..m {
-                        for l in 0..m {
-                            let idx = t.index(p, j, k, l);
-                            f += cj
-                                * (t.r[idx] * big_s[k * m + l]
-                                    + 0.5 * self.z[idx] * big_a[k * m + l]);
-                        }
-                    }
-                    for l in 0..m {
-                        let (mut ra, mut rb) = (0.0, 0.0);
-                        for k in 0..m {
-                            let r = t.r[t.index(p, j, k, l)];
-                            ra += r * s.a[k];
-                            rb += r * s.b[k];
-                        }
-                        dm[row * dim + l] += cj * ra;
-                        if spatial {
-                            dm[row * dim + m + l] += cj * rb;
-                        }
-                    }
+                    f += coord[j] * g[p * m + j];
                 }
                 rest[row] = f;
+                for l in 0..m {
+                    let (mut da, mut db) = (0.0, 0.0);
+                    for j in 0..m {
+                        let h = (p * m + j) * m + l;
+                        da += coord[j] * ha[h];
+                        db += coord[j] * hb[h];
+                    }
+                    dm[row * dim + l] = da;
+                    if spatial {
+                        dm[row * dim + m + l] = db;
+                    }
+                }
             }
         }
         // (I + W ΔM) q̈ = q̈_lin − W f_rest, with W = blkdiag(M⁻¹_a, M⁻¹_b)
@@ -195,7 +239,7 @@ impl CubicTerms {
                 sys[i * dim + j] = v;
             }
         }
-        let acc = solve_small(&mut sys, &mut rhs, dim);
+        let acc = solve_small::<M>(&mut sys, &mut rhs, dim);
         let mut out = SubForces::default();
         for i in 0..dim {
             let mut f = rest[i];
@@ -248,12 +292,14 @@ impl CubicTerms {
     }
 }
 
-/// Gaussian elimination with partial pivoting on a row-major dim×dim system.
-fn solve_small(
+/// Gaussian elimination with partial pivoting on a row-major dim×dim system
+/// (dim ≤ 2M).
+fn solve_small<const M: usize>(
     a: &mut [f64; MAX_DIM * MAX_DIM],
     b: &mut [f64; MAX_DIM],
     dim: usize,
 ) -> [f64; MAX_DIM] {
+    let dim = dim.min(2 * M);
     for col in 0..dim {
         let mut piv = col;
         for r in col + 1..dim {

@@ -1,0 +1,77 @@
+//! The step loop allocates nothing (issue 3): the model's `step` and
+//! `outputs`, and sampling a shaped command, counted by an instrumented global
+//! allocator over a thousand steps of every model kind. One test in this file,
+//! so no other test thread allocates while it counts.
+
+use beamlab::model::{BeamModel, Drive, HubInput, ModelKind, ModelParams, Servo};
+use beamlab::motion::{Move, Profile, Shaped, Trajectory};
+use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+use std::alloc::System;
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+#[test]
+fn step_loop_does_not_allocate() {
+    let mv: Box<dyn Trajectory> = Box::new(Move {
+        from_m: [0.0; 2],
+        to_m: [0.05, 0.03],
+        start_s: 0.05,
+        duration_s: 0.2,
+        profile: Profile::Quintic,
+    });
+    let cmd = Shaped {
+        inner: mv,
+        impulses: [
+            vec![(0.5, 0.0), (0.5, 0.14)],
+            vec![(0.5, 0.0), (0.5, 0.004)],
+        ],
+    };
+    let mut cases = Vec::new();
+    for (kind, n, nonlinear) in [
+        (ModelKind::Planar, 6, false),
+        (ModelKind::Spatial, 10, false),
+        (ModelKind::Spatial, 10, true),
+    ] {
+        let mut p = ModelParams::p0_planar();
+        p.kind = kind;
+        p.beam.modes = n;
+        p.nonlinear = nonlinear;
+        cases.push((format!("{kind:?} n={n} nonlinear={nonlinear}"), p));
+    }
+    let mut force = ModelParams::p0_planar();
+    force.hub.drive = Drive::Force {
+        servo: Some(Servo {
+            kp_n_per_m: 2000.0,
+            kd_n_s_per_m: 80.0,
+        }),
+    };
+    cases.push(("planar force drive with servo".into(), force));
+    let dt = 1e-3;
+    for (name, p) in cases {
+        let mut model = BeamModel::new(&p, dt).unwrap();
+        let mut sum = 0.0;
+        let region = Region::new(GLOBAL);
+        for k in 1..=1000 {
+            let s = cmd.sample(k as f64 * dt);
+            model
+                .step(&HubInput {
+                    pos_m: s.pos_m,
+                    vel_m_s: s.vel_m_s,
+                    acc_m_s2: s.acc_m_s2,
+                    force_n: [0.0; 2],
+                })
+                .unwrap();
+            let o = model.outputs();
+            sum += o.tip_deflection_m[0] + o.kinetic_j;
+        }
+        let stats = region.change();
+        assert!(sum.is_finite() && sum != 0.0, "{name}: the loop ran");
+        assert_eq!(
+            stats.allocations, 0,
+            "{name}: {} allocations in 1000 steps",
+            stats.allocations
+        );
+        assert_eq!(stats.reallocations, 0, "{name}: reallocations");
+    }
+}
