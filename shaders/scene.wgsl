@@ -1,5 +1,7 @@
-// beamlab scene shader: lit solids (beam, hub, rails) and unlit lines (grid, paths).
-// A vertex whose normal is zero is drawn unlit in its own colour.
+// beamlab scene shader: lit solids (beam, hub, rails), unlit lines (grid,
+// paths, trail) and an unlit screen-space overlay (legend, labels).
+// A vertex whose normal is zero is drawn unlit in its own colour; the colour's
+// alpha is the opacity (ghost beams are drawn translucent).
 
 struct Globals {
     // clip_from_world
@@ -15,14 +17,14 @@ struct Globals {
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) color: vec3<f32>,
+    @location(2) color: vec4<f32>,
 };
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) color: vec3<f32>,
+    @location(2) color: vec4<f32>,
 };
 
 @vertex
@@ -35,11 +37,22 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return out;
 }
 
+// overlay vertices are already in normalised device coordinates
+@vertex
+fn vs_overlay(v: VertexIn) -> VertexOut {
+    var out: VertexOut;
+    out.clip = vec4<f32>(v.position.xy, 0.0, 1.0);
+    out.world = v.position;
+    out.normal = vec3<f32>(0.0);
+    out.color = v.color;
+    return out;
+}
+
 @fragment
 fn fs_main(f: VertexOut) -> @location(0) vec4<f32> {
     let len = length(f.normal);
     if (len < 0.5) {
-        return vec4<f32>(f.color, 1.0);
+        return f.color;
     }
     var n = f.normal / len;
     let view_dir = normalize(globals.eye.xyz - f.world);
@@ -52,6 +65,6 @@ fn fs_main(f: VertexOut) -> @location(0) vec4<f32> {
     let fill = 0.25 * max(dot(n, normalize(vec3<f32>(-0.4, 0.6, 0.3))), 0.0);
     let h = normalize(l + view_dir);
     let spec = pow(max(dot(n, h), 0.0), 48.0) * 0.35;
-    let c = f.color * (0.22 + 0.75 * diffuse + fill) + vec3<f32>(spec);
-    return vec4<f32>(c, 1.0);
+    let c = f.color.rgb * (0.22 + 0.75 * diffuse + fill) + vec3<f32>(spec);
+    return vec4<f32>(c, f.color.a);
 }

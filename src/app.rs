@@ -143,7 +143,7 @@ impl App {
             color_space: Default::default(),
         };
         surface.configure(&gpu.device, &config);
-        let renderer = Renderer::new(&gpu.device, format);
+        let renderer = Renderer::with_samples(&gpu.device, format, 4);
         let egui_ctx = egui::Context::default();
         let egui_state = egui_winit::State::new(
             egui_ctx.clone(),

@@ -1,15 +1,18 @@
-//! Turning a scene and a beam shape into the renderer's plain `FrameData`.
+//! Turning a scene and beam states into the renderer's plain `FrameData`.
 //!
-//! This is the seam between physics and picture: it knows the scene's section
-//! and orientation and the model's centerline, and hands the renderer nothing
-//! but world-space points, sizes and colours.
+//! This is the seam between physics and picture: it knows the scene's section,
+//! its orientation and what the user asked to see (colouring, ghosts, paths,
+//! the trail), and hands the renderer nothing but world-space points, values
+//! in [−1, 1], sizes and colours.
 
 use glam::Vec3;
 
 use crate::model::modes::ClampedFreeMode;
 use crate::model::{Gravity, ModelKind};
 use crate::render::mesh::palette;
-use crate::render::{Camera, CameraPreset, FrameData, SectionShape};
+use crate::render::{
+    BeamView, Camera, CameraPreset, FrameData, Legend, Polyline, Rails, SectionShape,
+};
 use crate::scene::Scene;
 use crate::scene::resolve::Section;
 
@@ -51,31 +54,245 @@ pub fn scene_camera(scene: &Scene) -> Camera {
     )
 }
 
-/// A frame of the scene with the beam's centerline `centerline_rel` (relative
-/// to the hub, as `BeamModel::centerline_into` writes it) and the hub at `hub_m`.
-pub fn frame_data(scene: &Scene, centerline_rel: &[[f64; 3]], hub_m: [f64; 2]) -> FrameData {
+/// What colours the beam.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ColorBy {
+    /// One colour.
+    #[default]
+    Solid,
+    /// Bending strain at the outer fibre (signed in the planar model).
+    Strain,
+    /// Lateral deflection from the hub (signed in the planar model).
+    Deflection,
+}
+
+impl ColorBy {
+    /// Parses solid | strain | deflection.
+    pub fn parse(name: &str) -> Option<Self> {
+        Some(match name {
+            "solid" => Self::Solid,
+            "strain" => Self::Strain,
+            "deflection" => Self::Deflection,
+            _ => return None,
+        })
+    }
+}
+
+/// One beam's state: its centerline relative to the hub (as
+/// `BeamModel::centerline_into` writes it) and the hub position.
+#[derive(Debug, Clone, Copy)]
+pub struct BeamState<'a> {
+    /// Root to tip, relative to the hub (m).
+    pub centerline_rel: &'a [[f64; 3]],
+    /// Hub position (m).
+    pub hub_m: [f64; 2],
+}
+
+/// The extras of a picture beyond the main beam.
+#[derive(Debug, Clone, Default)]
+pub struct PictureExtras<'a> {
+    /// Colouring of the beams.
+    pub color_by: ColorBy,
+    /// Full scale of the colouring (strain, or m); values beyond saturate.
+    pub color_full_scale: f64,
+    /// Ghost beams (other runs) and where their hubs are shifted to (m).
+    pub ghosts: Vec<(BeamState<'a>, [f64; 2])>,
+    /// Command path and shaped path of the hub (m), drawn on the floor.
+    pub command_path_m: &'a [[f64; 2]],
+    /// The shaped path.
+    pub shaped_path_m: &'a [[f64; 2]],
+    /// Recent tip positions (world m, oldest first), drawn as a fading trail.
+    pub trail: &'a [Vec3],
+    /// Mark the main beam's tip.
+    pub tip_marker: bool,
+}
+
+/// World points of a centerline with the scene's exaggeration.
+fn world_centerline(scene: &Scene, b: &BeamState, shift_m: [f64; 2]) -> (Vec<Vec3>, Vec3) {
     let ex = scene.view.exaggeration;
-    let hub = Vec3::new(hub_m[0] as f32, hub_m[1] as f32, 0.0);
-    let centerline = centerline_rel
+    let hub = Vec3::new(
+        (b.hub_m[0] + shift_m[0]) as f32,
+        (b.hub_m[1] + shift_m[1]) as f32,
+        0.0,
+    );
+    let pts = b
+        .centerline_rel
         .iter()
         .map(|p| hub + Vec3::new((ex * p[0]) as f32, (ex * p[1]) as f32, p[2] as f32))
         .collect();
+    (pts, hub)
+}
+
+/// Half-distances to the outer fibre for bending along X and along Y (m).
+fn fibre_m(scene: &Scene) -> [f64; 2] {
+    match scene.section {
+        Section::Rectangle {
+            width_m,
+            thickness_m,
+        } => [0.5 * thickness_m, 0.5 * width_m],
+        Section::Circle { diameter_m } => [0.5 * diameter_m, 0.5 * diameter_m],
+    }
+}
+
+/// Bending strain along a centerline sampled at equal arc length: the outer
+/// fibre's c·w″, by central second differences (one-sided, second order, at
+/// the ends).
+pub fn bending_strain(scene: &Scene, centerline_rel: &[[f64; 3]]) -> Vec<f64> {
+    let n = centerline_rel.len();
+    if n < 4 {
+        return vec![0.0; n];
+    }
+    let ds = scene.params.beam.length_m / (n - 1) as f64;
+    let c = fibre_m(scene);
+    let planar = scene.params.kind == ModelKind::Planar;
+    (0..n)
+        .map(|i| {
+            let mut k = [0.0; 2];
+            for (axis, kk) in k.iter_mut().enumerate() {
+                let w = |j: usize| centerline_rel[j][axis];
+                *kk = if i == 0 {
+                    2.0 * w(0) - 5.0 * w(1) + 4.0 * w(2) - w(3)
+                } else if i == n - 1 {
+                    2.0 * w(n - 1) - 5.0 * w(n - 2) + 4.0 * w(n - 3) - w(n - 4)
+                } else {
+                    w(i + 1) - 2.0 * w(i) + w(i - 1)
+                } / (ds * ds);
+            }
+            if planar {
+                -c[0] * k[0]
+            } else {
+                (c[0] * k[0]).hypot(c[1] * k[1])
+            }
+        })
+        .collect()
+}
+
+/// The quantity `color_by` maps, per centerline point (strain, or m).
+pub fn color_values(scene: &Scene, color_by: ColorBy, centerline_rel: &[[f64; 3]]) -> Vec<f64> {
+    match color_by {
+        ColorBy::Solid => Vec::new(),
+        ColorBy::Strain => bending_strain(scene, centerline_rel),
+        ColorBy::Deflection => {
+            let planar = scene.params.kind == ModelKind::Planar;
+            centerline_rel
+                .iter()
+                .map(|p| if planar { p[0] } else { p[0].hypot(p[1]) })
+                .collect()
+        }
+    }
+}
+
+/// A frame of the scene with one beam, solid colour, no extras.
+pub fn frame_data(scene: &Scene, centerline_rel: &[[f64; 3]], hub_m: [f64; 2]) -> FrameData {
+    picture(
+        scene,
+        BeamState {
+            centerline_rel,
+            hub_m,
+        },
+        &PictureExtras::default(),
+    )
+}
+
+/// A frame of the scene: the main beam and the extras.
+pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameData {
     let l = scene.params.beam.length_m as f32;
     let hub_half = Vec3::new(0.06 * l, 0.06 * l, 0.04 * l);
     let hanging = scene.params.gravity == Gravity::Hanging;
-    FrameData {
-        centerline,
-        section: section_shape(scene),
-        beam_color: palette::BEAM,
+    let floor_z = if hanging {
+        -1.1 * l
+    } else {
+        -2.0 * hub_half.z - 0.02 * l
+    };
+    let scale = extras.color_full_scale.max(1e-300);
+    let values = |b: &BeamState| -> Vec<f32> {
+        color_values(scene, extras.color_by, b.centerline_rel)
+            .iter()
+            .map(|v| (v / scale) as f32)
+            .collect()
+    };
+    let (pts, hub) = world_centerline(scene, &main, [0.0; 2]);
+    let mut beams = vec![BeamView {
+        centerline: pts,
         hub,
-        hub_half,
-        rail_x: (scene.params.kind == ModelKind::Planar).then_some((-0.6 * l, 0.6 * l)),
-        grid: (l, 0.05),
-        floor_z: if hanging {
-            -1.1 * l
-        } else {
-            -2.0 * hub_half.z - 0.02 * l
+        values: values(&main),
+        color: palette::BEAM,
+        alpha: 1.0,
+    }];
+    for (g, shift) in &extras.ghosts {
+        let (pts, hub) = world_centerline(scene, g, *shift);
+        beams.push(BeamView {
+            centerline: pts,
+            hub,
+            values: values(g),
+            color: palette::GHOST,
+            alpha: 0.45,
+        });
+    }
+    // paths are painted just above the floor so the grid does not hide them
+    let on_floor = |p: &[[f64; 2]]| -> Vec<Vec3> {
+        p.iter()
+            .map(|q| Vec3::new(q[0] as f32, q[1] as f32, floor_z + 0.002 * l))
+            .collect()
+    };
+    let mut paths = Vec::new();
+    if extras.command_path_m.len() > 1 {
+        paths.push(Polyline {
+            points: on_floor(extras.command_path_m),
+            color: palette::COMMAND,
+            fade: false,
+        });
+    }
+    if extras.shaped_path_m.len() > 1 {
+        paths.push(Polyline {
+            points: on_floor(extras.shaped_path_m),
+            color: palette::SHAPED,
+            fade: false,
+        });
+    }
+    if extras.trail.len() > 1 {
+        paths.push(Polyline {
+            points: extras.trail.to_vec(),
+            color: palette::TIP,
+            fade: true,
+        });
+    }
+    let signed = scene.params.kind == ModelKind::Planar;
+    let legend = match extras.color_by {
+        ColorBy::Solid => None,
+        ColorBy::Strain => Some(Legend {
+            title: "strain".into(),
+            max_label: format!("{:.1e}", extras.color_full_scale),
+            signed,
+        }),
+        ColorBy::Deflection => Some(Legend {
+            title: "defl mm".into(),
+            max_label: format!("{:.1}", extras.color_full_scale * 1e3),
+            signed,
+        }),
+    };
+    let rails = match scene.params.kind {
+        ModelKind::Planar => Rails::Planar {
+            x0: -0.6 * l,
+            x1: 0.6 * l,
         },
+        ModelKind::Spatial => Rails::Gantry {
+            x0: -0.6 * l,
+            x1: 0.6 * l,
+            y0: -0.6 * l,
+            y1: 0.6 * l,
+        },
+    };
+    FrameData {
+        beams,
+        section: section_shape(scene),
+        hub_half,
+        rails,
+        grid: (l, 0.05),
+        floor_z,
         clear_color: palette::BACKGROUND,
+        paths,
+        tip_marker: extras.tip_marker.then_some(palette::TIP),
+        legend,
     }
 }

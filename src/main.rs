@@ -17,7 +17,7 @@ use beamlab::shaping::{
     Impulse, ShaperKind, custom, duration_s, insensitivity, residual_vibration, round_to_period,
 };
 use beamlab::sim::metrics::{Metrics, compare, evaluate};
-use beamlab::sim::run::{RunError, initial_model, run_scene};
+use beamlab::sim::run::{RunError, run_scene};
 
 /// The built-in default scene (also `scenes/seed-1d-beam.toml`).
 const DEFAULT_SCENE: &str = include_str!("../scenes/seed-1d-beam.toml");
@@ -88,22 +88,50 @@ enum Command {
         json: bool,
     },
     /// Render the scene offscreen to PNG (no window).
-    Render {
-        /// The scene file.
-        scene: PathBuf,
-        /// Output folder.
-        #[arg(long)]
-        out: PathBuf,
-        /// Image size WxH.
-        #[arg(long, value_parser = parse_size, default_value = "960x600")]
-        size: (u32, u32),
-        /// Simulated time of the frame (s); default: the instant of peak deflection.
-        #[arg(long)]
-        time: Option<f64>,
-        /// Camera preset: iso, front, side, top.
-        #[arg(long)]
-        camera: Option<String>,
-    },
+    Render(RenderArgs),
+}
+
+/// `beamlab render` arguments.
+#[derive(Args, Debug)]
+struct RenderArgs {
+    /// The scene file.
+    scene: PathBuf,
+    /// Output folder for frame_0000.png, frame_0001.png, ...
+    #[arg(long)]
+    out: PathBuf,
+    /// Image size WxH.
+    #[arg(long, value_parser = parse_size, default_value = "960x600")]
+    size: (u32, u32),
+    /// Frames per simulated second.
+    #[arg(long, default_value_t = 30.0)]
+    fps: f64,
+    /// First frame time (s).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    from: f64,
+    /// Last frame time (s); default: the end of the run.
+    #[arg(long, allow_negative_numbers = true)]
+    to: Option<f64>,
+    /// Render one frame at this time (s) instead of a sequence; "peak" for the instant of peak deflection.
+    #[arg(long)]
+    time: Option<String>,
+    /// Also write the sequence as an animated GIF.
+    #[arg(long)]
+    gif: Option<PathBuf>,
+    /// Camera preset: iso, front, side, top.
+    #[arg(long)]
+    camera: Option<String>,
+    /// Colour the beam by solid, strain or deflection (with a legend).
+    #[arg(long, default_value = "solid")]
+    color: String,
+    /// Draw a second run of the scene under this shaper (e.g. none) as a translucent ghost.
+    #[arg(long)]
+    ghost: Option<String>,
+    /// Samples per pixel: 4 (beautiful, the default) or 1.
+    #[arg(long, default_value_t = 4)]
+    msaa: u32,
+    /// Keep the camera on the hub.
+    #[arg(long)]
+    follow: bool,
 }
 
 /// `beamlab shaper` arguments.
@@ -179,6 +207,10 @@ impl<E: Into<anyhow::Error>> From<E> for Failure {
             error.downcast_ref::<RunError>()
         {
             2
+        } else if let Some(beamlab::render::GpuError::TooLarge { .. }) =
+            error.downcast_ref::<beamlab::render::GpuError>()
+        {
+            2
         } else {
             1
         };
@@ -242,13 +274,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             shapers,
             json,
         }) => compare_cmd(&load(&scene, &o)?, &shapers, json),
-        Some(Command::Render {
-            scene,
-            out,
-            size,
-            time,
-            camera,
-        }) => render(&load(&scene, &o)?, &out, size, time, camera),
+        Some(Command::Render(args)) => render(&load(&args.scene, &o)?, &args),
     }
 }
 
@@ -462,90 +488,185 @@ fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-fn render(
-    scene: &Scene,
-    out: &Path,
-    size: (u32, u32),
-    time: Option<f64>,
-    camera: Option<String>,
-) -> Result<(), Failure> {
+fn render(scene: &Scene, a: &RenderArgs) -> Result<(), Failure> {
+    use beamlab::frame::ColorBy;
+    use beamlab::headless::{SequenceOptions, record, render_recording};
+    use std::io::IsTerminal;
     let mut scene = scene.clone();
-    if let Some(c) = camera {
-        if beamlab::render::CameraPreset::parse(&c).is_none() {
+    if let Some(c) = &a.camera {
+        if beamlab::render::CameraPreset::parse(c).is_none() {
             return Err(BadInput(format!("--camera {c}: expected iso, front, side or top")).into());
         }
-        scene.view.camera = c;
+        scene.view.camera = c.clone();
     }
-    if let Some(t) = time
-        && !(t.is_finite() && (0.0..=scene.duration_s).contains(&t))
-    {
+    let color_by = ColorBy::parse(&a.color).ok_or_else(|| {
+        BadInput(format!(
+            "--color {}: expected solid, strain or deflection",
+            a.color
+        ))
+    })?;
+    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
         return Err(BadInput(format!(
-            "--time {t}: expected a time in [0, {}] s",
-            scene.duration_s
+            "--fps {}: expected a rate in (0, 1000] frames/s",
+            a.fps
         ))
         .into());
     }
-    let (centerline, hub) = if let Some(tip) = scene.view.tip_deflection_m {
-        (
-            static_mode_shape(
-                scene.params.beam.length_m,
-                tip,
-                scene.params.gravity.axis_sign(),
-            ),
-            [0.0; 2],
-        )
-    } else {
-        let t_frame = match time {
-            Some(t) => t,
-            None => {
-                let run = run_scene(&scene)?;
-                run.samples
-                    .iter()
-                    .max_by(|a, b| {
-                        a.defl_m[0]
-                            .hypot(a.defl_m[1])
-                            .total_cmp(&b.defl_m[0].hypot(b.defl_m[1]))
-                    })
-                    .map(|s| s.t_s)
-                    .unwrap_or(0.0)
-            }
-        };
-        let cmd = beamlab::sim::shaped_command(&scene)?;
-        use beamlab::motion::Trajectory;
-        let mut model = initial_model(&scene, &cmd.sample(0.0)).map_err(RunError::from)?;
-        let steps = (t_frame / scene.dt_s).round() as usize;
-        for k in 1..=steps {
-            let s = cmd.sample(k as f64 * scene.dt_s);
-            model
-                .step(&beamlab::model::HubInput {
-                    pos_m: s.pos_m,
-                    vel_m_s: s.vel_m_s,
-                    acc_m_s2: s.acc_m_s2,
-                    force_n: [0.0; 2],
+    if ![1, 4].contains(&a.msaa) {
+        return Err(BadInput(format!("--msaa {}: expected 1 or 4", a.msaa)).into());
+    }
+    let dur = scene.duration_s;
+    let (from, to) = match &a.time {
+        Some(t) if t == "peak" => {
+            let run = run_scene(&scene)?;
+            let tp = run
+                .samples
+                .iter()
+                .max_by(|p, q| {
+                    p.defl_m[0]
+                        .hypot(p.defl_m[1])
+                        .total_cmp(&q.defl_m[0].hypot(q.defl_m[1]))
                 })
-                .map_err(RunError::from)?;
+                .map(|s| s.t_s)
+                .unwrap_or(0.0);
+            (tp, tp)
         }
-        let mut c = Vec::new();
-        model.centerline_into(&mut c);
-        (c, model.outputs().hub_m)
+        Some(t) => {
+            let t: f64 = t
+                .parse()
+                .map_err(|_| BadInput(format!("--time {t}: expected a time in s or \"peak\"")))?;
+            if !(t.is_finite() && (0.0..=dur).contains(&t)) {
+                return Err(
+                    BadInput(format!("--time {t}: expected a time in [0, {dur}] s")).into(),
+                );
+            }
+            (t, t)
+        }
+        None => (a.from, a.to.unwrap_or(dur)),
     };
-    let mut h = Headless::new(size.0, size.1)?;
-    if size.0 > h.gpu.max_texture_side() || size.1 > h.gpu.max_texture_side() {
+    if !(from.is_finite() && from >= 0.0 && from <= dur) {
+        return Err(BadInput(format!("--from {from}: expected a time in [0, {dur}] s")).into());
+    }
+    if !(to.is_finite() && to <= dur) {
         return Err(BadInput(format!(
-            "--size {}x{}: the adapter allows at most {} pixels a side",
-            size.0,
-            size.1,
-            h.gpu.max_texture_side()
+            "--to {to}: expected a time in [0, {dur}] s (sim.duration)"
         ))
         .into());
     }
-    let frame = frame_data(&scene, &centerline, hub);
-    let img = h.render(&frame, &scene_camera(&scene))?;
-    let path = save_png(&img, out, "frame_0000.png")
-        .with_context(|| format!("cannot write into {}", out.display()))?;
+    if from > to {
+        return Err(BadInput(format!(
+            "--from {from} is after --to {to}: expected from ≤ to"
+        ))
+        .into());
+    }
+    // an unwritable output is bad input: say so before any simulating or rendering
+    std::fs::create_dir_all(&a.out)
+        .and_then(|_| {
+            let probe = a.out.join(".beamlab-write-test");
+            std::fs::write(&probe, b"")?;
+            std::fs::remove_file(probe)
+        })
+        .map_err(|e| {
+            BadInput(format!(
+                "--out {}: cannot write there: {e}",
+                a.out.display()
+            ))
+        })?;
+    if let Some(g) = &a.gif {
+        std::fs::File::create(g)
+            .map_err(|e| BadInput(format!("--gif {}: cannot write it: {e}", g.display())))?;
+    }
+    let ghost = match &a.ghost {
+        None => None,
+        Some(name) => {
+            let mut c = scene.shaper.clone();
+            c.kind = if name == "none" {
+                None
+            } else {
+                Some(
+                    ShaperKind::parse(name, &ShaperOptions::default()).ok_or_else(|| {
+                        BadInput(format!(
+                            "--ghost {name}: expected none or one of {}",
+                            ShaperKind::NAMES
+                        ))
+                    })?,
+                )
+            };
+            Some(c)
+        }
+    };
+    let opts = SequenceOptions {
+        from_s: from,
+        to_s: to,
+        fps: a.fps,
+        color_by,
+        ghost,
+        follow_hub: a.follow,
+        ..Default::default()
+    };
+    let mut h = Headless::with_samples(a.size.0, a.size.1, a.msaa)?;
+    let rec = if let Some(tip) = scene.view.tip_deflection_m {
+        // a still picture of a static mode shape
+        let c = static_mode_shape(
+            scene.params.beam.length_m,
+            tip,
+            scene.params.gravity.axis_sign(),
+        );
+        let frame = frame_data(&scene, &c, [0.0; 2]);
+        let img = h.render(&frame, &scene_camera(&scene))?;
+        let path = save_png(&img, &a.out, "frame_0000.png")
+            .with_context(|| format!("cannot write into {}", a.out.display()))?;
+        println!(
+            "rendered 1 frame to {} on {}",
+            path.display(),
+            h.gpu.adapter_summary()
+        );
+        return Ok(());
+    } else {
+        record(&scene, &opts)?
+    };
+    let n = rec.times_s.len();
+    let bar = if std::io::stderr().is_terminal() && n > 1 {
+        let b = indicatif::ProgressBar::new(n as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let stats = render_recording(
+        &mut h,
+        &scene,
+        &rec,
+        &opts,
+        Some(&a.out),
+        a.gif.as_deref(),
+        &mut |i| {
+            if let Some(b) = &bar {
+                b.set_position(i as u64);
+            }
+        },
+    )?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     println!(
-        "rendered 1 frame to {} on {}",
-        path.display(),
+        "rendered {} frame{} ({}x{}) in {:.2} s, {:.1} frames/s, to {}{} on {}",
+        stats.frames,
+        if stats.frames == 1 { "" } else { "s" },
+        a.size.0,
+        a.size.1,
+        stats.render_s,
+        stats.frames as f64 / stats.render_s.max(1e-9),
+        a.out.display(),
+        a.gif
+            .as_ref()
+            .map(|g| format!(" and {}", g.display()))
+            .unwrap_or_default(),
         h.gpu.adapter_summary()
     );
     Ok(())

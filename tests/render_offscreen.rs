@@ -59,7 +59,7 @@ fn beam_pixels_follow_the_projection() {
         // centerline points from 30 % to 95 % of the length must land on beam-coloured pixels
         for &frac in &[0.3, 0.5, 0.7, 0.95] {
             let k = ((c.len() - 1) as f64 * frac).round() as usize;
-            let p = frame.centerline[k];
+            let p = frame.beams[0].centerline[k];
             let (x, y) = camera.project(p, w, h).expect("in front of the camera");
             let px = img.get_pixel(x.round() as u32, y.round() as u32);
             // the beam is blue: blue dominates red at its pixels
@@ -68,7 +68,7 @@ fn beam_pixels_follow_the_projection() {
                 "tip {tip}: centerline at {frac} L projects to ({x:.1}, {y:.1}) with colour {px:?}"
             );
         }
-        let tip_world = frame.centerline[c.len() - 1];
+        let tip_world = frame.beams[0].centerline[c.len() - 1];
         let (x, _) = camera.project(tip_world, w, h).unwrap();
         tip_columns.push(x);
         tips.push(tip_world);

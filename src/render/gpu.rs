@@ -27,6 +27,18 @@ pub enum GpuError {
     /// A GPU wait timed out or failed.
     #[error("waiting for the GPU failed: {0}")]
     Wait(String),
+    /// A target larger than the adapter's texture limit.
+    #[error(
+        "an image of {width}x{height} pixels is too large: the adapter allows at most {max} pixels a side"
+    )]
+    TooLarge {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// The adapter's limit.
+        max: u32,
+    },
 }
 
 /// An open device with the adapter it came from.

@@ -1,19 +1,25 @@
-//! Vertices for one frame: the beam swept along its centerline with its real
-//! cross-section, the hub carriage and rail, and the floor grid.
+//! Vertices for one frame, from plain data: each beam swept along its
+//! centerline with its real cross-section (coloured solid, by strain or by
+//! deflection), its hub carriage, the rails or XY gantry, the floor grid with
+//! a scale, the command and shaped paths, the fading tip trail, the tip
+//! marker, and the screen-space colour legend.
 
 use bytemuck::{Pod, Zeroable};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
+
+use super::colormap::diverging;
+use super::font;
 
 /// One vertex of the scene shader.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable, PartialEq)]
 pub struct Vertex {
-    /// World position (m).
+    /// World position (m); for overlay vertices, normalised device coordinates.
     pub position: [f32; 3],
-    /// Unit normal, or zero for an unlit line vertex.
+    /// Unit normal, or zero for an unlit vertex.
     pub normal: [f32; 3],
-    /// Linear RGB colour.
-    pub color: [f32; 3],
+    /// Linear RGB colour and opacity.
+    pub color: [f32; 4],
 }
 
 /// The beam's cross-section as drawn.
@@ -33,33 +39,99 @@ pub enum SectionShape {
     },
 }
 
+/// One beam in the picture (the main one, or a ghost of another run).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamView {
+    /// Centerline in world coordinates, root to tip.
+    pub centerline: Vec<Vec3>,
+    /// Top centre of its hub carriage, where it is clamped (m).
+    pub hub: Vec3,
+    /// Per-point values in [−1, 1] for the colour map; empty: `color` throughout.
+    pub values: Vec<f32>,
+    /// Solid colour (linear RGB).
+    pub color: [f32; 3],
+    /// Opacity: 1 for the main beam, less for a ghost.
+    pub alpha: f32,
+}
+
+/// What carries the hub.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rails {
+    /// Nothing drawn.
+    None,
+    /// Two rails along X (the planar model), from `x0` to `x1`.
+    Planar {
+        /// m
+        x0: f32,
+        /// m
+        x1: f32,
+    },
+    /// An XY gantry: rails along X at y0 and y1, and a bridge along Y that moves with the hub.
+    Gantry {
+        /// m
+        x0: f32,
+        /// m
+        x1: f32,
+        /// m
+        y0: f32,
+        /// m
+        y1: f32,
+    },
+}
+
+/// A polyline drawn on the floor (paths) or in space (the tip trail).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polyline {
+    /// Points (m), in order.
+    pub points: Vec<Vec3>,
+    /// Colour (linear RGB).
+    pub color: [f32; 3],
+    /// Fade from the background (first point) to `color` (last point), as a trail.
+    pub fade: bool,
+}
+
+/// The colour legend in the picture's corner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Legend {
+    /// What the colours mean, e.g. "strain" or "defl mm" (the font's letters).
+    pub title: String,
+    /// Value at the top of the bar.
+    pub max_label: String,
+    /// Signed values: the bar runs from −max to max; otherwise from 0 to max.
+    pub signed: bool,
+}
+
 /// Everything that changes per frame, as plain data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrameData {
-    /// Beam centerline in world coordinates, root to tip.
-    pub centerline: Vec<Vec3>,
+    /// The beams; the first is the main one, the rest are ghosts.
+    pub beams: Vec<BeamView>,
     /// Cross-section.
     pub section: SectionShape,
-    /// Beam colour (linear RGB).
-    pub beam_color: [f32; 3],
-    /// Top centre of the hub carriage, where the beam is clamped (m).
-    pub hub: Vec3,
-    /// Half extents of the hub block (m).
+    /// Half extents of a hub block (m).
     pub hub_half: Vec3,
-    /// Rail along X under the hub: (x_min, x_max), if drawn.
-    pub rail_x: Option<(f32, f32)>,
+    /// Rails or gantry.
+    pub rails: Rails,
     /// Half size of the floor grid (m) and its spacing (m).
     pub grid: (f32, f32),
     /// Height of the floor (m).
     pub floor_z: f32,
     /// Background colour (linear RGB).
     pub clear_color: [f32; 3],
+    /// Command, shaped path, trails.
+    pub paths: Vec<Polyline>,
+    /// A marker at the main beam's tip, in this colour.
+    pub tip_marker: Option<[f32; 3]>,
+    /// Colour legend, when the beam is coloured by a quantity.
+    pub legend: Option<Legend>,
 }
 
 /// Colours used by the scene (linear RGB).
 pub mod palette {
     /// The beam: brushed steel blue.
     pub const BEAM: [f32; 3] = [0.30, 0.50, 0.85];
+    /// A ghost beam.
+    pub const GHOST: [f32; 3] = [0.90, 0.55, 0.25];
     /// The hub block.
     pub const HUB: [f32; 3] = [0.85, 0.45, 0.12];
     /// Rails.
@@ -70,25 +142,42 @@ pub mod palette {
     pub const GRID_MAJOR: [f32; 3] = [0.32, 0.34, 0.40];
     /// Background.
     pub const BACKGROUND: [f32; 3] = [0.015, 0.018, 0.025];
+    /// The unshaped command path.
+    pub const COMMAND: [f32; 3] = [0.45, 0.45, 0.50];
+    /// The shaped path.
+    pub const SHAPED: [f32; 3] = [0.20, 0.85, 0.55];
+    /// The tip trail and marker.
+    pub const TIP: [f32; 3] = [1.00, 0.85, 0.20];
+    /// Overlay text.
+    pub const TEXT: [f32; 3] = [0.85, 0.87, 0.90];
 }
 
-fn v(p: Vec3, n: Vec3, c: [f32; 3]) -> Vertex {
+/// The vertex lists of a frame, by pipeline.
+#[derive(Debug, Default, Clone)]
+pub struct FrameMesh {
+    /// Opaque lit triangles (world).
+    pub tris: Vec<Vertex>,
+    /// Translucent triangles (world), drawn after the opaque ones.
+    pub ghost_tris: Vec<Vertex>,
+    /// Unlit lines (world).
+    pub lines: Vec<Vertex>,
+    /// Unlit triangles in normalised device coordinates (legend, labels).
+    pub overlay: Vec<Vertex>,
+}
+
+fn v(p: Vec3, n: Vec3, c: [f32; 3], a: f32) -> Vertex {
     Vertex {
         position: p.to_array(),
         normal: n.to_array(),
-        color: c,
+        color: [c[0], c[1], c[2], a],
     }
 }
 
-/// Appends the swept beam to `tris` (triangle list). Rebuilt each frame.
-pub fn push_beam(frame: &FrameData, tris: &mut Vec<Vertex>) {
-    let pts = &frame.centerline;
-    if pts.len() < 2 {
-        return;
-    }
-    // frames by parallel transport from the root frame (X = thickness, Y = width)
+/// Parallel-transport frames (tangent, normal, binormal) along a centerline,
+/// starting from the root frame (X = thickness, Y = width).
+fn transport_frames(pts: &[Vec3], frames: &mut Vec<(Vec3, Vec3, Vec3)>) {
+    frames.clear();
     let mut normal = Vec3::X;
-    let mut frames = Vec::with_capacity(pts.len());
     for i in 0..pts.len() {
         let t = if i == 0 {
             pts[1] - pts[0]
@@ -99,51 +188,62 @@ pub fn push_beam(frame: &FrameData, tris: &mut Vec<Vertex>) {
         }
         .normalize_or(Vec3::Z);
         normal = (normal - t * normal.dot(t)).normalize_or(Vec3::X);
-        let binormal = t.cross(normal);
-        frames.push((t, normal, binormal));
+        frames.push((t, normal, t.cross(normal)));
     }
-    let c = frame.beam_color;
-    match frame.section {
+}
+
+/// Appends one beam to `tris` (triangle list).
+pub fn push_beam(beam: &BeamView, section: SectionShape, tris: &mut Vec<Vertex>) {
+    let pts = &beam.centerline;
+    if pts.len() < 2 {
+        return;
+    }
+    let mut frames = Vec::with_capacity(pts.len());
+    transport_frames(pts, &mut frames);
+    let a = beam.alpha;
+    let color = |k: usize| match beam.values.get(k) {
+        Some(&x) => diverging(x),
+        None => beam.color,
+    };
+    match section {
         SectionShape::Rectangle { half_x, half_y } => {
-            // four flat faces
             let corners = [(1.0, -1.0), (1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0)];
+            let ring = |k: usize, cr: (f32, f32)| {
+                let (_, n, bn) = frames[k];
+                pts[k] + n * (cr.0 * half_x) + bn * (cr.1 * half_y)
+            };
             for f in 0..4 {
-                let (a, b) = (corners[f], corners[(f + 1) % 4]);
+                let (ca, cb) = (corners[f], corners[(f + 1) % 4]);
+                let face_n = |k: usize| {
+                    let (_, n, bn) = frames[k];
+                    (n * (ca.0 + cb.0) + bn * (ca.1 + cb.1)).normalize()
+                };
                 for i in 0..pts.len() - 1 {
-                    let ring = |k: usize, cr: (f32, f32)| {
-                        let (_, n, bn) = frames[k];
-                        pts[k] + n * (cr.0 * half_x) + bn * (cr.1 * half_y)
-                    };
-                    let face_n = |k: usize| {
-                        let (_, n, bn) = frames[k];
-                        (n * (a.0 + b.0) + bn * (a.1 + b.1)).normalize()
-                    };
                     let (p00, p01, p10, p11) =
-                        (ring(i, a), ring(i, b), ring(i + 1, a), ring(i + 1, b));
+                        (ring(i, ca), ring(i, cb), ring(i + 1, ca), ring(i + 1, cb));
                     let (n0, n1) = (face_n(i), face_n(i + 1));
+                    let (c0, c1) = (color(i), color(i + 1));
                     tris.extend([
-                        v(p00, n0, c),
-                        v(p10, n1, c),
-                        v(p11, n1, c),
-                        v(p00, n0, c),
-                        v(p11, n1, c),
-                        v(p01, n0, c),
+                        v(p00, n0, c0, a),
+                        v(p10, n1, c1, a),
+                        v(p11, n1, c1, a),
+                        v(p00, n0, c0, a),
+                        v(p11, n1, c1, a),
+                        v(p01, n0, c0, a),
                     ]);
                 }
             }
-            let (t, n, bn) = frames[pts.len() - 1];
-            let tip = pts[pts.len() - 1];
-            let q: Vec<Vec3> = corners
-                .iter()
-                .map(|cr| tip + n * (cr.0 * half_x) + bn * (cr.1 * half_y))
-                .collect();
+            let k = pts.len() - 1;
+            let (t, _, _) = frames[k];
+            let q = corners.map(|cr| ring(k, cr));
+            let c = color(k);
             tris.extend([
-                v(q[0], t, c),
-                v(q[1], t, c),
-                v(q[2], t, c),
-                v(q[0], t, c),
-                v(q[2], t, c),
-                v(q[3], t, c),
+                v(q[0], t, c, a),
+                v(q[1], t, c, a),
+                v(q[2], t, c, a),
+                v(q[0], t, c, a),
+                v(q[2], t, c, a),
+                v(q[3], t, c, a),
             ]);
         }
         SectionShape::Circle { radius } => {
@@ -154,27 +254,29 @@ pub fn push_beam(frame: &FrameData, tris: &mut Vec<Vertex>) {
                 n * ang.cos() + bn * ang.sin()
             };
             for i in 0..pts.len() - 1 {
+                let (c0, c1) = (color(i), color(i + 1));
                 for s in 0..SEG {
                     let (d00, d01, d10, d11) =
                         (dir(i, s), dir(i, s + 1), dir(i + 1, s), dir(i + 1, s + 1));
                     let p = |k: usize, d: Vec3| pts[k] + d * radius;
                     tris.extend([
-                        v(p(i, d00), d00, c),
-                        v(p(i + 1, d10), d10, c),
-                        v(p(i + 1, d11), d11, c),
-                        v(p(i, d00), d00, c),
-                        v(p(i + 1, d11), d11, c),
-                        v(p(i, d01), d01, c),
+                        v(p(i, d00), d00, c0, a),
+                        v(p(i + 1, d10), d10, c1, a),
+                        v(p(i + 1, d11), d11, c1, a),
+                        v(p(i, d00), d00, c0, a),
+                        v(p(i + 1, d11), d11, c1, a),
+                        v(p(i, d01), d01, c0, a),
                     ]);
                 }
             }
             let k = pts.len() - 1;
             let (t, _, _) = frames[k];
+            let c = color(k);
             for s in 0..SEG {
                 tris.extend([
-                    v(pts[k], t, c),
-                    v(pts[k] + dir(k, s) * radius, t, c),
-                    v(pts[k] + dir(k, s + 1) * radius, t, c),
+                    v(pts[k], t, c, a),
+                    v(pts[k] + dir(k, s) * radius, t, c, a),
+                    v(pts[k] + dir(k, s + 1) * radius, t, c, a),
                 ]);
             }
         }
@@ -182,7 +284,7 @@ pub fn push_beam(frame: &FrameData, tris: &mut Vec<Vertex>) {
 }
 
 /// Appends an axis-aligned box.
-pub fn push_box(center: Vec3, half: Vec3, color: [f32; 3], tris: &mut Vec<Vertex>) {
+pub fn push_box(center: Vec3, half: Vec3, color: [f32; 3], alpha: f32, tris: &mut Vec<Vertex>) {
     let axes = [Vec3::X, Vec3::Y, Vec3::Z];
     for (i, &n) in axes.iter().enumerate() {
         for sign in [1.0f32, -1.0] {
@@ -193,18 +295,19 @@ pub fn push_box(center: Vec3, half: Vec3, color: [f32; 3], tris: &mut Vec<Vertex
             let (hu, hw) = (u * half[(i + 1) % 3], w * half[(i + 2) % 3]);
             let q = [c0 - hu - hw, c0 + hu - hw, c0 + hu + hw, c0 - hu + hw];
             tris.extend([
-                v(q[0], nn, color),
-                v(q[1], nn, color),
-                v(q[2], nn, color),
-                v(q[0], nn, color),
-                v(q[2], nn, color),
-                v(q[3], nn, color),
+                v(q[0], nn, color, alpha),
+                v(q[1], nn, color, alpha),
+                v(q[2], nn, color, alpha),
+                v(q[0], nn, color, alpha),
+                v(q[2], nn, color, alpha),
+                v(q[3], nn, color, alpha),
             ]);
         }
     }
 }
 
-/// Appends the floor grid as lines (every `spacing`, a brighter line every 5).
+/// Appends the floor grid as lines (every `spacing`, a brighter line every 5)
+/// and a scale bar of one spacing with its length written beside it.
 pub fn push_grid(half: f32, spacing: f32, z: f32, lines: &mut Vec<Vertex>) {
     let n = (half / spacing).round() as i32;
     for i in -n..=n {
@@ -215,35 +318,173 @@ pub fn push_grid(half: f32, spacing: f32, z: f32, lines: &mut Vec<Vertex>) {
         };
         let s = i as f32 * spacing;
         lines.extend([
-            v(Vec3::new(s, -half, z), Vec3::ZERO, c),
-            v(Vec3::new(s, half, z), Vec3::ZERO, c),
-            v(Vec3::new(-half, s, z), Vec3::ZERO, c),
-            v(Vec3::new(half, s, z), Vec3::ZERO, c),
+            v(Vec3::new(s, -half, z), Vec3::ZERO, c, 1.0),
+            v(Vec3::new(s, half, z), Vec3::ZERO, c, 1.0),
+            v(Vec3::new(-half, s, z), Vec3::ZERO, c, 1.0),
+            v(Vec3::new(half, s, z), Vec3::ZERO, c, 1.0),
         ]);
     }
 }
 
-/// Builds all triangles and lines of a frame into the two buffers (cleared first).
-pub fn build_frame(frame: &FrameData, tris: &mut Vec<Vertex>, lines: &mut Vec<Vertex>) {
-    tris.clear();
-    lines.clear();
-    push_beam(frame, tris);
-    let hub_center = frame.hub - Vec3::Z * frame.hub_half.z;
-    push_box(hub_center, frame.hub_half, palette::HUB, tris);
-    if let Some((x0, x1)) = frame.rail_x {
-        let rail_half = Vec3::new(
-            0.5 * (x1 - x0),
-            frame.hub_half.y * 0.25,
-            frame.hub_half.z * 0.15,
+/// Appends a polyline as line segments (optionally fading in along its length).
+pub fn push_polyline(p: &Polyline, background: [f32; 3], lines: &mut Vec<Vertex>) {
+    let n = p.points.len();
+    if n < 2 {
+        return;
+    }
+    let col = |i: usize| {
+        if !p.fade {
+            return p.color;
+        }
+        let t = i as f32 / (n - 1) as f32;
+        let mut c = [0.0; 3];
+        for k in 0..3 {
+            c[k] = background[k] + (p.color[k] - background[k]) * t;
+        }
+        c
+    };
+    for i in 0..n - 1 {
+        lines.push(v(p.points[i], Vec3::ZERO, col(i), 1.0));
+        lines.push(v(p.points[i + 1], Vec3::ZERO, col(i + 1), 1.0));
+    }
+}
+
+/// Appends an axis-aligned rectangle in device coordinates, (x0, y0)–(x1, y1),
+/// with colours at its bottom and top edges.
+fn push_quad(lo: Vec2, hi: Vec2, bottom: [f32; 3], top: [f32; 3], out: &mut Vec<Vertex>) {
+    let p = |x: f32, y: f32| Vec3::new(x, y, 0.0);
+    out.extend([
+        v(p(lo.x, lo.y), Vec3::ZERO, bottom, 1.0),
+        v(p(hi.x, lo.y), Vec3::ZERO, bottom, 1.0),
+        v(p(hi.x, hi.y), Vec3::ZERO, top, 1.0),
+        v(p(lo.x, lo.y), Vec3::ZERO, bottom, 1.0),
+        v(p(hi.x, hi.y), Vec3::ZERO, top, 1.0),
+        v(p(lo.x, hi.y), Vec3::ZERO, top, 1.0),
+    ]);
+}
+
+/// Writes `text` with its top-left corner at `at` (device coordinates), glyph
+/// cells `cell` wide (x, y in device units).
+pub fn push_text(text: &str, at: Vec2, cell: Vec2, color: [f32; 3], out: &mut Vec<Vertex>) {
+    for (cx, cy) in font::cells(text) {
+        let lo = Vec2::new(at.x + cx as f32 * cell.x, at.y - (cy + 1) as f32 * cell.y);
+        push_quad(lo, lo + cell, color, color, out);
+    }
+}
+
+/// The legend: a vertical colour bar at the right edge with the top value,
+/// zero and the bottom value written to its left, and a title above it.
+/// `aspect` = width/height.
+fn push_legend(legend: &Legend, aspect: f32, out: &mut Vec<Vertex>) {
+    // one glyph cell is 1/160 of the height, square on screen
+    let cell = Vec2::new(0.0125 / aspect, 0.0125);
+    let (x1, x0) = (0.96, 0.96 - 0.03 / aspect);
+    let (y0, y1) = (-0.55, 0.55);
+    const STEPS: usize = 32;
+    for i in 0..STEPS {
+        let (a, b) = (i as f32 / STEPS as f32, (i + 1) as f32 / STEPS as f32);
+        let ya = y0 + (y1 - y0) * a;
+        let yb = y0 + (y1 - y0) * b;
+        push_quad(
+            Vec2::new(x0, ya),
+            Vec2::new(x1, yb),
+            diverging(if legend.signed { 2.0 * a - 1.0 } else { a }),
+            diverging(if legend.signed { 2.0 * b - 1.0 } else { b }),
+            out,
         );
-        for side in [-1.0f32, 1.0] {
-            let c = Vec3::new(
-                0.5 * (x0 + x1),
-                frame.hub.y + side * frame.hub_half.y * 0.7,
-                frame.hub.z - 2.0 * frame.hub_half.z - rail_half.z,
-            );
-            push_box(c, rail_half, palette::RAIL, tris);
+    }
+    // right-aligned against the bar
+    let width = |t: &str| t.chars().count() as f32 * 6.0 * cell.x;
+    let left_of_bar = |t: &str| x0 - 1.5 * cell.x - width(t);
+    let top = legend.max_label.clone();
+    let bottom = format!("-{}", legend.max_label);
+    let labels: Vec<(&str, f32)> = if legend.signed {
+        vec![(&top, y1), ("0", 0.0), (&bottom, y0)]
+    } else {
+        vec![(&top, y1), ("0", y0)]
+    };
+    for (text, y) in labels {
+        push_text(
+            text,
+            Vec2::new(left_of_bar(text), y + 3.5 * cell.y),
+            cell,
+            palette::TEXT,
+            out,
+        );
+    }
+    let title = &legend.title;
+    push_text(
+        title,
+        Vec2::new(x1 - width(title), y1 + 12.0 * cell.y),
+        cell,
+        palette::TEXT,
+        out,
+    );
+}
+
+/// Builds all vertex lists of a frame (cleared first). `aspect` = width/height
+/// places the screen-space overlay.
+pub fn build_frame(frame: &FrameData, aspect: f32, mesh: &mut FrameMesh) {
+    mesh.tris.clear();
+    mesh.ghost_tris.clear();
+    mesh.lines.clear();
+    mesh.overlay.clear();
+    let hh = frame.hub_half;
+    for (i, beam) in frame.beams.iter().enumerate() {
+        let out = if beam.alpha < 1.0 {
+            &mut mesh.ghost_tris
+        } else {
+            &mut mesh.tris
+        };
+        push_beam(beam, frame.section, out);
+        let hub_color = if i == 0 { palette::HUB } else { palette::GHOST };
+        push_box(beam.hub - Vec3::Z * hh.z, hh, hub_color, beam.alpha, out);
+    }
+    if let (Some(c), Some(beam)) = (frame.tip_marker, frame.beams.first())
+        && let Some(&tip) = beam.centerline.last()
+    {
+        let s = 0.6 * hh.x.min(hh.y) * 0.25;
+        push_box(tip, Vec3::splat(s), c, 1.0, &mut mesh.tris);
+    }
+    let rail_z = -2.0 * hh.z;
+    match frame.rails {
+        Rails::None => {}
+        Rails::Planar { x0, x1 } => {
+            let y = frame.beams.first().map(|b| b.hub.y).unwrap_or(0.0);
+            let half = Vec3::new(0.5 * (x1 - x0), hh.y * 0.25, hh.z * 0.15);
+            for side in [-1.0f32, 1.0] {
+                let c = Vec3::new(0.5 * (x0 + x1), y + side * hh.y * 0.7, rail_z - half.z);
+                push_box(c, half, palette::RAIL, 1.0, &mut mesh.tris);
+            }
+        }
+        Rails::Gantry { x0, x1, y0, y1 } => {
+            let half = Vec3::new(0.5 * (x1 - x0), hh.y * 0.2, hh.z * 0.3);
+            for y in [y0, y1] {
+                let c = Vec3::new(0.5 * (x0 + x1), y, rail_z - 1.5 * half.z);
+                push_box(c, half, palette::RAIL, 1.0, &mut mesh.tris);
+            }
+            // the bridge rides the X rails at the hub's x and carries the hub along Y
+            let x = frame.beams.first().map(|b| b.hub.x).unwrap_or(0.0);
+            let bridge = Vec3::new(hh.x * 0.6, 0.5 * (y1 - y0), hh.z * 0.3);
+            let c = Vec3::new(x, 0.5 * (y0 + y1), rail_z - 0.5 * bridge.z);
+            push_box(c, bridge, palette::RAIL, 1.0, &mut mesh.tris);
         }
     }
-    push_grid(frame.grid.0, frame.grid.1, frame.floor_z, lines);
+    push_grid(frame.grid.0, frame.grid.1, frame.floor_z, &mut mesh.lines);
+    for p in &frame.paths {
+        push_polyline(p, frame.clear_color, &mut mesh.lines);
+    }
+    if let Some(l) = &frame.legend {
+        push_legend(l, aspect, &mut mesh.overlay);
+    }
+    // the grid's scale, bottom left
+    let cell = Vec2::new(0.0125 / aspect.max(1e-3), 0.0125);
+    let label = format!("grid {:.0} mm", frame.grid.1 * 1000.0);
+    push_text(
+        &label,
+        Vec2::new(-0.96, -0.90),
+        cell,
+        palette::GRID_MAJOR,
+        &mut mesh.overlay,
+    );
 }

@@ -2,10 +2,12 @@
 //!
 //! `gpu` picks the adapter and opens the device; `camera` turns an orbit camera
 //! into matrices; `mesh` builds vertices from a centerline, a section, the hub and
-//! the grid; `renderer` owns the long-lived pipelines and draws a `FrameData`
+//! the grid, paths and legend (`colormap` and the bitmap `font` help); `renderer` owns the long-lived pipelines and draws a `FrameData`
 //! into any `wgpu::TextureView`; `offscreen` is a texture target with readback.
 
 pub mod camera;
+pub mod colormap;
+pub mod font;
 pub mod gpu;
 pub mod mesh;
 pub mod offscreen;
@@ -13,7 +15,7 @@ pub mod renderer;
 
 pub use camera::{Camera, CameraPreset};
 pub use gpu::{Gpu, GpuError};
-pub use mesh::{FrameData, SectionShape};
+pub use mesh::{BeamView, FrameData, Legend, Polyline, Rails, SectionShape};
 pub use offscreen::Offscreen;
 pub use renderer::Renderer;
 

@@ -1,13 +1,15 @@
-//! Long-lived GPU objects (pipelines, uniform buffer, depth target) and the one
-//! `render` function that draws a frame into any texture view: the window's
-//! surface or an offscreen texture.
+//! Long-lived GPU objects (pipelines, uniform buffer, depth and multisample
+//! targets) and the one `render` function that draws a frame into any texture
+//! view: the window's surface or an offscreen texture. With 4× MSAA it is the
+//! beautiful mode of the window and the documentation; with 1 sample, the
+//! deterministic mode of the tests (both are deterministic on one machine).
 
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 use super::SCENE_WGSL;
 use super::camera::Camera;
-use super::mesh::{FrameData, Vertex, build_frame};
+use super::mesh::{FrameData, FrameMesh, Vertex, build_frame};
 
 /// Depth buffer format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -28,20 +30,29 @@ struct Globals {
 #[derive(Debug)]
 pub struct Renderer {
     format: wgpu::TextureFormat,
+    samples: u32,
     tri_pipeline: wgpu::RenderPipeline,
+    ghost_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
+    overlay_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    tri_buffer: Option<(wgpu::Buffer, usize)>,
-    line_buffer: Option<(wgpu::Buffer, usize)>,
-    depth: Option<(wgpu::TextureView, (u32, u32))>,
-    tris: Vec<Vertex>,
-    lines: Vec<Vertex>,
+    buffers: [Option<(wgpu::Buffer, usize)>; 4],
+    /// Depth (and, with MSAA, the multisampled colour) target of the current size.
+    targets: Option<(wgpu::TextureView, Option<wgpu::TextureView>, (u32, u32))>,
+    mesh: FrameMesh,
 }
 
 impl Renderer {
-    /// Creates the pipelines for targets of `format`.
+    /// Creates the pipelines for targets of `format`, single-sampled.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        Self::with_samples(device, format, 1)
+    }
+
+    /// Creates the pipelines with `samples` per pixel (1 or 4; WebGPU guarantees 4×
+    /// for the 8-bit colour formats).
+    pub fn with_samples(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
+        let samples = if samples >= 4 { 4 } else { 1 };
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
@@ -77,14 +88,20 @@ impl Renderer {
             bind_group_layouts: &[Some(&bgl)],
             immediate_size: 0,
         });
-        let attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
-        let make = |topology, label| {
+        let attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+        // (topology, vertex entry, depth write, depth compare, blending, label)
+        let make = |topology,
+                    entry: &str,
+                    depth_write: bool,
+                    compare: wgpu::CompareFunction,
+                    blend: Option<wgpu::BlendState>,
+                    label| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &module,
-                    entry_point: Some("vs_main"),
+                    entry_point: Some(entry),
                     compilation_options: Default::default(),
                     buffers: &[Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<Vertex>() as u64,
@@ -99,19 +116,22 @@ impl Renderer {
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    depth_write_enabled: Some(depth_write),
+                    depth_compare: Some(compare),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
-                multisample: wgpu::MultisampleState::default(),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    ..Default::default()
+                },
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
                     entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
-                        blend: None,
+                        blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -119,19 +139,53 @@ impl Renderer {
                 cache: None,
             })
         };
-        let tri_pipeline = make(wgpu::PrimitiveTopology::TriangleList, "scene triangles");
-        let line_pipeline = make(wgpu::PrimitiveTopology::LineList, "scene lines");
+        use wgpu::CompareFunction as Cmp;
+        use wgpu::PrimitiveTopology as Topo;
+        let alpha = Some(wgpu::BlendState::ALPHA_BLENDING);
+        let tri_pipeline = make(
+            Topo::TriangleList,
+            "vs_main",
+            true,
+            Cmp::LessEqual,
+            None,
+            "scene triangles",
+        );
+        let ghost_pipeline = make(
+            Topo::TriangleList,
+            "vs_main",
+            false,
+            Cmp::LessEqual,
+            alpha,
+            "ghost triangles",
+        );
+        let line_pipeline = make(
+            Topo::LineList,
+            "vs_main",
+            true,
+            Cmp::LessEqual,
+            None,
+            "scene lines",
+        );
+        let overlay_pipeline = make(
+            Topo::TriangleList,
+            "vs_overlay",
+            false,
+            Cmp::Always,
+            None,
+            "overlay",
+        );
         Self {
             format,
+            samples,
             tri_pipeline,
+            ghost_pipeline,
             line_pipeline,
+            overlay_pipeline,
             globals,
             bind_group,
-            tri_buffer: None,
-            line_buffer: None,
-            depth: None,
-            tris: Vec::new(),
-            lines: Vec::new(),
+            buffers: [None, None, None, None],
+            targets: None,
+            mesh: FrameMesh::default(),
         }
     }
 
@@ -165,6 +219,16 @@ impl Renderer {
         }
     }
 
+    /// Samples per pixel (1 or 4).
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// The vertex lists of the last prepared frame.
+    pub fn mesh(&self) -> &FrameMesh {
+        &self.mesh
+    }
+
     /// Builds and uploads the frame's vertices (the per-frame CPU work).
     pub fn prepare(
         &mut self,
@@ -174,46 +238,46 @@ impl Renderer {
         camera: &Camera,
         size: (u32, u32),
     ) {
-        build_frame(frame, &mut self.tris, &mut self.lines);
-        Self::upload(
-            device,
-            queue,
-            &mut self.tri_buffer,
-            &self.tris,
-            "scene triangles",
-        );
-        Self::upload(
-            device,
-            queue,
-            &mut self.line_buffer,
-            &self.lines,
-            "scene lines",
-        );
+        let aspect = size.0 as f32 / size.1.max(1) as f32;
+        build_frame(frame, aspect, &mut self.mesh);
+        let lists: [(&[Vertex], &str); 4] = [
+            (&self.mesh.tris, "scene triangles"),
+            (&self.mesh.ghost_tris, "ghost triangles"),
+            (&self.mesh.lines, "scene lines"),
+            (&self.mesh.overlay, "overlay"),
+        ];
+        for (slot, (data, label)) in self.buffers.iter_mut().zip(lists) {
+            Self::upload(device, queue, slot, data, label);
+        }
         let eye = camera.eye();
         let g = Globals {
-            view_proj: camera
-                .view_proj(size.0 as f32 / size.1 as f32)
-                .to_cols_array_2d(),
+            view_proj: camera.view_proj(aspect).to_cols_array_2d(),
             light_dir: [0.35, -0.55, 0.75, 0.0],
             eye: [eye.x, eye.y, eye.z, 1.0],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
-        if self.depth.as_ref().map(|d| d.1) != Some(size) {
-            let tex = device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("scene depth"),
-                size: wgpu::Extent3d {
-                    width: size.0,
-                    height: size.1,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: DEPTH_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            });
-            self.depth = Some((tex.create_view(&Default::default()), size));
+        if self.targets.as_ref().map(|t| t.2) != Some(size) {
+            let texture = |format, label| {
+                device
+                    .create_texture(&wgpu::TextureDescriptor {
+                        label: Some(label),
+                        size: wgpu::Extent3d {
+                            width: size.0,
+                            height: size.1,
+                            depth_or_array_layers: 1,
+                        },
+                        mip_level_count: 1,
+                        sample_count: self.samples,
+                        dimension: wgpu::TextureDimension::D2,
+                        format,
+                        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                        view_formats: &[],
+                    })
+                    .create_view(&Default::default())
+            };
+            let depth = texture(DEPTH_FORMAT, "scene depth");
+            let msaa = (self.samples > 1).then(|| texture(self.format, "scene msaa colour"));
+            self.targets = Some((depth, msaa, size));
         }
     }
 
@@ -224,15 +288,20 @@ impl Renderer {
         target: &wgpu::TextureView,
         clear: [f32; 3],
     ) {
-        let Some((depth, _)) = &self.depth else {
+        let Some((depth, msaa, _)) = &self.targets else {
             return;
+        };
+        // with MSAA, draw into the multisampled texture and resolve into the target
+        let (view, resolve_target) = match msaa {
+            Some(m) => (m, Some(target)),
+            None => (target, None),
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene pass"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target,
+                view,
                 depth_slice: None,
-                resolve_target: None,
+                resolve_target,
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(wgpu::Color {
                         r: clear[0] as f64,
@@ -256,15 +325,27 @@ impl Renderer {
             multiview_mask: None,
         });
         pass.set_bind_group(0, &self.bind_group, &[]);
-        if let Some((buf, _)) = &self.line_buffer {
-            pass.set_pipeline(&self.line_pipeline);
-            pass.set_vertex_buffer(0, buf.slice(..));
-            pass.draw(0..self.lines.len() as u32, 0..1);
-        }
-        if let Some((buf, _)) = &self.tri_buffer {
-            pass.set_pipeline(&self.tri_pipeline);
-            pass.set_vertex_buffer(0, buf.slice(..));
-            pass.draw(0..self.tris.len() as u32, 0..1);
+        let counts = [
+            self.mesh.tris.len(),
+            self.mesh.ghost_tris.len(),
+            self.mesh.lines.len(),
+            self.mesh.overlay.len(),
+        ];
+        // opaque first, then lines, then the translucent ghosts, then the overlay on top
+        let order = [
+            (2usize, &self.line_pipeline),
+            (0, &self.tri_pipeline),
+            (1, &self.ghost_pipeline),
+            (3, &self.overlay_pipeline),
+        ];
+        for (i, pipeline) in order {
+            if let (Some((buf, _)), n) = (&self.buffers[i], counts[i])
+                && n > 0
+            {
+                pass.set_pipeline(pipeline);
+                pass.set_vertex_buffer(0, buf.slice(..));
+                pass.draw(0..n as u32, 0..1);
+            }
         }
     }
 }

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Makes every picture in docs/ from the scenes, with `beamlab render` (no
+# hand-made pictures). Run from the repository root: bash docs/gallery.sh
+set -euo pipefail
+cargo build --release --quiet
+bl=./target/release/beamlab
+work=target/gallery
+mkdir -p "$work"
+
+# The still in the README: the seed beam at its peak deflection.
+$bl render scenes/seed-1d-beam.toml --out "$work/still" --size 640x400 --time peak
+cp "$work/still/frame_0000.png" docs/seed-beam.png
+
+# The seed's experiment: the ZV-shaped move, with the unshaped run as a ghost
+# beside it, coloured by bending strain.
+$bl render scenes/seed-paper-shapers.toml --ghost none --color strain \
+    --size 400x250 --fps 20 --from 0.1 --to 2.1 \
+    --out "$work/seed" --gif docs/seed-zv-vs-unshaped.gif
+
+# The strip on a circle with one ZV per axis: the planned path (grey) and the
+# shaped path (green) on the floor, the tip's trail, deflection exaggerated 5x.
+$bl render scenes/3d-circle-per-axis.toml --color deflection --set view.exaggeration=5.0 \
+    --size 400x250 --fps 20 --from 0 --to 2.5 \
+    --out "$work/circle" --gif docs/circle-per-axis.gif
+ls -la docs
