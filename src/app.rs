@@ -18,7 +18,10 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
-use crate::frame::{frame_data, scene_camera, static_mode_shape};
+use crate::frame::{
+    BeamState, ColorBy, PictureExtras, color_values, frame_data, picture, scene_camera,
+    static_mode_shape,
+};
 use crate::model::BeamModel;
 use crate::model::frequencies::natural_modes;
 use crate::motion::{Shaped, Trajectory};
@@ -60,6 +63,8 @@ struct Run {
     command: Shaped<Box<dyn Trajectory>>,
     sim_time_s: f64,
     centerline: Vec<[f64; 3]>,
+    /// Largest |strain| and |deflection| seen so far: the colour scale grows, never jumps down.
+    color_scale: [f64; 2],
 }
 
 struct Live {
@@ -95,6 +100,7 @@ fn build_run(scene: &Scene) -> Result<Run, String> {
         command,
         sim_time_s: 0.0,
         centerline: Vec::new(),
+        color_scale: [1e-6, 1e-4],
     })
 }
 
@@ -248,14 +254,37 @@ impl Live {
         }
     }
 
-    fn frame(&self, scene: &Scene) -> crate::render::FrameData {
+    fn frame(&mut self, scene: &Scene) -> crate::render::FrameData {
         let sign = scene.params.gravity.axis_sign();
-        match (&self.run, self.view.static_shape) {
+        let color_by = self.view.color_by;
+        match (&mut self.run, self.view.static_shape) {
             (Some(run), false) => {
-                let mut c = run.centerline.clone();
+                let mut c = std::mem::take(&mut run.centerline);
                 run.model.centerline_into(&mut c);
                 let o = run.model.outputs();
-                frame_data(scene, &c, o.hub_m)
+                let slot = usize::from(color_by == ColorBy::Deflection);
+                if color_by != ColorBy::Solid {
+                    let now = color_values(scene, color_by, &c)
+                        .iter()
+                        .fold(0.0f64, |m, v| m.max(v.abs()));
+                    run.color_scale[slot] = run.color_scale[slot].max(now);
+                }
+                let extras = PictureExtras {
+                    color_by,
+                    color_full_scale: run.color_scale[slot],
+                    tip_marker: true,
+                    ..Default::default()
+                };
+                let f = picture(
+                    scene,
+                    BeamState {
+                        centerline_rel: &c,
+                        hub_m: o.hub_m,
+                    },
+                    &extras,
+                );
+                run.centerline = c;
+                f
             }
             _ => frame_data(
                 scene,
@@ -285,6 +314,12 @@ impl Live {
             );
         }
         let frame = self.frame(scene);
+        if self.view.follow_hub
+            && let Some(b) = frame.beams.first()
+        {
+            self.camera.target.x = b.hub.x;
+            self.camera.target.y = b.hub.y;
+        }
         let raw = self.egui_state.take_egui_input(&self.window);
         let name = scene.name.clone();
         let view = &mut self.view;

@@ -3,6 +3,7 @@
 //! `ViewState` is what the panels edit; the app reads it each frame to build
 //! the picture. Panels are functions ending in `_ui`.
 
+use crate::frame::ColorBy;
 use crate::render::CameraPreset;
 
 /// What the side panel controls.
@@ -28,6 +29,10 @@ pub struct ViewState {
     pub status: Vec<String>,
     /// An error to show in red.
     pub error: Option<String>,
+    /// What colours the beam.
+    pub color_by: ColorBy,
+    /// Keep the camera on the hub.
+    pub follow_hub: bool,
 }
 
 impl ViewState {
@@ -44,6 +49,8 @@ impl ViewState {
             reset_request: false,
             status: Vec::new(),
             error: None,
+            color_by: ColorBy::Solid,
+            follow_hub: false,
         }
     }
 }
@@ -74,6 +81,13 @@ pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &st
                     .text("exaggeration")
                     .logarithmic(true),
             );
+            ui.horizontal(|ui| {
+                ui.label("colour");
+                ui.selectable_value(&mut state.color_by, ColorBy::Solid, "solid");
+                ui.selectable_value(&mut state.color_by, ColorBy::Strain, "strain");
+                ui.selectable_value(&mut state.color_by, ColorBy::Deflection, "deflection");
+            });
+            ui.checkbox(&mut state.follow_hub, "camera follows the hub");
             ui.separator();
             ui.horizontal(|ui| {
                 if ui
