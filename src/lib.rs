@@ -11,8 +11,10 @@
 pub mod app;
 pub mod frame;
 pub mod headless;
+pub mod ident;
 pub mod model;
 pub mod motion;
+pub mod plot;
 pub mod render;
 pub mod scene;
 pub mod shaping;

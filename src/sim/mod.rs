@@ -4,6 +4,8 @@
 //! functions.
 
 pub mod command;
+pub mod experiment;
+pub mod identify;
 pub mod metrics;
 pub mod run;
 

@@ -1,0 +1,245 @@
+//! A modal model fitted to a frequency response: H(ω) = Σ_r R_r / (ω_r² − ω² +
+//! 2iζ_r ω_r ω) + C, real residues (proportional damping), a complex constant
+//! for the modes outside the band. Each mode starts from its peak (frequency),
+//! half-power width (damping) and peak height (residue); then all modes are
+//! refined together by Levenberg–Marquardt over the frequency points near the
+//! peaks, with ω and ζ carried as logarithms so they stay positive. On data
+//! that is exactly such a sum the fit returns its parameters.
+
+use nalgebra::{DMatrix, DVector};
+use rustfft::num_complex::Complex64;
+
+use super::IdentError;
+
+/// One fitted mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FittedMode {
+    /// Hz
+    pub freq_hz: f64,
+    /// Damping ratio.
+    pub damping_ratio: f64,
+    /// Residue R (per (rad/s)² scale of H).
+    pub residue: f64,
+}
+
+/// The model at one frequency (rad/s).
+pub fn model_at(modes: &[FittedMode], constant: Complex64, w: f64) -> Complex64 {
+    let mut h = constant;
+    for m in modes {
+        let wr = 2.0 * std::f64::consts::PI * m.freq_hz;
+        h += m.residue / Complex64::new(wr * wr - w * w, 2.0 * m.damping_ratio * wr * w);
+    }
+    h
+}
+
+/// Parameter vector: per mode (ln ω, ln ζ, R), then Re C, Im C.
+fn unpack(p: &DVector<f64>, k: usize) -> (Vec<FittedMode>, Complex64) {
+    let modes = (0..k)
+        .map(|r| FittedMode {
+            freq_hz: p[3 * r].exp() / (2.0 * std::f64::consts::PI),
+            damping_ratio: p[3 * r + 1].exp(),
+            residue: p[3 * r + 2],
+        })
+        .collect();
+    (modes, Complex64::new(p[3 * k], p[3 * k + 1]))
+}
+
+/// Initial modes from the peaks of |H| in [f_lo, f_hi]: the `k` strongest
+/// local maxima, damping from the half-power width, residue from the peak.
+fn initial_modes(
+    freqs: &[f64],
+    h: &[Complex64],
+    f_lo: f64,
+    f_hi: f64,
+    k: usize,
+) -> Vec<FittedMode> {
+    // |H| smoothed over 9 bins: a resonance spans many bins, a noise spike one or two
+    let raw: Vec<f64> = h.iter().map(|c| c.norm()).collect();
+    let mag: Vec<f64> = (0..raw.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(4), (i + 4).min(raw.len() - 1));
+            raw[a..=b].iter().sum::<f64>() / (b - a + 1) as f64
+        })
+        .collect();
+    let mut peaks: Vec<usize> = (1..mag.len() - 1)
+        .filter(|&i| {
+            freqs[i] >= f_lo && freqs[i] <= f_hi && mag[i] > mag[i - 1] && mag[i] >= mag[i + 1]
+        })
+        .collect();
+    // rank by prominence, the peak over the lowest |H| within ±20 % in
+    // frequency: a resonance stands ~1/(2ζ) above its surroundings, a ripple
+    // of a smooth response barely above them, however large it is
+    let prominence = |i: usize| -> f64 {
+        let f = freqs[i];
+        let floor = (0..mag.len())
+            .filter(|&j| (freqs[j] - f).abs() <= 0.2 * f)
+            .map(|j| mag[j])
+            .fold(f64::INFINITY, f64::min);
+        mag[i] / floor.max(1e-300)
+    };
+    let mut ranked: Vec<(usize, f64)> = peaks
+        .drain(..)
+        .map(|p| (p, prominence(p)))
+        .filter(|p| p.1 > 3.0)
+        .collect();
+    ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let mut chosen: Vec<usize> = Vec::new();
+    for (p, _) in ranked {
+        if chosen
+            .iter()
+            .all(|&c| (freqs[c] - freqs[p]).abs() > 0.1 * freqs[c].max(freqs[p]))
+        {
+            chosen.push(p);
+        }
+        if chosen.len() == k {
+            break;
+        }
+    }
+    chosen.sort();
+    chosen
+        .iter()
+        .map(|&i| {
+            let f = freqs[i];
+            let target = mag[i] / std::f64::consts::SQRT_2;
+            let mut lo = i;
+            while lo > 0 && mag[lo] > target {
+                lo -= 1;
+            }
+            let mut hi = i;
+            while hi + 1 < mag.len() && mag[hi] > target {
+                hi += 1;
+            }
+            let df = freqs[1] - freqs[0];
+            let zeta = ((freqs[hi] - freqs[lo]).max(df) / (2.0 * f)).clamp(1e-4, 0.3);
+            let w = 2.0 * std::f64::consts::PI * f;
+            FittedMode {
+                freq_hz: f,
+                damping_ratio: zeta,
+                residue: -2.0 * zeta * w * w * h[i].im,
+            }
+        })
+        .collect()
+}
+
+/// Fits `k` modes to `h` over [f_lo, f_hi] (Hz).
+pub fn fit_modes(
+    freqs: &[f64],
+    h: &[Complex64],
+    f_lo: f64,
+    f_hi: f64,
+    k: usize,
+) -> Result<(Vec<FittedMode>, Complex64), IdentError> {
+    let init = initial_modes(freqs, h, f_lo, f_hi, k);
+    if init.is_empty() {
+        return Err(IdentError::NoSignal(format!(
+            "no resonance peak between {f_lo} and {f_hi} Hz"
+        )));
+    }
+    let k = init.len();
+    // the points that matter: within ±25 % of each peak, inside the band
+    let points: Vec<usize> = (0..freqs.len())
+        .filter(|&i| {
+            freqs[i] >= f_lo
+                && freqs[i] <= f_hi
+                && init
+                    .iter()
+                    .any(|m| (freqs[i] - m.freq_hz).abs() <= 0.25 * m.freq_hz)
+        })
+        .collect();
+    if points.len() < 3 * k + 2 {
+        return Err(IdentError::TooShort(format!(
+            "{} frequency points near the peaks for {} parameters",
+            points.len(),
+            3 * k + 2
+        )));
+    }
+    // each point weighted by the inverse of its mode's peak height, so a weak
+    // mode counts as much as a strong one
+    let weights: Vec<f64> = points
+        .iter()
+        .map(|&i| {
+            let m = init
+                .iter()
+                .min_by(|a, b| {
+                    (freqs[i] - a.freq_hz)
+                        .abs()
+                        .total_cmp(&(freqs[i] - b.freq_hz).abs())
+                })
+                .expect("at least one mode");
+            let w = 2.0 * std::f64::consts::PI * m.freq_hz;
+            let peak = (m.residue / (2.0 * m.damping_ratio * w * w)).abs();
+            1.0 / peak.max(1e-300)
+        })
+        .collect();
+    let mut p = DVector::zeros(3 * k + 2);
+    for (r, m) in init.iter().enumerate() {
+        p[3 * r] = (2.0 * std::f64::consts::PI * m.freq_hz).ln();
+        p[3 * r + 1] = m.damping_ratio.ln();
+        p[3 * r + 2] = m.residue;
+    }
+    let residuals = |p: &DVector<f64>| -> DVector<f64> {
+        let (modes, c) = unpack(p, k);
+        let mut r = DVector::zeros(2 * points.len());
+        for (j, &i) in points.iter().enumerate() {
+            let w = 2.0 * std::f64::consts::PI * freqs[i];
+            let d = (model_at(&modes, c, w) - h[i]) * weights[j];
+            r[2 * j] = d.re;
+            r[2 * j + 1] = d.im;
+        }
+        r
+    };
+    let mut lambda = 1e-3;
+    let mut r = residuals(&p);
+    let mut cost = r.norm_squared();
+    for _ in 0..200 {
+        let mut jac = DMatrix::zeros(r.len(), p.len());
+        for c in 0..p.len() {
+            let step = 1e-7 * p[c].abs().max(1e-3);
+            let mut q = p.clone();
+            q[c] += step;
+            let rp = residuals(&q);
+            q[c] -= 2.0 * step;
+            let rm = residuals(&q);
+            jac.set_column(c, &((rp - rm) / (2.0 * step)));
+        }
+        let jtj = jac.transpose() * &jac;
+        let jtr = jac.transpose() * &r;
+        let mut improved = false;
+        for _ in 0..20 {
+            let mut a = jtj.clone();
+            for d in 0..p.len() {
+                a[(d, d)] += lambda * jtj[(d, d)].max(1e-12);
+            }
+            let Some(delta) = a.lu().solve(&(-&jtr)) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let q = &p + &delta;
+            let rq = residuals(&q);
+            let cq = rq.norm_squared();
+            if cq.is_finite() && cq < cost {
+                let rel = (cost - cq) / cost.max(1e-300);
+                p = q;
+                r = rq;
+                cost = cq;
+                lambda = (lambda * 0.3).max(1e-12);
+                improved = rel > 1e-14;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let (mut modes, c) = unpack(&p, k);
+    // a mode the fit pushed out of the band was not a mode of the data
+    modes.retain(|m| m.freq_hz >= f_lo && m.freq_hz <= f_hi && m.damping_ratio < 0.5);
+    modes.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
+    if modes.is_empty() {
+        return Err(IdentError::NoSignal(format!(
+            "no mode fitted between {f_lo} and {f_hi} Hz"
+        )));
+    }
+    Ok((modes, c))
+}

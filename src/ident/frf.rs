@@ -1,0 +1,122 @@
+//! The frequency response from hub motion to deflection, H1 = S_xy / S_xx
+//! averaged over Welch segments (Hann windows, half overlap), and the
+//! coherence γ² = |S_xy|² / (S_xx S_yy). With one segment the whole record is
+//! transformed without a window: the transient estimate Y/X, which keeps the
+//! full frequency resolution a lightly damped beam needs when the record
+//! ends at rest. A position input is turned into acceleration (A = −ω²X), so
+//! H is deflection per hub acceleration, the form the modal fit uses.
+
+use rustfft::num_complex::Complex64;
+
+use super::IdentError;
+use super::spectrum::{fft_padded, hann};
+
+/// What the input column measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InputKind {
+    /// Hub position (m).
+    Position,
+    /// Hub acceleration (m/s²).
+    Acceleration,
+}
+
+/// A frequency response estimate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frf {
+    /// Frequencies (Hz), from 0 to Nyquist.
+    pub freqs_hz: Vec<f64>,
+    /// Deflection per hub acceleration (m per m/s², i.e. s²).
+    pub h: Vec<Complex64>,
+    /// Coherence in [0, 1] (1 everywhere for a single segment).
+    pub coherence: Vec<f64>,
+    /// |input spectrum| per bin, of the input as given: where the input excites.
+    pub input_level: Vec<f64>,
+}
+
+/// H1 and coherence from `segments` Welch segments (1: the transient estimate).
+pub fn h1(
+    input: &[f64],
+    output: &[f64],
+    rate_hz: f64,
+    kind: InputKind,
+    segments: usize,
+) -> Result<Frf, IdentError> {
+    let n = input.len().min(output.len());
+    if n < 32 {
+        return Err(IdentError::TooShort(format!(
+            "{n} samples; an FRF needs at least 32"
+        )));
+    }
+    let segments = segments.max(1);
+    let (len, step, window) = if segments == 1 {
+        (n, n, vec![1.0; n])
+    } else {
+        let len = (2 * n / (segments + 1)).max(32);
+        (len, len / 2, hann(len))
+    };
+    let nfft = if segments == 1 {
+        (2 * len).next_power_of_two()
+    } else {
+        len.next_power_of_two()
+    };
+    let half = nfft / 2 + 1;
+    let mut sxy = vec![Complex64::new(0.0, 0.0); half];
+    let mut sxx = vec![0.0; half];
+    let mut syy = vec![0.0; half];
+    let mut start = 0;
+    while start + len <= n {
+        let seg = |x: &[f64]| -> Vec<f64> {
+            let s = &x[start..start + len];
+            let mean = s.iter().sum::<f64>() / len as f64;
+            // the transient estimate keeps the record's own zero (rest before and after)
+            let m = if segments == 1 { 0.0 } else { mean };
+            s.iter().zip(&window).map(|(v, w)| (v - m) * w).collect()
+        };
+        let x = fft_padded(&seg(input), nfft);
+        let y = fft_padded(&seg(output), nfft);
+        for k in 0..half {
+            sxy[k] += y[k] * x[k].conj();
+            sxx[k] += x[k].norm_sqr();
+            syy[k] += y[k].norm_sqr();
+        }
+        start += step;
+        if segments == 1 {
+            break;
+        }
+    }
+    let df = rate_hz / nfft as f64;
+    let freqs_hz: Vec<f64> = (0..half).map(|k| k as f64 * df).collect();
+    let mut h = Vec::with_capacity(half);
+    let mut coherence = Vec::with_capacity(half);
+    let mut input_level = Vec::with_capacity(half);
+    for k in 0..half {
+        let mut hk = if sxx[k] > 0.0 {
+            sxy[k] / sxx[k]
+        } else {
+            Complex64::new(0.0, 0.0)
+        };
+        let w = 2.0 * std::f64::consts::PI * freqs_hz[k];
+        if kind == InputKind::Position {
+            // Y/X → Y/A with A = −ω² X
+            hk = if w > 0.0 {
+                -hk / (w * w)
+            } else {
+                Complex64::new(0.0, 0.0)
+            };
+        }
+        input_level.push(sxx[k].sqrt());
+        h.push(hk);
+        let denom = sxx[k] * syy[k];
+        coherence.push(if denom > 0.0 {
+            (sxy[k].norm_sqr() / denom).min(1.0)
+        } else {
+            0.0
+        });
+    }
+    Ok(Frf {
+        freqs_hz,
+        h,
+        coherence,
+        input_level,
+    })
+}

@@ -1,0 +1,182 @@
+//! Virtual experiments on the simulated beam, as on the seed's bench: a free
+//! decay (released from a first-mode deflection), a chirp (linear or
+//! exponential, 0.5–30 Hz) or a multisine on the hub, watched by a virtual
+//! sensor with a sample rate, measurement points along the beam and seeded
+//! Gaussian noise. The record it returns is what `identify` reads from a CSV.
+
+use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
+
+use super::run::{RunError, initial_model, to_input};
+use crate::motion::{MotionSpec, Signal, Sweep, Trajectory};
+use crate::scene::Scene;
+
+/// Which experiment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Experiment {
+    /// Released from a first-mode deflection with the hub held.
+    Decay,
+    /// A sweep of the hub along X, then the hub held while the beam rings down.
+    Chirp(Sweep),
+    /// A sum of sines on the hub along X, then held.
+    Multisine,
+}
+
+/// The virtual sensor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sensor {
+    /// Samples per second.
+    pub rate_hz: f64,
+    /// Measurement points, as distances from the tip (m).
+    pub from_tip_m: Vec<f64>,
+    /// Noise standard deviation as a fraction of each channel's RMS.
+    pub noise: f64,
+    /// Noise generator seed.
+    pub seed: u64,
+}
+
+impl Default for Sensor {
+    fn default() -> Self {
+        // the seed's camera: 100 frames/s, points 10 mm and 225 mm from the tip
+        Self {
+            rate_hz: 100.0,
+            from_tip_m: vec![0.01],
+            noise: 0.0,
+            seed: 1,
+        }
+    }
+}
+
+/// A sampled experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentRecord {
+    /// Times (s).
+    pub t_s: Vec<f64>,
+    /// Hub position along X (m).
+    pub hub_m: Vec<f64>,
+    /// Deflection along X at each measurement point (m), labelled.
+    pub outputs: Vec<(String, Vec<f64>)>,
+    /// Sample rate (Hz).
+    pub rate_hz: f64,
+}
+
+/// The hub motion and length of an experiment on `scene`.
+fn experiment_motion(
+    scene: &Scene,
+    e: Experiment,
+    duration_s: Option<f64>,
+) -> (MotionSpec, f64, f64) {
+    match e {
+        Experiment::Decay => (
+            MotionSpec::Hold { at_m: [0.0; 2] },
+            0.0,
+            duration_s.unwrap_or(30.0),
+        ),
+        Experiment::Chirp(sweep) => {
+            let sweep_s = duration_s.unwrap_or(40.0);
+            (
+                MotionSpec::Excitation {
+                    from_m: [0.0; 2],
+                    axis: 0,
+                    amplitude_m: 0.002,
+                    start_s: 0.5,
+                    duration_s: sweep_s,
+                    signal: crate::motion::Signal::Chirp {
+                        f0_hz: 0.5,
+                        f1_hz: 30.0,
+                        sweep,
+                    },
+                },
+                sweep_s,
+                sweep_s + 30.0,
+            )
+        }
+        Experiment::Multisine => {
+            let len = duration_s.unwrap_or(40.0);
+            let _ = scene;
+            // lines every 0.25 Hz from 0.5 to 30 Hz
+            let freqs: Vec<f64> = (2..=120).map(|k| 0.25 * k as f64).collect();
+            (
+                MotionSpec::Excitation {
+                    from_m: [0.0; 2],
+                    axis: 0,
+                    amplitude_m: 0.004,
+                    start_s: 0.5,
+                    duration_s: len,
+                    signal: Signal::Multisine { freqs_hz: freqs },
+                },
+                len,
+                len + 30.0,
+            )
+        }
+    }
+}
+
+/// Linear interpolation of the centerline's X deflection at arc length `s`.
+fn deflection_at(line: &[[f64; 3]], length_m: f64, s: f64) -> f64 {
+    let n = line.len();
+    let u = (s / length_m).clamp(0.0, 1.0) * (n - 1) as f64;
+    let i = (u.floor() as usize).min(n - 2);
+    let f = u - i as f64;
+    line[i][0] * (1.0 - f) + line[i + 1][0] * f
+}
+
+/// Runs the experiment on the scene's beam (its motion and shaper ignored).
+/// `duration_s` sets the decay length, or the sweep length.
+pub fn run_experiment(
+    scene: &Scene,
+    experiment: Experiment,
+    sensor: &Sensor,
+    duration_s: Option<f64>,
+) -> Result<ExperimentRecord, RunError> {
+    let (motion, _, total_s) = experiment_motion(scene, experiment, duration_s);
+    let traj: Box<dyn Trajectory> = motion.build()?;
+    let mut s = scene.clone();
+    if experiment == Experiment::Decay && s.initial_tip_m == [0.0; 2] {
+        s.initial_tip_m = [0.02, 0.0];
+    }
+    let mut model = initial_model(&s, &traj.sample(0.0))?;
+    let dt = s.dt_s;
+    let every = (1.0 / (sensor.rate_hz * dt)).round().max(1.0) as usize;
+    let steps = (total_s / dt).round() as usize;
+    let l = s.params.beam.length_m;
+    let mut t = Vec::with_capacity(steps / every + 1);
+    let mut hub = Vec::with_capacity(steps / every + 1);
+    let mut outs: Vec<Vec<f64>> =
+        vec![Vec::with_capacity(steps / every + 1); sensor.from_tip_m.len()];
+    let mut line = Vec::new();
+    for k in 0..=steps {
+        if k > 0 {
+            model.step(&to_input(traj.sample(k as f64 * dt)))?;
+        }
+        if k % every == 0 {
+            model.centerline_into(&mut line);
+            t.push(k as f64 * dt);
+            hub.push(model.outputs().hub_m[0]);
+            for (o, d) in outs.iter_mut().zip(&sensor.from_tip_m) {
+                o.push(deflection_at(&line, l, l - d));
+            }
+        }
+    }
+    let mut rng = rand::rngs::StdRng::seed_from_u64(sensor.seed);
+    if sensor.noise > 0.0 {
+        for o in outs.iter_mut() {
+            let rms = (o.iter().map(|v| v * v).sum::<f64>() / o.len().max(1) as f64).sqrt();
+            for v in o.iter_mut() {
+                let z: f64 = rng.sample(StandardNormal);
+                *v += sensor.noise * rms * z;
+            }
+        }
+    }
+    Ok(ExperimentRecord {
+        rate_hz: 1.0 / (every as f64 * dt),
+        t_s: t,
+        hub_m: hub,
+        outputs: sensor
+            .from_tip_m
+            .iter()
+            .map(|d| format!("defl_{:.0}mm_from_tip", d * 1e3))
+            .zip(outs)
+            .collect(),
+    })
+}

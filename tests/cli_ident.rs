@@ -1,0 +1,189 @@
+//! `beamlab identify` as a user meets it: a CSV written by `simulate --csv`
+//! read back recovers the scene's own modes, a shaper designed from them, a
+//! model validation against the same scene, figures, and exit code 2 with the
+//! line and column for bad records and a band above Nyquist.
+
+use std::process::{Command, Output};
+
+fn beamlab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_beamlab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("beamlab-ident-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+fn model_modes(scene: &str) -> Vec<f64> {
+    let o = beamlab(&["modes", scene, "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    v["x"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["freq_hz"].as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn simulate_csv_round_trip_recovers_the_scene_modes() {
+    let scene = "scenes/ident-chirp.toml";
+    let csv = temp("chirp.csv");
+    let o = beamlab(&["simulate", scene, "--csv", csv.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = temp("frf.svg");
+    let o = beamlab(&[
+        "identify",
+        csv.to_str().unwrap(),
+        "--time",
+        "t",
+        "--input",
+        "hub_x",
+        "--output",
+        "defl_x",
+        "--modes",
+        "2",
+        "--json",
+        "--design",
+        "zvd",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--validate",
+        scene,
+        "--at",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let truth = model_modes(scene);
+    let fit: Vec<&serde_json::Value> = v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| m["method"] == "modal-fit")
+        .collect();
+    assert_eq!(fit.len(), 2, "{v}");
+    for (m, f) in fit.iter().zip(&truth) {
+        let got = m["freq_hz"].as_f64().unwrap();
+        assert!(
+            (got / f - 1.0).abs() < 5e-4,
+            "mode {}: {got} vs {f}",
+            m["mode"]
+        );
+        let z = m["damping_ratio"].as_f64().unwrap();
+        assert!((z / 0.0075 - 1.0).abs() < 0.02, "mode {}: ζ {z}", m["mode"]);
+    }
+    // the shaper is designed from mode 1
+    assert_eq!(v["shaper"]["kind"], "zvd");
+    assert!((v["shaper"]["freq_hz"].as_f64().unwrap() / truth[0] - 1.0).abs() < 5e-4);
+    // driving the same model with the recorded hub reproduces the recorded tip
+    let fit_pct = v["validation"]["fit_pct"].as_f64().unwrap();
+    assert!(fit_pct > 99.0, "validation fit {fit_pct} %");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("polyline"));
+}
+
+#[test]
+fn virtual_experiment_writes_its_record() {
+    let csv = temp("decay.csv");
+    let png = temp("decay.png");
+    let o = beamlab(&[
+        "identify",
+        "scenes/seed-1d-beam.toml",
+        "--experiment",
+        "decay",
+        "--rate",
+        "100",
+        "--noise",
+        "0.01",
+        "--at",
+        "0.01,0.225",
+        "--seed",
+        "4",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("log-decrement"), "{out}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    assert_eq!(header, "t,hub_x,defl_10mm_from_tip,defl_225mm_from_tip");
+    assert_eq!(text.lines().count(), 1 + 3001);
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (800, 480));
+    // the record reads back with the other column too
+    let o = beamlab(&[
+        "identify",
+        csv.to_str().unwrap(),
+        "--input",
+        "hub_x",
+        "--output",
+        "defl_225mm_from_tip",
+        "--modes",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn bad_records_exit_2_with_line_and_column() {
+    let refused = |text: &str, extra: &[&str], needles: &[&str]| {
+        let p = temp(&format!("bad{}.csv", needles[0].len() + text.len()));
+        std::fs::write(&p, text).unwrap();
+        let mut args = vec![
+            "identify",
+            p.to_str().unwrap(),
+            "--input",
+            "hub",
+            "--output",
+            "defl",
+        ];
+        args.extend_from_slice(extra);
+        let o = beamlab(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        for n in needles {
+            assert!(err.contains(n), "'{n}' not in {err}");
+        }
+    };
+    let rows: String = (0..50)
+        .map(|i| format!("{},0,{}\n", i as f64 * 0.01, (i as f64).sin()))
+        .collect();
+    refused(
+        &format!("t,hub,other\n{rows}"),
+        &[],
+        &["no column \"defl\""],
+    );
+    refused(
+        "t,hub,defl\n0,0,1\n0.01,0,\n",
+        &[],
+        &["line 3", "\"defl\" is empty"],
+    );
+    refused(
+        "t,hub,defl\n0,0,1\n0.01,0,nan\n",
+        &[],
+        &["line 3", "finite"],
+    );
+    refused(
+        "t,hub,defl\n0.1,0,1\n0.05,0,1\n",
+        &[],
+        &["line 3", "does not increase"],
+    );
+    refused(
+        &format!("t,hub,defl\n{rows}"),
+        &["--band", "1,80"],
+        &["Nyquist frequency 50"],
+    );
+    refused(
+        &format!("t,hub,defl\n{rows}"),
+        &["--units", "furlong"],
+        &["--units"],
+    );
+}
