@@ -1,9 +1,11 @@
 //! The window: winit + egui-winit + egui-wgpu around the shared renderer.
 //!
-//! Each frame the app advances the scene's run to the playback clock (on this
-//! thread for now; a dedicated physics thread is planned), builds the picture
-//! from the model's centerline, draws it into the surface with the same
-//! `Renderer` the headless path uses, then draws the egui panels over it.
+//! The physics runs on its own thread (`sim::thread`): the window sends it
+//! commands (play, pause, speed, step, seek, reset, a changed scene) and each
+//! frame reads its latest snapshot, builds the picture from the snapshot's
+//! centerline, draws it into the surface with the same `Renderer` the
+//! headless path uses, then draws the egui panels over it. A shaped scene
+//! also runs unshaped on a second physics thread, drawn as a ghost beside it.
 //! `--exit-after-frames N` stops after N frames (smoke tests), optionally
 //! writing the last frame, panels included, to a PNG.
 
@@ -22,12 +24,11 @@ use crate::frame::{
     BeamState, ColorBy, PictureExtras, color_values, frame_data, picture, scene_camera,
     static_mode_shape,
 };
-use crate::model::BeamModel;
+use crate::model::ModelKind;
 use crate::model::frequencies::natural_modes;
-use crate::motion::{Shaped, Trajectory};
 use crate::render::{Camera, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
-use crate::sim::run::initial_model;
+use crate::sim::thread::{SimCommand, SimThread, Snapshot};
 use crate::ui::{ViewState, side_panel_ui};
 
 /// Options of the window.
@@ -58,13 +59,42 @@ pub fn run(scene: Scene, options: AppOptions) -> Result<()> {
     }
 }
 
-struct Run {
-    model: BeamModel,
-    command: Shaped<Box<dyn Trajectory>>,
-    sim_time_s: f64,
-    centerline: Vec<[f64; 3]>,
+/// The physics threads and what the window last told them.
+struct Physics {
+    main: SimThread,
+    /// The same scene unshaped, for the ghost (only when the scene is shaped).
+    ghost: Option<SimThread>,
+    sent_playing: bool,
+    sent_speed: f64,
     /// Largest |strain| and |deflection| seen so far: the colour scale grows, never jumps down.
     color_scale: [f64; 2],
+}
+
+impl Physics {
+    fn start(scene: &Scene, ctx: &egui::Context) -> Self {
+        let repaint =
+            |c: egui::Context| -> Box<dyn Fn() + Send> { Box::new(move || c.request_repaint()) };
+        let ghost = scene.shaper.kind.is_some().then(|| {
+            let mut plain = scene.clone();
+            plain.shaper.kind = None;
+            SimThread::spawn(plain, repaint(ctx.clone()))
+        });
+        Self {
+            main: SimThread::spawn(scene.clone(), repaint(ctx.clone())),
+            ghost,
+            sent_playing: false,
+            sent_speed: 1.0,
+            color_scale: [1e-6, 1e-4],
+        }
+    }
+
+    /// Sends a command to both threads.
+    fn send(&self, c: SimCommand) {
+        if let Some(g) = &self.ghost {
+            g.send(c.clone());
+        }
+        self.main.send(c);
+    }
 }
 
 struct Live {
@@ -78,7 +108,7 @@ struct Live {
     egui_renderer: egui_wgpu::Renderer,
     camera: Camera,
     view: ViewState,
-    run: Option<Run>,
+    physics: Physics,
     frames: u64,
     last_frame: Instant,
     drag: Option<(MouseButton, (f64, f64))>,
@@ -90,18 +120,6 @@ struct App {
     options: AppOptions,
     state: Option<Live>,
     error: Option<anyhow::Error>,
-}
-
-fn build_run(scene: &Scene) -> Result<Run, String> {
-    let command = crate::sim::shaped_command(scene).map_err(|e| e.to_string())?;
-    let model = initial_model(scene, &command.sample(0.0)).map_err(|e| e.to_string())?;
-    Ok(Run {
-        model,
-        command,
-        sim_time_s: 0.0,
-        centerline: Vec::new(),
-        color_scale: [1e-6, 1e-4],
-    })
 }
 
 impl App {
@@ -164,7 +182,9 @@ impl App {
             self.scene.params.beam.length_m,
             self.scene.view.exaggeration,
         );
+        let physics = Physics::start(&self.scene, &egui_ctx);
         let mut live = Live {
+            physics,
             window,
             gpu,
             surface,
@@ -175,16 +195,11 @@ impl App {
             egui_renderer,
             camera: scene_camera(&self.scene),
             view,
-            run: None,
             frames: 0,
             last_frame: Instant::now(),
             drag: None,
             cursor: (0.0, 0.0),
         };
-        match build_run(&self.scene) {
-            Ok(r) => live.run = Some(r),
-            Err(e) => live.view.error = Some(e),
-        }
         live.view.status = mode_lines(&self.scene);
         Ok(live)
     }
@@ -208,103 +223,116 @@ fn mode_lines(scene: &Scene) -> Vec<String> {
 }
 
 impl Live {
+    /// Tells the physics threads what the panels changed.
     fn advance(&mut self, scene: &mut Scene) {
-        let now = Instant::now();
-        let wall = (now - self.last_frame).as_secs_f64().min(0.1);
-        self.last_frame = now;
+        self.last_frame = Instant::now();
+        let ph = &mut self.physics;
         if (self.view.length_m - scene.params.beam.length_m).abs() > 1e-9 {
             scene.params.beam.length_m = self.view.length_m;
             self.view.status = mode_lines(scene);
-            self.view.reset_request = true;
+            // a changed parameter re-runs the scene, the trajectory kept
+            ph.main.send(SimCommand::Load(Box::new(scene.clone())));
+            if let Some(g) = &ph.ghost {
+                let mut plain = scene.clone();
+                plain.shaper.kind = None;
+                g.send(SimCommand::Load(Box::new(plain)));
+            }
+            ph.sent_playing = false;
         }
         scene.view.exaggeration = self.view.exaggeration;
         if self.view.reset_request {
             self.view.reset_request = false;
-            match build_run(scene) {
-                Ok(r) => {
-                    self.run = Some(r);
-                    self.view.error = None;
-                }
-                Err(e) => self.view.error = Some(e),
-            }
+            ph.send(SimCommand::Reset);
+            ph.sent_playing = false;
         }
-        let Some(run) = &mut self.run else { return };
-        if self.view.playing && !self.view.static_shape {
-            let target = run.sim_time_s + wall * self.view.speed;
-            let dt = run.model.dt_secs();
-            while run.model.time_s() + dt <= target + 1e-12 {
-                let k = run.command.sample(run.model.time_s() + dt);
-                let input = crate::model::HubInput {
-                    pos_m: k.pos_m,
-                    vel_m_s: k.vel_m_s,
-                    acc_m_s2: k.acc_m_s2,
-                    force_n: [0.0; 2],
-                };
-                if let Err(e) = run.model.step(&input) {
-                    self.view.error = Some(format!("{e} — press Reset"));
-                    self.view.playing = false;
-                    break;
-                }
-            }
-            run.sim_time_s = target;
-            if run.sim_time_s > scene.duration_s {
-                // loop the scene
-                self.view.reset_request = true;
-            }
+        let want = self.view.playing && !self.view.static_shape;
+        let snap = ph.main.snapshot();
+        if want && !snap.playing && ph.sent_playing && snap.t_s >= scene.duration_s - scene.dt_s {
+            // the run reached its end: loop
+            ph.send(SimCommand::Reset);
+            ph.sent_playing = false;
         }
+        if want != ph.sent_playing {
+            ph.send(if want {
+                SimCommand::Play
+            } else {
+                SimCommand::Pause
+            });
+            ph.sent_playing = want;
+        }
+        if (self.view.speed - ph.sent_speed).abs() > 1e-12 {
+            ph.send(SimCommand::SetSpeed(self.view.speed));
+            ph.sent_speed = self.view.speed;
+        }
+        self.view.error = snap.error.as_ref().map(|e| format!("{e} — press Reset"));
     }
 
     fn frame(&mut self, scene: &Scene) -> crate::render::FrameData {
         let sign = scene.params.gravity.axis_sign();
         let color_by = self.view.color_by;
-        match (&mut self.run, self.view.static_shape) {
-            (Some(run), false) => {
-                let mut c = std::mem::take(&mut run.centerline);
-                run.model.centerline_into(&mut c);
-                let o = run.model.outputs();
-                let slot = usize::from(color_by == ColorBy::Deflection);
-                if color_by != ColorBy::Solid {
-                    let now = color_values(scene, color_by, &c)
-                        .iter()
-                        .fold(0.0f64, |m, v| m.max(v.abs()));
-                    run.color_scale[slot] = run.color_scale[slot].max(now);
-                }
-                let extras = PictureExtras {
-                    color_by,
-                    color_full_scale: run.color_scale[slot],
-                    tip_marker: true,
-                    ..Default::default()
-                };
-                let f = picture(
-                    scene,
-                    BeamState {
-                        centerline_rel: &c,
-                        hub_m: o.hub_m,
-                    },
-                    &extras,
-                );
-                run.centerline = c;
-                f
-            }
-            _ => frame_data(
+        let snap: Arc<Snapshot> = self.physics.main.snapshot();
+        if self.view.static_shape || snap.centerline.is_empty() {
+            return frame_data(
                 scene,
                 &static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign),
                 [0.0; 2],
-            ),
+            );
         }
+        let ghost = self.physics.ghost.as_ref().map(|g| g.snapshot());
+        let slot = usize::from(color_by == ColorBy::Deflection);
+        if color_by != ColorBy::Solid {
+            let now = color_values(scene, color_by, &snap.centerline)
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            self.physics.color_scale[slot] = self.physics.color_scale[slot].max(now);
+        }
+        let mut extras = PictureExtras {
+            color_by,
+            color_full_scale: self.physics.color_scale[slot],
+            tip_marker: true,
+            ..Default::default()
+        };
+        let shift = match scene.params.kind {
+            ModelKind::Planar => [0.0, 0.4 * scene.params.beam.length_m],
+            ModelKind::Spatial => [0.0, 0.0],
+        };
+        if let Some(g) = &ghost
+            && !g.centerline.is_empty()
+        {
+            extras.ghosts.push((
+                BeamState {
+                    centerline_rel: &g.centerline,
+                    hub_m: g.point.hub_m,
+                },
+                shift,
+            ));
+        }
+        picture(
+            scene,
+            BeamState {
+                centerline_rel: &snap.centerline,
+                hub_m: snap.point.hub_m,
+            },
+            &extras,
+        )
     }
 
     fn redraw(&mut self, scene: &mut Scene, screenshot: Option<&PathBuf>) -> Result<()> {
         self.advance(scene);
-        if let Some(run) = &self.run {
+        {
+            let snap = self.physics.main.snapshot();
             self.view.status.truncate(mode_lines(scene).len());
-            let o = run.model.outputs();
+            self.view.status.push(format!("t = {:7.3} s", snap.t_s));
             self.view
                 .status
-                .push(format!("t = {:7.3} s", run.model.time_s()));
-            self.view
-                .status
-                .push(format!("tip = {:+8.3} mm", o.tip_deflection_m[0] * 1e3));
+                .push(format!("tip = {:+8.3} mm", snap.point.tip_m[0] * 1e3));
+            if let Some(g) = &self.physics.ghost {
+                let gs = g.snapshot();
+                self.view.status.push(format!(
+                    "unshaped ghost tip = {:+8.3} mm",
+                    gs.point.tip_m[0] * 1e3
+                ));
+            }
         }
         if let Some(p) = self.view.camera_request.take() {
             self.camera = Camera::preset(
@@ -493,6 +521,17 @@ impl ApplicationHandler for App {
             {
                 match &k.logical_key {
                     Key::Named(NamedKey::Space) => live.view.playing = !live.view.playing,
+                    Key::Named(NamedKey::ArrowRight) => {
+                        live.view.playing = false;
+                        live.physics.sent_playing = false;
+                        live.physics.send(SimCommand::Step(10));
+                    }
+                    Key::Named(NamedKey::ArrowLeft) => {
+                        live.view.playing = false;
+                        live.physics.sent_playing = false;
+                        let t = live.physics.main.snapshot().t_s;
+                        live.physics.send(SimCommand::Seek((t - 0.01).max(0.0)));
+                    }
                     Key::Character(c) if c.as_str() == "r" => live.view.reset_request = true,
                     Key::Character(c) if c.as_str() == "=" => {
                         live.view.speed = (live.view.speed * 2.0).min(4.0)

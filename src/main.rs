@@ -19,8 +19,8 @@ use beamlab::shaping::{
 use beamlab::sim::metrics::{Metrics, compare, evaluate};
 use beamlab::sim::run::{RunError, run_scene};
 
-/// The built-in default scene (also `scenes/seed-1d-beam.toml`).
-const DEFAULT_SCENE: &str = include_str!("../scenes/seed-1d-beam.toml");
+/// The built-in default scene (also `scenes/seed-paper-shapers.toml`): the seed beam shaped by ZV, with the unshaped run beside it as a ghost.
+const DEFAULT_SCENE: &str = include_str!("../scenes/seed-paper-shapers.toml");
 
 #[derive(Parser, Debug)]
 #[command(
@@ -313,9 +313,11 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
         None => {
             let scene = match &cli.scene {
                 Some(p) => load(p, &o)?,
-                None => {
-                    scene::load_str(DEFAULT_SCENE, "scenes/seed-1d-beam.toml (built in)", &o.set)?
-                }
+                None => scene::load_str(
+                    DEFAULT_SCENE,
+                    "scenes/seed-paper-shapers.toml (built in)",
+                    &o.set,
+                )?,
             };
             if cli.screenshot.is_some() && cli.exit_after_frames.is_none() {
                 return Err(BadInput("--screenshot needs --exit-after-frames N".into()).into());

@@ -209,4 +209,35 @@ fn window_smoke_under_xvfb() {
     // the egui panel (left) and the beam scene (right) are both drawn: not one flat colour
     let distinct: std::collections::BTreeSet<[u8; 4]> = img.pixels().map(|p| p.0).collect();
     assert!(distinct.len() > 50, "window screenshot looks blank");
+    // every scene in scenes/ opens in the window and runs a few frames
+    for entry in std::fs::read_dir("scenes").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let mut cmd = if have_display {
+            beamlab()
+        } else {
+            let mut c = Command::new("xvfb-run");
+            c.args([
+                "-a",
+                "-s",
+                "-screen 0 1280x800x24",
+                env!("CARGO_BIN_EXE_beamlab"),
+            ]);
+            c
+        };
+        let out = cmd
+            .arg(&path)
+            .args(["--exit-after-frames", "3", "--size", "320x200"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success()
+                && String::from_utf8_lossy(&out.stdout).contains("window: 3 frames"),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }

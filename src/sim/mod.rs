@@ -8,6 +8,7 @@ pub mod experiment;
 pub mod identify;
 pub mod metrics;
 pub mod run;
+pub mod thread;
 
 pub use command::{scene_trajectory, shaped_command, shaper_impulses};
 pub use metrics::{Metrics, compare, evaluate};

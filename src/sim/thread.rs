@@ -1,0 +1,440 @@
+//! The physics thread of the sandbox: it owns the run, steps it at the
+//! scene's fixed dt in step with the wall clock (times the playback speed),
+//! keeps a history of everything it computed for scrubbing, and publishes the
+//! latest snapshot through an `ArcSwap` (the reader never waits; no lock is
+//! held across a frame). Commands come over a bounded channel. After each
+//! publish it calls the `on_publish` hook (the window passes egui's
+//! `request_repaint`), so `sim` knows nothing about egui.
+//!
+//! A divergence or a panic inside a run is caught and published as an error;
+//! the thread stays alive and a reset or a new scene recovers.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError, sync_channel};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use arc_swap::ArcSwap;
+
+use super::command::shaped_command;
+use super::run::{initial_model, to_input};
+use crate::model::BeamModel;
+use crate::motion::{Shaped, Trajectory};
+use crate::scene::Scene;
+
+/// Slowest and fastest playback (× real time).
+pub const SPEED_RANGE: (f64, f64) = (1.0 / 128.0, 4.0);
+/// How far back the history reaches at least (s of simulated time): all of
+/// a run is kept, and runs are the scene's duration.
+pub const HISTORY_S: f64 = 60.0;
+/// Interval of the stored centerlines in the history (s).
+const SHAPE_EVERY_S: f64 = 0.01;
+
+/// What the UI can ask.
+#[derive(Debug, Clone)]
+pub enum SimCommand {
+    /// Start or resume playback.
+    Play,
+    /// Pause.
+    Pause,
+    /// Playback speed (× real time), clamped to `SPEED_RANGE`.
+    SetSpeed(f64),
+    /// Advance this many steps (paused stepping).
+    Step(usize),
+    /// Show the state at this time: from the history if computed, else simulate to it.
+    Seek(f64),
+    /// Restart the run from t = 0.
+    Reset,
+    /// Replace the scene (a parameter edit or a new file) and restart.
+    Load(Box<Scene>),
+    /// Stop the thread.
+    Shutdown,
+}
+
+/// One step in the history (for plots and scrubbing).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct HistoryPoint {
+    /// s
+    pub t_s: f64,
+    /// Unshaped command (m).
+    pub cmd_m: [f64; 2],
+    /// Shaped command (m).
+    pub ref_m: [f64; 2],
+    /// Hub (m).
+    pub hub_m: [f64; 2],
+    /// Tip deflection x, y, axial (m).
+    pub tip_m: [f64; 3],
+}
+
+/// What the UI reads: the state to show and where it is in the run.
+#[derive(Debug, Clone, Default)]
+pub struct Snapshot {
+    /// Counts scene loads, so the UI knows when the run was replaced.
+    pub generation: u64,
+    /// Time shown (s).
+    pub t_s: f64,
+    /// Furthest time simulated (s).
+    pub computed_s: f64,
+    /// Playing.
+    pub playing: bool,
+    /// Playback speed.
+    pub speed: f64,
+    /// Centerline relative to the hub (m), root to tip.
+    pub centerline: Vec<[f64; 3]>,
+    /// The state at `t_s`.
+    pub point: HistoryPoint,
+    /// The run's history so far (every step), oldest first, in shared
+    /// chunks: publishing copies at most one chunk.
+    pub history: Vec<Arc<[HistoryPoint]>>,
+    /// An error that stopped the run.
+    pub error: Option<String>,
+}
+
+impl Snapshot {
+    /// Every history point, oldest first.
+    pub fn history_points(&self) -> impl Iterator<Item = &HistoryPoint> {
+        self.history.iter().flat_map(|c| c.iter())
+    }
+}
+
+/// History points per shared chunk.
+const CHUNK: usize = 1024;
+
+/// The handle the UI keeps.
+pub struct SimThread {
+    commands: SyncSender<SimCommand>,
+    latest: Arc<ArcSwap<Snapshot>>,
+    handle: Option<JoinHandle<()>>,
+}
+
+impl std::fmt::Debug for SimThread {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SimThread").finish_non_exhaustive()
+    }
+}
+
+struct Run {
+    model: BeamModel,
+    command: Shaped<Box<dyn Trajectory>>,
+    step: usize,
+    /// Full chunks (shared with snapshots) and the chunk being filled.
+    chunks: Vec<Arc<[HistoryPoint]>>,
+    filling: Vec<HistoryPoint>,
+    shapes: Vec<(f64, Vec<[f64; 3]>)>,
+}
+
+impl Run {
+    fn push(&mut self, p: HistoryPoint) {
+        self.filling.push(p);
+        if self.filling.len() == CHUNK {
+            let full: Arc<[HistoryPoint]> = std::mem::take(&mut self.filling).into();
+            self.chunks.push(full);
+        }
+    }
+
+    fn at(&self, k: usize) -> HistoryPoint {
+        let (c, i) = (k / CHUNK, k % CHUNK);
+        match self.chunks.get(c) {
+            Some(chunk) => chunk[i],
+            None => self.filling[i.min(self.filling.len().saturating_sub(1))],
+        }
+    }
+}
+
+struct Worker {
+    scene: Scene,
+    run: Option<Run>,
+    generation: u64,
+    playing: bool,
+    speed: f64,
+    shown_s: f64,
+    error: Option<String>,
+    latest: Arc<ArcSwap<Snapshot>>,
+    on_publish: Box<dyn Fn() + Send>,
+}
+
+fn point(run: &Run, t_s: f64) -> HistoryPoint {
+    let o = run.model.outputs();
+    HistoryPoint {
+        t_s,
+        cmd_m: run.command.inner.sample(t_s).pos_m,
+        ref_m: run.command.sample(t_s).pos_m,
+        hub_m: o.hub_m,
+        tip_m: o.tip_deflection_m,
+    }
+}
+
+impl Worker {
+    fn start_run(&mut self) {
+        self.error = None;
+        self.shown_s = 0.0;
+        let built = (|| -> Result<Run, String> {
+            let command = shaped_command(&self.scene).map_err(|e| e.to_string())?;
+            let model =
+                initial_model(&self.scene, &command.sample(0.0)).map_err(|e| e.to_string())?;
+            let mut run = Run {
+                model,
+                command,
+                step: 0,
+                chunks: Vec::new(),
+                filling: Vec::with_capacity(CHUNK),
+                shapes: Vec::new(),
+            };
+            let p = point(&run, 0.0);
+            run.push(p);
+            let mut line = Vec::new();
+            run.model.centerline_into(&mut line);
+            run.shapes.push((0.0, line));
+            Ok(run)
+        })();
+        match built {
+            Ok(r) => self.run = Some(r),
+            Err(e) => {
+                self.run = None;
+                self.error = Some(e);
+            }
+        }
+    }
+
+    /// Simulates up to time `t_s` (or the scene's end); a panic or a divergence becomes the error.
+    fn advance_to(&mut self, t_s: f64) {
+        let dt = self.scene.dt_s;
+        let end = self.scene.duration_s;
+        let Some(run) = self.run.as_mut() else { return };
+        let target = (t_s.min(end) / dt).round() as usize;
+        let every = ((SHAPE_EVERY_S / dt).round() as usize).max(1);
+        let result = catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
+            while run.step < target {
+                run.step += 1;
+                let t = run.step as f64 * dt;
+                run.model
+                    .step(&to_input(run.command.sample(t)))
+                    .map_err(|e| e.to_string())?;
+                let p = point(run, t);
+                run.push(p);
+                if run.step % every == 0 {
+                    let mut line = Vec::with_capacity(65);
+                    run.model.centerline_into(&mut line);
+                    run.shapes.push((t, line));
+                }
+            }
+            Ok(())
+        }));
+        let failed = match result {
+            Ok(Ok(())) => None,
+            Ok(Err(e)) => Some(e),
+            Err(panic) => Some(format!(
+                "the simulation panicked: {}",
+                panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_else(|| "unknown cause".into())
+            )),
+        };
+        if let Some(e) = failed {
+            self.error = Some(e);
+            self.playing = false;
+        }
+    }
+
+    fn computed_s(&self) -> f64 {
+        self.run
+            .as_ref()
+            .map(|r| r.step as f64 * self.scene.dt_s)
+            .unwrap_or(0.0)
+    }
+
+    fn publish(&mut self) {
+        let mut snap = Snapshot {
+            generation: self.generation,
+            t_s: self.shown_s,
+            computed_s: self.computed_s(),
+            playing: self.playing,
+            speed: self.speed,
+            error: self.error.clone(),
+            ..Default::default()
+        };
+        if let Some(run) = &self.run {
+            let dt = self.scene.dt_s;
+            let k = ((self.shown_s / dt).round() as usize).min(run.step);
+            snap.point = run.at(k);
+            if k == run.step {
+                run.model.centerline_into(&mut snap.centerline);
+            } else {
+                // the stored shape nearest the time shown
+                let i = run
+                    .shapes
+                    .partition_point(|s| s.0 <= self.shown_s + 0.5 * dt)
+                    .saturating_sub(1);
+                snap.centerline = run.shapes[i].1.clone();
+            }
+            snap.history = run.chunks.clone();
+            if !run.filling.is_empty() {
+                snap.history.push(run.filling.as_slice().into());
+            }
+        }
+        self.latest.store(Arc::new(snap));
+        (self.on_publish)();
+    }
+
+    fn handle(&mut self, c: SimCommand) -> bool {
+        log::debug!("physics command {c:?}");
+        match c {
+            SimCommand::Play => {
+                if self.shown_s >= self.scene.duration_s - 0.5 * self.scene.dt_s {
+                    self.shown_s = 0.0;
+                }
+                self.playing = self.error.is_none();
+            }
+            SimCommand::Pause => self.playing = false,
+            SimCommand::SetSpeed(s) => {
+                if s.is_finite() {
+                    self.speed = s.clamp(SPEED_RANGE.0, SPEED_RANGE.1);
+                }
+            }
+            SimCommand::Step(n) => {
+                self.playing = false;
+                let t = self.shown_s + n as f64 * self.scene.dt_s;
+                self.advance_to(t);
+                self.shown_s = t.min(self.computed_s());
+            }
+            SimCommand::Seek(t) => {
+                if t.is_finite() {
+                    let t = t.clamp(0.0, self.scene.duration_s);
+                    self.advance_to(t);
+                    self.shown_s = t.min(self.computed_s());
+                }
+            }
+            SimCommand::Reset => {
+                self.start_run();
+            }
+            SimCommand::Load(scene) => {
+                self.scene = *scene;
+                self.generation += 1;
+                self.start_run();
+            }
+            SimCommand::Shutdown => return false,
+        }
+        true
+    }
+}
+
+impl SimThread {
+    /// Starts the thread on `scene`, paused at t = 0. `on_publish` is called
+    /// after every snapshot (pass the UI's repaint request).
+    pub fn spawn(scene: Scene, on_publish: Box<dyn Fn() + Send>) -> Self {
+        let (tx, rx) = sync_channel::<SimCommand>(64);
+        let latest = Arc::new(ArcSwap::from_pointee(Snapshot::default()));
+        let shared = latest.clone();
+        let handle = std::thread::Builder::new()
+            .name("beamlab physics".into())
+            .spawn(move || worker_loop(scene, rx, shared, on_publish))
+            .expect("the OS refused a thread for the physics");
+        Self {
+            commands: tx,
+            latest,
+            handle: Some(handle),
+        }
+    }
+
+    /// Sends a command; false when the queue is full or the thread has stopped.
+    pub fn send(&self, c: SimCommand) -> bool {
+        match self.commands.try_send(c) {
+            Ok(()) => true,
+            Err(TrySendError::Full(_)) | Err(TrySendError::Disconnected(_)) => false,
+        }
+    }
+
+    /// The latest snapshot (never blocks).
+    pub fn snapshot(&self) -> Arc<Snapshot> {
+        self.latest.load_full()
+    }
+
+    /// Stops the thread and waits for it.
+    pub fn shutdown(mut self) {
+        self.stop();
+    }
+
+    fn stop(&mut self) {
+        let _ = self.commands.send(SimCommand::Shutdown);
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+impl Drop for SimThread {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+fn worker_loop(
+    scene: Scene,
+    rx: Receiver<SimCommand>,
+    latest: Arc<ArcSwap<Snapshot>>,
+    on_publish: Box<dyn Fn() + Send>,
+) {
+    let mut w = Worker {
+        scene,
+        run: None,
+        generation: 0,
+        playing: false,
+        speed: 1.0,
+        shown_s: 0.0,
+        error: None,
+        latest,
+        on_publish,
+    };
+    w.start_run();
+    w.publish();
+    let mut last = Instant::now();
+    loop {
+        // paused: wait for a command; playing: take what is there and tick at ~250 Hz
+        let first = if w.playing {
+            match rx.recv_timeout(Duration::from_millis(4)) {
+                Ok(c) => Some(c),
+                Err(RecvTimeoutError::Timeout) => None,
+                Err(RecvTimeoutError::Disconnected) => return,
+            }
+        } else {
+            match rx.recv() {
+                Ok(c) => Some(c),
+                Err(_) => return,
+            }
+        };
+        let mut changed = false;
+        if let Some(c) = first {
+            if !w.handle(c) {
+                return;
+            }
+            changed = true;
+            while let Ok(c) = rx.try_recv() {
+                if !w.handle(c) {
+                    return;
+                }
+            }
+            if w.playing {
+                last = Instant::now();
+            }
+        }
+        if w.playing {
+            let now = Instant::now();
+            // never try to catch up more than 50 ms of wall time at once
+            let wall = (now - last).as_secs_f64().min(0.05);
+            last = now;
+            let t = w.shown_s + wall * w.speed;
+            w.advance_to(t);
+            w.shown_s = t.min(w.computed_s());
+            if w.shown_s >= w.scene.duration_s - 0.5 * w.scene.dt_s {
+                w.playing = false;
+            }
+            changed = true;
+        }
+        if changed {
+            w.publish();
+        }
+    }
+}
