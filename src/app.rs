@@ -205,6 +205,72 @@ impl App {
     }
 }
 
+/// The identification panel's virtual experiment on the scene's beam, and
+/// what was found (the app calls it when the panel asks; tests call it directly).
+pub fn run_ident(scene: &Scene, state: &crate::ui::IdentState) -> crate::ui::IdentOutcome {
+    use crate::sim::experiment::{Experiment, Sensor, run_experiment};
+    use crate::sim::identify::{IdentifyOptions, identify};
+    use crate::ui::{IdentExperiment, IdentOutcome};
+    let experiment = match state.experiment {
+        IdentExperiment::Decay => Experiment::Decay,
+        IdentExperiment::Chirp => Experiment::Chirp(crate::motion::Sweep::Linear),
+    };
+    let sensor = Sensor {
+        noise: state.noise,
+        ..Default::default()
+    };
+    let fail = |e: String| IdentOutcome {
+        error: Some(e),
+        ..Default::default()
+    };
+    let rec = match run_experiment(scene, experiment, &sensor, None) {
+        Ok(r) => r,
+        Err(e) => return fail(e.to_string()),
+    };
+    let out = &rec.outputs[0].1;
+    let id = match identify(
+        &rec.t_s,
+        &rec.hub_m,
+        out,
+        rec.rate_hz,
+        &IdentifyOptions::default(),
+    ) {
+        Ok(i) => i,
+        Err(e) => return fail(e.to_string()),
+    };
+    let mut o = IdentOutcome {
+        modes: id
+            .modes
+            .iter()
+            .map(|m| (m.mode, m.freq_hz, m.damping_ratio, m.method))
+            .collect(),
+        ..Default::default()
+    };
+    if let Some((frf, modes, c, _)) = &id.frf {
+        let (lo, hi) = id.band_hz;
+        for (f, h) in frf.freqs_hz.iter().zip(&frf.h) {
+            if *f >= lo && *f <= hi {
+                o.measured.push([*f, h.norm()]);
+                let w = 2.0 * std::f64::consts::PI * f;
+                o.fit
+                    .push([*f, crate::ident::fit::model_at(modes, *c, w).norm()]);
+            }
+        }
+        o.log_y = true;
+    } else {
+        o.measured = rec.t_s.iter().zip(out).map(|(t, y)| [*t, *y]).collect();
+        if let Some(d) = &id.decay {
+            let (a, sigma, _) = d.envelope;
+            o.fit = rec
+                .t_s
+                .iter()
+                .map(|t| [*t, a * (-sigma * t).exp()])
+                .collect();
+        }
+    }
+    o
+}
+
 fn mode_lines(scene: &Scene) -> Vec<String> {
     match natural_modes(&scene.params) {
         Ok(axes) => axes
@@ -267,6 +333,27 @@ impl Live {
         self.view.error = snap.error.as_ref().map(|e| format!("{e} — press Reset"));
     }
 
+    /// Runs the identification panel's experiment, and hands its result to the shaper.
+    fn identification(&mut self, scene: &mut Scene) {
+        if std::mem::take(&mut self.view.ident.run_request) {
+            self.view.ident.outcome = Some(run_ident(scene, &self.view.ident));
+        }
+        if let Some((f, z)) = self.view.ident.use_request.take() {
+            use crate::scene::resolve::AutoOr;
+            if scene.shaper.kind.is_none() {
+                scene.shaper.kind = Some(crate::shaping::ShaperKind::Zv);
+            }
+            scene.shaper.freq = AutoOr::Value(f);
+            scene.shaper.damping = AutoOr::Value(z);
+            scene.shaper.modes = 1;
+            // new threads: the shaped run, and the unshaped ghost beside it
+            self.physics = Physics::start(scene, &self.egui_ctx);
+            self.view
+                .status
+                .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}"));
+        }
+    }
+
     fn frame(&mut self, scene: &Scene) -> crate::render::FrameData {
         let sign = scene.params.gravity.axis_sign();
         let color_by = self.view.color_by;
@@ -318,6 +405,7 @@ impl Live {
     }
 
     fn redraw(&mut self, scene: &mut Scene, screenshot: Option<&PathBuf>) -> Result<()> {
+        self.identification(scene);
         self.advance(scene);
         {
             let snap = self.physics.main.snapshot();

@@ -175,19 +175,22 @@ fn window_smoke_under_xvfb() {
         return;
     }
     let shot = std::env::temp_dir().join(format!("beamlab-window-{}.png", std::process::id()));
-    let mut cmd = if have_display {
-        beamlab()
-    } else {
-        let mut c = Command::new("xvfb-run");
-        c.args([
-            "-a",
-            "-s",
-            "-screen 0 1280x800x24",
-            env!("CARGO_BIN_EXE_beamlab"),
-        ]);
-        c
+    // the binary in a window: on the display there is, or under a fresh Xvfb
+    let windowed = || {
+        if have_display {
+            beamlab()
+        } else {
+            let mut c = Command::new("xvfb-run");
+            c.args([
+                "-a",
+                "-s",
+                "-screen 0 1280x800x24",
+                env!("CARGO_BIN_EXE_beamlab"),
+            ]);
+            c
+        }
     };
-    let out = cmd
+    let out = windowed()
         .args([
             "--exit-after-frames",
             "10",
@@ -215,19 +218,7 @@ fn window_smoke_under_xvfb() {
         if path.extension().is_none_or(|e| e != "toml") {
             continue;
         }
-        let mut cmd = if have_display {
-            beamlab()
-        } else {
-            let mut c = Command::new("xvfb-run");
-            c.args([
-                "-a",
-                "-s",
-                "-screen 0 1280x800x24",
-                env!("CARGO_BIN_EXE_beamlab"),
-            ]);
-            c
-        };
-        let out = cmd
+        let out = windowed()
             .arg(&path)
             .args(["--exit-after-frames", "3", "--size", "320x200"])
             .output()

@@ -133,3 +133,36 @@ fn a_band_above_nyquist_is_refused() {
     .unwrap_err();
     assert!(e.to_string().contains("Nyquist frequency 50"), "{e}");
 }
+
+#[test]
+fn the_app_panel_experiment_finds_the_modes_and_draws_the_fit() {
+    use beamlab::ui::{IdentExperiment, IdentState};
+    let s = scene();
+    let (f1, z1, f2) = truth(&s);
+    for experiment in [IdentExperiment::Decay, IdentExperiment::Chirp] {
+        let state = IdentState {
+            experiment,
+            noise: 0.0,
+            ..Default::default()
+        };
+        let o = beamlab::app::run_ident(&s, &state);
+        assert!(o.error.is_none(), "{:?}", o.error);
+        let m1 = o.modes.iter().find(|m| m.0 == 1).unwrap();
+        assert!(
+            (m1.1 / f1 - 1.0).abs() < 5e-4 && (m1.2 / z1 - 1.0).abs() < 0.02,
+            "{experiment:?}: {m1:?}"
+        );
+        assert!(
+            !o.measured.is_empty() && o.fit.len() == o.measured.len(),
+            "{experiment:?}: curves"
+        );
+        assert_eq!(o.log_y, experiment == IdentExperiment::Chirp);
+        if experiment == IdentExperiment::Chirp {
+            assert!(
+                o.modes
+                    .iter()
+                    .any(|m| m.0 == 2 && (m.1 / f2 - 1.0).abs() < 0.01)
+            );
+        }
+    }
+}

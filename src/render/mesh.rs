@@ -235,16 +235,7 @@ pub fn push_beam(beam: &BeamView, section: SectionShape, tris: &mut Vec<Vertex>)
             }
             let k = pts.len() - 1;
             let (t, _, _) = frames[k];
-            let q = corners.map(|cr| ring(k, cr));
-            let c = color(k);
-            tris.extend([
-                v(q[0], t, c, a),
-                v(q[1], t, c, a),
-                v(q[2], t, c, a),
-                v(q[0], t, c, a),
-                v(q[2], t, c, a),
-                v(q[3], t, c, a),
-            ]);
+            push_flat_quad(corners.map(|cr| ring(k, cr)), t, color(k), a, tris);
         }
         SectionShape::Circle { radius } => {
             const SEG: usize = 16;
@@ -283,6 +274,11 @@ pub fn push_beam(beam: &BeamView, section: SectionShape, tris: &mut Vec<Vertex>)
     }
 }
 
+/// Appends a flat quad (corners in order) as two triangles with one normal.
+fn push_flat_quad(q: [Vec3; 4], n: Vec3, c: [f32; 3], a: f32, tris: &mut Vec<Vertex>) {
+    tris.extend([0, 1, 2, 0, 2, 3].map(|i| v(q[i], n, c, a)));
+}
+
 /// Appends an axis-aligned box.
 pub fn push_box(center: Vec3, half: Vec3, color: [f32; 3], alpha: f32, tris: &mut Vec<Vertex>) {
     let axes = [Vec3::X, Vec3::Y, Vec3::Z];
@@ -294,14 +290,7 @@ pub fn push_box(center: Vec3, half: Vec3, color: [f32; 3], alpha: f32, tris: &mu
             let c0 = center + nn * half[i];
             let (hu, hw) = (u * half[(i + 1) % 3], w * half[(i + 2) % 3]);
             let q = [c0 - hu - hw, c0 + hu - hw, c0 + hu + hw, c0 - hu + hw];
-            tris.extend([
-                v(q[0], nn, color, alpha),
-                v(q[1], nn, color, alpha),
-                v(q[2], nn, color, alpha),
-                v(q[0], nn, color, alpha),
-                v(q[2], nn, color, alpha),
-                v(q[3], nn, color, alpha),
-            ]);
+            push_flat_quad(q, nn, color, alpha, tris);
         }
     }
 }

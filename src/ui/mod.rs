@@ -3,8 +3,11 @@
 //! `ViewState` is what the panels edit; the app reads it each frame to build
 //! the picture. Panels are functions ending in `_ui`.
 
+pub mod ident_panel;
+
 use crate::frame::ColorBy;
 use crate::render::CameraPreset;
+pub use ident_panel::{IdentExperiment, IdentOutcome, IdentState, ident_ui};
 
 /// What the side panel controls.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +36,8 @@ pub struct ViewState {
     pub color_by: ColorBy,
     /// Keep the camera on the hub.
     pub follow_hub: bool,
+    /// The identification panel.
+    pub ident: IdentState,
 }
 
 impl ViewState {
@@ -51,6 +56,7 @@ impl ViewState {
             error: None,
             color_by: ColorBy::Solid,
             follow_hub: false,
+            ident: IdentState::default(),
         }
     }
 }
@@ -117,6 +123,8 @@ pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &st
                     }
                 }
             });
+            ui.separator();
+            ident_ui(ui, &mut state.ident);
             ui.separator();
             for line in &state.status {
                 ui.monospace(line);
