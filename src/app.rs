@@ -29,7 +29,7 @@ use crate::model::frequencies::natural_modes;
 use crate::render::{Camera, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::sim::thread::{SimCommand, SimThread, Snapshot};
-use crate::ui::{ViewState, side_panel_ui};
+use crate::ui::{PlotData, PlotSample, ViewState, plots_ui, side_panel_ui};
 
 /// Options of the window.
 #[derive(Debug, Clone, Default)]
@@ -331,6 +331,31 @@ impl Live {
             ph.sent_speed = self.view.speed;
         }
         self.view.error = snap.error.as_ref().map(|e| format!("{e} — press Reset"));
+        if let Some(t) = self.view.seek_request.take() {
+            // scrubbing pauses playback and shows that instant (from the history)
+            self.view.playing = false;
+            ph.send(SimCommand::Pause);
+            ph.sent_playing = false;
+            ph.send(SimCommand::Seek(t));
+        }
+        // the plots: the run so far, at most ~2000 points
+        let n = snap.history_points().count();
+        let step = (n / 2000).max(1);
+        self.view.plots = PlotData {
+            samples: snap
+                .history_points()
+                .step_by(step)
+                .map(|p| PlotSample {
+                    t_s: p.t_s,
+                    tip_m: p.tip_m,
+                    cmd_x_m: p.cmd_m[0],
+                    ref_x_m: p.ref_m[0],
+                    hub_x_m: p.hub_m[0],
+                })
+                .collect(),
+            t_s: snap.t_s,
+            duration_s: scene.duration_s,
+        };
     }
 
     /// Runs the identification panel's experiment, and hands its result to the shaper.
@@ -439,9 +464,12 @@ impl Live {
         let raw = self.egui_state.take_egui_input(&self.window);
         let name = scene.name.clone();
         let view = &mut self.view;
-        let mut out = self
-            .egui_ctx
-            .run_ui(raw, |ui| side_panel_ui(ui, view, &name));
+        let mut out = self.egui_ctx.run_ui(raw, |ui| {
+            side_panel_ui(ui, view, &name);
+            if let Some(t) = plots_ui(ui, &view.plots) {
+                view.seek_request = Some(t);
+            }
+        });
         self.egui_state
             .handle_platform_output(&self.window, out.platform_output);
         let ppp = out.pixels_per_point;

@@ -4,10 +4,12 @@
 //! the picture. Panels are functions ending in `_ui`.
 
 pub mod ident_panel;
+pub mod plots;
 
 use crate::frame::ColorBy;
 use crate::render::CameraPreset;
 pub use ident_panel::{IdentExperiment, IdentOutcome, IdentState, ident_ui};
+pub use plots::{PlotData, PlotSample, plots_ui};
 
 /// What the side panel controls.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,6 +40,10 @@ pub struct ViewState {
     pub follow_hub: bool,
     /// The identification panel.
     pub ident: IdentState,
+    /// What the plots show.
+    pub plots: PlotData,
+    /// A time the user scrubbed to on the timeline.
+    pub seek_request: Option<f64>,
 }
 
 impl ViewState {
@@ -57,6 +63,8 @@ impl ViewState {
             color_by: ColorBy::Solid,
             follow_hub: false,
             ident: IdentState::default(),
+            plots: PlotData::default(),
+            seek_request: None,
         }
     }
 }

@@ -1,0 +1,88 @@
+//! The bottom panel: a timeline to scrub the run, and egui_plot plots of the
+//! tip deflection (x, y, z) and of the hub (command, shaped command, actual)
+//! against time, with one time cursor shared by the plots and the 3D view.
+
+use egui_plot::{Legend, Line, Plot, VLine};
+
+/// One time sample of what the plots show (m, s).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlotSample {
+    /// s
+    pub t_s: f64,
+    /// Tip deflection x, y, z (m).
+    pub tip_m: [f64; 3],
+    /// Unshaped command x (m).
+    pub cmd_x_m: f64,
+    /// Shaped command x (m).
+    pub ref_x_m: f64,
+    /// Hub x (m).
+    pub hub_x_m: f64,
+}
+
+/// What the panel shows this frame.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlotData {
+    /// The run so far, decimated for drawing.
+    pub samples: Vec<PlotSample>,
+    /// The time shown in the 3D view (s).
+    pub t_s: f64,
+    /// The run's length (s).
+    pub duration_s: f64,
+}
+
+/// Draws the panel; returns a time the user scrubbed to, if any.
+pub fn plots_ui(root: &mut egui::Ui, data: &PlotData) -> Option<f64> {
+    let mut scrub = None;
+    egui::Panel::bottom("plots")
+        .resizable(true)
+        .default_size(190.0)
+        .show(root, |ui| {
+            let mut t = data.t_s;
+            let slider = egui::Slider::new(&mut t, 0.0..=data.duration_s.max(1e-3))
+                .text("time (s)")
+                .max_decimals(3);
+            let r = ui.add_sized([ui.available_width() - 80.0, 18.0], slider);
+            // only a user's drag, click or typed value scrubs; the slider's own
+            // clamping of a running time does not
+            if r.changed() && (r.dragged() || r.clicked() || r.has_focus()) {
+                scrub = Some(t);
+            }
+            let mm = |f: fn(&PlotSample) -> f64| -> Vec<[f64; 2]> {
+                data.samples.iter().map(|s| [s.t_s, 1e3 * f(s)]).collect()
+            };
+            let half = (ui.available_width() - 8.0) / 2.0;
+            ui.horizontal(|ui| {
+                ui.vertical(|ui| {
+                    ui.set_width(half);
+                    Plot::new("tip deflection")
+                        .height(ui.available_height().max(80.0))
+                        .legend(Legend::default())
+                        .x_axis_label("t (s)")
+                        .y_axis_label("tip (mm)")
+                        .allow_scroll(false)
+                        .show(ui, |p| {
+                            p.line(Line::new("tip x", mm(|s| s.tip_m[0])));
+                            p.line(Line::new("tip y", mm(|s| s.tip_m[1])));
+                            p.line(Line::new("tip z", mm(|s| s.tip_m[2])));
+                            p.vline(VLine::new("now", data.t_s));
+                        });
+                });
+                ui.vertical(|ui| {
+                    ui.set_width(half);
+                    Plot::new("hub")
+                        .height(ui.available_height().max(80.0))
+                        .legend(Legend::default())
+                        .x_axis_label("t (s)")
+                        .y_axis_label("hub x (mm)")
+                        .allow_scroll(false)
+                        .show(ui, |p| {
+                            p.line(Line::new("command", mm(|s| s.cmd_x_m)));
+                            p.line(Line::new("shaped", mm(|s| s.ref_x_m)));
+                            p.line(Line::new("hub", mm(|s| s.hub_x_m)));
+                            p.vline(VLine::new("now", data.t_s));
+                        });
+                });
+            });
+        });
+    scrub
+}
