@@ -201,7 +201,138 @@ impl App {
             cursor: (0.0, 0.0),
         };
         live.view.status = mode_lines(&self.scene);
+        live.view.shaper = panel_from_scene(&self.scene);
         Ok(live)
+    }
+}
+
+/// The shaper panel's settings for a scene's current shaper.
+pub fn panel_from_scene(scene: &Scene) -> crate::ui::ShaperPanel {
+    use crate::scene::resolve::{AutoOr, ShaperAxes};
+    use crate::shaping::ShaperKind;
+    let c = &scene.shaper;
+    let mut p = crate::ui::ShaperPanel::default();
+    p.kind = match &c.kind {
+        None => "none".into(),
+        Some(ShaperKind::ZvdN(n)) => {
+            p.order = *n;
+            "zvdn".into()
+        }
+        Some(k) => k.name(),
+    };
+    if let AutoOr::Value(f) = c.freq {
+        p.freq_auto = false;
+        p.freq_hz = f;
+    }
+    if let AutoOr::Value(z) = c.damping {
+        p.damping_auto = false;
+        p.damping = z;
+    }
+    p.modes = c.modes;
+    p.common = c.axes == ShaperAxes::Common;
+    if let Some(r) = c.rounding_s {
+        p.rounding = true;
+        p.rounding_ms = r * 1e3;
+    }
+    p
+}
+
+/// The shaper choice the panel describes, or why it cannot be one.
+pub fn panel_choice(
+    p: &crate::ui::ShaperPanel,
+    scene: &Scene,
+) -> Result<crate::scene::ShaperChoice, String> {
+    use crate::scene::resolve::{AutoOr, ShaperAxes};
+    use crate::shaping::{ShaperKind, ShaperOptions};
+    let kind = if p.kind == "none" {
+        None
+    } else {
+        let opts = ShaperOptions {
+            order: p.order,
+            ..Default::default()
+        };
+        Some(
+            ShaperKind::parse(&p.kind, &opts)
+                .ok_or_else(|| format!("unknown shaper {}", p.kind))?,
+        )
+    };
+    if !(p.freq_hz.is_finite() && p.freq_hz > 0.0) {
+        return Err(format!("frequency {} Hz: expected > 0", p.freq_hz));
+    }
+    if !(p.damping.is_finite() && (0.0..1.0).contains(&p.damping)) {
+        return Err(format!("damping {}: expected a ratio in [0, 1)", p.damping));
+    }
+    if p.modes < 1 || p.modes > scene.params.beam.modes {
+        return Err(format!(
+            "modes {}: expected 1 to beam.modes = {}",
+            p.modes, scene.params.beam.modes
+        ));
+    }
+    Ok(crate::scene::ShaperChoice {
+        kind,
+        freq: if p.freq_auto {
+            AutoOr::Auto
+        } else {
+            AutoOr::Value(p.freq_hz)
+        },
+        damping: if p.damping_auto {
+            AutoOr::Auto
+        } else {
+            AutoOr::Value(p.damping)
+        },
+        modes: p.modes,
+        axes: if p.common {
+            ShaperAxes::Common
+        } else {
+            ShaperAxes::PerAxis
+        },
+        rounding_s: p.rounding.then_some(p.rounding_ms * 1e-3),
+    })
+}
+
+/// What the shaper panel shows for its settings on the scene's beam: the X
+/// impulses, V against f / f_design with the true modes marked, V at the true
+/// mode 1, the delay and I(5 %).
+pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::ShaperInfo {
+    use crate::shaping::{duration_s, insensitivity, residual_vibration, sensitivity_curve};
+    let fail = |e: String| crate::ui::ShaperInfo {
+        error: Some(e),
+        ..Default::default()
+    };
+    let choice = match panel_choice(p, scene) {
+        Ok(c) => c,
+        Err(e) => return fail(e),
+    };
+    let modes = match natural_modes(&scene.params) {
+        Ok(m) => m,
+        Err(e) => return fail(e.to_string()),
+    };
+    let Some(m1) = modes.first().and_then(|a| a.modes.first()).copied() else {
+        return fail("the model has no modes".into());
+    };
+    let imp = match crate::sim::command::impulses_for(scene, &choice) {
+        Ok(i) => i[0].clone(),
+        Err(e) => return fail(e.to_string()),
+    };
+    let design_hz = if p.freq_auto { m1.freq_hz } else { p.freq_hz };
+    let z = m1.damping_ratio;
+    crate::ui::ShaperInfo {
+        impulses: imp.iter().map(|i| (i.t_s, i.amplitude)).collect(),
+        curve: sensitivity_curve(&imp, design_hz, z, 0.0, 3.0, 600)
+            .iter()
+            .map(|(r, v)| [*r, 100.0 * v])
+            .collect(),
+        true_ratios: modes[0]
+            .modes
+            .iter()
+            .map(|m| m.freq_hz / design_hz)
+            .filter(|r| *r <= 3.0)
+            .collect(),
+        mode1_hz: m1.freq_hz,
+        vibration_pct: 100.0 * residual_vibration(&imp, m1.freq_hz, z),
+        delay_s: duration_s(&imp),
+        insensitivity: insensitivity(&imp, design_hz, z, 0.05),
+        error: None,
     }
 }
 
@@ -296,6 +427,7 @@ impl Live {
         if (self.view.length_m - scene.params.beam.length_m).abs() > 1e-9 {
             scene.params.beam.length_m = self.view.length_m;
             self.view.status = mode_lines(scene);
+            self.view.shaper.dirty = true;
             // a changed parameter re-runs the scene, the trajectory kept
             ph.main.send(SimCommand::Load(Box::new(scene.clone())));
             if let Some(g) = &ph.ghost {
@@ -358,6 +490,26 @@ impl Live {
         };
     }
 
+    /// Keeps the shaper panel's diagram and curve current, and applies it when asked.
+    fn shaper_panel(&mut self, scene: &mut Scene) {
+        let p = &mut self.view.shaper;
+        if std::mem::take(&mut p.dirty) {
+            p.info = shaper_info(scene, p);
+        }
+        if std::mem::take(&mut p.apply_request) {
+            match panel_choice(p, scene) {
+                Ok(c) if p.info.error.is_none() => {
+                    scene.shaper = c;
+                    self.physics = Physics::start(scene, &self.egui_ctx);
+                    self.view.status.push(format!("shaper applied: {}", p.kind));
+                }
+                // the run is kept as it was; the panel shows why
+                Ok(_) => {}
+                Err(e) => p.info.error = Some(e),
+            }
+        }
+    }
+
     /// Runs the identification panel's experiment, and hands its result to the shaper.
     fn identification(&mut self, scene: &mut Scene) {
         if std::mem::take(&mut self.view.ident.run_request) {
@@ -373,6 +525,7 @@ impl Live {
             scene.shaper.modes = 1;
             // new threads: the shaped run, and the unshaped ghost beside it
             self.physics = Physics::start(scene, &self.egui_ctx);
+            self.view.shaper = panel_from_scene(scene);
             self.view
                 .status
                 .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}"));
@@ -431,6 +584,7 @@ impl Live {
 
     fn redraw(&mut self, scene: &mut Scene, screenshot: Option<&PathBuf>) -> Result<()> {
         self.identification(scene);
+        self.shaper_panel(scene);
         self.advance(scene);
         {
             let snap = self.physics.main.snapshot();

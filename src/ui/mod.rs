@@ -5,11 +5,13 @@
 
 pub mod ident_panel;
 pub mod plots;
+pub mod shaper_panel;
 
 use crate::frame::ColorBy;
 use crate::render::CameraPreset;
 pub use ident_panel::{IdentExperiment, IdentOutcome, IdentState, ident_ui};
 pub use plots::{PlotData, PlotSample, plots_ui};
+pub use shaper_panel::{ShaperInfo, ShaperPanel, shaper_ui};
 
 /// What the side panel controls.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,6 +46,8 @@ pub struct ViewState {
     pub plots: PlotData,
     /// A time the user scrubbed to on the timeline.
     pub seek_request: Option<f64>,
+    /// The shaper panel.
+    pub shaper: ShaperPanel,
 }
 
 impl ViewState {
@@ -65,6 +69,7 @@ impl ViewState {
             ident: IdentState::default(),
             plots: PlotData::default(),
             seek_request: None,
+            shaper: ShaperPanel::default(),
         }
     }
 }
@@ -75,6 +80,14 @@ pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &st
         .resizable(false)
         .default_size(260.0)
         .show(root, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| side_contents_ui(ui, state, scene_name));
+        });
+}
+
+/// The side panel's contents (scrollable).
+fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
+    {
+        {
             ui.heading("beamlab");
             ui.label(scene_name);
             ui.separator();
@@ -132,6 +145,7 @@ pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &st
                 }
             });
             ui.separator();
+            shaper_ui(ui, &mut state.shaper);
             ident_ui(ui, &mut state.ident);
             ui.separator();
             for line in &state.status {
@@ -141,6 +155,7 @@ pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &st
                 ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
             }
             ui.separator();
-            ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · R: reset");
-        });
+            ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · Right/Left: step · -/=: speed · R: reset");
+        }
+    }
 }

@@ -41,7 +41,7 @@ pub fn plots_ui(root: &mut egui::Ui, data: &PlotData) -> Option<f64> {
             let slider = egui::Slider::new(&mut t, 0.0..=data.duration_s.max(1e-3))
                 .text("time (s)")
                 .max_decimals(3);
-            let r = ui.add_sized([ui.available_width() - 80.0, 18.0], slider);
+            let r = ui.add_sized([(ui.available_width() - 80.0).max(60.0), 18.0], slider);
             // only a user's drag, click or typed value scrubs; the slider's own
             // clamping of a running time does not
             if r.changed() && (r.dragged() || r.clicked() || r.has_focus()) {
@@ -50,7 +50,7 @@ pub fn plots_ui(root: &mut egui::Ui, data: &PlotData) -> Option<f64> {
             let mm = |f: fn(&PlotSample) -> f64| -> Vec<[f64; 2]> {
                 data.samples.iter().map(|s| [s.t_s, 1e3 * f(s)]).collect()
             };
-            let half = (ui.available_width() - 8.0) / 2.0;
+            let half = ((ui.available_width() - 8.0) / 2.0).max(40.0);
             ui.horizontal(|ui| {
                 ui.vertical(|ui| {
                     ui.set_width(half);

@@ -1,0 +1,192 @@
+//! The shaper panel: kind, automatic or manual design frequency and damping,
+//! modes to shape, per-axis or common, rounding to a controller period; the
+//! impulse diagram; the sensitivity curve V(f / f_design) with the beam's true
+//! mode frequencies marked, on which dragging moves the design frequency; and
+//! the vibration left, the delay and the insensitivity. The panel edits
+//! `ShaperPanel`; the app designs, checks and applies it.
+
+use egui_plot::{Legend, Line, Plot, VLine};
+
+/// Shaper names offered, in menu order.
+pub const KINDS: [&str; 12] = [
+    "none", "zv", "zvd", "zvdd", "mzv", "ei", "ei2", "ei3", "ei-fit", "umzv", "sna", "zvdn",
+];
+
+/// What the app computed for the current settings.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ShaperInfo {
+    /// X-axis impulses (time s, amplitude).
+    pub impulses: Vec<(f64, f64)>,
+    /// V (%) against f / f_design.
+    pub curve: Vec<[f64; 2]>,
+    /// The beam's true mode frequencies over the design frequency.
+    pub true_ratios: Vec<f64>,
+    /// The model's mode-1 frequency (Hz), for dragging.
+    pub mode1_hz: f64,
+    /// V at the true mode 1 (%).
+    pub vibration_pct: f64,
+    /// Duration (s).
+    pub delay_s: f64,
+    /// I(5 %).
+    pub insensitivity: f64,
+    /// Why the settings cannot be designed.
+    pub error: Option<String>,
+}
+
+/// The panel's settings and requests.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShaperPanel {
+    /// One of `KINDS`.
+    pub kind: String,
+    /// Use the model's frequency.
+    pub freq_auto: bool,
+    /// Manual design frequency (Hz).
+    pub freq_hz: f64,
+    /// Use the model's damping.
+    pub damping_auto: bool,
+    /// Manual design damping.
+    pub damping: f64,
+    /// Modes to shape.
+    pub modes: usize,
+    /// One shaper for both axes.
+    pub common: bool,
+    /// Round impulse times to a controller period.
+    pub rounding: bool,
+    /// The period (ms).
+    pub rounding_ms: f64,
+    /// ZVDⁿ order.
+    pub order: u32,
+    /// The settings changed: recompute the info.
+    pub dirty: bool,
+    /// Apply to the run.
+    pub apply_request: bool,
+    /// What the app computed.
+    pub info: ShaperInfo,
+}
+
+impl Default for ShaperPanel {
+    fn default() -> Self {
+        Self {
+            kind: "zv".into(),
+            freq_auto: true,
+            freq_hz: 3.5,
+            damping_auto: true,
+            damping: 0.0075,
+            modes: 1,
+            common: false,
+            rounding: false,
+            rounding_ms: 1.0,
+            order: 2,
+            dirty: true,
+            apply_request: false,
+            info: ShaperInfo::default(),
+        }
+    }
+}
+
+/// The shaper section of the side panel.
+pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
+    egui::CollapsingHeader::new("Shaper")
+        .default_open(true)
+        .show(ui, |ui| {
+            let before = s.clone();
+            egui::ComboBox::from_label("kind")
+                .selected_text(s.kind.clone())
+                .show_ui(ui, |ui| {
+                    for k in KINDS {
+                        ui.selectable_value(&mut s.kind, k.to_string(), k);
+                    }
+                });
+            if s.kind == "zvdn" {
+                ui.add(egui::Slider::new(&mut s.order, 0..=8).text("order n"));
+            }
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut s.freq_auto, "auto f");
+                ui.add_enabled(
+                    !s.freq_auto,
+                    egui::DragValue::new(&mut s.freq_hz)
+                        .range(0.01..=1000.0)
+                        .speed(0.01)
+                        .suffix(" Hz"),
+                );
+            });
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut s.damping_auto, "auto ζ");
+                ui.add_enabled(
+                    !s.damping_auto,
+                    egui::DragValue::new(&mut s.damping)
+                        .range(0.0..=0.99)
+                        .speed(0.001),
+                );
+            });
+            ui.horizontal(|ui| {
+                ui.add(
+                    egui::DragValue::new(&mut s.modes)
+                        .range(1..=6)
+                        .prefix("modes "),
+                );
+                ui.checkbox(&mut s.common, "common to both axes");
+            });
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut s.rounding, "round to");
+                ui.add_enabled(
+                    s.rounding,
+                    egui::DragValue::new(&mut s.rounding_ms)
+                        .range(0.01..=100.0)
+                        .speed(0.1)
+                        .suffix(" ms"),
+                );
+            });
+            let info = &s.info;
+            if let Some(e) = &info.error {
+                ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
+            } else if s.kind != "none" {
+                ui.monospace(format!(
+                    "V at mode 1 {:6.2} %   delay {:.4} s\nI(5 %) {:.4}",
+                    info.vibration_pct, info.delay_s, info.insensitivity
+                ));
+                // the impulse diagram
+                Plot::new("impulses")
+                    .height(70.0)
+                    .show_axes([true, false])
+                    .allow_scroll(false)
+                    .allow_drag(false)
+                    .allow_zoom(false)
+                    .show(ui, |p| {
+                        for &(t, a) in &info.impulses {
+                            p.line(Line::new("impulse", vec![[t, 0.0], [t, a]]).width(3.0));
+                        }
+                    });
+                // the sensitivity curve: drag on it to move the design frequency
+                let r = Plot::new("sensitivity")
+                    .height(110.0)
+                    .legend(Legend::default())
+                    .x_axis_label("f / f_design")
+                    .y_axis_label("V (%)")
+                    .allow_drag(false)
+                    .allow_scroll(false)
+                    .show(ui, |p| {
+                        p.line(Line::new("V", info.curve.clone()));
+                        for (i, r) in info.true_ratios.iter().enumerate() {
+                            p.vline(VLine::new(format!("mode {}", i + 1), *r));
+                        }
+                        p.pointer_coordinate()
+                    });
+                if r.response.dragged()
+                    && let Some(pt) = r.inner
+                    && pt.x > 0.05
+                    && info.mode1_hz > 0.0
+                {
+                    // put the beam's mode 1 where the pointer is on the ratio axis
+                    s.freq_auto = false;
+                    s.freq_hz = (info.mode1_hz / pt.x).clamp(0.01, 1000.0);
+                }
+            }
+            if *s != before {
+                s.dirty = true;
+            }
+            if ui.button("Apply to the run").clicked() {
+                s.apply_request = true;
+            }
+        });
+}
