@@ -130,87 +130,42 @@ fn transient_frf_of_a_single_mode() {
 
 #[test]
 fn csv_errors_name_the_line_and_column() {
+    let outs = ["defl".to_string()];
+    let read = |text: &str| read_csv(text, "a.csv", "t", "hub", &outs, None);
+    let err = |text: &str| read(text).unwrap_err().to_string();
     let good = (0..40)
         .map(|i| format!("{},{},{}", i as f64 * 0.01, 0.0, 1.0))
         .collect::<Vec<_>>()
         .join("\n");
-    let outs = ["defl".to_string()];
-    let r = read_csv(
-        &format!("t,hub,defl[mm]\n{good}"),
-        "a.csv",
-        "t",
-        "hub",
-        &outs,
-        None,
-    )
-    .unwrap();
+    let r = read(&format!("t,hub,defl[mm]\n{good}")).unwrap();
     assert!((r.rate_hz - 100.0).abs() < 1e-9);
     assert!((r.outputs[0].1[0] - 1e-3).abs() < 1e-15, "mm suffix");
-    let e = read_csv(
-        &format!("t,hub,x\n{good}"),
-        "a.csv",
-        "t",
-        "hub",
-        &outs,
-        None,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(
-        e.contains("no column \"defl\"") && e.contains("t, hub, x"),
-        "{e}"
-    );
-    let e = read_csv(
-        "t,hub,defl\n0,0,1\n0.01,,1\n",
-        "a.csv",
-        "t",
-        "hub",
-        &outs,
-        None,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(
-        e.contains("line 3") && e.contains("\"hub\" is empty"),
-        "{e}"
-    );
-    let e = read_csv(
-        "t,hub,defl\n0,0,1\n0.01,NaN,1\n",
-        "a.csv",
-        "t",
-        "hub",
-        &outs,
-        None,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(
-        e.contains("line 3") && e.contains("not a finite number"),
-        "{e}"
-    );
-    let e = read_csv(
-        "t,hub,defl\n0,0,1\n0.02,0,1\n0.01,0,1\n",
-        "a.csv",
-        "t",
-        "hub",
-        &outs,
-        None,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(
-        e.contains("line 4") && e.contains("does not increase"),
-        "{e}"
-    );
-    let e = read_csv(
-        "t,hub,defl\n0,0,1\n0.01,0,1\n",
-        "a.csv",
-        "t",
-        "hub",
-        &outs,
-        None,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(e.contains("too short"), "{e}");
+    let cases = [
+        (
+            format!("t,hub,x\n{good}"),
+            vec!["no column \"defl\"", "t, hub, x"],
+        ),
+        (
+            "t,hub,defl\n0,0,1\n0.01,,1\n".to_string(),
+            vec!["line 3", "\"hub\" is empty"],
+        ),
+        (
+            "t,hub,defl\n0,0,1\n0.01,NaN,1\n".to_string(),
+            vec!["line 3", "not a finite number"],
+        ),
+        (
+            "t,hub,defl\n0,0,1\n0.02,0,1\n0.01,0,1\n".to_string(),
+            vec!["line 4", "does not increase"],
+        ),
+        (
+            "t,hub,defl\n0,0,1\n0.01,0,1\n".to_string(),
+            vec!["too short"],
+        ),
+    ];
+    for (text, needles) in cases {
+        let e = err(&text);
+        for n in needles {
+            assert!(e.contains(n), "'{n}' not in {e}");
+        }
+    }
 }

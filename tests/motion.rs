@@ -504,45 +504,25 @@ fn excitation_signals() {
     .unwrap();
     assert_rest_to_rest("multisine", &ms, [0.01, 0.0], [0.01, 0.0]);
     assert_consistent("multisine", &ms);
-    assert!(
-        Excitation::new(
-            [0.0; 2],
-            0,
-            0.0,
-            0.0,
-            1.0,
-            Signal::Multisine {
-                freqs_hz: vec![1.0]
-            }
-        )
-        .is_err()
-    );
-    assert!(
-        Excitation::new(
-            [0.0; 2],
-            0,
-            0.001,
-            0.0,
-            1.0,
-            Signal::Multisine { freqs_hz: vec![] }
-        )
-        .is_err()
-    );
-    assert!(
-        Excitation::new(
-            [0.0; 2],
-            0,
-            0.001,
-            0.0,
-            1.0,
-            Signal::Chirp {
-                f0_hz: 0.0,
-                f1_hz: 10.0,
-                sweep: Sweep::Exponential
-            }
-        )
-        .is_err()
-    );
+    // refused: zero amplitude, no frequencies, an exponential sweep from 0 Hz
+    let refused = |amplitude_m: f64, signal: Signal| {
+        Excitation::new([0.0; 2], 0, amplitude_m, 0.0, 1.0, signal).is_err()
+    };
+    assert!(refused(
+        0.0,
+        Signal::Multisine {
+            freqs_hz: vec![1.0]
+        }
+    ));
+    assert!(refused(0.001, Signal::Multisine { freqs_hz: vec![] }));
+    assert!(refused(
+        0.001,
+        Signal::Chirp {
+            f0_hz: 0.0,
+            f1_hz: 10.0,
+            sweep: Sweep::Exponential
+        }
+    ));
 }
 
 #[test]

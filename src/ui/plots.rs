@@ -30,6 +30,32 @@ pub struct PlotData {
     pub duration_s: f64,
 }
 
+/// One plot against time, `width` wide, with a cursor at `t_s`.
+fn time_plot(
+    ui: &mut egui::Ui,
+    width: f32,
+    id: &str,
+    y_label: &str,
+    lines: [(&str, Vec<[f64; 2]>); 3],
+    t_s: f64,
+) {
+    ui.vertical(|ui| {
+        ui.set_width(width);
+        Plot::new(id)
+            .height(ui.available_height().max(80.0))
+            .legend(Legend::default())
+            .x_axis_label("t (s)")
+            .y_axis_label(y_label)
+            .allow_scroll(false)
+            .show(ui, |p| {
+                for (name, pts) in lines {
+                    p.line(Line::new(name, pts));
+                }
+                p.vline(VLine::new("now", t_s));
+            });
+    });
+}
+
 /// Draws the panel; returns a time the user scrubbed to, if any.
 pub fn plots_ui(root: &mut egui::Ui, data: &PlotData) -> Option<f64> {
     let mut scrub = None;
@@ -52,36 +78,18 @@ pub fn plots_ui(root: &mut egui::Ui, data: &PlotData) -> Option<f64> {
             };
             let half = ((ui.available_width() - 8.0) / 2.0).max(40.0);
             ui.horizontal(|ui| {
-                ui.vertical(|ui| {
-                    ui.set_width(half);
-                    Plot::new("tip deflection")
-                        .height(ui.available_height().max(80.0))
-                        .legend(Legend::default())
-                        .x_axis_label("t (s)")
-                        .y_axis_label("tip (mm)")
-                        .allow_scroll(false)
-                        .show(ui, |p| {
-                            p.line(Line::new("tip x", mm(|s| s.tip_m[0])));
-                            p.line(Line::new("tip y", mm(|s| s.tip_m[1])));
-                            p.line(Line::new("tip z", mm(|s| s.tip_m[2])));
-                            p.vline(VLine::new("now", data.t_s));
-                        });
-                });
-                ui.vertical(|ui| {
-                    ui.set_width(half);
-                    Plot::new("hub")
-                        .height(ui.available_height().max(80.0))
-                        .legend(Legend::default())
-                        .x_axis_label("t (s)")
-                        .y_axis_label("hub x (mm)")
-                        .allow_scroll(false)
-                        .show(ui, |p| {
-                            p.line(Line::new("command", mm(|s| s.cmd_x_m)));
-                            p.line(Line::new("shaped", mm(|s| s.ref_x_m)));
-                            p.line(Line::new("hub", mm(|s| s.hub_x_m)));
-                            p.vline(VLine::new("now", data.t_s));
-                        });
-                });
+                let tip = [
+                    ("tip x", mm(|s| s.tip_m[0])),
+                    ("tip y", mm(|s| s.tip_m[1])),
+                    ("tip z", mm(|s| s.tip_m[2])),
+                ];
+                time_plot(ui, half, "tip deflection", "tip (mm)", tip, data.t_s);
+                let hub = [
+                    ("command", mm(|s| s.cmd_x_m)),
+                    ("shaped", mm(|s| s.ref_x_m)),
+                    ("hub", mm(|s| s.hub_x_m)),
+                ];
+                time_plot(ui, half, "hub", "hub x (mm)", hub, data.t_s);
             });
         });
     scrub
