@@ -29,7 +29,7 @@ use crate::model::frequencies::natural_modes;
 use crate::render::{Camera, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::sim::thread::{SimCommand, SimThread, Snapshot};
-use crate::ui::{PlotData, PlotSample, ViewState, plots_ui, side_panel_ui};
+use crate::ui::{PlotData, PlotSample, ViewState, help_ui, plots_ui, side_panel_ui};
 
 /// Options of the window.
 #[derive(Debug, Clone, Default)]
@@ -40,6 +40,8 @@ pub struct AppOptions {
     pub screenshot: Option<PathBuf>,
     /// Window size in physical pixels.
     pub size: (u32, u32),
+    /// The file the scene came from (for "reset to preset").
+    pub scene_path: Option<PathBuf>,
 }
 
 /// Opens the window on `scene` and runs until it is closed.
@@ -202,8 +204,30 @@ impl App {
         };
         live.view.status = mode_lines(&self.scene);
         live.view.shaper = panel_from_scene(&self.scene);
+        live.view.scene_path = self.options.scene_path.clone();
+        live.view.presets = scene_presets();
         Ok(live)
     }
+}
+
+/// The scene files in `scenes/` (next to the working directory), by name.
+fn scene_presets() -> Vec<(String, PathBuf)> {
+    let mut out: Vec<(String, PathBuf)> = std::fs::read_dir("scenes")
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+                .map(|p| {
+                    let name = p
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default();
+                    (name, p)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    out.sort();
+    out
 }
 
 /// The shaper panel's settings for a scene's current shaper.
@@ -582,7 +606,39 @@ impl Live {
         )
     }
 
+    /// Opens a scene the user picked; a file that fails to open leaves the
+    /// current scene as it was and says why.
+    fn open_scene(&mut self, scene: &mut Scene) {
+        let Some(path) = self.view.open_request.take() else {
+            return;
+        };
+        match crate::scene::load(&path, &[]) {
+            Ok(s) => {
+                *scene = s;
+                self.physics = Physics::start(scene, &self.egui_ctx);
+                self.camera = scene_camera(scene);
+                self.view.length_m = scene.params.beam.length_m;
+                self.view.exaggeration = scene.view.exaggeration;
+                self.view.shaper = panel_from_scene(scene);
+                self.view.status = mode_lines(scene);
+                self.view.scene_path = Some(path);
+                self.view.error = None;
+                self.window.set_title(&format!("beamlab — {}", scene.name));
+            }
+            Err(e) => self.view.error = Some(format!("not opened: {e}")),
+        }
+    }
+
     fn redraw(&mut self, scene: &mut Scene, screenshot: Option<&PathBuf>) -> Result<()> {
+        self.open_scene(scene);
+        let theme = if self.view.light_theme {
+            egui::Theme::Light
+        } else {
+            egui::Theme::Dark
+        };
+        if self.egui_ctx.theme() != theme {
+            self.egui_ctx.set_theme(theme);
+        }
         self.identification(scene);
         self.shaper_panel(scene);
         self.advance(scene);
@@ -619,6 +675,8 @@ impl Live {
         let name = scene.name.clone();
         let view = &mut self.view;
         let mut out = self.egui_ctx.run_ui(raw, |ui| {
+            let ctx = ui.ctx().clone();
+            help_ui(&ctx, &mut view.help_open);
             side_panel_ui(ui, view, &name);
             if let Some(t) = plots_ui(ui, &view.plots) {
                 view.seek_request = Some(t);
@@ -791,6 +849,7 @@ impl ApplicationHandler for App {
             {
                 match &k.logical_key {
                     Key::Named(NamedKey::Space) => live.view.playing = !live.view.playing,
+                    Key::Named(NamedKey::F1) => live.view.help_open = !live.view.help_open,
                     Key::Named(NamedKey::ArrowRight) => {
                         live.view.playing = false;
                         live.physics.sent_playing = false;

@@ -328,6 +328,11 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                     exit_after_frames: cli.exit_after_frames,
                     screenshot: cli.screenshot,
                     size: cli.size.unwrap_or((1280, 800)),
+                    scene_path: Some(
+                        cli.scene
+                            .clone()
+                            .unwrap_or_else(|| "scenes/seed-paper-shapers.toml".into()),
+                    ),
                 },
             )?;
             Ok(())

@@ -48,6 +48,16 @@ pub struct ViewState {
     pub seek_request: Option<f64>,
     /// The shaper panel.
     pub shaper: ShaperPanel,
+    /// The scene presets offered in the menu: (name, path).
+    pub presets: Vec<(String, std::path::PathBuf)>,
+    /// The user picked a scene file to open (or the current one again: reset to preset).
+    pub open_request: Option<std::path::PathBuf>,
+    /// The file the current scene came from, if any.
+    pub scene_path: Option<std::path::PathBuf>,
+    /// The help overlay (F1) is shown.
+    pub help_open: bool,
+    /// Light theme instead of dark.
+    pub light_theme: bool,
 }
 
 impl ViewState {
@@ -70,6 +80,11 @@ impl ViewState {
             plots: PlotData::default(),
             seek_request: None,
             shaper: ShaperPanel::default(),
+            presets: Vec::new(),
+            open_request: None,
+            scene_path: None,
+            help_open: false,
+            light_theme: false,
         }
     }
 }
@@ -84,12 +99,67 @@ pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &st
         });
 }
 
+/// The help overlay: what the keys and the mouse do.
+pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
+    egui::Window::new("Help")
+        .open(open)
+        .collapsible(false)
+        .resizable(false)
+        .show(ctx, |ui| {
+            egui::Grid::new("keys").striped(true).show(ui, |ui| {
+                for (k, what) in [
+                    ("Space", "play / pause"),
+                    ("Right arrow", "step forward 10 ms"),
+                    ("Left arrow", "step back 10 ms (from the history)"),
+                    ("- / =", "slower / faster (1/128× to 4×)"),
+                    ("R", "restart the run"),
+                    ("F1", "this help"),
+                    ("left drag", "orbit the camera"),
+                    ("right drag", "pan"),
+                    ("wheel", "zoom"),
+                    ("timeline", "scrub through the run"),
+                    ("sensitivity plot", "drag to move the design frequency"),
+                ] {
+                    ui.monospace(k);
+                    ui.label(what);
+                    ui.end_row();
+                }
+            });
+        });
+}
+
 /// The side panel's contents (scrollable).
 fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
     {
         {
             ui.heading("beamlab");
             ui.label(scene_name);
+            ui.horizontal(|ui| {
+                egui::ComboBox::from_id_salt("presets")
+                    .selected_text("open a preset")
+                    .show_ui(ui, |ui| {
+                        for (name, path) in &state.presets {
+                            if ui.selectable_label(false, name).clicked() {
+                                state.open_request = Some(path.clone());
+                            }
+                        }
+                    });
+                if ui
+                    .add_enabled(
+                        state.scene_path.is_some(),
+                        egui::Button::new("reset to preset"),
+                    )
+                    .clicked()
+                {
+                    state.open_request = state.scene_path.clone();
+                }
+            });
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut state.light_theme, "light theme");
+                if ui.button("help (F1)").clicked() {
+                    state.help_open = !state.help_open;
+                }
+            });
             ui.separator();
             ui.checkbox(&mut state.static_shape, "static mode shape");
             ui.add_enabled(
