@@ -21,10 +21,9 @@ use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
 use crate::frame::{
-    BeamState, ColorBy, PictureExtras, color_values, frame_data, picture, scene_camera,
-    static_mode_shape,
+    BeamState, ColorBy, PictureExtras, color_values, frame_data, ghost_shift, picture,
+    scene_camera, static_mode_shape,
 };
-use crate::model::ModelKind;
 use crate::model::frequencies::natural_modes;
 use crate::render::{Camera, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
@@ -73,14 +72,21 @@ struct Physics {
 }
 
 impl Physics {
+    /// The scene without its shaper: what the ghost runs.
+    fn unshaped(scene: &Scene) -> Scene {
+        let mut plain = scene.clone();
+        plain.shaper.kind = None;
+        plain
+    }
+
     fn start(scene: &Scene, ctx: &egui::Context) -> Self {
         let repaint =
             |c: egui::Context| -> Box<dyn Fn() + Send> { Box::new(move || c.request_repaint()) };
-        let ghost = scene.shaper.kind.is_some().then(|| {
-            let mut plain = scene.clone();
-            plain.shaper.kind = None;
-            SimThread::spawn(plain, repaint(ctx.clone()))
-        });
+        let ghost = scene
+            .shaper
+            .kind
+            .is_some()
+            .then(|| SimThread::spawn(Self::unshaped(scene), repaint(ctx.clone())));
         Self {
             main: SimThread::spawn(scene.clone(), repaint(ctx.clone())),
             ghost,
@@ -455,9 +461,7 @@ impl Live {
             // a changed parameter re-runs the scene, the trajectory kept
             ph.main.send(SimCommand::Load(Box::new(scene.clone())));
             if let Some(g) = &ph.ghost {
-                let mut plain = scene.clone();
-                plain.shaper.kind = None;
-                g.send(SimCommand::Load(Box::new(plain)));
+                g.send(SimCommand::Load(Box::new(Physics::unshaped(scene))));
             }
             ph.sent_playing = false;
         }
@@ -581,10 +585,7 @@ impl Live {
             tip_marker: true,
             ..Default::default()
         };
-        let shift = match scene.params.kind {
-            ModelKind::Planar => [0.0, 0.4 * scene.params.beam.length_m],
-            ModelKind::Spatial => [0.0, 0.0],
-        };
+        let shift = ghost_shift(scene);
         if let Some(g) = &ghost
             && !g.centerline.is_empty()
         {

@@ -182,6 +182,16 @@ pub fn color_values(scene: &Scene, color_by: ColorBy, centerline_rel: &[[f64; 3]
     }
 }
 
+/// Where a ghost beam's hub is drawn relative to the main one (m): beside it
+/// for the planar model (it bends in X, so a shift in Y keeps both visible),
+/// on top of it for the spatial one.
+pub fn ghost_shift(scene: &Scene) -> [f64; 2] {
+    match scene.params.kind {
+        ModelKind::Planar => [0.0, 0.4 * scene.params.beam.length_m],
+        ModelKind::Spatial => [0.0, 0.0],
+    }
+}
+
 /// A frame of the scene with one beam, solid colour, no extras.
 pub fn frame_data(scene: &Scene, centerline_rel: &[[f64; 3]], hub_m: [f64; 2]) -> FrameData {
     picture(

@@ -12,7 +12,9 @@ use std::sync::mpsc;
 use glam::Vec3;
 use image::ImageEncoder;
 
-use crate::frame::{BeamState, ColorBy, PictureExtras, color_values, picture, scene_camera};
+use crate::frame::{
+    BeamState, ColorBy, PictureExtras, color_values, ghost_shift, picture, scene_camera,
+};
 use crate::model::ModelKind;
 use crate::motion::Trajectory;
 use crate::render::offscreen::OFFSCREEN_FORMAT;
@@ -256,16 +258,6 @@ pub fn record(scene: &Scene, opts: &SequenceOptions) -> Result<Recording, RunErr
         shaped_path,
         color_full_scale,
     })
-}
-
-/// Where a ghost's hub is drawn: beside the main beam for the planar model
-/// (it bends in X, so a shift in Y keeps both visible), on top of it for the
-/// spatial one.
-fn ghost_shift(scene: &Scene) -> [f64; 2] {
-    match scene.params.kind {
-        ModelKind::Planar => [0.0, 0.4 * scene.params.beam.length_m],
-        ModelKind::Spatial => [0.0, 0.0],
-    }
 }
 
 /// The frame data and camera of frame `i` of a recording.

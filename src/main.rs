@@ -535,13 +535,7 @@ fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
     let ins = insensitivity(&imp, freq, damping, a.tolerance);
     let name = kind.name();
     if a.json {
-        let out = serde_json::json!({
-            "kind": name, "freq_hz": freq, "damping_ratio": damping,
-            "impulses": imp.iter().map(|i| serde_json::json!({"t": i.t_s, "a": i.amplitude})).collect::<Vec<_>>(),
-            "duration_s": duration_s(&imp),
-            "insensitivity": ins,
-            "vibration_at": {"0.9": v[0], "1.0": v[1], "1.1": v[2]},
-        });
+        let out = shaper_report(&name, &imp, freq, damping, a.tolerance);
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!("{name} at {freq} Hz, ζ = {damping}");
@@ -560,6 +554,24 @@ fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         );
     }
     Ok(())
+}
+
+/// The `shaper` JSON of interface.md for a designed impulse list.
+fn shaper_report(
+    kind: &str,
+    imp: &[Impulse],
+    freq: f64,
+    damping: f64,
+    vtol: f64,
+) -> serde_json::Value {
+    let v = |r: f64| residual_vibration(imp, r * freq, damping);
+    serde_json::json!({
+        "kind": kind, "freq_hz": freq, "damping_ratio": damping,
+        "impulses": imp.iter().map(|i| serde_json::json!({"t": i.t_s, "a": i.amplitude})).collect::<Vec<_>>(),
+        "duration_s": duration_s(imp),
+        "insensitivity": insensitivity(imp, freq, damping, vtol),
+        "vibration_at": {"0.9": v(0.9), "1.0": v(1.0), "1.1": v(1.1)},
+    })
 }
 
 fn render(scene: &Scene, a: &RenderArgs) -> Result<(), Failure> {
@@ -893,17 +905,13 @@ fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failure> {
                 m.damping_ratio
             };
             let imp = k.design(m.freq_hz, z).map_err(|e| bad(e.to_string()))?;
-            Some(serde_json::json!({
-                "kind": k.name(), "freq_hz": m.freq_hz, "damping_ratio": z,
-                "impulses": imp.iter().map(|i| serde_json::json!({"t": i.t_s, "a": i.amplitude})).collect::<Vec<_>>(),
-                "duration_s": duration_s(&imp),
-                "insensitivity": insensitivity(&imp, m.freq_hz, z, beamlab::shaping::EI_VTOL),
-                "vibration_at": {
-                    "0.9": residual_vibration(&imp, 0.9 * m.freq_hz, z),
-                    "1.0": residual_vibration(&imp, m.freq_hz, z),
-                    "1.1": residual_vibration(&imp, 1.1 * m.freq_hz, z)
-                },
-            }))
+            Some(shaper_report(
+                &k.name(),
+                &imp,
+                m.freq_hz,
+                z,
+                beamlab::shaping::EI_VTOL,
+            ))
         }
     };
     let validation = match &a.validate {
@@ -956,8 +964,8 @@ fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Drives the scene's model with the measured hub position and returns the fit
-/// (100 (1 − ‖y − ŷ‖/‖y − ȳ‖), %) and the simulated deflection at `from_tip_m`.
+/// Drives the scene's model with the measured hub position and returns the
+/// fit (%, see `ident::fit_percent`) and the simulated deflection at `from_tip_m`.
 fn validate(
     scene: &Scene,
     t: &[f64],
@@ -966,48 +974,8 @@ fn validate(
     rate: f64,
     from_tip_m: f64,
 ) -> Result<(f64, Vec<f64>), Failure> {
-    use beamlab::motion::{Sampled, Trajectory};
-    let traj = Sampled::new(t[0], 1.0 / rate, hub, 0).map_err(|e| BadInput(e.to_string()))?;
-    let mut s = scene.clone();
-    s.initial_tip_m = [0.0; 2];
-    let mut model =
-        beamlab::sim::run::initial_model(&s, &traj.sample(t[0])).map_err(RunError::from)?;
-    let l = s.params.beam.length_m;
-    let mut line = Vec::new();
-    let mut sim = Vec::with_capacity(t.len());
-    let sub = ((1.0 / rate) / s.dt_s).round().max(1.0) as usize;
-    let dt = 1.0 / rate / sub as f64;
-    let mut time = t[0];
-    for i in 0..t.len() {
-        if i > 0 {
-            for _ in 0..sub {
-                time += dt;
-                let k = traj.sample(time);
-                model
-                    .step(&beamlab::sim::run::to_input(k))
-                    .map_err(RunError::from)?;
-            }
-        }
-        model.centerline_into(&mut line);
-        let n = line.len();
-        let u = ((l - from_tip_m) / l).clamp(0.0, 1.0) * (n - 1) as f64;
-        let j = (u.floor() as usize).min(n - 2);
-        let f = u - j as f64;
-        sim.push(line[j][0] * (1.0 - f) + line[j + 1][0] * f);
-    }
-    let mean = measured.iter().sum::<f64>() / measured.len() as f64;
-    let err: f64 = measured
-        .iter()
-        .zip(&sim)
-        .map(|(m, s)| (m - s).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    let spread: f64 = measured
-        .iter()
-        .map(|m| (m - mean).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    Ok((100.0 * (1.0 - err / spread.max(1e-300)), sim))
+    let sim = beamlab::sim::experiment::replay_hub(scene, t[0], rate, hub, from_tip_m)?;
+    Ok((beamlab::ident::fit_percent(measured, &sim), sim))
 }
 
 fn identification_figure(

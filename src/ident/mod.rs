@@ -30,6 +30,27 @@ pub struct IdentifiedMode {
     pub method: &'static str,
 }
 
+/// How well `simulated` reproduces `measured`: 100 (1 − ‖y − ŷ‖ / ‖y − ȳ‖) %,
+/// the normalised-RMS fit of system identification (100 is a perfect match,
+/// 0 no better than the mean).
+pub fn fit_percent(measured: &[f64], simulated: &[f64]) -> f64 {
+    let n = measured.len().min(simulated.len()).max(1);
+    let mean = measured.iter().take(n).sum::<f64>() / n as f64;
+    let err: f64 = measured
+        .iter()
+        .zip(simulated)
+        .map(|(m, s)| (m - s).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let spread: f64 = measured
+        .iter()
+        .take(n)
+        .map(|m| (m - mean).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    100.0 * (1.0 - err / spread.max(1e-300))
+}
+
 /// Why an identification could not be done.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum IdentError {

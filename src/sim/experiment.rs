@@ -113,7 +113,7 @@ fn experiment_motion(
 }
 
 /// Linear interpolation of the centerline's X deflection at arc length `s`.
-fn deflection_at(line: &[[f64; 3]], length_m: f64, s: f64) -> f64 {
+pub fn deflection_at(line: &[[f64; 3]], length_m: f64, s: f64) -> f64 {
     let n = line.len();
     let u = (s / length_m).clamp(0.0, 1.0) * (n - 1) as f64;
     let i = (u.floor() as usize).min(n - 2);
@@ -179,4 +179,41 @@ pub fn run_experiment(
             .zip(outs)
             .collect(),
     })
+}
+
+/// Model validation: drives the scene's beam (from rest, its own motion and
+/// shaper ignored) with a measured hub position along X sampled at `rate_hz`
+/// from `t0_s` (splined, so velocity and acceleration are smooth), and returns
+/// the deflection at `from_tip_m` from the tip at every sample. The model steps
+/// at the largest step ≤ the scene's dt that divides the sample period, so the
+/// input and the model keep the same clock.
+pub fn replay_hub(
+    scene: &Scene,
+    t0_s: f64,
+    rate_hz: f64,
+    hub_m: &[f64],
+    from_tip_m: f64,
+) -> Result<Vec<f64>, RunError> {
+    let period = 1.0 / rate_hz;
+    let traj = crate::motion::Sampled::new(t0_s, period, hub_m, 0)?;
+    let mut s = scene.clone();
+    s.initial_tip_m = [0.0; 2];
+    // (the tolerance keeps 0.01 / 0.001 at 10 sub-steps, not 11)
+    let sub = (period / s.dt_s - 1e-9).ceil().max(1.0) as usize;
+    s.dt_s = period / sub as f64;
+    let mut model = initial_model(&s, &traj.sample(t0_s))?;
+    let l = s.params.beam.length_m;
+    let mut line = Vec::new();
+    let mut out = Vec::with_capacity(hub_m.len());
+    for i in 0..hub_m.len() {
+        if i > 0 {
+            for k in 1..=sub {
+                let t = t0_s + (i - 1) as f64 * period + k as f64 * s.dt_s;
+                model.step(&to_input(traj.sample(t)))?;
+            }
+        }
+        model.centerline_into(&mut line);
+        out.push(deflection_at(&line, l, l - from_tip_m));
+    }
+    Ok(out)
 }
