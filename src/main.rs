@@ -322,7 +322,24 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             if cli.screenshot.is_some() && cli.exit_after_frames.is_none() {
                 return Err(BadInput("--screenshot needs --exit-after-frames N".into()).into());
             }
+            // the text the window edits and saves: the file (or the built-in
+            // scene) with the --set overrides written in
+            let mut doc = match &cli.scene {
+                Some(p) => scene::edit::SceneDoc::open(p)?.0,
+                None => scene::edit::SceneDoc::new(DEFAULT_SCENE, None),
+            };
+            let edits: Vec<scene::edit::Edit> = o
+                .set
+                .iter()
+                .filter_map(|kv| kv.split_once('='))
+                .map(|(k, v)| scene::edit::Edit::set(k.trim(), v.trim()))
+                .collect();
+            if !edits.is_empty() {
+                doc.apply(&edits)
+                    .map_err(|e| BadInput(format!("--set {e}")))?;
+            }
             beamlab::app::run(
+                doc,
                 scene,
                 beamlab::app::AppOptions {
                     exit_after_frames: cli.exit_after_frames,

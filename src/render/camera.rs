@@ -100,6 +100,34 @@ impl Camera {
         ))
     }
 
+    /// The point of the horizontal plane z = `z_m` under the pixel (x right,
+    /// y down) of a width×height image, if the ray through it meets the plane
+    /// in front of the camera: what the user points at when dragging the hub.
+    pub fn pick_plane_z(
+        &self,
+        x: f32,
+        y: f32,
+        width: u32,
+        height: u32,
+        z_m: f32,
+    ) -> Option<glam::Vec2> {
+        let inv = self
+            .view_proj(width as f32 / height.max(1) as f32)
+            .inverse();
+        let ndc = glam::Vec2::new(
+            2.0 * x / width.max(1) as f32 - 1.0,
+            1.0 - 2.0 * y / height.max(1) as f32,
+        );
+        let near = inv.project_point3(ndc.extend(0.0));
+        let far = inv.project_point3(ndc.extend(1.0));
+        let d = far - near;
+        if d.z.abs() < 1e-9 {
+            return None;
+        }
+        let s = (z_m - near.z) / d.z;
+        (s > 0.0 && s.is_finite()).then(|| (near + d * s).truncate())
+    }
+
     /// Orbits by pixel drags.
     pub fn orbit(&mut self, dx: f32, dy: f32) {
         self.yaw_rad -= dx * 0.008;
@@ -119,5 +147,29 @@ impl Camera {
     pub fn zoom(&mut self, steps: f32) {
         self.distance_m =
             (self.distance_m * (1.0 - 0.1 * steps).clamp(0.5, 1.5)).clamp(0.02, 100.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn picking_inverts_projection_on_the_hub_plane() {
+        for preset in [CameraPreset::Iso, CameraPreset::Front, CameraPreset::Side] {
+            let cam = Camera::preset(preset, 0.45, 1.0);
+            for world in [Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.07, -0.03, 0.0)] {
+                let (px, py) = cam.project(world, 800, 600).unwrap();
+                if let Some(p) = cam.pick_plane_z(px, py, 800, 600, 0.0) {
+                    assert!(
+                        (p - world.truncate()).length() < 1e-4,
+                        "{preset:?} {p} {world}"
+                    );
+                } else {
+                    // only a view that looks along the plane cannot pick it
+                    assert_eq!(preset, CameraPreset::Front, "{preset:?}");
+                }
+            }
+        }
     }
 }

@@ -7,6 +7,7 @@
 //! shaper choice, checking every value; its errors name the key and, where the
 //! key is in the file, its line and column.
 
+pub mod edit;
 pub mod file;
 pub mod locate;
 pub mod resolve;

@@ -6,6 +6,7 @@
 pub mod command;
 pub mod experiment;
 pub mod identify;
+pub mod jog;
 pub mod metrics;
 pub mod run;
 pub mod thread;

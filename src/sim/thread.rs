@@ -18,9 +18,10 @@ use std::time::{Duration, Instant};
 use arc_swap::ArcSwap;
 
 use super::command::shaped_command;
+use super::jog::Jog;
 use super::run::{initial_model, to_input};
 use crate::model::BeamModel;
-use crate::motion::{Shaped, Trajectory};
+use crate::motion::{Kinematics, Shaped, Trajectory};
 use crate::scene::Scene;
 
 /// Slowest and fastest playback (× real time).
@@ -28,6 +29,9 @@ pub const SPEED_RANGE: (f64, f64) = (1.0 / 128.0, 4.0);
 /// How far back the history reaches at least (s of simulated time): all of
 /// a run is kept, and runs are the scene's duration.
 pub const HISTORY_S: f64 = 60.0;
+/// How long a jog may go on past the scene's duration (s): the history of
+/// a jog is kept whole, and this bounds its memory (~60 MB).
+pub const JOG_HORIZON_S: f64 = 120.0;
 /// Interval of the stored centerlines in the history (s).
 const SHAPE_EVERY_S: f64 = 0.01;
 
@@ -48,6 +52,11 @@ pub enum SimCommand {
     Reset,
     /// Replace the scene (a parameter edit or a new file) and restart.
     Load(Box<Scene>),
+    /// Live jog: the hub follows this target (m), shaped by the scene's
+    /// shaper. The first one switches the run from its planned command to
+    /// jogging at the latest computed time and starts playback; jogging ends
+    /// with a reset or a new scene, or `JOG_HORIZON_S` past the scene's end.
+    Jog([f64; 2]),
     /// Stop the thread.
     Shutdown,
 }
@@ -89,6 +98,10 @@ pub struct Snapshot {
     pub history: Vec<Arc<[HistoryPoint]>>,
     /// An error that stopped the run.
     pub error: Option<String>,
+    /// The jog target (m) while the run is jogging.
+    pub jog_target_m: Option<[f64; 2]>,
+    /// The run's last time (s): the scene's duration, or the jog horizon.
+    pub end_s: f64,
 }
 
 impl Snapshot {
@@ -122,6 +135,8 @@ struct Run {
     chunks: Vec<Arc<[HistoryPoint]>>,
     filling: Vec<HistoryPoint>,
     shapes: Vec<(f64, Vec<[f64; 3]>)>,
+    /// Jogging since `jog.t0_s`, if the user has grabbed the hub.
+    jog: Option<Jog>,
 }
 
 impl Run {
@@ -154,12 +169,26 @@ struct Worker {
     on_publish: Box<dyn Fn() + Send>,
 }
 
+impl Run {
+    /// The unshaped and the shaped command at `t_s`.
+    fn commands(&self, t_s: f64) -> (Kinematics, Kinematics) {
+        match &self.jog {
+            None => (self.command.inner.sample(t_s), self.command.sample(t_s)),
+            Some(j) => (
+                j.unshaped(self.command.inner.as_ref(), t_s),
+                j.shaped(self.command.inner.as_ref(), &self.command.impulses, t_s),
+            ),
+        }
+    }
+}
+
 fn point(run: &Run, t_s: f64) -> HistoryPoint {
     let o = run.model.outputs();
+    let (cmd, shaped) = run.commands(t_s);
     HistoryPoint {
         t_s,
-        cmd_m: run.command.inner.sample(t_s).pos_m,
-        ref_m: run.command.sample(t_s).pos_m,
+        cmd_m: cmd.pos_m,
+        ref_m: shaped.pos_m,
         hub_m: o.hub_m,
         tip_m: o.tip_deflection_m,
     }
@@ -180,6 +209,7 @@ impl Worker {
                 chunks: Vec::new(),
                 filling: Vec::with_capacity(CHUNK),
                 shapes: Vec::new(),
+                jog: None,
             };
             let p = point(&run, 0.0);
             run.push(p);
@@ -198,9 +228,17 @@ impl Worker {
     }
 
     /// Simulates up to time `t_s` (or the scene's end); a panic or a divergence becomes the error.
+    /// The run's last time: the scene's duration, or the jog horizon.
+    fn end_s(&self) -> f64 {
+        match self.run.as_ref().and_then(|r| r.jog.as_ref()) {
+            Some(_) => self.scene.duration_s + JOG_HORIZON_S,
+            None => self.scene.duration_s,
+        }
+    }
+
     fn advance_to(&mut self, t_s: f64) {
         let dt = self.scene.dt_s;
-        let end = self.scene.duration_s;
+        let end = self.end_s();
         let Some(run) = self.run.as_mut() else { return };
         let target = (t_s.min(end) / dt).round() as usize;
         let every = ((SHAPE_EVERY_S / dt).round() as usize).max(1);
@@ -208,8 +246,12 @@ impl Worker {
             while run.step < target {
                 run.step += 1;
                 let t = run.step as f64 * dt;
+                if let Some(j) = run.jog.as_mut() {
+                    j.advance();
+                }
+                let input = run.commands(t).1;
                 run.model
-                    .step(&to_input(run.command.sample(t)))
+                    .step(&to_input(input))
                     .map_err(|e| e.to_string())?;
                 let p = point(run, t);
                 run.push(p);
@@ -254,6 +296,7 @@ impl Worker {
             playing: self.playing,
             speed: self.speed,
             error: self.error.clone(),
+            end_s: self.end_s(),
             ..Default::default()
         };
         if let Some(run) = &self.run {
@@ -270,6 +313,7 @@ impl Worker {
                     .saturating_sub(1);
                 snap.centerline = run.shapes[i].1.clone();
             }
+            snap.jog_target_m = run.jog.as_ref().map(|j| j.target_m());
             snap.history = run.chunks.clone();
             if !run.filling.is_empty() {
                 snap.history.push(run.filling.as_slice().into());
@@ -283,7 +327,7 @@ impl Worker {
         log::debug!("physics command {c:?}");
         match c {
             SimCommand::Play => {
-                if self.shown_s >= self.scene.duration_s - 0.5 * self.scene.dt_s {
+                if self.shown_s >= self.end_s() - 0.5 * self.scene.dt_s {
                     self.shown_s = 0.0;
                 }
                 self.playing = self.error.is_none();
@@ -302,7 +346,7 @@ impl Worker {
             }
             SimCommand::Seek(t) => {
                 if t.is_finite() {
-                    let t = t.clamp(0.0, self.scene.duration_s);
+                    let t = t.clamp(0.0, self.end_s());
                     self.advance_to(t);
                     self.shown_s = t.min(self.computed_s());
                 }
@@ -314,6 +358,23 @@ impl Worker {
                 self.scene = *scene;
                 self.generation += 1;
                 self.start_run();
+            }
+            SimCommand::Jog(target) => {
+                if self.error.is_none()
+                    && let Some(run) = self.run.as_mut()
+                {
+                    let dt = self.scene.dt_s;
+                    if run.jog.is_none() {
+                        let t0 = run.step as f64 * dt;
+                        run.jog = Some(Jog::new(t0, dt, run.command.inner.sample(t0)));
+                    }
+                    if let Some(j) = run.jog.as_mut() {
+                        j.set_target(target);
+                    }
+                    // jogging is live: show the newest state and keep playing
+                    self.shown_s = run.step as f64 * dt;
+                    self.playing = true;
+                }
             }
             SimCommand::Shutdown => return false,
         }
@@ -406,6 +467,7 @@ fn worker_loop(
             }
         };
         let mut changed = false;
+        let was_playing = w.playing;
         if let Some(c) = first {
             if !w.handle(c) {
                 return;
@@ -416,7 +478,9 @@ fn worker_loop(
                     return;
                 }
             }
-            if w.playing {
+            // the wall clock restarts only when playback starts, so that a
+            // stream of commands (a jog) does not stop time
+            if w.playing && !was_playing {
                 last = Instant::now();
             }
         }
@@ -428,7 +492,7 @@ fn worker_loop(
             let t = w.shown_s + wall * w.speed;
             w.advance_to(t);
             w.shown_s = t.min(w.computed_s());
-            if w.shown_s >= w.scene.duration_s - 0.5 * w.scene.dt_s {
+            if w.shown_s >= w.end_s() - 0.5 * w.scene.dt_s {
                 w.playing = false;
             }
             changed = true;

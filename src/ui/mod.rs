@@ -3,14 +3,20 @@
 //! `ViewState` is what the panels edit; the app reads it each frame to build
 //! the picture. Panels are functions ending in `_ui`.
 
+pub mod canvas;
+pub mod compare_panel;
 pub mod ident_panel;
 pub mod plots;
+pub mod scene_panel;
 pub mod shaper_panel;
 
 use crate::frame::ColorBy;
 use crate::render::CameraPreset;
+pub use canvas::{Canvas, Tool, canvas_ui};
+pub use compare_panel::{ComparePanel, MetricsRow, compare_ui};
 pub use ident_panel::{IdentExperiment, IdentOutcome, IdentState, ident_ui};
 pub use plots::{PlotData, PlotSample, plots_ui};
+pub use scene_panel::{ModeRow, ScenePanel, beam_ui, file_ui, hub_ui, motion_ui};
 pub use shaper_panel::{ShaperInfo, ShaperPanel, shaper_ui};
 
 /// What the side panel controls.
@@ -20,8 +26,6 @@ pub struct ViewState {
     pub static_shape: bool,
     /// Static tip deflection (m).
     pub tip_deflection_m: f64,
-    /// Beam length (m); changing it rebuilds the model.
-    pub length_m: f64,
     /// Deflection scale in the picture.
     pub exaggeration: f64,
     /// Simulation running.
@@ -58,15 +62,26 @@ pub struct ViewState {
     pub help_open: bool,
     /// Light theme instead of dark.
     pub light_theme: bool,
+    /// The beam, hub and motion panels and the file controls.
+    pub scene: ScenePanel,
+    /// The path canvas.
+    pub canvas: Canvas,
+    /// The compare panel.
+    pub compare: ComparePanel,
+    /// A message for the banner that the user can dismiss (a file not opened...).
+    pub notice: Option<String>,
+    /// The user asked to take back the last scene change.
+    pub undo_scene_request: bool,
+    /// There is a scene change to take back.
+    pub can_undo_scene: bool,
 }
 
 impl ViewState {
     /// Initial state for a beam of `length_m`.
-    pub fn new(length_m: f64, exaggeration: f64) -> Self {
+    pub fn new(exaggeration: f64) -> Self {
         Self {
             static_shape: false,
             tip_deflection_m: 0.05,
-            length_m,
             exaggeration,
             playing: true,
             speed: 1.0,
@@ -85,6 +100,12 @@ impl ViewState {
             scene_path: None,
             help_open: false,
             light_theme: false,
+            scene: ScenePanel::default(),
+            canvas: Canvas::default(),
+            compare: ComparePanel::default(),
+            notice: None,
+            undo_scene_request: false,
+            can_undo_scene: false,
         }
     }
 }
@@ -97,6 +118,36 @@ pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &st
         .show(root, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| side_contents_ui(ui, state, scene_name));
         });
+}
+
+/// The banner over the 3D view: a run that failed (with reset and undo), or a
+/// notice the user dismisses.
+pub fn banner_ui(root: &mut egui::Ui, state: &mut ViewState) {
+    if state.error.is_none() && state.notice.is_none() {
+        return;
+    }
+    egui::Panel::top("banner").show(root, |ui| {
+        let red = egui::Color32::from_rgb(230, 80, 70);
+        if let Some(e) = state.error.clone() {
+            ui.horizontal_wrapped(|ui| {
+                ui.colored_label(red, format!("The run stopped: {e}"));
+                if ui.button("Reset").clicked() {
+                    state.reset_request = true;
+                }
+                if state.can_undo_scene && ui.button("Undo the last change").clicked() {
+                    state.undo_scene_request = true;
+                }
+            });
+        }
+        if let Some(n) = state.notice.clone() {
+            ui.horizontal_wrapped(|ui| {
+                ui.colored_label(red, n);
+                if ui.button("Dismiss").clicked() {
+                    state.notice = None;
+                }
+            });
+        }
+    });
 }
 
 /// The help overlay: what the keys and the mouse do.
@@ -119,6 +170,14 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
                     ("wheel", "zoom"),
                     ("timeline", "scrub through the run"),
                     ("sensitivity plot", "drag to move the design frequency"),
+                    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo on the path canvas"),
+                    ("canvas: draw", "press and drag a path for the hub"),
+                    (
+                        "canvas: waypoints",
+                        "click to add, drag to move, right-click to delete",
+                    ),
+                    ("canvas: jog", "drag the hub itself; the shaper acts live"),
+                    ("fields", "type a value, Enter applies it"),
                 ] {
                     ui.monospace(k);
                     ui.label(what);
@@ -154,6 +213,7 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
                     state.open_request = state.scene_path.clone();
                 }
             });
+            file_ui(ui, &mut state.scene, &mut state.open_request);
             ui.horizontal(|ui| {
                 ui.checkbox(&mut state.light_theme, "light theme");
                 if ui.button("help (F1)").clicked() {
@@ -166,11 +226,6 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
                 state.static_shape,
                 egui::Slider::new(&mut state.tip_deflection_m, -0.15..=0.15)
                     .text("tip deflection (m)")
-                    .max_decimals(3),
-            );
-            ui.add(
-                egui::Slider::new(&mut state.length_m, 0.1..=1.5)
-                    .text("beam length (m)")
                     .max_decimals(3),
             );
             ui.add(
@@ -215,14 +270,15 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
                 }
             });
             ui.separator();
+            beam_ui(ui, &mut state.scene);
+            hub_ui(ui, &mut state.scene);
+            motion_ui(ui, &mut state.scene, &mut state.canvas.open);
             shaper_ui(ui, &mut state.shaper);
+            compare_ui(ui, &mut state.compare);
             ident_ui(ui, &mut state.ident);
             ui.separator();
             for line in &state.status {
                 ui.monospace(line);
-            }
-            if let Some(e) = &state.error {
-                ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
             }
             ui.separator();
             ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · Right/Left: step · -/=: speed · R: reset");

@@ -28,6 +28,12 @@ pub struct PlotData {
     pub t_s: f64,
     /// The run's length (s).
     pub duration_s: f64,
+    /// The other variants' tip x (s, m), by name, for the compare view.
+    pub variants: Vec<(String, Vec<[f64; 2]>)>,
+    /// Loop playback over `loop_s` (s).
+    pub looping: bool,
+    /// The selection played in a loop (s).
+    pub loop_s: [f64; 2],
 }
 
 /// One plot against time, `width` wide, with a cursor at `t_s`.
@@ -36,7 +42,7 @@ fn time_plot(
     width: f32,
     id: &str,
     y_label: &str,
-    lines: [(&str, Vec<[f64; 2]>); 3],
+    lines: Vec<(String, Vec<[f64; 2]>)>,
     t_s: f64,
 ) {
     ui.vertical(|ui| {
@@ -57,7 +63,7 @@ fn time_plot(
 }
 
 /// Draws the panel; returns a time the user scrubbed to, if any.
-pub fn plots_ui(root: &mut egui::Ui, data: &PlotData) -> Option<f64> {
+pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
     let mut scrub = None;
     egui::Panel::bottom("plots")
         .resizable(true)
@@ -73,21 +79,48 @@ pub fn plots_ui(root: &mut egui::Ui, data: &PlotData) -> Option<f64> {
             if r.changed() && (r.dragged() || r.clicked() || r.has_focus()) {
                 scrub = Some(t);
             }
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut data.looping, "loop from");
+                let top = data.duration_s.max(1e-3);
+                ui.add(
+                    egui::DragValue::new(&mut data.loop_s[0])
+                        .range(0.0..=top)
+                        .speed(0.01)
+                        .suffix(" s"),
+                );
+                ui.label("to");
+                ui.add(
+                    egui::DragValue::new(&mut data.loop_s[1])
+                        .range(0.0..=top)
+                        .speed(0.01)
+                        .suffix(" s"),
+                );
+                if ui.button("from now").clicked() {
+                    data.loop_s[0] = data.t_s;
+                }
+                if ui.button("to now").clicked() {
+                    data.loop_s[1] = data.t_s;
+                }
+            });
             let mm = |f: fn(&PlotSample) -> f64| -> Vec<[f64; 2]> {
                 data.samples.iter().map(|s| [s.t_s, 1e3 * f(s)]).collect()
             };
             let half = ((ui.available_width() - 8.0) / 2.0).max(40.0);
             ui.horizontal(|ui| {
-                let tip = [
-                    ("tip x", mm(|s| s.tip_m[0])),
-                    ("tip y", mm(|s| s.tip_m[1])),
-                    ("tip z", mm(|s| s.tip_m[2])),
+                let mut tip = vec![
+                    ("tip x".to_string(), mm(|s| s.tip_m[0])),
+                    ("tip y".to_string(), mm(|s| s.tip_m[1])),
+                    ("tip z".to_string(), mm(|s| s.tip_m[2])),
                 ];
+                for (name, pts) in &data.variants {
+                    let pts = pts.iter().map(|p| [p[0], 1e3 * p[1]]).collect();
+                    tip.push((format!("tip x, {name}"), pts));
+                }
                 time_plot(ui, half, "tip deflection", "tip (mm)", tip, data.t_s);
-                let hub = [
-                    ("command", mm(|s| s.cmd_x_m)),
-                    ("shaped", mm(|s| s.ref_x_m)),
-                    ("hub", mm(|s| s.hub_x_m)),
+                let hub = vec![
+                    ("command".to_string(), mm(|s| s.cmd_x_m)),
+                    ("shaped".to_string(), mm(|s| s.ref_x_m)),
+                    ("hub".to_string(), mm(|s| s.hub_x_m)),
                 ];
                 time_plot(ui, half, "hub", "hub x (mm)", hub, data.t_s);
             });

@@ -20,15 +20,27 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
+mod panels;
+mod physics;
+
+pub use panels::{
+    command_paths, compare_rows, duration_for, mode_rows, panel_choice, panel_from_scene,
+    path_edits, points_toml, run_ident, scene_values, shaper_edits, shaper_info, with_shaper_kind,
+};
+use physics::Physics;
+
 use crate::frame::{
-    BeamState, ColorBy, PictureExtras, color_values, frame_data, ghost_shift, picture,
-    scene_camera, static_mode_shape,
+    BeamState, ColorBy, PictureExtras, color_values, frame_data, picture, scene_camera,
+    static_mode_shape,
 };
 use crate::model::frequencies::natural_modes;
 use crate::render::{Camera, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
-use crate::sim::thread::{SimCommand, SimThread, Snapshot};
-use crate::ui::{PlotData, PlotSample, ViewState, help_ui, plots_ui, side_panel_ui};
+use crate::scene::edit::{Edit, EditError, SceneDoc};
+use crate::sim::thread::{SimCommand, Snapshot};
+use crate::ui::{
+    PlotData, PlotSample, ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui,
+};
 
 /// Options of the window.
 #[derive(Debug, Clone, Default)]
@@ -43,12 +55,13 @@ pub struct AppOptions {
     pub scene_path: Option<PathBuf>,
 }
 
-/// Opens the window on `scene` and runs until it is closed.
-pub fn run(scene: Scene, options: AppOptions) -> Result<()> {
+/// Opens the window on `scene` (the text of `doc`) and runs until it is closed.
+pub fn run(doc: SceneDoc, scene: Scene, options: AppOptions) -> Result<()> {
     let event_loop = EventLoop::new()
         .context("cannot connect to a display (is DISPLAY set? under CI use xvfb-run)")?;
     let mut app = App {
         scene,
+        doc: Some(doc),
         options,
         state: None,
         error: None,
@@ -57,51 +70,6 @@ pub fn run(scene: Scene, options: AppOptions) -> Result<()> {
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
-    }
-}
-
-/// The physics threads and what the window last told them.
-struct Physics {
-    main: SimThread,
-    /// The same scene unshaped, for the ghost (only when the scene is shaped).
-    ghost: Option<SimThread>,
-    sent_playing: bool,
-    sent_speed: f64,
-    /// Largest |strain| and |deflection| seen so far: the colour scale grows, never jumps down.
-    color_scale: [f64; 2],
-}
-
-impl Physics {
-    /// The scene without its shaper: what the ghost runs.
-    fn unshaped(scene: &Scene) -> Scene {
-        let mut plain = scene.clone();
-        plain.shaper.kind = None;
-        plain
-    }
-
-    fn start(scene: &Scene, ctx: &egui::Context) -> Self {
-        let repaint =
-            |c: egui::Context| -> Box<dyn Fn() + Send> { Box::new(move || c.request_repaint()) };
-        let ghost = scene
-            .shaper
-            .kind
-            .is_some()
-            .then(|| SimThread::spawn(Self::unshaped(scene), repaint(ctx.clone())));
-        Self {
-            main: SimThread::spawn(scene.clone(), repaint(ctx.clone())),
-            ghost,
-            sent_playing: false,
-            sent_speed: 1.0,
-            color_scale: [1e-6, 1e-4],
-        }
-    }
-
-    /// Sends a command to both threads.
-    fn send(&self, c: SimCommand) {
-        if let Some(g) = &self.ghost {
-            g.send(c.clone());
-        }
-        self.main.send(c);
     }
 }
 
@@ -121,10 +89,19 @@ struct Live {
     last_frame: Instant,
     drag: Option<(MouseButton, (f64, f64))>,
     cursor: (f64, f64),
+    /// The scene's text, edited by the panels.
+    doc: SceneDoc,
+    /// Earlier texts of the scene, for "undo the last change".
+    scene_undo: Vec<String>,
+    /// Shift+drag in the 3D view jogs the hub.
+    shift_held: bool,
+    /// The jog target picked in the 3D view (m).
+    view_jog: Option<[f64; 2]>,
 }
 
 struct App {
     scene: Scene,
+    doc: Option<SceneDoc>,
     options: AppOptions,
     state: Option<Live>,
     error: Option<anyhow::Error>,
@@ -186,12 +163,18 @@ impl App {
             Some(gpu.max_texture_side() as usize),
         );
         let egui_renderer = egui_wgpu::Renderer::new(&gpu.device, format, Default::default());
-        let view = ViewState::new(
-            self.scene.params.beam.length_m,
-            self.scene.view.exaggeration,
-        );
-        let physics = Physics::start(&self.scene, &egui_ctx);
+        let mut view = ViewState::new(self.scene.view.exaggeration);
+        view.compare = default_compare(&self.scene);
+        let physics = Physics::start(&self.scene, &view.compare, repaint_with(&egui_ctx));
+        let doc = self
+            .doc
+            .take()
+            .unwrap_or_else(|| SceneDoc::new(String::new(), None));
         let mut live = Live {
+            doc,
+            scene_undo: Vec::new(),
+            shift_held: false,
+            view_jog: None,
             physics,
             window,
             gpu,
@@ -208,11 +191,46 @@ impl App {
             drag: None,
             cursor: (0.0, 0.0),
         };
-        live.view.status = mode_lines(&self.scene);
-        live.view.shaper = panel_from_scene(&self.scene);
         live.view.scene_path = self.options.scene_path.clone();
         live.view.presets = scene_presets();
+        live.view.scene.file_path = live
+            .doc
+            .path
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|| "my-scene.toml".into());
+        live.sync_panels(&self.scene);
         Ok(live)
+    }
+}
+
+/// The repaint hook for physics threads: egui's `request_repaint`.
+fn repaint_with(ctx: &egui::Context) -> impl Fn() -> Box<dyn Fn() + Send> + use<> {
+    let ctx = ctx.clone();
+    move || -> Box<dyn Fn() + Send> {
+        let c = ctx.clone();
+        Box::new(move || c.request_repaint())
+    }
+}
+
+/// The compare panel for a newly opened scene: a shaped scene is shown
+/// beside its unshaped run; planar scenes side by side, spatial overlaid.
+fn default_compare(scene: &Scene) -> crate::ui::ComparePanel {
+    let kind = scene
+        .shaper
+        .kind
+        .as_ref()
+        .map(|k| k.name())
+        .unwrap_or_else(|| "none".into());
+    crate::ui::ComparePanel {
+        extra: if kind == "none" {
+            Vec::new()
+        } else {
+            vec!["none".into()]
+        },
+        side_by_side: scene.params.kind == crate::model::ModelKind::Planar,
+        scene_kind: kind,
+        ..Default::default()
     }
 }
 
@@ -236,202 +254,6 @@ fn scene_presets() -> Vec<(String, PathBuf)> {
     out
 }
 
-/// The shaper panel's settings for a scene's current shaper.
-pub fn panel_from_scene(scene: &Scene) -> crate::ui::ShaperPanel {
-    use crate::scene::resolve::{AutoOr, ShaperAxes};
-    use crate::shaping::ShaperKind;
-    let c = &scene.shaper;
-    let mut p = crate::ui::ShaperPanel::default();
-    p.kind = match &c.kind {
-        None => "none".into(),
-        Some(ShaperKind::ZvdN(n)) => {
-            p.order = *n;
-            "zvdn".into()
-        }
-        Some(k) => k.name(),
-    };
-    if let AutoOr::Value(f) = c.freq {
-        p.freq_auto = false;
-        p.freq_hz = f;
-    }
-    if let AutoOr::Value(z) = c.damping {
-        p.damping_auto = false;
-        p.damping = z;
-    }
-    p.modes = c.modes;
-    p.common = c.axes == ShaperAxes::Common;
-    if let Some(r) = c.rounding_s {
-        p.rounding = true;
-        p.rounding_ms = r * 1e3;
-    }
-    p
-}
-
-/// The shaper choice the panel describes, or why it cannot be one.
-pub fn panel_choice(
-    p: &crate::ui::ShaperPanel,
-    scene: &Scene,
-) -> Result<crate::scene::ShaperChoice, String> {
-    use crate::scene::resolve::{AutoOr, ShaperAxes};
-    use crate::shaping::{ShaperKind, ShaperOptions};
-    let kind = if p.kind == "none" {
-        None
-    } else {
-        let opts = ShaperOptions {
-            order: p.order,
-            ..Default::default()
-        };
-        Some(
-            ShaperKind::parse(&p.kind, &opts)
-                .ok_or_else(|| format!("unknown shaper {}", p.kind))?,
-        )
-    };
-    if !(p.freq_hz.is_finite() && p.freq_hz > 0.0) {
-        return Err(format!("frequency {} Hz: expected > 0", p.freq_hz));
-    }
-    if !(p.damping.is_finite() && (0.0..1.0).contains(&p.damping)) {
-        return Err(format!("damping {}: expected a ratio in [0, 1)", p.damping));
-    }
-    if p.modes < 1 || p.modes > scene.params.beam.modes {
-        return Err(format!(
-            "modes {}: expected 1 to beam.modes = {}",
-            p.modes, scene.params.beam.modes
-        ));
-    }
-    Ok(crate::scene::ShaperChoice {
-        kind,
-        freq: if p.freq_auto {
-            AutoOr::Auto
-        } else {
-            AutoOr::Value(p.freq_hz)
-        },
-        damping: if p.damping_auto {
-            AutoOr::Auto
-        } else {
-            AutoOr::Value(p.damping)
-        },
-        modes: p.modes,
-        axes: if p.common {
-            ShaperAxes::Common
-        } else {
-            ShaperAxes::PerAxis
-        },
-        rounding_s: p.rounding.then_some(p.rounding_ms * 1e-3),
-    })
-}
-
-/// What the shaper panel shows for its settings on the scene's beam: the X
-/// impulses, V against f / f_design with the true modes marked, V at the true
-/// mode 1, the delay and I(5 %).
-pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::ShaperInfo {
-    use crate::shaping::{duration_s, insensitivity, residual_vibration, sensitivity_curve};
-    let fail = |e: String| crate::ui::ShaperInfo {
-        error: Some(e),
-        ..Default::default()
-    };
-    let choice = match panel_choice(p, scene) {
-        Ok(c) => c,
-        Err(e) => return fail(e),
-    };
-    let modes = match natural_modes(&scene.params) {
-        Ok(m) => m,
-        Err(e) => return fail(e.to_string()),
-    };
-    let Some(m1) = modes.first().and_then(|a| a.modes.first()).copied() else {
-        return fail("the model has no modes".into());
-    };
-    let imp = match crate::sim::command::impulses_for(scene, &choice) {
-        Ok(i) => i[0].clone(),
-        Err(e) => return fail(e.to_string()),
-    };
-    let design_hz = if p.freq_auto { m1.freq_hz } else { p.freq_hz };
-    let z = m1.damping_ratio;
-    crate::ui::ShaperInfo {
-        impulses: imp.iter().map(|i| (i.t_s, i.amplitude)).collect(),
-        curve: sensitivity_curve(&imp, design_hz, z, 0.0, 3.0, 600)
-            .iter()
-            .map(|(r, v)| [*r, 100.0 * v])
-            .collect(),
-        true_ratios: modes[0]
-            .modes
-            .iter()
-            .map(|m| m.freq_hz / design_hz)
-            .filter(|r| *r <= 3.0)
-            .collect(),
-        mode1_hz: m1.freq_hz,
-        vibration_pct: 100.0 * residual_vibration(&imp, m1.freq_hz, z),
-        delay_s: duration_s(&imp),
-        insensitivity: insensitivity(&imp, design_hz, z, 0.05),
-        error: None,
-    }
-}
-
-/// The identification panel's virtual experiment on the scene's beam, and
-/// what was found (the app calls it when the panel asks; tests call it directly).
-pub fn run_ident(scene: &Scene, state: &crate::ui::IdentState) -> crate::ui::IdentOutcome {
-    use crate::sim::experiment::{Experiment, Sensor, run_experiment};
-    use crate::sim::identify::{IdentifyOptions, identify};
-    use crate::ui::{IdentExperiment, IdentOutcome};
-    let experiment = match state.experiment {
-        IdentExperiment::Decay => Experiment::Decay,
-        IdentExperiment::Chirp => Experiment::Chirp(crate::motion::Sweep::Linear),
-    };
-    let sensor = Sensor {
-        noise: state.noise,
-        ..Default::default()
-    };
-    let fail = |e: String| IdentOutcome {
-        error: Some(e),
-        ..Default::default()
-    };
-    let rec = match run_experiment(scene, experiment, &sensor, None) {
-        Ok(r) => r,
-        Err(e) => return fail(e.to_string()),
-    };
-    let out = &rec.outputs[0].1;
-    let id = match identify(
-        &rec.t_s,
-        &rec.hub_m,
-        out,
-        rec.rate_hz,
-        &IdentifyOptions::default(),
-    ) {
-        Ok(i) => i,
-        Err(e) => return fail(e.to_string()),
-    };
-    let mut o = IdentOutcome {
-        modes: id
-            .modes
-            .iter()
-            .map(|m| (m.mode, m.freq_hz, m.damping_ratio, m.method))
-            .collect(),
-        ..Default::default()
-    };
-    if let Some((frf, modes, c, _)) = &id.frf {
-        let (lo, hi) = id.band_hz;
-        for (f, h) in frf.freqs_hz.iter().zip(&frf.h) {
-            if *f >= lo && *f <= hi {
-                o.measured.push([*f, h.norm()]);
-                let w = 2.0 * std::f64::consts::PI * f;
-                o.fit
-                    .push([*f, crate::ident::fit::model_at(modes, *c, w).norm()]);
-            }
-        }
-        o.log_y = true;
-    } else {
-        o.measured = rec.t_s.iter().zip(out).map(|(t, y)| [*t, *y]).collect();
-        if let Some(d) = &id.decay {
-            let (a, sigma, _) = d.envelope;
-            o.fit = rec
-                .t_s
-                .iter()
-                .map(|t| [*t, a * (-sigma * t).exp()])
-                .collect();
-        }
-    }
-    o
-}
-
 fn mode_lines(scene: &Scene) -> Vec<String> {
     match natural_modes(&scene.params) {
         Ok(axes) => axes
@@ -450,33 +272,175 @@ fn mode_lines(scene: &Scene) -> Vec<String> {
 }
 
 impl Live {
+    /// Starts the physics again for the scene and the compare panel's variants.
+    fn restart(&mut self, scene: &Scene) {
+        self.physics = Physics::start(scene, &self.view.compare, repaint_with(&self.egui_ctx));
+        self.view.compare.table = if self.physics.variants.len() > 1 {
+            compare_rows(scene, &self.view.compare.kinds())
+        } else {
+            Ok(Vec::new())
+        };
+    }
+
+    /// Makes every panel show the scene as it now is.
+    fn sync_panels(&mut self, scene: &Scene) {
+        use crate::motion::MotionSpec;
+        self.view.status = mode_lines(scene);
+        self.view.shaper = panel_from_scene(scene);
+        self.view.scene.refresh(scene_values(scene, &self.doc));
+        self.view.scene.modes = mode_rows(scene);
+        self.view.scene.modified = self.doc.modified;
+        self.view.compare.scene_kind = self.view.shaper.kind.clone();
+        match &scene.motion {
+            MotionSpec::Path { points_m, .. } => {
+                self.view.canvas.show_scene_path("path", points_m.clone())
+            }
+            MotionSpec::Drawn { points_m, .. } => {
+                self.view.canvas.show_scene_path("drawn", points_m.clone())
+            }
+            _ => {}
+        }
+        let (planned, shaped) = command_paths(scene);
+        self.view.canvas.planned = planned;
+        self.view.canvas.shaped = shaped;
+        self.view.can_undo_scene = !self.scene_undo.is_empty();
+        if self.view.compare.table.is_ok() && self.physics.variants.len() > 1 {
+            self.view.compare.table = compare_rows(scene, &self.view.compare.kinds());
+        }
+    }
+
+    /// Applies edits to the scene if they make a valid one: the run restarts
+    /// with the trajectory kept, and a motion longer than the run lengthens it.
+    fn apply_edits(&mut self, scene: &mut Scene, edits: &[Edit]) -> Result<(), EditError> {
+        let before = self.doc.text().to_string();
+        let mut new = self.doc.apply(edits)?;
+        if edits.iter().any(|e| e.key().starts_with("motion"))
+            && let Some(d) = duration_for(&new)
+            && let Ok(longer) = self.doc.apply(&[Edit::set("sim.duration", format!("{d}"))])
+        {
+            new = longer;
+        }
+        self.scene_undo.push(before);
+        *scene = new;
+        self.restart(scene);
+        self.sync_panels(scene);
+        Ok(())
+    }
+
+    /// The beam, hub and motion panels' requests; a refusal is shown at its key.
+    fn scene_requests(&mut self, scene: &mut Scene) {
+        for batch in std::mem::take(&mut self.view.scene.requests) {
+            let first = batch
+                .first()
+                .map(|e| e.key().to_string())
+                .unwrap_or_default();
+            match self.apply_edits(scene, &batch) {
+                Ok(()) => {
+                    for e in &batch {
+                        self.view.scene.errors.remove(e.key());
+                    }
+                    self.view.scene.refresh(scene_values(scene, &self.doc));
+                }
+                Err(e) => {
+                    let msg = if e.key == first {
+                        e.message.clone()
+                    } else {
+                        e.to_string()
+                    };
+                    self.view.scene.errors.insert(first, msg);
+                }
+            }
+        }
+    }
+
+    /// A path finished on the canvas becomes the scene's motion.
+    fn canvas_commit(&mut self, scene: &mut Scene) {
+        let Some((kind, points)) = self.view.canvas.commit.take() else {
+            return;
+        };
+        let edits = path_edits(scene, &self.doc, &kind, &points);
+        match self.apply_edits(scene, &edits) {
+            Ok(()) => self.view.canvas.error = None,
+            Err(e) => self.view.canvas.error = Some(e.to_string()),
+        }
+    }
+
+    /// Sends the jog target (canvas or 3D view) when it moved.
+    fn jog(&mut self, target: Option<[f64; 2]>) {
+        if let Some(t) = target
+            && self.physics.sent_jog != Some(t)
+        {
+            self.physics.send(SimCommand::Jog(t));
+            self.physics.sent_jog = Some(t);
+            self.physics.sent_playing = true;
+            self.view.playing = true;
+        }
+    }
+
+    /// Saves the scene where the file field says; an existing other file is
+    /// only replaced after the user says so, and a failed save changes nothing.
+    fn save(&mut self) {
+        let Some(path) = self.view.scene.save_request.take() else {
+            return;
+        };
+        let own = self.doc.path.as_ref() == Some(&path);
+        let confirmed = self.view.scene.overwrite_ok.as_ref() == Some(&path);
+        if path.exists() && !own && !confirmed {
+            self.view.scene.confirm_overwrite = Some(path);
+            return;
+        }
+        match self.doc.save(&path) {
+            Ok(()) => {
+                self.view.scene.message = Some(format!("saved to {}", path.display()));
+                self.view.scene.modified = false;
+                self.view.scene_path = Some(path);
+            }
+            Err(e) => {
+                self.view.scene.message = Some(format!("not saved ({}): {e}", path.display()))
+            }
+        }
+        self.view.scene.overwrite_ok = None;
+    }
+
+    /// Takes back the last scene change.
+    fn undo_scene(&mut self, scene: &mut Scene) {
+        if !std::mem::take(&mut self.view.undo_scene_request) {
+            return;
+        }
+        let Some(text) = self.scene_undo.pop() else {
+            return;
+        };
+        let mut doc = SceneDoc::new(text, self.doc.path.clone());
+        doc.modified = true;
+        if let Ok(s) = doc.scene() {
+            self.doc = doc;
+            *scene = s;
+            self.restart(scene);
+            self.sync_panels(scene);
+        }
+    }
+
     /// Tells the physics threads what the panels changed.
     fn advance(&mut self, scene: &mut Scene) {
         self.last_frame = Instant::now();
-        let ph = &mut self.physics;
-        if (self.view.length_m - scene.params.beam.length_m).abs() > 1e-9 {
-            scene.params.beam.length_m = self.view.length_m;
-            self.view.status = mode_lines(scene);
-            self.view.shaper.dirty = true;
-            // a changed parameter re-runs the scene, the trajectory kept
-            ph.main.send(SimCommand::Load(Box::new(scene.clone())));
-            if let Some(g) = &ph.ghost {
-                g.send(SimCommand::Load(Box::new(Physics::unshaped(scene))));
-            }
-            ph.sent_playing = false;
-        }
         scene.view.exaggeration = self.view.exaggeration;
+        if std::mem::take(&mut self.view.compare.changed) {
+            self.restart(scene);
+        }
+        let ph = &mut self.physics;
         if self.view.reset_request {
             self.view.reset_request = false;
             ph.send(SimCommand::Reset);
             ph.sent_playing = false;
+            ph.sent_jog = None;
         }
         let want = self.view.playing && !self.view.static_shape;
-        let snap = ph.main.snapshot();
-        if want && !snap.playing && ph.sent_playing && snap.t_s >= scene.duration_s - scene.dt_s {
+        let snap = ph.main().snapshot();
+        if want && !snap.playing && ph.sent_playing && snap.t_s >= snap.end_s - scene.dt_s {
             // the run reached its end: loop
             ph.send(SimCommand::Reset);
             ph.sent_playing = false;
+            ph.sent_jog = None;
         }
         if want != ph.sent_playing {
             ph.send(if want {
@@ -490,7 +454,26 @@ impl Live {
             ph.send(SimCommand::SetSpeed(self.view.speed));
             ph.sent_speed = self.view.speed;
         }
-        self.view.error = snap.error.as_ref().map(|e| format!("{e} — press Reset"));
+        // loop over the selection on the timeline
+        let [from, to] = self.view.plots.loop_s;
+        if self.view.plots.looping
+            && want
+            && to > from + scene.dt_s
+            && (snap.t_s >= to || snap.t_s + scene.dt_s < from)
+        {
+            ph.send(SimCommand::Seek(from));
+        }
+        self.view.error = ph
+            .variants
+            .iter()
+            .find_map(|v| {
+                v.thread
+                    .snapshot()
+                    .error
+                    .clone()
+                    .map(|e| (v.label.clone(), e))
+            })
+            .map(|(label, e)| format!("{e} (variant {label})"));
         if let Some(t) = self.view.seek_request.take() {
             // scrubbing pauses playback and shows that instant (from the history)
             self.view.playing = false;
@@ -501,6 +484,11 @@ impl Live {
         // the plots: the run so far, at most ~2000 points
         let n = snap.history_points().count();
         let step = (n / 2000).max(1);
+        let looping = self.view.plots.looping;
+        let mut loop_s = self.view.plots.loop_s;
+        if loop_s == [0.0, 0.0] {
+            loop_s = [0.0, scene.duration_s];
+        }
         self.view.plots = PlotData {
             samples: snap
                 .history_points()
@@ -514,8 +502,30 @@ impl Live {
                 })
                 .collect(),
             t_s: snap.t_s,
-            duration_s: scene.duration_s,
+            duration_s: snap.end_s.max(scene.duration_s),
+            variants: ph.variants[1..]
+                .iter()
+                .map(|v| {
+                    let s = v.thread.snapshot();
+                    let pts = s
+                        .history_points()
+                        .step_by(step)
+                        .map(|p| [p.t_s, p.tip_m[0]])
+                        .collect();
+                    (v.label.clone(), pts)
+                })
+                .collect(),
+            looping,
+            loop_s,
         };
+        // the canvas: where the hub has been and is
+        let hub_step = (n / 1000).max(1);
+        self.view.canvas.hub_trace = snap
+            .history_points()
+            .step_by(hub_step)
+            .map(|p| p.hub_m)
+            .collect();
+        self.view.canvas.hub_now = snap.point.hub_m;
     }
 
     /// Keeps the shaper panel's diagram and curve current, and applies it when asked.
@@ -525,15 +535,19 @@ impl Live {
             p.info = shaper_info(scene, p);
         }
         if std::mem::take(&mut p.apply_request) {
-            match panel_choice(p, scene) {
-                Ok(c) if p.info.error.is_none() => {
-                    scene.shaper = c;
-                    self.physics = Physics::start(scene, &self.egui_ctx);
-                    self.view.status.push(format!("shaper applied: {}", p.kind));
-                }
+            let edits = match panel_choice(p, scene) {
+                Ok(_) if p.info.error.is_none() => shaper_edits(p),
                 // the run is kept as it was; the panel shows why
-                Ok(_) => {}
-                Err(e) => p.info.error = Some(e),
+                Ok(_) => return,
+                Err(e) => {
+                    p.info.error = Some(e);
+                    return;
+                }
+            };
+            let kind = p.kind.clone();
+            match self.apply_edits(scene, &edits) {
+                Ok(()) => self.view.status.push(format!("shaper applied: {kind}")),
+                Err(e) => self.view.shaper.info.error = Some(e.to_string()),
             }
         }
     }
@@ -544,26 +558,32 @@ impl Live {
             self.view.ident.outcome = Some(run_ident(scene, &self.view.ident));
         }
         if let Some((f, z)) = self.view.ident.use_request.take() {
-            use crate::scene::resolve::AutoOr;
-            if scene.shaper.kind.is_none() {
-                scene.shaper.kind = Some(crate::shaping::ShaperKind::Zv);
+            let kind = scene
+                .shaper
+                .kind
+                .as_ref()
+                .map(|k| k.name())
+                .unwrap_or_else(|| "zv".into());
+            let edits = [
+                Edit::set("shaper.kind", kind),
+                Edit::set("shaper.freq", format!("{f}")),
+                Edit::set("shaper.damping", format!("{z}")),
+                Edit::set("shaper.modes", "1"),
+            ];
+            match self.apply_edits(scene, &edits) {
+                Ok(()) => self
+                    .view
+                    .status
+                    .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}")),
+                Err(e) => self.view.notice = Some(format!("shaper not changed: {e}")),
             }
-            scene.shaper.freq = AutoOr::Value(f);
-            scene.shaper.damping = AutoOr::Value(z);
-            scene.shaper.modes = 1;
-            // new threads: the shaped run, and the unshaped ghost beside it
-            self.physics = Physics::start(scene, &self.egui_ctx);
-            self.view.shaper = panel_from_scene(scene);
-            self.view
-                .status
-                .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}"));
         }
     }
 
     fn frame(&mut self, scene: &Scene) -> crate::render::FrameData {
         let sign = scene.params.gravity.axis_sign();
         let color_by = self.view.color_by;
-        let snap: Arc<Snapshot> = self.physics.main.snapshot();
+        let snap: Arc<Snapshot> = self.physics.main().snapshot();
         if self.view.static_shape || snap.centerline.is_empty() {
             return frame_data(
                 scene,
@@ -571,7 +591,10 @@ impl Live {
                 [0.0; 2],
             );
         }
-        let ghost = self.physics.ghost.as_ref().map(|g| g.snapshot());
+        let others: Vec<Arc<Snapshot>> = self.physics.variants[1..]
+            .iter()
+            .map(|v| v.thread.snapshot())
+            .collect();
         let slot = usize::from(color_by == ColorBy::Deflection);
         if color_by != ColorBy::Solid {
             let now = color_values(scene, color_by, &snap.centerline)
@@ -583,19 +606,20 @@ impl Live {
             color_by,
             color_full_scale: self.physics.color_scale[slot],
             tip_marker: true,
+            command_path_m: &self.view.canvas.planned,
+            shaped_path_m: &self.view.canvas.shaped,
             ..Default::default()
         };
-        let shift = ghost_shift(scene);
-        if let Some(g) = &ghost
-            && !g.centerline.is_empty()
-        {
-            extras.ghosts.push((
-                BeamState {
-                    centerline_rel: &g.centerline,
-                    hub_m: g.point.hub_m,
-                },
-                shift,
-            ));
+        for (i, g) in others.iter().enumerate() {
+            if !g.centerline.is_empty() {
+                extras.ghosts.push((
+                    BeamState {
+                        centerline_rel: &g.centerline,
+                        hub_m: g.point.hub_m,
+                    },
+                    self.physics.shift_m(scene, i + 1),
+                ));
+            }
         }
         picture(
             scene,
@@ -613,20 +637,29 @@ impl Live {
         let Some(path) = self.view.open_request.take() else {
             return;
         };
-        match crate::scene::load(&path, &[]) {
-            Ok(s) => {
+        match SceneDoc::open(&path) {
+            Ok((doc, s)) => {
                 *scene = s;
-                self.physics = Physics::start(scene, &self.egui_ctx);
+                self.doc = doc;
+                self.scene_undo.clear();
+                self.view.compare = default_compare(scene);
+                self.restart(scene);
                 self.camera = scene_camera(scene);
-                self.view.length_m = scene.params.beam.length_m;
                 self.view.exaggeration = scene.view.exaggeration;
-                self.view.shaper = panel_from_scene(scene);
-                self.view.status = mode_lines(scene);
+                self.view.scene.errors.clear();
+                self.view.scene.typed.clear();
+                let open = self.view.canvas.open;
+                self.view.canvas = crate::ui::Canvas::default();
+                self.view.canvas.open = open;
+                self.sync_panels(scene);
+                self.view.scene.file_path = path.display().to_string();
+                self.view.scene.message = Some(format!("opened {}", path.display()));
                 self.view.scene_path = Some(path);
                 self.view.error = None;
+                self.view.notice = None;
                 self.window.set_title(&format!("beamlab — {}", scene.name));
             }
-            Err(e) => self.view.error = Some(format!("not opened: {e}")),
+            Err(e) => self.view.notice = Some(format!("not opened: {e}")),
         }
     }
 
@@ -640,22 +673,35 @@ impl Live {
         if self.egui_ctx.theme() != theme {
             self.egui_ctx.set_theme(theme);
         }
+        self.undo_scene(scene);
+        self.scene_requests(scene);
+        self.canvas_commit(scene);
+        self.save();
         self.identification(scene);
         self.shaper_panel(scene);
+        let target = self.view.canvas.jog_target.or(self.view_jog);
+        self.jog(target);
         self.advance(scene);
         {
-            let snap = self.physics.main.snapshot();
+            let snap = self.physics.main().snapshot();
             self.view.status.truncate(mode_lines(scene).len());
             self.view.status.push(format!("t = {:7.3} s", snap.t_s));
             self.view
                 .status
                 .push(format!("tip = {:+8.3} mm", snap.point.tip_m[0] * 1e3));
-            if let Some(g) = &self.physics.ghost {
-                let gs = g.snapshot();
+            for (i, v) in self.physics.variants.iter().enumerate().skip(1) {
+                let gs = v.thread.snapshot();
                 self.view.status.push(format!(
-                    "unshaped ghost tip = {:+8.3} mm",
+                    "beam {} ({}) tip = {:+8.3} mm",
+                    i + 1,
+                    v.label,
                     gs.point.tip_m[0] * 1e3
                 ));
+            }
+            if let Some(t) = snap.jog_target_m {
+                self.view
+                    .status
+                    .push(format!("jogging to ({:+.3}, {:+.3}) m", t[0], t[1]));
             }
         }
         if let Some(p) = self.view.camera_request.take() {
@@ -678,10 +724,12 @@ impl Live {
         let mut out = self.egui_ctx.run_ui(raw, |ui| {
             let ctx = ui.ctx().clone();
             help_ui(&ctx, &mut view.help_open);
+            banner_ui(ui, view);
             side_panel_ui(ui, view, &name);
-            if let Some(t) = plots_ui(ui, &view.plots) {
+            if let Some(t) = plots_ui(ui, &mut view.plots) {
                 view.seek_request = Some(t);
             }
+            canvas_ui(&ctx, &mut view.canvas);
         });
         self.egui_state
             .handle_platform_output(&self.window, out.platform_output);
@@ -859,7 +907,7 @@ impl ApplicationHandler for App {
                     Key::Named(NamedKey::ArrowLeft) => {
                         live.view.playing = false;
                         live.physics.sent_playing = false;
-                        let t = live.physics.main.snapshot().t_s;
+                        let t = live.physics.main().snapshot().t_s;
                         live.physics.send(SimCommand::Seek((t - 0.01).max(0.0)));
                     }
                     Key::Character(c) if c.as_str() == "r" => live.view.reset_request = true,
@@ -877,13 +925,23 @@ impl ApplicationHandler for App {
                     live.drag = Some((button, live.cursor));
                 } else if state == ElementState::Released {
                     live.drag = None;
+                    live.view_jog = None;
                 }
             }
+            WindowEvent::ModifiersChanged(m) => live.shift_held = m.state().shift_key(),
             WindowEvent::CursorMoved { position, .. } => {
                 let p = (position.x, position.y);
                 if let Some((button, last)) = live.drag {
                     let (dx, dy) = ((p.0 - last.0) as f32, (p.1 - last.1) as f32);
                     match button {
+                        // Shift+drag grabs the hub: the point of the hub's plane under the pointer
+                        MouseButton::Left if live.shift_held => {
+                            let (w, h) = (live.config.width, live.config.height);
+                            live.view_jog = live
+                                .camera
+                                .pick_plane_z(p.0 as f32, p.1 as f32, w, h, 0.0)
+                                .map(|v| [v.x as f64, v.y as f64]);
+                        }
                         MouseButton::Left => live.camera.orbit(dx, dy),
                         _ => live.camera.pan(dx, dy),
                     }

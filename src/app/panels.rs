@@ -1,0 +1,456 @@
+//! What the panels show, computed from the scene, and what their settings
+//! mean for it: the shaper panel's design and checks, the identification
+//! panel's virtual experiment, the effective values of the scene panels'
+//! keys, and the edits a drawn path or a shaper setting makes. No window
+//! here: the tests call these directly.
+
+use std::collections::BTreeMap;
+
+use crate::model::frequencies::natural_modes;
+use crate::motion::Trajectory as _;
+use crate::scene::Scene;
+use crate::scene::edit::{Edit, SceneDoc};
+
+/// The shaper panel's settings for a scene's current shaper.
+pub fn panel_from_scene(scene: &Scene) -> crate::ui::ShaperPanel {
+    use crate::scene::resolve::{AutoOr, ShaperAxes};
+    use crate::shaping::ShaperKind;
+    let c = &scene.shaper;
+    let mut p = crate::ui::ShaperPanel::default();
+    p.kind = match &c.kind {
+        None => "none".into(),
+        Some(ShaperKind::ZvdN(n)) => {
+            p.order = *n;
+            "zvdn".into()
+        }
+        Some(k) => k.name(),
+    };
+    if let AutoOr::Value(f) = c.freq {
+        p.freq_auto = false;
+        p.freq_hz = f;
+    }
+    if let AutoOr::Value(z) = c.damping {
+        p.damping_auto = false;
+        p.damping = z;
+    }
+    p.modes = c.modes;
+    p.common = c.axes == ShaperAxes::Common;
+    if let Some(r) = c.rounding_s {
+        p.rounding = true;
+        p.rounding_ms = r * 1e3;
+    }
+    p
+}
+
+/// The shaper choice the panel describes, or why it cannot be one.
+pub fn panel_choice(
+    p: &crate::ui::ShaperPanel,
+    scene: &Scene,
+) -> Result<crate::scene::ShaperChoice, String> {
+    use crate::scene::resolve::{AutoOr, ShaperAxes};
+    use crate::shaping::{ShaperKind, ShaperOptions};
+    let kind = if p.kind == "none" {
+        None
+    } else {
+        let opts = ShaperOptions {
+            order: p.order,
+            ..Default::default()
+        };
+        Some(
+            ShaperKind::parse(&p.kind, &opts)
+                .ok_or_else(|| format!("unknown shaper {}", p.kind))?,
+        )
+    };
+    if !(p.freq_hz.is_finite() && p.freq_hz > 0.0) {
+        return Err(format!("frequency {} Hz: expected > 0", p.freq_hz));
+    }
+    if !(p.damping.is_finite() && (0.0..1.0).contains(&p.damping)) {
+        return Err(format!("damping {}: expected a ratio in [0, 1)", p.damping));
+    }
+    if p.modes < 1 || p.modes > scene.params.beam.modes {
+        return Err(format!(
+            "modes {}: expected 1 to beam.modes = {}",
+            p.modes, scene.params.beam.modes
+        ));
+    }
+    Ok(crate::scene::ShaperChoice {
+        kind,
+        freq: if p.freq_auto {
+            AutoOr::Auto
+        } else {
+            AutoOr::Value(p.freq_hz)
+        },
+        damping: if p.damping_auto {
+            AutoOr::Auto
+        } else {
+            AutoOr::Value(p.damping)
+        },
+        modes: p.modes,
+        axes: if p.common {
+            ShaperAxes::Common
+        } else {
+            ShaperAxes::PerAxis
+        },
+        rounding_s: p.rounding.then_some(p.rounding_ms * 1e-3),
+    })
+}
+
+/// What the shaper panel shows for its settings on the scene's beam: the X
+/// impulses, V against f / f_design with the true modes marked, V at the true
+/// mode 1, the delay and I(5 %).
+pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::ShaperInfo {
+    use crate::shaping::{duration_s, insensitivity, residual_vibration, sensitivity_curve};
+    let fail = |e: String| crate::ui::ShaperInfo {
+        error: Some(e),
+        ..Default::default()
+    };
+    let choice = match panel_choice(p, scene) {
+        Ok(c) => c,
+        Err(e) => return fail(e),
+    };
+    let modes = match natural_modes(&scene.params) {
+        Ok(m) => m,
+        Err(e) => return fail(e.to_string()),
+    };
+    let Some(m1) = modes.first().and_then(|a| a.modes.first()).copied() else {
+        return fail("the model has no modes".into());
+    };
+    let imp = match crate::sim::command::impulses_for(scene, &choice) {
+        Ok(i) => i[0].clone(),
+        Err(e) => return fail(e.to_string()),
+    };
+    let design_hz = if p.freq_auto { m1.freq_hz } else { p.freq_hz };
+    let z = m1.damping_ratio;
+    crate::ui::ShaperInfo {
+        impulses: imp.iter().map(|i| (i.t_s, i.amplitude)).collect(),
+        curve: sensitivity_curve(&imp, design_hz, z, 0.0, 3.0, 600)
+            .iter()
+            .map(|(r, v)| [*r, 100.0 * v])
+            .collect(),
+        true_ratios: modes[0]
+            .modes
+            .iter()
+            .map(|m| m.freq_hz / design_hz)
+            .filter(|r| *r <= 3.0)
+            .collect(),
+        mode1_hz: m1.freq_hz,
+        vibration_pct: 100.0 * residual_vibration(&imp, m1.freq_hz, z),
+        delay_s: duration_s(&imp),
+        insensitivity: insensitivity(&imp, design_hz, z, 0.05),
+        error: None,
+    }
+}
+
+/// The identification panel's virtual experiment on the scene's beam, and
+/// what was found (the app calls it when the panel asks; tests call it directly).
+pub fn run_ident(scene: &Scene, state: &crate::ui::IdentState) -> crate::ui::IdentOutcome {
+    use crate::sim::experiment::{Experiment, Sensor, run_experiment};
+    use crate::sim::identify::{IdentifyOptions, identify};
+    use crate::ui::{IdentExperiment, IdentOutcome};
+    let experiment = match state.experiment {
+        IdentExperiment::Decay => Experiment::Decay,
+        IdentExperiment::Chirp => Experiment::Chirp(crate::motion::Sweep::Linear),
+    };
+    let sensor = Sensor {
+        noise: state.noise,
+        ..Default::default()
+    };
+    let fail = |e: String| IdentOutcome {
+        error: Some(e),
+        ..Default::default()
+    };
+    let rec = match run_experiment(scene, experiment, &sensor, None) {
+        Ok(r) => r,
+        Err(e) => return fail(e.to_string()),
+    };
+    let out = &rec.outputs[0].1;
+    let id = match identify(
+        &rec.t_s,
+        &rec.hub_m,
+        out,
+        rec.rate_hz,
+        &IdentifyOptions::default(),
+    ) {
+        Ok(i) => i,
+        Err(e) => return fail(e.to_string()),
+    };
+    let mut o = IdentOutcome {
+        modes: id
+            .modes
+            .iter()
+            .map(|m| (m.mode, m.freq_hz, m.damping_ratio, m.method))
+            .collect(),
+        ..Default::default()
+    };
+    if let Some((frf, modes, c, _)) = &id.frf {
+        let (lo, hi) = id.band_hz;
+        for (f, h) in frf.freqs_hz.iter().zip(&frf.h) {
+            if *f >= lo && *f <= hi {
+                o.measured.push([*f, h.norm()]);
+                let w = 2.0 * std::f64::consts::PI * f;
+                o.fit
+                    .push([*f, crate::ident::fit::model_at(modes, *c, w).norm()]);
+            }
+        }
+        o.log_y = true;
+    } else {
+        o.measured = rec.t_s.iter().zip(out).map(|(t, y)| [*t, *y]).collect();
+        if let Some(d) = &id.decay {
+            let (a, sigma, _) = d.envelope;
+            o.fit = rec
+                .t_s
+                .iter()
+                .map(|t| [*t, a * (-sigma * t).exp()])
+                .collect();
+        }
+    }
+    o
+}
+
+/// A number as the scene file would have it (shortest text that reads back exactly).
+fn num(v: f64) -> String {
+    format!("{v}")
+}
+
+/// The effective value of every key the beam, hub and motion panels show:
+/// from the resolved scene where it has the value, else from the text, else
+/// the documented default.
+pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
+    use crate::model::{Damping, Drive, ModelKind};
+    use crate::scene::resolve::Section;
+    let p = &scene.params;
+    let mut v = BTreeMap::new();
+    let mut put = |k: &str, s: String| {
+        v.insert(k.to_string(), s);
+    };
+    put("beam.length", num(p.beam.length_m));
+    put("beam.modes", p.beam.modes.to_string());
+    put("beam.tip_mass", num(p.beam.tip_mass_kg));
+    put("beam.linear_density", num(p.beam.linear_density_kg_m));
+    put("beam.ei_x", num(p.beam.ei_x_nm2));
+    put("beam.ei_y", num(p.beam.ei_y_nm2));
+    let shape = doc.get("beam.section.shape");
+    put(
+        "beam.stiffness",
+        match shape.as_deref() {
+            Some("rectangle") => "strip",
+            Some("circle") => "rod",
+            _ => "EI and ρ",
+        }
+        .into(),
+    );
+    match scene.section {
+        Section::Rectangle {
+            width_m,
+            thickness_m,
+        } => {
+            put("beam.section.width", num(width_m));
+            put("beam.section.thickness", num(thickness_m));
+        }
+        Section::Circle { diameter_m } => put("beam.section.diameter", num(diameter_m)),
+    }
+    if let Some(e) = doc.get("beam.material.youngs_modulus") {
+        put("beam.material", "custom".into());
+        put("beam.material.youngs_modulus", e);
+        put(
+            "beam.material.density",
+            doc.get("beam.material.density").unwrap_or_default(),
+        );
+    } else if let Some(m) = doc.get("beam.material") {
+        put("beam.material", m);
+    }
+    if let Damping::Ratio(z) = p.beam.damping {
+        put("beam.damping.ratio", num(z));
+    }
+    put(
+        "model.gravity",
+        doc.get("model.gravity").unwrap_or_else(|| "off".into()),
+    );
+    put(
+        "model.kind",
+        match p.kind {
+            ModelKind::Planar => "planar",
+            ModelKind::Spatial => "spatial",
+        }
+        .into(),
+    );
+    put("model.nonlinear", p.nonlinear.to_string());
+    put("hub.mass", num(p.hub.mass_x_kg));
+    match p.hub.drive {
+        Drive::Position => put("hub.drive", "position".into()),
+        Drive::Force { servo } => {
+            put("hub.drive", "force".into());
+            if let Some(s) = servo {
+                put("hub.servo.kp", num(s.kp_n_per_m));
+                put("hub.servo.kd", num(s.kd_n_s_per_m));
+            }
+        }
+    }
+    put("sim.duration", num(scene.duration_s));
+    let kind = doc.get("motion.kind").unwrap_or_else(|| "hold".into());
+    for (k, default) in crate::ui::scene_panel::motion_defaults(&kind) {
+        let key = format!("motion.{k}");
+        let value = doc.get(&key).unwrap_or_else(|| default.to_string());
+        put(&key, value);
+    }
+    for (k, default) in [
+        ("start", "0"),
+        ("laps", "1"),
+        ("profile", "quintic"),
+        ("axis", "x"),
+    ] {
+        let key = format!("motion.{k}");
+        v.entry(key.clone())
+            .or_insert_with(|| doc.get(&key).unwrap_or_else(|| default.to_string()));
+    }
+    v.insert("motion.kind".into(), kind);
+    v
+}
+
+/// The live mode table: every mode of every bending direction.
+pub fn mode_rows(scene: &Scene) -> Vec<crate::ui::ModeRow> {
+    natural_modes(&scene.params)
+        .map(|axes| {
+            axes.iter()
+                .flat_map(|a| {
+                    a.modes.iter().map(move |m| crate::ui::ModeRow {
+                        mode: m.mode,
+                        axis: a.axis.chars().next().unwrap_or('x'),
+                        freq_hz: m.freq_hz,
+                        damping_ratio: m.damping_ratio,
+                    })
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The edits that make the scene's shaper what the shaper panel says.
+pub fn shaper_edits(p: &crate::ui::ShaperPanel) -> Vec<Edit> {
+    if p.kind == "none" {
+        return vec![Edit::set("shaper.kind", "none")];
+    }
+    let mut e = vec![
+        Edit::set("shaper.kind", p.kind.clone()),
+        Edit::set(
+            "shaper.freq",
+            if p.freq_auto {
+                "auto".to_string()
+            } else {
+                num(p.freq_hz)
+            },
+        ),
+        Edit::set(
+            "shaper.damping",
+            if p.damping_auto {
+                "auto".to_string()
+            } else {
+                num(p.damping)
+            },
+        ),
+        Edit::set("shaper.modes", p.modes.to_string()),
+        Edit::set("shaper.axes", if p.common { "common" } else { "per-axis" }),
+    ];
+    if p.kind == "zvdn" {
+        e.push(Edit::set("shaper.order", p.order.to_string()));
+    }
+    e.push(if p.rounding {
+        Edit::set("shaper.rounding", num(p.rounding_ms * 1e-3))
+    } else {
+        Edit::remove("shaper.rounding")
+    });
+    e
+}
+
+/// A list of XY points as a TOML array.
+pub fn points_toml(points: &[[f64; 2]]) -> String {
+    let inner: Vec<String> = points
+        .iter()
+        .map(|p| format!("[{}, {}]", num(p[0]), num(p[1])))
+        .collect();
+    format!("[{}]", inner.join(", "))
+}
+
+/// The edits that make the scene's motion the canvas's path: the points,
+/// the kind (switched with its limits kept if it was another kind), and the
+/// spatial model if the path leaves the X axis of a planar scene.
+pub fn path_edits(scene: &Scene, doc: &SceneDoc, kind: &str, points: &[[f64; 2]]) -> Vec<Edit> {
+    let current = doc.get("motion.kind").unwrap_or_default();
+    let mut e = Vec::new();
+    if current != kind {
+        let keep = |k: &str, d: &str| doc.get(&format!("motion.{k}")).unwrap_or_else(|| d.into());
+        let v = keep("max_velocity", "0.5");
+        let a = keep("max_acceleration", "5.0");
+        e.push(Edit::remove("motion"));
+        e.push(Edit::set("motion.kind", kind));
+        e.push(Edit::set("motion.max_velocity", v));
+        e.push(Edit::set("motion.max_acceleration", a));
+    }
+    e.push(Edit::set("motion.points", points_toml(points)));
+    let leaves_x = points.iter().any(|p| p[1].abs() > 1e-9);
+    if leaves_x && scene.params.kind == crate::model::ModelKind::Planar {
+        e.push(Edit::set("model.kind", "spatial"));
+    }
+    e
+}
+
+/// A run length that shows a command ending at `end_s` and its ring-down, if
+/// the scene's is shorter.
+pub fn duration_for(scene: &Scene) -> Option<f64> {
+    let traj = crate::sim::shaped_command(scene).ok()?;
+    let need = (traj.end_time_s() + 2.0).ceil();
+    (need > scene.duration_s).then_some(need)
+}
+
+/// The path the canvas shows as planned (unshaped command) and shaped, at
+/// about 400 points each (m).
+pub fn command_paths(scene: &Scene) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let Ok(shaped) = crate::sim::shaped_command(scene) else {
+        return (Vec::new(), Vec::new());
+    };
+    let end = shaped
+        .end_time_s()
+        .max(scene.dt_s)
+        .min(scene.duration_s.max(scene.dt_s));
+    let n = 400;
+    let at = |i: usize| end * i as f64 / n as f64;
+    (
+        (0..=n).map(|i| shaped.inner.sample(at(i)).pos_m).collect(),
+        (0..=n).map(|i| shaped.sample(at(i)).pos_m).collect(),
+    )
+}
+
+/// The scene with another shaper kind, its other shaper settings kept.
+pub fn with_shaper_kind(scene: &Scene, kind: &str) -> Result<Scene, String> {
+    let mut s = scene.clone();
+    s.shaper.kind = if kind == "none" {
+        None
+    } else {
+        let opts = crate::shaping::ShaperOptions::default();
+        Some(
+            crate::shaping::ShaperKind::parse(kind, &opts)
+                .ok_or_else(|| format!("unknown shaper {kind}"))?,
+        )
+    };
+    Ok(s)
+}
+
+/// The metrics table of the compare panel: the scene under each kind.
+pub fn compare_rows(scene: &Scene, kinds: &[String]) -> Result<Vec<crate::ui::MetricsRow>, String> {
+    let choices = kinds
+        .iter()
+        .map(|k| with_shaper_kind(scene, k).map(|s| s.shaper))
+        .collect::<Result<Vec<_>, _>>()?;
+    let rows = crate::sim::compare(scene, &choices).map_err(|e| e.to_string())?;
+    Ok(rows
+        .into_iter()
+        .map(|m| crate::ui::MetricsRow {
+            shaper: m.shaper,
+            residual_m: m.residual_m,
+            residual_pct: m.residual_pct,
+            settling_s: m.settling_s,
+            delay_s: m.delay_s,
+            peak_m: m.peak_m,
+        })
+        .collect())
+}

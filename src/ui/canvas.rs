@@ -1,0 +1,507 @@
+//! The path canvas: a top view of the hub's XY workspace.
+//!
+//! Two tools: *draw* (press and drag a free-hand stroke: the hub follows it
+//! as `motion.kind = "drawn"`) and *waypoints* (click to add a corner, drag
+//! one to move it, right-click one to delete it: `motion.kind = "path"`).
+//! Points snap to a grid when asked; every change can be undone and redone
+//! (Ctrl+Z, Ctrl+Shift+Z or Ctrl+Y). *Jog* drags the hub itself: the
+//! position under the pointer is sent to the physics thread as a live
+//! command. Over the grid the canvas draws what the app gives it: the planned
+//! path, the shaped path and the hub's trace so far. The canvas only edits
+//! its own state; the app turns a finished change into scene edits.
+
+/// What a press on the canvas does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tool {
+    /// Free-hand strokes.
+    #[default]
+    Draw,
+    /// Corners of a path.
+    Waypoints,
+    /// Drag the hub live.
+    Jog,
+}
+
+/// Smallest distance between two kept points of a stroke (m).
+const STROKE_STEP_M: f64 = 0.002;
+/// Pointer distance that picks a waypoint (points).
+const PICK_PX: f32 = 9.0;
+/// Undo steps kept.
+const UNDO_DEPTH: usize = 100;
+
+/// The canvas state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Canvas {
+    /// The canvas window is shown.
+    pub open: bool,
+    /// The active tool.
+    pub tool: Tool,
+    /// The path being edited (m, XY), as in the scene.
+    pub points: Vec<[f64; 2]>,
+    /// "drawn" or "path": how `points` is timed.
+    pub kind: String,
+    /// Snap new and moved points to the grid.
+    pub snap: bool,
+    /// Grid spacing (m).
+    pub grid_m: f64,
+    /// Half the width of the view (m).
+    pub half_extent_m: f64,
+    /// View centre (m).
+    pub center_m: [f64; 2],
+    /// Earlier paths, for undo.
+    pub undo: Vec<Vec<[f64; 2]>>,
+    /// Undone paths, for redo.
+    pub redo: Vec<Vec<[f64; 2]>>,
+    /// A finished change for the app to apply: (kind, points).
+    pub commit: Option<(String, Vec<[f64; 2]>)>,
+    /// The jog target under the pointer while jogging (m), else `None`.
+    pub jog_target: Option<[f64; 2]>,
+    /// The command path the scene plans (m), from the app.
+    pub planned: Vec<[f64; 2]>,
+    /// The shaped command path (m), from the app.
+    pub shaped: Vec<[f64; 2]>,
+    /// Where the hub has been in this run (m), from the app.
+    pub hub_trace: Vec<[f64; 2]>,
+    /// Where the hub is now (m), from the app.
+    pub hub_now: [f64; 2],
+    /// Why the last change was refused, from the app.
+    pub error: Option<String>,
+    stroke: Vec<[f64; 2]>,
+    dragging: Option<usize>,
+}
+
+impl Default for Canvas {
+    fn default() -> Self {
+        Self {
+            open: false,
+            tool: Tool::Draw,
+            points: Vec::new(),
+            kind: "drawn".into(),
+            snap: true,
+            grid_m: 0.01,
+            half_extent_m: 0.15,
+            center_m: [0.05, 0.0],
+            undo: Vec::new(),
+            redo: Vec::new(),
+            commit: None,
+            jog_target: None,
+            planned: Vec::new(),
+            shaped: Vec::new(),
+            hub_trace: Vec::new(),
+            hub_now: [0.0; 2],
+            error: None,
+            stroke: Vec::new(),
+            dragging: None,
+        }
+    }
+}
+
+impl Canvas {
+    /// Replaces the path with `points` of `kind`, keeping the old one for undo,
+    /// and asks the app to apply it.
+    pub fn set_path(&mut self, kind: &str, points: Vec<[f64; 2]>) {
+        self.undo.push(std::mem::take(&mut self.points));
+        if self.undo.len() > UNDO_DEPTH {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+        self.points = points;
+        self.kind = kind.to_string();
+        self.commit = Some((self.kind.clone(), self.points.clone()));
+    }
+
+    /// Steps back to the path before the last change.
+    pub fn undo(&mut self) {
+        if let Some(prev) = self.undo.pop() {
+            self.redo.push(std::mem::replace(&mut self.points, prev));
+            self.commit = Some((self.kind.clone(), self.points.clone()));
+        }
+    }
+
+    /// Steps forward again after an undo.
+    pub fn redo(&mut self) {
+        if let Some(next) = self.redo.pop() {
+            self.undo.push(std::mem::replace(&mut self.points, next));
+            self.commit = Some((self.kind.clone(), self.points.clone()));
+        }
+    }
+
+    /// Shows a scene's path without making an undo step.
+    pub fn show_scene_path(&mut self, kind: &str, points: Vec<[f64; 2]>) {
+        if self.points != points || self.kind != kind {
+            self.points = points;
+            self.kind = kind.to_string();
+        }
+    }
+
+    /// `p` on the grid when snapping.
+    pub fn snapped(&self, p: [f64; 2]) -> [f64; 2] {
+        if self.snap && self.grid_m > 0.0 {
+            let g = self.grid_m;
+            [(p[0] / g).round() * g, (p[1] / g).round() * g]
+        } else {
+            p
+        }
+    }
+
+    /// Keeps a stroke's points at least `STROKE_STEP_M` apart (snapped when
+    /// snapping, repeated grid points dropped); the last point is always kept.
+    pub fn thin_stroke(&self, stroke: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        let step = if self.snap {
+            self.grid_m.max(STROKE_STEP_M)
+        } else {
+            STROKE_STEP_M
+        };
+        let mut out: Vec<[f64; 2]> = Vec::new();
+        for (i, &p) in stroke.iter().enumerate() {
+            let p = self.snapped(p);
+            let last = i + 1 == stroke.len();
+            match out.last() {
+                None => out.push(p),
+                Some(q) => {
+                    let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+                    if d >= step * 0.999 || (last && d > 1e-12) {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Maps between metres and screen points in the canvas rectangle (Y up).
+#[derive(Debug, Clone, Copy)]
+struct View {
+    rect: egui::Rect,
+    center: [f64; 2],
+    scale: f64,
+}
+
+impl View {
+    fn new(rect: egui::Rect, center: [f64; 2], half_extent_m: f64) -> Self {
+        let half_px = 0.5 * rect.width().min(rect.height()) as f64;
+        Self {
+            rect,
+            center,
+            scale: half_px / half_extent_m.max(1e-6),
+        }
+    }
+    fn screen(self, p: [f64; 2]) -> egui::Pos2 {
+        let c = self.rect.center();
+        egui::pos2(
+            c.x + ((p[0] - self.center[0]) * self.scale) as f32,
+            c.y - ((p[1] - self.center[1]) * self.scale) as f32,
+        )
+    }
+    fn world(self, s: egui::Pos2) -> [f64; 2] {
+        let c = self.rect.center();
+        [
+            self.center[0] + (s.x - c.x) as f64 / self.scale,
+            self.center[1] - (s.y - c.y) as f64 / self.scale,
+        ]
+    }
+}
+
+/// The canvas window (shown while `canvas.open`).
+pub fn canvas_ui(ctx: &egui::Context, c: &mut Canvas) {
+    let mut open = c.open;
+    egui::Window::new("Path canvas")
+        .open(&mut open)
+        .default_size([440.0, 520.0])
+        .resizable(true)
+        .show(ctx, |ui| canvas_contents_ui(ui, c));
+    c.open = open;
+}
+
+/// The canvas's tools and drawing area, in any `Ui`.
+pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut c.tool, Tool::Draw, "draw");
+        ui.selectable_value(&mut c.tool, Tool::Waypoints, "waypoints");
+        ui.selectable_value(&mut c.tool, Tool::Jog, "jog");
+        ui.separator();
+        if ui
+            .add_enabled(!c.undo.is_empty(), egui::Button::new("Undo"))
+            .clicked()
+        {
+            c.undo();
+        }
+        if ui
+            .add_enabled(!c.redo.is_empty(), egui::Button::new("Redo"))
+            .clicked()
+        {
+            c.redo();
+        }
+        if ui
+            .add_enabled(!c.points.is_empty(), egui::Button::new("Clear"))
+            .clicked()
+        {
+            let kind = c.kind.clone();
+            c.set_path(&kind, Vec::new());
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut c.snap, "snap to");
+        ui.add(
+            egui::DragValue::new(&mut c.grid_m)
+                .range(0.001..=0.1)
+                .speed(0.001)
+                .suffix(" m"),
+        );
+        ui.label("view ±");
+        ui.add(
+            egui::DragValue::new(&mut c.half_extent_m)
+                .range(0.02..=2.0)
+                .speed(0.005)
+                .suffix(" m"),
+        );
+    });
+    // keyboard undo / redo, unless a text field has the keyboard
+    if !ui.ctx().egui_wants_keyboard_input() {
+        let (undo, redo) = ui.input(|i| {
+            let cmd = i.modifiers.command;
+            let z = i.key_pressed(egui::Key::Z);
+            (
+                cmd && z && !i.modifiers.shift,
+                cmd && ((z && i.modifiers.shift) || i.key_pressed(egui::Key::Y)),
+            )
+        });
+        if undo {
+            c.undo();
+        }
+        if redo {
+            c.redo();
+        }
+    }
+    let size = ui.available_size().max(egui::vec2(200.0, 200.0));
+    let (resp, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
+    let view = View::new(resp.rect, c.center_m, c.half_extent_m);
+    draw_grid(&painter, &view, c);
+    let line = |pts: &[[f64; 2]], color: egui::Color32, width: f32| {
+        if pts.len() >= 2 {
+            painter.add(egui::Shape::line(
+                pts.iter().map(|p| view.screen(*p)).collect(),
+                egui::Stroke::new(width, color),
+            ));
+        }
+    };
+    line(&c.planned, egui::Color32::from_rgb(110, 150, 230), 2.0);
+    line(&c.shaped, egui::Color32::from_rgb(240, 160, 60), 1.5);
+    line(&c.hub_trace, egui::Color32::from_rgb(90, 200, 120), 1.0);
+    if c.kind == "path" || c.tool == Tool::Waypoints {
+        line(&c.points, egui::Color32::from_gray(160), 1.0);
+        for (i, p) in c.points.iter().enumerate() {
+            let r = if Some(i) == c.dragging { 6.0 } else { 4.5 };
+            painter.circle_filled(view.screen(*p), r, egui::Color32::from_rgb(230, 230, 90));
+        }
+    } else {
+        line(&c.points, egui::Color32::from_gray(170), 1.0);
+    }
+    line(&c.stroke, egui::Color32::WHITE, 2.0);
+    painter.circle_stroke(
+        view.screen(c.hub_now),
+        6.0,
+        egui::Stroke::new(2.0, egui::Color32::from_rgb(90, 200, 120)),
+    );
+    legend(&painter, resp.rect);
+    if let Some(e) = &c.error {
+        painter.text(
+            resp.rect.left_bottom() + egui::vec2(6.0, -6.0),
+            egui::Align2::LEFT_BOTTOM,
+            e,
+            egui::FontId::proportional(12.0),
+            egui::Color32::from_rgb(230, 80, 70),
+        );
+    }
+    handle_pointer(c, &resp, &view);
+}
+
+fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
+    let pos = resp.interact_pointer_pos();
+    let world = pos.map(|p| view.world(p));
+    match c.tool {
+        Tool::Draw => {
+            if resp.drag_started()
+                && let Some(w) = world
+            {
+                c.stroke = vec![w];
+            } else if resp.dragged()
+                && let Some(w) = world
+            {
+                c.stroke.push(w);
+            }
+            if resp.drag_stopped() {
+                let stroke = std::mem::take(&mut c.stroke);
+                let pts = c.thin_stroke(&stroke);
+                if pts.len() >= 2 {
+                    c.set_path("drawn", pts);
+                }
+            }
+        }
+        Tool::Waypoints => {
+            let near = |c: &Canvas, s: egui::Pos2| {
+                c.points
+                    .iter()
+                    .position(|p| view.screen(*p).distance(s) <= PICK_PX)
+            };
+            if resp.drag_started()
+                && let Some(s) = pos
+            {
+                c.dragging = near(c, s);
+                if c.dragging.is_some() {
+                    c.undo.push(c.points.clone());
+                    c.redo.clear();
+                }
+            }
+            if let (Some(i), Some(w)) = (c.dragging, world)
+                && resp.dragged()
+            {
+                c.points[i] = c.snapped(w);
+            }
+            if resp.drag_stopped() && c.dragging.take().is_some() {
+                c.commit = Some(("path".into(), c.points.clone()));
+                c.kind = "path".into();
+            }
+            if resp.clicked()
+                && let (Some(s), Some(w)) = (pos, world)
+                && near(c, s).is_none()
+            {
+                let mut pts = if c.kind == "path" {
+                    c.points.clone()
+                } else {
+                    Vec::new()
+                };
+                pts.push(c.snapped(w));
+                c.set_path("path", pts);
+            }
+            if resp.secondary_clicked()
+                && let Some(s) = pos
+                && let Some(i) = near(c, s)
+            {
+                let mut pts = c.points.clone();
+                pts.remove(i);
+                c.set_path("path", pts);
+            }
+        }
+        Tool::Jog => {
+            c.jog_target = if resp.dragged() || resp.drag_started() {
+                world.map(|w| c.snapped(w))
+            } else {
+                None
+            };
+        }
+    }
+}
+
+fn draw_grid(painter: &egui::Painter, view: &View, c: &Canvas) {
+    let rect = view.rect;
+    painter.rect_filled(rect, 2.0, egui::Color32::from_gray(24));
+    let g = c.grid_m.max(1e-4);
+    let lo = view.world(rect.left_bottom());
+    let hi = view.world(rect.right_top());
+    // at most ~60 lines a direction: coarser grid lines when zoomed out
+    let mut step = g;
+    while (hi[0] - lo[0]) / step > 60.0 {
+        step *= 5.0;
+    }
+    let color = egui::Color32::from_gray(45);
+    let axis = egui::Color32::from_gray(90);
+    let mut x = (lo[0] / step).floor() * step;
+    while x <= hi[0] {
+        let s = view.screen([x, 0.0]).x;
+        let col = if x.abs() < step * 1e-3 { axis } else { color };
+        painter.line_segment(
+            [egui::pos2(s, rect.top()), egui::pos2(s, rect.bottom())],
+            egui::Stroke::new(1.0, col),
+        );
+        x += step;
+    }
+    let mut y = (lo[1] / step).floor() * step;
+    while y <= hi[1] {
+        let s = view.screen([0.0, y]).y;
+        let col = if y.abs() < step * 1e-3 { axis } else { color };
+        painter.line_segment(
+            [egui::pos2(rect.left(), s), egui::pos2(rect.right(), s)],
+            egui::Stroke::new(1.0, col),
+        );
+        y += step;
+    }
+    painter.text(
+        rect.right_top() + egui::vec2(-6.0, 6.0),
+        egui::Align2::RIGHT_TOP,
+        format!("grid {:.0} mm · X →, Y ↑", step * 1e3),
+        egui::FontId::proportional(11.0),
+        egui::Color32::from_gray(150),
+    );
+}
+
+fn legend(painter: &egui::Painter, rect: egui::Rect) {
+    let items = [
+        ("planned", egui::Color32::from_rgb(110, 150, 230)),
+        ("shaped", egui::Color32::from_rgb(240, 160, 60)),
+        ("hub", egui::Color32::from_rgb(90, 200, 120)),
+    ];
+    for (i, (name, col)) in items.iter().enumerate() {
+        let p = rect.left_top() + egui::vec2(8.0, 8.0 + 14.0 * i as f32);
+        painter.line_segment(
+            [p + egui::vec2(0.0, 6.0), p + egui::vec2(14.0, 6.0)],
+            egui::Stroke::new(2.0, *col),
+        );
+        painter.text(
+            p + egui::vec2(18.0, 0.0),
+            egui::Align2::LEFT_TOP,
+            *name,
+            egui::FontId::proportional(11.0),
+            egui::Color32::from_gray(190),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn undo_and_redo_walk_the_history() {
+        let mut c = Canvas::default();
+        c.set_path("path", vec![[0.0, 0.0], [0.1, 0.0]]);
+        c.set_path("path", vec![[0.0, 0.0], [0.1, 0.0], [0.1, 0.1]]);
+        assert_eq!(c.points.len(), 3);
+        c.undo();
+        assert_eq!(c.points.len(), 2);
+        c.undo();
+        assert!(c.points.is_empty());
+        c.undo(); // nothing more: no change
+        assert!(c.points.is_empty());
+        c.redo();
+        c.redo();
+        assert_eq!(c.points.len(), 3);
+        // a new change after an undo drops the redo steps
+        c.undo();
+        c.set_path("path", vec![[0.2, 0.2], [0.3, 0.3]]);
+        assert!(c.redo.is_empty());
+        assert_eq!(c.commit.as_ref().unwrap().1, vec![[0.2, 0.2], [0.3, 0.3]]);
+    }
+
+    #[test]
+    fn strokes_snap_and_thin() {
+        let c = Canvas::default(); // 10 mm grid, snapping
+        let stroke: Vec<[f64; 2]> = (0..=100).map(|i| [i as f64 * 0.001, 0.0004]).collect();
+        let pts = c.thin_stroke(&stroke);
+        assert_eq!(pts.len(), 11, "{pts:?}");
+        for (i, p) in pts.iter().enumerate() {
+            assert!(
+                (p[0] - 0.01 * i as f64).abs() < 1e-12 && p[1] == 0.0,
+                "{p:?}"
+            );
+        }
+        let free = Canvas {
+            snap: false,
+            ..Canvas::default()
+        };
+        let pts = free.thin_stroke(&stroke);
+        assert_eq!(pts.len(), 51);
+        assert_eq!(pts.last().unwrap(), stroke.last().unwrap());
+    }
+}
