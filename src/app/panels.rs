@@ -229,12 +229,14 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
     put("beam.linear_density", num(p.beam.linear_density_kg_m));
     put("beam.ei_x", num(p.beam.ei_x_nm2));
     put("beam.ei_y", num(p.beam.ei_y_nm2));
+    // a section with a material gives EI and ρ; a section alone is only drawn
     let shape = doc.get("beam.section.shape");
+    let has_material = doc.get("beam.material").is_some();
     put(
         "beam.stiffness",
-        match shape.as_deref() {
-            Some("rectangle") => "strip",
-            Some("circle") => "rod",
+        match (shape.as_deref(), has_material) {
+            (Some("rectangle"), true) => "strip",
+            (Some("circle"), true) => "rod",
             _ => "EI and ρ",
         }
         .into(),

@@ -66,6 +66,8 @@ pub struct Canvas {
     pub hub_now: [f64; 2],
     /// Why the last change was refused, from the app.
     pub error: Option<String>,
+    /// Where the drawing area was last drawn (screen points).
+    pub area: Option<egui::Rect>,
     stroke: Vec<[f64; 2]>,
     dragging: Option<usize>,
 }
@@ -90,6 +92,7 @@ impl Default for Canvas {
             hub_trace: Vec::new(),
             hub_now: [0.0; 2],
             error: None,
+            area: None,
             stroke: Vec::new(),
             dragging: None,
         }
@@ -242,20 +245,22 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
         }
     });
     ui.horizontal(|ui| {
-        ui.checkbox(&mut c.snap, "snap to");
+        let l = ui.checkbox(&mut c.snap, "snap to grid");
         ui.add(
             egui::DragValue::new(&mut c.grid_m)
                 .range(0.001..=0.1)
                 .speed(0.001)
                 .suffix(" m"),
-        );
-        ui.label("view ±");
+        )
+        .labelled_by(l.id);
+        let l = ui.label("view ±");
         ui.add(
             egui::DragValue::new(&mut c.half_extent_m)
                 .range(0.02..=2.0)
                 .speed(0.005)
                 .suffix(" m"),
-        );
+        )
+        .labelled_by(l.id);
     });
     // keyboard undo / redo, unless a text field has the keyboard
     if !ui.ctx().egui_wants_keyboard_input() {
@@ -277,6 +282,7 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
     let size = ui.available_size().max(egui::vec2(200.0, 200.0));
     let (resp, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
     let view = View::new(resp.rect, c.center_m, c.half_extent_m);
+    c.area = Some(resp.rect);
     draw_grid(&painter, &view, c);
     let line = |pts: &[[f64; 2]], color: egui::Color32, width: f32| {
         if pts.len() >= 2 {
@@ -430,7 +436,7 @@ fn draw_grid(painter: &egui::Painter, view: &View, c: &Canvas) {
     painter.text(
         rect.right_top() + egui::vec2(-6.0, 6.0),
         egui::Align2::RIGHT_TOP,
-        format!("grid {:.0} mm · X →, Y ↑", step * 1e3),
+        format!("grid {:.0} mm · X to the right, Y up", step * 1e3),
         egui::FontId::proportional(11.0),
         egui::Color32::from_gray(150),
     );

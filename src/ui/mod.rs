@@ -194,8 +194,8 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
             ui.heading("beamlab");
             ui.label(scene_name);
             ui.horizontal(|ui| {
-                egui::ComboBox::from_id_salt("presets")
-                    .selected_text("open a preset")
+                egui::ComboBox::from_label("preset")
+                    .selected_text("open…")
                     .show_ui(ui, |ui| {
                         for (name, path) in &state.presets {
                             if ui.selectable_label(false, name).clicked() {

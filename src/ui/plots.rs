@@ -80,21 +80,24 @@ pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
                 scrub = Some(t);
             }
             ui.horizontal(|ui| {
-                ui.checkbox(&mut data.looping, "loop from");
+                ui.checkbox(&mut data.looping, "loop");
                 let top = data.duration_s.max(1e-3);
+                let l = ui.label("from");
                 ui.add(
                     egui::DragValue::new(&mut data.loop_s[0])
                         .range(0.0..=top)
                         .speed(0.01)
                         .suffix(" s"),
-                );
-                ui.label("to");
+                )
+                .labelled_by(l.id);
+                let l = ui.label("to");
                 ui.add(
                     egui::DragValue::new(&mut data.loop_s[1])
                         .range(0.0..=top)
                         .speed(0.01)
                         .suffix(" s"),
-                );
+                )
+                .labelled_by(l.id);
                 if ui.button("from now").clicked() {
                     data.loop_s[0] = data.t_s;
                 }

@@ -310,7 +310,7 @@ pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, open_request: &mut Option<
             p.save_request = Some(path);
         }
         if p.modified {
-            ui.label("● unsaved edits");
+            ui.label("(unsaved edits)");
         }
     });
     if let Some(path) = p.confirm_overwrite.clone() {
@@ -356,13 +356,14 @@ pub fn beam_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
                 "stiffness",
                 &["strip", "rod", "EI and ρ"],
                 |c| {
-                    let mut e = vec![
-                        Edit::remove("beam.section"),
-                        Edit::remove("beam.material"),
-                        Edit::remove("beam.ei_x"),
-                        Edit::remove("beam.ei_y"),
-                        Edit::remove("beam.linear_density"),
-                    ];
+                    // EI and ρ given directly keep the section, which is then only drawn
+                    let mut e = vec![Edit::remove("beam.material")];
+                    if c != "EI and ρ" {
+                        e.push(Edit::remove("beam.section"));
+                        e.push(Edit::remove("beam.ei_x"));
+                        e.push(Edit::remove("beam.ei_y"));
+                        e.push(Edit::remove("beam.linear_density"));
+                    }
                     match c {
                         "strip" => {
                             let (w, t) = if w.is_empty() {

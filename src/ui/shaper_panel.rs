@@ -101,41 +101,42 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
                 ui.add(egui::Slider::new(&mut s.order, 0..=8).text("order n"));
             }
             ui.horizontal(|ui| {
-                ui.checkbox(&mut s.freq_auto, "auto f");
+                let l = ui.checkbox(&mut s.freq_auto, "auto f");
                 ui.add_enabled(
                     !s.freq_auto,
                     egui::DragValue::new(&mut s.freq_hz)
                         .range(0.01..=1000.0)
                         .speed(0.01)
                         .suffix(" Hz"),
-                );
+                )
+                .labelled_by(l.id);
             });
             ui.horizontal(|ui| {
-                ui.checkbox(&mut s.damping_auto, "auto ζ");
+                let l = ui.checkbox(&mut s.damping_auto, "auto ζ");
                 ui.add_enabled(
                     !s.damping_auto,
                     egui::DragValue::new(&mut s.damping)
                         .range(0.0..=0.99)
                         .speed(0.001),
-                );
+                )
+                .labelled_by(l.id);
             });
             ui.horizontal(|ui| {
-                ui.add(
-                    egui::DragValue::new(&mut s.modes)
-                        .range(1..=6)
-                        .prefix("modes "),
-                );
+                let l = ui.label("modes");
+                ui.add(egui::DragValue::new(&mut s.modes).range(1..=6))
+                    .labelled_by(l.id);
                 ui.checkbox(&mut s.common, "common to both axes");
             });
             ui.horizontal(|ui| {
-                ui.checkbox(&mut s.rounding, "round to");
+                let l = ui.checkbox(&mut s.rounding, "round to");
                 ui.add_enabled(
                     s.rounding,
                     egui::DragValue::new(&mut s.rounding_ms)
                         .range(0.01..=100.0)
                         .speed(0.1)
                         .suffix(" ms"),
-                );
+                )
+                .labelled_by(l.id);
             });
             let info = &s.info;
             if let Some(e) = &info.error {

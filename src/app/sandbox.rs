@@ -1,0 +1,612 @@
+//! The sandbox without its window: the panels' state, the physics threads,
+//! the scene document and everything that happens between frames. The
+//! window (`app`) owns one and draws its picture and panels; the UI tests
+//! drive one through egui_kittest with no window or GPU at all.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use crate::frame::{
+    BeamState, ColorBy, PictureExtras, color_values, frame_data, picture, scene_camera,
+    static_mode_shape,
+};
+use crate::model::frequencies::natural_modes;
+use crate::render::Camera;
+use crate::scene::Scene;
+use crate::scene::edit::{Edit, EditError, SceneDoc};
+use crate::sim::thread::{SimCommand, Snapshot};
+use crate::ui::{
+    PlotData, PlotSample, ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui,
+};
+
+use super::panels::*;
+use super::physics::Physics;
+
+/// The sandbox's state between frames.
+pub struct Sandbox {
+    /// What the panels show and ask.
+    pub view: ViewState,
+    /// The physics threads, one per variant.
+    pub(super) physics: Physics,
+    /// The scene's text, edited by the panels.
+    pub doc: SceneDoc,
+    /// Earlier texts of the scene, for "undo the last change".
+    scene_undo: Vec<String>,
+    /// The 3D view's camera.
+    pub camera: Camera,
+    /// egui's context, for the physics threads' repaint requests.
+    ctx: egui::Context,
+    /// The jog target picked in the 3D view (m), while the hub is dragged there.
+    pub view_jog: Option<[f64; 2]>,
+    /// A new window title, when the scene changed.
+    pub title: Option<String>,
+}
+
+impl Sandbox {
+    /// A sandbox on `scene` (the text of `doc`); `scene_path` is what "reset
+    /// to preset" opens.
+    pub fn new(
+        doc: SceneDoc,
+        scene: &Scene,
+        ctx: egui::Context,
+        scene_path: Option<PathBuf>,
+    ) -> Self {
+        let mut view = ViewState::new(scene.view.exaggeration);
+        view.compare = default_compare(scene);
+        let physics = Physics::start(scene, &view.compare, repaint_with(&ctx));
+        let mut sb = Self {
+            view,
+            physics,
+            doc,
+            scene_undo: Vec::new(),
+            camera: scene_camera(scene),
+            ctx,
+            view_jog: None,
+            title: None,
+        };
+        sb.view.scene_path = scene_path;
+        sb.view.presets = scene_presets();
+        sb.view.scene.file_path = sb
+            .doc
+            .path
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|| "my-scene.toml".into());
+        sb.sync_panels(scene);
+        sb
+    }
+
+    /// The scene's own physics thread's latest snapshot.
+    pub fn snapshot(&self) -> Arc<Snapshot> {
+        self.physics.main().snapshot()
+    }
+
+    /// The latest snapshot of every variant, the scene's first, with its label.
+    pub fn variant_snapshots(&self) -> Vec<(String, Arc<Snapshot>)> {
+        self.physics
+            .variants
+            .iter()
+            .map(|v| (v.label.clone(), v.thread.snapshot()))
+            .collect()
+    }
+
+    /// Everything between two frames: the panels' requests applied, the
+    /// physics told, the status lines written.
+    pub fn update(&mut self, scene: &mut Scene) {
+        self.open_scene(scene);
+        self.undo_scene(scene);
+        self.scene_requests(scene);
+        self.canvas_commit(scene);
+        self.save();
+        self.identification(scene);
+        self.shaper_panel(scene);
+        let target = self.view.canvas.jog_target.or(self.view_jog);
+        self.jog(target);
+        self.advance(scene);
+        {
+            let snap = self.physics.main().snapshot();
+            self.view.status.truncate(mode_lines(scene).len());
+            self.view.status.push(format!("t = {:7.3} s", snap.t_s));
+            self.view
+                .status
+                .push(format!("tip = {:+8.3} mm", snap.point.tip_m[0] * 1e3));
+            for (i, v) in self.physics.variants.iter().enumerate().skip(1) {
+                let gs = v.thread.snapshot();
+                self.view.status.push(format!(
+                    "beam {} ({}) tip = {:+8.3} mm",
+                    i + 1,
+                    v.label,
+                    gs.point.tip_m[0] * 1e3
+                ));
+            }
+            if let Some(t) = snap.jog_target_m {
+                self.view
+                    .status
+                    .push(format!("jogging to ({:+.3}, {:+.3}) m", t[0], t[1]));
+            }
+        }
+        if let Some(p) = self.view.camera_request.take() {
+            self.camera = Camera::preset(
+                p,
+                scene.params.beam.length_m as f32,
+                scene.params.gravity.axis_sign() as f32,
+            );
+        }
+    }
+
+    /// All the panels (side panel, banner, plots, canvas, help).
+    pub fn ui(&mut self, ui: &mut egui::Ui, scene_name: &str) {
+        let view = &mut self.view;
+        let ctx = ui.ctx().clone();
+        help_ui(&ctx, &mut view.help_open);
+        banner_ui(ui, view);
+        side_panel_ui(ui, view, scene_name);
+        if let Some(t) = plots_ui(ui, &mut view.plots) {
+            view.seek_request = Some(t);
+        }
+        canvas_ui(&ctx, &mut view.canvas);
+    }
+
+    /// Starts the physics again for the scene and the compare panel's variants.
+    fn restart(&mut self, scene: &Scene) {
+        self.physics = Physics::start(scene, &self.view.compare, repaint_with(&self.ctx));
+        self.view.compare.table = if self.physics.variants.len() > 1 {
+            compare_rows(scene, &self.view.compare.kinds())
+        } else {
+            Ok(Vec::new())
+        };
+    }
+
+    /// Makes every panel show the scene as it now is.
+    fn sync_panels(&mut self, scene: &Scene) {
+        use crate::motion::MotionSpec;
+        self.view.status = mode_lines(scene);
+        self.view.shaper = panel_from_scene(scene);
+        self.view.scene.refresh(scene_values(scene, &self.doc));
+        self.view.scene.modes = mode_rows(scene);
+        self.view.scene.modified = self.doc.modified;
+        self.view.compare.scene_kind = self.view.shaper.kind.clone();
+        match &scene.motion {
+            MotionSpec::Path { points_m, .. } => {
+                self.view.canvas.show_scene_path("path", points_m.clone())
+            }
+            MotionSpec::Drawn { points_m, .. } => {
+                self.view.canvas.show_scene_path("drawn", points_m.clone())
+            }
+            _ => {}
+        }
+        let (planned, shaped) = command_paths(scene);
+        self.view.canvas.planned = planned;
+        self.view.canvas.shaped = shaped;
+        self.view.can_undo_scene = !self.scene_undo.is_empty();
+        if self.view.compare.table.is_ok() && self.physics.variants.len() > 1 {
+            self.view.compare.table = compare_rows(scene, &self.view.compare.kinds());
+        }
+    }
+
+    /// Applies edits to the scene if they make a valid one: the run restarts
+    /// with the trajectory kept, and a motion longer than the run lengthens it.
+    fn apply_edits(&mut self, scene: &mut Scene, edits: &[Edit]) -> Result<(), EditError> {
+        let before = self.doc.text().to_string();
+        let mut new = self.doc.apply(edits)?;
+        if edits.iter().any(|e| e.key().starts_with("motion"))
+            && let Some(d) = duration_for(&new)
+            && let Ok(longer) = self.doc.apply(&[Edit::set("sim.duration", format!("{d}"))])
+        {
+            new = longer;
+        }
+        self.scene_undo.push(before);
+        *scene = new;
+        self.restart(scene);
+        self.sync_panels(scene);
+        Ok(())
+    }
+
+    /// The beam, hub and motion panels' requests; a refusal is shown at its key.
+    fn scene_requests(&mut self, scene: &mut Scene) {
+        for batch in std::mem::take(&mut self.view.scene.requests) {
+            let first = batch
+                .first()
+                .map(|e| e.key().to_string())
+                .unwrap_or_default();
+            match self.apply_edits(scene, &batch) {
+                Ok(()) => {
+                    for e in &batch {
+                        self.view.scene.errors.remove(e.key());
+                    }
+                    self.view.scene.refresh(scene_values(scene, &self.doc));
+                }
+                Err(e) => {
+                    let msg = if e.key == first {
+                        e.message.clone()
+                    } else {
+                        e.to_string()
+                    };
+                    self.view.scene.errors.insert(first, msg);
+                }
+            }
+        }
+    }
+
+    /// A path finished on the canvas becomes the scene's motion.
+    fn canvas_commit(&mut self, scene: &mut Scene) {
+        let Some((kind, points)) = self.view.canvas.commit.take() else {
+            return;
+        };
+        // no path (cleared, or undone back to before the first one): the hub holds
+        let edits = if points.is_empty() {
+            vec![Edit::remove("motion"), Edit::set("motion.kind", "hold")]
+        } else {
+            path_edits(scene, &self.doc, &kind, &points)
+        };
+        match self.apply_edits(scene, &edits) {
+            Ok(()) => self.view.canvas.error = None,
+            Err(e) => self.view.canvas.error = Some(e.to_string()),
+        }
+    }
+
+    /// Sends the jog target (canvas or 3D view) when it moved.
+    fn jog(&mut self, target: Option<[f64; 2]>) {
+        if let Some(t) = target
+            && self.physics.sent_jog != Some(t)
+        {
+            self.physics.send(SimCommand::Jog(t));
+            self.physics.sent_jog = Some(t);
+            self.physics.sent_playing = true;
+            self.view.playing = true;
+        }
+    }
+
+    /// Saves the scene where the file field says; an existing other file is
+    /// only replaced after the user says so, and a failed save changes nothing.
+    fn save(&mut self) {
+        let Some(path) = self.view.scene.save_request.take() else {
+            return;
+        };
+        let own = self.doc.path.as_ref() == Some(&path);
+        let confirmed = self.view.scene.overwrite_ok.as_ref() == Some(&path);
+        if path.exists() && !own && !confirmed {
+            self.view.scene.confirm_overwrite = Some(path);
+            return;
+        }
+        match self.doc.save(&path) {
+            Ok(()) => {
+                self.view.scene.message = Some(format!("saved to {}", path.display()));
+                self.view.scene.modified = false;
+                self.view.scene_path = Some(path);
+            }
+            Err(e) => {
+                self.view.scene.message = Some(format!("not saved ({}): {e}", path.display()))
+            }
+        }
+        self.view.scene.overwrite_ok = None;
+    }
+
+    /// Takes back the last scene change.
+    fn undo_scene(&mut self, scene: &mut Scene) {
+        if !std::mem::take(&mut self.view.undo_scene_request) {
+            return;
+        }
+        let Some(text) = self.scene_undo.pop() else {
+            return;
+        };
+        let mut doc = SceneDoc::new(text, self.doc.path.clone());
+        doc.modified = true;
+        if let Ok(s) = doc.scene() {
+            self.doc = doc;
+            *scene = s;
+            self.restart(scene);
+            self.sync_panels(scene);
+        }
+    }
+
+    /// Tells the physics threads what the panels changed.
+    fn advance(&mut self, scene: &mut Scene) {
+        scene.view.exaggeration = self.view.exaggeration;
+        if std::mem::take(&mut self.view.compare.changed) {
+            self.restart(scene);
+        }
+        let ph = &mut self.physics;
+        if self.view.reset_request {
+            self.view.reset_request = false;
+            ph.send(SimCommand::Reset);
+            ph.sent_playing = false;
+            ph.sent_jog = None;
+        }
+        let want = self.view.playing && !self.view.static_shape;
+        let snap = ph.main().snapshot();
+        if want && !snap.playing && ph.sent_playing && snap.t_s >= snap.end_s - scene.dt_s {
+            // the run reached its end: loop
+            ph.send(SimCommand::Reset);
+            ph.sent_playing = false;
+            ph.sent_jog = None;
+        }
+        if want != ph.sent_playing {
+            ph.send(if want {
+                SimCommand::Play
+            } else {
+                SimCommand::Pause
+            });
+            ph.sent_playing = want;
+        }
+        if (self.view.speed - ph.sent_speed).abs() > 1e-12 {
+            ph.send(SimCommand::SetSpeed(self.view.speed));
+            ph.sent_speed = self.view.speed;
+        }
+        // loop over the selection on the timeline
+        let [from, to] = self.view.plots.loop_s;
+        if self.view.plots.looping
+            && want
+            && to > from + scene.dt_s
+            && (snap.t_s >= to || snap.t_s + scene.dt_s < from)
+        {
+            ph.send(SimCommand::Seek(from));
+        }
+        self.view.error = ph
+            .variants
+            .iter()
+            .find_map(|v| {
+                v.thread
+                    .snapshot()
+                    .error
+                    .clone()
+                    .map(|e| (v.label.clone(), e))
+            })
+            .map(|(label, e)| format!("{e} (variant {label})"));
+        if let Some(t) = self.view.seek_request.take() {
+            // scrubbing pauses playback and shows that instant (from the history)
+            self.view.playing = false;
+            ph.send(SimCommand::Pause);
+            ph.sent_playing = false;
+            ph.send(SimCommand::Seek(t));
+        }
+        // the plots: the run so far, at most ~2000 points
+        let n = snap.history_points().count();
+        let step = (n / 2000).max(1);
+        let looping = self.view.plots.looping;
+        let mut loop_s = self.view.plots.loop_s;
+        if loop_s == [0.0, 0.0] {
+            loop_s = [0.0, scene.duration_s];
+        }
+        self.view.plots = PlotData {
+            samples: snap
+                .history_points()
+                .step_by(step)
+                .map(|p| PlotSample {
+                    t_s: p.t_s,
+                    tip_m: p.tip_m,
+                    cmd_x_m: p.cmd_m[0],
+                    ref_x_m: p.ref_m[0],
+                    hub_x_m: p.hub_m[0],
+                })
+                .collect(),
+            t_s: snap.t_s,
+            duration_s: snap.end_s.max(scene.duration_s),
+            variants: ph.variants[1..]
+                .iter()
+                .map(|v| {
+                    let s = v.thread.snapshot();
+                    let pts = s
+                        .history_points()
+                        .step_by(step)
+                        .map(|p| [p.t_s, p.tip_m[0]])
+                        .collect();
+                    (v.label.clone(), pts)
+                })
+                .collect(),
+            looping,
+            loop_s,
+        };
+        // the canvas: where the hub has been and is
+        let hub_step = (n / 1000).max(1);
+        self.view.canvas.hub_trace = snap
+            .history_points()
+            .step_by(hub_step)
+            .map(|p| p.hub_m)
+            .collect();
+        self.view.canvas.hub_now = snap.point.hub_m;
+    }
+
+    /// Keeps the shaper panel's diagram and curve current, and applies it when asked.
+    fn shaper_panel(&mut self, scene: &mut Scene) {
+        let p = &mut self.view.shaper;
+        if std::mem::take(&mut p.dirty) {
+            p.info = shaper_info(scene, p);
+        }
+        if std::mem::take(&mut p.apply_request) {
+            let edits = match panel_choice(p, scene) {
+                Ok(_) if p.info.error.is_none() => shaper_edits(p),
+                // the run is kept as it was; the panel shows why
+                Ok(_) => return,
+                Err(e) => {
+                    p.info.error = Some(e);
+                    return;
+                }
+            };
+            let kind = p.kind.clone();
+            match self.apply_edits(scene, &edits) {
+                Ok(()) => self.view.status.push(format!("shaper applied: {kind}")),
+                Err(e) => self.view.shaper.info.error = Some(e.to_string()),
+            }
+        }
+    }
+
+    /// Runs the identification panel's experiment, and hands its result to the shaper.
+    fn identification(&mut self, scene: &mut Scene) {
+        if std::mem::take(&mut self.view.ident.run_request) {
+            self.view.ident.outcome = Some(run_ident(scene, &self.view.ident));
+        }
+        if let Some((f, z)) = self.view.ident.use_request.take() {
+            let kind = scene
+                .shaper
+                .kind
+                .as_ref()
+                .map(|k| k.name())
+                .unwrap_or_else(|| "zv".into());
+            let edits = [
+                Edit::set("shaper.kind", kind),
+                Edit::set("shaper.freq", format!("{f}")),
+                Edit::set("shaper.damping", format!("{z}")),
+                Edit::set("shaper.modes", "1"),
+            ];
+            match self.apply_edits(scene, &edits) {
+                Ok(()) => self
+                    .view
+                    .status
+                    .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}")),
+                Err(e) => self.view.notice = Some(format!("shaper not changed: {e}")),
+            }
+        }
+    }
+
+    /// The 3D picture of this instant: the scene's beam and the variants'.
+    pub fn frame(&mut self, scene: &Scene) -> crate::render::FrameData {
+        let sign = scene.params.gravity.axis_sign();
+        let color_by = self.view.color_by;
+        let snap: Arc<Snapshot> = self.physics.main().snapshot();
+        if self.view.static_shape || snap.centerline.is_empty() {
+            return frame_data(
+                scene,
+                &static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign),
+                [0.0; 2],
+            );
+        }
+        let others: Vec<Arc<Snapshot>> = self.physics.variants[1..]
+            .iter()
+            .map(|v| v.thread.snapshot())
+            .collect();
+        let slot = usize::from(color_by == ColorBy::Deflection);
+        if color_by != ColorBy::Solid {
+            let now = color_values(scene, color_by, &snap.centerline)
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            self.physics.color_scale[slot] = self.physics.color_scale[slot].max(now);
+        }
+        let mut extras = PictureExtras {
+            color_by,
+            color_full_scale: self.physics.color_scale[slot],
+            tip_marker: true,
+            command_path_m: &self.view.canvas.planned,
+            shaped_path_m: &self.view.canvas.shaped,
+            ..Default::default()
+        };
+        for (i, g) in others.iter().enumerate() {
+            if !g.centerline.is_empty() {
+                extras.ghosts.push((
+                    BeamState {
+                        centerline_rel: &g.centerline,
+                        hub_m: g.point.hub_m,
+                    },
+                    self.physics.shift_m(scene, i + 1),
+                ));
+            }
+        }
+        picture(
+            scene,
+            BeamState {
+                centerline_rel: &snap.centerline,
+                hub_m: snap.point.hub_m,
+            },
+            &extras,
+        )
+    }
+
+    /// Opens a scene the user picked; a file that fails to open leaves the
+    /// current scene as it was and says why.
+    fn open_scene(&mut self, scene: &mut Scene) {
+        let Some(path) = self.view.open_request.take() else {
+            return;
+        };
+        match SceneDoc::open(&path) {
+            Ok((doc, s)) => {
+                *scene = s;
+                self.doc = doc;
+                self.scene_undo.clear();
+                self.view.compare = default_compare(scene);
+                self.restart(scene);
+                self.camera = scene_camera(scene);
+                self.view.exaggeration = scene.view.exaggeration;
+                self.view.scene.errors.clear();
+                self.view.scene.typed.clear();
+                let open = self.view.canvas.open;
+                self.view.canvas = crate::ui::Canvas::default();
+                self.view.canvas.open = open;
+                self.sync_panels(scene);
+                self.view.scene.file_path = path.display().to_string();
+                self.view.scene.message = Some(format!("opened {}", path.display()));
+                self.view.scene_path = Some(path);
+                self.view.error = None;
+                self.view.notice = None;
+                self.title = Some(format!("beamlab — {}", scene.name));
+            }
+            Err(e) => self.view.notice = Some(format!("not opened: {e}")),
+        }
+    }
+}
+
+/// The repaint hook for physics threads: egui's `request_repaint`.
+pub(super) fn repaint_with(ctx: &egui::Context) -> impl Fn() -> Box<dyn Fn() + Send> + use<> {
+    let ctx = ctx.clone();
+    move || -> Box<dyn Fn() + Send> {
+        let c = ctx.clone();
+        Box::new(move || c.request_repaint())
+    }
+}
+
+/// The compare panel for a newly opened scene: a shaped scene is shown
+/// beside its unshaped run; planar scenes side by side, spatial overlaid.
+pub(super) fn default_compare(scene: &Scene) -> crate::ui::ComparePanel {
+    let kind = scene
+        .shaper
+        .kind
+        .as_ref()
+        .map(|k| k.name())
+        .unwrap_or_else(|| "none".into());
+    crate::ui::ComparePanel {
+        extra: if kind == "none" {
+            Vec::new()
+        } else {
+            vec!["none".into()]
+        },
+        side_by_side: scene.params.kind == crate::model::ModelKind::Planar,
+        scene_kind: kind,
+        ..Default::default()
+    }
+}
+
+/// The scene files in `scenes/` (next to the working directory), by name.
+fn scene_presets() -> Vec<(String, PathBuf)> {
+    let mut out: Vec<(String, PathBuf)> = std::fs::read_dir("scenes")
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+                .map(|p| {
+                    let name = p
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default();
+                    (name, p)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    out.sort();
+    out
+}
+
+fn mode_lines(scene: &Scene) -> Vec<String> {
+    match natural_modes(&scene.params) {
+        Ok(axes) => axes
+            .iter()
+            .flat_map(|a| {
+                a.modes.iter().take(3).map(move |m| {
+                    format!(
+                        "f{}{} = {:8.4} Hz  ζ = {:.4}",
+                        m.mode, a.axis, m.freq_hz, m.damping_ratio
+                    )
+                })
+            })
+            .collect(),
+        Err(e) => vec![e.to_string()],
+    }
+}

@@ -1,0 +1,363 @@
+//! The sandbox driven through its panels by egui_kittest, with no window:
+//! widgets are found by their labels, clicked and typed into, and pointer
+//! events are sent to the path canvas; the physics threads run for real.
+
+use std::path::{Path, PathBuf};
+
+use beamlab::app::Sandbox;
+use beamlab::motion::MotionSpec;
+use beamlab::scene::Scene;
+use beamlab::scene::edit::SceneDoc;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+
+/// What the harness holds: the sandbox and the scene it shows.
+struct TestApp {
+    sandbox: Sandbox,
+    scene: Scene,
+}
+
+fn scene_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name)
+}
+
+/// A harness on a scene file, paused, 1280×800 points.
+fn harness(name: &str) -> Harness<'static, TestApp> {
+    let path = scene_path(name);
+    let (doc, scene) = SceneDoc::open(&path).expect("the preset opens");
+    let ctx = egui::Context::default();
+    let mut sandbox = Sandbox::new(doc, &scene, ctx, Some(path));
+    sandbox.view.playing = false;
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .with_max_steps(50)
+        .build_ui_state(
+            |ui, app: &mut TestApp| {
+                app.sandbox.update(&mut app.scene);
+                let name = app.scene.name.clone();
+                app.sandbox.ui(ui, &name);
+            },
+            TestApp { sandbox, scene },
+        )
+}
+
+/// Runs frames until `done` holds (the physics threads work meanwhile), at most ~10 s.
+fn frames_until(h: &mut Harness<'static, TestApp>, mut done: impl FnMut(&TestApp) -> bool) {
+    for _ in 0..2000 {
+        h.step();
+        if done(h.state()) {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    panic!("the condition did not hold within 2000 frames");
+}
+
+/// Computes the whole run (by scrubbing to its end) and returns max |tip x|
+/// after `after_s`, from the plotted samples.
+fn plotted_residual_m(h: &mut Harness<'static, TestApp>, after_s: f64) -> f64 {
+    let end = h.state().scene.duration_s;
+    h.state_mut().sandbox.view.seek_request = Some(end);
+    frames_until(h, |a| {
+        a.sandbox.view.plots.samples.last().map(|s| s.t_s) >= Some(end - 0.01)
+    });
+    h.state()
+        .sandbox
+        .view
+        .plots
+        .samples
+        .iter()
+        .filter(|s| s.t_s > after_s)
+        .fold(0.0f64, |m, s| m.max(s.tip_m[0].abs()))
+}
+
+#[test]
+fn choosing_a_shaper_changes_the_plotted_residual() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.run_steps(3);
+    // the move ends at 0.3 s; ZV adds half a period (0.14 s)
+    let unshaped = plotted_residual_m(&mut h, 1.0);
+    assert!(unshaped > 1e-3, "the unshaped move rings: {unshaped} m");
+    h.get_by_label("kind").click();
+    h.run_steps(2);
+    h.get_by_label("zv").click();
+    h.run_steps(2);
+    // the button is below the fold of the side panel: scroll to it, then click
+    h.get_by_label("Apply to the run").scroll_to_me();
+    h.run_steps(3);
+    h.get_by_label("Apply to the run").click();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().scene.shaper.kind.as_ref().map(|k| k.name()),
+        Some("zv".to_string())
+    );
+    let shaped = plotted_residual_m(&mut h, 1.0);
+    // ZV at the model's own frequency: the residual all but vanishes
+    assert!(
+        shaped < 0.02 * unshaped,
+        "shaped {shaped} m vs unshaped {unshaped} m"
+    );
+    // and the panel says so
+    assert!(h.query_by_label_contains("V at mode 1").is_some());
+}
+
+#[test]
+fn a_typed_value_is_applied_or_refused_inline_and_reset_restores_the_preset() {
+    let mut h = harness("seed-1d-beam.toml");
+    let preset = h.state().scene.params.clone();
+    h.run_steps(2);
+    h.get_by_label("Beam").click();
+    h.run_steps(2);
+    // not a number: refused before the loader, the scene kept
+    let field = h.get_by_label("length");
+    field.focus();
+    field.type_text("abc");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert!(h.query_by_label_contains("is not a number").is_some());
+    assert_eq!(h.state().scene.params, preset);
+    // out of range: refused by the loader with what is allowed
+    let field = h.get_by_label("length");
+    field.focus();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    field.type_text("-0.2");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("is not allowed").is_some(),
+        "{:?}",
+        h.state().sandbox.view.scene.errors
+    );
+    assert_eq!(h.state().scene.params, preset);
+    // a good value: applied, the modes recomputed (f1 ∝ 1/L²)
+    let field = h.get_by_label("length");
+    field.focus();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    field.type_text("0.3");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    let s = &h.state().scene;
+    assert_eq!(s.params.beam.length_m, 0.3);
+    let f1 = h.state().sandbox.view.scene.modes[0].freq_hz;
+    let f1_preset = 3.564;
+    assert!(
+        (f1 / f1_preset - (0.45f64 / 0.3).powi(2)).abs() < 0.01,
+        "f1 = {f1}"
+    );
+    assert!(h.state().sandbox.doc.modified);
+    assert!(h.state().sandbox.doc.text().contains("length = 0.3"));
+    // reset to preset: the file as it is on disk
+    h.get_by_label("reset to preset").click();
+    h.run_steps(3);
+    assert_eq!(h.state().scene.params, preset);
+    assert!(!h.state().sandbox.doc.modified);
+}
+
+/// Sends a left-button drag through `points` (screen points), a frame each.
+fn drag(h: &mut Harness<'static, TestApp>, points: &[egui::Pos2]) {
+    let press = |h: &mut Harness<'static, TestApp>, pos, pressed| {
+        h.input_mut().events.push(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    };
+    h.input_mut()
+        .events
+        .push(egui::Event::PointerMoved(points[0]));
+    h.step();
+    press(h, points[0], true);
+    h.step();
+    for p in &points[1..] {
+        h.input_mut().events.push(egui::Event::PointerMoved(*p));
+        h.step();
+    }
+    press(h, *points.last().unwrap(), false);
+    h.step();
+}
+
+#[test]
+fn a_path_drawn_on_the_canvas_becomes_the_motion_and_moves_the_hub() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.state_mut().sandbox.view.canvas.open = true;
+    h.state_mut().sandbox.view.canvas.snap = false;
+    h.run_steps(3);
+    let area = h
+        .state()
+        .sandbox
+        .view
+        .canvas
+        .area
+        .expect("the canvas is drawn");
+    // a stroke from the left of the centre to the right, rising: X and Y
+    let c = area.center();
+    let stroke: Vec<egui::Pos2> = (0..=30)
+        .map(|i| {
+            let u = i as f32 / 30.0;
+            egui::pos2(c.x - 80.0 + 160.0 * u, c.y + 40.0 - 80.0 * u * u)
+        })
+        .collect();
+    drag(&mut h, &stroke);
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.sandbox.view.canvas.error, None);
+    let MotionSpec::Drawn { points_m, .. } = &app.scene.motion else {
+        panic!("the motion is {:?}", app.scene.motion);
+    };
+    assert!(points_m.len() >= 10, "{} points", points_m.len());
+    let last = *points_m.last().unwrap();
+    // the path leaves the X axis: the model became spatial
+    assert_eq!(app.scene.params.kind, beamlab::model::ModelKind::Spatial);
+    assert!(last[1] - points_m[0][1] > 0.02, "{points_m:?}");
+    // the run is long enough for the drawn path, and the hub ends at its end
+    let end = app.scene.duration_s;
+    h.state_mut().sandbox.view.seek_request = Some(end);
+    frames_until(&mut h, |a| a.sandbox.snapshot().t_s >= end - 0.01);
+    let hub = h.state().sandbox.snapshot().point.hub_m;
+    assert!(
+        (hub[0] - last[0]).hypot(hub[1] - last[1]) < 1e-3,
+        "hub {hub:?}, drawn end {last:?}"
+    );
+    // Ctrl+Z takes the stroke back: no path, the hub holds
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(3);
+    assert!(h.state().sandbox.view.canvas.points.is_empty());
+    assert!(
+        matches!(h.state().scene.motion, MotionSpec::Hold { .. }),
+        "{:?}",
+        h.state().scene.motion
+    );
+    // and Ctrl+Shift+Z brings it back
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    h.run_steps(3);
+    assert!(matches!(h.state().scene.motion, MotionSpec::Drawn { .. }));
+}
+
+#[test]
+fn waypoints_are_added_moved_and_undone_with_the_keyboard() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.state_mut().sandbox.view.canvas.open = true;
+    h.state_mut().sandbox.view.canvas.tool = beamlab::ui::Tool::Waypoints;
+    h.run_steps(3);
+    let area = h.state().sandbox.view.canvas.area.unwrap();
+    let c = area.center();
+    for p in [
+        c + egui::vec2(-60.0, 0.0),
+        c + egui::vec2(0.0, 0.0),
+        c + egui::vec2(0.0, -60.0),
+    ] {
+        drag(&mut h, &[p]);
+        h.run_steps(2);
+    }
+    let app = h.state();
+    let MotionSpec::Path { points_m, .. } = &app.scene.motion else {
+        panic!("the motion is {:?}", app.scene.motion);
+    };
+    assert_eq!(points_m.len(), 3);
+    // snapped to the 10 mm grid
+    for p in points_m {
+        for v in p {
+            assert!((v / 0.01 - (v / 0.01).round()).abs() < 1e-9, "{p:?}");
+        }
+    }
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(3);
+    let MotionSpec::Path { points_m, .. } = &h.state().scene.motion else {
+        panic!()
+    };
+    assert_eq!(points_m.len(), 2);
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    h.run_steps(3);
+    let MotionSpec::Path { points_m, .. } = &h.state().scene.motion else {
+        panic!()
+    };
+    assert_eq!(points_m.len(), 3);
+}
+
+#[test]
+fn jogging_on_the_canvas_moves_the_hub_with_the_shaper_delay() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.state_mut().sandbox.view.canvas.open = true;
+    h.state_mut().sandbox.view.canvas.tool = beamlab::ui::Tool::Jog;
+    h.run_steps(3);
+    let area = h.state().sandbox.view.canvas.area.unwrap();
+    let c = area.center();
+    // press and hold 40 points to the right of the centre
+    let target = c + egui::vec2(40.0, 0.0);
+    h.input_mut().events.push(egui::Event::PointerMoved(c));
+    h.step();
+    h.input_mut().events.push(egui::Event::PointerButton {
+        pos: c,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.step();
+    h.input_mut().events.push(egui::Event::PointerMoved(target));
+    frames_until(&mut h, |a| a.sandbox.snapshot().jog_target_m.is_some());
+    let goal = h.state().sandbox.snapshot().jog_target_m.unwrap();
+    assert!(
+        goal[0] > 0.0,
+        "the target is right of where the hub was: {goal:?}"
+    );
+    // hold it there: the hub follows the tracking filter to the target
+    let start = h.state().sandbox.snapshot().t_s;
+    frames_until(&mut h, |a| a.sandbox.snapshot().t_s > start + 1.5);
+    let snap = h.state().sandbox.snapshot();
+    let hub = snap.point.hub_m;
+    assert!(
+        (hub[0] - goal[0]).hypot(hub[1] - goal[1]) < 1e-4,
+        "hub {hub:?} goal {goal:?}"
+    );
+    // the shaped command lags the unshaped one: ZV's half period
+    let lag = snap
+        .history_points()
+        .filter(|p| p.t_s > start)
+        .map(|p| (p.cmd_m[0] - p.ref_m[0]).abs())
+        .fold(0.0f64, f64::max);
+    assert!(lag > 1e-4, "the shaper delay is visible: {lag}");
+}
+
+#[test]
+fn a_failing_file_leaves_the_scene_and_says_why() {
+    let mut h = harness("seed-1d-beam.toml");
+    let before = h.state().scene.params.clone();
+    let dir = std::env::temp_dir().join(format!("beamlab-ui-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[beam]\nlength = -3\n").unwrap();
+    h.state_mut().sandbox.view.open_request = Some(bad.clone());
+    h.run_steps(3);
+    assert_eq!(h.state().scene.params, before);
+    let notice = h.state().sandbox.view.notice.clone().unwrap_or_default();
+    assert!(
+        notice.contains("bad.toml") && notice.contains("beam.length"),
+        "{notice}"
+    );
+    assert!(h.query_by_label_contains("not opened").is_some());
+    // saving over an existing file asks first; then the text is written whole
+    let target = dir.join("saved.toml");
+    std::fs::write(&target, "keep me").unwrap();
+    h.state_mut().sandbox.view.scene.save_request = Some(target.clone());
+    h.run_steps(2);
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep me");
+    h.get_by_label("Overwrite").click();
+    h.run_steps(3);
+    let saved = std::fs::read_to_string(&target).unwrap();
+    assert_eq!(saved, h.state().sandbox.doc.text());
+    assert_eq!(
+        beamlab::scene::load(&target, &[]).unwrap().params,
+        h.state().scene.params
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
