@@ -1,0 +1,122 @@
+//! Snapshots of the panels, rendered by egui_kittest through wgpu (lavapipe
+//! or llvmpipe here) and compared with the PNGs in tests/snapshots/.
+//!
+//! Each panel is shown with state computed from a preset scene, never from
+//! a running thread, so the pictures are deterministic. Tolerances were
+//! measured: the snapshots were made on lavapipe (Vulkan) and compared on
+//! llvmpipe (GL); see `options`. `UPDATE_SNAPSHOTS=1 cargo test --test
+//! ui_snapshots` rewrites them.
+
+use std::path::Path;
+
+use beamlab::app::{
+    command_paths, compare_rows, mode_rows, panel_from_scene, scene_values, shaper_info,
+};
+use beamlab::scene::edit::SceneDoc;
+use beamlab::ui::{Canvas, ComparePanel, ScenePanel, beam_ui, compare_ui, shaper_ui};
+use egui_kittest::kittest::Queryable as _;
+use egui_kittest::{Harness, SnapshotOptions};
+
+/// Per-pixel YIQ distance (kittest's default) and the pixels allowed past
+/// it. Measured: the snapshots made on lavapipe (Vulkan) and the same panels
+/// rendered on llvmpipe (GL, `WGPU_BACKEND=gl`) are byte-identical, so 0
+/// pixels differ here; the 8 allowed are for another Mesa's anti-aliasing,
+/// far fewer than a moved separator or a changed digit would fail.
+fn options() -> SnapshotOptions {
+    SnapshotOptions::new().threshold(0.6).max_failed_pixels(8)
+}
+
+fn open(name: &str) -> (SceneDoc, beamlab::scene::Scene) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
+    SceneDoc::open(&path).expect("the preset opens")
+}
+
+#[test]
+fn beam_panel_snapshot() {
+    let (doc, scene) = open("seed-1d-beam.toml");
+    let mut panel = ScenePanel::default();
+    panel.refresh(scene_values(&scene, &doc));
+    panel.modes = mode_rows(&scene);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(330.0, 560.0))
+        .wgpu()
+        .build_ui_state(|ui, p: &mut ScenePanel| beam_ui(ui, p), panel);
+    h.get_by_label("Beam").click();
+    h.run();
+    // the typed-value fields show the scene's values
+    assert_eq!(h.get_by_label("length").value().as_deref(), Some("0.45"));
+    h.remove_cursor();
+    h.run();
+    h.snapshot_options("beam_panel", &options());
+}
+
+#[test]
+fn shaper_panel_snapshot() {
+    let (_, scene) = open("seed-zv-shaped.toml");
+    let mut p = panel_from_scene(&scene);
+    p.info = shaper_info(&scene, &p);
+    p.dirty = false;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(330.0, 470.0))
+        .wgpu()
+        .build_ui_state(|ui, p: &mut beamlab::ui::ShaperPanel| shaper_ui(ui, p), p);
+    h.run();
+    h.remove_cursor();
+    h.run();
+    h.snapshot_options("shaper_panel", &options());
+}
+
+#[test]
+fn canvas_snapshot() {
+    let (_, scene) = open("3d-circle-per-axis.toml");
+    let mut c = Canvas::default();
+    let (planned, shaped) = command_paths(&scene);
+    c.planned = planned;
+    c.shaped = shaped;
+    c.center_m = [0.0, 0.0];
+    c.half_extent_m = 0.08;
+    c.tool = beamlab::ui::Tool::Waypoints;
+    c.kind = "path".into();
+    c.points = vec![[-0.05, -0.05], [0.05, -0.05], [0.05, 0.05]];
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(420.0, 460.0))
+        .wgpu()
+        .build_ui_state(
+            |ui, c: &mut Canvas| beamlab::ui::canvas::canvas_contents_ui(ui, c),
+            c,
+        );
+    h.run();
+    h.remove_cursor();
+    h.run();
+    h.snapshot_options("canvas", &options());
+}
+
+#[test]
+fn compare_panel_snapshot() {
+    let (_, scene) = open("seed-paper-shapers.toml");
+    let kinds: Vec<String> = ["zv", "none", "zvd", "ei"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let c = ComparePanel {
+        extra: kinds[1..].to_vec(),
+        scene_kind: kinds[0].clone(),
+        table: compare_rows(&scene, &kinds),
+        ..Default::default()
+    };
+    let rows = c.table.as_ref().unwrap();
+    // the table is the compare command's: ZV leaves a small fraction of the unshaped residual
+    assert_eq!(rows.len(), 4);
+    assert!(rows[0].residual_pct < 5.0 && (rows[1].residual_pct - 100.0).abs() < 1e-9);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(420.0, 260.0))
+        .wgpu()
+        .build_ui_state(|ui, c: &mut ComparePanel| compare_ui(ui, c), c);
+    h.get_by_label("Compare").click();
+    h.run();
+    h.remove_cursor();
+    h.run();
+    h.snapshot_options("compare_panel", &options());
+}
