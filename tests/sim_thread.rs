@@ -124,6 +124,36 @@ fn a_divergence_is_an_error_not_a_crash() {
 }
 
 #[test]
+fn a_panic_inside_a_run_is_an_error_and_reset_recovers() {
+    let t = SimThread::spawn(scene("scenes/seed-1d-beam.toml", &[]), Box::new(|| {}));
+    wait(&t, |s| !s.centerline.is_empty());
+    assert!(t.send(SimCommand::InjectPanic("a bug in the model".into())));
+    assert!(t.send(SimCommand::Step(5)));
+    let failed = wait(&t, |s| s.error.is_some());
+    let e = failed.error.clone().unwrap();
+    assert!(
+        e.contains("panicked") && e.contains("a bug in the model"),
+        "{e}"
+    );
+    // play is refused while the error stands
+    assert!(t.send(SimCommand::Play));
+    std::thread::sleep(Duration::from_millis(50));
+    assert!(!t.snapshot().playing);
+    // the thread survived: reset runs the scene again, to the same numbers
+    assert!(t.send(SimCommand::Reset));
+    assert!(t.send(SimCommand::Seek(1.0)));
+    let ok = wait(&t, |s| s.error.is_none() && s.t_s >= 1.0 - 1e-9);
+    let headless = run_scene(&scene("scenes/seed-1d-beam.toml", &[])).unwrap();
+    let k = headless
+        .samples
+        .iter()
+        .position(|p| (p.t_s - 1.0).abs() < 1e-9)
+        .unwrap();
+    assert_eq!(ok.point.tip_m, headless.samples[k].defl_m);
+    t.shutdown();
+}
+
+#[test]
 fn shutdown_does_not_deadlock() {
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {

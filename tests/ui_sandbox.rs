@@ -23,7 +23,8 @@ fn scene_path(name: &str) -> PathBuf {
         .join(name)
 }
 
-/// A harness on a scene file, paused, 1280×800 points.
+/// A harness on a scene file, paused, 1280×1800 points (tall enough that the
+/// side panel's sections need no scrolling).
 fn harness(name: &str) -> Harness<'static, TestApp> {
     let path = scene_path(name);
     let (doc, scene) = SceneDoc::open(&path).expect("the preset opens");
@@ -31,7 +32,7 @@ fn harness(name: &str) -> Harness<'static, TestApp> {
     let mut sandbox = Sandbox::new(doc, &scene, ctx, Some(path));
     sandbox.view.playing = false;
     Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
+        .with_size(egui::vec2(1280.0, 1800.0))
         .with_max_steps(50)
         .build_ui_state(
             |ui, app: &mut TestApp| {
@@ -360,4 +361,90 @@ fn a_failing_file_leaves_the_scene_and_says_why() {
         h.state().scene.params
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_run_that_diverges_shows_a_banner_whose_undo_recovers() {
+    use beamlab::scene::edit::Edit;
+    let mut h = harness("3d-round-rod.toml");
+    let good = h.state().scene.params.clone();
+    // a 3 m hub jump in 50 ms: far past what the cubic model can follow
+    h.state_mut().sandbox.view.scene.requests.push(vec![
+        Edit::set("motion.to", "[3.0, 0.0]"),
+        Edit::set("motion.duration", "0.05"),
+    ]);
+    h.run_steps(2);
+    h.state_mut().sandbox.view.seek_request = Some(2.0);
+    frames_until(&mut h, |a| a.sandbox.view.error.is_some());
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("The run stopped").is_some());
+    // Reset runs the same scene: it fails again, still reported, nothing crashed
+    h.get_by_label("Reset the run").click();
+    h.run_steps(2);
+    h.state_mut().sandbox.view.seek_request = Some(2.0);
+    frames_until(&mut h, |a| a.sandbox.view.error.is_some());
+    // undo the change: the scene before it, running cleanly
+    h.get_by_label("Undo the last change").click();
+    h.run_steps(3);
+    assert_eq!(h.state().scene.params, good);
+    h.state_mut().sandbox.view.seek_request = Some(2.0);
+    frames_until(&mut h, |a| a.sandbox.snapshot().t_s >= 2.0 - 1e-9);
+    h.run_steps(2);
+    assert_eq!(h.state().sandbox.view.error, None);
+    assert!(h.query_by_label_contains("The run stopped").is_none());
+}
+
+#[test]
+fn compare_runs_up_to_four_variants_drawn_plotted_and_tabled() {
+    let mut h = harness("seed-paper-shapers.toml");
+    h.run_steps(2);
+    // a shaped preset starts beside its unshaped run
+    assert_eq!(h.state().sandbox.variant_snapshots().len(), 2);
+    h.get_by_label("Compare").click();
+    h.run_steps(2);
+    h.get_by_label("add a variant").click();
+    h.run_steps(2);
+    h.get_by_label("add a variant").click();
+    h.run_steps(3);
+    let labels: Vec<String> = h
+        .state()
+        .sandbox
+        .variant_snapshots()
+        .into_iter()
+        .map(|(l, _)| l)
+        .collect();
+    assert_eq!(labels, ["zv", "none", "zvd", "ei"]);
+    // no fifth
+    h.get_by_label("add a variant").click();
+    h.run_steps(2);
+    assert_eq!(h.state().sandbox.variant_snapshots().len(), 4);
+    // every variant is a beam in the picture and a curve in the tip plot
+    let end = h.state().scene.duration_s;
+    h.state_mut().sandbox.view.seek_request = Some(end);
+    frames_until(&mut h, |a| {
+        a.sandbox
+            .variant_snapshots()
+            .iter()
+            .all(|(_, s)| s.t_s >= end - 1e-9)
+    });
+    h.run_steps(2);
+    let app = h.state_mut();
+    let frame = app.sandbox.frame(&app.scene.clone());
+    assert_eq!(frame.beams.len(), 4);
+    assert_eq!(app.sandbox.view.plots.variants.len(), 3);
+    // the table: the unshaped row is the 100 % reference, the shapers far below it
+    let rows = app.sandbox.view.compare.table.clone().unwrap();
+    assert_eq!(rows.len(), 4);
+    assert!((rows[1].residual_pct - 100.0).abs() < 1e-9);
+    for r in [&rows[0], &rows[2], &rows[3]] {
+        assert!(r.residual_pct < 10.0, "{r:?}");
+    }
+    // and the plotted curves agree with the table: the unshaped tip rings longest
+    let late = |pts: &[[f64; 2]]| {
+        pts.iter()
+            .filter(|p| p[0] > 1.5)
+            .fold(0.0f64, |m, p| m.max(p[1].abs()))
+    };
+    let v = &app.sandbox.view.plots.variants;
+    assert!(late(&v[0].1) > 10.0 * late(&v[1].1), "none vs zvd");
 }

@@ -57,6 +57,9 @@ pub enum SimCommand {
     /// jogging at the latest computed time and starts playback; jogging ends
     /// with a reset or a new scene, or `JOG_HORIZON_S` past the scene's end.
     Jog([f64; 2]),
+    /// Fault injection, for tests of the error path: the next step of the
+    /// run panics with this message, as a bug in the model would.
+    InjectPanic(String),
     /// Stop the thread.
     Shutdown,
 }
@@ -165,6 +168,8 @@ struct Worker {
     speed: f64,
     shown_s: f64,
     error: Option<String>,
+    /// A panic to raise at the next step (`SimCommand::InjectPanic`).
+    fault: Option<String>,
     latest: Arc<ArcSwap<Snapshot>>,
     on_publish: Box<dyn Fn() + Send>,
 }
@@ -242,8 +247,12 @@ impl Worker {
         let Some(run) = self.run.as_mut() else { return };
         let target = (t_s.min(end) / dt).round() as usize;
         let every = ((SHAPE_EVERY_S / dt).round() as usize).max(1);
+        let fault = &mut self.fault;
         let result = catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
             while run.step < target {
+                if let Some(m) = fault.take() {
+                    panic!("{m}");
+                }
                 run.step += 1;
                 let t = run.step as f64 * dt;
                 if let Some(j) = run.jog.as_mut() {
@@ -376,6 +385,7 @@ impl Worker {
                     self.playing = true;
                 }
             }
+            SimCommand::InjectPanic(m) => self.fault = Some(m),
             SimCommand::Shutdown => return false,
         }
         true
@@ -446,6 +456,7 @@ fn worker_loop(
         speed: 1.0,
         shown_s: 0.0,
         error: None,
+        fault: None,
         latest,
         on_publish,
     };

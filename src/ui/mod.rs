@@ -131,7 +131,7 @@ pub fn banner_ui(root: &mut egui::Ui, state: &mut ViewState) {
         if let Some(e) = state.error.clone() {
             ui.horizontal_wrapped(|ui| {
                 ui.colored_label(red, format!("The run stopped: {e}"));
-                if ui.button("Reset").clicked() {
+                if ui.button("Reset the run").clicked() {
                     state.reset_request = true;
                 }
                 if state.can_undo_scene && ui.button("Undo the last change").clicked() {
