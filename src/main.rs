@@ -44,6 +44,11 @@ struct Cli {
     /// Window size WxH in pixels.
     #[arg(long, value_parser = parse_size)]
     size: Option<(u32, u32)>,
+    /// Anti-aliasing of the window: 4 (MSAA in the 3D view, feathered
+    /// panels) or 1 (neither). Default: 4 on a GPU, 1 on a software
+    /// rasterizer, where 4 costs a third of the frame rate.
+    #[arg(long = "window-msaa", value_parser = clap::builder::PossibleValuesParser::new(["1", "4"]))]
+    window_msaa: Option<String>,
 }
 
 #[derive(Args, Debug, Clone, Default)]
@@ -345,6 +350,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                     exit_after_frames: cli.exit_after_frames,
                     screenshot: cli.screenshot,
                     size: cli.size.unwrap_or((1280, 800)),
+                    msaa: cli.window_msaa.as_deref().and_then(|m| m.parse().ok()),
                     scene_path: Some(
                         cli.scene
                             .clone()

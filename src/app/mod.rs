@@ -45,6 +45,8 @@ pub struct AppOptions {
     pub size: (u32, u32),
     /// The file the scene came from (for "reset to preset").
     pub scene_path: Option<PathBuf>,
+    /// Samples per pixel of the 3D view; `None`: 4 on a GPU, 1 on a CPU rasterizer.
+    pub msaa: Option<u32>,
 }
 
 /// Opens the window on `scene` (the text of `doc`) and runs until it is closed.
@@ -116,13 +118,26 @@ impl App {
         let gpu = Gpu::with_instance(instance, Some(&surface))?;
         log::info!("window adapter: {}", gpu.adapter_summary());
         let caps = surface.get_capabilities(&gpu.adapter);
+        // egui blends in gamma space on a plain 8-bit surface (what it
+        // prefers: on a software rasterizer, blending on an sRGB target costs
+        // half the frame); the 3D view draws through an sRGB view of the same
+        // texture. The GL backend cannot re-view a surface: there both draw
+        // on an sRGB surface.
+        let gl = gpu.adapter.get_info().backend == wgpu::Backend::Gl;
         let format = caps
             .formats
             .iter()
             .copied()
-            .find(|f| f.is_srgb())
+            .find(|f| {
+                if gl {
+                    f.is_srgb()
+                } else {
+                    !f.is_srgb() && f.add_srgb_suffix() != *f
+                }
+            })
             .or_else(|| caps.formats.first().copied())
             .context("the surface offers no colour format")?;
+        let scene_format = format.add_srgb_suffix();
         let size = window.inner_size();
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -132,12 +147,25 @@ impl App {
             present_mode: wgpu::PresentMode::AutoVsync,
             desired_maximum_frame_latency: 2,
             alpha_mode: caps.alpha_modes[0],
-            view_formats: vec![],
+            view_formats: if scene_format != format {
+                vec![scene_format]
+            } else {
+                vec![]
+            },
             color_space: Default::default(),
         };
         surface.configure(&gpu.device, &config);
-        let renderer = Renderer::with_samples(&gpu.device, format, 4);
+        // a software rasterizer spends a third of a frame on the 4 samples
+        // of MSAA: there, one sample (and no feathering in the panels) keeps
+        // the sandbox at 30 frames/s
+        let software = gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        let samples = self.options.msaa.unwrap_or(if software { 1 } else { 4 });
+        log::info!("window: {samples} sample(s) per pixel");
+        let renderer = Renderer::with_samples(&gpu.device, scene_format, samples);
         let egui_ctx = egui::Context::default();
+        // the panels' anti-aliasing follows the 3D view's: egui's feathered
+        // edges are a fifth of a software rasterizer's frame
+        egui_ctx.tessellation_options_mut(|o| o.feathering = samples > 1);
         let egui_state = egui_winit::State::new(
             egui_ctx.clone(),
             egui::ViewportId::ROOT,
@@ -228,6 +256,12 @@ impl Live {
             }
         };
         let target = surface_tex.texture.create_view(&Default::default());
+        let scene_target = surface_tex
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor {
+                format: Some(self.config.format.add_srgb_suffix()),
+                ..Default::default()
+            });
         let shot = screenshot
             .map(|_| Offscreen::with_format(&self.gpu.device, size.0, size.1, self.config.format));
         self.renderer.prepare(
@@ -243,7 +277,8 @@ impl Live {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("window frame"),
             });
-        self.renderer.render(&mut enc, &target, frame.clear_color);
+        self.renderer
+            .render(&mut enc, &scene_target, frame.clear_color);
         let extra = self.egui_renderer.update_buffers(
             &self.gpu.device,
             &self.gpu.queue,
@@ -258,7 +293,7 @@ impl Live {
         if let Some(shot) = shot.as_ref() {
             // the same prepared frame and panels, drawn again into a readable texture
             self.renderer
-                .render(&mut enc, &shot.view, frame.clear_color);
+                .render(&mut enc, &shot.srgb_view, frame.clear_color);
             {
                 let mut pass = egui_pass(&mut enc, &shot.view).forget_lifetime();
                 self.egui_renderer.render(&mut pass, &jobs, &screen);

@@ -123,7 +123,7 @@ pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::Shap
     let z = m1.damping_ratio;
     crate::ui::ShaperInfo {
         impulses: imp.iter().map(|i| (i.t_s, i.amplitude)).collect(),
-        curve: sensitivity_curve(&imp, design_hz, z, 0.0, 3.0, 600)
+        curve: sensitivity_curve(&imp, design_hz, z, 0.0, 3.0, 300)
             .iter()
             .map(|(r, v)| [*r, 100.0 * v])
             .collect(),

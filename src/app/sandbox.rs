@@ -360,9 +360,10 @@ impl Sandbox {
             ph.sent_playing = false;
             ph.send(SimCommand::Seek(t));
         }
-        // the plots: the run so far, at most ~2000 points
+        // the plots: the run so far, at most ~8000 points (the plots reduce
+        // each curve to its envelope at their own width)
         let n = snap.history_points().count();
-        let step = (n / 2000).max(1);
+        let step = (n / 8000).max(1);
         let looping = self.view.plots.looping;
         let mut loop_s = self.view.plots.loop_s;
         if loop_s == [0.0, 0.0] {

@@ -209,8 +209,11 @@ impl View {
 /// The canvas window (shown while `canvas.open`).
 pub fn canvas_ui(ctx: &egui::Context, c: &mut Canvas) {
     let mut open = c.open;
+    // beside the side panel, over the 3D view's right half
+    let right = ctx.content_rect().right();
     egui::Window::new("Path canvas")
         .open(&mut open)
+        .default_pos([(right - 460.0).max(300.0), 30.0])
         .default_size([440.0, 520.0])
         .resizable(true)
         .show(ctx, |ui| canvas_contents_ui(ui, c));

@@ -36,6 +36,38 @@ pub struct PlotData {
     pub loop_s: [f64; 2],
 }
 
+/// Points of a curve drawn in a plot: buckets of equal count, each reduced
+/// to its lowest and highest point in time order, so a curve of any length
+/// keeps its envelope (no aliasing of a fast ringing) in about
+/// `2 * buckets` points. A software rasterizer pays per line segment.
+pub fn envelope(points: &[[f64; 2]], buckets: usize) -> Vec<[f64; 2]> {
+    if points.len() <= 2 * buckets.max(1) {
+        return points.to_vec();
+    }
+    let per = points.len().div_ceil(buckets.max(1));
+    let mut out = Vec::with_capacity(2 * buckets + 2);
+    for chunk in points.chunks(per) {
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p[1] < chunk[lo][1] {
+                lo = i;
+            }
+            if p[1] > chunk[hi][1] {
+                hi = i;
+            }
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push(chunk[a]);
+        if b != a {
+            out.push(chunk[b]);
+        }
+    }
+    out
+}
+
+/// Buckets per curve: about one per two points of plot width.
+const BUCKETS: usize = 120;
+
 /// One plot against time, `width` wide, with a cursor at `t_s`.
 fn time_plot(
     ui: &mut egui::Ui,
@@ -55,7 +87,7 @@ fn time_plot(
             .allow_scroll(false)
             .show(ui, |p| {
                 for (name, pts) in lines {
-                    p.line(Line::new(name, pts));
+                    p.line(Line::new(name, envelope(&pts, BUCKETS)));
                 }
                 p.vline(VLine::new("now", t_s));
             });
@@ -129,4 +161,39 @@ pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
             });
         });
     scrub
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_envelope_keeps_every_extreme_of_a_fast_ringing() {
+        // 20 000 samples of a 30 Hz sine over 20 s: a plain step of 40 would alias it
+        let pts: Vec<[f64; 2]> = (0..20_000)
+            .map(|i| {
+                let t = i as f64 * 1e-3;
+                [
+                    t,
+                    (2.0 * std::f64::consts::PI * 30.0 * t).sin() * (-0.1 * t).exp(),
+                ]
+            })
+            .collect();
+        let e = envelope(&pts, 240);
+        assert!(e.len() <= 480);
+        // the envelope of each 2 s window matches the curve's
+        for w in 0..10 {
+            let (a, b) = (2.0 * w as f64, 2.0 * (w + 1) as f64);
+            let peak = |v: &[[f64; 2]]| {
+                v.iter()
+                    .filter(|p| p[0] >= a && p[0] < b)
+                    .fold(0.0f64, |m, p| m.max(p[1].abs()))
+            };
+            assert!((peak(&e) - peak(&pts)).abs() < 1e-12, "window {w}");
+        }
+        // time order kept
+        assert!(e.windows(2).all(|w| w[0][0] < w[1][0]));
+        // short curves pass through unchanged
+        assert_eq!(envelope(&pts[..100], 240), pts[..100].to_vec());
+    }
 }
