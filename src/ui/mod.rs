@@ -170,6 +170,7 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
                     ("wheel", "zoom"),
                     ("timeline", "scrub through the run"),
                     ("sensitivity plot", "drag to move the design frequency"),
+                    ("Shift + left drag", "grab the hub in the 3D view (live jog)"),
                     ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo on the path canvas"),
                     ("canvas: draw", "press and drag a path for the hub"),
                     (
