@@ -104,6 +104,17 @@ fn choosing_a_shaper_changes_the_plotted_residual() {
     assert!(h.query_by_label_contains("V at mode 1").is_some());
 }
 
+/// Replaces the text of the field labelled `label` and presses Enter.
+fn type_into(h: &mut Harness<'static, TestApp>, label: &str, text: &str) {
+    let field = h.get_by_label(label);
+    field.focus();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.get_by_label(label).type_text(text);
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+}
+
 #[test]
 fn a_typed_value_is_applied_or_refused_inline_and_reset_restores_the_preset() {
     let mut h = harness("seed-1d-beam.toml");
@@ -112,21 +123,11 @@ fn a_typed_value_is_applied_or_refused_inline_and_reset_restores_the_preset() {
     h.get_by_label("Beam").click();
     h.run_steps(2);
     // not a number: refused before the loader, the scene kept
-    let field = h.get_by_label("length");
-    field.focus();
-    field.type_text("abc");
-    h.run_steps(1);
-    h.key_press(egui::Key::Enter);
-    h.run_steps(3);
+    type_into(&mut h, "length", "abc");
     assert!(h.query_by_label_contains("is not a number").is_some());
     assert_eq!(h.state().scene.params, preset);
     // out of range: refused by the loader with what is allowed
-    let field = h.get_by_label("length");
-    field.focus();
-    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
-    field.type_text("-0.2");
-    h.key_press(egui::Key::Enter);
-    h.run_steps(3);
+    type_into(&mut h, "length", "-0.2");
     assert!(
         h.query_by_label_contains("is not allowed").is_some(),
         "{:?}",
@@ -134,12 +135,7 @@ fn a_typed_value_is_applied_or_refused_inline_and_reset_restores_the_preset() {
     );
     assert_eq!(h.state().scene.params, preset);
     // a good value: applied, the modes recomputed (f1 ∝ 1/L²)
-    let field = h.get_by_label("length");
-    field.focus();
-    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
-    field.type_text("0.3");
-    h.key_press(egui::Key::Enter);
-    h.run_steps(3);
+    type_into(&mut h, "length", "0.3");
     let s = &h.state().scene;
     assert_eq!(s.params.beam.length_m, 0.3);
     let f1 = h.state().sandbox.view.scene.modes[0].freq_hz;

@@ -438,21 +438,10 @@ pub fn with_shaper_kind(scene: &Scene, kind: &str) -> Result<Scene, String> {
 }
 
 /// The metrics table of the compare panel: the scene under each kind.
-pub fn compare_rows(scene: &Scene, kinds: &[String]) -> Result<Vec<crate::ui::MetricsRow>, String> {
+pub fn compare_rows(scene: &Scene, kinds: &[String]) -> Result<Vec<crate::sim::Metrics>, String> {
     let choices = kinds
         .iter()
         .map(|k| with_shaper_kind(scene, k).map(|s| s.shaper))
         .collect::<Result<Vec<_>, _>>()?;
-    let rows = crate::sim::compare(scene, &choices).map_err(|e| e.to_string())?;
-    Ok(rows
-        .into_iter()
-        .map(|m| crate::ui::MetricsRow {
-            shaper: m.shaper,
-            residual_m: m.residual_m,
-            residual_pct: m.residual_pct,
-            settling_s: m.settling_s,
-            delay_s: m.delay_s,
-            peak_m: m.peak_m,
-        })
-        .collect())
+    crate::sim::compare(scene, &choices).map_err(|e| e.to_string())
 }

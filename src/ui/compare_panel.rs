@@ -8,26 +8,10 @@
 //! (shaping.md §5) is computed by the app when the variants change.
 
 use super::shaper_panel::KINDS;
+use crate::sim::Metrics;
 
 /// At most this many variants, the scene's own included.
 pub const MAX_VARIANTS: usize = 4;
-
-/// One row of the metrics table.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MetricsRow {
-    /// Shaper name.
-    pub shaper: String,
-    /// Residual vibration (m).
-    pub residual_m: f64,
-    /// Residual as % of the unshaped move's.
-    pub residual_pct: f64,
-    /// Settling time (s), if it settles.
-    pub settling_s: Option<f64>,
-    /// Delay the shaper adds (s).
-    pub delay_s: f64,
-    /// Peak deflection (m).
-    pub peak_m: f64,
-}
 
 /// The panel's state.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,7 +23,7 @@ pub struct ComparePanel {
     /// The variants changed: restart them and recompute the table.
     pub changed: bool,
     /// The metrics table, one row per variant, or why it could not be computed.
-    pub table: Result<Vec<MetricsRow>, String>,
+    pub table: Result<Vec<Metrics>, String>,
     /// The scene's own shaper name (shown, not edited, here).
     pub scene_kind: String,
 }

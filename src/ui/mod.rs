@@ -13,7 +13,7 @@ pub mod shaper_panel;
 use crate::frame::ColorBy;
 use crate::render::CameraPreset;
 pub use canvas::{Canvas, Tool, canvas_ui};
-pub use compare_panel::{ComparePanel, MetricsRow, compare_ui};
+pub use compare_panel::{ComparePanel, compare_ui};
 pub use ident_panel::{IdentExperiment, IdentOutcome, IdentState, ident_ui};
 pub use plots::{PlotData, PlotSample, plots_ui};
 pub use scene_panel::{ModeRow, ScenePanel, beam_ui, file_ui, hub_ui, motion_ui};
@@ -170,7 +170,10 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
                     ("wheel", "zoom"),
                     ("timeline", "scrub through the run"),
                     ("sensitivity plot", "drag to move the design frequency"),
-                    ("Shift + left drag", "grab the hub in the 3D view (live jog)"),
+                    (
+                        "Shift + left drag",
+                        "grab the hub in the 3D view (live jog)",
+                    ),
                     ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo on the path canvas"),
                     ("canvas: draw", "press and drag a path for the hub"),
                     (
