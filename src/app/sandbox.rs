@@ -40,6 +40,8 @@ pub struct Sandbox {
     pub view_jog: Option<[f64; 2]>,
     /// A new window title, when the scene changed.
     pub title: Option<String>,
+    /// Status lines that describe the scene (its modes); the rest are redone each frame.
+    status_base: usize,
 }
 
 impl Sandbox {
@@ -63,6 +65,7 @@ impl Sandbox {
             ctx,
             view_jog: None,
             title: None,
+            status_base: 0,
         };
         sb.view.scene_path = scene_path;
         sb.view.presets = scene_presets();
@@ -105,7 +108,7 @@ impl Sandbox {
         self.advance(scene);
         {
             let snap = self.physics.main().snapshot();
-            self.view.status.truncate(mode_lines(scene).len());
+            self.view.status.truncate(self.status_base);
             self.view.status.push(format!("t = {:7.3} s", snap.t_s));
             self.view
                 .status
@@ -161,6 +164,7 @@ impl Sandbox {
     fn sync_panels(&mut self, scene: &Scene) {
         use crate::motion::MotionSpec;
         self.view.status = mode_lines(scene);
+        self.status_base = self.view.status.len();
         self.view.shaper = panel_from_scene(scene);
         self.view.scene.refresh(scene_values(scene, &self.doc));
         self.view.scene.modes = mode_rows(scene);
