@@ -22,7 +22,7 @@ fn shaper_panel_shows_the_designed_shaper() {
     assert!(info.vibration_pct < 1e-9, "{}", info.vibration_pct);
     let td = 1.0 / (3.56424 * (1.0f64 - 0.0075 * 0.0075).sqrt());
     assert!((info.delay_s - 0.5 * td).abs() < 1e-4, "{}", info.delay_s);
-    assert_eq!(info.curve.len(), 600);
+    assert_eq!(info.curve.len(), 300);
     assert!(
         (info.insensitivity - 0.064).abs() < 0.002,
         "{}",

@@ -181,16 +181,26 @@ mod tests {
             .collect();
         let e = envelope(&pts, 240);
         assert!(e.len() <= 480);
-        // the envelope of each 2 s window matches the curve's
-        for w in 0..10 {
-            let (a, b) = (2.0 * w as f64, 2.0 * (w + 1) as f64);
-            let peak = |v: &[[f64; 2]]| {
-                v.iter()
-                    .filter(|p| p[0] >= a && p[0] < b)
-                    .fold(0.0f64, |m, p| m.max(p[1].abs()))
-            };
-            assert!((peak(&e) - peak(&pts)).abs() < 1e-12, "window {w}");
-        }
+        // every sample lies between envelope points less than a bucket away
+        // (84 samples = 84 ms here): no ringing is lost between them; a plain
+        // every-84th-sample decimation fails the same check (it aliases)
+        let bucket_s = 20_000usize.div_ceil(240) as f64 * 1e-3;
+        let outside = |kept: &[[f64; 2]]| {
+            pts.iter()
+                .filter(|p| {
+                    let near = kept.iter().filter(|q| (q[0] - p[0]).abs() <= bucket_s);
+                    let (lo, hi) = near.fold((f64::MAX, f64::MIN), |(lo, hi), q| {
+                        (lo.min(q[1]), hi.max(q[1]))
+                    });
+                    p[1] < lo || p[1] > hi
+                })
+                .count()
+        };
+        assert_eq!(outside(&e), 0);
+        let plain: Vec<[f64; 2]> = pts.iter().step_by(84).cloned().collect();
+        assert!(outside(&plain) > 1000, "{}", outside(&plain));
+        let true_peak = pts.iter().fold(0.0f64, |m, p| m.max(p[1].abs()));
+        assert_eq!(e.iter().fold(0.0f64, |m, p| m.max(p[1].abs())), true_peak);
         // time order kept
         assert!(e.windows(2).all(|w| w[0][0] < w[1][0]));
         // short curves pass through unchanged
