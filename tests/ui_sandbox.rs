@@ -444,3 +444,56 @@ fn compare_runs_up_to_four_variants_drawn_plotted_and_tabled() {
     let v = &app.sandbox.view.plots.variants;
     assert!(late(&v[0].1) > 10.0 * late(&v[1].1), "none vs zvd");
 }
+
+#[test]
+fn closing_with_unsaved_edits_asks_and_saves_or_discards() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.run_steps(2);
+    // nothing edited: the window may close at once
+    assert!(h.state_mut().sandbox.request_close());
+    h.get_by_label("Beam").click();
+    h.run_steps(2);
+    type_into(&mut h, "length", "0.4");
+    assert!(h.state().sandbox.doc.modified);
+    // edited: asked first; Cancel stays
+    assert!(!h.state_mut().sandbox.request_close());
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("not saved").is_some());
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(!h.state().sandbox.quit);
+    assert!(h.query_by_label_contains("not saved").is_none());
+    // Save and quit writes the edits to the file field's path, then quits
+    let dir = std::env::temp_dir().join(format!("beamlab-close-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let target = dir.join("edited.toml");
+    h.state_mut().sandbox.view.scene.file_path = target.display().to_string();
+    assert!(!h.state_mut().sandbox.request_close());
+    h.run_steps(2);
+    h.get_by_label("Save and quit").click();
+    h.run_steps(2);
+    assert!(h.state().sandbox.quit);
+    let back = beamlab::scene::load(&target, &[]).unwrap();
+    assert_eq!(back.params.beam.length_m, 0.4);
+    // Quit without saving leaves the file as it was
+    let mut h = harness("seed-1d-beam.toml");
+    h.run_steps(2);
+    h.get_by_label("Beam").click();
+    h.run_steps(2);
+    type_into(&mut h, "length", "0.35");
+    h.state_mut().sandbox.view.scene.file_path = target.display().to_string();
+    assert!(!h.state_mut().sandbox.request_close());
+    h.run_steps(2);
+    h.get_by_label("Quit without saving").click();
+    h.run_steps(2);
+    assert!(h.state().sandbox.quit);
+    assert_eq!(
+        beamlab::scene::load(&target, &[])
+            .unwrap()
+            .params
+            .beam
+            .length_m,
+        0.4
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -365,7 +365,14 @@ impl ApplicationHandler for App {
             .on_window_event(&live.window, &event)
             .consumed;
         match event {
-            WindowEvent::CloseRequested => event_loop.exit(),
+            // unsaved edits: ask first (the sandbox shows the question)
+            WindowEvent::CloseRequested => {
+                if live.sandbox.request_close() {
+                    event_loop.exit();
+                } else {
+                    live.window.request_redraw();
+                }
+            }
             WindowEvent::Resized(size) => {
                 live.config.width = size.width.max(1);
                 live.config.height = size.height.max(1);
@@ -383,6 +390,10 @@ impl ApplicationHandler for App {
                 };
                 if let Err(e) = live.redraw(&mut self.scene, shot) {
                     self.error = Some(e);
+                    event_loop.exit();
+                    return;
+                }
+                if live.sandbox.quit {
                     event_loop.exit();
                     return;
                 }

@@ -42,6 +42,8 @@ pub struct Sandbox {
     pub title: Option<String>,
     /// Status lines that describe the scene (its modes); the rest are redone each frame.
     status_base: usize,
+    /// The user chose to quit (after saving, or without): the window closes.
+    pub quit: bool,
 }
 
 impl Sandbox {
@@ -66,6 +68,7 @@ impl Sandbox {
             view_jog: None,
             title: None,
             status_base: 0,
+            quit: false,
         };
         sb.view.scene_path = scene_path;
         sb.view.presets = scene_presets();
@@ -77,6 +80,36 @@ impl Sandbox {
             .unwrap_or_else(|| "my-scene.toml".into());
         sb.sync_panels(scene);
         sb
+    }
+
+    /// The window is being closed: true if it may close now; with unsaved
+    /// edits, false, and the sandbox asks whether to save them first.
+    pub fn request_close(&mut self) -> bool {
+        if self.doc.modified && !self.quit {
+            self.view.close_prompt = true;
+            false
+        } else {
+            true
+        }
+    }
+
+    /// The answer to "save the edits before quitting?".
+    fn close_answer(&mut self) {
+        match self.view.close_answer.take() {
+            Some(crate::ui::CloseAnswer::Save) => {
+                self.view.scene.save_request =
+                    Some(PathBuf::from(self.view.scene.file_path.trim()));
+                self.save();
+                // quit only once the edits are on disk; a failed save says why and stays
+                if !self.doc.modified {
+                    self.quit = true;
+                }
+                self.view.close_prompt = self.view.scene.confirm_overwrite.is_some() || !self.quit;
+            }
+            Some(crate::ui::CloseAnswer::Discard) => self.quit = true,
+            Some(crate::ui::CloseAnswer::Cancel) => self.view.close_prompt = false,
+            None => {}
+        }
     }
 
     /// The scene's own physics thread's latest snapshot.
@@ -101,6 +134,7 @@ impl Sandbox {
         self.scene_requests(scene);
         self.canvas_commit(scene);
         self.save();
+        self.close_answer();
         self.identification(scene);
         self.shaper_panel(scene);
         let target = self.view.canvas.jog_target.or(self.view_jog);
@@ -148,6 +182,7 @@ impl Sandbox {
             view.seek_request = Some(t);
         }
         canvas_ui(&ctx, &mut view.canvas);
+        crate::ui::close_prompt_ui(&ctx, view);
     }
 
     /// Starts the physics again for the scene and the compare panel's variants.

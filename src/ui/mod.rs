@@ -74,6 +74,21 @@ pub struct ViewState {
     pub undo_scene_request: bool,
     /// There is a scene change to take back.
     pub can_undo_scene: bool,
+    /// The window was asked to close with unsaved edits: ask what to do.
+    pub close_prompt: bool,
+    /// What the user answered.
+    pub close_answer: Option<CloseAnswer>,
+}
+
+/// The answers to "save the edits before quitting?".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CloseAnswer {
+    /// Save to the file field's path, then quit.
+    Save,
+    /// Quit without saving.
+    Discard,
+    /// Stay.
+    Cancel,
 }
 
 impl ViewState {
@@ -106,6 +121,8 @@ impl ViewState {
             notice: None,
             undo_scene_request: false,
             can_undo_scene: false,
+            close_prompt: false,
+            close_answer: None,
         }
     }
 }
@@ -148,6 +165,37 @@ pub fn banner_ui(root: &mut egui::Ui, state: &mut ViewState) {
             });
         }
     });
+}
+
+/// The question asked when the window is closed with unsaved edits.
+pub fn close_prompt_ui(ctx: &egui::Context, state: &mut ViewState) {
+    if !state.close_prompt {
+        return;
+    }
+    egui::Window::new("Unsaved edits")
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            ui.label(format!(
+                "The scene has edits that are not saved. Save them to {} before quitting?",
+                state.scene.file_path.trim()
+            ));
+            if let Some(m) = &state.scene.message {
+                ui.label(m);
+            }
+            ui.horizontal(|ui| {
+                if ui.button("Save and quit").clicked() {
+                    state.close_answer = Some(CloseAnswer::Save);
+                }
+                if ui.button("Quit without saving").clicked() {
+                    state.close_answer = Some(CloseAnswer::Discard);
+                }
+                if ui.button("Cancel").clicked() {
+                    state.close_answer = Some(CloseAnswer::Cancel);
+                }
+            });
+        });
 }
 
 /// The help overlay: what the keys and the mouse do.
