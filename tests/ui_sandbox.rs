@@ -427,6 +427,13 @@ fn compare_runs_up_to_four_variants_drawn_plotted_and_tabled() {
     let app = h.state_mut();
     let frame = app.sandbox.frame(&app.scene.clone());
     assert_eq!(frame.beams.len(), 4);
+    // each beam is labelled by its shaper at its tip
+    let labels = app.sandbox.beam_labels();
+    let names: Vec<&str> = labels.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["zv", "none", "zvd", "ei"]);
+    for ((_, at), beam) in labels.iter().zip(&frame.beams) {
+        assert_eq!(Some(at), beam.centerline.last());
+    }
     assert_eq!(app.sandbox.view.plots.variants.len(), 3);
     // the table: the unshaped row is the 100 % reference, the shapers far below it
     let rows = app.sandbox.view.compare.table.clone().unwrap();

@@ -44,6 +44,9 @@ pub struct Sandbox {
     status_base: usize,
     /// The user chose to quit (after saving, or without): the window closes.
     pub quit: bool,
+    /// Where each variant's beam tip is in the world (m) and its shaper, for
+    /// the labels drawn over the 3D view when there are several.
+    labels: Vec<(String, glam::Vec3)>,
 }
 
 impl Sandbox {
@@ -69,6 +72,7 @@ impl Sandbox {
             title: None,
             status_base: 0,
             quit: false,
+            labels: Vec::new(),
         };
         sb.view.scene_path = scene_path;
         sb.view.presets = scene_presets();
@@ -183,6 +187,36 @@ impl Sandbox {
         }
         canvas_ui(&ctx, &mut view.canvas);
         crate::ui::close_prompt_ui(&ctx, view);
+        self.label_beams(&ctx);
+    }
+
+    /// The labels over the 3D view: each beam's shaper and its tip (world m),
+    /// as of the last `frame`.
+    pub fn beam_labels(&self) -> &[(String, glam::Vec3)] {
+        &self.labels
+    }
+
+    /// Names each beam by its shaper, just above its tip, when several are
+    /// shown (the 3D view fills the window behind the panels, so the camera
+    /// projects onto the window's rectangle).
+    fn label_beams(&self, ctx: &egui::Context) {
+        if self.labels.len() < 2 {
+            return;
+        }
+        let rect = ctx.content_rect();
+        let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
+        let painter = ctx.layer_painter(egui::LayerId::background());
+        for (name, world) in &self.labels {
+            if let Some((x, y)) = self.camera.project(*world, w, h) {
+                painter.text(
+                    rect.min + egui::vec2(x, y - 6.0),
+                    egui::Align2::CENTER_BOTTOM,
+                    name,
+                    egui::FontId::proportional(14.0),
+                    egui::Color32::from_gray(230),
+                );
+            }
+        }
     }
 
     /// Starts the physics again for the scene and the compare panel's variants.
@@ -505,6 +539,7 @@ impl Sandbox {
         let color_by = self.view.color_by;
         let snap: Arc<Snapshot> = self.physics.main().snapshot();
         if self.view.static_shape || snap.centerline.is_empty() {
+            self.labels.clear();
             return frame_data(
                 scene,
                 &static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign),
@@ -530,8 +565,10 @@ impl Sandbox {
             shaped_path_m: &self.view.canvas.shaped,
             ..Default::default()
         };
+        let mut names = vec![self.physics.variants[0].label.clone()];
         for (i, g) in others.iter().enumerate() {
             if !g.centerline.is_empty() {
+                names.push(self.physics.variants[i + 1].label.clone());
                 extras.ghosts.push((
                     BeamState {
                         centerline_rel: &g.centerline,
@@ -541,14 +578,22 @@ impl Sandbox {
                 ));
             }
         }
-        picture(
+        let frame = picture(
             scene,
             BeamState {
                 centerline_rel: &snap.centerline,
                 hub_m: snap.point.hub_m,
             },
             &extras,
-        )
+        );
+        // the scene's beam first, then the ghosts in the order they were given
+        self.labels = frame
+            .beams
+            .iter()
+            .zip(names)
+            .filter_map(|(b, name)| b.centerline.last().map(|t| (name, *t)))
+            .collect();
+        frame
     }
 
     /// Opens a scene the user picked; a file that fails to open leaves the
