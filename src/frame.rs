@@ -187,9 +187,19 @@ pub fn color_values(scene: &Scene, color_by: ColorBy, centerline_rel: &[[f64; 3]
 /// on top of it for the spatial one.
 pub fn ghost_shift(scene: &Scene) -> [f64; 2] {
     match scene.params.kind {
-        ModelKind::Planar => [0.0, 0.4 * scene.params.beam.length_m],
+        ModelKind::Planar => side_by_side_step(scene),
         ModelKind::Spatial => [0.0, 0.0],
     }
+}
+
+/// The spacing of beams drawn side by side (m), along Y: 0.4 L for the
+/// planar model, 0.5 L for the spatial one, whose beams also swing in Y.
+pub fn side_by_side_step(scene: &Scene) -> [f64; 2] {
+    let per_length = match scene.params.kind {
+        ModelKind::Planar => 0.4,
+        ModelKind::Spatial => 0.5,
+    };
+    [0.0, per_length * scene.params.beam.length_m]
 }
 
 /// A frame of the scene with one beam, solid colour, no extras.

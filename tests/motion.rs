@@ -171,65 +171,42 @@ fn moves_of_every_profile() {
     }
 }
 
+/// A move of `d` along X from rest at t = 0, planned as `profile` under `limits`.
+fn along_x(
+    d: f64,
+    duration_s: Option<f64>,
+    profile: MoveProfile,
+    limits: Limits,
+) -> Result<Box<dyn beamlab::motion::Trajectory>, beamlab::motion::MotionError> {
+    plan_move([0.0; 2], [d, 0.0], 0.0, duration_s, profile, limits)
+}
+
 #[test]
 fn shortest_times_under_limits() {
     let d = 0.1;
+    let v_only = Limits {
+        velocity: Some(0.5),
+        ..Default::default()
+    };
     // trapezoid reaching v: T = v/a + D/v
-    let t = plan_move(
-        [0.0; 2],
-        [d, 0.0],
-        0.0,
-        None,
-        MoveProfile::Trapezoid,
-        limits(0.5, 5.0, None),
-    )
-    .unwrap();
+    let t = along_x(d, None, MoveProfile::Trapezoid, limits(0.5, 5.0, None)).unwrap();
     assert!(
         (t.end_time_s() - (0.5 / 5.0 + d / 0.5)).abs() < 1e-12,
         "{}",
         t.end_time_s()
     );
     // trapezoid not reaching v: T = 2 √(D/a)
-    let t = plan_move(
-        [0.0; 2],
-        [d, 0.0],
-        0.0,
-        None,
-        MoveProfile::Trapezoid,
-        limits(5.0, 5.0, None),
-    )
-    .unwrap();
+    let t = along_x(d, None, MoveProfile::Trapezoid, limits(5.0, 5.0, None)).unwrap();
     assert!((t.end_time_s() - 2.0 * (d / 5.0f64).sqrt()).abs() < 1e-9);
     // S-curve with all three limits active: 2(a/j + v/a) + (D − v(a/j + v/a))/v = 0.35 s
-    let s = plan_move(
-        [0.0; 2],
-        [d, 0.0],
-        0.0,
-        None,
-        MoveProfile::Scurve,
-        limits(0.5, 5.0, Some(100.0)),
-    )
-    .unwrap();
+    let s = along_x(d, None, MoveProfile::Scurve, limits(0.5, 5.0, Some(100.0))).unwrap();
     assert!((s.end_time_s() - 0.35).abs() < 1e-12, "{}", s.end_time_s());
     // quintic: peak velocity 1.875 D/T binds
-    let q = plan_move(
-        [0.0; 2],
-        [d, 0.0],
-        0.0,
-        None,
-        MoveProfile::Quintic,
-        Limits {
-            velocity: Some(0.5),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let q = along_x(d, None, MoveProfile::Quintic, v_only).unwrap();
     assert!((q.end_time_s() - 1.875 * d / 0.5).abs() < 1e-12);
     // too short a duration: the error names the shortest
-    let e = plan_move(
-        [0.0; 2],
-        [d, 0.0],
-        0.0,
+    let e = along_x(
+        d,
         Some(0.3),
         MoveProfile::Scurve,
         limits(0.5, 5.0, Some(100.0)),
@@ -237,18 +214,7 @@ fn shortest_times_under_limits() {
     .unwrap_err();
     assert_eq!(e.key, "motion.duration");
     assert!(e.allowed.contains("0.350000"), "{e}");
-    let e = plan_move(
-        [0.0; 2],
-        [d, 0.0],
-        0.0,
-        Some(0.1),
-        MoveProfile::Quintic,
-        Limits {
-            velocity: Some(0.5),
-            ..Default::default()
-        },
-    )
-    .unwrap_err();
+    let e = along_x(d, Some(0.1), MoveProfile::Quintic, v_only).unwrap_err();
     assert!(e.allowed.contains("0.375000"), "{e}");
 }
 

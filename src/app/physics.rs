@@ -80,10 +80,7 @@ impl Physics {
         if !self.side_by_side {
             return [0.0; 2];
         }
-        let base = match crate::frame::ghost_shift(scene) {
-            [0.0, 0.0] => [0.0, 0.5 * scene.params.beam.length_m],
-            s => s,
-        };
+        let base = crate::frame::side_by_side_step(scene);
         [base[0] * i as f64, base[1] * i as f64]
     }
 }

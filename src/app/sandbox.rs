@@ -83,6 +83,7 @@ impl Sandbox {
             .map(|p| p.display().to_string())
             .unwrap_or_else(|| "my-scene.toml".into());
         sb.sync_panels(scene);
+        sb.view.compare.table = sb.compare_table(scene);
         sb
     }
 
@@ -221,12 +222,19 @@ impl Sandbox {
 
     /// Starts the physics again for the scene and the compare panel's variants.
     fn restart(&mut self, scene: &Scene) {
+        // variant 0 is the scene itself, under whatever shaper it now has
+        self.view.compare.scene_kind = scene.shaper.name();
         self.physics = Physics::start(scene, &self.view.compare, repaint_with(&self.ctx));
-        self.view.compare.table = if self.physics.variants.len() > 1 {
+        self.view.compare.table = self.compare_table(scene);
+    }
+
+    /// The compare panel's metrics for the variants running (none for one).
+    fn compare_table(&self, scene: &Scene) -> Result<Vec<crate::sim::Metrics>, String> {
+        if self.physics.variants.len() > 1 {
             compare_rows(scene, &self.view.compare.kinds())
         } else {
             Ok(Vec::new())
-        };
+        }
     }
 
     /// Makes every panel show the scene as it now is.
@@ -238,7 +246,6 @@ impl Sandbox {
         self.view.scene.refresh(scene_values(scene, &self.doc));
         self.view.scene.modes = mode_rows(scene);
         self.view.scene.modified = self.doc.modified;
-        self.view.compare.scene_kind = self.view.shaper.kind.clone();
         match &scene.motion {
             MotionSpec::Path { points_m, .. } => {
                 self.view.canvas.show_scene_path("path", points_m.clone())
@@ -252,9 +259,6 @@ impl Sandbox {
         self.view.canvas.planned = planned;
         self.view.canvas.shaped = shaped;
         self.view.can_undo_scene = !self.scene_undo.is_empty();
-        if self.view.compare.table.is_ok() && self.physics.variants.len() > 1 {
-            self.view.compare.table = compare_rows(scene, &self.view.compare.kinds());
-        }
     }
 
     /// Applies edits to the scene if they make a valid one: the run restarts
@@ -641,12 +645,7 @@ pub(super) fn repaint_with(ctx: &egui::Context) -> impl Fn() -> Box<dyn Fn() + S
 /// The compare panel for a newly opened scene: a shaped scene is shown
 /// beside its unshaped run; planar scenes side by side, spatial overlaid.
 pub(super) fn default_compare(scene: &Scene) -> crate::ui::ComparePanel {
-    let kind = scene
-        .shaper
-        .kind
-        .as_ref()
-        .map(|k| k.name())
-        .unwrap_or_else(|| "none".into());
+    let kind = scene.shaper.name();
     crate::ui::ComparePanel {
         extra: if kind == "none" {
             Vec::new()

@@ -65,6 +65,16 @@ pub struct ShaperChoice {
     pub rounding_s: Option<f64>,
 }
 
+impl ShaperChoice {
+    /// The shaper's name ("none" for an unshaped command).
+    pub fn name(&self) -> String {
+        self.kind
+            .as_ref()
+            .map(|k| k.name())
+            .unwrap_or_else(|| "none".into())
+    }
+}
+
 /// Camera and picture settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewSpec {

@@ -148,12 +148,7 @@ pub fn metrics(name: &str, run: &RunResult, unshaped: &RunResult, window_s: f64)
 pub fn evaluate(scene: &Scene) -> Result<(RunResult, Metrics), RunError> {
     let window = residual_window_s(scene)?;
     let unshaped = run_with(scene, &[unit_impulse(), unit_impulse()])?;
-    let name = scene
-        .shaper
-        .kind
-        .as_ref()
-        .map(|k| k.name())
-        .unwrap_or_else(|| "none".into());
+    let name = scene.shaper.name();
     if scene.shaper.kind.is_none() {
         let m = metrics(&name, &unshaped, &unshaped, window);
         return Ok((unshaped, m));
@@ -171,11 +166,7 @@ pub fn compare(scene: &Scene, choices: &[ShaperChoice]) -> Result<Vec<Metrics>, 
     choices
         .iter()
         .map(|c| {
-            let name = c
-                .kind
-                .as_ref()
-                .map(|k| k.name())
-                .unwrap_or_else(|| "none".into());
+            let name = c.name();
             let run = if c.kind.is_none() {
                 unshaped.clone()
             } else {

@@ -187,9 +187,10 @@ impl Run {
     }
 }
 
-fn point(run: &Run, t_s: f64) -> HistoryPoint {
+/// The history point at `t_s` after the model reached it under `cmd` (unshaped)
+/// and `shaped` (its input): the commands are sampled once per step.
+fn point(run: &Run, t_s: f64, (cmd, shaped): (Kinematics, Kinematics)) -> HistoryPoint {
     let o = run.model.outputs();
-    let (cmd, shaped) = run.commands(t_s);
     HistoryPoint {
         t_s,
         cmd_m: cmd.pos_m,
@@ -216,7 +217,7 @@ impl Worker {
                 shapes: Vec::new(),
                 jog: None,
             };
-            let p = point(&run, 0.0);
+            let p = point(&run, 0.0, run.commands(0.0));
             run.push(p);
             let mut line = Vec::new();
             run.model.centerline_into(&mut line);
@@ -258,11 +259,11 @@ impl Worker {
                 if let Some(j) = run.jog.as_mut() {
                     j.advance();
                 }
-                let input = run.commands(t).1;
+                let commands = run.commands(t);
                 run.model
-                    .step(&to_input(input))
+                    .step(&to_input(commands.1))
                     .map_err(|e| e.to_string())?;
-                let p = point(run, t);
+                let p = point(run, t, commands);
                 run.push(p);
                 if run.step % every == 0 {
                     let mut line = Vec::with_capacity(65);

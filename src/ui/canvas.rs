@@ -131,10 +131,8 @@ impl Canvas {
 
     /// Shows a scene's path without making an undo step.
     pub fn show_scene_path(&mut self, kind: &str, points: Vec<[f64; 2]>) {
-        if self.points != points || self.kind != kind {
-            self.points = points;
-            self.kind = kind.to_string();
-        }
+        self.points = points;
+        self.kind = kind.to_string();
     }
 
     /// `p` on the grid when snapping.

@@ -1,0 +1,196 @@
+//! `render`: a scene's run drawn offscreen to PNG frames and an optional GIF.
+
+use anyhow::{Context, Result};
+
+use beamlab::frame::{frame_data, scene_camera, static_mode_shape};
+use beamlab::headless::{Headless, save_png};
+use beamlab::scene::Scene;
+use beamlab::shaping::ShaperKind;
+use beamlab::shaping::design::ShaperOptions;
+use beamlab::sim::run::run_scene;
+
+use crate::{BadInput, Failure, RenderArgs};
+
+pub(crate) fn render(scene: &Scene, a: &RenderArgs) -> Result<(), Failure> {
+    use beamlab::frame::ColorBy;
+    use beamlab::headless::{SequenceOptions, record, render_recording};
+    use std::io::IsTerminal;
+    let mut scene = scene.clone();
+    if let Some(c) = &a.camera {
+        if beamlab::render::CameraPreset::parse(c).is_none() {
+            return Err(BadInput(format!("--camera {c}: expected iso, front, side or top")).into());
+        }
+        scene.view.camera = c.clone();
+    }
+    let color_by = ColorBy::parse(&a.color).ok_or_else(|| {
+        BadInput(format!(
+            "--color {}: expected solid, strain or deflection",
+            a.color
+        ))
+    })?;
+    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
+        return Err(BadInput(format!(
+            "--fps {}: expected a rate in (0, 1000] frames/s",
+            a.fps
+        ))
+        .into());
+    }
+    if ![1, 4].contains(&a.msaa) {
+        return Err(BadInput(format!("--msaa {}: expected 1 or 4", a.msaa)).into());
+    }
+    let dur = scene.duration_s;
+    let (from, to) = match &a.time {
+        Some(t) if t == "peak" => {
+            let run = run_scene(&scene)?;
+            let tp = run
+                .samples
+                .iter()
+                .max_by(|p, q| {
+                    p.defl_m[0]
+                        .hypot(p.defl_m[1])
+                        .total_cmp(&q.defl_m[0].hypot(q.defl_m[1]))
+                })
+                .map(|s| s.t_s)
+                .unwrap_or(0.0);
+            (tp, tp)
+        }
+        Some(t) => {
+            let t: f64 = t
+                .parse()
+                .map_err(|_| BadInput(format!("--time {t}: expected a time in s or \"peak\"")))?;
+            if !(t.is_finite() && (0.0..=dur).contains(&t)) {
+                return Err(
+                    BadInput(format!("--time {t}: expected a time in [0, {dur}] s")).into(),
+                );
+            }
+            (t, t)
+        }
+        None => (a.from, a.to.unwrap_or(dur)),
+    };
+    if !(from.is_finite() && from >= 0.0 && from <= dur) {
+        return Err(BadInput(format!("--from {from}: expected a time in [0, {dur}] s")).into());
+    }
+    if !(to.is_finite() && to <= dur) {
+        return Err(BadInput(format!(
+            "--to {to}: expected a time in [0, {dur}] s (sim.duration)"
+        ))
+        .into());
+    }
+    if from > to {
+        return Err(BadInput(format!(
+            "--from {from} is after --to {to}: expected from ≤ to"
+        ))
+        .into());
+    }
+    // an unwritable output is bad input: say so before any simulating or rendering
+    std::fs::create_dir_all(&a.out)
+        .and_then(|_| {
+            let probe = a.out.join(".beamlab-write-test");
+            std::fs::write(&probe, b"")?;
+            std::fs::remove_file(probe)
+        })
+        .map_err(|e| {
+            BadInput(format!(
+                "--out {}: cannot write there: {e}",
+                a.out.display()
+            ))
+        })?;
+    if let Some(g) = &a.gif {
+        std::fs::File::create(g)
+            .map_err(|e| BadInput(format!("--gif {}: cannot write it: {e}", g.display())))?;
+    }
+    let ghost = match &a.ghost {
+        None => None,
+        Some(name) => {
+            let mut c = scene.shaper.clone();
+            c.kind = if name == "none" {
+                None
+            } else {
+                Some(
+                    ShaperKind::parse(name, &ShaperOptions::default()).ok_or_else(|| {
+                        BadInput(format!(
+                            "--ghost {name}: expected none or one of {}",
+                            ShaperKind::NAMES
+                        ))
+                    })?,
+                )
+            };
+            Some(c)
+        }
+    };
+    let opts = SequenceOptions {
+        from_s: from,
+        to_s: to,
+        fps: a.fps,
+        color_by,
+        ghost,
+        follow_hub: a.follow,
+        ..Default::default()
+    };
+    let mut h = Headless::with_samples(a.size.0, a.size.1, a.msaa)?;
+    let rec = if let Some(tip) = scene.view.tip_deflection_m {
+        // a still picture of a static mode shape
+        let c = static_mode_shape(
+            scene.params.beam.length_m,
+            tip,
+            scene.params.gravity.axis_sign(),
+        );
+        let frame = frame_data(&scene, &c, [0.0; 2]);
+        let img = h.render(&frame, &scene_camera(&scene))?;
+        let path = save_png(&img, &a.out, "frame_0000.png")
+            .with_context(|| format!("cannot write into {}", a.out.display()))?;
+        println!(
+            "rendered 1 frame to {} on {}",
+            path.display(),
+            h.gpu.adapter_summary()
+        );
+        return Ok(());
+    } else {
+        record(&scene, &opts)?
+    };
+    let n = rec.times_s.len();
+    let bar = if std::io::stderr().is_terminal() && n > 1 {
+        let b = indicatif::ProgressBar::new(n as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let stats = render_recording(
+        &mut h,
+        &scene,
+        &rec,
+        &opts,
+        Some(&a.out),
+        a.gif.as_deref(),
+        &mut |i| {
+            if let Some(b) = &bar {
+                b.set_position(i as u64);
+            }
+        },
+    )?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    println!(
+        "rendered {} frame{} ({}x{}) in {:.2} s, {:.1} frames/s, to {}{} on {}",
+        stats.frames,
+        if stats.frames == 1 { "" } else { "s" },
+        a.size.0,
+        a.size.1,
+        stats.render_s,
+        stats.frames as f64 / stats.render_s.max(1e-9),
+        a.out.display(),
+        a.gif
+            .as_ref()
+            .map(|g| format!(" and {}", g.display()))
+            .unwrap_or_default(),
+        h.gpu.adapter_summary()
+    );
+    Ok(())
+}

@@ -1,0 +1,156 @@
+//! `simulate`, `compare` and `modes`: a scene run headless, its metrics, its natural modes.
+
+use std::io::Write;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+use beamlab::model::frequencies::natural_modes;
+use beamlab::scene::Scene;
+use beamlab::shaping::ShaperKind;
+use beamlab::shaping::design::ShaperOptions;
+use beamlab::sim::metrics::{Metrics, compare, evaluate};
+use beamlab::sim::run::RunError;
+
+use crate::{BadInput, Failure};
+
+pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<(), Failure> {
+    let (run, m) = evaluate(scene)?;
+    if let Some(path) = csv {
+        let mut w = std::io::BufWriter::new(
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot create {}", path.display()))?,
+        );
+        writeln!(
+            w,
+            "t,cmd_x,cmd_y,ref_x,ref_y,hub_x,hub_y,defl_x,defl_y,defl_z,kinetic_j,potential_j,dissipated_j,work_j"
+        )?;
+        for s in &run.samples {
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                s.t_s,
+                s.cmd_m[0],
+                s.cmd_m[1],
+                s.ref_m[0],
+                s.ref_m[1],
+                s.hub_m[0],
+                s.hub_m[1],
+                s.defl_m[0],
+                s.defl_m[1],
+                s.defl_m[2],
+                s.energy_j[0],
+                s.energy_j[1],
+                s.energy_j[2],
+                s.energy_j[3]
+            )?;
+        }
+        w.flush()?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&m)?);
+    } else {
+        println!("{}", scene.name);
+        println!("  shaper            {}", m.shaper);
+        println!(
+            "  residual          {:.4} mm ({:.2} % of unshaped)",
+            m.residual_m * 1e3,
+            m.residual_pct
+        );
+        println!("  peak deflection   {:.4} mm", m.peak_m * 1e3);
+        match m.settling_s {
+            Some(s) => println!("  settling (5 %)    {s:.3} s"),
+            None => println!("  settling (5 %)    not within the run"),
+        }
+        println!("  shaper delay      {:.4} s", m.delay_s);
+        println!("  move time         {:.4} s", m.move_time_s);
+        println!("  contour error     {:.4} mm", m.contour_error_m * 1e3);
+        println!(
+            "  steps             {} at dt = {} s",
+            (scene.duration_s / scene.dt_s).round(),
+            scene.dt_s
+        );
+    }
+    Ok(())
+}
+
+pub(crate) fn compare_cmd(scene: &Scene, names: &[String], json: bool) -> Result<(), Failure> {
+    let opts = ShaperOptions::default();
+    let mut choices = Vec::with_capacity(names.len());
+    for n in names {
+        let n = n.trim();
+        let mut c = scene.shaper.clone();
+        c.kind = if n == "none" {
+            None
+        } else {
+            Some(ShaperKind::parse(n, &opts).ok_or_else(|| {
+                BadInput(format!(
+                    "--shapers: unknown shaper {n}: expected none or one of {} (custom only in a scene)",
+                    ShaperKind::NAMES
+                ))
+            })?)
+        };
+        choices.push(c);
+    }
+    if choices.is_empty() {
+        return Err(BadInput("--shapers: give at least one shaper".into()).into());
+    }
+    let rows: Vec<Metrics> = compare(scene, &choices)?;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+        return Ok(());
+    }
+    println!("{}", scene.name);
+    println!(
+        "| shaper | residual (mm) | residual (% of unshaped) | settling 5 % (s) | delay (s) | peak (mm) | contour error (mm) |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    for r in &rows {
+        println!(
+            "| {} | {:.3} | {:.2} | {} | {:.4} | {:.3} | {:.3} |",
+            r.shaper,
+            r.residual_m * 1e3,
+            r.residual_pct,
+            r.settling_s
+                .map(|s| format!("{s:.3}"))
+                .unwrap_or_else(|| "—".into()),
+            r.delay_s,
+            r.peak_m * 1e3,
+            r.contour_error_m * 1e3
+        );
+    }
+    Ok(())
+}
+
+pub(crate) fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
+    let axes = natural_modes(&scene.params).map_err(RunError::from)?;
+    if json {
+        let mut obj = serde_json::Map::new();
+        for a in &axes {
+            let list: Vec<_> = a
+                .modes
+                .iter()
+                .map(|m| serde_json::json!({"mode": m.mode, "freq_hz": m.freq_hz, "damping_ratio": m.damping_ratio}))
+                .collect();
+            obj.insert(a.axis.to_string(), serde_json::Value::Array(list));
+        }
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::Value::Object(obj))?
+        );
+    } else {
+        for a in &axes {
+            println!("direction {}", a.axis);
+            if let Some(f0) = a.rigid_body_hz {
+                println!("  rigid body  {f0:.3e} Hz");
+            }
+            for m in &a.modes {
+                println!(
+                    "  mode {:2}  {:14.6} Hz   ζ = {:.6}",
+                    m.mode, m.freq_hz, m.damping_ratio
+                );
+            }
+        }
+    }
+    Ok(())
+}
