@@ -94,7 +94,7 @@ enum Command {
     /// Render the scene offscreen to PNG (no window).
     Render(RenderArgs),
     /// Identify natural frequencies and damping from a CSV record, or from a virtual experiment on a scene.
-    Identify(IdentifyArgs),
+    Identify(Box<IdentifyArgs>),
 }
 
 /// `beamlab identify` arguments.
@@ -129,19 +129,28 @@ struct IdentifyArgs {
     /// CSV: the time column.
     #[arg(long, default_value = "t")]
     time: String,
-    /// CSV: the hub column.
+    /// CSV: units of the time column when its header does not say (s or ms).
+    #[arg(long)]
+    time_units: Option<String>,
+    /// CSV: the hub column, or "none" for a free decay recorded without one.
     #[arg(long, default_value = "hub_x")]
     input: String,
-    /// CSV: the deflection column.
+    /// CSV: the output column.
     #[arg(long, default_value = "defl_x")]
     output: String,
     /// CSV: what the hub column is, position or acceleration.
     #[arg(long, default_value = "position")]
     input_kind: String,
-    /// CSV: units of the hub and deflection columns when the headers do not say (m or mm).
+    /// CSV: what the output column is: deflection (relative to the hub), absolute (position), acceleration (absolute, an accelerometer on the beam) or strain (any units).
+    #[arg(long, default_value = "deflection")]
+    output_kind: String,
+    /// CSV: units of the hub and output columns when the headers do not say (m or mm; an accelerometer's m/s2 or g; strain any).
     #[arg(long)]
     units: Option<String>,
-    /// Modes to identify.
+    /// CSV: units of the output column alone, overriding --units (m, mm, m/s2 or g).
+    #[arg(long)]
+    output_units: Option<String>,
+    /// Modes to report: the lowest this many that pass the quality test.
     #[arg(long, default_value_t = 2)]
     modes: usize,
     /// Frequency band LO,HI (Hz).

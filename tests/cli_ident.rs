@@ -60,12 +60,7 @@ fn simulate_csv_round_trip_recovers_the_scene_modes() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let truth = model_modes(scene);
-    let fit: Vec<&serde_json::Value> = v["modes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|m| m["method"] == "modal-fit")
-        .collect();
+    let fit: Vec<&serde_json::Value> = v["modes"].as_array().unwrap().iter().collect();
     assert_eq!(fit.len(), 2, "{v}");
     for (m, f) in fit.iter().zip(&truth) {
         let got = m["freq_hz"].as_f64().unwrap();
@@ -164,7 +159,7 @@ fn bad_records_exit_2_with_line_and_column() {
     refused(
         "t,hub,defl\n0,0,1\n0.01,0,\n",
         &[],
-        &["line 3", "\"defl\" is empty"],
+        &["line 3, column 3 (\"defl\") is empty"],
     );
     refused(
         "t,hub,defl\n0,0,1\n0.01,0,nan\n",
@@ -186,4 +181,65 @@ fn bad_records_exit_2_with_line_and_column() {
         &["--units", "furlong"],
         &["--units"],
     );
+}
+
+#[test]
+fn world_records_through_the_command_line() {
+    // a spreadsheet's free decay: BOM, ';' and decimal commas, time in ms,
+    // no hub column, 200 Hz; closed form, two modes
+    let mut text = String::from("\u{feff}zeit [ms];spitze [mm]\r\n");
+    let mut seed = 99u64;
+    for i in 0..2400 {
+        let t = i as f64 / 200.0;
+        let y = 20.0
+            * (-0.009 * 2.0 * std::f64::consts::PI * 4.1 * t).exp()
+            * (2.0 * std::f64::consts::PI * 4.1 * t).cos()
+            + 3.0
+                * (-0.02 * 2.0 * std::f64::consts::PI * 31.0 * t).exp()
+                * (2.0 * std::f64::consts::PI * 31.0 * t).sin();
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let jitterless_noise = 0.05 * (((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5);
+        text += &format!("{:.3};{:.6}\r\n", 1e3 * t, y + jitterless_noise).replace('.', ",");
+    }
+    let p = temp("spreadsheet.csv");
+    std::fs::write(&p, &text).unwrap();
+    let o = beamlab(&[
+        "identify",
+        p.to_str().unwrap(),
+        "--time",
+        "zeit",
+        "--input",
+        "none",
+        "--output",
+        "spitze",
+        "--modes",
+        "1",
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.contains("2400 samples at 200 Hz"), "{out}");
+    assert!(out.contains("mode 1     4.10"), "{out}");
+    assert!(out.contains("1 more mode(s) above, at 31.0"), "{out}");
+    // white noise: refused with exit 2
+    let noise: String = (0..3000)
+        .map(|i| {
+            let v = ((i as u64).wrapping_mul(2654435761) % 1000) as f64 / 1000.0 - 0.5;
+            format!("{},{}\n", i as f64 * 0.01, v)
+        })
+        .collect();
+    let p = temp("noise.csv");
+    std::fs::write(&p, format!("t,y\n{noise}")).unwrap();
+    let o = beamlab(&[
+        "identify",
+        p.to_str().unwrap(),
+        "--input",
+        "none",
+        "--output",
+        "y",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("no oscillation found"), "{err}");
 }

@@ -130,8 +130,15 @@ fn transient_frf_of_a_single_mode() {
 
 #[test]
 fn csv_errors_name_the_line_and_column() {
-    let outs = ["defl".to_string()];
-    let read = |text: &str| read_csv(text, "a.csv", "t", "hub", &outs, None);
+    let cols = beamlab::ident::record::CsvColumns {
+        time: "t".into(),
+        input: Some("hub".into()),
+        outputs: vec!["defl".into()],
+        time_scale: None,
+        input_scale: None,
+        output_scale: None,
+    };
+    let read = |text: &str| read_csv(text, "a.csv", &cols);
     let err = |text: &str| read(text).unwrap_err().to_string();
     let good = (0..40)
         .map(|i| format!("{},{},{}", i as f64 * 0.01, 0.0, 1.0))
@@ -147,7 +154,7 @@ fn csv_errors_name_the_line_and_column() {
         ),
         (
             "t,hub,defl\n0,0,1\n0.01,,1\n".to_string(),
-            vec!["line 3", "\"hub\" is empty"],
+            vec!["line 3, column 2 (\"hub\") is empty"],
         ),
         (
             "t,hub,defl\n0,0,1\n0.01,NaN,1\n".to_string(),

@@ -2,11 +2,11 @@
 //! and a chirp, sampled at 100 Hz like the seed's camera, noiseless and with
 //! 1 % noise, against the model's own natural frequencies and damping.
 
+use beamlab::ident::analysis::{IdentifyOptions, identify};
 use beamlab::ident::frf::InputKind;
 use beamlab::model::frequencies::natural_modes;
 use beamlab::motion::Sweep;
 use beamlab::sim::experiment::{Experiment, Sensor, run_experiment};
-use beamlab::sim::identify::{IdentifyOptions, identify};
 
 fn scene() -> beamlab::scene::Scene {
     beamlab::scene::load(std::path::Path::new("scenes/seed-1d-beam.toml"), &[]).unwrap()
@@ -17,14 +17,16 @@ fn truth(s: &beamlab::scene::Scene) -> (f64, f64, f64) {
     (m[0].freq_hz, m[0].damping_ratio, m[1].freq_hz)
 }
 
+/// One method's estimate of mode `mode`.
 fn find<'a>(
     modes: &'a [beamlab::ident::IdentifiedMode],
     method: &str,
     mode: usize,
-) -> &'a beamlab::ident::IdentifiedMode {
+) -> &'a beamlab::ident::MethodEstimate {
     modes
         .iter()
-        .find(|m| m.method == method && m.mode == mode)
+        .find(|m| m.mode == mode)
+        .and_then(|m| m.estimate(method))
         .unwrap_or_else(|| panic!("{method} mode {mode} in {modes:?}"))
 }
 
@@ -42,7 +44,7 @@ fn decay_and_chirp_recover_the_model() {
         let rec = run_experiment(&s, Experiment::Decay, &sensor, None).unwrap();
         let id = identify(
             &rec.t_s,
-            &rec.hub_m,
+            Some(&rec.hub_m),
             &rec.outputs[0].1,
             rec.rate_hz,
             &IdentifyOptions {
@@ -72,8 +74,20 @@ fn decay_and_chirp_recover_the_model() {
             modes: 2,
             band_hz: None,
             input_kind: InputKind::Position,
+            ..Default::default()
         };
-        let id = identify(&rec.t_s, &rec.hub_m, &rec.outputs[0].1, rec.rate_hz, &opts).unwrap();
+        let id = identify(
+            &rec.t_s,
+            Some(&rec.hub_m),
+            &rec.outputs[0].1,
+            rec.rate_hz,
+            &opts,
+        )
+        .unwrap();
+        eprintln!(
+            "chirp noise {noise}: left out {:?}; {:?}",
+            id.left_out, id.notes
+        );
         let m1 = find(&id.modes, "modal-fit", 1);
         let m2 = find(&id.modes, "modal-fit", 2);
         eprintln!(
@@ -97,7 +111,7 @@ fn decay_and_chirp_recover_the_model() {
         );
         // the free-decay tail after the sweep: used when it is a clean decay (it
         // is noiseless; with 1 % noise mode 1 has decayed below the noise by then)
-        let tail = id.modes.iter().find(|m| m.method == "log-decrement");
+        let tail = id.modes[0].estimate("log-decrement");
         if noise == 0.0 {
             assert!(tail.is_some(), "noiseless tail analysed");
         }
@@ -122,7 +136,7 @@ fn a_band_above_nyquist_is_refused() {
     let rec = run_experiment(&s, Experiment::Decay, &Sensor::default(), Some(5.0)).unwrap();
     let e = identify(
         &rec.t_s,
-        &rec.hub_m,
+        Some(&rec.hub_m),
         &rec.outputs[0].1,
         rec.rate_hz,
         &IdentifyOptions {
@@ -147,9 +161,11 @@ fn the_app_panel_experiment_finds_the_modes_and_draws_the_fit() {
         };
         let o = beamlab::app::run_ident(&s, &state);
         assert!(o.error.is_none(), "{:?}", o.error);
-        let m1 = o.modes.iter().find(|m| m.0 == 1).unwrap();
+        let m1 = &o.modes[0];
         assert!(
-            (m1.1 / f1 - 1.0).abs() < 5e-4 && (m1.2 / z1 - 1.0).abs() < 0.02,
+            m1.mode == 1
+                && (m1.freq_hz / f1 - 1.0).abs() < 5e-4
+                && (m1.damping_ratio / z1 - 1.0).abs() < 0.02,
             "{experiment:?}: {m1:?}"
         );
         assert!(
@@ -161,7 +177,7 @@ fn the_app_panel_experiment_finds_the_modes_and_draws_the_fit() {
             assert!(
                 o.modes
                     .iter()
-                    .any(|m| m.0 == 2 && (m.1 / f2 - 1.0).abs() < 0.01)
+                    .any(|m| m.mode == 2 && (m.freq_hz / f2 - 1.0).abs() < 0.01)
             );
         }
     }

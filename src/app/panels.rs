@@ -144,8 +144,8 @@ pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::Shap
 /// The identification panel's virtual experiment on the scene's beam, and
 /// what was found (the app calls it when the panel asks; tests call it directly).
 pub fn run_ident(scene: &Scene, state: &crate::ui::IdentState) -> crate::ui::IdentOutcome {
+    use crate::ident::analysis::{IdentifyOptions, identify};
     use crate::sim::experiment::{Experiment, Sensor, run_experiment};
-    use crate::sim::identify::{IdentifyOptions, identify};
     use crate::ui::{IdentExperiment, IdentOutcome};
     let experiment = match state.experiment {
         IdentExperiment::Decay => Experiment::Decay,
@@ -166,7 +166,7 @@ pub fn run_ident(scene: &Scene, state: &crate::ui::IdentState) -> crate::ui::Ide
     let out = &rec.outputs[0].1;
     let id = match identify(
         &rec.t_s,
-        &rec.hub_m,
+        Some(&rec.hub_m),
         out,
         rec.rate_hz,
         &IdentifyOptions::default(),
@@ -175,34 +175,43 @@ pub fn run_ident(scene: &Scene, state: &crate::ui::IdentState) -> crate::ui::Ide
         Err(e) => return fail(e.to_string()),
     };
     let mut o = IdentOutcome {
-        modes: id
-            .modes
+        modes: id.modes.clone(),
+        left_out: id
+            .left_out
             .iter()
-            .map(|m| (m.mode, m.freq_hz, m.damping_ratio, m.method))
+            .map(|l| format!("{:.3} Hz: {}", l.freq_hz, l.reason))
             .collect(),
+        nrmse: id.nrmse,
+        poor: id.poor_reason(),
         ..Default::default()
     };
-    if let Some((frf, modes, c, _)) = &id.frf {
-        let (lo, hi) = id.band_hz;
-        for (f, h) in frf.freqs_hz.iter().zip(&frf.h) {
-            if *f >= lo && *f <= hi {
+    if let Some(frf) = &id.frf {
+        for (i, (f, h)) in frf.frf.freqs_hz.iter().zip(&frf.frf.h).enumerate() {
+            if frf.keep[i] {
                 o.measured.push([*f, h.norm()]);
                 let w = 2.0 * std::f64::consts::PI * f;
-                o.fit
-                    .push([*f, crate::ident::fit::model_at(modes, *c, w).norm()]);
+                o.fit.push([
+                    *f,
+                    crate::ident::fit::model_at(&frf.fitted, frf.constant, w).norm(),
+                ]);
             }
         }
         o.log_y = true;
-    } else {
-        o.measured = rec.t_s.iter().zip(out).map(|(t, y)| [*t, *y]).collect();
-        if let Some(d) = &id.decay {
-            let (a, sigma, _) = d.envelope;
-            o.fit = rec
-                .t_s
-                .iter()
-                .map(|t| [*t, a * (-sigma * t).exp()])
-                .collect();
-        }
+    } else if let Some(d) = &id.decay {
+        let at = |i: usize| d.t0_s + i as f64 / d.rate_hz;
+        o.measured = d
+            .samples
+            .iter()
+            .enumerate()
+            .map(|(i, y)| [at(i), *y])
+            .collect();
+        o.fit = d
+            .fit
+            .fitted
+            .iter()
+            .enumerate()
+            .map(|(i, y)| [at(i), *y])
+            .collect();
     }
     o
 }

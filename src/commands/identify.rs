@@ -13,10 +13,11 @@ use super::shaper::shaper_report;
 use crate::{BadInput, Failure, IdentifyArgs, Overrides, load};
 
 pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failure> {
+    use beamlab::ident::analysis::{IdentifyOptions, OutputKind, identify};
+    use beamlab::ident::format_rate;
     use beamlab::ident::frf::InputKind;
     use beamlab::motion::Sweep;
     use beamlab::sim::experiment::{Experiment, Sensor, run_experiment};
-    use beamlab::sim::identify::{IdentifyOptions, identify};
     let bad = |m: String| Failure::from(BadInput(m));
     let is_scene = a.experiment.is_some() || a.file.extension().is_some_and(|e| e == "toml");
     if a.modes == 0 || a.modes > 6 {
@@ -36,7 +37,7 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
             )));
         }
     };
-    let (t, input, output, rate, label) = if is_scene {
+    let (t, input, output, rate, label, warnings) = if is_scene {
         let scene = load(&a.file, o)?;
         let experiment = match a.experiment.as_deref().unwrap_or("decay") {
             "decay" => Experiment::Decay,
@@ -106,24 +107,49 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
             a.experiment.as_deref().unwrap_or("decay"),
             a.noise
         );
-        (rec.t_s, rec.hub_m, out, rec.rate_hz, label)
+        (
+            rec.t_s,
+            Some(rec.hub_m),
+            out,
+            rec.rate_hz,
+            label,
+            Vec::new(),
+        )
     } else {
-        let scale = match a.units.as_deref() {
-            None | Some("m") => None,
-            Some("mm") => Some(1e-3),
-            Some(u) => return Err(bad(format!("--units {u}: expected m or mm"))),
+        let length = |u: &str, what: &str| -> Result<f64, Failure> {
+            match u {
+                "m" | "m/s2" | "m/s^2" | "any" => Ok(1.0),
+                "mm" => Ok(1e-3),
+                "g" => Ok(beamlab::ident::record::STANDARD_GRAVITY_M_S2),
+                u => Err(bad(format!("{what} {u}: expected m, mm, m/s2 or g"))),
+            }
+        };
+        let input_scale = a
+            .units
+            .as_deref()
+            .map(|u| length(u, "--units"))
+            .transpose()?;
+        let output_scale = match a.output_units.as_deref() {
+            Some(u) => Some(length(u, "--output-units")?),
+            None => input_scale,
+        };
+        let time_scale = match a.time_units.as_deref() {
+            None | Some("s") => None,
+            Some("ms") => Some(1e-3),
+            Some(u) => return Err(bad(format!("--time-units {u}: expected s or ms"))),
         };
         let text = std::fs::read_to_string(&a.file)
             .map_err(|e| bad(format!("{}: cannot read: {e}", a.file.display())))?;
-        let rec = beamlab::ident::record::read_csv(
-            &text,
-            &a.file.display().to_string(),
-            &a.time,
-            &a.input,
-            std::slice::from_ref(&a.output),
-            scale,
-        )
-        .map_err(|e| bad(e.to_string()))?;
+        let cols = beamlab::ident::record::CsvColumns {
+            time: a.time.clone(),
+            input: (a.input != "none").then(|| a.input.clone()),
+            outputs: vec![a.output.clone()],
+            time_scale,
+            input_scale,
+            output_scale,
+        };
+        let rec = beamlab::ident::record::read_csv(&text, &a.file.display().to_string(), &cols)
+            .map_err(|e| bad(e.to_string()))?;
         let out = rec.outputs[0].1.clone();
         (
             rec.t_s,
@@ -131,22 +157,29 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
             out,
             rec.rate_hz,
             a.file.display().to_string(),
+            rec.warnings,
         )
     };
+    let output_kind = OutputKind::parse(&a.output_kind).ok_or_else(|| {
+        bad(format!(
+            "--output-kind {}: expected {}",
+            a.output_kind,
+            OutputKind::NAMES
+        ))
+    })?;
     let opts = IdentifyOptions {
         modes: a.modes,
         band_hz: band,
         input_kind,
+        output_kind,
     };
-    let id = identify(&t, &input, &output, rate, &opts).map_err(|e| bad(e.to_string()))?;
+    let id =
+        identify(&t, input.as_deref(), &output, rate, &opts).map_err(|e| bad(e.to_string()))?;
+    let poor = id.poor_reason();
     let shaper_json = match &a.design {
         None => None,
         Some(kind) => {
-            let m = id
-                .modes
-                .iter()
-                .find(|m| m.mode == 1)
-                .ok_or_else(|| bad("no mode 1 identified to design from".into()))?;
+            let m = &id.modes[0];
             let k = ShaperKind::parse(kind, &ShaperOptions::default()).ok_or_else(|| {
                 bad(format!(
                     "--design {kind}: expected one of {}",
@@ -168,50 +201,129 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
             ))
         }
     };
-    let validation = match &a.validate {
-        None => None,
-        Some(scene_path) => Some(validate(
-            &load(scene_path, o)?,
-            &t,
-            &input,
-            &output,
-            rate,
-            a.at.first().copied().unwrap_or(0.01),
-        )?),
+    let validation = match (&a.validate, &input) {
+        (None, _) => None,
+        (Some(_), None) => {
+            return Err(bad(
+                "--validate drives the model with the hub column: the record has none (--input none)".into(),
+            ));
+        }
+        (Some(_), Some(_))
+            if !matches!(output_kind, OutputKind::Deflection | OutputKind::Absolute) =>
+        {
+            return Err(bad(format!(
+                "--validate compares deflections; the output is {}",
+                a.output_kind
+            )));
+        }
+        (Some(scene_path), Some(hub)) => {
+            let deflection: Vec<f64> = if output_kind == OutputKind::Absolute {
+                output.iter().zip(hub).map(|(y, h)| y - h).collect()
+            } else {
+                output.clone()
+            };
+            Some((
+                validate(
+                    &load(scene_path, o)?,
+                    &t,
+                    hub,
+                    &deflection,
+                    rate,
+                    a.at.first().copied().unwrap_or(0.01),
+                )?,
+                deflection,
+            ))
+        }
     };
     if let Some(p) = &a.plot {
-        identification_figure(&id, &t, &output, &validation, &label)
-            .save(p)
-            .map_err(|e| bad(format!("--plot: {e}")))?;
+        let figure = match &validation {
+            Some(((fit, sim), measured)) => validation_figure(&t, measured, sim, *fit),
+            None => identification_figure(&id, &label),
+        };
+        figure.save(p).map_err(|e| bad(format!("--plot: {e}")))?;
     }
     if a.json {
-        let mut v = serde_json::json!({ "modes": id.modes });
+        let mut v = serde_json::json!({
+            "samples": t.len(),
+            "rate_hz": rate,
+            "band_hz": [id.band_hz.0, id.band_hz.1],
+            "modes": id.modes,
+            "more_modes": id.more_modes,
+            "left_out": id.left_out,
+            "nrmse": id.nrmse,
+            "warnings": warnings,
+            "notes": id.notes,
+            "poor": poor,
+        });
         if let Some(s) = shaper_json {
             v["shaper"] = s;
         }
-        if let Some((fit, _)) = &validation {
+        if let Some(((fit, _), _)) = &validation {
             v["validation"] = serde_json::json!({ "fit_pct": fit });
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
+        for w in &warnings {
+            eprintln!("warning: {w}");
+        }
         println!("identified from {label}");
         println!(
             "  {} samples at {} Hz, band {:.2}–{:.2} Hz",
             t.len(),
-            rate,
+            format_rate(rate),
             id.band_hz.0,
             id.band_hz.1
         );
+        for n in &id.notes {
+            println!("  {n}");
+        }
         for m in &id.modes {
+            let quality = match (m.r2, m.coherence) {
+                (_, Some(c)) => format!("coherence {c:.3}"),
+                (Some(r2), None) => format!("R² {r2:.4}"),
+                (None, None) => String::new(),
+            };
             println!(
-                "  mode {}  {:10.5} Hz   ζ = {:.6}   {}",
-                m.mode, m.freq_hz, m.damping_ratio, m.method
+                "  mode {}  {:10.5} Hz   ζ = {:.5}   SNR {:5.1} dB   {quality}   found by {}",
+                m.mode,
+                m.freq_hz,
+                m.damping_ratio,
+                m.snr_db,
+                m.methods.join(", ")
             );
+            for e in m.estimates.iter().skip(1) {
+                println!(
+                    "          {:10.5} Hz   ζ = {:.5}   ({})",
+                    e.freq_hz, e.damping_ratio, e.method
+                );
+            }
+        }
+        if !id.more_modes.is_empty() {
+            println!(
+                "  {} more mode(s) above, at {} Hz (--modes {} shows them)",
+                id.more_modes.len(),
+                id.more_modes
+                    .iter()
+                    .map(|m| format!("{:.4}", m.freq_hz))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                id.modes.len() + id.more_modes.len()
+            );
+        }
+        for l in &id.left_out {
+            println!(
+                "  left out: {:.4} Hz ({}): {}",
+                l.freq_hz, l.method, l.reason
+            );
+        }
+        println!("  fit NRMSE {:.4}", id.nrmse);
+        if let Some(p) = &poor {
+            println!("  caution: {p}");
         }
         if let Some(s) = shaper_json {
             println!("  shaper {}: {}", s["kind"], s["impulses"]);
         }
-        if let Some((fit, _)) = &validation {
+        if let Some(((fit, _), _)) = &validation {
             println!("  model validation: fit {fit:.2} % (100 × (1 − NRMSE))");
         }
     }
@@ -232,57 +344,71 @@ pub(crate) fn validate(
     Ok((beamlab::ident::fit_percent(measured, &sim), sim))
 }
 
-pub(crate) fn identification_figure(
-    id: &beamlab::sim::identify::Identification,
+/// Measured against simulated deflection, for `--validate --plot`.
+pub(crate) fn validation_figure(
     t: &[f64],
     measured: &[f64],
-    validation: &Option<(f64, Vec<f64>)>,
+    sim: &[f64],
+    fit_pct: f64,
+) -> beamlab::plot::Figure {
+    use beamlab::plot::{Figure, Series};
+    let pair = |v: &[f64]| t.iter().copied().zip(v.iter().copied()).collect();
+    Figure {
+        title: format!("model validation: fit {fit_pct:.1} %"),
+        x_label: "time (s)".into(),
+        y_label: "deflection (m)".into(),
+        log_y: false,
+        series: vec![
+            Series {
+                name: "measured".into(),
+                points: pair(measured),
+                color: [40, 90, 200],
+                dots: false,
+            },
+            Series {
+                name: "simulated".into(),
+                points: pair(sim),
+                color: [200, 60, 40],
+                dots: false,
+            },
+        ],
+    }
+}
+
+/// The figure of an identification: the frequency response with its modal
+/// fit where the hub moved and the response was fitted, else the free decay
+/// with its fit, its decrement peaks and envelope.
+pub(crate) fn identification_figure(
+    id: &beamlab::ident::analysis::Identification,
     label: &str,
 ) -> beamlab::plot::Figure {
     use beamlab::plot::{Figure, Series};
-    if let Some((fit, sim)) = validation {
-        let pair = |v: &[f64]| t.iter().copied().zip(v.iter().copied()).collect();
-        return Figure {
-            title: format!("model validation: fit {fit:.1} %"),
-            x_label: "time (s)".into(),
-            y_label: "deflection (m)".into(),
-            log_y: false,
-            series: vec![
-                Series {
-                    name: "measured".into(),
-                    points: pair(measured),
-                    color: [40, 90, 200],
-                    dots: false,
-                },
-                Series {
-                    name: "simulated".into(),
-                    points: pair(sim),
-                    color: [200, 60, 40],
-                    dots: false,
-                },
-            ],
-        };
-    }
-    if let Some((frf, modes, c, _)) = &id.frf {
-        let (lo, hi) = id.band_hz;
-        let pts: Vec<(f64, f64)> = frf
-            .freqs_hz
+    let modes = id
+        .modes
+        .iter()
+        .map(|m| format!("f{} {:.3} Hz ζ {:.4}", m.mode, m.freq_hz, m.damping_ratio))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if let Some(frf) = &id.frf {
+        let kept: Vec<usize> = (0..frf.frf.freqs_hz.len())
+            .filter(|&i| frf.keep[i])
+            .collect();
+        let pts: Vec<(f64, f64)> = kept
             .iter()
-            .zip(&frf.h)
-            .filter(|(f, _)| **f >= lo && **f <= hi)
-            .map(|(f, h)| (*f, h.norm()))
+            .map(|&i| (frf.frf.freqs_hz[i], frf.frf.h[i].norm()))
             .collect();
         let fit: Vec<(f64, f64)> = pts
             .iter()
             .map(|(f, _)| {
+                let w = 2.0 * std::f64::consts::PI * f;
                 (
                     *f,
-                    beamlab::ident::fit::model_at(modes, *c, 2.0 * std::f64::consts::PI * f).norm(),
+                    beamlab::ident::fit::model_at(&frf.fitted, frf.constant, w).norm(),
                 )
             })
             .collect();
         return Figure {
-            title: format!("frequency response: {label}"),
+            title: format!("frequency response: {label}; {modes}"),
             x_label: "frequency (Hz)".into(),
             y_label: "|deflection / hub acceleration| (s^2)".into(),
             log_y: true,
@@ -303,50 +429,54 @@ pub(crate) fn identification_figure(
         };
     }
     let mut series = Vec::new();
-    if let Some((t0, x)) = &id.decay_record {
-        let rate = if t.len() > 1 {
-            1.0 / (t[1] - t[0])
-        } else {
-            1.0
-        };
+    if let Some(d) = &id.decay {
+        let at = |i: usize| d.t0_s + i as f64 / d.rate_hz;
         series.push(Series {
             name: "measured".into(),
-            points: x
+            points: d
+                .samples
                 .iter()
                 .enumerate()
-                .map(|(i, v)| (t0 + i as f64 / rate, *v))
+                .map(|(i, v)| (at(i), *v))
                 .collect(),
             color: [40, 90, 200],
             dots: false,
         });
-        if let Some(d) = &id.decay {
+        series.push(Series {
+            name: "damped-sinusoid fit".into(),
+            points: d
+                .fit
+                .fitted
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (at(i), *v))
+                .collect(),
+            color: [200, 60, 40],
+            dots: false,
+        });
+        if let Some(dec) = &d.decrement {
             series.push(Series {
                 name: "peaks".into(),
-                points: d.peaks.clone(),
+                points: dec.peaks.clone(),
                 color: [30, 30, 30],
                 dots: true,
             });
-            let (a, s, _) = d.envelope;
-            let env: Vec<(f64, f64)> = x
-                .iter()
-                .enumerate()
-                .map(|(i, _)| {
-                    let tt = t0 + i as f64 / rate;
-                    (tt, a * (-s * tt).exp())
-                })
-                .collect();
+            let (amp, sigma, _) = dec.envelope;
             series.push(Series {
-                name: "fitted envelope".into(),
-                points: env,
-                color: [200, 60, 40],
+                name: "decrement envelope".into(),
+                points: (0..d.samples.len())
+                    .step_by(4)
+                    .map(|i| (at(i), amp * (-sigma * at(i)).exp()))
+                    .collect(),
+                color: [30, 150, 60],
                 dots: false,
             });
         }
     }
     Figure {
-        title: format!("free decay: {label}"),
+        title: format!("free decay: {label}; {modes}"),
         x_label: "time (s)".into(),
-        y_label: "deflection (m)".into(),
+        y_label: "output (m, or the record's units)".into(),
         log_y: false,
         series,
     }

@@ -44,15 +44,9 @@ fn unpack(p: &DVector<f64>, k: usize) -> (Vec<FittedMode>, Complex64) {
     (modes, Complex64::new(p[3 * k], p[3 * k + 1]))
 }
 
-/// Initial modes from the peaks of |H| in [f_lo, f_hi]: the `k` strongest
-/// local maxima, damping from the half-power width, residue from the peak.
-fn initial_modes(
-    freqs: &[f64],
-    h: &[Complex64],
-    f_lo: f64,
-    f_hi: f64,
-    k: usize,
-) -> Vec<FittedMode> {
+/// Initial modes from the peaks of |H| on the kept bins: the `k` most
+/// prominent local maxima, damping from the half-power width, residue from the peak.
+fn initial_modes(freqs: &[f64], h: &[Complex64], keep: &[bool], k: usize) -> Vec<FittedMode> {
     // |H| smoothed over 9 bins: a resonance spans many bins, a noise spike one or two
     let raw: Vec<f64> = h.iter().map(|c| c.norm()).collect();
     let mag: Vec<f64> = (0..raw.len())
@@ -62,9 +56,7 @@ fn initial_modes(
         })
         .collect();
     let mut peaks: Vec<usize> = (1..mag.len() - 1)
-        .filter(|&i| {
-            freqs[i] >= f_lo && freqs[i] <= f_hi && mag[i] > mag[i - 1] && mag[i] >= mag[i + 1]
-        })
+        .filter(|&i| keep[i] && mag[i] > mag[i - 1] && mag[i] >= mag[i + 1])
         .collect();
     // rank by prominence, the peak over the lowest |H| within ±20 % in
     // frequency: a resonance stands ~1/(2ζ) above its surroundings, a ripple
@@ -129,18 +121,33 @@ pub fn fit_modes(
     f_hi: f64,
     k: usize,
 ) -> Result<(Vec<FittedMode>, Complex64), IdentError> {
-    let init = initial_modes(freqs, h, f_lo, f_hi, k);
+    let keep: Vec<bool> = freqs.iter().map(|f| *f >= f_lo && *f <= f_hi).collect();
+    fit_modes_where(freqs, h, &keep, k)
+}
+
+/// Fits at most `k` modes (the most prominent peaks) to `h` on the bins
+/// where `keep` is true: a band, less the bins where the input had no
+/// energy and H is only noise divided by nearly nothing.
+pub fn fit_modes_where(
+    freqs: &[f64],
+    h: &[Complex64],
+    keep: &[bool],
+    k: usize,
+) -> Result<(Vec<FittedMode>, Complex64), IdentError> {
+    let kept = || (0..freqs.len()).filter(|&i| keep[i]).map(|i| freqs[i]);
+    let f_lo = kept().next().unwrap_or(0.0);
+    let f_hi = kept().next_back().unwrap_or(0.0);
+    let init = initial_modes(freqs, h, keep, k);
     if init.is_empty() {
         return Err(IdentError::NoSignal(format!(
-            "no resonance peak between {f_lo} and {f_hi} Hz"
+            "no resonance peak between {f_lo:.3} and {f_hi:.3} Hz"
         )));
     }
     let k = init.len();
     // the points that matter: within ±25 % of each peak, inside the band
     let points: Vec<usize> = (0..freqs.len())
         .filter(|&i| {
-            freqs[i] >= f_lo
-                && freqs[i] <= f_hi
+            keep[i]
                 && init
                     .iter()
                     .any(|m| (freqs[i] - m.freq_hz).abs() <= 0.25 * m.freq_hz)
@@ -238,7 +245,7 @@ pub fn fit_modes(
     modes.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
     if modes.is_empty() {
         return Err(IdentError::NoSignal(format!(
-            "no mode fitted between {f_lo} and {f_hi} Hz"
+            "no mode fitted between {f_lo:.3} and {f_hi:.3} Hz"
         )));
     }
     Ok((modes, c))

@@ -1,10 +1,17 @@
 //! The frequency response from hub motion to deflection, H1 = S_xy / S_xx
 //! averaged over Welch segments (Hann windows, half overlap), and the
 //! coherence γ² = |S_xy|² / (S_xx S_yy). With one segment the whole record is
-//! transformed without a window: the transient estimate Y/X, which keeps the
+//! transformed without a window: the transient estimate Y/A, which keeps the
 //! full frequency resolution a lightly damped beam needs when the record
 //! ends at rest. A position input is turned into acceleration (A = −ω²X), so
 //! H is deflection per hub acceleration, the form the modal fit uses.
+//!
+//! A hub that moved ends somewhere else than it started, and a plain FFT
+//! of its position would see the jump back to the start as part of the
+//! record. The transient estimate therefore transforms the position's first
+//! difference (which is zero at rest at both ends) and divides by the
+//! difference's own response 1 − e^{−iωΔt}: the exact spectrum of the
+//! position held at its end values before and after the record.
 
 use rustfft::num_complex::Complex64;
 
@@ -48,6 +55,9 @@ pub fn h1(
         )));
     }
     let segments = segments.max(1);
+    if segments == 1 {
+        return Ok(transient(&input[..n], &output[..n], rate_hz, kind));
+    }
     let (len, step, window) = if segments == 1 {
         (n, n, vec![1.0; n])
     } else {
@@ -119,4 +129,73 @@ pub fn h1(
         coherence,
         input_level,
     })
+}
+
+/// The transient estimate over the whole record (one segment, no window):
+/// H = Y / A with A the hub acceleration's spectrum (see the module doc for
+/// a position input). The output's straight line from its rest value at the
+/// start to its rest value at the end is removed first, so an offset or a
+/// slow drift of the sensor does not leak into every bin.
+fn transient(input: &[f64], output: &[f64], rate_hz: f64, kind: InputKind) -> Frf {
+    let n = input.len();
+    let nfft = (2 * n).next_power_of_two();
+    let half = nfft / 2 + 1;
+    let edge = (n / 50).clamp(1, 64);
+    let y0 = output[..edge].iter().sum::<f64>() / edge as f64;
+    let y1 = output[n - edge..].iter().sum::<f64>() / edge as f64;
+    let y: Vec<f64> = output
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v - y0 - (y1 - y0) * i as f64 / (n - 1) as f64)
+        .collect();
+    let ys = fft_padded(&y, nfft);
+    let dt = 1.0 / rate_hz;
+    // the input's spectrum as given (its level says where it excites), and
+    // as hub acceleration (what H is per)
+    let (level, a): (Vec<f64>, Vec<Complex64>) = match kind {
+        InputKind::Acceleration => {
+            let a = fft_padded(input, nfft);
+            (a.iter().map(|c| c.norm()).collect(), a)
+        }
+        InputKind::Position => {
+            let d: Vec<f64> = std::iter::once(0.0)
+                .chain(input.windows(2).map(|w| w[1] - w[0]))
+                .collect();
+            let ds = fft_padded(&d, nfft);
+            (0..nfft)
+                .map(|k| {
+                    let kk = if k <= nfft / 2 {
+                        k as f64
+                    } else {
+                        k as f64 - nfft as f64
+                    };
+                    let w = 2.0 * std::f64::consts::PI * kk * rate_hz / nfft as f64;
+                    let diff = Complex64::new(1.0 - (w * dt).cos(), (w * dt).sin());
+                    if w == 0.0 {
+                        (0.0, Complex64::new(0.0, 0.0))
+                    } else {
+                        let x = ds[k] / diff;
+                        (x.norm(), -w * w * x)
+                    }
+                })
+                .unzip()
+        }
+    };
+    let df = rate_hz / nfft as f64;
+    let freqs_hz: Vec<f64> = (0..half).map(|k| k as f64 * df).collect();
+    let h = (0..half)
+        .map(|k| {
+            if a[k].norm() > 0.0 {
+                ys[k] / a[k]
+            } else {
+                Complex64::new(0.0, 0.0)
+            }
+        })
+        .collect();
+    Frf {
+        freqs_hz,
+        h,
+        coherence: vec![1.0; half],
+        input_level: level[..half].to_vec(),
+    }
 }

@@ -7,18 +7,37 @@
 //! zero-phase band-pass); `frf` estimates the frequency response from hub
 //! motion to deflection and its coherence; `fit` fits a modal model (a sum of
 //! second-order modes) to a frequency response by Levenberg–Marquardt;
-//! `record` reads a measured CSV. Everything here is pure: slices in, numbers out.
+//! `sinusoids` fits a free decay as a sum of damped sinusoids; `record`
+//! reads a measured CSV as real files come (`resample` evens out jittered
+//! timestamps); `analysis` is the workflow that splits a record, runs the
+//! methods that apply, merges their modes and refuses what is only noise.
+//! Everything here is pure: slices in, numbers out.
 
+pub mod analysis;
 pub mod decay;
 pub mod fit;
 pub mod frf;
 pub mod record;
+pub mod resample;
+pub mod sinusoids;
 pub mod spectrum;
 
 use thiserror::Error;
 
-/// An identified mode.
+/// One method's estimate of a mode.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct MethodEstimate {
+    /// "damped-sinusoids", "log-decrement" or "modal-fit".
+    pub method: &'static str,
+    /// Undamped natural frequency (Hz).
+    pub freq_hz: f64,
+    /// Damping ratio.
+    pub damping_ratio: f64,
+}
+
+/// An identified mode: the values in use (from the most reliable method that
+/// found it) and every method's own estimate beside them.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct IdentifiedMode {
     /// Mode number (1-based, in frequency order).
     pub mode: usize,
@@ -26,8 +45,88 @@ pub struct IdentifiedMode {
     pub freq_hz: f64,
     /// Damping ratio.
     pub damping_ratio: f64,
-    /// How it was found: "log-decrement", "spectrum" or "modal-fit".
+    /// The method the values come from.
     pub method: &'static str,
+    /// Every method that found the mode.
+    pub methods: Vec<&'static str>,
+    /// Each method's own f and ζ.
+    pub estimates: Vec<MethodEstimate>,
+    /// The mode over the noise floor (dB): for a free decay, the mode's
+    /// energy over the residual's variance per sample; for a frequency
+    /// response, the fitted peak over the median misfit.
+    pub snr_db: f64,
+    /// R² of the fit the mode comes from (the whole decay, or the response
+    /// within ±25 % of the mode).
+    pub r2: Option<f64>,
+    /// Coherence at the peak, where the response was averaged.
+    pub coherence: Option<f64>,
+}
+
+impl IdentifiedMode {
+    /// A mode found by one method.
+    pub fn new(freq_hz: f64, damping_ratio: f64, method: &'static str) -> Self {
+        Self {
+            mode: 0,
+            freq_hz,
+            damping_ratio,
+            method,
+            methods: vec![method],
+            estimates: vec![MethodEstimate {
+                method,
+                freq_hz,
+                damping_ratio,
+            }],
+            snr_db: f64::NAN,
+            r2: None,
+            coherence: None,
+        }
+    }
+
+    /// Takes in the same mode as found by other methods: their estimates
+    /// join this one's; the values in use stay this one's (the list is
+    /// merged in order of preference).
+    pub fn absorb(&mut self, other: IdentifiedMode) {
+        for m in other.methods {
+            if !self.methods.contains(&m) {
+                self.methods.push(m);
+            }
+        }
+        self.estimates.extend(other.estimates);
+        if self.coherence.is_none() {
+            self.coherence = other.coherence;
+        }
+    }
+
+    /// One method's estimate, if that method found the mode.
+    pub fn estimate(&self, method: &str) -> Option<&MethodEstimate> {
+        self.estimates.iter().find(|e| e.method == method)
+    }
+}
+
+/// A candidate mode that failed the quality test.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LeftOut {
+    /// Its frequency (Hz).
+    pub freq_hz: f64,
+    /// The method that proposed it.
+    pub method: &'static str,
+    /// Why it was left out.
+    pub reason: String,
+}
+
+/// A sample rate as a person writes it: 200, not 200.00000000000003
+/// (six significant digits, trailing zeros dropped).
+pub fn format_rate(rate_hz: f64) -> String {
+    if !rate_hz.is_finite() {
+        return format!("{rate_hz}");
+    }
+    let digits = (5 - rate_hz.abs().max(1e-12).log10().floor() as i32).max(0) as usize;
+    let s = format!("{rate_hz:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 /// How well `simulated` reproduces `measured`: 100 (1 − ‖y − ŷ‖ / ‖y − ȳ‖) %,

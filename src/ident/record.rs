@@ -1,28 +1,83 @@
-//! A measured record from CSV: a time column, a hub column and one or more
-//! deflection columns, chosen by name. Units: metres unless a header carries
-//! a suffix (`[mm]`, `_mm`, `[m]`) or the caller overrides them. Every bad
-//! cell is reported with its line and column; time must increase at a uniform
-//! step (within 1 %).
+//! A measured record from CSV, as spreadsheets, loggers and cameras write
+//! them: a time column, an optional hub column and one or more output
+//! columns, chosen by name.
+//!
+//! The reader takes what real files carry: a UTF-8 byte-order mark, CRLF line
+//! ends, `#` comment lines, `,`, `;` or tab separators (the header decides),
+//! decimal commas when the separator is `;`, and units in the header
+//! (`[mm]`, `_mm`, `[m]`, `[g]`, `[m/s^2]`; time `[ms]`, `_ms`, `[s]`) or from
+//! the caller. Every bad cell is reported with its file, line and column.
+//!
+//! Timestamps need not be uniform: a camera's ±4 ms jitter is resampled onto
+//! a uniform grid at the median step by a cubic spline, with a warning that
+//! names the jitter. Only a gap longer than five sample periods is refused,
+//! and the message says where it is.
 
 use super::IdentError;
+use super::resample::resample_uniform;
+
+/// Standard gravity (m/s² per g), for accelerometer columns in g.
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+
+/// Jitter below this fraction of the step is taken as uniform sampling
+/// (the rounding of printed timestamps).
+const UNIFORM_TOLERANCE: f64 = 0.01;
+
+/// A gap longer than this many median steps is refused rather than bridged.
+const MAX_GAP_STEPS: f64 = 5.0;
+
+/// Which columns to read and how to scale them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvColumns {
+    /// The time column's name.
+    pub time: String,
+    /// The hub column's name, or `None` for a free decay without one.
+    pub input: Option<String>,
+    /// Output columns' names (at least one).
+    pub outputs: Vec<String>,
+    /// Scale of the time column to seconds when its header does not say.
+    pub time_scale: Option<f64>,
+    /// Scale of the hub column to SI when its header does not say.
+    pub input_scale: Option<f64>,
+    /// Scale of the output columns to SI when their headers do not say.
+    pub output_scale: Option<f64>,
+}
 
 /// A uniformly sampled record.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
-    /// Times (s).
+    /// Times (s), uniform.
     pub t_s: Vec<f64>,
-    /// The hub column (m or m/s²).
-    pub input: Vec<f64>,
-    /// Deflection columns (m), with their header names.
+    /// The hub column (m or m/s²), if the record has one.
+    pub input: Option<Vec<f64>>,
+    /// Output columns (SI), with their header names.
     pub outputs: Vec<(String, Vec<f64>)>,
     /// Sample rate (Hz).
     pub rate_hz: f64,
+    /// What was done to the record on the way in (resampling), for the report.
+    pub warnings: Vec<String>,
 }
 
-/// The unit scale a header's suffix gives (to metres), and the bare name.
+/// The unit scale a header's suffix gives (to SI), and the bare name.
 fn unit_of(header: &str) -> (String, Option<f64>) {
     let h = header.trim();
-    for (suffix, scale) in [("[mm]", 1e-3), ("_mm", 1e-3), ("[m]", 1.0), ("_m", 1.0)] {
+    const SUFFIXES: [(&str, f64); 14] = [
+        ("[mm]", 1e-3),
+        ("_mm", 1e-3),
+        ("(mm)", 1e-3),
+        ("[m]", 1.0),
+        ("_m", 1.0),
+        ("(m)", 1.0),
+        ("[ms]", 1e-3),
+        ("_ms", 1e-3),
+        ("[s]", 1.0),
+        ("_s", 1.0),
+        ("[g]", STANDARD_GRAVITY_M_S2),
+        ("_g", STANDARD_GRAVITY_M_S2),
+        ("[m/s^2]", 1.0),
+        ("[m/s2]", 1.0),
+    ];
+    for (suffix, scale) in SUFFIXES {
         if let Some(base) = h.strip_suffix(suffix) {
             return (base.trim().to_string(), Some(scale));
         }
@@ -30,25 +85,36 @@ fn unit_of(header: &str) -> (String, Option<f64>) {
     (h.to_string(), None)
 }
 
-/// Parses `text` (from `path`, for messages). `scale_override` converts the
-/// hub and deflection columns to metres when the headers do not say.
-pub fn read_csv(
-    text: &str,
-    path: &str,
-    time_col: &str,
-    input_col: &str,
-    output_cols: &[String],
-    scale_override: Option<f64>,
-) -> Result<Record, IdentError> {
+/// The separator a header line uses: `;` or tab when present, else `,`.
+fn separator_of(header: &str) -> char {
+    if header.contains(';') {
+        ';'
+    } else if header.contains('\t') {
+        '\t'
+    } else {
+        ','
+    }
+}
+
+/// Parses `text` (from `path`, for messages).
+pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, IdentError> {
     let bad = |m: String| IdentError::Record(format!("{path}: {m}"));
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    // `lines` already drops the '\r' of CRLF line ends
     let mut lines = text
         .lines()
         .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let (_, header) = lines
         .next()
-        .ok_or_else(|| bad("the file is empty".into()))?;
-    let headers: Vec<&str> = header.split(',').map(|h| h.trim()).collect();
+        .ok_or_else(|| bad("the file has no header line".into()))?;
+    let sep = separator_of(header);
+    let decimal_comma = sep == ';';
+    let headers: Vec<&str> = header
+        .split(sep)
+        .map(|h| h.trim().trim_matches('"'))
+        .collect();
     let find = |name: &str| -> Result<(usize, Option<f64>), IdentError> {
         headers
             .iter()
@@ -64,77 +130,130 @@ pub fn read_csv(
                 ))
             })
     };
-    let (ti, _) = find(time_col)?;
-    let (ii, iscale) = find(input_col)?;
-    if output_cols.is_empty() {
+    let (ti, tscale) = find(&cols.time)?;
+    let tscale = tscale.or(cols.time_scale).unwrap_or(1.0);
+    let input = match &cols.input {
+        Some(name) => {
+            let (i, s) = find(name)?;
+            Some((i, s.or(cols.input_scale).unwrap_or(1.0)))
+        }
+        None => None,
+    };
+    if cols.outputs.is_empty() {
         return Err(bad("no output column given (--output COL)".into()));
     }
-    let outs: Vec<(usize, Option<f64>)> = output_cols
+    let outs: Vec<(usize, f64)> = cols
+        .outputs
         .iter()
-        .map(|c| find(c))
+        .map(|c| find(c).map(|(i, s)| (i, s.or(cols.output_scale).unwrap_or(1.0))))
         .collect::<Result<_, _>>()?;
     let mut t = Vec::new();
-    let mut input = Vec::new();
+    let mut inp = Vec::new();
     let mut outputs: Vec<Vec<f64>> = vec![Vec::new(); outs.len()];
     for (lineno, line) in lines {
-        let cells: Vec<&str> = line.split(',').map(|c| c.trim()).collect();
+        let cells: Vec<&str> = line
+            .split(sep)
+            .map(|c| c.trim().trim_matches('"'))
+            .collect();
         let cell = |i: usize| -> Result<f64, IdentError> {
             let name = headers.get(i).copied().unwrap_or("?");
             let raw = cells.get(i).copied().unwrap_or("");
+            let at = format!("line {lineno}, column {} (\"{name}\")", i + 1);
             if raw.is_empty() {
-                return Err(bad(format!(
-                    "line {}: column \"{name}\" is empty",
-                    lineno + 1
-                )));
+                return Err(bad(format!("{at} is empty")));
             }
-            let v: f64 = raw.parse().map_err(|_| {
+            let text = if decimal_comma {
+                raw.replace(',', ".")
+            } else {
+                raw.to_string()
+            };
+            let v: f64 = text.parse().map_err(|_| {
                 bad(format!(
-                    "line {}: column \"{name}\": \"{raw}\" is not a number",
-                    lineno + 1
+                    "{at}: \"{raw}\" is not a number{}",
+                    if sep == ',' && raw.contains(';') {
+                        " (is the separator ';'? the header decides)"
+                    } else {
+                        ""
+                    }
                 ))
             })?;
             if !v.is_finite() {
-                return Err(bad(format!(
-                    "line {}: column \"{name}\": {raw} is not a finite number",
-                    lineno + 1
-                )));
+                return Err(bad(format!("{at}: {raw} is not a finite number")));
             }
             Ok(v)
         };
-        let tv = cell(ti)?;
+        let tv = cell(ti)? * tscale;
         if let Some(&prev) = t.last()
             && tv <= prev
         {
             return Err(bad(format!(
-                "line {}: column \"{}\": time {tv} does not increase (previous {prev})",
-                lineno + 1,
+                "line {lineno}, column {} (\"{}\"): time {tv} s does not increase (previous {prev} s)",
+                ti + 1,
                 headers[ti]
             )));
         }
         t.push(tv);
-        input.push(cell(ii)? * iscale.or(scale_override).unwrap_or(1.0));
-        for (k, &(oi, oscale)) in outs.iter().enumerate() {
-            outputs[k].push(cell(oi)? * oscale.or(scale_override).unwrap_or(1.0));
+        if let Some((ii, s)) = input {
+            inp.push(cell(ii)? * s);
+        }
+        for (k, &(oi, s)) in outs.iter().enumerate() {
+            outputs[k].push(cell(oi)? * s);
         }
     }
     if t.len() < 32 {
         return Err(IdentError::TooShort(format!(
-            "{path}: {} rows; at least 32 are needed",
+            "{path}: {} data rows; at least 32 are needed",
             t.len()
         )));
     }
-    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-    if let Some(i) = (1..t.len()).find(|&i| ((t[i] - t[i - 1]) - dt).abs() > 0.01 * dt) {
+    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    let dt = steps[steps.len() / 2];
+    if let Some(i) = (1..t.len()).find(|&i| t[i] - t[i - 1] > MAX_GAP_STEPS * dt) {
         return Err(bad(format!(
-            "row {}: time step {} s differs from the mean step {dt} s by more than 1 %: resample the record to a uniform rate",
+            "a gap of {:.6} s between t = {} s and t = {} s (data rows {} and {}) is more than {MAX_GAP_STEPS} sample periods of {:.6} s: split the record there",
+            t[i] - t[i - 1],
+            t[i - 1],
+            t[i],
+            i,
             i + 1,
-            t[i] - t[i - 1]
+            dt
         )));
     }
+    let mut warnings = Vec::new();
+    let jitter = t
+        .iter()
+        .enumerate()
+        .map(|(i, ti)| ti - (t[0] + i as f64 * (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64))
+        .fold(0.0f64, |m, d| m.max(d.abs()));
+    let max_step_dev = steps.iter().map(|s| (s - dt).abs()).fold(0.0f64, f64::max);
+    let (t_uniform, input, outputs, rate_hz) = if max_step_dev <= UNIFORM_TOLERANCE * dt {
+        let dt_mean = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+        let input = input.map(|_| inp);
+        (t, input, outputs, 1.0 / dt_mean)
+    } else {
+        let n = ((t[t.len() - 1] - t[0]) / dt).floor() as usize + 1;
+        let grid: Vec<f64> = (0..n).map(|k| t[0] + k as f64 * dt).collect();
+        warnings.push(format!(
+            "the timestamps are not uniform (steps from {:.4} to {:.4} ms around the median {:.4} ms, up to {:.4} ms off a uniform clock): resampled to a uniform {} Hz grid by a cubic spline",
+            1e3 * steps[0],
+            1e3 * steps[steps.len() - 1],
+            1e3 * dt,
+            1e3 * jitter,
+            super::format_rate(1.0 / dt)
+        ));
+        let input = input.map(|_| resample_uniform(&t, &inp, &grid));
+        let outputs = outputs
+            .iter()
+            .map(|y| resample_uniform(&t, y, &grid))
+            .collect();
+        (grid, input, outputs, 1.0 / dt)
+    };
     Ok(Record {
-        rate_hz: 1.0 / dt,
-        t_s: t,
+        rate_hz,
+        t_s: t_uniform,
         input,
-        outputs: output_cols.iter().cloned().zip(outputs).collect(),
+        outputs: cols.outputs.iter().cloned().zip(outputs).collect(),
+        warnings,
     })
 }

@@ -38,6 +38,28 @@ pub fn magnitude_spectrum(x: &[f64], rate_hz: f64, pad: usize) -> (Vec<f64>, Vec
     )
 }
 
+/// One-sided magnitude spectrum of a free decay (zero padded ×`pad` to a
+/// power of two) under a half-Hann window: flat at the start, where the
+/// decay is strongest and a fast mode lives, tapering to zero at the end.
+/// A full Hann window would weight the first samples by nearly nothing and
+/// hide a mode that has rung out in the first second.
+pub fn decay_spectrum(x: &[f64], rate_hz: f64, pad: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len().max(1);
+    let y: Vec<f64> = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v * 0.5 * (1.0 + (std::f64::consts::PI * i as f64 / n as f64).cos()))
+        .collect();
+    let nfft = (n * pad.max(1)).next_power_of_two();
+    let s = fft_padded(&y, nfft);
+    let half = nfft / 2 + 1;
+    let df = rate_hz / nfft as f64;
+    (
+        (0..half).map(|k| k as f64 * df).collect(),
+        s[..half].iter().map(|c| c.norm()).collect(),
+    )
+}
+
 /// Local maxima of `mag` between `f_lo` and `f_hi`, strongest first, each at
 /// least `rel` of the strongest, refined by a parabola through the log
 /// magnitudes of the three bins around it: (frequency Hz, magnitude).
@@ -102,4 +124,28 @@ pub fn bandpass(x: &[f64], rate_hz: f64, f_lo: f64, f_hi: f64) -> Vec<f64> {
     }
     FftPlanner::new().plan_fft_inverse(n).process(&mut s);
     s[..x.len()].iter().map(|c| c.re / n as f64).collect()
+}
+
+/// The median of `v` (0 for an empty vector): a noise floor that the few
+/// bins of a resonance do not move.
+pub fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mid = v.len() / 2;
+    *v.select_nth_unstable_by(mid, f64::total_cmp).1
+}
+
+/// Spectral flatness of `x`: the geometric over the arithmetic mean of its
+/// periodogram (DC left out). White noise gives about e^−γ ≈ 0.56; a signal
+/// whose power sits in a band or in lines gives far less.
+pub fn spectral_flatness(x: &[f64]) -> f64 {
+    let (_, mag) = magnitude_spectrum(x, 1.0, 1);
+    let p: Vec<f64> = mag[1..].iter().map(|m| (m * m).max(1e-300)).collect();
+    if p.is_empty() {
+        return 0.0;
+    }
+    let n = p.len() as f64;
+    let geo = (p.iter().map(|v| v.ln()).sum::<f64>() / n).exp();
+    geo / (p.iter().sum::<f64>() / n)
 }

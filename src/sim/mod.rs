@@ -5,7 +5,6 @@
 
 pub mod command;
 pub mod experiment;
-pub mod identify;
 pub mod jog;
 pub mod metrics;
 pub mod run;

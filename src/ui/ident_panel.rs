@@ -1,7 +1,9 @@
 //! The identification panel: run a virtual experiment on the current beam
 //! (free decay or chirp, with sensor noise), see the decay or the frequency
-//! response with its fit, read each method's f and ζ, and hand f₁, ζ₁ to the
-//! shaper. The panel only edits `IdentState`; the app runs the experiment.
+//! response with its fit, read each mode's f, ζ, SNR and the methods that
+//! found it, and hand f₁, ζ₁ to the shaper (after a question when the
+//! identification is poor). The panel only edits `IdentState`; the app runs
+//! the experiment through the same `ident::analysis` as `beamlab identify`.
 
 /// Which experiment the panel runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -16,8 +18,14 @@ pub enum IdentExperiment {
 /// What an experiment found, ready to draw.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct IdentOutcome {
-    /// (mode, f Hz, ζ, method) rows.
-    pub modes: Vec<(usize, f64, f64, &'static str)>,
+    /// The modes found, lowest first.
+    pub modes: Vec<crate::ident::IdentifiedMode>,
+    /// Candidates left out, each "f Hz: why".
+    pub left_out: Vec<String>,
+    /// NRMSE of the fit.
+    pub nrmse: f64,
+    /// Why the identification is poor, if it is.
+    pub poor: Option<String>,
     /// The measured curve: decay (t, m) or |FRF| (f, s²).
     pub measured: Vec<[f64; 2]>,
     /// The fit over it: envelope or modal model.
@@ -41,6 +49,8 @@ pub struct IdentState {
     pub outcome: Option<IdentOutcome>,
     /// The user asked to use (f₁ Hz, ζ₁) for the shaper.
     pub use_request: Option<(f64, f64)>,
+    /// A poor identification's (f₁ Hz, ζ₁) waiting for the user's yes.
+    pub confirm_use: Option<(f64, f64)>,
 }
 
 /// Draws a curve (and its fit) into a small plot area with the painter.
@@ -115,13 +125,42 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState) {
                     return;
                 }
                 mini_plot(ui, o);
-                for (mode, f, z, method) in &o.modes {
-                    ui.monospace(format!("mode {mode}  {f:9.4} Hz  ζ {z:.5}  {method}"));
+                for m in &o.modes {
+                    ui.monospace(format!(
+                        "mode {}  {:9.4} Hz  ζ {:.5}  SNR {:.0} dB",
+                        m.mode, m.freq_hz, m.damping_ratio, m.snr_db
+                    ))
+                    .on_hover_text(format!("found by {}", m.methods.join(", ")));
                 }
-                if let Some(&(_, f, z, _)) = o.modes.iter().find(|m| m.0 == 1)
+                ui.small(format!("fit NRMSE {:.3}", o.nrmse));
+                for l in &o.left_out {
+                    ui.small(format!("left out: {l}"));
+                }
+                if let Some(p) = &o.poor {
+                    ui.colored_label(egui::Color32::from_rgb(220, 150, 40), format!("poor: {p}"));
+                }
+                if let Some((f, z)) = state.confirm_use {
+                    ui.label(format!(
+                        "This identification is poor. Use f1 = {f:.4} Hz, ζ1 = {z:.5} for the shaper anyway?"
+                    ));
+                    ui.horizontal(|ui| {
+                        if ui.button("Use anyway").clicked() {
+                            state.use_request = Some((f, z));
+                            state.confirm_use = None;
+                        }
+                        if ui.button("Cancel").clicked() {
+                            state.confirm_use = None;
+                        }
+                    });
+                } else if let Some(m) = o.modes.first()
                     && ui.button("Use f1, ζ1 for the shaper").clicked()
                 {
-                    state.use_request = Some((f, z));
+                    let pick = (m.freq_hz, m.damping_ratio);
+                    if o.poor.is_some() {
+                        state.confirm_use = Some(pick);
+                    } else {
+                        state.use_request = Some(pick);
+                    }
                 }
             }
         });

@@ -1,0 +1,578 @@
+//! The identification workflow behind `beamlab identify` and the sandbox's
+//! Identify panel: a record in, the beam's modes out, each once, in order of
+//! frequency, with the quality that says how far to trust it.
+//!
+//! The record is split where the hub stops. What follows is free decay and is
+//! fitted as a sum of damped sinusoids (`sinusoids`), with the logarithmic
+//! decrement of each mode beside it (`decay`). Where the hub moved, the
+//! frequency response goes through the modal fit (`fit`) on the bins where
+//! the input has energy: the whole record as one transient segment when it
+//! ends at rest, Welch averaging with coherence when the hub moves to the
+//! end. Modes found by several methods are merged and reported once with the
+//! methods that found them; a mode that fails the quality test is left out
+//! with the reason; a record with nothing above its noise floor is refused.
+
+use rustfft::num_complex::Complex64;
+
+use super::decay::{DecayFit, decay_fit};
+use super::fit::{FittedMode, fit_modes_where, model_at};
+use super::frf::{Frf, InputKind, h1};
+use super::sinusoids::{SinusoidFit, fit_decay_modes};
+use super::spectrum::{median, spectral_flatness};
+use super::{IdentError, IdentifiedMode, LeftOut, MethodEstimate, format_rate};
+
+/// A mode must stand this far above the noise floor to be reported (dB).
+pub const MIN_SNR_DB: f64 = 20.0;
+
+/// A frequency-response mode needs at least this R² of the modal fit over
+/// its ±25 % band.
+pub const MIN_FRF_R2: f64 = 0.8;
+
+/// At most this many modes are searched for in one record.
+const MAX_MODES_SEARCHED: usize = 8;
+
+/// What the output column measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OutputKind {
+    /// Deflection relative to the hub (m).
+    #[default]
+    Deflection,
+    /// The measured point's absolute position (m); the hub is subtracted.
+    Absolute,
+    /// The measured point's absolute acceleration (m/s²), as an accelerometer
+    /// on the beam reads it.
+    Acceleration,
+    /// A strain gauge (any units): frequencies and damping only.
+    Strain,
+}
+
+impl OutputKind {
+    /// The names the command line takes.
+    pub const NAMES: &'static str = "deflection, absolute, acceleration or strain";
+
+    /// Parses a command-line name.
+    pub fn parse(s: &str) -> Option<Self> {
+        Some(match s {
+            "deflection" => Self::Deflection,
+            "absolute" => Self::Absolute,
+            "acceleration" => Self::Acceleration,
+            "strain" => Self::Strain,
+            _ => return None,
+        })
+    }
+}
+
+/// What to identify.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdentifyOptions {
+    /// Modes wanted: the lowest this many that pass the quality test.
+    pub modes: usize,
+    /// Frequency band (Hz); default from 3 cycles over the record to 98 % of Nyquist.
+    pub band_hz: Option<(f64, f64)>,
+    /// What the input column is.
+    pub input_kind: InputKind,
+    /// What the output column is.
+    pub output_kind: OutputKind,
+}
+
+impl Default for IdentifyOptions {
+    fn default() -> Self {
+        Self {
+            modes: 2,
+            band_hz: None,
+            input_kind: InputKind::Position,
+            output_kind: OutputKind::Deflection,
+        }
+    }
+}
+
+/// The frequency-response part of an identification.
+#[derive(Debug, Clone)]
+pub struct FrfAnalysis {
+    /// The estimate (deflection per hub acceleration).
+    pub frf: Frf,
+    /// The modes the modal fit returned, before the quality test.
+    pub fitted: Vec<FittedMode>,
+    /// The fit's constant.
+    pub constant: Complex64,
+    /// Which bins were fitted (in the band, with input energy).
+    pub keep: Vec<bool>,
+    /// Whether the coherence comes from Welch averages (the hub moves to
+    /// the end); else the record is one transient and has none.
+    pub averaged: bool,
+}
+
+/// The free-decay part of an identification.
+#[derive(Debug, Clone)]
+pub struct DecayAnalysis {
+    /// When the segment starts (s).
+    pub t0_s: f64,
+    /// Its sample rate (Hz).
+    pub rate_hz: f64,
+    /// Its samples (as analysed, after the output conversion).
+    pub samples: Vec<f64>,
+    /// The damped-sinusoid fit.
+    pub fit: SinusoidFit,
+    /// The decrement of the lowest accepted mode (peaks and envelope).
+    pub decrement: Option<DecayFit>,
+}
+
+/// Everything identified, for reports and figures.
+#[derive(Debug, Clone)]
+pub struct Identification {
+    /// The accepted modes, lowest first, at most the number asked for.
+    pub modes: Vec<IdentifiedMode>,
+    /// Accepted modes above those (not asked for).
+    pub more_modes: Vec<IdentifiedMode>,
+    /// Candidates that failed the quality test, and why.
+    pub left_out: Vec<LeftOut>,
+    /// NRMSE of the fit the modes come from (the decay's, else the FRF's).
+    pub nrmse: f64,
+    /// The free-decay analysis, if the record has a free decay.
+    pub decay: Option<DecayAnalysis>,
+    /// The frequency-response analysis, if the hub moved.
+    pub frf: Option<FrfAnalysis>,
+    /// The band searched (Hz).
+    pub band_hz: (f64, f64),
+    /// Where the hub stops (s), if it moved.
+    pub hub_stops_s: Option<f64>,
+    /// Notes for the report (how the record was split and treated).
+    pub notes: Vec<String>,
+}
+
+/// Below this SNR (dB), mode 1 is reported but called poor: a shaper
+/// designed from it should be a deliberate choice.
+pub const POOR_SNR_DB: f64 = 30.0;
+
+/// Above this NRMSE the fit is called poor.
+pub const POOR_NRMSE: f64 = 0.3;
+
+impl Identification {
+    /// Why the result should not be trusted without a look, if it should not:
+    /// mode 1 barely above the noise, or a fit that leaves much unexplained.
+    pub fn poor_reason(&self) -> Option<String> {
+        let m = self.modes.first()?;
+        if m.snr_db < POOR_SNR_DB {
+            Some(format!(
+                "mode 1 stands only {:.1} dB above the noise floor (under {POOR_SNR_DB} dB)",
+                m.snr_db
+            ))
+        } else if self.nrmse > POOR_NRMSE {
+            Some(format!(
+                "the fit leaves {:.0} % of the record unexplained (NRMSE {:.2} > {POOR_NRMSE})",
+                100.0 * self.nrmse * self.nrmse,
+                self.nrmse
+            ))
+        } else {
+            None
+        }
+    }
+}
+
+/// The index after which the hub rests, from its last tenth: if that tail
+/// is still (its robust spread under 5 % of the hub's excursion), the last
+/// sample more than six tail deviations (or 0.1 % of the excursion) from
+/// the tail's level; if the tail still moves, the last sample (the hub moves
+/// to the end). `None` when the hub never leaves its noise band: its
+/// excursion within six deviations and its spectrum as flat as white noise
+/// (a low-crest multisine has the same excursion, but not that flatness).
+fn hub_stops(x: &[f64]) -> Option<usize> {
+    let n = x.len();
+    let tail = &x[n - (n / 10).max(8).min(n)..];
+    let rest = median(tail.to_vec());
+    let sigma = 1.4826 * median(tail.iter().map(|v| (v - rest).abs()).collect());
+    let excursion = x.iter().fold(0.0f64, |m, v| m.max((v - rest).abs()));
+    if excursion <= 1e-12 * rest.abs().max(1e-300)
+        || (excursion <= 6.0 * sigma && spectral_flatness(x) > 0.3)
+    {
+        return None;
+    }
+    if sigma > 0.05 * excursion {
+        return Some(n - 1);
+    }
+    let threshold = (6.0 * sigma).max(1e-3 * excursion);
+    (0..n).rev().find(|&i| (x[i] - rest).abs() > threshold)
+}
+
+/// Runs the methods that apply to the record. `input` is the hub column, if
+/// the record has one.
+pub fn identify(
+    t_s: &[f64],
+    input: Option<&[f64]>,
+    output: &[f64],
+    rate_hz: f64,
+    opts: &IdentifyOptions,
+) -> Result<Identification, IdentError> {
+    let n = output.len();
+    if n < 32 {
+        return Err(IdentError::TooShort(format!(
+            "{n} samples; at least 32 are needed"
+        )));
+    }
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(IdentError::Record(format!(
+            "sample rate {rate_hz} Hz: expected a positive rate"
+        )));
+    }
+    if output.iter().any(|v| !v.is_finite())
+        || input.is_some_and(|x| x.iter().any(|v| !v.is_finite()))
+    {
+        return Err(IdentError::Record(
+            "the record holds a value that is not finite".into(),
+        ));
+    }
+    let duration_s = n as f64 / rate_hz;
+    let nyquist = 0.5 * rate_hz;
+    let band = match opts.band_hz {
+        Some((lo, hi)) => {
+            if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo) {
+                return Err(IdentError::Band(format!(
+                    "band {lo}–{hi} Hz: expected 0 ≤ low < high"
+                )));
+            }
+            if hi > nyquist {
+                return Err(IdentError::Band(format!(
+                    "band {lo}–{hi} Hz: its top is above the Nyquist frequency {} Hz of a record sampled at {} Hz",
+                    format_rate(nyquist),
+                    format_rate(rate_hz)
+                )));
+            }
+            (lo, hi)
+        }
+        None => ((3.0 / duration_s).max(0.05), 0.98 * nyquist),
+    };
+    let (ymin, ymax) = output
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    if ymax - ymin <= 1e-12 * ymax.abs().max(ymin.abs()) {
+        return Err(IdentError::NoSignal(format!(
+            "the output is constant ({ymin}) over all {n} samples"
+        )));
+    }
+    let mut notes = Vec::new();
+    // the output as the methods take it
+    let y: Vec<f64> = match (opts.output_kind, input, opts.input_kind) {
+        (OutputKind::Absolute, Some(x), InputKind::Position) => {
+            output.iter().zip(x).map(|(a, h)| a - h).collect()
+        }
+        (OutputKind::Absolute, _, _) => {
+            return Err(IdentError::Record(
+                "an absolute output needs the hub position (--input COL --input-kind position) to subtract".into(),
+            ));
+        }
+        _ => output.to_vec(),
+    };
+    let stop = input.and_then(hub_stops);
+    let moved = stop.is_some();
+    if input.is_some() && !moved {
+        notes.push("the hub stays at rest: the whole record is a free decay".into());
+    }
+    // free decay: from just after the hub stops (a few samples of margin)
+    let margin = ((0.01 * rate_hz).ceil() as usize).max(2);
+    let decay_start = stop.map_or(0, |s| (s + 1 + margin).min(n));
+    let decay_len = n - decay_start;
+    let decay_band = (band.0.max(3.0 * rate_hz / decay_len.max(1) as f64), band.1);
+    let mut left_out = Vec::new();
+    let mut groups: Vec<Vec<(IdentifiedMode, &'static str)>> = Vec::new();
+    let mut decay = None;
+    let mut nrmse = f64::NAN;
+    if decay_len >= 32 && decay_band.1 > decay_band.0 {
+        let seg = &y[decay_start..];
+        let t0 = t_s.first().copied().unwrap_or(0.0) + decay_start as f64 / rate_hz;
+        if moved {
+            notes.push(format!(
+                "the hub stops at {:.3} s: {:.3} s of free decay follow",
+                t0 - margin as f64 / rate_hz,
+                decay_len as f64 / rate_hz
+            ));
+        }
+        if let Some(fit) = fit_decay_modes(seg, rate_hz, decay_band, MAX_MODES_SEARCHED) {
+            nrmse = fit.nrmse;
+            let mut lowest_accepted = None;
+            for c in &fit.components {
+                let reason = if !(c.freq_hz >= decay_band.0 && c.freq_hz <= decay_band.1) {
+                    Some(format!(
+                        "outside the band {:.3}–{:.3} Hz",
+                        decay_band.0, decay_band.1
+                    ))
+                } else if !(c.damping_ratio > 0.0 && c.damping_ratio < 0.5) {
+                    Some(format!(
+                        "does not decay like a mode (ζ = {:.4})",
+                        c.damping_ratio
+                    ))
+                } else if c.snr_db < MIN_SNR_DB {
+                    Some(format!(
+                        "SNR {:.1} dB, below the {MIN_SNR_DB} dB needed",
+                        c.snr_db
+                    ))
+                } else {
+                    None
+                };
+                if let Some(reason) = reason {
+                    left_out.push(LeftOut {
+                        freq_hz: c.freq_hz,
+                        method: "damped-sinusoids",
+                        reason,
+                    });
+                    continue;
+                }
+                let mut m = IdentifiedMode::new(c.freq_hz, c.damping_ratio, "damped-sinusoids");
+                m.snr_db = c.snr_db;
+                m.r2 = Some(fit.r2);
+                // the decrement beside it, on the same segment, where it is clean
+                if let Ok(d) = decay_fit(t0, rate_hz, seg, Some(c.freq_hz), 400)
+                    && d.quality > 0.95
+                    && (d.freq_hz / c.freq_hz - 1.0).abs() < 0.02
+                {
+                    m.estimates.push(MethodEstimate {
+                        method: "log-decrement",
+                        freq_hz: d.freq_hz,
+                        damping_ratio: d.damping_ratio,
+                    });
+                    m.methods.push("log-decrement");
+                    if lowest_accepted.is_none() {
+                        lowest_accepted = Some(d);
+                    }
+                }
+                groups.push(vec![(m, "damped-sinusoids")]);
+            }
+            decay = Some(DecayAnalysis {
+                t0_s: t0,
+                rate_hz,
+                samples: seg.to_vec(),
+                fit,
+                decrement: lowest_accepted,
+            });
+        }
+    }
+    // the forced part: the frequency response where the input has energy
+    let mut frf_out = None;
+    if let (true, Some(x)) = (moved, input) {
+        let ends_at_rest = decay_len as f64 >= 0.1 * n as f64 && decay_len >= 32;
+        // H from the whole record (the resolution a lightly damped mode needs);
+        // where the hub moves to the end, Welch averages give the coherence
+        let segments = if ends_at_rest { 1 } else { 8 };
+        let estimate = h1(x, &y, rate_hz, opts.input_kind, 1).and_then(|mut frf| {
+            if segments > 1 {
+                let welch = h1(x, &y, rate_hz, opts.input_kind, segments)?;
+                frf.coherence = frf
+                    .freqs_hz
+                    .iter()
+                    .map(|f| interpolate(&welch.freqs_hz, &welch.coherence, *f))
+                    .collect();
+            }
+            Ok(frf)
+        });
+        if let Ok(mut frf) = estimate {
+            if opts.output_kind == OutputKind::Acceleration {
+                // absolute acceleration over hub acceleration is 1 − ω² H
+                for (h, f) in frf.h.iter_mut().zip(&frf.freqs_hz) {
+                    let w = 2.0 * std::f64::consts::PI * f;
+                    *h = if w > 0.0 {
+                        (*h - 1.0) / (-w * w)
+                    } else {
+                        Complex64::new(0.0, 0.0)
+                    };
+                }
+            }
+            let top = frf
+                .freqs_hz
+                .iter()
+                .zip(&frf.input_level)
+                .filter(|(f, _)| **f >= band.0 && **f <= band.1)
+                .map(|(_, l)| *l)
+                .fold(0.0, f64::max);
+            // input power above a floor 40 dB under its peak. The Welch
+            // coherence is not a mask: its short segments smear a lightly
+            // damped resonance and pull the coherence down exactly there
+            let keep: Vec<bool> = (0..frf.freqs_hz.len())
+                .map(|i| {
+                    let f = frf.freqs_hz[i];
+                    f >= band.0 && f <= band.1 && frf.input_level[i] >= 1e-2 * top
+                })
+                .collect();
+            notes.push(if ends_at_rest {
+                "frequency response: the whole record as one transient segment, bins with input energy".into()
+            } else {
+                "frequency response: the whole record, bins with input energy; coherence from 8 Welch segments".into()
+            });
+            // one mode more than asked for, so a strong mode 2 cannot crowd
+            // out mode 1; more candidates than that make the joint fit chase
+            // ripples and noise (see the ignored multisine test)
+            // (where a free decay finds mode 1 anyway, the number asked for)
+            let extra = usize::from(decay.is_none());
+            let frf_modes = (opts.modes.max(1) + extra).min(MAX_MODES_SEARCHED);
+            if let Ok((fitted, constant)) = fit_modes_where(&frf.freqs_hz, &frf.h, &keep, frf_modes)
+            {
+                let (mode_quality, fit_nrmse) = frf_quality(&frf, &fitted, constant, &keep);
+                if decay.is_none() {
+                    nrmse = fit_nrmse;
+                }
+                let resolution_hz = 1.0 / duration_s;
+                for (m, (snr_db, r2, coherence)) in fitted.iter().zip(mode_quality) {
+                    let width_hz = 2.0 * m.damping_ratio * m.freq_hz;
+                    let reason = if width_hz < resolution_hz {
+                        Some(format!(
+                            "its half-power width {width_hz:.4} Hz is narrower than the response's resolution {resolution_hz:.4} Hz: a spike, not a resolved mode"
+                        ))
+                    } else if snr_db < MIN_SNR_DB {
+                        Some(format!(
+                            "SNR {snr_db:.1} dB, below the {MIN_SNR_DB} dB needed"
+                        ))
+                    } else if r2 < MIN_FRF_R2 {
+                        Some(format!(
+                            "the modal fit explains {:.0} % of the response near it, below {:.0} %",
+                            100.0 * r2,
+                            100.0 * MIN_FRF_R2
+                        ))
+                    } else {
+                        None
+                    };
+                    if let Some(reason) = reason {
+                        left_out.push(LeftOut {
+                            freq_hz: m.freq_hz,
+                            method: "modal-fit",
+                            reason,
+                        });
+                        continue;
+                    }
+                    let mut im = IdentifiedMode::new(m.freq_hz, m.damping_ratio, "modal-fit");
+                    im.snr_db = snr_db;
+                    im.r2 = Some(r2);
+                    im.coherence = frf_averaged(segments).then_some(coherence);
+                    groups.push(vec![(im, "modal-fit")]);
+                }
+                frf_out = Some(FrfAnalysis {
+                    frf,
+                    fitted,
+                    constant,
+                    keep,
+                    averaged: frf_averaged(segments),
+                });
+            }
+        }
+    }
+    // merge: one mode per frequency, the damped-sinusoid fit first where it has it
+    let resolution_hz = 1.0 / duration_s;
+    let mut all: Vec<(IdentifiedMode, &'static str)> = groups.into_iter().flatten().collect();
+    all.sort_by(|a, b| a.0.freq_hz.total_cmp(&b.0.freq_hz));
+    let mut merged: Vec<IdentifiedMode> = Vec::new();
+    for (m, _) in all {
+        if let Some(last) = merged.last_mut()
+            && (m.freq_hz - last.freq_hz).abs() <= resolution_hz.max(0.01 * last.freq_hz)
+        {
+            if preference(m.method) < preference(last.method) {
+                let other = std::mem::replace(last, m);
+                last.absorb(other);
+            } else {
+                last.absorb(m);
+            }
+            continue;
+        }
+        merged.push(m);
+    }
+    if merged.is_empty() {
+        let strongest = left_out
+            .iter()
+            .map(|l| format!("{:.4} Hz: {}", l.freq_hz, l.reason))
+            .next()
+            .map(|s| format!(" (the strongest candidate, {s})"))
+            .unwrap_or_default();
+        return Err(IdentError::NoSignal(format!(
+            "no resonance stands {MIN_SNR_DB} dB above the noise floor between {:.3} and {:.3} Hz in {n} samples at {} Hz{strongest}",
+            band.0,
+            band.1,
+            format_rate(rate_hz)
+        )));
+    }
+    for (i, m) in merged.iter_mut().enumerate() {
+        m.mode = i + 1;
+    }
+    let k = opts.modes.max(1).min(merged.len());
+    let more_modes = merged.split_off(k);
+    Ok(Identification {
+        modes: merged,
+        more_modes,
+        left_out,
+        nrmse,
+        decay,
+        frf: frf_out,
+        band_hz: band,
+        hub_stops_s: stop.map(|s| t_s.first().copied().unwrap_or(0.0) + s as f64 / rate_hz),
+        notes,
+    })
+}
+
+/// Which method's values are used when several found a mode: the time-domain
+/// fit of the free decay, then the modal fit of the response.
+fn preference(method: &str) -> usize {
+    match method {
+        "damped-sinusoids" => 0,
+        "modal-fit" => 1,
+        _ => 2,
+    }
+}
+
+/// Linear interpolation of (xs, ys) at x (xs increasing, uniform).
+fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let dx = xs[1] - xs[0];
+    let u = ((x - xs[0]) / dx).clamp(0.0, (xs.len() - 1) as f64);
+    let i = (u.floor() as usize).min(xs.len() - 2);
+    let w = u - i as f64;
+    ys[i] * (1.0 - w) + ys[i + 1] * w
+}
+
+fn frf_averaged(segments: usize) -> bool {
+    segments > 1
+}
+
+/// Per fitted mode: SNR (the fitted peak over the median misfit on the kept
+/// bins, dB), R² of the fit over the kept bins within ±25 % of the mode, and
+/// the coherence at the peak bin; and the fit's NRMSE over all kept bins.
+fn frf_quality(
+    frf: &Frf,
+    modes: &[FittedMode],
+    constant: Complex64,
+    keep: &[bool],
+) -> (Vec<(f64, f64, f64)>, f64) {
+    let model = |f: f64| model_at(modes, constant, 2.0 * std::f64::consts::PI * f);
+    let kept: Vec<usize> = (0..frf.freqs_hz.len()).filter(|&i| keep[i]).collect();
+    let misfit: Vec<f64> = kept
+        .iter()
+        .map(|&i| (frf.h[i] - model(frf.freqs_hz[i])).norm())
+        .collect();
+    let floor = median(misfit.clone()).max(1e-300);
+    let spread: f64 = kept.iter().map(|&i| frf.h[i].norm_sqr()).sum();
+    let nrmse = (misfit.iter().map(|m| m * m).sum::<f64>() / spread.max(1e-300)).sqrt();
+    let per_mode = modes
+        .iter()
+        .map(|m| {
+            let near: Vec<usize> = kept
+                .iter()
+                .copied()
+                .filter(|&i| (frf.freqs_hz[i] - m.freq_hz).abs() <= 0.25 * m.freq_hz)
+                .collect();
+            let mean = near.iter().map(|&i| frf.h[i]).sum::<Complex64>() / near.len().max(1) as f64;
+            let tot: f64 = near.iter().map(|&i| (frf.h[i] - mean).norm_sqr()).sum();
+            let res: f64 = near
+                .iter()
+                .map(|&i| (frf.h[i] - model(frf.freqs_hz[i])).norm_sqr())
+                .sum();
+            let r2 = if tot > 0.0 { 1.0 - res / tot } else { 0.0 };
+            let snr = 20.0 * (model(m.freq_hz).norm() / floor).log10();
+            let peak = near
+                .iter()
+                .copied()
+                .min_by(|&a, &b| {
+                    (frf.freqs_hz[a] - m.freq_hz)
+                        .abs()
+                        .total_cmp(&(frf.freqs_hz[b] - m.freq_hz).abs())
+                })
+                .map_or(0.0, |i| frf.coherence[i]);
+            (snr, r2, peak)
+        })
+        .collect();
+    (per_mode, nrmse)
+}
