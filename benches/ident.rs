@@ -30,7 +30,7 @@ fn decay(rate: f64, seconds: f64) -> (Vec<f64>, Vec<f64>) {
                 .iter()
                 .map(|&(f, z, a)| {
                     let w = 2.0 * PI * f;
-                    a * (-z * w * t).exp() * (w * (1.0 - z * z as f64).sqrt() * t).cos()
+                    a * (-z * w * t).exp() * (w * (1.0f64 - z * z).sqrt() * t).cos()
                 })
                 .sum::<f64>()
                 + 2e-4 * u
@@ -78,5 +78,11 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+// criterion generates an undocumented `benches` function
+#[allow(missing_docs)]
+mod group {
+    use super::*;
+    criterion_group!(benches, bench);
+}
+use group::benches;
 criterion_main!(benches);
