@@ -284,43 +284,25 @@ fn move_then_decay_cut_short_still_identifies_mode_1() {
 #[test]
 fn hub_at_rest_decays_with_one_to_three_modes() {
     let rate = 100.0;
-    let sets: Vec<Vec<TrueMode>> = vec![
-        vec![TrueMode {
+    // the third above 0.4 × Nyquist (20 Hz): at 0.76 × Nyquist
+    let all = [
+        TrueMode {
             f_hz: 4.1,
             zeta: 0.009,
             gain: 0.02,
-        }],
-        vec![
-            TrueMode {
-                f_hz: 4.1,
-                zeta: 0.009,
-                gain: 0.02,
-            },
-            TrueMode {
-                f_hz: 25.0,
-                zeta: 0.015,
-                gain: 0.004,
-            },
-        ],
-        // the third above 0.4 × Nyquist (20 Hz): at 0.76 × Nyquist
-        vec![
-            TrueMode {
-                f_hz: 4.1,
-                zeta: 0.009,
-                gain: 0.02,
-            },
-            TrueMode {
-                f_hz: 25.0,
-                zeta: 0.015,
-                gain: 0.004,
-            },
-            TrueMode {
-                f_hz: 38.0,
-                zeta: 0.01,
-                gain: 0.002,
-            },
-        ],
+        },
+        TrueMode {
+            f_hz: 25.0,
+            zeta: 0.015,
+            gain: 0.004,
+        },
+        TrueMode {
+            f_hz: 38.0,
+            zeta: 0.01,
+            gain: 0.002,
+        },
     ];
+    let sets: Vec<&[TrueMode]> = vec![&all[..1], &all[..2], &all[..]];
     for modes in &sets {
         let rec = generate(modes, None, rate, 15.0);
         let y = noisy(&rec.defl, 0.01, modes.len() as u64);

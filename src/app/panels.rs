@@ -186,32 +186,15 @@ pub fn run_ident(scene: &Scene, state: &crate::ui::IdentState) -> crate::ui::Ide
         ..Default::default()
     };
     if let Some(frf) = &id.frf {
-        for (i, (f, h)) in frf.frf.freqs_hz.iter().zip(&frf.frf.h).enumerate() {
-            if frf.keep[i] {
-                o.measured.push([*f, h.norm()]);
-                let w = 2.0 * std::f64::consts::PI * f;
-                o.fit.push([
-                    *f,
-                    crate::ident::fit::model_at(&frf.fitted, frf.constant, w).norm(),
-                ]);
-            }
+        for (f, measured, fit) in frf.magnitude_points() {
+            o.measured.push([f, measured]);
+            o.fit.push([f, fit]);
         }
         o.log_y = true;
     } else if let Some(d) = &id.decay {
-        let at = |i: usize| d.t0_s + i as f64 / d.rate_hz;
-        o.measured = d
-            .samples
-            .iter()
-            .enumerate()
-            .map(|(i, y)| [at(i), *y])
-            .collect();
-        o.fit = d
-            .fit
-            .fitted
-            .iter()
-            .enumerate()
-            .map(|(i, y)| [at(i), *y])
-            .collect();
+        let pairs = |v: &[f64]| d.timed(v).into_iter().map(|(t, y)| [t, y]).collect();
+        o.measured = pairs(&d.samples);
+        o.fit = pairs(&d.fit.fitted);
     }
     o
 }

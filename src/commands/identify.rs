@@ -390,23 +390,9 @@ pub(crate) fn identification_figure(
         .collect::<Vec<_>>()
         .join(", ");
     if let Some(frf) = &id.frf {
-        let kept: Vec<usize> = (0..frf.frf.freqs_hz.len())
-            .filter(|&i| frf.keep[i])
-            .collect();
-        let pts: Vec<(f64, f64)> = kept
-            .iter()
-            .map(|&i| (frf.frf.freqs_hz[i], frf.frf.h[i].norm()))
-            .collect();
-        let fit: Vec<(f64, f64)> = pts
-            .iter()
-            .map(|(f, _)| {
-                let w = 2.0 * std::f64::consts::PI * f;
-                (
-                    *f,
-                    beamlab::ident::fit::model_at(&frf.fitted, frf.constant, w).norm(),
-                )
-            })
-            .collect();
+        let points = frf.magnitude_points();
+        let pts = points.iter().map(|p| (p.0, p.1)).collect();
+        let fit = points.iter().map(|p| (p.0, p.2)).collect();
         return Figure {
             title: format!("frequency response: {label}; {modes}"),
             x_label: "frequency (Hz)".into(),
@@ -430,27 +416,15 @@ pub(crate) fn identification_figure(
     }
     let mut series = Vec::new();
     if let Some(d) = &id.decay {
-        let at = |i: usize| d.t0_s + i as f64 / d.rate_hz;
         series.push(Series {
             name: "measured".into(),
-            points: d
-                .samples
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (at(i), *v))
-                .collect(),
+            points: d.timed(&d.samples),
             color: [40, 90, 200],
             dots: false,
         });
         series.push(Series {
             name: "damped-sinusoid fit".into(),
-            points: d
-                .fit
-                .fitted
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (at(i), *v))
-                .collect(),
+            points: d.timed(&d.fit.fitted),
             color: [200, 60, 40],
             dots: false,
         });
@@ -464,9 +438,11 @@ pub(crate) fn identification_figure(
             let (amp, sigma, _) = dec.envelope;
             series.push(Series {
                 name: "decrement envelope".into(),
-                points: (0..d.samples.len())
+                points: d
+                    .timed(&d.samples)
+                    .into_iter()
                     .step_by(4)
-                    .map(|i| (at(i), amp * (-sigma * at(i)).exp()))
+                    .map(|(t, _)| (t, amp * (-sigma * t).exp()))
                     .collect(),
                 color: [30, 150, 60],
                 dots: false,

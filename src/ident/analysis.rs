@@ -102,6 +102,21 @@ pub struct FrfAnalysis {
     pub averaged: bool,
 }
 
+impl FrfAnalysis {
+    /// (f Hz, measured |H|, fitted |H|) on the fitted bins, for figures.
+    pub fn magnitude_points(&self) -> Vec<(f64, f64, f64)> {
+        (0..self.frf.freqs_hz.len())
+            .filter(|&i| self.keep[i])
+            .map(|i| {
+                let f = self.frf.freqs_hz[i];
+                let w = 2.0 * std::f64::consts::PI * f;
+                let fit = model_at(&self.fitted, self.constant, w).norm();
+                (f, self.frf.h[i].norm(), fit)
+            })
+            .collect()
+    }
+}
+
 /// The free-decay part of an identification.
 #[derive(Debug, Clone)]
 pub struct DecayAnalysis {
@@ -115,6 +130,17 @@ pub struct DecayAnalysis {
     pub fit: SinusoidFit,
     /// The decrement of the lowest accepted mode (peaks and envelope).
     pub decrement: Option<DecayFit>,
+}
+
+impl DecayAnalysis {
+    /// (t s, value) of `values` (the samples or the fit), for figures.
+    pub fn timed(&self, values: &[f64]) -> Vec<(f64, f64)> {
+        values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (self.t0_s + i as f64 / self.rate_hz, *v))
+            .collect()
+    }
 }
 
 /// Everything identified, for reports and figures.
@@ -264,221 +290,77 @@ pub fn identify(
         }
         _ => output.to_vec(),
     };
+    let t0_s = t_s.first().copied().unwrap_or(0.0);
     let stop = input.and_then(hub_stops);
-    let moved = stop.is_some();
-    if input.is_some() && !moved {
+    if input.is_some() && stop.is_none() {
         notes.push("the hub stays at rest: the whole record is a free decay".into());
     }
     // free decay: from just after the hub stops (a few samples of margin)
     let margin = ((0.01 * rate_hz).ceil() as usize).max(2);
     let decay_start = stop.map_or(0, |s| (s + 1 + margin).min(n));
     let decay_len = n - decay_start;
-    let decay_band = (band.0.max(3.0 * rate_hz / decay_len.max(1) as f64), band.1);
+    if stop.is_some() && decay_len > 0 {
+        notes.push(format!(
+            "the hub stops at {:.3} s: {:.3} s of free decay follow",
+            t0_s + (decay_start - margin) as f64 / rate_hz,
+            decay_len as f64 / rate_hz
+        ));
+    }
     let mut left_out = Vec::new();
-    let mut groups: Vec<Vec<(IdentifiedMode, &'static str)>> = Vec::new();
-    let mut decay = None;
-    let mut nrmse = f64::NAN;
-    if decay_len >= 32 && decay_band.1 > decay_band.0 {
-        let seg = &y[decay_start..];
-        let t0 = t_s.first().copied().unwrap_or(0.0) + decay_start as f64 / rate_hz;
-        if moved {
-            notes.push(format!(
-                "the hub stops at {:.3} s: {:.3} s of free decay follow",
-                t0 - margin as f64 / rate_hz,
-                decay_len as f64 / rate_hz
-            ));
-        }
-        if let Some(fit) = fit_decay_modes(seg, rate_hz, decay_band, MAX_MODES_SEARCHED) {
-            nrmse = fit.nrmse;
-            let mut lowest_accepted = None;
-            for c in &fit.components {
-                let reason = if !(c.freq_hz >= decay_band.0 && c.freq_hz <= decay_band.1) {
-                    Some(format!(
-                        "outside the band {:.3}–{:.3} Hz",
-                        decay_band.0, decay_band.1
-                    ))
-                } else if !(c.damping_ratio > 0.0 && c.damping_ratio < 0.5) {
-                    Some(format!(
-                        "does not decay like a mode (ζ = {:.4})",
-                        c.damping_ratio
-                    ))
-                } else if c.snr_db < MIN_SNR_DB {
-                    Some(format!(
-                        "SNR {:.1} dB, below the {MIN_SNR_DB} dB needed",
-                        c.snr_db
-                    ))
-                } else {
-                    None
-                };
-                if let Some(reason) = reason {
-                    left_out.push(LeftOut {
-                        freq_hz: c.freq_hz,
-                        method: "damped-sinusoids",
-                        reason,
-                    });
-                    continue;
-                }
-                let mut m = IdentifiedMode::new(c.freq_hz, c.damping_ratio, "damped-sinusoids");
-                m.snr_db = c.snr_db;
-                m.r2 = Some(fit.r2);
-                // the decrement beside it, on the same segment, where it is clean
-                if let Ok(d) = decay_fit(t0, rate_hz, seg, Some(c.freq_hz), 400)
-                    && d.quality > 0.95
-                    && (d.freq_hz / c.freq_hz - 1.0).abs() < 0.02
-                {
-                    m.estimates.push(MethodEstimate {
-                        method: "log-decrement",
-                        freq_hz: d.freq_hz,
-                        damping_ratio: d.damping_ratio,
-                    });
-                    m.methods.push("log-decrement");
-                    if lowest_accepted.is_none() {
-                        lowest_accepted = Some(d);
-                    }
-                }
-                groups.push(vec![(m, "damped-sinusoids")]);
-            }
-            decay = Some(DecayAnalysis {
-                t0_s: t0,
-                rate_hz,
-                samples: seg.to_vec(),
-                fit,
-                decrement: lowest_accepted,
-            });
-        }
-    }
+    let mut candidates = Vec::new();
+    let decay = analyse_decay(
+        &y[decay_start..],
+        t0_s + decay_start as f64 / rate_hz,
+        rate_hz,
+        band,
+        &mut candidates,
+        &mut left_out,
+    );
+    let mut nrmse = decay.as_ref().map_or(f64::NAN, |d| d.fit.nrmse);
     // the forced part: the frequency response where the input has energy
-    let mut frf_out = None;
-    if let (true, Some(x)) = (moved, input) {
+    let mut frf = None;
+    if let (Some(_), Some(x)) = (stop, input) {
         let ends_at_rest = decay_len as f64 >= 0.1 * n as f64 && decay_len >= 32;
-        // H from the whole record (the resolution a lightly damped mode needs);
-        // where the hub moves to the end, Welch averages give the coherence
-        let segments = if ends_at_rest { 1 } else { 8 };
-        let estimate = h1(x, &y, rate_hz, opts.input_kind, 1).and_then(|mut frf| {
-            if segments > 1 {
-                let welch = h1(x, &y, rate_hz, opts.input_kind, segments)?;
-                frf.coherence = frf
-                    .freqs_hz
-                    .iter()
-                    .map(|f| interpolate(&welch.freqs_hz, &welch.coherence, *f))
-                    .collect();
-            }
-            Ok(frf)
+        notes.push(if ends_at_rest {
+            "frequency response: the whole record as one transient segment, bins with input energy".into()
+        } else {
+            "frequency response: the whole record, bins with input energy; coherence from 8 Welch segments".into()
         });
-        if let Ok(mut frf) = estimate {
-            if opts.output_kind == OutputKind::Acceleration {
-                // absolute acceleration over hub acceleration is 1 − ω² H
-                for (h, f) in frf.h.iter_mut().zip(&frf.freqs_hz) {
-                    let w = 2.0 * std::f64::consts::PI * f;
-                    *h = if w > 0.0 {
-                        (*h - 1.0) / (-w * w)
-                    } else {
-                        Complex64::new(0.0, 0.0)
-                    };
-                }
+        // one mode more than asked for, so a strong mode 2 cannot crowd out
+        // mode 1 (where a free decay finds mode 1 anyway, the number asked
+        // for); more candidates make the joint fit chase ripples and noise
+        // (see the ignored multisine test)
+        let extra = usize::from(decay.is_none());
+        let fit_modes = (opts.modes.max(1) + extra).min(MAX_MODES_SEARCHED);
+        let resolution_hz = 1.0 / duration_s;
+        if let Some((analysis, fit_nrmse)) = analyse_frf(
+            x,
+            &y,
+            rate_hz,
+            opts,
+            band,
+            !ends_at_rest,
+            fit_modes,
+            resolution_hz,
+            &mut candidates,
+            &mut left_out,
+        ) {
+            if decay.is_none() {
+                nrmse = fit_nrmse;
             }
-            let top = frf
-                .freqs_hz
-                .iter()
-                .zip(&frf.input_level)
-                .filter(|(f, _)| **f >= band.0 && **f <= band.1)
-                .map(|(_, l)| *l)
-                .fold(0.0, f64::max);
-            // input power above a floor 40 dB under its peak. The Welch
-            // coherence is not a mask: its short segments smear a lightly
-            // damped resonance and pull the coherence down exactly there
-            let keep: Vec<bool> = (0..frf.freqs_hz.len())
-                .map(|i| {
-                    let f = frf.freqs_hz[i];
-                    f >= band.0 && f <= band.1 && frf.input_level[i] >= 1e-2 * top
-                })
-                .collect();
-            notes.push(if ends_at_rest {
-                "frequency response: the whole record as one transient segment, bins with input energy".into()
-            } else {
-                "frequency response: the whole record, bins with input energy; coherence from 8 Welch segments".into()
-            });
-            // one mode more than asked for, so a strong mode 2 cannot crowd
-            // out mode 1; more candidates than that make the joint fit chase
-            // ripples and noise (see the ignored multisine test)
-            // (where a free decay finds mode 1 anyway, the number asked for)
-            let extra = usize::from(decay.is_none());
-            let frf_modes = (opts.modes.max(1) + extra).min(MAX_MODES_SEARCHED);
-            if let Ok((fitted, constant)) = fit_modes_where(&frf.freqs_hz, &frf.h, &keep, frf_modes)
-            {
-                let (mode_quality, fit_nrmse) = frf_quality(&frf, &fitted, constant, &keep);
-                if decay.is_none() {
-                    nrmse = fit_nrmse;
-                }
-                let resolution_hz = 1.0 / duration_s;
-                for (m, (snr_db, r2, coherence)) in fitted.iter().zip(mode_quality) {
-                    let width_hz = 2.0 * m.damping_ratio * m.freq_hz;
-                    let reason = if width_hz < resolution_hz {
-                        Some(format!(
-                            "its half-power width {width_hz:.4} Hz is narrower than the response's resolution {resolution_hz:.4} Hz: a spike, not a resolved mode"
-                        ))
-                    } else if snr_db < MIN_SNR_DB {
-                        Some(format!(
-                            "SNR {snr_db:.1} dB, below the {MIN_SNR_DB} dB needed"
-                        ))
-                    } else if r2 < MIN_FRF_R2 {
-                        Some(format!(
-                            "the modal fit explains {:.0} % of the response near it, below {:.0} %",
-                            100.0 * r2,
-                            100.0 * MIN_FRF_R2
-                        ))
-                    } else {
-                        None
-                    };
-                    if let Some(reason) = reason {
-                        left_out.push(LeftOut {
-                            freq_hz: m.freq_hz,
-                            method: "modal-fit",
-                            reason,
-                        });
-                        continue;
-                    }
-                    let mut im = IdentifiedMode::new(m.freq_hz, m.damping_ratio, "modal-fit");
-                    im.snr_db = snr_db;
-                    im.r2 = Some(r2);
-                    im.coherence = frf_averaged(segments).then_some(coherence);
-                    groups.push(vec![(im, "modal-fit")]);
-                }
-                frf_out = Some(FrfAnalysis {
-                    frf,
-                    fitted,
-                    constant,
-                    keep,
-                    averaged: frf_averaged(segments),
-                });
-            }
+            frf = Some(analysis);
         }
     }
-    // merge: one mode per frequency, the damped-sinusoid fit first where it has it
-    let resolution_hz = 1.0 / duration_s;
-    let mut all: Vec<(IdentifiedMode, &'static str)> = groups.into_iter().flatten().collect();
-    all.sort_by(|a, b| a.0.freq_hz.total_cmp(&b.0.freq_hz));
-    let mut merged: Vec<IdentifiedMode> = Vec::new();
-    for (m, _) in all {
-        if let Some(last) = merged.last_mut()
-            && (m.freq_hz - last.freq_hz).abs() <= resolution_hz.max(0.01 * last.freq_hz)
-        {
-            if preference(m.method) < preference(last.method) {
-                let other = std::mem::replace(last, m);
-                last.absorb(other);
-            } else {
-                last.absorb(m);
-            }
-            continue;
-        }
-        merged.push(m);
-    }
+    let mut merged = merge(candidates, 1.0 / duration_s);
     if merged.is_empty() {
         let strongest = left_out
-            .iter()
-            .map(|l| format!("{:.4} Hz: {}", l.freq_hz, l.reason))
-            .next()
-            .map(|s| format!(" (the strongest candidate, {s})"))
+            .first()
+            .map(|l| {
+                format!(
+                    " (the strongest candidate, {:.4} Hz: {})",
+                    l.freq_hz, l.reason
+                )
+            })
             .unwrap_or_default();
         return Err(IdentError::NoSignal(format!(
             "no resonance stands {MIN_SNR_DB} dB above the noise floor between {:.3} and {:.3} Hz in {n} samples at {} Hz{strongest}",
@@ -486,9 +368,6 @@ pub fn identify(
             band.1,
             format_rate(rate_hz)
         )));
-    }
-    for (i, m) in merged.iter_mut().enumerate() {
-        m.mode = i + 1;
     }
     let k = opts.modes.max(1).min(merged.len());
     let more_modes = merged.split_off(k);
@@ -498,11 +377,207 @@ pub fn identify(
         left_out,
         nrmse,
         decay,
-        frf: frf_out,
+        frf,
         band_hz: band,
-        hub_stops_s: stop.map(|s| t_s.first().copied().unwrap_or(0.0) + s as f64 / rate_hz),
+        hub_stops_s: stop.map(|s| t0_s + s as f64 / rate_hz),
         notes,
     })
+}
+
+/// Why a candidate with this SNR is not reported, if it is not.
+fn snr_failure(snr_db: f64) -> Option<String> {
+    (snr_db < MIN_SNR_DB).then(|| format!("SNR {snr_db:.1} dB, below the {MIN_SNR_DB} dB needed"))
+}
+
+/// The free decay `seg` (from `t0_s`): the damped-sinusoid fit, each mode
+/// that passes the quality test with its decrement beside it pushed to
+/// `candidates`, the others to `left_out`. `None` when the segment is too
+/// short or holds nothing above its floor.
+fn analyse_decay(
+    seg: &[f64],
+    t0_s: f64,
+    rate_hz: f64,
+    band: (f64, f64),
+    candidates: &mut Vec<IdentifiedMode>,
+    left_out: &mut Vec<LeftOut>,
+) -> Option<DecayAnalysis> {
+    // at least three cycles of the lowest mode within the segment
+    let band = (band.0.max(3.0 * rate_hz / seg.len().max(1) as f64), band.1);
+    if seg.len() < 32 || band.1 <= band.0 {
+        return None;
+    }
+    let fit = fit_decay_modes(seg, rate_hz, band, MAX_MODES_SEARCHED)?;
+    let mut decrement = None;
+    for c in &fit.components {
+        let failure = if !(c.freq_hz >= band.0 && c.freq_hz <= band.1) {
+            Some(format!("outside the band {:.3}–{:.3} Hz", band.0, band.1))
+        } else if !(c.damping_ratio > 0.0 && c.damping_ratio < 0.5) {
+            Some(format!(
+                "does not decay like a mode (ζ = {:.4})",
+                c.damping_ratio
+            ))
+        } else {
+            snr_failure(c.snr_db)
+        };
+        if let Some(reason) = failure {
+            left_out.push(LeftOut {
+                freq_hz: c.freq_hz,
+                method: "damped-sinusoids",
+                reason,
+            });
+            continue;
+        }
+        let mut m = IdentifiedMode::new(c.freq_hz, c.damping_ratio, "damped-sinusoids");
+        m.snr_db = c.snr_db;
+        m.r2 = Some(fit.r2);
+        // the decrement beside it, on the same segment, where it is clean
+        if let Ok(d) = decay_fit(t0_s, rate_hz, seg, Some(c.freq_hz), 400)
+            && d.quality > 0.95
+            && (d.freq_hz / c.freq_hz - 1.0).abs() < 0.02
+        {
+            m.estimates.push(MethodEstimate {
+                method: "log-decrement",
+                freq_hz: d.freq_hz,
+                damping_ratio: d.damping_ratio,
+            });
+            m.methods.push("log-decrement");
+            decrement.get_or_insert(d);
+        }
+        candidates.push(m);
+    }
+    Some(DecayAnalysis {
+        t0_s,
+        rate_hz,
+        samples: seg.to_vec(),
+        fit,
+        decrement,
+    })
+}
+
+/// The frequency response of the whole record, its modal fit (`fit_modes`
+/// candidates) on the bins where the input has energy, each mode that
+/// passes the quality test pushed to `candidates`, the others to
+/// `left_out`; with the fit's NRMSE. `averaged`: the hub moves to the end,
+/// so Welch segments give a coherence.
+#[allow(clippy::too_many_arguments)]
+fn analyse_frf(
+    x: &[f64],
+    y: &[f64],
+    rate_hz: f64,
+    opts: &IdentifyOptions,
+    band: (f64, f64),
+    averaged: bool,
+    fit_modes: usize,
+    resolution_hz: f64,
+    candidates: &mut Vec<IdentifiedMode>,
+    left_out: &mut Vec<LeftOut>,
+) -> Option<(FrfAnalysis, f64)> {
+    // H from the whole record (the resolution a lightly damped mode needs)
+    let mut frf = h1(x, y, rate_hz, opts.input_kind, 1).ok()?;
+    if averaged {
+        let welch = h1(x, y, rate_hz, opts.input_kind, 8).ok()?;
+        frf.coherence = frf
+            .freqs_hz
+            .iter()
+            .map(|f| interpolate(&welch.freqs_hz, &welch.coherence, *f))
+            .collect();
+    }
+    if opts.output_kind == OutputKind::Acceleration {
+        // absolute acceleration over hub acceleration is 1 − ω² H
+        for (h, f) in frf.h.iter_mut().zip(&frf.freqs_hz) {
+            let w = 2.0 * std::f64::consts::PI * f;
+            *h = if w > 0.0 {
+                (*h - 1.0) / (-w * w)
+            } else {
+                Complex64::new(0.0, 0.0)
+            };
+        }
+    }
+    let in_band = |f: f64| f >= band.0 && f <= band.1;
+    let top = frf
+        .freqs_hz
+        .iter()
+        .zip(&frf.input_level)
+        .filter(|(f, _)| in_band(**f))
+        .map(|(_, l)| *l)
+        .fold(0.0, f64::max);
+    // input power above a floor 40 dB under its peak. The Welch coherence is
+    // not a mask: its short segments smear a lightly damped resonance and
+    // pull the coherence down exactly there
+    let keep: Vec<bool> = frf
+        .freqs_hz
+        .iter()
+        .zip(&frf.input_level)
+        .map(|(f, l)| in_band(*f) && *l >= 1e-2 * top)
+        .collect();
+    let (fitted, constant) = fit_modes_where(&frf.freqs_hz, &frf.h, &keep, fit_modes).ok()?;
+    let (quality, nrmse) = frf_quality(&frf, &fitted, constant, &keep);
+    for (m, (snr_db, r2, coherence)) in fitted.iter().zip(quality) {
+        let width_hz = 2.0 * m.damping_ratio * m.freq_hz;
+        let failure = if width_hz < resolution_hz {
+            Some(format!(
+                "its half-power width {width_hz:.4} Hz is narrower than the response's resolution {resolution_hz:.4} Hz: a spike, not a resolved mode"
+            ))
+        } else if let Some(reason) = snr_failure(snr_db) {
+            Some(reason)
+        } else if r2 < MIN_FRF_R2 {
+            Some(format!(
+                "the modal fit explains {:.0} % of the response near it, below {:.0} %",
+                100.0 * r2,
+                100.0 * MIN_FRF_R2
+            ))
+        } else {
+            None
+        };
+        if let Some(reason) = failure {
+            left_out.push(LeftOut {
+                freq_hz: m.freq_hz,
+                method: "modal-fit",
+                reason,
+            });
+            continue;
+        }
+        let mut im = IdentifiedMode::new(m.freq_hz, m.damping_ratio, "modal-fit");
+        im.snr_db = snr_db;
+        im.r2 = Some(r2);
+        im.coherence = averaged.then_some(coherence);
+        candidates.push(im);
+    }
+    let analysis = FrfAnalysis {
+        frf,
+        fitted,
+        constant,
+        keep,
+        averaged,
+    };
+    Some((analysis, nrmse))
+}
+
+/// One mode per frequency: candidates within max(`resolution_hz`, 1 %) of
+/// each other are one mode, its values from the preferred method, numbered
+/// from 1 in frequency order.
+fn merge(mut candidates: Vec<IdentifiedMode>, resolution_hz: f64) -> Vec<IdentifiedMode> {
+    candidates.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
+    let mut merged: Vec<IdentifiedMode> = Vec::new();
+    for m in candidates {
+        match merged.last_mut() {
+            Some(last)
+                if (m.freq_hz - last.freq_hz).abs() <= resolution_hz.max(0.01 * last.freq_hz) =>
+            {
+                if preference(m.method) < preference(last.method) {
+                    let other = std::mem::replace(last, m);
+                    last.absorb(other);
+                } else {
+                    last.absorb(m);
+                }
+            }
+            _ => merged.push(m),
+        }
+    }
+    for (i, m) in merged.iter_mut().enumerate() {
+        m.mode = i + 1;
+    }
+    merged
 }
 
 /// Which method's values are used when several found a mode: the time-domain
@@ -522,10 +597,6 @@ fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     let i = (u.floor() as usize).min(xs.len() - 2);
     let w = u - i as f64;
     ys[i] * (1.0 - w) + ys[i + 1] * w
-}
-
-fn frf_averaged(segments: usize) -> bool {
-    segments > 1
 }
 
 /// Per fitted mode: SNR (the fitted peak over the median misfit on the kept

@@ -162,16 +162,11 @@ fn transient(input: &[f64], output: &[f64], rate_hz: f64, kind: InputKind) -> Fr
                 .chain(input.windows(2).map(|w| w[1] - w[0]))
                 .collect();
             let ds = fft_padded(&d, nfft);
-            (0..nfft)
+            (0..half)
                 .map(|k| {
-                    let kk = if k <= nfft / 2 {
-                        k as f64
-                    } else {
-                        k as f64 - nfft as f64
-                    };
-                    let w = 2.0 * std::f64::consts::PI * kk * rate_hz / nfft as f64;
+                    let w = 2.0 * std::f64::consts::PI * k as f64 * rate_hz / nfft as f64;
                     let diff = Complex64::new(1.0 - (w * dt).cos(), (w * dt).sin());
-                    if w == 0.0 {
+                    if k == 0 {
                         (0.0, Complex64::new(0.0, 0.0))
                     } else {
                         let x = ds[k] / diff;

@@ -178,20 +178,18 @@ fn refine(
             }
         }
         for q in 0..2 * k {
+            // J_q = −(u − Φ G⁻¹ Φᵀ u), in place over u
             let u = &jac[q * n..(q + 1) * n];
             let proj = DVector::from_iterator(p, (0..p).map(|j| dot(col(j), u)));
             let w = cur.chol.solve(&proj);
-            let mut v = u.to_vec();
+            let column = &mut jac[q * n..(q + 1) * n];
             for j in 0..p {
                 let c = w[j];
-                for (x, f) in v.iter_mut().zip(col(j)) {
+                for (x, f) in column.iter_mut().zip(col(j)) {
                     *x -= c * f;
                 }
             }
-            // J = −(I − P) u
-            for (dst, x) in jac[q * n..(q + 1) * n].iter_mut().zip(&v) {
-                *dst = -x;
-            }
+            column.iter_mut().for_each(|x| *x = -*x);
         }
         let m = 2 * k;
         let mut jtj = DMatrix::zeros(m, m);

@@ -28,14 +28,7 @@ pub fn magnitude_spectrum(x: &[f64], rate_hz: f64, pad: usize) -> (Vec<f64>, Vec
     let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
     let w = hann(x.len());
     let y: Vec<f64> = x.iter().zip(&w).map(|(v, w)| (v - mean) * w).collect();
-    let n = (x.len() * pad.max(1)).next_power_of_two();
-    let s = fft_padded(&y, n);
-    let half = n / 2 + 1;
-    let df = rate_hz / n as f64;
-    (
-        (0..half).map(|k| k as f64 * df).collect(),
-        s[..half].iter().map(|c| c.norm()).collect(),
-    )
+    one_sided(&y, rate_hz, pad)
 }
 
 /// One-sided magnitude spectrum of a free decay (zero padded ×`pad` to a
@@ -50,10 +43,16 @@ pub fn decay_spectrum(x: &[f64], rate_hz: f64, pad: usize) -> (Vec<f64>, Vec<f64
         .enumerate()
         .map(|(i, v)| v * 0.5 * (1.0 + (std::f64::consts::PI * i as f64 / n as f64).cos()))
         .collect();
-    let nfft = (n * pad.max(1)).next_power_of_two();
-    let s = fft_padded(&y, nfft);
-    let half = nfft / 2 + 1;
-    let df = rate_hz / nfft as f64;
+    one_sided(&y, rate_hz, pad)
+}
+
+/// |FFT| of an already windowed `y`, zero padded ×`pad` to a power of two,
+/// from 0 to Nyquist: (frequencies Hz, magnitudes).
+fn one_sided(y: &[f64], rate_hz: f64, pad: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = (y.len() * pad.max(1)).next_power_of_two();
+    let s = fft_padded(y, n);
+    let half = n / 2 + 1;
+    let df = rate_hz / n as f64;
     (
         (0..half).map(|k| k as f64 * df).collect(),
         s[..half].iter().map(|c| c.norm()).collect(),
