@@ -42,6 +42,51 @@ const W: f64 = 800.0;
 const H: f64 = 480.0;
 const MARGIN: (f64, f64, f64, f64) = (96.0, 24.0, 40.0, 50.0); // left, right, top, bottom
 
+/// Round ticks within [lo, hi] (see `Figure::tick_labels`).
+fn linear_ticks(lo: f64, hi: f64) -> Ticks {
+    let raw = (hi - lo) / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let digits = (-step.log10().floor()).max(0.0) as usize;
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last)
+        .map(|k| {
+            let v = k as f64 * step;
+            let label = format!("{v:.digits$}");
+            let label = if label
+                .trim_start_matches('-')
+                .chars()
+                .all(|c| c == '0' || c == '.')
+            {
+                "0".to_string()
+            } else {
+                label
+            };
+            (v, label)
+        })
+        .collect()
+}
+
+/// Decade ticks within [lo, hi] in log10 units, labelled 1e-3 and so on.
+fn log_ticks(lo: f64, hi: f64) -> Ticks {
+    let (first, last) = (lo.floor() as i32, hi.ceil() as i32);
+    let mantissas: &[f64] = if hi - lo < 2.0 {
+        &[1.0, 2.0, 5.0]
+    } else {
+        &[1.0]
+    };
+    (first..=last)
+        .flat_map(|k| mantissas.iter().map(move |m| (*m, k)))
+        .map(|(m, k)| ((m * 10f64.powi(k)).log10(), format!("{m}e{k}")))
+        .filter(|(v, _)| *v >= lo && *v <= hi)
+        .collect()
+}
+
 impl Figure {
     fn ranges(&self) -> ((f64, f64), (f64, f64)) {
         let ty = |y: f64| {
@@ -67,8 +112,12 @@ impl Figure {
         if y.0.partial_cmp(&y.1) != Some(std::cmp::Ordering::Less) {
             y = (y.0 - 1.0, y.0 + 1.0);
         }
+        // headroom above the data for the legend, so it never covers a curve
+        let plot_px = H - MARGIN.2 - MARGIN.3;
+        let legend_px = 18.0 * self.series.len() as f64 + 12.0;
         let pad = 0.05 * (y.1 - y.0);
-        (x, (y.0 - pad, y.1 + pad))
+        let span = (y.1 - y.0 + 2.0 * pad) / (1.0 - (legend_px / plot_px).min(0.5));
+        (x, (y.0 - pad, y.0 - pad + span))
     }
 
     /// Maps data to pixel coordinates.
@@ -88,22 +137,20 @@ impl Figure {
         }
     }
 
+    /// Ticks at round numbers: steps of 1, 2 or 5 × 10^k on a linear axis
+    /// (about five), decades on a logarithmic one (with 2 and 5 between
+    /// them when the axis spans less than two decades), each printed with
+    /// the digits its step needs.
     fn tick_labels(&self) -> (Ticks, Ticks) {
         let (xr, yr) = self.ranges();
-        let ticks = |lo: f64, hi: f64, log: bool| -> Vec<(f64, String)> {
-            (0..=4)
-                .map(|i| {
-                    let v = lo + (hi - lo) * i as f64 / 4.0;
-                    let label = if log {
-                        format!("{:.1e}", 10f64.powf(v))
-                    } else {
-                        format!("{v:.3}")
-                    };
-                    (v, label)
-                })
-                .collect()
-        };
-        (ticks(xr.0, xr.1, false), ticks(yr.0, yr.1, self.log_y))
+        (
+            linear_ticks(xr.0, xr.1),
+            if self.log_y {
+                log_ticks(yr.0, yr.1)
+            } else {
+                linear_ticks(yr.0, yr.1)
+            },
+        )
     }
 
     /// The figure as SVG text.
@@ -242,6 +289,37 @@ impl Figure {
                 [40, 40, 40],
             );
         }
+        // title on top, the y axis's title under it, the x axis's below the ticks
+        let fit = |s: &str, room: f64| -> String {
+            let chars = (room / 12.0) as usize;
+            if s.chars().count() > chars {
+                s.chars().take(chars.saturating_sub(3)).collect::<String>() + "..."
+            } else {
+                s.to_string()
+            }
+        };
+        text(
+            &mut img,
+            &fit(&self.title, W - 16.0),
+            8.0,
+            4.0,
+            [20, 20, 20],
+        );
+        text(
+            &mut img,
+            &fit(&self.y_label, W - MARGIN.0),
+            8.0,
+            22.0,
+            [40, 40, 40],
+        );
+        let xl = fit(&self.x_label, W);
+        text(
+            &mut img,
+            &xl,
+            0.5 * (W - 12.0 * xl.chars().count() as f64),
+            H - 18.0,
+            [40, 40, 40],
+        );
         for (i, ser) in self.series.iter().enumerate() {
             let pts: Vec<(f64, f64)> = ser.points.iter().map(|&(x, y)| map(x, y)).collect();
             if ser.dots {
@@ -283,5 +361,31 @@ impl Figure {
                 path.display()
             ))),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{linear_ticks, log_ticks};
+
+    #[test]
+    fn ticks_fall_at_round_numbers() {
+        let labels = |t: super::Ticks| t.into_iter().map(|(_, l)| l).collect::<Vec<_>>();
+        assert_eq!(labels(linear_ticks(0.269, 47.26)), ["10", "20", "30", "40"]);
+        assert_eq!(
+            labels(linear_ticks(-0.041, 0.043)),
+            ["-0.04", "-0.02", "0", "0.02", "0.04"]
+        );
+        assert_eq!(
+            labels(log_ticks(-6.4, 2.3)),
+            [
+                "1e-6", "1e-5", "1e-4", "1e-3", "1e-2", "1e-1", "1e0", "1e1", "1e2"
+            ]
+        );
+        // under two decades, 2 and 5 between them
+        assert_eq!(
+            labels(log_ticks(-3.1, -1.9)),
+            ["1e-3", "2e-3", "5e-3", "1e-2"]
+        );
     }
 }

@@ -238,7 +238,7 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
     if let Some(p) = &a.plot {
         let figure = match &validation {
             Some(((fit, sim), measured)) => validation_figure(&t, measured, sim, *fit),
-            None => identification_figure(&id, &label),
+            None => identification_figure(&id, &label, output_kind),
         };
         figure.save(p).map_err(|e| bad(format!("--plot: {e}")))?;
     }
@@ -375,26 +375,34 @@ pub(crate) fn validation_figure(
     }
 }
 
-/// The figure of an identification: the frequency response with its modal
-/// fit where the hub moved and the response was fitted, else the free decay
-/// with its fit, its decrement peaks and envelope.
+/// The figure of the method mode 1's values come from: the frequency
+/// response with its modal fit, or the free decay with its damped-sinusoid
+/// fit, its decrement peaks and envelope.
 pub(crate) fn identification_figure(
     id: &beamlab::ident::analysis::Identification,
     label: &str,
+    output_kind: beamlab::ident::analysis::OutputKind,
 ) -> beamlab::plot::Figure {
+    use beamlab::ident::analysis::OutputKind;
     use beamlab::plot::{Figure, Series};
     let modes = id
         .modes
         .iter()
-        .map(|m| format!("f{} {:.3} Hz ζ {:.4}", m.mode, m.freq_hz, m.damping_ratio))
+        .map(|m| {
+            format!(
+                "f{} {:.3} Hz zeta {:.4}",
+                m.mode, m.freq_hz, m.damping_ratio
+            )
+        })
         .collect::<Vec<_>>()
         .join(", ");
-    if let Some(frf) = &id.frf {
+    let from_frf = id.modes.first().is_some_and(|m| m.method == "modal-fit");
+    if let (Some(frf), true) = (&id.frf, from_frf || id.decay.is_none()) {
         let points = frf.magnitude_points();
         let pts = points.iter().map(|p| (p.0, p.1)).collect();
         let fit = points.iter().map(|p| (p.0, p.2)).collect();
         return Figure {
-            title: format!("frequency response: {label}; {modes}"),
+            title: format!("frequency response: {modes}; {label}"),
             x_label: "frequency (Hz)".into(),
             y_label: "|deflection / hub acceleration| (s^2)".into(),
             log_y: true,
@@ -450,9 +458,15 @@ pub(crate) fn identification_figure(
         }
     }
     Figure {
-        title: format!("free decay: {label}; {modes}"),
+        title: format!("free decay: {modes}; {label}"),
         x_label: "time (s)".into(),
-        y_label: "output (m, or the record's units)".into(),
+        y_label: match output_kind {
+            OutputKind::Deflection => "deflection (m)",
+            OutputKind::Absolute => "deflection, hub subtracted (m)",
+            OutputKind::Acceleration => "absolute acceleration (m/s^2)",
+            OutputKind::Strain => "strain (units of the record)",
+        }
+        .into(),
         log_y: false,
         series,
     }

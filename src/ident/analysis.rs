@@ -100,6 +100,8 @@ pub struct FrfAnalysis {
     /// Whether the coherence comes from Welch averages (the hub moves to
     /// the end); else the record is one transient and has none.
     pub averaged: bool,
+    /// NRMSE of the modal fit over the fitted bins.
+    pub nrmse: f64,
 }
 
 impl FrfAnalysis {
@@ -333,7 +335,7 @@ pub fn identify(
         let extra = usize::from(decay.is_none());
         let fit_modes = (opts.modes.max(1) + extra).min(MAX_MODES_SEARCHED);
         let resolution_hz = 1.0 / duration_s;
-        if let Some((analysis, fit_nrmse)) = analyse_frf(
+        if let Some(analysis) = analyse_frf(
             x,
             &y,
             rate_hz,
@@ -346,12 +348,18 @@ pub fn identify(
             &mut left_out,
         ) {
             if decay.is_none() {
-                nrmse = fit_nrmse;
+                nrmse = analysis.nrmse;
             }
             frf = Some(analysis);
         }
     }
     let mut merged = merge(candidates, 1.0 / duration_s);
+    // the NRMSE of the fit mode 1's values come from
+    if let (Some(m), Some(f)) = (merged.first(), &frf)
+        && m.method == "modal-fit"
+    {
+        nrmse = f.nrmse;
+    }
     if merged.is_empty() {
         let strongest = left_out
             .first()
@@ -457,7 +465,7 @@ fn analyse_decay(
 /// The frequency response of the whole record, its modal fit (`fit_modes`
 /// candidates) on the bins where the input has energy, each mode that
 /// passes the quality test pushed to `candidates`, the others to
-/// `left_out`; with the fit's NRMSE. `averaged`: the hub moves to the end,
+/// `left_out`. `averaged`: the hub moves to the end,
 /// so Welch segments give a coherence.
 #[allow(clippy::too_many_arguments)]
 fn analyse_frf(
@@ -471,7 +479,7 @@ fn analyse_frf(
     resolution_hz: f64,
     candidates: &mut Vec<IdentifiedMode>,
     left_out: &mut Vec<LeftOut>,
-) -> Option<(FrfAnalysis, f64)> {
+) -> Option<FrfAnalysis> {
     // H from the whole record (the resolution a lightly damped mode needs)
     let mut frf = h1(x, y, rate_hz, opts.input_kind, 1).ok()?;
     if averaged {
@@ -511,7 +519,7 @@ fn analyse_frf(
         .map(|(f, l)| in_band(*f) && *l >= 1e-2 * top)
         .collect();
     let (fitted, constant) = fit_modes_where(&frf.freqs_hz, &frf.h, &keep, fit_modes).ok()?;
-    let (quality, nrmse) = frf_quality(&frf, &fitted, constant, &keep);
+    let (quality, nrmse) = frf_quality(&frf, opts.input_kind, &fitted, constant, &keep);
     for (m, (snr_db, r2, coherence)) in fitted.iter().zip(quality) {
         let width_hz = 2.0 * m.damping_ratio * m.freq_hz;
         let failure = if width_hz < resolution_hz {
@@ -543,14 +551,14 @@ fn analyse_frf(
         im.coherence = averaged.then_some(coherence);
         candidates.push(im);
     }
-    let analysis = FrfAnalysis {
+    Some(FrfAnalysis {
         frf,
         fitted,
         constant,
         keep,
         averaged,
-    };
-    Some((analysis, nrmse))
+        nrmse,
+    })
 }
 
 /// One mode per frequency: candidates within max(`resolution_hz`, 1 %) of
@@ -580,8 +588,10 @@ fn merge(mut candidates: Vec<IdentifiedMode>, resolution_hz: f64) -> Vec<Identif
     merged
 }
 
-/// Which method's values are used when several found a mode: the time-domain
-/// fit of the free decay, then the modal fit of the response.
+/// Which method's values are used when several found a mode: the fit of the
+/// free decay, where the beam is unforced and the input's noise plays no
+/// part, then the modal fit of the response. (The SNRs of the two methods
+/// are not on one scale, so they do not decide.)
 fn preference(method: &str) -> usize {
     match method {
         "damped-sinusoids" => 0,
@@ -601,9 +611,11 @@ fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 
 /// Per fitted mode: SNR (the fitted peak over the median misfit on the kept
 /// bins, dB), R² of the fit over the kept bins within ±25 % of the mode, and
-/// the coherence at the peak bin; and the fit's NRMSE over all kept bins.
+/// the coherence at the peak bin; and the fit's NRMSE over all kept bins,
+/// in the output's terms.
 fn frf_quality(
     frf: &Frf,
+    input_kind: InputKind,
     modes: &[FittedMode],
     constant: Complex64,
     keep: &[bool],
@@ -615,8 +627,23 @@ fn frf_quality(
         .map(|&i| (frf.h[i] - model(frf.freqs_hz[i])).norm())
         .collect();
     let floor = median(misfit.clone()).max(1e-300);
-    let spread: f64 = kept.iter().map(|&i| frf.h[i].norm_sqr()).sum();
-    let nrmse = (misfit.iter().map(|m| m * m).sum::<f64>() / spread.max(1e-300)).sqrt();
+    // in the output's terms, ‖Y − Ĥ X‖ / ‖Y‖ over the kept bins: a bin where
+    // the input is weak (H noisy) weighs as little as it says
+    let weight = |i: usize| {
+        let a = match input_kind {
+            // the level is of the position: the acceleration is ω² larger
+            InputKind::Position => (2.0 * std::f64::consts::PI * frf.freqs_hz[i]).powi(2),
+            InputKind::Acceleration => 1.0,
+        } * frf.input_level[i];
+        a * a
+    };
+    let spread: f64 = kept.iter().map(|&i| weight(i) * frf.h[i].norm_sqr()).sum();
+    let error: f64 = kept
+        .iter()
+        .zip(&misfit)
+        .map(|(&i, m)| weight(i) * m * m)
+        .sum();
+    let nrmse = (error / spread.max(1e-300)).sqrt();
     let per_mode = modes
         .iter()
         .map(|m| {

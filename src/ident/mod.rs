@@ -83,8 +83,8 @@ impl IdentifiedMode {
     }
 
     /// Takes in the same mode as found by other methods: their estimates
-    /// join this one's; the values in use stay this one's (the list is
-    /// merged in order of preference).
+    /// join this one's; the values in use stay this one's (the caller keeps
+    /// the preferred estimate in front).
     pub fn absorb(&mut self, other: IdentifiedMode) {
         for m in other.methods {
             if !self.methods.contains(&m) {
