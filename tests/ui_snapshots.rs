@@ -120,3 +120,68 @@ fn compare_panel_snapshot() {
     h.run();
     h.snapshot_options("compare_panel", &options());
 }
+
+#[test]
+fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
+    use beamlab::ui::{IdentExperiment, IdentState, ident_ui};
+    let (_, scene) = open("seed-1d-beam.toml");
+    let state = IdentState {
+        experiment: IdentExperiment::Decay,
+        noise: 0.01,
+        ..Default::default()
+    };
+    let outcome = beamlab::app::run_ident(&scene, &state);
+    assert!(outcome.error.is_none(), "{:?}", outcome.error);
+    let m1 = outcome.modes[0].clone();
+    let state = IdentState {
+        outcome: Some(outcome.clone()),
+        ..state
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(330.0, 330.0))
+        .wgpu()
+        .build_ui_state(|ui, s: &mut IdentState| ident_ui(ui, s), state);
+    h.get_by_label("Identify (virtual experiment)").click();
+    h.run();
+    // the row shows the mode in use, to the digits printed
+    let row = format!(
+        "mode 1  {:.4} Hz  ζ {:.5}  SNR {:.0} dB",
+        m1.freq_hz, m1.damping_ratio, m1.snr_db
+    );
+    h.get_by_label(&row);
+    h.get_by_label("Use f1, ζ1 for the shaper").click();
+    h.run();
+    assert_eq!(
+        h.state().use_request,
+        Some((m1.freq_hz, m1.damping_ratio)),
+        "a good identification is used at once"
+    );
+    h.remove_cursor();
+    h.run();
+    h.snapshot_options("ident_panel", &options());
+
+    // a poor one asks first; Cancel keeps the shaper, Use anyway hands it over
+    let mut poor = outcome;
+    poor.poor = Some("mode 1 stands only 22.0 dB above the noise floor (under 30 dB)".into());
+    let state = IdentState {
+        outcome: Some(poor),
+        ..Default::default()
+    };
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(330.0, 400.0))
+        .build_ui_state(|ui, s: &mut IdentState| ident_ui(ui, s), state);
+    h.get_by_label("Identify (virtual experiment)").click();
+    h.run();
+    h.get_by_label("Use f1, ζ1 for the shaper").click();
+    h.run();
+    assert_eq!(h.state().use_request, None);
+    assert!(h.state().confirm_use.is_some());
+    h.get_by_label("Cancel").click();
+    h.run();
+    assert_eq!((h.state().use_request, h.state().confirm_use), (None, None));
+    h.get_by_label("Use f1, ζ1 for the shaper").click();
+    h.run();
+    h.get_by_label("Use anyway").click();
+    h.run();
+    assert_eq!(h.state().use_request, Some((m1.freq_hz, m1.damping_ratio)));
+}

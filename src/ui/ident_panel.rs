@@ -125,16 +125,21 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState) {
                     return;
                 }
                 mini_plot(ui, o);
+                ui.small(if o.log_y {
+                    "|deflection / hub acceleration| (s², log) against frequency (Hz); fit in orange"
+                } else {
+                    "deflection (m) against time (s); damped-sinusoid fit in orange"
+                });
                 for m in &o.modes {
-                    ui.monospace(format!(
-                        "mode {}  {:9.4} Hz  ζ {:.5}  SNR {:.0} dB",
+                    ui.label(format!(
+                        "mode {}  {:.4} Hz  ζ {:.5}  SNR {:.0} dB",
                         m.mode, m.freq_hz, m.damping_ratio, m.snr_db
                     ))
                     .on_hover_text(format!("found by {}", m.methods.join(", ")));
                 }
-                ui.small(format!("fit NRMSE {:.3}", o.nrmse));
+                ui.label(format!("fit NRMSE {:.3}", o.nrmse));
                 for l in &o.left_out {
-                    ui.small(format!("left out: {l}"));
+                    ui.label(format!("left out: {l}"));
                 }
                 if let Some(p) = &o.poor {
                     ui.colored_label(egui::Color32::from_rgb(220, 150, 40), format!("poor: {p}"));
