@@ -403,11 +403,13 @@ fn chirp_then_hold() {
     );
 }
 
-/// Known failure, left visible: with an input that runs to the record's end
-/// the modal fit of the whole-record response picks ripples beside mode 1
-/// (and a 2.37 Hz spike) as modes of their own. Not fixed in this session.
+/// Known failure, left visible: with an input that runs to the record's end,
+/// the response of the unwindowed record carries the truncation's leakage
+/// beside mode 1, and the modal fit takes it for a broad mode at 2.78 Hz
+/// (ζ 0.026, SNR 20 dB) next to the right ones (2.6309 Hz ζ 0.00845;
+/// 16.459 Hz ζ 0.01207). Not fixed in this session.
 #[test]
-#[ignore = "persistent multisine: spurious modes near mode 1 (open, issue 11)"]
+#[ignore = "persistent multisine: a leakage ripple beside mode 1 is reported as a mode (open, issue 11)"]
 fn multisine_to_the_end() {
     let modes = strip();
     let rate = 100.0;

@@ -15,7 +15,7 @@
 use rustfft::num_complex::Complex64;
 
 use super::decay::{DecayFit, decay_fit};
-use super::fit::{FittedMode, fit_modes_where, model_at};
+use super::fit::{FittedMode, candidate_modes, fit_modes_from, model_at};
 use super::frf::{Frf, InputKind, h1};
 use super::sinusoids::{SinusoidFit, fit_decay_modes};
 use super::spectrum::{median, spectral_flatness};
@@ -328,12 +328,6 @@ pub fn identify(
         } else {
             "frequency response: the whole record, bins with input energy; coherence from 8 Welch segments".into()
         });
-        // one mode more than asked for, so a strong mode 2 cannot crowd out
-        // mode 1 (where a free decay finds mode 1 anyway, the number asked
-        // for); more candidates make the joint fit chase ripples and noise
-        // (see the ignored multisine test)
-        let extra = usize::from(decay.is_none());
-        let fit_modes = (opts.modes.max(1) + extra).min(MAX_MODES_SEARCHED);
         let resolution_hz = 1.0 / duration_s;
         if let Some(analysis) = analyse_frf(
             x,
@@ -342,7 +336,6 @@ pub fn identify(
             opts,
             band,
             !ends_at_rest,
-            fit_modes,
             resolution_hz,
             &mut candidates,
             &mut left_out,
@@ -390,6 +383,36 @@ pub fn identify(
         hub_stops_s: stop.map(|s| t0_s + s as f64 / rate_hz),
         notes,
     })
+}
+
+/// A modal fit of the response with its quality per mode (SNR dB, R²,
+/// coherence) and its NRMSE.
+struct ModalFit {
+    modes: Vec<FittedMode>,
+    constant: Complex64,
+    quality: Vec<(f64, f64, f64)>,
+    nrmse: f64,
+}
+
+/// Why a mode of the modal fit is not reported, if it is not: narrower than
+/// the record resolves, below the SNR, or poorly fitted near its peak.
+fn frf_failure(m: &FittedMode, snr_db: f64, r2: f64, resolution_hz: f64) -> Option<String> {
+    let width_hz = 2.0 * m.damping_ratio * m.freq_hz;
+    if width_hz < resolution_hz {
+        Some(format!(
+            "its half-power width {width_hz:.4} Hz is narrower than the response's resolution {resolution_hz:.4} Hz: a spike, not a resolved mode"
+        ))
+    } else if let Some(reason) = snr_failure(snr_db) {
+        Some(reason)
+    } else if r2 < MIN_FRF_R2 {
+        Some(format!(
+            "the modal fit explains {:.0} % of the response near it, below {:.0} %",
+            100.0 * r2,
+            100.0 * MIN_FRF_R2
+        ))
+    } else {
+        None
+    }
 }
 
 /// Why a candidate with this SNR is not reported, if it is not.
@@ -462,8 +485,8 @@ fn analyse_decay(
     })
 }
 
-/// The frequency response of the whole record, its modal fit (`fit_modes`
-/// candidates) on the bins where the input has energy, each mode that
+/// The frequency response of the whole record, its modal fit on the bins
+/// where the input has energy, each mode that
 /// passes the quality test pushed to `candidates`, the others to
 /// `left_out`. `averaged`: the hub moves to the end,
 /// so Welch segments give a coherence.
@@ -475,7 +498,6 @@ fn analyse_frf(
     opts: &IdentifyOptions,
     band: (f64, f64),
     averaged: bool,
-    fit_modes: usize,
     resolution_hz: f64,
     candidates: &mut Vec<IdentifiedMode>,
     left_out: &mut Vec<LeftOut>,
@@ -518,33 +540,48 @@ fn analyse_frf(
         .zip(&frf.input_level)
         .map(|(f, l)| in_band(*f) && *l >= 1e-2 * top)
         .collect();
-    let (fitted, constant) = fit_modes_where(&frf.freqs_hz, &frf.h, &keep, fit_modes).ok()?;
-    let (quality, nrmse) = frf_quality(&frf, opts.input_kind, &fitted, constant, &keep);
-    for (m, (snr_db, r2, coherence)) in fitted.iter().zip(quality) {
-        let width_hz = 2.0 * m.damping_ratio * m.freq_hz;
-        let failure = if width_hz < resolution_hz {
-            Some(format!(
-                "its half-power width {width_hz:.4} Hz is narrower than the response's resolution {resolution_hz:.4} Hz: a spike, not a resolved mode"
-            ))
-        } else if let Some(reason) = snr_failure(snr_db) {
-            Some(reason)
-        } else if r2 < MIN_FRF_R2 {
-            Some(format!(
-                "the modal fit explains {:.0} % of the response near it, below {:.0} %",
-                100.0 * r2,
-                100.0 * MIN_FRF_R2
-            ))
-        } else {
-            None
+    // forward selection: the candidates in order of prominence, each kept
+    // only if the joint fit with it passes the quality test for every mode,
+    // so a ripple or a spike beside a mode never becomes one
+    let mut best: Option<ModalFit> = None;
+    for candidate in candidate_modes(&frf.freqs_hz, &frf.h, &keep, MAX_MODES_SEARCHED) {
+        let mut init = best.as_ref().map_or_else(Vec::new, |b| b.modes.clone());
+        init.push(candidate);
+        let Ok((fitted, constant)) = fit_modes_from(&frf.freqs_hz, &frf.h, &keep, &init) else {
+            continue;
         };
-        if let Some(reason) = failure {
-            left_out.push(LeftOut {
-                freq_hz: m.freq_hz,
+        let (quality, nrmse) = frf_quality(&frf, opts.input_kind, &fitted, constant, &keep);
+        let failure = (fitted.len() < init.len())
+            .then(|| "the joint fit pushed it out of the band".to_string())
+            .or_else(|| {
+                fitted
+                    .iter()
+                    .zip(&quality)
+                    .find_map(|(m, &(snr_db, r2, _))| frf_failure(m, snr_db, r2, resolution_hz))
+            });
+        match failure {
+            Some(reason) => left_out.push(LeftOut {
+                freq_hz: candidate.freq_hz,
                 method: "modal-fit",
                 reason,
-            });
-            continue;
+            }),
+            None => {
+                best = Some(ModalFit {
+                    modes: fitted,
+                    constant,
+                    quality,
+                    nrmse,
+                })
+            }
         }
+    }
+    let ModalFit {
+        modes: fitted,
+        constant,
+        quality,
+        nrmse,
+    } = best?;
+    for (m, (snr_db, r2, coherence)) in fitted.iter().zip(quality) {
         let mut im = IdentifiedMode::new(m.freq_hz, m.damping_ratio, "modal-fit");
         im.snr_db = snr_db;
         im.r2 = Some(r2);
@@ -609,8 +646,8 @@ fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     ys[i] * (1.0 - w) + ys[i + 1] * w
 }
 
-/// Per fitted mode: SNR (the fitted peak over the median misfit on the kept
-/// bins, dB), R² of the fit over the kept bins within ±25 % of the mode, and
+/// Per fitted mode: SNR (the mode's own fitted peak over the median misfit
+/// on the kept bins, dB), R² of the fit over the kept bins within ±25 % of the mode, and
 /// the coherence at the peak bin; and the fit's NRMSE over all kept bins,
 /// in the output's terms.
 fn frf_quality(
@@ -659,7 +696,11 @@ fn frf_quality(
                 .map(|&i| (frf.h[i] - model(frf.freqs_hz[i])).norm_sqr())
                 .sum();
             let r2 = if tot > 0.0 { 1.0 - res / tot } else { 0.0 };
-            let snr = 20.0 * (model(m.freq_hz).norm() / floor).log10();
+            // the mode's own peak |R| / (2ζω²), not the sum at its frequency,
+            // where a neighbour's skirt would lend it height
+            let w = 2.0 * std::f64::consts::PI * m.freq_hz;
+            let own_peak = (m.residue / (2.0 * m.damping_ratio * w * w)).abs();
+            let snr = 20.0 * (own_peak / floor).log10();
             let peak = near
                 .iter()
                 .copied()

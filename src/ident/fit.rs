@@ -44,9 +44,10 @@ fn unpack(p: &DVector<f64>, k: usize) -> (Vec<FittedMode>, Complex64) {
     (modes, Complex64::new(p[3 * k], p[3 * k + 1]))
 }
 
-/// Initial modes from the peaks of |H| on the kept bins: the `k` most
-/// prominent local maxima, damping from the half-power width, residue from the peak.
-fn initial_modes(freqs: &[f64], h: &[Complex64], keep: &[bool], k: usize) -> Vec<FittedMode> {
+/// Candidate modes from the peaks of |H| on the kept bins: the `k` most
+/// prominent local maxima, most prominent first, damping from the
+/// half-power width, residue from the peak.
+pub fn candidate_modes(freqs: &[f64], h: &[Complex64], keep: &[bool], k: usize) -> Vec<FittedMode> {
     // |H| smoothed over 9 bins: a resonance spans many bins, a noise spike one or two
     let raw: Vec<f64> = h.iter().map(|c| c.norm()).collect();
     let mag: Vec<f64> = (0..raw.len())
@@ -87,7 +88,6 @@ fn initial_modes(freqs: &[f64], h: &[Complex64], keep: &[bool], k: usize) -> Vec
             break;
         }
     }
-    chosen.sort();
     chosen
         .iter()
         .map(|&i| {
@@ -134,10 +134,19 @@ pub fn fit_modes_where(
     keep: &[bool],
     k: usize,
 ) -> Result<(Vec<FittedMode>, Complex64), IdentError> {
+    fit_modes_from(freqs, h, keep, &candidate_modes(freqs, h, keep, k))
+}
+
+/// Refines the modes `init` together on the bins where `keep` is true.
+pub fn fit_modes_from(
+    freqs: &[f64],
+    h: &[Complex64],
+    keep: &[bool],
+    init: &[FittedMode],
+) -> Result<(Vec<FittedMode>, Complex64), IdentError> {
     let kept = || (0..freqs.len()).filter(|&i| keep[i]).map(|i| freqs[i]);
     let f_lo = kept().next().unwrap_or(0.0);
     let f_hi = kept().next_back().unwrap_or(0.0);
-    let init = initial_modes(freqs, h, keep, k);
     if init.is_empty() {
         return Err(IdentError::NoSignal(format!(
             "no resonance peak between {f_lo:.3} and {f_hi:.3} Hz"
