@@ -162,10 +162,10 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
             if raw.is_empty() {
                 return Err(bad(format!("{at} is empty")));
             }
-            let text = if decimal_comma {
-                raw.replace(',', ".")
+            let text: std::borrow::Cow<str> = if decimal_comma && raw.contains(',') {
+                raw.replace(',', ".").into()
             } else {
-                raw.to_string()
+                raw.into()
             };
             let v: f64 = text.parse().map_err(|_| {
                 bad(format!(

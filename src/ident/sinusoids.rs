@@ -92,9 +92,25 @@ fn basis(n: usize, dt: f64, poles: &[(f64, f64)]) -> Option<Vec<f64>> {
     Some(phi)
 }
 
-/// Σ a_i b_i.
+/// Σ a_i b_i, in four running sums: a strict left-to-right sum cannot be
+/// vectorised, and these products over ~10⁵ samples are the fit's hot loop.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    acc[0] + acc[1] + acc[2] + acc[3] + tail
 }
 
 /// The linear least-squares part: Gram matrix (Cholesky), coefficients, residual.
@@ -285,7 +301,7 @@ pub fn fit_decay_modes(
     let mut attempts = 0;
     while poles.len() < max_modes && attempts < max_modes + 4 {
         attempts += 1;
-        let (freqs, mag) = decay_spectrum(&residual, rate_hz, 4);
+        let (freqs, mag) = decay_spectrum(&residual, rate_hz, 2);
         let in_band: Vec<usize> = (1..freqs.len() - 1)
             .filter(|&i| freqs[i] >= band_hz.0 && freqs[i] <= band_hz.1)
             .collect();

@@ -9,10 +9,14 @@ use rustfft::num_complex::Complex64;
 pub fn fft_padded(x: &[f64], n: usize) -> Vec<Complex64> {
     let mut buf: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
     buf.resize(n.max(x.len()), Complex64::new(0.0, 0.0));
-    FftPlanner::new()
-        .plan_fft_forward(buf.len())
-        .process(&mut buf);
+    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(buf.len()).process(&mut buf));
     buf
+}
+
+thread_local! {
+    /// One planner per thread: it keeps the plans (twiddles, the size's
+    /// factorisation) that the detection loop asks for again and again.
+    static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
 }
 
 /// Hann window of length n.
@@ -121,7 +125,7 @@ pub fn bandpass(x: &[f64], rate_hz: f64, f_lo: f64, f_hi: f64) -> Vec<f64> {
         let kk = if k <= n / 2 { k } else { n - k };
         *c *= gain(kk as f64 * rate_hz / n as f64);
     }
-    FftPlanner::new().plan_fft_inverse(n).process(&mut s);
+    PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n).process(&mut s));
     s[..x.len()].iter().map(|c| c.re / n as f64).collect()
 }
 
