@@ -22,4 +22,11 @@ $bl render scenes/seed-paper-shapers.toml --ghost none --color strain \
 $bl render scenes/3d-circle-per-axis.toml --color deflection --set view.exaggeration=5.0 \
     --size 400x250 --fps 20 --from 0 --to 2.5 \
     --out "$work/circle" --gif docs/circle-per-axis.gif
+
+# identify's figures: the chirp experiment's frequency response (magnitude in
+# dB, phase), and the shipped accelerometer record's decay over its spectrum.
+$bl identify scenes/ident-chirp.toml --experiment chirp --noise 0.01 \
+    --magnitude db --plot docs/identify-frf.png > /dev/null
+$bl identify assets/records/decay-accelerometer.csv --input none --time time \
+    --output tip_acc --output-kind acceleration --plot docs/identify-decay.png > /dev/null
 ls -la docs

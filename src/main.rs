@@ -165,9 +165,33 @@ struct IdentifyArgs {
     /// Write the decay or FRF figure with the fit (.svg or .png).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// The figure's frequency axis.
+    #[arg(long, value_enum, default_value = "log")]
+    freq_axis: FreqAxis,
+    /// The figure's FRF magnitude: a ratio on a log axis, or dB.
+    #[arg(long, value_enum, default_value = "ratio")]
+    magnitude: MagnitudeScale,
     /// CSV: drive this scene's model with the measured hub signal and compare deflections.
     #[arg(long)]
     validate: Option<PathBuf>,
+}
+
+/// A figure's frequency axis.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum FreqAxis {
+    /// Linear in Hz.
+    Linear,
+    /// Logarithmic (decades).
+    Log,
+}
+
+/// How a figure shows a response's magnitude.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum MagnitudeScale {
+    /// |H| on a logarithmic axis.
+    Ratio,
+    /// 20 log₁₀ |H| (dB).
+    Db,
 }
 
 /// `beamlab render` arguments.

@@ -111,8 +111,10 @@ fn virtual_experiment_writes_its_record() {
     let header = text.lines().next().unwrap();
     assert_eq!(header, "t,hub_x,defl_10mm_from_tip,defl_225mm_from_tip");
     assert_eq!(text.lines().count(), 1 + 3001);
+    // the decay over its spectrum: two panels, a report's width
     let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (800, 480));
+    assert_eq!(img.width(), 960);
+    assert!(img.height() > 700, "{}", img.height());
     // the record reads back with the other column too
     let o = beamlab(&[
         "identify",
@@ -242,4 +244,135 @@ fn world_records_through_the_command_line() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("no oscillation found"), "{err}");
+}
+
+/// A record whose hub shakes to the very end (a sum of sines in position),
+/// one mode at 2.5 Hz ζ 0.01 integrated here by RK4: the FRF figure has
+/// magnitude (ratio or dB), phase and Welch coherence panels, the mode
+/// marked with its f and ζ, a logarithmic frequency axis by default.
+#[test]
+fn the_frf_figure_has_its_panels_and_marks_the_modes() {
+    let (rate, duration, f_n, zeta) = (100.0, 120.0, 2.5, 0.01);
+    let w_n = 2.0 * std::f64::consts::PI * f_n;
+    let lines: Vec<(f64, f64)> = (1..=60).map(|k| (0.1 * k as f64, 1.7 * k as f64)).collect();
+    // hub position (m) and acceleration (m/s²)
+    let hub = |t: f64| -> (f64, f64) {
+        lines.iter().fold((0.0, 0.0), |(x, a), (f, ph)| {
+            let w = 2.0 * std::f64::consts::PI * f;
+            let amp = 2e-3 / (1.0 + f * f);
+            (
+                x + amp * (w * t + ph).sin(),
+                a - amp * w * w * (w * t + ph).sin(),
+            )
+        })
+    };
+    let deriv = |t: f64, q: f64, v: f64| (v, -hub(t).1 - 2.0 * zeta * w_n * v - w_n * w_n * q);
+    let (mut q, mut v, sub) = (0.0f64, 0.0f64, 20);
+    let h = 1.0 / (rate * sub as f64);
+    let mut text = String::from("t,hub_x,tip\n");
+    for i in 0..(rate * duration) as usize {
+        let t = i as f64 / rate;
+        text += &format!("{t:.4},{:.9},{:.9}\n", hub(t).0, q);
+        for j in 0..sub {
+            let s = t + j as f64 * h;
+            let k1 = deriv(s, q, v);
+            let k2 = deriv(s + 0.5 * h, q + 0.5 * h * k1.0, v + 0.5 * h * k1.1);
+            let k3 = deriv(s + 0.5 * h, q + 0.5 * h * k2.0, v + 0.5 * h * k2.1);
+            let k4 = deriv(s + h, q + h * k3.0, v + h * k3.1);
+            q += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+            v += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        }
+    }
+    let csv = temp("shaken.csv");
+    std::fs::write(&csv, text).unwrap();
+    let figure = |extra: &[&str], name: &str| -> String {
+        let svg = temp(name);
+        let mut args = vec![
+            "identify",
+            csv.to_str().unwrap(),
+            "--output",
+            "tip",
+            "--plot",
+            svg.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = beamlab(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        assert!(out.contains("mode 1     2.50"), "{out}");
+        std::fs::read_to_string(&svg).unwrap()
+    };
+    let ratio = figure(&[], "ratio.svg");
+    for needle in [
+        "frequency response",
+        "|deflection / hub acceleration| (s²)",
+        "phase (°)",
+        "coherence γ²",
+        "f1 2.500 Hz, ζ 0.010",
+        ">0.1<",
+        ">1<",
+    ] {
+        assert!(ratio.contains(needle), "no {needle:?} in the figure");
+    }
+    let db = figure(&["--magnitude", "db", "--freq-axis", "linear"], "db.svg");
+    assert!(db.contains("(dB re 1 s²)"));
+    assert!(!db.contains(">0.1<"), "a linear axis has no decade ticks");
+}
+
+/// The example records in assets/records/ (synthetic, made by their own
+/// Python generator, not by beamlab) identify as their headers say.
+#[test]
+fn the_shipped_example_records_identify_as_labelled() {
+    let cases: [(&str, &[&str]); 2] = [
+        ("assets/records/move-then-decay.csv", &["--output", "tip"]),
+        (
+            "assets/records/decay-accelerometer.csv",
+            &[
+                "--input",
+                "none",
+                "--time",
+                "time",
+                "--output",
+                "tip_acc",
+                "--output-kind",
+                "acceleration",
+            ],
+        ),
+    ];
+    for (file, extra) in cases {
+        let text = std::fs::read_to_string(file).unwrap();
+        assert!(text.contains("SYNTHETIC"), "{file} is labelled synthetic");
+        let truth: Vec<(f64, f64)> = text
+            .lines()
+            .find_map(|l| l.strip_prefix("# modes: "))
+            .expect("a modes line")
+            .split(", ")
+            .map(|m| {
+                let w: Vec<&str> = m.split_whitespace().collect();
+                (w[0].parse().unwrap(), w[3].parse().unwrap())
+            })
+            .collect();
+        let mut args = vec!["identify", file, "--json"];
+        args.extend_from_slice(extra);
+        let o = beamlab(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let found: Vec<(f64, f64)> = v["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .chain(v["more_modes"].as_array().into_iter().flatten())
+            .map(|m| {
+                (
+                    m["freq_hz"].as_f64().unwrap(),
+                    m["damping_ratio"].as_f64().unwrap(),
+                )
+            })
+            .collect();
+        assert_eq!(found.len(), truth.len(), "{file}: {found:?}");
+        for ((f, z), (tf, tz)) in found.iter().zip(&truth) {
+            assert!((f / tf - 1.0).abs() < 0.005, "{file}: {f} Hz vs {tf}");
+            assert!((z / tz - 1.0).abs() < 0.2, "{file}: ζ {z} vs {tz}");
+        }
+    }
 }

@@ -403,13 +403,10 @@ fn chirp_then_hold() {
     );
 }
 
-/// Known failure, left visible: with an input that runs to the record's end,
-/// the response of the unwindowed record carries the truncation's leakage
-/// beside mode 1, and the modal fit takes it for a broad mode at 2.78 Hz
-/// (ζ 0.026, SNR 20 dB) next to the right ones (2.6309 Hz ζ 0.00845;
-/// 16.459 Hz ζ 0.01207). Not fixed in this session.
+/// A multisine that runs to the record's end: the record neither starts in
+/// steady state nor ends at rest, so its response carries the ringing the
+/// record cut off beside every mode (once read as a broad mode at 2.78 Hz).
 #[test]
-#[ignore = "persistent multisine: a leakage ripple beside mode 1 is reported as a mode (open, issue 11)"]
 fn multisine_to_the_end() {
     let modes = strip();
     let rate = 100.0;

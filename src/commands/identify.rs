@@ -9,8 +9,9 @@ use beamlab::scene::Scene;
 use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
 
+use super::ident_figures::{FigureStyle, identification_figure, validation_figure};
 use super::shaper::shaper_report;
-use crate::{BadInput, Failure, IdentifyArgs, Overrides, load};
+use crate::{BadInput, Failure, FreqAxis, IdentifyArgs, MagnitudeScale, Overrides, load};
 
 pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failure> {
     use beamlab::ident::analysis::{IdentifyOptions, OutputKind, identify};
@@ -238,7 +239,15 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
     if let Some(p) = &a.plot {
         let figure = match &validation {
             Some(((fit, sim), measured)) => validation_figure(&t, measured, sim, *fit),
-            None => identification_figure(&id, &label, output_kind),
+            None => identification_figure(
+                &id,
+                &label,
+                output_kind,
+                FigureStyle {
+                    log_freq: a.freq_axis == FreqAxis::Log,
+                    db: a.magnitude == MagnitudeScale::Db,
+                },
+            ),
         };
         figure.save(p).map_err(|e| bad(format!("--plot: {e}")))?;
     }
@@ -342,132 +351,4 @@ pub(crate) fn validate(
 ) -> Result<(f64, Vec<f64>), Failure> {
     let sim = beamlab::sim::experiment::replay_hub(scene, t[0], rate, hub, from_tip_m)?;
     Ok((beamlab::ident::fit_percent(measured, &sim), sim))
-}
-
-/// Measured against simulated deflection, for `--validate --plot`.
-pub(crate) fn validation_figure(
-    t: &[f64],
-    measured: &[f64],
-    sim: &[f64],
-    fit_pct: f64,
-) -> beamlab::plot::Figure {
-    use beamlab::plot::{Figure, Series};
-    let pair = |v: &[f64]| t.iter().copied().zip(v.iter().copied()).collect();
-    Figure {
-        title: format!("model validation: fit {fit_pct:.1} %"),
-        x_label: "time (s)".into(),
-        y_label: "deflection (m)".into(),
-        log_y: false,
-        series: vec![
-            Series {
-                name: "measured".into(),
-                points: pair(measured),
-                color: [40, 90, 200],
-                dots: false,
-            },
-            Series {
-                name: "simulated".into(),
-                points: pair(sim),
-                color: [200, 60, 40],
-                dots: false,
-            },
-        ],
-    }
-}
-
-/// The figure of the method mode 1's values come from: the frequency
-/// response with its modal fit, or the free decay with its damped-sinusoid
-/// fit, its decrement peaks and envelope.
-pub(crate) fn identification_figure(
-    id: &beamlab::ident::analysis::Identification,
-    label: &str,
-    output_kind: beamlab::ident::analysis::OutputKind,
-) -> beamlab::plot::Figure {
-    use beamlab::ident::analysis::OutputKind;
-    use beamlab::plot::{Figure, Series};
-    let modes = id
-        .modes
-        .iter()
-        .map(|m| {
-            format!(
-                "f{} {:.3} Hz zeta {:.4}",
-                m.mode, m.freq_hz, m.damping_ratio
-            )
-        })
-        .collect::<Vec<_>>()
-        .join(", ");
-    let from_frf = id.modes.first().is_some_and(|m| m.method == "modal-fit");
-    if let (Some(frf), true) = (&id.frf, from_frf || id.decay.is_none()) {
-        let points = frf.magnitude_points();
-        let pts = points.iter().map(|p| (p.0, p.1)).collect();
-        let fit = points.iter().map(|p| (p.0, p.2)).collect();
-        return Figure {
-            title: format!("frequency response: {modes}; {label}"),
-            x_label: "frequency (Hz)".into(),
-            y_label: "|deflection / hub acceleration| (s^2)".into(),
-            log_y: true,
-            series: vec![
-                Series {
-                    name: "measured".into(),
-                    points: pts,
-                    color: [40, 90, 200],
-                    dots: false,
-                },
-                Series {
-                    name: "modal fit".into(),
-                    points: fit,
-                    color: [200, 60, 40],
-                    dots: false,
-                },
-            ],
-        };
-    }
-    let mut series = Vec::new();
-    if let Some(d) = &id.decay {
-        series.push(Series {
-            name: "measured".into(),
-            points: d.timed(&d.samples),
-            color: [40, 90, 200],
-            dots: false,
-        });
-        series.push(Series {
-            name: "damped-sinusoid fit".into(),
-            points: d.timed(&d.fit.fitted),
-            color: [200, 60, 40],
-            dots: false,
-        });
-        if let Some(dec) = &d.decrement {
-            series.push(Series {
-                name: "peaks".into(),
-                points: dec.peaks.clone(),
-                color: [30, 30, 30],
-                dots: true,
-            });
-            let (amp, sigma, _) = dec.envelope;
-            series.push(Series {
-                name: "decrement envelope".into(),
-                points: d
-                    .timed(&d.samples)
-                    .into_iter()
-                    .step_by(4)
-                    .map(|(t, _)| (t, amp * (-sigma * t).exp()))
-                    .collect(),
-                color: [30, 150, 60],
-                dots: false,
-            });
-        }
-    }
-    Figure {
-        title: format!("free decay: {modes}; {label}"),
-        x_label: "time (s)".into(),
-        y_label: match output_kind {
-            OutputKind::Deflection => "deflection (m)",
-            OutputKind::Absolute => "deflection, hub subtracted (m)",
-            OutputKind::Acceleration => "absolute acceleration (m/s^2)",
-            OutputKind::Strain => "strain (units of the record)",
-        }
-        .into(),
-        log_y: false,
-        series,
-    }
 }

@@ -15,7 +15,7 @@
 use rustfft::num_complex::Complex64;
 
 use super::decay::{DecayFit, decay_fit};
-use super::fit::{FittedMode, candidate_modes, fit_modes_from, model_at};
+use super::fit::{FittedMode, ModalFit, Ringing, candidate_modes, fit_modal, model_at};
 use super::frf::{Frf, InputKind, h1};
 use super::sinusoids::{SinusoidFit, fit_decay_modes};
 use super::spectrum::{median, spectral_flatness};
@@ -30,6 +30,15 @@ pub const MIN_FRF_R2: f64 = 0.8;
 
 /// At most this many modes are searched for in one record.
 const MAX_MODES_SEARCHED: usize = 8;
+
+/// The most of the misfit near a candidate that may be left once it is
+/// added, for it to count as a mode.
+const MAX_MISFIT_LEFT: f64 = 0.5;
+
+/// How many bins either side a bin's input level is compared with: wider
+/// than the line spacing of a multisine an experimenter uses (a few bins of
+/// the whole record), narrower than a resonance's reach.
+const LOCAL_INPUT_BINS: usize = 8;
 
 /// What the output column measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -91,10 +100,8 @@ impl Default for IdentifyOptions {
 pub struct FrfAnalysis {
     /// The estimate (deflection per hub acceleration).
     pub frf: Frf,
-    /// The modes the modal fit returned, before the quality test.
-    pub fitted: Vec<FittedMode>,
-    /// The fit's constant.
-    pub constant: Complex64,
+    /// The modal fit that passed (modes, constant, the cut-off ringing).
+    pub model: ModalFit,
     /// Which bins were fitted (in the band, with input energy).
     pub keep: Vec<bool>,
     /// Whether the coherence comes from Welch averages (the hub moves to
@@ -105,16 +112,34 @@ pub struct FrfAnalysis {
 }
 
 impl FrfAnalysis {
-    /// (f Hz, measured |H|, fitted |H|) on the fitted bins, for figures.
-    pub fn magnitude_points(&self) -> Vec<(f64, f64, f64)> {
+    /// The H the fit predicts at bin `i` (ω = `w` rad/s): the modal model
+    /// plus the ringing the record cut off, as this bin's input sees it.
+    fn predicted(&self, i: usize, w: f64) -> Complex64 {
+        predicted_h(&self.model, &self.frf, i, w)
+    }
+
+    /// (f Hz, measured H, fitted H, coherence) on the fitted bins, for
+    /// figures: the measured H less the fitted ringing the record cut off
+    /// (which is not the beam's response to its input), against the modal
+    /// model alone.
+    pub fn points(&self) -> Vec<(f64, Complex64, Complex64, f64)> {
         (0..self.frf.freqs_hz.len())
             .filter(|&i| self.keep[i])
             .map(|i| {
                 let f = self.frf.freqs_hz[i];
                 let w = 2.0 * std::f64::consts::PI * f;
-                let fit = model_at(&self.fitted, self.constant, w).norm();
-                (f, self.frf.h[i].norm(), fit)
+                let modal = model_at(&self.model.modes, self.model.constant, w);
+                let ringing = self.predicted(i, w) - modal;
+                (f, self.frf.h[i] - ringing, modal, self.frf.coherence[i])
             })
+            .collect()
+    }
+
+    /// (f Hz, measured |H|, fitted |H|) on the fitted bins, for figures.
+    pub fn magnitude_points(&self) -> Vec<(f64, f64, f64)> {
+        self.points()
+            .into_iter()
+            .map(|(f, h, fit, _)| (f, h.norm(), fit.norm()))
             .collect()
     }
 }
@@ -387,11 +412,33 @@ pub fn identify(
 
 /// A modal fit of the response with its quality per mode (SNR dB, R²,
 /// coherence) and its NRMSE.
-struct ModalFit {
-    modes: Vec<FittedMode>,
-    constant: Complex64,
+struct QualifiedFit {
+    model: ModalFit,
     quality: Vec<(f64, f64, f64)>,
     nrmse: f64,
+}
+
+/// Σ |A|²·|H − Ĥ|² over the kept bins within ±25 % of `f_hz`, the misfit
+/// in the output's terms near a frequency (Ĥ = 0 without a model).
+fn region_misfit(frf: &Frf, model: Option<&ModalFit>, keep: &[bool], f_hz: f64) -> f64 {
+    (0..frf.freqs_hz.len())
+        .filter(|&i| keep[i] && (frf.freqs_hz[i] - f_hz).abs() <= 0.25 * f_hz)
+        .map(|i| {
+            let w = 2.0 * std::f64::consts::PI * frf.freqs_hz[i];
+            let h = model.map_or(Complex64::new(0.0, 0.0), |m| predicted_h(m, frf, i, w));
+            let a = frf.input_accel.get(i).map_or(1.0, |a| a.norm_sqr());
+            a * (frf.h[i] - h).norm_sqr()
+        })
+        .sum()
+}
+
+/// The H a modal fit predicts at bin `i` of `frf` (ω = `w` rad/s).
+fn predicted_h(model: &ModalFit, frf: &Frf, i: usize, w: f64) -> Complex64 {
+    let h = model_at(&model.modes, model.constant, w);
+    match frf.input_accel.get(i) {
+        Some(a) if a.norm() > 0.0 => h + model.ringing_at(w) / a,
+        _ => h,
+    }
 }
 
 /// Why a mode of the modal fit is not reported, if it is not: narrower than
@@ -531,30 +578,60 @@ fn analyse_frf(
         .filter(|(f, _)| in_band(**f))
         .map(|(_, l)| *l)
         .fold(0.0, f64::max);
-    // input power above a floor 40 dB under its peak. The Welch coherence is
-    // not a mask: its short segments smear a lightly damped resonance and
-    // pull the coherence down exactly there
+    // input power above a floor 40 dB under its peak, and within 20 dB of
+    // the strongest bin near it: between a multisine's lines (or in a move's
+    // spectral notches) the input is leakage, and the response there is the
+    // record's unfinished ringing divided by almost nothing. The Welch
+    // coherence is not a mask: its short segments smear a lightly damped
+    // resonance and pull the coherence down exactly there
+    let local = local_max(&frf.input_level, LOCAL_INPUT_BINS);
     let keep: Vec<bool> = frf
         .freqs_hz
         .iter()
-        .zip(&frf.input_level)
-        .map(|(f, l)| in_band(*f) && *l >= 1e-2 * top)
+        .zip(frf.input_level.iter().zip(&local))
+        .map(|(f, (l, near))| in_band(*f) && *l >= 1e-2 * top && *l >= 0.1 * near)
         .collect();
     // forward selection: the candidates in order of prominence, each kept
     // only if the joint fit with it passes the quality test for every mode,
     // so a ripple or a spike beside a mode never becomes one
-    let mut best: Option<ModalFit> = None;
+    let ringing = (!frf.input_accel.is_empty()).then(|| Ringing {
+        input: &frf.input_accel,
+        duration_s: frf.duration_s,
+    });
+    let mut best: Option<QualifiedFit> = None;
     for candidate in candidate_modes(&frf.freqs_hz, &frf.h, &keep, MAX_MODES_SEARCHED) {
-        let mut init = best.as_ref().map_or_else(Vec::new, |b| b.modes.clone());
+        let mut init = best
+            .as_ref()
+            .map_or_else(Vec::new, |b| b.model.modes.clone());
         init.push(candidate);
-        let Ok((fitted, constant)) = fit_modes_from(&frf.freqs_hz, &frf.h, &keep, &init) else {
+        let Ok(model) = fit_modal(&frf.freqs_hz, &frf.h, &keep, &init, ringing.as_ref()) else {
             continue;
         };
-        let (quality, nrmse) = frf_quality(&frf, opts.input_kind, &fitted, constant, &keep);
-        let failure = (fitted.len() < init.len())
+        let (quality, nrmse) = frf_quality(&frf, opts.input_kind, &model, &keep);
+        // what the fit without the candidate left unexplained near it, and
+        // what the fit with it leaves: a mode explains most of its
+        // neighbourhood, a ripple beside a mode (or the noise) next to nothing
+        let before = region_misfit(
+            &frf,
+            best.as_ref().map(|b| &b.model),
+            &keep,
+            candidate.freq_hz,
+        );
+        let after = region_misfit(&frf, Some(&model), &keep, candidate.freq_hz);
+        let failure = (model.modes.len() < init.len())
             .then(|| "the joint fit pushed it out of the band".to_string())
             .or_else(|| {
-                fitted
+                (after > MAX_MISFIT_LEFT * before).then(|| {
+                    format!(
+                        "adding it explains only {:.0} % of the misfit near it (a mode explains over {:.0} %)",
+                        100.0 * (1.0 - after / before.max(1e-300)).max(0.0),
+                        100.0 * (1.0 - MAX_MISFIT_LEFT)
+                    )
+                })
+            })
+            .or_else(|| {
+                model
+                    .modes
                     .iter()
                     .zip(&quality)
                     .find_map(|(m, &(snr_db, r2, _))| frf_failure(m, snr_db, r2, resolution_hz))
@@ -566,22 +643,20 @@ fn analyse_frf(
                 reason,
             }),
             None => {
-                best = Some(ModalFit {
-                    modes: fitted,
-                    constant,
+                best = Some(QualifiedFit {
+                    model,
                     quality,
                     nrmse,
                 })
             }
         }
     }
-    let ModalFit {
-        modes: fitted,
-        constant,
+    let QualifiedFit {
+        model,
         quality,
         nrmse,
     } = best?;
-    for (m, (snr_db, r2, coherence)) in fitted.iter().zip(quality) {
+    for (m, (snr_db, r2, coherence)) in model.modes.iter().zip(quality) {
         let mut im = IdentifiedMode::new(m.freq_hz, m.damping_ratio, "modal-fit");
         im.snr_db = snr_db;
         im.r2 = Some(r2);
@@ -590,12 +665,22 @@ fn analyse_frf(
     }
     Some(FrfAnalysis {
         frf,
-        fitted,
-        constant,
+        model,
         keep,
         averaged,
         nrmse,
     })
+}
+
+/// The largest value within `half_width` places of each place.
+fn local_max(values: &[f64], half_width: usize) -> Vec<f64> {
+    (0..values.len())
+        .map(|i| {
+            let lo = i.saturating_sub(half_width);
+            let hi = (i + half_width + 1).min(values.len());
+            values[lo..hi].iter().copied().fold(0.0, f64::max)
+        })
+        .collect()
 }
 
 /// One mode per frequency: candidates within max(`resolution_hz`, 1 %) of
@@ -609,7 +694,7 @@ fn merge(mut candidates: Vec<IdentifiedMode>, resolution_hz: f64) -> Vec<Identif
             Some(last)
                 if (m.freq_hz - last.freq_hz).abs() <= resolution_hz.max(0.01 * last.freq_hz) =>
             {
-                if preference(m.method) < preference(last.method) {
+                if rank(&m) < rank(last) {
                     let other = std::mem::replace(last, m);
                     last.absorb(other);
                 } else {
@@ -625,10 +710,18 @@ fn merge(mut candidates: Vec<IdentifiedMode>, resolution_hz: f64) -> Vec<Identif
     merged
 }
 
-/// Which method's values are used when several found a mode: the fit of the
-/// free decay, where the beam is unforced and the input's noise plays no
-/// part, then the modal fit of the response. (The SNRs of the two methods
-/// are not on one scale, so they do not decide.)
+/// Which estimate's values are used when several methods found a mode: a
+/// sound one (SNR ≥ [`POOR_SNR_DB`], R² ≥ [`MIN_FRF_R2`]) before a poor one;
+/// among equals, the fit of the free decay (where the beam is unforced and
+/// the input's noise plays no part), then the modal fit of the response.
+/// (The SNRs of the two methods are not on one scale, so past soundness
+/// they do not decide.)
+fn rank(m: &IdentifiedMode) -> (bool, usize) {
+    let sound = m.snr_db >= POOR_SNR_DB && m.r2.is_none_or(|r2| r2 >= MIN_FRF_R2);
+    (!sound, preference(m.method))
+}
+
+/// The methods in their order of preference.
 fn preference(method: &str) -> usize {
     match method {
         "damped-sinusoids" => 0,
@@ -653,15 +746,15 @@ fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 fn frf_quality(
     frf: &Frf,
     input_kind: InputKind,
-    modes: &[FittedMode],
-    constant: Complex64,
+    fit: &ModalFit,
     keep: &[bool],
 ) -> (Vec<(f64, f64, f64)>, f64) {
-    let model = |f: f64| model_at(modes, constant, 2.0 * std::f64::consts::PI * f);
+    let modes = &fit.modes;
+    let model_i = |i: usize| predicted_h(fit, frf, i, 2.0 * std::f64::consts::PI * frf.freqs_hz[i]);
     let kept: Vec<usize> = (0..frf.freqs_hz.len()).filter(|&i| keep[i]).collect();
     let misfit: Vec<f64> = kept
         .iter()
-        .map(|&i| (frf.h[i] - model(frf.freqs_hz[i])).norm())
+        .map(|&i| (frf.h[i] - model_i(i)).norm())
         .collect();
     let floor = median(misfit.clone()).max(1e-300);
     // in the output's terms, ‖Y − Ĥ X‖ / ‖Y‖ over the kept bins: a bin where
@@ -693,7 +786,7 @@ fn frf_quality(
             let tot: f64 = near.iter().map(|&i| (frf.h[i] - mean).norm_sqr()).sum();
             let res: f64 = near
                 .iter()
-                .map(|&i| (frf.h[i] - model(frf.freqs_hz[i])).norm_sqr())
+                .map(|&i| (frf.h[i] - model_i(i)).norm_sqr())
                 .sum();
             let r2 = if tot > 0.0 { 1.0 - res / tot } else { 0.0 };
             // the mode's own peak |R| / (2ζω²), not the sum at its frequency,

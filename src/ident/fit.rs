@@ -5,6 +5,14 @@
 //! refined together by Levenberg–Marquardt over the frequency points near the
 //! peaks, with ω and ζ carried as logarithms so they stay positive. On data
 //! that is exactly such a sum the fit returns its parameters.
+//!
+//! A record that does not begin and end at rest (a persistent multisine, a
+//! beam still ringing when the record stops) has Y = H·A + T: T is the
+//! spectrum of the free ringing the record cut off, a sum over the modes of
+//! (α + iωβ + e^{−iωT}(γ + iωδ)) / (ω_r² − ω² + 2iζ_rω_rω), with the same
+//! poles as H. With a [`Ringing`] the fit works in the output's terms
+//! (‖ĤA + T̂ − Y‖, each bin weighted by its input) and carries T's four
+//! coefficients per mode, so that ringing is not read as a mode of its own.
 
 use nalgebra::{DMatrix, DVector};
 use rustfft::num_complex::Complex64;
@@ -22,6 +30,52 @@ pub struct FittedMode {
     pub residue: f64,
 }
 
+/// The input a fit in the output's terms needs: the hub acceleration's
+/// spectrum on the same bins as H, and the record's length.
+#[derive(Debug, Clone, Copy)]
+pub struct Ringing<'a> {
+    /// Hub acceleration spectrum per bin (the A of Y = H·A).
+    pub input: &'a [Complex64],
+    /// Record length (s): where the cut-off ringing begins.
+    pub duration_s: f64,
+}
+
+/// A modal fit: the modes, the constant for the modes outside the band, and
+/// per mode the coefficients (α, β, γ, δ) of the ringing the record cut off
+/// (all zero for a fit without a [`Ringing`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalFit {
+    /// The modes, in frequency order.
+    pub modes: Vec<FittedMode>,
+    /// H's constant term.
+    pub constant: Complex64,
+    /// Per mode: (α, β, γ, δ) of its ringing term, in the output's units.
+    pub ringing: Vec<[f64; 4]>,
+    /// Record length (s) the ringing terms refer to.
+    pub duration_s: f64,
+}
+
+impl ModalFit {
+    /// The output the fit predicts at ω (rad/s) for an input A: Ĥ·A + T̂.
+    pub fn output_at(&self, w: f64, input: Complex64) -> Complex64 {
+        model_at(&self.modes, self.constant, w) * input + self.ringing_at(w)
+    }
+
+    /// The ringing term T̂(ω) alone.
+    pub fn ringing_at(&self, w: f64) -> Complex64 {
+        let end = Complex64::from_polar(1.0, -w * self.duration_s);
+        self.modes
+            .iter()
+            .zip(&self.ringing)
+            .map(|(m, c)| {
+                let wr = 2.0 * std::f64::consts::PI * m.freq_hz;
+                let num = Complex64::new(c[0], w * c[1]) + end * Complex64::new(c[2], w * c[3]);
+                num / Complex64::new(wr * wr - w * w, 2.0 * m.damping_ratio * wr * w)
+            })
+            .sum()
+    }
+}
+
 /// The model at one frequency (rad/s).
 pub fn model_at(modes: &[FittedMode], constant: Complex64, w: f64) -> Complex64 {
     let mut h = constant;
@@ -30,18 +84,6 @@ pub fn model_at(modes: &[FittedMode], constant: Complex64, w: f64) -> Complex64 
         h += m.residue / Complex64::new(wr * wr - w * w, 2.0 * m.damping_ratio * wr * w);
     }
     h
-}
-
-/// Parameter vector: per mode (ln ω, ln ζ, R), then Re C, Im C.
-fn unpack(p: &DVector<f64>, k: usize) -> (Vec<FittedMode>, Complex64) {
-    let modes = (0..k)
-        .map(|r| FittedMode {
-            freq_hz: p[3 * r].exp() / (2.0 * std::f64::consts::PI),
-            damping_ratio: p[3 * r + 1].exp(),
-            residue: p[3 * r + 2],
-        })
-        .collect();
-    (modes, Complex64::new(p[3 * k], p[3 * k + 1]))
 }
 
 /// Candidate modes from the peaks of |H| on the kept bins: the `k` most
@@ -144,6 +186,19 @@ pub fn fit_modes_from(
     keep: &[bool],
     init: &[FittedMode],
 ) -> Result<(Vec<FittedMode>, Complex64), IdentError> {
+    fit_modal(freqs, h, keep, init, None).map(|f| (f.modes, f.constant))
+}
+
+/// Refines the modes `init` together on the bins where `keep` is true; with
+/// `ringing`, in the output's terms and with the cut-off ringing carried
+/// (see the module doc).
+pub fn fit_modal(
+    freqs: &[f64],
+    h: &[Complex64],
+    keep: &[bool],
+    init: &[FittedMode],
+    ringing: Option<&Ringing>,
+) -> Result<ModalFit, IdentError> {
     let kept = || (0..freqs.len()).filter(|&i| keep[i]).map(|i| freqs[i]);
     let f_lo = kept().next().unwrap_or(0.0);
     let f_hi = kept().next_back().unwrap_or(0.0);
@@ -153,6 +208,9 @@ pub fn fit_modes_from(
         )));
     }
     let k = init.len();
+    // parameters per mode: ln ω, ln ζ, R, and with ringing its four terms
+    let per = if ringing.is_some() { 7 } else { 3 };
+    let n_par = per * k + 2;
     // the points that matter: within ±25 % of each peak, inside the band
     let points: Vec<usize> = (0..freqs.len())
         .filter(|&i| {
@@ -162,48 +220,112 @@ pub fn fit_modes_from(
                     .any(|m| (freqs[i] - m.freq_hz).abs() <= 0.25 * m.freq_hz)
         })
         .collect();
-    if points.len() < 3 * k + 2 {
+    if points.len() < n_par {
         return Err(IdentError::TooShort(format!(
-            "{} frequency points near the peaks for {} parameters",
+            "{} frequency points near the peaks for {n_par} parameters",
             points.len(),
-            3 * k + 2
         )));
     }
-    // each point weighted by the inverse of its mode's peak height, so a weak
-    // mode counts as much as a strong one
-    let weights: Vec<f64> = points
+    let nearest = |f: f64| -> usize {
+        (0..k)
+            .min_by(|&a, &b| {
+                (f - init[a].freq_hz)
+                    .abs()
+                    .total_cmp(&(f - init[b].freq_hz).abs())
+            })
+            .expect("at least one mode")
+    };
+    let owner: Vec<usize> = points.iter().map(|&i| nearest(freqs[i])).collect();
+    let input = |i: usize| ringing.map_or(Complex64::new(1.0, 0.0), |r| r.input[i]);
+    // each mode's input level: its bins are weighed against it, so a fit in
+    // the output's terms keeps the scale of one in H's
+    let mut level = vec![0.0f64; k];
+    for (&i, &r) in points.iter().zip(&owner) {
+        level[r] = level[r].max(input(i).norm());
+    }
+    // each point weighted by the inverse of its mode's peak height (and its
+    // input level), so a weak mode counts as much as a strong one
+    let weights: Vec<f64> = owner
         .iter()
-        .map(|&i| {
-            let m = init
-                .iter()
-                .min_by(|a, b| {
-                    (freqs[i] - a.freq_hz)
-                        .abs()
-                        .total_cmp(&(freqs[i] - b.freq_hz).abs())
-                })
-                .expect("at least one mode");
+        .map(|&r| {
+            let m = &init[r];
             let w = 2.0 * std::f64::consts::PI * m.freq_hz;
             let peak = (m.residue / (2.0 * m.damping_ratio * w * w)).abs();
-            1.0 / peak.max(1e-300)
+            1.0 / (peak * level[r]).max(1e-300)
         })
         .collect();
-    let mut p = DVector::zeros(3 * k + 2);
+    let duration_s = ringing.map_or(0.0, |r| r.duration_s);
+    // the ringing terms are carried per unit of the mode's input level and
+    // of its ω, so that all the parameters have the residue's scale
+    let unpack = |p: &DVector<f64>| -> ModalFit {
+        let modes: Vec<FittedMode> = (0..k)
+            .map(|r| FittedMode {
+                freq_hz: p[per * r].exp() / (2.0 * std::f64::consts::PI),
+                damping_ratio: p[per * r + 1].exp(),
+                residue: p[per * r + 2],
+            })
+            .collect();
+        let ringing = (0..k)
+            .map(|r| {
+                if per == 3 {
+                    return [0.0; 4];
+                }
+                let (l, w) = (level[r], p[per * r].exp());
+                let q = |j: usize| p[per * r + 3 + j] * l;
+                [q(0), q(1) / w, q(2), q(3) / w]
+            })
+            .collect();
+        ModalFit {
+            modes,
+            constant: Complex64::new(p[per * k], p[per * k + 1]),
+            ringing,
+            duration_s,
+        }
+    };
+    let mut p = DVector::zeros(n_par);
     for (r, m) in init.iter().enumerate() {
-        p[3 * r] = (2.0 * std::f64::consts::PI * m.freq_hz).ln();
-        p[3 * r + 1] = m.damping_ratio.ln();
-        p[3 * r + 2] = m.residue;
+        p[per * r] = (2.0 * std::f64::consts::PI * m.freq_hz).ln();
+        p[per * r + 1] = m.damping_ratio.ln();
+        p[per * r + 2] = m.residue;
     }
     let residuals = |p: &DVector<f64>| -> DVector<f64> {
-        let (modes, c) = unpack(p, k);
+        let fit = unpack(p);
         let mut r = DVector::zeros(2 * points.len());
         for (j, &i) in points.iter().enumerate() {
             let w = 2.0 * std::f64::consts::PI * freqs[i];
-            let d = (model_at(&modes, c, w) - h[i]) * weights[j];
+            let a = input(i);
+            let d = (fit.output_at(w, a) - h[i] * a) * weights[j];
             r[2 * j] = d.re;
             r[2 * j + 1] = d.im;
         }
         r
     };
+    let p = levenberg_marquardt(p, residuals);
+    let mut fit = unpack(&p);
+    // a mode the fit pushed out of the band was not a mode of the data
+    let mut pairs: Vec<(FittedMode, [f64; 4])> = fit
+        .modes
+        .iter()
+        .copied()
+        .zip(fit.ringing.iter().copied())
+        .filter(|(m, _)| m.freq_hz >= f_lo && m.freq_hz <= f_hi && m.damping_ratio < 0.5)
+        .collect();
+    pairs.sort_by(|a, b| a.0.freq_hz.total_cmp(&b.0.freq_hz));
+    if pairs.is_empty() {
+        return Err(IdentError::NoSignal(format!(
+            "no mode fitted between {f_lo:.3} and {f_hi:.3} Hz"
+        )));
+    }
+    (fit.modes, fit.ringing) = pairs.into_iter().unzip();
+    Ok(fit)
+}
+
+/// Levenberg–Marquardt from `p` on the residual vector `residuals`, with a
+/// central-difference Jacobian; stops when a step no longer lowers the cost.
+fn levenberg_marquardt(
+    mut p: DVector<f64>,
+    residuals: impl Fn(&DVector<f64>) -> DVector<f64>,
+) -> DVector<f64> {
     let mut lambda = 1e-3;
     let mut r = residuals(&p);
     let mut cost = r.norm_squared();
@@ -248,14 +370,5 @@ pub fn fit_modes_from(
             break;
         }
     }
-    let (mut modes, c) = unpack(&p, k);
-    // a mode the fit pushed out of the band was not a mode of the data
-    modes.retain(|m| m.freq_hz >= f_lo && m.freq_hz <= f_hi && m.damping_ratio < 0.5);
-    modes.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
-    if modes.is_empty() {
-        return Err(IdentError::NoSignal(format!(
-            "no mode fitted between {f_lo:.3} and {f_hi:.3} Hz"
-        )));
-    }
-    Ok((modes, c))
+    p
 }

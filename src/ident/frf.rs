@@ -38,6 +38,11 @@ pub struct Frf {
     pub coherence: Vec<f64>,
     /// |input spectrum| per bin, of the input as given: where the input excites.
     pub input_level: Vec<f64>,
+    /// The transient estimate's hub acceleration spectrum A per bin (Y = H·A
+    /// + the ringing the record cut off); empty for Welch averages.
+    pub input_accel: Vec<Complex64>,
+    /// The record's length (s).
+    pub duration_s: f64,
 }
 
 /// H1 and coherence from `segments` Welch segments (1: the transient estimate).
@@ -128,6 +133,8 @@ pub fn h1(
         h,
         coherence,
         input_level,
+        input_accel: Vec::new(),
+        duration_s: n as f64 / rate_hz,
     })
 }
 
@@ -192,5 +199,7 @@ fn transient(input: &[f64], output: &[f64], rate_hz: f64, kind: InputKind) -> Fr
         h,
         coherence: vec![1.0; half],
         input_level: level[..half].to_vec(),
+        input_accel: a[..half].to_vec(),
+        duration_s: n as f64 * dt,
     }
 }
