@@ -504,3 +504,45 @@ fn closing_with_unsaved_edits_asks_and_saves_or_discards() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The shaper panel's "auto f" and "auto ζ" show the design values in use,
+/// read from the model, not the panel's defaults: mode 1 of the seed beam;
+/// per axis on the strip, whose two bending directions differ.
+#[test]
+fn auto_f_and_zeta_show_the_values_the_shaper_is_designed_at() {
+    use beamlab::model::frequencies::natural_modes;
+    for (scene, per_axis) in [
+        ("seed-zv-shaped.toml", false),
+        ("3d-circle-per-axis.toml", true),
+    ] {
+        let mut h = harness(scene);
+        h.run_steps(3);
+        let modes = natural_modes(&h.state().scene.params).unwrap();
+        let hz = |a: usize| {
+            let f = modes[a].modes[0].freq_hz;
+            let digits = (3 - f.log10().floor() as i32).clamp(0, 6) as usize;
+            format!("{f:.digits$} Hz")
+        };
+        let zeta = |a: usize| format!("{:.4}", modes[a].modes[0].damping_ratio.min(0.19));
+        let (f_text, z_text) = if per_axis {
+            (
+                format!("x {} · y {}", hz(0), hz(1)),
+                format!("x {} · y {}", zeta(0), zeta(1)),
+            )
+        } else {
+            (hz(0), zeta(0))
+        };
+        assert!(
+            f_text != "3.500 Hz",
+            "the model's value is not the panel default"
+        );
+        h.get_by_label(&f_text);
+        h.get_by_label(&z_text);
+        // turning auto off starts the field from the value in use
+        h.get_by_label("auto f").click();
+        h.run_steps(3);
+        let f1 = modes[0].modes[0].freq_hz;
+        let shown = h.state().sandbox.view.shaper.freq_hz;
+        assert!((shown - f1).abs() < 1e-9, "{scene}: {shown} vs {f1}");
+    }
+}

@@ -119,9 +119,25 @@ pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::Shap
         Ok(i) => i[0].clone(),
         Err(e) => return fail(e.to_string()),
     };
+    let points = match crate::sim::command::design_points(scene, &choice) {
+        Ok(d) => d,
+        Err(e) => return fail(e.to_string()),
+    };
+    let spatial = modes.len() > 1 && !p.common;
+    let design = points
+        .iter()
+        .zip(['x', 'y'])
+        .take(if spatial { 2 } else { 1 })
+        .filter(|(d, _)| !d.is_empty())
+        .map(|(d, axis)| crate::ui::AxisDesign {
+            axis,
+            points: d.iter().map(|q| (q.freq_hz, q.damping_ratio)).collect(),
+        })
+        .collect();
     let design_hz = if p.freq_auto { m1.freq_hz } else { p.freq_hz };
     let z = m1.damping_ratio;
     crate::ui::ShaperInfo {
+        design,
         impulses: imp.iter().map(|i| (i.t_s, i.amplitude)).collect(),
         curve: sensitivity_curve(&imp, design_hz, z, 0.0, 3.0, 300)
             .iter()

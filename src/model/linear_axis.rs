@@ -28,6 +28,19 @@ pub struct AxisInput {
     pub force_n: f64,
 }
 
+/// Below this a state component is set to exactly zero (m, m/s and the
+/// balanced units alike): a mode that has rung out for minutes decays into
+/// subnormal floats, where every multiply costs many times a normal one, and
+/// its squares (in the dissipation) get there first. 1e-150 keeps the squares
+/// normal and is physically nothing.
+const FLUSH_BELOW: f64 = 1e-150;
+
+/// `v`, or exactly zero when it is under [`FLUSH_BELOW`] in size.
+#[inline]
+fn flush_tiny(v: f64) -> f64 {
+    if v.abs() < FLUSH_BELOW { 0.0 } else { v }
+}
+
 /// Kinematically driven modes (position drive).
 #[derive(Debug, Clone)]
 pub struct ModalCore {
@@ -354,8 +367,8 @@ impl LinearAxis {
                         p1 += extra1[r];
                     }
                     let (x, v) = c.props[r].step(c.eta[r], c.eta_dot[r], p0, p1);
-                    c.eta[r] = x;
-                    c.eta_dot[r] = v;
+                    c.eta[r] = flush_tiny(x);
+                    c.eta_dot[r] = flush_tiny(v);
                 }
             }
             Core::Dense(c) => {
@@ -363,6 +376,7 @@ impl LinearAxis {
                 let u1 = Self::dense_input(c.servo, &next);
                 let h0 = c.y[0];
                 c.prop.step_into(&c.z, u0, u1, &mut c.z_next);
+                c.z_next.apply(|v| *v = flush_tiny(*v));
                 std::mem::swap(&mut c.z, &mut c.z_next);
                 c.store_y_from_state();
                 let f0 = self.last_force_n;

@@ -27,14 +27,73 @@ pub fn shaper_impulses(scene: &Scene) -> Result<[Vec<Impulse>; 2], RunError> {
     impulses_for(scene, &scene.shaper)
 }
 
-/// The impulses a shaper choice gives on a scene's model, per axis.
+/// One mode a shaper is designed for: the frequency and damping in use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DesignPoint {
+    /// Design frequency (Hz).
+    pub freq_hz: f64,
+    /// Design damping ratio.
+    pub damping_ratio: f64,
+}
+
+/// What a shaper choice is designed for on a scene's model, per axis (X, Y)
+/// and per shaped mode: the one place `auto` is resolved.
 ///
 /// - `freq = auto`: mode k of the axis for the scene's drive; a given frequency
 ///   is mode 1's, and higher shaped modes keep the model's ratio to mode 1.
 /// - `damping = auto`: the model's ratio of that mode (0 for the undamped-only
 ///   negative shapers), clamped into the shaper's valid range.
-/// - `modes = k`: the designs for modes 1..k convolved.
-/// - `common`: the X axis' shaper on both axes.
+/// - `modes = k`: modes 1..k.
+/// - `common`: the X axis' design on both axes.
+///
+/// Empty lists when unshaped or for a custom impulse list.
+pub fn design_points(
+    scene: &Scene,
+    choice: &ShaperChoice,
+) -> Result<[Vec<DesignPoint>; 2], RunError> {
+    let Some(kind) = &choice.kind else {
+        return Ok([Vec::new(), Vec::new()]);
+    };
+    if matches!(kind, ShaperKind::Custom(_)) {
+        return Ok([Vec::new(), Vec::new()]);
+    }
+    let modes = natural_modes(&scene.params)?;
+    let design_axis = |axis: usize| -> Vec<DesignPoint> {
+        let am = &modes[axis.min(modes.len() - 1)];
+        (0..choice.modes.min(am.modes.len()))
+            .map(|k| {
+                let m = am.modes[k];
+                let freq_hz = match choice.freq {
+                    AutoOr::Auto => m.freq_hz,
+                    AutoOr::Value(v) => v * m.freq_hz / am.modes[0].freq_hz,
+                };
+                let damping_ratio = if kind.undamped_only() {
+                    0.0
+                } else {
+                    match choice.damping {
+                        // the EI fits are valid to ζ = 0.2 at the least
+                        AutoOr::Auto => m.damping_ratio.min(0.19),
+                        AutoOr::Value(v) => v,
+                    }
+                };
+                DesignPoint {
+                    freq_hz,
+                    damping_ratio,
+                }
+            })
+            .collect()
+    };
+    let x = design_axis(0);
+    let y = match choice.axes {
+        ShaperAxes::Common => x.clone(),
+        ShaperAxes::PerAxis => design_axis(1),
+    };
+    Ok([x, y])
+}
+
+/// The impulses a shaper choice gives on a scene's model, per axis: the
+/// designs at its [`design_points`] convolved, rounded to the controller
+/// period when asked.
 pub fn impulses_for(scene: &Scene, choice: &ShaperChoice) -> Result<[Vec<Impulse>; 2], RunError> {
     let Some(kind) = &choice.kind else {
         return Ok([unit_impulse(), unit_impulse()]);
@@ -43,33 +102,18 @@ pub fn impulses_for(scene: &Scene, choice: &ShaperChoice) -> Result<[Vec<Impulse
         let l = round(list.clone(), choice.rounding_s)?;
         return Ok([l.clone(), l]);
     }
-    let modes = natural_modes(&scene.params)?;
-    let design_axis = |axis: usize| -> Result<Vec<Impulse>, RunError> {
-        let am = &modes[axis.min(modes.len() - 1)];
+    let points = design_points(scene, choice)?;
+    let design = |axis: &[DesignPoint]| -> Result<Vec<Impulse>, RunError> {
         let mut out = unit_impulse();
-        for k in 0..choice.modes.min(am.modes.len()) {
-            let m = am.modes[k];
-            let f = match choice.freq {
-                AutoOr::Auto => m.freq_hz,
-                AutoOr::Value(v) => v * m.freq_hz / am.modes[0].freq_hz,
-            };
-            let z = if kind.undamped_only() {
-                0.0
-            } else {
-                match choice.damping {
-                    // the EI fits are valid to ζ = 0.2 at the least
-                    AutoOr::Auto => m.damping_ratio.min(0.19),
-                    AutoOr::Value(v) => v,
-                }
-            };
-            out = convolve(&out, &kind.design(f, z)?);
+        for p in axis {
+            out = convolve(&out, &kind.design(p.freq_hz, p.damping_ratio)?);
         }
         round(out, choice.rounding_s)
     };
-    let x = design_axis(0)?;
+    let x = design(&points[0])?;
     let y = match choice.axes {
         ShaperAxes::Common => x.clone(),
-        ShaperAxes::PerAxis => design_axis(1)?,
+        ShaperAxes::PerAxis => design(&points[1])?,
     };
     Ok([x, y])
 }

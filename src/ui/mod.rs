@@ -17,7 +17,7 @@ pub use compare_panel::{ComparePanel, compare_ui};
 pub use ident_panel::{IdentExperiment, IdentOutcome, IdentState, ident_ui};
 pub use plots::{PlotData, PlotSample, plots_ui};
 pub use scene_panel::{ModeRow, ScenePanel, beam_ui, file_ui, hub_ui, motion_ui};
-pub use shaper_panel::{ShaperInfo, ShaperPanel, shaper_ui};
+pub use shaper_panel::{AxisDesign, ShaperInfo, ShaperPanel, shaper_ui};
 
 /// What the side panel controls.
 #[derive(Debug, Clone, PartialEq)]

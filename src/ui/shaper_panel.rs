@@ -12,9 +12,47 @@ pub const KINDS: [&str; 12] = [
     "none", "zv", "zvd", "zvdd", "mzv", "ei", "ei2", "ei3", "ei-fit", "umzv", "sna", "zvdn",
 ];
 
+/// What one axis's shaper is designed for: (frequency Hz, damping ratio)
+/// per shaped mode, the values in use (`auto` resolved).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AxisDesign {
+    /// 'x' or 'y'; 'x' also for a planar scene or a common shaper.
+    pub axis: char,
+    /// (Hz, ζ) per shaped mode.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The values in use, as the panel prints them: "3.564 Hz", or per axis
+/// "x 3.419 Hz · y 115.96 Hz"; several modes joined by commas.
+pub fn design_text(design: &[AxisDesign], value: impl Fn(&(f64, f64)) -> String) -> String {
+    let per_axis = |d: &AxisDesign| d.points.iter().map(&value).collect::<Vec<_>>().join(", ");
+    match design {
+        [] => "—".into(),
+        [one] => per_axis(one),
+        all => all
+            .iter()
+            .map(|d| format!("{} {}", d.axis, per_axis(d)))
+            .collect::<Vec<_>>()
+            .join(" · "),
+    }
+}
+
+/// A design frequency as the panel prints it (4 significant digits).
+pub fn hz_text(p: &(f64, f64)) -> String {
+    let digits = (3 - p.0.abs().max(1e-9).log10().floor() as i32).clamp(0, 6) as usize;
+    format!("{:.digits$} Hz", p.0)
+}
+
+/// A design damping ratio as the panel prints it.
+pub fn zeta_text(p: &(f64, f64)) -> String {
+    format!("{:.4}", p.1)
+}
+
 /// What the app computed for the current settings.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ShaperInfo {
+    /// The design values in use, per axis.
+    pub design: Vec<AxisDesign>,
     /// X-axis impulses (time s, amplitude).
     pub impulses: Vec<(f64, f64)>,
     /// V (%) against f / f_design.
@@ -100,26 +138,48 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
             if s.kind == "zvdn" {
                 ui.add(egui::Slider::new(&mut s.order, 0..=8).text("order n"));
             }
+            // auto shows the value in use (per axis where shaping is per
+            // axis); turning auto off starts the field from that value
+            let in_use = s
+                .info
+                .design
+                .first()
+                .and_then(|d| d.points.first())
+                .copied();
             ui.horizontal(|ui| {
+                let was = s.freq_auto;
                 let l = ui.checkbox(&mut s.freq_auto, "auto f");
-                ui.add_enabled(
-                    !s.freq_auto,
-                    egui::DragValue::new(&mut s.freq_hz)
-                        .range(0.01..=1000.0)
-                        .speed(0.01)
-                        .suffix(" Hz"),
-                )
-                .labelled_by(l.id);
+                if s.freq_auto {
+                    ui.label(design_text(&s.info.design, hz_text));
+                } else {
+                    if was && let Some((f, _)) = in_use {
+                        s.freq_hz = f;
+                    }
+                    ui.add(
+                        egui::DragValue::new(&mut s.freq_hz)
+                            .range(0.01..=1000.0)
+                            .speed(0.01)
+                            .suffix(" Hz"),
+                    )
+                    .labelled_by(l.id);
+                }
             });
             ui.horizontal(|ui| {
+                let was = s.damping_auto;
                 let l = ui.checkbox(&mut s.damping_auto, "auto ζ");
-                ui.add_enabled(
-                    !s.damping_auto,
-                    egui::DragValue::new(&mut s.damping)
-                        .range(0.0..=0.99)
-                        .speed(0.001),
-                )
-                .labelled_by(l.id);
+                if s.damping_auto {
+                    ui.label(design_text(&s.info.design, zeta_text));
+                } else {
+                    if was && let Some((_, z)) = in_use {
+                        s.damping = z;
+                    }
+                    ui.add(
+                        egui::DragValue::new(&mut s.damping)
+                            .range(0.0..=0.99)
+                            .speed(0.001),
+                    )
+                    .labelled_by(l.id);
+                }
             });
             ui.horizontal(|ui| {
                 let l = ui.label("modes");
