@@ -340,8 +340,13 @@ fn main() -> ExitCode {
     }
 }
 
+/// Loads a scene with the command line's overrides, and prints its warnings.
 fn load(path: &Path, o: &Overrides) -> Result<Scene, Failure> {
-    Ok(scene::load(path, &o.set)?)
+    let scene = scene::load(path, &o.set)?;
+    for w in beamlab::sim::command::scene_warnings(&scene) {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(scene)
 }
 
 fn dispatch(cli: Cli) -> Result<(), Failure> {

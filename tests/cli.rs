@@ -53,6 +53,62 @@ fn buckled_upright_beam_is_refused() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("buckles") && err.contains("critical"), "{err}");
+    // placed at the gravity setting that makes it upright
+    assert!(err.contains("buckle.toml:4:11"), "{err}");
+}
+
+/// Values a unit slip makes (the mutation test's finds) are refused with the
+/// physical range, at their line; legal but surprising ones get a warning.
+#[test]
+fn physically_absurd_values_are_refused_and_surprises_warned() {
+    let p = write("tiny.toml", "[beam]\nlength = 1e-30\n");
+    let out = beamlab().args(["simulate"]).arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("tiny.toml:2:10: beam.length = 1e-30 is not allowed: expected a number from 0.001 to 10 m"),
+        "{err}"
+    );
+    let out = beamlab()
+        .args([
+            "simulate",
+            "scenes/seed-zv-shaped.toml",
+            "--set",
+            "beam.linear_density=1.2e19",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--set: beam.linear_density = 1.2e19 is not allowed"),
+        "{err}"
+    );
+    // heavy but possible: the ZV shaper then outlasts the 3 s run
+    let out = beamlab()
+        .args([
+            "simulate",
+            "scenes/seed-zv-shaped.toml",
+            "--set",
+            "beam.linear_density=1e3",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning:") && err.contains("longer than the run"),
+        "{err}"
+    );
+    // the shipped scenes load without a warning
+    for e in std::fs::read_dir("scenes").unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_some_and(|x| x == "toml") {
+            let out = beamlab().arg("modes").arg(&path).output().unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(!err.contains("warning"), "{}: {err}", path.display());
+        }
+    }
 }
 
 #[test]

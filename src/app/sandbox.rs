@@ -241,6 +241,11 @@ impl Sandbox {
     fn sync_panels(&mut self, scene: &Scene) {
         use crate::motion::MotionSpec;
         self.view.status = mode_lines(scene);
+        self.view.status.extend(
+            crate::sim::command::scene_warnings(scene)
+                .into_iter()
+                .map(|w| format!("warning: {w}")),
+        );
         self.status_base = self.view.status.len();
         self.view.shaper = panel_from_scene(scene);
         self.view.scene.refresh(scene_values(scene, &self.doc));

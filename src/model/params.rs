@@ -211,13 +211,19 @@ impl ModelParams {
     /// Checks every number; the message names the parameter, the value and what is allowed.
     pub fn validate(&self) -> Result<(), ModelError> {
         let b = &self.beam;
-        positive("beam.length", b.length_m)?;
-        positive("beam.linear_density", b.linear_density_kg_m)?;
-        positive("beam.ei_x", b.ei_x_nm2)?;
-        positive("beam.ei_y", b.ei_y_nm2)?;
-        non_negative("beam.tip_mass", b.tip_mass_kg)?;
-        positive("hub.mass_x", self.hub.mass_x_kg)?;
-        positive("hub.mass_y", self.hub.mass_y_kg)?;
+        let r = &PHYSICAL_RANGES;
+        within("beam.length", b.length_m, r.length_m, "m")?;
+        within(
+            "beam.linear_density",
+            b.linear_density_kg_m,
+            r.linear_density_kg_m,
+            "kg/m",
+        )?;
+        within("beam.ei_x", b.ei_x_nm2, r.bending_stiffness_n_m2, "N·m²")?;
+        within("beam.ei_y", b.ei_y_nm2, r.bending_stiffness_n_m2, "N·m²")?;
+        within("beam.tip_mass", b.tip_mass_kg, (0.0, r.mass_kg.1), "kg")?;
+        within("hub.mass_x", self.hub.mass_x_kg, r.mass_kg, "kg")?;
+        within("hub.mass_y", self.hub.mass_y_kg, r.mass_kg, "kg")?;
         if !(1..=MAX_MODES).contains(&b.modes) {
             return Err(ModelError::OutOfRange {
                 key: "beam.modes".into(),
@@ -278,14 +284,49 @@ impl ModelParams {
     }
 }
 
-fn positive(key: &str, v: f64) -> Result<(), ModelError> {
-    if v.is_finite() && v > 0.0 {
+/// What a beamlab beam can physically be: from a hair-thin wire a millimetre
+/// long to a 10 m boom. Outside these a scene is a typo (a unit slip of 10⁶
+/// or more), and the model would run into numbers it cannot resolve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhysicalRanges {
+    /// Beam length (m): 1 mm to 10 m.
+    pub length_m: (f64, f64),
+    /// Mass per length (kg/m): 10⁻⁶ (a 10 µm fibre) to 10⁴ (a solid steel
+    /// bar 1.3 m across).
+    pub linear_density_kg_m: (f64, f64),
+    /// EI (N·m²): 10⁻¹² (a fibre) to 10¹⁰ (a bridge girder).
+    pub bending_stiffness_n_m2: (f64, f64),
+    /// Hub mass and the largest tip mass (kg): 1 g to 100 t.
+    pub mass_kg: (f64, f64),
+}
+
+/// The ranges `validate` allows.
+pub const PHYSICAL_RANGES: PhysicalRanges = PhysicalRanges {
+    length_m: (1e-3, 10.0),
+    linear_density_kg_m: (1e-6, 1e4),
+    bending_stiffness_n_m2: (1e-12, 1e10),
+    mass_kg: (1e-3, 1e5),
+};
+
+/// A number as an error message prints it: plain between 10⁻⁴ and 10⁷,
+/// else in exponent form (1e-30, not 0.000…0001).
+fn readable(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// `v` finite and within [lo, hi] (in `unit`).
+fn within(key: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), ModelError> {
+    if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
         Err(ModelError::OutOfRange {
             key: key.into(),
-            value: v.to_string(),
-            allowed: "a finite number > 0".into(),
+            value: readable(v),
+            allowed: format!("a number from {} to {} {unit}", readable(lo), readable(hi)),
         })
     }
 }

@@ -423,10 +423,7 @@ pub fn resolve(
         nonlinear,
         nonlinear_modes: nl_modes as usize,
     };
-    params.validate().map_err(|e| SceneError::Model {
-        location: path.to_string(),
-        message: e.to_string(),
-    })?;
+    params.validate().map_err(|e| model_error(&cx, e))?;
 
     let motion = resolve_motion(&cx, f)?;
     let shaper = resolve_shaper(&cx, f)?;
@@ -501,11 +498,8 @@ pub fn resolve(
             tip_deflection_m: v.tip_deflection,
         },
     };
-    // the model itself refuses buckled beams; say so with the scene's name
-    BeamModel::new(&scene.params, scene.dt_s).map_err(|e| SceneError::Model {
-        location: path.to_string(),
-        message: e.to_string(),
-    })?;
+    // the model itself refuses buckled beams; say so where the gravity is set
+    BeamModel::new(&scene.params, scene.dt_s).map_err(|e| model_error(&cx, e))?;
     Ok(scene)
 }
 
@@ -823,4 +817,22 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
         axes,
         rounding_s,
     })
+}
+
+/// A model's refusal as a scene error, placed at the key it names (file,
+/// line and column, or `--set`): a range at its own key, buckling at the
+/// gravity setting.
+fn model_error(cx: &Ctx, e: crate::model::error::ModelError) -> SceneError {
+    use crate::model::error::ModelError;
+    match e {
+        ModelError::OutOfRange {
+            key,
+            value,
+            allowed,
+        } => cx.invalid(&key, value, allowed),
+        other => SceneError::Model {
+            location: cx.location("model.gravity"),
+            message: other.to_string(),
+        },
+    }
 }

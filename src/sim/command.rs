@@ -143,3 +143,48 @@ pub fn shape(
 pub fn shaped_command(scene: &Scene) -> Result<Shaped<Box<dyn Trajectory>>, RunError> {
     Ok(shape(scene_trajectory(scene)?, &shaper_impulses(scene)?))
 }
+
+/// What is legal in a scene but probably not what its author meant, in
+/// words for a warning line: a shaper whose delay outlasts the run (the
+/// motion never finishes), and a mode that matters (an axis's fundamental,
+/// or one the shaper is designed for) above the Nyquist frequency of the
+/// simulation step: integrated exactly, but no sample can show it, and its
+/// input is seen only at the step's ends. Higher modes above it are normal
+/// (a stiff direction's second mode) and go unmentioned.
+pub fn scene_warnings(scene: &Scene) -> Vec<String> {
+    let mut out = Vec::new();
+    if let Ok(imp) = shaper_impulses(scene) {
+        let delay_s = imp
+            .iter()
+            .map(|axis| crate::shaping::duration_s(axis))
+            .fold(0.0, f64::max);
+        if delay_s > scene.duration_s {
+            out.push(format!(
+                "the shaper lasts {delay_s:.4} s, longer than the run's sim.duration = {} s: the motion never finishes",
+                scene.duration_s
+            ));
+        }
+    }
+    if let Ok(axes) = natural_modes(&scene.params) {
+        let nyquist_hz = 0.5 / scene.dt_s;
+        let shaped = if scene.shaper.kind.is_some() {
+            scene.shaper.modes
+        } else {
+            0
+        };
+        for a in &axes {
+            let unresolved = a
+                .modes
+                .iter()
+                .take(shaped.max(1))
+                .find(|m| m.freq_hz > nyquist_hz);
+            if let Some(m) = unresolved {
+                out.push(format!(
+                    "mode {}{} at {:.1} Hz is above the step's Nyquist frequency {nyquist_hz:.1} Hz (sim.dt = {} s): no sample can show it; lower sim.dt",
+                    m.mode, a.axis, m.freq_hz, scene.dt_s
+                ));
+            }
+        }
+    }
+    out
+}
