@@ -20,8 +20,9 @@ use crate::motion::Trajectory;
 use crate::render::offscreen::OFFSCREEN_FORMAT;
 use crate::render::{Camera, FrameData, Gpu, GpuError, Offscreen, Renderer};
 use crate::scene::{Scene, ShaperChoice};
+use crate::sim::RunError;
 use crate::sim::command::{impulses_for, scene_trajectory, shape};
-use crate::sim::run::{RunError, initial_model, to_input};
+use crate::sim::run::{initial_model, to_input};
 
 /// A headless drawing context: a device, a renderer and a target of one size.
 #[derive(Debug)]

@@ -11,7 +11,9 @@ use beamlab::shaping::design::ShaperOptions;
 
 use super::ident_figures::{FigureStyle, identification_figure, validation_figure};
 use super::shaper::shaper_report;
-use crate::{BadInput, Failure, FreqAxis, IdentifyArgs, MagnitudeScale, Overrides, load};
+use crate::cli::{FreqAxis, IdentifyArgs, MagnitudeScale, Overrides};
+use crate::commands::load;
+use crate::failure::{BadInput, Failure};
 
 pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failure> {
     use beamlab::ident::analysis::{IdentifyOptions, OutputKind, identify};

@@ -6,3 +6,19 @@ pub(crate) mod identify;
 pub(crate) mod render;
 pub(crate) mod run;
 pub(crate) mod shaper;
+
+use std::path::Path;
+
+use beamlab::scene::{self, Scene};
+
+use crate::cli::Overrides;
+use crate::failure::Failure;
+
+/// Loads a scene with the command line's overrides, and prints its warnings.
+pub(crate) fn load(path: &Path, o: &Overrides) -> Result<Scene, Failure> {
+    let scene = scene::load(path, &o.set)?;
+    for w in beamlab::sim::command::scene_warnings(&scene) {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(scene)
+}

@@ -9,7 +9,8 @@ use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
 use beamlab::sim::run::run_scene;
 
-use crate::{BadInput, Failure, RenderArgs};
+use crate::cli::RenderArgs;
+use crate::failure::{BadInput, Failure};
 
 pub(crate) fn render(scene: &Scene, a: &RenderArgs) -> Result<(), Failure> {
     use beamlab::frame::ColorBy;

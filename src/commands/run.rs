@@ -9,10 +9,10 @@ use beamlab::model::frequencies::natural_modes;
 use beamlab::scene::Scene;
 use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
+use beamlab::sim::RunError;
 use beamlab::sim::metrics::{Metrics, compare, evaluate};
-use beamlab::sim::run::RunError;
 
-use crate::{BadInput, Failure};
+use crate::failure::{BadInput, Failure};
 
 pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<(), Failure> {
     let (run, m) = evaluate(scene)?;

@@ -7,7 +7,8 @@ use beamlab::shaping::{
     Impulse, ShaperKind, custom, duration_s, insensitivity, residual_vibration, round_to_period,
 };
 
-use crate::{BadInput, Failure, ShaperArgs};
+use crate::cli::ShaperArgs;
+use crate::failure::{BadInput, Failure};
 
 pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
     let bad = |e: beamlab::shaping::ShaperError| Failure::from(BadInput(e.to_string()));

@@ -17,8 +17,11 @@ pub mod analysis;
 pub mod decay;
 pub mod fit;
 pub mod frf;
+mod merge;
+pub mod options;
 pub mod record;
 pub mod resample;
+mod response;
 pub mod sinusoids;
 pub mod spectrum;
 

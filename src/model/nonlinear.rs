@@ -8,9 +8,7 @@
 //! nothing here allocates, so it can run inside the step loop.
 
 use super::galerkin::CubicTensors;
-
-/// Largest subspace the cubic terms may use per direction.
-pub const MAX_NL_MODES: usize = 6;
+pub use super::params::MAX_NL_MODES;
 const MAX_DIM: usize = 2 * MAX_NL_MODES;
 
 /// Which directions carry the cubic terms.

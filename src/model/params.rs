@@ -9,6 +9,9 @@
 use super::error::ModelError;
 use super::modes::MAX_MODES;
 
+/// Largest subspace the cubic terms may use per direction.
+pub const MAX_NL_MODES: usize = 6;
+
 /// Standard gravity in m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
@@ -272,11 +275,11 @@ impl ModelParams {
                     allowed: "true only with hub.drive = \"position\" (the cubic model is driven kinematically)".into(),
                 });
             }
-            if !(1..=super::nonlinear::MAX_NL_MODES).contains(&self.nonlinear_modes) {
+            if !(1..=MAX_NL_MODES).contains(&self.nonlinear_modes) {
                 return Err(ModelError::OutOfRange {
                     key: "model.nonlinear_modes".into(),
                     value: self.nonlinear_modes.to_string(),
-                    allowed: format!("an integer in 1..={}", super::nonlinear::MAX_NL_MODES),
+                    allowed: format!("an integer in 1..={}", MAX_NL_MODES),
                 });
             }
         }

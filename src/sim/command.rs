@@ -2,7 +2,7 @@
 //! impulses of its shaper per axis (designed from the model's own modes when
 //! the frequency or damping is `auto`), and the two convolved.
 
-use super::run::RunError;
+use super::error::RunError;
 use crate::model::frequencies::natural_modes;
 use crate::motion::{Shaped, Trajectory};
 use crate::scene::resolve::{AutoOr, Scene, ShaperAxes, ShaperChoice};

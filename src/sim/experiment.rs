@@ -7,7 +7,8 @@
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 
-use super::run::{RunError, initial_model, to_input};
+use super::error::RunError;
+use super::run::{initial_model, to_input};
 use crate::motion::{MotionSpec, Signal, Sweep, Trajectory};
 use crate::scene::Scene;
 

@@ -5,7 +5,8 @@
 //! the command. `compare` runs one scene under several shapers.
 
 use super::command::{impulses_for, unit_impulse};
-use super::run::{RunError, RunResult, Sample, run_with};
+use super::error::RunError;
+use super::run::{RunResult, Sample, run_with};
 use crate::model::frequencies::natural_modes;
 use crate::scene::resolve::{Scene, ShaperChoice};
 use crate::shaping::duration_s;

@@ -4,6 +4,7 @@
 //! functions.
 
 pub mod command;
+pub mod error;
 pub mod experiment;
 pub mod jog;
 pub mod metrics;
@@ -11,5 +12,6 @@ pub mod run;
 pub mod thread;
 
 pub use command::{scene_trajectory, shaped_command, shaper_impulses};
+pub use error::RunError;
 pub use metrics::{Metrics, compare, evaluate};
-pub use run::{RunError, RunResult, Sample, initial_model, run_scene, run_with};
+pub use run::{RunResult, Sample, initial_model, run_scene, run_with};

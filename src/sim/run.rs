@@ -2,10 +2,11 @@
 //! the samples it records (the CSV rows of interface.md).
 
 use super::command::{scene_trajectory, shape, shaper_impulses};
+use super::error::RunError;
 use crate::model::{BeamModel, HubInput, ModelError};
-use crate::motion::{Kinematics, MotionError, Shaped, Trajectory};
+use crate::motion::{Kinematics, Shaped, Trajectory};
 use crate::scene::resolve::Scene;
-use crate::shaping::{Impulse, ShaperError};
+use crate::shaping::Impulse;
 
 /// One output sample.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -37,20 +38,6 @@ pub struct RunResult {
     pub command_end_s: f64,
     /// Impulses per axis.
     pub impulses: [Vec<Impulse>; 2],
-}
-
-/// Why a run could not be done.
-#[derive(Debug, thiserror::Error)]
-pub enum RunError {
-    /// The model refused the parameters or diverged.
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// The shaper could not be designed.
-    #[error(transparent)]
-    Shaper(#[from] ShaperError),
-    /// The motion could not be planned.
-    #[error(transparent)]
-    Motion(#[from] MotionError),
 }
 
 /// The model's hub input for a command sample.

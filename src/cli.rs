@@ -1,0 +1,275 @@
+//! The command line's arguments, as clap parses them: the global options,
+//! the subcommands and their flags. Only types here; `main.rs` dispatches
+//! and `commands/` does the work.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "beamlab",
+    version,
+    about = "A flexible cantilever on a moving hub, and the input shapers that stop it ringing"
+)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Option<Command>,
+    /// Scene to open in the sandbox (default: the seed's beam).
+    pub(crate) scene: Option<PathBuf>,
+    #[command(flatten)]
+    pub(crate) overrides: Overrides,
+    /// Quit the window after this many frames (smoke tests).
+    #[arg(long)]
+    pub(crate) exit_after_frames: Option<u64>,
+    /// With --exit-after-frames: write the last frame of the window to this PNG.
+    #[arg(long)]
+    pub(crate) screenshot: Option<PathBuf>,
+    /// Window size WxH in pixels.
+    #[arg(long, value_parser = parse_size)]
+    pub(crate) size: Option<(u32, u32)>,
+    /// Anti-aliasing of the window: 4 (MSAA in the 3D view, feathered
+    /// panels) or 1 (neither). Default: 4 on a GPU, 1 on a software
+    /// rasterizer, where 4 costs a third of the frame rate.
+    #[arg(long = "window-msaa", value_parser = clap::builder::PossibleValuesParser::new(["1", "4"]))]
+    pub(crate) window_msaa: Option<String>,
+}
+
+#[derive(Args, Debug, Clone, Default)]
+pub(crate) struct Overrides {
+    /// Override a scene key: --set beam.modes=10 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", global = true)]
+    pub(crate) set: Vec<String>,
+}
+
+#[derive(Subcommand, Debug)]
+pub(crate) enum Command {
+    /// Run a scene headless; print the summary metrics; optionally write the time series.
+    Simulate {
+        /// The scene file.
+        scene: PathBuf,
+        /// Write the time series as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Natural frequencies and damping ratios per bending direction.
+    Modes {
+        /// The scene file.
+        scene: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Design a shaper: impulses, duration, insensitivity, V at 0.9/1.0/1.1 × the design frequency.
+    Shaper(ShaperArgs),
+    /// The scene's move under several shapers, one row of metrics each.
+    Compare {
+        /// The scene file.
+        scene: PathBuf,
+        /// Comma-separated shaper kinds (none, zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna).
+        #[arg(long, default_value = "none,zv,zvd,zvdd", value_delimiter = ',')]
+        shapers: Vec<String>,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Render the scene offscreen to PNG (no window).
+    Render(RenderArgs),
+    /// Identify natural frequencies and damping from a CSV record, or from a virtual experiment on a scene.
+    Identify(Box<IdentifyArgs>),
+}
+
+/// `beamlab identify` arguments.
+#[derive(Args, Debug)]
+pub(crate) struct IdentifyArgs {
+    /// A CSV record, or a scene (with --experiment).
+    pub(crate) file: PathBuf,
+    /// On a scene: decay, chirp or multisine.
+    #[arg(long)]
+    pub(crate) experiment: Option<String>,
+    /// Chirp sweep: linear or exponential.
+    #[arg(long, default_value = "linear")]
+    pub(crate) sweep: String,
+    /// Experiment: sensor sample rate (Hz).
+    #[arg(long, default_value_t = 100.0)]
+    pub(crate) rate: f64,
+    /// Experiment: noise as a fraction of each channel's RMS.
+    #[arg(long, default_value_t = 0.0)]
+    pub(crate) noise: f64,
+    /// Experiment: measurement point(s), distance from the tip (m), comma-separated; the first is analysed.
+    #[arg(long, value_delimiter = ',', default_value = "0.01")]
+    pub(crate) at: Vec<f64>,
+    /// Experiment: noise seed.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Experiment: decay length or sweep length (s).
+    #[arg(long)]
+    pub(crate) duration: Option<f64>,
+    /// Experiment: also write the record as CSV (t, hub_x, one column per point).
+    #[arg(long)]
+    pub(crate) csv: Option<PathBuf>,
+    /// CSV: the time column.
+    #[arg(long, default_value = "t")]
+    pub(crate) time: String,
+    /// CSV: units of the time column when its header does not say (s or ms).
+    #[arg(long)]
+    pub(crate) time_units: Option<String>,
+    /// CSV: the hub column, or "none" for a free decay recorded without one.
+    #[arg(long, default_value = "hub_x")]
+    pub(crate) input: String,
+    /// CSV: the output column.
+    #[arg(long, default_value = "defl_x")]
+    pub(crate) output: String,
+    /// CSV: what the hub column is, position or acceleration.
+    #[arg(long, default_value = "position")]
+    pub(crate) input_kind: String,
+    /// CSV: what the output column is: deflection (relative to the hub), absolute (position), acceleration (absolute, an accelerometer on the beam) or strain (any units).
+    #[arg(long, default_value = "deflection")]
+    pub(crate) output_kind: String,
+    /// CSV: units of the hub and output columns when the headers do not say (m or mm; an accelerometer's m/s2 or g; strain any).
+    #[arg(long)]
+    pub(crate) units: Option<String>,
+    /// CSV: units of the output column alone, overriding --units (m, mm, m/s2 or g).
+    #[arg(long)]
+    pub(crate) output_units: Option<String>,
+    /// Modes to report: the lowest this many that pass the quality test.
+    #[arg(long, default_value_t = 2)]
+    pub(crate) modes: usize,
+    /// Frequency band LO,HI (Hz).
+    #[arg(long, value_delimiter = ',')]
+    pub(crate) band: Vec<f64>,
+    /// Print JSON.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Design this shaper from the identified mode 1.
+    #[arg(long)]
+    pub(crate) design: Option<String>,
+    /// Write the decay or FRF figure with the fit (.svg or .png).
+    #[arg(long)]
+    pub(crate) plot: Option<PathBuf>,
+    /// The figure's frequency axis.
+    #[arg(long, value_enum, default_value = "log")]
+    pub(crate) freq_axis: FreqAxis,
+    /// The figure's FRF magnitude: a ratio on a log axis, or dB.
+    #[arg(long, value_enum, default_value = "ratio")]
+    pub(crate) magnitude: MagnitudeScale,
+    /// CSV: drive this scene's model with the measured hub signal and compare deflections.
+    #[arg(long)]
+    pub(crate) validate: Option<PathBuf>,
+}
+
+/// A figure's frequency axis.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum FreqAxis {
+    /// Linear in Hz.
+    Linear,
+    /// Logarithmic (decades).
+    Log,
+}
+
+/// How a figure shows a response's magnitude.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum MagnitudeScale {
+    /// |H| on a logarithmic axis.
+    Ratio,
+    /// 20 log₁₀ |H| (dB).
+    Db,
+}
+
+/// `beamlab render` arguments.
+#[derive(Args, Debug)]
+pub(crate) struct RenderArgs {
+    /// The scene file.
+    pub(crate) scene: PathBuf,
+    /// Output folder for frame_0000.png, frame_0001.png, ...
+    #[arg(long)]
+    pub(crate) out: PathBuf,
+    /// Image size WxH.
+    #[arg(long, value_parser = parse_size, default_value = "960x600")]
+    pub(crate) size: (u32, u32),
+    /// Frames per simulated second.
+    #[arg(long, default_value_t = 30.0)]
+    pub(crate) fps: f64,
+    /// First frame time (s).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub(crate) from: f64,
+    /// Last frame time (s); default: the end of the run.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) to: Option<f64>,
+    /// Render one frame at this time (s) instead of a sequence; "peak" for the instant of peak deflection.
+    #[arg(long)]
+    pub(crate) time: Option<String>,
+    /// Also write the sequence as an animated GIF.
+    #[arg(long)]
+    pub(crate) gif: Option<PathBuf>,
+    /// Camera preset: iso, front, side, top.
+    #[arg(long)]
+    pub(crate) camera: Option<String>,
+    /// Colour the beam by solid, strain or deflection (with a legend).
+    #[arg(long, default_value = "solid")]
+    pub(crate) color: String,
+    /// Draw a second run of the scene under this shaper (e.g. none) as a translucent ghost.
+    #[arg(long)]
+    pub(crate) ghost: Option<String>,
+    /// Samples per pixel: 4 (beautiful, the default) or 1.
+    #[arg(long, default_value_t = 4)]
+    pub(crate) msaa: u32,
+    /// Keep the camera on the hub.
+    #[arg(long)]
+    pub(crate) follow: bool,
+}
+
+/// `beamlab shaper` arguments.
+#[derive(Args, Debug)]
+pub(crate) struct ShaperArgs {
+    /// zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna, custom.
+    pub(crate) kind: String,
+    /// Design frequency (Hz); not used by custom.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub(crate) freq: f64,
+    /// Design damping ratio.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub(crate) damping: f64,
+    /// Order n for zvdn.
+    #[arg(long, default_value_t = 2)]
+    pub(crate) order: u32,
+    /// Tolerable vibration V_tol of the closed-form EI family, and of the insensitivity band.
+    #[arg(long, default_value_t = beamlab::shaping::EI_VTOL)]
+    pub(crate) tolerance: f64,
+    /// SNA: magnitude of the negative impulse.
+    #[arg(long, default_value_t = 0.5)]
+    pub(crate) negative: f64,
+    /// custom: impulse times (s), comma-separated.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub(crate) times: Vec<f64>,
+    /// custom: impulse amplitudes, comma-separated, summing to 1.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub(crate) amplitudes: Vec<f64>,
+    /// Round impulse times to this controller period (s).
+    #[arg(long)]
+    pub(crate) rounding: Option<f64>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+pub(crate) fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("{s}: expected WxH, e.g. 640x480"))?;
+    let w: u32 = w
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s}: width is not a whole number"))?;
+    let h: u32 = h
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s}: height is not a whole number"))?;
+    if w == 0 || h == 0 {
+        return Err(format!("{s}: width and height must be at least 1 pixel"));
+    }
+    Ok((w, h))
+}

@@ -1,0 +1,44 @@
+//! How a command fails: an error with the exit code it deserves (2 for
+//! input the user can fix, 1 for a failure at run time).
+
+use beamlab::scene::SceneError;
+use beamlab::sim::RunError;
+
+/// An error with the exit code it deserves.
+pub(crate) struct Failure {
+    /// The process exit code: 2 bad input, 1 failure at run time.
+    pub(crate) code: u8,
+    /// What went wrong.
+    pub(crate) error: anyhow::Error,
+}
+
+impl<E: Into<anyhow::Error>> From<E> for Failure {
+    fn from(e: E) -> Self {
+        let error = e.into();
+        let code = if error.downcast_ref::<SceneError>().is_some()
+            || error.downcast_ref::<BadInput>().is_some()
+        {
+            2
+        } else if let Some(RunError::Model(beamlab::model::ModelError::OutOfRange { .. })) =
+            error.downcast_ref::<RunError>()
+        {
+            2
+        } else if let Some(RunError::Shaper(_) | RunError::Motion(_)) =
+            error.downcast_ref::<RunError>()
+        {
+            2
+        } else if let Some(beamlab::render::GpuError::TooLarge { .. }) =
+            error.downcast_ref::<beamlab::render::GpuError>()
+        {
+            2
+        } else {
+            1
+        };
+        Self { code, error }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+/// Input the user can fix: exit code 2.
+pub(crate) struct BadInput(pub(crate) String);
