@@ -1,7 +1,10 @@
 //! Physics speed: simulated seconds per wall-clock second for the planar and
 //! spatial models (issue targets: planar n = 6 ≥ 20 000×, spatial linear n = 10
 //! ≥ 10 000×, spatial nonlinear n = 10, n_NL = 3 ≥ 1 000×). Each iteration
-//! steps one simulated second at dt = 1 ms along a quintic move.
+//! steps one simulated second at dt = 1 ms along a quintic move; the long
+//! run steps 1000 s (the move, then the beam ringing out to nothing), whose
+//! cost per simulated second must stay within 20 % of the 1 s run's: a mode
+//! decayed into subnormal floats would make it many times slower.
 
 use beamlab::model::{BeamModel, HubInput, ModelKind, ModelParams};
 use beamlab::motion::{Move, Profile, Trajectory};
@@ -57,6 +60,17 @@ fn bench(c: &mut Criterion) {
         let mut m = BeamModel::new(&p, dt).unwrap();
         g.bench_function(name, |b| b.iter(|| one_second(&mut m, &inputs)));
     }
+    g.finish();
+    // the move, then 999 s at rest: the high modes ring out to nothing
+    let mut long_inputs = inputs.clone();
+    let rest = *inputs.last().expect("samples");
+    long_inputs.resize(1_000_001, rest);
+    let mut g = c.benchmark_group("simulate 1000 s at dt 1 ms");
+    g.sample_size(10);
+    let mut m = BeamModel::new(&params(ModelKind::Planar, 6, false), dt).unwrap();
+    g.bench_function("planar n=6", |b| {
+        b.iter(|| one_second(&mut m, &long_inputs))
+    });
     g.finish();
     c.bench_function("build model + modes n=30", |b| {
         b.iter(|| {

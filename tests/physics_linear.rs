@@ -434,3 +434,43 @@ fn t13_spatial_symmetry() {
         assert!(rel(my.freq_hz / mx.freq_hz, 2.0) < 1e-12);
     }
 }
+
+/// A beam left ringing for minutes: every mode state is a normal float or
+/// exactly zero, never subnormal (where arithmetic is many times slower and
+/// the cost of a run would grow with its length), and the ringing itself is
+/// unchanged while it is above any physical size.
+#[test]
+fn rung_out_modes_become_zero_not_subnormal() {
+    let mut p = params(6);
+    p.beam.damping = Damping::Ratio(0.2);
+    let dt = 1e-3;
+    let mut m = BeamModel::new(&p, dt).unwrap();
+    m.reset(0.0, HubInput::default());
+    m.set_galerkin_state(0, &[0.005, 0.001, 0.0005], &[]);
+    let (mut q, mut qd) = (vec![0.0; 6], vec![0.0; 6]);
+    let mut early = 0.0;
+    for k in 1..=120_000 {
+        m.step(&HubInput::default()).unwrap();
+        if k == 500 {
+            early = m.outputs().tip_deflection_m[0];
+        }
+        m.axes[0].galerkin_state(&mut q, &mut qd);
+        for v in q.iter().chain(&qd) {
+            assert!(
+                *v == 0.0 || v.abs() >= f64::MIN_POSITIVE,
+                "step {k}: a subnormal state {v:e}"
+            );
+        }
+    }
+    // ζ = 0.2 at ≥ 3.56 Hz decays e^-4.5 per second: after 120 s every mode
+    // is under 1e-150, so exactly zero
+    assert!(q.iter().chain(&qd).all(|v| *v == 0.0), "{q:?} {qd:?}");
+    // the early ringing is the exact free decay's (same model, no flush yet)
+    let mut fresh = BeamModel::new(&p, dt).unwrap();
+    fresh.reset(0.0, HubInput::default());
+    fresh.set_galerkin_state(0, &[0.005, 0.001, 0.0005], &[]);
+    for _ in 0..500 {
+        fresh.step(&HubInput::default()).unwrap();
+    }
+    assert_eq!(fresh.outputs().tip_deflection_m[0], early);
+}

@@ -546,3 +546,53 @@ fn auto_f_and_zeta_show_the_values_the_shaper_is_designed_at() {
         assert!((shown - f1).abs() < 1e-9, "{scene}: {shown} vs {f1}");
     }
 }
+
+/// A quarter circle drawn on the canvas with "snap to grid" on (the
+/// default) is not a staircase: the planned hub path stays within 1 mm of
+/// the circle the pointer traced.
+#[test]
+fn a_quarter_circle_drawn_with_snap_on_stays_a_circle() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.state_mut().sandbox.view.canvas.open = true;
+    assert!(
+        h.state().sandbox.view.canvas.snap,
+        "snapping is on by default"
+    );
+    h.run_steps(3);
+    let canvas = &h.state().sandbox.view.canvas;
+    let area = canvas.area.expect("the canvas is drawn");
+    // the canvas's own mapping: the shorter side spans ±half_extent_m
+    let scale_px_per_m = 0.5 * area.width().min(area.height()) as f64 / canvas.half_extent_m;
+    let (center_m, c) = (canvas.center_m, area.center());
+    let to_world = |p: egui::Pos2| {
+        [
+            center_m[0] + (p.x - c.x) as f64 / scale_px_per_m,
+            center_m[1] - (p.y - c.y) as f64 / scale_px_per_m,
+        ]
+    };
+    // a quarter circle of 70 screen points about a centre left of the middle
+    let (ox, oy, r_px) = (c.x - 40.0, c.y + 30.0, 70.0f32);
+    let stroke: Vec<egui::Pos2> = (0..=60)
+        .map(|i| {
+            let a = std::f32::consts::FRAC_PI_2 * i as f32 / 60.0;
+            egui::pos2(ox + r_px * a.cos(), oy - r_px * a.sin())
+        })
+        .collect();
+    drag(&mut h, &stroke);
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.sandbox.view.canvas.error, None);
+    assert!(matches!(app.scene.motion, MotionSpec::Drawn { .. }));
+    let o = to_world(egui::pos2(ox, oy));
+    let r_m = r_px as f64 / scale_px_per_m;
+    let (planned, _) = beamlab::app::command_paths(&app.scene);
+    assert!(planned.len() > 100);
+    let worst = planned
+        .iter()
+        .map(|p| ((p[0] - o[0]).hypot(p[1] - o[1]) - r_m).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1e-3,
+        "the planned path leaves the circle by {worst} m"
+    );
+}

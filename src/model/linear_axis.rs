@@ -35,6 +35,12 @@ pub struct AxisInput {
 /// normal and is physically nothing.
 const FLUSH_BELOW: f64 = 1e-150;
 
+/// How often the state is swept for tiny values: every step would cost
+/// 14 % on a 20-mode axis; every 256 steps costs nothing, and a mode cannot
+/// fall from 1e-150 into subnormals (1e-308) within 256 steps unless it
+/// decays by e^-1.4 per step, which no resolved mode does.
+const FLUSH_EVERY_STEPS: u32 = 256;
+
 /// `v`, or exactly zero when it is under [`FLUSH_BELOW`] in size.
 #[inline]
 fn flush_tiny(v: f64) -> f64 {
@@ -112,6 +118,8 @@ pub struct LinearAxis {
     last_dissipation_w: f64,
     last_power_w: f64,
     last_force_n: f64,
+    /// Steps since the state was last swept for tiny values.
+    steps_since_flush: u32,
 }
 
 /// The damping matrix implied by `damping` in the basis (Φ, ω) of (K, M).
@@ -162,6 +170,7 @@ impl LinearAxis {
             last_dissipation_w: 0.0,
             last_power_w: 0.0,
             last_force_n: 0.0,
+            steps_since_flush: 0,
         })
     }
 
@@ -242,6 +251,7 @@ impl LinearAxis {
             last_dissipation_w: 0.0,
             last_power_w: 0.0,
             last_force_n: 0.0,
+            steps_since_flush: 0,
         })
     }
 
@@ -367,8 +377,8 @@ impl LinearAxis {
                         p1 += extra1[r];
                     }
                     let (x, v) = c.props[r].step(c.eta[r], c.eta_dot[r], p0, p1);
-                    c.eta[r] = flush_tiny(x);
-                    c.eta_dot[r] = flush_tiny(v);
+                    c.eta[r] = x;
+                    c.eta_dot[r] = v;
                 }
             }
             Core::Dense(c) => {
@@ -376,7 +386,6 @@ impl LinearAxis {
                 let u1 = Self::dense_input(c.servo, &next);
                 let h0 = c.y[0];
                 c.prop.step_into(&c.z, u0, u1, &mut c.z_next);
-                c.z_next.apply(|v| *v = flush_tiny(*v));
                 std::mem::swap(&mut c.z, &mut c.z_next);
                 c.store_y_from_state();
                 let f0 = self.last_force_n;
@@ -386,12 +395,28 @@ impl LinearAxis {
                 self.impulse_n_s += 0.5 * (f0 + f1) * dt_secs;
             }
         }
+        self.steps_since_flush += 1;
+        if self.steps_since_flush >= FLUSH_EVERY_STEPS {
+            self.steps_since_flush = 0;
+            self.flush_tiny_state();
+        }
         let (d0, p0) = (self.last_dissipation_w, self.last_power_w);
         self.last_input = next;
         self.refresh_rates();
         self.dissipated_j += 0.5 * dt_secs * (d0 + self.last_dissipation_w);
         if matches!(self.core, Core::Modal(_)) {
             self.work_j += 0.5 * dt_secs * (p0 + self.last_power_w);
+        }
+    }
+
+    /// Sets state components under [`FLUSH_BELOW`] to exactly zero.
+    fn flush_tiny_state(&mut self) {
+        match &mut self.core {
+            Core::Modal(c) => {
+                c.eta.iter_mut().for_each(|v| *v = flush_tiny(*v));
+                c.eta_dot.iter_mut().for_each(|v| *v = flush_tiny(*v));
+            }
+            Core::Dense(c) => c.z.apply(|v| *v = flush_tiny(*v)),
         }
     }
 

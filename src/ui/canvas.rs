@@ -3,7 +3,10 @@
 //! Two tools: *draw* (press and drag a free-hand stroke: the hub follows it
 //! as `motion.kind = "drawn"`) and *waypoints* (click to add a corner, drag
 //! one to move it, right-click one to delete it: `motion.kind = "path"`).
-//! Points snap to a grid when asked; every change can be undone and redone
+//! Waypoints snap to a grid when asked; a stroke never does (a snapped stroke
+//! is a staircase): it is thinned, then smoothed so no point moves further
+//! than the smoothing tolerance from where it was drawn, and the motion
+//! times the result. Every change can be undone and redone
 //! (Ctrl+Z, Ctrl+Shift+Z or Ctrl+Y). *Jog* drags the hub itself: the
 //! position under the pointer is sent to the physics thread as a live
 //! command. Over the grid the canvas draws what the app gives it: the planned
@@ -22,8 +25,6 @@ pub enum Tool {
     Jog,
 }
 
-/// Smallest distance between two kept points of a stroke (m).
-const STROKE_STEP_M: f64 = 0.002;
 /// Pointer distance that picks a waypoint (points).
 const PICK_PX: f32 = 9.0;
 /// Undo steps kept.
@@ -40,8 +41,10 @@ pub struct Canvas {
     pub points: Vec<[f64; 2]>,
     /// "drawn" or "path": how `points` is timed.
     pub kind: String,
-    /// Snap new and moved points to the grid.
+    /// Snap new and moved waypoints to the grid (strokes are never snapped).
     pub snap: bool,
+    /// How far a smoothed stroke may leave the drawn one (m).
+    pub smoothing_m: f64,
     /// Grid spacing (m).
     pub grid_m: f64,
     /// Half the width of the view (m).
@@ -80,6 +83,7 @@ impl Default for Canvas {
             points: Vec::new(),
             kind: "drawn".into(),
             snap: true,
+            smoothing_m: 0.0005,
             grid_m: 0.01,
             half_extent_m: 0.15,
             center_m: [0.05, 0.0],
@@ -145,30 +149,69 @@ impl Canvas {
         }
     }
 
-    /// Keeps a stroke's points at least `STROKE_STEP_M` apart (snapped when
-    /// snapping, repeated grid points dropped); the last point is always kept.
-    pub fn thin_stroke(&self, stroke: &[[f64; 2]]) -> Vec<[f64; 2]> {
-        let step = if self.snap {
-            self.grid_m.max(STROKE_STEP_M)
-        } else {
-            STROKE_STEP_M
-        };
-        let mut out: Vec<[f64; 2]> = Vec::new();
-        for (i, &p) in stroke.iter().enumerate() {
-            let p = self.snapped(p);
-            let last = i + 1 == stroke.len();
-            match out.last() {
-                None => out.push(p),
-                Some(q) => {
-                    let d = (p[0] - q[0]).hypot(p[1] - q[1]);
-                    if d >= step * 0.999 || (last && d > 1e-12) {
-                        out.push(p);
-                    }
+    /// A stroke smoothed: its points thinned to `STROKE_STEP_M` apart, then
+    /// relaxed towards their neighbours' mean (Taubin's shrink-free
+    /// smoothing), each kept within `smoothing_m` of where it was drawn and
+    /// the ends fixed.
+    /// The hand's jitter under the tolerance goes, the shape stays within
+    /// it. Never snapped: snapping is for waypoints.
+    pub fn smooth_stroke(&self, stroke: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        let drawn = thin(stroke, STROKE_STEP_M);
+        let tol = self.smoothing_m.max(0.0);
+        let mut p = drawn.clone();
+        for pass in 0..SMOOTHING_PASSES {
+            // Taubin's λ|μ pair: a smoothing pass, then a slightly larger
+            // inflating one, so jitter goes while a curve keeps its radius
+            // (plain Laplacian smoothing shrinks a circle)
+            let f = if pass % 2 == 0 { 0.5 } else { -0.53 };
+            let prev = p.clone();
+            for k in 1..p.len().saturating_sub(1) {
+                let mean = [
+                    0.5 * (prev[k - 1][0] + prev[k + 1][0]),
+                    0.5 * (prev[k - 1][1] + prev[k + 1][1]),
+                ];
+                let mut q = [
+                    prev[k][0] + f * (mean[0] - prev[k][0]),
+                    prev[k][1] + f * (mean[1] - prev[k][1]),
+                ];
+                // never further than the tolerance from the drawn point
+                let (dx, dy) = (q[0] - drawn[k][0], q[1] - drawn[k][1]);
+                let d = dx.hypot(dy);
+                if d > tol {
+                    let s = tol / d;
+                    q = [drawn[k][0] + dx * s, drawn[k][1] + dy * s];
+                }
+                p[k] = q;
+            }
+        }
+        p
+    }
+}
+
+/// Smallest distance between two kept points of a stroke (m).
+const STROKE_STEP_M: f64 = 0.002;
+
+/// Relaxation passes of a stroke's smoothing (pairs of λ and μ): enough to
+/// take out jitter a few points long; the tolerance bounds how far any
+/// point moves.
+const SMOOTHING_PASSES: usize = 40;
+
+/// `stroke`'s points at least `step_m` apart; the first and last kept.
+fn thin(stroke: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = Vec::new();
+    for (i, &p) in stroke.iter().enumerate() {
+        let last = i + 1 == stroke.len();
+        match out.last() {
+            None => out.push(p),
+            Some(q) => {
+                let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+                if d >= step_m * 0.999 || (last && d > 1e-12) {
+                    out.push(p);
                 }
             }
         }
-        out
     }
+    out
 }
 
 /// Maps between metres and screen points in the canvas rectangle (Y up).
@@ -246,7 +289,7 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
         }
     });
     ui.horizontal(|ui| {
-        let l = ui.checkbox(&mut c.snap, "snap to grid");
+        let l = ui.checkbox(&mut c.snap, "snap waypoints to grid");
         ui.add(
             egui::DragValue::new(&mut c.grid_m)
                 .range(0.001..=0.1)
@@ -262,6 +305,25 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
                 .suffix(" m"),
         )
         .labelled_by(l.id);
+    });
+    ui.horizontal(|ui| {
+        let l = ui.label("stroke smoothing");
+        ui.add(
+            egui::DragValue::new(&mut c.smoothing_m)
+                .range(0.0..=0.01)
+                .speed(0.0001)
+                .custom_formatter(|v, _| format!("{:.1} mm", v * 1e3))
+                .custom_parser(|t| {
+                    t.trim()
+                        .trim_end_matches("mm")
+                        .trim()
+                        .parse::<f64>()
+                        .ok()
+                        .map(|mm| mm * 1e-3)
+                }),
+        )
+        .labelled_by(l.id);
+        ui.weak("(strokes are never snapped)");
     });
     // keyboard undo / redo, unless a text field has the keyboard
     if !ui.ctx().egui_wants_keyboard_input() {
@@ -340,7 +402,7 @@ fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
             }
             if resp.drag_stopped() {
                 let stroke = std::mem::take(&mut c.stroke);
-                let pts = c.thin_stroke(&stroke);
+                let pts = c.smooth_stroke(&stroke);
                 if pts.len() >= 2 {
                     c.set_path("drawn", pts);
                 }
@@ -492,23 +554,52 @@ mod tests {
     }
 
     #[test]
-    fn strokes_snap_and_thin() {
-        let c = Canvas::default(); // 10 mm grid, snapping
-        let stroke: Vec<[f64; 2]> = (0..=100).map(|i| [i as f64 * 0.001, 0.0004]).collect();
-        let pts = c.thin_stroke(&stroke);
-        assert_eq!(pts.len(), 11, "{pts:?}");
-        for (i, p) in pts.iter().enumerate() {
-            assert!(
-                (p[0] - 0.01 * i as f64).abs() < 1e-12 && p[1] == 0.0,
-                "{p:?}"
-            );
-        }
-        let free = Canvas {
-            snap: false,
-            ..Canvas::default()
+    fn strokes_are_smoothed_within_the_tolerance_and_never_snapped() {
+        let c = Canvas::default(); // 10 mm grid, snapping on, 0.5 mm smoothing
+        // a quarter circle of 80 mm drawn with ±0.3 mm of hand jitter
+        // white: a 64-bit LCG's top bits, uniform in ±0.3 mm
+        let jitter = |i: usize| {
+            let x = (i as u64 + 1)
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            6e-4 * ((x >> 11) as f64 / (1u64 << 53) as f64) - 3e-4
         };
-        let pts = free.thin_stroke(&stroke);
-        assert_eq!(pts.len(), 51);
-        assert_eq!(pts.last().unwrap(), stroke.last().unwrap());
+        let circle = |a: f64, r: f64| [r * a.cos(), r * a.sin()];
+        let stroke: Vec<[f64; 2]> = (0..=400)
+            .map(|i| {
+                circle(
+                    std::f64::consts::FRAC_PI_2 * i as f64 / 400.0,
+                    0.08 + jitter(i),
+                )
+            })
+            .collect();
+        let pts = c.smooth_stroke(&stroke);
+        let radius_error = |p: &[f64; 2]| (p[0].hypot(p[1]) - 0.08).abs();
+        // within the tolerance of the drawing, and closer to the true circle
+        // than the hand was (the jitter is smoothed out)
+        let rms = |v: &[[f64; 2]]| {
+            (v.iter().map(|p| radius_error(p).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+        };
+        let thinned: Vec<[f64; 2]> = stroke.iter().step_by(10).copied().collect();
+        let (smoothed, drawn) = (rms(&pts[1..pts.len() - 1]), rms(&thinned));
+        assert!(smoothed < 0.5 * drawn, "rms {smoothed} vs drawn {drawn}");
+        for p in &pts {
+            let d = stroke
+                .iter()
+                .map(|q| (p[0] - q[0]).hypot(p[1] - q[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= c.smoothing_m + 1e-12, "{p:?} is {d} m off the drawing");
+        }
+        // not a staircase: no interior point on the 10 mm grid
+        let on_grid = |v: f64| ((v / c.grid_m).round() * c.grid_m - v).abs() < 1e-6;
+        assert!(
+            pts[1..pts.len() - 1]
+                .iter()
+                .all(|p| !(on_grid(p[0]) && on_grid(p[1])))
+        );
+        // thinned to about 2 mm, the ends kept as drawn
+        assert!((55..=70).contains(&pts.len()), "{}", pts.len());
+        assert_eq!(pts.first(), stroke.first());
+        assert_eq!(pts.last(), stroke.last());
     }
 }
