@@ -11,7 +11,7 @@ use crate::model::modes::ClampedFreeMode;
 use crate::model::{Gravity, ModelKind};
 use crate::render::mesh::palette;
 use crate::render::{
-    BeamView, Camera, CameraPreset, FrameData, Legend, Polyline, Rails, SectionShape,
+    BeamView, Camera, CameraPreset, FrameData, GHOST_GIRTH, Legend, Polyline, Rails, SectionShape,
 };
 use crate::scene::Scene;
 use crate::scene::resolve::Section;
@@ -182,22 +182,20 @@ pub fn color_values(scene: &Scene, color_by: ColorBy, centerline_rel: &[[f64; 3]
     }
 }
 
-/// Where a ghost beam's hub is drawn relative to the main one (m): beside it
-/// for the planar model (it bends in X, so a shift in Y keeps both visible),
-/// on top of it for the spatial one.
+/// Where a ghost beam's hub is drawn relative to the main one (m): beside
+/// it, in a lane of its own, in both models (an overlaid ghost would hide
+/// the difference it is there to show, and share the main beam's surfaces).
 pub fn ghost_shift(scene: &Scene) -> [f64; 2] {
-    match scene.params.kind {
-        ModelKind::Planar => side_by_side_step(scene),
-        ModelKind::Spatial => [0.0, 0.0],
-    }
+    side_by_side_step(scene)
 }
 
 /// The spacing of beams drawn side by side (m), along Y: 0.4 L for the
-/// planar model, 0.5 L for the spatial one, whose beams also swing in Y.
+/// planar model (its beams bend along X only); 1.5 L for the spatial one,
+/// whose gantry spans 1.2 L in Y and whose beams also swing in Y.
 pub fn side_by_side_step(scene: &Scene) -> [f64; 2] {
     let per_length = match scene.params.kind {
         ModelKind::Planar => 0.4,
-        ModelKind::Spatial => 0.5,
+        ModelKind::Spatial => 1.5,
     };
     [0.0, per_length * scene.params.beam.length_m]
 }
@@ -238,6 +236,8 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
         values: values(&main),
         color: palette::BEAM,
         alpha: 1.0,
+        girth: 1.0,
+        lane_y: 0.0,
     }];
     for (g, shift) in &extras.ghosts {
         let (pts, hub) = world_centerline(scene, g, *shift);
@@ -247,6 +247,8 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             values: values(g),
             color: palette::GHOST,
             alpha: 0.45,
+            girth: GHOST_GIRTH,
+            lane_y: shift[1] as f32,
         });
     }
     // paths are painted just above the floor so the grid does not hide them
@@ -314,5 +316,55 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
         paths,
         tip_marker: extras.tip_marker.then_some(palette::TIP),
         legend,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(name: &str) -> Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes")
+            .join(name);
+        crate::scene::load(&path, &[]).unwrap()
+    }
+
+    /// A ghost never shares the main beam's surfaces: in both models it is
+    /// drawn in a lane of its own, thinner, and its hub rides its own rails.
+    #[test]
+    fn ghosts_get_a_lane_of_their_own_in_both_models() {
+        for (name, lanes_l) in [
+            ("seed-zv-shaped.toml", 0.4),
+            ("3d-circle-per-axis.toml", 1.5),
+        ] {
+            let s = scene(name);
+            let l = s.params.beam.length_m;
+            let line = static_mode_shape(l, 0.01, 1.0);
+            let state = BeamState {
+                centerline_rel: &line,
+                hub_m: [0.0, 0.0],
+            };
+            let extras = PictureExtras {
+                ghosts: vec![(state, ghost_shift(&s))],
+                ..Default::default()
+            };
+            let f = picture(&s, state, &extras);
+            let (main, ghost) = (&f.beams[0], &f.beams[1]);
+            assert!(
+                (f64::from(ghost.hub.y - main.hub.y) - lanes_l * l).abs() < 1e-6,
+                "{name}"
+            );
+            assert!((f64::from(ghost.lane_y) - lanes_l * l).abs() < 1e-6);
+            assert!(ghost.girth < 1.0 && main.girth == 1.0);
+            // each hub has its rails: the ghost as many rail vertices as the main
+            let mut mesh = crate::render::mesh::FrameMesh::default();
+            crate::render::mesh::build_frame(&f, 1.5, &mut mesh);
+            let rails = |v: &[crate::render::mesh::Vertex]| {
+                v.iter().filter(|v| v.color[..3] == palette::RAIL).count()
+            };
+            assert!(rails(&mesh.tris) > 0, "{name}");
+            assert_eq!(rails(&mesh.ghost_tris), rails(&mesh.tris), "{name}");
+        }
     }
 }

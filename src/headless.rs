@@ -15,7 +15,6 @@ use image::ImageEncoder;
 use crate::frame::{
     BeamState, ColorBy, PictureExtras, color_values, ghost_shift, picture, scene_camera,
 };
-use crate::model::ModelKind;
 use crate::motion::Trajectory;
 use crate::render::offscreen::OFFSCREEN_FORMAT;
 use crate::render::{Camera, FrameData, Gpu, GpuError, Offscreen, Renderer};
@@ -313,10 +312,12 @@ pub fn recorded_frame(
         camera.target.x = m.hub_m[0] as f32;
         camera.target.y = m.hub_m[1] as f32;
     }
-    if rec.ghost.get(i).is_some() && scene.params.kind == ModelKind::Planar {
+    if rec.ghost.get(i).is_some() {
         // frame both lanes
-        camera.target.y += 0.5 * ghost_shift(scene)[1] as f32;
-        camera.distance_m *= 1.15;
+        // (×1.15 for the planar lanes 0.4 L apart, ×1.56 for the spatial 1.5 L)
+        let shift = ghost_shift(scene)[1] as f32;
+        camera.target.y += 0.5 * shift;
+        camera.distance_m *= 1.0 + 0.375 * shift / scene.params.beam.length_m as f32;
     }
     (frame, camera)
 }

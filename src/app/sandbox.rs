@@ -207,16 +207,28 @@ impl Sandbox {
         let rect = ctx.content_rect();
         let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
         let painter = ctx.layer_painter(egui::LayerId::background());
-        for (name, world) in &self.labels {
-            if let Some((x, y)) = self.camera.project(*world, w, h) {
-                painter.text(
-                    rect.min + egui::vec2(x, y - 6.0),
-                    egui::Align2::CENTER_BOTTOM,
-                    name,
-                    egui::FontId::proportional(14.0),
-                    egui::Color32::from_gray(230),
-                );
-            }
+        let font = egui::FontId::proportional(14.0);
+        // each label above its tip, stacked where it would cover another
+        let shown: Vec<(&String, std::sync::Arc<egui::Galley>, egui::Pos2)> = self
+            .labels
+            .iter()
+            .filter_map(|(name, world)| {
+                let (x, y) = self.camera.project(*world, w, h)?;
+                let galley =
+                    painter.layout_no_wrap(name.clone(), font.clone(), egui::Color32::WHITE);
+                Some((name, galley, rect.min + egui::vec2(x, y)))
+            })
+            .collect();
+        let wanted: Vec<(egui::Pos2, egui::Vec2)> =
+            shown.iter().map(|(_, g, at)| (*at, g.size())).collect();
+        for ((name, _, _), r) in shown.iter().zip(crate::ui::labels::stack_labels(&wanted)) {
+            painter.text(
+                r.center_bottom(),
+                egui::Align2::CENTER_BOTTOM,
+                name,
+                font.clone(),
+                egui::Color32::from_gray(230),
+            );
         }
     }
 
@@ -657,7 +669,7 @@ pub(super) fn default_compare(scene: &Scene) -> crate::ui::ComparePanel {
         } else {
             vec!["none".into()]
         },
-        side_by_side: scene.params.kind == crate::model::ModelKind::Planar,
+        side_by_side: true,
         scene_kind: kind,
         ..Default::default()
     }

@@ -52,6 +52,29 @@ pub struct BeamView {
     pub color: [f32; 3],
     /// Opacity: 1 for the main beam, less for a ghost.
     pub alpha: f32,
+    /// Section and hub scale: 1 for the main beam; a ghost is drawn thinner
+    /// ([`GHOST_GIRTH`]) so where it coincides with the main beam it lies
+    /// inside it, never on the same surface (no z-fighting).
+    pub girth: f32,
+    /// Y offset of the lane this beam's hub rides in (its own rails or
+    /// gantry), m: 0 for the scene's beam, the side-by-side shift for a ghost.
+    pub lane_y: f32,
+}
+
+/// How much thinner a ghost beam and its hub are drawn than the main ones.
+pub const GHOST_GIRTH: f32 = 0.8;
+
+impl SectionShape {
+    /// The section scaled by `f` across.
+    pub fn scaled(self, f: f32) -> Self {
+        match self {
+            Self::Rectangle { half_x, half_y } => Self::Rectangle {
+                half_x: half_x * f,
+                half_y: half_y * f,
+            },
+            Self::Circle { radius } => Self::Circle { radius: radius * f },
+        }
+    }
 }
 
 /// What carries the hub.
@@ -411,6 +434,36 @@ fn push_legend(legend: &Legend, aspect: f32, out: &mut Vec<Vertex>) {
     );
 }
 
+/// The rails or gantry that carry one beam's hub, in its own lane (a ghost's
+/// translucent like the ghost), so no hub floats.
+fn push_rails(rails: Rails, beam: &BeamView, hh: Vec3, out: &mut Vec<Vertex>) {
+    let rail_z = -2.0 * hh.z;
+    let a = beam.alpha;
+    match rails {
+        Rails::None => {}
+        Rails::Planar { x0, x1 } => {
+            let y = beam.hub.y;
+            let half = Vec3::new(0.5 * (x1 - x0), hh.y * 0.25, hh.z * 0.15);
+            for side in [-1.0f32, 1.0] {
+                let c = Vec3::new(0.5 * (x0 + x1), y + side * hh.y * 0.7, rail_z - half.z);
+                push_box(c, half, palette::RAIL, a, out);
+            }
+        }
+        Rails::Gantry { x0, x1, y0, y1 } => {
+            let (y0, y1) = (y0 + beam.lane_y, y1 + beam.lane_y);
+            let half = Vec3::new(0.5 * (x1 - x0), hh.y * 0.2, hh.z * 0.3);
+            for y in [y0, y1] {
+                let c = Vec3::new(0.5 * (x0 + x1), y, rail_z - 1.5 * half.z);
+                push_box(c, half, palette::RAIL, a, out);
+            }
+            // the bridge rides the X rails at the hub's x and carries the hub along Y
+            let bridge = Vec3::new(hh.x * 0.6, 0.5 * (y1 - y0), hh.z * 0.3);
+            let c = Vec3::new(beam.hub.x, 0.5 * (y0 + y1), rail_z - 0.5 * bridge.z);
+            push_box(c, bridge, palette::RAIL, a, out);
+        }
+    }
+}
+
 /// Builds all vertex lists of a frame (cleared first). `aspect` = width/height
 /// places the screen-space overlay.
 pub fn build_frame(frame: &FrameData, aspect: f32, mesh: &mut FrameMesh) {
@@ -425,39 +478,23 @@ pub fn build_frame(frame: &FrameData, aspect: f32, mesh: &mut FrameMesh) {
         } else {
             &mut mesh.tris
         };
-        push_beam(beam, frame.section, out);
+        push_beam(beam, frame.section.scaled(beam.girth), out);
         let hub_color = if i == 0 { palette::HUB } else { palette::GHOST };
-        push_box(beam.hub - Vec3::Z * hh.z, hh, hub_color, beam.alpha, out);
+        let half = hh * beam.girth;
+        push_box(
+            beam.hub - Vec3::Z * half.z,
+            half,
+            hub_color,
+            beam.alpha,
+            out,
+        );
+        push_rails(frame.rails, beam, hh, out);
     }
     if let (Some(c), Some(beam)) = (frame.tip_marker, frame.beams.first())
         && let Some(&tip) = beam.centerline.last()
     {
         let s = 0.6 * hh.x.min(hh.y) * 0.25;
         push_box(tip, Vec3::splat(s), c, 1.0, &mut mesh.tris);
-    }
-    let rail_z = -2.0 * hh.z;
-    match frame.rails {
-        Rails::None => {}
-        Rails::Planar { x0, x1 } => {
-            let y = frame.beams.first().map(|b| b.hub.y).unwrap_or(0.0);
-            let half = Vec3::new(0.5 * (x1 - x0), hh.y * 0.25, hh.z * 0.15);
-            for side in [-1.0f32, 1.0] {
-                let c = Vec3::new(0.5 * (x0 + x1), y + side * hh.y * 0.7, rail_z - half.z);
-                push_box(c, half, palette::RAIL, 1.0, &mut mesh.tris);
-            }
-        }
-        Rails::Gantry { x0, x1, y0, y1 } => {
-            let half = Vec3::new(0.5 * (x1 - x0), hh.y * 0.2, hh.z * 0.3);
-            for y in [y0, y1] {
-                let c = Vec3::new(0.5 * (x0 + x1), y, rail_z - 1.5 * half.z);
-                push_box(c, half, palette::RAIL, 1.0, &mut mesh.tris);
-            }
-            // the bridge rides the X rails at the hub's x and carries the hub along Y
-            let x = frame.beams.first().map(|b| b.hub.x).unwrap_or(0.0);
-            let bridge = Vec3::new(hh.x * 0.6, 0.5 * (y1 - y0), hh.z * 0.3);
-            let c = Vec3::new(x, 0.5 * (y0 + y1), rail_z - 0.5 * bridge.z);
-            push_box(c, bridge, palette::RAIL, 1.0, &mut mesh.tris);
-        }
     }
     push_grid(frame.grid.0, frame.grid.1, frame.floor_z, &mut mesh.lines);
     for p in &frame.paths {

@@ -15,7 +15,7 @@ pub mod renderer;
 
 pub use camera::{Camera, CameraPreset};
 pub use gpu::{Gpu, GpuError};
-pub use mesh::{BeamView, FrameData, Legend, Polyline, Rails, SectionShape};
+pub use mesh::{BeamView, FrameData, GHOST_GIRTH, Legend, Polyline, Rails, SectionShape};
 pub use offscreen::Offscreen;
 pub use renderer::Renderer;
 

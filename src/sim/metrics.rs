@@ -100,9 +100,24 @@ pub fn contour_error_m(samples: &[Sample], delay_s: f64) -> f64 {
     let dt = (samples[1].t_s - samples[0].t_s).max(1e-12);
     let back = (delay_s / dt).ceil() as usize + 2;
     let mut worst: f64 = 0.0;
+    // the last sample at which the command moved: where the whole stretch
+    // searched is one resting point (before and after a move, the long tail
+    // of a run), the distance is to that point, in O(1) instead of O(back)
+    let mut moved_at = 0;
     for (i, s) in samples.iter().enumerate() {
+        if i > 0 && samples[i].cmd_m != samples[i - 1].cmd_m {
+            moved_at = i;
+        }
         let lo = i.saturating_sub(back);
         let hi = (i + 2).min(samples.len() - 1);
+        let at_rest = samples[lo].cmd_m;
+        if moved_at <= lo
+            && samples[hi].cmd_m == at_rest
+            && samples[i + 1..=hi].iter().all(|q| q.cmd_m == at_rest)
+        {
+            worst = worst.max((s.ref_m[0] - at_rest[0]).hypot(s.ref_m[1] - at_rest[1]));
+            continue;
+        }
         let mut best = f64::INFINITY;
         for j in lo..hi {
             best = best.min(point_segment(
@@ -176,4 +191,57 @@ pub fn compare(scene: &Scene, choices: &[ShaperChoice]) -> Result<Vec<Metrics>, 
             Ok(metrics(&name, &run, &unshaped, window))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The search over every command segment within the delay, no shortcut.
+    fn brute_force(samples: &[Sample], delay_s: f64) -> f64 {
+        let dt = samples[1].t_s - samples[0].t_s;
+        let back = (delay_s / dt).ceil() as usize + 2;
+        (0..samples.len())
+            .map(|i| {
+                let lo = i.saturating_sub(back);
+                let hi = (i + 2).min(samples.len() - 1);
+                (lo..hi)
+                    .map(|j| {
+                        point_segment(samples[i].ref_m, samples[j].cmd_m, samples[j + 1].cmd_m)
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn the_resting_shortcut_gives_the_full_search_s_contour_error() {
+        // rest, a corner move, rest, another move, a long rest; the shaped
+        // path a delayed, smoothed copy that ends a hair off the command
+        let cmd = |t: f64| -> [f64; 2] {
+            let s = |a: f64, b: f64| ((t - a) / (b - a)).clamp(0.0, 1.0);
+            [0.05 * s(0.1, 0.3) - 0.02 * s(0.6, 0.7), 0.03 * s(0.2, 0.4)]
+        };
+        let dt = 1e-3;
+        let delay_s = 0.05;
+        let samples: Vec<Sample> = (0..3000)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let (a, b) = (cmd(t), cmd(t - 0.5 * delay_s));
+                let c = cmd(t - delay_s);
+                Sample {
+                    t_s: t,
+                    cmd_m: a,
+                    ref_m: [
+                        (a[0] + b[0] + c[0]) / 3.0 + 1e-7,
+                        (a[1] + b[1] + c[1]) / 3.0,
+                    ],
+                    ..Default::default()
+                }
+            })
+            .collect();
+        let fast = contour_error_m(&samples, delay_s);
+        assert!(fast > 1e-4, "a corner is cut: {fast}");
+        assert_eq!(fast, brute_force(&samples, delay_s));
+    }
 }

@@ -6,6 +6,7 @@
 pub mod canvas;
 pub mod compare_panel;
 pub mod ident_panel;
+pub mod labels;
 pub mod plots;
 pub mod scene_panel;
 pub mod shaper_panel;
