@@ -596,3 +596,88 @@ fn a_quarter_circle_drawn_with_snap_on_stays_a_circle() {
         "the planned path leaves the circle by {worst} m"
     );
 }
+
+/// The plots: legends in a row of their own that can be hidden, a plot that
+/// pops out into its own window, and exports of what is visible (CSV data,
+/// SVG and PNG figures) that never overwrite an earlier file.
+#[test]
+fn plots_hide_legends_pop_out_and_export_what_is_visible() {
+    let mut h = harness("seed-zv-shaped.toml");
+    let dir = std::env::temp_dir().join(format!("beamlab-plots-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    h.state_mut().sandbox.view.plots.export_dir = dir.clone();
+    // let the run fill the plots
+    h.state_mut().sandbox.view.playing = true;
+    frames_until(&mut h, |a| a.sandbox.view.plots.samples.len() > 200);
+    h.state_mut().sandbox.view.playing = false;
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("— tip x").is_some(),
+        "the legend row shows"
+    );
+    h.get_by_label("legends").click();
+    h.run_steps(2);
+    assert!(h.query_by_label("— tip x").is_none(), "and hides");
+    // CSV of the tip plot (the first of the CSV buttons), twice: two files
+    for _ in 0..2 {
+        h.get_all_by_label("CSV").next().unwrap().click();
+        h.run_steps(2);
+    }
+    let first = dir.join("beamlab-tip-deflection-1.csv");
+    let text = std::fs::read_to_string(&first).unwrap();
+    assert!(dir.join("beamlab-tip-deflection-2.csv").exists());
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("series,t [s],tip deflection [mm]"));
+    let visible = h.state().sandbox.view.plots.visible_s.clone();
+    let t = visible
+        .iter()
+        .find(|(n, _)| n == "tip deflection")
+        .unwrap()
+        .1;
+    let rows: Vec<(String, f64, f64)> = lines
+        .map(|l| {
+            // from the right: a quoted name may hold a comma
+            let f: Vec<&str> = l.rsplitn(3, ',').collect();
+            (
+                f[2].trim_matches('"').to_string(),
+                f[1].parse().unwrap(),
+                f[0].parse().unwrap(),
+            )
+        })
+        .collect();
+    assert!(rows.len() > 200, "{} rows", rows.len());
+    assert!(
+        rows.iter().any(|r| r.0 == "tip x, none"),
+        "the ghost's curve, quoted"
+    );
+    assert!(rows.iter().all(|r| r.1 >= t[0] && r.1 <= t[1]));
+    // the data are the plotted tip deflection in mm
+    let tip_x: Vec<&(String, f64, f64)> = rows.iter().filter(|r| r.0 == "tip x").collect();
+    let peak = tip_x.iter().fold(0.0f64, |m, r| m.max(r.2.abs()));
+    let plotted = h
+        .state()
+        .sandbox
+        .view
+        .plots
+        .samples
+        .iter()
+        .filter(|s| s.t_s >= t[0] && s.t_s <= t[1])
+        .fold(0.0f64, |m, s| m.max(1e3 * s.tip_m[0].abs()));
+    assert!((peak - plotted).abs() < 1e-9, "{peak} vs {plotted}");
+    // SVG and PNG of the hub plot
+    h.get_all_by_label("SVG").nth(1).unwrap().click();
+    h.get_all_by_label("PNG").nth(1).unwrap().click();
+    h.run_steps(2);
+    let svg = std::fs::read_to_string(dir.join("beamlab-hub-1.svg")).unwrap();
+    assert!(svg.contains("hub x (mm)") && svg.contains("time (s)"));
+    assert!(image::open(dir.join("beamlab-hub-1.png")).is_ok());
+    // pop out: the plot in a window of its own, closed again by its button
+    h.get_all_by_label("pop out").next().unwrap().click();
+    h.run_steps(3);
+    assert!(h.query_by_label("tip deflection (window)").is_some());
+    assert_eq!(
+        h.state().sandbox.view.plots.popped.as_deref(),
+        Some("tip deflection")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

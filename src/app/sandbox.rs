@@ -15,9 +15,7 @@ use crate::render::Camera;
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, EditError, SceneDoc};
 use crate::sim::thread::{SimCommand, Snapshot};
-use crate::ui::{
-    PlotData, PlotSample, ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui,
-};
+use crate::ui::{PlotSample, ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
 
 use super::panels::*;
 use super::physics::Physics;
@@ -458,40 +456,38 @@ impl Sandbox {
         // each curve to its envelope at their own width)
         let n = snap.history_points().count();
         let step = (n / 8000).max(1);
-        let looping = self.view.plots.looping;
-        let mut loop_s = self.view.plots.loop_s;
-        if loop_s == [0.0, 0.0] {
-            loop_s = [0.0, scene.duration_s];
+        let variants = ph.variants[1..]
+            .iter()
+            .map(|v| {
+                let s = v.thread.snapshot();
+                let pts = s
+                    .history_points()
+                    .step_by(step)
+                    .map(|p| [p.t_s, p.tip_m[0]])
+                    .collect();
+                (v.label.clone(), pts)
+            })
+            .collect();
+        // the run's data, replaced each frame; the panel's own settings
+        // (legends, the popped-out plot, exports, the loop) kept
+        let plots = &mut self.view.plots;
+        if plots.loop_s == [0.0, 0.0] {
+            plots.loop_s = [0.0, scene.duration_s];
         }
-        self.view.plots = PlotData {
-            samples: snap
-                .history_points()
-                .step_by(step)
-                .map(|p| PlotSample {
-                    t_s: p.t_s,
-                    tip_m: p.tip_m,
-                    cmd_x_m: p.cmd_m[0],
-                    ref_x_m: p.ref_m[0],
-                    hub_x_m: p.hub_m[0],
-                })
-                .collect(),
-            t_s: snap.t_s,
-            duration_s: snap.end_s.max(scene.duration_s),
-            variants: ph.variants[1..]
-                .iter()
-                .map(|v| {
-                    let s = v.thread.snapshot();
-                    let pts = s
-                        .history_points()
-                        .step_by(step)
-                        .map(|p| [p.t_s, p.tip_m[0]])
-                        .collect();
-                    (v.label.clone(), pts)
-                })
-                .collect(),
-            looping,
-            loop_s,
-        };
+        plots.samples = snap
+            .history_points()
+            .step_by(step)
+            .map(|p| PlotSample {
+                t_s: p.t_s,
+                tip_m: p.tip_m,
+                cmd_x_m: p.cmd_m[0],
+                ref_x_m: p.ref_m[0],
+                hub_x_m: p.hub_m[0],
+            })
+            .collect();
+        plots.t_s = snap.t_s;
+        plots.duration_s = snap.end_s.max(scene.duration_s);
+        plots.variants = variants;
         // the canvas: where the hub has been and is
         let hub_step = (n / 1000).max(1);
         self.view.canvas.hub_trace = snap

@@ -108,7 +108,7 @@ impl ViewState {
             color_by: ColorBy::Solid,
             follow_hub: false,
             ident: IdentState::default(),
-            plots: PlotData::default(),
+            plots: PlotData::new(),
             seek_request: None,
             shaper: ShaperPanel::default(),
             presets: Vec::new(),

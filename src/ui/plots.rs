@@ -1,8 +1,15 @@
-//! The bottom panel: a timeline to scrub the run, and egui_plot plots of the
-//! tip deflection (x, y, z) and of the hub (command, shaped command, actual)
-//! against time, with one time cursor shared by the plots and the 3D view.
+//! The bottom panel (drag its top edge to resize): a timeline to scrub the
+//! run, and egui_plot plots of the tip deflection (x, y, z) and of the hub
+//! (command, shaped command, actual) against time, with one time cursor
+//! shared by the plots and the 3D view. The plots' time axes are linked
+//! (zoom one, the other follows); each has its legend in a row of its own
+//! above the data (so it never covers a curve, and can be hidden), can pop
+//! out into a window of its own, and exports what is visible as PNG or SVG
+//! (the report figures of `crate::plot`) and its data as CSV.
 
-use egui_plot::{Legend, Line, Plot, VLine};
+use std::path::PathBuf;
+
+use egui_plot::{Line, Plot, VLine};
 
 /// One time sample of what the plots show (m, s).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -34,6 +41,149 @@ pub struct PlotData {
     pub looping: bool,
     /// The selection played in a loop (s).
     pub loop_s: [f64; 2],
+    /// Show the legend rows.
+    pub show_legend: bool,
+    /// The plot shown in a window of its own (its title), if any.
+    pub popped: Option<String>,
+    /// Where exports are written.
+    pub export_dir: PathBuf,
+    /// What the last export wrote, or why it failed.
+    pub export_note: Option<String>,
+    /// The time range each plot showed last frame (s), by title.
+    pub visible_s: Vec<(String, [f64; 2])>,
+}
+
+impl PlotData {
+    /// An empty panel: legends shown, exports into the working directory.
+    pub fn new() -> Self {
+        Self {
+            show_legend: true,
+            export_dir: PathBuf::from("."),
+            ..Default::default()
+        }
+    }
+}
+
+/// The curve colours, in order (distinct on the dark and the light theme).
+const COLORS: [egui::Color32; 6] = [
+    egui::Color32::from_rgb(90, 150, 240),
+    egui::Color32::from_rgb(240, 150, 60),
+    egui::Color32::from_rgb(90, 200, 110),
+    egui::Color32::from_rgb(230, 80, 80),
+    egui::Color32::from_rgb(180, 120, 230),
+    egui::Color32::from_rgb(170, 130, 90),
+];
+
+/// One plot's content: a title, the y axis's title with its unit, curves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimePlot {
+    /// Title (also its id).
+    pub title: String,
+    /// Y axis title with unit.
+    pub y_label: String,
+    /// (name, [t s, value]) per curve.
+    pub lines: Vec<(String, Vec<[f64; 2]>)>,
+}
+
+/// What an export button asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Export {
+    /// The visible plot as a PNG.
+    Png,
+    /// The visible plot as an SVG.
+    Svg,
+    /// The visible data as CSV.
+    Csv,
+}
+
+impl TimePlot {
+    /// The curves cut to the time range `t` (s).
+    fn visible(&self, t: [f64; 2]) -> Vec<(String, Vec<[f64; 2]>)> {
+        self.lines
+            .iter()
+            .map(|(n, pts)| {
+                let v = pts
+                    .iter()
+                    .copied()
+                    .filter(|p| p[0] >= t[0] && p[0] <= t[1])
+                    .collect();
+                (n.clone(), v)
+            })
+            .collect()
+    }
+
+    /// The visible data as CSV: one row per sample, `series,t [s],value [unit]`.
+    pub fn csv(&self, t: [f64; 2]) -> String {
+        let unit = self
+            .y_label
+            .rsplit_once('(')
+            .map_or("", |(_, u)| u.trim_end_matches(')'));
+        let mut out = format!("series,t [s],{} [{unit}]\n", self.title);
+        for (name, pts) in self.visible(t) {
+            // quoted where a spreadsheet would split it ("tip x, none")
+            let name = if name.contains([',', '"']) {
+                format!("\"{}\"", name.replace('"', "\"\""))
+            } else {
+                name
+            };
+            for p in pts {
+                out += &format!("{name},{},{}\n", p[0], p[1]);
+            }
+        }
+        out
+    }
+
+    /// The visible plot as a report figure (crate::plot).
+    pub fn figure(&self, t: [f64; 2]) -> crate::plot::Figure {
+        let series = self
+            .visible(t)
+            .into_iter()
+            .enumerate()
+            .map(|(i, (name, pts))| {
+                let c = COLORS[i % COLORS.len()];
+                crate::plot::Series {
+                    name,
+                    points: pts.iter().map(|p| (p[0], p[1])).collect(),
+                    color: [c.r(), c.g(), c.b()],
+                    dots: false,
+                }
+            })
+            .collect();
+        crate::plot::Figure {
+            title: format!("{}, {:.3}–{:.3} s", self.title, t[0], t[1]),
+            panels: vec![crate::plot::Panel::new("time (s)", &self.y_label, series)],
+        }
+    }
+
+    /// Writes the visible plot or data into `dir`; returns the path written.
+    pub fn export(
+        &self,
+        what: Export,
+        t: [f64; 2],
+        dir: &std::path::Path,
+    ) -> std::io::Result<PathBuf> {
+        let stem: String = self
+            .title
+            .chars()
+            .map(|c| if c.is_alphanumeric() { c } else { '-' })
+            .collect();
+        let ext = match what {
+            Export::Png => "png",
+            Export::Svg => "svg",
+            Export::Csv => "csv",
+        };
+        std::fs::create_dir_all(dir)?;
+        // the first free name: nothing a user saved is overwritten
+        let path = (1..)
+            .map(|k| dir.join(format!("beamlab-{stem}-{k}.{ext}")))
+            .find(|p| !p.exists())
+            .expect("a free name");
+        match what {
+            Export::Csv => std::fs::write(&path, self.csv(t))?,
+            _ => self.figure(t).save(&path)?,
+        }
+        Ok(path)
+    }
 }
 
 /// Points of a curve drawn in a plot: buckets of equal count, each reduced
@@ -68,38 +218,150 @@ pub fn envelope(points: &[[f64; 2]], buckets: usize) -> Vec<[f64; 2]> {
 /// Buckets per curve: about one per two points of plot width.
 const BUCKETS: usize = 120;
 
-/// One plot against time, `width` wide, with a cursor at `t_s`.
+/// Grid steps at 1, 2 or 5 × 10^k, the major one giving about five labelled
+/// lines over the visible range (egui_plot's default decades leave a
+/// ±70 mm axis with a single label).
+fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
+    let span = (input.bounds.1 - input.bounds.0).abs().max(1e-12);
+    let raw = span / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    [step / 5.0, step, step * 5.0]
+}
+
+/// The id group of the linked time axes.
+fn time_axis_group() -> egui::Id {
+    egui::Id::unique("beamlab plots: time axis")
+}
+
+/// One plot against time, `width` wide and `height` high, with a cursor at
+/// `t_s`: a header (title, pop out, exports), the legend row, the plot.
+/// Returns the time range it shows and the export asked for, if any.
 fn time_plot(
     ui: &mut egui::Ui,
-    width: f32,
-    id: &str,
-    y_label: &str,
-    lines: Vec<(String, Vec<[f64; 2]>)>,
-    t_s: f64,
-) {
+    size: egui::Vec2,
+    id_suffix: &str,
+    plot: &TimePlot,
+    data: &mut PlotData,
+) -> ([f64; 2], Option<Export>) {
+    let mut export = None;
+    let mut shown = [0.0, data.duration_s.max(1e-3)];
     ui.vertical(|ui| {
-        ui.set_width(width);
-        Plot::new(id)
-            .height(ui.available_height().max(80.0))
-            .legend(Legend::default())
+        ui.set_width(size.x);
+        let top = ui.cursor().top();
+        ui.horizontal(|ui| {
+            ui.strong(&plot.title);
+            let popped = data.popped.as_deref() == Some(plot.title.as_str());
+            if id_suffix.is_empty()
+                && ui
+                    .selectable_label(popped, "pop out")
+                    .on_hover_text("show this plot in a window of its own")
+                    .clicked()
+            {
+                data.popped = (!popped).then(|| plot.title.clone());
+            }
+            for (label, what) in [
+                ("PNG", Export::Png),
+                ("SVG", Export::Svg),
+                ("CSV", Export::Csv),
+            ] {
+                if ui
+                    .small_button(label)
+                    .on_hover_text(format!(
+                        "export the visible {} as {label}",
+                        if what == Export::Csv { "data" } else { "plot" }
+                    ))
+                    .clicked()
+                {
+                    export = Some(what);
+                }
+            }
+        });
+        if data.show_legend {
+            ui.horizontal_wrapped(|ui| {
+                for (k, (name, _)) in plot.lines.iter().enumerate() {
+                    ui.colored_label(COLORS[k % COLORS.len()], format!("— {name}"));
+                }
+            });
+        }
+        let r = Plot::new(format!("{}{id_suffix}", plot.title))
+            // what is left of `size` under the header and the legend row (a
+            // horizontal layout's own available height is one row's)
+            .height((size.y - (ui.cursor().top() - top)).max(80.0))
             .x_axis_label("t (s)")
-            .y_axis_label(y_label)
+            .y_axis_label(&plot.y_label)
+            .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+            .link_axis(time_axis_group(), [true, false])
+            .link_cursor(time_axis_group(), [true, false])
             .allow_scroll(false)
             .show(ui, |p| {
-                for (name, pts) in lines {
-                    p.line(Line::new(name, envelope(&pts, BUCKETS)));
+                for (k, (name, pts)) in plot.lines.iter().enumerate() {
+                    p.line(
+                        Line::new(name.clone(), envelope(pts, BUCKETS))
+                            .color(COLORS[k % COLORS.len()]),
+                    );
                 }
-                p.vline(VLine::new("now", t_s));
+                p.vline(VLine::new("now", data.t_s).color(egui::Color32::GRAY));
             });
+        let b = r.transform.bounds();
+        shown = [b.min()[0], b.max()[0]];
+    });
+    (shown, export)
+}
+
+/// The plots the panel shows, from the data.
+fn time_plots(data: &PlotData) -> [TimePlot; 2] {
+    let mm = |f: fn(&PlotSample) -> f64| -> Vec<[f64; 2]> {
+        data.samples.iter().map(|s| [s.t_s, 1e3 * f(s)]).collect()
+    };
+    let mut tip = vec![
+        ("tip x".to_string(), mm(|s| s.tip_m[0])),
+        ("tip y".to_string(), mm(|s| s.tip_m[1])),
+        ("tip z".to_string(), mm(|s| s.tip_m[2])),
+    ];
+    for (name, pts) in &data.variants {
+        let pts = pts.iter().map(|p| [p[0], 1e3 * p[1]]).collect();
+        tip.push((format!("tip x, {name}"), pts));
+    }
+    [
+        TimePlot {
+            title: "tip deflection".into(),
+            y_label: "tip deflection (mm)".into(),
+            lines: tip,
+        },
+        TimePlot {
+            title: "hub".into(),
+            y_label: "hub x (mm)".into(),
+            lines: vec![
+                ("command".to_string(), mm(|s| s.cmd_x_m)),
+                ("shaped".to_string(), mm(|s| s.ref_x_m)),
+                ("hub".to_string(), mm(|s| s.hub_x_m)),
+            ],
+        },
+    ]
+}
+
+/// Carries out an export and notes what it wrote.
+fn do_export(data: &mut PlotData, plot: &TimePlot, what: Export, t: [f64; 2]) {
+    data.export_note = Some(match plot.export(what, t, &data.export_dir) {
+        Ok(p) => format!("wrote {}", p.display()),
+        Err(e) => format!("export failed: {e}"),
     });
 }
 
 /// Draws the panel; returns a time the user scrubbed to, if any.
 pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
     let mut scrub = None;
+    // 300 points by default (plots about 190 high), so a lecture hall can
+    // read the curves; the panel's top edge drags to resize
     egui::Panel::bottom("plots")
         .resizable(true)
-        .default_size(190.0)
+        .min_size(160.0)
+        .default_size(300.0)
         .show(root, |ui| {
             let mut t = data.t_s;
             let slider = egui::Slider::new(&mut t, 0.0..=data.duration_s.max(1e-3))
@@ -137,28 +399,55 @@ pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
                     data.loop_s[1] = data.t_s;
                 }
             });
-            let mm = |f: fn(&PlotSample) -> f64| -> Vec<[f64; 2]> {
-                data.samples.iter().map(|s| [s.t_s, 1e3 * f(s)]).collect()
-            };
-            let half = ((ui.available_width() - 8.0) / 2.0).max(40.0);
             ui.horizontal(|ui| {
-                let mut tip = vec![
-                    ("tip x".to_string(), mm(|s| s.tip_m[0])),
-                    ("tip y".to_string(), mm(|s| s.tip_m[1])),
-                    ("tip z".to_string(), mm(|s| s.tip_m[2])),
-                ];
-                for (name, pts) in &data.variants {
-                    let pts = pts.iter().map(|p| [p[0], 1e3 * p[1]]).collect();
-                    tip.push((format!("tip x, {name}"), pts));
+                ui.checkbox(&mut data.show_legend, "legends");
+                ui.weak("drag a plot to pan, Ctrl+scroll or drag with the right button to zoom; double-click to reset");
+                if let Some(note) = &data.export_note {
+                    ui.label(note);
                 }
-                time_plot(ui, half, "tip deflection", "tip (mm)", tip, data.t_s);
-                let hub = vec![
-                    ("command".to_string(), mm(|s| s.cmd_x_m)),
-                    ("shaped".to_string(), mm(|s| s.ref_x_m)),
-                    ("hub".to_string(), mm(|s| s.hub_x_m)),
-                ];
-                time_plot(ui, half, "hub", "hub x (mm)", hub, data.t_s);
             });
+            let plots = time_plots(data);
+            let half = ((ui.available_width() - 8.0) / 2.0).max(40.0);
+            // the plots' row fills the panel to the pixel: with its spacing
+            // it ends at the bottom, so the panel neither grows nor shrinks
+            // from frame to frame (a resizable panel fits what it holds)
+            let height = (ui.available_height() - ui.spacing().item_spacing.y).max(120.0);
+            let mut asked = Vec::new();
+            ui.horizontal(|ui| {
+                for plot in &plots {
+                    let (t, export) = time_plot(ui, egui::vec2(half, height), "", plot, data);
+                    data.visible_s.retain(|(n, _)| n != &plot.title);
+                    data.visible_s.push((plot.title.clone(), t));
+                    if let Some(e) = export {
+                        asked.push((plot.clone(), e, t));
+                    }
+                }
+            });
+            // the popped-out plot, larger, in its own window
+            if let Some(title) = data.popped.clone()
+                && let Some(plot) = plots.iter().find(|p| p.title == title)
+            {
+                let mut open = true;
+                egui::Window::new(format!("{title} (window)"))
+                    .open(&mut open)
+                    .resizable(true)
+                    .default_size([820.0, 460.0])
+                    .show(ui.ctx(), |ui| {
+                        let size = ui.available_size().max(egui::vec2(300.0, 200.0));
+                        let (t, export) = time_plot(ui, size, " (window)", plot, data);
+                        if let Some(e) = export {
+                            asked.push((plot.clone(), e, t));
+                        }
+                    });
+                if !open {
+                    data.popped = None;
+                }
+            }
+            for (plot, what, t) in asked {
+                do_export(data, &plot, what, t);
+            }
+            // whatever is left (nothing, or the popped-out window's share)
+            ui.allocate_space(egui::vec2(ui.available_width(), ui.available_height().max(0.0)));
         });
     scrub
 }
