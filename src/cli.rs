@@ -25,6 +25,9 @@ pub(crate) struct Cli {
     /// With --exit-after-frames: write the last frame of the window to this PNG.
     #[arg(long)]
     pub(crate) screenshot: Option<PathBuf>,
+    /// Open in presentation mode: full screen, panels hidden, large readouts (F11 toggles).
+    #[arg(long)]
+    pub(crate) present: bool,
     /// Window size WxH in pixels.
     #[arg(long, value_parser = parse_size)]
     pub(crate) size: Option<(u32, u32)>,

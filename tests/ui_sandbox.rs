@@ -681,3 +681,56 @@ fn plots_hide_legends_pop_out_and_export_what_is_visible() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Presentation mode from the keyboard: F11 hides the panels and shows the
+/// readouts, each at least 4 % of the window's height, with the values in
+/// use; 2 switches the shaper to ZV, 1 to none; Space pauses; F11 leaves.
+#[test]
+fn presentation_mode_is_driven_by_the_keyboard() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.run_steps(3);
+    assert!(h.query_by_label("Shaper").is_some(), "the side panel shows");
+    h.key_press(egui::Key::F11);
+    h.run_steps(3);
+    assert!(h.state().sandbox.view.present);
+    assert!(h.query_by_label("Shaper").is_none(), "the panels give way");
+    let window_h = 1800.0 * 1.0; // the harness's height in points
+    for label in ["tip", "residual", "shaper"] {
+        let r = h.get_by_label(label).rect();
+        // points at presentation zoom: the readout's share of the window
+        assert!(
+            r.height() * beamlab::app::sandbox::PRESENT_ZOOM >= 0.04 * window_h,
+            "{label}: {} high",
+            r.height()
+        );
+    }
+    assert!(
+        h.query_by_label("none (unshaped)").is_some(),
+        "{:?}",
+        h.state().sandbox.readouts()
+    );
+    // 2: ZV, designed at the model's mode 1, and the readout says so
+    h.key_press(egui::Key::Num2);
+    frames_until(&mut h, |a| a.scene.shaper.kind.is_some());
+    h.run_steps(3);
+    assert_eq!(h.state().scene.shaper.name(), "zv");
+    let f1 = beamlab::model::frequencies::natural_modes(&h.state().scene.params).unwrap()[0].modes
+        [0]
+    .freq_hz;
+    assert!(
+        h.query_by_label(&format!("ZV at {f1:.3} Hz")).is_some(),
+        "{:?}",
+        h.state().sandbox.readouts()
+    );
+    // Space pauses, 1 goes back to unshaped, F11 brings the panels back
+    let playing = h.state().sandbox.view.playing;
+    h.key_press(egui::Key::Space);
+    h.run_steps(2);
+    assert_eq!(h.state().sandbox.view.playing, !playing);
+    h.key_press(egui::Key::Num1);
+    frames_until(&mut h, |a| a.scene.shaper.kind.is_none());
+    h.key_press(egui::Key::F11);
+    h.run_steps(3);
+    assert!(!h.state().sandbox.view.present);
+    assert!(h.query_by_label("Shaper").is_some());
+}

@@ -16,9 +16,9 @@ use anyhow::{Context as _, Result};
 use winit::application::ApplicationHandler;
 use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, EventLoop};
-use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
+mod keys;
 mod panels;
 mod physics;
 pub mod sandbox;
@@ -32,7 +32,6 @@ pub use sandbox::Sandbox;
 use crate::render::{Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
-use crate::sim::thread::SimCommand;
 
 /// Options of the window.
 #[derive(Debug, Clone, Default)]
@@ -47,6 +46,8 @@ pub struct AppOptions {
     pub scene_path: Option<PathBuf>,
     /// Samples per pixel of the 3D view; `None`: 4 on a GPU, 1 on a CPU rasterizer.
     pub msaa: Option<u32>,
+    /// Start in presentation mode (full screen, large readouts).
+    pub present: bool,
 }
 
 /// Opens the window on `scene` (the text of `doc`) and runs until it is closed.
@@ -68,6 +69,8 @@ pub fn run(doc: SceneDoc, scene: Scene, options: AppOptions) -> Result<()> {
 }
 
 struct Live {
+    /// Whether the window is full screen (follows presentation mode).
+    fullscreen: bool,
     window: Arc<Window>,
     gpu: Gpu,
     surface: wgpu::Surface<'static>,
@@ -179,14 +182,16 @@ impl App {
             .doc
             .take()
             .unwrap_or_else(|| SceneDoc::new(String::new(), None));
-        let sandbox = Sandbox::new(
+        let mut sandbox = Sandbox::new(
             doc,
             &self.scene,
             egui_ctx.clone(),
             self.options.scene_path.clone(),
         );
+        sandbox.view.present = self.options.present;
         Ok(Live {
             sandbox,
+            fullscreen: false,
             shift_held: false,
             window,
             gpu,
@@ -216,6 +221,14 @@ impl Live {
         self.sandbox.update(scene);
         if let Some(t) = self.sandbox.title.take() {
             self.window.set_title(&t);
+        }
+        // presentation mode is full screen; leaving it restores the window
+        if self.sandbox.view.present != self.fullscreen {
+            self.fullscreen = self.sandbox.view.present;
+            self.window.set_fullscreen(
+                self.fullscreen
+                    .then_some(winit::window::Fullscreen::Borderless(None)),
+            );
         }
         let frame = self.sandbox.frame(scene);
         if self.sandbox.view.follow_hub
@@ -407,41 +420,6 @@ impl ApplicationHandler for App {
                     return;
                 }
                 live.window.request_redraw();
-            }
-            WindowEvent::KeyboardInput { event: ref k, .. }
-                if !consumed && k.state == ElementState::Pressed =>
-            {
-                match &k.logical_key {
-                    Key::Named(NamedKey::Space) => {
-                        live.sandbox.view.playing = !live.sandbox.view.playing
-                    }
-                    Key::Named(NamedKey::F1) => {
-                        live.sandbox.view.help_open = !live.sandbox.view.help_open
-                    }
-                    Key::Named(NamedKey::ArrowRight) => {
-                        live.sandbox.view.playing = false;
-                        live.sandbox.physics.sent_playing = false;
-                        live.sandbox.physics.send(SimCommand::Step(10));
-                    }
-                    Key::Named(NamedKey::ArrowLeft) => {
-                        live.sandbox.view.playing = false;
-                        live.sandbox.physics.sent_playing = false;
-                        let t = live.sandbox.physics.main().snapshot().t_s;
-                        live.sandbox
-                            .physics
-                            .send(SimCommand::Seek((t - 0.01).max(0.0)));
-                    }
-                    Key::Character(c) if c.as_str() == "r" => {
-                        live.sandbox.view.reset_request = true
-                    }
-                    Key::Character(c) if c.as_str() == "=" => {
-                        live.sandbox.view.speed = (live.sandbox.view.speed * 2.0).min(4.0)
-                    }
-                    Key::Character(c) if c.as_str() == "-" => {
-                        live.sandbox.view.speed = (live.sandbox.view.speed / 2.0).max(1.0 / 128.0)
-                    }
-                    _ => {}
-                }
             }
             WindowEvent::MouseInput { state, button, .. } => {
                 if state == ElementState::Pressed && !live.egui_ctx.egui_wants_pointer_input() {

@@ -20,6 +20,9 @@ use crate::ui::{PlotSample, ViewState, banner_ui, canvas_ui, help_ui, plots_ui, 
 use super::panels::*;
 use super::physics::Physics;
 
+/// The UI scale of presentation mode.
+pub const PRESENT_ZOOM: f32 = 1.5;
+
 /// The sandbox's state between frames.
 pub struct Sandbox {
     /// What the panels show and ask.
@@ -176,17 +179,66 @@ impl Sandbox {
 
     /// All the panels (side panel, banner, plots, canvas, help).
     pub fn ui(&mut self, ui: &mut egui::Ui, scene_name: &str) {
-        let view = &mut self.view;
         let ctx = ui.ctx().clone();
+        self.keyboard(&ctx);
+        // presentation mode: a larger scale, the panels away, the readouts
+        let zoom = if self.view.present { PRESENT_ZOOM } else { 1.0 };
+        if ctx.zoom_factor() != zoom {
+            ctx.set_zoom_factor(zoom);
+        }
+        let readouts = self.readouts();
+        let view = &mut self.view;
         help_ui(&ctx, &mut view.help_open);
         banner_ui(ui, view);
-        side_panel_ui(ui, view, scene_name);
-        if let Some(t) = plots_ui(ui, &mut view.plots) {
-            view.seek_request = Some(t);
+        if view.present {
+            crate::ui::present::present_ui(&ctx, &readouts);
+        } else {
+            side_panel_ui(ui, view, scene_name);
+            if let Some(t) = plots_ui(ui, &mut view.plots) {
+                view.seek_request = Some(t);
+            }
+            canvas_ui(&ctx, &mut view.canvas);
         }
-        canvas_ui(&ctx, &mut view.canvas);
         crate::ui::close_prompt_ui(&ctx, view);
         self.label_beams(&ctx);
+    }
+
+    /// What presentation mode's readouts say: the tip now, the residual of
+    /// the scene's shaper from the compare table, the shaper in use.
+    pub fn readouts(&self) -> crate::ui::present::Readouts {
+        let point = self.physics.main().snapshot().point;
+        let tip_m = if point.tip_m[0].abs() >= point.tip_m[1].abs() {
+            point.tip_m[0]
+        } else {
+            point.tip_m[1]
+        };
+        let kind = &self.view.compare.scene_kind;
+        let residual_pct = self
+            .view
+            .compare
+            .table
+            .as_ref()
+            .ok()
+            .and_then(|rows| rows.iter().find(|m| &m.shaper == kind))
+            .map(|m| m.residual_pct);
+        let s = &self.view.shaper;
+        let shaper = if s.kind == "none" {
+            "none (unshaped)".to_string()
+        } else {
+            format!(
+                "{} at {}",
+                s.kind.to_uppercase(),
+                crate::ui::shaper_panel::design_text(
+                    &s.info.design,
+                    crate::ui::shaper_panel::hz_text
+                )
+            )
+        };
+        crate::ui::present::Readouts {
+            tip_m,
+            residual_pct,
+            shaper,
+        }
     }
 
     /// The labels over the 3D view: each beam's shaper and its tip (world m),

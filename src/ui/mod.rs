@@ -8,6 +8,7 @@ pub mod compare_panel;
 pub mod ident_panel;
 pub mod labels;
 pub mod plots;
+pub mod present;
 pub mod scene_panel;
 pub mod shaper_panel;
 
@@ -61,6 +62,8 @@ pub struct ViewState {
     pub scene_path: Option<std::path::PathBuf>,
     /// The help overlay (F1) is shown.
     pub help_open: bool,
+    /// Presentation mode: panels hidden, large readouts (F11, `--present`).
+    pub present: bool,
     /// Light theme instead of dark.
     pub light_theme: bool,
     /// The beam, hub and motion panels and the file controls.
@@ -115,6 +118,7 @@ impl ViewState {
             open_request: None,
             scene_path: None,
             help_open: false,
+            present: false,
             light_theme: false,
             scene: ScenePanel::default(),
             canvas: Canvas::default(),
@@ -213,7 +217,9 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
                     ("Left arrow", "step back 10 ms (from the history)"),
                     ("- / =", "slower / faster (1/128× to 4×)"),
                     ("R", "restart the run"),
+                    ("1 / 2 / 3 / 4", "shaper: none / ZV / ZVD / EI"),
                     ("F1", "this help"),
+                    ("F11", "presentation mode (full screen, large readouts)"),
                     ("left drag", "orbit the camera"),
                     ("right drag", "pan"),
                     ("wheel", "zoom"),

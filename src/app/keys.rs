@@ -1,0 +1,67 @@
+//! The sandbox's keyboard, read from egui's input each frame (so a kittest
+//! harness drives it exactly as a window does), unless a text field has the
+//! keyboard:
+//!
+//! - Space plays or pauses, R resets, = and - double or halve the speed;
+//! - → steps 10 physics steps, ← steps back 10 ms;
+//! - 1 to 4 switch the shaper to none, ZV, ZVD, EI (designed as the panel's
+//!   auto settings say);
+//! - F1 opens the help, F11 enters or leaves presentation mode.
+
+use super::sandbox::Sandbox;
+use crate::sim::thread::SimCommand;
+
+/// The shapers the number keys choose, in order.
+pub const SHAPER_KEYS: [(egui::Key, &str); 4] = [
+    (egui::Key::Num1, "none"),
+    (egui::Key::Num2, "zv"),
+    (egui::Key::Num3, "zvd"),
+    (egui::Key::Num4, "ei"),
+];
+
+impl Sandbox {
+    /// Applies this frame's key presses.
+    pub(super) fn keyboard(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let pressed = |k: egui::Key| ctx.input(|i| i.key_pressed(k) && !i.modifiers.command);
+        let view = &mut self.view;
+        if pressed(egui::Key::Space) {
+            view.playing = !view.playing;
+        }
+        if pressed(egui::Key::R) {
+            view.reset_request = true;
+        }
+        if pressed(egui::Key::F1) {
+            view.help_open = !view.help_open;
+        }
+        if pressed(egui::Key::F11) {
+            view.present = !view.present;
+        }
+        if pressed(egui::Key::Equals) || pressed(egui::Key::Plus) {
+            view.speed = (view.speed * 2.0).min(4.0);
+        }
+        if pressed(egui::Key::Minus) {
+            view.speed = (view.speed / 2.0).max(1.0 / 128.0);
+        }
+        for (key, kind) in SHAPER_KEYS {
+            if pressed(key) {
+                view.shaper.kind = kind.to_string();
+                view.shaper.dirty = true;
+                view.shaper.apply_request = true;
+            }
+        }
+        if pressed(egui::Key::ArrowRight) {
+            view.playing = false;
+            self.physics.sent_playing = false;
+            self.physics.send(SimCommand::Step(10));
+        }
+        if pressed(egui::Key::ArrowLeft) {
+            view.playing = false;
+            self.physics.sent_playing = false;
+            let t = self.physics.main().snapshot().t_s;
+            self.physics.send(SimCommand::Seek((t - 0.01).max(0.0)));
+        }
+    }
+}
