@@ -113,16 +113,22 @@ const ROW_PX: f64 = 19.0;
 /// Axis ticks: (value in axis units, label).
 pub(crate) type Ticks = Vec<(f64, String)>;
 
+/// The smallest step of 1, 2 or 5 × 10^k that is at least `raw` (> 0): the
+/// one rule for round ticks, here and in the sandbox's plots.
+pub fn round_step(raw: f64) -> f64 {
+    let raw = raw.abs().max(1e-300);
+    let mag = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw * (1.0 - 1e-12))
+        .unwrap_or(10.0 * mag)
+}
+
 /// Round ticks within [lo, hi]: steps of 1, 2 or 5 × 10^k, four to eight, each
 /// printed with the digits its step needs.
 fn linear_ticks(lo: f64, hi: f64) -> Ticks {
-    let raw = (hi - lo) / 7.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
+    let step = round_step((hi - lo) / 7.0);
     let digits = (-step.log10().floor()).max(0.0) as usize;
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;

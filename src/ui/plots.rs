@@ -223,13 +223,7 @@ const BUCKETS: usize = 120;
 /// ±70 mm axis with a single label).
 fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
     let span = (input.bounds.1 - input.bounds.0).abs().max(1e-12);
-    let raw = span / 5.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
+    let step = crate::plot::round_step(span / 5.0);
     [step / 5.0, step, step * 5.0]
 }
 

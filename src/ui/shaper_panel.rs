@@ -122,6 +122,30 @@ impl Default for ShaperPanel {
     }
 }
 
+/// A row "auto X": while auto, the value in use as `shown`; else a field
+/// for `value`, started from `in_use` the moment auto is turned off.
+fn auto_or_value<'a>(
+    ui: &mut egui::Ui,
+    label: &str,
+    (auto, value): (&mut bool, &'a mut f64),
+    in_use: Option<f64>,
+    shown: &str,
+    field: impl FnOnce(&'a mut f64) -> egui::DragValue<'a>,
+) {
+    ui.horizontal(|ui| {
+        let was = *auto;
+        let l = ui.checkbox(auto, label);
+        if *auto {
+            ui.label(shown);
+        } else {
+            if was && let Some(v) = in_use {
+                *value = v;
+            }
+            ui.add(field(value)).labelled_by(l.id);
+        }
+    });
+}
+
 /// The shaper section of the side panel.
 pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
     egui::CollapsingHeader::new("Shaper")
@@ -146,41 +170,29 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
                 .first()
                 .and_then(|d| d.points.first())
                 .copied();
-            ui.horizontal(|ui| {
-                let was = s.freq_auto;
-                let l = ui.checkbox(&mut s.freq_auto, "auto f");
-                if s.freq_auto {
-                    ui.label(design_text(&s.info.design, hz_text));
-                } else {
-                    if was && let Some((f, _)) = in_use {
-                        s.freq_hz = f;
-                    }
-                    ui.add(
-                        egui::DragValue::new(&mut s.freq_hz)
-                            .range(0.01..=1000.0)
-                            .speed(0.01)
-                            .suffix(" Hz"),
-                    )
-                    .labelled_by(l.id);
-                }
-            });
-            ui.horizontal(|ui| {
-                let was = s.damping_auto;
-                let l = ui.checkbox(&mut s.damping_auto, "auto ζ");
-                if s.damping_auto {
-                    ui.label(design_text(&s.info.design, zeta_text));
-                } else {
-                    if was && let Some((_, z)) = in_use {
-                        s.damping = z;
-                    }
-                    ui.add(
-                        egui::DragValue::new(&mut s.damping)
-                            .range(0.0..=0.99)
-                            .speed(0.001),
-                    )
-                    .labelled_by(l.id);
-                }
-            });
+            let shown_hz = design_text(&s.info.design, hz_text);
+            let shown_zeta = design_text(&s.info.design, zeta_text);
+            auto_or_value(
+                ui,
+                "auto f",
+                (&mut s.freq_auto, &mut s.freq_hz),
+                in_use.map(|p| p.0),
+                &shown_hz,
+                |v| {
+                    egui::DragValue::new(v)
+                        .range(0.01..=1000.0)
+                        .speed(0.01)
+                        .suffix(" Hz")
+                },
+            );
+            auto_or_value(
+                ui,
+                "auto ζ",
+                (&mut s.damping_auto, &mut s.damping),
+                in_use.map(|p| p.1),
+                &shown_zeta,
+                |v| egui::DragValue::new(v).range(0.0..=0.99).speed(0.001),
+            );
             ui.horizontal(|ui| {
                 let l = ui.label("modes");
                 ui.add(egui::DragValue::new(&mut s.modes).range(1..=6))
