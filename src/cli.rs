@@ -28,6 +28,9 @@ pub(crate) struct Cli {
     /// Open in presentation mode: full screen, panels hidden, large readouts (F11 toggles).
     #[arg(long)]
     pub(crate) present: bool,
+    /// Open this lesson (a file in scenes/lessons/) at its first step.
+    #[arg(long)]
+    pub(crate) lesson: Option<PathBuf>,
     /// Window size WxH in pixels.
     #[arg(long, value_parser = parse_size)]
     pub(crate) size: Option<(u32, u32)>,

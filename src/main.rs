@@ -76,6 +76,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                     exit_after_frames: cli.exit_after_frames,
                     screenshot: cli.screenshot,
                     present: cli.present,
+                    lesson: cli.lesson,
                     size: cli.size.unwrap_or((1280, 800)),
                     msaa: cli.window_msaa.as_deref().and_then(|m| m.parse().ok()),
                     scene_path: Some(

@@ -734,3 +734,46 @@ fn presentation_mode_is_driven_by_the_keyboard() {
     assert!(!h.state().sandbox.view.present);
     assert!(h.query_by_label("Shaper").is_some());
 }
+
+/// A lesson from the Lessons menu: its step's card over the 3D view, the
+/// step's edits in the scene, Next and Back, and the arrow keys walking the
+/// steps.
+#[test]
+fn a_lesson_opens_from_the_menu_and_walks_its_steps() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(2);
+    h.get_by_label("Lessons").click();
+    h.run_steps(2);
+    h.get_by_label("1. Why a fast move rings").click();
+    h.run_steps(3);
+    assert_eq!(h.state().sandbox.view.lesson.error, None);
+    assert!(
+        h.query_by_label("A quick move, no shaping").is_some(),
+        "the card shows step 1"
+    );
+    assert!(h.state().scene.shaper.kind.is_none(), "step 1 is unshaped");
+    let duration = |h: &Harness<'static, TestApp>| match &h.state().scene.motion {
+        MotionSpec::Move { duration_s, .. } => duration_s.expect("a timed move"),
+        other => panic!("{other:?}"),
+    };
+    assert!((duration(&h) - 0.1).abs() < 1e-12);
+    h.get_by_label("Next").click();
+    h.run_steps(3);
+    assert!(h.query_by_label("The same move, twice as slow").is_some());
+    assert!((duration(&h) - 0.3).abs() < 1e-12, "step 2 slows the move");
+    // the arrows walk the steps while a lesson is open
+    h.key_press(egui::Key::ArrowRight);
+    h.run_steps(3);
+    assert_eq!(h.state().sandbox.view.lesson.step, 2);
+    assert!(h.query_by_label("The shape of the ringing").is_some());
+    h.key_press(egui::Key::ArrowLeft);
+    h.run_steps(3);
+    h.get_by_label("Back").click();
+    h.run_steps(3);
+    assert_eq!(h.state().sandbox.view.lesson.step, 0);
+    assert!((duration(&h) - 0.1).abs() < 1e-12, "back to the quick move");
+    h.get_by_label("Leave the lesson").click();
+    h.run_steps(2);
+    assert!(!h.state().sandbox.view.lesson.active());
+    assert!(h.query_by_label("A quick move, no shaping").is_none());
+}

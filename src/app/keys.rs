@@ -3,7 +3,8 @@
 //! keyboard:
 //!
 //! - Space plays or pauses, R resets, = and - double or halve the speed;
-//! - → steps 10 physics steps, ← steps back 10 ms;
+//! - → steps 10 physics steps, ← steps back 10 ms (in a lesson: its next
+//!   and previous steps);
 //! - 1 to 4 switch the shaper to none, ZV, ZVD, EI (designed as the panel's
 //!   auto settings say);
 //! - F1 opens the help, F11 enters or leaves presentation mode.
@@ -51,6 +52,16 @@ impl Sandbox {
                 view.shaper.dirty = true;
                 view.shaper.apply_request = true;
             }
+        }
+        // in a lesson the arrows walk its steps; else they step the run
+        if view.lesson.active() {
+            if pressed(egui::Key::ArrowRight) {
+                view.lesson.go_by(1);
+            }
+            if pressed(egui::Key::ArrowLeft) {
+                view.lesson.go_by(-1);
+            }
+            return;
         }
         if pressed(egui::Key::ArrowRight) {
             view.playing = false;

@@ -48,6 +48,8 @@ pub struct AppOptions {
     pub msaa: Option<u32>,
     /// Start in presentation mode (full screen, large readouts).
     pub present: bool,
+    /// Open this lesson at its first step.
+    pub lesson: Option<PathBuf>,
 }
 
 /// Opens the window on `scene` (the text of `doc`) and runs until it is closed.
@@ -189,6 +191,11 @@ impl App {
             self.options.scene_path.clone(),
         );
         sandbox.view.present = self.options.present;
+        sandbox.view.lesson.request = self
+            .options
+            .lesson
+            .clone()
+            .map(crate::ui::lesson_card::LessonRequest::Open);
         Ok(Live {
             sandbox,
             fullscreen: false,

@@ -48,6 +48,8 @@ pub struct Sandbox {
     /// Where each variant's beam tip is in the world (m) and its shaper, for
     /// the labels drawn over the 3D view when there are several.
     labels: Vec<(String, glam::Vec3)>,
+    /// The open lesson, if any.
+    lesson: Option<crate::scene::lesson::Lesson>,
 }
 
 impl Sandbox {
@@ -74,9 +76,11 @@ impl Sandbox {
             status_base: 0,
             quit: false,
             labels: Vec::new(),
+            lesson: None,
         };
         sb.view.scene_path = scene_path;
         sb.view.presets = scene_presets();
+        sb.view.lesson.available = lesson_list();
         sb.view.scene.file_path = sb
             .doc
             .path
@@ -136,6 +140,7 @@ impl Sandbox {
     /// physics told, the status lines written.
     pub fn update(&mut self, scene: &mut Scene) {
         self.open_scene(scene);
+        self.lessons(scene);
         self.undo_scene(scene);
         self.scene_requests(scene);
         self.canvas_commit(scene);
@@ -199,6 +204,7 @@ impl Sandbox {
             }
             canvas_ui(&ctx, &mut view.canvas);
         }
+        crate::ui::lesson_card::lesson_card_ui(&ctx, &mut view.lesson);
         crate::ui::close_prompt_ui(&ctx, view);
         self.label_beams(&ctx);
     }
@@ -665,6 +671,90 @@ impl Sandbox {
         frame
     }
 
+    /// Makes `s` (the text of `doc`, read from `path`) the scene: a fresh
+    /// run, camera, canvas and panels, the undo history cleared.
+    fn install(&mut self, scene: &mut Scene, doc: SceneDoc, s: Scene, path: &std::path::Path) {
+        *scene = s;
+        self.doc = doc;
+        self.scene_undo.clear();
+        self.view.compare = default_compare(scene);
+        self.restart(scene);
+        self.camera = scene_camera(scene);
+        self.view.exaggeration = scene.view.exaggeration;
+        self.view.scene.errors.clear();
+        self.view.scene.typed.clear();
+        let open = self.view.canvas.open;
+        self.view.canvas = crate::ui::Canvas::default();
+        self.view.canvas.open = open;
+        self.sync_panels(scene);
+        self.view.scene.file_path = path.display().to_string();
+        self.view.scene_path = Some(path.to_path_buf());
+        self.view.error = None;
+        self.view.notice = None;
+        self.title = Some(format!("beamlab — {}", scene.name));
+    }
+
+    /// The lessons' requests: open a lesson at its first step, go to a
+    /// step (the base scene with the step's edits, in the user's editable
+    /// text), leave. A request that fails says why in the menu.
+    fn lessons(&mut self, scene: &mut Scene) {
+        use crate::ui::lesson_card::LessonRequest;
+        let Some(request) = self.view.lesson.request.take() else {
+            return;
+        };
+        let step = match request {
+            LessonRequest::Close => {
+                self.lesson = None;
+                let available = std::mem::take(&mut self.view.lesson.available);
+                self.view.lesson = crate::ui::lesson_card::LessonView {
+                    available,
+                    ..Default::default()
+                };
+                return;
+            }
+            LessonRequest::Open(path) => match crate::scene::lesson::Lesson::open(&path) {
+                Ok(l) => {
+                    self.view.lesson.title = Some(l.title.clone());
+                    self.view.lesson.steps = l.steps.clone();
+                    self.lesson = Some(l);
+                    0
+                }
+                Err(e) => {
+                    self.view.lesson.error = Some(e.to_string());
+                    return;
+                }
+            },
+            LessonRequest::Go(k) => k,
+        };
+        let Some(lesson) = &self.lesson else {
+            return;
+        };
+        let path = lesson.scene_path();
+        let edits: Vec<Edit> = lesson.steps[step]
+            .set
+            .iter()
+            .filter_map(|kv| kv.split_once('='))
+            .map(|(k, v)| Edit::set(k.trim(), v.trim()))
+            .collect();
+        let loaded = SceneDoc::open(&path)
+            .map_err(|e| e.to_string())
+            .and_then(|(mut doc, _)| {
+                let s = doc.apply(&edits).map_err(|e| e.to_string())?;
+                // the lesson's edits are the lesson's, not the user's: nothing
+                // to save until the user changes something
+                doc.modified = false;
+                Ok((doc, s))
+            });
+        match loaded {
+            Ok((doc, s)) => {
+                self.install(scene, doc, s, &path);
+                self.view.lesson.step = step;
+                self.view.lesson.error = None;
+            }
+            Err(e) => self.view.lesson.error = Some(e),
+        }
+    }
+
     /// Opens a scene the user picked; a file that fails to open leaves the
     /// current scene as it was and says why.
     fn open_scene(&mut self, scene: &mut Scene) {
@@ -673,25 +763,8 @@ impl Sandbox {
         };
         match SceneDoc::open(&path) {
             Ok((doc, s)) => {
-                *scene = s;
-                self.doc = doc;
-                self.scene_undo.clear();
-                self.view.compare = default_compare(scene);
-                self.restart(scene);
-                self.camera = scene_camera(scene);
-                self.view.exaggeration = scene.view.exaggeration;
-                self.view.scene.errors.clear();
-                self.view.scene.typed.clear();
-                let open = self.view.canvas.open;
-                self.view.canvas = crate::ui::Canvas::default();
-                self.view.canvas.open = open;
-                self.sync_panels(scene);
-                self.view.scene.file_path = path.display().to_string();
+                self.install(scene, doc, s, &path);
                 self.view.scene.message = Some(format!("opened {}", path.display()));
-                self.view.scene_path = Some(path);
-                self.view.error = None;
-                self.view.notice = None;
-                self.title = Some(format!("beamlab — {}", scene.name));
             }
             Err(e) => self.view.notice = Some(format!("not opened: {e}")),
         }
@@ -721,6 +794,14 @@ pub(super) fn default_compare(scene: &Scene) -> crate::ui::ComparePanel {
         scene_kind: kind,
         ..Default::default()
     }
+}
+
+/// The lessons in `scenes/lessons/` (next to the working directory): (title, file).
+fn lesson_list() -> Vec<(String, PathBuf)> {
+    crate::scene::lesson::lessons_in(std::path::Path::new("scenes/lessons"))
+        .into_iter()
+        .filter_map(|l| l.ok().map(|l| (l.title, l.path)))
+        .collect()
 }
 
 /// The scene files in `scenes/` (next to the working directory), by name.

@@ -9,6 +9,7 @@
 
 pub mod edit;
 pub mod file;
+pub mod lesson;
 pub mod locate;
 pub mod resolve;
 

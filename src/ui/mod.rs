@@ -7,6 +7,7 @@ pub mod canvas;
 pub mod compare_panel;
 pub mod ident_panel;
 pub mod labels;
+pub mod lesson_card;
 pub mod plots;
 pub mod present;
 pub mod scene_panel;
@@ -62,6 +63,8 @@ pub struct ViewState {
     pub scene_path: Option<std::path::PathBuf>,
     /// The help overlay (F1) is shown.
     pub help_open: bool,
+    /// The lessons menu and the open lesson's card.
+    pub lesson: lesson_card::LessonView,
     /// Presentation mode: panels hidden, large readouts (F11, `--present`).
     pub present: bool,
     /// Light theme instead of dark.
@@ -118,6 +121,7 @@ impl ViewState {
             open_request: None,
             scene_path: None,
             help_open: false,
+            lesson: lesson_card::LessonView::default(),
             present: false,
             light_theme: false,
             scene: ScenePanel::default(),
@@ -252,6 +256,7 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
         {
             ui.heading("beamlab");
             ui.label(scene_name);
+            lesson_card::lessons_menu_ui(ui, &mut state.lesson);
             ui.horizontal(|ui| {
                 egui::ComboBox::from_label("preset")
                     .selected_text("open…")

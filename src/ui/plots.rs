@@ -288,6 +288,7 @@ fn time_plot(
             .height((size.y - (ui.cursor().top() - top)).max(80.0))
             .x_axis_label("t (s)")
             .y_axis_label(&plot.y_label)
+            .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
             .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
             .link_axis(time_axis_group(), [true, false])
             .link_cursor(time_axis_group(), [true, false])

@@ -1,0 +1,130 @@
+//! Lessons: a teacher's ordered steps over one base scene, in
+//! `scenes/lessons/*.toml`.
+//!
+//! ```toml
+//! title = "Why a fast move rings"
+//! scene = "seed-1d-beam.toml"          # the base scene, beside scenes/lessons/
+//!
+//! [[step]]
+//! title = "A quick move, no shaping"
+//! text = "The hub moves 50 mm in 0.1 s. Watch the tip after the hub stops."
+//! set = ["shaper.kind=none"]          # scene edits, the keys of --set
+//! question = "Why does the beam keep ringing once the hub has stopped?"
+//! watch = "The tip plot after 0.3 s."
+//! ```
+//!
+//! Each step is the base scene with its own edits (steps do not accumulate,
+//! so a class can jump to any step). Every step is checked when the lesson
+//! is read: an edit that does not make a valid scene is refused with the
+//! lesson file, the step and the scene's own message.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::{Scene, SceneError};
+
+/// One step of a lesson.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LessonStep {
+    /// What the step is called.
+    pub title: String,
+    /// A few sentences for the class.
+    pub text: String,
+    /// Scene edits, `key=value` as `--set` takes them.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// A question to ask, if any.
+    #[serde(default)]
+    pub question: Option<String>,
+    /// What to watch for, if anything.
+    #[serde(default)]
+    pub watch: Option<String>,
+}
+
+/// A lesson as its file says.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lesson {
+    /// Its title.
+    pub title: String,
+    /// The base scene, relative to the lessons folder's parent (scenes/).
+    pub scene: String,
+    /// The steps, in order.
+    #[serde(rename = "step")]
+    pub steps: Vec<LessonStep>,
+    /// Where the file is (filled in when read).
+    #[serde(skip)]
+    pub path: PathBuf,
+}
+
+impl Lesson {
+    /// Reads a lesson and checks that every step makes a valid scene.
+    pub fn open(path: &Path) -> Result<Self, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let mut lesson: Lesson = toml::from_str(&text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map(|s| super::locate::line_column(&text, s.start))
+                .unwrap_or((1, 1));
+            SceneError::Parse {
+                path: path.display().to_string(),
+                line,
+                column,
+                message: e.message().to_string(),
+            }
+        })?;
+        lesson.path = path.to_path_buf();
+        if lesson.steps.is_empty() {
+            return Err(SceneError::Model {
+                location: path.display().to_string(),
+                message: "a lesson needs at least one [[step]]".into(),
+            });
+        }
+        for k in 0..lesson.steps.len() {
+            lesson.step_scene(k)?;
+        }
+        Ok(lesson)
+    }
+
+    /// The base scene's file.
+    pub fn scene_path(&self) -> PathBuf {
+        let lessons_dir = self.path.parent().unwrap_or(Path::new("."));
+        lessons_dir
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join(&self.scene)
+    }
+
+    /// Step `k`'s scene: the base scene with the step's edits.
+    pub fn step_scene(&self, k: usize) -> Result<Scene, SceneError> {
+        let step = &self.steps[k];
+        super::load(&self.scene_path(), &step.set).map_err(|e| SceneError::Model {
+            location: format!(
+                "{} step {} (\"{}\")",
+                self.path.display(),
+                k + 1,
+                step.title
+            ),
+            message: e.to_string(),
+        })
+    }
+}
+
+/// The lessons in `dir` (scenes/lessons), by file name; ones that fail to
+/// read are returned as their errors, so a menu can say why.
+pub fn lessons_in(dir: &Path) -> Vec<Result<Lesson, SceneError>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files.iter().map(|p| Lesson::open(p)).collect()
+}

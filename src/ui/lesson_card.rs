@@ -1,0 +1,117 @@
+//! Lessons in the sandbox: a Lessons menu in the side panel, and the step's
+//! card over the 3D view (title, text, the question and what to watch for)
+//! with Back and Next. The panel only asks (`LessonView::request`); the app
+//! opens the lesson and loads the step's scene.
+
+use std::path::PathBuf;
+
+use crate::scene::lesson::LessonStep;
+
+/// What the lessons' UI asks the app for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LessonRequest {
+    /// Open this lesson file at its first step.
+    Open(PathBuf),
+    /// Go to this step (from 0).
+    Go(usize),
+    /// Leave the lesson (the scene stays).
+    Close,
+}
+
+/// The lessons' state as the UI shows it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LessonView {
+    /// The lessons found: (title, file).
+    pub available: Vec<(String, PathBuf)>,
+    /// The open lesson's title.
+    pub title: Option<String>,
+    /// Its steps.
+    pub steps: Vec<LessonStep>,
+    /// The step shown (from 0).
+    pub step: usize,
+    /// What the user asked for this frame.
+    pub request: Option<LessonRequest>,
+    /// Why the last request failed.
+    pub error: Option<String>,
+}
+
+impl LessonView {
+    /// Whether a lesson is open.
+    pub fn active(&self) -> bool {
+        self.title.is_some()
+    }
+
+    /// Asks for the step `delta` steps away, if there is one.
+    pub fn go_by(&mut self, delta: isize) {
+        let k = self.step as isize + delta;
+        if self.active() && k >= 0 && (k as usize) < self.steps.len() {
+            self.request = Some(LessonRequest::Go(k as usize));
+        }
+    }
+}
+
+/// The Lessons section of the side panel.
+pub fn lessons_menu_ui(ui: &mut egui::Ui, v: &mut LessonView) {
+    egui::CollapsingHeader::new("Lessons")
+        .default_open(false)
+        .show(ui, |ui| {
+            for (title, path) in &v.available {
+                let open = v.title.as_deref() == Some(title.as_str());
+                if ui.selectable_label(open, title).clicked() {
+                    v.request = Some(LessonRequest::Open(path.clone()));
+                }
+            }
+            if v.available.is_empty() {
+                ui.weak("no lessons in scenes/lessons/");
+            }
+            if v.active() && ui.button("Leave the lesson").clicked() {
+                v.request = Some(LessonRequest::Close);
+            }
+            if let Some(e) = &v.error {
+                ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
+            }
+        });
+}
+
+/// The step's card, top centre over the 3D view.
+pub fn lesson_card_ui(ctx: &egui::Context, v: &mut LessonView) {
+    let (Some(title), Some(step)) = (v.title.clone(), v.steps.get(v.step).cloned()) else {
+        return;
+    };
+    let width = (0.42 * ctx.content_rect().width()).clamp(320.0, 640.0);
+    egui::Area::new(egui::Id::unique("beamlab lesson card"))
+        .anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 12.0))
+        .show(ctx, |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.set_width(width);
+                ui.weak(format!(
+                    "{title} · step {} of {}",
+                    v.step + 1,
+                    v.steps.len()
+                ));
+                ui.heading(&step.title);
+                ui.label(&step.text);
+                if let Some(q) = &step.question {
+                    ui.label(egui::RichText::new(format!("Question: {q}")).italics());
+                }
+                if let Some(w) = &step.watch {
+                    ui.label(format!("Watch: {w}"));
+                }
+                ui.horizontal(|ui| {
+                    if ui
+                        .add_enabled(v.step > 0, egui::Button::new("Back"))
+                        .clicked()
+                    {
+                        v.go_by(-1);
+                    }
+                    if ui
+                        .add_enabled(v.step + 1 < v.steps.len(), egui::Button::new("Next"))
+                        .clicked()
+                    {
+                        v.go_by(1);
+                    }
+                    ui.weak("or the Left and Right arrow keys");
+                });
+            });
+        });
+}
