@@ -23,6 +23,17 @@ $bl render scenes/3d-circle-per-axis.toml --color deflection --set view.exaggera
     --size 400x250 --fps 20 --from 0 --to 2.5 \
     --out "$work/circle" --gif docs/circle-per-axis.gif
 
+# the sandbox itself, rendered offscreen with its panels (render --ui): the
+# ZV-shaped seed beam mid-move, a lesson step (ZV designed 10 % low), and
+# presentation mode
+$bl render scenes/seed-zv-shaped.toml --ui --time 0.45 --size 1280x720 --out "$work/ui"
+cp "$work/ui/frame_0000.png" docs/sandbox.png
+$bl render scenes/seed-paper-shapers.toml --ui --lesson scenes/lessons/3-robustness-mistuned.toml \
+    --step 1 --time 1.2 --size 1280x720 --out "$work/ui-lesson"
+cp "$work/ui-lesson/frame_0000.png" docs/sandbox-lesson.png
+$bl render scenes/seed-zv-shaped.toml --ui --present --time 0.45 --size 1280x720 --out "$work/ui-present"
+cp "$work/ui-present/frame_0000.png" docs/sandbox-present.png
+
 # identify's figures: the chirp experiment's frequency response (magnitude in
 # dB, phase), and the shipped accelerometer record's decay over its spectrum.
 $bl identify scenes/ident-chirp.toml --experiment chirp --noise 0.01 \

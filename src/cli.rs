@@ -226,6 +226,18 @@ pub(crate) struct RenderArgs {
     /// Keep the camera on the hub.
     #[arg(long)]
     pub(crate) follow: bool,
+    /// Render the whole sandbox (panels, plots and 3D view), not the 3D view alone.
+    #[arg(long)]
+    pub(crate) ui: bool,
+    /// With --ui: open this lesson (a file in scenes/lessons/).
+    #[arg(long, requires = "ui")]
+    pub(crate) lesson: Option<PathBuf>,
+    /// With --lesson: the step to show (from 1).
+    #[arg(long, default_value_t = 1, requires = "lesson")]
+    pub(crate) step: usize,
+    /// With --ui: presentation mode (panels hidden, large readouts).
+    #[arg(long, requires = "ui")]
+    pub(crate) present: bool,
 }
 
 /// `beamlab shaper` arguments.

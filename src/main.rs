@@ -98,7 +98,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             shapers,
             json,
         }) => compare_cmd(&load(&scene, &o)?, &shapers, json),
-        Some(Command::Render(args)) => render(&load(&args.scene, &o)?, &args),
+        Some(Command::Render(args)) => render(&load(&args.scene, &o)?, &args, &o),
         Some(Command::Identify(args)) => identify_cmd(&args, &o),
     }
 }

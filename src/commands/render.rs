@@ -9,10 +9,10 @@ use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
 use beamlab::sim::run::run_scene;
 
-use crate::cli::RenderArgs;
+use crate::cli::{Overrides, RenderArgs};
 use crate::failure::{BadInput, Failure};
 
-pub(crate) fn render(scene: &Scene, a: &RenderArgs) -> Result<(), Failure> {
+pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(), Failure> {
     use beamlab::frame::ColorBy;
     use beamlab::headless::{SequenceOptions, record, render_recording};
     use std::io::IsTerminal;
@@ -96,6 +96,9 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs) -> Result<(), Failure> {
                 a.out.display()
             ))
         })?;
+    if a.ui {
+        return ui_capture(&scene, a, o, from, to);
+    }
     if let Some(g) = &a.gif {
         std::fs::File::create(g)
             .map_err(|e| BadInput(format!("--gif {}: cannot write it: {e}", g.display())))?;
@@ -192,6 +195,69 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs) -> Result<(), Failure> {
             .map(|g| format!(" and {}", g.display()))
             .unwrap_or_default(),
         h.gpu.adapter_summary()
+    );
+    Ok(())
+}
+
+/// `render --ui`: the whole sandbox at each frame time, through the same
+/// sandbox and renderers as the window (see `beamlab::app::capture`).
+fn ui_capture(
+    scene: &Scene,
+    a: &RenderArgs,
+    o: &Overrides,
+    from: f64,
+    to: f64,
+) -> Result<(), Failure> {
+    use beamlab::scene::edit::{Edit, SceneDoc};
+    if let Some(path) = &a.lesson {
+        let lesson = beamlab::scene::lesson::Lesson::open(path)?;
+        let n = lesson.steps.len();
+        if a.step == 0 || a.step > n {
+            return Err(BadInput(format!(
+                "--step {}: {} has steps 1 to {n}",
+                a.step,
+                path.display()
+            ))
+            .into());
+        }
+    }
+    let (mut doc, _) = SceneDoc::open(&a.scene)?;
+    let edits: Vec<Edit> = o
+        .set
+        .iter()
+        .filter_map(|kv| kv.split_once('='))
+        .map(|(k, v)| Edit::set(k.trim(), v.trim()))
+        .collect();
+    if !edits.is_empty() {
+        doc.apply(&edits)
+            .map_err(|e| BadInput(format!("--set {e}")))?;
+    }
+    let times_s = if to > from {
+        beamlab::headless::frame_times(from, to, a.fps)
+    } else {
+        vec![from]
+    };
+    let start = std::time::Instant::now();
+    let written = beamlab::app::capture::render_ui(
+        doc,
+        scene.clone(),
+        &beamlab::app::capture::UiCapture {
+            size: a.size,
+            times_s,
+            out_dir: a.out.clone(),
+            lesson: a.lesson.clone().map(|l| (l, a.step - 1)),
+            present: a.present,
+            scene_path: Some(a.scene.clone()),
+        },
+    )?;
+    let secs = start.elapsed().as_secs_f64();
+    println!(
+        "rendered {} sandbox frame(s) ({}x{}) in {secs:.2} s, {:.1} frames/s, to {}",
+        written.len(),
+        a.size.0,
+        a.size.1,
+        written.len() as f64 / secs.max(1e-9),
+        a.out.display()
     );
     Ok(())
 }

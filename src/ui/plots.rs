@@ -227,6 +227,23 @@ fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
     [step / 5.0, step, step * 5.0]
 }
 
+/// A tick's label with the digits its step needs (0.5, not egui_plot's
+/// "0" for a step of 0.5).
+fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let digits = (-mark.step_size.abs().max(1e-12).log10().floor()).max(0.0) as usize;
+    let text = format!("{:.digits$}", mark.value);
+    // no "-0"
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".into()
+    } else {
+        text
+    }
+}
+
 /// The id group of the linked time axes.
 fn time_axis_group() -> egui::Id {
     egui::Id::unique("beamlab plots: time axis")
@@ -290,6 +307,8 @@ fn time_plot(
             .y_axis_label(&plot.y_label)
             .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
             .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps))
+            .x_axis_formatter(tick_label)
+            .y_axis_formatter(tick_label)
             .link_axis(time_axis_group(), [true, false])
             .link_cursor(time_axis_group(), [true, false])
             .allow_scroll(false)

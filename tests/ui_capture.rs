@@ -1,0 +1,117 @@
+//! `beamlab render SCENE --ui`: the whole sandbox offscreen. The frames are
+//! the same bytes run after run (one sample per pixel, paused physics sought
+//! to each time), they change as the beam moves, a lesson step and
+//! presentation mode are captured, and a step the lesson lacks is refused.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn beamlab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_beamlab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn out(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("beamlab-ui-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn frames(dir: &PathBuf) -> Vec<Vec<u8>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "png"))
+        .collect();
+    files.sort();
+    files.iter().map(|f| std::fs::read(f).unwrap()).collect()
+}
+
+#[test]
+fn ui_frames_are_deterministic_and_follow_the_run() {
+    let (a, b) = (out("a"), out("b"));
+    for d in [&a, &b] {
+        let o = beamlab(&[
+            "render",
+            "scenes/seed-zv-shaped.toml",
+            "--ui",
+            "--out",
+            d.to_str().unwrap(),
+            "--from",
+            "0.3",
+            "--to",
+            "0.4",
+            "--fps",
+            "20",
+            "--size",
+            "640x400",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (fa, fb) = (frames(&a), frames(&b));
+    assert_eq!(fa.len(), 3);
+    assert_eq!(fa, fb, "the same bytes run after run");
+    assert_ne!(fa[0], fa[2], "the beam moves between frames");
+    let img = image::load_from_memory(&fa[0]).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (640, 400));
+    // panels and a 3D view, not a blank frame: many distinct colours
+    let mut colours: Vec<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    colours.sort();
+    colours.dedup();
+    assert!(colours.len() > 100, "{} colours", colours.len());
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn a_lesson_step_and_presentation_mode_are_captured() {
+    let shot = |extra: &[&str], name: &str| -> Vec<u8> {
+        let d = out(name);
+        let mut args = vec![
+            "render",
+            "scenes/seed-paper-shapers.toml",
+            "--ui",
+            "--out",
+            d.to_str().unwrap(),
+            "--time",
+            "1.0",
+            "--size",
+            "640x400",
+        ];
+        args.extend_from_slice(extra);
+        let o = beamlab(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let f = frames(&d).remove(0);
+        let _ = std::fs::remove_dir_all(d);
+        f
+    };
+    let lesson = "scenes/lessons/3-robustness-mistuned.toml";
+    let step1 = shot(&["--lesson", lesson, "--step", "1"], "s1");
+    let step2 = shot(&["--lesson", lesson, "--step", "2"], "s2");
+    let plain = shot(&[], "plain");
+    let present = shot(&["--present"], "present");
+    assert_ne!(step1, step2, "another step, another picture");
+    assert_ne!(step1, plain, "the lesson's card and edits show");
+    assert_ne!(present, plain, "presentation mode hides the panels");
+    let d = out("bad");
+    let o = beamlab(&[
+        "render",
+        "scenes/seed-paper-shapers.toml",
+        "--ui",
+        "--out",
+        d.to_str().unwrap(),
+        "--lesson",
+        lesson,
+        "--step",
+        "9",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--step 9") && err.contains("steps 1 to 4"),
+        "{err}"
+    );
+}
