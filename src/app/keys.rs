@@ -7,7 +7,8 @@
 //!   and previous steps);
 //! - 1 to 4 switch the shaper to none, ZV, ZVD, EI (designed as the panel's
 //!   auto settings say);
-//! - F1 opens the help, F11 enters or leaves presentation mode.
+//! - F1 opens the help, F11 enters or leaves presentation mode, F12 writes
+//!   a screenshot of the window (beamlab-screenshot-N.png).
 
 use super::sandbox::Sandbox;
 use crate::sim::thread::SimCommand;
@@ -39,6 +40,9 @@ impl Sandbox {
         }
         if pressed(egui::Key::F11) {
             view.present = !view.present;
+        }
+        if pressed(egui::Key::F12) {
+            view.screenshot_request = true;
         }
         if pressed(egui::Key::Equals) || pressed(egui::Key::Plus) {
             view.speed = (view.speed * 2.0).min(4.0);

@@ -108,6 +108,7 @@ impl App {
         };
         let attrs = Window::default_attributes()
             .with_title(format!("beamlab — {}", self.scene.name))
+            .with_window_icon(window_icon())
             .with_inner_size(winit::dpi::PhysicalSize::new(w, h));
         let window = Arc::new(
             event_loop
@@ -340,6 +341,15 @@ impl Live {
     }
 }
 
+/// The window icon (assets/icon.png, drawn by assets/make_icon.py).
+fn window_icon() -> Option<winit::window::Icon> {
+    let img = image::load_from_memory(include_bytes!("../../assets/icon.png"))
+        .ok()?
+        .to_rgba8();
+    let (w, h) = img.dimensions();
+    winit::window::Icon::from_rgba(img.into_raw(), w, h).ok()
+}
+
 fn egui_pass<'a>(
     enc: &'a mut wgpu::CommandEncoder,
     target: &'a wgpu::TextureView,
@@ -404,15 +414,28 @@ impl ApplicationHandler for App {
                     .options
                     .exit_after_frames
                     .is_some_and(|n| live.frames + 1 >= n);
+                // F12: this frame, panels included, to the first free
+                // beamlab-screenshot-N.png in the working directory
+                let asked = std::mem::take(&mut live.sandbox.view.screenshot_request).then(|| {
+                    (1..)
+                        .map(|k| PathBuf::from(format!("beamlab-screenshot-{k}.png")))
+                        .find(|p| !p.exists())
+                        .expect("a free name")
+                });
                 let shot = if last {
                     self.options.screenshot.as_ref()
                 } else {
-                    None
+                    asked.as_ref()
                 };
                 if let Err(e) = live.redraw(&mut self.scene, shot) {
                     self.error = Some(e);
                     event_loop.exit();
                     return;
+                }
+                // said after the frame, so the screenshot does not show it
+                if let Some(p) = &asked {
+                    live.sandbox.view.notice =
+                        Some(format!("screenshot written to {}", p.display()));
                 }
                 if live.sandbox.quit {
                     event_loop.exit();
@@ -468,5 +491,13 @@ impl ApplicationHandler for App {
             }
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_window_icon_decodes() {
+        assert!(super::window_icon().is_some());
     }
 }

@@ -67,6 +67,8 @@ pub struct ViewState {
     pub lesson: lesson_card::LessonView,
     /// Presentation mode: panels hidden, large readouts (F11, `--present`).
     pub present: bool,
+    /// F12 was pressed: the window writes this frame to a PNG.
+    pub screenshot_request: bool,
     /// Light theme instead of dark.
     pub light_theme: bool,
     /// The beam, hub and motion panels and the file controls.
@@ -123,6 +125,7 @@ impl ViewState {
             help_open: false,
             lesson: lesson_card::LessonView::default(),
             present: false,
+            screenshot_request: false,
             light_theme: false,
             scene: ScenePanel::default(),
             canvas: Canvas::default(),
@@ -224,6 +227,7 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
                     ("1 / 2 / 3 / 4", "shaper: none / ZV / ZVD / EI"),
                     ("F1", "this help"),
                     ("F11", "presentation mode (full screen, large readouts)"),
+                    ("F12", "screenshot of the window (beamlab-screenshot-N.png)"),
                     ("left drag", "orbit the camera"),
                     ("right drag", "pan"),
                     ("wheel", "zoom"),
