@@ -18,12 +18,16 @@ use crate::scene::resolve::Section;
 
 /// Centerline samples of a static first-mode shape with the given tip deflection
 /// along X (m), relative to the hub: 65 points root to tip.
-pub fn static_mode_shape(length_m: f64, tip_m: f64, axis_sign: f64) -> Vec<[f64; 3]> {
+pub fn static_mode_shape(length_m: f64, tip_deflection_m: f64, axis_sign: f64) -> Vec<[f64; 3]> {
     let m = ClampedFreeMode::new(1);
     (0..65)
         .map(|i| {
             let s = length_m * i as f64 / 64.0;
-            [0.5 * tip_m * m.eval(s, length_m).phi, 0.0, axis_sign * s]
+            [
+                0.5 * tip_deflection_m * m.eval(s, length_m).phi,
+                0.0,
+                axis_sign * s,
+            ]
         })
         .collect()
 }

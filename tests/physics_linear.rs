@@ -428,7 +428,7 @@ fn t13_spatial_symmetry() {
         }
     }
     // unequal rigidities: f_y scales as √(EI_y/EI_x)
-    p.beam.ei_y_nm2 = 4.0 * p.beam.ei_x_nm2;
+    p.beam.ei_y_n_m2 = 4.0 * p.beam.ei_x_n_m2;
     let modes = natural_modes(&p).unwrap();
     for (mx, my) in modes[0].modes.iter().zip(&modes[1].modes) {
         assert!(rel(my.freq_hz / mx.freq_hz, 2.0) < 1e-12);

@@ -57,7 +57,7 @@ fn commands_in_snapshots_out() {
         .iter()
         .find(|x| (x.t_s - 1.0).abs() < 1e-9)
         .unwrap();
-    assert_eq!(at1.point.tip_m, r.defl_m);
+    assert_eq!(at1.point.tip_deflection_m, r.tip_deflection_m);
     assert_eq!(at1.point.hub_m, r.hub_m);
     assert_eq!(at1.history_points().count(), 1001);
     assert_eq!(at1.centerline.len(), 65);
@@ -69,7 +69,7 @@ fn commands_in_snapshots_out() {
         .iter()
         .find(|x| (x.t_s - 0.5).abs() < 1e-9)
         .unwrap();
-    assert_eq!(back.point.tip_m, r.defl_m);
+    assert_eq!(back.point.tip_deflection_m, r.tip_deflection_m);
     assert!((back.computed_s - 1.0).abs() < 1e-9, "nothing recomputed");
     // stepping moves by whole steps
     assert!(t.send(SimCommand::Step(10)));
@@ -149,7 +149,10 @@ fn a_panic_inside_a_run_is_an_error_and_reset_recovers() {
         .iter()
         .position(|p| (p.t_s - 1.0).abs() < 1e-9)
         .unwrap();
-    assert_eq!(ok.point.tip_m, headless.samples[k].defl_m);
+    assert_eq!(
+        ok.point.tip_deflection_m,
+        headless.samples[k].tip_deflection_m
+    );
     t.shutdown();
 }
 

@@ -71,7 +71,7 @@ fn plotted_residual_m(h: &mut Harness<'static, TestApp>, after_s: f64) -> f64 {
         .samples
         .iter()
         .filter(|s| s.t_s > after_s)
-        .fold(0.0f64, |m, s| m.max(s.tip_m[0].abs()))
+        .fold(0.0f64, |m, s| m.max(s.tip_deflection_m[0].abs()))
 }
 
 #[test]
@@ -662,7 +662,7 @@ fn plots_hide_legends_pop_out_and_export_what_is_visible() {
         .samples
         .iter()
         .filter(|s| s.t_s >= t[0] && s.t_s <= t[1])
-        .fold(0.0f64, |m, s| m.max(1e3 * s.tip_m[0].abs()));
+        .fold(0.0f64, |m, s| m.max(1e3 * s.tip_deflection_m[0].abs()));
     assert!((peak - plotted).abs() < 1e-9, "{peak} vs {plotted}");
     // SVG and PNG of the hub plot
     h.get_all_by_label("SVG").nth(1).unwrap().click();

@@ -235,8 +235,8 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
     put("beam.modes", p.beam.modes.to_string());
     put("beam.tip_mass", num(p.beam.tip_mass_kg));
     put("beam.linear_density", num(p.beam.linear_density_kg_m));
-    put("beam.ei_x", num(p.beam.ei_x_nm2));
-    put("beam.ei_y", num(p.beam.ei_y_nm2));
+    put("beam.ei_x", num(p.beam.ei_x_n_m2));
+    put("beam.ei_y", num(p.beam.ei_y_n_m2));
     // a section with a material gives EI and ρ; a section alone is only drawn
     let shape = doc.get("beam.section.shape");
     let has_material = doc.get("beam.material").is_some();

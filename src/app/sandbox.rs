@@ -155,16 +155,17 @@ impl Sandbox {
             let snap = self.physics.main().snapshot();
             self.view.status.truncate(self.status_base);
             self.view.status.push(format!("t = {:7.3} s", snap.t_s));
-            self.view
-                .status
-                .push(format!("tip = {:+8.3} mm", snap.point.tip_m[0] * 1e3));
+            self.view.status.push(format!(
+                "tip = {:+8.3} mm",
+                snap.point.tip_deflection_m[0] * 1e3
+            ));
             for (i, v) in self.physics.variants.iter().enumerate().skip(1) {
                 let gs = v.thread.snapshot();
                 self.view.status.push(format!(
                     "beam {} ({}) tip = {:+8.3} mm",
                     i + 1,
                     v.label,
-                    gs.point.tip_m[0] * 1e3
+                    gs.point.tip_deflection_m[0] * 1e3
                 ));
             }
             if let Some(t) = snap.jog_target_m {
@@ -213,10 +214,11 @@ impl Sandbox {
     /// the scene's shaper from the compare table, the shaper in use.
     pub fn readouts(&self) -> crate::ui::present::Readouts {
         let point = self.physics.main().snapshot().point;
-        let tip_m = if point.tip_m[0].abs() >= point.tip_m[1].abs() {
-            point.tip_m[0]
+        let tip_deflection_m = if point.tip_deflection_m[0].abs() >= point.tip_deflection_m[1].abs()
+        {
+            point.tip_deflection_m[0]
         } else {
-            point.tip_m[1]
+            point.tip_deflection_m[1]
         };
         let kind = &self.view.compare.scene_kind;
         let residual_pct = self
@@ -241,7 +243,7 @@ impl Sandbox {
             )
         };
         crate::ui::present::Readouts {
-            tip_m,
+            tip_deflection_m,
             residual_pct,
             shaper,
         }
@@ -521,7 +523,7 @@ impl Sandbox {
                 let pts = s
                     .history_points()
                     .step_by(step)
-                    .map(|p| [p.t_s, p.tip_m[0]])
+                    .map(|p| [p.t_s, p.tip_deflection_m[0]])
                     .collect();
                 (v.label.clone(), pts)
             })
@@ -537,7 +539,7 @@ impl Sandbox {
             .step_by(step)
             .map(|p| PlotSample {
                 t_s: p.t_s,
-                tip_m: p.tip_m,
+                tip_deflection_m: p.tip_deflection_m,
                 cmd_x_m: p.cmd_m[0],
                 ref_x_m: p.ref_m[0],
                 hub_x_m: p.hub_m[0],

@@ -47,9 +47,9 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
                 .samples
                 .iter()
                 .max_by(|p, q| {
-                    p.defl_m[0]
-                        .hypot(p.defl_m[1])
-                        .total_cmp(&q.defl_m[0].hypot(q.defl_m[1]))
+                    p.tip_deflection_m[0]
+                        .hypot(p.tip_deflection_m[1])
+                        .total_cmp(&q.tip_deflection_m[0].hypot(q.tip_deflection_m[1]))
                 })
                 .map(|s| s.t_s)
                 .unwrap_or(0.0);

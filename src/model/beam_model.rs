@@ -91,7 +91,7 @@ pub struct BeamModel {
     pub axes: Vec<LinearAxis>,
     // boxed: the step moves it out and back, which should cost a pointer, not a kilobyte
     nonlinear: Option<Box<Nonlinear>>,
-    dt_secs: f64,
+    dt_s: f64,
     time_s: f64,
     input: HubInput,
     /// Centerline sample heights (m) and shape tables there.
@@ -106,13 +106,13 @@ pub struct BeamModel {
 pub const CENTERLINE_POINTS: usize = 65;
 
 impl BeamModel {
-    /// Validates the parameters, checks buckling and builds the model with step `dt_secs`.
-    pub fn new(params: &ModelParams, dt_secs: f64) -> Result<Self, ModelError> {
+    /// Validates the parameters, checks buckling and builds the model with step `dt_s`.
+    pub fn new(params: &ModelParams, dt_s: f64) -> Result<Self, ModelError> {
         params.validate()?;
-        if !(dt_secs.is_finite() && dt_secs > 0.0) {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(ModelError::OutOfRange {
                 key: "sim.dt".into(),
-                value: dt_secs.to_string(),
+                value: dt_s.to_string(),
                 allowed: "a finite step > 0 s".into(),
             });
         }
@@ -129,7 +129,7 @@ impl BeamModel {
         } else {
             1
         };
-        let eis = [b.ei_x_nm2, b.ei_y_nm2];
+        let eis = [b.ei_x_n_m2, b.ei_y_n_m2];
         if params.gravity == Gravity::Upright {
             check_buckling(params, n_axes, &eis)?;
         }
@@ -138,9 +138,9 @@ impl BeamModel {
         for i in 0..n_axes {
             let k = g.stiffness(eis[i]);
             let axis = match params.hub.drive {
-                Drive::Position => LinearAxis::position(&g, &k, &b.damping, dt_secs)?,
+                Drive::Position => LinearAxis::position(&g, &k, &b.damping, dt_s)?,
                 Drive::Force { servo } => {
-                    LinearAxis::force(&g, &k, &b.damping, masses[i], servo, dt_secs)?
+                    LinearAxis::force(&g, &k, &b.damping, masses[i], servo, dt_s)?
                 }
             };
             axes.push(axis);
@@ -168,7 +168,7 @@ impl BeamModel {
             galerkin: g,
             axes,
             nonlinear,
-            dt_secs,
+            dt_s,
             time_s: 0.0,
             input: HubInput::default(),
             center_s,
@@ -179,8 +179,8 @@ impl BeamModel {
     }
 
     /// The fixed step (s).
-    pub fn dt_secs(&self) -> f64 {
-        self.dt_secs
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
     }
 
     /// Current simulated time (s).
@@ -223,7 +223,7 @@ impl BeamModel {
 
     /// Advances one step to `next` (the input at t + dt).
     pub fn step(&mut self, next: &HubInput) -> Result<(), ModelError> {
-        let dt = self.dt_secs;
+        let dt = self.dt_s;
         if let Some(mut nl) = self.nonlinear.take() {
             for (ai, axis) in self.axes.iter_mut().enumerate() {
                 if let Core::Modal(c) = &axis.core {
@@ -515,9 +515,9 @@ fn build_nonlinear(
 ) -> Result<Nonlinear, ModelError> {
     let b = &params.beam;
     let m = params.nonlinear_modes.min(b.modes).min(MAX_NL_MODES);
-    let ratio = (b.ei_x_nm2 / b.ei_y_nm2).max(b.ei_y_nm2 / b.ei_x_nm2);
+    let ratio = (b.ei_x_n_m2 / b.ei_y_n_m2).max(b.ei_y_n_m2 / b.ei_x_n_m2);
     let (coupling, axis_a, axis_b, ei) = if ratio > STRIP_EI_RATIO {
-        let weak = if b.ei_x_nm2 <= b.ei_y_nm2 { 0 } else { 1 };
+        let weak = if b.ei_x_n_m2 <= b.ei_y_n_m2 { 0 } else { 1 };
         notes.push(format!(
             "strip section (EI ratio {ratio:.0} > {STRIP_EI_RATIO}): cubic terms on the weak direction only, \
              the stiff direction stays linear (torsion is not modelled)"
@@ -526,7 +526,7 @@ fn build_nonlinear(
             Coupling::PlanarWeak,
             weak,
             None,
-            [b.ei_x_nm2, b.ei_y_nm2][weak],
+            [b.ei_x_n_m2, b.ei_y_n_m2][weak],
         )
     } else {
         if ratio > 1.0 + 1e-12 {
@@ -538,7 +538,7 @@ fn build_nonlinear(
             Coupling::Spatial,
             0,
             Some(1),
-            0.5 * (b.ei_x_nm2 + b.ei_y_nm2),
+            0.5 * (b.ei_x_n_m2 + b.ei_y_n_m2),
         )
     };
     let tensors = CubicTensors::new(g, m);

@@ -47,10 +47,10 @@ pub fn natural_modes(params: &ModelParams) -> Result<Vec<AxisModes>, ModelError>
         b.modes,
     );
     let dirs: &[(&'static str, f64, f64)] = match params.kind {
-        ModelKind::Planar => &[("x", b.ei_x_nm2, params.hub.mass_x_kg)],
+        ModelKind::Planar => &[("x", b.ei_x_n_m2, params.hub.mass_x_kg)],
         ModelKind::Spatial => &[
-            ("x", b.ei_x_nm2, params.hub.mass_x_kg),
-            ("y", b.ei_y_nm2, params.hub.mass_y_kg),
+            ("x", b.ei_x_n_m2, params.hub.mass_x_kg),
+            ("y", b.ei_y_n_m2, params.hub.mass_y_kg),
         ],
     };
     let mut out = Vec::new();

@@ -121,9 +121,9 @@ impl Galerkin {
         self.modes.len()
     }
 
-    /// The total stiffness EI·K₁ + K_g for a bending direction of rigidity `ei_nm2`.
-    pub fn stiffness(&self, ei_nm2: f64) -> DMatrix<f64> {
-        &self.stiffness_per_ei * ei_nm2 + &self.geometric
+    /// The total stiffness EI·K₁ + K_g for a bending direction of rigidity `ei_n_m2`.
+    pub fn stiffness(&self, ei_n_m2: f64) -> DMatrix<f64> {
+        &self.stiffness_per_ei * ei_n_m2 + &self.geometric
     }
 
     /// Axial tension N(z) in N at height z (negative = compression).

@@ -137,7 +137,7 @@ impl LinearAxis {
         g: &Galerkin,
         k: &DMatrix<f64>,
         damping: &Damping,
-        dt_secs: f64,
+        dt_s: f64,
     ) -> Result<Self, ModelError> {
         let (lam, shapes) = generalized_symmetric_eigen(k, &g.mass)?;
         let omega: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt()).collect();
@@ -145,7 +145,7 @@ impl LinearAxis {
         let props = omega
             .iter()
             .zip(&zeta)
-            .map(|(&w, &z)| ModePropagator::new(w, z, dt_secs))
+            .map(|(&w, &z)| ModePropagator::new(w, z, dt_s))
             .collect();
         let participation = (shapes.transpose() * &g.coupling).iter().copied().collect();
         let tip_per_mode = (shapes.transpose() * &g.tip).iter().copied().collect();
@@ -181,7 +181,7 @@ impl LinearAxis {
         damping: &Damping,
         hub_mass_kg: f64,
         servo: Option<Servo>,
-        dt_secs: f64,
+        dt_s: f64,
     ) -> Result<Self, ModelError> {
         let n = g.n();
         let nf = n + 1;
@@ -226,7 +226,7 @@ impl LinearAxis {
             }
             b[nf + r] = bin[r] / scale[r];
         }
-        let prop = DensePropagator::new(&a, &b, dt_secs);
+        let prop = DensePropagator::new(&a, &b, dt_s);
         Ok(Self {
             core: Core::Dense(Box::new(DenseCore {
                 shapes: phi,
@@ -364,7 +364,7 @@ impl LinearAxis {
 
     /// Advances one step to the input `next`, with modal forces `extra0`/`extra1`
     /// (the cubic terms' projection at the step ends; empty for a linear model).
-    pub fn step(&mut self, next: AxisInput, extra0: &[f64], extra1: &[f64], dt_secs: f64) {
+    pub fn step(&mut self, next: AxisInput, extra0: &[f64], extra1: &[f64], dt_s: f64) {
         let prev = self.last_input;
         match &mut self.core {
             Core::Modal(c) => {
@@ -392,7 +392,7 @@ impl LinearAxis {
                 let f1 = Self::hub_force(c.servo, &next, c.y[0], c.y_dot[0]);
                 // exact for a force held constant over the step
                 self.work_j += 0.5 * (f0 + f1) * (c.y[0] - h0);
-                self.impulse_n_s += 0.5 * (f0 + f1) * dt_secs;
+                self.impulse_n_s += 0.5 * (f0 + f1) * dt_s;
             }
         }
         self.steps_since_flush += 1;
@@ -403,9 +403,9 @@ impl LinearAxis {
         let (d0, p0) = (self.last_dissipation_w, self.last_power_w);
         self.last_input = next;
         self.refresh_rates();
-        self.dissipated_j += 0.5 * dt_secs * (d0 + self.last_dissipation_w);
+        self.dissipated_j += 0.5 * dt_s * (d0 + self.last_dissipation_w);
         if matches!(self.core, Core::Modal(_)) {
-            self.work_j += 0.5 * dt_secs * (p0 + self.last_power_w);
+            self.work_j += 0.5 * dt_s * (p0 + self.last_power_w);
         }
     }
 

@@ -56,18 +56,18 @@ pub fn generalized_symmetric_eigen(
 /// The critical gravity multiplier of an upright beam: the smallest μ > 0 with
 /// det(EI·K₁ + μ K_g) = 0, where K_g is the upright geometric stiffness at 1 g.
 /// Returns ∞ when gravity cannot buckle the beam.
-pub fn critical_gravity_factor(g: &Galerkin, ei_nm2: f64) -> Result<f64, ModelError> {
+pub fn critical_gravity_factor(g: &Galerkin, ei_n_m2: f64) -> Result<f64, ModelError> {
     // upright K_g at 1 g is −g(∫ρ(L−z)φ'φ' + M_t G), negative definite
     let minus_kg = (&g.self_weight_per_g + &g.slope * g.tip_mass_kg) * STANDARD_GRAVITY;
-    let k = &g.stiffness_per_ei * ei_nm2;
+    let k = &g.stiffness_per_ei * ei_n_m2;
     let (mu, _) = generalized_symmetric_eigen(&k, &minus_kg)?;
     Ok(mu[0])
 }
 
 /// The critical tip mass (kg) of an upright beam including its self-weight; 0 if
 /// the bare beam already buckles.
-pub fn critical_tip_mass_kg(g: &Galerkin, ei_nm2: f64) -> Result<f64, ModelError> {
-    let k = &g.stiffness_per_ei * ei_nm2 - &g.self_weight_per_g * STANDARD_GRAVITY;
+pub fn critical_tip_mass_kg(g: &Galerkin, ei_n_m2: f64) -> Result<f64, ModelError> {
+    let k = &g.stiffness_per_ei * ei_n_m2 - &g.self_weight_per_g * STANDARD_GRAVITY;
     let rhs = &g.slope * STANDARD_GRAVITY;
     let (m, _) = generalized_symmetric_eigen(&k, &rhs)?;
     Ok(m[0].max(0.0))

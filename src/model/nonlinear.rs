@@ -58,11 +58,11 @@ pub struct SubForces {
 }
 
 impl CubicTerms {
-    /// Builds the terms; `ei_nm2` is EĪ (or the weak axis' EI for `PlanarWeak`),
+    /// Builds the terms; `ei_n_m2` is EĪ (or the weak axis' EI for `PlanarWeak`),
     /// `minv_*` the subspace blocks of M₀⁻¹ (row-major m×m).
     pub fn new(
         tensors: CubicTensors,
-        ei_nm2: f64,
+        ei_n_m2: f64,
         coupling: Coupling,
         minv_a: &[f64],
         minv_b: &[f64],
@@ -71,7 +71,7 @@ impl CubicTerms {
             .q
             .iter()
             .zip(&tensors.y)
-            .map(|(q, y)| ei_nm2 * q + y)
+            .map(|(q, y)| ei_n_m2 * q + y)
             .collect();
         let mut ma = [0.0; MAX_NL_MODES * MAX_NL_MODES];
         let mut mb = [0.0; MAX_NL_MODES * MAX_NL_MODES];

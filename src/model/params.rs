@@ -96,9 +96,9 @@ pub struct BeamParams {
     /// Mass per unit length ρ in kg/m.
     pub linear_density_kg_m: f64,
     /// Bending rigidity for deflection along X, in N·m².
-    pub ei_x_nm2: f64,
+    pub ei_x_n_m2: f64,
     /// Bending rigidity for deflection along Y, in N·m².
-    pub ei_y_nm2: f64,
+    pub ei_y_n_m2: f64,
     /// Point mass at the tip in kg (its rotary inertia is neglected).
     pub tip_mass_kg: f64,
     /// Galerkin modes per bending direction, 1..=30.
@@ -113,8 +113,8 @@ impl BeamParams {
         Self {
             length_m: 0.45,
             linear_density_kg_m: 0.2,
-            ei_x_nm2: 0.332714,
-            ei_y_nm2: 0.332714,
+            ei_x_n_m2: 0.332714,
+            ei_y_n_m2: 0.332714,
             tip_mass_kg: 0.0,
             modes: 6,
             damping: Damping::default(),
@@ -123,7 +123,7 @@ impl BeamParams {
 
     /// Dimensionless self-weight parameter ρgL³/EI for bending along X.
     pub fn self_weight_parameter(&self) -> f64 {
-        self.linear_density_kg_m * STANDARD_GRAVITY * self.length_m.powi(3) / self.ei_x_nm2
+        self.linear_density_kg_m * STANDARD_GRAVITY * self.length_m.powi(3) / self.ei_x_n_m2
     }
 }
 
@@ -222,8 +222,8 @@ impl ModelParams {
             r.linear_density_kg_m,
             "kg/m",
         )?;
-        within("beam.ei_x", b.ei_x_nm2, r.bending_stiffness_n_m2, "N·m²")?;
-        within("beam.ei_y", b.ei_y_nm2, r.bending_stiffness_n_m2, "N·m²")?;
+        within("beam.ei_x", b.ei_x_n_m2, r.bending_stiffness_n_m2, "N·m²")?;
+        within("beam.ei_y", b.ei_y_n_m2, r.bending_stiffness_n_m2, "N·m²")?;
         within("beam.tip_mass", b.tip_mass_kg, (0.0, r.mass_kg.1), "kg")?;
         within("hub.mass_x", self.hub.mass_x_kg, r.mass_kg, "kg")?;
         within("hub.mass_y", self.hub.mass_y_kg, r.mass_kg, "kg")?;

@@ -21,9 +21,9 @@ pub struct ModePropagator {
 
 impl ModePropagator {
     /// Builds the propagator for circular frequency `omega_rad_s`, damping ratio
-    /// `zeta` and step `dt_secs`.
-    pub fn new(omega_rad_s: f64, zeta: f64, dt_secs: f64) -> Self {
-        let dt = dt_secs;
+    /// `zeta` and step `dt_s`.
+    pub fn new(omega_rad_s: f64, zeta: f64, dt_s: f64) -> Self {
+        let dt = dt_s;
         if omega_rad_s * dt < 1e-9 {
             // rigid-body (or nearly so): exact polynomial integration
             return Self {
@@ -86,11 +86,11 @@ pub struct DensePropagator {
 
 impl DensePropagator {
     /// Builds the propagator; `a` and `b` should already be balanced by the caller.
-    pub fn new(a: &DMatrix<f64>, b: &DVector<f64>, dt_secs: f64) -> Self {
+    pub fn new(a: &DMatrix<f64>, b: &DVector<f64>, dt_s: f64) -> Self {
         let n = a.nrows();
         let mut m = DMatrix::zeros(n + 2, n + 2);
-        m.view_mut((0, 0), (n, n)).copy_from(&(a * dt_secs));
-        m.view_mut((0, n), (n, 1)).copy_from(&(b * dt_secs));
+        m.view_mut((0, 0), (n, n)).copy_from(&(a * dt_s));
+        m.view_mut((0, n), (n, 1)).copy_from(&(b * dt_s));
         m[(n, n + 1)] = 1.0;
         let e = m.exp();
         Self {

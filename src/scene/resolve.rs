@@ -407,8 +407,8 @@ pub fn resolve(
         beam: BeamParams {
             length_m: length,
             linear_density_kg_m: rho,
-            ei_x_nm2: ei_x,
-            ei_y_nm2: ei_y,
+            ei_x_n_m2: ei_x,
+            ei_y_n_m2: ei_y,
             tip_mass_kg: tip_mass,
             modes: modes_raw as usize,
             damping,

@@ -36,7 +36,7 @@ pub struct Metrics {
 }
 
 fn magnitude(s: &Sample) -> f64 {
-    s.defl_m[0].hypot(s.defl_m[1])
+    s.tip_deflection_m[0].hypot(s.tip_deflection_m[1])
 }
 
 /// The residual window after the shaped command ends: 1 s or five periods of

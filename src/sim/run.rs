@@ -20,7 +20,7 @@ pub struct Sample {
     /// Hub position (m).
     pub hub_m: [f64; 2],
     /// Tip deflection x, y, axial (m).
-    pub defl_m: [f64; 3],
+    pub tip_deflection_m: [f64; 3],
     /// Kinetic, potential, dissipated energy and work (J).
     pub energy_j: [f64; 4],
 }
@@ -84,7 +84,7 @@ pub fn run_with(scene: &Scene, impulses: &[Vec<Impulse>; 2]) -> Result<RunResult
             cmd_m: shaped.inner.sample(t).pos_m,
             ref_m: shaped.sample(t).pos_m,
             hub_m: o.hub_m,
-            defl_m: o.tip_deflection_m,
+            tip_deflection_m: o.tip_deflection_m,
             energy_j: [o.kinetic_j, o.potential_j, o.dissipated_j, o.work_j],
         });
     };

@@ -76,7 +76,7 @@ pub struct HistoryPoint {
     /// Hub (m).
     pub hub_m: [f64; 2],
     /// Tip deflection x, y, axial (m).
-    pub tip_m: [f64; 3],
+    pub tip_deflection_m: [f64; 3],
 }
 
 /// What the UI reads: the state to show and where it is in the run.
@@ -196,7 +196,7 @@ fn point(run: &Run, t_s: f64, (cmd, shaped): (Kinematics, Kinematics)) -> Histor
         cmd_m: cmd.pos_m,
         ref_m: shaped.pos_m,
         hub_m: o.hub_m,
-        tip_m: o.tip_deflection_m,
+        tip_deflection_m: o.tip_deflection_m,
     }
 }
 

@@ -17,7 +17,7 @@ pub struct PlotSample {
     /// s
     pub t_s: f64,
     /// Tip deflection x, y, z (m).
-    pub tip_m: [f64; 3],
+    pub tip_deflection_m: [f64; 3],
     /// Unshaped command x (m).
     pub cmd_x_m: f64,
     /// Shaped command x (m).
@@ -333,9 +333,9 @@ fn time_plots(data: &PlotData) -> [TimePlot; 2] {
         data.samples.iter().map(|s| [s.t_s, 1e3 * f(s)]).collect()
     };
     let mut tip = vec![
-        ("tip x".to_string(), mm(|s| s.tip_m[0])),
-        ("tip y".to_string(), mm(|s| s.tip_m[1])),
-        ("tip z".to_string(), mm(|s| s.tip_m[2])),
+        ("tip x".to_string(), mm(|s| s.tip_deflection_m[0])),
+        ("tip y".to_string(), mm(|s| s.tip_deflection_m[1])),
+        ("tip z".to_string(), mm(|s| s.tip_deflection_m[2])),
     ];
     for (name, pts) in &data.variants {
         let pts = pts.iter().map(|p| [p[0], 1e3 * p[1]]).collect();

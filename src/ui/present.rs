@@ -9,7 +9,7 @@
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Readouts {
     /// Tip deflection now (m), the larger of the two directions.
-    pub tip_m: f64,
+    pub tip_deflection_m: f64,
     /// The run's residual vibration as % of the unshaped move's, once known.
     pub residual_pct: Option<f64>,
     /// The shaper in use, as the panel names it ("ZV at 3.564 Hz", "none").
@@ -24,7 +24,7 @@ pub fn readout_lines(r: &Readouts) -> [(String, String); 3] {
     [
         // rounded first, so a tip at rest reads 0.0, not -0.0
         ("tip".into(), {
-            let mm = (r.tip_m * 1e4).round() / 10.0;
+            let mm = (r.tip_deflection_m * 1e4).round() / 10.0;
             if mm == 0.0 {
                 "0.0 mm".into()
             } else {
@@ -91,7 +91,7 @@ mod tests {
     #[test]
     fn readouts_read_as_a_person_writes_them() {
         let r = Readouts {
-            tip_m: -0.00002,
+            tip_deflection_m: -0.00002,
             residual_pct: Some(2.0734),
             shaper: "ZV at 3.564 Hz".into(),
         };
@@ -99,7 +99,7 @@ mod tests {
         assert_eq!(l[0].1, "0.0 mm");
         assert_eq!(l[1].1, "2.1 % of unshaped");
         let l = readout_lines(&Readouts {
-            tip_m: 0.01234,
+            tip_deflection_m: 0.01234,
             ..Default::default()
         });
         assert_eq!((l[0].1.as_str(), l[1].1.as_str()), ("+12.3 mm", "…"));
