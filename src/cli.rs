@@ -194,7 +194,7 @@ pub(crate) struct RenderArgs {
     #[arg(long)]
     pub(crate) out: PathBuf,
     /// Image size WxH.
-    #[arg(long, value_parser = parse_size, default_value = "960x600")]
+    #[arg(long, value_parser = parse_size, default_value = "1280x720")]
     pub(crate) size: (u32, u32),
     /// Frames per simulated second.
     #[arg(long, default_value_t = 30.0)]
@@ -226,6 +226,12 @@ pub(crate) struct RenderArgs {
     /// Keep the camera on the hub.
     #[arg(long)]
     pub(crate) follow: bool,
+    /// A caption written over each frame (top left).
+    #[arg(long)]
+    pub(crate) caption: Option<String>,
+    /// Write each frame's simulated time over it (top right).
+    #[arg(long)]
+    pub(crate) time_overlay: bool,
     /// Render the whole sandbox (panels, plots and 3D view), not the 3D view alone.
     #[arg(long)]
     pub(crate) ui: bool,

@@ -123,6 +123,10 @@ pub struct SequenceOptions {
     pub trail_s: f64,
     /// Draw the command and shaped hub paths on the floor.
     pub paths: bool,
+    /// A caption written over each frame (top left), in egui's font.
+    pub caption: Option<String>,
+    /// Write the frame's simulated time (top right).
+    pub time_overlay: bool,
 }
 
 impl Default for SequenceOptions {
@@ -136,6 +140,8 @@ impl Default for SequenceOptions {
             follow_hub: false,
             trail_s: 0.6,
             paths: true,
+            caption: None,
+            time_overlay: false,
         }
     }
 }
@@ -350,6 +356,23 @@ pub struct SequenceStats {
     pub render_s: f64,
 }
 
+/// The caption (top left) and the time (top right) over a frame, in crisp
+/// anti-aliased text, sized to the frame (3.5 % of its height).
+pub fn overlay(img: &mut image::RgbaImage, opts: &SequenceOptions, t_s: f64) {
+    use crate::plot::text::{draw_rgba, width_px};
+    let size = (0.035 * f64::from(img.height())).max(12.0);
+    let margin = 0.5 * size;
+    let ink = [235, 235, 235];
+    if let Some(c) = &opts.caption {
+        draw_rgba(img, c, margin, margin, size, ink);
+    }
+    if opts.time_overlay {
+        let text = format!("t = {t_s:.3} s");
+        let x = f64::from(img.width()) - margin - width_px(&text, size);
+        draw_rgba(img, &text, x, margin, size, ink);
+    }
+}
+
 /// Renders a recording: PNGs `frame_0000.png`, ... into `out_dir` (when given),
 /// and an animated GIF at `gif` (when given). `progress` is called after each frame.
 pub fn render_recording(
@@ -395,13 +418,14 @@ pub fn render_recording(
     let mut result = Ok(());
     for i in 0..rec.times_s.len() {
         let (frame, camera) = recorded_frame(scene, rec, opts, i);
-        let img = match hl.render(&frame, &camera) {
+        let mut img = match hl.render(&frame, &camera) {
             Ok(img) => img,
             Err(e) => {
                 result = Err(CaptureError::Gpu(e));
                 break;
             }
         };
+        overlay(&mut img, opts, rec.times_s[i]);
         if let (Some(enc), Some(p)) = (gif_enc.as_mut(), gif) {
             let f = image::Frame::from_parts(img.clone(), 0, 0, delay);
             if let Err(e) = enc.encode_frame(f) {

@@ -297,3 +297,33 @@ fn render_command_sequence_and_bad_input() {
     );
     assert!(String::from_utf8_lossy(&o.stderr).contains("cannot write"));
 }
+
+/// The caption and time overlays: crisp text in the frame's top band only,
+/// the caption at the left and the time at the right, sized to the frame.
+#[test]
+fn caption_and_time_are_written_in_the_top_band() {
+    let (w, h) = (1280u32, 720u32);
+    let blank = image::RgbaImage::from_pixel(w, h, image::Rgba([20, 20, 30, 255]));
+    let mut img = blank.clone();
+    let opts = SequenceOptions {
+        caption: Some("ZV against unshaped".into()),
+        time_overlay: true,
+        ..Default::default()
+    };
+    beamlab::headless::overlay(&mut img, &opts, 0.45);
+    let changed: Vec<(u32, u32)> = img
+        .enumerate_pixels()
+        .filter(|(x, y, p)| **p != *blank.get_pixel(*x, *y))
+        .map(|(x, y, _)| (x, y))
+        .collect();
+    assert!(changed.len() > 500, "{} pixels written", changed.len());
+    assert!(
+        changed.iter().all(|(_, y)| *y < h / 12),
+        "only the top band"
+    );
+    let left = changed.iter().filter(|(x, _)| *x < w / 3).count();
+    let right = changed.iter().filter(|(x, _)| *x > 2 * w / 3).count();
+    assert!(left > 100 && right > 100, "{left} {right}");
+    // anti-aliased: some pixels part-way between the ink and the background
+    assert!(img.pixels().any(|p| p.0[0] > 60 && p.0[0] < 200));
+}

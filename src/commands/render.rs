@@ -129,6 +129,8 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
         color_by,
         ghost,
         follow_hub: a.follow,
+        caption: a.caption.clone(),
+        time_overlay: a.time_overlay,
         ..Default::default()
     };
     let mut h = Headless::with_samples(a.size.0, a.size.1, a.msaa)?;
@@ -140,7 +142,8 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
             scene.params.gravity.axis_sign(),
         );
         let frame = frame_data(&scene, &c, [0.0; 2]);
-        let img = h.render(&frame, &scene_camera(&scene))?;
+        let mut img = h.render(&frame, &scene_camera(&scene))?;
+        beamlab::headless::overlay(&mut img, &opts, 0.0);
         let path = save_png(&img, &a.out, "frame_0000.png")
             .with_context(|| format!("cannot write into {}", a.out.display()))?;
         println!(

@@ -42,9 +42,9 @@ pub fn covers(s: &str) -> bool {
         .all(|c| c.is_whitespace() || face().glyph_id(c).0 != 0)
 }
 
-/// Draws `s` with its top-left corner at (`x`, `top`) px: coverage blended
-/// over what is there.
-pub fn draw(img: &mut image::RgbImage, s: &str, x: f64, top: f64, size_px: f64, rgb: [u8; 3]) {
+/// Calls `put(x, y, coverage)` for every pixel `s` covers, its top-left
+/// corner at (`x`, `top`) px.
+fn rasterize(s: &str, x: f64, top: f64, size_px: f64, mut put: impl FnMut(i64, i64, f32)) {
     let f = face().as_scaled(PxScale::from(size_px as f32));
     let baseline = top as f32 + f.ascent();
     let mut pen = x as f32;
@@ -62,18 +62,51 @@ pub fn draw(img: &mut image::RgbImage, s: &str, x: f64, top: f64, size_px: f64, 
         };
         let b = outline.px_bounds();
         outline.draw(|gx, gy, cover| {
-            let (px, py) = (b.min.x as i64 + gx as i64, b.min.y as i64 + gy as i64);
-            if px < 0 || py < 0 || px >= img.width() as i64 || py >= img.height() as i64 {
-                return;
-            }
-            let a = cover.clamp(0.0, 1.0);
-            let dst = img.get_pixel_mut(px as u32, py as u32);
-            for k in 0..3 {
-                let v = f32::from(dst.0[k]) * (1.0 - a) + f32::from(rgb[k]) * a;
-                dst.0[k] = v.round() as u8;
-            }
+            put(
+                b.min.x as i64 + i64::from(gx),
+                b.min.y as i64 + i64::from(gy),
+                cover.clamp(0.0, 1.0),
+            )
         });
     }
+}
+
+/// Draws `s` with its top-left corner at (`x`, `top`) px: coverage blended
+/// over what is there.
+pub fn draw(img: &mut image::RgbImage, s: &str, x: f64, top: f64, size_px: f64, rgb: [u8; 3]) {
+    let (w, h) = (i64::from(img.width()), i64::from(img.height()));
+    rasterize(s, x, top, size_px, |px, py, a| {
+        if px < 0 || py < 0 || px >= w || py >= h {
+            return;
+        }
+        let dst = img.get_pixel_mut(px as u32, py as u32);
+        for k in 0..3 {
+            let v = f32::from(dst.0[k]) * (1.0 - a) + f32::from(rgb[k]) * a;
+            dst.0[k] = v.round() as u8;
+        }
+    });
+}
+
+/// [`draw`] on an RGBA image (alpha kept).
+pub fn draw_rgba(
+    img: &mut image::RgbaImage,
+    s: &str,
+    x: f64,
+    top: f64,
+    size_px: f64,
+    rgb: [u8; 3],
+) {
+    let (w, h) = (i64::from(img.width()), i64::from(img.height()));
+    rasterize(s, x, top, size_px, |px, py, a| {
+        if px < 0 || py < 0 || px >= w || py >= h {
+            return;
+        }
+        let dst = img.get_pixel_mut(px as u32, py as u32);
+        for k in 0..3 {
+            let v = f32::from(dst.0[k]) * (1.0 - a) + f32::from(rgb[k]) * a;
+            dst.0[k] = v.round() as u8;
+        }
+    });
 }
 
 #[cfg(test)]
