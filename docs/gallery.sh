@@ -8,19 +8,22 @@ work=target/gallery
 mkdir -p "$work"
 
 # The still in the README: the seed beam at its peak deflection.
-$bl render scenes/seed-1d-beam.toml --out "$work/still" --size 640x400 --time peak
+$bl render scenes/seed-1d-beam.toml --out "$work/still" --size 1280x720 --time peak \
+    --caption "The seed beam at its peak deflection, unshaped" 
 cp "$work/still/frame_0000.png" docs/seed-beam.png
 
 # The seed's experiment: the ZV-shaped move, with the unshaped run as a ghost
 # beside it, coloured by bending strain.
 $bl render scenes/seed-paper-shapers.toml --ghost none --color strain \
-    --size 400x250 --fps 20 --from 0.1 --to 2.1 \
+    --size 640x360 --fps 20 --from 0.1 --to 2.1 --time-overlay \
+    --caption "ZV-shaped (front) against unshaped (ghost)" \
     --out "$work/seed" --gif docs/seed-zv-vs-unshaped.gif
 
 # The strip on a circle with one ZV per axis: the planned path (grey) and the
 # shaped path (green) on the floor, the tip's trail, deflection exaggerated 5x.
 $bl render scenes/3d-circle-per-axis.toml --color deflection --set view.exaggeration=5.0 \
-    --size 400x250 --fps 20 --from 0 --to 2.5 \
+    --size 640x360 --fps 20 --from 0 --to 2.5 --time-overlay \
+    --caption "The strip on a circle, one ZV per axis" \
     --out "$work/circle" --gif docs/circle-per-axis.gif
 
 # the sandbox itself, rendered offscreen with its panels (render --ui): the

@@ -41,6 +41,21 @@ fn shaper_panel_shows_the_designed_shaper() {
         mis.vibration_pct
     );
     assert!((mis.true_ratios[0] - 1.0 / 1.1).abs() < 1e-9);
+    // every shown mode is marked with the shaper's V at it: mode 1's is the
+    // panel's "V at mode 1", and each is V of the impulses at that mode
+    assert_eq!(mis.mode_v_pct.len(), mis.true_ratios.len());
+    assert!((mis.mode_v_pct[0] - mis.vibration_pct).abs() < 1e-9);
+    let imp: Vec<beamlab::shaping::Impulse> = mis
+        .impulses
+        .iter()
+        .map(|&(t_s, amplitude)| beamlab::shaping::Impulse { t_s, amplitude })
+        .collect();
+    let modes = beamlab::model::frequencies::natural_modes(&s.params).unwrap();
+    for (k, v) in mis.mode_v_pct.iter().enumerate() {
+        let m = modes[0].modes[k];
+        let want = 100.0 * beamlab::shaping::residual_vibration(&imp, m.freq_hz, m.damping_ratio);
+        assert!((v - want).abs() < 1e-9, "mode {}: {v} vs {want}", k + 1);
+    }
 }
 
 #[test]

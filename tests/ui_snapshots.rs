@@ -59,7 +59,7 @@ fn shaper_panel_snapshot() {
     p.info = shaper_info(&scene, &p);
     p.dirty = false;
     let mut h = Harness::builder()
-        .with_size(egui::vec2(330.0, 470.0))
+        .with_size(egui::vec2(330.0, 540.0))
         .wgpu()
         .build_ui_state(|ui, p: &mut beamlab::ui::ShaperPanel| shaper_ui(ui, p), p);
     h.run();

@@ -136,6 +136,12 @@ pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::Shap
         .collect();
     let design_hz = if p.freq_auto { m1.freq_hz } else { p.freq_hz };
     let z = m1.damping_ratio;
+    // the modes the curve's 0–3 × f_design range shows
+    let shown: Vec<_> = modes[0]
+        .modes
+        .iter()
+        .filter(|m| m.freq_hz / design_hz <= 3.0)
+        .collect();
     crate::ui::ShaperInfo {
         design,
         impulses: imp.iter().map(|i| (i.t_s, i.amplitude)).collect(),
@@ -143,11 +149,10 @@ pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::Shap
             .iter()
             .map(|(r, v)| [*r, 100.0 * v])
             .collect(),
-        true_ratios: modes[0]
-            .modes
+        true_ratios: shown.iter().map(|m| m.freq_hz / design_hz).collect(),
+        mode_v_pct: shown
             .iter()
-            .map(|m| m.freq_hz / design_hz)
-            .filter(|r| *r <= 3.0)
+            .map(|m| 100.0 * residual_vibration(&imp, m.freq_hz, m.damping_ratio))
             .collect(),
         mode1_hz: m1.freq_hz,
         vibration_pct: 100.0 * residual_vibration(&imp, m1.freq_hz, z),

@@ -5,7 +5,7 @@
 //! the vibration left, the delay and the insensitivity. The panel edits
 //! `ShaperPanel`; the app designs, checks and applies it.
 
-use egui_plot::{Legend, Line, Plot, VLine};
+use egui_plot::{Line, Plot, VLine};
 
 /// Shaper names offered, in menu order.
 pub const KINDS: [&str; 12] = [
@@ -59,6 +59,8 @@ pub struct ShaperInfo {
     pub curve: Vec<[f64; 2]>,
     /// The beam's true mode frequencies over the design frequency.
     pub true_ratios: Vec<f64>,
+    /// The shaper's V (%) at each of those modes (each at its own damping).
+    pub mode_v_pct: Vec<f64>,
     /// The model's mode-1 frequency (Hz), for dragging.
     pub mode1_hz: f64,
     /// V at the true mode 1 (%).
@@ -230,18 +232,35 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
                             p.line(Line::new("impulse", vec![[t, 0.0], [t, a]]).width(3.0));
                         }
                     });
-                // the sensitivity curve: drag on it to move the design frequency
+                // the sensitivity curve: drag on it to move the design
+                // frequency. Its legend is a row of its own above it, so it
+                // never covers the curve
+                let curve_color = egui::Color32::from_rgb(230, 100, 90);
+                let mode_color = egui::Color32::from_rgb(90, 150, 240);
+                ui.horizontal_wrapped(|ui| {
+                    ui.colored_label(curve_color, "— V (%)");
+                    for (i, v) in info.mode_v_pct.iter().enumerate() {
+                        ui.colored_label(mode_color, format!("| mode {}: V {v:.1} %", i + 1));
+                    }
+                });
                 let r = Plot::new("sensitivity")
-                    .height(110.0)
-                    .legend(Legend::default())
+                    .height(150.0)
                     .x_axis_label("f / f_design")
                     .y_axis_label("V (%)")
                     .allow_drag(false)
                     .allow_scroll(false)
                     .show(ui, |p| {
-                        p.line(Line::new("V", info.curve.clone()));
-                        for (i, r) in info.true_ratios.iter().enumerate() {
-                            p.vline(VLine::new(format!("mode {}", i + 1), *r));
+                        p.line(Line::new("V", info.curve.clone()).color(curve_color));
+                        // every mode of the beam, with what the shaper leaves of it
+                        for (i, (r, v)) in info.true_ratios.iter().zip(&info.mode_v_pct).enumerate()
+                        {
+                            let name = format!("mode {}: V {v:.1} %", i + 1);
+                            p.vline(VLine::new(name.clone(), *r).color(mode_color));
+                            p.points(
+                                egui_plot::Points::new(name, vec![[*r, *v]])
+                                    .radius(3.5)
+                                    .color(mode_color),
+                            );
                         }
                         p.pointer_coordinate()
                     });
