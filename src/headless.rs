@@ -359,17 +359,17 @@ pub struct SequenceStats {
 /// The caption (top left) and the time (top right) over a frame, in crisp
 /// anti-aliased text, sized to the frame (3.5 % of its height).
 pub fn overlay(img: &mut image::RgbaImage, opts: &SequenceOptions, t_s: f64) {
-    use crate::plot::text::{draw_rgba, width_px};
+    use crate::plot::text::{draw, width_px};
     let size = (0.035 * f64::from(img.height())).max(12.0);
     let margin = 0.5 * size;
     let ink = [235, 235, 235];
     if let Some(c) = &opts.caption {
-        draw_rgba(img, c, margin, margin, size, ink);
+        draw(img, c, margin, margin, size, ink);
     }
     if opts.time_overlay {
         let text = format!("t = {t_s:.3} s");
         let x = f64::from(img.width()) - margin - width_px(&text, size);
-        draw_rgba(img, &text, x, margin, size, ink);
+        draw(img, &text, x, margin, size, ink);
     }
 }
 

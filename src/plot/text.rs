@@ -71,40 +71,26 @@ fn rasterize(s: &str, x: f64, top: f64, size_px: f64, mut put: impl FnMut(i64, i
     }
 }
 
-/// Draws `s` with its top-left corner at (`x`, `top`) px: coverage blended
-/// over what is there.
-pub fn draw(img: &mut image::RgbImage, s: &str, x: f64, top: f64, size_px: f64, rgb: [u8; 3]) {
-    let (w, h) = (i64::from(img.width()), i64::from(img.height()));
-    rasterize(s, x, top, size_px, |px, py, a| {
-        if px < 0 || py < 0 || px >= w || py >= h {
-            return;
-        }
-        let dst = img.get_pixel_mut(px as u32, py as u32);
-        for k in 0..3 {
-            let v = f32::from(dst.0[k]) * (1.0 - a) + f32::from(rgb[k]) * a;
-            dst.0[k] = v.round() as u8;
-        }
-    });
-}
-
-/// [`draw`] on an RGBA image (alpha kept).
-pub fn draw_rgba(
-    img: &mut image::RgbaImage,
+/// Draws `s` with its top-left corner at (`x`, `top`) px on an RGB or RGBA
+/// image: its coverage blended over the colour channels (alpha kept).
+pub fn draw<P>(
+    img: &mut image::ImageBuffer<P, Vec<u8>>,
     s: &str,
     x: f64,
     top: f64,
     size_px: f64,
     rgb: [u8; 3],
-) {
+) where
+    P: image::Pixel<Subpixel = u8>,
+{
     let (w, h) = (i64::from(img.width()), i64::from(img.height()));
     rasterize(s, x, top, size_px, |px, py, a| {
         if px < 0 || py < 0 || px >= w || py >= h {
             return;
         }
-        let dst = img.get_pixel_mut(px as u32, py as u32);
-        for k in 0..3 {
-            let v = f32::from(dst.0[k]) * (1.0 - a) + f32::from(rgb[k]) * a;
-            dst.0[k] = v.round() as u8;
+        let dst = img.get_pixel_mut(px as u32, py as u32).channels_mut();
+        for (d, c) in dst.iter_mut().zip(rgb) {
+            *d = (f32::from(*d) * (1.0 - a) + f32::from(c) * a).round() as u8;
         }
     });
 }
