@@ -186,14 +186,9 @@ pub fn color_values(scene: &Scene, color_by: ColorBy, centerline_rel: &[[f64; 3]
     }
 }
 
-/// Where a ghost beam's hub is drawn relative to the main one (m): beside
-/// it, in a lane of its own, in both models (an overlaid ghost would hide
-/// the difference it is there to show, and share the main beam's surfaces).
-pub fn ghost_shift(scene: &Scene) -> [f64; 2] {
-    side_by_side_step(scene)
-}
-
-/// The spacing of beams drawn side by side (m), along Y: 0.4 L for the
+/// The spacing of beams drawn side by side (m), along Y, for a ghost run and
+/// the compare view's variants alike (an overlaid ghost would hide the
+/// difference it is there to show): 0.4 L for the
 /// planar model (its beams bend along X only); 1.5 L for the spatial one,
 /// whose gantry spans 1.2 L in Y and whose beams also swing in Y.
 pub fn side_by_side_step(scene: &Scene) -> [f64; 2] {
@@ -350,7 +345,7 @@ mod tests {
                 hub_m: [0.0, 0.0],
             };
             let extras = PictureExtras {
-                ghosts: vec![(state, ghost_shift(&s))],
+                ghosts: vec![(state, side_by_side_step(&s))],
                 ..Default::default()
             };
             let f = picture(&s, state, &extras);

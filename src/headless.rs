@@ -13,7 +13,7 @@ use glam::Vec3;
 use image::ImageEncoder;
 
 use crate::frame::{
-    BeamState, ColorBy, PictureExtras, color_values, ghost_shift, picture, scene_camera,
+    BeamState, ColorBy, PictureExtras, color_values, picture, scene_camera, side_by_side_step,
 };
 use crate::motion::Trajectory;
 use crate::render::offscreen::OFFSCREEN_FORMAT;
@@ -302,7 +302,7 @@ pub fn recorded_frame(
                 centerline_rel: &g.centerline,
                 hub_m: g.hub_m,
             },
-            ghost_shift(scene),
+            side_by_side_step(scene),
         ));
     }
     let frame = picture(
@@ -321,7 +321,7 @@ pub fn recorded_frame(
     if rec.ghost.get(i).is_some() {
         // frame both lanes
         // (×1.15 for the planar lanes 0.4 L apart, ×1.56 for the spatial 1.5 L)
-        let shift = ghost_shift(scene)[1] as f32;
+        let shift = side_by_side_step(scene)[1] as f32;
         camera.target.y += 0.5 * shift;
         camera.distance_m *= 1.0 + 0.375 * shift / scene.params.beam.length_m as f32;
     }

@@ -59,12 +59,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                 Some(p) => scene::edit::SceneDoc::open(p)?.0,
                 None => scene::edit::SceneDoc::new(DEFAULT_SCENE, None),
             };
-            let edits: Vec<scene::edit::Edit> = o
-                .set
-                .iter()
-                .filter_map(|kv| kv.split_once('='))
-                .map(|(k, v)| scene::edit::Edit::set(k.trim(), v.trim()))
-                .collect();
+            let edits: Vec<scene::edit::Edit> = scene::edit::Edit::from_set_pairs(&o.set);
             if !edits.is_empty() {
                 doc.apply(&edits)
                     .map_err(|e| BadInput(format!("--set {e}")))?;

@@ -104,12 +104,12 @@ pub fn render_ui(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Vec<P
         let mut out = ctx.run_ui(raw(0), |ui| sandbox.ui(ui, &name));
         for pass in 1..6 {
             let textures = std::mem::take(&mut out.textures_delta);
-            upload(&gpu, &mut egui_renderer, textures);
+            super::upload_textures(&gpu, &mut egui_renderer, textures);
             out = ctx.run_ui(raw(pass), |ui| sandbox.ui(ui, &name));
         }
         let textures = std::mem::take(&mut out.textures_delta);
         let jobs = ctx.tessellate(out.shapes, out.pixels_per_point);
-        let to_free = upload(&gpu, &mut egui_renderer, textures);
+        let to_free = super::upload_textures(&gpu, &mut egui_renderer, textures);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [w, h],
             pixels_per_point: out.pixels_per_point,
@@ -138,22 +138,6 @@ pub fn render_ui(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Vec<P
         written.push(path);
     }
     Ok(written)
-}
-
-/// Uploads egui's new textures; returns those to free after the frame.
-fn upload(
-    gpu: &Gpu,
-    r: &mut egui_wgpu::Renderer,
-    mut textures: egui::TexturesDelta,
-) -> Vec<egui::TextureId> {
-    for (id, deltas) in &textures.set {
-        for delta in deltas {
-            r.update_texture(&gpu.device, &gpu.queue, *id, delta);
-        }
-    }
-    let free = std::mem::take(&mut textures.free).into_iter().collect();
-    textures.clear();
-    free
 }
 
 /// Seeks every physics thread to `t` (clamped to the run) and waits until

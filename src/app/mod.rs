@@ -254,15 +254,11 @@ impl Live {
             .handle_platform_output(&self.window, out.platform_output);
         let ppp = out.pixels_per_point;
         let jobs = self.egui_ctx.tessellate(out.shapes, ppp);
-        let mut textures = std::mem::take(&mut out.textures_delta);
-        for (id, deltas) in &textures.set {
-            for delta in deltas {
-                self.egui_renderer
-                    .update_texture(&self.gpu.device, &self.gpu.queue, *id, delta);
-            }
-        }
-        let to_free = std::mem::take(&mut textures.free);
-        textures.clear();
+        let to_free = upload_textures(
+            &self.gpu,
+            &mut self.egui_renderer,
+            std::mem::take(&mut out.textures_delta),
+        );
         let size = (self.config.width, self.config.height);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [size.0, size.1],
@@ -339,6 +335,23 @@ impl Live {
         self.frames += 1;
         Ok(())
     }
+}
+
+/// Uploads egui's new and changed textures; returns those to free once the
+/// frame is drawn (the window and the offscreen capture alike).
+fn upload_textures(
+    gpu: &Gpu,
+    r: &mut egui_wgpu::Renderer,
+    mut textures: egui::TexturesDelta,
+) -> Vec<egui::TextureId> {
+    for (id, deltas) in &textures.set {
+        for delta in deltas {
+            r.update_texture(&gpu.device, &gpu.queue, *id, delta);
+        }
+    }
+    let free = std::mem::take(&mut textures.free).into_iter().collect();
+    textures.clear();
+    free
 }
 
 /// The window icon (assets/icon.png, drawn by assets/make_icon.py).

@@ -732,12 +732,7 @@ impl Sandbox {
             return;
         };
         let path = lesson.scene_path();
-        let edits: Vec<Edit> = lesson.steps[step]
-            .set
-            .iter()
-            .filter_map(|kv| kv.split_once('='))
-            .map(|(k, v)| Edit::set(k.trim(), v.trim()))
-            .collect();
+        let edits: Vec<Edit> = Edit::from_set_pairs(&lesson.steps[step].set);
         let loaded = SceneDoc::open(&path)
             .map_err(|e| e.to_string())
             .and_then(|(mut doc, _)| {

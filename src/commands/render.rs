@@ -225,12 +225,7 @@ fn ui_capture(
         }
     }
     let (mut doc, _) = SceneDoc::open(&a.scene)?;
-    let edits: Vec<Edit> = o
-        .set
-        .iter()
-        .filter_map(|kv| kv.split_once('='))
-        .map(|(k, v)| Edit::set(k.trim(), v.trim()))
-        .collect();
+    let edits: Vec<Edit> = Edit::from_set_pairs(&o.set);
     if !edits.is_empty() {
         doc.apply(&edits)
             .map_err(|e| BadInput(format!("--set {e}")))?;

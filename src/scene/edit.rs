@@ -32,6 +32,16 @@ impl Edit {
         Self::Set(key.to_string(), value.into())
     }
 
+    /// The edits `--set KEY=VALUE` pairs make (a lesson step's `set` list
+    /// too); a pair without `=` is skipped (the scene loader refuses those).
+    pub fn from_set_pairs(pairs: &[String]) -> Vec<Self> {
+        pairs
+            .iter()
+            .filter_map(|kv| kv.split_once('='))
+            .map(|(k, v)| Self::set(k.trim(), v.trim()))
+            .collect()
+    }
+
     /// `Edit::Remove` of a key.
     pub fn remove(key: &str) -> Self {
         Self::Remove(key.to_string())
