@@ -6,7 +6,8 @@
 struct Globals {
     // clip_from_world
     view_proj: mat4x4<f32>,
-    // direction towards the key light, world space (w unused)
+    // direction towards the key light, world space; w = 1: the target is
+    // plain 8-bit (not sRGB), so the shader encodes its output to sRGB itself
     light_dir: vec4<f32>,
     // camera position, world space (w unused)
     eye: vec4<f32>,
@@ -48,8 +49,26 @@ fn vs_overlay(v: VertexIn) -> VertexOut {
     return out;
 }
 
+// the sRGB transfer function, for a target that does not apply it
+fn srgb_from_linear(c: vec3<f32>) -> vec3<f32> {
+    let lo = c * 12.92;
+    let hi = 1.055 * pow(max(c, vec3<f32>(0.0031308)), vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(hi, lo, c <= vec3<f32>(0.0031308));
+}
+
+fn to_target(c: vec4<f32>) -> vec4<f32> {
+    if (globals.light_dir.w > 0.5) {
+        return vec4<f32>(srgb_from_linear(clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0))), c.a);
+    }
+    return c;
+}
+
 @fragment
 fn fs_main(f: VertexOut) -> @location(0) vec4<f32> {
+    return to_target(shade(f));
+}
+
+fn shade(f: VertexOut) -> vec4<f32> {
     let len = length(f.normal);
     if (len < 0.5) {
         return f.color;

@@ -282,12 +282,12 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
     let legend = match extras.color_by {
         ColorBy::Solid => None,
         ColorBy::Strain => Some(Legend {
-            title: "strain".into(),
+            title: "bending strain (m/m)".into(),
             max_label: format!("{:.1e}", extras.color_full_scale),
             signed,
         }),
         ColorBy::Deflection => Some(Legend {
-            title: "defl mm".into(),
+            title: "deflection (mm)".into(),
             max_label: format!("{:.1}", extras.color_full_scale * 1e3),
             signed,
         }),

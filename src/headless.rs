@@ -17,7 +17,7 @@ use crate::frame::{
 };
 use crate::motion::Trajectory;
 use crate::render::offscreen::OFFSCREEN_FORMAT;
-use crate::render::{Camera, FrameData, Gpu, GpuError, Offscreen, Renderer};
+use crate::render::{Camera, FrameData, Gpu, GpuError, Offscreen, OverlayText, Renderer};
 use crate::scene::{Scene, ShaperChoice};
 use crate::sim::RunError;
 use crate::sim::command::{impulses_for, scene_trajectory, shape};
@@ -75,7 +75,29 @@ impl Headless {
             .render(&mut enc, &self.target.view, frame.clear_color);
         self.target.copy_to_buffer(&mut enc);
         self.gpu.queue.submit([enc.finish()]);
-        self.target.read(&self.gpu)
+        let mut img = self.target.read(&self.gpu)?;
+        draw_overlay_texts(&mut img, &self.renderer.mesh().texts);
+        Ok(img)
+    }
+}
+
+/// Draws the picture's overlay text (legend numbers, grid scale) with egui's
+/// font, as the sandbox's painter draws it over the 3D view.
+pub fn draw_overlay_texts(img: &mut image::RgbaImage, texts: &[OverlayText]) {
+    use crate::plot::text::{draw, width_px};
+    let (w, h) = (img.width() as f32, img.height() as f32);
+    for t in texts {
+        let size = t.size_px(h);
+        let tw = width_px(&t.text, f64::from(size)) as f32;
+        let (x, y) = t.top_left_px(w, h, tw, size);
+        draw(
+            img,
+            &t.text,
+            f64::from(x),
+            f64::from(y),
+            f64::from(size),
+            t.srgb8(),
+        );
     }
 }
 

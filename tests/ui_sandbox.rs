@@ -777,3 +777,75 @@ fn a_lesson_opens_from_the_menu_and_walks_its_steps() {
     assert!(!h.state().sandbox.view.lesson.active());
     assert!(h.query_by_label("A quick move, no shaping").is_none());
 }
+
+/// The 3D view is the central panel's widget: egui's pointer drives the
+/// camera (drag orbits, right-drag pans, scroll zooms) and Shift+drag jogs
+/// the hub to the point of the floor under the pointer.
+#[test]
+fn the_3d_view_takes_the_pointer_orbit_pan_zoom_and_shift_drag_jog() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.run_steps(3);
+    let rect = h.state().sandbox.view3d.rect;
+    assert!(
+        rect.width() > 400.0 && rect.height() > 300.0,
+        "the view takes the central panel: {rect:?}"
+    );
+    let c = rect.center();
+    let before = h.state().sandbox.camera;
+    drag(
+        &mut h,
+        &[c, c + egui::vec2(30.0, 0.0), c + egui::vec2(60.0, 10.0)],
+    );
+    let after = h.state().sandbox.camera;
+    assert!(
+        (after.yaw_rad - before.yaw_rad).abs() > 0.2,
+        "a drag orbits: yaw {} -> {}",
+        before.yaw_rad,
+        after.yaw_rad
+    );
+    // a drag that starts on a side panel does not move the camera
+    let side = egui::pos2(100.0, 900.0);
+    drag(&mut h, &[side, side + egui::vec2(60.0, 0.0)]);
+    assert_eq!(h.state().sandbox.camera.yaw_rad, after.yaw_rad);
+    // scroll over the view zooms in
+    let d0 = h.state().sandbox.camera.distance_m;
+    h.input_mut().events.push(egui::Event::PointerMoved(c));
+    h.input_mut().events.push(egui::Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(0.0, 200.0),
+        modifiers: egui::Modifiers::NONE,
+        phase: egui::TouchPhase::Move,
+        source: egui::MouseWheelSource::Wheel,
+    });
+    h.run_steps(20);
+    let d1 = h.state().sandbox.camera.distance_m;
+    assert!(d1 < 0.95 * d0, "scrolling zooms in: {d0} -> {d1}");
+    // Shift+drag: the hub is sent to the floor point under the pointer
+    let target = c + egui::vec2(80.0, 0.0);
+    let shift = egui::Modifiers::SHIFT;
+    h.input_mut().events.push(egui::Event::PointerMoved(c));
+    h.input_mut()
+        .events
+        .push(egui::Event::ModifiersChanged(shift));
+    h.step();
+    h.input_mut().events.push(egui::Event::PointerButton {
+        pos: c,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: shift,
+    });
+    h.step();
+    h.input_mut().events.push(egui::Event::PointerMoved(target));
+    frames_until(&mut h, |a| a.sandbox.snapshot().jog_target_m.is_some());
+    let goal = h.state().sandbox.snapshot().jog_target_m.unwrap();
+    let cam = h.state().sandbox.camera;
+    let v = h.state().sandbox.view3d.rect;
+    let local = target - v.min;
+    let want = cam
+        .pick_plane_z(local.x, local.y, v.width() as u32, v.height() as u32, 0.0)
+        .unwrap();
+    assert!(
+        (goal[0] - f64::from(want.x)).abs() < 1e-4 && (goal[1] - f64::from(want.y)).abs() < 1e-4,
+        "jog target {goal:?}, floor point under the pointer {want:?}"
+    );
+}

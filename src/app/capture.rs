@@ -14,6 +14,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context as _, Result, bail};
 
 use super::sandbox::Sandbox;
+use super::view_target::{VIEW_FORMAT, ViewTarget};
 use crate::render::{Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
@@ -44,9 +45,11 @@ const SEEK_TIMEOUT: Duration = Duration::from_secs(60);
 pub fn render_ui(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Vec<PathBuf>> {
     let (w, h) = c.size;
     let gpu = Gpu::headless()?;
-    // egui draws into the unorm view, the 3D view into the sRGB one, as in the window
+    // egui draws the panels and the 3D view's texture into a plain 8-bit
+    // target, as into the window's surface
     let target = Offscreen::with_format(&gpu.device, w, h, wgpu::TextureFormat::Rgba8Unorm);
-    let mut renderer = Renderer::with_samples(&gpu.device, wgpu::TextureFormat::Rgba8UnormSrgb, 1);
+    let mut renderer = Renderer::with_samples(&gpu.device, VIEW_FORMAT, 1);
+    let mut view: Option<ViewTarget> = None;
     let mut egui_renderer = egui_wgpu::Renderer::new(
         &gpu.device,
         wgpu::TextureFormat::Rgba8Unorm,
@@ -96,17 +99,29 @@ pub fn render_ui(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Vec<P
             max_texture_side: Some(max_side),
             ..Default::default()
         };
-        // the picture first: it places the beams' labels the panels draw
-        let frame = sandbox.frame(&scene);
         // egui lays out in its first pass what it paints in later ones, and
-        // a new area (a card, the readouts) takes a few passes to settle
+        // a new area (a card, the readouts) takes a few passes to settle; the
+        // 3D view's texture follows the central panel's size as it settles
         let name = scene.name.clone();
-        let mut out = ctx.run_ui(raw(0), |ui| sandbox.ui(ui, &name));
-        for pass in 1..6 {
-            let textures = std::mem::take(&mut out.textures_delta);
-            super::upload_textures(&gpu, &mut egui_renderer, textures);
-            out = ctx.run_ui(raw(pass), |ui| sandbox.ui(ui, &name));
+        let mut out = None;
+        for pass in 0..6 {
+            let px = sandbox.view3d.size_px(zoom);
+            sandbox.view3d.texture = Some(ViewTarget::ensure(
+                &mut view,
+                &gpu,
+                &mut egui_renderer,
+                px,
+                (w, h),
+            ));
+            // the picture first: it places the beams' labels the panels draw
+            let _ = sandbox.frame(&scene);
+            if let Some(o) = out.take() {
+                let o: egui::FullOutput = o;
+                super::upload_textures(&gpu, &mut egui_renderer, o.textures_delta);
+            }
+            out = Some(ctx.run_ui(raw(pass), |ui| sandbox.ui(ui, &name)));
         }
+        let mut out = out.expect("six passes ran");
         let textures = std::mem::take(&mut out.textures_delta);
         let jobs = ctx.tessellate(out.shapes, out.pixels_per_point);
         let to_free = super::upload_textures(&gpu, &mut egui_renderer, textures);
@@ -114,16 +129,18 @@ pub fn render_ui(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Vec<P
             size_in_pixels: [w, h],
             pixels_per_point: out.pixels_per_point,
         };
-        renderer.prepare(&gpu.device, &gpu.queue, &frame, &sandbox.camera, (w, h));
+        let frame = sandbox.frame(&scene);
         let mut enc = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("ui capture"),
             });
-        renderer.render(&mut enc, &target.srgb_view, frame.clear_color);
+        let view = view.as_ref().expect("made in the first pass");
+        view.draw(&gpu, &mut renderer, &mut enc, &frame, &sandbox.camera);
         let extra = egui_renderer.update_buffers(&gpu.device, &gpu.queue, &mut enc, &jobs, &screen);
         {
-            let mut pass = super::egui_pass(&mut enc, &target.view).forget_lifetime();
+            let mut pass =
+                super::egui_pass(&mut enc, &target.view, frame.clear_color).forget_lifetime();
             egui_renderer.render(&mut pass, &jobs, &screen);
         }
         target.copy_to_buffer(&mut enc);

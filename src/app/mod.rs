@@ -3,8 +3,10 @@
 //! The physics runs on its own thread (`sim::thread`): the window sends it
 //! commands (play, pause, speed, step, seek, reset, a changed scene) and each
 //! frame reads its latest snapshot, builds the picture from the snapshot's
-//! centerline, draws it into the surface with the same `Renderer` the
-//! headless path uses, then draws the egui panels over it. A shaped scene
+//! centerline, draws it with the same `Renderer` the headless path uses
+//! into a texture (`view_target`) that egui shows in its central panel, and
+//! draws the panels around it. Camera and keyboard input are egui's, read in
+//! the sandbox (`ui::view3d`, `keys`). A shaped scene
 //! also runs unshaped on a second physics thread, drawn as a ghost beside it.
 //! `--exit-after-frames N` stops after N frames (smoke tests), optionally
 //! writing the last frame, panels included, to a PNG.
@@ -14,7 +16,7 @@ use std::sync::Arc;
 
 use anyhow::{Context as _, Result};
 use winit::application::ApplicationHandler;
-use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
@@ -23,6 +25,7 @@ mod keys;
 mod panels;
 mod physics;
 pub mod sandbox;
+mod view_target;
 
 pub use panels::{
     command_paths, compare_rows, duration_for, mode_rows, panel_choice, panel_from_scene,
@@ -33,6 +36,7 @@ pub use sandbox::Sandbox;
 use crate::render::{Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
+use view_target::{VIEW_FORMAT, ViewTarget};
 
 /// Options of the window.
 #[derive(Debug, Clone, Default)]
@@ -79,16 +83,14 @@ struct Live {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
+    /// The texture the 3D view is drawn into.
+    view: Option<ViewTarget>,
     egui_ctx: egui::Context,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
     /// Panels, physics and the scene document.
     sandbox: Sandbox,
     frames: u64,
-    drag: Option<(MouseButton, (f64, f64))>,
-    cursor: (f64, f64),
-    /// Shift+drag in the 3D view jogs the hub.
-    shift_held: bool,
 }
 
 struct App {
@@ -127,24 +129,14 @@ impl App {
         let caps = surface.get_capabilities(&gpu.adapter);
         // egui blends in gamma space on a plain 8-bit surface (what it
         // prefers: on a software rasterizer, blending on an sRGB target costs
-        // half the frame); the 3D view draws through an sRGB view of the same
-        // texture. The GL backend cannot re-view a surface: there both draw
-        // on an sRGB surface.
-        let gl = gpu.adapter.get_info().backend == wgpu::Backend::Gl;
+        // half the frame); the 3D view is a texture of its own
         let format = caps
             .formats
             .iter()
             .copied()
-            .find(|f| {
-                if gl {
-                    f.is_srgb()
-                } else {
-                    !f.is_srgb() && f.add_srgb_suffix() != *f
-                }
-            })
+            .find(|f| !f.is_srgb())
             .or_else(|| caps.formats.first().copied())
             .context("the surface offers no colour format")?;
-        let scene_format = format.add_srgb_suffix();
         let size = window.inner_size();
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -154,11 +146,7 @@ impl App {
             present_mode: wgpu::PresentMode::AutoVsync,
             desired_maximum_frame_latency: 2,
             alpha_mode: caps.alpha_modes[0],
-            view_formats: if scene_format != format {
-                vec![scene_format]
-            } else {
-                vec![]
-            },
+            view_formats: vec![],
             color_space: Default::default(),
         };
         surface.configure(&gpu.device, &config);
@@ -168,7 +156,7 @@ impl App {
         let software = gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let samples = self.options.msaa.unwrap_or(if software { 1 } else { 4 });
         log::info!("window: {samples} sample(s) per pixel");
-        let renderer = Renderer::with_samples(&gpu.device, scene_format, samples);
+        let renderer = Renderer::with_samples(&gpu.device, VIEW_FORMAT, samples);
         let egui_ctx = egui::Context::default();
         // the panels' anti-aliasing follows the 3D view's: egui's feathered
         // edges are a fifth of a software rasterizer's frame
@@ -201,7 +189,7 @@ impl App {
         Ok(Live {
             sandbox,
             fullscreen: false,
-            shift_held: false,
+            view: None,
             window,
             gpu,
             surface,
@@ -211,8 +199,6 @@ impl App {
             egui_state,
             egui_renderer,
             frames: 0,
-            drag: None,
-            cursor: (0.0, 0.0),
         })
     }
 }
@@ -239,6 +225,18 @@ impl Live {
                     .then_some(winit::window::Fullscreen::Borderless(None)),
             );
         }
+        // the 3D view's texture at the size the central panel had last frame
+        let view_px = self
+            .sandbox
+            .view3d
+            .size_px(self.egui_ctx.pixels_per_point());
+        self.sandbox.view3d.texture = Some(ViewTarget::ensure(
+            &mut self.view,
+            &self.gpu,
+            &mut self.egui_renderer,
+            view_px,
+            (self.config.width, self.config.height),
+        ));
         let frame = self.sandbox.frame(scene);
         if self.sandbox.view.follow_hub
             && let Some(b) = frame.beams.first()
@@ -274,29 +272,23 @@ impl Live {
             }
         };
         let target = surface_tex.texture.create_view(&Default::default());
-        let scene_target = surface_tex
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor {
-                format: Some(self.config.format.add_srgb_suffix()),
-                ..Default::default()
-            });
         let shot = screenshot
             .map(|_| Offscreen::with_format(&self.gpu.device, size.0, size.1, self.config.format));
-        self.renderer.prepare(
-            &self.gpu.device,
-            &self.gpu.queue,
-            &frame,
-            &self.sandbox.camera,
-            size,
-        );
         let mut enc = self
             .gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("window frame"),
             });
-        self.renderer
-            .render(&mut enc, &scene_target, frame.clear_color);
+        if let Some(v) = &self.view {
+            v.draw(
+                &self.gpu,
+                &mut self.renderer,
+                &mut enc,
+                &frame,
+                &self.sandbox.camera,
+            );
+        }
         let extra = self.egui_renderer.update_buffers(
             &self.gpu.device,
             &self.gpu.queue,
@@ -304,16 +296,15 @@ impl Live {
             &jobs,
             &screen,
         );
+        let clear = frame.clear_color;
         {
-            let mut pass = egui_pass(&mut enc, &target).forget_lifetime();
+            let mut pass = egui_pass(&mut enc, &target, clear).forget_lifetime();
             self.egui_renderer.render(&mut pass, &jobs, &screen);
         }
         if let Some(shot) = shot.as_ref() {
-            // the same prepared frame and panels, drawn again into a readable texture
-            self.renderer
-                .render(&mut enc, &shot.srgb_view, frame.clear_color);
+            // the same panels and picture, drawn again into a readable texture
             {
-                let mut pass = egui_pass(&mut enc, &shot.view).forget_lifetime();
+                let mut pass = egui_pass(&mut enc, &shot.view, clear).forget_lifetime();
                 self.egui_renderer.render(&mut pass, &jobs, &screen);
             }
             shot.copy_to_buffer(&mut enc);
@@ -363,9 +354,12 @@ fn window_icon() -> Option<winit::window::Icon> {
     winit::window::Icon::from_rgba(img.into_raw(), w, h).ok()
 }
 
+/// egui's pass over a whole target, cleared first to `clear` (linear RGB,
+/// what shows where no panel or picture is).
 fn egui_pass<'a>(
     enc: &'a mut wgpu::CommandEncoder,
     target: &'a wgpu::TextureView,
+    clear: [f32; 3],
 ) -> wgpu::RenderPass<'a> {
     enc.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("egui pass"),
@@ -374,7 +368,12 @@ fn egui_pass<'a>(
             depth_slice: None,
             resolve_target: None,
             ops: wgpu::Operations {
-                load: wgpu::LoadOp::Load,
+                load: wgpu::LoadOp::Clear(wgpu::Color {
+                    r: f64::from(clear[0]),
+                    g: f64::from(clear[1]),
+                    b: f64::from(clear[2]),
+                    a: 1.0,
+                }),
                 store: wgpu::StoreOp::Store,
             },
         })],
@@ -404,10 +403,8 @@ impl ApplicationHandler for App {
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let Some(live) = &mut self.state else { return };
-        let consumed = live
-            .egui_state
-            .on_window_event(&live.window, &event)
-            .consumed;
+        // all input goes to egui; the sandbox reads the 3D view's from it
+        let _ = live.egui_state.on_window_event(&live.window, &event);
         match event {
             // unsaved edits: ask first (the sandbox shows the question)
             WindowEvent::CloseRequested => {
@@ -464,43 +461,6 @@ impl ApplicationHandler for App {
                     return;
                 }
                 live.window.request_redraw();
-            }
-            WindowEvent::MouseInput { state, button, .. } => {
-                if state == ElementState::Pressed && !live.egui_ctx.egui_wants_pointer_input() {
-                    live.drag = Some((button, live.cursor));
-                } else if state == ElementState::Released {
-                    live.drag = None;
-                    live.sandbox.view_jog = None;
-                }
-            }
-            WindowEvent::ModifiersChanged(m) => live.shift_held = m.state().shift_key(),
-            WindowEvent::CursorMoved { position, .. } => {
-                let p = (position.x, position.y);
-                if let Some((button, last)) = live.drag {
-                    let (dx, dy) = ((p.0 - last.0) as f32, (p.1 - last.1) as f32);
-                    match button {
-                        // Shift+drag grabs the hub: the point of the hub's plane under the pointer
-                        MouseButton::Left if live.shift_held => {
-                            let (w, h) = (live.config.width, live.config.height);
-                            live.sandbox.view_jog = live
-                                .sandbox
-                                .camera
-                                .pick_plane_z(p.0 as f32, p.1 as f32, w, h, 0.0)
-                                .map(|v| [v.x as f64, v.y as f64]);
-                        }
-                        MouseButton::Left => live.sandbox.camera.orbit(dx, dy),
-                        _ => live.sandbox.camera.pan(dx, dy),
-                    }
-                    live.drag = Some((button, p));
-                }
-                live.cursor = p;
-            }
-            WindowEvent::MouseWheel { delta, .. } if !consumed => {
-                let steps = match delta {
-                    MouseScrollDelta::LineDelta(_, y) => y,
-                    MouseScrollDelta::PixelDelta(d) => d.y as f32 / 50.0,
-                };
-                live.sandbox.camera.zoom(steps);
             }
             _ => {}
         }

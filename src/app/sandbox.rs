@@ -15,6 +15,7 @@ use crate::render::Camera;
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, EditError, SceneDoc};
 use crate::sim::thread::{SimCommand, Snapshot};
+use crate::ui::view3d::JogInput;
 use crate::ui::{PlotSample, ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
 
 use super::panels::*;
@@ -50,6 +51,8 @@ pub struct Sandbox {
     labels: Vec<(String, glam::Vec3)>,
     /// The open lesson, if any.
     lesson: Option<crate::scene::lesson::Lesson>,
+    /// The 3D view: where it is on screen, its texture and overlay text.
+    pub view3d: crate::ui::view3d::View3d,
 }
 
 impl Sandbox {
@@ -77,6 +80,7 @@ impl Sandbox {
             quit: false,
             labels: Vec::new(),
             lesson: None,
+            view3d: Default::default(),
         };
         sb.view.scene_path = scene_path;
         sb.view.presets = scene_presets();
@@ -207,7 +211,13 @@ impl Sandbox {
         }
         crate::ui::lesson_card::lesson_card_ui(&ctx, &mut view.lesson);
         crate::ui::close_prompt_ui(&ctx, view);
-        self.label_beams(&ctx);
+        // last: the central panel takes what the other panels left
+        match crate::ui::view3d::view3d_ui(ui, &mut self.view3d, &mut self.camera) {
+            JogInput::None => {}
+            JogInput::To(p) => self.view_jog = Some(p),
+            JogInput::Released => self.view_jog = None,
+        }
+        self.label_beams(ui);
     }
 
     /// What presentation mode's readouts say: the tip now, the residual of
@@ -256,15 +266,17 @@ impl Sandbox {
     }
 
     /// Names each beam by its shaper, just above its tip, when several are
-    /// shown (the 3D view fills the window behind the panels, so the camera
-    /// projects onto the window's rectangle).
-    fn label_beams(&self, ctx: &egui::Context) {
+    /// shown (projected onto the 3D view's rectangle, painted inside it).
+    fn label_beams(&self, ui: &egui::Ui) {
         if self.labels.len() < 2 {
             return;
         }
-        let rect = ctx.content_rect();
+        let rect = self.view3d.rect;
         let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
-        let painter = ctx.layer_painter(egui::LayerId::background());
+        let painter = ui
+            .ctx()
+            .layer_painter(egui::LayerId::background())
+            .with_clip_rect(rect);
         let font = egui::FontId::proportional(14.0);
         // each label above its tip, stacked where it would cover another
         let shown: Vec<(&String, std::sync::Arc<egui::Galley>, egui::Pos2)> = self
@@ -612,6 +624,15 @@ impl Sandbox {
 
     /// The 3D picture of this instant: the scene's beam and the variants'.
     pub fn frame(&mut self, scene: &Scene) -> crate::render::FrameData {
+        let frame = self.picture(scene);
+        let r = self.view3d.rect;
+        let aspect = r.width().max(1.0) / r.height().max(1.0);
+        self.view3d.texts = crate::render::mesh::overlay_texts(&frame, aspect);
+        frame
+    }
+
+    /// The picture of the runs as they now are, the beams' labels noted.
+    fn picture(&mut self, scene: &Scene) -> crate::render::FrameData {
         let sign = scene.params.gravity.axis_sign();
         let color_by = self.view.color_by;
         let snap: Arc<Snapshot> = self.physics.main().snapshot();

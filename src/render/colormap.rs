@@ -25,6 +25,17 @@ pub fn diverging(v: f32) -> [f32; 3] {
     ]
 }
 
+/// The sRGB transfer function: a linear channel value (0..1) as stored in an
+/// 8-bit sRGB pixel (0..1). The shader has its twin for plain 8-bit targets.
+pub fn srgb_from_linear(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

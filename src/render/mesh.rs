@@ -8,7 +8,6 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec3};
 
 use super::colormap::diverging;
-use super::font;
 
 /// One vertex of the scene shader.
 #[repr(C)]
@@ -116,7 +115,7 @@ pub struct Polyline {
 /// The colour legend in the picture's corner.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Legend {
-    /// What the colours mean, e.g. "strain" or "defl mm" (the font's letters).
+    /// What the colours mean, with the unit, e.g. "deflection (mm)".
     pub title: String,
     /// Value at the top of the bar.
     pub max_label: String,
@@ -184,8 +183,10 @@ pub struct FrameMesh {
     pub ghost_tris: Vec<Vertex>,
     /// Unlit lines (world).
     pub lines: Vec<Vertex>,
-    /// Unlit triangles in normalised device coordinates (legend, labels).
+    /// Unlit triangles in normalised device coordinates (the legend's bar).
     pub overlay: Vec<Vertex>,
+    /// Text over the picture, drawn by whoever shows it.
+    pub texts: Vec<OverlayText>,
 }
 
 fn v(p: Vec3, n: Vec3, c: [f32; 3], a: f32) -> Vertex {
@@ -375,23 +376,74 @@ fn push_quad(lo: Vec2, hi: Vec2, bottom: [f32; 3], top: [f32; 3], out: &mut Vec<
     ]);
 }
 
-/// Writes `text` with its top-left corner at `at` (device coordinates), glyph
-/// cells `cell` wide (x, y in device units).
-pub fn push_text(text: &str, at: Vec2, cell: Vec2, color: [f32; 3], out: &mut Vec<Vertex>) {
-    for (cx, cy) in font::cells(text) {
-        let lo = Vec2::new(at.x + cx as f32 * cell.x, at.y - (cy + 1) as f32 * cell.y);
-        push_quad(lo, lo + cell, color, color, out);
+/// Where a line of overlay text sits against its anchor point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TextAnchor {
+    /// The anchor is the text's bottom-left corner.
+    BottomLeft,
+    /// The anchor is the text's bottom-right corner.
+    BottomRight,
+}
+
+/// A line of text over the 3D view (the colour legend's numbers and title,
+/// the grid's scale), as data: drawn with egui's font by whoever shows the
+/// picture (egui's painter in the sandbox, `plot::text` in headless frames),
+/// so it is as crisp as the panels' text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverlayText {
+    /// The text.
+    pub text: String,
+    /// Anchor point in normalised device coordinates (x right, y up, −1..1).
+    pub at_ndc: Vec2,
+    /// How the text sits against `at_ndc`.
+    pub anchor: TextAnchor,
+    /// The text's bottom is raised this many line heights above the anchor
+    /// (−0.5 centres it on the anchor): spacing in lines stays right when
+    /// the font's size is held at its minimum in a small picture.
+    pub lines_up: f32,
+    /// Font size as a fraction of the view's height.
+    pub size_of_height: f32,
+    /// Colour (linear RGB).
+    pub color: [f32; 3],
+}
+
+/// Text height of the overlay, as a fraction of the view's height (18 px at 720).
+const OVERLAY_TEXT_SIZE: f32 = 0.025;
+
+impl OverlayText {
+    /// Top-left corner (px) of the text in a `width`×`height` view, given its
+    /// width `text_w_px` and font size `size_px` (the text's line height).
+    pub fn top_left_px(&self, width: f32, height: f32, text_w_px: f32, size_px: f32) -> (f32, f32) {
+        let x = (self.at_ndc.x + 1.0) * 0.5 * width;
+        let y = (1.0 - self.at_ndc.y) * 0.5 * height - self.lines_up * size_px;
+        match self.anchor {
+            TextAnchor::BottomLeft => (x, y - size_px),
+            TextAnchor::BottomRight => (x - text_w_px, y - size_px),
+        }
+    }
+
+    /// The colour as 8-bit sRGB (what a PNG or egui's `Color32` holds).
+    pub fn srgb8(&self) -> [u8; 3] {
+        self.color
+            .map(|c| (super::colormap::srgb_from_linear(c) * 255.0).round() as u8)
+    }
+
+    /// Font size (px) in a view `height` px high.
+    pub fn size_px(&self, height: f32) -> f32 {
+        (self.size_of_height * height).max(11.0)
     }
 }
 
-/// The legend: a vertical colour bar at the right edge with the top value,
-/// zero and the bottom value written to its left, and a title above it.
-/// `aspect` = width/height.
-fn push_legend(legend: &Legend, aspect: f32, out: &mut Vec<Vertex>) {
-    // one glyph cell is 1/160 of the height, square on screen
-    let cell = Vec2::new(0.0125 / aspect, 0.0125);
+/// The legend's colour bar, on the right edge (its numbers and title are
+/// `overlay_texts`). `aspect` = width/height.
+fn legend_bar(aspect: f32) -> (f32, f32, f32, f32) {
     let (x1, x0) = (0.96, 0.96 - 0.03 / aspect);
-    let (y0, y1) = (-0.55, 0.55);
+    (x0, x1, -0.55, 0.55)
+}
+
+/// Appends the legend's colour bar (quads in device coordinates).
+fn push_legend(legend: &Legend, aspect: f32, out: &mut Vec<Vertex>) {
+    let (x0, x1, y0, y1) = legend_bar(aspect);
     const STEPS: usize = 32;
     for i in 0..STEPS {
         let (a, b) = (i as f32 / STEPS as f32, (i + 1) as f32 / STEPS as f32);
@@ -405,33 +457,59 @@ fn push_legend(legend: &Legend, aspect: f32, out: &mut Vec<Vertex>) {
             out,
         );
     }
-    // right-aligned against the bar
-    let width = |t: &str| t.chars().count() as f32 * 6.0 * cell.x;
-    let left_of_bar = |t: &str| x0 - 1.5 * cell.x - width(t);
-    let top = legend.max_label.clone();
-    let bottom = format!("-{}", legend.max_label);
-    let labels: Vec<(&str, f32)> = if legend.signed {
-        vec![(&top, y1), ("0", 0.0), (&bottom, y0)]
-    } else {
-        vec![(&top, y1), ("0", y0)]
+}
+
+/// The text over the picture: the legend's values (right-aligned against its
+/// bar, each centred on its value) and title (above the bar), and the grid's
+/// scale (bottom left). `aspect` = width/height.
+pub fn overlay_texts(frame: &FrameData, aspect: f32) -> Vec<OverlayText> {
+    let aspect = aspect.max(1e-3);
+    let line = |text: String, at_ndc: Vec2, lines_up: f32, anchor: TextAnchor, color| OverlayText {
+        text,
+        at_ndc,
+        anchor,
+        lines_up,
+        size_of_height: OVERLAY_TEXT_SIZE,
+        color,
     };
-    for (text, y) in labels {
-        push_text(
-            text,
-            Vec2::new(left_of_bar(text), y + 3.5 * cell.y),
-            cell,
+    let mut texts = Vec::new();
+    if let Some(legend) = &frame.legend {
+        let (x0, x1, y0, y1) = legend_bar(aspect);
+        let gap = 0.012 / aspect;
+        let values: Vec<(String, f32)> = if legend.signed {
+            vec![
+                (legend.max_label.clone(), y1),
+                ("0".into(), 0.0),
+                (format!("\u{2212}{}", legend.max_label), y0),
+            ]
+        } else {
+            vec![(legend.max_label.clone(), y1), ("0".into(), y0)]
+        };
+        for (text, y) in values {
+            texts.push(line(
+                text,
+                Vec2::new(x0 - gap, y),
+                -0.5,
+                TextAnchor::BottomRight,
+                palette::TEXT,
+            ));
+        }
+        texts.push(line(
+            legend.title.clone(),
+            Vec2::new(x1, y1),
+            0.6,
+            TextAnchor::BottomRight,
             palette::TEXT,
-            out,
-        );
+        ));
     }
-    let title = &legend.title;
-    push_text(
-        title,
-        Vec2::new(x1 - width(title), y1 + 12.0 * cell.y),
-        cell,
-        palette::TEXT,
-        out,
-    );
+    texts.push(line(
+        format!("grid {:.0} mm", frame.grid.1 * 1000.0),
+        Vec2::new(-0.96, -0.94),
+        0.0,
+        TextAnchor::BottomLeft,
+        palette::GRID_MAJOR,
+    ));
+    texts
 }
 
 /// The rails or gantry that carry one beam's hub, in its own lane (a ghost's
@@ -503,14 +581,5 @@ pub fn build_frame(frame: &FrameData, aspect: f32, mesh: &mut FrameMesh) {
     if let Some(l) = &frame.legend {
         push_legend(l, aspect, &mut mesh.overlay);
     }
-    // the grid's scale, bottom left
-    let cell = Vec2::new(0.0125 / aspect.max(1e-3), 0.0125);
-    let label = format!("grid {:.0} mm", frame.grid.1 * 1000.0);
-    push_text(
-        &label,
-        Vec2::new(-0.96, -0.90),
-        cell,
-        palette::GRID_MAJOR,
-        &mut mesh.overlay,
-    );
+    mesh.texts = overlay_texts(frame, aspect);
 }

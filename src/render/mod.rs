@@ -2,12 +2,13 @@
 //!
 //! `gpu` picks the adapter and opens the device; `camera` turns an orbit camera
 //! into matrices; `mesh` builds vertices from a centerline, a section, the hub and
-//! the grid, paths and legend (`colormap` and the bitmap `font` help); `renderer` owns the long-lived pipelines and draws a `FrameData`
-//! into any `wgpu::TextureView`; `offscreen` is a texture target with readback.
+//! the grid, paths and the legend's colour bar (`colormap` helps), and lists
+//! the text over the picture as `OverlayText` for egui's font to draw;
+//! `renderer` owns the long-lived pipelines and draws a `FrameData` into any
+//! `wgpu::TextureView`; `offscreen` is a texture target with readback.
 
 pub mod camera;
 pub mod colormap;
-pub mod font;
 pub mod gpu;
 pub mod mesh;
 pub mod offscreen;
@@ -15,7 +16,10 @@ pub mod renderer;
 
 pub use camera::{Camera, CameraPreset};
 pub use gpu::{Gpu, GpuError};
-pub use mesh::{BeamView, FrameData, GHOST_GIRTH, Legend, Polyline, Rails, SectionShape};
+pub use mesh::{
+    BeamView, FrameData, GHOST_GIRTH, Legend, OverlayText, Polyline, Rails, SectionShape,
+    TextAnchor,
+};
 pub use offscreen::Offscreen;
 pub use renderer::Renderer;
 

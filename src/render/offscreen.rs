@@ -13,9 +13,6 @@ pub struct Offscreen {
     pub texture: wgpu::Texture,
     /// Its view, to pass to `Renderer::render`.
     pub view: wgpu::TextureView,
-    /// A view of it in the format's sRGB variant (the same as `view` for an
-    /// sRGB format): the 3D view draws there when egui draws into `view`.
-    pub srgb_view: wgpu::TextureView,
     /// Width, height in pixels.
     pub size: (u32, u32),
     readback: wgpu::Buffer,
@@ -47,14 +44,13 @@ impl Offscreen {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[format.add_srgb_suffix()],
+            // TEXTURE_BINDING: the sandbox shows its 3D view as an egui texture
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
         });
         let view = texture.create_view(&Default::default());
-        let srgb_view = texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(format.add_srgb_suffix()),
-            ..Default::default()
-        });
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let padded_row = (width * 4).div_ceil(align) * align;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
@@ -66,7 +62,6 @@ impl Offscreen {
         Self {
             texture,
             view,
-            srgb_view,
             size: (width, height),
             readback,
             padded_row,

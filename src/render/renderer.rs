@@ -20,7 +20,8 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 struct Globals {
     /// clip_from_world, column-major.
     view_proj: [[f32; 4]; 4],
-    /// Direction towards the key light (w = 0).
+    /// Direction towards the key light; w = 1 when the target is not sRGB
+    /// (the shader then encodes to sRGB itself).
     light_dir: [f32; 4],
     /// Camera position (w = 1).
     eye: [f32; 4],
@@ -252,7 +253,7 @@ impl Renderer {
         let eye = camera.eye();
         let g = Globals {
             view_proj: camera.view_proj(aspect).to_cols_array_2d(),
-            light_dir: [0.35, -0.55, 0.75, 0.0],
+            light_dir: [0.35, -0.55, 0.75, f32::from(!self.format.is_srgb())],
             eye: [eye.x, eye.y, eye.z, 1.0],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
@@ -292,6 +293,12 @@ impl Renderer {
             return;
         };
         // with MSAA, draw into the multisampled texture and resolve into the target
+        // a plain 8-bit target stores what it is given: the clear colour goes encoded
+        let clear = if self.format.is_srgb() {
+            clear
+        } else {
+            clear.map(super::colormap::srgb_from_linear)
+        };
         let (view, resolve_target) = match msaa {
             Some(m) => (m, Some(target)),
             None => (target, None),

@@ -12,6 +12,7 @@ pub mod plots;
 pub mod present;
 pub mod scene_panel;
 pub mod shaper_panel;
+pub mod view3d;
 
 use crate::frame::ColorBy;
 use crate::render::CameraPreset;
