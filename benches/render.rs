@@ -2,6 +2,12 @@
 //! 2-core software rasterizer at 1280×720): rendering alone ≥ 30 frames/s,
 //! with PNG writing ≥ 15 frames/s; rebuilding and uploading the beam's vertex
 //! buffers for a new state < 0.2 ms.
+//!
+//! The whole sandbox (issue 12): a `render --ui` frame at 1280×720 (seek,
+//! six egui passes, the 3D view, the panels, readback) ≥ 10 frames/s; a
+//! presentation-mode frame at 1920×1080 with one sample per pixel (one egui
+//! pass, as the window runs, plus a readback the window does not do)
+//! ≥ 30 frames/s.
 
 use beamlab::frame::{BeamState, ColorBy, PictureExtras, picture, scene_camera};
 use beamlab::headless::{Headless, save_png};
@@ -87,6 +93,43 @@ fn bench(c: &mut Criterion) {
     let mut hl4 = Headless::with_samples(1280, 720, 4).unwrap();
     g.bench_function("render + readback, 4x MSAA", |b| {
         b.iter(|| hl4.render(black_box(&frame), &cam).unwrap())
+    });
+    g.finish();
+    sandbox_frames(c);
+}
+
+fn sandbox_frames(c: &mut Criterion) {
+    use beamlab::app::capture::{SETTLE_PASSES, UiCapture, UiRenderer};
+    let path = std::path::Path::new("scenes/seed-zv-shaped.toml");
+    let open = |size: (u32, u32), present: bool| {
+        let (doc, scene) = beamlab::scene::edit::SceneDoc::open(path).unwrap();
+        let c = UiCapture {
+            size,
+            times_s: Vec::new(),
+            out_dir: std::env::temp_dir(),
+            lesson: None,
+            present,
+            scene_path: Some(path.into()),
+            gif: None,
+        };
+        UiRenderer::new(doc, scene, &c).unwrap()
+    };
+    let mut g = c.benchmark_group("sandbox frame");
+    g.sample_size(20);
+    let mut ui = open((1280, 720), false);
+    let mut flip = false;
+    g.bench_function("render --ui 1280x720 (seek + 6 passes)", |b| {
+        b.iter(|| {
+            // another time each frame: the seek is real work, as in a sequence
+            flip = !flip;
+            ui.frame(if flip { 0.45 } else { 0.5 }, SETTLE_PASSES)
+                .unwrap()
+        })
+    });
+    let mut present = open((1920, 1080), true);
+    let _ = present.frame(0.45, SETTLE_PASSES).unwrap();
+    g.bench_function("presentation 1920x1080, 1 sample, 1 pass", |b| {
+        b.iter(|| present.frame(0.45, 1).unwrap())
     });
     g.finish();
 }

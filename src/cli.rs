@@ -28,6 +28,10 @@ pub(crate) struct Cli {
     /// Open in presentation mode: full screen, panels hidden, large readouts (F11 toggles).
     #[arg(long)]
     pub(crate) present: bool,
+    /// Record the window to this GIF from the first frame, as the Record GIF
+    /// button does (stop with the button, or it ends when the window closes).
+    #[arg(long, value_name = "FILE")]
+    pub(crate) record: Option<PathBuf>,
     /// Open this lesson (a file in scenes/lessons/) at its first step.
     #[arg(long)]
     pub(crate) lesson: Option<PathBuf>,

@@ -15,6 +15,7 @@ use image::ImageEncoder;
 use crate::frame::{
     BeamState, ColorBy, PictureExtras, color_values, picture, scene_camera, side_by_side_step,
 };
+use crate::gif::GifWriter;
 use crate::motion::Trajectory;
 use crate::render::offscreen::OFFSCREEN_FORMAT;
 use crate::render::{Camera, FrameData, Gpu, GpuError, Offscreen, OverlayText, Renderer};
@@ -414,21 +415,10 @@ pub fn render_recording(
         std::fs::create_dir_all(dir).map_err(|e| io(dir, &e))?;
     }
     let start = std::time::Instant::now();
-    let mut gif_enc = match gif {
-        Some(p) => {
-            if let Some(parent) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(parent).map_err(|e| io(parent, &e))?;
-            }
-            let f = std::fs::File::create(p).map_err(|e| io(p, &e))?;
-            let mut enc =
-                image::codecs::gif::GifEncoder::new_with_speed(std::io::BufWriter::new(f), 10);
-            enc.set_repeat(image::codecs::gif::Repeat::Infinite)
-                .map_err(|e| io(p, &e))?;
-            Some(enc)
-        }
+    let mut gif_writer = match gif {
+        Some(p) => Some(GifWriter::create(p, opts.fps).map_err(|e| io(p, &e.reason))?),
         None => None,
     };
-    let delay = image::Delay::from_numer_denom_ms((1000.0 / opts.fps).round().max(10.0) as u32, 1);
     // PNG encoding runs beside the rendering of the next frame
     let (tx, rx) = mpsc::sync_channel::<(PathBuf, image::RgbaImage)>(2);
     let writer = std::thread::spawn(move || -> Result<(), (PathBuf, String)> {
@@ -448,12 +438,11 @@ pub fn render_recording(
             }
         };
         overlay(&mut img, opts, rec.times_s[i]);
-        if let (Some(enc), Some(p)) = (gif_enc.as_mut(), gif) {
-            let f = image::Frame::from_parts(img.clone(), 0, 0, delay);
-            if let Err(e) = enc.encode_frame(f) {
-                result = Err(io(p, &e));
-                break;
-            }
+        if let Some(g) = gif_writer.as_mut()
+            && let Err(e) = g.push(&img)
+        {
+            result = Err(io(g.path(), &e.reason));
+            break;
         }
         if let Some(dir) = out_dir
             && tx
@@ -470,7 +459,7 @@ pub fn render_recording(
         .unwrap_or_else(|_| Err((PathBuf::new(), "the PNG writer panicked".into())));
     result?;
     written.map_err(|(p, e)| io(&p, &e))?;
-    drop(gif_enc);
+    drop(gif_writer);
     Ok(SequenceStats {
         frames: rec.times_s.len(),
         render_s: start.elapsed().as_secs_f64(),

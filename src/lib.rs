@@ -10,6 +10,7 @@
 
 pub mod app;
 pub mod frame;
+pub mod gif;
 pub mod headless;
 pub mod ident;
 pub mod model;

@@ -70,6 +70,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                 beamlab::app::AppOptions {
                     exit_after_frames: cli.exit_after_frames,
                     screenshot: cli.screenshot,
+                    record: cli.record,
                     present: cli.present,
                     lesson: cli.lesson,
                     size: cli.size.unwrap_or((1280, 800)),

@@ -268,6 +268,38 @@ fn window_smoke_under_xvfb() {
     // the egui panel (left) and the beam scene (right) are both drawn: not one flat colour
     let distinct: std::collections::BTreeSet<[u8; 4]> = img.pixels().map(|p| p.0).collect();
     assert!(distinct.len() > 50, "window screenshot looks blank");
+    // --record (what Record GIF does): the window's frames, panels and
+    // picture, as a GIF of the window's size, each frame shown as long as it
+    // was on screen
+    let gif = shot.with_extension("gif");
+    let out = windowed()
+        .args(["--exit-after-frames", "30", "--size", "640x400", "--record"])
+        .arg(&gif)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "recording failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    {
+        use image::AnimationDecoder as _;
+        let dec = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
+            std::fs::File::open(&gif).unwrap(),
+        ))
+        .unwrap();
+        let frames = dec.into_frames().collect_frames().unwrap();
+        assert!(frames.len() >= 2, "{} frames recorded", frames.len());
+        let first = frames[0].buffer();
+        assert_eq!(first.dimensions(), (640, 400));
+        let colours: std::collections::BTreeSet<[u8; 4]> = first.pixels().map(|p| p.0).collect();
+        assert!(colours.len() > 20, "a recorded frame looks blank");
+        for f in &frames {
+            let (n, d) = f.delay().numer_denom_ms();
+            assert!(n / d.max(1) >= 10, "a GIF frame shows at least 10 ms");
+        }
+    }
+    let _ = std::fs::remove_file(&gif);
     // every scene in scenes/ opens in the window and runs a few frames
     for entry in std::fs::read_dir("scenes").unwrap() {
         let path = entry.unwrap().path();

@@ -115,3 +115,60 @@ fn a_lesson_step_and_presentation_mode_are_captured() {
         "{err}"
     );
 }
+
+/// `--gif` with `--ui`: the GIF holds the PNG frames, in order, at the
+/// frame rate asked (the same writer as the window's Record GIF).
+#[test]
+fn ui_frames_also_go_to_a_gif() {
+    use image::AnimationDecoder as _;
+    let d = out("gif");
+    let gif = d.join("run.gif");
+    let o = beamlab(&[
+        "render",
+        "scenes/seed-zv-shaped.toml",
+        "--ui",
+        "--out",
+        d.to_str().unwrap(),
+        "--size",
+        "480x300",
+        "--fps",
+        "5",
+        "--from",
+        "0.2",
+        "--to",
+        "0.6",
+        "--gif",
+        gif.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let pngs: Vec<image::RgbaImage> = frames(&d)
+        .iter()
+        .map(|b| image::load_from_memory(b).unwrap().to_rgba8())
+        .collect();
+    let dec = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(&gif).unwrap(),
+    ))
+    .unwrap();
+    let gifs = dec.into_frames().collect_frames().unwrap();
+    assert_eq!(pngs.len(), 3);
+    assert_eq!(gifs.len(), pngs.len());
+    for (g, p) in gifs.iter().zip(&pngs) {
+        let (n, den) = g.delay().numer_denom_ms();
+        assert_eq!(n / den, 200, "5 frames/s");
+        assert_eq!(g.buffer().dimensions(), p.dimensions());
+        // a 256-colour palette: close to the PNG, pixel by pixel on average
+        let mean = g
+            .buffer()
+            .pixels()
+            .zip(p.pixels())
+            .map(|(a, b)| (0..3).map(|i| f64::from(a[i].abs_diff(b[i]))).sum::<f64>())
+            .sum::<f64>()
+            / (3.0 * f64::from(p.width() * p.height()));
+        assert!(
+            mean < 6.0,
+            "GIF frame off its PNG by {mean:.2} levels on average"
+        );
+    }
+    assert_ne!(pngs[0], pngs[2], "the frames follow the run");
+    let _ = std::fs::remove_dir_all(d);
+}

@@ -1,7 +1,8 @@
 //! The whole sandbox rendered offscreen, with no window and no display
 //! (`beamlab render SCENE --ui`): the same `Sandbox`, panels, plots and 3D
 //! view the window shows, drawn by the same `Renderer` and egui-wgpu into an
-//! `Offscreen` target and written as PNGs. For documentation and tests.
+//! `Offscreen` target and written as PNGs (and optionally a GIF). For
+//! documentation and tests.
 //!
 //! Deterministic: playback is paused and each frame's time is reached by
 //! seeking every physics thread there (the run is computed up to it), egui
@@ -14,7 +15,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context as _, Result, bail};
 
 use super::sandbox::Sandbox;
-use super::view_target::{VIEW_FORMAT, ViewTarget};
+use crate::gif::GifWriter;
 use crate::render::{Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
@@ -36,59 +37,96 @@ pub struct UiCapture {
     pub present: bool,
     /// The file the scene came from.
     pub scene_path: Option<PathBuf>,
+    /// Also an animated GIF of the frames, at this path and frame rate (1/s).
+    pub gif: Option<(PathBuf, f64)>,
 }
 
 /// Longest wait for the physics threads to reach a frame's time.
 const SEEK_TIMEOUT: Duration = Duration::from_secs(60);
 
-/// Renders the frames; returns the files written.
-pub fn render_ui(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Vec<PathBuf>> {
-    let (w, h) = c.size;
-    let gpu = Gpu::headless()?;
-    // egui draws the panels and the 3D view's texture into a plain 8-bit
-    // target, as into the window's surface
-    let target = Offscreen::with_format(&gpu.device, w, h, wgpu::TextureFormat::Rgba8Unorm);
-    let mut renderer = Renderer::with_samples(&gpu.device, VIEW_FORMAT, 1);
-    let mut view: Option<ViewTarget> = None;
-    let mut egui_renderer = egui_wgpu::Renderer::new(
-        &gpu.device,
-        wgpu::TextureFormat::Rgba8Unorm,
-        Default::default(),
-    );
-    let ctx = egui::Context::default();
-    ctx.all_styles_mut(|s| s.animation_time = 0.0);
-    // the scale presentation mode asks for, from the first pass on (the
-    // screen's size in points follows it)
-    let zoom = if c.present {
-        super::sandbox::PRESENT_ZOOM
-    } else {
-        1.0
-    };
-    ctx.set_zoom_factor(zoom);
-    let mut sandbox = Sandbox::new(doc, &scene, ctx.clone(), c.scene_path.clone());
-    sandbox.view.playing = false;
-    sandbox.view.present = c.present;
-    if let Some((path, _)) = &c.lesson {
-        sandbox.view.lesson.request = Some(LessonRequest::Open(path.clone()));
-        sandbox.update(&mut scene);
-        if let Some(e) = &sandbox.view.lesson.error {
-            bail!("{e}");
+/// Passes egui runs per captured frame: it lays out in its first pass what
+/// it paints in later ones, and a new area (a card, the readouts) takes a
+/// few passes to settle.
+pub const SETTLE_PASSES: u32 = 6;
+
+/// The sandbox drawn offscreen: the sandbox, its GPU, renderers and target.
+/// `render_ui` makes the documentation's frames with it; the benchmarks time it.
+pub struct UiRenderer {
+    gpu: Gpu,
+    target: Offscreen,
+    renderer: Renderer,
+    egui_renderer: egui_wgpu::Renderer,
+    ctx: egui::Context,
+    /// The sandbox drawn.
+    pub sandbox: Sandbox,
+    /// The scene it shows.
+    pub scene: Scene,
+    zoom: f32,
+    size: (u32, u32),
+}
+
+impl UiRenderer {
+    /// The sandbox on `scene` (the text of `doc`) at `size` px, paused, in
+    /// presentation mode or not, a lesson step open or not (see `UiCapture`).
+    pub fn new(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Self> {
+        let (w, h) = c.size;
+        let gpu = Gpu::headless()?;
+        // egui draws the panels and the 3D view's texture into a plain 8-bit
+        // target, as into the window's surface
+        let target = Offscreen::with_format(&gpu.device, w, h, wgpu::TextureFormat::Rgba8Unorm);
+        let renderer = Renderer::with_samples(&gpu.device, wgpu::TextureFormat::Rgba8Unorm, 1);
+        let egui_renderer = egui_wgpu::Renderer::new(
+            &gpu.device,
+            wgpu::TextureFormat::Rgba8Unorm,
+            Default::default(),
+        );
+        let ctx = egui::Context::default();
+        ctx.all_styles_mut(|s| s.animation_time = 0.0);
+        // the scale presentation mode asks for, from the first pass on (the
+        // screen's size in points follows it)
+        let zoom = if c.present {
+            super::sandbox::PRESENT_ZOOM
+        } else {
+            1.0
+        };
+        ctx.set_zoom_factor(zoom);
+        let mut sandbox = Sandbox::new(doc, &scene, ctx.clone(), c.scene_path.clone());
+        sandbox.view.playing = false;
+        sandbox.view.present = c.present;
+        if let Some((path, step)) = &c.lesson {
+            sandbox.view.lesson.request = Some(LessonRequest::Open(path.clone()));
+            sandbox.update(&mut scene);
+            if let Some(e) = &sandbox.view.lesson.error {
+                bail!("{e}");
+            }
+            let n = sandbox.view.lesson.steps.len();
+            if *step >= n {
+                bail!("--step {}: the lesson has steps 1 to {n}", step + 1);
+            }
+            sandbox.view.lesson.request = Some(LessonRequest::Go(*step));
+            sandbox.update(&mut scene);
         }
+        Ok(Self {
+            gpu,
+            target,
+            renderer,
+            egui_renderer,
+            ctx,
+            sandbox,
+            scene,
+            zoom,
+            size: (w, h),
+        })
     }
-    if let Some((_, step)) = c.lesson {
-        let n = sandbox.view.lesson.steps.len();
-        if step >= n {
-            bail!("--step {}: the lesson has steps 1 to {n}", step + 1);
-        }
-        sandbox.view.lesson.request = Some(LessonRequest::Go(step));
-        sandbox.update(&mut scene);
-    }
-    std::fs::create_dir_all(&c.out_dir)
-        .with_context(|| format!("cannot create {}", c.out_dir.display()))?;
-    let max_side = gpu.max_texture_side() as usize;
-    let mut written = Vec::new();
-    for (k, &t) in c.times_s.iter().enumerate() {
-        seek_all(&mut sandbox, &mut scene, t)?;
+
+    /// The sandbox at simulated time `t` (s), after `passes` egui passes
+    /// (`SETTLE_PASSES` for a finished picture; 1 is what a window frame costs).
+    pub fn frame(&mut self, t: f64, passes: u32) -> Result<image::RgbaImage> {
+        let (w, h) = self.size;
+        let (gpu, sandbox) = (&self.gpu, &mut self.sandbox);
+        seek_all(sandbox, &mut self.scene, t)?;
+        let max_side = gpu.max_texture_side() as usize;
+        let zoom = self.zoom;
         let raw = |pass: u32| egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(
                 egui::Pos2::ZERO,
@@ -99,56 +137,72 @@ pub fn render_ui(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Vec<P
             max_texture_side: Some(max_side),
             ..Default::default()
         };
-        // egui lays out in its first pass what it paints in later ones, and
-        // a new area (a card, the readouts) takes a few passes to settle; the
-        // 3D view's texture follows the central panel's size as it settles
-        let name = scene.name.clone();
-        let mut out = None;
-        for pass in 0..6 {
-            let px = sandbox.view3d.size_px(zoom);
-            sandbox.view3d.texture = Some(ViewTarget::ensure(
-                &mut view,
-                &gpu,
-                &mut egui_renderer,
-                px,
-                (w, h),
-            ));
+        let name = self.scene.name.clone();
+        let mut out: Option<egui::FullOutput> = None;
+        for pass in 0..passes.max(1) {
             // the picture first: it places the beams' labels the panels draw
-            let _ = sandbox.frame(&scene);
+            let _ = sandbox.frame(&self.scene);
             if let Some(o) = out.take() {
-                let o: egui::FullOutput = o;
-                super::upload_textures(&gpu, &mut egui_renderer, o.textures_delta);
+                super::upload_textures(gpu, &mut self.egui_renderer, o.textures_delta);
             }
-            out = Some(ctx.run_ui(raw(pass), |ui| sandbox.ui(ui, &name)));
+            out = Some(self.ctx.run_ui(raw(pass), |ui| sandbox.ui(ui, &name)));
         }
-        let mut out = out.expect("six passes ran");
+        let mut out = out.expect("at least one pass ran");
         let textures = std::mem::take(&mut out.textures_delta);
-        let jobs = ctx.tessellate(out.shapes, out.pixels_per_point);
-        let to_free = super::upload_textures(&gpu, &mut egui_renderer, textures);
+        let jobs = self.ctx.tessellate(out.shapes, out.pixels_per_point);
+        let to_free = super::upload_textures(gpu, &mut self.egui_renderer, textures);
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: [w, h],
             pixels_per_point: out.pixels_per_point,
         };
-        let frame = sandbox.frame(&scene);
+        let frame = sandbox.frame(&self.scene);
         let mut enc = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("ui capture"),
             });
-        let view = view.as_ref().expect("made in the first pass");
-        view.draw(&gpu, &mut renderer, &mut enc, &frame, &sandbox.camera);
-        let extra = egui_renderer.update_buffers(&gpu.device, &gpu.queue, &mut enc, &jobs, &screen);
+        // the picture in the central panel's rectangle, the panels after it
+        self.renderer.prepare_in(
+            &gpu.device,
+            &gpu.queue,
+            &frame,
+            &sandbox.camera,
+            (w, h),
+            Some(sandbox.view3d.viewport_px(out.pixels_per_point)),
+        );
+        self.renderer
+            .render(&mut enc, &self.target.view, frame.clear_color);
+        let extra =
+            self.egui_renderer
+                .update_buffers(&gpu.device, &gpu.queue, &mut enc, &jobs, &screen);
         {
-            let mut pass =
-                super::egui_pass(&mut enc, &target.view, frame.clear_color).forget_lifetime();
-            egui_renderer.render(&mut pass, &jobs, &screen);
+            let mut pass = super::egui_pass(&mut enc, &self.target.view).forget_lifetime();
+            self.egui_renderer.render(&mut pass, &jobs, &screen);
         }
-        target.copy_to_buffer(&mut enc);
+        self.target.copy_to_buffer(&mut enc);
         gpu.queue.submit(extra.into_iter().chain([enc.finish()]));
         for id in &to_free {
-            egui_renderer.free_texture(id);
+            self.egui_renderer.free_texture(id);
         }
-        let img = target.read(&gpu)?;
+        Ok(self.target.read(gpu)?)
+    }
+}
+
+/// Renders the frames; returns the files written.
+pub fn render_ui(doc: SceneDoc, scene: Scene, c: &UiCapture) -> Result<Vec<PathBuf>> {
+    let mut r = UiRenderer::new(doc, scene, c)?;
+    std::fs::create_dir_all(&c.out_dir)
+        .with_context(|| format!("cannot create {}", c.out_dir.display()))?;
+    let mut written = Vec::new();
+    let mut gif = match &c.gif {
+        Some((path, fps)) => Some(GifWriter::create(path, *fps)?),
+        None => None,
+    };
+    for (k, &t) in c.times_s.iter().enumerate() {
+        let img = r.frame(t, SETTLE_PASSES)?;
+        if let Some(g) = gif.as_mut() {
+            g.push(&img)?;
+        }
         let path = c.out_dir.join(format!("frame_{k:04}.png"));
         img.save(&path)
             .with_context(|| format!("cannot write {}", path.display()))?;

@@ -4,8 +4,8 @@
 //! commands (play, pause, speed, step, seek, reset, a changed scene) and each
 //! frame reads its latest snapshot, builds the picture from the snapshot's
 //! centerline, draws it with the same `Renderer` the headless path uses
-//! into a texture (`view_target`) that egui shows in its central panel, and
-//! draws the panels around it. Camera and keyboard input are egui's, read in
+//! into the rectangle of egui's central panel (`ui::view3d`), then draws the
+//! panels around and over it. Camera and keyboard input are egui's, read in
 //! the sandbox (`ui::view3d`, `keys`). A shaped scene
 //! also runs unshaped on a second physics thread, drawn as a ghost beside it.
 //! `--exit-after-frames N` stops after N frames (smoke tests), optionally
@@ -24,8 +24,8 @@ pub mod capture;
 mod keys;
 mod panels;
 mod physics;
+mod recorder;
 pub mod sandbox;
-mod view_target;
 
 pub use panels::{
     command_paths, compare_rows, duration_for, mode_rows, panel_choice, panel_from_scene,
@@ -36,7 +36,6 @@ pub use sandbox::Sandbox;
 use crate::render::{Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
-use view_target::{VIEW_FORMAT, ViewTarget};
 
 /// Options of the window.
 #[derive(Debug, Clone, Default)]
@@ -53,6 +52,8 @@ pub struct AppOptions {
     pub msaa: Option<u32>,
     /// Start in presentation mode (full screen, large readouts).
     pub present: bool,
+    /// Record the window to this GIF from the first frame (as Record GIF).
+    pub record: Option<PathBuf>,
     /// Open this lesson at its first step.
     pub lesson: Option<PathBuf>,
 }
@@ -69,6 +70,13 @@ pub fn run(doc: SceneDoc, scene: Scene, options: AppOptions) -> Result<()> {
         error: None,
     };
     event_loop.run_app(&mut app).context("event loop failed")?;
+    // a recording still under way when the window closed is finished, not lost
+    if let Some(r) = app.state.take().and_then(|l| l.recorder) {
+        match r.finish() {
+            Ok((path, n)) => println!("GIF written to {} ({n} frames)", path.display()),
+            Err(e) => eprintln!("the GIF was not written: {e}"),
+        }
+    }
     match app.error {
         Some(e) => Err(e),
         None => Ok(()),
@@ -83,8 +91,8 @@ struct Live {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
-    /// The texture the 3D view is drawn into.
-    view: Option<ViewTarget>,
+    /// The GIF being recorded (Record GIF).
+    recorder: Option<recorder::Recorder>,
     egui_ctx: egui::Context,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
@@ -129,7 +137,7 @@ impl App {
         let caps = surface.get_capabilities(&gpu.adapter);
         // egui blends in gamma space on a plain 8-bit surface (what it
         // prefers: on a software rasterizer, blending on an sRGB target costs
-        // half the frame); the 3D view is a texture of its own
+        // half the frame); the scene shader encodes sRGB itself there
         let format = caps
             .formats
             .iter()
@@ -156,7 +164,7 @@ impl App {
         let software = gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let samples = self.options.msaa.unwrap_or(if software { 1 } else { 4 });
         log::info!("window: {samples} sample(s) per pixel");
-        let renderer = Renderer::with_samples(&gpu.device, VIEW_FORMAT, samples);
+        let renderer = Renderer::with_samples(&gpu.device, format, samples);
         let egui_ctx = egui::Context::default();
         // the panels' anti-aliasing follows the 3D view's: egui's feathered
         // edges are a fifth of a software rasterizer's frame
@@ -186,10 +194,14 @@ impl App {
             .lesson
             .clone()
             .map(crate::ui::lesson_card::LessonRequest::Open);
+        let recorder = match &self.options.record {
+            Some(path) => Some(recorder::Recorder::start(path.clone())?),
+            None => None,
+        };
         Ok(Live {
+            recorder,
             sandbox,
             fullscreen: false,
-            view: None,
             window,
             gpu,
             surface,
@@ -204,7 +216,9 @@ impl App {
 }
 
 impl Live {
-    fn redraw(&mut self, scene: &mut Scene, screenshot: Option<&PathBuf>) -> Result<()> {
+    /// Draws a frame; with `capture`, also reads it back (panels and
+    /// picture, as `render --ui` draws them).
+    fn redraw(&mut self, scene: &mut Scene, capture: bool) -> Result<Option<image::RgbaImage>> {
         let theme = if self.sandbox.view.light_theme {
             egui::Theme::Light
         } else {
@@ -225,18 +239,6 @@ impl Live {
                     .then_some(winit::window::Fullscreen::Borderless(None)),
             );
         }
-        // the 3D view's texture at the size the central panel had last frame
-        let view_px = self
-            .sandbox
-            .view3d
-            .size_px(self.egui_ctx.pixels_per_point());
-        self.sandbox.view3d.texture = Some(ViewTarget::ensure(
-            &mut self.view,
-            &self.gpu,
-            &mut self.egui_renderer,
-            view_px,
-            (self.config.width, self.config.height),
-        ));
         let frame = self.sandbox.frame(scene);
         if self.sandbox.view.follow_hub
             && let Some(b) = frame.beams.first()
@@ -268,27 +270,28 @@ impl Live {
             other => {
                 log::warn!("surface not ready ({other:?}); reconfiguring");
                 self.surface.configure(&self.gpu.device, &self.config);
-                return Ok(());
+                return Ok(None);
             }
         };
         let target = surface_tex.texture.create_view(&Default::default());
-        let shot = screenshot
-            .map(|_| Offscreen::with_format(&self.gpu.device, size.0, size.1, self.config.format));
+        let shot = capture
+            .then(|| Offscreen::with_format(&self.gpu.device, size.0, size.1, self.config.format));
         let mut enc = self
             .gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("window frame"),
             });
-        if let Some(v) = &self.view {
-            v.draw(
-                &self.gpu,
-                &mut self.renderer,
-                &mut enc,
-                &frame,
-                &self.sandbox.camera,
-            );
-        }
+        // the picture in the central panel's rectangle, the panels after it
+        self.renderer.prepare_in(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &frame,
+            &self.sandbox.camera,
+            size,
+            Some(self.sandbox.view3d.viewport_px(ppp)),
+        );
+        self.renderer.render(&mut enc, &target, frame.clear_color);
         let extra = self.egui_renderer.update_buffers(
             &self.gpu.device,
             &self.gpu.queue,
@@ -296,15 +299,16 @@ impl Live {
             &jobs,
             &screen,
         );
-        let clear = frame.clear_color;
         {
-            let mut pass = egui_pass(&mut enc, &target, clear).forget_lifetime();
+            let mut pass = egui_pass(&mut enc, &target).forget_lifetime();
             self.egui_renderer.render(&mut pass, &jobs, &screen);
         }
         if let Some(shot) = shot.as_ref() {
-            // the same panels and picture, drawn again into a readable texture
+            // the same picture and panels, drawn again into a readable texture
+            self.renderer
+                .render(&mut enc, &shot.view, frame.clear_color);
             {
-                let mut pass = egui_pass(&mut enc, &shot.view, clear).forget_lifetime();
+                let mut pass = egui_pass(&mut enc, &shot.view).forget_lifetime();
                 self.egui_renderer.render(&mut pass, &jobs, &screen);
             }
             shot.copy_to_buffer(&mut enc);
@@ -317,15 +321,61 @@ impl Live {
         for id in &to_free {
             self.egui_renderer.free_texture(id);
         }
-        if let (Some(shot), Some(path)) = (shot, screenshot) {
-            let img = shot.read(&self.gpu)?;
-            img.save(path)
-                .with_context(|| format!("cannot write the screenshot {}", path.display()))?;
-            log::info!("screenshot written to {}", path.display());
-        }
+        let img = match shot {
+            Some(shot) => Some(shot.read(&self.gpu)?),
+            None => None,
+        };
         self.frames += 1;
-        Ok(())
+        Ok(img)
     }
+
+    /// Starts or stops the recording when Record GIF was pressed, and tells
+    /// the panel how far it is.
+    fn record_button(&mut self) {
+        if std::mem::take(&mut self.sandbox.view.record_request) {
+            self.sandbox.view.notice = Some(match self.recorder.take() {
+                Some(r) => {
+                    let skipped = r.skipped;
+                    match r.finish() {
+                        Ok((path, n)) => format!(
+                            "GIF written to {} ({n} frames at up to {} frames/s{})",
+                            path.display(),
+                            recorder::RECORD_FPS,
+                            if skipped > 0 {
+                                format!(", {skipped} skipped while the writer was busy")
+                            } else {
+                                String::new()
+                            }
+                        ),
+                        Err(e) => format!("the GIF was not written: {e}"),
+                    }
+                }
+                None => {
+                    let path = free_name("beamlab-recording", "gif");
+                    match recorder::Recorder::start(path) {
+                        Ok(r) => {
+                            self.recorder = Some(r);
+                            return self.record_button_count();
+                        }
+                        Err(e) => format!("cannot record: {e}"),
+                    }
+                }
+            });
+        }
+        self.record_button_count();
+    }
+
+    fn record_button_count(&mut self) {
+        self.sandbox.view.recording_frames = self.recorder.as_ref().map(|r| r.frames);
+    }
+}
+
+/// The first `STEM-N.EXT` (N = 1, 2, ...) not in the working directory.
+fn free_name(stem: &str, ext: &str) -> PathBuf {
+    (1..)
+        .map(|k| PathBuf::from(format!("{stem}-{k}.{ext}")))
+        .find(|p| !p.exists())
+        .expect("a free name")
 }
 
 /// Uploads egui's new and changed textures; returns those to free once the
@@ -354,12 +404,10 @@ fn window_icon() -> Option<winit::window::Icon> {
     winit::window::Icon::from_rgba(img.into_raw(), w, h).ok()
 }
 
-/// egui's pass over a whole target, cleared first to `clear` (linear RGB,
-/// what shows where no panel or picture is).
+/// egui's pass over a target the picture is already drawn into.
 fn egui_pass<'a>(
     enc: &'a mut wgpu::CommandEncoder,
     target: &'a wgpu::TextureView,
-    clear: [f32; 3],
 ) -> wgpu::RenderPass<'a> {
     enc.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("egui pass"),
@@ -368,12 +416,7 @@ fn egui_pass<'a>(
             depth_slice: None,
             resolve_target: None,
             ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color {
-                    r: f64::from(clear[0]),
-                    g: f64::from(clear[1]),
-                    b: f64::from(clear[2]),
-                    a: 1.0,
-                }),
+                load: wgpu::LoadOp::Load,
                 store: wgpu::StoreOp::Store,
             },
         })],
@@ -426,27 +469,50 @@ impl ApplicationHandler for App {
                     .is_some_and(|n| live.frames + 1 >= n);
                 // F12: this frame, panels included, to the first free
                 // beamlab-screenshot-N.png in the working directory
-                let asked = std::mem::take(&mut live.sandbox.view.screenshot_request).then(|| {
-                    (1..)
-                        .map(|k| PathBuf::from(format!("beamlab-screenshot-{k}.png")))
-                        .find(|p| !p.exists())
-                        .expect("a free name")
-                });
+                let asked = std::mem::take(&mut live.sandbox.view.screenshot_request)
+                    .then(|| free_name("beamlab-screenshot", "png"));
                 let shot = if last {
-                    self.options.screenshot.as_ref()
+                    self.options.screenshot.clone()
                 } else {
-                    asked.as_ref()
+                    asked.clone()
                 };
-                if let Err(e) = live.redraw(&mut self.scene, shot) {
-                    self.error = Some(e);
-                    event_loop.exit();
-                    return;
+                let now = std::time::Instant::now();
+                let record_due = live.recorder.as_ref().is_some_and(|r| r.due(now));
+                let img = match live.redraw(&mut self.scene, shot.is_some() || record_due) {
+                    Ok(img) => img,
+                    Err(e) => {
+                        self.error = Some(e);
+                        event_loop.exit();
+                        return;
+                    }
+                };
+                if let (Some(img), Some(path)) = (&img, &shot) {
+                    if let Err(e) = img.save(path) {
+                        if last {
+                            self.error = Some(anyhow::anyhow!(
+                                "cannot write the screenshot {}: {e}",
+                                path.display()
+                            ));
+                            event_loop.exit();
+                            return;
+                        }
+                        live.sandbox.view.notice = Some(format!(
+                            "cannot write the screenshot {}: {e}",
+                            path.display()
+                        ));
+                    } else {
+                        log::info!("screenshot written to {}", path.display());
+                        // said after the frame, so the screenshot does not show it
+                        if asked.is_some() {
+                            live.sandbox.view.notice =
+                                Some(format!("screenshot written to {}", path.display()));
+                        }
+                    }
                 }
-                // said after the frame, so the screenshot does not show it
-                if let Some(p) = &asked {
-                    live.sandbox.view.notice =
-                        Some(format!("screenshot written to {}", p.display()));
+                if let (Some(img), true, Some(r)) = (img, record_due, live.recorder.as_mut()) {
+                    r.push(img, now);
                 }
+                live.record_button();
                 if live.sandbox.quit {
                     event_loop.exit();
                     return;

@@ -96,12 +96,12 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
                 a.out.display()
             ))
         })?;
-    if a.ui {
-        return ui_capture(&scene, a, o, from, to);
-    }
     if let Some(g) = &a.gif {
         std::fs::File::create(g)
             .map_err(|e| BadInput(format!("--gif {}: cannot write it: {e}", g.display())))?;
+    }
+    if a.ui {
+        return ui_capture(&scene, a, o, from, to);
     }
     let ghost = match &a.ghost {
         None => None,
@@ -246,16 +246,21 @@ fn ui_capture(
             lesson: a.lesson.clone().map(|l| (l, a.step - 1)),
             present: a.present,
             scene_path: Some(a.scene.clone()),
+            gif: a.gif.clone().map(|g| (g, a.fps)),
         },
     )?;
     let secs = start.elapsed().as_secs_f64();
     println!(
-        "rendered {} sandbox frame(s) ({}x{}) in {secs:.2} s, {:.1} frames/s, to {}",
+        "rendered {} sandbox frame(s) ({}x{}) in {secs:.2} s, {:.1} frames/s, to {}{}",
         written.len(),
         a.size.0,
         a.size.1,
         written.len() as f64 / secs.max(1e-9),
-        a.out.display()
+        a.out.display(),
+        a.gif
+            .as_ref()
+            .map(|g| format!(" and {}", g.display()))
+            .unwrap_or_default(),
     );
     Ok(())
 }

@@ -41,6 +41,9 @@ pub struct Renderer {
     buffers: [Option<(wgpu::Buffer, usize)>; 4],
     /// Depth (and, with MSAA, the multisampled colour) target of the current size.
     targets: Option<(wgpu::TextureView, Option<wgpu::TextureView>, (u32, u32))>,
+    /// Where in the target the last prepared picture goes ([x, y, w, h] px;
+    /// none: all of it).
+    viewport: Option<[u32; 4]>,
     mesh: FrameMesh,
 }
 
@@ -186,6 +189,7 @@ impl Renderer {
             bind_group,
             buffers: [None, None, None, None],
             targets: None,
+            viewport: None,
             mesh: FrameMesh::default(),
         }
     }
@@ -230,7 +234,8 @@ impl Renderer {
         &self.mesh
     }
 
-    /// Builds and uploads the frame's vertices (the per-frame CPU work).
+    /// Builds and uploads the frame's vertices (the per-frame CPU work),
+    /// for a picture that fills a target of `size` px.
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
@@ -239,7 +244,28 @@ impl Renderer {
         camera: &Camera,
         size: (u32, u32),
     ) {
-        let aspect = size.0 as f32 / size.1.max(1) as f32;
+        self.prepare_in(device, queue, frame, camera, size, None);
+    }
+
+    /// As `prepare`, for a picture in the rectangle `viewport` = [x, y, w, h]
+    /// px of the target (the sandbox's central panel: the window's panels
+    /// are drawn around it afterwards, over the same target).
+    pub fn prepare_in(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &FrameData,
+        camera: &Camera,
+        size: (u32, u32),
+        viewport: Option<[u32; 4]>,
+    ) {
+        // held inside the target, at least a pixel
+        self.viewport = viewport.map(|[x, y, w, h]| {
+            let (x, y) = (x.min(size.0 - 1), y.min(size.1 - 1));
+            [x, y, w.clamp(1, size.0 - x), h.clamp(1, size.1 - y)]
+        });
+        let (vw, vh) = self.viewport.map_or(size, |v| (v[2], v[3]));
+        let aspect = vw as f32 / vh.max(1) as f32;
         build_frame(frame, aspect, &mut self.mesh);
         let lists: [(&[Vertex], &str); 4] = [
             (&self.mesh.tris, "scene triangles"),
@@ -331,6 +357,10 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        if let Some([x, y, w, h]) = self.viewport {
+            pass.set_viewport(x as f32, y as f32, w as f32, h as f32, 0.0, 1.0);
+            pass.set_scissor_rect(x, y, w, h);
+        }
         pass.set_bind_group(0, &self.bind_group, &[]);
         let counts = [
             self.mesh.tris.len(),

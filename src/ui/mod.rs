@@ -70,6 +70,10 @@ pub struct ViewState {
     pub present: bool,
     /// F12 was pressed: the window writes this frame to a PNG.
     pub screenshot_request: bool,
+    /// Record GIF was pressed: the window starts or stops a recording.
+    pub record_request: bool,
+    /// Frames in the recording under way (none when not recording), set by the window.
+    pub recording_frames: Option<usize>,
     /// Light theme instead of dark.
     pub light_theme: bool,
     /// The beam, hub and motion panels and the file controls.
@@ -127,6 +131,8 @@ impl ViewState {
             lesson: lesson_card::LessonView::default(),
             present: false,
             screenshot_request: false,
+            record_request: false,
+            recording_frames: None,
             light_theme: false,
             scene: ScenePanel::default(),
             canvas: Canvas::default(),
@@ -319,6 +325,24 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
                 }
                 if ui.button("Reset").clicked() {
                     state.reset_request = true;
+                }
+                // the window writes beamlab-recording-N.gif (F12: a screenshot)
+                let record = match state.recording_frames {
+                    Some(n) => egui::Button::new(
+                        egui::RichText::new(format!("stop recording ({n} frames)"))
+                            .color(egui::Color32::from_rgb(230, 80, 70)),
+                    ),
+                    None => egui::Button::new("Record GIF"),
+                };
+                if ui
+                    .add(record)
+                    .on_hover_text(
+                        "Records the window (panels and picture) to beamlab-recording-N.gif \
+                         in the working directory; press again to stop",
+                    )
+                    .clicked()
+                {
+                    state.record_request = true;
                 }
             });
             ui.add(

@@ -1,8 +1,9 @@
-//! The 3D view as an egui widget: the central panel shows the texture the
-//! app drew the picture into, and the camera and the hub jog are driven by
-//! egui's pointer input on it (so a kittest harness drives them exactly as a
-//! window does). The picture's overlay text (the legend's numbers, the grid's
-//! scale) is painted here with egui's font, inside the view.
+//! The 3D view as an egui widget: the central panel is the picture's place
+//! (the app draws the picture into that rectangle of the same target, under
+//! the panels, as egui's custom-3D pattern does), and the camera and the hub
+//! jog are driven by egui's pointer input on it, so a kittest harness drives
+//! them exactly as a window does. The picture's overlay text (the legend's
+//! numbers, the grid's scale) is painted here with egui's font.
 //!
 //! - drag: orbit; right or middle drag: pan; scroll: zoom;
 //! - Shift+drag: the hub jogs to the point of its plane under the pointer.
@@ -12,11 +13,8 @@ use crate::render::{Camera, OverlayText};
 /// The 3D view's place on screen and what is drawn in it.
 #[derive(Debug, Clone)]
 pub struct View3d {
-    /// The texture holding the picture (registered by the app; none in UI
-    /// tests with no GPU, where the view is left empty).
-    pub texture: Option<egui::TextureId>,
-    /// The central panel's rectangle (points), as of the last frame: the
-    /// app sizes the picture's texture to it.
+    /// The central panel's rectangle (points), as of the last egui pass:
+    /// the app draws the picture there.
     pub rect: egui::Rect,
     /// The picture's overlay text, as of the last `Sandbox::frame`.
     pub texts: Vec<OverlayText>,
@@ -25,7 +23,6 @@ pub struct View3d {
 impl Default for View3d {
     fn default() -> Self {
         Self {
-            texture: None,
             rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 800.0)),
             texts: Vec::new(),
         }
@@ -33,10 +30,17 @@ impl Default for View3d {
 }
 
 impl View3d {
-    /// The view's size in physical pixels at `pixels_per_point` (at least 1×1).
-    pub fn size_px(&self, pixels_per_point: f32) -> (u32, u32) {
+    /// The view's rectangle in physical pixels at `pixels_per_point`:
+    /// [x, y, width, height], at least 1×1.
+    pub fn viewport_px(&self, pixels_per_point: f32) -> [u32; 4] {
+        let min = self.rect.min * pixels_per_point;
         let s = self.rect.size() * pixels_per_point;
-        (s.x.round().max(1.0) as u32, s.y.round().max(1.0) as u32)
+        [
+            min.x.round().max(0.0) as u32,
+            min.y.round().max(0.0) as u32,
+            s.x.round().max(1.0) as u32,
+            s.y.round().max(1.0) as u32,
+        ]
     }
 }
 
@@ -61,10 +65,6 @@ pub fn view3d_ui(ui: &mut egui::Ui, view: &mut View3d, camera: &mut Camera) -> J
                 ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
             view.rect = rect;
             let painter = ui.painter_at(rect);
-            if let Some(tex) = view.texture {
-                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                painter.image(tex, rect, uv, egui::Color32::WHITE);
-            }
             for t in &view.texts {
                 let size = t.size_px(rect.height());
                 let font = egui::FontId::proportional(size);
