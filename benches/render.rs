@@ -111,6 +111,9 @@ fn sandbox_frames(c: &mut Criterion) {
             present,
             scene_path: Some(path.into()),
             gif: None,
+            open: Vec::new(),
+            compare: Vec::new(),
+            identify: None,
         };
         UiRenderer::new(doc, scene, &c).unwrap()
     };

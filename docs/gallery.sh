@@ -36,6 +36,22 @@ $bl render scenes/seed-paper-shapers.toml --ui --lesson scenes/lessons/3-robustn
 cp "$work/ui-lesson/frame_0000.png" docs/sandbox-lesson.png
 $bl render scenes/seed-zv-shaped.toml --ui --present --time 0.45 --size 1280x720 --out "$work/ui-present"
 cp "$work/ui-present/frame_0000.png" docs/sandbox-present.png
+# the shaper panel on a beam the shaper was not designed for (ZV 10 % high):
+# V at mode 1, the impulses, the sensitivity curve with the true mode marked
+$bl render scenes/seed-mistuned.toml --ui --time 1.5 --size 1280x960 --out "$work/ui-mistuned"
+cp "$work/ui-mistuned/frame_0000.png" docs/sandbox-shaper-mistuned.png
+# the path canvas with a hand-drawn S curve, smoothed, and the rod following it
+$bl render scenes/3d-drawn-s-curve.toml --ui --open canvas,-shaper --time 1.2 --size 1280x800 \
+    --out "$work/ui-canvas"
+cp "$work/ui-canvas/frame_0000.png" docs/sandbox-canvas.png
+# compare: ZV (the scene's) against none, ZVD and EI, side by side, with the table
+$bl render scenes/seed-paper-shapers.toml --ui --open compare,-shaper --compare none,zvd,ei \
+    --time 1.0 --size 1280x800 --out "$work/ui-compare"
+cp "$work/ui-compare/frame_0000.png" docs/sandbox-compare.png
+# the identify panel after a chirp experiment with 1 % sensor noise
+$bl render scenes/ident-chirp.toml --ui --open identify,-shaper --identify chirp --identify-noise 0.01 \
+    --time 1.0 --size 1280x900 --out "$work/ui-identify"
+cp "$work/ui-identify/frame_0000.png" docs/sandbox-identify.png
 
 # identify's figures: the chirp experiment's frequency response (magnitude in
 # dB, phase), and the shipped accelerometer record's decay over its spectrum.

@@ -87,7 +87,7 @@ pub(crate) enum Command {
         json: bool,
     },
     /// Render the scene offscreen to PNG (no window).
-    Render(RenderArgs),
+    Render(Box<RenderArgs>),
     /// Identify natural frequencies and damping from a CSV record, or from a virtual experiment on a scene.
     Identify(Box<IdentifyArgs>),
 }
@@ -248,6 +248,22 @@ pub(crate) struct RenderArgs {
     /// With --ui: presentation mode (panels hidden, large readouts).
     #[arg(long, requires = "ui")]
     pub(crate) present: bool,
+    /// With --ui: side-panel sections to open (beam, hub, motion, shaper,
+    /// compare, identify, lessons; "-name" shuts one) and "canvas" for the
+    /// path canvas, comma-separated.
+    #[arg(long, requires = "ui", value_delimiter = ',', value_name = "SECTIONS")]
+    pub(crate) open: Vec<String>,
+    /// With --ui: the compare panel's other variants, up to three shaper
+    /// kinds beside the scene's own (e.g. none,zvd,ei), comma-separated.
+    #[arg(long, requires = "ui", value_delimiter = ',', value_name = "KINDS")]
+    pub(crate) compare: Vec<String>,
+    /// With --ui: run the Identify panel's virtual experiment first, as its
+    /// button does: "decay" or "chirp", at this sensor noise (fraction of RMS).
+    #[arg(long, requires = "ui", value_name = "EXPERIMENT")]
+    pub(crate) identify: Option<String>,
+    /// With --identify: the sensor noise as a fraction of the signal's RMS.
+    #[arg(long, requires = "identify", default_value_t = 0.0)]
+    pub(crate) identify_noise: f64,
 }
 
 /// `beamlab shaper` arguments.

@@ -17,6 +17,9 @@ impl<E: Into<anyhow::Error>> From<E> for Failure {
         let error = e.into();
         let code = if error.downcast_ref::<SceneError>().is_some()
             || error.downcast_ref::<BadInput>().is_some()
+            || error
+                .downcast_ref::<beamlab::app::capture::BadOption>()
+                .is_some()
         {
             2
         } else if let Some(RunError::Model(beamlab::model::ModelError::OutOfRange { .. })) =

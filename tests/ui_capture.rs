@@ -172,3 +172,56 @@ fn ui_frames_also_go_to_a_gif() {
     assert_ne!(pngs[0], pngs[2], "the frames follow the run");
     let _ = std::fs::remove_dir_all(d);
 }
+
+/// `--open`, `--compare` and `--identify` set the sandbox up for a picture
+/// of a given panel; what they cannot follow is refused, naming what is
+/// allowed (exit 2).
+#[test]
+fn panels_are_opened_for_the_picture_and_bad_names_are_refused() {
+    let shot = |extra: &[&str], name: &str| -> Vec<u8> {
+        let d = out(name);
+        let mut args = vec![
+            "render",
+            "scenes/seed-paper-shapers.toml",
+            "--ui",
+            "--out",
+            d.to_str().unwrap(),
+            "--time",
+            "1.0",
+            "--size",
+            "640x400",
+        ];
+        args.extend_from_slice(extra);
+        let o = beamlab(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let f = frames(&d).remove(0);
+        let _ = std::fs::remove_dir_all(d);
+        f
+    };
+    let plain = shot(&[], "p0");
+    let canvas = shot(&["--open", "canvas"], "p1");
+    let compare = shot(
+        &["--open", "compare,-shaper", "--compare", "none,zvd"],
+        "p2",
+    );
+    assert_ne!(plain, canvas, "the canvas window shows");
+    assert_ne!(plain, compare, "the compare section and its beams show");
+    for (args, says) in [
+        (&["--open", "bogus"][..], "canvas or a section: beam, hub"),
+        (
+            &["--compare", "zv,wobble"][..],
+            "--compare wobble: expected one of none, zv",
+        ),
+        (&["--identify", "hammer"][..], "expected decay or chirp"),
+    ] {
+        let d = out("bad-option");
+        let mut a = vec!["render", "scenes/seed-paper-shapers.toml", "--ui", "--out"];
+        a.push(d.to_str().unwrap());
+        a.extend_from_slice(args);
+        let o = beamlab(&a);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

@@ -182,6 +182,9 @@ fn a_path_drawn_on_the_canvas_becomes_the_motion_and_moves_the_hub() {
     let mut h = harness("seed-1d-beam.toml");
     h.state_mut().sandbox.view.canvas.open = true;
     h.state_mut().sandbox.view.canvas.snap = false;
+    // a ±150 mm view (the scene's 50 mm move is framed tighter on opening)
+    h.state_mut().sandbox.view.canvas.half_extent_m = 0.15;
+    h.state_mut().sandbox.view.canvas.center_m = [0.05, 0.0];
     h.run_steps(3);
     let area = h
         .state()

@@ -39,7 +39,22 @@ pub struct UiCapture {
     pub scene_path: Option<PathBuf>,
     /// Also an animated GIF of the frames, at this path and frame rate (1/s).
     pub gif: Option<(PathBuf, f64)>,
+    /// Side-panel sections held open (true) or shut, by name
+    /// (`ui::SECTION_NAMES`), and "canvas" for the path canvas.
+    pub open: Vec<(String, bool)>,
+    /// The compare panel's variants after the scene's own (shaper kinds;
+    /// empty: the panel's default).
+    pub compare: Vec<String>,
+    /// Run the Identify panel's experiment ("decay" or "chirp") at this
+    /// noise (fraction of RMS) before the frames, as its button does.
+    pub identify: Option<(String, f64)>,
 }
+
+/// An option of the capture the sandbox cannot follow (an unknown section,
+/// shaper kind or experiment, a lesson step it lacks): the user's to fix.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadOption(pub String);
 
 /// Longest wait for the physics threads to reach a frame's time.
 const SEEK_TIMEOUT: Duration = Duration::from_secs(60);
@@ -93,19 +108,7 @@ impl UiRenderer {
         let mut sandbox = Sandbox::new(doc, &scene, ctx.clone(), c.scene_path.clone());
         sandbox.view.playing = false;
         sandbox.view.present = c.present;
-        if let Some((path, step)) = &c.lesson {
-            sandbox.view.lesson.request = Some(LessonRequest::Open(path.clone()));
-            sandbox.update(&mut scene);
-            if let Some(e) = &sandbox.view.lesson.error {
-                bail!("{e}");
-            }
-            let n = sandbox.view.lesson.steps.len();
-            if *step >= n {
-                bail!("--step {}: the lesson has steps 1 to {n}", step + 1);
-            }
-            sandbox.view.lesson.request = Some(LessonRequest::Go(*step));
-            sandbox.update(&mut scene);
-        }
+        apply_options(&mut sandbox, &mut scene, &ctx, c)?;
         Ok(Self {
             gpu,
             target,
@@ -186,6 +189,82 @@ impl UiRenderer {
         }
         Ok(self.target.read(gpu)?)
     }
+}
+
+/// Sets the sandbox up as the capture asks: panels open, compare variants,
+/// an identification run, a lesson step.
+fn apply_options(
+    sandbox: &mut Sandbox,
+    scene: &mut Scene,
+    ctx: &egui::Context,
+    c: &UiCapture,
+) -> Result<()> {
+    let bad = |m: String| anyhow::Error::from(BadOption(m));
+    let (canvas, sections): (Vec<_>, Vec<_>) =
+        c.open.iter().cloned().partition(|(n, _)| n == "canvas");
+    if let Some((_, open)) = canvas.last() {
+        sandbox.view.canvas.open = *open;
+    }
+    if !c.compare.is_empty() {
+        use crate::ui::compare_panel::MAX_VARIANTS;
+        use crate::ui::shaper_panel::KINDS;
+        if let Some(kind) = c.compare.iter().find(|k| !KINDS.contains(&k.as_str())) {
+            return Err(bad(format!(
+                "--compare {kind}: expected one of {}",
+                KINDS.join(", ")
+            )));
+        }
+        if c.compare.len() >= MAX_VARIANTS {
+            return Err(bad(format!(
+                "--compare: at most {} variants beside the scene's own",
+                MAX_VARIANTS - 1
+            )));
+        }
+        sandbox.view.compare.extra = c.compare.clone();
+        sandbox.view.compare.changed = true;
+        sandbox.update(scene);
+    }
+    if let Some((experiment, noise)) = &c.identify {
+        use crate::ui::ident_panel::IdentExperiment;
+        sandbox.view.ident.experiment = match experiment.as_str() {
+            "decay" => IdentExperiment::Decay,
+            "chirp" => IdentExperiment::Chirp,
+            other => return Err(bad(format!("--identify {other}: expected decay or chirp"))),
+        };
+        if !(0.0..=1.0).contains(noise) {
+            return Err(bad(format!(
+                "--identify-noise {noise}: expected a fraction of the RMS in [0, 1]"
+            )));
+        }
+        sandbox.view.ident.noise = *noise;
+        sandbox.view.ident.run_request = true;
+        sandbox.update(scene);
+    }
+    let unknown = crate::ui::open_sections(ctx, &sections);
+    if !unknown.is_empty() {
+        return Err(bad(format!(
+            "--open {}: expected canvas or a section: {}",
+            unknown.join(","),
+            crate::ui::SECTION_NAMES
+        )));
+    }
+    if let Some((path, step)) = &c.lesson {
+        sandbox.view.lesson.request = Some(LessonRequest::Open(path.clone()));
+        sandbox.update(scene);
+        if let Some(e) = &sandbox.view.lesson.error {
+            return Err(bad(e.to_string()));
+        }
+        let n = sandbox.view.lesson.steps.len();
+        if *step >= n {
+            return Err(bad(format!(
+                "--step {}: the lesson has steps 1 to {n}",
+                step + 1
+            )));
+        }
+        sandbox.view.lesson.request = Some(LessonRequest::Go(*step));
+        sandbox.update(scene);
+    }
+    Ok(())
 }
 
 /// Renders the frames; returns the files written.

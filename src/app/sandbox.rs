@@ -92,6 +92,7 @@ impl Sandbox {
             .map(|p| p.display().to_string())
             .unwrap_or_else(|| "my-scene.toml".into());
         sb.sync_panels(scene);
+        sb.view.canvas.fit_view();
         sb.view.compare.table = sb.compare_table(scene);
         sb
     }
@@ -209,7 +210,7 @@ impl Sandbox {
             }
             canvas_ui(&ctx, &mut view.canvas);
         }
-        crate::ui::lesson_card::lesson_card_ui(&ctx, &mut view.lesson);
+        crate::ui::lesson_card::lesson_card_ui(&ctx, &mut view.lesson, self.view3d.rect);
         crate::ui::close_prompt_ui(&ctx, view);
         // last: the central panel takes what the other panels left
         match crate::ui::view3d::view3d_ui(ui, &mut self.view3d, &mut self.camera) {
@@ -710,6 +711,7 @@ impl Sandbox {
         self.view.canvas = crate::ui::Canvas::default();
         self.view.canvas.open = open;
         self.sync_panels(scene);
+        self.view.canvas.fit_view();
         self.view.scene.file_path = path.display().to_string();
         self.view.scene_path = Some(path.to_path_buf());
         self.view.error = None;

@@ -247,6 +247,16 @@ fn ui_capture(
             present: a.present,
             scene_path: Some(a.scene.clone()),
             gif: a.gif.clone().map(|g| (g, a.fps)),
+            open: a
+                .open
+                .iter()
+                .map(|n| match n.trim().strip_prefix('-') {
+                    Some(shut) => (shut.to_string(), false),
+                    None => (n.trim().to_string(), true),
+                })
+                .collect(),
+            compare: a.compare.iter().map(|k| k.trim().to_string()).collect(),
+            identify: a.identify.clone().map(|e| (e, a.identify_noise)),
         },
     )?;
     let secs = start.elapsed().as_secs_f64();

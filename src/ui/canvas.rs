@@ -139,6 +139,35 @@ impl Canvas {
         self.kind = kind.to_string();
     }
 
+    /// Frames the scene's path and planned command: the view centred on
+    /// them, its half width a round number (m) with a margin around them,
+    /// never under 20 mm. For a newly opened scene (not after each edit, so
+    /// the view holds still while the user draws).
+    pub fn fit_view(&mut self) {
+        let pts = self.points.iter().chain(&self.planned);
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in pts {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        if !(lo[0].is_finite() && lo[1].is_finite()) {
+            return;
+        }
+        let half = 0.5 * (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        // 1, 2 or 5 × 10^k at or above 1.3 × the half extent
+        let want = (1.3 * half).max(0.02);
+        let decade = 10f64.powf(want.log10().floor());
+        let nice = [1.0, 2.0, 5.0, 10.0]
+            .into_iter()
+            .map(|m| m * decade)
+            .find(|v| *v >= want - 1e-12)
+            .unwrap_or(10.0 * decade);
+        self.half_extent_m = nice;
+        self.center_m = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+    }
+
     /// `p` on the grid when snapping.
     pub fn snapped(&self, p: [f64; 2]) -> [f64; 2] {
         if self.snap && self.grid_m > 0.0 {
@@ -149,69 +178,11 @@ impl Canvas {
         }
     }
 
-    /// A stroke smoothed: its points thinned to `STROKE_STEP_M` apart, then
-    /// relaxed towards their neighbours' mean (Taubin's shrink-free
-    /// smoothing), each kept within `smoothing_m` of where it was drawn and
-    /// the ends fixed.
-    /// The hand's jitter under the tolerance goes, the shape stays within
-    /// it. Never snapped: snapping is for waypoints.
+    /// A stroke smoothed within `smoothing_m` (see `stroke::smooth`).
+    /// Never snapped: snapping is for waypoints.
     pub fn smooth_stroke(&self, stroke: &[[f64; 2]]) -> Vec<[f64; 2]> {
-        let drawn = thin(stroke, STROKE_STEP_M);
-        let tol = self.smoothing_m.max(0.0);
-        let mut p = drawn.clone();
-        for pass in 0..SMOOTHING_PASSES {
-            // Taubin's λ|μ pair: a smoothing pass, then a slightly larger
-            // inflating one, so jitter goes while a curve keeps its radius
-            // (plain Laplacian smoothing shrinks a circle)
-            let f = if pass % 2 == 0 { 0.5 } else { -0.53 };
-            let prev = p.clone();
-            for k in 1..p.len().saturating_sub(1) {
-                let mean = [
-                    0.5 * (prev[k - 1][0] + prev[k + 1][0]),
-                    0.5 * (prev[k - 1][1] + prev[k + 1][1]),
-                ];
-                let mut q = [
-                    prev[k][0] + f * (mean[0] - prev[k][0]),
-                    prev[k][1] + f * (mean[1] - prev[k][1]),
-                ];
-                // never further than the tolerance from the drawn point
-                let (dx, dy) = (q[0] - drawn[k][0], q[1] - drawn[k][1]);
-                let d = dx.hypot(dy);
-                if d > tol {
-                    let s = tol / d;
-                    q = [drawn[k][0] + dx * s, drawn[k][1] + dy * s];
-                }
-                p[k] = q;
-            }
-        }
-        p
+        super::stroke::smooth(stroke, self.smoothing_m)
     }
-}
-
-/// Smallest distance between two kept points of a stroke (m).
-const STROKE_STEP_M: f64 = 0.002;
-
-/// Relaxation passes of a stroke's smoothing (pairs of λ and μ): enough to
-/// take out jitter a few points long; the tolerance bounds how far any
-/// point moves.
-const SMOOTHING_PASSES: usize = 40;
-
-/// `stroke`'s points at least `step_m` apart; the first and last kept.
-fn thin(stroke: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
-    let mut out: Vec<[f64; 2]> = Vec::new();
-    for (i, &p) in stroke.iter().enumerate() {
-        let last = i + 1 == stroke.len();
-        match out.last() {
-            None => out.push(p),
-            Some(q) => {
-                let d = (p[0] - q[0]).hypot(p[1] - q[1]);
-                if d >= step_m * 0.999 || (last && d > 1e-12) {
-                    out.push(p);
-                }
-            }
-        }
-    }
-    out
 }
 
 /// Maps between metres and screen points in the canvas rectangle (Y up).
@@ -551,6 +522,31 @@ mod tests {
         c.set_path("path", vec![[0.2, 0.2], [0.3, 0.3]]);
         assert!(c.redo.is_empty());
         assert_eq!(c.commit.as_ref().unwrap().1, vec![[0.2, 0.2], [0.3, 0.3]]);
+    }
+
+    #[test]
+    fn a_new_scene_s_path_is_framed_at_a_round_width() {
+        // an 80 mm S curve from the origin: half extent 40 mm, ×1.3 = 52 mm → 100 mm
+        let mut c = Canvas {
+            points: vec![[0.0, 0.0], [0.04, 0.04], [0.08, 0.08]],
+            ..Default::default()
+        };
+        c.fit_view();
+        assert_eq!(c.half_extent_m, 0.1);
+        assert_eq!(c.center_m, [0.04, 0.04]);
+        // a 50 mm move along X (no waypoints, the planned command): 25 mm → 50 mm
+        let mut c = Canvas {
+            planned: vec![[0.0, 0.0], [0.05, 0.0]],
+            ..Default::default()
+        };
+        c.fit_view();
+        assert_eq!(c.half_extent_m, 0.05);
+        assert_eq!(c.center_m, [0.025, 0.0]);
+        // nothing to frame: the view stays
+        let mut c = Canvas::default();
+        let before = (c.half_extent_m, c.center_m);
+        c.fit_view();
+        assert_eq!((c.half_extent_m, c.center_m), before);
     }
 
     #[test]

@@ -104,8 +104,7 @@ fn mini_plot(ui: &mut egui::Ui, o: &IdentOutcome) {
 
 /// The identification section of the side panel.
 pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState) {
-    egui::CollapsingHeader::new("Identify (virtual experiment)")
-        .default_open(false)
+    super::section(ui, "Identify (virtual experiment)", "identify", false)
         .show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.selectable_value(&mut state.experiment, IdentExperiment::Decay, "free decay");

@@ -52,35 +52,36 @@ impl LessonView {
 
 /// The Lessons section of the side panel.
 pub fn lessons_menu_ui(ui: &mut egui::Ui, v: &mut LessonView) {
-    egui::CollapsingHeader::new("Lessons")
-        .default_open(false)
-        .show(ui, |ui| {
-            for (title, path) in &v.available {
-                let open = v.title.as_deref() == Some(title.as_str());
-                if ui.selectable_label(open, title).clicked() {
-                    v.request = Some(LessonRequest::Open(path.clone()));
-                }
+    super::section(ui, "Lessons", "lessons", false).show(ui, |ui| {
+        for (title, path) in &v.available {
+            let open = v.title.as_deref() == Some(title.as_str());
+            if ui.selectable_label(open, title).clicked() {
+                v.request = Some(LessonRequest::Open(path.clone()));
             }
-            if v.available.is_empty() {
-                ui.weak("no lessons in scenes/lessons/");
-            }
-            if v.active() && ui.button("Leave the lesson").clicked() {
-                v.request = Some(LessonRequest::Close);
-            }
-            if let Some(e) = &v.error {
-                ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
-            }
-        });
+        }
+        if v.available.is_empty() {
+            ui.weak("no lessons in scenes/lessons/");
+        }
+        if v.active() && ui.button("Leave the lesson").clicked() {
+            v.request = Some(LessonRequest::Close);
+        }
+        if let Some(e) = &v.error {
+            ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
+        }
+    });
 }
 
-/// The step's card, top centre over the 3D view.
-pub fn lesson_card_ui(ctx: &egui::Context, v: &mut LessonView) {
+/// The step's card, in the top right corner of the 3D view (`view`, points):
+/// the beams stand in the view's middle, so the card leaves them and their
+/// labels in sight.
+pub fn lesson_card_ui(ctx: &egui::Context, v: &mut LessonView, view: egui::Rect) {
     let (Some(title), Some(step)) = (v.title.clone(), v.steps.get(v.step).cloned()) else {
         return;
     };
-    let width = (0.42 * ctx.content_rect().width()).clamp(320.0, 640.0);
+    let width = (0.36 * view.width()).clamp(300.0, 560.0);
     egui::Area::new(egui::Id::unique("beamlab lesson card"))
-        .anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 12.0))
+        .pivot(egui::Align2::RIGHT_TOP)
+        .fixed_pos(view.right_top() + egui::vec2(-12.0, 12.0))
         .show(ctx, |ui| {
             egui::Frame::popup(ui.style()).show(ui, |ui| {
                 ui.set_width(width);

@@ -12,6 +12,7 @@ pub mod plots;
 pub mod present;
 pub mod scene_panel;
 pub mod shaper_panel;
+pub mod stroke;
 pub mod view3d;
 
 use crate::frame::ColorBy;
@@ -144,6 +145,41 @@ impl ViewState {
             close_answer: None,
         }
     }
+}
+
+/// The id under which `open_sections` keeps its requests in egui's memory.
+fn sections_id() -> egui::Id {
+    egui::Id::unique("beamlab open sections")
+}
+
+/// The side panel's sections, by the names `section` knows them by: beam,
+/// hub, motion, shaper, compare, identify, lessons.
+pub const SECTION_NAMES: &str = "beam, hub, motion, shaper, compare, identify, lessons";
+
+/// Holds these sections of the side panel open (true) or shut (false) from
+/// now on, whatever their default (`render --ui --open`: a picture of a
+/// given panel). Unknown names are returned.
+pub fn open_sections(ctx: &egui::Context, sections: &[(String, bool)]) -> Vec<String> {
+    let known: Vec<&str> = SECTION_NAMES.split(", ").collect();
+    let unknown = sections
+        .iter()
+        .filter(|(n, _)| !known.contains(&n.as_str()))
+        .map(|(n, _)| n.clone())
+        .collect();
+    let map: std::collections::BTreeMap<String, bool> = sections.iter().cloned().collect();
+    ctx.data_mut(|d| d.insert_temp(sections_id(), map));
+    unknown
+}
+
+/// A collapsing section of the side panel, `key` its name for `open_sections`.
+fn section(ui: &egui::Ui, title: &str, key: &str, default_open: bool) -> egui::CollapsingHeader {
+    let held = ui.ctx().data(|d| {
+        d.get_temp::<std::collections::BTreeMap<String, bool>>(sections_id())
+            .and_then(|m| m.get(key).copied())
+    });
+    egui::CollapsingHeader::new(title)
+        .default_open(default_open)
+        .open(held)
 }
 
 /// The left side panel: picture and run controls.

@@ -221,15 +221,23 @@ const BUCKETS: usize = 120;
 /// Grid steps at 1, 2 or 5 × 10^k, the major one giving about five labelled
 /// lines over the visible range (egui_plot's default decades leave a
 /// ±70 mm axis with a single label).
-fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
-    let span = (input.bounds.1 - input.bounds.0).abs().max(1e-12);
-    let step = crate::plot::round_step(span / 5.0);
-    [step / 5.0, step, step * 5.0]
+pub fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
+    nice_steps_for(5.0)(input)
+}
+
+/// As `nice_steps`, for about `labels` labelled lines (a narrow plot wants
+/// fewer: egui_plot drops the labels of lines packed too close).
+pub fn nice_steps_for(labels: f64) -> impl Fn(egui_plot::GridInput) -> [f64; 3] {
+    move |input| {
+        let span = (input.bounds.1 - input.bounds.0).abs().max(1e-12);
+        let step = crate::plot::round_step(span / labels.max(1.0));
+        [step / 5.0, step, step * 5.0]
+    }
 }
 
 /// A tick's label with the digits its step needs (0.5, not egui_plot's
 /// "0" for a step of 0.5).
-fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+pub fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
     let digits = (-mark.step_size.abs().max(1e-12).log10().floor()).max(0.0) as usize;
     let text = format!("{:.digits$}", mark.value);
     // no "-0"

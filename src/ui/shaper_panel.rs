@@ -150,135 +150,158 @@ fn auto_or_value<'a>(
 
 /// The shaper section of the side panel.
 pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
-    egui::CollapsingHeader::new("Shaper")
-        .default_open(true)
-        .show(ui, |ui| {
-            let before = s.clone();
-            egui::ComboBox::from_label("kind")
-                .selected_text(s.kind.clone())
-                .show_ui(ui, |ui| {
-                    for k in KINDS {
-                        ui.selectable_value(&mut s.kind, k.to_string(), k);
-                    }
-                });
-            if s.kind == "zvdn" {
-                ui.add(egui::Slider::new(&mut s.order, 0..=8).text("order n"));
-            }
-            // auto shows the value in use (per axis where shaping is per
-            // axis); turning auto off starts the field from that value
-            let in_use = s
-                .info
-                .design
-                .first()
-                .and_then(|d| d.points.first())
-                .copied();
-            let shown_hz = design_text(&s.info.design, hz_text);
-            let shown_zeta = design_text(&s.info.design, zeta_text);
-            auto_or_value(
-                ui,
-                "auto f",
-                (&mut s.freq_auto, &mut s.freq_hz),
-                in_use.map(|p| p.0),
-                &shown_hz,
-                |v| {
-                    egui::DragValue::new(v)
-                        .range(0.01..=1000.0)
-                        .speed(0.01)
-                        .suffix(" Hz")
-                },
-            );
-            auto_or_value(
-                ui,
-                "auto ζ",
-                (&mut s.damping_auto, &mut s.damping),
-                in_use.map(|p| p.1),
-                &shown_zeta,
-                |v| egui::DragValue::new(v).range(0.0..=0.99).speed(0.001),
-            );
-            ui.horizontal(|ui| {
-                let l = ui.label("modes");
-                ui.add(egui::DragValue::new(&mut s.modes).range(1..=6))
-                    .labelled_by(l.id);
-                ui.checkbox(&mut s.common, "common to both axes");
-            });
-            ui.horizontal(|ui| {
-                let l = ui.checkbox(&mut s.rounding, "round to");
-                ui.add_enabled(
-                    s.rounding,
-                    egui::DragValue::new(&mut s.rounding_ms)
-                        .range(0.01..=100.0)
-                        .speed(0.1)
-                        .suffix(" ms"),
-                )
-                .labelled_by(l.id);
-            });
-            let info = &s.info;
-            if let Some(e) = &info.error {
-                ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
-            } else if s.kind != "none" {
-                ui.monospace(format!(
-                    "V at mode 1 {:6.2} %   delay {:.4} s\nI(5 %) {:.4}",
-                    info.vibration_pct, info.delay_s, info.insensitivity
-                ));
-                // the impulse diagram
-                Plot::new("impulses")
-                    .height(70.0)
-                    .show_axes([true, false])
-                    .allow_scroll(false)
-                    .allow_drag(false)
-                    .allow_zoom(false)
-                    .show(ui, |p| {
-                        for &(t, a) in &info.impulses {
-                            p.line(Line::new("impulse", vec![[t, 0.0], [t, a]]).width(3.0));
-                        }
-                    });
-                // the sensitivity curve: drag on it to move the design
-                // frequency. Its legend is a row of its own above it, so it
-                // never covers the curve
-                let curve_color = egui::Color32::from_rgb(230, 100, 90);
-                let mode_color = egui::Color32::from_rgb(90, 150, 240);
-                ui.horizontal_wrapped(|ui| {
-                    ui.colored_label(curve_color, "— V (%)");
-                    for (i, v) in info.mode_v_pct.iter().enumerate() {
-                        ui.colored_label(mode_color, format!("| mode {}: V {v:.1} %", i + 1));
-                    }
-                });
-                let r = Plot::new("sensitivity")
-                    .height(150.0)
-                    .x_axis_label("f / f_design")
-                    .y_axis_label("V (%)")
-                    .allow_drag(false)
-                    .allow_scroll(false)
-                    .show(ui, |p| {
-                        p.line(Line::new("V", info.curve.clone()).color(curve_color));
-                        // every mode of the beam, with what the shaper leaves of it
-                        for (i, (r, v)) in info.true_ratios.iter().zip(&info.mode_v_pct).enumerate()
-                        {
-                            let name = format!("mode {}: V {v:.1} %", i + 1);
-                            p.vline(VLine::new(name.clone(), *r).color(mode_color));
-                            p.points(
-                                egui_plot::Points::new(name, vec![[*r, *v]])
-                                    .radius(3.5)
-                                    .color(mode_color),
-                            );
-                        }
-                        p.pointer_coordinate()
-                    });
-                if r.response.dragged()
-                    && let Some(pt) = r.inner
-                    && pt.x > 0.05
-                    && info.mode1_hz > 0.0
-                {
-                    // put the beam's mode 1 where the pointer is on the ratio axis
-                    s.freq_auto = false;
-                    s.freq_hz = (info.mode1_hz / pt.x).clamp(0.01, 1000.0);
+    super::section(ui, "Shaper", "shaper", true).show(ui, |ui| {
+        let before = s.clone();
+        egui::ComboBox::from_label("kind")
+            .selected_text(s.kind.clone())
+            .show_ui(ui, |ui| {
+                for k in KINDS {
+                    ui.selectable_value(&mut s.kind, k.to_string(), k);
                 }
-            }
-            if *s != before {
-                s.dirty = true;
-            }
-            if ui.button("Apply to the run").clicked() {
-                s.apply_request = true;
-            }
+            });
+        if s.kind == "zvdn" {
+            ui.add(egui::Slider::new(&mut s.order, 0..=8).text("order n"));
+        }
+        // auto shows the value in use (per axis where shaping is per
+        // axis); turning auto off starts the field from that value
+        let in_use = s
+            .info
+            .design
+            .first()
+            .and_then(|d| d.points.first())
+            .copied();
+        let shown_hz = design_text(&s.info.design, hz_text);
+        let shown_zeta = design_text(&s.info.design, zeta_text);
+        auto_or_value(
+            ui,
+            "auto f",
+            (&mut s.freq_auto, &mut s.freq_hz),
+            in_use.map(|p| p.0),
+            &shown_hz,
+            |v| {
+                egui::DragValue::new(v)
+                    .range(0.01..=1000.0)
+                    .speed(0.01)
+                    .suffix(" Hz")
+            },
+        );
+        auto_or_value(
+            ui,
+            "auto ζ",
+            (&mut s.damping_auto, &mut s.damping),
+            in_use.map(|p| p.1),
+            &shown_zeta,
+            |v| egui::DragValue::new(v).range(0.0..=0.99).speed(0.001),
+        );
+        ui.horizontal(|ui| {
+            let l = ui.label("modes");
+            ui.add(egui::DragValue::new(&mut s.modes).range(1..=6))
+                .labelled_by(l.id);
+            ui.checkbox(&mut s.common, "common to both axes");
         });
+        ui.horizontal(|ui| {
+            let l = ui.checkbox(&mut s.rounding, "round to");
+            ui.add_enabled(
+                s.rounding,
+                egui::DragValue::new(&mut s.rounding_ms)
+                    .range(0.01..=100.0)
+                    .speed(0.1)
+                    .suffix(" ms"),
+            )
+            .labelled_by(l.id);
+        });
+        let info = &s.info;
+        if let Some(e) = &info.error {
+            ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
+        } else if s.kind != "none" {
+            egui::Grid::new("shaper figures")
+                .num_columns(2)
+                .show(ui, |ui| {
+                    for (name, value) in [
+                        ("V at mode 1", format!("{:.2} %", info.vibration_pct)),
+                        ("delay", format!("{:.4} s", info.delay_s)),
+                        (
+                            "I(5 %)",
+                            format!("{:.1} % of f", 100.0 * info.insensitivity),
+                        ),
+                    ] {
+                        ui.label(name);
+                        ui.monospace(value);
+                        ui.end_row();
+                    }
+                });
+            // the impulse diagram
+            Plot::new("impulses")
+                .height(90.0)
+                .show_axes([true, false])
+                .x_axis_label("t (s)")
+                .x_grid_spacer(egui_plot::uniform_grid_spacer(
+                    super::plots::nice_steps_for(3.0),
+                ))
+                .x_axis_formatter(super::plots::tick_label)
+                .allow_scroll(false)
+                .allow_drag(false)
+                .allow_zoom(false)
+                .show(ui, |p| {
+                    for &(t, a) in &info.impulses {
+                        p.line(Line::new("impulse", vec![[t, 0.0], [t, a]]).width(3.0));
+                    }
+                });
+            // the sensitivity curve: drag on it to move the design
+            // frequency. Its legend is a row of its own above it, so it
+            // never covers the curve
+            let curve_color = egui::Color32::from_rgb(230, 100, 90);
+            let mode_color = egui::Color32::from_rgb(90, 150, 240);
+            ui.horizontal_wrapped(|ui| {
+                ui.colored_label(curve_color, "— V (%)");
+                for (i, v) in info.mode_v_pct.iter().enumerate() {
+                    ui.colored_label(mode_color, format!("| mode {}: V {v:.1} %", i + 1));
+                }
+            });
+            let r = Plot::new("sensitivity")
+                .height(150.0)
+                .x_axis_label("f / f_design (1)")
+                .y_axis_label("V (%)")
+                // a narrow plot: three labels an axis keep their room
+                .x_grid_spacer(egui_plot::uniform_grid_spacer(
+                    super::plots::nice_steps_for(3.0),
+                ))
+                .y_grid_spacer(egui_plot::uniform_grid_spacer(
+                    super::plots::nice_steps_for(3.0),
+                ))
+                .x_axis_formatter(super::plots::tick_label)
+                .y_axis_formatter(super::plots::tick_label)
+                .allow_drag(false)
+                .allow_scroll(false)
+                .show(ui, |p| {
+                    p.line(Line::new("V", info.curve.clone()).color(curve_color));
+                    // every mode of the beam, with what the shaper leaves of it
+                    for (i, (r, v)) in info.true_ratios.iter().zip(&info.mode_v_pct).enumerate() {
+                        let name = format!("mode {}: V {v:.1} %", i + 1);
+                        p.vline(VLine::new(name.clone(), *r).color(mode_color));
+                        p.points(
+                            egui_plot::Points::new(name, vec![[*r, *v]])
+                                .radius(3.5)
+                                .color(mode_color),
+                        );
+                    }
+                    p.pointer_coordinate()
+                });
+            if r.response.dragged()
+                && let Some(pt) = r.inner
+                && pt.x > 0.05
+                && info.mode1_hz > 0.0
+            {
+                // put the beam's mode 1 where the pointer is on the ratio axis
+                s.freq_auto = false;
+                s.freq_hz = (info.mode1_hz / pt.x).clamp(0.01, 1000.0);
+            }
+        }
+        if *s != before {
+            s.dirty = true;
+        }
+        if ui.button("Apply to the run").clicked() {
+            s.apply_request = true;
+        }
+    });
 }
