@@ -53,6 +53,11 @@ $bl render scenes/ident-chirp.toml --ui --open identify,-shaper --identify chirp
     --time 1.0 --size 1280x900 --out "$work/ui-identify"
 cp "$work/ui-identify/frame_0000.png" docs/sandbox-identify.png
 
+# robustness maps: ZV, ZVD, EI and EI2 designed for the seed beam, over the
+# true beam's frequency error and damping (per mode, exact; 5 % contour)
+$bl robustness scenes/seed-paper-shapers.toml --shapers zv,zvd,ei,ei2 --grid 61x41 \
+    --png docs/robustness-seed.png > /dev/null
+
 # identify's figures: the chirp experiment's frequency response (magnitude in
 # dB, phase), and the shipped accelerometer record's decay over its spectrum.
 $bl identify scenes/ident-chirp.toml --experiment chirp --noise 0.01 \

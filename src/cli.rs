@@ -86,10 +86,42 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Robustness maps: each shaper's residual, designed for the scene's
+    /// beam, over a grid of the true beam's parameters.
+    Robustness(Box<RobustnessArgs>),
     /// Render the scene offscreen to PNG (no window).
     Render(Box<RenderArgs>),
     /// Identify natural frequencies and damping from a CSV record, or from a virtual experiment on a scene.
     Identify(Box<IdentifyArgs>),
+}
+
+/// `beamlab robustness` arguments.
+#[derive(Args, Debug)]
+pub(crate) struct RobustnessArgs {
+    /// The scene file (its beam is the nominal one the shapers are designed for).
+    pub(crate) scene: PathBuf,
+    /// Comma-separated shaper kinds (as `compare`).
+    #[arg(long, default_value = "zv,zvd,ei", value_delimiter = ',')]
+    pub(crate) shapers: Vec<String>,
+    /// The x axis: KEY:LO..HI, any numeric scene key or freq_error (every
+    /// frequency × (1 + e)); a % makes the bounds relative to the nominal value.
+    #[arg(long, default_value = "freq_error:-20%..20%")]
+    pub(crate) x: String,
+    /// The y axis, as --x.
+    #[arg(long, default_value = "beam.damping.ratio:0.0025..0.025")]
+    pub(crate) y: String,
+    /// Grid points NXxNY.
+    #[arg(long, value_parser = parse_size, default_value = "41x21")]
+    pub(crate) grid: (u32, u32),
+    /// Write one heatmap per shaper to this PNG.
+    #[arg(long)]
+    pub(crate) png: Option<PathBuf>,
+    /// Write the maps as CSV (shaper, x, y, residual %).
+    #[arg(long)]
+    pub(crate) csv: Option<PathBuf>,
+    /// Print the maps as JSON.
+    #[arg(long)]
+    pub(crate) json: bool,
 }
 
 /// `beamlab identify` arguments.

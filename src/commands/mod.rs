@@ -4,6 +4,7 @@
 pub(crate) mod ident_figures;
 pub(crate) mod identify;
 pub(crate) mod render;
+pub(crate) mod robustness;
 pub(crate) mod run;
 pub(crate) mod shaper;
 

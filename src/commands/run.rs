@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use beamlab::model::frequencies::natural_modes;
-use beamlab::scene::Scene;
+use beamlab::scene::{Scene, ShaperChoice};
 use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
 use beamlab::sim::RunError;
@@ -74,7 +74,12 @@ pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<
     Ok(())
 }
 
-pub(crate) fn compare_cmd(scene: &Scene, names: &[String], json: bool) -> Result<(), Failure> {
+/// The scene's shaper settings under each of `names` ("none" or a kind),
+/// as `--shapers` gives them.
+pub(crate) fn shaper_choices(
+    scene: &Scene,
+    names: &[String],
+) -> Result<Vec<ShaperChoice>, Failure> {
     let opts = ShaperOptions::default();
     let mut choices = Vec::with_capacity(names.len());
     for n in names {
@@ -95,6 +100,11 @@ pub(crate) fn compare_cmd(scene: &Scene, names: &[String], json: bool) -> Result
     if choices.is_empty() {
         return Err(BadInput("--shapers: give at least one shaper".into()).into());
     }
+    Ok(choices)
+}
+
+pub(crate) fn compare_cmd(scene: &Scene, names: &[String], json: bool) -> Result<(), Failure> {
+    let choices = shaper_choices(scene, names)?;
     let rows: Vec<Metrics> = compare(scene, &choices)?;
     if json {
         println!("{}", serde_json::to_string_pretty(&rows)?);

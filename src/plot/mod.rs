@@ -10,6 +10,7 @@
 //! (`svg.rs`) or as a PNG (`raster.rs`, text from egui's own font), chosen
 //! by the file's extension.
 
+pub mod heatmap;
 mod raster;
 mod svg;
 pub mod text;

@@ -53,8 +53,9 @@ pub fn residual_window_s(scene: &Scene) -> Result<f64, RunError> {
     })
 }
 
-/// Max |deflection| in [from, from + window].
-fn residual(run: &RunResult, window_s: f64) -> f64 {
+/// Max |deflection| in [from, from + window] after the shaped command
+/// ends: the §5 residual (m).
+pub fn residual_m(run: &RunResult, window_s: f64) -> f64 {
     let from = run.command_end_s;
     run.samples
         .iter()
@@ -136,8 +137,8 @@ pub fn contour_error_m(samples: &[Sample], delay_s: f64) -> f64 {
 
 /// The metrics of `run`, against the unshaped run's residual and peak.
 pub fn metrics(name: &str, run: &RunResult, unshaped: &RunResult, window_s: f64) -> Metrics {
-    let residual_m = residual(run, window_s);
-    let ref_residual = residual(unshaped, window_s);
+    let residual_m = self::residual_m(run, window_s);
+    let ref_residual = self::residual_m(unshaped, window_s);
     let delay_s = run
         .impulses
         .iter()

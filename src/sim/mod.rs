@@ -8,6 +8,7 @@ pub mod error;
 pub mod experiment;
 pub mod jog;
 pub mod metrics;
+pub mod robustness;
 pub mod run;
 pub mod thread;
 

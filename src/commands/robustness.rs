@@ -1,0 +1,131 @@
+//! `beamlab robustness`: each shaper's residual over a grid of the true
+//! beam's parameters (see `beamlab::sim::robustness`), printed as a summary,
+//! and written as JSON, CSV and a PNG of heatmaps.
+
+use std::io::Write as _;
+
+use anyhow::Context as _;
+use beamlab::scene::Scene;
+use beamlab::scene::edit::{Edit, SceneDoc};
+use beamlab::sim::robustness::{MapAxis, RobustnessMap, robustness_map};
+
+use crate::cli::{Overrides, RobustnessArgs};
+use crate::failure::{BadInput, Failure};
+
+use super::run::shaper_choices;
+
+/// The residual under which a shaper counts as good enough (%), drawn as the
+/// maps' contour.
+pub(crate) const TOLERANCE_PCT: f64 = 5.0;
+
+/// Most grid points a map may have.
+const MAX_POINTS: u32 = 1_000_000;
+
+pub(crate) fn robustness_cmd(
+    a: &RobustnessArgs,
+    scene: &Scene,
+    o: &Overrides,
+) -> Result<(), Failure> {
+    let axis = |flag: &str, s: &str| MapAxis::parse(s).map_err(|e| BadInput(format!("{flag} {e}")));
+    let (xa, ya) = (axis("--x", &a.x)?, axis("--y", &a.y)?);
+    if xa.key == ya.key {
+        return Err(BadInput(format!("--x and --y are both {}: give two keys", xa.key)).into());
+    }
+    let (nx, ny) = a.grid;
+    if nx < 2 || ny < 2 || nx.saturating_mul(ny) > MAX_POINTS {
+        return Err(BadInput(format!(
+            "--grid {nx}x{ny}: expected at least 2x2 and at most {MAX_POINTS} points"
+        ))
+        .into());
+    }
+    let choices = shaper_choices(scene, &a.shapers)?;
+    let (mut doc, _) = SceneDoc::open(&a.scene)?;
+    let edits = Edit::from_set_pairs(&o.set);
+    if !edits.is_empty() {
+        doc.apply(&edits)
+            .map_err(|e| BadInput(format!("--set {e}")))?;
+    }
+    let start = std::time::Instant::now();
+    let map = robustness_map(
+        &doc,
+        scene,
+        &choices,
+        [&xa, &ya],
+        (nx as usize, ny as usize),
+    )
+    .map_err(BadInput)?;
+    let secs = start.elapsed().as_secs_f64();
+    if let Some(p) = &a.csv {
+        write_csv(&map, p).with_context(|| format!("cannot write {}", p.display()))?;
+    }
+    if let Some(p) = &a.png {
+        beamlab::plot::heatmap::robustness_png(&map, TOLERANCE_PCT, p)
+            .with_context(|| format!("cannot write {}", p.display()))?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&map)?);
+        return Ok(());
+    }
+    println!(
+        "{}: {} x {} grid of {} ({} .. {}) by {} ({} .. {}), {} ({:.2} s)",
+        scene.name,
+        nx,
+        ny,
+        map.x_key,
+        map.x[0],
+        map.x[map.x.len() - 1],
+        map.y_key,
+        map.y[0],
+        map.y[map.y.len() - 1],
+        map.method,
+        secs
+    );
+    println!(
+        "  {:<8} {:>12} {:>12} {:>14}",
+        "shaper", "at design %", "worst %", "under 5 %"
+    );
+    for m in &map.maps {
+        let all: Vec<f64> = m.residual_pct.iter().flatten().copied().collect();
+        let worst = all.iter().copied().fold(0.0, f64::max);
+        let under = all.iter().filter(|v| **v <= TOLERANCE_PCT).count();
+        println!(
+            "  {:<8} {:>12} {:>12.2} {:>13.0}%",
+            m.shaper,
+            at_design(&map, m)
+                .map(|v| format!("{v:.2}"))
+                .unwrap_or_else(|| "-".into()),
+            worst,
+            100.0 * under as f64 / all.len() as f64
+        );
+    }
+    Ok(())
+}
+
+/// The map's value at the grid point nearest the design point, if the
+/// design point is inside the grid.
+fn at_design(map: &RobustnessMap, m: &beamlab::sim::robustness::ShaperMap) -> Option<f64> {
+    let nearest = |v: &[f64], d: f64| -> Option<usize> {
+        if d < v[0] || d > v[v.len() - 1] {
+            return None;
+        }
+        (0..v.len()).min_by(|&i, &j| (v[i] - d).abs().total_cmp(&(v[j] - d).abs()))
+    };
+    let (i, j) = (
+        nearest(&map.x, map.design[0])?,
+        nearest(&map.y, map.design[1])?,
+    );
+    Some(m.residual_pct[j][i])
+}
+
+fn write_csv(map: &RobustnessMap, path: &std::path::Path) -> std::io::Result<()> {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+    writeln!(f, "shaper,{},{},residual_pct", map.x_key, map.y_key)?;
+    for m in &map.maps {
+        for (j, row) in m.residual_pct.iter().enumerate() {
+            for (i, v) in row.iter().enumerate() {
+                writeln!(f, "{},{},{},{v}", m.shaper, map.x[i], map.y[j])?;
+            }
+        }
+    }
+    f.flush()
+}

@@ -1,0 +1,681 @@
+//! Robustness maps: what each shaper, designed for the scene's nominal
+//! beam, leaves of the vibration when the true beam is another one (a
+//! heavier payload, a longer beam, the wrong damping, every frequency off by
+//! a fraction), over a grid of two parameters.
+//!
+//! The residual at a grid point is the shaping.md §5 residual (max |tip
+//! deflection| over the window after the shaped command ends, both
+//! directions of a spatial beam together) of the true beam under the
+//! nominal shaper, as % of the unshaped move's residual on the same true
+//! beam.
+//!
+//! Linear position-driven models are computed per mode, with no time
+//! simulation: after the command ends at T_e each mode rings freely, and its
+//! ringing follows from the Laplace transform of the hub acceleration at the
+//! mode's pole s = −ζω + iω_d: η(t) = −(ψ/ω_d)·Im(e^{st}·A(s)), where the
+//! shaped command's A(s) is the profile's times the shaper's Σ A_i e^{−s t_i}
+//! (computed as products of decaying exponentials only, so a well damped
+//! high mode cannot overflow).
+//! The window is sampled at the scene's output step, as the simulation is.
+//! Nonlinear and force-driven models are simulated, grid points in parallel.
+
+use rayon::prelude::*;
+
+use crate::model::BeamModel;
+use crate::model::linear_axis::Core;
+use crate::model::params::Drive;
+use crate::motion::Trajectory;
+use crate::scene::edit::{Edit, SceneDoc};
+use crate::scene::{Scene, ShaperChoice};
+use crate::shaping::Impulse;
+
+use super::RunError;
+use super::command::{impulses_for, scene_trajectory, unit_impulse};
+use super::metrics::residual_window_s;
+
+/// The pseudo-key that scales every frequency of the true beam by 1 + e
+/// (EI by (1 + e)²).
+pub const FREQ_ERROR: &str = "freq_error";
+
+/// One axis of a map: a scene key (or `freq_error`) from `lo` to `hi`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapAxis {
+    /// The scene key, e.g. "beam.tip_mass", or `FREQ_ERROR`.
+    pub key: String,
+    /// First value.
+    pub lo: f64,
+    /// Last value.
+    pub hi: f64,
+    /// `lo` and `hi` are fractions of the nominal value (written with %).
+    pub relative: bool,
+}
+
+impl MapAxis {
+    /// Parses `KEY:LO..HI`; a `%` on the bounds makes them relative to the
+    /// nominal value (for `freq_error`, the error itself in %).
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let (key, range) = s
+            .split_once(':')
+            .ok_or_else(|| format!("{s}: expected KEY:LO..HI, e.g. beam.tip_mass:0..0.02"))?;
+        let (lo, hi) = range
+            .split_once("..")
+            .ok_or_else(|| format!("{s}: expected a range LO..HI after the key"))?;
+        let pct = lo.trim().ends_with('%') || hi.trim().ends_with('%');
+        let num = |t: &str| -> Result<f64, String> {
+            let t = t.trim().trim_end_matches('%');
+            let v: f64 = t
+                .trim_start_matches('+')
+                .parse()
+                .map_err(|_| format!("{s}: {t:?} is not a number"))?;
+            Ok(if pct { v / 100.0 } else { v })
+        };
+        let (lo, hi) = (num(lo)?, num(hi)?);
+        if !(lo.is_finite() && hi.is_finite()) || lo >= hi {
+            return Err(format!("{s}: expected LO < HI"));
+        }
+        let key = key.trim().to_string();
+        if key.is_empty() {
+            return Err(format!("{s}: the key is empty"));
+        }
+        // freq_error is itself a fraction: "%" only says how it is written
+        let relative = pct && key != FREQ_ERROR;
+        Ok(Self {
+            key,
+            lo,
+            hi,
+            relative,
+        })
+    }
+
+    /// `n` values from `lo` to `hi` in the key's own unit (relative bounds
+    /// scaled by `nominal`).
+    pub fn values(&self, n: usize, nominal: f64) -> Vec<f64> {
+        let scale = |v: f64| {
+            if self.relative {
+                nominal * (1.0 + v)
+            } else {
+                v
+            }
+        };
+        (0..n)
+            .map(|k| {
+                let u = if n > 1 {
+                    k as f64 / (n - 1) as f64
+                } else {
+                    0.5
+                };
+                scale(self.lo + (self.hi - self.lo) * u)
+            })
+            .collect()
+    }
+}
+
+/// One shaper's map.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ShaperMap {
+    /// The shaper's name.
+    pub shaper: String,
+    /// Residual (% of the unshaped move's on the same true beam), one row per y value.
+    pub residual_pct: Vec<Vec<f64>>,
+}
+
+/// The maps of several shapers over one grid.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RobustnessMap {
+    /// The x axis's key.
+    pub x_key: String,
+    /// The y axis's key.
+    pub y_key: String,
+    /// The x values (the key's unit; freq_error as a fraction).
+    pub x: Vec<f64>,
+    /// The y values.
+    pub y: Vec<f64>,
+    /// The nominal beam's point (x, y): where the shapers are designed.
+    pub design: [f64; 2],
+    /// "modal" (per mode, exact) or "simulated".
+    pub method: String,
+    /// One map per shaper, in the order asked.
+    pub maps: Vec<ShaperMap>,
+}
+
+/// The nominal value of `key`: as written in the scene, or, for a key the
+/// scene leaves to its default, the value the resolved scene uses (0 for
+/// `freq_error`).
+pub fn nominal_value(doc: &SceneDoc, scene: &Scene, key: &str) -> Result<f64, String> {
+    if key == FREQ_ERROR {
+        return Ok(0.0);
+    }
+    if let Some(text) = doc.get(key) {
+        return text
+            .trim()
+            .parse::<f64>()
+            .map_err(|_| format!("{key} = {text}: not a number, so it cannot be an axis"));
+    }
+    let b = &scene.params.beam;
+    match key {
+        "beam.tip_mass" => Ok(b.tip_mass_kg),
+        "beam.length" => Ok(b.length_m),
+        "beam.linear_density" => Ok(b.linear_density_kg_m),
+        "beam.ei_x" => Ok(b.ei_x_n_m2),
+        "beam.ei_y" => Ok(b.ei_y_n_m2),
+        _ => Err(format!(
+            "{key}: not written in the scene, so its nominal value is unknown here; \
+             write it in the scene or use another key"
+        )),
+    }
+}
+
+/// The true beam at one grid point: the scene with `key = value` for each
+/// axis (`freq_error` scales EI by (1 + e)²).
+pub fn true_scene(doc: &SceneDoc, point: &[(&str, f64)]) -> Result<Scene, String> {
+    let edits: Vec<Edit> = point
+        .iter()
+        .filter(|(k, _)| *k != FREQ_ERROR)
+        .map(|(k, v)| Edit::set(k, format!("{v}")))
+        .collect();
+    let mut d = doc.clone();
+    let mut scene = if edits.is_empty() {
+        d.scene().map_err(|e| e.to_string())?
+    } else {
+        d.apply(&edits).map_err(|e| e.to_string())?
+    };
+    if let Some((_, e)) = point.iter().find(|(k, _)| *k == FREQ_ERROR) {
+        if *e <= -1.0 {
+            return Err(format!(
+                "{FREQ_ERROR} = {e}: the frequencies must stay positive"
+            ));
+        }
+        let s = (1.0 + e) * (1.0 + e);
+        scene.params.beam.ei_x_n_m2 *= s;
+        scene.params.beam.ei_y_n_m2 *= s;
+    }
+    Ok(scene)
+}
+
+/// Whether a scene's residual can be computed per mode (linear, position
+/// drive, starting at rest).
+pub fn is_modal(scene: &Scene) -> bool {
+    !scene.params.nonlinear
+        && scene.params.hub.drive == Drive::Position
+        && scene.initial_tip_m == [0.0; 2]
+}
+
+/// The map of `shapers` (each designed on `nominal`) over `nx` × `ny`
+/// points of `x` and `y`.
+pub fn robustness_map(
+    doc: &SceneDoc,
+    nominal: &Scene,
+    shapers: &[ShaperChoice],
+    axes: [&MapAxis; 2],
+    grid: (usize, usize),
+) -> Result<RobustnessMap, String> {
+    let [xa, ya] = axes;
+    let (nx, ny) = grid;
+    let design = [
+        nominal_value(doc, nominal, &xa.key)?,
+        nominal_value(doc, nominal, &ya.key)?,
+    ];
+    for (a, d) in [(xa, design[0]), (ya, design[1])] {
+        if a.relative && d == 0.0 {
+            return Err(format!(
+                "{}: its nominal value is 0, so a range in % of it is empty; give absolute bounds",
+                a.key
+            ));
+        }
+    }
+    let x = xa.values(nx, design[0]);
+    let y = ya.values(ny, design[1]);
+    // the impulses stay those designed for the nominal beam
+    let impulses: Vec<[Vec<Impulse>; 2]> = shapers
+        .iter()
+        .map(|c| impulses_for(nominal, c).map_err(|e| e.to_string()))
+        .collect::<Result<_, _>>()?;
+    let modal = is_modal(nominal);
+    let cells = match scaled_map(nominal, [&xa.key, &ya.key], &x, &y, &impulses)? {
+        Some(cells) => cells,
+        None => general_map(doc, nominal, [xa, ya], [&x, &y], &impulses)?,
+    };
+    let maps = shapers
+        .iter()
+        .enumerate()
+        .map(|(k, c)| ShaperMap {
+            shaper: c.name(),
+            residual_pct: (0..ny)
+                .map(|j| (0..nx).map(|i| cells[j * nx + i][k]).collect())
+                .collect(),
+        })
+        .collect();
+    Ok(RobustnessMap {
+        x_key: xa.key.clone(),
+        y_key: ya.key.clone(),
+        x,
+        y,
+        design,
+        method: if modal { "modal" } else { "simulated" }.into(),
+        maps,
+    })
+}
+
+/// Each grid point's true scene resolved from the text and computed (per
+/// mode where it is linear, else simulated), points in parallel.
+fn general_map(
+    doc: &SceneDoc,
+    nominal: &Scene,
+    axes: [&MapAxis; 2],
+    values: [&[f64]; 2],
+    impulses: &[[Vec<Impulse>; 2]],
+) -> Result<Vec<Vec<f64>>, String> {
+    let [xa, ya] = axes;
+    let [x, y] = values;
+    let modal = is_modal(nominal);
+    let points: Vec<(usize, usize)> = (0..y.len())
+        .flat_map(|j| (0..x.len()).map(move |i| (i, j)))
+        .collect();
+    points
+        .par_iter()
+        .map(|&(i, j)| {
+            let at = |e: &dyn std::fmt::Display| {
+                format!("at {} = {}, {} = {}: {e}", xa.key, x[i], ya.key, y[j])
+            };
+            let scene = true_scene(doc, &[(&xa.key, x[i]), (&ya.key, y[j])]).map_err(|e| at(&e))?;
+            if modal && is_modal(&scene) {
+                modal_residuals_pct(&scene, impulses).map_err(|e| at(&e))
+            } else {
+                simulated_residuals_pct(&scene, impulses).map_err(|e| at(&e))
+            }
+        })
+        .collect()
+}
+
+/// Each shaper's residual on `scene` (% of unshaped), by full simulation.
+pub fn simulated_residuals_pct(
+    scene: &Scene,
+    impulses: &[[Vec<Impulse>; 2]],
+) -> Result<Vec<f64>, RunError> {
+    let window = residual_window_s(scene)?;
+    let unshaped = super::run::run_with(scene, &[unit_impulse(), unit_impulse()])?;
+    let reference = super::metrics::residual_m(&unshaped, window);
+    impulses
+        .iter()
+        .map(|imp| {
+            let run = super::run::run_with(scene, imp)?;
+            Ok(pct(super::metrics::residual_m(&run, window), reference))
+        })
+        .collect()
+}
+
+fn pct(residual_m: f64, reference_m: f64) -> f64 {
+    if reference_m > 0.0 {
+        100.0 * residual_m / reference_m
+    } else {
+        0.0
+    }
+}
+
+/// A complex number as (re, im): all the map needs.
+type C = (f64, f64);
+
+fn mul(a: C, b: C) -> C {
+    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+
+/// e^{z}.
+fn exp(z: C) -> C {
+    let m = z.0.exp();
+    (m * z.1.cos(), m * z.1.sin())
+}
+
+/// One mode of one direction as the map needs it.
+#[derive(Debug, Clone, Copy)]
+struct ModeData {
+    /// ω (rad/s).
+    omega: f64,
+    /// ζ.
+    zeta: f64,
+    /// −ψ·tip: the mode's tip deflection per unit of its forcing.
+    drive: f64,
+}
+
+/// A linear beam's modes, per direction.
+#[derive(Debug, Clone)]
+struct ModalBeam {
+    dirs: Vec<Vec<ModeData>>,
+}
+
+impl ModalBeam {
+    /// The modes of a position-driven linear scene (None if a direction is
+    /// not modal).
+    fn of(scene: &Scene) -> Result<Option<Self>, RunError> {
+        let model = BeamModel::new(&scene.params, scene.dt_s)?;
+        let mut dirs = Vec::new();
+        for a in &model.axes {
+            let Core::Modal(c) = &a.core else {
+                return Ok(None);
+            };
+            dirs.push(
+                (0..c.omega_rad_s.len())
+                    .filter(|&r| c.omega_rad_s[r] > 0.0 && c.zeta[r] < 1.0)
+                    .map(|r| ModeData {
+                        omega: c.omega_rad_s[r],
+                        zeta: c.zeta[r],
+                        drive: -c.participation[r] * c.tip_per_mode[r],
+                    })
+                    .collect(),
+            );
+        }
+        Ok(Some(Self { dirs }))
+    }
+
+    /// The same beam with every frequency × (1 + e) and, when given, every
+    /// damping ratio set to ζ (K × (1 + e)² keeps the eigenvectors, so the
+    /// participations stay).
+    fn scaled(&self, e: f64, zeta: Option<f64>) -> Self {
+        Self {
+            dirs: self
+                .dirs
+                .iter()
+                .map(|d| {
+                    d.iter()
+                        .map(|m| ModeData {
+                            omega: m.omega * (1.0 + e),
+                            zeta: zeta.unwrap_or(m.zeta),
+                            drive: m.drive,
+                        })
+                        .collect()
+                })
+                .collect(),
+        }
+    }
+
+    /// The slowest direction's mode 1 (Hz), for the residual window.
+    fn f1_hz(&self) -> f64 {
+        self.dirs
+            .iter()
+            .filter_map(|d| d.first().map(|m| m.omega / std::f64::consts::TAU))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// A direction's profile acceleration at Simpson nodes, weights folded in,
+/// for P(s) = ∫ a(τ) e^{s(T_p − τ)} dτ ≈ Σ_k w_k a_k e^{s(T_p − t_k)}: the
+/// Laplace transform times e^{sT_p}, so every exponent met is ≤ 0 (a well
+/// damped high mode would overflow e^{−sτ}). Nodes are uniform within each
+/// segment between breakpoints, so e^{−s·step} advances them.
+#[derive(Debug, Clone)]
+struct ProfileNodes {
+    /// Per segment: its first node's time (s), the node spacing (s) and the
+    /// weighted accelerations.
+    segments: Vec<(f64, f64, Vec<f64>)>,
+}
+
+impl ProfileNodes {
+    fn of(traj: &dyn Trajectory, axis: usize, h: f64) -> Self {
+        let end = traj.end_time_s();
+        let mut cuts: Vec<f64> = std::iter::once(0.0)
+            .chain(
+                traj.breakpoints_s()
+                    .into_iter()
+                    .filter(|t| *t > 0.0 && *t < end),
+            )
+            .chain(std::iter::once(end))
+            .collect();
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let mut segments = Vec::new();
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if b <= a {
+                continue;
+            }
+            // an even number of panels, each at most h
+            let n = (((b - a) / h).ceil() as usize).max(2).next_multiple_of(2);
+            let dx = (b - a) / n as f64;
+            let weighted: Vec<f64> = (0..=n)
+                .map(|k| {
+                    let wgt = if k == 0 || k == n {
+                        1.0
+                    } else if k % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    wgt * dx / 3.0 * traj.sample(a + dx * k as f64).acc_m_s2[axis]
+                })
+                .collect();
+            if weighted.iter().any(|v| *v != 0.0) {
+                segments.push((a, dx, weighted));
+            }
+        }
+        Self { segments }
+    }
+
+    /// P(s) for a profile ending at `end` (s).
+    fn transform(&self, s: C, end: f64) -> C {
+        let mut sum = (0.0, 0.0);
+        for (t0, dx, w) in &self.segments {
+            let mut e = exp((s.0 * (end - t0), s.1 * (end - t0)));
+            let back = exp((-s.0 * dx, -s.1 * dx));
+            for v in w {
+                sum = (sum.0 + v * e.0, sum.1 + v * e.1);
+                e = mul(e, back);
+            }
+        }
+        sum
+    }
+}
+
+/// A mode ready for the window: pole, tip gain per unit of Im(·), P(s).
+type Pole = (C, f64, C);
+
+/// What the residual of one grid point needs besides the impulses.
+struct PointModel<'a> {
+    beam: &'a ModalBeam,
+    profile: &'a [ProfileNodes],
+    profile_end_s: f64,
+    window_s: f64,
+    out_dt_s: f64,
+}
+
+impl PointModel<'_> {
+    /// Each shaper's residual (% of unshaped); None when a number is not finite.
+    fn residuals_pct(&self, impulses: &[[Vec<Impulse>; 2]]) -> Option<Vec<f64>> {
+        let poles: Vec<Vec<Pole>> = self
+            .beam
+            .dirs
+            .iter()
+            .zip(self.profile)
+            .map(|(modes, prof)| {
+                modes
+                    .iter()
+                    .map(|m| {
+                        let wd = m.omega * (1.0 - m.zeta * m.zeta).sqrt();
+                        let s = (-m.zeta * m.omega, wd);
+                        (s, m.drive / wd, prof.transform(s, self.profile_end_s))
+                    })
+                    .collect()
+            })
+            .collect();
+        let reference = self.residual_m(&poles, &[unit_impulse(), unit_impulse()]);
+        let out: Vec<f64> = impulses
+            .iter()
+            .map(|imp| pct(self.residual_m(&poles, imp), reference))
+            .collect();
+        (reference.is_finite() && out.iter().all(|v| v.is_finite())).then_some(out)
+    }
+
+    /// Max |tip| over the window's samples after the shaped command ends.
+    fn residual_m(&self, poles: &[Vec<Pole>], imp: &[Vec<Impulse>; 2]) -> f64 {
+        let delay = imp
+            .iter()
+            .flat_map(|v| v.iter().map(|i| i.t_s))
+            .fold(0.0, f64::max);
+        let t_end = self.profile_end_s + delay;
+        let dt = self.out_dt_s;
+        // the samples the simulation keeps in [t_end, t_end + window]
+        let k0 = (t_end / dt - 1e-9).ceil() as i64;
+        let k1 = ((t_end + self.window_s) / dt + 1e-9).floor() as i64;
+        let t0 = k0 as f64 * dt;
+        // each mode's phasor at t0 (its imaginary part is the tip's share)
+        // and its step e^{s·dt}
+        let mut ph: Vec<Vec<(C, C)>> = poles
+            .iter()
+            .enumerate()
+            .map(|(axis, modes)| {
+                modes
+                    .iter()
+                    .map(|&(s, gain, p)| {
+                        // Σ A_i e^{s(t0 − T_p − t_i)}: t0 is after every
+                        // impulse's copy of the profile, so no exponent is > 0
+                        let shaper = imp[axis].iter().fold((0.0, 0.0), |acc, i| {
+                            let d = t0 - self.profile_end_s - i.t_s;
+                            let e = exp((s.0 * d, s.1 * d));
+                            (acc.0 + i.amplitude * e.0, acc.1 + i.amplitude * e.1)
+                        });
+                        let z = mul(p, shaper);
+                        ((gain * z.0, gain * z.1), exp((s.0 * dt, s.1 * dt)))
+                    })
+                    .collect()
+            })
+            .collect();
+        // the largest |tip|² so far
+        let mut worst = 0.0f64;
+        for k in k0..=k1 {
+            // the envelope Σ|z| only decays: once it is under the largest
+            // value seen, no later sample can exceed it
+            if (k - k0) % 4 == 0 {
+                let env = |d: &Vec<(C, C)>| {
+                    d.iter()
+                        .map(|(z, _)| (z.0 * z.0 + z.1 * z.1).sqrt())
+                        .sum::<f64>()
+                };
+                let (ex, ey) = (env(&ph[0]), ph.get(1).map_or(0.0, env));
+                // compared squared, as the samples are
+                let bound = ex * ex + ey * ey;
+                if bound <= worst {
+                    break;
+                }
+            }
+            let mut tip = [0.0f64; 2];
+            for (axis, modes) in ph.iter_mut().enumerate() {
+                for (z, step) in modes.iter_mut() {
+                    tip[axis] += z.1;
+                    *z = mul(*z, *step);
+                }
+            }
+            // squared: a square root per sample is most of the map's time
+            let m = tip[0] * tip[0] + tip[1] * tip[1];
+            if !m.is_finite() {
+                return f64::NAN;
+            }
+            worst = worst.max(m);
+        }
+        worst.sqrt()
+    }
+}
+
+/// Each shaper's residual on a linear position-driven `scene` (% of the
+/// unshaped move's), per mode, with no time simulation.
+pub fn modal_residuals_pct(
+    scene: &Scene,
+    impulses: &[[Vec<Impulse>; 2]],
+) -> Result<Vec<f64>, RunError> {
+    let Some(beam) = ModalBeam::of(scene)? else {
+        // not modal after all (is_modal said it would be): simulate
+        return simulated_residuals_pct(scene, impulses);
+    };
+    let traj = scene_trajectory(scene)?;
+    let profile: Vec<ProfileNodes> = (0..beam.dirs.len())
+        .map(|axis| ProfileNodes::of(traj.as_ref(), axis, scene.dt_s / 4.0))
+        .collect();
+    let point = PointModel {
+        beam: &beam,
+        profile: &profile,
+        profile_end_s: traj.end_time_s(),
+        window_s: residual_window_s(scene)?,
+        out_dt_s: scene.output_dt_s,
+    };
+    match point.residuals_pct(impulses) {
+        Some(v) => Ok(v),
+        // never a NaN on a map: the simulation says what the modes could not
+        None => simulated_residuals_pct(scene, impulses),
+    }
+}
+
+/// The fast path of a map over `freq_error` and a uniform
+/// `beam.damping.ratio` on a beam with no gravity: the nominal modes scaled,
+/// no scene resolved or model built per point. None when it does not apply.
+fn scaled_map(
+    nominal: &Scene,
+    keys: [&str; 2],
+    x: &[f64],
+    y: &[f64],
+    impulses: &[[Vec<Impulse>; 2]],
+) -> Result<Option<Vec<Vec<f64>>>, String> {
+    use crate::model::params::{Damping, Gravity};
+    const DAMPING: &str = "beam.damping.ratio";
+    let fast = keys.iter().all(|k| *k == FREQ_ERROR || *k == DAMPING)
+        && nominal.params.gravity == Gravity::Off
+        && matches!(nominal.params.beam.damping, Damping::Ratio(_))
+        && is_modal(nominal);
+    if !fast {
+        return Ok(None);
+    }
+    let Some(beam) = ModalBeam::of(nominal).map_err(|e| e.to_string())? else {
+        return Ok(None);
+    };
+    let traj = scene_trajectory(nominal).map_err(|e| e.to_string())?;
+    let profile: Vec<ProfileNodes> = (0..beam.dirs.len())
+        .map(|axis| ProfileNodes::of(traj.as_ref(), axis, nominal.dt_s / 4.0))
+        .collect();
+    let f1 = beam.f1_hz();
+    let points: Vec<(usize, usize)> = (0..y.len())
+        .flat_map(|j| (0..x.len()).map(move |i| (i, j)))
+        .collect();
+    let value = |k: &str, i: usize, j: usize| -> Option<f64> {
+        if keys[0] == k {
+            Some(x[i])
+        } else if keys[1] == k {
+            Some(y[j])
+        } else {
+            None
+        }
+    };
+    points
+        .par_iter()
+        .map(|&(i, j)| {
+            let e = value(FREQ_ERROR, i, j).unwrap_or(0.0);
+            if e <= -1.0 {
+                return Err(format!(
+                    "{FREQ_ERROR} = {e}: the frequencies must stay positive"
+                ));
+            }
+            let zeta = value(DAMPING, i, j);
+            if let Some(z) = zeta
+                && !(0.0..1.0).contains(&z)
+            {
+                return Err(format!("{DAMPING} = {z}: expected a ratio in [0, 1)"));
+            }
+            let b = beam.scaled(e, zeta);
+            let f1 = f1 * (1.0 + e);
+            let point = PointModel {
+                beam: &b,
+                profile: &profile,
+                profile_end_s: traj.end_time_s(),
+                // as `residual_window_s`: 1 s or five periods of mode 1
+                window_s: if f1.is_finite() {
+                    (5.0 / f1).max(1.0)
+                } else {
+                    1.0
+                },
+                out_dt_s: nominal.output_dt_s,
+            };
+            point.residuals_pct(impulses).ok_or_else(|| {
+                format!(
+                    "at {} = {}, {} = {}: the residual is not finite",
+                    keys[0], x[i], keys[1], y[j]
+                )
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Some)
+}

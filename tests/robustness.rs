@@ -1,0 +1,196 @@
+//! Robustness maps (`beamlab robustness`, `sim::robustness`) against
+//! computations they do not share: the per-mode map against full time
+//! simulations of the same true beams, and against `compare` on a scene
+//! file written to be the map's true beam.
+
+use std::process::Command;
+
+use beamlab::scene::ShaperChoice;
+use beamlab::scene::edit::SceneDoc;
+use beamlab::shaping::ShaperKind;
+use beamlab::shaping::design::ShaperOptions;
+use beamlab::sim::command::impulses_for;
+use beamlab::sim::robustness::{
+    MapAxis, is_modal, robustness_map, simulated_residuals_pct, true_scene,
+};
+
+fn choices(scene: &beamlab::scene::Scene, names: &[&str]) -> Vec<ShaperChoice> {
+    names
+        .iter()
+        .map(|n| {
+            let mut c = scene.shaper.clone();
+            c.kind = Some(ShaperKind::parse(n, &ShaperOptions::default()).unwrap());
+            c
+        })
+        .collect()
+}
+
+/// The map's value at each grid point equals a full time simulation of the
+/// same true beam under the same (nominal) impulses, within 1 % of the residual.
+fn map_matches_simulation(path: &str, sets: &[&str], x: &str, y: &str, grid: (usize, usize)) {
+    let (mut doc, _) = SceneDoc::open(std::path::Path::new(path)).unwrap();
+    let edits = beamlab::scene::edit::Edit::from_set_pairs(
+        &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+    );
+    let nominal = if edits.is_empty() {
+        doc.scene().unwrap()
+    } else {
+        doc.apply(&edits).unwrap()
+    };
+    assert!(
+        is_modal(&nominal),
+        "{path}: the per-mode path is the one tested"
+    );
+    let ch = choices(&nominal, &["zv", "zvd", "ei"]);
+    let (xa, ya) = (MapAxis::parse(x).unwrap(), MapAxis::parse(y).unwrap());
+    let map = robustness_map(&doc, &nominal, &ch, [&xa, &ya], grid).unwrap();
+    assert_eq!(map.method, "modal");
+    let impulses: Vec<_> = ch
+        .iter()
+        .map(|c| impulses_for(&nominal, c).unwrap())
+        .collect();
+    let mut worst = 0.0f64;
+    for (j, yv) in map.y.iter().enumerate() {
+        for (i, xv) in map.x.iter().enumerate() {
+            let mut truth = true_scene(&doc, &[(&xa.key, *xv), (&ya.key, *yv)]).unwrap();
+            // the simulation converged in its step (a quarter of the scene's:
+            // the strip's stiff direction rings at 116 Hz, 0.7 rad a 1 ms step),
+            // sampled where the scene samples
+            truth.dt_s /= 4.0;
+            let sim = simulated_residuals_pct(&truth, &impulses).unwrap();
+            for (k, m) in map.maps.iter().enumerate() {
+                let v = m.residual_pct[j][i];
+                let rel = (v - sim[k]).abs() / sim[k];
+                worst = worst.max(rel);
+                assert!(
+                    rel < 0.01,
+                    "{path} {} at {}={xv}, {}={yv}: map {v:.4} %, simulated {:.4} %",
+                    m.shaper,
+                    xa.key,
+                    ya.key,
+                    sim[k]
+                );
+            }
+        }
+    }
+    eprintln!(
+        "{path}: worst map/simulation difference {:.3} % of the residual",
+        100.0 * worst
+    );
+}
+
+#[test]
+fn the_planar_map_equals_time_simulations_at_ten_points() {
+    map_matches_simulation(
+        "scenes/seed-paper-shapers.toml",
+        &[],
+        "freq_error:-15%..15%",
+        "beam.tip_mass:0..0.02",
+        (5, 2),
+    );
+}
+
+#[test]
+fn the_spatial_map_takes_both_directions() {
+    // the strip: X and Y ring at very different frequencies, one ZV per axis
+    map_matches_simulation(
+        "scenes/3d-circle-per-axis.toml",
+        &["model.nonlinear=false"],
+        "freq_error:-10%..10%",
+        "beam.damping.ratio:0.005..0.02",
+        (3, 2),
+    );
+}
+
+/// The ZV row at +10 % against `compare` on the seed scene written with the
+/// true beam of that point (EI × 1.21: every frequency 10 % up) and ZV set
+/// to the nominal design, simulated in time by another command.
+#[test]
+fn the_zv_row_at_plus_ten_percent_equals_compare_on_that_beam() {
+    let bin = env!("CARGO_BIN_EXE_beamlab");
+    let out = Command::new(bin)
+        .args([
+            "robustness",
+            "scenes/seed-paper-shapers.toml",
+            "--shapers",
+            "zv",
+            "--x",
+            "freq_error:-10%..10%",
+            "--y",
+            "beam.tip_mass:0..0.01",
+            "--grid",
+            "3x2",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let map: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(map["x_key"], "freq_error");
+    assert_eq!(map["x"].as_array().unwrap().len(), 3);
+    let at_plus_10 = map["maps"][0]["residual_pct"][0][2].as_f64().unwrap();
+    // the nominal design: mode 1 of the seed beam
+    let (_, nominal) =
+        SceneDoc::open(std::path::Path::new("scenes/seed-paper-shapers.toml")).unwrap();
+    let ch = choices(&nominal, &["zv"]);
+    let d = beamlab::sim::command::design_points(&nominal, &ch[0]).unwrap()[0][0];
+    let out = Command::new(bin)
+        .args([
+            "compare",
+            "scenes/seed-paper-shapers.toml",
+            "--shapers",
+            "none,zv",
+            "--json",
+            "--set",
+            &format!("beam.ei_x={}", 0.332714 * 1.21),
+            "--set",
+            &format!("shaper.freq={}", d.freq_hz),
+            "--set",
+            &format!("shaper.damping={}", d.damping_ratio),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let compared = rows[1]["residual_pct"].as_f64().unwrap();
+    assert!(
+        (at_plus_10 - compared).abs() < 0.01 * compared,
+        "map {at_plus_10:.3} %, compare {compared:.3} %"
+    );
+    // ZV's sensitivity at a 10 % error: well over the 5 % tolerance
+    assert!(at_plus_10 > 10.0, "{at_plus_10}");
+}
+
+#[test]
+fn bad_axes_are_refused_with_what_is_allowed() {
+    let bin = env!("CARGO_BIN_EXE_beamlab");
+    for (args, says) in [
+        (&["--x", "beam.tip_mass"][..], "expected KEY:LO..HI"),
+        (&["--x", "beam.tip_mass:0.02..0"][..], "expected LO < HI"),
+        (
+            &["--x", "beam.tip_mass:-10%..10%"][..],
+            "nominal value is 0",
+        ),
+        (&["--x", "beam.length:0.4..x"][..], "is not a number"),
+        (&["--grid", "1x5"][..], "at least 2x2"),
+        (
+            &["--x", "beam.damping.ratio:0..0.01"][..],
+            "both beam.damping.ratio",
+        ),
+    ] {
+        let mut a = vec!["robustness", "scenes/seed-paper-shapers.toml"];
+        a.extend_from_slice(args);
+        let o = Command::new(bin).args(&a).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
