@@ -89,6 +89,9 @@ pub(crate) enum Command {
     /// Robustness maps: each shaper's residual, designed for the scene's
     /// beam, over a grid of the true beam's parameters.
     Robustness(Box<RobustnessArgs>),
+    /// Recommends a shaper: every kind ranked by its delay among those that
+    /// keep the residual under the tolerance over the whole uncertainty box.
+    Recommend(Box<RecommendArgs>),
     /// Render the scene offscreen to PNG (no window).
     Render(Box<RenderArgs>),
     /// Identify natural frequencies and damping from a CSV record, or from a virtual experiment on a scene.
@@ -120,6 +123,30 @@ pub(crate) struct RobustnessArgs {
     #[arg(long)]
     pub(crate) csv: Option<PathBuf>,
     /// Print the maps as JSON.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+/// `beamlab recommend` arguments.
+#[derive(Args, Debug)]
+pub(crate) struct RecommendArgs {
+    /// The scene file (its beam is the nominal one the shapers are designed for).
+    pub(crate) scene: PathBuf,
+    /// The residual a shaper must stay under everywhere in the box (% of the
+    /// unshaped move's; "5" or "5%").
+    #[arg(long, default_value = "5%")]
+    pub(crate) tolerance: String,
+    /// What is uncertain: KEY:LO..HI as for robustness (one or two; default
+    /// every frequency ±10 %).
+    #[arg(long)]
+    pub(crate) uncertainty: Vec<String>,
+    /// Leave out shapers longer than this (s).
+    #[arg(long)]
+    pub(crate) max_delay: Option<f64>,
+    /// Points per uncertainty axis.
+    #[arg(long, default_value_t = 41)]
+    pub(crate) points: u32,
+    /// Print JSON instead of a table.
     #[arg(long)]
     pub(crate) json: bool,
 }

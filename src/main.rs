@@ -95,6 +95,9 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             json,
         }) => compare_cmd(&load(&scene, &o)?, &shapers, json),
         Some(Command::Render(args)) => render(&load(&args.scene, &o)?, &args, &o),
+        Some(Command::Recommend(args)) => {
+            commands::robustness::recommend_cmd(&args, &load(&args.scene, &o)?, &o)
+        }
         Some(Command::Robustness(args)) => {
             commands::robustness::robustness_cmd(&args, &load(&args.scene, &o)?, &o)
         }

@@ -194,3 +194,131 @@ fn bad_axes_are_refused_with_what_is_allowed() {
         assert!(err.contains(says), "{args:?}: {err}");
     }
 }
+
+/// `recommend` over ±10 % of every frequency: ranked by delay among the
+/// shapers within 5 % everywhere; ZV's worst case is where ZV is least
+/// robust, the box's ends, and equals `compare` simulating those beams.
+#[test]
+fn recommend_ranks_by_delay_among_the_robust_and_zv_fails_at_the_box_ends() {
+    let bin = env!("CARGO_BIN_EXE_beamlab");
+    let out = Command::new(bin)
+        .args(["recommend", "scenes/seed-paper-shapers.toml", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let ranking = r["ranking"].as_array().unwrap();
+    assert!(
+        ranking.len() >= 10,
+        "every kind is ranked: {}",
+        ranking.len()
+    );
+    let passing: Vec<&serde_json::Value> = ranking.iter().filter(|c| c["passes"] == true).collect();
+    assert!(!passing.is_empty());
+    for w in passing.windows(2) {
+        assert!(
+            w[0]["delay_s"].as_f64() <= w[1]["delay_s"].as_f64(),
+            "by delay"
+        );
+    }
+    for c in &passing {
+        assert!(c["worst_pct"].as_f64().unwrap() <= 5.0);
+    }
+    assert_eq!(r["fastest"], passing[0]["shaper"]);
+    let zv = ranking.iter().find(|c| c["shaper"] == "zv").unwrap();
+    assert_eq!(zv["passes"], false, "ZV is not robust to ±10 %");
+    let most = r["most_robust"].as_str().unwrap();
+    let least_worst = ranking
+        .iter()
+        .map(|c| c["worst_pct"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    let m = ranking.iter().find(|c| c["shaper"] == most).unwrap();
+    assert_eq!(m["worst_pct"].as_f64().unwrap(), least_worst);
+    // ZV's worst case against time simulations of the two end beams
+    let (_, nominal) =
+        SceneDoc::open(std::path::Path::new("scenes/seed-paper-shapers.toml")).unwrap();
+    let ch = choices(&nominal, &["zv"]);
+    let d = beamlab::sim::command::design_points(&nominal, &ch[0]).unwrap()[0][0];
+    let simulated = |e: f64| -> f64 {
+        let out = Command::new(bin)
+            .args([
+                "compare",
+                "scenes/seed-paper-shapers.toml",
+                "--shapers",
+                "none,zv",
+                "--json",
+                "--set",
+                &format!("beam.ei_x={}", 0.332714 * (1.0 + e) * (1.0 + e)),
+                "--set",
+                &format!("shaper.freq={}", d.freq_hz),
+                "--set",
+                &format!("shaper.damping={}", d.damping_ratio),
+            ])
+            .output()
+            .unwrap();
+        let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        rows[1]["residual_pct"].as_f64().unwrap()
+    };
+    let ends = simulated(-0.1).max(simulated(0.1));
+    let worst = zv["worst_pct"].as_f64().unwrap();
+    assert!(
+        (worst - ends).abs() < 0.01 * ends,
+        "ZV's worst {worst:.3} %, simulated at the ends {ends:.3} %"
+    );
+}
+
+/// `beam.freq_error` in a scene is the map's `freq_error`: the true beam
+/// 10 % up with the shaper still designed for the nominal one; `compare`
+/// (time simulation) on that scene equals the map's ZV value at +10 %.
+#[test]
+fn a_scene_s_freq_error_is_the_map_s() {
+    let bin = env!("CARGO_BIN_EXE_beamlab");
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = Command::new(bin).args(args).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let scene = "scenes/seed-paper-shapers.toml";
+    let rows = json(&[
+        "compare",
+        scene,
+        "--shapers",
+        "none,zv",
+        "--json",
+        "--set",
+        "beam.freq_error=0.1",
+    ]);
+    let nominal = json(&["compare", scene, "--shapers", "none,zv", "--json"]);
+    let map = json(&[
+        "robustness",
+        scene,
+        "--shapers",
+        "zv",
+        "--x",
+        "freq_error:-10%..10%",
+        "--y",
+        "beam.tip_mass:0..0.01",
+        "--grid",
+        "3x2",
+        "--json",
+    ]);
+    let at = map["maps"][0]["residual_pct"][0][2].as_f64().unwrap();
+    let compared = rows[1]["residual_pct"].as_f64().unwrap();
+    assert!(
+        (at - compared).abs() < 0.01 * compared,
+        "map {at} %, compare {compared} %"
+    );
+    // the design is the nominal one: the same delay as the tuned run
+    assert_eq!(rows[1]["delay_s"], nominal[1]["delay_s"]);
+    // and a mistune outside the allowed range is refused at its key
+    let o = Command::new(bin)
+        .args(["simulate", scene, "--set", "beam.freq_error=3"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("beam.freq_error"));
+}

@@ -669,6 +669,7 @@ fn plots_hide_legends_pop_out_and_export_what_is_visible() {
     assert!((peak - plotted).abs() < 1e-9, "{peak} vs {plotted}");
     // SVG and PNG of the hub plot
     h.get_all_by_label("SVG").nth(1).unwrap().click();
+    h.run_steps(2);
     h.get_all_by_label("PNG").nth(1).unwrap().click();
     h.run_steps(2);
     let svg = std::fs::read_to_string(dir.join("beamlab-hub-1.svg")).unwrap();
@@ -851,4 +852,57 @@ fn the_3d_view_takes_the_pointer_orbit_pan_zoom_and_shift_drag_jog() {
         (goal[0] - f64::from(want.x)).abs() < 1e-4 && (goal[1] - f64::from(want.y)).abs() < 1e-4,
         "jog target {goal:?}, floor point under the pointer {want:?}"
     );
+}
+
+/// The mistune slider sets the true beam against the design: the shaper
+/// keeps its design (auto f still shows the nominal 3.564 Hz and the delay
+/// stays), the run's beam rings 10 % higher, the sensitivity curve's mode
+/// mark moves to 1.1 × f_design and reads ZV's V there (the closed form
+/// V(ω) of the impulses, computed here), and the plotted residual grows.
+#[test]
+fn the_mistune_slider_moves_the_true_beam_not_the_design() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(3);
+    let tuned = plotted_residual_m(&mut h, 1.0);
+    let before = h.state().sandbox.view.shaper.info.clone();
+    assert!(
+        h.query_by_label_contains("Apply to the run").is_some(),
+        "the panel is shown"
+    );
+    assert!(
+        h.query_all_by_label_contains("mistune").next().is_some(),
+        "the slider is shown"
+    );
+    h.state_mut().sandbox.view.shaper.mistune_request = Some(10.0);
+    h.run_steps(3);
+    let app = h.state();
+    assert!((app.scene.freq_error - 0.1).abs() < 1e-12);
+    assert!((app.sandbox.view.shaper.mistune_pct - 10.0).abs() < 1e-9);
+    let info = &app.sandbox.view.shaper.info;
+    assert_eq!(info.impulses, before.impulses, "the design is unchanged");
+    let r = info.true_ratios[0];
+    assert!((r - 1.1).abs() < 1e-6, "mode 1 at {r} × f_design");
+    // V of the shaper's impulses at the true mode 1, by its closed form
+    let m1 = beamlab::model::frequencies::natural_modes(&app.scene.params).unwrap()[0].modes[0];
+    assert!(
+        (m1.freq_hz / before.mode1_hz - 1.1).abs() < 1e-6,
+        "the beam rings 10 % higher"
+    );
+    let (f, z) = (m1.freq_hz, m1.damping_ratio);
+    let w = 2.0 * std::f64::consts::PI * f;
+    let wd = w * (1.0 - z * z).sqrt();
+    let t_end = info.impulses.iter().map(|p| p.0).fold(0.0, f64::max);
+    let (c, s) = info.impulses.iter().fold((0.0, 0.0), |(c, s), &(t, a)| {
+        let e = a * (-z * w * (t_end - t)).exp();
+        (c + e * (wd * t).cos(), s + e * (wd * t).sin())
+    });
+    let v = 100.0 * c.hypot(s);
+    assert!(
+        (info.mode_v_pct[0] - v).abs() < 1e-6 * v.max(1.0),
+        "mark {} %, closed form {v} %",
+        info.mode_v_pct[0]
+    );
+    assert!(v > 10.0, "ZV leaves {v} % at a 10 % error");
+    let mistuned = plotted_residual_m(&mut h, 1.0);
+    assert!(mistuned > 3.0 * tuned, "residual {tuned} → {mistuned} m");
 }

@@ -39,6 +39,7 @@ pub fn panel_from_scene(scene: &Scene) -> crate::ui::ShaperPanel {
         p.rounding = true;
         p.rounding_ms = r * 1e3;
     }
+    p.mistune_pct = 100.0 * scene.freq_error;
     p
 }
 
@@ -134,7 +135,12 @@ pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::Shap
             points: d.iter().map(|q| (q.freq_hz, q.damping_ratio)).collect(),
         })
         .collect();
-    let design_hz = if p.freq_auto { m1.freq_hz } else { p.freq_hz };
+    // the curve's axis is f over the design's mode-1 frequency (the true
+    // beam may be mistuned against it: beam.freq_error)
+    let design_hz = points[0]
+        .first()
+        .map(|d| d.freq_hz)
+        .unwrap_or(if p.freq_auto { m1.freq_hz } else { p.freq_hz });
     let z = m1.damping_ratio;
     // the modes the curve's 0–3 × f_design range shows
     let shown: Vec<_> = modes[0]

@@ -573,6 +573,15 @@ impl Sandbox {
 
     /// Keeps the shaper panel's diagram and curve current, and applies it when asked.
     fn shaper_panel(&mut self, scene: &mut Scene) {
+        if let Some(pct) = self.view.shaper.mistune_request.take() {
+            let edit = Edit::set("beam.freq_error", format!("{}", pct / 100.0));
+            match self.apply_edits(scene, &[edit]) {
+                Ok(()) => self.view.status.push(format!(
+                    "true beam: frequencies {pct:+.1} % against the shaper's design"
+                )),
+                Err(e) => self.view.shaper.info.error = Some(e.to_string()),
+            }
+        }
         let p = &mut self.view.shaper;
         if std::mem::take(&mut p.dirty) {
             p.info = shaper_info(scene, p);

@@ -129,3 +129,172 @@ fn write_csv(map: &RobustnessMap, path: &std::path::Path) -> std::io::Result<()>
     }
     f.flush()
 }
+
+/// One shaper's line of the recommendation.
+#[derive(Debug, Clone, serde::Serialize)]
+struct Candidate {
+    shaper: String,
+    /// The delay it adds (s).
+    delay_s: f64,
+    /// The largest residual over the uncertainty box (% of unshaped).
+    worst_pct: f64,
+    /// Within the tolerance everywhere in the box.
+    passes: bool,
+}
+
+/// `beamlab recommend`: every shaper kind, designed for the nominal beam,
+/// evaluated over the uncertainty box; ranked by delay among those within
+/// the tolerance everywhere.
+pub(crate) fn recommend_cmd(
+    a: &crate::cli::RecommendArgs,
+    scene: &Scene,
+    o: &Overrides,
+) -> Result<(), Failure> {
+    use beamlab::shaping::ShaperKind;
+    let tol: f64 = a
+        .tolerance
+        .trim()
+        .trim_end_matches('%')
+        .trim()
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite() && *v > 0.0 && *v < 100.0)
+        .ok_or_else(|| {
+            BadInput(format!(
+                "--tolerance {}: expected a residual in % of unshaped, between 0 and 100",
+                a.tolerance
+            ))
+        })?;
+    let specs = if a.uncertainty.is_empty() {
+        vec!["freq_error:-10%..10%".to_string()]
+    } else {
+        a.uncertainty.clone()
+    };
+    if specs.len() > 2 {
+        return Err(BadInput("--uncertainty: at most two axes".into()).into());
+    }
+    let mut axes = Vec::new();
+    for s in &specs {
+        axes.push(MapAxis::parse(s).map_err(|e| BadInput(format!("--uncertainty {e}")))?);
+    }
+    if a.points < 2 || a.points > 1001 {
+        return Err(BadInput(format!("--points {}: expected 2 to 1001", a.points)).into());
+    }
+    let (mut doc, _) = SceneDoc::open(&a.scene)?;
+    let edits = Edit::from_set_pairs(&o.set);
+    if !edits.is_empty() {
+        doc.apply(&edits)
+            .map_err(|e| BadInput(format!("--set {e}")))?;
+    }
+    // one axis: the second is the nominal damping, a single row
+    let n = a.points as usize;
+    let (second, grid) = match axes.get(1) {
+        Some(y) => (y.clone(), (n, n)),
+        None => {
+            let key = if axes[0].key == "beam.damping.ratio" {
+                "beam.length"
+            } else {
+                "beam.damping.ratio"
+            };
+            let v = beamlab::sim::robustness::nominal_value(&doc, scene, key).map_err(BadInput)?;
+            (
+                MapAxis {
+                    key: key.into(),
+                    lo: v,
+                    hi: v,
+                    relative: false,
+                },
+                (n, 1),
+            )
+        }
+    };
+    let names: Vec<String> = ShaperKind::NAMES
+        .split(", ")
+        .filter(|k| *k != "custom")
+        .map(String::from)
+        .collect();
+    let mut candidates = Vec::new();
+    for name in &names {
+        let choice = shaper_choices(scene, std::slice::from_ref(name))?;
+        // a kind that cannot be designed here (e.g. a fit outside its range) is left out
+        let Ok(imp) = beamlab::sim::command::impulses_for(scene, &choice[0]) else {
+            continue;
+        };
+        let delay_s = imp
+            .iter()
+            .map(|v| beamlab::shaping::ops::duration_s(v))
+            .fold(0.0, f64::max);
+        if a.max_delay.is_some_and(|m| delay_s > m) {
+            continue;
+        }
+        let map =
+            robustness_map(&doc, scene, &choice, [&axes[0], &second], grid).map_err(BadInput)?;
+        let worst_pct = map.maps[0]
+            .residual_pct
+            .iter()
+            .flatten()
+            .copied()
+            .fold(0.0, f64::max);
+        candidates.push(Candidate {
+            shaper: name.clone(),
+            delay_s,
+            worst_pct,
+            passes: worst_pct <= tol,
+        });
+    }
+    // within the tolerance first, by delay; then the rest by their worst case
+    candidates.sort_by(|p, q| {
+        q.passes.cmp(&p.passes).then(if p.passes {
+            p.delay_s.total_cmp(&q.delay_s)
+        } else {
+            p.worst_pct.total_cmp(&q.worst_pct)
+        })
+    });
+    let fastest = candidates
+        .iter()
+        .find(|c| c.passes)
+        .map(|c| c.shaper.clone());
+    let most_robust = candidates
+        .iter()
+        .min_by(|p, q| p.worst_pct.total_cmp(&q.worst_pct))
+        .map(|c| c.shaper.clone());
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({
+                "tolerance_pct": tol,
+                "uncertainty": specs,
+                "fastest": fastest,
+                "most_robust": most_robust,
+                "ranking": candidates,
+            }))?
+        );
+        return Ok(());
+    }
+    println!(
+        "{}: shapers designed for the nominal beam, residual over {} (tolerance {tol} %)",
+        scene.name,
+        specs.join(" × ")
+    );
+    println!(
+        "  {:<8} {:>9} {:>10}  within",
+        "shaper", "delay s", "worst %"
+    );
+    for c in &candidates {
+        println!(
+            "  {:<8} {:>9.4} {:>10.2}  {}",
+            c.shaper,
+            c.delay_s,
+            c.worst_pct,
+            if c.passes { "yes" } else { "no" }
+        );
+    }
+    match &fastest {
+        Some(f) => println!("fastest within {tol} %: {f}"),
+        None => println!("fastest: none keeps the residual under {tol} % over the whole box"),
+    }
+    if let Some(r) = &most_robust {
+        println!("most robust: {r}");
+    }
+    Ok(())
+}

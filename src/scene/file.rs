@@ -50,6 +50,9 @@ pub struct BeamFile {
     pub modes: Option<i64>,
     /// kg
     pub tip_mass: Option<f64>,
+    /// The true beam's frequencies over those the shaper is designed for,
+    /// minus 1 (a mistuned shaper): the physics runs with EI × (1 + e)².
+    pub freq_error: Option<f64>,
     /// kg/m
     pub linear_density: Option<f64>,
     /// N·m²

@@ -103,6 +103,9 @@ pub struct Scene {
     pub shaper: ShaperChoice,
     /// Initial tip deflection in the first-mode shape [x, y] (m).
     pub initial_tip_m: [f64; 2],
+    /// `beam.freq_error`: the true beam's frequencies over the design's,
+    /// minus 1. `params` is the true beam; `design_params` the designed-for one.
+    pub freq_error: f64,
     /// Simulated time (s).
     pub duration_s: f64,
     /// Fixed step (s).
@@ -111,6 +114,20 @@ pub struct Scene {
     pub output_dt_s: f64,
     /// Picture settings.
     pub view: ViewSpec,
+}
+
+impl Scene {
+    /// The beam the shaper is designed for: `params` with the mistune of
+    /// `freq_error` taken out (EI / (1 + e)²).
+    pub fn design_params(&self) -> ModelParams {
+        let mut p = self.params.clone();
+        if self.freq_error != 0.0 {
+            let s = (1.0 + self.freq_error) * (1.0 + self.freq_error);
+            p.beam.ei_x_n_m2 /= s;
+            p.beam.ei_y_n_m2 /= s;
+        }
+        p
+    }
 }
 
 struct Ctx<'a> {
@@ -403,12 +420,23 @@ pub fn resolve(
     if !(1..=6).contains(&nl_modes) {
         return Err(cx.invalid("model.nonlinear_modes", nl_modes, "an integer in 1..=6"));
     }
+    let freq_error = f.beam.freq_error.unwrap_or(0.0);
+    if !(-0.5..=1.0).contains(&freq_error) {
+        return Err(cx.invalid(
+            "beam.freq_error",
+            freq_error,
+            "a fraction from -0.5 to 1 (the true beam's frequencies 50 % under to 100 % over the design's)",
+        ));
+    }
+    // the physics runs on the true beam; the shaper's design undoes this
+    // (`Scene::design_params`)
+    let true_scale = (1.0 + freq_error) * (1.0 + freq_error);
     let params = ModelParams {
         beam: BeamParams {
             length_m: length,
             linear_density_kg_m: rho,
-            ei_x_n_m2: ei_x,
-            ei_y_n_m2: ei_y,
+            ei_x_n_m2: ei_x * true_scale,
+            ei_y_n_m2: ei_y * true_scale,
             tip_mass_kg: tip_mass,
             modes: modes_raw as usize,
             damping,
@@ -489,6 +517,7 @@ pub fn resolve(
         motion,
         shaper,
         initial_tip_m,
+        freq_error,
         duration_s,
         dt_s,
         output_dt_s,

@@ -57,7 +57,8 @@ pub fn design_points(
     if matches!(kind, ShaperKind::Custom(_)) {
         return Ok([Vec::new(), Vec::new()]);
     }
-    let modes = natural_modes(&scene.params)?;
+    // designed for the nominal beam, whatever the true one (beam.freq_error)
+    let modes = natural_modes(&scene.design_params())?;
     let design_axis = |axis: usize| -> Vec<DesignPoint> {
         let am = &modes[axis.min(modes.len() - 1)];
         (0..choice.modes.min(am.modes.len()))

@@ -102,6 +102,11 @@ pub struct ShaperPanel {
     pub apply_request: bool,
     /// What the app computed.
     pub info: ShaperInfo,
+    /// The true beam's frequencies against the design's (%): the scene's
+    /// `beam.freq_error` × 100, set by the mistune slider.
+    pub mistune_pct: f64,
+    /// The slider was let go at a new mistune (%): the app applies it.
+    pub mistune_request: Option<f64>,
 }
 
 impl Default for ShaperPanel {
@@ -120,6 +125,8 @@ impl Default for ShaperPanel {
             dirty: true,
             apply_request: false,
             info: ShaperInfo::default(),
+            mistune_pct: 0.0,
+            mistune_request: None,
         }
     }
 }
@@ -302,6 +309,24 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
         }
         if ui.button("Apply to the run").clicked() {
             s.apply_request = true;
+        }
+        // the true beam against the design: the shaper keeps its design,
+        // the beam's frequencies move (beam.freq_error)
+        // its label on a line of its own: the side panel is narrow
+        let l = ui.label("mistune: the true beam's f against the design");
+        let r = ui
+            .add(
+                egui::Slider::new(&mut s.mistune_pct, -30.0..=30.0)
+                    .step_by(0.5)
+                    .suffix(" %"),
+            )
+            .labelled_by(l.id)
+            .on_hover_text(
+                "Every frequency of the beam the run simulates, against those the \
+                 shaper is designed for; the sensitivity curve's marks follow",
+            );
+        if r.drag_stopped() || (r.changed() && !r.dragged()) {
+            s.mistune_request = Some(s.mistune_pct);
         }
     });
 }
