@@ -1,4 +1,5 @@
-//! Shaping speed (issue targets): designing any shaper < 10 µs, a 1000-point
+//! Shaping speed (issue targets): robustness maps (issue 13: 101 × 61 of 8
+//! shapers ≤ 100 ms); designing any shaper < 10 µs, a 1000-point
 //! sensitivity curve < 1 ms, shaping and simulating the seed experiment
 //! (3 s, n = 6) < 5 ms.
 
@@ -28,6 +29,37 @@ fn bench(c: &mut Criterion) {
     c.bench_function("seed experiment zv: design + simulate 3 s", |b| {
         b.iter(|| run_scene(black_box(&s)).unwrap())
     });
+    robustness(c);
+}
+
+/// Issue 13's map: 8 shapers over a 101 × 61 grid of the seed beam's
+/// frequency error and damping (6 modes, per mode, both cores), ≤ 100 ms;
+/// and the same map over tip mass, where each point is its own model.
+fn robustness(c: &mut Criterion) {
+    use beamlab::scene::edit::SceneDoc;
+    use beamlab::sim::robustness::{MapAxis, robustness_map};
+    let (doc, nominal) =
+        SceneDoc::open(std::path::Path::new("scenes/seed-paper-shapers.toml")).unwrap();
+    let choices: Vec<_> = ["zv", "zvd", "zvdd", "mzv", "ei", "ei2", "ei3", "zvdn"]
+        .iter()
+        .map(|n| {
+            let mut ch = nominal.shaper.clone();
+            ch.kind = Some(ShaperKind::parse(n, &ShaperOptions::default()).unwrap());
+            ch
+        })
+        .collect();
+    let fe = MapAxis::parse("freq_error:-20%..20%").unwrap();
+    let zeta = MapAxis::parse("beam.damping.ratio:0.0025..0.025").unwrap();
+    let mass = MapAxis::parse("beam.tip_mass:0..0.02").unwrap();
+    let mut g = c.benchmark_group("robustness map");
+    g.sample_size(10);
+    g.bench_function("8 shapers, 101x61, freq_error x damping", |b| {
+        b.iter(|| robustness_map(&doc, &nominal, &choices, [&fe, &zeta], (101, 61)).unwrap())
+    });
+    g.bench_function("8 shapers, 21x21, freq_error x tip mass (a model a point)", |b| {
+        b.iter(|| robustness_map(&doc, &nominal, &choices, [&fe, &mass], (21, 21)).unwrap())
+    });
+    g.finish();
 }
 
 // criterion generates an undocumented `benches` function
