@@ -1,5 +1,5 @@
 //! Shaping speed (issue targets): robustness maps (issue 13: 101 × 61 of 8
-//! shapers ≤ 100 ms); designing any shaper < 10 µs, a 1000-point
+//! shapers ≤ 100 ms) and the SI design (≤ 50 ms); designing any shaper < 10 µs, a 1000-point
 //! sensitivity curve < 1 ms, shaping and simulating the seed experiment
 //! (3 s, n = 6) < 5 ms.
 
@@ -29,6 +29,12 @@ fn bench(c: &mut Criterion) {
     c.bench_function("seed experiment zv: design + simulate 3 s", |b| {
         b.iter(|| run_scene(black_box(&s)).unwrap())
     });
+    c.bench_function("si design 0.8..1.2 f at 5 %", |b| {
+        b.iter(|| {
+            beamlab::shaping::si::design_si(0.8 * 3.5642, 1.2 * 3.5642, black_box(0.0075), 0.05)
+                .unwrap()
+        })
+    });
     robustness(c);
 }
 
@@ -56,9 +62,10 @@ fn robustness(c: &mut Criterion) {
     g.bench_function("8 shapers, 101x61, freq_error x damping", |b| {
         b.iter(|| robustness_map(&doc, &nominal, &choices, [&fe, &zeta], (101, 61)).unwrap())
     });
-    g.bench_function("8 shapers, 21x21, freq_error x tip mass (a model a point)", |b| {
-        b.iter(|| robustness_map(&doc, &nominal, &choices, [&fe, &mass], (21, 21)).unwrap())
-    });
+    g.bench_function(
+        "8 shapers, 21x21, freq_error x tip mass (a model a point)",
+        |b| b.iter(|| robustness_map(&doc, &nominal, &choices, [&fe, &mass], (21, 21)).unwrap()),
+    );
     g.finish();
 }
 

@@ -328,7 +328,7 @@ pub(crate) struct RenderArgs {
 /// `beamlab shaper` arguments.
 #[derive(Args, Debug)]
 pub(crate) struct ShaperArgs {
-    /// zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna, custom.
+    /// zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, si, umzv, sna, custom.
     pub(crate) kind: String,
     /// Design frequency (Hz); not used by custom.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
@@ -345,6 +345,10 @@ pub(crate) struct ShaperArgs {
     /// SNA: magnitude of the negative impulse.
     #[arg(long, default_value_t = 0.5)]
     pub(crate) negative: f64,
+    /// SI: the frequency range LO,HI as multiples of --freq, over which V
+    /// stays ≤ --tolerance.
+    #[arg(long, value_delimiter = ',', default_value = "0.8,1.2")]
+    pub(crate) range: Vec<f64>,
     /// custom: impulse times (s), comma-separated.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub(crate) times: Vec<f64>,

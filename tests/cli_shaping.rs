@@ -386,3 +386,88 @@ fn bad_motion_input_exits_2_with_the_key() {
         &["mixed.toml:4:", "motion.to", "radius"],
     );
 }
+
+/// `shaper si`: positive amplitudes summing to 1, V ≤ the tolerance at 400
+/// frequencies across the range (V computed here from the impulses, by its
+/// closed form, not by beamlab), and no longer than ZVD, whose one-period
+/// duration covers about ±20 % at 5 %; a scene can use it, and a bad range
+/// is refused.
+#[test]
+fn si_keeps_v_under_the_tolerance_over_its_range() {
+    let (f, z, tol) = (3.5642f64, 0.0075f64, 0.05f64);
+    let v = json(&[
+        "shaper",
+        "si",
+        "--freq",
+        "3.5642",
+        "--range",
+        "0.8,1.2",
+        "--damping",
+        "0.0075",
+        "--tolerance",
+        "0.05",
+        "--json",
+    ]);
+    let imp: Vec<(f64, f64)> = v["impulses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| (i["t"].as_f64().unwrap(), i["a"].as_f64().unwrap()))
+        .collect();
+    assert!(imp.iter().all(|(_, a)| *a > 0.0));
+    assert!((imp.iter().map(|(_, a)| a).sum::<f64>() - 1.0).abs() < 1e-12);
+    let t_n = imp.iter().map(|p| p.0).fold(0.0, f64::max);
+    let vib = |hz: f64| {
+        let w = 2.0 * std::f64::consts::PI * hz;
+        let wd = w * (1.0 - z * z).sqrt();
+        let (c, s) = imp.iter().fold((0.0, 0.0), |(c, s), &(t, a)| {
+            let e = a * (-z * w * (t_n - t)).exp();
+            (c + e * (wd * t).cos(), s + e * (wd * t).sin())
+        });
+        c.hypot(s)
+    };
+    let (lo, hi) = (0.8 * f, 1.2 * f);
+    let worst = (0..400)
+        .map(|k| vib(lo + (hi - lo) * k as f64 / 399.0))
+        .fold(0.0, f64::max);
+    assert!(worst <= tol + 1e-6, "V {worst} over the range");
+    assert!((v["worst_v_in_range"].as_f64().unwrap() - worst).abs() < 1e-9);
+    let zvd = json(&[
+        "shaper",
+        "zvd",
+        "--freq",
+        "3.5642",
+        "--damping",
+        "0.0075",
+        "--json",
+    ]);
+    assert!(v["duration_s"].as_f64().unwrap() <= zvd["duration_s"].as_f64().unwrap() + 1e-9);
+    // in a scene, with the range and tolerance keys
+    let out = beamlab(&[
+        "simulate",
+        "scenes/seed-paper-shapers.toml",
+        "--set",
+        "shaper.kind=si",
+        "--set",
+        "shaper.range=[0.9, 1.1]",
+        "--set",
+        "shaper.tolerance=0.02",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    refused(
+        &[
+            "simulate",
+            "scenes/seed-paper-shapers.toml",
+            "--set",
+            "shaper.kind=si",
+            "--set",
+            "shaper.range=[1.2, 0.8]",
+        ],
+        &["shaper.range", "0 < low < high"],
+    );
+    refused(&["shaper", "si", "--range", "1.2,0.8"], &["--range"]);
+}

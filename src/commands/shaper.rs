@@ -12,10 +12,20 @@ use crate::failure::{BadInput, Failure};
 
 pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
     let bad = |e: beamlab::shaping::ShaperError| Failure::from(BadInput(e.to_string()));
+    let si_range = match a.range.as_slice() {
+        [lo, hi] if *lo > 0.0 && lo < hi && hi.is_finite() => [*lo, *hi],
+        other => {
+            return Err(BadInput(format!(
+                "--range {other:?}: expected LO,HI, multiples of --freq with 0 < LO < HI"
+            ))
+            .into());
+        }
+    };
     let opts = ShaperOptions {
         order: a.order,
         vtol: a.tolerance,
         negative: a.negative,
+        si_range,
     };
     if !(a.tolerance.is_finite() && a.tolerance > 0.0 && a.tolerance < 1.0) {
         return Err(BadInput(format!(
@@ -51,8 +61,17 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         .collect();
     let ins = insensitivity(&imp, freq, damping, a.tolerance);
     let name = kind.name();
+    // SI: the range it covers and its worst V there, at 400 frequencies
+    let si = matches!(kind, ShaperKind::Si { .. }).then(|| {
+        let (lo, hi) = (si_range[0] * freq, si_range[1] * freq);
+        (lo, hi, beamlab::shaping::si::worst_v(&imp, lo, hi, damping))
+    });
     if a.json {
-        let out = shaper_report(&name, &imp, freq, damping, a.tolerance);
+        let mut out = shaper_report(&name, &imp, freq, damping, a.tolerance);
+        if let Some((lo, hi, worst)) = si {
+            out["range_hz"] = serde_json::json!([lo, hi]);
+            out["worst_v_in_range"] = serde_json::json!(worst);
+        }
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!("{name} at {freq} Hz, ζ = {damping}");
@@ -69,6 +88,12 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
             "  V at 0.9 / 1.0 / 1.1 f: {:.4} / {:.4} / {:.4}",
             v[0], v[1], v[2]
         );
+        if let Some((lo, hi, worst)) = si {
+            println!(
+                "  worst V over {lo:.4}..{hi:.4} Hz: {worst:.6} (≤ {})",
+                a.tolerance
+            );
+        }
     }
     Ok(())
 }

@@ -272,6 +272,8 @@ pub struct ShaperFile {
     pub rounding: Option<f64>,
     /// EI closed-form tolerable vibration (fraction).
     pub tolerance: Option<f64>,
+    /// SI's frequency range [low, high] as multiples of the design frequency.
+    pub range: Option<Vec<f64>>,
     /// SNA negative-impulse magnitude.
     pub negative: Option<f64>,
     /// Custom impulse times (s).

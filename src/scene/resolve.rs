@@ -772,10 +772,26 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
             "a negative-impulse magnitude in (0, 2]",
         ));
     }
+    let si_range = match s.range.as_deref() {
+        None => ShaperOptions::default().si_range,
+        Some([lo, hi])
+            if lo.is_finite() && hi.is_finite() && *lo > 0.0 && lo < hi && *hi <= 10.0 =>
+        {
+            [*lo, *hi]
+        }
+        Some(other) => {
+            return Err(cx.invalid(
+                "shaper.range",
+                format!("{other:?}"),
+                "[low, high], multiples of the design frequency with 0 < low < high ≤ 10",
+            ));
+        }
+    };
     let opts = ShaperOptions {
         order: order as u32,
         vtol,
         negative,
+        si_range,
     };
     let name = s.kind.as_deref().unwrap_or("none");
     let kind = match name {

@@ -56,6 +56,14 @@ pub enum ShaperKind {
         /// The magnitude n of the negative impulse, in (0, 2].
         negative: f64,
     },
+    /// Specified insensitivity: the shortest positive shaper with V ≤ `vtol`
+    /// over [range₀·f, range₁·f] (`si::design_si`).
+    Si {
+        /// The range as multiples of the design frequency.
+        range: [f64; 2],
+        /// The tolerable vibration V over it.
+        vtol: f64,
+    },
     /// A user's list (already checked by `ops::custom`); frequency ignored.
     Custom(Vec<Impulse>),
 }
@@ -69,6 +77,8 @@ pub struct ShaperOptions {
     pub vtol: f64,
     /// SNA's negative amplitude magnitude.
     pub negative: f64,
+    /// SI's frequency range, as multiples of the design frequency.
+    pub si_range: [f64; 2],
 }
 
 impl Default for ShaperOptions {
@@ -77,6 +87,7 @@ impl Default for ShaperOptions {
             order: 2,
             vtol: EI_VTOL,
             negative: 0.5,
+            si_range: [0.8, 1.2],
         }
     }
 }
@@ -84,7 +95,7 @@ impl Default for ShaperOptions {
 impl ShaperKind {
     /// The names `parse` accepts (plus `custom`, which needs a list).
     pub const NAMES: &'static str =
-        "zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, umzv, sna, custom";
+        "zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, si, umzv, sna, custom";
 
     /// Parses a scene / CLI name. `custom` is not parsed here: it needs its list
     /// (`ops::custom`).
@@ -121,6 +132,10 @@ impl ShaperKind {
                 form: EiForm::Fit,
             },
             "umzv" => Self::UmZv,
+            "si" => Self::Si {
+                range: opts.si_range,
+                vtol: opts.vtol,
+            },
             "sna" => Self::Sna {
                 negative: opts.negative,
             },
@@ -149,6 +164,7 @@ impl ShaperKind {
             }
             Self::UmZv => "umzv".into(),
             Self::Sna { .. } => "sna".into(),
+            Self::Si { .. } => "si".into(),
             Self::Custom(_) => "custom".into(),
         }
     }
@@ -164,6 +180,7 @@ impl ShaperKind {
             Self::Ei { humps: 1, .. } => 0.4,
             Self::Ei { humps: 2, .. } => 0.3,
             Self::Ei { .. } => 0.2,
+            Self::Si { .. } => 0.5,
             _ => 1.0,
         }
     }
@@ -193,6 +210,9 @@ impl ShaperKind {
             if !(zeta.is_finite() && (0.0..max).contains(&zeta)) {
                 return Err(damping_err(format!("a ratio in [0, {max})")));
             }
+        }
+        if let Self::Si { range, vtol } = self {
+            return super::si::design_si(range[0] * freq_hz, range[1] * freq_hz, zeta, *vtol);
         }
         let root = (1.0 - zeta * zeta).sqrt();
         let t_undamped = 1.0 / freq_hz;
@@ -263,7 +283,7 @@ impl ShaperKind {
                     ],
                 )
             }
-            Self::Custom(_) => unreachable!("handled above"),
+            Self::Custom(_) | Self::Si { .. } => unreachable!("handled above"),
         };
         let sum: f64 = amps.iter().sum();
         Ok(amps

@@ -9,6 +9,7 @@ pub mod analysis;
 pub mod design;
 mod ei_fit;
 pub mod ops;
+pub mod si;
 
 pub use analysis::{insensitivity, residual_vibration, sensitivity_curve, smoothing};
 pub use design::{EI_VTOL, EiForm, ShaperKind, ShaperOptions};

@@ -1,0 +1,347 @@
+//! Specified-insensitivity (SI) shapers: the shortest shaper with positive
+//! amplitudes whose residual vibration V stays at or under a tolerance over a
+//! whole frequency range [f_lo, f_hi] at a given damping.
+//!
+//! For n impulses equally spaced over a duration T, the amplitudes come from
+//! a linear programme: V(ω) = |Σ A_i e^{ζω(t_i − T)} e^{iω_d t_i}| ≤ V_tol at
+//! frequencies across the range, each modulus bound written as J half-planes
+//! (a polygon inside the circle), Σ A_i = 1, A_i ≥ 0. T is found by
+//! bisection, for each n from 3 impulses up, and the shortest wins. The
+//! result is checked at 400 frequencies; where the check fails (between the
+//! programme's frequencies) it is designed again on a denser set.
+
+use super::{Impulse, ShaperError, duration_s, residual_vibration};
+
+/// Half-planes per modulus bound: the polygon's inradius is cos(π/J) of the
+/// circle's, so the programme's V is at most 2 % under the true bound.
+const DIRECTIONS: usize = 16;
+/// Frequencies the final check visits across the range.
+pub const CHECK_POINTS: usize = 400;
+/// Impulse counts tried (odd: a centre impulse).
+const COUNTS: [usize; 6] = [3, 5, 7, 9, 11, 13];
+
+/// Maximises cᵀx subject to A x ≤ b, x ≥ 0, with b ≥ 0 (the origin is
+/// feasible): the condensed-tableau simplex with Bland's rule (no cycling).
+/// Returns x, or None when unbounded.
+fn simplex_max(a: &[Vec<f64>], b: &[f64], c: &[f64]) -> Option<Vec<f64>> {
+    let (m, n) = (a.len(), c.len());
+    // rows 0..m: [A | b]; row m: [−c | 0]
+    let mut t: Vec<Vec<f64>> = a
+        .iter()
+        .zip(b)
+        .map(|(row, &bi)| row.iter().copied().chain(std::iter::once(bi)).collect())
+        .collect();
+    t.push(c.iter().map(|v| -v).chain(std::iter::once(0.0)).collect());
+    // labels: structural 0..n, slacks n..n+m
+    let mut nonbasic: Vec<usize> = (0..n).collect();
+    let mut basic: Vec<usize> = (n..n + m).collect();
+    const EPS: f64 = 1e-12;
+    for _ in 0..50 * (m + n) {
+        // entering: the smallest label with a negative reduced cost
+        let Some(q) = (0..n)
+            .filter(|&j| t[m][j] < -EPS)
+            .min_by_key(|&j| nonbasic[j])
+        else {
+            break;
+        };
+        // leaving: the minimum ratio, ties to the smallest label
+        let mut p: Option<usize> = None;
+        for i in 0..m {
+            if t[i][q] > EPS {
+                let r = t[i][n] / t[i][q];
+                p = match p {
+                    None => Some(i),
+                    Some(k) => {
+                        let rk = t[k][n] / t[k][q];
+                        if r < rk - 1e-15 || (r <= rk + 1e-15 && basic[i] < basic[k]) {
+                            Some(i)
+                        } else {
+                            Some(k)
+                        }
+                    }
+                };
+            }
+        }
+        let p = p?;
+        let piv = t[p][q];
+        let prow: Vec<f64> = t[p].clone();
+        for (i, row) in t.iter_mut().enumerate() {
+            if i == p {
+                continue;
+            }
+            let f = row[q] / piv;
+            if f != 0.0 {
+                for j in 0..=n {
+                    if j != q {
+                        row[j] -= f * prow[j];
+                    }
+                }
+            }
+            row[q] = -f;
+        }
+        for j in 0..=n {
+            if j != q {
+                t[p][j] /= piv;
+            }
+        }
+        t[p][q] = 1.0 / piv;
+        std::mem::swap(&mut nonbasic[q], &mut basic[p]);
+    }
+    let mut x = vec![0.0; n];
+    for (i, &lbl) in basic.iter().enumerate() {
+        if lbl < n {
+            x[lbl] = t[i][n];
+        }
+    }
+    Some(x)
+}
+
+/// The amplitudes of `count` impulses equally spaced over `duration_s` that
+/// keep V ≤ `vtol` at `freqs_hz` (with damping `zeta`), if there are any.
+fn amplitudes(
+    count: usize,
+    duration_s: f64,
+    freqs_hz: &[f64],
+    zeta: f64,
+    vtol: f64,
+) -> Option<Vec<f64>> {
+    let times: Vec<f64> = (0..count)
+        .map(|i| duration_s * i as f64 / (count - 1) as f64)
+        .collect();
+    // A_last = 1 − Σ A_i (i < last), so the variables are A_0..A_{n−2} and
+    // w = U0 − u, where u ≥ 0 is the largest excess of the bounds; the
+    // origin (all weight on the last impulse, u = U0) is feasible
+    let k = count - 1;
+    let bound = vtol * (std::f64::consts::PI / DIRECTIONS as f64).cos();
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut rhs: Vec<f64> = Vec::new();
+    for &f in freqs_hz {
+        let w = std::f64::consts::TAU * f;
+        let wd = w * (1.0 - zeta * zeta).max(0.0).sqrt();
+        let g = |i: usize, th: f64| {
+            (zeta * w * (times[i] - duration_s)).exp() * (wd * times[i] - th).cos()
+        };
+        for j in 0..DIRECTIONS {
+            let th = std::f64::consts::TAU * j as f64 / DIRECTIONS as f64;
+            let last = g(k, th);
+            let mut row: Vec<f64> = (0..k).map(|i| g(i, th) - last).collect();
+            row.push(1.0); // + w
+            rows.push(row);
+            rhs.push(bound - last); // + U0 below
+        }
+    }
+    let u0 = rhs.iter().fold(0.0f64, |m, v| m.max(-v));
+    for r in &mut rhs {
+        *r += u0;
+    }
+    // Σ A_i ≤ 1 (the last amplitude ≥ 0) and w ≤ U0
+    let mut row = vec![1.0; k];
+    row.push(0.0);
+    rows.push(row);
+    rhs.push(1.0);
+    let mut row = vec![0.0; k];
+    row.push(1.0);
+    rows.push(row);
+    rhs.push(u0);
+    let mut c = vec![0.0; k];
+    c.push(1.0);
+    let x = simplex_max(&rows, &rhs, &c)?;
+    // feasible when the excess u = U0 − w is nil
+    if u0 - x[k] > 1e-12 {
+        return None;
+    }
+    let mut amps: Vec<f64> = x[..k].iter().map(|v| v.max(0.0)).collect();
+    let last = 1.0 - amps.iter().sum::<f64>();
+    amps.push(last.max(0.0));
+    let sum: f64 = amps.iter().sum();
+    Some(amps.iter().map(|a| a / sum).collect())
+}
+
+/// The largest V over `CHECK_POINTS` frequencies spread evenly over the range.
+pub fn worst_v(impulses: &[Impulse], lo_hz: f64, hi_hz: f64, zeta: f64) -> f64 {
+    (0..CHECK_POINTS)
+        .map(|k| {
+            let f = lo_hz + (hi_hz - lo_hz) * k as f64 / (CHECK_POINTS - 1) as f64;
+            residual_vibration(impulses, f, zeta)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The SI shaper for [`lo_hz`, `hi_hz`] at damping `zeta`, V ≤ `vtol`.
+pub fn design_si(
+    lo_hz: f64,
+    hi_hz: f64,
+    zeta: f64,
+    vtol: f64,
+) -> Result<Vec<Impulse>, ShaperError> {
+    let bad = |name: &str, value: String, allowed: &str| ShaperError::Parameter {
+        name: format!("si {name}"),
+        value,
+        allowed: allowed.into(),
+    };
+    if !(lo_hz.is_finite() && hi_hz.is_finite() && lo_hz > 0.0 && hi_hz > lo_hz) {
+        return Err(bad(
+            "range",
+            format!("{lo_hz}..{hi_hz} Hz"),
+            "0 < low < high, finite",
+        ));
+    }
+    if !(vtol > 0.0 && vtol < 1.0) {
+        return Err(bad("tolerance", vtol.to_string(), "a fraction 0 < V < 1"));
+    }
+    if !(0.0..0.5).contains(&zeta) {
+        return Err(bad("damping", zeta.to_string(), "0 ≤ ζ < 0.5"));
+    }
+    // designed a hair under the tolerance, checked at the tolerance
+    let target = vtol * 0.999;
+    let mut density = 24usize;
+    for _ in 0..4 {
+        let freqs: Vec<f64> = (0..density)
+            .map(|k| lo_hz + (hi_hz - lo_hz) * k as f64 / (density - 1) as f64)
+            .collect();
+        let mut best: Option<Vec<Impulse>> = None;
+        for &count in &COUNTS {
+            let period = 1.0 / lo_hz;
+            // feasibility is not monotone in T for equally spaced impulses
+            // (their spacing can alias a frequency): scan up in steps of a
+            // twentieth of a period to the first feasible T, then bisect
+            // between it and the step before
+            let step = 0.05 * period;
+            let mut found = None;
+            // no longer than the best so far: a longer one cannot win
+            let limit = best.as_ref().map_or(6.0 * period, |b| duration_s(b));
+            let mut t = step;
+            while t <= limit + step {
+                if let Some(a) = amplitudes(count, t, &freqs, zeta, target) {
+                    found = Some((t, a));
+                    break;
+                }
+                t += step;
+            }
+            let Some((mut hi, mut amps)) = found else {
+                continue;
+            };
+            let mut lo = (hi - step).max(0.0);
+            while hi - lo > 1e-4 * period {
+                let mid = 0.5 * (lo + hi);
+                match amplitudes(count, mid, &freqs, zeta, target) {
+                    Some(a) => {
+                        hi = mid;
+                        amps = a;
+                    }
+                    None => lo = mid,
+                }
+            }
+            let list: Vec<Impulse> = amps
+                .iter()
+                .enumerate()
+                .filter(|(_, a)| **a > 1e-12)
+                .map(|(i, a)| Impulse {
+                    t_s: hi * i as f64 / (count - 1) as f64,
+                    amplitude: *a,
+                })
+                .collect();
+            if best
+                .as_ref()
+                .is_none_or(|b| duration_s(&list) < duration_s(b))
+            {
+                best = Some(list);
+            }
+        }
+        let Some(list) = best else {
+            return Err(bad(
+                "range",
+                format!("{lo_hz}..{hi_hz} Hz"),
+                "a range 13 impulses within 6 periods can cover",
+            ));
+        };
+        if worst_v(&list, lo_hz, hi_hz, zeta) <= vtol + 1e-6 {
+            // the first impulse at t = 0
+            let t0 = list[0].t_s;
+            return Ok(list
+                .into_iter()
+                .map(|i| Impulse {
+                    t_s: i.t_s - t0,
+                    amplitude: i.amplitude,
+                })
+                .collect());
+        }
+        density *= 2;
+    }
+    Err(bad(
+        "range",
+        format!("{lo_hz}..{hi_hz} Hz"),
+        "a range whose design holds between its frequencies",
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_simplex_solves_a_textbook_programme() {
+        // max 3x + 5y, x ≤ 4, 2y ≤ 12, 3x + 2y ≤ 18: (2, 6), value 36
+        let a = vec![vec![1.0, 0.0], vec![0.0, 2.0], vec![3.0, 2.0]];
+        let x = simplex_max(&a, &[4.0, 12.0, 18.0], &[3.0, 5.0]).unwrap();
+        assert!(
+            (x[0] - 2.0).abs() < 1e-12 && (x[1] - 6.0).abs() < 1e-12,
+            "{x:?}"
+        );
+        // unbounded: max x with only −x ≤ 1
+        assert!(simplex_max(&[vec![-1.0]], &[1.0], &[1.0]).is_none());
+    }
+}
+
+#[cfg(test)]
+mod design_tests {
+    use super::*;
+    use crate::shaping::{ShaperKind, ShaperOptions};
+
+    /// The shortest EI-family shaper (EI, EI2, EI3 at 5 %, any design
+    /// frequency) whose V stays ≤ `vtol` over the range: its duration.
+    fn ei_family_duration(lo: f64, hi: f64, zeta: f64, vtol: f64) -> Option<f64> {
+        let mut best: Option<f64> = None;
+        for name in ["ei", "ei2", "ei3"] {
+            let kind = ShaperKind::parse(name, &ShaperOptions::default()).unwrap();
+            // the design frequency scanned across and beyond the range
+            for k in 0..=200 {
+                let f = lo * 0.7 + (hi * 1.3 - lo * 0.7) * k as f64 / 200.0;
+                let Ok(imp) = kind.design(f, zeta) else {
+                    continue;
+                };
+                if worst_v(&imp, lo, hi, zeta) <= vtol {
+                    let d = duration_s(&imp);
+                    best = Some(best.map_or(d, |b: f64| b.min(d)));
+                }
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn si_holds_the_tolerance_over_its_range_and_is_no_longer_than_ei() {
+        for (f, lo, hi, zeta) in [
+            (1.0, 0.85, 1.15, 0.0),
+            (3.5642, 0.8, 1.2, 0.0075),
+            (2.0, 0.7, 1.3, 0.02),
+        ] {
+            let (lo_hz, hi_hz) = (lo * f, hi * f);
+            let si = design_si(lo_hz, hi_hz, zeta, 0.05).unwrap();
+            let sum: f64 = si.iter().map(|i| i.amplitude).sum();
+            assert!((sum - 1.0).abs() < 1e-12);
+            assert!(si.iter().all(|i| i.amplitude > 0.0), "positive amplitudes");
+            let worst = worst_v(&si, lo_hz, hi_hz, zeta);
+            assert!(worst <= 0.05 + 1e-6, "V {worst} over {lo_hz}..{hi_hz} Hz");
+            let d = duration_s(&si);
+            if let Some(ei) = ei_family_duration(lo_hz, hi_hz, zeta, 0.05) {
+                assert!(d <= ei * (1.0 + 1e-9), "SI {d} s, EI family {ei} s");
+                eprintln!(
+                    "{lo_hz:.3}..{hi_hz:.3} Hz, ζ {zeta}: SI {d:.4} s ({} impulses), EI family {ei:.4} s, {:.1} % shorter",
+                    si.len(),
+                    100.0 * (1.0 - d / ei)
+                );
+            }
+        }
+    }
+}
