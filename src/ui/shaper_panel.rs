@@ -8,8 +8,8 @@
 use egui_plot::{Line, Plot, VLine};
 
 /// Shaper names offered, in menu order.
-pub const KINDS: [&str; 12] = [
-    "none", "zv", "zvd", "zvdd", "mzv", "ei", "ei2", "ei3", "ei-fit", "umzv", "sna", "zvdn",
+pub const KINDS: [&str; 13] = [
+    "none", "zv", "zvd", "zvdd", "mzv", "ei", "ei2", "ei3", "ei-fit", "si", "umzv", "sna", "zvdn",
 ];
 
 /// What one axis's shaper is designed for: (frequency Hz, damping ratio)
