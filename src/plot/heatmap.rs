@@ -164,127 +164,13 @@ pub fn robustness_png(map: &RobustnessMap, tolerance_pct: f64, path: &Path) -> s
     let width = cols * cell_w + BAR_W + BAR_ROOM + GAP;
     let height = rows * cell_h + 64;
     let mut img = RgbImage::from_pixel(width, height, Rgb([255, 255, 255]));
-    let (x0v, x1v) = (map.x[0], map.x[map.x.len() - 1]);
-    let (y0v, y1v) = (map.y[0], map.y[map.y.len() - 1]);
-    let (nx, ny) = (map.x.len(), map.y.len());
     for (k, m) in map.maps.iter().enumerate() {
         let (col, row) = (k as u32 % cols, k as u32 / cols);
-        let ox = (col * cell_w + LEFT) as f64;
-        let oy = (row * cell_h + TOP) as f64 + 30.0;
-        // value → pixel inside the plot (y up)
-        let px = |v: f64| ox + (v - x0v) / (x1v - x0v) * PLOT_W as f64;
-        let py = |v: f64| oy + PLOT_H as f64 - (v - y0v) / (y1v - y0v) * PLOT_H as f64;
-        // cells: each pixel takes the nearest grid value (bilinear between them)
-        for yy in 0..PLOT_H {
-            for xx in 0..PLOT_W {
-                let gi = xx as f64 / (PLOT_W - 1) as f64 * (nx - 1) as f64;
-                let gj = (PLOT_H - 1 - yy) as f64 / (PLOT_H - 1) as f64 * (ny - 1) as f64;
-                let (i, j) = ((gi as usize).min(nx - 2), (gj as usize).min(ny - 2));
-                let (u, w) = (gi - i as f64, gj - j as f64);
-                let z = &m.residual_pct;
-                let v = (1.0 - u) * (1.0 - w) * z[j][i]
-                    + u * (1.0 - w) * z[j][i + 1]
-                    + (1.0 - u) * w * z[j + 1][i]
-                    + u * w * z[j + 1][i + 1];
-                img.put_pixel(ox as u32 + xx, oy as u32 + yy, Rgb(colour(v / CAP_PCT)));
-            }
-        }
-        // the tolerance contour
-        let gx = |i: f64| ox + i / (nx - 1) as f64 * PLOT_W as f64;
-        let gy = |j: f64| oy + PLOT_H as f64 - j / (ny - 1) as f64 * PLOT_H as f64;
-        for (a, b) in contour_segments(&m.residual_pct, tolerance_pct) {
-            line(
-                &mut img,
-                (gx(a.0), gy(a.1)),
-                (gx(b.0), gy(b.1)),
-                [255, 255, 255],
-                2.0,
-            );
-        }
-        // the design point: a ring
-        let (dx, dy) = (px(map.design[0]), py(map.design[1]));
-        if (x0v..=x1v).contains(&map.design[0]) && (y0v..=y1v).contains(&map.design[1]) {
-            for a in 0..48 {
-                let t0 = a as f64 / 48.0 * std::f64::consts::TAU;
-                let t1 = (a + 1) as f64 / 48.0 * std::f64::consts::TAU;
-                let r = 7.0;
-                line(
-                    &mut img,
-                    (dx + r * t0.cos(), dy + r * t0.sin()),
-                    (dx + r * t1.cos(), dy + r * t1.sin()),
-                    [240, 60, 50],
-                    2.0,
-                );
-            }
-        }
-        // frame, title, ticks and labels
-        let (l, t, r, b) = (ox, oy, ox + PLOT_W as f64, oy + PLOT_H as f64);
-        for (p, q) in [
-            ((l, t), (r, t)),
-            ((r, t), (r, b)),
-            ((r, b), (l, b)),
-            ((l, b), (l, t)),
-        ] {
-            line(&mut img, p, q, INK, 1.0);
-        }
-        let title = m.shaper.to_uppercase();
-        draw(
-            &mut img,
-            &title,
-            l + (PLOT_W as f64 - width_px(&title, 18.0)) / 2.0,
-            t - 48.0,
-            18.0,
-            INK,
+        let origin = (
+            (col * cell_w + LEFT) as f64,
+            (row * cell_h + TOP) as f64 + 30.0,
         );
-        let xs = (shown(&map.x_key, x0v), shown(&map.x_key, x1v));
-        let step_x = round_step((xs.1 - xs.0) / 5.0);
-        for v in ticks(xs.0, xs.1, 5.0) {
-            let x = l + (v - xs.0) / (xs.1 - xs.0) * PLOT_W as f64;
-            line(&mut img, (x, b), (x, b + 5.0), INK, 1.0);
-            let s = tick_text(v, step_x);
-            draw(
-                &mut img,
-                &s,
-                x - width_px(&s, FONT) / 2.0,
-                b + 7.0,
-                FONT,
-                INK,
-            );
-        }
-        let xl = axis_label(&map.x_key);
-        draw(
-            &mut img,
-            &xl,
-            l + (PLOT_W as f64 - width_px(&xl, FONT)) / 2.0,
-            b + 28.0,
-            FONT,
-            INK,
-        );
-        let ys = (shown(&map.y_key, y0v), shown(&map.y_key, y1v));
-        let step_y = round_step((ys.1 - ys.0) / 4.0);
-        for v in ticks(ys.0, ys.1, 4.0) {
-            let y = b - (v - ys.0) / (ys.1 - ys.0) * PLOT_H as f64;
-            line(&mut img, (l - 5.0, y), (l, y), INK, 1.0);
-            let s = tick_text(v, step_y);
-            draw(
-                &mut img,
-                &s,
-                l - 8.0 - width_px(&s, FONT),
-                y - FONT / 2.0,
-                FONT,
-                INK,
-            );
-        }
-        // the y label above its axis (no rotated text here)
-        let yl = axis_label(&map.y_key);
-        draw(
-            &mut img,
-            &yl,
-            (l - LEFT as f64 + 4.0).max(2.0),
-            t - 6.0 - FONT,
-            FONT,
-            INK,
-        );
+        draw_map(&mut img, map, m, origin, tolerance_pct);
     }
     // the colour bar, on the right
     let bx = (cols * cell_w + GAP / 2) as f64;
@@ -325,6 +211,128 @@ pub fn robustness_png(map: &RobustnessMap, tolerance_pct: f64, path: &Path) -> s
         [90, 90, 95],
     );
     img.save(path).map_err(std::io::Error::other)
+}
+
+/// One shaper's heatmap with its contour, design point, frame, title, ticks
+/// and labels, its plot area's top-left corner at `origin` (px).
+fn draw_map(
+    img: &mut RgbImage,
+    map: &RobustnessMap,
+    m: &crate::sim::robustness::ShaperMap,
+    origin: (f64, f64),
+    tolerance_pct: f64,
+) {
+    let (ox, oy) = origin;
+    let (x0v, x1v) = (map.x[0], map.x[map.x.len() - 1]);
+    let (y0v, y1v) = (map.y[0], map.y[map.y.len() - 1]);
+    let (nx, ny) = (map.x.len(), map.y.len());
+    // value → pixel inside the plot (y up)
+    let px = |v: f64| ox + (v - x0v) / (x1v - x0v) * PLOT_W as f64;
+    let py = |v: f64| oy + PLOT_H as f64 - (v - y0v) / (y1v - y0v) * PLOT_H as f64;
+    // cells: each pixel takes the nearest grid value (bilinear between them)
+    for yy in 0..PLOT_H {
+        for xx in 0..PLOT_W {
+            let gi = xx as f64 / (PLOT_W - 1) as f64 * (nx - 1) as f64;
+            let gj = (PLOT_H - 1 - yy) as f64 / (PLOT_H - 1) as f64 * (ny - 1) as f64;
+            let (i, j) = ((gi as usize).min(nx - 2), (gj as usize).min(ny - 2));
+            let (u, w) = (gi - i as f64, gj - j as f64);
+            let z = &m.residual_pct;
+            let v = (1.0 - u) * (1.0 - w) * z[j][i]
+                + u * (1.0 - w) * z[j][i + 1]
+                + (1.0 - u) * w * z[j + 1][i]
+                + u * w * z[j + 1][i + 1];
+            img.put_pixel(ox as u32 + xx, oy as u32 + yy, Rgb(colour(v / CAP_PCT)));
+        }
+    }
+    // the tolerance contour
+    let gx = |i: f64| ox + i / (nx - 1) as f64 * PLOT_W as f64;
+    let gy = |j: f64| oy + PLOT_H as f64 - j / (ny - 1) as f64 * PLOT_H as f64;
+    for (a, b) in contour_segments(&m.residual_pct, tolerance_pct) {
+        line(
+            img,
+            (gx(a.0), gy(a.1)),
+            (gx(b.0), gy(b.1)),
+            [255, 255, 255],
+            2.0,
+        );
+    }
+    // the design point: a ring
+    let (dx, dy) = (px(map.design[0]), py(map.design[1]));
+    if (x0v..=x1v).contains(&map.design[0]) && (y0v..=y1v).contains(&map.design[1]) {
+        for a in 0..48 {
+            let t0 = a as f64 / 48.0 * std::f64::consts::TAU;
+            let t1 = (a + 1) as f64 / 48.0 * std::f64::consts::TAU;
+            let r = 7.0;
+            line(
+                img,
+                (dx + r * t0.cos(), dy + r * t0.sin()),
+                (dx + r * t1.cos(), dy + r * t1.sin()),
+                [240, 60, 50],
+                2.0,
+            );
+        }
+    }
+    // frame, title, ticks and labels
+    let (l, t, r, b) = (ox, oy, ox + PLOT_W as f64, oy + PLOT_H as f64);
+    for (p, q) in [
+        ((l, t), (r, t)),
+        ((r, t), (r, b)),
+        ((r, b), (l, b)),
+        ((l, b), (l, t)),
+    ] {
+        line(img, p, q, INK, 1.0);
+    }
+    let title = m.shaper.to_uppercase();
+    draw(
+        img,
+        &title,
+        l + (PLOT_W as f64 - width_px(&title, 18.0)) / 2.0,
+        t - 48.0,
+        18.0,
+        INK,
+    );
+    let xs = (shown(&map.x_key, x0v), shown(&map.x_key, x1v));
+    let step_x = round_step((xs.1 - xs.0) / 5.0);
+    for v in ticks(xs.0, xs.1, 5.0) {
+        let x = l + (v - xs.0) / (xs.1 - xs.0) * PLOT_W as f64;
+        line(img, (x, b), (x, b + 5.0), INK, 1.0);
+        let s = tick_text(v, step_x);
+        draw(img, &s, x - width_px(&s, FONT) / 2.0, b + 7.0, FONT, INK);
+    }
+    let xl = axis_label(&map.x_key);
+    draw(
+        img,
+        &xl,
+        l + (PLOT_W as f64 - width_px(&xl, FONT)) / 2.0,
+        b + 28.0,
+        FONT,
+        INK,
+    );
+    let ys = (shown(&map.y_key, y0v), shown(&map.y_key, y1v));
+    let step_y = round_step((ys.1 - ys.0) / 4.0);
+    for v in ticks(ys.0, ys.1, 4.0) {
+        let y = b - (v - ys.0) / (ys.1 - ys.0) * PLOT_H as f64;
+        line(img, (l - 5.0, y), (l, y), INK, 1.0);
+        let s = tick_text(v, step_y);
+        draw(
+            img,
+            &s,
+            l - 8.0 - width_px(&s, FONT),
+            y - FONT / 2.0,
+            FONT,
+            INK,
+        );
+    }
+    // the y label above its axis (no rotated text here)
+    let yl = axis_label(&map.y_key);
+    draw(
+        img,
+        &yl,
+        (l - LEFT as f64 + 4.0).max(2.0),
+        t - 6.0 - FONT,
+        FONT,
+        INK,
+    );
 }
 
 #[cfg(test)]

@@ -1,0 +1,316 @@
+//! Robustness maps: what each shaper, designed for the scene's nominal
+//! beam, leaves of the vibration when the true beam is another one (a
+//! heavier payload, a longer beam, the wrong damping, every frequency off by
+//! a fraction), over a grid of two parameters.
+//!
+//! The residual at a grid point is the shaping.md §5 residual (max |tip
+//! deflection| over the window after the shaped command ends, both
+//! directions of a spatial beam together) of the true beam under the
+//! nominal shaper, as % of the unshaped move's residual on the same true
+//! beam.
+//!
+//! Linear position-driven models are computed per mode, with no time
+//! simulation: after the command ends at T_e each mode rings freely, and its
+//! ringing follows from the Laplace transform of the hub acceleration at the
+//! mode's pole s = −ζω + iω_d: η(t) = −(ψ/ω_d)·Im(e^{st}·A(s)), where the
+//! shaped command's A(s) is the profile's times the shaper's Σ A_i e^{−s t_i}
+//! (computed as products of decaying exponentials only, so a well damped
+//! high mode cannot overflow).
+//! The window is sampled at the scene's output step, as the simulation is.
+//! Nonlinear and force-driven models are simulated, grid points in parallel.
+
+use rayon::prelude::*;
+
+use crate::model::params::Drive;
+use crate::scene::edit::{Edit, SceneDoc};
+use crate::scene::{Scene, ShaperChoice};
+use crate::shaping::Impulse;
+
+mod modal;
+
+pub use modal::modal_residuals_pct;
+use modal::scaled_map;
+
+use super::RunError;
+use super::command::{impulses_for, unit_impulse};
+use super::metrics::residual_window_s;
+
+/// The pseudo-key that scales every frequency of the true beam by 1 + e
+/// (EI by (1 + e)²).
+pub const FREQ_ERROR: &str = "freq_error";
+
+/// One axis of a map: a scene key (or `freq_error`) from `lo` to `hi`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapAxis {
+    /// The scene key, e.g. "beam.tip_mass", or `FREQ_ERROR`.
+    pub key: String,
+    /// First value.
+    pub lo: f64,
+    /// Last value.
+    pub hi: f64,
+    /// `lo` and `hi` are fractions of the nominal value (written with %).
+    pub relative: bool,
+}
+
+impl MapAxis {
+    /// Parses `KEY:LO..HI`; a `%` on the bounds makes them relative to the
+    /// nominal value (for `freq_error`, the error itself in %).
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let (key, range) = s
+            .split_once(':')
+            .ok_or_else(|| format!("{s}: expected KEY:LO..HI, e.g. beam.tip_mass:0..0.02"))?;
+        let (lo, hi) = range
+            .split_once("..")
+            .ok_or_else(|| format!("{s}: expected a range LO..HI after the key"))?;
+        let pct = lo.trim().ends_with('%') || hi.trim().ends_with('%');
+        let num = |t: &str| -> Result<f64, String> {
+            let t = t.trim().trim_end_matches('%');
+            let v: f64 = t
+                .trim_start_matches('+')
+                .parse()
+                .map_err(|_| format!("{s}: {t:?} is not a number"))?;
+            Ok(if pct { v / 100.0 } else { v })
+        };
+        let (lo, hi) = (num(lo)?, num(hi)?);
+        if !(lo.is_finite() && hi.is_finite()) || lo >= hi {
+            return Err(format!("{s}: expected LO < HI"));
+        }
+        let key = key.trim().to_string();
+        if key.is_empty() {
+            return Err(format!("{s}: the key is empty"));
+        }
+        // freq_error is itself a fraction: "%" only says how it is written
+        let relative = pct && key != FREQ_ERROR;
+        Ok(Self {
+            key,
+            lo,
+            hi,
+            relative,
+        })
+    }
+
+    /// `n` values from `lo` to `hi` in the key's own unit (relative bounds
+    /// scaled by `nominal`).
+    pub fn values(&self, n: usize, nominal: f64) -> Vec<f64> {
+        let scale = |v: f64| {
+            if self.relative {
+                nominal * (1.0 + v)
+            } else {
+                v
+            }
+        };
+        (0..n)
+            .map(|k| {
+                let u = if n > 1 {
+                    k as f64 / (n - 1) as f64
+                } else {
+                    0.5
+                };
+                scale(self.lo + (self.hi - self.lo) * u)
+            })
+            .collect()
+    }
+}
+
+/// One shaper's map.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ShaperMap {
+    /// The shaper's name.
+    pub shaper: String,
+    /// Residual (% of the unshaped move's on the same true beam), one row per y value.
+    pub residual_pct: Vec<Vec<f64>>,
+}
+
+/// The maps of several shapers over one grid.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RobustnessMap {
+    /// The x axis's key.
+    pub x_key: String,
+    /// The y axis's key.
+    pub y_key: String,
+    /// The x values (the key's unit; freq_error as a fraction).
+    pub x: Vec<f64>,
+    /// The y values.
+    pub y: Vec<f64>,
+    /// The nominal beam's point (x, y): where the shapers are designed.
+    pub design: [f64; 2],
+    /// "modal" (per mode, exact) or "simulated".
+    pub method: String,
+    /// One map per shaper, in the order asked.
+    pub maps: Vec<ShaperMap>,
+}
+
+/// The nominal value of `key`: as written in the scene, or, for a key the
+/// scene leaves to its default, the value the resolved scene uses (0 for
+/// `freq_error`).
+pub fn nominal_value(doc: &SceneDoc, scene: &Scene, key: &str) -> Result<f64, String> {
+    if key == FREQ_ERROR {
+        return Ok(0.0);
+    }
+    if let Some(text) = doc.get(key) {
+        return text
+            .trim()
+            .parse::<f64>()
+            .map_err(|_| format!("{key} = {text}: not a number, so it cannot be an axis"));
+    }
+    let b = &scene.params.beam;
+    match key {
+        "beam.tip_mass" => Ok(b.tip_mass_kg),
+        "beam.length" => Ok(b.length_m),
+        "beam.linear_density" => Ok(b.linear_density_kg_m),
+        "beam.ei_x" => Ok(b.ei_x_n_m2),
+        "beam.ei_y" => Ok(b.ei_y_n_m2),
+        _ => Err(format!(
+            "{key}: not written in the scene, so its nominal value is unknown here; \
+             write it in the scene or use another key"
+        )),
+    }
+}
+
+/// The true beam at one grid point: the scene with `key = value` for each
+/// axis (`freq_error` scales EI by (1 + e)²).
+pub fn true_scene(doc: &SceneDoc, point: &[(&str, f64)]) -> Result<Scene, String> {
+    let edits: Vec<Edit> = point
+        .iter()
+        .filter(|(k, _)| *k != FREQ_ERROR)
+        .map(|(k, v)| Edit::set(k, format!("{v}")))
+        .collect();
+    let mut d = doc.clone();
+    let mut scene = if edits.is_empty() {
+        d.scene().map_err(|e| e.to_string())?
+    } else {
+        d.apply(&edits).map_err(|e| e.to_string())?
+    };
+    if let Some((_, e)) = point.iter().find(|(k, _)| *k == FREQ_ERROR) {
+        if *e <= -1.0 {
+            return Err(format!(
+                "{FREQ_ERROR} = {e}: the frequencies must stay positive"
+            ));
+        }
+        let s = (1.0 + e) * (1.0 + e);
+        scene.params.beam.ei_x_n_m2 *= s;
+        scene.params.beam.ei_y_n_m2 *= s;
+    }
+    Ok(scene)
+}
+
+/// Whether a scene's residual can be computed per mode (linear, position
+/// drive, starting at rest).
+pub fn is_modal(scene: &Scene) -> bool {
+    !scene.params.nonlinear
+        && scene.params.hub.drive == Drive::Position
+        && scene.initial_tip_m == [0.0; 2]
+}
+
+/// The map of `shapers` (each designed on `nominal`) over `nx` × `ny`
+/// points of `x` and `y`.
+pub fn robustness_map(
+    doc: &SceneDoc,
+    nominal: &Scene,
+    shapers: &[ShaperChoice],
+    axes: [&MapAxis; 2],
+    grid: (usize, usize),
+) -> Result<RobustnessMap, String> {
+    let [xa, ya] = axes;
+    let (nx, ny) = grid;
+    let design = [
+        nominal_value(doc, nominal, &xa.key)?,
+        nominal_value(doc, nominal, &ya.key)?,
+    ];
+    for (a, d) in [(xa, design[0]), (ya, design[1])] {
+        if a.relative && d == 0.0 {
+            return Err(format!(
+                "{}: its nominal value is 0, so a range in % of it is empty; give absolute bounds",
+                a.key
+            ));
+        }
+    }
+    let x = xa.values(nx, design[0]);
+    let y = ya.values(ny, design[1]);
+    // the impulses stay those designed for the nominal beam
+    let impulses: Vec<[Vec<Impulse>; 2]> = shapers
+        .iter()
+        .map(|c| impulses_for(nominal, c).map_err(|e| e.to_string()))
+        .collect::<Result<_, _>>()?;
+    let modal = is_modal(nominal);
+    let cells = match scaled_map(nominal, [&xa.key, &ya.key], &x, &y, &impulses)? {
+        Some(cells) => cells,
+        None => general_map(doc, nominal, [xa, ya], [&x, &y], &impulses)?,
+    };
+    let maps = shapers
+        .iter()
+        .enumerate()
+        .map(|(k, c)| ShaperMap {
+            shaper: c.name(),
+            residual_pct: (0..ny)
+                .map(|j| (0..nx).map(|i| cells[j * nx + i][k]).collect())
+                .collect(),
+        })
+        .collect();
+    Ok(RobustnessMap {
+        x_key: xa.key.clone(),
+        y_key: ya.key.clone(),
+        x,
+        y,
+        design,
+        method: if modal { "modal" } else { "simulated" }.into(),
+        maps,
+    })
+}
+
+/// Each grid point's true scene resolved from the text and computed (per
+/// mode where it is linear, else simulated), points in parallel.
+fn general_map(
+    doc: &SceneDoc,
+    nominal: &Scene,
+    axes: [&MapAxis; 2],
+    values: [&[f64]; 2],
+    impulses: &[[Vec<Impulse>; 2]],
+) -> Result<Vec<Vec<f64>>, String> {
+    let [xa, ya] = axes;
+    let [x, y] = values;
+    let modal = is_modal(nominal);
+    let points: Vec<(usize, usize)> = (0..y.len())
+        .flat_map(|j| (0..x.len()).map(move |i| (i, j)))
+        .collect();
+    points
+        .par_iter()
+        .map(|&(i, j)| {
+            let at = |e: &dyn std::fmt::Display| {
+                format!("at {} = {}, {} = {}: {e}", xa.key, x[i], ya.key, y[j])
+            };
+            let scene = true_scene(doc, &[(&xa.key, x[i]), (&ya.key, y[j])]).map_err(|e| at(&e))?;
+            if modal && is_modal(&scene) {
+                modal_residuals_pct(&scene, impulses).map_err(|e| at(&e))
+            } else {
+                simulated_residuals_pct(&scene, impulses).map_err(|e| at(&e))
+            }
+        })
+        .collect()
+}
+
+/// Each shaper's residual on `scene` (% of unshaped), by full simulation.
+pub fn simulated_residuals_pct(
+    scene: &Scene,
+    impulses: &[[Vec<Impulse>; 2]],
+) -> Result<Vec<f64>, RunError> {
+    let window = residual_window_s(scene)?;
+    let unshaped = super::run::run_with(scene, &[unit_impulse(), unit_impulse()])?;
+    let reference = super::metrics::residual_m(&unshaped, window);
+    impulses
+        .iter()
+        .map(|imp| {
+            let run = super::run::run_with(scene, imp)?;
+            Ok(pct(super::metrics::residual_m(&run, window), reference))
+        })
+        .collect()
+}
+
+/// `residual_m` as % of `reference_m` (0 when there is no reference).
+fn pct(residual_m: f64, reference_m: f64) -> f64 {
+    if reference_m > 0.0 {
+        100.0 * residual_m / reference_m
+    } else {
+        0.0
+    }
+}
