@@ -102,6 +102,39 @@ fn the_spatial_map_takes_both_directions() {
     );
 }
 
+/// `compare` (a time simulation, another command) of ZV at the seed beam's
+/// nominal design on the seed beam with every frequency × (1 + e), written
+/// as EI × (1 + e)²: ZV's residual (% of unshaped).
+fn zv_compare_on_beam(e: f64) -> f64 {
+    let (_, nominal) =
+        SceneDoc::open(std::path::Path::new("scenes/seed-paper-shapers.toml")).unwrap();
+    let ch = choices(&nominal, &["zv"]);
+    let d = beamlab::sim::command::design_points(&nominal, &ch[0]).unwrap()[0][0];
+    let out = Command::new(env!("CARGO_BIN_EXE_beamlab"))
+        .args([
+            "compare",
+            "scenes/seed-paper-shapers.toml",
+            "--shapers",
+            "none,zv",
+            "--json",
+            "--set",
+            &format!("beam.ei_x={}", 0.332714 * (1.0 + e) * (1.0 + e)),
+            "--set",
+            &format!("shaper.freq={}", d.freq_hz),
+            "--set",
+            &format!("shaper.damping={}", d.damping_ratio),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    rows[1]["residual_pct"].as_f64().unwrap()
+}
+
 /// The ZV row at +10 % against `compare` on the seed scene written with the
 /// true beam of that point (EI × 1.21: every frequency 10 % up) and ZV set
 /// to the nominal design, simulated in time by another command.
@@ -133,34 +166,7 @@ fn the_zv_row_at_plus_ten_percent_equals_compare_on_that_beam() {
     assert_eq!(map["x_key"], "freq_error");
     assert_eq!(map["x"].as_array().unwrap().len(), 3);
     let at_plus_10 = map["maps"][0]["residual_pct"][0][2].as_f64().unwrap();
-    // the nominal design: mode 1 of the seed beam
-    let (_, nominal) =
-        SceneDoc::open(std::path::Path::new("scenes/seed-paper-shapers.toml")).unwrap();
-    let ch = choices(&nominal, &["zv"]);
-    let d = beamlab::sim::command::design_points(&nominal, &ch[0]).unwrap()[0][0];
-    let out = Command::new(bin)
-        .args([
-            "compare",
-            "scenes/seed-paper-shapers.toml",
-            "--shapers",
-            "none,zv",
-            "--json",
-            "--set",
-            &format!("beam.ei_x={}", 0.332714 * 1.21),
-            "--set",
-            &format!("shaper.freq={}", d.freq_hz),
-            "--set",
-            &format!("shaper.damping={}", d.damping_ratio),
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let compared = rows[1]["residual_pct"].as_f64().unwrap();
+    let compared = zv_compare_on_beam(0.1);
     assert!(
         (at_plus_10 - compared).abs() < 0.01 * compared,
         "map {at_plus_10:.3} %, compare {compared:.3} %"
@@ -239,31 +245,7 @@ fn recommend_ranks_by_delay_among_the_robust_and_zv_fails_at_the_box_ends() {
     let m = ranking.iter().find(|c| c["shaper"] == most).unwrap();
     assert_eq!(m["worst_pct"].as_f64().unwrap(), least_worst);
     // ZV's worst case against time simulations of the two end beams
-    let (_, nominal) =
-        SceneDoc::open(std::path::Path::new("scenes/seed-paper-shapers.toml")).unwrap();
-    let ch = choices(&nominal, &["zv"]);
-    let d = beamlab::sim::command::design_points(&nominal, &ch[0]).unwrap()[0][0];
-    let simulated = |e: f64| -> f64 {
-        let out = Command::new(bin)
-            .args([
-                "compare",
-                "scenes/seed-paper-shapers.toml",
-                "--shapers",
-                "none,zv",
-                "--json",
-                "--set",
-                &format!("beam.ei_x={}", 0.332714 * (1.0 + e) * (1.0 + e)),
-                "--set",
-                &format!("shaper.freq={}", d.freq_hz),
-                "--set",
-                &format!("shaper.damping={}", d.damping_ratio),
-            ])
-            .output()
-            .unwrap();
-        let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        rows[1]["residual_pct"].as_f64().unwrap()
-    };
-    let ends = simulated(-0.1).max(simulated(0.1));
+    let ends = zv_compare_on_beam(-0.1).max(zv_compare_on_beam(0.1));
     let worst = zv["worst_pct"].as_f64().unwrap();
     assert!(
         (worst - ends).abs() < 0.01 * ends,

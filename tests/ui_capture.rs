@@ -29,6 +29,29 @@ fn frames(dir: &PathBuf) -> Vec<Vec<u8>> {
     files.iter().map(|f| std::fs::read(f).unwrap()).collect()
 }
 
+/// The PNG bytes of one `render --ui` frame of the seed paper scene at
+/// t = 1 s, 640×400, with `extra` options (its folder named `name`).
+fn shot(extra: &[&str], name: &str) -> Vec<u8> {
+    let d = out(name);
+    let mut args = vec![
+        "render",
+        "scenes/seed-paper-shapers.toml",
+        "--ui",
+        "--out",
+        d.to_str().unwrap(),
+        "--time",
+        "1.0",
+        "--size",
+        "640x400",
+    ];
+    args.extend_from_slice(extra);
+    let o = beamlab(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let f = frames(&d).remove(0);
+    let _ = std::fs::remove_dir_all(d);
+    f
+}
+
 #[test]
 fn ui_frames_are_deterministic_and_follow_the_run() {
     let (a, b) = (out("a"), out("b"));
@@ -68,26 +91,6 @@ fn ui_frames_are_deterministic_and_follow_the_run() {
 
 #[test]
 fn a_lesson_step_and_presentation_mode_are_captured() {
-    let shot = |extra: &[&str], name: &str| -> Vec<u8> {
-        let d = out(name);
-        let mut args = vec![
-            "render",
-            "scenes/seed-paper-shapers.toml",
-            "--ui",
-            "--out",
-            d.to_str().unwrap(),
-            "--time",
-            "1.0",
-            "--size",
-            "640x400",
-        ];
-        args.extend_from_slice(extra);
-        let o = beamlab(&args);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let f = frames(&d).remove(0);
-        let _ = std::fs::remove_dir_all(d);
-        f
-    };
     let lesson = "scenes/lessons/3-robustness-mistuned.toml";
     let step1 = shot(&["--lesson", lesson, "--step", "1"], "s1");
     let step2 = shot(&["--lesson", lesson, "--step", "2"], "s2");
@@ -178,26 +181,6 @@ fn ui_frames_also_go_to_a_gif() {
 /// allowed (exit 2).
 #[test]
 fn panels_are_opened_for_the_picture_and_bad_names_are_refused() {
-    let shot = |extra: &[&str], name: &str| -> Vec<u8> {
-        let d = out(name);
-        let mut args = vec![
-            "render",
-            "scenes/seed-paper-shapers.toml",
-            "--ui",
-            "--out",
-            d.to_str().unwrap(),
-            "--time",
-            "1.0",
-            "--size",
-            "640x400",
-        ];
-        args.extend_from_slice(extra);
-        let o = beamlab(&args);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        let f = frames(&d).remove(0);
-        let _ = std::fs::remove_dir_all(d);
-        f
-    };
     let plain = shot(&[], "p0");
     let canvas = shot(&["--open", "canvas"], "p1");
     let compare = shot(

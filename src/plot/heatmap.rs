@@ -7,7 +7,7 @@ use std::path::Path;
 
 use image::{Rgb, RgbImage};
 
-use super::round_step;
+use super::round_ticks;
 use super::text::{draw, width_px};
 use crate::sim::robustness::{FREQ_ERROR, RobustnessMap};
 
@@ -74,28 +74,6 @@ fn colour(u: f64) -> [u8; 3] {
         c[i] = (255.0 * (STOPS[k][i] + t * (STOPS[k + 1][i] - STOPS[k][i]))).round() as u8;
     }
     c
-}
-
-/// Ticks at round values over [lo, hi], about `n` of them.
-fn ticks(lo: f64, hi: f64, n: f64) -> Vec<f64> {
-    let step = round_step((hi - lo) / n);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
-    (first..=last).map(|k| k as f64 * step).collect()
-}
-
-/// A tick label with the digits its step needs.
-fn tick_text(v: f64, step: f64) -> String {
-    let digits = (-step.abs().max(1e-12).log10().floor()).max(0.0) as usize;
-    let t = format!("{v:.digits$}");
-    if t.trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        "0".into()
-    } else {
-        t
-    }
 }
 
 fn line(img: &mut RgbImage, a: (f64, f64), b: (f64, f64), rgb: [u8; 3], width: f64) {
@@ -181,7 +159,7 @@ pub fn robustness_png(map: &RobustnessMap, tolerance_pct: f64, path: &Path) -> s
             img.put_pixel(bx as u32 + xx, yy, Rgb(colour(u)));
         }
     }
-    for v in ticks(0.0, CAP_PCT, 5.0) {
+    for (v, _) in round_ticks(0.0, CAP_PCT, 5.0) {
         let y = bb - v / CAP_PCT * (bb - bt);
         let s = if v >= CAP_PCT {
             format!("≥{v:.0}")
@@ -292,11 +270,9 @@ fn draw_map(
         INK,
     );
     let xs = (shown(&map.x_key, x0v), shown(&map.x_key, x1v));
-    let step_x = round_step((xs.1 - xs.0) / 5.0);
-    for v in ticks(xs.0, xs.1, 5.0) {
+    for (v, s) in round_ticks(xs.0, xs.1, 5.0) {
         let x = l + (v - xs.0) / (xs.1 - xs.0) * PLOT_W as f64;
         line(img, (x, b), (x, b + 5.0), INK, 1.0);
-        let s = tick_text(v, step_x);
         draw(img, &s, x - width_px(&s, FONT) / 2.0, b + 7.0, FONT, INK);
     }
     let xl = axis_label(&map.x_key);
@@ -309,11 +285,9 @@ fn draw_map(
         INK,
     );
     let ys = (shown(&map.y_key, y0v), shown(&map.y_key, y1v));
-    let step_y = round_step((ys.1 - ys.0) / 4.0);
-    for v in ticks(ys.0, ys.1, 4.0) {
+    for (v, s) in round_ticks(ys.0, ys.1, 4.0) {
         let y = b - (v - ys.0) / (ys.1 - ys.0) * PLOT_H as f64;
         line(img, (l - 5.0, y), (l, y), INK, 1.0);
-        let s = tick_text(v, step_y);
         draw(
             img,
             &s,
@@ -369,7 +343,8 @@ mod tests {
         assert_eq!(axis_label("freq_error"), "frequency error (%)");
         assert_eq!(axis_label("beam.tip_mass"), "beam.tip_mass (kg)");
         assert_eq!(axis_label("beam.damping.ratio"), "beam.damping.ratio (1)");
-        assert_eq!(ticks(-20.0, 20.0, 5.0), vec![-20.0, -10.0, 0.0, 10.0, 20.0]);
-        assert_eq!(tick_text(0.005, 0.005), "0.005");
+        let values: Vec<f64> = round_ticks(-20.0, 20.0, 5.0).iter().map(|t| t.0).collect();
+        assert_eq!(values, vec![-20.0, -10.0, 0.0, 10.0, 20.0]);
+        assert_eq!(super::super::tick_label(0.005, 0.005), "0.005");
     }
 }

@@ -129,26 +129,37 @@ pub fn round_step(raw: f64) -> f64 {
 /// Round ticks within [lo, hi]: steps of 1, 2 or 5 × 10^k, four to eight, each
 /// printed with the digits its step needs.
 fn linear_ticks(lo: f64, hi: f64) -> Ticks {
-    let step = round_step((hi - lo) / 7.0);
-    let digits = (-step.log10().floor()).max(0.0) as usize;
+    round_ticks(lo, hi, 7.0)
+}
+
+/// Ticks at round values (a `round_step` of the span over `n`) within
+/// [lo, hi], each with its `tick_label`.
+pub fn round_ticks(lo: f64, hi: f64, n: f64) -> Ticks {
+    let step = round_step((hi - lo) / n);
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     (first..=last)
         .map(|k| {
             let v = k as f64 * step;
-            let label = format!("{v:.digits$}");
-            let label = if label
-                .trim_start_matches('-')
-                .chars()
-                .all(|c| c == '0' || c == '.')
-            {
-                "0".to_string()
-            } else {
-                label
-            };
-            (v, label)
+            (v, tick_label(v, step))
         })
         .collect()
+}
+
+/// A tick's label with the digits its step needs (0.5, not "0" for a step
+/// of 0.5), and never "-0": here, in the heatmaps and in the sandbox's plots.
+pub fn tick_label(v: f64, step: f64) -> String {
+    let digits = (-step.abs().max(1e-12).log10().floor()).max(0.0) as usize;
+    let label = format!("{v:.digits$}");
+    if label
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".to_string()
+    } else {
+        label
+    }
 }
 
 /// A power of ten times 1, 2 or 5 as a person writes it: 0.02, 5, 100

@@ -46,11 +46,17 @@ pub fn residual_window_s(scene: &Scene) -> Result<f64, RunError> {
         .iter()
         .filter_map(|a| a.modes.first().map(|m| m.freq_hz))
         .fold(f64::INFINITY, f64::min);
-    Ok(if f1.is_finite() {
-        (5.0 / f1).max(1.0)
+    Ok(residual_window_for_f1(f1))
+}
+
+/// The residual window for a slowest mode 1 at `f1_hz`: 1 s or five of its
+/// periods, whichever is longer (1 s with no mode).
+pub fn residual_window_for_f1(f1_hz: f64) -> f64 {
+    if f1_hz.is_finite() && f1_hz > 0.0 {
+        (5.0 / f1_hz).max(1.0)
     } else {
         1.0
-    })
+    }
 }
 
 /// Max |deflection| in [from, from + window] after the shaped command

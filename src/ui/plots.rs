@@ -238,18 +238,7 @@ pub fn nice_steps_for(labels: f64) -> impl Fn(egui_plot::GridInput) -> [f64; 3] 
 /// A tick's label with the digits its step needs (0.5, not egui_plot's
 /// "0" for a step of 0.5).
 pub fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
-    let digits = (-mark.step_size.abs().max(1e-12).log10().floor()).max(0.0) as usize;
-    let text = format!("{:.digits$}", mark.value);
-    // no "-0"
-    if text
-        .trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        "0".into()
-    } else {
-        text
-    }
+    crate::plot::tick_label(mark.value, mark.step_size)
 }
 
 /// The id group of the linked time axes.

@@ -11,7 +11,7 @@ use crate::scene::Scene;
 use crate::shaping::Impulse;
 use crate::sim::RunError;
 use crate::sim::command::{scene_trajectory, unit_impulse};
-use crate::sim::metrics::residual_window_s;
+use crate::sim::metrics::{residual_window_for_f1, residual_window_s};
 
 use super::{FREQ_ERROR, is_modal, pct, simulated_residuals_pct};
 
@@ -364,12 +364,7 @@ pub(super) fn scaled_map(
                 beam: &b,
                 profile: &profile,
                 profile_end_s: traj.end_time_s(),
-                // as `residual_window_s`: 1 s or five periods of mode 1
-                window_s: if f1.is_finite() {
-                    (5.0 / f1).max(1.0)
-                } else {
-                    1.0
-                },
+                window_s: residual_window_for_f1(f1),
                 out_dt_s: nominal.output_dt_s,
             };
             point.residuals_pct(impulses).ok_or_else(|| {
