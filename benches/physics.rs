@@ -20,6 +20,20 @@ fn params(kind: ModelKind, n: usize, nonlinear: bool) -> ModelParams {
     p
 }
 
+/// control.md §3's loop: a force-driven hub under PD (2000 N/m, 80 N·s/m)
+/// with tip-rate feedback g_v = 10 N·s/m, n = 6 (issue 14: ≥ 10 000×).
+fn closed_loop() -> ModelParams {
+    let mut p = params(ModelKind::Planar, 6, false);
+    p.hub.drive = beamlab::model::Drive::Force {
+        servo: Some(beamlab::model::Servo {
+            kp_n_per_m: 2000.0,
+            kd_n_s_per_m: 80.0,
+            tip_rate_gain_n_s_per_m: 10.0,
+        }),
+    };
+    p
+}
+
 fn one_second(model: &mut BeamModel, inputs: &[HubInput]) {
     model.reset(0.0, inputs[0]);
     for i in &inputs[1..] {
@@ -56,6 +70,7 @@ fn bench(c: &mut Criterion) {
             "spatial nonlinear n=10 nNL=3",
             params(ModelKind::Spatial, 10, true),
         ),
+        ("planar n=6 closed loop pd+srf", closed_loop()),
     ] {
         let mut m = BeamModel::new(&p, dt).unwrap();
         g.bench_function(name, |b| b.iter(|| one_second(&mut m, &inputs)));

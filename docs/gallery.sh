@@ -53,6 +53,12 @@ $bl render scenes/ident-chirp.toml --ui --open identify,-shaper --identify chirp
     --time 1.0 --size 1280x900 --out "$work/ui-identify"
 cp "$work/ui-identify/frame_0000.png" docs/sandbox-identify.png
 
+# the Explore window: ZV's map over the true beam's frequency error and tip
+# mass, the design point ringed, with the recommendation over the box
+$bl render scenes/seed-zv-shaped.toml --ui --open explore --time 1.0 --size 1280x800 \
+    --out "$work/ui-explore"
+cp "$work/ui-explore/frame_0000.png" docs/sandbox-explore.png
+
 # robustness maps: ZV, ZVD, EI and EI2 designed for the seed beam, over the
 # true beam's frequency error and damping (per mode, exact; 5 % contour)
 $bl robustness scenes/seed-paper-shapers.toml --shapers zv,zvd,ei,ei2 --grid 61x41 \

@@ -308,8 +308,9 @@ pub(crate) struct RenderArgs {
     #[arg(long, requires = "ui")]
     pub(crate) present: bool,
     /// With --ui: side-panel sections to open (beam, hub, motion, shaper,
-    /// compare, identify, lessons; "-name" shuts one) and "canvas" for the
-    /// path canvas, comma-separated.
+    /// compare, identify, lessons; "-name" shuts one), "canvas" for the
+    /// path canvas and "explore" for the Explore window (its maps computed
+    /// before the frame), comma-separated.
     #[arg(long, requires = "ui", value_delimiter = ',', value_name = "SECTIONS")]
     pub(crate) open: Vec<String>,
     /// With --ui: the compare panel's other variants, up to three shaper
@@ -349,6 +350,10 @@ pub(crate) struct ShaperArgs {
     /// stays ≤ --tolerance.
     #[arg(long, value_delimiter = ',', default_value = "0.8,1.2")]
     pub(crate) range: Vec<f64>,
+    /// SI: a second mode's frequency (Hz), covered by the same shaper over
+    /// the same range multiples (one design, not a convolution).
+    #[arg(long)]
+    pub(crate) freq2: Option<f64>,
     /// custom: impulse times (s), comma-separated.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub(crate) times: Vec<f64>,

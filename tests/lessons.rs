@@ -23,7 +23,7 @@ fn mode1_hz(l: &Lesson, step: usize) -> f64 {
 #[test]
 fn every_step_of_every_lesson_loads_and_simulates() {
     let all = lessons();
-    assert!(all.len() >= 7, "{} lessons", all.len());
+    assert!(all.len() >= 8, "{} lessons", all.len());
     let mut steps = 0;
     for l in &all {
         assert!(!l.title.is_empty());
@@ -83,6 +83,36 @@ fn what_the_lessons_say_is_what_the_model_does() {
         zvd_low < zv_low && ei_low < zv_low,
         "{zvd_low} {ei_low} vs {zv_low}"
     );
+    // 8. feedback: PD's closed-loop mode 1 at 3.55 Hz, ζ 0.0127; the ZV of
+    // step 2 designed there; tip-rate feedback at 10 N·s/m gives ζ 0.0736,
+    // the shaper of step 4 is designed at 3.85 Hz; at 20 N·s/m mode 3
+    // (62.7 Hz) is unstable
+    let fb = by("8.");
+    let loop_poles = |k: usize| {
+        beamlab::model::feedback::closed_loop_poles(&fb.step_scene(k).unwrap().params)
+            .unwrap()
+            .unwrap()
+    };
+    let m1 = &loop_poles(0)[0];
+    assert!((m1.freq_hz - 3.55).abs() < 0.005 && (m1.damping_ratio - 0.0127).abs() < 5e-5);
+    let design = |k: usize| {
+        let s = fb.step_scene(k).unwrap();
+        beamlab::sim::command::design_points(&s, &s.shaper).unwrap()[0][0].freq_hz
+    };
+    assert!(
+        (design(1) - 3.55).abs() < 0.005,
+        "step 2 ZV at {} Hz",
+        design(1)
+    );
+    assert!((loop_poles(2)[0].damping_ratio - 0.0736).abs() < 5e-5);
+    assert!(
+        (design(3) - 3.85).abs() < 0.005,
+        "step 4 ZV at {} Hz",
+        design(3)
+    );
+    let spill: Vec<_> = loop_poles(4).into_iter().filter(|p| p.unstable()).collect();
+    assert!(spill.len() == 1 && (spill[0].freq_hz - 62.7).abs() < 0.05);
+    assert!((spill[0].damping_ratio + 0.0008).abs() < 5e-5);
     // 5. the strip rings at 3.4 Hz one way and 116 Hz the other
     let s = by("5.");
     let modes = natural_modes(&s.step_scene(0).unwrap().params).unwrap();

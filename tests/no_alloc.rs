@@ -44,9 +44,23 @@ fn step_loop_does_not_allocate() {
         servo: Some(Servo {
             kp_n_per_m: 2000.0,
             kd_n_s_per_m: 80.0,
+            tip_rate_gain_n_s_per_m: 0.0,
         }),
     };
-    cases.push(("planar force drive with servo".into(), force));
+    cases.push(("planar force drive with servo".into(), force.clone()));
+    // tip-rate feedback, and a knock at the tip during the run
+    force.hub.drive = Drive::Force {
+        servo: Some(Servo {
+            kp_n_per_m: 2000.0,
+            kd_n_s_per_m: 80.0,
+            tip_rate_gain_n_s_per_m: 10.0,
+        }),
+    };
+    force.disturbance = Some(beamlab::model::TipImpulse {
+        impulse_n_s: [0.01, 0.0],
+        at_s: 0.05,
+    });
+    cases.push(("planar force drive, pd+srf, knocked".into(), force));
     let dt = 1e-3;
     for (name, p) in cases {
         let mut model = BeamModel::new(&p, dt).unwrap();

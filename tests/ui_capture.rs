@@ -190,7 +190,10 @@ fn panels_are_opened_for_the_picture_and_bad_names_are_refused() {
     assert_ne!(plain, canvas, "the canvas window shows");
     assert_ne!(plain, compare, "the compare section and its beams show");
     for (args, says) in [
-        (&["--open", "bogus"][..], "canvas or a section: beam, hub"),
+        (
+            &["--open", "bogus"][..],
+            "canvas, explore or a section: beam, hub",
+        ),
         (
             &["--compare", "zv,wobble"][..],
             "--compare wobble: expected one of none, zv",

@@ -2,77 +2,12 @@
 //! widgets are found by their labels, clicked and typed into, and pointer
 //! events are sent to the path canvas; the physics threads run for real.
 
-use std::path::{Path, PathBuf};
+mod common;
 
-use beamlab::app::Sandbox;
 use beamlab::motion::MotionSpec;
-use beamlab::scene::Scene;
-use beamlab::scene::edit::SceneDoc;
+use common::{TestApp, drag, frames_until, harness, plotted_residual_m};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
-
-/// What the harness holds: the sandbox and the scene it shows.
-struct TestApp {
-    sandbox: Sandbox,
-    scene: Scene,
-}
-
-fn scene_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(name)
-}
-
-/// A harness on a scene file, paused, 1280×1800 points (tall enough that the
-/// side panel's sections need no scrolling).
-fn harness(name: &str) -> Harness<'static, TestApp> {
-    let path = scene_path(name);
-    let (doc, scene) = SceneDoc::open(&path).expect("the preset opens");
-    let ctx = egui::Context::default();
-    let mut sandbox = Sandbox::new(doc, &scene, ctx, Some(path));
-    sandbox.view.playing = false;
-    Harness::builder()
-        .with_size(egui::vec2(1280.0, 1800.0))
-        .with_max_steps(50)
-        .build_ui_state(
-            |ui, app: &mut TestApp| {
-                app.sandbox.update(&mut app.scene);
-                let name = app.scene.name.clone();
-                app.sandbox.ui(ui, &name);
-            },
-            TestApp { sandbox, scene },
-        )
-}
-
-/// Runs frames until `done` holds (the physics threads work meanwhile), at most ~10 s.
-fn frames_until(h: &mut Harness<'static, TestApp>, mut done: impl FnMut(&TestApp) -> bool) {
-    for _ in 0..2000 {
-        h.step();
-        if done(h.state()) {
-            return;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    panic!("the condition did not hold within 2000 frames");
-}
-
-/// Computes the whole run (by scrubbing to its end) and returns max |tip x|
-/// after `after_s`, from the plotted samples.
-fn plotted_residual_m(h: &mut Harness<'static, TestApp>, after_s: f64) -> f64 {
-    let end = h.state().scene.duration_s;
-    h.state_mut().sandbox.view.seek_request = Some(end);
-    frames_until(h, |a| {
-        a.sandbox.view.plots.samples.last().map(|s| s.t_s) >= Some(end - 0.01)
-    });
-    h.state()
-        .sandbox
-        .view
-        .plots
-        .samples
-        .iter()
-        .filter(|s| s.t_s > after_s)
-        .fold(0.0f64, |m, s| m.max(s.tip_deflection_m[0].abs()))
-}
 
 #[test]
 fn choosing_a_shaper_changes_the_plotted_residual() {
@@ -151,30 +86,6 @@ fn a_typed_value_is_applied_or_refused_inline_and_reset_restores_the_preset() {
     h.run_steps(3);
     assert_eq!(h.state().scene.params, preset);
     assert!(!h.state().sandbox.doc.modified);
-}
-
-/// Sends a left-button drag through `points` (screen points), a frame each.
-fn drag(h: &mut Harness<'static, TestApp>, points: &[egui::Pos2]) {
-    let press = |h: &mut Harness<'static, TestApp>, pos, pressed| {
-        h.input_mut().events.push(egui::Event::PointerButton {
-            pos,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        });
-    };
-    h.input_mut()
-        .events
-        .push(egui::Event::PointerMoved(points[0]));
-    h.step();
-    press(h, points[0], true);
-    h.step();
-    for p in &points[1..] {
-        h.input_mut().events.push(egui::Event::PointerMoved(*p));
-        h.step();
-    }
-    press(h, *points.last().unwrap(), false);
-    h.step();
 }
 
 #[test]

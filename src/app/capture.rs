@@ -200,10 +200,21 @@ fn apply_options(
     c: &UiCapture,
 ) -> Result<()> {
     let bad = |m: String| anyhow::Error::from(BadOption(m));
-    let (canvas, sections): (Vec<_>, Vec<_>) =
-        c.open.iter().cloned().partition(|(n, _)| n == "canvas");
-    if let Some((_, open)) = canvas.last() {
-        sandbox.view.canvas.open = *open;
+    let (windows, sections): (Vec<_>, Vec<_>) = c
+        .open
+        .iter()
+        .cloned()
+        .partition(|(n, _)| n == "canvas" || n == "explore");
+    for (name, open) in &windows {
+        match name.as_str() {
+            "canvas" => sandbox.view.canvas.open = *open,
+            _ if *open => {
+                // the window's shaper: the scene's, if it is mapped
+                sandbox.view.explore.shaper = scene.shaper.name();
+                sandbox.explore_now(scene);
+            }
+            _ => sandbox.view.explore.open = false,
+        }
     }
     if !c.compare.is_empty() {
         use crate::ui::compare_panel::MAX_VARIANTS;
@@ -243,7 +254,7 @@ fn apply_options(
     let unknown = crate::ui::open_sections(ctx, &sections);
     if !unknown.is_empty() {
         return Err(bad(format!(
-            "--open {}: expected canvas or a section: {}",
+            "--open {}: expected canvas, explore or a section: {}",
             unknown.join(","),
             crate::ui::SECTION_NAMES
         )));

@@ -21,6 +21,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
 pub mod capture;
+pub mod explore;
 mod keys;
 mod panels;
 mod physics;

@@ -53,10 +53,24 @@ pub fn panel_choice(
     let kind = if p.kind == "none" {
         None
     } else {
-        let opts = ShaperOptions {
+        // the options the panel does not edit are the scene's (an SI range,
+        // an EI tolerance), not the defaults
+        let mut opts = ShaperOptions {
             order: p.order,
             ..Default::default()
         };
+        match &scene.shaper.kind {
+            Some(ShaperKind::Si { range, vtol }) => {
+                opts.si_range = *range;
+                opts.vtol = *vtol;
+            }
+            Some(ShaperKind::Ei {
+                form: crate::shaping::EiForm::Closed { vtol },
+                ..
+            }) => opts.vtol = *vtol,
+            Some(ShaperKind::Sna { negative }) => opts.negative = *negative,
+            _ => {}
+        }
         Some(
             ShaperKind::parse(&p.kind, &opts)
                 .ok_or_else(|| format!("unknown shaper {}", p.kind))?,
@@ -75,7 +89,7 @@ pub fn panel_choice(
         ));
     }
     Ok(crate::scene::ShaperChoice {
-        kind,
+        kind: kind.clone(),
         freq: if p.freq_auto {
             AutoOr::Auto
         } else {
@@ -93,6 +107,11 @@ pub fn panel_choice(
             ShaperAxes::PerAxis
         },
         rounding_s: p.rounding.then_some(p.rounding_ms * 1e-3),
+        tip_mass_range_kg: if matches!(kind, Some(ShaperKind::Si { .. })) {
+            scene.shaper.tip_mass_range_kg
+        } else {
+            None
+        },
     })
 }
 

@@ -21,6 +21,10 @@ use crate::ui::{PlotSample, ViewState, banner_ui, canvas_ui, help_ui, plots_ui, 
 use super::panels::*;
 use super::physics::Physics;
 
+/// The tip speed a "tap the tip" gives the beam's own mass (m/s): a knock
+/// that shows on any beam.
+const TAP_SPEED_M_S: f64 = 0.25;
+
 /// The UI scale of presentation mode.
 pub const PRESENT_ZOOM: f32 = 1.5;
 
@@ -53,6 +57,8 @@ pub struct Sandbox {
     lesson: Option<crate::scene::lesson::Lesson>,
     /// The 3D view: where it is on screen, its texture and overlay text.
     pub view3d: crate::ui::view3d::View3d,
+    /// The Explore window's computation.
+    pub(super) explore_work: super::explore::ExploreWork,
 }
 
 impl Sandbox {
@@ -81,6 +87,7 @@ impl Sandbox {
             labels: Vec::new(),
             lesson: None,
             view3d: Default::default(),
+            explore_work: Default::default(),
         };
         sb.view.scene_path = scene_path;
         sb.view.presets = scene_presets();
@@ -153,8 +160,10 @@ impl Sandbox {
         self.close_answer();
         self.identification(scene);
         self.shaper_panel(scene);
+        self.explore(scene, false);
         let target = self.view.canvas.jog_target.or(self.view_jog);
         self.jog(target);
+        self.tap(scene);
         self.advance(scene);
         {
             let snap = self.physics.main().snapshot();
@@ -209,6 +218,7 @@ impl Sandbox {
                 view.seek_request = Some(t);
             }
             canvas_ui(&ctx, &mut view.canvas);
+            crate::ui::explore_panel::explore_ui(&ctx, &mut view.explore);
         }
         crate::ui::lesson_card::lesson_card_ui(&ctx, &mut view.lesson, self.view3d.rect);
         crate::ui::close_prompt_ui(&ctx, view);
@@ -410,6 +420,21 @@ impl Sandbox {
         }
     }
 
+    /// "Tap the tip": a knock of the beam's mass × `TAP_SPEED_M_S`, along X,
+    /// on every variant's run.
+    fn tap(&mut self, scene: &Scene) {
+        if std::mem::take(&mut self.view.tap_request) {
+            let b = &scene.params.beam;
+            let impulse = b.linear_density_kg_m * b.length_m * TAP_SPEED_M_S;
+            self.physics.send(SimCommand::Tap([impulse, 0.0]));
+            self.physics.sent_playing = true;
+            self.view.playing = true;
+            self.view
+                .status
+                .push(format!("tapped the tip: {:.1} mN·s", impulse * 1e3));
+        }
+    }
+
     /// Sends the jog target (canvas or 3D view) when it moved.
     fn jog(&mut self, target: Option<[f64; 2]>) {
         if let Some(t) = target
@@ -569,6 +594,26 @@ impl Sandbox {
             .map(|p| p.hub_m)
             .collect();
         self.view.canvas.hub_now = snap.point.hub_m;
+    }
+
+    /// Keeps the Explore window's maps current and applies its picks.
+    fn explore(&mut self, scene: &mut Scene, block: bool) {
+        let asked =
+            self.explore_work
+                .update(&mut self.view.explore, &self.doc, scene, &self.ctx, block);
+        for (edits, status) in asked {
+            match self.apply_edits(scene, &edits) {
+                Ok(()) => self.view.status.push(status),
+                Err(e) => self.view.explore.error = Some(e.to_string()),
+            }
+        }
+    }
+
+    /// Opens the Explore window and waits for its maps (a headless capture:
+    /// the picture shows them, whatever the machine's speed).
+    pub fn explore_now(&mut self, scene: &mut Scene) {
+        self.view.explore.open = true;
+        self.explore(scene, true);
     }
 
     /// Keeps the shaper panel's diagram and curve current, and applies it when asked.
@@ -854,7 +899,7 @@ fn scene_presets() -> Vec<(String, PathBuf)> {
 }
 
 fn mode_lines(scene: &Scene) -> Vec<String> {
-    match natural_modes(&scene.params) {
+    let mut lines = match natural_modes(&scene.params) {
         Ok(axes) => axes
             .iter()
             .flat_map(|a| {
@@ -867,5 +912,16 @@ fn mode_lines(scene: &Scene) -> Vec<String> {
             })
             .collect(),
         Err(e) => vec![e.to_string()],
+    };
+    // with a servo, the poles the run rings at are the closed loop's
+    if let Ok(Some(poles)) = crate::model::feedback::closed_loop_poles(&scene.params) {
+        lines.push("closed loop:".into());
+        lines.extend(poles.iter().take(4).map(|p| {
+            format!(
+                "  {:<7}{} {:8.4} Hz  ζ = {:+.4}",
+                p.label, p.axis, p.freq_hz, p.damping_ratio
+            )
+        }));
     }
+    lines
 }

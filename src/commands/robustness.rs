@@ -7,7 +7,7 @@ use std::io::Write as _;
 use anyhow::Context as _;
 use beamlab::scene::Scene;
 use beamlab::scene::edit::{Edit, SceneDoc};
-use beamlab::sim::robustness::{MapAxis, RobustnessMap, robustness_map};
+use beamlab::sim::robustness::{MapAxis, RobustnessMap, recommend, robustness_map};
 
 use crate::cli::{Overrides, RobustnessArgs};
 use crate::failure::{BadInput, Failure};
@@ -130,18 +130,6 @@ fn write_csv(map: &RobustnessMap, path: &std::path::Path) -> std::io::Result<()>
     f.flush()
 }
 
-/// One shaper's line of the recommendation.
-#[derive(Debug, Clone, serde::Serialize)]
-struct Candidate {
-    shaper: String,
-    /// The delay it adds (s).
-    delay_s: f64,
-    /// The largest residual over the uncertainty box (% of unshaped).
-    worst_pct: f64,
-    /// Within the tolerance everywhere in the box.
-    passes: bool,
-}
-
 /// `beamlab recommend`: every shaper kind, designed for the nominal beam,
 /// evaluated over the uncertainty box; ranked by delay among those within
 /// the tolerance everywhere.
@@ -150,7 +138,6 @@ pub(crate) fn recommend_cmd(
     scene: &Scene,
     o: &Overrides,
 ) -> Result<(), Failure> {
-    use beamlab::shaping::ShaperKind;
     let tol: f64 = a
         .tolerance
         .trim()
@@ -208,56 +195,9 @@ pub(crate) fn recommend_cmd(
             )
         }
     };
-    let names: Vec<String> = ShaperKind::NAMES
-        .split(", ")
-        .filter(|k| *k != "custom")
-        .map(String::from)
-        .collect();
-    let mut candidates = Vec::new();
-    for name in &names {
-        let choice = shaper_choices(scene, std::slice::from_ref(name))?;
-        // a kind that cannot be designed here (e.g. a fit outside its range) is left out
-        let Ok(imp) = beamlab::sim::command::impulses_for(scene, &choice[0]) else {
-            continue;
-        };
-        let delay_s = imp
-            .iter()
-            .map(|v| beamlab::shaping::ops::duration_s(v))
-            .fold(0.0, f64::max);
-        if a.max_delay.is_some_and(|m| delay_s > m) {
-            continue;
-        }
-        let map =
-            robustness_map(&doc, scene, &choice, [&axes[0], &second], grid).map_err(BadInput)?;
-        let worst_pct = map.maps[0]
-            .residual_pct
-            .iter()
-            .flatten()
-            .copied()
-            .fold(0.0, f64::max);
-        candidates.push(Candidate {
-            shaper: name.clone(),
-            delay_s,
-            worst_pct,
-            passes: worst_pct <= tol,
-        });
-    }
-    // within the tolerance first, by delay; then the rest by their worst case
-    candidates.sort_by(|p, q| {
-        q.passes.cmp(&p.passes).then(if p.passes {
-            p.delay_s.total_cmp(&q.delay_s)
-        } else {
-            p.worst_pct.total_cmp(&q.worst_pct)
-        })
-    });
-    let fastest = candidates
-        .iter()
-        .find(|c| c.passes)
-        .map(|c| c.shaper.clone());
-    let most_robust = candidates
-        .iter()
-        .min_by(|p, q| p.worst_pct.total_cmp(&q.worst_pct))
-        .map(|c| c.shaper.clone());
+    let (r, _) =
+        recommend(&doc, scene, [&axes[0], &second], grid, tol, a.max_delay).map_err(BadInput)?;
+    let (fastest, most_robust, candidates) = (r.fastest, r.most_robust, r.ranking);
     if a.json {
         println!(
             "{}",

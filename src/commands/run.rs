@@ -134,6 +134,8 @@ pub(crate) fn compare_cmd(scene: &Scene, names: &[String], json: bool) -> Result
 
 pub(crate) fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
     let axes = natural_modes(&scene.params).map_err(RunError::from)?;
+    let closed =
+        beamlab::model::feedback::closed_loop_poles(&scene.params).map_err(RunError::from)?;
     if json {
         let mut obj = serde_json::Map::new();
         for a in &axes {
@@ -143,6 +145,9 @@ pub(crate) fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
                 .map(|m| serde_json::json!({"mode": m.mode, "freq_hz": m.freq_hz, "damping_ratio": m.damping_ratio}))
                 .collect();
             obj.insert(a.axis.to_string(), serde_json::Value::Array(list));
+        }
+        if let Some(poles) = &closed {
+            obj.insert("closed_loop".into(), serde_json::to_value(poles)?);
         }
         println!(
             "{}",
@@ -158,6 +163,19 @@ pub(crate) fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
                 println!(
                     "  mode {:2}  {:14.6} Hz   ζ = {:.6}",
                     m.mode, m.freq_hz, m.damping_ratio
+                );
+            }
+        }
+        if let Some(poles) = &closed {
+            println!("closed loop (hub servo and feedback), by frequency");
+            for p in poles {
+                println!(
+                    "  {} {:<7} {:14.6} Hz   ζ = {:+.6}{}",
+                    p.axis,
+                    p.label,
+                    p.freq_hz,
+                    p.damping_ratio,
+                    if p.unstable() { "   UNSTABLE" } else { "" }
                 );
             }
         }

@@ -51,7 +51,25 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         })?
     };
     let (freq, damping) = (a.freq, a.damping);
-    let mut imp: Vec<Impulse> = kind.design(freq, damping).map_err(bad)?;
+    // the bands an SI design covers: --freq's, and --freq2's if given
+    let mut bands = vec![si_band(si_range, freq, damping)];
+    match (a.freq2, &kind) {
+        (None, _) => {}
+        (Some(f2), ShaperKind::Si { .. }) if f2.is_finite() && f2 > 0.0 => {
+            bands.push(si_band(si_range, f2, damping));
+        }
+        (Some(f2), ShaperKind::Si { .. }) => {
+            return Err(BadInput(format!("--freq2 {f2}: expected a frequency > 0 Hz")).into());
+        }
+        (Some(_), _) => {
+            return Err(BadInput("--freq2 goes with the si shaper only".into()).into());
+        }
+    }
+    let mut imp: Vec<Impulse> = if bands.len() > 1 {
+        beamlab::shaping::si::design_si_bands(&bands, a.tolerance).map_err(bad)?
+    } else {
+        kind.design(freq, damping).map_err(bad)?
+    };
     if let Some(p) = a.rounding {
         imp = round_to_period(&imp, p).map_err(bad)?;
     }
@@ -62,15 +80,29 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
     let ins = insensitivity(&imp, freq, damping, a.tolerance);
     let name = kind.name();
     // SI: the range it covers and its worst V there, at 400 frequencies
-    let si = matches!(kind, ShaperKind::Si { .. }).then(|| {
-        let (lo, hi) = (si_range[0] * freq, si_range[1] * freq);
-        (lo, hi, beamlab::shaping::si::worst_v(&imp, lo, hi, damping))
-    });
+    let si: Vec<(f64, f64, f64)> = if matches!(kind, ShaperKind::Si { .. }) {
+        bands
+            .iter()
+            .map(|b| {
+                let worst = beamlab::shaping::si::worst_v(&imp, b.lo_hz, b.hi_hz, b.zeta);
+                (b.lo_hz, b.hi_hz, worst)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     if a.json {
         let mut out = shaper_report(&name, &imp, freq, damping, a.tolerance);
-        if let Some((lo, hi, worst)) = si {
+        if let Some(&(lo, hi, _)) = si.first() {
             out["range_hz"] = serde_json::json!([lo, hi]);
+            let worst = si.iter().map(|b| b.2).fold(0.0, f64::max);
             out["worst_v_in_range"] = serde_json::json!(worst);
+        }
+        if si.len() > 1 {
+            out["bands"] = si
+                .iter()
+                .map(|&(lo, hi, w)| serde_json::json!({"range_hz": [lo, hi], "worst_v": w}))
+                .collect();
         }
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
@@ -88,7 +120,7 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
             "  V at 0.9 / 1.0 / 1.1 f: {:.4} / {:.4} / {:.4}",
             v[0], v[1], v[2]
         );
-        if let Some((lo, hi, worst)) = si {
+        for &(lo, hi, worst) in &si {
             println!(
                 "  worst V over {lo:.4}..{hi:.4} Hz: {worst:.6} (≤ {})",
                 a.tolerance
@@ -96,6 +128,15 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// The SI band of `range` (multiples of `freq_hz`) around `freq_hz`.
+fn si_band(range: [f64; 2], freq_hz: f64, zeta: f64) -> beamlab::shaping::si::Band {
+    beamlab::shaping::si::Band {
+        lo_hz: range[0] * freq_hz,
+        hi_hz: range[1] * freq_hz,
+        zeta,
+    }
 }
 
 /// The `shaper` JSON of interface.md for a designed impulse list.

@@ -209,6 +209,17 @@ impl BeamModel {
         self.refresh_nonlinear_forces();
     }
 
+    /// A knock at the tip now: its momentum jumps by `impulse_n_s` (N·s,
+    /// along X and Y; a planar model takes X only).
+    pub fn apply_tip_impulse(&mut self, impulse_n_s: [f64; 2]) {
+        for (ai, axis) in self.axes.iter_mut().enumerate() {
+            if impulse_n_s[ai] != 0.0 {
+                axis.apply_tip_impulse(impulse_n_s[ai]);
+            }
+        }
+        self.refresh_nonlinear_forces();
+    }
+
     /// Advances one step from `start` (the input just after t, which may differ
     /// from the last step's end for a discontinuous input such as a force step)
     /// to `end` (the input just before t + dt).
@@ -224,6 +235,13 @@ impl BeamModel {
     /// Advances one step to `next` (the input at t + dt).
     pub fn step(&mut self, next: &HubInput) -> Result<(), ModelError> {
         let dt = self.dt_s;
+        // a knock within [t, t + dt) lands at the step's start
+        if let Some(d) = self.params.disturbance
+            && d.at_s >= self.time_s - 1e-9 * dt
+            && d.at_s < self.time_s + dt * (1.0 - 1e-9)
+        {
+            self.apply_tip_impulse(d.impulse_n_s);
+        }
         if let Some(mut nl) = self.nonlinear.take() {
             for (ai, axis) in self.axes.iter_mut().enumerate() {
                 if let Core::Modal(c) = &axis.core {

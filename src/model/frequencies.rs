@@ -9,6 +9,7 @@
 use nalgebra::DMatrix;
 
 use super::error::ModelError;
+pub use super::feedback::free_hub_matrices;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
 use super::params::{Damping, Drive, ModelKind, ModelParams};
@@ -91,25 +92,6 @@ fn clamped_modes(
     })
 }
 
-/// Full (hub + beam) mass and stiffness matrices of the free-hub system.
-pub fn free_hub_matrices(
-    g: &Galerkin,
-    k: &DMatrix<f64>,
-    hub_mass_kg: f64,
-) -> (DMatrix<f64>, DMatrix<f64>) {
-    let n = g.n();
-    let mut m = DMatrix::zeros(n + 1, n + 1);
-    m[(0, 0)] = hub_mass_kg + g.linear_density_kg_m * g.length_m + g.tip_mass_kg;
-    for i in 0..n {
-        m[(0, i + 1)] = g.coupling[i];
-        m[(i + 1, 0)] = g.coupling[i];
-    }
-    m.view_mut((1, 1), (n, n)).copy_from(&g.mass);
-    let mut kf = DMatrix::zeros(n + 1, n + 1);
-    kf.view_mut((1, 1), (n, n)).copy_from(k);
-    (m, kf)
-}
-
 fn free_hub_modes(
     axis: &'static str,
     g: &Galerkin,
@@ -121,17 +103,7 @@ fn free_hub_modes(
     let (m_full, k_full) = free_hub_matrices(g, k, hub_mass_kg);
     let (lam, phi) = generalized_symmetric_eigen(&k_full, &m_full)?;
     // the flexible block's damping, defined on the clamped modes (§8.2)
-    let (lam_c, phi_c) = generalized_symmetric_eigen(k, &g.mass)?;
-    let diag = DMatrix::from_fn(n, n, |i, j| {
-        if i == j {
-            let w = lam_c[i].max(0.0).sqrt();
-            2.0 * damping.ratio_for(i, w) * w
-        } else {
-            0.0
-        }
-    });
-    let mphi = &g.mass * &phi_c;
-    let c_qq = &mphi * diag * mphi.transpose();
+    let c_qq = super::feedback::clamped_damping(g, k, damping)?;
     let mut modes = Vec::with_capacity(n);
     for r in 1..=n {
         let v = phi.column(r);

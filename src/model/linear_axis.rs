@@ -81,6 +81,10 @@ pub struct DenseCore {
     z_next: DVector<f64>,
     /// Full mass matrix [[J, Eᵀ], [E, M_qq]].
     mass_full: DMatrix<f64>,
+    /// The balanced velocities' jump per N·s of a knock at the tip: η̇ jumps
+    /// by Φᵀ [1, φ(L)] (Φ is M-orthonormal, so Φ⁻¹ M⁻¹ = Φᵀ), over the
+    /// velocity scale. Made once, so a knock allocates nothing.
+    knock_velocity: DVector<f64>,
     /// Flexible damping matrix C_qq.
     damping_qq: DMatrix<f64>,
     /// Flexible stiffness K_qq.
@@ -185,32 +189,15 @@ impl LinearAxis {
     ) -> Result<Self, ModelError> {
         let n = g.n();
         let nf = n + 1;
-        // Damping on the flexible block only, defined by the clamped modes (§8.2).
-        let (lam_c, phi_c) = generalized_symmetric_eigen(k, &g.mass)?;
-        let omega_c: Vec<f64> = lam_c.iter().map(|&l| l.max(0.0).sqrt()).collect();
-        let zeta_c = modal_damping_ratios(damping, &omega_c);
-        let diag = DMatrix::from_diagonal(&DVector::from_iterator(
-            n,
-            omega_c.iter().zip(&zeta_c).map(|(&w, &z)| 2.0 * z * w),
-        ));
-        let mphi = &g.mass * &phi_c;
-        let c_qq = &mphi * diag * mphi.transpose();
-        let total_mass = hub_mass_kg + g.linear_density_kg_m * g.length_m + g.tip_mass_kg;
-        let mut m_full = DMatrix::zeros(nf, nf);
-        m_full[(0, 0)] = total_mass;
-        for i in 0..n {
-            m_full[(0, i + 1)] = g.coupling[i];
-            m_full[(i + 1, 0)] = g.coupling[i];
-        }
-        m_full.view_mut((1, 1), (n, n)).copy_from(&g.mass);
-        let mut k_full = DMatrix::zeros(nf, nf);
-        k_full.view_mut((1, 1), (n, n)).copy_from(k);
-        let mut c_full = DMatrix::zeros(nf, nf);
-        c_full.view_mut((1, 1), (n, n)).copy_from(&c_qq);
-        if let Some(s) = servo {
-            k_full[(0, 0)] += s.kp_n_per_m;
-            c_full[(0, 0)] += s.kd_n_s_per_m;
-        }
+        // the beam's damping on the flexible block (§8.2), the servo's gains
+        // and its tip-rate feedback folded in (control.md §2)
+        let loop_m = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, servo)?;
+        let (m_full, k_full, c_full, c_qq) = (
+            loop_m.mass,
+            loop_m.stiffness,
+            loop_m.damping,
+            loop_m.damping_qq,
+        );
         let (lam, phi) = generalized_symmetric_eigen(&k_full, &m_full)?;
         let omega: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt()).collect();
         let scale: Vec<f64> = omega.iter().map(|&w| w.max(1.0)).collect();
@@ -227,6 +214,12 @@ impl LinearAxis {
             b[nf + r] = bin[r] / scale[r];
         }
         let prop = DensePropagator::new(&a, &b, dt_s);
+        let mut tip_load = DVector::zeros(nf);
+        tip_load[0] = 1.0;
+        tip_load.rows_mut(1, n).copy_from(&g.tip);
+        let knock_eta_dot = phi.transpose() * tip_load;
+        let knock_velocity =
+            DVector::from_iterator(nf, (0..nf).map(|r| knock_eta_dot[r] / scale[r]));
         Ok(Self {
             core: Core::Dense(Box::new(DenseCore {
                 shapes: phi,
@@ -236,6 +229,7 @@ impl LinearAxis {
                 z: DVector::zeros(2 * nf),
                 z_next: DVector::zeros(2 * nf),
                 mass_full: m_full,
+                knock_velocity,
                 damping_qq: c_qq,
                 stiffness_qq: k.clone(),
                 y: DVector::zeros(nf),
@@ -303,6 +297,44 @@ impl LinearAxis {
         self.refresh_rates();
     }
 
+    /// A knock: the tip's momentum jumps by `p_n_s` (N·s). On a force-driven
+    /// direction the generalized impulse on y = [h, q] is P·[1, φ(L)]; on a
+    /// position-driven one the hub is held and q takes P·φ(L) (so η̇ jumps by
+    /// Φᵀφ(L)·P). Its work, P times the mean of the tip's velocity before and
+    /// after (exact for an impulse), is added to the work done.
+    pub fn apply_tip_impulse(&mut self, p_n_s: f64) {
+        let tip = &self.tip;
+        let (v0, v1) = match &mut self.core {
+            Core::Modal(c) => {
+                let v = |c: &ModalCore| -> f64 {
+                    (0..c.eta_dot.len())
+                        .map(|r| c.tip_per_mode[r] * c.eta_dot[r])
+                        .sum()
+                };
+                let v0 = v(c);
+                for r in 0..c.eta_dot.len() {
+                    c.eta_dot[r] += c.tip_per_mode[r] * p_n_s;
+                }
+                (v0, v(c))
+            }
+            Core::Dense(c) => {
+                let n = c.n;
+                let v = |yd: &DVector<f64>| -> f64 {
+                    yd[0] + (0..n).map(|i| tip[i] * yd[i + 1]).sum::<f64>()
+                };
+                let v0 = v(&c.y_dot);
+                let nf = n + 1;
+                for r in 0..nf {
+                    c.z[nf + r] += p_n_s * c.knock_velocity[r];
+                }
+                c.store_y_from_state();
+                (v0, v(&c.y_dot))
+            }
+        };
+        self.work_j += p_n_s * 0.5 * (v0 + v1);
+        self.refresh_rates();
+    }
+
     /// Replaces the remembered input of the step start and refreshes the rates
     /// derived from it (used when a predictor step is undone).
     pub(crate) fn set_last_input(&mut self, input: AxisInput) {
@@ -315,11 +347,22 @@ impl LinearAxis {
         self.tip.len()
     }
 
-    /// Hub force from the servo and the external force at the given state and input.
-    fn hub_force(servo: Option<Servo>, input: &AxisInput, h: f64, h_dot: f64) -> f64 {
+    /// Hub force from the servo (with its tip-rate feedback) and the
+    /// external force, at the state y = [h, q], ẏ and the input.
+    fn hub_force(
+        servo: Option<Servo>,
+        input: &AxisInput,
+        tip: &DVector<f64>,
+        y: &DVector<f64>,
+        y_dot: &DVector<f64>,
+    ) -> f64 {
         let mut f = input.force_n;
         if let Some(s) = servo {
-            f += s.kp_n_per_m * (input.pos_m - h) + s.kd_n_s_per_m * (input.vel_m_s - h_dot);
+            f += s.kp_n_per_m * (input.pos_m - y[0]) + s.kd_n_s_per_m * (input.vel_m_s - y_dot[0]);
+            if s.tip_rate_gain_n_s_per_m != 0.0 {
+                let tip_rate: f64 = (0..tip.len()).map(|i| tip[i] * y_dot[i + 1]).sum();
+                f -= s.tip_rate_gain_n_s_per_m * tip_rate;
+            }
         }
         f
     }
@@ -357,7 +400,7 @@ impl LinearAxis {
                     diss += c.y_dot[i + 1] * row;
                 }
                 self.last_dissipation_w = diss;
-                self.last_force_n = Self::hub_force(c.servo, &input, c.y[0], c.y_dot[0]);
+                self.last_force_n = Self::hub_force(c.servo, &input, &self.tip, &c.y, &c.y_dot);
             }
         }
     }
@@ -389,7 +432,7 @@ impl LinearAxis {
                 std::mem::swap(&mut c.z, &mut c.z_next);
                 c.store_y_from_state();
                 let f0 = self.last_force_n;
-                let f1 = Self::hub_force(c.servo, &next, c.y[0], c.y_dot[0]);
+                let f1 = Self::hub_force(c.servo, &next, &self.tip, &c.y, &c.y_dot);
                 // exact for a force held constant over the step
                 self.work_j += 0.5 * (f0 + f1) * (c.y[0] - h0);
                 self.impulse_n_s += 0.5 * (f0 + f1) * dt_s;

@@ -8,6 +8,7 @@
 
 pub mod beam_model;
 pub mod error;
+pub mod feedback;
 pub mod frequencies;
 pub mod galerkin;
 pub mod linear_axis;
@@ -20,4 +21,6 @@ pub mod quadrature;
 
 pub use beam_model::{BeamModel, HubInput, Outputs};
 pub use error::ModelError;
-pub use params::{BeamParams, Damping, Drive, Gravity, HubParams, ModelKind, ModelParams, Servo};
+pub use params::{
+    BeamParams, Damping, Drive, Gravity, HubParams, ModelKind, ModelParams, Servo, TipImpulse,
+};

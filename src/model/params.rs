@@ -134,6 +134,9 @@ pub struct Servo {
     pub kp_n_per_m: f64,
     /// Derivative gain in N·s/m.
     pub kd_n_s_per_m: f64,
+    /// Tip-rate feedback g_v in N·s/m (control.md §2, `pd+srf` with the tip
+    /// sensor): f = … − g_v ẇ(L). 0 for plain PD.
+    pub tip_rate_gain_n_s_per_m: f64,
 }
 
 /// How the hub is driven (physics.md §8.3).
@@ -196,6 +199,18 @@ pub struct ModelParams {
     pub nonlinear: bool,
     /// Modes per direction that carry the cubic terms (physics.md §3.4), 1..=6.
     pub nonlinear_modes: usize,
+    /// A knock at the tip during the run, if any.
+    pub disturbance: Option<TipImpulse>,
+}
+
+/// An impulse on the beam's tip (a knock): the tip's momentum jumps by
+/// `impulse_n_s` at `at_s`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipImpulse {
+    /// N·s along X and Y.
+    pub impulse_n_s: [f64; 2],
+    /// When (s).
+    pub at_s: f64,
 }
 
 impl ModelParams {
@@ -208,6 +223,7 @@ impl ModelParams {
             gravity: Gravity::Off,
             nonlinear: false,
             nonlinear_modes: 3,
+            disturbance: None,
         }
     }
 
@@ -259,6 +275,13 @@ impl ModelParams {
         if let Drive::Force { servo: Some(s) } = self.hub.drive {
             non_negative("hub.servo.kp", s.kp_n_per_m)?;
             non_negative("hub.servo.kd", s.kd_n_s_per_m)?;
+            if !s.tip_rate_gain_n_s_per_m.is_finite() {
+                return Err(ModelError::OutOfRange {
+                    key: "hub.controller.gain".into(),
+                    value: s.tip_rate_gain_n_s_per_m.to_string(),
+                    allowed: "a finite gain in N·s/m".into(),
+                });
+            }
         }
         if self.nonlinear {
             if self.kind != ModelKind::Spatial {

@@ -12,7 +12,7 @@ use super::text::{draw, width_px};
 use crate::sim::robustness::{FREQ_ERROR, RobustnessMap};
 
 /// The colours' top: residuals at or above it share the last colour (%).
-const CAP_PCT: f64 = 25.0;
+pub const CAP_PCT: f64 = 25.0;
 /// One heatmap's plot area (px).
 const PLOT_W: u32 = 320;
 const PLOT_H: u32 = 240;
@@ -53,7 +53,7 @@ fn shown(key: &str, v: f64) -> f64 {
 
 /// A sequential colour map from dark blue (0) through teal and green to
 /// yellow (1), for u in [0, 1].
-fn colour(u: f64) -> [u8; 3] {
+pub fn colour(u: f64) -> [u8; 3] {
     const STOPS: [[f64; 3]; 5] = [
         [0.15, 0.10, 0.40],
         [0.15, 0.35, 0.60],

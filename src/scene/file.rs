@@ -38,6 +38,8 @@ pub struct SceneFile {
     /// `[view]`
     #[serde(default)]
     pub view: ViewFile,
+    /// `[disturbance]`
+    pub disturbance: Option<DisturbanceFile>,
 }
 
 /// `[beam]`
@@ -53,6 +55,9 @@ pub struct BeamFile {
     /// The true beam's frequencies over those the shaper is designed for,
     /// minus 1 (a mistuned shaper): the physics runs with EI × (1 + e)².
     pub freq_error: Option<f64>,
+    /// kg: the tip mass the beam really carries, when it is not the
+    /// `tip_mass` the shaper is designed for (an unexpected payload).
+    pub true_tip_mass: Option<f64>,
     /// kg/m
     pub linear_density: Option<f64>,
     /// N·m²
@@ -144,6 +149,30 @@ pub struct HubFile {
     pub drive: Option<String>,
     /// PD servo for the force drive.
     pub servo: Option<ServoFile>,
+    /// Feedback beyond the servo's PD.
+    pub controller: Option<ControllerFile>,
+}
+
+/// `[hub.controller]`
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerFile {
+    /// "pd" | "pd+srf"
+    pub kind: Option<String>,
+    /// The beam sensor: "tip".
+    pub sensor: Option<String>,
+    /// N·s/m
+    pub gain: Option<f64>,
+}
+
+/// `[disturbance]`
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceFile {
+    /// N·s: a number (along X) or [x, y].
+    pub tip_impulse: Option<toml::Value>,
+    /// s
+    pub at: Option<f64>,
 }
 
 /// `servo = { kp = ..., kd = ... }`
@@ -274,6 +303,8 @@ pub struct ShaperFile {
     pub tolerance: Option<f64>,
     /// SI's frequency range [low, high] as multiples of the design frequency.
     pub range: Option<Vec<f64>>,
+    /// SI for an uncertain payload: tip masses [low, high] (kg).
+    pub tip_mass_range: Option<Vec<f64>>,
     /// SNA negative-impulse magnitude.
     pub negative: Option<f64>,
     /// Custom impulse times (s).

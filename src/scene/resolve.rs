@@ -63,6 +63,9 @@ pub struct ShaperChoice {
     pub axes: ShaperAxes,
     /// Controller period the impulse times are rounded to (s), if any.
     pub rounding_s: Option<f64>,
+    /// SI for an uncertain payload: the tip masses [low, high] (kg) the beam
+    /// may carry; the shaper covers the frequencies they produce.
+    pub tip_mass_range_kg: Option<[f64; 2]>,
 }
 
 impl ShaperChoice {
@@ -106,6 +109,10 @@ pub struct Scene {
     /// `beam.freq_error`: the true beam's frequencies over the design's,
     /// minus 1. `params` is the true beam; `design_params` the designed-for one.
     pub freq_error: f64,
+    /// `beam.tip_mass` when `beam.true_tip_mass` is given: the payload the
+    /// shaper is designed for, while `params` carries the true one. None
+    /// when the two are the same.
+    pub design_tip_mass_kg: Option<f64>,
     /// Simulated time (s).
     pub duration_s: f64,
     /// Fixed step (s).
@@ -118,9 +125,12 @@ pub struct Scene {
 
 impl Scene {
     /// The beam the shaper is designed for: `params` with the mistune of
-    /// `freq_error` taken out (EI / (1 + e)²).
+    /// `freq_error` taken out (EI / (1 + e)²) and the nominal tip mass.
     pub fn design_params(&self) -> ModelParams {
         let mut p = self.params.clone();
+        if let Some(m) = self.design_tip_mass_kg {
+            p.beam.tip_mass_kg = m;
+        }
         if self.freq_error != 0.0 {
             let s = (1.0 + self.freq_error) * (1.0 + self.freq_error);
             p.beam.ei_x_n_m2 /= s;
@@ -352,6 +362,10 @@ pub fn resolve(
         }
     };
     let tip_mass = cx.non_negative("beam.tip_mass", b.tip_mass, 0.0)?;
+    let true_tip_mass = match b.true_tip_mass {
+        None => None,
+        Some(m) => Some(cx.non_negative("beam.true_tip_mass", Some(m), 0.0)?),
+    };
     let initial_tip_m = match &b.initial {
         None => [0.0; 2],
         Some(i) => [i.tip_x.unwrap_or(0.0), i.tip_y.unwrap_or(0.0)],
@@ -391,11 +405,20 @@ pub fn resolve(
                 Some(s) => Some(Servo {
                     kp_n_per_m: cx.non_negative("hub.servo.kp", Some(s.kp), 0.0)?,
                     kd_n_s_per_m: cx.non_negative("hub.servo.kd", Some(s.kd), 0.0)?,
+                    tip_rate_gain_n_s_per_m: tip_rate_gain(&cx, f)?,
                 }),
             },
         },
         other => return Err(cx.invalid("hub.drive", other, "\"position\" or \"force\"")),
     };
+    if h.controller.is_some() && !matches!(drive, Drive::Force { servo: Some(_) }) {
+        return Err(cx.invalid(
+            "hub.controller",
+            "given",
+            "a controller only with hub.drive = \"force\" and a hub.servo (its PD part)",
+        ));
+    }
+    let disturbance = tip_impulse(&cx, f)?;
 
     let m = &f.model;
     let kind = match m.kind.as_deref().unwrap_or("planar") {
@@ -437,7 +460,7 @@ pub fn resolve(
             linear_density_kg_m: rho,
             ei_x_n_m2: ei_x * true_scale,
             ei_y_n_m2: ei_y * true_scale,
-            tip_mass_kg: tip_mass,
+            tip_mass_kg: true_tip_mass.unwrap_or(tip_mass),
             modes: modes_raw as usize,
             damping,
         },
@@ -450,6 +473,7 @@ pub fn resolve(
         gravity,
         nonlinear,
         nonlinear_modes: nl_modes as usize,
+        disturbance,
     };
     params.validate().map_err(|e| model_error(&cx, e))?;
 
@@ -518,6 +542,7 @@ pub fn resolve(
         shaper,
         initial_tip_m,
         freq_error,
+        design_tip_mass_kg: true_tip_mass.map(|_| tip_mass),
         duration_s,
         dt_s,
         output_dt_s,
@@ -730,6 +755,74 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
     })
 }
 
+/// `[hub.controller]`'s tip-rate gain g_v (N·s/m): 0 for plain PD.
+fn tip_rate_gain(cx: &Ctx, f: &SceneFile) -> Result<f64, SceneError> {
+    let Some(c) = &f.hub.controller else {
+        return Ok(0.0);
+    };
+    match c.sensor.as_deref().unwrap_or("tip") {
+        "tip" => {}
+        other => {
+            return Err(cx.invalid(
+                "hub.controller.sensor",
+                other,
+                "\"tip\" (the tip deflection's rate)",
+            ));
+        }
+    }
+    match c.kind.as_deref().unwrap_or("pd") {
+        "pd" => {
+            if c.gain.is_some() {
+                return Err(cx.invalid(
+                    "hub.controller.gain",
+                    "given",
+                    "a beam-sensor gain only with kind = \"pd+srf\"",
+                ));
+            }
+            Ok(0.0)
+        }
+        "pd+srf" => {
+            let g = c.gain.ok_or_else(|| {
+                cx.invalid(
+                    "hub.controller.gain",
+                    "missing",
+                    "the tip-rate gain g_v in N·s/m (control.md §2)",
+                )
+            })?;
+            if g.is_finite() && g.abs() <= 1e6 {
+                Ok(g)
+            } else {
+                Err(cx.invalid("hub.controller.gain", g, "a gain in N·s/m within ±1e6"))
+            }
+        }
+        other => Err(cx.invalid("hub.controller.kind", other, "\"pd\" or \"pd+srf\"")),
+    }
+}
+
+/// `[disturbance]`: the knock at the tip, if any.
+fn tip_impulse(cx: &Ctx, f: &SceneFile) -> Result<Option<crate::model::TipImpulse>, SceneError> {
+    let Some(d) = &f.disturbance else {
+        return Ok(None);
+    };
+    let allowed = "an impulse in N·s: a number (along X) or [x, y], each within ±100";
+    let ok = |v: f64| v.is_finite() && v.abs() <= 100.0;
+    let impulse_n_s = match &d.tip_impulse {
+        None => return Err(cx.invalid("disturbance.tip_impulse", "missing", allowed)),
+        Some(toml::Value::Float(x)) if ok(*x) => [*x, 0.0],
+        Some(toml::Value::Integer(i)) if ok(*i as f64) => [*i as f64, 0.0],
+        Some(toml::Value::Array(a)) if a.len() == 2 => {
+            let num = |v: &toml::Value| v.as_float().or(v.as_integer().map(|i| i as f64));
+            match (num(&a[0]), num(&a[1])) {
+                (Some(x), Some(y)) if ok(x) && ok(y) => [x, y],
+                _ => return Err(cx.invalid("disturbance.tip_impulse", format!("{a:?}"), allowed)),
+            }
+        }
+        Some(other) => return Err(cx.invalid("disturbance.tip_impulse", other, allowed)),
+    };
+    let at_s = cx.non_negative("disturbance.at", d.at, 0.0)?;
+    Ok(Some(crate::model::TipImpulse { impulse_n_s, at_s }))
+}
+
 fn auto_or(
     cx: &Ctx,
     key: &str,
@@ -854,6 +947,40 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
             return Err(cx.invalid("shaper.rounding", p, "a controller period in (0, 0.1] s"));
         }
     };
+    let tip_mass_range_kg = match s.tip_mass_range.as_deref() {
+        None => None,
+        Some(_) if !matches!(kind, Some(ShaperKind::Si { .. })) => {
+            return Err(cx.invalid(
+                "shaper.tip_mass_range",
+                "given",
+                "a payload range only with kind = \"si\"",
+            ));
+        }
+        Some(_) if s.range.is_some() => {
+            return Err(cx.invalid(
+                "shaper.tip_mass_range",
+                "given with shaper.range",
+                "one of the two: the payload range sets the frequency range",
+            ));
+        }
+        Some(_) if freq != AutoOr::Auto => {
+            return Err(cx.invalid(
+                "shaper.tip_mass_range",
+                "given with shaper.freq",
+                "shaper.freq = \"auto\": the payload range sets the frequencies",
+            ));
+        }
+        Some([lo, hi]) if lo.is_finite() && hi.is_finite() && *lo >= 0.0 && lo < hi => {
+            Some([*lo, *hi])
+        }
+        Some(other) => {
+            return Err(cx.invalid(
+                "shaper.tip_mass_range",
+                format!("{other:?}"),
+                "[low, high] tip masses in kg with 0 ≤ low < high",
+            ));
+        }
+    };
     Ok(ShaperChoice {
         kind,
         freq,
@@ -861,6 +988,7 @@ fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
         modes: modes as usize,
         axes,
         rounding_s,
+        tip_mass_range_kg,
     })
 }
 

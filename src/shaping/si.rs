@@ -9,6 +9,11 @@
 //! bisection, for each n from 3 impulses up, and the shortest wins. The
 //! result is checked at 400 frequencies; where the check fails (between the
 //! programme's frequencies) it is designed again on a denser set.
+//!
+//! Several bands (one per mode) go into one programme, so a two-mode SI
+//! shaper is designed as one list rather than two convolved.
+
+use rayon::prelude::*;
 
 use super::{Impulse, ShaperError, duration_s, residual_vibration};
 
@@ -17,8 +22,11 @@ use super::{Impulse, ShaperError, duration_s, residual_vibration};
 const DIRECTIONS: usize = 16;
 /// Frequencies the final check visits across the range.
 pub const CHECK_POINTS: usize = 400;
-/// Impulse counts tried (odd: a centre impulse).
+/// Impulse counts tried for one band (odd: a centre impulse).
 const COUNTS: [usize; 6] = [3, 5, 7, 9, 11, 13];
+/// Impulse counts tried for several bands: a higher band needs a finer
+/// spacing than its period.
+const COUNTS_BANDS: [usize; 10] = [3, 5, 7, 9, 11, 13, 17, 21, 25, 31];
 
 /// Maximises cᵀx subject to A x ≤ b, x ≥ 0, with b ≥ 0 (the origin is
 /// feasible): the condensed-tableau simplex with Bland's rule (no cycling).
@@ -96,15 +104,28 @@ fn simplex_max(a: &[Vec<f64>], b: &[f64], c: &[f64]) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// One frequency band an SI shaper covers: V ≤ the tolerance from `lo_hz` to
+/// `hi_hz` for a mode of damping ratio `zeta`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Band {
+    /// Lowest frequency (Hz).
+    pub lo_hz: f64,
+    /// Highest frequency (Hz).
+    pub hi_hz: f64,
+    /// The mode's damping ratio.
+    pub zeta: f64,
+}
+
+impl Band {
+    /// `n` frequencies spread evenly over the band, ends included.
+    fn grid(&self, n: usize) -> impl Iterator<Item = f64> + '_ {
+        (0..n).map(move |k| self.lo_hz + (self.hi_hz - self.lo_hz) * k as f64 / (n - 1) as f64)
+    }
+}
+
 /// The amplitudes of `count` impulses equally spaced over `duration_s` that
-/// keep V ≤ `vtol` at `freqs_hz` (with damping `zeta`), if there are any.
-fn amplitudes(
-    count: usize,
-    duration_s: f64,
-    freqs_hz: &[f64],
-    zeta: f64,
-    vtol: f64,
-) -> Option<Vec<f64>> {
+/// keep V ≤ `vtol` at each (frequency, damping) of `points`, if there are any.
+fn amplitudes(count: usize, duration_s: f64, points: &[(f64, f64)], vtol: f64) -> Option<Vec<f64>> {
     let times: Vec<f64> = (0..count)
         .map(|i| duration_s * i as f64 / (count - 1) as f64)
         .collect();
@@ -115,7 +136,7 @@ fn amplitudes(
     let bound = vtol * (std::f64::consts::PI / DIRECTIONS as f64).cos();
     let mut rows: Vec<Vec<f64>> = Vec::new();
     let mut rhs: Vec<f64> = Vec::new();
-    for &f in freqs_hz {
+    for &(f, zeta) in points {
         let w = std::f64::consts::TAU * f;
         let wd = w * (1.0 - zeta * zeta).max(0.0).sqrt();
         let g = |i: usize, th: f64| {
@@ -159,11 +180,17 @@ fn amplitudes(
 
 /// The largest V over `CHECK_POINTS` frequencies spread evenly over the range.
 pub fn worst_v(impulses: &[Impulse], lo_hz: f64, hi_hz: f64, zeta: f64) -> f64 {
-    (0..CHECK_POINTS)
-        .map(|k| {
-            let f = lo_hz + (hi_hz - lo_hz) * k as f64 / (CHECK_POINTS - 1) as f64;
-            residual_vibration(impulses, f, zeta)
-        })
+    let band = Band { lo_hz, hi_hz, zeta };
+    band.grid(CHECK_POINTS)
+        .map(|f| residual_vibration(impulses, f, zeta))
+        .fold(0.0, f64::max)
+}
+
+/// The largest V over every band, `CHECK_POINTS` frequencies in each.
+pub fn worst_v_bands(impulses: &[Impulse], bands: &[Band]) -> f64 {
+    bands
+        .iter()
+        .map(|b| worst_v(impulses, b.lo_hz, b.hi_hz, b.zeta))
         .fold(0.0, f64::max)
 }
 
@@ -174,57 +201,93 @@ pub fn design_si(
     zeta: f64,
     vtol: f64,
 ) -> Result<Vec<Impulse>, ShaperError> {
+    design_si_bands(&[Band { lo_hz, hi_hz, zeta }], vtol)
+}
+
+/// The shortest positive shaper of equally spaced impulses whose V stays ≤
+/// `vtol` over every band at once: one shaper for several modes, designed
+/// together rather than convolved (so it is no longer than the convolution
+/// of the single-band designs, and usually shorter).
+pub fn design_si_bands(bands: &[Band], vtol: f64) -> Result<Vec<Impulse>, ShaperError> {
     let bad = |name: &str, value: String, allowed: &str| ShaperError::Parameter {
         name: format!("si {name}"),
         value,
         allowed: allowed.into(),
     };
-    if !(lo_hz.is_finite() && hi_hz.is_finite() && lo_hz > 0.0 && hi_hz > lo_hz) {
-        return Err(bad(
-            "range",
-            format!("{lo_hz}..{hi_hz} Hz"),
-            "0 < low < high, finite",
-        ));
+    let ranges = || {
+        bands
+            .iter()
+            .map(|b| format!("{}..{} Hz", b.lo_hz, b.hi_hz))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if bands.is_empty() {
+        return Err(bad("range", "none".into(), "at least one frequency band"));
+    }
+    for b in bands {
+        if !(b.lo_hz.is_finite() && b.hi_hz.is_finite() && b.lo_hz > 0.0 && b.hi_hz > b.lo_hz) {
+            return Err(bad(
+                "range",
+                format!("{}..{} Hz", b.lo_hz, b.hi_hz),
+                "0 < low < high, finite",
+            ));
+        }
+        if !(0.0..0.5).contains(&b.zeta) {
+            return Err(bad("damping", b.zeta.to_string(), "0 ≤ ζ < 0.5"));
+        }
     }
     if !(vtol > 0.0 && vtol < 1.0) {
         return Err(bad("tolerance", vtol.to_string(), "a fraction 0 < V < 1"));
     }
-    if !(0.0..0.5).contains(&zeta) {
-        return Err(bad("damping", zeta.to_string(), "0 ≤ ζ < 0.5"));
-    }
+    let lowest = bands
+        .iter()
+        .min_by(|p, q| p.lo_hz.total_cmp(&q.lo_hz))
+        .copied()
+        .expect("bands checked non-empty");
+    let period = 1.0 / lowest.lo_hz;
+    // more bands need a finer spacing (the highest band's period)
+    let counts: &[usize] = if bands.len() == 1 {
+        &COUNTS
+    } else {
+        &COUNTS_BANDS
+    };
     // designed a hair under the tolerance, checked at the tolerance
     let target = vtol * 0.999;
+    // no positive shaper shorter than half a period can reach V ≤ vtol: its
+    // vectors span less than π, so V ≥ e^{−ζπ} cos(π f T) at the lowest f;
+    // the scan starts at the step under that bound
+    let step = 0.05 * period;
+    let bound_s = (target * (lowest.zeta * std::f64::consts::PI).exp())
+        .min(1.0)
+        .acos()
+        / (std::f64::consts::PI * lowest.lo_hz);
+    let start_s = ((bound_s / step).floor() * step).max(step);
     let mut density = 24usize;
     for _ in 0..4 {
-        let freqs: Vec<f64> = (0..density)
-            .map(|k| lo_hz + (hi_hz - lo_hz) * k as f64 / (density - 1) as f64)
+        let points: Vec<(f64, f64)> = bands
+            .iter()
+            .flat_map(|b| b.grid(density).map(move |f| (f, b.zeta)))
             .collect();
-        let mut best: Option<Vec<Impulse>> = None;
-        for &count in &COUNTS {
-            let period = 1.0 / lo_hz;
+        // the shortest list of `count` impulses no longer than `limit_s`
+        let shortest = |count: usize, limit_s: f64| -> Option<Vec<Impulse>> {
             // feasibility is not monotone in T for equally spaced impulses
             // (their spacing can alias a frequency): scan up in steps of a
             // twentieth of a period to the first feasible T, then bisect
             // between it and the step before
-            let step = 0.05 * period;
             let mut found = None;
-            // no longer than the best so far: a longer one cannot win
-            let limit = best.as_ref().map_or(6.0 * period, |b| duration_s(b));
-            let mut t = step;
-            while t <= limit + step {
-                if let Some(a) = amplitudes(count, t, &freqs, zeta, target) {
+            let mut t = start_s;
+            while t <= limit_s + step {
+                if let Some(a) = amplitudes(count, t, &points, target) {
                     found = Some((t, a));
                     break;
                 }
                 t += step;
             }
-            let Some((mut hi, mut amps)) = found else {
-                continue;
-            };
+            let (mut hi, mut amps) = found?;
             let mut lo = (hi - step).max(0.0);
             while hi - lo > 1e-4 * period {
                 let mid = 0.5 * (lo + hi);
-                match amplitudes(count, mid, &freqs, zeta, target) {
+                match amplitudes(count, mid, &points, target) {
                     Some(a) => {
                         hi = mid;
                         amps = a;
@@ -232,15 +295,28 @@ pub fn design_si(
                     None => lo = mid,
                 }
             }
-            let list: Vec<Impulse> = amps
-                .iter()
-                .enumerate()
-                .filter(|(_, a)| **a > 1e-12)
-                .map(|(i, a)| Impulse {
-                    t_s: hi * i as f64 / (count - 1) as f64,
-                    amplitude: *a,
-                })
-                .collect();
+            Some(
+                amps.iter()
+                    .enumerate()
+                    .filter(|(_, a)| **a > 1e-12)
+                    .map(|(i, a)| Impulse {
+                        t_s: hi * i as f64 / (count - 1) as f64,
+                        amplitude: *a,
+                    })
+                    .collect(),
+            )
+        };
+        // the fewest impulses first: its length bounds the others, which are
+        // then tried in parallel (no longer than it: a longer one cannot win)
+        let first = shortest(counts[0], 6.0 * period);
+        let limit_s = first.as_ref().map_or(6.0 * period, |b| duration_s(b));
+        let others: Vec<Option<Vec<Impulse>>> = counts[1..]
+            .par_iter()
+            .map(|&c| shortest(c, limit_s))
+            .collect();
+        // the shortest wins; a tie goes to the fewer impulses
+        let mut best: Option<Vec<Impulse>> = None;
+        for list in std::iter::once(first).chain(others).flatten() {
             if best
                 .as_ref()
                 .is_none_or(|b| duration_s(&list) < duration_s(b))
@@ -251,11 +327,14 @@ pub fn design_si(
         let Some(list) = best else {
             return Err(bad(
                 "range",
-                format!("{lo_hz}..{hi_hz} Hz"),
-                "a range 13 impulses within 6 periods can cover",
+                ranges(),
+                &format!(
+                    "bands {} equally spaced impulses within 6 periods can cover",
+                    counts[counts.len() - 1]
+                ),
             ));
         };
-        if worst_v(&list, lo_hz, hi_hz, zeta) <= vtol + 1e-6 {
+        if worst_v_bands(&list, bands) <= vtol + 1e-6 {
             // the first impulse at t = 0
             let t0 = list[0].t_s;
             return Ok(list
@@ -270,8 +349,8 @@ pub fn design_si(
     }
     Err(bad(
         "range",
-        format!("{lo_hz}..{hi_hz} Hz"),
-        "a range whose design holds between its frequencies",
+        ranges(),
+        "bands whose design holds between its frequencies",
     ))
 }
 
@@ -343,5 +422,39 @@ mod design_tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_two_band_si_covers_both_modes_and_beats_the_convolution() {
+        // a uniform cantilever's first two modes (ratio 6.267), ±15 %
+        let bands = [
+            Band {
+                lo_hz: 0.85 * 3.5642,
+                hi_hz: 1.15 * 3.5642,
+                zeta: 0.0075,
+            },
+            Band {
+                lo_hz: 0.85 * 22.34,
+                hi_hz: 1.15 * 22.34,
+                zeta: 0.0075,
+            },
+        ];
+        let two = design_si_bands(&bands, 0.05).unwrap();
+        assert!(two.iter().all(|i| i.amplitude > 0.0));
+        for b in &bands {
+            let w = worst_v(&two, b.lo_hz, b.hi_hz, b.zeta);
+            assert!(w <= 0.05 + 1e-6, "V {w} over {}..{} Hz", b.lo_hz, b.hi_hz);
+        }
+        let conv = crate::shaping::convolve(
+            &design_si(bands[0].lo_hz, bands[0].hi_hz, 0.0075, 0.05).unwrap(),
+            &design_si(bands[1].lo_hz, bands[1].hi_hz, 0.0075, 0.05).unwrap(),
+        );
+        let (d2, dc) = (duration_s(&two), duration_s(&conv));
+        assert!(d2 <= dc * (1.0 + 1e-9), "two-band {d2} s, convolved {dc} s");
+        eprintln!(
+            "two bands: {d2:.4} s ({} impulses), convolved single bands {dc:.4} s, {:.1} % shorter",
+            two.len(),
+            100.0 * (1.0 - d2 / dc)
+        );
     }
 }

@@ -6,6 +6,7 @@ use super::error::RunError;
 use crate::model::frequencies::natural_modes;
 use crate::motion::{Shaped, Trajectory};
 use crate::scene::resolve::{AutoOr, Scene, ShaperAxes, ShaperChoice};
+use crate::shaping::si::{Band, design_si_bands};
 use crate::shaping::{Impulse, ShaperKind, convolve, round_to_period};
 
 /// The unshaped command of a scene.
@@ -39,7 +40,8 @@ pub struct DesignPoint {
 /// What a shaper choice is designed for on a scene's model, per axis (X, Y)
 /// and per shaped mode: the one place `auto` is resolved.
 ///
-/// - `freq = auto`: mode k of the axis for the scene's drive; a given frequency
+/// - `freq = auto`: mode k of the axis for the scene's drive (of the closed
+///   loop, where a servo holds a force-driven hub); a given frequency
 ///   is mode 1's, and higher shaped modes keep the model's ratio to mode 1.
 /// - `damping = auto`: the model's ratio of that mode (0 for the undamped-only
 ///   negative shapers), clamped into the shaper's valid range.
@@ -58,22 +60,22 @@ pub fn design_points(
         return Ok([Vec::new(), Vec::new()]);
     }
     // designed for the nominal beam, whatever the true one (beam.freq_error)
-    let modes = natural_modes(&scene.design_params())?;
+    let modes = design_modes(&scene.design_params())?;
     let design_axis = |axis: usize| -> Vec<DesignPoint> {
         let am = &modes[axis.min(modes.len() - 1)];
-        (0..choice.modes.min(am.modes.len()))
+        (0..choice.modes.min(am.len()))
             .map(|k| {
-                let m = am.modes[k];
+                let (f, z) = am[k];
                 let freq_hz = match choice.freq {
-                    AutoOr::Auto => m.freq_hz,
-                    AutoOr::Value(v) => v * m.freq_hz / am.modes[0].freq_hz,
+                    AutoOr::Auto => f,
+                    AutoOr::Value(v) => v * f / am[0].0,
                 };
                 let damping_ratio = if kind.undamped_only() {
                     0.0
                 } else {
                     match choice.damping {
                         // the EI fits are valid to ζ = 0.2 at the least
-                        AutoOr::Auto => m.damping_ratio.min(0.19),
+                        AutoOr::Auto => z.clamp(0.0, 0.19),
                         AutoOr::Value(v) => v,
                     }
                 };
@@ -92,6 +94,35 @@ pub fn design_points(
     Ok([x, y])
 }
 
+/// The beam's modes a shaper is designed for, per axis, as (frequency Hz,
+/// damping ratio): the natural modes, or, where a servo closes the loop on
+/// a force-driven hub, the closed loop's beam poles (the hub's left out),
+/// which are what the beam rings at.
+fn design_modes(params: &crate::model::ModelParams) -> Result<Vec<Vec<(f64, f64)>>, RunError> {
+    let natural = natural_modes(params)?;
+    let Some(poles) = crate::model::feedback::closed_loop_poles(params)? else {
+        return Ok(natural
+            .iter()
+            .map(|a| {
+                a.modes
+                    .iter()
+                    .map(|m| (m.freq_hz, m.damping_ratio))
+                    .collect()
+            })
+            .collect());
+    };
+    Ok(natural
+        .iter()
+        .map(|a| {
+            poles
+                .iter()
+                .filter(|p| p.axis == a.axis && p.label != "hub")
+                .map(|p| (p.freq_hz, p.damping_ratio))
+                .collect()
+        })
+        .collect())
+}
+
 /// The impulses a shaper choice gives on a scene's model, per axis: the
 /// designs at its [`design_points`] convolved, rounded to the controller
 /// period when asked.
@@ -104,19 +135,82 @@ pub fn impulses_for(scene: &Scene, choice: &ShaperChoice) -> Result<[Vec<Impulse
         return Ok([l.clone(), l]);
     }
     let points = design_points(scene, choice)?;
-    let design = |axis: &[DesignPoint]| -> Result<Vec<Impulse>, RunError> {
+    let bands = si_bands(scene, choice, &points)?;
+    let design = |axis: usize| -> Result<Vec<Impulse>, RunError> {
+        if let (ShaperKind::Si { vtol, .. }, Some(b)) = (kind, &bands) {
+            return round(design_si_bands(&b[axis], *vtol)?, choice.rounding_s);
+        }
         let mut out = unit_impulse();
-        for p in axis {
+        for p in &points[axis] {
             out = convolve(&out, &kind.design(p.freq_hz, p.damping_ratio)?);
         }
         round(out, choice.rounding_s)
     };
-    let x = design(&points[0])?;
+    let x = design(0)?;
     let y = match choice.axes {
         ShaperAxes::Common => x.clone(),
-        ShaperAxes::PerAxis => design(&points[1])?,
+        ShaperAxes::PerAxis => design(1)?,
     };
     Ok([x, y])
+}
+
+/// Tip masses a payload range is sampled at to find each mode's band: the
+/// frequencies fall as the mass grows, so the ends bound them, and the
+/// samples between guard a band that is not monotone.
+const PAYLOAD_SAMPLES: usize = 9;
+
+/// The frequency bands an SI shaper covers, per axis (one band per shaped
+/// mode, designed as one shaper): each design point's `range` × f, or, with
+/// a payload (`shaper.tip_mass_range`), the span of each mode's frequency
+/// as the tip mass runs over that range. None for other kinds.
+pub fn si_bands(
+    scene: &Scene,
+    choice: &ShaperChoice,
+    points: &[Vec<DesignPoint>; 2],
+) -> Result<Option<[Vec<Band>; 2]>, RunError> {
+    let Some(ShaperKind::Si { range, .. }) = &choice.kind else {
+        return Ok(None);
+    };
+    let Some([m_lo, m_hi]) = choice.tip_mass_range_kg else {
+        let axis = |p: &[DesignPoint]| -> Vec<Band> {
+            p.iter()
+                .map(|d| Band {
+                    lo_hz: range[0] * d.freq_hz,
+                    hi_hz: range[1] * d.freq_hz,
+                    zeta: d.damping_ratio,
+                })
+                .collect()
+        };
+        return Ok(Some([axis(&points[0]), axis(&points[1])]));
+    };
+    let mut spans: [Vec<(f64, f64)>; 2] = [
+        vec![(f64::INFINITY, 0.0); points[0].len()],
+        vec![(f64::INFINITY, 0.0); points[1].len()],
+    ];
+    for k in 0..PAYLOAD_SAMPLES {
+        let mut p = scene.design_params();
+        p.beam.tip_mass_kg = m_lo + (m_hi - m_lo) * k as f64 / (PAYLOAD_SAMPLES - 1) as f64;
+        let modes = natural_modes(&p)?;
+        for (axis, span) in spans.iter_mut().enumerate() {
+            let am = &modes[axis.min(modes.len() - 1)];
+            for (j, s) in span.iter_mut().enumerate() {
+                let f = am.modes[j].freq_hz;
+                *s = (s.0.min(f), s.1.max(f));
+            }
+        }
+    }
+    let axis = |axis: usize| -> Vec<Band> {
+        spans[axis]
+            .iter()
+            .zip(&points[axis])
+            .map(|(&(lo_hz, hi_hz), d)| Band {
+                lo_hz,
+                hi_hz,
+                zeta: d.damping_ratio,
+            })
+            .collect()
+    };
+    Ok(Some([axis(0), axis(1)]))
 }
 
 fn round(list: Vec<Impulse>, period_s: Option<f64>) -> Result<Vec<Impulse>, RunError> {
@@ -147,7 +241,7 @@ pub fn shaped_command(scene: &Scene) -> Result<Shaped<Box<dyn Trajectory>>, RunE
 
 /// What is legal in a scene but probably not what its author meant, in
 /// words for a warning line: a shaper whose delay outlasts the run (the
-/// motion never finishes), and a mode that matters (an axis's fundamental,
+/// motion never finishes), a closed loop with an unstable pole, and a mode that matters (an axis's fundamental,
 /// or one the shaper is designed for) above the Nyquist frequency of the
 /// simulation step: integrated exactly, but no sample can show it, and its
 /// input is seen only at the step's ends. Higher modes above it are normal
@@ -163,6 +257,22 @@ pub fn scene_warnings(scene: &Scene) -> Vec<String> {
             out.push(format!(
                 "the shaper lasts {delay_s:.4} s, longer than the run's sim.duration = {} s: the motion never finishes",
                 scene.duration_s
+            ));
+        }
+    }
+    if let Some(d) = scene.params.disturbance
+        && d.at_s >= scene.duration_s
+    {
+        out.push(format!(
+            "the knock at disturbance.at = {} s comes after the run's end (sim.duration = {} s): it never happens",
+            d.at_s, scene.duration_s
+        ));
+    }
+    if let Ok(Some(poles)) = crate::model::feedback::closed_loop_poles(&scene.params) {
+        for p in poles.iter().filter(|p| p.unstable()) {
+            out.push(format!(
+                "the closed loop is unstable: its {} pole along {} at {:.2} Hz has ζ = {:+.5}, so any disturbance grows (spillover: lower hub.controller.gain)",
+                p.label, p.axis, p.freq_hz, p.damping_ratio
             ));
         }
     }

@@ -57,6 +57,9 @@ pub enum SimCommand {
     /// jogging at the latest computed time and starts playback; jogging ends
     /// with a reset or a new scene, or `JOG_HORIZON_S` past the scene's end.
     Jog([f64; 2]),
+    /// A knock at the beam's tip (N·s along X and Y) at the latest computed
+    /// time, shown from there and played on, as a jog is.
+    Tap([f64; 2]),
     /// Fault injection, for tests of the error path: the next step of the
     /// run panics with this message, as a bug in the model would.
     InjectPanic(String),
@@ -383,6 +386,15 @@ impl Worker {
                     }
                     // jogging is live: show the newest state and keep playing
                     self.shown_s = run.step as f64 * dt;
+                    self.playing = true;
+                }
+            }
+            SimCommand::Tap(impulse) => {
+                if self.error.is_none()
+                    && let Some(run) = self.run.as_mut()
+                {
+                    run.model.apply_tip_impulse(impulse);
+                    self.shown_s = run.step as f64 * self.scene.dt_s;
                     self.playing = true;
                 }
             }

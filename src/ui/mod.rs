@@ -5,6 +5,7 @@
 
 pub mod canvas;
 pub mod compare_panel;
+pub mod explore_panel;
 pub mod ident_panel;
 pub mod labels;
 pub mod lesson_card;
@@ -41,6 +42,8 @@ pub struct ViewState {
     pub camera_request: Option<CameraPreset>,
     /// The user asked to restart the run.
     pub reset_request: bool,
+    /// The user asked to knock the beam's tip ("tap the tip").
+    pub tap_request: bool,
     /// Status lines shown under the controls (frequencies, time, errors).
     pub status: Vec<String>,
     /// An error to show in red.
@@ -83,6 +86,8 @@ pub struct ViewState {
     pub canvas: Canvas,
     /// The compare panel.
     pub compare: ComparePanel,
+    /// The Explore window: robustness maps, a click sets the true beam.
+    pub explore: explore_panel::ExplorePanel,
     /// A message for the banner that the user can dismiss (a file not opened...).
     pub notice: Option<String>,
     /// The user asked to take back the last scene change.
@@ -117,6 +122,7 @@ impl ViewState {
             speed: 1.0,
             camera_request: None,
             reset_request: false,
+            tap_request: false,
             status: Vec::new(),
             error: None,
             color_by: ColorBy::Solid,
@@ -138,6 +144,7 @@ impl ViewState {
             scene: ScenePanel::default(),
             canvas: Canvas::default(),
             compare: ComparePanel::default(),
+            explore: Default::default(),
             notice: None,
             undo_scene_request: false,
             can_undo_scene: false,
@@ -362,6 +369,7 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
                 if ui.button("Reset").clicked() {
                     state.reset_request = true;
                 }
+
                 // the window writes beamlab-recording-N.gif (F12: a screenshot)
                 let record = match state.recording_frames {
                     Some(n) => egui::Button::new(
@@ -379,6 +387,28 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
                     .clicked()
                 {
                     state.record_request = true;
+                }
+            });
+            ui.horizontal(|ui| {
+                if ui
+                    .button("Tap the tip")
+                    .on_hover_text(
+                        "Knocks the beam's tip now (an impulse of its mass × 0.25 m/s): \
+                         shaping cannot stop this ringing, feedback can",
+                    )
+                    .clicked()
+                {
+                    state.tap_request = true;
+                }
+                if ui
+                    .button("Explore…")
+                    .on_hover_text(
+                        "Maps what each shaper leaves when the true beam's frequencies \
+                         or payload are not the design's; click the map to run that beam",
+                    )
+                    .clicked()
+                {
+                    state.explore.open = !state.explore.open;
                 }
             });
             ui.add(

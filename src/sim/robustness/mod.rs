@@ -27,9 +27,11 @@ use crate::scene::{Scene, ShaperChoice};
 use crate::shaping::Impulse;
 
 mod modal;
+mod recommend;
 
 pub use modal::modal_residuals_pct;
 use modal::scaled_map;
+pub use recommend::{Candidate, Recommendation, candidate_kinds, choice_of_kind, recommend};
 
 use super::RunError;
 use super::command::{impulses_for, unit_impulse};

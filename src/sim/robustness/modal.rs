@@ -15,6 +15,12 @@ use crate::sim::metrics::{residual_window_for_f1, residual_window_s};
 
 use super::{FREQ_ERROR, is_modal, pct, simulated_residuals_pct};
 
+/// Simpson nodes of the profile per simulation step: at two, h·|s| stays
+/// under 0.6 for the seed beam's sixth mode at +20 % (Simpson's error
+/// (h|s|)⁴/180 < 1e-3 of a mode that carries 1e-4 of the residual), and
+/// under 0.02 for mode 1.
+const NODES_PER_STEP: f64 = 2.0;
+
 /// A complex number as (re, im): all the map needs.
 type C = (f64, f64);
 
@@ -167,8 +173,9 @@ impl ProfileNodes {
     }
 }
 
-/// A mode ready for the window: pole, tip gain per unit of Im(·), P(s).
-type Pole = (C, f64, C);
+/// A mode ready for the window: pole s, tip gain per unit of Im(·), P(s),
+/// the step e^{s·dt} and the modulus's decay over four steps e^{4·Re(s)·dt}.
+type Pole = (C, f64, C, C, f64);
 
 /// What the residual of one grid point needs besides the impulses.
 struct PointModel<'a> {
@@ -193,7 +200,14 @@ impl PointModel<'_> {
                     .map(|m| {
                         let wd = m.omega * (1.0 - m.zeta * m.zeta).sqrt();
                         let s = (-m.zeta * m.omega, wd);
-                        (s, m.drive / wd, prof.transform(s, self.profile_end_s))
+                        let dt = self.out_dt_s;
+                        (
+                            s,
+                            m.drive / wd,
+                            prof.transform(s, self.profile_end_s),
+                            exp((s.0 * dt, s.1 * dt)),
+                            (4.0 * s.0 * dt).exp(),
+                        )
                     })
                     .collect()
             })
@@ -219,60 +233,135 @@ impl PointModel<'_> {
         let k1 = ((t_end + self.window_s) / dt + 1e-9).floor() as i64;
         let t0 = k0 as f64 * dt;
         // each mode's phasor at t0 (its imaginary part is the tip's share)
-        // and its step e^{s·dt}
-        let mut ph: Vec<Vec<(C, C)>> = poles
-            .iter()
-            .enumerate()
-            .map(|(axis, modes)| {
-                modes
-                    .iter()
-                    .map(|&(s, gain, p)| {
-                        // Σ A_i e^{s(t0 − T_p − t_i)}: t0 is after every
-                        // impulse's copy of the profile, so no exponent is > 0
-                        let shaper = imp[axis].iter().fold((0.0, 0.0), |acc, i| {
-                            let d = t0 - self.profile_end_s - i.t_s;
-                            let e = exp((s.0 * d, s.1 * d));
-                            (acc.0 + i.amplitude * e.0, acc.1 + i.amplitude * e.1)
-                        });
-                        let z = mul(p, shaper);
-                        ((gain * z.0, gain * z.1), exp((s.0 * dt, s.1 * dt)))
-                    })
-                    .collect()
-            })
-            .collect();
+        // and its step e^{s·dt}, per direction, as separate arrays (the
+        // sample loop below then runs over plain slices)
+        let mut dirs: Vec<Phasors> = Vec::with_capacity(poles.len());
+        for (axis, modes) in poles.iter().enumerate() {
+            let mut d = Phasors::with_capacity(modes.len());
+            for &(s, gain, p, step, decay4) in modes {
+                // Σ A_i e^{s(t0 − T_p − t_i)}: t0 is after every impulse's
+                // copy of the profile, so no exponent is > 0
+                let shaper = imp[axis].iter().fold((0.0, 0.0), |acc, i| {
+                    let d = t0 - self.profile_end_s - i.t_s;
+                    let e = exp((s.0 * d, s.1 * d));
+                    (acc.0 + i.amplitude * e.0, acc.1 + i.amplitude * e.1)
+                });
+                let z = mul(p, shaper);
+                d.push((gain * z.0, gain * z.1), step, decay4);
+            }
+            d.drop_negligible();
+            dirs.push(d);
+        }
         // the largest |tip|² so far
         let mut worst = 0.0f64;
         for k in k0..=k1 {
             // the envelope Σ|z| only decays: once it is under the largest
-            // value seen, no later sample can exceed it
+            // value seen, no later sample can exceed it (checked every four
+            // samples, the moduli decayed by their factor over four steps)
             if (k - k0) % 4 == 0 {
-                let env = |d: &Vec<(C, C)>| {
-                    d.iter()
-                        .map(|(z, _)| (z.0 * z.0 + z.1 * z.1).sqrt())
-                        .sum::<f64>()
-                };
-                let (ex, ey) = (env(&ph[0]), ph.get(1).map_or(0.0, env));
-                // compared squared, as the samples are
-                let bound = ex * ex + ey * ey;
+                let bound: f64 = dirs.iter_mut().map(|d| d.envelope_sq_then_decay()).sum();
                 if bound <= worst {
                     break;
                 }
             }
-            let mut tip = [0.0f64; 2];
-            for (axis, modes) in ph.iter_mut().enumerate() {
-                for (z, step) in modes.iter_mut() {
-                    tip[axis] += z.1;
-                    *z = mul(*z, *step);
-                }
+            let mut m = 0.0;
+            for d in dirs.iter_mut() {
+                let tip = d.tip_then_step();
+                m += tip * tip;
             }
             // squared: a square root per sample is most of the map's time
-            let m = tip[0] * tip[0] + tip[1] * tip[1];
             if !m.is_finite() {
                 return f64::NAN;
             }
             worst = worst.max(m);
         }
         worst.sqrt()
+    }
+}
+
+/// One direction's modes in the window: phasors z (re, im), their steps
+/// e^{s·dt}, and the moduli |z| with their decay over four steps.
+#[derive(Debug)]
+struct Phasors {
+    re: Vec<f64>,
+    im: Vec<f64>,
+    step_re: Vec<f64>,
+    step_im: Vec<f64>,
+    modulus: Vec<f64>,
+    decay4: Vec<f64>,
+}
+
+/// A mode whose phasor is under this share of the direction's largest is
+/// left out of the window's samples: together (six modes at most a
+/// direction) they move the residual by under 6e-6 of that largest phasor,
+/// far under the map's four digits.
+const NEGLIGIBLE: f64 = 1e-6;
+
+impl Phasors {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            re: Vec::with_capacity(n),
+            im: Vec::with_capacity(n),
+            step_re: Vec::with_capacity(n),
+            step_im: Vec::with_capacity(n),
+            modulus: Vec::with_capacity(n),
+            decay4: Vec::with_capacity(n),
+        }
+    }
+
+    fn push(&mut self, z: C, step: C, decay4: f64) {
+        self.re.push(z.0);
+        self.im.push(z.1);
+        self.step_re.push(step.0);
+        self.step_im.push(step.1);
+        self.modulus.push((z.0 * z.0 + z.1 * z.1).sqrt());
+        self.decay4.push(decay4);
+    }
+
+    /// Leaves out the modes under [`NEGLIGIBLE`] of the largest.
+    fn drop_negligible(&mut self) {
+        let top = self.modulus.iter().copied().fold(0.0, f64::max);
+        if self.modulus.iter().all(|m| *m >= NEGLIGIBLE * top) {
+            return;
+        }
+        let keep: Vec<bool> = self
+            .modulus
+            .iter()
+            .map(|m| *m >= NEGLIGIBLE * top)
+            .collect();
+        for v in [
+            &mut self.re,
+            &mut self.im,
+            &mut self.step_re,
+            &mut self.step_im,
+            &mut self.modulus,
+            &mut self.decay4,
+        ] {
+            let mut k = keep.iter();
+            v.retain(|_| *k.next().unwrap_or(&true));
+        }
+    }
+
+    /// (Σ|z|)² now; then the moduli as they will be four steps on.
+    fn envelope_sq_then_decay(&mut self) -> f64 {
+        let env: f64 = self.modulus.iter().sum();
+        for (m, d) in self.modulus.iter_mut().zip(&self.decay4) {
+            *m *= d;
+        }
+        env * env
+    }
+
+    /// The tip now (Σ Im z); then every phasor one step on.
+    fn tip_then_step(&mut self) -> f64 {
+        let mut tip = 0.0;
+        for i in 0..self.re.len() {
+            let (zr, zi) = (self.re[i], self.im[i]);
+            tip += zi;
+            let (sr, si) = (self.step_re[i], self.step_im[i]);
+            self.re[i] = zr * sr - zi * si;
+            self.im[i] = zr * si + zi * sr;
+        }
+        tip
     }
 }
 
@@ -288,7 +377,7 @@ pub fn modal_residuals_pct(
     };
     let traj = scene_trajectory(scene)?;
     let profile: Vec<ProfileNodes> = (0..beam.dirs.len())
-        .map(|axis| ProfileNodes::of(traj.as_ref(), axis, scene.dt_s / 4.0))
+        .map(|axis| ProfileNodes::of(traj.as_ref(), axis, scene.dt_s / NODES_PER_STEP))
         .collect();
     let point = PointModel {
         beam: &beam,
@@ -328,7 +417,7 @@ pub(super) fn scaled_map(
     };
     let traj = scene_trajectory(nominal).map_err(|e| e.to_string())?;
     let profile: Vec<ProfileNodes> = (0..beam.dirs.len())
-        .map(|axis| ProfileNodes::of(traj.as_ref(), axis, nominal.dt_s / 4.0))
+        .map(|axis| ProfileNodes::of(traj.as_ref(), axis, nominal.dt_s / NODES_PER_STEP))
         .collect();
     let f1 = beam.f1_hz();
     let points: Vec<(usize, usize)> = (0..y.len())

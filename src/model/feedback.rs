@@ -1,0 +1,219 @@
+//! The force-driven hub in closed loop (shared/spec/control.md): the second-
+//! order matrices of hub and beam with the feedback folded in, and the
+//! closed-loop poles they give.
+//!
+//! With y = [h, q], the plant is M ÿ + C ẏ + K y = [f, 0] (§1), and the
+//! controllers here are linear in the state, so they move into C and K:
+//!
+//! - PD on the hub, f = k_p (r − h) + k_d (ṙ − ḣ): k_p into K₀₀, k_d into C₀₀
+//!   (the command terms k_p r + k_d ṙ stay on the right-hand side);
+//! - tip-rate feedback (strain-rate feedback from a tip sensor), f = … − g_v
+//!   ẇ(L) with ẇ(L) = φ(L)ᵀ q̇: g_v φ(L)ᵀ into row 0 of C, which is no longer
+//!   symmetric: the loop is not collocated, and a high gain pushes a higher
+//!   mode unstable (spillover).
+//!
+//! The poles are the eigenvalues of the first-order form [[0, I], [−M⁻¹K,
+//! −M⁻¹C]], reported as |λ|/2π and −Re λ/|λ|, each labelled "hub" (the one
+//! nearest the servo's pole on a rigid beam) or as the next beam mode.
+
+use nalgebra::{Complex, DMatrix};
+
+use super::error::ModelError;
+use super::galerkin::Galerkin;
+use super::modal::generalized_symmetric_eigen;
+use super::params::{Damping, Drive, ModelKind, ModelParams, Servo};
+
+/// The closed-loop second-order matrices of one force-driven direction.
+#[derive(Debug, Clone)]
+pub struct LoopMatrices {
+    /// [[J, Eᵀ], [E, M_qq]].
+    pub mass: DMatrix<f64>,
+    /// The beam's damping C_qq (§8.2) with the feedback's rate terms.
+    pub damping: DMatrix<f64>,
+    /// [[k_p, 0], [0, K]].
+    pub stiffness: DMatrix<f64>,
+    /// The beam's own damping C_qq, without feedback (for the dissipation).
+    pub damping_qq: DMatrix<f64>,
+}
+
+/// Full (hub + beam) mass and stiffness matrices of the free-hub system.
+pub fn free_hub_matrices(
+    g: &Galerkin,
+    k: &DMatrix<f64>,
+    hub_mass_kg: f64,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = g.n();
+    let mut m = DMatrix::zeros(n + 1, n + 1);
+    m[(0, 0)] = hub_mass_kg + g.linear_density_kg_m * g.length_m + g.tip_mass_kg;
+    for i in 0..n {
+        m[(0, i + 1)] = g.coupling[i];
+        m[(i + 1, 0)] = g.coupling[i];
+    }
+    m.view_mut((1, 1), (n, n)).copy_from(&g.mass);
+    let mut kf = DMatrix::zeros(n + 1, n + 1);
+    kf.view_mut((1, 1), (n, n)).copy_from(k);
+    (m, kf)
+}
+
+/// The beam's damping matrix C_qq = M V diag(2ζω) Vᵀ M from its clamped modes
+/// (physics.md §8.2).
+pub fn clamped_damping(
+    g: &Galerkin,
+    k: &DMatrix<f64>,
+    damping: &Damping,
+) -> Result<DMatrix<f64>, ModelError> {
+    let (lam, phi) = generalized_symmetric_eigen(k, &g.mass)?;
+    let n = g.n();
+    let diag = DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            let w = lam[i].max(0.0).sqrt();
+            2.0 * damping.ratio_for(i, w) * w
+        } else {
+            0.0
+        }
+    });
+    let mphi = &g.mass * &phi;
+    Ok(&mphi * diag * mphi.transpose())
+}
+
+/// The matrices of a force-driven direction with hub mass `hub_mass_kg` and
+/// its servo (if any) folded in.
+pub fn loop_matrices(
+    g: &Galerkin,
+    k: &DMatrix<f64>,
+    damping: &Damping,
+    hub_mass_kg: f64,
+    servo: Option<Servo>,
+) -> Result<LoopMatrices, ModelError> {
+    let n = g.n();
+    let c_qq = clamped_damping(g, k, damping)?;
+    let (mass, mut stiffness) = free_hub_matrices(g, k, hub_mass_kg);
+    let mut c = DMatrix::zeros(n + 1, n + 1);
+    c.view_mut((1, 1), (n, n)).copy_from(&c_qq);
+    if let Some(s) = servo {
+        stiffness[(0, 0)] += s.kp_n_per_m;
+        c[(0, 0)] += s.kd_n_s_per_m;
+        for i in 0..n {
+            c[(0, i + 1)] += s.tip_rate_gain_n_s_per_m * g.tip[i];
+        }
+    }
+    Ok(LoopMatrices {
+        mass,
+        damping: c,
+        stiffness,
+        damping_qq: c_qq,
+    })
+}
+
+/// One closed-loop pole.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Pole {
+    /// "x" or "y".
+    pub axis: &'static str,
+    /// |λ| / 2π (Hz).
+    pub freq_hz: f64,
+    /// −Re λ / |λ|: negative when the pole is unstable.
+    pub damping_ratio: f64,
+    /// "hub", or "mode k" (the k-th beam pole by frequency).
+    pub label: String,
+}
+
+impl Pole {
+    /// Re λ > 0: the loop grows at this pole.
+    pub fn unstable(&self) -> bool {
+        self.damping_ratio < 0.0
+    }
+}
+
+/// The closed-loop poles of a force-driven scene with a servo, per direction,
+/// sorted by frequency (one of each conjugate pair); None for a position
+/// drive or a hub with no servo (no loop is closed).
+pub fn closed_loop_poles(params: &ModelParams) -> Result<Option<Vec<Pole>>, ModelError> {
+    params.validate()?;
+    let Drive::Force { servo: Some(servo) } = params.hub.drive else {
+        return Ok(None);
+    };
+    let b = &params.beam;
+    let g = Galerkin::new(
+        b.length_m,
+        b.linear_density_kg_m,
+        b.tip_mass_kg,
+        params.gravity,
+        b.modes,
+    );
+    let dirs: &[(&'static str, f64, f64)] = match params.kind {
+        ModelKind::Planar => &[("x", b.ei_x_n_m2, params.hub.mass_x_kg)],
+        ModelKind::Spatial => &[
+            ("x", b.ei_x_n_m2, params.hub.mass_x_kg),
+            ("y", b.ei_y_n_m2, params.hub.mass_y_kg),
+        ],
+    };
+    let mut out = Vec::new();
+    for &(axis, ei, hub_mass) in dirs {
+        let m = loop_matrices(&g, &g.stiffness(ei), &b.damping, hub_mass, Some(servo))?;
+        out.extend(axis_poles(axis, &m)?);
+    }
+    out.sort_by(|p, q| p.freq_hz.total_cmp(&q.freq_hz));
+    Ok(Some(out))
+}
+
+/// The poles of one direction, labelled: the hub's is the one nearest the
+/// pole the servo would give a rigid beam (J s² + k_d s + k_p = 0, J the
+/// whole moving mass), the others are the beam's modes by frequency.
+fn axis_poles(axis: &'static str, m: &LoopMatrices) -> Result<Vec<Pole>, ModelError> {
+    let nf = m.mass.nrows();
+    let minv = m
+        .mass
+        .clone()
+        .cholesky()
+        .ok_or_else(|| {
+            ModelError::Numerical("the hub and beam mass matrix is not positive definite".into())
+        })?
+        .inverse();
+    let mut a = DMatrix::zeros(2 * nf, 2 * nf);
+    a.view_mut((0, nf), (nf, nf)).fill_with_identity();
+    a.view_mut((nf, 0), (nf, nf))
+        .copy_from(&(-&minv * &m.stiffness));
+    a.view_mut((nf, nf), (nf, nf))
+        .copy_from(&(-&minv * &m.damping));
+    // one of each conjugate pair (and each real pole once), slowest first
+    let mut poles: Vec<Complex<f64>> = a
+        .complex_eigenvalues()
+        .iter()
+        .copied()
+        .filter(|l| l.im >= 0.0)
+        .collect();
+    poles.sort_by(|p, q| p.norm().total_cmp(&q.norm()));
+    let (j, kd, kp) = (m.mass[(0, 0)], m.damping[(0, 0)], m.stiffness[(0, 0)]);
+    let disc = Complex::new(kd * kd - 4.0 * j * kp, 0.0).sqrt();
+    let rigid = (Complex::new(-kd, 0.0) + disc) / (2.0 * j);
+    let rigid = Complex::new(rigid.re, rigid.im.abs());
+    let hub = (0..poles.len()).min_by(|&p, &q| {
+        (poles[p] - rigid)
+            .norm()
+            .total_cmp(&(poles[q] - rigid).norm())
+    });
+    let mut beam_modes = 0;
+    Ok(poles
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let label = if Some(k) == hub {
+                "hub".to_string()
+            } else {
+                beam_modes += 1;
+                format!("mode {beam_modes}")
+            };
+            Pole {
+                axis,
+                freq_hz: l.norm() / std::f64::consts::TAU,
+                damping_ratio: if l.norm() > 0.0 {
+                    -l.re / l.norm()
+                } else {
+                    1.0
+                },
+                label,
+            }
+        })
+        .collect())
+}

@@ -1,0 +1,294 @@
+//! Feedback on the force-driven hub (shared/spec/control.md): the closed-loop
+//! poles against the spec's independent reference numbers, and against the
+//! simulated response to a knock at the tip, fitted here by a matrix-pencil
+//! method that shares nothing with the eigen-solve.
+
+use beamlab::model::feedback::{Pole, closed_loop_poles};
+use beamlab::model::{Damping, Drive, ModelParams, Servo};
+use beamlab::scene::edit::{Edit, SceneDoc};
+use nalgebra::{Complex, DMatrix};
+
+/// control.md §3: P0, n = 6, ζ = 0.0075, k_p = 2000 N/m, k_d = 80 N·s/m.
+fn spec_params(g_v: f64) -> ModelParams {
+    let mut p = ModelParams::p0_planar();
+    p.beam.modes = 6;
+    p.beam.damping = Damping::Ratio(0.0075);
+    p.hub.mass_x_kg = 1.5;
+    p.hub.drive = Drive::Force {
+        servo: Some(Servo {
+            kp_n_per_m: 2000.0,
+            kd_n_s_per_m: 80.0,
+            tip_rate_gain_n_s_per_m: g_v,
+        }),
+    };
+    p
+}
+
+fn poles(g_v: f64) -> Vec<Pole> {
+    closed_loop_poles(&spec_params(g_v)).unwrap().unwrap()
+}
+
+#[test]
+fn the_reference_poles_of_control_md_3() {
+    // (g_v, [(f Hz, ζ); 4]) from the spec's table
+    let table: [(f64, [(f64, f64); 4]); 3] = [
+        (
+            0.0,
+            [
+                (3.5508, 0.01270),
+                (5.7695, 0.71597),
+                (22.4517, 0.00959),
+                (62.6627, 0.00777),
+            ],
+        ),
+        (
+            10.0,
+            [
+                (3.8464, 0.07361),
+                (5.3562, 0.57693),
+                (22.3151, 0.02915),
+                (62.6960, 0.00350),
+            ],
+        ),
+        (
+            20.0,
+            [
+                (4.3922, 0.38956),
+                (4.7048, 0.17528),
+                (22.2390, 0.05043),
+                (62.7231, -0.00079),
+            ],
+        ),
+    ];
+    for (g_v, want) in table {
+        let got = poles(g_v);
+        for (k, (f, z)) in want.iter().enumerate() {
+            let p = &got[k];
+            // the table's digits: f to 1e-4 relative, ζ to its last digit
+            assert!(
+                ((p.freq_hz - f) / f).abs() < 1e-4,
+                "g_v {g_v}, pole {}: {} Hz, spec {f} Hz",
+                k + 1,
+                p.freq_hz
+            );
+            let z_tol = if z.abs() < 0.01 {
+                1e-5
+            } else {
+                1e-4 * z.abs().max(0.1)
+            };
+            assert!(
+                (p.damping_ratio - z).abs() <= z_tol,
+                "g_v {g_v}, pole {}: ζ {}, spec {z}",
+                k + 1,
+                p.damping_ratio
+            );
+        }
+    }
+    // PD alone: pole 2 is the hub's; g_v = 20: mode 3 of the beam is unstable
+    assert_eq!(poles(0.0)[1].label, "hub");
+    assert_eq!(poles(10.0)[1].label, "hub");
+    let unstable: Vec<_> = poles(20.0).into_iter().filter(|p| p.unstable()).collect();
+    assert_eq!(unstable.len(), 1);
+    assert_eq!(unstable[0].label, "mode 3");
+    // tip-rate feedback of the wrong sign: mode 1 is unstable at g_v = −5
+    let m1 = &poles(-5.0)[0];
+    assert!(
+        (m1.damping_ratio + 0.0094).abs() < 5e-5,
+        "ζ {}",
+        m1.damping_ratio
+    );
+    // no loop is closed on a position drive
+    assert!(
+        closed_loop_poles(&ModelParams::p0_planar())
+            .unwrap()
+            .is_none()
+    );
+}
+
+/// The continuous poles λ = ln z / Δt of a sum of damped sinusoids sampled
+/// at `dt_s`, by the matrix pencil method (order `m`).
+fn pencil_poles(y: &[f64], dt_s: f64, m: usize) -> Vec<Complex<f64>> {
+    let n = y.len();
+    let l = n / 3;
+    let rows = n - l;
+    let h = DMatrix::from_fn(rows, l + 1, |i, j| y[i + j]);
+    let svd = h.svd(false, true);
+    // the right singular vectors of the m largest values (sorted descending)
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+    let vt = svd.v_t.unwrap();
+    let v = DMatrix::from_fn(l + 1, m, |i, k| vt[(order[k], i)]);
+    let v1 = v.rows(0, l).into_owned();
+    let v2 = v.rows(1, l).into_owned();
+    let a = v1.pseudo_inverse(1e-14).unwrap() * v2;
+    a.complex_eigenvalues()
+        .iter()
+        .map(|z| z.ln() / dt_s)
+        .collect()
+}
+
+/// The scene feedback-srf.toml with `edits`, and its tip deflection (m)
+/// sampled every step from `from_s`.
+fn knock_response(edits: &[Edit], from_s: f64) -> (beamlab::scene::Scene, Vec<f64>) {
+    let (mut doc, _) = SceneDoc::open(std::path::Path::new("scenes/feedback-srf.toml")).unwrap();
+    // the knock alone: the hub held where it starts
+    let mut all = vec![Edit::remove("motion"), Edit::set("motion.kind", "\"hold\"")];
+    all.extend_from_slice(edits);
+    let scene = doc.apply(&all).unwrap();
+    let run = beamlab::sim::run::run_scene(&scene).unwrap();
+    let y = run
+        .samples
+        .iter()
+        .filter(|s| s.t_s >= from_s - 1e-9)
+        .map(|s| s.tip_deflection_m[0])
+        .collect();
+    (scene, y)
+}
+
+#[test]
+fn the_knock_response_rings_at_the_closed_loop_poles() {
+    for g_v in [0.0, 10.0] {
+        // knocked at 0.1 s
+        let mut sets = vec!["disturbance.at=0.1", "sim.duration=1.7"];
+        if g_v == 0.0 {
+            sets.extend(["hub.controller.kind=\"pd\"", "hub.controller.gain"]);
+        }
+        let edits: Vec<Edit> = sets
+            .iter()
+            .map(|s| match s.split_once('=') {
+                Some((k, v)) => Edit::set(k, v),
+                None => Edit::remove(s),
+            })
+            .collect();
+        let (scene, y) = knock_response(&edits, 0.4);
+        let want = closed_loop_poles(&scene.params).unwrap().unwrap();
+        // 1.2 s at 1 kHz from 0.4 s (the hub's pole, ζ ≈ 0.6, has died
+        // out); the 14 poles of 6 modes and the hub
+        let fitted = pencil_poles(&y[..1200], scene.dt_s, 14);
+        for p in want
+            .iter()
+            .filter(|p| p.label != "hub" && p.freq_hz < 100.0)
+        {
+            let best = fitted
+                .iter()
+                .filter(|l| l.im > 0.0)
+                .min_by(|a, b| {
+                    let f =
+                        |l: &&Complex<f64>| (l.norm() / std::f64::consts::TAU - p.freq_hz).abs();
+                    f(a).total_cmp(&f(b))
+                })
+                .unwrap();
+            let (f, z) = (best.norm() / std::f64::consts::TAU, -best.re / best.norm());
+            assert!(
+                ((f - p.freq_hz) / p.freq_hz).abs() < 0.01,
+                "g_v {g_v}, {}: fitted {f} Hz, pole {} Hz",
+                p.label,
+                p.freq_hz
+            );
+            assert!(
+                ((z - p.damping_ratio) / p.damping_ratio).abs() < 0.05,
+                "g_v {g_v}, {}: fitted ζ {z}, pole ζ {}",
+                p.label,
+                p.damping_ratio
+            );
+        }
+    }
+}
+
+#[test]
+fn tip_rate_feedback_damps_mode_1_tenfold_and_too_much_of_it_spills_over() {
+    // g_v = 10: mode 1's ζ from the open loop's 0.0075 to 0.0736 (above)
+    let m1 = &poles(10.0)[0];
+    assert!(m1.damping_ratio > 9.0 * 0.0075 && !m1.unstable());
+    // g_v = 20: after the knock the other modes die and mode 3 (62.7 Hz)
+    // grows at −ζω = 0.311 /s, the amplitude in a later window over an
+    // earlier one
+    let edits = Edit::from_set_pairs(&[
+        "disturbance.at=0.1".to_string(),
+        "hub.controller.gain=20".to_string(),
+        "sim.duration=10.1".to_string(),
+    ]);
+    let (scene, y) = knock_response(&edits, 0.0);
+    let unstable = closed_loop_poles(&scene.params)
+        .unwrap()
+        .unwrap()
+        .into_iter()
+        .find(|p| p.unstable())
+        .expect("mode 3 is unstable at g_v = 20");
+    let rate = -unstable.damping_ratio * std::f64::consts::TAU * unstable.freq_hz;
+    let peak = |a: f64, b: f64| -> f64 {
+        let (i, j) = ((a / scene.dt_s) as usize, (b / scene.dt_s) as usize);
+        y[i..j].iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    };
+    let (early, late) = (peak(3.0, 3.5), peak(9.5, 10.0));
+    assert!(
+        late > 5.0 * early,
+        "the oscillation grows: {early} → {late} m"
+    );
+    let measured = (late / early).ln() / 6.5;
+    assert!(
+        ((measured - rate) / rate).abs() < 0.05,
+        "growth {measured} /s against the pole's {rate} /s"
+    );
+}
+
+#[test]
+fn the_scene_refuses_a_controller_without_its_servo_or_a_bad_knock() {
+    let (doc, _) = SceneDoc::open(std::path::Path::new("scenes/feedback-srf.toml")).unwrap();
+    for (set, says) in [
+        ("hub.drive=\"position\"", "hub.servo"),
+        ("hub.controller.kind=\"lqg\"", "\"pd\" or \"pd+srf\""),
+        ("hub.controller.sensor=\"root\"", "\"tip\""),
+        ("disturbance.tip_impulse=\"hard\"", "N·s"),
+        ("disturbance.at=-1", "≥ 0"),
+    ] {
+        let e = doc
+            .clone()
+            .apply(&Edit::from_set_pairs(&[set.to_string()]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(says), "{set}: {e}");
+    }
+}
+
+#[test]
+fn the_energy_books_balance_through_the_move_the_knock_and_the_feedback() {
+    // K + V + D = W: the servo's and the tip-rate feedback's work on the hub
+    // and the knock's work (P times the tip's mean velocity) are all counted
+    for scene_file in ["scenes/feedback-pd.toml", "scenes/feedback-srf.toml"] {
+        let (_, scene) = SceneDoc::open(std::path::Path::new(scene_file)).unwrap();
+        let run = beamlab::sim::run::run_scene(&scene).unwrap();
+        let scale = run
+            .samples
+            .iter()
+            .fold(0.0f64, |m, s| m.max(s.energy_j[0] + s.energy_j[1]));
+        let worst = run.samples.iter().fold(0.0f64, |m, s| {
+            let [k, v, d, w] = s.energy_j;
+            m.max((k + v + d - w).abs())
+        });
+        assert!(
+            worst < 1e-3 * scale,
+            "{scene_file}: energy error {worst} J of {scale} J"
+        );
+        // the knock adds its own response (the loop is linear): the same run
+        // without it is the same up to 1.5 s, and differs after
+        let (mut doc, _) = SceneDoc::open(std::path::Path::new(scene_file)).unwrap();
+        let calm = doc.apply(&[Edit::remove("disturbance")]).unwrap();
+        let calm_run = beamlab::sim::run::run_scene(&calm).unwrap();
+        let diff = |a: f64, b: f64| {
+            run.samples
+                .iter()
+                .zip(&calm_run.samples)
+                .filter(|(s, _)| s.t_s >= a && s.t_s < b)
+                .fold(0.0f64, |m, (s, c)| {
+                    m.max((s.tip_deflection_m[0] - c.tip_deflection_m[0]).abs())
+                })
+        };
+        assert_eq!(diff(0.0, 1.5), 0.0, "{scene_file}: before the knock");
+        assert!(
+            diff(1.5, 2.0) > 0.01,
+            "{scene_file}: the knock rings {} m",
+            diff(1.5, 2.0)
+        );
+    }
+}
