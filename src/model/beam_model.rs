@@ -117,13 +117,7 @@ impl BeamModel {
             });
         }
         let b = &params.beam;
-        let g = Galerkin::new(
-            b.length_m,
-            b.linear_density_kg_m,
-            b.tip_mass_kg,
-            params.gravity,
-            b.modes,
-        );
+        let g = Galerkin::of(params);
         let n_axes = if params.kind == ModelKind::Spatial {
             2
         } else {

@@ -21,7 +21,7 @@ use nalgebra::{Complex, DMatrix};
 use super::error::ModelError;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
-use super::params::{Damping, Drive, ModelKind, ModelParams, Servo};
+use super::params::{Damping, Drive, ModelParams, Servo};
 
 /// The closed-loop second-order matrices of one force-driven direction.
 #[derive(Debug, Clone)]
@@ -133,24 +133,16 @@ pub fn closed_loop_poles(params: &ModelParams) -> Result<Option<Vec<Pole>>, Mode
     let Drive::Force { servo: Some(servo) } = params.hub.drive else {
         return Ok(None);
     };
-    let b = &params.beam;
-    let g = Galerkin::new(
-        b.length_m,
-        b.linear_density_kg_m,
-        b.tip_mass_kg,
-        params.gravity,
-        b.modes,
-    );
-    let dirs: &[(&'static str, f64, f64)] = match params.kind {
-        ModelKind::Planar => &[("x", b.ei_x_n_m2, params.hub.mass_x_kg)],
-        ModelKind::Spatial => &[
-            ("x", b.ei_x_n_m2, params.hub.mass_x_kg),
-            ("y", b.ei_y_n_m2, params.hub.mass_y_kg),
-        ],
-    };
+    let g = Galerkin::of(params);
     let mut out = Vec::new();
-    for &(axis, ei, hub_mass) in dirs {
-        let m = loop_matrices(&g, &g.stiffness(ei), &b.damping, hub_mass, Some(servo))?;
+    for (axis, ei, hub_mass) in params.directions() {
+        let m = loop_matrices(
+            &g,
+            &g.stiffness(ei),
+            &params.beam.damping,
+            hub_mass,
+            Some(servo),
+        )?;
         out.extend(axis_poles(axis, &m)?);
     }
     out.sort_by(|p, q| p.freq_hz.total_cmp(&q.freq_hz));

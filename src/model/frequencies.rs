@@ -12,7 +12,7 @@ use super::error::ModelError;
 pub use super::feedback::free_hub_matrices;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
-use super::params::{Damping, Drive, ModelKind, ModelParams};
+use super::params::{Damping, Drive, ModelParams};
 
 /// One natural mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,22 +40,9 @@ pub struct AxisModes {
 pub fn natural_modes(params: &ModelParams) -> Result<Vec<AxisModes>, ModelError> {
     params.validate()?;
     let b = &params.beam;
-    let g = Galerkin::new(
-        b.length_m,
-        b.linear_density_kg_m,
-        b.tip_mass_kg,
-        params.gravity,
-        b.modes,
-    );
-    let dirs: &[(&'static str, f64, f64)] = match params.kind {
-        ModelKind::Planar => &[("x", b.ei_x_n_m2, params.hub.mass_x_kg)],
-        ModelKind::Spatial => &[
-            ("x", b.ei_x_n_m2, params.hub.mass_x_kg),
-            ("y", b.ei_y_n_m2, params.hub.mass_y_kg),
-        ],
-    };
+    let g = Galerkin::of(params);
     let mut out = Vec::new();
-    for &(axis, ei, hub_mass) in dirs {
+    for (axis, ei, hub_mass) in params.directions() {
         let k = g.stiffness(ei);
         out.push(match params.hub.drive {
             Drive::Position => clamped_modes(axis, &g, &k, &b.damping)?,

@@ -9,7 +9,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::modes::{ClampedFreeMode, ShapeValues};
-use super::params::{Gravity, STANDARD_GRAVITY};
+use super::params::{Gravity, ModelParams, STANDARD_GRAVITY};
 use super::quadrature::{Quadrature, gauss_legendre_unit};
 
 /// Panels of the composite rule.
@@ -51,6 +51,19 @@ pub struct Galerkin {
 }
 
 impl Galerkin {
+    /// The matrices of a scene's beam (its length, mass, tip mass, gravity
+    /// and mode count).
+    pub fn of(p: &ModelParams) -> Self {
+        let b = &p.beam;
+        Self::new(
+            b.length_m,
+            b.linear_density_kg_m,
+            b.tip_mass_kg,
+            p.gravity,
+            b.modes,
+        )
+    }
+
     /// Builds the matrices for `n` modes.
     pub fn new(
         length_m: f64,

@@ -227,6 +227,17 @@ impl ModelParams {
         }
     }
 
+    /// The bending directions the model has: (name, EI in N·m², hub mass in
+    /// kg), X only for the planar model.
+    pub fn directions(&self) -> Vec<(&'static str, f64, f64)> {
+        let b = &self.beam;
+        let x = ("x", b.ei_x_n_m2, self.hub.mass_x_kg);
+        match self.kind {
+            ModelKind::Planar => vec![x],
+            ModelKind::Spatial => vec![x, ("y", b.ei_y_n_m2, self.hub.mass_y_kg)],
+        }
+    }
+
     /// Checks every number; the message names the parameter, the value and what is allowed.
     pub fn validate(&self) -> Result<(), ModelError> {
         let b = &self.beam;
