@@ -24,6 +24,23 @@ use failure::{BadInput, Failure};
 const DEFAULT_SCENE: &str = include_str!("../scenes/seed-paper-shapers.toml");
 
 fn main() -> ExitCode {
+    // a closed pipe (`beamlab ... | head`) ends the program quietly, with
+    // the status a Unix tool has when SIGPIPE ends it (128 + 13), instead
+    // of a panic in the next print (Rust ignores SIGPIPE, and unsafe code
+    // is forbidden here, so the print's panic is caught instead)
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.contains("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default_hook(info);
+    }));
     env_logger::Builder::from_env(
         env_logger::Env::default().default_filter_or("warn,beamlab=info"),
     )

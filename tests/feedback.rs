@@ -19,6 +19,7 @@ fn spec_params(g_v: f64) -> ModelParams {
             kp_n_per_m: 2000.0,
             kd_n_s_per_m: 80.0,
             tip_rate_gain_n_s_per_m: g_v,
+            lqr: None,
         }),
     };
     p
@@ -130,7 +131,12 @@ fn pencil_poles(y: &[f64], dt_s: f64, m: usize) -> Vec<Complex<f64>> {
 /// The scene feedback-srf.toml with `edits`, and its tip deflection (m)
 /// sampled every step from `from_s`.
 fn knock_response(edits: &[Edit], from_s: f64) -> (beamlab::scene::Scene, Vec<f64>) {
-    let (mut doc, _) = SceneDoc::open(std::path::Path::new("scenes/feedback-srf.toml")).unwrap();
+    knock_response_of("scenes/feedback-srf.toml", edits, from_s)
+}
+
+/// `knock_response` on another scene file.
+fn knock_response_of(path: &str, edits: &[Edit], from_s: f64) -> (beamlab::scene::Scene, Vec<f64>) {
+    let (mut doc, _) = SceneDoc::open(std::path::Path::new(path)).unwrap();
     // the knock alone: the hub held where it starts
     let mut all = vec![Edit::remove("motion"), Edit::set("motion.kind", "\"hold\"")];
     all.extend_from_slice(edits);
@@ -237,7 +243,7 @@ fn the_scene_refuses_a_controller_without_its_servo_or_a_bad_knock() {
     let (doc, _) = SceneDoc::open(std::path::Path::new("scenes/feedback-srf.toml")).unwrap();
     for (set, says) in [
         ("hub.drive=\"position\"", "hub.servo"),
-        ("hub.controller.kind=\"lqg\"", "\"pd\" or \"pd+srf\""),
+        ("hub.controller.kind=\"lqg\"", "\"pd+srf\" or \"lqr\""),
         ("hub.controller.sensor=\"root\"", "\"tip\""),
         ("disturbance.tip_impulse=\"hard\"", "N·s"),
         ("disturbance.at=-1", "≥ 0"),
@@ -255,8 +261,20 @@ fn the_scene_refuses_a_controller_without_its_servo_or_a_bad_knock() {
 fn the_energy_books_balance_through_the_move_the_knock_and_the_feedback() {
     // K + V + D = W: the servo's and the tip-rate feedback's work on the hub
     // and the knock's work (P times the tip's mean velocity) are all counted
-    for scene_file in ["scenes/feedback-pd.toml", "scenes/feedback-srf.toml"] {
-        let (_, scene) = SceneDoc::open(std::path::Path::new(scene_file)).unwrap();
+    for scene_file in [
+        "scenes/feedback-pd.toml",
+        "scenes/feedback-srf.toml",
+        "scenes/feedback-lqr.toml",
+    ] {
+        let (mut doc, _) = SceneDoc::open(std::path::Path::new(scene_file)).unwrap();
+        // the work is the trapezoid of f·dh over each step: LQR's stiff
+        // gains change f within a step, so its books are checked at a
+        // quarter of the step (the trapezoid's error falls 16-fold)
+        let scene = if scene_file.contains("lqr") {
+            doc.apply(&[Edit::set("sim.dt", "0.00025")]).unwrap()
+        } else {
+            doc.scene().unwrap()
+        };
         let run = beamlab::sim::run::run_scene(&scene).unwrap();
         let scale = run
             .samples
@@ -272,7 +290,6 @@ fn the_energy_books_balance_through_the_move_the_knock_and_the_feedback() {
         );
         // the knock adds its own response (the loop is linear): the same run
         // without it is the same up to 1.5 s, and differs after
-        let (mut doc, _) = SceneDoc::open(std::path::Path::new(scene_file)).unwrap();
         let calm = doc.apply(&[Edit::remove("disturbance")]).unwrap();
         let calm_run = beamlab::sim::run::run_scene(&calm).unwrap();
         let diff = |a: f64, b: f64| {
@@ -289,6 +306,67 @@ fn the_energy_books_balance_through_the_move_the_knock_and_the_feedback() {
             diff(1.5, 2.0) > 0.01,
             "{scene_file}: the knock rings {} m",
             diff(1.5, 2.0)
+        );
+    }
+}
+
+#[test]
+fn lqr_solves_its_riccati_equation_and_rings_at_its_poles() {
+    let (_, scene) = SceneDoc::open(std::path::Path::new("scenes/feedback-lqr.toml")).unwrap();
+    let p = &scene.params;
+    let Drive::Force { servo: Some(servo) } = p.hub.drive else {
+        panic!("a servo");
+    };
+    let g = beamlab::model::galerkin::Galerkin::of(p);
+    let (a, b, q, r, design) = beamlab::model::feedback::lqr_problem(
+        &g,
+        &g.stiffness(p.beam.ei_x_n_m2),
+        &p.beam.damping,
+        p.hub.mass_x_kg,
+        servo,
+    )
+    .unwrap()
+    .expect("an LQR design");
+    let residual = beamlab::model::lqr::riccati_residual(&a, &b, &q, r, &design.riccati);
+    assert!(residual < 1e-9, "Riccati residual {residual}");
+    // X is symmetric positive definite, and K = R⁻¹BᵀX
+    let eig = design.riccati.clone().symmetric_eigen();
+    assert!(eig.eigenvalues.iter().all(|l| *l > 0.0));
+    let k = design.riccati.transpose() * &b / r;
+    assert!((&k - &design.gain).norm() < 1e-12 * k.norm());
+    // every closed-loop pole is stable, and the knock rings at them
+    let want = closed_loop_poles(p).unwrap().unwrap();
+    assert!(want.iter().all(|p| !p.unstable()));
+    let edits = vec![
+        Edit::set("disturbance.at", "0.1"),
+        Edit::set("sim.duration", "1.7"),
+    ];
+    let (_, y) = knock_response_of("scenes/feedback-lqr.toml", &edits, 0.4);
+    let fitted = pencil_poles(&y[..1200], scene.dt_s, 14);
+    for p in want
+        .iter()
+        .filter(|p| p.label.starts_with("mode") && p.freq_hz < 100.0)
+    {
+        let best = fitted
+            .iter()
+            .filter(|l| l.im > 0.0)
+            .min_by(|a, b| {
+                let f = |l: &&Complex<f64>| (l.norm() / std::f64::consts::TAU - p.freq_hz).abs();
+                f(a).total_cmp(&f(b))
+            })
+            .unwrap();
+        let (f, z) = (best.norm() / std::f64::consts::TAU, -best.re / best.norm());
+        assert!(
+            ((f - p.freq_hz) / p.freq_hz).abs() < 0.01,
+            "{}: {f} Hz against {} Hz",
+            p.label,
+            p.freq_hz
+        );
+        assert!(
+            ((z - p.damping_ratio) / p.damping_ratio).abs() < 0.05,
+            "{}: ζ {z} against {}",
+            p.label,
+            p.damping_ratio
         );
     }
 }

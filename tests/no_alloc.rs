@@ -45,6 +45,7 @@ fn step_loop_does_not_allocate() {
             kp_n_per_m: 2000.0,
             kd_n_s_per_m: 80.0,
             tip_rate_gain_n_s_per_m: 0.0,
+            lqr: None,
         }),
     };
     cases.push(("planar force drive with servo".into(), force.clone()));
@@ -54,6 +55,7 @@ fn step_loop_does_not_allocate() {
             kp_n_per_m: 2000.0,
             kd_n_s_per_m: 80.0,
             tip_rate_gain_n_s_per_m: 10.0,
+            lqr: None,
         }),
     };
     force.disturbance = Some(beamlab::model::TipImpulse {

@@ -16,7 +16,7 @@
 //! −M⁻¹C]], reported as |λ|/2π and −Re λ/|λ|, each labelled "hub" (the one
 //! nearest the servo's pole on a rigid beam) or as the next beam mode.
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, DMatrix, DVector};
 
 use super::error::ModelError;
 use super::galerkin::Galerkin;
@@ -30,10 +30,17 @@ pub struct LoopMatrices {
     pub mass: DMatrix<f64>,
     /// The beam's damping C_qq (§8.2) with the feedback's rate terms.
     pub damping: DMatrix<f64>,
-    /// [[k_p, 0], [0, K]].
+    /// [[k_p, 0], [0, K]] with the feedback's position terms.
     pub stiffness: DMatrix<f64>,
     /// The beam's own damping C_qq, without feedback (for the dissipation).
     pub damping_qq: DMatrix<f64>,
+    /// The controller as f = g_y[0] r + g_ẏ[0] ṙ − g_yᵀ y − g_ẏᵀ ẏ (plus any
+    /// external force): its gains on y = [h, q] (N/m)...
+    pub position_gain: DVector<f64>,
+    /// ...and on ẏ (N·s/m). Zero without a servo.
+    pub rate_gain: DVector<f64>,
+    /// The LQR design, when the controller is one.
+    pub lqr: Option<super::lqr::Lqr>,
 }
 
 /// Full (hub + beam) mass and stiffness matrices of the free-hub system.
@@ -90,19 +97,126 @@ pub fn loop_matrices(
     let (mass, mut stiffness) = free_hub_matrices(g, k, hub_mass_kg);
     let mut c = DMatrix::zeros(n + 1, n + 1);
     c.view_mut((1, 1), (n, n)).copy_from(&c_qq);
+    let mut position_gain = DVector::zeros(n + 1);
+    let mut rate_gain = DVector::zeros(n + 1);
+    let mut lqr = None;
     if let Some(s) = servo {
-        stiffness[(0, 0)] += s.kp_n_per_m;
-        c[(0, 0)] += s.kd_n_s_per_m;
+        position_gain[0] = s.kp_n_per_m;
+        rate_gain[0] = s.kd_n_s_per_m;
         for i in 0..n {
-            c[(0, i + 1)] += s.tip_rate_gain_n_s_per_m * g.tip[i];
+            rate_gain[i + 1] = s.tip_rate_gain_n_s_per_m * g.tip[i];
         }
+        if let Some(w) = s.lqr {
+            let d = regulator([&mass, &c, &stiffness], k, w, [&position_gain, &rate_gain])?;
+            position_gain = d.gain.rows(0, n + 1).into_owned();
+            rate_gain = d.gain.rows(n + 1, n + 1).into_owned();
+            lqr = Some(d);
+        }
+    }
+    // f's feedback terms move to the left-hand side, into row 0
+    for j in 0..=n {
+        stiffness[(0, j)] += position_gain[j];
+        c[(0, j)] += rate_gain[j];
     }
     Ok(LoopMatrices {
         mass,
         damping: c,
         stiffness,
         damping_qq: c_qq,
+        position_gain,
+        rate_gain,
+        lqr,
     })
+}
+
+/// The first-order plant ẋ = A x + B f of x = [y, ẏ] for second-order
+/// matrices (M, C, K).
+pub fn first_order(
+    mass: &DMatrix<f64>,
+    damping: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+) -> Result<(DMatrix<f64>, DVector<f64>), ModelError> {
+    let nf = mass.nrows();
+    let minv = mass
+        .clone()
+        .cholesky()
+        .ok_or_else(|| {
+            ModelError::Numerical("the hub and beam mass matrix is not positive definite".into())
+        })?
+        .inverse();
+    let mut a = DMatrix::zeros(2 * nf, 2 * nf);
+    a.view_mut((0, nf), (nf, nf)).fill_with_identity();
+    a.view_mut((nf, 0), (nf, nf))
+        .copy_from(&(-&minv * stiffness));
+    a.view_mut((nf, nf), (nf, nf))
+        .copy_from(&(-&minv * damping));
+    let mut b = DVector::zeros(2 * nf);
+    b.rows_mut(nf, nf).copy_from(&minv.column(0));
+    Ok((a, b))
+}
+
+/// Q of an LQR design on x = [h, q, ḣ, q̇]: the hub's error, and twice the
+/// beam's strain and relative kinetic energy (qᵀKq + q̇ᵀM_qq q̇).
+fn state_weights(
+    mass: &DMatrix<f64>,
+    k_qq: &DMatrix<f64>,
+    w: super::params::LqrWeights,
+) -> DMatrix<f64> {
+    let nf = mass.nrows();
+    let n = nf - 1;
+    let mut q = DMatrix::zeros(2 * nf, 2 * nf);
+    q[(0, 0)] = w.hub_per_m2;
+    q.view_mut((1, 1), (n, n)).copy_from(&(k_qq * w.beam_per_j));
+    let m_qq = mass.view((1, 1), (n, n)).into_owned();
+    q.view_mut((nf + 1, nf + 1), (n, n))
+        .copy_from(&(m_qq * w.beam_per_j));
+    q
+}
+
+/// The LQR design on the plant (M, C, K without feedback) with the weights
+/// `w`, started from the servo's gains.
+fn regulator(
+    plant: [&DMatrix<f64>; 3],
+    k_qq: &DMatrix<f64>,
+    w: super::params::LqrWeights,
+    start: [&DVector<f64>; 2],
+) -> Result<super::lqr::Lqr, ModelError> {
+    let [mass, damping, stiffness] = plant;
+    let nf = mass.nrows();
+    let (a, b) = first_order(mass, damping, stiffness)?;
+    let q = state_weights(mass, k_qq, w);
+    let mut k0 = DVector::zeros(2 * nf);
+    k0.rows_mut(0, nf).copy_from(start[0]);
+    k0.rows_mut(nf, nf).copy_from(start[1]);
+    super::lqr::design(&a, &b, &q, w.force_per_n2, &k0)
+}
+
+/// An LQR direction's problem and design, for checking it: the plant
+/// (A, B), the weights Q and R, and the design; None without LQR.
+pub type LqrProblem = (
+    DMatrix<f64>,
+    DVector<f64>,
+    DMatrix<f64>,
+    f64,
+    super::lqr::Lqr,
+);
+
+/// The LQR problem of a force-driven direction (see [`LqrProblem`]).
+pub fn lqr_problem(
+    g: &Galerkin,
+    k: &DMatrix<f64>,
+    damping: &Damping,
+    hub_mass_kg: f64,
+    servo: Servo,
+) -> Result<Option<LqrProblem>, ModelError> {
+    let Some(w) = servo.lqr else {
+        return Ok(None);
+    };
+    let plant = loop_matrices(g, k, damping, hub_mass_kg, None)?;
+    let looped = loop_matrices(g, k, damping, hub_mass_kg, Some(servo))?;
+    let (a, b) = first_order(&plant.mass, &plant.damping, &plant.stiffness)?;
+    let q = state_weights(&plant.mass, k, w);
+    Ok(looped.lqr.map(|d| (a, b, q, w.force_per_n2, d)))
 }
 
 /// One closed-loop pole.
@@ -114,7 +228,8 @@ pub struct Pole {
     pub freq_hz: f64,
     /// −Re λ / |λ|: negative when the pole is unstable.
     pub damping_ratio: f64,
-    /// "hub", or "mode k" (the k-th beam pole by frequency).
+    /// "hub", "mode k" (the k-th oscillating beam pole by frequency), or
+    /// "real" (an overdamped pole).
     pub label: String,
 }
 
@@ -153,21 +268,7 @@ pub fn closed_loop_poles(params: &ModelParams) -> Result<Option<Vec<Pole>>, Mode
 /// pole the servo would give a rigid beam (J s² + k_d s + k_p = 0, J the
 /// whole moving mass), the others are the beam's modes by frequency.
 fn axis_poles(axis: &'static str, m: &LoopMatrices) -> Result<Vec<Pole>, ModelError> {
-    let nf = m.mass.nrows();
-    let minv = m
-        .mass
-        .clone()
-        .cholesky()
-        .ok_or_else(|| {
-            ModelError::Numerical("the hub and beam mass matrix is not positive definite".into())
-        })?
-        .inverse();
-    let mut a = DMatrix::zeros(2 * nf, 2 * nf);
-    a.view_mut((0, nf), (nf, nf)).fill_with_identity();
-    a.view_mut((nf, 0), (nf, nf))
-        .copy_from(&(-&minv * &m.stiffness));
-    a.view_mut((nf, nf), (nf, nf))
-        .copy_from(&(-&minv * &m.damping));
+    let (a, _) = first_order(&m.mass, &m.damping, &m.stiffness)?;
     // one of each conjugate pair (and each real pole once), slowest first
     let mut poles: Vec<Complex<f64>> = a
         .complex_eigenvalues()
@@ -192,6 +293,9 @@ fn axis_poles(axis: &'static str, m: &LoopMatrices) -> Result<Vec<Pole>, ModelEr
         .map(|(k, l)| {
             let label = if Some(k) == hub {
                 "hub".to_string()
+            } else if l.im.abs() <= 1e-9 * l.norm() {
+                // a real pole: no oscillation to call a mode
+                "real".to_string()
             } else {
                 beam_modes += 1;
                 format!("mode {beam_modes}")

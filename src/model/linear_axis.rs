@@ -75,7 +75,9 @@ pub struct DenseCore {
     /// Velocity scale s_r of the balanced state [η, η̇/s].
     scale: Vec<f64>,
     prop: DensePropagator,
-    servo: Option<Servo>,
+    /// The controller's gains on y = [h, q] and on ẏ (`feedback::LoopMatrices`).
+    position_gain: DVector<f64>,
+    rate_gain: DVector<f64>,
     /// Balanced state.
     z: DVector<f64>,
     z_next: DVector<f64>,
@@ -198,17 +200,23 @@ impl LinearAxis {
             loop_m.damping,
             loop_m.damping_qq,
         );
-        let (lam, phi) = generalized_symmetric_eigen(&k_full, &m_full)?;
+        let (position_gain, rate_gain) = (loop_m.position_gain, loop_m.rate_gain);
+        // the basis: the modes of the stiffness's symmetric part (feedback
+        // on q, as LQR's, makes row 0 of K unsymmetric); K and C are then
+        // both taken in it in full
+        let k_sym = (&k_full + k_full.transpose()) * 0.5;
+        let (lam, phi) = generalized_symmetric_eigen(&k_sym, &m_full)?;
         let omega: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt()).collect();
         let scale: Vec<f64> = omega.iter().map(|&w| w.max(1.0)).collect();
         let d = phi.transpose() * &c_full * &phi;
+        let kt = phi.transpose() * &k_full * &phi;
         let bin = phi.row(0).transpose();
         let mut a = DMatrix::zeros(2 * nf, 2 * nf);
         let mut b = DVector::zeros(2 * nf);
         for r in 0..nf {
             a[(r, nf + r)] = scale[r];
-            a[(nf + r, r)] = -lam[r].max(0.0) / scale[r];
             for s in 0..nf {
+                a[(nf + r, s)] = -kt[(r, s)] / scale[r];
                 a[(nf + r, nf + s)] = -d[(r, s)] * scale[s] / scale[r];
             }
             b[nf + r] = bin[r] / scale[r];
@@ -225,7 +233,8 @@ impl LinearAxis {
                 shapes: phi,
                 scale,
                 prop,
-                servo,
+                position_gain,
+                rate_gain,
                 z: DVector::zeros(2 * nf),
                 z_next: DVector::zeros(2 * nf),
                 mass_full: m_full,
@@ -347,33 +356,16 @@ impl LinearAxis {
         self.tip.len()
     }
 
-    /// Hub force from the servo (with its tip-rate feedback) and the
-    /// external force, at the state y = [h, q], ẏ and the input.
-    fn hub_force(
-        servo: Option<Servo>,
-        input: &AxisInput,
-        tip: &DVector<f64>,
-        y: &DVector<f64>,
-        y_dot: &DVector<f64>,
-    ) -> f64 {
-        let mut f = input.force_n;
-        if let Some(s) = servo {
-            f += s.kp_n_per_m * (input.pos_m - y[0]) + s.kd_n_s_per_m * (input.vel_m_s - y_dot[0]);
-            if s.tip_rate_gain_n_s_per_m != 0.0 {
-                let tip_rate: f64 = (0..tip.len()).map(|i| tip[i] * y_dot[i + 1]).sum();
-                f -= s.tip_rate_gain_n_s_per_m * tip_rate;
-            }
-        }
-        f
+    /// Hub force from the controller and the external force at the state
+    /// y = [h, q], ẏ and the input: f = f_ext + g_y[0] r + g_ẏ[0] ṙ − g_yᵀy − g_ẏᵀẏ.
+    fn hub_force(c: &DenseCore, input: &AxisInput) -> f64 {
+        Self::dense_input(c, input) - c.position_gain.dot(&c.y) - c.rate_gain.dot(&c.y_dot)
     }
 
-    /// The scalar FOH input u = f_ext + kp·h_cmd + kd·ḣ_cmd of the dense core.
-    fn dense_input(servo: Option<Servo>, input: &AxisInput) -> f64 {
-        let mut u = input.force_n;
-        if let Some(s) = servo {
-            u += s.kp_n_per_m * input.pos_m + s.kd_n_s_per_m * input.vel_m_s;
-        }
-        u
+    /// The scalar FOH input u = f_ext + g_y[0]·r + g_ẏ[0]·ṙ of the dense
+    /// core (the feedback terms are in its matrices).
+    fn dense_input(c: &DenseCore, input: &AxisInput) -> f64 {
+        input.force_n + c.position_gain[0] * input.pos_m + c.rate_gain[0] * input.vel_m_s
     }
 
     fn refresh_rates(&mut self) {
@@ -400,7 +392,7 @@ impl LinearAxis {
                     diss += c.y_dot[i + 1] * row;
                 }
                 self.last_dissipation_w = diss;
-                self.last_force_n = Self::hub_force(c.servo, &input, &self.tip, &c.y, &c.y_dot);
+                self.last_force_n = Self::hub_force(c, &input);
             }
         }
     }
@@ -425,14 +417,14 @@ impl LinearAxis {
                 }
             }
             Core::Dense(c) => {
-                let u0 = Self::dense_input(c.servo, &prev);
-                let u1 = Self::dense_input(c.servo, &next);
+                let u0 = Self::dense_input(c, &prev);
+                let u1 = Self::dense_input(c, &next);
                 let h0 = c.y[0];
                 c.prop.step_into(&c.z, u0, u1, &mut c.z_next);
                 std::mem::swap(&mut c.z, &mut c.z_next);
                 c.store_y_from_state();
                 let f0 = self.last_force_n;
-                let f1 = Self::hub_force(c.servo, &next, &self.tip, &c.y, &c.y_dot);
+                let f1 = Self::hub_force(c, &next);
                 // exact for a force held constant over the step
                 self.work_j += 0.5 * (f0 + f1) * (c.y[0] - h0);
                 self.impulse_n_s += 0.5 * (f0 + f1) * dt_s;

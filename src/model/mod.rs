@@ -12,6 +12,7 @@ pub mod feedback;
 pub mod frequencies;
 pub mod galerkin;
 pub mod linear_axis;
+pub mod lqr;
 pub mod modal;
 pub mod modes;
 pub mod nonlinear;
@@ -22,5 +23,6 @@ pub mod quadrature;
 pub use beam_model::{BeamModel, HubInput, Outputs};
 pub use error::ModelError;
 pub use params::{
-    BeamParams, Damping, Drive, Gravity, HubParams, ModelKind, ModelParams, Servo, TipImpulse,
+    BeamParams, Damping, Drive, Gravity, HubParams, LqrWeights, ModelKind, ModelParams, Servo,
+    TipImpulse,
 };

@@ -137,6 +137,22 @@ pub struct Servo {
     /// Tip-rate feedback g_v in N·s/m (control.md §2, `pd+srf` with the tip
     /// sensor): f = … − g_v ẇ(L). 0 for plain PD.
     pub tip_rate_gain_n_s_per_m: f64,
+    /// Full-state LQR instead of PD (`lqr`): its weights. The PD gains are
+    /// then only the design's stabilising start.
+    pub lqr: Option<LqrWeights>,
+}
+
+/// The weights of an LQR design: the cost is the integral over time of
+/// q_hub (h − r)², q_beam times twice the beam's strain and relative kinetic
+/// energy (qᵀKq + q̇ᵀM_qq q̇), and r_force f².
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LqrWeights {
+    /// Weight on the hub's error (1/m²).
+    pub hub_per_m2: f64,
+    /// Weight on twice the beam's energy (1/J).
+    pub beam_per_j: f64,
+    /// Weight on the hub force (1/N²).
+    pub force_per_n2: f64,
 }
 
 /// How the hub is driven (physics.md §8.3).
@@ -286,6 +302,21 @@ impl ModelParams {
         if let Drive::Force { servo: Some(s) } = self.hub.drive {
             non_negative("hub.servo.kp", s.kp_n_per_m)?;
             non_negative("hub.servo.kd", s.kd_n_s_per_m)?;
+            if let Some(w) = s.lqr {
+                for (key, v) in [
+                    ("hub.controller.q_hub", w.hub_per_m2),
+                    ("hub.controller.q_beam", w.beam_per_j),
+                ] {
+                    non_negative(key, v)?;
+                }
+                if !(w.force_per_n2.is_finite() && w.force_per_n2 > 0.0) {
+                    return Err(ModelError::OutOfRange {
+                        key: "hub.controller.r_force".into(),
+                        value: w.force_per_n2.to_string(),
+                        allowed: "a weight > 0 in 1/N²".into(),
+                    });
+                }
+            }
             if !s.tip_rate_gain_n_s_per_m.is_finite() {
                 return Err(ModelError::OutOfRange {
                     key: "hub.controller.gain".into(),

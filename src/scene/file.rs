@@ -163,6 +163,12 @@ pub struct ControllerFile {
     pub sensor: Option<String>,
     /// N·s/m
     pub gain: Option<f64>,
+    /// LQR: weight on the hub's error (1/m²).
+    pub q_hub: Option<f64>,
+    /// LQR: weight on twice the beam's energy (1/J).
+    pub q_beam: Option<f64>,
+    /// LQR: weight on the force (1/N²).
+    pub r_force: Option<f64>,
 }
 
 /// `[disturbance]`

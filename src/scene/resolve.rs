@@ -406,6 +406,7 @@ pub fn resolve(
                     kp_n_per_m: cx.non_negative("hub.servo.kp", Some(s.kp), 0.0)?,
                     kd_n_s_per_m: cx.non_negative("hub.servo.kd", Some(s.kd), 0.0)?,
                     tip_rate_gain_n_s_per_m: tip_rate_gain(&cx, f)?,
+                    lqr: lqr_weights(&cx, f)?,
                 }),
             },
         },
@@ -771,12 +772,12 @@ fn tip_rate_gain(cx: &Ctx, f: &SceneFile) -> Result<f64, SceneError> {
         }
     }
     match c.kind.as_deref().unwrap_or("pd") {
-        "pd" => {
+        "pd" | "lqr" => {
             if c.gain.is_some() {
                 return Err(cx.invalid(
                     "hub.controller.gain",
                     "given",
-                    "a beam-sensor gain only with kind = \"pd+srf\"",
+                    "a tip-rate gain only with kind = \"pd+srf\"",
                 ));
             }
             Ok(0.0)
@@ -795,8 +796,40 @@ fn tip_rate_gain(cx: &Ctx, f: &SceneFile) -> Result<f64, SceneError> {
                 Err(cx.invalid("hub.controller.gain", g, "a gain in N·s/m within ±1e6"))
             }
         }
-        other => Err(cx.invalid("hub.controller.kind", other, "\"pd\" or \"pd+srf\"")),
+        other => Err(cx.invalid(
+            "hub.controller.kind",
+            other,
+            "\"pd\", \"pd+srf\" or \"lqr\"",
+        )),
     }
+}
+
+/// `[hub.controller]`'s LQR weights, when its kind is `lqr` (defaults: 1 per
+/// mm² of hub error, 1 per 0.1 mJ of beam energy, 1 per 100 N²).
+fn lqr_weights(cx: &Ctx, f: &SceneFile) -> Result<Option<crate::model::LqrWeights>, SceneError> {
+    let Some(c) = &f.hub.controller else {
+        return Ok(None);
+    };
+    let weights = [
+        ("q_hub", c.q_hub),
+        ("q_beam", c.q_beam),
+        ("r_force", c.r_force),
+    ];
+    if c.kind.as_deref() != Some("lqr") {
+        if let Some((k, _)) = weights.iter().find(|(_, v)| v.is_some()) {
+            return Err(cx.invalid(
+                &format!("hub.controller.{k}"),
+                "given",
+                "LQR weights only with kind = \"lqr\"",
+            ));
+        }
+        return Ok(None);
+    }
+    Ok(Some(crate::model::LqrWeights {
+        hub_per_m2: cx.non_negative("hub.controller.q_hub", c.q_hub, 1e6)?,
+        beam_per_j: cx.non_negative("hub.controller.q_beam", c.q_beam, 1e4)?,
+        force_per_n2: cx.positive("hub.controller.r_force", c.r_force, 1e-2)?,
+    }))
 }
 
 /// `[disturbance]`: the knock at the tip, if any.
