@@ -5,7 +5,7 @@
 mod common;
 
 use beamlab::motion::MotionSpec;
-use common::{TestApp, drag, frames_until, harness, plotted_residual_m};
+use common::{TestApp, drag, frames_until, harness, plotted_residual_m, type_into};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
@@ -37,17 +37,6 @@ fn choosing_a_shaper_changes_the_plotted_residual() {
     );
     // and the panel says so
     assert!(h.query_by_label_contains("V at mode 1").is_some());
-}
-
-/// Replaces the text of the field labelled `label` and presses Enter.
-fn type_into(h: &mut Harness<'static, TestApp>, label: &str, text: &str) {
-    let field = h.get_by_label(label);
-    field.focus();
-    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
-    h.get_by_label(label).type_text(text);
-    h.run_steps(1);
-    h.key_press(egui::Key::Enter);
-    h.run_steps(3);
 }
 
 #[test]

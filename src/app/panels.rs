@@ -323,6 +323,21 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
             if let Some(s) = servo {
                 put("hub.servo.kp", num(s.kp_n_per_m));
                 put("hub.servo.kd", num(s.kd_n_s_per_m));
+                // the controller in use, as resolved
+                let kind = match (s.lqr, doc.get("hub.controller.kind").as_deref()) {
+                    (Some(w), _) => {
+                        put("hub.controller.q_hub", num(w.hub_per_m2));
+                        put("hub.controller.q_beam", num(w.beam_per_j));
+                        put("hub.controller.r_force", num(w.force_per_n2));
+                        "lqr"
+                    }
+                    (None, Some("pd+srf")) => {
+                        put("hub.controller.gain", num(s.tip_rate_gain_n_s_per_m));
+                        "pd+srf"
+                    }
+                    _ => "pd",
+                };
+                put("hub.controller.kind", kind.into());
             }
         }
     }

@@ -93,6 +93,8 @@ pub struct DenseCore {
     stiffness_qq: DMatrix<f64>,
     y: DVector<f64>,
     y_dot: DVector<f64>,
+    /// A buffer of nf values (the scaled velocities), so a step allocates nothing.
+    work: DVector<f64>,
     n: usize,
 }
 
@@ -243,6 +245,7 @@ impl LinearAxis {
                 stiffness_qq: k.clone(),
                 y: DVector::zeros(nf),
                 y_dot: DVector::zeros(nf),
+                work: DVector::zeros(nf),
                 n,
             })),
             tip: g.tip.clone(),
@@ -382,15 +385,11 @@ impl LinearAxis {
                 self.last_power_w = -input.acc_m_s2 * qdot_e;
             }
             Core::Dense(c) => {
-                let n = c.n;
-                let mut diss = 0.0;
-                for i in 0..n {
-                    let mut row = 0.0;
-                    for j in 0..n {
-                        row += c.damping_qq[(i, j)] * c.y_dot[j + 1];
-                    }
-                    diss += c.y_dot[i + 1] * row;
-                }
+                // q̇ᵀ C_qq q̇, a column at a time (C_qq is column-major)
+                let qd = c.y_dot.rows(1, c.n);
+                let diss: f64 = (0..c.n)
+                    .map(|j| qd[j] * c.damping_qq.column(j).dot(&qd))
+                    .sum();
                 self.last_dissipation_w = diss;
                 self.last_force_n = Self::hub_force(c, &input);
             }
@@ -564,14 +563,11 @@ impl DenseCore {
 
     fn store_y_from_state(&mut self) {
         let nf = self.n + 1;
-        for i in 0..nf {
-            let (mut a, mut b) = (0.0, 0.0);
-            for r in 0..nf {
-                a += self.shapes[(i, r)] * self.z[r];
-                b += self.shapes[(i, r)] * self.z[nf + r] * self.scale[r];
-            }
-            self.y[i] = a;
-            self.y_dot[i] = b;
+        // y = Φ η and ẏ = Φ (s ∘ z₂), column by column (Φ is column-major)
+        for r in 0..nf {
+            self.work[r] = self.z[nf + r] * self.scale[r];
         }
+        self.y.gemv(1.0, &self.shapes, &self.z.rows(0, nf), 0.0);
+        self.y_dot.gemv(1.0, &self.shapes, &self.work, 0.0);
     }
 }

@@ -143,7 +143,7 @@ fn field(
     }
 }
 
-/// A row of choices for one key; picking one asks for `edits(choice)`.
+/// A row of options for `key`, its label in the fields' label column.
 fn choice(
     ui: &mut egui::Ui,
     p: &mut ScenePanel,
@@ -152,19 +152,31 @@ fn choice(
     options: &[&str],
     edits: impl Fn(&str) -> Vec<Edit>,
 ) {
-    let current = p.value(key).to_string();
     ui.horizontal_wrapped(|ui| {
         ui.add_sized([120.0, 18.0], egui::Label::new(label));
-        for o in options {
-            if ui.selectable_label(current == *o, *o).clicked() && current != *o {
-                p.errors.remove(key);
-                let e = edits(o);
-                p.ask(e);
-            }
-        }
+        options_ui(ui, p, key, options, edits);
     });
     if let Some(e) = p.errors.get(key) {
         ui.colored_label(RED, e);
+    }
+}
+
+/// The options of `key` as selectable labels; a click on another asks for
+/// its edits.
+fn options_ui(
+    ui: &mut egui::Ui,
+    p: &mut ScenePanel,
+    key: &str,
+    options: &[&str],
+    edits: impl Fn(&str) -> Vec<Edit>,
+) {
+    let current = p.value(key).to_string();
+    for o in options {
+        if ui.selectable_label(current == *o, *o).clicked() && current != *o {
+            p.errors.remove(key);
+            let e = edits(o);
+            p.ask(e);
+        }
     }
 }
 
@@ -508,6 +520,7 @@ pub fn hub_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
                 vec![
                     Edit::set("hub.drive", "position"),
                     Edit::remove("hub.servo"),
+                    Edit::remove("hub.controller"),
                 ]
             }
         });
@@ -515,9 +528,92 @@ pub fn hub_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
         if p.value("hub.drive") == "force" {
             field(ui, p, "hub.servo.kp", "servo kp", "N/m", Number);
             field(ui, p, "hub.servo.kd", "servo kd", "N·s/m", Number);
+            control_ui(ui, p);
         }
         field(ui, p, "sim.duration", "run length", "s", Number);
     });
+}
+
+/// The keys of `[hub.controller]` each kind leaves out.
+const CONTROLLER_KEYS: [&str; 5] = ["gain", "sensor", "q_hub", "q_beam", "r_force"];
+
+/// The controller on a force-driven hub (control.md): the kind, and the
+/// tip-rate gain or the LQR weights. Switching kind starts from the values
+/// control.md's lesson uses.
+fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
+    use FieldKind::*;
+    ui.separator();
+    // the label on its own line: three options do not fit beside it
+    ui.label("feedback controller");
+    ui.horizontal(|ui| {
+        ui.add_space(24.0);
+        options_ui(
+            ui,
+            p,
+            "hub.controller.kind",
+            &["pd", "pd+srf", "lqr"],
+            |k| {
+                let mut edits: Vec<Edit> = CONTROLLER_KEYS
+                    .iter()
+                    .map(|key| Edit::remove(&format!("hub.controller.{key}")))
+                    .collect();
+                edits.push(Edit::set("hub.controller.kind", k));
+                match k {
+                    "pd+srf" => {
+                        edits.push(Edit::set("hub.controller.sensor", "tip"));
+                        edits.push(Edit::set("hub.controller.gain", "10.0"));
+                    }
+                    "lqr" => {
+                        edits.push(Edit::set("hub.controller.q_hub", "1e6"));
+                        edits.push(Edit::set("hub.controller.q_beam", "1e4"));
+                        edits.push(Edit::set("hub.controller.r_force", "1e-2"));
+                    }
+                    _ => {}
+                }
+                edits
+            },
+        );
+    });
+    if let Some(e) = p.errors.get("hub.controller.kind") {
+        ui.colored_label(RED, e);
+    }
+    match p.value("hub.controller.kind") {
+        "pd+srf" => field(
+            ui,
+            p,
+            "hub.controller.gain",
+            "tip-rate gain",
+            "N·s/m",
+            Number,
+        ),
+        "lqr" => {
+            field(
+                ui,
+                p,
+                "hub.controller.q_hub",
+                "weight: hub error",
+                "1/m²",
+                Number,
+            );
+            field(
+                ui,
+                p,
+                "hub.controller.q_beam",
+                "weight: beam energy",
+                "1/J",
+                Number,
+            );
+            field(
+                ui,
+                p,
+                "hub.controller.r_force",
+                "weight: force",
+                "1/N²",
+                Number,
+            );
+        }
+        _ => {}
+    }
 }
 
 /// The motion panel: the kind, its keys; drawn paths come from the canvas.

@@ -9,6 +9,7 @@ use beamlab::app::Sandbox;
 use beamlab::scene::Scene;
 use beamlab::scene::edit::SceneDoc;
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
 
 /// What the harness holds: the sandbox and the scene it shows.
 pub struct TestApp {
@@ -95,4 +96,15 @@ pub fn drag(h: &mut Harness<'static, TestApp>, points: &[egui::Pos2]) {
     }
     press(h, *points.last().unwrap(), false);
     h.step();
+}
+
+/// Replaces the text of the field labelled `label` and presses Enter.
+pub fn type_into(h: &mut Harness<'static, TestApp>, label: &str, text: &str) {
+    let field = h.get_by_label(label);
+    field.focus();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.get_by_label(label).type_text(text);
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
 }

@@ -1,0 +1,80 @@
+//! The Hub panel's feedback controls driven through egui_kittest: the
+//! controller kind and its gain go into the scene, and the closed loop's
+//! poles shown under the controls are the model's.
+
+mod common;
+
+use common::{harness, type_into};
+use egui_kittest::kittest::Queryable as _;
+
+/// The status line of the closed loop's pole `label` ("mode 1", ...).
+fn pole_line(h: &egui_kittest::Harness<'static, common::TestApp>, label: &str) -> String {
+    h.state()
+        .sandbox
+        .view
+        .status
+        .iter()
+        .find(|l| l.trim_start().starts_with(label))
+        .cloned()
+        .unwrap_or_else(|| panic!("no line for {label}: {:?}", h.state().sandbox.view.status))
+}
+
+#[test]
+fn tip_rate_feedback_is_chosen_tuned_and_its_spillover_shown() {
+    let mut h = harness("feedback-pd.toml");
+    beamlab::ui::open_sections(&h.ctx, &[("hub".to_string(), true)]);
+    h.run_steps(3);
+    // PD alone: control.md's 3.5508 Hz, ζ 0.0127
+    assert!(
+        pole_line(&h, "mode 1").contains("3.5508") && pole_line(&h, "mode 1").contains("+0.0127")
+    );
+    h.get_by_label("pd+srf").click();
+    h.run_steps(3);
+    let app = h.state();
+    assert!(app.sandbox.doc.text().contains("pd+srf"));
+    let Some(beamlab::model::Servo {
+        tip_rate_gain_n_s_per_m: g,
+        ..
+    }) = (match app.scene.params.hub.drive {
+        beamlab::model::Drive::Force { servo } => servo,
+        _ => None,
+    })
+    else {
+        panic!("a servo");
+    };
+    assert_eq!(g, 10.0, "the panel's default gain is the lesson's");
+    assert!(
+        pole_line(&h, "mode 1").contains("+0.0736"),
+        "{}",
+        pole_line(&h, "mode 1")
+    );
+    // 20 N·s/m: mode 3 unstable, and the warning says so
+    type_into(&mut h, "tip-rate gain", "20");
+    let app = h.state();
+    assert!(app.sandbox.doc.text().contains("gain = 20"));
+    assert!(
+        app.sandbox
+            .view
+            .status
+            .iter()
+            .any(|l| l.contains("closed loop is unstable") && l.contains("62.72 Hz")),
+        "{:?}",
+        app.sandbox.view.status
+    );
+    // LQR: its weights appear, and every pole is stable
+    h.get_by_label("lqr").click();
+    h.run_steps(3);
+    assert!(h.query_by_label("weight: force").is_some());
+    let poles = beamlab::model::feedback::closed_loop_poles(&h.state().scene.params)
+        .unwrap()
+        .unwrap();
+    assert!(poles.iter().all(|p| !p.unstable()));
+    assert!(
+        !h.state()
+            .sandbox
+            .view
+            .status
+            .iter()
+            .any(|l| l.contains("unstable"))
+    );
+}
