@@ -29,6 +29,7 @@ fn closed_loop() -> ModelParams {
             kp_n_per_m: 2000.0,
             kd_n_s_per_m: 80.0,
             tip_rate_gain_n_s_per_m: 10.0,
+            root_rate_gain_n_s_m: 0.0,
             lqr: None,
         }),
     };

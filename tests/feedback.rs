@@ -19,6 +19,7 @@ fn spec_params(g_v: f64) -> ModelParams {
             kp_n_per_m: 2000.0,
             kd_n_s_per_m: 80.0,
             tip_rate_gain_n_s_per_m: g_v,
+            root_rate_gain_n_s_m: 0.0,
             lqr: None,
         }),
     };
@@ -153,12 +154,21 @@ fn knock_response_of(path: &str, edits: &[Edit], from_s: f64) -> (beamlab::scene
 
 #[test]
 fn the_knock_response_rings_at_the_closed_loop_poles() {
-    for g_v in [0.0, 10.0] {
+    // PD alone, tip-rate feedback at 10 N·s/m, root strain-rate feedback at 30 N·s
+    for (g_v, more) in [
+        (
+            0.0,
+            vec!["hub.controller.kind=\"pd\"", "hub.controller.gain"],
+        ),
+        (10.0, vec![]),
+        (
+            30.0,
+            vec!["hub.controller.sensor=\"root\"", "hub.controller.gain=30"],
+        ),
+    ] {
         // knocked at 0.1 s
         let mut sets = vec!["disturbance.at=0.1", "sim.duration=1.7"];
-        if g_v == 0.0 {
-            sets.extend(["hub.controller.kind=\"pd\"", "hub.controller.gain"]);
-        }
+        sets.extend(more);
         let edits: Vec<Edit> = sets
             .iter()
             .map(|s| match s.split_once('=') {
@@ -244,7 +254,7 @@ fn the_scene_refuses_a_controller_without_its_servo_or_a_bad_knock() {
     for (set, says) in [
         ("hub.drive=\"position\"", "hub.servo"),
         ("hub.controller.kind=\"lqg\"", "\"pd+srf\" or \"lqr\""),
-        ("hub.controller.sensor=\"root\"", "\"tip\""),
+        ("hub.controller.sensor=\"hall\"", "\"tip\""),
         ("disturbance.tip_impulse=\"hard\"", "N·s"),
         ("disturbance.at=-1", "≥ 0"),
     ] {
@@ -369,4 +379,66 @@ fn lqr_solves_its_riccati_equation_and_rings_at_its_poles() {
             p.damping_ratio
         );
     }
+}
+
+#[test]
+fn the_gain_margins_are_where_the_eigenvalues_reach_the_axis() {
+    use beamlab::model::margins::loop_margins;
+    // PD with tip-rate feedback at 10 N·s/m: every gain scaled by a margin
+    // puts a closed-loop pole on the imaginary axis, at the margin's frequency
+    let m = loop_margins(&spec_params(10.0)).unwrap().unwrap().remove(0);
+    for (db, at) in [
+        (m.gain_up_db.unwrap(), m.gain_up_at_hz.unwrap()),
+        (m.gain_down_db.unwrap(), m.gain_down_at_hz.unwrap()),
+    ] {
+        let k = 10f64.powf(db / 20.0);
+        let mut p = spec_params(10.0 * k);
+        if let Drive::Force { servo: Some(s) } = &mut p.hub.drive {
+            s.kp_n_per_m *= k;
+            s.kd_n_s_per_m *= k;
+        }
+        let on_axis = closed_loop_poles(&p)
+            .unwrap()
+            .unwrap()
+            .into_iter()
+            .min_by(|a, b| a.damping_ratio.abs().total_cmp(&b.damping_ratio.abs()))
+            .unwrap();
+        assert!(
+            on_axis.damping_ratio.abs() < 1e-6 && ((on_axis.freq_hz - at) / at).abs() < 1e-6,
+            "gains × {k}: pole {} Hz, ζ {} (margin at {at} Hz)",
+            on_axis.freq_hz,
+            on_axis.damping_ratio
+        );
+    }
+    // the spec's spillover at 20 N·s/m is 5.7 dB above 10 N·s/m's gains
+    assert!(m.gain_up_db.unwrap() > 0.0 && m.gain_up_at_hz.unwrap() > 60.0);
+}
+
+#[test]
+fn lqr_keeps_kalmans_return_difference_and_its_margins() {
+    // full-state LQR: |1 + L(jω)| ≥ 1 at every frequency (Kalman 1964),
+    // so its phase margin is at least 60° and its gains may grow without end
+    let (_, scene) = SceneDoc::open(std::path::Path::new("scenes/feedback-lqr.toml")).unwrap();
+    let p = &scene.params;
+    let g = beamlab::model::galerkin::Galerkin::of(p);
+    let l =
+        beamlab::model::margins::Loop::of(&g, &g.stiffness(p.beam.ei_x_n_m2), p, p.hub.mass_x_kg)
+            .unwrap()
+            .unwrap();
+    let worst = (0..=4000)
+        .map(|k| 0.01 * 10f64.powf(5.0 * k as f64 / 4000.0))
+        .map(|f| (Complex::new(1.0, 0.0) + l.gain_at(f)).norm())
+        .fold(f64::INFINITY, f64::min);
+    assert!(worst >= 1.0 - 1e-9, "min |1 + L| = {worst}");
+    let m = beamlab::model::margins::loop_margins(p)
+        .unwrap()
+        .unwrap()
+        .remove(0);
+    assert!(
+        m.phase_deg.unwrap() >= 60.0,
+        "phase margin {:?}",
+        m.phase_deg
+    );
+    assert!(m.gain_up_db.is_none());
+    assert!(m.gain_down_db.unwrap() <= -6.0);
 }

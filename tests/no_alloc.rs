@@ -45,6 +45,7 @@ fn step_loop_does_not_allocate() {
             kp_n_per_m: 2000.0,
             kd_n_s_per_m: 80.0,
             tip_rate_gain_n_s_per_m: 0.0,
+            root_rate_gain_n_s_m: 0.0,
             lqr: None,
         }),
     };
@@ -55,6 +56,7 @@ fn step_loop_does_not_allocate() {
             kp_n_per_m: 2000.0,
             kd_n_s_per_m: 80.0,
             tip_rate_gain_n_s_per_m: 10.0,
+            root_rate_gain_n_s_m: 0.0,
             lqr: None,
         }),
     };

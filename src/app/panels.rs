@@ -332,7 +332,17 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
                         "lqr"
                     }
                     (None, Some("pd+srf")) => {
-                        put("hub.controller.gain", num(s.tip_rate_gain_n_s_per_m));
+                        // the gain as written: per unit of the sensor's signal
+                        let sensor = doc
+                            .get("hub.controller.sensor")
+                            .unwrap_or_else(|| "tip".into());
+                        let gain = if sensor == "root" {
+                            doc.get("hub.controller.gain").unwrap_or_default()
+                        } else {
+                            num(s.tip_rate_gain_n_s_per_m)
+                        };
+                        put("hub.controller.gain", gain);
+                        put("hub.controller.sensor", sensor);
                         "pd+srf"
                     }
                     _ => "pd",

@@ -136,6 +136,7 @@ pub(crate) fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
     let axes = natural_modes(&scene.params).map_err(RunError::from)?;
     let closed =
         beamlab::model::feedback::closed_loop_poles(&scene.params).map_err(RunError::from)?;
+    let margins = beamlab::model::margins::loop_margins(&scene.params).map_err(RunError::from)?;
     if json {
         let mut obj = serde_json::Map::new();
         for a in &axes {
@@ -148,6 +149,9 @@ pub(crate) fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
         }
         if let Some(poles) = &closed {
             obj.insert("closed_loop".into(), serde_json::to_value(poles)?);
+        }
+        if let Some(m) = &margins {
+            obj.insert("margins".into(), serde_json::to_value(m)?);
         }
         println!(
             "{}",
@@ -178,6 +182,19 @@ pub(crate) fn modes(scene: &Scene, json: bool) -> Result<(), Failure> {
                     if p.unstable() { "   UNSTABLE" } else { "" }
                 );
             }
+        }
+        for m in margins.iter().flatten() {
+            let show = |v: Option<f64>, at: Option<f64>, unit: &str| match (v, at) {
+                (Some(v), Some(f)) => format!("{v:+.2} {unit} at {f:.3} Hz"),
+                _ => "none in 0.01..2000 Hz".into(),
+            };
+            println!(
+                "loop broken at the hub force ({}): gains may grow {}, shrink {}; phase margin {}",
+                m.axis,
+                show(m.gain_up_db, m.gain_up_at_hz, "dB"),
+                show(m.gain_down_db, m.gain_down_at_hz, "dB"),
+                show(m.phase_deg, m.phase_at_hz, "°")
+            );
         }
     }
     Ok(())

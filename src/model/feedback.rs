@@ -10,7 +10,8 @@
 //! - tip-rate feedback (strain-rate feedback from a tip sensor), f = … − g_v
 //!   ẇ(L) with ẇ(L) = φ(L)ᵀ q̇: g_v φ(L)ᵀ into row 0 of C, which is no longer
 //!   symmetric: the loop is not collocated, and a high gain pushes a higher
-//!   mode unstable (spillover).
+//!   mode unstable (spillover); from a root strain gauge, f = … − g_κ ẇ''(0),
+//!   g_κ φ''(0)ᵀ likewise;
 //!
 //! The poles are the eigenvalues of the first-order form [[0, I], [−M⁻¹K,
 //! −M⁻¹C]], reported as |λ|/2π and −Re λ/|λ|, each labelled "hub" (the one
@@ -104,7 +105,9 @@ pub fn loop_matrices(
         position_gain[0] = s.kp_n_per_m;
         rate_gain[0] = s.kd_n_s_per_m;
         for i in 0..n {
-            rate_gain[i + 1] = s.tip_rate_gain_n_s_per_m * g.tip[i];
+            let root_curvature = g.modes[i].eval(0.0, g.length_m).d2;
+            rate_gain[i + 1] =
+                s.tip_rate_gain_n_s_per_m * g.tip[i] + s.root_rate_gain_n_s_m * root_curvature;
         }
         if let Some(w) = s.lqr {
             let d = regulator([&mass, &c, &stiffness], k, w, [&position_gain, &rate_gain])?;

@@ -13,6 +13,7 @@ pub mod frequencies;
 pub mod galerkin;
 pub mod linear_axis;
 pub mod lqr;
+pub mod margins;
 pub mod modal;
 pub mod modes;
 pub mod nonlinear;

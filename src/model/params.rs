@@ -137,6 +137,10 @@ pub struct Servo {
     /// Tip-rate feedback g_v in N·s/m (control.md §2, `pd+srf` with the tip
     /// sensor): f = … − g_v ẇ(L). 0 for plain PD.
     pub tip_rate_gain_n_s_per_m: f64,
+    /// Root-curvature-rate feedback g_κ in N·s·m (`pd+srf` with the root
+    /// strain sensor; the scene's gain per unit strain rate times the
+    /// surface's distance from the neutral axis): f = … − g_κ ẇ''(0).
+    pub root_rate_gain_n_s_m: f64,
     /// Full-state LQR instead of PD (`lqr`): its weights. The PD gains are
     /// then only the design's stabilising start.
     pub lqr: Option<LqrWeights>,
@@ -317,7 +321,7 @@ impl ModelParams {
                     });
                 }
             }
-            if !s.tip_rate_gain_n_s_per_m.is_finite() {
+            if !(s.tip_rate_gain_n_s_per_m.is_finite() && s.root_rate_gain_n_s_m.is_finite()) {
                 return Err(ModelError::OutOfRange {
                     key: "hub.controller.gain".into(),
                     value: s.tip_rate_gain_n_s_per_m.to_string(),

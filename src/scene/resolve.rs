@@ -405,7 +405,8 @@ pub fn resolve(
                 Some(s) => Some(Servo {
                     kp_n_per_m: cx.non_negative("hub.servo.kp", Some(s.kp), 0.0)?,
                     kd_n_s_per_m: cx.non_negative("hub.servo.kd", Some(s.kd), 0.0)?,
-                    tip_rate_gain_n_s_per_m: tip_rate_gain(&cx, f)?,
+                    tip_rate_gain_n_s_per_m: sensor_gain(&cx, f, "tip")?,
+                    root_rate_gain_n_s_m: sensor_gain(&cx, f, "root")? * root_surface_m(f),
                     lqr: lqr_weights(&cx, f)?,
                 }),
             },
@@ -756,20 +757,20 @@ fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
     })
 }
 
-/// `[hub.controller]`'s tip-rate gain g_v (N·s/m): 0 for plain PD.
-fn tip_rate_gain(cx: &Ctx, f: &SceneFile) -> Result<f64, SceneError> {
+/// `[hub.controller]`'s beam-sensor gain for `sensor` ("tip": g_v in
+/// N·s/m; "root": N·s per unit strain rate), 0 when the controller has no
+/// such sensor.
+fn sensor_gain(cx: &Ctx, f: &SceneFile, sensor: &str) -> Result<f64, SceneError> {
     let Some(c) = &f.hub.controller else {
         return Ok(0.0);
     };
-    match c.sensor.as_deref().unwrap_or("tip") {
-        "tip" => {}
-        other => {
-            return Err(cx.invalid(
-                "hub.controller.sensor",
-                other,
-                "\"tip\" (the tip deflection's rate)",
-            ));
-        }
+    let chosen = c.sensor.as_deref().unwrap_or("tip");
+    if !matches!(chosen, "tip" | "root") {
+        return Err(cx.invalid(
+            "hub.controller.sensor",
+            chosen,
+            "\"tip\" (the tip deflection's rate) or \"root\" (the root strain's rate)",
+        ));
     }
     match c.kind.as_deref().unwrap_or("pd") {
         "pd" | "lqr" => {
@@ -777,23 +778,30 @@ fn tip_rate_gain(cx: &Ctx, f: &SceneFile) -> Result<f64, SceneError> {
                 return Err(cx.invalid(
                     "hub.controller.gain",
                     "given",
-                    "a tip-rate gain only with kind = \"pd+srf\"",
+                    "a beam-sensor gain only with kind = \"pd+srf\"",
                 ));
             }
             Ok(0.0)
         }
+        "pd+srf" if chosen != sensor => Ok(0.0),
+        "pd+srf" if sensor == "root" && root_surface_m(f) == 0.0 => Err(cx.invalid(
+            "hub.controller.sensor",
+            "root",
+            "a root strain gauge needs beam.section's thickness (or diameter): the strain is its half times the curvature",
+        )),
         "pd+srf" => {
-            let g = c.gain.ok_or_else(|| {
-                cx.invalid(
-                    "hub.controller.gain",
-                    "missing",
-                    "the tip-rate gain g_v in N·s/m (control.md §2)",
-                )
-            })?;
-            if g.is_finite() && g.abs() <= 1e6 {
+            let allowed = if sensor == "tip" {
+                "the tip-rate gain g_v in N·s/m (control.md §2)"
+            } else {
+                "the root strain-rate gain in N·s (per unit strain rate)"
+            };
+            let g = c
+                .gain
+                .ok_or_else(|| cx.invalid("hub.controller.gain", "missing", allowed))?;
+            if g.is_finite() && g.abs() <= 1e9 {
                 Ok(g)
             } else {
-                Err(cx.invalid("hub.controller.gain", g, "a gain in N·s/m within ±1e6"))
+                Err(cx.invalid("hub.controller.gain", g, "a finite gain within ±1e9"))
             }
         }
         other => Err(cx.invalid(
@@ -802,6 +810,14 @@ fn tip_rate_gain(cx: &Ctx, f: &SceneFile) -> Result<f64, SceneError> {
             "\"pd\", \"pd+srf\" or \"lqr\"",
         )),
     }
+}
+
+/// How far the root strain gauge sits from the neutral axis (m): half the
+/// section's thickness along X (half its diameter), 0 with no section.
+fn root_surface_m(f: &SceneFile) -> f64 {
+    let s = f.beam.section.as_ref();
+    s.and_then(|t| t.thickness.or(t.diameter))
+        .map_or(0.0, |t| 0.5 * t)
 }
 
 /// `[hub.controller]`'s LQR weights, when its kind is `lqr` (defaults: 1 per

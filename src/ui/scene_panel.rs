@@ -578,14 +578,43 @@ fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
         ui.colored_label(RED, e);
     }
     match p.value("hub.controller.kind") {
-        "pd+srf" => field(
-            ui,
-            p,
-            "hub.controller.gain",
-            "tip-rate gain",
-            "N·s/m",
-            Number,
-        ),
+        "pd+srf" => {
+            choice(
+                ui,
+                p,
+                "hub.controller.sensor",
+                "sensor",
+                &["tip", "root"],
+                |k| {
+                    // a gain per unit of the other sensor's signal would mean
+                    // something else: each sensor starts from a stable one
+                    let gain = if k == "root" { "30.0" } else { "10.0" };
+                    vec![
+                        Edit::set("hub.controller.sensor", k),
+                        Edit::set("hub.controller.gain", gain),
+                    ]
+                },
+            );
+            if p.value("hub.controller.sensor") == "root" {
+                field(
+                    ui,
+                    p,
+                    "hub.controller.gain",
+                    "strain-rate gain",
+                    "N·s",
+                    Number,
+                );
+            } else {
+                field(
+                    ui,
+                    p,
+                    "hub.controller.gain",
+                    "tip-rate gain",
+                    "N·s/m",
+                    Number,
+                );
+            }
+        }
         "lqr" => {
             field(
                 ui,
