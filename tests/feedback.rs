@@ -442,3 +442,81 @@ fn lqr_keeps_kalmans_return_difference_and_its_margins() {
     assert!(m.gain_up_db.is_none());
     assert!(m.gain_down_db.unwrap() <= -6.0);
 }
+
+#[test]
+fn the_actuator_limit_holds_at_every_step_and_is_reported() {
+    let (doc, _) = SceneDoc::open(std::path::Path::new("scenes/feedback-pd.toml")).unwrap();
+    let with = |sets: &[&str]| {
+        let edits = Edit::from_set_pairs(&sets.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+        let scene = doc.clone().apply(&edits).unwrap();
+        beamlab::sim::evaluate(&scene).unwrap()
+    };
+    let (_, free) = with(&[]);
+    assert!(
+        free.peak_force_n > 20.0,
+        "the move asks {} N",
+        free.peak_force_n
+    );
+    assert_eq!(free.saturated_s, 0.0);
+    // a 5 N actuator: never more, and the time at the limit is counted
+    let (run, limited) = with(&["hub.max_force=5"]);
+    let worst = run
+        .samples
+        .iter()
+        .fold(0.0f64, |m, s| m.max(s.hub_force_n[0].abs()));
+    assert!(worst <= 5.0 + 1e-12, "{worst} N");
+    assert!(
+        limited.saturated_s > 0.05,
+        "{} s at the limit",
+        limited.saturated_s
+    );
+    assert!((limited.peak_force_n - 5.0).abs() < 1e-9);
+    // the books balance with the held force too
+    let scale = run
+        .samples
+        .iter()
+        .fold(0.0f64, |m, s| m.max(s.energy_j[0] + s.energy_j[1]));
+    let err = run.samples.iter().fold(0.0f64, |m, s| {
+        let [k, v, d, w] = s.energy_j;
+        m.max((k + v + d - w).abs())
+    });
+    assert!(err < 1e-3 * scale, "energy error {err} J of {scale} J");
+    // a limit that never binds: the sampled loop (held over each 1 ms step)
+    // is the continuous one, to the hold's half-step delay
+    let (_, held) = with(&["hub.max_force=1e6"]);
+    assert_eq!(held.saturated_s, 0.0);
+    assert!(
+        ((held.residual_m - free.residual_m) / free.residual_m).abs() < 0.01,
+        "held {} m, continuous {} m",
+        held.residual_m,
+        free.residual_m
+    );
+    // the hold's error is first order in the step: halving it halves the
+    // largest gap between the held and the continuous hub paths
+    let gap = |dt: &str| {
+        let (a, _) = with(&["hub.max_force=1e6", &format!("sim.dt={dt}")]);
+        let (b, _) = with(&[&format!("sim.dt={dt}")]);
+        a.samples
+            .iter()
+            .zip(&b.samples)
+            .fold(0.0f64, |m, (x, y)| m.max((x.hub_m[0] - y.hub_m[0]).abs()))
+    };
+    let (coarse, fine) = (gap("0.001"), gap("0.0005"));
+    assert!(
+        (1.7..2.3).contains(&(coarse / fine)),
+        "gaps {coarse} m at 1 ms, {fine} m at 0.5 ms"
+    );
+    // a limit needs a force drive with a servo
+    let e = doc
+        .clone()
+        .apply(&Edit::from_set_pairs(&[
+            "hub.drive=\"position\"".into(),
+            "hub.max_force=5".into(),
+        ]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("hub.max_force") || e.contains("hub.servo"),
+        "{e}"
+    );
+}

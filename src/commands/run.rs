@@ -23,12 +23,12 @@ pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<
         );
         writeln!(
             w,
-            "t,cmd_x,cmd_y,ref_x,ref_y,hub_x,hub_y,defl_x,defl_y,defl_z,kinetic_j,potential_j,dissipated_j,work_j"
+            "t,cmd_x,cmd_y,ref_x,ref_y,hub_x,hub_y,defl_x,defl_y,defl_z,kinetic_j,potential_j,dissipated_j,work_j,force_x,force_y"
         )?;
         for s in &run.samples {
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 s.t_s,
                 s.cmd_m[0],
                 s.cmd_m[1],
@@ -42,7 +42,9 @@ pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<
                 s.energy_j[0],
                 s.energy_j[1],
                 s.energy_j[2],
-                s.energy_j[3]
+                s.energy_j[3],
+                s.hub_force_n[0],
+                s.hub_force_n[1]
             )?;
         }
         w.flush()?;
@@ -65,6 +67,13 @@ pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<
         println!("  shaper delay      {:.4} s", m.delay_s);
         println!("  move time         {:.4} s", m.move_time_s);
         println!("  contour error     {:.4} mm", m.contour_error_m * 1e3);
+        if matches!(scene.params.hub.drive, beamlab::model::Drive::Force { .. }) {
+            println!("  peak hub force    {:.3} N", m.peak_force_n);
+            println!("  control effort    {:.4} N²·s", m.effort_n2_s);
+            if let Some(max) = scene.params.hub.max_force_n {
+                println!("  at the {max} N limit  {:.3} s", m.saturated_s);
+            }
+        }
         println!(
             "  steps             {} at dt = {} s",
             (scene.duration_s / scene.dt_s).round(),

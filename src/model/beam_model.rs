@@ -64,6 +64,10 @@ pub struct Outputs {
     pub dissipated_j: f64,
     /// Work done by the drive so far (J).
     pub work_j: f64,
+    /// The force on the hub now [x, y] (N), force drive.
+    pub hub_force_n: [f64; 2],
+    /// Steps so far in which the actuator was at its limit (`hub.max_force`).
+    pub saturated_steps: u64,
 }
 
 /// The cubic part of a nonlinear model and its scratch state.
@@ -133,9 +137,15 @@ impl BeamModel {
             let k = g.stiffness(eis[i]);
             let axis = match params.hub.drive {
                 Drive::Position => LinearAxis::position(&g, &k, &b.damping, dt_s)?,
-                Drive::Force { servo } => {
-                    LinearAxis::force(&g, &k, &b.damping, masses[i], servo, dt_s)?
-                }
+                Drive::Force { servo } => LinearAxis::force(
+                    &g,
+                    &k,
+                    &b.damping,
+                    masses[i],
+                    servo,
+                    params.hub.max_force_n,
+                    dt_s,
+                )?,
             };
             axes.push(axis);
         }
@@ -416,6 +426,8 @@ impl BeamModel {
             o.potential_j += a.potential_j();
             o.dissipated_j += a.dissipated_j;
             o.work_j += a.work_j;
+            o.hub_force_n[i] = a.hub_force_n();
+            o.saturated_steps += a.saturated_steps;
             if self.params.kind == ModelKind::Spatial {
                 a.galerkin_state(&mut q[..n], &mut qd[..n]);
                 let g = &self.galerkin.slope;

@@ -75,9 +75,13 @@ pub struct DenseCore {
     /// Velocity scale s_r of the balanced state [η, η̇/s].
     scale: Vec<f64>,
     prop: DensePropagator,
-    /// The controller's gains on y = [h, q] and on ẏ (`feedback::LoopMatrices`).
+    /// The controller's gains on y = [h, q] and on ẏ (`feedback::LoopMatrices`),
+    /// folded into the propagator (zero here when `sampled`).
     position_gain: DVector<f64>,
     rate_gain: DVector<f64>,
+    /// A controller evaluated at each step's start, held over the step and
+    /// clamped to the actuator's limit (`hub.max_force`), instead of folded in.
+    sampled: Option<Sampled>,
     /// Balanced state.
     z: DVector<f64>,
     z_next: DVector<f64>,
@@ -96,6 +100,16 @@ pub struct DenseCore {
     /// A buffer of nf values (the scaled velocities), so a step allocates nothing.
     work: DVector<f64>,
     n: usize,
+}
+
+/// A sampled, saturating controller: its gains (as in `LoopMatrices`), the
+/// limit, and the force it holds over the current step.
+#[derive(Debug, Clone)]
+struct Sampled {
+    position_gain: DVector<f64>,
+    rate_gain: DVector<f64>,
+    max_force_n: f64,
+    held_n: f64,
 }
 
 /// Either core.
@@ -122,6 +136,8 @@ pub struct LinearAxis {
     pub work_j: f64,
     /// ∫F dt on the hub so far (N·s), force drive.
     pub impulse_n_s: f64,
+    /// Steps so far in which a sampled controller was at its limit.
+    pub saturated_steps: u64,
     last_input: AxisInput,
     last_dissipation_w: f64,
     last_power_w: f64,
@@ -174,6 +190,7 @@ impl LinearAxis {
             dissipated_j: 0.0,
             work_j: 0.0,
             impulse_n_s: 0.0,
+            saturated_steps: 0,
             last_input: AxisInput::default(),
             last_dissipation_w: 0.0,
             last_power_w: 0.0,
@@ -182,20 +199,38 @@ impl LinearAxis {
         })
     }
 
-    /// Force-driven direction: hub mass `hub_mass_kg`, stiffness `k`, optional servo.
+    /// Force-driven direction: hub mass `hub_mass_kg`, stiffness `k`, optional
+    /// servo; with `max_force_n`, the servo is sampled and clamped.
     pub fn force(
         g: &Galerkin,
         k: &DMatrix<f64>,
         damping: &Damping,
         hub_mass_kg: f64,
         servo: Option<Servo>,
+        max_force_n: Option<f64>,
         dt_s: f64,
     ) -> Result<Self, ModelError> {
         let n = g.n();
         let nf = n + 1;
         // the beam's damping on the flexible block (§8.2), the servo's gains
-        // and its tip-rate feedback folded in (control.md §2)
-        let loop_m = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, servo)?;
+        // and its tip-rate feedback folded in (control.md §2); a saturating
+        // servo cannot be folded in (it is not linear): the plant alone is
+        // propagated, the servo evaluated at each step
+        let mut loop_m = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, servo)?;
+        let sampled = match (max_force_n, servo.is_some()) {
+            (Some(max), true) => {
+                let plant = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, None)?;
+                let s = Sampled {
+                    position_gain: loop_m.position_gain.clone(),
+                    rate_gain: loop_m.rate_gain.clone(),
+                    max_force_n: max,
+                    held_n: 0.0,
+                };
+                loop_m = plant;
+                Some(s)
+            }
+            _ => None,
+        };
         let (m_full, k_full, c_full, c_qq) = (
             loop_m.mass,
             loop_m.stiffness,
@@ -237,6 +272,7 @@ impl LinearAxis {
                 prop,
                 position_gain,
                 rate_gain,
+                sampled,
                 z: DVector::zeros(2 * nf),
                 z_next: DVector::zeros(2 * nf),
                 mass_full: m_full,
@@ -253,6 +289,7 @@ impl LinearAxis {
             dissipated_j: 0.0,
             work_j: 0.0,
             impulse_n_s: 0.0,
+            saturated_steps: 0,
             last_input: AxisInput::default(),
             last_dissipation_w: 0.0,
             last_power_w: 0.0,
@@ -266,6 +303,7 @@ impl LinearAxis {
         self.dissipated_j = 0.0;
         self.work_j = 0.0;
         self.impulse_n_s = 0.0;
+        self.saturated_steps = 0;
         self.last_input = input;
         match &mut self.core {
             Core::Modal(c) => {
@@ -273,6 +311,9 @@ impl LinearAxis {
                 c.eta_dot.iter_mut().for_each(|x| *x = 0.0);
             }
             Core::Dense(c) => {
+                if let Some(s) = c.sampled.as_mut() {
+                    s.held_n = 0.0;
+                }
                 c.y.fill(0.0);
                 c.y_dot.fill(0.0);
                 c.y[0] = input.pos_m;
@@ -360,9 +401,30 @@ impl LinearAxis {
     }
 
     /// Hub force from the controller and the external force at the state
-    /// y = [h, q], ẏ and the input: f = f_ext + g_y[0] r + g_ẏ[0] ṙ − g_yᵀy − g_ẏᵀẏ.
+    /// y = [h, q], ẏ and the input: f = f_ext + g_y[0] r + g_ẏ[0] ṙ − g_yᵀy − g_ẏᵀẏ
+    /// (a sampled controller: the force it holds).
     fn hub_force(c: &DenseCore, input: &AxisInput) -> f64 {
+        if let Some(s) = &c.sampled {
+            return input.force_n + s.held_n;
+        }
         Self::dense_input(c, input) - c.position_gain.dot(&c.y) - c.rate_gain.dot(&c.y_dot)
+    }
+
+    /// A sampled controller's force now, clamped; and whether it was.
+    fn sampled_force(s: &Sampled, c: &DenseCore, input: &AxisInput) -> (f64, bool) {
+        let f = s.position_gain[0] * input.pos_m + s.rate_gain[0] * input.vel_m_s
+            - s.position_gain.dot(&c.y)
+            - s.rate_gain.dot(&c.y_dot);
+        let clamped = f.clamp(-s.max_force_n, s.max_force_n);
+        (clamped, clamped != f)
+    }
+
+    /// The force on the hub now (N): 0 on a position-driven direction.
+    pub fn hub_force_n(&self) -> f64 {
+        match &self.core {
+            Core::Modal(_) => 0.0,
+            Core::Dense(_) => self.last_force_n,
+        }
     }
 
     /// The scalar FOH input u = f_ext + g_y[0]·r + g_ẏ[0]·ṙ of the dense
@@ -416,8 +478,18 @@ impl LinearAxis {
                 }
             }
             Core::Dense(c) => {
-                let u0 = Self::dense_input(c, &prev);
-                let u1 = Self::dense_input(c, &next);
+                let (mut u0, mut u1) = (Self::dense_input(c, &prev), Self::dense_input(c, &next));
+                if let Some(s) = &c.sampled {
+                    // evaluated at the step's start, held to its end
+                    let (f, at_limit) = Self::sampled_force(s, c, &prev);
+                    u0 += f;
+                    u1 += f;
+                    self.saturated_steps += u64::from(at_limit);
+                    if let Some(s) = c.sampled.as_mut() {
+                        s.held_n = f;
+                    }
+                    self.last_force_n = prev.force_n + f;
+                }
                 let h0 = c.y[0];
                 c.prop.step_into(&c.z, u0, u1, &mut c.z_next);
                 std::mem::swap(&mut c.z, &mut c.z_next);

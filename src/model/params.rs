@@ -182,6 +182,9 @@ pub struct HubParams {
     pub mass_y_kg: f64,
     /// Position or force drive.
     pub drive: Drive,
+    /// The actuator's largest force (N), force drive with a servo only: the
+    /// controller is then sampled every step (held over it) and clamped.
+    pub max_force_n: Option<f64>,
 }
 
 impl Default for HubParams {
@@ -190,6 +193,7 @@ impl Default for HubParams {
             mass_x_kg: 1.5,
             mass_y_kg: 1.5,
             drive: Drive::Position,
+            max_force_n: None,
         }
     }
 }

@@ -151,6 +151,8 @@ pub struct HubFile {
     pub servo: Option<ServoFile>,
     /// Feedback beyond the servo's PD.
     pub controller: Option<ControllerFile>,
+    /// N: the actuator's limit.
+    pub max_force: Option<f64>,
 }
 
 /// `[hub.controller]`

@@ -421,6 +421,18 @@ pub fn resolve(
         ));
     }
     let disturbance = tip_impulse(&cx, f)?;
+    let max_force_n = match h.max_force {
+        None => None,
+        Some(_) if !matches!(drive, Drive::Force { servo: Some(_) }) => {
+            return Err(cx.invalid(
+                "hub.max_force",
+                "given",
+                "an actuator limit only with hub.drive = \"force\" and a hub.servo",
+            ));
+        }
+        Some(m) if m.is_finite() && m > 0.0 => Some(m),
+        Some(m) => return Err(cx.invalid("hub.max_force", m, "a force > 0 in N")),
+    };
 
     let m = &f.model;
     let kind = match m.kind.as_deref().unwrap_or("planar") {
@@ -470,6 +482,7 @@ pub fn resolve(
             mass_x_kg: mass_x,
             mass_y_kg: mass_y,
             drive,
+            max_force_n,
         },
         kind,
         gravity,

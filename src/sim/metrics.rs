@@ -33,6 +33,12 @@ pub struct Metrics {
     pub contour_error_m: f64,
     /// Unshaped command duration plus delay (s).
     pub move_time_s: f64,
+    /// Max |hub force| over the run's samples (N; 0 on a position drive).
+    pub peak_force_n: f64,
+    /// The control effort ∫ |f|² dt over the run (N²·s).
+    pub effort_n2_s: f64,
+    /// Time the actuator spent at its limit (s; `hub.max_force`).
+    pub saturated_s: f64,
 }
 
 fn magnitude(s: &Sample) -> f64 {
@@ -163,7 +169,31 @@ pub fn metrics(name: &str, run: &RunResult, unshaped: &RunResult, window_s: f64)
         peak_m: peak(run),
         contour_error_m: contour_error_m(&run.samples, delay_s),
         move_time_s: run.command_unshaped_end_s - run.command_start_s + delay_s,
+        peak_force_n: run
+            .samples
+            .iter()
+            .fold(0.0, |m, s| m.max(s.hub_force_n[0].hypot(s.hub_force_n[1]))),
+        effort_n2_s: effort_n2_s(&run.samples),
+        saturated_s: saturated_s(run),
     }
+}
+
+/// ∫ |f|² dt over the samples, by the trapezoid rule.
+fn effort_n2_s(samples: &[Sample]) -> f64 {
+    samples
+        .windows(2)
+        .map(|w| {
+            let sq = |s: &Sample| s.hub_force_n[0].powi(2) + s.hub_force_n[1].powi(2);
+            0.5 * (sq(&w[0]) + sq(&w[1])) * (w[1].t_s - w[0].t_s)
+        })
+        .sum()
+}
+
+/// The time at the actuator's limit: the steps counted at it by the end.
+fn saturated_s(run: &RunResult) -> f64 {
+    run.samples
+        .last()
+        .map_or(0.0, |s| s.saturated_steps as f64 * run.step_s)
 }
 
 /// The scene's own run and its metrics (the unshaped reference run as well

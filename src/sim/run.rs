@@ -23,6 +23,10 @@ pub struct Sample {
     pub tip_deflection_m: [f64; 3],
     /// Kinetic, potential, dissipated energy and work (J).
     pub energy_j: [f64; 4],
+    /// The force on the hub [x, y] (N), force drive.
+    pub hub_force_n: [f64; 2],
+    /// Steps so far at the actuator's limit (`hub.max_force`).
+    pub saturated_steps: u64,
 }
 
 /// A finished run: its samples and what shaped it.
@@ -38,6 +42,8 @@ pub struct RunResult {
     pub command_end_s: f64,
     /// Impulses per axis.
     pub impulses: [Vec<Impulse>; 2],
+    /// The simulation's step (s).
+    pub step_s: f64,
 }
 
 /// The model's hub input for a command sample.
@@ -86,6 +92,8 @@ pub fn run_with(scene: &Scene, impulses: &[Vec<Impulse>; 2]) -> Result<RunResult
             hub_m: o.hub_m,
             tip_deflection_m: o.tip_deflection_m,
             energy_j: [o.kinetic_j, o.potential_j, o.dissipated_j, o.work_j],
+            hub_force_n: o.hub_force_n,
+            saturated_steps: o.saturated_steps,
         });
     };
     record(&model, 0.0, &mut samples);
@@ -102,5 +110,6 @@ pub fn run_with(scene: &Scene, impulses: &[Vec<Impulse>; 2]) -> Result<RunResult
         command_unshaped_end_s: shaped.inner.end_time_s(),
         command_end_s: shaped.end_time_s(),
         impulses: impulses.clone(),
+        step_s: scene.dt_s,
     })
 }
