@@ -520,3 +520,67 @@ fn the_actuator_limit_holds_at_every_step_and_is_reported() {
         "{e}"
     );
 }
+
+#[test]
+fn a_digital_controller_rings_at_its_zero_order_hold_poles() {
+    // PD with tip-rate feedback updated at 100 Hz (every 10 steps of 1 ms)
+    // and held: at the update instants the loop is x⁺ = (Φ − Γ Kᵀ) x with
+    // Φ = e^{AT}, Γ = ∫₀ᵀ e^{As} ds B, computed here from the plant
+    let edits = Edit::from_set_pairs(&[
+        "hub.control_rate=100".to_string(),
+        "disturbance.at=0.1".to_string(),
+        "sim.duration=3".to_string(),
+        "sim.output_dt=0.01".to_string(),
+    ]);
+    // the samples at the update instants from 0.81 s (the fast poles died
+    // out: with them the pencil's conditioning, not the loop, sets its error)
+    let (scene, y) = knock_response(&edits, 0.805);
+    let p = &scene.params;
+    let Drive::Force { servo: Some(servo) } = p.hub.drive else {
+        panic!("a servo");
+    };
+    let g = beamlab::model::galerkin::Galerkin::of(p);
+    let k = g.stiffness(p.beam.ei_x_n_m2);
+    use beamlab::model::feedback::{first_order, loop_matrices};
+    let plant = loop_matrices(&g, &k, &p.beam.damping, p.hub.mass_x_kg, None).unwrap();
+    let looped = loop_matrices(&g, &k, &p.beam.damping, p.hub.mass_x_kg, Some(servo)).unwrap();
+    let (a, b) = first_order(&plant.mass, &plant.damping, &plant.stiffness).unwrap();
+    let n = a.nrows();
+    let t = 0.01;
+    let mut aug = DMatrix::zeros(n + 1, n + 1);
+    aug.view_mut((0, 0), (n, n)).copy_from(&(&a * t));
+    aug.view_mut((0, n), (n, 1)).copy_from(&(&b * t));
+    let e = aug.exp();
+    let phi = e.view((0, 0), (n, n)).into_owned();
+    let gamma = e.view((0, n), (n, 1)).into_owned();
+    let nf = n / 2;
+    let mut gains = DMatrix::zeros(1, n);
+    for j in 0..nf {
+        gains[(0, j)] = looped.position_gain[j];
+        gains[(0, nf + j)] = looped.rate_gain[j];
+    }
+    let closed = &phi - &gamma * &gains;
+    let z_loop = closed.complex_eigenvalues();
+    assert!(
+        z_loop.iter().all(|z| z.norm() < 1.0),
+        "the digital loop is stable"
+    );
+    // the pencil on the samples finds the slowest of those poles (in z, so
+    // the modes above 50 Hz alias harmlessly)
+    let fitted: Vec<Complex<f64>> = pencil_poles(&y, t, 14)
+        .iter()
+        .map(|l| (l * t).exp())
+        .collect();
+    let mut slow: Vec<Complex<f64>> = z_loop.iter().copied().collect();
+    slow.sort_by(|p, q| q.norm().total_cmp(&p.norm()));
+    for z in &slow[..4] {
+        let nearest = fitted
+            .iter()
+            .map(|f| (f - z).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1e-6,
+            "pole z = {z}: nearest fitted {nearest} away"
+        );
+    }
+}

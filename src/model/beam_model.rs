@@ -12,7 +12,7 @@ use nalgebra::DVector;
 
 use super::error::ModelError;
 use super::galerkin::{CubicTensors, Galerkin};
-use super::linear_axis::{AxisInput, Core, LinearAxis};
+use super::linear_axis::{AxisInput, Core, LinearAxis, Sampling};
 use super::modal::{critical_gravity_factor, critical_tip_mass_kg};
 use super::modes::MAX_MODES;
 use super::nonlinear::{Coupling, CubicTerms, MAX_NL_MODES, SubState};
@@ -42,6 +42,29 @@ impl HubInput {
             acc_m_s2: self.acc_m_s2[i],
             force_n: self.force_n[i],
         }
+    }
+}
+
+/// Steps per update of a controller at `rate_hz` (a whole number of steps
+/// of `dt_s`, within 1e-6 of one), None without a rate.
+pub fn control_steps(rate_hz: Option<f64>, dt_s: f64) -> Result<Option<u32>, ModelError> {
+    let Some(rate) = rate_hz else {
+        return Ok(None);
+    };
+    let steps = 1.0 / (rate * dt_s);
+    let whole = steps.round();
+    let ok = rate.is_finite() && rate > 0.0 && (1.0..=1e6).contains(&whole);
+    if ok && (steps - whole).abs() < 1e-6 * whole {
+        Ok(Some(whole as u32))
+    } else {
+        Err(ModelError::OutOfRange {
+            key: "hub.control_rate".into(),
+            value: rate.to_string(),
+            allowed: format!(
+                "a rate in Hz whose period is a whole number of steps of sim.dt = {dt_s} s (at most {} Hz)",
+                1.0 / dt_s
+            ),
+        })
     }
 }
 
@@ -122,6 +145,10 @@ impl BeamModel {
         }
         let b = &params.beam;
         let g = Galerkin::of(params);
+        let sampling = Sampling {
+            max_force_n: params.hub.max_force_n,
+            every_steps: control_steps(params.hub.control_rate_hz, dt_s)?,
+        };
         let n_axes = if params.kind == ModelKind::Spatial {
             2
         } else {
@@ -137,15 +164,9 @@ impl BeamModel {
             let k = g.stiffness(eis[i]);
             let axis = match params.hub.drive {
                 Drive::Position => LinearAxis::position(&g, &k, &b.damping, dt_s)?,
-                Drive::Force { servo } => LinearAxis::force(
-                    &g,
-                    &k,
-                    &b.damping,
-                    masses[i],
-                    servo,
-                    params.hub.max_force_n,
-                    dt_s,
-                )?,
+                Drive::Force { servo } => {
+                    LinearAxis::force(&g, &k, &b.damping, masses[i], servo, sampling, dt_s)?
+                }
             };
             axes.push(axis);
         }

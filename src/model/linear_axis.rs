@@ -108,8 +108,25 @@ pub struct DenseCore {
 struct Sampled {
     position_gain: DVector<f64>,
     rate_gain: DVector<f64>,
+    /// The limit (N; infinite without one).
     max_force_n: f64,
+    /// Steps between two updates of the force.
+    every: u32,
+    /// Steps until the next update (0: at this step's start).
+    countdown: u32,
     held_n: f64,
+    /// The held force was clamped.
+    at_limit: bool,
+}
+
+/// A controller that is sampled rather than folded in: its limit and how
+/// many steps it holds each force (`hub.max_force`, `hub.control_rate`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sampling {
+    /// The actuator's limit (N).
+    pub max_force_n: Option<f64>,
+    /// Steps between updates (None: continuous unless limited, then 1).
+    pub every_steps: Option<u32>,
 }
 
 /// Either core.
@@ -200,14 +217,15 @@ impl LinearAxis {
     }
 
     /// Force-driven direction: hub mass `hub_mass_kg`, stiffness `k`, optional
-    /// servo; with `max_force_n`, the servo is sampled and clamped.
+    /// servo; with a limit or a rate (`sampling`), the servo is sampled,
+    /// held and clamped.
     pub fn force(
         g: &Galerkin,
         k: &DMatrix<f64>,
         damping: &Damping,
         hub_mass_kg: f64,
         servo: Option<Servo>,
-        max_force_n: Option<f64>,
+        sampling: Sampling,
         dt_s: f64,
     ) -> Result<Self, ModelError> {
         let n = g.n();
@@ -217,19 +235,22 @@ impl LinearAxis {
         // servo cannot be folded in (it is not linear): the plant alone is
         // propagated, the servo evaluated at each step
         let mut loop_m = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, servo)?;
-        let sampled = match (max_force_n, servo.is_some()) {
-            (Some(max), true) => {
-                let plant = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, None)?;
-                let s = Sampled {
-                    position_gain: loop_m.position_gain.clone(),
-                    rate_gain: loop_m.rate_gain.clone(),
-                    max_force_n: max,
-                    held_n: 0.0,
-                };
-                loop_m = plant;
-                Some(s)
-            }
-            _ => None,
+        let is_sampled = sampling.max_force_n.is_some() || sampling.every_steps.is_some();
+        let sampled = if is_sampled && servo.is_some() {
+            let plant = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, None)?;
+            let s = Sampled {
+                position_gain: loop_m.position_gain.clone(),
+                rate_gain: loop_m.rate_gain.clone(),
+                max_force_n: sampling.max_force_n.unwrap_or(f64::INFINITY),
+                every: sampling.every_steps.unwrap_or(1).max(1),
+                countdown: 0,
+                held_n: 0.0,
+                at_limit: false,
+            };
+            loop_m = plant;
+            Some(s)
+        } else {
+            None
         };
         let (m_full, k_full, c_full, c_qq) = (
             loop_m.mass,
@@ -313,6 +334,8 @@ impl LinearAxis {
             Core::Dense(c) => {
                 if let Some(s) = c.sampled.as_mut() {
                     s.held_n = 0.0;
+                    s.countdown = 0;
+                    s.at_limit = false;
                 }
                 c.y.fill(0.0);
                 c.y_dot.fill(0.0);
@@ -480,15 +503,20 @@ impl LinearAxis {
             Core::Dense(c) => {
                 let (mut u0, mut u1) = (Self::dense_input(c, &prev), Self::dense_input(c, &next));
                 if let Some(s) = &c.sampled {
-                    // evaluated at the step's start, held to its end
-                    let (f, at_limit) = Self::sampled_force(s, c, &prev);
-                    u0 += f;
-                    u1 += f;
-                    self.saturated_steps += u64::from(at_limit);
+                    // evaluated at an update's start, held until the next
+                    let update = (s.countdown == 0).then(|| Self::sampled_force(s, c, &prev));
                     if let Some(s) = c.sampled.as_mut() {
-                        s.held_n = f;
+                        if let Some((f, at_limit)) = update {
+                            s.held_n = f;
+                            s.at_limit = at_limit;
+                            s.countdown = s.every;
+                        }
+                        s.countdown -= 1;
+                        u0 += s.held_n;
+                        u1 += s.held_n;
+                        self.saturated_steps += u64::from(s.at_limit);
+                        self.last_force_n = prev.force_n + s.held_n;
                     }
-                    self.last_force_n = prev.force_n + f;
                 }
                 let h0 = c.y[0];
                 c.prop.step_into(&c.z, u0, u1, &mut c.z_next);

@@ -185,6 +185,10 @@ pub struct HubParams {
     /// The actuator's largest force (N), force drive with a servo only: the
     /// controller is then sampled every step (held over it) and clamped.
     pub max_force_n: Option<f64>,
+    /// A digital controller's rate (Hz): its force is computed at this rate
+    /// and held in between (zero-order hold); 1 / rate must be a whole number
+    /// of steps. None: continuous (or, with `max_force_n`, every step).
+    pub control_rate_hz: Option<f64>,
 }
 
 impl Default for HubParams {
@@ -194,6 +198,7 @@ impl Default for HubParams {
             mass_y_kg: 1.5,
             drive: Drive::Position,
             max_force_n: None,
+            control_rate_hz: None,
         }
     }
 }

@@ -153,6 +153,8 @@ pub struct HubFile {
     pub controller: Option<ControllerFile>,
     /// N: the actuator's limit.
     pub max_force: Option<f64>,
+    /// Hz: a digital controller's rate.
+    pub control_rate: Option<f64>,
 }
 
 /// `[hub.controller]`

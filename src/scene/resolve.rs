@@ -433,6 +433,17 @@ pub fn resolve(
         Some(m) if m.is_finite() && m > 0.0 => Some(m),
         Some(m) => return Err(cx.invalid("hub.max_force", m, "a force > 0 in N")),
     };
+    let control_rate_hz = match h.control_rate {
+        None => None,
+        Some(_) if !matches!(drive, Drive::Force { servo: Some(_) }) => {
+            return Err(cx.invalid(
+                "hub.control_rate",
+                "given",
+                "a controller rate only with hub.drive = \"force\" and a hub.servo",
+            ));
+        }
+        Some(r) => Some(r),
+    };
 
     let m = &f.model;
     let kind = match m.kind.as_deref().unwrap_or("planar") {
@@ -483,6 +494,7 @@ pub fn resolve(
             mass_y_kg: mass_y,
             drive,
             max_force_n,
+            control_rate_hz,
         },
         kind,
         gravity,
@@ -497,6 +509,9 @@ pub fn resolve(
 
     let duration_s = cx.positive("sim.duration", f.sim.duration, 3.0)?;
     let dt_s = cx.positive("sim.dt", f.sim.dt, 0.001)?;
+    // a controller's period must be a whole number of steps
+    crate::model::beam_model::control_steps(params.hub.control_rate_hz, dt_s)
+        .map_err(|e| model_error(&cx, e))?;
     if dt_s > duration_s {
         return Err(cx.invalid(
             "sim.dt",
