@@ -48,6 +48,33 @@ fn tip_rate_feedback_is_chosen_tuned_and_its_spillover_shown() {
         "{}",
         pole_line(&h, "mode 1")
     );
+    // the pole map's poles in use are the closed loop's (Re λ, damped f)
+    let map = h
+        .state()
+        .sandbox
+        .view
+        .scene
+        .pole_map
+        .clone()
+        .expect("a pole map");
+    assert!(map.swept.contains("tip-rate gain 10"));
+    let want = beamlab::model::feedback::closed_loop_poles(&h.state().scene.params)
+        .unwrap()
+        .unwrap();
+    let m1 = &want[0];
+    let (re, fd) = (
+        -m1.damping_ratio * std::f64::consts::TAU * m1.freq_hz,
+        m1.freq_hz * (1.0 - m1.damping_ratio.powi(2)).sqrt(),
+    );
+    assert!(
+        map.now
+            .iter()
+            .any(|p| (p[0] - re).abs() < 1e-9 && (p[1] - fd).abs() < 1e-9),
+        "{:?} against ({re}, {fd})",
+        map.now
+    );
+    // the sweep from 0 to twice the gain holds every gain's poles
+    assert!(map.path.len() >= 24 * map.now.len());
     // 20 N·s/m: mode 3 unstable, and the warning says so
     type_into(&mut h, "tip-rate gain", "20");
     let app = h.state();

@@ -343,6 +343,7 @@ impl Sandbox {
         self.view.shaper = panel_from_scene(scene);
         self.view.scene.refresh(scene_values(scene, &self.doc));
         self.view.scene.modes = mode_rows(scene);
+        self.view.scene.pole_map = pole_map(scene);
         self.view.scene.modified = self.doc.modified;
         match &scene.motion {
             MotionSpec::Path { points_m, .. } => {

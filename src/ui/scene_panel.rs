@@ -38,6 +38,9 @@ pub struct ScenePanel {
     pub requests: Vec<Vec<Edit>>,
     /// The model's modes.
     pub modes: Vec<ModeRow>,
+    /// The closed loop's poles as the controller's gain is swept (set by
+    /// the app for a force-driven hub with a servo).
+    pub pole_map: Option<PoleMap>,
     /// The path typed into the save / open field.
     pub file_path: String,
     /// Save the scene to this path.
@@ -50,6 +53,18 @@ pub struct ScenePanel {
     pub message: Option<String>,
     /// The scene has edits that are not saved.
     pub modified: bool,
+}
+
+/// A root locus: the closed loop's poles as one gain of the controller runs
+/// from 0 to twice its value, each pole as (Re λ in 1/s, Im λ/2π in Hz).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PoleMap {
+    /// What is swept, with its unit and value now ("tip-rate gain 10 N·s/m").
+    pub swept: String,
+    /// Every pole of every gain of the sweep (Re λ 1/s, damped frequency Hz).
+    pub path: Vec<[f64; 2]>,
+    /// The poles at the gain in use.
+    pub now: Vec<[f64; 2]>,
 }
 
 impl ScenePanel {
@@ -616,33 +631,66 @@ fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
             }
         }
         "lqr" => {
-            field(
-                ui,
-                p,
-                "hub.controller.q_hub",
-                "weight: hub error",
-                "1/m²",
-                Number,
-            );
-            field(
-                ui,
-                p,
-                "hub.controller.q_beam",
-                "weight: beam energy",
-                "1/J",
-                Number,
-            );
-            field(
-                ui,
-                p,
-                "hub.controller.r_force",
-                "weight: force",
-                "1/N²",
-                Number,
-            );
+            lqr_fields(ui, p);
         }
         _ => {}
     }
+    if let Some(map) = &p.pole_map {
+        pole_map_ui(ui, map);
+    }
+}
+
+/// The LQR weights' fields.
+fn lqr_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
+    use FieldKind::*;
+    for (key, label, unit) in [
+        ("hub.controller.q_hub", "weight: hub error", "1/m²"),
+        ("hub.controller.q_beam", "weight: beam energy", "1/J"),
+        ("hub.controller.r_force", "weight: force", "1/N²"),
+    ] {
+        field(ui, p, key, label, unit, Number);
+    }
+}
+
+/// The root locus: the sweep's poles small and grey, the poles in use
+/// larger (red when one is unstable), the imaginary axis in red.
+fn pole_map_ui(ui: &mut egui::Ui, map: &PoleMap) {
+    use egui_plot::{Plot, Points, VLine};
+    ui.label(format!(
+        "poles as the {} goes from 0 to twice it",
+        map.swept
+    ));
+    let unstable = map.now.iter().any(|p| p[0] > 0.0);
+    Plot::new("pole map")
+        .height(170.0)
+        .x_axis_label("Re λ (1/s)")
+        .y_axis_label("damped frequency (Hz)")
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(
+            super::plots::nice_steps_for(3.0),
+        ))
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(
+            super::plots::nice_steps_for(3.0),
+        ))
+        .x_axis_formatter(super::plots::tick_label)
+        .y_axis_formatter(super::plots::tick_label)
+        .allow_scroll(false)
+        .show(ui, |pu| {
+            pu.vline(VLine::new("stability edge", 0.0).color(egui::Color32::from_rgb(230, 80, 70)));
+            pu.points(
+                Points::new("sweep", map.path.clone())
+                    .radius(1.2)
+                    .color(egui::Color32::GRAY),
+            );
+            pu.points(
+                Points::new("in use", map.now.clone())
+                    .radius(3.5)
+                    .color(if unstable {
+                        egui::Color32::from_rgb(230, 80, 70)
+                    } else {
+                        egui::Color32::from_rgb(90, 150, 240)
+                    }),
+            );
+        });
 }
 
 /// The motion panel: the kind, its keys; drawn paths come from the canvas.
