@@ -353,7 +353,7 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
     }
     put("sim.duration", num(scene.duration_s));
     let kind = doc.get("motion.kind").unwrap_or_else(|| "hold".into());
-    for (k, default) in crate::ui::scene_panel::motion_defaults(&kind) {
+    for (k, default) in crate::ui::motion_panel::motion_defaults(&kind) {
         let key = format!("motion.{k}");
         let value = doc.get(&key).unwrap_or_else(|| default.to_string());
         put(&key, value);
@@ -381,7 +381,7 @@ const POLE_MAP_MAX_HZ: f64 = 100.0;
 /// strain-rate) gain swept for `pd+srf`, the servo's kd for `pd`, the force
 /// weight's inverse for `lqr`; each pole as (Re λ in 1/s, its damped
 /// frequency Im λ/2π in Hz). None without a servo.
-pub fn pole_map(scene: &Scene) -> Option<crate::ui::scene_panel::PoleMap> {
+pub fn pole_map(scene: &Scene) -> Option<crate::ui::PoleMap> {
     use crate::model::Drive;
     use crate::model::feedback::closed_loop_poles;
     let Drive::Force { servo: Some(servo) } = scene.params.hub.drive else {
@@ -451,7 +451,7 @@ pub fn pole_map(scene: &Scene) -> Option<crate::ui::scene_panel::PoleMap> {
     let path = (0..SWEEP_POINTS)
         .flat_map(|i| points(2.0 * i as f64 / (SWEEP_POINTS - 1) as f64))
         .collect();
-    Some(crate::ui::scene_panel::PoleMap {
+    Some(crate::ui::PoleMap {
         swept,
         path,
         now: points(1.0),

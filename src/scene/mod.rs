@@ -7,11 +7,15 @@
 //! shaper choice, checking every value; its errors name the key and, where the
 //! key is in the file, its line and column.
 
+mod context;
 pub mod edit;
 pub mod file;
 pub mod lesson;
 pub mod locate;
 pub mod resolve;
+mod resolve_hub;
+mod resolve_motion;
+mod resolve_shaper;
 
 pub use file::SceneFile;
 pub use resolve::{MotionSpec, Scene, ShaperAxes, ShaperChoice, ViewSpec};

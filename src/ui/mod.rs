@@ -5,10 +5,13 @@
 
 pub mod canvas;
 pub mod compare_panel;
+pub mod control_panel;
 pub mod explore_panel;
+pub mod fields;
 pub mod ident_panel;
 pub mod labels;
 pub mod lesson_card;
+pub mod motion_panel;
 pub mod plots;
 pub mod present;
 pub mod scene_panel;
@@ -20,9 +23,11 @@ use crate::frame::ColorBy;
 use crate::render::CameraPreset;
 pub use canvas::{Canvas, Tool, canvas_ui};
 pub use compare_panel::{ComparePanel, compare_ui};
+pub use fields::{ModeRow, PoleMap, ScenePanel};
 pub use ident_panel::{IdentExperiment, IdentOutcome, IdentState, ident_ui};
+pub use motion_panel::motion_ui;
 pub use plots::{PlotData, PlotSample, plots_ui};
-pub use scene_panel::{ModeRow, ScenePanel, beam_ui, file_ui, hub_ui, motion_ui};
+pub use scene_panel::{beam_ui, file_ui, hub_ui};
 pub use shaper_panel::{AxisDesign, ShaperInfo, ShaperPanel, shaper_ui};
 
 /// What the side panel controls.

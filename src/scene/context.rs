@@ -1,0 +1,98 @@
+//! The context a scene is resolved in: its text, its path and the `--set`
+//! overrides, so every refusal names where the value was written.
+
+use super::SceneError;
+use super::locate::locate_key;
+use crate::motion::MotionError;
+
+/// Where a scene's text came from, so an error can name its file, line and
+/// column (or `--set`): what every resolving function is handed.
+pub(crate) struct Ctx<'a> {
+    /// The scene file's text.
+    pub(crate) text: &'a str,
+    /// Its path as shown.
+    pub(crate) path: &'a str,
+    /// `--set` overrides were applied.
+    pub(crate) overridden: bool,
+    /// The overrides, as given.
+    pub(crate) overrides: &'a [String],
+}
+
+impl Ctx<'_> {
+    pub(crate) fn location(&self, key: &str) -> String {
+        if self.overridden {
+            let prefix = format!("{key}=");
+            if self
+                .overrides
+                .iter()
+                .any(|o| o.trim_start().starts_with(&prefix))
+            {
+                return "--set".to_string();
+            }
+        }
+        match locate_key(self.text, key) {
+            Some((l, c)) => format!("{}:{l}:{c}", self.path),
+            None => self.path.to_string(),
+        }
+    }
+
+    pub(crate) fn invalid(
+        &self,
+        key: &str,
+        value: impl ToString,
+        allowed: impl Into<String>,
+    ) -> SceneError {
+        SceneError::Invalid {
+            location: self.location(key),
+            key: key.to_string(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+
+    /// A motion planning error at its key.
+    pub(crate) fn motion(&self, e: MotionError) -> SceneError {
+        self.invalid(&e.key, e.value, e.allowed)
+    }
+
+    pub(crate) fn positive(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, SceneError> {
+        let x = v.unwrap_or(default);
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a finite number > 0"))
+        }
+    }
+
+    pub(crate) fn non_negative(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        default: f64,
+    ) -> Result<f64, SceneError> {
+        let x = v.unwrap_or(default);
+        if x.is_finite() && x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, x, "a finite number ≥ 0"))
+        }
+    }
+
+    pub(crate) fn point(
+        &self,
+        key: &str,
+        v: &Option<Vec<f64>>,
+        default: [f64; 2],
+    ) -> Result<[f64; 2], SceneError> {
+        match v {
+            None => Ok(default),
+            Some(p) if p.len() == 2 && p.iter().all(|x| x.is_finite()) => Ok([p[0], p[1]]),
+            Some(p) => Err(self.invalid(key, format!("{p:?}"), "two finite numbers [x, y] in m")),
+        }
+    }
+}

@@ -1,0 +1,207 @@
+//! `[motion]` resolved: the kind, its keys and their defaults, the limits,
+//! and the motion planning's refusals placed at their keys.
+
+use super::SceneError;
+use super::context::Ctx;
+use super::file::SceneFile;
+use crate::motion::{
+    Corner, CurveShape, Limits, MotionSpec, MoveProfile, Signal, Sweep, check_limit,
+};
+
+pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
+    let mo = &f.motion;
+    let kind = mo.kind.as_deref().unwrap_or("hold");
+    let from = cx.point("motion.from", &mo.from, [0.0, 0.0])?;
+    let start_s = cx.non_negative("motion.start", mo.start, 0.0)?;
+    let limit = |key: &str, v: Option<f64>| check_limit(key, v).map_err(|e| cx.motion(e));
+    let limits = Limits {
+        velocity: limit("motion.max_velocity", mo.max_velocity)?,
+        acceleration: limit("motion.max_acceleration", mo.max_acceleration)?,
+        jerk: limit("motion.max_jerk", mo.max_jerk)?,
+    };
+    let points = |key: &str| -> Result<Vec<[f64; 2]>, SceneError> {
+        let list = mo
+            .points
+            .as_ref()
+            .ok_or_else(|| cx.invalid(key, "missing", "a list of points [[x, y], ...] in m"))?;
+        list.iter()
+            .map(|p| match p.as_slice() {
+                [x, y] => Ok([*x, *y]),
+                _ => Err(cx.invalid(key, format!("{p:?}"), "points of two numbers [x, y] in m")),
+            })
+            .collect()
+    };
+    // keys that belong to other kinds are refused, so a typo'd kind does not go unnoticed
+    let allowed: &[&str] = match kind {
+        "hold" => &["from"],
+        "move" => &[
+            "from",
+            "to",
+            "duration",
+            "profile",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+            "max_jerk",
+        ],
+        "path" => &[
+            "from",
+            "points",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+            "max_jerk",
+            "corner",
+        ],
+        "drawn" => &[
+            "from",
+            "points",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+        ],
+        "circle" => &["from", "center", "radius", "duration", "laps", "start"],
+        "figure8" => &["from", "center", "size", "duration", "laps", "start"],
+        "chirp" => &[
+            "from",
+            "axis",
+            "amplitude",
+            "f0",
+            "f1",
+            "duration",
+            "start",
+            "sweep",
+        ],
+        "multisine" => &["from", "axis", "amplitude", "freqs", "duration", "start"],
+        other => {
+            return Err(cx.invalid(
+                "motion.kind",
+                other,
+                "one of move, path, circle, figure8, drawn, chirp, multisine, hold",
+            ));
+        }
+    };
+    // (a kind switched by --set may leave the old kind's keys behind: allowed)
+    let kind_overridden = cx.overridden
+        && cx
+            .overrides
+            .iter()
+            .any(|o| o.trim_start().starts_with("motion.kind="));
+    for key in mo.given_keys() {
+        if !kind_overridden && key != "kind" && !allowed.contains(&key) {
+            return Err(cx.invalid(
+                &format!("motion.{key}"),
+                "given",
+                format!("only {} with kind = \"{kind}\"", allowed.join(", ")),
+            ));
+        }
+    }
+    let axis = || match mo.axis.as_deref().unwrap_or("x") {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        other => Err(cx.invalid("motion.axis", other, "\"x\" or \"y\"")),
+    };
+    Ok(match kind {
+        "hold" => MotionSpec::Hold { at_m: from },
+        "move" => {
+            let name = mo.profile.as_deref().unwrap_or("quintic");
+            let profile = MoveProfile::parse(name).ok_or_else(|| {
+                cx.invalid(
+                    "motion.profile",
+                    name,
+                    "\"quintic\", \"cycloidal\", \"trapezoid\" or \"scurve\"",
+                )
+            })?;
+            MotionSpec::Move {
+                from_m: from,
+                to_m: cx.point("motion.to", &mo.to, [0.05, 0.0])?,
+                start_s,
+                duration_s: mo.duration,
+                profile,
+                limits,
+            }
+        }
+        "path" => {
+            let corner = match &mo.corner {
+                None => Corner::Stop,
+                Some(toml::Value::String(s)) if s == "stop" => Corner::Stop,
+                Some(toml::Value::Float(r)) => Corner::Blend(*r),
+                Some(toml::Value::Integer(r)) => Corner::Blend(*r as f64),
+                Some(other) => {
+                    return Err(cx.invalid(
+                        "motion.corner",
+                        other,
+                        "\"stop\" or a blend radius > 0 m",
+                    ));
+                }
+            };
+            MotionSpec::Path {
+                points_m: points("motion.points")?,
+                start_s,
+                limits,
+                corner,
+            }
+        }
+        "drawn" => MotionSpec::Drawn {
+            points_m: points("motion.points")?,
+            start_s,
+            limits,
+        },
+        "circle" | "figure8" => {
+            let shape = if kind == "circle" {
+                CurveShape::Circle {
+                    radius_m: cx.positive("motion.radius", mo.radius, 0.05)?,
+                }
+            } else {
+                let size = cx.point("motion.size", &mo.size, [0.1, 0.05])?;
+                CurveShape::Figure8 { size_m: size }
+            };
+            MotionSpec::Curve {
+                center_m: cx.point("motion.center", &mo.center, from)?,
+                shape,
+                lap_s: cx.positive(
+                    "motion.duration",
+                    mo.duration,
+                    if kind == "circle" { 1.0 } else { 2.0 },
+                )?,
+                laps: cx.positive("motion.laps", mo.laps, 1.0)?,
+                start_s,
+            }
+        }
+        "chirp" | "multisine" => {
+            let signal = if kind == "chirp" {
+                let sweep = match mo.sweep.as_deref().unwrap_or("linear") {
+                    "linear" => Sweep::Linear,
+                    "exponential" => Sweep::Exponential,
+                    other => {
+                        return Err(cx.invalid(
+                            "motion.sweep",
+                            other,
+                            "\"linear\" or \"exponential\"",
+                        ));
+                    }
+                };
+                Signal::Chirp {
+                    f0_hz: cx.non_negative("motion.f0", mo.f0, 0.5)?,
+                    f1_hz: cx.positive("motion.f1", mo.f1, 30.0)?,
+                    sweep,
+                }
+            } else {
+                Signal::Multisine {
+                    freqs_hz: mo.freqs.clone().ok_or_else(|| {
+                        cx.invalid("motion.freqs", "missing", "a list of frequencies in Hz")
+                    })?,
+                }
+            };
+            MotionSpec::Excitation {
+                from_m: from,
+                axis: axis()?,
+                amplitude_m: cx.positive("motion.amplitude", mo.amplitude, 0.002)?,
+                start_s,
+                duration_s: cx.positive("motion.duration", mo.duration, 20.0)?,
+                signal,
+            }
+        }
+        _ => unreachable!("kinds checked above"),
+    })
+}

@@ -1,0 +1,150 @@
+//! The control panel inside the Hub section, for a force-driven hub with a
+//! servo (shared/spec/control.md): the feedback controller's kind, its
+//! sensor and gain or LQR weights, and the root locus the app computes.
+
+use super::fields::{FieldKind, PoleMap, RED, ScenePanel, choice, field, options_ui};
+use crate::scene::edit::Edit;
+
+/// The keys of `[hub.controller]` each kind leaves out.
+const CONTROLLER_KEYS: [&str; 5] = ["gain", "sensor", "q_hub", "q_beam", "r_force"];
+
+/// The controller on a force-driven hub (control.md): the kind, and the
+/// tip-rate gain or the LQR weights. Switching kind starts from the values
+/// control.md's lesson uses.
+pub(crate) fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
+    use FieldKind::*;
+    ui.separator();
+    // the label on its own line: three options do not fit beside it
+    ui.label("feedback controller");
+    ui.horizontal(|ui| {
+        ui.add_space(24.0);
+        options_ui(
+            ui,
+            p,
+            "hub.controller.kind",
+            &["pd", "pd+srf", "lqr"],
+            |k| {
+                let mut edits: Vec<Edit> = CONTROLLER_KEYS
+                    .iter()
+                    .map(|key| Edit::remove(&format!("hub.controller.{key}")))
+                    .collect();
+                edits.push(Edit::set("hub.controller.kind", k));
+                match k {
+                    "pd+srf" => {
+                        edits.push(Edit::set("hub.controller.sensor", "tip"));
+                        edits.push(Edit::set("hub.controller.gain", "10.0"));
+                    }
+                    "lqr" => {
+                        edits.push(Edit::set("hub.controller.q_hub", "1e6"));
+                        edits.push(Edit::set("hub.controller.q_beam", "1e4"));
+                        edits.push(Edit::set("hub.controller.r_force", "1e-2"));
+                    }
+                    _ => {}
+                }
+                edits
+            },
+        );
+    });
+    if let Some(e) = p.errors.get("hub.controller.kind") {
+        ui.colored_label(RED, e);
+    }
+    match p.value("hub.controller.kind") {
+        "pd+srf" => {
+            choice(
+                ui,
+                p,
+                "hub.controller.sensor",
+                "sensor",
+                &["tip", "root"],
+                |k| {
+                    // a gain per unit of the other sensor's signal would mean
+                    // something else: each sensor starts from a stable one
+                    let gain = if k == "root" { "30.0" } else { "10.0" };
+                    vec![
+                        Edit::set("hub.controller.sensor", k),
+                        Edit::set("hub.controller.gain", gain),
+                    ]
+                },
+            );
+            if p.value("hub.controller.sensor") == "root" {
+                field(
+                    ui,
+                    p,
+                    "hub.controller.gain",
+                    "strain-rate gain",
+                    "N·s",
+                    Number,
+                );
+            } else {
+                field(
+                    ui,
+                    p,
+                    "hub.controller.gain",
+                    "tip-rate gain",
+                    "N·s/m",
+                    Number,
+                );
+            }
+        }
+        "lqr" => {
+            lqr_fields(ui, p);
+        }
+        _ => {}
+    }
+    if let Some(map) = &p.pole_map {
+        pole_map_ui(ui, map);
+    }
+}
+
+/// The LQR weights' fields.
+fn lqr_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
+    use FieldKind::*;
+    for (key, label, unit) in [
+        ("hub.controller.q_hub", "weight: hub error", "1/m²"),
+        ("hub.controller.q_beam", "weight: beam energy", "1/J"),
+        ("hub.controller.r_force", "weight: force", "1/N²"),
+    ] {
+        field(ui, p, key, label, unit, Number);
+    }
+}
+
+/// The root locus: the sweep's poles small and grey, the poles in use
+/// larger (red when one is unstable), the imaginary axis in red.
+fn pole_map_ui(ui: &mut egui::Ui, map: &PoleMap) {
+    use egui_plot::{Plot, Points, VLine};
+    ui.label(format!(
+        "poles as the {} goes from 0 to twice it",
+        map.swept
+    ));
+    let unstable = map.now.iter().any(|p| p[0] > 0.0);
+    Plot::new("pole map")
+        .height(170.0)
+        .x_axis_label("Re λ (1/s)")
+        .y_axis_label("damped frequency (Hz)")
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(
+            super::plots::nice_steps_for(3.0),
+        ))
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(
+            super::plots::nice_steps_for(3.0),
+        ))
+        .x_axis_formatter(super::plots::tick_label)
+        .y_axis_formatter(super::plots::tick_label)
+        .allow_scroll(false)
+        .show(ui, |pu| {
+            pu.vline(VLine::new("stability edge", 0.0).color(egui::Color32::from_rgb(230, 80, 70)));
+            pu.points(
+                Points::new("sweep", map.path.clone())
+                    .radius(1.2)
+                    .color(egui::Color32::GRAY),
+            );
+            pu.points(
+                Points::new("in use", map.now.clone())
+                    .radius(3.5)
+                    .color(if unstable {
+                        egui::Color32::from_rgb(230, 80, 70)
+                    } else {
+                        egui::Color32::from_rgb(90, 150, 240)
+                    }),
+            );
+        });
+}
