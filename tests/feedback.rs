@@ -129,6 +129,34 @@ fn pencil_poles(y: &[f64], dt_s: f64, m: usize) -> Vec<Complex<f64>> {
         .collect()
 }
 
+/// The fitted pole nearest in frequency to `p` has its frequency within 1 %
+/// and its damping ratio within 5 % (issue 14's tolerances).
+fn assert_rings_at(p: &Pole, fitted: &[Complex<f64>], case: &str) {
+    let hz = |l: &Complex<f64>| l.norm() / std::f64::consts::TAU;
+    let best = fitted
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .min_by(|a, b| {
+            (hz(a) - p.freq_hz)
+                .abs()
+                .total_cmp(&(hz(b) - p.freq_hz).abs())
+        })
+        .expect("an oscillating fitted pole");
+    let (f, z) = (hz(best), -best.re / best.norm());
+    assert!(
+        ((f - p.freq_hz) / p.freq_hz).abs() < 0.01,
+        "{case}, {}: fitted {f} Hz, pole {} Hz",
+        p.label,
+        p.freq_hz
+    );
+    assert!(
+        ((z - p.damping_ratio) / p.damping_ratio).abs() < 0.05,
+        "{case}, {}: fitted ζ {z}, pole ζ {}",
+        p.label,
+        p.damping_ratio
+    );
+}
+
 /// The scene feedback-srf.toml with `edits`, and its tip deflection (m)
 /// sampled every step from `from_s`.
 fn knock_response(edits: &[Edit], from_s: f64) -> (beamlab::scene::Scene, Vec<f64>) {
@@ -185,28 +213,7 @@ fn the_knock_response_rings_at_the_closed_loop_poles() {
             .iter()
             .filter(|p| p.label != "hub" && p.freq_hz < 100.0)
         {
-            let best = fitted
-                .iter()
-                .filter(|l| l.im > 0.0)
-                .min_by(|a, b| {
-                    let f =
-                        |l: &&Complex<f64>| (l.norm() / std::f64::consts::TAU - p.freq_hz).abs();
-                    f(a).total_cmp(&f(b))
-                })
-                .unwrap();
-            let (f, z) = (best.norm() / std::f64::consts::TAU, -best.re / best.norm());
-            assert!(
-                ((f - p.freq_hz) / p.freq_hz).abs() < 0.01,
-                "g_v {g_v}, {}: fitted {f} Hz, pole {} Hz",
-                p.label,
-                p.freq_hz
-            );
-            assert!(
-                ((z - p.damping_ratio) / p.damping_ratio).abs() < 0.05,
-                "g_v {g_v}, {}: fitted ζ {z}, pole ζ {}",
-                p.label,
-                p.damping_ratio
-            );
+            assert_rings_at(p, &fitted, &format!("g_v {g_v}"));
         }
     }
 }
@@ -357,27 +364,7 @@ fn lqr_solves_its_riccati_equation_and_rings_at_its_poles() {
         .iter()
         .filter(|p| p.label.starts_with("mode") && p.freq_hz < 100.0)
     {
-        let best = fitted
-            .iter()
-            .filter(|l| l.im > 0.0)
-            .min_by(|a, b| {
-                let f = |l: &&Complex<f64>| (l.norm() / std::f64::consts::TAU - p.freq_hz).abs();
-                f(a).total_cmp(&f(b))
-            })
-            .unwrap();
-        let (f, z) = (best.norm() / std::f64::consts::TAU, -best.re / best.norm());
-        assert!(
-            ((f - p.freq_hz) / p.freq_hz).abs() < 0.01,
-            "{}: {f} Hz against {} Hz",
-            p.label,
-            p.freq_hz
-        );
-        assert!(
-            ((z - p.damping_ratio) / p.damping_ratio).abs() < 0.05,
-            "{}: ζ {z} against {}",
-            p.label,
-            p.damping_ratio
-        );
+        assert_rings_at(p, &fitted, "LQR");
     }
 }
 

@@ -55,31 +55,47 @@ impl Ctx<'_> {
         self.invalid(&e.key, e.value, e.allowed)
     }
 
+    /// `v` (or `default`), refused unless finite and > 0.
     pub(crate) fn positive(
         &self,
         key: &str,
         v: Option<f64>,
         default: f64,
     ) -> Result<f64, SceneError> {
-        let x = v.unwrap_or(default);
-        if x.is_finite() && x > 0.0 {
-            Ok(x)
-        } else {
-            Err(self.invalid(key, x, "a finite number > 0"))
-        }
+        self.checked(
+            key,
+            v.unwrap_or(default),
+            |x| x > 0.0,
+            "a finite number > 0",
+        )
     }
 
+    /// `v` (or `default`), refused unless finite and ≥ 0.
     pub(crate) fn non_negative(
         &self,
         key: &str,
         v: Option<f64>,
         default: f64,
     ) -> Result<f64, SceneError> {
-        let x = v.unwrap_or(default);
-        if x.is_finite() && x >= 0.0 {
+        self.checked(
+            key,
+            v.unwrap_or(default),
+            |x| x >= 0.0,
+            "a finite number ≥ 0",
+        )
+    }
+
+    fn checked(
+        &self,
+        key: &str,
+        x: f64,
+        ok: impl Fn(f64) -> bool,
+        allowed: &str,
+    ) -> Result<f64, SceneError> {
+        if x.is_finite() && ok(x) {
             Ok(x)
         } else {
-            Err(self.invalid(key, x, "a finite number ≥ 0"))
+            Err(self.invalid(key, x, allowed))
         }
     }
 

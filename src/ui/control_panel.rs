@@ -111,26 +111,15 @@ fn lqr_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
 /// The root locus: the sweep's poles small and grey, the poles in use
 /// larger (red when one is unstable), the imaginary axis in red.
 fn pole_map_ui(ui: &mut egui::Ui, map: &PoleMap) {
-    use egui_plot::{Plot, Points, VLine};
+    use egui_plot::{Points, VLine};
     ui.label(format!(
         "poles as the {} goes from 0 to twice it",
         map.swept
     ));
     let unstable = map.now.iter().any(|p| p[0] > 0.0);
-    Plot::new("pole map")
-        .height(170.0)
-        .x_axis_label("Re λ (1/s)")
-        .y_axis_label("damped frequency (Hz)")
-        .x_grid_spacer(egui_plot::uniform_grid_spacer(
-            super::plots::nice_steps_for(3.0),
-        ))
-        .y_grid_spacer(egui_plot::uniform_grid_spacer(
-            super::plots::nice_steps_for(3.0),
-        ))
-        .x_axis_formatter(super::plots::tick_label)
-        .y_axis_formatter(super::plots::tick_label)
-        .allow_scroll(false)
-        .show(ui, |pu| {
+    super::plots::side_plot("pole map", 170.0, "Re λ (1/s)", "damped frequency (Hz)").show(
+        ui,
+        |pu| {
             pu.vline(VLine::new("stability edge", 0.0).color(egui::Color32::from_rgb(230, 80, 70)));
             pu.points(
                 Points::new("sweep", map.path.clone())
@@ -146,5 +135,6 @@ fn pole_map_ui(ui: &mut egui::Ui, map: &PoleMap) {
                         egui::Color32::from_rgb(90, 150, 240)
                     }),
             );
-        });
+        },
+    );
 }

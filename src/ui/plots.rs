@@ -225,6 +225,25 @@ pub fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
     nice_steps_for(5.0)(input)
 }
 
+/// A plot for the narrow side panel: its height, axis titles with units,
+/// three round ticks an axis (their labels keep their room) and no scroll.
+pub fn side_plot<'a>(
+    id: &'a str,
+    height: f32,
+    x_label: &str,
+    y_label: &str,
+) -> egui_plot::Plot<'a> {
+    egui_plot::Plot::new(id)
+        .height(height)
+        .x_axis_label(x_label)
+        .y_axis_label(y_label)
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps_for(3.0)))
+        .y_grid_spacer(egui_plot::uniform_grid_spacer(nice_steps_for(3.0)))
+        .x_axis_formatter(tick_label)
+        .y_axis_formatter(tick_label)
+        .allow_scroll(false)
+}
+
 /// As `nice_steps`, for about `labels` labelled lines (a narrow plot wants
 /// fewer: egui_plot drops the labels of lines packed too close).
 pub fn nice_steps_for(labels: f64) -> impl Fn(egui_plot::GridInput) -> [f64; 3] {

@@ -265,21 +265,8 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
                     ui.colored_label(mode_color, format!("| mode {}: V {v:.1} %", i + 1));
                 }
             });
-            let r = Plot::new("sensitivity")
-                .height(150.0)
-                .x_axis_label("f / f_design (1)")
-                .y_axis_label("V (%)")
-                // a narrow plot: three labels an axis keep their room
-                .x_grid_spacer(egui_plot::uniform_grid_spacer(
-                    super::plots::nice_steps_for(3.0),
-                ))
-                .y_grid_spacer(egui_plot::uniform_grid_spacer(
-                    super::plots::nice_steps_for(3.0),
-                ))
-                .x_axis_formatter(super::plots::tick_label)
-                .y_axis_formatter(super::plots::tick_label)
+            let r = super::plots::side_plot("sensitivity", 150.0, "f / f_design (1)", "V (%)")
                 .allow_drag(false)
-                .allow_scroll(false)
                 .show(ui, |p| {
                     p.line(Line::new("V", info.curve.clone()).color(curve_color));
                     // every mode of the beam, with what the shaper leaves of it
