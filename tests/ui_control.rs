@@ -105,3 +105,37 @@ fn tip_rate_feedback_is_chosen_tuned_and_its_spillover_shown() {
             .any(|l| l.contains("unstable"))
     );
 }
+
+#[test]
+fn tap_the_tip_knocks_the_running_beam() {
+    let mut h = harness("feedback-pd.toml");
+    h.run_steps(3);
+    // at rest before the move: the tip is straight
+    let before = h.state().sandbox.snapshot().point.tip_deflection_m[0];
+    assert_eq!(before, 0.0);
+    h.get_by_label("Tap the tip").click();
+    h.run_steps(2);
+    assert!(h.state().sandbox.view.playing, "tapping plays the run");
+    // the knock (beam mass 0.09 kg × 0.25 m/s = 22.5 mN·s) sets the tip moving
+    // before the move starts at 0.2 s: the beam rings on its own
+    common::frames_until(&mut h, |a| {
+        let s = a.sandbox.snapshot();
+        s.t_s > 0.05 && s.point.tip_deflection_m[0].abs() > 1e-3
+    });
+    let s = h.state().sandbox.snapshot();
+    assert!(
+        s.t_s < 0.2,
+        "the ringing came before the move, at {} s",
+        s.t_s
+    );
+    assert!(
+        h.state()
+            .sandbox
+            .view
+            .status
+            .iter()
+            .any(|l| l.contains("tapped the tip: 22.5 mN·s")),
+        "{:?}",
+        h.state().sandbox.view.status
+    );
+}

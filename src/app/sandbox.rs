@@ -430,9 +430,26 @@ impl Sandbox {
             self.physics.send(SimCommand::Tap([impulse, 0.0]));
             self.physics.sent_playing = true;
             self.view.playing = true;
-            self.view
-                .status
-                .push(format!("tapped the tip: {:.1} mN·s", impulse * 1e3));
+            self.say(format!("tapped the tip: {:.1} mN·s", impulse * 1e3));
+        }
+    }
+
+    /// A status line that stays until the scene next changes (the lines
+    /// after `status_base` are redone every frame, so a one-off message
+    /// joins the base instead of flashing for one frame). A new one replaces
+    /// the last of its kind (its text up to the first ':').
+    fn say(&mut self, line: String) {
+        let kind = line.split(':').next().unwrap_or("").to_string();
+        let base = &mut self.view.status[..self.status_base];
+        if let Some(old) = base
+            .iter_mut()
+            .rev()
+            .find(|l| l.split(':').next() == Some(&kind))
+        {
+            *old = line;
+        } else {
+            self.view.status.insert(self.status_base, line);
+            self.status_base += 1;
         }
     }
 
@@ -604,7 +621,7 @@ impl Sandbox {
                 .update(&mut self.view.explore, &self.doc, scene, &self.ctx, block);
         for (edits, status) in asked {
             match self.apply_edits(scene, &edits) {
-                Ok(()) => self.view.status.push(status),
+                Ok(()) => self.say(status),
                 Err(e) => self.view.explore.error = Some(e.to_string()),
             }
         }
@@ -622,7 +639,7 @@ impl Sandbox {
         if let Some(pct) = self.view.shaper.mistune_request.take() {
             let edit = Edit::set("beam.freq_error", format!("{}", pct / 100.0));
             match self.apply_edits(scene, &[edit]) {
-                Ok(()) => self.view.status.push(format!(
+                Ok(()) => self.say(format!(
                     "true beam: frequencies {pct:+.1} % against the shaper's design"
                 )),
                 Err(e) => self.view.shaper.info.error = Some(e.to_string()),
@@ -644,7 +661,7 @@ impl Sandbox {
             };
             let kind = p.kind.clone();
             match self.apply_edits(scene, &edits) {
-                Ok(()) => self.view.status.push(format!("shaper applied: {kind}")),
+                Ok(()) => self.say(format!("shaper applied: {kind}")),
                 Err(e) => self.view.shaper.info.error = Some(e.to_string()),
             }
         }
