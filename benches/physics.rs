@@ -1,6 +1,7 @@
 //! Physics speed: simulated seconds per wall-clock second for the planar and
 //! spatial models (issue targets: planar n = 6 ≥ 20 000×, spatial linear n = 10
-//! ≥ 10 000×, spatial nonlinear n = 10, n_NL = 3 ≥ 1 000×). Each iteration
+//! ≥ 10 000×, spatial nonlinear n = 10, n_NL = 3 ≥ 1 000×, the closed loop
+//! with an observer ≥ 10 000×). Each iteration
 //! steps one simulated second at dt = 1 ms along a quintic move; the long
 //! run steps 1000 s (the move, then the beam ringing out to nothing), whose
 //! cost per simulated second must stay within 20 % of the 1 s run's: a mode
@@ -31,8 +32,34 @@ fn closed_loop() -> ModelParams {
             tip_rate_gain_n_s_per_m: 10.0,
             root_rate_gain_n_s_m: 0.0,
             lqr: None,
+            ppf: None,
+            observer: None,
         }),
     };
+    p
+}
+
+/// The same plant under full-state LQR (control.md's weights) acting on a
+/// steady-state Kalman observer's estimate from the hub encoder and a tip
+/// sensor (issue 14: with an observer, ≥ 10 000×).
+fn lqg() -> ModelParams {
+    let mut p = closed_loop();
+    if let beamlab::model::Drive::Force { servo: Some(s) } = &mut p.hub.drive {
+        s.tip_rate_gain_n_s_per_m = 0.0;
+        s.lqr = Some(beamlab::model::LqrWeights {
+            hub_per_m2: 1e6,
+            beam_per_j: 1e4,
+            force_per_n2: 1e-2,
+        });
+        s.observer = Some(beamlab::model::Observer {
+            sensor: beamlab::model::BeamSensor::Tip,
+            force_noise_n_per_rt_hz: 0.1,
+            hub_noise_m_per_rt_hz: 1e-6,
+            sensor_noise_per_rt_hz: 1e-6,
+            noisy: false,
+            seed: 1,
+        });
+    }
     p
 }
 
@@ -73,6 +100,7 @@ fn bench(c: &mut Criterion) {
             params(ModelKind::Spatial, 10, true),
         ),
         ("planar n=6 closed loop pd+srf", closed_loop()),
+        ("planar n=6 closed loop lqr + observer", lqg()),
     ] {
         let mut m = BeamModel::new(&p, dt).unwrap();
         g.bench_function(name, |b| b.iter(|| one_second(&mut m, &inputs)));

@@ -8,6 +8,9 @@ use beamlab::model::{Damping, Drive, ModelParams, Servo};
 use beamlab::scene::edit::{Edit, SceneDoc};
 use nalgebra::{Complex, DMatrix};
 
+mod fit;
+use fit::{assert_rings_at, knock_response_of, pencil_poles};
+
 /// control.md §3: P0, n = 6, ζ = 0.0075, k_p = 2000 N/m, k_d = 80 N·s/m.
 fn spec_params(g_v: f64) -> ModelParams {
     let mut p = ModelParams::p0_planar();
@@ -21,6 +24,8 @@ fn spec_params(g_v: f64) -> ModelParams {
             tip_rate_gain_n_s_per_m: g_v,
             root_rate_gain_n_s_m: 0.0,
             lqr: None,
+            ppf: None,
+            observer: None,
         }),
     };
     p
@@ -107,77 +112,10 @@ fn the_reference_poles_of_control_md_3() {
     );
 }
 
-/// The continuous poles λ = ln z / Δt of a sum of damped sinusoids sampled
-/// at `dt_s`, by the matrix pencil method (order `m`).
-fn pencil_poles(y: &[f64], dt_s: f64, m: usize) -> Vec<Complex<f64>> {
-    let n = y.len();
-    let l = n / 3;
-    let rows = n - l;
-    let h = DMatrix::from_fn(rows, l + 1, |i, j| y[i + j]);
-    let svd = h.svd(false, true);
-    // the right singular vectors of the m largest values (sorted descending)
-    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
-    let vt = svd.v_t.unwrap();
-    let v = DMatrix::from_fn(l + 1, m, |i, k| vt[(order[k], i)]);
-    let v1 = v.rows(0, l).into_owned();
-    let v2 = v.rows(1, l).into_owned();
-    let a = v1.pseudo_inverse(1e-14).unwrap() * v2;
-    a.complex_eigenvalues()
-        .iter()
-        .map(|z| z.ln() / dt_s)
-        .collect()
-}
-
-/// The fitted pole nearest in frequency to `p` has its frequency within 1 %
-/// and its damping ratio within 5 % (issue 14's tolerances).
-fn assert_rings_at(p: &Pole, fitted: &[Complex<f64>], case: &str) {
-    let hz = |l: &Complex<f64>| l.norm() / std::f64::consts::TAU;
-    let best = fitted
-        .iter()
-        .filter(|l| l.im > 0.0)
-        .min_by(|a, b| {
-            (hz(a) - p.freq_hz)
-                .abs()
-                .total_cmp(&(hz(b) - p.freq_hz).abs())
-        })
-        .expect("an oscillating fitted pole");
-    let (f, z) = (hz(best), -best.re / best.norm());
-    assert!(
-        ((f - p.freq_hz) / p.freq_hz).abs() < 0.01,
-        "{case}, {}: fitted {f} Hz, pole {} Hz",
-        p.label,
-        p.freq_hz
-    );
-    assert!(
-        ((z - p.damping_ratio) / p.damping_ratio).abs() < 0.05,
-        "{case}, {}: fitted ζ {z}, pole ζ {}",
-        p.label,
-        p.damping_ratio
-    );
-}
-
 /// The scene feedback-srf.toml with `edits`, and its tip deflection (m)
 /// sampled every step from `from_s`.
 fn knock_response(edits: &[Edit], from_s: f64) -> (beamlab::scene::Scene, Vec<f64>) {
     knock_response_of("scenes/feedback-srf.toml", edits, from_s)
-}
-
-/// `knock_response` on another scene file.
-fn knock_response_of(path: &str, edits: &[Edit], from_s: f64) -> (beamlab::scene::Scene, Vec<f64>) {
-    let (mut doc, _) = SceneDoc::open(std::path::Path::new(path)).unwrap();
-    // the knock alone: the hub held where it starts
-    let mut all = vec![Edit::remove("motion"), Edit::set("motion.kind", "\"hold\"")];
-    all.extend_from_slice(edits);
-    let scene = doc.apply(&all).unwrap();
-    let run = beamlab::sim::run::run_scene(&scene).unwrap();
-    let y = run
-        .samples
-        .iter()
-        .filter(|s| s.t_s >= from_s - 1e-9)
-        .map(|s| s.tip_deflection_m[0])
-        .collect();
-    (scene, y)
 }
 
 #[test]
@@ -260,7 +198,10 @@ fn the_scene_refuses_a_controller_without_its_servo_or_a_bad_knock() {
     let (doc, _) = SceneDoc::open(std::path::Path::new("scenes/feedback-srf.toml")).unwrap();
     for (set, says) in [
         ("hub.drive=\"position\"", "hub.servo"),
-        ("hub.controller.kind=\"lqg\"", "\"pd+srf\" or \"lqr\""),
+        (
+            "hub.controller.kind=\"lqg\"",
+            "\"pd+srf\", \"ppf\" or \"lqr\"",
+        ),
         ("hub.controller.sensor=\"hall\"", "\"tip\""),
         ("disturbance.tip_impulse=\"hard\"", "N·s"),
         ("disturbance.at=-1", "≥ 0"),
@@ -327,9 +268,19 @@ fn the_energy_books_balance_through_the_move_the_knock_and_the_feedback() {
     }
 }
 
+/// feedback-lqr.toml on the true state (its observer taken out).
+fn full_state_lqr() -> beamlab::scene::Scene {
+    let (mut doc, _) = SceneDoc::open(std::path::Path::new("scenes/feedback-lqr.toml")).unwrap();
+    doc.apply(&[
+        Edit::set("hub.controller.observer", "\"none\""),
+        Edit::remove("hub.controller.sensor"),
+    ])
+    .unwrap()
+}
+
 #[test]
 fn lqr_solves_its_riccati_equation_and_rings_at_its_poles() {
-    let (_, scene) = SceneDoc::open(std::path::Path::new("scenes/feedback-lqr.toml")).unwrap();
+    let scene = full_state_lqr();
     let p = &scene.params;
     let Drive::Force { servo: Some(servo) } = p.hub.drive else {
         panic!("a servo");
@@ -357,6 +308,8 @@ fn lqr_solves_its_riccati_equation_and_rings_at_its_poles() {
     let edits = vec![
         Edit::set("disturbance.at", "0.1"),
         Edit::set("sim.duration", "1.7"),
+        Edit::set("hub.controller.observer", "\"none\""),
+        Edit::remove("hub.controller.sensor"),
     ];
     let (_, y) = knock_response_of("scenes/feedback-lqr.toml", &edits, 0.4);
     let fitted = pencil_poles(&y[..1200], scene.dt_s, 14);
@@ -405,7 +358,7 @@ fn the_gain_margins_are_where_the_eigenvalues_reach_the_axis() {
 fn lqr_keeps_kalmans_return_difference_and_its_margins() {
     // full-state LQR: |1 + L(jω)| ≥ 1 at every frequency (Kalman 1964),
     // so its phase margin is at least 60° and its gains may grow without end
-    let (_, scene) = SceneDoc::open(std::path::Path::new("scenes/feedback-lqr.toml")).unwrap();
+    let scene = full_state_lqr();
     let p = &scene.params;
     let g = beamlab::model::galerkin::Galerkin::of(p);
     let l =

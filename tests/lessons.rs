@@ -113,11 +113,45 @@ fn what_the_lessons_say_is_what_the_model_does() {
     let spill: Vec<_> = loop_poles(4).into_iter().filter(|p| p.unstable()).collect();
     assert!(spill.len() == 1 && (spill[0].freq_hz - 62.7).abs() < 0.05);
     assert!((spill[0].damping_ratio + 0.0008).abs() < 5e-5);
+    // 9. the wrong model: ZV designed at the nominal 3.55 Hz on a beam at
+    // 4.08 Hz leaves 21.8 mm (27 %) and never settles; on the right beam
+    // 4.3 mm (5.2 %), settling in 0.29 s; LQG on the nominal model settles
+    // the stiffer beam in 0.92 s, and with a ZV at 3.55 Hz in 0.26 s (6.6 mm)
+    let wrong = by("9.");
+    let run = |k: usize| evaluate(&wrong.step_scene(k).unwrap()).unwrap().1;
+    let true_mode1 = loop_poles_of(&wrong.step_scene(0).unwrap())[0].freq_hz;
+    assert!(
+        (true_mode1 - 4.08).abs() < 0.005,
+        "true mode 1 {true_mode1} Hz"
+    );
+    let s1 = run(0);
+    assert!((s1.residual_m * 1e3 - 21.8).abs() < 0.05 && (s1.residual_pct - 27.0).abs() < 0.5);
+    assert!(s1.settling_s.is_none(), "{s1:?}");
+    let s2 = run(1);
+    assert!((s2.residual_m * 1e3 - 4.3).abs() < 0.05 && (s2.residual_pct - 5.2).abs() < 0.05);
+    assert!((s2.settling_s.unwrap() - 0.29).abs() < 0.005, "{s2:?}");
+    let s3 = run(2);
+    assert!((s3.settling_s.unwrap() - 0.92).abs() < 0.005, "{s3:?}");
+    assert!(
+        loop_poles_of(&wrong.step_scene(2).unwrap())
+            .iter()
+            .all(|p| !p.unstable())
+    );
+    let s4 = run(3);
+    assert!((s4.residual_m * 1e3 - 6.6).abs() < 0.05, "{s4:?}");
+    assert!((s4.settling_s.unwrap() - 0.26).abs() < 0.005, "{s4:?}");
     // 5. the strip rings at 3.4 Hz one way and 116 Hz the other
     let s = by("5.");
     let modes = natural_modes(&s.step_scene(0).unwrap().params).unwrap();
     assert!((modes[0].modes[0].freq_hz - 3.42).abs() < 0.01);
     assert!((modes[1].modes[0].freq_hz - 116.0).abs() < 0.5);
+}
+
+/// The closed loop's poles of a scene, by frequency.
+fn loop_poles_of(scene: &beamlab::scene::Scene) -> Vec<beamlab::model::feedback::Pole> {
+    beamlab::model::feedback::closed_loop_poles(&scene.params)
+        .unwrap()
+        .unwrap()
 }
 
 #[test]

@@ -47,6 +47,8 @@ fn step_loop_does_not_allocate() {
             tip_rate_gain_n_s_per_m: 0.0,
             root_rate_gain_n_s_m: 0.0,
             lqr: None,
+            ppf: None,
+            observer: None,
         }),
     };
     cases.push(("planar force drive with servo".into(), force.clone()));
@@ -58,13 +60,43 @@ fn step_loop_does_not_allocate() {
             tip_rate_gain_n_s_per_m: 10.0,
             root_rate_gain_n_s_m: 0.0,
             lqr: None,
+            ppf: None,
+            observer: None,
         }),
     };
     force.disturbance = Some(beamlab::model::TipImpulse {
         impulse_n_s: [0.01, 0.0],
         at_s: 0.05,
     });
-    cases.push(("planar force drive, pd+srf, knocked".into(), force));
+    cases.push(("planar force drive, pd+srf, knocked".into(), force.clone()));
+    // PPF's filter, and LQR on a Kalman observer fed noisy sensors: the
+    // controllers' own states and the noise step in the same buffers
+    if let Drive::Force { servo: Some(s) } = &mut force.hub.drive {
+        s.tip_rate_gain_n_s_per_m = 0.0;
+        s.ppf = Some(beamlab::model::Ppf {
+            freq_hz: 4.6,
+            damping_ratio: 0.4,
+            gain_n_per_m: 200.0,
+        });
+    }
+    cases.push(("planar force drive, ppf, knocked".into(), force.clone()));
+    if let Drive::Force { servo: Some(s) } = &mut force.hub.drive {
+        s.ppf = None;
+        s.lqr = Some(beamlab::model::LqrWeights {
+            hub_per_m2: 1e6,
+            beam_per_j: 1e4,
+            force_per_n2: 1e-2,
+        });
+        s.observer = Some(beamlab::model::Observer {
+            sensor: beamlab::model::BeamSensor::Tip,
+            force_noise_n_per_rt_hz: 0.1,
+            hub_noise_m_per_rt_hz: 1e-6,
+            sensor_noise_per_rt_hz: 1e-6,
+            noisy: true,
+            seed: 3,
+        });
+    }
+    cases.push(("planar force drive, lqr on a noisy observer".into(), force));
     let dt = 1e-3;
     for (name, p) in cases {
         let mut model = BeamModel::new(&p, dt).unwrap();

@@ -139,3 +139,99 @@ fn tap_the_tip_knocks_the_running_beam() {
         h.state().sandbox.view.status
     );
 }
+
+#[test]
+fn the_compare_panel_holds_controllers_beside_shapers() {
+    use beamlab::ui::compare_panel::VariantSpec;
+    // "ZV on PD" (the scene, shaped) against "PD+SRF", "LQR" and "ZV + LQR"
+    let mut h = harness("feedback-pd.toml");
+    h.state_mut()
+        .sandbox
+        .view
+        .scene
+        .requests
+        .push(vec![beamlab::scene::edit::Edit::set(
+            "shaper.kind",
+            "\"zv\"",
+        )]);
+    common::frames_until(&mut h, |a| a.scene.shaper.name() == "zv");
+    let c = &mut h.state_mut().sandbox.view.compare;
+    c.extra = ["none@pd+srf", "none@lqr", "zv@lqr"]
+        .iter()
+        .map(|s| VariantSpec::parse(s).unwrap())
+        .collect();
+    c.changed = true;
+    common::frames_until(&mut h, |a| {
+        a.sandbox
+            .view
+            .compare
+            .table
+            .as_ref()
+            .is_ok_and(|t| t.len() == 4)
+    });
+    let app = h.state();
+    let rows = app.sandbox.view.compare.table.as_ref().unwrap();
+    let labels: Vec<&str> = rows.iter().map(|r| r.shaper.as_str()).collect();
+    assert_eq!(labels, ["zv", "none @ pd+srf", "none @ lqr", "zv @ lqr"]);
+    // every variant runs, on its own thread, under its own label
+    let snaps = app.sandbox.variant_snapshots();
+    assert_eq!(snaps.len(), 4);
+    for (label, s) in &snaps {
+        assert!(s.error.is_none(), "{label}: {:?}", s.error);
+    }
+    // each row is the run of the scene file with the same keys set on the
+    // command line (a path through the loader, not the panel's)
+    let path = common::scene_path("feedback-pd.toml");
+    for (row, sets) in rows.iter().zip([
+        vec!["shaper.kind=\"zv\""],
+        vec![
+            "hub.controller.kind=\"pd+srf\"",
+            "hub.controller.sensor=\"tip\"",
+            "hub.controller.gain=10",
+        ],
+        vec![
+            "hub.controller.kind=\"lqr\"",
+            "hub.controller.q_hub=1e6",
+            "hub.controller.q_beam=1e4",
+            "hub.controller.r_force=1e-2",
+            "hub.controller.observer=\"kalman\"",
+        ],
+        vec![
+            "shaper.kind=\"zv\"",
+            "hub.controller.kind=\"lqr\"",
+            "hub.controller.q_hub=1e6",
+            "hub.controller.q_beam=1e4",
+            "hub.controller.r_force=1e-2",
+            "hub.controller.observer=\"kalman\"",
+        ],
+    ]) {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let scene = beamlab::scene::load(&path, &sets).unwrap();
+        let (_, m) = beamlab::sim::evaluate(&scene).unwrap();
+        for (what, got, want) in [
+            ("residual", row.residual_m, m.residual_m),
+            ("peak", row.peak_m, m.peak_m),
+            ("peak force", row.peak_force_n, m.peak_force_n),
+        ] {
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs(),
+                "{}: {what} {got} against {want}",
+                row.shaper
+            );
+        }
+    }
+    // the loop damps the knock the shaper cannot: ZV on PD never settles
+    // after it, tip-rate feedback does, LQR sooner
+    let settles = |i: usize| rows[i].settling_s.unwrap_or(f64::INFINITY);
+    assert!(settles(0).is_infinite(), "{rows:?}");
+    assert!(
+        settles(2) < settles(1) && settles(1).is_finite(),
+        "{rows:?}"
+    );
+    // and the panel shows the table with the force column
+    h.run_steps(2);
+    beamlab::ui::open_sections(&h.ctx, &[("compare".to_string(), true)]);
+    h.run_steps(3);
+    h.get_by_label("peak force");
+    h.get_by_label("zv @ lqr");
+}

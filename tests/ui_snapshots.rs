@@ -101,7 +101,10 @@ fn compare_panel_snapshot() {
         .map(|s| s.to_string())
         .collect();
     let c = ComparePanel {
-        extra: kinds[1..].to_vec(),
+        extra: kinds[1..]
+            .iter()
+            .map(|k| beamlab::ui::compare_panel::VariantSpec::shaper(k))
+            .collect(),
         scene_kind: kinds[0].clone(),
         table: compare_rows(&scene, &kinds),
         ..Default::default()

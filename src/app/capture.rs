@@ -217,13 +217,21 @@ fn apply_options(
         }
     }
     if !c.compare.is_empty() {
-        use crate::ui::compare_panel::MAX_VARIANTS;
-        use crate::ui::shaper_panel::KINDS;
-        if let Some(kind) = c.compare.iter().find(|k| !KINDS.contains(&k.as_str())) {
-            return Err(bad(format!(
-                "--compare {kind}: expected one of {}",
-                KINDS.join(", ")
-            )));
+        use crate::ui::compare_panel::{MAX_VARIANTS, VariantSpec};
+        let specs = c
+            .compare
+            .iter()
+            .map(|k| VariantSpec::parse(k).map_err(|e| bad(format!("--compare {e}"))))
+            .collect::<Result<Vec<_>, _>>()?;
+        if specs.iter().any(|v| v.controller.is_some())
+            && !matches!(
+                scene.params.hub.drive,
+                crate::model::Drive::Force { servo: Some(_) }
+            )
+        {
+            return Err(bad(
+                "--compare KIND@CONTROLLER: a controller variant needs hub.drive = \"force\" and a hub.servo".into(),
+            ));
         }
         if c.compare.len() >= MAX_VARIANTS {
             return Err(bad(format!(
@@ -231,7 +239,7 @@ fn apply_options(
                 MAX_VARIANTS - 1
             )));
         }
-        sandbox.view.compare.extra = c.compare.clone();
+        sandbox.view.compare.extra = specs;
         sandbox.view.compare.changed = true;
         sandbox.update(scene);
     }
@@ -312,7 +320,10 @@ fn seek_all(sandbox: &mut Sandbox, scene: &mut Scene, t: f64) -> Result<()> {
     loop {
         let reached = sandbox.physics.variants.iter().all(|v| {
             let s = v.thread.snapshot();
-            s.error.is_some() || (s.t_s - t).abs() <= half_step || s.t_s >= s.end_s
+            // a thread still building its model has published nothing (its
+            // snapshot's run ends at 0)
+            let published = s.end_s > 0.0;
+            s.error.is_some() || (published && ((s.t_s - t).abs() <= half_step || s.t_s >= s.end_s))
         });
         if reached {
             sandbox.update(scene);

@@ -329,7 +329,17 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
                         put("hub.controller.q_hub", num(w.hub_per_m2));
                         put("hub.controller.q_beam", num(w.beam_per_j));
                         put("hub.controller.r_force", num(w.force_per_n2));
+                        observer_values(s.observer, &mut put);
                         "lqr"
+                    }
+                    (None, Some("ppf")) => {
+                        // the filter in use ("auto" resolved to its Hz)
+                        if let Some(f) = s.ppf {
+                            put("hub.controller.freq", num(f.freq_hz));
+                            put("hub.controller.damping", num(f.damping_ratio));
+                            put("hub.controller.gain", num(f.gain_n_per_m));
+                        }
+                        "ppf"
                     }
                     (None, Some("pd+srf")) => {
                         // the gain as written: per unit of the sensor's signal
@@ -372,6 +382,24 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
     v
 }
 
+/// The observer's values in use (its defaults resolved), or "none".
+fn observer_values(o: Option<crate::model::Observer>, put: &mut impl FnMut(&str, String)) {
+    let Some(o) = o else {
+        put("hub.controller.observer", "none".into());
+        return;
+    };
+    put("hub.controller.observer", "kalman".into());
+    let sensor = match o.sensor {
+        crate::model::BeamSensor::Tip => "tip",
+        crate::model::BeamSensor::Root { .. } => "root",
+    };
+    put("hub.controller.sensor", sensor.into());
+    put("hub.controller.force_noise", num(o.force_noise_n_per_rt_hz));
+    put("hub.controller.hub_noise", num(o.hub_noise_m_per_rt_hz));
+    put("hub.controller.sensor_noise", num(o.sensor_noise_per_rt_hz));
+    put("hub.controller.noise", o.noisy.to_string());
+}
+
 /// Gains of the sweep a pole map draws, from 0 to twice the one in use.
 const SWEEP_POINTS: usize = 25;
 /// Poles above this are left off the map: the beam's high modes barely move.
@@ -399,6 +427,18 @@ pub fn pole_map(scene: &Scene) -> Option<crate::ui::PoleMap> {
                     s.lqr = Some(crate::model::LqrWeights {
                         force_per_n2: w.force_per_n2 / k.max(1e-3),
                         ..w
+                    });
+                    s
+                }),
+            )
+        } else if let Some(f) = servo.ppf {
+            (
+                format!("PPF gain {} N/m", num(f.gain_n_per_m)),
+                Box::new(move |k: f64| {
+                    let mut s = servo;
+                    s.ppf = Some(crate::model::Ppf {
+                        gain_n_per_m: f.gain_n_per_m * k,
+                        ..f
                     });
                     s
                 }),
@@ -584,6 +624,42 @@ pub fn with_shaper_kind(scene: &Scene, kind: &str) -> Result<Scene, String> {
         )
     };
     Ok(s)
+}
+
+/// The compare panel's variants as scenes, labelled, the scene's own first:
+/// each under its shaper kind, and its controller switched (through the
+/// scene document, as the Hub panel would) when it names one. A variant
+/// that cannot be made is an error naming it.
+pub fn variant_scenes(
+    scene: &Scene,
+    doc: &crate::scene::edit::SceneDoc,
+    specs: &[crate::ui::compare_panel::VariantSpec],
+) -> Result<Vec<(String, Scene)>, String> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let base = match (&v.controller, i) {
+                (Some(c), 1..) => {
+                    let edits = crate::scene::presets::controller_edits(c)
+                        .ok_or_else(|| format!("unknown controller {c}"))?;
+                    doc.clone()
+                        .apply(&edits)
+                        .map_err(|e| format!("{}: {e}", v.label()))?
+                }
+                _ => scene.clone(),
+            };
+            Ok((v.label(), with_shaper_kind(&base, &v.shaper)?))
+        })
+        .collect()
+}
+
+/// The metrics table of the compare panel: each variant's row.
+pub fn variant_rows(
+    scene: &Scene,
+    variants: &[(String, Scene)],
+) -> Result<Vec<crate::sim::Metrics>, String> {
+    crate::sim::compare_scenes(scene, variants).map_err(|e| e.to_string())
 }
 
 /// The metrics table of the compare panel: the scene under each kind.

@@ -1,15 +1,12 @@
 //! The window's physics threads: one per variant of the scene being shown.
 //!
 //! Variant 0 is the scene itself; the compare panel adds up to three more,
-//! the same scene under another shaper (a shaped default scene starts with
-//! the unshaped one beside it). Every command goes to all of them, so they
+//! the same scene under another shaper or controller (a shaped default
+//! scene starts with the unshaped one beside it). Every command goes to all of them, so they
 //! play, pause, step and scrub together.
 
 use crate::scene::Scene;
 use crate::sim::thread::{SimCommand, SimThread};
-use crate::ui::ComparePanel;
-
-use super::panels::with_shaper_kind;
 
 /// One variant: its label (the shaper kind) and its thread.
 pub(super) struct Variant {
@@ -32,30 +29,23 @@ pub(super) struct Physics {
 }
 
 impl Physics {
-    /// Starts a thread for the scene and one for each of the compare panel's
-    /// other kinds; `repaint` is called after each publish.
+    /// Starts a thread for each variant (labelled scenes, the scene's own
+    /// first); `repaint` is called after each publish.
     pub fn start(
-        scene: &Scene,
-        compare: &ComparePanel,
+        variants: Vec<(String, Scene)>,
+        side_by_side: bool,
         repaint: impl Fn() -> Box<dyn Fn() + Send>,
     ) -> Self {
-        let kinds = compare.kinds();
-        let mut variants = vec![Variant {
-            label: kinds[0].clone(),
-            thread: SimThread::spawn(scene.clone(), repaint()),
-        }];
-        for k in &kinds[1..] {
-            // the panel only offers known kinds; a failure here just skips the variant
-            if let Ok(s) = with_shaper_kind(scene, k) {
-                variants.push(Variant {
-                    label: k.clone(),
-                    thread: SimThread::spawn(s, repaint()),
-                });
-            }
-        }
+        let variants = variants
+            .into_iter()
+            .map(|(label, s)| Variant {
+                label,
+                thread: SimThread::spawn(s, repaint()),
+            })
+            .collect();
         Self {
             variants,
-            side_by_side: compare.side_by_side,
+            side_by_side,
             sent_playing: false,
             sent_speed: 1.0,
             sent_jog: None,

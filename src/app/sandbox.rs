@@ -72,7 +72,9 @@ impl Sandbox {
     ) -> Self {
         let mut view = ViewState::new(scene.view.exaggeration);
         view.compare = default_compare(scene);
-        let physics = Physics::start(scene, &view.compare, repaint_with(&ctx));
+        let variants = variant_scenes(scene, &doc, &view.compare.specs())
+            .unwrap_or_else(|_| vec![(scene.shaper.name(), scene.clone())]);
+        let physics = Physics::start(variants, view.compare.side_by_side, repaint_with(&ctx));
         let mut sb = Self {
             view,
             physics,
@@ -100,7 +102,7 @@ impl Sandbox {
             .unwrap_or_else(|| "my-scene.toml".into());
         sb.sync_panels(scene);
         sb.view.canvas.fit_view();
-        sb.view.compare.table = sb.compare_table(scene);
+        sb.view.compare.table = sb.compare_variants(scene).1;
         sb
     }
 
@@ -315,18 +317,35 @@ impl Sandbox {
 
     /// Starts the physics again for the scene and the compare panel's variants.
     fn restart(&mut self, scene: &Scene) {
-        // variant 0 is the scene itself, under whatever shaper it now has
-        self.view.compare.scene_kind = scene.shaper.name();
-        self.physics = Physics::start(scene, &self.view.compare, repaint_with(&self.ctx));
-        self.view.compare.table = self.compare_table(scene);
+        // variant 0 is the scene itself, under whatever shaper and
+        // controller it now has
+        let c = &mut self.view.compare;
+        c.scene_kind = scene.shaper.name();
+        c.scene_controller = scene_controller(scene);
+        if c.scene_controller.is_none() {
+            // a controller variant needs a servo to switch
+            c.extra.iter_mut().for_each(|v| v.controller = None);
+        }
+        let (variants, table) = self.compare_variants(scene);
+        self.physics = Physics::start(
+            variants,
+            self.view.compare.side_by_side,
+            repaint_with(&self.ctx),
+        );
+        self.view.compare.table = table;
     }
 
-    /// The compare panel's metrics for the variants running (none for one).
-    fn compare_table(&self, scene: &Scene) -> Result<Vec<crate::sim::Metrics>, String> {
-        if self.physics.variants.len() > 1 {
-            compare_rows(scene, &self.view.compare.kinds())
-        } else {
-            Ok(Vec::new())
+    /// The compare panel's variants as scenes (the scene alone when one
+    /// cannot be made), and the table: one row per variant (none for one),
+    /// or why a variant could not be made.
+    fn compare_variants(&self, scene: &Scene) -> (Vec<(String, Scene)>, CompareTable) {
+        match variant_scenes(scene, &self.doc, &self.view.compare.specs()) {
+            Err(e) => (vec![(scene.shaper.name(), scene.clone())], Err(e)),
+            Ok(v) if v.len() > 1 => {
+                let table = variant_rows(scene, &v);
+                (v, table)
+            }
+            Ok(v) => (v, Ok(Vec::new())),
         }
     }
 
@@ -599,8 +618,10 @@ impl Sandbox {
                 cmd_x_m: p.cmd_m[0],
                 ref_x_m: p.ref_m[0],
                 hub_x_m: p.hub_m[0],
+                hub_force_x_n: p.hub_force_n[0],
             })
             .collect();
+        plots.show_force = matches!(scene.params.hub.drive, crate::model::Drive::Force { .. });
         plots.t_s = snap.t_s;
         plots.duration_s = snap.end_s.max(scene.duration_s);
         plots.variants = variants;
@@ -872,6 +893,10 @@ pub(super) fn repaint_with(ctx: &egui::Context) -> impl Fn() -> Box<dyn Fn() + S
     }
 }
 
+/// The compare panel's table: one row per variant, or why a variant could
+/// not be made.
+type CompareTable = Result<Vec<crate::sim::Metrics>, String>;
+
 /// The compare panel for a newly opened scene: a shaped scene is shown
 /// beside its unshaped run; planar scenes side by side, spatial overlaid.
 pub(super) fn default_compare(scene: &Scene) -> crate::ui::ComparePanel {
@@ -880,12 +905,33 @@ pub(super) fn default_compare(scene: &Scene) -> crate::ui::ComparePanel {
         extra: if kind == "none" {
             Vec::new()
         } else {
-            vec!["none".into()]
+            vec![crate::ui::compare_panel::VariantSpec::shaper("none")]
         },
         side_by_side: true,
         scene_kind: kind,
+        scene_controller: scene_controller(scene),
         ..Default::default()
     }
+}
+
+/// The scene's controller kind on a force-driven hub with a servo (what
+/// compare variants may switch), else None.
+fn scene_controller(scene: &Scene) -> Option<String> {
+    let crate::model::Drive::Force { servo: Some(s) } = scene.params.hub.drive else {
+        return None;
+    };
+    Some(
+        if s.lqr.is_some() {
+            "lqr"
+        } else if s.ppf.is_some() {
+            "ppf"
+        } else if s.tip_rate_gain_n_s_per_m != 0.0 || s.root_rate_gain_n_s_m != 0.0 {
+            "pd+srf"
+        } else {
+            "pd"
+        }
+        .to_string(),
+    )
 }
 
 /// The lessons in `scenes/lessons/` (next to the working directory): (title, file).

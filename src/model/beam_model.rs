@@ -10,13 +10,14 @@
 
 use nalgebra::DVector;
 
+use super::dense_core::Sampling;
 use super::error::ModelError;
 use super::galerkin::{CubicTensors, Galerkin};
-use super::linear_axis::{AxisInput, Core, LinearAxis, Sampling};
+use super::linear_axis::{AxisInput, Core, LinearAxis};
 use super::modal::{critical_gravity_factor, critical_tip_mass_kg};
 use super::modes::MAX_MODES;
 use super::nonlinear::{Coupling, CubicTerms, MAX_NL_MODES, SubState};
-use super::params::{Drive, Gravity, ModelKind, ModelParams};
+use super::params::{Gravity, ModelKind, ModelParams};
 
 /// Strip sections above this rigidity ratio keep the stiff direction linear (§8.5).
 pub const STRIP_EI_RATIO: f64 = 4.0;
@@ -158,15 +159,12 @@ impl BeamModel {
         if params.gravity == Gravity::Upright {
             check_buckling(params, n_axes, &eis)?;
         }
-        let masses = [params.hub.mass_x_kg, params.hub.mass_y_kg];
         let mut axes = Vec::with_capacity(n_axes);
-        for i in 0..n_axes {
+        for (i, axis) in ["x", "y"].into_iter().enumerate().take(n_axes) {
             let k = g.stiffness(eis[i]);
-            let axis = match params.hub.drive {
-                Drive::Position => LinearAxis::position(&g, &k, &b.damping, dt_s)?,
-                Drive::Force { servo } => {
-                    LinearAxis::force(&g, &k, &b.damping, masses[i], servo, sampling, dt_s)?
-                }
+            let axis = match super::feedback::direction_loop(params, &g, axis)? {
+                None => LinearAxis::position(&g, &k, &b.damping, dt_s)?,
+                Some((looped, plant)) => LinearAxis::force(&g, &k, looped, plant, sampling, dt_s)?,
             };
             axes.push(axis);
         }

@@ -19,6 +19,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+use super::controller::{Dynamics, Kalman};
 use super::error::ModelError;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
@@ -40,8 +41,52 @@ pub struct LoopMatrices {
     pub position_gain: DVector<f64>,
     /// ...and on ẏ (N·s/m). Zero without a servo.
     pub rate_gain: DVector<f64>,
+    /// The command's gains (N/m on r, N·s/m on ṙ): the servo's, or LQR's
+    /// on the hub error and its rate (with an observer the state gains act
+    /// on the estimate, in `dynamics`, and `position_gain` is zero).
+    pub reference_gain: [f64; 2],
     /// The LQR design, when the controller is one.
     pub lqr: Option<super::lqr::Lqr>,
+    /// The controller's own states (PPF's filter, an observer), if any.
+    pub dynamics: Option<Dynamics>,
+    /// The observer's design, when there is one.
+    pub kalman: Option<Kalman>,
+}
+
+impl LoopMatrices {
+    /// The closed loop as one first-order system ż = A z + B u_r on
+    /// z = [y, ẏ] (and the controller's states after them).
+    pub fn first_order(&self) -> Result<(DMatrix<f64>, DVector<f64>), ModelError> {
+        let (a, b) = first_order(&self.mass, &self.damping, &self.stiffness)?;
+        Ok(match &self.dynamics {
+            None => (a, b),
+            Some(d) => d.closed_loop(&a, &b, &self.static_gain()),
+        })
+    }
+
+    /// k_x = [position_gain, rate_gain] on x = [y, ẏ].
+    pub fn static_gain(&self) -> DVector<f64> {
+        let nf = self.position_gain.len();
+        let mut k = DVector::zeros(2 * nf);
+        k.rows_mut(0, nf).copy_from(&self.position_gain);
+        k.rows_mut(nf, nf).copy_from(&self.rate_gain);
+        k
+    }
+}
+
+/// A force-driven direction: how it is damped, its hub, its servo, and the
+/// plant (without feedback) of the beam the controller is designed on when
+/// that is not this one.
+#[derive(Debug, Clone, Copy)]
+pub struct ForceDrive<'a> {
+    /// The beam's damping.
+    pub damping: &'a Damping,
+    /// The hub's moving mass (kg).
+    pub hub_mass_kg: f64,
+    /// The servo and its controller.
+    pub servo: Option<Servo>,
+    /// The design beam's plant, None to design on this one.
+    pub design: Option<&'a LoopMatrices>,
 }
 
 /// Full (hub + beam) mass and stiffness matrices of the free-hub system.
@@ -85,7 +130,7 @@ pub fn clamped_damping(
 }
 
 /// The matrices of a force-driven direction with hub mass `hub_mass_kg` and
-/// its servo (if any) folded in.
+/// its servo (if any) folded in, designed on this beam.
 pub fn loop_matrices(
     g: &Galerkin,
     k: &DMatrix<f64>,
@@ -93,15 +138,37 @@ pub fn loop_matrices(
     hub_mass_kg: f64,
     servo: Option<Servo>,
 ) -> Result<LoopMatrices, ModelError> {
+    designed_loop(
+        g,
+        k,
+        ForceDrive {
+            damping,
+            hub_mass_kg,
+            servo,
+            design: None,
+        },
+    )
+}
+
+/// The matrices of a force-driven direction `d` with its controller folded
+/// in (its dynamic part beside them), designed on `d.design` if given.
+pub fn designed_loop(
+    g: &Galerkin,
+    k: &DMatrix<f64>,
+    d: ForceDrive,
+) -> Result<LoopMatrices, ModelError> {
     let n = g.n();
-    let c_qq = clamped_damping(g, k, damping)?;
-    let (mass, mut stiffness) = free_hub_matrices(g, k, hub_mass_kg);
-    let mut c = DMatrix::zeros(n + 1, n + 1);
+    let nf = n + 1;
+    let c_qq = clamped_damping(g, k, d.damping)?;
+    let (mass, mut stiffness) = free_hub_matrices(g, k, d.hub_mass_kg);
+    let mut c = DMatrix::zeros(nf, nf);
     c.view_mut((1, 1), (n, n)).copy_from(&c_qq);
-    let mut position_gain = DVector::zeros(n + 1);
-    let mut rate_gain = DVector::zeros(n + 1);
+    let mut position_gain = DVector::zeros(nf);
+    let mut rate_gain = DVector::zeros(nf);
     let mut lqr = None;
-    if let Some(s) = servo {
+    let mut dynamics = None;
+    let mut kalman = None;
+    if let Some(s) = d.servo {
         position_gain[0] = s.kp_n_per_m;
         rate_gain[0] = s.kd_n_s_per_m;
         for i in 0..n {
@@ -110,14 +177,39 @@ pub fn loop_matrices(
                 s.tip_rate_gain_n_s_per_m * g.tip[i] + s.root_rate_gain_n_s_m * root_curvature;
         }
         if let Some(w) = s.lqr {
-            let d = regulator([&mass, &c, &stiffness], k, w, [&position_gain, &rate_gain])?;
-            position_gain = d.gain.rows(0, n + 1).into_owned();
-            rate_gain = d.gain.rows(n + 1, n + 1).into_owned();
-            lqr = Some(d);
+            // on the design beam's plant when it is not this one
+            let (pm, pc, pk) = match d.design {
+                Some(p) => (&p.mass, &p.damping, &p.stiffness),
+                None => (&mass, &c, &stiffness),
+            };
+            let k_qq = pk.view((1, 1), (n, n)).into_owned();
+            let r = regulator([pm, pc, pk], &k_qq, w, [&position_gain, &rate_gain])?;
+            position_gain = r.gain.rows(0, nf).into_owned();
+            rate_gain = r.gain.rows(nf, nf).into_owned();
+            if let Some(o) = s.observer {
+                let (a, b) = first_order(pm, pc, pk)?;
+                let sensors = super::controller::sensors(g, o.sensor);
+                let (dy, kf) = super::controller::observer(&a, &b, &sensors, o, &r.gain)?;
+                dynamics = Some(dy);
+                kalman = Some(kf);
+            }
+            lqr = Some(r);
+        }
+        if let Some(p) = s.ppf {
+            dynamics = Some(super::controller::ppf(g, p));
         }
     }
+    let reference_gain = [position_gain[0], rate_gain[0]];
+    if dynamics
+        .as_ref()
+        .is_some_and(|d| d.states_of == super::controller::StatesOf::Observer)
+    {
+        // the state gains act on the estimate
+        position_gain.fill(0.0);
+        rate_gain.fill(0.0);
+    }
     // f's feedback terms move to the left-hand side, into row 0
-    for j in 0..=n {
+    for j in 0..nf {
         stiffness[(0, j)] += position_gain[j];
         c[(0, j)] += rate_gain[j];
     }
@@ -128,8 +220,65 @@ pub fn loop_matrices(
         damping_qq: c_qq,
         position_gain,
         rate_gain,
+        reference_gain,
         lqr,
+        dynamics,
+        kalman,
     })
+}
+
+/// The loop of direction `axis` ("x" or "y") of a force-driven scene with
+/// the controller designed on `params.design_beam` when given, and the
+/// plant without feedback; None for a position drive.
+pub fn direction_loop(
+    params: &ModelParams,
+    g: &Galerkin,
+    axis: &str,
+) -> Result<Option<(LoopMatrices, LoopMatrices)>, ModelError> {
+    let Drive::Force { servo } = params.hub.drive else {
+        return Ok(None);
+    };
+    let pick = |b: &super::params::BeamParams| {
+        if axis == "y" {
+            b.ei_y_n_m2
+        } else {
+            b.ei_x_n_m2
+        }
+    };
+    let hub_mass_kg = if axis == "y" {
+        params.hub.mass_y_kg
+    } else {
+        params.hub.mass_x_kg
+    };
+    let k = g.stiffness(pick(&params.beam));
+    let damping = &params.beam.damping;
+    let plant = loop_matrices(g, &k, damping, hub_mass_kg, None)?;
+    let design = match &params.design_beam {
+        Some(b) if servo.is_some_and(|s| s.lqr.is_some()) => {
+            let mut p = params.clone();
+            p.beam = b.clone();
+            let gd = Galerkin::of(&p);
+            Some(loop_matrices(
+                &gd,
+                &gd.stiffness(pick(b)),
+                damping,
+                hub_mass_kg,
+                None,
+            )?)
+        }
+        _ => None,
+    };
+    let looped = designed_loop(
+        g,
+        &k,
+        ForceDrive {
+            damping,
+            hub_mass_kg,
+            servo,
+            design: design.as_ref(),
+        },
+    )?;
+    Ok(Some((looped, plant)))
 }
 
 /// The first-order plant ẋ = A x + B f of x = [y, ẏ] for second-order
@@ -231,8 +380,9 @@ pub struct Pole {
     pub freq_hz: f64,
     /// −Re λ / |λ|: negative when the pole is unstable.
     pub damping_ratio: f64,
-    /// "hub", "mode k" (the k-th oscillating beam pole by frequency), or
-    /// "real" (an overdamped pole).
+    /// "hub", "mode k" (the k-th oscillating beam pole by frequency),
+    /// "observer" or "filter" (the controller's own states), or "real" (an
+    /// overdamped pole).
     pub label: String,
 }
 
@@ -248,53 +398,66 @@ impl Pole {
 /// drive or a hub with no servo (no loop is closed).
 pub fn closed_loop_poles(params: &ModelParams) -> Result<Option<Vec<Pole>>, ModelError> {
     params.validate()?;
-    let Drive::Force { servo: Some(servo) } = params.hub.drive else {
+    let Drive::Force { servo: Some(_) } = params.hub.drive else {
         return Ok(None);
     };
     let g = Galerkin::of(params);
     let mut out = Vec::new();
-    for (axis, ei, hub_mass) in params.directions() {
-        let m = loop_matrices(
-            &g,
-            &g.stiffness(ei),
-            &params.beam.damping,
-            hub_mass,
-            Some(servo),
-        )?;
-        out.extend(axis_poles(axis, &m)?);
+    for (axis, _, _) in params.directions() {
+        if let Some((m, _)) = direction_loop(params, &g, axis)? {
+            out.extend(axis_poles(axis, &m)?);
+        }
     }
     out.sort_by(|p, q| p.freq_hz.total_cmp(&q.freq_hz));
     Ok(Some(out))
 }
 
-/// The poles of one direction, labelled: the hub's is the one nearest the
-/// pole the servo would give a rigid beam (J s² + k_d s + k_p = 0, J the
-/// whole moving mass), the others are the beam's modes by frequency.
+/// The poles of one direction, labelled: a controller's own states' poles
+/// (an observer's, PPF's filter) are the ones nearest the poles of F (with
+/// an exact model, the observer's are eig(A − LC) exactly: the separation
+/// principle); the hub's is the one nearest the pole the servo would give a
+/// rigid beam (J s² + k_d s + k_p = 0, J the whole moving mass, the
+/// command's gains); the others are the beam's modes by frequency.
 fn axis_poles(axis: &'static str, m: &LoopMatrices) -> Result<Vec<Pole>, ModelError> {
-    let (a, _) = first_order(&m.mass, &m.damping, &m.stiffness)?;
+    let (a, _) = m.first_order()?;
+    let upper = |v: &nalgebra::DVector<Complex<f64>>| -> Vec<Complex<f64>> {
+        v.iter().copied().filter(|l| l.im >= 0.0).collect()
+    };
     // one of each conjugate pair (and each real pole once), slowest first
-    let mut poles: Vec<Complex<f64>> = a
-        .complex_eigenvalues()
-        .iter()
-        .copied()
-        .filter(|l| l.im >= 0.0)
-        .collect();
+    let mut poles = upper(&a.complex_eigenvalues());
     poles.sort_by(|p, q| p.norm().total_cmp(&q.norm()));
-    let (j, kd, kp) = (m.mass[(0, 0)], m.damping[(0, 0)], m.stiffness[(0, 0)]);
+    let mut own: Vec<Option<&'static str>> = vec![None; poles.len()];
+    if let Some(d) = &m.dynamics {
+        for target in upper(&d.f.complex_eigenvalues()) {
+            let free = (0..poles.len()).filter(|&k| own[k].is_none());
+            if let Some(k) = free.min_by(|&p, &q| {
+                (poles[p] - target)
+                    .norm()
+                    .total_cmp(&(poles[q] - target).norm())
+            }) {
+                own[k] = Some(d.states_of.label());
+            }
+        }
+    }
+    let (j, [kp, kd]) = (m.mass[(0, 0)], m.reference_gain);
     let disc = Complex::new(kd * kd - 4.0 * j * kp, 0.0).sqrt();
     let rigid = (Complex::new(-kd, 0.0) + disc) / (2.0 * j);
     let rigid = Complex::new(rigid.re, rigid.im.abs());
-    let hub = (0..poles.len()).min_by(|&p, &q| {
-        (poles[p] - rigid)
-            .norm()
-            .total_cmp(&(poles[q] - rigid).norm())
-    });
+    let hub = (0..poles.len())
+        .filter(|&k| own[k].is_none())
+        .min_by(|&p, &q| {
+            (poles[p] - rigid)
+                .norm()
+                .total_cmp(&(poles[q] - rigid).norm())
+        });
     let mut beam_modes = 0;
     Ok(poles
         .iter()
         .enumerate()
         .map(|(k, l)| {
-            let label = if Some(k) == hub {
+            let label = if let Some(own) = own[k] {
+                own.to_string()
+            } else if Some(k) == hub {
                 "hub".to_string()
             } else if l.im.abs() <= 1e-9 * l.norm() {
                 // a real pole: no oscillation to call a mode

@@ -9,24 +9,18 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use rand::rngs::Xoshiro256PlusPlus as NoiseRng;
+use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
+
+pub use super::axis_input::AxisInput;
+use super::dense_core::{DenseCore, Sampling};
 use super::error::ModelError;
+use super::feedback::LoopMatrices;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
-use super::params::{Damping, Servo};
-use super::propagator::{DensePropagator, ModePropagator};
-
-/// The input to one direction over a step end point.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct AxisInput {
-    /// Hub command position (m).
-    pub pos_m: f64,
-    /// Hub command velocity (m/s).
-    pub vel_m_s: f64,
-    /// Hub command acceleration (m/s²).
-    pub acc_m_s2: f64,
-    /// External force on the hub (N), force drive only.
-    pub force_n: f64,
-}
+use super::params::Damping;
+use super::propagator::ModePropagator;
 
 /// Below this a state component is set to exactly zero (m, m/s and the
 /// balanced units alike): a mode that has rung out for minutes decays into
@@ -65,68 +59,6 @@ pub struct ModalCore {
     pub eta: Vec<f64>,
     /// Modal velocities η̇.
     pub eta_dot: Vec<f64>,
-}
-
-/// A force-driven hub with its beam, in balanced free-hub modal coordinates.
-#[derive(Debug, Clone)]
-pub struct DenseCore {
-    /// Φ_f for y = [h, q]: y = Φ_f η.
-    shapes: DMatrix<f64>,
-    /// Velocity scale s_r of the balanced state [η, η̇/s].
-    scale: Vec<f64>,
-    prop: DensePropagator,
-    /// The controller's gains on y = [h, q] and on ẏ (`feedback::LoopMatrices`),
-    /// folded into the propagator (zero here when `sampled`).
-    position_gain: DVector<f64>,
-    rate_gain: DVector<f64>,
-    /// A controller evaluated at each step's start, held over the step and
-    /// clamped to the actuator's limit (`hub.max_force`), instead of folded in.
-    sampled: Option<Sampled>,
-    /// Balanced state.
-    z: DVector<f64>,
-    z_next: DVector<f64>,
-    /// Full mass matrix [[J, Eᵀ], [E, M_qq]].
-    mass_full: DMatrix<f64>,
-    /// The balanced velocities' jump per N·s of a knock at the tip: η̇ jumps
-    /// by Φᵀ [1, φ(L)] (Φ is M-orthonormal, so Φ⁻¹ M⁻¹ = Φᵀ), over the
-    /// velocity scale. Made once, so a knock allocates nothing.
-    knock_velocity: DVector<f64>,
-    /// Flexible damping matrix C_qq.
-    damping_qq: DMatrix<f64>,
-    /// Flexible stiffness K_qq.
-    stiffness_qq: DMatrix<f64>,
-    y: DVector<f64>,
-    y_dot: DVector<f64>,
-    /// A buffer of nf values (the scaled velocities), so a step allocates nothing.
-    work: DVector<f64>,
-    n: usize,
-}
-
-/// A sampled, saturating controller: its gains (as in `LoopMatrices`), the
-/// limit, and the force it holds over the current step.
-#[derive(Debug, Clone)]
-struct Sampled {
-    position_gain: DVector<f64>,
-    rate_gain: DVector<f64>,
-    /// The limit (N; infinite without one).
-    max_force_n: f64,
-    /// Steps between two updates of the force.
-    every: u32,
-    /// Steps until the next update (0: at this step's start).
-    countdown: u32,
-    held_n: f64,
-    /// The held force was clamped.
-    at_limit: bool,
-}
-
-/// A controller that is sampled rather than folded in: its limit and how
-/// many steps it holds each force (`hub.max_force`, `hub.control_rate`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sampling {
-    /// The actuator's limit (N).
-    pub max_force_n: Option<f64>,
-    /// Steps between updates (None: continuous unless limited, then 1).
-    pub every_steps: Option<u32>,
 }
 
 /// Either core.
@@ -216,95 +148,22 @@ impl LinearAxis {
         })
     }
 
-    /// Force-driven direction: hub mass `hub_mass_kg`, stiffness `k`, optional
-    /// servo; with a limit or a rate (`sampling`), the servo is sampled,
-    /// held and clamped.
+    /// Force-driven direction with stiffness `k`: `looped` is its loop
+    /// (`feedback::direction_loop`), `plant` the same without feedback. With
+    /// a limit or a rate (`sampling`), the controller is sampled, held and
+    /// clamped on the plant instead of folded into it.
     pub fn force(
         g: &Galerkin,
         k: &DMatrix<f64>,
-        damping: &Damping,
-        hub_mass_kg: f64,
-        servo: Option<Servo>,
+        looped: LoopMatrices,
+        plant: LoopMatrices,
         sampling: Sampling,
         dt_s: f64,
     ) -> Result<Self, ModelError> {
-        let n = g.n();
-        let nf = n + 1;
-        // the beam's damping on the flexible block (§8.2), the servo's gains
-        // and its tip-rate feedback folded in (control.md §2); a saturating
-        // servo cannot be folded in (it is not linear): the plant alone is
-        // propagated, the servo evaluated at each step
-        let mut loop_m = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, servo)?;
-        let is_sampled = sampling.max_force_n.is_some() || sampling.every_steps.is_some();
-        let sampled = if is_sampled && servo.is_some() {
-            let plant = super::feedback::loop_matrices(g, k, damping, hub_mass_kg, None)?;
-            let s = Sampled {
-                position_gain: loop_m.position_gain.clone(),
-                rate_gain: loop_m.rate_gain.clone(),
-                max_force_n: sampling.max_force_n.unwrap_or(f64::INFINITY),
-                every: sampling.every_steps.unwrap_or(1).max(1),
-                countdown: 0,
-                held_n: 0.0,
-                at_limit: false,
-            };
-            loop_m = plant;
-            Some(s)
-        } else {
-            None
-        };
-        let (m_full, k_full, c_full, c_qq) = (
-            loop_m.mass,
-            loop_m.stiffness,
-            loop_m.damping,
-            loop_m.damping_qq,
-        );
-        let (position_gain, rate_gain) = (loop_m.position_gain, loop_m.rate_gain);
-        // the basis: the modes of the stiffness's symmetric part (feedback
-        // on q, as LQR's, makes row 0 of K unsymmetric); K and C are then
-        // both taken in it in full
-        let k_sym = (&k_full + k_full.transpose()) * 0.5;
-        let (lam, phi) = generalized_symmetric_eigen(&k_sym, &m_full)?;
-        let omega: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt()).collect();
-        let scale: Vec<f64> = omega.iter().map(|&w| w.max(1.0)).collect();
-        let d = phi.transpose() * &c_full * &phi;
-        let kt = phi.transpose() * &k_full * &phi;
-        let bin = phi.row(0).transpose();
-        let mut a = DMatrix::zeros(2 * nf, 2 * nf);
-        let mut b = DVector::zeros(2 * nf);
-        for r in 0..nf {
-            a[(r, nf + r)] = scale[r];
-            for s in 0..nf {
-                a[(nf + r, s)] = -kt[(r, s)] / scale[r];
-                a[(nf + r, nf + s)] = -d[(r, s)] * scale[s] / scale[r];
-            }
-            b[nf + r] = bin[r] / scale[r];
-        }
-        let prop = DensePropagator::new(&a, &b, dt_s);
-        let mut tip_load = DVector::zeros(nf);
-        tip_load[0] = 1.0;
-        tip_load.rows_mut(1, n).copy_from(&g.tip);
-        let knock_eta_dot = phi.transpose() * tip_load;
-        let knock_velocity =
-            DVector::from_iterator(nf, (0..nf).map(|r| knock_eta_dot[r] / scale[r]));
         Ok(Self {
-            core: Core::Dense(Box::new(DenseCore {
-                shapes: phi,
-                scale,
-                prop,
-                position_gain,
-                rate_gain,
-                sampled,
-                z: DVector::zeros(2 * nf),
-                z_next: DVector::zeros(2 * nf),
-                mass_full: m_full,
-                knock_velocity,
-                damping_qq: c_qq,
-                stiffness_qq: k.clone(),
-                y: DVector::zeros(nf),
-                y_dot: DVector::zeros(nf),
-                work: DVector::zeros(nf),
-                n,
-            })),
+            core: Core::Dense(Box::new(DenseCore::new(
+                g, k, looped, plant, sampling, dt_s,
+            )?)),
             tip: g.tip.clone(),
             coupling: g.coupling.clone(),
             dissipated_j: 0.0,
@@ -342,6 +201,19 @@ impl LinearAxis {
                 c.y[0] = input.pos_m;
                 c.y_dot[0] = input.vel_m_s;
                 c.load_state_from_y();
+                if let Some(o) = c.own.as_mut() {
+                    let nf = c.n + 1;
+                    let m = o.gain.len();
+                    let mut xi = c.z.rows_mut(o.offset, m);
+                    xi.fill(0.0);
+                    if o.starts_at_state {
+                        // an observer knows where it starts: the beam at rest
+                        // with the hub where it is
+                        xi.rows_mut(0, nf).copy_from(&c.y);
+                        xi.rows_mut(nf, nf).copy_from(&c.y_dot);
+                    }
+                    o.rng = NoiseRng::seed_from_u64(o.seed);
+                }
             }
         }
         self.refresh_rates();
@@ -423,37 +295,12 @@ impl LinearAxis {
         self.tip.len()
     }
 
-    /// Hub force from the controller and the external force at the state
-    /// y = [h, q], ẏ and the input: f = f_ext + g_y[0] r + g_ẏ[0] ṙ − g_yᵀy − g_ẏᵀẏ
-    /// (a sampled controller: the force it holds).
-    fn hub_force(c: &DenseCore, input: &AxisInput) -> f64 {
-        if let Some(s) = &c.sampled {
-            return input.force_n + s.held_n;
-        }
-        Self::dense_input(c, input) - c.position_gain.dot(&c.y) - c.rate_gain.dot(&c.y_dot)
-    }
-
-    /// A sampled controller's force now, clamped; and whether it was.
-    fn sampled_force(s: &Sampled, c: &DenseCore, input: &AxisInput) -> (f64, bool) {
-        let f = s.position_gain[0] * input.pos_m + s.rate_gain[0] * input.vel_m_s
-            - s.position_gain.dot(&c.y)
-            - s.rate_gain.dot(&c.y_dot);
-        let clamped = f.clamp(-s.max_force_n, s.max_force_n);
-        (clamped, clamped != f)
-    }
-
     /// The force on the hub now (N): 0 on a position-driven direction.
     pub fn hub_force_n(&self) -> f64 {
         match &self.core {
             Core::Modal(_) => 0.0,
             Core::Dense(_) => self.last_force_n,
         }
-    }
-
-    /// The scalar FOH input u = f_ext + g_y[0]·r + g_ẏ[0]·ṙ of the dense
-    /// core (the feedback terms are in its matrices).
-    fn dense_input(c: &DenseCore, input: &AxisInput) -> f64 {
-        input.force_n + c.position_gain[0] * input.pos_m + c.rate_gain[0] * input.vel_m_s
     }
 
     fn refresh_rates(&mut self) {
@@ -476,7 +323,7 @@ impl LinearAxis {
                     .map(|j| qd[j] * c.damping_qq.column(j).dot(&qd))
                     .sum();
                 self.last_dissipation_w = diss;
-                self.last_force_n = Self::hub_force(c, &input);
+                self.last_force_n = c.hub_force(&input);
             }
         }
     }
@@ -501,10 +348,10 @@ impl LinearAxis {
                 }
             }
             Core::Dense(c) => {
-                let (mut u0, mut u1) = (Self::dense_input(c, &prev), Self::dense_input(c, &next));
+                let (mut u0, mut u1) = (c.input(&prev), c.input(&next));
                 if let Some(s) = &c.sampled {
                     // evaluated at an update's start, held until the next
-                    let update = (s.countdown == 0).then(|| Self::sampled_force(s, c, &prev));
+                    let update = (s.countdown == 0).then(|| c.sampled_force(s, &prev));
                     if let Some(s) = c.sampled.as_mut() {
                         if let Some((f, at_limit)) = update {
                             s.held_n = f;
@@ -521,9 +368,16 @@ impl LinearAxis {
                 let h0 = c.y[0];
                 c.prop.step_into(&c.z, u0, u1, &mut c.z_next);
                 std::mem::swap(&mut c.z, &mut c.z_next);
+                if let Some(o) = c.own.as_mut() {
+                    // the sensors' noise, held over the step
+                    for j in 0..o.noise_rms.len() {
+                        let v: f64 = o.rng.sample(StandardNormal);
+                        c.z.axpy(v * o.noise_rms[j], &o.noise_step.column(j), 1.0);
+                    }
+                }
                 c.store_y_from_state();
                 let f0 = self.last_force_n;
-                let f1 = Self::hub_force(c, &next);
+                let f1 = c.hub_force(&next);
                 // exact for a force held constant over the step
                 self.work_j += 0.5 * (f0 + f1) * (c.y[0] - h0);
                 self.impulse_n_s += 0.5 * (f0 + f1) * dt_s;
@@ -559,6 +413,18 @@ impl LinearAxis {
         match &self.core {
             Core::Modal(_) => (self.last_input.pos_m, self.last_input.vel_m_s),
             Core::Dense(c) => (c.y[0], c.y_dot[0]),
+        }
+    }
+
+    /// The controller's own states ξ: an observer's estimate x̂ = [ŷ, ŷ̇]
+    /// (y = [h, q]), PPF's filter [η, η̇]; empty without.
+    pub fn controller_state(&self) -> &[f64] {
+        match &self.core {
+            Core::Dense(c) => match &c.own {
+                Some(o) => &c.z.as_slice()[o.offset..],
+                None => &[],
+            },
+            Core::Modal(_) => &[],
         }
     }
 
@@ -642,32 +508,4 @@ fn quadratic_form(a: &DMatrix<f64>, x: impl Fn(usize) -> f64) -> f64 {
         sum += inner * xj;
     }
     sum
-}
-
-impl DenseCore {
-    fn load_state_from_y(&mut self) {
-        // η = Φ⁻¹ y; Φ is small, invert on demand (only at reset / set-state time).
-        let inv = self
-            .shapes
-            .clone()
-            .try_inverse()
-            .unwrap_or_else(|| self.shapes.transpose());
-        let eta = &inv * &self.y;
-        let eta_dot = &inv * &self.y_dot;
-        let nf = self.n + 1;
-        for r in 0..nf {
-            self.z[r] = eta[r];
-            self.z[nf + r] = eta_dot[r] / self.scale[r];
-        }
-    }
-
-    fn store_y_from_state(&mut self) {
-        let nf = self.n + 1;
-        // y = Φ η and ẏ = Φ (s ∘ z₂), column by column (Φ is column-major)
-        for r in 0..nf {
-            self.work[r] = self.z[nf + r] * self.scale[r];
-        }
-        self.y.gemv(1.0, &self.shapes, &self.z.rows(0, nf), 0.0);
-        self.y_dot.gemv(1.0, &self.shapes, &self.work, 0.0);
-    }
 }

@@ -46,11 +46,13 @@ pub struct Margins {
     pub phase_at_hz: Option<f64>,
 }
 
-/// The loop of one direction: the plant and the controller's gains.
+/// The loop of one direction: the plant and the controller's gains (and
+/// its own dynamics, if any).
 pub struct Loop {
     plant: LoopMatrices,
     position_gain: DVector<f64>,
     rate_gain: DVector<f64>,
+    dynamics: Option<super::controller::Dynamics>,
 }
 
 impl Loop {
@@ -66,11 +68,18 @@ impl Loop {
         };
         let plant = loop_matrices(g, k, &params.beam.damping, hub_mass_kg, None)?;
         let looped = loop_matrices(g, k, &params.beam.damping, hub_mass_kg, Some(servo))?;
-        Ok(Some(Self {
+        Ok(Some(Self::between(looped, plant)))
+    }
+
+    /// The loop of `looped` (a direction's loop) around `plant` (the same
+    /// without feedback).
+    pub fn between(looped: LoopMatrices, plant: LoopMatrices) -> Self {
+        Self {
             plant,
             position_gain: looped.position_gain,
             rate_gain: looped.rate_gain,
-        }))
+            dynamics: looped.dynamics,
+        }
     }
 
     /// L(jω) at `f_hz`.
@@ -86,6 +95,15 @@ impl Loop {
         let Some(y) = dynamic.lu().solve(&e0) else {
             return Complex::new(f64::INFINITY, 0.0);
         };
+        if let Some(d) = &self.dynamics {
+            let x = DVector::from_fn(2 * n, |i, _| if i < n { y[i] } else { s * y[i - n] });
+            let mut k = DVector::zeros(2 * n);
+            k.rows_mut(0, n).copy_from(&self.position_gain);
+            k.rows_mut(n, n).copy_from(&self.rate_gain);
+            return d
+                .force_per_state(s, &x, &k)
+                .unwrap_or(Complex::new(f64::INFINITY, 0.0));
+        }
         (0..n)
             .map(|i| (Complex::new(self.position_gain[i], 0.0) + s * self.rate_gain[i]) * y[i])
             .sum()
@@ -162,11 +180,14 @@ pub fn loop_margins(params: &ModelParams) -> Result<Option<Vec<Margins>>, ModelE
     params.validate()?;
     let g = Galerkin::of(params);
     let mut out = Vec::new();
-    for (axis, ei, hub_mass) in params.directions() {
-        let Some(l) = Loop::of(&g, &g.stiffness(ei), params, hub_mass)? else {
+    if !matches!(params.hub.drive, Drive::Force { servo: Some(_) }) {
+        return Ok(None);
+    }
+    for (axis, _, _) in params.directions() {
+        let Some((looped, plant)) = super::feedback::direction_loop(params, &g, axis)? else {
             return Ok(None);
         };
-        out.push(l.margins(axis));
+        out.push(Loop::between(looped, plant).margins(axis));
     }
     Ok(Some(out))
 }

@@ -6,7 +6,10 @@
 //! `linear_axis` (exact propagation per direction, `propagator`) and `nonlinear`
 //! (cubic coupling) → `beam_model` (what a run steps). No threads, no GPU.
 
+pub mod axis_input;
 pub mod beam_model;
+pub mod controller;
+pub mod dense_core;
 pub mod error;
 pub mod feedback;
 pub mod frequencies;
@@ -24,6 +27,6 @@ pub mod quadrature;
 pub use beam_model::{BeamModel, HubInput, Outputs};
 pub use error::ModelError;
 pub use params::{
-    BeamParams, Damping, Drive, Gravity, HubParams, LqrWeights, ModelKind, ModelParams, Servo,
-    TipImpulse,
+    BeamParams, BeamSensor, Damping, Drive, Gravity, HubParams, LqrWeights, ModelKind, ModelParams,
+    Observer, Ppf, Servo, TipImpulse,
 };

@@ -144,6 +144,64 @@ pub struct Servo {
     /// Full-state LQR instead of PD (`lqr`): its weights. The PD gains are
     /// then only the design's stabilising start.
     pub lqr: Option<LqrWeights>,
+    /// Positive position feedback from the tip deflection (`ppf`), added to
+    /// the PD servo's force.
+    pub ppf: Option<Ppf>,
+    /// LQR on an observer's estimate instead of the true state (`lqr` with
+    /// `observer = "kalman"`).
+    pub observer: Option<Observer>,
+}
+
+/// Positive position feedback (Goh & Caughey): a second-order filter fed by
+/// the tip deflection, η̈ + 2ζ_f ω_f η̇ + ω_f² η = ω_f² w(L), whose output
+/// adds g·η to the hub force. Tuned near a mode, η lags w(L) by a quarter
+/// period there, so g·η acts as a damper on that mode; far above ω_f the
+/// filter rolls off, so the higher modes are not pushed unstable as rate
+/// feedback pushes them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ppf {
+    /// The filter's frequency f_f = ω_f / 2π (Hz).
+    pub freq_hz: f64,
+    /// Its damping ratio ζ_f.
+    pub damping_ratio: f64,
+    /// g: hub force per metre of the filter's output (N/m).
+    pub gain_n_per_m: f64,
+}
+
+/// The beam sensor an observer reads beside the hub's position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BeamSensor {
+    /// The tip's deflection relative to the hub, w(L) (m).
+    Tip,
+    /// The surface strain at the root, κ(0) times the gauge's distance from
+    /// the neutral axis (dimensionless).
+    Root {
+        /// The gauge's distance from the neutral axis (m).
+        surface_m: f64,
+    },
+}
+
+/// A steady-state Kalman observer: it estimates the hub and modal state from
+/// the hub's measured position and one beam sensor, and LQR acts on the
+/// estimate. Its design assumes an unknown white force on the hub and white
+/// noise on both measurements, of the densities below; the run adds that
+/// measurement noise only when `noisy` is set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observer {
+    /// The beam sensor.
+    pub sensor: BeamSensor,
+    /// The unknown force's density (N/√Hz).
+    pub force_noise_n_per_rt_hz: f64,
+    /// The hub encoder's noise density (m/√Hz).
+    pub hub_noise_m_per_rt_hz: f64,
+    /// The beam sensor's noise density (m/√Hz for the tip, strain/√Hz for
+    /// the root).
+    pub sensor_noise_per_rt_hz: f64,
+    /// Add the measurement noise in the run (white at the step: each step
+    /// holds a normal sample of rms density/√dt).
+    pub noisy: bool,
+    /// The noise's seed, so a run repeats exactly.
+    pub seed: u64,
 }
 
 /// The weights of an LQR design: the cost is the integral over time of
@@ -230,6 +288,10 @@ pub struct ModelParams {
     pub nonlinear_modes: usize,
     /// A knock at the tip during the run, if any.
     pub disturbance: Option<TipImpulse>,
+    /// The beam the controller (LQR, its observer) is designed on, when it is
+    /// not the true one (`beam.freq_error`, `beam.true_tip_mass`): the gains
+    /// come from this beam's model and act on `beam`.
+    pub design_beam: Option<BeamParams>,
 }
 
 /// An impulse on the beam's tip (a knock): the tip's momentum jumps by
@@ -253,6 +315,7 @@ impl ModelParams {
             nonlinear: false,
             nonlinear_modes: 3,
             disturbance: None,
+            design_beam: None,
         }
     }
 
@@ -313,30 +376,7 @@ impl ModelParams {
             }
         }
         if let Drive::Force { servo: Some(s) } = self.hub.drive {
-            non_negative("hub.servo.kp", s.kp_n_per_m)?;
-            non_negative("hub.servo.kd", s.kd_n_s_per_m)?;
-            if let Some(w) = s.lqr {
-                for (key, v) in [
-                    ("hub.controller.q_hub", w.hub_per_m2),
-                    ("hub.controller.q_beam", w.beam_per_j),
-                ] {
-                    non_negative(key, v)?;
-                }
-                if !(w.force_per_n2.is_finite() && w.force_per_n2 > 0.0) {
-                    return Err(ModelError::OutOfRange {
-                        key: "hub.controller.r_force".into(),
-                        value: w.force_per_n2.to_string(),
-                        allowed: "a weight > 0 in 1/N²".into(),
-                    });
-                }
-            }
-            if !(s.tip_rate_gain_n_s_per_m.is_finite() && s.root_rate_gain_n_s_m.is_finite()) {
-                return Err(ModelError::OutOfRange {
-                    key: "hub.controller.gain".into(),
-                    value: s.tip_rate_gain_n_s_per_m.to_string(),
-                    allowed: "a finite gain in N·s/m".into(),
-                });
-            }
+            self.validate_servo(&s)?;
         }
         if self.nonlinear {
             if self.kind != ModelKind::Spatial {
@@ -360,6 +400,62 @@ impl ModelParams {
                     allowed: format!("an integer in 1..={}", MAX_NL_MODES),
                 });
             }
+        }
+        Ok(())
+    }
+
+    /// A force-driven hub's servo and controller: gains finite, weights and
+    /// the filter within their ranges, and the observer and filter only
+    /// where they are modelled.
+    fn validate_servo(&self, s: &Servo) -> Result<(), ModelError> {
+        non_negative("hub.servo.kp", s.kp_n_per_m)?;
+        non_negative("hub.servo.kd", s.kd_n_s_per_m)?;
+        if let Some(w) = s.lqr {
+            for (key, v) in [
+                ("hub.controller.q_hub", w.hub_per_m2),
+                ("hub.controller.q_beam", w.beam_per_j),
+            ] {
+                non_negative(key, v)?;
+            }
+            if !(w.force_per_n2.is_finite() && w.force_per_n2 > 0.0) {
+                return Err(ModelError::OutOfRange {
+                    key: "hub.controller.r_force".into(),
+                    value: w.force_per_n2.to_string(),
+                    allowed: "a weight > 0 in 1/N²".into(),
+                });
+            }
+        }
+        if let Some(p) = s.ppf {
+            within("hub.controller.freq", p.freq_hz, (0.01, 1e4), "Hz")?;
+            within("hub.controller.damping", p.damping_ratio, (1e-6, 2.0), "")?;
+            within("hub.controller.gain", p.gain_n_per_m, (-1e9, 1e9), "N/m")?;
+        }
+        if s.observer.is_some() && s.lqr.is_none() {
+            return Err(ModelError::OutOfRange {
+                key: "hub.controller.observer".into(),
+                value: "kalman".into(),
+                allowed: "an observer only with kind = \"lqr\"".into(),
+            });
+        }
+        let dynamic = s.ppf.is_some() || s.observer.is_some();
+        for (key, given) in [
+            ("hub.max_force", self.hub.max_force_n.is_some()),
+            ("hub.control_rate", self.hub.control_rate_hz.is_some()),
+        ] {
+            if dynamic && given {
+                return Err(ModelError::OutOfRange {
+                    key: key.into(),
+                    value: "given".into(),
+                    allowed: "a limit or a rate only for pd, pd+srf and lqr on the true state (a sampled filter or observer is not modelled)".into(),
+                });
+            }
+        }
+        if !(s.tip_rate_gain_n_s_per_m.is_finite() && s.root_rate_gain_n_s_m.is_finite()) {
+            return Err(ModelError::OutOfRange {
+                key: "hub.controller.gain".into(),
+                value: s.tip_rate_gain_n_s_per_m.to_string(),
+                allowed: "a finite gain in N·s/m".into(),
+            });
         }
         Ok(())
     }

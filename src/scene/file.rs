@@ -161,12 +161,28 @@ pub struct HubFile {
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerFile {
-    /// "pd" | "pd+srf"
+    /// "pd" | "pd+srf" | "ppf" | "lqr"
     pub kind: Option<String>,
-    /// The beam sensor: "tip".
+    /// The beam sensor: "tip" | "root".
     pub sensor: Option<String>,
-    /// N·s/m
+    /// N·s/m (pd+srf at the tip), N·s (pd+srf at the root), N/m (ppf).
     pub gain: Option<f64>,
+    /// PPF: the filter's frequency (Hz) or "auto" (mode 1 under the PD).
+    pub freq: Option<toml::Value>,
+    /// PPF: the filter's damping ratio.
+    pub damping: Option<f64>,
+    /// LQR: "kalman" to act on an observer's estimate, "none" for the true state.
+    pub observer: Option<String>,
+    /// Observer: the unknown force's density it assumes (N/√Hz).
+    pub force_noise: Option<f64>,
+    /// Observer: the hub encoder's noise density (m/√Hz).
+    pub hub_noise: Option<f64>,
+    /// Observer: the beam sensor's noise density (m/√Hz or strain/√Hz).
+    pub sensor_noise: Option<f64>,
+    /// Observer: add the measurement noise in the run.
+    pub noise: Option<bool>,
+    /// Observer: the noise's seed.
+    pub seed: Option<u64>,
     /// LQR: weight on the hub's error (1/m²).
     pub q_hub: Option<f64>,
     /// LQR: weight on twice the beam's energy (1/J).

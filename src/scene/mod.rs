@@ -12,6 +12,7 @@ pub mod edit;
 pub mod file;
 pub mod lesson;
 pub mod locate;
+pub mod presets;
 pub mod resolve;
 mod resolve_hub;
 mod resolve_motion;

@@ -6,7 +6,7 @@
 use super::SceneError;
 use super::context::Ctx;
 use super::file::{MaterialFile, SceneFile};
-use super::resolve_hub::{lqr_weights, root_surface_m, sensor_gain, tip_impulse};
+use super::resolve_hub::{lqr_weights, observer, ppf, root_surface_m, sensor_gain, tip_impulse};
 use super::resolve_motion::resolve_motion;
 use super::resolve_shaper::resolve_shaper;
 pub use super::resolve_shaper::{AutoOr, ShaperAxes, ShaperChoice};
@@ -82,6 +82,7 @@ impl Scene {
     /// `freq_error` taken out (EI / (1 + e)²) and the nominal tip mass.
     pub fn design_params(&self) -> ModelParams {
         let mut p = self.params.clone();
+        p.design_beam = None;
         if let Some(m) = self.design_tip_mass_kg {
             p.beam.tip_mass_kg = m;
         }
@@ -291,6 +292,9 @@ pub fn resolve(
                     tip_rate_gain_n_s_per_m: sensor_gain(&cx, f, "tip")?,
                     root_rate_gain_n_s_m: sensor_gain(&cx, f, "root")? * root_surface_m(f),
                     lqr: lqr_weights(&cx, f)?,
+                    // PPF's filter is tuned below, on the beam
+                    ppf: None,
+                    observer: observer(&cx, f)?,
                 }),
             },
         },
@@ -362,7 +366,7 @@ pub fn resolve(
     // the physics runs on the true beam; the shaper's design undoes this
     // (`Scene::design_params`)
     let true_scale = (1.0 + freq_error) * (1.0 + freq_error);
-    let params = ModelParams {
+    let mut params = ModelParams {
         beam: BeamParams {
             length_m: length,
             linear_density_kg_m: rho,
@@ -384,7 +388,24 @@ pub fn resolve(
         nonlinear,
         nonlinear_modes: nl_modes as usize,
         disturbance,
+        design_beam: None,
     };
+    params.validate().map_err(|e| model_error(&cx, e))?;
+    let filter = ppf(&cx, f, || {
+        // "auto": mode 1 of the nominal beam under the PD alone
+        let mut nominal = params.clone();
+        nominal.beam.ei_x_n_m2 = ei_x;
+        nominal.beam.ei_y_n_m2 = ei_y;
+        nominal.beam.tip_mass_kg = tip_mass;
+        let poles = crate::model::feedback::closed_loop_poles(&nominal).ok()??;
+        poles
+            .iter()
+            .find(|p| p.label == "mode 1")
+            .map(|p| p.freq_hz)
+    })?;
+    if let Drive::Force { servo: Some(s) } = &mut params.hub.drive {
+        s.ppf = filter;
+    }
     params.validate().map_err(|e| model_error(&cx, e))?;
 
     let motion = resolve_motion(&cx, f)?;
@@ -446,7 +467,7 @@ pub fn resolve(
             format!("a deflection within ±{:.3} m", 0.5 * length),
         ));
     }
-    let scene = Scene {
+    let mut scene = Scene {
         name: f.name.clone().unwrap_or_else(|| "untitled".into()),
         description: f.description.clone().unwrap_or_default(),
         params,
@@ -465,6 +486,10 @@ pub fn resolve(
             tip_deflection_m: v.tip_deflection,
         },
     };
+    // a controller is designed, as a shaper is, on the nominal beam
+    if scene.freq_error != 0.0 || scene.design_tip_mass_kg.is_some() {
+        scene.params.design_beam = Some(scene.design_params().beam);
+    }
     // the model itself refuses buckled beams; say so where the gravity is set
     BeamModel::new(&scene.params, scene.dt_s).map_err(|e| model_error(&cx, e))?;
     Ok(scene)

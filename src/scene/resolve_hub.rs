@@ -21,6 +21,8 @@ pub(crate) fn sensor_gain(cx: &Ctx, f: &SceneFile, sensor: &str) -> Result<f64, 
         ));
     }
     match c.kind.as_deref().unwrap_or("pd") {
+        // PPF's gain is its own (`ppf`)
+        "ppf" => Ok(0.0),
         "pd" | "lqr" => {
             if c.gain.is_some() {
                 return Err(cx.invalid(
@@ -55,7 +57,7 @@ pub(crate) fn sensor_gain(cx: &Ctx, f: &SceneFile, sensor: &str) -> Result<f64, 
         other => Err(cx.invalid(
             "hub.controller.kind",
             other,
-            "\"pd\", \"pd+srf\" or \"lqr\"",
+            "\"pd\", \"pd+srf\", \"ppf\" or \"lqr\"",
         )),
     }
 }
@@ -124,4 +126,173 @@ pub(crate) fn tip_impulse(
     };
     let at_s = cx.non_negative("disturbance.at", d.at, 0.0)?;
     Ok(Some(crate::model::TipImpulse { impulse_n_s, at_s }))
+}
+
+/// `[hub.controller]`'s PPF filter, when its kind is `ppf`: `freq` (Hz, or
+/// "auto": `mode1_hz`, mode 1 of the loop under the PD alone), `damping`
+/// (default 0.3, a common first tuning) and `gain` (N/m, required).
+pub(crate) fn ppf(
+    cx: &Ctx,
+    f: &SceneFile,
+    mode1_hz: impl FnOnce() -> Option<f64>,
+) -> Result<Option<crate::model::Ppf>, SceneError> {
+    let Some(c) = &f.hub.controller else {
+        return Ok(None);
+    };
+    let is_ppf = c.kind.as_deref() == Some("ppf");
+    if !is_ppf {
+        if c.freq.is_some() || c.damping.is_some() {
+            let key = if c.freq.is_some() { "freq" } else { "damping" };
+            return Err(cx.invalid(
+                &format!("hub.controller.{key}"),
+                "given",
+                "a filter frequency and damping only with kind = \"ppf\"",
+            ));
+        }
+        return Ok(None);
+    }
+    if c.sensor.as_deref().is_some_and(|s| s != "tip") {
+        return Err(cx.invalid(
+            "hub.controller.sensor",
+            c.sensor.as_deref().unwrap_or_default(),
+            "\"tip\": PPF reads the tip's deflection",
+        ));
+    }
+    let allowed_freq =
+        "a filter frequency in Hz from 0.01 to 10000, or \"auto\" (mode 1 under the PD)";
+    let freq_hz = match &c.freq {
+        None => mode1_hz(),
+        Some(toml::Value::String(s)) if s == "auto" => mode1_hz(),
+        Some(v) => match v.as_float().or(v.as_integer().map(|i| i as f64)) {
+            Some(x) if (0.01..=1e4).contains(&x) => Some(x),
+            _ => return Err(cx.invalid("hub.controller.freq", v, allowed_freq)),
+        },
+    }
+    .ok_or_else(|| {
+        cx.invalid(
+            "hub.controller.freq",
+            "auto",
+            "a number: the loop under the PD has no oscillating beam mode to tune to",
+        )
+    })?;
+    let damping_ratio = cx.positive("hub.controller.damping", c.damping, 0.3)?;
+    if damping_ratio > 2.0 {
+        return Err(cx.invalid(
+            "hub.controller.damping",
+            damping_ratio,
+            "a damping ratio from 0 to 2",
+        ));
+    }
+    let gain_n_per_m = match c.gain {
+        Some(g) if g.is_finite() && g.abs() <= 1e9 => g,
+        Some(g) => {
+            return Err(cx.invalid("hub.controller.gain", g, "a finite gain within ±1e9 N/m"));
+        }
+        None => {
+            return Err(cx.invalid(
+                "hub.controller.gain",
+                "missing",
+                "PPF's gain in N/m: hub force per metre of the filter's output",
+            ));
+        }
+    };
+    Ok(Some(crate::model::Ppf {
+        freq_hz,
+        damping_ratio,
+        gain_n_per_m,
+    }))
+}
+
+/// `[hub.controller]`'s observer, when its kind is `lqr` and `observer =
+/// "kalman"`: the beam sensor (`sensor`, default the tip), the densities
+/// the design assumes (unknown force 0.1 N/√Hz, hub encoder 1 µm/√Hz, tip
+/// 1 µm/√Hz, root strain 10⁻⁸/√Hz: about the same deflection of mode 1)
+/// and whether the run adds that noise.
+pub(crate) fn observer(
+    cx: &Ctx,
+    f: &SceneFile,
+) -> Result<Option<crate::model::Observer>, SceneError> {
+    let Some(c) = &f.hub.controller else {
+        return Ok(None);
+    };
+    let wants = match c.observer.as_deref() {
+        None | Some("none") => false,
+        Some("kalman") => true,
+        Some(other) => {
+            return Err(cx.invalid(
+                "hub.controller.observer",
+                other,
+                "\"kalman\" (LQR on a steady-state Kalman estimate) or \"none\" (on the true state)",
+            ));
+        }
+    };
+    let keys = [
+        ("force_noise", c.force_noise.is_some()),
+        ("hub_noise", c.hub_noise.is_some()),
+        ("sensor_noise", c.sensor_noise.is_some()),
+        ("noise", c.noise.is_some()),
+        ("seed", c.seed.is_some()),
+    ];
+    let lqr = c.kind.as_deref() == Some("lqr");
+    if wants && !lqr {
+        return Err(cx.invalid(
+            "hub.controller.observer",
+            "kalman",
+            "an observer only with kind = \"lqr\"",
+        ));
+    }
+    if !wants {
+        if let Some((k, _)) = keys.iter().find(|(_, given)| *given) {
+            return Err(cx.invalid(
+                &format!("hub.controller.{k}"),
+                "given",
+                "observer settings only with observer = \"kalman\"",
+            ));
+        }
+        if lqr && c.sensor.is_some() {
+            return Err(cx.invalid(
+                "hub.controller.sensor",
+                c.sensor.as_deref().unwrap_or_default(),
+                "a beam sensor for LQR only with observer = \"kalman\" (without one LQR reads the whole state)",
+            ));
+        }
+        return Ok(None);
+    }
+    let sensor = match c.sensor.as_deref().unwrap_or("tip") {
+        "root" if root_surface_m(f) == 0.0 => {
+            return Err(cx.invalid(
+                "hub.controller.sensor",
+                "root",
+                "a root strain gauge needs beam.section's thickness (or diameter): the strain is its half times the curvature",
+            ));
+        }
+        "root" => crate::model::BeamSensor::Root {
+            surface_m: root_surface_m(f),
+        },
+        _ => crate::model::BeamSensor::Tip,
+    };
+    let default_sensor = match sensor {
+        crate::model::BeamSensor::Tip => 1e-6,
+        crate::model::BeamSensor::Root { .. } => 1e-8,
+    };
+    let density = |key: &str, v: Option<f64>, default: f64| -> Result<f64, SceneError> {
+        let x = v.unwrap_or(default);
+        if x.is_finite() && x > 0.0 && x <= 1e3 {
+            Ok(x)
+        } else {
+            Err(cx.invalid(key, x, "a noise density > 0 (and at most 1000) per √Hz: the design needs some noise to weigh"))
+        }
+    };
+    Ok(Some(crate::model::Observer {
+        sensor,
+        force_noise_n_per_rt_hz: density("hub.controller.force_noise", c.force_noise, 0.1)?,
+        hub_noise_m_per_rt_hz: density("hub.controller.hub_noise", c.hub_noise, 1e-6)?,
+        sensor_noise_per_rt_hz: density(
+            "hub.controller.sensor_noise",
+            c.sensor_noise,
+            default_sensor,
+        )?,
+        noisy: c.noise.unwrap_or(false),
+        seed: c.seed.unwrap_or(1),
+    }))
 }

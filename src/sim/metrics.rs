@@ -230,6 +230,29 @@ pub fn compare(scene: &Scene, choices: &[ShaperChoice]) -> Result<Vec<Metrics>, 
         .collect()
 }
 
+/// Variants of a scene (another shaper, another controller), each run
+/// under its own shaper, one row each, in order, named by their labels. The
+/// residual's share, the settling band and the window are the base
+/// scene's unshaped run's, so every row is measured against one reference.
+pub fn compare_scenes(
+    base: &Scene,
+    variants: &[(String, Scene)],
+) -> Result<Vec<Metrics>, RunError> {
+    let window = residual_window_s(base)?;
+    let unshaped = run_with(base, &[unit_impulse(), unit_impulse()])?;
+    variants
+        .iter()
+        .map(|(name, v)| {
+            let impulses = if v.shaper.kind.is_none() {
+                [unit_impulse(), unit_impulse()]
+            } else {
+                impulses_for(v, &v.shaper)?
+            };
+            Ok(metrics(name, &run_with(v, &impulses)?, &unshaped, window))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

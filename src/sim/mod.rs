@@ -14,5 +14,5 @@ pub mod thread;
 
 pub use command::{scene_trajectory, shaped_command, shaper_impulses};
 pub use error::RunError;
-pub use metrics::{Metrics, compare, evaluate};
+pub use metrics::{Metrics, compare, compare_scenes, evaluate};
 pub use run::{RunResult, Sample, initial_model, run_scene, run_with};

@@ -80,6 +80,8 @@ pub struct HistoryPoint {
     pub hub_m: [f64; 2],
     /// Tip deflection x, y, axial (m).
     pub tip_deflection_m: [f64; 3],
+    /// The force on the hub x, y (N): 0 on a position-driven hub.
+    pub hub_force_n: [f64; 2],
 }
 
 /// What the UI reads: the state to show and where it is in the run.
@@ -200,6 +202,7 @@ fn point(run: &Run, t_s: f64, (cmd, shaped): (Kinematics, Kinematics)) -> Histor
         ref_m: shaped.pos_m,
         hub_m: o.hub_m,
         tip_deflection_m: o.tip_deflection_m,
+        hub_force_n: o.hub_force_n,
     }
 }
 

@@ -1,23 +1,79 @@
-//! The compare panel: up to four variants of the scene, one shaper each.
+//! The compare panel: up to four variants of the scene, one shaper (and,
+//! on a force-driven hub with a servo, one controller) each.
 //!
 //! Variant 1 is the scene itself (its shaper is chosen in the shaper
 //! panel); the others are the same scene with another shaper kind, its
-//! frequency, damping, modes and axes settings kept. Each runs on its own
+//! frequency, damping, modes and axes settings kept, and optionally another
+//! controller (from `scene::presets`): "ZV on PD" beside "none on pd+srf",
+//! "none on lqr" and "ZV on lqr". Each runs on its own
 //! physics thread and is drawn as a beam in the 3D view (side by side or
 //! overlaid as ghosts) and a curve in the tip plot; the metrics table
 //! (shaping.md §5) is computed by the app when the variants change.
 
 use super::shaper_panel::KINDS;
+use crate::scene::presets::CONTROLLER_KINDS;
 use crate::sim::Metrics;
 
 /// At most this many variants, the scene's own included.
 pub const MAX_VARIANTS: usize = 4;
 
+/// One variant: a shaper kind, and the controller it runs under (None: the
+/// scene's own).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VariantSpec {
+    /// One of the shaper panel's `KINDS`.
+    pub shaper: String,
+    /// One of `CONTROLLER_KINDS`, or None for the scene's.
+    pub controller: Option<String>,
+}
+
+impl VariantSpec {
+    /// The scene's controller under the shaper `kind`.
+    pub fn shaper(kind: &str) -> Self {
+        Self {
+            shaper: kind.to_string(),
+            controller: None,
+        }
+    }
+
+    /// "zv" (the scene's controller) or "zv@lqr" (`--compare`'s form).
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (shaper, controller) = match text.split_once('@') {
+            Some((s, c)) => (s.trim(), Some(c.trim())),
+            None => (text.trim(), None),
+        };
+        if !KINDS.contains(&shaper) {
+            return Err(format!("{text}: expected one of {}", KINDS.join(", ")));
+        }
+        if let Some(c) = controller
+            && !CONTROLLER_KINDS.contains(&c)
+        {
+            return Err(format!(
+                "{text}: after @, a controller: one of {}",
+                CONTROLLER_KINDS.join(", ")
+            ));
+        }
+        Ok(Self {
+            shaper: shaper.to_string(),
+            controller: controller.map(str::to_string),
+        })
+    }
+
+    /// Its name in the plots and the table: "zv", or "zv @ lqr" under
+    /// another controller than the scene's.
+    pub fn label(&self) -> String {
+        match &self.controller {
+            None => self.shaper.clone(),
+            Some(c) => format!("{} @ {c}", self.shaper),
+        }
+    }
+}
+
 /// The panel's state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ComparePanel {
-    /// Shaper kinds of the variants after the scene's own (at most three).
-    pub extra: Vec<String>,
+    /// The variants after the scene's own (at most three).
+    pub extra: Vec<VariantSpec>,
     /// Draw the variants side by side (else overlaid where the scene's beam is).
     pub side_by_side: bool,
     /// The variants changed: restart them and recompute the table.
@@ -26,27 +82,38 @@ pub struct ComparePanel {
     pub table: Result<Vec<Metrics>, String>,
     /// The scene's own shaper name (shown, not edited, here).
     pub scene_kind: String,
+    /// The scene's controller kind when its hub is force-driven with a
+    /// servo (the variants may then choose another), else None.
+    pub scene_controller: Option<String>,
 }
 
 impl Default for ComparePanel {
     fn default() -> Self {
         Self {
-            extra: vec!["none".into()],
+            extra: vec![VariantSpec::shaper("none")],
             side_by_side: true,
             changed: false,
             table: Ok(Vec::new()),
             scene_kind: "none".into(),
+            scene_controller: None,
         }
     }
 }
 
 impl ComparePanel {
-    /// The shaper kinds of all variants, the scene's first.
-    pub fn kinds(&self) -> Vec<String> {
-        std::iter::once(self.scene_kind.clone())
+    /// All variants, the scene's own first.
+    pub fn specs(&self) -> Vec<VariantSpec> {
+        std::iter::once(VariantSpec::shaper(&self.scene_kind))
             .chain(self.extra.iter().cloned())
             .take(MAX_VARIANTS)
             .collect()
+    }
+}
+
+/// The shaper kinds, as a combo box's options.
+fn shaper_options(ui: &mut egui::Ui, kind: &mut String) {
+    for k in KINDS {
+        ui.selectable_value(kind, k.to_string(), k);
     }
 }
 
@@ -54,18 +121,45 @@ impl ComparePanel {
 pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel) {
     super::section(ui, "Compare", "compare", false).show(ui, |ui| {
         let before = (c.extra.clone(), c.side_by_side);
-        ui.label(format!(
-            "beam 1 (solid): the scene's shaper, {}",
-            c.scene_kind
-        ));
+        match &c.scene_controller {
+            None => ui.label(format!(
+                "beam 1 (solid): the scene's shaper, {}",
+                c.scene_kind
+            )),
+            Some(k) => ui.label(format!(
+                "beam 1 (solid): the scene's shaper, {}, on its controller, {k}",
+                c.scene_kind
+            )),
+        };
         let mut remove = None;
-        for (i, kind) in c.extra.iter_mut().enumerate() {
+        let scene_controller = c.scene_controller.clone();
+        for (i, v) in c.extra.iter_mut().enumerate() {
             ui.horizontal(|ui| {
-                egui::ComboBox::from_label(format!("beam {}", i + 2))
-                    .selected_text(kind.clone())
+                let Some(own) = &scene_controller else {
+                    egui::ComboBox::from_label(format!("beam {}", i + 2))
+                        .selected_text(v.shaper.clone())
+                        .show_ui(ui, |ui| shaper_options(ui, &mut v.shaper));
+                    if ui.small_button("remove").clicked() {
+                        remove = Some(i);
+                    }
+                    return;
+                };
+                // beam N: [shaper ▾] shaper  [controller ▾] controller
+                ui.label(format!("beam {}", i + 2));
+                egui::ComboBox::new(("variant shaper", i), "shaper")
+                    .selected_text(v.shaper.clone())
+                    .width(60.0)
+                    .show_ui(ui, |ui| shaper_options(ui, &mut v.shaper));
+                let shown = v.controller.clone().unwrap_or_else(|| own.clone());
+                egui::ComboBox::new(("variant controller", i), "controller")
+                    .selected_text(shown)
+                    .width(60.0)
                     .show_ui(ui, |ui| {
-                        for k in KINDS {
-                            ui.selectable_value(kind, k.to_string(), k);
+                        for k in CONTROLLER_KINDS {
+                            // the scene's own kind means the scene's own
+                            // gains, not the preset's
+                            let value = (k != own.as_str()).then(|| k.to_string());
+                            ui.selectable_value(&mut v.controller, value, k);
                         }
                     });
                 if ui.small_button("remove").clicked() {
@@ -86,9 +180,9 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel) {
             {
                 let next = ["zvd", "ei", "zvdd", "zv"]
                     .into_iter()
-                    .find(|k| !c.extra.iter().any(|e| e == k) && *k != c.scene_kind)
+                    .find(|k| !c.extra.iter().any(|e| e.shaper == *k) && *k != c.scene_kind)
                     .unwrap_or("zvd");
-                c.extra.push(next.into());
+                c.extra.push(VariantSpec::shaper(next));
             }
             ui.checkbox(&mut c.side_by_side, "side by side");
         });
@@ -100,9 +194,15 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel) {
                 ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
             }
             Ok(rows) if !rows.is_empty() => {
+                let force = c.scene_controller.is_some();
                 egui::Grid::new("metrics").striped(true).show(ui, |ui| {
-                    for h in ["shaper", "residual", "of none", "settles", "delay", "peak"] {
+                    // a row names a shaper, or a shaper on a controller
+                    let first = if force { "variant" } else { "shaper" };
+                    for h in [first, "residual", "of none", "settles", "delay", "peak"] {
                         ui.strong(h);
+                    }
+                    if force {
+                        ui.strong("peak force");
                     }
                     ui.end_row();
                     for r in rows {
@@ -116,6 +216,9 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel) {
                         );
                         ui.monospace(format!("{:.3} s", r.delay_s));
                         ui.monospace(format!("{:.2} mm", r.peak_m * 1e3));
+                        if force {
+                            ui.monospace(format!("{:.1} N", r.peak_force_n));
+                        }
                         ui.end_row();
                     }
                 });

@@ -1,49 +1,25 @@
 //! The control panel inside the Hub section, for a force-driven hub with a
 //! servo (shared/spec/control.md): the feedback controller's kind, its
-//! sensor and gain or LQR weights, and the root locus the app computes.
+//! sensor and gain, PPF's filter, or LQR's weights and observer, and the
+//! root locus the app computes.
 
 use super::fields::{FieldKind, PoleMap, RED, ScenePanel, choice, field, options_ui};
 use crate::scene::edit::Edit;
+use crate::scene::presets::{CONTROLLER_KINDS, OBSERVER_KEYS, controller_edits};
 
-/// The keys of `[hub.controller]` each kind leaves out.
-const CONTROLLER_KEYS: [&str; 5] = ["gain", "sensor", "q_hub", "q_beam", "r_force"];
-
-/// The controller on a force-driven hub (control.md): the kind, and the
-/// tip-rate gain or the LQR weights. Switching kind starts from the values
-/// control.md's lesson uses.
+/// The controller on a force-driven hub (control.md): the kind, and its
+/// gain, filter, or weights and observer. Switching kind starts from the
+/// values of `scene::presets`.
 pub(crate) fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
     use FieldKind::*;
     ui.separator();
-    // the label on its own line: three options do not fit beside it
+    // the label on its own line: four options do not fit beside it
     ui.label("feedback controller");
     ui.horizontal(|ui| {
         ui.add_space(24.0);
-        options_ui(
-            ui,
-            p,
-            "hub.controller.kind",
-            &["pd", "pd+srf", "lqr"],
-            |k| {
-                let mut edits: Vec<Edit> = CONTROLLER_KEYS
-                    .iter()
-                    .map(|key| Edit::remove(&format!("hub.controller.{key}")))
-                    .collect();
-                edits.push(Edit::set("hub.controller.kind", k));
-                match k {
-                    "pd+srf" => {
-                        edits.push(Edit::set("hub.controller.sensor", "tip"));
-                        edits.push(Edit::set("hub.controller.gain", "10.0"));
-                    }
-                    "lqr" => {
-                        edits.push(Edit::set("hub.controller.q_hub", "1e6"));
-                        edits.push(Edit::set("hub.controller.q_beam", "1e4"));
-                        edits.push(Edit::set("hub.controller.r_force", "1e-2"));
-                    }
-                    _ => {}
-                }
-                edits
-            },
-        );
+        options_ui(ui, p, "hub.controller.kind", &CONTROLLER_KINDS, |k| {
+            controller_edits(k).unwrap_or_default()
+        });
     });
     if let Some(e) = p.errors.get("hub.controller.kind") {
         ui.colored_label(RED, e);
@@ -86,8 +62,18 @@ pub(crate) fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
                 );
             }
         }
+        "ppf" => {
+            for (key, label, unit) in [
+                ("hub.controller.freq", "filter frequency", "Hz"),
+                ("hub.controller.damping", "filter damping ratio", ""),
+                ("hub.controller.gain", "gain", "N/m"),
+            ] {
+                field(ui, p, key, label, unit, Number);
+            }
+        }
         "lqr" => {
             lqr_fields(ui, p);
+            observer_fields(ui, p);
         }
         _ => {}
     }
@@ -105,6 +91,68 @@ fn lqr_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
         ("hub.controller.r_force", "weight: force", "1/N²"),
     ] {
         field(ui, p, key, label, unit, Number);
+    }
+}
+
+/// LQR's observer: none (the true state) or Kalman, its beam sensor, the
+/// noise densities its design assumes, and whether the run adds the noise.
+fn observer_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
+    use FieldKind::*;
+    choice(
+        ui,
+        p,
+        "hub.controller.observer",
+        "state from",
+        &["none", "kalman"],
+        |k| {
+            let mut edits: Vec<Edit> = OBSERVER_KEYS
+                .iter()
+                .map(|key| Edit::remove(&format!("hub.controller.{key}")))
+                .collect();
+            edits.push(Edit::set("hub.controller.observer", k));
+            edits
+        },
+    );
+    if p.value("hub.controller.observer") != "kalman" {
+        return;
+    }
+    choice(
+        ui,
+        p,
+        "hub.controller.sensor",
+        "beam sensor",
+        &["tip", "root"],
+        |k| {
+            // a density per unit of the other sensor's signal would mean
+            // something else: each sensor starts from its default
+            vec![
+                Edit::set("hub.controller.sensor", k),
+                Edit::remove("hub.controller.sensor_noise"),
+            ]
+        },
+    );
+    let sensor_unit = if p.value("hub.controller.sensor") == "root" {
+        "strain/√Hz"
+    } else {
+        "m/√Hz"
+    };
+    for (key, label, unit) in [
+        ("hub.controller.force_noise", "assumed force noise", "N/√Hz"),
+        ("hub.controller.hub_noise", "hub encoder noise", "m/√Hz"),
+        (
+            "hub.controller.sensor_noise",
+            "beam sensor noise",
+            sensor_unit,
+        ),
+    ] {
+        field(ui, p, key, label, unit, Number);
+    }
+    let on = p.value("hub.controller.noise") == "true";
+    let mut v = on;
+    ui.checkbox(&mut v, "add the sensor noise to the run");
+    if v != on {
+        p.errors.remove("hub.controller.noise");
+        p.ask(vec![Edit::set("hub.controller.noise", v.to_string())]);
     }
 }
 

@@ -24,6 +24,8 @@ pub struct PlotSample {
     pub ref_x_m: f64,
     /// Hub x (m).
     pub hub_x_m: f64,
+    /// The force on the hub along x (N).
+    pub hub_force_x_n: f64,
 }
 
 /// What the panel shows this frame.
@@ -51,6 +53,8 @@ pub struct PlotData {
     pub export_note: Option<String>,
     /// The time range each plot showed last frame (s), by title.
     pub visible_s: Vec<(String, [f64; 2])>,
+    /// The hub is force-driven: a third plot shows the force on it.
+    pub show_force: bool,
 }
 
 impl PlotData {
@@ -280,7 +284,9 @@ fn time_plot(
     ui.vertical(|ui| {
         ui.set_width(size.x);
         let top = ui.cursor().top();
-        ui.horizontal(|ui| {
+        // wrapped: three plots side by side leave each too narrow for the
+        // title and all its buttons on one line
+        ui.horizontal_wrapped(|ui| {
             ui.strong(&plot.title);
             let popped = data.popped.as_deref() == Some(plot.title.as_str());
             if id_suffix.is_empty()
@@ -343,8 +349,9 @@ fn time_plot(
     (shown, export)
 }
 
-/// The plots the panel shows, from the data.
-fn time_plots(data: &PlotData) -> [TimePlot; 2] {
+/// The plots the panel shows, from the data: the tip, the hub, and the
+/// force on a force-driven hub.
+fn time_plots(data: &PlotData) -> Vec<TimePlot> {
     let mm = |f: fn(&PlotSample) -> f64| -> Vec<[f64; 2]> {
         data.samples.iter().map(|s| [s.t_s, 1e3 * f(s)]).collect()
     };
@@ -357,7 +364,7 @@ fn time_plots(data: &PlotData) -> [TimePlot; 2] {
         let pts = pts.iter().map(|p| [p[0], 1e3 * p[1]]).collect();
         tip.push((format!("tip x, {name}"), pts));
     }
-    [
+    let mut plots = vec![
         TimePlot {
             title: "tip deflection".into(),
             y_label: "tip deflection (mm)".into(),
@@ -372,7 +379,21 @@ fn time_plots(data: &PlotData) -> [TimePlot; 2] {
                 ("hub".to_string(), mm(|s| s.hub_x_m)),
             ],
         },
-    ]
+    ];
+    if data.show_force {
+        plots.push(TimePlot {
+            title: "hub force".into(),
+            y_label: "hub force x (N)".into(),
+            lines: vec![(
+                "force".to_string(),
+                data.samples
+                    .iter()
+                    .map(|s| [s.t_s, s.hub_force_x_n])
+                    .collect(),
+            )],
+        });
+    }
+    plots
 }
 
 /// Carries out an export and notes what it wrote.
@@ -437,15 +458,25 @@ pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
                 }
             });
             let plots = time_plots(data);
-            let half = ((ui.available_width() - 8.0) / 2.0).max(40.0);
+            // side by side, the row's spacing between them
+            // the tip plot, with a curve per variant and the longest legend,
+            // gets two fifths when the force plot joins it
+            let shares: &[f32] = if plots.len() == 3 {
+                &[0.4, 0.3, 0.3]
+            } else {
+                &[0.5, 0.5]
+            };
+            let gap = ui.spacing().item_spacing.x;
+            let free = ui.available_width() - gap * (plots.len() as f32 - 1.0);
             // the plots' row fills the panel to the pixel: with its spacing
             // it ends at the bottom, so the panel neither grows nor shrinks
             // from frame to frame (a resizable panel fits what it holds)
             let height = (ui.available_height() - ui.spacing().item_spacing.y).max(120.0);
             let mut asked = Vec::new();
             ui.horizontal(|ui| {
-                for plot in &plots {
-                    let (t, export) = time_plot(ui, egui::vec2(half, height), "", plot, data);
+                for (plot, share) in plots.iter().zip(shares) {
+                    let width = (free * share).max(40.0);
+                    let (t, export) = time_plot(ui, egui::vec2(width, height), "", plot, data);
                     data.visible_s.retain(|(n, _)| n != &plot.title);
                     data.visible_s.push((plot.title.clone(), t));
                     if let Some(e) = export {
