@@ -14,7 +14,6 @@ use super::dense_core::Sampling;
 use super::error::ModelError;
 use super::galerkin::{CubicTensors, Galerkin};
 use super::linear_axis::{AxisInput, Core, LinearAxis};
-use super::modal::{critical_gravity_factor, critical_tip_mass_kg};
 use super::modes::MAX_MODES;
 use super::nonlinear::{Coupling, CubicTerms, MAX_NL_MODES, SubState};
 use super::params::{Gravity, ModelKind, ModelParams};
@@ -157,7 +156,7 @@ impl BeamModel {
         };
         let eis = [b.ei_x_n_m2, b.ei_y_n_m2];
         if params.gravity == Gravity::Upright {
-            check_buckling(params, n_axes, &eis)?;
+            super::modal::check_buckling(params, n_axes, &eis)?;
         }
         let mut axes = Vec::with_capacity(n_axes);
         for (i, axis) in ["x", "y"].into_iter().enumerate().take(n_axes) {
@@ -512,42 +511,6 @@ impl BeamModel {
             out.push([pos[0], pos[1], sign * (s + axial)]);
         }
     }
-}
-
-impl LinearAxis {
-    /// Puts back the energy bookkeeping saved before a predictor step.
-    pub(crate) fn restore_bookkeeping(&mut self, input: AxisInput, saved: (f64, f64, f64)) {
-        self.dissipated_j = saved.0;
-        self.work_j = saved.1;
-        self.impulse_n_s = saved.2;
-        self.set_last_input(input);
-    }
-}
-
-fn check_buckling(params: &ModelParams, n_axes: usize, eis: &[f64; 2]) -> Result<(), ModelError> {
-    let b = &params.beam;
-    // use a converged basis for the check itself
-    let g = Galerkin::new(
-        b.length_m,
-        b.linear_density_kg_m,
-        b.tip_mass_kg,
-        Gravity::Upright,
-        b.modes.max(10),
-    );
-    for &ei in eis.iter().take(n_axes) {
-        let mu = critical_gravity_factor(&g, ei)?;
-        if mu <= 1.0 {
-            let load =
-                b.linear_density_kg_m * super::params::STANDARD_GRAVITY * b.length_m.powi(3) / ei;
-            let _ = critical_tip_mass_kg(&g, ei);
-            return Err(ModelError::Buckled {
-                load,
-                critical: load * mu,
-                tip_mass_kg: b.tip_mass_kg,
-            });
-        }
-    }
-    Ok(())
 }
 
 fn build_nonlinear(

@@ -290,6 +290,14 @@ impl LinearAxis {
         self.refresh_rates();
     }
 
+    /// Puts back the energy bookkeeping saved before a predictor step.
+    pub(crate) fn restore_bookkeeping(&mut self, input: AxisInput, saved: (f64, f64, f64)) {
+        self.dissipated_j = saved.0;
+        self.work_j = saved.1;
+        self.impulse_n_s = saved.2;
+        self.set_last_input(input);
+    }
+
     /// Number of Galerkin modes.
     pub fn n(&self) -> usize {
         self.tip.len()

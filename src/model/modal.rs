@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use super::error::ModelError;
 use super::galerkin::Galerkin;
-use super::params::STANDARD_GRAVITY;
+use super::params::{Gravity, ModelParams, STANDARD_GRAVITY};
 
 /// Solves K x = λ M x for symmetric K and SPD M; returns (λ ascending, Φ with ΦᵀMΦ = I).
 pub fn generalized_symmetric_eigen(
@@ -71,4 +71,34 @@ pub fn critical_tip_mass_kg(g: &Galerkin, ei_n_m2: f64) -> Result<f64, ModelErro
     let rhs = &g.slope * STANDARD_GRAVITY;
     let (m, _) = generalized_symmetric_eigen(&k, &rhs)?;
     Ok(m[0].max(0.0))
+}
+/// Refuses an upright beam that its own weight (and tip mass) would buckle:
+/// the critical gravity factor of each direction's stiffness must exceed 1.
+pub(crate) fn check_buckling(
+    params: &ModelParams,
+    n_axes: usize,
+    eis: &[f64; 2],
+) -> Result<(), ModelError> {
+    let b = &params.beam;
+    // use a converged basis for the check itself
+    let g = Galerkin::new(
+        b.length_m,
+        b.linear_density_kg_m,
+        b.tip_mass_kg,
+        Gravity::Upright,
+        b.modes.max(10),
+    );
+    for &ei in eis.iter().take(n_axes) {
+        let mu = critical_gravity_factor(&g, ei)?;
+        if mu <= 1.0 {
+            let load = b.linear_density_kg_m * STANDARD_GRAVITY * b.length_m.powi(3) / ei;
+            let _ = critical_tip_mass_kg(&g, ei);
+            return Err(ModelError::Buckled {
+                load,
+                critical: load * mu,
+                tip_mass_kg: b.tip_mass_kg,
+            });
+        }
+    }
+    Ok(())
 }

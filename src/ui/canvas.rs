@@ -13,6 +13,8 @@
 //! path, the shaped path and the hub's trace so far. The canvas only edits
 //! its own state; the app turns a finished change into scene edits.
 
+use super::canvas_view::{View, draw_grid, legend};
+
 /// What a press on the canvas does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Tool {
@@ -185,39 +187,6 @@ impl Canvas {
     }
 }
 
-/// Maps between metres and screen points in the canvas rectangle (Y up).
-#[derive(Debug, Clone, Copy)]
-struct View {
-    rect: egui::Rect,
-    center: [f64; 2],
-    scale: f64,
-}
-
-impl View {
-    fn new(rect: egui::Rect, center: [f64; 2], half_extent_m: f64) -> Self {
-        let half_px = 0.5 * rect.width().min(rect.height()) as f64;
-        Self {
-            rect,
-            center,
-            scale: half_px / half_extent_m.max(1e-6),
-        }
-    }
-    fn screen(self, p: [f64; 2]) -> egui::Pos2 {
-        let c = self.rect.center();
-        egui::pos2(
-            c.x + ((p[0] - self.center[0]) * self.scale) as f32,
-            c.y - ((p[1] - self.center[1]) * self.scale) as f32,
-        )
-    }
-    fn world(self, s: egui::Pos2) -> [f64; 2] {
-        let c = self.rect.center();
-        [
-            self.center[0] + (s.x - c.x) as f64 / self.scale,
-            self.center[1] - (s.y - c.y) as f64 / self.scale,
-        ]
-    }
-}
-
 /// The canvas window (shown while `canvas.open`).
 pub fn canvas_ui(ctx: &egui::Context, c: &mut Canvas) {
     let mut open = c.open;
@@ -317,11 +286,11 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
     let (resp, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
     let view = View::new(resp.rect, c.center_m, c.half_extent_m);
     c.area = Some(resp.rect);
-    draw_grid(&painter, &view, c);
+    draw_grid(&painter, &view, c.grid_m);
     let line = |pts: &[[f64; 2]], color: egui::Color32, width: f32| {
         if pts.len() >= 2 {
             painter.add(egui::Shape::line(
-                pts.iter().map(|p| view.screen(*p)).collect(),
+                pts.iter().map(|p| view.screen_from_world(*p)).collect(),
                 egui::Stroke::new(width, color),
             ));
         }
@@ -333,14 +302,18 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
         line(&c.points, egui::Color32::from_gray(160), 1.0);
         for (i, p) in c.points.iter().enumerate() {
             let r = if Some(i) == c.dragging { 6.0 } else { 4.5 };
-            painter.circle_filled(view.screen(*p), r, egui::Color32::from_rgb(230, 230, 90));
+            painter.circle_filled(
+                view.screen_from_world(*p),
+                r,
+                egui::Color32::from_rgb(230, 230, 90),
+            );
         }
     } else {
         line(&c.points, egui::Color32::from_gray(170), 1.0);
     }
     line(&c.stroke, egui::Color32::WHITE, 2.0);
     painter.circle_stroke(
-        view.screen(c.hub_now),
+        view.screen_from_world(c.hub_now),
         6.0,
         egui::Stroke::new(2.0, egui::Color32::from_rgb(90, 200, 120)),
     );
@@ -359,7 +332,7 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
 
 fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
     let pos = resp.interact_pointer_pos();
-    let world = pos.map(|p| view.world(p));
+    let world = pos.map(|p| view.world_from_screen(p));
     match c.tool {
         Tool::Draw => {
             if resp.drag_started()
@@ -383,7 +356,7 @@ fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
             let near = |c: &Canvas, s: egui::Pos2| {
                 c.points
                     .iter()
-                    .position(|p| view.screen(*p).distance(s) <= PICK_PX)
+                    .position(|p| view.screen_from_world(*p).distance(s) <= PICK_PX)
             };
             if resp.drag_started()
                 && let Some(s) = pos
@@ -431,70 +404,6 @@ fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
                 None
             };
         }
-    }
-}
-
-fn draw_grid(painter: &egui::Painter, view: &View, c: &Canvas) {
-    let rect = view.rect;
-    painter.rect_filled(rect, 2.0, egui::Color32::from_gray(24));
-    let g = c.grid_m.max(1e-4);
-    let lo = view.world(rect.left_bottom());
-    let hi = view.world(rect.right_top());
-    // at most ~60 lines a direction: coarser grid lines when zoomed out
-    let mut step = g;
-    while (hi[0] - lo[0]) / step > 60.0 {
-        step *= 5.0;
-    }
-    let color = egui::Color32::from_gray(45);
-    let axis = egui::Color32::from_gray(90);
-    let mut x = (lo[0] / step).floor() * step;
-    while x <= hi[0] {
-        let s = view.screen([x, 0.0]).x;
-        let col = if x.abs() < step * 1e-3 { axis } else { color };
-        painter.line_segment(
-            [egui::pos2(s, rect.top()), egui::pos2(s, rect.bottom())],
-            egui::Stroke::new(1.0, col),
-        );
-        x += step;
-    }
-    let mut y = (lo[1] / step).floor() * step;
-    while y <= hi[1] {
-        let s = view.screen([0.0, y]).y;
-        let col = if y.abs() < step * 1e-3 { axis } else { color };
-        painter.line_segment(
-            [egui::pos2(rect.left(), s), egui::pos2(rect.right(), s)],
-            egui::Stroke::new(1.0, col),
-        );
-        y += step;
-    }
-    painter.text(
-        rect.right_top() + egui::vec2(-6.0, 6.0),
-        egui::Align2::RIGHT_TOP,
-        format!("grid {:.0} mm · X to the right, Y up", step * 1e3),
-        egui::FontId::proportional(11.0),
-        egui::Color32::from_gray(150),
-    );
-}
-
-fn legend(painter: &egui::Painter, rect: egui::Rect) {
-    let items = [
-        ("planned", egui::Color32::from_rgb(110, 150, 230)),
-        ("shaped", egui::Color32::from_rgb(240, 160, 60)),
-        ("hub", egui::Color32::from_rgb(90, 200, 120)),
-    ];
-    for (i, (name, col)) in items.iter().enumerate() {
-        let p = rect.left_top() + egui::vec2(8.0, 8.0 + 14.0 * i as f32);
-        painter.line_segment(
-            [p + egui::vec2(0.0, 6.0), p + egui::vec2(14.0, 6.0)],
-            egui::Stroke::new(2.0, *col),
-        );
-        painter.text(
-            p + egui::vec2(18.0, 0.0),
-            egui::Align2::LEFT_TOP,
-            *name,
-            egui::FontId::proportional(11.0),
-            egui::Color32::from_gray(190),
-        );
     }
 }
 

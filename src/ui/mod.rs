@@ -4,6 +4,7 @@
 //! the picture. Panels are functions ending in `_ui`.
 
 pub mod canvas;
+mod canvas_view;
 pub mod compare_panel;
 pub mod control_panel;
 pub mod explore_panel;

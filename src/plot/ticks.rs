@@ -1,0 +1,82 @@
+//! Axis ticks at round values (steps of 1, 2 or 5 × 10^k, or decades on a
+//! logarithmic axis) and their labels, printed with the digits the step
+//! needs: the one rule for the report figures, the heat maps and the
+//! sandbox's plots.
+
+/// Axis ticks: (value in axis units, label).
+pub(crate) type Ticks = Vec<(f64, String)>;
+
+/// The smallest step of 1, 2 or 5 × 10^k that is at least `raw` (> 0): the
+/// one rule for round ticks, here and in the sandbox's plots.
+pub fn round_step(raw: f64) -> f64 {
+    let raw = raw.abs().max(1e-300);
+    let mag = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw * (1.0 - 1e-12))
+        .unwrap_or(10.0 * mag)
+}
+
+/// Round ticks within [lo, hi]: steps of 1, 2 or 5 × 10^k, four to eight, each
+/// printed with the digits its step needs.
+pub(crate) fn linear_ticks(lo: f64, hi: f64) -> Ticks {
+    round_ticks(lo, hi, 7.0)
+}
+
+/// Ticks at round values (a `round_step` of the span over `n`) within
+/// [lo, hi], each with its `tick_label`.
+pub fn round_ticks(lo: f64, hi: f64, n: f64) -> Ticks {
+    let step = round_step((hi - lo) / n);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last)
+        .map(|k| {
+            let v = k as f64 * step;
+            (v, tick_label(v, step))
+        })
+        .collect()
+}
+
+/// A tick's label with the digits its step needs (0.5, not "0" for a step
+/// of 0.5), and never "-0": here, in the heatmaps and in the sandbox's plots.
+pub fn tick_label(v: f64, step: f64) -> String {
+    let digits = (-step.abs().max(1e-12).log10().floor()).max(0.0) as usize;
+    let label = format!("{v:.digits$}");
+    if label
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".to_string()
+    } else {
+        label
+    }
+}
+
+/// A power of ten times 1, 2 or 5 as a person writes it: 0.02, 5, 100
+/// between 10⁻³ and 10⁴, else 2e-6.
+fn round_label(m: f64, k: i32) -> String {
+    if (-3..=4).contains(&k) {
+        let digits = (-k).max(0) as usize;
+        format!("{:.digits$}", m * 10f64.powi(k))
+    } else {
+        format!("{m}e{k}")
+    }
+}
+
+/// Decade ticks within [lo, hi] in log10 units (with 2 and 5 between them
+/// when the axis spans less than two decades).
+pub(crate) fn log_ticks(lo: f64, hi: f64) -> Ticks {
+    let (first, last) = (lo.floor() as i32, hi.ceil() as i32);
+    let mantissas: &[f64] = if hi - lo < 2.0 {
+        &[1.0, 2.0, 5.0]
+    } else {
+        &[1.0]
+    };
+    (first..=last)
+        .flat_map(|k| mantissas.iter().map(move |m| (*m, k)))
+        .map(|(m, k)| ((m * 10f64.powi(k)).log10(), round_label(m, k)))
+        .filter(|(v, _)| *v >= lo && *v <= hi)
+        .collect()
+}
