@@ -22,7 +22,7 @@ use crate::render::{Camera, FrameData, Gpu, GpuError, Offscreen, OverlayText, Re
 use crate::scene::{Scene, ShaperChoice};
 use crate::sim::RunError;
 use crate::sim::command::{impulses_for, scene_trajectory, shape};
-use crate::sim::run::{initial_model, to_input};
+use crate::sim::stepper::Stepper;
 
 /// A headless drawing context: a device, a renderer and a target of one size.
 #[derive(Debug)]
@@ -212,7 +212,7 @@ fn record_run(
     tips: Option<&mut Vec<Vec3>>,
 ) -> Result<RunRecord, RunError> {
     let cmd = shape(scene_trajectory(scene)?, &impulses_for(scene, choice)?);
-    let mut model = initial_model(scene, &cmd.sample(0.0))?;
+    let mut stepper = Stepper::new(scene, cmd)?;
     let dt = scene.dt_s;
     let last = times.last().copied().unwrap_or(0.0);
     let steps = (last / dt).round() as usize;
@@ -221,10 +221,8 @@ fn record_run(
     let mut line = Vec::new();
     let ex = scene.view.exaggeration;
     let mut tips = tips;
-    for k in 0..=steps {
-        if k > 0 {
-            model.step(&to_input(cmd.sample(k as f64 * dt)))?;
-        }
+    stepper.run(steps, 1, |s, k| -> Result<(), RunError> {
+        let model = s.model();
         if let Some(t) = tips.as_deref_mut() {
             let o = model.outputs();
             t.push(Vec3::new(
@@ -242,7 +240,9 @@ fn record_run(
             });
             next += 1;
         }
-    }
+        Ok(())
+    })?;
+    let cmd = stepper.command();
     let samples = 400;
     let end = scene.duration_s;
     let path = |f: &dyn Fn(f64) -> [f64; 2]| -> Vec<[f64; 2]> {

@@ -8,7 +8,7 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 
 use super::error::RunError;
-use super::run::{initial_model, to_input};
+use super::stepper::Stepper;
 use crate::motion::{MotionSpec, Signal, Sweep, Trajectory};
 use crate::scene::Scene;
 
@@ -136,7 +136,7 @@ pub fn run_experiment(
     if experiment == Experiment::Decay && s.initial_tip_m == [0.0; 2] {
         s.initial_tip_m = [0.02, 0.0];
     }
-    let mut model = initial_model(&s, &traj.sample(0.0))?;
+    let mut stepper = Stepper::new(&s, traj)?;
     let dt = s.dt_s;
     let every = (1.0 / (sensor.rate_hz * dt)).round().max(1.0) as usize;
     let steps = (total_s / dt).round() as usize;
@@ -146,19 +146,15 @@ pub fn run_experiment(
     let mut outs: Vec<Vec<f64>> =
         vec![Vec::with_capacity(steps / every + 1); sensor.from_tip_m.len()];
     let mut line = Vec::new();
-    for k in 0..=steps {
-        if k > 0 {
-            model.step(&to_input(traj.sample(k as f64 * dt)))?;
+    stepper.run(steps, every, |st, _| -> Result<(), RunError> {
+        st.model().centerline_into(&mut line);
+        t.push(st.time_s());
+        hub.push(st.model().outputs().hub_m[0]);
+        for (o, d) in outs.iter_mut().zip(&sensor.from_tip_m) {
+            o.push(deflection_at(&line, l, l - d));
         }
-        if k % every == 0 {
-            model.centerline_into(&mut line);
-            t.push(k as f64 * dt);
-            hub.push(model.outputs().hub_m[0]);
-            for (o, d) in outs.iter_mut().zip(&sensor.from_tip_m) {
-                o.push(deflection_at(&line, l, l - d));
-            }
-        }
-    }
+        Ok(())
+    })?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(sensor.seed);
     if sensor.noise > 0.0 {
         for o in outs.iter_mut() {
@@ -202,19 +198,19 @@ pub fn replay_hub(
     // (the tolerance keeps 0.01 / 0.001 at 10 sub-steps, not 11)
     let sub = (period / s.dt_s - 1e-9).ceil().max(1.0) as usize;
     s.dt_s = period / sub as f64;
-    let mut model = initial_model(&s, &traj.sample(t0_s))?;
+    if hub_m.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut stepper = Stepper::starting_at(&s, traj, t0_s)?;
     let l = s.params.beam.length_m;
     let mut line = Vec::new();
     let mut out = Vec::with_capacity(hub_m.len());
-    for i in 0..hub_m.len() {
-        if i > 0 {
-            for k in 1..=sub {
-                let t = t0_s + (i - 1) as f64 * period + k as f64 * s.dt_s;
-                model.step(&to_input(traj.sample(t)))?;
-            }
-        }
-        model.centerline_into(&mut line);
+    // a sample every `sub` steps: step j ends at t₀ + j·dt
+    let last = (hub_m.len() - 1) * sub;
+    stepper.run(last, sub, |st, _| -> Result<(), RunError> {
+        st.model().centerline_into(&mut line);
         out.push(deflection_at(&line, l, l - from_tip_m));
-    }
+        Ok(())
+    })?;
     Ok(out)
 }

@@ -19,8 +19,7 @@ use arc_swap::ArcSwap;
 
 use super::command::shaped_command;
 use super::jog::Jog;
-use super::run::{initial_model, to_input};
-use crate::model::BeamModel;
+use super::stepper::Stepper;
 use crate::motion::{Kinematics, Shaped, Trajectory};
 use crate::scene::Scene;
 
@@ -136,9 +135,8 @@ impl std::fmt::Debug for SimThread {
 }
 
 struct Run {
-    model: BeamModel,
-    command: Shaped<Box<dyn Trajectory>>,
-    step: usize,
+    /// The model under its shaped command (or a jog).
+    stepper: Stepper<Shaped<Box<dyn Trajectory>>>,
     /// Full chunks (shared with snapshots) and the chunk being filled.
     chunks: Vec<Arc<[HistoryPoint]>>,
     filling: Vec<HistoryPoint>,
@@ -183,11 +181,17 @@ impl Run {
     /// The unshaped and the shaped command at `t_s`.
     fn commands(&self, t_s: f64) -> (Kinematics, Kinematics) {
         match &self.jog {
-            None => (self.command.inner.sample(t_s), self.command.sample(t_s)),
-            Some(j) => (
-                j.unshaped(self.command.inner.as_ref(), t_s),
-                j.shaped(self.command.inner.as_ref(), &self.command.impulses, t_s),
-            ),
+            None => {
+                let c = self.stepper.command();
+                (c.inner.sample(t_s), c.sample(t_s))
+            }
+            Some(j) => {
+                let c = self.stepper.command();
+                (
+                    j.unshaped(c.inner.as_ref(), t_s),
+                    j.shaped(c.inner.as_ref(), &c.impulses, t_s),
+                )
+            }
         }
     }
 }
@@ -195,7 +199,7 @@ impl Run {
 /// The history point at `t_s` after the model reached it under `cmd` (unshaped)
 /// and `shaped` (its input): the commands are sampled once per step.
 fn point(run: &Run, t_s: f64, (cmd, shaped): (Kinematics, Kinematics)) -> HistoryPoint {
-    let o = run.model.outputs();
+    let o = run.stepper.model().outputs();
     HistoryPoint {
         t_s,
         cmd_m: cmd.pos_m,
@@ -212,12 +216,9 @@ impl Worker {
         self.shown_s = 0.0;
         let built = (|| -> Result<Run, String> {
             let command = shaped_command(&self.scene).map_err(|e| e.to_string())?;
-            let model =
-                initial_model(&self.scene, &command.sample(0.0)).map_err(|e| e.to_string())?;
+            let stepper = Stepper::new(&self.scene, command).map_err(|e| e.to_string())?;
             let mut run = Run {
-                model,
-                command,
-                step: 0,
+                stepper,
                 chunks: Vec::new(),
                 filling: Vec::with_capacity(CHUNK),
                 shapes: Vec::new(),
@@ -226,7 +227,7 @@ impl Worker {
             let p = point(&run, 0.0, run.commands(0.0));
             run.push(p);
             let mut line = Vec::new();
-            run.model.centerline_into(&mut line);
+            run.stepper.model().centerline_into(&mut line);
             run.shapes.push((0.0, line));
             Ok(run)
         })();
@@ -256,24 +257,24 @@ impl Worker {
         let every = ((SHAPE_EVERY_S / dt).round() as usize).max(1);
         let fault = &mut self.fault;
         let result = catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
-            while run.step < target {
+            while run.stepper.steps() < target {
                 if let Some(m) = fault.take() {
                     panic!("{m}");
                 }
-                run.step += 1;
-                let t = run.step as f64 * dt;
+                let t = run.stepper.time_at(run.stepper.steps() + 1);
                 if let Some(j) = run.jog.as_mut() {
                     j.advance();
                 }
+                // the jog, if any, replaces the command: sampled here once
                 let commands = run.commands(t);
-                run.model
-                    .step(&to_input(commands.1))
+                run.stepper
+                    .step_under(commands.1)
                     .map_err(|e| e.to_string())?;
                 let p = point(run, t, commands);
                 run.push(p);
-                if run.step % every == 0 {
+                if run.stepper.steps() % every == 0 {
                     let mut line = Vec::with_capacity(65);
-                    run.model.centerline_into(&mut line);
+                    run.stepper.model().centerline_into(&mut line);
                     run.shapes.push((t, line));
                 }
             }
@@ -298,10 +299,7 @@ impl Worker {
     }
 
     fn computed_s(&self) -> f64 {
-        self.run
-            .as_ref()
-            .map(|r| r.step as f64 * self.scene.dt_s)
-            .unwrap_or(0.0)
+        self.run.as_ref().map(|r| r.stepper.time_s()).unwrap_or(0.0)
     }
 
     fn publish(&mut self) {
@@ -317,10 +315,10 @@ impl Worker {
         };
         if let Some(run) = &self.run {
             let dt = self.scene.dt_s;
-            let k = ((self.shown_s / dt).round() as usize).min(run.step);
+            let k = ((self.shown_s / dt).round() as usize).min(run.stepper.steps());
             snap.point = run.at(k);
-            if k == run.step {
-                run.model.centerline_into(&mut snap.centerline);
+            if k == run.stepper.steps() {
+                run.stepper.model().centerline_into(&mut snap.centerline);
             } else {
                 // the stored shape nearest the time shown
                 let i = run
@@ -381,14 +379,15 @@ impl Worker {
                 {
                     let dt = self.scene.dt_s;
                     if run.jog.is_none() {
-                        let t0 = run.step as f64 * dt;
-                        run.jog = Some(Jog::new(t0, dt, run.command.inner.sample(t0)));
+                        let t0 = run.stepper.time_s();
+                        let at = run.stepper.command().inner.sample(t0);
+                        run.jog = Some(Jog::new(t0, dt, at));
                     }
                     if let Some(j) = run.jog.as_mut() {
                         j.set_target(target);
                     }
                     // jogging is live: show the newest state and keep playing
-                    self.shown_s = run.step as f64 * dt;
+                    self.shown_s = run.stepper.time_s();
                     self.playing = true;
                 }
             }
@@ -396,8 +395,8 @@ impl Worker {
                 if self.error.is_none()
                     && let Some(run) = self.run.as_mut()
                 {
-                    run.model.apply_tip_impulse(impulse);
-                    self.shown_s = run.step as f64 * self.scene.dt_s;
+                    run.stepper.model_mut().apply_tip_impulse(impulse);
+                    self.shown_s = run.stepper.time_s();
                     self.playing = true;
                 }
             }
