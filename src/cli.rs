@@ -96,6 +96,12 @@ pub(crate) enum Command {
     Render(Box<RenderArgs>),
     /// Identify natural frequencies and damping from a CSV record, or from a virtual experiment on a scene.
     Identify(Box<IdentifyArgs>),
+    /// Every scene key: what it allows, its default, where it belongs, what it does.
+    Keys {
+        /// Print the reference as Markdown (docs/scene-keys.md).
+        #[arg(long)]
+        markdown: bool,
+    },
 }
 
 /// `beamlab robustness` arguments.

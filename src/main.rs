@@ -119,5 +119,17 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             commands::robustness::robustness_cmd(&args, &load(&args.scene, &o)?, &o)
         }
         Some(Command::Identify(args)) => identify_cmd(&args, &o),
+        Some(Command::Keys { markdown }) => {
+            use beamlab::scene::schema;
+            print!(
+                "{}",
+                if markdown {
+                    schema::markdown()
+                } else {
+                    schema::text()
+                }
+            );
+            Ok(())
+        }
     }
 }

@@ -17,6 +17,7 @@ pub mod resolve;
 mod resolve_hub;
 mod resolve_motion;
 mod resolve_shaper;
+pub mod schema;
 
 pub use file::SceneFile;
 pub use resolve::{MotionSpec, Scene, ShaperAxes, ShaperChoice, ViewSpec};

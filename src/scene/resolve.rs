@@ -110,7 +110,7 @@ pub fn resolve(
         overrides,
     };
     let b = &f.beam;
-    let length = cx.positive("beam.length", b.length, 0.45)?;
+    let length = cx.number("beam.length", b.length)?;
     let modes_raw = b.modes.unwrap_or(6);
     if !(1..=30).contains(&modes_raw) {
         return Err(cx.invalid("beam.modes", modes_raw, "an integer in 1..=30"));
@@ -190,7 +190,7 @@ pub fn resolve(
             ));
         }
         _ => {
-            let ei_x = cx.positive("beam.ei_x", b.ei_x, 0.332714)?;
+            let ei_x = cx.number("beam.ei_x", b.ei_x)?;
             // a strip's stiff direction follows its aspect ratio unless given
             let default_y = match section {
                 Some(Section::Rectangle {
@@ -202,7 +202,7 @@ pub fn resolve(
             (
                 ei_x,
                 cx.positive("beam.ei_y", b.ei_y, default_y)?,
-                cx.positive("beam.linear_density", b.linear_density, 0.2)?,
+                cx.number("beam.linear_density", b.linear_density)?,
             )
         }
     };
@@ -241,11 +241,11 @@ pub fn resolve(
                 }
                 Damping::Ratios(list.clone())
             } else {
-                Damping::Ratio(cx.non_negative("beam.damping.ratio", d.ratio, 0.0075)?)
+                Damping::Ratio(cx.number("beam.damping.ratio", d.ratio)?)
             }
         }
     };
-    let tip_mass = cx.non_negative("beam.tip_mass", b.tip_mass, 0.0)?;
+    let tip_mass = cx.number("beam.tip_mass", b.tip_mass)?;
     let true_tip_mass = match b.true_tip_mass {
         None => None,
         Some(m) => Some(cx.non_negative("beam.true_tip_mass", Some(m), 0.0)?),
@@ -269,7 +269,7 @@ pub fn resolve(
     }
 
     let h = &f.hub;
-    let mass = cx.positive("hub.mass", h.mass, 1.5)?;
+    let mass = cx.number("hub.mass", h.mass)?;
     let mass_x = cx.positive("hub.mass_x", h.mass_x, mass)?;
     let mass_y = cx.positive("hub.mass_y", h.mass_y, mass)?;
     let drive = match h.drive.as_deref().unwrap_or("position") {
@@ -411,8 +411,8 @@ pub fn resolve(
     let motion = resolve_motion(&cx, f)?;
     let shaper = resolve_shaper(&cx, f)?;
 
-    let duration_s = cx.positive("sim.duration", f.sim.duration, 3.0)?;
-    let dt_s = cx.positive("sim.dt", f.sim.dt, 0.001)?;
+    let duration_s = cx.number("sim.duration", f.sim.duration)?;
+    let dt_s = cx.number("sim.dt", f.sim.dt)?;
     // a controller's period must be a whole number of steps
     crate::model::beam_model::control_steps(params.hub.control_rate_hz, dt_s)
         .map_err(|e| model_error(&cx, e))?;
@@ -457,7 +457,7 @@ pub fn resolve(
     if !["iso", "front", "side", "top"].contains(&camera.as_str()) {
         return Err(cx.invalid("view.camera", &camera, "iso, front, side or top"));
     }
-    let exaggeration = cx.positive("view.exaggeration", v.exaggeration, 1.0)?;
+    let exaggeration = cx.number("view.exaggeration", v.exaggeration)?;
     if let Some(d) = v.tip_deflection
         && (!d.is_finite() || d.abs() > 0.5 * length)
     {

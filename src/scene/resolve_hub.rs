@@ -95,9 +95,9 @@ pub(crate) fn lqr_weights(
         return Ok(None);
     }
     Ok(Some(crate::model::LqrWeights {
-        hub_per_m2: cx.non_negative("hub.controller.q_hub", c.q_hub, 1e6)?,
-        beam_per_j: cx.non_negative("hub.controller.q_beam", c.q_beam, 1e4)?,
-        force_per_n2: cx.positive("hub.controller.r_force", c.r_force, 1e-2)?,
+        hub_per_m2: cx.number("hub.controller.q_hub", c.q_hub)?,
+        beam_per_j: cx.number("hub.controller.q_beam", c.q_beam)?,
+        force_per_n2: cx.number("hub.controller.r_force", c.r_force)?,
     }))
 }
 
@@ -124,7 +124,7 @@ pub(crate) fn tip_impulse(
         }
         Some(other) => return Err(cx.invalid("disturbance.tip_impulse", other, allowed)),
     };
-    let at_s = cx.non_negative("disturbance.at", d.at, 0.0)?;
+    let at_s = cx.number("disturbance.at", d.at)?;
     Ok(Some(crate::model::TipImpulse { impulse_n_s, at_s }))
 }
 
@@ -175,14 +175,7 @@ pub(crate) fn ppf(
             "a number: the loop under the PD has no oscillating beam mode to tune to",
         )
     })?;
-    let damping_ratio = cx.positive("hub.controller.damping", c.damping, 0.3)?;
-    if damping_ratio > 2.0 {
-        return Err(cx.invalid(
-            "hub.controller.damping",
-            damping_ratio,
-            "a damping ratio from 0 to 2",
-        ));
-    }
+    let damping_ratio = cx.number("hub.controller.damping", c.damping)?;
     let gain_n_per_m = match c.gain {
         Some(g) if g.is_finite() && g.abs() <= 1e9 => g,
         Some(g) => {

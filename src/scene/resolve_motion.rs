@@ -12,7 +12,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
     let mo = &f.motion;
     let kind = mo.kind.as_deref().unwrap_or("hold");
     let from = cx.point("motion.from", &mo.from, [0.0, 0.0])?;
-    let start_s = cx.non_negative("motion.start", mo.start, 0.0)?;
+    let start_s = cx.number("motion.start", mo.start)?;
     let limit = |key: &str, v: Option<f64>| check_limit(key, v).map_err(|e| cx.motion(e));
     let limits = Limits {
         velocity: limit("motion.max_velocity", mo.max_velocity)?,
@@ -150,7 +150,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
         "circle" | "figure8" => {
             let shape = if kind == "circle" {
                 CurveShape::Circle {
-                    radius_m: cx.positive("motion.radius", mo.radius, 0.05)?,
+                    radius_m: cx.number("motion.radius", mo.radius)?,
                 }
             } else {
                 let size = cx.point("motion.size", &mo.size, [0.1, 0.05])?;
@@ -164,7 +164,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
                     mo.duration,
                     if kind == "circle" { 1.0 } else { 2.0 },
                 )?,
-                laps: cx.positive("motion.laps", mo.laps, 1.0)?,
+                laps: cx.number("motion.laps", mo.laps)?,
                 start_s,
             }
         }
@@ -182,8 +182,8 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
                     }
                 };
                 Signal::Chirp {
-                    f0_hz: cx.non_negative("motion.f0", mo.f0, 0.5)?,
-                    f1_hz: cx.positive("motion.f1", mo.f1, 30.0)?,
+                    f0_hz: cx.number("motion.f0", mo.f0)?,
+                    f1_hz: cx.number("motion.f1", mo.f1)?,
                     sweep,
                 }
             } else {
@@ -196,7 +196,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
             MotionSpec::Excitation {
                 from_m: from,
                 axis: axis()?,
-                amplitude_m: cx.positive("motion.amplitude", mo.amplitude, 0.002)?,
+                amplitude_m: cx.number("motion.amplitude", mo.amplitude)?,
                 start_s,
                 duration_s: cx.positive("motion.duration", mo.duration, 20.0)?,
                 signal,

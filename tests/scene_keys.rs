@@ -1,0 +1,177 @@
+//! The scene schema (`scene::schema`) against what it describes: the file's
+//! serde types (read here from their source, so a key added there and not
+//! here fails), the loader's defaults (a scene that leaves a key out gets
+//! the schema's value), the loader's refusals (they quote the schema), and
+//! docs/scene-keys.md (made from the schema, kept current).
+
+use std::collections::BTreeSet;
+
+use beamlab::scene::schema::{self, Fallback, Form, KEYS};
+
+/// The serde fields of src/scene/file.rs as dotted keys: each struct's (and
+/// the material's table variant's) fields under the table it is read from.
+fn file_keys() -> BTreeSet<String> {
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/src/scene/file.rs")).unwrap();
+    let prefix = |name: &str| -> Option<&'static str> {
+        Some(match name {
+            "SceneFile" => "",
+            "BeamFile" => "beam.",
+            "SectionFile" => "beam.section.",
+            "MaterialFile" => "beam.material.",
+            "DampingFile" => "beam.damping.",
+            "RayleighFile" => "beam.damping.rayleigh.",
+            "InitialFile" => "beam.initial.",
+            "HubFile" => "hub.",
+            "ServoFile" => "hub.servo.",
+            "ControllerFile" => "hub.controller.",
+            "DisturbanceFile" => "disturbance.",
+            "ModelFile" => "model.",
+            "MotionFile" => "motion.",
+            "ShaperFile" => "shaper.",
+            "SimFile" => "sim.",
+            "ViewFile" => "view.",
+            _ => return None,
+        })
+    };
+    let mut keys = BTreeSet::new();
+    let mut current: Option<&str> = None;
+    for line in text.lines() {
+        let t = line.trim();
+        if let Some(rest) = t
+            .strip_prefix("pub struct ")
+            .or_else(|| t.strip_prefix("pub enum "))
+        {
+            let name = rest.split([' ', '{']).next().unwrap();
+            current = prefix(name);
+            assert!(
+                current.is_some(),
+                "file.rs has {name}: give it a table here"
+            );
+            continue;
+        }
+        if line.starts_with('}') {
+            current = None;
+        }
+        let Some(p) = current else { continue };
+        // a field: `pub name: Type,` (a struct) or `name: Type,` (the
+        // material's table variant)
+        let field = t.strip_prefix("pub ").unwrap_or(t);
+        if let Some((name, ty)) = field.split_once(": ")
+            && name
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+            && !name.is_empty()
+        {
+            // a field holding another table is that table, not a key
+            if !ty.contains("File") || ty.contains("MaterialFile") || ty.contains("DisturbanceFile")
+            {
+                keys.insert(format!("{p}{name}"));
+            }
+        }
+    }
+    keys
+}
+
+#[test]
+fn the_schema_names_every_key_of_the_file_and_no_other() {
+    let in_file = file_keys();
+    assert!(
+        in_file.len() > 80,
+        "{} keys read from file.rs",
+        in_file.len()
+    );
+    let in_schema: BTreeSet<String> = KEYS
+        .iter()
+        .filter(|k| k.form != Form::Table || in_file.contains(k.key))
+        .map(|k| k.key.to_string())
+        .collect();
+    let missing: Vec<_> = in_file.difference(&in_schema).collect();
+    let extra: Vec<_> = in_schema.difference(&in_file).collect();
+    assert!(missing.is_empty(), "keys the schema lacks: {missing:?}");
+    assert!(extra.is_empty(), "keys the file does not read: {extra:?}");
+    // one entry each, every entry documented
+    let mut seen = BTreeSet::new();
+    for k in KEYS {
+        assert!(seen.insert(k.key), "{} twice", k.key);
+        assert!(k.doc.len() > 8, "{} has no documentation", k.key);
+    }
+}
+
+#[test]
+fn a_scene_that_leaves_a_key_out_gets_the_schemas_default() {
+    // the smallest scene: every key left out
+    let scene = beamlab::scene::load_str("", "empty.toml", &[]).unwrap();
+    let p = &scene.params;
+    let d = schema::default_number;
+    for (key, used) in [
+        ("beam.length", p.beam.length_m),
+        ("beam.linear_density", p.beam.linear_density_kg_m),
+        ("beam.ei_x", p.beam.ei_x_n_m2),
+        ("beam.tip_mass", p.beam.tip_mass_kg),
+        ("beam.modes", p.beam.modes as f64),
+        ("hub.mass", p.hub.mass_x_kg),
+        ("sim.duration", scene.duration_s),
+        ("sim.dt", scene.dt_s),
+        ("view.exaggeration", scene.view.exaggeration),
+        ("beam.freq_error", scene.freq_error),
+    ] {
+        assert_eq!(used, d(key), "{key}");
+    }
+    let beamlab::model::Damping::Ratio(z) = p.beam.damping else {
+        panic!("one ratio by default");
+    };
+    assert_eq!(z, d("beam.damping.ratio"));
+    // the controller's defaults, on a force-driven hub under LQR
+    let lqr = beamlab::scene::load_str(
+        "[hub]\ndrive = \"force\"\nservo = { kp = 2000.0, kd = 80.0 }\n[hub.controller]\nkind = \"lqr\"\nobserver = \"kalman\"\n",
+        "lqr.toml",
+        &[],
+    )
+    .unwrap();
+    let beamlab::model::Drive::Force { servo: Some(s) } = lqr.params.hub.drive else {
+        panic!("a servo");
+    };
+    let (w, o) = (s.lqr.unwrap(), s.observer.unwrap());
+    assert_eq!(w.hub_per_m2, d("hub.controller.q_hub"));
+    assert_eq!(w.beam_per_j, d("hub.controller.q_beam"));
+    assert_eq!(w.force_per_n2, d("hub.controller.r_force"));
+    assert_eq!(o.force_noise_n_per_rt_hz, d("hub.controller.force_noise"));
+    assert_eq!(o.hub_noise_m_per_rt_hz, d("hub.controller.hub_noise"));
+    assert_eq!(o.seed as f64, d("hub.controller.seed"));
+}
+
+#[test]
+fn a_refusal_says_what_the_schema_allows() {
+    for (set, key) in [
+        ("beam.length=1e-30", "beam.length"),
+        ("sim.dt=-1", "sim.dt"),
+        ("hub.mass=0", "hub.mass"),
+        ("motion.start=-2", "motion.start"),
+    ] {
+        let e = beamlab::scene::load_str("", "empty.toml", &[set.to_string()])
+            .unwrap_err()
+            .to_string();
+        let allowed = schema::key(key).unwrap().allowed();
+        assert!(
+            e.contains(key) && e.contains(&allowed),
+            "{set}: {e} (the schema: {allowed})"
+        );
+    }
+}
+
+#[test]
+fn the_reference_in_docs_is_the_schemas() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/scene-keys.md");
+    let written = std::fs::read_to_string(path).unwrap();
+    assert!(
+        written == schema::markdown(),
+        "docs/scene-keys.md is out of date: run `cargo run -- keys --markdown > docs/scene-keys.md`"
+    );
+    // and every key with a default of its own says it
+    for k in KEYS {
+        if let Fallback::Is(v) = k.default {
+            assert!(written.contains(&format!("| `{}` |", k.key)) && written.contains(v));
+        }
+    }
+}
