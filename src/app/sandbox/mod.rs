@@ -1,0 +1,342 @@
+//! The sandbox without its window: the panels' state, the physics threads,
+//! the scene document and everything that happens between frames. The
+//! window (`app`) owns one and draws its picture and panels; the UI tests
+//! drive one through egui_kittest with no window or GPU at all.
+
+mod compare;
+mod playback;
+mod scene_ops;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use crate::frame::scene_camera;
+use crate::model::frequencies::natural_modes;
+use crate::render::Camera;
+use crate::scene::Scene;
+use crate::scene::edit::SceneDoc;
+use crate::sim::thread::Snapshot;
+use crate::ui::view3d::JogInput;
+use crate::ui::{ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
+
+use super::panels::*;
+use super::physics::Physics;
+
+/// The tip speed a "tap the tip" gives the beam's own mass (m/s): a knock
+/// that shows on any beam.
+const TAP_SPEED_M_S: f64 = 0.25;
+
+/// The UI scale of presentation mode.
+pub const PRESENT_ZOOM: f32 = 1.5;
+
+/// The sandbox's state between frames.
+pub struct Sandbox {
+    /// What the panels show and ask.
+    pub view: ViewState,
+    /// The physics threads, one per variant.
+    pub(super) physics: Physics,
+    /// The scene's text, edited by the panels.
+    pub doc: SceneDoc,
+    /// Earlier texts of the scene, for "undo the last change".
+    scene_undo: Vec<String>,
+    /// The 3D view's camera.
+    pub camera: Camera,
+    /// egui's context, for the physics threads' repaint requests.
+    ctx: egui::Context,
+    /// The jog target picked in the 3D view (m), while the hub is dragged there.
+    pub view_jog: Option<[f64; 2]>,
+    /// A new window title, when the scene changed.
+    pub title: Option<String>,
+    /// Status lines that describe the scene (its modes); the rest are redone each frame.
+    status_base: usize,
+    /// The user chose to quit (after saving, or without): the window closes.
+    pub quit: bool,
+    /// Where each variant's beam tip is in the world (m) and its shaper, for
+    /// the labels drawn over the 3D view when there are several.
+    labels: Vec<(String, glam::Vec3)>,
+    /// The open lesson, if any.
+    lesson: Option<crate::scene::lesson::Lesson>,
+    /// The 3D view: where it is on screen, its texture and overlay text.
+    pub view3d: crate::ui::view3d::View3d,
+    /// The Explore window's computation.
+    pub(super) explore_work: super::explore::ExploreWork,
+}
+
+impl Sandbox {
+    /// A sandbox on `scene` (the text of `doc`); `scene_path` is what "reset
+    /// to preset" opens.
+    pub fn new(
+        doc: SceneDoc,
+        scene: &Scene,
+        ctx: egui::Context,
+        scene_path: Option<PathBuf>,
+    ) -> Self {
+        let mut view = ViewState::new(scene.view.exaggeration);
+        view.compare = default_compare(scene);
+        let variants = variant_scenes(scene, &doc, &view.compare.specs())
+            .unwrap_or_else(|_| vec![(scene.shaper.name(), scene.clone())]);
+        let physics = Physics::start(variants, view.compare.side_by_side, repaint_with(&ctx));
+        let mut sb = Self {
+            view,
+            physics,
+            doc,
+            scene_undo: Vec::new(),
+            camera: scene_camera(scene),
+            ctx,
+            view_jog: None,
+            title: None,
+            status_base: 0,
+            quit: false,
+            labels: Vec::new(),
+            lesson: None,
+            view3d: Default::default(),
+            explore_work: Default::default(),
+        };
+        sb.view.scene_path = scene_path;
+        sb.view.presets = scene_presets();
+        sb.view.lesson.available = lesson_list();
+        sb.view.scene.file_path = sb
+            .doc
+            .path
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|| "my-scene.toml".into());
+        sb.sync_panels(scene);
+        sb.view.canvas.fit_view();
+        sb.view.compare.table = sb.compare_variants(scene).1;
+        sb
+    }
+
+    /// The window is being closed: true if it may close now; with unsaved
+    /// edits, false, and the sandbox asks whether to save them first.
+    pub fn request_close(&mut self) -> bool {
+        if self.doc.modified && !self.quit {
+            self.view.close_prompt = true;
+            false
+        } else {
+            true
+        }
+    }
+
+    /// The answer to "save the edits before quitting?".
+    fn close_answer(&mut self) {
+        match self.view.close_answer.take() {
+            Some(crate::ui::CloseAnswer::Save) => {
+                self.view.scene.save_request =
+                    Some(PathBuf::from(self.view.scene.file_path.trim()));
+                self.save();
+                // quit only once the edits are on disk; a failed save says why and stays
+                if !self.doc.modified {
+                    self.quit = true;
+                }
+                self.view.close_prompt = self.view.scene.confirm_overwrite.is_some() || !self.quit;
+            }
+            Some(crate::ui::CloseAnswer::Discard) => self.quit = true,
+            Some(crate::ui::CloseAnswer::Cancel) => self.view.close_prompt = false,
+            None => {}
+        }
+    }
+
+    /// The scene's own physics thread's latest snapshot.
+    pub fn snapshot(&self) -> Arc<Snapshot> {
+        self.physics.main().snapshot()
+    }
+
+    /// The latest snapshot of every variant, the scene's first, with its label.
+    pub fn variant_snapshots(&self) -> Vec<(String, Arc<Snapshot>)> {
+        self.physics
+            .variants
+            .iter()
+            .map(|v| (v.label.clone(), v.thread.snapshot()))
+            .collect()
+    }
+
+    /// Everything between two frames: the panels' requests applied, the
+    /// physics told, the status lines written.
+    pub fn update(&mut self, scene: &mut Scene) {
+        self.open_scene(scene);
+        self.lessons(scene);
+        self.undo_scene(scene);
+        self.scene_requests(scene);
+        self.canvas_commit(scene);
+        self.save();
+        self.close_answer();
+        self.identification(scene);
+        self.shaper_panel(scene);
+        self.explore(scene, false);
+        let target = self.view.canvas.jog_target.or(self.view_jog);
+        self.jog(target);
+        self.tap(scene);
+        self.advance(scene);
+        {
+            let snap = self.physics.main().snapshot();
+            self.view.status.truncate(self.status_base);
+            self.view.status.push(format!("t = {:7.3} s", snap.t_s));
+            self.view.status.push(format!(
+                "tip = {:+8.3} mm",
+                snap.point.tip_deflection_m[0] * 1e3
+            ));
+            for (i, v) in self.physics.variants.iter().enumerate().skip(1) {
+                let gs = v.thread.snapshot();
+                self.view.status.push(format!(
+                    "beam {} ({}) tip = {:+8.3} mm",
+                    i + 1,
+                    v.label,
+                    gs.point.tip_deflection_m[0] * 1e3
+                ));
+            }
+            if let Some(t) = snap.jog_target_m {
+                self.view
+                    .status
+                    .push(format!("jogging to ({:+.3}, {:+.3}) m", t[0], t[1]));
+            }
+        }
+        if let Some(p) = self.view.camera_request.take() {
+            self.camera = Camera::preset(
+                p,
+                scene.params.beam.length_m as f32,
+                scene.params.gravity.axis_sign() as f32,
+            );
+        }
+    }
+
+    /// All the panels (side panel, banner, plots, canvas, help).
+    pub fn ui(&mut self, ui: &mut egui::Ui, scene_name: &str) {
+        let ctx = ui.ctx().clone();
+        self.keyboard(&ctx);
+        // presentation mode: a larger scale, the panels away, the readouts
+        let zoom = if self.view.present { PRESENT_ZOOM } else { 1.0 };
+        if ctx.zoom_factor() != zoom {
+            ctx.set_zoom_factor(zoom);
+        }
+        let readouts = self.readouts();
+        let view = &mut self.view;
+        help_ui(&ctx, &mut view.help_open);
+        banner_ui(ui, view);
+        if view.present {
+            crate::ui::present::present_ui(&ctx, &readouts);
+        } else {
+            side_panel_ui(ui, view, scene_name);
+            if let Some(t) = plots_ui(ui, &mut view.plots) {
+                view.seek_request = Some(t);
+            }
+            canvas_ui(&ctx, &mut view.canvas);
+            crate::ui::explore_panel::explore_ui(&ctx, &mut view.explore);
+        }
+        crate::ui::lesson_card::lesson_card_ui(&ctx, &mut view.lesson, self.view3d.rect);
+        crate::ui::close_prompt_ui(&ctx, view);
+        // last: the central panel takes what the other panels left
+        match crate::ui::view3d::view3d_ui(ui, &mut self.view3d, &mut self.camera) {
+            JogInput::None => {}
+            JogInput::To(p) => self.view_jog = Some(p),
+            JogInput::Released => self.view_jog = None,
+        }
+        self.label_beams(ui);
+    }
+}
+
+/// The repaint hook for physics threads: egui's `request_repaint`.
+pub(super) fn repaint_with(ctx: &egui::Context) -> impl Fn() -> Box<dyn Fn() + Send> + use<> {
+    let ctx = ctx.clone();
+    move || -> Box<dyn Fn() + Send> {
+        let c = ctx.clone();
+        Box::new(move || c.request_repaint())
+    }
+}
+
+/// The compare panel's table: one row per variant, or why a variant could
+/// not be made.
+type CompareTable = Result<Vec<crate::sim::Metrics>, String>;
+
+/// The compare panel for a newly opened scene: a shaped scene is shown
+/// beside its unshaped run; planar scenes side by side, spatial overlaid.
+pub(super) fn default_compare(scene: &Scene) -> crate::ui::ComparePanel {
+    let kind = scene.shaper.name();
+    crate::ui::ComparePanel {
+        extra: if kind == "none" {
+            Vec::new()
+        } else {
+            vec![crate::ui::compare_panel::VariantSpec::shaper("none")]
+        },
+        side_by_side: true,
+        scene_kind: kind,
+        scene_controller: scene_controller(scene),
+        ..Default::default()
+    }
+}
+
+/// The scene's controller kind on a force-driven hub with a servo (what
+/// compare variants may switch), else None.
+fn scene_controller(scene: &Scene) -> Option<String> {
+    let crate::model::Drive::Force { servo: Some(s) } = scene.params.hub.drive else {
+        return None;
+    };
+    Some(
+        if s.lqr.is_some() {
+            "lqr"
+        } else if s.ppf.is_some() {
+            "ppf"
+        } else if s.tip_rate_gain_n_s_per_m != 0.0 || s.root_rate_gain_n_s_m != 0.0 {
+            "pd+srf"
+        } else {
+            "pd"
+        }
+        .to_string(),
+    )
+}
+
+/// The lessons in `scenes/lessons/` (next to the working directory): (title, file).
+fn lesson_list() -> Vec<(String, PathBuf)> {
+    crate::scene::lesson::lessons_in(std::path::Path::new("scenes/lessons"))
+        .into_iter()
+        .filter_map(|l| l.ok().map(|l| (l.title, l.path)))
+        .collect()
+}
+
+/// The scene files in `scenes/` (next to the working directory), by name.
+fn scene_presets() -> Vec<(String, PathBuf)> {
+    let mut out: Vec<(String, PathBuf)> = std::fs::read_dir("scenes")
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+                .map(|p| {
+                    let name = p
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default();
+                    (name, p)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    out.sort();
+    out
+}
+
+fn mode_lines(scene: &Scene) -> Vec<String> {
+    let mut lines = match natural_modes(&scene.params) {
+        Ok(axes) => axes
+            .iter()
+            .flat_map(|a| {
+                a.modes.iter().take(3).map(move |m| {
+                    format!(
+                        "f{}{} = {:8.4} Hz  ζ = {:.4}",
+                        m.mode, a.axis, m.freq_hz, m.damping_ratio
+                    )
+                })
+            })
+            .collect(),
+        Err(e) => vec![e.to_string()],
+    };
+    // with a servo, the poles the run rings at are the closed loop's
+    if let Ok(Some(poles)) = crate::model::feedback::closed_loop_poles(&scene.params) {
+        lines.push("closed loop:".into());
+        lines.extend(poles.iter().take(4).map(|p| {
+            format!(
+                "  {:<7}{} {:8.4} Hz  ζ = {:+.4}",
+                p.label, p.axis, p.freq_hz, p.damping_ratio
+            )
+        }));
+    }
+    lines
+}

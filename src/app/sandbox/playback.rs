@@ -1,0 +1,326 @@
+//! The sandbox's playback and picture: the run advanced and scrubbed, the
+//! tip tapped, the hub jogged, the status lines, the 3D picture and its labels.
+
+use std::sync::Arc;
+
+use crate::frame::{
+    BeamState, ColorBy, PictureExtras, color_values, frame_data, picture, static_mode_shape,
+};
+use crate::scene::Scene;
+use crate::sim::thread::{SimCommand, Snapshot};
+use crate::ui::PlotSample;
+
+use super::*;
+
+impl Sandbox {
+    /// What presentation mode's readouts say: the tip now, the residual of
+    /// the scene's shaper from the compare table, the shaper in use.
+    pub fn readouts(&self) -> crate::ui::present::Readouts {
+        let point = self.physics.main().snapshot().point;
+        let tip_deflection_m = if point.tip_deflection_m[0].abs() >= point.tip_deflection_m[1].abs()
+        {
+            point.tip_deflection_m[0]
+        } else {
+            point.tip_deflection_m[1]
+        };
+        let kind = &self.view.compare.scene_kind;
+        let residual_pct = self
+            .view
+            .compare
+            .table
+            .as_ref()
+            .ok()
+            .and_then(|rows| rows.iter().find(|m| &m.shaper == kind))
+            .map(|m| m.residual_pct);
+        let s = &self.view.shaper;
+        let shaper = if s.kind == "none" {
+            "none (unshaped)".to_string()
+        } else {
+            format!(
+                "{} at {}",
+                s.kind.to_uppercase(),
+                crate::ui::shaper_panel::design_text(
+                    &s.info.design,
+                    crate::ui::shaper_panel::hz_text
+                )
+            )
+        };
+        crate::ui::present::Readouts {
+            tip_deflection_m,
+            residual_pct,
+            shaper,
+        }
+    }
+
+    /// The labels over the 3D view: each beam's shaper and its tip (world m),
+    /// as of the last `frame`.
+    pub fn beam_labels(&self) -> &[(String, glam::Vec3)] {
+        &self.labels
+    }
+
+    /// Names each beam by its shaper, just above its tip, when several are
+    /// shown (projected onto the 3D view's rectangle, painted inside it).
+    pub(super) fn label_beams(&self, ui: &egui::Ui) {
+        if self.labels.len() < 2 {
+            return;
+        }
+        let rect = self.view3d.rect;
+        let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
+        let painter = ui
+            .ctx()
+            .layer_painter(egui::LayerId::background())
+            .with_clip_rect(rect);
+        let font = egui::FontId::proportional(14.0);
+        // each label above its tip, stacked where it would cover another
+        let shown: Vec<(&String, std::sync::Arc<egui::Galley>, egui::Pos2)> = self
+            .labels
+            .iter()
+            .filter_map(|(name, world)| {
+                let (x, y) = self.camera.project(*world, w, h)?;
+                let galley =
+                    painter.layout_no_wrap(name.clone(), font.clone(), egui::Color32::WHITE);
+                Some((name, galley, rect.min + egui::vec2(x, y)))
+            })
+            .collect();
+        let wanted: Vec<(egui::Pos2, egui::Vec2)> =
+            shown.iter().map(|(_, g, at)| (*at, g.size())).collect();
+        for ((name, _, _), r) in shown.iter().zip(crate::ui::labels::stack_labels(&wanted)) {
+            painter.text(
+                r.center_bottom(),
+                egui::Align2::CENTER_BOTTOM,
+                name,
+                font.clone(),
+                egui::Color32::from_gray(230),
+            );
+        }
+    }
+
+    /// "Tap the tip": a knock of the beam's mass × `TAP_SPEED_M_S`, along X,
+    /// on every variant's run.
+    pub(super) fn tap(&mut self, scene: &Scene) {
+        if std::mem::take(&mut self.view.tap_request) {
+            let b = &scene.params.beam;
+            let impulse = b.linear_density_kg_m * b.length_m * TAP_SPEED_M_S;
+            self.physics.send(SimCommand::Tap([impulse, 0.0]));
+            self.physics.sent_playing = true;
+            self.view.playing = true;
+            self.say(format!("tapped the tip: {:.1} mN·s", impulse * 1e3));
+        }
+    }
+
+    /// A status line that stays until the scene next changes (the lines
+    /// after `status_base` are redone every frame, so a one-off message
+    /// joins the base instead of flashing for one frame). A new one replaces
+    /// the last of its kind (its text up to the first ':').
+    pub(super) fn say(&mut self, line: String) {
+        let kind = line.split(':').next().unwrap_or("").to_string();
+        let base = &mut self.view.status[..self.status_base];
+        if let Some(old) = base
+            .iter_mut()
+            .rev()
+            .find(|l| l.split(':').next() == Some(&kind))
+        {
+            *old = line;
+        } else {
+            self.view.status.insert(self.status_base, line);
+            self.status_base += 1;
+        }
+    }
+
+    /// Sends the jog target (canvas or 3D view) when it moved.
+    pub(super) fn jog(&mut self, target: Option<[f64; 2]>) {
+        if let Some(t) = target
+            && self.physics.sent_jog != Some(t)
+        {
+            self.physics.send(SimCommand::Jog(t));
+            self.physics.sent_jog = Some(t);
+            self.physics.sent_playing = true;
+            self.view.playing = true;
+        }
+    }
+
+    /// Tells the physics threads what the panels changed.
+    pub(super) fn advance(&mut self, scene: &mut Scene) {
+        scene.view.exaggeration = self.view.exaggeration;
+        if std::mem::take(&mut self.view.compare.changed) {
+            self.restart(scene);
+        }
+        let ph = &mut self.physics;
+        if self.view.reset_request {
+            self.view.reset_request = false;
+            ph.send(SimCommand::Reset);
+            ph.sent_playing = false;
+            ph.sent_jog = None;
+        }
+        let want = self.view.playing && !self.view.static_shape;
+        let snap = ph.main().snapshot();
+        if want && !snap.playing && ph.sent_playing && snap.t_s >= snap.end_s - scene.dt_s {
+            // the run reached its end: loop
+            ph.send(SimCommand::Reset);
+            ph.sent_playing = false;
+            ph.sent_jog = None;
+        }
+        if want != ph.sent_playing {
+            ph.send(if want {
+                SimCommand::Play
+            } else {
+                SimCommand::Pause
+            });
+            ph.sent_playing = want;
+        }
+        if (self.view.speed - ph.sent_speed).abs() > 1e-12 {
+            ph.send(SimCommand::SetSpeed(self.view.speed));
+            ph.sent_speed = self.view.speed;
+        }
+        // loop over the selection on the timeline
+        let [from, to] = self.view.plots.loop_s;
+        if self.view.plots.looping
+            && want
+            && to > from + scene.dt_s
+            && (snap.t_s >= to || snap.t_s + scene.dt_s < from)
+        {
+            ph.send(SimCommand::Seek(from));
+        }
+        self.view.error = ph
+            .variants
+            .iter()
+            .find_map(|v| {
+                v.thread
+                    .snapshot()
+                    .error
+                    .clone()
+                    .map(|e| (v.label.clone(), e))
+            })
+            .map(|(label, e)| format!("{e} (variant {label})"));
+        if let Some(t) = self.view.seek_request.take() {
+            // scrubbing pauses playback and shows that instant (from the history)
+            self.view.playing = false;
+            ph.send(SimCommand::Pause);
+            ph.sent_playing = false;
+            ph.send(SimCommand::Seek(t));
+        }
+        self.show_run(scene, &snap);
+    }
+
+    /// The plots and the canvas from the run so far (the scene's snapshot
+    /// `snap` and the variants'): at most ~8000 points a curve (the plots
+    /// reduce each to its envelope at their own width).
+    pub(super) fn show_run(&mut self, scene: &Scene, snap: &Snapshot) {
+        let n = snap.history_points().count();
+        let step = (n / 8000).max(1);
+        let variants = self.physics.variants[1..]
+            .iter()
+            .map(|v| {
+                let s = v.thread.snapshot();
+                let pts = s
+                    .history_points()
+                    .step_by(step)
+                    .map(|p| [p.t_s, p.tip_deflection_m[0]])
+                    .collect();
+                (v.label.clone(), pts)
+            })
+            .collect();
+        // the run's data, replaced each frame; the panel's own settings
+        // (legends, the popped-out plot, exports, the loop) kept
+        let plots = &mut self.view.plots;
+        if plots.loop_s == [0.0, 0.0] {
+            plots.loop_s = [0.0, scene.duration_s];
+        }
+        plots.samples = snap
+            .history_points()
+            .step_by(step)
+            .map(|p| PlotSample {
+                t_s: p.t_s,
+                tip_deflection_m: p.tip_deflection_m,
+                cmd_x_m: p.cmd_m[0],
+                ref_x_m: p.ref_m[0],
+                hub_x_m: p.hub_m[0],
+                hub_force_x_n: p.hub_force_n[0],
+            })
+            .collect();
+        plots.show_force = matches!(scene.params.hub.drive, crate::model::Drive::Force { .. });
+        plots.t_s = snap.t_s;
+        plots.duration_s = snap.end_s.max(scene.duration_s);
+        plots.variants = variants;
+        // the canvas: where the hub has been and is
+        let hub_step = (n / 1000).max(1);
+        self.view.canvas.hub_trace = snap
+            .history_points()
+            .step_by(hub_step)
+            .map(|p| p.hub_m)
+            .collect();
+        self.view.canvas.hub_now = snap.point.hub_m;
+    }
+
+    /// The 3D picture of this instant: the scene's beam and the variants'.
+    pub fn frame(&mut self, scene: &Scene) -> crate::render::FrameData {
+        let frame = self.picture(scene);
+        let r = self.view3d.rect;
+        let aspect = r.width().max(1.0) / r.height().max(1.0);
+        self.view3d.texts = crate::render::mesh::overlay_texts(&frame, aspect);
+        frame
+    }
+
+    /// The picture of the runs as they now are, the beams' labels noted.
+    pub(super) fn picture(&mut self, scene: &Scene) -> crate::render::FrameData {
+        let sign = scene.params.gravity.axis_sign();
+        let color_by = self.view.color_by;
+        let snap: Arc<Snapshot> = self.physics.main().snapshot();
+        if self.view.static_shape || snap.centerline.is_empty() {
+            self.labels.clear();
+            return frame_data(
+                scene,
+                &static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign),
+                [0.0; 2],
+            );
+        }
+        let others: Vec<Arc<Snapshot>> = self.physics.variants[1..]
+            .iter()
+            .map(|v| v.thread.snapshot())
+            .collect();
+        let slot = usize::from(color_by == ColorBy::Deflection);
+        if color_by != ColorBy::Solid {
+            let now = color_values(scene, color_by, &snap.centerline)
+                .iter()
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            self.physics.color_scale[slot] = self.physics.color_scale[slot].max(now);
+        }
+        let mut extras = PictureExtras {
+            color_by,
+            color_full_scale: self.physics.color_scale[slot],
+            tip_marker: true,
+            command_path_m: &self.view.canvas.planned,
+            shaped_path_m: &self.view.canvas.shaped,
+            ..Default::default()
+        };
+        let mut names = vec![self.physics.variants[0].label.clone()];
+        for (i, g) in others.iter().enumerate() {
+            if !g.centerline.is_empty() {
+                names.push(self.physics.variants[i + 1].label.clone());
+                extras.ghosts.push((
+                    BeamState {
+                        centerline_rel: &g.centerline,
+                        hub_m: g.point.hub_m,
+                    },
+                    self.physics.shift_m(scene, i + 1),
+                ));
+            }
+        }
+        let frame = picture(
+            scene,
+            BeamState {
+                centerline_rel: &snap.centerline,
+                hub_m: snap.point.hub_m,
+            },
+            &extras,
+        );
+        // the scene's beam first, then the ghosts in the order they were given
+        self.labels = frame
+            .beams
+            .iter()
+            .zip(names)
+            .filter_map(|(b, name)| b.centerline.last().map(|t| (name, *t)))
+            .collect();
+        frame
+    }
+}

@@ -1,0 +1,302 @@
+//! The sandbox's scene document: the panels' edits applied (and refused
+//! at their key), undone, saved, a lesson's steps and a newly opened scene
+//! installed; the shaper, identify and Explore panels' requests.
+
+use crate::frame::scene_camera;
+use crate::scene::Scene;
+use crate::scene::edit::{Edit, EditError, SceneDoc};
+
+use super::super::panels::*;
+use super::*;
+
+impl Sandbox {
+    /// Applies edits to the scene if they make a valid one: the run restarts
+    /// with the trajectory kept, and a motion longer than the run lengthens it.
+    pub(super) fn apply_edits(
+        &mut self,
+        scene: &mut Scene,
+        edits: &[Edit],
+    ) -> Result<(), EditError> {
+        let before = self.doc.text().to_string();
+        let mut new = self.doc.apply(edits)?;
+        if edits.iter().any(|e| e.key().starts_with("motion"))
+            && let Some(d) = duration_for(&new)
+            && let Ok(longer) = self.doc.apply(&[Edit::set("sim.duration", format!("{d}"))])
+        {
+            new = longer;
+        }
+        self.scene_undo.push(before);
+        *scene = new;
+        self.restart(scene);
+        self.sync_panels(scene);
+        Ok(())
+    }
+
+    /// The beam, hub and motion panels' requests; a refusal is shown at its key.
+    pub(super) fn scene_requests(&mut self, scene: &mut Scene) {
+        for batch in std::mem::take(&mut self.view.scene.requests) {
+            let first = batch
+                .first()
+                .map(|e| e.key().to_string())
+                .unwrap_or_default();
+            match self.apply_edits(scene, &batch) {
+                Ok(()) => {
+                    for e in &batch {
+                        self.view.scene.errors.remove(e.key());
+                    }
+                    self.view.scene.refresh(scene_values(scene, &self.doc));
+                }
+                Err(e) => {
+                    let msg = if e.key == first {
+                        e.message.clone()
+                    } else {
+                        e.to_string()
+                    };
+                    self.view.scene.errors.insert(first, msg);
+                }
+            }
+        }
+    }
+
+    /// A path finished on the canvas becomes the scene's motion.
+    pub(super) fn canvas_commit(&mut self, scene: &mut Scene) {
+        let Some((kind, points)) = self.view.canvas.commit.take() else {
+            return;
+        };
+        // no path (cleared, or undone back to before the first one): the hub holds
+        let edits = if points.is_empty() {
+            vec![Edit::remove("motion"), Edit::set("motion.kind", "hold")]
+        } else {
+            path_edits(scene, &self.doc, &kind, &points)
+        };
+        match self.apply_edits(scene, &edits) {
+            Ok(()) => self.view.canvas.error = None,
+            Err(e) => self.view.canvas.error = Some(e.to_string()),
+        }
+    }
+
+    /// Saves the scene where the file field says; an existing other file is
+    /// only replaced after the user says so, and a failed save changes nothing.
+    pub(super) fn save(&mut self) {
+        let Some(path) = self.view.scene.save_request.take() else {
+            return;
+        };
+        let own = self.doc.path.as_ref() == Some(&path);
+        let confirmed = self.view.scene.overwrite_ok.as_ref() == Some(&path);
+        if path.exists() && !own && !confirmed {
+            self.view.scene.confirm_overwrite = Some(path);
+            return;
+        }
+        match self.doc.save(&path) {
+            Ok(()) => {
+                self.view.scene.message = Some(format!("saved to {}", path.display()));
+                self.view.scene.modified = false;
+                self.view.scene_path = Some(path);
+            }
+            Err(e) => {
+                self.view.scene.message = Some(format!("not saved ({}): {e}", path.display()))
+            }
+        }
+        self.view.scene.overwrite_ok = None;
+    }
+
+    /// Takes back the last scene change.
+    pub(super) fn undo_scene(&mut self, scene: &mut Scene) {
+        if !std::mem::take(&mut self.view.undo_scene_request) {
+            return;
+        }
+        let Some(text) = self.scene_undo.pop() else {
+            return;
+        };
+        let mut doc = SceneDoc::new(text, self.doc.path.clone());
+        doc.modified = true;
+        if let Ok(s) = doc.scene() {
+            self.doc = doc;
+            *scene = s;
+            self.restart(scene);
+            self.sync_panels(scene);
+        }
+    }
+
+    /// Keeps the Explore window's maps current and applies its picks.
+    pub(super) fn explore(&mut self, scene: &mut Scene, block: bool) {
+        let asked =
+            self.explore_work
+                .update(&mut self.view.explore, &self.doc, scene, &self.ctx, block);
+        for (edits, status) in asked {
+            match self.apply_edits(scene, &edits) {
+                Ok(()) => self.say(status),
+                Err(e) => self.view.explore.error = Some(e.to_string()),
+            }
+        }
+    }
+
+    /// Opens the Explore window and waits for its maps (a headless capture:
+    /// the picture shows them, whatever the machine's speed).
+    pub fn explore_now(&mut self, scene: &mut Scene) {
+        self.view.explore.open = true;
+        self.explore(scene, true);
+    }
+
+    /// Keeps the shaper panel's diagram and curve current, and applies it when asked.
+    pub(super) fn shaper_panel(&mut self, scene: &mut Scene) {
+        if let Some(pct) = self.view.shaper.mistune_request.take() {
+            let edit = Edit::set("beam.freq_error", format!("{}", pct / 100.0));
+            match self.apply_edits(scene, &[edit]) {
+                Ok(()) => self.say(format!(
+                    "true beam: frequencies {pct:+.1} % against the shaper's design"
+                )),
+                Err(e) => self.view.shaper.info.error = Some(e.to_string()),
+            }
+        }
+        let p = &mut self.view.shaper;
+        if std::mem::take(&mut p.dirty) {
+            p.info = shaper_info(scene, p);
+        }
+        if std::mem::take(&mut p.apply_request) {
+            let edits = match panel_choice(p, scene) {
+                Ok(_) if p.info.error.is_none() => shaper_edits(p),
+                // the run is kept as it was; the panel shows why
+                Ok(_) => return,
+                Err(e) => {
+                    p.info.error = Some(e);
+                    return;
+                }
+            };
+            let kind = p.kind.clone();
+            match self.apply_edits(scene, &edits) {
+                Ok(()) => self.say(format!("shaper applied: {kind}")),
+                Err(e) => self.view.shaper.info.error = Some(e.to_string()),
+            }
+        }
+    }
+
+    /// Runs the identification panel's experiment, and hands its result to the shaper.
+    pub(super) fn identification(&mut self, scene: &mut Scene) {
+        if std::mem::take(&mut self.view.ident.run_request) {
+            self.view.ident.outcome = Some(run_ident(scene, &self.view.ident));
+        }
+        if let Some((f, z)) = self.view.ident.use_request.take() {
+            let kind = scene
+                .shaper
+                .kind
+                .as_ref()
+                .map(|k| k.name())
+                .unwrap_or_else(|| "zv".into());
+            let edits = [
+                Edit::set("shaper.kind", kind),
+                Edit::set("shaper.freq", format!("{f}")),
+                Edit::set("shaper.damping", format!("{z}")),
+                Edit::set("shaper.modes", "1"),
+            ];
+            match self.apply_edits(scene, &edits) {
+                Ok(()) => self
+                    .view
+                    .status
+                    .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}")),
+                Err(e) => self.view.notice = Some(format!("shaper not changed: {e}")),
+            }
+        }
+    }
+
+    /// Makes `s` (the text of `doc`, read from `path`) the scene: a fresh
+    /// run, camera, canvas and panels, the undo history cleared.
+    pub(super) fn install(
+        &mut self,
+        scene: &mut Scene,
+        doc: SceneDoc,
+        s: Scene,
+        path: &std::path::Path,
+    ) {
+        *scene = s;
+        self.doc = doc;
+        self.scene_undo.clear();
+        self.view.compare = default_compare(scene);
+        self.restart(scene);
+        self.camera = scene_camera(scene);
+        self.view.exaggeration = scene.view.exaggeration;
+        self.view.scene.errors.clear();
+        self.view.scene.typed.clear();
+        let open = self.view.canvas.open;
+        self.view.canvas = crate::ui::Canvas::default();
+        self.view.canvas.open = open;
+        self.sync_panels(scene);
+        self.view.canvas.fit_view();
+        self.view.scene.file_path = path.display().to_string();
+        self.view.scene_path = Some(path.to_path_buf());
+        self.view.error = None;
+        self.view.notice = None;
+        self.title = Some(format!("beamlab — {}", scene.name));
+    }
+
+    /// The lessons' requests: open a lesson at its first step, go to a
+    /// step (the base scene with the step's edits, in the user's editable
+    /// text), leave. A request that fails says why in the menu.
+    pub(super) fn lessons(&mut self, scene: &mut Scene) {
+        use crate::ui::lesson_card::LessonRequest;
+        let Some(request) = self.view.lesson.request.take() else {
+            return;
+        };
+        let step = match request {
+            LessonRequest::Close => {
+                self.lesson = None;
+                let available = std::mem::take(&mut self.view.lesson.available);
+                self.view.lesson = crate::ui::lesson_card::LessonView {
+                    available,
+                    ..Default::default()
+                };
+                return;
+            }
+            LessonRequest::Open(path) => match crate::scene::lesson::Lesson::open(&path) {
+                Ok(l) => {
+                    self.view.lesson.title = Some(l.title.clone());
+                    self.view.lesson.steps = l.steps.clone();
+                    self.lesson = Some(l);
+                    0
+                }
+                Err(e) => {
+                    self.view.lesson.error = Some(e.to_string());
+                    return;
+                }
+            },
+            LessonRequest::Go(k) => k,
+        };
+        let Some(lesson) = &self.lesson else {
+            return;
+        };
+        let path = lesson.scene_path();
+        let edits: Vec<Edit> = Edit::from_set_pairs(&lesson.steps[step].set);
+        let loaded = SceneDoc::open(&path)
+            .map_err(|e| e.to_string())
+            .and_then(|(mut doc, _)| {
+                let s = doc.apply(&edits).map_err(|e| e.to_string())?;
+                // the lesson's edits are the lesson's, not the user's: nothing
+                // to save until the user changes something
+                doc.modified = false;
+                Ok((doc, s))
+            });
+        match loaded {
+            Ok((doc, s)) => {
+                self.install(scene, doc, s, &path);
+                self.view.lesson.step = step;
+                self.view.lesson.error = None;
+            }
+            Err(e) => self.view.lesson.error = Some(e),
+        }
+    }
+
+    /// Opens a scene the user picked; a file that fails to open leaves the
+    /// current scene as it was and says why.
+    pub(super) fn open_scene(&mut self, scene: &mut Scene) {
+        let Some(path) = self.view.open_request.take() else {
+            return;
+        };
+        match SceneDoc::open(&path) {
+            Ok((doc, s)) => {
+                self.install(scene, doc, s, &path);
+                self.view.scene.message = Some(format!("opened {}", path.display()));
+            }
+            Err(e) => self.view.notice = Some(format!("not opened: {e}")),
+        }
+    }
+}
