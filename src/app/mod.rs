@@ -25,14 +25,18 @@ pub mod explore;
 mod keys;
 mod panels;
 mod physics;
+mod pole_map;
 mod recorder;
 pub mod sandbox;
+mod variants;
 
 pub use panels::{
-    command_paths, compare_rows, duration_for, mode_rows, panel_choice, panel_from_scene,
-    path_edits, points_toml, run_ident, scene_values, shaper_edits, shaper_info, with_shaper_kind,
+    command_paths, duration_for, mode_rows, panel_choice, panel_from_scene, path_edits,
+    points_toml, run_ident, scene_values, shaper_edits, shaper_info,
 };
+pub use pole_map::pole_map;
 pub use sandbox::Sandbox;
+pub use variants::{compare_rows, variant_rows, variant_scenes, with_shaper_kind};
 
 use crate::render::{Gpu, Offscreen, Renderer};
 use crate::scene::Scene;

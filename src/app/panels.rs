@@ -246,7 +246,7 @@ pub fn run_ident(scene: &Scene, state: &crate::ui::IdentState) -> crate::ui::Ide
 }
 
 /// A number as the scene file would have it (shortest text that reads back exactly).
-fn num(v: f64) -> String {
+pub(super) fn num(v: f64) -> String {
     format!("{v}")
 }
 
@@ -400,104 +400,6 @@ fn observer_values(o: Option<crate::model::Observer>, put: &mut impl FnMut(&str,
     put("hub.controller.noise", o.noisy.to_string());
 }
 
-/// Gains of the sweep a pole map draws, from 0 to twice the one in use.
-const SWEEP_POINTS: usize = 25;
-/// Poles above this are left off the map: the beam's high modes barely move.
-const POLE_MAP_MAX_HZ: f64 = 100.0;
-
-/// The root locus of a force-driven hub's loop: the tip-rate (or root
-/// strain-rate) gain swept for `pd+srf`, the servo's kd for `pd`, the force
-/// weight's inverse for `lqr`; each pole as (Re λ in 1/s, its damped
-/// frequency Im λ/2π in Hz). None without a servo.
-pub fn pole_map(scene: &Scene) -> Option<crate::ui::PoleMap> {
-    use crate::model::Drive;
-    use crate::model::feedback::closed_loop_poles;
-    let Drive::Force { servo: Some(servo) } = scene.params.hub.drive else {
-        return None;
-    };
-    let (swept, scaled): (String, Box<dyn Fn(f64) -> crate::model::Servo>) =
-        if let Some(w) = servo.lqr {
-            (
-                format!(
-                    "force weight's inverse 1/r = {} N²",
-                    num(1.0 / w.force_per_n2)
-                ),
-                Box::new(move |k: f64| {
-                    let mut s = servo;
-                    s.lqr = Some(crate::model::LqrWeights {
-                        force_per_n2: w.force_per_n2 / k.max(1e-3),
-                        ..w
-                    });
-                    s
-                }),
-            )
-        } else if let Some(f) = servo.ppf {
-            (
-                format!("PPF gain {} N/m", num(f.gain_n_per_m)),
-                Box::new(move |k: f64| {
-                    let mut s = servo;
-                    s.ppf = Some(crate::model::Ppf {
-                        gain_n_per_m: f.gain_n_per_m * k,
-                        ..f
-                    });
-                    s
-                }),
-            )
-        } else if servo.tip_rate_gain_n_s_per_m != 0.0 || servo.root_rate_gain_n_s_m != 0.0 {
-            let what = if servo.root_rate_gain_n_s_m != 0.0 {
-                "root strain-rate gain".to_string()
-            } else {
-                format!("tip-rate gain {} N·s/m", num(servo.tip_rate_gain_n_s_per_m))
-            };
-            (
-                what,
-                Box::new(move |k: f64| {
-                    let mut s = servo;
-                    s.tip_rate_gain_n_s_per_m *= k;
-                    s.root_rate_gain_n_s_m *= k;
-                    s
-                }),
-            )
-        } else {
-            (
-                format!("servo kd {} N·s/m", num(servo.kd_n_s_per_m)),
-                Box::new(move |k: f64| {
-                    let mut s = servo;
-                    s.kd_n_s_per_m *= k;
-                    s
-                }),
-            )
-        };
-    let points = |k: f64| -> Vec<[f64; 2]> {
-        let mut p = scene.params.clone();
-        p.hub.drive = Drive::Force {
-            servo: Some(scaled(k)),
-        };
-        closed_loop_poles(&p)
-            .ok()
-            .flatten()
-            .unwrap_or_default()
-            .iter()
-            .filter(|q| q.freq_hz <= POLE_MAP_MAX_HZ)
-            .map(|q| {
-                let z = q.damping_ratio;
-                [
-                    -z * std::f64::consts::TAU * q.freq_hz,
-                    q.freq_hz * (1.0 - z * z).max(0.0).sqrt(),
-                ]
-            })
-            .collect()
-    };
-    let path = (0..SWEEP_POINTS)
-        .flat_map(|i| points(2.0 * i as f64 / (SWEEP_POINTS - 1) as f64))
-        .collect();
-    Some(crate::ui::PoleMap {
-        swept,
-        path,
-        now: points(1.0),
-    })
-}
-
 /// The live mode table: every mode of every bending direction.
 pub fn mode_rows(scene: &Scene) -> Vec<crate::ui::ModeRow> {
     natural_modes(&scene.params)
@@ -609,64 +511,4 @@ pub fn command_paths(scene: &Scene) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
         (0..=n).map(|i| shaped.inner.sample(at(i)).pos_m).collect(),
         (0..=n).map(|i| shaped.sample(at(i)).pos_m).collect(),
     )
-}
-
-/// The scene with another shaper kind, its other shaper settings kept.
-pub fn with_shaper_kind(scene: &Scene, kind: &str) -> Result<Scene, String> {
-    let mut s = scene.clone();
-    s.shaper.kind = if kind == "none" {
-        None
-    } else {
-        let opts = crate::shaping::ShaperOptions::default();
-        Some(
-            crate::shaping::ShaperKind::parse(kind, &opts)
-                .ok_or_else(|| format!("unknown shaper {kind}"))?,
-        )
-    };
-    Ok(s)
-}
-
-/// The compare panel's variants as scenes, labelled, the scene's own first:
-/// each under its shaper kind, and its controller switched (through the
-/// scene document, as the Hub panel would) when it names one. A variant
-/// that cannot be made is an error naming it.
-pub fn variant_scenes(
-    scene: &Scene,
-    doc: &crate::scene::edit::SceneDoc,
-    specs: &[crate::ui::compare_panel::VariantSpec],
-) -> Result<Vec<(String, Scene)>, String> {
-    specs
-        .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let base = match (&v.controller, i) {
-                (Some(c), 1..) => {
-                    let edits = crate::scene::presets::controller_edits(c)
-                        .ok_or_else(|| format!("unknown controller {c}"))?;
-                    doc.clone()
-                        .apply(&edits)
-                        .map_err(|e| format!("{}: {e}", v.label()))?
-                }
-                _ => scene.clone(),
-            };
-            Ok((v.label(), with_shaper_kind(&base, &v.shaper)?))
-        })
-        .collect()
-}
-
-/// The metrics table of the compare panel: each variant's row.
-pub fn variant_rows(
-    scene: &Scene,
-    variants: &[(String, Scene)],
-) -> Result<Vec<crate::sim::Metrics>, String> {
-    crate::sim::compare_scenes(scene, variants).map_err(|e| e.to_string())
-}
-
-/// The metrics table of the compare panel: the scene under each kind.
-pub fn compare_rows(scene: &Scene, kinds: &[String]) -> Result<Vec<crate::sim::Metrics>, String> {
-    let choices = kinds
-        .iter()
-        .map(|k| with_shaper_kind(scene, k).map(|s| s.shaper))
-        .collect::<Result<Vec<_>, _>>()?;
-    crate::sim::compare(scene, &choices).map_err(|e| e.to_string())
 }

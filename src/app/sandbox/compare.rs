@@ -5,6 +5,8 @@ use crate::scene::Scene;
 
 use super::super::panels::*;
 use super::super::physics::Physics;
+use super::super::pole_map::pole_map;
+use super::super::variants::{variant_rows, variant_scenes};
 use super::*;
 
 impl Sandbox {

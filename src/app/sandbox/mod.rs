@@ -19,8 +19,8 @@ use crate::sim::thread::Snapshot;
 use crate::ui::view3d::JogInput;
 use crate::ui::{ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
 
-use super::panels::*;
 use super::physics::Physics;
+use super::variants::variant_scenes;
 
 /// The tip speed a "tap the tip" gives the beam's own mass (m/s): a knock
 /// that shows on any beam.
