@@ -5,7 +5,7 @@
 
 struct Globals {
     // clip_from_world
-    view_proj: mat4x4<f32>,
+    clip_from_world: mat4x4<f32>,
     // direction towards the key light, world space; w = 1: the target is
     // plain 8-bit (not sRGB), so the shader encodes its output to sRGB itself
     light_dir: vec4<f32>,
@@ -31,7 +31,7 @@ struct VertexOut {
 @vertex
 fn vs_main(v: VertexIn) -> VertexOut {
     var out: VertexOut;
-    out.clip = globals.view_proj * vec4<f32>(v.position, 1.0);
+    out.clip = globals.clip_from_world * vec4<f32>(v.position, 1.0);
     out.world = v.position;
     out.normal = v.normal;
     out.color = v.color;

@@ -111,18 +111,21 @@ pub struct PictureExtras<'a> {
     pub tip_marker: bool,
 }
 
-/// World points of a centerline with the scene's exaggeration.
+/// World points of a centerline with the scene's exaggeration: the hub
+/// frame's points (deflections scaled, heights not) moved to the hub.
 fn world_centerline(scene: &Scene, b: &BeamState, shift_m: [f64; 2]) -> (Vec<Vec3>, Vec3) {
-    let ex = scene.view.exaggeration;
+    let ex = scene.view.exaggeration as f32;
     let hub = Vec3::new(
         (b.hub_m[0] + shift_m[0]) as f32,
         (b.hub_m[1] + shift_m[1]) as f32,
         0.0,
     );
+    let world_from_hub =
+        glam::Affine3A::from_translation(hub) * glam::Affine3A::from_scale(Vec3::new(ex, ex, 1.0));
     let pts = b
         .centerline_rel
         .iter()
-        .map(|p| hub + Vec3::new((ex * p[0]) as f32, (ex * p[1]) as f32, p[2] as f32))
+        .map(|p| world_from_hub.transform_point3(Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)))
         .collect();
     (pts, hub)
 }

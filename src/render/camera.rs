@@ -69,7 +69,7 @@ impl Camera {
     }
 
     /// clip_from_world for an aspect ratio width/height.
-    pub fn view_proj(&self, aspect: f32) -> Mat4 {
+    pub fn clip_from_world(&self, aspect: f32) -> Mat4 {
         let eye = self.eye();
         let up = if self.pitch_rad.abs() > 1.45 {
             Vec3::Y
@@ -89,7 +89,7 @@ impl Camera {
 
     /// Pixel position (x right, y down) of a world point in a width×height image.
     pub fn project(&self, world: Vec3, width: u32, height: u32) -> Option<(f32, f32)> {
-        let clip = self.view_proj(width as f32 / height as f32) * world.extend(1.0);
+        let clip = self.clip_from_world(width as f32 / height as f32) * world.extend(1.0);
         if clip.w <= 0.0 {
             return None;
         }
@@ -112,7 +112,7 @@ impl Camera {
         z_m: f32,
     ) -> Option<glam::Vec2> {
         let inv = self
-            .view_proj(width as f32 / height.max(1) as f32)
+            .clip_from_world(width as f32 / height.max(1) as f32)
             .inverse();
         let ndc = glam::Vec2::new(
             2.0 * x / width.max(1) as f32 - 1.0,

@@ -19,7 +19,7 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 struct Globals {
     /// clip_from_world, column-major.
-    view_proj: [[f32; 4]; 4],
+    clip_from_world: [[f32; 4]; 4],
     /// Direction towards the key light; w = 1 when the target is not sRGB
     /// (the shader then encodes to sRGB itself).
     light_dir: [f32; 4],
@@ -278,7 +278,7 @@ impl Renderer {
         }
         let eye = camera.eye();
         let g = Globals {
-            view_proj: camera.view_proj(aspect).to_cols_array_2d(),
+            clip_from_world: camera.clip_from_world(aspect).to_cols_array_2d(),
             light_dir: [0.35, -0.55, 0.75, f32::from(!self.format.is_srgb())],
             eye: [eye.x, eye.y, eye.z, 1.0],
         };
