@@ -264,6 +264,13 @@ impl BeamModel {
         {
             self.apply_tip_impulse(d.impulse_n_s);
         }
+        if let Some(f) = self.params.tip_force {
+            // on from the step that holds its start
+            let on = f.from_s < self.time_s + dt * (1.0 - 1e-9);
+            for (ai, axis) in self.axes.iter_mut().enumerate() {
+                axis.set_tip_force(if on { f.force_n[ai] } else { 0.0 });
+            }
+        }
         if let Some(mut nl) = self.nonlinear.take() {
             for (ai, axis) in self.axes.iter_mut().enumerate() {
                 if let Core::Modal(c) = &axis.core {

@@ -46,6 +46,10 @@ pub struct DenseCore {
     /// by Φᵀ [1, φ(L)] (Φ is M-orthonormal, so Φ⁻¹ M⁻¹ = Φᵀ), over the
     /// velocity scale. Made once, so a knock allocates nothing.
     pub(super) knock_velocity: DVector<f64>,
+    /// The whole state's response over one step to a unit force at the tip
+    /// held over it: ∫₀^dt e^{As} ds b_tip, b_tip's velocity rows being
+    /// `knock_velocity` (a knock is a tip force's impulse).
+    pub(super) tip_force_step: DVector<f64>,
     /// Flexible damping matrix C_qq.
     pub(super) damping_qq: DMatrix<f64>,
     /// Flexible stiffness K_qq.
@@ -249,6 +253,9 @@ impl DenseCore {
         let knock_velocity =
             DVector::from_iterator(nf, (0..nf).map(|r| knock_eta_dot[r] / scale[r]));
         let dim = a.nrows();
+        let mut b_tip = DVector::zeros(dim);
+        b_tip.rows_mut(nf, nf).copy_from(&knock_velocity);
+        let tip_force_step = DensePropagator::new(&a, &b_tip, dt_s).g0;
         Ok(Self {
             shapes: phi,
             scale,
@@ -262,6 +269,7 @@ impl DenseCore {
             z_next: DVector::zeros(dim),
             mass_full: m_full,
             knock_velocity,
+            tip_force_step,
             damping_qq: c_qq,
             stiffness_qq: k.clone(),
             y: DVector::zeros(nf),

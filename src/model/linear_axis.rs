@@ -93,6 +93,8 @@ pub struct LinearAxis {
     last_force_n: f64,
     /// Steps since the state was last swept for tiny values.
     steps_since_flush: u32,
+    /// The force on the tip over the next step (N), held over it.
+    tip_force_n: f64,
 }
 
 /// The damping matrix implied by `damping` in the basis (Φ, ω) of (K, M).
@@ -145,6 +147,7 @@ impl LinearAxis {
             last_power_w: 0.0,
             last_force_n: 0.0,
             steps_since_flush: 0,
+            tip_force_n: 0.0,
         })
     }
 
@@ -175,11 +178,13 @@ impl LinearAxis {
             last_power_w: 0.0,
             last_force_n: 0.0,
             steps_since_flush: 0,
+            tip_force_n: 0.0,
         })
     }
 
     /// Starts from rest (beam straight) with the hub at the input's position.
     pub fn reset(&mut self, input: AxisInput) {
+        self.tip_force_n = 0.0;
         self.dissipated_j = 0.0;
         self.work_j = 0.0;
         self.impulse_n_s = 0.0;
@@ -298,6 +303,21 @@ impl LinearAxis {
         self.set_last_input(input);
     }
 
+    /// The tip's position in the frame the energies are kept in: its
+    /// deflection relative to a position-held hub, its absolute position
+    /// h + w(L) on a force-driven one (m).
+    fn tip_in_energy_frame_m(&self) -> f64 {
+        match &self.core {
+            Core::Modal(_) => self.tip_deflection_m(),
+            Core::Dense(c) => c.y[0] + self.tip_deflection_m(),
+        }
+    }
+
+    /// Sets the force on the tip (N) that the next steps hold.
+    pub fn set_tip_force(&mut self, force_n: f64) {
+        self.tip_force_n = force_n;
+    }
+
     /// Number of Galerkin modes.
     pub fn n(&self) -> usize {
         self.tip.len()
@@ -340,12 +360,19 @@ impl LinearAxis {
     /// (the cubic terms' projection at the step ends; empty for a linear model).
     pub fn step(&mut self, next: AxisInput, extra0: &[f64], extra1: &[f64], dt_s: f64) {
         let prev = self.last_input;
+        // the tip force's work: F times how far the tip moves in the frame
+        // the energies are kept in (relative to a position-held hub,
+        // absolute on a force-driven one), exact for a force held constant
+        let tip_before = (self.tip_force_n != 0.0).then(|| self.tip_in_energy_frame_m());
         match &mut self.core {
             Core::Modal(c) => {
+                let tip_f = self.tip_force_n;
                 for r in 0..c.eta.len() {
                     let psi = c.participation[r];
-                    let mut p0 = -psi * prev.acc_m_s2;
-                    let mut p1 = -psi * next.acc_m_s2;
+                    // the tip force's modal share, held over the step
+                    let tip = c.tip_per_mode[r] * tip_f;
+                    let mut p0 = tip - psi * prev.acc_m_s2;
+                    let mut p1 = tip - psi * next.acc_m_s2;
                     if !extra0.is_empty() {
                         p0 += extra0[r];
                         p1 += extra1[r];
@@ -375,6 +402,9 @@ impl LinearAxis {
                 }
                 let h0 = c.y[0];
                 c.prop.step_into(&c.z, u0, u1, &mut c.z_next);
+                if self.tip_force_n != 0.0 {
+                    c.z_next.axpy(self.tip_force_n, &c.tip_force_step, 1.0);
+                }
                 std::mem::swap(&mut c.z, &mut c.z_next);
                 if let Some(o) = c.own.as_mut() {
                     // the sensors' noise, held over the step
@@ -395,6 +425,9 @@ impl LinearAxis {
         if self.steps_since_flush >= FLUSH_EVERY_STEPS {
             self.steps_since_flush = 0;
             self.flush_tiny_state();
+        }
+        if let Some(before) = tip_before {
+            self.work_j += self.tip_force_n * (self.tip_in_energy_frame_m() - before);
         }
         let (d0, p0) = (self.last_dissipation_w, self.last_power_w);
         self.last_input = next;

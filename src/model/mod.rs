@@ -28,5 +28,5 @@ pub use beam_model::{BeamModel, HubInput, Outputs};
 pub use error::ModelError;
 pub use params::{
     BeamParams, BeamSensor, Damping, Drive, Gravity, HubParams, LqrWeights, ModelKind, ModelParams,
-    Observer, Ppf, Servo, TipImpulse,
+    Observer, Ppf, Servo, TipForce, TipImpulse,
 };

@@ -288,10 +288,22 @@ pub struct ModelParams {
     pub nonlinear_modes: usize,
     /// A knock at the tip during the run, if any.
     pub disturbance: Option<TipImpulse>,
+    /// A step force at the tip during the run, if any.
+    pub tip_force: Option<TipForce>,
     /// The beam the controller (LQR, its observer) is designed on, when it is
     /// not the true one (`beam.freq_error`, `beam.true_tip_mass`): the gains
     /// come from this beam's model and act on `beam`.
     pub design_beam: Option<BeamParams>,
+}
+
+/// A step force on the beam's tip: `force_n` from the step that holds
+/// `from_s` on (held over each step, so a step on the step grid is exact).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipForce {
+    /// N along X and Y.
+    pub force_n: [f64; 2],
+    /// When it starts (s).
+    pub from_s: f64,
 }
 
 /// An impulse on the beam's tip (a knock): the tip's momentum jumps by
@@ -315,6 +327,7 @@ impl ModelParams {
             nonlinear: false,
             nonlinear_modes: 3,
             disturbance: None,
+            tip_force: None,
             design_beam: None,
         }
     }

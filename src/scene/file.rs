@@ -197,6 +197,8 @@ pub struct ControllerFile {
 pub struct DisturbanceFile {
     /// N·s: a number (along X) or [x, y].
     pub tip_impulse: Option<toml::Value>,
+    /// N: a step force at the tip from `at` on, a number (along X) or [x, y].
+    pub tip_force: Option<toml::Value>,
     /// s
     pub at: Option<f64>,
 }

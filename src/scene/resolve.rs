@@ -6,7 +6,7 @@
 use super::SceneError;
 use super::context::Ctx;
 use super::file::{MaterialFile, SceneFile};
-use super::resolve_hub::{lqr_weights, observer, ppf, root_surface_m, sensor_gain, tip_impulse};
+use super::resolve_hub::{disturbance, lqr_weights, observer, ppf, root_surface_m, sensor_gain};
 use super::resolve_motion::resolve_motion;
 use super::resolve_shaper::resolve_shaper;
 pub use super::resolve_shaper::{AutoOr, ShaperAxes, ShaperChoice};
@@ -307,7 +307,7 @@ pub fn resolve(
             "a controller only with hub.drive = \"force\" and a hub.servo (its PD part)",
         ));
     }
-    let disturbance = tip_impulse(&cx, f)?;
+    let (disturbance, tip_force) = disturbance(&cx, f)?;
     let max_force_n = match h.max_force {
         None => None,
         Some(_) if !matches!(drive, Drive::Force { servo: Some(_) }) => {
@@ -388,6 +388,7 @@ pub fn resolve(
         nonlinear,
         nonlinear_modes: nl_modes as usize,
         disturbance,
+        tip_force,
         design_beam: None,
     };
     params.validate().map_err(|e| model_error(&cx, e))?;

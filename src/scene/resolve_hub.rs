@@ -101,31 +101,61 @@ pub(crate) fn lqr_weights(
     }))
 }
 
-/// `[disturbance]`: the knock at the tip, if any.
-pub(crate) fn tip_impulse(
+/// `[disturbance]`: the knock at the tip and the step force on it, each if
+/// given (at least one must be), both at `at`.
+pub(crate) fn disturbance(
     cx: &Ctx,
     f: &SceneFile,
-) -> Result<Option<crate::model::TipImpulse>, SceneError> {
+) -> Result<
+    (
+        Option<crate::model::TipImpulse>,
+        Option<crate::model::TipForce>,
+    ),
+    SceneError,
+> {
     let Some(d) = &f.disturbance else {
-        return Ok(None);
+        return Ok((None, None));
     };
-    let allowed = "an impulse in N·s: a number (along X) or [x, y], each within ±100";
-    let ok = |v: f64| v.is_finite() && v.abs() <= 100.0;
-    let impulse_n_s = match &d.tip_impulse {
-        None => return Err(cx.invalid("disturbance.tip_impulse", "missing", allowed)),
-        Some(toml::Value::Float(x)) if ok(*x) => [*x, 0.0],
-        Some(toml::Value::Integer(i)) if ok(*i as f64) => [*i as f64, 0.0],
-        Some(toml::Value::Array(a)) if a.len() == 2 => {
-            let num = |v: &toml::Value| v.as_float().or(v.as_integer().map(|i| i as f64));
-            match (num(&a[0]), num(&a[1])) {
-                (Some(x), Some(y)) if ok(x) && ok(y) => [x, y],
-                _ => return Err(cx.invalid("disturbance.tip_impulse", format!("{a:?}"), allowed)),
-            }
-        }
-        Some(other) => return Err(cx.invalid("disturbance.tip_impulse", other, allowed)),
-    };
+    if d.tip_impulse.is_none() && d.tip_force.is_none() {
+        return Err(cx.invalid(
+            "disturbance.tip_impulse",
+            "missing",
+            "a knock (tip_impulse, N·s) or a step force (tip_force, N) at the tip",
+        ));
+    }
     let at_s = cx.number("disturbance.at", d.at)?;
-    Ok(Some(crate::model::TipImpulse { impulse_n_s, at_s }))
+    let knock = match &d.tip_impulse {
+        None => None,
+        Some(v) => Some(crate::model::TipImpulse {
+            impulse_n_s: pair(cx, "disturbance.tip_impulse", v, "an impulse in N·s")?,
+            at_s,
+        }),
+    };
+    let force = match &d.tip_force {
+        None => None,
+        Some(v) => Some(crate::model::TipForce {
+            force_n: pair(cx, "disturbance.tip_force", v, "a force in N")?,
+            from_s: at_s,
+        }),
+    };
+    Ok((knock, force))
+}
+
+/// A number (along X) or [x, y], each within ±100, for `key`.
+fn pair(cx: &Ctx, key: &str, v: &toml::Value, what: &str) -> Result<[f64; 2], SceneError> {
+    let allowed = format!("{what}: a number (along X) or [x, y], each within ±100");
+    let ok = |v: f64| v.is_finite() && v.abs() <= 100.0;
+    let num = |v: &toml::Value| v.as_float().or(v.as_integer().map(|i| i as f64));
+    match v {
+        toml::Value::Array(a) if a.len() == 2 => match (num(&a[0]), num(&a[1])) {
+            (Some(x), Some(y)) if ok(x) && ok(y) => Ok([x, y]),
+            _ => Err(cx.invalid(key, format!("{a:?}"), allowed)),
+        },
+        other => match num(other) {
+            Some(x) if ok(x) => Ok([x, 0.0]),
+            _ => Err(cx.invalid(key, other, allowed)),
+        },
+    }
 }
 
 /// `[hub.controller]`'s PPF filter, when its kind is `ppf`: `freq` (Hz, or

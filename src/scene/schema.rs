@@ -197,9 +197,10 @@ pub const KEYS: &[Key] = &[
     k("hub.controller.noise", Bool, "", Is("false"), Any, "observer = \"kalman\"", "add the sensors' noise to the run (white at the step)"),
     k("hub.controller.seed", Integer, "", Is("1"), NonNegative, "observer = \"kalman\"", "the noise's seed: a run repeats exactly"),
     // [disturbance]
-    k("disturbance", Table, "", Derived("none"), Any, "", "a knock at the tip during the run"),
-    k("disturbance.tip_impulse", Form::NumberOrPair, "N·s", Required("0.02"), Within(-100.0, 100.0), "disturbance", "the tip's momentum jump, along X or [x, y]"),
-    k("disturbance.at", Number, "s", Is("0.0"), NonNegative, "disturbance", "when the knock lands"),
+    k("disturbance", Table, "", Derived("none"), Any, "", "a knock at the tip, or a step force on it, during the run"),
+    k("disturbance.tip_impulse", Form::NumberOrPair, "N·s", Derived("none (a knock or a step force is required)"), Within(-100.0, 100.0), "disturbance", "a knock: the tip's momentum jump, along X or [x, y]"),
+    k("disturbance.tip_force", Form::NumberOrPair, "N", Derived("none (a knock or a step force is required)"), Within(-100.0, 100.0), "disturbance", "a step force on the tip from `at` on, along X or [x, y]"),
+    k("disturbance.at", Number, "s", Is("0.0"), NonNegative, "disturbance", "when the knock lands and the force starts"),
     // [model]
     k("model.kind", Choice(&["planar", "spatial"]), "", Is("\"planar\""), Any, "", "bending along X only, or the coupled 3D model (X, Y, axial shortening)"),
     k("model.gravity", Choice(&["off", "hanging", "upright"]), "", Is("\"off\""), Any, "", "gravity along the beam: none, hanging below the hub, or standing on it"),

@@ -260,12 +260,14 @@ pub fn scene_warnings(scene: &Scene) -> Vec<String> {
             ));
         }
     }
-    if let Some(d) = scene.params.disturbance
-        && d.at_s >= scene.duration_s
+    let at =
+        (scene.params.disturbance.map(|d| d.at_s)).or(scene.params.tip_force.map(|f| f.from_s));
+    if let Some(at_s) = at
+        && at_s >= scene.duration_s
     {
         out.push(format!(
-            "the knock at disturbance.at = {} s comes after the run's end (sim.duration = {} s): it never happens",
-            d.at_s, scene.duration_s
+            "the disturbance at disturbance.at = {at_s} s comes after the run's end (sim.duration = {} s): it never happens",
+            scene.duration_s
         ));
     }
     if let Ok(Some(poles)) = crate::model::feedback::closed_loop_poles(&scene.params) {
