@@ -14,6 +14,7 @@ pub mod lesson;
 pub mod locate;
 pub mod presets;
 pub mod resolve;
+mod resolve_beam;
 mod resolve_hub;
 mod resolve_motion;
 mod resolve_shaper;

@@ -319,3 +319,78 @@ pub(crate) fn observer(
         seed: c.seed.unwrap_or(1),
     }))
 }
+
+/// `[hub]`: the masses, the drive, the servo and its controller (PPF's
+/// filter tuned later, on the beam), the actuator's limit and rate.
+pub(crate) fn hub(cx: &Ctx, f: &SceneFile) -> Result<crate::model::HubParams, SceneError> {
+    use crate::model::{Drive, Servo};
+    let h = &f.hub;
+    let mass = cx.number("hub.mass", h.mass)?;
+    let mass_x = cx.positive("hub.mass_x", h.mass_x, mass)?;
+    let mass_y = cx.positive("hub.mass_y", h.mass_y, mass)?;
+    let drive = match h.drive.as_deref().unwrap_or("position") {
+        "position" => {
+            if h.servo.is_some() {
+                return Err(cx.invalid(
+                    "hub.servo",
+                    "given",
+                    "a servo only with hub.drive = \"force\"",
+                ));
+            }
+            Drive::Position
+        }
+        "force" => Drive::Force {
+            servo: match &h.servo {
+                None => None,
+                Some(s) => Some(Servo {
+                    kp_n_per_m: cx.non_negative("hub.servo.kp", Some(s.kp), 0.0)?,
+                    kd_n_s_per_m: cx.non_negative("hub.servo.kd", Some(s.kd), 0.0)?,
+                    tip_rate_gain_n_s_per_m: sensor_gain(cx, f, "tip")?,
+                    root_rate_gain_n_s_m: sensor_gain(cx, f, "root")? * root_surface_m(f),
+                    lqr: lqr_weights(cx, f)?,
+                    // PPF's filter is tuned below, on the beam
+                    ppf: None,
+                    observer: observer(cx, f)?,
+                }),
+            },
+        },
+        other => return Err(cx.invalid("hub.drive", other, "\"position\" or \"force\"")),
+    };
+    if h.controller.is_some() && !matches!(drive, Drive::Force { servo: Some(_) }) {
+        return Err(cx.invalid(
+            "hub.controller",
+            "given",
+            "a controller only with hub.drive = \"force\" and a hub.servo (its PD part)",
+        ));
+    }
+    let max_force_n = match h.max_force {
+        None => None,
+        Some(_) if !matches!(drive, Drive::Force { servo: Some(_) }) => {
+            return Err(cx.invalid(
+                "hub.max_force",
+                "given",
+                "an actuator limit only with hub.drive = \"force\" and a hub.servo",
+            ));
+        }
+        Some(m) if m.is_finite() && m > 0.0 => Some(m),
+        Some(m) => return Err(cx.invalid("hub.max_force", m, "a force > 0 in N")),
+    };
+    let control_rate_hz = match h.control_rate {
+        None => None,
+        Some(_) if !matches!(drive, Drive::Force { servo: Some(_) }) => {
+            return Err(cx.invalid(
+                "hub.control_rate",
+                "given",
+                "a controller rate only with hub.drive = \"force\" and a hub.servo",
+            ));
+        }
+        Some(r) => Some(r),
+    };
+    Ok(crate::model::HubParams {
+        mass_x_kg: mass_x,
+        mass_y_kg: mass_y,
+        drive,
+        max_force_n,
+        control_rate_hz,
+    })
+}
