@@ -39,27 +39,14 @@ fn closed_loop() -> ModelParams {
     p
 }
 
-/// The same plant under full-state LQR (control.md's weights) acting on a
-/// steady-state Kalman observer's estimate from the hub encoder and a tip
-/// sensor (issue 14: with an observer, ≥ 10 000×).
+/// scenes/feedback-lqr.toml's loop (the seed beam, n = 6, under control.md's
+/// PD): LQR on a steady-state Kalman observer's estimate from the hub
+/// encoder and a tip sensor (issue 14: with an observer, ≥ 10 000×).
 fn lqg() -> ModelParams {
-    let mut p = closed_loop();
-    if let beamlab::model::Drive::Force { servo: Some(s) } = &mut p.hub.drive {
-        s.tip_rate_gain_n_s_per_m = 0.0;
-        s.lqr = Some(beamlab::model::LqrWeights {
-            hub_per_m2: 1e6,
-            beam_per_j: 1e4,
-            force_per_n2: 1e-2,
-        });
-        s.observer = Some(beamlab::model::Observer {
-            sensor: beamlab::model::BeamSensor::Tip,
-            force_noise_n_per_rt_hz: 0.1,
-            hub_noise_m_per_rt_hz: 1e-6,
-            sensor_noise_per_rt_hz: 1e-6,
-            noisy: false,
-            seed: 1,
-        });
-    }
+    let scene =
+        beamlab::scene::load(std::path::Path::new("scenes/feedback-lqr.toml"), &[]).unwrap();
+    let mut p = scene.params;
+    p.disturbance = None;
     p
 }
 

@@ -80,23 +80,19 @@ fn step_loop_does_not_allocate() {
         });
     }
     cases.push(("planar force drive, ppf, knocked".into(), force.clone()));
-    if let Drive::Force { servo: Some(s) } = &mut force.hub.drive {
-        s.ppf = None;
-        s.lqr = Some(beamlab::model::LqrWeights {
-            hub_per_m2: 1e6,
-            beam_per_j: 1e4,
-            force_per_n2: 1e-2,
-        });
-        s.observer = Some(beamlab::model::Observer {
-            sensor: beamlab::model::BeamSensor::Tip,
-            force_noise_n_per_rt_hz: 0.1,
-            hub_noise_m_per_rt_hz: 1e-6,
-            sensor_noise_per_rt_hz: 1e-6,
-            noisy: true,
-            seed: 3,
-        });
-    }
-    cases.push(("planar force drive, lqr on a noisy observer".into(), force));
+    // feedback-lqr.toml's LQR on a Kalman observer, its sensors' noise on
+    let lqg = beamlab::scene::load(
+        std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenes/feedback-lqr.toml"
+        )),
+        &["hub.controller.noise=true".to_string()],
+    )
+    .unwrap();
+    cases.push((
+        "planar force drive, lqr on a noisy observer".into(),
+        lqg.params,
+    ));
     let dt = 1e-3;
     for (name, p) in cases {
         let mut model = BeamModel::new(&p, dt).unwrap();

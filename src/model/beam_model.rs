@@ -163,7 +163,10 @@ impl BeamModel {
             let k = g.stiffness(eis[i]);
             let axis = match super::feedback::direction_loop(params, &g, axis)? {
                 None => LinearAxis::position(&g, &k, &b.damping, dt_s)?,
-                Some((looped, plant)) => LinearAxis::force(&g, &k, looped, plant, sampling, dt_s)?,
+                Some((looped, plant)) => LinearAxis::force(
+                    &g,
+                    super::dense_core::DenseCore::new(&g, &k, looped, plant, sampling, dt_s)?,
+                ),
             };
             axes.push(axis);
         }

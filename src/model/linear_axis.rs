@@ -14,9 +14,8 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 
 pub use super::axis_input::AxisInput;
-use super::dense_core::{DenseCore, Sampling};
+use super::dense_core::DenseCore;
 use super::error::ModelError;
-use super::feedback::LoopMatrices;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
 use super::params::Damping;
@@ -151,22 +150,11 @@ impl LinearAxis {
         })
     }
 
-    /// Force-driven direction with stiffness `k`: `looped` is its loop
-    /// (`feedback::direction_loop`), `plant` the same without feedback. With
-    /// a limit or a rate (`sampling`), the controller is sampled, held and
-    /// clamped on the plant instead of folded into it.
-    pub fn force(
-        g: &Galerkin,
-        k: &DMatrix<f64>,
-        looped: LoopMatrices,
-        plant: LoopMatrices,
-        sampling: Sampling,
-        dt_s: f64,
-    ) -> Result<Self, ModelError> {
-        Ok(Self {
-            core: Core::Dense(Box::new(DenseCore::new(
-                g, k, looped, plant, sampling, dt_s,
-            )?)),
+    /// Force-driven direction: its dense core (`DenseCore::new`: the loop
+    /// folded in, or sampled on the plant) on the Galerkin model `g`.
+    pub fn force(g: &Galerkin, core: DenseCore) -> Self {
+        Self {
+            core: Core::Dense(Box::new(core)),
             tip: g.tip.clone(),
             coupling: g.coupling.clone(),
             dissipated_j: 0.0,
@@ -179,7 +167,7 @@ impl LinearAxis {
             last_force_n: 0.0,
             steps_since_flush: 0,
             tip_force_n: 0.0,
-        })
+        }
     }
 
     /// Starts from rest (beam straight) with the hub at the input's position.

@@ -7,7 +7,7 @@ use super::SceneError;
 use super::context::Ctx;
 use super::file::SceneFile;
 pub use super::resolve_beam::Section;
-use super::resolve_beam::{BeamPart, beam};
+use super::resolve_beam::beam;
 use super::resolve_hub::{disturbance, hub, ppf};
 use super::resolve_motion::resolve_motion;
 use super::resolve_shaper::resolve_shaper;
@@ -92,18 +92,9 @@ pub fn resolve(
         overridden,
         overrides,
     };
-    let BeamPart {
-        length_m: length,
-        modes: modes_raw,
-        section,
-        ei_x_n_m2: ei_x,
-        ei_y_n_m2: ei_y,
-        linear_density_kg_m: rho,
-        damping,
-        tip_mass_kg: tip_mass,
-        true_tip_mass_kg: true_tip_mass,
-        initial_tip_m,
-    } = beam(&cx, f)?;
+    let bp = beam(&cx, f)?;
+    let (length, ei_x, ei_y, tip_mass) = (bp.length_m, bp.ei_x_n_m2, bp.ei_y_n_m2, bp.tip_mass_kg);
+    let true_tip_mass = bp.true_tip_mass_kg;
     let hub_params = hub(&cx, f)?;
     let (disturbance, tip_force) = disturbance(&cx, f)?;
 
@@ -114,12 +105,12 @@ pub fn resolve(
     let mut params = ModelParams {
         beam: BeamParams {
             length_m: length,
-            linear_density_kg_m: rho,
+            linear_density_kg_m: bp.linear_density_kg_m,
             ei_x_n_m2: ei_x * true_scale,
             ei_y_n_m2: ei_y * true_scale,
             tip_mass_kg: true_tip_mass.unwrap_or(tip_mass),
-            modes: modes_raw,
-            damping,
+            modes: bp.modes,
+            damping: bp.damping,
         },
         hub: hub_params,
         kind,
@@ -157,10 +148,10 @@ pub fn resolve(
         name: f.name.clone().unwrap_or_else(|| "untitled".into()),
         description: f.description.clone().unwrap_or_default(),
         params,
-        section,
+        section: bp.section,
         motion,
         shaper,
-        initial_tip_m,
+        initial_tip_m: bp.initial_tip_m,
         freq_error,
         design_tip_mass_kg: true_tip_mass.map(|_| tip_mass),
         duration_s,

@@ -363,29 +363,26 @@ pub(crate) fn hub(cx: &Ctx, f: &SceneFile) -> Result<crate::model::HubParams, Sc
             "a controller only with hub.drive = \"force\" and a hub.servo (its PD part)",
         ));
     }
-    let max_force_n = match h.max_force {
-        None => None,
-        Some(_) if !matches!(drive, Drive::Force { servo: Some(_) }) => {
-            return Err(cx.invalid(
-                "hub.max_force",
+    // a limit and a rate belong to a servo's force
+    let has_servo = matches!(drive, Drive::Force { servo: Some(_) });
+    let servo_only = |key: &str, v: Option<f64>, what: &str| -> Result<Option<f64>, SceneError> {
+        match v {
+            None => Ok(None),
+            Some(_) if !has_servo => Err(cx.invalid(
+                key,
                 "given",
-                "an actuator limit only with hub.drive = \"force\" and a hub.servo",
-            ));
+                format!("{what} only with hub.drive = \"force\" and a hub.servo"),
+            )),
+            Some(x) => Ok(Some(x)),
         }
-        Some(m) if m.is_finite() && m > 0.0 => Some(m),
-        Some(m) => return Err(cx.invalid("hub.max_force", m, "a force > 0 in N")),
     };
-    let control_rate_hz = match h.control_rate {
-        None => None,
-        Some(_) if !matches!(drive, Drive::Force { servo: Some(_) }) => {
-            return Err(cx.invalid(
-                "hub.control_rate",
-                "given",
-                "a controller rate only with hub.drive = \"force\" and a hub.servo",
-            ));
+    let max_force_n = match servo_only("hub.max_force", h.max_force, "an actuator limit")? {
+        Some(m) if !(m.is_finite() && m > 0.0) => {
+            return Err(cx.invalid("hub.max_force", m, "a force > 0 in N"));
         }
-        Some(r) => Some(r),
+        m => m,
     };
+    let control_rate_hz = servo_only("hub.control_rate", h.control_rate, "a controller rate")?;
     Ok(crate::model::HubParams {
         mass_x_kg: mass_x,
         mass_y_kg: mass_y,

@@ -125,7 +125,8 @@ impl PhysicalBounds {
     }
 }
 
-const MOTION_KINDS: &[&str] = &[
+/// The motion kinds, in the order the Motion panel offers them.
+pub const MOTION_KINDS: &[&str] = &[
     "hold",
     "move",
     "path",

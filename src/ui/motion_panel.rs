@@ -111,23 +111,14 @@ fn motion_fields(kind: &str) -> Vec<(&'static str, &'static str, &'static str, F
     }
 }
 
-/// The motion kinds offered.
-pub const MOTION_KINDS: [&str; 8] = [
-    "hold",
-    "move",
-    "path",
-    "drawn",
-    "circle",
-    "figure8",
-    "chirp",
-    "multisine",
-];
+/// The motion kinds offered (the schema's, `scene::schema::MOTION_KINDS`).
+pub use crate::scene::schema::MOTION_KINDS;
 
 /// The motion panel: the kind, its keys; drawn paths come from the canvas.
 pub fn motion_ui(ui: &mut egui::Ui, p: &mut ScenePanel, canvas_open: &mut bool) {
     super::section(ui, "Motion", "motion", false).show(ui, |ui| {
         let sim_s: f64 = p.value("sim.duration").parse().unwrap_or(0.0);
-        choice(ui, p, "motion.kind", "kind", &MOTION_KINDS, |k| {
+        choice(ui, p, "motion.kind", "kind", MOTION_KINDS, |k| {
             motion_switch(k, sim_s)
         });
         let kind = p.value("motion.kind").to_string();
