@@ -357,10 +357,13 @@ impl LinearAxis {
                 let tip_f = self.tip_force_n;
                 for r in 0..c.eta.len() {
                     let psi = c.participation[r];
-                    // the tip force's modal share, held over the step
-                    let tip = c.tip_per_mode[r] * tip_f;
-                    let mut p0 = tip - psi * prev.acc_m_s2;
-                    let mut p1 = tip - psi * next.acc_m_s2;
+                    let mut p0 = -psi * prev.acc_m_s2;
+                    let mut p1 = -psi * next.acc_m_s2;
+                    if tip_f != 0.0 {
+                        // the tip force's modal share, held over the step
+                        p0 += c.tip_per_mode[r] * tip_f;
+                        p1 += c.tip_per_mode[r] * tip_f;
+                    }
                     if !extra0.is_empty() {
                         p0 += extra0[r];
                         p1 += extra1[r];
