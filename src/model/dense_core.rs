@@ -140,6 +140,32 @@ pub struct Sampling {
     pub every_steps: Option<u32>,
 }
 
+/// The first-order plant ż = A z + b f in the balanced modal state
+/// z = [η, η̇/s] of the basis Φ (y = Φη), for stiffness K and damping C
+/// (the feedback folded into both).
+fn balanced(
+    phi: &DMatrix<f64>,
+    scale: &[f64],
+    k_full: &DMatrix<f64>,
+    c_full: &DMatrix<f64>,
+) -> (DMatrix<f64>, DVector<f64>) {
+    let nf = phi.nrows();
+    let d = phi.transpose() * c_full * phi;
+    let kt = phi.transpose() * k_full * phi;
+    let bin = phi.row(0).transpose();
+    let mut a = DMatrix::zeros(2 * nf, 2 * nf);
+    let mut b = DVector::zeros(2 * nf);
+    for r in 0..nf {
+        a[(r, nf + r)] = scale[r];
+        for s in 0..nf {
+            a[(nf + r, s)] = -kt[(r, s)] / scale[r];
+            a[(nf + r, nf + s)] = -d[(r, s)] * scale[s] / scale[r];
+        }
+        b[nf + r] = bin[r] / scale[r];
+    }
+    (a, b)
+}
+
 /// T with [y; ẏ] = T z: y = Φη, ẏ = Φ(s∘z₂), zero on a controller's own
 /// states (2nf × dim).
 fn physical(phi: &DMatrix<f64>, scale: &[f64], dim: usize) -> DMatrix<f64> {
@@ -225,19 +251,7 @@ impl DenseCore {
         let (lam, phi) = generalized_symmetric_eigen(&k_sym, &m_full)?;
         let omega: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt()).collect();
         let scale: Vec<f64> = omega.iter().map(|&w| w.max(1.0)).collect();
-        let d = phi.transpose() * &c_full * &phi;
-        let kt = phi.transpose() * &k_full * &phi;
-        let bin = phi.row(0).transpose();
-        let mut a = DMatrix::zeros(2 * nf, 2 * nf);
-        let mut b = DVector::zeros(2 * nf);
-        for r in 0..nf {
-            a[(r, nf + r)] = scale[r];
-            for s in 0..nf {
-                a[(nf + r, s)] = -kt[(r, s)] / scale[r];
-                a[(nf + r, nf + s)] = -d[(r, s)] * scale[s] / scale[r];
-            }
-            b[nf + r] = bin[r] / scale[r];
-        }
+        let (mut a, mut b) = balanced(&phi, &scale, &k_full, &c_full);
         let own = match &dynamics {
             None => None,
             Some(dy) => {

@@ -193,37 +193,40 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel) {
             Err(e) => {
                 ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
             }
-            Ok(rows) if !rows.is_empty() => {
-                let force = c.scene_controller.is_some();
-                egui::Grid::new("metrics").striped(true).show(ui, |ui| {
-                    // a row names a shaper, or a shaper on a controller
-                    let first = if force { "variant" } else { "shaper" };
-                    for h in [first, "residual", "of none", "settles", "delay", "peak"] {
-                        ui.strong(h);
-                    }
-                    if force {
-                        ui.strong("peak force");
-                    }
-                    ui.end_row();
-                    for r in rows {
-                        ui.monospace(&r.shaper);
-                        ui.monospace(format!("{:.3} mm", r.residual_m * 1e3));
-                        ui.monospace(format!("{:.1} %", r.residual_pct));
-                        ui.monospace(
-                            r.settling_s
-                                .map(|s| format!("{s:.3} s"))
-                                .unwrap_or_else(|| "—".into()),
-                        );
-                        ui.monospace(format!("{:.3} s", r.delay_s));
-                        ui.monospace(format!("{:.2} mm", r.peak_m * 1e3));
-                        if force {
-                            ui.monospace(format!("{:.1} N", r.peak_force_n));
-                        }
-                        ui.end_row();
-                    }
-                });
-            }
+            Ok(rows) if !rows.is_empty() => metrics_table(ui, rows, c.scene_controller.is_some()),
             Ok(_) => {}
+        }
+    });
+}
+
+/// The metrics table, a row per variant (shaping.md §5), with the peak
+/// hub force when the hub is force-driven (`force`).
+fn metrics_table(ui: &mut egui::Ui, rows: &[Metrics], force: bool) {
+    egui::Grid::new("metrics").striped(true).show(ui, |ui| {
+        // a row names a shaper, or a shaper on a controller
+        let first = if force { "variant" } else { "shaper" };
+        for h in [first, "residual", "of none", "settles", "delay", "peak"] {
+            ui.strong(h);
+        }
+        if force {
+            ui.strong("peak force");
+        }
+        ui.end_row();
+        for r in rows {
+            ui.monospace(&r.shaper);
+            ui.monospace(format!("{:.3} mm", r.residual_m * 1e3));
+            ui.monospace(format!("{:.1} %", r.residual_pct));
+            ui.monospace(
+                r.settling_s
+                    .map(|s| format!("{s:.3} s"))
+                    .unwrap_or_else(|| "—".into()),
+            );
+            ui.monospace(format!("{:.3} s", r.delay_s));
+            ui.monospace(format!("{:.2} mm", r.peak_m * 1e3));
+            if force {
+                ui.monospace(format!("{:.1} N", r.peak_force_n));
+            }
+            ui.end_row();
         }
     });
 }

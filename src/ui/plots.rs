@@ -404,6 +404,36 @@ fn do_export(data: &mut PlotData, plot: &TimePlot, what: Export, t: [f64; 2]) {
     });
 }
 
+/// The timeline's loop row: loop on or off, and its span (s).
+fn loop_row(ui: &mut egui::Ui, data: &mut PlotData) {
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut data.looping, "loop");
+        let top = data.duration_s.max(1e-3);
+        let l = ui.label("from");
+        ui.add(
+            egui::DragValue::new(&mut data.loop_s[0])
+                .range(0.0..=top)
+                .speed(0.01)
+                .suffix(" s"),
+        )
+        .labelled_by(l.id);
+        let l = ui.label("to");
+        ui.add(
+            egui::DragValue::new(&mut data.loop_s[1])
+                .range(0.0..=top)
+                .speed(0.01)
+                .suffix(" s"),
+        )
+        .labelled_by(l.id);
+        if ui.button("from now").clicked() {
+            data.loop_s[0] = data.t_s;
+        }
+        if ui.button("to now").clicked() {
+            data.loop_s[1] = data.t_s;
+        }
+    });
+}
+
 /// Draws the panel; returns a time the user scrubbed to, if any.
 pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
     let mut scrub = None;
@@ -424,32 +454,7 @@ pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
             if r.changed() && (r.dragged() || r.clicked() || r.has_focus()) {
                 scrub = Some(t);
             }
-            ui.horizontal(|ui| {
-                ui.checkbox(&mut data.looping, "loop");
-                let top = data.duration_s.max(1e-3);
-                let l = ui.label("from");
-                ui.add(
-                    egui::DragValue::new(&mut data.loop_s[0])
-                        .range(0.0..=top)
-                        .speed(0.01)
-                        .suffix(" s"),
-                )
-                .labelled_by(l.id);
-                let l = ui.label("to");
-                ui.add(
-                    egui::DragValue::new(&mut data.loop_s[1])
-                        .range(0.0..=top)
-                        .speed(0.01)
-                        .suffix(" s"),
-                )
-                .labelled_by(l.id);
-                if ui.button("from now").clicked() {
-                    data.loop_s[0] = data.t_s;
-                }
-                if ui.button("to now").clicked() {
-                    data.loop_s[1] = data.t_s;
-                }
-            });
+            loop_row(ui, data);
             ui.horizontal(|ui| {
                 ui.checkbox(&mut data.show_legend, "legends");
                 ui.weak("drag a plot to pan, Ctrl+scroll or drag with the right button to zoom; double-click to reset");
