@@ -102,15 +102,15 @@ impl Own {
         let dim = a.nrows();
         let m = dy.len();
         let sensors = dy.noise_density.len();
-        // ∫₀^dt e^{As} ds B_n from exp([[A dt, B_n dt], [0, 0]])
-        let mut block = DMatrix::zeros(dim + sensors, dim + sensors);
-        block.view_mut((0, 0), (dim, dim)).copy_from(&(a * dt_s));
-        block
-            .view_mut((dim - m, dim), (m, sensors))
-            .copy_from(&(dy.noise_input.columns(0, sensors) * dt_s));
         let noise_step = if sensors == 0 {
             DMatrix::zeros(dim, 0)
         } else {
+            // ∫₀^dt e^{As} ds B_n from exp([[A dt, B_n dt], [0, 0]])
+            let mut block = DMatrix::zeros(dim + sensors, dim + sensors);
+            block.view_mut((0, 0), (dim, dim)).copy_from(&(a * dt_s));
+            block
+                .view_mut((dim - m, dim), (m, sensors))
+                .copy_from(&(dy.noise_input.columns(0, sensors) * dt_s));
             block.exp().view((0, dim), (dim, sensors)).into_owned()
         };
         Self {

@@ -58,19 +58,11 @@ impl Ctx<'_> {
     /// `v`, or the schema's default for `key`, refused unless the schema's
     /// range for it allows it (`scene::schema`: the one place for both).
     pub(crate) fn number(&self, key: &str, v: Option<f64>) -> Result<f64, SceneError> {
-        use super::schema::Range;
         let Some(k) = super::schema::key(key) else {
             return Err(self.invalid(key, "given", "a key the scene schema knows"));
         };
         let x = v.unwrap_or_else(|| super::schema::default_number(key));
-        let ok = x.is_finite()
-            && match k.range {
-                Range::Any => true,
-                Range::Positive => x > 0.0,
-                Range::NonNegative => x >= 0.0,
-                Range::Within(lo, hi) => (lo..=hi).contains(&x),
-            };
-        if ok {
+        if k.range.allows(x) {
             Ok(x)
         } else {
             Err(self.invalid(key, super::schema::readable(x), k.allowed()))

@@ -47,6 +47,19 @@ pub enum Range {
     Within(f64, f64),
 }
 
+impl Range {
+    /// `x` is finite and within the range.
+    pub fn allows(self, x: f64) -> bool {
+        x.is_finite()
+            && match self {
+                Any => true,
+                Positive => x > 0.0,
+                NonNegative => x >= 0.0,
+                Within(lo, hi) => (lo..=hi).contains(&x),
+            }
+    }
+}
+
 /// A key's default.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Fallback {

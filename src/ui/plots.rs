@@ -409,22 +409,16 @@ fn loop_row(ui: &mut egui::Ui, data: &mut PlotData) {
     ui.horizontal(|ui| {
         ui.checkbox(&mut data.looping, "loop");
         let top = data.duration_s.max(1e-3);
-        let l = ui.label("from");
-        ui.add(
-            egui::DragValue::new(&mut data.loop_s[0])
-                .range(0.0..=top)
-                .speed(0.01)
-                .suffix(" s"),
-        )
-        .labelled_by(l.id);
-        let l = ui.label("to");
-        ui.add(
-            egui::DragValue::new(&mut data.loop_s[1])
-                .range(0.0..=top)
-                .speed(0.01)
-                .suffix(" s"),
-        )
-        .labelled_by(l.id);
+        for (end, label) in data.loop_s.iter_mut().zip(["from", "to"]) {
+            let l = ui.label(label);
+            ui.add(
+                egui::DragValue::new(end)
+                    .range(0.0..=top)
+                    .speed(0.01)
+                    .suffix(" s"),
+            )
+            .labelled_by(l.id);
+        }
         if ui.button("from now").clicked() {
             data.loop_s[0] = data.t_s;
         }
