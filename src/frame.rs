@@ -253,10 +253,40 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             lane_y: shift[1] as f32,
         });
     }
-    // paths are painted just above the floor so the grid does not hide them
+    let paths = paths(extras, floor_z + 0.002 * l);
+    let signed = scene.params.kind == ModelKind::Planar;
+    let rails = match scene.params.kind {
+        ModelKind::Planar => Rails::Planar {
+            x0: -0.6 * l,
+            x1: 0.6 * l,
+        },
+        ModelKind::Spatial => Rails::Gantry {
+            x0: -0.6 * l,
+            x1: 0.6 * l,
+            y0: -0.6 * l,
+            y1: 0.6 * l,
+        },
+    };
+    FrameData {
+        beams,
+        section: section_shape(scene),
+        hub_half,
+        rails,
+        grid: (l, 0.05),
+        floor_z,
+        clear_color: palette::BACKGROUND,
+        paths,
+        tip_marker: extras.tip_marker.then_some(palette::TIP),
+        legend: legend(extras, signed),
+    }
+}
+
+/// The command's and the shaped command's paths at height `path_z` (just
+/// above the floor, so the grid does not hide them), and the tip's trail.
+fn paths(extras: &PictureExtras, path_z: f32) -> Vec<Polyline> {
     let on_floor = |p: &[[f64; 2]]| -> Vec<Vec3> {
         p.iter()
-            .map(|q| Vec3::new(q[0] as f32, q[1] as f32, floor_z + 0.002 * l))
+            .map(|q| Vec3::new(q[0] as f32, q[1] as f32, path_z))
             .collect()
     };
     let mut paths = Vec::new();
@@ -281,8 +311,13 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             fade: true,
         });
     }
-    let signed = scene.params.kind == ModelKind::Planar;
-    let legend = match extras.color_by {
+    paths
+}
+
+/// The colour legend for the colouring in use (`signed`: values of both
+/// signs, as a planar beam's).
+fn legend(extras: &PictureExtras, signed: bool) -> Option<Legend> {
+    match extras.color_by {
         ColorBy::Solid => None,
         ColorBy::Strain => Some(Legend {
             title: "bending strain (m/m)".into(),
@@ -294,30 +329,6 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             max_label: format!("{:.1}", extras.color_full_scale * 1e3),
             signed,
         }),
-    };
-    let rails = match scene.params.kind {
-        ModelKind::Planar => Rails::Planar {
-            x0: -0.6 * l,
-            x1: 0.6 * l,
-        },
-        ModelKind::Spatial => Rails::Gantry {
-            x0: -0.6 * l,
-            x1: 0.6 * l,
-            y0: -0.6 * l,
-            y1: 0.6 * l,
-        },
-    };
-    FrameData {
-        beams,
-        section: section_shape(scene),
-        hub_half,
-        rails,
-        grid: (l, 0.05),
-        floor_z,
-        clear_color: palette::BACKGROUND,
-        paths,
-        tip_marker: extras.tip_marker.then_some(palette::TIP),
-        legend,
     }
 }
 

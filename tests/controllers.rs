@@ -205,7 +205,7 @@ fn state_and_estimate(m: &BeamModel) -> (DVector<f64>, DVector<f64>) {
         x[1 + i] = q[i];
         x[n + 2 + i] = qd[i];
     }
-    (x, DVector::from_column_slice(axis.controller_state()))
+    (x, DVector::from_column_slice(&axis.controller_state()))
 }
 
 #[test]

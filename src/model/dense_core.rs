@@ -1,20 +1,61 @@
 //! The dense core of a force-driven direction: hub and beam in balanced
 //! free-hub modal coordinates, the controller folded in (or sampled and
 //! held), and a controller's own states (PPF's filter, an observer) beside
-//! the plant's in one first-order system, propagated exactly
-//! (`propagator::DensePropagator`).
+//! the plant's in one first-order system, propagated exactly: as 2×2 blocks
+//! in the system's real eigenbasis (`block_propagator`) where that basis is
+//! sound, else in full (`propagator::DensePropagator`). A step reads only
+//! what it needs of the state (`step_row`: the force, the hub, the tip, the
+//! damped rates) through one product (`readout`); y and ẏ in full are read
+//! on demand, for the outputs.
 
 use nalgebra::{DMatrix, DVector};
-use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus as NoiseRng;
+use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
 
 use super::axis_input::AxisInput;
+use super::block_propagator::BlockPropagator;
 use super::controller::Dynamics;
 use super::error::ModelError;
 use super::feedback::LoopMatrices;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
+use super::modes::MAX_MODES;
 use super::propagator::DensePropagator;
+use super::readout::{LANES, Readout};
+
+/// How the state advances over a step.
+#[derive(Debug, Clone)]
+pub(super) enum Transition {
+    /// e^{A dt} in full, on the balanced state (a defective or badly
+    /// conditioned loop, such as a free hub's double pole at zero).
+    Dense(DensePropagator),
+    /// e^{A dt} as 2×2 blocks in A's real eigenbasis, on w with z = V w.
+    Blocks(BlockPropagator),
+}
+
+/// The most values a [`Readout`] of y and ẏ gives: 2 (MAX_MODES + 1),
+/// rounded up to whole blocks.
+pub(super) const MAX_PHYSICAL: usize = (2 * (MAX_MODES + 1)).div_ceil(LANES) * LANES;
+
+/// What each step reads from the state: the rows of `DenseCore::step_rows`
+/// and the entries of `DenseCore::now`.
+pub(super) mod step_row {
+    /// The controller's state share of the hub force (N).
+    pub const FORCE: usize = 0;
+    /// The hub's position (m)...
+    pub const HUB: usize = 1;
+    /// ...and velocity (m/s).
+    pub const HUB_RATE: usize = 2;
+    /// The tip's deflection relative to the hub (m)...
+    pub const TIP: usize = 3;
+    /// ...and its absolute velocity ḣ + φ(L)ᵀq̇ (m/s).
+    pub const TIP_RATE: usize = 4;
+    /// From here on, the beam's rates in the principal axes of its damping,
+    /// d = Uᵀq̇ with C_qq = U Λ Uᵀ, so the power it dissipates is Σ λᵢ dᵢ²
+    /// (`DenseCore::damping_weights`).
+    pub const DAMPING: usize = 5;
+}
 
 /// A force-driven hub with its beam, in balanced free-hub modal coordinates.
 #[derive(Debug, Clone)]
@@ -23,41 +64,42 @@ pub struct DenseCore {
     pub(super) shapes: DMatrix<f64>,
     /// Velocity scale s_r of the balanced state [η, η̇/s].
     pub(super) scale: Vec<f64>,
-    pub(super) prop: DensePropagator,
-    /// The controller's gains on y = [h, q] and on ẏ (`feedback::LoopMatrices`),
-    /// folded into the propagator (zero here when `sampled`).
-    pub(super) position_gain: DVector<f64>,
-    pub(super) rate_gain: DVector<f64>,
+    pub(super) prop: Transition,
     /// The command's gains [on r, on ṙ] (`LoopMatrices::reference_gain`).
     pub(super) reference_gain: [f64; 2],
     /// The controller's own states (PPF's filter, an observer), after the
-    /// plant's in `z`.
+    /// plant's in the balanced state.
     pub(super) own: Option<Own>,
     /// A controller evaluated at each step's start, held over the step and
     /// clamped to the actuator's limit (`hub.max_force`), instead of folded in.
     pub(super) sampled: Option<Sampled>,
-    /// Balanced state.
+    /// The propagated state: the balanced one z = [η, η̇/s, ξ], or its modal
+    /// coordinates w (z = V w) under `Transition::Blocks`.
     pub(super) z: DVector<f64>,
     /// The next step's, so a step allocates nothing.
     pub(super) z_next: DVector<f64>,
+    /// y and ẏ from the propagated state, read on demand.
+    pub(super) physical: Readout,
+    /// The values each step reads (`step_row`)...
+    pub(super) step_rows: Readout,
+    /// ...and their reading at the state now (padded to whole blocks).
+    pub(super) now: Vec<f64>,
     /// Full mass matrix [[J, Eᵀ], [E, M_qq]].
     pub(super) mass_full: DMatrix<f64>,
-    /// The balanced velocities' jump per N·s of a knock at the tip: η̇ jumps
-    /// by Φᵀ [1, φ(L)] (Φ is M-orthonormal, so Φ⁻¹ M⁻¹ = Φᵀ), over the
-    /// velocity scale. Made once, so a knock allocates nothing.
-    pub(super) knock_velocity: DVector<f64>,
-    /// The whole state's response over one step to a unit force at the tip
-    /// held over it: ∫₀^dt e^{As} ds b_tip, b_tip's velocity rows being
-    /// `knock_velocity` (a knock is a tip force's impulse).
+    /// The propagated state's jump per N·s of a knock at the tip: the
+    /// balanced velocities jump by Φᵀ [1, φ(L)] (Φ is M-orthonormal, so
+    /// Φ⁻¹ M⁻¹ = Φᵀ), over the velocity scale. Made once, so a knock
+    /// allocates nothing.
+    pub(super) knock_step: DVector<f64>,
+    /// The propagated state's response over one step to a unit force at the
+    /// tip held over it: ∫₀^dt e^{As} ds b_tip, b_tip's velocity rows being
+    /// the knock's (a knock is a tip force's impulse).
     pub(super) tip_force_step: DVector<f64>,
-    /// Flexible damping matrix C_qq.
-    pub(super) damping_qq: DMatrix<f64>,
+    /// Λ of the beam's own damping C_qq = U Λ Uᵀ (without feedback): the
+    /// power it dissipates is Σ λᵢ dᵢ², d being `step_row::DAMPING`'s rows.
+    pub(super) damping_weights: Vec<f64>,
     /// Flexible stiffness K_qq.
     pub(super) stiffness_qq: DMatrix<f64>,
-    pub(super) y: DVector<f64>,
-    pub(super) y_dot: DVector<f64>,
-    /// A buffer of nf values (the scaled velocities), so a step allocates nothing.
-    pub(super) work: DVector<f64>,
     pub(super) n: usize,
 }
 
@@ -84,12 +126,12 @@ pub(super) struct Sampled {
 pub(super) struct Own {
     /// k_ξ: the force is … − k_ξᵀ ξ.
     pub(super) gain: DVector<f64>,
-    /// Where ξ starts in `z` (2nf).
+    /// Where ξ starts in the balanced state (2nf).
     pub(super) offset: usize,
     /// ξ starts at the plant's state (an observer), else at zero.
     pub(super) starts_at_state: bool,
-    /// Γ: the whole state's response over one step to each sensor's noise
-    /// held over it, ∫₀^dt e^{As} ds [0; N].
+    /// Γ: the propagated state's response over one step to each sensor's
+    /// noise held over it, ∫₀^dt e^{As} ds [0; N] (in w under blocks).
     pub(super) noise_step: DMatrix<f64>,
     /// Each sensor's noise rms per step (density / √dt).
     pub(super) noise_rms: Vec<f64>,
@@ -122,11 +164,6 @@ impl Own {
             seed: dy.seed,
             rng: NoiseRng::seed_from_u64(dy.seed),
         }
-    }
-
-    /// k_ξᵀ ξ.
-    fn force_term(&self, z: &DVector<f64>) -> f64 {
-        self.gain.dot(&z.rows(self.offset, self.gain.len()))
     }
 }
 
@@ -211,31 +248,8 @@ impl DenseCore {
     ) -> Result<Self, ModelError> {
         let n = g.n();
         let nf = n + 1;
-        let is_sampled = sampling.max_force_n.is_some() || sampling.every_steps.is_some();
-        let has_servo = looped.reference_gain != [0.0, 0.0] || looped.lqr.is_some();
-        // a saturating servo cannot be folded in (it is not linear): the
-        // plant alone is propagated, the servo evaluated at each step
-        let (loop_m, sampled) = if is_sampled && has_servo {
-            if looped.dynamics.is_some() {
-                return Err(ModelError::Numerical(
-                    "a sampled or limited controller is modelled for pd, pd+srf and lqr on the true state; ppf and an observer run continuous (drop hub.max_force and hub.control_rate)".into(),
-                ));
-            }
-            let s = Sampled {
-                position_gain: looped.position_gain.clone(),
-                rate_gain: looped.rate_gain.clone(),
-                max_force_n: sampling.max_force_n.unwrap_or(f64::INFINITY),
-                every: sampling.every_steps.unwrap_or(1).max(1),
-                countdown: 0,
-                held_n: 0.0,
-                at_limit: false,
-            };
-            (plant, Some(s))
-        } else {
-            (looped, None)
-        };
+        let (loop_m, sampled) = choose_loop(looped, plant, sampling)?;
         let reference_gain = loop_m.reference_gain;
-        let dynamics = loop_m.dynamics.clone();
         let static_gain = loop_m.static_gain();
         let (m_full, k_full, c_full, c_qq) = (
             loop_m.mass,
@@ -243,7 +257,6 @@ impl DenseCore {
             loop_m.damping,
             loop_m.damping_qq,
         );
-        let (position_gain, rate_gain) = (loop_m.position_gain, loop_m.rate_gain);
         // the basis: the modes of the stiffness's symmetric part (feedback
         // on q, as LQR's, makes row 0 of K unsymmetric); K and C are then
         // both taken in it in full
@@ -252,65 +265,103 @@ impl DenseCore {
         let omega: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt()).collect();
         let scale: Vec<f64> = omega.iter().map(|&w| w.max(1.0)).collect();
         let (mut a, mut b) = balanced(&phi, &scale, &k_full, &c_full);
-        let own = match &dynamics {
+        let mut own = match &loop_m.dynamics {
             None => None,
             Some(dy) => {
                 (a, b) = with_controller_states(dy, (&a, &b), (&phi, &scale), &static_gain);
                 Some(Own::new(dy, &a, dt_s))
             }
         };
-        let prop = DensePropagator::new(&a, &b, dt_s);
+        let dim = a.nrows();
+        // y and ẏ on the balanced state, and what a step reads of them
+        let mut physical_rows = physical(&phi, &scale, dim);
+        let damping = c_qq.clone().symmetric_eigen();
+        let damping_weights = damping.eigenvalues.as_slice().to_vec();
+        let rows = StepRows {
+            tip: &g.tip,
+            static_gain: &static_gain,
+            own: own.as_ref(),
+            damping_axes: &damping.eigenvectors,
+        };
+        let mut rows = rows.on(&physical_rows);
         let mut tip_load = DVector::zeros(nf);
         tip_load[0] = 1.0;
         tip_load.rows_mut(1, n).copy_from(&g.tip);
         let knock_eta_dot = phi.transpose() * tip_load;
-        let knock_velocity =
-            DVector::from_iterator(nf, (0..nf).map(|r| knock_eta_dot[r] / scale[r]));
-        let dim = a.nrows();
-        let mut b_tip = DVector::zeros(dim);
-        b_tip.rows_mut(nf, nf).copy_from(&knock_velocity);
-        let tip_force_step = DensePropagator::new(&a, &b_tip, dt_s).g0;
+        let mut knock_step = DVector::zeros(dim);
+        for r in 0..nf {
+            knock_step[nf + r] = knock_eta_dot[r] / scale[r];
+        }
+        let mut tip_force_step = DensePropagator::new(&a, &knock_step, dt_s).g0;
+        let dense = DensePropagator::new(&a, &b, dt_s);
+        let prop = match BlockPropagator::try_new(&a, &dense) {
+            Some(blocks) => {
+                let (v, v_inv) = (&blocks.to_state, &blocks.from_state);
+                rows *= v;
+                physical_rows *= v;
+                knock_step = v_inv * knock_step;
+                tip_force_step = v_inv * tip_force_step;
+                if let Some(o) = own.as_mut() {
+                    o.noise_step = v_inv * &o.noise_step;
+                }
+                Transition::Blocks(blocks)
+            }
+            None => Transition::Dense(dense),
+        };
+        let state_len = match &prop {
+            Transition::Dense(_) => dim,
+            Transition::Blocks(b) => b.state_len(),
+        };
         Ok(Self {
             shapes: phi,
             scale,
             prop,
-            position_gain,
-            rate_gain,
             reference_gain,
             own,
             sampled,
-            z: DVector::zeros(dim),
-            z_next: DVector::zeros(dim),
+            z: DVector::zeros(state_len),
+            z_next: DVector::zeros(state_len),
+            physical: Readout::new(&physical_rows),
+            now: vec![0.0; rows.nrows().div_ceil(LANES) * LANES],
+            step_rows: Readout::new(&rows),
             mass_full: m_full,
-            knock_velocity,
+            knock_step,
             tip_force_step,
-            damping_qq: c_qq,
+            damping_weights,
             stiffness_qq: k.clone(),
-            y: DVector::zeros(nf),
-            y_dot: DVector::zeros(nf),
-            work: DVector::zeros(nf),
             n,
         })
     }
 
     /// Hub force from the controller and the external force at the state
     /// y = [h, q], ẏ and the input: f = f_ext + g_y[0] r + g_ẏ[0] ṙ − g_yᵀy − g_ẏᵀẏ
-    /// (a sampled controller: the force it holds).
+    /// − k_ξᵀξ (a sampled controller: the force it holds).
     pub(super) fn hub_force(&self, input: &AxisInput) -> f64 {
         if let Some(s) = &self.sampled {
             return input.force_n + s.held_n;
         }
-        let own = self.own.as_ref().map_or(0.0, |o| o.force_term(&self.z));
-        self.input(input) - self.position_gain.dot(&self.y) - self.rate_gain.dot(&self.y_dot) - own
+        self.input(input) - self.now[step_row::FORCE]
     }
 
     /// A sampled controller's force now, clamped; and whether it was.
     pub(super) fn sampled_force(&self, s: &Sampled, input: &AxisInput) -> (f64, bool) {
+        let nf = self.n + 1;
+        let mut x = [0.0; MAX_PHYSICAL];
+        self.physical_into(&mut x);
+        let (y, y_dot) = (&x[..nf], &x[nf..2 * nf]);
+        let dot =
+            |g: &DVector<f64>, v: &[f64]| -> f64 { g.iter().zip(v).map(|(a, b)| a * b).sum() };
         let f = s.position_gain[0] * input.pos_m + s.rate_gain[0] * input.vel_m_s
-            - s.position_gain.dot(&self.y)
-            - s.rate_gain.dot(&self.y_dot);
+            - dot(&s.position_gain, y)
+            - dot(&s.rate_gain, y_dot);
         let clamped = f.clamp(-s.max_force_n, s.max_force_n);
         (clamped, clamped != f)
+    }
+
+    /// [y, ẏ] (y = [h, q]) into `out`: 2 (n + 1) values, then padding.
+    pub(super) fn physical_into(&self, out: &mut [f64; MAX_PHYSICAL]) {
+        let len = (2 * (self.n + 1)).div_ceil(LANES) * LANES;
+        self.physical.read(self.z.as_slice(), &mut out[..len]);
     }
 
     /// The scalar FOH input u = f_ext + g_y[0]·r + g_ẏ[0]·ṙ of the dense
@@ -321,29 +372,212 @@ impl DenseCore {
             + self.reference_gain[1] * input.vel_m_s
     }
 
-    pub(super) fn load_state_from_y(&mut self) {
-        // η = Φ⁻¹ y; Φ is small, invert on demand (only at reset / set-state time).
+    /// The balanced state z = [η, η̇/s, ξ] (allocates; for resets and reads
+    /// between runs, not for steps).
+    fn balanced_state(&self) -> DVector<f64> {
+        match &self.prop {
+            Transition::Dense(_) => self.z.clone(),
+            Transition::Blocks(b) => &b.to_state * &self.z,
+        }
+    }
+
+    /// The length of the balanced state (the plant's and the controller's).
+    fn balanced_len(&self) -> usize {
+        match &self.prop {
+            Transition::Dense(_) => self.z.len(),
+            Transition::Blocks(b) => b.to_state.nrows(),
+        }
+    }
+
+    /// Takes the balanced state `zb` and reads y and ẏ from it.
+    fn set_balanced_state(&mut self, zb: DVector<f64>) {
+        self.z = match &self.prop {
+            Transition::Dense(_) => zb,
+            Transition::Blocks(b) => &b.from_state * zb,
+        };
+        self.read_out();
+    }
+
+    /// Starts from rest with the hub at `input`'s position and velocity;
+    /// an observer knows where it starts (the beam at rest, the hub where
+    /// it is), PPF's filter starts at zero.
+    pub(super) fn reset(&mut self, input: &AxisInput) {
+        if let Some(s) = self.sampled.as_mut() {
+            s.held_n = 0.0;
+            s.countdown = 0;
+            s.at_limit = false;
+        }
+        let nf = self.n + 1;
+        let mut y = DVector::zeros(2 * nf);
+        y[0] = input.pos_m;
+        y[nf] = input.vel_m_s;
+        let mut zb = DVector::zeros(self.balanced_len());
+        zb.rows_mut(0, 2 * nf)
+            .copy_from(&self.plant_from_physical(&y));
+        if let Some(o) = self.own.as_mut() {
+            if o.starts_at_state {
+                zb.rows_mut(o.offset, 2 * nf).copy_from(&y);
+            }
+            o.rng = NoiseRng::seed_from_u64(o.seed);
+        }
+        self.set_balanced_state(zb);
+    }
+
+    /// Sets the beam's Galerkin coordinates q and q̇ (the hub and any
+    /// controller states kept).
+    pub(super) fn set_beam_state(&mut self, q: &DVector<f64>, q_dot: &DVector<f64>) {
+        let n = self.n;
+        let mut x = [0.0; MAX_PHYSICAL];
+        self.physical_into(&mut x);
+        let mut y = DVector::from_column_slice(&x[..2 * (n + 1)]);
+        y.rows_mut(1, n).copy_from(q);
+        y.rows_mut(n + 2, n).copy_from(q_dot);
+        let mut zb = self.balanced_state();
+        zb.rows_mut(0, 2 * (n + 1))
+            .copy_from(&self.plant_from_physical(&y));
+        self.set_balanced_state(zb);
+    }
+
+    /// The plant's balanced state [η, η̇/s] for the physical [y, ẏ]
+    /// (η = Φ⁻¹ y; Φ is small, inverted on demand at reset / set-state time).
+    fn plant_from_physical(&self, y: &DVector<f64>) -> DVector<f64> {
+        let nf = self.n + 1;
         let inv = self
             .shapes
             .clone()
             .try_inverse()
             .unwrap_or_else(|| self.shapes.transpose());
-        let eta = &inv * &self.y;
-        let eta_dot = &inv * &self.y_dot;
-        let nf = self.n + 1;
-        for r in 0..nf {
-            self.z[r] = eta[r];
-            self.z[nf + r] = eta_dot[r] / self.scale[r];
+        let eta = &inv * y.rows(0, nf);
+        let eta_dot = &inv * y.rows(nf, nf);
+        DVector::from_fn(2 * nf, |r, _| {
+            if r < nf {
+                eta[r]
+            } else {
+                eta_dot[r - nf] / self.scale[r - nf]
+            }
+        })
+    }
+
+    /// A knock of `p_n_s` (N·s) at the tip.
+    pub(super) fn knock(&mut self, p_n_s: f64) {
+        self.z.axpy(p_n_s, &self.knock_step, 1.0);
+        self.read_out();
+    }
+
+    /// One step with the FOH input from `u0` to `u1`, a tip force held over
+    /// it and, with an observer that has them, the sensors' noise.
+    pub(super) fn advance(&mut self, u0: f64, u1: f64, tip_force_n: f64) {
+        match &self.prop {
+            Transition::Dense(p) => p.step_into(&self.z, u0, u1, &mut self.z_next),
+            Transition::Blocks(p) => {
+                p.step_into(self.z.as_slice(), u0, u1, self.z_next.as_mut_slice())
+            }
+        }
+        if tip_force_n != 0.0 {
+            self.z_next.axpy(tip_force_n, &self.tip_force_step, 1.0);
+        }
+        std::mem::swap(&mut self.z, &mut self.z_next);
+        if let Some(o) = self.own.as_mut() {
+            // the sensors' noise, held over the step
+            for j in 0..o.noise_rms.len() {
+                let v: f64 = o.rng.sample(StandardNormal);
+                self.z
+                    .axpy(v * o.noise_rms[j], &o.noise_step.column(j), 1.0);
+            }
+        }
+        self.read_out();
+    }
+
+    /// The controller's own states ξ (an observer's estimate, PPF's filter);
+    /// empty without.
+    pub(super) fn controller_state(&self) -> Vec<f64> {
+        match &self.own {
+            Some(o) => self.balanced_state().as_slice()[o.offset..].to_vec(),
+            None => Vec::new(),
         }
     }
 
-    pub(super) fn store_y_from_state(&mut self) {
-        let nf = self.n + 1;
-        // y = Φ η and ẏ = Φ (s ∘ z₂), column by column (Φ is column-major)
-        for r in 0..nf {
-            self.work[r] = self.z[nf + r] * self.scale[r];
-        }
-        self.y.gemv(1.0, &self.shapes, &self.z.rows(0, nf), 0.0);
-        self.y_dot.gemv(1.0, &self.shapes, &self.work, 0.0);
+    /// The values each step reads (`step_row`), from the propagated state.
+    fn read_out(&mut self) {
+        self.step_rows.read(self.z.as_slice(), &mut self.now);
     }
+
+    /// The power the beam's own damping dissipates now (W): q̇ᵀ C_qq q̇.
+    pub(super) fn dissipation_w(&self) -> f64 {
+        let d = &self.now[step_row::DAMPING..step_row::DAMPING + self.n];
+        self.damping_weights
+            .iter()
+            .zip(d)
+            .map(|(l, d)| l * d * d)
+            .sum()
+    }
+}
+
+/// What the rows of what a step reads (`step_row`) are made of.
+struct StepRows<'a> {
+    /// φ(L): the tip's deflection per Galerkin coordinate.
+    tip: &'a DVector<f64>,
+    /// The controller's gains on [y, ẏ].
+    static_gain: &'a DVector<f64>,
+    own: Option<&'a Own>,
+    /// U of C_qq = U Λ Uᵀ.
+    damping_axes: &'a DMatrix<f64>,
+}
+
+impl StepRows<'_> {
+    /// The rows on the state whose y and ẏ rows are `physical`: the force's
+    /// state share g_yᵀy + g_ẏᵀẏ + k_ξᵀξ, h, ḣ, φ(L)ᵀq, ḣ + φ(L)ᵀq̇ and Uᵀq̇.
+    fn on(&self, physical: &DMatrix<f64>) -> DMatrix<f64> {
+        let n = self.tip.len();
+        let nf = n + 1;
+        let dim = physical.ncols();
+        let mut rows = DMatrix::zeros(step_row::DAMPING + n, dim);
+        let mut force = self.static_gain.transpose() * physical;
+        if let Some(o) = self.own {
+            let mut r = force.columns_mut(o.offset, o.gain.len());
+            r += o.gain.transpose();
+        }
+        rows.row_mut(step_row::FORCE).copy_from(&force);
+        rows.row_mut(step_row::HUB).copy_from(&physical.row(0));
+        rows.row_mut(step_row::HUB_RATE)
+            .copy_from(&physical.row(nf));
+        let q_rate = physical.rows(nf + 1, n);
+        rows.row_mut(step_row::TIP)
+            .copy_from(&(self.tip.transpose() * physical.rows(1, n)));
+        rows.row_mut(step_row::TIP_RATE)
+            .copy_from(&(physical.row(nf) + self.tip.transpose() * q_rate));
+        rows.rows_mut(step_row::DAMPING, n)
+            .copy_from(&(self.damping_axes.transpose() * q_rate));
+        rows
+    }
+}
+
+/// The loop the core propagates, and the sampled controller beside it: a
+/// saturating or sampled servo cannot be folded in (it is not linear), so
+/// the plant alone is propagated and the servo evaluated at each step.
+fn choose_loop(
+    looped: LoopMatrices,
+    plant: LoopMatrices,
+    sampling: Sampling,
+) -> Result<(LoopMatrices, Option<Sampled>), ModelError> {
+    let is_sampled = sampling.max_force_n.is_some() || sampling.every_steps.is_some();
+    let has_servo = looped.reference_gain != [0.0, 0.0] || looped.lqr.is_some();
+    if !(is_sampled && has_servo) {
+        return Ok((looped, None));
+    }
+    if looped.dynamics.is_some() {
+        return Err(ModelError::Numerical(
+            "a sampled or limited controller is modelled for pd, pd+srf and lqr on the true state; ppf and an observer run continuous (drop hub.max_force and hub.control_rate)".into(),
+        ));
+    }
+    let s = Sampled {
+        position_gain: looped.position_gain.clone(),
+        rate_gain: looped.rate_gain.clone(),
+        max_force_n: sampling.max_force_n.unwrap_or(f64::INFINITY),
+        every: sampling.every_steps.unwrap_or(1).max(1),
+        countdown: 0,
+        held_n: 0.0,
+        at_limit: false,
+    };
+    Ok((plant, Some(s)))
 }

@@ -9,12 +9,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use rand::rngs::Xoshiro256PlusPlus as NoiseRng;
-use rand::{RngExt, SeedableRng};
-use rand_distr::StandardNormal;
-
 pub use super::axis_input::AxisInput;
-use super::dense_core::DenseCore;
+use super::dense_core::{DenseCore, MAX_PHYSICAL, step_row};
 use super::error::ModelError;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
@@ -183,31 +179,7 @@ impl LinearAxis {
                 c.eta.iter_mut().for_each(|x| *x = 0.0);
                 c.eta_dot.iter_mut().for_each(|x| *x = 0.0);
             }
-            Core::Dense(c) => {
-                if let Some(s) = c.sampled.as_mut() {
-                    s.held_n = 0.0;
-                    s.countdown = 0;
-                    s.at_limit = false;
-                }
-                c.y.fill(0.0);
-                c.y_dot.fill(0.0);
-                c.y[0] = input.pos_m;
-                c.y_dot[0] = input.vel_m_s;
-                c.load_state_from_y();
-                if let Some(o) = c.own.as_mut() {
-                    let nf = c.n + 1;
-                    let m = o.gain.len();
-                    let mut xi = c.z.rows_mut(o.offset, m);
-                    xi.fill(0.0);
-                    if o.starts_at_state {
-                        // an observer knows where it starts: the beam at rest
-                        // with the hub where it is
-                        xi.rows_mut(0, nf).copy_from(&c.y);
-                        xi.rows_mut(nf, nf).copy_from(&c.y_dot);
-                    }
-                    o.rng = NoiseRng::seed_from_u64(o.seed);
-                }
-            }
+            Core::Dense(c) => c.reset(&input),
         }
         self.refresh_rates();
     }
@@ -227,13 +199,7 @@ impl LinearAxis {
                 c.eta.copy_from_slice(eta.as_slice());
                 c.eta_dot.copy_from_slice(eta_dot.as_slice());
             }
-            Core::Dense(c) => {
-                for i in 0..c.n {
-                    c.y[i + 1] = q[i];
-                    c.y_dot[i + 1] = q_dot[i];
-                }
-                c.load_state_from_y();
-            }
+            Core::Dense(c) => c.set_beam_state(q, q_dot),
         }
         self.refresh_rates();
     }
@@ -244,7 +210,6 @@ impl LinearAxis {
     /// Φᵀφ(L)·P). Its work, P times the mean of the tip's velocity before and
     /// after (exact for an impulse), is added to the work done.
     pub fn apply_tip_impulse(&mut self, p_n_s: f64) {
-        let tip = &self.tip;
         let (v0, v1) = match &mut self.core {
             Core::Modal(c) => {
                 let v = |c: &ModalCore| -> f64 {
@@ -259,17 +224,9 @@ impl LinearAxis {
                 (v0, v(c))
             }
             Core::Dense(c) => {
-                let n = c.n;
-                let v = |yd: &DVector<f64>| -> f64 {
-                    yd[0] + (0..n).map(|i| tip[i] * yd[i + 1]).sum::<f64>()
-                };
-                let v0 = v(&c.y_dot);
-                let nf = n + 1;
-                for r in 0..nf {
-                    c.z[nf + r] += p_n_s * c.knock_velocity[r];
-                }
-                c.store_y_from_state();
-                (v0, v(&c.y_dot))
+                let v0 = c.now[step_row::TIP_RATE];
+                c.knock(p_n_s);
+                (v0, c.now[step_row::TIP_RATE])
             }
         };
         self.work_j += p_n_s * 0.5 * (v0 + v1);
@@ -297,7 +254,7 @@ impl LinearAxis {
     fn tip_in_energy_frame_m(&self) -> f64 {
         match &self.core {
             Core::Modal(_) => self.tip_deflection_m(),
-            Core::Dense(c) => c.y[0] + self.tip_deflection_m(),
+            Core::Dense(c) => c.now[step_row::HUB] + self.tip_deflection_m(),
         }
     }
 
@@ -333,11 +290,7 @@ impl LinearAxis {
                 self.last_power_w = -input.acc_m_s2 * qdot_e;
             }
             Core::Dense(c) => {
-                // q̇ᵀ C_qq q̇, a column at a time (C_qq is column-major)
-                let qd = c.y_dot.rows(1, c.n);
-                let diss: f64 = (0..c.n)
-                    .map(|j| qd[j] * c.damping_qq.column(j).dot(&qd))
-                    .sum();
+                let diss = c.dissipation_w();
                 self.last_dissipation_w = diss;
                 self.last_force_n = c.hub_force(&input);
             }
@@ -391,24 +344,12 @@ impl LinearAxis {
                         self.last_force_n = prev.force_n + s.held_n;
                     }
                 }
-                let h0 = c.y[0];
-                c.prop.step_into(&c.z, u0, u1, &mut c.z_next);
-                if self.tip_force_n != 0.0 {
-                    c.z_next.axpy(self.tip_force_n, &c.tip_force_step, 1.0);
-                }
-                std::mem::swap(&mut c.z, &mut c.z_next);
-                if let Some(o) = c.own.as_mut() {
-                    // the sensors' noise, held over the step
-                    for j in 0..o.noise_rms.len() {
-                        let v: f64 = o.rng.sample(StandardNormal);
-                        c.z.axpy(v * o.noise_rms[j], &o.noise_step.column(j), 1.0);
-                    }
-                }
-                c.store_y_from_state();
+                let h0 = c.now[step_row::HUB];
+                c.advance(u0, u1, self.tip_force_n);
                 let f0 = self.last_force_n;
                 let f1 = c.hub_force(&next);
                 // exact for a force held constant over the step
-                self.work_j += 0.5 * (f0 + f1) * (c.y[0] - h0);
+                self.work_j += 0.5 * (f0 + f1) * (c.now[step_row::HUB] - h0);
                 self.impulse_n_s += 0.5 * (f0 + f1) * dt_s;
             }
         }
@@ -444,19 +385,16 @@ impl LinearAxis {
     pub fn hub(&self) -> (f64, f64) {
         match &self.core {
             Core::Modal(_) => (self.last_input.pos_m, self.last_input.vel_m_s),
-            Core::Dense(c) => (c.y[0], c.y_dot[0]),
+            Core::Dense(c) => (c.now[step_row::HUB], c.now[step_row::HUB_RATE]),
         }
     }
 
     /// The controller's own states ξ: an observer's estimate x̂ = [ŷ, ŷ̇]
     /// (y = [h, q]), PPF's filter [η, η̇]; empty without.
-    pub fn controller_state(&self) -> &[f64] {
+    pub fn controller_state(&self) -> Vec<f64> {
         match &self.core {
-            Core::Dense(c) => match &c.own {
-                Some(o) => &c.z.as_slice()[o.offset..],
-                None => &[],
-            },
-            Core::Modal(_) => &[],
+            Core::Dense(c) => c.controller_state(),
+            Core::Modal(_) => Vec::new(),
         }
     }
 
@@ -464,7 +402,7 @@ impl LinearAxis {
     pub fn tip_deflection_m(&self) -> f64 {
         match &self.core {
             Core::Modal(c) => c.tip_per_mode.iter().zip(&c.eta).map(|(a, b)| a * b).sum(),
-            Core::Dense(c) => (0..c.n).map(|i| self.tip[i] * c.y[i + 1]).sum(),
+            Core::Dense(c) => c.now[step_row::TIP],
         }
     }
 
@@ -484,10 +422,11 @@ impl LinearAxis {
                 }
             }
             Core::Dense(c) => {
-                for i in 0..c.n {
-                    q[i] = c.y[i + 1];
-                    q_dot[i] = c.y_dot[i + 1];
-                }
+                let mut x = [0.0; MAX_PHYSICAL];
+                c.physical_into(&mut x);
+                let n = c.n;
+                q[..n].copy_from_slice(&x[1..=n]);
+                q_dot[..n].copy_from_slice(&x[n + 2..2 * n + 2]);
             }
         }
     }
@@ -497,7 +436,11 @@ impl LinearAxis {
     pub fn kinetic_j(&self) -> f64 {
         match &self.core {
             Core::Modal(c) => 0.5 * c.eta_dot.iter().map(|v| v * v).sum::<f64>(),
-            Core::Dense(c) => 0.5 * quadratic_form(&c.mass_full, |i| c.y_dot[i]),
+            Core::Dense(c) => {
+                let mut x = [0.0; MAX_PHYSICAL];
+                c.physical_into(&mut x);
+                0.5 * quadratic_form(&c.mass_full, |i| x[c.n + 1 + i])
+            }
         }
     }
 
@@ -512,17 +455,39 @@ impl LinearAxis {
                     .map(|(x, w)| w * w * x * x)
                     .sum::<f64>()
             }
-            Core::Dense(c) => 0.5 * quadratic_form(&c.stiffness_qq, |i| c.y[i + 1]),
+            Core::Dense(c) => {
+                let mut x = [0.0; MAX_PHYSICAL];
+                c.physical_into(&mut x);
+                0.5 * quadratic_form(&c.stiffness_qq, |i| x[i + 1])
+            }
         }
     }
 
-    /// True when any state entry is non-finite.
+    /// False when the state has gone non-finite: on a force-driven
+    /// direction, when any value a step reads of it is (the force, the hub,
+    /// the tip, the damped rates; every state reaches one of them, and one
+    /// that did not could not reach an output either).
     pub fn is_finite(&self) -> bool {
         match &self.core {
-            Core::Modal(c) => c.eta.iter().chain(&c.eta_dot).all(|x| x.is_finite()),
-            Core::Dense(c) => c.z.iter().all(|x| x.is_finite()),
+            Core::Modal(c) => all_finite(&c.eta) && all_finite(&c.eta_dot),
+            Core::Dense(c) => all_finite(&c.now),
         }
     }
+}
+
+/// True when every entry is finite: 0·x is 0 for a finite x and NaN
+/// otherwise, and four running sums of it vectorise (a short-circuiting
+/// test per entry does not, and is read every step).
+fn all_finite(xs: &[f64]) -> bool {
+    let mut sum = [0.0; 4];
+    let chunks = xs.chunks_exact(4);
+    let rest: f64 = chunks.remainder().iter().map(|x| 0.0 * x).sum();
+    for c in chunks {
+        for l in 0..4 {
+            sum[l] += 0.0 * c[l];
+        }
+    }
+    sum.iter().sum::<f64>() + rest == 0.0
 }
 
 /// xᵀ A x with x given by index, without a temporary vector (the outputs are
@@ -540,4 +505,24 @@ fn quadratic_form(a: &DMatrix<f64>, x: impl Fn(usize) -> f64) -> f64 {
         sum += inner * xj;
     }
     sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn all_finite_finds_a_nan_or_an_infinity_anywhere() {
+        let mut v = vec![1.0, -2.5e300, 0.0, -0.0, 3.0, 1e-310, 7.0];
+        assert!(all_finite(&v));
+        for i in 0..v.len() {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let keep = v[i];
+                v[i] = bad;
+                assert!(!all_finite(&v), "{bad} at {i}");
+                v[i] = keep;
+            }
+        }
+        assert!(all_finite(&[]));
+    }
 }

@@ -8,6 +8,7 @@
 
 pub mod axis_input;
 pub mod beam_model;
+pub mod block_propagator;
 pub mod controller;
 pub mod dense_core;
 pub mod error;
@@ -23,6 +24,8 @@ pub mod nonlinear;
 pub mod params;
 pub mod propagator;
 pub mod quadrature;
+pub mod readout;
+pub mod simd;
 
 pub use beam_model::{BeamModel, HubInput, Outputs};
 pub use error::ModelError;

@@ -23,7 +23,15 @@ pub fn pencil_poles(y: &[f64], dt_s: f64, m: usize) -> Vec<Complex<f64>> {
     let v = DMatrix::from_fn(l + 1, m, |i, k| vt[(order[k], i)]);
     let v1 = v.rows(0, l).into_owned();
     let v2 = v.rows(1, l).into_owned();
-    let a = v1.pseudo_inverse(1e-14).unwrap() * v2;
+    // least squares by Householder QR: nalgebra 0.34's `pseudo_inverse` (an
+    // SVD of this tall, well-conditioned V₁) now and then returns a wrong
+    // inverse, shift residuals of 1e-3 instead of 1e-12, and with them
+    // poles 5 % off on data that differs in the eleventh digit
+    let qr = v1.qr();
+    let a = qr
+        .r()
+        .solve_upper_triangular(&(qr.q().transpose() * v2))
+        .unwrap();
     a.complex_eigenvalues()
         .iter()
         .map(|z| z.ln() / dt_s)
