@@ -581,3 +581,35 @@ fn choose_loop(
     };
     Ok((plant, Some(s)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Transition;
+    use crate::model::BeamModel;
+    use crate::model::linear_axis::Core;
+
+    /// The shipped feedback scenes step in blocks, and a free hub (a double
+    /// pole at zero, no eigenbasis) keeps the full transition.
+    #[test]
+    fn the_feedback_scenes_step_in_blocks_and_a_free_hub_does_not() {
+        let kind = |path: &str| {
+            let scene = crate::scene::load(std::path::Path::new(path), &[]).unwrap();
+            let model = BeamModel::new(&scene.params, scene.dt_s).unwrap();
+            match &model.axes[0].core {
+                Core::Dense(c) => matches!(c.prop, Transition::Blocks(_)),
+                Core::Modal(_) => panic!("{path}: a force-driven hub has a dense core"),
+            }
+        };
+        for s in ["pd", "srf", "ppf", "lqr", "mismatch"] {
+            let path = format!("scenes/feedback-{s}.toml");
+            assert!(kind(&path), "{path} steps the full matrix");
+        }
+        let mut p = crate::model::ModelParams::p0_planar();
+        p.hub.drive = crate::model::Drive::Force { servo: None };
+        let free = BeamModel::new(&p, 1e-3).unwrap();
+        assert!(matches!(
+            &free.axes[0].core,
+            Core::Dense(c) if matches!(c.prop, Transition::Dense(_))
+        ));
+    }
+}
