@@ -139,29 +139,7 @@ impl App {
             .context("cannot create a drawing surface for the window")?;
         let gpu = Gpu::with_instance(instance, Some(&surface))?;
         log::info!("window adapter: {}", gpu.adapter_summary());
-        let caps = surface.get_capabilities(&gpu.adapter);
-        // egui blends in gamma space on a plain 8-bit surface (what it
-        // prefers: on a software rasterizer, blending on an sRGB target costs
-        // half the frame); the scene shader encodes sRGB itself there
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| !f.is_srgb())
-            .or_else(|| caps.formats.first().copied())
-            .context("the surface offers no colour format")?;
-        let size = window.inner_size();
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoVsync,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps.alpha_modes[0],
-            view_formats: vec![],
-            color_space: Default::default(),
-        };
+        let config = surface_config(&surface, &gpu, window.inner_size())?;
         surface.configure(&gpu.device, &config);
         // a software rasterizer spends a third of a frame on the 4 samples
         // of MSAA: there, one sample (and no feathering in the panels) keeps
@@ -169,6 +147,7 @@ impl App {
         let software = gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let samples = self.options.msaa.unwrap_or(if software { 1 } else { 4 });
         log::info!("window: {samples} sample(s) per pixel");
+        let format = config.format;
         let renderer = Renderer::with_samples(&gpu.device, format, samples);
         let egui_ctx = egui::Context::default();
         // the panels' anti-aliasing follows the 3D view's: egui's feathered
@@ -220,10 +199,43 @@ impl App {
     }
 }
 
+/// The window surface's configuration: a plain 8-bit colour format where
+/// there is one (egui blends in gamma space, as it prefers: on a software
+/// rasterizer, blending on an sRGB target costs half the frame; the scene
+/// shader encodes sRGB itself there), vsync, the window's size.
+fn surface_config(
+    surface: &wgpu::Surface,
+    gpu: &Gpu,
+    size: winit::dpi::PhysicalSize<u32>,
+) -> Result<wgpu::SurfaceConfiguration> {
+    let caps = surface.get_capabilities(&gpu.adapter);
+    let format = caps
+        .formats
+        .iter()
+        .copied()
+        .find(|f| !f.is_srgb())
+        .or_else(|| caps.formats.first().copied())
+        .context("the surface offers no colour format")?;
+    Ok(wgpu::SurfaceConfiguration {
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        format,
+        width: size.width.max(1),
+        height: size.height.max(1),
+        present_mode: wgpu::PresentMode::AutoVsync,
+        desired_maximum_frame_latency: 2,
+        alpha_mode: caps.alpha_modes[0],
+        view_formats: vec![],
+        color_space: Default::default(),
+    })
+}
+
 impl Live {
     /// Draws a frame; with `capture`, also reads it back (panels and
     /// picture, as `render --ui` draws them).
-    fn redraw(&mut self, scene: &mut Scene, capture: bool) -> Result<Option<image::RgbaImage>> {
+    /// Steps the sandbox for this frame and brings the window in line with
+    /// it (theme, title, full screen for presentation mode); the picture,
+    /// with the camera following the hub when asked.
+    fn advance_sandbox(&mut self, scene: &mut Scene) -> crate::render::FrameData {
         let theme = if self.sandbox.view.light_theme {
             egui::Theme::Light
         } else {
@@ -251,6 +263,11 @@ impl Live {
             self.sandbox.camera.target.x = b.hub.x;
             self.sandbox.camera.target.y = b.hub.y;
         }
+        frame
+    }
+
+    fn redraw(&mut self, scene: &mut Scene, capture: bool) -> Result<Option<image::RgbaImage>> {
+        let frame = self.advance_sandbox(scene);
         let raw = self.egui_state.take_egui_input(&self.window);
         let name = scene.name.clone();
         let sandbox = &mut self.sandbox;

@@ -4,7 +4,8 @@ use anyhow::{Context, Result};
 
 use beamlab::frame::{frame_data, scene_camera, static_mode_shape};
 use beamlab::headless::{Headless, save_png};
-use beamlab::scene::Scene;
+use beamlab::scene::{Scene, ShaperChoice};
+
 use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
 use beamlab::sim::run::run_scene;
@@ -15,7 +16,6 @@ use crate::failure::{BadInput, Failure};
 pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(), Failure> {
     use beamlab::frame::ColorBy;
     use beamlab::headless::{SequenceOptions, record, render_recording};
-    use std::io::IsTerminal;
     let mut scene = scene.clone();
     if let Some(c) = &a.camera {
         if beamlab::render::CameraPreset::parse(c).is_none() {
@@ -39,10 +39,89 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
     if ![1, 4].contains(&a.msaa) {
         return Err(BadInput(format!("--msaa {}: expected 1 or 4", a.msaa)).into());
     }
+    let (from, to) = time_span(&scene, a)?;
+    check_writable(a)?;
+    if a.ui {
+        return ui_capture(&scene, a, o, from, to);
+    }
+    let ghost = ghost_shaper(&scene, a)?;
+    let opts = SequenceOptions {
+        from_s: from,
+        to_s: to,
+        fps: a.fps,
+        color_by,
+        ghost,
+        follow_hub: a.follow,
+        caption: a.caption.clone(),
+        time_overlay: a.time_overlay,
+        ..Default::default()
+    };
+    let mut h = Headless::with_samples(a.size.0, a.size.1, a.msaa)?;
+    let rec = if let Some(tip) = scene.view.tip_deflection_m {
+        // a still picture of a static mode shape
+        let c = static_mode_shape(
+            scene.params.beam.length_m,
+            tip,
+            scene.params.gravity.axis_sign(),
+        );
+        let frame = frame_data(&scene, &c, [0.0; 2]);
+        let mut img = h.render(&frame, &scene_camera(&scene))?;
+        beamlab::headless::overlay(&mut img, &opts, 0.0);
+        let path = save_png(&img, &a.out, "frame_0000.png")
+            .with_context(|| format!("cannot write into {}", a.out.display()))?;
+        println!(
+            "rendered 1 frame to {} on {}",
+            path.display(),
+            h.gpu.adapter_summary()
+        );
+        return Ok(());
+    } else {
+        record(&scene, &opts)?
+    };
+    let n = rec.times_s.len();
+    let bar = progress_bar(n);
+    let stats = render_recording(
+        &mut h,
+        &scene,
+        &rec,
+        &opts,
+        Some(&a.out),
+        a.gif.as_deref(),
+        &mut |i| {
+            if let Some(b) = &bar {
+                b.set_position(i as u64);
+            }
+        },
+    )?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    println!(
+        "rendered {} frame{} ({}x{}) in {:.2} s, {:.1} frames/s, to {}{} on {}",
+        stats.frames,
+        if stats.frames == 1 { "" } else { "s" },
+        a.size.0,
+        a.size.1,
+        stats.render_s,
+        stats.frames as f64 / stats.render_s.max(1e-9),
+        a.out.display(),
+        a.gif
+            .as_ref()
+            .map(|g| format!(" and {}", g.display()))
+            .unwrap_or_default(),
+        h.gpu.adapter_summary()
+    );
+    Ok(())
+}
+
+/// The times to render from and to (s): `--time` (one time, or "peak",
+/// the tip's largest deflection), else `--from` and `--to`, all within the
+/// run.
+fn time_span(scene: &Scene, a: &RenderArgs) -> Result<(f64, f64), Failure> {
     let dur = scene.duration_s;
     let (from, to) = match &a.time {
         Some(t) if t == "peak" => {
-            let run = run_scene(&scene)?;
+            let run = run_scene(scene)?;
             let tp = run
                 .samples
                 .iter()
@@ -83,7 +162,12 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
         ))
         .into());
     }
-    // an unwritable output is bad input: say so before any simulating or rendering
+    Ok((from, to))
+}
+
+/// An unwritable output is bad input: say so before any simulating or
+/// rendering.
+fn check_writable(a: &RenderArgs) -> Result<(), Failure> {
     std::fs::create_dir_all(&a.out)
         .and_then(|_| {
             let probe = a.out.join(".beamlab-write-test");
@@ -100,64 +184,36 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
         std::fs::File::create(g)
             .map_err(|e| BadInput(format!("--gif {}: cannot write it: {e}", g.display())))?;
     }
-    if a.ui {
-        return ui_capture(&scene, a, o, from, to);
-    }
-    let ghost = match &a.ghost {
-        None => None,
-        Some(name) => {
-            let mut c = scene.shaper.clone();
-            c.kind = if name == "none" {
-                None
-            } else {
-                Some(
-                    ShaperKind::parse(name, &ShaperOptions::default()).ok_or_else(|| {
-                        BadInput(format!(
-                            "--ghost {name}: expected none or one of {}",
-                            ShaperKind::NAMES
-                        ))
-                    })?,
-                )
-            };
-            Some(c)
-        }
+    Ok(())
+}
+
+/// `--ghost`: the scene's shaper choice with that kind (none: unshaped),
+/// drawn as a ghost beside the scene's own.
+fn ghost_shaper(scene: &Scene, a: &RenderArgs) -> Result<Option<ShaperChoice>, Failure> {
+    let Some(name) = &a.ghost else {
+        return Ok(None);
     };
-    let opts = SequenceOptions {
-        from_s: from,
-        to_s: to,
-        fps: a.fps,
-        color_by,
-        ghost,
-        follow_hub: a.follow,
-        caption: a.caption.clone(),
-        time_overlay: a.time_overlay,
-        ..Default::default()
-    };
-    let mut h = Headless::with_samples(a.size.0, a.size.1, a.msaa)?;
-    let rec = if let Some(tip) = scene.view.tip_deflection_m {
-        // a still picture of a static mode shape
-        let c = static_mode_shape(
-            scene.params.beam.length_m,
-            tip,
-            scene.params.gravity.axis_sign(),
-        );
-        let frame = frame_data(&scene, &c, [0.0; 2]);
-        let mut img = h.render(&frame, &scene_camera(&scene))?;
-        beamlab::headless::overlay(&mut img, &opts, 0.0);
-        let path = save_png(&img, &a.out, "frame_0000.png")
-            .with_context(|| format!("cannot write into {}", a.out.display()))?;
-        println!(
-            "rendered 1 frame to {} on {}",
-            path.display(),
-            h.gpu.adapter_summary()
-        );
-        return Ok(());
+    let mut c = scene.shaper.clone();
+    c.kind = if name == "none" {
+        None
     } else {
-        record(&scene, &opts)?
+        Some(
+            ShaperKind::parse(name, &ShaperOptions::default()).ok_or_else(|| {
+                BadInput(format!(
+                    "--ghost {name}: expected none or one of {}",
+                    ShaperKind::NAMES
+                ))
+            })?,
+        )
     };
-    let n = rec.times_s.len();
-    let bar = if std::io::stderr().is_terminal() && n > 1 {
-        let b = indicatif::ProgressBar::new(n as u64);
+    Ok(Some(c))
+}
+
+/// A progress bar over `frames` frames on a terminal, none otherwise.
+fn progress_bar(frames: usize) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if std::io::stderr().is_terminal() && frames > 1 {
+        let b = indicatif::ProgressBar::new(frames as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template(
                 "{bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
@@ -167,39 +223,7 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
         Some(b)
     } else {
         None
-    };
-    let stats = render_recording(
-        &mut h,
-        &scene,
-        &rec,
-        &opts,
-        Some(&a.out),
-        a.gif.as_deref(),
-        &mut |i| {
-            if let Some(b) = &bar {
-                b.set_position(i as u64);
-            }
-        },
-    )?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
     }
-    println!(
-        "rendered {} frame{} ({}x{}) in {:.2} s, {:.1} frames/s, to {}{} on {}",
-        stats.frames,
-        if stats.frames == 1 { "" } else { "s" },
-        a.size.0,
-        a.size.1,
-        stats.render_s,
-        stats.frames as f64 / stats.render_s.max(1e-9),
-        a.out.display(),
-        a.gif
-            .as_ref()
-            .map(|g| format!(" and {}", g.display()))
-            .unwrap_or_default(),
-        h.gpu.adapter_summary()
-    );
-    Ok(())
 }
 
 /// `render --ui`: the whole sandbox at each frame time, through the same

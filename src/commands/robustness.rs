@@ -7,7 +7,7 @@ use std::io::Write as _;
 use anyhow::Context as _;
 use beamlab::scene::Scene;
 use beamlab::scene::edit::{Edit, SceneDoc};
-use beamlab::sim::robustness::{MapAxis, RobustnessMap, recommend, robustness_map};
+use beamlab::sim::robustness::{Candidate, MapAxis, RobustnessMap, recommend, robustness_map};
 
 use crate::cli::{Overrides, RobustnessArgs};
 use crate::failure::{BadInput, Failure};
@@ -138,20 +138,7 @@ pub(crate) fn recommend_cmd(
     scene: &Scene,
     o: &Overrides,
 ) -> Result<(), Failure> {
-    let tol: f64 = a
-        .tolerance
-        .trim()
-        .trim_end_matches('%')
-        .trim()
-        .parse()
-        .ok()
-        .filter(|v: &f64| v.is_finite() && *v > 0.0 && *v < 100.0)
-        .ok_or_else(|| {
-            BadInput(format!(
-                "--tolerance {}: expected a residual in % of unshaped, between 0 and 100",
-                a.tolerance
-            ))
-        })?;
+    let tol = parse_tolerance_pct(&a.tolerance)?;
     let specs = if a.uncertainty.is_empty() {
         vec!["freq_error:-10%..10%".to_string()]
     } else {
@@ -211,24 +198,7 @@ pub(crate) fn recommend_cmd(
         );
         return Ok(());
     }
-    println!(
-        "{}: shapers designed for the nominal beam, residual over {} (tolerance {tol} %)",
-        scene.name,
-        specs.join(" × ")
-    );
-    println!(
-        "  {:<8} {:>9} {:>10}  within",
-        "shaper", "delay s", "worst %"
-    );
-    for c in &candidates {
-        println!(
-            "  {:<8} {:>9.4} {:>10.2}  {}",
-            c.shaper,
-            c.delay_s,
-            c.worst_pct,
-            if c.passes { "yes" } else { "no" }
-        );
-    }
+    print_ranking(&scene.name, &specs, tol, &candidates);
     match &fastest {
         Some(f) => println!("fastest within {tol} %: {f}"),
         None => println!("fastest: none keeps the residual under {tol} % over the whole box"),
@@ -237,4 +207,43 @@ pub(crate) fn recommend_cmd(
         println!("most robust: {r}");
     }
     Ok(())
+}
+
+/// `--tolerance`: a residual in % of the unshaped one (a trailing % is
+/// allowed), strictly between 0 and 100.
+fn parse_tolerance_pct(text: &str) -> Result<f64, Failure> {
+    text.trim()
+        .trim_end_matches('%')
+        .trim()
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite() && *v > 0.0 && *v < 100.0)
+        .ok_or_else(|| {
+            BadInput(format!(
+                "--tolerance {text}: expected a residual in % of unshaped, between 0 and 100"
+            ))
+            .into()
+        })
+}
+
+/// The ranking as a table: each shaper's delay, its worst residual over the
+/// box, and whether it stays within the tolerance.
+fn print_ranking(scene: &str, specs: &[String], tol_pct: f64, candidates: &[Candidate]) {
+    println!(
+        "{scene}: shapers designed for the nominal beam, residual over {} (tolerance {tol_pct} %)",
+        specs.join(" × ")
+    );
+    println!(
+        "  {:<8} {:>9} {:>10}  within",
+        "shaper", "delay s", "worst %"
+    );
+    for c in candidates {
+        println!(
+            "  {:<8} {:>9.4} {:>10.2}  {}",
+            c.shaper,
+            c.delay_s,
+            c.worst_pct,
+            if c.passes { "yes" } else { "no" }
+        );
+    }
 }

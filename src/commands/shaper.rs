@@ -34,22 +34,7 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         ))
         .into());
     }
-    let kind = if a.kind == "custom" {
-        ShaperKind::Custom(custom(&a.times, &a.amplitudes).map_err(bad)?)
-    } else {
-        if !a.times.is_empty() || !a.amplitudes.is_empty() {
-            return Err(
-                BadInput("--times and --amplitudes go with the custom shaper only".into()).into(),
-            );
-        }
-        ShaperKind::parse(&a.kind, &opts).ok_or_else(|| {
-            BadInput(format!(
-                "unknown shaper {}: expected one of {}",
-                a.kind,
-                ShaperKind::NAMES
-            ))
-        })?
-    };
+    let kind = shaper_kind(a, &opts)?;
     let (freq, damping) = (a.freq, a.damping);
     // the bands an SI design covers: --freq's, and --freq2's if given
     let mut bands = vec![si_band(si_range, freq, damping)];
@@ -107,19 +92,7 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!("{name} at {freq} Hz, ζ = {damping}");
-        for i in &imp {
-            println!("  t = {:.6} s   A = {:.6}", i.t_s, i.amplitude);
-        }
-        println!("  duration        {:.6} s", duration_s(&imp));
-        println!(
-            "  insensitivity   {:.4} (band where V ≤ {} %)",
-            ins,
-            100.0 * a.tolerance
-        );
-        println!(
-            "  V at 0.9 / 1.0 / 1.1 f: {:.4} / {:.4} / {:.4}",
-            v[0], v[1], v[2]
-        );
+        print_impulses_and_figures(&imp, ins, &v, a.tolerance);
         for &(lo, hi, worst) in &si {
             println!(
                 "  worst V over {lo:.4}..{hi:.4} Hz: {worst:.6} (≤ {})",
@@ -128,6 +101,46 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// The shaper `--kind` names (`custom`: from `--times` and `--amplitudes`,
+/// which go with it only).
+fn shaper_kind(a: &ShaperArgs, opts: &ShaperOptions) -> Result<ShaperKind, Failure> {
+    if a.kind == "custom" {
+        let imp = custom(&a.times, &a.amplitudes).map_err(|e| BadInput(e.to_string()))?;
+        return Ok(ShaperKind::Custom(imp));
+    }
+    if !a.times.is_empty() || !a.amplitudes.is_empty() {
+        return Err(
+            BadInput("--times and --amplitudes go with the custom shaper only".into()).into(),
+        );
+    }
+    ShaperKind::parse(&a.kind, opts).ok_or_else(|| {
+        BadInput(format!(
+            "unknown shaper {}: expected one of {}",
+            a.kind,
+            ShaperKind::NAMES
+        ))
+        .into()
+    })
+}
+
+/// The impulses, the duration, the insensitivity (the band where V stays
+/// under `tolerance`) and V at 0.9, 1.0 and 1.1 times the frequency.
+fn print_impulses_and_figures(imp: &[Impulse], insensitivity: f64, v: &[f64], tolerance: f64) {
+    for i in imp {
+        println!("  t = {:.6} s   A = {:.6}", i.t_s, i.amplitude);
+    }
+    println!("  duration        {:.6} s", duration_s(imp));
+    println!(
+        "  insensitivity   {:.4} (band where V ≤ {} %)",
+        insensitivity,
+        100.0 * tolerance
+    );
+    println!(
+        "  V at 0.9 / 1.0 / 1.1 f: {:.4} / {:.4} / {:.4}",
+        v[0], v[1], v[2]
+    );
 }
 
 /// The SI band of `range` (multiples of `freq_hz`) around `freq_hz`.

@@ -223,43 +223,7 @@ impl Path {
         let n = pts.len();
         let legs: Vec<f64> = pts.windows(2).map(|w| norm(sub(w[1], w[0]))).collect();
         let dirs: Vec<[f64; 2]> = pts.windows(2).map(|w| unit(sub(w[1], w[0]))).collect();
-        // per interior corner: tangent length, radius, turn angle, turn sign, arc speed
-        struct Bend {
-            tangent_m: f64,
-            radius_m: f64,
-            angle: f64,
-            sign: f64,
-            speed: f64,
-        }
-        let mut bends: Vec<Bend> = Vec::with_capacity(n.saturating_sub(2));
-        for k in 1..n - 1 {
-            let (d1, d2) = (dirs[k - 1], dirs[k]);
-            let dot = (d1[0] * d2[0] + d1[1] * d2[1]).clamp(-1.0, 1.0);
-            let cross = d1[0] * d2[1] - d1[1] * d2[0];
-            let angle = dot.acos();
-            if angle > std::f64::consts::PI - 1e-6 {
-                // a reversal: stop there, no arc
-                bends.push(Bend {
-                    tangent_m: 0.0,
-                    radius_m: 0.0,
-                    angle: 0.0,
-                    sign: 1.0,
-                    speed: 0.0,
-                });
-                continue;
-            }
-            let half = (0.5 * angle).tan();
-            // never let two arcs overlap on a leg
-            let tangent = (radius * half).min(tangent_fraction * legs[k - 1].min(legs[k]));
-            let r = tangent / half;
-            bends.push(Bend {
-                tangent_m: tangent,
-                radius_m: r,
-                angle,
-                sign: cross.signum(),
-                speed: v_max.min((a_max * r).sqrt()),
-            });
-        }
+        let bends = corner_bends(&dirs, &legs, radius, tangent_fraction, (v_max, a_max));
         // straight lengths between bends (node 0 = start, node n-1 = end)
         let straight: Vec<f64> = (0..n - 1)
             .map(|i| {
@@ -272,18 +236,7 @@ impl Path {
                 (legs[i] - before - after).max(0.0)
             })
             .collect();
-        // node speeds: 0 at the ends, the arc speeds between, then lowered so
-        // every straight can make its speed change at ±a_max
-        let mut v: Vec<f64> = std::iter::once(0.0)
-            .chain(bends.iter().map(|b| b.speed))
-            .chain(std::iter::once(0.0))
-            .collect();
-        for i in 1..v.len() {
-            v[i] = v[i].min((v[i - 1] * v[i - 1] + 2.0 * a_max * straight[i - 1]).sqrt());
-        }
-        for i in (0..v.len() - 1).rev() {
-            v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * a_max * straight[i]).sqrt());
-        }
+        let v = node_speeds(&bends, &straight, a_max);
         for i in 0..n - 1 {
             let before = if i >= 1 { bends[i - 1].tangent_m } else { 0.0 };
             let start = add_scaled(pts[i], dirs[i], before);
@@ -441,4 +394,71 @@ impl Trajectory for Path {
         out.dedup();
         out
     }
+}
+/// A blended corner: its tangent length, radius, turn angle, turn sign
+/// (+1 to the left) and arc speed.
+struct Bend {
+    tangent_m: f64,
+    radius_m: f64,
+    angle: f64,
+    sign: f64,
+    speed: f64,
+}
+
+/// The bend at each interior corner between legs of directions `dirs` and
+/// lengths `legs`: an arc of `radius` (less where the tangents would take
+/// more than `tangent_fraction` of a leg, so two arcs never overlap), run at
+/// the speed its centripetal acceleration allows; a reversal stops, no arc.
+fn corner_bends(
+    dirs: &[[f64; 2]],
+    legs: &[f64],
+    radius: f64,
+    tangent_fraction: f64,
+    (v_max, a_max): (f64, f64),
+) -> Vec<Bend> {
+    let mut bends: Vec<Bend> = Vec::with_capacity(dirs.len().saturating_sub(1));
+    for k in 1..dirs.len() {
+        let (d1, d2) = (dirs[k - 1], dirs[k]);
+        let dot = (d1[0] * d2[0] + d1[1] * d2[1]).clamp(-1.0, 1.0);
+        let cross = d1[0] * d2[1] - d1[1] * d2[0];
+        let angle = dot.acos();
+        if angle > std::f64::consts::PI - 1e-6 {
+            bends.push(Bend {
+                tangent_m: 0.0,
+                radius_m: 0.0,
+                angle: 0.0,
+                sign: 1.0,
+                speed: 0.0,
+            });
+            continue;
+        }
+        let half = (0.5 * angle).tan();
+        let tangent = (radius * half).min(tangent_fraction * legs[k - 1].min(legs[k]));
+        let r = tangent / half;
+        bends.push(Bend {
+            tangent_m: tangent,
+            radius_m: r,
+            angle,
+            sign: cross.signum(),
+            speed: v_max.min((a_max * r).sqrt()),
+        });
+    }
+    bends
+}
+
+/// The speeds at the nodes (start, each bend, end): 0 at the ends, the arc
+/// speeds between, then lowered so every straight can make its speed change
+/// at ±a_max.
+fn node_speeds(bends: &[Bend], straight: &[f64], a_max: f64) -> Vec<f64> {
+    let mut v: Vec<f64> = std::iter::once(0.0)
+        .chain(bends.iter().map(|b| b.speed))
+        .chain(std::iter::once(0.0))
+        .collect();
+    for i in 1..v.len() {
+        v[i] = v[i].min((v[i - 1] * v[i - 1] + 2.0 * a_max * straight[i - 1]).sqrt());
+    }
+    for i in (0..v.len() - 1).rev() {
+        v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * a_max * straight[i]).sqrt());
+    }
+    v
 }

@@ -207,21 +207,7 @@ fn draw_map(
     // value → pixel inside the plot (y up)
     let px = |v: f64| ox + (v - x0v) / (x1v - x0v) * PLOT_W as f64;
     let py = |v: f64| oy + PLOT_H as f64 - (v - y0v) / (y1v - y0v) * PLOT_H as f64;
-    // cells: each pixel takes the nearest grid value (bilinear between them)
-    for yy in 0..PLOT_H {
-        for xx in 0..PLOT_W {
-            let gi = xx as f64 / (PLOT_W - 1) as f64 * (nx - 1) as f64;
-            let gj = (PLOT_H - 1 - yy) as f64 / (PLOT_H - 1) as f64 * (ny - 1) as f64;
-            let (i, j) = ((gi as usize).min(nx - 2), (gj as usize).min(ny - 2));
-            let (u, w) = (gi - i as f64, gj - j as f64);
-            let z = &m.residual_pct;
-            let v = (1.0 - u) * (1.0 - w) * z[j][i]
-                + u * (1.0 - w) * z[j][i + 1]
-                + (1.0 - u) * w * z[j + 1][i]
-                + u * w * z[j + 1][i + 1];
-            img.put_pixel(ox as u32 + xx, oy as u32 + yy, Rgb(colour(v / CAP_PCT)));
-        }
-    }
+    draw_cells(img, &m.residual_pct, origin);
     // the tolerance contour
     let gx = |i: f64| ox + i / (nx - 1) as f64 * PLOT_W as f64;
     let gy = |j: f64| oy + PLOT_H as f64 - j / (ny - 1) as f64 * PLOT_H as f64;
@@ -250,7 +236,38 @@ fn draw_map(
             );
         }
     }
-    // frame, title, ticks and labels
+    draw_frame_and_axes(img, map, &m.shaper, origin);
+}
+
+/// The residual (%) over the plot, each pixel bilinear between the grid's
+/// values around it (`z[j][i]`: row j of y, column i of x).
+fn draw_cells(img: &mut RgbImage, z: &[Vec<f64>], (ox, oy): (f64, f64)) {
+    let (nx, ny) = (z[0].len(), z.len());
+    for yy in 0..PLOT_H {
+        for xx in 0..PLOT_W {
+            let gi = xx as f64 / (PLOT_W - 1) as f64 * (nx - 1) as f64;
+            let gj = (PLOT_H - 1 - yy) as f64 / (PLOT_H - 1) as f64 * (ny - 1) as f64;
+            let (i, j) = ((gi as usize).min(nx - 2), (gj as usize).min(ny - 2));
+            let (u, w) = (gi - i as f64, gj - j as f64);
+            let v = (1.0 - u) * (1.0 - w) * z[j][i]
+                + u * (1.0 - w) * z[j][i + 1]
+                + (1.0 - u) * w * z[j + 1][i]
+                + u * w * z[j + 1][i + 1];
+            img.put_pixel(ox as u32 + xx, oy as u32 + yy, Rgb(colour(v / CAP_PCT)));
+        }
+    }
+}
+
+/// The plot's frame, the shaper's name over it, and both axes' ticks and
+/// labels.
+fn draw_frame_and_axes(
+    img: &mut RgbImage,
+    map: &RobustnessMap,
+    shaper: &str,
+    (ox, oy): (f64, f64),
+) {
+    let (x0v, x1v) = (map.x[0], map.x[map.x.len() - 1]);
+    let (y0v, y1v) = (map.y[0], map.y[map.y.len() - 1]);
     let (l, t, r, b) = (ox, oy, ox + PLOT_W as f64, oy + PLOT_H as f64);
     for (p, q) in [
         ((l, t), (r, t)),
@@ -260,7 +277,7 @@ fn draw_map(
     ] {
         line(img, p, q, INK, 1.0);
     }
-    let title = m.shaper.to_uppercase();
+    let title = shaper.to_uppercase();
     draw(
         img,
         &title,

@@ -63,31 +63,7 @@ fn panel(s: &mut String, p: &super::Panel, l: &PanelLayout) {
         ));
     }
     for ser in &p.series {
-        let col = rgb(ser.color);
-        let mapped: Vec<Option<(f64, f64)>> =
-            ser.points.iter().map(|&(x, y)| l.to_px(x, y)).collect();
-        let pts: Vec<(f64, f64)> = mapped.iter().flatten().copied().collect();
-        if ser.dots {
-            let r = if pts.len() > 200 { 1.2 } else { 2.5 };
-            for (px, py) in pts {
-                s.push_str(&format!(
-                    "<circle cx=\"{px:.1}\" cy=\"{py:.1}\" r=\"{r}\" fill=\"{col}\"/>\n"
-                ));
-            }
-        } else {
-            // a point the axis cannot show breaks the line
-            for run in mapped.split(|p| p.is_none()).filter(|r| r.len() > 1) {
-                let list: Vec<String> = run
-                    .iter()
-                    .flatten()
-                    .map(|(a, b)| format!("{a:.1},{b:.1}"))
-                    .collect();
-                s.push_str(&format!(
-                    "<polyline fill=\"none\" stroke=\"{col}\" stroke-width=\"1.4\" points=\"{}\"/>\n",
-                    list.join(" ")
-                ));
-            }
-        }
+        series(s, ser, l);
     }
     s.push_str("</g>\n");
     for m in l.markers.iter().filter(|m| !m.label.is_empty()) {
@@ -98,6 +74,40 @@ fn panel(s: &mut String, p: &super::Panel, l: &PanelLayout) {
             escape(&m.label)
         ));
     }
+    legend(s, p, x1, l);
+}
+
+/// One curve: dots, or a line broken where the axis cannot show a point.
+fn series(s: &mut String, ser: &super::Series, l: &PanelLayout) {
+    let col = rgb(ser.color);
+    let mapped: Vec<Option<(f64, f64)>> = ser.points.iter().map(|&(x, y)| l.to_px(x, y)).collect();
+    let pts: Vec<(f64, f64)> = mapped.iter().flatten().copied().collect();
+    if ser.dots {
+        let r = if pts.len() > 200 { 1.2 } else { 2.5 };
+        for (px, py) in pts {
+            s.push_str(&format!(
+                "<circle cx=\"{px:.1}\" cy=\"{py:.1}\" r=\"{r}\" fill=\"{col}\"/>\n"
+            ));
+        }
+    } else {
+        // a point the axis cannot show breaks the line
+        for run in mapped.split(|p| p.is_none()).filter(|r| r.len() > 1) {
+            let list: Vec<String> = run
+                .iter()
+                .flatten()
+                .map(|(a, b)| format!("{a:.1},{b:.1}"))
+                .collect();
+            s.push_str(&format!(
+                "<polyline fill=\"none\" stroke=\"{col}\" stroke-width=\"1.4\" points=\"{}\"/>\n",
+                list.join(" ")
+            ));
+        }
+    }
+}
+
+/// The legend: a row per named curve (a panel's only, unnamed one takes
+/// none), right-aligned inside the frame whose right edge is `x1`.
+fn legend(s: &mut String, p: &super::Panel, x1: f64, l: &PanelLayout) {
     let names = p.series.iter().map(|s| text::width_px(&s.name, LABEL_SIZE));
     let legend_w = names.fold(0.0, f64::max);
     // unnamed curves (a panel's only one) take no legend row

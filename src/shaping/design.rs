@@ -185,15 +185,9 @@ impl ShaperKind {
         }
     }
 
-    /// Designs the shaper for frequency `freq_hz` and damping ratio `zeta`;
-    /// amplitudes normalised to sum to 1, the first time 0.
-    pub fn design(&self, freq_hz: f64, zeta: f64) -> Result<Vec<Impulse>, ShaperError> {
-        if let Self::Custom(list) = self {
-            return Ok(list.clone());
-        }
-        if !(freq_hz.is_finite() && freq_hz > 0.0) {
-            return Err(ShaperError::Frequency(freq_hz));
-        }
+    /// Refuses a damping ratio the shaper cannot be designed for: an
+    /// undamped design takes 0 only, the others [0, their maximum).
+    fn check_damping(&self, zeta: f64) -> Result<(), ShaperError> {
         let damping_err = |allowed: String| ShaperError::Damping {
             shaper: self.name(),
             value: zeta,
@@ -211,6 +205,19 @@ impl ShaperKind {
                 return Err(damping_err(format!("a ratio in [0, {max})")));
             }
         }
+        Ok(())
+    }
+
+    /// Designs the shaper for frequency `freq_hz` and damping ratio `zeta`;
+    /// amplitudes normalised to sum to 1, the first time 0.
+    pub fn design(&self, freq_hz: f64, zeta: f64) -> Result<Vec<Impulse>, ShaperError> {
+        if let Self::Custom(list) = self {
+            return Ok(list.clone());
+        }
+        if !(freq_hz.is_finite() && freq_hz > 0.0) {
+            return Err(ShaperError::Frequency(freq_hz));
+        }
+        self.check_damping(zeta)?;
         if let Self::Si { range, vtol } = self {
             return super::si::design_si(range[0] * freq_hz, range[1] * freq_hz, zeta, *vtol);
         }
@@ -262,27 +269,7 @@ impl ShaperKind {
                 vec![1.0, -1.0, 1.0],
                 vec![0.0, t_undamped / 6.0, t_undamped / 3.0],
             ),
-            Self::Sna { negative } => {
-                let n = *negative;
-                if !(n.is_finite() && n > 0.0 && n <= 2.0) {
-                    return Err(ShaperError::Parameter {
-                        name: "negative".into(),
-                        value: n.to_string(),
-                        allowed: "a negative-impulse magnitude in (0, 2]".into(),
-                    });
-                }
-                let b = -n;
-                let a = (1.0 - b) / 2.0;
-                let w = 2.0 * PI * freq_hz;
-                (
-                    vec![a, b, a],
-                    vec![
-                        0.0,
-                        (-b / (2.0 * a)).acos() / w,
-                        (b * b / (2.0 * a * a) - 1.0).acos() / w,
-                    ],
-                )
-            }
+            Self::Sna { negative } => sna(*negative, freq_hz)?,
             Self::Custom(_) | Self::Si { .. } => unreachable!("handled above"),
         };
         let sum: f64 = amps.iter().sum();
@@ -295,6 +282,30 @@ impl ShaperKind {
             })
             .collect())
     }
+}
+
+/// The SNA shaper's amplitudes and times for a negative impulse of size
+/// `negative` in (0, 2] at `freq_hz`, before normalisation.
+fn sna(negative: f64, freq_hz: f64) -> Result<(Vec<f64>, Vec<f64>), ShaperError> {
+    let n = negative;
+    if !(n.is_finite() && n > 0.0 && n <= 2.0) {
+        return Err(ShaperError::Parameter {
+            name: "negative".into(),
+            value: n.to_string(),
+            allowed: "a negative-impulse magnitude in (0, 2]".into(),
+        });
+    }
+    let b = -n;
+    let a = (1.0 - b) / 2.0;
+    let w = 2.0 * PI * freq_hz;
+    Ok((
+        vec![a, b, a],
+        vec![
+            0.0,
+            (-b / (2.0 * a)).acos() / w,
+            (b * b / (2.0 * a * a) - 1.0).acos() / w,
+        ],
+    ))
 }
 
 /// The closed-form EI family at tolerance `v`, before normalisation.

@@ -210,22 +210,7 @@ fn map_ui(
             y0 + ((plot.bottom() - p.y) / plot.height()) as f64 * (y1 - y0),
         )
     };
-    // cells centred on the grid points, clipped to the box
-    let edges = |v: &[f64]| -> Vec<f64> {
-        let mut e = vec![v[0]];
-        e.extend(v.windows(2).map(|w| 0.5 * (w[0] + w[1])));
-        e.push(v[v.len() - 1]);
-        e
-    };
-    let (ex, ey) = (edges(&maps.x), edges(&maps.y));
-    for (j, row) in z.iter().enumerate() {
-        for (i, v) in row.iter().enumerate() {
-            let [r, g, b] = colour(v / CAP_PCT);
-            let cell =
-                egui::Rect::from_two_pos(to_screen(ex[i], ey[j]), to_screen(ex[i + 1], ey[j + 1]));
-            painter.rect_filled(cell.expand(0.3), 0.0, egui::Color32::from_rgb(r, g, b));
-        }
-    }
+    paint_cells(&painter, maps, z, &to_screen);
     // the tolerance contour, from grid coordinates
     let at_grid = |gi: f64, gj: f64| {
         let lerp = |v: &[f64], g: f64| {
@@ -290,6 +275,31 @@ fn map_ui(
     };
     ui.monospace(readout);
     (picked, plot)
+}
+
+/// The residual's cells, each centred on its grid point and clipped to the
+/// box, coloured on the map's scale.
+fn paint_cells(
+    painter: &egui::Painter,
+    maps: &ExploreMaps,
+    z: &[Vec<f64>],
+    to_screen: &dyn Fn(f64, f64) -> egui::Pos2,
+) {
+    let edges = |v: &[f64]| -> Vec<f64> {
+        let mut e = vec![v[0]];
+        e.extend(v.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+        e.push(v[v.len() - 1]);
+        e
+    };
+    let (ex, ey) = (edges(&maps.x), edges(&maps.y));
+    for (j, row) in z.iter().enumerate() {
+        for (i, v) in row.iter().enumerate() {
+            let [r, g, b] = colour(v / CAP_PCT);
+            let cell =
+                egui::Rect::from_two_pos(to_screen(ex[i], ey[j]), to_screen(ex[i + 1], ey[j + 1]));
+            painter.rect_filled(cell.expand(0.3), 0.0, egui::Color32::from_rgb(r, g, b));
+        }
+    }
 }
 
 /// Round ticks and the axis titles with units.
