@@ -175,3 +175,99 @@ fn the_reference_in_docs_is_the_schemas() {
         }
     }
 }
+
+#[test]
+fn each_motion_keys_where_names_the_kinds_the_loader_takes_it_for() {
+    let quoted_kinds = |text: &str| -> BTreeSet<String> {
+        text.split('"')
+            .skip(1)
+            .step_by(2)
+            .filter(|w| schema::MOTION_KINDS.contains(w))
+            .map(str::to_string)
+            .collect()
+    };
+    for k in KEYS.iter().filter(|k| k.key.starts_with("motion.")) {
+        let name = &k.key["motion.".len()..];
+        if name == "kind" {
+            continue;
+        }
+        let takes: BTreeSet<String> = schema::MOTION_KEYS
+            .iter()
+            .filter(|(_, keys)| keys.contains(&name))
+            .map(|(kind, _)| kind.to_string())
+            .collect();
+        assert!(!takes.is_empty(), "{}: no kind takes it", k.key);
+        let everywhere = takes.len() == schema::MOTION_KINDS.len();
+        let named = quoted_kinds(k.only);
+        if everywhere {
+            assert!(
+                k.only.is_empty(),
+                "{}: every kind takes it, its where says {:?}",
+                k.key,
+                k.only
+            );
+        } else {
+            assert_eq!(named, takes, "{}: its where says {:?}", k.key, k.only);
+        }
+    }
+    // and the loader refuses a key of another kind, naming the kind's keys
+    for (kind, keys) in schema::MOTION_KEYS {
+        let other = schema::MOTION_KEYS
+            .iter()
+            .flat_map(|(_, k)| k.iter())
+            .find(|k| !keys.contains(k))
+            .expect("a key this kind does not take");
+        // a value of the key's own form: its default or example
+        let key = KEYS
+            .iter()
+            .find(|k| k.key == format!("motion.{other}"))
+            .expect("in the schema");
+        let value = match (key.default, key.form) {
+            (Fallback::Is(v) | Fallback::Required(v), _) => v,
+            (_, Form::List) => "[0.1, 0.0]",
+            _ => "1.0",
+        };
+        let text =
+            format!("[beam]\nlength = 0.5\n[motion]\nkind = \"{kind}\"\n{other} = {value}\n");
+        let err = beamlab::scene::load_str(&text, "t.toml", &[])
+            .err()
+            .unwrap_or_else(|| panic!("{kind} took motion.{other}"))
+            .to_string();
+        assert!(err.contains(&format!("motion.{other}")), "{err}");
+        assert!(err.contains(&format!("only {}", keys.join(", "))), "{err}");
+    }
+}
+
+#[test]
+fn the_shaper_options_refuse_what_the_schema_refuses_and_take_its_edges() {
+    let load = |shaper: &str| {
+        let text = format!("[beam]\nlength = 0.5\n[shaper]\n{shaper}\n");
+        beamlab::scene::load_str(&text, "t.toml", &[]).map_err(|e| e.to_string())
+    };
+    for (given, key) in [
+        ("kind = \"ei\"\ntolerance = 0.3", "shaper.tolerance"),
+        ("kind = \"ei\"\ntolerance = 0.0", "shaper.tolerance"),
+        ("kind = \"sna\"\nnegative = 2.5", "shaper.negative"),
+        ("kind = \"zv\"\nrounding = 0.2", "shaper.rounding"),
+        ("kind = \"zvdn\"\norder = 9", "shaper.order"),
+    ] {
+        let err = load(given).expect_err(given);
+        let allowed = schema::key(key).expect("in the schema").allowed();
+        assert!(
+            err.contains(key) && err.contains(&allowed),
+            "{given}: {err}"
+        );
+        assert!(
+            err.starts_with("t.toml:"),
+            "{given}: no file and line in {err}"
+        );
+    }
+    for edge in [
+        "kind = \"ei\"\ntolerance = 0.2",
+        "kind = \"sna\"\nnegative = 2.0",
+        "kind = \"zv\"\nrounding = 0.1",
+        "kind = \"zvdn\"\norder = 0",
+    ] {
+        load(edge).unwrap_or_else(|e| panic!("{edge}: {e}"));
+    }
+}

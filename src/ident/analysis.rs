@@ -131,66 +131,10 @@ pub fn identify(
     opts: &IdentifyOptions,
 ) -> Result<Identification, IdentError> {
     let n = output.len();
-    if n < 32 {
-        return Err(IdentError::TooShort(format!(
-            "{n} samples; at least 32 are needed"
-        )));
-    }
-    if !(rate_hz.is_finite() && rate_hz > 0.0) {
-        return Err(IdentError::Record(format!(
-            "sample rate {rate_hz} Hz: expected a positive rate"
-        )));
-    }
-    if output.iter().any(|v| !v.is_finite())
-        || input.is_some_and(|x| x.iter().any(|v| !v.is_finite()))
-    {
-        return Err(IdentError::Record(
-            "the record holds a value that is not finite".into(),
-        ));
-    }
+    let band = check_record(input, output, rate_hz, opts)?;
     let duration_s = n as f64 / rate_hz;
-    let nyquist = 0.5 * rate_hz;
-    let band = match opts.band_hz {
-        Some((lo, hi)) => {
-            if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo) {
-                return Err(IdentError::Band(format!(
-                    "band {lo}–{hi} Hz: expected 0 ≤ low < high"
-                )));
-            }
-            if hi > nyquist {
-                return Err(IdentError::Band(format!(
-                    "band {lo}–{hi} Hz: its top is above the Nyquist frequency {} Hz of a record sampled at {} Hz",
-                    format_rate(nyquist),
-                    format_rate(rate_hz)
-                )));
-            }
-            (lo, hi)
-        }
-        None => ((3.0 / duration_s).max(0.05), 0.98 * nyquist),
-    };
-    let (ymin, ymax) = output
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    if ymax - ymin <= 1e-12 * ymax.abs().max(ymin.abs()) {
-        return Err(IdentError::NoSignal(format!(
-            "the output is constant ({ymin}) over all {n} samples"
-        )));
-    }
     let mut notes = Vec::new();
-    // the output as the methods take it
-    let y: Vec<f64> = match (opts.output_kind, input, opts.input_kind) {
-        (OutputKind::Absolute, Some(x), InputKind::Position) => {
-            output.iter().zip(x).map(|(a, h)| a - h).collect()
-        }
-        (OutputKind::Absolute, _, _) => {
-            return Err(IdentError::Record(
-                "an absolute output needs the hub position (--input COL --input-kind position) to subtract".into(),
-            ));
-        }
-        _ => output.to_vec(),
-    };
+    let y = output_for_methods(input, output, opts)?;
     let t0_s = t_s.first().copied().unwrap_or(0.0);
     let stop = input.and_then(hub_stops);
     if input.is_some() && stop.is_none() {
@@ -253,21 +197,7 @@ pub fn identify(
         nrmse = f.nrmse;
     }
     if merged.is_empty() {
-        let strongest = left_out
-            .first()
-            .map(|l| {
-                format!(
-                    " (the strongest candidate, {:.4} Hz: {})",
-                    l.freq_hz, l.reason
-                )
-            })
-            .unwrap_or_default();
-        return Err(IdentError::NoSignal(format!(
-            "no resonance stands {MIN_SNR_DB} dB above the noise floor between {:.3} and {:.3} Hz in {n} samples at {} Hz{strongest}",
-            band.0,
-            band.1,
-            format_rate(rate_hz)
-        )));
+        return Err(no_resonance(&left_out, band, n, rate_hz));
     }
     let k = opts.modes.max(1).min(merged.len());
     let more_modes = merged.split_off(k);
@@ -282,6 +212,107 @@ pub fn identify(
         hub_stops_s: stop.map(|s| t0_s + s as f64 / rate_hz),
         notes,
     })
+}
+
+/// The output as the methods take it: relative to the hub where it is
+/// absolute (which needs the hub's position), else as it is.
+fn output_for_methods(
+    input: Option<&[f64]>,
+    output: &[f64],
+    opts: &IdentifyOptions,
+) -> Result<Vec<f64>, IdentError> {
+    Ok(match (opts.output_kind, input, opts.input_kind) {
+        (OutputKind::Absolute, Some(x), InputKind::Position) => {
+            output.iter().zip(x).map(|(a, h)| a - h).collect()
+        }
+        (OutputKind::Absolute, _, _) => {
+            return Err(IdentError::Record(
+                "an absolute output needs the hub position (--input COL --input-kind position) to subtract".into(),
+            ));
+        }
+        _ => output.to_vec(),
+    })
+}
+
+/// Refuses a record the methods cannot take (too short, a bad rate, a
+/// value not finite, a band outside (0, Nyquist], a constant output), and
+/// gives the band to search (the one asked for, else from three cycles
+/// over the record to just under Nyquist).
+fn check_record(
+    input: Option<&[f64]>,
+    output: &[f64],
+    rate_hz: f64,
+    opts: &IdentifyOptions,
+) -> Result<(f64, f64), IdentError> {
+    let n = output.len();
+    if n < 32 {
+        return Err(IdentError::TooShort(format!(
+            "{n} samples; at least 32 are needed"
+        )));
+    }
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(IdentError::Record(format!(
+            "sample rate {rate_hz} Hz: expected a positive rate"
+        )));
+    }
+    if output.iter().any(|v| !v.is_finite())
+        || input.is_some_and(|x| x.iter().any(|v| !v.is_finite()))
+    {
+        return Err(IdentError::Record(
+            "the record holds a value that is not finite".into(),
+        ));
+    }
+    let duration_s = n as f64 / rate_hz;
+    let nyquist = 0.5 * rate_hz;
+    let band = match opts.band_hz {
+        Some((lo, hi)) => {
+            if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && hi > lo) {
+                return Err(IdentError::Band(format!(
+                    "band {lo}–{hi} Hz: expected 0 ≤ low < high"
+                )));
+            }
+            if hi > nyquist {
+                return Err(IdentError::Band(format!(
+                    "band {lo}–{hi} Hz: its top is above the Nyquist frequency {} Hz of a record sampled at {} Hz",
+                    format_rate(nyquist),
+                    format_rate(rate_hz)
+                )));
+            }
+            (lo, hi)
+        }
+        None => ((3.0 / duration_s).max(0.05), 0.98 * nyquist),
+    };
+    let (ymin, ymax) = output
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    if ymax - ymin <= 1e-12 * ymax.abs().max(ymin.abs()) {
+        return Err(IdentError::NoSignal(format!(
+            "the output is constant ({ymin}) over all {n} samples"
+        )));
+    }
+    Ok(band)
+}
+
+/// Why nothing was identified: no resonance above the noise floor in the
+/// band, with the strongest candidate left out and why.
+fn no_resonance(left_out: &[LeftOut], band: (f64, f64), n: usize, rate_hz: f64) -> IdentError {
+    let strongest = left_out
+        .first()
+        .map(|l| {
+            format!(
+                " (the strongest candidate, {:.4} Hz: {})",
+                l.freq_hz, l.reason
+            )
+        })
+        .unwrap_or_default();
+    IdentError::NoSignal(format!(
+        "no resonance stands {MIN_SNR_DB} dB above the noise floor between {:.3} and {:.3} Hz in {n} samples at {} Hz{strongest}",
+        band.0,
+        band.1,
+        format_rate(rate_hz)
+    ))
 }
 
 /// The free decay `seg` (from `t0_s`): the damped-sinusoid fit, each mode

@@ -226,34 +226,8 @@ pub fn fit_modal(
             points.len(),
         )));
     }
-    let nearest = |f: f64| -> usize {
-        (0..k)
-            .min_by(|&a, &b| {
-                (f - init[a].freq_hz)
-                    .abs()
-                    .total_cmp(&(f - init[b].freq_hz).abs())
-            })
-            .expect("at least one mode")
-    };
-    let owner: Vec<usize> = points.iter().map(|&i| nearest(freqs[i])).collect();
     let input = |i: usize| ringing.map_or(Complex64::new(1.0, 0.0), |r| r.input[i]);
-    // each mode's input level: its bins are weighed against it, so a fit in
-    // the output's terms keeps the scale of one in H's
-    let mut level = vec![0.0f64; k];
-    for (&i, &r) in points.iter().zip(&owner) {
-        level[r] = level[r].max(input(i).norm());
-    }
-    // each point weighted by the inverse of its mode's peak height (and its
-    // input level), so a weak mode counts as much as a strong one
-    let weights: Vec<f64> = owner
-        .iter()
-        .map(|&r| {
-            let m = &init[r];
-            let w = 2.0 * std::f64::consts::PI * m.freq_hz;
-            let peak = (m.residue / (2.0 * m.damping_ratio * w * w)).abs();
-            1.0 / (peak * level[r]).max(1e-300)
-        })
-        .collect();
+    let (level, weights) = levels_and_weights(freqs, &points, init, &input);
     let duration_s = ringing.map_or(0.0, |r| r.duration_s);
     // the ringing terms are carried per unit of the mode's input level and
     // of its ω, so that all the parameters have the residue's scale
@@ -301,8 +275,13 @@ pub fn fit_modal(
         r
     };
     let p = levenberg_marquardt(p, residuals);
-    let mut fit = unpack(&p);
-    // a mode the fit pushed out of the band was not a mode of the data
+    in_band_modes(unpack(&p), (f_lo, f_hi))
+}
+
+/// The fit's modes within `band` (Hz), by frequency, with their ringing
+/// terms: a mode the fit pushed out of the band, or to ζ ≥ 0.5, was not a
+/// mode of the data.
+fn in_band_modes(mut fit: ModalFit, (f_lo, f_hi): (f64, f64)) -> Result<ModalFit, IdentError> {
     let mut pairs: Vec<(FittedMode, [f64; 4])> = fit
         .modes
         .iter()
@@ -318,6 +297,47 @@ pub fn fit_modal(
     }
     (fit.modes, fit.ringing) = pairs.into_iter().unzip();
     Ok(fit)
+}
+
+/// Each mode's input level (the largest |input| over the points nearest
+/// it, so a fit in the output's terms keeps the scale of one in H's), and
+/// each point's weight: the inverse of its mode's peak height times that
+/// level, so a weak mode counts as much as a strong one.
+fn levels_and_weights(
+    freqs: &[f64],
+    points: &[usize],
+    init: &[FittedMode],
+    input: &dyn Fn(usize) -> Complex64,
+) -> (Vec<f64>, Vec<f64>) {
+    let k = init.len();
+    let nearest = |f: f64| -> usize {
+        (0..k)
+            .min_by(|&a, &b| {
+                (f - init[a].freq_hz)
+                    .abs()
+                    .total_cmp(&(f - init[b].freq_hz).abs())
+            })
+            .expect("at least one mode")
+    };
+    let owner: Vec<usize> = points.iter().map(|&i| nearest(freqs[i])).collect();
+    // each mode's input level: its bins are weighed against it, so a fit in
+    // the output's terms keeps the scale of one in H's
+    let mut level = vec![0.0f64; k];
+    for (&i, &r) in points.iter().zip(&owner) {
+        level[r] = level[r].max(input(i).norm());
+    }
+    // each point weighted by the inverse of its mode's peak height (and its
+    // input level), so a weak mode counts as much as a strong one
+    let weights: Vec<f64> = owner
+        .iter()
+        .map(|&r| {
+            let m = &init[r];
+            let w = 2.0 * std::f64::consts::PI * m.freq_hz;
+            let peak = (m.residue / (2.0 * m.damping_ratio * w * w)).abs();
+            1.0 / (peak * level[r]).max(1e-300)
+        })
+        .collect();
+    (level, weights)
 }
 
 /// Levenberg–Marquardt from `p` on the residual vector `residuals`, with a

@@ -110,43 +110,15 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
         .next()
         .ok_or_else(|| bad("the file has no header line".into()))?;
     let sep = separator_of(header);
-    let decimal_comma = sep == ';';
     let headers: Vec<&str> = header
         .split(sep)
         .map(|h| h.trim().trim_matches('"'))
         .collect();
-    let find = |name: &str| -> Result<(usize, Option<f64>), IdentError> {
-        headers
-            .iter()
-            .enumerate()
-            .find_map(|(i, h)| {
-                let (base, scale) = unit_of(h);
-                (*h == name || base == name).then_some((i, scale))
-            })
-            .ok_or_else(|| {
-                bad(format!(
-                    "no column \"{name}\"; the columns are: {}",
-                    headers.join(", ")
-                ))
-            })
-    };
-    let (ti, tscale) = find(&cols.time)?;
-    let tscale = tscale.or(cols.time_scale).unwrap_or(1.0);
-    let input = match &cols.input {
-        Some(name) => {
-            let (i, s) = find(name)?;
-            Some((i, s.or(cols.input_scale).unwrap_or(1.0)))
-        }
-        None => None,
-    };
-    if cols.outputs.is_empty() {
-        return Err(bad("no output column given (--output COL)".into()));
-    }
-    let outs: Vec<(usize, f64)> = cols
-        .outputs
-        .iter()
-        .map(|c| find(c).map(|(i, s)| (i, s.or(cols.output_scale).unwrap_or(1.0))))
-        .collect::<Result<_, _>>()?;
+    let Found {
+        time: (ti, tscale),
+        input,
+        outputs: outs,
+    } = find_columns(&headers, cols).map_err(bad)?;
     let mut t = Vec::new();
     let mut inp = Vec::new();
     let mut outputs: Vec<Vec<f64>> = vec![Vec::new(); outs.len()];
@@ -159,28 +131,7 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
             let name = headers.get(i).copied().unwrap_or("?");
             let raw = cells.get(i).copied().unwrap_or("");
             let at = format!("line {lineno}, column {} (\"{name}\")", i + 1);
-            if raw.is_empty() {
-                return Err(bad(format!("{at} is empty")));
-            }
-            let text: std::borrow::Cow<str> = if decimal_comma && raw.contains(',') {
-                raw.replace(',', ".").into()
-            } else {
-                raw.into()
-            };
-            let v: f64 = text.parse().map_err(|_| {
-                bad(format!(
-                    "{at}: \"{raw}\" is not a number{}",
-                    if sep == ',' && raw.contains(';') {
-                        " (is the separator ';'? the header decides)"
-                    } else {
-                        ""
-                    }
-                ))
-            })?;
-            if !v.is_finite() {
-                return Err(bad(format!("{at}: {raw} is not a finite number")));
-            }
-            Ok(v)
+            parse_cell(raw, sep, &at).map_err(bad)
         };
         let tv = cell(ti)? * tscale;
         if let Some(&prev) = t.last()
@@ -206,42 +157,17 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
             t.len()
         )));
     }
-    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    steps.sort_by(f64::total_cmp);
-    let dt = steps[steps.len() / 2];
-    if let Some(i) = (1..t.len()).find(|&i| t[i] - t[i - 1] > MAX_GAP_STEPS * dt) {
-        return Err(bad(format!(
-            "a gap of {:.6} s between t = {} s and t = {} s (data rows {} and {}) is more than {MAX_GAP_STEPS} sample periods of {:.6} s: split the record there",
-            t[i] - t[i - 1],
-            t[i - 1],
-            t[i],
-            i,
-            i + 1,
-            dt
-        )));
-    }
+    let (steps, dt) = median_step(&t).map_err(bad)?;
     let mut warnings = Vec::new();
-    let jitter = t
-        .iter()
-        .enumerate()
-        .map(|(i, ti)| ti - (t[0] + i as f64 * (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64))
-        .fold(0.0f64, |m, d| m.max(d.abs()));
     let max_step_dev = steps.iter().map(|s| (s - dt).abs()).fold(0.0f64, f64::max);
     let (t_uniform, input, outputs, rate_hz) = if max_step_dev <= UNIFORM_TOLERANCE * dt {
         let dt_mean = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
         let input = input.map(|_| inp);
         (t, input, outputs, 1.0 / dt_mean)
     } else {
+        warnings.push(jitter_warning(&t, &steps, dt));
         let n = ((t[t.len() - 1] - t[0]) / dt).floor() as usize + 1;
         let grid: Vec<f64> = (0..n).map(|k| t[0] + k as f64 * dt).collect();
-        warnings.push(format!(
-            "the timestamps are not uniform (steps from {:.4} to {:.4} ms around the median {:.4} ms, up to {:.4} ms off a uniform clock): resampled to a uniform {} Hz grid by a cubic spline",
-            1e3 * steps[0],
-            1e3 * steps[steps.len() - 1],
-            1e3 * dt,
-            1e3 * jitter,
-            super::format_rate(1.0 / dt)
-        ));
         let input = input.map(|_| resample_uniform(&t, &inp, &grid));
         let outputs = outputs
             .iter()
@@ -256,4 +182,121 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
         outputs: cols.outputs.iter().cloned().zip(outputs).collect(),
         warnings,
     })
+}
+
+/// The columns a record reads, each as (index, the scale its unit brings).
+struct Found {
+    time: (usize, f64),
+    input: Option<(usize, f64)>,
+    outputs: Vec<(usize, f64)>,
+}
+
+/// Where `cols`' columns are among the header's names, each with the scale
+/// its unit brings (a name's bracketed unit, else the one given, else 1).
+fn find_columns(headers: &[&str], cols: &CsvColumns) -> Result<Found, String> {
+    let find = |name: &str| -> Result<(usize, Option<f64>), String> {
+        headers
+            .iter()
+            .enumerate()
+            .find_map(|(i, h)| {
+                let (base, scale) = unit_of(h);
+                (*h == name || base == name).then_some((i, scale))
+            })
+            .ok_or_else(|| {
+                format!(
+                    "no column \"{name}\"; the columns are: {}",
+                    headers.join(", ")
+                )
+            })
+    };
+    let (ti, tscale) = find(&cols.time)?;
+    let tscale = tscale.or(cols.time_scale).unwrap_or(1.0);
+    let input = match &cols.input {
+        Some(name) => {
+            let (i, s) = find(name)?;
+            Some((i, s.or(cols.input_scale).unwrap_or(1.0)))
+        }
+        None => None,
+    };
+    if cols.outputs.is_empty() {
+        return Err("no output column given (--output COL)".into());
+    }
+    let outs = cols
+        .outputs
+        .iter()
+        .map(|c| find(c).map(|(i, s)| (i, s.or(cols.output_scale).unwrap_or(1.0))))
+        .collect::<Result<_, _>>()?;
+    Ok(Found {
+        time: (ti, tscale),
+        input,
+        outputs: outs,
+    })
+}
+
+/// A cell's number: a decimal comma read as a point under the ';'
+/// separator; empty, unreadable or non-finite cells refused, saying `at`
+/// (line, column and its name).
+fn parse_cell(raw: &str, sep: char, at: &str) -> Result<f64, String> {
+    if raw.is_empty() {
+        return Err(format!("{at} is empty"));
+    }
+    let text: std::borrow::Cow<str> = if sep == ';' && raw.contains(',') {
+        raw.replace(',', ".").into()
+    } else {
+        raw.into()
+    };
+    let v: f64 = text.parse().map_err(|_| {
+        format!(
+            "{at}: \"{raw}\" is not a number{}",
+            if sep == ',' && raw.contains(';') {
+                " (is the separator ';'? the header decides)"
+            } else {
+                ""
+            }
+        )
+    })?;
+    if !v.is_finite() {
+        return Err(format!("{at}: {raw} is not a finite number"));
+    }
+    Ok(v)
+}
+
+/// The record's steps, sorted, and their median (s); a gap of more than
+/// `MAX_GAP_STEPS` median steps is refused (the record should be split
+/// there).
+fn median_step(t: &[f64]) -> Result<(Vec<f64>, f64), String> {
+    let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    let dt = steps[steps.len() / 2];
+    if let Some(i) = (1..t.len()).find(|&i| t[i] - t[i - 1] > MAX_GAP_STEPS * dt) {
+        return Err(format!(
+            "a gap of {:.6} s between t = {} s and t = {} s (data rows {} and {}) is more than {MAX_GAP_STEPS} sample periods of {:.6} s: split the record there",
+            t[i] - t[i - 1],
+            t[i - 1],
+            t[i],
+            i,
+            i + 1,
+            dt
+        ));
+    }
+    Ok((steps, dt))
+}
+
+/// What resampling a jittered clock onto a uniform grid of step `dt` says:
+/// the steps' spread and the largest offset from a uniform clock.
+fn jitter_warning(t: &[f64], sorted_steps: &[f64], dt: f64) -> String {
+    let n = t.len();
+    let jitter = t
+        .iter()
+        .enumerate()
+        .map(|(i, ti)| ti - (t[0] + i as f64 * (t[n - 1] - t[0]) / (n - 1) as f64))
+        .fold(0.0f64, |m, d| m.max(d.abs()));
+    format!(
+        "the timestamps are not uniform (steps from {:.4} to {:.4} ms around the median {:.4} ms, up to {:.4} ms off a uniform clock): resampled to a uniform {} Hz grid by a cubic spline",
+        1e3 * sorted_steps[0],
+        1e3 * sorted_steps[sorted_steps.len() - 1],
+        1e3 * dt,
+        1e3 * jitter,
+        super::format_rate(1.0 / dt)
+    )
 }

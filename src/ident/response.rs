@@ -140,48 +140,8 @@ pub(super) fn analyse_frf(
     candidates: &mut Vec<IdentifiedMode>,
     left_out: &mut Vec<LeftOut>,
 ) -> Option<FrfAnalysis> {
-    // H from the whole record (the resolution a lightly damped mode needs)
-    let mut frf = h1(x, y, rate_hz, opts.input_kind, 1).ok()?;
-    if averaged {
-        let welch = h1(x, y, rate_hz, opts.input_kind, 8).ok()?;
-        frf.coherence = frf
-            .freqs_hz
-            .iter()
-            .map(|f| interpolate(&welch.freqs_hz, &welch.coherence, *f))
-            .collect();
-    }
-    if opts.output_kind == OutputKind::Acceleration {
-        // absolute acceleration over hub acceleration is 1 − ω² H
-        for (h, f) in frf.h.iter_mut().zip(&frf.freqs_hz) {
-            let w = 2.0 * std::f64::consts::PI * f;
-            *h = if w > 0.0 {
-                (*h - 1.0) / (-w * w)
-            } else {
-                Complex64::new(0.0, 0.0)
-            };
-        }
-    }
-    let in_band = |f: f64| f >= band.0 && f <= band.1;
-    let top = frf
-        .freqs_hz
-        .iter()
-        .zip(&frf.input_level)
-        .filter(|(f, _)| in_band(**f))
-        .map(|(_, l)| *l)
-        .fold(0.0, f64::max);
-    // input power above a floor 40 dB under its peak, and within 20 dB of
-    // the strongest bin near it: between a multisine's lines (or in a move's
-    // spectral notches) the input is leakage, and the response there is the
-    // record's unfinished ringing divided by almost nothing. The Welch
-    // coherence is not a mask: its short segments smear a lightly damped
-    // resonance and pull the coherence down exactly there
-    let local = local_max(&frf.input_level, LOCAL_INPUT_BINS);
-    let keep: Vec<bool> = frf
-        .freqs_hz
-        .iter()
-        .zip(frf.input_level.iter().zip(&local))
-        .map(|(f, (l, near))| in_band(*f) && *l >= 1e-2 * top && *l >= 0.1 * near)
-        .collect();
+    let frf = response_of(x, y, rate_hz, opts, averaged)?;
+    let keep = bins_with_input(&frf, band);
     // forward selection: the candidates in order of prominence, each kept
     // only if the joint fit with it passes the quality test for every mode,
     // so a ripple or a spike beside a mode never becomes one
@@ -261,6 +221,64 @@ pub(super) fn analyse_frf(
         averaged,
         nrmse,
     })
+}
+
+/// The frequency response H₁ from the whole record (the resolution a
+/// lightly damped mode needs), with the coherence of 8 Welch segments when
+/// `averaged`; an absolute acceleration's taken back to a deflection's.
+fn response_of(
+    x: &[f64],
+    y: &[f64],
+    rate_hz: f64,
+    opts: &IdentifyOptions,
+    averaged: bool,
+) -> Option<Frf> {
+    let mut frf = h1(x, y, rate_hz, opts.input_kind, 1).ok()?;
+    if averaged {
+        let welch = h1(x, y, rate_hz, opts.input_kind, 8).ok()?;
+        frf.coherence = frf
+            .freqs_hz
+            .iter()
+            .map(|f| interpolate(&welch.freqs_hz, &welch.coherence, *f))
+            .collect();
+    }
+    if opts.output_kind == OutputKind::Acceleration {
+        // absolute acceleration over hub acceleration is 1 − ω² H
+        for (h, f) in frf.h.iter_mut().zip(&frf.freqs_hz) {
+            let w = 2.0 * std::f64::consts::PI * f;
+            *h = if w > 0.0 {
+                (*h - 1.0) / (-w * w)
+            } else {
+                Complex64::new(0.0, 0.0)
+            };
+        }
+    }
+    Some(frf)
+}
+
+/// The bins the fit uses: in `band`, with input power above a floor 40 dB
+/// under its peak, and within 20 dB of the strongest bin near it.
+fn bins_with_input(frf: &Frf, band: (f64, f64)) -> Vec<bool> {
+    let in_band = |f: f64| f >= band.0 && f <= band.1;
+    let top = frf
+        .freqs_hz
+        .iter()
+        .zip(&frf.input_level)
+        .filter(|(f, _)| in_band(**f))
+        .map(|(_, l)| *l)
+        .fold(0.0, f64::max);
+    // input power above a floor 40 dB under its peak, and within 20 dB of
+    // the strongest bin near it: between a multisine's lines (or in a move's
+    // spectral notches) the input is leakage, and the response there is the
+    // record's unfinished ringing divided by almost nothing. The Welch
+    // coherence is not a mask: its short segments smear a lightly damped
+    // resonance and pull the coherence down exactly there
+    let local = local_max(&frf.input_level, LOCAL_INPUT_BINS);
+    frf.freqs_hz
+        .iter()
+        .zip(frf.input_level.iter().zip(&local))
+        .map(|(f, (l, near))| in_band(*f) && *l >= 1e-2 * top && *l >= 0.1 * near)
+        .collect()
 }
 
 /// The largest value within `half_width` places of each place.

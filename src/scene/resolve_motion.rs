@@ -3,7 +3,8 @@
 
 use super::SceneError;
 use super::context::Ctx;
-use super::file::SceneFile;
+use super::file::{MotionFile, SceneFile};
+use super::schema;
 use crate::motion::{
     Corner, CurveShape, Limits, MotionSpec, MoveProfile, Signal, Sweep, check_limit,
 };
@@ -31,71 +32,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
             })
             .collect()
     };
-    // keys that belong to other kinds are refused, so a typo'd kind does not go unnoticed
-    let allowed: &[&str] = match kind {
-        "hold" => &["from"],
-        "move" => &[
-            "from",
-            "to",
-            "duration",
-            "profile",
-            "start",
-            "max_velocity",
-            "max_acceleration",
-            "max_jerk",
-        ],
-        "path" => &[
-            "from",
-            "points",
-            "start",
-            "max_velocity",
-            "max_acceleration",
-            "max_jerk",
-            "corner",
-        ],
-        "drawn" => &[
-            "from",
-            "points",
-            "start",
-            "max_velocity",
-            "max_acceleration",
-        ],
-        "circle" => &["from", "center", "radius", "duration", "laps", "start"],
-        "figure8" => &["from", "center", "size", "duration", "laps", "start"],
-        "chirp" => &[
-            "from",
-            "axis",
-            "amplitude",
-            "f0",
-            "f1",
-            "duration",
-            "start",
-            "sweep",
-        ],
-        "multisine" => &["from", "axis", "amplitude", "freqs", "duration", "start"],
-        other => {
-            return Err(cx.invalid(
-                "motion.kind",
-                other,
-                "one of move, path, circle, figure8, drawn, chirp, multisine, hold",
-            ));
-        }
-    };
-    // (a kind switched by --set may leave the old kind's keys behind: allowed)
-    let kind_overridden = cx.overridden
-        && cx
-            .overrides
-            .iter()
-            .any(|o| o.trim_start().starts_with("motion.kind="));
-    for key in mo.given_keys() {
-        if !kind_overridden && key != "kind" && !allowed.contains(&key) {
-            return Err(cx.invalid(
-                &format!("motion.{key}"),
-                "given",
-                format!("only {} with kind = \"{kind}\"", allowed.join(", ")),
-            ));
-        }
-    }
+    check_kind_keys(cx, mo, kind)?;
     let axis = || match mo.axis.as_deref().unwrap_or("x") {
         "x" => Ok(0),
         "y" => Ok(1),
@@ -122,19 +59,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
             }
         }
         "path" => {
-            let corner = match &mo.corner {
-                None => Corner::Stop,
-                Some(toml::Value::String(s)) if s == "stop" => Corner::Stop,
-                Some(toml::Value::Float(r)) => Corner::Blend(*r),
-                Some(toml::Value::Integer(r)) => Corner::Blend(*r as f64),
-                Some(other) => {
-                    return Err(cx.invalid(
-                        "motion.corner",
-                        other,
-                        "\"stop\" or a blend radius > 0 m",
-                    ));
-                }
-            };
+            let corner = corner(cx, &mo.corner)?;
             MotionSpec::Path {
                 points_m: points("motion.points")?,
                 start_s,
@@ -169,30 +94,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
             }
         }
         "chirp" | "multisine" => {
-            let signal = if kind == "chirp" {
-                let sweep = match mo.sweep.as_deref().unwrap_or("linear") {
-                    "linear" => Sweep::Linear,
-                    "exponential" => Sweep::Exponential,
-                    other => {
-                        return Err(cx.invalid(
-                            "motion.sweep",
-                            other,
-                            "\"linear\" or \"exponential\"",
-                        ));
-                    }
-                };
-                Signal::Chirp {
-                    f0_hz: cx.number("motion.f0", mo.f0)?,
-                    f1_hz: cx.number("motion.f1", mo.f1)?,
-                    sweep,
-                }
-            } else {
-                Signal::Multisine {
-                    freqs_hz: mo.freqs.clone().ok_or_else(|| {
-                        cx.invalid("motion.freqs", "missing", "a list of frequencies in Hz")
-                    })?,
-                }
-            };
+            let signal = signal(cx, mo, kind)?;
             MotionSpec::Excitation {
                 from_m: from,
                 axis: axis()?,
@@ -204,4 +106,71 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
         }
         _ => unreachable!("kinds checked above"),
     })
+}
+
+/// Refuses a motion kind that is none, and the keys of other kinds
+/// (`schema::MOTION_KEYS`), so a typo'd kind does not go unnoticed; a kind
+/// switched by --set may leave the old kind's keys behind.
+fn check_kind_keys(cx: &Ctx, mo: &MotionFile, kind: &str) -> Result<(), SceneError> {
+    let allowed = schema::motion_keys(kind).ok_or_else(|| {
+        cx.invalid(
+            "motion.kind",
+            kind,
+            format!("one of {}", schema::MOTION_KINDS.join(", ")),
+        )
+    })?;
+    let kind_overridden = cx.overridden
+        && cx
+            .overrides
+            .iter()
+            .any(|o| o.trim_start().starts_with("motion.kind="));
+    for key in mo.given_keys() {
+        if !kind_overridden && key != "kind" && !allowed.contains(&key) {
+            return Err(cx.invalid(
+                &format!("motion.{key}"),
+                "given",
+                format!("only {} with kind = \"{kind}\"", allowed.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A path's corners: stopped at ("stop", the default), or blended with
+/// arcs of a radius (m).
+fn corner(cx: &Ctx, given: &Option<toml::Value>) -> Result<Corner, SceneError> {
+    Ok(match given {
+        None => Corner::Stop,
+        Some(toml::Value::String(s)) if s == "stop" => Corner::Stop,
+        Some(toml::Value::Float(r)) => Corner::Blend(*r),
+        Some(toml::Value::Integer(r)) => Corner::Blend(*r as f64),
+        Some(other) => {
+            return Err(cx.invalid("motion.corner", other, "\"stop\" or a blend radius > 0 m"));
+        }
+    })
+}
+
+/// An excitation's signal: a chirp's sweep from f0 to f1, or a multisine's
+/// frequencies.
+fn signal(cx: &Ctx, mo: &MotionFile, kind: &str) -> Result<Signal, SceneError> {
+    if kind == "chirp" {
+        let sweep = match mo.sweep.as_deref().unwrap_or("linear") {
+            "linear" => Sweep::Linear,
+            "exponential" => Sweep::Exponential,
+            other => {
+                return Err(cx.invalid("motion.sweep", other, "\"linear\" or \"exponential\""));
+            }
+        };
+        Ok(Signal::Chirp {
+            f0_hz: cx.number("motion.f0", mo.f0)?,
+            f1_hz: cx.number("motion.f1", mo.f1)?,
+            sweep,
+        })
+    } else {
+        Ok(Signal::Multisine {
+            freqs_hz: mo.freqs.clone().ok_or_else(|| {
+                cx.invalid("motion.freqs", "missing", "a list of frequencies in Hz")
+            })?,
+        })
+    }
 }

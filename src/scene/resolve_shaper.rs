@@ -3,7 +3,7 @@
 
 use super::SceneError;
 use super::context::Ctx;
-use super::file::SceneFile;
+use super::file::{SceneFile, ShaperFile};
 use crate::shaping::{ShaperKind, ShaperOptions};
 
 /// Frequency or damping of a shaper: the model's own, or given.
@@ -77,79 +77,8 @@ fn auto_or(
 
 pub(crate) fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, SceneError> {
     let s = &f.shaper;
-    let order = s.order.unwrap_or(2);
-    if !(0..=8).contains(&order) {
-        return Err(cx.invalid("shaper.order", order, "an integer in 0..=8"));
-    }
-    let vtol = s.tolerance.unwrap_or(crate::shaping::EI_VTOL);
-    if !(vtol.is_finite() && vtol > 0.0 && vtol <= 0.2) {
-        return Err(cx.invalid(
-            "shaper.tolerance",
-            vtol,
-            "a tolerable vibration in (0, 0.2]",
-        ));
-    }
-    let negative = s.negative.unwrap_or(0.5);
-    if !(negative.is_finite() && negative > 0.0 && negative <= 2.0) {
-        return Err(cx.invalid(
-            "shaper.negative",
-            negative,
-            "a negative-impulse magnitude in (0, 2]",
-        ));
-    }
-    let si_range = match s.range.as_deref() {
-        None => ShaperOptions::default().si_range,
-        Some([lo, hi])
-            if lo.is_finite() && hi.is_finite() && *lo > 0.0 && lo < hi && *hi <= 10.0 =>
-        {
-            [*lo, *hi]
-        }
-        Some(other) => {
-            return Err(cx.invalid(
-                "shaper.range",
-                format!("{other:?}"),
-                "[low, high], multiples of the design frequency with 0 < low < high ≤ 10",
-            ));
-        }
-    };
-    let opts = ShaperOptions {
-        order: order as u32,
-        vtol,
-        negative,
-        si_range,
-    };
-    let name = s.kind.as_deref().unwrap_or("none");
-    let kind = match name {
-        "none" => None,
-        "custom" => {
-            let times = s.times.clone().ok_or_else(|| {
-                cx.invalid(
-                    "shaper.times",
-                    "missing",
-                    "impulse times [0, ...] (s) for a custom shaper",
-                )
-            })?;
-            let amps = s.amplitudes.clone().ok_or_else(|| {
-                cx.invalid(
-                    "shaper.amplitudes",
-                    "missing",
-                    "impulse amplitudes summing to 1 for a custom shaper",
-                )
-            })?;
-            let list = crate::shaping::custom(&times, &amps).map_err(|e| match e {
-                crate::shaping::ShaperError::Parameter {
-                    name,
-                    value,
-                    allowed,
-                } => cx.invalid(&format!("shaper.{name}"), value, allowed),
-                other => cx.invalid("shaper.times", "given", other.to_string()),
-            })?;
-            Some(ShaperKind::Custom(list))
-        }
-        _ => Some(ShaperKind::parse(name, &opts).ok_or_else(|| {
-            cx.invalid("shaper.kind", name, format!("none, {}", ShaperKind::NAMES))
-        })?),
-    };
+    let opts = shaper_options(cx, s)?;
+    let kind = shaper_kind(cx, s, &opts)?;
     if kind
         .as_ref()
         .is_some_and(|k| !matches!(k, ShaperKind::Custom(_)))
@@ -174,10 +103,7 @@ pub(crate) fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, Sc
     };
     let rounding_s = match s.rounding {
         None => None,
-        Some(p) if p.is_finite() && p > 0.0 && p <= 0.1 => Some(p),
-        Some(p) => {
-            return Err(cx.invalid("shaper.rounding", p, "a controller period in (0, 0.1] s"));
-        }
+        given => Some(cx.number("shaper.rounding", given)?),
     };
     let tip_mass_range_kg = match s.tip_mass_range.as_deref() {
         None => None,
@@ -221,5 +147,75 @@ pub(crate) fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, Sc
         axes,
         rounding_s,
         tip_mass_range_kg,
+    })
+}
+
+/// The design options: ZVDⁿ's order, EI's and SI's tolerance, SNA's
+/// negative impulse (their ranges the schema's) and SI's frequency band.
+fn shaper_options(cx: &Ctx, s: &ShaperFile) -> Result<ShaperOptions, SceneError> {
+    let order = cx.number("shaper.order", s.order.map(|o| o as f64))?;
+    let vtol = cx.number("shaper.tolerance", s.tolerance)?;
+    let negative = cx.number("shaper.negative", s.negative)?;
+    let si_range = match s.range.as_deref() {
+        None => ShaperOptions::default().si_range,
+        Some([lo, hi])
+            if lo.is_finite() && hi.is_finite() && *lo > 0.0 && lo < hi && *hi <= 10.0 =>
+        {
+            [*lo, *hi]
+        }
+        Some(other) => {
+            return Err(cx.invalid(
+                "shaper.range",
+                format!("{other:?}"),
+                "[low, high], multiples of the design frequency with 0 < low < high ≤ 10",
+            ));
+        }
+    };
+    Ok(ShaperOptions {
+        order: order as u32,
+        vtol,
+        negative,
+        si_range,
+    })
+}
+
+/// The shaper `shaper.kind` names, None for "none"; a custom one from its
+/// impulse lists.
+fn shaper_kind(
+    cx: &Ctx,
+    s: &ShaperFile,
+    opts: &ShaperOptions,
+) -> Result<Option<ShaperKind>, SceneError> {
+    let name = s.kind.as_deref().unwrap_or("none");
+    Ok(match name {
+        "none" => None,
+        "custom" => {
+            let times = s.times.clone().ok_or_else(|| {
+                cx.invalid(
+                    "shaper.times",
+                    "missing",
+                    "impulse times [0, ...] (s) for a custom shaper",
+                )
+            })?;
+            let amps = s.amplitudes.clone().ok_or_else(|| {
+                cx.invalid(
+                    "shaper.amplitudes",
+                    "missing",
+                    "impulse amplitudes summing to 1 for a custom shaper",
+                )
+            })?;
+            let list = crate::shaping::custom(&times, &amps).map_err(|e| match e {
+                crate::shaping::ShaperError::Parameter {
+                    name,
+                    value,
+                    allowed,
+                } => cx.invalid(&format!("shaper.{name}"), value, allowed),
+                other => cx.invalid("shaper.times", "given", other.to_string()),
+            })?;
+            Some(ShaperKind::Custom(list))
+        }
+        _ => Some(ShaperKind::parse(name, opts).ok_or_else(|| {
+            cx.invalid("shaper.kind", name, format!("none, {}", ShaperKind::NAMES))
+        })?),
     })
 }

@@ -45,6 +45,8 @@ pub enum Range {
     NonNegative,
     /// Finite and within [lo, hi].
     Within(f64, f64),
+    /// Finite, > 0 and ≤ hi.
+    PositiveUpTo(f64),
 }
 
 impl Range {
@@ -56,6 +58,7 @@ impl Range {
                 Positive => x > 0.0,
                 NonNegative => x >= 0.0,
                 Within(lo, hi) => (lo..=hi).contains(&x),
+                PositiveUpTo(hi) => x > 0.0 && x <= hi,
             }
     }
 }
@@ -112,7 +115,7 @@ const fn k(
 
 use Fallback::{Derived, Is, Required};
 use Form::*;
-use Range::{Any, NonNegative, Positive, Within};
+use Range::{Any, NonNegative, Positive, PositiveUpTo, Within};
 
 const R: PhysicalBounds = PhysicalBounds::of();
 
@@ -149,6 +152,84 @@ pub const MOTION_KINDS: &[&str] = &[
     "chirp",
     "multisine",
 ];
+
+/// The motion keys each kind takes besides `kind`: the loader refuses the
+/// others, so a key of another kind (or a typo'd kind) does not go
+/// unnoticed. Each motion key's `only` names exactly these kinds (a test
+/// holds them together).
+pub const MOTION_KEYS: &[(&str, &[&str])] = &[
+    ("hold", &["from"]),
+    (
+        "move",
+        &[
+            "from",
+            "to",
+            "duration",
+            "profile",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+            "max_jerk",
+        ],
+    ),
+    (
+        "path",
+        &[
+            "from",
+            "points",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+            "max_jerk",
+            "corner",
+        ],
+    ),
+    (
+        "drawn",
+        &[
+            "from",
+            "points",
+            "start",
+            "max_velocity",
+            "max_acceleration",
+        ],
+    ),
+    (
+        "circle",
+        &["from", "center", "radius", "duration", "laps", "start"],
+    ),
+    (
+        "figure8",
+        &["from", "center", "size", "duration", "laps", "start"],
+    ),
+    (
+        "chirp",
+        &[
+            "from",
+            "axis",
+            "amplitude",
+            "f0",
+            "f1",
+            "duration",
+            "start",
+            "sweep",
+        ],
+    ),
+    (
+        "multisine",
+        &["from", "axis", "amplitude", "freqs", "duration", "start"],
+    ),
+];
+
+/// The motion keys (after `motion.`) that `kind` takes; None when it is no
+/// motion kind.
+pub fn motion_keys(kind: &str) -> Option<&'static [&'static str]> {
+    MOTION_KEYS
+        .iter()
+        .find(|(k, _)| *k == kind)
+        .map(|(_, keys)| *keys)
+}
+
 const SHAPER_KINDS: &[&str] = &[
     "none", "zv", "zvd", "zvdd", "zvdn", "mzv", "ei", "ei2", "ei3", "ei-fit", "ei2-fit", "ei3-fit",
     "si", "umzv", "sna", "custom",
@@ -222,8 +303,8 @@ pub const KEYS: &[Key] = &[
     k("model.nonlinear_modes", Integer, "", Is("3"), Within(1.0, 6.0), "model.nonlinear = true", "modes per direction that carry the cubic terms"),
     // [motion]
     k("motion.kind", Choice(MOTION_KINDS), "", Is("\"hold\""), Any, "", "what the hub's command does"),
-    k("motion.start", Number, "s", Is("0.0"), NonNegative, "", "when the motion begins"),
-    k("motion.from", List, "m", Is("[0.0, 0.0]"), Any, "kind = \"move\"", "where the move starts [x, y]"),
+    k("motion.start", Number, "s", Is("0.0"), NonNegative, "kind = \"move\", \"path\", \"drawn\", \"circle\", \"figure8\", \"chirp\", \"multisine\"", "when the motion begins"),
+    k("motion.from", List, "m", Is("[0.0, 0.0]"), Any, "", "where the hub starts (and holds, for \"hold\") [x, y]"),
     k("motion.to", List, "m", Is("[0.05, 0.0]"), Any, "kind = \"move\"", "where the move ends [x, y]"),
     k("motion.duration", Number, "s", Derived("a move: required unless its limits set it; a lap: 1 s (circle), 2 s (figure8); an excitation: 20 s"),
     Positive,
@@ -233,7 +314,7 @@ pub const KEYS: &[Key] = &[
     k("motion.profile", Choice(&["quintic", "cycloidal", "trapezoid", "scurve"]), "", Is("\"quintic\""), Any, "kind = \"move\"", "the move's profile"),
     k("motion.max_velocity", Number, "m/s", Required("0.5"), Positive, "kind = \"move\" (with limits), \"path\", \"drawn\"", "the speed limit"),
     k("motion.max_acceleration", Number, "m/s²", Required("5.0"), Positive, "kind = \"move\" (with limits), \"path\", \"drawn\"", "the acceleration limit"),
-    k("motion.max_jerk", Number, "m/s³", Derived("none (the s-curve needs one)"), Positive, "profile = \"scurve\"", "the jerk limit"),
+    k("motion.max_jerk", Number, "m/s³", Derived("none (the s-curve needs one)"), Positive, "kind = \"move\" (profile = \"scurve\"), \"path\"", "the jerk limit"),
     k("motion.points", List, "m", Required("[[0.0, 0.0], [0.1, 0.0], [0.1, 0.05]]"), Any, "kind = \"path\", \"drawn\"", "the waypoints, or the drawn stroke, as [x, y] pairs"),
     k("motion.corner", NumberOr("stop"), "m", Is("\"stop\""), Positive, "kind = \"path\"", "stop at each corner, or blend it with an arc of this radius"),
     k("motion.center", List, "m", Derived("motion.from"), Any, "kind = \"circle\", \"figure8\"", "the figure's centre [x, y]"),
@@ -252,12 +333,12 @@ pub const KEYS: &[Key] = &[
     k("shaper.damping", NumberOr("auto"), "", Is("\"auto\""), Within(0.0, 0.99), "shaper.kind ≠ \"none\"", "the design damping ratio; \"auto\": the model's"),
     k("shaper.modes", Integer, "", Is("1"), Within(1.0, 30.0), "shaper.kind ≠ \"none\"", "modes to shape (a shaper per mode, convolved; one programme for si)"),
     k("shaper.axes", Choice(&["per-axis", "common"]), "", Is("\"per-axis\""), Any, "model.kind = \"spatial\"", "a shaper per bending direction, or one for both"),
-    k("shaper.order", Integer, "", Is("2"), Within(1.0, 8.0), "shaper.kind = \"zvdn\"", "the ZVDⁿ order"),
-    k("shaper.rounding", Number, "s", Derived("none"), Positive, "shaper.kind ≠ \"none\"", "a controller period the impulse times are rounded to"),
-    k("shaper.tolerance", Number, "", Is("0.05"), Within(0.0, 1.0), "shaper.kind = \"ei\", \"ei2\", \"ei3\", \"si\"", "the tolerable vibration V (a fraction)"),
+    k("shaper.order", Integer, "", Is("2"), Within(0.0, 8.0), "shaper.kind = \"zvdn\"", "the ZVDⁿ order"),
+    k("shaper.rounding", Number, "s", Derived("none"), PositiveUpTo(0.1), "shaper.kind ≠ \"none\"", "a controller period the impulse times are rounded to"),
+    k("shaper.tolerance", Number, "", Is("0.05"), PositiveUpTo(0.2), "shaper.kind = \"ei\", \"ei2\", \"ei3\", \"si\"", "the tolerable vibration V (a fraction)"),
     k("shaper.range", List, "", Required("[0.85, 1.15]"), Positive, "shaper.kind = \"si\"", "SI's frequency band [low, high], as multiples of the design frequency"),
     k("shaper.tip_mass_range", List, "kg", Required("[0.0, 0.01]"), NonNegative, "shaper.kind = \"si\"", "SI for an uncertain payload: the tip masses [low, high]"),
-    k("shaper.negative", Number, "", Is("0.5"), Positive, "shaper.kind = \"sna\"", "the negative impulse's magnitude"),
+    k("shaper.negative", Number, "", Is("0.5"), PositiveUpTo(2.0), "shaper.kind = \"sna\"", "the negative impulse's magnitude"),
     k("shaper.times", List, "s", Required("[0.0, 0.14]"), NonNegative, "shaper.kind = \"custom\"", "the impulses' times"),
     k("shaper.amplitudes", List, "", Required("[0.5, 0.5]"), Any, "shaper.kind = \"custom\"", "the impulses' amplitudes (they sum to 1)"),
     // [sim]
@@ -297,6 +378,7 @@ impl Key {
             Positive => format!("a finite number > 0{}", in_unit(self.unit)),
             NonNegative => format!("a finite number ≥ 0{}", in_unit(self.unit)),
             Within(lo, hi) => format!("a number from {} to {}{unit}", readable(lo), readable(hi)),
+            PositiveUpTo(hi) => format!("a number > 0 and ≤ {}{unit}", readable(hi)),
         };
         match self.form {
             Number => number,

@@ -221,24 +221,7 @@ pub fn design_si_bands(bands: &[Band], vtol: f64) -> Result<Vec<Impulse>, Shaper
             .collect::<Vec<_>>()
             .join(", ")
     };
-    if bands.is_empty() {
-        return Err(bad("range", "none".into(), "at least one frequency band"));
-    }
-    for b in bands {
-        if !(b.lo_hz.is_finite() && b.hi_hz.is_finite() && b.lo_hz > 0.0 && b.hi_hz > b.lo_hz) {
-            return Err(bad(
-                "range",
-                format!("{}..{} Hz", b.lo_hz, b.hi_hz),
-                "0 < low < high, finite",
-            ));
-        }
-        if !(0.0..0.5).contains(&b.zeta) {
-            return Err(bad("damping", b.zeta.to_string(), "0 ≤ ζ < 0.5"));
-        }
-    }
-    if !(vtol > 0.0 && vtol < 1.0) {
-        return Err(bad("tolerance", vtol.to_string(), "a fraction 0 < V < 1"));
-    }
+    check_bands(bands, vtol)?;
     let lowest = bands
         .iter()
         .min_by(|p, q| p.lo_hz.total_cmp(&q.lo_hz))
@@ -268,44 +251,14 @@ pub fn design_si_bands(bands: &[Band], vtol: f64) -> Result<Vec<Impulse>, Shaper
             .iter()
             .flat_map(|b| b.grid(density).map(move |f| (f, b.zeta)))
             .collect();
-        // the shortest list of `count` impulses no longer than `limit_s`
-        let shortest = |count: usize, limit_s: f64| -> Option<Vec<Impulse>> {
-            // feasibility is not monotone in T for equally spaced impulses
-            // (their spacing can alias a frequency): scan up in steps of a
-            // twentieth of a period to the first feasible T, then bisect
-            // between it and the step before
-            let mut found = None;
-            let mut t = start_s;
-            while t <= limit_s + step {
-                if let Some(a) = amplitudes(count, t, &points, target) {
-                    found = Some((t, a));
-                    break;
-                }
-                t += step;
-            }
-            let (mut hi, mut amps) = found?;
-            let mut lo = (hi - step).max(0.0);
-            while hi - lo > 1e-4 * period {
-                let mid = 0.5 * (lo + hi);
-                match amplitudes(count, mid, &points, target) {
-                    Some(a) => {
-                        hi = mid;
-                        amps = a;
-                    }
-                    None => lo = mid,
-                }
-            }
-            Some(
-                amps.iter()
-                    .enumerate()
-                    .filter(|(_, a)| **a > 1e-12)
-                    .map(|(i, a)| Impulse {
-                        t_s: hi * i as f64 / (count - 1) as f64,
-                        amplitude: *a,
-                    })
-                    .collect(),
-            )
+        let scan = Scan {
+            start_s,
+            step_s: step,
+            period_s: period,
+            target,
+            points: &points,
         };
+        let shortest = |count: usize, limit_s: f64| scan.shortest(count, limit_s);
         // the fewest impulses first: its length bounds the others, which are
         // then tried in parallel (no longer than it: a longer one cannot win)
         let first = shortest(counts[0], 6.0 * period);
@@ -352,6 +305,88 @@ pub fn design_si_bands(bands: &[Band], vtol: f64) -> Result<Vec<Impulse>, Shaper
         ranges(),
         "bands whose design holds between its frequencies",
     ))
+}
+
+/// Refuses bands and a tolerance no SI design can take: each band finite
+/// with 0 < low < high and 0 ≤ ζ < 0.5, the tolerance in (0, 1).
+fn check_bands(bands: &[Band], vtol: f64) -> Result<(), ShaperError> {
+    let bad = |name: &str, value: String, allowed: &str| ShaperError::Parameter {
+        name: format!("si {name}"),
+        value,
+        allowed: allowed.into(),
+    };
+    if bands.is_empty() {
+        return Err(bad("range", "none".into(), "at least one frequency band"));
+    }
+    for b in bands {
+        if !(b.lo_hz.is_finite() && b.hi_hz.is_finite() && b.lo_hz > 0.0 && b.hi_hz > b.lo_hz) {
+            return Err(bad(
+                "range",
+                format!("{}..{} Hz", b.lo_hz, b.hi_hz),
+                "0 < low < high, finite",
+            ));
+        }
+        if !(0.0..0.5).contains(&b.zeta) {
+            return Err(bad("damping", b.zeta.to_string(), "0 ≤ ζ < 0.5"));
+        }
+    }
+    if !(vtol > 0.0 && vtol < 1.0) {
+        return Err(bad("tolerance", vtol.to_string(), "a fraction 0 < V < 1"));
+    }
+    Ok(())
+}
+
+/// The search for the shortest equally spaced impulses that hold V under
+/// `target` at `points` (frequency, damping ratio): T scanned up from
+/// `start_s` in steps of `step_s`, then bisected to 1e-4 of `period_s`.
+struct Scan<'a> {
+    start_s: f64,
+    step_s: f64,
+    period_s: f64,
+    target: f64,
+    points: &'a [(f64, f64)],
+}
+
+impl Scan<'_> {
+    /// The shortest list of `count` impulses no longer than `limit_s`.
+    fn shortest(&self, count: usize, limit_s: f64) -> Option<Vec<Impulse>> {
+        let (points, target, step) = (self.points, self.target, self.step_s);
+        // feasibility is not monotone in T for equally spaced impulses
+        // (their spacing can alias a frequency): scan up in steps of a
+        // twentieth of a period to the first feasible T, then bisect
+        // between it and the step before
+        let mut found = None;
+        let mut t = self.start_s;
+        while t <= limit_s + step {
+            if let Some(a) = amplitudes(count, t, points, target) {
+                found = Some((t, a));
+                break;
+            }
+            t += step;
+        }
+        let (mut hi, mut amps) = found?;
+        let mut lo = (hi - step).max(0.0);
+        while hi - lo > 1e-4 * self.period_s {
+            let mid = 0.5 * (lo + hi);
+            match amplitudes(count, mid, points, target) {
+                Some(a) => {
+                    hi = mid;
+                    amps = a;
+                }
+                None => lo = mid,
+            }
+        }
+        Some(
+            amps.iter()
+                .enumerate()
+                .filter(|(_, a)| **a > 1e-12)
+                .map(|(i, a)| Impulse {
+                    t_s: hi * i as f64 / (count - 1) as f64,
+                    amplitude: *a,
+                })
+                .collect(),
+        )
+    }
 }
 
 #[cfg(test)]
