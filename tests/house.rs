@@ -1,6 +1,7 @@
 //! The house rules that a reader checks by eye, checked here by reading the
 //! sources: the `use` edges between source files (`crate::`, `super::`,
-//! `beamlab::`) form no loop, in the library and in the binary.
+//! `beamlab::`) form no loop, in the library and in the binary; no function
+//! outside the tests is over 100 lines, and no source file over 600.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -188,4 +189,143 @@ fn the_loop_finder_finds_a_loop() {
     assert_eq!(find_loop(&map).map(|l| l.len()), Some(3));
     map.insert(p("c"), BTreeSet::new());
     assert_eq!(find_loop(&map), None);
+}
+
+/// The code of a source with its comments and the insides of its string
+/// and char literals blanked (so their braces do not count), line by line.
+fn code_lines(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut in_block = 0usize;
+    for line in text.lines() {
+        let c: Vec<char> = line.chars().collect();
+        let mut kept = String::new();
+        let mut i = 0;
+        let mut in_str = false;
+        while i < c.len() {
+            if in_block > 0 {
+                if c[i] == '*' && c.get(i + 1) == Some(&'/') {
+                    in_block -= 1;
+                    i += 2;
+                } else {
+                    i += 1;
+                }
+                continue;
+            }
+            if in_str {
+                match c[i] {
+                    '\\' => i += 2,
+                    '"' => {
+                        in_str = false;
+                        kept.push('"');
+                        i += 1;
+                    }
+                    _ => i += 1,
+                }
+                continue;
+            }
+            match (c[i], c.get(i + 1)) {
+                ('/', Some('/')) => break,
+                ('/', Some('*')) => {
+                    in_block += 1;
+                    i += 2;
+                }
+                ('"', _) => {
+                    in_str = true;
+                    kept.push('"');
+                    i += 1;
+                }
+                // a char literal such as '{' or '\'' (not a lifetime 'a)
+                ('\'', _) if c.get(i + 2) == Some(&'\'') || c.get(i + 1) == Some(&'\\') => {
+                    let close = (i + 2..c.len())
+                        .find(|&j| c[j] == '\'')
+                        .unwrap_or(c.len() - 1);
+                    i = close + 1;
+                }
+                (ch, _) => {
+                    kept.push(ch);
+                    i += 1;
+                }
+            }
+        }
+        out.push(kept);
+    }
+    out
+}
+
+/// Each function's name and length in lines (its signature to its closing
+/// brace), outside the tests.
+fn function_lengths(text: &str) -> Vec<(String, usize)> {
+    let code = text.split("#[cfg(test)]").next().unwrap_or("");
+    let lines = code_lines(code);
+    let mut out = Vec::new();
+    for (i, l) in lines.iter().enumerate() {
+        let t = l.trim_start();
+        let t = t
+            .strip_prefix("pub(crate) ")
+            .or_else(|| t.strip_prefix("pub(super) "))
+            .or_else(|| t.strip_prefix("pub "))
+            .unwrap_or(t);
+        let Some(rest) = t.strip_prefix("fn ") else {
+            continue;
+        };
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        let (mut depth, mut opened) = (0i64, false);
+        for (j, l) in lines.iter().enumerate().skip(i) {
+            for ch in l.chars() {
+                match ch {
+                    '{' => {
+                        depth += 1;
+                        opened = true;
+                    }
+                    '}' => depth -= 1,
+                    // a declaration without a body (in a trait)
+                    ';' if !opened && depth == 0 => break,
+                    _ => {}
+                }
+            }
+            if opened && depth == 0 {
+                out.push((name.clone(), j - i + 1));
+                break;
+            }
+            if !opened && l.trim_end().ends_with(';') {
+                break;
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn no_function_is_over_100_lines_and_no_file_over_600() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    sources(&root, &mut files);
+    let mut long = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let lines = text.lines().count();
+        if lines > 600 {
+            long.push(format!("{}: {lines} lines", f.display()));
+        }
+        for (name, n) in function_lengths(&text) {
+            if n > 100 {
+                long.push(format!("{}: fn {name}, {n} lines", f.display()));
+            }
+        }
+    }
+    assert!(long.is_empty(), "too long:\n{}", long.join("\n"));
+}
+
+#[test]
+fn the_length_counter_counts_a_function_and_skips_braces_in_text() {
+    let text = "fn a() {\n    let s = \"{{{\";\n    let c = '{';\n    // }\n    if x {\n        y();\n    }\n}\nfn b();\n";
+    assert_eq!(
+        function_lengths(text),
+        vec![("a".to_string(), 8)],
+        "{:?}",
+        code_lines(text)
+    );
 }

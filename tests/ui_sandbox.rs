@@ -5,6 +5,7 @@
 mod common;
 
 use beamlab::motion::MotionSpec;
+use beamlab::ui::action::Action;
 use common::{TestApp, drag, frames_until, harness, plotted_residual_m, type_into};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
@@ -115,7 +116,7 @@ fn a_path_drawn_on_the_canvas_becomes_the_motion_and_moves_the_hub() {
     assert!(last[1] - points_m[0][1] > 0.02, "{points_m:?}");
     // the run is long enough for the drawn path, and the hub ends at its end
     let end = app.scene.duration_s;
-    h.state_mut().sandbox.view.seek_request = Some(end);
+    h.state_mut().sandbox.view.ask(Action::Seek(end));
     frames_until(&mut h, |a| a.sandbox.snapshot().t_s >= end - 0.01);
     let hub = h.state().sandbox.snapshot().point.hub_m;
     assert!(
@@ -236,7 +237,7 @@ fn a_failing_file_leaves_the_scene_and_says_why() {
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "[beam]\nlength = -3\n").unwrap();
-    h.state_mut().sandbox.view.open_request = Some(bad.clone());
+    h.state_mut().sandbox.view.ask(Action::Open(bad.clone()));
     h.run_steps(3);
     assert_eq!(h.state().scene.params, before);
     let notice = h.state().sandbox.view.notice.clone().unwrap_or_default();
@@ -273,20 +274,20 @@ fn a_run_that_diverges_shows_a_banner_whose_undo_recovers() {
         Edit::set("motion.duration", "0.05"),
     ]);
     h.run_steps(2);
-    h.state_mut().sandbox.view.seek_request = Some(2.0);
+    h.state_mut().sandbox.view.ask(Action::Seek(2.0));
     frames_until(&mut h, |a| a.sandbox.view.error.is_some());
     h.run_steps(2);
     assert!(h.query_by_label_contains("The run stopped").is_some());
     // Reset runs the same scene: it fails again, still reported, nothing crashed
     h.get_by_label("Reset the run").click();
     h.run_steps(2);
-    h.state_mut().sandbox.view.seek_request = Some(2.0);
+    h.state_mut().sandbox.view.ask(Action::Seek(2.0));
     frames_until(&mut h, |a| a.sandbox.view.error.is_some());
     // undo the change: the scene before it, running cleanly
     h.get_by_label("Undo the last change").click();
     h.run_steps(3);
     assert_eq!(h.state().scene.params, good);
-    h.state_mut().sandbox.view.seek_request = Some(2.0);
+    h.state_mut().sandbox.view.ask(Action::Seek(2.0));
     frames_until(&mut h, |a| a.sandbox.snapshot().t_s >= 2.0 - 1e-9);
     h.run_steps(2);
     assert_eq!(h.state().sandbox.view.error, None);
@@ -319,7 +320,7 @@ fn compare_runs_up_to_four_variants_drawn_plotted_and_tabled() {
     assert_eq!(h.state().sandbox.variant_snapshots().len(), 4);
     // every variant is a beam in the picture and a curve in the tip plot
     let end = h.state().scene.duration_s;
-    h.state_mut().sandbox.view.seek_request = Some(end);
+    h.state_mut().sandbox.view.ask(Action::Seek(end));
     frames_until(&mut h, |a| {
         a.sandbox
             .variant_snapshots()
@@ -805,4 +806,52 @@ fn the_mistune_slider_moves_the_true_beam_not_the_design() {
     assert!(v > 10.0, "ZV leaves {v} % at a 10 % error");
     let mistuned = plotted_residual_m(&mut h, 1.0);
     assert!(mistuned > 3.0 * tuned, "residual {tuned} → {mistuned} m");
+}
+
+#[test]
+fn the_controls_queue_actions_that_one_place_applies_and_the_windows_stay_for_it() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.run_steps(2);
+    // the keyboard, handled in the sandbox: F12 twice queues one screenshot
+    // for the window (the sandbox applies its own and keeps the window's)
+    h.key_press(egui::Key::F12);
+    h.key_press(egui::Key::F12);
+    h.run_steps(2);
+    let v = &h.state().sandbox.view;
+    assert_eq!(
+        v.actions
+            .iter()
+            .filter(|a| **a == Action::Screenshot)
+            .count(),
+        1,
+        "{:?}",
+        v.actions
+    );
+    // the window takes it; then it is gone
+    assert!(
+        h.state_mut()
+            .sandbox
+            .view
+            .take(|a| *a == Action::Screenshot)
+    );
+    assert!(
+        !h.state_mut()
+            .sandbox
+            .view
+            .take(|a| *a == Action::Screenshot)
+    );
+    // a camera button asks for its view; applied, the camera looks from above
+    let before = h.state().sandbox.camera.eye();
+    h.get_by_label("top").click();
+    h.run_steps(2);
+    let after = h.state().sandbox.camera.eye();
+    assert!(
+        after != before && after.z > after.x.abs() && after.z > after.y.abs(),
+        "{after:?}"
+    );
+    assert!(
+        h.state().sandbox.view.actions.is_empty(),
+        "{:?}",
+        h.state().sandbox.view.actions
+    );
 }

@@ -12,6 +12,7 @@
 
 use super::sandbox::Sandbox;
 use crate::sim::thread::SimCommand;
+use crate::ui::action::Action;
 
 /// The shapers the number keys choose, in order.
 pub const SHAPER_KEYS: [(egui::Key, &str); 4] = [
@@ -33,7 +34,7 @@ impl Sandbox {
             view.playing = !view.playing;
         }
         if pressed(egui::Key::R) {
-            view.reset_request = true;
+            view.ask(Action::Reset);
         }
         if pressed(egui::Key::F1) {
             view.help_open = !view.help_open;
@@ -42,7 +43,7 @@ impl Sandbox {
             view.present = !view.present;
         }
         if pressed(egui::Key::F12) {
-            view.screenshot_request = true;
+            view.ask(Action::Screenshot);
         }
         if pressed(egui::Key::Equals) || pressed(egui::Key::Plus) {
             view.speed = (view.speed * 2.0).min(4.0);

@@ -41,6 +41,7 @@ pub use variants::{compare_rows, variant_rows, variant_scenes, with_shaper_kind}
 use crate::render::{Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
+use crate::ui::action::Action;
 
 /// Options of the window.
 #[derive(Debug, Clone, Default)]
@@ -354,7 +355,7 @@ impl Live {
     /// Starts or stops the recording when Record GIF was pressed, and tells
     /// the panel how far it is.
     fn record_button(&mut self) {
-        if std::mem::take(&mut self.sandbox.view.record_request) {
+        if self.sandbox.view.take(|a| *a == Action::Record) {
             self.sandbox.view.notice = Some(match self.recorder.take() {
                 Some(r) => {
                     let skipped = r.skipped;
@@ -491,7 +492,10 @@ impl ApplicationHandler for App {
                     .is_some_and(|n| live.frames + 1 >= n);
                 // F12: this frame, panels included, to the first free
                 // beamlab-screenshot-N.png in the working directory
-                let asked = std::mem::take(&mut live.sandbox.view.screenshot_request)
+                let asked = live
+                    .sandbox
+                    .view
+                    .take(|a| *a == Action::Screenshot)
                     .then(|| free_name("beamlab-screenshot", "png"));
                 let shot = if last {
                     self.options.screenshot.clone()

@@ -254,7 +254,7 @@ pub(super) fn num(v: f64) -> String {
 /// from the resolved scene where it has the value, else from the text, else
 /// the documented default.
 pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
-    use crate::model::{Damping, Drive, ModelKind};
+    use crate::model::{Damping, ModelKind};
     use crate::scene::resolve::Section;
     let p = &scene.params;
     let mut v = BTreeMap::new();
@@ -315,6 +315,33 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
         .into(),
     );
     put("model.nonlinear", p.nonlinear.to_string());
+    hub_values(p, doc, &mut put);
+    put("sim.duration", num(scene.duration_s));
+    let kind = doc.get("motion.kind").unwrap_or_else(|| "hold".into());
+    for (k, default) in crate::ui::motion_panel::motion_defaults(&kind) {
+        let key = format!("motion.{k}");
+        let value = doc.get(&key).unwrap_or_else(|| default.to_string());
+        put(&key, value);
+    }
+    for (k, default) in [
+        ("start", "0"),
+        ("laps", "1"),
+        ("profile", "quintic"),
+        ("axis", "x"),
+    ] {
+        let key = format!("motion.{k}");
+        v.entry(key.clone())
+            .or_insert_with(|| doc.get(&key).unwrap_or_else(|| default.to_string()));
+    }
+    v.insert("motion.kind".into(), kind);
+    v
+}
+
+/// The hub's values in use: its mass, drive, servo and controller (the
+/// controller's as resolved: LQR's weights and observer, PPF's filter with
+/// "auto" in Hz, rate feedback's gain as written with its sensor).
+fn hub_values(p: &crate::model::ModelParams, doc: &SceneDoc, put: &mut impl FnMut(&str, String)) {
+    use crate::model::Drive;
     put("hub.mass", num(p.hub.mass_x_kg));
     match p.hub.drive {
         Drive::Position => put("hub.drive", "position".into()),
@@ -329,7 +356,7 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
                         put("hub.controller.q_hub", num(w.hub_per_m2));
                         put("hub.controller.q_beam", num(w.beam_per_j));
                         put("hub.controller.r_force", num(w.force_per_n2));
-                        observer_values(s.observer, &mut put);
+                        observer_values(s.observer, put);
                         "lqr"
                     }
                     (None, Some("ppf")) => {
@@ -361,25 +388,6 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
             }
         }
     }
-    put("sim.duration", num(scene.duration_s));
-    let kind = doc.get("motion.kind").unwrap_or_else(|| "hold".into());
-    for (k, default) in crate::ui::motion_panel::motion_defaults(&kind) {
-        let key = format!("motion.{k}");
-        let value = doc.get(&key).unwrap_or_else(|| default.to_string());
-        put(&key, value);
-    }
-    for (k, default) in [
-        ("start", "0"),
-        ("laps", "1"),
-        ("profile", "quintic"),
-        ("axis", "x"),
-    ] {
-        let key = format!("motion.{k}");
-        v.entry(key.clone())
-            .or_insert_with(|| doc.get(&key).unwrap_or_else(|| default.to_string()));
-    }
-    v.insert("motion.kind".into(), kind);
-    v
 }
 
 /// The observer's values in use (its defaults resolved), or "none".

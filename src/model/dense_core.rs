@@ -23,6 +23,7 @@ use super::modal::generalized_symmetric_eigen;
 use super::modes::MAX_MODES;
 use super::propagator::DensePropagator;
 use super::readout::{LANES, Readout};
+use super::step_rows::{StepRows, step_row};
 
 /// How the state advances over a step.
 #[derive(Debug, Clone)]
@@ -37,25 +38,6 @@ pub(super) enum Transition {
 /// The most values a [`Readout`] of y and ẏ gives: 2 (MAX_MODES + 1),
 /// rounded up to whole blocks.
 pub(super) const MAX_PHYSICAL: usize = (2 * (MAX_MODES + 1)).div_ceil(LANES) * LANES;
-
-/// What each step reads from the state: the rows of `DenseCore::step_rows`
-/// and the entries of `DenseCore::now`.
-pub(super) mod step_row {
-    /// The controller's state share of the hub force (N).
-    pub const FORCE: usize = 0;
-    /// The hub's position (m)...
-    pub const HUB: usize = 1;
-    /// ...and velocity (m/s).
-    pub const HUB_RATE: usize = 2;
-    /// The tip's deflection relative to the hub (m)...
-    pub const TIP: usize = 3;
-    /// ...and its absolute velocity ḣ + φ(L)ᵀq̇ (m/s).
-    pub const TIP_RATE: usize = 4;
-    /// From here on, the beam's rates in the principal axes of its damping,
-    /// d = Uᵀq̇ with C_qq = U Λ Uᵀ, so the power it dissipates is Σ λᵢ dᵢ²
-    /// (`DenseCore::damping_weights`).
-    pub const DAMPING: usize = 5;
-}
 
 /// A force-driven hub with its beam, in balanced free-hub modal coordinates.
 #[derive(Debug, Clone)]
@@ -280,7 +262,7 @@ impl DenseCore {
         let rows = StepRows {
             tip: &g.tip,
             static_gain: &static_gain,
-            own: own.as_ref(),
+            own: own.as_ref().map(|o| (o.offset, &o.gain)),
             damping_axes: &damping.eigenvectors,
         };
         let mut rows = rows.on(&physical_rows);
@@ -510,45 +492,6 @@ impl DenseCore {
             .zip(d)
             .map(|(l, d)| l * d * d)
             .sum()
-    }
-}
-
-/// What the rows of what a step reads (`step_row`) are made of.
-struct StepRows<'a> {
-    /// φ(L): the tip's deflection per Galerkin coordinate.
-    tip: &'a DVector<f64>,
-    /// The controller's gains on [y, ẏ].
-    static_gain: &'a DVector<f64>,
-    own: Option<&'a Own>,
-    /// U of C_qq = U Λ Uᵀ.
-    damping_axes: &'a DMatrix<f64>,
-}
-
-impl StepRows<'_> {
-    /// The rows on the state whose y and ẏ rows are `physical`: the force's
-    /// state share g_yᵀy + g_ẏᵀẏ + k_ξᵀξ, h, ḣ, φ(L)ᵀq, ḣ + φ(L)ᵀq̇ and Uᵀq̇.
-    fn on(&self, physical: &DMatrix<f64>) -> DMatrix<f64> {
-        let n = self.tip.len();
-        let nf = n + 1;
-        let dim = physical.ncols();
-        let mut rows = DMatrix::zeros(step_row::DAMPING + n, dim);
-        let mut force = self.static_gain.transpose() * physical;
-        if let Some(o) = self.own {
-            let mut r = force.columns_mut(o.offset, o.gain.len());
-            r += o.gain.transpose();
-        }
-        rows.row_mut(step_row::FORCE).copy_from(&force);
-        rows.row_mut(step_row::HUB).copy_from(&physical.row(0));
-        rows.row_mut(step_row::HUB_RATE)
-            .copy_from(&physical.row(nf));
-        let q_rate = physical.rows(nf + 1, n);
-        rows.row_mut(step_row::TIP)
-            .copy_from(&(self.tip.transpose() * physical.rows(1, n)));
-        rows.row_mut(step_row::TIP_RATE)
-            .copy_from(&(physical.row(nf) + self.tip.transpose() * q_rate));
-        rows.rows_mut(step_row::DAMPING, n)
-            .copy_from(&(self.damping_axes.transpose() * q_rate));
-        rows
     }
 }
 

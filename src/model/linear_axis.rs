@@ -10,12 +10,13 @@
 use nalgebra::{DMatrix, DVector};
 
 pub use super::axis_input::AxisInput;
-use super::dense_core::{DenseCore, MAX_PHYSICAL, step_row};
+use super::dense_core::{DenseCore, MAX_PHYSICAL};
 use super::error::ModelError;
 use super::galerkin::Galerkin;
 use super::modal::generalized_symmetric_eigen;
 use super::params::Damping;
 use super::propagator::ModePropagator;
+use super::step_rows::step_row;
 
 /// Below this a state component is set to exactly zero (m, m/s and the
 /// balanced units alike): a mode that has rung out for minutes decays into

@@ -26,6 +26,7 @@ pub mod propagator;
 pub mod quadrature;
 pub mod readout;
 pub mod simd;
+pub mod step_rows;
 
 pub use beam_model::{BeamModel, HubInput, Outputs};
 pub use error::ModelError;

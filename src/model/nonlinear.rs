@@ -210,7 +210,27 @@ impl CubicTerms {
                 }
             }
         }
-        // (I + W ΔM) q̈ = q̈_lin − W f_rest, with W = blkdiag(M⁻¹_a, M⁻¹_b)
+        self.solve_coupled::<M>(&rest, &dm, acc_lin_a, acc_lin_b)
+    }
+
+    /// The forces with the cubic inertia's coupling solved in: with
+    /// W = blkdiag(M⁻¹_a, M⁻¹_b), (I + W ΔM) q̈ = q̈_lin − W f_rest, and the
+    /// force f_rest + ΔM q̈ (`dm` row-major, `dim` × `dim`). Inlined, so
+    /// `forces_m`'s loops are compiled as one.
+    #[inline(always)]
+    fn solve_coupled<const M: usize>(
+        &self,
+        rest: &[f64; MAX_DIM],
+        dm: &[f64; MAX_DIM * MAX_DIM],
+        acc_lin_a: &[f64; MAX_NL_MODES],
+        acc_lin_b: &[f64; MAX_NL_MODES],
+    ) -> SubForces {
+        let m = M;
+        let dim = if self.coupling == Coupling::Spatial {
+            2 * m
+        } else {
+            m
+        };
         let mut sys = [0.0; MAX_DIM * MAX_DIM];
         let mut rhs = [0.0; MAX_DIM];
         for i in 0..dim {

@@ -203,6 +203,59 @@ pub fn canvas_ui(ctx: &egui::Context, c: &mut Canvas) {
 
 /// The canvas's tools and drawing area, in any `Ui`.
 pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
+    tools_ui(ui, c);
+    undo_keys(ui, c);
+    let size = ui.available_size().max(egui::vec2(200.0, 200.0));
+    let (resp, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
+    let view = View::new(resp.rect, c.center_m, c.half_extent_m);
+    c.area = Some(resp.rect);
+    draw_grid(&painter, &view, c.grid_m);
+    let line = |pts: &[[f64; 2]], color: egui::Color32, width: f32| {
+        if pts.len() >= 2 {
+            painter.add(egui::Shape::line(
+                pts.iter().map(|p| view.screen_from_world(*p)).collect(),
+                egui::Stroke::new(width, color),
+            ));
+        }
+    };
+    line(&c.planned, egui::Color32::from_rgb(110, 150, 230), 2.0);
+    line(&c.shaped, egui::Color32::from_rgb(240, 160, 60), 1.5);
+    line(&c.hub_trace, egui::Color32::from_rgb(90, 200, 120), 1.0);
+    if c.kind == "path" || c.tool == Tool::Waypoints {
+        line(&c.points, egui::Color32::from_gray(160), 1.0);
+        for (i, p) in c.points.iter().enumerate() {
+            let r = if Some(i) == c.dragging { 6.0 } else { 4.5 };
+            painter.circle_filled(
+                view.screen_from_world(*p),
+                r,
+                egui::Color32::from_rgb(230, 230, 90),
+            );
+        }
+    } else {
+        line(&c.points, egui::Color32::from_gray(170), 1.0);
+    }
+    line(&c.stroke, egui::Color32::WHITE, 2.0);
+    painter.circle_stroke(
+        view.screen_from_world(c.hub_now),
+        6.0,
+        egui::Stroke::new(2.0, egui::Color32::from_rgb(90, 200, 120)),
+    );
+    legend(&painter, resp.rect);
+    if let Some(e) = &c.error {
+        painter.text(
+            resp.rect.left_bottom() + egui::vec2(6.0, -6.0),
+            egui::Align2::LEFT_BOTTOM,
+            e,
+            egui::FontId::proportional(12.0),
+            egui::Color32::from_rgb(230, 80, 70),
+        );
+    }
+    handle_pointer(c, &resp, &view);
+}
+
+/// The tools, undo and redo, clearing, the grid and the view's extent,
+/// and the stroke smoothing.
+fn tools_ui(ui: &mut egui::Ui, c: &mut Canvas) {
     ui.horizontal(|ui| {
         ui.selectable_value(&mut c.tool, Tool::Draw, "draw");
         ui.selectable_value(&mut c.tool, Tool::Waypoints, "waypoints");
@@ -265,7 +318,11 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
         .labelled_by(l.id);
         ui.weak("(strokes are never snapped)");
     });
-    // keyboard undo / redo, unless a text field has the keyboard
+}
+
+/// Ctrl+Z undoes, Ctrl+Shift+Z or Ctrl+Y redoes, unless a text field has
+/// the keyboard.
+fn undo_keys(ui: &egui::Ui, c: &mut Canvas) {
     if !ui.ctx().egui_wants_keyboard_input() {
         let (undo, redo) = ui.input(|i| {
             let cmd = i.modifiers.command;
@@ -282,52 +339,6 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
             c.redo();
         }
     }
-    let size = ui.available_size().max(egui::vec2(200.0, 200.0));
-    let (resp, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
-    let view = View::new(resp.rect, c.center_m, c.half_extent_m);
-    c.area = Some(resp.rect);
-    draw_grid(&painter, &view, c.grid_m);
-    let line = |pts: &[[f64; 2]], color: egui::Color32, width: f32| {
-        if pts.len() >= 2 {
-            painter.add(egui::Shape::line(
-                pts.iter().map(|p| view.screen_from_world(*p)).collect(),
-                egui::Stroke::new(width, color),
-            ));
-        }
-    };
-    line(&c.planned, egui::Color32::from_rgb(110, 150, 230), 2.0);
-    line(&c.shaped, egui::Color32::from_rgb(240, 160, 60), 1.5);
-    line(&c.hub_trace, egui::Color32::from_rgb(90, 200, 120), 1.0);
-    if c.kind == "path" || c.tool == Tool::Waypoints {
-        line(&c.points, egui::Color32::from_gray(160), 1.0);
-        for (i, p) in c.points.iter().enumerate() {
-            let r = if Some(i) == c.dragging { 6.0 } else { 4.5 };
-            painter.circle_filled(
-                view.screen_from_world(*p),
-                r,
-                egui::Color32::from_rgb(230, 230, 90),
-            );
-        }
-    } else {
-        line(&c.points, egui::Color32::from_gray(170), 1.0);
-    }
-    line(&c.stroke, egui::Color32::WHITE, 2.0);
-    painter.circle_stroke(
-        view.screen_from_world(c.hub_now),
-        6.0,
-        egui::Stroke::new(2.0, egui::Color32::from_rgb(90, 200, 120)),
-    );
-    legend(&painter, resp.rect);
-    if let Some(e) = &c.error {
-        painter.text(
-            resp.rect.left_bottom() + egui::vec2(6.0, -6.0),
-            egui::Align2::LEFT_BOTTOM,
-            e,
-            egui::FontId::proportional(12.0),
-            egui::Color32::from_rgb(230, 80, 70),
-        );
-    }
-    handle_pointer(c, &resp, &view);
 }
 
 fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {

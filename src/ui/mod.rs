@@ -3,6 +3,7 @@
 //! `ViewState` is what the panels edit; the app reads it each frame to build
 //! the picture. Panels are functions ending in `_ui`.
 
+pub mod action;
 pub mod canvas;
 mod canvas_view;
 pub mod compare_panel;
@@ -22,6 +23,7 @@ pub mod view3d;
 
 use crate::frame::ColorBy;
 use crate::render::CameraPreset;
+use action::Action;
 pub use canvas::{Canvas, Tool, canvas_ui};
 pub use compare_panel::{ComparePanel, compare_ui};
 pub use fields::{ModeRow, PoleMap, ScenePanel};
@@ -44,12 +46,9 @@ pub struct ViewState {
     pub playing: bool,
     /// Playback speed (1 = real time).
     pub speed: f64,
-    /// A camera preset the user asked for this frame.
-    pub camera_request: Option<CameraPreset>,
-    /// The user asked to restart the run.
-    pub reset_request: bool,
-    /// The user asked to knock the beam's tip ("tap the tip").
-    pub tap_request: bool,
+    /// What the controls asked for, in order, until applied
+    /// (`action::Action`; the sandbox's `apply_actions`).
+    pub actions: Vec<Action>,
     /// Status lines shown under the controls (frequencies, time, errors).
     pub status: Vec<String>,
     /// An error to show in red.
@@ -62,14 +61,10 @@ pub struct ViewState {
     pub ident: IdentState,
     /// What the plots show.
     pub plots: PlotData,
-    /// A time the user scrubbed to on the timeline.
-    pub seek_request: Option<f64>,
     /// The shaper panel.
     pub shaper: ShaperPanel,
     /// The scene presets offered in the menu: (name, path).
     pub presets: Vec<(String, std::path::PathBuf)>,
-    /// The user picked a scene file to open (or the current one again: reset to preset).
-    pub open_request: Option<std::path::PathBuf>,
     /// The file the current scene came from, if any.
     pub scene_path: Option<std::path::PathBuf>,
     /// The help overlay (F1) is shown.
@@ -78,10 +73,6 @@ pub struct ViewState {
     pub lesson: lesson_card::LessonView,
     /// Presentation mode: panels hidden, large readouts (F11, `--present`).
     pub present: bool,
-    /// F12 was pressed: the window writes this frame to a PNG.
-    pub screenshot_request: bool,
-    /// Record GIF was pressed: the window starts or stops a recording.
-    pub record_request: bool,
     /// Frames in the recording under way (none when not recording), set by the window.
     pub recording_frames: Option<usize>,
     /// Light theme instead of dark.
@@ -96,8 +87,6 @@ pub struct ViewState {
     pub explore: explore_panel::ExplorePanel,
     /// A message for the banner that the user can dismiss (a file not opened...).
     pub notice: Option<String>,
-    /// The user asked to take back the last scene change.
-    pub undo_scene_request: bool,
     /// There is a scene change to take back.
     pub can_undo_scene: bool,
     /// The window was asked to close with unsaved edits: ask what to do.
@@ -118,6 +107,19 @@ pub enum CloseAnswer {
 }
 
 impl ViewState {
+    /// Queues `action` for the sandbox (or the window) to apply.
+    pub fn ask(&mut self, action: Action) {
+        self.actions.push(action);
+    }
+
+    /// Takes the queued actions that `which` picks, saying whether there
+    /// was one (the window takes its own this way).
+    pub fn take(&mut self, which: impl Fn(&Action) -> bool) -> bool {
+        let before = self.actions.len();
+        self.actions.retain(|a| !which(a));
+        self.actions.len() != before
+    }
+
     /// Initial state for a beam of `length_m`.
     pub fn new(exaggeration: f64) -> Self {
         Self {
@@ -126,25 +128,19 @@ impl ViewState {
             exaggeration,
             playing: true,
             speed: 1.0,
-            camera_request: None,
-            reset_request: false,
-            tap_request: false,
+            actions: Vec::new(),
             status: Vec::new(),
             error: None,
             color_by: ColorBy::Solid,
             follow_hub: false,
             ident: IdentState::default(),
             plots: PlotData::new(),
-            seek_request: None,
             shaper: ShaperPanel::default(),
             presets: Vec::new(),
-            open_request: None,
             scene_path: None,
             help_open: false,
             lesson: lesson_card::LessonView::default(),
             present: false,
-            screenshot_request: false,
-            record_request: false,
             recording_frames: None,
             light_theme: false,
             scene: ScenePanel::default(),
@@ -152,7 +148,6 @@ impl ViewState {
             compare: ComparePanel::default(),
             explore: Default::default(),
             notice: None,
-            undo_scene_request: false,
             can_undo_scene: false,
             close_prompt: false,
             close_answer: None,
@@ -217,10 +212,10 @@ pub fn banner_ui(root: &mut egui::Ui, state: &mut ViewState) {
             ui.horizontal_wrapped(|ui| {
                 ui.colored_label(red, format!("The run stopped: {e}"));
                 if ui.button("Reset the run").clicked() {
-                    state.reset_request = true;
+                    state.ask(Action::Reset);
                 }
                 if state.can_undo_scene && ui.button("Undo the last change").clicked() {
-                    state.undo_scene_request = true;
+                    state.ask(Action::UndoScene);
                 }
             });
         }
@@ -312,141 +307,156 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
 
 /// The side panel's contents (scrollable).
 fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
-    {
-        {
-            ui.heading("beamlab");
-            ui.label(scene_name);
-            lesson_card::lessons_menu_ui(ui, &mut state.lesson);
-            ui.horizontal(|ui| {
-                egui::ComboBox::from_label("preset")
-                    .selected_text("open…")
-                    .show_ui(ui, |ui| {
-                        for (name, path) in &state.presets {
-                            if ui.selectable_label(false, name).clicked() {
-                                state.open_request = Some(path.clone());
-                            }
-                        }
-                    });
-                if ui
-                    .add_enabled(
-                        state.scene_path.is_some(),
-                        egui::Button::new("reset to preset"),
-                    )
-                    .clicked()
-                {
-                    state.open_request = state.scene_path.clone();
-                }
-            });
-            file_ui(ui, &mut state.scene, &mut state.open_request);
-            ui.horizontal(|ui| {
-                ui.checkbox(&mut state.light_theme, "light theme");
-                if ui.button("help (F1)").clicked() {
-                    state.help_open = !state.help_open;
-                }
-            });
-            ui.separator();
-            ui.checkbox(&mut state.static_shape, "static mode shape");
-            ui.add_enabled(
-                state.static_shape,
-                egui::Slider::new(&mut state.tip_deflection_m, -0.15..=0.15)
-                    .text("tip deflection (m)")
-                    .max_decimals(3),
-            );
-            ui.add(
-                egui::Slider::new(&mut state.exaggeration, 1.0..=50.0)
-                    .text("exaggeration")
-                    .logarithmic(true),
-            );
-            ui.horizontal(|ui| {
-                ui.label("colour");
-                ui.selectable_value(&mut state.color_by, ColorBy::Solid, "solid");
-                ui.selectable_value(&mut state.color_by, ColorBy::Strain, "strain");
-                ui.selectable_value(&mut state.color_by, ColorBy::Deflection, "deflection");
-            });
-            ui.checkbox(&mut state.follow_hub, "camera follows the hub");
-            ui.separator();
-            ui.horizontal(|ui| {
-                if ui
-                    .button(if state.playing { "Pause" } else { "Play" })
-                    .clicked()
-                {
-                    state.playing = !state.playing;
-                }
-                if ui.button("Reset").clicked() {
-                    state.reset_request = true;
-                }
+    file_and_theme_ui(ui, state, scene_name);
+    ui.separator();
+    picture_options_ui(ui, state);
+    ui.separator();
+    playback_ui(ui, state);
+    ui.separator();
+    beam_ui(ui, &mut state.scene);
+    hub_ui(ui, &mut state.scene);
+    motion_ui(ui, &mut state.scene, &mut state.canvas.open);
+    shaper_ui(ui, &mut state.shaper);
+    compare_ui(ui, &mut state.compare);
+    ident_ui(ui, &mut state.ident);
+    ui.separator();
+    for line in &state.status {
+        ui.monospace(line);
+    }
+    ui.separator();
+    ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · Right/Left: step · -/=: speed · R: reset");
+}
 
-                // the window writes beamlab-recording-N.gif (F12: a screenshot)
-                let record = match state.recording_frames {
-                    Some(n) => egui::Button::new(
-                        egui::RichText::new(format!("stop recording ({n} frames)"))
-                            .color(egui::Color32::from_rgb(230, 80, 70)),
-                    ),
-                    None => egui::Button::new("Record GIF"),
-                };
-                if ui
-                    .add(record)
-                    .on_hover_text(
-                        "Records the window (panels and picture) to beamlab-recording-N.gif \
-                         in the working directory; press again to stop",
-                    )
-                    .clicked()
-                {
-                    state.record_request = true;
-                }
-            });
-            ui.horizontal(|ui| {
-                if ui
-                    .button("Tap the tip")
-                    .on_hover_text(
-                        "Knocks the beam's tip now (an impulse of its mass × 0.25 m/s): \
-                         shaping cannot stop this ringing, feedback can",
-                    )
-                    .clicked()
-                {
-                    state.tap_request = true;
-                }
-                if ui
-                    .button("Explore…")
-                    .on_hover_text(
-                        "Maps what each shaper leaves when the true beam's frequencies \
-                         or payload are not the design's; click the map to run that beam",
-                    )
-                    .clicked()
-                {
-                    state.explore.open = !state.explore.open;
-                }
-            });
-            ui.add(
-                egui::Slider::new(&mut state.speed, 1.0 / 128.0..=4.0)
-                    .text("speed")
-                    .logarithmic(true),
-            );
-            ui.horizontal(|ui| {
-                for (name, p) in [
-                    ("iso", CameraPreset::Iso),
-                    ("front", CameraPreset::Front),
-                    ("side", CameraPreset::Side),
-                    ("top", CameraPreset::Top),
-                ] {
-                    if ui.button(name).clicked() {
-                        state.camera_request = Some(p);
+/// The scene's name, the lessons, the presets, the file controls, the theme
+/// and help.
+fn file_and_theme_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
+    ui.heading("beamlab");
+    ui.label(scene_name);
+    lesson_card::lessons_menu_ui(ui, &mut state.lesson);
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("preset")
+            .selected_text("open…")
+            .show_ui(ui, |ui| {
+                for (name, path) in &state.presets {
+                    if ui.selectable_label(false, name).clicked() {
+                        state.actions.push(Action::Open(path.clone()));
                     }
                 }
             });
-            ui.separator();
-            beam_ui(ui, &mut state.scene);
-            hub_ui(ui, &mut state.scene);
-            motion_ui(ui, &mut state.scene, &mut state.canvas.open);
-            shaper_ui(ui, &mut state.shaper);
-            compare_ui(ui, &mut state.compare);
-            ident_ui(ui, &mut state.ident);
-            ui.separator();
-            for line in &state.status {
-                ui.monospace(line);
-            }
-            ui.separator();
-            ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · Right/Left: step · -/=: speed · R: reset");
+        if ui
+            .add_enabled(
+                state.scene_path.is_some(),
+                egui::Button::new("reset to preset"),
+            )
+            .clicked()
+            && let Some(p) = state.scene_path.clone()
+        {
+            state.ask(Action::Open(p));
         }
-    }
+    });
+    file_ui(ui, &mut state.scene, &mut state.actions);
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut state.light_theme, "light theme");
+        if ui.button("help (F1)").clicked() {
+            state.help_open = !state.help_open;
+        }
+    });
+}
+
+/// What the picture shows: a static mode shape, the exaggeration, the
+/// colouring, the camera following the hub.
+fn picture_options_ui(ui: &mut egui::Ui, state: &mut ViewState) {
+    ui.checkbox(&mut state.static_shape, "static mode shape");
+    ui.add_enabled(
+        state.static_shape,
+        egui::Slider::new(&mut state.tip_deflection_m, -0.15..=0.15)
+            .text("tip deflection (m)")
+            .max_decimals(3),
+    );
+    ui.add(
+        egui::Slider::new(&mut state.exaggeration, 1.0..=50.0)
+            .text("exaggeration")
+            .logarithmic(true),
+    );
+    ui.horizontal(|ui| {
+        ui.label("colour");
+        ui.selectable_value(&mut state.color_by, ColorBy::Solid, "solid");
+        ui.selectable_value(&mut state.color_by, ColorBy::Strain, "strain");
+        ui.selectable_value(&mut state.color_by, ColorBy::Deflection, "deflection");
+    });
+    ui.checkbox(&mut state.follow_hub, "camera follows the hub");
+}
+
+/// Play and pause, reset, recording, tapping the tip, Explore, the speed,
+/// and the camera's views.
+fn playback_ui(ui: &mut egui::Ui, state: &mut ViewState) {
+    ui.horizontal(|ui| {
+        if ui
+            .button(if state.playing { "Pause" } else { "Play" })
+            .clicked()
+        {
+            state.playing = !state.playing;
+        }
+        if ui.button("Reset").clicked() {
+            state.ask(Action::Reset);
+        }
+
+        // the window writes beamlab-recording-N.gif (F12: a screenshot)
+        let record = match state.recording_frames {
+            Some(n) => egui::Button::new(
+                egui::RichText::new(format!("stop recording ({n} frames)"))
+                    .color(egui::Color32::from_rgb(230, 80, 70)),
+            ),
+            None => egui::Button::new("Record GIF"),
+        };
+        if ui
+            .add(record)
+            .on_hover_text(
+                "Records the window (panels and picture) to beamlab-recording-N.gif \
+                 in the working directory; press again to stop",
+            )
+            .clicked()
+        {
+            state.ask(Action::Record);
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .button("Tap the tip")
+            .on_hover_text(
+                "Knocks the beam's tip now (an impulse of its mass × 0.25 m/s): \
+                 shaping cannot stop this ringing, feedback can",
+            )
+            .clicked()
+        {
+            state.ask(Action::Tap);
+        }
+        if ui
+            .button("Explore…")
+            .on_hover_text(
+                "Maps what each shaper leaves when the true beam's frequencies \
+                 or payload are not the design's; click the map to run that beam",
+            )
+            .clicked()
+        {
+            state.explore.open = !state.explore.open;
+        }
+    });
+    ui.add(
+        egui::Slider::new(&mut state.speed, 1.0 / 128.0..=4.0)
+            .text("speed")
+            .logarithmic(true),
+    );
+    ui.horizontal(|ui| {
+        for (name, p) in [
+            ("iso", CameraPreset::Iso),
+            ("front", CameraPreset::Front),
+            ("side", CameraPreset::Side),
+            ("top", CameraPreset::Top),
+        ] {
+            if ui.button(name).clicked() {
+                state.ask(Action::Camera(p));
+            }
+        }
+    });
 }

@@ -8,7 +8,7 @@ use super::fields::{FieldKind, RED, ScenePanel, choice, field};
 use crate::scene::edit::Edit;
 
 /// The scene file controls: a path field, open, save.
-pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, open_request: &mut Option<PathBuf>) {
+pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, actions: &mut Vec<super::action::Action>) {
     ui.horizontal(|ui| {
         let l = ui.label("file");
         ui.add(egui::TextEdit::singleline(&mut p.file_path).desired_width(150.0))
@@ -21,7 +21,7 @@ pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, open_request: &mut Option<
             .add_enabled(has_path, egui::Button::new("Open"))
             .clicked()
         {
-            *open_request = Some(path.clone());
+            actions.push(super::action::Action::Open(path.clone()));
         }
         if ui
             .add_enabled(has_path, egui::Button::new("Save"))
@@ -57,160 +57,182 @@ pub fn beam_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
     use FieldKind::*;
     super::section(ui, "Beam", "beam", false).show(ui, |ui| {
         field(ui, p, "beam.length", "length", "m", Number);
-        let w = p.value("beam.section.width").to_string();
-        let t = p.value("beam.section.thickness").to_string();
-        let d = p.value("beam.section.diameter").to_string();
-        let rho = p.value("beam.linear_density").to_string();
-        let eix = p.value("beam.ei_x").to_string();
-        let eiy = p.value("beam.ei_y").to_string();
-        let material = match p.value("beam.material") {
-            "" | "custom" => "steel".to_string(),
-            m => m.to_string(),
-        };
-        choice(
-            ui,
-            p,
-            "beam.stiffness",
-            "stiffness",
-            &["strip", "rod", "EI and ρ"],
-            |c| {
-                // EI and ρ given directly keep the section, which is then only drawn
-                let mut e = vec![Edit::remove("beam.material")];
-                if c != "EI and ρ" {
-                    e.push(Edit::remove("beam.section"));
-                    e.push(Edit::remove("beam.ei_x"));
-                    e.push(Edit::remove("beam.ei_y"));
-                    e.push(Edit::remove("beam.linear_density"));
-                }
-                match c {
-                    "strip" => {
-                        let (w, t) = if w.is_empty() {
-                            ("0.0288", "0.00088")
-                        } else {
-                            (&w[..], &t[..])
-                        };
-                        e.push(Edit::set(
-                            "beam.section",
-                            format!("{{ shape = \"rectangle\", width = {w}, thickness = {t} }}"),
-                        ));
-                        e.push(Edit::set("beam.material", material.clone()));
-                    }
-                    "rod" => {
-                        let d = if d.is_empty() { "0.004" } else { &d[..] };
-                        e.push(Edit::set(
-                            "beam.section",
-                            format!("{{ shape = \"circle\", diameter = {d} }}"),
-                        ));
-                        e.push(Edit::set("beam.material", material.clone()));
-                    }
-                    _ => {
-                        e.push(Edit::set("beam.linear_density", rho.clone()));
-                        e.push(Edit::set("beam.ei_x", eix.clone()));
-                        e.push(Edit::set("beam.ei_y", eiy.clone()));
-                    }
-                }
-                e
-            },
-        );
-        match p.value("beam.stiffness") {
-            "strip" | "rod" => {
-                if p.value("beam.stiffness") == "strip" {
-                    field(ui, p, "beam.section.width", "width (along Y)", "m", Number);
-                    field(
-                        ui,
-                        p,
-                        "beam.section.thickness",
-                        "thickness (along X)",
-                        "m",
-                        Number,
-                    );
-                } else {
-                    field(ui, p, "beam.section.diameter", "diameter", "m", Number);
-                }
-                choice(
-                    ui,
-                    p,
-                    "beam.material",
-                    "material",
-                    &["steel", "aluminium", "custom"],
-                    |m| {
-                        if m == "custom" {
-                            vec![Edit::set(
-                                "beam.material",
-                                "{ youngs_modulus = 2.0e11, density = 7850.0 }",
-                            )]
-                        } else {
-                            vec![Edit::set("beam.material", m)]
-                        }
-                    },
-                );
-                if p.value("beam.material") == "custom" {
-                    field(
-                        ui,
-                        p,
-                        "beam.material.youngs_modulus",
-                        "Young's modulus",
-                        "Pa",
-                        Number,
-                    );
-                    field(ui, p, "beam.material.density", "density", "kg/m³", Number);
-                }
-            }
-            _ => {
-                field(
-                    ui,
-                    p,
-                    "beam.linear_density",
-                    "ρ (mass / length)",
-                    "kg/m",
-                    Number,
-                );
-                field(ui, p, "beam.ei_x", "EI along X", "N·m²", Number);
-                field(ui, p, "beam.ei_y", "EI along Y", "N·m²", Number);
-            }
-        }
+        stiffness_choice(ui, p);
+        section_fields(ui, p);
         field(ui, p, "beam.modes", "modes", "per direction", Integer);
         field(ui, p, "beam.tip_mass", "tip mass", "kg", Number);
         field(ui, p, "beam.damping.ratio", "damping ratio", "", Number);
-        choice(
-            ui,
-            p,
-            "model.gravity",
-            "gravity",
-            &["off", "hanging", "upright"],
-            |g| vec![Edit::set("model.gravity", g)],
-        );
-        choice(ui, p, "model.kind", "model", &["planar", "spatial"], |k| {
-            let mut e = vec![Edit::set("model.kind", k)];
-            if k == "planar" {
-                e.push(Edit::remove("model.nonlinear"));
+        model_fields(ui, p);
+        mode_table(ui, p);
+    });
+}
+
+/// How the beam's stiffness and mass are given: a steel or aluminium strip,
+/// a rod, or EI and ρ directly (which keep the section, then only drawn).
+fn stiffness_choice(ui: &mut egui::Ui, p: &mut ScenePanel) {
+    let w = p.value("beam.section.width").to_string();
+    let t = p.value("beam.section.thickness").to_string();
+    let d = p.value("beam.section.diameter").to_string();
+    let rho = p.value("beam.linear_density").to_string();
+    let eix = p.value("beam.ei_x").to_string();
+    let eiy = p.value("beam.ei_y").to_string();
+    let material = match p.value("beam.material") {
+        "" | "custom" => "steel".to_string(),
+        m => m.to_string(),
+    };
+    choice(
+        ui,
+        p,
+        "beam.stiffness",
+        "stiffness",
+        &["strip", "rod", "EI and ρ"],
+        |c| {
+            // EI and ρ given directly keep the section, which is then only drawn
+            let mut e = vec![Edit::remove("beam.material")];
+            if c != "EI and ρ" {
+                e.push(Edit::remove("beam.section"));
+                e.push(Edit::remove("beam.ei_x"));
+                e.push(Edit::remove("beam.ei_y"));
+                e.push(Edit::remove("beam.linear_density"));
+            }
+            match c {
+                "strip" => {
+                    let (w, t) = if w.is_empty() {
+                        ("0.0288", "0.00088")
+                    } else {
+                        (&w[..], &t[..])
+                    };
+                    e.push(Edit::set(
+                        "beam.section",
+                        format!("{{ shape = \"rectangle\", width = {w}, thickness = {t} }}"),
+                    ));
+                    e.push(Edit::set("beam.material", material.clone()));
+                }
+                "rod" => {
+                    let d = if d.is_empty() { "0.004" } else { &d[..] };
+                    e.push(Edit::set(
+                        "beam.section",
+                        format!("{{ shape = \"circle\", diameter = {d} }}"),
+                    ));
+                    e.push(Edit::set("beam.material", material.clone()));
+                }
+                _ => {
+                    e.push(Edit::set("beam.linear_density", rho.clone()));
+                    e.push(Edit::set("beam.ei_x", eix.clone()));
+                    e.push(Edit::set("beam.ei_y", eiy.clone()));
+                }
             }
             e
-        });
-        if p.value("model.kind") == "spatial" {
-            let on = p.value("model.nonlinear") == "true";
-            let mut v = on;
-            ui.checkbox(&mut v, "nonlinear (cubic coupling)");
-            if v != on {
-                p.errors.remove("model.nonlinear");
-                p.ask(vec![Edit::set("model.nonlinear", v.to_string())]);
+        },
+    );
+}
+
+/// The section's and material's fields for a strip or a rod, or EI and ρ.
+fn section_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
+    use FieldKind::*;
+    match p.value("beam.stiffness") {
+        "strip" | "rod" => {
+            if p.value("beam.stiffness") == "strip" {
+                field(ui, p, "beam.section.width", "width (along Y)", "m", Number);
+                field(
+                    ui,
+                    p,
+                    "beam.section.thickness",
+                    "thickness (along X)",
+                    "m",
+                    Number,
+                );
+            } else {
+                field(ui, p, "beam.section.diameter", "diameter", "m", Number);
             }
-            if let Some(e) = p.errors.get("model.nonlinear") {
-                ui.colored_label(RED, e);
+            choice(
+                ui,
+                p,
+                "beam.material",
+                "material",
+                &["steel", "aluminium", "custom"],
+                |m| {
+                    if m == "custom" {
+                        vec![Edit::set(
+                            "beam.material",
+                            "{ youngs_modulus = 2.0e11, density = 7850.0 }",
+                        )]
+                    } else {
+                        vec![Edit::set("beam.material", m)]
+                    }
+                },
+            );
+            if p.value("beam.material") == "custom" {
+                field(
+                    ui,
+                    p,
+                    "beam.material.youngs_modulus",
+                    "Young's modulus",
+                    "Pa",
+                    Number,
+                );
+                field(ui, p, "beam.material.density", "density", "kg/m³", Number);
             }
         }
-        egui::Grid::new("mode table").striped(true).show(ui, |ui| {
-            ui.strong("mode");
-            ui.strong("f (Hz)");
-            ui.strong("ζ");
+        _ => {
+            field(
+                ui,
+                p,
+                "beam.linear_density",
+                "ρ (mass / length)",
+                "kg/m",
+                Number,
+            );
+            field(ui, p, "beam.ei_x", "EI along X", "N·m²", Number);
+            field(ui, p, "beam.ei_y", "EI along Y", "N·m²", Number);
+        }
+    }
+}
+
+/// Gravity, the planar or spatial model, and the spatial one's cubic coupling.
+fn model_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
+    choice(
+        ui,
+        p,
+        "model.gravity",
+        "gravity",
+        &["off", "hanging", "upright"],
+        |g| vec![Edit::set("model.gravity", g)],
+    );
+    choice(ui, p, "model.kind", "model", &["planar", "spatial"], |k| {
+        let mut e = vec![Edit::set("model.kind", k)];
+        if k == "planar" {
+            e.push(Edit::remove("model.nonlinear"));
+        }
+        e
+    });
+    if p.value("model.kind") == "spatial" {
+        let on = p.value("model.nonlinear") == "true";
+        let mut v = on;
+        ui.checkbox(&mut v, "nonlinear (cubic coupling)");
+        if v != on {
+            p.errors.remove("model.nonlinear");
+            p.ask(vec![Edit::set("model.nonlinear", v.to_string())]);
+        }
+        if let Some(e) = p.errors.get("model.nonlinear") {
+            ui.colored_label(RED, e);
+        }
+    }
+}
+
+/// The model's modes in use: frequency and damping ratio, the first 12.
+fn mode_table(ui: &mut egui::Ui, p: &ScenePanel) {
+    egui::Grid::new("mode table").striped(true).show(ui, |ui| {
+        ui.strong("mode");
+        ui.strong("f (Hz)");
+        ui.strong("ζ");
+        ui.end_row();
+        for m in p.modes.iter().take(12) {
+            ui.monospace(format!("{}{}", m.mode, m.axis));
+            ui.monospace(format!("{:10.4}", m.freq_hz));
+            ui.monospace(format!("{:.5}", m.damping_ratio));
             ui.end_row();
-            for m in p.modes.iter().take(12) {
-                ui.monospace(format!("{}{}", m.mode, m.axis));
-                ui.monospace(format!("{:10.4}", m.freq_hz));
-                ui.monospace(format!("{:.5}", m.damping_ratio));
-                ui.end_row();
-            }
-        });
+        }
     });
 }
 

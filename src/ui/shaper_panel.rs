@@ -169,37 +169,7 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
         if s.kind == "zvdn" {
             ui.add(egui::Slider::new(&mut s.order, 0..=8).text("order n"));
         }
-        // auto shows the value in use (per axis where shaping is per
-        // axis); turning auto off starts the field from that value
-        let in_use = s
-            .info
-            .design
-            .first()
-            .and_then(|d| d.points.first())
-            .copied();
-        let shown_hz = design_text(&s.info.design, hz_text);
-        let shown_zeta = design_text(&s.info.design, zeta_text);
-        auto_or_value(
-            ui,
-            "auto f",
-            (&mut s.freq_auto, &mut s.freq_hz),
-            in_use.map(|p| p.0),
-            &shown_hz,
-            |v| {
-                egui::DragValue::new(v)
-                    .range(0.01..=1000.0)
-                    .speed(0.01)
-                    .suffix(" Hz")
-            },
-        );
-        auto_or_value(
-            ui,
-            "auto ζ",
-            (&mut s.damping_auto, &mut s.damping),
-            in_use.map(|p| p.1),
-            &shown_zeta,
-            |v| egui::DragValue::new(v).range(0.0..=0.99).speed(0.001),
-        );
+        design_point_ui(ui, s);
         ui.horizontal(|ui| {
             let l = ui.label("modes");
             ui.add(egui::DragValue::new(&mut s.modes).range(1..=6))
@@ -217,80 +187,7 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
             )
             .labelled_by(l.id);
         });
-        let info = &s.info;
-        if let Some(e) = &info.error {
-            ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
-        } else if s.kind != "none" {
-            egui::Grid::new("shaper figures")
-                .num_columns(2)
-                .show(ui, |ui| {
-                    for (name, value) in [
-                        ("V at mode 1", format!("{:.2} %", info.vibration_pct)),
-                        ("delay", format!("{:.4} s", info.delay_s)),
-                        (
-                            "I(5 %)",
-                            format!("{:.1} % of f", 100.0 * info.insensitivity),
-                        ),
-                    ] {
-                        ui.label(name);
-                        ui.monospace(value);
-                        ui.end_row();
-                    }
-                });
-            // the impulse diagram
-            Plot::new("impulses")
-                .height(90.0)
-                .show_axes([true, false])
-                .x_axis_label("t (s)")
-                .x_grid_spacer(egui_plot::uniform_grid_spacer(
-                    super::plots::nice_steps_for(3.0),
-                ))
-                .x_axis_formatter(super::plots::tick_label)
-                .allow_scroll(false)
-                .allow_drag(false)
-                .allow_zoom(false)
-                .show(ui, |p| {
-                    for &(t, a) in &info.impulses {
-                        p.line(Line::new("impulse", vec![[t, 0.0], [t, a]]).width(3.0));
-                    }
-                });
-            // the sensitivity curve: drag on it to move the design
-            // frequency. Its legend is a row of its own above it, so it
-            // never covers the curve
-            let curve_color = egui::Color32::from_rgb(230, 100, 90);
-            let mode_color = egui::Color32::from_rgb(90, 150, 240);
-            ui.horizontal_wrapped(|ui| {
-                ui.colored_label(curve_color, "— V (%)");
-                for (i, v) in info.mode_v_pct.iter().enumerate() {
-                    ui.colored_label(mode_color, format!("| mode {}: V {v:.1} %", i + 1));
-                }
-            });
-            let r = super::plots::side_plot("sensitivity", 150.0, "f / f_design (1)", "V (%)")
-                .allow_drag(false)
-                .show(ui, |p| {
-                    p.line(Line::new("V", info.curve.clone()).color(curve_color));
-                    // every mode of the beam, with what the shaper leaves of it
-                    for (i, (r, v)) in info.true_ratios.iter().zip(&info.mode_v_pct).enumerate() {
-                        let name = format!("mode {}: V {v:.1} %", i + 1);
-                        p.vline(VLine::new(name.clone(), *r).color(mode_color));
-                        p.points(
-                            egui_plot::Points::new(name, vec![[*r, *v]])
-                                .radius(3.5)
-                                .color(mode_color),
-                        );
-                    }
-                    p.pointer_coordinate()
-                });
-            if r.response.dragged()
-                && let Some(pt) = r.inner
-                && pt.x > 0.05
-                && info.mode1_hz > 0.0
-            {
-                // put the beam's mode 1 where the pointer is on the ratio axis
-                s.freq_auto = false;
-                s.freq_hz = (info.mode1_hz / pt.x).clamp(0.01, 1000.0);
-            }
-        }
+        figures_ui(ui, s);
         if *s != before {
             s.dirty = true;
         }
@@ -316,4 +213,118 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
             s.mistune_request = Some(s.mistune_pct);
         }
     });
+}
+
+/// The design frequency and damping: auto shows the value in use (per axis
+/// where shaping is per axis); turning auto off starts the field from it.
+fn design_point_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
+    let in_use = s
+        .info
+        .design
+        .first()
+        .and_then(|d| d.points.first())
+        .copied();
+    let shown_hz = design_text(&s.info.design, hz_text);
+    let shown_zeta = design_text(&s.info.design, zeta_text);
+    auto_or_value(
+        ui,
+        "auto f",
+        (&mut s.freq_auto, &mut s.freq_hz),
+        in_use.map(|p| p.0),
+        &shown_hz,
+        |v| {
+            egui::DragValue::new(v)
+                .range(0.01..=1000.0)
+                .speed(0.01)
+                .suffix(" Hz")
+        },
+    );
+    auto_or_value(
+        ui,
+        "auto ζ",
+        (&mut s.damping_auto, &mut s.damping),
+        in_use.map(|p| p.1),
+        &shown_zeta,
+        |v| egui::DragValue::new(v).range(0.0..=0.99).speed(0.001),
+    );
+}
+
+/// The design's figures (V at mode 1, delay, insensitivity), its impulses,
+/// and its sensitivity curve with the beam's modes on it, dragged to move
+/// the design frequency; or the design's error.
+fn figures_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
+    let info = &s.info;
+    if let Some(e) = &info.error {
+        ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
+    } else if s.kind != "none" {
+        egui::Grid::new("shaper figures")
+            .num_columns(2)
+            .show(ui, |ui| {
+                for (name, value) in [
+                    ("V at mode 1", format!("{:.2} %", info.vibration_pct)),
+                    ("delay", format!("{:.4} s", info.delay_s)),
+                    (
+                        "I(5 %)",
+                        format!("{:.1} % of f", 100.0 * info.insensitivity),
+                    ),
+                ] {
+                    ui.label(name);
+                    ui.monospace(value);
+                    ui.end_row();
+                }
+            });
+        // the impulse diagram
+        Plot::new("impulses")
+            .height(90.0)
+            .show_axes([true, false])
+            .x_axis_label("t (s)")
+            .x_grid_spacer(egui_plot::uniform_grid_spacer(
+                super::plots::nice_steps_for(3.0),
+            ))
+            .x_axis_formatter(super::plots::tick_label)
+            .allow_scroll(false)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .show(ui, |p| {
+                for &(t, a) in &info.impulses {
+                    p.line(Line::new("impulse", vec![[t, 0.0], [t, a]]).width(3.0));
+                }
+            });
+        // the sensitivity curve: drag on it to move the design
+        // frequency. Its legend is a row of its own above it, so it
+        // never covers the curve
+        let curve_color = egui::Color32::from_rgb(230, 100, 90);
+        let mode_color = egui::Color32::from_rgb(90, 150, 240);
+        ui.horizontal_wrapped(|ui| {
+            ui.colored_label(curve_color, "— V (%)");
+            for (i, v) in info.mode_v_pct.iter().enumerate() {
+                ui.colored_label(mode_color, format!("| mode {}: V {v:.1} %", i + 1));
+            }
+        });
+        let r = super::plots::side_plot("sensitivity", 150.0, "f / f_design (1)", "V (%)")
+            .allow_drag(false)
+            .show(ui, |p| {
+                p.line(Line::new("V", info.curve.clone()).color(curve_color));
+                // every mode of the beam, with what the shaper leaves of it
+                for (i, (r, v)) in info.true_ratios.iter().zip(&info.mode_v_pct).enumerate() {
+                    let name = format!("mode {}: V {v:.1} %", i + 1);
+                    p.vline(VLine::new(name.clone(), *r).color(mode_color));
+                    p.points(
+                        egui_plot::Points::new(name, vec![[*r, *v]])
+                            .radius(3.5)
+                            .color(mode_color),
+                    );
+                }
+                p.pointer_coordinate()
+            });
+        if r.response.dragged()
+            && let Some(pt) = r.inner
+            && pt.x > 0.05
+            && info.mode1_hz > 0.0
+        {
+            // put the beam's mode 1 where the pointer is on the ratio axis
+            s.freq_auto = false;
+            s.freq_hz = (info.mode1_hz / pt.x).clamp(0.01, 1000.0);
+        }
+    }
 }

@@ -60,7 +60,10 @@ pub fn frames_until(h: &mut Harness<'static, TestApp>, mut done: impl FnMut(&Tes
 /// after `after_s`, from the plotted samples.
 pub fn plotted_residual_m(h: &mut Harness<'static, TestApp>, after_s: f64) -> f64 {
     let end = h.state().scene.duration_s;
-    h.state_mut().sandbox.view.seek_request = Some(end);
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::Seek(end));
     frames_until(h, |a| {
         a.sandbox.view.plots.samples.last().map(|s| s.t_s) >= Some(end - 0.01)
     });

@@ -16,6 +16,7 @@ use crate::render::Camera;
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
 use crate::sim::thread::Snapshot;
+use crate::ui::action::Action;
 use crate::ui::view3d::JogInput;
 use crate::ui::{ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
 
@@ -154,9 +155,8 @@ impl Sandbox {
     /// Everything between two frames: the panels' requests applied, the
     /// physics told, the status lines written.
     pub fn update(&mut self, scene: &mut Scene) {
-        self.open_scene(scene);
+        self.apply_actions(scene);
         self.lessons(scene);
-        self.undo_scene(scene);
         self.scene_requests(scene);
         self.canvas_commit(scene);
         self.save();
@@ -166,7 +166,6 @@ impl Sandbox {
         self.explore(scene, false);
         let target = self.view.canvas.jog_target.or(self.view_jog);
         self.jog(target);
-        self.tap(scene);
         self.advance(scene);
         {
             let snap = self.physics.main().snapshot();
@@ -191,12 +190,36 @@ impl Sandbox {
                     .push(format!("jogging to ({:+.3}, {:+.3}) m", t[0], t[1]));
             }
         }
-        if let Some(p) = self.view.camera_request.take() {
-            self.camera = Camera::preset(
-                p,
-                scene.params.beam.length_m as f32,
-                scene.params.gravity.axis_sign() as f32,
-            );
+    }
+
+    /// Applies what the controls asked for since the last frame, in order;
+    /// the window's own (a screenshot, a recording) stay queued for it.
+    fn apply_actions(&mut self, scene: &mut Scene) {
+        let (window, mine): (Vec<Action>, Vec<Action>) = std::mem::take(&mut self.view.actions)
+            .into_iter()
+            .partition(Action::is_for_window);
+        for action in mine {
+            match action {
+                Action::Open(path) => self.open_scene(scene, &path),
+                Action::UndoScene => self.undo_scene(scene),
+                Action::Tap => self.tap(scene),
+                Action::Reset => self.reset_run(),
+                Action::Seek(t_s) => self.seek(t_s),
+                Action::Camera(p) => {
+                    self.camera = Camera::preset(
+                        p,
+                        scene.params.beam.length_m as f32,
+                        scene.params.gravity.axis_sign() as f32,
+                    );
+                }
+                Action::Screenshot | Action::Record => unreachable!("the window's"),
+            }
+        }
+        // one of each is enough (without a window nobody takes them)
+        for a in window {
+            if !self.view.actions.contains(&a) {
+                self.view.actions.push(a);
+            }
         }
     }
 
@@ -218,7 +241,7 @@ impl Sandbox {
         } else {
             side_panel_ui(ui, view, scene_name);
             if let Some(t) = plots_ui(ui, &mut view.plots) {
-                view.seek_request = Some(t);
+                view.ask(Action::Seek(t));
             }
             canvas_ui(&ctx, &mut view.canvas);
             crate::ui::explore_panel::explore_ui(&ctx, &mut view.explore);

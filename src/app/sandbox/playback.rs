@@ -98,14 +98,29 @@ impl Sandbox {
     /// "Tap the tip": a knock of the beam's mass × `TAP_SPEED_M_S`, along X,
     /// on every variant's run.
     pub(super) fn tap(&mut self, scene: &Scene) {
-        if std::mem::take(&mut self.view.tap_request) {
-            let b = &scene.params.beam;
-            let impulse = b.linear_density_kg_m * b.length_m * TAP_SPEED_M_S;
-            self.physics.send(SimCommand::Tap([impulse, 0.0]));
-            self.physics.sent_playing = true;
-            self.view.playing = true;
-            self.say(format!("tapped the tip: {:.1} mN·s", impulse * 1e3));
-        }
+        let b = &scene.params.beam;
+        let impulse = b.linear_density_kg_m * b.length_m * TAP_SPEED_M_S;
+        self.physics.send(SimCommand::Tap([impulse, 0.0]));
+        self.physics.sent_playing = true;
+        self.view.playing = true;
+        self.say(format!("tapped the tip: {:.1} mN·s", impulse * 1e3));
+    }
+
+    /// Restarts the run from rest.
+    pub(super) fn reset_run(&mut self) {
+        let ph = &mut self.physics;
+        ph.send(SimCommand::Reset);
+        ph.sent_playing = false;
+        ph.sent_jog = None;
+    }
+
+    /// Scrubbing pauses playback and shows that instant (from the history).
+    pub(super) fn seek(&mut self, t_s: f64) {
+        self.view.playing = false;
+        let ph = &mut self.physics;
+        ph.send(SimCommand::Pause);
+        ph.sent_playing = false;
+        ph.send(SimCommand::Seek(t_s));
     }
 
     /// A status line that stays until the scene next changes (the lines
@@ -146,12 +161,6 @@ impl Sandbox {
             self.restart(scene);
         }
         let ph = &mut self.physics;
-        if self.view.reset_request {
-            self.view.reset_request = false;
-            ph.send(SimCommand::Reset);
-            ph.sent_playing = false;
-            ph.sent_jog = None;
-        }
         let want = self.view.playing && !self.view.static_shape;
         let snap = ph.main().snapshot();
         if want && !snap.playing && ph.sent_playing && snap.t_s >= snap.end_s - scene.dt_s {
@@ -192,13 +201,6 @@ impl Sandbox {
                     .map(|e| (v.label.clone(), e))
             })
             .map(|(label, e)| format!("{e} (variant {label})"));
-        if let Some(t) = self.view.seek_request.take() {
-            // scrubbing pauses playback and shows that instant (from the history)
-            self.view.playing = false;
-            ph.send(SimCommand::Pause);
-            ph.sent_playing = false;
-            ph.send(SimCommand::Seek(t));
-        }
         self.show_run(scene, &snap);
     }
 

@@ -102,9 +102,6 @@ impl Sandbox {
 
     /// Takes back the last scene change.
     pub(super) fn undo_scene(&mut self, scene: &mut Scene) {
-        if !std::mem::take(&mut self.view.undo_scene_request) {
-            return;
-        }
         let Some(text) = self.scene_undo.pop() else {
             return;
         };
@@ -287,13 +284,10 @@ impl Sandbox {
 
     /// Opens a scene the user picked; a file that fails to open leaves the
     /// current scene as it was and says why.
-    pub(super) fn open_scene(&mut self, scene: &mut Scene) {
-        let Some(path) = self.view.open_request.take() else {
-            return;
-        };
-        match SceneDoc::open(&path) {
+    pub(super) fn open_scene(&mut self, scene: &mut Scene, path: &std::path::Path) {
+        match SceneDoc::open(path) {
             Ok((doc, s)) => {
-                self.install(scene, doc, s, &path);
+                self.install(scene, doc, s, path);
                 self.view.scene.message = Some(format!("opened {}", path.display()));
             }
             Err(e) => self.view.notice = Some(format!("not opened: {e}")),
