@@ -58,7 +58,8 @@ fn bench(c: &mut Criterion) {
                 &extras,
             );
             hl.renderer
-                .prepare(&hl.gpu.device, &hl.gpu.queue, &f, &cam, (1280, 720));
+                .draw_data(&mut hl.draw, &f, &cam, (1280, 720), None);
+            hl.renderer.upload(&hl.gpu.device, &hl.gpu.queue, &hl.draw);
         })
     });
     g.bench_function("empty submit (the fixed cost of any frame)", |b| {

@@ -18,7 +18,7 @@ use crate::frame::{
 use crate::gif::GifWriter;
 use crate::motion::Trajectory;
 use crate::render::offscreen::OFFSCREEN_FORMAT;
-use crate::render::{Camera, FrameData, Gpu, GpuError, Offscreen, OverlayText, Renderer};
+use crate::render::{Camera, DrawData, FrameData, Gpu, GpuError, Offscreen, OverlayText, Renderer};
 use crate::scene::{Scene, ShaperChoice};
 use crate::sim::RunError;
 use crate::sim::command::{impulses_for, scene_trajectory, shape};
@@ -33,6 +33,8 @@ pub struct Headless {
     pub renderer: Renderer,
     /// The target.
     pub target: Offscreen,
+    /// The last frame's draw data (refilled each frame).
+    pub draw: DrawData,
 }
 
 impl Headless {
@@ -54,6 +56,7 @@ impl Headless {
             gpu,
             renderer,
             target,
+            draw: DrawData::default(),
         })
     }
 
@@ -65,7 +68,9 @@ impl Headless {
     ) -> Result<image::RgbaImage, GpuError> {
         let size = self.target.size;
         self.renderer
-            .prepare(&self.gpu.device, &self.gpu.queue, frame, camera, size);
+            .draw_data(&mut self.draw, frame, camera, size, None);
+        self.renderer
+            .upload(&self.gpu.device, &self.gpu.queue, &self.draw);
         let mut enc = self
             .gpu
             .device
@@ -73,11 +78,11 @@ impl Headless {
                 label: Some("headless frame"),
             });
         self.renderer
-            .render(&mut enc, &self.target.view, frame.clear_color);
+            .render(&mut enc, &self.target.view, &self.draw, frame.clear_color);
         self.target.copy_to_buffer(&mut enc);
         self.gpu.queue.submit([enc.finish()]);
         let mut img = self.target.read(&self.gpu)?;
-        draw_overlay_texts(&mut img, &self.renderer.mesh().texts);
+        draw_overlay_texts(&mut img, &self.draw.mesh.texts);
         Ok(img)
     }
 }

@@ -16,7 +16,7 @@ use anyhow::{Context as _, Result, bail};
 
 use super::sandbox::Sandbox;
 use crate::gif::GifWriter;
-use crate::render::{Gpu, Offscreen, Renderer};
+use crate::render::{DrawData, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
 use crate::sim::thread::SimCommand;
@@ -70,6 +70,8 @@ pub struct UiRenderer {
     gpu: Gpu,
     target: Offscreen,
     renderer: Renderer,
+    /// The picture's draw data, refilled each frame.
+    draw: DrawData,
     egui_renderer: egui_wgpu::Renderer,
     ctx: egui::Context,
     /// The sandbox drawn.
@@ -113,6 +115,7 @@ impl UiRenderer {
             gpu,
             target,
             renderer,
+            draw: DrawData::default(),
             egui_renderer,
             ctx,
             sandbox,
@@ -165,16 +168,16 @@ impl UiRenderer {
                 label: Some("ui capture"),
             });
         // the picture in the central panel's rectangle, the panels after it
-        self.renderer.prepare_in(
-            &gpu.device,
-            &gpu.queue,
+        self.renderer.draw_data(
+            &mut self.draw,
             &frame,
             &sandbox.camera,
             (w, h),
             Some(sandbox.view3d.viewport_px(out.pixels_per_point)),
         );
+        self.renderer.upload(&gpu.device, &gpu.queue, &self.draw);
         self.renderer
-            .render(&mut enc, &self.target.view, frame.clear_color);
+            .render(&mut enc, &self.target.view, &self.draw, frame.clear_color);
         let extra =
             self.egui_renderer
                 .update_buffers(&gpu.device, &gpu.queue, &mut enc, &jobs, &screen);

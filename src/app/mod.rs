@@ -38,7 +38,7 @@ pub use pole_map::pole_map;
 pub use sandbox::Sandbox;
 pub use variants::{compare_rows, variant_rows, variant_scenes, with_shaper_kind};
 
-use crate::render::{Gpu, Offscreen, Renderer};
+use crate::render::{DrawData, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
 use crate::ui::action::Action;
@@ -97,6 +97,8 @@ struct Live {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
+    /// The picture's draw data, refilled each frame.
+    draw: DrawData,
     /// The GIF being recorded (Record GIF).
     recorder: Option<recorder::Recorder>,
     egui_ctx: egui::Context,
@@ -192,6 +194,7 @@ impl App {
             surface,
             config,
             renderer,
+            draw: DrawData::default(),
             egui_ctx,
             egui_state,
             egui_renderer,
@@ -306,15 +309,17 @@ impl Live {
                 label: Some("window frame"),
             });
         // the picture in the central panel's rectangle, the panels after it
-        self.renderer.prepare_in(
-            &self.gpu.device,
-            &self.gpu.queue,
+        self.renderer.draw_data(
+            &mut self.draw,
             &frame,
             &self.sandbox.camera,
             size,
             Some(self.sandbox.view3d.viewport_px(ppp)),
         );
-        self.renderer.render(&mut enc, &target, frame.clear_color);
+        self.renderer
+            .upload(&self.gpu.device, &self.gpu.queue, &self.draw);
+        self.renderer
+            .render(&mut enc, &target, &self.draw, frame.clear_color);
         let extra = self.egui_renderer.update_buffers(
             &self.gpu.device,
             &self.gpu.queue,
@@ -329,7 +334,7 @@ impl Live {
         if let Some(shot) = shot.as_ref() {
             // the same picture and panels, drawn again into a readable texture
             self.renderer
-                .render(&mut enc, &shot.view, frame.clear_color);
+                .render(&mut enc, &shot.view, &self.draw, frame.clear_color);
             {
                 let mut pass = egui_pass(&mut enc, &shot.view).forget_lifetime();
                 self.egui_renderer.render(&mut pass, &jobs, &screen);

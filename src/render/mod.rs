@@ -9,12 +9,14 @@
 
 pub mod camera;
 pub mod colormap;
+pub mod draw_data;
 pub mod gpu;
 pub mod mesh;
 pub mod offscreen;
 pub mod renderer;
 
 pub use camera::{Camera, CameraPreset};
+pub use draw_data::DrawData;
 pub use gpu::{Gpu, GpuError};
 pub use mesh::{
     BeamView, FrameData, GHOST_GIRTH, Legend, OverlayText, Polyline, Rails, SectionShape,

@@ -4,28 +4,16 @@
 //! beautiful mode of the window and the documentation; with 1 sample, the
 //! deterministic mode of the tests (both are deterministic on one machine).
 
-use bytemuck::{Pod, Zeroable};
+use bytemuck::Zeroable;
 use wgpu::util::DeviceExt;
 
 use super::SCENE_WGSL;
 use super::camera::Camera;
-use super::mesh::{FrameData, FrameMesh, Vertex, build_frame};
+use super::draw_data::{DrawData, Globals};
+use super::mesh::{FrameData, Vertex};
 
 /// Depth buffer format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-
-/// The scene shader's uniforms.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
-struct Globals {
-    /// clip_from_world, column-major.
-    clip_from_world: [[f32; 4]; 4],
-    /// Direction towards the key light; w = 1 when the target is not sRGB
-    /// (the shader then encodes to sRGB itself).
-    light_dir: [f32; 4],
-    /// Camera position (w = 1).
-    eye: [f32; 4],
-}
 
 /// Pipelines and buffers for drawing beam scenes into one colour format.
 #[derive(Debug)]
@@ -38,13 +26,10 @@ pub struct Renderer {
     overlay_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
+    /// The vertex buffers, grown as needed and reused frame to frame.
     buffers: [Option<(wgpu::Buffer, usize)>; 4],
     /// Depth (and, with MSAA, the multisampled colour) target of the current size.
     targets: Option<(wgpu::TextureView, Option<wgpu::TextureView>, (u32, u32))>,
-    /// Where in the target the last prepared picture goes ([x, y, w, h] px;
-    /// none: all of it).
-    viewport: Option<[u32; 4]>,
-    mesh: FrameMesh,
 }
 
 impl Renderer {
@@ -124,8 +109,6 @@ impl Renderer {
             bind_group,
             buffers: [None, None, None, None],
             targets: None,
-            viewport: None,
-            mesh: FrameMesh::default(),
         }
     }
 
@@ -134,7 +117,7 @@ impl Renderer {
         self.format
     }
 
-    fn upload(
+    fn upload_vertices(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         slot: &mut Option<(wgpu::Buffer, usize)>,
@@ -164,60 +147,34 @@ impl Renderer {
         self.samples
     }
 
-    /// The vertex lists of the last prepared frame.
-    pub fn mesh(&self) -> &FrameMesh {
-        &self.mesh
-    }
-
-    /// Builds and uploads the frame's vertices (the per-frame CPU work),
-    /// for a picture that fills a target of `size` px.
-    pub fn prepare(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        frame: &FrameData,
-        camera: &Camera,
-        size: (u32, u32),
-    ) {
-        self.prepare_in(device, queue, frame, camera, size, None);
-    }
-
-    /// As `prepare`, for a picture in the rectangle `viewport` = [x, y, w, h]
-    /// px of the target (the sandbox's central panel: the window's panels
-    /// are drawn around it afterwards, over the same target).
-    pub fn prepare_in(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
+    /// Fills `draw` with `frame` seen by `camera` for a target of `size` px
+    /// of this renderer's format (the picture in `viewport`, or all of it):
+    /// CPU work only (`DrawData::fill`).
+    pub fn draw_data(
+        &self,
+        draw: &mut DrawData,
         frame: &FrameData,
         camera: &Camera,
         size: (u32, u32),
         viewport: Option<[u32; 4]>,
     ) {
-        // held inside the target, at least a pixel
-        self.viewport = viewport.map(|[x, y, w, h]| {
-            let (x, y) = (x.min(size.0 - 1), y.min(size.1 - 1));
-            [x, y, w.clamp(1, size.0 - x), h.clamp(1, size.1 - y)]
-        });
-        let (vw, vh) = self.viewport.map_or(size, |v| (v[2], v[3]));
-        let aspect = vw as f32 / vh.max(1) as f32;
-        build_frame(frame, aspect, &mut self.mesh);
+        draw.fill(frame, camera, size, viewport, self.format.is_srgb());
+    }
+
+    /// Sends `draw` to the GPU: its vertices and uniforms, and depth (and
+    /// multisample) targets of its size.
+    pub fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, draw: &DrawData) {
         let lists: [(&[Vertex], &str); 4] = [
-            (&self.mesh.tris, "scene triangles"),
-            (&self.mesh.ghost_tris, "ghost triangles"),
-            (&self.mesh.lines, "scene lines"),
-            (&self.mesh.overlay, "overlay"),
+            (&draw.mesh.tris, "scene triangles"),
+            (&draw.mesh.ghost_tris, "ghost triangles"),
+            (&draw.mesh.lines, "scene lines"),
+            (&draw.mesh.overlay, "overlay"),
         ];
         for (slot, (data, label)) in self.buffers.iter_mut().zip(lists) {
-            Self::upload(device, queue, slot, data, label);
+            Self::upload_vertices(device, queue, slot, data, label);
         }
-        let eye = camera.eye();
-        let g = Globals {
-            clip_from_world: camera.clip_from_world(aspect).to_cols_array_2d(),
-            light_dir: [0.35, -0.55, 0.75, f32::from(!self.format.is_srgb())],
-            eye: [eye.x, eye.y, eye.z, 1.0],
-        };
-        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&draw.globals));
+        let size = draw.size;
         if self.targets.as_ref().map(|t| t.2) != Some(size) {
             let texture = |format, label| {
                 device
@@ -243,11 +200,13 @@ impl Renderer {
         }
     }
 
-    /// Draws the prepared frame into `target` (cleared to the frame's background).
+    /// Draws `draw` (uploaded) into `target`, cleared to `clear` (the
+    /// frame's background).
     pub fn render(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
+        draw: &DrawData,
         clear: [f32; 3],
     ) {
         let Some((depth, msaa, _)) = &self.targets else {
@@ -292,16 +251,16 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if let Some([x, y, w, h]) = self.viewport {
+        if let Some([x, y, w, h]) = draw.viewport {
             pass.set_viewport(x as f32, y as f32, w as f32, h as f32, 0.0, 1.0);
             pass.set_scissor_rect(x, y, w, h);
         }
         pass.set_bind_group(0, &self.bind_group, &[]);
         let counts = [
-            self.mesh.tris.len(),
-            self.mesh.ghost_tris.len(),
-            self.mesh.lines.len(),
-            self.mesh.overlay.len(),
+            draw.mesh.tris.len(),
+            draw.mesh.ghost_tris.len(),
+            draw.mesh.lines.len(),
+            draw.mesh.overlay.len(),
         ];
         // opaque first, then lines, then the translucent ghosts, then the overlay on top
         let order = [
