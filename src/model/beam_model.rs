@@ -450,8 +450,9 @@ impl BeamModel {
             o.hub_m[i] = h;
             o.hub_vel_m_s[i] = hv;
             o.tip_deflection_m[i] = a.tip_deflection_m();
-            o.kinetic_j += a.kinetic_j();
-            o.potential_j += a.potential_j();
+            let (kinetic_j, potential_j) = a.energies_j();
+            o.kinetic_j += kinetic_j;
+            o.potential_j += potential_j;
             o.dissipated_j += a.dissipated_j;
             o.work_j += a.work_j;
             o.hub_force_n[i] = a.hub_force_n();

@@ -294,6 +294,7 @@ impl DenseCore {
             Transition::Dense(_) => dim,
             Transition::Blocks(b) => b.state_len(),
         };
+        let step_rows = Readout::new(&rows);
         Ok(Self {
             shapes: phi,
             scale,
@@ -304,8 +305,8 @@ impl DenseCore {
             z: DVector::zeros(state_len),
             z_next: DVector::zeros(state_len),
             physical: Readout::new(&physical_rows),
-            now: vec![0.0; rows.nrows().div_ceil(LANES) * LANES],
-            step_rows: Readout::new(&rows),
+            now: vec![0.0; step_rows.len()],
+            step_rows,
             mass_full: m_full,
             knock_step,
             tip_force_step,
@@ -342,8 +343,8 @@ impl DenseCore {
 
     /// [y, ẏ] (y = [h, q]) into `out`: 2 (n + 1) values, then padding.
     pub(super) fn physical_into(&self, out: &mut [f64; MAX_PHYSICAL]) {
-        let len = (2 * (self.n + 1)).div_ceil(LANES) * LANES;
-        self.physical.read(self.z.as_slice(), &mut out[..len]);
+        self.physical
+            .read(self.z.as_slice(), &mut out[..self.physical.len()]);
     }
 
     /// The scalar FOH input u = f_ext + g_y[0]·r + g_ẏ[0]·ṙ of the dense

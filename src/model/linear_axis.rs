@@ -432,34 +432,28 @@ impl LinearAxis {
         }
     }
 
-    /// Kinetic energy (J): relative to the hub for the position drive (½q̇ᵀMq̇),
-    /// absolute with the hub for the force drive (½ẏᵀM_fullẏ).
-    pub fn kinetic_j(&self) -> f64 {
+    /// Kinetic and potential energy (J), from one reading of the state.
+    /// Kinetic: relative to the hub for the position drive (½q̇ᵀMq̇),
+    /// absolute with the hub for the force drive (½ẏᵀM_fullẏ); potential:
+    /// elastic plus gravity, of the linear model.
+    pub fn energies_j(&self) -> (f64, f64) {
         match &self.core {
-            Core::Modal(c) => 0.5 * c.eta_dot.iter().map(|v| v * v).sum::<f64>(),
-            Core::Dense(c) => {
-                let mut x = [0.0; MAX_PHYSICAL];
-                c.physical_into(&mut x);
-                0.5 * quadratic_form(&c.mass_full, |i| x[c.n + 1 + i])
-            }
-        }
-    }
-
-    /// Elastic plus gravity potential energy of the linear model (J).
-    pub fn potential_j(&self) -> f64 {
-        match &self.core {
-            Core::Modal(c) => {
+            Core::Modal(c) => (
+                0.5 * c.eta_dot.iter().map(|v| v * v).sum::<f64>(),
                 0.5 * c
                     .eta
                     .iter()
                     .zip(&c.omega_rad_s)
                     .map(|(x, w)| w * w * x * x)
-                    .sum::<f64>()
-            }
+                    .sum::<f64>(),
+            ),
             Core::Dense(c) => {
                 let mut x = [0.0; MAX_PHYSICAL];
                 c.physical_into(&mut x);
-                0.5 * quadratic_form(&c.stiffness_qq, |i| x[i + 1])
+                (
+                    0.5 * quadratic_form(&c.mass_full, |i| x[c.n + 1 + i]),
+                    0.5 * quadratic_form(&c.stiffness_qq, |i| x[i + 1]),
+                )
             }
         }
     }

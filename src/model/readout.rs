@@ -30,7 +30,17 @@ impl Readout {
         Self { blocks, cols }
     }
 
-    /// `out` ← rows · state; `out` holds the rows rounded up to whole blocks.
+    /// How many values a read gives: the rows rounded up to whole blocks.
+    pub fn len(&self) -> usize {
+        self.blocks.len() / self.cols.max(1) * LANES
+    }
+
+    /// True when there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.blocks.is_empty()
+    }
+
+    /// `out` ← rows · state; `out` holds [`Readout::len`] values.
     pub fn read(&self, state: &[f64], out: &mut [f64]) {
         simd::read_rows(&self.blocks, self.cols, state, out);
     }

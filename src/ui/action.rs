@@ -29,10 +29,3 @@ pub enum Action {
     /// The window starts or stops a GIF recording.
     Record,
 }
-
-impl Action {
-    /// The window answers it, not the sandbox.
-    pub fn is_for_window(&self) -> bool {
-        matches!(self, Action::Screenshot | Action::Record)
-    }
-}

@@ -195,10 +195,7 @@ impl Sandbox {
     /// Applies what the controls asked for since the last frame, in order;
     /// the window's own (a screenshot, a recording) stay queued for it.
     fn apply_actions(&mut self, scene: &mut Scene) {
-        let (window, mine): (Vec<Action>, Vec<Action>) = std::mem::take(&mut self.view.actions)
-            .into_iter()
-            .partition(Action::is_for_window);
-        for action in mine {
+        for action in std::mem::take(&mut self.view.actions) {
             match action {
                 Action::Open(path) => self.open_scene(scene, &path),
                 Action::UndoScene => self.undo_scene(scene),
@@ -212,13 +209,13 @@ impl Sandbox {
                         scene.params.gravity.axis_sign() as f32,
                     );
                 }
-                Action::Screenshot | Action::Record => unreachable!("the window's"),
-            }
-        }
-        // one of each is enough (without a window nobody takes them)
-        for a in window {
-            if !self.view.actions.contains(&a) {
-                self.view.actions.push(a);
+                // the window's: one of each is enough (without a window
+                // nobody takes them)
+                Action::Screenshot | Action::Record => {
+                    if !self.view.actions.contains(&action) {
+                        self.view.actions.push(action);
+                    }
+                }
             }
         }
     }
