@@ -353,7 +353,7 @@ fn mode_lines(scene: &Scene) -> Vec<String> {
         lines.push("closed loop:".into());
         lines.extend(poles.iter().take(4).map(|p| {
             format!(
-                "  {:<7}{} {:8.4} Hz  ζ = {:+.4}",
+                "  {} {}: {:.4} Hz  ζ = {:+.4}",
                 p.label, p.axis, p.freq_hz, p.damping_ratio
             )
         }));
