@@ -212,7 +212,7 @@ fn shortest_times_under_limits() {
         limits(0.5, 5.0, Some(100.0)),
     )
     .unwrap_err();
-    assert_eq!(e.key, "motion.duration");
+    assert_eq!(e.field, beamlab::motion::MotionField::Duration);
     assert!(e.allowed.contains("0.350000"), "{e}");
     let e = along_x(d, Some(0.1), MoveProfile::Quintic, v_only).unwrap_err();
     assert!(e.allowed.contains("0.375000"), "{e}");
@@ -229,7 +229,7 @@ fn impossible_moves_are_errors() {
         Limits::default(),
     )
     .unwrap_err();
-    assert_eq!(e.key, "motion.to");
+    assert_eq!(e.field, beamlab::motion::MotionField::To);
     let e = plan_move(
         [0.0; 2],
         [0.1, 0.0],
@@ -242,14 +242,14 @@ fn impossible_moves_are_errors() {
         },
     )
     .unwrap_err();
-    assert_eq!(e.key, "motion.max_acceleration");
-    assert!(check_limit("motion.max_velocity", Some(0.0)).is_err());
-    assert!(check_limit("motion.max_velocity", Some(-1.0)).is_err());
-    assert!(check_limit("motion.max_velocity", Some(f64::NAN)).is_err());
+    assert_eq!(e.field, beamlab::motion::MotionField::MaxAcceleration);
+    assert!(check_limit(beamlab::motion::MotionField::MaxVelocity, Some(0.0)).is_err());
+    assert!(check_limit(beamlab::motion::MotionField::MaxVelocity, Some(-1.0)).is_err());
+    assert!(check_limit(beamlab::motion::MotionField::MaxVelocity, Some(f64::NAN)).is_err());
     let l = limits(0.5, 5.0, None);
     for pts in [vec![[0.0, 0.0]], vec![[0.0, 0.0], [0.0, 0.0]], vec![]] {
         let e = Path::through(&pts, 0.0, l, Corner::Stop).unwrap_err();
-        assert_eq!(e.key, "motion.points");
+        assert_eq!(e.field, beamlab::motion::MotionField::Points);
         assert!(Path::drawn(&pts, 0.0, l).is_err());
     }
     assert_eq!(
@@ -260,8 +260,8 @@ fn impossible_moves_are_errors() {
             Corner::Stop
         )
         .unwrap_err()
-        .key,
-        "motion.max_velocity"
+        .field,
+        beamlab::motion::MotionField::MaxVelocity
     );
     assert!(Path::through(&[[0.0, 0.0], [1.0, 0.0]], 0.0, l, Corner::Blend(-0.1)).is_err());
 }

@@ -271,3 +271,54 @@ fn the_shaper_options_refuse_what_the_schema_refuses_and_take_its_edges() {
         load(edge).unwrap_or_else(|e| panic!("{edge}: {e}"));
     }
 }
+
+#[test]
+fn every_model_parameter_and_motion_field_has_one_scene_key() {
+    use beamlab::model::Param;
+    use beamlab::motion::MotionField;
+    use beamlab::scene::param_keys::{model_key, motion_key, param_of_key};
+    let mut seen = BTreeSet::new();
+    for p in Param::ALL {
+        let key = model_key(p);
+        assert!(
+            schema::key(key).is_some(),
+            "{p:?} → {key}: not in the schema"
+        );
+        assert!(seen.insert(key), "{key} named twice");
+        assert_eq!(param_of_key(key), Some(p));
+    }
+    for f in MotionField::ALL {
+        match motion_key(f) {
+            Some(key) => {
+                assert!(
+                    schema::key(key).is_some(),
+                    "{f:?} → {key}: not in the schema"
+                );
+                assert!(seen.insert(key), "{key} named twice");
+            }
+            None => assert_eq!(f, MotionField::Samples),
+        }
+    }
+}
+
+#[test]
+fn a_model_refusal_lands_at_the_key_it_concerns() {
+    // The model names the parameter (`Param::Nonlinear`); the scene places it.
+    let text = "[model]\nkind = \"planar\"\nnonlinear = true\n";
+    let e = beamlab::scene::load_str(text, "planar.toml", &[])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("planar.toml:3") && e.contains("model.nonlinear") && e.contains("spatial"),
+        "{e}"
+    );
+    // A motion refusal likewise (`MotionField::Laps`).
+    let text = "[motion]\nkind = \"circle\"\nradius = 0.1\nduration = 2.0\nlaps = 5000\n";
+    let e = beamlab::scene::load_str(text, "laps.toml", &[])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("laps.toml:5") && e.contains("motion.laps"),
+        "{e}"
+    );
+}

@@ -16,6 +16,7 @@ use super::galerkin::{CubicTensors, Galerkin};
 use super::linear_axis::{AxisInput, Core, LinearAxis};
 use super::modes::MAX_MODES;
 use super::nonlinear::{Coupling, CubicTerms, MAX_NL_MODES, SubState};
+use super::param::Param;
 use super::params::{Gravity, ModelKind, ModelParams};
 
 /// Strip sections above this rigidity ratio keep the stiff direction linear (§8.5).
@@ -58,10 +59,10 @@ pub fn control_steps(rate_hz: Option<f64>, dt_s: f64) -> Result<Option<u32>, Mod
         Ok(Some(whole as u32))
     } else {
         Err(ModelError::OutOfRange {
-            key: "hub.control_rate".into(),
+            param: Param::ControlRate,
             value: rate.to_string(),
             allowed: format!(
-                "a rate in Hz whose period is a whole number of steps of sim.dt = {dt_s} s (at most {} Hz)",
+                "a rate in Hz whose period is a whole number of steps of the time step, {dt_s} s (at most {} Hz)",
                 1.0 / dt_s
             ),
         })
@@ -138,7 +139,7 @@ impl BeamModel {
         params.validate()?;
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(ModelError::OutOfRange {
-                key: "sim.dt".into(),
+                param: Param::Dt,
                 value: dt_s.to_string(),
                 allowed: "a finite step > 0 s".into(),
             });

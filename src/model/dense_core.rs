@@ -511,7 +511,7 @@ fn choose_loop(
     }
     if looped.dynamics.is_some() {
         return Err(ModelError::Numerical(
-            "a sampled or limited controller is modelled for pd, pd+srf and lqr on the true state; ppf and an observer run continuous (drop hub.max_force and hub.control_rate)".into(),
+            "a sampled or limited controller is modelled for pd, pd+srf and lqr on the true state; ppf and an observer run continuous (drop the force limit and the control rate)".into(),
         ));
     }
     let s = Sampled {

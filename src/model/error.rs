@@ -2,14 +2,16 @@
 
 use thiserror::Error;
 
+use super::param::Param;
+
 /// What can go wrong when building or running a beam model.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ModelError {
     /// A parameter is outside what the model accepts.
-    #[error("{key} = {value} is not allowed: expected {allowed}")]
+    #[error("{param} = {value} is not allowed: expected {allowed}")]
     OutOfRange {
-        /// The parameter's scene key.
-        key: String,
+        /// The parameter (the scene maps it to its key).
+        param: Param,
         /// The offending value as written.
         value: String,
         /// What would be accepted.

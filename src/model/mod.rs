@@ -21,6 +21,7 @@ pub mod margins;
 pub mod modal;
 pub mod modes;
 pub mod nonlinear;
+pub mod param;
 pub mod params;
 pub mod propagator;
 pub mod quadrature;
@@ -30,6 +31,7 @@ pub mod step_rows;
 
 pub use beam_model::{BeamModel, HubInput, Outputs};
 pub use error::ModelError;
+pub use param::Param;
 pub use params::{
     BeamParams, BeamSensor, Damping, Drive, Gravity, HubParams, LqrWeights, ModelKind, ModelParams,
     Observer, Ppf, Servo, TipForce, TipImpulse,

@@ -8,6 +8,7 @@
 
 use super::error::ModelError;
 use super::modes::MAX_MODES;
+use super::param::Param;
 
 /// Largest subspace the cubic terms may use per direction.
 pub const MAX_NL_MODES: usize = 6;
@@ -343,49 +344,65 @@ impl ModelParams {
         }
     }
 
+    /// The value of a parameter that is one number in SI units (the beam's
+    /// and the hub's physical constants); none for the others.
+    pub fn value(&self, p: Param) -> Option<f64> {
+        let b = &self.beam;
+        Some(match p {
+            Param::Length => b.length_m,
+            Param::LinearDensity => b.linear_density_kg_m,
+            Param::EiX => b.ei_x_n_m2,
+            Param::EiY => b.ei_y_n_m2,
+            Param::TipMass => b.tip_mass_kg,
+            Param::HubMassX => self.hub.mass_x_kg,
+            Param::HubMassY => self.hub.mass_y_kg,
+            _ => return None,
+        })
+    }
+
     /// Checks every number; the message names the parameter, the value and what is allowed.
     pub fn validate(&self) -> Result<(), ModelError> {
         let b = &self.beam;
         let r = &PHYSICAL_RANGES;
-        within("beam.length", b.length_m, r.length_m, "m")?;
+        within(Param::Length, b.length_m, r.length_m, "m")?;
         within(
-            "beam.linear_density",
+            Param::LinearDensity,
             b.linear_density_kg_m,
             r.linear_density_kg_m,
             "kg/m",
         )?;
-        within("beam.ei_x", b.ei_x_n_m2, r.bending_stiffness_n_m2, "N·m²")?;
-        within("beam.ei_y", b.ei_y_n_m2, r.bending_stiffness_n_m2, "N·m²")?;
-        within("beam.tip_mass", b.tip_mass_kg, (0.0, r.mass_kg.1), "kg")?;
-        within("hub.mass_x", self.hub.mass_x_kg, r.mass_kg, "kg")?;
-        within("hub.mass_y", self.hub.mass_y_kg, r.mass_kg, "kg")?;
+        within(Param::EiX, b.ei_x_n_m2, r.bending_stiffness_n_m2, "N·m²")?;
+        within(Param::EiY, b.ei_y_n_m2, r.bending_stiffness_n_m2, "N·m²")?;
+        within(Param::TipMass, b.tip_mass_kg, (0.0, r.mass_kg.1), "kg")?;
+        within(Param::HubMassX, self.hub.mass_x_kg, r.mass_kg, "kg")?;
+        within(Param::HubMassY, self.hub.mass_y_kg, r.mass_kg, "kg")?;
         if !(1..=MAX_MODES).contains(&b.modes) {
             return Err(ModelError::OutOfRange {
-                key: "beam.modes".into(),
+                param: Param::Modes,
                 value: b.modes.to_string(),
                 allowed: format!("an integer in 1..={MAX_MODES}"),
             });
         }
         match &b.damping {
-            Damping::Ratio(z) => non_negative("beam.damping.ratio", *z)?,
+            Damping::Ratio(z) => non_negative(Param::DampingRatio, *z)?,
             Damping::Ratios(list) => {
                 if list.is_empty() {
                     return Err(ModelError::OutOfRange {
-                        key: "beam.damping.ratios".into(),
+                        param: Param::DampingRatios,
                         value: "[]".into(),
                         allowed: "at least one ratio".into(),
                     });
                 }
                 for z in list {
-                    non_negative("beam.damping.ratios", *z)?;
+                    non_negative(Param::DampingRatios, *z)?;
                 }
             }
             Damping::Rayleigh {
                 alpha_per_s,
                 beta_s,
             } => {
-                non_negative("beam.damping.rayleigh.alpha", *alpha_per_s)?;
-                non_negative("beam.damping.rayleigh.beta", *beta_s)?;
+                non_negative(Param::RayleighAlpha, *alpha_per_s)?;
+                non_negative(Param::RayleighBeta, *beta_s)?;
             }
         }
         if let Drive::Force { servo: Some(s) } = self.hub.drive {
@@ -394,21 +411,21 @@ impl ModelParams {
         if self.nonlinear {
             if self.kind != ModelKind::Spatial {
                 return Err(ModelError::OutOfRange {
-                    key: "model.nonlinear".into(),
+                    param: Param::Nonlinear,
                     value: "true".into(),
-                    allowed: "true only with model.kind = \"spatial\"".into(),
+                    allowed: "true only for the spatial model".into(),
                 });
             }
             if !matches!(self.hub.drive, Drive::Position) {
                 return Err(ModelError::OutOfRange {
-                    key: "model.nonlinear".into(),
+                    param: Param::Nonlinear,
                     value: "true".into(),
-                    allowed: "true only with hub.drive = \"position\" (the cubic model is driven kinematically)".into(),
+                    allowed: "true only with a position-driven hub (the cubic model is driven kinematically)".into(),
                 });
             }
             if !(1..=MAX_NL_MODES).contains(&self.nonlinear_modes) {
                 return Err(ModelError::OutOfRange {
-                    key: "model.nonlinear_modes".into(),
+                    param: Param::NonlinearModes,
                     value: self.nonlinear_modes.to_string(),
                     allowed: format!("an integer in 1..={}", MAX_NL_MODES),
                 });
@@ -421,43 +438,43 @@ impl ModelParams {
     /// the filter within their ranges, and the observer and filter only
     /// where they are modelled.
     fn validate_servo(&self, s: &Servo) -> Result<(), ModelError> {
-        non_negative("hub.servo.kp", s.kp_n_per_m)?;
-        non_negative("hub.servo.kd", s.kd_n_s_per_m)?;
+        non_negative(Param::ServoKp, s.kp_n_per_m)?;
+        non_negative(Param::ServoKd, s.kd_n_s_per_m)?;
         if let Some(w) = s.lqr {
-            for (key, v) in [
-                ("hub.controller.q_hub", w.hub_per_m2),
-                ("hub.controller.q_beam", w.beam_per_j),
+            for (param, v) in [
+                (Param::LqrHubWeight, w.hub_per_m2),
+                (Param::LqrBeamWeight, w.beam_per_j),
             ] {
-                non_negative(key, v)?;
+                non_negative(param, v)?;
             }
             if !(w.force_per_n2.is_finite() && w.force_per_n2 > 0.0) {
                 return Err(ModelError::OutOfRange {
-                    key: "hub.controller.r_force".into(),
+                    param: Param::LqrForceWeight,
                     value: w.force_per_n2.to_string(),
                     allowed: "a weight > 0 in 1/N²".into(),
                 });
             }
         }
         if let Some(p) = s.ppf {
-            within("hub.controller.freq", p.freq_hz, (0.01, 1e4), "Hz")?;
-            within("hub.controller.damping", p.damping_ratio, (1e-6, 2.0), "")?;
-            within("hub.controller.gain", p.gain_n_per_m, (-1e9, 1e9), "N/m")?;
+            within(Param::FilterFreq, p.freq_hz, (0.01, 1e4), "Hz")?;
+            within(Param::FilterDamping, p.damping_ratio, (1e-6, 2.0), "")?;
+            within(Param::ControllerGain, p.gain_n_per_m, (-1e9, 1e9), "N/m")?;
         }
         if s.observer.is_some() && s.lqr.is_none() {
             return Err(ModelError::OutOfRange {
-                key: "hub.controller.observer".into(),
+                param: Param::Observer,
                 value: "kalman".into(),
-                allowed: "an observer only with kind = \"lqr\"".into(),
+                allowed: "an observer only with an LQR controller".into(),
             });
         }
         let dynamic = s.ppf.is_some() || s.observer.is_some();
-        for (key, given) in [
-            ("hub.max_force", self.hub.max_force_n.is_some()),
-            ("hub.control_rate", self.hub.control_rate_hz.is_some()),
+        for (param, given) in [
+            (Param::MaxForce, self.hub.max_force_n.is_some()),
+            (Param::ControlRate, self.hub.control_rate_hz.is_some()),
         ] {
             if dynamic && given {
                 return Err(ModelError::OutOfRange {
-                    key: key.into(),
+                    param,
                     value: "given".into(),
                     allowed: "a limit or a rate only for pd, pd+srf and lqr on the true state (a sampled filter or observer is not modelled)".into(),
                 });
@@ -465,7 +482,7 @@ impl ModelParams {
         }
         if !(s.tip_rate_gain_n_s_per_m.is_finite() && s.root_rate_gain_n_s_m.is_finite()) {
             return Err(ModelError::OutOfRange {
-                key: "hub.controller.gain".into(),
+                param: Param::ControllerGain,
                 value: s.tip_rate_gain_n_s_per_m.to_string(),
                 allowed: "a finite gain in N·s/m".into(),
             });
@@ -509,24 +526,24 @@ fn readable(v: f64) -> String {
 }
 
 /// `v` finite and within [lo, hi] (in `unit`).
-fn within(key: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), ModelError> {
+fn within(param: Param, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), ModelError> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
         Err(ModelError::OutOfRange {
-            key: key.into(),
+            param,
             value: readable(v),
             allowed: format!("a number from {} to {} {unit}", readable(lo), readable(hi)),
         })
     }
 }
 
-fn non_negative(key: &str, v: f64) -> Result<(), ModelError> {
+fn non_negative(param: Param, v: f64) -> Result<(), ModelError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
         Err(ModelError::OutOfRange {
-            key: key.into(),
+            param,
             value: v.to_string(),
             allowed: "a finite number ≥ 0".into(),
         })

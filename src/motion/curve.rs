@@ -3,8 +3,8 @@
 //! from rest, holds it, and ramps it down to rest, so the hub starts and ends
 //! at rest. Position c(θ), velocity c′θ̇, acceleration c″θ̇² + c′θ̈: all exact.
 
-use super::MotionError;
 use super::trajectory::{Kinematics, Trajectory};
+use super::{MotionError, MotionField};
 use std::f64::consts::PI;
 
 /// θ(t): smoothstep ramp of the rate (3τ² − 2τ³) up over `ramp_s`, constant
@@ -103,14 +103,14 @@ impl Curve {
         match shape {
             CurveShape::Circle { radius_m } if !(radius_m.is_finite() && radius_m > 0.0) => {
                 return Err(MotionError::new(
-                    "motion.radius",
+                    MotionField::Radius,
                     radius_m,
                     "a radius > 0 m",
                 ));
             }
             CurveShape::Figure8 { size_m } if !size_m.iter().all(|s| s.is_finite() && *s > 0.0) => {
                 return Err(MotionError::new(
-                    "motion.size",
+                    MotionField::Size,
                     format!("{size_m:?}"),
                     "a size [w, h] with both > 0 m",
                 ));
@@ -119,14 +119,14 @@ impl Curve {
         }
         if !(lap_s.is_finite() && lap_s > 0.0) {
             return Err(MotionError::new(
-                "motion.duration",
+                MotionField::Duration,
                 lap_s,
                 "a lap time > 0 s",
             ));
         }
         if !(laps.is_finite() && laps > 0.0 && laps <= 1000.0) {
             return Err(MotionError::new(
-                "motion.laps",
+                MotionField::Laps,
                 laps,
                 "a number of laps in (0, 1000]",
             ));

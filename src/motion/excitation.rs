@@ -3,8 +3,8 @@
 //! factor). A quintic taper over the first and last stretch makes the hub
 //! start and end at rest; every signal has analytic velocity and acceleration.
 
-use super::MotionError;
 use super::trajectory::{Kinematics, Trajectory};
+use super::{MotionError, MotionField};
 use std::f64::consts::PI;
 
 /// How a chirp's frequency moves from f0 to f1.
@@ -69,14 +69,14 @@ impl Excitation {
     ) -> Result<Self, MotionError> {
         if !(amplitude_m.is_finite() && amplitude_m > 0.0 && amplitude_m <= 1.0) {
             return Err(MotionError::new(
-                "motion.amplitude",
+                MotionField::Amplitude,
                 amplitude_m,
                 "an amplitude in (0, 1] m",
             ));
         }
         if !(duration_s.is_finite() && duration_s > 0.0) {
             return Err(MotionError::new(
-                "motion.duration",
+                MotionField::Duration,
                 duration_s,
                 "a duration > 0 s",
             ));
@@ -90,21 +90,21 @@ impl Excitation {
             } => {
                 if !freq_ok(*f0_hz) {
                     return Err(MotionError::new(
-                        "motion.f0",
+                        MotionField::F0,
                         f0_hz,
                         "a frequency in [0, 10000] Hz",
                     ));
                 }
                 if !(freq_ok(*f1_hz) && *f1_hz > 0.0) {
                     return Err(MotionError::new(
-                        "motion.f1",
+                        MotionField::F1,
                         f1_hz,
                         "a frequency in (0, 10000] Hz",
                     ));
                 }
                 if *sweep == Sweep::Exponential && (*f0_hz <= 0.0 || f0_hz == f1_hz) {
                     return Err(MotionError::new(
-                        "motion.f0",
+                        MotionField::F0,
                         f0_hz,
                         "a frequency > 0 Hz and different from f1 for an exponential sweep",
                     ));
@@ -113,7 +113,7 @@ impl Excitation {
             Signal::Multisine { freqs_hz } => {
                 if freqs_hz.is_empty() || !freqs_hz.iter().all(|f| freq_ok(*f) && *f > 0.0) {
                     return Err(MotionError::new(
-                        "motion.freqs",
+                        MotionField::Freqs,
                         format!("{freqs_hz:?}"),
                         "one or more frequencies in (0, 10000] Hz",
                     ));

@@ -19,7 +19,7 @@ pub mod spec;
 pub mod trajectory;
 
 pub use curve::{Curve, CurveShape};
-pub use error::{MotionError, check_limit};
+pub use error::{MotionError, MotionField, check_limit};
 pub use excitation::{Excitation, Signal, Sweep};
 pub use path::{Corner, Path};
 pub use profile::Profile;

@@ -6,9 +6,9 @@
 //! acceleration ≤ a_max), so |v| ≤ v_max and |a| ≤ a_max hold everywhere.
 //! Drawn paths (raw mouse points) are resampled, smoothed and timed the same way.
 
-use super::MotionError;
 use super::scalar::{Limits, Piece, SpeedProfile, plan_limited, speed_change};
 use super::trajectory::{Kinematics, Trajectory};
+use super::{MotionError, MotionField};
 
 /// How a path takes its corners.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,7 +95,7 @@ fn check_points(points: &[[f64; 2]]) -> Result<Vec<[f64; 2]>, MotionError> {
         .find(|p| !(p[0].is_finite() && p[1].is_finite()))
     {
         return Err(MotionError::new(
-            "motion.points",
+            MotionField::Points,
             format!("{p:?}"),
             "finite points [x, y] in m",
         ));
@@ -103,7 +103,7 @@ fn check_points(points: &[[f64; 2]]) -> Result<Vec<[f64; 2]>, MotionError> {
     let pts = clean(points, 1e-9);
     if pts.len() < 2 {
         return Err(MotionError::new(
-            "motion.points",
+            MotionField::Points,
             format!("{} distinct point(s)", pts.len()),
             "at least two distinct points [x, y] (m)",
         ));
@@ -136,14 +136,14 @@ impl Path {
         let pts = check_points(points)?;
         let v_max = limits.velocity.ok_or_else(|| {
             MotionError::new(
-                "motion.max_velocity",
+                MotionField::MaxVelocity,
                 "missing",
                 "a velocity limit > 0 m/s for a path",
             )
         })?;
         let a_max = limits.acceleration.ok_or_else(|| {
             MotionError::new(
-                "motion.max_acceleration",
+                MotionField::MaxAcceleration,
                 "missing",
                 "an acceleration limit > 0 m/s² for a path",
             )
@@ -179,14 +179,14 @@ impl Path {
             Corner::Blend(radius) => {
                 if !(radius.is_finite() && radius > 0.0) {
                     return Err(MotionError::new(
-                        "motion.corner",
+                        MotionField::Corner,
                         radius,
                         "\"stop\" or a blend radius > 0 m",
                     ));
                 }
                 if limits.jerk.is_some() {
                     return Err(MotionError::new(
-                        "motion.max_jerk",
+                        MotionField::MaxJerk,
                         limits.jerk.unwrap_or_default(),
                         "no jerk limit on a blended path (it applies with corner = \"stop\")",
                     ));

@@ -3,8 +3,8 @@
 //! continuous and analytic between samples (the model needs all three).
 //! Before the first sample and after the last the hub rests there.
 
-use super::MotionError;
 use super::trajectory::{Kinematics, Trajectory};
+use super::{MotionError, MotionField};
 
 /// A sampled signal along one axis, splined.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,7 +22,7 @@ impl Sampled {
     pub fn new(t0_s: f64, dt_s: f64, values: &[f64], axis: usize) -> Result<Self, MotionError> {
         if values.len() < 4 || !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(MotionError::new(
-                "input",
+                MotionField::Samples,
                 format!("{} samples every {dt_s} s", values.len()),
                 "at least 4 samples at a positive step",
             ));

@@ -4,7 +4,7 @@
 //! that build one from a distance, a duration and velocity / acceleration /
 //! jerk limits.
 
-use super::MotionError;
+use super::{MotionError, MotionField};
 
 /// One piece: `dur_s` long, starting with acceleration `a0`, constant jerk `j`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -221,7 +221,7 @@ pub fn plan_limited(
     if !given {
         let t = duration_s.ok_or_else(|| {
             MotionError::new(
-                "motion.duration",
+                MotionField::Duration,
                 "missing",
                 "a duration, or the limits max_velocity and max_acceleration (and max_jerk for scurve)",
             )
@@ -233,10 +233,10 @@ pub fn plan_limited(
             rest_to_rest(d, vp, 4.5 * d / (t * t), f64::INFINITY)
         });
     }
-    let need = |x: Option<f64>, name: &str| {
+    let need = |x: Option<f64>, field: MotionField| {
         x.ok_or_else(|| {
             MotionError::new(
-                &format!("motion.{name}"),
+                field,
                 "missing",
                 format!(
                     "a limit > 0: a {} move with limits needs max_velocity, max_acceleration{}",
@@ -246,10 +246,10 @@ pub fn plan_limited(
             )
         })
     };
-    let v = need(limits.velocity, "max_velocity")?;
-    let a = need(limits.acceleration, "max_acceleration")?;
+    let v = need(limits.velocity, MotionField::MaxVelocity)?;
+    let a = need(limits.acceleration, MotionField::MaxAcceleration)?;
     let j = if jerk_limited {
-        need(limits.jerk, "max_jerk")?
+        need(limits.jerk, MotionField::MaxJerk)?
     } else {
         f64::INFINITY
     };

@@ -3,13 +3,13 @@
 //! `[motion]` table is here: hold, move (four profiles), path, circle,
 //! figure8, drawn, chirp and multisine.
 
-use super::MotionError;
 use super::curve::{Curve, CurveShape};
 use super::excitation::{Excitation, Signal};
 use super::path::{Corner, Path};
 use super::profile::Profile;
 use super::scalar::{Limits, plan_limited};
 use super::trajectory::{Hold, Move, PiecewiseJerk, Trajectory};
+use super::{MotionError, MotionField};
 
 /// The time shape of a straight move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -213,15 +213,19 @@ pub fn plan_move(
     let dist = delta[0].hypot(delta[1]);
     if !(dist.is_finite() && dist > 1e-12) {
         return Err(MotionError::new(
-            "motion.to",
+            MotionField::To,
             format!("{to_m:?}"),
-            "a point different from motion.from (a zero-length move)",
+            "a point different from the start point (a zero-length move)",
         ));
     }
     if let Some(t) = duration_s
         && !(t.is_finite() && t > 0.0)
     {
-        return Err(MotionError::new("motion.duration", t, "a duration > 0 s"));
+        return Err(MotionError::new(
+            MotionField::Duration,
+            t,
+            "a duration > 0 s",
+        ));
     }
     match profile {
         MoveProfile::Quintic | MoveProfile::Cycloidal => {
@@ -244,7 +248,7 @@ pub fn plan_move(
                 None if t_min > 0.0 => t_min,
                 None => {
                     return Err(MotionError::new(
-                        "motion.duration",
+                        MotionField::Duration,
                         "missing",
                         "a duration > 0 s, or limits (max_velocity, max_acceleration, max_jerk) to derive it from",
                     ));

@@ -52,7 +52,8 @@ impl Ctx<'_> {
 
     /// A motion planning error at its key.
     pub(crate) fn motion(&self, e: MotionError) -> SceneError {
-        self.invalid(&e.key, e.value, e.allowed)
+        let key = super::param_keys::motion_key(e.field).unwrap_or("motion");
+        self.invalid(key, e.value, e.allowed)
     }
 
     /// `v`, or the schema's default for `key`, refused unless the schema's

@@ -12,6 +12,7 @@ pub mod edit;
 pub mod file;
 pub mod lesson;
 pub mod locate;
+pub mod param_keys;
 pub mod presets;
 pub mod resolve;
 mod resolve_beam;

@@ -291,10 +291,10 @@ fn model_error(cx: &Ctx, e: crate::model::error::ModelError) -> SceneError {
     use crate::model::error::ModelError;
     match e {
         ModelError::OutOfRange {
-            key,
+            param,
             value,
             allowed,
-        } => cx.invalid(&key, value, allowed),
+        } => cx.invalid(super::param_keys::model_key(param), value, allowed),
         other => SceneError::Model {
             location: cx.location("model.gravity"),
             message: other.to_string(),

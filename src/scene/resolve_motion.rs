@@ -6,7 +6,7 @@ use super::context::Ctx;
 use super::file::{MotionFile, SceneFile};
 use super::schema;
 use crate::motion::{
-    Corner, CurveShape, Limits, MotionSpec, MoveProfile, Signal, Sweep, check_limit,
+    Corner, CurveShape, Limits, MotionField, MotionSpec, MoveProfile, Signal, Sweep, check_limit,
 };
 
 pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
@@ -14,11 +14,11 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
     let kind = mo.kind.as_deref().unwrap_or("hold");
     let from = cx.point("motion.from", &mo.from, [0.0, 0.0])?;
     let start_s = cx.number("motion.start", mo.start)?;
-    let limit = |key: &str, v: Option<f64>| check_limit(key, v).map_err(|e| cx.motion(e));
+    let limit = |field, v| check_limit(field, v).map_err(|e| cx.motion(e));
     let limits = Limits {
-        velocity: limit("motion.max_velocity", mo.max_velocity)?,
-        acceleration: limit("motion.max_acceleration", mo.max_acceleration)?,
-        jerk: limit("motion.max_jerk", mo.max_jerk)?,
+        velocity: limit(MotionField::MaxVelocity, mo.max_velocity)?,
+        acceleration: limit(MotionField::MaxAcceleration, mo.max_acceleration)?,
+        jerk: limit(MotionField::MaxJerk, mo.max_jerk)?,
     };
     let points = |key: &str| -> Result<Vec<[f64; 2]>, SceneError> {
         let list = mo

@@ -155,18 +155,14 @@ pub fn nominal_value(doc: &SceneDoc, scene: &Scene, key: &str) -> Result<f64, St
             .parse::<f64>()
             .map_err(|_| format!("{key} = {text}: not a number, so it cannot be an axis"));
     }
-    let b = &scene.params.beam;
-    match key {
-        "beam.tip_mass" => Ok(b.tip_mass_kg),
-        "beam.length" => Ok(b.length_m),
-        "beam.linear_density" => Ok(b.linear_density_kg_m),
-        "beam.ei_x" => Ok(b.ei_x_n_m2),
-        "beam.ei_y" => Ok(b.ei_y_n_m2),
-        _ => Err(format!(
-            "{key}: not written in the scene, so its nominal value is unknown here; \
-             write it in the scene or use another key"
-        )),
-    }
+    crate::scene::param_keys::param_of_key(key)
+        .and_then(|p| scene.params.value(p))
+        .ok_or_else(|| {
+            format!(
+                "{key}: not written in the scene, so its nominal value is unknown here; \
+                 write it in the scene or use another key"
+            )
+        })
 }
 
 /// The true beam at one grid point: the scene with `key = value` for each
