@@ -34,9 +34,10 @@ fn bench(c: &mut Criterion) {
                     let len = if flip { "0.46" } else { "0.45" };
                     let start = Instant::now();
                     sb.view
-                        .scene
-                        .requests
-                        .push(vec![Edit::set("beam.length", len)]);
+                        .ask(beamlab::ui::action::Action::Edit(vec![Edit::set(
+                            "beam.length",
+                            len,
+                        )]));
                     sb.update(&mut scene);
                     // the new run's first state is published: the next frame draws it
                     while sb.snapshot().centerline.is_empty() {

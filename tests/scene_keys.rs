@@ -322,3 +322,76 @@ fn a_model_refusal_lands_at_the_key_it_concerns() {
         "{e}"
     );
 }
+
+#[test]
+fn a_context_unit_is_one_the_keys_reference_lists() {
+    for (key, context, unit) in schema::CONTEXT_UNITS {
+        let k = schema::key(key).unwrap_or_else(|| panic!("{key}: not in the schema"));
+        assert!(
+            k.unit.contains(&format!("{unit} ({context}")) || k.unit.contains(unit),
+            "{key} in {context}: {unit} is not in its unit text {:?}",
+            k.unit
+        );
+        assert_eq!(schema::unit_in(key, context), *unit);
+    }
+    // a key without context units answers its own
+    assert_eq!(schema::unit_in("beam.length", "anything"), "m");
+}
+
+#[test]
+fn switching_to_each_motion_kind_starts_a_scene_the_loader_takes() {
+    use beamlab::scene::presets::{motion_start, motion_switch};
+    let base = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/seed-1d-beam.toml"
+    ))
+    .unwrap();
+    for kind in schema::MOTION_KINDS {
+        assert!(
+            schema::MOTION_STARTS.iter().any(|(k, _)| k == kind),
+            "{kind}: no starting keys"
+        );
+        let takes = schema::motion_keys(kind).unwrap();
+        for (key, value) in motion_start(kind) {
+            let short = key.trim_start_matches("motion.");
+            assert!(
+                takes.contains(&short),
+                "{kind} starts {key}, which it does not take"
+            );
+            assert!(!value.is_empty(), "{kind}: {key} starts empty");
+        }
+        let mut doc = beamlab::scene::edit::SceneDoc::new(base.clone(), None);
+        let scene = doc
+            .apply(&motion_switch(kind, 0.0))
+            .unwrap_or_else(|e| panic!("{kind}: {e}"));
+        assert_eq!(scene_kind(&scene.motion), *kind);
+    }
+    // a key the kind leaves to the schema starts at the schema's value
+    let start = motion_start("path");
+    let v = start
+        .iter()
+        .find(|(k, _)| k == "motion.max_velocity")
+        .unwrap();
+    assert_eq!(Some(v.1.as_str()), schema::starter("motion.max_velocity"));
+}
+
+/// The motion kind's name of a resolved motion.
+fn scene_kind(m: &beamlab::motion::MotionSpec) -> &'static str {
+    use beamlab::motion::{CurveShape, MotionSpec::*, Signal};
+    match m {
+        Hold { .. } => "hold",
+        Move { .. } => "move",
+        Path { .. } => "path",
+        Drawn { .. } => "drawn",
+        Curve {
+            shape: CurveShape::Circle { .. },
+            ..
+        } => "circle",
+        Curve { .. } => "figure8",
+        Excitation {
+            signal: Signal::Chirp { .. },
+            ..
+        } => "chirp",
+        Excitation { .. } => "multisine",
+    }
+}

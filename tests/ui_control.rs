@@ -4,6 +4,7 @@
 
 mod common;
 
+use beamlab::ui::action::Action;
 use common::{harness, type_into};
 use egui_kittest::kittest::Queryable as _;
 
@@ -148,19 +149,17 @@ fn the_compare_panel_holds_controllers_beside_shapers() {
     h.state_mut()
         .sandbox
         .view
-        .scene
-        .requests
-        .push(vec![beamlab::scene::edit::Edit::set(
+        .ask(Action::Edit(vec![beamlab::scene::edit::Edit::set(
             "shaper.kind",
             "\"zv\"",
-        )]);
+        )]));
     common::frames_until(&mut h, |a| a.scene.shaper.name() == "zv");
     let c = &mut h.state_mut().sandbox.view.compare;
     c.extra = ["none@pd+srf", "none@lqr", "zv@lqr"]
         .iter()
         .map(|s| VariantSpec::parse(s).unwrap())
         .collect();
-    c.changed = true;
+    h.state_mut().sandbox.view.ask(Action::CompareChanged);
     common::frames_until(&mut h, |a| {
         a.sandbox
             .view
@@ -234,4 +233,37 @@ fn the_compare_panel_holds_controllers_beside_shapers() {
     h.run_steps(3);
     h.get_by_label("peak force");
     h.get_by_label("zv @ lqr");
+}
+
+#[test]
+fn a_force_drive_starts_at_control_mds_servo_and_the_fields_say_its_units() {
+    // the seed beam on a position-driven hub; the Hub panel switches it to force
+    let mut h = harness("seed-1d-beam.toml");
+    beamlab::ui::open_sections(&h.ctx, &[("hub".to_string(), true)]);
+    h.run_steps(3);
+    h.get_by_label("force").click();
+    h.run_steps(3);
+    let app = h.state();
+    let beamlab::model::Drive::Force { servo: Some(s) } = app.scene.params.hub.drive else {
+        panic!(
+            "not a force-driven hub with a servo: {:?}",
+            app.scene.params.hub.drive
+        );
+    };
+    // control.md §3: k_p = 2000 N/m, k_d = 80 N·s/m
+    assert_eq!((s.kp_n_per_m, s.kd_n_s_per_m), (2000.0, 80.0));
+    // the servo fields now shown carry the schema's units
+    for key in ["hub.servo.kp", "hub.servo.kd", "hub.mass"] {
+        let k = beamlab::scene::schema::key(key).unwrap();
+        assert!(
+            h.query_by_label(&k.label()).is_some(),
+            "{key}: no field labelled {:?}",
+            k.label()
+        );
+        assert!(
+            h.query_by_label(k.unit).is_some(),
+            "{key}: its unit {:?} is not shown",
+            k.unit
+        );
+    }
 }

@@ -78,7 +78,10 @@ fn a_click_on_the_map_runs_that_true_beam_under_the_nominal_design() {
     );
     assert_eq!(app.sandbox.view.explore.truth, [app.scene.freq_error, m]);
     // back to the design beam: the true-beam keys are gone
-    h.state_mut().sandbox.view.explore.pick_request = Some([0.0, 0.0]);
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::ExplorePick([0.0, 0.0]));
     h.run_steps(2);
     let app = h.state();
     assert_eq!(app.scene.freq_error, 0.0);

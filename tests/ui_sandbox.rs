@@ -249,7 +249,7 @@ fn a_failing_file_leaves_the_scene_and_says_why() {
     // saving over an existing file asks first; then the text is written whole
     let target = dir.join("saved.toml");
     std::fs::write(&target, "keep me").unwrap();
-    h.state_mut().sandbox.view.scene.save_request = Some(target.clone());
+    h.state_mut().sandbox.view.ask(Action::Save(target.clone()));
     h.run_steps(2);
     assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep me");
     h.get_by_label("Overwrite").click();
@@ -269,10 +269,10 @@ fn a_run_that_diverges_shows_a_banner_whose_undo_recovers() {
     let mut h = harness("3d-round-rod.toml");
     let good = h.state().scene.params.clone();
     // a 3 m hub jump in 50 ms: far past what the cubic model can follow
-    h.state_mut().sandbox.view.scene.requests.push(vec![
+    h.state_mut().sandbox.view.ask(Action::Edit(vec![
         Edit::set("motion.to", "[3.0, 0.0]"),
         Edit::set("motion.duration", "0.05"),
-    ]);
+    ]));
     h.run_steps(2);
     h.state_mut().sandbox.view.ask(Action::Seek(2.0));
     frames_until(&mut h, |a| a.sandbox.view.error.is_some());
@@ -774,7 +774,7 @@ fn the_mistune_slider_moves_the_true_beam_not_the_design() {
         h.query_all_by_label_contains("mistune").next().is_some(),
         "the slider is shown"
     );
-    h.state_mut().sandbox.view.shaper.mistune_request = Some(10.0);
+    h.state_mut().sandbox.view.ask(Action::Mistune(10.0));
     h.run_steps(3);
     let app = h.state();
     assert!((app.scene.freq_error - 0.1).abs() < 1e-12);

@@ -13,6 +13,7 @@ use beamlab::app::{
     command_paths, compare_rows, mode_rows, panel_from_scene, scene_values, shaper_info,
 };
 use beamlab::scene::edit::SceneDoc;
+use beamlab::ui::action::Action;
 use beamlab::ui::{Canvas, ComparePanel, ScenePanel, beam_ui, compare_ui, shaper_ui};
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::{Harness, SnapshotOptions};
@@ -42,7 +43,10 @@ fn beam_panel_snapshot() {
     let mut h = Harness::builder()
         .with_size(egui::vec2(330.0, 560.0))
         .wgpu()
-        .build_ui_state(|ui, p: &mut ScenePanel| beam_ui(ui, p), panel);
+        .build_ui_state(
+            |ui, (p, out): &mut (ScenePanel, Vec<Action>)| beam_ui(ui, p, out),
+            (panel, Vec::new()),
+        );
     h.get_by_label("Beam").click();
     h.run();
     // the typed-value fields show the scene's values
@@ -57,11 +61,13 @@ fn shaper_panel_snapshot() {
     let (_, scene) = open("seed-zv-shaped.toml");
     let mut p = panel_from_scene(&scene);
     p.info = shaper_info(&scene, &p);
-    p.dirty = false;
     let mut h = Harness::builder()
         .with_size(egui::vec2(330.0, 540.0))
         .wgpu()
-        .build_ui_state(|ui, p: &mut beamlab::ui::ShaperPanel| shaper_ui(ui, p), p);
+        .build_ui_state(
+            |ui, (p, out): &mut (beamlab::ui::ShaperPanel, Vec<Action>)| shaper_ui(ui, p, out),
+            (p, Vec::new()),
+        );
     h.run();
     h.remove_cursor();
     h.run();
@@ -116,7 +122,10 @@ fn compare_panel_snapshot() {
     let mut h = Harness::builder()
         .with_size(egui::vec2(420.0, 260.0))
         .wgpu()
-        .build_ui_state(|ui, c: &mut ComparePanel| compare_ui(ui, c), c);
+        .build_ui_state(
+            |ui, (c, out): &mut (ComparePanel, Vec<Action>)| compare_ui(ui, c, out),
+            (c, Vec::new()),
+        );
     h.get_by_label("Compare").click();
     h.run();
     h.remove_cursor();
@@ -126,7 +135,7 @@ fn compare_panel_snapshot() {
 
 #[test]
 fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
-    use beamlab::ui::{IdentExperiment, IdentState, ident_ui};
+    use beamlab::ui::{IdentExperiment, IdentState};
     let (_, scene) = open("seed-1d-beam.toml");
     let state = IdentState {
         experiment: IdentExperiment::Decay,
@@ -143,7 +152,7 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
     let mut h = Harness::builder()
         .with_size(egui::vec2(330.0, 330.0))
         .wgpu()
-        .build_ui_state(|ui, s: &mut IdentState| ident_ui(ui, s), state);
+        .build_ui_state(ident_with_queue, (state, Vec::new()));
     h.get_by_label("Identify (virtual experiment)").click();
     h.run();
     // the row shows the mode in use, to the digits printed
@@ -155,8 +164,8 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run();
     assert_eq!(
-        h.state().use_request,
-        Some((m1.freq_hz, m1.damping_ratio)),
+        h.state().1,
+        [Action::UseIdentified(m1.freq_hz, m1.damping_ratio)],
         "a good identification is used at once"
     );
     h.remove_cursor();
@@ -172,19 +181,27 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
     };
     let mut h = Harness::builder()
         .with_size(egui::vec2(330.0, 400.0))
-        .build_ui_state(|ui, s: &mut IdentState| ident_ui(ui, s), state);
+        .build_ui_state(ident_with_queue, (state, Vec::new()));
     h.get_by_label("Identify (virtual experiment)").click();
     h.run();
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run();
-    assert_eq!(h.state().use_request, None);
-    assert!(h.state().confirm_use.is_some());
+    assert_eq!(h.state().1, []);
+    assert!(h.state().0.confirm_use.is_some());
     h.get_by_label("Cancel").click();
     h.run();
-    assert_eq!((h.state().use_request, h.state().confirm_use), (None, None));
+    assert_eq!((&h.state().1[..], h.state().0.confirm_use), (&[][..], None));
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run();
     h.get_by_label("Use anyway").click();
     h.run();
-    assert_eq!(h.state().use_request, Some((m1.freq_hz, m1.damping_ratio)));
+    assert_eq!(
+        h.state().1,
+        [Action::UseIdentified(m1.freq_hz, m1.damping_ratio)]
+    );
+}
+
+/// The identify panel with the queue it asks on.
+fn ident_with_queue(ui: &mut egui::Ui, (s, out): &mut (beamlab::ui::IdentState, Vec<Action>)) {
+    beamlab::ui::ident_ui(ui, s, out)
 }

@@ -20,6 +20,7 @@ use crate::render::{DrawData, Gpu, Offscreen, Renderer};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
 use crate::sim::thread::SimCommand;
+use crate::ui::action::Action;
 use crate::ui::lesson_card::LessonRequest;
 
 /// What to capture.
@@ -243,7 +244,7 @@ fn apply_options(
             )));
         }
         sandbox.view.compare.extra = specs;
-        sandbox.view.compare.changed = true;
+        sandbox.view.ask(Action::CompareChanged);
         sandbox.update(scene);
     }
     if let Some((experiment, noise)) = &c.identify {
@@ -259,7 +260,7 @@ fn apply_options(
             )));
         }
         sandbox.view.ident.noise = *noise;
-        sandbox.view.ident.run_request = true;
+        sandbox.view.ask(Action::Identify);
         sandbox.update(scene);
     }
     let unknown = crate::ui::open_sections(ctx, &sections);
@@ -271,7 +272,9 @@ fn apply_options(
         )));
     }
     if let Some((path, step)) = &c.lesson {
-        sandbox.view.lesson.request = Some(LessonRequest::Open(path.clone()));
+        sandbox
+            .view
+            .ask(Action::Lesson(LessonRequest::Open(path.clone())));
         sandbox.update(scene);
         if let Some(e) = &sandbox.view.lesson.error {
             return Err(bad(e.to_string()));
@@ -283,7 +286,7 @@ fn apply_options(
                 step + 1
             )));
         }
-        sandbox.view.lesson.request = Some(LessonRequest::Go(*step));
+        sandbox.view.ask(Action::Lesson(LessonRequest::Go(*step)));
         sandbox.update(scene);
     }
     Ok(())

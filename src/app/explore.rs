@@ -79,15 +79,30 @@ pub fn compute_maps(doc: &SceneDoc, p: &ExplorePanel) -> Result<ExploreMaps, Str
     })
 }
 
-/// What the window asked the sandbox to apply: the edits and the status
-/// line that says so.
-pub(super) type ExploreEdit = (Vec<Edit>, String);
+/// The edits that make the picked point `[e, m]` (frequency error, tip mass
+/// kg) the run's true beam, and the status line that says so; the design
+/// point itself takes the true-beam keys out.
+pub(super) fn pick_edits(p: &ExplorePanel, [e, m]: [f64; 2]) -> (Vec<Edit>, String) {
+    let design = p.maps.as_ref().map(|m| m.design);
+    let edits: Vec<Edit> = if design == Some([e, m]) {
+        TRUTH_KEYS.iter().map(|k| Edit::remove(k)).collect()
+    } else {
+        vec![
+            Edit::set("beam.freq_error", format!("{e:.4}")),
+            Edit::set("beam.true_tip_mass", format!("{m:.5}")),
+        ]
+    };
+    let status = format!(
+        "true beam: frequencies {:+.1} %, tip mass {m:.4} kg (the shaper stays designed for the nominal beam)",
+        100.0 * e
+    );
+    (edits, status)
+}
 
 impl ExploreWork {
     /// The frame's work on the Explore window: the worker's answer taken
-    /// (waited for when `block`), a computation started when the nominal
-    /// scene or the box changed, and the edits its pick or its "run it"
-    /// ask for (for the sandbox to apply).
+    /// (waited for when `block`), and a computation started when the
+    /// nominal scene or the box changed (or `recompute` asked for one).
     pub(super) fn update(
         &mut self,
         p: &mut ExplorePanel,
@@ -95,7 +110,7 @@ impl ExploreWork {
         scene: &Scene,
         repaint: &egui::Context,
         block: bool,
-    ) -> Vec<ExploreEdit> {
+    ) {
         p.truth = [scene.freq_error, scene.params.beam.tip_mass_kg];
         if !p.box_set {
             p.tip_mass_max_kg = default_tip_mass_max_kg(scene);
@@ -108,32 +123,12 @@ impl ExploreWork {
         if block {
             self.take_maps(p, true);
         }
-        let mut out = Vec::new();
-        if let Some([e, m]) = p.pick_request.take() {
-            let design = p.maps.as_ref().map(|m| m.design);
-            let edits: Vec<Edit> = if design == Some([e, m]) {
-                TRUTH_KEYS.iter().map(|k| Edit::remove(k)).collect()
-            } else {
-                vec![
-                    Edit::set("beam.freq_error", format!("{e:.4}")),
-                    Edit::set("beam.true_tip_mass", format!("{m:.5}")),
-                ]
-            };
-            out.push((
-                edits,
-                format!(
-                    "true beam: frequencies {:+.1} %, tip mass {m:.4} kg (the shaper stays designed for the nominal beam)",
-                    100.0 * e
-                ),
-            ));
-        }
-        if let Some(kind) = p.use_request.take() {
-            out.push((
-                vec![Edit::set("shaper.kind", format!("\"{kind}\""))],
-                format!("shaper applied: {kind}"),
-            ));
-        }
-        out
+    }
+
+    /// The maps are computed again at the next update, whatever they were
+    /// computed for (the box changed).
+    pub(super) fn recompute(&mut self) {
+        self.started_for = None;
     }
 
     /// The worker's answer, if there is one (waiting for it when `block`).
@@ -181,7 +176,7 @@ impl ExploreWork {
             "{text}\n{} {} {} {:?}",
             p.freq_span_pct, p.tip_mass_max_kg, p.tolerance_pct, p.grid
         );
-        if !std::mem::take(&mut p.compute_request) && self.started_for.as_ref() == Some(&key) {
+        if self.started_for.as_ref() == Some(&key) {
             return;
         }
         self.started_for = Some(key);

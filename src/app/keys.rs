@@ -54,17 +54,21 @@ impl Sandbox {
         for (key, kind) in SHAPER_KEYS {
             if pressed(key) {
                 view.shaper.kind = kind.to_string();
-                view.shaper.dirty = true;
-                view.shaper.apply_request = true;
+                view.ask(Action::ShaperEdited);
+                view.ask(Action::ApplyShaper);
             }
         }
         // in a lesson the arrows walk its steps; else they step the run
         if view.lesson.active() {
-            if pressed(egui::Key::ArrowRight) {
-                view.lesson.go_by(1);
+            if pressed(egui::Key::ArrowRight)
+                && let Some(a) = view.lesson.go_by(1)
+            {
+                view.ask(a);
             }
-            if pressed(egui::Key::ArrowLeft) {
-                view.lesson.go_by(-1);
+            if pressed(egui::Key::ArrowLeft)
+                && let Some(a) = view.lesson.go_by(-1)
+            {
+                view.ask(a);
             }
             return;
         }

@@ -176,11 +176,11 @@ impl App {
             self.options.scene_path.clone(),
         );
         sandbox.view.present = self.options.present;
-        sandbox.view.lesson.request = self
-            .options
-            .lesson
-            .clone()
-            .map(crate::ui::lesson_card::LessonRequest::Open);
+        if let Some(path) = self.options.lesson.clone() {
+            sandbox.view.ask(crate::ui::action::Action::Lesson(
+                crate::ui::lesson_card::LessonRequest::Open(path),
+            ));
+        }
         let recorder = match &self.options.record {
             Some(path) => Some(recorder::Recorder::start(path.clone())?),
             None => None,

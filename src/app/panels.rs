@@ -318,20 +318,23 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
     hub_values(p, doc, &mut put);
     put("sim.duration", num(scene.duration_s));
     let kind = doc.get("motion.kind").unwrap_or_else(|| "hold".into());
-    for (k, default) in crate::ui::motion_panel::motion_defaults(&kind) {
-        let key = format!("motion.{k}");
-        let value = doc.get(&key).unwrap_or_else(|| default.to_string());
+    for (key, start) in crate::scene::presets::motion_start(&kind) {
+        let value = doc.get(&key).unwrap_or(start);
         put(&key, value);
     }
-    for (k, default) in [
-        ("start", "0"),
-        ("laps", "1"),
-        ("profile", "quintic"),
-        ("axis", "x"),
+    // the keys a kind shows without starting them: the schema's defaults
+    for key in [
+        "motion.start",
+        "motion.laps",
+        "motion.profile",
+        "motion.axis",
     ] {
-        let key = format!("motion.{k}");
-        v.entry(key.clone())
-            .or_insert_with(|| doc.get(&key).unwrap_or_else(|| default.to_string()));
+        v.entry(key.to_string()).or_insert_with(|| {
+            doc.get(key).unwrap_or_else(|| {
+                let start = crate::scene::schema::starter(key).unwrap_or_default();
+                start.trim_matches('"').to_string()
+            })
+        });
     }
     v.insert("motion.kind".into(), kind);
     v

@@ -12,6 +12,7 @@ pub mod edit;
 pub mod file;
 pub mod lesson;
 pub mod locate;
+pub mod motion_kinds;
 pub mod param_keys;
 pub mod presets;
 pub mod resolve;

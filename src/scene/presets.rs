@@ -1,14 +1,15 @@
-//! The controllers a panel or a compare variant switches to, as scene edits:
-//! one place for the starting values of each kind, so the Hub panel's
-//! choice and the compare panel's variants start from the same gains.
+//! The controllers and motions a panel or a compare variant switches to, as
+//! scene edits: one place for the starting values of each kind, so the Hub
+//! panel's choice and the compare panel's variants start from the same
+//! gains, and the Motion panel's kind from the schema's values.
 //!
 //! The values are those of the scenes `feedback-srf.toml`, `feedback-ppf.toml`
 //! and `feedback-lqr.toml` (tuned on the seed beam under control.md's PD).
 
 use super::edit::Edit;
 
-/// The kinds of `hub.controller.kind`, in the order the panels offer them.
-pub const CONTROLLER_KINDS: [&str; 4] = ["pd", "pd+srf", "ppf", "lqr"];
+/// The kinds of `hub.controller.kind` (the schema's).
+pub use super::schema::CONTROLLER_KINDS;
 
 /// Every key of `[hub.controller]` but `kind`: a switch of kind removes them
 /// all before it sets the new kind's.
@@ -64,4 +65,61 @@ pub fn controller_edits(kind: &str) -> Option<Vec<Edit>> {
         edits.push(Edit::set(&format!("hub.controller.{key}"), value));
     }
     Some(edits)
+}
+
+/// The edits that switch tip-rate feedback (pd+srf) to another beam sensor:
+/// a gain per unit of the other sensor's signal would mean something else,
+/// so each sensor starts from a stable one (10 N·s/m on the tip's rate,
+/// 30 N·s on the root strain's).
+pub fn srf_sensor_edits(sensor: &str) -> Vec<Edit> {
+    let gain = if sensor == "root" { "30.0" } else { "10.0" };
+    vec![
+        Edit::set("hub.controller.sensor", sensor),
+        Edit::set("hub.controller.gain", gain),
+    ]
+}
+
+/// The keys (dotted, `motion.…`) and values, as written, that switching to
+/// `kind` starts from; empty for a kind with none (or no kind).
+pub fn motion_start(kind: &str) -> Vec<(String, String)> {
+    let keys = super::motion_kinds::MOTION_STARTS
+        .iter()
+        .find(|(k, _)| *k == kind)
+        .map(|(_, keys)| *keys)
+        .unwrap_or(&[]);
+    keys.iter()
+        .map(|(key, value)| {
+            let dotted = format!("motion.{key}");
+            let value = value
+                .or_else(|| super::schema::starter(&dotted))
+                .unwrap_or_default()
+                .trim_matches('"')
+                .to_string();
+            (dotted, value)
+        })
+        .collect()
+}
+
+/// The edits that switch the motion to `kind` with its starting keys
+/// (`motion_start`); the run is made long enough to show it, and a
+/// closed curve in XY gets the spatial model.
+pub fn motion_switch(kind: &str, sim_duration_s: f64) -> Vec<Edit> {
+    let mut e = vec![Edit::remove("motion"), Edit::set("motion.kind", kind)];
+    for (key, value) in motion_start(kind) {
+        e.push(Edit::set(&key, value));
+    }
+    // a run that shows the motion and some of what follows it
+    let need_s: f64 = match kind {
+        "chirp" | "multisine" => 22.0,
+        "circle" | "path" | "drawn" => 4.0,
+        "figure8" => 5.0,
+        _ => 3.0,
+    };
+    if sim_duration_s < need_s {
+        e.push(Edit::set("sim.duration", format!("{need_s}")));
+    }
+    if matches!(kind, "circle" | "figure8") {
+        e.push(Edit::set("model.kind", "spatial"));
+    }
+    e
 }

@@ -91,6 +91,8 @@ pub struct Key {
     pub only: &'static str,
     /// One line of documentation.
     pub doc: &'static str,
+    /// The panels' short label ("" for the key's last word, see `label`).
+    pub short: &'static str,
 }
 
 const fn k(
@@ -110,6 +112,14 @@ const fn k(
         range,
         only,
         doc,
+        short: "",
+    }
+}
+
+impl Key {
+    /// The same key with the panels' label `short`.
+    const fn labelled(self, short: &'static str) -> Key {
+        Key { short, ..self }
     }
 }
 
@@ -141,94 +151,10 @@ impl PhysicalBounds {
     }
 }
 
-/// The motion kinds, in the order the Motion panel offers them.
-pub const MOTION_KINDS: &[&str] = &[
-    "hold",
-    "move",
-    "path",
-    "drawn",
-    "circle",
-    "figure8",
-    "chirp",
-    "multisine",
-];
+pub use super::motion_kinds::{MOTION_KEYS, MOTION_KINDS, MOTION_STARTS, motion_keys};
 
-/// The motion keys each kind takes besides `kind`: the loader refuses the
-/// others, so a key of another kind (or a typo'd kind) does not go
-/// unnoticed. Each motion key's `only` names exactly these kinds (a test
-/// holds them together).
-pub const MOTION_KEYS: &[(&str, &[&str])] = &[
-    ("hold", &["from"]),
-    (
-        "move",
-        &[
-            "from",
-            "to",
-            "duration",
-            "profile",
-            "start",
-            "max_velocity",
-            "max_acceleration",
-            "max_jerk",
-        ],
-    ),
-    (
-        "path",
-        &[
-            "from",
-            "points",
-            "start",
-            "max_velocity",
-            "max_acceleration",
-            "max_jerk",
-            "corner",
-        ],
-    ),
-    (
-        "drawn",
-        &[
-            "from",
-            "points",
-            "start",
-            "max_velocity",
-            "max_acceleration",
-        ],
-    ),
-    (
-        "circle",
-        &["from", "center", "radius", "duration", "laps", "start"],
-    ),
-    (
-        "figure8",
-        &["from", "center", "size", "duration", "laps", "start"],
-    ),
-    (
-        "chirp",
-        &[
-            "from",
-            "axis",
-            "amplitude",
-            "f0",
-            "f1",
-            "duration",
-            "start",
-            "sweep",
-        ],
-    ),
-    (
-        "multisine",
-        &["from", "axis", "amplitude", "freqs", "duration", "start"],
-    ),
-];
-
-/// The motion keys (after `motion.`) that `kind` takes; None when it is no
-/// motion kind.
-pub fn motion_keys(kind: &str) -> Option<&'static [&'static str]> {
-    MOTION_KEYS
-        .iter()
-        .find(|(k, _)| *k == kind)
-        .map(|(_, keys)| *keys)
-}
+/// The kinds of `hub.controller.kind`, in the order the panels offer them.
+pub const CONTROLLER_KINDS: [&str; 4] = ["pd", "pd+srf", "ppf", "lqr"];
 
 const SHAPER_KINDS: &[&str] = &[
     "none", "zv", "zvd", "zvdd", "zvdn", "mzv", "ei", "ei2", "ei3", "ei-fit", "ei2-fit", "ei3-fit",
@@ -242,23 +168,23 @@ pub const KEYS: &[Key] = &[
     k("description", Text, "", Is("\"\""), Any, "", "what the scene shows, under its name"),
     // [beam]
     k("beam.length", Number, "m", Is("0.45"), R.length, "", "the beam's free length L"),
-    k("beam.modes", Integer, "", Is("6"), Within(1.0, crate::model::modes::MAX_MODES as f64), "", "Galerkin modes per bending direction"),
-    k("beam.linear_density", Number, "kg/m", Is("0.2"), R.density, "", "mass per length ρ (or from beam.section and beam.material)"),
-    k("beam.ei_x", Number, "N·m²", Is("0.332714"), R.stiffness, "", "bending rigidity for deflection along X (or from beam.section and beam.material)"),
-    k("beam.ei_y", Number, "N·m²", Derived("beam.ei_x (a circle), the section's other axis (a rectangle)"), R.stiffness, "", "bending rigidity for deflection along Y"),
+    k("beam.modes", Integer, "", Is("6"), Within(1.0, crate::model::modes::MAX_MODES as f64), "", "Galerkin modes per bending direction").labelled("modes per axis"),
+    k("beam.linear_density", Number, "kg/m", Is("0.2"), R.density, "", "mass per length ρ (or from beam.section and beam.material)").labelled("ρ (mass / length)"),
+    k("beam.ei_x", Number, "N·m²", Is("0.332714"), R.stiffness, "", "bending rigidity for deflection along X (or from beam.section and beam.material)").labelled("EI along X"),
+    k("beam.ei_y", Number, "N·m²", Derived("beam.ei_x (a circle), the section's other axis (a rectangle)"), R.stiffness, "", "bending rigidity for deflection along Y").labelled("EI along Y"),
     k("beam.tip_mass", Number, "kg", Is("0.0"), R.tip_mass, "", "a point mass at the tip (its rotary inertia neglected); the payload the shaper is designed for"),
     k("beam.true_tip_mass", Number, "kg", Derived("beam.tip_mass"), R.tip_mass, "", "the payload the beam really carries, when it differs from the design's"),
     k("beam.freq_error", Number, "", Is("0.0"), Within(-0.5, 1.0), "", "the true beam's frequencies over the design's, minus 1 (EI × (1 + e)²): a mistuned shaper or controller"),
     k("beam.section", Table, "", Derived("none: ρ and EI given directly"), Any, "", "the cross-section (inline table), for ρ and EI from a material and for strains"),
     k("beam.section.shape", Choice(&["rectangle", "circle"]), "", Required("\"rectangle\""), Any, "beam.section", "the section's shape"),
-    k("beam.section.width", Number, "m", Required("0.0288"), Positive, "beam.section.shape = \"rectangle\"", "the rectangle's width along Y"),
-    k("beam.section.thickness", Number, "m", Required("0.00088"), Positive, "beam.section.shape = \"rectangle\"", "the rectangle's thickness along X (the strain gauge sits at half of it)"),
+    k("beam.section.width", Number, "m", Required("0.0288"), Positive, "beam.section.shape = \"rectangle\"", "the rectangle's width along Y").labelled("width (along Y)"),
+    k("beam.section.thickness", Number, "m", Required("0.00088"), Positive, "beam.section.shape = \"rectangle\"", "the rectangle's thickness along X (the strain gauge sits at half of it)").labelled("thickness (along X)"),
     k("beam.section.diameter", Number, "m", Required("0.006"), Positive, "beam.section.shape = \"circle\"", "the round rod's diameter"),
     k("beam.material", Form::NumberOrPair, "", Derived("none: ρ and EI given directly"), Any, "beam.section", "a material's name (\"steel\", \"aluminium\", ...) or { youngs_modulus, density }"),
-    k("beam.material.youngs_modulus", Number, "Pa", Required("2.1e11"), Positive, "beam.material as a table", "Young's modulus E"),
+    k("beam.material.youngs_modulus", Number, "Pa", Required("2.1e11"), Positive, "beam.material as a table", "Young's modulus E").labelled("Young's modulus"),
     k("beam.material.density", Number, "kg/m³", Required("7850.0"), Positive, "beam.material as a table", "the material's density"),
     k("beam.damping", Table, "", Derived("ratio = 0.0075"), Any, "", "the flexible modes' damping: one of ratio, ratios, rayleigh"),
-    k("beam.damping.ratio", Number, "", Is("0.0075"), NonNegative, "", "one modal damping ratio ζ for every mode"),
+    k("beam.damping.ratio", Number, "", Is("0.0075"), NonNegative, "", "one modal damping ratio ζ for every mode").labelled("damping ratio"),
     k("beam.damping.ratios", List, "", Derived("beam.damping.ratio"), NonNegative, "", "a damping ratio per mode (the last repeats)"),
     k("beam.damping.rayleigh", Table, "", Derived("none"), Any, "", "Rayleigh damping C = αM + βK"),
     k("beam.damping.rayleigh.alpha", Number, "1/s", Required("0.0"), NonNegative, "beam.damping.rayleigh", "the mass-proportional coefficient α"),
@@ -272,23 +198,23 @@ pub const KEYS: &[Key] = &[
     k("hub.mass_y", Number, "kg", Derived("hub.mass"), R.mass, "", "the moving mass along Y"),
     k("hub.drive", Choice(&["position", "force"]), "", Is("\"position\""), Any, "", "the hub follows its command exactly, or a force drives a hub of finite mass"),
     k("hub.servo", Table, "", Derived("none"), Any, "hub.drive = \"force\"", "the PD servo { kp, kd } that lets a command drive the force"),
-    k("hub.servo.kp", Number, "N/m", Required("2000.0"), NonNegative, "hub.servo", "the servo's proportional gain"),
-    k("hub.servo.kd", Number, "N·s/m", Required("80.0"), NonNegative, "hub.servo", "the servo's derivative gain"),
+    k("hub.servo.kp", Number, "N/m", Required("2000.0"), NonNegative, "hub.servo", "the servo's proportional gain").labelled("servo kp"),
+    k("hub.servo.kd", Number, "N·s/m", Required("80.0"), NonNegative, "hub.servo", "the servo's derivative gain").labelled("servo kd"),
     k("hub.max_force", Number, "N", Derived("no limit"), Positive, "hub.servo", "the actuator's limit: the force is clamped and the time at it reported"),
     k("hub.control_rate", Number, "Hz", Derived("continuous"), Positive, "hub.servo", "a digital controller's rate (a whole number of steps): zero-order hold"),
     k("hub.controller", Table, "", Derived("kind = \"pd\""), Any, "hub.servo", "feedback beyond the servo's PD (shared/spec/control.md)"),
-    k("hub.controller.kind", Choice(&crate::scene::presets::CONTROLLER_KINDS), "", Is("\"pd\""), Any, "hub.servo", "PD alone, PD plus a sensor's rate, positive position feedback, or LQR"),
-    k("hub.controller.sensor", Choice(&["tip", "root"]), "", Is("\"tip\""), Any, "kind = \"pd+srf\", \"ppf\" (tip), or \"lqr\" with an observer", "the beam sensor: the tip's deflection or the root's strain"),
+    k("hub.controller.kind", Choice(&CONTROLLER_KINDS), "", Is("\"pd\""), Any, "hub.servo", "PD alone, PD plus a sensor's rate, positive position feedback, or LQR"),
+    k("hub.controller.sensor", Choice(&["tip", "root"]), "", Is("\"tip\""), Any, "kind = \"pd+srf\", \"ppf\" (tip), or \"lqr\" with an observer", "the beam sensor: the tip's deflection or the root's strain").labelled("sensor"),
     k("hub.controller.gain", Number, "N·s/m (tip rate), N·s (root strain rate), N/m (ppf)", Required("10.0"), Within(-1e9, 1e9), "kind = \"pd+srf\" or \"ppf\"", "the beam sensor's gain on the hub force"),
-    k("hub.controller.freq", NumberOr("auto"), "Hz", Is("\"auto\""), Within(0.01, 1e4), "kind = \"ppf\"", "PPF's filter frequency; \"auto\": mode 1 under the PD alone"),
-    k("hub.controller.damping", Number, "", Is("0.3"), Within(1e-6, 2.0), "kind = \"ppf\"", "PPF's filter damping ratio"),
-    k("hub.controller.q_hub", Number, "1/m²", Is("1e6"), NonNegative, "kind = \"lqr\"", "LQR's weight on the hub's error"),
-    k("hub.controller.q_beam", Number, "1/J", Is("1e4"), NonNegative, "kind = \"lqr\"", "LQR's weight on twice the beam's energy"),
-    k("hub.controller.r_force", Number, "1/N²", Is("1e-2"), Positive, "kind = \"lqr\"", "LQR's weight on the force"),
-    k("hub.controller.observer", Choice(&["none", "kalman"]), "", Is("\"none\""), Any, "kind = \"lqr\"", "LQR on the true state, or on a steady-state Kalman estimate from the hub and one beam sensor"),
-    k("hub.controller.force_noise", Number, "N/√Hz", Is("0.1"), Within(1e-300, 1e3), "observer = \"kalman\"", "the unknown hub force the observer's design assumes"),
-    k("hub.controller.hub_noise", Number, "m/√Hz", Is("1e-6"), Within(1e-300, 1e3), "observer = \"kalman\"", "the hub encoder's noise density"),
-    k("hub.controller.sensor_noise", Number, "m/√Hz (tip), strain/√Hz (root)", Derived("1e-6 for the tip, 1e-8 for the root"), Within(1e-300, 1e3), "observer = \"kalman\"", "the beam sensor's noise density"),
+    k("hub.controller.freq", NumberOr("auto"), "Hz", Is("\"auto\""), Within(0.01, 1e4), "kind = \"ppf\"", "PPF's filter frequency; \"auto\": mode 1 under the PD alone").labelled("filter frequency"),
+    k("hub.controller.damping", Number, "", Is("0.3"), Within(1e-6, 2.0), "kind = \"ppf\"", "PPF's filter damping ratio").labelled("filter damping ratio"),
+    k("hub.controller.q_hub", Number, "1/m²", Is("1e6"), NonNegative, "kind = \"lqr\"", "LQR's weight on the hub's error").labelled("weight: hub error"),
+    k("hub.controller.q_beam", Number, "1/J", Is("1e4"), NonNegative, "kind = \"lqr\"", "LQR's weight on twice the beam's energy").labelled("weight: beam energy"),
+    k("hub.controller.r_force", Number, "1/N²", Is("1e-2"), Positive, "kind = \"lqr\"", "LQR's weight on the force").labelled("weight: force"),
+    k("hub.controller.observer", Choice(&["none", "kalman"]), "", Is("\"none\""), Any, "kind = \"lqr\"", "LQR on the true state, or on a steady-state Kalman estimate from the hub and one beam sensor").labelled("state from"),
+    k("hub.controller.force_noise", Number, "N/√Hz", Is("0.1"), Within(1e-300, 1e3), "observer = \"kalman\"", "the unknown hub force the observer's design assumes").labelled("assumed force noise"),
+    k("hub.controller.hub_noise", Number, "m/√Hz", Is("1e-6"), Within(1e-300, 1e3), "observer = \"kalman\"", "the hub encoder's noise density").labelled("hub encoder noise"),
+    k("hub.controller.sensor_noise", Number, "m/√Hz (tip), strain/√Hz (root)", Derived("1e-6 for the tip, 1e-8 for the root"), Within(1e-300, 1e3), "observer = \"kalman\"", "the beam sensor's noise density").labelled("beam sensor noise"),
     k("hub.controller.noise", Bool, "", Is("false"), Any, "observer = \"kalman\"", "add the sensors' noise to the run (white at the step)"),
     k("hub.controller.seed", Integer, "", Is("1"), NonNegative, "observer = \"kalman\"", "the noise's seed: a run repeats exactly"),
     // [disturbance]
@@ -297,7 +223,7 @@ pub const KEYS: &[Key] = &[
     k("disturbance.tip_force", Form::NumberOrPair, "N", Derived("none (a knock or a step force is required)"), Within(-100.0, 100.0), "disturbance", "a step force on the tip from `at` on, along X or [x, y]"),
     k("disturbance.at", Number, "s", Is("0.0"), NonNegative, "disturbance", "when the knock lands and the force starts"),
     // [model]
-    k("model.kind", Choice(&["planar", "spatial"]), "", Is("\"planar\""), Any, "", "bending along X only, or the coupled 3D model (X, Y, axial shortening)"),
+    k("model.kind", Choice(&["planar", "spatial"]), "", Is("\"planar\""), Any, "", "bending along X only, or the coupled 3D model (X, Y, axial shortening)").labelled("model"),
     k("model.gravity", Choice(&["off", "hanging", "upright"]), "", Is("\"off\""), Any, "", "gravity along the beam: none, hanging below the hub, or standing on it"),
     k("model.nonlinear", Bool, "", Is("false"), Any, "model.kind = \"spatial\", hub.drive = \"position\"", "the cubic inextensional coupling"),
     k("model.nonlinear_modes", Integer, "", Is("3"), Within(1.0, 6.0), "model.nonlinear = true", "modes per direction that carry the cubic terms"),
@@ -312,8 +238,8 @@ pub const KEYS: &[Key] = &[
     "the motion's length (a lap's for a figure)",
     ),
     k("motion.profile", Choice(&["quintic", "cycloidal", "trapezoid", "scurve"]), "", Is("\"quintic\""), Any, "kind = \"move\"", "the move's profile"),
-    k("motion.max_velocity", Number, "m/s", Required("0.5"), Positive, "kind = \"move\" (with limits), \"path\", \"drawn\"", "the speed limit"),
-    k("motion.max_acceleration", Number, "m/s²", Required("5.0"), Positive, "kind = \"move\" (with limits), \"path\", \"drawn\"", "the acceleration limit"),
+    k("motion.max_velocity", Number, "m/s", Required("0.5"), Positive, "kind = \"move\" (with limits), \"path\", \"drawn\"", "the speed limit").labelled("max velocity"),
+    k("motion.max_acceleration", Number, "m/s²", Required("5.0"), Positive, "kind = \"move\" (with limits), \"path\", \"drawn\"", "the acceleration limit").labelled("max acceleration"),
     k("motion.max_jerk", Number, "m/s³", Derived("none (the s-curve needs one)"), Positive, "kind = \"move\" (profile = \"scurve\"), \"path\"", "the jerk limit"),
     k("motion.points", List, "m", Required("[[0.0, 0.0], [0.1, 0.0], [0.1, 0.05]]"), Any, "kind = \"path\", \"drawn\"", "the waypoints, or the drawn stroke, as [x, y] pairs"),
     k("motion.corner", NumberOr("stop"), "m", Is("\"stop\""), Positive, "kind = \"path\"", "stop at each corner, or blend it with an arc of this radius"),
@@ -326,7 +252,7 @@ pub const KEYS: &[Key] = &[
     k("motion.f0", Number, "Hz", Is("0.5"), NonNegative, "kind = \"chirp\"", "the sweep's first frequency"),
     k("motion.f1", Number, "Hz", Is("30.0"), Positive, "kind = \"chirp\"", "the sweep's last frequency"),
     k("motion.sweep", Choice(&["linear", "exponential"]), "", Is("\"linear\""), Any, "kind = \"chirp\"", "how the frequency sweeps"),
-    k("motion.freqs", List, "Hz", Required("[1.0, 3.5, 22.0]"), Positive, "kind = \"multisine\"", "the sines' frequencies"),
+    k("motion.freqs", List, "Hz", Required("[1.0, 3.5, 22.0]"), Positive, "kind = \"multisine\"", "the sines' frequencies").labelled("frequencies"),
     // [shaper]
     k("shaper.kind", Choice(SHAPER_KINDS), "", Is("\"none\""), Any, "", "the input shaper on the hub's command"),
     k("shaper.freq", NumberOr("auto"), "Hz", Is("\"auto\""), Positive, "shaper.kind ≠ \"none\"", "the design frequency; \"auto\": the model's (the closed loop's under feedback)"),
@@ -342,7 +268,7 @@ pub const KEYS: &[Key] = &[
     k("shaper.times", List, "s", Required("[0.0, 0.14]"), NonNegative, "shaper.kind = \"custom\"", "the impulses' times"),
     k("shaper.amplitudes", List, "", Required("[0.5, 0.5]"), Any, "shaper.kind = \"custom\"", "the impulses' amplitudes (they sum to 1)"),
     // [sim]
-    k("sim.duration", Number, "s", Is("3.0"), Positive, "", "the simulated time"),
+    k("sim.duration", Number, "s", Is("3.0"), Positive, "", "the simulated time").labelled("run length"),
     k("sim.dt", Number, "s", Is("0.001"), Positive, "", "the fixed step"),
     k("sim.output_dt", Number, "s", Derived("sim.dt"), Positive, "", "the output interval (a whole number of steps)"),
     // [view]
@@ -357,6 +283,15 @@ pub fn key(name: &str) -> Option<&'static Key> {
     KEYS.iter().find(|k| k.key == name)
 }
 
+/// The value a panel starts a new `name` at, as written: its default, or
+/// for a key required where it belongs, the schema's starting value.
+pub fn starter(name: &str) -> Option<&'static str> {
+    match key(name)?.default {
+        Is(v) | Required(v) => Some(v),
+        Derived(_) => None,
+    }
+}
+
 /// A number key's default (NaN where it has none of its own).
 pub fn default_number(name: &str) -> f64 {
     match key(name).map(|k| k.default) {
@@ -365,7 +300,58 @@ pub fn default_number(name: &str) -> f64 {
     }
 }
 
+/// The unit of a key whose unit depends on its context (the controller's
+/// sensor, the filter): (key, context, unit). The key's own `unit` lists
+/// them all, for the reference; a test holds the two together.
+pub const CONTEXT_UNITS: &[(&str, &str, &str)] = &[
+    ("hub.controller.gain", "tip rate", "N·s/m"),
+    ("hub.controller.gain", "root strain rate", "N·s"),
+    ("hub.controller.gain", "ppf", "N/m"),
+    ("hub.controller.sensor_noise", "tip", "m/√Hz"),
+    ("hub.controller.sensor_noise", "root", "strain/√Hz"),
+];
+
+/// The unit of `key` in `context` (one of `CONTEXT_UNITS`), else its own.
+pub fn unit_in(key: &str, context: &str) -> &'static str {
+    CONTEXT_UNITS
+        .iter()
+        .find(|(k, c, _)| *k == key && *c == context)
+        .map(|(_, _, u)| *u)
+        .or_else(|| self::key(key).map(|k| k.unit))
+        .unwrap_or("")
+}
+
 impl Key {
+    /// The panels' label: its own short one, else the key's last word
+    /// with spaces (`beam.tip_mass` → "tip mass").
+    pub fn label(&self) -> String {
+        if self.short.is_empty() {
+            let last = self.key.rsplit('.').next().unwrap_or(self.key);
+            last.replace('_', " ")
+        } else {
+            self.short.to_string()
+        }
+    }
+
+    /// The words a choice key takes, in the schema's order.
+    pub fn choices(&self) -> Option<&'static [&'static str]> {
+        match self.form {
+            Choice(words) => Some(words),
+            _ => None,
+        }
+    }
+
+    /// A field's hover text: what the key is, what it allows, its default.
+    pub fn hover(&self) -> String {
+        format!(
+            "{}\n{}: {}; default {}",
+            self.doc,
+            self.key,
+            self.allowed(),
+            self.default_text().replace('`', "")
+        )
+    }
+
     /// What the key allows, in words (the loader's refusals say this).
     pub fn allowed(&self) -> String {
         let unit = if self.unit.is_empty() {

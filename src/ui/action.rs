@@ -1,13 +1,15 @@
-//! What the user asks of the sandbox through its own controls (the side
-//! panel's buttons, the timeline, the keyboard): an [`Action`] each, queued
-//! on the view state (`ViewState::ask`) and applied in one place, the
-//! sandbox's `apply_actions`, once per frame and in the order asked. The two
-//! the window answers (a screenshot, a recording) stay queued for it
-//! (`ViewState::take`).
+//! What the user asks of the sandbox: an [`Action`] each, from the side
+//! panel's fields and buttons, the timeline, the lessons, the Explore window
+//! and the keyboard. The panels only ask: each pushes its actions on the
+//! view state's queue (`ViewState::actions`, `ViewState::ask`), and the
+//! sandbox's `apply_actions` applies them in one place, once per frame and
+//! in the order asked. The two the window answers (a screenshot, a
+//! recording) stay queued for it (`ViewState::take`).
 
 use std::path::PathBuf;
 
 use crate::render::CameraPreset;
+use crate::scene::edit::Edit;
 
 /// One request from the controls.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,8 +26,48 @@ pub enum Action {
     Open(PathBuf),
     /// Take back the last scene change.
     UndoScene,
+    /// Change the scene by these edits, together (a field of the beam, hub
+    /// or motion panel); a refusal is shown at the first edit's key.
+    Edit(Vec<Edit>),
+    /// Save the scene to this file (an existing other file is only
+    /// replaced once the user said so).
+    Save(PathBuf),
+    /// Open a lesson, go to one of its steps, or leave it.
+    Lesson(LessonRequest),
+    /// The shaper panel's settings changed: redo its diagram and curves.
+    ShaperEdited,
+    /// Make the shaper panel's settings the scene's shaper.
+    ApplyShaper,
+    /// Simulate the true beam with its frequencies off the design's by this
+    /// much (%), the shaper kept (the mistune slider).
+    Mistune(f64),
+    /// Run the identification panel's virtual experiment.
+    Identify,
+    /// Design the scene's shaper at this frequency (Hz) and damping ratio
+    /// (an identification's first mode).
+    UseIdentified(f64, f64),
+    /// The compare variants changed: restart them and redo the table.
+    CompareChanged,
+    /// Compute the Explore window's maps again (its box changed).
+    ExploreCompute,
+    /// Make this point of the Explore map (frequency error, tip mass kg)
+    /// the true beam; the design point itself puts the design beam back.
+    ExplorePick([f64; 2]),
+    /// Make this shaper kind the scene's (Explore's recommendation).
+    ExploreUse(String),
     /// The window writes this frame to a PNG (F12).
     Screenshot,
     /// The window starts or stops a GIF recording.
     Record,
+}
+
+/// What the lessons' controls ask for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LessonRequest {
+    /// Open this lesson file at its first step.
+    Open(PathBuf),
+    /// Go to this step (from 0).
+    Go(usize),
+    /// Leave the lesson (the scene stays).
+    Close,
 }

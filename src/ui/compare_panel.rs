@@ -10,6 +10,7 @@
 //! overlaid as ghosts) and a curve in the tip plot; the metrics table
 //! (shaping.md §5) is computed by the app when the variants change.
 
+use super::action::Action;
 use super::shaper_panel::KINDS;
 use crate::scene::presets::CONTROLLER_KINDS;
 use crate::sim::Metrics;
@@ -76,8 +77,6 @@ pub struct ComparePanel {
     pub extra: Vec<VariantSpec>,
     /// Draw the variants side by side (else overlaid where the scene's beam is).
     pub side_by_side: bool,
-    /// The variants changed: restart them and recompute the table.
-    pub changed: bool,
     /// The metrics table, one row per variant, or why it could not be computed.
     pub table: Result<Vec<Metrics>, String>,
     /// The scene's own shaper name (shown, not edited, here).
@@ -92,7 +91,6 @@ impl Default for ComparePanel {
         Self {
             extra: vec![VariantSpec::shaper("none")],
             side_by_side: true,
-            changed: false,
             table: Ok(Vec::new()),
             scene_kind: "none".into(),
             scene_controller: None,
@@ -118,7 +116,7 @@ fn shaper_options(ui: &mut egui::Ui, kind: &mut String) {
 }
 
 /// The compare section of the side panel.
-pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel) {
+pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel, out: &mut Vec<Action>) {
     super::section(ui, "Compare", "compare", false).show(ui, |ui| {
         let before = (c.extra.clone(), c.side_by_side);
         match &c.scene_controller {
@@ -187,7 +185,7 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel) {
             ui.checkbox(&mut c.side_by_side, "side by side");
         });
         if (c.extra.clone(), c.side_by_side) != before {
-            c.changed = true;
+            out.push(Action::CompareChanged);
         }
         match &c.table {
             Err(e) => {

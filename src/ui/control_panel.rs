@@ -3,21 +3,22 @@
 //! sensor and gain, PPF's filter, or LQR's weights and observer, and the
 //! root locus the app computes.
 
-use super::fields::{FieldKind, PoleMap, RED, ScenePanel, choice, field, options_ui};
+use super::action::Action;
+use super::fields::{PoleMap, RED, ScenePanel, choice, choice_of, field, field_as, options_ui};
 use crate::scene::edit::Edit;
-use crate::scene::presets::{CONTROLLER_KINDS, OBSERVER_KEYS, controller_edits};
+use crate::scene::presets::{CONTROLLER_KINDS, OBSERVER_KEYS, controller_edits, srf_sensor_edits};
+use crate::scene::schema::unit_in;
 
 /// The controller on a force-driven hub (control.md): the kind, and its
 /// gain, filter, or weights and observer. Switching kind starts from the
 /// values of `scene::presets`.
-pub(crate) fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
-    use FieldKind::*;
+pub(crate) fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     ui.separator();
     // the label on its own line: four options do not fit beside it
     ui.label("feedback controller");
     ui.horizontal(|ui| {
         ui.add_space(24.0);
-        options_ui(ui, p, "hub.controller.kind", &CONTROLLER_KINDS, |k| {
+        options_ui(ui, p, out, "hub.controller.kind", &CONTROLLER_KINDS, |k| {
             controller_edits(k).unwrap_or_default()
         });
     });
@@ -26,54 +27,24 @@ pub(crate) fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
     }
     match p.value("hub.controller.kind") {
         "pd+srf" => {
-            choice(
-                ui,
-                p,
-                "hub.controller.sensor",
-                "sensor",
-                &["tip", "root"],
-                |k| {
-                    // a gain per unit of the other sensor's signal would mean
-                    // something else: each sensor starts from a stable one
-                    let gain = if k == "root" { "30.0" } else { "10.0" };
-                    vec![
-                        Edit::set("hub.controller.sensor", k),
-                        Edit::set("hub.controller.gain", gain),
-                    ]
-                },
-            );
-            if p.value("hub.controller.sensor") == "root" {
-                field(
-                    ui,
-                    p,
-                    "hub.controller.gain",
-                    "strain-rate gain",
-                    "N·s",
-                    Number,
-                );
+            choice(ui, p, out, "hub.controller.sensor", srf_sensor_edits);
+            let (label, context) = if p.value("hub.controller.sensor") == "root" {
+                ("strain-rate gain", "root strain rate")
             } else {
-                field(
-                    ui,
-                    p,
-                    "hub.controller.gain",
-                    "tip-rate gain",
-                    "N·s/m",
-                    Number,
-                );
-            }
+                ("tip-rate gain", "tip rate")
+            };
+            let unit = unit_in("hub.controller.gain", context);
+            field_as(ui, p, out, "hub.controller.gain", label, unit);
         }
         "ppf" => {
-            for (key, label, unit) in [
-                ("hub.controller.freq", "filter frequency", "Hz"),
-                ("hub.controller.damping", "filter damping ratio", ""),
-                ("hub.controller.gain", "gain", "N/m"),
-            ] {
-                field(ui, p, key, label, unit, Number);
-            }
+            field(ui, p, out, "hub.controller.freq");
+            field(ui, p, out, "hub.controller.damping");
+            let unit = unit_in("hub.controller.gain", "ppf");
+            field_as(ui, p, out, "hub.controller.gain", "gain", unit);
         }
         "lqr" => {
-            lqr_fields(ui, p);
-            observer_fields(ui, p);
+            lqr_fields(ui, p, out);
+            observer_fields(ui, p, out);
         }
         _ => {}
     }
@@ -83,45 +54,38 @@ pub(crate) fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
 }
 
 /// The LQR weights' fields.
-fn lqr_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
-    use FieldKind::*;
-    for (key, label, unit) in [
-        ("hub.controller.q_hub", "weight: hub error", "1/m²"),
-        ("hub.controller.q_beam", "weight: beam energy", "1/J"),
-        ("hub.controller.r_force", "weight: force", "1/N²"),
+fn lqr_fields(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
+    for key in [
+        "hub.controller.q_hub",
+        "hub.controller.q_beam",
+        "hub.controller.r_force",
     ] {
-        field(ui, p, key, label, unit, Number);
+        field(ui, p, out, key);
     }
 }
 
 /// LQR's observer: none (the true state) or Kalman, its beam sensor, the
 /// noise densities its design assumes, and whether the run adds the noise.
-fn observer_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
-    use FieldKind::*;
-    choice(
-        ui,
-        p,
-        "hub.controller.observer",
-        "state from",
-        &["none", "kalman"],
-        |k| {
-            let mut edits: Vec<Edit> = OBSERVER_KEYS
-                .iter()
-                .map(|key| Edit::remove(&format!("hub.controller.{key}")))
-                .collect();
-            edits.push(Edit::set("hub.controller.observer", k));
-            edits
-        },
-    );
+fn observer_fields(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
+    choice(ui, p, out, "hub.controller.observer", |k| {
+        let mut edits: Vec<Edit> = OBSERVER_KEYS
+            .iter()
+            .map(|key| Edit::remove(&format!("hub.controller.{key}")))
+            .collect();
+        edits.push(Edit::set("hub.controller.observer", k));
+        edits
+    });
     if p.value("hub.controller.observer") != "kalman" {
         return;
     }
-    choice(
+    let sensors = ["tip", "root"];
+    choice_of(
         ui,
         p,
+        out,
         "hub.controller.sensor",
         "beam sensor",
-        &["tip", "root"],
+        &sensors,
         |k| {
             // a density per unit of the other sensor's signal would mean
             // something else: each sensor starts from its default
@@ -131,28 +95,31 @@ fn observer_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
             ]
         },
     );
-    let sensor_unit = if p.value("hub.controller.sensor") == "root" {
-        "strain/√Hz"
+    field(ui, p, out, "hub.controller.force_noise");
+    field(ui, p, out, "hub.controller.hub_noise");
+    let sensor = if p.value("hub.controller.sensor") == "root" {
+        "root"
     } else {
-        "m/√Hz"
+        "tip"
     };
-    for (key, label, unit) in [
-        ("hub.controller.force_noise", "assumed force noise", "N/√Hz"),
-        ("hub.controller.hub_noise", "hub encoder noise", "m/√Hz"),
-        (
-            "hub.controller.sensor_noise",
-            "beam sensor noise",
-            sensor_unit,
-        ),
-    ] {
-        field(ui, p, key, label, unit, Number);
-    }
+    let unit = unit_in("hub.controller.sensor_noise", sensor);
+    field_as(
+        ui,
+        p,
+        out,
+        "hub.controller.sensor_noise",
+        "beam sensor noise",
+        unit,
+    );
     let on = p.value("hub.controller.noise") == "true";
     let mut v = on;
     ui.checkbox(&mut v, "add the sensor noise to the run");
     if v != on {
         p.errors.remove("hub.controller.noise");
-        p.ask(vec![Edit::set("hub.controller.noise", v.to_string())]);
+        out.push(Action::Edit(vec![Edit::set(
+            "hub.controller.noise",
+            v.to_string(),
+        )]));
     }
 }
 

@@ -5,6 +5,7 @@
 //! recommendation over the map's box. Clicking the map asks for that true
 //! beam; the app computes the maps and applies the pick (no computation here).
 
+use super::action::Action;
 use crate::plot::heatmap::{CAP_PCT, colour, contour_segments};
 use crate::plot::round_ticks;
 use crate::sim::robustness::Recommendation;
@@ -54,12 +55,6 @@ pub struct ExplorePanel {
     pub error: Option<String>,
     /// The run's true beam now: (frequency error, tip mass kg).
     pub truth: [f64; 2],
-    /// The box or the scene changed: the maps are to be computed again.
-    pub compute_request: bool,
-    /// The user clicked the map here: (frequency error, tip mass kg).
-    pub pick_request: Option<[f64; 2]>,
-    /// The user asked to run this shaper kind.
-    pub use_request: Option<String>,
     /// Where the map's plot area was drawn last (screen points), and the box
     /// it shows: ([x lo, x hi] as fractions, [y lo, y hi] kg).
     pub plot_at: Option<(egui::Rect, [f64; 2], [f64; 2])>,
@@ -79,9 +74,6 @@ impl Default for ExplorePanel {
             busy: false,
             error: None,
             truth: [0.0, 0.0],
-            compute_request: false,
-            pick_request: None,
-            use_request: None,
             plot_at: None,
         }
     }
@@ -96,17 +88,17 @@ const BAR: f32 = 14.0;
 const BAR_ROOM: f32 = 56.0;
 
 /// The Explore window (shown while `open`).
-pub fn explore_ui(ctx: &egui::Context, p: &mut ExplorePanel) {
+pub fn explore_ui(ctx: &egui::Context, p: &mut ExplorePanel, out: &mut Vec<Action>) {
     let mut open = p.open;
     egui::Window::new("Explore: the shaper on another beam")
         .open(&mut open)
         .resizable(false)
         .default_pos([300.0, 80.0])
-        .show(ctx, |ui| contents_ui(ui, p));
+        .show(ctx, |ui| contents_ui(ui, p, out));
     p.open = open;
 }
 
-fn contents_ui(ui: &mut egui::Ui, p: &mut ExplorePanel) {
+fn contents_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Action>) {
     ui.label(
         "Each shaper is designed for the nominal beam (ringed); the colour is what it \
          leaves on the true beam, % of the unshaped move's. Click to run that beam.",
@@ -137,7 +129,7 @@ fn contents_ui(ui: &mut egui::Ui, p: &mut ExplorePanel) {
         );
     });
     if before != (p.freq_span_pct, p.tip_mass_max_kg, p.tolerance_pct) {
-        p.compute_request = true;
+        out.push(Action::ExploreCompute);
         p.box_set = true;
     }
     if let Some(e) = &p.error {
@@ -172,15 +164,13 @@ fn contents_ui(ui: &mut egui::Ui, p: &mut ExplorePanel) {
         return;
     };
     let (pick, plot) = map_ui(ui, maps, z, p.tolerance_pct, p.truth);
-    if pick.is_some() {
-        p.pick_request = pick;
-    }
+    out.extend(pick.map(Action::ExplorePick));
     p.plot_at = Some((
         plot,
         [maps.x[0], maps.x[maps.x.len() - 1]],
         [maps.y[0], maps.y[maps.y.len() - 1]],
     ));
-    recommendation_ui(ui, p);
+    recommendation_ui(ui, p, out);
 }
 
 /// The map with its axes, contour, marks and colour bar; the point clicked,
@@ -401,7 +391,7 @@ fn colour_bar(painter: &egui::Painter, plot: egui::Rect, ink: egui::Color32) {
 
 /// The fastest and the most robust shaper over the box, each with buttons
 /// to map it and to run it.
-fn recommendation_ui(ui: &mut egui::Ui, p: &mut ExplorePanel) {
+fn recommendation_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Action>) {
     let Some(maps) = &p.maps else {
         return;
     };
@@ -450,12 +440,10 @@ fn recommendation_ui(ui: &mut egui::Ui, p: &mut ExplorePanel) {
     if let Some(s) = show {
         p.shaper = s;
     }
-    if run.is_some() {
-        p.use_request = run;
-    }
+    out.extend(run.map(Action::ExploreUse));
     ui.horizontal(|ui| {
         if ui.button("back to the design beam").clicked() {
-            p.pick_request = Some(maps.design);
+            out.push(Action::ExplorePick(maps.design));
         }
     });
 }

@@ -12,7 +12,9 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use super::action::Action;
 use crate::scene::edit::Edit;
+use crate::scene::schema::{self, Form};
 
 /// One row of the live mode table.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,8 +38,6 @@ pub struct ScenePanel {
     pub typed: BTreeMap<String, String>,
     /// Why a value was refused, by key.
     pub errors: BTreeMap<String, String>,
-    /// Changes asked for this frame; each inner list is applied together.
-    pub requests: Vec<Vec<Edit>>,
     /// The model's modes.
     pub modes: Vec<ModeRow>,
     /// The closed loop's poles as the controller's gain is swept (set by
@@ -45,8 +45,6 @@ pub struct ScenePanel {
     pub pole_map: Option<PoleMap>,
     /// The path typed into the save / open field.
     pub file_path: String,
-    /// Save the scene to this path.
-    pub save_request: Option<PathBuf>,
     /// Saving onto an existing file other than the scene's own asks first.
     pub confirm_overwrite: Option<PathBuf>,
     /// The user said yes to overwriting this file.
@@ -82,10 +80,6 @@ impl ScenePanel {
     pub fn value(&self, key: &str) -> &str {
         self.values.get(key).map(String::as_str).unwrap_or("")
     }
-
-    pub(crate) fn ask(&mut self, edits: Vec<Edit>) {
-        self.requests.push(edits);
-    }
 }
 
 /// What a field accepts before the scene loader sees it.
@@ -118,15 +112,49 @@ fn check_form(kind: FieldKind, text: &str) -> Result<(), String> {
 
 pub(crate) const RED: egui::Color32 = egui::Color32::from_rgb(230, 80, 70);
 
-/// A labelled text field for one key, with its unit and inline error.
-pub(crate) fn field(
+/// What a field of `form` accepts before the loader sees it.
+fn field_kind(form: Form) -> FieldKind {
+    match form {
+        Form::Integer => FieldKind::Integer,
+        Form::List | Form::NumberOrPair => FieldKind::List,
+        _ => FieldKind::Number,
+    }
+}
+
+/// The schema's entry for a key a panel shows (every one is in it: a test
+/// walks the panels).
+fn schema_key(key: &str) -> Option<&'static schema::Key> {
+    let k = schema::key(key);
+    debug_assert!(
+        k.is_some(),
+        "{key}: a panel field the scene schema does not know"
+    );
+    k
+}
+
+/// A labelled text field for one scene key, with its unit, its inline
+/// error and a hover text (what it is, what it allows, its default): the
+/// label, the unit, the form and the text all from the scene schema.
+pub(crate) fn field(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>, key: &str) {
+    let (label, unit) = schema_key(key)
+        .map(|k| (k.label(), k.unit))
+        .unwrap_or((key.to_string(), ""));
+    field_as(ui, p, out, key, &label, unit);
+}
+
+/// `field` with the label or unit the context gives (a circle's lap time
+/// for `motion.duration`; the gain's unit for this sensor, from
+/// `schema::unit_in`).
+pub(crate) fn field_as(
     ui: &mut egui::Ui,
     p: &mut ScenePanel,
+    out: &mut Vec<Action>,
     key: &str,
     label: &str,
     unit: &str,
-    kind: FieldKind,
 ) {
+    let schema = schema_key(key);
+    let kind = schema.map_or(FieldKind::Number, |k| field_kind(k.form));
     let current = p.value(key).to_string();
     ui.horizontal(|ui| {
         let l = ui.add_sized([120.0, 18.0], egui::Label::new(label));
@@ -134,9 +162,12 @@ pub(crate) fn field(
             .typed
             .entry(key.to_string())
             .or_insert_with(|| current.clone());
-        let r = ui
+        let mut r = ui
             .add(egui::TextEdit::singleline(buf).desired_width(90.0))
             .labelled_by(l.id);
+        if let Some(k) = schema {
+            r = r.on_hover_text(k.hover());
+        }
         ui.label(unit);
         let committed = r.lost_focus();
         let text = buf.clone();
@@ -144,7 +175,7 @@ pub(crate) fn field(
             match check_form(kind, &text) {
                 Ok(()) => {
                     p.errors.remove(key);
-                    p.ask(vec![Edit::set(key, text.trim())]);
+                    out.push(Action::Edit(vec![Edit::set(key, text.trim())]));
                 }
                 Err(e) => {
                     p.errors.insert(key.to_string(), e);
@@ -160,18 +191,36 @@ pub(crate) fn field(
     }
 }
 
-/// A row of options for `key`, its label in the fields' label column.
+/// A row of the schema's words for a choice key, under its schema label.
 pub(crate) fn choice(
     ui: &mut egui::Ui,
     p: &mut ScenePanel,
+    out: &mut Vec<Action>,
+    key: &str,
+    edits: impl Fn(&str) -> Vec<Edit>,
+) {
+    let k = schema_key(key);
+    let label = k.map_or_else(|| key.to_string(), |k| k.label());
+    let options = k.and_then(|k| k.choices()).unwrap_or(&[]);
+    choice_of(ui, p, out, key, &label, options, edits);
+}
+
+/// A row of options for `key`, its label in the fields' label column: the
+/// panel's own list (a section or a material, which the file writes as
+/// more than one key), or a schema choice under another label.
+pub(crate) fn choice_of(
+    ui: &mut egui::Ui,
+    p: &mut ScenePanel,
+    out: &mut Vec<Action>,
     key: &str,
     label: &str,
     options: &[&str],
     edits: impl Fn(&str) -> Vec<Edit>,
 ) {
-    ui.horizontal_wrapped(|ui| {
+    // the options wrap within their own column, right of the label
+    ui.horizontal(|ui| {
         ui.add_sized([120.0, 18.0], egui::Label::new(label));
-        options_ui(ui, p, key, options, edits);
+        ui.horizontal_wrapped(|ui| options_ui(ui, p, out, key, options, edits));
     });
     if let Some(e) = p.errors.get(key) {
         ui.colored_label(RED, e);
@@ -183,6 +232,7 @@ pub(crate) fn choice(
 pub(crate) fn options_ui(
     ui: &mut egui::Ui,
     p: &mut ScenePanel,
+    out: &mut Vec<Action>,
     key: &str,
     options: &[&str],
     edits: impl Fn(&str) -> Vec<Edit>,
@@ -191,8 +241,7 @@ pub(crate) fn options_ui(
     for o in options {
         if ui.selectable_label(current == *o, *o).clicked() && current != *o {
             p.errors.remove(key);
-            let e = edits(o);
-            p.ask(e);
+            out.push(Action::Edit(edits(o)));
         }
     }
 }

@@ -2,8 +2,11 @@
 //! (free decay or chirp, with sensor noise), see the decay or the frequency
 //! response with its fit, read each mode's f, ζ, SNR and the methods that
 //! found it, and hand f₁, ζ₁ to the shaper (after a question when the
-//! identification is poor). The panel only edits `IdentState`; the app runs
-//! the experiment through the same `ident::analysis` as `beamlab identify`.
+//! identification is poor). The panel edits `IdentState` and asks
+//! (`Action::Identify`, `Action::UseIdentified`); the app runs the
+//! experiment through the same `ident::analysis` as `beamlab identify`.
+
+use super::action::Action;
 
 /// Which experiment the panel runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -43,12 +46,8 @@ pub struct IdentState {
     pub experiment: IdentExperiment,
     /// Sensor noise (fraction of RMS).
     pub noise: f64,
-    /// The user pressed Run.
-    pub run_request: bool,
     /// The last outcome.
     pub outcome: Option<IdentOutcome>,
-    /// The user asked to use (f₁ Hz, ζ₁) for the shaper.
-    pub use_request: Option<(f64, f64)>,
     /// A poor identification's (f₁ Hz, ζ₁) waiting for the user's yes.
     pub confirm_use: Option<(f64, f64)>,
 }
@@ -103,7 +102,7 @@ fn mini_plot(ui: &mut egui::Ui, o: &IdentOutcome) {
 }
 
 /// The identification section of the side panel.
-pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState) {
+pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
     super::section(ui, "Identify (virtual experiment)", "identify", false)
         .show(ui, |ui| {
             ui.horizontal(|ui| {
@@ -116,7 +115,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState) {
             });
             ui.add(egui::Slider::new(&mut state.noise, 0.0..=0.05).text("sensor noise (of RMS)"));
             if ui.button("Run experiment").clicked() {
-                state.run_request = true;
+                out.push(Action::Identify);
             }
             if let Some(o) = &state.outcome {
                 if let Some(e) = &o.error {
@@ -149,7 +148,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState) {
                     ));
                     ui.horizontal(|ui| {
                         if ui.button("Use anyway").clicked() {
-                            state.use_request = Some((f, z));
+                            out.push(Action::UseIdentified(f, z));
                             state.confirm_use = None;
                         }
                         if ui.button("Cancel").clicked() {
@@ -163,7 +162,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState) {
                     if o.poor.is_some() {
                         state.confirm_use = Some(pick);
                     } else {
-                        state.use_request = Some(pick);
+                        out.push(Action::UseIdentified(pick.0, pick.1));
                     }
                 }
             }

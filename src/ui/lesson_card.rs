@@ -1,22 +1,13 @@
 //! Lessons in the sandbox: a Lessons menu in the side panel, and the step's
 //! card over the 3D view (title, text, the question and what to watch for)
-//! with Back and Next. The panel only asks (`LessonView::request`); the app
+//! with Back and Next. The panel only asks (`Action::Lesson`); the app
 //! opens the lesson and loads the step's scene.
 
 use std::path::PathBuf;
 
+use super::action::Action;
+pub use super::action::LessonRequest;
 use crate::scene::lesson::LessonStep;
-
-/// What the lessons' UI asks the app for.
-#[derive(Debug, Clone, PartialEq)]
-pub enum LessonRequest {
-    /// Open this lesson file at its first step.
-    Open(PathBuf),
-    /// Go to this step (from 0).
-    Go(usize),
-    /// Leave the lesson (the scene stays).
-    Close,
-}
 
 /// The lessons' state as the UI shows it.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -29,8 +20,6 @@ pub struct LessonView {
     pub steps: Vec<LessonStep>,
     /// The step shown (from 0).
     pub step: usize,
-    /// What the user asked for this frame.
-    pub request: Option<LessonRequest>,
     /// Why the last request failed.
     pub error: Option<String>,
 }
@@ -41,29 +30,28 @@ impl LessonView {
         self.title.is_some()
     }
 
-    /// Asks for the step `delta` steps away, if there is one.
-    pub fn go_by(&mut self, delta: isize) {
+    /// The request for the step `delta` steps away, if there is one.
+    pub fn go_by(&self, delta: isize) -> Option<Action> {
         let k = self.step as isize + delta;
-        if self.active() && k >= 0 && (k as usize) < self.steps.len() {
-            self.request = Some(LessonRequest::Go(k as usize));
-        }
+        (self.active() && k >= 0 && (k as usize) < self.steps.len())
+            .then_some(Action::Lesson(LessonRequest::Go(k.max(0) as usize)))
     }
 }
 
 /// The Lessons section of the side panel.
-pub fn lessons_menu_ui(ui: &mut egui::Ui, v: &mut LessonView) {
+pub fn lessons_menu_ui(ui: &mut egui::Ui, v: &LessonView, out: &mut Vec<Action>) {
     super::section(ui, "Lessons", "lessons", false).show(ui, |ui| {
         for (title, path) in &v.available {
             let open = v.title.as_deref() == Some(title.as_str());
             if ui.selectable_label(open, title).clicked() {
-                v.request = Some(LessonRequest::Open(path.clone()));
+                out.push(Action::Lesson(LessonRequest::Open(path.clone())));
             }
         }
         if v.available.is_empty() {
             ui.weak("no lessons in scenes/lessons/");
         }
         if v.active() && ui.button("Leave the lesson").clicked() {
-            v.request = Some(LessonRequest::Close);
+            out.push(Action::Lesson(LessonRequest::Close));
         }
         if let Some(e) = &v.error {
             ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
@@ -74,7 +62,12 @@ pub fn lessons_menu_ui(ui: &mut egui::Ui, v: &mut LessonView) {
 /// The step's card, in the top right corner of the 3D view (`view`, points):
 /// the beams stand in the view's middle, so the card leaves them and their
 /// labels in sight.
-pub fn lesson_card_ui(ctx: &egui::Context, v: &mut LessonView, view: egui::Rect) {
+pub fn lesson_card_ui(
+    ctx: &egui::Context,
+    v: &LessonView,
+    view: egui::Rect,
+    out: &mut Vec<Action>,
+) {
     let (Some(title), Some(step)) = (v.title.clone(), v.steps.get(v.step).cloned()) else {
         return;
     };
@@ -103,13 +96,13 @@ pub fn lesson_card_ui(ctx: &egui::Context, v: &mut LessonView, view: egui::Rect)
                         .add_enabled(v.step > 0, egui::Button::new("Back"))
                         .clicked()
                     {
-                        v.go_by(-1);
+                        out.extend(v.go_by(-1));
                     }
                     if ui
                         .add_enabled(v.step + 1 < v.steps.len(), egui::Button::new("Next"))
                         .clicked()
                     {
-                        v.go_by(1);
+                        out.extend(v.go_by(1));
                     }
                     ui.weak("or the Left and Right arrow keys");
                 });

@@ -313,12 +313,13 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
     ui.separator();
     playback_ui(ui, state);
     ui.separator();
-    beam_ui(ui, &mut state.scene);
-    hub_ui(ui, &mut state.scene);
-    motion_ui(ui, &mut state.scene, &mut state.canvas.open);
-    shaper_ui(ui, &mut state.shaper);
-    compare_ui(ui, &mut state.compare);
-    ident_ui(ui, &mut state.ident);
+    let out = &mut state.actions;
+    beam_ui(ui, &mut state.scene, out);
+    hub_ui(ui, &mut state.scene, out);
+    motion_ui(ui, &mut state.scene, out, &mut state.canvas.open);
+    shaper_ui(ui, &mut state.shaper, out);
+    compare_ui(ui, &mut state.compare, out);
+    ident_ui(ui, &mut state.ident, out);
     ui.separator();
     for line in &state.status {
         ui.monospace(line);
@@ -332,7 +333,7 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
 fn file_and_theme_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
     ui.heading("beamlab");
     ui.label(scene_name);
-    lesson_card::lessons_menu_ui(ui, &mut state.lesson);
+    lesson_card::lessons_menu_ui(ui, &state.lesson, &mut state.actions);
     ui.horizontal(|ui| {
         egui::ComboBox::from_label("preset")
             .selected_text("open…")

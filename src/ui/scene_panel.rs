@@ -2,13 +2,21 @@
 //! field one scene key (see `fields`), the hub's controller in
 //! `control_panel`.
 
+use super::action::Action;
 use std::path::PathBuf;
 
-use super::fields::{FieldKind, RED, ScenePanel, choice, field};
+use super::fields::{RED, ScenePanel, choice, choice_of, field};
 use crate::scene::edit::Edit;
+use crate::scene::schema::starter;
+
+/// The value the schema starts a new `key` at ("" for none: every key the
+/// panel starts has one, `tests/scene_keys.rs` checks).
+fn start(key: &str) -> &'static str {
+    starter(key).unwrap_or("")
+}
 
 /// The scene file controls: a path field, open, save.
-pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, actions: &mut Vec<super::action::Action>) {
+pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         let l = ui.label("file");
         ui.add(egui::TextEdit::singleline(&mut p.file_path).desired_width(150.0))
@@ -21,13 +29,13 @@ pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, actions: &mut Vec<super::a
             .add_enabled(has_path, egui::Button::new("Open"))
             .clicked()
         {
-            actions.push(super::action::Action::Open(path.clone()));
+            out.push(Action::Open(path.clone()));
         }
         if ui
             .add_enabled(has_path, egui::Button::new("Save"))
             .clicked()
         {
-            p.save_request = Some(path);
+            out.push(Action::Save(path));
         }
         if p.modified {
             ui.label("(unsaved edits)");
@@ -38,7 +46,7 @@ pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, actions: &mut Vec<super::a
         ui.horizontal(|ui| {
             if ui.button("Overwrite").clicked() {
                 p.confirm_overwrite = None;
-                p.save_request = Some(path.clone());
+                out.push(Action::Save(path.clone()));
                 p.overwrite_ok = Some(path.clone());
             }
             if ui.button("Cancel").clicked() {
@@ -53,23 +61,22 @@ pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, actions: &mut Vec<super::a
 
 /// The beam panel: geometry, stiffness, material, modes, tip mass, damping,
 /// gravity, model kind, and the live table of mode frequencies.
-pub fn beam_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
-    use FieldKind::*;
+pub fn beam_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     super::section(ui, "Beam", "beam", false).show(ui, |ui| {
-        field(ui, p, "beam.length", "length", "m", Number);
-        stiffness_choice(ui, p);
-        section_fields(ui, p);
-        field(ui, p, "beam.modes", "modes", "per direction", Integer);
-        field(ui, p, "beam.tip_mass", "tip mass", "kg", Number);
-        field(ui, p, "beam.damping.ratio", "damping ratio", "", Number);
-        model_fields(ui, p);
+        field(ui, p, out, "beam.length");
+        stiffness_choice(ui, p, out);
+        section_fields(ui, p, out);
+        field(ui, p, out, "beam.modes");
+        field(ui, p, out, "beam.tip_mass");
+        field(ui, p, out, "beam.damping.ratio");
+        model_fields(ui, p, out);
         mode_table(ui, p);
     });
 }
 
 /// How the beam's stiffness and mass are given: a steel or aluminium strip,
 /// a rod, or EI and ρ directly (which keep the section, then only drawn).
-fn stiffness_choice(ui: &mut egui::Ui, p: &mut ScenePanel) {
+fn stiffness_choice(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     let w = p.value("beam.section.width").to_string();
     let t = p.value("beam.section.thickness").to_string();
     let d = p.value("beam.section.diameter").to_string();
@@ -80,9 +87,10 @@ fn stiffness_choice(ui: &mut egui::Ui, p: &mut ScenePanel) {
         "" | "custom" => "steel".to_string(),
         m => m.to_string(),
     };
-    choice(
+    choice_of(
         ui,
         p,
+        out,
         "beam.stiffness",
         "stiffness",
         &["strip", "rod", "EI and ρ"],
@@ -98,7 +106,7 @@ fn stiffness_choice(ui: &mut egui::Ui, p: &mut ScenePanel) {
             match c {
                 "strip" => {
                     let (w, t) = if w.is_empty() {
-                        ("0.0288", "0.00088")
+                        (start("beam.section.width"), start("beam.section.thickness"))
                     } else {
                         (&w[..], &t[..])
                     };
@@ -109,7 +117,11 @@ fn stiffness_choice(ui: &mut egui::Ui, p: &mut ScenePanel) {
                     e.push(Edit::set("beam.material", material.clone()));
                 }
                 "rod" => {
-                    let d = if d.is_empty() { "0.004" } else { &d[..] };
+                    let d = if d.is_empty() {
+                        start("beam.section.diameter")
+                    } else {
+                        &d[..]
+                    };
                     e.push(Edit::set(
                         "beam.section",
                         format!("{{ shape = \"circle\", diameter = {d} }}"),
@@ -128,78 +140,54 @@ fn stiffness_choice(ui: &mut egui::Ui, p: &mut ScenePanel) {
 }
 
 /// The section's and material's fields for a strip or a rod, or EI and ρ.
-fn section_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
-    use FieldKind::*;
+fn section_fields(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     match p.value("beam.stiffness") {
         "strip" | "rod" => {
             if p.value("beam.stiffness") == "strip" {
-                field(ui, p, "beam.section.width", "width (along Y)", "m", Number);
-                field(
-                    ui,
-                    p,
-                    "beam.section.thickness",
-                    "thickness (along X)",
-                    "m",
-                    Number,
-                );
+                field(ui, p, out, "beam.section.width");
+                field(ui, p, out, "beam.section.thickness");
             } else {
-                field(ui, p, "beam.section.diameter", "diameter", "m", Number);
+                field(ui, p, out, "beam.section.diameter");
             }
-            choice(
+            choice_of(
                 ui,
                 p,
+                out,
                 "beam.material",
                 "material",
                 &["steel", "aluminium", "custom"],
                 |m| {
                     if m == "custom" {
-                        vec![Edit::set(
-                            "beam.material",
-                            "{ youngs_modulus = 2.0e11, density = 7850.0 }",
-                        )]
+                        let table = format!(
+                            "{{ youngs_modulus = {}, density = {} }}",
+                            start("beam.material.youngs_modulus"),
+                            start("beam.material.density")
+                        );
+                        vec![Edit::set("beam.material", table)]
                     } else {
                         vec![Edit::set("beam.material", m)]
                     }
                 },
             );
             if p.value("beam.material") == "custom" {
-                field(
-                    ui,
-                    p,
-                    "beam.material.youngs_modulus",
-                    "Young's modulus",
-                    "Pa",
-                    Number,
-                );
-                field(ui, p, "beam.material.density", "density", "kg/m³", Number);
+                field(ui, p, out, "beam.material.youngs_modulus");
+                field(ui, p, out, "beam.material.density");
             }
         }
         _ => {
-            field(
-                ui,
-                p,
-                "beam.linear_density",
-                "ρ (mass / length)",
-                "kg/m",
-                Number,
-            );
-            field(ui, p, "beam.ei_x", "EI along X", "N·m²", Number);
-            field(ui, p, "beam.ei_y", "EI along Y", "N·m²", Number);
+            field(ui, p, out, "beam.linear_density");
+            field(ui, p, out, "beam.ei_x");
+            field(ui, p, out, "beam.ei_y");
         }
     }
 }
 
 /// Gravity, the planar or spatial model, and the spatial one's cubic coupling.
-fn model_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
-    choice(
-        ui,
-        p,
-        "model.gravity",
-        "gravity",
-        &["off", "hanging", "upright"],
-        |g| vec![Edit::set("model.gravity", g)],
-    );
-    choice(ui, p, "model.kind", "model", &["planar", "spatial"], |k| {
+fn model_fields(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
+    choice(ui, p, out, "model.gravity", |g| {
+        vec![Edit::set("model.gravity", g)]
+    });
+    choice(ui, p, out, "model.kind", |k| {
         let mut e = vec![Edit::set("model.kind", k)];
         if k == "planar" {
             e.push(Edit::remove("model.nonlinear"));
@@ -212,7 +200,10 @@ fn model_fields(ui: &mut egui::Ui, p: &mut ScenePanel) {
         ui.checkbox(&mut v, "nonlinear (cubic coupling)");
         if v != on {
             p.errors.remove("model.nonlinear");
-            p.ask(vec![Edit::set("model.nonlinear", v.to_string())]);
+            out.push(Action::Edit(vec![Edit::set(
+                "model.nonlinear",
+                v.to_string(),
+            )]));
         }
         if let Some(e) = p.errors.get("model.nonlinear") {
             ui.colored_label(RED, e);
@@ -237,14 +228,18 @@ fn mode_table(ui: &mut egui::Ui, p: &ScenePanel) {
 }
 
 /// The hub panel: drive, servo gains, mass.
-pub fn hub_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
-    use FieldKind::*;
+pub fn hub_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     super::section(ui, "Hub", "hub", false).show(ui, |ui| {
-        choice(ui, p, "hub.drive", "drive", &["position", "force"], |d| {
+        choice(ui, p, out, "hub.drive", |d| {
             if d == "force" {
+                let servo = format!(
+                    "{{ kp = {}, kd = {} }}",
+                    start("hub.servo.kp"),
+                    start("hub.servo.kd")
+                );
                 vec![
                     Edit::set("hub.drive", "force"),
-                    Edit::set("hub.servo", "{ kp = 2000.0, kd = 100.0 }"),
+                    Edit::set("hub.servo", servo),
                 ]
             } else {
                 vec![
@@ -254,12 +249,12 @@ pub fn hub_ui(ui: &mut egui::Ui, p: &mut ScenePanel) {
                 ]
             }
         });
-        field(ui, p, "hub.mass", "mass", "kg", Number);
+        field(ui, p, out, "hub.mass");
         if p.value("hub.drive") == "force" {
-            field(ui, p, "hub.servo.kp", "servo kp", "N/m", Number);
-            field(ui, p, "hub.servo.kd", "servo kd", "N·s/m", Number);
-            super::control_panel::control_ui(ui, p);
+            field(ui, p, out, "hub.servo.kp");
+            field(ui, p, out, "hub.servo.kd");
+            super::control_panel::control_ui(ui, p, out);
         }
-        field(ui, p, "sim.duration", "run length", "s", Number);
+        field(ui, p, out, "sim.duration");
     });
 }

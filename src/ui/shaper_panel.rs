@@ -5,6 +5,7 @@
 //! the vibration left, the delay and the insensitivity. The panel edits
 //! `ShaperPanel`; the app designs, checks and applies it.
 
+use super::action::Action;
 use egui_plot::{Line, Plot, VLine};
 
 /// Shaper names offered, in menu order.
@@ -96,17 +97,11 @@ pub struct ShaperPanel {
     pub rounding_ms: f64,
     /// ZVDⁿ order.
     pub order: u32,
-    /// The settings changed: recompute the info.
-    pub dirty: bool,
-    /// Apply to the run.
-    pub apply_request: bool,
     /// What the app computed.
     pub info: ShaperInfo,
     /// The true beam's frequencies against the design's (%): the scene's
     /// `beam.freq_error` × 100, set by the mistune slider.
     pub mistune_pct: f64,
-    /// The slider was let go at a new mistune (%): the app applies it.
-    pub mistune_request: Option<f64>,
 }
 
 impl Default for ShaperPanel {
@@ -122,11 +117,8 @@ impl Default for ShaperPanel {
             rounding: false,
             rounding_ms: 1.0,
             order: 2,
-            dirty: true,
-            apply_request: false,
             info: ShaperInfo::default(),
             mistune_pct: 0.0,
-            mistune_request: None,
         }
     }
 }
@@ -156,7 +148,7 @@ fn auto_or_value<'a>(
 }
 
 /// The shaper section of the side panel.
-pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
+pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) {
     super::section(ui, "Shaper", "shaper", true).show(ui, |ui| {
         let before = s.clone();
         egui::ComboBox::from_label("kind")
@@ -189,10 +181,10 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
         });
         figures_ui(ui, s);
         if *s != before {
-            s.dirty = true;
+            out.push(Action::ShaperEdited);
         }
         if ui.button("Apply to the run").clicked() {
-            s.apply_request = true;
+            out.push(Action::ApplyShaper);
         }
         // the true beam against the design: the shaper keeps its design,
         // the beam's frequencies move (beam.freq_error)
@@ -210,7 +202,7 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
                  shaper is designed for; the sensitivity curve's marks follow",
             );
         if r.drag_stopped() || (r.changed() && !r.dragged()) {
-            s.mistune_request = Some(s.mistune_pct);
+            out.push(Action::Mistune(s.mistune_pct));
         }
     });
 }

@@ -55,6 +55,7 @@ impl Sandbox {
         );
         self.status_base = self.view.status.len();
         self.view.shaper = panel_from_scene(scene);
+        self.view.shaper.info = shaper_info(scene, &self.view.shaper);
         self.view.scene.refresh(scene_values(scene, &self.doc));
         self.view.scene.modes = mode_rows(scene);
         self.view.scene.pole_map = pole_map(scene);

@@ -14,7 +14,7 @@ use crate::frame::scene_camera;
 use crate::model::frequencies::natural_modes;
 use crate::render::Camera;
 use crate::scene::Scene;
-use crate::scene::edit::SceneDoc;
+use crate::scene::edit::{Edit, SceneDoc};
 use crate::sim::thread::Snapshot;
 use crate::ui::action::Action;
 use crate::ui::view3d::JogInput;
@@ -123,9 +123,7 @@ impl Sandbox {
     fn close_answer(&mut self) {
         match self.view.close_answer.take() {
             Some(crate::ui::CloseAnswer::Save) => {
-                self.view.scene.save_request =
-                    Some(PathBuf::from(self.view.scene.file_path.trim()));
-                self.save();
+                self.save(PathBuf::from(self.view.scene.file_path.trim()));
                 // quit only once the edits are on disk; a failed save says why and stays
                 if !self.doc.modified {
                     self.quit = true;
@@ -156,13 +154,8 @@ impl Sandbox {
     /// physics told, the status lines written.
     pub fn update(&mut self, scene: &mut Scene) {
         self.apply_actions(scene);
-        self.lessons(scene);
-        self.scene_requests(scene);
         self.canvas_commit(scene);
-        self.save();
         self.close_answer();
-        self.identification(scene);
-        self.shaper_panel(scene);
         self.explore(scene, false);
         let target = self.view.canvas.jog_target.or(self.view_jog);
         self.jog(target);
@@ -209,6 +202,24 @@ impl Sandbox {
                         scene.params.gravity.axis_sign() as f32,
                     );
                 }
+                Action::Edit(edits) => self.panel_edits(scene, &edits),
+                Action::Save(path) => self.save(path),
+                Action::Lesson(request) => self.lesson(scene, request),
+                Action::ShaperEdited => self.shaper_edited(scene),
+                Action::ApplyShaper => self.apply_shaper(scene),
+                Action::Mistune(pct) => self.mistune(scene, pct),
+                Action::Identify => self.identify(scene),
+                Action::UseIdentified(f, z) => self.use_identified(scene, f, z),
+                Action::CompareChanged => self.restart(scene),
+                Action::ExploreCompute => self.explore_work.recompute(),
+                Action::ExplorePick(at) => {
+                    let asked = super::explore::pick_edits(&self.view.explore, at);
+                    self.explore_edits(scene, asked);
+                }
+                Action::ExploreUse(kind) => {
+                    let edits = vec![Edit::set("shaper.kind", format!("\"{kind}\""))];
+                    self.explore_edits(scene, (edits, format!("shaper applied: {kind}")));
+                }
                 // the window's: one of each is enough (without a window
                 // nobody takes them)
                 Action::Screenshot | Action::Record => {
@@ -241,9 +252,14 @@ impl Sandbox {
                 view.ask(Action::Seek(t));
             }
             canvas_ui(&ctx, &mut view.canvas);
-            crate::ui::explore_panel::explore_ui(&ctx, &mut view.explore);
+            crate::ui::explore_panel::explore_ui(&ctx, &mut view.explore, &mut view.actions);
         }
-        crate::ui::lesson_card::lesson_card_ui(&ctx, &mut view.lesson, self.view3d.rect);
+        crate::ui::lesson_card::lesson_card_ui(
+            &ctx,
+            &view.lesson,
+            self.view3d.rect,
+            &mut view.actions,
+        );
         crate::ui::close_prompt_ui(&ctx, view);
         // last: the central panel takes what the other panels left
         match crate::ui::view3d::view3d_ui(ui, &mut self.view3d, &mut self.camera) {

@@ -157,9 +157,6 @@ impl Sandbox {
     /// Tells the physics threads what the panels changed.
     pub(super) fn advance(&mut self, scene: &mut Scene) {
         scene.view.exaggeration = self.view.exaggeration;
-        if std::mem::take(&mut self.view.compare.changed) {
-            self.restart(scene);
-        }
         let ph = &mut self.physics;
         let want = self.view.playing && !self.view.static_shape;
         let snap = ph.main().snapshot();

@@ -1,10 +1,12 @@
 //! The sandbox's scene document: the panels' edits applied (and refused
 //! at their key), undone, saved, a lesson's steps and a newly opened scene
-//! installed; the shaper, identify and Explore panels' requests.
+//! installed; what the shaper, identify and Explore panels ask for (each
+//! an `Action`, dispatched by `Sandbox::apply_actions`).
 
 use crate::frame::scene_camera;
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, EditError, SceneDoc};
+use crate::ui::lesson_card::LessonRequest;
 
 use super::super::panels::*;
 use super::*;
@@ -32,28 +34,27 @@ impl Sandbox {
         Ok(())
     }
 
-    /// The beam, hub and motion panels' requests; a refusal is shown at its key.
-    pub(super) fn scene_requests(&mut self, scene: &mut Scene) {
-        for batch in std::mem::take(&mut self.view.scene.requests) {
-            let first = batch
-                .first()
-                .map(|e| e.key().to_string())
-                .unwrap_or_default();
-            match self.apply_edits(scene, &batch) {
-                Ok(()) => {
-                    for e in &batch {
-                        self.view.scene.errors.remove(e.key());
-                    }
-                    self.view.scene.refresh(scene_values(scene, &self.doc));
+    /// A beam, hub or motion panel's edits; a refusal is shown at the
+    /// first edit's key.
+    pub(super) fn panel_edits(&mut self, scene: &mut Scene, batch: &[Edit]) {
+        let first = batch
+            .first()
+            .map(|e| e.key().to_string())
+            .unwrap_or_default();
+        match self.apply_edits(scene, batch) {
+            Ok(()) => {
+                for e in batch {
+                    self.view.scene.errors.remove(e.key());
                 }
-                Err(e) => {
-                    let msg = if e.key == first {
-                        e.message.clone()
-                    } else {
-                        e.to_string()
-                    };
-                    self.view.scene.errors.insert(first, msg);
-                }
+                self.view.scene.refresh(scene_values(scene, &self.doc));
+            }
+            Err(e) => {
+                let msg = if e.key == first {
+                    e.message.clone()
+                } else {
+                    e.to_string()
+                };
+                self.view.scene.errors.insert(first, msg);
             }
         }
     }
@@ -77,10 +78,7 @@ impl Sandbox {
 
     /// Saves the scene where the file field says; an existing other file is
     /// only replaced after the user says so, and a failed save changes nothing.
-    pub(super) fn save(&mut self) {
-        let Some(path) = self.view.scene.save_request.take() else {
-            return;
-        };
+    pub(super) fn save(&mut self, path: PathBuf) {
         let own = self.doc.path.as_ref() == Some(&path);
         let confirmed = self.view.scene.overwrite_ok.as_ref() == Some(&path);
         if path.exists() && !own && !confirmed {
@@ -115,16 +113,22 @@ impl Sandbox {
         }
     }
 
-    /// Keeps the Explore window's maps current and applies its picks.
+    /// Keeps the Explore window's maps current.
     pub(super) fn explore(&mut self, scene: &mut Scene, block: bool) {
-        let asked =
-            self.explore_work
-                .update(&mut self.view.explore, &self.doc, scene, &self.ctx, block);
-        for (edits, status) in asked {
-            match self.apply_edits(scene, &edits) {
-                Ok(()) => self.say(status),
-                Err(e) => self.view.explore.error = Some(e.to_string()),
-            }
+        self.explore_work
+            .update(&mut self.view.explore, &self.doc, scene, &self.ctx, block);
+    }
+
+    /// Applies an Explore pick or its "run it": the edits, and the status
+    /// line that says so (a refusal shows in the window).
+    pub(super) fn explore_edits(
+        &mut self,
+        scene: &mut Scene,
+        (edits, status): (Vec<Edit>, String),
+    ) {
+        match self.apply_edits(scene, &edits) {
+            Ok(()) => self.say(status),
+            Err(e) => self.view.explore.error = Some(e.to_string()),
         }
     }
 
@@ -135,64 +139,69 @@ impl Sandbox {
         self.explore(scene, true);
     }
 
-    /// Keeps the shaper panel's diagram and curve current, and applies it when asked.
-    pub(super) fn shaper_panel(&mut self, scene: &mut Scene) {
-        if let Some(pct) = self.view.shaper.mistune_request.take() {
-            let edit = Edit::set("beam.freq_error", format!("{}", pct / 100.0));
-            match self.apply_edits(scene, &[edit]) {
-                Ok(()) => self.say(format!(
-                    "true beam: frequencies {pct:+.1} % against the shaper's design"
-                )),
-                Err(e) => self.view.shaper.info.error = Some(e.to_string()),
-            }
-        }
-        let p = &mut self.view.shaper;
-        if std::mem::take(&mut p.dirty) {
-            p.info = shaper_info(scene, p);
-        }
-        if std::mem::take(&mut p.apply_request) {
-            let edits = match panel_choice(p, scene) {
-                Ok(_) if p.info.error.is_none() => shaper_edits(p),
-                // the run is kept as it was; the panel shows why
-                Ok(_) => return,
-                Err(e) => {
-                    p.info.error = Some(e);
-                    return;
-                }
-            };
-            let kind = p.kind.clone();
-            match self.apply_edits(scene, &edits) {
-                Ok(()) => self.say(format!("shaper applied: {kind}")),
-                Err(e) => self.view.shaper.info.error = Some(e.to_string()),
-            }
+    /// The mistune slider: the true beam's frequencies `pct` % off the
+    /// shaper's design.
+    pub(super) fn mistune(&mut self, scene: &mut Scene, pct: f64) {
+        let edit = Edit::set("beam.freq_error", format!("{}", pct / 100.0));
+        match self.apply_edits(scene, &[edit]) {
+            Ok(()) => self.say(format!(
+                "true beam: frequencies {pct:+.1} % against the shaper's design"
+            )),
+            Err(e) => self.view.shaper.info.error = Some(e.to_string()),
         }
     }
 
-    /// Runs the identification panel's experiment, and hands its result to the shaper.
-    pub(super) fn identification(&mut self, scene: &mut Scene) {
-        if std::mem::take(&mut self.view.ident.run_request) {
-            self.view.ident.outcome = Some(run_ident(scene, &self.view.ident));
-        }
-        if let Some((f, z)) = self.view.ident.use_request.take() {
-            let kind = scene
-                .shaper
-                .kind
-                .as_ref()
-                .map(|k| k.name())
-                .unwrap_or_else(|| "zv".into());
-            let edits = [
-                Edit::set("shaper.kind", kind),
-                Edit::set("shaper.freq", format!("{f}")),
-                Edit::set("shaper.damping", format!("{z}")),
-                Edit::set("shaper.modes", "1"),
-            ];
-            match self.apply_edits(scene, &edits) {
-                Ok(()) => self
-                    .view
-                    .status
-                    .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}")),
-                Err(e) => self.view.notice = Some(format!("shaper not changed: {e}")),
+    /// The shaper panel's settings changed: its diagram and curves again.
+    pub(super) fn shaper_edited(&mut self, scene: &Scene) {
+        let p = &mut self.view.shaper;
+        p.info = shaper_info(scene, p);
+    }
+
+    /// Makes the shaper panel's settings the scene's shaper, unless they
+    /// cannot be designed (the panel shows why and the run is kept).
+    pub(super) fn apply_shaper(&mut self, scene: &mut Scene) {
+        let p = &mut self.view.shaper;
+        let edits = match panel_choice(p, scene) {
+            Ok(_) if p.info.error.is_none() => shaper_edits(p),
+            // the run is kept as it was; the panel shows why
+            Ok(_) => return,
+            Err(e) => {
+                p.info.error = Some(e);
+                return;
             }
+        };
+        let kind = p.kind.clone();
+        match self.apply_edits(scene, &edits) {
+            Ok(()) => self.say(format!("shaper applied: {kind}")),
+            Err(e) => self.view.shaper.info.error = Some(e.to_string()),
+        }
+    }
+
+    /// Runs the identification panel's experiment.
+    pub(super) fn identify(&mut self, scene: &Scene) {
+        self.view.ident.outcome = Some(run_ident(scene, &self.view.ident));
+    }
+
+    /// Designs the scene's shaper at an identification's f (Hz) and ζ.
+    pub(super) fn use_identified(&mut self, scene: &mut Scene, f: f64, z: f64) {
+        let kind = scene
+            .shaper
+            .kind
+            .as_ref()
+            .map(|k| k.name())
+            .unwrap_or_else(|| "zv".into());
+        let edits = [
+            Edit::set("shaper.kind", kind),
+            Edit::set("shaper.freq", format!("{f}")),
+            Edit::set("shaper.damping", format!("{z}")),
+            Edit::set("shaper.modes", "1"),
+        ];
+        match self.apply_edits(scene, &edits) {
+            Ok(()) => self
+                .view
+                .status
+                .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}")),
+            Err(e) => self.view.notice = Some(format!("shaper not changed: {e}")),
         }
     }
 
@@ -229,11 +238,7 @@ impl Sandbox {
     /// The lessons' requests: open a lesson at its first step, go to a
     /// step (the base scene with the step's edits, in the user's editable
     /// text), leave. A request that fails says why in the menu.
-    pub(super) fn lessons(&mut self, scene: &mut Scene) {
-        use crate::ui::lesson_card::LessonRequest;
-        let Some(request) = self.view.lesson.request.take() else {
-            return;
-        };
+    pub(super) fn lesson(&mut self, scene: &mut Scene, request: LessonRequest) {
         let step = match request {
             LessonRequest::Close => {
                 self.lesson = None;
