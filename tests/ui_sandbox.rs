@@ -683,6 +683,46 @@ fn a_lesson_opens_from_the_menu_and_walks_its_steps() {
     assert!(h.query_by_label("A quick move, no shaping").is_none());
 }
 
+/// The picture is an egui texture: the central panel paints the texture it
+/// is given over its whole rectangle, under the overlay text, and the panels
+/// around it are drawn by the same egui pass.
+#[test]
+fn the_3d_view_paints_its_texture_over_the_central_panel() {
+    let mut h = harness("seed-1d-beam.toml");
+    let id = egui::TextureId::User(4242);
+    h.state_mut().sandbox.view3d.texture = Some(id);
+    h.run_steps(3);
+    let rect = h.state().sandbox.view3d.rect;
+    let painted: Vec<egui::Rect> = h
+        .output()
+        .shapes
+        .iter()
+        .filter_map(|c| match &c.shape {
+            egui::Shape::Mesh(m) if m.texture_id == id => Some(m.calc_bounds()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        painted.len(),
+        1,
+        "one image of the view's texture: {painted:?}"
+    );
+    let r = painted[0];
+    assert!(
+        (r.min - rect.min).length() < 0.5 && (r.max - rect.max).length() < 0.5,
+        "the texture covers the view: {r:?} against {rect:?}"
+    );
+    // without a texture (no GPU) nothing is painted in its place
+    h.state_mut().sandbox.view3d.texture = None;
+    h.run_steps(2);
+    let left = h
+        .output()
+        .shapes
+        .iter()
+        .any(|c| matches!(&c.shape, egui::Shape::Mesh(m) if m.texture_id == id));
+    assert!(!left);
+}
+
 /// The 3D view is the central panel's widget: egui's pointer drives the
 /// camera (drag orbits, right-drag pans, scroll zooms) and Shift+drag jogs
 /// the hub to the point of the floor under the pointer.

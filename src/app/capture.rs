@@ -1,7 +1,8 @@
 //! The whole sandbox rendered offscreen, with no window and no display
 //! (`beamlab render SCENE --ui`): the same `Sandbox`, panels, plots and 3D
-//! view the window shows, drawn by the same `Renderer` and egui-wgpu into an
-//! `Offscreen` target and written as PNGs (and optionally a GIF). For
+//! view the window shows, the picture drawn by the same `Renderer` into the
+//! central panel's texture (`view_texture`) and egui-wgpu drawing the
+//! window into an `Offscreen` target and written as PNGs (and optionally a GIF). For
 //! documentation and tests.
 //!
 //! Deterministic: playback is paused and each frame's time is reached by
@@ -16,7 +17,7 @@ use anyhow::{Context as _, Result, bail};
 
 use super::sandbox::Sandbox;
 use crate::gif::GifWriter;
-use crate::render::{DrawData, Gpu, Offscreen, Renderer};
+use crate::render::{Gpu, Offscreen};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
 use crate::sim::thread::SimCommand;
@@ -70,9 +71,8 @@ pub const SETTLE_PASSES: u32 = 6;
 pub struct UiRenderer {
     gpu: Gpu,
     target: Offscreen,
-    renderer: Renderer,
-    /// The picture's draw data, refilled each frame.
-    draw: DrawData,
+    /// The 3D view's renderer and the texture the central panel shows.
+    view: super::view_texture::View3dTexture,
     egui_renderer: egui_wgpu::Renderer,
     ctx: egui::Context,
     /// The sandbox drawn.
@@ -92,12 +92,13 @@ impl UiRenderer {
         // egui draws the panels and the 3D view's texture into a plain 8-bit
         // target, as into the window's surface
         let target = Offscreen::with_format(&gpu.device, w, h, wgpu::TextureFormat::Rgba8Unorm);
-        let renderer = Renderer::with_samples(&gpu.device, wgpu::TextureFormat::Rgba8Unorm, 1);
-        let egui_renderer = egui_wgpu::Renderer::new(
+        let mut egui_renderer = egui_wgpu::Renderer::new(
             &gpu.device,
             wgpu::TextureFormat::Rgba8Unorm,
             Default::default(),
         );
+        // one sample: the frames are the same bytes on every run
+        let view = super::view_texture::View3dTexture::new(&gpu, &mut egui_renderer, 1);
         let ctx = egui::Context::default();
         ctx.all_styles_mut(|s| s.animation_time = 0.0);
         // the scale presentation mode asks for, from the first pass on (the
@@ -111,12 +112,12 @@ impl UiRenderer {
         let mut sandbox = Sandbox::new(doc, &scene, ctx.clone(), c.scene_path.clone());
         sandbox.view.playing = false;
         sandbox.view.present = c.present;
+        sandbox.view3d.texture = Some(view.id());
         apply_options(&mut sandbox, &mut scene, &ctx, c)?;
         Ok(Self {
             gpu,
             target,
-            renderer,
-            draw: DrawData::default(),
+            view,
             egui_renderer,
             ctx,
             sandbox,
@@ -168,17 +169,17 @@ impl UiRenderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("ui capture"),
             });
-        // the picture in the central panel's rectangle, the panels after it
-        self.renderer.draw_data(
-            &mut self.draw,
+        // the picture into the central panel's texture, then egui draws the
+        // window (the panels and that texture) in one pass, as the window does
+        let [_, _, view_w, view_h] = sandbox.view3d.viewport_px(out.pixels_per_point);
+        self.view.draw(
+            gpu,
+            &mut self.egui_renderer,
+            &mut enc,
             &frame,
             &sandbox.camera,
-            (w, h),
-            Some(sandbox.view3d.viewport_px(out.pixels_per_point)),
+            (view_w, view_h),
         );
-        self.renderer.upload(&gpu.device, &gpu.queue, &self.draw);
-        self.renderer
-            .render(&mut enc, &self.target.view, &self.draw, frame.clear_color);
         let extra =
             self.egui_renderer
                 .update_buffers(&gpu.device, &gpu.queue, &mut enc, &jobs, &screen);

@@ -4,8 +4,9 @@
 //! commands (play, pause, speed, step, seek, reset, a changed scene) and each
 //! frame reads its latest snapshot, builds the picture from the snapshot's
 //! centerline, draws it with the same `Renderer` the headless path uses
-//! into the rectangle of egui's central panel (`ui::view3d`), then draws the
-//! panels around and over it. Camera and keyboard input are egui's, read in
+//! into a texture the size of egui's central panel (`view_texture`), which
+//! the central panel shows as an image (`ui::view3d`), and egui draws the
+//! panels and that image in one pass. Camera and keyboard input are egui's, read in
 //! the sandbox (`ui::view3d`, `keys`). A shaped scene
 //! also runs unshaped on a second physics thread, drawn as a ghost beside it.
 //! `--exit-after-frames N` stops after N frames (smoke tests), optionally
@@ -29,6 +30,7 @@ mod pole_map;
 mod recorder;
 pub mod sandbox;
 mod variants;
+pub mod view_texture;
 
 pub use panels::{
     command_paths, duration_for, mode_rows, panel_choice, panel_from_scene, path_edits,
@@ -38,7 +40,7 @@ pub use pole_map::pole_map;
 pub use sandbox::Sandbox;
 pub use variants::{compare_rows, variant_rows, variant_scenes, with_shaper_kind};
 
-use crate::render::{DrawData, Gpu, Offscreen, Renderer};
+use crate::render::{Gpu, Offscreen};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
 use crate::ui::action::Action;
@@ -96,9 +98,8 @@ struct Live {
     gpu: Gpu,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
-    renderer: Renderer,
-    /// The picture's draw data, refilled each frame.
-    draw: DrawData,
+    /// The 3D view's renderer and the texture the central panel shows.
+    view: view_texture::View3dTexture,
     /// The GIF being recorded (Record GIF).
     recorder: Option<recorder::Recorder>,
     egui_ctx: egui::Context,
@@ -151,7 +152,6 @@ impl App {
         let samples = self.options.msaa.unwrap_or(if software { 1 } else { 4 });
         log::info!("window: {samples} sample(s) per pixel");
         let format = config.format;
-        let renderer = Renderer::with_samples(&gpu.device, format, samples);
         let egui_ctx = egui::Context::default();
         // the panels' anti-aliasing follows the 3D view's: egui's feathered
         // edges are a fifth of a software rasterizer's frame
@@ -164,7 +164,8 @@ impl App {
             None,
             Some(gpu.max_texture_side() as usize),
         );
-        let egui_renderer = egui_wgpu::Renderer::new(&gpu.device, format, Default::default());
+        let mut egui_renderer = egui_wgpu::Renderer::new(&gpu.device, format, Default::default());
+        let view = view_texture::View3dTexture::new(&gpu, &mut egui_renderer, samples);
         let doc = self
             .doc
             .take()
@@ -176,6 +177,7 @@ impl App {
             self.options.scene_path.clone(),
         );
         sandbox.view.present = self.options.present;
+        sandbox.view3d.texture = Some(view.id());
         if let Some(path) = self.options.lesson.clone() {
             sandbox.view.ask(crate::ui::action::Action::Lesson(
                 crate::ui::lesson_card::LessonRequest::Open(path),
@@ -193,8 +195,7 @@ impl App {
             gpu,
             surface,
             config,
-            renderer,
-            draw: DrawData::default(),
+            view,
             egui_ctx,
             egui_state,
             egui_renderer,
@@ -308,18 +309,17 @@ impl Live {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("window frame"),
             });
-        // the picture in the central panel's rectangle, the panels after it
-        self.renderer.draw_data(
-            &mut self.draw,
+        // the picture into the central panel's texture, then egui draws the
+        // window (the panels and that texture) in one pass
+        let [_, _, view_w, view_h] = self.sandbox.view3d.viewport_px(ppp);
+        self.view.draw(
+            &self.gpu,
+            &mut self.egui_renderer,
+            &mut enc,
             &frame,
             &self.sandbox.camera,
-            size,
-            Some(self.sandbox.view3d.viewport_px(ppp)),
+            (view_w, view_h),
         );
-        self.renderer
-            .upload(&self.gpu.device, &self.gpu.queue, &self.draw);
-        self.renderer
-            .render(&mut enc, &target, &self.draw, frame.clear_color);
         let extra = self.egui_renderer.update_buffers(
             &self.gpu.device,
             &self.gpu.queue,
@@ -332,9 +332,7 @@ impl Live {
             self.egui_renderer.render(&mut pass, &jobs, &screen);
         }
         if let Some(shot) = shot.as_ref() {
-            // the same picture and panels, drawn again into a readable texture
-            self.renderer
-                .render(&mut enc, &shot.view, &self.draw, frame.clear_color);
+            // the same window, drawn again into a readable texture
             {
                 let mut pass = egui_pass(&mut enc, &shot.view).forget_lifetime();
                 self.egui_renderer.render(&mut pass, &jobs, &screen);
@@ -443,8 +441,9 @@ fn egui_pass<'a>(
             view: target,
             depth_slice: None,
             resolve_target: None,
+            // the panels and the 3D view's texture cover the whole target
             ops: wgpu::Operations {
-                load: wgpu::LoadOp::Load,
+                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
                 store: wgpu::StoreOp::Store,
             },
         })],

@@ -1,6 +1,7 @@
-//! The 3D view as an egui widget: the central panel is the picture's place
-//! (the app draws the picture into that rectangle of the same target, under
-//! the panels, as egui's custom-3D pattern does), and the camera and the hub
+//! The 3D view as an egui widget: the central panel shows the picture as an
+//! image of a texture the app draws each frame at the panel's size and
+//! registers with egui (egui's native-texture pattern, `app::view_texture`),
+//! and the camera and the hub
 //! jog are driven by egui's pointer input on it, so a kittest harness drives
 //! them exactly as a window does. The picture's overlay text (the legend's
 //! numbers, the grid's scale) is painted here with egui's font.
@@ -18,6 +19,9 @@ pub struct View3d {
     pub rect: egui::Rect,
     /// The picture's overlay text, as of the last `Sandbox::frame`.
     pub texts: Vec<OverlayText>,
+    /// The egui texture the app draws the picture into (none without a
+    /// GPU, as in the UI tests: the panel then shows the text alone).
+    pub texture: Option<egui::TextureId>,
 }
 
 impl Default for View3d {
@@ -25,6 +29,7 @@ impl Default for View3d {
         Self {
             rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 800.0)),
             texts: Vec::new(),
+            texture: None,
         }
     }
 }
@@ -65,6 +70,10 @@ pub fn view3d_ui(ui: &mut egui::Ui, view: &mut View3d, camera: &mut Camera) -> J
                 ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
             view.rect = rect;
             let painter = ui.painter_at(rect);
+            if let Some(id) = view.texture {
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                painter.image(id, rect, uv, egui::Color32::WHITE);
+            }
             for t in &view.texts {
                 let size = t.size_px(rect.height());
                 let font = egui::FontId::proportional(size);
