@@ -395,3 +395,25 @@ fn scene_kind(m: &beamlab::motion::MotionSpec) -> &'static str {
         Excitation { .. } => "multisine",
     }
 }
+
+#[test]
+fn the_panels_offer_only_what_the_schema_allows() {
+    let shaper_kinds = schema::key("shaper.kind").unwrap().choices().unwrap();
+    for k in beamlab::ui::shaper_panel::KINDS {
+        assert!(shaper_kinds.contains(&k), "the shaper panel offers {k}");
+    }
+    let controllers = schema::key("hub.controller.kind")
+        .unwrap()
+        .choices()
+        .unwrap();
+    assert_eq!(controllers, beamlab::scene::presets::CONTROLLER_KINDS);
+    // the ranges the shaper panel's controls are bounded by
+    assert_eq!(
+        schema::key("shaper.order").unwrap().range.upper(),
+        Some(8.0)
+    );
+    assert_eq!(
+        schema::key("shaper.rounding").unwrap().range.upper(),
+        Some(0.1)
+    );
+}

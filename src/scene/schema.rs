@@ -50,6 +50,14 @@ pub enum Range {
 }
 
 impl Range {
+    /// The range's upper end, where it has one.
+    pub fn upper(self) -> Option<f64> {
+        match self {
+            Within(_, hi) | PositiveUpTo(hi) => Some(hi),
+            _ => None,
+        }
+    }
+
     /// `x` is finite and within the range.
     pub fn allows(self, x: f64) -> bool {
         x.is_finite()

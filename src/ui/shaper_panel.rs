@@ -147,6 +147,13 @@ fn auto_or_value<'a>(
     });
 }
 
+/// The scene schema's upper bound for `key` (`fallback` if it had none).
+fn schema_upper(key: &str, fallback: f64) -> f64 {
+    crate::scene::schema::key(key)
+        .and_then(|k| k.range.upper())
+        .unwrap_or(fallback)
+}
+
 /// The shaper section of the side panel.
 pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) {
     super::section(ui, "Shaper", "shaper", true).show(ui, |ui| {
@@ -159,7 +166,8 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
                 }
             });
         if s.kind == "zvdn" {
-            ui.add(egui::Slider::new(&mut s.order, 0..=8).text("order n"));
+            let top = schema_upper("shaper.order", 8.0) as u32;
+            ui.add(egui::Slider::new(&mut s.order, 0..=top).text("order n"));
         }
         design_point_ui(ui, s);
         ui.horizontal(|ui| {
@@ -173,7 +181,7 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             ui.add_enabled(
                 s.rounding,
                 egui::DragValue::new(&mut s.rounding_ms)
-                    .range(0.01..=100.0)
+                    .range(0.01..=1e3 * schema_upper("shaper.rounding", 0.1))
                     .speed(0.1)
                     .suffix(" ms"),
             )
