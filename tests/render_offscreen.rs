@@ -27,13 +27,106 @@ fn bg(img: &image::RgbaImage) -> [u8; 3] {
 
 #[test]
 fn shader_validates_with_naga() {
-    let module = naga::front::wgsl::parse_str(beamlab::render::SCENE_WGSL).expect("WGSL parses");
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::all(),
-    )
-    .validate(&module)
-    .expect("WGSL validates");
+    for source in [beamlab::render::SCENE_WGSL, beamlab::render::BLIT_WGSL] {
+        let module = naga::front::wgsl::parse_str(source).expect("WGSL parses");
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::all(),
+        )
+        .validate(&module)
+        .expect("WGSL validates");
+    }
+}
+
+/// The 3D view's copy into the window (`render::Blit`): every texel of the
+/// picture lands on its own pixel of the viewport, nothing outside it
+/// changes, and an sRGB target shows the same 8-bit values (decoded, then
+/// encoded again on store) to within one step.
+#[test]
+fn the_picture_copy_puts_every_texel_on_its_pixel() {
+    use beamlab::render::{Blit, Gpu, Offscreen};
+    let gpu = Gpu::headless().expect("a software adapter (install mesa-vulkan-drivers)");
+    let (w, h) = (64u32, 48u32);
+    // an independent pattern: every texel different from its neighbours
+    let texel = |x: u32, y: u32| [(x * 4) as u8, (y * 5) as u8, ((x * 7) ^ (y * 3)) as u8, 255];
+    let data: Vec<u8> = (0..h)
+        .flat_map(|y| (0..w).flat_map(move |x| texel(x, y)))
+        .collect();
+    let source = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("pattern"),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    gpu.queue.write_texture(
+        source.as_image_copy(),
+        &data,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(4 * w),
+            rows_per_image: Some(h),
+        },
+        source.size(),
+    );
+    let view = source.create_view(&Default::default());
+    let (ox, oy) = (10u32, 20u32);
+    for format in [
+        wgpu::TextureFormat::Rgba8Unorm,
+        wgpu::TextureFormat::Rgba8UnormSrgb,
+    ] {
+        let target = Offscreen::with_format(&gpu.device, 100, 80, format);
+        let mut blit = Blit::new(&gpu.device, format);
+        blit.set_source(&gpu.device, &view);
+        let mut enc = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: None,
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target.view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_viewport(ox as f32, oy as f32, w as f32, h as f32, 0.0, 1.0);
+            blit.draw(&mut pass);
+        }
+        target.copy_to_buffer(&mut enc);
+        gpu.queue.submit([enc.finish()]);
+        let img = target.read(&gpu).unwrap();
+        let tolerance = if format.is_srgb() { 1 } else { 0 };
+        let mut worst = 0;
+        for (x, y, p) in img.enumerate_pixels() {
+            let inside = (ox..ox + w).contains(&x) && (oy..oy + h).contains(&y);
+            let want = if inside {
+                texel(x - ox, y - oy)
+            } else {
+                [0, 0, 0, 255]
+            };
+            for (got, want) in p.0.iter().zip(want) {
+                worst = worst.max((i32::from(*got) - i32::from(want)).abs());
+            }
+        }
+        assert!(
+            worst <= tolerance,
+            "{format:?}: off by {worst} (allowed {tolerance})"
+        );
+    }
 }
 
 #[test]

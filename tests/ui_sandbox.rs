@@ -683,44 +683,39 @@ fn a_lesson_opens_from_the_menu_and_walks_its_steps() {
     assert!(h.query_by_label("A quick move, no shaping").is_none());
 }
 
-/// The picture is an egui texture: the central panel paints the texture it
-/// is given over its whole rectangle, under the overlay text, and the panels
-/// around it are drawn by the same egui pass.
+/// The picture is painted in egui's own pass (the custom-3D pattern): the
+/// central panel paints the app's paint callback over its whole rectangle,
+/// under the overlay text, and nothing in its place without one.
 #[test]
-fn the_3d_view_paints_its_texture_over_the_central_panel() {
+fn the_3d_view_paints_the_picture_callback_over_the_central_panel() {
+    use std::sync::Arc;
     let mut h = harness("seed-1d-beam.toml");
-    let id = egui::TextureId::User(4242);
-    h.state_mut().sandbox.view3d.texture = Some(id);
+    // the app's callback is an egui-wgpu one; any value stands in for it here
+    let marker: Arc<dyn std::any::Any + Send + Sync> = Arc::new(4242_u32);
+    h.state_mut().sandbox.view3d.picture = Some(marker.clone());
     h.run_steps(3);
+    // the picture's frame (the window makes one before each egui pass)
+    // gives the view its overlay text
+    let app = h.state_mut();
+    let _ = app.sandbox.frame(&app.scene);
+    h.run_steps(1);
     let rect = h.state().sandbox.view3d.rect;
-    let painted: Vec<egui::Rect> = h
-        .output()
-        .shapes
+    let ours = |c: &egui::epaint::ClippedShape| match &c.shape {
+        egui::Shape::Callback(cb) if Arc::ptr_eq(&cb.callback, &marker) => Some(cb.rect),
+        _ => None,
+    };
+    let painted: Vec<egui::Rect> = h.output().shapes.iter().filter_map(ours).collect();
+    assert_eq!(painted, [rect], "one callback, over the view's rectangle");
+    // it comes before the overlay text, so the text is drawn over the picture
+    let shapes = &h.output().shapes;
+    let at = shapes.iter().position(|c| ours(c).is_some()).unwrap();
+    let text_after = shapes[at..]
         .iter()
-        .filter_map(|c| match &c.shape {
-            egui::Shape::Mesh(m) if m.texture_id == id => Some(m.calc_bounds()),
-            _ => None,
-        })
-        .collect();
-    assert_eq!(
-        painted.len(),
-        1,
-        "one image of the view's texture: {painted:?}"
-    );
-    let r = painted[0];
-    assert!(
-        (r.min - rect.min).length() < 0.5 && (r.max - rect.max).length() < 0.5,
-        "the texture covers the view: {r:?} against {rect:?}"
-    );
-    // without a texture (no GPU) nothing is painted in its place
-    h.state_mut().sandbox.view3d.texture = None;
+        .any(|c| matches!(&c.shape, egui::Shape::Text(t) if t.galley.text().contains("grid")));
+    assert!(text_after, "the grid's scale is painted over the picture");
+    h.state_mut().sandbox.view3d.picture = None;
     h.run_steps(2);
-    let left = h
-        .output()
-        .shapes
-        .iter()
-        .any(|c| matches!(&c.shape, egui::Shape::Mesh(m) if m.texture_id == id));
-    assert!(!left);
+    assert!(!h.output().shapes.iter().any(|c| ours(c).is_some()));
 }
 
 /// The 3D view is the central panel's widget: egui's pointer drives the

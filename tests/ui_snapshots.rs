@@ -90,8 +90,10 @@ fn canvas_snapshot() {
         .with_size(egui::vec2(420.0, 460.0))
         .wgpu()
         .build_ui_state(
-            |ui, c: &mut Canvas| beamlab::ui::canvas::canvas_contents_ui(ui, c),
-            c,
+            |ui, (c, out): &mut (Canvas, Vec<Action>)| {
+                beamlab::ui::canvas::canvas_contents_ui(ui, c, out)
+            },
+            (c, Vec::new()),
         );
     h.run();
     h.remove_cursor();

@@ -95,10 +95,15 @@ impl UiRenderer {
         let mut egui_renderer = egui_wgpu::Renderer::new(
             &gpu.device,
             wgpu::TextureFormat::Rgba8Unorm,
-            Default::default(),
+            super::view_texture::egui_options(),
         );
         // one sample: the frames are the same bytes on every run
-        let view = super::view_texture::View3dTexture::new(&gpu, &mut egui_renderer, 1);
+        let view = super::view_texture::View3dTexture::new(
+            &gpu,
+            &mut egui_renderer,
+            1,
+            wgpu::TextureFormat::Rgba8Unorm,
+        );
         let ctx = egui::Context::default();
         ctx.all_styles_mut(|s| s.animation_time = 0.0);
         // the scale presentation mode asks for, from the first pass on (the
@@ -112,7 +117,7 @@ impl UiRenderer {
         let mut sandbox = Sandbox::new(doc, &scene, ctx.clone(), c.scene_path.clone());
         sandbox.view.playing = false;
         sandbox.view.present = c.present;
-        sandbox.view3d.texture = Some(view.id());
+        sandbox.view3d.picture = Some(super::view_texture::View3dTexture::callback());
         apply_options(&mut sandbox, &mut scene, &ctx, c)?;
         Ok(Self {
             gpu,

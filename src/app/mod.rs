@@ -164,8 +164,9 @@ impl App {
             None,
             Some(gpu.max_texture_side() as usize),
         );
-        let mut egui_renderer = egui_wgpu::Renderer::new(&gpu.device, format, Default::default());
-        let view = view_texture::View3dTexture::new(&gpu, &mut egui_renderer, samples);
+        let mut egui_renderer =
+            egui_wgpu::Renderer::new(&gpu.device, format, view_texture::egui_options());
+        let view = view_texture::View3dTexture::new(&gpu, &mut egui_renderer, samples, format);
         let doc = self
             .doc
             .take()
@@ -177,7 +178,7 @@ impl App {
             self.options.scene_path.clone(),
         );
         sandbox.view.present = self.options.present;
-        sandbox.view3d.texture = Some(view.id());
+        sandbox.view3d.picture = Some(view_texture::View3dTexture::callback());
         if let Some(path) = self.options.lesson.clone() {
             sandbox.view.ask(crate::ui::action::Action::Lesson(
                 crate::ui::lesson_card::LessonRequest::Open(path),

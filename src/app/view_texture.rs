@@ -1,50 +1,86 @@
-//! The 3D view as an egui texture (egui's native-texture pattern): each
-//! frame the `Renderer` draws the picture into a texture the size of the
-//! central panel, registered once with egui-wgpu, and the central panel
-//! shows it as an image (`ui::view3d`), under the overlay text and the
-//! beams' labels. egui then draws the whole window in one pass, so a
-//! screenshot or a GIF frame is that pass drawn again into another target.
+//! The 3D view in egui's central panel, as egui's custom-3D pattern draws
+//! it: each frame the `Renderer` draws the picture into a texture the size
+//! of the central panel, and the panel paints an egui paint callback over
+//! its rectangle whose `paint` copies that texture, texel for texel, inside
+//! egui's own render pass (`render::Blit`). egui then draws the whole
+//! window, panels and picture, in one pass, so a screenshot or a GIF frame
+//! is that pass drawn again into another target.
 
-use crate::render::{Camera, DrawData, FrameData, Gpu, Renderer};
+use std::any::Any;
+use std::sync::Arc;
 
-/// What the 3D view is drawn in: plain 8-bit RGBA, which egui samples as
-/// sRGB-encoded colour (the scene shader encodes it itself).
+use crate::render::{Blit, Camera, DrawData, FrameData, Gpu, Renderer};
+
+/// What the 3D view is drawn in: plain 8-bit RGBA, holding sRGB-encoded
+/// colour (the scene shader encodes it itself).
 pub const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-/// The picture's renderer, its draw data and the texture egui shows.
+/// egui-wgpu's options for the sandbox's window: no dithering. The panels
+/// are flat colours and the picture is copied as whole 8-bit values, so
+/// dithering would change nothing on screen but cost a noise computation
+/// per pixel.
+pub fn egui_options() -> egui_wgpu::RendererOptions {
+    egui_wgpu::RendererOptions {
+        dithering: false,
+        ..Default::default()
+    }
+}
+
+/// The picture's renderer, its draw data and the texture it draws into.
 pub struct View3dTexture {
     renderer: Renderer,
     draw: DrawData,
     texture: wgpu::TextureView,
     size_px: (u32, u32),
-    id: egui::TextureId,
+}
+
+/// The paint callback's work inside egui's pass: the copy of the picture
+/// (kept in egui-wgpu's callback resources, where `paint` finds it).
+struct PictureCopy;
+
+impl egui_wgpu::CallbackTrait for PictureCopy {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        if let Some(blit) = resources.get::<Blit>() {
+            blit.draw(pass);
+        }
+    }
 }
 
 impl View3dTexture {
-    /// A renderer at `samples` per pixel and a first (1×1) texture,
-    /// registered with `egui_renderer`: its id is the one the central panel
-    /// shows from the first frame on.
-    pub fn new(gpu: &Gpu, egui_renderer: &mut egui_wgpu::Renderer, samples: u32) -> Self {
+    /// A renderer at `samples` per pixel, a first (1×1) texture, and the
+    /// copy onto egui's targets of `target_format`, handed to `egui_renderer`.
+    pub fn new(
+        gpu: &Gpu,
+        egui_renderer: &mut egui_wgpu::Renderer,
+        samples: u32,
+        target_format: wgpu::TextureFormat,
+    ) -> Self {
         let texture = create_texture(&gpu.device, (1, 1));
-        let id =
-            egui_renderer.register_native_texture(&gpu.device, &texture, wgpu::FilterMode::Linear);
+        let mut blit = Blit::new(&gpu.device, target_format);
+        blit.set_source(&gpu.device, &texture);
+        egui_renderer.callback_resources.insert(blit);
         Self {
             renderer: Renderer::with_samples(&gpu.device, VIEW_FORMAT, samples),
             draw: DrawData::default(),
             texture,
             size_px: (1, 1),
-            id,
         }
     }
 
-    /// The texture's id in egui.
-    pub fn id(&self) -> egui::TextureId {
-        self.id
+    /// The paint callback the central panel paints over its rectangle
+    /// (`ui::view3d::View3d::picture`).
+    pub fn callback() -> Arc<dyn Any + Send + Sync> {
+        egui_wgpu::Callback::new_paint_callback(egui::Rect::NOTHING, PictureCopy).callback
     }
 
     /// Records the drawing of `frame` seen by `camera` into the texture, at
     /// `size_px` (the central panel's size in physical pixels): a new size
-    /// makes a new texture under the same id.
+    /// makes a new texture, which the copy then reads.
     pub fn draw(
         &mut self,
         gpu: &Gpu,
@@ -59,12 +95,9 @@ impl View3dTexture {
         if size_px != self.size_px {
             self.texture = create_texture(&gpu.device, size_px);
             self.size_px = size_px;
-            egui_renderer.update_egui_texture_from_wgpu_texture(
-                &gpu.device,
-                &self.texture,
-                wgpu::FilterMode::Linear,
-                self.id,
-            );
+            if let Some(blit) = egui_renderer.callback_resources.get_mut::<Blit>() {
+                blit.set_source(&gpu.device, &self.texture);
+            }
         }
         self.renderer
             .draw_data(&mut self.draw, frame, camera, size_px, None);
@@ -74,7 +107,7 @@ impl View3dTexture {
     }
 }
 
-/// A colour texture the renderer draws into and egui samples.
+/// A colour texture the renderer draws into and the copy reads.
 fn create_texture(device: &wgpu::Device, (w, h): (u32, u32)) -> wgpu::TextureView {
     device
         .create_texture(&wgpu::TextureDescriptor {

@@ -7,6 +7,7 @@
 //! `renderer` owns the long-lived pipelines and draws a `FrameData` into any
 //! `wgpu::TextureView`; `offscreen` is a texture target with readback.
 
+pub mod blit;
 pub mod camera;
 pub mod colormap;
 pub mod draw_data;
@@ -15,6 +16,7 @@ pub mod mesh;
 pub mod offscreen;
 pub mod renderer;
 
+pub use blit::Blit;
 pub use camera::{Camera, CameraPreset};
 pub use draw_data::DrawData;
 pub use gpu::{Gpu, GpuError};
@@ -27,3 +29,6 @@ pub use renderer::Renderer;
 
 /// The WGSL source of the scene shader (validated by naga in a test).
 pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");
+
+/// The WGSL source of the picture copy (`blit`; validated by naga in a test).
+pub const BLIT_WGSL: &str = include_str!("../../shaders/blit.wgsl");

@@ -42,7 +42,7 @@ pub struct Scene {
     /// The shaper.
     pub shaper: ShaperChoice,
     /// Initial tip deflection in the first-mode shape [x, y] (m).
-    pub initial_tip_m: [f64; 2],
+    pub initial_tip_deflection_m: [f64; 2],
     /// `beam.freq_error`: the true beam's frequencies over the design's,
     /// minus 1. `params` is the true beam; `design_params` the designed-for one.
     pub freq_error: f64,
@@ -151,7 +151,7 @@ pub fn resolve(
         section: bp.section,
         motion,
         shaper,
-        initial_tip_m: bp.initial_tip_m,
+        initial_tip_deflection_m: bp.initial_tip_deflection_m,
         freq_error,
         design_tip_mass_kg: true_tip_mass.map(|_| tip_mass),
         duration_s,

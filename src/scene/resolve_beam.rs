@@ -34,7 +34,7 @@ pub(crate) struct BeamPart {
     pub damping: Damping,
     pub tip_mass_kg: f64,
     pub true_tip_mass_kg: Option<f64>,
-    pub initial_tip_m: [f64; 2],
+    pub initial_tip_deflection_m: [f64; 2],
 }
 
 /// `[beam]`.
@@ -60,7 +60,7 @@ pub(crate) fn beam(cx: &Ctx, f: &SceneFile) -> Result<BeamPart, SceneError> {
         None => None,
         Some(m) => Some(cx.non_negative("beam.true_tip_mass", Some(m), 0.0)?),
     };
-    let initial_tip_m = initial_tip(cx, b, length)?;
+    let initial_tip_deflection_m = initial_tip(cx, b, length)?;
     Ok(BeamPart {
         length_m: length,
         modes: modes_raw as usize,
@@ -71,7 +71,7 @@ pub(crate) fn beam(cx: &Ctx, f: &SceneFile) -> Result<BeamPart, SceneError> {
         damping,
         tip_mass_kg: tip_mass,
         true_tip_mass_kg: true_tip_mass,
-        initial_tip_m,
+        initial_tip_deflection_m,
     })
 }
 
@@ -221,22 +221,22 @@ fn damping_of(cx: &Ctx, b: &BeamFile) -> Result<Damping, SceneError> {
 
 /// `[beam.initial]`: the tip's initial deflection, within half the length.
 fn initial_tip(cx: &Ctx, b: &BeamFile, length: f64) -> Result<[f64; 2], SceneError> {
-    let initial_tip_m = match &b.initial {
+    let initial_tip_deflection_m = match &b.initial {
         None => [0.0; 2],
         Some(i) => [i.tip_x.unwrap_or(0.0), i.tip_y.unwrap_or(0.0)],
     };
-    if initial_tip_m
+    if initial_tip_deflection_m
         .iter()
         .any(|x| !x.is_finite() || x.abs() > 0.5 * length)
     {
         return Err(cx.invalid(
             "beam.initial",
-            format!("{initial_tip_m:?}"),
+            format!("{initial_tip_deflection_m:?}"),
             format!(
                 "tip deflections within ±{:.3} m (half the length)",
                 0.5 * length
             ),
         ));
     }
-    Ok(initial_tip_m)
+    Ok(initial_tip_deflection_m)
 }

@@ -133,8 +133,8 @@ pub fn run_experiment(
     let (motion, _, total_s) = experiment_motion(scene, experiment, duration_s);
     let traj: Box<dyn Trajectory> = motion.build()?;
     let mut s = scene.clone();
-    if experiment == Experiment::Decay && s.initial_tip_m == [0.0; 2] {
-        s.initial_tip_m = [0.02, 0.0];
+    if experiment == Experiment::Decay && s.initial_tip_deflection_m == [0.0; 2] {
+        s.initial_tip_deflection_m = [0.02, 0.0];
     }
     let mut stepper = Stepper::new(&s, traj)?;
     let dt = s.dt_s;
@@ -194,7 +194,7 @@ pub fn replay_hub(
     let period = 1.0 / rate_hz;
     let traj = crate::motion::Sampled::new(t0_s, period, hub_m, 0)?;
     let mut s = scene.clone();
-    s.initial_tip_m = [0.0; 2];
+    s.initial_tip_deflection_m = [0.0; 2];
     // (the tolerance keeps 0.01 / 0.001 at 10 sub-steps, not 11)
     let sub = (period / s.dt_s - 1e-9).ceil().max(1.0) as usize;
     s.dt_s = period / sub as f64;

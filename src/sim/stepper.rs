@@ -27,7 +27,7 @@ pub fn initial_model(scene: &Scene, first: &Kinematics) -> Result<BeamModel, Mod
     let mut model = BeamModel::new(&scene.params, scene.dt_s)?;
     model.reset(0.0, to_input(*first));
     for axis in 0..model.axes.len() {
-        let tip = scene.initial_tip_m[axis];
+        let tip = scene.initial_tip_deflection_m[axis];
         if tip != 0.0 {
             // first-mode shape: φ₁(L) = 2
             model.set_galerkin_state(axis, &[tip / 2.0], &[]);

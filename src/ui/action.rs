@@ -46,6 +46,16 @@ pub enum Action {
     /// Design the scene's shaper at this frequency (Hz) and damping ratio
     /// (an identification's first mode).
     UseIdentified(f64, f64),
+    /// Make the path canvas's path the scene's motion: a drawn stroke or
+    /// waypoints (m) of this motion kind; no points, and the hub holds.
+    CommitPath {
+        /// "drawn" or "path".
+        kind: String,
+        /// The points (m).
+        points_m: Vec<[f64; 2]>,
+    },
+    /// The answer to "save the edits before quitting?".
+    Close(CloseAnswer),
     /// The compare variants changed: restart them and redo the table.
     CompareChanged,
     /// Compute the Explore window's maps again (its box changed).
@@ -70,4 +80,15 @@ pub enum LessonRequest {
     Go(usize),
     /// Leave the lesson (the scene stays).
     Close,
+}
+
+/// The answers to "save the edits before quitting?".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CloseAnswer {
+    /// Save to the file field's path, then quit.
+    Save,
+    /// Quit without saving.
+    Discard,
+    /// Stay.
+    Cancel,
 }

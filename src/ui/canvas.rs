@@ -13,6 +13,7 @@
 //! path, the shaped path and the hub's trace so far. The canvas only edits
 //! its own state; the app turns a finished change into scene edits.
 
+use super::action::Action;
 use super::canvas_view::{View, draw_grid, legend};
 
 /// What a press on the canvas does.
@@ -57,8 +58,6 @@ pub struct Canvas {
     pub undo: Vec<Vec<[f64; 2]>>,
     /// Undone paths, for redo.
     pub redo: Vec<Vec<[f64; 2]>>,
-    /// A finished change for the app to apply: (kind, points).
-    pub commit: Option<(String, Vec<[f64; 2]>)>,
     /// The jog target under the pointer while jogging (m), else `None`.
     pub jog_target: Option<[f64; 2]>,
     /// The command path the scene plans (m), from the app.
@@ -91,7 +90,6 @@ impl Default for Canvas {
             center_m: [0.05, 0.0],
             undo: Vec::new(),
             redo: Vec::new(),
-            commit: None,
             jog_target: None,
             planned: Vec::new(),
             shaped: Vec::new(),
@@ -106,9 +104,17 @@ impl Default for Canvas {
 }
 
 impl Canvas {
-    /// Replaces the path with `points` of `kind`, keeping the old one for undo,
-    /// and asks the app to apply it.
-    pub fn set_path(&mut self, kind: &str, points: Vec<[f64; 2]>) {
+    /// What the app is asked to apply: the path as it now is.
+    fn committed(&self) -> Action {
+        Action::CommitPath {
+            kind: self.kind.clone(),
+            points_m: self.points.clone(),
+        }
+    }
+
+    /// Replaces the path with `points` of `kind`, keeping the old one for undo;
+    /// the action that applies it.
+    pub fn set_path(&mut self, kind: &str, points: Vec<[f64; 2]>) -> Action {
         self.undo.push(std::mem::take(&mut self.points));
         if self.undo.len() > UNDO_DEPTH {
             self.undo.remove(0);
@@ -116,23 +122,23 @@ impl Canvas {
         self.redo.clear();
         self.points = points;
         self.kind = kind.to_string();
-        self.commit = Some((self.kind.clone(), self.points.clone()));
+        self.committed()
     }
 
-    /// Steps back to the path before the last change.
-    pub fn undo(&mut self) {
-        if let Some(prev) = self.undo.pop() {
-            self.redo.push(std::mem::replace(&mut self.points, prev));
-            self.commit = Some((self.kind.clone(), self.points.clone()));
-        }
+    /// Steps back to the path before the last change; the action that
+    /// applies it, if there was one.
+    pub fn undo(&mut self) -> Option<Action> {
+        let prev = self.undo.pop()?;
+        self.redo.push(std::mem::replace(&mut self.points, prev));
+        Some(self.committed())
     }
 
-    /// Steps forward again after an undo.
-    pub fn redo(&mut self) {
-        if let Some(next) = self.redo.pop() {
-            self.undo.push(std::mem::replace(&mut self.points, next));
-            self.commit = Some((self.kind.clone(), self.points.clone()));
-        }
+    /// Steps forward again after an undo; the action that applies it, if
+    /// there was one.
+    pub fn redo(&mut self) -> Option<Action> {
+        let next = self.redo.pop()?;
+        self.undo.push(std::mem::replace(&mut self.points, next));
+        Some(self.committed())
     }
 
     /// Shows a scene's path without making an undo step.
@@ -188,7 +194,7 @@ impl Canvas {
 }
 
 /// The canvas window (shown while `canvas.open`).
-pub fn canvas_ui(ctx: &egui::Context, c: &mut Canvas) {
+pub fn canvas_ui(ctx: &egui::Context, c: &mut Canvas, out: &mut Vec<Action>) {
     let mut open = c.open;
     // beside the side panel, over the 3D view's right half
     let right = ctx.content_rect().right();
@@ -197,14 +203,14 @@ pub fn canvas_ui(ctx: &egui::Context, c: &mut Canvas) {
         .default_pos([(right - 460.0).max(300.0), 30.0])
         .default_size([440.0, 520.0])
         .resizable(true)
-        .show(ctx, |ui| canvas_contents_ui(ui, c));
+        .show(ctx, |ui| canvas_contents_ui(ui, c, out));
     c.open = open;
 }
 
 /// The canvas's tools and drawing area, in any `Ui`.
-pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
-    tools_ui(ui, c);
-    undo_keys(ui, c);
+pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas, out: &mut Vec<Action>) {
+    tools_ui(ui, c, out);
+    undo_keys(ui, c, out);
     let size = ui.available_size().max(egui::vec2(200.0, 200.0));
     let (resp, painter) = ui.allocate_painter(size, egui::Sense::click_and_drag());
     let view = View::new(resp.rect, c.center_m, c.half_extent_m);
@@ -250,12 +256,12 @@ pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas) {
             egui::Color32::from_rgb(230, 80, 70),
         );
     }
-    handle_pointer(c, &resp, &view);
+    out.extend(handle_pointer(c, &resp, &view));
 }
 
 /// The tools, undo and redo, clearing, the grid and the view's extent,
 /// and the stroke smoothing.
-fn tools_ui(ui: &mut egui::Ui, c: &mut Canvas) {
+fn tools_ui(ui: &mut egui::Ui, c: &mut Canvas, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         ui.selectable_value(&mut c.tool, Tool::Draw, "draw");
         ui.selectable_value(&mut c.tool, Tool::Waypoints, "waypoints");
@@ -265,20 +271,20 @@ fn tools_ui(ui: &mut egui::Ui, c: &mut Canvas) {
             .add_enabled(!c.undo.is_empty(), egui::Button::new("Undo"))
             .clicked()
         {
-            c.undo();
+            out.extend(c.undo());
         }
         if ui
             .add_enabled(!c.redo.is_empty(), egui::Button::new("Redo"))
             .clicked()
         {
-            c.redo();
+            out.extend(c.redo());
         }
         if ui
             .add_enabled(!c.points.is_empty(), egui::Button::new("Clear"))
             .clicked()
         {
             let kind = c.kind.clone();
-            c.set_path(&kind, Vec::new());
+            out.push(c.set_path(&kind, Vec::new()));
         }
     });
     ui.horizontal(|ui| {
@@ -322,7 +328,7 @@ fn tools_ui(ui: &mut egui::Ui, c: &mut Canvas) {
 
 /// Ctrl+Z undoes, Ctrl+Shift+Z or Ctrl+Y redoes, unless a text field has
 /// the keyboard.
-fn undo_keys(ui: &egui::Ui, c: &mut Canvas) {
+fn undo_keys(ui: &egui::Ui, c: &mut Canvas, out: &mut Vec<Action>) {
     if !ui.ctx().egui_wants_keyboard_input() {
         let (undo, redo) = ui.input(|i| {
             let cmd = i.modifiers.command;
@@ -333,15 +339,17 @@ fn undo_keys(ui: &egui::Ui, c: &mut Canvas) {
             )
         });
         if undo {
-            c.undo();
+            out.extend(c.undo());
         }
         if redo {
-            c.redo();
+            out.extend(c.redo());
         }
     }
 }
 
-fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
+/// The pointer on the drawing area: a stroke, waypoints placed, moved or
+/// removed, or the jog target; the action that applies a changed path.
+fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) -> Option<Action> {
     let pos = resp.interact_pointer_pos();
     let world = pos.map(|p| view.world_from_screen(p));
     match c.tool {
@@ -359,7 +367,7 @@ fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
                 let stroke = std::mem::take(&mut c.stroke);
                 let pts = c.smooth_stroke(&stroke);
                 if pts.len() >= 2 {
-                    c.set_path("drawn", pts);
+                    return Some(c.set_path("drawn", pts));
                 }
             }
         }
@@ -384,8 +392,8 @@ fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
                 c.points[i] = c.snapped(w);
             }
             if resp.drag_stopped() && c.dragging.take().is_some() {
-                c.commit = Some(("path".into(), c.points.clone()));
                 c.kind = "path".into();
+                return Some(c.committed());
             }
             if resp.clicked()
                 && let (Some(s), Some(w)) = (pos, world)
@@ -397,7 +405,7 @@ fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
                     Vec::new()
                 };
                 pts.push(c.snapped(w));
-                c.set_path("path", pts);
+                return Some(c.set_path("path", pts));
             }
             if resp.secondary_clicked()
                 && let Some(s) = pos
@@ -405,7 +413,7 @@ fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
             {
                 let mut pts = c.points.clone();
                 pts.remove(i);
-                c.set_path("path", pts);
+                return Some(c.set_path("path", pts));
             }
         }
         Tool::Jog => {
@@ -416,6 +424,7 @@ fn handle_pointer(c: &mut Canvas, resp: &egui::Response, view: &View) {
             };
         }
     }
+    None
 }
 
 #[cfg(test)]
@@ -439,9 +448,15 @@ mod tests {
         assert_eq!(c.points.len(), 3);
         // a new change after an undo drops the redo steps
         c.undo();
-        c.set_path("path", vec![[0.2, 0.2], [0.3, 0.3]]);
+        let asked = c.set_path("path", vec![[0.2, 0.2], [0.3, 0.3]]);
         assert!(c.redo.is_empty());
-        assert_eq!(c.commit.as_ref().unwrap().1, vec![[0.2, 0.2], [0.3, 0.3]]);
+        assert_eq!(
+            asked,
+            Action::CommitPath {
+                kind: "path".into(),
+                points_m: vec![[0.2, 0.2], [0.3, 0.3]]
+            }
+        );
     }
 
     #[test]

@@ -24,6 +24,7 @@ pub mod view3d;
 use crate::frame::ColorBy;
 use crate::render::CameraPreset;
 use action::Action;
+pub use action::CloseAnswer;
 pub use canvas::{Canvas, Tool, canvas_ui};
 pub use compare_panel::{ComparePanel, compare_ui};
 pub use fields::{ModeRow, PoleMap, ScenePanel};
@@ -91,19 +92,6 @@ pub struct ViewState {
     pub can_undo_scene: bool,
     /// The window was asked to close with unsaved edits: ask what to do.
     pub close_prompt: bool,
-    /// What the user answered.
-    pub close_answer: Option<CloseAnswer>,
-}
-
-/// The answers to "save the edits before quitting?".
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CloseAnswer {
-    /// Save to the file field's path, then quit.
-    Save,
-    /// Quit without saving.
-    Discard,
-    /// Stay.
-    Cancel,
 }
 
 impl ViewState {
@@ -150,7 +138,6 @@ impl ViewState {
             notice: None,
             can_undo_scene: false,
             close_prompt: false,
-            close_answer: None,
         }
     }
 }
@@ -249,13 +236,13 @@ pub fn close_prompt_ui(ctx: &egui::Context, state: &mut ViewState) {
             }
             ui.horizontal(|ui| {
                 if ui.button("Save and quit").clicked() {
-                    state.close_answer = Some(CloseAnswer::Save);
+                    state.ask(Action::Close(CloseAnswer::Save));
                 }
                 if ui.button("Quit without saving").clicked() {
-                    state.close_answer = Some(CloseAnswer::Discard);
+                    state.ask(Action::Close(CloseAnswer::Discard));
                 }
                 if ui.button("Cancel").clicked() {
-                    state.close_answer = Some(CloseAnswer::Cancel);
+                    state.ask(Action::Close(CloseAnswer::Cancel));
                 }
             });
         });

@@ -1,13 +1,16 @@
-//! The 3D view as an egui widget: the central panel shows the picture as an
-//! image of a texture the app draws each frame at the panel's size and
-//! registers with egui (egui's native-texture pattern, `app::view_texture`),
-//! and the camera and the hub
+//! The 3D view as an egui widget: the central panel paints the app's paint
+//! callback over its rectangle, which copies in the picture the app drew
+//! into a texture of the panel's size (egui's custom-3D pattern,
+//! `app::view_texture`), and the camera and the hub
 //! jog are driven by egui's pointer input on it, so a kittest harness drives
 //! them exactly as a window does. The picture's overlay text (the legend's
 //! numbers, the grid's scale) is painted here with egui's font.
 //!
 //! - drag: orbit; right or middle drag: pan; scroll: zoom;
 //! - Shift+drag: the hub jogs to the point of its plane under the pointer.
+
+use std::any::Any;
+use std::sync::Arc;
 
 use crate::render::{Camera, OverlayText};
 
@@ -19,9 +22,10 @@ pub struct View3d {
     pub rect: egui::Rect,
     /// The picture's overlay text, as of the last `Sandbox::frame`.
     pub texts: Vec<OverlayText>,
-    /// The egui texture the app draws the picture into (none without a
-    /// GPU, as in the UI tests: the panel then shows the text alone).
-    pub texture: Option<egui::TextureId>,
+    /// The paint callback that puts the picture in the panel (the app's,
+    /// `app::view_texture`; none without a GPU, as in the UI tests: the
+    /// panel then shows the text alone).
+    pub picture: Option<Arc<dyn Any + Send + Sync>>,
 }
 
 impl Default for View3d {
@@ -29,7 +33,7 @@ impl Default for View3d {
         Self {
             rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 800.0)),
             texts: Vec::new(),
-            texture: None,
+            picture: None,
         }
     }
 }
@@ -70,9 +74,11 @@ pub fn view3d_ui(ui: &mut egui::Ui, view: &mut View3d, camera: &mut Camera) -> J
                 ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
             view.rect = rect;
             let painter = ui.painter_at(rect);
-            if let Some(id) = view.texture {
-                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                painter.image(id, rect, uv, egui::Color32::WHITE);
+            if let Some(callback) = &view.picture {
+                painter.add(egui::PaintCallback {
+                    rect,
+                    callback: callback.clone(),
+                });
             }
             for t in &view.texts {
                 let size = t.size_px(rect.height());

@@ -120,9 +120,9 @@ impl Sandbox {
     }
 
     /// The answer to "save the edits before quitting?".
-    fn close_answer(&mut self) {
-        match self.view.close_answer.take() {
-            Some(crate::ui::CloseAnswer::Save) => {
+    fn close_answer(&mut self, answer: crate::ui::CloseAnswer) {
+        match answer {
+            crate::ui::CloseAnswer::Save => {
                 self.save(PathBuf::from(self.view.scene.file_path.trim()));
                 // quit only once the edits are on disk; a failed save says why and stays
                 if !self.doc.modified {
@@ -130,9 +130,8 @@ impl Sandbox {
                 }
                 self.view.close_prompt = self.view.scene.confirm_overwrite.is_some() || !self.quit;
             }
-            Some(crate::ui::CloseAnswer::Discard) => self.quit = true,
-            Some(crate::ui::CloseAnswer::Cancel) => self.view.close_prompt = false,
-            None => {}
+            crate::ui::CloseAnswer::Discard => self.quit = true,
+            crate::ui::CloseAnswer::Cancel => self.view.close_prompt = false,
         }
     }
 
@@ -154,8 +153,6 @@ impl Sandbox {
     /// physics told, the status lines written.
     pub fn update(&mut self, scene: &mut Scene) {
         self.apply_actions(scene);
-        self.canvas_commit(scene);
-        self.close_answer();
         self.explore(scene, false);
         let target = self.view.canvas.jog_target.or(self.view_jog);
         self.jog(target);
@@ -210,6 +207,8 @@ impl Sandbox {
                 Action::Mistune(pct) => self.mistune(scene, pct),
                 Action::Identify => self.identify(scene),
                 Action::UseIdentified(f, z) => self.use_identified(scene, f, z),
+                Action::CommitPath { kind, points_m } => self.commit_path(scene, &kind, &points_m),
+                Action::Close(answer) => self.close_answer(answer),
                 Action::CompareChanged => self.restart(scene),
                 Action::ExploreCompute => self.explore_work.recompute(),
                 Action::ExplorePick(at) => {
@@ -251,7 +250,7 @@ impl Sandbox {
             if let Some(t) = plots_ui(ui, &mut view.plots) {
                 view.ask(Action::Seek(t));
             }
-            canvas_ui(&ctx, &mut view.canvas);
+            canvas_ui(&ctx, &mut view.canvas, &mut view.actions);
             crate::ui::explore_panel::explore_ui(&ctx, &mut view.explore, &mut view.actions);
         }
         crate::ui::lesson_card::lesson_card_ui(

@@ -60,15 +60,12 @@ impl Sandbox {
     }
 
     /// A path finished on the canvas becomes the scene's motion.
-    pub(super) fn canvas_commit(&mut self, scene: &mut Scene) {
-        let Some((kind, points)) = self.view.canvas.commit.take() else {
-            return;
-        };
+    pub(super) fn commit_path(&mut self, scene: &mut Scene, kind: &str, points: &[[f64; 2]]) {
         // no path (cleared, or undone back to before the first one): the hub holds
         let edits = if points.is_empty() {
             vec![Edit::remove("motion"), Edit::set("motion.kind", "hold")]
         } else {
-            path_edits(scene, &self.doc, &kind, &points)
+            path_edits(scene, &self.doc, kind, points)
         };
         match self.apply_edits(scene, &edits) {
             Ok(()) => self.view.canvas.error = None,

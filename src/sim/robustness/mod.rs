@@ -197,7 +197,7 @@ pub fn true_scene(doc: &SceneDoc, point: &[(&str, f64)]) -> Result<Scene, String
 pub fn is_modal(scene: &Scene) -> bool {
     !scene.params.nonlinear
         && scene.params.hub.drive == Drive::Position
-        && scene.initial_tip_m == [0.0; 2]
+        && scene.initial_tip_deflection_m == [0.0; 2]
 }
 
 /// The map of `shapers` (each designed on `nominal`) over `nx` × `ny`
