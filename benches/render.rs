@@ -57,8 +57,7 @@ fn bench(c: &mut Criterion) {
                 },
                 &extras,
             );
-            hl.renderer
-                .draw_data(&mut hl.draw, &f, &cam, (1280, 720), None);
+            hl.renderer.draw_data(&mut hl.draw, &f, &cam, (1280, 720));
             hl.renderer.upload(&hl.gpu.device, &hl.gpu.queue, &hl.draw);
         })
     });

@@ -67,8 +67,7 @@ impl Headless {
         camera: &Camera,
     ) -> Result<image::RgbaImage, GpuError> {
         let size = self.target.size;
-        self.renderer
-            .draw_data(&mut self.draw, frame, camera, size, None);
+        self.renderer.draw_data(&mut self.draw, frame, camera, size);
         self.renderer
             .upload(&self.gpu.device, &self.gpu.queue, &self.draw);
         let mut enc = self

@@ -176,14 +176,14 @@ impl UiRenderer {
             });
         // the picture into the central panel's texture, then egui draws the
         // window (the panels and that texture) in one pass, as the window does
-        let [_, _, view_w, view_h] = sandbox.view3d.viewport_px(out.pixels_per_point);
+        let view_px = sandbox.view3d.size_px(out.pixels_per_point);
         self.view.draw(
             gpu,
             &mut self.egui_renderer,
             &mut enc,
             &frame,
             &sandbox.camera,
-            (view_w, view_h),
+            view_px,
         );
         let extra =
             self.egui_renderer

@@ -102,7 +102,7 @@ pub(super) fn pick_edits(p: &ExplorePanel, [e, m]: [f64; 2]) -> (Vec<Edit>, Stri
 impl ExploreWork {
     /// The frame's work on the Explore window: the worker's answer taken
     /// (waited for when `block`), and a computation started when the
-    /// nominal scene or the box changed (or `recompute` asked for one).
+    /// nominal scene or the box changed.
     pub(super) fn update(
         &mut self,
         p: &mut ExplorePanel,
@@ -123,12 +123,6 @@ impl ExploreWork {
         if block {
             self.take_maps(p, true);
         }
-    }
-
-    /// The maps are computed again at the next update, whatever they were
-    /// computed for (the box changed).
-    pub(super) fn recompute(&mut self) {
-        self.started_for = None;
     }
 
     /// The worker's answer, if there is one (waiting for it when `block`).
@@ -164,7 +158,7 @@ impl ExploreWork {
     }
 
     /// Starts a computation when the nominal scene or the box changed since
-    /// the last one (or one was asked for), unless one is under way.
+    /// the last one, unless one is under way.
     fn start_maps(&mut self, p: &mut ExplorePanel, doc: &SceneDoc, repaint: &egui::Context) {
         if self.rx.is_some() {
             return;

@@ -312,14 +312,14 @@ impl Live {
             });
         // the picture into the central panel's texture, then egui draws the
         // window (the panels and that texture) in one pass
-        let [_, _, view_w, view_h] = self.sandbox.view3d.viewport_px(ppp);
+        let view_px = self.sandbox.view3d.size_px(ppp);
         self.view.draw(
             &self.gpu,
             &mut self.egui_renderer,
             &mut enc,
             &frame,
             &self.sandbox.camera,
-            (view_w, view_h),
+            view_px,
         );
         let extra = self.egui_renderer.update_buffers(
             &self.gpu.device,

@@ -331,8 +331,9 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
     ] {
         v.entry(key.to_string()).or_insert_with(|| {
             doc.get(key).unwrap_or_else(|| {
-                let start = crate::scene::schema::starter(key).unwrap_or_default();
-                start.trim_matches('"').to_string()
+                crate::scene::schema::starter(key)
+                    .unwrap_or_default()
+                    .into()
             })
         });
     }

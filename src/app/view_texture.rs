@@ -100,7 +100,7 @@ impl View3dTexture {
             }
         }
         self.renderer
-            .draw_data(&mut self.draw, frame, camera, size_px, None);
+            .draw_data(&mut self.draw, frame, camera, size_px);
         self.renderer.upload(&gpu.device, &gpu.queue, &self.draw);
         self.renderer
             .render(enc, &self.texture, &self.draw, frame.clear_color);

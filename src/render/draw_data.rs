@@ -1,6 +1,6 @@
 //! One frame's draw data, prepared on the CPU apart from the pipelines (as
 //! in rerun's re_renderer): the frame's vertex lists, the camera's
-//! uniforms, and where in the target the picture goes. Building it needs no
+//! uniforms and the target's size. Building it needs no
 //! GPU; `Renderer::upload` sends it, `Renderer::render` draws it. A caller
 //! keeps one and refills it each frame, so its lists are not reallocated.
 
@@ -30,9 +30,6 @@ pub struct DrawData {
     pub(super) globals: Globals,
     /// The target's size (px).
     pub size: (u32, u32),
-    /// Where in the target the picture goes ([x, y, w, h] px, held inside
-    /// it; none: all of it).
-    pub viewport: Option<[u32; 4]>,
 }
 
 impl Default for Globals {
@@ -43,24 +40,16 @@ impl Default for Globals {
 
 impl DrawData {
     /// Refills the draw data with `frame` seen by `camera`, for a target of
-    /// `size` px (the picture in `viewport` = [x, y, w, h] px of it, the
-    /// sandbox's central panel, or all of it) whose format is sRGB or not.
+    /// `size` px whose format is sRGB or not.
     pub fn fill(
         &mut self,
         frame: &FrameData,
         camera: &Camera,
         size: (u32, u32),
-        viewport: Option<[u32; 4]>,
         srgb_target: bool,
     ) {
         self.size = size;
-        // held inside the target, at least a pixel
-        self.viewport = viewport.map(|[x, y, w, h]| {
-            let (x, y) = (x.min(size.0 - 1), y.min(size.1 - 1));
-            [x, y, w.clamp(1, size.0 - x), h.clamp(1, size.1 - y)]
-        });
-        let (vw, vh) = self.viewport.map_or(size, |v| (v[2], v[3]));
-        let aspect = vw as f32 / vh.max(1) as f32;
+        let aspect = size.0 as f32 / size.1.max(1) as f32;
         build_frame(frame, aspect, &mut self.mesh);
         let eye = camera.eye();
         self.globals = Globals {
@@ -76,30 +65,23 @@ mod tests {
     use super::*;
     use crate::render::CameraPreset;
 
-    /// Filled without a GPU: the viewport is held inside the target, the
-    /// projection takes the viewport's aspect, and the light's w says
-    /// whether the shader encodes sRGB itself.
+    /// Filled without a GPU: the projection takes the target's aspect, and
+    /// the light's w says whether the shader encodes sRGB itself.
     #[test]
-    fn draw_data_is_made_on_the_cpu_for_the_viewport() {
+    fn draw_data_is_made_on_the_cpu_for_the_target() {
         let scene = crate::scene::load(std::path::Path::new("scenes/seed-1d-beam.toml"), &[])
             .expect("the seed scene");
         let line = crate::frame::static_mode_shape(scene.params.beam.length_m, 0.01, 1.0);
         let frame = crate::frame::frame_data(&scene, &line, [0.0; 2]);
         let camera = Camera::preset(CameraPreset::Iso, 0.5, 1.0);
         let mut d = DrawData::default();
-        d.fill(
-            &frame,
-            &camera,
-            (800, 600),
-            Some([700, 100, 400, 300]),
-            false,
-        );
-        assert_eq!(d.viewport, Some([700, 100, 100, 300]));
+        d.fill(&frame, &camera, (100, 300), false);
+        assert_eq!(d.size, (100, 300));
         let want = camera.clip_from_world(100.0 / 300.0).to_cols_array_2d();
         assert_eq!(d.globals.clip_from_world, want);
         assert_eq!(d.globals.light_dir[3], 1.0);
         assert!(!d.mesh.tris.is_empty(), "the beam and the hub are drawn");
-        d.fill(&frame, &camera, (800, 600), None, true);
-        assert_eq!((d.viewport, d.globals.light_dir[3]), (None, 0.0));
+        d.fill(&frame, &camera, (800, 600), true);
+        assert_eq!(d.globals.light_dir[3], 0.0);
     }
 }

@@ -148,17 +148,15 @@ impl Renderer {
     }
 
     /// Fills `draw` with `frame` seen by `camera` for a target of `size` px
-    /// of this renderer's format (the picture in `viewport`, or all of it):
-    /// CPU work only (`DrawData::fill`).
+    /// of this renderer's format: CPU work only (`DrawData::fill`).
     pub fn draw_data(
         &self,
         draw: &mut DrawData,
         frame: &FrameData,
         camera: &Camera,
         size: (u32, u32),
-        viewport: Option<[u32; 4]>,
     ) {
-        draw.fill(frame, camera, size, viewport, self.format.is_srgb());
+        draw.fill(frame, camera, size, self.format.is_srgb());
     }
 
     /// Sends `draw` to the GPU: its vertices and uniforms, and depth (and
@@ -251,10 +249,6 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        if let Some([x, y, w, h]) = draw.viewport {
-            pass.set_viewport(x as f32, y as f32, w as f32, h as f32, 0.0, 1.0);
-            pass.set_scissor_rect(x, y, w, h);
-        }
         pass.set_bind_group(0, &self.bind_group, &[]);
         let counts = [
             draw.mesh.tris.len(),

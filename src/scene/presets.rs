@@ -93,7 +93,6 @@ pub fn motion_start(kind: &str) -> Vec<(String, String)> {
             let value = value
                 .or_else(|| super::schema::starter(&dotted))
                 .unwrap_or_default()
-                .trim_matches('"')
                 .to_string();
             (dotted, value)
         })

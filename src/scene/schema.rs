@@ -291,11 +291,12 @@ pub fn key(name: &str) -> Option<&'static Key> {
     KEYS.iter().find(|k| k.key == name)
 }
 
-/// The value a panel starts a new `name` at, as written: its default, or
+/// The value a panel starts a new `name` at, as the panels show it (a word
+/// without its TOML quotes; an edit takes it as it is): its default, or
 /// for a key required where it belongs, the schema's starting value.
 pub fn starter(name: &str) -> Option<&'static str> {
     match key(name)?.default {
-        Is(v) | Required(v) => Some(v),
+        Is(v) | Required(v) => Some(v.trim_matches('"')),
         Derived(_) => None,
     }
 }

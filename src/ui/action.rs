@@ -58,8 +58,6 @@ pub enum Action {
     Close(CloseAnswer),
     /// The compare variants changed: restart them and redo the table.
     CompareChanged,
-    /// Compute the Explore window's maps again (its box changed).
-    ExploreCompute,
     /// Make this point of the Explore map (frequency error, tip mass kg)
     /// the true beam; the design point itself puts the design beam back.
     ExplorePick([f64; 2]),

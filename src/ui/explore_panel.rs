@@ -128,8 +128,8 @@ fn contents_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Action>) {
                 .suffix(" %"),
         );
     });
+    // a new box is computed again by itself: the maps are keyed by it
     if before != (p.freq_span_pct, p.tip_mass_max_kg, p.tolerance_pct) {
-        out.push(Action::ExploreCompute);
         p.box_set = true;
     }
     if let Some(e) = &p.error {

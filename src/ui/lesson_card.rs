@@ -32,9 +32,8 @@ impl LessonView {
 
     /// The request for the step `delta` steps away, if there is one.
     pub fn go_by(&self, delta: isize) -> Option<Action> {
-        let k = self.step as isize + delta;
-        (self.active() && k >= 0 && (k as usize) < self.steps.len())
-            .then_some(Action::Lesson(LessonRequest::Go(k.max(0) as usize)))
+        let k = self.step.checked_add_signed(delta)?;
+        (self.active() && k < self.steps.len()).then_some(Action::Lesson(LessonRequest::Go(k)))
     }
 }
 

@@ -39,17 +39,11 @@ impl Default for View3d {
 }
 
 impl View3d {
-    /// The view's rectangle in physical pixels at `pixels_per_point`:
-    /// [x, y, width, height], at least 1×1.
-    pub fn viewport_px(&self, pixels_per_point: f32) -> [u32; 4] {
-        let min = self.rect.min * pixels_per_point;
+    /// The view's size in physical pixels at `pixels_per_point` (the
+    /// picture's texture), at least 1×1.
+    pub fn size_px(&self, pixels_per_point: f32) -> (u32, u32) {
         let s = self.rect.size() * pixels_per_point;
-        [
-            min.x.round().max(0.0) as u32,
-            min.y.round().max(0.0) as u32,
-            s.x.round().max(1.0) as u32,
-            s.y.round().max(1.0) as u32,
-        ]
+        (s.x.round().max(1.0) as u32, s.y.round().max(1.0) as u32)
     }
 }
 

@@ -210,7 +210,6 @@ impl Sandbox {
                 Action::CommitPath { kind, points_m } => self.commit_path(scene, &kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),
                 Action::CompareChanged => self.restart(scene),
-                Action::ExploreCompute => self.explore_work.recompute(),
                 Action::ExplorePick(at) => {
                     let asked = super::explore::pick_edits(&self.view.explore, at);
                     self.explore_edits(scene, asked);
