@@ -98,7 +98,7 @@ pub(crate) enum Command {
     Identify(Box<IdentifyArgs>),
     /// Every scene key: what it allows, its default, where it belongs, what it does.
     Keys {
-        /// Print the reference as Markdown (docs/scene-keys.md).
+        /// Print the reference as Markdown (docs/guide/scene-reference.md).
         #[arg(long)]
         markdown: bool,
     },

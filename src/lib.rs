@@ -8,16 +8,12 @@
 // Index loops mirror the tensor notation of physics.md (Σ_ijkl); iterator chains would hide it.
 #![allow(clippy::needless_range_loop)]
 
+pub use beamlab_core::{ident, model, motion, scene, shaping, sim};
+
 pub mod app;
 pub mod frame;
 pub mod gif;
 pub mod headless;
-pub mod ident;
-pub mod model;
-pub mod motion;
 pub mod plot;
 pub mod render;
-pub mod scene;
-pub mod shaping;
-pub mod sim;
 pub mod ui;

@@ -1,0 +1,227 @@
+//! The physics thread without a UI: commands in, snapshots out, the same
+//! numbers as a headless run, a divergence reported as an error while the
+//! thread stays alive, and a clean shutdown (no deadlock).
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use beamlab_core::sim::run::run_scene;
+use beamlab_core::sim::thread::{SimCommand, SimThread, Snapshot};
+
+fn scene(path: &str, set: &[&str]) -> beamlab_core::scene::Scene {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    beamlab_core::scene::load(std::path::Path::new(path), &set).unwrap()
+}
+
+/// Waits (up to 10 s) until the snapshot satisfies `done`.
+fn wait(t: &SimThread, done: impl Fn(&Snapshot) -> bool) -> Arc<Snapshot> {
+    let start = Instant::now();
+    loop {
+        let s = t.snapshot();
+        if done(&s) {
+            return s;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(10),
+            "timed out; last snapshot t = {} error {:?}",
+            s.t_s,
+            s.error
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+}
+
+#[test]
+fn commands_in_snapshots_out() {
+    let s = scene(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/seed-zv-shaped.toml"
+        ),
+        &[],
+    );
+    let reference = run_scene(&s).unwrap();
+    let publishes = Arc::new(AtomicUsize::new(0));
+    let p = publishes.clone();
+    let t = SimThread::spawn(
+        s.clone(),
+        Box::new(move || {
+            p.fetch_add(1, Ordering::Relaxed);
+        }),
+    );
+    // paused at 0 after the start
+    let first = wait(&t, |s| {
+        s.history.iter().map(|c| c.len()).sum::<usize>() == 1
+    });
+    assert!(!first.playing && first.t_s == 0.0 && first.error.is_none());
+    // seek simulates to the time; the state is the headless run's, bit for bit
+    assert!(t.send(SimCommand::Seek(1.0)));
+    let at1 = wait(&t, |s| (s.t_s - 1.0).abs() < 1e-9);
+    let r = reference
+        .samples
+        .iter()
+        .find(|x| (x.t_s - 1.0).abs() < 1e-9)
+        .unwrap();
+    assert_eq!(at1.point.tip_deflection_m, r.tip_deflection_m);
+    assert_eq!(at1.point.hub_m, r.hub_m);
+    assert_eq!(at1.history_points().count(), 1001);
+    assert_eq!(at1.centerline.len(), 65);
+    // scrubbing back is served from the history
+    assert!(t.send(SimCommand::Seek(0.5)));
+    let back = wait(&t, |s| (s.t_s - 0.5).abs() < 1e-9);
+    let r = reference
+        .samples
+        .iter()
+        .find(|x| (x.t_s - 0.5).abs() < 1e-9)
+        .unwrap();
+    assert_eq!(back.point.tip_deflection_m, r.tip_deflection_m);
+    assert!((back.computed_s - 1.0).abs() < 1e-9, "nothing recomputed");
+    // stepping moves by whole steps
+    assert!(t.send(SimCommand::Step(10)));
+    wait(&t, |s| (s.t_s - 0.51).abs() < 1e-9);
+    // playing moves time forward; pausing stops it
+    assert!(t.send(SimCommand::SetSpeed(4.0)));
+    assert!(t.send(SimCommand::Play));
+    let moving = wait(&t, |s| s.playing && s.t_s > 0.6);
+    assert_eq!(moving.speed, 4.0);
+    assert!(t.send(SimCommand::Pause));
+    let paused = wait(&t, |s| !s.playing);
+    std::thread::sleep(Duration::from_millis(50));
+    assert_eq!(t.snapshot().t_s, paused.t_s, "paused time does not move");
+    // speed is clamped to the playback range
+    assert!(t.send(SimCommand::SetSpeed(100.0)));
+    wait(&t, |s| s.speed == 4.0);
+    // a new scene restarts the run with a new generation
+    assert!(t.send(SimCommand::Load(Box::new(scene(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/seed-1d-beam.toml"
+        ),
+        &[]
+    )))));
+    let loaded = wait(&t, |s| s.generation == 1);
+    assert_eq!(loaded.t_s, 0.0);
+    assert!(
+        publishes.load(Ordering::Relaxed) >= 8,
+        "the repaint hook is called on every publish"
+    );
+    t.shutdown();
+}
+
+#[test]
+fn a_divergence_is_an_error_not_a_crash() {
+    // a 3 m hub jump in 50 ms drives the cubic model far beyond its validity
+    let s = scene(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/3d-round-rod.toml"
+        ),
+        &["motion.to=[3.0, 0.0]", "motion.duration=0.05"],
+    );
+    let t = SimThread::spawn(s, Box::new(|| {}));
+    assert!(t.send(SimCommand::Seek(2.0)));
+    let failed = wait(&t, |s| s.error.is_some());
+    let e = failed.error.clone().unwrap();
+    assert!(e.contains("diverged") || e.contains("exceeds"), "{e}");
+    assert!(!failed.playing);
+    // the thread is alive: a gentler scene runs
+    assert!(t.send(SimCommand::Load(Box::new(scene(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/3d-round-rod.toml"
+        ),
+        &[]
+    )))));
+    let ok = wait(&t, |s| s.generation == 1 && s.error.is_none());
+    assert_eq!(ok.t_s, 0.0);
+    t.shutdown();
+}
+
+#[test]
+fn a_panic_inside_a_run_is_an_error_and_reset_recovers() {
+    let t = SimThread::spawn(
+        scene(
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../scenes/seed-1d-beam.toml"
+            ),
+            &[],
+        ),
+        Box::new(|| {}),
+    );
+    wait(&t, |s| !s.centerline.is_empty());
+    assert!(t.send(SimCommand::InjectPanic("a bug in the model".into())));
+    assert!(t.send(SimCommand::Step(5)));
+    let failed = wait(&t, |s| s.error.is_some());
+    let e = failed.error.clone().unwrap();
+    assert!(
+        e.contains("panicked") && e.contains("a bug in the model"),
+        "{e}"
+    );
+    // play is refused while the error stands
+    assert!(t.send(SimCommand::Play));
+    std::thread::sleep(Duration::from_millis(50));
+    assert!(!t.snapshot().playing);
+    // the thread survived: reset runs the scene again, to the same numbers
+    assert!(t.send(SimCommand::Reset));
+    assert!(t.send(SimCommand::Seek(1.0)));
+    let ok = wait(&t, |s| s.error.is_none() && s.t_s >= 1.0 - 1e-9);
+    let headless = run_scene(&scene(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/seed-1d-beam.toml"
+        ),
+        &[],
+    ))
+    .unwrap();
+    let k = headless
+        .samples
+        .iter()
+        .position(|p| (p.t_s - 1.0).abs() < 1e-9)
+        .unwrap();
+    assert_eq!(
+        ok.point.tip_deflection_m,
+        headless.samples[k].tip_deflection_m
+    );
+    t.shutdown();
+}
+
+#[test]
+fn shutdown_does_not_deadlock() {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for play in [false, true] {
+            let t = SimThread::spawn(
+                scene(
+                    concat!(
+                        env!("CARGO_MANIFEST_DIR"),
+                        "/../../scenes/seed-1d-beam.toml"
+                    ),
+                    &[],
+                ),
+                Box::new(|| {}),
+            );
+            if play {
+                t.send(SimCommand::Play);
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            t.shutdown();
+        }
+        // dropping the handle stops the thread too
+        let t = SimThread::spawn(
+            scene(
+                concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../scenes/seed-1d-beam.toml"
+                ),
+                &[],
+            ),
+            Box::new(|| {}),
+        );
+        drop(t);
+        tx.send(()).unwrap();
+    });
+    rx.recv_timeout(Duration::from_secs(20))
+        .expect("shutdown finished");
+}

@@ -1,0 +1,113 @@
+//! The harness the sandbox's UI tests share: a sandbox on a preset scene,
+//! paused, in an egui_kittest harness with no window, and the pointer and
+//! frame helpers that drive it.
+#![allow(dead_code)] // not every helper is used by every module
+
+use std::path::{Path, PathBuf};
+
+use beamlab::app::Sandbox;
+use beamlab::scene::Scene;
+use beamlab::scene::edit::SceneDoc;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+
+/// What the harness holds: the sandbox and the scene it shows.
+pub struct TestApp {
+    pub sandbox: Sandbox,
+    pub scene: Scene,
+}
+
+pub fn scene_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name)
+}
+
+/// A harness on a scene file, paused, 1280×1800 points (tall enough that the
+/// side panel's sections need no scrolling).
+pub fn harness(name: &str) -> Harness<'static, TestApp> {
+    let path = scene_path(name);
+    let (doc, scene) = SceneDoc::open(&path).expect("the preset opens");
+    let ctx = egui::Context::default();
+    let mut sandbox = Sandbox::new(doc, &scene, ctx, Some(path));
+    sandbox.view.playing = false;
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 1800.0))
+        .with_max_steps(50)
+        .build_ui_state(
+            |ui, app: &mut TestApp| {
+                app.sandbox.update(&mut app.scene);
+                let name = app.scene.name.clone();
+                app.sandbox.ui(ui, &name);
+            },
+            TestApp { sandbox, scene },
+        )
+}
+
+/// Runs frames until `done` holds (the physics threads work meanwhile), at most ~10 s.
+pub fn frames_until(h: &mut Harness<'static, TestApp>, mut done: impl FnMut(&TestApp) -> bool) {
+    for _ in 0..2000 {
+        h.step();
+        if done(h.state()) {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    panic!("the condition did not hold within 2000 frames");
+}
+
+/// Computes the whole run (by scrubbing to its end) and returns max |tip x|
+/// after `after_s`, from the plotted samples.
+pub fn plotted_residual_m(h: &mut Harness<'static, TestApp>, after_s: f64) -> f64 {
+    let end = h.state().scene.duration_s;
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::Seek(end));
+    frames_until(h, |a| {
+        a.sandbox.view.plots.samples.last().map(|s| s.t_s) >= Some(end - 0.01)
+    });
+    h.state()
+        .sandbox
+        .view
+        .plots
+        .samples
+        .iter()
+        .filter(|s| s.t_s > after_s)
+        .fold(0.0f64, |m, s| m.max(s.tip_deflection_m[0].abs()))
+}
+
+/// Sends a left-button drag through `points` (screen points), a frame each.
+pub fn drag(h: &mut Harness<'static, TestApp>, points: &[egui::Pos2]) {
+    let press = |h: &mut Harness<'static, TestApp>, pos, pressed| {
+        h.input_mut().events.push(egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    };
+    h.input_mut()
+        .events
+        .push(egui::Event::PointerMoved(points[0]));
+    h.step();
+    press(h, points[0], true);
+    h.step();
+    for p in &points[1..] {
+        h.input_mut().events.push(egui::Event::PointerMoved(*p));
+        h.step();
+    }
+    press(h, *points.last().unwrap(), false);
+    h.step();
+}
+
+/// Replaces the text of the field labelled `label` and presses Enter.
+pub fn type_into(h: &mut Harness<'static, TestApp>, label: &str, text: &str) {
+    let field = h.get_by_label(label);
+    field.focus();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.get_by_label(label).type_text(text);
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+}

@@ -1,0 +1,22 @@
+//! The app's tests in one binary: each module was a test file of its own, and
+//! each of those linked wgpu, egui and winit again (one link of the GPU
+//! stack costs tens of seconds on two cores). `cargo test --test app
+//! ui_sandbox::` runs one module. The core's tests are in
+//! crates/beamlab-core/tests/ and need no GPU crate.
+
+mod common;
+
+mod cli;
+mod cli_ident;
+mod cli_shaping;
+mod house;
+mod ident_sim;
+mod render_offscreen;
+mod render_sequence;
+mod robustness;
+mod ui_capture;
+mod ui_control;
+mod ui_explore;
+mod ui_panels;
+mod ui_sandbox;
+mod ui_snapshots;
