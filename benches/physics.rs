@@ -21,7 +21,7 @@ fn params(kind: ModelKind, n: usize, nonlinear: bool) -> ModelParams {
     p
 }
 
-/// control.md §3's loop: a force-driven hub under PD (2000 N/m, 80 N·s/m)
+/// docs/control.md §3's loop: a force-driven hub under PD (2000 N/m, 80 N·s/m)
 /// with tip-rate feedback g_v = 10 N·s/m, n = 6 (issue 14: ≥ 10 000×).
 fn closed_loop() -> ModelParams {
     let mut p = params(ModelKind::Planar, 6, false);
@@ -39,12 +39,18 @@ fn closed_loop() -> ModelParams {
     p
 }
 
-/// scenes/feedback-lqr.toml's loop (the seed beam, n = 6, under control.md's
+/// scenes/feedback-lqr.toml's loop (the seed beam, n = 6, under docs/control.md's
 /// PD): LQR on a steady-state Kalman observer's estimate from the hub
 /// encoder and a tip sensor (issue 14: with an observer, ≥ 10 000×).
 fn lqg() -> ModelParams {
-    let scene =
-        beamlab::scene::load(std::path::Path::new("scenes/feedback-lqr.toml"), &[]).unwrap();
+    let scene = beamlab::scene::load(
+        std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../scenes/feedback-lqr.toml"
+        )),
+        &[],
+    )
+    .unwrap();
     let mut p = scene.params;
     p.disturbance = None;
     p

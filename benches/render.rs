@@ -17,7 +17,14 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let s = scene::load(std::path::Path::new("scenes/seed-paper-shapers.toml"), &[]).unwrap();
+    let s = scene::load(
+        std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../scenes/seed-paper-shapers.toml"
+        )),
+        &[],
+    )
+    .unwrap();
     let model = BeamModel::new(&s.params, s.dt_s).unwrap();
     let mut line = Vec::new();
     model.centerline_into(&mut line);
@@ -100,7 +107,10 @@ fn bench(c: &mut Criterion) {
 
 fn sandbox_frames(c: &mut Criterion) {
     use beamlab::app::capture::{SETTLE_PASSES, UiCapture, UiRenderer};
-    let path = std::path::Path::new("scenes/seed-zv-shaped.toml");
+    let path = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/seed-zv-shaped.toml"
+    ));
     let open = |size: (u32, u32), present: bool| {
         let (doc, scene) = beamlab::scene::edit::SceneDoc::open(path).unwrap();
         let c = UiCapture {

@@ -3,7 +3,7 @@
 //! edit request to the first snapshot of the re-run scene being readable
 //! by the next frame: the document edit and re-validation, the mode table,
 //! the shaper panel's design, the compare table, the physics threads
-//! restarted, and their first publish. The window adds at most one frame on
+//! loaded with the new scene, and their first publish. The window adds at most one frame on
 //! top of this (33 ms at 30 frames/s).
 
 use std::time::{Duration, Instant};
@@ -19,12 +19,13 @@ fn bench(c: &mut Criterion) {
         ("seed-paper-shapers.toml", 10),
         ("3d-rect-strip.toml", 10),
     ] {
-        let path = std::path::Path::new("scenes").join(name);
+        let path =
+            std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes")).join(name);
         let (mut doc, _) = SceneDoc::open(&path).unwrap();
-        let mut scene = doc
+        let scene = doc
             .apply(&[Edit::set("beam.modes", modes.to_string())])
             .unwrap();
-        let mut sb = Sandbox::new(doc, &scene, egui::Context::default(), None);
+        let mut sb = Sandbox::new(doc, scene, egui::Context::default(), None);
         let mut flip = false;
         g.bench_function(format!("{name} n={modes}"), |b| {
             b.iter_custom(|iters| {
@@ -38,12 +39,14 @@ fn bench(c: &mut Criterion) {
                             "beam.length",
                             len,
                         )]));
-                    sb.update(&mut scene);
-                    // the new run's first state is published: the next frame draws it
-                    while sb.snapshot().centerline.is_empty() {
+                    sb.update();
+                    // every thread published its new run's first state: the
+                    // next frame draws it
+                    while !sb.runs_current() {
                         std::thread::yield_now();
                     }
-                    let _ = sb.frame(&scene);
+                    sb.update();
+                    let _ = sb.frame();
                     total += start.elapsed();
                 }
                 total

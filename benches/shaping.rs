@@ -24,7 +24,11 @@ fn bench(c: &mut Criterion) {
     c.bench_function("sensitivity 1000 points zvd", |b| {
         b.iter(|| sensitivity_curve(black_box(&zvd), 3.5642, 0.0075, 0.0, 3.0, 1000))
     });
-    let text = std::fs::read_to_string("scenes/seed-paper-shapers.toml").unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/seed-paper-shapers.toml"
+    ))
+    .unwrap();
     let s = scene::load_str(&text, "seed-paper-shapers.toml", &[]).unwrap();
     c.bench_function("seed experiment zv: design + simulate 3 s", |b| {
         b.iter(|| run_scene(black_box(&s)).unwrap())
@@ -44,8 +48,11 @@ fn bench(c: &mut Criterion) {
 fn robustness(c: &mut Criterion) {
     use beamlab::scene::edit::SceneDoc;
     use beamlab::sim::robustness::{MapAxis, robustness_map};
-    let (doc, nominal) =
-        SceneDoc::open(std::path::Path::new("scenes/seed-paper-shapers.toml")).unwrap();
+    let (doc, nominal) = SceneDoc::open(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenes/seed-paper-shapers.toml"
+    )))
+    .unwrap();
     let choices: Vec<_> = ["zv", "zvd", "zvdd", "mzv", "ei", "ei2", "ei3", "zvdn"]
         .iter()
         .map(|n| {

@@ -15,7 +15,7 @@ use beamlab::sim::{evaluate, run_with};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench(c: &mut Criterion) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/seed-zv-shaped.toml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/seed-zv-shaped.toml");
     let scene = beamlab::scene::load(&path, &[]).unwrap();
     let impulses = shaper_impulses(&scene).unwrap();
     let mut g = c.benchmark_group("simulate seed-zv-shaped (3 s)");

@@ -102,6 +102,42 @@ pub(crate) enum Command {
         #[arg(long)]
         markdown: bool,
     },
+    /// The command-line reference as Markdown, made from these very
+    /// arguments (docs/guide/cli-reference.md).
+    #[command(hide = true)]
+    CliReference,
+}
+
+/// The command-line reference as Markdown: every command's long help, as
+/// `beamlab help COMMAND` prints it, so the page cannot say other than the
+/// program does (a test compares it with docs/guide/cli-reference.md).
+pub(crate) fn markdown_reference() -> String {
+    use clap::CommandFactory;
+    let mut top = Cli::command().term_width(100);
+    top.build();
+    let mut out = String::from(
+        "# Command reference\n\n\
+         Every command and option, as `beamlab help COMMAND` prints them. \
+         This page is made by `beamlab cli-reference > docs/guide/cli-reference.md` \
+         and a test keeps it current. Scene keys are in [scene-reference.md](scene-reference.md); \
+         what `--json` and `--csv` write is in [../formats.md](../formats.md).\n",
+    );
+    let mut section = |title: String, cmd: &mut clap::Command| {
+        let help = cmd.render_long_help().to_string();
+        out.push_str(&format!(
+            "\n## {title}\n\n```text\n{}\n```\n",
+            help.trim_end()
+        ));
+    };
+    section("beamlab".into(), &mut top.clone());
+    for sub in top.get_subcommands_mut() {
+        if sub.is_hide_set() || sub.get_name() == "help" {
+            continue;
+        }
+        let title = format!("beamlab {}", sub.get_name());
+        section(title, sub);
+    }
+    out
 }
 
 /// `beamlab robustness` arguments.
@@ -257,8 +293,9 @@ pub(crate) enum MagnitudeScale {
 /// `beamlab render` arguments.
 #[derive(Args, Debug)]
 pub(crate) struct RenderArgs {
-    /// The scene file.
-    pub(crate) scene: PathBuf,
+    /// The scene file; with --ui, a lesson file is taken as --lesson (and
+    /// --ui --lesson needs no scene: the lesson names its own).
+    pub(crate) scene: Option<PathBuf>,
     /// Output folder for frame_0000.png, frame_0001.png, ...
     #[arg(long)]
     pub(crate) out: PathBuf,
@@ -307,9 +344,9 @@ pub(crate) struct RenderArgs {
     /// With --ui: open this lesson (a file in scenes/lessons/).
     #[arg(long, requires = "ui")]
     pub(crate) lesson: Option<PathBuf>,
-    /// With --lesson: the step to show (from 1).
-    #[arg(long, default_value_t = 1, requires = "lesson")]
-    pub(crate) step: usize,
+    /// With --lesson (or a lesson given as the scene): the step to show, from 1 [default: 1].
+    #[arg(long, requires = "ui")]
+    pub(crate) step: Option<usize>,
     /// With --ui: presentation mode (panels hidden, large readouts).
     #[arg(long, requires = "ui")]
     pub(crate) present: bool,

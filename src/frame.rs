@@ -11,7 +11,7 @@ use crate::model::modes::ClampedFreeMode;
 use crate::model::{Gravity, ModelKind};
 use crate::render::mesh::palette;
 use crate::render::{
-    BeamView, Camera, CameraPreset, FrameData, GHOST_GIRTH, Legend, Polyline, Rails, SectionShape,
+    BeamView, Camera, FrameData, GHOST_GIRTH, Legend, Polyline, Rails, SectionShape,
 };
 use crate::scene::Scene;
 use crate::scene::resolve::Section;
@@ -50,7 +50,7 @@ pub fn section_shape(scene: &Scene) -> SectionShape {
 
 /// The camera preset a scene asks for.
 pub fn scene_camera(scene: &Scene) -> Camera {
-    let preset = CameraPreset::parse(&scene.view.camera).unwrap_or(CameraPreset::Iso);
+    let preset = scene.view.camera;
     Camera::preset(
         preset,
         scene.params.beam.length_m as f32,

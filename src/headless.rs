@@ -219,7 +219,7 @@ fn record_run(
     let mut stepper = Stepper::new(scene, cmd)?;
     let dt = scene.dt_s;
     let last = times.last().copied().unwrap_or(0.0);
-    let steps = (last / dt).round() as usize;
+    let steps = crate::sim::steps_in(last, dt);
     let mut out = Vec::with_capacity(times.len());
     let mut next = 0;
     let mut line = Vec::new();
@@ -236,7 +236,7 @@ fn record_run(
                     + o.tip_deflection_m[2]) as f32,
             ));
         }
-        while next < times.len() && (times[next] / dt).round() as usize == k {
+        while next < times.len() && crate::sim::steps_in(times[next], dt) == k {
             model.centerline_into(&mut line);
             out.push(BeamAt {
                 centerline: line.clone(),
@@ -302,8 +302,8 @@ pub fn recorded_frame(
 ) -> (FrameData, Camera) {
     let t = rec.times_s[i];
     let m = &rec.main[i];
-    let k = (t / rec.dt_s).round() as usize;
-    let k0 = ((t - opts.trail_s).max(0.0) / rec.dt_s).round() as usize;
+    let k = crate::sim::steps_in(t, rec.dt_s);
+    let k0 = crate::sim::steps_in((t - opts.trail_s).max(0.0), rec.dt_s);
     let trail: Vec<Vec3> = if opts.trail_s > 0.0 {
         // every 5th step is smooth enough for a trail and keeps it light
         rec.tips[k0.min(k)..=k.min(rec.tips.len() - 1)]

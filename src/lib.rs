@@ -1,12 +1,14 @@
 //! beamlab: a flexible cantilever on a moving hub, its Galerkin models, input
-//! shaping, and a GPU-rendered sandbox to see and teach it.
+//! shaping, and a GPU-rendered sandbox to see and teach it. This crate is
+//! the app: the picture, the panels, the window and the command line's
+//! work; the numerics are the `beamlab-core` crate, re-exported here under
+//! their own names (`beamlab::model`, `beamlab::sim`, ...).
 //!
-//! Layers, top to bottom (arrows only point down, shared/spec/architecture.md):
-//! `app` (window) → `ui` (egui panels) → `render` (wgpu) → `sim` (runs) →
-//! `scene`, `motion`, `model` (pure numerics).
-
-// Index loops mirror the tensor notation of physics.md (Σ_ijkl); iterator chains would hide it.
-#![allow(clippy::needless_range_loop)]
+//! Layers, top to bottom (arrows only point down; ARCHITECTURE.md):
+//! `app` (the window and the sandbox) → `ui` (egui panels) → `headless`
+//! (offscreen sequences, PNG and GIF) → `frame` (run states to world
+//! points), `render` (wgpu) and `plot` (report figures) → the core: `sim`
+//! (runs) → `scene` (scene files) → `ident`, `shaping`, `motion`, `model`.
 
 pub use beamlab_core::{ident, model, motion, scene, shaping, sim};
 

@@ -12,7 +12,7 @@ mod cli;
 mod commands;
 mod failure;
 
-use cli::{Cli, Command};
+use cli::{Cli, Command, Overrides};
 use commands::identify::identify_cmd;
 use commands::load;
 use commands::render::render;
@@ -111,7 +111,14 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             shapers,
             json,
         }) => compare_cmd(&load(&scene, &o)?, &shapers, json),
-        Some(Command::Render(args)) => render(&load(&args.scene, &o)?, &args, &o),
+        Some(Command::Render(mut args)) => {
+            let (scene, step_set) = commands::render::scene_to_render(&mut args)?;
+            // a lesson step's own scene: its run length bounds --time
+            let step = Overrides {
+                set: step_set.into_iter().chain(o.set.iter().cloned()).collect(),
+            };
+            render(&load(&scene, &step)?, &args, &o)
+        }
         Some(Command::Recommend(args)) => {
             commands::robustness::recommend_cmd(&args, &load(&args.scene, &o)?, &o)
         }
@@ -119,6 +126,10 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             commands::robustness::robustness_cmd(&args, &load(&args.scene, &o)?, &o)
         }
         Some(Command::Identify(args)) => identify_cmd(&args, &o),
+        Some(Command::CliReference) => {
+            print!("{}", cli::markdown_reference());
+            Ok(())
+        }
         Some(Command::Keys { markdown }) => {
             use beamlab::scene::schema;
             print!(

@@ -75,10 +75,8 @@ pub struct UiRenderer {
     view: super::view_texture::View3dTexture,
     egui_renderer: egui_wgpu::Renderer,
     ctx: egui::Context,
-    /// The sandbox drawn.
+    /// The sandbox drawn (and the scene it shows).
     pub sandbox: Sandbox,
-    /// The scene it shows.
-    pub scene: Scene,
     zoom: f32,
     size: (u32, u32),
 }
@@ -86,7 +84,7 @@ pub struct UiRenderer {
 impl UiRenderer {
     /// The sandbox on `scene` (the text of `doc`) at `size` px, paused, in
     /// presentation mode or not, a lesson step open or not (see `UiCapture`).
-    pub fn new(doc: SceneDoc, mut scene: Scene, c: &UiCapture) -> Result<Self> {
+    pub fn new(doc: SceneDoc, scene: Scene, c: &UiCapture) -> Result<Self> {
         let (w, h) = c.size;
         let gpu = Gpu::headless()?;
         // egui draws the panels and the 3D view's texture into a plain 8-bit
@@ -114,11 +112,11 @@ impl UiRenderer {
             1.0
         };
         ctx.set_zoom_factor(zoom);
-        let mut sandbox = Sandbox::new(doc, &scene, ctx.clone(), c.scene_path.clone());
+        let mut sandbox = Sandbox::new(doc, scene, ctx.clone(), c.scene_path.clone());
         sandbox.view.playing = false;
         sandbox.view.present = c.present;
         sandbox.view3d.picture = Some(super::view_texture::View3dTexture::callback());
-        apply_options(&mut sandbox, &mut scene, &ctx, c)?;
+        apply_options(&mut sandbox, &ctx, c)?;
         Ok(Self {
             gpu,
             target,
@@ -126,7 +124,6 @@ impl UiRenderer {
             egui_renderer,
             ctx,
             sandbox,
-            scene,
             zoom,
             size: (w, h),
         })
@@ -137,7 +134,7 @@ impl UiRenderer {
     pub fn frame(&mut self, t: f64, passes: u32) -> Result<image::RgbaImage> {
         let (w, h) = self.size;
         let (gpu, sandbox) = (&self.gpu, &mut self.sandbox);
-        seek_all(sandbox, &mut self.scene, t)?;
+        seek_all(sandbox, t)?;
         let max_side = gpu.max_texture_side() as usize;
         let zoom = self.zoom;
         let raw = |pass: u32| egui::RawInput {
@@ -150,11 +147,11 @@ impl UiRenderer {
             max_texture_side: Some(max_side),
             ..Default::default()
         };
-        let name = self.scene.name.clone();
+        let name = sandbox.scene().name.clone();
         let mut out: Option<egui::FullOutput> = None;
         for pass in 0..passes.max(1) {
             // the picture first: it places the beams' labels the panels draw
-            let _ = sandbox.frame(&self.scene);
+            let _ = sandbox.frame();
             if let Some(o) = out.take() {
                 super::upload_textures(gpu, &mut self.egui_renderer, o.textures_delta);
             }
@@ -168,7 +165,7 @@ impl UiRenderer {
             size_in_pixels: [w, h],
             pixels_per_point: out.pixels_per_point,
         };
-        let frame = sandbox.frame(&self.scene);
+        let frame = sandbox.frame();
         let mut enc = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -203,12 +200,7 @@ impl UiRenderer {
 
 /// Sets the sandbox up as the capture asks: panels open, compare variants,
 /// an identification run, a lesson step.
-fn apply_options(
-    sandbox: &mut Sandbox,
-    scene: &mut Scene,
-    ctx: &egui::Context,
-    c: &UiCapture,
-) -> Result<()> {
+fn apply_options(sandbox: &mut Sandbox, ctx: &egui::Context, c: &UiCapture) -> Result<()> {
     let bad = |m: String| anyhow::Error::from(BadOption(m));
     let (windows, sections): (Vec<_>, Vec<_>) = c
         .open
@@ -220,8 +212,8 @@ fn apply_options(
             "canvas" => sandbox.view.canvas.open = *open,
             _ if *open => {
                 // the window's shaper: the scene's, if it is mapped
-                sandbox.view.explore.shaper = scene.shaper.name();
-                sandbox.explore_now(scene);
+                sandbox.view.explore.shaper = sandbox.scene().shaper.name();
+                sandbox.explore_now();
             }
             _ => sandbox.view.explore.open = false,
         }
@@ -235,7 +227,7 @@ fn apply_options(
             .collect::<Result<Vec<_>, _>>()?;
         if specs.iter().any(|v| v.controller.is_some())
             && !matches!(
-                scene.params.hub.drive,
+                sandbox.scene().params.hub.drive,
                 crate::model::Drive::Force { servo: Some(_) }
             )
         {
@@ -251,7 +243,7 @@ fn apply_options(
         }
         sandbox.view.compare.extra = specs;
         sandbox.view.ask(Action::CompareChanged);
-        sandbox.update(scene);
+        sandbox.update();
     }
     if let Some((experiment, noise)) = &c.identify {
         use crate::ui::ident_panel::IdentExperiment;
@@ -267,7 +259,7 @@ fn apply_options(
         }
         sandbox.view.ident.noise = *noise;
         sandbox.view.ask(Action::Identify);
-        sandbox.update(scene);
+        sandbox.update();
     }
     let unknown = crate::ui::open_sections(ctx, &sections);
     if !unknown.is_empty() {
@@ -281,7 +273,7 @@ fn apply_options(
         sandbox
             .view
             .ask(Action::Lesson(LessonRequest::Open(path.clone())));
-        sandbox.update(scene);
+        sandbox.update();
         if let Some(e) = &sandbox.view.lesson.error {
             return Err(bad(e.to_string()));
         }
@@ -293,7 +285,7 @@ fn apply_options(
             )));
         }
         sandbox.view.ask(Action::Lesson(LessonRequest::Go(*step)));
-        sandbox.update(scene);
+        sandbox.update();
     }
     Ok(())
 }
@@ -323,22 +315,23 @@ pub fn render_ui(doc: SceneDoc, scene: Scene, c: &UiCapture) -> Result<Vec<PathB
 
 /// Seeks every physics thread to `t` (clamped to the run) and waits until
 /// each has published it.
-fn seek_all(sandbox: &mut Sandbox, scene: &mut Scene, t: f64) -> Result<()> {
-    let t = t.clamp(0.0, scene.duration_s);
+fn seek_all(sandbox: &mut Sandbox, t: f64) -> Result<()> {
+    let (duration_s, dt_s) = (sandbox.scene().duration_s, sandbox.scene().dt_s);
+    let t = t.clamp(0.0, duration_s);
     let start = Instant::now();
-    sandbox.update(scene);
+    sandbox.update();
     sandbox.physics.send(SimCommand::Seek(t));
-    let half_step = 0.5 * scene.dt_s;
+    let half_step = 0.5 * dt_s;
     loop {
         let reached = sandbox.physics.variants.iter().all(|v| {
             let s = v.thread.snapshot();
-            // a thread still building its model has published nothing (its
-            // snapshot's run ends at 0)
-            let published = s.end_s > 0.0;
+            // a thread still building the model of its latest program has
+            // not published it (its snapshot is of an earlier program)
+            let published = v.loaded(&s);
             s.error.is_some() || (published && ((s.t_s - t).abs() <= half_step || s.t_s >= s.end_s))
         });
         if reached {
-            sandbox.update(scene);
+            sandbox.update();
             return Ok(());
         }
         if start.elapsed() > SEEK_TIMEOUT {

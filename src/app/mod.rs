@@ -1,14 +1,16 @@
 //! The window: winit + egui-winit + egui-wgpu around the shared renderer.
 //!
 //! The physics runs on its own thread (`sim::thread`): the window sends it
-//! commands (play, pause, speed, step, seek, reset, a changed scene) and each
-//! frame reads its latest snapshot, builds the picture from the snapshot's
-//! centerline, draws it with the same `Renderer` the headless path uses
-//! into a texture the size of egui's central panel (`view_texture`), which
-//! the central panel shows as an image (`ui::view3d`), and egui draws the
-//! panels and that image in one pass. Camera and keyboard input are egui's, read in
-//! the sandbox (`ui::view3d`, `keys`). A shaped scene
-//! also runs unshaped on a second physics thread, drawn as a ghost beside it.
+//! commands (play, pause, speed, step, seek, reset, a new scene to load) and
+//! each frame takes one snapshot of every run, builds the picture from their
+//! centerlines and draws it with the same `Renderer` the headless path uses
+//! into a texture the size of egui's central panel (`view_texture`); the
+//! central panel paints a callback that copies that texture into egui's own
+//! pass (`ui::view3d`, `render::Blit`), so egui draws the panels and the
+//! picture in one pass. Camera and keyboard input are egui's, read in the
+//! sandbox (`ui::view3d`, `keys`). The scene, its analysis and its text are
+//! the sandbox's `Session`. A shaped scene also runs unshaped on a second
+//! physics thread, drawn as a ghost beside it.
 //! `--exit-after-frames N` stops after N frames (smoke tests), optionally
 //! writing the last frame, panels included, to a PNG.
 
@@ -29,6 +31,7 @@ mod physics;
 mod pole_map;
 mod recorder;
 pub mod sandbox;
+mod session;
 mod variants;
 pub mod view_texture;
 
@@ -38,7 +41,8 @@ pub use panels::{
 };
 pub use pole_map::pole_map;
 pub use sandbox::Sandbox;
-pub use variants::{compare_rows, variant_rows, variant_scenes, with_shaper_kind};
+pub use session::Session;
+pub use variants::{compare_rows, variant_programs, variant_rows, with_shaper_kind};
 
 use crate::render::{Gpu, Offscreen};
 use crate::scene::Scene;
@@ -173,7 +177,7 @@ impl App {
             .unwrap_or_else(|| SceneDoc::new(String::new(), None));
         let mut sandbox = Sandbox::new(
             doc,
-            &self.scene,
+            self.scene.clone(),
             egui_ctx.clone(),
             self.options.scene_path.clone(),
         );
@@ -236,12 +240,10 @@ fn surface_config(
 }
 
 impl Live {
-    /// Draws a frame; with `capture`, also reads it back (panels and
-    /// picture, as `render --ui` draws them).
     /// Steps the sandbox for this frame and brings the window in line with
     /// it (theme, title, full screen for presentation mode); the picture,
     /// with the camera following the hub when asked.
-    fn advance_sandbox(&mut self, scene: &mut Scene) -> crate::render::FrameData {
+    fn advance_sandbox(&mut self) -> crate::render::FrameData {
         let theme = if self.sandbox.view.light_theme {
             egui::Theme::Light
         } else {
@@ -250,7 +252,7 @@ impl Live {
         if self.egui_ctx.theme() != theme {
             self.egui_ctx.set_theme(theme);
         }
-        self.sandbox.update(scene);
+        self.sandbox.update();
         if let Some(t) = self.sandbox.title.take() {
             self.window.set_title(&t);
         }
@@ -262,7 +264,7 @@ impl Live {
                     .then_some(winit::window::Fullscreen::Borderless(None)),
             );
         }
-        let frame = self.sandbox.frame(scene);
+        let frame = self.sandbox.frame();
         if self.sandbox.view.follow_hub
             && let Some(b) = frame.beams.first()
         {
@@ -272,10 +274,12 @@ impl Live {
         frame
     }
 
-    fn redraw(&mut self, scene: &mut Scene, capture: bool) -> Result<Option<image::RgbaImage>> {
-        let frame = self.advance_sandbox(scene);
+    /// Draws a frame; with `capture`, also reads it back (panels and
+    /// picture, as `render --ui` draws them).
+    fn redraw(&mut self, capture: bool) -> Result<Option<image::RgbaImage>> {
+        let frame = self.advance_sandbox();
         let raw = self.egui_state.take_egui_input(&self.window);
-        let name = scene.name.clone();
+        let name = self.sandbox.scene().name.clone();
         let sandbox = &mut self.sandbox;
         let mut out = self.egui_ctx.run_ui(raw, |ui| sandbox.ui(ui, &name));
         self.egui_state
@@ -509,7 +513,7 @@ impl ApplicationHandler for App {
                 };
                 let now = std::time::Instant::now();
                 let record_due = live.recorder.as_ref().is_some_and(|r| r.due(now));
-                let img = match live.redraw(&mut self.scene, shot.is_some() || record_due) {
+                let img = match live.redraw(shot.is_some() || record_due) {
                     Ok(img) => img,
                     Err(e) => {
                         self.error = Some(e);

@@ -6,10 +6,10 @@
 
 use std::collections::BTreeMap;
 
-use crate::model::frequencies::natural_modes;
 use crate::motion::Trajectory as _;
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, SceneDoc};
+use crate::sim::Analysis;
 
 /// The shaper panel's settings for a scene's current shaper.
 pub fn panel_from_scene(scene: &Scene) -> crate::ui::ShaperPanel {
@@ -55,22 +55,10 @@ pub fn panel_choice(
     } else {
         // the options the panel does not edit are the scene's (an SI range,
         // an EI tolerance), not the defaults
-        let mut opts = ShaperOptions {
+        let opts = ShaperOptions {
             order: p.order,
-            ..Default::default()
+            ..scene.shaper.options
         };
-        match &scene.shaper.kind {
-            Some(ShaperKind::Si { range, vtol }) => {
-                opts.si_range = *range;
-                opts.vtol = *vtol;
-            }
-            Some(ShaperKind::Ei {
-                form: crate::shaping::EiForm::Closed { vtol },
-                ..
-            }) => opts.vtol = *vtol,
-            Some(ShaperKind::Sna { negative }) => opts.negative = *negative,
-            _ => {}
-        }
         Some(
             ShaperKind::parse(&p.kind, &opts)
                 .ok_or_else(|| format!("unknown shaper {}", p.kind))?,
@@ -112,13 +100,18 @@ pub fn panel_choice(
         } else {
             None
         },
+        options: scene.shaper.options,
     })
 }
 
 /// What the shaper panel shows for its settings on the scene's beam: the X
 /// impulses, V against f / f_design with the true modes marked, V at the true
 /// mode 1, the delay and I(5 %).
-pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::ShaperInfo {
+pub fn shaper_info(
+    scene: &Scene,
+    analysis: &Analysis,
+    p: &crate::ui::ShaperPanel,
+) -> crate::ui::ShaperInfo {
     use crate::shaping::{duration_s, insensitivity, residual_vibration, sensitivity_curve};
     let fail = |e: String| crate::ui::ShaperInfo {
         error: Some(e),
@@ -128,18 +121,18 @@ pub fn shaper_info(scene: &Scene, p: &crate::ui::ShaperPanel) -> crate::ui::Shap
         Ok(c) => c,
         Err(e) => return fail(e),
     };
-    let modes = match natural_modes(&scene.params) {
+    let modes = match &analysis.modes {
         Ok(m) => m,
         Err(e) => return fail(e.to_string()),
     };
-    let Some(m1) = modes.first().and_then(|a| a.modes.first()).copied() else {
+    let Some(m1) = analysis.mode1() else {
         return fail("the model has no modes".into());
     };
-    let imp = match crate::sim::command::impulses_for(scene, &choice) {
+    let imp = match analysis.impulses_for(scene, &choice) {
         Ok(i) => i[0].clone(),
         Err(e) => return fail(e.to_string()),
     };
-    let points = match crate::sim::command::design_points(scene, &choice) {
+    let points = match analysis.design_points(&choice) {
         Ok(d) => d,
         Err(e) => return fail(e.to_string()),
     };
@@ -413,8 +406,10 @@ fn observer_values(o: Option<crate::model::Observer>, put: &mut impl FnMut(&str,
 }
 
 /// The live mode table: every mode of every bending direction.
-pub fn mode_rows(scene: &Scene) -> Vec<crate::ui::ModeRow> {
-    natural_modes(&scene.params)
+pub fn mode_rows(analysis: &Analysis) -> Vec<crate::ui::ModeRow> {
+    analysis
+        .modes
+        .as_ref()
         .map(|axes| {
             axes.iter()
                 .flat_map(|a| {
@@ -509,10 +504,12 @@ pub fn duration_for(scene: &Scene) -> Option<f64> {
 
 /// The path the canvas shows as planned (unshaped command) and shaped, at
 /// about 400 points each (m).
-pub fn command_paths(scene: &Scene) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-    let Ok(shaped) = crate::sim::shaped_command(scene) else {
+pub fn command_paths(scene: &Scene, analysis: &Analysis) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let (Ok(inner), Ok(impulses)) = (crate::sim::scene_trajectory(scene), &analysis.impulses)
+    else {
         return (Vec::new(), Vec::new());
     };
+    let shaped = crate::sim::command::shape(inner, impulses);
     let end = shaped
         .end_time_s()
         .max(scene.dt_s)

@@ -17,7 +17,7 @@ const POLE_MAP_MAX_HZ: f64 = 100.0;
 /// frequency Im λ/2π in Hz). None without a servo.
 pub fn pole_map(scene: &Scene) -> Option<crate::ui::PoleMap> {
     use crate::model::Drive;
-    use crate::model::feedback::closed_loop_poles;
+    use crate::model::feedback::closed_loop_poles_on;
     let Drive::Force { servo: Some(servo) } = scene.params.hub.drive else {
         return None;
     };
@@ -74,12 +74,14 @@ pub fn pole_map(scene: &Scene) -> Option<crate::ui::PoleMap> {
                 }),
             )
         };
+    // the gains change, the beam does not: its matrices once, for every point
+    let g = scene.galerkin();
     let points = |k: f64| -> Vec<[f64; 2]> {
         let mut p = scene.params.clone();
         p.hub.drive = Drive::Force {
             servo: Some(scaled(k)),
         };
-        closed_loop_poles(&p)
+        closed_loop_poles_on(&p, &g)
             .ok()
             .flatten()
             .unwrap_or_default()

@@ -261,7 +261,7 @@ fn designed_shaper(
     let k = ShaperKind::parse(kind, &ShaperOptions::default()).ok_or_else(|| {
         bad(format!(
             "--design {kind}: expected one of {}",
-            ShaperKind::NAMES
+            ShaperKind::names()
         ))
     })?;
     let z = if k.undamped_only() {

@@ -18,7 +18,7 @@ use crate::failure::Failure;
 /// Loads a scene with the command line's overrides, and prints its warnings.
 pub(crate) fn load(path: &Path, o: &Overrides) -> Result<Scene, Failure> {
     let scene = scene::load(path, &o.set)?;
-    for w in beamlab::sim::command::scene_warnings(&scene) {
+    for w in beamlab::sim::Analysis::of(&scene).warnings {
         eprintln!("warning: {}: {w}", path.display());
     }
     Ok(scene)

@@ -14,31 +14,8 @@ use crate::cli::{Overrides, RenderArgs};
 use crate::failure::{BadInput, Failure};
 
 pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(), Failure> {
-    use beamlab::frame::ColorBy;
     use beamlab::headless::{SequenceOptions, record, render_recording};
-    let mut scene = scene.clone();
-    if let Some(c) = &a.camera {
-        if beamlab::render::CameraPreset::parse(c).is_none() {
-            return Err(BadInput(format!("--camera {c}: expected iso, front, side or top")).into());
-        }
-        scene.view.camera = c.clone();
-    }
-    let color_by = ColorBy::parse(&a.color).ok_or_else(|| {
-        BadInput(format!(
-            "--color {}: expected solid, strain or deflection",
-            a.color
-        ))
-    })?;
-    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
-        return Err(BadInput(format!(
-            "--fps {}: expected a rate in (0, 1000] frames/s",
-            a.fps
-        ))
-        .into());
-    }
-    if ![1, 4].contains(&a.msaa) {
-        return Err(BadInput(format!("--msaa {}: expected 1 or 4", a.msaa)).into());
-    }
+    let (scene, color_by) = checked(scene, a)?;
     let (from, to) = time_span(&scene, a)?;
     check_writable(a)?;
     if a.ui {
@@ -112,6 +89,39 @@ pub(crate) fn render(scene: &Scene, a: &RenderArgs, o: &Overrides) -> Result<(),
         h.gpu.adapter_summary()
     );
     Ok(())
+}
+
+/// The scene with `--camera` applied and the colouring asked for, once the
+/// picture's options are checked (`--color`, `--fps`, `--msaa`).
+fn checked(scene: &Scene, a: &RenderArgs) -> Result<(Scene, beamlab::frame::ColorBy), Failure> {
+    use beamlab::frame::ColorBy;
+    let mut scene = scene.clone();
+    if let Some(c) = &a.camera {
+        use beamlab::scene::CameraPreset;
+        scene.view.camera = CameraPreset::parse(c).ok_or_else(|| {
+            BadInput(format!(
+                "--camera {c}: expected {}",
+                CameraPreset::NAMES.join(", ")
+            ))
+        })?;
+    }
+    let color_by = ColorBy::parse(&a.color).ok_or_else(|| {
+        BadInput(format!(
+            "--color {}: expected solid, strain or deflection",
+            a.color
+        ))
+    })?;
+    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
+        return Err(BadInput(format!(
+            "--fps {}: expected a rate in (0, 1000] frames/s",
+            a.fps
+        ))
+        .into());
+    }
+    if ![1, 4].contains(&a.msaa) {
+        return Err(BadInput(format!("--msaa {}: expected 1 or 4", a.msaa)).into());
+    }
+    Ok((scene, color_by))
 }
 
 /// The times to render from and to (s): `--time` (one time, or "peak",
@@ -201,7 +211,7 @@ fn ghost_shaper(scene: &Scene, a: &RenderArgs) -> Result<Option<ShaperChoice>, F
             ShaperKind::parse(name, &ShaperOptions::default()).ok_or_else(|| {
                 BadInput(format!(
                     "--ghost {name}: expected none or one of {}",
-                    ShaperKind::NAMES
+                    ShaperKind::names()
                 ))
             })?,
         )
@@ -226,6 +236,62 @@ fn progress_bar(frames: usize) -> Option<indicatif::ProgressBar> {
     }
 }
 
+/// The scene `render` draws: the one given, or with `--ui --lesson` and no
+/// scene, the lesson's base scene; a lesson file given as the scene is the
+/// lesson (`a.lesson` is set to it). With a lesson, also the step's edits
+/// (`--set` pairs): the step's own scene is what `--time` is checked
+/// against. A missing scene is refused with what to give instead.
+pub(crate) fn scene_to_render(
+    a: &mut RenderArgs,
+) -> Result<(std::path::PathBuf, Vec<String>), Failure> {
+    use beamlab::scene::lesson::Lesson;
+    if let Some(given) = a.scene.clone() {
+        if a.lesson.is_none()
+            && let Ok(lesson) = Lesson::open(&given)
+        {
+            if !a.ui {
+                return Err(BadInput(format!(
+                    "{} is a lesson: draw one of its steps with --ui (--step K)",
+                    given.display()
+                ))
+                .into());
+            }
+            a.lesson = Some(given);
+            a.scene = Some(lesson.scene_path());
+        }
+    } else if let Some(path) = &a.lesson {
+        a.scene = Some(Lesson::open(path)?.scene_path());
+    }
+    if a.step.is_some() && a.lesson.is_none() {
+        return Err(BadInput("--step: a step of which lesson? give --lesson FILE".into()).into());
+    }
+    let scene = a.scene.clone().ok_or_else(|| {
+        BadInput(
+            "render needs a SCENE file (or --ui --lesson FILE, whose lesson names its scene)"
+                .into(),
+        )
+    })?;
+    let step_set = match &a.lesson {
+        Some(path) => {
+            let lesson = Lesson::open(path)?;
+            let k = a.step.unwrap_or(1);
+            lesson
+                .steps
+                .get(k.wrapping_sub(1))
+                .map(|s| s.set.clone())
+                .ok_or_else(|| {
+                    BadInput(format!(
+                        "--step {k}: {} has steps 1 to {}",
+                        path.display(),
+                        lesson.steps.len()
+                    ))
+                })?
+        }
+        None => Vec::new(),
+    };
+    Ok((scene, step_set))
+}
+
 /// `render --ui`: the whole sandbox at each frame time, through the same
 /// sandbox and renderers as the window (see `beamlab::app::capture`).
 fn ui_capture(
@@ -236,19 +302,20 @@ fn ui_capture(
     to: f64,
 ) -> Result<(), Failure> {
     use beamlab::scene::edit::{Edit, SceneDoc};
+    let step = a.step.unwrap_or(1);
     if let Some(path) = &a.lesson {
         let lesson = beamlab::scene::lesson::Lesson::open(path)?;
         let n = lesson.steps.len();
-        if a.step == 0 || a.step > n {
+        if step == 0 || step > n {
             return Err(BadInput(format!(
-                "--step {}: {} has steps 1 to {n}",
-                a.step,
+                "--step {step}: {} has steps 1 to {n}",
                 path.display()
             ))
             .into());
         }
     }
-    let (mut doc, _) = SceneDoc::open(&a.scene)?;
+    let scene_path = a.scene.clone().expect("scene_to_render gave a scene");
+    let (mut doc, _) = SceneDoc::open(&scene_path)?;
     let edits: Vec<Edit> = Edit::from_set_pairs(&o.set);
     if !edits.is_empty() {
         doc.apply(&edits)
@@ -267,9 +334,9 @@ fn ui_capture(
             size: a.size,
             times_s,
             out_dir: a.out.clone(),
-            lesson: a.lesson.clone().map(|l| (l, a.step - 1)),
+            lesson: a.lesson.clone().map(|l| (l, step - 1)),
             present: a.present,
-            scene_path: Some(a.scene.clone()),
+            scene_path: Some(scene_path),
             gif: a.gif.clone().map(|g| (g, a.fps)),
             open: a
                 .open

@@ -76,7 +76,7 @@ pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<
         }
         println!(
             "  steps             {} at dt = {} s",
-            (scene.duration_s / scene.dt_s).round(),
+            beamlab::sim::steps_in(scene.duration_s, scene.dt_s),
             scene.dt_s
         );
     }
@@ -100,7 +100,7 @@ pub(crate) fn shaper_choices(
             Some(ShaperKind::parse(n, &opts).ok_or_else(|| {
                 BadInput(format!(
                     "--shapers: unknown shaper {n}: expected none or one of {} (custom only in a scene)",
-                    ShaperKind::NAMES
+                    ShaperKind::names()
                 ))
             })?)
         };

@@ -1,4 +1,4 @@
-//! `shaper`: one shaper designed and analysed, as text or the JSON of interface.md.
+//! `shaper`: one shaper designed and analysed, as text or the JSON of docs/formats.md.
 
 use anyhow::Result;
 
@@ -119,7 +119,7 @@ fn shaper_kind(a: &ShaperArgs, opts: &ShaperOptions) -> Result<ShaperKind, Failu
         BadInput(format!(
             "unknown shaper {}: expected one of {}",
             a.kind,
-            ShaperKind::NAMES
+            ShaperKind::names()
         ))
         .into()
     })
@@ -152,7 +152,7 @@ fn si_band(range: [f64; 2], freq_hz: f64, zeta: f64) -> beamlab::shaping::si::Ba
     }
 }
 
-/// The `shaper` JSON of interface.md for a designed impulse list.
+/// The `shaper` JSON of docs/formats.md for a designed impulse list.
 pub(crate) fn shaper_report(
     kind: &str,
     imp: &[Impulse],

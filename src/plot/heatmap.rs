@@ -27,23 +27,17 @@ const BAR_ROOM: u32 = 70;
 const FONT: f64 = 14.0;
 const INK: [u8; 3] = [30, 30, 35];
 
-/// A key as an axis label with its unit; `freq_error` is shown in %.
+/// A key as an axis label with its unit, the scene schema's (a ratio's is
+/// 1); `freq_error` is shown in %.
 pub fn axis_label(key: &str) -> String {
-    let unit = match key {
-        FREQ_ERROR => return "frequency error (%)".into(),
-        "beam.length"
-        | "beam.section.width"
-        | "beam.section.thickness"
-        | "beam.section.diameter" => "m",
-        "beam.tip_mass" | "hub.mass" | "hub.mass_x" | "hub.mass_y" => "kg",
-        "beam.linear_density" => "kg/m",
-        "beam.damping.ratio" | "shaper.damping" => "1",
-        "shaper.freq" => "Hz",
-        "motion.duration" | "motion.start" => "s",
-        k if k.starts_with("beam.ei") => "N·m²",
-        _ => return key.to_string(),
-    };
-    format!("{key} ({unit})")
+    if key == FREQ_ERROR {
+        return "frequency error (%)".into();
+    }
+    match crate::scene::schema::key(key) {
+        Some(k) if k.unit.is_empty() => format!("{key} (1)"),
+        Some(k) => format!("{key} ({})", k.unit),
+        None => key.to_string(),
+    }
 }
 
 /// An axis value as labelled: freq_error in %.
@@ -360,6 +354,7 @@ mod tests {
         assert_eq!(axis_label("freq_error"), "frequency error (%)");
         assert_eq!(axis_label("beam.tip_mass"), "beam.tip_mass (kg)");
         assert_eq!(axis_label("beam.damping.ratio"), "beam.damping.ratio (1)");
+        assert_eq!(axis_label("beam.length"), "beam.length (m)");
         let values: Vec<f64> = round_ticks(-20.0, 20.0, 5.0).iter().map(|t| t.0).collect();
         assert_eq!(values, vec![-20.0, -10.0, 0.0, 10.0, 20.0]);
         assert_eq!(super::super::tick_label(0.005, 0.005), "0.005");

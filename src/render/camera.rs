@@ -2,31 +2,7 @@
 
 use glam::{Mat4, Vec3};
 
-/// Named viewpoints.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CameraPreset {
-    /// Three-quarter view from above.
-    Iso,
-    /// Looking along +Y: the XZ plane, where the planar beam bends.
-    Front,
-    /// Looking along −X: the YZ plane.
-    Side,
-    /// From above.
-    Top,
-}
-
-impl CameraPreset {
-    /// Parses iso | front | side | top.
-    pub fn parse(name: &str) -> Option<Self> {
-        Some(match name {
-            "iso" => Self::Iso,
-            "front" => Self::Front,
-            "side" => Self::Side,
-            "top" => Self::Top,
-            _ => return None,
-        })
-    }
-}
+pub use crate::scene::CameraPreset;
 
 /// Orbit camera: a target, a distance and two angles.
 #[derive(Debug, Clone, Copy, PartialEq)]

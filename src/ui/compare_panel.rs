@@ -8,10 +8,10 @@
 //! "none on lqr" and "ZV on lqr". Each runs on its own
 //! physics thread and is drawn as a beam in the 3D view (side by side or
 //! overlaid as ghosts) and a curve in the tip plot; the metrics table
-//! (shaping.md §5) is computed by the app when the variants change.
+//! (docs/shaping.md §5) is computed by the app when the variants change.
 
 use super::action::Action;
-use super::shaper_panel::KINDS;
+use super::shaper_panel::kinds;
 use crate::scene::presets::CONTROLLER_KINDS;
 use crate::sim::Metrics;
 
@@ -22,7 +22,7 @@ pub const MAX_VARIANTS: usize = 4;
 /// scene's own).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct VariantSpec {
-    /// One of the shaper panel's `KINDS`.
+    /// One of the shaper panel's `kinds()`.
     pub shaper: String,
     /// One of `CONTROLLER_KINDS`, or None for the scene's.
     pub controller: Option<String>,
@@ -43,8 +43,9 @@ impl VariantSpec {
             Some((s, c)) => (s.trim(), Some(c.trim())),
             None => (text.trim(), None),
         };
-        if !KINDS.contains(&shaper) {
-            return Err(format!("{text}: expected one of {}", KINDS.join(", ")));
+        if !kinds().any(|k| k == shaper) {
+            let all: Vec<&str> = kinds().collect();
+            return Err(format!("{text}: expected one of {}", all.join(", ")));
         }
         if let Some(c) = controller
             && !CONTROLLER_KINDS.contains(&c)
@@ -110,7 +111,7 @@ impl ComparePanel {
 
 /// The shaper kinds, as a combo box's options.
 fn shaper_options(ui: &mut egui::Ui, kind: &mut String) {
-    for k in KINDS {
+    for k in kinds() {
         ui.selectable_value(kind, k.to_string(), k);
     }
 }
@@ -197,7 +198,7 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel, out: &mut Vec<Action>
     });
 }
 
-/// The metrics table, a row per variant (shaping.md §5), with the peak
+/// The metrics table, a row per variant (docs/shaping.md §5), with the peak
 /// hub force when the hub is force-driven (`force`).
 fn metrics_table(ui: &mut egui::Ui, rows: &[Metrics], force: bool) {
     egui::Grid::new("metrics").striped(true).show(ui, |ui| {

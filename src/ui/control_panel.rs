@@ -1,5 +1,5 @@
 //! The control panel inside the Hub section, for a force-driven hub with a
-//! servo (shared/spec/control.md): the feedback controller's kind, its
+//! servo (docs/control.md): the feedback controller's kind, its
 //! sensor and gain, PPF's filter, or LQR's weights and observer, and the
 //! root locus the app computes.
 
@@ -9,7 +9,7 @@ use crate::scene::edit::Edit;
 use crate::scene::presets::{CONTROLLER_KINDS, OBSERVER_KEYS, controller_edits, srf_sensor_edits};
 use crate::scene::schema::unit_in;
 
-/// The controller on a force-driven hub (control.md): the kind, and its
+/// The controller on a force-driven hub (docs/control.md): the kind, and its
 /// gain, filter, or weights and observer. Switching kind starts from the
 /// values of `scene::presets`.
 pub(crate) fn control_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {

@@ -436,12 +436,7 @@ fn playback_ui(ui: &mut egui::Ui, state: &mut ViewState) {
             .logarithmic(true),
     );
     ui.horizontal(|ui| {
-        for (name, p) in [
-            ("iso", CameraPreset::Iso),
-            ("front", CameraPreset::Front),
-            ("side", CameraPreset::Side),
-            ("top", CameraPreset::Top),
-        ] {
+        for (name, p) in CameraPreset::ALL {
             if ui.button(name).clicked() {
                 state.ask(Action::Camera(p));
             }

@@ -8,10 +8,15 @@
 use super::action::Action;
 use egui_plot::{Line, Plot, VLine};
 
-/// Shaper names offered, in menu order.
-pub const KINDS: [&str; 13] = [
-    "none", "zv", "zvd", "zvdd", "mzv", "ei", "ei2", "ei3", "ei-fit", "si", "umzv", "sna", "zvdn",
-];
+/// The shaper kinds the menu offers, in the schema's order: every value of
+/// `shaper.kind` but "custom" (a list of impulses, which the panel does not
+/// edit).
+pub fn kinds() -> impl Iterator<Item = &'static str> {
+    crate::shaping::SHAPER_KINDS
+        .iter()
+        .copied()
+        .filter(|k| *k != "custom")
+}
 
 /// What one axis's shaper is designed for: (frequency Hz, damping ratio)
 /// per shaped mode, the values in use (`auto` resolved).
@@ -77,7 +82,7 @@ pub struct ShaperInfo {
 /// The panel's settings and requests.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShaperPanel {
-    /// One of `KINDS`.
+    /// One of `kinds()`.
     pub kind: String,
     /// Use the model's frequency.
     pub freq_auto: bool,
@@ -161,7 +166,7 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
         egui::ComboBox::from_label("kind")
             .selected_text(s.kind.clone())
             .show_ui(ui, |ui| {
-                for k in KINDS {
+                for k in kinds() {
                     ui.selectable_value(&mut s.kind, k.to_string(), k);
                 }
             });

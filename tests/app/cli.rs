@@ -149,7 +149,7 @@ fn seed_experiment_unshaped_and_zv() {
     };
     let plain = run("scenes/seed-1d-beam.toml");
     let r = plain["residual_m"].as_f64().unwrap();
-    // shaping.md §7: about 69 mm unshaped, ZV about 2.0 %
+    // docs/shaping.md §7: about 69 mm unshaped, ZV about 2.0 %
     assert!((r - 0.069).abs() < 0.05 * 0.069, "unshaped residual {r}");
     let zv = run("scenes/seed-zv-shaped.toml");
     let pct = zv["residual_pct"].as_f64().unwrap();
@@ -223,11 +223,18 @@ fn window_smoke_under_xvfb() {
     let have_display = std::env::var_os("DISPLAY").is_some();
     let xvfb = Command::new("xvfb-run").arg("--help").output().is_ok();
     if !have_display && !xvfb {
+        // in CI a window test that cannot open a window fails; elsewhere it
+        // is skipped, and says so past the test harness's capture (which
+        // swallows what a passing test prints)
         assert!(
             std::env::var_os("CI").is_none(),
-            "CI must provide Xvfb for the window test"
+            "CI must provide Xvfb for the window test (.ci/run installs it)"
         );
-        eprintln!("skipping the window test: no DISPLAY and no xvfb-run");
+        use std::io::Write as _;
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED window_smoke_under_xvfb: no DISPLAY and no xvfb-run (install xvfb, or run under CI=true to make this a failure)"
+        );
         return;
     }
     let shot = std::env::temp_dir().join(format!("beamlab-window-{}.png", std::process::id()));
@@ -319,4 +326,65 @@ fn window_smoke_under_xvfb() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
+}
+
+#[test]
+fn render_ui_takes_a_lesson_with_no_scene_and_a_lesson_given_as_the_scene() {
+    let dir = std::env::temp_dir().join(format!("beamlab-lesson-render-{}", std::process::id()));
+    let lesson = "scenes/lessons/3-robustness-mistuned.toml";
+    let mut frames = Vec::new();
+    for (name, args) in [
+        (
+            "no-scene",
+            vec!["render", "--ui", "--lesson", lesson, "--step", "2"],
+        ),
+        ("as-scene", vec!["render", lesson, "--ui", "--step", "2"]),
+    ] {
+        let out_dir = dir.join(name);
+        let out = beamlab()
+            .args(&args)
+            .args(["--size", "480x300", "--out"])
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        frames.push(std::fs::read(out_dir.join("frame_0000.png")).unwrap());
+    }
+    // the same lesson step either way, and the headless frames are deterministic
+    assert!(frames[0] == frames[1], "the two ways draw the same picture");
+    // --time is checked against the step's own run (lesson 8's step 5 runs
+    // 8 s on a 4 s base scene)
+    let out = beamlab()
+        .args([
+            "render",
+            "--ui",
+            "--lesson",
+            "scenes/lessons/8-feedforward-against-feedback.toml",
+        ])
+        .args(["--step", "5", "--time", "6", "--size", "320x200", "--out"])
+        .arg(dir.join("late"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // a lesson is not a scene to render without the sandbox, and nothing at all is refused
+    for args in [vec!["render", lesson], vec!["render"]] {
+        let out = beamlab()
+            .args(&args)
+            .arg("--out")
+            .arg(dir.join("refused"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(e.contains("--ui"), "{args:?}: {e}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,5 +1,5 @@
 //! `beamlab shaper`, `compare` and `simulate` on the shaping scenes: the
-//! JSON shapes of interface.md, the seed's experiment (shaping.md §7), the
+//! JSON shapes of docs/formats.md, the seed's experiment (docs/shaping.md §7), the
 //! two-mode shaper, per-axis against common shaping on a circle, and exit
 //! code 2 with a message for every kind of bad shaper or motion input.
 
@@ -144,7 +144,7 @@ fn compare_reproduces_the_seed_experiment() {
     }
     let pct = |i: usize| rows[i]["residual_pct"].as_f64().unwrap();
     let unshaped = rows[0]["residual_m"].as_f64().unwrap();
-    // shaping.md §7 (the independent oracle, residual as defined in §5):
+    // docs/shaping.md §7 (the independent oracle, residual as defined in §5):
     // 69.30 mm unshaped; ZV, ZVD and ZVDD leave 2.07, 1.74 and 1.47 % of it
     assert!(
         (unshaped - 0.06930).abs() < 0.01 * 0.06930,

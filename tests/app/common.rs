@@ -11,10 +11,16 @@ use beamlab::scene::edit::SceneDoc;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
-/// What the harness holds: the sandbox and the scene it shows.
+/// What the harness holds: the sandbox (and the scene it shows).
 pub struct TestApp {
     pub sandbox: Sandbox,
-    pub scene: Scene,
+}
+
+impl TestApp {
+    /// The scene the sandbox shows now.
+    pub fn scene(&self) -> &Scene {
+        self.sandbox.scene()
+    }
 }
 
 pub fn scene_path(name: &str) -> PathBuf {
@@ -29,18 +35,18 @@ pub fn harness(name: &str) -> Harness<'static, TestApp> {
     let path = scene_path(name);
     let (doc, scene) = SceneDoc::open(&path).expect("the preset opens");
     let ctx = egui::Context::default();
-    let mut sandbox = Sandbox::new(doc, &scene, ctx, Some(path));
+    let mut sandbox = Sandbox::new(doc, scene, ctx, Some(path));
     sandbox.view.playing = false;
     Harness::builder()
         .with_size(egui::vec2(1280.0, 1800.0))
         .with_max_steps(50)
         .build_ui_state(
             |ui, app: &mut TestApp| {
-                app.sandbox.update(&mut app.scene);
-                let name = app.scene.name.clone();
+                app.sandbox.update();
+                let name = app.scene().name.clone();
                 app.sandbox.ui(ui, &name);
             },
-            TestApp { sandbox, scene },
+            TestApp { sandbox },
         )
 }
 
@@ -59,7 +65,7 @@ pub fn frames_until(h: &mut Harness<'static, TestApp>, mut done: impl FnMut(&Tes
 /// Computes the whole run (by scrubbing to its end) and returns max |tip x|
 /// after `after_s`, from the plotted samples.
 pub fn plotted_residual_m(h: &mut Harness<'static, TestApp>, after_s: f64) -> f64 {
-    let end = h.state().scene.duration_s;
+    let end = h.state().scene().duration_s;
     h.state_mut()
         .sandbox
         .view

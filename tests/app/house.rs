@@ -1,7 +1,9 @@
 //! The house rules that a reader checks by eye, checked here by reading the
 //! sources: the `use` edges between source files (`crate::`, `super::`,
-//! `beamlab::`) form no loop, in the library and in the binary; no function
-//! outside the tests is over 100 lines, and no source file over 600.
+//! `beamlab::`) form no loop, in the core crate, the app's library and its
+//! binary; no function outside the tests is over 100 lines, and no source
+//! file over 600; and the core crate's dependency tree (Cargo.lock) holds
+//! no GPU, window or widget crate.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -337,4 +339,66 @@ fn the_length_counter_counts_a_function_and_skips_braces_in_text() {
         "{:?}",
         code_lines(text)
     );
+}
+
+/// The packages `name` depends on, transitively, as Cargo.lock records them
+/// (normal, build and dev dependencies alike: the lock does not tell them
+/// apart, so this is the widest tree).
+fn lock_tree(lock: &str, name: &str) -> BTreeSet<String> {
+    let mut deps: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for pkg in lock.split("[[package]]").skip(1) {
+        let field = |k: &str| {
+            pkg.lines()
+                .find_map(|l| l.strip_prefix(&format!("{k} = \"")))
+                .map(|v| v.trim_end_matches('"').to_string())
+        };
+        let Some(n) = field("name") else { continue };
+        let list = pkg
+            .split("dependencies = [")
+            .nth(1)
+            .and_then(|d| d.split(']').next())
+            .unwrap_or("")
+            .lines()
+            .filter_map(|l| l.trim().trim_end_matches(',').strip_prefix('"'))
+            .map(|d| d.split([' ', '"']).next().unwrap_or("").to_string())
+            .collect();
+        deps.entry(n).or_default().extend::<Vec<String>>(list);
+    }
+    let mut seen = BTreeSet::new();
+    let mut todo = vec![name.to_string()];
+    while let Some(p) = todo.pop() {
+        for d in deps.get(&p).into_iter().flatten() {
+            if seen.insert(d.clone()) {
+                todo.push(d.clone());
+            }
+        }
+    }
+    seen
+}
+
+#[test]
+fn the_core_crate_has_no_gpu_window_or_widget_crate_in_its_tree() {
+    let lock =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.lock")).unwrap();
+    let core = lock_tree(&lock, "beamlab-core");
+    assert!(
+        core.contains("nalgebra") && core.contains("toml"),
+        "the tree was read: {core:?}"
+    );
+    let app = lock_tree(&lock, "beamlab");
+    assert!(
+        app.contains("wgpu") && app.contains("egui"),
+        "the app's tree has them"
+    );
+    for gpu in [
+        "wgpu",
+        "wgpu-core",
+        "egui",
+        "epaint",
+        "winit",
+        "naga",
+        "egui-wgpu",
+    ] {
+        assert!(!core.contains(gpu), "beamlab-core depends on {gpu}");
+    }
 }

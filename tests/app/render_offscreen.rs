@@ -11,7 +11,7 @@ fn scene() -> beamlab::scene::Scene {
     let mut s =
         beamlab::scene::load(std::path::Path::new("scenes/seed-1d-beam.toml"), &[]).unwrap();
     // iso: the strip bends in its thin direction, so the front view sees only its edge
-    s.view.camera = "iso".into();
+    s.view.camera = beamlab::scene::CameraPreset::Iso;
     s
 }
 

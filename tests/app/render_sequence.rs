@@ -37,7 +37,7 @@ fn tip_pixel_matches_the_projected_simulated_tip() {
         ("scenes/3d-circle-per-axis.toml", "front"),
     ] {
         let mut scene = load(path);
-        scene.view.camera = camera.into();
+        scene.view.camera = beamlab::scene::CameraPreset::parse(camera).unwrap();
         scene.view.exaggeration = 3.0;
         let opts = SequenceOptions {
             from_s: 0.2,

@@ -25,18 +25,18 @@ fn tip_rate_feedback_is_chosen_tuned_and_its_spillover_shown() {
     let mut h = harness("feedback-pd.toml");
     beamlab::ui::open_sections(&h.ctx, &[("hub".to_string(), true)]);
     h.run_steps(3);
-    // PD alone: control.md's 3.5508 Hz, ζ 0.0127
+    // PD alone: docs/control.md's 3.5508 Hz, ζ 0.0127
     assert!(
         pole_line(&h, "mode 1").contains("3.5508") && pole_line(&h, "mode 1").contains("+0.0127")
     );
     h.get_by_label("pd+srf").click();
     h.run_steps(3);
     let app = h.state();
-    assert!(app.sandbox.doc.text().contains("pd+srf"));
+    assert!(app.sandbox.doc().text().contains("pd+srf"));
     let Some(beamlab::model::Servo {
         tip_rate_gain_n_s_per_m: g,
         ..
-    }) = (match app.scene.params.hub.drive {
+    }) = (match app.scene().params.hub.drive {
         beamlab::model::Drive::Force { servo } => servo,
         _ => None,
     })
@@ -59,7 +59,7 @@ fn tip_rate_feedback_is_chosen_tuned_and_its_spillover_shown() {
         .clone()
         .expect("a pole map");
     assert!(map.swept.contains("tip-rate gain 10"));
-    let want = beamlab::model::feedback::closed_loop_poles(&h.state().scene.params)
+    let want = beamlab::model::feedback::closed_loop_poles(&h.state().scene().params)
         .unwrap()
         .unwrap();
     let m1 = &want[0];
@@ -79,7 +79,7 @@ fn tip_rate_feedback_is_chosen_tuned_and_its_spillover_shown() {
     // 20 N·s/m: mode 3 unstable, and the warning says so
     type_into(&mut h, "tip-rate gain", "20");
     let app = h.state();
-    assert!(app.sandbox.doc.text().contains("gain = 20"));
+    assert!(app.sandbox.doc().text().contains("gain = 20"));
     assert!(
         app.sandbox
             .view
@@ -93,7 +93,7 @@ fn tip_rate_feedback_is_chosen_tuned_and_its_spillover_shown() {
     h.get_by_label("lqr").click();
     h.run_steps(3);
     assert!(h.query_by_label("weight: force").is_some());
-    let poles = beamlab::model::feedback::closed_loop_poles(&h.state().scene.params)
+    let poles = beamlab::model::feedback::closed_loop_poles(&h.state().scene().params)
         .unwrap()
         .unwrap();
     assert!(poles.iter().all(|p| !p.unstable()));
@@ -153,7 +153,7 @@ fn the_compare_panel_holds_controllers_beside_shapers() {
             "shaper.kind",
             "\"zv\"",
         )]));
-    common::frames_until(&mut h, |a| a.scene.shaper.name() == "zv");
+    common::frames_until(&mut h, |a| a.scene().shaper.name() == "zv");
     let c = &mut h.state_mut().sandbox.view.compare;
     c.extra = ["none@pd+srf", "none@lqr", "zv@lqr"]
         .iter()
@@ -244,13 +244,13 @@ fn a_force_drive_starts_at_control_mds_servo_and_the_fields_say_its_units() {
     h.get_by_label("force").click();
     h.run_steps(3);
     let app = h.state();
-    let beamlab::model::Drive::Force { servo: Some(s) } = app.scene.params.hub.drive else {
+    let beamlab::model::Drive::Force { servo: Some(s) } = app.scene().params.hub.drive else {
         panic!(
             "not a force-driven hub with a servo: {:?}",
-            app.scene.params.hub.drive
+            app.scene().params.hub.drive
         );
     };
-    // control.md §3: k_p = 2000 N/m, k_d = 80 N·s/m
+    // docs/control.md §3: k_p = 2000 N/m, k_d = 80 N·s/m
     assert_eq!((s.kp_n_per_m, s.kd_n_s_per_m), (2000.0, 80.0));
     // the servo fields now shown carry the schema's units
     for key in ["hub.servo.kp", "hub.servo.kd", "hub.mass"] {

@@ -23,7 +23,7 @@ fn a_click_on_the_map_runs_that_true_beam_under_the_nominal_design() {
     let maps = e.maps.as_ref().unwrap();
     assert_eq!(e.shaper, "zv", "the scene's shaper is mapped first");
     // the design point is a grid point: x = 0 (the middle), tip mass 0 (the
-    // first row); its residuals are shaping.md §7's seed values
+    // first row); its residuals are docs/shaping.md §7's seed values
     assert_eq!(maps.x[5], 0.0);
     assert_eq!(maps.design, [0.0, 0.0]);
     let at = |kind: &str| maps.maps.iter().find(|(n, _)| n == kind).unwrap().1[0][5];
@@ -60,23 +60,23 @@ fn a_click_on_the_map_runs_that_true_beam_under_the_nominal_design() {
     let app = h.state();
     // one screen point is 0.1 % of frequency error and 6e-5 kg here
     assert!(
-        (app.scene.freq_error - x).abs() < 0.002,
+        (app.scene().freq_error - x).abs() < 0.002,
         "{}",
-        app.scene.freq_error
+        app.scene().freq_error
     );
-    let m = app.scene.params.beam.tip_mass_kg;
+    let m = app.scene().params.beam.tip_mass_kg;
     assert!((m - y).abs() < 1.2e-4, "true tip mass {m} kg");
-    assert_eq!(app.scene.design_tip_mass_kg, Some(0.0));
-    assert!(app.sandbox.doc.text().contains("true_tip_mass"));
+    assert_eq!(app.scene().design_tip_mass_kg, Some(0.0));
+    assert!(app.sandbox.doc().text().contains("true_tip_mass"));
     // the design is the nominal beam's; the beam now rings elsewhere
     assert_eq!(app.sandbox.view.shaper.info.impulses, before.impulses);
-    let f1 =
-        beamlab::model::frequencies::natural_modes(&app.scene.params).unwrap()[0].modes[0].freq_hz;
+    let f1 = beamlab::model::frequencies::natural_modes(&app.scene().params).unwrap()[0].modes[0]
+        .freq_hz;
     assert!(
         (f1 / nominal_f1 - 1.0).abs() > 0.01,
         "the true beam's mode 1 moved: {f1} Hz against {nominal_f1} Hz"
     );
-    assert_eq!(app.sandbox.view.explore.truth, [app.scene.freq_error, m]);
+    assert_eq!(app.sandbox.view.explore.truth, [app.scene().freq_error, m]);
     // back to the design beam: the true-beam keys are gone
     h.state_mut()
         .sandbox
@@ -84,7 +84,7 @@ fn a_click_on_the_map_runs_that_true_beam_under_the_nominal_design() {
         .ask(beamlab::ui::action::Action::ExplorePick([0.0, 0.0]));
     h.run_steps(2);
     let app = h.state();
-    assert_eq!(app.scene.freq_error, 0.0);
-    assert_eq!(app.scene.design_tip_mass_kg, None);
-    assert!(!app.sandbox.doc.text().contains("true_tip_mass"));
+    assert_eq!(app.scene().freq_error, 0.0);
+    assert_eq!(app.scene().design_tip_mass_kg, None);
+    assert!(!app.sandbox.doc().text().contains("true_tip_mass"));
 }

@@ -14,7 +14,7 @@ fn shaper_panel_shows_the_designed_shaper() {
     let p = panel_from_scene(&s);
     assert_eq!(p.kind, "zv");
     assert!(p.freq_auto && p.damping_auto);
-    let info = shaper_info(&s, &p);
+    let info = shaper_info(&s, &beamlab::sim::Analysis::of(&s), &p);
     assert!(info.error.is_none(), "{:?}", info.error);
     // auto: tuned to the model's mode 1, which sits at ratio 1 and is cancelled
     assert_eq!(info.impulses.len(), 2);
@@ -34,7 +34,7 @@ fn shaper_panel_shows_the_designed_shaper() {
     let mut off = p.clone();
     off.freq_auto = false;
     off.freq_hz = 1.1 * info.mode1_hz;
-    let mis = shaper_info(&s, &off);
+    let mis = shaper_info(&s, &beamlab::sim::Analysis::of(&s), &off);
     assert!(
         (mis.vibration_pct - 14.9).abs() < 1.0,
         "{}",
@@ -64,12 +64,18 @@ fn shaper_panel_refuses_bad_settings() {
     let mut p = panel_from_scene(&s);
     p.modes = 7;
     assert!(panel_choice(&p, &s).unwrap_err().contains("modes 7"));
-    assert!(shaper_info(&s, &p).error.is_some());
+    assert!(
+        shaper_info(&s, &beamlab::sim::Analysis::of(&s), &p)
+            .error
+            .is_some()
+    );
     let mut p = panel_from_scene(&s);
     p.kind = "ei3-fit".into();
     p.damping_auto = false;
     p.damping = 0.25;
-    let e = shaper_info(&s, &p).error.unwrap();
+    let e = shaper_info(&s, &beamlab::sim::Analysis::of(&s), &p)
+        .error
+        .unwrap();
     assert!(e.contains("[0, 0.2)"), "{e}");
     let mut p = panel_from_scene(&s);
     p.kind = "none".into();
@@ -79,7 +85,7 @@ fn shaper_panel_refuses_bad_settings() {
     let mut p = panel_from_scene(&s);
     p.rounding = true;
     p.rounding_ms = 10.0;
-    let info = shaper_info(&s, &p);
+    let info = shaper_info(&s, &beamlab::sim::Analysis::of(&s), &p);
     assert!((info.impulses[1].0 - 0.14).abs() < 1e-12);
     assert!(
         info.vibration_pct > 0.1,

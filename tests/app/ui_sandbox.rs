@@ -27,7 +27,7 @@ fn choosing_a_shaper_changes_the_plotted_residual() {
     h.get_by_label("Apply to the run").click();
     h.run_steps(3);
     assert_eq!(
-        h.state().scene.shaper.kind.as_ref().map(|k| k.name()),
+        h.state().scene().shaper.kind.as_ref().map(|k| k.name()),
         Some("zv".to_string())
     );
     let shaped = plotted_residual_m(&mut h, 1.0);
@@ -43,14 +43,14 @@ fn choosing_a_shaper_changes_the_plotted_residual() {
 #[test]
 fn a_typed_value_is_applied_or_refused_inline_and_reset_restores_the_preset() {
     let mut h = harness("seed-1d-beam.toml");
-    let preset = h.state().scene.params.clone();
+    let preset = h.state().scene().params.clone();
     h.run_steps(2);
     h.get_by_label("Beam").click();
     h.run_steps(2);
     // not a number: refused before the loader, the scene kept
     type_into(&mut h, "length", "abc");
     assert!(h.query_by_label_contains("is not a number").is_some());
-    assert_eq!(h.state().scene.params, preset);
+    assert_eq!(h.state().scene().params, preset);
     // out of range: refused by the loader with what is allowed
     type_into(&mut h, "length", "-0.2");
     assert!(
@@ -58,10 +58,10 @@ fn a_typed_value_is_applied_or_refused_inline_and_reset_restores_the_preset() {
         "{:?}",
         h.state().sandbox.view.scene.errors
     );
-    assert_eq!(h.state().scene.params, preset);
+    assert_eq!(h.state().scene().params, preset);
     // a good value: applied, the modes recomputed (f1 ∝ 1/L²)
     type_into(&mut h, "length", "0.3");
-    let s = &h.state().scene;
+    let s = h.state().scene();
     assert_eq!(s.params.beam.length_m, 0.3);
     let f1 = h.state().sandbox.view.scene.modes[0].freq_hz;
     let f1_preset = 3.564;
@@ -69,13 +69,13 @@ fn a_typed_value_is_applied_or_refused_inline_and_reset_restores_the_preset() {
         (f1 / f1_preset - (0.45f64 / 0.3).powi(2)).abs() < 0.01,
         "f1 = {f1}"
     );
-    assert!(h.state().sandbox.doc.modified);
-    assert!(h.state().sandbox.doc.text().contains("length = 0.3"));
+    assert!(h.state().sandbox.doc().modified);
+    assert!(h.state().sandbox.doc().text().contains("length = 0.3"));
     // reset to preset: the file as it is on disk
     h.get_by_label("reset to preset").click();
     h.run_steps(3);
-    assert_eq!(h.state().scene.params, preset);
-    assert!(!h.state().sandbox.doc.modified);
+    assert_eq!(h.state().scene().params, preset);
+    assert!(!h.state().sandbox.doc().modified);
 }
 
 #[test]
@@ -106,16 +106,16 @@ fn a_path_drawn_on_the_canvas_becomes_the_motion_and_moves_the_hub() {
     h.run_steps(3);
     let app = h.state();
     assert_eq!(app.sandbox.view.canvas.error, None);
-    let MotionSpec::Drawn { points_m, .. } = &app.scene.motion else {
-        panic!("the motion is {:?}", app.scene.motion);
+    let MotionSpec::Drawn { points_m, .. } = &app.scene().motion else {
+        panic!("the motion is {:?}", app.scene().motion);
     };
     assert!(points_m.len() >= 10, "{} points", points_m.len());
     let last = *points_m.last().unwrap();
     // the path leaves the X axis: the model became spatial
-    assert_eq!(app.scene.params.kind, beamlab::model::ModelKind::Spatial);
+    assert_eq!(app.scene().params.kind, beamlab::model::ModelKind::Spatial);
     assert!(last[1] - points_m[0][1] > 0.02, "{points_m:?}");
     // the run is long enough for the drawn path, and the hub ends at its end
-    let end = app.scene.duration_s;
+    let end = app.scene().duration_s;
     h.state_mut().sandbox.view.ask(Action::Seek(end));
     frames_until(&mut h, |a| a.sandbox.snapshot().t_s >= end - 0.01);
     let hub = h.state().sandbox.snapshot().point.hub_m;
@@ -128,9 +128,9 @@ fn a_path_drawn_on_the_canvas_becomes_the_motion_and_moves_the_hub() {
     h.run_steps(3);
     assert!(h.state().sandbox.view.canvas.points.is_empty());
     assert!(
-        matches!(h.state().scene.motion, MotionSpec::Hold { .. }),
+        matches!(&h.state().scene().motion, MotionSpec::Hold { .. }),
         "{:?}",
-        h.state().scene.motion
+        h.state().scene().motion
     );
     // and Ctrl+Shift+Z brings it back
     h.key_press_modifiers(
@@ -138,7 +138,10 @@ fn a_path_drawn_on_the_canvas_becomes_the_motion_and_moves_the_hub() {
         egui::Key::Z,
     );
     h.run_steps(3);
-    assert!(matches!(h.state().scene.motion, MotionSpec::Drawn { .. }));
+    assert!(matches!(
+        &h.state().scene().motion,
+        MotionSpec::Drawn { .. }
+    ));
 }
 
 #[test]
@@ -158,8 +161,8 @@ fn waypoints_are_added_moved_and_undone_with_the_keyboard() {
         h.run_steps(2);
     }
     let app = h.state();
-    let MotionSpec::Path { points_m, .. } = &app.scene.motion else {
-        panic!("the motion is {:?}", app.scene.motion);
+    let MotionSpec::Path { points_m, .. } = &app.scene().motion else {
+        panic!("the motion is {:?}", app.scene().motion);
     };
     assert_eq!(points_m.len(), 3);
     // snapped to the 10 mm grid
@@ -170,7 +173,7 @@ fn waypoints_are_added_moved_and_undone_with_the_keyboard() {
     }
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(3);
-    let MotionSpec::Path { points_m, .. } = &h.state().scene.motion else {
+    let MotionSpec::Path { points_m, .. } = &h.state().scene().motion else {
         panic!()
     };
     assert_eq!(points_m.len(), 2);
@@ -179,7 +182,7 @@ fn waypoints_are_added_moved_and_undone_with_the_keyboard() {
         egui::Key::Z,
     );
     h.run_steps(3);
-    let MotionSpec::Path { points_m, .. } = &h.state().scene.motion else {
+    let MotionSpec::Path { points_m, .. } = &h.state().scene().motion else {
         panic!()
     };
     assert_eq!(points_m.len(), 3);
@@ -232,14 +235,14 @@ fn jogging_on_the_canvas_moves_the_hub_with_the_shaper_delay() {
 #[test]
 fn a_failing_file_leaves_the_scene_and_says_why() {
     let mut h = harness("seed-1d-beam.toml");
-    let before = h.state().scene.params.clone();
+    let before = h.state().scene().params.clone();
     let dir = std::env::temp_dir().join(format!("beamlab-ui-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "[beam]\nlength = -3\n").unwrap();
     h.state_mut().sandbox.view.ask(Action::Open(bad.clone()));
     h.run_steps(3);
-    assert_eq!(h.state().scene.params, before);
+    assert_eq!(h.state().scene().params, before);
     let notice = h.state().sandbox.view.notice.clone().unwrap_or_default();
     assert!(
         notice.contains("bad.toml") && notice.contains("beam.length"),
@@ -255,10 +258,10 @@ fn a_failing_file_leaves_the_scene_and_says_why() {
     h.get_by_label("Overwrite").click();
     h.run_steps(3);
     let saved = std::fs::read_to_string(&target).unwrap();
-    assert_eq!(saved, h.state().sandbox.doc.text());
+    assert_eq!(saved, h.state().sandbox.doc().text());
     assert_eq!(
         beamlab::scene::load(&target, &[]).unwrap().params,
-        h.state().scene.params
+        h.state().scene().params
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -267,7 +270,7 @@ fn a_failing_file_leaves_the_scene_and_says_why() {
 fn a_run_that_diverges_shows_a_banner_whose_undo_recovers() {
     use beamlab::scene::edit::Edit;
     let mut h = harness("3d-round-rod.toml");
-    let good = h.state().scene.params.clone();
+    let good = h.state().scene().params.clone();
     // a 3 m hub jump in 50 ms: far past what the cubic model can follow
     h.state_mut().sandbox.view.ask(Action::Edit(vec![
         Edit::set("motion.to", "[3.0, 0.0]"),
@@ -286,7 +289,7 @@ fn a_run_that_diverges_shows_a_banner_whose_undo_recovers() {
     // undo the change: the scene before it, running cleanly
     h.get_by_label("Undo the last change").click();
     h.run_steps(3);
-    assert_eq!(h.state().scene.params, good);
+    assert_eq!(h.state().scene().params, good);
     h.state_mut().sandbox.view.ask(Action::Seek(2.0));
     frames_until(&mut h, |a| a.sandbox.snapshot().t_s >= 2.0 - 1e-9);
     h.run_steps(2);
@@ -319,7 +322,7 @@ fn compare_runs_up_to_four_variants_drawn_plotted_and_tabled() {
     h.run_steps(2);
     assert_eq!(h.state().sandbox.variant_snapshots().len(), 4);
     // every variant is a beam in the picture and a curve in the tip plot
-    let end = h.state().scene.duration_s;
+    let end = h.state().scene().duration_s;
     h.state_mut().sandbox.view.ask(Action::Seek(end));
     frames_until(&mut h, |a| {
         a.sandbox
@@ -329,7 +332,7 @@ fn compare_runs_up_to_four_variants_drawn_plotted_and_tabled() {
     });
     h.run_steps(2);
     let app = h.state_mut();
-    let frame = app.sandbox.frame(&app.scene.clone());
+    let frame = app.sandbox.frame();
     assert_eq!(frame.beams.len(), 4);
     // each beam is labelled by its shaper at its tip
     let labels = app.sandbox.beam_labels();
@@ -365,7 +368,7 @@ fn closing_with_unsaved_edits_asks_and_saves_or_discards() {
     h.get_by_label("Beam").click();
     h.run_steps(2);
     type_into(&mut h, "length", "0.4");
-    assert!(h.state().sandbox.doc.modified);
+    assert!(h.state().sandbox.doc().modified);
     // edited: asked first; Cancel stays
     assert!(!h.state_mut().sandbox.request_close());
     h.run_steps(2);
@@ -421,7 +424,7 @@ fn auto_f_and_zeta_show_the_values_the_shaper_is_designed_at() {
     ] {
         let mut h = harness(scene);
         h.run_steps(3);
-        let modes = natural_modes(&h.state().scene.params).unwrap();
+        let modes = natural_modes(&h.state().scene().params).unwrap();
         let hz = |a: usize| {
             let f = modes[a].modes[0].freq_hz;
             let digits = (3 - f.log10().floor() as i32).clamp(0, 6) as usize;
@@ -486,10 +489,10 @@ fn a_quarter_circle_drawn_with_snap_on_stays_a_circle() {
     h.run_steps(3);
     let app = h.state();
     assert_eq!(app.sandbox.view.canvas.error, None);
-    assert!(matches!(app.scene.motion, MotionSpec::Drawn { .. }));
+    assert!(matches!(&app.scene().motion, MotionSpec::Drawn { .. }));
     let o = to_world(egui::pos2(ox, oy));
     let r_m = r_px as f64 / scale_px_per_m;
-    let (planned, _) = beamlab::app::command_paths(&app.scene);
+    let (planned, _) = beamlab::app::command_paths(app.scene(), app.sandbox.analysis());
     assert!(planned.len() > 100);
     let worst = planned
         .iter()
@@ -616,12 +619,12 @@ fn presentation_mode_is_driven_by_the_keyboard() {
     );
     // 2: ZV, designed at the model's mode 1, and the readout says so
     h.key_press(egui::Key::Num2);
-    frames_until(&mut h, |a| a.scene.shaper.kind.is_some());
+    frames_until(&mut h, |a| a.scene().shaper.kind.is_some());
     h.run_steps(3);
-    assert_eq!(h.state().scene.shaper.name(), "zv");
-    let f1 = beamlab::model::frequencies::natural_modes(&h.state().scene.params).unwrap()[0].modes
-        [0]
-    .freq_hz;
+    assert_eq!(h.state().scene().shaper.name(), "zv");
+    let f1 = beamlab::model::frequencies::natural_modes(&h.state().scene().params).unwrap()[0]
+        .modes[0]
+        .freq_hz;
     assert!(
         h.query_by_label(&format!("ZV at {f1:.3} Hz")).is_some(),
         "{:?}",
@@ -633,7 +636,7 @@ fn presentation_mode_is_driven_by_the_keyboard() {
     h.run_steps(2);
     assert_eq!(h.state().sandbox.view.playing, !playing);
     h.key_press(egui::Key::Num1);
-    frames_until(&mut h, |a| a.scene.shaper.kind.is_none());
+    frames_until(&mut h, |a| a.scene().shaper.kind.is_none());
     h.key_press(egui::Key::F11);
     h.run_steps(3);
     assert!(!h.state().sandbox.view.present);
@@ -656,8 +659,11 @@ fn a_lesson_opens_from_the_menu_and_walks_its_steps() {
         h.query_by_label("A quick move, no shaping").is_some(),
         "the card shows step 1"
     );
-    assert!(h.state().scene.shaper.kind.is_none(), "step 1 is unshaped");
-    let duration = |h: &Harness<'static, TestApp>| match &h.state().scene.motion {
+    assert!(
+        h.state().scene().shaper.kind.is_none(),
+        "step 1 is unshaped"
+    );
+    let duration = |h: &Harness<'static, TestApp>| match &h.state().scene().motion {
         MotionSpec::Move { duration_s, .. } => duration_s.expect("a timed move"),
         other => panic!("{other:?}"),
     };
@@ -697,7 +703,7 @@ fn the_3d_view_paints_the_picture_callback_over_the_central_panel() {
     // the picture's frame (the window makes one before each egui pass)
     // gives the view its overlay text
     let app = h.state_mut();
-    let _ = app.sandbox.frame(&app.scene);
+    let _ = app.sandbox.frame();
     h.run_steps(1);
     let rect = h.state().sandbox.view3d.rect;
     let ours = |c: &egui::epaint::ClippedShape| match &c.shape {
@@ -812,14 +818,14 @@ fn the_mistune_slider_moves_the_true_beam_not_the_design() {
     h.state_mut().sandbox.view.ask(Action::Mistune(10.0));
     h.run_steps(3);
     let app = h.state();
-    assert!((app.scene.freq_error - 0.1).abs() < 1e-12);
+    assert!((app.scene().freq_error - 0.1).abs() < 1e-12);
     assert!((app.sandbox.view.shaper.mistune_pct - 10.0).abs() < 1e-9);
     let info = &app.sandbox.view.shaper.info;
     assert_eq!(info.impulses, before.impulses, "the design is unchanged");
     let r = info.true_ratios[0];
     assert!((r - 1.1).abs() < 1e-6, "mode 1 at {r} × f_design");
     // V of the shaper's impulses at the true mode 1, by its closed form
-    let m1 = beamlab::model::frequencies::natural_modes(&app.scene.params).unwrap()[0].modes[0];
+    let m1 = beamlab::model::frequencies::natural_modes(&app.scene().params).unwrap()[0].modes[0];
     assert!(
         (m1.freq_hz / before.mode1_hz - 1.1).abs() < 1e-6,
         "the beam rings 10 % higher"

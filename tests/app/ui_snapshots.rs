@@ -39,7 +39,7 @@ fn beam_panel_snapshot() {
     let (doc, scene) = open("seed-1d-beam.toml");
     let mut panel = ScenePanel::default();
     panel.refresh(scene_values(&scene, &doc));
-    panel.modes = mode_rows(&scene);
+    panel.modes = mode_rows(&beamlab::sim::Analysis::of(&scene));
     let mut h = Harness::builder()
         .with_size(egui::vec2(330.0, 560.0))
         .wgpu()
@@ -60,7 +60,7 @@ fn beam_panel_snapshot() {
 fn shaper_panel_snapshot() {
     let (_, scene) = open("seed-zv-shaped.toml");
     let mut p = panel_from_scene(&scene);
-    p.info = shaper_info(&scene, &p);
+    p.info = shaper_info(&scene, &beamlab::sim::Analysis::of(&scene), &p);
     let mut h = Harness::builder()
         .with_size(egui::vec2(330.0, 540.0))
         .wgpu()
@@ -78,7 +78,7 @@ fn shaper_panel_snapshot() {
 fn canvas_snapshot() {
     let (_, scene) = open("3d-circle-per-axis.toml");
     let mut c = Canvas::default();
-    let (planned, shaped) = command_paths(&scene);
+    let (planned, shaped) = command_paths(&scene, &beamlab::sim::Analysis::of(&scene));
     c.planned = planned;
     c.shaped = shaped;
     c.center_m = [0.0, 0.0];

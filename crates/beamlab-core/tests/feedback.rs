@@ -1,4 +1,4 @@
-//! Feedback on the force-driven hub (shared/spec/control.md): the closed-loop
+//! Feedback on the force-driven hub (docs/control.md): the closed-loop
 //! poles against the spec's independent reference numbers, and against the
 //! simulated response to a knock at the tip, fitted here by a matrix-pencil
 //! method that shares nothing with the eigen-solve.
@@ -11,7 +11,7 @@ use nalgebra::{Complex, DMatrix};
 mod fit;
 use fit::{assert_rings_at, knock_response_of, pencil_poles};
 
-/// control.md §3: P0, n = 6, ζ = 0.0075, k_p = 2000 N/m, k_d = 80 N·s/m.
+/// docs/control.md §3: P0, n = 6, ζ = 0.0075, k_p = 2000 N/m, k_d = 80 N·s/m.
 fn spec_params(g_v: f64) -> ModelParams {
     let mut p = ModelParams::p0_planar();
     p.beam.modes = 6;

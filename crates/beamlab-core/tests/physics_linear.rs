@@ -1,6 +1,6 @@
-//! physics.md §6 tests 1–11 and 13: modal constants, frequencies, buckling,
+//! docs/physics.md §6 tests 1–11 and 13: modal constants, frequencies, buckling,
 //! static and step responses, free decay, energy and momentum, dt-independence,
-//! 3D symmetry. Every expected number comes from shared/spec/physics.md.
+//! 3D symmetry. Every expected number comes from docs/physics.md.
 
 use beamlab_core::model::frequencies::{free_hub_matrices, natural_modes};
 use beamlab_core::model::galerkin::Galerkin;

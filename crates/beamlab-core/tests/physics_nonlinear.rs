@@ -1,4 +1,4 @@
-//! physics.md §6 tests 12, 14 and 15: the ZV-shaped S-curve, the static cubic
+//! docs/physics.md §6 tests 12, 14 and 15: the ZV-shaped S-curve, the static cubic
 //! model against the elastica, whirl, the planar backbone, energy drift, and the
 //! cubic tensors against an independent field-quadrature energy.
 
@@ -58,7 +58,7 @@ fn t12_zv_shaped_scurve() {
         "unshaped residual {} mm",
         unshaped * 1e3
     );
-    // the two ZV impulses, written here from shaping.md §2
+    // the two ZV impulses, written here from docs/shaping.md §2
     let k = (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp();
     let (a1, a2) = (1.0 / (1.0 + k), k / (1.0 + k));
     let t2 = 0.5 / (f1 * (1.0 - zeta * zeta).sqrt());

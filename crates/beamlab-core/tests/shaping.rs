@@ -1,4 +1,4 @@
-//! The shaper family against shaping.md §6: amplitudes and times, V at a
+//! The shaper family against docs/shaping.md §6: amplitudes and times, V at a
 //! +10 % frequency error, V at the design frequency, insensitivity, the
 //! smoothing estimate, the curve-fit EI humps, convolution, rounding, and the
 //! errors for invalid requests.

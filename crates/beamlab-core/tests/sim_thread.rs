@@ -7,11 +7,19 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use beamlab_core::sim::run::run_scene;
-use beamlab_core::sim::thread::{SimCommand, SimThread, Snapshot};
+use beamlab_core::sim::thread::{Program, SimCommand, SimThread, Snapshot};
 
 fn scene(path: &str, set: &[&str]) -> beamlab_core::scene::Scene {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     beamlab_core::scene::load(std::path::Path::new(path), &set).unwrap()
+}
+
+/// Waits until the thread has handled every command sent before this: the
+/// thread takes commands in order, so once the speed `marker` sent last
+/// shows in a snapshot, the ones before it were handled too.
+fn handled(t: &SimThread, marker: f64) -> Arc<Snapshot> {
+    assert!(t.send(SimCommand::SetSpeed(marker)));
+    wait(t, |s| s.speed == marker)
 }
 
 /// Waits (up to 10 s) until the snapshot satisfies `done`.
@@ -93,13 +101,13 @@ fn commands_in_snapshots_out() {
     assert!(t.send(SimCommand::SetSpeed(100.0)));
     wait(&t, |s| s.speed == 4.0);
     // a new scene restarts the run with a new generation
-    assert!(t.send(SimCommand::Load(Box::new(scene(
+    assert!(t.send(SimCommand::Load(Box::new(Program::of(scene(
         concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../scenes/seed-1d-beam.toml"
         ),
         &[]
-    )))));
+    ))))));
     let loaded = wait(&t, |s| s.generation == 1);
     assert_eq!(loaded.t_s, 0.0);
     assert!(
@@ -126,13 +134,13 @@ fn a_divergence_is_an_error_not_a_crash() {
     assert!(e.contains("diverged") || e.contains("exceeds"), "{e}");
     assert!(!failed.playing);
     // the thread is alive: a gentler scene runs
-    assert!(t.send(SimCommand::Load(Box::new(scene(
+    assert!(t.send(SimCommand::Load(Box::new(Program::of(scene(
         concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../scenes/3d-round-rod.toml"
         ),
         &[]
-    )))));
+    ))))));
     let ok = wait(&t, |s| s.generation == 1 && s.error.is_none());
     assert_eq!(ok.t_s, 0.0);
     t.shutdown();
@@ -159,10 +167,10 @@ fn a_panic_inside_a_run_is_an_error_and_reset_recovers() {
         e.contains("panicked") && e.contains("a bug in the model"),
         "{e}"
     );
-    // play is refused while the error stands
+    // play is refused while the error stands (asserted once the thread has
+    // handled it, not after a sleep it might outlast)
     assert!(t.send(SimCommand::Play));
-    std::thread::sleep(Duration::from_millis(50));
-    assert!(!t.snapshot().playing);
+    assert!(!handled(&t, 2.0).playing);
     // the thread survived: reset runs the scene again, to the same numbers
     assert!(t.send(SimCommand::Reset));
     assert!(t.send(SimCommand::Seek(1.0)));

@@ -11,17 +11,17 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::frame::scene_camera;
-use crate::model::frequencies::natural_modes;
 use crate::render::Camera;
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, SceneDoc};
+use crate::sim::Analysis;
 use crate::sim::thread::Snapshot;
 use crate::ui::action::Action;
 use crate::ui::view3d::JogInput;
 use crate::ui::{ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
 
 use super::physics::Physics;
-use super::variants::variant_scenes;
+use super::session::Session;
 
 /// The tip speed a "tap the tip" gives the beam's own mass (m/s): a knock
 /// that shows on any beam.
@@ -36,10 +36,12 @@ pub struct Sandbox {
     pub view: ViewState,
     /// The physics threads, one per variant.
     pub(super) physics: Physics,
-    /// The scene's text, edited by the panels.
-    pub doc: SceneDoc,
-    /// Earlier texts of the scene, for "undo the last change".
-    scene_undo: Vec<String>,
+    /// The scene's text, the scene and its analysis.
+    session: Session,
+    /// This frame's snapshot of every variant's run, the scene's first:
+    /// taken once per frame, so that the plots, the status and the picture
+    /// show one instant.
+    snaps: Vec<Arc<Snapshot>>,
     /// The 3D view's camera.
     pub camera: Camera,
     /// egui's context, for the physics threads' repaint requests.
@@ -68,21 +70,21 @@ impl Sandbox {
     /// to preset" opens.
     pub fn new(
         doc: SceneDoc,
-        scene: &Scene,
+        scene: Scene,
         ctx: egui::Context,
         scene_path: Option<PathBuf>,
     ) -> Self {
         let mut view = ViewState::new(scene.view.exaggeration);
-        view.compare = default_compare(scene);
-        let variants = variant_scenes(scene, &doc, &view.compare.specs())
-            .unwrap_or_else(|_| vec![(scene.shaper.name(), scene.clone())]);
-        let physics = Physics::start(variants, view.compare.side_by_side, repaint_with(&ctx));
+        view.compare = default_compare(&scene);
+        let camera = scene_camera(&scene);
+        let session = Session::new(doc, scene);
+        let physics = Physics::new(view.compare.side_by_side, repaint_with(&ctx));
         let mut sb = Self {
             view,
             physics,
-            doc,
-            scene_undo: Vec::new(),
-            camera: scene_camera(scene),
+            session,
+            snaps: Vec::new(),
+            camera,
             ctx,
             view_jog: None,
             title: None,
@@ -97,21 +99,37 @@ impl Sandbox {
         sb.view.presets = scene_presets();
         sb.view.lesson.available = lesson_list();
         sb.view.scene.file_path = sb
-            .doc
+            .doc()
             .path
             .as_ref()
             .map(|p| p.display().to_string())
             .unwrap_or_else(|| "my-scene.toml".into());
-        sb.sync_panels(scene);
+        sb.restart();
+        sb.sync_panels();
         sb.view.canvas.fit_view();
-        sb.view.compare.table = sb.compare_variants(scene).1;
+        sb.take_snapshots();
         sb
+    }
+
+    /// The scene's text, as the panels edited it.
+    pub fn doc(&self) -> &SceneDoc {
+        self.session.doc()
+    }
+
+    /// The scene as it now is.
+    pub fn scene(&self) -> &Scene {
+        self.session.scene()
+    }
+
+    /// The scene's analysis (modes, poles, the shaper's design).
+    pub fn analysis(&self) -> &Analysis {
+        self.session.analysis()
     }
 
     /// The window is being closed: true if it may close now; with unsaved
     /// edits, false, and the sandbox asks whether to save them first.
     pub fn request_close(&mut self) -> bool {
-        if self.doc.modified && !self.quit {
+        if self.doc().modified && !self.quit {
             self.view.close_prompt = true;
             false
         } else {
@@ -125,7 +143,7 @@ impl Sandbox {
             crate::ui::CloseAnswer::Save => {
                 self.save(PathBuf::from(self.view.scene.file_path.trim()));
                 // quit only once the edits are on disk; a failed save says why and stays
-                if !self.doc.modified {
+                if !self.doc().modified {
                     self.quit = true;
                 }
                 self.view.close_prompt = self.view.scene.confirm_overwrite.is_some() || !self.quit;
@@ -135,38 +153,77 @@ impl Sandbox {
         }
     }
 
-    /// The scene's own physics thread's latest snapshot.
+    /// The scene's own run as of this frame.
     pub fn snapshot(&self) -> Arc<Snapshot> {
-        self.physics.main().snapshot()
+        self.snaps
+            .first()
+            .cloned()
+            .unwrap_or_else(|| self.physics.main().snapshot())
     }
 
-    /// The latest snapshot of every variant, the scene's first, with its label.
+    /// This frame's snapshot of every variant, the scene's first, with its label.
     pub fn variant_snapshots(&self) -> Vec<(String, Arc<Snapshot>)> {
         self.physics
             .variants
             .iter()
-            .map(|v| (v.label.clone(), v.thread.snapshot()))
+            .zip(&self.snaps)
+            .map(|(v, s)| (v.label.clone(), s.clone()))
             .collect()
     }
 
+    /// Whether every physics thread has published the run of the scene as
+    /// it now is (after an edit, each loads it and publishes its first state).
+    pub fn runs_current(&self) -> bool {
+        self.physics
+            .variants
+            .iter()
+            .all(|v| v.loaded(&v.thread.snapshot()))
+    }
+
+    /// The physics threads' ids, the scene's first.
+    pub fn thread_ids(&self) -> Vec<Option<std::thread::ThreadId>> {
+        self.physics
+            .variants
+            .iter()
+            .map(|v| v.thread.id())
+            .collect()
+    }
+
+    /// Takes this frame's snapshots, one per variant.
+    fn take_snapshots(&mut self) {
+        self.snaps = self
+            .physics
+            .variants
+            .iter()
+            .map(|v| v.thread.snapshot())
+            .collect();
+    }
+
     /// Everything between two frames: the panels' requests applied, the
-    /// physics told, the status lines written.
-    pub fn update(&mut self, scene: &mut Scene) {
-        self.apply_actions(scene);
-        self.explore(scene, false);
+    /// physics told, this frame's snapshots taken, the status lines written.
+    pub fn update(&mut self) {
+        self.apply_actions();
+        self.explore(false);
         let target = self.view.canvas.jog_target.or(self.view_jog);
         self.jog(target);
-        self.advance(scene);
+        self.take_snapshots();
+        self.advance();
         {
-            let snap = self.physics.main().snapshot();
+            let snap = self.snaps[0].clone();
             self.view.status.truncate(self.status_base);
             self.view.status.push(format!("t = {:7.3} s", snap.t_s));
             self.view.status.push(format!(
                 "tip = {:+8.3} mm",
                 snap.point.tip_deflection_m[0] * 1e3
             ));
-            for (i, v) in self.physics.variants.iter().enumerate().skip(1) {
-                let gs = v.thread.snapshot();
+            for (i, (v, gs)) in self
+                .physics
+                .variants
+                .iter()
+                .zip(&self.snaps)
+                .enumerate()
+                .skip(1)
+            {
                 self.view.status.push(format!(
                     "beam {} ({}) tip = {:+8.3} mm",
                     i + 1,
@@ -184,12 +241,13 @@ impl Sandbox {
 
     /// Applies what the controls asked for since the last frame, in order;
     /// the window's own (a screenshot, a recording) stay queued for it.
-    fn apply_actions(&mut self, scene: &mut Scene) {
+    fn apply_actions(&mut self) {
         for action in std::mem::take(&mut self.view.actions) {
+            let scene = self.session.scene().clone();
             match action {
-                Action::Open(path) => self.open_scene(scene, &path),
-                Action::UndoScene => self.undo_scene(scene),
-                Action::Tap => self.tap(scene),
+                Action::Open(path) => self.open_scene(&path),
+                Action::UndoScene => self.undo_scene(),
+                Action::Tap => self.tap(&scene),
                 Action::Reset => self.reset_run(),
                 Action::Seek(t_s) => self.seek(t_s),
                 Action::Camera(p) => {
@@ -199,24 +257,24 @@ impl Sandbox {
                         scene.params.gravity.axis_sign() as f32,
                     );
                 }
-                Action::Edit(edits) => self.panel_edits(scene, &edits),
+                Action::Edit(edits) => self.panel_edits(&edits),
                 Action::Save(path) => self.save(path),
-                Action::Lesson(request) => self.lesson(scene, request),
-                Action::ShaperEdited => self.shaper_edited(scene),
-                Action::ApplyShaper => self.apply_shaper(scene),
-                Action::Mistune(pct) => self.mistune(scene, pct),
-                Action::Identify => self.identify(scene),
-                Action::UseIdentified(f, z) => self.use_identified(scene, f, z),
-                Action::CommitPath { kind, points_m } => self.commit_path(scene, &kind, &points_m),
+                Action::Lesson(request) => self.lesson(request),
+                Action::ShaperEdited => self.shaper_edited(),
+                Action::ApplyShaper => self.apply_shaper(),
+                Action::Mistune(pct) => self.mistune(pct),
+                Action::Identify => self.identify(&scene),
+                Action::UseIdentified(f, z) => self.use_identified(f, z),
+                Action::CommitPath { kind, points_m } => self.commit_path(&kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),
-                Action::CompareChanged => self.restart(scene),
+                Action::CompareChanged => self.restart(),
                 Action::ExplorePick(at) => {
                     let asked = super::explore::pick_edits(&self.view.explore, at);
-                    self.explore_edits(scene, asked);
+                    self.explore_edits(asked);
                 }
                 Action::ExploreUse(kind) => {
                     let edits = vec![Edit::set("shaper.kind", format!("\"{kind}\""))];
-                    self.explore_edits(scene, (edits, format!("shaper applied: {kind}")));
+                    self.explore_edits((edits, format!("shaper applied: {kind}")));
                 }
                 // the window's: one of each is enough (without a window
                 // nobody takes them)
@@ -347,8 +405,10 @@ fn scene_presets() -> Vec<(String, PathBuf)> {
     out
 }
 
-fn mode_lines(scene: &Scene) -> Vec<String> {
-    let mut lines = match natural_modes(&scene.params) {
+/// The status lines that describe the scene: its first modes per axis and,
+/// with a servo, the closed loop's poles the run rings at.
+fn mode_lines(analysis: &Analysis) -> Vec<String> {
+    let mut lines = match &analysis.modes {
         Ok(axes) => axes
             .iter()
             .flat_map(|a| {
@@ -363,7 +423,7 @@ fn mode_lines(scene: &Scene) -> Vec<String> {
         Err(e) => vec![e.to_string()],
     };
     // with a servo, the poles the run rings at are the closed loop's
-    if let Ok(Some(poles)) = crate::model::feedback::closed_loop_poles(&scene.params) {
+    if let Ok(Some(poles)) = &analysis.closed_loop {
         lines.push("closed loop:".into());
         lines.extend(poles.iter().take(4).map(|p| {
             format!(

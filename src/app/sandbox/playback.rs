@@ -16,7 +16,7 @@ impl Sandbox {
     /// What presentation mode's readouts say: the tip now, the residual of
     /// the scene's shaper from the compare table, the shaper in use.
     pub fn readouts(&self) -> crate::ui::present::Readouts {
-        let point = self.physics.main().snapshot().point;
+        let point = self.snapshot().point;
         let tip_deflection_m = if point.tip_deflection_m[0].abs() >= point.tip_deflection_m[1].abs()
         {
             point.tip_deflection_m[0]
@@ -155,11 +155,11 @@ impl Sandbox {
     }
 
     /// Tells the physics threads what the panels changed.
-    pub(super) fn advance(&mut self, scene: &mut Scene) {
-        scene.view.exaggeration = self.view.exaggeration;
+    pub(super) fn advance(&mut self) {
+        let scene = self.session.scene().clone();
         let ph = &mut self.physics;
         let want = self.view.playing && !self.view.static_shape;
-        let snap = ph.main().snapshot();
+        let snap = self.snaps[0].clone();
         if want && !snap.playing && ph.sent_playing && snap.t_s >= snap.end_s - scene.dt_s {
             // the run reached its end: loop
             ph.send(SimCommand::Reset);
@@ -190,15 +190,10 @@ impl Sandbox {
         self.view.error = ph
             .variants
             .iter()
-            .find_map(|v| {
-                v.thread
-                    .snapshot()
-                    .error
-                    .clone()
-                    .map(|e| (v.label.clone(), e))
-            })
+            .zip(&self.snaps)
+            .find_map(|(v, s)| s.error.clone().map(|e| (v.label.clone(), e)))
             .map(|(label, e)| format!("{e} (variant {label})"));
-        self.show_run(scene, &snap);
+        self.show_run(&scene, &snap);
     }
 
     /// The plots and the canvas from the run so far (the scene's snapshot
@@ -209,8 +204,8 @@ impl Sandbox {
         let step = (n / 8000).max(1);
         let variants = self.physics.variants[1..]
             .iter()
-            .map(|v| {
-                let s = v.thread.snapshot();
+            .zip(&self.snaps[1..])
+            .map(|(v, s)| {
                 let pts = s
                     .history_points()
                     .step_by(step)
@@ -252,8 +247,8 @@ impl Sandbox {
     }
 
     /// The 3D picture of this instant: the scene's beam and the variants'.
-    pub fn frame(&mut self, scene: &Scene) -> crate::render::FrameData {
-        let frame = self.picture(scene);
+    pub fn frame(&mut self) -> crate::render::FrameData {
+        let frame = self.picture();
         let r = self.view3d.rect;
         let aspect = r.width().max(1.0) / r.height().max(1.0);
         self.view3d.texts = crate::render::mesh::overlay_texts(&frame, aspect);
@@ -261,10 +256,14 @@ impl Sandbox {
     }
 
     /// The picture of the runs as they now are, the beams' labels noted.
-    pub(super) fn picture(&mut self, scene: &Scene) -> crate::render::FrameData {
+    pub(super) fn picture(&mut self) -> crate::render::FrameData {
+        // the picture's exaggeration is the view's (its slider), not the file's
+        let mut shown = (**self.session.scene()).clone();
+        shown.view.exaggeration = self.view.exaggeration;
+        let scene = &shown;
         let sign = scene.params.gravity.axis_sign();
         let color_by = self.view.color_by;
-        let snap: Arc<Snapshot> = self.physics.main().snapshot();
+        let snap: Arc<Snapshot> = self.snapshot();
         if self.view.static_shape || snap.centerline.is_empty() {
             self.labels.clear();
             return frame_data(
@@ -273,10 +272,7 @@ impl Sandbox {
                 [0.0; 2],
             );
         }
-        let others: Vec<Arc<Snapshot>> = self.physics.variants[1..]
-            .iter()
-            .map(|v| v.thread.snapshot())
-            .collect();
+        let others: Vec<Arc<Snapshot>> = self.snaps.iter().skip(1).cloned().collect();
         let slot = usize::from(color_by == ColorBy::Deflection);
         if color_by != ColorBy::Solid {
             let now = color_values(scene, color_by, &snap.centerline)

@@ -14,39 +14,25 @@ use super::*;
 impl Sandbox {
     /// Applies edits to the scene if they make a valid one: the run restarts
     /// with the trajectory kept, and a motion longer than the run lengthens it.
-    pub(super) fn apply_edits(
-        &mut self,
-        scene: &mut Scene,
-        edits: &[Edit],
-    ) -> Result<(), EditError> {
-        let before = self.doc.text().to_string();
-        let mut new = self.doc.apply(edits)?;
-        if edits.iter().any(|e| e.key().starts_with("motion"))
-            && let Some(d) = duration_for(&new)
-            && let Ok(longer) = self.doc.apply(&[Edit::set("sim.duration", format!("{d}"))])
-        {
-            new = longer;
-        }
-        self.scene_undo.push(before);
-        *scene = new;
-        self.restart(scene);
-        self.sync_panels(scene);
+    pub(super) fn apply_edits(&mut self, edits: &[Edit]) -> Result<(), EditError> {
+        self.session.apply(edits)?;
+        self.restart();
+        self.sync_panels();
         Ok(())
     }
 
     /// A beam, hub or motion panel's edits; a refusal is shown at the
     /// first edit's key.
-    pub(super) fn panel_edits(&mut self, scene: &mut Scene, batch: &[Edit]) {
+    pub(super) fn panel_edits(&mut self, batch: &[Edit]) {
         let first = batch
             .first()
             .map(|e| e.key().to_string())
             .unwrap_or_default();
-        match self.apply_edits(scene, batch) {
+        match self.apply_edits(batch) {
             Ok(()) => {
                 for e in batch {
                     self.view.scene.errors.remove(e.key());
                 }
-                self.view.scene.refresh(scene_values(scene, &self.doc));
             }
             Err(e) => {
                 let msg = if e.key == first {
@@ -60,14 +46,14 @@ impl Sandbox {
     }
 
     /// A path finished on the canvas becomes the scene's motion.
-    pub(super) fn commit_path(&mut self, scene: &mut Scene, kind: &str, points: &[[f64; 2]]) {
+    pub(super) fn commit_path(&mut self, kind: &str, points: &[[f64; 2]]) {
         // no path (cleared, or undone back to before the first one): the hub holds
         let edits = if points.is_empty() {
             vec![Edit::remove("motion"), Edit::set("motion.kind", "hold")]
         } else {
-            path_edits(scene, &self.doc, kind, points)
+            path_edits(self.session.scene(), self.session.doc(), kind, points)
         };
-        match self.apply_edits(scene, &edits) {
+        match self.apply_edits(&edits) {
             Ok(()) => self.view.canvas.error = None,
             Err(e) => self.view.canvas.error = Some(e.to_string()),
         }
@@ -76,13 +62,13 @@ impl Sandbox {
     /// Saves the scene where the file field says; an existing other file is
     /// only replaced after the user says so, and a failed save changes nothing.
     pub(super) fn save(&mut self, path: PathBuf) {
-        let own = self.doc.path.as_ref() == Some(&path);
+        let own = self.doc().path.as_ref() == Some(&path);
         let confirmed = self.view.scene.overwrite_ok.as_ref() == Some(&path);
         if path.exists() && !own && !confirmed {
             self.view.scene.confirm_overwrite = Some(path);
             return;
         }
-        match self.doc.save(&path) {
+        match self.session.save(&path) {
             Ok(()) => {
                 self.view.scene.message = Some(format!("saved to {}", path.display()));
                 self.view.scene.modified = false;
@@ -96,34 +82,29 @@ impl Sandbox {
     }
 
     /// Takes back the last scene change.
-    pub(super) fn undo_scene(&mut self, scene: &mut Scene) {
-        let Some(text) = self.scene_undo.pop() else {
-            return;
-        };
-        let mut doc = SceneDoc::new(text, self.doc.path.clone());
-        doc.modified = true;
-        if let Ok(s) = doc.scene() {
-            self.doc = doc;
-            *scene = s;
-            self.restart(scene);
-            self.sync_panels(scene);
+    pub(super) fn undo_scene(&mut self) {
+        if self.session.undo() {
+            self.restart();
+            self.sync_panels();
         }
     }
 
     /// Keeps the Explore window's maps current.
-    pub(super) fn explore(&mut self, scene: &mut Scene, block: bool) {
-        self.explore_work
-            .update(&mut self.view.explore, &self.doc, scene, &self.ctx, block);
+    pub(super) fn explore(&mut self, block: bool) {
+        let scene = self.session.scene().clone();
+        self.explore_work.update(
+            &mut self.view.explore,
+            self.session.doc(),
+            &scene,
+            &self.ctx,
+            block,
+        );
     }
 
     /// Applies an Explore pick or its "run it": the edits, and the status
     /// line that says so (a refusal shows in the window).
-    pub(super) fn explore_edits(
-        &mut self,
-        scene: &mut Scene,
-        (edits, status): (Vec<Edit>, String),
-    ) {
-        match self.apply_edits(scene, &edits) {
+    pub(super) fn explore_edits(&mut self, (edits, status): (Vec<Edit>, String)) {
+        match self.apply_edits(&edits) {
             Ok(()) => self.say(status),
             Err(e) => self.view.explore.error = Some(e.to_string()),
         }
@@ -131,16 +112,16 @@ impl Sandbox {
 
     /// Opens the Explore window and waits for its maps (a headless capture:
     /// the picture shows them, whatever the machine's speed).
-    pub fn explore_now(&mut self, scene: &mut Scene) {
+    pub fn explore_now(&mut self) {
         self.view.explore.open = true;
-        self.explore(scene, true);
+        self.explore(true);
     }
 
     /// The mistune slider: the true beam's frequencies `pct` % off the
     /// shaper's design.
-    pub(super) fn mistune(&mut self, scene: &mut Scene, pct: f64) {
+    pub(super) fn mistune(&mut self, pct: f64) {
         let edit = Edit::set("beam.freq_error", format!("{}", pct / 100.0));
-        match self.apply_edits(scene, &[edit]) {
+        match self.apply_edits(&[edit]) {
             Ok(()) => self.say(format!(
                 "true beam: frequencies {pct:+.1} % against the shaper's design"
             )),
@@ -149,16 +130,16 @@ impl Sandbox {
     }
 
     /// The shaper panel's settings changed: its diagram and curves again.
-    pub(super) fn shaper_edited(&mut self, scene: &Scene) {
+    pub(super) fn shaper_edited(&mut self) {
         let p = &mut self.view.shaper;
-        p.info = shaper_info(scene, p);
+        p.info = shaper_info(self.session.scene(), self.session.analysis(), p);
     }
 
     /// Makes the shaper panel's settings the scene's shaper, unless they
     /// cannot be designed (the panel shows why and the run is kept).
-    pub(super) fn apply_shaper(&mut self, scene: &mut Scene) {
+    pub(super) fn apply_shaper(&mut self) {
         let p = &mut self.view.shaper;
-        let edits = match panel_choice(p, scene) {
+        let edits = match panel_choice(p, self.session.scene()) {
             Ok(_) if p.info.error.is_none() => shaper_edits(p),
             // the run is kept as it was; the panel shows why
             Ok(_) => return,
@@ -168,7 +149,7 @@ impl Sandbox {
             }
         };
         let kind = p.kind.clone();
-        match self.apply_edits(scene, &edits) {
+        match self.apply_edits(&edits) {
             Ok(()) => self.say(format!("shaper applied: {kind}")),
             Err(e) => self.view.shaper.info.error = Some(e.to_string()),
         }
@@ -180,8 +161,9 @@ impl Sandbox {
     }
 
     /// Designs the scene's shaper at an identification's f (Hz) and ζ.
-    pub(super) fn use_identified(&mut self, scene: &mut Scene, f: f64, z: f64) {
-        let kind = scene
+    pub(super) fn use_identified(&mut self, f: f64, z: f64) {
+        let kind = self
+            .scene()
             .shaper
             .kind
             .as_ref()
@@ -193,7 +175,7 @@ impl Sandbox {
             Edit::set("shaper.damping", format!("{z}")),
             Edit::set("shaper.modes", "1"),
         ];
-        match self.apply_edits(scene, &edits) {
+        match self.apply_edits(&edits) {
             Ok(()) => self
                 .view
                 .status
@@ -204,26 +186,19 @@ impl Sandbox {
 
     /// Makes `s` (the text of `doc`, read from `path`) the scene: a fresh
     /// run, camera, canvas and panels, the undo history cleared.
-    pub(super) fn install(
-        &mut self,
-        scene: &mut Scene,
-        doc: SceneDoc,
-        s: Scene,
-        path: &std::path::Path,
-    ) {
-        *scene = s;
-        self.doc = doc;
-        self.scene_undo.clear();
-        self.view.compare = default_compare(scene);
-        self.restart(scene);
-        self.camera = scene_camera(scene);
+    pub(super) fn install(&mut self, doc: SceneDoc, s: Scene, path: &std::path::Path) {
+        self.session.replace(doc, s);
+        let scene = self.session.scene().clone();
+        self.view.compare = default_compare(&scene);
+        self.restart();
+        self.camera = scene_camera(&scene);
         self.view.exaggeration = scene.view.exaggeration;
         self.view.scene.errors.clear();
         self.view.scene.typed.clear();
         let open = self.view.canvas.open;
         self.view.canvas = crate::ui::Canvas::default();
         self.view.canvas.open = open;
-        self.sync_panels(scene);
+        self.sync_panels();
         self.view.canvas.fit_view();
         self.view.scene.file_path = path.display().to_string();
         self.view.scene_path = Some(path.to_path_buf());
@@ -235,7 +210,7 @@ impl Sandbox {
     /// The lessons' requests: open a lesson at its first step, go to a
     /// step (the base scene with the step's edits, in the user's editable
     /// text), leave. A request that fails says why in the menu.
-    pub(super) fn lesson(&mut self, scene: &mut Scene, request: LessonRequest) {
+    pub(super) fn lesson(&mut self, request: LessonRequest) {
         let step = match request {
             LessonRequest::Close => {
                 self.lesson = None;
@@ -276,7 +251,7 @@ impl Sandbox {
             });
         match loaded {
             Ok((doc, s)) => {
-                self.install(scene, doc, s, &path);
+                self.install(doc, s, &path);
                 self.view.lesson.step = step;
                 self.view.lesson.error = None;
             }
@@ -286,10 +261,10 @@ impl Sandbox {
 
     /// Opens a scene the user picked; a file that fails to open leaves the
     /// current scene as it was and says why.
-    pub(super) fn open_scene(&mut self, scene: &mut Scene, path: &std::path::Path) {
+    pub(super) fn open_scene(&mut self, path: &std::path::Path) {
         match SceneDoc::open(path) {
             Ok((doc, s)) => {
-                self.install(scene, doc, s, path);
+                self.install(doc, s, path);
                 self.view.scene.message = Some(format!("opened {}", path.display()));
             }
             Err(e) => self.view.notice = Some(format!("not opened: {e}")),

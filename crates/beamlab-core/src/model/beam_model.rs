@@ -6,7 +6,9 @@
 //! end of the step, held linearly from the previous one. The planar model has
 //! one direction (X); the spatial model has X and Y, a derived axial tip
 //! displacement, and optionally the cubic inextensional coupling, applied with
-//! the exponential predictor–corrector of physics.md §4.
+//! the exponential predictor–corrector of docs/physics.md §4.
+
+use std::sync::Arc;
 
 use nalgebra::DVector;
 
@@ -43,29 +45,6 @@ impl HubInput {
             acc_m_s2: self.acc_m_s2[i],
             force_n: self.force_n[i],
         }
-    }
-}
-
-/// Steps per update of a controller at `rate_hz` (a whole number of steps
-/// of `dt_s`, within 1e-6 of one), None without a rate.
-pub fn control_steps(rate_hz: Option<f64>, dt_s: f64) -> Result<Option<u32>, ModelError> {
-    let Some(rate) = rate_hz else {
-        return Ok(None);
-    };
-    let steps = 1.0 / (rate * dt_s);
-    let whole = steps.round();
-    let ok = rate.is_finite() && rate > 0.0 && (1.0..=1e6).contains(&whole);
-    if ok && (steps - whole).abs() < 1e-6 * whole {
-        Ok(Some(whole as u32))
-    } else {
-        Err(ModelError::OutOfRange {
-            param: Param::ControlRate,
-            value: rate.to_string(),
-            allowed: format!(
-                "a rate in Hz whose period is a whole number of steps of the time step, {dt_s} s (at most {} Hz)",
-                1.0 / dt_s
-            ),
-        })
     }
 }
 
@@ -113,8 +92,9 @@ struct Nonlinear {
 pub struct BeamModel {
     /// The parameters it was built from.
     pub params: ModelParams,
-    /// The Galerkin matrices (shared by both directions).
-    pub galerkin: Galerkin,
+    /// The Galerkin matrices (shared by both directions, and with every other
+    /// model of the same beam: `Scene::galerkin`).
+    pub galerkin: Arc<Galerkin>,
     /// One linear core per bending direction: [X] or [X, Y].
     pub axes: Vec<LinearAxis>,
     // boxed: the step moves it out and back, which should cost a pointer, not a kilobyte
@@ -137,6 +117,22 @@ impl BeamModel {
     /// Validates the parameters, checks buckling and builds the model with step `dt_s`.
     pub fn new(params: &ModelParams, dt_s: f64) -> Result<Self, ModelError> {
         params.validate()?;
+        Self::on(params, Arc::new(Galerkin::of(params)), dt_s)
+    }
+
+    /// As [`BeamModel::new`], on matrices already built for this beam (they
+    /// must [`Galerkin::fits`] it; other ones are built anew).
+    pub fn on(
+        params: &ModelParams,
+        galerkin: Arc<Galerkin>,
+        dt_s: f64,
+    ) -> Result<Self, ModelError> {
+        params.validate()?;
+        let g = if galerkin.fits(params) {
+            galerkin
+        } else {
+            Arc::new(Galerkin::of(params))
+        };
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(ModelError::OutOfRange {
                 param: Param::Dt,
@@ -145,10 +141,9 @@ impl BeamModel {
             });
         }
         let b = &params.beam;
-        let g = Galerkin::of(params);
         let sampling = Sampling {
             max_force_n: params.hub.max_force_n,
-            every_steps: control_steps(params.hub.control_rate_hz, dt_s)?,
+            every_steps: super::dense_core::control_steps(params.hub.control_rate_hz, dt_s)?,
         };
         let n_axes = if params.kind == ModelKind::Spatial {
             2

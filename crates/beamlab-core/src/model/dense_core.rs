@@ -526,6 +526,29 @@ fn choose_loop(
     Ok((plant, Some(s)))
 }
 
+/// Steps per update of a controller at `rate_hz` (a whole number of steps
+/// of `dt_s`, within 1e-6 of one), None without a rate.
+pub fn control_steps(rate_hz: Option<f64>, dt_s: f64) -> Result<Option<u32>, ModelError> {
+    let Some(rate) = rate_hz else {
+        return Ok(None);
+    };
+    let steps = 1.0 / (rate * dt_s);
+    let whole = steps.round();
+    let ok = rate.is_finite() && rate > 0.0 && (1.0..=1e6).contains(&whole);
+    if ok && (steps - whole).abs() < 1e-6 * whole {
+        Ok(Some(whole as u32))
+    } else {
+        Err(ModelError::OutOfRange {
+            param: super::param::Param::ControlRate,
+            value: rate.to_string(),
+            allowed: format!(
+                "a rate in Hz whose period is a whole number of steps of the time step, {dt_s} s (at most {} Hz)",
+                1.0 / dt_s
+            ),
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::Transition;

@@ -1,4 +1,4 @@
-//! The force-driven hub in closed loop (shared/spec/control.md): the second-
+//! The force-driven hub in closed loop (docs/control.md): the second-
 //! order matrices of hub and beam with the feedback folded in, and the
 //! closed-loop poles they give.
 //!
@@ -109,7 +109,7 @@ pub fn free_hub_matrices(
 }
 
 /// The beam's damping matrix C_qq = M V diag(2ζω) Vᵀ M from its clamped modes
-/// (physics.md §8.2).
+/// (docs/physics.md §8.2).
 pub fn clamped_damping(
     g: &Galerkin,
     k: &DMatrix<f64>,
@@ -257,9 +257,17 @@ pub fn direction_loop(
         Some(b) if servo.is_some_and(|s| s.lqr.is_some()) => {
             let mut p = params.clone();
             p.beam = b.clone();
-            let gd = Galerkin::of(&p);
+            // a mistune changes only the rigidities, which the matrices do
+            // not hold: only another tip mass needs matrices of its own
+            let own;
+            let gd = if g.fits(&p) {
+                g
+            } else {
+                own = Galerkin::of(&p);
+                &own
+            };
             Some(loop_matrices(
-                &gd,
+                gd,
                 &gd.stiffness(pick(b)),
                 damping,
                 hub_mass_kg,
@@ -401,10 +409,23 @@ pub fn closed_loop_poles(params: &ModelParams) -> Result<Option<Vec<Pole>>, Mode
     let Drive::Force { servo: Some(_) } = params.hub.drive else {
         return Ok(None);
     };
-    let g = Galerkin::of(params);
+    closed_loop_poles_on(params, &Galerkin::of(params))
+}
+
+/// As [`closed_loop_poles`], on matrices already built for this beam (`g`
+/// must [`Galerkin::fits`] `params`).
+pub fn closed_loop_poles_on(
+    params: &ModelParams,
+    g: &Galerkin,
+) -> Result<Option<Vec<Pole>>, ModelError> {
+    params.validate()?;
+    let Drive::Force { servo: Some(_) } = params.hub.drive else {
+        return Ok(None);
+    };
+    debug_assert!(g.fits(params), "matrices of another beam");
     let mut out = Vec::new();
     for (axis, _, _) in params.directions() {
-        if let Some((m, _)) = direction_loop(params, &g, axis)? {
+        if let Some((m, _)) = direction_loop(params, g, axis)? {
             out.extend(axis_poles(axis, &m)?);
         }
     }

@@ -4,7 +4,7 @@
 //! for the force drive, the free-hub modes of the full (hub + beam) system
 //! without servo, whose rigid-body mode at 0 Hz is reported apart. The damping
 //! ratio of a free-hub mode is its Rayleigh quotient φᵀCφ/(2ω), exact when the
-//! damping is classical and a close estimate otherwise (physics.md §7.2).
+//! damping is classical and a close estimate otherwise (docs/physics.md §7.2).
 
 use nalgebra::DMatrix;
 
@@ -39,14 +39,21 @@ pub struct AxisModes {
 /// The natural modes of the model described by `params`, per direction.
 pub fn natural_modes(params: &ModelParams) -> Result<Vec<AxisModes>, ModelError> {
     params.validate()?;
+    natural_modes_on(params, &Galerkin::of(params))
+}
+
+/// As [`natural_modes`], on matrices already built for this beam (`g` must
+/// [`Galerkin::fits`] `params`).
+pub fn natural_modes_on(params: &ModelParams, g: &Galerkin) -> Result<Vec<AxisModes>, ModelError> {
+    params.validate()?;
+    debug_assert!(g.fits(params), "matrices of another beam");
     let b = &params.beam;
-    let g = Galerkin::of(params);
     let mut out = Vec::new();
     for (axis, ei, hub_mass) in params.directions() {
         let k = g.stiffness(ei);
         out.push(match params.hub.drive {
-            Drive::Position => clamped_modes(axis, &g, &k, &b.damping)?,
-            Drive::Force { .. } => free_hub_modes(axis, &g, &k, &b.damping, hub_mass)?,
+            Drive::Position => clamped_modes(axis, g, &k, &b.damping)?,
+            Drive::Force { .. } => free_hub_modes(axis, g, &k, &b.damping, hub_mass)?,
         });
     }
     Ok(out)

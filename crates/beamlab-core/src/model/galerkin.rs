@@ -3,8 +3,10 @@
 //! Built once per model from the beam's length, mass, tip mass and gravity; the
 //! bending rigidity enters only as a factor on the unit stiffness, so the two
 //! bending directions of the spatial model share one `Galerkin`. All integrals
-//! use the composite Gauss–Legendre rule of physics.md §1 (8 panels × 50 points),
+//! use the composite Gauss–Legendre rule of docs/physics.md §1 (8 panels × 50 points),
 //! evaluated on a table of mode-shape values at the quadrature nodes.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{DMatrix, DVector};
 
@@ -16,6 +18,17 @@ use super::quadrature::{Quadrature, gauss_legendre_unit};
 pub const QUAD_PANELS: usize = 8;
 /// Gauss–Legendre points per panel.
 pub const QUAD_POINTS: usize = 50;
+
+/// How many times the matrices were built in this process: the costly part
+/// of every model (quadrature over 400 nodes and the mode shapes there). The
+/// sandbox builds them once per edit and shares them (`Scene::galerkin`);
+/// a test counts them through [`builds`].
+static BUILDS: AtomicUsize = AtomicUsize::new(0);
+
+/// The number of `Galerkin` builds so far in this process.
+pub fn builds() -> usize {
+    BUILDS.load(Ordering::Relaxed)
+}
 
 /// Mass, stiffness, coupling and gravity matrices for `n` modes.
 #[derive(Debug, Clone)]
@@ -64,6 +77,17 @@ impl Galerkin {
         )
     }
 
+    /// Whether these are the matrices of `p`'s beam: the same length, mass,
+    /// tip mass, gravity and mode count (the rigidities do not enter them).
+    pub fn fits(&self, p: &ModelParams) -> bool {
+        let b = &p.beam;
+        self.length_m == b.length_m
+            && self.linear_density_kg_m == b.linear_density_kg_m
+            && self.tip_mass_kg == b.tip_mass_kg
+            && self.gravity == p.gravity
+            && self.modes.len() == b.modes
+    }
+
     /// Builds the matrices for `n` modes.
     pub fn new(
         length_m: f64,
@@ -72,6 +96,7 @@ impl Galerkin {
         gravity: Gravity,
         n: usize,
     ) -> Self {
+        BUILDS.fetch_add(1, Ordering::Relaxed);
         let modes = ClampedFreeMode::first(n);
         let quad = Quadrature::composite(0.0, length_m, QUAD_PANELS, QUAD_POINTS);
         let shapes: Vec<Vec<ShapeValues>> = modes
@@ -158,7 +183,7 @@ impl Quadrature {
     }
 }
 
-/// The cubic inextensional tensors of physics.md §3.3, for the first `m` modes.
+/// The cubic inextensional tensors of docs/physics.md §3.3, for the first `m` modes.
 ///
 /// Stored flat with index ((i·m + j)·m + k)·m + l.
 #[derive(Debug, Clone)]

@@ -178,11 +178,11 @@ impl Loop {
 /// position drive or a hub with no servo).
 pub fn loop_margins(params: &ModelParams) -> Result<Option<Vec<Margins>>, ModelError> {
     params.validate()?;
-    let g = Galerkin::of(params);
-    let mut out = Vec::new();
     if !matches!(params.hub.drive, Drive::Force { servo: Some(_) }) {
         return Ok(None);
     }
+    let g = Galerkin::of(params);
+    let mut out = Vec::new();
     for (axis, _, _) in params.directions() {
         let Some((looped, plant)) = super::feedback::direction_loop(params, &g, axis)? else {
             return Ok(None);

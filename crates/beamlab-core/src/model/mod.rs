@@ -1,5 +1,5 @@
 //! The beam's physics: mode shapes, Galerkin matrices, the planar and spatial
-//! models and their exact modal integrator (shared/spec/physics.md).
+//! models and their exact modal integrator (docs/physics.md).
 //!
 //! Data flows one way: `params` (validated numbers) → `galerkin` (matrices built
 //! on the clamped–free `modes` by `quadrature`) → `modal` (eigen-decomposition) →

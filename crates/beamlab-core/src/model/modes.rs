@@ -2,7 +2,7 @@
 //!
 //! The textbook form φ = cosh βz − cos βz − σ(sinh βz − sin βz) loses about λ/2.3
 //! digits to cancellation and is useless beyond mode 10. This module evaluates
-//! the shapes and their first three derivatives in the form of physics.md eq. (5),
+//! the shapes and their first three derivatives in the form of docs/physics.md eq. (5),
 //! where every growing exponential is written as a decaying one measured from the
 //! far end. Shapes are normalised so that ∫₀ᴸ φ² dz = L (normalisation N1), which
 //! makes modal coordinates metres and φ_r(L) = ±2.

@@ -1,4 +1,4 @@
-//! The cubic inextensional coupling of physics.md eq. (15), in the first m modes.
+//! The cubic inextensional coupling of docs/physics.md eq. (15), in the first m modes.
 //!
 //! Given the subspace coordinates a, b (one per direction), their rates and the
 //! linear part of their accelerations, this module solves the small system

@@ -16,7 +16,7 @@ pub const MAX_NL_MODES: usize = 6;
 /// Standard gravity in m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
-/// How the beam stands in the gravity field (physics.md §8.4).
+/// How the beam stands in the gravity field (docs/physics.md §8.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Gravity {
     /// No gravity in the plane of bending (a horizontal beam, or gravity ignored).
@@ -29,7 +29,7 @@ pub enum Gravity {
 }
 
 impl Gravity {
-    /// κ of physics.md eq. (10): +1 upright, −1 hanging, 0 off.
+    /// κ of docs/physics.md eq. (10): +1 upright, −1 hanging, 0 off.
     pub fn kappa(self) -> f64 {
         match self {
             Gravity::Off => 0.0,
@@ -47,7 +47,7 @@ impl Gravity {
     }
 }
 
-/// Damping of the flexible coordinates (never of the hub, physics.md §8.2).
+/// Damping of the flexible coordinates (never of the hub, docs/physics.md §8.2).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Damping {
     /// One modal damping ratio for every mode.
@@ -109,7 +109,7 @@ pub struct BeamParams {
 }
 
 impl BeamParams {
-    /// The reference beam P0 of physics.md (the seed's strip), clamped-hub model.
+    /// The reference beam P0 of docs/physics.md (the seed's strip), clamped-hub model.
     pub fn p0() -> Self {
         Self {
             length_m: 0.45,
@@ -135,7 +135,7 @@ pub struct Servo {
     pub kp_n_per_m: f64,
     /// Derivative gain in N·s/m.
     pub kd_n_s_per_m: f64,
-    /// Tip-rate feedback g_v in N·s/m (control.md §2, `pd+srf` with the tip
+    /// Tip-rate feedback g_v in N·s/m (docs/control.md §2, `pd+srf` with the tip
     /// sensor): f = … − g_v ẇ(L). 0 for plain PD.
     pub tip_rate_gain_n_s_per_m: f64,
     /// Root-curvature-rate feedback g_κ in N·s·m (`pd+srf` with the root
@@ -218,7 +218,7 @@ pub struct LqrWeights {
     pub force_per_n2: f64,
 }
 
-/// How the hub is driven (physics.md §8.3).
+/// How the hub is driven (docs/physics.md §8.3).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Drive {
     /// The hub follows its command exactly (clamped frequencies).
@@ -285,7 +285,7 @@ pub struct ModelParams {
     pub gravity: Gravity,
     /// Cubic inextensional coupling (spatial only).
     pub nonlinear: bool,
-    /// Modes per direction that carry the cubic terms (physics.md §3.4), 1..=6.
+    /// Modes per direction that carry the cubic terms (docs/physics.md §3.4), 1..=6.
     pub nonlinear_modes: usize,
     /// A knock at the tip during the run, if any.
     pub disturbance: Option<TipImpulse>,

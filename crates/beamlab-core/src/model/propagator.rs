@@ -1,4 +1,4 @@
-//! Exact exponential propagators with first-order-hold inputs (physics.md §4).
+//! Exact exponential propagators with first-order-hold inputs (docs/physics.md §4).
 //!
 //! Over one step the input is taken as a straight line between its end values;
 //! the matrix exponential of an augmented matrix then gives the state transition

@@ -1,6 +1,6 @@
 //! Hub trajectories with analytic position, velocity and acceleration.
 //!
-//! The model needs ḧ exactly (physics.md §7.7), so every command is a closed-form
+//! The model needs ḧ exactly (docs/physics.md §7.7), so every command is a closed-form
 //! function of time: a `Trajectory` returns the full kinematics at any t. Moves
 //! are built from a normalised 1D `profile` scaled to a displacement and a
 //! duration, or from constant-jerk pieces planned under limits (`scalar`);

@@ -1,5 +1,5 @@
 //! The hub command a scene asks for, as plain data (`MotionSpec`), and the
-//! planner that turns it into a `Trajectory`. Every kind of interface.md's
+//! planner that turns it into a `Trajectory`. Every kind of docs/formats.md's
 //! `[motion]` table is here: hold, move (four profiles), path, circle,
 //! figure8, drawn, chirp and multisine.
 

@@ -135,7 +135,7 @@ impl PiecewiseJerk {
         }
     }
 
-    /// The symmetric jerk-limited S-curve of physics.md test 12 and similar:
+    /// The symmetric jerk-limited S-curve of docs/physics.md test 12 and similar:
     /// jerk time `tj`, constant-acceleration time `ta`, coast time `tv`, peak acceleration `a`.
     pub fn symmetric_scurve(
         from_m: [f64; 2],

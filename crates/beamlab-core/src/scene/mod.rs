@@ -7,6 +7,7 @@
 //! shaper choice, checking every value; its errors name the key and, where the
 //! key is in the file, its line and column.
 
+pub mod camera_preset;
 mod context;
 pub mod edit;
 pub mod file;
@@ -22,6 +23,7 @@ mod resolve_motion;
 mod resolve_shaper;
 pub mod schema;
 
+pub use camera_preset::CameraPreset;
 pub use file::SceneFile;
 pub use resolve::{MotionSpec, Scene, ShaperAxes, ShaperChoice, ViewSpec};
 

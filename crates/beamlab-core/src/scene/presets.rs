@@ -4,7 +4,7 @@
 //! gains, and the Motion panel's kind from the schema's values.
 //!
 //! The values are those of the scenes `feedback-srf.toml`, `feedback-ppf.toml`
-//! and `feedback-lqr.toml` (tuned on the seed beam under control.md's PD).
+//! and `feedback-lqr.toml` (tuned on the seed beam under docs/control.md's PD).
 
 use super::edit::Edit;
 

@@ -12,14 +12,18 @@ use super::resolve_hub::{disturbance, hub, ppf};
 use super::resolve_motion::resolve_motion;
 use super::resolve_shaper::resolve_shaper;
 pub use super::resolve_shaper::{AutoOr, ShaperAxes, ShaperChoice};
+use std::sync::Arc;
+
+use super::camera_preset::CameraPreset;
+use crate::model::galerkin::Galerkin;
 use crate::model::{BeamModel, BeamParams, Drive, Gravity, ModelKind, ModelParams};
 pub use crate::motion::MotionSpec;
 
 /// Camera and picture settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewSpec {
-    /// Camera preset name.
-    pub camera: String,
+    /// Camera preset.
+    pub camera: CameraPreset,
     /// Deflection scale in the picture.
     pub exaggeration: f64,
     /// Static tip deflection (m) for a still picture, if given.
@@ -58,9 +62,49 @@ pub struct Scene {
     pub output_dt_s: f64,
     /// Picture settings.
     pub view: ViewSpec,
+    /// The Galerkin matrices the loader built for `params`' beam.
+    pub matrices: Matrices,
+}
+
+/// The Galerkin matrices the loader built when it checked the scene's model,
+/// kept so that every model of this beam (the analysis, the physics threads,
+/// the compare runs) shares them instead of building its own. A cache, not
+/// part of what the scene says: it is ignored by `==`, and used only where
+/// it fits the beam asked for ([`Galerkin::fits`]).
+#[derive(Clone, Default)]
+pub struct Matrices(Option<Arc<Galerkin>>);
+
+impl PartialEq for Matrices {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for Matrices {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.is_some() {
+            "Matrices(built)"
+        } else {
+            "Matrices(none)"
+        })
+    }
 }
 
 impl Scene {
+    /// The Galerkin matrices of the scene's beam, the loader's when they fit.
+    pub fn galerkin(&self) -> Arc<Galerkin> {
+        self.galerkin_for(&self.params)
+    }
+
+    /// The Galerkin matrices of `p`'s beam: the scene's own when they fit it
+    /// (a mistuned design beam differs only in its rigidities), else new ones.
+    pub fn galerkin_for(&self, p: &ModelParams) -> Arc<Galerkin> {
+        match &self.matrices.0 {
+            Some(g) if g.fits(p) => g.clone(),
+            _ => Arc::new(Galerkin::of(p)),
+        }
+    }
+
     /// The beam the shaper is designed for: `params` with the mistune of
     /// `freq_error` taken out (EI / (1 + e)²) and the nominal tip mass.
     pub fn design_params(&self) -> ModelParams {
@@ -122,13 +166,21 @@ pub fn resolve(
         design_beam: None,
     };
     params.validate().map_err(|e| model_error(&cx, e))?;
+    // the beam's matrices, built once here: the checks below, the scene's
+    // model and everything that later models this beam share them
+    let matrices = Arc::new(Galerkin::of(&params));
     let filter = ppf(&cx, f, || {
         // "auto": mode 1 of the nominal beam under the PD alone
         let mut nominal = params.clone();
         nominal.beam.ei_x_n_m2 = ei_x;
         nominal.beam.ei_y_n_m2 = ei_y;
         nominal.beam.tip_mass_kg = tip_mass;
-        let poles = crate::model::feedback::closed_loop_poles(&nominal).ok()??;
+        let poles = if matrices.fits(&nominal) {
+            crate::model::feedback::closed_loop_poles_on(&nominal, &matrices)
+        } else {
+            crate::model::feedback::closed_loop_poles(&nominal)
+        }
+        .ok()??;
         poles
             .iter()
             .find(|p| p.label == "mode 1")
@@ -137,7 +189,6 @@ pub fn resolve(
     if let Drive::Force { servo: Some(s) } = &mut params.hub.drive {
         s.ppf = filter;
     }
-    params.validate().map_err(|e| model_error(&cx, e))?;
 
     let motion = resolve_motion(&cx, f)?;
     let shaper = resolve_shaper(&cx, f)?;
@@ -158,13 +209,17 @@ pub fn resolve(
         dt_s,
         output_dt_s,
         view,
+        matrices: Matrices::default(),
     };
     // a controller is designed, as a shaper is, on the nominal beam
     if scene.freq_error != 0.0 || scene.design_tip_mass_kg.is_some() {
         scene.params.design_beam = Some(scene.design_params().beam);
     }
     // the model itself refuses buckled beams; say so where the gravity is set
-    BeamModel::new(&scene.params, scene.dt_s).map_err(|e| model_error(&cx, e))?;
+    // (and validates the parameters with the filter in, once)
+    let model =
+        BeamModel::on(&scene.params, matrices, scene.dt_s).map_err(|e| model_error(&cx, e))?;
+    scene.matrices = Matrices(Some(model.galerkin));
     Ok(scene)
 }
 
@@ -220,7 +275,7 @@ fn run_times(
     let duration_s = cx.number("sim.duration", f.sim.duration)?;
     let dt_s = cx.number("sim.dt", f.sim.dt)?;
     // a controller's period must be a whole number of steps
-    crate::model::beam_model::control_steps(params.hub.control_rate_hz, dt_s)
+    crate::model::dense_core::control_steps(params.hub.control_rate_hz, dt_s)
         .map_err(|e| model_error(cx, e))?;
     if dt_s > duration_s {
         return Err(cx.invalid(
@@ -263,10 +318,11 @@ fn run_times(
 /// `[view]`: the camera, the exaggeration and a still picture's deflection.
 fn view_spec(cx: &Ctx, f: &SceneFile, length: f64) -> Result<ViewSpec, SceneError> {
     let v = &f.view;
-    let camera = v.camera.clone().unwrap_or_else(|| "iso".into());
-    if !["iso", "front", "side", "top"].contains(&camera.as_str()) {
-        return Err(cx.invalid("view.camera", &camera, "iso, front, side or top"));
-    }
+    let camera = match v.camera.as_deref() {
+        None => CameraPreset::default(),
+        Some(name) => CameraPreset::parse(name)
+            .ok_or_else(|| cx.invalid("view.camera", name, CameraPreset::NAMES.join(", ")))?,
+    };
     let exaggeration = cx.number("view.exaggeration", v.exaggeration)?;
     if let Some(d) = v.tip_deflection
         && (!d.is_finite() || d.abs() > 0.5 * length)

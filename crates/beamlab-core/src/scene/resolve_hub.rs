@@ -1,5 +1,5 @@
 //! `[hub.controller]` and `[disturbance]` resolved: the feedback's sensor
-//! gains and LQR weights (control.md), and the knock at the tip.
+//! gains and LQR weights (docs/control.md), and the knock at the tip.
 
 use super::SceneError;
 use super::context::Ctx;
@@ -41,7 +41,7 @@ pub(crate) fn sensor_gain(cx: &Ctx, f: &SceneFile, sensor: &str) -> Result<f64, 
         )),
         "pd+srf" => {
             let allowed = if sensor == "tip" {
-                "the tip-rate gain g_v in N·s/m (control.md §2)"
+                "the tip-rate gain g_v in N·s/m (docs/control.md §2)"
             } else {
                 "the root strain-rate gain in N·s (per unit strain rate)"
             };

@@ -43,6 +43,10 @@ pub struct ShaperChoice {
     /// SI for an uncertain payload: the tip masses [low, high] (kg) the beam
     /// may carry; the shaper covers the frequencies they produce.
     pub tip_mass_range_kg: Option<[f64; 2]>,
+    /// The design options the scene gives (or the schema's defaults): what
+    /// another kind of the same scene (a compare variant, the shaper panel's
+    /// choice) is parsed with.
+    pub options: ShaperOptions,
 }
 
 impl ShaperChoice {
@@ -147,6 +151,7 @@ pub(crate) fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, Sc
         axes,
         rounding_s,
         tip_mass_range_kg,
+        options: opts,
     })
 }
 
@@ -215,7 +220,11 @@ fn shaper_kind(
             Some(ShaperKind::Custom(list))
         }
         _ => Some(ShaperKind::parse(name, opts).ok_or_else(|| {
-            cx.invalid("shaper.kind", name, format!("none, {}", ShaperKind::NAMES))
+            cx.invalid(
+                "shaper.kind",
+                name,
+                format!("none, {}", ShaperKind::names()),
+            )
         })?),
     })
 }

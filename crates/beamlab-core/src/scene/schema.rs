@@ -164,10 +164,10 @@ pub use super::motion_kinds::{MOTION_KEYS, MOTION_KINDS, MOTION_STARTS, motion_k
 /// The kinds of `hub.controller.kind`, in the order the panels offer them.
 pub const CONTROLLER_KINDS: [&str; 4] = ["pd", "pd+srf", "ppf", "lqr"];
 
-const SHAPER_KINDS: &[&str] = &[
-    "none", "zv", "zvd", "zvdd", "zvdn", "mzv", "ei", "ei2", "ei3", "ei-fit", "ei2-fit", "ei3-fit",
-    "si", "umzv", "sna", "custom",
-];
+use super::camera_preset::CameraPreset;
+use crate::shaping::{
+    EI_VTOL_TEXT, SHAPER_KINDS, SI_RANGE_TEXT, SNA_NEGATIVE_TEXT, ZVDN_ORDER_TEXT,
+};
 
 /// Every key, table by table (one line each: a table to read down).
 #[rustfmt::skip]
@@ -210,7 +210,7 @@ pub const KEYS: &[Key] = &[
     k("hub.servo.kd", Number, "N·s/m", Required("80.0"), NonNegative, "hub.servo", "the servo's derivative gain").labelled("servo kd"),
     k("hub.max_force", Number, "N", Derived("no limit"), Positive, "hub.servo", "the actuator's limit: the force is clamped and the time at it reported"),
     k("hub.control_rate", Number, "Hz", Derived("continuous"), Positive, "hub.servo", "a digital controller's rate (a whole number of steps): zero-order hold"),
-    k("hub.controller", Table, "", Derived("kind = \"pd\""), Any, "hub.servo", "feedback beyond the servo's PD (shared/spec/control.md)"),
+    k("hub.controller", Table, "", Derived("kind = \"pd\""), Any, "hub.servo", "feedback beyond the servo's PD (docs/control.md)"),
     k("hub.controller.kind", Choice(&CONTROLLER_KINDS), "", Is("\"pd\""), Any, "hub.servo", "PD alone, PD plus a sensor's rate, positive position feedback, or LQR"),
     k("hub.controller.sensor", Choice(&["tip", "root"]), "", Is("\"tip\""), Any, "kind = \"pd+srf\", \"ppf\" (tip), or \"lqr\" with an observer", "the beam sensor: the tip's deflection or the root's strain").labelled("sensor"),
     k("hub.controller.gain", Number, "N·s/m (tip rate), N·s (root strain rate), N/m (ppf)", Required("10.0"), Within(-1e9, 1e9), "kind = \"pd+srf\" or \"ppf\"", "the beam sensor's gain on the hub force"),
@@ -262,17 +262,17 @@ pub const KEYS: &[Key] = &[
     k("motion.sweep", Choice(&["linear", "exponential"]), "", Is("\"linear\""), Any, "kind = \"chirp\"", "how the frequency sweeps"),
     k("motion.freqs", List, "Hz", Required("[1.0, 3.5, 22.0]"), Positive, "kind = \"multisine\"", "the sines' frequencies").labelled("frequencies"),
     // [shaper]
-    k("shaper.kind", Choice(SHAPER_KINDS), "", Is("\"none\""), Any, "", "the input shaper on the hub's command"),
+    k("shaper.kind", Choice(&SHAPER_KINDS), "", Is("\"none\""), Any, "", "the input shaper on the hub's command"),
     k("shaper.freq", NumberOr("auto"), "Hz", Is("\"auto\""), Positive, "shaper.kind ≠ \"none\"", "the design frequency; \"auto\": the model's (the closed loop's under feedback)"),
     k("shaper.damping", NumberOr("auto"), "", Is("\"auto\""), Within(0.0, 0.99), "shaper.kind ≠ \"none\"", "the design damping ratio; \"auto\": the model's"),
     k("shaper.modes", Integer, "", Is("1"), Within(1.0, 30.0), "shaper.kind ≠ \"none\"", "modes to shape (a shaper per mode, convolved; one programme for si)"),
     k("shaper.axes", Choice(&["per-axis", "common"]), "", Is("\"per-axis\""), Any, "model.kind = \"spatial\"", "a shaper per bending direction, or one for both"),
-    k("shaper.order", Integer, "", Is("2"), Within(0.0, 8.0), "shaper.kind = \"zvdn\"", "the ZVDⁿ order"),
+    k("shaper.order", Integer, "", Is(ZVDN_ORDER_TEXT), Within(0.0, 8.0), "shaper.kind = \"zvdn\"", "the ZVDⁿ order"),
     k("shaper.rounding", Number, "s", Derived("none"), PositiveUpTo(0.1), "shaper.kind ≠ \"none\"", "a controller period the impulse times are rounded to"),
-    k("shaper.tolerance", Number, "", Is("0.05"), PositiveUpTo(0.2), "shaper.kind = \"ei\", \"ei2\", \"ei3\", \"si\"", "the tolerable vibration V (a fraction)"),
-    k("shaper.range", List, "", Required("[0.85, 1.15]"), Positive, "shaper.kind = \"si\"", "SI's frequency band [low, high], as multiples of the design frequency"),
+    k("shaper.tolerance", Number, "", Is(EI_VTOL_TEXT), PositiveUpTo(0.2), "shaper.kind = \"ei\", \"ei2\", \"ei3\", \"si\"", "the tolerable vibration V (a fraction)"),
+    k("shaper.range", List, "", Is(SI_RANGE_TEXT), Positive, "shaper.kind = \"si\"", "SI's frequency band [low, high], as multiples of the design frequency"),
     k("shaper.tip_mass_range", List, "kg", Required("[0.0, 0.01]"), NonNegative, "shaper.kind = \"si\"", "SI for an uncertain payload: the tip masses [low, high]"),
-    k("shaper.negative", Number, "", Is("0.5"), PositiveUpTo(2.0), "shaper.kind = \"sna\"", "the negative impulse's magnitude"),
+    k("shaper.negative", Number, "", Is(SNA_NEGATIVE_TEXT), PositiveUpTo(2.0), "shaper.kind = \"sna\"", "the negative impulse's magnitude"),
     k("shaper.times", List, "s", Required("[0.0, 0.14]"), NonNegative, "shaper.kind = \"custom\"", "the impulses' times"),
     k("shaper.amplitudes", List, "", Required("[0.5, 0.5]"), Any, "shaper.kind = \"custom\"", "the impulses' amplitudes (they sum to 1)"),
     // [sim]
@@ -280,7 +280,7 @@ pub const KEYS: &[Key] = &[
     k("sim.dt", Number, "s", Is("0.001"), Positive, "", "the fixed step"),
     k("sim.output_dt", Number, "s", Derived("sim.dt"), Positive, "", "the output interval (a whole number of steps)"),
     // [view]
-    k("view.camera", Choice(&["iso", "front", "side", "top"]), "", Is("\"iso\""), Any, "", "the camera preset"),
+    k("view.camera", Choice(&CameraPreset::NAMES), "", Is("\"iso\""), Any, "", "the camera preset"),
     k("view.exaggeration", Number, "", Is("1.0"), Positive, "", "the deflection's scale in the picture"),
     k("view.tip_deflection", Number, "m", Derived("the run's"), Any, "", "a static tip deflection for a still picture, in the first mode's shape"),
     k("view.time", Number, "s", Derived("none"), NonNegative, "", "the time of the still picture, when rendering one frame of the run"),

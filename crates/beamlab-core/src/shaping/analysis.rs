@@ -1,4 +1,4 @@
-//! What a shaper does to a mode: the residual vibration V(f, ζ) (shaping.md §1),
+//! What a shaper does to a mode: the residual vibration V(f, ζ) (docs/shaping.md §1),
 //! the sensitivity curve V against the frequency ratio, the insensitivity band
 //! at a tolerance, and the firmware smoothing estimate of §4.
 
@@ -89,7 +89,7 @@ pub fn insensitivity(impulses: &[Impulse], design_hz: f64, zeta: f64, vtol: f64)
         - band_edge(impulses, design_hz, zeta, vtol, -1.0)
 }
 
-/// The compact smoothing estimate of shaping.md §4 (one firmware's measure of
+/// The compact smoothing estimate of docs/shaping.md §4 (one firmware's measure of
 /// how much a shaper rounds a corner): with t_s = ΣA_i t_i,
 /// off90 = √2 Σ_{t_i ≥ t_s} A_i (v_c + a/2 (t_i − t_s))(t_i − t_s),
 /// off180 = Σ A_i a/2 (t_i − t_s)², result max(off90, off180). Units follow

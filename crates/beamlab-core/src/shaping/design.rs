@@ -1,4 +1,4 @@
-//! The shaper family of shaping.md §2, designed from a frequency (Hz) and a
+//! The shaper family of docs/shaping.md §2, designed from a frequency (Hz) and a
 //! damping ratio: the zero-vibration family (ZV, ZVD, ZVDD, ZVDⁿ), MZV, the
 //! extra-insensitive family (one, two and three humps, closed form or damped
 //! curve fit), the negative UM-ZV and SNA, and custom lists.
@@ -14,8 +14,33 @@
 use super::{Impulse, ShaperError, ei_fit};
 use std::f64::consts::PI;
 
-/// Default tolerable vibration of the EI family (5 %).
-pub const EI_VTOL: f64 = 0.05;
+/// A default as the number the code uses and the text the scene schema
+/// shows (`scene::schema`, the docs made from it), both from one literal.
+macro_rules! default_value {
+    ($(#[$doc:meta])* $name:ident, $text:ident: $ty:ty = $v:expr) => {
+        $(#[$doc])*
+        pub const $name: $ty = $v;
+        #[doc = concat!("[`", stringify!($name), "`] as a scene file writes it.")]
+        pub const $text: &str = stringify!($v);
+    };
+}
+
+default_value!(
+    /// Default tolerable vibration of the EI family and of SI (5 %).
+    EI_VTOL, EI_VTOL_TEXT: f64 = 0.05
+);
+default_value!(
+    /// Default ZVDⁿ order.
+    ZVDN_ORDER, ZVDN_ORDER_TEXT: u32 = 2
+);
+default_value!(
+    /// Default magnitude of SNA's negative impulse.
+    SNA_NEGATIVE, SNA_NEGATIVE_TEXT: f64 = 0.5
+);
+default_value!(
+    /// Default SI band, as multiples of the design frequency.
+    SI_RANGE, SI_RANGE_TEXT: [f64; 2] = [0.8, 1.2]
+);
 
 /// How an extra-insensitive shaper is computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,6 +93,55 @@ pub enum ShaperKind {
     Custom(Vec<Impulse>),
 }
 
+/// How one named kind is made from the options.
+type MakeKind = fn(&ShaperOptions) -> ShaperKind;
+
+/// Every kind `parse` makes, by the name scene files, the command line and
+/// the panels use: the one list of them (`SHAPER_KINDS` is read off it).
+const KINDS: [(&str, MakeKind); 14] = [
+    ("zv", |_| ShaperKind::Zv),
+    ("zvd", |_| ShaperKind::Zvd),
+    ("zvdd", |_| ShaperKind::Zvdd),
+    ("zvdn", |o| ShaperKind::ZvdN(o.order)),
+    ("mzv", |_| ShaperKind::Mzv),
+    ("ei", |o| ShaperKind::ei(1, o)),
+    ("ei2", |o| ShaperKind::ei(2, o)),
+    ("ei3", |o| ShaperKind::ei(3, o)),
+    ("ei-fit", |_| ShaperKind::Ei {
+        humps: 1,
+        form: EiForm::Fit,
+    }),
+    ("ei2-fit", |_| ShaperKind::Ei {
+        humps: 2,
+        form: EiForm::Fit,
+    }),
+    ("ei3-fit", |_| ShaperKind::Ei {
+        humps: 3,
+        form: EiForm::Fit,
+    }),
+    ("si", |o| ShaperKind::Si {
+        range: o.si_range,
+        vtol: o.vtol,
+    }),
+    ("umzv", |_| ShaperKind::UmZv),
+    ("sna", |o| ShaperKind::Sna {
+        negative: o.negative,
+    }),
+];
+
+/// Every value of `shaper.kind`: "none", the kinds `parse` makes, in their
+/// order, and "custom" (which needs its impulse lists). Made from `KINDS`.
+pub const SHAPER_KINDS: [&str; KINDS.len() + 2] = {
+    let mut out = ["none"; KINDS.len() + 2];
+    let mut i = 0;
+    while i < KINDS.len() {
+        out[i + 1] = KINDS[i].0;
+        i += 1;
+    }
+    out[KINDS.len() + 1] = "custom";
+    out
+};
+
 /// Extra parameters some shapers take.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShaperOptions {
@@ -84,63 +158,36 @@ pub struct ShaperOptions {
 impl Default for ShaperOptions {
     fn default() -> Self {
         Self {
-            order: 2,
+            order: ZVDN_ORDER,
             vtol: EI_VTOL,
-            negative: 0.5,
-            si_range: [0.8, 1.2],
+            negative: SNA_NEGATIVE,
+            si_range: SI_RANGE,
         }
     }
 }
 
 impl ShaperKind {
-    /// The names `parse` accepts (plus `custom`, which needs a list).
-    pub const NAMES: &'static str =
-        "zv, zvd, zvdd, zvdn, mzv, ei, ei2, ei3, ei-fit, ei2-fit, ei3-fit, si, umzv, sna, custom";
+    /// The closed-form EI with `humps` at the options' tolerance.
+    fn ei(humps: u8, o: &ShaperOptions) -> Self {
+        Self::Ei {
+            humps,
+            form: EiForm::Closed { vtol: o.vtol },
+        }
+    }
 
     /// Parses a scene / CLI name. `custom` is not parsed here: it needs its list
     /// (`ops::custom`).
     pub fn parse(name: &str, opts: &ShaperOptions) -> Option<Self> {
-        let closed = EiForm::Closed { vtol: opts.vtol };
-        Some(match name {
-            "zv" => Self::Zv,
-            "zvd" => Self::Zvd,
-            "zvdd" => Self::Zvdd,
-            "zvdn" => Self::ZvdN(opts.order),
-            "mzv" => Self::Mzv,
-            "ei" => Self::Ei {
-                humps: 1,
-                form: closed,
-            },
-            "ei2" => Self::Ei {
-                humps: 2,
-                form: closed,
-            },
-            "ei3" => Self::Ei {
-                humps: 3,
-                form: closed,
-            },
-            "ei-fit" => Self::Ei {
-                humps: 1,
-                form: EiForm::Fit,
-            },
-            "ei2-fit" => Self::Ei {
-                humps: 2,
-                form: EiForm::Fit,
-            },
-            "ei3-fit" => Self::Ei {
-                humps: 3,
-                form: EiForm::Fit,
-            },
-            "umzv" => Self::UmZv,
-            "si" => Self::Si {
-                range: opts.si_range,
-                vtol: opts.vtol,
-            },
-            "sna" => Self::Sna {
-                negative: opts.negative,
-            },
-            _ => return None,
-        })
+        KINDS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, make)| make(opts))
+    }
+
+    /// Every kind's name, comma-separated, for what a message allows
+    /// ("custom" last: it needs its impulse lists).
+    pub fn names() -> String {
+        SHAPER_KINDS[1..].join(", ")
     }
 
     /// The short name (the inverse of `parse`).

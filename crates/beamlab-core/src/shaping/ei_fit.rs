@@ -1,5 +1,5 @@
 //! The damped curve fits of the extra-insensitive family at V_tol = 5 %
-//! (shaping.md §2 notes; a widely used firmware's fits). Each returns
+//! (docs/shaping.md §2 notes; a widely used firmware's fits). Each returns
 //! (amplitudes, times) before normalisation.
 
 /// c0 + c1 ζ + c2 ζ² + c3 ζ³.

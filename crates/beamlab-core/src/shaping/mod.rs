@@ -1,5 +1,5 @@
 //! Input shapers: impulse sequences that cancel a mode's residual vibration
-//! (shared/spec/shaping.md). Designing a shaper is a pure function of a
+//! (docs/shaping.md). Designing a shaper is a pure function of a
 //! frequency and a damping ratio (`design`); analysing one (residual
 //! vibration V, the sensitivity curve, insensitivity, smoothing) is in
 //! `analysis`; combining them (convolution for several modes, rounding of the
@@ -12,7 +12,10 @@ pub mod ops;
 pub mod si;
 
 pub use analysis::{insensitivity, residual_vibration, sensitivity_curve, smoothing};
-pub use design::{EI_VTOL, EiForm, ShaperKind, ShaperOptions};
+pub use design::{
+    EI_VTOL, EI_VTOL_TEXT, EiForm, SHAPER_KINDS, SI_RANGE, SI_RANGE_TEXT, SNA_NEGATIVE,
+    SNA_NEGATIVE_TEXT, ShaperKind, ShaperOptions, ZVDN_ORDER, ZVDN_ORDER_TEXT,
+};
 pub use ops::{convolve, custom, duration_s, round_to_period};
 
 use thiserror::Error;

@@ -3,7 +3,8 @@
 //! the frequency or damping is `auto`), and the two convolved.
 
 use super::error::RunError;
-use crate::model::frequencies::natural_modes;
+use crate::model::feedback::{Pole, closed_loop_poles_on};
+use crate::model::frequencies::{AxisModes, natural_modes, natural_modes_on};
 use crate::motion::{Shaped, Trajectory};
 use crate::scene::resolve::{AutoOr, Scene, ShaperAxes, ShaperChoice};
 use crate::shaping::si::{Band, design_si_bands};
@@ -53,14 +54,23 @@ pub fn design_points(
     scene: &Scene,
     choice: &ShaperChoice,
 ) -> Result<[Vec<DesignPoint>; 2], RunError> {
-    let Some(kind) = &choice.kind else {
-        return Ok([Vec::new(), Vec::new()]);
-    };
-    if matches!(kind, ShaperKind::Custom(_)) {
+    if !designed(choice) {
         return Ok([Vec::new(), Vec::new()]);
     }
-    // designed for the nominal beam, whatever the true one (beam.freq_error)
-    let modes = design_modes(&scene.design_params())?;
+    Ok(design_points_on(&design_modes(scene)?, choice))
+}
+
+/// Whether a choice is designed from the beam's modes (not unshaped, not a
+/// custom list).
+fn designed(choice: &ShaperChoice) -> bool {
+    !matches!(choice.kind, None | Some(ShaperKind::Custom(_)))
+}
+
+/// [`design_points`] from the design beam's modes (`design_modes`).
+pub fn design_points_on(modes: &DesignModes, choice: &ShaperChoice) -> [Vec<DesignPoint>; 2] {
+    let Some(kind) = choice.kind.as_ref().filter(|_| designed(choice)) else {
+        return [Vec::new(), Vec::new()];
+    };
     let design_axis = |axis: usize| -> Vec<DesignPoint> {
         let am = &modes[axis.min(modes.len() - 1)];
         (0..choice.modes.min(am.len()))
@@ -91,17 +101,29 @@ pub fn design_points(
         ShaperAxes::Common => x.clone(),
         ShaperAxes::PerAxis => design_axis(1),
     };
-    Ok([x, y])
+    [x, y]
 }
 
-/// The beam's modes a shaper is designed for, per axis, as (frequency Hz,
-/// damping ratio): the natural modes, or, where a servo closes the loop on
-/// a force-driven hub, the closed loop's beam poles (the hub's left out),
-/// which are what the beam rings at.
-fn design_modes(params: &crate::model::ModelParams) -> Result<Vec<Vec<(f64, f64)>>, RunError> {
-    let natural = natural_modes(params)?;
-    let Some(poles) = crate::model::feedback::closed_loop_poles(params)? else {
-        return Ok(natural
+/// The modes a shaper is designed for, per axis, as (frequency Hz, damping
+/// ratio), lowest first.
+pub type DesignModes = Vec<Vec<(f64, f64)>>;
+
+/// The beam's modes a shaper is designed for, per axis: those of the nominal
+/// beam (whatever the true one, `beam.freq_error`), the natural modes or,
+/// where a servo closes the loop on a force-driven hub, the closed loop's
+/// beam poles (the hub's left out), which are what the beam rings at.
+pub fn design_modes(scene: &Scene) -> Result<DesignModes, RunError> {
+    let params = scene.design_params();
+    let g = scene.galerkin_for(&params);
+    let natural = natural_modes_on(&params, &g)?;
+    let poles = closed_loop_poles_on(&params, &g)?;
+    Ok(design_modes_of(&natural, poles.as_deref()))
+}
+
+/// The design modes from a beam's natural modes and its closed-loop poles.
+pub fn design_modes_of(natural: &[AxisModes], poles: Option<&[Pole]>) -> DesignModes {
+    let Some(poles) = poles else {
+        return natural
             .iter()
             .map(|a| {
                 a.modes
@@ -109,9 +131,9 @@ fn design_modes(params: &crate::model::ModelParams) -> Result<Vec<Vec<(f64, f64)
                     .map(|m| (m.freq_hz, m.damping_ratio))
                     .collect()
             })
-            .collect());
+            .collect();
     };
-    Ok(natural
+    natural
         .iter()
         .map(|a| {
             poles
@@ -120,13 +142,25 @@ fn design_modes(params: &crate::model::ModelParams) -> Result<Vec<Vec<(f64, f64)
                 .map(|p| (p.freq_hz, p.damping_ratio))
                 .collect()
         })
-        .collect())
+        .collect()
 }
 
 /// The impulses a shaper choice gives on a scene's model, per axis: the
 /// designs at its [`design_points`] convolved, rounded to the controller
 /// period when asked.
 pub fn impulses_for(scene: &Scene, choice: &ShaperChoice) -> Result<[Vec<Impulse>; 2], RunError> {
+    if !designed(choice) {
+        return impulses_on(scene, choice, &Vec::new());
+    }
+    impulses_on(scene, choice, &design_modes(scene)?)
+}
+
+/// [`impulses_for`] from the design beam's modes (`design_modes`).
+pub fn impulses_on(
+    scene: &Scene,
+    choice: &ShaperChoice,
+    modes: &DesignModes,
+) -> Result<[Vec<Impulse>; 2], RunError> {
     let Some(kind) = &choice.kind else {
         return Ok([unit_impulse(), unit_impulse()]);
     };
@@ -134,7 +168,7 @@ pub fn impulses_for(scene: &Scene, choice: &ShaperChoice) -> Result<[Vec<Impulse
         let l = round(list.clone(), choice.rounding_s)?;
         return Ok([l.clone(), l]);
     }
-    let points = design_points(scene, choice)?;
+    let points = design_points_on(modes, choice);
     let bands = si_bands(scene, choice, &points)?;
     let design = |axis: usize| -> Result<Vec<Impulse>, RunError> {
         if let (ShaperKind::Si { vtol, .. }, Some(b)) = (kind, &bands) {
@@ -239,16 +273,22 @@ pub fn shaped_command(scene: &Scene) -> Result<Shaped<Box<dyn Trajectory>>, RunE
     Ok(shape(scene_trajectory(scene)?, &shaper_impulses(scene)?))
 }
 
-/// What is legal in a scene but probably not what its author meant, in
-/// words for a warning line: a shaper whose delay outlasts the run (the
-/// motion never finishes), a closed loop with an unstable pole, and a mode that matters (an axis's fundamental,
-/// or one the shaper is designed for) above the Nyquist frequency of the
-/// simulation step: integrated exactly, but no sample can show it, and its
-/// input is seen only at the step's ends. Higher modes above it are normal
-/// (a stiff direction's second mode) and go unmentioned.
-pub fn scene_warnings(scene: &Scene) -> Vec<String> {
+/// The warnings of a scene from its analysis' parts: a shaper whose delay
+/// outlasts the run (the motion never finishes), a disturbance after the
+/// run's end, a closed loop with an unstable pole, and a mode that matters
+/// (an axis's fundamental, or one the shaper is designed for) above the
+/// Nyquist frequency of the simulation step: integrated exactly, but no
+/// sample can show it, and its input is seen only at the step's ends.
+/// Higher modes above it are normal (a stiff direction's second mode) and
+/// go unmentioned.
+pub fn warnings_from(
+    scene: &Scene,
+    impulses: Option<&[Vec<Impulse>; 2]>,
+    poles: Option<&[Pole]>,
+    modes: Option<&[AxisModes]>,
+) -> Vec<String> {
     let mut out = Vec::new();
-    if let Ok(imp) = shaper_impulses(scene) {
+    if let Some(imp) = impulses {
         let delay_s = imp
             .iter()
             .map(|axis| crate::shaping::duration_s(axis))
@@ -270,7 +310,7 @@ pub fn scene_warnings(scene: &Scene) -> Vec<String> {
             scene.duration_s
         ));
     }
-    if let Ok(Some(poles)) = crate::model::feedback::closed_loop_poles(&scene.params) {
+    if let Some(poles) = poles {
         for p in poles.iter().filter(|p| p.unstable()) {
             out.push(format!(
                 "the closed loop is unstable: its {} pole along {} at {:.2} Hz has ζ = {:+.5}, so any disturbance grows (spillover: lower hub.controller.gain)",
@@ -278,14 +318,14 @@ pub fn scene_warnings(scene: &Scene) -> Vec<String> {
             ));
         }
     }
-    if let Ok(axes) = natural_modes(&scene.params) {
+    if let Some(axes) = modes {
         let nyquist_hz = 0.5 / scene.dt_s;
         let shaped = if scene.shaper.kind.is_some() {
             scene.shaper.modes
         } else {
             0
         };
-        for a in &axes {
+        for a in axes {
             let unresolved = a
                 .modes
                 .iter()

@@ -5,7 +5,7 @@ use crate::motion::MotionError;
 use crate::shaping::ShaperError;
 
 /// Why a run could not be done.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum RunError {
     /// The model refused the parameters or diverged.
     #[error(transparent)]

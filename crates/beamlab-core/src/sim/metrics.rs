@@ -1,4 +1,4 @@
-//! The metrics of a shaped move (shaping.md §5): residual vibration after the
+//! The metrics of a shaped move (docs/shaping.md §5): residual vibration after the
 //! command ends (m, and % of the unshaped move's), settling time into a band
 //! of 5 % of the unshaped move's peak, the delay the shaper adds, the peak
 //! transient deflection, and the contour error of the shaped path against
@@ -7,7 +7,7 @@
 use super::command::{impulses_for, unit_impulse};
 use super::error::RunError;
 use super::run::{RunResult, Sample, run_with};
-use crate::model::frequencies::natural_modes;
+use crate::model::frequencies::natural_modes_on;
 use crate::scene::resolve::{Scene, ShaperChoice};
 use crate::shaping::duration_s;
 
@@ -48,7 +48,7 @@ fn magnitude(s: &Sample) -> f64 {
 /// The residual window after the shaped command ends: 1 s or five periods of
 /// the slowest mode 1, whichever is longer.
 pub fn residual_window_s(scene: &Scene) -> Result<f64, RunError> {
-    let f1 = natural_modes(&scene.params)?
+    let f1 = natural_modes_on(&scene.params, &scene.galerkin())?
         .iter()
         .filter_map(|a| a.modes.first().map(|m| m.freq_hz))
         .fold(f64::INFINITY, f64::min);

@@ -3,6 +3,7 @@
 //! produces (`metrics`). The physics thread of the sandbox builds on the same
 //! functions.
 
+pub mod analysis;
 pub mod command;
 pub mod error;
 pub mod experiment;
@@ -13,8 +14,9 @@ pub mod run;
 pub mod stepper;
 pub mod thread;
 
+pub use analysis::Analysis;
 pub use command::{scene_trajectory, shaped_command, shaper_impulses};
 pub use error::RunError;
 pub use metrics::{Metrics, compare, compare_scenes, evaluate};
 pub use run::{RunResult, Sample, run_scene, run_with};
-pub use stepper::{Stepper, initial_model};
+pub use stepper::{Stepper, initial_model, steps_in};

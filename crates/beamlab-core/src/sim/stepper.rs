@@ -22,9 +22,18 @@ pub fn to_input(k: Kinematics) -> HubInput {
     }
 }
 
-/// Builds a model for the scene with its initial deflection and the hub at the command's start.
+/// The number of steps of `dt_s` in `t_s` (its index on the fixed step's
+/// grid, rounded: a time read back from `k · dt` lands on k again). The
+/// one place a time becomes a step count.
+pub fn steps_in(t_s: f64, dt_s: f64) -> usize {
+    (t_s / dt_s).round() as usize
+}
+
+/// Builds a model for the scene with its initial deflection and the hub at
+/// the command's start, on the scene's matrices (`Scene::galerkin`).
 pub fn initial_model(scene: &Scene, first: &Kinematics) -> Result<BeamModel, ModelError> {
-    let mut model = BeamModel::new(&scene.params, scene.dt_s)?;
+    scene.params.validate()?;
+    let mut model = BeamModel::on(&scene.params, scene.galerkin(), scene.dt_s)?;
     model.reset(0.0, to_input(*first));
     for axis in 0..model.axes.len() {
         let tip = scene.initial_tip_deflection_m[axis];

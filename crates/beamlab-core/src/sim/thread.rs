@@ -17,11 +17,32 @@ use std::time::{Duration, Instant};
 
 use arc_swap::ArcSwap;
 
-use super::command::shaped_command;
+use super::command::{scene_trajectory, shape, shaper_impulses};
 use super::jog::Jog;
 use super::stepper::Stepper;
 use crate::motion::{Kinematics, Shaped, Trajectory};
 use crate::scene::Scene;
+use crate::shaping::Impulse;
+
+/// What a physics thread runs: a scene and the impulses its shaper gives,
+/// per axis. The sandbox takes them from the scene's `Analysis`, so a thread
+/// designs nothing and builds no matrices (it steps on the scene's own,
+/// `Scene::galerkin`); a shaper that could not be designed is the run's error.
+#[derive(Debug, Clone)]
+pub struct Program {
+    /// The scene.
+    pub scene: Scene,
+    /// Its shaper's impulses per axis, or why there are none.
+    pub impulses: Result<[Vec<Impulse>; 2], String>,
+}
+
+impl Program {
+    /// A scene and its shaper's impulses, designed here.
+    pub fn of(scene: Scene) -> Self {
+        let impulses = shaper_impulses(&scene).map_err(|e| e.to_string());
+        Self { scene, impulses }
+    }
+}
 
 /// Slowest and fastest playback (× real time).
 pub const SPEED_RANGE: (f64, f64) = (1.0 / 128.0, 4.0);
@@ -50,7 +71,7 @@ pub enum SimCommand {
     /// Restart the run from t = 0.
     Reset,
     /// Replace the scene (a parameter edit or a new file) and restart.
-    Load(Box<Scene>),
+    Load(Box<Program>),
     /// Live jog: the hub follows this target (m), shaped by the scene's
     /// shaper. The first one switches the run from its planned command to
     /// jogging at the latest computed time and starts playback; jogging ends
@@ -165,6 +186,7 @@ impl Run {
 
 struct Worker {
     scene: Scene,
+    impulses: Result<[Vec<Impulse>; 2], String>,
     run: Option<Run>,
     generation: u64,
     playing: bool,
@@ -215,7 +237,11 @@ impl Worker {
         self.error = None;
         self.shown_s = 0.0;
         let built = (|| -> Result<Run, String> {
-            let command = shaped_command(&self.scene).map_err(|e| e.to_string())?;
+            let impulses = self.impulses.as_ref().map_err(Clone::clone)?;
+            let command = shape(
+                scene_trajectory(&self.scene).map_err(|e| e.to_string())?,
+                impulses,
+            );
             let stepper = Stepper::new(&self.scene, command).map_err(|e| e.to_string())?;
             let mut run = Run {
                 stepper,
@@ -240,7 +266,6 @@ impl Worker {
         }
     }
 
-    /// Simulates up to time `t_s` (or the scene's end); a panic or a divergence becomes the error.
     /// The run's last time: the scene's duration, or the jog horizon.
     fn end_s(&self) -> f64 {
         match self.run.as_ref().and_then(|r| r.jog.as_ref()) {
@@ -249,12 +274,13 @@ impl Worker {
         }
     }
 
+    /// Simulates up to time `t_s` (or the scene's end); a panic or a divergence becomes the error.
     fn advance_to(&mut self, t_s: f64) {
         let dt = self.scene.dt_s;
         let end = self.end_s();
         let Some(run) = self.run.as_mut() else { return };
-        let target = (t_s.min(end) / dt).round() as usize;
-        let every = ((SHAPE_EVERY_S / dt).round() as usize).max(1);
+        let target = super::steps_in(t_s.min(end), dt);
+        let every = super::steps_in(SHAPE_EVERY_S, dt).max(1);
         let fault = &mut self.fault;
         let result = catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
             while run.stepper.steps() < target {
@@ -315,7 +341,7 @@ impl Worker {
         };
         if let Some(run) = &self.run {
             let dt = self.scene.dt_s;
-            let k = ((self.shown_s / dt).round() as usize).min(run.stepper.steps());
+            let k = super::steps_in(self.shown_s, dt).min(run.stepper.steps());
             snap.point = run.at(k);
             if k == run.stepper.steps() {
                 run.stepper.model().centerline_into(&mut snap.centerline);
@@ -368,8 +394,10 @@ impl Worker {
             SimCommand::Reset => {
                 self.start_run();
             }
-            SimCommand::Load(scene) => {
-                self.scene = *scene;
+            SimCommand::Load(program) => {
+                let Program { scene, impulses } = *program;
+                self.scene = scene;
+                self.impulses = impulses;
                 self.generation += 1;
                 self.start_run();
             }
@@ -411,12 +439,18 @@ impl SimThread {
     /// Starts the thread on `scene`, paused at t = 0. `on_publish` is called
     /// after every snapshot (pass the UI's repaint request).
     pub fn spawn(scene: Scene, on_publish: Box<dyn Fn() + Send>) -> Self {
+        Self::run(Program::of(scene), on_publish)
+    }
+
+    /// Starts the thread on a program (a scene and its impulses), paused at
+    /// t = 0.
+    pub fn run(program: Program, on_publish: Box<dyn Fn() + Send>) -> Self {
         let (tx, rx) = sync_channel::<SimCommand>(64);
         let latest = Arc::new(ArcSwap::from_pointee(Snapshot::default()));
         let shared = latest.clone();
         let handle = std::thread::Builder::new()
             .name("beamlab physics".into())
-            .spawn(move || worker_loop(scene, rx, shared, on_publish))
+            .spawn(move || worker_loop(program, rx, shared, on_publish))
             .expect("the OS refused a thread for the physics");
         Self {
             commands: tx,
@@ -431,6 +465,20 @@ impl SimThread {
             Ok(()) => true,
             Err(TrySendError::Full(_)) | Err(TrySendError::Disconnected(_)) => false,
         }
+    }
+
+    /// Gives the thread a new program (it restarts on it from t = 0). Unlike
+    /// [`SimThread::send`] this waits for room in the queue: a lost load
+    /// would leave the thread on the old scene.
+    pub fn load(&self, program: Program) -> bool {
+        self.commands
+            .send(SimCommand::Load(Box::new(program)))
+            .is_ok()
+    }
+
+    /// The OS thread's id (a test checks that a new scene reuses the thread).
+    pub fn id(&self) -> Option<std::thread::ThreadId> {
+        self.handle.as_ref().map(|h| h.thread().id())
     }
 
     /// The latest snapshot (never blocks).
@@ -458,13 +506,14 @@ impl Drop for SimThread {
 }
 
 fn worker_loop(
-    scene: Scene,
+    Program { scene, impulses }: Program,
     rx: Receiver<SimCommand>,
     latest: Arc<ArcSwap<Snapshot>>,
     on_publish: Box<dyn Fn() + Send>,
 ) {
     let mut w = Worker {
         scene,
+        impulses,
         run: None,
         generation: 0,
         playing: false,

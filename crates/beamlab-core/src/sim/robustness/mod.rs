@@ -3,7 +3,7 @@
 //! heavier payload, a longer beam, the wrong damping, every frequency off by
 //! a fraction), over a grid of two parameters.
 //!
-//! The residual at a grid point is the shaping.md §5 residual (max |tip
+//! The residual at a grid point is the docs/shaping.md §5 residual (max |tip
 //! deflection| over the window after the shaped command ends, both
 //! directions of a spatial beam together) of the true beam under the
 //! nominal shaper, as % of the unshaped move's residual on the same true

@@ -39,9 +39,10 @@ pub struct Recommendation {
 
 /// Every kind a recommendation weighs: all but `custom` (which needs a list).
 pub fn candidate_kinds() -> Vec<&'static str> {
-    ShaperKind::NAMES
-        .split(", ")
-        .filter(|k| *k != "custom")
+    crate::shaping::SHAPER_KINDS
+        .iter()
+        .copied()
+        .filter(|k| !matches!(*k, "none" | "custom"))
         .collect()
 }
 
