@@ -331,19 +331,19 @@ fn window_smoke_under_xvfb() {
 #[test]
 fn render_ui_takes_a_lesson_with_no_scene_and_a_lesson_given_as_the_scene() {
     let dir = std::env::temp_dir().join(format!("beamlab-lesson-render-{}", std::process::id()));
-    let lesson = "scenes/lessons/3-robustness-mistuned.toml";
+    // lesson 8's step 5 runs 8 s on a 4 s base scene: --time 6 is checked
+    // against the step's own run, not the base scene's
+    let lesson = "scenes/lessons/8-feedforward-against-feedback.toml";
+    let step = ["--step", "5", "--time", "6", "--size", "320x200", "--out"];
     let mut frames = Vec::new();
     for (name, args) in [
-        (
-            "no-scene",
-            vec!["render", "--ui", "--lesson", lesson, "--step", "2"],
-        ),
-        ("as-scene", vec!["render", lesson, "--ui", "--step", "2"]),
+        ("no-scene", vec!["render", "--ui", "--lesson", lesson]),
+        ("as-scene", vec!["render", lesson, "--ui"]),
     ] {
         let out_dir = dir.join(name);
         let out = beamlab()
             .args(&args)
-            .args(["--size", "480x300", "--out"])
+            .args(step)
             .arg(&out_dir)
             .output()
             .unwrap();
@@ -356,26 +356,13 @@ fn render_ui_takes_a_lesson_with_no_scene_and_a_lesson_given_as_the_scene() {
     }
     // the same lesson step either way, and the headless frames are deterministic
     assert!(frames[0] == frames[1], "the two ways draw the same picture");
-    // --time is checked against the step's own run (lesson 8's step 5 runs
-    // 8 s on a 4 s base scene)
-    let out = beamlab()
-        .args([
-            "render",
-            "--ui",
-            "--lesson",
-            "scenes/lessons/8-feedforward-against-feedback.toml",
-        ])
-        .args(["--step", "5", "--time", "6", "--size", "320x200", "--out"])
-        .arg(dir.join("late"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    // a lesson is not a scene to render without the sandbox, and nothing at all is refused
-    for args in [vec!["render", lesson], vec!["render"]] {
+    // a lesson is not a scene to render without the sandbox, --step needs a
+    // lesson, and nothing at all is refused
+    for args in [
+        vec!["render", lesson],
+        vec!["render", "scenes/seed-1d-beam.toml", "--ui", "--step", "2"],
+        vec!["render"],
+    ] {
         let out = beamlab()
             .args(&args)
             .arg("--out")
@@ -384,7 +371,10 @@ fn render_ui_takes_a_lesson_with_no_scene_and_a_lesson_given_as_the_scene() {
             .unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let e = String::from_utf8_lossy(&out.stderr);
-        assert!(e.contains("--ui"), "{args:?}: {e}");
+        assert!(
+            e.contains("--ui") || e.contains("--lesson"),
+            "{args:?}: {e}"
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }

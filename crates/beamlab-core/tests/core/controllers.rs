@@ -14,7 +14,7 @@ use beamlab_core::scene::Scene;
 use beamlab_core::scene::edit::{Edit, SceneDoc};
 use nalgebra::{Complex, DMatrix, DVector};
 
-mod fit;
+use crate::fit;
 use fit::{assert_rings_at, knock_response_of, pencil_poles};
 
 fn scene(path: &str, edits: &[Edit]) -> Scene {

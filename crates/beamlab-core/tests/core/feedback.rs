@@ -8,7 +8,7 @@ use beamlab_core::model::{Damping, Drive, ModelParams, Servo};
 use beamlab_core::scene::edit::{Edit, SceneDoc};
 use nalgebra::{Complex, DMatrix};
 
-mod fit;
+use crate::fit;
 use fit::{assert_rings_at, knock_response_of, pencil_poles};
 
 /// docs/control.md §3: P0, n = 6, ζ = 0.0075, k_p = 2000 N/m, k_d = 80 N·s/m.

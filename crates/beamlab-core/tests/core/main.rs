@@ -1,0 +1,21 @@
+//! The core's tests in one binary: each module was a test file of its own,
+//! and each of those compiled the generic linear algebra again. `cargo test
+//! -p beamlab-core --test core sim_thread::` runs one module. The
+//! allocation test stays a binary of its own (`no_alloc.rs`): it counts
+//! every allocation in its process.
+
+mod fit;
+
+mod controllers;
+mod feedback;
+mod ident;
+mod ident_world;
+mod lessons;
+mod motion;
+mod physics_linear;
+mod physics_nonlinear;
+mod range_shapers;
+mod scene_keys;
+mod shaping;
+mod sim_thread;
+mod tip_force;
