@@ -109,12 +109,14 @@ pub struct PictureExtras<'a> {
     pub trail: &'a [Vec3],
     /// Mark the main beam's tip.
     pub tip_marker: bool,
+    /// The deflection's scale in the picture; None: the scene's
+    /// `view.exaggeration` (the sandbox passes its slider's).
+    pub exaggeration: Option<f64>,
 }
 
-/// World points of a centerline with the scene's exaggeration: the hub
-/// frame's points (deflections scaled, heights not) moved to the hub.
-fn world_centerline(scene: &Scene, b: &BeamState, shift_m: [f64; 2]) -> (Vec<Vec3>, Vec3) {
-    let ex = scene.view.exaggeration as f32;
+/// World points of a centerline with exaggeration `ex`: the hub frame's
+/// points (deflections scaled, heights not) moved to the hub.
+fn world_centerline(ex: f32, b: &BeamState, shift_m: [f64; 2]) -> (Vec<Vec3>, Vec3) {
     let hub = Vec3::new(
         (b.hub_m[0] + shift_m[0]) as f32,
         (b.hub_m[1] + shift_m[1]) as f32,
@@ -231,7 +233,8 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             .map(|v| (v / scale) as f32)
             .collect()
     };
-    let (pts, hub) = world_centerline(scene, &main, [0.0; 2]);
+    let ex = extras.exaggeration.unwrap_or(scene.view.exaggeration) as f32;
+    let (pts, hub) = world_centerline(ex, &main, [0.0; 2]);
     let mut beams = vec![BeamView {
         centerline: pts,
         hub,
@@ -242,7 +245,7 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
         lane_y: 0.0,
     }];
     for (g, shift) in &extras.ghosts {
-        let (pts, hub) = world_centerline(scene, g, *shift);
+        let (pts, hub) = world_centerline(ex, g, *shift);
         beams.push(BeamView {
             centerline: pts,
             hub,

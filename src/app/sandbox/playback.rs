@@ -3,9 +3,7 @@
 
 use std::sync::Arc;
 
-use crate::frame::{
-    BeamState, ColorBy, PictureExtras, color_values, frame_data, picture, static_mode_shape,
-};
+use crate::frame::{BeamState, ColorBy, PictureExtras, color_values, picture, static_mode_shape};
 use crate::scene::Scene;
 use crate::sim::thread::{SimCommand, Snapshot};
 use crate::ui::PlotSample;
@@ -257,20 +255,26 @@ impl Sandbox {
 
     /// The picture of the runs as they now are, the beams' labels noted.
     pub(super) fn picture(&mut self) -> crate::render::FrameData {
-        // the picture's exaggeration is the view's (its slider), not the file's
-        let mut shown = (**self.session.scene()).clone();
-        shown.view.exaggeration = self.view.exaggeration;
-        let scene = &shown;
+        let scene = self.session.scene().clone();
+        let scene = &*scene;
         let sign = scene.params.gravity.axis_sign();
         let color_by = self.view.color_by;
+        // the picture's exaggeration is the view's (its slider), not the file's
+        let exaggeration = Some(self.view.exaggeration);
         let snap: Arc<Snapshot> = self.snapshot();
         if self.view.static_shape || snap.centerline.is_empty() {
             self.labels.clear();
-            return frame_data(
-                scene,
-                &static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign),
-                [0.0; 2],
-            );
+            let line =
+                static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign);
+            let still = BeamState {
+                centerline_rel: &line,
+                hub_m: [0.0; 2],
+            };
+            let extras = PictureExtras {
+                exaggeration,
+                ..Default::default()
+            };
+            return picture(scene, still, &extras);
         }
         let others: Vec<Arc<Snapshot>> = self.snaps.iter().skip(1).cloned().collect();
         let slot = usize::from(color_by == ColorBy::Deflection);
@@ -286,6 +290,7 @@ impl Sandbox {
             tip_marker: true,
             command_path_m: &self.view.canvas.planned,
             shaped_path_m: &self.view.canvas.shaped,
+            exaggeration,
             ..Default::default()
         };
         let mut names = vec![self.physics.variants[0].label.clone()];

@@ -12,8 +12,8 @@ use crate::scene::{Scene, ShaperChoice};
 use crate::shaping::Impulse;
 
 use super::command::{
-    DesignModes, DesignPoint, design_modes, design_modes_of, design_points_on, impulses_on,
-    warnings_from,
+    DesignModes, DesignPoint, design_modes, design_modes_of, design_points_on, designed,
+    impulses_on, warnings_from,
 };
 use super::error::RunError;
 
@@ -71,10 +71,7 @@ impl Analysis {
     /// The design points of another shaper choice on the same beam (the
     /// shaper panel's settings before they are applied, a compare variant).
     pub fn design_points(&self, choice: &ShaperChoice) -> Result<[Vec<DesignPoint>; 2], RunError> {
-        if matches!(
-            choice.kind,
-            None | Some(crate::shaping::ShaperKind::Custom(_))
-        ) {
+        if !designed(choice) {
             return Ok([Vec::new(), Vec::new()]);
         }
         Ok(design_points_on(
@@ -89,12 +86,12 @@ impl Analysis {
         scene: &Scene,
         choice: &ShaperChoice,
     ) -> Result<[Vec<Impulse>; 2], RunError> {
-        match (&choice.kind, &self.design_modes) {
-            (None | Some(crate::shaping::ShaperKind::Custom(_)), _) => {
-                impulses_on(scene, choice, &Vec::new())
-            }
-            (_, Ok(m)) => impulses_on(scene, choice, m),
-            (_, Err(e)) => Err(e.clone()),
+        if !designed(choice) {
+            return impulses_on(scene, choice, &Vec::new());
+        }
+        match &self.design_modes {
+            Ok(m) => impulses_on(scene, choice, m),
+            Err(e) => Err(e.clone()),
         }
     }
 

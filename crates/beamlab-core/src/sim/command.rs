@@ -62,7 +62,7 @@ pub fn design_points(
 
 /// Whether a choice is designed from the beam's modes (not unshaped, not a
 /// custom list).
-fn designed(choice: &ShaperChoice) -> bool {
+pub(crate) fn designed(choice: &ShaperChoice) -> bool {
     !matches!(choice.kind, None | Some(ShaperKind::Custom(_)))
 }
 
