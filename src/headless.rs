@@ -322,6 +322,7 @@ pub fn recorded_frame(
         shaped_path_m: if opts.paths { &rec.shaped_path } else { &[] },
         trail: &trail,
         tip_marker: true,
+        exaggeration: None,
     };
     if let Some(g) = rec.ghost.get(i) {
         extras.ghosts.push((
