@@ -32,15 +32,19 @@ pub(crate) struct Cli {
     /// button does (stop with the button, or it ends when the window closes).
     #[arg(long, value_name = "FILE")]
     pub(crate) record: Option<PathBuf>,
-    /// Open this lesson (a file in scenes/lessons/) at its first step.
+    /// Open this lesson (a file in scenes/lessons/, shipped or your own) at its first step.
     #[arg(long)]
     pub(crate) lesson: Option<PathBuf>,
+    /// A folder of your own scenes (and lessons in its lessons/), listed
+    /// in the menus beside the shipped ones (repeatable).
+    #[arg(long, value_name = "DIR")]
+    pub(crate) library: Vec<PathBuf>,
     /// Window size WxH in pixels.
     #[arg(long, value_parser = parse_size)]
     pub(crate) size: Option<(u32, u32)>,
-    /// Anti-aliasing of the window: 4 (MSAA in the 3D view, feathered
-    /// panels) or 1 (neither). Default: 4 on a GPU, 1 on a software
-    /// rasterizer, where 4 costs a third of the frame rate.
+    /// Anti-aliasing of the window's 3D view: 4 samples (MSAA) or 1; the
+    /// panels are feathered either way. Default: 4 on a GPU, 1 on a
+    /// software rasterizer, where 4 costs a third of the frame rate.
     #[arg(long = "window-msaa", value_parser = clap::builder::PossibleValuesParser::new(["1", "4"]))]
     pub(crate) window_msaa: Option<String>,
 }

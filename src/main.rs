@@ -90,6 +90,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                     record: cli.record,
                     present: cli.present,
                     lesson: cli.lesson,
+                    library: cli.library,
                     size: cli.size.unwrap_or((1280, 800)),
                     msaa: cli.window_msaa.as_deref().and_then(|m| m.parse().ok()),
                     scene_path: Some(

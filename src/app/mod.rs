@@ -68,6 +68,20 @@ pub struct AppOptions {
     pub record: Option<PathBuf>,
     /// Open this lesson at its first step.
     pub lesson: Option<PathBuf>,
+    /// A user's library folders, listed in the menus beside the shipped scenes.
+    pub library: Vec<PathBuf>,
+}
+
+/// How the window tessellates the panels, whatever the 3D view's samples:
+/// feathered. egui's own pass is one sample either way, and without
+/// feathering its lines of a pixel or less (the plots' curves) break into
+/// dots on a software rasterizer; feathering costs llvmpipe a little of
+/// its frame, which the plots are worth.
+pub fn panel_tessellation() -> egui::epaint::TessellationOptions {
+    egui::epaint::TessellationOptions {
+        feathering: true,
+        ..Default::default()
+    }
 }
 
 /// Opens the window on `scene` (the text of `doc`) and runs until it is closed.
@@ -157,9 +171,7 @@ impl App {
         log::info!("window: {samples} sample(s) per pixel");
         let format = config.format;
         let egui_ctx = egui::Context::default();
-        // the panels' anti-aliasing follows the 3D view's: egui's feathered
-        // edges are a fifth of a software rasterizer's frame
-        egui_ctx.tessellation_options_mut(|o| o.feathering = samples > 1);
+        egui_ctx.tessellation_options_mut(|o| *o = panel_tessellation());
         let egui_state = egui_winit::State::new(
             egui_ctx.clone(),
             egui::ViewportId::ROOT,
@@ -182,6 +194,7 @@ impl App {
             self.options.scene_path.clone(),
         );
         sandbox.view.present = self.options.present;
+        sandbox.set_library(self.options.library.clone());
         sandbox.view3d.picture = Some(view_texture::View3dTexture::callback());
         if let Some(path) = self.options.lesson.clone() {
             sandbox.view.ask(crate::ui::action::Action::Lesson(
@@ -368,7 +381,7 @@ impl Live {
                 Some(r) => {
                     let skipped = r.skipped;
                     match r.finish() {
-                        Ok((path, n)) => format!(
+                        Ok((path, n)) => crate::ui::Notice::ok(format!(
                             "GIF written to {} ({n} frames at up to {} frames/s{})",
                             path.display(),
                             recorder::RECORD_FPS,
@@ -377,8 +390,10 @@ impl Live {
                             } else {
                                 String::new()
                             }
-                        ),
-                        Err(e) => format!("the GIF was not written: {e}"),
+                        )),
+                        Err(e) => {
+                            crate::ui::Notice::problem(format!("the GIF was not written: {e}"))
+                        }
                     }
                 }
                 None => {
@@ -388,7 +403,7 @@ impl Live {
                             self.recorder = Some(r);
                             return self.record_button_count();
                         }
-                        Err(e) => format!("cannot record: {e}"),
+                        Err(e) => crate::ui::Notice::problem(format!("cannot record: {e}")),
                     }
                 }
             });
@@ -531,16 +546,18 @@ impl ApplicationHandler for App {
                             event_loop.exit();
                             return;
                         }
-                        live.sandbox.view.notice = Some(format!(
+                        live.sandbox.view.notice = Some(crate::ui::Notice::problem(format!(
                             "cannot write the screenshot {}: {e}",
                             path.display()
-                        ));
+                        )));
                     } else {
                         log::info!("screenshot written to {}", path.display());
                         // said after the frame, so the screenshot does not show it
                         if asked.is_some() {
-                            live.sandbox.view.notice =
-                                Some(format!("screenshot written to {}", path.display()));
+                            live.sandbox.view.notice = Some(crate::ui::Notice::ok(format!(
+                                "screenshot written to {}",
+                                path.display()
+                            )));
                         }
                     }
                 }

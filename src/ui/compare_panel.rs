@@ -102,8 +102,12 @@ impl Default for ComparePanel {
 impl ComparePanel {
     /// All variants, the scene's own first.
     pub fn specs(&self) -> Vec<VariantSpec> {
-        std::iter::once(VariantSpec::shaper(&self.scene_kind))
-            .chain(self.extra.iter().cloned())
+        let own = VariantSpec::shaper(&self.scene_kind);
+        // a variant that is the scene's own run (the unshaped ghost once
+        // the scene itself is unshaped) is not shown twice; it comes back
+        // when the scene's shaper changes again
+        std::iter::once(own.clone())
+            .chain(self.extra.iter().filter(|v| **v != own).cloned())
             .take(MAX_VARIANTS)
             .collect()
     }
@@ -198,34 +202,89 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel, out: &mut Vec<Action>
     });
 }
 
+/// The metrics' column titles and what each means (docs/shaping.md §5):
+/// the tooltips of the table's heads.
+pub const METRIC_TIPS: [(&str, &str); 7] = [
+    (
+        "residual",
+        "Residual vibration: the tip's largest deflection from the hub in the window after the shaped command ends (1 s, or 5 periods of mode 1 if longer; shaping.md §5).",
+    ),
+    (
+        "of none",
+        "The residual as % of the unshaped move's: 100 % is no better than not shaping (shaping.md §5).",
+    ),
+    (
+        "settles",
+        "Settling time: from the command's start until the tip stays within 5 % of the unshaped move's peak deflection (shaping.md §5); — if it never does.",
+    ),
+    (
+        "delay",
+        "The time the shaper adds to the move: its duration (shaping.md §1).",
+    ),
+    (
+        "peak",
+        "The tip's peak deflection during the move (shaping.md §5).",
+    ),
+    (
+        "contour error",
+        "On a path, the largest distance between the commanded path and the shaped one (shaping.md §4).",
+    ),
+    (
+        "peak force",
+        "The largest force the servo puts on the hub (control.md).",
+    ),
+];
+
+/// A column's head with its tooltip.
+fn head(ui: &mut egui::Ui, name: &str) {
+    let tip = METRIC_TIPS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t);
+    let r = ui.strong(name);
+    if let Some(t) = tip {
+        r.on_hover_text(t);
+    }
+}
+
 /// The metrics table, a row per variant (docs/shaping.md §5), with the peak
-/// hub force when the hub is force-driven (`force`).
+/// hub force when the hub is force-driven (`force`) and the contour error
+/// on a path; wider than the panel, it scrolls sideways.
 fn metrics_table(ui: &mut egui::Ui, rows: &[Metrics], force: bool) {
-    egui::Grid::new("metrics").striped(true).show(ui, |ui| {
-        // a row names a shaper, or a shaper on a controller
-        let first = if force { "variant" } else { "shaper" };
-        for h in [first, "residual", "of none", "settles", "delay", "peak"] {
-            ui.strong(h);
-        }
-        if force {
-            ui.strong("peak force");
-        }
-        ui.end_row();
-        for r in rows {
-            ui.monospace(&r.shaper);
-            ui.monospace(format!("{:.3} mm", r.residual_m * 1e3));
-            ui.monospace(format!("{:.1} %", r.residual_pct));
-            ui.monospace(
-                r.settling_s
-                    .map(|s| format!("{s:.3} s"))
-                    .unwrap_or_else(|| "—".into()),
-            );
-            ui.monospace(format!("{:.3} s", r.delay_s));
-            ui.monospace(format!("{:.2} mm", r.peak_m * 1e3));
+    let contour = rows.iter().any(|r| r.contour_error_m > 0.0);
+    egui::ScrollArea::horizontal().show(ui, |ui| {
+        egui::Grid::new("metrics").striped(true).show(ui, |ui| {
+            // a row names a shaper, or a shaper on a controller
+            ui.strong(if force { "variant" } else { "shaper" });
+            for h in ["residual", "of none", "settles", "delay", "peak"] {
+                head(ui, h);
+            }
+            if contour {
+                head(ui, "contour error");
+            }
             if force {
-                ui.monospace(format!("{:.1} N", r.peak_force_n));
+                head(ui, "peak force");
             }
             ui.end_row();
-        }
+            for r in rows {
+                ui.monospace(&r.shaper);
+                ui.monospace(format!("{:.3} mm", r.residual_m * 1e3));
+                ui.monospace(format!("{:.1} %", r.residual_pct));
+                ui.monospace(
+                    r.settling_s
+                        .map(|s| format!("{s:.3} s"))
+                        .unwrap_or_else(|| "—".into()),
+                );
+                ui.monospace(format!("{:.3} s", r.delay_s));
+                ui.monospace(format!("{:.2} mm", r.peak_m * 1e3));
+                if contour {
+                    ui.monospace(format!("{:.2} mm", r.contour_error_m * 1e3));
+                }
+                if force {
+                    ui.monospace(format!("{:.1} N", r.peak_force_n));
+                }
+                ui.end_row();
+            }
+        });
     });
 }

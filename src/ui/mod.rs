@@ -34,6 +34,13 @@ pub use plots::{PlotData, PlotSample, plots_ui};
 pub use scene_panel::{beam_ui, file_ui, hub_ui};
 pub use shaper_panel::{AxisDesign, ShaperInfo, ShaperPanel, shaper_ui};
 
+/// The colour of a warning (an amber that reads on the dark and the light theme).
+pub const WARN_COLOR: egui::Color32 = egui::Color32::from_rgb(226, 150, 30);
+/// The colour of an error.
+pub const ERROR_COLOR: egui::Color32 = egui::Color32::from_rgb(230, 80, 70);
+/// The colour of a success.
+pub const OK_COLOR: egui::Color32 = egui::Color32::from_rgb(80, 180, 100);
+
 /// What the side panel controls.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewState {
@@ -54,6 +61,10 @@ pub struct ViewState {
     pub status: Vec<String>,
     /// An error to show in red.
     pub error: Option<String>,
+    /// What the scene's analysis warns of (an unstable loop, a mode past
+    /// the model's range...): shown at the top of the side panel and over
+    /// the 3D view.
+    pub warnings: Vec<String>,
     /// What colours the beam.
     pub color_by: ColorBy,
     /// Keep the camera on the hub.
@@ -86,12 +97,15 @@ pub struct ViewState {
     pub compare: ComparePanel,
     /// The Explore window: robustness maps, a click sets the true beam.
     pub explore: explore_panel::ExplorePanel,
-    /// A message for the banner that the user can dismiss (a file not opened...).
-    pub notice: Option<String>,
+    /// A message for the banner over the 3D view: a file not opened (a
+    /// problem, kept until dismissed), a screenshot written (fades).
+    pub notice: Option<Notice>,
     /// There is a scene change to take back.
     pub can_undo_scene: bool,
     /// The window was asked to close with unsaved edits: ask what to do.
     pub close_prompt: bool,
+    /// Side-panel sections to open at the next frame (a lesson step's).
+    pub open_once: Vec<String>,
 }
 
 impl ViewState {
@@ -119,6 +133,7 @@ impl ViewState {
             actions: Vec::new(),
             status: Vec::new(),
             error: None,
+            warnings: Vec::new(),
             color_by: ColorBy::Solid,
             follow_hub: false,
             ident: IdentState::default(),
@@ -138,9 +153,45 @@ impl ViewState {
             notice: None,
             can_undo_scene: false,
             close_prompt: false,
+            open_once: Vec::new(),
         }
     }
 }
+
+/// A banner's message: what happened, and whether it went wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Notice {
+    /// The message.
+    pub text: String,
+    /// It says something went wrong (red, kept until dismissed); else it
+    /// is news (green, fades after `NOTICE_FADE_S`).
+    pub problem: bool,
+    /// egui's time when it was first shown (s), for the fade.
+    pub shown_s: Option<f64>,
+}
+
+impl Notice {
+    /// News: something done (a file written).
+    pub fn ok(text: impl Into<String>) -> Self {
+        Self {
+            text: text.into(),
+            problem: false,
+            shown_s: None,
+        }
+    }
+
+    /// Something that went wrong.
+    pub fn problem(text: impl Into<String>) -> Self {
+        Self {
+            text: text.into(),
+            problem: true,
+            shown_s: None,
+        }
+    }
+}
+
+/// How long news stays before it has faded (s); the last second fades.
+pub const NOTICE_FADE_S: f64 = 6.0;
 
 /// The id under which `open_sections` keeps its requests in egui's memory.
 fn sections_id() -> egui::Id {
@@ -166,55 +217,127 @@ pub fn open_sections(ctx: &egui::Context, sections: &[(String, bool)]) -> Vec<St
     unknown
 }
 
-/// A collapsing section of the side panel, `key` its name for `open_sections`.
+/// The id under which `open_sections_once` keeps its requests.
+fn once_id() -> egui::Id {
+    egui::Id::unique("beamlab sections to open once")
+}
+
+/// Opens these sections of the side panel at the next frame, leaving them
+/// to the user after (a lesson step opens what its words point into).
+/// Unknown names are returned.
+pub fn open_sections_once(ctx: &egui::Context, names: &[String]) -> Vec<String> {
+    let known: Vec<&str> = SECTION_NAMES.split(", ").collect();
+    let (good, bad): (Vec<String>, Vec<String>) = names
+        .iter()
+        .cloned()
+        .partition(|n| known.contains(&n.as_str()));
+    ctx.data_mut(|d| {
+        d.get_temp_mut_or_default::<std::collections::BTreeSet<String>>(once_id())
+            .extend(good)
+    });
+    bad
+}
+
+/// A collapsing section of the side panel, `key` its name for
+/// `open_sections` (held) and `open_sections_once` (opened this frame).
 fn section(ui: &egui::Ui, title: &str, key: &str, default_open: bool) -> egui::CollapsingHeader {
     let held = ui.ctx().data(|d| {
         d.get_temp::<std::collections::BTreeMap<String, bool>>(sections_id())
             .and_then(|m| m.get(key).copied())
     });
+    let once = ui.ctx().data_mut(|d| {
+        d.get_temp_mut_or_default::<std::collections::BTreeSet<String>>(once_id())
+            .remove(key)
+    });
     egui::CollapsingHeader::new(title)
         .default_open(default_open)
-        .open(held)
+        .open(held.or(once.then_some(true)))
+}
+
+/// The side panel's width (points): fixed, so that opening a section
+/// never shifts the 3D view and the plots (a long section scrolls), and
+/// wide enough for a sensitivity curve of 300 px.
+pub const SIDE_PANEL_WIDTH: f32 = 392.0;
+
+/// The smallest text the sandbox draws (points at scale 1): egui's "small"
+/// style is 9, too small to read on a projector.
+pub const SMALLEST_TEXT: f32 = 11.0;
+
+/// The sandbox's text sizes on `ctx`: nothing under `SMALLEST_TEXT`.
+pub fn apply_style(ctx: &egui::Context) {
+    ctx.all_styles_mut(|s| {
+        for font in s.text_styles.values_mut() {
+            font.size = font.size.max(SMALLEST_TEXT);
+        }
+    });
 }
 
 /// The left side panel: picture and run controls.
 pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
     egui::Panel::left("controls")
         .resizable(false)
-        .default_size(260.0)
+        .exact_size(SIDE_PANEL_WIDTH)
         .show(root, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| side_contents_ui(ui, state, scene_name));
+            egui::ScrollArea::vertical()
+                .auto_shrink([false, false])
+                .show(ui, |ui| side_contents_ui(ui, state, scene_name));
         });
 }
 
-/// The banner over the 3D view: a run that failed (with reset and undo), or a
-/// notice the user dismisses.
-pub fn banner_ui(root: &mut egui::Ui, state: &mut ViewState) {
+/// The banner over the 3D view (`view`, points), laid over its top edge so
+/// that nothing under it moves: a run that failed (with reset and undo),
+/// or a notice (a problem until dismissed; news that fades).
+pub fn banner_ui(ctx: &egui::Context, view: egui::Rect, state: &mut ViewState) {
+    let now = ctx.input(|i| i.time);
+    if let Some(n) = &mut state.notice
+        && !n.problem
+    {
+        let since = now - *n.shown_s.get_or_insert(now);
+        if since >= NOTICE_FADE_S {
+            state.notice = None;
+        } else {
+            ctx.request_repaint();
+        }
+    }
     if state.error.is_none() && state.notice.is_none() {
         return;
     }
-    egui::Panel::top("banner").show(root, |ui| {
-        let red = egui::Color32::from_rgb(230, 80, 70);
-        if let Some(e) = state.error.clone() {
-            ui.horizontal_wrapped(|ui| {
-                ui.colored_label(red, format!("The run stopped: {e}"));
-                if ui.button("Reset the run").clicked() {
-                    state.ask(Action::Reset);
-                }
-                if state.can_undo_scene && ui.button("Undo the last change").clicked() {
-                    state.ask(Action::UndoScene);
-                }
-            });
-        }
-        if let Some(n) = state.notice.clone() {
-            ui.horizontal_wrapped(|ui| {
-                ui.colored_label(red, n);
-                if ui.button("Dismiss").clicked() {
-                    state.notice = None;
-                }
-            });
-        }
-    });
+    egui::Area::new(egui::Id::unique("beamlab banner"))
+        .pivot(egui::Align2::CENTER_TOP)
+        .fixed_pos(view.center_top() + egui::vec2(0.0, 8.0))
+        .order(egui::Order::Foreground)
+        .show(ctx, |ui| {
+            ui.set_max_width((view.width() - 40.0).max(200.0));
+            if let Some(e) = state.error.clone() {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.horizontal_wrapped(|ui| {
+                        ui.colored_label(ERROR_COLOR, format!("The run stopped: {e}"));
+                        if ui.button("Reset the run").clicked() {
+                            state.ask(Action::Reset);
+                        }
+                        if state.can_undo_scene && ui.button("Undo the last change").clicked() {
+                            state.ask(Action::UndoScene);
+                        }
+                    });
+                });
+            }
+            if let Some(n) = state.notice.clone() {
+                // news fades over its last second
+                let left = n
+                    .shown_s
+                    .map_or(1.0, |t| (NOTICE_FADE_S - (now - t)).clamp(0.0, 1.0));
+                ui.set_opacity(left as f32);
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.horizontal_wrapped(|ui| {
+                        let colour = if n.problem { ERROR_COLOR } else { OK_COLOR };
+                        ui.colored_label(colour, &n.text);
+                        if ui.button("Dismiss").clicked() {
+                            state.notice = None;
+                        }
+                    });
+                });
+            }
+        });
 }
 
 /// The question asked when the window is closed with unsaved edits.
@@ -248,63 +371,128 @@ pub fn close_prompt_ui(ctx: &egui::Context, state: &mut ViewState) {
         });
 }
 
-/// The help overlay: what the keys and the mouse do.
-pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
+/// Three things a newcomer can try in the first minutes (F1's "start here").
+pub const START_HERE: [&str; 3] = [
+    "Press Space to play the move: the unshaped beam (its label \"none\") rings; the shaped one stops. The 'residual' readout over the view says how much is left, as % of unshaped.",
+    "Press 1, 2, 3 and 4 to switch the shaper (none, ZV, ZVD, EI) and watch the 'delay' and the sensitivity curve in the Shaper panel change.",
+    "Drag the mistune slider under the Shaper panel to ±10 %: the beam is no longer the one the shaper was designed for. Which shaper still stops it?",
+];
+
+/// The docs a newcomer reads next, in the repository (and on its site).
+pub const DOCS: [(&str, &str); 4] = [
+    (
+        "docs/guide/getting-started.md",
+        "the first hour, step by step",
+    ),
+    ("docs/guide/sandbox-tour.md", "every panel of this window"),
+    (
+        "docs/guide/teaching.md",
+        "lessons, presentation mode, writing your own",
+    ),
+    (
+        "docs/guide/cli-reference.md",
+        "the commands (also: beamlab help)",
+    ),
+];
+
+/// The help window (F1): where to start, the lessons (a click opens one),
+/// the docs, and what the keys and the mouse do.
+pub fn help_ui(
+    ctx: &egui::Context,
+    open: &mut bool,
+    lessons: &lesson_card::LessonView,
+    out: &mut Vec<Action>,
+) {
     egui::Window::new("Help")
         .open(open)
         .collapsible(false)
         .resizable(false)
+        .default_width(520.0)
+        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
         .show(ctx, |ui| {
-            egui::Grid::new("keys").striped(true).show(ui, |ui| {
-                for (k, what) in [
-                    ("Space", "play / pause"),
-                    ("Right arrow", "step forward 10 ms"),
-                    ("Left arrow", "step back 10 ms (from the history)"),
-                    ("- / =", "slower / faster (1/128× to 4×)"),
-                    ("R", "restart the run"),
-                    ("1 / 2 / 3 / 4", "shaper: none / ZV / ZVD / EI"),
-                    ("F1", "this help"),
-                    ("F11", "presentation mode (full screen, large readouts)"),
-                    ("F12", "screenshot of the window (beamlab-screenshot-N.png)"),
-                    ("left drag", "orbit the camera"),
-                    ("right drag", "pan"),
-                    ("wheel", "zoom"),
-                    ("timeline", "scrub through the run"),
-                    ("sensitivity plot", "drag to move the design frequency"),
-                    (
-                        "Shift + left drag",
-                        "grab the hub in the 3D view (live jog)",
-                    ),
-                    ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo on the path canvas"),
-                    ("canvas: draw", "press and drag a path for the hub"),
-                    (
-                        "canvas: waypoints",
-                        "click to add, drag to move, right-click to delete",
-                    ),
-                    ("canvas: jog", "drag the hub itself; the shaper acts live"),
-                    ("fields", "type a value, Enter applies it"),
-                ] {
-                    ui.monospace(k);
-                    ui.label(what);
-                    ui.end_row();
+            ui.heading("Start here");
+            for (k, line) in START_HERE.iter().enumerate() {
+                ui.label(format!("{}. {line}", k + 1));
+            }
+            ui.separator();
+            ui.strong("Lessons: a teacher's steps, each with what to watch");
+            ui.horizontal_wrapped(|ui| {
+                for (title, path) in &lessons.available {
+                    if ui.link(title).clicked() {
+                        out.push(Action::Lesson(lesson_card::LessonRequest::Open(
+                            path.clone(),
+                        )));
+                    }
                 }
             });
+            ui.separator();
+            ui.strong("Read next");
+            for (path, what) in DOCS {
+                ui.horizontal(|ui| {
+                    ui.monospace(path);
+                    ui.label(what);
+                });
+            }
+            ui.separator();
+            egui::CollapsingHeader::new("Keys and mouse")
+                .default_open(false)
+                .show(ui, |ui| {
+                    egui::Grid::new("keys").striped(true).show(ui, |ui| {
+                        for (k, what) in [
+                            ("Space", "play / pause"),
+                            ("Right arrow", "step forward 10 ms"),
+                            ("Left arrow", "step back 10 ms (from the history)"),
+                            ("- / =", "slower / faster (1/128× to 4×)"),
+                            ("R", "restart the run"),
+                            ("1 / 2 / 3 / 4", "shaper: none / ZV / ZVD / EI"),
+                            ("F1", "this help"),
+                            ("F11", "presentation mode (full screen, large readouts)"),
+                            ("F12", "screenshot of the window (beamlab-screenshot-N.png)"),
+                            ("left drag", "orbit the camera"),
+                            ("right drag", "pan"),
+                            ("wheel", "zoom"),
+                            ("timeline", "scrub through the run"),
+                            ("sensitivity plot", "drag to move the design frequency"),
+                            (
+                                "Shift + left drag",
+                                "grab the hub in the 3D view (live jog)",
+                            ),
+                            ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo on the path canvas"),
+                            ("canvas: draw", "press and drag a path for the hub"),
+                            (
+                                "canvas: waypoints",
+                                "click to add, drag to move, right-click to delete",
+                            ),
+                            ("canvas: jog", "drag the hub itself; the shaper acts live"),
+                            ("fields", "type a value, Enter applies it"),
+                        ] {
+                            ui.monospace(k);
+                            ui.label(what);
+                            ui.end_row();
+                        }
+                    });
+                });
         });
 }
 
-/// The side panel's contents (scrollable).
+/// The side panel's contents (scrollable): the file and the lessons, the
+/// warnings, then the shaper (beamlab's subject: its curve in sight at
+/// start in an 800-point window), the run's and the picture's controls,
+/// the beam, hub and motion, compare, identify, the status lines.
 fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
     file_and_theme_ui(ui, state, scene_name);
+    warnings_ui(ui, &state.warnings);
     ui.separator();
-    picture_options_ui(ui, state);
+    shaper_ui(ui, &mut state.shaper, &mut state.actions);
     ui.separator();
     playback_ui(ui, state);
+    ui.separator();
+    picture_options_ui(ui, state);
     ui.separator();
     let out = &mut state.actions;
     beam_ui(ui, &mut state.scene, out);
     hub_ui(ui, &mut state.scene, out);
     motion_ui(ui, &mut state.scene, out, &mut state.canvas.open);
-    shaper_ui(ui, &mut state.shaper, out);
     compare_ui(ui, &mut state.compare, out);
     ident_ui(ui, &mut state.ident, out);
     ui.separator();
@@ -312,13 +500,36 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
         ui.monospace(line);
     }
     ui.separator();
-    ui.small("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · Right/Left: step · -/=: speed · R: reset");
+    ui.label("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · Right/Left: step · -/=: speed · R: reset · F1: help");
+}
+
+/// The analysis's warnings, each on an amber line with its sign.
+pub fn warnings_ui(ui: &mut egui::Ui, warnings: &[String]) {
+    for w in warnings {
+        ui.label(
+            egui::RichText::new(format!("⚠ warning: {w}"))
+                .color(WARN_COLOR)
+                .strong(),
+        );
+    }
 }
 
 /// The scene's name, the lessons, the presets, the file controls, the theme
 /// and help.
 fn file_and_theme_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
-    ui.heading("beamlab");
+    ui.horizontal(|ui| {
+        ui.heading("beamlab");
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            if ui
+                .button("help (F1)")
+                .on_hover_text("Where to start, the lessons, the keys and the docs")
+                .clicked()
+            {
+                state.help_open = !state.help_open;
+            }
+            ui.checkbox(&mut state.light_theme, "light theme");
+        });
+    });
     ui.label(scene_name);
     lesson_card::lessons_menu_ui(ui, &state.lesson, &mut state.actions);
     ui.horizontal(|ui| {
@@ -343,12 +554,6 @@ fn file_and_theme_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str)
         }
     });
     file_ui(ui, &mut state.scene, &mut state.actions);
-    ui.horizontal(|ui| {
-        ui.checkbox(&mut state.light_theme, "light theme");
-        if ui.button("help (F1)").clicked() {
-            state.help_open = !state.help_open;
-        }
-    });
 }
 
 /// What the picture shows: a static mode shape, the exaggeration, the

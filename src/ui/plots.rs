@@ -43,6 +43,9 @@ pub struct PlotData {
     pub looping: bool,
     /// The selection played in a loop (s).
     pub loop_s: [f64; 2],
+    /// The run's length the loop last followed (s): a loop over all of it
+    /// follows the run's length when it changes.
+    pub run_s: f64,
     /// Show the legend rows.
     pub show_legend: bool,
     /// The plot shown in a window of its own (its title), if any.
@@ -67,6 +70,11 @@ impl PlotData {
         }
     }
 }
+
+/// The curves' width (points): at egui_plot's 1.5 a steep stretch of a
+/// curve crosses pixel columns at under half coverage and reads as dashes
+/// on a one-sample surface.
+pub const CURVE_WIDTH: f32 = 2.0;
 
 /// The curve colours, in order (distinct on the dark and the light theme).
 const COLORS: [egui::Color32; 6] = [
@@ -338,7 +346,8 @@ fn time_plot(
                 for (k, (name, pts)) in plot.lines.iter().enumerate() {
                     p.line(
                         Line::new(name.clone(), envelope(pts, BUCKETS))
-                            .color(COLORS[k % COLORS.len()]),
+                            .color(COLORS[k % COLORS.len()])
+                            .width(CURVE_WIDTH),
                     );
                 }
                 p.vline(VLine::new("now", data.t_s).color(egui::Color32::GRAY));

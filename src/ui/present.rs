@@ -40,7 +40,32 @@ pub fn readout_lines(r: &Readouts) -> [(String, String); 3] {
     ]
 }
 
-/// Draws the readouts over the 3D view, top left.
+/// The readouts in the normal window: a small box in the 3D view's top
+/// left corner (`view`, points), the same lines presentation mode shows
+/// large, and the analysis's warnings under them.
+pub fn readout_box_ui(ctx: &egui::Context, view: egui::Rect, r: &Readouts, warnings: &[String]) {
+    if view.width() < 50.0 {
+        return;
+    }
+    egui::Area::new(egui::Id::unique("beamlab readout box"))
+        .fixed_pos(view.left_top() + egui::vec2(10.0, 10.0))
+        .interactable(false)
+        .show(ctx, |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                ui.set_max_width((0.45 * view.width()).max(240.0));
+                egui::Grid::new("readout box").show(ui, |ui| {
+                    for (label, value) in readout_lines(r) {
+                        ui.weak(label);
+                        ui.monospace(value);
+                        ui.end_row();
+                    }
+                });
+                super::warnings_ui(ui, warnings);
+            });
+        });
+}
+
+/// Draws the readouts over the 3D view, bottom left.
 pub fn present_ui(ctx: &egui::Context, r: &Readouts) {
     let h = ctx.content_rect().height();
     let big = egui::FontId::proportional((READOUT_HEIGHT * h).max(18.0));

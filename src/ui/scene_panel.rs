@@ -19,10 +19,9 @@ fn start(key: &str) -> &'static str {
 pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         let l = ui.label("file");
-        ui.add(egui::TextEdit::singleline(&mut p.file_path).desired_width(150.0))
-            .labelled_by(l.id);
-    });
-    ui.horizontal(|ui| {
+        ui.add(egui::TextEdit::singleline(&mut p.file_path).desired_width(180.0))
+            .labelled_by(l.id)
+            .on_hover_text("The scene file Open reads and Save writes (TOML)");
         let path = PathBuf::from(p.file_path.trim());
         let has_path = !p.file_path.trim().is_empty();
         if ui
@@ -37,10 +36,10 @@ pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
         {
             out.push(Action::Save(path));
         }
-        if p.modified {
-            ui.label("(unsaved edits)");
-        }
     });
+    if p.modified {
+        ui.label("(unsaved edits)");
+    }
     if let Some(path) = p.confirm_overwrite.clone() {
         ui.colored_label(RED, format!("{} exists. Overwrite it?", path.display()));
         ui.horizontal(|ui| {

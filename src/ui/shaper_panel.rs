@@ -6,7 +6,7 @@
 //! `ShaperPanel`; the app designs, checks and applies it.
 
 use super::action::Action;
-use egui_plot::{Line, Plot, VLine};
+use egui_plot::{Line, VLine};
 
 /// The shaper kinds the menu offers, in the schema's order: every value of
 /// `shaper.kind` but "custom" (a list of impulses, which the panel does not
@@ -107,6 +107,15 @@ pub struct ShaperPanel {
     /// The true beam's frequencies against the design's (%): the scene's
     /// `beam.freq_error` × 100, set by the mistune slider.
     pub mistune_pct: f64,
+    /// Settings edited and not yet applied to the run (the kind applies at
+    /// once; the design values wait for "Apply to the run").
+    pub pending: bool,
+    /// The sensitivity curve under the pointer: (f / f_design, V %).
+    pub hover: Option<(f64, f64)>,
+    /// The sensitivity curve is shown large, in a window of its own.
+    pub enlarged: bool,
+    /// Where the side panel's sensitivity curve was drawn last (points).
+    pub curve_rect: Option<egui::Rect>,
 }
 
 impl Default for ShaperPanel {
@@ -124,6 +133,10 @@ impl Default for ShaperPanel {
             order: 2,
             info: ShaperInfo::default(),
             mistune_pct: 0.0,
+            pending: false,
+            hover: None,
+            enlarged: false,
+            curve_rect: None,
         }
     }
 }
@@ -159,17 +172,32 @@ fn schema_upper(key: &str, fallback: f64) -> f64 {
         .unwrap_or(fallback)
 }
 
-/// The shaper section of the side panel.
+/// The tooltip of a shaper kind: its one-sentence summary.
+fn kind_tip(kind: &str) -> &'static str {
+    crate::shaping::kind_summary(kind).unwrap_or("")
+}
+
+/// The shaper section of the side panel. Choosing a kind applies it at
+/// once (with undo, as keys 1–4 do), so the run, the 3D labels and the
+/// plots always show the kind the menu shows; the design values are
+/// edited freely and applied together.
 pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) {
     super::section(ui, "Shaper", "shaper", true).show(ui, |ui| {
         let before = s.clone();
-        egui::ComboBox::from_label("kind")
+        let combo = egui::ComboBox::from_label("kind")
             .selected_text(s.kind.clone())
             .show_ui(ui, |ui| {
+                let mut picked = false;
                 for k in kinds() {
-                    ui.selectable_value(&mut s.kind, k.to_string(), k);
+                    picked |= ui
+                        .selectable_value(&mut s.kind, k.to_string(), k)
+                        .on_hover_text(kind_tip(k))
+                        .clicked();
                 }
+                picked
             });
+        combo.response.on_hover_text(kind_tip(&s.kind));
+        let kind_picked = combo.inner.unwrap_or(false) && s.kind != before.kind;
         if s.kind == "zvdn" {
             let top = schema_upper("shaper.order", 8.0) as u32;
             ui.add(egui::Slider::new(&mut s.order, 0..=top).text("order n"));
@@ -193,12 +221,26 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             .labelled_by(l.id);
         });
         figures_ui(ui, s);
-        if *s != before {
+        let edited = settings(s) != settings(&before);
+        if edited {
             out.push(Action::ShaperEdited);
         }
-        if ui.button("Apply to the run").clicked() {
+        if kind_picked {
             out.push(Action::ApplyShaper);
         }
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(s.pending, egui::Button::new("Apply to the run"))
+                .on_hover_text("Makes these design values the run's shaper (Ctrl+Z in the file panel's undo takes it back)")
+                .on_disabled_hover_text("The run already uses these settings")
+                .clicked()
+            {
+                out.push(Action::ApplyShaper);
+            }
+            if s.pending {
+                ui.colored_label(super::WARN_COLOR, "edited, not applied");
+            }
+        });
         // the true beam against the design: the shaper keeps its design,
         // the beam's frequencies move (beam.freq_error)
         // its label on a line of its own: the side panel is narrow
@@ -218,6 +260,36 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             out.push(Action::Mistune(s.mistune_pct));
         }
     });
+    if s.enlarged {
+        let mut open = true;
+        egui::Window::new("Sensitivity curve")
+            .open(&mut open)
+            .default_size([640.0, 420.0])
+            .show(ui.ctx(), |ui| {
+                let size = ui.available_size();
+                sensitivity_ui(
+                    ui,
+                    s,
+                    "sensitivity (large)",
+                    size.x.max(300.0),
+                    (size.y - 40.0).max(200.0),
+                );
+            });
+        s.enlarged &= open;
+    }
+}
+
+/// The panel's settings, without what the app computed or the pointer:
+/// what "edited" and "not applied" compare.
+pub fn settings(s: &ShaperPanel) -> ShaperPanel {
+    ShaperPanel {
+        info: ShaperInfo::default(),
+        pending: false,
+        hover: None,
+        enlarged: false,
+        curve_rect: None,
+        ..s.clone()
+    }
 }
 
 /// The design frequency and damping: auto shows the value in use (per axis
@@ -254,6 +326,22 @@ fn design_point_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
     );
 }
 
+/// The figures' names and tooltips: what each means, and where.
+pub const FIGURE_TIPS: [(&str, &str); 3] = [
+    (
+        "V at mode 1",
+        "Residual vibration: what the shaper leaves of an impulse's ringing at the beam's true mode 1, as % of the unshaped (shaping.md §1).",
+    ),
+    (
+        "delay",
+        "The shaper's duration: how much later the shaped move ends than the planned one (shaping.md §1).",
+    ),
+    (
+        "I(5 %)",
+        "Insensitivity: the width of the band of frequencies, as a fraction of f_design, over which V stays under 5 % (shaping.md §1).",
+    ),
+];
+
 /// The design's figures (V at mode 1, delay, insensitivity), its impulses,
 /// and its sensitivity curve with the beam's modes on it, dragged to move
 /// the design frequency; or the design's error.
@@ -261,75 +349,170 @@ fn figures_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
     let info = &s.info;
     if let Some(e) = &info.error {
         ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
-    } else if s.kind != "none" {
-        egui::Grid::new("shaper figures")
-            .num_columns(2)
-            .show(ui, |ui| {
-                for (name, value) in [
-                    ("V at mode 1", format!("{:.2} %", info.vibration_pct)),
-                    ("delay", format!("{:.4} s", info.delay_s)),
-                    (
-                        "I(5 %)",
-                        format!("{:.1} % of f", 100.0 * info.insensitivity),
-                    ),
-                ] {
-                    ui.label(name);
-                    ui.monospace(value);
-                    ui.end_row();
-                }
-            });
-        // the impulse diagram
-        Plot::new("impulses")
-            .height(90.0)
-            .show_axes([true, false])
-            .x_axis_label("t (s)")
-            .x_grid_spacer(egui_plot::uniform_grid_spacer(
-                super::plots::nice_steps_for(3.0),
-            ))
-            .x_axis_formatter(super::plots::tick_label)
-            .allow_scroll(false)
-            .allow_drag(false)
-            .allow_zoom(false)
-            .show(ui, |p| {
-                for &(t, a) in &info.impulses {
-                    p.line(Line::new("impulse", vec![[t, 0.0], [t, a]]).width(3.0));
-                }
-            });
-        // the sensitivity curve: drag on it to move the design
-        // frequency. Its legend is a row of its own above it, so it
-        // never covers the curve
-        let curve_color = egui::Color32::from_rgb(230, 100, 90);
-        let mode_color = egui::Color32::from_rgb(90, 150, 240);
-        ui.horizontal_wrapped(|ui| {
-            ui.colored_label(curve_color, "— V (%)");
-            for (i, v) in info.mode_v_pct.iter().enumerate() {
-                ui.colored_label(mode_color, format!("| mode {}: V {v:.1} %", i + 1));
+        return;
+    }
+    if s.kind == "none" {
+        return;
+    }
+    egui::Grid::new("shaper figures")
+        .num_columns(2)
+        .show(ui, |ui| {
+            let values = [
+                format!("{:.2} %", info.vibration_pct),
+                format!("{:.4} s", info.delay_s),
+                format!("{:.1} % of f", 100.0 * info.insensitivity),
+            ];
+            for ((name, tip), value) in FIGURE_TIPS.iter().zip(values) {
+                ui.label(*name).on_hover_text(*tip);
+                ui.monospace(value).on_hover_text(*tip);
+                ui.end_row();
             }
         });
-        let r = super::plots::side_plot("sensitivity", 150.0, "f / f_design (1)", "V (%)")
-            .allow_drag(false)
-            .show(ui, |p| {
-                p.line(Line::new("V", info.curve.clone()).color(curve_color));
-                // every mode of the beam, with what the shaper leaves of it
-                for (i, (r, v)) in info.true_ratios.iter().zip(&info.mode_v_pct).enumerate() {
-                    let name = format!("mode {}: V {v:.1} %", i + 1);
-                    p.vline(VLine::new(name.clone(), *r).color(mode_color));
-                    p.points(
-                        egui_plot::Points::new(name, vec![[*r, *v]])
-                            .radius(3.5)
-                            .color(mode_color),
-                    );
-                }
-                p.pointer_coordinate()
-            });
-        if r.response.dragged()
-            && let Some(pt) = r.inner
-            && pt.x > 0.05
-            && info.mode1_hz > 0.0
-        {
-            // put the beam's mode 1 where the pointer is on the ratio axis
-            s.freq_auto = false;
-            s.freq_hz = (info.mode1_hz / pt.x).clamp(0.01, 1000.0);
+    impulses_ui(ui, &info.impulses, info.delay_s);
+    ui.horizontal(|ui| {
+        ui.strong("sensitivity");
+        ui.toggle_value(&mut s.enlarged, "enlarge")
+            .on_hover_text("Shows the sensitivity curve large, in a window of its own");
+    });
+    let width = ui.available_width();
+    sensitivity_ui(ui, s, "sensitivity", width, 170.0);
+}
+
+/// The impulse diagram: each impulse's amplitude (of the total 1) at its
+/// time, with an amplitude axis and room around the impulses.
+fn impulses_ui(ui: &mut egui::Ui, impulses: &[(f64, f64)], delay_s: f64) {
+    let top = impulses.iter().map(|i| i.1).fold(0.0_f64, f64::max);
+    let bottom = impulses.iter().map(|i| i.1).fold(0.0_f64, f64::min);
+    let span_s = delay_s.max(1e-3);
+    super::plots::side_plot("impulses", 110.0, "t (s)", "A (1)")
+        .default_x_bounds(-0.1 * span_s, 1.1 * span_s)
+        .default_y_bounds(1.2 * bottom, 1.2 * top.max(1e-3))
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .label_formatter(|pos| match pos {
+            // the impulse under the pointer: its time and amplitude
+            egui_plot::HoverPosition::NearDataPoint { position, .. } => {
+                Some(format!("t {:.4} s\nA {:.3}", position.x, position.y))
+            }
+            egui_plot::HoverPosition::Elsewhere { .. } => None,
+        })
+        .show(ui, |p| {
+            for &(t, a) in impulses {
+                p.line(
+                    Line::new("impulse", vec![[t, 0.0], [t, a]])
+                        .width(3.0)
+                        .color(egui::Color32::from_rgb(90, 150, 240)),
+                );
+            }
+        });
+}
+
+/// A tick of the ratio axis as a person writes it: 0.25, 0.5, 1, 1.75.
+pub fn quarter_label(value: f64) -> String {
+    let text = format!("{value:.2}");
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// V (%) of `curve` at `ratio`, linearly between its samples; None outside it.
+pub fn v_at(curve: &[[f64; 2]], ratio: f64) -> Option<f64> {
+    let k = curve
+        .windows(2)
+        .position(|w| w[0][0] <= ratio && ratio <= w[1][0])?;
+    let ([x0, y0], [x1, y1]) = (curve[k], curve[k + 1]);
+    let u = if x1 > x0 {
+        (ratio - x0) / (x1 - x0)
+    } else {
+        0.0
+    };
+    Some(y0 + u * (y1 - y0))
+}
+
+/// The sensitivity curve, `width` × `height` points: V (%) against
+/// f / f_design with a tick every 0.25, the beam's modes marked with what
+/// the shaper leaves of each, a readout of V under the pointer, and a drag
+/// that moves the design frequency.
+fn sensitivity_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, id: &str, width: f32, height: f32) {
+    let info = &s.info;
+    // the legend is a row of its own above the curve, so it never covers it
+    let curve_color = egui::Color32::from_rgb(230, 100, 90);
+    let mode_color = egui::Color32::from_rgb(90, 150, 240);
+    ui.horizontal_wrapped(|ui| {
+        ui.colored_label(curve_color, "— V (%)");
+        for (i, v) in info.mode_v_pct.iter().enumerate() {
+            ui.colored_label(mode_color, format!("| mode {}: V {v:.1} %", i + 1));
         }
+    });
+    let quarter = |_: egui_plot::GridInput| [0.05, 0.25, 1.0];
+    // a label at every 0.25, which egui_plot would drop as too close
+    // together under 60 points apart: 0 to 2 over 300 points leaves 37
+    let x_axis = egui_plot::AxisHints::new_x()
+        .label("f / f_design (1)")
+        .formatter(|mark, _| quarter_label(mark.value))
+        .label_spacing(24.0..=32.0);
+    let r = super::plots::side_plot(id, height, "f / f_design (1)", "V (%)")
+        .width(width)
+        .custom_x_axes(vec![x_axis])
+        .default_x_bounds(0.0, 2.0)
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(quarter))
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_boxed_zoom(false)
+        // the readout under the curve says V; no floating label over it
+        .label_formatter(|_| None)
+        .show(ui, |p| {
+            p.line(Line::new("V", info.curve.clone()).color(curve_color));
+            // every mode of the beam, with what the shaper leaves of it
+            for (i, (r, v)) in info.true_ratios.iter().zip(&info.mode_v_pct).enumerate() {
+                let name = format!("mode {}: V {v:.1} %", i + 1);
+                p.vline(VLine::new(name.clone(), *r).color(mode_color));
+                p.points(
+                    egui_plot::Points::new(name, vec![[*r, *v]])
+                        .radius(3.5)
+                        .color(mode_color),
+                );
+            }
+            p.pointer_coordinate()
+        });
+    if id == "sensitivity" {
+        s.curve_rect = Some(r.response.rect);
+    }
+    let at = r
+        .inner
+        .filter(|_| r.response.hovered() || r.response.dragged());
+    s.hover = at.and_then(|pt| v_at(&info.curve, pt.x).map(|v| (pt.x, v)));
+    ui.label(match s.hover {
+        Some((x, v)) => format!("at f / f_design = {x:.3}: V = {v:.2} %"),
+        None => "point at the curve for V; drag to move the design".into(),
+    });
+    if r.response.dragged()
+        && let Some(pt) = r.inner
+        && pt.x > 0.05
+        && info.mode1_hz > 0.0
+    {
+        // put the beam's mode 1 where the pointer is on the ratio axis
+        s.freq_auto = false;
+        s.freq_hz = (info.mode1_hz / pt.x).clamp(0.01, 1000.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{quarter_label, v_at};
+
+    #[test]
+    fn ratio_ticks_read_in_quarters() {
+        let t: Vec<String> = [0.0, 0.25, 0.5, 1.0, 1.75].map(quarter_label).into();
+        assert_eq!(t, ["0", "0.25", "0.5", "1", "1.75"]);
+    }
+
+    #[test]
+    fn v_is_read_between_the_curve_samples() {
+        let curve = [[0.0, 100.0], [1.0, 0.0], [2.0, 50.0]];
+        assert_eq!(v_at(&curve, 0.25), Some(75.0));
+        assert_eq!(v_at(&curve, 1.5), Some(25.0));
+        assert_eq!(v_at(&curve, 2.5), None);
+        assert_eq!(v_at(&[], 1.0), None);
     }
 }

@@ -378,3 +378,62 @@ fn render_ui_takes_a_lesson_with_no_scene_and_a_lesson_given_as_the_scene() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn shipped_scenes_and_lessons_open_from_any_folder() {
+    // a folder with no scenes/ of its own: what a user who installed the
+    // binary has
+    let away = std::env::temp_dir().join(format!("beamlab-away-{}", std::process::id()));
+    std::fs::create_dir_all(&away).unwrap();
+    let repo = env!("CARGO_MANIFEST_DIR");
+    let lesson = "scenes/lessons/2-zv-two-impulses-cancel.toml";
+    let run = |cwd: &str, out: &str| {
+        let o = beamlab()
+            .current_dir(cwd)
+            .args(["render", "--ui", "--lesson", lesson, "--step", "2"])
+            .args(["--size", "320x200", "--out"])
+            .arg(away.join(out))
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "from {cwd}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        std::fs::read(away.join(out).join("frame_0000.png")).unwrap()
+    };
+    let here = run(repo, "from-repo");
+    let there = run(away.to_str().unwrap(), "from-away");
+    assert!(
+        here == there,
+        "the lesson step draws the same from anywhere"
+    );
+    // the commands read the shipped presets too
+    let modes = |cwd: &std::path::Path| {
+        let o = beamlab()
+            .current_dir(cwd)
+            .args(["modes", "scenes/seed-1d-beam.toml"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        o.stdout
+    };
+    assert_eq!(modes(&away), modes(std::path::Path::new(repo)));
+    // a file of the user's own under that name wins over the shipped one
+    std::fs::create_dir_all(away.join("scenes")).unwrap();
+    let own = std::fs::read_to_string(format!("{repo}/scenes/seed-1d-beam.toml"))
+        .unwrap()
+        .replace("modes = 6", "modes = 2");
+    std::fs::write(away.join("scenes/seed-1d-beam.toml"), own).unwrap();
+    let mine = String::from_utf8(modes(&away)).unwrap();
+    assert!(!mine.contains("f3"), "two modes asked for: {mine}");
+    // and a name neither has is the disk's error
+    let o = beamlab()
+        .current_dir(&away)
+        .args(["modes", "scenes/no-such.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("scenes/no-such.toml"));
+    std::fs::remove_dir_all(&away).ok();
+}

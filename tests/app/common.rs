@@ -32,13 +32,18 @@ pub fn scene_path(name: &str) -> PathBuf {
 /// A harness on a scene file, paused, 1280×1800 points (tall enough that the
 /// side panel's sections need no scrolling).
 pub fn harness(name: &str) -> Harness<'static, TestApp> {
+    harness_sized(name, egui::vec2(1280.0, 1800.0))
+}
+
+/// As `harness`, `size` points large (a window's size: the layout tests).
+pub fn harness_sized(name: &str, size: egui::Vec2) -> Harness<'static, TestApp> {
     let path = scene_path(name);
     let (doc, scene) = SceneDoc::open(&path).expect("the preset opens");
     let ctx = egui::Context::default();
     let mut sandbox = Sandbox::new(doc, scene, ctx, Some(path));
     sandbox.view.playing = false;
     Harness::builder()
-        .with_size(egui::vec2(1280.0, 1800.0))
+        .with_size(size)
         .with_max_steps(50)
         .build_ui_state(
             |ui, app: &mut TestApp| {

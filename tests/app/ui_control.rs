@@ -83,12 +83,17 @@ fn tip_rate_feedback_is_chosen_tuned_and_its_spillover_shown() {
     assert!(
         app.sandbox
             .view
-            .status
+            .warnings
             .iter()
             .any(|l| l.contains("closed loop is unstable") && l.contains("62.72 Hz")),
         "{:?}",
-        app.sandbox.view.status
+        app.sandbox.view.warnings
     );
+    // on screen: amber, signed, at the top of the side panel and over the view
+    let shown = h
+        .query_all_by_label_contains("⚠ warning: the closed loop is unstable")
+        .count();
+    assert_eq!(shown, 2, "the side panel's line and the view's");
     // LQR: its weights appear, and every pole is stable
     h.get_by_label("lqr").click();
     h.run_steps(3);

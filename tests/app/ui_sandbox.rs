@@ -243,7 +243,9 @@ fn a_failing_file_leaves_the_scene_and_says_why() {
     h.state_mut().sandbox.view.ask(Action::Open(bad.clone()));
     h.run_steps(3);
     assert_eq!(h.state().scene().params, before);
-    let notice = h.state().sandbox.view.notice.clone().unwrap_or_default();
+    let notice = h.state().sandbox.view.notice.clone().expect("a notice");
+    assert!(notice.problem, "a file not opened is a problem");
+    let notice = notice.text;
     assert!(
         notice.contains("bad.toml") && notice.contains("beam.length"),
         "{notice}"

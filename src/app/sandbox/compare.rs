@@ -52,11 +52,11 @@ impl Sandbox {
         let scene = self.session.scene().clone();
         let analysis = self.session.analysis().clone();
         self.view.status = mode_lines(&analysis);
-        self.view
-            .status
-            .extend(analysis.warnings.iter().map(|w| format!("warning: {w}")));
+        self.view.warnings = analysis.warnings.iter().map(|w| w.to_string()).collect();
         self.status_base = self.view.status.len();
+        let enlarged = self.view.shaper.enlarged;
         self.view.shaper = panel_from_scene(&scene);
+        self.view.shaper.enlarged = enlarged;
         self.view.shaper.info = shaper_info(&scene, &analysis, &self.view.shaper);
         self.view
             .scene

@@ -44,6 +44,10 @@ pub struct Sandbox {
     snaps: Vec<Arc<Snapshot>>,
     /// The 3D view's camera.
     pub camera: Camera,
+    /// The preset the camera was last framed by, and the camera it gave:
+    /// while the user has not moved it, an edit that changes the beam's
+    /// size or hanging frames it again.
+    framed: (crate::render::CameraPreset, Camera),
     /// egui's context, for the physics threads' repaint requests.
     ctx: egui::Context,
     /// The jog target picked in the 3D view (m), while the hub is dragged there.
@@ -74,9 +78,11 @@ impl Sandbox {
         ctx: egui::Context,
         scene_path: Option<PathBuf>,
     ) -> Self {
+        crate::ui::apply_style(&ctx);
         let mut view = ViewState::new(scene.view.exaggeration);
         view.compare = default_compare(&scene);
         let camera = scene_camera(&scene);
+        let framed = (scene.view.camera, camera);
         let session = Session::new(doc, scene);
         let physics = Physics::new(view.compare.side_by_side, repaint_with(&ctx));
         let mut sb = Self {
@@ -85,6 +91,7 @@ impl Sandbox {
             session,
             snaps: Vec::new(),
             camera,
+            framed,
             ctx,
             view_jog: None,
             title: None,
@@ -96,8 +103,7 @@ impl Sandbox {
             explore_work: Default::default(),
         };
         sb.view.scene_path = scene_path;
-        sb.view.presets = scene_presets();
-        sb.view.lesson.available = lesson_list();
+        sb.set_library(Vec::new());
         sb.view.scene.file_path = sb
             .doc()
             .path
@@ -109,6 +115,32 @@ impl Sandbox {
         sb.view.canvas.fit_view();
         sb.take_snapshots();
         sb
+    }
+
+    /// Adds a user's library folders (`--library DIR`: scenes, and lessons
+    /// in its `lessons/`) to the shipped ones in the menus.
+    pub fn set_library(&mut self, extra: Vec<PathBuf>) {
+        self.view.presets = scene_presets(&extra);
+        self.view.lesson.available = lesson_list(&extra);
+    }
+
+    /// Frames the camera by `preset` on the scene's beam.
+    pub(super) fn frame_camera(&mut self, preset: crate::render::CameraPreset) {
+        let scene = self.session.scene();
+        self.camera = Camera::preset(
+            preset,
+            scene.params.beam.length_m as f32,
+            scene.params.gravity.axis_sign() as f32,
+        );
+        self.framed = (preset, self.camera);
+    }
+
+    /// After an edit: the camera framed again on the beam as it now is,
+    /// unless the user has moved it since it was last framed.
+    pub(super) fn reframe(&mut self) {
+        if self.camera == self.framed.1 {
+            self.frame_camera(self.framed.0);
+        }
     }
 
     /// The scene's text, as the panels edited it.
@@ -250,13 +282,7 @@ impl Sandbox {
                 Action::Tap => self.tap(&scene),
                 Action::Reset => self.reset_run(),
                 Action::Seek(t_s) => self.seek(t_s),
-                Action::Camera(p) => {
-                    self.camera = Camera::preset(
-                        p,
-                        scene.params.beam.length_m as f32,
-                        scene.params.gravity.axis_sign() as f32,
-                    );
-                }
+                Action::Camera(p) => self.frame_camera(p),
                 Action::Edit(edits) => self.panel_edits(&edits),
                 Action::Save(path) => self.save(path),
                 Action::Lesson(request) => self.lesson(request),
@@ -298,8 +324,11 @@ impl Sandbox {
         }
         let readouts = self.readouts();
         let view = &mut self.view;
-        help_ui(&ctx, &mut view.help_open);
-        banner_ui(ui, view);
+        if !view.open_once.is_empty() {
+            crate::ui::open_sections_once(&ctx, &std::mem::take(&mut view.open_once));
+        }
+        help_ui(&ctx, &mut view.help_open, &view.lesson, &mut view.actions);
+        banner_ui(&ctx, self.view3d.rect, view);
         if view.present {
             crate::ui::present::present_ui(&ctx, &readouts);
         } else {
@@ -309,6 +338,9 @@ impl Sandbox {
             }
             canvas_ui(&ctx, &mut view.canvas, &mut view.actions);
             crate::ui::explore_panel::explore_ui(&ctx, &mut view.explore, &mut view.actions);
+        }
+        if !view.present {
+            crate::ui::present::readout_box_ui(&ctx, self.view3d.rect, &readouts, &view.warnings);
         }
         crate::ui::lesson_card::lesson_card_ui(
             &ctx,
@@ -377,31 +409,39 @@ fn scene_controller(scene: &Scene) -> Option<String> {
     )
 }
 
-/// The lessons in `scenes/lessons/` (next to the working directory): (title, file).
-fn lesson_list() -> Vec<(String, PathBuf)> {
-    crate::scene::lesson::lessons_in(std::path::Path::new("scenes/lessons"))
-        .into_iter()
+/// The lessons of the library folders (`scene::library::folders`): (title, file).
+fn lesson_list(extra: &[PathBuf]) -> Vec<(String, PathBuf)> {
+    crate::scene::library::folders(extra)
+        .iter()
+        .flat_map(|d| crate::scene::lesson::lessons_in(d))
         .filter_map(|l| l.ok().map(|l| (l.title, l.path)))
         .collect()
 }
 
-/// The scene files in `scenes/` (next to the working directory), by name.
-fn scene_presets() -> Vec<(String, PathBuf)> {
-    let mut out: Vec<(String, PathBuf)> = std::fs::read_dir("scenes")
-        .map(|d| {
-            d.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-                .map(|p| {
-                    let name = p
-                        .file_stem()
-                        .map(|s| s.to_string_lossy().into_owned())
-                        .unwrap_or_default();
-                    (name, p)
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    out.sort();
+/// The scene files of the library folders, by name; a user's folder's own
+/// are named with their folder.
+fn scene_presets(extra: &[PathBuf]) -> Vec<(String, PathBuf)> {
+    let shipped = PathBuf::from(crate::scene::library::SHIPPED_DIR);
+    let mut out = Vec::new();
+    for dir in crate::scene::library::folders(extra) {
+        let mut here: Vec<(String, PathBuf)> = crate::scene::library::scene_files(&dir)
+            .into_iter()
+            .map(|p| {
+                let stem = p
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                let name = if dir == shipped {
+                    stem
+                } else {
+                    format!("{stem} ({})", dir.display())
+                };
+                (name, p)
+            })
+            .collect();
+        here.sort();
+        out.extend(here);
+    }
     out
 }
 

@@ -158,8 +158,16 @@ impl Sandbox {
         let ph = &mut self.physics;
         let want = self.view.playing && !self.view.static_shape;
         let snap = self.snaps[0].clone();
-        if want && !snap.playing && ph.sent_playing && snap.t_s >= snap.end_s - scene.dt_s {
-            // the run reached its end: loop
+        let at_end = !snap.playing && snap.t_s >= snap.end_s - scene.dt_s;
+        if want && at_end {
+            if ph.sent_playing && !self.view.plots.looping {
+                // the run reached its end and nothing asked for a loop: it
+                // stays at its end, paused, until Play starts it again
+                self.view.playing = false;
+                ph.sent_playing = false;
+                return self.finish_advance(&scene, &snap);
+            }
+            // looping, or Play pressed at the end: from the start again
             ph.send(SimCommand::Reset);
             ph.sent_playing = false;
             ph.sent_jog = None;
@@ -185,13 +193,19 @@ impl Sandbox {
         {
             ph.send(SimCommand::Seek(from));
         }
-        self.view.error = ph
+        self.finish_advance(&scene, &snap);
+    }
+
+    /// The end of every frame's `advance`: a run's failure, the plots.
+    fn finish_advance(&mut self, scene: &Scene, snap: &Snapshot) {
+        self.view.error = self
+            .physics
             .variants
             .iter()
             .zip(&self.snaps)
             .find_map(|(v, s)| s.error.clone().map(|e| (v.label.clone(), e)))
             .map(|(label, e)| format!("{e} (variant {label})"));
-        self.show_run(&scene, &snap);
+        self.show_run(scene, snap);
     }
 
     /// The plots and the canvas from the run so far (the scene's snapshot
@@ -215,9 +229,14 @@ impl Sandbox {
         // the run's data, replaced each frame; the panel's own settings
         // (legends, the popped-out plot, exports, the loop) kept
         let plots = &mut self.view.plots;
-        if plots.loop_s == [0.0, 0.0] {
+        // the loop spans the whole run until the user picks a span: a
+        // lesson step or an edit that lengthens the run lengthens it too
+        let whole = [0.0, plots.run_s];
+        if plots.loop_s == [0.0, 0.0] || plots.loop_s == whole {
             plots.loop_s = [0.0, scene.duration_s];
         }
+        plots.loop_s[1] = plots.loop_s[1].min(scene.duration_s);
+        plots.run_s = scene.duration_s;
         plots.samples = snap
             .history_points()
             .step_by(step)

@@ -3,7 +3,6 @@
 //! installed; what the shaper, identify and Explore panels ask for (each
 //! an `Action`, dispatched by `Sandbox::apply_actions`).
 
-use crate::frame::scene_camera;
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, EditError, SceneDoc};
 use crate::ui::lesson_card::LessonRequest;
@@ -18,6 +17,7 @@ impl Sandbox {
         self.session.apply(edits)?;
         self.restart();
         self.sync_panels();
+        self.reframe();
         Ok(())
     }
 
@@ -86,6 +86,7 @@ impl Sandbox {
         if self.session.undo() {
             self.restart();
             self.sync_panels();
+            self.reframe();
         }
     }
 
@@ -131,8 +132,10 @@ impl Sandbox {
 
     /// The shaper panel's settings changed: its diagram and curves again.
     pub(super) fn shaper_edited(&mut self) {
+        use crate::ui::shaper_panel::settings;
         let p = &mut self.view.shaper;
         p.info = shaper_info(self.session.scene(), self.session.analysis(), p);
+        p.pending = settings(p) != settings(&panel_from_scene(self.session.scene()));
     }
 
     /// Makes the shaper panel's settings the scene's shaper, unless they
@@ -180,7 +183,11 @@ impl Sandbox {
                 .view
                 .status
                 .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}")),
-            Err(e) => self.view.notice = Some(format!("shaper not changed: {e}")),
+            Err(e) => {
+                self.view.notice = Some(crate::ui::Notice::problem(format!(
+                    "shaper not changed: {e}"
+                )))
+            }
         }
     }
 
@@ -191,7 +198,7 @@ impl Sandbox {
         let scene = self.session.scene().clone();
         self.view.compare = default_compare(&scene);
         self.restart();
-        self.camera = scene_camera(&scene);
+        self.frame_camera(scene.view.camera);
         self.view.exaggeration = scene.view.exaggeration;
         self.view.scene.errors.clear();
         self.view.scene.typed.clear();
@@ -240,6 +247,7 @@ impl Sandbox {
         };
         let path = lesson.scene_path();
         let edits: Vec<Edit> = Edit::from_set_pairs(&lesson.steps[step].set);
+        let (open, lesson_file) = (lesson.steps[step].open.clone(), lesson.path.clone());
         let loaded = SceneDoc::open(&path)
             .map_err(|e| e.to_string())
             .and_then(|(mut doc, _)| {
@@ -253,7 +261,22 @@ impl Sandbox {
             Ok((doc, s)) => {
                 self.install(doc, s, &path);
                 self.view.lesson.step = step;
-                self.view.lesson.error = None;
+                let known: Vec<&str> = crate::ui::SECTION_NAMES.split(", ").collect();
+                let unknown: Vec<&str> = open
+                    .iter()
+                    .map(String::as_str)
+                    .filter(|n| !known.contains(n))
+                    .collect();
+                self.view.lesson.error = (!unknown.is_empty()).then(|| {
+                    format!(
+                        "{} step {}: no section {} to open (the sections: {})",
+                        lesson_file.display(),
+                        step + 1,
+                        unknown.join(", "),
+                        crate::ui::SECTION_NAMES
+                    )
+                });
+                self.view.open_once = open;
             }
             Err(e) => self.view.lesson.error = Some(e),
         }
@@ -267,7 +290,9 @@ impl Sandbox {
                 self.install(doc, s, path);
                 self.view.scene.message = Some(format!("opened {}", path.display()));
             }
-            Err(e) => self.view.notice = Some(format!("not opened: {e}")),
+            Err(e) => {
+                self.view.notice = Some(crate::ui::Notice::problem(format!("not opened: {e}")))
+            }
         }
     }
 }

@@ -93,7 +93,7 @@ impl SceneDoc {
 
     /// Reads a scene file; the error is the loader's (file, line, column, key).
     pub fn open(path: &Path) -> Result<(Self, Scene), SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+        let text = super::library::read(path).map_err(|e| SceneError::Io {
             path: path.display().to_string(),
             reason: e.to_string(),
         })?;
@@ -231,6 +231,11 @@ impl SceneDoc {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "scene.toml".into());
+        // a shipped scene saved from a folder without its own `scenes/`:
+        // the folder is made, and the saved file wins over the shipped one
+        if super::library::shipped(path).is_some() {
+            std::fs::create_dir_all(dir)?;
+        }
         let tmp = dir.join(format!(".{name}.beamlab-tmp"));
         {
             let mut f = std::fs::File::create(&tmp)?;

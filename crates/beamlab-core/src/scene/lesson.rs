@@ -11,7 +11,12 @@
 //! set = ["shaper.kind=none"]          # scene edits, the keys of --set
 //! question = "Why does the beam keep ringing once the hub has stopped?"
 //! watch = "The tip plot after 0.3 s."
+//! open = ["shaper"]                   # side-panel sections the words point into
 //! ```
+//!
+//! A control, readout or plot the words name is written in single quotes
+//! with its label on screen ('Tap the tip', 'residual'): a test opens
+//! every step and finds each quoted label in the sandbox.
 //!
 //! Each step is the base scene with its own edits (steps do not accumulate,
 //! so a class can jump to any step). Every step is checked when the lesson
@@ -41,6 +46,11 @@ pub struct LessonStep {
     /// What to watch for, if anything.
     #[serde(default)]
     pub watch: Option<String>,
+    /// The side panel's sections the step opens, because its words point
+    /// into them (`beam`, `hub`, `motion`, `shaper`, `compare`, `identify`,
+    /// `lessons`); in presentation mode, what of them the readouts can show.
+    #[serde(default)]
+    pub open: Vec<String>,
 }
 
 /// A lesson as its file says.
@@ -62,7 +72,7 @@ pub struct Lesson {
 impl Lesson {
     /// Reads a lesson and checks that every step makes a valid scene.
     pub fn open(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+        let text = super::library::read(path).map_err(|e| SceneError::Io {
             path: path.display().to_string(),
             reason: e.to_string(),
         })?;
@@ -115,16 +125,12 @@ impl Lesson {
     }
 }
 
-/// The lessons in `dir` (scenes/lessons), by file name; ones that fail to
-/// read are returned as their errors, so a menu can say why.
+/// The lessons of the library folder `dir` (its `lessons/`, and the
+/// shipped ones for `scenes`), by file name; ones that fail to read are
+/// returned as their errors, so a menu can say why.
 pub fn lessons_in(dir: &Path) -> Vec<Result<Lesson, SceneError>> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|d| {
-            d.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-                .collect()
-        })
-        .unwrap_or_default();
-    files.sort();
-    files.iter().map(|p| Lesson::open(p)).collect()
+    super::library::lesson_files(dir)
+        .iter()
+        .map(|p| Lesson::open(p))
+        .collect()
 }

@@ -12,6 +12,7 @@ mod context;
 pub mod edit;
 pub mod file;
 pub mod lesson;
+pub mod library;
 pub mod locate;
 pub mod motion_kinds;
 pub mod param_keys;
@@ -82,9 +83,10 @@ pub enum SceneError {
     },
 }
 
-/// Loads, overrides and resolves a scene file.
+/// Loads, overrides and resolves a scene file (from disk, or the shipped
+/// one of that path: `library`).
 pub fn load(path: &std::path::Path, overrides: &[String]) -> Result<Scene, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Io {
+    let text = library::read(path).map_err(|e| SceneError::Io {
         path: path.display().to_string(),
         reason: e.to_string(),
     })?;

@@ -129,6 +129,83 @@ const KINDS: [(&str, MakeKind); 14] = [
     }),
 ];
 
+/// What each value of `shaper.kind` is, in one sentence with where it is
+/// defined (the panels' tooltips): `docs/shaping.md` §2 has every formula.
+pub const KIND_SUMMARIES: [(&str, &str); SHAPER_KINDS.len()] = [
+    (
+        "none",
+        "No shaping: the planned move as it is (the 100 % the residual is measured against).",
+    ),
+    (
+        "zv",
+        "Zero vibration: two impulses half a damped period apart; the shortest positive shaper, and the least robust (shaping.md §2).",
+    ),
+    (
+        "zvd",
+        "Zero vibration and derivative: three impulses over one period; a flat notch that forgives a ±10 % frequency error (shaping.md §2).",
+    ),
+    (
+        "zvdd",
+        "ZVD with a second derivative: four impulses over 1.5 periods, a wider notch still (shaping.md §2).",
+    ),
+    (
+        "zvdn",
+        "ZVDⁿ: n derivatives, n + 2 binomial impulses over (n + 1)/2 periods; wider and slower as n grows (shaping.md §2).",
+    ),
+    (
+        "mzv",
+        "Modified ZV: three impulses over 0.75 period, between ZV and ZVD in length and robustness; a printer firmware's common pick (shaping.md §2).",
+    ),
+    (
+        "ei",
+        "Extra-insensitive: allows V_tol (5 %) at the design frequency to widen the band under it, one period long (shaping.md §2).",
+    ),
+    (
+        "ei2",
+        "Two-hump EI: four impulses over 1.5 periods, two humps of V_tol, a wider band than EI (shaping.md §2).",
+    ),
+    (
+        "ei3",
+        "Three-hump EI: five impulses over two periods, the widest band of the EI family (shaping.md §2).",
+    ),
+    (
+        "ei-fit",
+        "EI from a firmware's curve fit in ζ: more exact than the closed form on a damped beam (shaping.md §2).",
+    ),
+    (
+        "ei2-fit",
+        "Two-hump EI from the firmware's curve fit in ζ (shaping.md §2).",
+    ),
+    (
+        "ei3-fit",
+        "Three-hump EI from the firmware's curve fit in ζ (shaping.md §2).",
+    ),
+    (
+        "si",
+        "Specified insensitivity: the shortest shaper keeping V under V_tol over a chosen frequency range, found by optimisation (shaping.md §2).",
+    ),
+    (
+        "umzv",
+        "Unity-magnitude ZV: impulses +1, −1, +1 over a third of a period; very short, but it can excite higher modes (shaping.md §2).",
+    ),
+    (
+        "sna",
+        "Specified negative amplitude: three impulses with a negative middle one of chosen size; shorter than ZV (shaping.md §2).",
+    ),
+    (
+        "custom",
+        "Your own list of impulse amplitudes and times (shaper.amplitudes, shaper.times).",
+    ),
+];
+
+/// The one-sentence summary of a `shaper.kind` value, if it is one.
+pub fn kind_summary(name: &str) -> Option<&'static str> {
+    KIND_SUMMARIES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, s)| *s)
+}
+
 /// Every value of `shaper.kind`: "none", the kinds `parse` makes, in their
 /// order, and "custom" (which needs its impulse lists). Made from `KINDS`.
 pub const SHAPER_KINDS: [&str; KINDS.len() + 2] = {
@@ -402,4 +479,14 @@ fn binomial(m: u32, k: f64, td: f64) -> (Vec<f64>, Vec<f64>) {
     }
     let times = (0..=m).map(|i| i as f64 * 0.5 * td).collect();
     (amps, times)
+}
+
+#[cfg(test)]
+mod summary_tests {
+    #[test]
+    fn every_kind_has_its_summary_in_the_kinds_order() {
+        let named: Vec<&str> = super::KIND_SUMMARIES.iter().map(|(n, _)| *n).collect();
+        assert_eq!(named, super::SHAPER_KINDS);
+        assert!(super::KIND_SUMMARIES.iter().all(|(_, s)| s.ends_with('.')));
+    }
 }

@@ -13,8 +13,9 @@ pub mod si;
 
 pub use analysis::{insensitivity, residual_vibration, sensitivity_curve, smoothing};
 pub use design::{
-    EI_VTOL, EI_VTOL_TEXT, EiForm, SHAPER_KINDS, SI_RANGE, SI_RANGE_TEXT, SNA_NEGATIVE,
-    SNA_NEGATIVE_TEXT, ShaperKind, ShaperOptions, ZVDN_ORDER, ZVDN_ORDER_TEXT,
+    EI_VTOL, EI_VTOL_TEXT, EiForm, KIND_SUMMARIES, SHAPER_KINDS, SI_RANGE, SI_RANGE_TEXT,
+    SNA_NEGATIVE, SNA_NEGATIVE_TEXT, ShaperKind, ShaperOptions, ZVDN_ORDER, ZVDN_ORDER_TEXT,
+    kind_summary,
 };
 pub use ops::{convolve, custom, duration_s, round_to_period};
 
