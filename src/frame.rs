@@ -191,6 +191,37 @@ pub fn color_values(scene: &Scene, color_by: ColorBy, centerline_rel: &[[f64; 3]
     }
 }
 
+/// The points a camera frames to show every beam of `frame` whole
+/// wherever its hub goes: the ends of each beam's rails (or gantry), on
+/// the floor and a beam's length (`length_m` along the hanging axis's
+/// `axis_sign`) above them; with no rails, each root and tip (world m).
+/// They do not move with the run, so a camera framed on them stays put.
+pub fn framing_points(frame: &FrameData, length_m: f32, axis_sign: f32) -> Vec<Vec3> {
+    let up = Vec3::new(0.0, 0.0, length_m * axis_sign);
+    let mut out = Vec::new();
+    for b in &frame.beams {
+        let z = frame.floor_z;
+        let ends = match frame.rails {
+            crate::render::mesh::Rails::None => match b.centerline.first() {
+                Some(root) => vec![*root],
+                None => continue,
+            },
+            crate::render::mesh::Rails::Planar { x0, x1 } => {
+                vec![Vec3::new(x0, b.lane_y, z), Vec3::new(x1, b.lane_y, z)]
+            }
+            crate::render::mesh::Rails::Gantry { x0, x1, y0, y1 } => vec![
+                Vec3::new(x0, y0 + b.lane_y, z),
+                Vec3::new(x1, y1 + b.lane_y, z),
+            ],
+        };
+        for e in ends {
+            out.push(e);
+            out.push(Vec3::new(e.x, e.y, 0.0) + up);
+        }
+    }
+    out
+}
+
 /// The spacing of beams drawn side by side (m), along Y, for a ghost run and
 /// the compare view's variants alike (an overlaid ghost would hide the
 /// difference it is there to show): 0.4 L for the

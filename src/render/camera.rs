@@ -37,6 +37,57 @@ impl Camera {
         }
     }
 
+    /// Moves the camera along its line of sight and sideways, keeping its
+    /// angles, so that `points` (world m) fill `fill` of the view's width
+    /// and height (whichever binds) and their middle sits at `centre`
+    /// (normalised device x, y in −1…1): presentation mode frames the beams
+    /// and rails this way, beside its readouts.
+    pub fn fit(&mut self, points: &[Vec3], aspect: f32, fill: [f32; 2], centre: [f32; 2]) {
+        if points.is_empty() {
+            return;
+        }
+        let (lo, hi) = points
+            .iter()
+            .fold((points[0], points[0]), |(l, h), p| (l.min(*p), h.max(*p)));
+        self.target = 0.5 * (lo + hi);
+        for _ in 0..12 {
+            // the screen's right and up as world directions (look_at_rh's)
+            let forward = (self.target - self.eye()).normalize();
+            let world_up = if self.pitch_rad.abs() > 1.45 {
+                Vec3::Y
+            } else {
+                Vec3::Z
+            };
+            let right = forward.cross(world_up).normalize();
+            let up = right.cross(forward);
+            let m = self.clip_from_world(aspect.max(1e-3));
+            let ndc: Vec<glam::Vec2> = points
+                .iter()
+                .map(|p| m * p.extend(1.0))
+                .filter(|c| c.w > 0.0)
+                .map(|c| glam::Vec2::new(c.x / c.w, c.y / c.w))
+                .collect();
+            if ndc.is_empty() {
+                return;
+            }
+            let (nlo, nhi) = ndc
+                .iter()
+                .fold((ndc[0], ndc[0]), |(l, h), p| (l.min(*p), h.max(*p)));
+            // the span as a fraction of the view (NDC spans 2), against
+            // the share asked for
+            let span = (nhi - nlo) / 2.0 / glam::Vec2::from(fill);
+            if span.max_element() <= 0.0 {
+                return;
+            }
+            self.distance_m *= span.max_element();
+            // slide the target so the points' middle lands on `centre`
+            let mid = 0.5 * (nlo + nhi);
+            let half_h = self.distance_m * (0.5 * self.fovy_rad).tan();
+            let off = glam::Vec2::new(centre[0], centre[1]) - mid;
+            self.target -= right * off.x * half_h * aspect + up * off.y * half_h;
+        }
+    }
+
     /// Eye position (m).
     pub fn eye(&self) -> Vec3 {
         let (sy, cy) = self.yaw_rad.sin_cos();
@@ -147,5 +198,37 @@ mod tests {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod fit_tests {
+    use super::*;
+
+    #[test]
+    fn fitted_points_fill_the_asked_share_where_asked() {
+        let mut c = Camera::preset(CameraPreset::Iso, 0.45, 1.0);
+        let pts = [
+            Vec3::new(-0.1, 0.0, 0.0),
+            Vec3::new(0.1, 0.2, 0.0),
+            Vec3::new(0.0, 0.1, 0.45),
+        ];
+        let aspect = 16.0 / 9.0;
+        c.fit(&pts, aspect, [0.9, 0.7], [0.2, 0.0]);
+        let m = c.clip_from_world(aspect);
+        let ndc: Vec<glam::Vec2> = pts
+            .iter()
+            .map(|p| {
+                let q = m * p.extend(1.0);
+                glam::Vec2::new(q.x / q.w, q.y / q.w)
+            })
+            .collect();
+        let lo = ndc.iter().fold(ndc[0], |a, b| a.min(*b));
+        let hi = ndc.iter().fold(ndc[0], |a, b| a.max(*b));
+        let span = (hi - lo) / 2.0;
+        // the height binds: 0.7 of it, the width within 0.9
+        assert!((span.y - 0.7).abs() < 0.01 && span.x <= 0.9, "{span}");
+        let mid = 0.5 * (lo + hi);
+        assert!((mid - glam::Vec2::new(0.2, 0.0)).length() < 0.02, "{mid}");
     }
 }

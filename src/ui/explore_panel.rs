@@ -80,7 +80,7 @@ impl Default for ExplorePanel {
 }
 
 /// The plot's size and margins (points).
-const PLOT: egui::Vec2 = egui::vec2(400.0, 260.0);
+const PLOT: egui::Vec2 = egui::vec2(340.0, 230.0);
 const LEFT: f32 = 56.0;
 const BOTTOM: f32 = 40.0;
 const TOP: f32 = 8.0;
@@ -88,15 +88,30 @@ const BAR: f32 = 14.0;
 const BAR_ROOM: f32 = 56.0;
 
 /// The Explore window (shown while `open`).
-pub fn explore_ui(ctx: &egui::Context, p: &mut ExplorePanel, out: &mut Vec<Action>) {
-    let mut open = p.open;
-    egui::Window::new("Explore: the shaper on another beam")
-        .open(&mut open)
+pub fn explore_ui(root: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Action>) {
+    if !p.open {
+        return;
+    }
+    // docked right of the 3D view, above the plots: the view shrinks
+    // beside it instead of being covered
+    egui::Panel::right("explore")
         .resizable(false)
-        .default_pos([300.0, 80.0])
-        .show(ctx, |ui| contents_ui(ui, p, out));
-    p.open = open;
+        .exact_size(PANEL_WIDTH)
+        .show(root, |ui| {
+            ui.horizontal(|ui| {
+                ui.heading("Explore: the shaper on another beam");
+            });
+            if ui.button("Close").clicked() {
+                p.open = false;
+            }
+            egui::ScrollArea::vertical()
+                .auto_shrink([false, false])
+                .show(ui, |ui| contents_ui(ui, p, out));
+        });
 }
+
+/// The docked Explore panel's width (points): its map and colour bar.
+pub const PANEL_WIDTH: f32 = PLOT.x + LEFT + BAR_ROOM + 30.0;
 
 fn contents_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Action>) {
     ui.label(
@@ -407,6 +422,13 @@ fn recommendation_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Acti
     };
     let mut show = None;
     let mut run = None;
+    if r.fastest.is_none() {
+        ui.colored_label(
+            super::WARN_COLOR,
+            "No shaper stays under the tolerance everywhere in this box \
+             (raise the tolerance or narrow the box); the one that comes closest:",
+        );
+    }
     egui::Grid::new("explore recommendation")
         .num_columns(4)
         .show(ui, |ui| {
@@ -414,25 +436,19 @@ fn recommendation_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Acti
                 ("fastest", find(&r.fastest)),
                 ("most robust", find(&r.most_robust)),
             ] {
+                let Some(c) = c else {
+                    continue;
+                };
                 ui.label(what);
-                match c {
-                    Some(c) => {
-                        ui.monospace(format!(
-                            "{:<7} delay {:.3} s, worst {:.2} %",
-                            c.shaper, c.delay_s, c.worst_pct
-                        ));
-                        if ui.small_button("map").clicked() {
-                            show = Some(c.shaper.clone());
-                        }
-                        if ui.small_button("run it").clicked() {
-                            run = Some(c.shaper.clone());
-                        }
-                    }
-                    None => {
-                        ui.label("none keeps the residual under the tolerance over the whole box");
-                        ui.label("");
-                        ui.label("");
-                    }
+                ui.monospace(format!(
+                    "{:<7} delay {:.3} s, worst {:.2} %",
+                    c.shaper, c.delay_s, c.worst_pct
+                ));
+                if ui.small_button("map").clicked() {
+                    show = Some(c.shaper.clone());
+                }
+                if ui.small_button("run it").clicked() {
+                    run = Some(c.shaper.clone());
                 }
                 ui.end_row();
             }

@@ -50,16 +50,32 @@ pub struct IdentState {
     pub outcome: Option<IdentOutcome>,
     /// A poor identification's (f₁ Hz, ζ₁) waiting for the user's yes.
     pub confirm_use: Option<(f64, f64)>,
+    /// What the last "Use f1, ζ1" set, said beside the button.
+    pub applied: Option<String>,
 }
 
-/// Draws a curve (and its fit) into a small plot area with the painter.
-fn mini_plot(ui: &mut egui::Ui, o: &IdentOutcome) {
-    let (rect, _) = ui.allocate_exact_size(
-        egui::vec2(ui.available_width(), 120.0),
-        egui::Sense::hover(),
-    );
-    let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
+/// An SNR as the panel prints it: above `SNR_SHOWN_DB` a noise-free
+/// record's figure means nothing but "no noise to speak of".
+pub fn snr_text(snr_db: f64) -> String {
+    if snr_db > SNR_SHOWN_DB {
+        format!("SNR > {SNR_SHOWN_DB:.0} dB")
+    } else {
+        format!("SNR {snr_db:.0} dB")
+    }
+}
+
+/// The highest SNR printed as a number (dB).
+pub const SNR_SHOWN_DB: f64 = 120.0;
+
+/// The measured curve's colour.
+const MEASURED_COLOR: egui::Color32 = egui::Color32::from_rgb(90, 140, 230);
+/// The fit's colour.
+const FIT_COLOR: egui::Color32 = egui::Color32::from_rgb(230, 110, 70);
+
+/// The measured curve and its fit, with axes and their units: the decay
+/// against time, or the response's magnitude (log, labelled in powers of
+/// ten) against frequency.
+fn response_plot(ui: &mut egui::Ui, o: &IdentOutcome) {
     let ty = |y: f64| {
         if o.log_y {
             y.abs().max(1e-300).log10()
@@ -67,38 +83,32 @@ fn mini_plot(ui: &mut egui::Ui, o: &IdentOutcome) {
             y
         }
     };
-    let all = o.measured.iter().chain(&o.fit);
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for p in all {
-        if p[0].is_finite() && p[1].is_finite() {
-            x0 = x0.min(p[0]);
-            x1 = x1.max(p[0]);
-            y0 = y0.min(ty(p[1]));
-            y1 = y1.max(ty(p[1]));
-        }
-    }
-    if !(x1 > x0 && y1 > y0) {
-        return;
-    }
-    let to = |p: &[f64; 2]| {
-        egui::pos2(
-            rect.left() + ((p[0] - x0) / (x1 - x0)) as f32 * rect.width(),
-            rect.bottom() - ((ty(p[1]) - y0) / (y1 - y0)) as f32 * rect.height(),
-        )
-    };
-    let line = |pts: &[[f64; 2]], color: egui::Color32| {
-        // at most ~800 points: a line per pixel column is all the plot can show
+    // at most ~800 points: a line per pixel column is all the plot can show
+    let curve = |pts: &[[f64; 2]]| -> Vec<[f64; 2]> {
         let step = (pts.len() / 800).max(1);
-        let v: Vec<egui::Pos2> = pts.iter().step_by(step).map(to).collect();
-        painter.add(egui::Shape::line(v, egui::Stroke::new(1.0, color)));
+        pts.iter()
+            .step_by(step)
+            .filter(|p| p[0].is_finite() && p[1].is_finite())
+            .map(|p| [p[0], ty(p[1])])
+            .collect()
     };
-    line(&o.measured, egui::Color32::from_rgb(90, 140, 230));
-    line(&o.fit, egui::Color32::from_rgb(230, 110, 70));
+    let (x_label, y_label) = if o.log_y {
+        ("f (Hz)", "|w / a_hub| (s²)")
+    } else {
+        ("t (s)", "w (m)")
+    };
+    let mut plot = super::plots::side_plot("ident response", 150.0, x_label, y_label)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_boxed_zoom(false);
+    if o.log_y {
+        // the axis is log10 of the magnitude: its ticks say the magnitude
+        plot = plot.y_axis_formatter(|m, _| format!("{:.0e}", 10f64.powf(m.value)));
+    }
+    plot.show(ui, |p| {
+        p.line(egui_plot::Line::new("measured", curve(&o.measured)).color(MEASURED_COLOR));
+        p.line(egui_plot::Line::new("fit", curve(&o.fit)).color(FIT_COLOR));
+    });
 }
 
 /// The identification section of the side panel.
@@ -115,6 +125,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
             });
             ui.add(egui::Slider::new(&mut state.noise, 0.0..=0.05).text("sensor noise (of RMS)"));
             if ui.button("Run experiment").clicked() {
+                state.applied = None;
                 out.push(Action::Identify);
             }
             if let Some(o) = &state.outcome {
@@ -122,22 +133,40 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
                     ui.colored_label(egui::Color32::from_rgb(230, 80, 70), e);
                     return;
                 }
-                mini_plot(ui, o);
-                ui.small(if o.log_y {
-                    "|deflection / hub acceleration| (s², log) against frequency (Hz); fit in orange"
-                } else {
-                    "deflection (m) against time (s); damped-sinusoid fit in orange"
+                response_plot(ui, o);
+                ui.horizontal_wrapped(|ui| {
+                    let (measured, fit) = if o.log_y {
+                        ("— measured |deflection / hub acceleration|", "— modal fit")
+                    } else {
+                        ("— measured deflection", "— damped-sinusoid fit")
+                    };
+                    ui.colored_label(MEASURED_COLOR, measured);
+                    ui.colored_label(FIT_COLOR, fit);
                 });
                 for m in &o.modes {
                     ui.label(format!(
-                        "mode {}  {:.4} Hz  ζ {:.5}  SNR {:.0} dB",
-                        m.mode, m.freq_hz, m.damping_ratio, m.snr_db
-                    ))
-                    .on_hover_text(format!("found by {}", m.methods.join(", ")));
+                        "mode {}  {:.4} Hz  ζ {:.5}  {}",
+                        m.mode,
+                        m.freq_hz,
+                        m.damping_ratio,
+                        snr_text(m.snr_db)
+                    ));
+                    // said on a line of its own: a tooltip here would hide the button below
+                    ui.weak(format!("  found by {}", m.methods.join(", ")));
                 }
                 ui.label(format!("fit NRMSE {:.3}", o.nrmse));
-                for l in &o.left_out {
-                    ui.label(format!("left out: {l}"));
+                if !o.left_out.is_empty() {
+                    egui::CollapsingHeader::new(format!(
+                        "{} candidate(s) left out",
+                        o.left_out.len()
+                    ))
+                    .id_salt("left out")
+                    .default_open(false)
+                    .show(ui, |ui| {
+                        for l in &o.left_out {
+                            ui.label(l);
+                        }
+                    });
                 }
                 if let Some(p) = &o.poor {
                     ui.colored_label(egui::Color32::from_rgb(220, 150, 40), format!("poor: {p}"));
@@ -164,6 +193,9 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
                     } else {
                         out.push(Action::UseIdentified(pick.0, pick.1));
                     }
+                }
+                if let Some(a) = &state.applied {
+                    ui.colored_label(super::OK_COLOR, format!("✔ {a}"));
                 }
             }
         });

@@ -60,18 +60,20 @@ pub fn lessons_menu_ui(ui: &mut egui::Ui, v: &LessonView, out: &mut Vec<Action>)
 
 /// The step's card, in the top right corner of the 3D view (`view`, points):
 /// the beams stand in the view's middle, so the card leaves them and their
-/// labels in sight.
+/// labels in sight (presentation mode frames the beams under it). Returns
+/// where it is.
 pub fn lesson_card_ui(
     ctx: &egui::Context,
     v: &LessonView,
     view: egui::Rect,
+    present: bool,
     out: &mut Vec<Action>,
-) {
+) -> Option<egui::Rect> {
     let (Some(title), Some(step)) = (v.title.clone(), v.steps.get(v.step).cloned()) else {
-        return;
+        return None;
     };
     let width = (0.36 * view.width()).clamp(300.0, 560.0);
-    egui::Area::new(egui::Id::unique("beamlab lesson card"))
+    let shown = egui::Area::new(egui::Id::unique("beamlab lesson card"))
         .pivot(egui::Align2::RIGHT_TOP)
         .fixed_pos(view.right_top() + egui::vec2(-12.0, 12.0))
         .show(ctx, |ui| {
@@ -90,6 +92,23 @@ pub fn lesson_card_ui(
                 if let Some(w) = &step.watch {
                     ui.label(format!("Watch: {w}"));
                 }
+                // presentation mode shows the shaper's curve itself; the
+                // other panels a step points into are a key away
+                let hidden: Vec<&str> = step
+                    .open
+                    .iter()
+                    .map(String::as_str)
+                    .filter(|o| *o != "shaper")
+                    .collect();
+                if present && !hidden.is_empty() {
+                    ui.colored_label(
+                        super::WARN_COLOR,
+                        format!(
+                            "This step uses the {} panel: F11 shows the panels",
+                            hidden.join(", ")
+                        ),
+                    );
+                }
                 ui.horizontal(|ui| {
                     if ui
                         .add_enabled(v.step > 0, egui::Button::new("Back"))
@@ -107,4 +126,5 @@ pub fn lesson_card_ui(
                 });
             });
         });
+    Some(shown.response.rect)
 }

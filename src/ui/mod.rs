@@ -4,12 +4,14 @@
 //! the picture. Panels are functions ending in `_ui`.
 
 pub mod action;
+pub mod banner;
 pub mod canvas;
 mod canvas_view;
 pub mod compare_panel;
 pub mod control_panel;
 pub mod explore_panel;
 pub mod fields;
+pub mod help;
 pub mod ident_panel;
 pub mod labels;
 pub mod lesson_card;
@@ -25,9 +27,11 @@ use crate::frame::ColorBy;
 use crate::render::CameraPreset;
 use action::Action;
 pub use action::CloseAnswer;
+pub use banner::{NOTICE_FADE_S, Notice, banner_ui};
 pub use canvas::{Canvas, Tool, canvas_ui};
 pub use compare_panel::{ComparePanel, compare_ui};
 pub use fields::{ModeRow, PoleMap, ScenePanel};
+pub use help::{DOCS, START_HERE, help_ui};
 pub use ident_panel::{IdentExperiment, IdentOutcome, IdentState, ident_ui};
 pub use motion_panel::motion_ui;
 pub use plots::{PlotData, PlotSample, plots_ui};
@@ -158,41 +162,6 @@ impl ViewState {
     }
 }
 
-/// A banner's message: what happened, and whether it went wrong.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Notice {
-    /// The message.
-    pub text: String,
-    /// It says something went wrong (red, kept until dismissed); else it
-    /// is news (green, fades after `NOTICE_FADE_S`).
-    pub problem: bool,
-    /// egui's time when it was first shown (s), for the fade.
-    pub shown_s: Option<f64>,
-}
-
-impl Notice {
-    /// News: something done (a file written).
-    pub fn ok(text: impl Into<String>) -> Self {
-        Self {
-            text: text.into(),
-            problem: false,
-            shown_s: None,
-        }
-    }
-
-    /// Something that went wrong.
-    pub fn problem(text: impl Into<String>) -> Self {
-        Self {
-            text: text.into(),
-            problem: true,
-            shown_s: None,
-        }
-    }
-}
-
-/// How long news stays before it has faded (s); the last second fades.
-pub const NOTICE_FADE_S: f64 = 6.0;
-
 /// The id under which `open_sections` keeps its requests in egui's memory.
 fn sections_id() -> egui::Id {
     egui::Id::unique("beamlab open sections")
@@ -284,62 +253,6 @@ pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &st
         });
 }
 
-/// The banner over the 3D view (`view`, points), laid over its top edge so
-/// that nothing under it moves: a run that failed (with reset and undo),
-/// or a notice (a problem until dismissed; news that fades).
-pub fn banner_ui(ctx: &egui::Context, view: egui::Rect, state: &mut ViewState) {
-    let now = ctx.input(|i| i.time);
-    if let Some(n) = &mut state.notice
-        && !n.problem
-    {
-        let since = now - *n.shown_s.get_or_insert(now);
-        if since >= NOTICE_FADE_S {
-            state.notice = None;
-        } else {
-            ctx.request_repaint();
-        }
-    }
-    if state.error.is_none() && state.notice.is_none() {
-        return;
-    }
-    egui::Area::new(egui::Id::unique("beamlab banner"))
-        .pivot(egui::Align2::CENTER_TOP)
-        .fixed_pos(view.center_top() + egui::vec2(0.0, 8.0))
-        .order(egui::Order::Foreground)
-        .show(ctx, |ui| {
-            ui.set_max_width((view.width() - 40.0).max(200.0));
-            if let Some(e) = state.error.clone() {
-                egui::Frame::popup(ui.style()).show(ui, |ui| {
-                    ui.horizontal_wrapped(|ui| {
-                        ui.colored_label(ERROR_COLOR, format!("The run stopped: {e}"));
-                        if ui.button("Reset the run").clicked() {
-                            state.ask(Action::Reset);
-                        }
-                        if state.can_undo_scene && ui.button("Undo the last change").clicked() {
-                            state.ask(Action::UndoScene);
-                        }
-                    });
-                });
-            }
-            if let Some(n) = state.notice.clone() {
-                // news fades over its last second
-                let left = n
-                    .shown_s
-                    .map_or(1.0, |t| (NOTICE_FADE_S - (now - t)).clamp(0.0, 1.0));
-                ui.set_opacity(left as f32);
-                egui::Frame::popup(ui.style()).show(ui, |ui| {
-                    ui.horizontal_wrapped(|ui| {
-                        let colour = if n.problem { ERROR_COLOR } else { OK_COLOR };
-                        ui.colored_label(colour, &n.text);
-                        if ui.button("Dismiss").clicked() {
-                            state.notice = None;
-                        }
-                    });
-                });
-            }
-        });
-}
-
 /// The question asked when the window is closed with unsaved edits.
 pub fn close_prompt_ui(ctx: &egui::Context, state: &mut ViewState) {
     if !state.close_prompt {
@@ -368,110 +281,6 @@ pub fn close_prompt_ui(ctx: &egui::Context, state: &mut ViewState) {
                     state.ask(Action::Close(CloseAnswer::Cancel));
                 }
             });
-        });
-}
-
-/// Three things a newcomer can try in the first minutes (F1's "start here").
-pub const START_HERE: [&str; 3] = [
-    "Press Space to play the move: the unshaped beam (its label \"none\") rings; the shaped one stops. The 'residual' readout over the view says how much is left, as % of unshaped.",
-    "Press 1, 2, 3 and 4 to switch the shaper (none, ZV, ZVD, EI) and watch the 'delay' and the sensitivity curve in the Shaper panel change.",
-    "Drag the mistune slider under the Shaper panel to ±10 %: the beam is no longer the one the shaper was designed for. Which shaper still stops it?",
-];
-
-/// The docs a newcomer reads next, in the repository (and on its site).
-pub const DOCS: [(&str, &str); 4] = [
-    (
-        "docs/guide/getting-started.md",
-        "the first hour, step by step",
-    ),
-    ("docs/guide/sandbox-tour.md", "every panel of this window"),
-    (
-        "docs/guide/teaching.md",
-        "lessons, presentation mode, writing your own",
-    ),
-    (
-        "docs/guide/cli-reference.md",
-        "the commands (also: beamlab help)",
-    ),
-];
-
-/// The help window (F1): where to start, the lessons (a click opens one),
-/// the docs, and what the keys and the mouse do.
-pub fn help_ui(
-    ctx: &egui::Context,
-    open: &mut bool,
-    lessons: &lesson_card::LessonView,
-    out: &mut Vec<Action>,
-) {
-    egui::Window::new("Help")
-        .open(open)
-        .collapsible(false)
-        .resizable(false)
-        .default_width(520.0)
-        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
-        .show(ctx, |ui| {
-            ui.heading("Start here");
-            for (k, line) in START_HERE.iter().enumerate() {
-                ui.label(format!("{}. {line}", k + 1));
-            }
-            ui.separator();
-            ui.strong("Lessons: a teacher's steps, each with what to watch");
-            ui.horizontal_wrapped(|ui| {
-                for (title, path) in &lessons.available {
-                    if ui.link(title).clicked() {
-                        out.push(Action::Lesson(lesson_card::LessonRequest::Open(
-                            path.clone(),
-                        )));
-                    }
-                }
-            });
-            ui.separator();
-            ui.strong("Read next");
-            for (path, what) in DOCS {
-                ui.horizontal(|ui| {
-                    ui.monospace(path);
-                    ui.label(what);
-                });
-            }
-            ui.separator();
-            egui::CollapsingHeader::new("Keys and mouse")
-                .default_open(false)
-                .show(ui, |ui| {
-                    egui::Grid::new("keys").striped(true).show(ui, |ui| {
-                        for (k, what) in [
-                            ("Space", "play / pause"),
-                            ("Right arrow", "step forward 10 ms"),
-                            ("Left arrow", "step back 10 ms (from the history)"),
-                            ("- / =", "slower / faster (1/128× to 4×)"),
-                            ("R", "restart the run"),
-                            ("1 / 2 / 3 / 4", "shaper: none / ZV / ZVD / EI"),
-                            ("F1", "this help"),
-                            ("F11", "presentation mode (full screen, large readouts)"),
-                            ("F12", "screenshot of the window (beamlab-screenshot-N.png)"),
-                            ("left drag", "orbit the camera"),
-                            ("right drag", "pan"),
-                            ("wheel", "zoom"),
-                            ("timeline", "scrub through the run"),
-                            ("sensitivity plot", "drag to move the design frequency"),
-                            (
-                                "Shift + left drag",
-                                "grab the hub in the 3D view (live jog)",
-                            ),
-                            ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo on the path canvas"),
-                            ("canvas: draw", "press and drag a path for the hub"),
-                            (
-                                "canvas: waypoints",
-                                "click to add, drag to move, right-click to delete",
-                            ),
-                            ("canvas: jog", "drag the hub itself; the shaper acts live"),
-                            ("fields", "type a value, Enter applies it"),
-                        ] {
-                            ui.monospace(k);
-                            ui.label(what);
-                            ui.end_row();
-                        }
-                    });
-                });
         });
 }
 

@@ -40,15 +40,17 @@ pub fn readout_lines(r: &Readouts) -> [(String, String); 3] {
     ]
 }
 
-/// The readouts in the normal window: a small box in the 3D view's top
-/// left corner (`view`, points), the same lines presentation mode shows
-/// large, and the analysis's warnings under them.
+/// The readouts in the normal window: a small box in the 3D view's bottom
+/// right corner (`view`, points), over the floor (the beams stand in the
+/// middle, the lesson card is top right), with the same lines
+/// presentation mode shows large and the analysis's warnings under them.
 pub fn readout_box_ui(ctx: &egui::Context, view: egui::Rect, r: &Readouts, warnings: &[String]) {
     if view.width() < 50.0 {
         return;
     }
     egui::Area::new(egui::Id::unique("beamlab readout box"))
-        .fixed_pos(view.left_top() + egui::vec2(10.0, 10.0))
+        .pivot(egui::Align2::RIGHT_BOTTOM)
+        .fixed_pos(view.right_bottom() + egui::vec2(-10.0, -10.0))
         .interactable(false)
         .show(ctx, |ui| {
             egui::Frame::popup(ui.style()).show(ui, |ui| {
@@ -60,19 +62,32 @@ pub fn readout_box_ui(ctx: &egui::Context, view: egui::Rect, r: &Readouts, warni
                         ui.end_row();
                     }
                 });
-                super::warnings_ui(ui, warnings);
+                // the gist of each (the side panel has it whole)
+                for w in warnings {
+                    let gist = w.split(':').next().unwrap_or(w);
+                    ui.colored_label(super::WARN_COLOR, format!("⚠ warning: {gist}"));
+                }
             });
         });
 }
 
-/// Draws the readouts over the 3D view, bottom left.
-pub fn present_ui(ctx: &egui::Context, r: &Readouts) {
+/// The share of the view's height kept free above the beams in
+/// presentation mode, for their labels.
+pub const LABEL_ROOM: f32 = 0.12;
+
+/// The beams' labels' height in presentation mode, as a share of the
+/// screen's: readable from the back row.
+pub const LABEL_HEIGHT: f32 = 0.032;
+
+/// Draws the readouts over the 3D view, bottom left, and the analysis's
+/// warnings under them; returns where they are (points), so the camera
+/// frames the beams beside them.
+pub fn present_ui(ctx: &egui::Context, r: &Readouts, warnings: &[String]) -> egui::Rect {
     let h = ctx.content_rect().height();
     let big = egui::FontId::proportional((READOUT_HEIGHT * h).max(18.0));
     let small = egui::FontId::proportional((0.022 * h).max(12.0));
     egui::Area::new(egui::Id::unique("beamlab presentation readouts"))
-        // bottom left, above the grid's scale: the beams' tips and their
-        // labels are above, the floor is behind
+        // bottom left; the camera frames the beams to their right
         .anchor(egui::Align2::LEFT_BOTTOM, egui::vec2(0.02 * h, -0.07 * h))
         .interactable(false)
         .show(ctx, |ui| {
@@ -81,6 +96,8 @@ pub fn present_ui(ctx: &egui::Context, r: &Readouts) {
                 .corner_radius(8.0)
                 .inner_margin(0.015 * h)
                 .show(ui, |ui| {
+                    // a long warning wraps instead of widening the box over the beams
+                    ui.set_max_width(0.42 * ctx.content_rect().width());
                     egui::Grid::new("readouts")
                         .spacing([0.02 * h, 0.004 * h])
                         .show(ui, |ui| {
@@ -98,6 +115,13 @@ pub fn present_ui(ctx: &egui::Context, r: &Readouts) {
                                 ui.end_row();
                             }
                         });
+                    for w in warnings {
+                        ui.label(
+                            egui::RichText::new(format!("⚠ {w}"))
+                                .font(small.clone())
+                                .color(super::WARN_COLOR),
+                        );
+                    }
                     ui.label(
                         egui::RichText::new(
                             "Space play · R reset · 1–4 none, ZV, ZVD, EI · F11 leave",
@@ -106,7 +130,9 @@ pub fn present_ui(ctx: &egui::Context, r: &Readouts) {
                         .color(egui::Color32::from_gray(150)),
                     );
                 });
-        });
+        })
+        .response
+        .rect
 }
 
 #[cfg(test)]

@@ -260,23 +260,53 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             out.push(Action::Mistune(s.mistune_pct));
         }
     });
-    if s.enlarged {
-        let mut open = true;
-        egui::Window::new("Sensitivity curve")
-            .open(&mut open)
-            .default_size([640.0, 420.0])
-            .show(ui.ctx(), |ui| {
-                let size = ui.available_size();
-                sensitivity_ui(
-                    ui,
-                    s,
-                    "sensitivity (large)",
-                    size.x.max(300.0),
-                    (size.y - 40.0).max(200.0),
-                );
-            });
-        s.enlarged &= open;
+}
+
+/// The sensitivity curve large, in a window of its own, while the panel's
+/// "enlarge" is on.
+pub fn sensitivity_window_ui(ctx: &egui::Context, s: &mut ShaperPanel) {
+    if !s.enlarged {
+        return;
     }
+    let mut open = true;
+    egui::Window::new("Sensitivity curve")
+        .open(&mut open)
+        .default_size([640.0, 420.0])
+        .show(ctx, |ui| {
+            let size = ui.available_size();
+            sensitivity_ui(
+                ui,
+                s,
+                "sensitivity (large)",
+                size.x.max(300.0),
+                (size.y - 40.0).max(200.0),
+            );
+        });
+    s.enlarged &= open;
+}
+
+/// The sensitivity curve in presentation mode, when a lesson step points
+/// at it: top left of the screen, over the readouts, a third of the
+/// screen wide. Returns where it is (points).
+pub fn present_curve_ui(ctx: &egui::Context, s: &mut ShaperPanel) -> Option<egui::Rect> {
+    if s.kind == "none" || s.info.error.is_some() {
+        return None;
+    }
+    let screen = ctx.content_rect();
+    let (w, h) = (0.36 * screen.width(), 0.36 * screen.height());
+    let r = egui::Area::new(egui::Id::unique("beamlab presentation curve"))
+        .fixed_pos(screen.min + egui::vec2(0.02 * screen.height(), 0.02 * screen.height()))
+        .show(ctx, |ui| {
+            egui::Frame::new()
+                .fill(egui::Color32::from_black_alpha(170))
+                .corner_radius(8.0)
+                .inner_margin(8.0)
+                .show(ui, |ui| {
+                    ui.strong("sensitivity of the shaper in use");
+                    sensitivity_ui(ui, s, "sensitivity (presentation)", w, h);
+                });
+        });
+    Some(r.response.rect)
 }
 
 /// The panel's settings, without what the app computed or the pointer:

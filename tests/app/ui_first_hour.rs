@@ -113,6 +113,7 @@ fn plot_curves_are_solid_with_the_windows_tessellation() {
         h.run_steps(2);
         let img = h.render().expect("the harness renders through wgpu");
         let (n, pixels) = blue_pieces(&img, x.clone(), y.clone());
+        assert!(pixels > 400, "the curve is in the plot ({pixels} px)");
         pieces.push(n);
     }
     // the window's own: in one piece but where the other curves cross it
@@ -367,8 +368,7 @@ fn every_metric_and_kind_has_a_tooltip() {
         // the table's head: the last in the side panel (the view's readout
         // says "residual" and the shaper's figures "delay" too)
         h.query_all_by_label(label)
-            .filter(|n| n.rect().left() < beamlab::ui::SIDE_PANEL_WIDTH)
-            .last()
+            .rfind(|n| n.rect().left() < beamlab::ui::SIDE_PANEL_WIDTH)
             .expect("the head")
             .hover();
         h.run_steps(3);
@@ -441,4 +441,161 @@ fn f1_opens_start_here_with_the_lessons_and_the_docs() {
         h.state().sandbox.view.lesson.title.as_deref(),
         Some("2. ZV: two impulses cancel")
     );
+}
+
+#[test]
+fn presentation_mode_frames_the_beams_for_the_back_row() {
+    let mut h = harness_sized("seed-paper-shapers.toml", egui::vec2(1920.0, 1080.0));
+    h.state_mut().sandbox.view.present = true;
+    for _ in 0..6 {
+        h.run_steps(1);
+        let _ = h.state_mut().sandbox.frame();
+    }
+    let app = h.state_mut();
+    let frame = app.sandbox.frame();
+    let sb = &app.sandbox;
+    let view = sb.view3d.rect;
+    let scene = sb.scene();
+    let points = beamlab::frame::framing_points(
+        &frame,
+        scene.params.beam.length_m as f32,
+        scene.params.gravity.axis_sign() as f32,
+    );
+    assert_eq!(points.len(), 8, "two beams, each on its rails");
+    let (w, hh) = (view.width() as u32, view.height() as u32);
+    let px: Vec<egui::Pos2> = points
+        .iter()
+        .map(|p| {
+            let (x, y) = sb
+                .camera
+                .project(*p, w, hh)
+                .expect("in front of the camera");
+            view.min + egui::vec2(x, y)
+        })
+        .collect();
+    let (top, bottom) = px
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(t, b), p| (t.min(p.y), b.max(p.y)));
+    assert!(
+        bottom - top >= 0.5 * view.height(),
+        "the beams span {:.0} of {:.0} points",
+        bottom - top,
+        view.height()
+    );
+    assert!(px.iter().all(|p| view.contains(*p)), "all in sight: {px:?}");
+    // the readouts cover neither a beam nor a rail end (the beams stand
+    // between these points, the rails run between their ends)
+    let readouts = sb.readout_rect.expect("the readouts are drawn");
+    let lanes = px.chunks(4).map(egui::Rect::from_points);
+    for lane in lanes {
+        assert!(
+            !lane.intersects(readouts),
+            "{lane:?} under the readouts {readouts:?}"
+        );
+    }
+    // each beam named by its shaper, at 3 % of the screen's height
+    let labels = sb
+        .beam_labels()
+        .iter()
+        .map(|(n, _)| n.clone())
+        .collect::<Vec<_>>();
+    assert_eq!(labels, ["zv", "none"]);
+    h.run_steps(1);
+    let content = h.ctx.content_rect().height();
+    for name in ["zv", "none"] {
+        let sizes: Vec<f32> = texts(&h)
+            .into_iter()
+            .filter(|(_, _, t)| t == name)
+            .flat_map(|(_, s, _)| s)
+            .collect();
+        assert!(
+            sizes.iter().any(|s| *s >= 0.03 * content),
+            "{name}: {sizes:?} against {content}"
+        );
+    }
+}
+
+#[test]
+fn identify_says_what_it_found_and_what_it_set() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(3);
+    h.get_by_label("Identify (virtual experiment)").click();
+    h.run_steps(3);
+    // a noise-free decay: no SNR figure that means nothing
+    h.state_mut().sandbox.view.ident.noise = 0.0;
+    h.run_steps(2);
+    h.get_by_label("Run experiment").click();
+    h.run_steps(3);
+    let o = h
+        .state()
+        .sandbox
+        .view
+        .ident
+        .outcome
+        .clone()
+        .expect("an outcome");
+    assert!(o.error.is_none(), "{:?}", o.error);
+    assert!(o.modes[0].snr_db > 120.0, "{}", o.modes[0].snr_db);
+    assert!(
+        h.query_all_by_label_contains("SNR > 120 dB")
+            .next()
+            .is_some()
+    );
+    // a chirp with 1 % noise: the candidates left out in one line, folded
+    h.state_mut().sandbox.view.ident.noise = 0.01;
+    h.get_by_label("chirp 0.5–30 Hz").click();
+    h.run_steps(2);
+    h.get_by_label("Run experiment").click();
+    h.run_steps(3);
+    let o = h
+        .state()
+        .sandbox
+        .view
+        .ident
+        .outcome
+        .clone()
+        .expect("an outcome");
+    assert!(o.left_out.len() >= 2, "{:?}", o.left_out);
+    let line = format!("{} candidate(s) left out", o.left_out.len());
+    assert!(h.query_by_label(&line).is_some());
+    assert!(h.query_by_label(&o.left_out[0]).is_none(), "folded");
+    h.get_by_label("Use f1, ζ1 for the shaper").click();
+    h.run_steps(3);
+    let m1 = &o.modes[0];
+    let said = format!(
+        "✔ the zv shaper is now designed at {:.4} Hz, ζ = {:.5}",
+        m1.freq_hz, m1.damping_ratio
+    );
+    assert!(h.query_by_label(&said).is_some(), "{said}");
+    // and it is what the run uses
+    let design = h
+        .state()
+        .sandbox
+        .analysis()
+        .design_points(&h.state().scene().shaper);
+    let p = &design.expect("a design")[0][0];
+    assert!((p.freq_hz - m1.freq_hz).abs() < 1e-9);
+    assert!((p.damping_ratio - m1.damping_ratio).abs() < 1e-12);
+}
+
+#[test]
+fn explore_docks_beside_the_view_instead_of_covering_it() {
+    let mut h = harness_sized("seed-paper-shapers.toml", WINDOW);
+    h.run_steps(3);
+    let before = h.state().sandbox.view3d.rect;
+    h.get_by_label("Explore…").click();
+    h.run_steps(3);
+    let after = h.state().sandbox.view3d.rect;
+    assert!(
+        h.query_by_label("Explore: the shaper on another beam")
+            .is_some()
+    );
+    assert_eq!(after.left(), before.left());
+    assert!(
+        (before.right() - after.right() - beamlab::ui::explore_panel::PANEL_WIDTH).abs() < 20.0,
+        "the view gives the panel its width: {before:?} → {after:?}"
+    );
+    h.get_by_label("Close").click();
+    h.run_steps(3);
+    assert_eq!(h.state().sandbox.view3d.rect, before);
 }

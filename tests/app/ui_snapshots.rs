@@ -152,15 +152,17 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
         ..state
     };
     let mut h = Harness::builder()
-        .with_size(egui::vec2(330.0, 330.0))
+        .with_size(egui::vec2(330.0, 440.0))
         .wgpu()
         .build_ui_state(ident_with_queue, (state, Vec::new()));
     h.get_by_label("Identify (virtual experiment)").click();
     h.run();
     // the row shows the mode in use, to the digits printed
     let row = format!(
-        "mode 1  {:.4} Hz  ζ {:.5}  SNR {:.0} dB",
-        m1.freq_hz, m1.damping_ratio, m1.snr_db
+        "mode 1  {:.4} Hz  ζ {:.5}  {}",
+        m1.freq_hz,
+        m1.damping_ratio,
+        beamlab::ui::ident_panel::snr_text(m1.snr_db)
     );
     h.get_by_label(&row);
     h.get_by_label("Use f1, ζ1 for the shaper").click();
@@ -182,7 +184,7 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
         ..Default::default()
     };
     let mut h = Harness::builder()
-        .with_size(egui::vec2(330.0, 400.0))
+        .with_size(egui::vec2(330.0, 600.0))
         .build_ui_state(ident_with_queue, (state, Vec::new()));
     h.get_by_label("Identify (virtual experiment)").click();
     h.run();

@@ -67,6 +67,14 @@ pub struct Sandbox {
     pub view3d: crate::ui::view3d::View3d,
     /// The Explore window's computation.
     pub(super) explore_work: super::explore::ExploreWork,
+    /// Where presentation mode's readouts (and the curve a lesson step
+    /// shows beside them) were drawn last (points).
+    pub readout_rect: Option<egui::Rect>,
+    /// Where the lesson's card was drawn last (points).
+    pub card_rect: Option<egui::Rect>,
+    /// Presentation mode was on last frame (leaving it frames the camera
+    /// by its preset again).
+    was_present: bool,
 }
 
 impl Sandbox {
@@ -101,6 +109,9 @@ impl Sandbox {
             lesson: None,
             view3d: Default::default(),
             explore_work: Default::default(),
+            readout_rect: None,
+            card_rect: None,
+            was_present: false,
         };
         sb.view.scene_path = scene_path;
         sb.set_library(Vec::new());
@@ -319,6 +330,11 @@ impl Sandbox {
         self.keyboard(&ctx);
         // presentation mode: a larger scale, the panels away, the readouts
         let zoom = if self.view.present { PRESENT_ZOOM } else { 1.0 };
+        if self.was_present && !self.view.present && self.camera == self.framed.1 {
+            // out of presentation: the preset's framing back
+            self.frame_camera(self.framed.0);
+        }
+        self.was_present = self.view.present;
         if ctx.zoom_factor() != zoom {
             ctx.set_zoom_factor(zoom);
         }
@@ -330,22 +346,32 @@ impl Sandbox {
         help_ui(&ctx, &mut view.help_open, &view.lesson, &mut view.actions);
         banner_ui(&ctx, self.view3d.rect, view);
         if view.present {
-            crate::ui::present::present_ui(&ctx, &readouts);
+            let mut left = crate::ui::present::present_ui(&ctx, &readouts, &view.warnings);
+            // a lesson step that points at the shaper's curve shows it here
+            let step = view.lesson.steps.get(view.lesson.step);
+            if step.is_some_and(|s| s.open.iter().any(|o| o == "shaper"))
+                && let Some(r) = crate::ui::shaper_panel::present_curve_ui(&ctx, &mut view.shaper)
+            {
+                left = left.union(r);
+            }
+            self.readout_rect = Some(left);
         } else {
             side_panel_ui(ui, view, scene_name);
             if let Some(t) = plots_ui(ui, &mut view.plots) {
                 view.ask(Action::Seek(t));
             }
             canvas_ui(&ctx, &mut view.canvas, &mut view.actions);
-            crate::ui::explore_panel::explore_ui(&ctx, &mut view.explore, &mut view.actions);
+            crate::ui::explore_panel::explore_ui(ui, &mut view.explore, &mut view.actions);
         }
         if !view.present {
             crate::ui::present::readout_box_ui(&ctx, self.view3d.rect, &readouts, &view.warnings);
+            crate::ui::shaper_panel::sensitivity_window_ui(&ctx, &mut view.shaper);
         }
-        crate::ui::lesson_card::lesson_card_ui(
+        self.card_rect = crate::ui::lesson_card::lesson_card_ui(
             &ctx,
             &view.lesson,
             self.view3d.rect,
+            view.present,
             &mut view.actions,
         );
         crate::ui::close_prompt_ui(&ctx, view);

@@ -29,7 +29,9 @@ impl Sandbox {
             .as_ref()
             .ok()
             .and_then(|rows| rows.iter().find(|m| &m.shaper == kind))
-            .map(|m| m.residual_pct);
+            .map(|m| m.residual_pct)
+            // the unshaped run is the 100 % the residual is measured against
+            .or((kind == "none").then_some(100.0));
         let s = &self.view.shaper;
         let shaper = if s.kind == "none" {
             "none (unshaped)".to_string()
@@ -68,7 +70,13 @@ impl Sandbox {
             .ctx()
             .layer_painter(egui::LayerId::background())
             .with_clip_rect(rect);
-        let font = egui::FontId::proportional(14.0);
+        // from the back row in presentation mode: a share of the screen
+        let size = if self.view.present {
+            crate::ui::present::LABEL_HEIGHT * ui.ctx().content_rect().height()
+        } else {
+            14.0
+        };
+        let font = egui::FontId::proportional(size);
         // each label above its tip, stacked where it would cover another
         let shown: Vec<(&String, std::sync::Arc<egui::Galley>, egui::Pos2)> = self
             .labels
@@ -266,10 +274,73 @@ impl Sandbox {
     /// The 3D picture of this instant: the scene's beam and the variants'.
     pub fn frame(&mut self) -> crate::render::FrameData {
         let frame = self.picture();
+        // presentation mode frames the beams and rails beside the readouts,
+        // until the user moves the camera
+        if self.view.present && self.camera == self.framed.1 {
+            self.fit_for_presentation(&frame);
+        }
         let r = self.view3d.rect;
         let aspect = r.width().max(1.0) / r.height().max(1.0);
         self.view3d.texts = crate::render::mesh::overlay_texts(&frame, aspect);
         frame
+    }
+
+    /// Frames the camera on `frame`'s beams and rails in the part of the
+    /// view the readouts leave: right of them, under room for the labels.
+    fn fit_for_presentation(&mut self, frame: &crate::render::FrameData) {
+        let rect = self.view3d.rect;
+        if rect.width() < 10.0 || rect.height() < 10.0 {
+            return;
+        }
+        let (w, h) = (rect.width(), rect.height());
+        let left = self
+            .readout_rect
+            .map_or(0.05 * w, |r| r.right() - rect.left() + 0.03 * w);
+        // under the lesson's card, where it would cover the beams' tips
+        let card_bottom = self
+            .card_rect
+            .filter(|c| c.left() - rect.left() < 0.97 * w)
+            .map_or(0.0, |c| c.bottom() - rect.top());
+        let top = crate::ui::present::LABEL_ROOM * h + card_bottom;
+        let (right, bottom) = (0.97 * w, 0.95 * h);
+        if bottom - top < 0.3 * h {
+            // no room under the card: frame as if it were not there
+            return self.fit_region(
+                frame,
+                [left, right, crate::ui::present::LABEL_ROOM * h, bottom],
+            );
+        }
+        self.fit_region(frame, [left, right, top, bottom]);
+    }
+
+    /// Frames the camera on `frame`'s beams and rails inside `region`
+    /// ([left, right, top, bottom], points from the view's corner).
+    fn fit_region(
+        &mut self,
+        frame: &crate::render::FrameData,
+        [left, right, top, bottom]: [f32; 4],
+    ) {
+        let rect = self.view3d.rect;
+        let (w, h) = (rect.width(), rect.height());
+        let scene = self.session.scene();
+        let points = crate::frame::framing_points(
+            frame,
+            scene.params.beam.length_m as f32,
+            scene.params.gravity.axis_sign() as f32,
+        );
+        // normalised device coordinates: x right, y up, −1…1
+        let (x0, x1) = (2.0 * left / w - 1.0, 2.0 * right / w - 1.0);
+        let (y0, y1) = (1.0 - 2.0 * bottom / h, 1.0 - 2.0 * top / h);
+        if x1 - x0 < 0.2 {
+            return;
+        }
+        self.camera.fit(
+            &points,
+            w / h,
+            [(x1 - x0) / 2.0, (y1 - y0) / 2.0],
+            [(x0 + x1) / 2.0, (y0 + y1) / 2.0],
+        );
+        self.framed.1 = self.camera;
     }
 
     /// The picture of the runs as they now are, the beams' labels noted.

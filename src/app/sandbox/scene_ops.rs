@@ -173,16 +173,15 @@ impl Sandbox {
             .map(|k| k.name())
             .unwrap_or_else(|| "zv".into());
         let edits = [
-            Edit::set("shaper.kind", kind),
+            Edit::set("shaper.kind", kind.clone()),
             Edit::set("shaper.freq", format!("{f}")),
             Edit::set("shaper.damping", format!("{z}")),
             Edit::set("shaper.modes", "1"),
         ];
+        let applied = format!("the {kind} shaper is now designed at {f:.4} Hz, ζ = {z:.5}");
         match self.apply_edits(&edits) {
-            Ok(()) => self
-                .view
-                .status
-                .push(format!("shaper now designed at {f:.4} Hz, ζ = {z:.5}")),
+            // said beside the button (apply_edits has rebuilt the status lines)
+            Ok(()) => self.view.ident.applied = Some(applied),
             Err(e) => {
                 self.view.notice = Some(crate::ui::Notice::problem(format!(
                     "shaper not changed: {e}"

@@ -10,7 +10,7 @@ use beamlab_core::sim::evaluate;
 
 fn lessons() -> Vec<Lesson> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/lessons"));
+        .join(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes"));
     lessons_in(&dir)
         .into_iter()
         .map(|l| l.unwrap_or_else(|e| panic!("{e}")))

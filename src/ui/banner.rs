@@ -1,0 +1,98 @@
+//! The banner over the 3D view: a run that failed, with reset and undo,
+//! or a notice. It is laid over the view's top edge, so nothing moves when
+//! it comes and goes; news (a file written) is green and fades, a problem
+//! (a file not opened) is red and stays until dismissed.
+
+use super::action::Action;
+use super::{ERROR_COLOR, OK_COLOR, ViewState};
+
+/// A banner's message: what happened, and whether it went wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Notice {
+    /// The message.
+    pub text: String,
+    /// It says something went wrong (red, kept until dismissed); else it
+    /// is news (green, fades after `NOTICE_FADE_S`).
+    pub problem: bool,
+    /// egui's time when it was first shown (s), for the fade.
+    pub shown_s: Option<f64>,
+}
+
+impl Notice {
+    /// News: something done (a file written).
+    pub fn ok(text: impl Into<String>) -> Self {
+        Self {
+            text: text.into(),
+            problem: false,
+            shown_s: None,
+        }
+    }
+
+    /// Something that went wrong.
+    pub fn problem(text: impl Into<String>) -> Self {
+        Self {
+            text: text.into(),
+            problem: true,
+            shown_s: None,
+        }
+    }
+}
+
+/// How long news stays before it has faded (s); the last second fades.
+pub const NOTICE_FADE_S: f64 = 6.0;
+
+/// The banner over the 3D view (`view`, points), laid over its top edge so
+/// that nothing under it moves: a run that failed (with reset and undo),
+/// or a notice (a problem until dismissed; news that fades).
+pub fn banner_ui(ctx: &egui::Context, view: egui::Rect, state: &mut ViewState) {
+    let now = ctx.input(|i| i.time);
+    if let Some(n) = &mut state.notice
+        && !n.problem
+    {
+        let since = now - *n.shown_s.get_or_insert(now);
+        if since >= NOTICE_FADE_S {
+            state.notice = None;
+        } else {
+            ctx.request_repaint();
+        }
+    }
+    if state.error.is_none() && state.notice.is_none() {
+        return;
+    }
+    egui::Area::new(egui::Id::unique("beamlab banner"))
+        .pivot(egui::Align2::CENTER_TOP)
+        .fixed_pos(view.center_top() + egui::vec2(0.0, 8.0))
+        .order(egui::Order::Foreground)
+        .show(ctx, |ui| {
+            ui.set_max_width((view.width() - 40.0).max(200.0));
+            if let Some(e) = state.error.clone() {
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.horizontal_wrapped(|ui| {
+                        ui.colored_label(ERROR_COLOR, format!("The run stopped: {e}"));
+                        if ui.button("Reset the run").clicked() {
+                            state.ask(Action::Reset);
+                        }
+                        if state.can_undo_scene && ui.button("Undo the last change").clicked() {
+                            state.ask(Action::UndoScene);
+                        }
+                    });
+                });
+            }
+            if let Some(n) = state.notice.clone() {
+                // news fades over its last second
+                let left = n
+                    .shown_s
+                    .map_or(1.0, |t| (NOTICE_FADE_S - (now - t)).clamp(0.0, 1.0));
+                ui.set_opacity(left as f32);
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    ui.horizontal_wrapped(|ui| {
+                        let colour = if n.problem { ERROR_COLOR } else { OK_COLOR };
+                        ui.colored_label(colour, &n.text);
+                        if ui.button("Dismiss").clicked() {
+                            state.notice = None;
+                        }
+                    });
+                });
+            }
+        });
+}
