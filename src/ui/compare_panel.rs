@@ -204,54 +204,65 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel, out: &mut Vec<Action>
 
 /// The metrics' column titles and what each means (docs/shaping.md §5):
 /// the tooltips of the table's heads.
-pub const METRIC_TIPS: [(&str, &str); 7] = [
+pub const METRIC_TIPS: [(&str, &str, &str); 7] = [
     (
         "residual",
+        "mm",
         "Residual vibration: the tip's largest deflection from the hub in the window after the shaped command ends (1 s, or 5 periods of mode 1 if longer; shaping.md §5).",
     ),
     (
         "of none",
+        "%",
         "The residual as % of the unshaped move's: 100 % is no better than not shaping (shaping.md §5).",
     ),
     (
         "settles",
+        "s",
         "Settling time: from the command's start until the tip stays within 5 % of the unshaped move's peak deflection (shaping.md §5); — if it never does.",
     ),
     (
         "delay",
+        "s",
         "The time the shaper adds to the move: its duration (shaping.md §1).",
     ),
     (
         "peak",
+        "mm",
         "The tip's peak deflection during the move (shaping.md §5).",
     ),
     (
         "contour error",
+        "mm",
         "On a path, the largest distance between the commanded path and the shaped one (shaping.md §4).",
     ),
     (
         "peak force",
+        "N",
         "The largest force the servo puts on the hub (control.md).",
     ),
 ];
 
-/// A column's head with its tooltip.
+/// A column's head: its name (with its tooltip) over its unit, so the
+/// table of numbers fits the side panel.
 fn head(ui: &mut egui::Ui, name: &str) {
-    let tip = METRIC_TIPS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(_, t)| *t);
-    let r = ui.strong(name);
-    if let Some(t) = tip {
-        r.on_hover_text(t);
-    }
+    let Some((_, unit, tip)) = METRIC_TIPS.iter().find(|(n, _, _)| *n == name) else {
+        ui.strong(name);
+        return;
+    };
+    ui.vertical(|ui| {
+        let strong = egui::RichText::new(name).strong();
+        ui.add(egui::Label::new(strong).extend())
+            .on_hover_text(*tip);
+        ui.add(egui::Label::new(egui::RichText::new(format!("({unit})")).weak()).extend());
+    });
 }
 
 /// The metrics table, a row per variant (docs/shaping.md §5), with the peak
 /// hub force when the hub is force-driven (`force`) and the contour error
 /// on a path; wider than the panel, it scrolls sideways.
 fn metrics_table(ui: &mut egui::Ui, rows: &[Metrics], force: bool) {
-    let contour = rows.iter().any(|r| r.contour_error_m > 0.0);
+    // a path's contour error; a straight move's is rounding (under 1 µm)
+    let contour = rows.iter().any(|r| r.contour_error_m > 1e-6);
     egui::ScrollArea::horizontal().show(ui, |ui| {
         egui::Grid::new("metrics").striped(true).show(ui, |ui| {
             // a row names a shaper, or a shaper on a controller
@@ -266,22 +277,24 @@ fn metrics_table(ui: &mut egui::Ui, rows: &[Metrics], force: bool) {
                 head(ui, "peak force");
             }
             ui.end_row();
+            // the units are in the heads: the cells are numbers, so the
+            // table fits the panel
             for r in rows {
                 ui.monospace(&r.shaper);
-                ui.monospace(format!("{:.3} mm", r.residual_m * 1e3));
-                ui.monospace(format!("{:.1} %", r.residual_pct));
+                ui.monospace(format!("{:.3}", r.residual_m * 1e3));
+                ui.monospace(format!("{:.1}", r.residual_pct));
                 ui.monospace(
                     r.settling_s
-                        .map(|s| format!("{s:.3} s"))
+                        .map(|s| format!("{s:.3}"))
                         .unwrap_or_else(|| "—".into()),
                 );
-                ui.monospace(format!("{:.3} s", r.delay_s));
-                ui.monospace(format!("{:.2} mm", r.peak_m * 1e3));
+                ui.monospace(format!("{:.3}", r.delay_s));
+                ui.monospace(format!("{:.2}", r.peak_m * 1e3));
                 if contour {
-                    ui.monospace(format!("{:.2} mm", r.contour_error_m * 1e3));
+                    ui.monospace(format!("{:.2}", r.contour_error_m * 1e3));
                 }
                 if force {
-                    ui.monospace(format!("{:.1} N", r.peak_force_n));
+                    ui.monospace(format!("{:.1}", r.peak_force_n));
                 }
                 ui.end_row();
             }

@@ -364,9 +364,7 @@ fn every_metric_and_kind_has_a_tooltip() {
             .is_ok_and(|t| !t.is_empty())
     });
     h.run_steps(3);
-    for (label, tip) in &beamlab::ui::compare_panel::METRIC_TIPS[..5] {
-        // the table's head: the last in the side panel (the view's readout
-        // says "residual" and the shaper's figures "delay" too)
+    for (label, _, tip) in &beamlab::ui::compare_panel::METRIC_TIPS[..5] {
         h.query_all_by_label(label)
             .rfind(|n| n.rect().left() < beamlab::ui::SIDE_PANEL_WIDTH)
             .expect("the head")
