@@ -232,7 +232,8 @@ pub const SIDE_PANEL_WIDTH: f32 = 392.0;
 /// style is 9, too small to read on a projector.
 pub const SMALLEST_TEXT: f32 = 11.0;
 
-/// The sandbox's text sizes on `ctx`: nothing under `SMALLEST_TEXT`.
+/// The sandbox's text sizes on `ctx`: nothing under `SMALLEST_TEXT` (the
+/// sandbox applies them to the context that draws it).
 pub fn apply_style(ctx: &egui::Context) {
     ctx.all_styles_mut(|s| {
         for font in s.text_styles.values_mut() {

@@ -86,7 +86,6 @@ impl Sandbox {
         ctx: egui::Context,
         scene_path: Option<PathBuf>,
     ) -> Self {
-        crate::ui::apply_style(&ctx);
         let mut view = ViewState::new(scene.view.exaggeration);
         view.compare = default_compare(&scene);
         let camera = scene_camera(&scene);
@@ -327,6 +326,16 @@ impl Sandbox {
     /// All the panels (side panel, banner, plots, canvas, help).
     pub fn ui(&mut self, ui: &mut egui::Ui, scene_name: &str) {
         let ctx = ui.ctx().clone();
+        // the text sizes, on whichever context draws the sandbox (the
+        // window's, a capture's, a test's)
+        if ctx
+            .global_style()
+            .text_styles
+            .values()
+            .any(|f| f.size < crate::ui::SMALLEST_TEXT)
+        {
+            crate::ui::apply_style(&ctx);
+        }
         self.keyboard(&ctx);
         // presentation mode: a larger scale, the panels away, the readouts
         let zoom = if self.view.present { PRESENT_ZOOM } else { 1.0 };
