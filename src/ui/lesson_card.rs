@@ -72,7 +72,12 @@ pub fn lesson_card_ui(
     let (Some(title), Some(step)) = (v.title.clone(), v.steps.get(v.step).cloned()) else {
         return None;
     };
-    let width = (0.36 * view.width()).clamp(300.0, 560.0);
+    // in presentation mode wider and so shorter: the beams are framed under it
+    let width = if present {
+        (0.55 * view.width()).clamp(300.0, 900.0)
+    } else {
+        (0.36 * view.width()).clamp(300.0, 560.0)
+    };
     let shown = egui::Area::new(egui::Id::unique("beamlab lesson card"))
         .pivot(egui::Align2::RIGHT_TOP)
         .fixed_pos(view.right_top() + egui::vec2(-12.0, 12.0))

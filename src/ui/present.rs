@@ -73,7 +73,7 @@ pub fn readout_box_ui(ctx: &egui::Context, view: egui::Rect, r: &Readouts, warni
 
 /// The share of the view's height kept free above the beams in
 /// presentation mode, for their labels.
-pub const LABEL_ROOM: f32 = 0.12;
+pub const LABEL_ROOM: f32 = 0.08;
 
 /// The beams' labels' height in presentation mode, as a share of the
 /// screen's: readable from the back row.

@@ -441,14 +441,9 @@ fn f1_opens_start_here_with_the_lessons_and_the_docs() {
     );
 }
 
-#[test]
-fn presentation_mode_frames_the_beams_for_the_back_row() {
-    let mut h = harness_sized("seed-paper-shapers.toml", egui::vec2(1920.0, 1080.0));
-    h.state_mut().sandbox.view.present = true;
-    for _ in 0..6 {
-        h.run_steps(1);
-        let _ = h.state_mut().sandbox.frame();
-    }
+/// The beams' and rails' framing points of the sandbox's picture, on
+/// screen (points), and the view.
+fn framed_on_screen(h: &mut Harness<'static, TestApp>) -> (Vec<egui::Pos2>, egui::Rect) {
     let app = h.state_mut();
     let frame = app.sandbox.frame();
     let sb = &app.sandbox;
@@ -459,9 +454,8 @@ fn presentation_mode_frames_the_beams_for_the_back_row() {
         scene.params.beam.length_m as f32,
         scene.params.gravity.axis_sign() as f32,
     );
-    assert_eq!(points.len(), 8, "two beams, each on its rails");
     let (w, hh) = (view.width() as u32, view.height() as u32);
-    let px: Vec<egui::Pos2> = points
+    let px = points
         .iter()
         .map(|p| {
             let (x, y) = sb
@@ -471,6 +465,13 @@ fn presentation_mode_frames_the_beams_for_the_back_row() {
             view.min + egui::vec2(x, y)
         })
         .collect();
+    (px, view)
+}
+
+/// Presentation mode's framing held: the beams and rails (`px`, four
+/// points a beam) span half the view's height at least, all in sight, and
+/// none of them under `covers` (the readouts, the card, a curve).
+fn assert_framed(px: &[egui::Pos2], view: egui::Rect, covers: &[egui::Rect]) {
     let (top, bottom) = px
         .iter()
         .fold((f32::MAX, f32::MIN), |(t, b), p| (t.min(p.y), b.max(p.y)));
@@ -481,18 +482,34 @@ fn presentation_mode_frames_the_beams_for_the_back_row() {
         view.height()
     );
     assert!(px.iter().all(|p| view.contains(*p)), "all in sight: {px:?}");
-    // the readouts cover neither a beam nor a rail end (the beams stand
-    // between these points, the rails run between their ends)
-    let readouts = sb.readout_rect.expect("the readouts are drawn");
-    let lanes = px.chunks(4).map(egui::Rect::from_points);
-    for lane in lanes {
-        assert!(
-            !lane.intersects(readouts),
-            "{lane:?} under the readouts {readouts:?}"
-        );
+    // the beams stand between these points, the rails run between their ends
+    for lane in px.chunks(4).map(egui::Rect::from_points) {
+        for c in covers {
+            assert!(!lane.intersects(*c), "{lane:?} under {c:?}");
+        }
     }
+}
+
+#[test]
+fn presentation_mode_frames_the_beams_for_the_back_row() {
+    let mut h = harness_sized("seed-paper-shapers.toml", egui::vec2(1920.0, 1080.0));
+    h.state_mut().sandbox.view.present = true;
+    for _ in 0..6 {
+        h.run_steps(1);
+        let _ = h.state_mut().sandbox.frame();
+    }
+    let (px, view) = framed_on_screen(&mut h);
+    assert_eq!(px.len(), 8, "two beams, each on its rails");
+    let readouts = h
+        .state()
+        .sandbox
+        .readout_rect
+        .expect("the readouts are drawn");
+    assert_framed(&px, view, &[readouts]);
     // each beam named by its shaper, at 3 % of the screen's height
-    let labels = sb
+    let labels = h
+        .state()
+        .sandbox
         .beam_labels()
         .iter()
         .map(|(n, _)| n.clone())
@@ -511,6 +528,25 @@ fn presentation_mode_frames_the_beams_for_the_back_row() {
             "{name}: {sizes:?} against {content}"
         );
     }
+    // a lesson step that points at the sensitivity curve shows it, and the
+    // beams are framed clear of it, the readouts and the card
+    let lesson = crate::common::scene_path("lessons/3-robustness-mistuned.toml");
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(Action::Lesson(LessonRequest::Open(lesson)));
+    for _ in 0..8 {
+        h.run_steps(1);
+        let _ = h.state_mut().sandbox.frame();
+    }
+    assert!(
+        h.query_by_label("sensitivity of the shaper in use")
+            .is_some()
+    );
+    let (px, view) = framed_on_screen(&mut h);
+    let sb = &h.state().sandbox;
+    let covers = [sb.readout_rect.unwrap(), sb.card_rect.expect("the card")];
+    assert_framed(&px, view, &covers);
 }
 
 #[test]
