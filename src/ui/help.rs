@@ -6,7 +6,7 @@ use super::lesson_card;
 
 /// Three things a newcomer can try in the first minutes (F1's "start here").
 pub const START_HERE: [&str; 3] = [
-    "Press Space to play the move: the unshaped beam (its label \"none\") rings; the shaped one stops. The 'residual' readout over the view says how much is left, as % of unshaped.",
+    "Press Space to play the move: the unshaped beam (its label \"none\") rings; the shaped one stops. The 'residual' readout in the view's corner says how much is left, as % of unshaped.",
     "Press 1, 2, 3 and 4 to switch the shaper (none, ZV, ZVD, EI) and watch the 'delay' and the sensitivity curve in the Shaper panel change.",
     "Drag the mistune slider under the Shaper panel to ±10 %: the beam is no longer the one the shaper was designed for. Which shaper still stops it?",
 ];
@@ -49,15 +49,13 @@ pub fn help_ui(
             }
             ui.separator();
             ui.strong("Lessons: a teacher's steps, each with what to watch");
-            ui.horizontal_wrapped(|ui| {
-                for (title, path) in &lessons.available {
-                    if ui.link(title).clicked() {
-                        out.push(Action::Lesson(lesson_card::LessonRequest::Open(
-                            path.clone(),
-                        )));
-                    }
+            for (title, path) in &lessons.available {
+                if ui.link(title).clicked() {
+                    out.push(Action::Lesson(lesson_card::LessonRequest::Open(
+                        path.clone(),
+                    )));
                 }
-            });
+            }
             ui.separator();
             ui.strong("Read next");
             for (path, what) in DOCS {

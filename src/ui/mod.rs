@@ -9,6 +9,7 @@ pub mod canvas;
 mod canvas_view;
 pub mod compare_panel;
 pub mod control_panel;
+pub mod curve_points;
 pub mod explore_panel;
 pub mod fields;
 pub mod help;

@@ -9,6 +9,7 @@
 
 use std::path::PathBuf;
 
+use super::curve_points::{envelope, visible_part};
 use egui_plot::{Line, Plot, VLine};
 
 /// One time sample of what the plots show (m, s).
@@ -198,36 +199,7 @@ impl TimePlot {
     }
 }
 
-/// Points of a curve drawn in a plot: buckets of equal count, each reduced
-/// to its lowest and highest point in time order, so a curve of any length
-/// keeps its envelope (no aliasing of a fast ringing) in about
-/// `2 * buckets` points. A software rasterizer pays per line segment.
-pub fn envelope(points: &[[f64; 2]], buckets: usize) -> Vec<[f64; 2]> {
-    if points.len() <= 2 * buckets.max(1) {
-        return points.to_vec();
-    }
-    let per = points.len().div_ceil(buckets.max(1));
-    let mut out = Vec::with_capacity(2 * buckets + 2);
-    for chunk in points.chunks(per) {
-        let (mut lo, mut hi) = (0, 0);
-        for (i, p) in chunk.iter().enumerate() {
-            if p[1] < chunk[lo][1] {
-                lo = i;
-            }
-            if p[1] > chunk[hi][1] {
-                hi = i;
-            }
-        }
-        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
-        out.push(chunk[a]);
-        if b != a {
-            out.push(chunk[b]);
-        }
-    }
-    out
-}
-
-/// Buckets per curve: about one per two points of plot width.
+/// The fewest buckets a curve is reduced to.
 const BUCKETS: usize = 120;
 
 /// Grid steps at 1, 2 or 5 × 10^k, the major one giving about five labelled
@@ -329,6 +301,15 @@ fn time_plot(
                 }
             });
         }
+        // the curve reduced over what the plot showed last frame (and as
+        // much again either side, for a drag), a bucket per two points of
+        // width: a fast ringing stays a smooth curve, never long zigzags
+        let visible = data
+            .visible_s
+            .iter()
+            .find(|(n, _)| *n == plot.title)
+            .map(|(_, t)| *t);
+        let buckets = ((size.x / 2.0) as usize).max(BUCKETS);
         let r = Plot::new(format!("{}{id_suffix}", plot.title))
             // what is left of `size` under the header and the legend row (a
             // horizontal layout's own available height is one row's)
@@ -344,8 +325,9 @@ fn time_plot(
             .allow_scroll(false)
             .show(ui, |p| {
                 for (k, (name, pts)) in plot.lines.iter().enumerate() {
+                    let shown = visible_part(pts, visible);
                     p.line(
-                        Line::new(name.clone(), envelope(pts, BUCKETS))
+                        Line::new(name.clone(), envelope(shown, buckets))
                             .color(COLORS[k % COLORS.len()])
                             .width(CURVE_WIDTH),
                     );
@@ -519,49 +501,4 @@ pub fn plots_ui(root: &mut egui::Ui, data: &mut PlotData) -> Option<f64> {
             ui.allocate_space(egui::vec2(ui.available_width(), ui.available_height().max(0.0)));
         });
     scrub
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_envelope_keeps_every_extreme_of_a_fast_ringing() {
-        // 20 000 samples of a 30 Hz sine over 20 s: a plain step of 40 would alias it
-        let pts: Vec<[f64; 2]> = (0..20_000)
-            .map(|i| {
-                let t = i as f64 * 1e-3;
-                [
-                    t,
-                    (2.0 * std::f64::consts::PI * 30.0 * t).sin() * (-0.1 * t).exp(),
-                ]
-            })
-            .collect();
-        let e = envelope(&pts, 240);
-        assert!(e.len() <= 480);
-        // every sample lies between envelope points less than a bucket away
-        // (84 samples = 84 ms here): no ringing is lost between them; a plain
-        // every-84th-sample decimation fails the same check (it aliases)
-        let bucket_s = 20_000usize.div_ceil(240) as f64 * 1e-3;
-        let outside = |kept: &[[f64; 2]]| {
-            pts.iter()
-                .filter(|p| {
-                    let near = kept.iter().filter(|q| (q[0] - p[0]).abs() <= bucket_s);
-                    let (lo, hi) = near.fold((f64::MAX, f64::MIN), |(lo, hi), q| {
-                        (lo.min(q[1]), hi.max(q[1]))
-                    });
-                    p[1] < lo || p[1] > hi
-                })
-                .count()
-        };
-        assert_eq!(outside(&e), 0);
-        let plain: Vec<[f64; 2]> = pts.iter().step_by(84).cloned().collect();
-        assert!(outside(&plain) > 1000, "{}", outside(&plain));
-        let true_peak = pts.iter().fold(0.0f64, |m, p| m.max(p[1].abs()));
-        assert_eq!(e.iter().fold(0.0f64, |m, p| m.max(p[1].abs())), true_peak);
-        // time order kept
-        assert!(e.windows(2).all(|w| w[0][0] < w[1][0]));
-        // short curves pass through unchanged
-        assert_eq!(envelope(&pts[..100], 240), pts[..100].to_vec());
-    }
 }
