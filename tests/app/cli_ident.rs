@@ -159,12 +159,12 @@ fn bad_records_exit_2_with_line_and_column() {
         &["no column \"defl\""],
     );
     refused(
-        "t,hub,defl\n0,0,1\n0.01,0,\n",
+        "t,hub,defl\n0,0,1\n0.01,0,wobble\n",
         &[],
-        &["line 3, column 3 (\"defl\") is empty"],
+        &["line 3, column 3 (\"defl\")", "not a number"],
     );
     refused(
-        "t,hub,defl\n0,0,1\n0.01,0,nan\n",
+        "t,hub,defl\n0,0,1\n0.01,0,inf\n",
         &[],
         &["line 3", "finite"],
     );

@@ -17,6 +17,7 @@ pub mod analysis;
 pub mod decay;
 pub mod fit;
 pub mod frf;
+pub mod gaps;
 mod merge;
 pub mod options;
 pub mod record;

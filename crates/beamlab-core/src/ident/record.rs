@@ -8,6 +8,10 @@
 //! (`[mm]`, `_mm`, `[m]`, `[g]`, `[m/s^2]`; time `[ms]`, `_ms`, `[s]`) or from
 //! the caller. Every bad cell is reported with its file, line and column.
 //!
+//! A missed read (an empty cell, `NaN`, `-`, `n/a`) is not a refusal:
+//! `gaps` interpolates a short run of them and splits the record at a long
+//! one, and says which lines it touched.
+//!
 //! Timestamps need not be uniform: a camera's ±4 ms jitter is resampled onto
 //! a uniform grid at the median step by a cubic spline, with a warning that
 //! names the jitter. Only a gap longer than five sample periods is refused,
@@ -85,6 +89,35 @@ fn unit_of(header: &str) -> (String, Option<f64>) {
     (h.to_string(), None)
 }
 
+/// The header line and its number: the first line that is not a comment;
+/// or, when that line is already numbers, the last comment line before it
+/// that names as many columns. A printer firmware's accelerometer dump
+/// writes its header so, `#time,accel_x,accel_y,accel_z`, after `##`
+/// status lines.
+fn header_of<'a>(lines: impl Iterator<Item = (usize, &'a str)>) -> Option<(usize, &'a str)> {
+    let mut commented: Option<(usize, &str)> = None;
+    for (i, l) in lines {
+        let trimmed = l.trim_start();
+        if let Some(rest) = trimmed.strip_prefix('#') {
+            // a `##` line is a status line, never a header
+            if !rest.starts_with('#') {
+                commented = Some((i, rest));
+            }
+            continue;
+        }
+        let sep = separator_of(l);
+        let first = l.split(sep).next().unwrap_or("").trim().trim_matches('"');
+        let numbers = parse_cell(first, sep, "").is_ok_and(|v| v.is_some());
+        return match commented {
+            Some((ci, c)) if numbers && c.split(sep).count() == l.split(sep).count() => {
+                Some((ci, c))
+            }
+            _ => Some((i, l)),
+        };
+    }
+    None
+}
+
 /// The separator a header line uses: `;` or tab when present, else `,`.
 fn separator_of(header: &str) -> char {
     if header.contains(';') {
@@ -101,14 +134,15 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
     let bad = |m: String| IdentError::Record(format!("{path}: {m}"));
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     // `lines` already drops the '\r' of CRLF line ends
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| bad("the file has no header line".into()))?;
+    let numbered = || {
+        text.lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
+            .filter(|(_, l)| !l.trim().is_empty())
+    };
+    let (header_line, header) =
+        header_of(numbered()).ok_or_else(|| bad("the file has no header line".into()))?;
+    let lines = numbered().filter(|&(i, l)| i > header_line && !l.trim_start().starts_with('#'));
     let sep = separator_of(header);
     let headers: Vec<&str> = header
         .split(sep)
@@ -119,37 +153,35 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
         input,
         outputs: outs,
     } = find_columns(&headers, cols).map_err(bad)?;
-    let mut t = Vec::new();
-    let mut inp = Vec::new();
-    let mut outputs: Vec<Vec<f64>> = vec![Vec::new(); outs.len()];
-    for (lineno, line) in lines {
-        let cells: Vec<&str> = line
-            .split(sep)
-            .map(|c| c.trim().trim_matches('"'))
-            .collect();
-        let cell = |i: usize| -> Result<f64, IdentError> {
-            let name = headers.get(i).copied().unwrap_or("?");
-            let raw = cells.get(i).copied().unwrap_or("");
-            let at = format!("line {lineno}, column {} (\"{name}\")", i + 1);
-            parse_cell(raw, sep, &at).map_err(bad)
-        };
-        let tv = cell(ti)? * tscale;
-        if let Some(&prev) = t.last()
-            && tv <= prev
-        {
-            return Err(bad(format!(
-                "line {lineno}, column {} (\"{}\"): time {tv} s does not increase (previous {prev} s)",
-                ti + 1,
-                headers[ti]
-            )));
-        }
-        t.push(tv);
-        if let Some((ii, s)) = input {
-            inp.push(cell(ii)? * s);
-        }
-        for (k, &(oi, s)) in outs.iter().enumerate() {
-            outputs[k].push(cell(oi)? * s);
-        }
+    // every row's cells, a missed read as None, with its line number
+    let mut scales = vec![tscale];
+    scales.extend(input.map(|(_, s)| s));
+    scales.extend(outs.iter().map(|&(_, s)| s));
+    let mut indices = vec![ti];
+    indices.extend(input.map(|(i, _)| i));
+    indices.extend(outs.iter().map(|&(i, _)| i));
+    let (rows, linenos) = read_rows(lines, sep, &headers, &indices, &scales).map_err(bad)?;
+    let names: Vec<&str> = indices.iter().map(|&i| headers[i]).collect();
+    let mut warnings = Vec::new();
+    let repaired = super::gaps::repair(&rows, &linenos, &names, &mut warnings).map_err(bad)?;
+    let kept_lines = &linenos[repaired.first_row..];
+    let mut columns = repaired.columns;
+    let t = columns.remove(0);
+    let inp = if input.is_some() {
+        columns.remove(0)
+    } else {
+        Vec::new()
+    };
+    let outputs = columns;
+    if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
+        return Err(bad(format!(
+            "line {}, column {} (\"{}\"): time {} s does not increase (previous {} s)",
+            kept_lines[k],
+            ti + 1,
+            headers[ti],
+            t[k],
+            t[k - 1]
+        )));
     }
     if t.len() < 32 {
         return Err(IdentError::TooShort(format!(
@@ -158,7 +190,6 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
         )));
     }
     let (steps, dt) = median_step(&t).map_err(bad)?;
-    let mut warnings = Vec::new();
     let max_step_dev = steps.iter().map(|s| (s - dt).abs()).fold(0.0f64, f64::max);
     let (t_uniform, input, outputs, rate_hz) = if max_step_dev <= UNIFORM_TOLERANCE * dt {
         let dt_mean = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
@@ -182,6 +213,37 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
         outputs: cols.outputs.iter().cloned().zip(outputs).collect(),
         warnings,
     })
+}
+
+/// The cells of `indices`' columns in every data line, scaled, a missed
+/// read as None, and each row's line number.
+type Rows = (Vec<Vec<Option<f64>>>, Vec<usize>);
+
+/// Reads the data lines' cells of the columns at `indices` (their
+/// `scales` to SI); an unreadable cell is refused with its line and column.
+fn read_rows<'a>(
+    lines: impl Iterator<Item = (usize, &'a str)>,
+    sep: char,
+    headers: &[&str],
+    indices: &[usize],
+    scales: &[f64],
+) -> Result<Rows, String> {
+    let mut rows: Vec<Vec<Option<f64>>> = vec![Vec::new(); indices.len()];
+    let mut linenos = Vec::new();
+    for (lineno, line) in lines {
+        let cells: Vec<&str> = line
+            .split(sep)
+            .map(|c| c.trim().trim_matches('"'))
+            .collect();
+        for (k, &i) in indices.iter().enumerate() {
+            let name = headers.get(i).copied().unwrap_or("?");
+            let raw = cells.get(i).copied().unwrap_or("");
+            let at = format!("line {lineno}, column {} (\"{name}\")", i + 1);
+            rows[k].push(parse_cell(raw, sep, &at)?.map(|v| v * scales[k]));
+        }
+        linenos.push(lineno);
+    }
+    Ok((rows, linenos))
 }
 
 /// The columns a record reads, each as (index, the scale its unit brings).
@@ -233,12 +295,16 @@ fn find_columns(headers: &[&str], cols: &CsvColumns) -> Result<Found, String> {
     })
 }
 
-/// A cell's number: a decimal comma read as a point under the ';'
-/// separator; empty, unreadable or non-finite cells refused, saying `at`
-/// (line, column and its name).
-fn parse_cell(raw: &str, sep: char, at: &str) -> Result<f64, String> {
-    if raw.is_empty() {
-        return Err(format!("{at} is empty"));
+/// What loggers and spreadsheets write for a read they missed (compared
+/// without case).
+const MISSING: [&str; 7] = ["", "nan", "-", "n/a", "na", "null", "none"];
+
+/// A cell's number, or None for a missed read (`MISSING`): a decimal comma
+/// read as a point under the ';' separator; unreadable or infinite cells
+/// refused, saying `at` (line, column and its name).
+fn parse_cell(raw: &str, sep: char, at: &str) -> Result<Option<f64>, String> {
+    if MISSING.iter().any(|m| raw.eq_ignore_ascii_case(m)) {
+        return Ok(None);
     }
     let text: std::borrow::Cow<str> = if sep == ';' && raw.contains(',') {
         raw.replace(',', ".").into()
@@ -258,7 +324,7 @@ fn parse_cell(raw: &str, sep: char, at: &str) -> Result<f64, String> {
     if !v.is_finite() {
         return Err(format!("{at}: {raw} is not a finite number"));
     }
-    Ok(v)
+    Ok(Some(v))
 }
 
 /// The record's steps, sorted, and their median (s); a gap of more than

@@ -153,12 +153,12 @@ fn csv_errors_name_the_line_and_column() {
             vec!["no column \"defl\"", "t, hub, x"],
         ),
         (
-            "t,hub,defl\n0,0,1\n0.01,,1\n".to_string(),
-            vec!["line 3, column 2 (\"hub\") is empty"],
+            "t,hub,defl\n0,0,1\n0.01,inf,1\n".to_string(),
+            vec!["line 3", "not a finite number"],
         ),
         (
-            "t,hub,defl\n0,0,1\n0.01,NaN,1\n".to_string(),
-            vec!["line 3", "not a finite number"],
+            "t,hub,defl\n0,0,1\n0.01,0,x\n".to_string(),
+            vec!["line 3, column 3 (\"defl\")", "\"x\" is not a number"],
         ),
         (
             "t,hub,defl\n0,0,1\n0.02,0,1\n0.01,0,1\n".to_string(),

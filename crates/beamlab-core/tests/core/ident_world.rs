@@ -656,6 +656,131 @@ fn camera_jitter_is_resampled_and_a_gap_is_refused_where_it_is() {
 }
 
 #[test]
+fn missed_reads_are_bridged_or_split_and_said_by_line() {
+    // a free decay from the generator, written as a logger that misses
+    // reads: single empty cells, a "NaN", a "-", a pair of "n/a", and a
+    // burst of 12 empty rows early on (the logger stalled)
+    let modes = vec![TrueMode {
+        f_hz: 3.56,
+        zeta: 0.0075,
+        gain: 0.02,
+    }];
+    let rec = generate(&modes, None, 200.0, 12.0);
+    let y = noisy(&rec.defl, 0.01, 7);
+    let text = csv(&rec.t, None, &y, ",", false, false);
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    // the data rows start after the comment and the header (line 3 is row
+    // 0); row i is on line i + 3, and one more after the mid-file comment
+    let line_of = |row: usize| if row > 10 { row + 4 } else { row + 3 };
+    let blank = |lines: &mut Vec<String>, row: usize, with: &str| {
+        let l = &mut lines[line_of(row) - 1];
+        let (t, _) = l.split_once(',').unwrap();
+        *l = format!("{t},{with}");
+    };
+    for (row, with) in [
+        (500, ""),
+        (901, "NaN"),
+        (1300, "-"),
+        (1700, "n/a"),
+        (1701, "n/a"),
+    ] {
+        blank(&mut lines, row, with);
+    }
+    for row in 200..212 {
+        blank(&mut lines, row, "");
+    }
+    let text = lines.join("\n");
+    let r = read_csv(&text, "logger.csv", &cols(false)).unwrap();
+    let said = r.warnings.join(" | ");
+    assert!(
+        said.contains(&format!(
+            "lines {}–{}: 12 missed read(s)",
+            line_of(200),
+            line_of(211)
+        )),
+        "{said}"
+    );
+    assert!(said.contains("split there"), "{said}");
+    assert!(said.contains("5 missed read(s) in \"tip [mm]\""), "{said}");
+    // the longer piece, after the burst, is the one identified
+    assert_eq!(r.t_s.len(), 2400 - 212);
+    assert!((r.t_s[0] - 212.0 / 200.0).abs() < 1e-9, "{}", r.t_s[0]);
+    // the bridged cell lies on the line between its neighbours
+    let k = 500 - 212;
+    assert!(
+        (r.outputs[0].1[k] - 0.5 * (r.outputs[0].1[k - 1] + r.outputs[0].1[k + 1])).abs() < 1e-12
+    );
+    let id = identify(
+        &r.t_s,
+        None,
+        &r.outputs[0].1,
+        r.rate_hz,
+        &opts(InputKind::Position, OutputKind::Deflection),
+    )
+    .unwrap();
+    check("missed reads", &id, &modes, 0.005, 0.2);
+}
+
+#[test]
+fn a_printer_firmwares_accelerometer_dump_reads_its_commented_header() {
+    // the layout of a 3D-printer firmware's raw accelerometer dump: `##`
+    // status lines, the header behind a single `#`, absolute timestamps (the
+    // printer's clock), mm/s², gravity on z; the beam's ringing on x
+    let modes = vec![TrueMode {
+        f_hz: 41.5,
+        zeta: 0.04,
+        gain: 0.002,
+    }];
+    let rate = 3200.0;
+    let rec = generate(&modes, None, rate, 1.5);
+    // the free decay's acceleration (the generator's deflection, twice differentiated)
+    let acc: Vec<f64> = rec
+        .defl
+        .windows(3)
+        .map(|d| (d[0] - 2.0 * d[1] + d[2]) * rate * rate)
+        .collect();
+    let acc = noisy(&acc, 0.01, 77);
+    let mut text =
+        String::from("##start 2026-12-19 17:23:55\n##rate 3200\n#time,accel_x,accel_y,accel_z\n");
+    let mut g = Noise(78);
+    for (i, a) in acc.iter().enumerate() {
+        let t = 8123.456789 + (i + 1) as f64 / rate;
+        let y = 5.0 * g.normal();
+        let z = 9806.65 + 5.0 * g.normal();
+        text += &format!("{t:.6},{:.3},{y:.3},{z:.3}\n", 1e3 * a);
+    }
+    let r = read_csv(
+        &text,
+        "raw_data_x.csv",
+        &CsvColumns {
+            time: "time".into(),
+            input: None,
+            outputs: vec!["accel_x".into()],
+            time_scale: None,
+            input_scale: None,
+            output_scale: Some(1e-3),
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        r.t_s.len(),
+        acc.len(),
+        "every data row, none taken as the header"
+    );
+    // the timestamps are printed to the microsecond
+    assert!((r.rate_hz / rate - 1.0).abs() < 1e-5, "{}", r.rate_hz);
+    let id = identify(
+        &r.t_s,
+        None,
+        &r.outputs[0].1,
+        r.rate_hz,
+        &opts(InputKind::Position, OutputKind::Acceleration),
+    )
+    .unwrap();
+    check("printer dump", &id, &modes, 0.005, 0.2);
+}
+
+#[test]
 fn bad_cells_name_line_and_column() {
     let text = "t;hub;tip\n0;0;0\n0,01;0;x\n";
     let e = read_csv(
