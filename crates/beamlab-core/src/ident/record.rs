@@ -5,8 +5,9 @@
 //! The reader takes what real files carry: a UTF-8 byte-order mark, CRLF line
 //! ends, `#` comment lines, `,`, `;` or tab separators (the header decides),
 //! decimal commas when the separator is `;`, and units in the header
-//! (`[mm]`, `_mm`, `[m]`, `[g]`, `[m/s^2]`; time `[ms]`, `_ms`, `[s]`) or from
-//! the caller. Every bad cell is reported with its file, line and column.
+//! (`[mm]`, `_mm`, `[m]`, `[g]`, `[m/s^2]`, `(m/s^2)`; time `[ms]`, `_ms`,
+//! `[s]`) or from the caller; a time column of date-time stamps
+//! (`2026-12-19 17:23:55.4640`) is read in seconds. Every bad cell is reported with its file, line and column.
 //!
 //! A missed read (an empty cell, `NaN`, `-`, `n/a`) is not a refusal:
 //! `gaps` interpolates a short run of them and splits the record at a long
@@ -65,7 +66,8 @@ pub struct Record {
 /// The unit scale a header's suffix gives (to SI), and the bare name.
 fn unit_of(header: &str) -> (String, Option<f64>) {
     let h = header.trim();
-    const SUFFIXES: [(&str, f64); 14] = [
+    // brackets, parentheses (as phone apps write them) or an underscore
+    const SUFFIXES: [(&str, f64); 22] = [
         ("[mm]", 1e-3),
         ("_mm", 1e-3),
         ("(mm)", 1e-3),
@@ -74,12 +76,20 @@ fn unit_of(header: &str) -> (String, Option<f64>) {
         ("(m)", 1.0),
         ("[ms]", 1e-3),
         ("_ms", 1e-3),
+        ("(ms)", 1e-3),
         ("[s]", 1.0),
         ("_s", 1.0),
+        ("(s)", 1.0),
         ("[g]", STANDARD_GRAVITY_M_S2),
         ("_g", STANDARD_GRAVITY_M_S2),
+        ("(g)", STANDARD_GRAVITY_M_S2),
         ("[m/s^2]", 1.0),
         ("[m/s2]", 1.0),
+        ("[m/s²]", 1.0),
+        ("(m/s^2)", 1.0),
+        ("(m/s2)", 1.0),
+        ("(m/s²)", 1.0),
+        ("(mm/s^2)", 1e-3),
     ];
     for (suffix, scale) in SUFFIXES {
         if let Some(base) = h.strip_suffix(suffix) {
@@ -239,7 +249,12 @@ fn read_rows<'a>(
             let name = headers.get(i).copied().unwrap_or("?");
             let raw = cells.get(i).copied().unwrap_or("");
             let at = format!("line {lineno}, column {} (\"{name}\")", i + 1);
-            rows[k].push(parse_cell(raw, sep, &at)?.map(|v| v * scales[k]));
+            // the time column (the first) may be a date-time stamp, in s
+            let value = match parse_cell(raw, sep, &at) {
+                Err(e) if k == 0 => date_time_s(raw).ok_or(e)?.map(Some)?,
+                other => other?.map(|v| v * scales[k]),
+            };
+            rows[k].push(value);
         }
         linenos.push(lineno);
     }
@@ -293,6 +308,23 @@ fn find_columns(headers: &[&str], cols: &CsvColumns) -> Result<Found, String> {
         input,
         outputs: outs,
     })
+}
+
+/// A date-time stamp as seconds since 1970 (UTC): `2026-12-19 17:23:55.4640`
+/// as a phone app writes it, or with a `T` and a zone offset
+/// (`2026-12-19T17:23:55.464Z`); a stamp without a zone is read as UTC
+/// (only the differences between rows matter). None when `raw` is not one.
+fn date_time_s(raw: &str) -> Option<Result<f64, String>> {
+    let nanos = if let Ok(ts) = raw.parse::<jiff::Timestamp>() {
+        ts.as_nanosecond()
+    } else {
+        let dt = raw.parse::<jiff::civil::DateTime>().ok()?;
+        match jiff::tz::TimeZone::UTC.to_timestamp(dt) {
+            Ok(ts) => ts.as_nanosecond(),
+            Err(e) => return Some(Err(format!("{raw}: {e}"))),
+        }
+    };
+    Some(Ok(nanos as f64 * 1e-9))
 }
 
 /// What loggers and spreadsheets write for a read they missed (compared

@@ -781,6 +781,76 @@ fn a_printer_firmwares_accelerometer_dump_reads_its_commented_header() {
 }
 
 #[test]
+fn a_phone_apps_export_with_date_time_stamps_and_g() {
+    // a phone sensor app's export, as a European spreadsheet saves it: `;`,
+    // decimal commas, quoted headers with units in parentheses, date-time
+    // stamps, an accuracy column, the accelerations in g and in m/s²
+    let modes = vec![TrueMode {
+        f_hz: 2.9,
+        zeta: 0.012,
+        gain: 0.03,
+    }];
+    let rate = 100.0;
+    let rec = generate(&modes, None, rate, 20.0);
+    let acc: Vec<f64> = rec
+        .defl
+        .windows(3)
+        .map(|d| (d[0] - 2.0 * d[1] + d[2]) * rate * rate)
+        .collect();
+    let acc = noisy(&acc, 0.01, 91);
+    let g = beamlab_core::ident::record::STANDARD_GRAVITY_M_S2;
+    let mut text = String::from("\"Time\";\"Acceleration x (m/s^2)\";\"gFx\";\"Accuracy\"\r\n");
+    let comma = |v: f64| format!("{v:.6}").replace('.', ",");
+    for (i, a) in acc.iter().enumerate() {
+        // 17:23:55.4640 plus i centiseconds, written to 1/10000 s (the
+        // stamp keeps its point: the app writes it as text)
+        let t = 55.464 + i as f64 / rate;
+        let (min, sec) = (23 + (t / 60.0).floor() as i64, t % 60.0);
+        let stamp = format!("2026-12-19 17:{min:02}:{sec:07.4}");
+        text += &format!("{stamp};{};{};3\r\n", comma(*a), comma(a / g));
+    }
+    let read = |output: &str, scale: Option<f64>| {
+        read_csv(
+            &text,
+            "phone.csv",
+            &CsvColumns {
+                time: "Time".into(),
+                input: None,
+                outputs: vec![output.into()],
+                time_scale: None,
+                input_scale: None,
+                output_scale: scale,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{output}: {e}"))
+    };
+    for (output, scale) in [("Acceleration x", None), ("gFx", Some(g))] {
+        let r = read(output, scale);
+        assert_eq!(r.t_s.len(), acc.len());
+        assert!(
+            (r.rate_hz / rate - 1.0).abs() < 1e-4,
+            "{output}: {}",
+            r.rate_hz
+        );
+        for (x, y) in r.outputs[0].1.iter().zip(&acc).step_by(97) {
+            assert!(
+                (x - y).abs() < 1e-5 * (1.0 + y.abs()),
+                "{output}: {x} against {y}"
+            );
+        }
+        let id = identify(
+            &r.t_s,
+            None,
+            &r.outputs[0].1,
+            r.rate_hz,
+            &opts(InputKind::Position, OutputKind::Acceleration),
+        )
+        .unwrap();
+        check(output, &id, &modes, 0.005, 0.2);
+    }
+}
+
+#[test]
 fn bad_cells_name_line_and_column() {
     let text = "t;hub;tip\n0;0;0\n0,01;0;x\n";
     let e = read_csv(
