@@ -71,6 +71,7 @@ fn bench(c: &mut Criterion) {
         time_scale: None,
         input_scale: None,
         output_scale: None,
+        rate_hz: None,
     };
     g.bench_function("read 60000-row CSV", |b| {
         b.iter(|| read_csv(black_box(&text), "bench.csv", &cols).unwrap())

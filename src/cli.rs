@@ -208,9 +208,11 @@ pub(crate) struct IdentifyArgs {
     /// Chirp sweep: linear or exponential.
     #[arg(long, default_value = "linear")]
     pub(crate) sweep: String,
-    /// Experiment: sensor sample rate (Hz).
-    #[arg(long, default_value_t = 100.0)]
-    pub(crate) rate: f64,
+    /// Experiment: the sensor's sample rate (Hz) [default: 100]. CSV: the
+    /// time column is a sample counter at this rate; without it, a counter
+    /// is read at the rate a `#` line of the file names.
+    #[arg(long, value_name = "HZ")]
+    pub(crate) rate: Option<f64>,
     /// Experiment: noise as a fraction of each channel's RMS.
     #[arg(long, default_value_t = 0.0)]
     pub(crate) noise: f64,
@@ -232,6 +234,7 @@ pub(crate) struct IdentifyArgs {
     /// CSV: units of the time column when its header does not say (s or ms).
     #[arg(long)]
     pub(crate) time_units: Option<String>,
+
     /// CSV: the hub column, or "none" for a free decay recorded without one.
     #[arg(long, default_value = "hub_x")]
     pub(crate) input: String,

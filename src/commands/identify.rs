@@ -14,6 +14,9 @@ use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
 use beamlab::sim::experiment::{Experiment, Sensor, run_experiment};
 
+/// A virtual experiment's sensor rate when `--rate` does not say (Hz).
+const EXPERIMENT_RATE_HZ: f64 = 100.0;
+
 use super::ident_figures::{FigureStyle, identification_figure, validation_figure};
 use super::shaper::shaper_report;
 use crate::cli::{FreqAxis, IdentifyArgs, MagnitudeScale, Overrides};
@@ -135,10 +138,10 @@ fn from_experiment(a: &IdentifyArgs, o: &Overrides) -> Result<Measured, Failure>
             )));
         }
     };
-    if !(a.rate.is_finite() && a.rate > 0.0 && a.rate <= 1.0 / scene.dt_s) {
+    let rate = a.rate.unwrap_or(EXPERIMENT_RATE_HZ);
+    if !(rate.is_finite() && rate > 0.0 && rate <= 1.0 / scene.dt_s) {
         return Err(bad(format!(
-            "--rate {}: expected a rate in (0, {}] Hz (one sample per sim.dt at most)",
-            a.rate,
+            "--rate {rate}: expected a rate in (0, {}] Hz (one sample per sim.dt at most)",
             1.0 / scene.dt_s
         )));
     }
@@ -163,7 +166,7 @@ fn from_experiment(a: &IdentifyArgs, o: &Overrides) -> Result<Measured, Failure>
         return Err(bad(format!("--duration {d}: expected (0, 3600] s")));
     }
     let sensor = Sensor {
-        rate_hz: a.rate,
+        rate_hz: rate,
         from_tip_m: a.at.clone(),
         noise: a.noise,
         seed: a.seed,
@@ -233,6 +236,12 @@ fn from_csv(a: &IdentifyArgs) -> Result<Measured, Failure> {
         time_scale,
         input_scale,
         output_scale,
+        rate_hz: match a.rate {
+            Some(r) if !(r.is_finite() && r > 0.0) => {
+                return Err(bad(format!("--rate {r}: expected a rate in Hz above 0")));
+            }
+            r => r,
+        },
     };
     let rec = beamlab::ident::record::read_csv(&text, &a.file.display().to_string(), &cols)
         .map_err(|e| bad(e.to_string()))?;

@@ -46,6 +46,9 @@ pub struct CsvColumns {
     pub input_scale: Option<f64>,
     /// Scale of the output columns to SI when their headers do not say.
     pub output_scale: Option<f64>,
+    /// The time column is a sample counter at this rate (Hz) (`--rate`);
+    /// without it, a counter is read at the rate the file's `#` lines give.
+    pub rate_hz: Option<f64>,
 }
 
 /// A uniformly sampled record.
@@ -128,6 +131,70 @@ fn header_of<'a>(lines: impl Iterator<Item = (usize, &'a str)>) -> Option<(usize
     None
 }
 
+/// The time column read as a sample counter, when `--rate` gives the
+/// rate, or when its values are whole numbers with no unit and a `#` line
+/// names a rate (a USB IMU logger writes `# data rate: 400 Hz` and then a
+/// counter); else `t` as it is. Says which, and from where, in `warnings`.
+fn counter_time(
+    t: Vec<f64>,
+    header: &str,
+    cols: &CsvColumns,
+    text: &str,
+    warnings: &mut Vec<String>,
+) -> Vec<f64> {
+    let whole = t.iter().all(|v| v.fract() == 0.0);
+    let (rate, from) = match cols.rate_hz {
+        Some(r) => (r, "--rate".to_string()),
+        None if whole && unit_of(header).1.is_none() && cols.time_scale.is_none() => {
+            match metadata_rate(text) {
+                Some((r, line)) => (r, format!("the file's \"{line}\"")),
+                None => return t,
+            }
+        }
+        None => return t,
+    };
+    warnings.push(format!(
+        "time from the sample counter \"{header}\" at {} Hz ({from})",
+        super::format_rate(rate)
+    ));
+    t.iter().map(|v| v / rate).collect()
+}
+
+/// The sample rate a `#` metadata line names ("# data rate: 400 Hz",
+/// "#ODR=1600Hz"), with the line.
+fn metadata_rate(text: &str) -> Option<(f64, String)> {
+    for line in text.lines() {
+        let Some(body) = line.trim_start().strip_prefix('#') else {
+            continue;
+        };
+        let lower = body.to_lowercase();
+        if !["rate", "odr", "frequency"]
+            .iter()
+            .any(|w| lower.contains(w))
+        {
+            continue;
+        }
+        let tokens: Vec<&str> = lower
+            .split(|c: char| c.is_whitespace() || ":=,;".contains(c))
+            .filter(|t| !t.is_empty())
+            .collect();
+        for (k, tok) in tokens.iter().enumerate() {
+            let number = match tok.strip_suffix("hz") {
+                Some(n) if !n.is_empty() => n,
+                _ if tokens.get(k + 1).is_some_and(|n| n.starts_with("hz")) => tok,
+                _ => continue,
+            };
+            if let Ok(r) = number.parse::<f64>()
+                && r.is_finite()
+                && r > 0.0
+            {
+                return Some((r, line.trim().to_string()));
+            }
+        }
+    }
+    None
+}
+
 /// The separator a header line uses: `;` or tab when present, else `,`.
 fn separator_of(header: &str) -> char {
     if header.contains(';') {
@@ -176,7 +243,7 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
     let repaired = super::gaps::repair(&rows, &linenos, &names, &mut warnings).map_err(bad)?;
     let kept_lines = &linenos[repaired.first_row..];
     let mut columns = repaired.columns;
-    let t = columns.remove(0);
+    let t = counter_time(columns.remove(0), headers[ti], cols, text, &mut warnings);
     let inp = if input.is_some() {
         columns.remove(0)
     } else {

@@ -137,6 +137,7 @@ fn csv_errors_name_the_line_and_column() {
         time_scale: None,
         input_scale: None,
         output_scale: None,
+        rate_hz: None,
     };
     let read = |text: &str| read_csv(text, "a.csv", &cols);
     let err = |text: &str| read(text).unwrap_err().to_string();

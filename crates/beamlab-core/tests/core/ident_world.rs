@@ -552,6 +552,7 @@ fn cols(hub: bool) -> CsvColumns {
         time_scale: None,
         input_scale: None,
         output_scale: None,
+        rate_hz: None,
     }
 }
 
@@ -759,6 +760,7 @@ fn a_printer_firmwares_accelerometer_dump_reads_its_commented_header() {
             time_scale: None,
             input_scale: None,
             output_scale: Some(1e-3),
+            rate_hz: None,
         },
     )
     .unwrap_or_else(|e| panic!("{e}"));
@@ -820,6 +822,7 @@ fn a_phone_apps_export_with_date_time_stamps_and_g() {
                 time_scale: None,
                 input_scale: None,
                 output_scale: scale,
+                rate_hz: None,
             },
         )
         .unwrap_or_else(|e| panic!("{output}: {e}"))
@@ -848,6 +851,75 @@ fn a_phone_apps_export_with_date_time_stamps_and_g() {
         .unwrap();
         check(output, &id, &modes, 0.005, 0.2);
     }
+}
+
+#[test]
+fn a_usb_imu_loggers_counter_is_timed_by_its_metadata_rate() {
+    // a USB IMU logger: `#` metadata with the data rate and the range, a
+    // sample counter instead of a time, accelerometer columns in g beside
+    // the gyro's
+    let modes = vec![TrueMode {
+        f_hz: 7.3,
+        zeta: 0.02,
+        gain: 0.004,
+    }];
+    let rate = 400.0;
+    let rec = generate(&modes, None, rate, 6.0);
+    let g = beamlab_core::ident::record::STANDARD_GRAVITY_M_S2;
+    let acc: Vec<f64> = rec
+        .defl
+        .windows(3)
+        .map(|d| (d[0] - 2.0 * d[1] + d[2]) * rate * rate)
+        .collect();
+    let acc = noisy(&acc, 0.01, 55);
+    let body: String = acc
+        .iter()
+        .enumerate()
+        .map(|(i, a)| format!("{},{:.6},0.0012,1.0003,0.01,-0.02,0.003\n", 1000 + i, a / g))
+        .collect();
+    let with_meta = format!(
+        "# IMU logger v2.1\n# data rate: 400 Hz\n# range: +-16 g\nsample,ax,ay,az,gx,gy,gz\n{body}"
+    );
+    let cols = |rate_hz| CsvColumns {
+        time: "sample".into(),
+        input: None,
+        outputs: vec!["ax".into()],
+        time_scale: None,
+        input_scale: None,
+        output_scale: Some(g),
+        rate_hz,
+    };
+    let r = read_csv(&with_meta, "imu.csv", &cols(None)).unwrap_or_else(|e| panic!("{e}"));
+    assert!((r.rate_hz - rate).abs() < 1e-9, "{}", r.rate_hz);
+    assert!((r.t_s[0] - 1000.0 / rate).abs() < 1e-12);
+    assert!(
+        r.warnings
+            .iter()
+            .any(|w| w.contains("sample counter \"sample\" at 400 Hz")
+                && w.contains("# data rate: 400 Hz")),
+        "{:?}",
+        r.warnings
+    );
+    let id = identify(
+        &r.t_s,
+        None,
+        &r.outputs[0].1,
+        r.rate_hz,
+        &opts(InputKind::Position, OutputKind::Acceleration),
+    )
+    .unwrap();
+    check("imu logger", &id, &modes, 0.005, 0.2);
+    // no metadata: the counter is a time in seconds unless --rate says
+    let bare = format!("sample,ax,ay,az,gx,gy,gz\n{body}");
+    let r = read_csv(&bare, "bare.csv", &cols(None)).unwrap();
+    assert!((r.rate_hz - 1.0).abs() < 1e-9, "{}", r.rate_hz);
+    let r = read_csv(&bare, "bare.csv", &cols(Some(rate))).unwrap();
+    assert!((r.rate_hz - rate).abs() < 1e-9);
+    assert!(
+        r.warnings.iter().any(|w| w.contains("(--rate)")),
+        "{:?}",
+        r.warnings
+    );
 }
 
 #[test]
