@@ -171,7 +171,7 @@ fn bad_records_exit_2_with_line_and_column() {
     refused(
         "t,hub,defl\n0.1,0,1\n0.05,0,1\n",
         &[],
-        &["line 3", "does not increase"],
+        &["line 3", "jumps back"],
     );
     refused(
         &format!("t,hub,defl\n{rows}"),

@@ -20,6 +20,7 @@ pub mod frf;
 pub mod gaps;
 mod merge;
 pub mod options;
+pub mod order;
 pub mod record;
 pub mod resample;
 mod response;

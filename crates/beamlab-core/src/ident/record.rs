@@ -11,7 +11,8 @@
 //!
 //! A missed read (an empty cell, `NaN`, `-`, `n/a`) is not a refusal:
 //! `gaps` interpolates a short run of them and splits the record at a long
-//! one, and says which lines it touched.
+//! one, and says which lines it touched; `order` puts rows a step out of
+//! place back in time order and leaves out a timestamp written twice.
 //!
 //! Timestamps need not be uniform: a camera's ±4 ms jitter is resampled onto
 //! a uniform grid at the median step by a cubic spline, with a warning that
@@ -241,25 +242,30 @@ pub fn read_csv(text: &str, path: &str, cols: &CsvColumns) -> Result<Record, Ide
     let names: Vec<&str> = indices.iter().map(|&i| headers[i]).collect();
     let mut warnings = Vec::new();
     let repaired = super::gaps::repair(&rows, &linenos, &names, &mut warnings).map_err(bad)?;
-    let kept_lines = &linenos[repaired.first_row..];
+    let mut kept_lines = linenos[repaired.first_row..].to_vec();
     let mut columns = repaired.columns;
-    let t = counter_time(columns.remove(0), headers[ti], cols, text, &mut warnings);
+    columns[0] = counter_time(
+        std::mem::take(&mut columns[0]),
+        headers[ti],
+        cols,
+        text,
+        &mut warnings,
+    );
+    super::order::in_time_order(
+        &mut columns,
+        &mut kept_lines,
+        headers[ti],
+        ti + 1,
+        &mut warnings,
+    )
+    .map_err(bad)?;
+    let t = columns.remove(0);
     let inp = if input.is_some() {
         columns.remove(0)
     } else {
         Vec::new()
     };
     let outputs = columns;
-    if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
-        return Err(bad(format!(
-            "line {}, column {} (\"{}\"): time {} s does not increase (previous {} s)",
-            kept_lines[k],
-            ti + 1,
-            headers[ti],
-            t[k],
-            t[k - 1]
-        )));
-    }
     if t.len() < 32 {
         return Err(IdentError::TooShort(format!(
             "{path}: {} data rows; at least 32 are needed",

@@ -162,8 +162,8 @@ fn csv_errors_name_the_line_and_column() {
             vec!["line 3, column 3 (\"defl\")", "\"x\" is not a number"],
         ),
         (
-            "t,hub,defl\n0,0,1\n0.02,0,1\n0.01,0,1\n".to_string(),
-            vec!["line 4", "does not increase"],
+            "t,hub,defl\n1,0,1\n1.01,0,1\n1.02,0,1\n0,0,1\n".to_string(),
+            vec!["line 5", "jumps back", "reset"],
         ),
         (
             "t,hub,defl\n0,0,1\n0.01,0,1\n".to_string(),

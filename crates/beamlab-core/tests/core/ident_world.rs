@@ -923,6 +923,64 @@ fn a_usb_imu_loggers_counter_is_timed_by_its_metadata_rate() {
 }
 
 #[test]
+fn rows_out_of_order_and_written_twice_are_put_right_and_said() {
+    // a logger that flushes its buffer late (a few rows swapped with their
+    // neighbours) and writes some reads twice
+    let modes = vec![TrueMode {
+        f_hz: 5.2,
+        zeta: 0.01,
+        gain: 0.01,
+    }];
+    let rec = generate(&modes, None, 250.0, 8.0);
+    let y = noisy(&rec.defl, 0.01, 17);
+    let mut rows: Vec<(f64, f64)> = rec.t.iter().copied().zip(y.iter().copied()).collect();
+    for k in [100, 640, 1333] {
+        rows.swap(k, k + 1);
+    }
+    for k in [400, 900, 1500] {
+        let again = rows[k];
+        rows.insert(k + 1, again);
+    }
+    let text: String = std::iter::once("t,tip\n".to_string())
+        .chain(rows.iter().map(|(t, v)| format!("{t:.6},{v:.9}\n")))
+        .collect();
+    let r = read_csv(
+        &text,
+        "buffered.csv",
+        &CsvColumns {
+            time: "t".into(),
+            outputs: vec!["tip".into()],
+            ..cols(false)
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let said = r.warnings.join(" | ");
+    assert!(said.contains("6 row(s) out of time order"), "{said}");
+    assert!(
+        said.contains("3 row(s) repeat an earlier row's timestamp"),
+        "{said}"
+    );
+    assert_eq!(r.t_s.len(), rec.t.len(), "every read once");
+    assert!(
+        (r.rate_hz - 250.0).abs() < 1e-6,
+        "uniform again: {}",
+        r.rate_hz
+    );
+    for (a, b) in r.outputs[0].1.iter().zip(&y).step_by(50) {
+        assert!((a - b).abs() < 1e-8);
+    }
+    let id = identify(
+        &r.t_s,
+        None,
+        &r.outputs[0].1,
+        r.rate_hz,
+        &opts(InputKind::Position, OutputKind::Deflection),
+    )
+    .unwrap();
+    check("buffered logger", &id, &modes, 0.005, 0.2);
+}
+
+#[test]
 fn bad_cells_name_line_and_column() {
     let text = "t;hub;tip\n0;0;0\n0,01;0;x\n";
     let e = read_csv(
