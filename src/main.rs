@@ -20,8 +20,16 @@ use commands::run::{compare_cmd, modes, simulate};
 use commands::shaper::shaper;
 use failure::{BadInput, Failure};
 
-/// The built-in default scene (also `scenes/seed-paper-shapers.toml`): the seed beam shaped by ZV, with the unshaped run beside it as a ghost.
-const DEFAULT_SCENE: &str = include_str!("../scenes/seed-paper-shapers.toml");
+/// The default scene, one of the shipped ones (`scene::library`): the
+/// seed beam shaped by ZV, with the unshaped run beside it as a ghost.
+const DEFAULT_SCENE_PATH: &str = "scenes/seed-paper-shapers.toml";
+
+/// The default scene's text, as shipped (a user's own file at that path
+/// does not replace the built-in default).
+fn default_scene() -> &'static str {
+    scene::library::shipped(std::path::Path::new(DEFAULT_SCENE_PATH))
+        .expect("the default scene is among the shipped files (build.rs)")
+}
 
 fn main() -> ExitCode {
     // a closed pipe (`beamlab ... | head`) ends the program quietly, with
@@ -62,8 +70,8 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             let scene = match &cli.scene {
                 Some(p) => load(p, &o)?,
                 None => scene::load_str(
-                    DEFAULT_SCENE,
-                    "scenes/seed-paper-shapers.toml (built in)",
+                    default_scene(),
+                    &format!("{DEFAULT_SCENE_PATH} (built in)"),
                     &o.set,
                 )?,
             };
@@ -74,7 +82,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             // scene) with the --set overrides written in
             let mut doc = match &cli.scene {
                 Some(p) => scene::edit::SceneDoc::open(p)?.0,
-                None => scene::edit::SceneDoc::new(DEFAULT_SCENE, None),
+                None => scene::edit::SceneDoc::new(default_scene(), None),
             };
             let edits: Vec<scene::edit::Edit> = scene::edit::Edit::from_set_pairs(&o.set);
             if !edits.is_empty() {
@@ -96,7 +104,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                     scene_path: Some(
                         cli.scene
                             .clone()
-                            .unwrap_or_else(|| "scenes/seed-paper-shapers.toml".into()),
+                            .unwrap_or_else(|| DEFAULT_SCENE_PATH.into()),
                     ),
                 },
             )?;

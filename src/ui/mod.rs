@@ -176,12 +176,7 @@ pub const SECTION_NAMES: &str = "beam, hub, motion, shaper, compare, identify, l
 /// now on, whatever their default (`render --ui --open`: a picture of a
 /// given panel). Unknown names are returned.
 pub fn open_sections(ctx: &egui::Context, sections: &[(String, bool)]) -> Vec<String> {
-    let known: Vec<&str> = SECTION_NAMES.split(", ").collect();
-    let unknown = sections
-        .iter()
-        .filter(|(n, _)| !known.contains(&n.as_str()))
-        .map(|(n, _)| n.clone())
-        .collect();
+    let unknown = unknown_sections(sections.iter().map(|(n, _)| n.as_str()));
     let map: std::collections::BTreeMap<String, bool> = sections.iter().cloned().collect();
     ctx.data_mut(|d| d.insert_temp(sections_id(), map));
     unknown
@@ -196,16 +191,22 @@ fn once_id() -> egui::Id {
 /// to the user after (a lesson step opens what its words point into).
 /// Unknown names are returned.
 pub fn open_sections_once(ctx: &egui::Context, names: &[String]) -> Vec<String> {
-    let known: Vec<&str> = SECTION_NAMES.split(", ").collect();
-    let (good, bad): (Vec<String>, Vec<String>) = names
-        .iter()
-        .cloned()
-        .partition(|n| known.contains(&n.as_str()));
+    let bad = unknown_sections(names.iter().map(String::as_str));
     ctx.data_mut(|d| {
         d.get_temp_mut_or_default::<std::collections::BTreeSet<String>>(once_id())
-            .extend(good)
+            .extend(names.iter().filter(|n| !bad.contains(n)).cloned())
     });
     bad
+}
+
+/// The names among `names` that are no section of the side panel
+/// (`SECTION_NAMES`).
+pub fn unknown_sections<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
+    let known: Vec<&str> = SECTION_NAMES.split(", ").collect();
+    names
+        .filter(|n| !known.contains(n))
+        .map(str::to_string)
+        .collect()
 }
 
 /// A collapsing section of the side panel, `key` its name for

@@ -549,6 +549,19 @@ fn presentation_mode_frames_the_beams_for_the_back_row() {
     assert_framed(&px, view, &covers);
 }
 
+/// Presses "Run experiment" and returns what it found.
+fn run_experiment(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
+    h.get_by_label("Run experiment").click();
+    h.run_steps(3);
+    h.state()
+        .sandbox
+        .view
+        .ident
+        .outcome
+        .clone()
+        .expect("an outcome")
+}
+
 #[test]
 fn identify_says_what_it_found_and_what_it_set() {
     let mut h = harness("seed-zv-shaped.toml");
@@ -558,16 +571,7 @@ fn identify_says_what_it_found_and_what_it_set() {
     // a noise-free decay: no SNR figure that means nothing
     h.state_mut().sandbox.view.ident.noise = 0.0;
     h.run_steps(2);
-    h.get_by_label("Run experiment").click();
-    h.run_steps(3);
-    let o = h
-        .state()
-        .sandbox
-        .view
-        .ident
-        .outcome
-        .clone()
-        .expect("an outcome");
+    let o = run_experiment(&mut h);
     assert!(o.error.is_none(), "{:?}", o.error);
     assert!(o.modes[0].snr_db > 120.0, "{}", o.modes[0].snr_db);
     assert!(
@@ -579,16 +583,7 @@ fn identify_says_what_it_found_and_what_it_set() {
     h.state_mut().sandbox.view.ident.noise = 0.01;
     h.get_by_label("chirp 0.5–30 Hz").click();
     h.run_steps(2);
-    h.get_by_label("Run experiment").click();
-    h.run_steps(3);
-    let o = h
-        .state()
-        .sandbox
-        .view
-        .ident
-        .outcome
-        .clone()
-        .expect("an outcome");
+    let o = run_experiment(&mut h);
     assert!(o.left_out.len() >= 2, "{:?}", o.left_out);
     let line = format!("{} candidate(s) left out", o.left_out.len());
     assert!(h.query_by_label(&line).is_some());

@@ -260,12 +260,7 @@ impl Sandbox {
             Ok((doc, s)) => {
                 self.install(doc, s, &path);
                 self.view.lesson.step = step;
-                let known: Vec<&str> = crate::ui::SECTION_NAMES.split(", ").collect();
-                let unknown: Vec<&str> = open
-                    .iter()
-                    .map(String::as_str)
-                    .filter(|n| !known.contains(n))
-                    .collect();
+                let unknown = crate::ui::unknown_sections(open.iter().map(String::as_str));
                 self.view.lesson.error = (!unknown.is_empty()).then(|| {
                     format!(
                         "{} step {}: no section {} to open (the sections: {})",

@@ -196,6 +196,33 @@ fn check(
     }
 }
 
+/// The generator's deflection twice differentiated (central differences):
+/// what an accelerometer on the beam reads of its free decay (m/s²).
+fn acceleration(defl: &[f64], rate: f64) -> Vec<f64> {
+    defl.windows(3)
+        .map(|d| (d[0] - 2.0 * d[1] + d[2]) * rate * rate)
+        .collect()
+}
+
+/// Identifies a record read from a file (no hub column, its first output
+/// as `kind`) and checks it against `truth`: f within 0.5 %, ζ within 20 %.
+fn check_record(
+    what: &str,
+    r: &beamlab_core::ident::record::Record,
+    kind: OutputKind,
+    truth: &[TrueMode],
+) {
+    let id = identify(
+        &r.t_s,
+        None,
+        &r.outputs[0].1,
+        r.rate_hz,
+        &opts(InputKind::Position, kind),
+    )
+    .unwrap();
+    check(what, &id, truth, 0.005, 0.2);
+}
+
 fn opts(input_kind: InputKind, output_kind: OutputKind) -> IdentifyOptions {
     IdentifyOptions {
         modes: 8,
@@ -632,15 +659,7 @@ fn camera_jitter_is_resampled_and_a_gap_is_refused_where_it_is() {
     assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
     assert!(r.warnings[0].contains("resampled"), "{}", r.warnings[0]);
     assert!((r.rate_hz - 100.0).abs() < 0.5, "rate {}", r.rate_hz);
-    let id = identify(
-        &r.t_s,
-        None,
-        &r.outputs[0].1,
-        r.rate_hz,
-        &opts(InputKind::Position, OutputKind::Deflection),
-    )
-    .unwrap();
-    check("camera jitter", &id, &modes, 0.005, 0.2);
+    check_record("camera jitter", &r, OutputKind::Deflection, &modes);
     // a gap of 8 sample periods: refused, and the message says where
     let mut t2: Vec<f64> = (0..200).map(|i| i as f64 * 0.01).collect();
     for v in t2.iter_mut().skip(120) {
@@ -711,15 +730,7 @@ fn missed_reads_are_bridged_or_split_and_said_by_line() {
     assert!(
         (r.outputs[0].1[k] - 0.5 * (r.outputs[0].1[k - 1] + r.outputs[0].1[k + 1])).abs() < 1e-12
     );
-    let id = identify(
-        &r.t_s,
-        None,
-        &r.outputs[0].1,
-        r.rate_hz,
-        &opts(InputKind::Position, OutputKind::Deflection),
-    )
-    .unwrap();
-    check("missed reads", &id, &modes, 0.005, 0.2);
+    check_record("missed reads", &r, OutputKind::Deflection, &modes);
 }
 
 #[test]
@@ -734,12 +745,7 @@ fn a_printer_firmwares_accelerometer_dump_reads_its_commented_header() {
     }];
     let rate = 3200.0;
     let rec = generate(&modes, None, rate, 1.5);
-    // the free decay's acceleration (the generator's deflection, twice differentiated)
-    let acc: Vec<f64> = rec
-        .defl
-        .windows(3)
-        .map(|d| (d[0] - 2.0 * d[1] + d[2]) * rate * rate)
-        .collect();
+    let acc = acceleration(&rec.defl, rate);
     let acc = noisy(&acc, 0.01, 77);
     let mut text =
         String::from("##start 2026-12-19 17:23:55\n##rate 3200\n#time,accel_x,accel_y,accel_z\n");
@@ -771,15 +777,7 @@ fn a_printer_firmwares_accelerometer_dump_reads_its_commented_header() {
     );
     // the timestamps are printed to the microsecond
     assert!((r.rate_hz / rate - 1.0).abs() < 1e-5, "{}", r.rate_hz);
-    let id = identify(
-        &r.t_s,
-        None,
-        &r.outputs[0].1,
-        r.rate_hz,
-        &opts(InputKind::Position, OutputKind::Acceleration),
-    )
-    .unwrap();
-    check("printer dump", &id, &modes, 0.005, 0.2);
+    check_record("printer dump", &r, OutputKind::Acceleration, &modes);
 }
 
 #[test]
@@ -794,11 +792,7 @@ fn a_phone_apps_export_with_date_time_stamps_and_g() {
     }];
     let rate = 100.0;
     let rec = generate(&modes, None, rate, 20.0);
-    let acc: Vec<f64> = rec
-        .defl
-        .windows(3)
-        .map(|d| (d[0] - 2.0 * d[1] + d[2]) * rate * rate)
-        .collect();
+    let acc = acceleration(&rec.defl, rate);
     let acc = noisy(&acc, 0.01, 91);
     let g = beamlab_core::ident::record::STANDARD_GRAVITY_M_S2;
     let mut text = String::from("\"Time\";\"Acceleration x (m/s^2)\";\"gFx\";\"Accuracy\"\r\n");
@@ -841,15 +835,7 @@ fn a_phone_apps_export_with_date_time_stamps_and_g() {
                 "{output}: {x} against {y}"
             );
         }
-        let id = identify(
-            &r.t_s,
-            None,
-            &r.outputs[0].1,
-            r.rate_hz,
-            &opts(InputKind::Position, OutputKind::Acceleration),
-        )
-        .unwrap();
-        check(output, &id, &modes, 0.005, 0.2);
+        check_record(output, &r, OutputKind::Acceleration, &modes);
     }
 }
 
@@ -866,11 +852,7 @@ fn a_usb_imu_loggers_counter_is_timed_by_its_metadata_rate() {
     let rate = 400.0;
     let rec = generate(&modes, None, rate, 6.0);
     let g = beamlab_core::ident::record::STANDARD_GRAVITY_M_S2;
-    let acc: Vec<f64> = rec
-        .defl
-        .windows(3)
-        .map(|d| (d[0] - 2.0 * d[1] + d[2]) * rate * rate)
-        .collect();
+    let acc = acceleration(&rec.defl, rate);
     let acc = noisy(&acc, 0.01, 55);
     let body: String = acc
         .iter()
@@ -900,15 +882,7 @@ fn a_usb_imu_loggers_counter_is_timed_by_its_metadata_rate() {
         "{:?}",
         r.warnings
     );
-    let id = identify(
-        &r.t_s,
-        None,
-        &r.outputs[0].1,
-        r.rate_hz,
-        &opts(InputKind::Position, OutputKind::Acceleration),
-    )
-    .unwrap();
-    check("imu logger", &id, &modes, 0.005, 0.2);
+    check_record("imu logger", &r, OutputKind::Acceleration, &modes);
     // no metadata: the counter is a time in seconds unless --rate says
     let bare = format!("sample,ax,ay,az,gx,gy,gz\n{body}");
     let r = read_csv(&bare, "bare.csv", &cols(None)).unwrap();
@@ -969,15 +943,7 @@ fn rows_out_of_order_and_written_twice_are_put_right_and_said() {
     for (a, b) in r.outputs[0].1.iter().zip(&y).step_by(50) {
         assert!((a - b).abs() < 1e-8);
     }
-    let id = identify(
-        &r.t_s,
-        None,
-        &r.outputs[0].1,
-        r.rate_hz,
-        &opts(InputKind::Position, OutputKind::Deflection),
-    )
-    .unwrap();
-    check("buffered logger", &id, &modes, 0.005, 0.2);
+    check_record("buffered logger", &r, OutputKind::Deflection, &modes);
 }
 
 #[test]
