@@ -359,7 +359,7 @@ pub(crate) struct RenderArgs {
     pub(crate) present: bool,
     /// With --ui: side-panel sections to open (beam, hub, motion, shaper,
     /// compare, identify, lessons; "-name" shuts one), "canvas" for the
-    /// path canvas and "explore" for the Explore window (its maps computed
+    /// path canvas and "explore" for the Explore panel (its maps computed
     /// before the frame), comma-separated.
     #[arg(long, requires = "ui", value_delimiter = ',', value_name = "SECTIONS")]
     pub(crate) open: Vec<String>,

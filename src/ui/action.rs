@@ -1,5 +1,5 @@
 //! What the user asks of the sandbox: an [`Action`] each, from the side
-//! panel's fields and buttons, the timeline, the lessons, the Explore window
+//! panel's fields and buttons, the timeline, the lessons, the Explore panel
 //! and the keyboard. The panels only ask: each pushes its actions on the
 //! view state's queue (`ViewState::actions`, `ViewState::ask`), and the
 //! sandbox's `apply_actions` applies them in one place, once per frame and

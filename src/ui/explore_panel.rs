@@ -1,4 +1,4 @@
-//! The Explore window: what each shaper, designed for the nominal beam,
+//! The Explore panel: what each shaper, designed for the nominal beam,
 //! leaves when the true beam is another one, as a map over the true beam's
 //! frequency error (x, %) and tip mass (y, kg), with the tolerance contour,
 //! the design point ringed and the true beam of the run crossed, and the
@@ -87,7 +87,7 @@ const TOP: f32 = 8.0;
 const BAR: f32 = 14.0;
 const BAR_ROOM: f32 = 56.0;
 
-/// The Explore window (shown while `open`).
+/// The Explore panel (shown while `open`).
 pub fn explore_ui(root: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Action>) {
     if !p.open {
         return;

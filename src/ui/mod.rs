@@ -100,7 +100,7 @@ pub struct ViewState {
     pub canvas: Canvas,
     /// The compare panel.
     pub compare: ComparePanel,
-    /// The Explore window: robustness maps, a click sets the true beam.
+    /// The Explore panel: robustness maps, a click sets the true beam.
     pub explore: explore_panel::ExplorePanel,
     /// A message for the banner over the 3D view: a file not opened (a
     /// problem, kept until dismissed), a screenshot written (fades).
