@@ -98,7 +98,7 @@ pub(crate) enum Command {
     Recommend(Box<RecommendArgs>),
     /// Render the scene offscreen to PNG (no window).
     Render(Box<RenderArgs>),
-    /// Identify natural frequencies and damping from a CSV record, or from a virtual experiment on a scene.
+    /// Identify natural frequencies and damping from a record, a video of the beam, or a virtual experiment on a scene.
     Identify(Box<IdentifyArgs>),
     /// A resonance test's power spectral density per axis, as the printer
     /// firmware computes it (Welch, Kaiser β = 6, 0.5 s segments).
@@ -106,6 +106,10 @@ pub(crate) enum Command {
     /// Fit shapers to a resonance test as the printer firmware does
     /// (Klipper v0.13.0's rules), and recommend one.
     Tune(Box<TuneArgs>),
+    /// Track markers in a phone's slow-motion clip or a folder of frames:
+    /// each marker's path to a fraction of a pixel, the clamp's motion
+    /// subtracted, the tip's deflection in mm.
+    Track(Box<crate::cli_track::TrackArgs>),
     /// Every scene key: what it allows, its default, where it belongs, what it does.
     Keys {
         /// Print the reference as Markdown (docs/guide/scene-reference.md).
@@ -295,7 +299,9 @@ pub(crate) struct TuneArgs {
 #[derive(Args, Debug)]
 pub(crate) struct IdentifyArgs {
     /// A record (CSV or tab-separated text from a logger, a phone app or a
-    /// printer firmware, or a .stdata archive), or a scene (with --experiment).
+    /// printer firmware, or a .stdata archive), a video or a folder of
+    /// frames (tracked first, as `track` does), or a scene (with
+    /// --experiment).
     pub(crate) file: PathBuf,
     /// On a scene: decay, chirp or multisine.
     #[arg(long)]
@@ -392,6 +398,9 @@ pub(crate) struct IdentifyArgs {
     /// CSV: drive this scene's model with the measured hub signal and compare deflections.
     #[arg(long)]
     pub(crate) validate: Option<PathBuf>,
+    /// A video or a folder of frames: how to track it first.
+    #[command(flatten)]
+    pub(crate) video: crate::cli_track::VideoArgs,
 }
 
 /// A figure's frequency axis.

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::ident::analysis::{Identification, IdentifyOptions, OutputKind, identify};
 use crate::ident::frf::InputKind;
-use crate::ident::open::{OpenOptions, open_record};
+use crate::ident::open::{OpenOptions, Opened, open_record};
 use crate::scene::Scene;
 use crate::ui::{IdentExperiment, IdentOutcome, IdentState};
 
@@ -114,6 +114,16 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
         Some(run) => format!("{name}, run \"{run}\""),
         None => name,
     };
+    let mut o = identified(r, source);
+    if r.output_kind == OutputKind::Acceleration && runs.is_empty() {
+        o.resonance = resonance_view(path);
+    }
+    (o, runs)
+}
+
+/// An opened record identified with every inference `beamlab identify`
+/// makes with no flag, and what reading it found.
+pub(crate) fn identified(r: &Opened, source: String) -> IdentOutcome {
     let opts = IdentifyOptions {
         input_kind: if r.input_is_acceleration {
             InputKind::Acceleration
@@ -126,6 +136,7 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
     let y_label = match r.output_kind {
         OutputKind::Acceleration => "a (m/s²)",
         OutputKind::Strain => "strain (as recorded)",
+        _ if r.report.units.starts_with("px") => "w (px)",
         _ => "w (m)",
     };
     let mut o = match identify(&r.t_s, r.input.as_deref(), &r.output, r.rate_hz, &opts) {
@@ -133,10 +144,7 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
         Err(e) => failed(source, e.to_string()),
     };
     o.read = r.report.lines();
-    if r.output_kind == OutputKind::Acceleration && runs.is_empty() {
-        o.resonance = resonance_view(path);
-    }
-    (o, runs)
+    o
 }
 
 /// A text record's spectra and the firmware's fit, for the panel's

@@ -34,6 +34,7 @@ mod recorder;
 pub mod sandbox;
 mod session;
 mod variants;
+pub mod video;
 pub mod view_texture;
 
 pub use identify::{run_ident, run_record};

@@ -79,7 +79,11 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
             }),
             output_kind: m.output_kind,
         };
-        let id = identify(&m.t_s, m.input.as_deref(), &m.output, m.rate_hz, &opts);
+        let mut id = identify(&m.t_s, m.input.as_deref(), &m.output, m.rate_hz, &opts);
+        // a video's lighting flicker is a line, as a record's hum is
+        if let (Ok(id), Some(line)) = (&mut id, m.track.as_ref().and_then(|t| t.flicker.clone())) {
+            id.lines.push(line);
+        }
         outcomes.push(match id {
             Ok(id) => Ok(run_outcome(a, o, m, id)?),
             Err(e) if records.len() > 1 => Err(e.to_string()),
@@ -170,6 +174,9 @@ impl Outcome {
         if let Some(r) = &m.report {
             v["read"] = serde_json::to_value(r).unwrap_or_default();
         }
+        if let Some(t) = &m.track {
+            v["track"] = t.json();
+        }
         if let Some(s) = &self.shaper {
             v["shaper"] = s.clone();
         }
@@ -203,7 +210,11 @@ fn run_outcome(
                 },
             ),
         };
-        figure.save(p).map_err(|e| bad(format!("--plot: {e}")))?;
+        match &m.track {
+            Some(track) => super::track_figures::track_figure(track, Some(figure)).save(p),
+            None => figure.save(p),
+        }
+        .map_err(|e| bad(format!("--plot: {e}")))?;
     }
     Ok(Outcome {
         id,
@@ -224,6 +235,8 @@ struct Measured {
     rate_hz: f64,
     label: String,
     report: Option<ReadReport>,
+    /// The track it came from, for a video.
+    track: Option<Box<beamlab::track::Track>>,
 }
 
 /// The record of a virtual experiment on the scene (`--experiment`,
@@ -311,6 +324,7 @@ fn from_experiment(
         rate_hz: rec.rate_hz,
         label,
         report: None,
+        track: None,
     })
 }
 
@@ -364,6 +378,20 @@ fn from_file(a: &IdentifyArgs, output_kind: Option<OutputKind>) -> Result<Vec<Me
         axis,
         run: a.run.clone(),
     };
+    if beamlab::track::is_video_path(&a.file) {
+        let (r, track) = super::track::tracked_record(&a.file, &a.video, &opts)?;
+        return Ok(vec![Measured {
+            label: a.file.display().to_string(),
+            t_s: r.t_s,
+            input: r.input,
+            input_is_acceleration: r.input_is_acceleration,
+            output: r.output,
+            output_kind: r.output_kind,
+            rate_hz: r.rate_hz,
+            report: Some(r.report),
+            track: Some(Box::new(track)),
+        }]);
+    }
     let opened = open_record(&a.file, &opts).map_err(|e| bad(e.to_string()))?;
     Ok(opened
         .into_iter()
@@ -379,6 +407,7 @@ fn from_file(a: &IdentifyArgs, output_kind: Option<OutputKind>) -> Result<Vec<Me
             output_kind: r.output_kind,
             rate_hz: r.rate_hz,
             report: Some(r.report),
+            track: None,
         })
         .collect())
 }
@@ -543,6 +572,9 @@ fn print_identification(
 
 /// What reading the record found, as the report's first lines.
 fn print_read(m: &Measured) {
+    for l in m.track.iter().flat_map(|t| t.lines()) {
+        println!("{l}");
+    }
     if let Some(r) = &m.report {
         for l in r.lines() {
             println!("{l}");

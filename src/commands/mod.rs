@@ -9,6 +9,8 @@ pub(crate) mod render;
 pub(crate) mod robustness;
 pub(crate) mod run;
 pub(crate) mod shaper;
+pub(crate) mod track;
+pub(crate) mod track_figures;
 pub(crate) mod tune;
 pub(crate) mod tune_model;
 

@@ -58,6 +58,9 @@ pub enum Action {
         /// The archive's run, or None for the first.
         run: Option<String>,
     },
+    /// Track the clip the Identify panel has open (its picks, calibration
+    /// and rate), then identify the track.
+    TrackVideo,
     /// Design the scene's shaper at this frequency (Hz) and damping ratio
     /// (an identification's first mode).
     UseIdentified(f64, f64),

@@ -1,6 +1,7 @@
-//! A small file chooser in egui, for "Open a record…": the folder's
-//! sub-folders and its record files (the kinds `ident::open` reads), a way
-//! up, and a path to type. Drawn in the sandbox's own window, so it works
+//! A small file chooser in egui, for "Open a record or video…": the
+//! folder's sub-folders, its record files (the kinds `ident::open` reads)
+//! and videos (the kinds `track` reads through ffmpeg), a way up, and a
+//! folder of frames to track as it is. Drawn in the sandbox's own window, so it works
 //! the same under any desktop, in a capture and in tests (a native dialog
 //! would need a desktop portal that a lecture-hall PC or CI may lack).
 
@@ -9,6 +10,9 @@ use std::path::{Path, PathBuf};
 /// The file name endings listed as records.
 pub const RECORD_EXTENSIONS: [&str; 6] = ["csv", "tsv", "txt", "dat", "log", "stdata"];
 
+/// The file name endings counted as a folder's frames.
+const FRAME_EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
+
 /// The chooser's state: the folder shown and what is in it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FileBrowser {
@@ -16,8 +20,10 @@ pub struct FileBrowser {
     pub dir: PathBuf,
     /// Its sub-folders' names, sorted.
     pub folders: Vec<String>,
-    /// Its record files' names, sorted.
+    /// Its record files' and videos' names, sorted.
     pub files: Vec<String>,
+    /// How many frames (PNG, JPEG) it holds: a folder to track.
+    pub frames: usize,
     /// Why the folder could not be read, if it could not.
     pub error: Option<String>,
 }
@@ -40,6 +46,7 @@ impl FileBrowser {
             dir: dir.to_path_buf(),
             folders: Vec::new(),
             files: Vec::new(),
+            frames: 0,
             error: None,
         };
         b.read();
@@ -50,6 +57,7 @@ impl FileBrowser {
     fn read(&mut self) {
         self.folders.clear();
         self.files.clear();
+        self.frames = 0;
         self.error = None;
         let entries = match std::fs::read_dir(&self.dir) {
             Ok(e) => e,
@@ -64,14 +72,19 @@ impl FileBrowser {
                 continue;
             }
             let path = e.path();
-            if path.is_dir() {
-                self.folders.push(name);
-            } else if path
+            let ext = path
                 .extension()
                 .and_then(|x| x.to_str())
-                .is_some_and(|x| RECORD_EXTENSIONS.contains(&x.to_ascii_lowercase().as_str()))
+                .map(str::to_ascii_lowercase)
+                .unwrap_or_default();
+            if path.is_dir() {
+                self.folders.push(name);
+            } else if RECORD_EXTENSIONS.contains(&ext.as_str())
+                || crate::track::open::VIDEO_EXTENSIONS.contains(&ext.as_str())
             {
                 self.files.push(name);
+            } else if FRAME_EXTENSIONS.contains(&ext.as_str()) {
+                self.frames += 1;
             }
         }
         self.folders.sort();
@@ -83,7 +96,7 @@ impl FileBrowser {
         let mut open = true;
         let mut result = Browsed::Open;
         let mut go: Option<PathBuf> = None;
-        egui::Window::new("Open a record")
+        egui::Window::new("Open a record or video")
             .id(egui::Id::unique("beamlab record browser"))
             .open(&mut open)
             .collapsible(false)
@@ -93,8 +106,9 @@ impl FileBrowser {
             .show(ctx, |ui| {
                 ui.label(format!("folder: {}", self.dir.display()));
                 ui.weak(format!(
-                    "records: .{} (or drop a file on the window)",
-                    RECORD_EXTENSIONS.join(", .")
+                    "records: .{}; videos: .{} (or drop one on the window)",
+                    RECORD_EXTENSIONS.join(", ."),
+                    crate::track::open::VIDEO_EXTENSIONS.join(", .")
                 ));
                 if let Some(e) = &self.error {
                     ui.colored_label(super::ERROR_COLOR, e);
@@ -121,8 +135,15 @@ impl FileBrowser {
                                 result = Browsed::Picked(self.dir.join(f));
                             }
                         }
-                        if self.folders.is_empty() && self.files.is_empty() {
-                            ui.weak("no folders or record files here");
+                        if self.frames >= 2
+                            && ui
+                                .button(format!("Track this folder's {} frames", self.frames))
+                                .clicked()
+                        {
+                            result = Browsed::Picked(self.dir.clone());
+                        }
+                        if self.folders.is_empty() && self.files.is_empty() && self.frames < 2 {
+                            ui.weak("no folders, records or videos here");
                         }
                     });
             });

@@ -74,6 +74,8 @@ pub struct IdentState {
     pub runs: Vec<String>,
     /// The run shown.
     pub run: Option<String>,
+    /// A clip opened for tracking, with its first frame.
+    pub video: Option<super::video_setup::VideoSetup>,
 }
 
 /// An SNR as the panel prints it: above `SNR_SHOWN_DB` a noise-free
@@ -131,7 +133,13 @@ fn response_plot(ui: &mut egui::Ui, o: &IdentOutcome) {
 
 /// The identification section of the side panel.
 pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
-    super::section(ui, "Identify (experiment or record)", "identify", false).show(ui, |ui| {
+    super::section(
+        ui,
+        "Identify (experiment, record or video)",
+        "identify",
+        false,
+    )
+    .show(ui, |ui| {
         ui.horizontal(|ui| {
             ui.selectable_value(&mut state.experiment, IdentExperiment::Decay, "free decay");
             ui.selectable_value(
@@ -147,6 +155,10 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
         }
         ui.separator();
         record_ui(ui, state, out);
+        if let Some(v) = &mut state.video {
+            ui.separator();
+            super::video_setup::video_ui(ui, v, out);
+        }
         if let Some(o) = &state.outcome {
             ui.separator();
             ui.strong(format!("from {}", o.source));
@@ -242,7 +254,7 @@ fn use_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
 /// and open, the archive's runs.
 fn record_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
-        if ui.button("Open a record…").clicked() {
+        if ui.button("Open a record or video…").clicked() {
             let dir = std::path::Path::new(&state.record_path)
                 .parent()
                 .filter(|p| p.is_dir())
@@ -256,7 +268,7 @@ fn record_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
         let field = ui.add(
             egui::TextEdit::singleline(&mut state.record_path)
-                .hint_text("record file (.csv, .stdata)")
+                .hint_text("record (.csv, .stdata), video or frame folder")
                 // room for the Open button beside it
                 .desired_width((ui.available_width() - 70.0).max(120.0)),
         );

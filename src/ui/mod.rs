@@ -25,6 +25,7 @@ pub mod resonance_view;
 pub mod scene_panel;
 pub mod shaper_panel;
 pub mod stroke;
+pub mod video_setup;
 pub mod view3d;
 
 use crate::frame::ColorBy;

@@ -56,6 +56,7 @@ fn the_command_reference_is_the_one_the_program_makes() {
         "recommend",
         "render",
         "identify",
+        "track",
         "keys",
     ] {
         assert!(written.contains(&format!("## beamlab {sub}\n")), "{sub}");
@@ -69,6 +70,7 @@ fn the_guide_links_to_pages_that_exist() {
         "docs/guide/getting-started.md",
         "docs/guide/sandbox-tour.md",
         "docs/guide/identify.md",
+        "docs/guide/video.md",
         "docs/guide/shapers.md",
         "docs/guide/feedback.md",
         "docs/guide/teaching.md",

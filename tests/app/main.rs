@@ -5,10 +5,14 @@
 //! crates/beamlab-core/tests/ and need no GPU crate.
 
 mod common;
+// the independent camera of the core's video tests, shared
+#[path = "../../crates/beamlab-core/tests/core/camera.rs"]
+mod camera;
 
 mod cli;
 mod cli_ident;
 mod cli_shaping;
+mod cli_track;
 mod cli_tune;
 mod docs;
 mod house;
@@ -26,3 +30,4 @@ mod ui_panels;
 mod ui_records;
 mod ui_sandbox;
 mod ui_snapshots;
+mod ui_video;

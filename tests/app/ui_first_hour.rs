@@ -146,7 +146,7 @@ fn the_side_panel_keeps_its_width_as_sections_open() {
         "Hub",
         "Motion",
         "Compare",
-        "Identify (experiment or record)",
+        "Identify (experiment, record or video)",
         "Lessons",
     ] {
         h.get_by_label(section).click();
@@ -566,7 +566,8 @@ fn run_experiment(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcom
 fn identify_says_what_it_found_and_what_it_set() {
     let mut h = harness("seed-zv-shaped.toml");
     h.run_steps(3);
-    h.get_by_label("Identify (experiment or record)").click();
+    h.get_by_label("Identify (experiment, record or video)")
+        .click();
     h.run_steps(3);
     // a noise-free decay: no SNR figure that means nothing
     h.state_mut().sandbox.view.ident.noise = 0.0;

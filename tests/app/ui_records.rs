@@ -104,9 +104,10 @@ fn a_dropped_record_is_read_identified_and_used_for_the_shaper() {
 fn open_a_record_browses_to_a_file_and_a_repair_is_shown() {
     let mut h = harness("seed-zv-shaped.toml");
     h.run_steps(2);
-    h.get_by_label("Identify (experiment or record)").click();
+    h.get_by_label("Identify (experiment, record or video)")
+        .click();
     h.run_steps(2);
-    h.get_by_label("Open a record…").click();
+    h.get_by_label("Open a record or video…").click();
     h.run_steps(2);
     // the chooser starts in the working folder (the repository's, here)
     for folder in ["assets/", "records/", "instruments/"] {
@@ -123,7 +124,7 @@ fn open_a_record_browses_to_a_file_and_a_repair_is_shown() {
     assert!(h.query_by_label("what was read (1 repair)").is_some());
     assert!(h.query_by_label_contains("repaired: saturation").is_some());
     assert!(
-        h.query_by_label("Open a record").is_none(),
+        h.query_by_label("Open a record or video").is_none(),
         "the chooser closed"
     );
 }

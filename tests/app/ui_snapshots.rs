@@ -155,7 +155,8 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
         .with_size(egui::vec2(330.0, 440.0))
         .wgpu()
         .build_ui_state(ident_with_queue, (state, Vec::new()));
-    h.get_by_label("Identify (experiment or record)").click();
+    h.get_by_label("Identify (experiment, record or video)")
+        .click();
     h.run();
     // the row shows the mode in use, to the digits printed
     let row = format!(
@@ -186,7 +187,8 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
     let mut h = Harness::builder()
         .with_size(egui::vec2(330.0, 600.0))
         .build_ui_state(ident_with_queue, (state, Vec::new()));
-    h.get_by_label("Identify (experiment or record)").click();
+    h.get_by_label("Identify (experiment, record or video)")
+        .click();
     h.run();
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run();
@@ -227,7 +229,8 @@ fn ident_panel_on_a_record_shows_what_was_read_and_repaired() {
         .with_size(egui::vec2(392.0, 760.0))
         .wgpu()
         .build_ui_state(ident_with_queue, (state, Vec::new()));
-    h.get_by_label("Identify (experiment or record)").click();
+    h.get_by_label("Identify (experiment, record or video)")
+        .click();
     h.run();
     h.get_by_label("what was read (1 repair)");
     h.remove_cursor();
@@ -271,7 +274,8 @@ fn ident_panel_shows_a_resonance_test_as_the_firmware_does() {
         .with_size(egui::vec2(392.0, 1100.0))
         .wgpu()
         .build_ui_state(ident_with_queue, (state, Vec::new()));
-    h.get_by_label("Identify (experiment or record)").click();
+    h.get_by_label("Identify (experiment, record or video)")
+        .click();
     h.run();
     h.get_by_label("Resonance test (the printer firmware's view)")
         .click();

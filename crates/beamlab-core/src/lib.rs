@@ -19,6 +19,7 @@ pub mod motion;
 pub mod scene;
 pub mod shaping;
 pub mod sim;
+pub mod track;
 
 /// The repository's root folder at build time: where `scenes/` and the
 /// other shipped files live. Tests and examples find their files here.

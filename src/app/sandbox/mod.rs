@@ -6,6 +6,7 @@
 mod compare;
 mod playback;
 mod scene_ops;
+mod video_ops;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -67,6 +68,8 @@ pub struct Sandbox {
     pub view3d: crate::ui::view3d::View3d,
     /// The Explore window's computation.
     pub(super) explore_work: super::explore::ExploreWork,
+    /// A clip being tracked for the Identify panel.
+    pub(super) video_job: Option<super::video::VideoJob>,
     /// Where presentation mode's readouts (and the curve a lesson step
     /// shows beside them) were drawn last (points).
     pub readout_rect: Option<egui::Rect>,
@@ -108,6 +111,7 @@ impl Sandbox {
             lesson: None,
             view3d: Default::default(),
             explore_work: Default::default(),
+            video_job: None,
             readout_rect: None,
             card_rect: None,
             was_present: false,
@@ -246,6 +250,7 @@ impl Sandbox {
     pub fn update(&mut self) {
         self.apply_actions();
         self.explore(false);
+        self.poll_video();
         let target = self.view.canvas.jog_target.or(self.view_jog);
         self.jog(target);
         self.take_snapshots();
@@ -302,6 +307,7 @@ impl Sandbox {
                 Action::Mistune(pct) => self.mistune(pct),
                 Action::Identify => self.identify(&scene),
                 Action::OpenRecord { path, run } => self.open_record(&path, run.as_deref()),
+                Action::TrackVideo => self.track_video(),
                 Action::UseIdentified(f, z) => self.use_identified(f, z),
                 Action::CommitPath { kind, points_m } => self.commit_path(&kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),

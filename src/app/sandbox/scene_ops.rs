@@ -176,8 +176,12 @@ impl Sandbox {
     /// Opens a measured record in the identification panel (the archive's
     /// `run`, else its first) and identifies it.
     pub(super) fn open_record(&mut self, path: &std::path::Path, run: Option<&str>) {
+        if crate::track::is_video_path(path) {
+            return self.open_video(path);
+        }
         let (outcome, runs) = crate::app::run_record(path, run);
         let ident = &mut self.view.ident;
+        ident.video = None;
         ident.applied = None;
         ident.confirm_use = None;
         ident.record_path = path.display().to_string();

@@ -429,6 +429,11 @@ fn units_of(
     if let (_, Some(s)) = unit_of(&table.columns[outputs[0]].header) {
         return (s, unit_name(s, role).to_string() + " (the header)", None);
     }
+    let header = table.columns[outputs[0]].header.trim().to_lowercase();
+    if header.ends_with("[px]") || header.ends_with("_px") || header.ends_with("(px)") {
+        // a camera's track with no scale: f and ζ hold in any unit
+        return (1.0, "px (a camera's track with no scale)".into(), None);
+    }
     let (bare, _) = words(&table.columns[outputs[0]].header);
     if bare.starts_with("gf") {
         let s = STANDARD_GRAVITY_M_S2;

@@ -22,3 +22,6 @@ mod scene_keys;
 mod shaping;
 mod sim_thread;
 mod tip_force;
+mod video;
+// the independent camera the video tests film with
+mod camera;

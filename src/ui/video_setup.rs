@@ -1,0 +1,245 @@
+//! The Identify panel's video step: a clip's (or a folder of frames')
+//! first frame, on which the user clicks the markers to track (or keeps
+//! those found), drags the calibration length and types it in mm, sets the
+//! capture rate where the clip does not say it, and starts tracking; a
+//! progress bar while the app tracks. The panel edits `VideoSetup`; the
+//! app (`app::video`) opens it, tracks and identifies.
+
+use super::action::Action;
+
+/// The first frame as a texture (no `Debug` of its own).
+#[derive(Clone, PartialEq)]
+pub struct FrameTexture(pub egui::TextureHandle);
+
+impl std::fmt::Debug for FrameTexture {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "FrameTexture({:?})", self.0.id())
+    }
+}
+
+/// A clip opened for tracking.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VideoSetup {
+    /// The clip or folder.
+    pub path: std::path::PathBuf,
+    /// Its first frame.
+    pub texture: FrameTexture,
+    /// The frame's size (px).
+    pub size_px: (usize, usize),
+    /// What the source is, in words ("H264 video, 1920×1080 px, 2400 frames").
+    pub about: String,
+    /// The markers found by themselves: position (px) and kind.
+    pub found: Vec<((f64, f64), String)>,
+    /// The points the user clicked (px): tracked instead of those found.
+    pub picks: Vec<(f64, f64)>,
+    /// Dragging on the frame draws the calibration length.
+    pub calibrating: bool,
+    /// The calibration length's ends (px).
+    pub calibration: Option<((f64, f64), (f64, f64))>,
+    /// Its length (mm).
+    pub calibration_mm: f64,
+    /// The capture rate (fps), as the clip says it or the user sets it.
+    pub fps: f64,
+    /// The rate the clip gives itself (the first frame's source's).
+    pub clip_fps: f64,
+    /// Where the rate comes from, or why it must be given.
+    pub timing: String,
+    /// The rate is not known: the user must set it.
+    pub fps_needed: bool,
+    /// Frames tracked so far, and of how many, while tracking.
+    pub progress: Option<(usize, Option<usize>)>,
+    /// Why tracking could not start or failed.
+    pub error: Option<String>,
+    /// Where the frame was drawn last (points), for tests to click in.
+    pub image_rect: Option<egui::Rect>,
+}
+
+/// The picks' ring colour (amber) and the markers found's (green).
+const PICK_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 176, 0);
+const FOUND_COLOR: egui::Color32 = egui::Color32::from_rgb(60, 210, 110);
+const CALIBRATION_COLOR: egui::Color32 = egui::Color32::from_rgb(60, 140, 255);
+
+impl VideoSetup {
+    /// A frame position (px) where the frame is drawn in `rect`.
+    pub fn to_screen(&self, rect: egui::Rect, (x, y): (f64, f64)) -> egui::Pos2 {
+        let k = rect.width() as f64 / self.size_px.0 as f64;
+        rect.min + egui::vec2((x * k) as f32, (y * k) as f32)
+    }
+
+    /// The frame position (px) of a point of the screen in `rect`.
+    fn to_frame(&self, rect: egui::Rect, p: egui::Pos2) -> (f64, f64) {
+        let k = self.size_px.0 as f64 / rect.width() as f64;
+        let d = p - rect.min;
+        (
+            (d.x as f64 * k).clamp(0.0, self.size_px.0 as f64),
+            (d.y as f64 * k).clamp(0.0, self.size_px.1 as f64),
+        )
+    }
+
+    /// The calibration's scale (mm per px), if a length is drawn.
+    pub fn mm_per_px(&self) -> Option<f64> {
+        let ((x1, y1), (x2, y2)) = self.calibration?;
+        let px = (x1 - x2).hypot(y1 - y2);
+        (px >= 1.0 && self.calibration_mm > 0.0).then(|| self.calibration_mm / px)
+    }
+}
+
+/// The first frame with its rings and the calibration line; clicks add
+/// picks, drags draw the calibration.
+fn frame_ui(ui: &mut egui::Ui, v: &mut VideoSetup) {
+    let w = ui.available_width().min(420.0);
+    let h = w * v.size_px.1 as f32 / v.size_px.0.max(1) as f32;
+    let (rect, response) = ui.allocate_exact_size(egui::vec2(w, h), egui::Sense::click_and_drag());
+    v.image_rect = Some(rect);
+    let painter = ui.painter_at(rect);
+    painter.image(
+        v.texture.0.id(),
+        rect,
+        egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+        egui::Color32::WHITE,
+    );
+    let rings: Vec<((f64, f64), egui::Color32, String)> = if v.picks.is_empty() {
+        v.found
+            .iter()
+            .enumerate()
+            .map(|(i, (p, _))| (*p, FOUND_COLOR, format!("{}", i + 1)))
+            .collect()
+    } else {
+        v.picks
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (*p, PICK_COLOR, format!("{}", i + 1)))
+            .collect()
+    };
+    for (p, colour, label) in rings {
+        let c = v.to_screen(rect, p);
+        painter.circle_stroke(c, 9.0, egui::Stroke::new(2.0, colour));
+        painter.text(
+            c + egui::vec2(12.0, -8.0),
+            egui::Align2::LEFT_TOP,
+            label,
+            egui::FontId::proportional(13.0),
+            colour,
+        );
+    }
+    if let Some((a, b)) = v.calibration {
+        let (a, b) = (v.to_screen(rect, a), v.to_screen(rect, b));
+        painter.line_segment([a, b], egui::Stroke::new(2.0, CALIBRATION_COLOR));
+        for e in [a, b] {
+            painter.circle_filled(e, 3.0, CALIBRATION_COLOR);
+        }
+    }
+    if v.calibrating {
+        // from where the button went down, not where the drag was noticed
+        if response.drag_started()
+            && let Some(p) = ui.input(|i| i.pointer.press_origin())
+        {
+            let at = v.to_frame(rect, p);
+            v.calibration = Some((at, at));
+        } else if response.dragged()
+            && let (Some(p), Some((a, _))) = (response.interact_pointer_pos(), v.calibration)
+        {
+            v.calibration = Some((a, v.to_frame(rect, p)));
+        }
+        if response.drag_stopped() {
+            v.calibrating = false;
+        }
+    } else if response.clicked()
+        && let Some(p) = response.interact_pointer_pos()
+    {
+        v.picks.push(v.to_frame(rect, p));
+    }
+}
+
+/// The video step of the Identify panel.
+pub fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
+    ui.strong(format!(
+        "video: {}",
+        v.path.file_name().map_or_else(
+            || v.path.display().to_string(),
+            |n| n.to_string_lossy().into_owned()
+        )
+    ));
+    ui.weak(&v.about);
+    frame_ui(ui, v);
+    let what = if !v.picks.is_empty() {
+        format!(
+            "{} marker(s) picked: tracked from these points (click to add more)",
+            v.picks.len()
+        )
+    } else if v.found.is_empty() {
+        "no marker found by itself: click each marker on the frame".into()
+    } else {
+        format!(
+            "{} marker(s) found (green); click a marker to pick your own instead",
+            v.found.len()
+        )
+    };
+    ui.label(what);
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(!v.picks.is_empty(), egui::Button::new("Clear the picks"))
+            .clicked()
+        {
+            v.picks.clear();
+        }
+        let label = if v.calibrating {
+            "drag along a known length…"
+        } else {
+            "Draw the calibration length"
+        };
+        if ui.selectable_label(v.calibrating, label).clicked() {
+            v.calibrating = !v.calibrating;
+        }
+    });
+    if v.calibration.is_some() {
+        ui.horizontal(|ui| {
+            ui.label("calibration length");
+            ui.add(
+                egui::DragValue::new(&mut v.calibration_mm)
+                    .range(0.1..=10_000.0)
+                    .speed(1.0)
+                    .suffix(" mm"),
+            );
+            match v.mm_per_px() {
+                Some(s) => ui.label(format!("= {s:.4} mm/px")),
+                None => ui.colored_label(super::WARN_COLOR, "too short: drag a longer line"),
+            };
+        });
+    } else {
+        ui.weak("no calibration: the track is in pixels (f and ζ hold all the same)");
+    }
+    ui.horizontal(|ui| {
+        ui.label("capture rate");
+        ui.add(
+            egui::DragValue::new(&mut v.fps)
+                .range(1.0..=100_000.0)
+                .speed(1.0)
+                .suffix(" fps"),
+        );
+    });
+    if v.fps_needed {
+        ui.colored_label(super::WARN_COLOR, &v.timing);
+    } else {
+        ui.weak(format!("timed at {}", v.timing));
+    }
+    match v.progress {
+        Some((done, total)) => {
+            let frac = total.map_or(0.0, |n| done as f32 / n.max(1) as f32);
+            let text = match total {
+                Some(n) => format!("tracking: {done} / {n} frames"),
+                None => format!("tracking: {done} frames"),
+            };
+            ui.add(egui::ProgressBar::new(frac).text(text));
+        }
+        None => {
+            if ui.button("Track and identify").clicked() {
+                v.error = None;
+                out.push(Action::TrackVideo);
+            }
+        }
+    }
+    if let Some(e) = &v.error {
+        ui.colored_label(super::ERROR_COLOR, e);
+    }
+}

@@ -1,0 +1,235 @@
+//! The Identify panel on a video: a folder of frames dropped on the window
+//! (filmed by the independent camera, `camera.rs`) shows its first frame
+//! with the markers found; tracking runs with its progress and identifies
+//! the shot's mode 1, which goes to the shaper; a marker clicked on the
+//! frame is tracked instead of those found, and a dragged calibration
+//! length scales the track to mm.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+
+use crate::camera::{Dot, Shot};
+use crate::common::{TestApp, drag, harness_sized, temp_file};
+
+/// A sticker near the tip and one on the clamp, 3 s at 240 fps.
+fn shot() -> Shot {
+    let mut s = Shot::clean();
+    s.dots.push(Dot {
+        rest: (205.0, 262.0),
+        radius: 6.0,
+        colour: [210.0, 40.0, 36.0],
+        share: 0.0,
+    });
+    s
+}
+
+/// The shot filmed into a fresh folder.
+fn filmed(tag: &str) -> PathBuf {
+    let dir = temp_file(tag, "frames");
+    let _ = std::fs::remove_dir_all(&dir);
+    shot().film(&dir, 720, &[], None);
+    dir
+}
+
+/// A folder dropped on the window.
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        Err("a folder".into())
+    }
+}
+
+/// Opens `dir` by dropping it on a sandbox.
+fn opened(dir: &Path) -> Harness<'static, TestApp> {
+    // tall enough for the frame, the outcome and its button unscrolled
+    let mut h = harness_sized("seed-zv-shaped.toml", egui::vec2(1280.0, 2600.0));
+    h.run_steps(2);
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(dir.to_path_buf())));
+    h.run_steps(4);
+    h
+}
+
+/// Clicks "Track and identify" and waits for the outcome.
+fn track(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
+    h.get_by_label("Track and identify").click();
+    // the click's frame asks, the next one starts the thread
+    h.run_steps(2);
+    // the button gives way to the progress bar while the thread tracks
+    let v = h.state().sandbox.view.ident.video.as_ref().unwrap();
+    assert!(v.progress.is_some(), "tracking shows its progress");
+    h.state_mut().sandbox.finish_video();
+    h.run_steps(2);
+    h.state()
+        .sandbox
+        .view
+        .ident
+        .outcome
+        .clone()
+        .expect("an outcome")
+}
+
+#[test]
+fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
+    let dir = filmed("ui-video");
+    let mut h = opened(&dir);
+    let v = h
+        .state()
+        .sandbox
+        .view
+        .ident
+        .video
+        .clone()
+        .expect("the video step");
+    assert_eq!(v.size_px, (400, 300));
+    assert_eq!(v.found.len(), 2, "both stickers found: {:?}", v.found);
+    assert!(
+        !v.fps_needed && (v.fps / 240.0 - 1.0).abs() < 1e-5,
+        "{} {}",
+        v.fps,
+        v.timing
+    );
+    assert!(h.query_by_label_contains("2 marker(s) found").is_some());
+    let o = track(&mut h);
+    assert!(o.error.is_none(), "{:?}", o.error);
+    let m = &o.modes[0];
+    let (f0, z0) = (shot().modes[0].0, shot().modes[0].1);
+    assert!(
+        (m.freq_hz / f0 - 1.0).abs() < 0.005 && (m.damping_ratio / z0 - 1.0).abs() < 0.2,
+        "{m:?}"
+    );
+    assert!(
+        o.read.iter().any(|l| l.contains("marker 2 is the clamp's")),
+        "{:?}",
+        o.read
+    );
+    assert_eq!(o.y_label, "w (px)");
+    assert!(o.poor.is_none(), "{:?}", o.poor);
+    h.get_by_label("Use f1, ζ1 for the shaper").click();
+    h.run_steps(3);
+    let design = h
+        .state()
+        .sandbox
+        .analysis()
+        .design_points(&h.state().scene().shaper);
+    assert!((design.expect("a design")[0][0].freq_hz - m.freq_hz).abs() < 1e-9);
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
+
+#[test]
+fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
+    let dir = filmed("ui-video-pick");
+    let mut h = opened(&dir);
+    let v = h
+        .state()
+        .sandbox
+        .view
+        .ident
+        .video
+        .clone()
+        .expect("the video step");
+    let rect = v.image_rect.expect("the frame is drawn");
+    // click the tip's sticker only
+    let tip = v
+        .found
+        .iter()
+        .map(|f| f.0)
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    drag(&mut h, &[v.to_screen(rect, tip)]);
+    h.run_steps(1);
+    let picks = h
+        .state()
+        .sandbox
+        .view
+        .ident
+        .video
+        .as_ref()
+        .unwrap()
+        .picks
+        .clone();
+    assert_eq!(picks.len(), 1);
+    assert!(
+        (picks[0].0 - tip.0).abs() < 2.0 && (picks[0].1 - tip.1).abs() < 2.0,
+        "{picks:?} {tip:?}"
+    );
+    // a known length: 200 px of the frame, called 50 mm
+    h.get_by_label("Draw the calibration length").click();
+    h.run_steps(1);
+    let (a, b) = ((100.0, 40.0), (300.0, 40.0));
+    let steps: Vec<egui::Pos2> = (0..=8)
+        .map(|k| {
+            let s = k as f64 / 8.0;
+            v.to_screen(rect, (a.0 + s * (b.0 - a.0), a.1))
+        })
+        .collect();
+    drag(&mut h, &steps);
+    h.run_steps(1);
+    let v = h.state_mut().sandbox.view.ident.video.as_mut().unwrap();
+    let ((x1, _), (x2, _)) = v.calibration.expect("a calibration drawn");
+    assert!(((x2 - x1) - 200.0).abs() < 2.0, "{x1} {x2}");
+    v.calibration_mm = 50.0;
+    let o = track(&mut h);
+    assert!(o.error.is_none(), "{:?}", o.error);
+    assert!(
+        o.read
+            .iter()
+            .any(|l| l.contains("marker 1: coloured sticker")),
+        "{:?}",
+        o.read
+    );
+    assert!(
+        !o.read.iter().any(|l| l.contains("marker 2")),
+        "only the pick: {:?}",
+        o.read
+    );
+    assert!(
+        o.read.iter().any(|l| l.contains("mm/px (50 mm between")),
+        "{:?}",
+        o.read
+    );
+    assert_eq!(o.y_label, "w (m)");
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
+
+/// The panel on a tracked folder, rendered through wgpu and compared with
+/// tests/snapshots/ident_panel_video.png (the tolerance of the other
+/// panels' snapshots: the frame is the camera's, drawn the same each run).
+#[test]
+fn ident_panel_video_snapshot() {
+    use beamlab::ui::IdentState;
+    use beamlab::ui::action::Action;
+    let dir = filmed("ui-video-snap");
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(392.0, 1180.0))
+        .wgpu()
+        .build_ui_state(
+            |ui, (s, out): &mut (IdentState, Vec<Action>)| beamlab::ui::ident_ui(ui, s, out),
+            (IdentState::default(), Vec::new()),
+        );
+    let setup = beamlab::app::video::open_video(&h.ctx, &dir).expect("the folder opens");
+    let opts = beamlab::track::TrackOptions::default();
+    let track = beamlab::track::track_path(&dir, &opts, &mut |_, _| {}).expect("tracked");
+    let outcome = beamlab::app::video::identify_track(track);
+    h.state_mut().0.video = Some(setup);
+    h.state_mut().0.outcome = Some(outcome);
+    h.get_by_label("Identify (experiment, record or video)")
+        .click();
+    h.run();
+    h.remove_cursor();
+    h.run();
+    let options = egui_kittest::SnapshotOptions::new()
+        .threshold(0.6)
+        .max_failed_pixels(8);
+    h.snapshot_options("ident_panel_video", &options);
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
