@@ -110,6 +110,9 @@ pub(crate) enum Command {
     /// each marker's path to a fraction of a pixel, the clamp's motion
     /// subtracted, the tip's deflection in mm.
     Track(Box<crate::cli_track::TrackArgs>),
+    /// Mystery beams: a teacher's class of challenges with hidden values,
+    /// a student's experiments and submission, the teacher's grading.
+    Challenge(Box<crate::cli_challenge::ChallengeArgs>),
     /// Every scene key: what it allows, its default, where it belongs, what it does.
     Keys {
         /// Print the reference as Markdown (docs/guide/scene-reference.md).
@@ -149,7 +152,14 @@ pub(crate) fn markdown_reference() -> String {
             continue;
         }
         let title = format!("beamlab {}", sub.get_name());
+        let name = sub.get_name().to_string();
         section(title, sub);
+        // a command's own commands (challenge new, …) each their section
+        for inner in sub.get_subcommands_mut() {
+            if inner.get_name() != "help" {
+                section(format!("beamlab {name} {}", inner.get_name()), inner);
+            }
+        }
     }
     out
 }

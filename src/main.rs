@@ -9,6 +9,7 @@ use clap::Parser;
 use beamlab::scene;
 
 mod cli;
+mod cli_challenge;
 mod cli_track;
 mod commands;
 mod failure;
@@ -139,6 +140,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
         Some(Command::Psd(args)) => commands::tune::psd_cmd(&args),
         Some(Command::Tune(args)) => commands::tune::tune_cmd(&args),
         Some(Command::Track(args)) => commands::track::track_cmd(&args),
+        Some(Command::Challenge(args)) => commands::challenge::challenge_cmd(&args.action),
         Some(Command::CliReference) => {
             print!("{}", cli::markdown_reference());
             Ok(())

@@ -1,6 +1,7 @@
 //! The subcommands' work, one file each; `main.rs` parses the command line
 //! and dispatches here.
 
+pub(crate) mod challenge;
 pub(crate) mod export;
 pub(crate) mod ident_figures;
 pub(crate) mod identify;

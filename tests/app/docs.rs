@@ -57,6 +57,7 @@ fn the_command_reference_is_the_one_the_program_makes() {
         "render",
         "identify",
         "track",
+        "challenge",
         "keys",
     ] {
         assert!(written.contains(&format!("## beamlab {sub}\n")), "{sub}");

@@ -10,6 +10,7 @@ mod common;
 mod camera;
 
 mod cli;
+mod cli_challenge;
 mod cli_ident;
 mod cli_shaping;
 mod cli_track;

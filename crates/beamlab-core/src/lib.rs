@@ -13,6 +13,7 @@
 // Index loops mirror the tensor notation of docs/physics.md (Σ_ijkl); iterator chains would hide it.
 #![allow(clippy::needless_range_loop)]
 
+pub mod challenge;
 pub mod ident;
 pub mod model;
 pub mod motion;

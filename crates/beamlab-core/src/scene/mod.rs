@@ -33,6 +33,14 @@ use thiserror::Error;
 /// A scene that could not be read or is not valid.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum SceneError {
+    /// A challenge file, whose beam is sealed: no scene command reads it.
+    #[error(
+        "{path}: a beamlab challenge, whose beam is sealed: probe it with `beamlab challenge experiment {path} --kind tap --csv record.csv`, then `beamlab identify record.csv`"
+    )]
+    Sealed {
+        /// The path as given.
+        path: String,
+    },
     /// The file could not be read.
     #[error("{path}: cannot read the scene file: {reason}")]
     Io {
@@ -83,6 +91,15 @@ pub enum SceneError {
     },
 }
 
+/// The `format` line of every challenge file (`challenge::file`).
+pub const CHALLENGE_FORMAT: &str = "beamlab challenge 1";
+
+/// Whether `text` is a challenge file rather than a scene.
+pub fn is_challenge(text: &str) -> bool {
+    text.lines().any(|l| l.trim() == "[challenge]")
+        && text.contains(&format!("format = \"{CHALLENGE_FORMAT}\""))
+}
+
 /// Loads, overrides and resolves a scene file (from disk, or the shipped
 /// one of that path: `library`).
 pub fn load(path: &std::path::Path, overrides: &[String]) -> Result<Scene, SceneError> {
@@ -95,6 +112,11 @@ pub fn load(path: &std::path::Path, overrides: &[String]) -> Result<Scene, Scene
 
 /// Like `load`, from text already in memory; `path` is used in messages only.
 pub fn load_str(text: &str, path: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+    if is_challenge(text) {
+        return Err(SceneError::Sealed {
+            path: path.to_string(),
+        });
+    }
     let parsed = file::parse(text, path)?;
     let parsed = if overrides.is_empty() {
         parsed

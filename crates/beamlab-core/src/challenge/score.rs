@@ -1,0 +1,62 @@
+//! The score: the standard move's residual vibration on the hidden beam
+//! under the student's shaper, as % of the unshaped move's, with the delay
+//! the shaper adds (beamlab's `compare` metrics on the hidden scene).
+
+use super::ChallengeError;
+use super::file::Challenge;
+use crate::scene::edit::{Edit, SceneDoc};
+
+/// The shapers the answers list the best score of.
+pub const KINDS: [&str; 5] = ["zv", "zvd", "zvdd", "mzv", "ei"];
+
+/// A shaper's score: residual (% of unshaped) and delay (s).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Score {
+    /// The standard move's residual vibration, % of the unshaped move's.
+    pub residual_pct: f64,
+    /// The delay the shaper adds (s).
+    pub delay_s: f64,
+}
+
+/// The score of shaper `kind` designed at `freq_hz`, `damping` on `ch`'s
+/// hidden beam.
+pub fn score(
+    ch: &Challenge,
+    kind: &str,
+    freq_hz: f64,
+    damping: f64,
+) -> Result<Score, ChallengeError> {
+    if !(freq_hz.is_finite() && freq_hz > 0.0 && (0.0..1.0).contains(&damping)) {
+        return Err(ChallengeError::Options(format!(
+            "--freq {freq_hz} --damping {damping}: expected a frequency above 0 Hz and a damping ratio from 0 to 1"
+        )));
+    }
+    let mut doc = SceneDoc::new(ch.hidden.scene.clone(), None);
+    let edits = [
+        Edit::set("shaper.kind", format!("\"{kind}\"")),
+        Edit::set("shaper.freq", format!("{freq_hz}")),
+        Edit::set("shaper.damping", format!("{damping}")),
+        Edit::set("shaper.modes", "1"),
+    ];
+    let scene = doc
+        .apply(&edits)
+        .map_err(|e| ChallengeError::Options(format!("--shaper {kind}: {e}")))?;
+    let (_, m) =
+        crate::sim::metrics::evaluate(&scene).map_err(|e| ChallengeError::Run(e.to_string()))?;
+    Ok(Score {
+        residual_pct: m.residual_pct,
+        delay_s: m.delay_s,
+    })
+}
+
+/// The hidden beam's first two modes (f Hz, ζ).
+pub fn true_modes(ch: &Challenge) -> Result<[(f64, f64); 2], ChallengeError> {
+    let scene = ch.scene()?;
+    let axes = crate::model::frequencies::natural_modes(&scene.params)
+        .map_err(|e| ChallengeError::Run(e.to_string()))?;
+    let m = &axes[0].modes;
+    Ok([
+        (m[0].freq_hz, m[0].damping_ratio),
+        (m[1].freq_hz, m[1].damping_ratio),
+    ])
+}
