@@ -118,6 +118,15 @@ fn what_the_lessons_say_is_what_the_model_does() {
     // 4.08 Hz leaves 21.8 mm (27 %) and never settles; on the right beam
     // 4.3 mm (5.2 %), settling in 0.29 s; LQG on the nominal model settles
     // the stiffer beam in 0.92 s, and with a ZV at 3.55 Hz in 0.26 s (6.6 mm)
+    // 10. the mystery beam: ZV at the model's mode 2.07 %; on a beam 10 %
+    // stiffer 15.6 %; ZVD there 2.47 %, delayed 0.28 s against ZV's 0.14 s
+    let mystery = by("10.");
+    let m = |k: usize| evaluate(&mystery.step_scene(k).unwrap()).unwrap().1;
+    assert!((m(2).residual_pct - 2.07).abs() < 0.005, "{:?}", m(2));
+    let (zv, zvd) = (m(3), m(4));
+    assert!((zv.residual_pct - 15.6).abs() < 0.05, "{zv:?}");
+    assert!((zvd.residual_pct - 2.47).abs() < 0.005, "{zvd:?}");
+    assert!((zvd.delay_s - 0.28).abs() < 0.005 && (zv.delay_s - 0.14).abs() < 0.005);
     let wrong = by("9.");
     let run = |k: usize| evaluate(&wrong.step_scene(k).unwrap()).unwrap().1;
     let true_mode1 = loop_poles_of(&wrong.step_scene(0).unwrap())[0].freq_hz;
