@@ -69,6 +69,11 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
     let o = cli.overrides.clone();
     match cli.command {
         None => {
+            // a challenge opens in challenge mode over the default scene
+            let mut cli = cli;
+            let challenge = cli
+                .scene
+                .take_if(|p| scene::library::read(p).is_ok_and(|t| scene::is_challenge(&t)));
             let scene = match &cli.scene {
                 Some(p) => load(p, &o)?,
                 None => scene::load_str(
@@ -108,6 +113,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                             .clone()
                             .unwrap_or_else(|| DEFAULT_SCENE_PATH.into()),
                     ),
+                    challenge,
                 },
             )?;
             Ok(())

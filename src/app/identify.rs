@@ -123,7 +123,7 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
 
 /// An opened record identified with every inference `beamlab identify`
 /// makes with no flag, and what reading it found.
-pub(crate) fn identified(r: &Opened, source: String) -> IdentOutcome {
+pub fn identified(r: &Opened, source: String) -> IdentOutcome {
     let opts = IdentifyOptions {
         input_kind: if r.input_is_acceleration {
             InputKind::Acceleration

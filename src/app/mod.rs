@@ -27,6 +27,7 @@ pub mod capture;
 pub mod explore;
 mod identify;
 mod keys;
+mod options;
 mod panels;
 mod physics;
 mod pole_map;
@@ -37,7 +38,8 @@ mod variants;
 pub mod video;
 pub mod view_texture;
 
-pub use identify::{run_ident, run_record};
+pub use identify::{identified, run_ident, run_record};
+pub use options::AppOptions;
 pub use panels::{
     command_paths, duration_for, mode_rows, panel_choice, panel_from_scene, path_edits,
     points_toml, scene_values, shaper_edits, shaper_info,
@@ -51,29 +53,6 @@ use crate::render::{Gpu, Offscreen};
 use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
 use crate::ui::action::Action;
-
-/// Options of the window.
-#[derive(Debug, Clone, Default)]
-pub struct AppOptions {
-    /// Quit after this many frames.
-    pub exit_after_frames: Option<u64>,
-    /// Write the last frame to this PNG.
-    pub screenshot: Option<PathBuf>,
-    /// Window size in physical pixels.
-    pub size: (u32, u32),
-    /// The file the scene came from (for "reset to preset").
-    pub scene_path: Option<PathBuf>,
-    /// Samples per pixel of the 3D view; `None`: 4 on a GPU, 1 on a CPU rasterizer.
-    pub msaa: Option<u32>,
-    /// Start in presentation mode (full screen, large readouts).
-    pub present: bool,
-    /// Record the window to this GIF from the first frame (as Record GIF).
-    pub record: Option<PathBuf>,
-    /// Open this lesson at its first step.
-    pub lesson: Option<PathBuf>,
-    /// A user's library folders, listed in the menus beside the shipped scenes.
-    pub library: Vec<PathBuf>,
-}
 
 /// How the window tessellates the panels, whatever the 3D view's samples:
 /// feathered. egui's own pass is one sample either way, and without
@@ -199,6 +178,9 @@ impl App {
         sandbox.view.present = self.options.present;
         sandbox.set_library(self.options.library.clone());
         sandbox.view3d.picture = Some(view_texture::View3dTexture::callback());
+        if let Some(path) = self.options.challenge.clone() {
+            sandbox.view.ask(crate::ui::action::Action::Open(path));
+        }
         if let Some(path) = self.options.lesson.clone() {
             sandbox.view.ask(crate::ui::action::Action::Lesson(
                 crate::ui::lesson_card::LessonRequest::Open(path),

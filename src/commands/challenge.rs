@@ -199,10 +199,15 @@ fn grade_cmd(
             .save(p)
             .map_err(|e| bad(format!("--png {}: {e}", p.display())))?;
     }
-    if rows.is_empty() {
-        return Err(bad("no submission could be graded".to_string()));
+    // the table stands for what checked; a refused one is still an error
+    match (rows.is_empty(), refused.len()) {
+        (true, _) => Err(bad("no submission could be graded".to_string())),
+        (false, 0) => Ok(()),
+        (false, n) => Err(bad(format!(
+            "{n} submission{} refused (named above); the table holds the rest",
+            if n == 1 { " was" } else { "s were" }
+        ))),
     }
-    Ok(())
 }
 
 /// The table as text.

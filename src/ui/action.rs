@@ -58,6 +58,11 @@ pub enum Action {
         /// The archive's run, or None for the first.
         run: Option<String>,
     },
+    /// Run this experiment (tap, chirp, step) on the open challenge's
+    /// hidden beam.
+    ChallengeExperiment(String),
+    /// Hand in the challenge panel's shaper.
+    ChallengeSubmit,
     /// Track the clip the Identify panel has open (its picks, calibration
     /// and rate), then identify the track.
     TrackVideo,

@@ -161,52 +161,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
         }
         if let Some(o) = &state.outcome {
             ui.separator();
-            ui.strong(format!("from {}", o.source));
-            if let Some(e) = &o.error {
-                ui.colored_label(super::ERROR_COLOR, e);
-                return;
-            }
-            read_ui(ui, o);
-            response_plot(ui, o);
-            ui.horizontal_wrapped(|ui| {
-                let (measured, fit) = if o.log_y {
-                    ("— measured |deflection / hub acceleration|", "— modal fit")
-                } else if o.read.is_empty() {
-                    ("— measured deflection", "— damped-sinusoid fit")
-                } else {
-                    ("— measured", "— damped-sinusoid fit")
-                };
-                ui.colored_label(MEASURED_COLOR, measured);
-                ui.colored_label(FIT_COLOR, fit);
-            });
-            for m in &o.modes {
-                ui.label(format!(
-                    "mode {}  {:.4} Hz  ζ {:.5}  {}",
-                    m.mode,
-                    m.freq_hz,
-                    m.damping_ratio,
-                    snr_text(m.snr_db)
-                ));
-                // said on a line of its own: a tooltip here would hide the button below
-                ui.weak(format!("  found by {}", m.methods.join(", ")));
-            }
-            for l in &o.lines {
-                ui.colored_label(super::WARN_COLOR, l);
-            }
-            ui.label(format!("fit NRMSE {:.3}", o.nrmse));
-            if !o.left_out.is_empty() {
-                egui::CollapsingHeader::new(format!("{} candidate(s) left out", o.left_out.len()))
-                    .id_salt("left out")
-                    .default_open(false)
-                    .show(ui, |ui| {
-                        for l in &o.left_out {
-                            ui.label(l);
-                        }
-                    });
-            }
-            if let Some(p) = &o.poor {
-                ui.colored_label(egui::Color32::from_rgb(220, 150, 40), format!("poor: {p}"));
-            }
+            outcome_ui(ui, o);
         }
         if state.outcome.as_ref().is_some_and(|o| o.error.is_none()) {
             use_ui(ui, state, out);
@@ -218,6 +173,58 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
             }
         }
     });
+}
+
+/// What an identification found: its source, what was read, the record
+/// with its fit, each mode, the lines of interference, the fit's quality
+/// (the Identify panel's, and the challenge panel's).
+pub fn outcome_ui(ui: &mut egui::Ui, o: &IdentOutcome) {
+    ui.strong(format!("from {}", o.source));
+    if let Some(e) = &o.error {
+        ui.colored_label(super::ERROR_COLOR, e);
+        return;
+    }
+    read_ui(ui, o);
+    response_plot(ui, o);
+    ui.horizontal_wrapped(|ui| {
+        let (measured, fit) = if o.log_y {
+            ("— measured |deflection / hub acceleration|", "— modal fit")
+        } else if o.read.is_empty() {
+            ("— measured deflection", "— damped-sinusoid fit")
+        } else {
+            ("— measured", "— damped-sinusoid fit")
+        };
+        ui.colored_label(MEASURED_COLOR, measured);
+        ui.colored_label(FIT_COLOR, fit);
+    });
+    for m in &o.modes {
+        ui.label(format!(
+            "mode {}  {:.4} Hz  ζ {:.5}  {}",
+            m.mode,
+            m.freq_hz,
+            m.damping_ratio,
+            snr_text(m.snr_db)
+        ));
+        // said on a line of its own: a tooltip here would hide the button below
+        ui.weak(format!("  found by {}", m.methods.join(", ")));
+    }
+    for l in &o.lines {
+        ui.colored_label(super::WARN_COLOR, l);
+    }
+    ui.label(format!("fit NRMSE {:.3}", o.nrmse));
+    if !o.left_out.is_empty() {
+        egui::CollapsingHeader::new(format!("{} candidate(s) left out", o.left_out.len()))
+            .id_salt("left out")
+            .default_open(false)
+            .show(ui, |ui| {
+                for l in &o.left_out {
+                    ui.label(l);
+                }
+            });
+    }
+    if let Some(p) = &o.poor {
+        ui.colored_label(egui::Color32::from_rgb(220, 150, 40), format!("poor: {p}"));
+    }
 }
 
 /// "Use f1, ζ1 for the shaper", and the question before a poor one.

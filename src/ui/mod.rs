@@ -7,6 +7,7 @@ pub mod action;
 pub mod banner;
 pub mod canvas;
 mod canvas_view;
+pub mod challenge_panel;
 pub mod compare_panel;
 pub mod control_panel;
 pub mod curve_points;
@@ -80,6 +81,8 @@ pub struct ViewState {
     pub follow_hub: bool,
     /// The identification panel.
     pub ident: IdentState,
+    /// A challenge open: its panel replaces every other.
+    pub challenge: Option<challenge_panel::ChallengeView>,
     /// What the plots show.
     pub plots: PlotData,
     /// The shaper panel.
@@ -146,6 +149,7 @@ impl ViewState {
             color_by: ColorBy::Solid,
             follow_hub: false,
             ident: IdentState::default(),
+            challenge: None,
             plots: PlotData::new(),
             shaper: ShaperPanel::default(),
             presets: Vec::new(),
@@ -296,6 +300,11 @@ pub fn close_prompt_ui(ctx: &egui::Context, state: &mut ViewState) {
 /// start in an 800-point window), the run's and the picture's controls,
 /// the beam, hub and motion, compare, identify, the status lines.
 fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
+    // a challenge shows its own panel and nothing of the beam
+    if let Some(c) = &mut state.challenge {
+        challenge_panel::challenge_ui(ui, c, &mut state.actions);
+        return;
+    }
     file_and_theme_ui(ui, state, scene_name);
     warnings_ui(ui, &state.warnings);
     ui.separator();

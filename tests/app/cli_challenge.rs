@@ -344,7 +344,8 @@ fn the_hidden_beam_cannot_be_read_or_edited() {
         "--key",
         p(&dir.join("class.key")),
     ]);
-    assert!(out.status.success());
+    // the table of what checked, each refused one named, and exit 2
+    assert_eq!(out.status.code(), Some(2));
     let (table, err) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
@@ -358,6 +359,7 @@ fn the_hidden_beam_cannot_be_read_or_edited() {
         err.contains("foreign.json: a submission for class"),
         "{err}"
     );
+    assert!(err.contains("2 submissions were refused"), "{err}");
     // the other class's key, answers from another class, a missing file
     refused(
         &[

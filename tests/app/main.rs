@@ -24,6 +24,7 @@ mod render_sequence;
 mod robustness;
 mod session;
 mod ui_capture;
+mod ui_challenge;
 mod ui_control;
 mod ui_explore;
 mod ui_first_hour;

@@ -3,6 +3,7 @@
 //! window (`app`) owns one and draws its picture and panels; the UI tests
 //! drive one through egui_kittest with no window or GPU at all.
 
+mod challenge_ops;
 mod compare;
 mod playback;
 mod scene_ops;
@@ -70,6 +71,8 @@ pub struct Sandbox {
     pub(super) explore_work: super::explore::ExploreWork,
     /// A clip being tracked for the Identify panel.
     pub(super) video_job: Option<super::video::VideoJob>,
+    /// A challenge open: its hidden beam runs, its panel shows.
+    pub(super) challenge: Option<challenge_ops::ChallengeSession>,
     /// Where presentation mode's readouts (and the curve a lesson step
     /// shows beside them) were drawn last (points).
     pub readout_rect: Option<egui::Rect>,
@@ -112,6 +115,7 @@ impl Sandbox {
             view3d: Default::default(),
             explore_work: Default::default(),
             video_job: None,
+            challenge: None,
             readout_rect: None,
             card_rect: None,
             was_present: false,
@@ -290,6 +294,9 @@ impl Sandbox {
     /// the window's own (a screenshot, a recording) stay queued for it.
     fn apply_actions(&mut self) {
         for action in std::mem::take(&mut self.view.actions) {
+            if self.challenge.is_some() && !challenge_ops::allowed(&action) {
+                continue;
+            }
             let scene = self.session.scene().clone();
             match action {
                 Action::Open(path) => self.open_scene(&path),
@@ -308,6 +315,8 @@ impl Sandbox {
                 Action::Identify => self.identify(&scene),
                 Action::OpenRecord { path, run } => self.open_record(&path, run.as_deref()),
                 Action::TrackVideo => self.track_video(),
+                Action::ChallengeExperiment(kind) => self.challenge_experiment(&kind),
+                Action::ChallengeSubmit => self.challenge_submit(),
                 Action::UseIdentified(f, z) => self.use_identified(f, z),
                 Action::CommitPath { kind, points_m } => self.commit_path(&kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),
@@ -373,6 +382,9 @@ impl Sandbox {
                 left = left.union(r);
             }
             self.readout_rect = Some(left);
+        } else if view.challenge.is_some() {
+            // a challenge: its panel, and nothing that shows the beam's numbers
+            side_panel_ui(ui, view, scene_name);
         } else {
             side_panel_ui(ui, view, scene_name);
             if let Some(t) = plots_ui(ui, &mut view.plots) {
@@ -381,7 +393,7 @@ impl Sandbox {
             canvas_ui(&ctx, &mut view.canvas, &mut view.actions);
             crate::ui::explore_panel::explore_ui(ui, &mut view.explore, &mut view.actions);
         }
-        if !view.present {
+        if !view.present && view.challenge.is_none() {
             crate::ui::present::readout_box_ui(&ctx, self.view3d.rect, &readouts, &view.warnings);
             crate::ui::shaper_panel::sensitivity_window_ui(&ctx, &mut view.shaper);
             crate::ui::shaper_panel::export_window_ui(&ctx, &mut view.shaper, &mut view.actions);

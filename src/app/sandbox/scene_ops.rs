@@ -246,6 +246,9 @@ impl Sandbox {
     /// step (the base scene with the step's edits, in the user's editable
     /// text), leave. A request that fails says why in the menu.
     pub(super) fn lesson(&mut self, request: LessonRequest) {
+        if matches!(request, LessonRequest::Open(_)) {
+            self.leave_challenge();
+        }
         let step = match request {
             LessonRequest::Close => {
                 self.lesson = None;
@@ -308,6 +311,11 @@ impl Sandbox {
     /// Opens a scene the user picked; a file that fails to open leaves the
     /// current scene as it was and says why.
     pub(super) fn open_scene(&mut self, path: &std::path::Path) {
+        let text = crate::scene::library::read(path).unwrap_or_default();
+        if crate::scene::is_challenge(&text) {
+            return self.open_challenge(path);
+        }
+        self.leave_challenge();
         match SceneDoc::open(path) {
             Ok((doc, s)) => {
                 self.install(doc, s, path);

@@ -1,0 +1,130 @@
+//! The side panel in challenge mode: a mystery beam's public lines (its
+//! level, its standard move, the experiments left), the experiments (a
+//! tap, a chirp, a step on the hidden beam, through its accelerometer),
+//! the last one identified, the shaper to hand in (kind, f, ζ: "Use f1,
+//! ζ1" fills them from the identification) and Submit, then the score
+//! card. Nothing of the hidden beam is shown: no Beam panel, no plots, no
+//! readouts; the app drops every request but these (`app::sandbox`).
+
+use super::action::Action;
+use super::ident_panel::{IdentOutcome, outcome_ui};
+
+/// The shaper kinds a challenge takes.
+pub const CHALLENGE_SHAPERS: [&str; 5] = ["zv", "zvd", "zvdd", "mzv", "ei"];
+
+/// The challenge panel's state.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ChallengeView {
+    /// "Challenge class-…-07 (easy)".
+    pub title: String,
+    /// Its public lines (the standard move, the sensor's rate).
+    pub about: Vec<String>,
+    /// Experiments run, and the budget (0: none).
+    pub used: u32,
+    /// The budget (0: as many as wanted).
+    pub budget: u32,
+    /// The last experiment, identified.
+    pub outcome: Option<IdentOutcome>,
+    /// The shaper to hand in.
+    pub kind: String,
+    /// Its design frequency (Hz).
+    pub freq_hz: f64,
+    /// Its design damping ratio.
+    pub damping: f64,
+    /// The student's name.
+    pub student: String,
+    /// Where the submission is written.
+    pub out_path: String,
+    /// The score card, once submitted.
+    pub card: Vec<String>,
+    /// Why an experiment or the submission failed.
+    pub error: Option<String>,
+}
+
+/// The panel.
+pub fn challenge_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Action>) {
+    ui.heading(&v.title);
+    ui.label("Your beam is sealed: its numbers are not shown. Measure it, identify it, hand in a shaper.");
+    for l in &v.about {
+        ui.weak(l);
+    }
+    ui.separator();
+    ui.strong("Experiments");
+    let left = if v.budget == 0 {
+        format!("{} run (no budget)", v.used)
+    } else {
+        format!("{} of {} left", v.budget.saturating_sub(v.used), v.budget)
+    };
+    ui.label(left);
+    let can = v.budget == 0 || v.used < v.budget;
+    ui.horizontal(|ui| {
+        for (label, kind) in [("Tap", "tap"), ("Chirp", "chirp"), ("Step", "step")] {
+            if ui.add_enabled(can, egui::Button::new(label)).clicked() {
+                v.error = None;
+                out.push(Action::ChallengeExperiment(kind.into()));
+            }
+        }
+    });
+    ui.weak("tap: released from a deflection · chirp: the hub swept 0.5–30 Hz · step: the standard move, unshaped");
+    if let Some(o) = &v.outcome {
+        outcome_ui(ui, o);
+        if let Some(m) = o.modes.first()
+            && ui.button("Use f1, ζ1 for the shaper").clicked()
+        {
+            v.freq_hz = m.freq_hz;
+            v.damping = m.damping_ratio;
+        }
+    }
+    ui.separator();
+    ui.strong("Hand in");
+    egui::ComboBox::from_label("shaper")
+        .selected_text(&v.kind)
+        .show_ui(ui, |ui| {
+            for k in CHALLENGE_SHAPERS {
+                ui.selectable_value(&mut v.kind, k.to_string(), k);
+            }
+        });
+    ui.horizontal(|ui| {
+        let l = ui.label("design f1");
+        ui.add(
+            egui::DragValue::new(&mut v.freq_hz)
+                .range(0.0..=1000.0)
+                .speed(0.01)
+                .max_decimals(4)
+                .suffix(" Hz"),
+        )
+        .labelled_by(l.id);
+        let l = ui.label("ζ1");
+        ui.add(
+            egui::DragValue::new(&mut v.damping)
+                .range(0.0..=0.5)
+                .speed(0.0005)
+                .max_decimals(5),
+        )
+        .labelled_by(l.id);
+    });
+    ui.horizontal(|ui| {
+        let l = ui.label("your name");
+        ui.add(egui::TextEdit::singleline(&mut v.student).desired_width(200.0))
+            .labelled_by(l.id);
+    });
+    ui.horizontal(|ui| {
+        let l = ui.label("save to");
+        ui.add(egui::TextEdit::singleline(&mut v.out_path).desired_width(240.0))
+            .labelled_by(l.id);
+    });
+    let ready = v.freq_hz > 0.0 && !v.student.trim().is_empty() && !v.out_path.trim().is_empty();
+    if ui.add_enabled(ready, egui::Button::new("Submit")).clicked() {
+        v.error = None;
+        out.push(Action::ChallengeSubmit);
+    }
+    if !ready {
+        ui.weak("to submit: a design frequency, your name and a file to save to");
+    }
+    for l in &v.card {
+        ui.colored_label(super::OK_COLOR, l);
+    }
+    if let Some(e) = &v.error {
+        ui.colored_label(super::ERROR_COLOR, e);
+    }
+}
