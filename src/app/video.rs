@@ -21,14 +21,7 @@ const ASSUMED_FPS: f64 = 240.0;
 /// detection finds, the rate and where it comes from.
 pub fn open_video(ctx: &egui::Context, path: &Path) -> Result<VideoSetup, String> {
     let (frame, info, rate_note) = first_frame(path, None).map_err(|e| e.to_string())?;
-    let rgb: Vec<u8> = (0..frame.width * frame.height)
-        .flat_map(|i| {
-            frame
-                .rgb_at(i % frame.width, i / frame.width)
-                .map(|v| v as u8)
-        })
-        .collect();
-    let image = egui::ColorImage::from_rgb([frame.width, frame.height], &rgb);
+    let image = egui::ColorImage::from_rgb([frame.width, frame.height], &frame.to_rgb8());
     let texture = ctx.load_texture(
         format!("first frame of {}", path.display()),
         image,

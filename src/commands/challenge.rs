@@ -4,12 +4,12 @@
 
 use std::path::Path;
 
+use beamlab::challenge::class;
 use beamlab::challenge::experiment::{self, Kind};
 use beamlab::challenge::file::{Challenge, key_text, read_key};
 use beamlab::challenge::grade::{Row, answer, answers_header, grade, read_answers};
 use beamlab::challenge::level::Level;
 use beamlab::challenge::submission::Submission;
-use beamlab::challenge::{ChallengeError, class};
 use beamlab::plot::{Figure, Panel, Series};
 
 use crate::cli_challenge::ChallengeAction;
@@ -137,15 +137,7 @@ fn run_experiment(
     let k =
         Kind::parse(kind).ok_or_else(|| bad(format!("--kind {kind}: expected {}", Kind::NAMES)))?;
     let ch = Challenge::read(file).map_err(bad)?;
-    let used = experiment::used(&ch, file).map_err(bad)?;
-    if ch.public.budget > 0 && used >= ch.public.budget {
-        return Err(bad(ChallengeError::Refused(format!(
-            "{}: the budget of {} experiments is spent; identify from the records you have",
-            file.display(),
-            ch.public.budget
-        ))));
-    }
-    let draw = u64::from(ch.public.number) << 32 | u64::from(used);
+    let (used, draw) = experiment::next(&ch, file).map_err(bad)?;
     let m = experiment::run(&ch, k, rate, duration, draw).map_err(bad)?;
     write(csv, &m.to_csv(&ch, k))?;
     experiment::record_use(&ch, file, k, used + 1).map_err(bad)?;

@@ -51,10 +51,7 @@ fn ring(img: &mut RgbImage, (x, y): (f64, f64), r: f64, c: [u8; 3]) {
 /// numbered, the tip's path dotted.
 fn marked_frame(track: &Track) -> RgbImage {
     let f = &track.first_frame;
-    let rgb: Vec<u8> = (0..f.width * f.height)
-        .flat_map(|i| f.rgb_at(i % f.width, i / f.width).map(|v| v as u8))
-        .collect();
-    let img = RgbImage::from_raw(f.width as u32, f.height as u32, rgb).unwrap_or_default();
+    let img = RgbImage::from_raw(f.width as u32, f.height as u32, f.to_rgb8()).unwrap_or_default();
     let k = (FRAME_BOX_PX.0 / f.width as f64).min(FRAME_BOX_PX.1 / f.height as f64);
     let (w, h) = (
         (f.width as f64 * k).round().max(1.0),

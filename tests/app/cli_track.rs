@@ -6,18 +6,12 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::camera::{Dot, Shot};
+use crate::camera::Shot;
 use crate::common::{beamlab, temp_file};
 
 /// A clip's shot: a sticker near the tip and one on the clamp.
 fn shot() -> Shot {
-    let mut s = Shot::clean();
-    s.dots.push(Dot {
-        rest: (205.0, 262.0),
-        radius: 6.0,
-        colour: [210.0, 40.0, 36.0],
-        share: 0.0,
-    });
+    let mut s = Shot::with_clamp();
     s.noise = 2.0;
     s
 }

@@ -11,6 +11,19 @@ use beamlab::scene::edit::SceneDoc;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
+/// A file dropped on the window, as the windowing layer hands it over.
+#[derive(Debug)]
+pub struct Dropped(pub PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
 /// What the harness holds: the sandbox (and the scene it shows).
 pub struct TestApp {
     pub sandbox: Sandbox,

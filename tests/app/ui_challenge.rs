@@ -5,7 +5,6 @@
 //! fills the design; Submit writes a submission the class key checks and
 //! shows the score card; another scene leaves the mode.
 
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use beamlab::challenge::class;
@@ -14,20 +13,7 @@ use beamlab::challenge::score::true_modes;
 use beamlab::challenge::submission::Submission;
 use egui_kittest::kittest::Queryable as _;
 
-use crate::common::{harness, scene_path, temp_file};
-
-/// A file dropped on the window.
-#[derive(Debug)]
-struct Dropped(PathBuf);
-
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
-    }
-}
+use crate::common::{Dropped, harness, scene_path, temp_file};
 
 #[test]
 fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {

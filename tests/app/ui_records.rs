@@ -10,7 +10,7 @@ use std::sync::Arc;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
-use crate::common::{TestApp, harness};
+use crate::common::{Dropped, TestApp, harness};
 
 /// A fixture's path.
 fn fixture(name: &str) -> PathBuf {
@@ -33,19 +33,6 @@ fn truth(name: &str, run: Option<&str>) -> (f64, f64) {
         r["freq_hz"].as_f64().unwrap(),
         r["damping_ratio"].as_f64().unwrap(),
     )
-}
-
-/// A file dropped on the window, as the windowing layer hands it over.
-#[derive(Debug)]
-struct Dropped(PathBuf);
-
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
-    }
 }
 
 /// The panel's outcome now.

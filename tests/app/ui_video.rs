@@ -11,40 +11,15 @@ use std::sync::Arc;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
-use crate::camera::{Dot, Shot};
-use crate::common::{TestApp, drag, harness_sized, temp_file};
-
-/// A sticker near the tip and one on the clamp, 3 s at 240 fps.
-fn shot() -> Shot {
-    let mut s = Shot::clean();
-    s.dots.push(Dot {
-        rest: (205.0, 262.0),
-        radius: 6.0,
-        colour: [210.0, 40.0, 36.0],
-        share: 0.0,
-    });
-    s
-}
+use crate::camera::Shot;
+use crate::common::{Dropped, TestApp, drag, harness_sized, temp_file};
 
 /// The shot filmed into a fresh folder.
 fn filmed(tag: &str) -> PathBuf {
     let dir = temp_file(tag, "frames");
     let _ = std::fs::remove_dir_all(&dir);
-    shot().film(&dir, 720, &[], None);
+    Shot::with_clamp().film(&dir, 720, &[], None);
     dir
-}
-
-/// A folder dropped on the window.
-#[derive(Debug)]
-struct Dropped(PathBuf);
-
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        Err("a folder".into())
-    }
 }
 
 /// Opens `dir` by dropping it on a sandbox.
@@ -102,7 +77,7 @@ fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
     let o = track(&mut h);
     assert!(o.error.is_none(), "{:?}", o.error);
     let m = &o.modes[0];
-    let (f0, z0) = (shot().modes[0].0, shot().modes[0].1);
+    let (f0, z0) = (Shot::with_clamp().modes[0].0, Shot::with_clamp().modes[0].1);
     assert!(
         (m.freq_hz / f0 - 1.0).abs() < 0.005 && (m.damping_ratio / z0 - 1.0).abs() < 0.2,
         "{m:?}"

@@ -102,14 +102,7 @@ impl Sandbox {
         let result = (|| -> Result<IdentOutcome, String> {
             let k = Kind::parse(kind).ok_or("an unknown experiment")?;
             let ch = &s.challenge;
-            let used = experiment::used(ch, &s.path).map_err(|e| e.to_string())?;
-            if ch.public.budget > 0 && used >= ch.public.budget {
-                return Err(format!(
-                    "the budget of {} experiments is spent",
-                    ch.public.budget
-                ));
-            }
-            let draw = u64::from(ch.public.number) << 32 | u64::from(used);
+            let (used, draw) = experiment::next(ch, &s.path).map_err(|e| e.to_string())?;
             let m = experiment::run(ch, k, None, None, draw).map_err(|e| e.to_string())?;
             experiment::record_use(ch, &s.path, k, used + 1).map_err(|e| e.to_string())?;
             let csv = m.to_csv(ch, k);

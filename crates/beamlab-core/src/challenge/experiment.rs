@@ -216,6 +216,21 @@ pub fn used(ch: &Challenge, path: &Path) -> Result<u32, ChallengeError> {
     Ok(n)
 }
 
+/// Whether the challenge at `path` may run one more experiment: the
+/// experiments used so far, and the seed of the next one's noise (each
+/// experiment draws its own); refused once the budget is spent.
+pub fn next(ch: &Challenge, path: &Path) -> Result<(u32, u64), ChallengeError> {
+    let n = used(ch, path)?;
+    let budget = ch.public.budget;
+    if budget > 0 && n >= budget {
+        return Err(ChallengeError::Refused(format!(
+            "{}: the budget of {budget} experiments is spent; identify from the records you have",
+            path.display()
+        )));
+    }
+    Ok((n, u64::from(ch.public.number) << 32 | u64::from(n)))
+}
+
 /// Counts one more experiment in the log beside `path`.
 pub fn record_use(ch: &Challenge, path: &Path, kind: Kind, n: u32) -> Result<(), ChallengeError> {
     use std::io::Write as _;

@@ -353,7 +353,7 @@ fn model_of(frame: &Frame, roi: Roi, kind: MarkerKind, blob: &Blob, bg: [f32; 3]
         mass_px2: 1e-12,
         along,
     };
-    let mut scratch = Vec::new();
+    let mut scratch = super::marker::Scratch::default();
     let s = measure(frame, roi, &model, (cx, cy), half, &mut scratch)?;
     model.mass_px2 = s.mass_px2;
     Some((model, (s.x_px, s.y_px)))

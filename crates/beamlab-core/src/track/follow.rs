@@ -96,7 +96,7 @@ pub fn track_source(
         .collect();
     let mut state: Vec<Follow> = markers.iter().map(|(m, p)| Follow::new(m, *p)).collect();
     let (mut t_s, mut brightness) = (Vec::new(), Vec::new());
-    let mut scratch = Vec::new();
+    let mut scratch = super::marker::Scratch::default();
     let frame0 = first.1.clone();
     let mut next = Some(Ok(first));
     let mut done = 0usize;

@@ -91,6 +91,17 @@ impl Frame {
         }
     }
 
+    /// The whole frame as RGB bytes (a picture of it: the sandbox's
+    /// texture, the figure's frame).
+    pub fn to_rgb8(&self) -> Vec<u8> {
+        match self.layout {
+            Layout::Rgb => self.data.clone(),
+            Layout::Yuv420 { .. } => (0..self.width * self.height)
+                .flat_map(|i| self.rgb_at(i % self.width, i / self.width).map(|v| v as u8))
+                .collect(),
+        }
+    }
+
     /// The whole frame as a region.
     pub fn whole(&self) -> Roi {
         Roi {

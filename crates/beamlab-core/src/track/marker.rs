@@ -87,7 +87,12 @@ const LOST_MASS: f64 = 0.3;
 
 /// The median of each channel along the border of `win`.
 pub fn border_median(frame: &Frame, win: Roi) -> [f32; 3] {
-    let mut ch: [Vec<f32>; 3] = Default::default();
+    border_median_in(frame, win, &mut Default::default())
+}
+
+/// [`border_median`] in the buffers `ch`.
+fn border_median_in(frame: &Frame, win: Roi, ch: &mut [Vec<f32>; 3]) -> [f32; 3] {
+    ch.iter_mut().for_each(Vec::clear);
     let mut push = |x: usize, y: usize| {
         let c = frame.rgb_at(x, y);
         for k in 0..3 {
@@ -133,14 +138,32 @@ fn coverage(frame: &Frame, win: Roi, m: [f32; 3], b: [f32; 3], out: &mut Vec<f32
     }
 }
 
+/// The buffers a measurement works in, kept from frame to frame (a
+/// window's coverage, its regions' labels, the flood fill's stack), so
+/// tracking allocates nothing per frame once they have grown.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    alpha: Vec<f32>,
+    label: Vec<u32>,
+    stack: Vec<usize>,
+    border: [Vec<f32>; 3],
+}
+
 /// The connected core (α > [`CORE_ALPHA`]) of `alpha` (a `w`-wide window)
-/// nearest (`px`, `py`) (window coordinates) among the heavy ones, as a
-/// mask, or `None` if there is none.
-fn nearest_core(alpha: &[f32], w: usize, px: f64, py: f64, radius: f64) -> Option<Vec<bool>> {
+/// nearest (`px`, `py`) (window coordinates) among the heavy ones: its
+/// label in `label`, or `None` if there is none.
+fn nearest_core(
+    alpha: &[f32],
+    (label, stack): (&mut Vec<u32>, &mut Vec<usize>),
+    w: usize,
+    (px, py): (f64, f64),
+    radius: f64,
+) -> Option<u32> {
     let h = alpha.len() / w;
-    let mut label = vec![0u32; alpha.len()];
+    label.clear();
+    label.resize(alpha.len(), 0);
+    stack.clear();
     let mut best: Option<(f64, u32)> = None;
-    let mut stack = Vec::new();
     let mut next = 0u32;
     for start in 0..alpha.len() {
         if label[start] != 0 || alpha[start].is_nan() || alpha[start] <= CORE_ALPHA {
@@ -181,7 +204,7 @@ fn nearest_core(alpha: &[f32], w: usize, px: f64, py: f64, radius: f64) -> Optio
             best = Some((score, next));
         }
     }
-    best.map(|(_, l)| label.iter().map(|&x| x == l).collect())
+    best.map(|(_, l)| l)
 }
 
 /// Measures `marker` in `frame` near (`x`, `y`) within a square of
@@ -192,23 +215,35 @@ pub fn measure(
     marker: &MarkerModel,
     (x, y): (f64, f64),
     half: f64,
-    scratch: &mut Vec<f32>,
+    scratch: &mut Scratch,
 ) -> Option<Sample> {
     let win = roi.around(x, y, half)?;
-    let b = border_median(frame, win);
+    let b = border_median_in(frame, win, &mut scratch.border);
     // the marker's colour follows the lighting, as the background does
     let k = (luma(b) / luma(marker.background).max(1.0)).clamp(0.5, 2.0);
     let m = marker.colour.map(|c| (c * k).min(255.0));
-    coverage(frame, win, m, b, scratch);
+    let Scratch {
+        alpha,
+        label,
+        stack,
+        ..
+    } = scratch;
+    coverage(frame, win, m, b, alpha);
     let (lx, ly) = (x - win.x as f64, y - win.y as f64);
-    let core = nearest_core(scratch, win.w, lx, ly, marker.radius_px.max(1.0))?;
+    let id = nearest_core(
+        alpha,
+        (label, stack),
+        win.w,
+        (lx, ly),
+        marker.radius_px.max(1.0),
+    )?;
     let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
-    for (i, _) in core.iter().enumerate().filter(|(_, c)| **c) {
+    for (i, _) in label.iter().enumerate().filter(|(_, l)| **l == id) {
         let (cx, cy) = (i % win.w, i / win.w);
         (x0, y0, x1, y1) = (x0.min(cx), y0.min(cy), x1.max(cx), y1.max(cy));
     }
     if let Some(along) = marker.along {
-        return measure_tip(scratch, win, &core, along, marker);
+        return measure_tip(alpha, win, (label, id), along, marker);
     }
     // the core's box and a two-pixel rim: its partly covered edge
     let (x0, y0) = (x0.saturating_sub(2), y0.saturating_sub(2));
@@ -216,7 +251,7 @@ pub fn measure(
     let (mut mass, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
     for wy in y0..=y1 {
         for wx in x0..=x1 {
-            let a = scratch[wy * win.w + wx];
+            let a = alpha[wy * win.w + wx];
             if a > 0.0 {
                 let a = a.min(1.0) as f64;
                 mass += a;
@@ -234,12 +269,13 @@ pub fn measure(
     })
 }
 
-/// The beam's end in a window: `alpha` the coverage of each pixel, `core`
-/// the beam's connected part, `along` the unit vector from clamp to tip.
+/// The beam's end in a window: `alpha` the coverage of each pixel, the
+/// pixels labelled `id` the beam's connected part, `along` the unit vector
+/// from clamp to tip.
 fn measure_tip(
     alpha: &[f32],
     win: Roi,
-    core: &[bool],
+    (label, id): (&[u32], u32),
     along: [f64; 2],
     marker: &MarkerModel,
 ) -> Option<Sample> {
@@ -247,10 +283,10 @@ fn measure_tip(
         let (x, y) = ((i % win.w) as f64 + 0.5, (i / win.w) as f64 + 0.5);
         x * along[0] + y * along[1]
     };
-    let s_max = core
+    let s_max = label
         .iter()
         .enumerate()
-        .filter(|(_, c)| **c)
+        .filter(|(_, l)| **l == id)
         .map(|(i, _)| s_of(i))
         .fold(f64::NEG_INFINITY, f64::max);
     if !s_max.is_finite() {

@@ -86,6 +86,19 @@ impl Shot {
         }
     }
 
+    /// The clean shot with a second red sticker on the clamp (it does
+    /// not move with the beam): the clip the clamp is found in.
+    pub fn with_clamp() -> Self {
+        let mut s = Self::clean();
+        s.dots.push(Dot {
+            rest: (205.0, 262.0),
+            radius: 6.0,
+            colour: [210.0, 40.0, 36.0],
+            share: 0.0,
+        });
+        s
+    }
+
     /// The tip's motion across the frame at `t` (px).
     pub fn tip(&self, t: f64) -> f64 {
         self.modes

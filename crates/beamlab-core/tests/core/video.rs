@@ -10,7 +10,7 @@ use beamlab_core::ident::frf::InputKind;
 use beamlab_core::ident::open::OpenOptions;
 use beamlab_core::track::{TrackError, TrackOptions, chain, track_path};
 
-use super::camera::{Beam, Dot, Shot};
+use super::camera::{Beam, Shot};
 
 /// A fresh folder for one test's frames.
 fn folder(tag: &str) -> PathBuf {
@@ -97,14 +97,8 @@ fn a_clean_clip_is_tracked_to_a_fraction_of_a_pixel() {
 /// said.
 #[test]
 fn a_phone_clip_identifies_to_the_modes_it_was_filmed_with() {
-    let mut shot = Shot::clean();
+    let mut shot = Shot::with_clamp();
     shot.seed = 11;
-    shot.dots.push(Dot {
-        rest: (205.0, 262.0),
-        radius: 6.0,
-        colour: [210.0, 40.0, 36.0],
-        share: 0.0,
-    });
     (shot.curve, shot.exposure_s, shot.readout_s) = (0.002, 1.0 / 960.0, 0.003);
     (shot.sway_px, shot.flicker, shot.noise) = (1.5, 0.03, 4.0);
     let dir = folder("phone");
@@ -220,13 +214,7 @@ fn bad_frames_are_refused_with_what_to_change() {
 /// the stickers are hidden are lost, left empty, never invented.
 #[test]
 fn a_moving_hub_is_subtracted_and_hidden_frames_are_left_empty() {
-    let mut shot = Shot::clean();
-    shot.dots.push(Dot {
-        rest: (205.0, 262.0),
-        radius: 6.0,
-        colour: [210.0, 40.0, 36.0],
-        share: 0.0,
-    });
+    let mut shot = Shot::with_clamp();
     shot.hub_move_px = 60.0;
     let dir = folder("hub");
     let times = shot.film(&dir, 480, &[], None);
