@@ -230,7 +230,7 @@ pub fn framing_points(frame: &FrameData, length_m: f32, axis_sign: f32) -> Vec<V
 pub fn side_by_side_step(scene: &Scene) -> [f64; 2] {
     let per_length = match scene.params.kind {
         ModelKind::Planar => 0.4,
-        ModelKind::Spatial => 1.5,
+        ModelKind::Spatial | ModelKind::Exact => 1.5,
     };
     [0.0, per_length * scene.params.beam.length_m]
 }
@@ -264,7 +264,11 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             .map(|v| (v / scale) as f32)
             .collect()
     };
-    let ex = extras.exaggeration.unwrap_or(scene.view.exaggeration) as f32;
+    // the exact beam's deflection is not scaled: that would stretch it
+    let ex = match scene.params.kind {
+        ModelKind::Exact => 1.0,
+        _ => extras.exaggeration.unwrap_or(scene.view.exaggeration) as f32,
+    };
     let (pts, hub) = world_centerline(ex, &main, [0.0; 2]);
     let mut beams = vec![BeamView {
         centerline: pts,
@@ -294,7 +298,7 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             x0: -0.6 * l,
             x1: 0.6 * l,
         },
-        ModelKind::Spatial => Rails::Gantry {
+        ModelKind::Spatial | ModelKind::Exact => Rails::Gantry {
             x0: -0.6 * l,
             x1: 0.6 * l,
             y0: -0.6 * l,

@@ -246,6 +246,7 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
         match p.kind {
             ModelKind::Planar => "planar",
             ModelKind::Spatial => "spatial",
+            ModelKind::Exact => "exact",
         }
         .into(),
     );

@@ -1,7 +1,8 @@
 //! The compare panel's variants as programs for the physics threads: another
 //! shaper kind (designed on the session's analysis of the same beam),
-//! another controller (switched through the scene document, as the Hub
-//! panel switches it), and the metrics table over them.
+//! another controller or another model (linear, cubic, exact: switched
+//! through the scene document, as the Hub and Beam panels switch them), and
+//! the metrics table over them.
 
 use crate::scene::Scene;
 use crate::sim::thread::Program;
@@ -44,9 +45,20 @@ pub fn variant_programs(
         .map(|(i, v)| {
             let program = match (&v.controller, i) {
                 (_, 0) => session.program(),
-                (Some(c), _) => {
-                    let edits = crate::scene::presets::controller_edits(c)
-                        .ok_or_else(|| format!("unknown controller {c}"))?;
+                (c, _) if c.is_some() || v.model.is_some() => {
+                    let mut edits = Vec::new();
+                    if let Some(c) = c {
+                        edits.extend(
+                            crate::scene::presets::controller_edits(c)
+                                .ok_or_else(|| format!("unknown controller {c}"))?,
+                        );
+                    }
+                    if let Some(m) = &v.model {
+                        edits.extend(
+                            crate::scene::presets::model_edits(m, scene.params.kind)
+                                .ok_or_else(|| format!("unknown model {m}"))?,
+                        );
+                    }
                     let base = session
                         .doc()
                         .clone()
@@ -54,7 +66,7 @@ pub fn variant_programs(
                         .map_err(|e| format!("{}: {e}", v.label()))?;
                     Program::of(with_shaper_kind(&base, &v.shaper)?)
                 }
-                (None, _) => {
+                _ => {
                     let s = with_shaper_kind(scene, &v.shaper)?;
                     let impulses = session
                         .analysis()

@@ -12,7 +12,7 @@
 
 use super::action::Action;
 use super::shaper_panel::kinds;
-use crate::scene::presets::CONTROLLER_KINDS;
+use crate::scene::presets::{CONTROLLER_KINDS, MODEL_CHOICES};
 use crate::sim::Metrics;
 
 /// At most this many variants, the scene's own included.
@@ -26,6 +26,9 @@ pub struct VariantSpec {
     pub shaper: String,
     /// One of `CONTROLLER_KINDS`, or None for the scene's.
     pub controller: Option<String>,
+    /// One of `MODEL_CHOICES` (linear, cubic, exact), or None for the
+    /// scene's own model: a ghost of another model beside the run.
+    pub model: Option<String>,
 }
 
 impl VariantSpec {
@@ -34,11 +37,20 @@ impl VariantSpec {
         Self {
             shaper: kind.to_string(),
             controller: None,
+            model: None,
         }
     }
 
-    /// "zv" (the scene's controller) or "zv@lqr" (`--compare`'s form).
+    /// "zv" (the scene's controller and model), "zv@lqr" (another
+    /// controller), "none+exact" (another model), or both, "zv@lqr+cubic"
+    /// (`--compare`'s form).
     pub fn parse(text: &str) -> Result<Self, String> {
+        // the last "+" names a model only when a model follows it: the
+        // controller pd+srf has one of its own
+        let (text, model) = match text.rsplit_once('+') {
+            Some((t, m)) if MODEL_CHOICES.contains(&m.trim()) => (t, Some(m.trim().to_string())),
+            _ => (text, None),
+        };
         let (shaper, controller) = match text.split_once('@') {
             Some((s, c)) => (s.trim(), Some(c.trim())),
             None => (text.trim(), None),
@@ -58,15 +70,20 @@ impl VariantSpec {
         Ok(Self {
             shaper: shaper.to_string(),
             controller: controller.map(str::to_string),
+            model,
         })
     }
 
-    /// Its name in the plots and the table: "zv", or "zv @ lqr" under
-    /// another controller than the scene's.
+    /// Its name in the plots and the table: "zv", "zv @ lqr" under another
+    /// controller than the scene's, "zv · exact" on another model.
     pub fn label(&self) -> String {
-        match &self.controller {
+        let base = match &self.controller {
             None => self.shaper.clone(),
             Some(c) => format!("{} @ {c}", self.shaper),
+        };
+        match &self.model {
+            None => base,
+            Some(m) => format!("{base} · {m}"),
         }
     }
 }
@@ -113,6 +130,19 @@ impl ComparePanel {
     }
 }
 
+/// A variant's model: the scene's own, or one of `MODEL_CHOICES`.
+fn model_combo(ui: &mut egui::Ui, i: usize, model: &mut Option<String>) {
+    egui::ComboBox::new(("variant model", i), "model")
+        .selected_text(model.clone().unwrap_or_else(|| "scene's".into()))
+        .width(60.0)
+        .show_ui(ui, |ui| {
+            ui.selectable_value(model, None, "scene's");
+            for m in MODEL_CHOICES {
+                ui.selectable_value(model, Some(m.to_string()), m);
+            }
+        });
+}
+
 /// The shaper kinds, as a combo box's options.
 fn shaper_options(ui: &mut egui::Ui, kind: &mut String) {
     for k in kinds() {
@@ -142,6 +172,7 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel, out: &mut Vec<Action>
                     egui::ComboBox::from_label(format!("beam {}", i + 2))
                         .selected_text(v.shaper.clone())
                         .show_ui(ui, |ui| shaper_options(ui, &mut v.shaper));
+                    model_combo(ui, i, &mut v.model);
                     if ui.small_button("remove").clicked() {
                         remove = Some(i);
                     }
@@ -165,6 +196,7 @@ pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel, out: &mut Vec<Action>
                             ui.selectable_value(&mut v.controller, value, k);
                         }
                     });
+                model_combo(ui, i, &mut v.model);
                 if ui.small_button("remove").clicked() {
                     remove = Some(i);
                 }

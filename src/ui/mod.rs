@@ -391,9 +391,17 @@ fn picture_options_ui(ui: &mut egui::Ui, state: &mut ViewState) {
             .text("tip deflection (m)")
             .max_decimals(3),
     );
-    ui.add(
+    // the exact beam is drawn as it is: scaling its deflection would
+    // stretch it (`frame::picture` draws it at 1×)
+    let exact = state.scene.value("model.kind") == "exact";
+    ui.add_enabled(
+        !exact,
         egui::Slider::new(&mut state.exaggeration, 1.0..=50.0)
-            .text("exaggeration")
+            .text(if exact {
+                "exaggeration (exact: 1×)"
+            } else {
+                "exaggeration"
+            })
             .logarithmic(true),
     );
     ui.horizontal(|ui| {

@@ -181,18 +181,25 @@ fn section_fields(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) 
     }
 }
 
-/// Gravity, the planar or spatial model, and the spatial one's cubic coupling.
+/// Gravity, the model (planar, spatial, exact), the spatial one's cubic
+/// coupling, the exact one's links: linear, cubic or exact.
 fn model_fields(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     choice(ui, p, out, "model.gravity", |g| {
         vec![Edit::set("model.gravity", g)]
     });
     choice(ui, p, out, "model.kind", |k| {
         let mut e = vec![Edit::set("model.kind", k)];
-        if k == "planar" {
+        if k != "spatial" {
             e.push(Edit::remove("model.nonlinear"));
+        }
+        if k != "exact" {
+            e.push(Edit::remove("model.segments"));
         }
         e
     });
+    if p.value("model.kind") == "exact" {
+        field(ui, p, out, "model.segments");
+    }
     if p.value("model.kind") == "spatial" {
         let on = p.value("model.nonlinear") == "true";
         let mut v = on;

@@ -26,6 +26,7 @@ mod session;
 mod ui_capture;
 mod ui_challenge;
 mod ui_control;
+mod ui_exact;
 mod ui_explore;
 mod ui_first_hour;
 mod ui_panels;

@@ -32,6 +32,9 @@ fn step_loop_does_not_allocate() {
         (ModelKind::Planar, 6, false),
         (ModelKind::Spatial, 10, false),
         (ModelKind::Spatial, 10, true),
+        // planar first, the Y coordinates and twist joining when the
+        // diagonal move starts
+        (ModelKind::Exact, 6, false),
     ] {
         let mut p = ModelParams::p0_planar();
         p.kind = kind;
@@ -39,6 +42,13 @@ fn step_loop_does_not_allocate() {
         p.nonlinear = nonlinear;
         cases.push((format!("{kind:?} n={n} nonlinear={nonlinear}"), p));
     }
+    let mut knocked = ModelParams::p0_planar();
+    knocked.kind = ModelKind::Exact;
+    knocked.disturbance = Some(beamlab_core::model::TipImpulse {
+        impulse_n_s: [0.0, 0.01],
+        at_s: 0.02,
+    });
+    cases.push(("exact, knocked along Y".into(), knocked));
     let mut force = ModelParams::p0_planar();
     force.hub.drive = Drive::Force {
         servo: Some(Servo {

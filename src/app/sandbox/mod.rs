@@ -287,6 +287,9 @@ impl Sandbox {
                     .status
                     .push(format!("jogging to ({:+.3}, {:+.3}) m", t[0], t[1]));
             }
+            if let Some(w) = self.range_warning(&snap) {
+                self.view.status.push(format!("cubic model: {w}"));
+            }
         }
     }
 
@@ -371,7 +374,14 @@ impl Sandbox {
             crate::ui::open_sections_once(&ctx, &std::mem::take(&mut view.open_once));
         }
         help_ui(&ctx, &mut view.help_open, &view.lesson, &mut view.actions);
-        banner_ui(&ctx, self.view3d.rect, view);
+        // beside the lesson card (as placed last frame), not over it
+        let banner_rect = match self.card_rect {
+            Some(c) if c.left() > self.view3d.rect.left() + 240.0 => {
+                self.view3d.rect.with_max_x(c.left() - 8.0)
+            }
+            _ => self.view3d.rect,
+        };
+        banner_ui(&ctx, banner_rect, view);
         if view.present {
             let mut left = crate::ui::present::present_ui(&ctx, &readouts, &view.warnings);
             // a lesson step that points at the shaper's curve shows it here

@@ -279,6 +279,7 @@ impl Sandbox {
         let path = lesson.scene_path();
         let edits: Vec<Edit> = Edit::from_set_pairs(&lesson.steps[step].set);
         let (open, lesson_file) = (lesson.steps[step].open.clone(), lesson.path.clone());
+        let compare = lesson.steps[step].compare.clone();
         let loaded = SceneDoc::open(&path)
             .map_err(|e| e.to_string())
             .and_then(|(mut doc, _)| {
@@ -303,6 +304,25 @@ impl Sandbox {
                     )
                 });
                 self.view.open_once = open;
+                if !compare.is_empty() {
+                    let specs: Result<Vec<_>, String> = compare
+                        .iter()
+                        .map(|c| crate::ui::compare_panel::VariantSpec::parse(c))
+                        .collect();
+                    match specs {
+                        Ok(v) => {
+                            self.view.compare.extra = v;
+                            self.restart();
+                        }
+                        Err(e) => {
+                            self.view.lesson.error = Some(format!(
+                                "{} step {}: compare: {e}",
+                                lesson_file.display(),
+                                step + 1
+                            ))
+                        }
+                    }
+                }
             }
             Err(e) => self.view.lesson.error = Some(e),
         }

@@ -15,7 +15,7 @@ use nalgebra::DVector;
 use super::dense_core::Sampling;
 use super::error::ModelError;
 use super::galerkin::{CubicTensors, Galerkin};
-use super::linear_axis::{AxisInput, Core, LinearAxis};
+use super::linear_axis::{Core, LinearAxis};
 use super::modes::MAX_MODES;
 use super::nonlinear::{Coupling, CubicTerms, MAX_NL_MODES, SubState};
 use super::param::Param;
@@ -24,54 +24,7 @@ use super::params::{Gravity, ModelKind, ModelParams};
 /// Strip sections above this rigidity ratio keep the stiff direction linear (§8.5).
 pub const STRIP_EI_RATIO: f64 = 4.0;
 
-/// The hub input at one instant: command kinematics and external force, per axis.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct HubInput {
-    /// Command position [x, y] (m).
-    pub pos_m: [f64; 2],
-    /// Command velocity (m/s).
-    pub vel_m_s: [f64; 2],
-    /// Command acceleration (m/s²).
-    pub acc_m_s2: [f64; 2],
-    /// External hub force (N), force drive only.
-    pub force_n: [f64; 2],
-}
-
-impl HubInput {
-    fn axis(&self, i: usize) -> AxisInput {
-        AxisInput {
-            pos_m: self.pos_m[i],
-            vel_m_s: self.vel_m_s[i],
-            acc_m_s2: self.acc_m_s2[i],
-            force_n: self.force_n[i],
-        }
-    }
-}
-
-/// What the model reports after each step.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Outputs {
-    /// Simulated time (s).
-    pub time_s: f64,
-    /// Hub position [x, y] (m).
-    pub hub_m: [f64; 2],
-    /// Hub velocity (m/s).
-    pub hub_vel_m_s: [f64; 2],
-    /// Tip deflection relative to the hub along X, Y and the beam axis (m).
-    pub tip_deflection_m: [f64; 3],
-    /// Kinetic energy (J): relative to the hub for the position drive.
-    pub kinetic_j: f64,
-    /// Elastic and gravity potential energy (J).
-    pub potential_j: f64,
-    /// Energy dissipated by damping so far (J).
-    pub dissipated_j: f64,
-    /// Work done by the drive so far (J).
-    pub work_j: f64,
-    /// The force on the hub now [x, y] (N), force drive.
-    pub hub_force_n: [f64; 2],
-    /// Steps so far in which the actuator was at its limit (`hub.max_force`).
-    pub saturated_steps: u64,
-}
+pub use super::io::{HubInput, Outputs};
 
 /// The cubic part of a nonlinear model and its scratch state.
 #[derive(Debug, Clone)]
@@ -99,9 +52,11 @@ pub struct BeamModel {
     pub axes: Vec<LinearAxis>,
     // boxed: the step moves it out and back, which should cost a pointer, not a kilobyte
     nonlinear: Option<Box<Nonlinear>>,
-    dt_s: f64,
-    time_s: f64,
-    input: HubInput,
+    /// The geometrically exact beam, which steps instead of the axes.
+    pub(crate) exact: Option<Box<super::exact::ExactBeam>>,
+    pub(crate) dt_s: f64,
+    pub(crate) time_s: f64,
+    pub(crate) input: HubInput,
     /// Centerline sample heights (m) and shape tables there.
     center_s: Vec<f64>,
     center_phi: Vec<f64>,
@@ -145,13 +100,10 @@ impl BeamModel {
             max_force_n: params.hub.max_force_n,
             every_steps: super::dense_core::control_steps(params.hub.control_rate_hz, dt_s)?,
         };
-        let n_axes = if params.kind == ModelKind::Spatial {
-            2
-        } else {
-            1
-        };
+        let n_axes = if params.kind.has_y() { 2 } else { 1 };
         let eis = [b.ei_x_n_m2, b.ei_y_n_m2];
-        if params.gravity == Gravity::Upright {
+        // the exact beam may buckle: its post-buckled shapes are part of it
+        if params.gravity == Gravity::Upright && params.kind != ModelKind::Exact {
             super::modal::check_buckling(params, n_axes, &eis)?;
         }
         let mut axes = Vec::with_capacity(n_axes);
@@ -172,6 +124,12 @@ impl BeamModel {
         } else {
             None
         };
+        let exact = if params.kind == ModelKind::Exact {
+            let e = super::exact::ExactBeam::new(params, &g, &axes, params.segments, dt_s)?;
+            Some(Box::new(e))
+        } else {
+            None
+        };
         let center_s: Vec<f64> = (0..CENTERLINE_POINTS)
             .map(|i| b.length_m * i as f64 / (CENTERLINE_POINTS - 1) as f64)
             .collect();
@@ -189,6 +147,7 @@ impl BeamModel {
             galerkin: g,
             axes,
             nonlinear,
+            exact,
             dt_s,
             time_s: 0.0,
             input: HubInput::default(),
@@ -216,6 +175,9 @@ impl BeamModel {
         for (i, a) in self.axes.iter_mut().enumerate() {
             a.reset(input.axis(i));
         }
+        if let Some(e) = &mut self.exact {
+            e.reset();
+        }
         self.refresh_nonlinear_forces();
     }
 
@@ -227,12 +189,19 @@ impl BeamModel {
         if let Some(a) = self.axes.get_mut(axis) {
             a.set_galerkin_state(&qv, &qd);
         }
+        if let Some(e) = &mut self.exact {
+            // a straight or gently bent beam's mass matrix is positive definite
+            let _ = e.set_coordinates(axis, q, q_dot);
+        }
         self.refresh_nonlinear_forces();
     }
 
     /// A knock at the tip now: its momentum jumps by `impulse_n_s` (N·s,
     /// along X and Y; a planar model takes X only).
     pub fn apply_tip_impulse(&mut self, impulse_n_s: [f64; 2]) {
+        if let Some(e) = &mut self.exact {
+            let _ = e.apply_tip_impulse(impulse_n_s);
+        }
         for (ai, axis) in self.axes.iter_mut().enumerate() {
             if impulse_n_s[ai] != 0.0 {
                 axis.apply_tip_impulse(impulse_n_s[ai]);
@@ -255,6 +224,9 @@ impl BeamModel {
 
     /// Advances one step to `next` (the input at t + dt).
     pub fn step(&mut self, next: &HubInput) -> Result<(), ModelError> {
+        if self.exact.is_some() {
+            return self.step_exact(next);
+        }
         let dt = self.dt_s;
         // a knock within [t, t + dt) lands at the step's start
         if let Some(d) = self.params.disturbance
@@ -326,24 +298,20 @@ impl BeamModel {
                 });
             }
             let d = a.tip_deflection_m();
-            let limit = if self.nonlinear.is_some() {
-                0.5 * l
-            } else {
-                10.0 * l
-            };
-            if d.abs() > limit {
+            if self.nonlinear.is_some() && d.abs() > super::range::CUBIC_LIMIT_OF_L * l {
+                return Err(ModelError::LeftRange {
+                    time_s: self.time_s,
+                    tip_of_l: d.abs() / l,
+                    range_of_l: super::range::CUBIC_RANGE_OF_L,
+                });
+            }
+            if d.abs() > 10.0 * l {
                 return Err(ModelError::Diverged {
                     time_s: self.time_s,
                     cause: format!(
-                        "tip deflection {:.3} m exceeds {:.2} m, far outside the model's validity: \
-                         the motion is too violent for this beam{}",
-                        d,
-                        limit,
-                        if self.nonlinear.is_some() {
-                            " (the cubic model holds only for moderate deflections; reduce the motion or dt)"
-                        } else {
-                            ""
-                        }
+                        "tip deflection {d:.3} m exceeds {:.2} m, far outside the model's validity: \
+                         the motion is too violent for this beam",
+                        10.0 * l
                     ),
                 });
             }
@@ -438,6 +406,9 @@ impl BeamModel {
 
     /// The model's outputs at the current time.
     pub fn outputs(&self) -> Outputs {
+        if let Some(e) = &self.exact {
+            return self.exact_outputs(e);
+        }
         let mut o = Outputs {
             time_s: self.time_s,
             ..Default::default()
@@ -485,6 +456,9 @@ impl BeamModel {
     /// `out` as [x, y, z] points from root to tip (z along the beam axis, up for an
     /// upright or planar beam, down for a hanging one).
     pub fn centerline_into(&self, out: &mut Vec<[f64; 3]>) {
+        if let Some(e) = &self.exact {
+            return self.exact_centerline(e, out);
+        }
         out.clear();
         let n = self.galerkin.n();
         let mut q = [[0.0; MAX_MODES]; 2];

@@ -38,6 +38,22 @@ pub enum ModelError {
         /// The likely cause, in words.
         cause: String,
     },
+    /// The cubic model's tip went past the deflection it holds to.
+    #[error(
+        "the cubic model left its range at t = {time_s:.4} s: the tip reached {:.0} % of L, and the cubic model \
+         holds to {:.0} % of L (its error against the exact beam passes 2 % there); use model.kind = \"exact\" \
+         for deflections this large",
+        100.0 * tip_of_l,
+        100.0 * range_of_l
+    )]
+    LeftRange {
+        /// Simulated time (s).
+        time_s: f64,
+        /// The tip's deflection over L.
+        tip_of_l: f64,
+        /// The range, over L (`model::range::CUBIC_RANGE_OF_L`).
+        range_of_l: f64,
+    },
     /// A numerical routine failed (an eigen-decomposition, a static solve).
     #[error("numerical failure: {0}")]
     Numerical(String),

@@ -59,11 +59,19 @@ pub enum Param {
     NonlinearModes,
     /// The integration step (s).
     Dt,
+    /// The model family (planar, spatial, exact).
+    Kind,
+    /// The exact model's links.
+    Segments,
+    /// The torsional rigidity GJ (N·m²).
+    TorsionStiffness,
+    /// The rotary inertia per length about the axis (kg·m).
+    TwistInertia,
 }
 
 impl Param {
     /// Every parameter, for tables and tests.
-    pub const ALL: [Param; 26] = [
+    pub const ALL: [Param; 30] = [
         Param::Length,
         Param::LinearDensity,
         Param::EiX,
@@ -90,6 +98,10 @@ impl Param {
         Param::Nonlinear,
         Param::NonlinearModes,
         Param::Dt,
+        Param::Kind,
+        Param::Segments,
+        Param::TorsionStiffness,
+        Param::TwistInertia,
     ];
 
     /// The parameter in words, as a message outside a scene names it.
@@ -121,6 +133,10 @@ impl Param {
             Param::Nonlinear => "the nonlinear model",
             Param::NonlinearModes => "the number of nonlinear modes",
             Param::Dt => "the time step",
+            Param::Kind => "the model",
+            Param::Segments => "the exact model's links",
+            Param::TorsionStiffness => "the beam's torsional rigidity GJ",
+            Param::TwistInertia => "the beam's rotary inertia about its axis",
         }
     }
 }

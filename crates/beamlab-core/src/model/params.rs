@@ -9,6 +9,8 @@
 use super::error::ModelError;
 use super::modes::MAX_MODES;
 use super::param::Param;
+pub use super::physical::{PHYSICAL_RANGES, PhysicalRanges};
+use super::physical::{non_negative, within};
 
 /// Largest subspace the cubic terms may use per direction.
 pub const MAX_NL_MODES: usize = 6;
@@ -102,6 +104,11 @@ pub struct BeamParams {
     pub ei_y_n_m2: f64,
     /// Point mass at the tip in kg (its rotary inertia is neglected).
     pub tip_mass_kg: f64,
+    /// Torsional rigidity GJ in N·m² (the exact model's twist).
+    pub torsion_gj_n_m2: f64,
+    /// Rotary inertia per length about the beam's axis, ρI_p, in kg·m
+    /// (the exact model's twist).
+    pub twist_inertia_kg_m: f64,
     /// Galerkin modes per bending direction, 1..=30.
     pub modes: usize,
     /// Damping of the flexible coordinates.
@@ -117,6 +124,9 @@ impl BeamParams {
             ei_x_n_m2: 0.332714,
             ei_y_n_m2: 0.332714,
             tip_mass_kg: 0.0,
+            // a round rod of the same EI and ν = 0.3: GJ = EI/(1 + ν), ρI_p = ρd²/8
+            torsion_gj_n_m2: 0.332714 / 1.3,
+            twist_inertia_kg_m: 0.2 * (0.45f64 / 60.0).powi(2) / 8.0,
             modes: 6,
             damping: Damping::default(),
         }
@@ -270,7 +280,22 @@ pub enum ModelKind {
     Planar,
     /// Vertical beam on an XY hub, bending along X and Y, axial foreshortening.
     Spatial,
+    /// The geometrically exact beam on an XY hub: bending both ways and
+    /// twist at any deflection its links resolve (`model::exact`).
+    Exact,
 }
+
+impl ModelKind {
+    /// Whether the model has both bending directions (spatial or exact).
+    pub fn has_y(self) -> bool {
+        self != ModelKind::Planar
+    }
+}
+
+/// Links of the exact model's chain unless the scene says otherwise.
+pub const DEFAULT_SEGMENTS: usize = 24;
+/// The range `model.segments` allows.
+pub const SEGMENTS_RANGE: (usize, usize) = (4, 400);
 
 /// Everything that defines a model, apart from the motion it is given.
 #[derive(Debug, Clone, PartialEq)]
@@ -287,6 +312,8 @@ pub struct ModelParams {
     pub nonlinear: bool,
     /// Modes per direction that carry the cubic terms (docs/physics.md §3.4), 1..=6.
     pub nonlinear_modes: usize,
+    /// Links of the exact model's chain (`ModelKind::Exact`).
+    pub segments: usize,
     /// A knock at the tip during the run, if any.
     pub disturbance: Option<TipImpulse>,
     /// A step force at the tip during the run, if any.
@@ -327,6 +354,7 @@ impl ModelParams {
             gravity: Gravity::Off,
             nonlinear: false,
             nonlinear_modes: 3,
+            segments: DEFAULT_SEGMENTS,
             disturbance: None,
             tip_force: None,
             design_beam: None,
@@ -340,7 +368,9 @@ impl ModelParams {
         let x = ("x", b.ei_x_n_m2, self.hub.mass_x_kg);
         match self.kind {
             ModelKind::Planar => vec![x],
-            ModelKind::Spatial => vec![x, ("y", b.ei_y_n_m2, self.hub.mass_y_kg)],
+            ModelKind::Spatial | ModelKind::Exact => {
+                vec![x, ("y", b.ei_y_n_m2, self.hub.mass_y_kg)]
+            }
         }
     }
 
@@ -408,6 +438,9 @@ impl ModelParams {
         if let Drive::Force { servo: Some(s) } = self.hub.drive {
             self.validate_servo(&s)?;
         }
+        if self.kind == ModelKind::Exact {
+            self.validate_exact()?;
+        }
         if self.nonlinear {
             if self.kind != ModelKind::Spatial {
                 return Err(ModelError::OutOfRange {
@@ -430,6 +463,62 @@ impl ModelParams {
                     allowed: format!("an integer in 1..={}", MAX_NL_MODES),
                 });
             }
+        }
+        Ok(())
+    }
+
+    /// The exact model's own numbers: its links, the twist's constants, and
+    /// the drive it supports.
+    fn validate_exact(&self) -> Result<(), ModelError> {
+        let b = &self.beam;
+        let r = &PHYSICAL_RANGES;
+        within(
+            Param::TorsionStiffness,
+            b.torsion_gj_n_m2,
+            r.bending_stiffness_n_m2,
+            "N·m²",
+        )?;
+        within(
+            Param::TwistInertia,
+            b.twist_inertia_kg_m,
+            (1e-18, 1e6),
+            "kg·m",
+        )?;
+        let (lo, hi) = SEGMENTS_RANGE;
+        if !(lo..=hi).contains(&self.segments) {
+            return Err(ModelError::OutOfRange {
+                param: Param::Segments,
+                value: self.segments.to_string(),
+                allowed: format!("an integer in {lo}..={hi}"),
+            });
+        }
+        if self.segments < b.modes {
+            // fewer joints than modes: the links cannot tell the modes apart
+            return Err(ModelError::OutOfRange {
+                param: Param::Segments,
+                value: self.segments.to_string(),
+                allowed: format!(
+                    "at least beam.modes ({}) links, one joint per mode at the least",
+                    b.modes
+                ),
+            });
+        }
+        if !matches!(self.hub.drive, Drive::Position) {
+            return Err(ModelError::OutOfRange {
+                param: Param::Kind,
+                value: "exact".into(),
+                allowed: "\"exact\" with a position-driven hub (hub.drive = \"position\"); a force-driven hub \
+                          and its controllers run on \"planar\" or \"spatial\""
+                    .into(),
+            });
+        }
+        if self.nonlinear {
+            return Err(ModelError::OutOfRange {
+                param: Param::Nonlinear,
+                value: "true".into(),
+                allowed: "false with model.kind = \"exact\" (the exact model needs no cubic terms)"
+                    .into(),
+            });
         }
         Ok(())
     }
@@ -488,64 +577,5 @@ impl ModelParams {
             });
         }
         Ok(())
-    }
-}
-
-/// What a beamlab beam can physically be: from a hair-thin wire a millimetre
-/// long to a 10 m boom. Outside these a scene is a typo (a unit slip of 10⁶
-/// or more), and the model would run into numbers it cannot resolve.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PhysicalRanges {
-    /// Beam length (m): 1 mm to 10 m.
-    pub length_m: (f64, f64),
-    /// Mass per length (kg/m): 10⁻⁶ (a 10 µm fibre) to 10⁴ (a solid steel
-    /// bar 1.3 m across).
-    pub linear_density_kg_m: (f64, f64),
-    /// EI (N·m²): 10⁻¹² (a fibre) to 10¹⁰ (a bridge girder).
-    pub bending_stiffness_n_m2: (f64, f64),
-    /// Hub mass and the largest tip mass (kg): 1 g to 100 t.
-    pub mass_kg: (f64, f64),
-}
-
-/// The ranges `validate` allows.
-pub const PHYSICAL_RANGES: PhysicalRanges = PhysicalRanges {
-    length_m: (1e-3, 10.0),
-    linear_density_kg_m: (1e-6, 1e4),
-    bending_stiffness_n_m2: (1e-12, 1e10),
-    mass_kg: (1e-3, 1e5),
-};
-
-/// A number as an error message prints it: plain between 10⁻⁴ and 10⁷,
-/// else in exponent form (1e-30, not 0.000…0001).
-fn readable(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) {
-        v.to_string()
-    } else {
-        format!("{v:e}")
-    }
-}
-
-/// `v` finite and within [lo, hi] (in `unit`).
-fn within(param: Param, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), ModelError> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(ModelError::OutOfRange {
-            param,
-            value: readable(v),
-            allowed: format!("a number from {} to {} {unit}", readable(lo), readable(hi)),
-        })
-    }
-}
-
-fn non_negative(param: Param, v: f64) -> Result<(), ModelError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(ModelError::OutOfRange {
-            param,
-            value: v.to_string(),
-            allowed: "a finite number ≥ 0".into(),
-        })
     }
 }

@@ -64,6 +64,8 @@ pub struct BeamFile {
     pub ei_x: Option<f64>,
     /// N·m²
     pub ei_y: Option<f64>,
+    /// Torsional rigidity GJ, N·m² (the exact model).
+    pub gj: Option<f64>,
     /// Cross-section.
     pub section: Option<SectionFile>,
     /// Material name or properties.
@@ -217,7 +219,7 @@ pub struct ServoFile {
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ModelFile {
-    /// "planar" | "spatial"
+    /// "planar" | "spatial" | "exact"
     pub kind: Option<String>,
     /// "off" | "hanging" | "upright"
     pub gravity: Option<String>,
@@ -225,6 +227,8 @@ pub struct ModelFile {
     pub nonlinear: Option<bool>,
     /// Modes carrying the cubic terms.
     pub nonlinear_modes: Option<i64>,
+    /// Links of the exact model.
+    pub segments: Option<i64>,
 }
 
 /// `[motion]`: every key of every motion kind; `resolve` checks which apply.

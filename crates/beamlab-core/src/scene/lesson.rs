@@ -51,6 +51,11 @@ pub struct LessonStep {
     /// `lessons`); in presentation mode, what of them the readouts can show.
     #[serde(default)]
     pub open: Vec<String>,
+    /// The compare variants beside the step's scene, as `--compare` takes
+    /// them ("none+cubic": unshaped on the cubic model, a ghost of it);
+    /// none: the sandbox's default (the unshaped run, if shaped).
+    #[serde(default)]
+    pub compare: Vec<String>,
 }
 
 /// A lesson as its file says.

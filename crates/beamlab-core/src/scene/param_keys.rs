@@ -35,6 +35,10 @@ pub fn model_key(p: Param) -> &'static str {
         Param::Nonlinear => "model.nonlinear",
         Param::NonlinearModes => "model.nonlinear_modes",
         Param::Dt => "sim.dt",
+        Param::Kind => "model.kind",
+        Param::Segments => "model.segments",
+        Param::TorsionStiffness => "beam.gj",
+        Param::TwistInertia => "beam.section",
     }
 }
 

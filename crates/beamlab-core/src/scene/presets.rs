@@ -67,6 +67,36 @@ pub fn controller_edits(kind: &str) -> Option<Vec<Edit>> {
     Some(edits)
 }
 
+/// The models a compare variant may run on: the linear model (planar for a
+/// planar scene, else spatial), the cubic one (spatial, `model.nonlinear`),
+/// and the exact beam.
+pub const MODEL_CHOICES: [&str; 3] = ["linear", "cubic", "exact"];
+
+/// The edits that put a scene of kind `kind` on the model `choice` (one of
+/// [`MODEL_CHOICES`]), every other setting kept; None for an unknown one.
+pub fn model_edits(choice: &str, kind: crate::model::ModelKind) -> Option<Vec<Edit>> {
+    let linear_kind = if kind == crate::model::ModelKind::Planar {
+        "\"planar\""
+    } else {
+        "\"spatial\""
+    };
+    Some(match choice {
+        "linear" => vec![
+            Edit::set("model.kind", linear_kind),
+            Edit::remove("model.nonlinear"),
+        ],
+        "cubic" => vec![
+            Edit::set("model.kind", "\"spatial\""),
+            Edit::set("model.nonlinear", "true"),
+        ],
+        "exact" => vec![
+            Edit::set("model.kind", "\"exact\""),
+            Edit::remove("model.nonlinear"),
+        ],
+        _ => return None,
+    })
+}
+
 /// The edits that switch tip-rate feedback (pd+srf) to another beam sensor:
 /// a gain per unit of the other sensor's signal would mean something else,
 /// so each sensor starts from a stable one (10 N·s/m on the tip's rate,

@@ -141,7 +141,6 @@ pub fn resolve(
     let true_tip_mass = bp.true_tip_mass_kg;
     let hub_params = hub(&cx, f)?;
     let (disturbance, tip_force) = disturbance(&cx, f)?;
-
     let (kind, gravity, nonlinear, nl_modes, freq_error) = model_form(&cx, f)?;
     // the physics runs on the true beam; the shaper's design undoes this
     // (`Scene::design_params`)
@@ -153,6 +152,8 @@ pub fn resolve(
             ei_x_n_m2: ei_x * true_scale,
             ei_y_n_m2: ei_y * true_scale,
             tip_mass_kg: true_tip_mass.unwrap_or(tip_mass),
+            torsion_gj_n_m2: bp.torsion_gj_n_m2 * true_scale,
+            twist_inertia_kg_m: bp.twist_inertia_kg_m,
             modes: bp.modes,
             damping: bp.damping,
         },
@@ -161,6 +162,7 @@ pub fn resolve(
         gravity,
         nonlinear,
         nonlinear_modes: nl_modes,
+        segments: segments_of(&cx, f)?,
         disturbance,
         tip_force,
         design_beam: None,
@@ -192,7 +194,6 @@ pub fn resolve(
 
     let motion = resolve_motion(&cx, f)?;
     let shaper = resolve_shaper(&cx, f)?;
-
     let (duration_s, dt_s, output_dt_s) = run_times(&cx, f, &motion, &params)?;
     let view = view_spec(&cx, f, length)?;
     let mut scene = Scene {
@@ -223,6 +224,17 @@ pub fn resolve(
     Ok(scene)
 }
 
+/// `model.segments`: the exact model's links.
+fn segments_of(cx: &Ctx, f: &SceneFile) -> Result<usize, SceneError> {
+    use crate::model::params::{DEFAULT_SEGMENTS, SEGMENTS_RANGE};
+    let n = f.model.segments.unwrap_or(DEFAULT_SEGMENTS as i64);
+    let (lo, hi) = SEGMENTS_RANGE;
+    if !(lo as i64..=hi as i64).contains(&n) {
+        return Err(cx.invalid("model.segments", n, format!("an integer in {lo}..={hi}")));
+    }
+    Ok(n as usize)
+}
+
 /// `[model]` and `beam.freq_error`: the model's kind, gravity, whether it is
 /// nonlinear and on how many modes, and the true beam's mistune.
 fn model_form(
@@ -233,7 +245,10 @@ fn model_form(
     let kind = match m.kind.as_deref().unwrap_or("planar") {
         "planar" => ModelKind::Planar,
         "spatial" => ModelKind::Spatial,
-        other => return Err(cx.invalid("model.kind", other, "\"planar\" or \"spatial\"")),
+        "exact" => ModelKind::Exact,
+        other => {
+            return Err(cx.invalid("model.kind", other, "\"planar\", \"spatial\" or \"exact\""));
+        }
     };
     let gravity = match m.gravity.as_deref().unwrap_or("off") {
         "off" => Gravity::Off,

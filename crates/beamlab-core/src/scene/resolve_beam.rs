@@ -30,6 +30,8 @@ pub(crate) struct BeamPart {
     pub section: Section,
     pub ei_x_n_m2: f64,
     pub ei_y_n_m2: f64,
+    pub torsion_gj_n_m2: f64,
+    pub twist_inertia_kg_m: f64,
     pub linear_density_kg_m: f64,
     pub damping: Damping,
     pub tip_mass_kg: f64,
@@ -54,6 +56,8 @@ pub(crate) fn beam(cx: &Ctx, f: &SceneFile) -> Result<BeamPart, SceneError> {
     let section = section.unwrap_or(Section::Circle {
         diameter_m: length / 60.0,
     });
+    let (gj, twist_inertia) = torsion(section, ei_x, rho);
+    let gj = cx.positive("beam.gj", b.gj, gj)?;
     let damping = damping_of(cx, b)?;
     let tip_mass = cx.number("beam.tip_mass", b.tip_mass)?;
     let true_tip_mass = match b.true_tip_mass {
@@ -67,12 +71,46 @@ pub(crate) fn beam(cx: &Ctx, f: &SceneFile) -> Result<BeamPart, SceneError> {
         section,
         ei_x_n_m2: ei_x,
         ei_y_n_m2: ei_y,
+        torsion_gj_n_m2: gj,
+        twist_inertia_kg_m: twist_inertia,
         linear_density_kg_m: rho,
         damping,
         tip_mass_kg: tip_mass,
         true_tip_mass_kg: true_tip_mass,
         initial_tip_deflection_m,
     })
+}
+
+/// Poisson's ratio assumed for the torsional rigidity (G = E / 2(1 + ν)).
+pub const POISSON_RATIO: f64 = 0.3;
+
+/// The section's torsional rigidity GJ (N·m²) and rotary inertia per length
+/// about the axis ρI_p (kg·m), with E taken from EI along X and the
+/// section's own second moment (so a scene that gives EI directly gets the
+/// same G as one that names a material). A rectangle's J is the thin-wall
+/// series of Roark (t ≤ w): J = w t³ [1/3 − 0.21 (t/w)(1 − (t/w)⁴/12)].
+pub fn torsion(section: Section, ei_x_n_m2: f64, linear_density_kg_m: f64) -> (f64, f64) {
+    let (ix, ip_per_area, j) = match section {
+        Section::Rectangle {
+            width_m: w,
+            thickness_m: t,
+        } => {
+            let (a, b) = (w.max(t), w.min(t));
+            let r = b / a;
+            (
+                w * t.powi(3) / 12.0,
+                (w * w + t * t) / 12.0,
+                a * b.powi(3) * (1.0 / 3.0 - 0.21 * r * (1.0 - r.powi(4) / 12.0)),
+            )
+        }
+        Section::Circle { diameter_m: d } => {
+            let i = std::f64::consts::PI * d.powi(4) / 64.0;
+            (i, d * d / 8.0, 2.0 * i)
+        }
+    };
+    let e = ei_x_n_m2 / ix;
+    let g = e / (2.0 * (1.0 + POISSON_RATIO));
+    (g * j, linear_density_kg_m * ip_per_area)
 }
 
 /// `beam.section`, if given.

@@ -180,6 +180,7 @@ pub const KEYS: &[Key] = &[
     k("beam.linear_density", Number, "kg/m", Is("0.2"), R.density, "", "mass per length ρ (or from beam.section and beam.material)").labelled("ρ (mass / length)"),
     k("beam.ei_x", Number, "N·m²", Is("0.332714"), R.stiffness, "", "bending rigidity for deflection along X (or from beam.section and beam.material)").labelled("EI along X"),
     k("beam.ei_y", Number, "N·m²", Derived("beam.ei_x (a circle), the section's other axis (a rectangle)"), R.stiffness, "", "bending rigidity for deflection along Y").labelled("EI along Y"),
+    k("beam.gj", Number, "N·m²", Derived("the section's, with ν = 0.3 (G = E/2.6)"), R.stiffness, "model.kind = \"exact\"", "torsional rigidity GJ").labelled("GJ (torsion)"),
     k("beam.tip_mass", Number, "kg", Is("0.0"), R.tip_mass, "", "a point mass at the tip (its rotary inertia neglected); the payload the shaper is designed for"),
     k("beam.true_tip_mass", Number, "kg", Derived("beam.tip_mass"), R.tip_mass, "", "the payload the beam really carries, when it differs from the design's"),
     k("beam.freq_error", Number, "", Is("0.0"), Within(-0.5, 1.0), "", "the true beam's frequencies over the design's, minus 1 (EI × (1 + e)²): a mistuned shaper or controller"),
@@ -231,9 +232,10 @@ pub const KEYS: &[Key] = &[
     k("disturbance.tip_force", Form::NumberOrPair, "N", Derived("none (a knock or a step force is required)"), Within(-100.0, 100.0), "disturbance", "a step force on the tip from `at` on, along X or [x, y]"),
     k("disturbance.at", Number, "s", Is("0.0"), NonNegative, "disturbance", "when the knock lands and the force starts"),
     // [model]
-    k("model.kind", Choice(&["planar", "spatial"]), "", Is("\"planar\""), Any, "", "bending along X only, or the coupled 3D model (X, Y, axial shortening)").labelled("model"),
+    k("model.kind", Choice(&["planar", "spatial", "exact"]), "", Is("\"planar\""), Any, "", "bending along X only, the coupled 3D model (X, Y, axial shortening), or the geometrically exact beam (any deflection, with twist)").labelled("model"),
     k("model.gravity", Choice(&["off", "hanging", "upright"]), "", Is("\"off\""), Any, "", "gravity along the beam: none, hanging below the hub, or standing on it"),
     k("model.nonlinear", Bool, "", Is("false"), Any, "model.kind = \"spatial\", hub.drive = \"position\"", "the cubic inextensional coupling"),
+    k("model.segments", Integer, "", Is("24"), Within(4.0, 400.0), "model.kind = \"exact\"", "the exact model's links, at least beam.modes (docs/exact.md: 10 give f1 to 0.1 %, 24 mode 3 to 1 %)").labelled("links"),
     k("model.nonlinear_modes", Integer, "", Is("3"), Within(1.0, 6.0), "model.nonlinear = true", "modes per direction that carry the cubic terms"),
     // [motion]
     k("motion.kind", Choice(MOTION_KINDS), "", Is("\"hold\""), Any, "", "what the hub's command does"),

@@ -150,6 +150,31 @@ fn what_the_lessons_say_is_what_the_model_does() {
     let s4 = run(3);
     assert!((s4.residual_m * 1e3 - 6.6).abs() < 0.05, "{s4:?}");
     assert!((s4.settling_s.unwrap() - 0.26).abs() < 0.005, "{s4:?}");
+    // 11. large deflections: the exact tip at 48.4, 134.4 and 270.8 mm; the
+    // cubic one at 48.3 and 134.6 mm, leaving its range at 0.269 s in step
+    // 3; the linear one at 48.5 and 138.6 mm
+    let large = by("11.");
+    let peak = |k: usize, extra: &[&str]| {
+        let mut set = large.steps[k].set.clone();
+        set.extend(extra.iter().map(|e| e.to_string()));
+        let s = beamlab_core::scene::load(&large.scene_path(), &set).unwrap();
+        evaluate(&s).map(|(_, m)| m.peak_m * 1e3)
+    };
+    let cubic = ["model.kind=spatial", "model.nonlinear=true"];
+    for (k, exact, cub, lin) in [(0, 48.4, 48.3, 48.5), (1, 134.4, 134.6, 138.6)] {
+        assert!((peak(k, &[]).unwrap() - exact).abs() < 0.05, "step {k}");
+        assert!(
+            (peak(k, &cubic).unwrap() - cub).abs() < 0.05,
+            "step {k} cubic"
+        );
+        assert!(
+            (peak(k, &["model.kind=planar"]).unwrap() - lin).abs() < 0.05,
+            "step {k} linear"
+        );
+    }
+    assert!((peak(2, &[]).unwrap() - 270.8).abs() < 0.05);
+    let left = peak(2, &cubic).unwrap_err().to_string();
+    assert!(left.contains("left its range at t = 0.2690 s"), "{left}");
     // 5. the strip rings at 3.4 Hz one way and 116 Hz the other
     let s = by("5.");
     let modes = natural_modes(&s.step_scene(0).unwrap().params).unwrap();

@@ -25,3 +25,4 @@ mod tip_force;
 mod video;
 // the independent camera the video tests film with
 mod camera;
+mod exact;

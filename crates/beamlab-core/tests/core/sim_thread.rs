@@ -119,7 +119,8 @@ fn commands_in_snapshots_out() {
 
 #[test]
 fn a_divergence_is_an_error_not_a_crash() {
-    // a 3 m hub jump in 50 ms drives the cubic model far beyond its validity
+    // a 3 m hub jump in 50 ms drives the cubic model far out of its range,
+    // which the error says in those words
     let s = scene(
         concat!(
             env!("CARGO_MANIFEST_DIR"),
@@ -131,7 +132,10 @@ fn a_divergence_is_an_error_not_a_crash() {
     assert!(t.send(SimCommand::Seek(2.0)));
     let failed = wait(&t, |s| s.error.is_some());
     let e = failed.error.clone().unwrap();
-    assert!(e.contains("diverged") || e.contains("exceeds"), "{e}");
+    assert!(
+        e.contains("left its range") && e.contains("model.kind = \"exact\""),
+        "{e}"
+    );
     assert!(!failed.playing);
     // the thread is alive: a gentler scene runs
     assert!(t.send(SimCommand::Load(Box::new(Program::of(scene(

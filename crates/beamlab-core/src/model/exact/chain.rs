@@ -1,0 +1,591 @@
+//! The exact beam's kinematics: a chain of rigid links whose joint rotations
+//! follow a Galerkin expansion of the curvature field.
+//!
+//! The beam is cut into S links of length h = L/S. Link j is straight,
+//! centred at s = (j + ½)h; its orientation is the clamp's rotated by three
+//! joints per link, about the body's Y (bending along X), X (bending along Y)
+//! and Z (twist). Each joint angle is linear in the coordinates: the curvature
+//! κ(s) = Σ qₖ Bₖ(s) integrated over the joint's stretch of the beam, so the
+//! angles are exact integrals of the mode shapes' slopes (φ′) and of the twist
+//! shapes, and a link's angle in the small-amplitude limit is φ′ at its centre
+//! exactly. Links never stretch, so the beam is inextensible by construction;
+//! the only approximation in the geometry is the links' straightness, O(h²).
+//!
+//! One sweep from the clamp to the tip gives, for a state (q, q̇) and a
+//! uniform acceleration field (gravity less the hub's acceleration): the
+//! momentum M(q)q̇, the kinetic energy's gradient ∂T/∂q at fixed q̇, the field's
+//! generalised force and the tip's Jacobian; and, when asked, the mass matrix.
+//! Each joint is a revolute axis u in space, so a point p after it moves by
+//! u × (p − o) per radian (o the joint's node): running sums Aₖ = Σβuₖ and
+//! Bₖ = Σβ u × o make every Jacobian column Aₖ × p − Bₖ, O(S·N) per sweep.
+
+pub(super) type V3 = [f64; 3];
+
+pub(super) fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+pub(super) fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+pub(super) fn axpy(y: &mut V3, a: f64, x: V3) {
+    y[0] += a * x[0];
+    y[1] += a * x[1];
+    y[2] += a * x[2];
+}
+
+pub(super) fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+pub(super) fn scale(a: f64, x: V3) -> V3 {
+    [a * x[0], a * x[1], a * x[2]]
+}
+
+/// Which coordinates a joint's angle depends on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    /// Bending along X (rotation about the body's Y axis).
+    BendX,
+    /// Bending along Y (rotation about the body's X axis, sign reversed).
+    BendY,
+    /// Twist (rotation about the beam's axis).
+    Twist,
+}
+
+/// The chain's fixed geometry: links, joints and how the angles follow q.
+#[derive(Debug, Clone)]
+pub struct Chain {
+    /// Links S.
+    pub links: usize,
+    /// Link length h (m).
+    pub link_m: f64,
+    /// Bending coordinates per direction.
+    pub n_bend: usize,
+    /// Twist coordinates.
+    pub n_twist: usize,
+    /// Mass of one link (kg), at its centre.
+    pub link_mass_kg: f64,
+    /// Rotary inertia of one link about its own axis (kg·m²).
+    pub link_twist_inertia_kg_m2: f64,
+    /// The tip's point mass (kg).
+    pub tip_mass_kg: f64,
+    /// Joint angle per coordinate: per link, n_bend (about Y, for the X
+    /// group), n_bend (about X, Y group) then n_twist values.
+    pub(super) beta: Vec<f64>,
+}
+
+/// Output of one sweep, and its scratch.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// M(q) q̇: the momentum conjugate to q.
+    pub momentum: Vec<f64>,
+    /// ∂T/∂q at fixed q̇.
+    pub dt_dq: Vec<f64>,
+    /// The generalised force of the uniform field and of the tip force.
+    pub load: Vec<f64>,
+    /// The tip's position relative to the clamp (m), z along the beam.
+    pub tip_m: V3,
+    /// The tip's velocity relative to the clamp (m/s).
+    pub tip_vel_m_s: V3,
+    /// Kinetic energy relative to the clamp (J).
+    pub kinetic_j: f64,
+    /// Σ m p: the masses' first moment about the clamp (kg·m).
+    pub first_moment_kg_m: V3,
+    /// Σ m ṗ: the linear momentum relative to the clamp (kg·m/s).
+    pub linear_momentum_kg_m_s: V3,
+    /// The largest joint angle (rad) and the link it turns.
+    pub max_joint_rad: (f64, usize),
+    // per joint: axis, angular velocity after it; per link: node, its
+    // velocity, centre, centre's velocity, tangent, spin
+    pub(super) u: Vec<V3>,
+    pub(super) omega: Vec<V3>,
+    pub(super) node: Vec<V3>,
+    pub(super) node_dot: Vec<V3>,
+    pub(super) centre: Vec<V3>,
+    pub(super) centre_dot: Vec<V3>,
+    pub(super) tangent: Vec<V3>,
+    pub(super) spin: Vec<f64>,
+}
+
+impl Sweep {
+    /// Scratch for a chain of `links` links and `nq` coordinates.
+    pub fn new(links: usize, nq: usize) -> Self {
+        Self {
+            momentum: vec![0.0; nq],
+            dt_dq: vec![0.0; nq],
+            load: vec![0.0; nq],
+            tip_m: [0.0; 3],
+            tip_vel_m_s: [0.0; 3],
+            kinetic_j: 0.0,
+            first_moment_kg_m: [0.0; 3],
+            linear_momentum_kg_m_s: [0.0; 3],
+            max_joint_rad: (0.0, 0),
+            u: vec![[0.0; 3]; 3 * links],
+            omega: vec![[0.0; 3]; 3 * links],
+            node: vec![[0.0; 3]; links],
+            node_dot: vec![[0.0; 3]; links],
+            centre: vec![[0.0; 3]; links],
+            centre_dot: vec![[0.0; 3]; links],
+            tangent: vec![[0.0; 3]; links],
+            spin: vec![0.0; links],
+        }
+    }
+}
+
+impl Sweep {
+    /// Records link `j` (mass `m`, length `h`) starting at the node `r`
+    /// moving at `r_dot`, along `t` turning at ω × t = `wxt`, its centre's
+    /// kinetic energy, and moves the node to the link's end.
+    pub(super) fn link(
+        &mut self,
+        j: usize,
+        h: f64,
+        m: f64,
+        (r, r_dot): (&mut V3, &mut V3),
+        t: V3,
+        wxt: V3,
+    ) {
+        self.node[j] = *r;
+        self.node_dot[j] = *r_dot;
+        self.centre[j] = add(*r, scale(0.5 * h, t));
+        self.centre_dot[j] = add(*r_dot, scale(0.5 * h, wxt));
+        self.kinetic_j += 0.5 * m * dot(self.centre_dot[j], self.centre_dot[j]);
+        *r = add(*r, scale(h, t));
+        *r_dot = add(*r_dot, scale(h, wxt));
+    }
+
+    /// Records the tip (its mass `mt`) at the chain's end.
+    pub(super) fn tip(&mut self, mt: f64, r: V3, r_dot: V3) {
+        self.tip_m = r;
+        self.tip_vel_m_s = r_dot;
+        self.kinetic_j += 0.5 * mt * dot(r_dot, r_dot);
+    }
+}
+
+/// Scratch for the mass matrix: the running axis sums per coordinate.
+#[derive(Debug, Clone)]
+pub struct MassScratch {
+    /// The mass matrix, row-major with stride nq, the active block filled.
+    pub mass: Vec<f64>,
+    /// The tip's position (m), on the way.
+    pub tip_m: V3,
+    /// Σ m p (kg·m), on the way.
+    pub first_moment_kg_m: V3,
+    /// The largest joint angle (rad) and its link, on the way.
+    pub max_joint_rad: (f64, usize),
+    pub(super) a: Vec<V3>,
+    pub(super) b: Vec<V3>,
+    pub(super) jc: Vec<V3>,
+    pub(super) f: Vec<f64>,
+}
+
+impl MassScratch {
+    /// Scratch for `nq` coordinates.
+    pub fn new(nq: usize) -> Self {
+        Self {
+            mass: vec![0.0; nq * nq],
+            tip_m: [0.0; 3],
+            first_moment_kg_m: [0.0; 3],
+            max_joint_rad: (0.0, 0),
+            a: vec![[0.0; 3]; nq],
+            b: vec![[0.0; 3]; nq],
+            jc: vec![[0.0; 3]; nq],
+            f: vec![0.0; nq],
+        }
+    }
+}
+
+/// Rotates the columns of `q` (a frame, columns the body axes in space) about
+/// its own axis `axis` by `angle`: Q ← Q·R_axis(angle).
+fn turn(q: &mut [V3; 3], axis: usize, angle: f64) {
+    let (s, c) = angle.sin_cos();
+    let (i, j) = match axis {
+        0 => (1, 2),
+        1 => (2, 0),
+        _ => (0, 1),
+    };
+    let (ci, cj) = (q[i], q[j]);
+    q[i] = add(scale(c, ci), scale(s, cj));
+    q[j] = add(scale(-s, ci), scale(c, cj));
+}
+
+impl Chain {
+    /// The chain of `links` links on a beam of `length_m` whose bending
+    /// coordinates follow the slopes `slope(r, s)` of n_bend mode shapes and
+    /// whose twist follows `twist(i, s)` (angle per unit coordinate).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        length_m: f64,
+        links: usize,
+        n_bend: usize,
+        n_twist: usize,
+        linear_density_kg_m: f64,
+        twist_inertia_kg_m: f64,
+        tip_mass_kg: f64,
+        slope: impl Fn(usize, f64) -> f64,
+        twist: impl Fn(usize, f64) -> f64,
+    ) -> Self {
+        let h = length_m / links as f64;
+        let per = 2 * n_bend + n_twist;
+        let mut beta = Vec::with_capacity(links * per);
+        for j in 0..links {
+            let a = if j == 0 { 0.0 } else { (j as f64 - 0.5) * h };
+            let b = (j as f64 + 0.5) * h;
+            for r in 0..n_bend {
+                beta.push(slope(r, b) - slope(r, a));
+            }
+            for r in 0..n_bend {
+                // deflection along +Y is a turn about −X
+                beta.push(-(slope(r, b) - slope(r, a)));
+            }
+            for i in 0..n_twist {
+                beta.push(twist(i, b) - twist(i, a));
+            }
+        }
+        Self {
+            links,
+            link_m: h,
+            n_bend,
+            n_twist,
+            link_mass_kg: linear_density_kg_m * h,
+            link_twist_inertia_kg_m2: twist_inertia_kg_m * h,
+            tip_mass_kg,
+            beta,
+        }
+    }
+
+    /// Coordinates in all: X bending, Y bending, twist.
+    pub fn nq(&self) -> usize {
+        2 * self.n_bend + self.n_twist
+    }
+
+    /// The joints of one link in order: (body axis, first coordinate, count).
+    fn joints(&self, spatial: bool) -> &'static [(usize, Group)] {
+        const ALL: [(usize, Group); 3] = [(1, Group::BendX), (0, Group::BendY), (2, Group::Twist)];
+        if spatial { &ALL } else { &ALL[..1] }
+    }
+
+    fn group_range(&self, g: Group) -> (usize, usize) {
+        let n = self.n_bend;
+        match g {
+            Group::BendX => (0, n),
+            Group::BendY => (n, n),
+            Group::Twist => (2 * n, self.n_twist),
+        }
+    }
+
+    /// Coordinates the sweep touches: X bending only (planar), or all.
+    pub fn active(&self, spatial: bool) -> usize {
+        if spatial { self.nq() } else { self.n_bend }
+    }
+
+    /// The nodes for `q`, for drawing: `out` gets S + 1 positions (m) from
+    /// the clamp to the tip, `frames` (if given) each link's frame.
+    pub fn nodes_into(
+        &self,
+        q: &[f64],
+        spatial: bool,
+        out: &mut Vec<V3>,
+        mut frames: Option<&mut Vec<[V3; 3]>>,
+    ) {
+        out.clear();
+        if let Some(f) = frames.as_deref_mut() {
+            f.clear();
+        }
+        let per = self.nq();
+        let mut frame = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let mut r = [0.0; 3];
+        out.push(r);
+        for j in 0..self.links {
+            let row = &self.beta[j * per..(j + 1) * per];
+            for &(axis, g) in self.joints(spatial) {
+                let (k0, n) = self.group_range(g);
+                let th: f64 = (0..n).map(|i| row[k0 + i] * q[k0 + i]).sum();
+                turn(&mut frame, axis, th);
+            }
+            if let Some(f) = frames.as_deref_mut() {
+                f.push(frame);
+            }
+            axpy(&mut r, self.link_m, frame[2]);
+            out.push(r);
+        }
+    }
+
+    /// The joint angle and rate of one joint: β·q and β·q̇ over its group.
+    fn angle(&self, row: &[f64], g: Group, q: &[f64], v: &[f64]) -> (f64, f64, usize, usize) {
+        let (k0, n) = self.group_range(g);
+        let (mut th, mut th_dot) = (0.0, 0.0);
+        for i in 0..n {
+            th += row[k0 + i] * q[k0 + i];
+            th_dot += row[k0 + i] * v[k0 + i];
+        }
+        (th, th_dot, k0, n)
+    }
+
+    /// One sweep at (q, q̇) in the uniform field `field_m_s2` (gravity less
+    /// the hub's acceleration, in the clamp's frame) with `tip_force_n` on
+    /// the tip. Forward from the clamp: the joints' axes and the links'
+    /// motion. Back from the tip: the outboard mass's momentum P, angular
+    /// momentum H, first moment and weight, from which each joint's
+    /// momentum, ∂T/∂θ and load follow in O(1) (docs/exact.md §2), then
+    /// spread over the coordinates by β.
+    pub fn sweep(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        field_m_s2: V3,
+        tip_force_n: V3,
+        spatial: bool,
+        out: &mut Sweep,
+    ) {
+        if !spatial {
+            return self.sweep_planar(q, v, field_m_s2, tip_force_n, out);
+        }
+        let nk = self.active(spatial);
+        let per = self.nq();
+        let joints = self.joints(spatial);
+        let (m, ct, h) = (
+            self.link_mass_kg,
+            self.link_twist_inertia_kg_m2,
+            self.link_m,
+        );
+        let mut frame = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let (mut r, mut r_dot, mut omega) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+        out.kinetic_j = 0.0;
+        out.max_joint_rad = (0.0, 0);
+        for j in 0..self.links {
+            let row = &self.beta[j * per..(j + 1) * per];
+            let mut turned = 0.0f64;
+            for (ji, &(axis, g)) in joints.iter().enumerate() {
+                let (th, th_dot, _, _) = self.angle(row, g, q, v);
+                turned = turned.max(th.abs());
+                out.u[3 * j + ji] = frame[axis];
+                axpy(&mut omega, th_dot, frame[axis]);
+                out.omega[3 * j + ji] = omega;
+                turn(&mut frame, axis, th);
+            }
+            if turned > out.max_joint_rad.0 {
+                out.max_joint_rad = (turned, j);
+            }
+            let t = frame[2];
+            out.tangent[j] = t;
+            out.spin[j] = dot(omega, t);
+            out.kinetic_j += 0.5 * ct * out.spin[j] * out.spin[j];
+            out.link(j, h, m, (&mut r, &mut r_dot), t, cross(omega, t));
+        }
+        let mt = self.tip_mass_kg;
+        out.tip(mt, r, r_dot);
+        // back from the tip: what lies outboard of each joint
+        let (mut mass, mut moment, mut p, mut hm) = (
+            mt,
+            scale(mt, r),
+            scale(mt, r_dot),
+            scale(mt, cross(r, r_dot)),
+        );
+        // the tip force's moment about the clamp, r × F, and F
+        let f_moment = cross(r, tip_force_n);
+        for k in 0..nk {
+            out.momentum[k] = 0.0;
+            out.dt_dq[k] = 0.0;
+            out.load[k] = 0.0;
+        }
+        for j in (0..self.links).rev() {
+            let (c, c_dot, t) = (out.centre[j], out.centre_dot[j], out.tangent[j]);
+            mass += m;
+            axpy(&mut moment, m, c);
+            axpy(&mut p, m, c_dot);
+            hm = add(
+                hm,
+                add(scale(m, cross(c, c_dot)), scale(ct * out.spin[j], t)),
+            );
+            let (o, o_dot) = (out.node[j], out.node_dot[j]);
+            // angular momentum about the node, and the loads' moment there
+            let l = add(hm, scale(-1.0, cross(o, p)));
+            let weight = cross(add(moment, scale(-mass, o)), field_m_s2);
+            let push = add(f_moment, scale(-1.0, cross(o, tip_force_n)));
+            let odp = cross(o_dot, p);
+            let row = &self.beta[j * per..(j + 1) * per];
+            for (ji, &(_, g)) in joints.iter().enumerate() {
+                let (u, w) = (out.u[3 * j + ji], out.omega[3 * j + ji]);
+                let pi = dot(u, l);
+                let dtheta = dot(cross(w, u), l) - dot(u, odp);
+                let tau = dot(u, add(weight, push));
+                let (k0, n) = self.group_range(g);
+                for i in 0..n {
+                    let bt = row[k0 + i];
+                    out.momentum[k0 + i] += bt * pi;
+                    out.dt_dq[k0 + i] += bt * dtheta;
+                    out.load[k0 + i] += bt * tau;
+                }
+            }
+        }
+        out.first_moment_kg_m = moment;
+        out.linear_momentum_kg_m_s = p;
+    }
+
+    /// The mass matrix M(q) over the active coordinates into `out.mass`
+    /// (row-major, stride nq): Σ m JᵀJ over the links' centres and the tip,
+    /// plus the links' spin, each Jacobian column Aₖ × p − Bₖ.
+    pub fn mass_into(&self, q: &[f64], spatial: bool, out: &mut MassScratch) {
+        if !spatial {
+            return self.mass_planar(q, out);
+        }
+        let nk = self.active(spatial);
+        let (per, stride) = (self.nq(), self.nq());
+        let (m, ct, h) = (
+            self.link_mass_kg,
+            self.link_twist_inertia_kg_m2,
+            self.link_m,
+        );
+        for k in 0..nk {
+            out.a[k] = [0.0; 3];
+            out.b[k] = [0.0; 3];
+        }
+        out.mass.fill(0.0);
+        out.first_moment_kg_m = [0.0; 3];
+        out.max_joint_rad = (0.0, 0);
+        let mut frame = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let mut r = [0.0; 3];
+        for j in 0..self.links {
+            let row = &self.beta[j * per..(j + 1) * per];
+            let mut turned = 0.0f64;
+            for &(axis, g) in self.joints(spatial) {
+                let (th, _, k0, n) = self.angle(row, g, q, q);
+                turned = turned.max(th.abs());
+                let u = frame[axis];
+                let uxo = cross(u, r);
+                for i in 0..n {
+                    axpy(&mut out.a[k0 + i], row[k0 + i], u);
+                    axpy(&mut out.b[k0 + i], row[k0 + i], uxo);
+                }
+                turn(&mut frame, axis, th);
+            }
+            if turned > out.max_joint_rad.0 {
+                out.max_joint_rad = (turned, j);
+            }
+            let t = frame[2];
+            let c = add(r, scale(0.5 * h, t));
+            axpy(&mut out.first_moment_kg_m, m, c);
+            for k in 0..nk {
+                out.jc[k] = add(cross(out.a[k], c), scale(-1.0, out.b[k]));
+                out.f[k] = dot(out.a[k], t);
+            }
+            for k in 0..nk {
+                for l in k..nk {
+                    out.mass[k * stride + l] +=
+                        m * dot(out.jc[k], out.jc[l]) + ct * out.f[k] * out.f[l];
+                }
+            }
+            r = add(r, scale(h, t));
+        }
+        let mt = self.tip_mass_kg;
+        axpy(&mut out.first_moment_kg_m, mt, r);
+        out.tip_m = r;
+        for k in 0..nk {
+            out.jc[k] = add(cross(out.a[k], r), scale(-1.0, out.b[k]));
+        }
+        for k in 0..nk {
+            for l in k..nk {
+                out.mass[k * stride + l] += mt * dot(out.jc[k], out.jc[l]);
+                out.mass[l * stride + k] = out.mass[k * stride + l];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain whose bending follows slopes s, s², s³ (any smooth field
+    /// serves) and twist sin(s).
+    fn chain() -> Chain {
+        let slope = |r: usize, s: f64| s.powi(r as i32 + 1);
+        let twist = |i: usize, s: f64| ((i + 1) as f64 * s).sin();
+        Chain::new(0.5, 9, 3, 2, 0.3, 1e-4, 0.05, slope, twist)
+    }
+
+    #[test]
+    fn the_planar_sweep_is_the_spatial_one_on_a_planar_state() {
+        let c = chain();
+        let nq = c.nq();
+        let mut q = vec![0.0; nq];
+        let mut v = vec![0.0; nq];
+        q[..3].copy_from_slice(&[0.9, -0.4, 0.3]);
+        v[..3].copy_from_slice(&[1.5, 0.7, -2.0]);
+        let field = [3.0, 0.0, -9.81];
+        let push = [0.2, 0.0, 0.1];
+        let (mut a, mut b) = (Sweep::new(9, nq), Sweep::new(9, nq));
+        c.sweep(&q, &v, field, push, false, &mut a);
+        c.sweep(&q, &v, field, push, true, &mut b);
+        for k in 0..3 {
+            for (x, y) in [
+                (a.momentum[k], b.momentum[k]),
+                (a.dt_dq[k], b.dt_dq[k]),
+                (a.load[k], b.load[k]),
+            ] {
+                assert!((x - y).abs() < 1e-12 * (1.0 + y.abs()), "{x} against {y}");
+            }
+        }
+        // out of the plane, the forces vanish: the planar state stays planar
+        for k in 3..nq {
+            assert!(
+                b.dt_dq[k].abs() < 1e-12 && b.load[k].abs() < 1e-12 && b.momentum[k].abs() < 1e-12
+            );
+        }
+        assert!((a.kinetic_j - b.kinetic_j).abs() < 1e-14);
+        let (mut ma, mut mb) = (MassScratch::new(nq), MassScratch::new(nq));
+        c.mass_into(&q, false, &mut ma);
+        c.mass_into(&q, true, &mut mb);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((ma.mass[i * nq + j] - mb.mass[i * nq + j]).abs() < 1e-14);
+            }
+        }
+        // and M q̇ from the matrix is the sweep's momentum
+        for i in 0..nq {
+            let mv: f64 = (0..nq).map(|j| mb.mass[i * nq + j] * v[j]).sum();
+            assert!(
+                (mv - b.momentum[i]).abs() < 1e-13,
+                "row {i}: {mv} against {}",
+                b.momentum[i]
+            );
+        }
+    }
+
+    #[test]
+    fn the_kinetic_gradient_is_the_derivative_of_the_kinetic_energy() {
+        // ∂T/∂q at fixed q̇, against central differences of T, in 3D
+        let c = chain();
+        let nq = c.nq();
+        let q: Vec<f64> = (0..nq)
+            .map(|i| 0.3 * ((i * 7 % 5) as f64 - 2.0) / 2.0)
+            .collect();
+        let v: Vec<f64> = (0..nq).map(|i| ((i * 3 % 4) as f64 - 1.5) * 0.8).collect();
+        let mut s = Sweep::new(9, nq);
+        c.sweep(&q, &v, [0.0; 3], [0.0; 3], true, &mut s);
+        let grad = s.dt_dq.clone();
+        let h = 1e-6;
+        for k in 0..nq {
+            let t = |d: f64| {
+                let mut qq = q.clone();
+                qq[k] += d;
+                let mut s = Sweep::new(9, nq);
+                c.sweep(&qq, &v, [0.0; 3], [0.0; 3], true, &mut s);
+                s.kinetic_j
+            };
+            let fd = (t(h) - t(-h)) / (2.0 * h);
+            assert!(
+                (fd - grad[k]).abs() < 1e-7 * (1.0 + fd.abs()),
+                "q{k}: {} against {fd}",
+                grad[k]
+            );
+        }
+    }
+}
