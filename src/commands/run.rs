@@ -16,12 +16,8 @@ use crate::failure::{BadInput, Failure};
 
 pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<(), Failure> {
     let (run, m) = evaluate(scene)?;
-    let peak = run
-        .samples
-        .iter()
-        .map(|s| s.tip_deflection_m[0].hypot(s.tip_deflection_m[1]))
-        .fold(0.0, f64::max);
-    if let Some(w) = beamlab::model::range::run_warning(&scene.params, peak) {
+    let tips = run.samples.iter().map(|s| s.tip_deflection_m);
+    if let Some(w) = beamlab::model::range::run_warning(&scene.params, tips) {
         eprintln!("warning: {w}");
     }
     if let Some(path) = csv {

@@ -418,13 +418,6 @@ impl Sandbox {
     /// (`model::range`), for the status line; none for the other models.
     pub(super) fn range_warning(&self, snap: &Snapshot) -> Option<String> {
         let params = &self.session.scene().params;
-        if !params.nonlinear {
-            return None;
-        }
-        let peak = snap
-            .history_points()
-            .map(|p| p.tip_deflection_m[0].hypot(p.tip_deflection_m[1]))
-            .fold(0.0, f64::max);
-        crate::model::range::run_warning(params, peak)
+        crate::model::range::run_warning(params, snap.history_points().map(|p| p.tip_deflection_m))
     }
 }

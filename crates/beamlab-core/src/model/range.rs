@@ -29,12 +29,20 @@ pub fn cubic_warning(tip_of_l: f64) -> Option<String> {
     })
 }
 
-/// The warning for a run of `params` whose largest tip deflection was
-/// `peak_tip_m` (m, across the axis), if its model is the cubic one and the
-/// tip went past the cubic model's range.
-pub fn run_warning(params: &super::ModelParams, peak_tip_m: f64) -> Option<String> {
+/// The warning for a run of `params` whose tip went through `tips_m`
+/// (relative to the hub, m; its largest excursion across the axis counts),
+/// if its model is the cubic one and the tip went past the cubic model's
+/// range.
+pub fn run_warning(
+    params: &super::ModelParams,
+    tips_m: impl IntoIterator<Item = [f64; 3]>,
+) -> Option<String> {
     if !params.nonlinear {
         return None;
     }
-    cubic_warning(peak_tip_m / params.beam.length_m)
+    let peak = tips_m
+        .into_iter()
+        .map(|t| t[0].hypot(t[1]))
+        .fold(0.0, f64::max);
+    cubic_warning(peak / params.beam.length_m)
 }
