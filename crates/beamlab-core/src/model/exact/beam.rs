@@ -194,16 +194,6 @@ impl ExactBeam {
         self.nq
     }
 
-    /// Links of the chain.
-    pub fn links(&self) -> usize {
-        self.chain.links
-    }
-
-    /// Whether the out-of-plane coordinates are stepped.
-    pub fn is_spatial(&self) -> bool {
-        self.spatial
-    }
-
     /// Straight and at rest, the bookkeeping cleared.
     pub fn reset(&mut self) {
         self.q.fill(0.0);
@@ -239,17 +229,6 @@ impl ExactBeam {
         }
         self.accel.fill(0.0);
         self.refresh_from_velocity()
-    }
-
-    /// The coordinates and rates of a group (as in [`ExactBeam::set_coordinates`]).
-    pub fn coordinates(&self, group: usize) -> (&[f64], &[f64]) {
-        let n = self.chain.n_bend;
-        let r = match group {
-            0 => 0..n,
-            1 => n..2 * n,
-            _ => 2 * n..self.nq,
-        };
-        (&self.q[r.clone()], &self.v[r])
     }
 
     /// A knock: the tip's momentum jumps by `impulse_n_s` (X, Y).
