@@ -2,7 +2,8 @@
 //! second, planar (a move along X: only the X coordinates step) and spatial
 //! (a diagonal move: both directions and twist), on the discretisation that
 //! gives f1 to 0.1 % (10 links: 7.4e-4; 6 modes per direction; docs/exact.md), with
-//! the implicit midpoint step at the sandbox's dt = 1 ms; and beside it, a
+//! the implicit midpoint step at the sandbox's dt = 1 ms and at 2 ms (where
+//! the discretisation as a whole still gives f1 to 0.1 %); and beside it, a
 //! straightforward explicit RK4 integration of the same chain at the largest
 //! step it is stable at (0.1 ms planar, 20 µs spatial: the twist's third
 //! shape at 1.2 kHz), timed over 0.1 simulated seconds. Targets: planar
@@ -37,22 +38,27 @@ fn inputs(to: [f64; 2], dt: f64, seconds: f64) -> Vec<HubInput> {
 }
 
 fn bench(c: &mut Criterion) {
-    let dt = 1e-3;
-    let mut g = c.benchmark_group("exact beam: 1 simulated s, implicit at 1 ms");
-    for (name, to) in [("planar", [0.1, 0.0]), ("spatial", [0.08, 0.06])] {
-        let inputs = inputs(to, dt, 1.0);
-        let mut m = BeamModel::new(&exact(), dt).unwrap();
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                m.reset(0.0, inputs[0]);
-                for i in &inputs[1..] {
-                    m.step(i).unwrap();
-                }
-                black_box(m.outputs())
-            })
-        });
+    // the sandbox's default step, and twice it: at 2 ms the midpoint rule
+    // adds (ω₁dt)²/12 = 1.7e-4 to f1's error, and with the links' 7.4e-4 it
+    // stays within 0.1 % (measured by the test
+    // `at_the_benchmarks_discretisation_f1_is_within_a_tenth_of_a_percent`)
+    for (label, dt) in [("1 ms", 1e-3), ("2 ms", 2e-3)] {
+        let mut g = c.benchmark_group(format!("exact beam: 1 simulated s, implicit at {label}"));
+        for (name, to) in [("planar", [0.1, 0.0]), ("spatial", [0.08, 0.06])] {
+            let inputs = inputs(to, dt, 1.0);
+            let mut m = BeamModel::new(&exact(), dt).unwrap();
+            g.bench_function(name, |b| {
+                b.iter(|| {
+                    m.reset(0.0, inputs[0]);
+                    for i in &inputs[1..] {
+                        m.step(i).unwrap();
+                    }
+                    black_box(m.outputs())
+                })
+            });
+        }
+        g.finish();
     }
-    g.finish();
     let mut g = c.benchmark_group("exact beam: 0.1 simulated s, explicit RK4 reference");
     g.sample_size(10);
     for (name, to, step) in [
@@ -60,7 +66,7 @@ fn bench(c: &mut Criterion) {
         ("spatial", [0.08, 0.06], 2e-5),
     ] {
         let inputs = inputs(to, step, 0.1);
-        let m = BeamModel::new(&exact(), dt).unwrap();
+        let m = BeamModel::new(&exact(), 1e-3).unwrap();
         let start = m.exact().unwrap().clone();
         g.bench_function(name, |b| {
             b.iter(|| {

@@ -103,6 +103,18 @@ fn step_loop_does_not_allocate() {
         "planar force drive, lqr on a noisy observer".into(),
         lqg.params,
     ));
+    // the exact beam on the same force-driven hubs: its hub coordinates and
+    // each controller (the PPF filter, the noisy observer) in its buffers
+    let force_cases: Vec<_> = cases
+        .iter()
+        .filter(|(name, _)| name.starts_with("planar force drive"))
+        .cloned()
+        .collect();
+    for (name, mut p) in force_cases {
+        p.kind = ModelKind::Exact;
+        p.segments = 12;
+        cases.push((name.replace("planar", "exact"), p));
+    }
     let dt = 1e-3;
     for (name, p) in cases {
         let mut model = BeamModel::new(&p, dt).unwrap();

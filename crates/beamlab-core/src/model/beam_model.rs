@@ -54,6 +54,8 @@ pub struct BeamModel {
     nonlinear: Option<Box<Nonlinear>>,
     /// The geometrically exact beam, which steps instead of the axes.
     pub(crate) exact: Option<Box<super::exact::ExactBeam>>,
+    /// Its controllers on a force-driven hub.
+    pub(crate) exact_loop: Option<Box<super::exact::control::ExactLoop>>,
     pub(crate) dt_s: f64,
     pub(crate) time_s: f64,
     pub(crate) input: HubInput,
@@ -124,11 +126,12 @@ impl BeamModel {
         } else {
             None
         };
-        let exact = if params.kind == ModelKind::Exact {
+        let (exact, exact_loop) = if params.kind == ModelKind::Exact {
             let e = super::exact::ExactBeam::new(params, &g, &axes, params.segments, dt_s)?;
-            Some(Box::new(e))
+            let control = super::exact::control::ExactLoop::of(params, &g, sampling, dt_s)?;
+            (Some(Box::new(e)), control)
         } else {
-            None
+            (None, None)
         };
         let center_s: Vec<f64> = (0..CENTERLINE_POINTS)
             .map(|i| b.length_m * i as f64 / (CENTERLINE_POINTS - 1) as f64)
@@ -148,6 +151,7 @@ impl BeamModel {
             axes,
             nonlinear,
             exact,
+            exact_loop,
             dt_s,
             time_s: 0.0,
             input: HubInput::default(),
@@ -175,9 +179,7 @@ impl BeamModel {
         for (i, a) in self.axes.iter_mut().enumerate() {
             a.reset(input.axis(i));
         }
-        if let Some(e) = &mut self.exact {
-            e.reset();
-        }
+        self.reset_exact(input);
         self.refresh_nonlinear_forces();
     }
 

@@ -503,15 +503,6 @@ impl ModelParams {
                 ),
             });
         }
-        if !matches!(self.hub.drive, Drive::Position) {
-            return Err(ModelError::OutOfRange {
-                param: Param::Kind,
-                value: "exact".into(),
-                allowed: "\"exact\" with a position-driven hub (hub.drive = \"position\"); a force-driven hub \
-                          and its controllers run on \"planar\" or \"spatial\""
-                    .into(),
-            });
-        }
         if self.nonlinear {
             return Err(ModelError::OutOfRange {
                 param: Param::Nonlinear,

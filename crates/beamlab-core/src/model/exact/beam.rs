@@ -18,12 +18,14 @@
 //! plane, only the X coordinates are stepped: the out-of-plane and twist
 //! forces vanish there exactly, by symmetry.
 
-use super::chain::{Chain, MassScratch, Sweep};
+use super::chain::{Chain, Loads, Sweep};
 use super::dense;
+use super::hub::FreeHub;
+use super::mass::MassScratch;
 use crate::model::error::ModelError;
 use crate::model::galerkin::Galerkin;
 use crate::model::linear_axis::LinearAxis;
-use crate::model::params::{Gravity, ModelParams, STANDARD_GRAVITY};
+use crate::model::params::{Drive, Gravity, ModelParams, STANDARD_GRAVITY};
 
 /// Twist shapes carried by the exact beam: sin((2i − 1)πs/2L), i = 1..3.
 pub const TWIST_MODES: usize = 3;
@@ -41,7 +43,7 @@ pub const TOLERANCE: f64 = 1e-10;
 
 /// Where [`ExactBeam::residual`] writes.
 #[derive(Clone, Copy)]
-enum Resid {
+pub(super) enum Resid {
     Rhs,
     Base,
     Column(usize),
@@ -49,7 +51,7 @@ enum Resid {
 
 type V3 = [f64; 3];
 
-/// A geometrically exact beam on a position-driven hub.
+/// A geometrically exact beam on a position- or force-driven hub.
 #[derive(Debug, Clone)]
 pub struct ExactBeam {
     pub(super) chain: Chain,
@@ -66,6 +68,10 @@ pub struct ExactBeam {
     pub(super) p: Vec<f64>,
     pub(super) v: Vec<f64>,
     pub(super) accel: Vec<f64>,
+    /// The last three steps' midpoint velocities (rows of nq, newest first)
+    /// and how many of them follow on from one another.
+    pub(super) past_vm: Vec<f64>,
+    pub(super) past_steps: usize,
     pub(super) spatial: bool,
     pub(super) sweep: Sweep,
     pub(super) mass: MassScratch,
@@ -77,7 +83,9 @@ pub struct ExactBeam {
     pub(super) pivot: Vec<usize>,
     pub(super) vm: Vec<f64>,
     pub(super) force: Vec<f64>,
-    r0: Vec<f64>,
+    pub(super) r0: Vec<f64>,
+    /// A force-driven hub (`hub`), None on a position-driven one.
+    pub hub: Option<FreeHub>,
 
     pub(super) q_mid: Vec<f64>,
     pub(super) rhs: Vec<f64>,
@@ -123,31 +131,7 @@ impl ExactBeam {
         };
         let chain = build(links);
         let nq = chain.nq();
-        let mut stiffness = vec![0.0; nq * nq];
-        let mut damping = vec![0.0; nq * nq];
-        for (dir, ei) in [(0, b.ei_x_n_m2), (1, b.ei_y_n_m2)] {
-            let c =
-                super::linear::modal_damping(g, &axes[dir.min(axes.len() - 1)], ei, &b.damping)?;
-            for i in 0..n {
-                for j in 0..n {
-                    let (r, s) = (dir * n + i, dir * n + j);
-                    stiffness[r * nq + s] = ei * g.stiffness_per_ei[(i, j)];
-                    damping[r * nq + s] = c[i * n + j];
-                }
-            }
-        }
-        for i in 0..TWIST_MODES {
-            // ∫χ′² = k²L/2, ∫χ² = L/2 on sin(ks)
-            let k = (2 * i + 1) as f64 * std::f64::consts::PI / (2.0 * l);
-            let r = 2 * n + i;
-            let (kt, mt) = (
-                b.torsion_gj_n_m2 * k * k * l / 2.0,
-                b.twist_inertia_kg_m * l / 2.0,
-            );
-            stiffness[r * nq + r] = kt;
-            let w = (kt / mt).sqrt();
-            damping[r * nq + r] = 2.0 * b.damping.ratio_for(i, w) * w * mt;
-        }
+        let (stiffness, damping) = super::linear::matrices(params, g, axes, TWIST_MODES, dt_s)?;
         let gz = match params.gravity {
             Gravity::Off => 0.0,
             // the clamp's frame has z along the beam: up when upright
@@ -167,15 +151,21 @@ impl ExactBeam {
             p: vec![0.0; nq],
             v: vec![0.0; nq],
             accel: vec![0.0; nq],
+            past_vm: vec![0.0; 3 * nq],
+            past_steps: 0,
             spatial: false,
             sweep: Sweep::new(links, nq),
-            mass: MassScratch::new(nq),
+            mass: MassScratch::new(links, nq),
             mass_factor: vec![0.0; nq * nq],
             newton: vec![0.0; nq * nq],
             pivot: vec![0; nq],
             vm: vec![0.0; nq],
             force: vec![0.0; nq],
             r0: vec![0.0; nq],
+            hub: matches!(params.hub.drive, Drive::Force { .. }).then(|| {
+                let beam_kg = b.linear_density_kg_m * l + b.tip_mass_kg;
+                FreeHub::new([params.hub.mass_x_kg, params.hub.mass_y_kg], beam_kg, nq)
+            }),
 
             q_mid: vec![0.0; nq],
             rhs: vec![0.0; nq],
@@ -202,6 +192,24 @@ impl ExactBeam {
         self.spatial = false;
         self.dissipated_j = 0.0;
         self.work_j = 0.0;
+        if let Some(h) = self.hub.as_mut() {
+            *h = FreeHub::new(h.mass_kg, h.total_kg[0] - h.mass_kg[0], self.nq);
+        }
+        // a straight beam's mass matrix is positive definite
+        let _ = self.refresh_from_velocity();
+    }
+
+    /// Puts a free hub at `pos_m` moving at `vel_m_s` with the beam on it
+    /// (nothing on a position drive).
+    pub fn place_hub(&mut self, pos_m: [f64; 2], vel_m_s: [f64; 2]) {
+        let Some(h) = self.hub.as_mut() else {
+            return;
+        };
+        h.pos_m = pos_m;
+        h.vel_m_s = vel_m_s;
+        if vel_m_s[1] != 0.0 {
+            self.spatial = true;
+        }
         // a straight beam's mass matrix is positive definite
         let _ = self.refresh_from_velocity();
     }
@@ -239,42 +247,68 @@ impl ExactBeam {
         }
         // Jᵀ·impulse: the sweep's load of a tip "force" on a beam at rest
         self.rhs.fill(0.0);
-        let kick = [impulse_n_s[0], impulse_n_s[1], 0.0];
-        self.chain.sweep(
-            &self.q,
-            &self.rhs,
-            [0.0; 3],
-            kick,
-            self.spatial,
-            &mut self.sweep,
-        );
+        let kick = Loads {
+            tip_force_n: [impulse_n_s[0], impulse_n_s[1], 0.0],
+            ..Loads::default()
+        };
+        self.chain
+            .sweep(&self.q, &self.rhs, kick, self.spatial, &mut self.sweep);
         let nk = self.chain.active(self.spatial);
         for k in 0..nk {
-            self.p[k] += self.sweep.load[k];
+            self.p[k] += self.sweep.force[k];
         }
+        // the tip moves with a free hub: its momentum takes the impulse too
+        if let Some(h) = self.hub.as_mut() {
+            h.momentum[0] += impulse_n_s[0];
+            h.momentum[1] += impulse_n_s[1];
+        }
+        self.past_steps = 0;
         self.refresh_from_momentum()
     }
 
     /// Builds and factors the mass matrix at the current q, sets p = M q̇,
     /// and sweeps there.
     pub(super) fn refresh_from_velocity(&mut self) -> Result<(), ModelError> {
+        self.past_steps = 0;
         self.factor_mass()?;
-        let g = self.gravity_m_s2;
+        let loads = Loads {
+            field_m_s2: self.gravity_m_s2,
+            clamp_vel_m_s: self
+                .hub
+                .as_ref()
+                .map_or([0.0; 3], |h| [h.vel_m_s[0], h.vel_m_s[1], 0.0]),
+            ..Loads::default()
+        };
         self.chain
-            .sweep(&self.q, &self.v, g, [0.0; 3], self.spatial, &mut self.sweep);
+            .sweep(&self.q, &self.v, loads, self.spatial, &mut self.sweep);
         let nk = self.chain.active(self.spatial);
         self.p[..nk].copy_from_slice(&self.sweep.momentum[..nk]);
+        if let Some(h) = self.hub.as_mut() {
+            let pm = self.sweep.linear_momentum_kg_m_s;
+            h.momentum = std::array::from_fn(|a| h.mass_kg[a] * h.vel_m_s[a] + pm[a]);
+            self.sweep.kinetic_j += 0.5 * (0..2).map(|a| h.vel_m_s[a] * h.momentum[a]).sum::<f64>();
+        }
         Ok(())
     }
 
     /// Builds and factors the mass matrix at the current q and sets
-    /// q̇ = M⁻¹p; the kinetic energy and the tip follow without a sweep.
+    /// q̇ = M⁻¹p (with a free hub, the augmented matrix's solve for q̇ and
+    /// ḣ); the kinetic energy and the tip follow without a sweep.
     pub(super) fn refresh_from_momentum(&mut self) -> Result<(), ModelError> {
         self.factor_mass()?;
-        let nk = self.chain.active(self.spatial);
+        let (nk, nq) = (self.chain.active(self.spatial), self.nq);
         self.v[..nk].copy_from_slice(&self.p[..nk]);
-        dense::solve(&self.mass_factor, nk, self.nq, &mut self.v[..nk]);
+        dense::solve(&self.mass_factor, nk, nq, &mut self.v[..nk]);
         self.sweep.kinetic_j = 0.5 * (0..nk).map(|k| self.v[k] * self.p[k]).sum::<f64>();
+        if let Some(h) = self.hub.as_mut() {
+            let coupling = &self.mass.hub_coupling[..nk];
+            h.prepare(&self.mass_factor, nk, nq, coupling);
+            h.vel_m_s = h.solve(&mut self.v[..nk], nq, coupling, h.momentum);
+            // ½[q̇; ḣ]·[p; p_h], the beam's share with its new rates
+            self.sweep.kinetic_j = 0.5
+                * ((0..nk).map(|k| self.v[k] * self.p[k]).sum::<f64>()
+                    + (0..2).map(|a| h.vel_m_s[a] * h.momentum[a]).sum::<f64>());
+        }
         self.sweep.tip_m = self.mass.tip_m;
         self.sweep.first_moment_kg_m = self.mass.first_moment_kg_m;
         self.sweep.max_joint_rad = self.mass.max_joint_rad;
@@ -284,149 +318,14 @@ impl ExactBeam {
     fn factor_mass(&mut self) -> Result<(), ModelError> {
         self.chain.mass_into(&self.q, self.spatial, &mut self.mass);
         let nk = self.chain.active(self.spatial);
-        self.mass_factor.copy_from_slice(&self.mass.mass);
+        // the active block only (a planar beam's is a sixth of the buffer)
+        for i in 0..nk {
+            let row = i * self.nq..i * self.nq + nk;
+            self.mass_factor[row.clone()].copy_from_slice(&self.mass.mass[row]);
+        }
         if !dense::cholesky(&mut self.mass_factor, nk, self.nq) {
             return Err(ModelError::Numerical(
                 "the exact beam's mass matrix is not positive definite".into(),
-            ));
-        }
-        Ok(())
-    }
-
-    /// The step's residual at the midpoint velocity `self.vm`:
-    /// M(q_m)v_m − p₀ − (dt/2)F(q_m, v_m) into `out`, the force F into
-    /// `self.force`; q_m = q₀ + (dt/2)v_m.
-    fn residual(&mut self, field: [f64; 3], push: [f64; 3], out: Resid) {
-        let (dt, nq, nk) = (self.dt_s, self.nq, self.chain.active(self.spatial));
-        for k in 0..nk {
-            self.q_mid[k] = self.q[k] + 0.5 * dt * self.vm[k];
-        }
-        self.chain.sweep(
-            &self.q_mid,
-            &self.vm,
-            field,
-            push,
-            self.spatial,
-            &mut self.sweep,
-        );
-        for k in 0..nk {
-            let mut f = self.sweep.dt_dq[k] + self.sweep.load[k];
-            let row = &self.stiffness[k * nq..k * nq + nk];
-            let crow = &self.damping[k * nq..k * nq + nk];
-            for j in 0..nk {
-                f -= row[j] * self.q_mid[j] + crow[j] * self.vm[j];
-            }
-            self.force[k] = f;
-            let r = self.sweep.momentum[k] - self.p[k] - 0.5 * dt * f;
-            match out {
-                Resid::Rhs => self.rhs[k] = r,
-                Resid::Base => self.r0[k] = r,
-                Resid::Column(c) => self.newton[k * nq + c] = r,
-            }
-        }
-    }
-
-    /// Newton's matrix ∂R/∂v_m by differences at the current `vm` (N + 1
-    /// sweeps), LU-factored: for a step the start's matrix is slow on.
-    fn refresh_jacobian(&mut self, field: [f64; 3], push: [f64; 3]) -> bool {
-        let (nq, nk) = (self.nq, self.chain.active(self.spatial));
-        self.residual(field, push, Resid::Base);
-        let vmax = self.vm[..nk].iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let eps = 1e-7 * (vmax + self.length_m);
-        for c in 0..nk {
-            let keep = self.vm[c];
-            self.vm[c] = keep + eps;
-            self.residual(field, push, Resid::Column(c));
-            self.vm[c] = keep;
-            for k in 0..nk {
-                self.newton[k * nq + c] = (self.newton[k * nq + c] - self.r0[k]) / eps;
-            }
-        }
-        dense::lu(&mut self.newton, nk, nq, &mut self.pivot)
-    }
-
-    /// Newton's method on the midpoint velocity `vm`: from the predictor
-    /// v₀ + (dt/2)a, with M(q₀) + (dt/2)C + (dt²/4)K (the full Jacobian by
-    /// differences if it is slow), until the estimated error is below the
-    /// tolerance. Leaves the midpoint's force in `force` and its sweep.
-    fn solve_midpoint(
-        &mut self,
-        time_s: f64,
-        field: [f64; 3],
-        push: [f64; 3],
-    ) -> Result<(), ModelError> {
-        let (dt, nq, nk) = (self.dt_s, self.nq, self.chain.active(self.spatial));
-        for k in 0..nk {
-            self.vm[k] = self.v[k] + 0.5 * dt * self.accel[k];
-        }
-        // Newton's matrix from the step's start: M(q₀) + (dt/2)C + (dt²/4)K
-        for i in 0..nk {
-            for j in 0..nk {
-                let r = i * nq + j;
-                self.newton[r] = self.mass.mass[r]
-                    + 0.5 * dt * self.damping[r]
-                    + 0.25 * dt * dt * self.stiffness[r];
-            }
-        }
-        if !dense::cholesky(&mut self.newton, nk, nq) {
-            return Err(self.failed(time_s, "its Newton matrix lost positive definiteness"));
-        }
-        let mut lu = false;
-        let scale_v = self.length_m / dt;
-        let mut converged = false;
-        let mut last_update = f64::INFINITY;
-        self.iterations = 0;
-        while self.iterations < MAX_ITERATIONS {
-            self.iterations += 1;
-            // a slow step (a bent beam's twist swings its whole shape, whose
-            // inertia the start's mass matrix misses) takes the full Jacobian
-            if self.iterations == SLOW_ITERATIONS {
-                if !self.refresh_jacobian(field, push) {
-                    break;
-                }
-                lu = true;
-            }
-            self.residual(field, push, Resid::Rhs);
-            let vmax = self.vm[..nk].iter().fold(0.0f64, |a, v| a.max(v.abs()));
-            if lu {
-                dense::lu_solve(
-                    &self.newton,
-                    nk,
-                    nq,
-                    &self.pivot,
-                    &mut self.rhs,
-                    &mut self.r0,
-                );
-            } else {
-                dense::solve(&self.newton, nk, nq, &mut self.rhs[..nk]);
-            }
-            let mut dmax = 0.0f64;
-            for k in 0..nk {
-                self.vm[k] -= self.rhs[k];
-                dmax = dmax.max(self.rhs[k].abs());
-            }
-            if !dmax.is_finite() {
-                break;
-            }
-            // the error left is about θ/(1 − θ) times the last update, θ the
-            // contraction from the last two: stop on that estimate, not an
-            // iteration later (the first update alone says nothing of θ)
-            let theta = (dmax / last_update).min(0.99);
-            last_update = dmax;
-            let left = if self.iterations > 1 {
-                theta / (1.0 - theta) * dmax
-            } else {
-                dmax
-            };
-            if left <= TOLERANCE * vmax + 1e-14 * scale_v {
-                converged = true;
-                break;
-            }
-        }
-        if !converged {
-            return Err(self.failed(
-                time_s,
-                &format!("Newton's method did not settle in {MAX_ITERATIONS} iterations"),
             ));
         }
         Ok(())
@@ -441,12 +340,41 @@ impl ExactBeam {
         acc_end: [f64; 2],
         tip_force_n: [f64; 2],
     ) -> Result<(), ModelError> {
-        let dt = self.dt_s;
         let a = [
             0.5 * (acc_start[0] + acc_end[0]),
             0.5 * (acc_start[1] + acc_end[1]),
         ];
-        if !self.spatial && (a[1] != 0.0 || tip_force_n[1] != 0.0) {
+        self.advance(time_s, a, tip_force_n)
+    }
+
+    /// One step of dt of a force-driven hub under `hub_force_n` (N, X and
+    /// Y, held over the step) and a tip force.
+    pub fn step_free(
+        &mut self,
+        time_s: f64,
+        hub_force_n: [f64; 2],
+        tip_force_n: [f64; 2],
+    ) -> Result<(), ModelError> {
+        if let Some(h) = self.hub.as_mut() {
+            h.force_n = hub_force_n;
+        }
+        self.advance(time_s, [0.0; 2], tip_force_n)
+    }
+
+    /// The step under the hub's acceleration `a` (a position drive; zero on
+    /// a free hub, whose force is already set) and a tip force.
+    fn advance(
+        &mut self,
+        time_s: f64,
+        a: [f64; 2],
+        tip_force_n: [f64; 2],
+    ) -> Result<(), ModelError> {
+        let dt = self.dt_s;
+        let hub_y = self
+            .hub
+            .as_ref()
+            .is_some_and(|h| h.force_n[1] != 0.0 || h.vel_m_s[1] != 0.0);
+        if !self.spatial && (a[1] != 0.0 || tip_force_n[1] != 0.0 || hub_y) {
             self.spatial = true;
             self.refresh_from_velocity()?;
         }
@@ -455,32 +383,47 @@ impl ExactBeam {
         let push = [tip_force_n[0], tip_force_n[1], 0.0];
         let (nq, nk) = (self.nq, self.chain.active(self.spatial));
         self.solve_midpoint(time_s, field, push)?;
-        // the work of the hub's acceleration and the tip force, the loss to damping
+        // the work of the hub (its acceleration's on the beam, or its force)
+        // and of the tip force (the sweep's tip velocity is absolute on a
+        // free hub), and the loss to damping
         let pm = self.sweep.linear_momentum_kg_m_s;
         let tv = self.sweep.tip_vel_m_s;
-        self.work_j +=
-            dt * (-(a[0] * pm[0] + a[1] * pm[1]) + tip_force_n[0] * tv[0] + tip_force_n[1] * tv[1]);
-        let mut loss = 0.0;
-        for i in 0..nk {
-            for j in 0..nk {
-                loss += self.vm[i] * self.damping[i * nq + j] * self.vm[j];
-            }
-        }
+        let hub_work = match self.hub.as_ref() {
+            Some(h) => h.force_n[0] * h.mid_vel[0] + h.force_n[1] * h.mid_vel[1],
+            None => -(a[0] * pm[0] + a[1] * pm[1]),
+        };
+        self.work_j += dt * (hub_work + tip_force_n[0] * tv[0] + tip_force_n[1] * tv[1]);
+        let loss: f64 = (0..nk)
+            .map(|i| self.vm[i] * dense::dot(&self.damping[i * nq..i * nq + nk], &self.vm[..nk]))
+            .sum();
         self.dissipated_j += dt * loss;
         for k in 0..nk {
             self.q[k] += dt * self.vm[k];
             self.p[k] += dt * self.force[k];
             self.r0[k] = self.v[k];
         }
+        let hub_before = self.hub.as_mut().map(|h| {
+            for a in 0..2 {
+                h.pos_m[a] += dt * h.mid_vel[a];
+                h.momentum[a] += dt * h.force_n[a];
+            }
+            h.vel_m_s
+        });
+        self.past_vm.copy_within(0..2 * nq, nq);
+        self.past_vm[..nk].copy_from_slice(&self.vm[..nk]);
+        self.past_steps = (self.past_steps + 1).min(3);
         self.refresh_from_momentum()
             .map_err(|_| self.failed(time_s, "its mass matrix lost positive definiteness"))?;
         for k in 0..nk {
             self.accel[k] = (self.v[k] - self.r0[k]) / dt;
         }
+        if let (Some(h), Some(v0)) = (self.hub.as_mut(), hub_before) {
+            h.accel = std::array::from_fn(|a| (h.vel_m_s[a] - v0[a]) / dt);
+        }
         self.check(time_s + dt)
     }
 
-    fn failed(&self, time_s: f64, what: &str) -> ModelError {
+    pub(super) fn failed(&self, time_s: f64, what: &str) -> ModelError {
         ModelError::Diverged {
             time_s,
             cause: format!(
@@ -524,7 +467,13 @@ impl ExactBeam {
         [t[0], t[1], t[2] - self.length_m]
     }
 
-    /// Kinetic energy relative to the hub (J).
+    /// The masses' first moment Σ m p about the clamp (kg·m).
+    pub fn first_moment_kg_m(&self) -> V3 {
+        self.sweep.first_moment_kg_m
+    }
+
+    /// Kinetic energy (J): relative to the hub on a position drive, in all
+    /// (the hub's with it) on a free one.
     pub fn kinetic_j(&self) -> f64 {
         self.sweep.kinetic_j
     }

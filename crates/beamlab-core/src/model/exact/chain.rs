@@ -19,33 +19,9 @@
 //! u × (p − o) per radian (o the joint's node): running sums Aₖ = Σβuₖ and
 //! Bₖ = Σβ u × o make every Jacobian column Aₖ × p − Bₖ, O(S·N) per sweep.
 
-pub(super) type V3 = [f64; 3];
-
-pub(super) fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-pub(super) fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub(super) fn axpy(y: &mut V3, a: f64, x: V3) {
-    y[0] += a * x[0];
-    y[1] += a * x[1];
-    y[2] += a * x[2];
-}
-
-pub(super) fn add(a: V3, b: V3) -> V3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-pub(super) fn scale(a: f64, x: V3) -> V3 {
-    [a * x[0], a * x[1], a * x[2]]
-}
+use super::dense;
+pub(super) use super::vec3::V3;
+use super::vec3::{add, axpy, cross, dot, scale, turn};
 
 /// Which coordinates a joint's angle depends on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -78,6 +54,24 @@ pub struct Chain {
     /// Joint angle per coordinate: per link, n_bend (about Y, for the X
     /// group), n_bend (about X, Y group) then n_twist values.
     pub(super) beta: Vec<f64>,
+    /// The same table by coordinate: coordinate k's joint angles over the
+    /// links, contiguous (`joints`).
+    pub(super) beta_t: Vec<f64>,
+}
+
+/// What a sweep is taken under: the uniform field (gravity less the hub's
+/// acceleration, in the clamp's frame), the force on the tip, and the
+/// clamp's velocity (zero on a position-driven hub, whose frame the sweep
+/// works in; a free hub's own, so that the momenta and ∂T/∂q are the
+/// absolute ones, docs/exact.md §2).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Loads {
+    /// The uniform field (m/s²).
+    pub field_m_s2: V3,
+    /// The force on the tip (N).
+    pub tip_force_n: V3,
+    /// The clamp's velocity (m/s).
+    pub clamp_vel_m_s: V3,
 }
 
 /// Output of one sweep, and its scratch.
@@ -85,10 +79,10 @@ pub struct Chain {
 pub struct Sweep {
     /// M(q) q̇: the momentum conjugate to q.
     pub momentum: Vec<f64>,
-    /// ∂T/∂q at fixed q̇.
-    pub dt_dq: Vec<f64>,
-    /// The generalised force of the uniform field and of the tip force.
-    pub load: Vec<f64>,
+    /// ∂T/∂q at fixed q̇ plus the generalised force of the uniform field and
+    /// of the tip force: all of the step's force but the springs' and the
+    /// dampers'.
+    pub force: Vec<f64>,
     /// The tip's position relative to the clamp (m), z along the beam.
     pub tip_m: V3,
     /// The tip's velocity relative to the clamp (m/s).
@@ -111,6 +105,12 @@ pub struct Sweep {
     pub(super) centre_dot: Vec<V3>,
     pub(super) tangent: Vec<V3>,
     pub(super) spin: Vec<f64>,
+    // per joint, by group (`joints`): angle, rate, and from the backward
+    // pass its momentum, ∂T/∂θ and load
+    pub(super) th: Vec<f64>,
+    pub(super) th_dot: Vec<f64>,
+    pub(super) joint_momentum: Vec<f64>,
+    pub(super) joint_force: Vec<f64>,
 }
 
 impl Sweep {
@@ -118,8 +118,7 @@ impl Sweep {
     pub fn new(links: usize, nq: usize) -> Self {
         Self {
             momentum: vec![0.0; nq],
-            dt_dq: vec![0.0; nq],
-            load: vec![0.0; nq],
+            force: vec![0.0; nq],
             tip_m: [0.0; 3],
             tip_vel_m_s: [0.0; 3],
             kinetic_j: 0.0,
@@ -134,19 +133,32 @@ impl Sweep {
             centre_dot: vec![[0.0; 3]; links],
             tangent: vec![[0.0; 3]; links],
             spin: vec![0.0; links],
+            th: vec![0.0; 3 * links],
+            th_dot: vec![0.0; 3 * links],
+            joint_momentum: vec![0.0; 3 * links],
+            joint_force: vec![0.0; 3 * links],
         }
     }
 }
 
 impl Sweep {
-    /// Records link `j` (mass `m`, length `h`) starting at the node `r`
-    /// moving at `r_dot`, along `t` turning at ω × t = `wxt`, its centre's
-    /// kinetic energy, and moves the node to the link's end.
+    /// The coordinates' momentum and force (∂T/∂q and loads) from the joints', and the
+    /// kinetic energy ½ q̇·p at the rates `v`.
+    pub(super) fn project(&mut self, chain: &Chain, spatial: bool, v: &[f64]) {
+        chain.project(&self.joint_momentum, spatial, &mut self.momentum);
+        chain.project(&self.joint_force, spatial, &mut self.force);
+        let nk = chain.active(spatial);
+        self.kinetic_j = 0.5 * dense::dot(&v[..nk], &self.momentum[..nk]);
+    }
+
+    /// Records link `j` (length `h`) starting at the node `r` moving at
+    /// `r_dot`, along `t` turning at ω × t = `wxt`, and moves the node to the
+    /// link's end.
+    #[inline]
     pub(super) fn link(
         &mut self,
         j: usize,
         h: f64,
-        m: f64,
         (r, r_dot): (&mut V3, &mut V3),
         t: V3,
         wxt: V3,
@@ -155,64 +167,16 @@ impl Sweep {
         self.node_dot[j] = *r_dot;
         self.centre[j] = add(*r, scale(0.5 * h, t));
         self.centre_dot[j] = add(*r_dot, scale(0.5 * h, wxt));
-        self.kinetic_j += 0.5 * m * dot(self.centre_dot[j], self.centre_dot[j]);
         *r = add(*r, scale(h, t));
         *r_dot = add(*r_dot, scale(h, wxt));
     }
 
-    /// Records the tip (its mass `mt`) at the chain's end.
-    pub(super) fn tip(&mut self, mt: f64, r: V3, r_dot: V3) {
+    /// Records the tip at the chain's end.
+    #[inline]
+    pub(super) fn tip(&mut self, r: V3, r_dot: V3) {
         self.tip_m = r;
         self.tip_vel_m_s = r_dot;
-        self.kinetic_j += 0.5 * mt * dot(r_dot, r_dot);
     }
-}
-
-/// Scratch for the mass matrix: the running axis sums per coordinate.
-#[derive(Debug, Clone)]
-pub struct MassScratch {
-    /// The mass matrix, row-major with stride nq, the active block filled.
-    pub mass: Vec<f64>,
-    /// The tip's position (m), on the way.
-    pub tip_m: V3,
-    /// Σ m p (kg·m), on the way.
-    pub first_moment_kg_m: V3,
-    /// The largest joint angle (rad) and its link, on the way.
-    pub max_joint_rad: (f64, usize),
-    pub(super) a: Vec<V3>,
-    pub(super) b: Vec<V3>,
-    pub(super) jc: Vec<V3>,
-    pub(super) f: Vec<f64>,
-}
-
-impl MassScratch {
-    /// Scratch for `nq` coordinates.
-    pub fn new(nq: usize) -> Self {
-        Self {
-            mass: vec![0.0; nq * nq],
-            tip_m: [0.0; 3],
-            first_moment_kg_m: [0.0; 3],
-            max_joint_rad: (0.0, 0),
-            a: vec![[0.0; 3]; nq],
-            b: vec![[0.0; 3]; nq],
-            jc: vec![[0.0; 3]; nq],
-            f: vec![0.0; nq],
-        }
-    }
-}
-
-/// Rotates the columns of `q` (a frame, columns the body axes in space) about
-/// its own axis `axis` by `angle`: Q ← Q·R_axis(angle).
-fn turn(q: &mut [V3; 3], axis: usize, angle: f64) {
-    let (s, c) = angle.sin_cos();
-    let (i, j) = match axis {
-        0 => (1, 2),
-        1 => (2, 0),
-        _ => (0, 1),
-    };
-    let (ci, cj) = (q[i], q[j]);
-    q[i] = add(scale(c, ci), scale(s, cj));
-    q[j] = add(scale(-s, ci), scale(c, cj));
 }
 
 impl Chain {
@@ -248,7 +212,12 @@ impl Chain {
                 beta.push(twist(i, b) - twist(i, a));
             }
         }
+        let beta_t = (0..per)
+            .flat_map(|k| (0..links).map(move |j| (j, k)))
+            .map(|(j, k)| beta[j * per + k])
+            .collect();
         Self {
+            beta_t,
             links,
             link_m: h,
             n_bend,
@@ -266,7 +235,7 @@ impl Chain {
     }
 
     /// The joints of one link in order: (body axis, first coordinate, count).
-    fn joints(&self, spatial: bool) -> &'static [(usize, Group)] {
+    pub(super) fn joints(&self, spatial: bool) -> &'static [(usize, Group)] {
         const ALL: [(usize, Group); 3] = [(1, Group::BendX), (0, Group::BendY), (2, Group::Twist)];
         if spatial { &ALL } else { &ALL[..1] }
     }
@@ -318,7 +287,13 @@ impl Chain {
     }
 
     /// The joint angle and rate of one joint: β·q and β·q̇ over its group.
-    fn angle(&self, row: &[f64], g: Group, q: &[f64], v: &[f64]) -> (f64, f64, usize, usize) {
+    pub(super) fn angle(
+        &self,
+        row: &[f64],
+        g: Group,
+        q: &[f64],
+        v: &[f64],
+    ) -> (f64, f64, usize, usize) {
         let (k0, n) = self.group_range(g);
         let (mut th, mut th_dot) = (0.0, 0.0);
         for i in 0..n {
@@ -335,35 +310,30 @@ impl Chain {
     /// momentum H, first moment and weight, from which each joint's
     /// momentum, ∂T/∂θ and load follow in O(1) (docs/exact.md §2), then
     /// spread over the coordinates by β.
-    pub fn sweep(
-        &self,
-        q: &[f64],
-        v: &[f64],
-        field_m_s2: V3,
-        tip_force_n: V3,
-        spatial: bool,
-        out: &mut Sweep,
-    ) {
+    pub fn sweep(&self, q: &[f64], v: &[f64], loads: Loads, spatial: bool, out: &mut Sweep) {
         if !spatial {
-            return self.sweep_planar(q, v, field_m_s2, tip_force_n, out);
+            return self.sweep_planar(q, v, loads, out);
         }
-        let nk = self.active(spatial);
-        let per = self.nq();
+        let Loads {
+            field_m_s2,
+            tip_force_n,
+            clamp_vel_m_s,
+        } = loads;
+        let ns = self.links;
         let joints = self.joints(spatial);
         let (m, ct, h) = (
             self.link_mass_kg,
             self.link_twist_inertia_kg_m2,
             self.link_m,
         );
+        self.joint_angles(q, Some(v), spatial, &mut out.th, &mut out.th_dot);
         let mut frame = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-        let (mut r, mut r_dot, mut omega) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-        out.kinetic_j = 0.0;
+        let (mut r, mut r_dot, mut omega) = ([0.0; 3], clamp_vel_m_s, [0.0; 3]);
         out.max_joint_rad = (0.0, 0);
-        for j in 0..self.links {
-            let row = &self.beta[j * per..(j + 1) * per];
+        for j in 0..ns {
             let mut turned = 0.0f64;
-            for (ji, &(axis, g)) in joints.iter().enumerate() {
-                let (th, th_dot, _, _) = self.angle(row, g, q, v);
+            for (ji, &(axis, _)) in joints.iter().enumerate() {
+                let (th, th_dot) = (out.th[ji * ns + j], out.th_dot[ji * ns + j]);
                 turned = turned.max(th.abs());
                 out.u[3 * j + ji] = frame[axis];
                 axpy(&mut omega, th_dot, frame[axis]);
@@ -376,11 +346,10 @@ impl Chain {
             let t = frame[2];
             out.tangent[j] = t;
             out.spin[j] = dot(omega, t);
-            out.kinetic_j += 0.5 * ct * out.spin[j] * out.spin[j];
-            out.link(j, h, m, (&mut r, &mut r_dot), t, cross(omega, t));
+            out.link(j, h, (&mut r, &mut r_dot), t, cross(omega, t));
         }
         let mt = self.tip_mass_kg;
-        out.tip(mt, r, r_dot);
+        out.tip(r, r_dot);
         // back from the tip: what lies outboard of each joint
         let (mut mass, mut moment, mut p, mut hm) = (
             mt,
@@ -390,12 +359,7 @@ impl Chain {
         );
         // the tip force's moment about the clamp, r × F, and F
         let f_moment = cross(r, tip_force_n);
-        for k in 0..nk {
-            out.momentum[k] = 0.0;
-            out.dt_dq[k] = 0.0;
-            out.load[k] = 0.0;
-        }
-        for j in (0..self.links).rev() {
+        for j in (0..ns).rev() {
             let (c, c_dot, t) = (out.centre[j], out.centre_dot[j], out.tangent[j]);
             mass += m;
             axpy(&mut moment, m, c);
@@ -410,105 +374,35 @@ impl Chain {
             let weight = cross(add(moment, scale(-mass, o)), field_m_s2);
             let push = add(f_moment, scale(-1.0, cross(o, tip_force_n)));
             let odp = cross(o_dot, p);
-            let row = &self.beta[j * per..(j + 1) * per];
-            for (ji, &(_, g)) in joints.iter().enumerate() {
+            for ji in 0..joints.len() {
                 let (u, w) = (out.u[3 * j + ji], out.omega[3 * j + ji]);
-                let pi = dot(u, l);
-                let dtheta = dot(cross(w, u), l) - dot(u, odp);
-                let tau = dot(u, add(weight, push));
-                let (k0, n) = self.group_range(g);
-                for i in 0..n {
-                    let bt = row[k0 + i];
-                    out.momentum[k0 + i] += bt * pi;
-                    out.dt_dq[k0 + i] += bt * dtheta;
-                    out.load[k0 + i] += bt * tau;
-                }
+                out.joint_momentum[ji * ns + j] = dot(u, l);
+                // ∂T/∂θ and the loads' moment about the joint's axis
+                out.joint_force[ji * ns + j] =
+                    dot(cross(w, u), l) - dot(u, odp) + dot(u, add(weight, push));
             }
         }
         out.first_moment_kg_m = moment;
         out.linear_momentum_kg_m_s = p;
+        out.project(self, spatial, v);
     }
+}
 
-    /// The mass matrix M(q) over the active coordinates into `out.mass`
-    /// (row-major, stride nq): Σ m JᵀJ over the links' centres and the tip,
-    /// plus the links' spin, each Jacobian column Aₖ × p − Bₖ.
-    pub fn mass_into(&self, q: &[f64], spatial: bool, out: &mut MassScratch) {
-        if !spatial {
-            return self.mass_planar(q, out);
-        }
-        let nk = self.active(spatial);
-        let (per, stride) = (self.nq(), self.nq());
-        let (m, ct, h) = (
-            self.link_mass_kg,
-            self.link_twist_inertia_kg_m2,
-            self.link_m,
-        );
-        for k in 0..nk {
-            out.a[k] = [0.0; 3];
-            out.b[k] = [0.0; 3];
-        }
-        out.mass.fill(0.0);
-        out.first_moment_kg_m = [0.0; 3];
-        out.max_joint_rad = (0.0, 0);
-        let mut frame = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-        let mut r = [0.0; 3];
-        for j in 0..self.links {
-            let row = &self.beta[j * per..(j + 1) * per];
-            let mut turned = 0.0f64;
-            for &(axis, g) in self.joints(spatial) {
-                let (th, _, k0, n) = self.angle(row, g, q, q);
-                turned = turned.max(th.abs());
-                let u = frame[axis];
-                let uxo = cross(u, r);
-                for i in 0..n {
-                    axpy(&mut out.a[k0 + i], row[k0 + i], u);
-                    axpy(&mut out.b[k0 + i], row[k0 + i], uxo);
-                }
-                turn(&mut frame, axis, th);
-            }
-            if turned > out.max_joint_rad.0 {
-                out.max_joint_rad = (turned, j);
-            }
-            let t = frame[2];
-            let c = add(r, scale(0.5 * h, t));
-            axpy(&mut out.first_moment_kg_m, m, c);
-            for k in 0..nk {
-                out.jc[k] = add(cross(out.a[k], c), scale(-1.0, out.b[k]));
-                out.f[k] = dot(out.a[k], t);
-            }
-            for k in 0..nk {
-                for l in k..nk {
-                    out.mass[k * stride + l] +=
-                        m * dot(out.jc[k], out.jc[l]) + ct * out.f[k] * out.f[l];
-                }
-            }
-            r = add(r, scale(h, t));
-        }
-        let mt = self.tip_mass_kg;
-        axpy(&mut out.first_moment_kg_m, mt, r);
-        out.tip_m = r;
-        for k in 0..nk {
-            out.jc[k] = add(cross(out.a[k], r), scale(-1.0, out.b[k]));
-        }
-        for k in 0..nk {
-            for l in k..nk {
-                out.mass[k * stride + l] += mt * dot(out.jc[k], out.jc[l]);
-                out.mass[l * stride + k] = out.mass[k * stride + l];
-            }
-        }
-    }
+/// A chain for the unit tests: 9 links whose bending follows slopes s, s²,
+/// s³ (any smooth field serves) and twist sin(s), sin(2s).
+#[cfg(test)]
+pub(super) fn test_chain() -> Chain {
+    let slope = |r: usize, s: f64| s.powi(r as i32 + 1);
+    let twist = |i: usize, s: f64| ((i + 1) as f64 * s).sin();
+    Chain::new(0.5, 9, 3, 2, 0.3, 1e-4, 0.05, slope, twist)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// A chain whose bending follows slopes s, s², s³ (any smooth field
-    /// serves) and twist sin(s).
     fn chain() -> Chain {
-        let slope = |r: usize, s: f64| s.powi(r as i32 + 1);
-        let twist = |i: usize, s: f64| ((i + 1) as f64 * s).sin();
-        Chain::new(0.5, 9, 3, 2, 0.3, 1e-4, 0.05, slope, twist)
+        test_chain()
     }
 
     #[test]
@@ -522,41 +416,23 @@ mod tests {
         let field = [3.0, 0.0, -9.81];
         let push = [0.2, 0.0, 0.1];
         let (mut a, mut b) = (Sweep::new(9, nq), Sweep::new(9, nq));
-        c.sweep(&q, &v, field, push, false, &mut a);
-        c.sweep(&q, &v, field, push, true, &mut b);
+        let loads = Loads {
+            field_m_s2: field,
+            tip_force_n: push,
+            clamp_vel_m_s: [0.4, 0.0, 0.0],
+        };
+        c.sweep(&q, &v, loads, false, &mut a);
+        c.sweep(&q, &v, loads, true, &mut b);
         for k in 0..3 {
-            for (x, y) in [
-                (a.momentum[k], b.momentum[k]),
-                (a.dt_dq[k], b.dt_dq[k]),
-                (a.load[k], b.load[k]),
-            ] {
+            for (x, y) in [(a.momentum[k], b.momentum[k]), (a.force[k], b.force[k])] {
                 assert!((x - y).abs() < 1e-12 * (1.0 + y.abs()), "{x} against {y}");
             }
         }
         // out of the plane, the forces vanish: the planar state stays planar
         for k in 3..nq {
-            assert!(
-                b.dt_dq[k].abs() < 1e-12 && b.load[k].abs() < 1e-12 && b.momentum[k].abs() < 1e-12
-            );
+            assert!(b.force[k].abs() < 1e-12 && b.momentum[k].abs() < 1e-12);
         }
         assert!((a.kinetic_j - b.kinetic_j).abs() < 1e-14);
-        let (mut ma, mut mb) = (MassScratch::new(nq), MassScratch::new(nq));
-        c.mass_into(&q, false, &mut ma);
-        c.mass_into(&q, true, &mut mb);
-        for i in 0..3 {
-            for j in 0..3 {
-                assert!((ma.mass[i * nq + j] - mb.mass[i * nq + j]).abs() < 1e-14);
-            }
-        }
-        // and M q̇ from the matrix is the sweep's momentum
-        for i in 0..nq {
-            let mv: f64 = (0..nq).map(|j| mb.mass[i * nq + j] * v[j]).sum();
-            assert!(
-                (mv - b.momentum[i]).abs() < 1e-13,
-                "row {i}: {mv} against {}",
-                b.momentum[i]
-            );
-        }
     }
 
     #[test]
@@ -569,15 +445,16 @@ mod tests {
             .collect();
         let v: Vec<f64> = (0..nq).map(|i| ((i * 3 % 4) as f64 - 1.5) * 0.8).collect();
         let mut s = Sweep::new(9, nq);
-        c.sweep(&q, &v, [0.0; 3], [0.0; 3], true, &mut s);
-        let grad = s.dt_dq.clone();
+        c.sweep(&q, &v, Loads::default(), true, &mut s);
+        // without a field or a push, the force is ∂T/∂q alone
+        let grad = s.force.clone();
         let h = 1e-6;
         for k in 0..nq {
             let t = |d: f64| {
                 let mut qq = q.clone();
                 qq[k] += d;
                 let mut s = Sweep::new(9, nq);
-                c.sweep(&qq, &v, [0.0; 3], [0.0; 3], true, &mut s);
+                c.sweep(&qq, &v, Loads::default(), true, &mut s);
                 s.kinetic_j
             };
             let fd = (t(h) - t(-h)) / (2.0 * h);

@@ -8,8 +8,9 @@
 //! is what makes it slow; it allocates its stages, being a reference.
 
 use super::beam::ExactBeam;
-use super::chain::{MassScratch, Sweep};
+use super::chain::{Loads, Sweep};
 use super::dense;
+use super::mass::MassScratch;
 use crate::model::error::ModelError;
 
 impl ExactBeam {
@@ -82,10 +83,19 @@ impl ExactBeam {
         {
             self.spatial = true;
         }
+        self.past_steps = 0;
         self.refresh_from_momentum()?;
         let g = self.gravity_m_s2;
-        self.chain
-            .sweep(&self.q, &self.v, g, [0.0; 3], self.spatial, &mut self.sweep);
+        self.chain.sweep(
+            &self.q,
+            &self.v,
+            Loads {
+                field_m_s2: g,
+                ..Loads::default()
+            },
+            self.spatial,
+            &mut self.sweep,
+        );
         Ok(())
     }
 
@@ -101,7 +111,7 @@ impl ExactBeam {
         let nq = self.nq;
         let spatial = self.spatial;
         let nk = self.chain.active(spatial);
-        let mut mass = MassScratch::new(nq);
+        let mut mass = MassScratch::new(self.chain.links, nq);
         self.chain.mass_into(q, spatial, &mut mass);
         if !dense::cholesky(&mut mass.mass, nk, nq) {
             return Err(ModelError::Numerical(
@@ -117,14 +127,17 @@ impl ExactBeam {
         self.chain.sweep(
             q,
             &v,
-            field,
-            [tip_force_n[0], tip_force_n[1], 0.0],
+            Loads {
+                field_m_s2: field,
+                tip_force_n: [tip_force_n[0], tip_force_n[1], 0.0],
+                ..Loads::default()
+            },
             spatial,
             &mut sweep,
         );
         let mut dp = vec![0.0; nq];
         for k in 0..nk {
-            let mut f = sweep.dt_dq[k] + sweep.load[k];
+            let mut f = sweep.force[k];
             for j in 0..nk {
                 f -= self.stiffness[k * nq + j] * q[j] + self.damping[k * nq + j] * v[j];
             }
@@ -139,7 +152,7 @@ impl ExactBeam {
     /// stiffness. The Galerkin model's as the links grow finer.
     pub fn linear_frequencies_hz(&self) -> Result<Vec<f64>, ModelError> {
         let nq = self.nq;
-        let mut scratch = MassScratch::new(nq);
+        let mut scratch = MassScratch::new(self.chain.links, nq);
         self.chain.mass_into(&vec![0.0; nq], true, &mut scratch);
         let m = nalgebra::DMatrix::from_row_slice(nq, nq, &scratch.mass);
         let k = nalgebra::DMatrix::from_row_slice(nq, nq, &self.stiffness);

@@ -6,17 +6,27 @@
 //!
 //! `chain` is the geometry (one sweep gives the momentum, the kinetic
 //! energy's gradient and the loads), `planar` its fast path in the XZ
-//! plane; `beam` is the state and the step; `linear` its damping, the
-//! linear model's; `explicit` the references it is checked against (its
-//! small-amplitude frequencies, an RK4 integration); `dense` the small
-//! in-place factorisations; `host` its place in `BeamModel`.
+//! plane, `mass` its mass matrix, `joints` the map between coordinates and joint angles, `vec3`
+//! the sweeps' small vector algebra; `beam` is the state and the step,
+//! `newton` its implicit solve, `hub` a force-driven hub's coordinates, `control`
+//! its controller;
+//! `linear` its damping, the linear model's; `explicit` the references it
+//! is checked against (its small-amplitude frequencies, an RK4
+//! integration); `dense` the small in-place factorisations; `host` its
+//! place in `BeamModel`.
 
 pub mod beam;
 pub mod chain;
+pub mod control;
 pub mod dense;
 
 pub use beam::ExactBeam;
 pub mod explicit;
 pub mod host;
+pub mod hub;
+pub mod joints;
 pub mod linear;
+pub mod mass;
+pub mod newton;
 pub mod planar;
+pub mod vec3;

@@ -4,45 +4,38 @@
 //! `chain::Chain::sweep` and `mass_into`, a quarter of the work (a unit test
 //! there holds the two to each other).
 
-use super::chain::{Chain, MassScratch, Sweep, V3, add, axpy, scale};
+use super::chain::{Chain, Loads, Sweep};
+use super::mass::MassScratch;
+use super::vec3::{V3, add, axpy, rotate, scale};
 
 impl Chain {
     /// [`Chain::sweep`] for a beam in the XZ plane: every joint turns about
     /// Y, so a link is an angle, its tangent (sin θ, cos θ), and every cross
     /// product one component (the same sums, a quarter of the work).
-    pub(super) fn sweep_planar(&self, q: &[f64], v: &[f64], field: V3, push: V3, out: &mut Sweep) {
-        let (nk, per) = (self.n_bend, self.nq());
+    pub(super) fn sweep_planar(&self, q: &[f64], v: &[f64], loads: Loads, out: &mut Sweep) {
+        let (field, push) = (loads.field_m_s2, loads.tip_force_n);
         let (m, h) = (self.link_mass_kg, self.link_m);
+        self.joint_angles(q, Some(v), false, &mut out.th, &mut out.th_dot);
         // (a × b)·ŷ for vectors in the XZ plane
         let cy = |a: V3, b: V3| a[2] * b[0] - a[0] * b[2];
-        let (mut th, mut om) = (0.0, 0.0);
-        let (mut r, mut r_dot) = ([0.0; 3], [0.0; 3]);
-        out.kinetic_j = 0.0;
+        let ((mut s, mut c), mut om) = ((0.0, 1.0), 0.0);
+        let (mut r, mut r_dot) = ([0.0; 3], [loads.clamp_vel_m_s[0], 0.0, 0.0]);
         out.max_joint_rad = (0.0, 0);
         for j in 0..self.links {
-            let row = &self.beta[j * per..j * per + nk];
-            let (mut dth, mut dom) = (0.0, 0.0);
-            for k in 0..nk {
-                dth += row[k] * q[k];
-                dom += row[k] * v[k];
-            }
+            let (dth, dom) = (out.th[j], out.th_dot[j]);
             if dth.abs() > out.max_joint_rad.0 {
                 out.max_joint_rad = (dth.abs(), j);
             }
-            th += dth;
+            (s, c) = rotate((s, c), dth);
             om += dom;
-            let (s, c) = th.sin_cos();
             let (t, wxt) = ([s, 0.0, c], [om * c, 0.0, -om * s]);
-            out.link(j, h, m, (&mut r, &mut r_dot), t, wxt);
+            out.link(j, h, (&mut r, &mut r_dot), t, wxt);
         }
         let mt = self.tip_mass_kg;
-        out.tip(mt, r, r_dot);
+        out.tip(r, r_dot);
         let (mut mass, mut moment, mut p) = (mt, scale(mt, r), scale(mt, r_dot));
         let mut hy = mt * cy(r, r_dot);
         let f_moment = cy(r, push);
-        out.momentum[..nk].fill(0.0);
-        out.dt_dq[..nk].fill(0.0);
-        out.load[..nk].fill(0.0);
         for j in (0..self.links).rev() {
             let (c, c_dot) = (out.centre[j], out.centre_dot[j]);
             mass += m;
@@ -50,77 +43,74 @@ impl Chain {
             axpy(&mut p, m, c_dot);
             hy += m * cy(c, c_dot);
             let (o, o_dot) = (out.node[j], out.node_dot[j]);
-            let pi = hy - cy(o, p);
-            let dtheta = -cy(o_dot, p);
-            let tau = cy(add(moment, scale(-mass, o)), field) + f_moment - cy(o, push);
-            let row = &self.beta[j * per..j * per + nk];
-            for k in 0..nk {
-                out.momentum[k] += row[k] * pi;
-                out.dt_dq[k] += row[k] * dtheta;
-                out.load[k] += row[k] * tau;
-            }
+            out.joint_momentum[j] = hy - cy(o, p);
+            // ∂T/∂θ, then the loads' moment
+            out.joint_force[j] =
+                -cy(o_dot, p) + cy(add(moment, scale(-mass, o)), field) + f_moment - cy(o, push);
         }
         out.first_moment_kg_m = moment;
         out.linear_momentum_kg_m_s = p;
+        out.project(self, false, v);
     }
 
-    /// [`Chain::mass_into`] in the XZ plane: each Jacobian column of a point
-    /// p is Aₖ ŷ × p − Bₖ with Aₖ a number and Bₖ in the plane.
+    /// [`Chain::mass_into`] in the XZ plane: M = WᵀW with W the points'
+    /// Jacobians weighted by √m, two rows a point. Joint a moves a point p
+    /// outboard of it by ŷ × (p − o_a) = ((p − o_a)_z, −(p − o_a)_x), so with
+    /// the running sums Aₖ = Σβ_ak and Bₖ = Σβ_ak o_a over the joints passed,
+    /// a point's column k is (Aₖp_z − B_kz, −(Aₖp_x − B_kx)).
     pub(super) fn mass_planar(&self, q: &[f64], out: &mut MassScratch) {
-        let (nk, per, stride) = (self.n_bend, self.nq(), self.nq());
-        let (m, h) = (self.link_mass_kg, self.link_m);
+        let (nk, stride, ns) = (self.n_bend, self.nq(), self.links);
+        let (m, h, mt) = (self.link_mass_kg, self.link_m, self.tip_mass_kg);
+        let rows = 2 * ns + 2;
+        let (sm, smt) = (m.sqrt(), mt.sqrt());
+        self.joint_angles(q, None, false, &mut out.th, &mut []);
+        out.max_joint_rad = (0.0, 0);
         for k in 0..nk {
             out.a[k] = [0.0; 3];
             out.b[k] = [0.0; 3];
         }
-        for i in 0..nk {
-            out.mass[i * stride..i * stride + nk].fill(0.0);
-        }
-        out.first_moment_kg_m = [0.0; 3];
-        out.max_joint_rad = (0.0, 0);
-        let mut th = 0.0;
-        let mut r = [0.0; 3];
-        for j in 0..self.links {
-            let row = &self.beta[j * per..j * per + nk];
-            let dth: f64 = (0..nk).map(|k| row[k] * q[k]).sum();
+        let (mut s, mut c) = (0.0, 1.0);
+        // the node (x, z) and the first moment
+        let (mut r, mut moment) = ([0.0; 2], [0.0; 2]);
+        for j in 0..ns {
+            let dth = out.th[j];
             if dth.abs() > out.max_joint_rad.0 {
                 out.max_joint_rad = (dth.abs(), j);
             }
-            th += dth;
-            // ŷ × o = (o_z, 0, −o_x), kept in a[k][0] (A) and b[k] (B)
             for k in 0..nk {
-                out.a[k][0] += row[k];
-                out.b[k][0] += row[k] * r[2];
-                out.b[k][2] -= row[k] * r[0];
+                let bt = self.beta_t[k * ns + j];
+                out.a[k][0] += bt;
+                out.b[k][0] += bt * r[0];
+                out.b[k][2] += bt * r[1];
             }
-            let (s, c) = th.sin_cos();
-            let cen = [r[0] + 0.5 * h * s, 0.0, r[2] + 0.5 * h * c];
-            axpy(&mut out.first_moment_kg_m, m, cen);
-            for k in 0..nk {
-                let a = out.a[k][0];
-                out.jc[k] = [a * cen[2] - out.b[k][0], 0.0, -a * cen[0] - out.b[k][2]];
-            }
-            for k in 0..nk {
-                let jk = out.jc[k];
-                for l in k..nk {
-                    out.mass[k * stride + l] += m * (jk[0] * out.jc[l][0] + jk[2] * out.jc[l][2]);
-                }
-            }
-            r = [r[0] + h * s, 0.0, r[2] + h * c];
+            (s, c) = rotate((s, c), dth);
+            let cen = [r[0] + 0.5 * h * s, r[1] + 0.5 * h * c];
+            moment = [moment[0] + m * cen[0], moment[1] + m * cen[1]];
+            out.planar_rows(nk, rows, 2 * j, sm, cen);
+            r = [r[0] + h * s, r[1] + h * c];
         }
-        let mt = self.tip_mass_kg;
-        axpy(&mut out.first_moment_kg_m, mt, r);
-        out.tip_m = r;
+        out.tip_m = [r[0], 0.0, r[1]];
+        out.first_moment_kg_m = [moment[0] + mt * r[0], 0.0, moment[1] + mt * r[1]];
+        out.planar_rows(nk, rows, 2 * ns, smt, r);
         for k in 0..nk {
-            let a = out.a[k][0];
-            out.jc[k] = [a * r[2] - out.b[k][0], 0.0, -a * r[0] - out.b[k][2]];
+            let w = &out.weighted[k * rows..(k + 1) * rows];
+            let links: f64 = (0..ns).map(|j| w[2 * j]).sum();
+            out.hub_coupling[k] = [sm * links + smt * w[2 * ns], 0.0];
         }
+        out.gram(nk, stride, rows);
+    }
+}
+
+impl MassScratch {
+    /// Rows `row` and `row + 1` of W (of `rows` a coordinate) for the point
+    /// `p` (x, z) weighted by `w` = √m.
+    #[inline]
+    fn planar_rows(&mut self, nk: usize, rows: usize, row: usize, w: f64, p: [f64; 2]) {
         for k in 0..nk {
-            for l in k..nk {
-                out.mass[k * stride + l] +=
-                    mt * (out.jc[k][0] * out.jc[l][0] + out.jc[k][2] * out.jc[l][2]);
-                out.mass[l * stride + k] = out.mass[k * stride + l];
-            }
+            let (a, b) = (self.a[k][0], self.b[k]);
+            let dst = &mut self.weighted[k * rows + row..k * rows + row + 2];
+            dst[0] = w * (a * p[1] - b[2]);
+            dst[1] = -w * (a * p[0] - b[0]);
         }
     }
 }

@@ -4,6 +4,7 @@
 //! load to 80 % of L, a chain of rigid links for the period against
 //! amplitude, the heavy column's buckled shape, and energy conservation.
 
+mod hub;
 mod references;
 
 use beamlab_core::model::{
@@ -63,15 +64,15 @@ fn small_amplitudes_give_the_galerkin_models_modes_and_the_closed_form_twist() {
     }
 }
 
-#[test]
-fn a_small_free_vibration_has_the_galerkin_frequency_and_keeps_its_energy() {
-    let p = exact(24);
-    let dt = 1e-3;
-    let mut m = BeamModel::new(&p, dt).unwrap();
+/// A small free vibration of `p` at `dt`, from the first mode's shape: its
+/// frequency by the tip's downward zero crossings over `steps` steps, the
+/// worst relative change of its energy, and the Galerkin model's f1.
+fn ring(p: &ModelParams, dt: f64, steps: usize) -> (f64, f64, f64) {
+    let mut m = BeamModel::new(p, dt).unwrap();
     m.set_galerkin_state(0, &[0.0005], &[]);
     let e0 = m.outputs().kinetic_j + m.outputs().potential_j;
     let (mut prev, mut crossings, mut worst) = (m.outputs().tip_deflection_m[0], vec![], 0.0f64);
-    for k in 0..6000 {
+    for k in 0..steps {
         m.step(&HubInput::default()).unwrap();
         let o = m.outputs();
         let x = o.tip_deflection_m[0];
@@ -90,11 +91,35 @@ fn a_small_free_vibration_has_the_galerkin_frequency_and_keeps_its_energy() {
     .unwrap()[0]
         .modes[0]
         .freq_hz;
+    (f, worst, galerkin)
+}
+
+#[test]
+fn a_small_free_vibration_has_the_galerkin_frequency_and_keeps_its_energy() {
+    let (f, worst, galerkin) = ring(&exact(24), 1e-3, 6000);
     assert!(
         (f / galerkin - 1.0).abs() < 5e-4,
         "{f} Hz against {galerkin} Hz"
     );
     assert!(worst < 1e-9, "energy moved by {worst:e}");
+}
+
+#[test]
+fn at_the_benchmarks_discretisation_f1_is_within_a_tenth_of_a_percent() {
+    // benches/exact.rs: 10 links, 6 modes, dt = 1 ms and 2 ms. The links
+    // lower f1 by 7.4e-4 (docs/exact.md §3), the midpoint rule by
+    // (ω₁dt)²/12 more: 4e-5 at 1 ms, 1.7e-4 at 2 ms
+    for dt in [1e-3, 2e-3] {
+        let (f, _, galerkin) = ring(&exact(10), dt, (12.0 / dt) as usize);
+        let w_dt = 2.0 * std::f64::consts::PI * galerkin * dt;
+        let expected = -7.41e-4 - w_dt * w_dt / 12.0;
+        let err = f / galerkin - 1.0;
+        assert!(err.abs() < 1e-3, "dt = {dt} s: f1 off by {err:e}");
+        assert!(
+            (err - expected).abs() < 3e-5,
+            "dt = {dt} s: f1 off by {err:e}, where links and step predict {expected:e}"
+        );
+    }
 }
 
 /// The tip (across, along the axis) over L of the exact beam at rest under
@@ -297,8 +322,9 @@ fn an_upright_beam_past_its_critical_length_settles_to_the_heavy_elasticas_shape
     }
 }
 
-/// A shipped scene with `edits` (`-key` removes a key).
-fn scene(path: &str, edits: &[&str]) -> beamlab_core::scene::Scene {
+/// The scene at `path` (under scenes/) with `edits` (key=value, or -key to
+/// remove one).
+pub(crate) fn scene(path: &str, edits: &[&str]) -> beamlab_core::scene::Scene {
     use beamlab_core::scene::edit::{Edit, SceneDoc};
     let path = format!("{}/../../scenes/{path}", env!("CARGO_MANIFEST_DIR"));
     let (mut doc, _) = SceneDoc::open(std::path::Path::new(&path)).unwrap();
@@ -480,14 +506,6 @@ fn what_the_exact_beam_cannot_resolve_is_refused_with_what_to_change() {
     );
     let e = refused(&["model.nonlinear=true"]);
     assert!(e.contains("model.nonlinear") && e.contains("exact"), "{e}");
-    let e = refused(&[
-        "hub.drive=\"force\"",
-        "hub.servo={ kp = 2000.0, kd = 80.0 }",
-    ]);
-    assert!(
-        e.contains("model.kind") && e.contains("position-driven"),
-        "{e}"
-    );
     let e = refused(&["beam.gj=-1.0"]);
     assert!(e.contains("beam.gj"), "{e}");
 }
