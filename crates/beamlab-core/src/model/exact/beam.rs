@@ -85,7 +85,7 @@ pub struct ExactBeam {
     pub(super) force: Vec<f64>,
     pub(super) r0: Vec<f64>,
     /// A force-driven hub (`hub`), None on a position-driven one.
-    pub hub: Option<FreeHub>,
+    pub(super) hub: Option<FreeHub>,
 
     pub(super) q_mid: Vec<f64>,
     pub(super) rhs: Vec<f64>,
@@ -193,7 +193,7 @@ impl ExactBeam {
         self.dissipated_j = 0.0;
         self.work_j = 0.0;
         if let Some(h) = self.hub.as_mut() {
-            *h = FreeHub::new(h.mass_kg, h.total_kg[0] - h.mass_kg[0], self.nq);
+            h.reset();
         }
         // a straight beam's mass matrix is positive definite
         let _ = self.refresh_from_velocity();
@@ -276,7 +276,7 @@ impl ExactBeam {
             clamp_vel_m_s: self
                 .hub
                 .as_ref()
-                .map_or([0.0; 3], |h| [h.vel_m_s[0], h.vel_m_s[1], 0.0]),
+                .map_or([0.0; 3], |h| FreeHub::clamp(h.vel_m_s)),
             ..Loads::default()
         };
         self.chain
@@ -299,16 +299,15 @@ impl ExactBeam {
         let (nk, nq) = (self.chain.active(self.spatial), self.nq);
         self.v[..nk].copy_from_slice(&self.p[..nk]);
         dense::solve(&self.mass_factor, nk, nq, &mut self.v[..nk]);
-        self.sweep.kinetic_j = 0.5 * (0..nk).map(|k| self.v[k] * self.p[k]).sum::<f64>();
+        // ½[q̇; ḣ]·[p; p_h]: the hub's share only on a free hub
+        let mut hub_j = 0.0;
         if let Some(h) = self.hub.as_mut() {
             let coupling = &self.mass.hub_coupling[..nk];
             h.prepare(&self.mass_factor, nk, nq, coupling);
             h.vel_m_s = h.solve(&mut self.v[..nk], nq, coupling, h.momentum);
-            // ½[q̇; ḣ]·[p; p_h], the beam's share with its new rates
-            self.sweep.kinetic_j = 0.5
-                * ((0..nk).map(|k| self.v[k] * self.p[k]).sum::<f64>()
-                    + (0..2).map(|a| h.vel_m_s[a] * h.momentum[a]).sum::<f64>());
+            hub_j = 0.5 * (0..2).map(|a| h.vel_m_s[a] * h.momentum[a]).sum::<f64>();
         }
+        self.sweep.kinetic_j = 0.5 * dense::dot(&self.v[..nk], &self.p[..nk]) + hub_j;
         self.sweep.tip_m = self.mass.tip_m;
         self.sweep.first_moment_kg_m = self.mass.first_moment_kg_m;
         self.sweep.max_joint_rad = self.mass.max_joint_rad;
@@ -402,13 +401,7 @@ impl ExactBeam {
             self.p[k] += dt * self.force[k];
             self.r0[k] = self.v[k];
         }
-        let hub_before = self.hub.as_mut().map(|h| {
-            for a in 0..2 {
-                h.pos_m[a] += dt * h.mid_vel[a];
-                h.momentum[a] += dt * h.force_n[a];
-            }
-            h.vel_m_s
-        });
+        let hub_before = self.hub.as_mut().map(|h| h.advance(dt));
         self.past_vm.copy_within(0..2 * nq, nq);
         self.past_vm[..nk].copy_from_slice(&self.vm[..nk]);
         self.past_steps = (self.past_steps + 1).min(3);
@@ -417,8 +410,8 @@ impl ExactBeam {
         for k in 0..nk {
             self.accel[k] = (self.v[k] - self.r0[k]) / dt;
         }
-        if let (Some(h), Some(v0)) = (self.hub.as_mut(), hub_before) {
-            h.accel = std::array::from_fn(|a| (h.vel_m_s[a] - v0[a]) / dt);
+        if let (Some(h), Some(before)) = (self.hub.as_mut(), hub_before) {
+            h.settle(before, dt);
         }
         self.check(time_s + dt)
     }

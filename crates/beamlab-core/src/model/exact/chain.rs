@@ -240,7 +240,7 @@ impl Chain {
         if spatial { &ALL } else { &ALL[..1] }
     }
 
-    fn group_range(&self, g: Group) -> (usize, usize) {
+    pub(super) fn group_range(&self, g: Group) -> (usize, usize) {
         let n = self.n_bend;
         match g {
             Group::BendX => (0, n),
@@ -284,23 +284,6 @@ impl Chain {
             axpy(&mut r, self.link_m, frame[2]);
             out.push(r);
         }
-    }
-
-    /// The joint angle and rate of one joint: β·q and β·q̇ over its group.
-    pub(super) fn angle(
-        &self,
-        row: &[f64],
-        g: Group,
-        q: &[f64],
-        v: &[f64],
-    ) -> (f64, f64, usize, usize) {
-        let (k0, n) = self.group_range(g);
-        let (mut th, mut th_dot) = (0.0, 0.0);
-        for i in 0..n {
-            th += row[k0 + i] * q[k0 + i];
-            th_dot += row[k0 + i] * v[k0 + i];
-        }
-        (th, th_dot, k0, n)
     }
 
     /// One sweep at (q, q̇) in the uniform field `field_m_s2` (gravity less

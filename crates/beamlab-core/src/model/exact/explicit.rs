@@ -15,7 +15,8 @@ use crate::model::error::ModelError;
 
 impl ExactBeam {
     /// One RK4 step of `dt_s` (any, not the model's) with the hub's
-    /// acceleration `acc_m_s2` held and a tip force.
+    /// acceleration `acc_m_s2` held and a tip force: the reference on a
+    /// position-driven hub (a free hub's coordinates are not stepped here).
     pub fn step_explicit(
         &mut self,
         dt_s: f64,

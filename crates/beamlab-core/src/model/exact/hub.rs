@@ -56,6 +56,34 @@ impl FreeHub {
         }
     }
 
+    /// At rest at the origin, no force on it (its masses kept).
+    pub fn reset(&mut self) {
+        (self.pos_m, self.vel_m_s, self.momentum) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+        (self.force_n, self.mid_vel, self.accel) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    }
+
+    /// A hub velocity as the sweep's clamp velocity (m/s, in the hub's plane).
+    pub(super) fn clamp(vel_m_s: [f64; 2]) -> [f64; 3] {
+        [vel_m_s[0], vel_m_s[1], 0.0]
+    }
+
+    /// The step's end for the hub: moved by dt at the midpoint velocity,
+    /// its momentum by the force's impulse; returns the velocity before,
+    /// for [`FreeHub::settle`].
+    pub(super) fn advance(&mut self, dt_s: f64) -> [f64; 2] {
+        for a in 0..2 {
+            self.pos_m[a] += dt_s * self.mid_vel[a];
+            self.momentum[a] += dt_s * self.force_n[a];
+        }
+        self.vel_m_s
+    }
+
+    /// After the rates are solved at the step's end: the change of velocity
+    /// from `before` over dt, the next step's first guess.
+    pub(super) fn settle(&mut self, before: [f64; 2], dt_s: f64) {
+        self.accel = std::array::from_fn(|a| (self.vel_m_s[a] - before[a]) / dt_s);
+    }
+
     /// Prepares the Schur solve with the beam block factored in `factor`
     /// (Cholesky, `dense`) and the coupling B (`coupling[k]` = B's row k).
     pub(super) fn prepare(&mut self, factor: &[f64], nk: usize, nq: usize, coupling: &[[f64; 2]]) {

@@ -24,7 +24,7 @@ pub struct MassScratch {
     pub hub_coupling: Vec<[f64; 2]>,
     /// W by coordinate (`Chain::mass_into`): nq rows of 4S + 3.
     pub(super) weighted: Vec<f64>,
-    /// The joint angles (the planar path's, `planar`).
+    /// The joint angles, by group (`joints`).
     pub(super) th: Vec<f64>,
 }
 
@@ -86,13 +86,16 @@ impl Chain {
         let rows = 4 * self.links + 3;
         let (sm, sct) = (m.sqrt(), ct.sqrt());
         out.max_joint_rad = (0.0, 0);
+        let ns = self.links;
+        self.joint_angles(q, None, spatial, &mut out.th, &mut []);
         let mut frame = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
         let mut r = [0.0; 3];
-        for j in 0..self.links {
+        for j in 0..ns {
             let row = &self.beta[j * per..(j + 1) * per];
             let mut turned = 0.0f64;
-            for &(axis, g) in self.joints(spatial) {
-                let (th, _, k0, n) = self.angle(row, g, q, q);
+            for (ji, &(axis, g)) in self.joints(spatial).iter().enumerate() {
+                let th = out.th[ji * ns + j];
+                let (k0, n) = self.group_range(g);
                 turned = turned.max(th.abs());
                 let u = frame[axis];
                 let uxo = cross(u, r);

@@ -7,6 +7,7 @@
 use super::beam::{ExactBeam, MAX_ITERATIONS, Resid, SLOW_ITERATIONS, TOLERANCE};
 use super::chain::Loads;
 use super::dense;
+use super::hub::FreeHub;
 use crate::model::error::ModelError;
 
 impl ExactBeam {
@@ -16,7 +17,7 @@ impl ExactBeam {
         let clamp = self
             .hub
             .as_ref()
-            .map_or([0.0; 3], |h| [h.mid_vel[0], h.mid_vel[1], 0.0]);
+            .map_or([0.0; 3], |h| FreeHub::clamp(h.mid_vel));
         Loads {
             field_m_s2: field,
             tip_force_n: push,
