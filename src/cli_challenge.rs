@@ -1,5 +1,6 @@
-//! The command line's `challenge` commands: a teacher's class, a
-//! student's experiments and submission, the teacher's grading.
+//! The command line's `challenge` commands: a teacher's class (exam or
+//! practice), a student's experiments and submission, the teacher's
+//! grading.
 
 use std::path::PathBuf;
 
@@ -16,13 +17,24 @@ pub(crate) struct ChallengeArgs {
 /// The challenge commands.
 #[derive(Subcommand, Debug)]
 pub(crate) enum ChallengeAction {
-    /// Make a class: N challenges (mystery beams), the teacher's
-    /// answers.csv and the class key.
+    /// Make a class: one challenge a student, the files to hand out in
+    /// OUT/students and the teacher's (the class key, the hidden beams,
+    /// the answers) in OUT/teacher.
     New {
-        /// How many challenges.
+        /// exam (files of records only, graded by the teacher) or practice
+        /// (sealed beams, experiments and a score card at once; a student
+        /// who reads beamlab's source can open them).
         #[arg(long)]
-        count: u32,
-        /// The class's seed: the same seed makes the same class.
+        mode: String,
+        /// How many challenges (or give --students).
+        #[arg(long, required_unless_present = "students")]
+        count: Option<u32>,
+        /// A roster: one student's name a line; a challenge each, made for
+        /// that student.
+        #[arg(long, conflicts_with = "count")]
+        students: Option<PathBuf>,
+        /// The seed the beams are drawn from: the same seed draws the same
+        /// beams (the class key is new each time).
         #[arg(long)]
         seed: u64,
         /// easy, medium or hard.
@@ -31,12 +43,16 @@ pub(crate) enum ChallengeAction {
         /// The scene whose hub, move and model the beams are put on.
         #[arg(long, default_value = "scenes/seed-paper-shapers.toml")]
         base: PathBuf,
+        /// An exam file's records, within the level's budget.
+        #[arg(long, value_delimiter = ',', default_value = "tap,chirp,step")]
+        records: Vec<String>,
         /// The folder to write the class into (refused if it holds one).
         #[arg(long)]
         out: PathBuf,
     },
-    /// Run a virtual experiment on a challenge's hidden beam, measured by
-    /// its accelerometer, and write the record.
+    /// Run a virtual experiment on a practice challenge's sealed beam,
+    /// measured by its accelerometer, and write the record (the count is
+    /// kept in the challenge file).
     Experiment {
         /// The challenge file.
         file: PathBuf,
@@ -54,10 +70,10 @@ pub(crate) enum ChallengeAction {
         #[arg(long)]
         csv: PathBuf,
     },
-    /// Hand in a shaper for a challenge: its score on the hidden beam,
-    /// written to a signed submission.
+    /// Hand in a shaper: from an exam file, a plain submission the
+    /// teacher scores; from a practice challenge, its score card too.
     Submit {
-        /// The challenge file.
+        /// The exam file or practice challenge.
         file: PathBuf,
         /// The shaper's kind (zv, zvd, zvdd, mzv, ei, …).
         #[arg(long)]
@@ -68,24 +84,23 @@ pub(crate) enum ChallengeAction {
         /// The damping ratio to design it at: your identified ζ1.
         #[arg(long, default_value_t = 0.0)]
         damping: f64,
-        /// Your name, as the grade table shows it.
-        #[arg(long, default_value = "anonymous")]
+        /// Your name, as the grade table shows it [default: the one the
+        /// exam file was made for].
+        #[arg(long, default_value = "")]
         student: String,
         /// Where to write the submission.
         #[arg(long)]
         out: PathBuf,
     },
-    /// Grade a class's submissions: a table per student and a histogram.
+    /// Grade a class's submissions: every score computed on the hidden
+    /// beams in the teacher's folder; a table per student and a histogram.
     Grade {
         /// The submissions.
         #[arg(required = true)]
         submissions: Vec<PathBuf>,
-        /// The class's answers.csv.
+        /// The teacher's folder that `challenge new` wrote (OUT/teacher).
         #[arg(long)]
-        answers: PathBuf,
-        /// The class's key file.
-        #[arg(long)]
-        key: PathBuf,
+        teacher: PathBuf,
         /// Write the table as CSV.
         #[arg(long)]
         csv: Option<PathBuf>,

@@ -1,15 +1,22 @@
-//! `challenge`: a teacher's class of mystery beams (`new`), a student's
-//! experiments on one (`experiment`) and the shaper they hand in
-//! (`submit`), and the teacher's table of the class (`grade`).
+//! `challenge`: a teacher's class of mystery beams (`new`: exam files or
+//! practice challenges for the students, the teacher's folder apart), a
+//! student's experiments on a practice challenge (`experiment`) and the
+//! shaper they hand in (`submit`), and the teacher's table of the class
+//! (`grade`), every score computed from the teacher's own files.
 
 use std::path::Path;
 
-use beamlab::challenge::class;
+use beamlab::challenge::Mode;
+use beamlab::challenge::class::{self, ClassSpec};
+use beamlab::challenge::exam::{self, Exam};
 use beamlab::challenge::experiment::{self, Kind};
-use beamlab::challenge::file::{Challenge, key_text, read_key};
-use beamlab::challenge::grade::{Row, answer, answers_header, grade, read_answers};
+use beamlab::challenge::file::Challenge;
+use beamlab::challenge::grade::{
+    Row, answer, answers_header, grade, read_answers, table_csv, table_markdown,
+};
 use beamlab::challenge::level::Level;
 use beamlab::challenge::submission::Submission;
+use beamlab::challenge::teacher::{ANSWERS_FILE, CLASS_FILE, Teacher};
 use beamlab::plot::{Figure, Panel, Series};
 
 use crate::cli_challenge::ChallengeAction;
@@ -29,12 +36,39 @@ fn write(path: &Path, text: &str) -> Result<(), Failure> {
 pub(crate) fn challenge_cmd(a: &ChallengeAction) -> Result<(), Failure> {
     match a {
         ChallengeAction::New {
+            mode,
             count,
+            students,
             seed,
             difficulty,
             base,
+            records,
             out,
-        } => new_class(*count, *seed, difficulty, base, out),
+        } => {
+            let mode = Mode::parse(mode)
+                .ok_or_else(|| bad(format!("--mode {mode}: expected {}", Mode::NAMES)))?;
+            let names: Vec<Option<String>> = match (students, count) {
+                (Some(p), _) => {
+                    let text = std::fs::read_to_string(p).map_err(|e| {
+                        bad(format!("--students {}: cannot read: {e}", p.display()))
+                    })?;
+                    class::roster(&text, &p.display().to_string())
+                        .map_err(bad)?
+                        .into_iter()
+                        .map(Some)
+                        .collect()
+                }
+                (None, Some(n)) if (1..=class::MAX_COUNT).contains(n) => vec![None; *n as usize],
+                (None, n) => {
+                    return Err(bad(format!(
+                        "--count {}: expected 1 to {}",
+                        n.unwrap_or(0),
+                        class::MAX_COUNT
+                    )));
+                }
+            };
+            new_class(mode, names, *seed, difficulty, base, records, out)
+        }
         ChallengeAction::Experiment {
             file,
             kind,
@@ -49,38 +83,24 @@ pub(crate) fn challenge_cmd(a: &ChallengeAction) -> Result<(), Failure> {
             damping,
             student,
             out,
-        } => {
-            let ch = Challenge::read(file).map_err(bad)?;
-            let used = experiment::used(&ch, file).map_err(bad)?;
-            let s = Submission::make(&ch, student, shaper, *freq, *damping, used).map_err(bad)?;
-            write(out, &s.to_text())?;
-            println!(
-                "{}: {} at {freq} Hz, ζ {damping}: residual {:.2} % of the unshaped move's, delay {:.4} s ({used} experiment{} used)\nwrote {}",
-                ch.public.id,
-                shaper,
-                s.score.residual_pct,
-                s.score.delay_s,
-                if used == 1 { "" } else { "s" },
-                out.display()
-            );
-            Ok(())
-        }
+        } => submit(file, shaper, *freq, *damping, student, out),
         ChallengeAction::Grade {
             submissions,
-            answers,
-            key,
+            teacher,
             csv,
             png,
-        } => grade_cmd(submissions, answers, key, csv.as_deref(), png.as_deref()),
+        } => grade_cmd(submissions, teacher, csv.as_deref(), png.as_deref()),
     }
 }
 
 /// `challenge new`.
 fn new_class(
-    count: u32,
+    mode: Mode,
+    students: Vec<Option<String>>,
     seed: u64,
     difficulty: &str,
     base: &Path,
+    records: &[String],
     out: &Path,
 ) -> Result<(), Failure> {
     let level = Level::parse(difficulty).ok_or_else(|| {
@@ -89,39 +109,86 @@ fn new_class(
             Level::NAMES
         ))
     })?;
-    let text = beamlab::scene::library::read(base)
-        .map_err(|e| bad(format!("--base {}: cannot read: {e}", base.display())))?;
-    let (key, challenges) =
-        class::make(seed, count, level, &text, &base.display().to_string()).map_err(bad)?;
-    if out.join("answers.csv").exists() || out.join("class.key").exists() {
+    let kinds = records
+        .iter()
+        .map(|r| {
+            Kind::parse(r.trim())
+                .ok_or_else(|| bad(format!("--records {r}: expected {}", Kind::NAMES)))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let (to_students, to_teacher) = (out.join("students"), out.join("teacher"));
+    if to_teacher.join(CLASS_FILE).exists() || to_students.exists() {
         return Err(bad(format!(
-            "--out {}: it holds a class already (answers.csv, class.key); choose another folder",
+            "--out {}: it holds a class already (students/, teacher/); choose another folder",
             out.display()
         )));
     }
-    std::fs::create_dir_all(out).map_err(|e| bad(format!("--out {}: {e}", out.display())))?;
+    let text = beamlab::scene::library::read(base)
+        .map_err(|e| bad(format!("--base {}: cannot read: {e}", base.display())))?;
+    let base_shown = base.display().to_string();
+    let class = class::make(&ClassSpec {
+        seed,
+        level,
+        mode,
+        students,
+        base: &text,
+        base_path: &base_shown,
+    })
+    .map_err(bad)?;
     let mut answers = format!(
-        "# beamlab class {}: {count} {} challenges on {}, seed {seed}. The teacher's: keep it from the students.\n{}\n",
-        challenges[0].public.class,
+        "# beamlab class {}: {} {} {} challenges on {}, seed {seed}. The teacher's: keep it from the students.\n{}\n",
+        class.id,
+        class.challenges.len(),
         level.name(),
+        mode.name(),
         base.display(),
         answers_header()
     );
-    for ch in &challenges {
-        write(
-            &out.join(format!("challenge-{:02}.toml", ch.public.number)),
-            &ch.to_text(),
-        )?;
+    let mut files = Vec::new();
+    let mut handed = Vec::new();
+    for ch in &class.challenges {
+        let n = ch.public.number;
+        let (name, text, issued) = match mode {
+            Mode::Exam => {
+                let issued = exam::make(ch, &class.key, &kinds).map_err(bad)?;
+                (
+                    format!("exam-{n:02}.toml"),
+                    issued.text.clone(),
+                    Some(issued),
+                )
+            }
+            Mode::Practice => (
+                format!("challenge-{n:02}.toml"),
+                ch.to_text().map_err(bad)?,
+                None,
+            ),
+        };
+        handed.push((name.clone(), text));
+        files.push((name, issued));
         answers.push_str(&answer(ch).map_err(bad)?.row());
         answers.push('\n');
     }
-    write(&out.join("answers.csv"), &answers)?;
-    write(&out.join("class.key"), &key_text(&key))?;
+    for d in [&to_students, &to_teacher] {
+        std::fs::create_dir_all(d).map_err(|e| bad(format!("--out {}: {e}", d.display())))?;
+    }
+    for (name, text) in &handed {
+        write(&to_students.join(name), text)?;
+    }
+    let teacher = Teacher::new(&class, seed, &base_shown, files);
+    write(&to_teacher.join(CLASS_FILE), &teacher.to_text())?;
+    write(&to_teacher.join(ANSWERS_FILE), &answers)?;
+    let what = match mode {
+        Mode::Exam => "exam files (records only: no beam to open)",
+        Mode::Practice => "practice challenges (sealed beams, for practice)",
+    };
     println!(
-        "class {}: {count} {} challenges (challenge-01.toml …), answers.csv and class.key in {}",
-        challenges[0].public.class,
+        "class {}: {} {} {what}\nhand out: {} ({} …)\nkeep to yourself: {} ({CLASS_FILE}: the class key and the hidden beams; {ANSWERS_FILE})",
+        class.id,
+        class.challenges.len(),
         level.name(),
-        out.display()
+        to_students.display(),
+        handed[0].0,
+        to_teacher.display()
     );
     Ok(())
 }
@@ -136,17 +203,17 @@ fn run_experiment(
 ) -> Result<(), Failure> {
     let k =
         Kind::parse(kind).ok_or_else(|| bad(format!("--kind {kind}: expected {}", Kind::NAMES)))?;
-    let ch = Challenge::read(file).map_err(bad)?;
+    let mut ch = Challenge::read(file).map_err(bad)?;
     let (used, draw) = experiment::next(&ch, file).map_err(bad)?;
     let m = experiment::run(&ch, k, rate, duration, draw).map_err(bad)?;
     write(csv, &m.to_csv(&ch, k))?;
-    experiment::record_use(&ch, file, k, used + 1).map_err(bad)?;
+    experiment::record_use(&mut ch, file, k, m.rate_hz).map_err(bad)?;
     let left = match ch.public.budget {
         0 => String::new(),
         b => format!(", {} of {b} left", b - used - 1),
     };
     println!(
-        "{}: {} experiment, {} samples at {} Hz{left}\nwrote {}",
+        "{} (practice): {} experiment, {} samples at {} Hz{left}\nwrote {}",
         ch.public.id,
         k.name(),
         m.t_s.len(),
@@ -156,30 +223,80 @@ fn run_experiment(
     Ok(())
 }
 
+/// `challenge submit`: from an exam file or a practice challenge.
+fn submit(
+    file: &Path,
+    shaper: &str,
+    freq: f64,
+    damping: f64,
+    student: &str,
+    out: &Path,
+) -> Result<(), Failure> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| bad(format!("{}: cannot read: {e}", file.display())))?;
+    if Exam::is_exam(&text) {
+        let e = Exam::parse(&text, &file.display().to_string()).map_err(bad)?;
+        let s = Submission::exam(&e, student, shaper, freq, damping).map_err(bad)?;
+        write(out, &s.to_text())?;
+        println!(
+            "{} (exam): {shaper} at {freq} Hz, ζ {damping}, handed in by {}\nwrote {}: your teacher computes its score on your beam",
+            e.public.id,
+            s.student,
+            out.display()
+        );
+        return Ok(());
+    }
+    let ch = Challenge::read(file).map_err(bad)?;
+    let s = Submission::practice(&ch, student, shaper, freq, damping).map_err(bad)?;
+    write(out, &s.to_text())?;
+    let (score, used) = (s.score.unwrap_or_default(), ch.hidden.experiments);
+    println!(
+        "{} (practice): {shaper} at {freq} Hz, ζ {damping}: residual {:.2} % of the unshaped move's, delay {:.4} s ({used} experiment{} used)\nwrote {}",
+        ch.public.id,
+        score.residual_pct,
+        score.delay_s,
+        if used == 1 { "" } else { "s" },
+        out.display()
+    );
+    Ok(())
+}
+
 /// `challenge grade`.
 fn grade_cmd(
     submissions: &[std::path::PathBuf],
-    answers: &Path,
-    key: &Path,
+    teacher_dir: &Path,
     csv: Option<&Path>,
     png: Option<&Path>,
 ) -> Result<(), Failure> {
-    let (class, key) = read_key(key).map_err(bad)?;
-    let answers = read_answers(answers).map_err(bad)?;
-    if answers.first().is_some_and(|a| !a.id.starts_with(&class)) {
+    let teacher = Teacher::read(teacher_dir).map_err(bad)?;
+    let answers_path = if teacher_dir.is_dir() {
+        teacher_dir.join(ANSWERS_FILE)
+    } else {
+        teacher_dir.with_file_name(ANSWERS_FILE)
+    };
+    let answers = read_answers(&answers_path).map_err(bad)?;
+    let class = &teacher.class.class;
+    if answers
+        .first()
+        .is_some_and(|a| !a.id.starts_with(class.as_str()))
+    {
         return Err(bad(format!(
-            "the answers are another class's ({}), not the key's ({class})",
+            "{}: the answers are another class's ({}), not {class}'s",
+            answers_path.display(),
             answers[0].id
         )));
     }
-    let subs = submissions
+    let subs: Vec<_> = submissions
         .iter()
-        .map(|p| Submission::read(p).map(|s| (p.display().to_string(), s)))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(bad)?;
-    let (rows, refused) = grade(&subs, &answers, &class, &key);
-    let table = table(&rows);
-    print!("{table}");
+        .map(|p| (p.display().to_string(), Submission::read(p)))
+        .collect();
+    let (rows, refused) = grade(&subs, &answers, &teacher);
+    print!(
+        "class {class} ({}, {}): every score computed here on the hidden beams\n{}",
+        teacher.class.mode.name(),
+        teacher.class.level.name(),
+        table_markdown(&rows)
+    );
     for r in &refused {
         eprintln!("refused: {r}");
     }
@@ -187,7 +304,7 @@ fn grade_cmd(
         write(p, &table_csv(&rows))?;
     }
     if let Some(p) = png {
-        histogram(&rows, &class)
+        histogram(&rows, class)
             .save(p)
             .map_err(|e| bad(format!("--png {}: {e}", p.display())))?;
     }
@@ -200,55 +317,6 @@ fn grade_cmd(
             if n == 1 { " was" } else { "s were" }
         ))),
     }
-}
-
-/// The table as text.
-fn table(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "| student | challenge | shaper | residual (% of unshaped) | best of the kind (%) | delay (s) | f1 given (Hz) | f1 true (Hz) | f1 error (%) | ζ1 given | ζ1 true | experiments |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-    );
-    for r in rows {
-        s.push_str(&format!(
-            "| {} | {} | {} | {:.2} | {} | {:.4} | {:.4} | {:.4} | {:+.2} | {:.4} | {:.4} | {} |\n",
-            r.student,
-            r.number,
-            r.shaper,
-            r.score.residual_pct,
-            r.best_pct.map_or("—".into(), |b| format!("{b:.2}")),
-            r.score.delay_s,
-            r.f1_hz.0,
-            r.f1_hz.1,
-            100.0 * (r.f1_hz.0 / r.f1_hz.1 - 1.0),
-            r.zeta1.0,
-            r.zeta1.1,
-            r.experiments
-        ));
-    }
-    s
-}
-
-/// The table as CSV.
-fn table_csv(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "student,challenge,shaper,residual_pct,best_pct,delay_s,f1_given_hz,f1_true_hz,zeta1_given,zeta1_true,experiments\n",
-    );
-    for r in rows {
-        s.push_str(&format!(
-            "{},{},{},{:.4},{},{:.5},{},{:.6},{},{:.6},{}\n",
-            r.student,
-            r.challenge,
-            r.shaper,
-            r.score.residual_pct,
-            r.best_pct.map_or(String::new(), |b| format!("{b:.4}")),
-            r.score.delay_s,
-            r.f1_hz.0,
-            r.f1_hz.1,
-            r.zeta1.0,
-            r.zeta1.1,
-            r.experiments
-        ));
-    }
-    s
 }
 
 /// The class's scores as a histogram: students per 5 % of residual.

@@ -54,7 +54,10 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
                 .ok_or_else(|| bad(format!("--output-kind {k}: expected {}", OutputKind::NAMES)))
         })
         .transpose()?;
-    let is_scene = a.experiment.is_some() || a.file.extension().is_some_and(|e| e == "toml");
+    // a scene runs its virtual experiment; an exam file (TOML too) is records
+    let is_scene = a.experiment.is_some()
+        || (a.file.extension().is_some_and(|e| e == "toml")
+            && !beamlab::ident::bundle::is_bundle_file(&a.file));
     let records = if is_scene {
         vec![from_experiment(a, o, output_kind)?]
     } else {
@@ -62,7 +65,7 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
     };
     if records.len() > 1 && (a.plot.is_some() || a.validate.is_some() || a.design.is_some()) {
         return Err(bad(format!(
-            "{}: the archive holds {} runs; --plot, --validate and --design take one: choose it with --run NAME",
+            "{}: the file holds {} runs; --plot, --validate and --design take one: choose it with --run NAME",
             a.file.display(),
             records.len()
         )));

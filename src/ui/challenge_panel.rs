@@ -1,16 +1,17 @@
 //! The side panel in challenge mode: a mystery beam's public lines (its
 //! level, its standard move, the experiments left), the experiments (a
-//! tap, a chirp, a step on the hidden beam, through its accelerometer),
-//! the last one identified, the shaper to hand in (kind, f, ζ: "Use f1,
-//! ζ1" fills them from the identification) and Submit, then the score
-//! card. Nothing of the hidden beam is shown: no Beam panel, no plots, no
-//! readouts; the app drops every request but these (`app::sandbox`).
+//! practice challenge's tap, chirp and step on the sealed beam, through its
+//! accelerometer; an exam file's records, computed by the teacher), the
+//! last one identified, the shaper to hand in (kind, f, ζ: "Use f1, ζ1"
+//! fills them from the identification) and Submit, then the card (a
+//! practice score, or an exam's "handed in"). Nothing of the hidden beam is
+//! shown: no Beam panel, no plots, no readouts; the app drops every request
+//! but these (`app::sandbox`).
 
 use super::action::Action;
 use super::ident_panel::{IdentOutcome, outcome_ui};
 
-/// The shaper kinds a challenge takes.
-pub const CHALLENGE_SHAPERS: [&str; 5] = ["zv", "zvd", "zvdd", "mzv", "ei"];
+use crate::challenge::score::KINDS;
 
 /// The challenge panel's state.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -23,6 +24,9 @@ pub struct ChallengeView {
     pub used: u32,
     /// The budget (0: as many as wanted).
     pub budget: u32,
+    /// An exam file's records, each its name and what it is (empty for a
+    /// practice challenge, whose experiments run on its sealed beam).
+    pub records: Vec<(String, String)>,
     /// The last experiment, identified.
     pub outcome: Option<IdentOutcome>,
     /// The shaper to hand in.
@@ -41,31 +45,54 @@ pub struct ChallengeView {
     pub error: Option<String>,
 }
 
+/// A practice challenge's experiments against its budget, or an exam's
+/// records, each a button that identifies it.
+fn experiments_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Action>) {
+    if v.records.is_empty() {
+        ui.strong("Experiments");
+        let left = if v.budget == 0 {
+            format!("{} run so far (as many as you like)", v.used)
+        } else {
+            format!("{} of {} left", v.budget.saturating_sub(v.used), v.budget)
+        };
+        ui.label(left);
+        let can = v.budget == 0 || v.used < v.budget;
+        ui.horizontal(|ui| {
+            for (label, kind) in [("Tap", "tap"), ("Chirp", "chirp"), ("Step", "step")] {
+                if ui.add_enabled(can, egui::Button::new(label)).clicked() {
+                    v.error = None;
+                    out.push(Action::ChallengeExperiment(kind.into()));
+                }
+            }
+        });
+        ui.weak("tap: released from a deflection · chirp: the hub swept 0.5–30 Hz · step: the standard move, unshaped");
+    } else {
+        ui.strong("Records");
+        for (name, about) in &v.records {
+            ui.horizontal(|ui| {
+                if ui.button(format!("Identify {name}")).clicked() {
+                    v.error = None;
+                    out.push(Action::ChallengeExperiment(name.clone()));
+                }
+                ui.weak(about);
+            });
+        }
+    }
+}
+
 /// The panel.
 pub fn challenge_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Action>) {
     ui.heading(&v.title);
-    ui.label("Your beam is sealed: its numbers are not shown. Measure it, identify it, hand in a shaper.");
+    if v.records.is_empty() {
+        ui.label("Practice: your beam is sealed and its numbers are not shown. Measure it, identify it, hand in a shaper.");
+    } else {
+        ui.label("Exam: your beam is not in this file, only the records your teacher measured on it. Identify them, hand in a shaper; your teacher computes the score.");
+    }
     for l in &v.about {
         ui.weak(l);
     }
     ui.separator();
-    ui.strong("Experiments");
-    let left = if v.budget == 0 {
-        format!("{} run (no budget)", v.used)
-    } else {
-        format!("{} of {} left", v.budget.saturating_sub(v.used), v.budget)
-    };
-    ui.label(left);
-    let can = v.budget == 0 || v.used < v.budget;
-    ui.horizontal(|ui| {
-        for (label, kind) in [("Tap", "tap"), ("Chirp", "chirp"), ("Step", "step")] {
-            if ui.add_enabled(can, egui::Button::new(label)).clicked() {
-                v.error = None;
-                out.push(Action::ChallengeExperiment(kind.into()));
-            }
-        }
-    });
-    ui.weak("tap: released from a deflection · chirp: the hub swept 0.5–30 Hz · step: the standard move, unshaped");
+    experiments_ui(ui, v, out);
     if let Some(o) = &v.outcome {
         outcome_ui(ui, o);
         if let Some(m) = o.modes.first()
@@ -80,7 +107,7 @@ pub fn challenge_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Acti
     egui::ComboBox::from_label("shaper")
         .selected_text(&v.kind)
         .show_ui(ui, |ui| {
-            for k in CHALLENGE_SHAPERS {
+            for k in KINDS {
                 ui.selectable_value(&mut v.kind, k.to_string(), k);
             }
         });
@@ -127,4 +154,17 @@ pub fn challenge_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Acti
     if let Some(e) = &v.error {
         ui.colored_label(super::ERROR_COLOR, e);
     }
+}
+
+/// The view's place in an exam: no beam is drawn (the file holds none),
+/// and the words say why.
+pub fn exam_view_ui(ui: &mut egui::Ui) {
+    egui::CentralPanel::default().show(ui, |ui| {
+        ui.vertical_centered(|ui| {
+            ui.add_space(ui.available_height() * 0.35);
+            ui.heading("No beam to show");
+            ui.label("An exam file holds only the records your teacher measured on your beam.");
+            ui.label("Identify them in the panel, design a shaper, and hand it in.");
+        });
+    });
 }

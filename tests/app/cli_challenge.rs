@@ -1,21 +1,22 @@
-//! `beamlab challenge` through the command line: a class made, a mystery
-//! beam probed, identified with the ordinary `identify`, shaped, submitted
-//! and graded; the seal against reading and editing; determinism by seed;
-//! the budget; each bad input's exit 2.
+//! `beamlab challenge` through the command line: practice (the sealed beam
+//! cannot be read or edited, the budget is counted inside the file and a
+//! rewound count is refused), keys (random, in the teacher's folder only;
+//! the seed draws the same beams again), and the helpers the exam's tests
+//! (`cli_exam`) share.
 
 use std::path::{Path, PathBuf};
 
 use crate::common::{beamlab, temp_file};
 
 /// A fresh folder for a class.
-fn class_dir(tag: &str) -> PathBuf {
+pub(crate) fn class_dir(tag: &str) -> PathBuf {
     let d = temp_file(tag, "class");
     let _ = std::fs::remove_dir_all(&d);
     d
 }
 
 /// Runs beamlab, asserting success; its standard output.
-fn ok(args: &[&str]) -> String {
+pub(crate) fn ok(args: &[&str]) -> String {
     let out = beamlab(args);
     assert!(
         out.status.success(),
@@ -27,16 +28,24 @@ fn ok(args: &[&str]) -> String {
 }
 
 /// Runs beamlab, asserting exit 2 and that stderr says `says`.
-fn refused(args: &[&str], says: &str) {
+pub(crate) fn refused(args: &[&str], says: &str) {
     let out = beamlab(args);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
     assert!(err.contains(says), "{args:?}: {err}");
 }
 
+/// Makes a class with `challenge new` and these arguments in `dir`.
+pub(crate) fn new_class(args: &[&str], dir: &Path) -> String {
+    let mut all = vec!["challenge", "new"];
+    all.extend(args);
+    all.extend(["--out", p(dir)]);
+    ok(&all)
+}
+
 /// The answers' rows by column name.
-fn answers(dir: &Path) -> Vec<std::collections::HashMap<String, String>> {
-    let text = std::fs::read_to_string(dir.join("answers.csv")).unwrap();
+pub(crate) fn answers(dir: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    let text = std::fs::read_to_string(dir.join("teacher/answers.csv")).unwrap();
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header: Vec<String> = lines
         .next()
@@ -55,69 +64,40 @@ fn answers(dir: &Path) -> Vec<std::collections::HashMap<String, String>> {
         .collect()
 }
 
-fn p(path: &Path) -> &str {
+pub(crate) fn p(path: &Path) -> &str {
     path.to_str().unwrap()
 }
 
-/// The whole round trip: the record identifies to the hidden f1 within
-/// 1 % (easy), the submission's score is the one the answers' own numbers
-/// give when the beam is rebuilt from them with `--set` and `compare`, and
-/// the grade table says so.
-#[test]
-fn a_class_is_probed_identified_shaped_submitted_and_graded() {
-    let dir = class_dir("challenge-trip");
-    ok(&[
-        "challenge",
-        "new",
-        "--count",
-        "3",
-        "--seed",
-        "7",
-        "--out",
-        p(&dir),
-    ]);
-    let ch = dir.join("challenge-02.toml");
-    let rec = dir.join("tap.csv");
-    ok(&[
-        "challenge",
-        "experiment",
-        p(&ch),
-        "--kind",
-        "tap",
-        "--csv",
-        p(&rec),
-    ]);
-    let v: serde_json::Value = serde_json::from_str(&ok(&["identify", p(&rec), "--json"])).unwrap();
-    let (f1, z1) = (
-        v["modes"][0]["freq_hz"].as_f64().unwrap(),
-        v["modes"][0]["damping_ratio"].as_f64().unwrap(),
-    );
-    let a = &answers(&dir)[1];
-    let truth: f64 = a["f1_hz"].parse().unwrap();
-    println!("challenge 2: identified f1 {f1} Hz, ζ1 {z1}; hidden f1 {truth} Hz");
-    assert!((f1 / truth - 1.0).abs() < 0.01, "{f1} against {truth}");
-    let sub = dir.join("ada.json");
-    ok(&[
-        "challenge",
-        "submit",
-        p(&ch),
-        "--shaper",
-        "zv",
-        "--freq",
-        &format!("{f1}"),
-        "--damping",
-        &format!("{z1}"),
-        "--student",
-        "Ada",
-        "--out",
-        p(&sub),
-    ]);
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&sub).unwrap()).unwrap();
-    let score = s["score"]["residual_pct"].as_f64().unwrap();
-    assert_eq!(s["experiments"], 1);
+/// Every decimal form of `v` a file might hide it in: 2 to 6 decimals, in
+/// its unit, ×100 and ×1000.
+pub(crate) fn forms(v: f64) -> Vec<String> {
+    [1.0, 100.0, 1e3]
+        .iter()
+        .flat_map(|scale| (2..=6).map(move |d| format!("{:.*}", d, v * scale)))
+        .collect()
+}
 
-    // the score again, from the answers' numbers on the base scene
+/// The hidden values the answers list, by name.
+pub(crate) const HIDDEN: [&str; 9] = [
+    "length_m",
+    "width_m",
+    "thickness_m",
+    "tip_mass_kg",
+    "damping_ratio",
+    "youngs_pa",
+    "f1_hz",
+    "zeta1",
+    "f2_hz",
+];
+
+/// The score of `kind` at `f1`, `z1` on the beam the answers' row `a`
+/// describes, rebuilt on the base scene and run through `compare`.
+pub(crate) fn rebuilt_score(
+    a: &std::collections::HashMap<String, String>,
+    kind: &str,
+    f1: f64,
+    z1: f64,
+) -> f64 {
     let set = |k: &str, v: &str| format!("{k}={v}");
     let over = [
         set("beam.length", &a["length_m"]),
@@ -142,7 +122,7 @@ fn a_class_is_probed_identified_shaped_submitted_and_graded() {
         set("shaper.damping", &format!("{z1}")),
         set("shaper.modes", "1"),
     ];
-    let scene = temp_file("challenge-trip", "rebuilt.toml");
+    let scene = temp_file("challenge-rebuilt", "rebuilt.toml");
     let base = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/seed-paper-shapers.toml"),
     )
@@ -154,100 +134,45 @@ fn a_class_is_probed_identified_shaped_submitted_and_graded() {
         .map(|l| format!("{l}\n"))
         .collect();
     std::fs::write(&scene, base).unwrap();
-    let mut args = vec!["compare", p(&scene), "--shapers", "zv", "--json"];
+    let mut args = vec!["compare", p(&scene), "--shapers", kind, "--json"];
     for o in &over {
         args.extend(["--set", o.as_str()]);
     }
     let rows: serde_json::Value = serde_json::from_str(&ok(&args)).unwrap();
-    let again = rows[0]["residual_pct"].as_f64().unwrap();
-    assert!(
-        (again - score).abs() < 1e-9,
-        "submitted {score} %, recomputed {again} %"
-    );
-
-    let table_csv = dir.join("grade.csv");
-    let png = dir.join("grade.png");
-    let table = ok(&[
-        "challenge",
-        "grade",
-        p(&sub),
-        "--answers",
-        p(&dir.join("answers.csv")),
-        "--key",
-        p(&dir.join("class.key")),
-        "--csv",
-        p(&table_csv),
-        "--png",
-        p(&png),
-    ]);
-    assert!(table.contains("| Ada | 2 | zv |"), "{table}");
-    let row = std::fs::read_to_string(&table_csv).unwrap();
-    let cells: Vec<&str> = row.lines().nth(1).unwrap().split(',').collect();
-    assert_eq!(cells[0], "Ada");
-    assert!(
-        (cells[3].parse::<f64>().unwrap() - score).abs() < 1e-3,
-        "{row}"
-    );
-    assert!(
-        (cells[7].parse::<f64>().unwrap() - truth).abs() < 1e-5,
-        "{row}"
-    );
-    assert!(image::open(&png).is_ok(), "the histogram");
-    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    rows[0]["residual_pct"].as_f64().unwrap()
 }
 
-/// Sealed: no hidden value in the file in any decimal form (m, mm, g, %),
-/// the public part carries no digit of them at all, scene commands refuse
-/// the file, an edited challenge is refused, and an edited or foreign
-/// submission is named and left out of the table.
+/// Practice: sealed (no hidden value in the file in any decimal form,
+/// scene commands refuse it, an edited file is refused), labelled practice
+/// in the file, the card and the table; the budget counted inside the
+/// file (no log beside it to delete), a rewound or edited count refused.
 #[test]
-fn the_hidden_beam_cannot_be_read_or_edited() {
-    let dir = class_dir("challenge-seal");
-    ok(&[
-        "challenge",
-        "new",
-        "--count",
-        "2",
-        "--seed",
-        "11",
-        "--difficulty",
-        "hard",
-        "--out",
-        p(&dir),
-    ]);
-    let ch = dir.join("challenge-01.toml");
+fn a_practice_challenge_is_sealed_and_its_budget_lives_in_the_file() {
+    let dir = class_dir("practice");
+    new_class(
+        &[
+            "--mode",
+            "practice",
+            "--count",
+            "2",
+            "--seed",
+            "11",
+            "--difficulty",
+            "hard",
+        ],
+        &dir,
+    );
+    let ch = dir.join("students/challenge-01.toml");
     let text = std::fs::read_to_string(&ch).unwrap();
-    let public: String = text
-        .lines()
-        .filter(|l| !l.starts_with("sealed"))
-        .collect::<Vec<_>>()
-        .join("\n");
+    assert!(
+        text.starts_with("# A beamlab practice challenge") && text.contains("mode = \"practice\"")
+    );
     let a = &answers(&dir)[0];
-    for key in [
-        "length_m",
-        "width_m",
-        "thickness_m",
-        "tip_mass_kg",
-        "damping_ratio",
-        "f1_hz",
-        "zeta1",
-        "f2_hz",
-    ] {
+    for key in HIDDEN {
         let v: f64 = a[key].parse().unwrap();
-        for scale in [1.0, 1e3, 100.0] {
-            for d in 2..=6 {
-                let s = format!("{:.*}", d, v * scale);
-                assert!(!text.contains(&s), "{key} = {v} as {s} in the file");
-            }
+        for s in forms(v) {
+            assert!(!text.contains(&s), "{key} = {v} as {s} in the file");
         }
-        let digits = format!("{:.3}", v)
-            .replace("0.", "")
-            .trim_start_matches('0')
-            .to_string();
-        assert!(
-            digits.len() < 3 || !public.contains(&digits),
-            "{key}'s digits {digits} in the public part"
-        );
     }
     for cmd in [
         vec!["modes", p(&ch)],
@@ -270,27 +195,79 @@ fn the_hidden_beam_cannot_be_read_or_edited() {
         ],
         "was edited",
     );
-    let i = text.find("sealed = \"").unwrap() + 20;
-    let mut bytes = text.clone().into_bytes();
-    bytes[i] = if bytes[i] == b'A' { b'B' } else { b'A' };
-    std::fs::write(&edited, bytes).unwrap();
+
+    let rec = dir.join("r.csv");
+    for k in 0..4 {
+        let out = ok(&[
+            "challenge",
+            "experiment",
+            p(&ch),
+            "--kind",
+            "tap",
+            "--duration",
+            "2",
+            "--csv",
+            p(&rec),
+        ]);
+        assert!(
+            out.contains(&format!("{} of 4 left", 3 - k)) && out.contains("(practice)"),
+            "{out}"
+        );
+    }
+    let beside: Vec<_> = std::fs::read_dir(dir.join("students")).unwrap().collect();
+    assert_eq!(beside.len(), 2, "no log beside the challenges");
+    refused(
+        &[
+            "challenge",
+            "experiment",
+            p(&ch),
+            "--kind",
+            "tap",
+            "--csv",
+            p(&rec),
+        ],
+        "the budget of 4 experiments is spent",
+    );
+    // cut the last experiment out, or change one: refused in words
+    let spent = std::fs::read_to_string(&ch).unwrap();
+    let rewound = dir.join("rewound.toml");
+    std::fs::write(&rewound, &spent[..spent.rfind("[[experiment]]").unwrap()]).unwrap();
+    refused(
+        &[
+            "challenge",
+            "experiment",
+            p(&rewound),
+            "--kind",
+            "tap",
+            "--csv",
+            p(&rec),
+        ],
+        "its experiments were rewound: the seal counts 4 experiments, the file lists 3",
+    );
+    std::fs::write(
+        &rewound,
+        spent.replacen("kind = \"tap\"", "kind = \"chirp\"", 1),
+    )
+    .unwrap();
     refused(
         &[
             "challenge",
             "submit",
-            p(&edited),
+            p(&rewound),
             "--shaper",
             "zv",
             "--freq",
             "3",
+            "--student",
+            "Cy",
             "--out",
             "/tmp/never.json",
         ],
-        "was edited",
+        "experiment 1 in the file was edited",
     );
 
-    let good = dir.join("good.json");
-    ok(&[
+    let sub = dir.join("cy.json");
+    let card = ok(&[
         "challenge",
         "submit",
         p(&ch),
@@ -303,149 +280,98 @@ fn the_hidden_beam_cannot_be_read_or_edited() {
         "--student",
         "Cy",
         "--out",
-        p(&good),
+        p(&sub),
     ]);
-    let forged = dir.join("forged.json");
-    let mut g: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&good).unwrap()).unwrap();
+    assert!(
+        card.contains("(practice)") && card.contains("4 experiments used"),
+        "{card}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&sub).unwrap()).unwrap();
+    // a forged card: the grade recomputes the score and refuses the edit
+    let mut g = s.clone();
     g["score"]["residual_pct"] = serde_json::json!(0.0001);
+    let forged = dir.join("forged.json");
     std::fs::write(&forged, serde_json::to_string_pretty(&g).unwrap()).unwrap();
-    let other = class_dir("challenge-other");
-    ok(&[
-        "challenge",
-        "new",
-        "--count",
-        "1",
-        "--seed",
-        "12",
-        "--out",
-        p(&other),
-    ]);
-    let foreign = dir.join("foreign.json");
-    ok(&[
-        "challenge",
-        "submit",
-        p(&other.join("challenge-01.toml")),
-        "--shaper",
-        "zv",
-        "--freq",
-        "3",
-        "--out",
-        p(&foreign),
-    ]);
     let out = beamlab(&[
         "challenge",
         "grade",
-        p(&good),
+        p(&sub),
         p(&forged),
-        p(&foreign),
-        "--answers",
-        p(&dir.join("answers.csv")),
-        "--key",
-        p(&dir.join("class.key")),
+        "--teacher",
+        p(&dir.join("teacher")),
     ]);
-    // the table of what checked, each refused one named, and exit 2
-    assert_eq!(out.status.code(), Some(2));
     let (table, err) = (
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
     );
-    assert_eq!(table.matches("| Cy |").count(), 1, "{table}");
+    assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
         err.contains("forged.json: its signature does not check"),
         "{err}"
     );
-    assert!(
-        err.contains("foreign.json: a submission for class"),
-        "{err}"
-    );
-    assert!(err.contains("2 submissions were refused"), "{err}");
-    // the other class's key, answers from another class, a missing file
-    refused(
-        &[
-            "challenge",
-            "grade",
-            p(&good),
-            "--answers",
-            p(&dir.join("answers.csv")),
-            "--key",
-            p(&other.join("class.key")),
-        ],
-        "another class's",
-    );
-    refused(
-        &[
-            "challenge",
-            "grade",
-            p(&good),
-            "--answers",
-            p(&dir.join("none.csv")),
-            "--key",
-            p(&dir.join("class.key")),
-        ],
-        "cannot read",
-    );
-    refused(
-        &[
-            "challenge",
-            "experiment",
-            "no/such.toml",
-            "--kind",
-            "tap",
-            "--csv",
-            "/tmp/never.csv",
-        ],
-        "cannot read",
-    );
+    let row = table
+        .lines()
+        .find(|l| l.starts_with("| Cy |"))
+        .expect(&table);
+    let card_pct = s["score"]["residual_pct"].as_f64().unwrap();
+    assert!(row.contains(&format!("| {card_pct:.2} |")), "{row}");
+    assert!(row.ends_with("| 4 | practice |"), "{row}");
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
-    let _ = std::fs::remove_dir_all(other.parent().unwrap());
 }
 
-/// The same seed makes the same class, byte for byte; another seed
-/// another; a submission for a challenge the answers do not list is
-/// refused; a medium class's budget of six experiments holds.
+/// Keys: each class's key comes from the operating system (two classes of
+/// one seed have different keys and names), it is in the teacher's folder
+/// and in no student's file; the seed draws the same beams again.
 #[test]
-fn classes_are_made_by_seed_and_budgets_hold() {
-    let (a, b, c) = (
-        class_dir("challenge-a"),
-        class_dir("challenge-b"),
-        class_dir("challenge-c"),
-    );
-    for (d, seed, n) in [(&a, "5", "2"), (&b, "5", "2"), (&c, "6", "2")] {
+fn class_keys_are_random_and_the_seed_draws_the_same_beams() {
+    let (a, b) = (class_dir("keys-a"), class_dir("keys-b"));
+    for d in [&a, &b] {
         ok(&[
             "challenge",
             "new",
+            "--mode",
+            "practice",
             "--count",
-            n,
+            "2",
             "--seed",
-            seed,
+            "5",
             "--difficulty",
             "medium",
             "--out",
             p(d),
         ]);
     }
-    for f in [
-        "challenge-01.toml",
-        "challenge-02.toml",
-        "answers.csv",
-        "class.key",
-    ] {
-        assert_eq!(
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-            "{f}"
-        );
-        assert_ne!(
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(c.join(f)).unwrap(),
-            "{f}"
-        );
+    let key = |d: &Path| -> (String, String) {
+        let t: toml::Table =
+            toml::from_str(&std::fs::read_to_string(d.join("teacher/class.toml")).unwrap())
+                .unwrap();
+        let c = t["class"].as_table().unwrap();
+        (
+            c["class"].as_str().unwrap().into(),
+            c["key"].as_str().unwrap().into(),
+        )
+    };
+    let ((ca, ka), (cb, kb)) = (key(&a), key(&b));
+    assert_ne!(ka, kb, "two keys");
+    assert_ne!(ca, cb, "two class names");
+    for f in ["challenge-01.toml", "challenge-02.toml"] {
+        let t = std::fs::read_to_string(a.join("students").join(f)).unwrap();
+        assert!(!t.contains(&ka) && !t.contains(&ka[..16]), "the key in {f}");
     }
+    let beams = |d: &Path| -> Vec<Vec<String>> {
+        answers(d)
+            .iter()
+            .map(|r| HIDDEN.iter().map(|k| r[*k].clone()).collect())
+            .collect()
+    };
+    assert_eq!(beams(&a), beams(&b), "the same beams from the same seed");
     refused(
         &[
             "challenge",
             "new",
+            "--mode",
+            "practice",
             "--count",
             "2",
             "--seed",
@@ -455,75 +381,73 @@ fn classes_are_made_by_seed_and_budgets_hold() {
         ],
         "holds a class already",
     );
-    let more = class_dir("challenge-more");
-    ok(&[
-        "challenge",
-        "new",
-        "--count",
-        "3",
-        "--seed",
-        "5",
-        "--difficulty",
-        "medium",
-        "--out",
-        p(&more),
-    ]);
-    let third = a.join("third.json");
-    ok(&[
-        "challenge",
-        "submit",
-        p(&more.join("challenge-03.toml")),
-        "--shaper",
-        "zv",
-        "--freq",
-        "3",
-        "--out",
-        p(&third),
-    ]);
-    let out = beamlab(&[
-        "challenge",
-        "grade",
-        p(&third),
-        "--answers",
-        p(&a.join("answers.csv")),
-        "--key",
-        p(&a.join("class.key")),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("which the answers do not list"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-
-    let ch = a.join("challenge-01.toml");
-    for k in 0..6 {
-        let out = ok(&[
-            "challenge",
-            "experiment",
-            p(&ch),
-            "--kind",
-            "tap",
-            "--duration",
-            "2",
-            "--csv",
-            p(&a.join("r.csv")),
-        ]);
-        assert!(out.contains(&format!("{} of 6 left", 5 - k)), "{out}");
-    }
     refused(
         &[
             "challenge",
-            "experiment",
-            p(&ch),
-            "--kind",
-            "tap",
-            "--csv",
-            p(&a.join("r.csv")),
+            "new",
+            "--mode",
+            "test",
+            "--count",
+            "1",
+            "--seed",
+            "1",
+            "--out",
+            p(&a.join("x")),
         ],
-        "the budget of 6 experiments is spent",
+        "--mode test: expected exam or practice",
     );
-    let ch2 = a.join("challenge-02.toml");
+    refused(
+        &[
+            "challenge",
+            "new",
+            "--mode",
+            "exam",
+            "--count",
+            "0",
+            "--seed",
+            "1",
+            "--out",
+            p(&a.join("x")),
+        ],
+        "--count 0",
+    );
+    refused(
+        &[
+            "challenge",
+            "new",
+            "--mode",
+            "exam",
+            "--count",
+            "1",
+            "--seed",
+            "1",
+            "--difficulty",
+            "extreme",
+            "--out",
+            p(&a.join("x")),
+        ],
+        "--difficulty extreme",
+    );
+    refused(
+        &[
+            "challenge",
+            "new",
+            "--mode",
+            "exam",
+            "--count",
+            "1",
+            "--seed",
+            "1",
+            "--difficulty",
+            "hard",
+            "--records",
+            "tap,tap,chirp,step,step",
+            "--out",
+            p(&a.join("x")),
+        ],
+        "the hard level allows 1 to 4 experiments",
+    );
+    let ch2 = a.join("students/challenge-02.toml");
     refused(
         &[
             "challenge",
@@ -550,35 +474,7 @@ fn classes_are_made_by_seed_and_budgets_hold() {
         ],
         "samples at up to 200 Hz",
     );
-    refused(
-        &[
-            "challenge",
-            "new",
-            "--count",
-            "0",
-            "--seed",
-            "1",
-            "--out",
-            p(&a.join("x")),
-        ],
-        "--count 0",
-    );
-    refused(
-        &[
-            "challenge",
-            "new",
-            "--count",
-            "1",
-            "--seed",
-            "1",
-            "--difficulty",
-            "extreme",
-            "--out",
-            p(&a.join("x")),
-        ],
-        "--difficulty extreme",
-    );
-    for d in [a, b, c, more] {
+    for d in [a, b] {
         let _ = std::fs::remove_dir_all(d.parent().unwrap());
     }
 }

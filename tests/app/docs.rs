@@ -22,11 +22,17 @@ fn console_blocks(rel: &str) -> usize {
 #[test]
 fn the_console_examples_in_the_readme_and_the_guide_run_as_written() {
     assert!(console_blocks("README.md") >= 2, "the README's examples");
-    let guide: usize = ["getting-started", "identify", "shapers", "feedback"]
-        .iter()
-        .map(|p| console_blocks(&format!("docs/guide/{p}.md")))
-        .sum();
-    assert!(guide >= 8, "the guide's examples: {guide}");
+    let guide: usize = [
+        "getting-started",
+        "identify",
+        "shapers",
+        "feedback",
+        "teaching",
+    ]
+    .iter()
+    .map(|p| console_blocks(&format!("docs/guide/{p}.md")))
+    .sum();
+    assert!(guide >= 14, "the guide's examples: {guide}");
     trycmd::TestCases::new()
         .register_bin("beamlab", Path::new(env!("CARGO_BIN_EXE_beamlab")))
         .case("README.md")

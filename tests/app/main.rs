@@ -11,6 +11,7 @@ mod camera;
 
 mod cli;
 mod cli_challenge;
+mod cli_exam;
 mod cli_ident;
 mod cli_shaping;
 mod cli_track;

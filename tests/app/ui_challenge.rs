@@ -1,28 +1,44 @@
-//! The sandbox in challenge mode: a challenge file dropped on the window
-//! opens its panel and nothing of the beam (no Beam, Shaper or Identify
-//! panel, no plot, no hidden value on screen; a shaper key does nothing);
-//! a tap is run and identified to the hidden f1 within 1 %; "Use f1, ζ1"
-//! fills the design; Submit writes a submission the class key checks and
-//! shows the score card; another scene leaves the mode.
+//! The sandbox in challenge mode: a practice challenge dropped on the
+//! window opens its panel and nothing of the beam (no Beam, Shaper or
+//! Identify panel, no plot, no hidden value on screen; a shaper key does
+//! nothing); a tap is run and identified to the hidden f1 within 1 %, and
+//! counted in the file; "Use f1, ζ1" fills the design; Submit writes a
+//! submission its signing key checks and shows the practice card; another
+//! scene leaves the mode. An exam file dropped: no beam in the view, its
+//! records identified, Submit writes the plain submission.
 
 use std::sync::Arc;
 
-use beamlab::challenge::class;
+use beamlab::challenge::class::{self, Class, ClassSpec};
 use beamlab::challenge::level::Level;
 use beamlab::challenge::score::true_modes;
 use beamlab::challenge::submission::Submission;
+use beamlab::challenge::{Mode, exam};
 use egui_kittest::kittest::Queryable as _;
 
 use crate::common::{Dropped, harness, scene_path, temp_file};
 
+/// A class of one challenge at `level`, run as `mode`, on the seed paper's
+/// move.
+fn one(level: Level, mode: Mode) -> Class {
+    let base = std::fs::read_to_string(scene_path("seed-paper-shapers.toml")).unwrap();
+    class::make(&ClassSpec {
+        seed: 21,
+        level,
+        mode,
+        students: vec![None],
+        base: &base,
+        base_path: "seed-paper-shapers.toml",
+    })
+    .unwrap()
+}
+
 #[test]
 fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
-    let base = std::fs::read_to_string(scene_path("seed-paper-shapers.toml")).unwrap();
-    let (key, chs) = class::make(21, 1, Level::Easy, &base, "seed-paper-shapers.toml").unwrap();
-    let ch = &chs[0];
+    let class = one(Level::Easy, Mode::Practice);
+    let ch = &class.challenges[0];
     let file = temp_file("ui-challenge", "challenge-01.toml");
-    let _ = std::fs::remove_file(beamlab::challenge::experiment::log_path(&file));
-    std::fs::write(&file, ch.to_text()).unwrap();
+    std::fs::write(&file, ch.to_text().unwrap()).unwrap();
     let mut h = harness("seed-1d-beam.toml");
     h.run_steps(2);
     h.input_mut()
@@ -30,7 +46,10 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
         .push(Arc::new(Dropped(file.clone())));
     h.run_steps(4);
     assert!(h.state().sandbox.view.challenge.is_some(), "challenge mode");
-    assert!(h.query_by_label_contains("Your beam is sealed").is_some());
+    assert!(
+        h.query_by_label_contains("Practice: your beam is sealed")
+            .is_some()
+    );
     for gone in [
         "Identify (experiment, record or video)",
         "Run experiment",
@@ -65,20 +84,11 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
         "no shaper through the keys"
     );
 
-    h.get_by_label("Tap").click();
-    h.run_steps(3);
+    let m = identifies(&mut h, "Tap", f1);
     let v = h.state().sandbox.view.challenge.clone().unwrap();
-    let m = v.outcome.as_ref().expect("the tap identified").modes[0].clone();
-    println!(
-        "sandbox challenge: tap identifies f1 {} Hz (hidden {f1} Hz)",
-        m.freq_hz
-    );
-    assert!(
-        (m.freq_hz / f1 - 1.0).abs() < 0.01,
-        "{} against {f1}",
-        m.freq_hz
-    );
     assert_eq!(v.used, 1);
+    let counted = beamlab::challenge::file::Challenge::read(&file).unwrap();
+    assert_eq!(counted.hidden.experiments, 1, "counted in the file itself");
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run_steps(2);
     let out = temp_file("ui-challenge", "ada.json");
@@ -92,12 +102,14 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     h.get_by_label("Submit").click();
     h.run_steps(3);
     let sub = Submission::read(&out).expect("written");
-    assert!(sub.checks(&key), "signed with the class key");
-    assert_eq!((sub.student.as_str(), sub.experiments), ("Ada", 1));
     assert!(
-        h.query_by_label_contains("of the unshaped move's")
-            .is_some(),
-        "the score card"
+        sub.checks(&ch.signing_key().unwrap()),
+        "signed with its key"
+    );
+    assert_eq!((sub.student.as_str(), sub.experiments), ("Ada", Some(1)));
+    assert!(
+        h.query_by_label_contains("practice score:").is_some(),
+        "the practice card"
     );
 
     h.input_mut()
@@ -111,15 +123,94 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     let _ = std::fs::remove_dir_all(file.parent().unwrap());
 }
 
+/// An exam file dropped on the window: its panel, its records and no beam
+/// in the view; "Identify tap" identifies the record to the hidden f1
+/// within 1 %; Submit writes a plain submission (no score) from the exam,
+/// and says the teacher scores it.
+#[test]
+fn an_exam_opens_with_its_records_and_no_beam() {
+    let class = one(Level::Easy, Mode::Exam);
+    let ch = &class.challenges[0];
+    let issued = exam::make(ch, &class.key, &[exam_kind("tap"), exam_kind("step")]).unwrap();
+    let file = temp_file("ui-exam", "exam-01.toml");
+    std::fs::write(&file, &issued.text).unwrap();
+    let mut h = harness("seed-1d-beam.toml");
+    h.run_steps(2);
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(file.clone())));
+    h.run_steps(4);
+    assert!(h.query_by_label_contains("No beam to show").is_some());
+    assert!(
+        h.query_by_label_contains("Tap").is_none(),
+        "no experiments to run"
+    );
+    let [(f1, _), _] = true_modes(ch).unwrap();
+    let m = identifies(&mut h, "Identify tap", f1);
+    assert!(
+        (m.freq_hz / f1 - 1.0).abs() < 0.01,
+        "{} against {f1}",
+        m.freq_hz
+    );
+    h.get_by_label("Use f1, ζ1 for the shaper").click();
+    let out = temp_file("ui-exam", "ada.json");
+    {
+        let v = h.state_mut().sandbox.view.challenge.as_mut().unwrap();
+        v.student = "Ada".into();
+        v.out_path = out.display().to_string();
+    }
+    h.run_steps(1);
+    h.get_by_label("Submit").click();
+    h.run_steps(3);
+    let sub = Submission::read(&out).expect("written");
+    assert_eq!(sub.mode, Mode::Exam);
+    assert_eq!(sub.exam.as_deref(), Some(issued.token.as_str()));
+    assert_eq!(sub.exam_digest.as_deref(), Some(issued.digest.as_str()));
+    assert!(sub.score.is_none(), "the teacher scores it");
+    assert_eq!(sub.freq_hz, m.freq_hz);
+    assert!(
+        h.query_by_label_contains("your teacher computes its score")
+            .is_some()
+    );
+    let _ = std::fs::remove_dir_all(file.parent().unwrap());
+}
+
+/// Clicks `button`, and asserts that its record identifies mode 1 within
+/// 1 % of the hidden `f1_hz`; the mode.
+fn identifies(
+    h: &mut egui_kittest::Harness<'static, crate::common::TestApp>,
+    button: &str,
+    f1_hz: f64,
+) -> beamlab::ident::IdentifiedMode {
+    h.get_by_label(button).click();
+    h.run_steps(3);
+    let v = h.state().sandbox.view.challenge.clone().unwrap();
+    let m = v.outcome.as_ref().expect("identified").modes[0].clone();
+    println!(
+        "sandbox: {button} identifies f1 {} Hz (hidden {f1_hz} Hz)",
+        m.freq_hz
+    );
+    assert!(
+        (m.freq_hz / f1_hz - 1.0).abs() < 0.01,
+        "{} against {f1_hz}",
+        m.freq_hz
+    );
+    m
+}
+
+/// An experiment kind by name.
+fn exam_kind(name: &str) -> beamlab::challenge::experiment::Kind {
+    beamlab::challenge::experiment::Kind::parse(name).unwrap()
+}
+
 /// The challenge panel after a tap, rendered through wgpu and compared
 /// with tests/snapshots/challenge_panel.png (the other panels' tolerance).
 #[test]
 fn challenge_panel_snapshot() {
     use beamlab::ui::action::Action;
     use beamlab::ui::challenge_panel::{ChallengeView, challenge_ui};
-    let base = std::fs::read_to_string(scene_path("seed-paper-shapers.toml")).unwrap();
-    let (_, chs) = class::make(21, 1, Level::Medium, &base, "seed-paper-shapers.toml").unwrap();
-    let ch = &chs[0];
+    let class = one(Level::Medium, Mode::Practice);
+    let ch = &class.challenges[0];
     let kind = beamlab::challenge::experiment::Kind::Tap;
     let m = beamlab::challenge::experiment::run(ch, kind, None, None, 1).unwrap();
     let csv = m.to_csv(ch, kind);
@@ -132,7 +223,8 @@ fn challenge_panel_snapshot() {
     .unwrap();
     let outcome = beamlab::app::identified(&opened[0], "tap experiment 1".into());
     let view = ChallengeView {
-        title: format!("Challenge {} (medium)", ch.public.id),
+        // a fixed name: a class's is drawn from its random key
+        title: "Practice challenge class-1a2b3c4d-01 (medium)".into(),
         about: vec![format!("standard move: {}", ch.public.standard_move)],
         used: 1,
         budget: 6,

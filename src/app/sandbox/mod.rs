@@ -417,6 +417,16 @@ impl Sandbox {
         );
         crate::ui::close_prompt_ui(&ctx, view);
         // last: the central panel takes what the other panels left
+        if self
+            .view
+            .challenge
+            .as_ref()
+            .is_some_and(|c| !c.records.is_empty())
+        {
+            // an exam file holds no beam: nothing to draw in the view
+            crate::ui::challenge_panel::exam_view_ui(ui);
+            return;
+        }
         match crate::ui::view3d::view3d_ui(ui, &mut self.view3d, &mut self.camera) {
             JogInput::None => {}
             JogInput::To(p) => self.view_jog = Some(p),

@@ -3,16 +3,16 @@
 //! sensor's), a constant offset, white noise, its range (beyond which it
 //! reads its range) and its resolution. A tap releases the beam from a
 //! deflection; a chirp sweeps the hub 0.5–30 Hz; a step is the standard
-//! move, unshaped. The record is a CSV `beamlab identify` reads.
+//! move, unshaped. The record is a CSV `beamlab identify` reads. A
+//! practice challenge counts its experiments in its own file (`file`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::ChallengeError;
 use super::file::Challenge;
-use super::seal;
 use crate::ident::record::STANDARD_GRAVITY_M_S2;
 use crate::motion::Sweep;
 use crate::sim::experiment::{Experiment, Sensor, run_experiment};
@@ -186,41 +186,12 @@ impl Measured {
     }
 }
 
-/// The log of experiments run beside a challenge file.
-pub fn log_path(challenge: &Path) -> PathBuf {
-    let mut name = challenge.file_name().unwrap_or_default().to_os_string();
-    name.push(".experiments");
-    challenge.with_file_name(name)
-}
-
-/// The experiments the log beside `path` counts (each line signed with the
-/// class's key: an edited line is refused).
-pub fn used(ch: &Challenge, path: &Path) -> Result<u32, ChallengeError> {
-    let log = log_path(path);
-    let Ok(text) = std::fs::read_to_string(&log) else {
-        return Ok(0);
-    };
-    let key = ch.class_key()?;
-    let mut n = 0;
-    for (i, line) in text.lines().filter(|l| !l.trim().is_empty()).enumerate() {
-        let (body, sig) = line.rsplit_once(' ').unwrap_or((line, ""));
-        if !seal::verify(&key, &format!("{} {}", ch.public.id, body), sig) {
-            return Err(ChallengeError::Refused(format!(
-                "{}:{}: the experiment log was edited",
-                log.display(),
-                i + 1
-            )));
-        }
-        n += 1;
-    }
-    Ok(n)
-}
-
-/// Whether the challenge at `path` may run one more experiment: the
-/// experiments used so far, and the seed of the next one's noise (each
-/// experiment draws its own); refused once the budget is spent.
+/// Whether the practice challenge at `path` may run one more experiment:
+/// the experiments used so far (as its own file counts them), and the
+/// seed of the next one's noise (each experiment draws its own); refused
+/// once the budget is spent.
 pub fn next(ch: &Challenge, path: &Path) -> Result<(u32, u64), ChallengeError> {
-    let n = used(ch, path)?;
+    let n = ch.hidden.experiments;
     let budget = ch.public.budget;
     if budget > 0 && n >= budget {
         return Err(ChallengeError::Refused(format!(
@@ -228,19 +199,21 @@ pub fn next(ch: &Challenge, path: &Path) -> Result<(u32, u64), ChallengeError> {
             path.display()
         )));
     }
-    Ok((n, u64::from(ch.public.number) << 32 | u64::from(n)))
+    Ok((n, draw_seed(ch.public.number, n)))
 }
 
-/// Counts one more experiment in the log beside `path`.
-pub fn record_use(ch: &Challenge, path: &Path, kind: Kind, n: u32) -> Result<(), ChallengeError> {
-    use std::io::Write as _;
-    let log = log_path(path);
-    let body = format!("{n} {}", kind.name());
-    let sig = seal::sign(&ch.class_key()?, &format!("{} {body}", ch.public.id));
-    std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&log)
-        .and_then(|mut f| writeln!(f, "{body} {sig}"))
-        .map_err(|e| ChallengeError::File(format!("{}: cannot write: {e}", log.display())))
+/// The noise seed of challenge `number`'s experiment `index` (0-based).
+pub fn draw_seed(number: u32, index: u32) -> u64 {
+    u64::from(number) << 32 | u64::from(index)
+}
+
+/// Counts one more experiment in the challenge file at `path` itself.
+pub fn record_use(
+    ch: &mut Challenge,
+    path: &Path,
+    kind: Kind,
+    rate_hz: f64,
+) -> Result<(), ChallengeError> {
+    ch.add_experiment(kind.name(), rate_hz)?;
+    ch.save(path)
 }

@@ -1,16 +1,19 @@
-//! The class's table: each submission checked against the class's key and
-//! the teacher's answers (one row a challenge: the hidden beam, its modes,
-//! the best score each shaper kind can reach), refused where it was
-//! edited, is another class's or names a challenge the answers do not
-//! have; the rest a row each.
+//! The class's table: each submission checked against the teacher's class
+//! file and answers (one row a challenge: the hidden beam, its modes, the
+//! best score each shaper kind can reach) and scored here on the hidden
+//! beam, whatever it says of itself; refused, with why, where it cannot be
+//! read, names no numbers, is another class's, another mode's or another
+//! student's, was made from an edited exam file or names a challenge the
+//! class does not have; the rest a row each.
 
 use std::path::Path;
 
-use super::ChallengeError;
 use super::file::Challenge;
-use super::score::{KINDS, Score, score, true_modes};
-use super::seal::ClassKey;
+use super::score::{KINDS, Score, score, score_scene, true_modes};
+use super::seal::derive;
 use super::submission::Submission;
+use super::teacher::{Kept, Teacher};
+use super::{ChallengeError, Mode};
 
 /// One challenge's answers.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -193,6 +196,8 @@ pub fn read_answers(path: &Path) -> Result<Vec<Answer>, ChallengeError> {
 /// One row of the class's table.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Row {
+    /// Exam or practice, from the teacher's class.
+    pub mode: Mode,
     /// The student.
     pub student: String,
     /// The challenge and its number.
@@ -201,7 +206,7 @@ pub struct Row {
     pub number: u32,
     /// The shaper handed in.
     pub shaper: String,
-    /// Its score.
+    /// Its score, computed here on the hidden beam.
     pub score: Score,
     /// The best the same kind reaches on this beam (%), if the answers list it.
     pub best_pct: Option<f64>,
@@ -209,51 +214,266 @@ pub struct Row {
     pub f1_hz: (f64, f64),
     /// The ζ1 the student designed at, and the true one.
     pub zeta1: (f64, f64),
-    /// Experiments used.
+    /// An exam's records as the teacher issued them, a practice
+    /// challenge's experiments as its signed submission counts them.
     pub experiments: u32,
 }
 
-/// The table of `subs` (each with the path it came from): the rows, and
-/// each refused one with why.
+impl Row {
+    /// A row of nothing: the columns' kinds for the header's alignment.
+    const EMPTY: Self = Self {
+        mode: Mode::Exam,
+        student: String::new(),
+        challenge: String::new(),
+        number: 0,
+        shaper: String::new(),
+        score: Score {
+            residual_pct: 0.0,
+            delay_s: 0.0,
+        },
+        best_pct: Some(0.0),
+        f1_hz: (1.0, 1.0),
+        zeta1: (0.0, 0.0),
+        experiments: 0,
+    };
+}
+
+/// One cell of the class's table.
+enum Cell {
+    /// Words.
+    Text(String),
+    /// A number, and the decimals the Markdown table shows (the CSV keeps
+    /// every digit).
+    Num(f64, usize),
+    /// A signed number, likewise.
+    Signed(f64, usize),
+    /// Nothing to show.
+    Empty,
+}
+
+impl Cell {
+    /// As the Markdown table shows it.
+    fn markdown(&self) -> String {
+        match self {
+            Self::Text(t) => t.clone(),
+            Self::Num(v, d) => format!("{v:.*}", d),
+            Self::Signed(v, d) => format!("{v:+.*}", d),
+            Self::Empty => "—".into(),
+        }
+    }
+
+    /// As the CSV holds it.
+    fn csv(&self) -> String {
+        match self {
+            Self::Text(t) => t.replace(',', ";"),
+            Self::Num(v, _) | Self::Signed(v, _) => format!("{v}"),
+            Self::Empty => String::new(),
+        }
+    }
+}
+
+/// A column: its Markdown header, its CSV header, and a row's cell (one
+/// list, so the two tables cannot drift).
+type Column = (&'static str, &'static str, fn(&Row) -> Cell);
+
+/// The columns of the class's table.
+const COLUMNS: [Column; 13] = [
+    ("student", "student", |r| Cell::Text(r.student.clone())),
+    ("challenge", "challenge", |r| {
+        Cell::Text(r.number.to_string())
+    }),
+    ("shaper", "shaper", |r| Cell::Text(r.shaper.clone())),
+    ("residual (% of unshaped)", "residual_pct", |r| {
+        Cell::Num(r.score.residual_pct, 2)
+    }),
+    ("best of the kind (%)", "best_pct", |r| {
+        r.best_pct.map_or(Cell::Empty, |b| Cell::Num(b, 2))
+    }),
+    ("delay (s)", "delay_s", |r| Cell::Num(r.score.delay_s, 4)),
+    ("f1 given (Hz)", "f1_given_hz", |r| Cell::Num(r.f1_hz.0, 4)),
+    ("f1 true (Hz)", "f1_true_hz", |r| Cell::Num(r.f1_hz.1, 4)),
+    ("f1 error (%)", "f1_error_pct", |r| {
+        Cell::Signed(100.0 * (r.f1_hz.0 / r.f1_hz.1 - 1.0), 2)
+    }),
+    ("ζ1 given", "zeta1_given", |r| Cell::Num(r.zeta1.0, 4)),
+    ("ζ1 true", "zeta1_true", |r| Cell::Num(r.zeta1.1, 4)),
+    ("experiments", "experiments", |r| {
+        Cell::Text(r.experiments.to_string())
+    }),
+    ("mode", "mode", |r| Cell::Text(r.mode.name().into())),
+];
+
+/// The table as Markdown.
+pub fn table_markdown(rows: &[Row]) -> String {
+    let align: String = COLUMNS
+        .iter()
+        .map(|c| match c.2(rows.first().unwrap_or(&Row::EMPTY)) {
+            Cell::Text(_) => "---|",
+            _ => "---:|",
+        })
+        .collect();
+    let mut s = format!("| {} |\n|{align}\n", COLUMNS.map(|c| c.0).join(" | "));
+    for r in rows {
+        let cells = COLUMNS.map(|c| c.2(r).markdown());
+        s.push_str(&format!("| {} |\n", cells.join(" | ")));
+    }
+    s
+}
+
+/// The table as CSV, every digit kept.
+pub fn table_csv(rows: &[Row]) -> String {
+    let mut s = COLUMNS.map(|c| c.1).join(",") + "\n";
+    for r in rows {
+        s.push_str(&(COLUMNS.map(|c| c.2(r).csv()).join(",") + "\n"));
+    }
+    s
+}
+
+/// Why submission `s` is not graded against the teacher's `kept`
+/// challenge, if it is not: another class's, another mode's, another
+/// student's exam file, an edited exam file, a signature that does not
+/// check.
+fn refusal(s: &Submission, kept: &Kept, teacher: &Teacher) -> Result<(), String> {
+    let mode = teacher.class.mode;
+    if s.mode != mode {
+        return Err(format!(
+            "a {} submission; this class is run as {} (hand in from the file you were given)",
+            s.mode.name(),
+            mode.name()
+        ));
+    }
+    match mode {
+        Mode::Exam => {
+            let token = s.exam.as_deref().unwrap_or_default();
+            if kept.exam.as_deref() != Some(token) {
+                return Err(
+                    match teacher
+                        .challenge
+                        .iter()
+                        .find(|c| c.exam.as_deref() == Some(token))
+                    {
+                        Some(other) => format!(
+                            "made from exam file {} ({}), not challenge {}'s: another student's file",
+                            other.number,
+                            other.student.as_deref().unwrap_or("another student"),
+                            kept.number
+                        ),
+                        None => format!(
+                            "its exam identifier is not challenge {}'s: not made from the exam file this class was given",
+                            kept.number
+                        ),
+                    },
+                );
+            }
+            if let Some(named) = &kept.student
+                && named != &s.student
+            {
+                return Err(format!(
+                    "exam file {} was made for {named}; the submission names {}: another student's file",
+                    kept.number, s.student
+                ));
+            }
+            if s.exam_digest != kept.exam_digest {
+                return Err(format!(
+                    "made from an edited exam file (exam file {}'s text is not the one handed out)",
+                    kept.number
+                ));
+            }
+        }
+        Mode::Practice => {
+            let key = teacher.key().map_err(|e| e.to_string())?;
+            if !s.checks(&derive(&key, "practice signing key", &kept.id)) {
+                return Err("its signature does not check: the file was edited, or signed for another challenge".into());
+            }
+            if let Some(named) = &kept.student
+                && named != &s.student
+            {
+                return Err(format!(
+                    "challenge {} was made for {named}; the submission names {}: another student's file",
+                    kept.number, s.student
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The table of `subs` (each with the path it came from, or why it could
+/// not be read), every score computed here on the hidden beam in the
+/// teacher's class file: the rows, and each refused one with why.
 pub fn grade(
-    subs: &[(String, Submission)],
+    subs: &[(String, Result<Submission, ChallengeError>)],
     answers: &[Answer],
-    class: &str,
-    key: &ClassKey,
+    teacher: &Teacher,
 ) -> (Vec<Row>, Vec<String>) {
     let (mut rows, mut refused) = (Vec::new(), Vec::new());
+    let class = &teacher.class.class;
+    // who handed in from each challenge's file first: one file, one student
+    let mut first: Vec<(String, String, String)> = Vec::new();
     for (path, s) in subs {
-        if s.class != class {
+        let s = match s {
+            Ok(s) => s,
+            Err(e) => {
+                refused.push(e.to_string());
+                continue;
+            }
+        };
+        if &s.class != class {
             refused.push(format!(
                 "{path}: a submission for class {}, not this class ({class})",
                 s.class
             ));
             continue;
         }
-        if !s.checks(key) {
-            refused.push(format!("{path}: its signature does not check: the file was edited, or signed with another class's key"));
-            continue;
-        }
-        let Some(a) = answers.iter().find(|a| a.id == s.challenge) else {
+        let (Some(kept), Some(a)) = (
+            teacher.find(&s.challenge),
+            answers.iter().find(|a| a.id == s.challenge),
+        ) else {
             refused.push(format!(
-                "{path}: a submission for challenge {}, which the answers do not list",
+                "{path}: a submission for challenge {}, which this class does not have",
                 s.challenge
             ));
             continue;
         };
+        if let Err(why) = refusal(s, kept, teacher) {
+            refused.push(format!("{path}: {why}"));
+            continue;
+        }
+        match first.iter().find(|(id, _, _)| id == &s.challenge) {
+            Some((_, who, from)) if who != &s.student => {
+                refused.push(format!(
+                    "{path}: challenge {}'s file was handed in already by {who} ({from}): another student's file",
+                    kept.number
+                ));
+                continue;
+            }
+            Some(_) => {}
+            None => first.push((s.challenge.clone(), s.student.clone(), path.clone())),
+        }
+        let score = match score_scene(&kept.scene, &s.shaper, s.freq_hz, s.damping_ratio) {
+            Ok(v) => v,
+            Err(e) => {
+                refused.push(format!("{path}: {e}"));
+                continue;
+            }
+        };
         rows.push(Row {
+            mode: teacher.class.mode,
             student: s.student.clone(),
             challenge: s.challenge.clone(),
             number: a.number,
             shaper: s.shaper.clone(),
-            score: s.score,
+            score,
             best_pct: KINDS
                 .iter()
                 .position(|k| *k == s.shaper)
                 .map(|i| a.best_pct[i]),
             f1_hz: (s.freq_hz, a.f1_hz),
             zeta1: (s.damping_ratio, a.zeta1),
-            experiments: s.experiments,
+            experiments: match teacher.class.mode {
+                Mode::Exam => kept.records.unwrap_or(0),
+                Mode::Practice => s.experiments.unwrap_or(0),
+            },
         });
     }
     rows.sort_by(|a, b| a.student.cmp(&b.student).then(a.number.cmp(&b.number)));

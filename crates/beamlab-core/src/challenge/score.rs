@@ -6,11 +6,12 @@ use super::ChallengeError;
 use super::file::Challenge;
 use crate::scene::edit::{Edit, SceneDoc};
 
-/// The shapers the answers list the best score of.
+/// The shapers the answers list the best score of, and the challenge
+/// panel offers.
 pub const KINDS: [&str; 5] = ["zv", "zvd", "zvdd", "mzv", "ei"];
 
 /// A shaper's score: residual (% of unshaped) and delay (s).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Score {
     /// The standard move's residual vibration, % of the unshaped move's.
     pub residual_pct: f64,
@@ -26,12 +27,23 @@ pub fn score(
     freq_hz: f64,
     damping: f64,
 ) -> Result<Score, ChallengeError> {
+    score_scene(&ch.hidden.scene, kind, freq_hz, damping)
+}
+
+/// The score of shaper `kind` designed at `freq_hz`, `damping` on the
+/// hidden scene `scene` (its text, as the teacher's class file keeps it).
+pub fn score_scene(
+    scene: &str,
+    kind: &str,
+    freq_hz: f64,
+    damping: f64,
+) -> Result<Score, ChallengeError> {
     if !(freq_hz.is_finite() && freq_hz > 0.0 && (0.0..1.0).contains(&damping)) {
         return Err(ChallengeError::Options(format!(
-            "--freq {freq_hz} --damping {damping}: expected a frequency above 0 Hz and a damping ratio from 0 to 1"
+            "design frequency {freq_hz} Hz, damping ratio {damping}: expected a frequency above 0 Hz and a damping ratio from 0 to 1"
         )));
     }
-    let mut doc = SceneDoc::new(ch.hidden.scene.clone(), None);
+    let mut doc = SceneDoc::new(scene.to_string(), None);
     let edits = [
         Edit::set("shaper.kind", format!("\"{kind}\"")),
         Edit::set("shaper.freq", format!("{freq_hz}")),
@@ -40,7 +52,7 @@ pub fn score(
     ];
     let scene = doc
         .apply(&edits)
-        .map_err(|e| ChallengeError::Options(format!("--shaper {kind}: {e}")))?;
+        .map_err(|e| ChallengeError::Options(format!("shaper {kind}: {e}")))?;
     let (_, m) =
         crate::sim::metrics::evaluate(&scene).map_err(|e| ChallengeError::Run(e.to_string()))?;
     Ok(Score {

@@ -22,6 +22,7 @@
 
 pub mod analysis;
 pub mod axis;
+pub mod bundle;
 pub mod decay;
 pub mod faults;
 pub mod fit;

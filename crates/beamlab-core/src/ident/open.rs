@@ -8,7 +8,8 @@
 //! times a counter, orders rows and evens out a jittered clock; `faults`
 //! leaves out saturation; `axis` removes gravity and picks the axis or
 //! direction; `faults` takes out offset steps; `ringing` keeps the part of
-//! a long free decay that rings.
+//! a long free decay that rings. An exam file (`bundle`, told by its
+//! first line) opens as an archive does: one run a record.
 
 use std::io::{BufReader, Read};
 use std::path::Path;
@@ -154,19 +155,38 @@ pub fn check_file(path: &Path) -> Result<(), IdentError> {
     Ok(())
 }
 
-/// Opens the record file at `path`: each run (one for a text file).
+/// Opens the record file at `path`: each run (one for a text file; an
+/// archive's or an exam file's every record, or the one `opts.run` names).
 pub fn open_record(path: &Path, opts: &OpenOptions) -> Result<Vec<Opened>, IdentError> {
     let shown = path.display().to_string();
     let bad = |m: String| IdentError::Record(format!("{shown}: {m}"));
     check_file(path)?;
     let mut file = std::fs::File::open(path).map_err(|e| bad(format!("cannot read: {e}")))?;
-    let mut magic = [0u8; 4];
-    let got = file
-        .read(&mut magic)
-        .map_err(|e| bad(format!("cannot read: {e}")))?;
+    let mut magic = [0u8; 16];
+    let mut got = 0;
+    while got < magic.len() {
+        match file.read(&mut magic[got..]) {
+            Ok(0) => break,
+            Ok(n) => got += n,
+            Err(e) => return Err(bad(format!("cannot read: {e}"))),
+        }
+    }
     let head = std::io::Cursor::new(magic[..got].to_vec());
-    let reader = BufReader::with_capacity(1 << 16, head.chain(file));
-    open_reader(reader, &shown, got == 4 && magic == ZSTD_MAGIC, opts)
+    let mut reader = BufReader::with_capacity(1 << 16, head.chain(file));
+    if super::bundle::sniff(&magic[..got]) {
+        let mut text = String::new();
+        reader
+            .read_to_string(&mut text)
+            .map_err(|e| bad(format!("cannot read: {e}")))?;
+        let (_, records) = super::bundle::read(&text, &shown)?;
+        let runs = records.into_iter().map(|(r, t)| (r.name, t)).collect();
+        let mut opened = open_runs(runs, &shown, opts)?;
+        for o in &mut opened {
+            o.report.format = "beamlab exam file".into();
+        }
+        return Ok(opened);
+    }
+    open_reader(reader, &shown, got >= 4 && magic[..4] == ZSTD_MAGIC, opts)
 }
 
 /// Opens a record from `reader` (`path` for messages; `compressed`: a
@@ -181,7 +201,16 @@ pub fn open_reader<R: Read>(
         let table = read_table(reader, path)?;
         return Ok(vec![from_table(&table, None, opts)?]);
     }
-    let runs = read_stdata(reader, path)?;
+    open_runs(read_stdata(reader, path)?, path, opts)
+}
+
+/// Each named run (an archive's, an exam file's), or the one `opts.run`
+/// names.
+fn open_runs(
+    runs: Vec<(String, Table)>,
+    path: &str,
+    opts: &OpenOptions,
+) -> Result<Vec<Opened>, IdentError> {
     let names: Vec<&str> = runs.iter().map(|(n, _)| n.as_str()).collect();
     match &opts.run {
         Some(want) => {

@@ -41,6 +41,14 @@ pub enum SceneError {
         /// The path as given.
         path: String,
     },
+    /// An exam file: records of a mystery beam, no scene.
+    #[error(
+        "{path}: a beamlab exam file: it holds the records of experiments on a mystery beam, and no beam to simulate: identify them with `beamlab identify {path}`"
+    )]
+    Exam {
+        /// The path as given.
+        path: String,
+    },
     /// The file could not be read.
     #[error("{path}: cannot read the scene file: {reason}")]
     Io {
@@ -91,13 +99,15 @@ pub enum SceneError {
     },
 }
 
-/// The `format` line of every challenge file (`challenge::file`).
-pub const CHALLENGE_FORMAT: &str = "beamlab challenge 1";
+/// The `format` line of every practice challenge file (`challenge::file`).
+pub const CHALLENGE_FORMAT: &str = "beamlab challenge 2";
 
-/// Whether `text` is a challenge file rather than a scene.
+/// Whether `text` is a challenge file rather than a scene: a practice
+/// challenge (of any beamlab's format) or an exam file (`ident::bundle`).
 pub fn is_challenge(text: &str) -> bool {
-    text.lines().any(|l| l.trim() == "[challenge]")
-        && text.contains(&format!("format = \"{CHALLENGE_FORMAT}\""))
+    crate::ident::bundle::sniff(text.as_bytes())
+        || (text.lines().any(|l| l.trim() == "[challenge]")
+            && text.contains("format = \"beamlab challenge "))
 }
 
 /// Loads, overrides and resolves a scene file (from disk, or the shipped
@@ -112,6 +122,11 @@ pub fn load(path: &std::path::Path, overrides: &[String]) -> Result<Scene, Scene
 
 /// Like `load`, from text already in memory; `path` is used in messages only.
 pub fn load_str(text: &str, path: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+    if crate::ident::bundle::sniff(text.as_bytes()) {
+        return Err(SceneError::Exam {
+            path: path.to_string(),
+        });
+    }
     if is_challenge(text) {
         return Err(SceneError::Sealed {
             path: path.to_string(),
