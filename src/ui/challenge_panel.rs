@@ -69,13 +69,12 @@ fn experiments_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Action
     } else {
         ui.strong("Records");
         for (name, about) in &v.records {
-            ui.horizontal(|ui| {
-                if ui.button(format!("Identify {name}")).clicked() {
-                    v.error = None;
-                    out.push(Action::ChallengeExperiment(name.clone()));
-                }
-                ui.weak(about);
-            });
+            // the words under the button: they wrap in the panel's width
+            if ui.button(format!("Identify {name}")).clicked() {
+                v.error = None;
+                out.push(Action::ChallengeExperiment(name.clone()));
+            }
+            ui.weak(about);
         }
     }
 }
