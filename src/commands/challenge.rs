@@ -269,11 +269,7 @@ fn grade_cmd(
     png: Option<&Path>,
 ) -> Result<(), Failure> {
     let teacher = Teacher::read(teacher_dir).map_err(bad)?;
-    let answers_path = if teacher_dir.is_dir() {
-        teacher_dir.join(ANSWERS_FILE)
-    } else {
-        teacher_dir.with_file_name(ANSWERS_FILE)
-    };
+    let answers_path = Teacher::answers_path(teacher_dir);
     let answers = read_answers(&answers_path).map_err(bad)?;
     let class = &teacher.class.class;
     if answers

@@ -67,7 +67,7 @@ fn about(standard_move: &str, rate_hz: f64, nominal_kg: Option<f64>) -> Vec<Stri
     about
 }
 
-/// Identifies the CSV record `csv`, named `name`.
+/// Identifies a practice experiment's CSV record `csv`, named `name`.
 fn identify_csv(csv: &str, name: String) -> Result<IdentOutcome, String> {
     let opened = crate::ident::open::open_reader(
         std::io::BufReader::new(csv.as_bytes()),
@@ -177,10 +177,16 @@ impl Sandbox {
                     format!("{} experiment {}", k.name(), used + 1),
                 )
             })(),
-            Opened::Exam(exam) => match exam.records.iter().find(|r| r.name == kind) {
-                Some(r) => identify_csv(&r.csv, format!("the exam's {} record", r.name)),
-                None => Err(format!("the exam file holds no {kind} record")),
-            },
+            // the same opening as `beamlab identify FILE --run NAME`
+            Opened::Exam(_) => crate::ident::open::open_record(
+                &s.path,
+                &crate::ident::open::OpenOptions {
+                    run: Some(kind.to_string()),
+                    ..Default::default()
+                },
+            )
+            .map_err(|e| e.to_string())
+            .map(|o| crate::app::identify::identified(&o[0], format!("the exam's {kind} record"))),
         };
         match result {
             Ok(o) => {

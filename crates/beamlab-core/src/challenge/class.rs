@@ -99,7 +99,7 @@ pub fn make(spec: &ClassSpec) -> Result<Class, ChallengeError> {
             hidden: Hidden {
                 beam,
                 scene: text,
-                signing_key: seal::hex(&seal::derive(&key, "practice signing key", &id)),
+                signing_key: seal::hex(&seal::practice_signing_key(&key, &id)),
                 experiments: 0,
                 last_link: String::new(),
             },

@@ -182,13 +182,15 @@ impl Challenge {
                 "{shown}: its experiments were rewound: the seal counts {sealed} experiments, the file lists {listed}; a practice challenge's count cannot be reset (put back the file as it was after your last experiment)"
             )));
         }
+        if listed > sealed {
+            return Err(ChallengeError::Refused(format!(
+                "{shown}: it lists {listed} experiments where its seal counts {sealed} (the file was edited)"
+            )));
+        }
         let mut before = String::new();
         for (i, e) in self.experiments.iter().enumerate() {
             let n = i as u32 + 1;
-            if listed > sealed
-                || e.number != n
-                || e.link != self.link(n, &e.kind, e.rate_hz, &before)?
-            {
+            if e.number != n || e.link != self.link(n, &e.kind, e.rate_hz, &before)? {
                 return Err(ChallengeError::Refused(format!(
                     "{shown}: experiment {n} in the file was edited (its link does not check): ask your teacher for the file as it was handed out"
                 )));

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use super::file::Challenge;
 use super::score::{KINDS, Score, score, score_scene, true_modes};
-use super::seal::derive;
+use super::seal::practice_signing_key;
 use super::submission::Submission;
 use super::teacher::{Kept, Teacher};
 use super::{ChallengeError, Mode};
@@ -219,25 +219,6 @@ pub struct Row {
     pub experiments: u32,
 }
 
-impl Row {
-    /// A row of nothing: the columns' kinds for the header's alignment.
-    const EMPTY: Self = Self {
-        mode: Mode::Exam,
-        student: String::new(),
-        challenge: String::new(),
-        number: 0,
-        shaper: String::new(),
-        score: Score {
-            residual_pct: 0.0,
-            delay_s: 0.0,
-        },
-        best_pct: Some(0.0),
-        f1_hz: (1.0, 1.0),
-        zeta1: (0.0, 0.0),
-        experiments: 0,
-    };
-}
-
 /// One cell of the class's table.
 enum Cell {
     /// Words.
@@ -272,49 +253,57 @@ impl Cell {
     }
 }
 
-/// A column: its Markdown header, its CSV header, and a row's cell (one
-/// list, so the two tables cannot drift).
-type Column = (&'static str, &'static str, fn(&Row) -> Cell);
+/// A column: its Markdown header, its CSV header, whether the Markdown
+/// table aligns it right (numbers), and a row's cell (one list, so the two
+/// tables cannot drift).
+type Column = (&'static str, &'static str, bool, fn(&Row) -> Cell);
 
 /// The columns of the class's table.
 const COLUMNS: [Column; 13] = [
-    ("student", "student", |r| Cell::Text(r.student.clone())),
-    ("challenge", "challenge", |r| {
+    ("student", "student", false, |r| {
+        Cell::Text(r.student.clone())
+    }),
+    ("challenge", "challenge", false, |r| {
         Cell::Text(r.number.to_string())
     }),
-    ("shaper", "shaper", |r| Cell::Text(r.shaper.clone())),
-    ("residual (% of unshaped)", "residual_pct", |r| {
+    ("shaper", "shaper", false, |r| Cell::Text(r.shaper.clone())),
+    ("residual (% of unshaped)", "residual_pct", true, |r| {
         Cell::Num(r.score.residual_pct, 2)
     }),
-    ("best of the kind (%)", "best_pct", |r| {
+    ("best of the kind (%)", "best_pct", true, |r| {
         r.best_pct.map_or(Cell::Empty, |b| Cell::Num(b, 2))
     }),
-    ("delay (s)", "delay_s", |r| Cell::Num(r.score.delay_s, 4)),
-    ("f1 given (Hz)", "f1_given_hz", |r| Cell::Num(r.f1_hz.0, 4)),
-    ("f1 true (Hz)", "f1_true_hz", |r| Cell::Num(r.f1_hz.1, 4)),
-    ("f1 error (%)", "f1_error_pct", |r| {
+    ("delay (s)", "delay_s", true, |r| {
+        Cell::Num(r.score.delay_s, 4)
+    }),
+    ("f1 given (Hz)", "f1_given_hz", true, |r| {
+        Cell::Num(r.f1_hz.0, 4)
+    }),
+    ("f1 true (Hz)", "f1_true_hz", true, |r| {
+        Cell::Num(r.f1_hz.1, 4)
+    }),
+    ("f1 error (%)", "f1_error_pct", true, |r| {
         Cell::Signed(100.0 * (r.f1_hz.0 / r.f1_hz.1 - 1.0), 2)
     }),
-    ("ζ1 given", "zeta1_given", |r| Cell::Num(r.zeta1.0, 4)),
-    ("ζ1 true", "zeta1_true", |r| Cell::Num(r.zeta1.1, 4)),
-    ("experiments", "experiments", |r| {
+    ("ζ1 given", "zeta1_given", true, |r| {
+        Cell::Num(r.zeta1.0, 4)
+    }),
+    ("ζ1 true", "zeta1_true", true, |r| Cell::Num(r.zeta1.1, 4)),
+    ("experiments", "experiments", false, |r| {
         Cell::Text(r.experiments.to_string())
     }),
-    ("mode", "mode", |r| Cell::Text(r.mode.name().into())),
+    ("mode", "mode", false, |r| Cell::Text(r.mode.name().into())),
 ];
 
 /// The table as Markdown.
 pub fn table_markdown(rows: &[Row]) -> String {
     let align: String = COLUMNS
         .iter()
-        .map(|c| match c.2(rows.first().unwrap_or(&Row::EMPTY)) {
-            Cell::Text(_) => "---|",
-            _ => "---:|",
-        })
+        .map(|c| if c.2 { "---:|" } else { "---|" })
         .collect();
     let mut s = format!("| {} |\n|{align}\n", COLUMNS.map(|c| c.0).join(" | "));
     for r in rows {
-        let cells = COLUMNS.map(|c| c.2(r).markdown());
+        let cells = COLUMNS.map(|c| c.3(r).markdown());
         s.push_str(&format!("| {} |\n", cells.join(" | ")));
     }
     s
@@ -324,7 +313,7 @@ pub fn table_markdown(rows: &[Row]) -> String {
 pub fn table_csv(rows: &[Row]) -> String {
     let mut s = COLUMNS.map(|c| c.1).join(",") + "\n";
     for r in rows {
-        s.push_str(&(COLUMNS.map(|c| c.2(r).csv()).join(",") + "\n"));
+        s.push_str(&(COLUMNS.map(|c| c.3(r).csv()).join(",") + "\n"));
     }
     s
 }
@@ -365,14 +354,6 @@ fn refusal(s: &Submission, kept: &Kept, teacher: &Teacher) -> Result<(), String>
                     },
                 );
             }
-            if let Some(named) = &kept.student
-                && named != &s.student
-            {
-                return Err(format!(
-                    "exam file {} was made for {named}; the submission names {}: another student's file",
-                    kept.number, s.student
-                ));
-            }
             if s.exam_digest != kept.exam_digest {
                 return Err(format!(
                     "made from an edited exam file (exam file {}'s text is not the one handed out)",
@@ -382,18 +363,22 @@ fn refusal(s: &Submission, kept: &Kept, teacher: &Teacher) -> Result<(), String>
         }
         Mode::Practice => {
             let key = teacher.key().map_err(|e| e.to_string())?;
-            if !s.checks(&derive(&key, "practice signing key", &kept.id)) {
+            if !s.checks(&practice_signing_key(&key, &kept.id)) {
                 return Err("its signature does not check: the file was edited, or signed for another challenge".into());
             }
-            if let Some(named) = &kept.student
-                && named != &s.student
-            {
-                return Err(format!(
-                    "challenge {} was made for {named}; the submission names {}: another student's file",
-                    kept.number, s.student
-                ));
-            }
         }
+    }
+    if let Some(named) = &kept.student
+        && named != &s.student
+    {
+        let file = match mode {
+            Mode::Exam => "exam file",
+            Mode::Practice => "challenge",
+        };
+        return Err(format!(
+            "{file} {} was made for {named}; the submission names {}: another student's file",
+            kept.number, s.student
+        ));
     }
     Ok(())
 }

@@ -45,6 +45,12 @@ pub fn class_key() -> Result<ClassKey, ChallengeError> {
     random_bytes()
 }
 
+/// Practice challenge `id`'s signing key in the class of `key`: it signs
+/// the challenge's experiment links and its submission.
+pub fn practice_signing_key(key: &ClassKey, id: &str) -> ClassKey {
+    derive(key, "practice signing key", id)
+}
+
 /// A key derived from the class key for one purpose (`label`) and one
 /// challenge (`id`): HMAC-SHA-256.
 pub fn derive(key: &ClassKey, label: &str, id: &str) -> ClassKey {

@@ -121,7 +121,18 @@ impl Teacher {
         )
     }
 
-    /// Reads the class file in the teacher's folder `dir`.
+    /// The answers' path, given the teacher's folder `dir` or its class
+    /// file.
+    pub fn answers_path(dir: &Path) -> PathBuf {
+        if dir.is_dir() {
+            dir.join(ANSWERS_FILE)
+        } else {
+            dir.with_file_name(ANSWERS_FILE)
+        }
+    }
+
+    /// Reads the class file in the teacher's folder `dir` (or the class
+    /// file `dir` names).
     pub fn read(dir: &Path) -> Result<Self, ChallengeError> {
         let path: PathBuf = if dir.is_dir() {
             dir.join(CLASS_FILE)

@@ -162,18 +162,16 @@ pub fn open_record(path: &Path, opts: &OpenOptions) -> Result<Vec<Opened>, Ident
     let bad = |m: String| IdentError::Record(format!("{shown}: {m}"));
     check_file(path)?;
     let mut file = std::fs::File::open(path).map_err(|e| bad(format!("cannot read: {e}")))?;
-    let mut magic = [0u8; 16];
-    let mut got = 0;
-    while got < magic.len() {
-        match file.read(&mut magic[got..]) {
-            Ok(0) => break,
-            Ok(n) => got += n,
-            Err(e) => return Err(bad(format!("cannot read: {e}"))),
-        }
-    }
-    let head = std::io::Cursor::new(magic[..got].to_vec());
-    let mut reader = BufReader::with_capacity(1 << 16, head.chain(file));
-    if super::bundle::sniff(&magic[..got]) {
+    // enough of the head to tell an archive (4 bytes) and an exam file
+    let mut magic = Vec::with_capacity(16);
+    (&mut file)
+        .take(16)
+        .read_to_end(&mut magic)
+        .map_err(|e| bad(format!("cannot read: {e}")))?;
+    let compressed = magic.starts_with(&ZSTD_MAGIC);
+    let bundled = super::bundle::sniff(&magic);
+    let mut reader = BufReader::with_capacity(1 << 16, std::io::Cursor::new(magic).chain(file));
+    if bundled {
         let mut text = String::new();
         reader
             .read_to_string(&mut text)
@@ -186,7 +184,7 @@ pub fn open_record(path: &Path, opts: &OpenOptions) -> Result<Vec<Opened>, Ident
         }
         return Ok(opened);
     }
-    open_reader(reader, &shown, got >= 4 && magic[..4] == ZSTD_MAGIC, opts)
+    open_reader(reader, &shown, compressed, opts)
 }
 
 /// Opens a record from `reader` (`path` for messages; `compressed`: a
