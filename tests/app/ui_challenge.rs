@@ -92,16 +92,11 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run_steps(2);
     let out = temp_file("ui-challenge", "ada.json");
-    {
-        let v = h.state_mut().sandbox.view.challenge.as_mut().unwrap();
-        assert_eq!(v.freq_hz, m.freq_hz);
-        v.student = "Ada".into();
-        v.out_path = out.display().to_string();
-    }
-    h.run_steps(1);
-    h.get_by_label("Submit").click();
-    h.run_steps(3);
-    let sub = Submission::read(&out).expect("written");
+    assert_eq!(
+        h.state().sandbox.view.challenge.as_ref().unwrap().freq_hz,
+        m.freq_hz
+    );
+    let sub = submit_as(&mut h, "Ada", &out);
     assert!(
         sub.checks(&ch.signing_key().unwrap()),
         "signed with its key"
@@ -154,15 +149,7 @@ fn an_exam_opens_with_its_records_and_no_beam() {
     );
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     let out = temp_file("ui-exam", "ada.json");
-    {
-        let v = h.state_mut().sandbox.view.challenge.as_mut().unwrap();
-        v.student = "Ada".into();
-        v.out_path = out.display().to_string();
-    }
-    h.run_steps(1);
-    h.get_by_label("Submit").click();
-    h.run_steps(3);
-    let sub = Submission::read(&out).expect("written");
+    let sub = submit_as(&mut h, "Ada", &out);
     assert_eq!(sub.mode, Mode::Exam);
     assert_eq!(sub.exam.as_deref(), Some(issued.token.as_str()));
     assert_eq!(sub.exam_digest.as_deref(), Some(issued.digest.as_str()));
@@ -196,6 +183,24 @@ fn identifies(
         m.freq_hz
     );
     m
+}
+
+/// Fills in `student` and `out` in the challenge panel, presses Submit,
+/// and reads back what it wrote.
+fn submit_as(
+    h: &mut egui_kittest::Harness<'static, crate::common::TestApp>,
+    student: &str,
+    out: &std::path::Path,
+) -> Submission {
+    {
+        let v = h.state_mut().sandbox.view.challenge.as_mut().unwrap();
+        v.student = student.into();
+        v.out_path = out.display().to_string();
+    }
+    h.run_steps(1);
+    h.get_by_label("Submit").click();
+    h.run_steps(3);
+    Submission::read(out).expect("written")
 }
 
 /// An experiment kind by name.
