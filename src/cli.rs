@@ -170,14 +170,14 @@ pub(crate) struct RobustnessArgs {
     /// The scene file (its beam is the nominal one the shapers are designed for).
     pub(crate) scene: PathBuf,
     /// Comma-separated shaper kinds (as `compare`).
-    #[arg(long, default_value = "zv,zvd,ei", value_delimiter = ',')]
+    #[arg(long, default_value = beamlab::workflow::robustness::DEFAULT_SHAPERS, value_delimiter = ',')]
     pub(crate) shapers: Vec<String>,
     /// The x axis: KEY:LO..HI, any numeric scene key or freq_error (every
     /// frequency × (1 + e)); a % makes the bounds relative to the nominal value.
-    #[arg(long, default_value = "freq_error:-20%..20%")]
+    #[arg(long, default_value = beamlab::workflow::robustness::DEFAULT_X)]
     pub(crate) x: String,
     /// The y axis, as --x.
-    #[arg(long, default_value = "beam.damping.ratio:0.0025..0.025")]
+    #[arg(long, default_value = beamlab::workflow::robustness::DEFAULT_Y)]
     pub(crate) y: String,
     /// Grid points NXxNY.
     #[arg(long, value_parser = parse_size, default_value = "41x21")]
@@ -210,14 +210,14 @@ pub(crate) struct RecommendArgs {
     #[arg(long)]
     pub(crate) max_delay: Option<f64>,
     /// Points per uncertainty axis.
-    #[arg(long, default_value_t = 41)]
+    #[arg(long, default_value_t = beamlab::workflow::robustness::DEFAULT_POINTS)]
     pub(crate) points: u32,
     /// Write the fastest shaper within the tolerance in a firmware's
     /// words: klipper, rrf, marlin or json.
     #[arg(long)]
     pub(crate) export: Option<String>,
     /// The printer axis the exported settings are for: x, y or xy.
-    #[arg(long, default_value = "x")]
+    #[arg(long, default_value = beamlab::workflow::shaper::DEFAULT_EXPORT_AXIS)]
     pub(crate) for_axis: String,
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -289,7 +289,7 @@ pub(crate) struct TuneArgs {
     #[arg(long)]
     pub(crate) export: Option<String>,
     /// The printer axis the exported settings are for: x, y or xy.
-    #[arg(long, default_value = "x")]
+    #[arg(long, default_value = beamlab::workflow::shaper::DEFAULT_EXPORT_AXIS)]
     pub(crate) for_axis: String,
     /// Draw the spectra and the fitted shapers to this PNG.
     #[arg(long)]
@@ -394,7 +394,7 @@ pub(crate) struct IdentifyArgs {
     #[arg(long, requires = "design")]
     pub(crate) export: Option<String>,
     /// The printer axis the exported settings are for: x, y or xy.
-    #[arg(long, default_value = "x")]
+    #[arg(long, default_value = beamlab::workflow::shaper::DEFAULT_EXPORT_AXIS)]
     pub(crate) for_axis: String,
     /// Write the decay or FRF figure with the fit (.svg or .png).
     #[arg(long)]
@@ -555,7 +555,7 @@ pub(crate) struct ShaperArgs {
     #[arg(long)]
     pub(crate) export: Option<String>,
     /// The printer axis the exported settings are for: x, y or xy.
-    #[arg(long, default_value = "x")]
+    #[arg(long, default_value = beamlab::workflow::shaper::DEFAULT_EXPORT_AXIS)]
     pub(crate) for_axis: String,
 }
 

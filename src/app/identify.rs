@@ -6,7 +6,6 @@
 use std::path::Path;
 
 use crate::ident::analysis::{Identification, IdentifyOptions, OutputKind, identify};
-use crate::ident::frf::InputKind;
 use crate::ident::open::{OpenOptions, Opened, open_record};
 use crate::scene::Scene;
 use crate::ui::{IdentExperiment, IdentOutcome, IdentState};
@@ -124,15 +123,14 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
 /// An opened record identified with every inference `beamlab identify`
 /// makes with no flag, and what reading it found.
 pub fn identified(r: &Opened, source: String) -> IdentOutcome {
-    let opts = IdentifyOptions {
-        input_kind: if r.input_is_acceleration {
-            InputKind::Acceleration
-        } else {
-            InputKind::Position
-        },
-        output_kind: r.output_kind,
-        ..IdentifyOptions::default()
+    // the panel lists every mode the analysis accepts, not the command
+    // line's first two
+    let settings = crate::workflow::identify::Settings {
+        modes: IdentifyOptions::default().modes,
+        ..Default::default()
     };
+    let opts =
+        crate::workflow::identify::options_for(r.input_is_acceleration, r.output_kind, &settings);
     let y_label = match r.output_kind {
         OutputKind::Acceleration => "a (m/s²)",
         OutputKind::Strain => "strain (as recorded)",
@@ -150,10 +148,12 @@ pub fn identified(r: &Opened, source: String) -> IdentOutcome {
 /// A text record's spectra and the firmware's fit, for the panel's
 /// resonance view (None where the record has none to show).
 fn resonance_view(path: &Path) -> Option<crate::ui::resonance_view::ResonanceView> {
-    use crate::ident::psd::{resonance_spectra_of_csv, resonances};
-    use crate::shaping::firmware::{FitOptions, MAX_FREQ_HZ, tune};
-    let file = std::io::BufReader::new(std::fs::File::open(path).ok()?);
-    let spectra = resonance_spectra_of_csv(file, &path.display().to_string()).ok()?;
+    use crate::ident::psd::resonances;
+    use crate::shaping::firmware::{FitOptions, MAX_FREQ_HZ};
+    use crate::workflow::resonance::{ResonanceTest, fit, read_resonance_test};
+    let ResonanceTest {
+        spectra, fitted, ..
+    } = read_resonance_test(path).ok()?;
     let names = [('x', "x"), ('y', "y"), ('z', "z"), ('a', "x + y + z")];
     let axes = names
         .iter()
@@ -170,12 +170,9 @@ fn resonance_view(path: &Path) -> Option<crate::ui::resonance_view::ResonanceVie
         })
         .collect();
     let sum = spectra.axis('a')?;
-    let fitted = spectra.normalised_sum();
     let mut fits = Vec::new();
     let mut responses = Vec::new();
-    if !resonances(&fitted).is_empty()
-        && let Some(t) = tune(&fitted, &FitOptions::default())
-    {
+    if let Ok(t) = fit(&fitted, &FitOptions::default(), &path.display().to_string()) {
         let mut order: Vec<usize> = (0..t.shapers.len()).collect();
         order.sort_by_key(|&k| k != t.recommended);
         for k in order {

@@ -12,7 +12,7 @@ use beamlab::challenge::exam::{self, Exam};
 use beamlab::challenge::experiment::{self, Kind};
 use beamlab::challenge::file::Challenge;
 use beamlab::challenge::grade::{
-    Row, answer, answers_header, grade, read_answers, table_csv, table_markdown,
+    ClassGrades, Row, answer, answers_header, grade_class, table_csv, table_markdown,
 };
 use beamlab::challenge::level::Level;
 use beamlab::challenge::submission::Submission;
@@ -268,29 +268,18 @@ fn grade_cmd(
     csv: Option<&Path>,
     png: Option<&Path>,
 ) -> Result<(), Failure> {
-    let teacher = Teacher::read(teacher_dir).map_err(bad)?;
-    let answers_path = Teacher::answers_path(teacher_dir);
-    let answers = read_answers(&answers_path).map_err(bad)?;
-    let class = &teacher.class.class;
-    if answers
-        .first()
-        .is_some_and(|a| !a.id.starts_with(class.as_str()))
-    {
-        return Err(bad(format!(
-            "{}: the answers are another class's ({}), not {class}'s",
-            answers_path.display(),
-            answers[0].id
-        )));
-    }
-    let subs: Vec<_> = submissions
-        .iter()
-        .map(|p| (p.display().to_string(), Submission::read(p)))
-        .collect();
-    let (rows, refused) = grade(&subs, &answers, &teacher);
+    let ClassGrades {
+        class,
+        mode,
+        level,
+        rows,
+        refused,
+    } = grade_class(submissions, teacher_dir).map_err(bad)?;
+    let class = &class;
     print!(
         "class {class} ({}, {}): every score computed here on the hidden beams\n{}",
-        teacher.class.mode.name(),
-        teacher.class.level.name(),
+        mode.name(),
+        level,
         table_markdown(&rows)
     );
     for r in &refused {

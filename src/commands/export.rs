@@ -1,19 +1,13 @@
 //! `--export klipper|rrf|marlin|json`: a shaper in a firmware's words
-//! (`shaping::export`), for `shaper`, `tune` and `identify --design`.
+//! (`workflow::shaper::export_text`), for `shaper`, `tune` and `identify
+//! --design`, its refusals named by the command line's flags.
 
 use beamlab::shaping::Impulse;
-use beamlab::shaping::export::{Shaper, Target, export};
 use beamlab::shaping::firmware;
+use beamlab::workflow::BadSetting;
+use beamlab::workflow::shaper::export_text;
 
 use crate::failure::{BadInput, Failure};
-
-/// The printer axes `--for-axis` names, checked.
-fn axes(for_axis: &str) -> Result<&str, Failure> {
-    match for_axis {
-        "x" | "y" | "xy" => Ok(for_axis),
-        a => Err(BadInput(format!("--for-axis {a}: expected x, y or xy")).into()),
-    }
-}
 
 /// The text `--export TARGET` writes for these impulses.
 pub(crate) fn shaper_text(
@@ -24,15 +18,8 @@ pub(crate) fn shaper_text(
     impulses: &[Impulse],
     for_axis: &str,
 ) -> Result<String, Failure> {
-    let t = Target::parse(target)
-        .ok_or_else(|| BadInput(format!("--export {target}: expected {}", Target::NAMES)))?;
-    let s = Shaper {
-        kind,
-        freq_hz,
-        damping_ratio,
-        impulses,
-    };
-    export(t, &s, axes(for_axis)?).map_err(|e| BadInput(format!("--export {target}: {e}")).into())
+    export_text(target, kind, freq_hz, damping_ratio, impulses, for_axis)
+        .map_err(|e| BadInput(e.said_as(BadSetting::flag)).into())
 }
 
 /// The text `--export TARGET` writes for a firmware family (the fit's

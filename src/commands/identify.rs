@@ -5,55 +5,36 @@ use std::io::Write;
 
 use anyhow::{Context, Result};
 
-use beamlab::ident::analysis::{Identification, IdentifyOptions, OutputKind, identify};
-use beamlab::ident::axis::AxisChoice;
+use beamlab::ident::analysis::{Identification, OutputKind};
 use beamlab::ident::format_rate;
-use beamlab::ident::frf::InputKind;
-use beamlab::ident::open::{OpenOptions, ReadReport, open_record};
-use beamlab::ident::recognise::Choices;
 use beamlab::motion::Sweep;
 use beamlab::scene::Scene;
 use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
 use beamlab::sim::experiment::{Experiment, Sensor, run_experiment};
+use beamlab::workflow::BadSetting;
+use beamlab::workflow::identify::{
+    Measured, Settings, Words, identify_measured, open_file, output_kind_of, report_json,
+};
 
 /// A virtual experiment's sensor rate when `--rate` does not say (Hz).
 const EXPERIMENT_RATE_HZ: f64 = 100.0;
 
 use super::ident_figures::{FigureStyle, identification_figure, validation_figure};
-use super::shaper::shaper_report;
 use crate::cli::{FreqAxis, IdentifyArgs, MagnitudeScale, Overrides};
 use crate::commands::load;
 use crate::failure::{BadInput, Failure};
 
 pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failure> {
     let bad = |m: String| Failure::from(BadInput(m));
-    if a.modes == 0 || a.modes > 6 {
-        return Err(bad(format!("--modes {}: expected 1 to 6", a.modes)));
-    }
+    let said = |e: BadSetting| bad(e.said_as(BadSetting::flag));
     let band = match a.band.as_slice() {
         [] => None,
         [lo, hi] => Some((*lo, *hi)),
         other => return Err(bad(format!("--band {other:?}: expected LO,HI in Hz"))),
     };
-    let input_kind = match a.input_kind.as_deref() {
-        None => None,
-        Some("position") => Some(InputKind::Position),
-        Some("acceleration") => Some(InputKind::Acceleration),
-        Some(k) => {
-            return Err(bad(format!(
-                "--input-kind {k}: expected position or acceleration"
-            )));
-        }
-    };
-    let output_kind = a
-        .output_kind
-        .as_deref()
-        .map(|k| {
-            OutputKind::parse(k)
-                .ok_or_else(|| bad(format!("--output-kind {k}: expected {}", OutputKind::NAMES)))
-        })
-        .transpose()?;
+    let settings = Settings::checked(a.modes, band, a.input_kind.as_deref()).map_err(said)?;
+    let output_kind = output_kind_of(a.output_kind.as_deref()).map_err(said)?;
     // a scene runs its virtual experiment; an exam file (TOML too) is records
     let is_scene = a.experiment.is_some()
         || (a.file.extension().is_some_and(|e| e == "toml")
@@ -61,7 +42,7 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
     let records = if is_scene {
         vec![from_experiment(a, o, output_kind)?]
     } else {
-        from_file(a, output_kind)?
+        from_file(a)?
     };
     if records.len() > 1 && (a.plot.is_some() || a.validate.is_some() || a.design.is_some()) {
         return Err(bad(format!(
@@ -72,22 +53,7 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
     }
     let mut outcomes = Vec::new();
     for m in &records {
-        let opts = IdentifyOptions {
-            modes: a.modes,
-            band_hz: band,
-            input_kind: input_kind.unwrap_or(if m.input_is_acceleration {
-                InputKind::Acceleration
-            } else {
-                InputKind::Position
-            }),
-            output_kind: m.output_kind,
-        };
-        let mut id = identify(&m.t_s, m.input.as_deref(), &m.output, m.rate_hz, &opts);
-        // a video's lighting flicker is a line, as a record's hum is
-        if let (Ok(id), Some(line)) = (&mut id, m.track.as_ref().and_then(|t| t.flicker.clone())) {
-            id.lines.push(line);
-        }
-        outcomes.push(match id {
+        outcomes.push(match identify_measured(m, &settings) {
             Ok(id) => Ok(run_outcome(a, o, m, id)?),
             Err(e) if records.len() > 1 => Err(e.to_string()),
             Err(e) => return Err(bad(e.to_string())),
@@ -160,26 +126,7 @@ struct Outcome {
 impl Outcome {
     /// The JSON of one record: what was read, and what was found.
     fn json(&self, m: &Measured) -> serde_json::Value {
-        let id = &self.id;
-        let mut v = serde_json::json!({
-            "samples": m.t_s.len(),
-            "rate_hz": m.rate_hz,
-            "band_hz": [id.band_hz.0, id.band_hz.1],
-            "modes": id.modes,
-            "more_modes": id.more_modes,
-            "left_out": id.left_out,
-            "lines": id.lines,
-            "nrmse": id.nrmse,
-            "warnings": m.report.as_ref().map_or(Vec::new(), |r| r.repairs.clone()),
-            "notes": id.notes,
-            "poor": id.poor_reason(),
-        });
-        if let Some(r) = &m.report {
-            v["read"] = serde_json::to_value(r).unwrap_or_default();
-        }
-        if let Some(t) = &m.track {
-            v["track"] = t.json();
-        }
+        let mut v = report_json(m, &self.id);
         if let Some(s) = &self.shaper {
             v["shaper"] = s.clone();
         }
@@ -224,22 +171,6 @@ fn run_outcome(
         shaper,
         fit_pct: validation.as_ref().map(|((fit, _), _)| *fit),
     })
-}
-
-/// A record to identify from: its times (s), the hub's position if it has
-/// one, the output, the sample rate (Hz), what it is, and what reading it
-/// found (a file's; an experiment has none).
-struct Measured {
-    t_s: Vec<f64>,
-    input: Option<Vec<f64>>,
-    input_is_acceleration: bool,
-    output: Vec<f64>,
-    output_kind: OutputKind,
-    rate_hz: f64,
-    label: String,
-    report: Option<ReadReport>,
-    /// The track it came from, for a video.
-    track: Option<Box<beamlab::track::Track>>,
 }
 
 /// The record of a virtual experiment on the scene (`--experiment`,
@@ -334,85 +265,30 @@ fn from_experiment(
 /// The records in the file `--file`: its one record, or an archive's runs
 /// (`--run` picks one), read as `ident::open` recognises them, with what
 /// the flags fix (`--time`, `--input`, `--output`, `--axis`, units, kinds).
-fn from_file(a: &IdentifyArgs, output_kind: Option<OutputKind>) -> Result<Vec<Measured>, Failure> {
+fn from_file(a: &IdentifyArgs) -> Result<Vec<Measured>, Failure> {
     let bad = |m: String| Failure::from(BadInput(m));
-    let length = |u: &str, what: &str| -> Result<f64, Failure> {
-        match u {
-            "m" | "m/s2" | "m/s^2" | "any" => Ok(1.0),
-            "mm" | "mm/s2" | "mm/s^2" => Ok(1e-3),
-            "g" => Ok(beamlab::ident::record::STANDARD_GRAVITY_M_S2),
-            u => Err(bad(format!("{what} {u}: expected m, mm, m/s2, mm/s2 or g"))),
-        }
-    };
-    let input_scale = a
-        .units
-        .as_deref()
-        .map(|u| length(u, "--units"))
-        .transpose()?;
-    let output_scale = match a.output_units.as_deref() {
-        Some(u) => Some(length(u, "--output-units")?),
-        None => input_scale,
-    };
-    let time_scale = match a.time_units.as_deref() {
-        None => None,
-        Some("s") => Some(1.0),
-        Some("ms") => Some(1e-3),
-        Some(u) => return Err(bad(format!("--time-units {u}: expected s or ms"))),
-    };
-    let axis = AxisChoice::parse(&a.axis)
-        .ok_or_else(|| bad(format!("--axis {}: expected {}", a.axis, AxisChoice::NAMES)))?;
-    let rate_hz = match a.rate {
-        Some(r) if !(r.is_finite() && r > 0.0) => {
-            return Err(bad(format!("--rate {r}: expected a rate in Hz above 0")));
-        }
-        r => r,
-    };
-    let opts = OpenOptions {
-        choices: Choices {
-            time: a.time.clone(),
-            input: a.input.clone(),
-            output: a.output.clone(),
-            time_scale,
-            input_scale,
-            output_scale,
-            rate_hz,
-            output_kind,
-        },
-        axis,
+    let words = Words {
+        time: a.time.clone(),
+        time_units: a.time_units.clone(),
+        input: a.input.clone(),
+        output: a.output.clone(),
+        units: a.units.clone(),
+        output_units: a.output_units.clone(),
+        rate_hz: a.rate,
+        output_kind: a.output_kind.clone(),
+        axis: Some(a.axis.clone()),
         run: a.run.clone(),
     };
-    if beamlab::track::is_video_path(&a.file) {
-        let (r, track) = super::track::tracked_record(&a.file, &a.video, &opts)?;
-        return Ok(vec![Measured {
-            label: a.file.display().to_string(),
-            t_s: r.t_s,
-            input: r.input,
-            input_is_acceleration: r.input_is_acceleration,
-            output: r.output,
-            output_kind: r.output_kind,
-            rate_hz: r.rate_hz,
-            report: Some(r.report),
-            track: Some(Box::new(track)),
-        }]);
-    }
-    let opened = open_record(&a.file, &opts).map_err(|e| bad(e.to_string()))?;
-    Ok(opened
-        .into_iter()
-        .map(|r| Measured {
-            label: match &r.report.run {
-                Some(run) => format!("{} (run \"{run}\")", a.file.display()),
-                None => a.file.display().to_string(),
-            },
-            t_s: r.t_s,
-            input: r.input,
-            input_is_acceleration: r.input_is_acceleration,
-            output: r.output,
-            output_kind: r.output_kind,
-            rate_hz: r.rate_hz,
-            report: Some(r.report),
-            track: None,
-        })
-        .collect())
+    let opts = words
+        .open_options()
+        .map_err(|e| bad(e.said_as(BadSetting::flag)))?;
+    let video = super::track::video_options(&a.video)?;
+    let progress = super::track::ProgressBar::new();
+    let opened = open_file(&a.file, &opts, &video, &mut |done, total| {
+        progress.show(done, total)
+    });
+    progress.finish();
+    opened.map_err(|e| bad(e.to_string()))
 }
 
 /// `--design`: the shaper of that kind for the first mode identified, as
@@ -432,13 +308,15 @@ fn designed_shaper(
             ShaperKind::names()
         ))
     })?;
-    let z = if k.undamped_only() {
-        0.0
-    } else {
-        m.damping_ratio
-    };
+    let z = k.design_zeta(m.damping_ratio);
     let imp = k.design(m.freq_hz, z).map_err(|e| bad(e.to_string()))?;
-    let mut report = shaper_report(&k.name(), &imp, m.freq_hz, z, beamlab::shaping::EI_VTOL);
+    let mut report = beamlab::shaping::report::shaper_json(
+        &k.name(),
+        &imp,
+        m.freq_hz,
+        z,
+        beamlab::shaping::EI_VTOL,
+    );
     if let Some(t) = &a.export {
         let text = super::export::shaper_text(t, &k.name(), m.freq_hz, z, &imp, &a.for_axis)?;
         report["export"] = serde_json::Value::String(text);

@@ -129,8 +129,10 @@ pub(crate) fn tune_figure(
     response.y_fixed = Some((0.0, 1.0));
     Figure {
         title: format!(
-            "{file}; the firmware's fit (Klipper v0.13.0): {} at {:.1} Hz",
-            picked.name, picked.freq_hz
+            "{file}; the firmware's fit ({}): {} at {:.1} Hz",
+            beamlab::workflow::resonance::FOLLOWS,
+            picked.name,
+            picked.freq_hz
         ),
         panels: vec![
             density_panel(&shown, max_psd, "PSD ((mm/s²)²/Hz)"),

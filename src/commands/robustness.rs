@@ -7,38 +7,31 @@ use std::io::Write as _;
 use anyhow::Context as _;
 use beamlab::scene::Scene;
 use beamlab::scene::edit::{Edit, SceneDoc};
-use beamlab::sim::robustness::{Candidate, MapAxis, RobustnessMap, recommend, robustness_map};
+use beamlab::sim::robustness::{Candidate, RobustnessMap};
+use beamlab::workflow::{self, BadSetting};
 
 use crate::cli::{Overrides, RobustnessArgs};
 use crate::failure::{BadInput, Failure};
-
-use super::run::shaper_choices;
 
 /// The residual under which a shaper counts as good enough (%), drawn as the
 /// maps' contour.
 pub(crate) const TOLERANCE_PCT: f64 = 5.0;
 
-/// Most grid points a map may have.
-const MAX_POINTS: u32 = 1_000_000;
+/// A map's or a recommendation's refusal, its setting named by its flag.
+fn said(e: workflow::robustness::MapError) -> Failure {
+    match e {
+        workflow::robustness::MapError::Setting(s) => BadInput(s.said_as(BadSetting::flag)),
+        workflow::robustness::MapError::Failed(m) => BadInput(m),
+    }
+    .into()
+}
 
 pub(crate) fn robustness_cmd(
     a: &RobustnessArgs,
     scene: &Scene,
     o: &Overrides,
 ) -> Result<(), Failure> {
-    let axis = |flag: &str, s: &str| MapAxis::parse(s).map_err(|e| BadInput(format!("{flag} {e}")));
-    let (xa, ya) = (axis("--x", &a.x)?, axis("--y", &a.y)?);
-    if xa.key == ya.key {
-        return Err(BadInput(format!("--x and --y are both {}: give two keys", xa.key)).into());
-    }
     let (nx, ny) = a.grid;
-    if nx < 2 || ny < 2 || nx.saturating_mul(ny) > MAX_POINTS {
-        return Err(BadInput(format!(
-            "--grid {nx}x{ny}: expected at least 2x2 and at most {MAX_POINTS} points"
-        ))
-        .into());
-    }
-    let choices = shaper_choices(scene, &a.shapers)?;
     let (mut doc, _) = SceneDoc::open(&a.scene)?;
     let edits = Edit::from_set_pairs(&o.set);
     if !edits.is_empty() {
@@ -46,14 +39,8 @@ pub(crate) fn robustness_cmd(
             .map_err(|e| BadInput(format!("--set {e}")))?;
     }
     let start = std::time::Instant::now();
-    let map = robustness_map(
-        &doc,
-        scene,
-        &choices,
-        [&xa, &ya],
-        (nx as usize, ny as usize),
-    )
-    .map_err(BadInput)?;
+    let map =
+        workflow::robustness::map(&doc, scene, &a.shapers, [&a.x, &a.y], a.grid).map_err(said)?;
     let secs = start.elapsed().as_secs_f64();
     if let Some(p) = &a.csv {
         write_csv(&map, p).with_context(|| format!("cannot write {}", p.display()))?;
@@ -140,50 +127,18 @@ pub(crate) fn recommend_cmd(
 ) -> Result<(), Failure> {
     let tol = parse_tolerance_pct(&a.tolerance)?;
     let specs = if a.uncertainty.is_empty() {
-        vec!["freq_error:-10%..10%".to_string()]
+        vec![workflow::robustness::DEFAULT_UNCERTAINTY.to_string()]
     } else {
         a.uncertainty.clone()
     };
-    if specs.len() > 2 {
-        return Err(BadInput("--uncertainty: at most two axes".into()).into());
-    }
-    let mut axes = Vec::new();
-    for s in &specs {
-        axes.push(MapAxis::parse(s).map_err(|e| BadInput(format!("--uncertainty {e}")))?);
-    }
-    if a.points < 2 || a.points > 1001 {
-        return Err(BadInput(format!("--points {}: expected 2 to 1001", a.points)).into());
-    }
     let (mut doc, _) = SceneDoc::open(&a.scene)?;
     let edits = Edit::from_set_pairs(&o.set);
     if !edits.is_empty() {
         doc.apply(&edits)
             .map_err(|e| BadInput(format!("--set {e}")))?;
     }
-    // one axis: the second is the nominal damping, a single row
-    let n = a.points as usize;
-    let (second, grid) = match axes.get(1) {
-        Some(y) => (y.clone(), (n, n)),
-        None => {
-            let key = if axes[0].key == "beam.damping.ratio" {
-                "beam.length"
-            } else {
-                "beam.damping.ratio"
-            };
-            let v = beamlab::sim::robustness::nominal_value(&doc, scene, key).map_err(BadInput)?;
-            (
-                MapAxis {
-                    key: key.into(),
-                    lo: v,
-                    hi: v,
-                    relative: false,
-                },
-                (n, 1),
-            )
-        }
-    };
-    let (r, _) =
-        recommend(&doc, scene, [&axes[0], &second], grid, tol, a.max_delay).map_err(BadInput)?;
+    let (r, _) = workflow::robustness::recommend(&doc, scene, &specs, a.points, tol, a.max_delay)
+        .map_err(said)?;
     let (fastest, most_robust, candidates) = (r.fastest, r.most_robust, r.ranking);
     let export = match (&a.export, &fastest) {
         (None, _) => None,

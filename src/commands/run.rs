@@ -7,8 +7,6 @@ use anyhow::{Context, Result};
 
 use beamlab::model::frequencies::natural_modes;
 use beamlab::scene::{Scene, ShaperChoice};
-use beamlab::shaping::ShaperKind;
-use beamlab::shaping::design::ShaperOptions;
 use beamlab::sim::RunError;
 use beamlab::sim::metrics::{Metrics, compare, evaluate};
 
@@ -25,32 +23,7 @@ pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<
             std::fs::File::create(path)
                 .with_context(|| format!("cannot create {}", path.display()))?,
         );
-        writeln!(
-            w,
-            "t,cmd_x,cmd_y,ref_x,ref_y,hub_x,hub_y,defl_x,defl_y,defl_z,kinetic_j,potential_j,dissipated_j,work_j,force_x,force_y"
-        )?;
-        for s in &run.samples {
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                s.t_s,
-                s.cmd_m[0],
-                s.cmd_m[1],
-                s.ref_m[0],
-                s.ref_m[1],
-                s.hub_m[0],
-                s.hub_m[1],
-                s.tip_deflection_m[0],
-                s.tip_deflection_m[1],
-                s.tip_deflection_m[2],
-                s.energy_j[0],
-                s.energy_j[1],
-                s.energy_j[2],
-                s.energy_j[3],
-                s.hub_force_n[0],
-                s.hub_force_n[1]
-            )?;
-        }
+        beamlab::sim::series::write_csv(&run.samples, &mut w)?;
         w.flush()?;
     }
     if json {
@@ -87,33 +60,13 @@ pub(crate) fn simulate(scene: &Scene, csv: Option<&Path>, json: bool) -> Result<
     Ok(())
 }
 
-/// The scene's shaper settings under each of `names` ("none" or a kind),
-/// as `--shapers` gives them.
+/// The scene's shaper settings under each kind `--shapers` names.
 pub(crate) fn shaper_choices(
     scene: &Scene,
     names: &[String],
 ) -> Result<Vec<ShaperChoice>, Failure> {
-    let opts = ShaperOptions::default();
-    let mut choices = Vec::with_capacity(names.len());
-    for n in names {
-        let n = n.trim();
-        let mut c = scene.shaper.clone();
-        c.kind = if n == "none" {
-            None
-        } else {
-            Some(ShaperKind::parse(n, &opts).ok_or_else(|| {
-                BadInput(format!(
-                    "--shapers: unknown shaper {n}: expected none or one of {} (custom only in a scene)",
-                    ShaperKind::names()
-                ))
-            })?)
-        };
-        choices.push(c);
-    }
-    if choices.is_empty() {
-        return Err(BadInput("--shapers: give at least one shaper".into()).into());
-    }
-    Ok(choices)
+    beamlab::workflow::robustness::shaper_choices(scene, names)
+        .map_err(|e| BadInput(e.said_as(beamlab::workflow::BadSetting::flag)).into())
 }
 
 pub(crate) fn compare_cmd(scene: &Scene, names: &[String], json: bool) -> Result<(), Failure> {

@@ -4,8 +4,9 @@
 
 use std::path::Path;
 
-use beamlab::ident::open::{OpenOptions, Opened};
-use beamlab::track::{HubChoice, MarkerSpec, Roi, Scale, Track, TrackOptions, track_path};
+use beamlab::track::{Track, TrackOptions, track_path};
+use beamlab::workflow::BadSetting;
+use beamlab::workflow::track::{Words, options};
 
 use super::track_figures::track_figure;
 use crate::cli_track::{TrackArgs, VideoArgs};
@@ -16,107 +17,65 @@ fn bad(m: String) -> Failure {
     Failure::from(BadInput(m))
 }
 
-/// Parses `X,Y` (px).
-fn point(s: &str) -> Option<(f64, f64)> {
-    let (x, y) = s.split_once(',')?;
-    let p = (x.trim().parse::<f64>().ok()?, y.trim().parse::<f64>().ok()?);
-    (p.0.is_finite() && p.1.is_finite() && p.0 >= 0.0 && p.1 >= 0.0).then_some(p)
-}
-
-/// The tracker's options from the video flags.
+/// The tracker's options the video flags give, each checked.
 pub(crate) fn video_options(v: &VideoArgs) -> Result<TrackOptions, Failure> {
-    let marker = MarkerSpec::parse(&v.marker).ok_or_else(|| {
-        bad(format!(
-            "--marker {}: expected {}",
-            v.marker,
-            MarkerSpec::NAMES
-        ))
-    })?;
-    let roi = v
-        .roi
-        .as_deref()
-        .map(|r| {
-            Roi::parse(r).ok_or_else(|| {
-                bad(format!(
-                    "--roi {r}: expected X,Y,W,H in pixels (whole numbers, W and H above 0)"
-                ))
-            })
-        })
-        .transpose()?;
-    let scale = match (v.scale, v.calibrate.as_deref()) {
-        (Some(s), _) if !(s.is_finite() && s > 0.0) => {
-            return Err(bad(format!("--scale {s}: expected millimetres per pixel, above 0")));
-        }
-        (Some(s), _) => Scale::MmPerPx(s),
-        (None, Some(c)) => Scale::calibrate(c).ok_or_else(|| {
-            bad(format!(
-                "--calibrate {c}: expected X1,Y1,X2,Y2,MM: two points at least 1 px apart and the length between them in mm, above 0"
-            ))
-        })?,
-        (None, None) => Scale::Pixels,
-    };
-    let hub = HubChoice::parse(&v.hub).ok_or_else(|| {
-        bad(format!(
-            "--hub {}: expected auto, none or a marker's number (1, 2, …)",
-            v.hub
-        ))
-    })?;
-    if v.points == Some(0) {
-        return Err(bad("--points 0: expected 1 or more".into()));
-    }
-    let at = v
-        .pick
-        .iter()
-        .map(|p| point(p).ok_or_else(|| bad(format!("--pick {p}: expected X,Y in pixels"))))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(TrackOptions {
+    let words = Words {
         points: v.points,
-        roi,
-        marker,
-        scale,
+        roi: v.roi.clone(),
+        marker: v.marker.clone(),
+        pick: v.pick.clone(),
+        scale_mm_per_px: v.scale,
+        calibrate: v.calibrate.clone(),
         fps: v.fps,
-        hub,
-        at,
-    })
+        hub: v.hub.clone(),
+    };
+    options(&words).map_err(|e| bad(e.said_as(BadSetting::flag)))
 }
 
-/// Tracks `path` with a progress bar on a terminal.
-pub(crate) fn run_tracker(path: &Path, opts: &TrackOptions) -> Result<Track, Failure> {
-    use std::io::IsTerminal;
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let b = indicatif::ProgressBar::new(0);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "tracking {bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    });
-    let track = track_path(path, opts, &mut |done, total| {
-        if let Some(b) = &bar {
+/// The tracker's progress on a terminal: frames done of the total, their
+/// rate and the time left (nothing where stderr is not a terminal).
+pub(crate) struct ProgressBar(Option<indicatif::ProgressBar>);
+
+impl ProgressBar {
+    /// A bar on stderr, if stderr is a terminal.
+    pub(crate) fn new() -> Self {
+        use std::io::IsTerminal;
+        Self(std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new(0);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "tracking {bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        }))
+    }
+
+    /// Shows `done` frames of `total` (where known).
+    pub(crate) fn show(&self, done: usize, total: Option<usize>) {
+        if let Some(b) = &self.0 {
             if let Some(n) = total {
                 b.set_length(n as u64);
             }
             b.set_position(done as u64);
         }
-    });
-    if let Some(b) = bar {
-        b.finish_and_clear();
     }
-    track.map_err(|e| bad(e.to_string()))
+
+    /// Clears the bar.
+    pub(crate) fn finish(self) {
+        if let Some(b) = self.0 {
+            b.finish_and_clear();
+        }
+    }
 }
 
-/// The record of a tracked clip, opened as `identify` opens a file (with
-/// `opts`' kinds and units), and the track.
-pub(crate) fn tracked_record(
-    path: &Path,
-    video: &VideoArgs,
-    opts: &OpenOptions,
-) -> Result<(Opened, Track), Failure> {
-    let track = run_tracker(path, &video_options(video)?)?;
-    let opened = beamlab::track::chain::opened(&track, opts).map_err(|e| bad(e.to_string()))?;
-    Ok((opened, track))
+/// Tracks the markers in the clip or folder at `path`, with a progress bar.
+fn run_tracker(path: &Path, opts: &TrackOptions) -> Result<Track, Failure> {
+    let bar = ProgressBar::new();
+    let track = track_path(path, opts, &mut |done, total| bar.show(done, total));
+    bar.finish();
+    track.map_err(|e| bad(e.to_string()))
 }
 
 /// `beamlab track`.

@@ -6,62 +6,20 @@
 use std::io::Write;
 use std::path::Path;
 
-use beamlab::ident::psd::{
-    AxesSpectra, Spectrum, normalise_to_frequency, resonance_spectra_of_csv, resonances,
-    resonances_above,
+use beamlab::ident::psd::{AxesSpectra, Spectrum, resonances_above};
+use beamlab::shaping::firmware::{FitOptions, MAX_FREQ_HZ, Tuned};
+use beamlab::workflow::BadSetting;
+use beamlab::workflow::resonance::{
+    FOLLOWS, ResonanceTest, axis_name, fit, psd_json, read_resonance_test, tune_json,
 };
-use beamlab::ident::spectrum_csv::{is_spectrum_csv, read_spectrum_csv};
-use beamlab::shaping::firmware::{FAMILIES, FitOptions, MAX_FREQ_HZ, Tuned, tune};
 
 use super::psd_figures::{psd_figure, tune_figure};
 use crate::cli::{PsdArgs, TuneArgs};
 use crate::failure::{BadInput, Failure};
 
-/// A resonance test read: its spectra, and the one the firmware fits (the
-/// sum over the axes, normalised to the frequency).
-pub(crate) struct Read {
-    spectra: AxesSpectra,
-    fitted: Spectrum,
-    /// "a raw record" or "the firmware's spectrum CSV".
-    source: &'static str,
-}
-
-/// Reads `path`: the firmware's spectrum CSV, or a raw record.
-fn read(path: &Path) -> Result<Read, Failure> {
-    let bad = |m: String| Failure::from(BadInput(m));
-    let shown = path.display().to_string();
-    beamlab::ident::open::check_file(path).map_err(|e| bad(e.to_string()))?;
-    let mut head = [0u8; 4096];
-    let n = {
-        let mut f = std::fs::File::open(path).map_err(|e| bad(format!("{shown}: {e}")))?;
-        std::io::Read::read(&mut f, &mut head).map_err(|e| bad(format!("{shown}: {e}")))?
-    };
-    if is_spectrum_csv(&String::from_utf8_lossy(&head[..n])) {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| bad(format!("{shown}: cannot read: {e}")))?;
-        let file = read_spectrum_csv(&text, &shown).map_err(|e| bad(e.to_string()))?;
-        let mut fitted = Spectrum {
-            freq_hz: file.spectra.freq_hz.clone(),
-            psd: file.sum.clone(),
-        };
-        if !file.normalised {
-            normalise_to_frequency(&mut fitted);
-        }
-        return Ok(Read {
-            spectra: file.spectra,
-            fitted,
-            source: "the firmware's spectrum CSV",
-        });
-    }
-    let reader = std::io::BufReader::new(
-        std::fs::File::open(path).map_err(|e| bad(format!("{shown}: {e}")))?,
-    );
-    let spectra = resonance_spectra_of_csv(reader, &shown).map_err(|e| bad(e.to_string()))?;
-    Ok(Read {
-        fitted: spectra.normalised_sum(),
-        spectra,
-        source: "a raw accelerometer record",
-    })
+/// Reads the resonance test at `path`.
+fn read(path: &Path) -> Result<ResonanceTest, Failure> {
+    read_resonance_test(path).map_err(|e| BadInput(e.to_string()).into())
 }
 
 /// The axes `--axis` names: x, y, z, or all (each, and their sum).
@@ -70,16 +28,6 @@ fn axes_of(axis: &str) -> Result<Vec<char>, Failure> {
         "x" | "y" | "z" => Ok(vec![axis.chars().next().unwrap_or('x')]),
         "all" => Ok(vec!['x', 'y', 'z', 'a']),
         a => Err(BadInput(format!("--axis {a}: expected x, y, z or all")).into()),
-    }
-}
-
-/// A spectrum's name for tables and legends.
-fn axis_name(a: char) -> &'static str {
-    match a {
-        'x' => "psd_x",
-        'y' => "psd_y",
-        'z' => "psd_z",
-        _ => "psd_xyz",
     }
 }
 
@@ -109,17 +57,7 @@ pub(crate) fn psd_cmd(a: &PsdArgs) -> Result<(), Failure> {
         write_csv(p, &r.spectra)?;
     }
     if a.json {
-        let v: serde_json::Value = shown
-            .iter()
-            .map(|(c, s)| {
-                (
-                    axis_name(*c).to_string(),
-                    serde_json::json!({ "resonances_hz": resonances(s).iter().map(|p| p.0).collect::<Vec<_>>(),
-                        "freq_hz": s.freq_hz, "psd": s.psd }),
-                )
-            })
-            .collect::<serde_json::Map<_, _>>()
-            .into();
+        let v = psd_json(&shown);
         println!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
@@ -181,63 +119,21 @@ fn write_csv(path: &Path, s: &AxesSpectra) -> Result<(), Failure> {
 
 /// The fit's options from the flags, each checked.
 fn fit_options(a: &TuneArgs) -> Result<FitOptions, Failure> {
-    let bad = |m: String| Failure::from(BadInput(m));
-    let mut o = FitOptions::default();
-    if let Some(list) = &a.shapers {
-        o.shapers = list.iter().map(|s| s.trim().to_lowercase()).collect();
-        if let Some(s) = o
-            .shapers
-            .iter()
-            .find(|s| !FAMILIES.iter().any(|f| f.0 == s.as_str()))
-        {
-            let names: Vec<&str> = FAMILIES.iter().map(|f| f.0).collect();
-            return Err(bad(format!(
-                "--shapers {s}: expected some of {}",
-                names.join(", ")
-            )));
-        }
-    }
-    if let Some(s) = a.max_smoothing {
-        if !(s.is_finite() && s >= 0.05) {
-            return Err(bad(format!(
-                "--max-smoothing {s}: must be at least 0.05 (as the firmware's)"
-            )));
-        }
-        o.max_smoothing = Some(s);
-    }
-    if !(a.scv.is_finite() && a.scv > 0.0) {
-        return Err(bad(format!(
-            "--scv {}: expected a velocity above 0 mm/s",
-            a.scv
-        )));
-    }
-    o.scv_mm_s = a.scv;
-    if let Some(z) = a.damping_ratio {
-        if !(z.is_finite() && z > 0.0 && z < 1.0) {
-            return Err(bad(format!("--damping-ratio {z}: expected (0, 1)")));
-        }
-        o.damping_ratio = z;
-    }
-    Ok(o)
+    FitOptions::checked(
+        a.shapers.as_deref(),
+        a.max_smoothing,
+        a.scv,
+        a.damping_ratio,
+    )
+    .map_err(|e| BadInput(e.said_as(BadSetting::flag)).into())
 }
 
 /// `beamlab tune`.
 pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
     let o = fit_options(a)?;
     let r = read(&a.file)?;
-    if resonances(&r.fitted).is_empty() {
-        return Err(BadInput(format!(
-            "{}: no resonance to fit: the spectrum has no peak that falls to half within ±25 % of its frequency (a sweep that never reached a resonance, or only noise); nothing is recommended",
-            a.file.display()
-        ))
-        .into());
-    }
-    let tuned = tune(&r.fitted, &o).ok_or_else(|| {
-        BadInput(format!(
-            "{}: no shaper can be fitted: the spectrum holds no vibration above its own floor (a sweep that never reached a resonance, or only noise); nothing is recommended",
-            a.file.display()
-        ))
-    })?;
+    let tuned = fit(&r.fitted, &o, &a.file.display().to_string())
+        .map_err(|e| Failure::from(BadInput(e.to_string())))?;
     if a.png.is_some() || a.svg.is_some() {
         let figure = tune_figure(
             &r.spectra,
@@ -267,12 +163,7 @@ pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
         None => None,
     };
     if a.json {
-        let mut v = serde_json::json!({
-            "method": "firmware",
-            "follows": "Klipper v0.13.0",
-            "recommended": { "name": picked.name, "freq_hz": picked.freq_hz },
-            "shapers": tuned.shapers,
-        });
+        let mut v = tune_json(&tuned);
         if let Some(e) = &export {
             v["export"] = serde_json::Value::String(e.clone());
         }
@@ -287,9 +178,9 @@ pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
 }
 
 /// The fit as the firmware's script says it, line for line.
-fn print_tuned(a: &TuneArgs, r: &Read, t: &Tuned) {
+fn print_tuned(a: &TuneArgs, r: &ResonanceTest, t: &Tuned) {
     println!(
-        "the firmware's fit (Klipper v0.13.0's rules) on {} ({})",
+        "the firmware's fit ({FOLLOWS}'s rules) on {} ({})",
         a.file.display(),
         r.source
     );

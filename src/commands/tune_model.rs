@@ -137,7 +137,7 @@ pub(crate) fn model_cmd(
             "modes": modes,
             "recommended": ours,
             "candidates": ranked,
-            "firmware": { "follows": "Klipper v0.13.0", "recommended": theirs, "shapers": fw.shapers },
+            "firmware": { "follows": beamlab::workflow::resonance::FOLLOWS, "recommended": theirs, "shapers": fw.shapers },
             "why": differs,
             "passed_over": skipped,
         });

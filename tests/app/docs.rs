@@ -81,6 +81,7 @@ fn the_guide_links_to_pages_that_exist() {
         "docs/guide/shapers.md",
         "docs/guide/feedback.md",
         "docs/guide/teaching.md",
+        "docs/guide/python.md",
     ] {
         let text = std::fs::read_to_string(repo(page)).unwrap();
         let dir = repo(page).parent().unwrap().to_path_buf();

@@ -314,6 +314,7 @@ fn no_function_is_over_100_lines_and_no_file_over_600() {
     let mut files = Vec::new();
     sources(&root.join("src"), &mut files);
     sources(&root.join("crates/beamlab-core/src"), &mut files);
+    sources(&root.join("crates/beamlab-py/src"), &mut files);
     let mut long = Vec::new();
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();

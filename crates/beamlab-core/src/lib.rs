@@ -2,6 +2,7 @@
 //! widget crate in its dependency tree.
 //!
 //! Layers, top to bottom (arrows only point down, ARCHITECTURE.md):
+//! `workflow` (the use cases the command line, the sandbox and Python share) →
 //! `sim` (runs: the stepper, the physics thread, metrics, robustness maps) →
 //! `scene` (scene files, their schema and resolution) → `ident`
 //! (identification from records), `shaping` (input shapers), `motion`
@@ -18,9 +19,11 @@ pub mod ident;
 pub mod model;
 pub mod motion;
 pub mod scene;
+pub mod setting;
 pub mod shaping;
 pub mod sim;
 pub mod track;
+pub mod workflow;
 
 /// The repository's root folder at build time: where `scenes/` and the
 /// other shipped files live. Tests and examples find their files here.

@@ -464,3 +464,55 @@ pub fn grade(
     rows.sort_by(|a, b| a.student.cmp(&b.student).then(a.number.cmp(&b.number)));
     (rows, refused)
 }
+
+/// A class graded: the teacher's class, mode and level, the rows, and each
+/// refused submission with why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClassGrades {
+    /// The class's name.
+    pub class: String,
+    /// Exam or practice.
+    pub mode: Mode,
+    /// The level's name.
+    pub level: &'static str,
+    /// One row per graded submission.
+    pub rows: Vec<Row>,
+    /// Each refused submission, with why.
+    pub refused: Vec<String>,
+}
+
+/// Grades the submission files at `paths` against the teacher's folder
+/// `teacher_dir` (its `class.toml` and answers): every score computed here
+/// on the hidden beams. `beamlab challenge grade` and the Python package's
+/// `grade` both call it.
+pub fn grade_class(
+    paths: &[std::path::PathBuf],
+    teacher_dir: &Path,
+) -> Result<ClassGrades, ChallengeError> {
+    let teacher = Teacher::read(teacher_dir)?;
+    let answers_path = Teacher::answers_path(teacher_dir);
+    let answers = read_answers(&answers_path)?;
+    let class = teacher.class.class.clone();
+    if answers
+        .first()
+        .is_some_and(|a| !a.id.starts_with(class.as_str()))
+    {
+        return Err(ChallengeError::File(format!(
+            "{}: the answers are another class's ({}), not {class}'s",
+            answers_path.display(),
+            answers[0].id
+        )));
+    }
+    let subs: Vec<_> = paths
+        .iter()
+        .map(|p| (p.display().to_string(), Submission::read(p)))
+        .collect();
+    let (rows, refused) = grade(&subs, &answers, &teacher);
+    Ok(ClassGrades {
+        class,
+        mode: teacher.class.mode,
+        level: teacher.class.level.name(),
+        rows,
+        refused,
+    })
+}

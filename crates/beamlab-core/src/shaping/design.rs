@@ -298,6 +298,13 @@ impl ShaperKind {
         matches!(self, Self::UmZv | Self::Sna { .. })
     }
 
+    /// The damping ratio this kind is designed at for a mode of damping
+    /// `zeta`: the mode's own, but 0 for a kind that is undamped only
+    /// (UMZV, SNA), whose design holds for a lightly damped mode too.
+    pub fn design_zeta(&self, zeta: f64) -> f64 {
+        if self.undamped_only() { 0.0 } else { zeta }
+    }
+
     /// The damping ratios the design accepts, as [0, max).
     fn max_damping(&self) -> f64 {
         match self {

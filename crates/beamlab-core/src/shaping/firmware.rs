@@ -109,6 +109,62 @@ impl Default for FitOptions {
     }
 }
 
+impl FitOptions {
+    /// The options a caller set, each checked: the families to try (the
+    /// firmware's names; all it tries by default without them), the
+    /// smoothing to stop at, the square-corner velocity (mm/s) and the
+    /// damping ratio the candidates are designed at.
+    pub fn checked(
+        shapers: Option<&[String]>,
+        max_smoothing: Option<f64>,
+        scv_mm_s: f64,
+        damping_ratio: Option<f64>,
+    ) -> Result<Self, crate::setting::BadSetting> {
+        use crate::setting::BadSetting;
+        let mut o = Self::default();
+        if let Some(list) = shapers {
+            o.shapers = list.iter().map(|s| s.trim().to_lowercase()).collect();
+            if let Some(s) = o
+                .shapers
+                .iter()
+                .find(|s| !FAMILIES.iter().any(|f| f.0 == s.as_str()))
+            {
+                let names: Vec<&str> = FAMILIES.iter().map(|f| f.0).collect();
+                return Err(BadSetting::new(
+                    "shapers",
+                    s,
+                    &format!("expected some of {}", names.join(", ")),
+                ));
+            }
+        }
+        if let Some(s) = max_smoothing {
+            if !(s.is_finite() && s >= 0.05) {
+                return Err(BadSetting::new(
+                    "max_smoothing",
+                    s,
+                    "must be at least 0.05 (as the firmware's)",
+                ));
+            }
+            o.max_smoothing = Some(s);
+        }
+        if !(scv_mm_s.is_finite() && scv_mm_s > 0.0) {
+            return Err(BadSetting::new(
+                "scv",
+                scv_mm_s,
+                "expected a velocity above 0 mm/s",
+            ));
+        }
+        o.scv_mm_s = scv_mm_s;
+        if let Some(z) = damping_ratio {
+            if !(z.is_finite() && z > 0.0 && z < 1.0) {
+                return Err(BadSetting::new("damping_ratio", z, "expected (0, 1)"));
+            }
+            o.damping_ratio = z;
+        }
+        Ok(o)
+    }
+}
+
 /// One family's fitted shaper.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Fitted {

@@ -12,6 +12,7 @@ pub mod export;
 pub mod firmware;
 pub mod model_tune;
 pub mod ops;
+pub mod report;
 pub mod si;
 
 pub use analysis::{insensitivity, residual_vibration, sensitivity_curve, smoothing};

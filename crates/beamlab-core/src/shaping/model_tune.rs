@@ -168,15 +168,9 @@ pub fn candidates(s: &Spectrum, modes: &[SpectrumMode]) -> Vec<Candidate> {
         return Vec::new();
     };
     let opts = ShaperOptions::default();
-    // a kind for undamped beams only (UMZV, SNA) is designed at ζ = 0
     let design = |kind: &str, m: &SpectrumMode| {
         let k = ShaperKind::parse(kind, &opts)?;
-        let z = if k.undamped_only() {
-            0.0
-        } else {
-            m.damping_ratio
-        };
-        k.design(m.freq_hz, z).ok()
+        k.design(m.freq_hz, k.design_zeta(m.damping_ratio)).ok()
     };
     let band = |m: &SpectrumMode| Band {
         lo_hz: m.freq_hz * (1.0 - m.freq_uncertainty),

@@ -80,15 +80,11 @@ pub fn design_points_on(modes: &DesignModes, choice: &ShaperChoice) -> [Vec<Desi
                     AutoOr::Auto => f,
                     AutoOr::Value(v) => v * f / am[0].0,
                 };
-                let damping_ratio = if kind.undamped_only() {
-                    0.0
-                } else {
-                    match choice.damping {
-                        // the EI fits are valid to ζ = 0.2 at the least
-                        AutoOr::Auto => z.clamp(0.0, 0.19),
-                        AutoOr::Value(v) => v,
-                    }
-                };
+                let damping_ratio = kind.design_zeta(match choice.damping {
+                    // the EI fits are valid to ζ = 0.2 at the least
+                    AutoOr::Auto => z.clamp(0.0, 0.19),
+                    AutoOr::Value(v) => v,
+                });
                 DesignPoint {
                     freq_hz,
                     damping_ratio,

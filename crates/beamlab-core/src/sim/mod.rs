@@ -11,6 +11,7 @@ pub mod jog;
 pub mod metrics;
 pub mod robustness;
 pub mod run;
+pub mod series;
 pub mod stepper;
 pub mod thread;
 

@@ -23,6 +23,7 @@ mod shaping;
 mod sim_thread;
 mod tip_force;
 mod video;
+mod workflow;
 // the independent camera the video tests film with
 mod camera;
 mod exact;

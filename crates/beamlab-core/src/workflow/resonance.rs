@@ -1,0 +1,139 @@
+//! A printer's resonance test, as one use case: the file read (the
+//! firmware's own spectrum CSV, or a raw accelerometer record, told apart
+//! here), its spectra, and the shaper fit the firmware's script makes of
+//! them (`shaping::firmware`), with the JSON `beamlab psd` and `beamlab
+//! tune` print. The command line, the sandbox's resonance view and the
+//! Python package's `psd` and `tune` all read and fit through here.
+
+use std::io::Read as _;
+use std::path::Path;
+
+use crate::ident::IdentError;
+use crate::ident::psd::{
+    AxesSpectra, Spectrum, normalise_to_frequency, resonance_spectra_of_csv, resonances,
+};
+use crate::ident::spectrum_csv::{is_spectrum_csv, read_spectrum_csv};
+use crate::shaping::firmware::{FitOptions, Tuned, tune};
+
+/// The firmware release whose fit `tune` reproduces, as reports name it.
+pub const FOLLOWS: &str = "Klipper v0.13.0";
+
+/// A resonance test read: its spectra, and the one the firmware fits (the
+/// sum over the axes, normalised to the frequency).
+#[derive(Debug, Clone)]
+pub struct ResonanceTest {
+    /// Every axis's power spectral density ((mm/s²)²/Hz), and their sum.
+    pub spectra: AxesSpectra,
+    /// The spectrum the firmware fits.
+    pub fitted: Spectrum,
+    /// What the file was: "a raw accelerometer record" or "the firmware's
+    /// spectrum CSV".
+    pub source: &'static str,
+}
+
+/// Why a resonance test cannot be fitted.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum TuneError {
+    /// The file cannot be read as a resonance test.
+    #[error(transparent)]
+    Read(#[from] IdentError),
+    /// No peak in the spectrum to fit.
+    #[error(
+        "{0}: no resonance to fit: the spectrum has no peak that falls to half within ±25 % of its frequency (a sweep that never reached a resonance, or only noise); nothing is recommended"
+    )]
+    NoResonance(String),
+    /// Nothing above the spectrum's floor.
+    #[error(
+        "{0}: no shaper can be fitted: the spectrum holds no vibration above its own floor (a sweep that never reached a resonance, or only noise); nothing is recommended"
+    )]
+    NoVibration(String),
+}
+
+/// Reads the resonance test at `path`: the firmware's spectrum CSV, known
+/// by its header, or a raw record.
+pub fn read_resonance_test(path: &Path) -> Result<ResonanceTest, IdentError> {
+    let shown = path.display().to_string();
+    let cannot = |e: std::io::Error| IdentError::Record(format!("{shown}: cannot read: {e}"));
+    crate::ident::open::check_file(path)?;
+    let mut head = Vec::with_capacity(4096);
+    std::fs::File::open(path)
+        .map_err(cannot)?
+        .take(4096)
+        .read_to_end(&mut head)
+        .map_err(cannot)?;
+    if is_spectrum_csv(&String::from_utf8_lossy(&head)) {
+        let text = std::fs::read_to_string(path).map_err(cannot)?;
+        let file = read_spectrum_csv(&text, &shown)?;
+        let mut fitted = Spectrum {
+            freq_hz: file.spectra.freq_hz.clone(),
+            psd: file.sum.clone(),
+        };
+        if !file.normalised {
+            normalise_to_frequency(&mut fitted);
+        }
+        return Ok(ResonanceTest {
+            spectra: file.spectra,
+            fitted,
+            source: "the firmware's spectrum CSV",
+        });
+    }
+    let reader = std::io::BufReader::new(std::fs::File::open(path).map_err(cannot)?);
+    let spectra = resonance_spectra_of_csv(reader, &shown)?;
+    Ok(ResonanceTest {
+        fitted: spectra.normalised_sum(),
+        spectra,
+        source: "a raw accelerometer record",
+    })
+}
+
+/// The firmware's fit of every family `o` asks for on a test's `fitted`
+/// spectrum (`ResonanceTest::fitted`) read from the file shown as
+/// `shown`, and the one it recommends.
+pub fn fit(fitted: &Spectrum, o: &FitOptions, shown: &str) -> Result<Tuned, TuneError> {
+    if resonances(fitted).is_empty() {
+        return Err(TuneError::NoResonance(shown.into()));
+    }
+    tune(fitted, o).ok_or_else(|| TuneError::NoVibration(shown.into()))
+}
+
+/// The JSON `beamlab tune --json` prints (docs/formats.md): the method,
+/// the release followed, the recommendation and every family's fit.
+pub fn tune_json(t: &Tuned) -> serde_json::Value {
+    let picked = &t.shapers[t.recommended];
+    serde_json::json!({
+        "method": "firmware",
+        "follows": FOLLOWS,
+        "recommended": { "name": picked.name, "freq_hz": picked.freq_hz },
+        "shapers": t.shapers,
+    })
+}
+
+/// An axis's name in tables, legends and JSON: `psd_x`, `psd_y`, `psd_z`,
+/// and `psd_xyz` for the sum (`'a'`).
+pub fn axis_name(axis: char) -> &'static str {
+    match axis {
+        'x' => "psd_x",
+        'y' => "psd_y",
+        'z' => "psd_z",
+        _ => "psd_xyz",
+    }
+}
+
+/// The JSON `beamlab psd --json` prints for the axes `shown`: each one's
+/// resonances (Hz), bins (Hz) and density ((mm/s²)²/Hz).
+pub fn psd_json(shown: &[(char, Spectrum)]) -> serde_json::Value {
+    shown
+        .iter()
+        .map(|(c, s)| {
+            (
+                axis_name(*c).to_string(),
+                serde_json::json!({
+                    "resonances_hz": resonances(s).iter().map(|p| p.0).collect::<Vec<_>>(),
+                    "freq_hz": s.freq_hz,
+                    "psd": s.psd,
+                }),
+            )
+        })
+        .collect::<serde_json::Map<_, _>>()
+        .into()
+}
