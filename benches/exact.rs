@@ -1,4 +1,4 @@
-//! The exact beam's speed (issue 26): simulated seconds per wall-clock
+//! The exact beam's speed: simulated seconds per wall-clock
 //! second, planar (a move along X: only the X coordinates step) and spatial
 //! (a diagonal move: both directions and twist), on the discretisation that
 //! gives f1 to 0.1 % (10 links: 7.4e-4; 6 modes per direction; docs/exact.md), with

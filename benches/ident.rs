@@ -1,4 +1,4 @@
-//! Identification speed (issue 11's target: 60 s of 1 kHz data with three
+//! Identification speed (the target: 60 s of 1 kHz data with three
 //! modes in under 200 ms for the whole process). Two records, made here in
 //! closed form: a hub-at-rest decay and a move-then-decay, each with 1 %
 //! noise; `identify` on the samples, and the CSV reader on the text.

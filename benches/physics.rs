@@ -1,5 +1,5 @@
 //! Physics speed: simulated seconds per wall-clock second for the planar and
-//! spatial models (issue targets: planar n = 6 ≥ 20 000×, spatial linear n = 10
+//! spatial models (the targets: planar n = 6 ≥ 20 000×, spatial linear n = 10
 //! ≥ 10 000×, spatial nonlinear n = 10, n_NL = 3 ≥ 1 000×, the closed loop
 //! with an observer ≥ 10 000×). Each iteration
 //! steps one simulated second at dt = 1 ms along a quintic move; the long
@@ -22,7 +22,7 @@ fn params(kind: ModelKind, n: usize, nonlinear: bool) -> ModelParams {
 }
 
 /// docs/control.md §3's loop: a force-driven hub under PD (2000 N/m, 80 N·s/m)
-/// with tip-rate feedback g_v = 10 N·s/m, n = 6 (issue 14: ≥ 10 000×).
+/// with tip-rate feedback g_v = 10 N·s/m, n = 6 (the target: ≥ 10 000× real time).
 fn closed_loop() -> ModelParams {
     let mut p = params(ModelKind::Planar, 6, false);
     p.hub.drive = beamlab::model::Drive::Force {
@@ -41,7 +41,7 @@ fn closed_loop() -> ModelParams {
 
 /// scenes/feedback-lqr.toml's loop (the seed beam, n = 6, under docs/control.md's
 /// PD): LQR on a steady-state Kalman observer's estimate from the hub
-/// encoder and a tip sensor (issue 14: with an observer, ≥ 10 000×).
+/// encoder and a tip sensor (the target: with an observer, ≥ 10 000× real time).
 fn lqg() -> ModelParams {
     let scene = beamlab::scene::load(
         std::path::Path::new(concat!(

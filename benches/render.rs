@@ -1,9 +1,9 @@
-//! Rendering speed on whatever adapter wgpu picks (issue targets, on CI's
+//! Rendering speed on whatever adapter wgpu picks (the targets, on CI's
 //! 2-core software rasterizer at 1280×720): rendering alone ≥ 30 frames/s,
 //! with PNG writing ≥ 15 frames/s; rebuilding and uploading the beam's vertex
 //! buffers for a new state < 0.2 ms.
 //!
-//! The whole sandbox (issue 12): a `render --ui` frame at 1280×720 (seek,
+//! The whole sandbox: a `render --ui` frame at 1280×720 (seek,
 //! six egui passes, the 3D view, the panels, readback) ≥ 10 frames/s; a
 //! presentation-mode frame at 1920×1080 with one sample per pixel (one egui
 //! pass, as the window runs, plus a readback the window does not do)

@@ -1,4 +1,4 @@
-//! Sandbox latency (issue 6 target): a parameter typed into a panel is
+//! Sandbox latency (the target): a parameter typed into a panel is
 //! visible in the picture within 100 ms for n ≤ 10. Measured here from the
 //! edit request to the first snapshot of the re-run scene being readable
 //! by the next frame: the document edit and re-validation, the mode table,

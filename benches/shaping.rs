@@ -1,4 +1,4 @@
-//! Shaping speed (issue targets): robustness maps (issue 13: 101 × 61 of 8
+//! Shaping speed (the targets): robustness maps (101 × 61 of 8
 //! shapers ≤ 100 ms) and the SI design (≤ 50 ms); designing any shaper < 10 µs, a 1000-point
 //! sensitivity curve < 1 ms, shaping and simulating the seed experiment
 //! (3 s, n = 6) < 5 ms.
@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion) {
     robustness(c);
 }
 
-/// Issue 13's map: 8 shapers over a 101 × 61 grid of the seed beam's
+/// The target's map: 8 shapers over a 101 × 61 grid of the seed beam's
 /// frequency error and damping (6 modes, per mode, both cores), ≤ 100 ms;
 /// and the same map over tip mass, where each point is its own model.
 fn robustness(c: &mut Criterion) {

@@ -1,6 +1,6 @@
 //! Tracking a phone's slow-motion clip: 10 s at 240 fps in 1080p (2,400
 //! frames, H.264), decoded by the system's ffmpeg and tracked, frame by
-//! frame in a pipeline (the bound: 20 s on this 2-core machine);
+//! frame in a pipeline (the bound: 20 s on 2 cores);
 //! and a folder of 960 JPEG frames (400 × 300), decoded on every core.
 //!
 //! The clip is made once by ffmpeg (a red sticker swinging on a wall, the

@@ -7,8 +7,8 @@ use std::path::Path;
 
 use image::{Rgb, RgbImage};
 
-use super::round_ticks;
 use super::text::{draw, width_px};
+use super::ticks::round_ticks;
 use crate::sim::robustness::{FREQ_ERROR, RobustnessMap};
 
 /// The colours' top: residuals at or above it share the last colour (%).

@@ -1,9 +1,10 @@
-//! A figure as a PNG image, from the layout in `mod.rs`: one-pixel lines,
+//! A figure as a PNG image, from the layout in `figure`: one-pixel lines,
 //! curves clipped to their panel, anti-aliased text from egui's font.
 
-use super::{
-    Figure, LABEL_SIZE, PanelLayout, TITLE_LINE_PX, TITLE_SIZE, layout, text, title_lines,
+use super::figure::{
+    Figure, LABEL_SIZE, PanelLayout, TITLE_LINE_PX, TITLE_SIZE, layout, title_lines,
 };
+use super::text;
 
 type Img = image::RgbImage;
 
@@ -38,7 +39,7 @@ fn line(
 
 const INK: [u8; 3] = [40, 40, 40];
 
-fn panel(img: &mut Img, p: &super::Panel, l: &PanelLayout) {
+fn panel(img: &mut Img, p: &super::figure::Panel, l: &PanelLayout) {
     let all = (0.0, 0.0, f64::MAX, f64::MAX);
     let (x0, y0, x1, y1) = l.rect;
     let frame = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)];

@@ -1,9 +1,10 @@
-//! A figure as SVG text, from the layout in `mod.rs`: the same rectangles,
+//! A figure as SVG text, from the layout in `figure`: the same rectangles,
 //! ticks, legend rows and marker rows as the PNG.
 
-use super::{
-    Figure, LABEL_SIZE, PanelLayout, TITLE_LINE_PX, TITLE_SIZE, layout, text, title_lines,
+use super::figure::{
+    Figure, LABEL_SIZE, PanelLayout, TITLE_LINE_PX, TITLE_SIZE, layout, title_lines,
 };
+use super::text;
 
 /// Text made safe for XML.
 fn escape(s: &str) -> String {
@@ -17,7 +18,7 @@ fn rgb(c: [u8; 3]) -> String {
 }
 
 /// One panel's frame, ticks, titles, curves, legend and markers.
-fn panel(s: &mut String, p: &super::Panel, l: &PanelLayout) {
+fn panel(s: &mut String, p: &super::figure::Panel, l: &PanelLayout) {
     let (x0, y0, x1, y1) = l.rect;
     s.push_str(&format!(
         "<rect x=\"{x0}\" y=\"{y0}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>\n",
@@ -78,7 +79,7 @@ fn panel(s: &mut String, p: &super::Panel, l: &PanelLayout) {
 }
 
 /// One curve: dots, or a line broken where the axis cannot show a point.
-fn series(s: &mut String, ser: &super::Series, l: &PanelLayout) {
+fn series(s: &mut String, ser: &super::figure::Series, l: &PanelLayout) {
     let col = rgb(ser.color);
     let mapped: Vec<Option<(f64, f64)>> = ser.points.iter().map(|&(x, y)| l.to_px(x, y)).collect();
     let pts: Vec<(f64, f64)> = mapped.iter().flatten().copied().collect();
@@ -107,7 +108,7 @@ fn series(s: &mut String, ser: &super::Series, l: &PanelLayout) {
 
 /// The legend: a row per named curve (a panel's only, unnamed one takes
 /// none), right-aligned inside the frame whose right edge is `x1`.
-fn legend(s: &mut String, p: &super::Panel, x1: f64, l: &PanelLayout) {
+fn legend(s: &mut String, p: &super::figure::Panel, x1: f64, l: &PanelLayout) {
     let names = p.series.iter().map(|s| text::width_px(&s.name, LABEL_SIZE));
     let legend_w = names.fold(0.0, f64::max);
     // unnamed curves (a panel's only one) take no legend row

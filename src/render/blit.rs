@@ -5,7 +5,7 @@
 //! full-window textured quad drawn by egui's shader costs four times the
 //! picture itself, this one a fraction of it.
 
-use super::BLIT_WGSL;
+use super::shaders::BLIT_WGSL;
 
 /// The copy's pipeline for one target format, and the texture it copies.
 #[derive(Debug)]

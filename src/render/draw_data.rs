@@ -63,7 +63,7 @@ impl DrawData {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::CameraPreset;
+    use crate::render::camera::CameraPreset;
 
     /// Filled without a GPU: the projection takes the target's aspect, and
     /// the light's w says whether the shader encodes sRGB itself.

@@ -15,6 +15,7 @@ pub mod gpu;
 pub mod mesh;
 pub mod offscreen;
 pub mod renderer;
+mod shaders;
 
 pub use blit::Blit;
 pub use camera::{Camera, CameraPreset};
@@ -26,9 +27,4 @@ pub use mesh::{
 };
 pub use offscreen::Offscreen;
 pub use renderer::Renderer;
-
-/// The WGSL source of the scene shader (validated by naga in a test).
-pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");
-
-/// The WGSL source of the picture copy (`blit`; validated by naga in a test).
-pub const BLIT_WGSL: &str = include_str!("../../shaders/blit.wgsl");
+pub use shaders::{BLIT_WGSL, SCENE_WGSL};

@@ -7,10 +7,10 @@
 use bytemuck::Zeroable;
 use wgpu::util::DeviceExt;
 
-use super::SCENE_WGSL;
 use super::camera::Camera;
 use super::draw_data::{DrawData, Globals};
 use super::mesh::{FrameData, Vertex};
+use super::shaders::SCENE_WGSL;
 
 /// Depth buffer format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;

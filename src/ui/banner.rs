@@ -4,42 +4,9 @@
 //! (a file not opened) is red and stays until dismissed.
 
 use super::action::Action;
-use super::{ERROR_COLOR, OK_COLOR, ViewState};
-
-/// A banner's message: what happened, and whether it went wrong.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Notice {
-    /// The message.
-    pub text: String,
-    /// It says something went wrong (red, kept until dismissed); else it
-    /// is news (green, fades after `NOTICE_FADE_S`).
-    pub problem: bool,
-    /// egui's time when it was first shown (s), for the fade.
-    pub shown_s: Option<f64>,
-}
-
-impl Notice {
-    /// News: something done (a file written).
-    pub fn ok(text: impl Into<String>) -> Self {
-        Self {
-            text: text.into(),
-            problem: false,
-            shown_s: None,
-        }
-    }
-
-    /// Something that went wrong.
-    pub fn problem(text: impl Into<String>) -> Self {
-        Self {
-            text: text.into(),
-            problem: true,
-            shown_s: None,
-        }
-    }
-}
-
-/// How long news stays before it has faded (s); the last second fades.
-pub const NOTICE_FADE_S: f64 = 6.0;
+use super::notice::NOTICE_FADE_S;
+use super::style::{ERROR_COLOR, OK_COLOR};
+use super::view_state::ViewState;
 
 /// The banner over the 3D view (`view`, points), laid over its top edge so
 /// that nothing under it moves: a run that failed (with reset and undo),

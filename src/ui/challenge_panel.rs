@@ -148,10 +148,10 @@ pub fn challenge_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Acti
         ui.weak("to submit: a design frequency, your name and a file to save to");
     }
     for l in &v.card {
-        ui.colored_label(super::OK_COLOR, l);
+        ui.colored_label(super::style::OK_COLOR, l);
     }
     if let Some(e) = &v.error {
-        ui.colored_label(super::ERROR_COLOR, e);
+        ui.colored_label(super::style::ERROR_COLOR, e);
     }
 }
 

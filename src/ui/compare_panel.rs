@@ -152,7 +152,7 @@ fn shaper_options(ui: &mut egui::Ui, kind: &mut String) {
 
 /// The compare section of the side panel.
 pub fn compare_ui(ui: &mut egui::Ui, c: &mut ComparePanel, out: &mut Vec<Action>) {
-    super::section(ui, "Compare", "compare", false).show(ui, |ui| {
+    super::sections::section(ui, "Compare", "compare", false).show(ui, |ui| {
         let before = (c.extra.clone(), c.side_by_side);
         match &c.scene_controller {
             None => ui.label(format!(

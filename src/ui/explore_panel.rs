@@ -424,7 +424,7 @@ fn recommendation_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Acti
     let mut run = None;
     if r.fastest.is_none() {
         ui.colored_label(
-            super::WARN_COLOR,
+            super::style::WARN_COLOR,
             "No shaper stays under the tolerance everywhere in this box \
              (raise the tolerance or narrow the box); the one that comes closest:",
         );

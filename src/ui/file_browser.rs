@@ -111,7 +111,7 @@ impl FileBrowser {
                     crate::track::open::VIDEO_EXTENSIONS.join(", .")
                 ));
                 if let Some(e) = &self.error {
-                    ui.colored_label(super::ERROR_COLOR, e);
+                    ui.colored_label(super::style::ERROR_COLOR, e);
                 }
                 // a fixed size: the window neither jumps nor shrinks as
                 // folders are entered

@@ -129,7 +129,7 @@ pub fn export_window_ui(
                     });
                 }
                 Err(why) => {
-                    ui.colored_label(super::WARN_COLOR, why);
+                    ui.colored_label(super::style::WARN_COLOR, why);
                 }
             }
         });

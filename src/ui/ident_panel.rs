@@ -133,7 +133,7 @@ fn response_plot(ui: &mut egui::Ui, o: &IdentOutcome) {
 
 /// The identification section of the side panel.
 pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
-    super::section(
+    super::sections::section(
         ui,
         "Identify (experiment, record or video)",
         "identify",
@@ -166,7 +166,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
         if state.outcome.as_ref().is_some_and(|o| o.error.is_none()) {
             use_ui(ui, state, out);
             if let Some(a) = &state.applied {
-                ui.colored_label(super::OK_COLOR, format!("✔ {a}"));
+                ui.colored_label(super::style::OK_COLOR, format!("✔ {a}"));
             }
             if let Some(r) = state.outcome.as_ref().and_then(|o| o.resonance.as_ref()) {
                 super::resonance_view::resonance_ui(ui, r);
@@ -181,7 +181,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
 pub fn outcome_ui(ui: &mut egui::Ui, o: &IdentOutcome) {
     ui.strong(format!("from {}", o.source));
     if let Some(e) = &o.error {
-        ui.colored_label(super::ERROR_COLOR, e);
+        ui.colored_label(super::style::ERROR_COLOR, e);
         return;
     }
     read_ui(ui, o);
@@ -209,7 +209,7 @@ pub fn outcome_ui(ui: &mut egui::Ui, o: &IdentOutcome) {
         ui.weak(format!("  found by {}", m.methods.join(", ")));
     }
     for l in &o.lines {
-        ui.colored_label(super::WARN_COLOR, l);
+        ui.colored_label(super::style::WARN_COLOR, l);
     }
     ui.label(format!("fit NRMSE {:.3}", o.nrmse));
     if !o.left_out.is_empty() {
@@ -336,7 +336,7 @@ fn read_ui(ui: &mut egui::Ui, o: &IdentOutcome) {
         for l in &o.read {
             let l = l.trim_start();
             if l.starts_with("repaired:") || l.starts_with("assumed:") {
-                ui.colored_label(super::WARN_COLOR, l);
+                ui.colored_label(super::style::WARN_COLOR, l);
             } else {
                 ui.label(l);
             }

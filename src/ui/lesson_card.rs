@@ -39,7 +39,7 @@ impl LessonView {
 
 /// The Lessons section of the side panel.
 pub fn lessons_menu_ui(ui: &mut egui::Ui, v: &LessonView, out: &mut Vec<Action>) {
-    super::section(ui, "Lessons", "lessons", false).show(ui, |ui| {
+    super::sections::section(ui, "Lessons", "lessons", false).show(ui, |ui| {
         for (title, path) in &v.available {
             let open = v.title.as_deref() == Some(title.as_str());
             if ui.selectable_label(open, title).clicked() {
@@ -107,7 +107,7 @@ pub fn lesson_card_ui(
                     .collect();
                 if present && !hidden.is_empty() {
                     ui.colored_label(
-                        super::WARN_COLOR,
+                        super::style::WARN_COLOR,
                         format!(
                             "This step uses the {} panel: F11 shows the panels",
                             hidden.join(", ")

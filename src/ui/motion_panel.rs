@@ -53,7 +53,7 @@ pub fn motion_ui(
     out: &mut Vec<Action>,
     canvas_open: &mut bool,
 ) {
-    super::section(ui, "Motion", "motion", false).show(ui, |ui| {
+    super::sections::section(ui, "Motion", "motion", false).show(ui, |ui| {
         let sim_s: f64 = p.value("sim.duration").parse().unwrap_or(0.0);
         choice(ui, p, out, "motion.kind", |k| motion_switch(k, sim_s));
         let kind = p.value("motion.kind").to_string();

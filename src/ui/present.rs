@@ -65,7 +65,7 @@ pub fn readout_box_ui(ctx: &egui::Context, view: egui::Rect, r: &Readouts, warni
                 // the gist of each (the side panel has it whole)
                 for w in warnings {
                     let gist = w.split(':').next().unwrap_or(w);
-                    ui.colored_label(super::WARN_COLOR, format!("⚠ warning: {gist}"));
+                    ui.colored_label(super::style::WARN_COLOR, format!("⚠ warning: {gist}"));
                 }
             });
         });
@@ -119,7 +119,7 @@ pub fn present_ui(ctx: &egui::Context, r: &Readouts, warnings: &[String]) -> egu
                         ui.label(
                             egui::RichText::new(format!("⚠ {w}"))
                                 .font(small.clone())
-                                .color(super::WARN_COLOR),
+                                .color(super::style::WARN_COLOR),
                         );
                     }
                     ui.label(

@@ -61,7 +61,7 @@ pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
 /// The beam panel: geometry, stiffness, material, modes, tip mass, damping,
 /// gravity, model kind, and the live table of mode frequencies.
 pub fn beam_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
-    super::section(ui, "Beam", "beam", false).show(ui, |ui| {
+    super::sections::section(ui, "Beam", "beam", false).show(ui, |ui| {
         field(ui, p, out, "beam.length");
         stiffness_choice(ui, p, out);
         section_fields(ui, p, out);
@@ -235,7 +235,7 @@ fn mode_table(ui: &mut egui::Ui, p: &ScenePanel) {
 
 /// The hub panel: drive, servo gains, mass.
 pub fn hub_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
-    super::section(ui, "Hub", "hub", false).show(ui, |ui| {
+    super::sections::section(ui, "Hub", "hub", false).show(ui, |ui| {
         choice(ui, p, out, "hub.drive", |d| {
             if d == "force" {
                 let servo = format!(

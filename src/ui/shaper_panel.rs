@@ -185,7 +185,7 @@ fn kind_tip(kind: &str) -> &'static str {
 /// plots always show the kind the menu shows; the design values are
 /// edited freely and applied together.
 pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) {
-    super::section(ui, "Shaper", "shaper", true).show(ui, |ui| {
+    super::sections::section(ui, "Shaper", "shaper", true).show(ui, |ui| {
         let before = s.clone();
         let combo = egui::ComboBox::from_label("kind")
             .selected_text(s.kind.clone())
@@ -242,7 +242,7 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             }
             super::firmware_export::export_button_ui(ui, &mut s.export);
             if s.pending {
-                ui.colored_label(super::WARN_COLOR, "edited, not applied");
+                ui.colored_label(super::style::WARN_COLOR, "edited, not applied");
             }
         });
         // the true beam against the design: the shaper keeps its design,

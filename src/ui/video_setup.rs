@@ -203,7 +203,7 @@ pub fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
             );
             match v.mm_per_px() {
                 Some(s) => ui.label(format!("= {s:.4} mm/px")),
-                None => ui.colored_label(super::WARN_COLOR, "too short: drag a longer line"),
+                None => ui.colored_label(super::style::WARN_COLOR, "too short: drag a longer line"),
             };
         });
     } else {
@@ -219,7 +219,7 @@ pub fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
         );
     });
     if v.fps_needed {
-        ui.colored_label(super::WARN_COLOR, &v.timing);
+        ui.colored_label(super::style::WARN_COLOR, &v.timing);
     } else {
         ui.weak(format!("timed at {}", v.timing));
     }
@@ -240,6 +240,6 @@ pub fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
         }
     }
     if let Some(e) = &v.error {
-        ui.colored_label(super::ERROR_COLOR, e);
+        ui.colored_label(super::style::ERROR_COLOR, e);
     }
 }

@@ -228,8 +228,39 @@ fn a_practice_challenge_is_sealed_and_its_budget_lives_in_the_file() {
         ],
         "the budget of 4 experiments is spent",
     );
+    refuses_a_rewound_or_edited_log(&dir, &ch, &rec);
+
+    let sub = dir.join("cy.json");
+    let card = ok(&[
+        "challenge",
+        "submit",
+        p(&ch),
+        "--shaper",
+        "zvd",
+        "--freq",
+        "3.1",
+        "--damping",
+        "0.01",
+        "--student",
+        "Cy",
+        "--out",
+        p(&sub),
+    ]);
+    assert!(
+        card.contains("(practice)") && card.contains("4 experiments used"),
+        "{card}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&sub).unwrap()).unwrap();
+    a_forged_card_is_refused_and_the_rest_regraded(&dir, &sub, &s);
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
+
+/// A practice file whose last experiment was cut out, or whose first was
+/// changed, is refused in words (the seal counts them).
+fn refuses_a_rewound_or_edited_log(dir: &Path, ch: &Path, rec: &Path) {
     // cut the last experiment out, or change one: refused in words
-    let spent = std::fs::read_to_string(&ch).unwrap();
+    let spent = std::fs::read_to_string(ch).unwrap();
     let rewound = dir.join("rewound.toml");
     std::fs::write(&rewound, &spent[..spent.rfind("[[experiment]]").unwrap()]).unwrap();
     refused(
@@ -240,7 +271,7 @@ fn a_practice_challenge_is_sealed_and_its_budget_lives_in_the_file() {
             "--kind",
             "tap",
             "--csv",
-            p(&rec),
+            p(rec),
         ],
         "its experiments were rewound: the seal counts 4 experiments, the file lists 3",
     );
@@ -265,29 +296,11 @@ fn a_practice_challenge_is_sealed_and_its_budget_lives_in_the_file() {
         ],
         "experiment 1 in the file was edited",
     );
+}
 
-    let sub = dir.join("cy.json");
-    let card = ok(&[
-        "challenge",
-        "submit",
-        p(&ch),
-        "--shaper",
-        "zvd",
-        "--freq",
-        "3.1",
-        "--damping",
-        "0.01",
-        "--student",
-        "Cy",
-        "--out",
-        p(&sub),
-    ]);
-    assert!(
-        card.contains("(practice)") && card.contains("4 experiments used"),
-        "{card}"
-    );
-    let s: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&sub).unwrap()).unwrap();
+/// The teacher's grade recomputes a practice card's score: a card whose
+/// score was edited is refused, the true one graded at its own number.
+fn a_forged_card_is_refused_and_the_rest_regraded(dir: &Path, sub: &Path, s: &serde_json::Value) {
     // a forged card: the grade recomputes the score and refuses the edit
     let mut g = s.clone();
     g["score"]["residual_pct"] = serde_json::json!(0.0001);
@@ -296,7 +309,7 @@ fn a_practice_challenge_is_sealed_and_its_budget_lives_in_the_file() {
     let out = beamlab(&[
         "challenge",
         "grade",
-        p(&sub),
+        p(sub),
         p(&forged),
         "--teacher",
         p(&dir.join("teacher")),
@@ -317,7 +330,6 @@ fn a_practice_challenge_is_sealed_and_its_budget_lives_in_the_file() {
     let card_pct = s["score"]["residual_pct"].as_f64().unwrap();
     assert!(row.contains(&format!("| {card_pct:.2} |")), "{row}");
     assert!(row.ends_with("| 4 | practice |"), "{row}");
-    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 
 /// Keys: each class's key comes from the operating system (two classes of
@@ -381,6 +393,15 @@ fn class_keys_are_random_and_the_seed_draws_the_same_beams() {
         ],
         "holds a class already",
     );
+    bad_options_are_refused_in_words(&a);
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d.parent().unwrap());
+    }
+}
+
+/// A class's and an experiment's bad options, each refused with what is
+/// allowed (`a` holds a practice class already).
+fn bad_options_are_refused_in_words(a: &Path) {
     refused(
         &[
             "challenge",
@@ -474,7 +495,4 @@ fn class_keys_are_random_and_the_seed_draws_the_same_beams() {
         ],
         "samples at up to 200 Hz",
     );
-    for d in [a, b] {
-        let _ = std::fs::remove_dir_all(d.parent().unwrap());
-    }
 }

@@ -1,4 +1,4 @@
-//! Identification on the simulated P0 beam (issue 7's targets): a free decay
+//! Identification on the simulated P0 beam (the targets): a free decay
 //! and a chirp, sampled at 100 Hz like the seed's camera, noiseless and with
 //! 1 % noise, against the model's own natural frequencies and damping.
 

@@ -1,4 +1,4 @@
-//! The exact beam in the sandbox (issue 26 §5–§6): lesson 11 puts the cubic
+//! The exact beam in the sandbox: lesson 11 puts the cubic
 //! and linear models beside it as ghosts, and the compare table's numbers
 //! are the models' own; a cubic run past its range says so on the status
 //! line; the exact beam is drawn to scale.

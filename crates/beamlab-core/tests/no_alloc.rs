@@ -1,4 +1,4 @@
-//! The step loop allocates nothing (issue 3): the model's `step` and
+//! The step loop allocates nothing: the model's `step` and
 //! `outputs`, and sampling a shaped command, counted by an instrumented global
 //! allocator over a thousand steps of every model kind. One test in this file,
 //! so no other test thread allocates while it counts.

@@ -6,51 +6,17 @@
 //! teacher scores. Every request that would show or save the hidden beam
 //! is dropped.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::Sandbox;
+use super::challenge_session::{ChallengeSession, Opened};
 use crate::challenge::exam::Exam;
 use crate::challenge::experiment::{self, Kind};
 use crate::challenge::file::Challenge;
 use crate::challenge::submission::Submission;
 use crate::scene::edit::SceneDoc;
 use crate::ui::IdentOutcome;
-use crate::ui::action::Action;
 use crate::ui::challenge_panel::ChallengeView;
-
-/// What is open: a practice challenge or an exam file.
-enum Opened {
-    /// A sealed beam to run experiments on.
-    Practice(Box<Challenge>),
-    /// Records only.
-    Exam(Box<Exam>),
-}
-
-/// A challenge open in the sandbox.
-pub(crate) struct ChallengeSession {
-    path: PathBuf,
-    opened: Opened,
-}
-
-/// Whether a challenge lets `action` through: the view's own controls,
-/// leaving it (another scene, a lesson, quitting), and its experiments and
-/// submission; no edit, save, shaper, panel or window that would show the
-/// hidden beam.
-pub(super) fn allowed(action: &Action) -> bool {
-    matches!(
-        action,
-        Action::Open(_)
-            | Action::Lesson(_)
-            | Action::Reset
-            | Action::Seek(_)
-            | Action::Camera(_)
-            | Action::Screenshot
-            | Action::Record
-            | Action::Close(_)
-            | Action::ChallengeExperiment(_)
-            | Action::ChallengeSubmit
-    )
-}
 
 /// The public lines both kinds of file state.
 fn about(standard_move: &str, rate_hz: f64, nominal_kg: Option<f64>) -> Vec<String> {

@@ -4,6 +4,7 @@
 //! drive one through egui_kittest with no window or GPU at all.
 
 mod challenge_ops;
+mod challenge_session;
 mod compare;
 mod playback;
 mod scene_ops;
@@ -72,7 +73,7 @@ pub struct Sandbox {
     /// A clip being tracked for the Identify panel.
     pub(super) video_job: Option<super::video::VideoJob>,
     /// A challenge open: its hidden beam runs, its panel shows.
-    pub(super) challenge: Option<challenge_ops::ChallengeSession>,
+    pub(super) challenge: Option<challenge_session::ChallengeSession>,
     /// Where presentation mode's readouts (and the curve a lesson step
     /// shows beside them) were drawn last (points).
     pub readout_rect: Option<egui::Rect>,
@@ -297,7 +298,7 @@ impl Sandbox {
     /// the window's own (a screenshot, a recording) stay queued for it.
     fn apply_actions(&mut self) {
         for action in std::mem::take(&mut self.view.actions) {
-            if self.challenge.is_some() && !challenge_ops::allowed(&action) {
+            if self.challenge.is_some() && !challenge_session::allowed(&action) {
                 continue;
             }
             let scene = self.session.scene().clone();

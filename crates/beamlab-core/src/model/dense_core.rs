@@ -552,7 +552,7 @@ pub fn control_steps(rate_hz: Option<f64>, dt_s: f64) -> Result<Option<u32>, Mod
 #[cfg(test)]
 mod tests {
     use super::Transition;
-    use crate::model::BeamModel;
+    use crate::model::beam_model::BeamModel;
     use crate::model::linear_axis::Core;
 
     /// The shipped feedback scenes step in blocks, and a free hub (a double

@@ -34,7 +34,7 @@ pub fn cubic_warning(tip_of_l: f64) -> Option<String> {
 /// if its model is the cubic one and the tip went past the cubic model's
 /// range.
 pub fn run_warning(
-    params: &super::ModelParams,
+    params: &super::params::ModelParams,
     tips_m: impl IntoIterator<Item = [f64; 3]>,
 ) -> Option<String> {
     if !params.nonlinear {

@@ -3,8 +3,8 @@
 //! from rest, holds it, and ramps it down to rest, so the hub starts and ends
 //! at rest. Position c(θ), velocity c′θ̇, acceleration c″θ̇² + c′θ̈: all exact.
 
+use super::error::{MotionError, MotionField};
 use super::trajectory::{Kinematics, Trajectory};
-use super::{MotionError, MotionField};
 use std::f64::consts::PI;
 
 /// θ(t): smoothstep ramp of the rate (3τ² − 2τ³) up over `ramp_s`, constant

@@ -3,8 +3,8 @@
 //! factor). A quintic taper over the first and last stretch makes the hub
 //! start and end at rest; every signal has analytic velocity and acceleration.
 
+use super::error::{MotionError, MotionField};
 use super::trajectory::{Kinematics, Trajectory};
-use super::{MotionError, MotionField};
 use std::f64::consts::PI;
 
 /// How a chirp's frequency moves from f0 to f1.

@@ -6,9 +6,9 @@
 //! acceleration ≤ a_max), so |v| ≤ v_max and |a| ≤ a_max hold everywhere.
 //! Drawn paths (raw mouse points) are resampled, smoothed and timed the same way.
 
+use super::error::{MotionError, MotionField};
 use super::scalar::{Limits, Piece, SpeedProfile, plan_limited, speed_change};
 use super::trajectory::{Kinematics, Trajectory};
-use super::{MotionError, MotionField};
 
 /// How a path takes its corners.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -3,8 +3,8 @@
 //! continuous and analytic between samples (the model needs all three).
 //! Before the first sample and after the last the hub rests there.
 
+use super::error::{MotionError, MotionField};
 use super::trajectory::{Kinematics, Trajectory};
-use super::{MotionError, MotionField};
 
 /// A sampled signal along one axis, splined.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,7 @@
 //! that build one from a distance, a duration and velocity / acceleration /
 //! jerk limits.
 
-use super::{MotionError, MotionField};
+use super::error::{MotionError, MotionField};
 
 /// One piece: `dur_s` long, starting with acceleration `a0`, constant jerk `j`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,12 +4,12 @@
 //! figure8, drawn, chirp and multisine.
 
 use super::curve::{Curve, CurveShape};
+use super::error::{MotionError, MotionField};
 use super::excitation::{Excitation, Signal};
 use super::path::{Corner, Path};
 use super::profile::Profile;
 use super::scalar::{Limits, plan_limited};
 use super::trajectory::{Hold, Move, PiecewiseJerk, Trajectory};
-use super::{MotionError, MotionField};
 
 /// The time shape of a straight move.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

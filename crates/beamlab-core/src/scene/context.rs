@@ -1,7 +1,7 @@
 //! The context a scene is resolved in: its text, its path and the `--set`
 //! overrides, so every refusal names where the value was written.
 
-use super::SceneError;
+use super::error::SceneError;
 use super::locate::locate_key;
 use crate::motion::MotionError;
 

@@ -13,7 +13,11 @@ use std::path::{Path, PathBuf};
 
 use toml_edit::{DocumentMut, Item, Table, TableLike, Value};
 
-use super::{Scene, SceneError, load_str};
+use super::resolve::Scene;
+
+use super::error::SceneError;
+
+use super::load_str;
 
 /// One change to a scene file.
 #[derive(Debug, Clone, PartialEq)]

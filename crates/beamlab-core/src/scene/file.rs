@@ -6,7 +6,7 @@
 
 use serde::Deserialize;
 
-use super::SceneError;
+use super::error::SceneError;
 use super::locate::line_column;
 
 /// A whole scene file.

@@ -27,7 +27,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::{Scene, SceneError};
+use super::resolve::Scene;
+
+use super::error::SceneError;
 
 /// One step of a lesson.
 #[derive(Debug, Clone, PartialEq, Deserialize)]

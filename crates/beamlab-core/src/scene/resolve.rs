@@ -3,8 +3,8 @@
 //! shaper in `resolve_shaper`, the controller and the knock in `resolve_hub`,
 //! each refusal placed at its key through `context::Ctx`.
 
-use super::SceneError;
 use super::context::Ctx;
+use super::error::SceneError;
 use super::file::SceneFile;
 pub use super::resolve_beam::Section;
 use super::resolve_beam::beam;

@@ -1,8 +1,8 @@
 //! `[beam]` resolved: the section, the material or the rigidities and the
 //! density, the damping, the tip mass and the initial deflection.
 
-use super::SceneError;
 use super::context::Ctx;
+use super::error::SceneError;
 use super::file::{BeamFile, MaterialFile, SceneFile};
 use crate::model::Damping;
 

@@ -1,8 +1,8 @@
 //! `[hub.controller]` and `[disturbance]` resolved: the feedback's sensor
 //! gains and LQR weights (docs/control.md), and the knock at the tip.
 
-use super::SceneError;
 use super::context::Ctx;
+use super::error::SceneError;
 use super::file::SceneFile;
 
 /// `[hub.controller]`'s beam-sensor gain for `sensor` ("tip": g_v in

@@ -1,8 +1,8 @@
 //! `[motion]` resolved: the kind, its keys and their defaults, the limits,
 //! and the motion planning's refusals placed at their keys.
 
-use super::SceneError;
 use super::context::Ctx;
+use super::error::SceneError;
 use super::file::{MotionFile, SceneFile};
 use super::schema;
 use crate::motion::{

@@ -1,8 +1,8 @@
 //! `[shaper]` resolved: the scene's shaper choice (kind, design frequency
 //! and damping or `auto`, modes, axes, rounding, an SI range or payload).
 
-use super::SceneError;
 use super::context::Ctx;
+use super::error::SceneError;
 use super::file::{SceneFile, ShaperFile};
 use crate::shaping::{ShaperKind, ShaperOptions};
 

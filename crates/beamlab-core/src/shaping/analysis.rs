@@ -2,7 +2,7 @@
 //! the sensitivity curve V against the frequency ratio, the insensitivity band
 //! at a tolerance, and the firmware smoothing estimate of §4.
 
-use super::Impulse;
+use super::impulse::Impulse;
 use super::ops::duration_s;
 use std::f64::consts::PI;
 

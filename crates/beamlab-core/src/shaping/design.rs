@@ -11,7 +11,9 @@
 //! at heavier damping, where the closed form's hump sinks (3.55 % at ζ = 0.1),
 //! and is offered for that case.
 
-use super::{Impulse, ShaperError, ei_fit};
+use super::impulse::{Impulse, ShaperError};
+
+use super::ei_fit;
 use std::f64::consts::PI;
 
 /// A default as the number the code uses and the text the scene schema

@@ -23,9 +23,9 @@
 
 use thiserror::Error;
 
-use super::Impulse;
 use super::analysis::residual_vibration;
 use super::design::{ShaperKind, ShaperOptions};
+use super::impulse::Impulse;
 use super::ops::duration_s;
 
 /// Where a shaper goes.
@@ -269,7 +269,7 @@ pub fn export(target: Target, s: &Shaper, axes: &str) -> Result<String, ExportEr
                 out += &format!("M593 {flags} F{f} D{z}\n");
             }
             let q = if ["C5", "C6", "C7"].contains(&code) {
-                format!(" Q{}", num(super::EI_VTOL))
+                format!(" Q{}", num(super::design::EI_VTOL))
             } else {
                 String::new()
             };

@@ -21,9 +21,9 @@
 //! which equal the firmware's: zv, mzv, zvd, ei, and the two- and
 //! three-hump EI (`ei2`, `ei3`) at V_tol = 5 %.
 
-use super::Impulse;
 use super::analysis::smoothing;
 use super::design::{ShaperKind, ShaperOptions};
+use super::impulse::Impulse;
 use crate::ident::psd::Spectrum;
 
 /// The firmware's families: its name, beamlab's kind, and the lowest

@@ -24,13 +24,13 @@
 //! - **Choice**: among those whose box residual stays under 5 %, the least
 //!   smoothing; if none does, the least box residual.
 
-use super::Impulse;
 use super::analysis::{residual_vibration, smoothing};
 use super::design::{ShaperKind, ShaperOptions};
 use super::firmware::{
     SCV_MM_S, SMOOTHING_ACCEL_MM_S2, TEST_DAMPING_RATIOS, Tuned, design as firmware_design,
     max_accel, vibrations,
 };
+use super::impulse::Impulse;
 use super::ops::{convolve, duration_s};
 use super::si::{Band, design_si_bands};
 use crate::ident::psd::{AxesSpectra, Spectrum, resonances};
@@ -178,7 +178,11 @@ pub fn candidates(s: &Spectrum, modes: &[SpectrumMode]) -> Vec<Candidate> {
         zeta: m.damping_ratio,
     };
     let mut out = Vec::new();
-    for kind in super::SHAPER_KINDS.iter().copied().filter(|k| tried(k)) {
+    for kind in super::design::SHAPER_KINDS
+        .iter()
+        .copied()
+        .filter(|k| tried(k))
+    {
         if let Some(imp) = design(kind, m1) {
             out.push(measured(
                 kind.into(),

@@ -2,7 +2,7 @@
 //! once), rounding of impulse times to a controller's sample period, custom
 //! user lists, and the duration a shaper adds to a move.
 
-use super::{Impulse, ShaperError};
+use super::impulse::{Impulse, ShaperError};
 
 /// Times closer than this (s) are one impulse.
 const MERGE_TOL_S: f64 = 1e-12;

@@ -3,7 +3,11 @@
 //! of docs/formats.md (`beamlab shaper --json`, `identify --design`, the
 //! Python package's `Shaper.report`).
 
-use super::{Impulse, duration_s, insensitivity, residual_vibration};
+use super::ops::duration_s;
+
+use super::analysis::{insensitivity, residual_vibration};
+
+use super::impulse::Impulse;
 
 /// The `shaper` JSON of docs/formats.md for a designed impulse list:
 /// `kind`, the design point (Hz, ratio), the impulses (`t` in s, `a`), the

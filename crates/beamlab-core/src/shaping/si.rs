@@ -15,7 +15,11 @@
 
 use rayon::prelude::*;
 
-use super::{Impulse, ShaperError, duration_s, residual_vibration};
+use super::ops::duration_s;
+
+use super::analysis::residual_vibration;
+
+use super::impulse::{Impulse, ShaperError};
 
 /// Half-planes per modulus bound: the polygon's inradius is cos(π/J) of the
 /// circle's, so the programme's V is at most 2 % under the true bound.
@@ -410,7 +414,7 @@ mod tests {
 #[cfg(test)]
 mod design_tests {
     use super::*;
-    use crate::shaping::{ShaperKind, ShaperOptions};
+    use crate::shaping::design::{ShaperKind, ShaperOptions};
 
     /// The shortest EI-family shaper (EI, EI2, EI3 at 5 %, any design
     /// frequency) whose V stays ≤ `vtol` over the range: its duration.
@@ -480,7 +484,7 @@ mod design_tests {
             let w = worst_v(&two, b.lo_hz, b.hi_hz, b.zeta);
             assert!(w <= 0.05 + 1e-6, "V {w} over {}..{} Hz", b.lo_hz, b.hi_hz);
         }
-        let conv = crate::shaping::convolve(
+        let conv = crate::shaping::ops::convolve(
             &design_si(bands[0].lo_hz, bands[0].hi_hz, 0.0075, 0.05).unwrap(),
             &design_si(bands[1].lo_hz, bands[1].hi_hz, 0.0075, 0.05).unwrap(),
         );

@@ -139,7 +139,7 @@ pub fn run_experiment(
     let mut stepper = Stepper::new(&s, traj)?;
     let dt = s.dt_s;
     let every = (1.0 / (sensor.rate_hz * dt)).round().max(1.0) as usize;
-    let steps = super::steps_in(total_s, dt);
+    let steps = super::stepper::steps_in(total_s, dt);
     let l = s.params.beam.length_m;
     let mut t = Vec::with_capacity(steps / every + 1);
     let mut hub = Vec::with_capacity(steps / every + 1);

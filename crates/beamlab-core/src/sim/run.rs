@@ -56,8 +56,8 @@ pub fn run_scene(scene: &Scene) -> Result<RunResult, RunError> {
 pub fn run_with(scene: &Scene, impulses: &[Vec<Impulse>; 2]) -> Result<RunResult, RunError> {
     let shaped: Shaped<Box<dyn Trajectory>> = shape(scene_trajectory(scene)?, impulses);
     let mut stepper = Stepper::new(scene, shaped)?;
-    let steps = super::steps_in(scene.duration_s, scene.dt_s);
-    let every = super::steps_in(scene.output_dt_s, scene.dt_s).max(1);
+    let steps = super::stepper::steps_in(scene.duration_s, scene.dt_s);
+    let every = super::stepper::steps_in(scene.output_dt_s, scene.dt_s).max(1);
     let mut samples = Vec::with_capacity(steps / every + 1);
     stepper.run(steps, every, |s, _| -> Result<(), RunError> {
         let (o, t) = (s.model().outputs(), s.time_s());

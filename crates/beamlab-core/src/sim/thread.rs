@@ -279,8 +279,8 @@ impl Worker {
         let dt = self.scene.dt_s;
         let end = self.end_s();
         let Some(run) = self.run.as_mut() else { return };
-        let target = super::steps_in(t_s.min(end), dt);
-        let every = super::steps_in(SHAPE_EVERY_S, dt).max(1);
+        let target = super::stepper::steps_in(t_s.min(end), dt);
+        let every = super::stepper::steps_in(SHAPE_EVERY_S, dt).max(1);
         let fault = &mut self.fault;
         let result = catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
             while run.stepper.steps() < target {
@@ -341,7 +341,7 @@ impl Worker {
         };
         if let Some(run) = &self.run {
             let dt = self.scene.dt_s;
-            let k = super::steps_in(self.shown_s, dt).min(run.stepper.steps());
+            let k = super::stepper::steps_in(self.shown_s, dt).min(run.stepper.steps());
             snap.point = run.at(k);
             if k == run.stepper.steps() {
                 run.stepper.model().centerline_into(&mut snap.centerline);

@@ -4,7 +4,7 @@
 //! longest dark, elongated region). A dot is compact: its area fills at
 //! least half its box, the box at most 2.5 times longer than wide.
 
-use super::TrackError;
+use super::error::TrackError;
 use super::frame::{Frame, Roi, luma};
 use super::marker::{MarkerKind, MarkerModel, border_median, measure};
 

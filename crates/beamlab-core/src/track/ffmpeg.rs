@@ -15,7 +15,7 @@ use std::io::Read;
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-use super::TrackError;
+use super::error::TrackError;
 use super::frame::{Frame, Layout, yuv420_len};
 use super::source::{Feed, FrameSource, SourceInfo, decode_ahead, dropped_frames};
 use crate::ident::format_rate;

@@ -2,7 +2,7 @@
 //! twice that, 100 or 120 Hz, which a camera at 240 fps sees directly and
 //! one at 30 fps sees folded down (aliased). It is read off the frames'
 //! mean brightness, never off the markers' track, and reported as a line
-//! (issue 16's rule: interference, never a mode).
+//! (the rule for every record: interference, never a mode).
 
 use crate::ident::lines::Line;
 use crate::ident::spectrum::magnitude_spectrum;

@@ -6,8 +6,8 @@
 
 use std::path::Path;
 
-use super::TrackError;
 use super::detect::{Found, MarkerSpec, detect};
+use super::error::TrackError;
 use super::frame::Roi;
 use super::marker::{MarkerKind, MarkerModel, measure};
 use super::open::open_source;
@@ -34,7 +34,7 @@ pub fn track_path(
 /// The markers of the first frame: near each picked point, or all those
 /// detection finds in the region.
 fn first_markers(
-    frame: &super::Frame,
+    frame: &super::frame::Frame,
     roi: Roi,
     opts: &TrackOptions,
 ) -> Result<Vec<Found>, TrackError> {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use super::TrackError;
+use super::error::TrackError;
 use super::frame::Frame;
 use super::source::{Feed, FrameSource, SourceInfo, decode_ahead, dropped_frames};
 

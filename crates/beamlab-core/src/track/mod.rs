@@ -29,8 +29,6 @@ pub mod result;
 pub mod source;
 mod write;
 
-use thiserror::Error;
-
 pub use detect::MarkerSpec;
 pub use follow::{track_path, track_source};
 pub use frame::{Frame, Roi};
@@ -39,21 +37,5 @@ pub use options::{HubChoice, Scale, TrackOptions};
 pub use result::Track;
 pub use source::{FrameSource, SourceInfo};
 
-/// Why a clip or a folder of frames could not be tracked; each says what
-/// to change.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum TrackError {
-    /// The frames cannot be read (a missing file, one ffmpeg cannot
-    /// decode, an empty folder, frames of different sizes).
-    #[error("{0}")]
-    Source(String),
-    /// The frame rate is not known.
-    #[error("{0}")]
-    UnknownRate(String),
-    /// No marker was found where the tracker looked.
-    #[error("{0}")]
-    NoMarker(String),
-    /// A bad option.
-    #[error("{0}")]
-    Options(String),
-}
+mod error;
+pub use error::TrackError;

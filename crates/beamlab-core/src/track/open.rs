@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::TrackError;
+use super::error::TrackError;
 use super::frame::Frame;
 use super::source::{FrameSource, SourceInfo};
 

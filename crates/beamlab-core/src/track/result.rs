@@ -9,7 +9,7 @@
 //! is projected on its principal direction: the deflection. Pixels become
 //! mm by `--scale` or `--calibrate`; without them the record is in pixels.
 
-use super::TrackError;
+use super::error::TrackError;
 use super::flicker::flicker;
 use super::frame::{Frame, Roi};
 use super::marker::{MarkerModel, Sample};

@@ -5,7 +5,7 @@
 
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
-use super::TrackError;
+use super::error::TrackError;
 use super::frame::Frame;
 
 /// What a source is.

@@ -1,4 +1,4 @@
-//! Controllers with states of their own (issue 14): positive position
+//! Controllers with states of their own: positive position
 //! feedback's filter and LQR's Kalman observer. Their poles against the
 //! simulated knock response (fitted by the matrix pencil of `fit`), the
 //! observer's Riccati equation, the separation of its poles, its error's

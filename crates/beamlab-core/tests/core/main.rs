@@ -11,6 +11,7 @@ mod exports;
 mod feedback;
 mod firmware_tune;
 mod ident;
+mod ident_files;
 mod ident_world;
 mod instruments;
 mod lessons;

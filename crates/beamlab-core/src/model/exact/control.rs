@@ -236,7 +236,7 @@ impl ExactLoop {
     }
 }
 
-impl crate::model::exact::ExactBeam {
+impl crate::model::exact::beam::ExactBeam {
     /// Direction `axis`'s plant state as the controller reads it,
     /// x = [h, q, ḣ, q̇] (the hub at zero on a position drive).
     pub fn plant_state(&self, axis: usize, x: &mut DVector<f64>) {

@@ -13,7 +13,7 @@ use crate::sim::RunError;
 use crate::sim::command::{scene_trajectory, unit_impulse};
 use crate::sim::metrics::{residual_window_for_f1, residual_window_s};
 
-use super::{FREQ_ERROR, is_modal, pct, simulated_residuals_pct};
+use super::grid::{FREQ_ERROR, is_modal, pct, simulated_residuals_pct};
 
 /// Simpson nodes of the profile per simulation step: at two, h·|s| stays
 /// under 0.6 for the seed beam's sixth mode at +20 % (Simpson's error

@@ -5,7 +5,8 @@
 //! is the first within the tolerance, the "most robust" the one with the
 //! smallest worst case.
 
-use super::{MapAxis, RobustnessMap, robustness_map};
+use super::grid::{MapAxis, RobustnessMap};
+use super::map::robustness_map;
 use crate::scene::edit::SceneDoc;
 use crate::scene::{Scene, ShaperChoice};
 use crate::shaping::{ShaperKind, ShaperOptions, duration_s};

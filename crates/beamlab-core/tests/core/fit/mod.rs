@@ -39,7 +39,7 @@ pub fn pencil_poles(y: &[f64], dt_s: f64, m: usize) -> Vec<Complex<f64>> {
 }
 
 /// The fitted pole nearest in frequency to `p` has its frequency within 1 %
-/// and its damping ratio within 5 % (issue 14's tolerances).
+/// and its damping ratio within 5 % (the tolerances the controllers are held to).
 pub fn assert_rings_at(p: &Pole, fitted: &[Complex<f64>], case: &str) {
     let hz = |l: &Complex<f64>| l.norm() / std::f64::consts::TAU;
     let best = fitted

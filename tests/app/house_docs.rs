@@ -1,0 +1,143 @@
+//! The house's words and map, checked by reading them: no tracker
+//! numbers and no one machine's description in code or docs, and
+//! ARCHITECTURE.md naming every module of the three crates and only paths
+//! that exist.
+
+use std::path::{Path, PathBuf};
+
+use crate::house::sources;
+
+/// Every word of `text` that a reader takes for a tracker's number or for
+/// one machine's description: "issue 12", "this 2-core …", "this VM".
+fn tracker_words(text: &str) -> Vec<String> {
+    let lower = text.to_lowercase();
+    let mut out = Vec::new();
+    for (i, _) in lower.match_indices("issue ") {
+        if lower[i + 6..].starts_with(|c: char| c.is_ascii_digit()) {
+            out.push(lower[i..(i + 9).min(lower.len())].trim().to_string());
+        }
+    }
+    for phrase in ["this 2-core", "this vm", "issue's target"] {
+        if lower.contains(phrase) {
+            out.push(phrase.to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn no_tracker_numbers_or_machine_descriptions_in_code_or_docs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["src", "crates", "tests", "benches", "docs"] {
+        let mut all = Vec::new();
+        every_file(&root.join(dir), &mut all);
+        files.extend(all);
+    }
+    files.extend(["README.md", "ARCHITECTURE.md", "CODE_STYLE.md"].map(|f| root.join(f)));
+    let me = root.join("tests/app/house_docs.rs");
+    let mut found = Vec::new();
+    for f in files.iter().filter(|f| **f != me) {
+        let ext = f.extension().and_then(|e| e.to_str()).unwrap_or("");
+        if !["rs", "md", "py", "toml", "pyi"].contains(&ext) {
+            continue;
+        }
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
+        for w in tracker_words(&text) {
+            found.push(format!("{}: {w}", f.display()));
+        }
+    }
+    assert!(files.len() > 100, "the files were found");
+    assert!(
+        found.is_empty(),
+        "say the requirement, not its ticket:\n{}",
+        found.join("\n")
+    );
+    assert_eq!(
+        tracker_words("as issue 14 asks, on this VM"),
+        ["issue 14", "this vm"]
+    );
+}
+
+/// Every file under `dir`, the build's output left out.
+fn every_file(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            if !p.ends_with("target") && !p.ends_with("teaching.out") {
+                every_file(&p, out);
+            }
+        } else {
+            out.push(p);
+        }
+    }
+}
+
+/// The paths ARCHITECTURE.md names in backticks (`src/app/`, `docs/physics.md`):
+/// words with a `/` or a file's extension.
+fn named_in_map(text: &str) -> Vec<String> {
+    text.split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|w| !w.contains(' ') && !w.contains("::"))
+        .filter(|w| w.contains('/') || w.ends_with(".rs") || w.ends_with(".md"))
+        .map(|w| w.trim_end_matches(['.', ',']).to_string())
+        .collect()
+}
+
+#[test]
+fn the_map_names_every_module_and_only_paths_that_exist() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let map = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let mut missing_paths = Vec::new();
+    for p in named_in_map(&map) {
+        // a row names its folder's files and folders from the folder
+        // (`src/app/`, then `sandbox/` and `mod.rs`)
+        let exists = root.join(&p).exists() || p.contains('{') || in_tree(root, &p);
+        if !exists {
+            missing_paths.push(p);
+        }
+    }
+    let mut unnamed = Vec::new();
+    for dir in ["src", "crates/beamlab-core/src", "crates/beamlab-py/src"] {
+        let mut files = Vec::new();
+        sources(&root.join(dir), &mut files);
+        for f in files {
+            let stem = f.file_stem().unwrap().to_string_lossy().into_owned();
+            let name = if ["mod", "lib", "main"].contains(&stem.as_str()) {
+                continue;
+            } else {
+                stem
+            };
+            if !map.contains(&format!("`{name}`")) && !map.contains(&format!("`{name}.rs`")) {
+                unnamed.push(f.strip_prefix(root).unwrap().display().to_string());
+            }
+        }
+    }
+    assert!(
+        missing_paths.is_empty() && unnamed.is_empty(),
+        "ARCHITECTURE.md names paths that are not there:\n{}\nand does not name these modules:\n{}",
+        missing_paths.join("\n"),
+        unnamed.join("\n")
+    );
+}
+
+/// Whether a file or folder of the tree ends with `rel` (`session.rs`,
+/// `sandbox/`, `commands/render.rs`).
+fn in_tree(root: &Path, rel: &str) -> bool {
+    let mut files = Vec::new();
+    for dir in ["src", "crates", "tests", "benches", "docs"] {
+        every_file(&root.join(dir), &mut files);
+    }
+    let rel = rel.trim_end_matches('/');
+    files.iter().any(|f| {
+        let f = f.strip_prefix(root).unwrap_or(f);
+        f.ancestors()
+            .any(|a| a != Path::new("") && a.ends_with(rel))
+    })
+}
