@@ -194,7 +194,7 @@ fn resonance_view(path: &Path) -> Option<crate::ui::resonance_view::ResonanceVie
                 s.name,
                 s.freq_hz,
                 100.0 * s.vibrations,
-                (s.max_accel / 100.0).round() * 100.0
+                s.suggested_max_accel()
             ));
         }
     } else {

@@ -99,7 +99,7 @@ pub(crate) fn tune_figure(
                 s.name,
                 s.freq_hz,
                 100.0 * s.vibrations,
-                (s.max_accel / 100.0).round() * 100.0,
+                s.suggested_max_accel(),
                 if k == t.recommended {
                     " (recommended)"
                 } else {

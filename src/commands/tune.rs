@@ -198,7 +198,7 @@ fn print_tuned(a: &TuneArgs, r: &ResonanceTest, t: &Tuned) {
         println!(
             "To avoid too much smoothing with '{}', suggested max_accel <= {:.0} mm/sec^2",
             s.name,
-            (s.max_accel / 100.0).round() * 100.0
+            s.suggested_max_accel()
         );
     }
     let p = &t.shapers[t.recommended];

@@ -107,7 +107,7 @@ fn row(c: &Candidate) -> String {
         100.0 * c.vibrations,
         100.0 * c.box_residual,
         c.smoothing,
-        (c.max_accel / 100.0).round() * 100.0,
+        beamlab::shaping::firmware::suggested_max_accel(c.max_accel),
         1e3 * c.duration_s
     )
 }

@@ -62,14 +62,18 @@ pub const RRF_MAX_IMPULSES: usize = 5;
 
 /// Each firmware's families: its name, the beamlab kind that is the same
 /// shaper (with its options), and Marlin's M493 C code where it has one.
-const KLIPPER: [(&str, &str); 6] = [
-    ("zv", "zv"),
-    ("mzv", "mzv"),
-    ("zvd", "zvd"),
-    ("ei", "ei"),
-    ("2hump_ei", "ei2"),
-    ("3hump_ei", "ei3"),
-];
+/// Klipper's: the families its own fit tries (`firmware::FAMILIES`).
+const KLIPPER: [(&str, &str); 6] = {
+    let f = super::firmware::FAMILIES;
+    [
+        (f[0].0, f[0].1),
+        (f[1].0, f[1].1),
+        (f[2].0, f[2].1),
+        (f[3].0, f[3].1),
+        (f[4].0, f[4].1),
+        (f[5].0, f[5].1),
+    ]
+};
 const RRF: [(&str, &str); 6] = [
     ("zvd", "zvd"),
     ("zvdd", "zvdd"),

@@ -186,6 +186,20 @@ pub struct Fitted {
     pub response: Vec<f64>,
 }
 
+/// A max_accel (mm/s²) as the firmware's script suggests it: rounded to
+/// a hundred, as it prints it.
+pub fn suggested_max_accel(max_accel_mm_s2: f64) -> f64 {
+    (max_accel_mm_s2 / 100.0).round() * 100.0
+}
+
+impl Fitted {
+    /// The max_accel the firmware's script suggests for this family
+    /// (mm/s²): where the smoothing reaches its target, rounded.
+    pub fn suggested_max_accel(&self) -> f64 {
+        suggested_max_accel(self.max_accel)
+    }
+}
+
 /// The fit of every family asked for, and the one recommended.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tuned {
