@@ -64,6 +64,7 @@ pub fn compute_maps(doc: &SceneDoc, p: &ExplorePanel) -> Result<ExploreMaps, Str
         p.grid,
         p.tolerance_pct,
         None,
+        &|_, _| {},
     )?;
     let map = map.ok_or("no shaper kind can be designed for this beam")?;
     Ok(ExploreMaps {

@@ -39,8 +39,8 @@ pub(crate) fn robustness_cmd(
             .map_err(|e| BadInput(format!("--set {e}")))?;
     }
     let start = std::time::Instant::now();
-    let map =
-        workflow::robustness::map(&doc, scene, &a.shapers, [&a.x, &a.y], a.grid).map_err(said)?;
+    let map = workflow::robustness::map(&doc, scene, &a.shapers, [&a.x, &a.y], a.grid, &|_, _| {})
+        .map_err(said)?;
     let secs = start.elapsed().as_secs_f64();
     if let Some(p) = &a.csv {
         write_csv(&map, p).with_context(|| format!("cannot write {}", p.display()))?;
@@ -137,8 +137,16 @@ pub(crate) fn recommend_cmd(
         doc.apply(&edits)
             .map_err(|e| BadInput(format!("--set {e}")))?;
     }
-    let (r, _) = workflow::robustness::recommend(&doc, scene, &specs, a.points, tol, a.max_delay)
-        .map_err(said)?;
+    let (r, _) = workflow::robustness::recommend(
+        &doc,
+        scene,
+        &specs,
+        a.points,
+        tol,
+        a.max_delay,
+        &|_, _| {},
+    )
+    .map_err(said)?;
     let (fastest, most_robust, candidates) = (r.fastest, r.most_robust, r.ranking);
     let export = match (&a.export, &fastest) {
         (None, _) => None,

@@ -18,6 +18,7 @@ use beamlab_core::workflow::robustness::{
 };
 
 use crate::convert::{bad_setting, err, from_py, to_py};
+use crate::track::Progress;
 
 /// The scene `scene` names: a path to a scene file (a `str` without a
 /// newline or `=`, or any `os.PathLike`), a scene's TOML text, or a dict
@@ -172,9 +173,10 @@ fn map_err(e: MapError) -> PyErr {
 /// freq_error: every frequency × (1 + e); a % makes the bounds relative);
 /// `grid` the points along each (nx, ny). Without them: zv, zvd and ei,
 /// freq_error ±20 % by the damping ratio 0.0025 to 0.025, 41 × 21, as the
-/// command line.
+/// command line. `progress(done, total)` is told the grid points done.
 #[pyfunction]
-#[pyo3(signature = (scene, shapers=None, *, x=None, y=None, grid=None, set=None))]
+#[pyo3(signature = (scene, shapers=None, *, x=None, y=None, grid=None, set=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
 fn robustness(
     py: Python<'_>,
     scene: &Bound<'_, PyAny>,
@@ -183,6 +185,7 @@ fn robustness(
     y: Option<String>,
     grid: Option<(u32, u32)>,
     set: Option<Vec<String>>,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<RobustnessMap> {
     let (doc, scene) = scene_of(scene, &set.unwrap_or_default())?;
     let shapers =
@@ -191,17 +194,13 @@ fn robustness(
         x.unwrap_or_else(|| DEFAULT_X.into()),
         y.unwrap_or_else(|| DEFAULT_Y.into()),
     );
+    let progress = Progress::new(progress);
+    let tell = |d: usize, t: usize| progress.tell(d, Some(t));
+    let grid = grid.unwrap_or(DEFAULT_GRID);
     let map = py
-        .detach(|| {
-            workflow::map(
-                &doc,
-                &scene,
-                &shapers,
-                [&x, &y],
-                grid.unwrap_or(DEFAULT_GRID),
-            )
-        })
+        .detach(|| workflow::map(&doc, &scene, &shapers, [&x, &y], grid, &tell))
         .map_err(map_err)?;
+    progress.raised()?;
     Ok(RobustnessMap { map })
 }
 
@@ -256,9 +255,10 @@ impl Recommendation {
 /// frequency ±10 %), `points` the points along each (default 41),
 /// `tolerance_pct` the residual a shaper must stay under everywhere (% of
 /// the unshaped move's, default 5), `max_delay_s` leaves out longer
-/// shapers.
+/// shapers; `progress(done, total)` is told the box's points done.
 #[pyfunction]
-#[pyo3(signature = (scene, *, uncertainty=None, tolerance_pct=DEFAULT_TOLERANCE_PCT, points=DEFAULT_POINTS, max_delay_s=None, set=None))]
+#[pyo3(signature = (scene, *, uncertainty=None, tolerance_pct=DEFAULT_TOLERANCE_PCT, points=DEFAULT_POINTS, max_delay_s=None, set=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
 fn recommend(
     py: Python<'_>,
     scene: &Bound<'_, PyAny>,
@@ -267,12 +267,26 @@ fn recommend(
     points: u32,
     max_delay_s: Option<f64>,
     set: Option<Vec<String>>,
+    progress: Option<Py<PyAny>>,
 ) -> PyResult<Recommendation> {
     let (doc, scene) = scene_of(scene, &set.unwrap_or_default())?;
     let specs = uncertainty.unwrap_or_default();
+    let progress = Progress::new(progress);
+    let tell = |d: usize, t: usize| progress.tell(d, Some(t));
     let (r, map) = py
-        .detach(|| workflow::recommend(&doc, &scene, &specs, points, tolerance_pct, max_delay_s))
+        .detach(|| {
+            workflow::recommend(
+                &doc,
+                &scene,
+                &specs,
+                points,
+                tolerance_pct,
+                max_delay_s,
+                &tell,
+            )
+        })
         .map_err(map_err)?;
+    progress.raised()?;
     Ok(Recommendation {
         tolerance_pct: r.tolerance_pct,
         fastest: r.fastest,

@@ -113,3 +113,19 @@ def test_scene_refusals() -> None:
         beamlab.robustness(SCENE, ["zz"])
     with pytest.raises(beamlab.BeamlabError, match=r"^points 1: expected 2 to 1001$"):
         beamlab.recommend(SCENE, points=1)
+
+
+def test_robustness_and_recommend_tell_their_progress() -> None:
+    told: "list[tuple[int, int | None]]" = []
+    beamlab.robustness(SCENE, ["zv"], grid=(5, 3), progress=lambda d, t: told.append((d, t)))
+    # a linear beam's map is computed per mode at once: told when done
+    assert told == [(15, 15)]
+    told.clear()
+    force = REPO / "scenes" / "feedback-pd.toml"
+    beamlab.robustness(force, ["zv"], grid=(4, 3), set=["sim.duration=1.5"], progress=lambda d, t: told.append((d, t)))
+    # a force-driven hub's is simulated point by point: told as they finish
+    assert [t for _, t in told] == [12] * 12
+    assert sorted(d for d, _ in told) == list(range(1, 13))
+    told.clear()
+    beamlab.recommend(SCENE, points=5, progress=lambda d, t: told.append((d, t)))
+    assert told[-1] == (5, 5)

@@ -9,7 +9,8 @@ use crate::scene::edit::SceneDoc;
 use crate::scene::{Scene, ShaperChoice};
 use crate::shaping::{ShaperKind, ShaperOptions};
 use crate::sim::robustness::{
-    MapAxis, Recommendation, RobustnessMap, nominal_value, recommend as rank, robustness_map,
+    MapAxis, Progress, Recommendation, RobustnessMap, nominal_value, recommend as rank,
+    robustness_map_with,
 };
 
 /// Most grid points a map may have.
@@ -88,13 +89,15 @@ fn axis(setting: &'static str, spec: &str) -> Result<MapAxis, BadSetting> {
 
 /// The robustness map of the scene in `doc` (resolved as `scene`): each
 /// shaper named, designed for the nominal beam, over the `x` by `y` grid of
-/// true beams (`grid` points along each).
+/// true beams (`grid` points along each); `progress` is told the points
+/// done.
 pub fn map(
     doc: &SceneDoc,
     scene: &Scene,
     shapers: &[String],
     [x, y]: [&str; 2],
     (nx, ny): (u32, u32),
+    progress: Progress,
 ) -> Result<RobustnessMap, MapError> {
     let (xa, ya) = (axis("x", x)?, axis("y", y)?);
     if xa.key == ya.key {
@@ -113,15 +116,22 @@ pub fn map(
         .into());
     }
     let choices = shaper_choices(scene, shapers)?;
-    robustness_map(doc, scene, &choices, [&xa, &ya], (nx as usize, ny as usize))
-        .map_err(MapError::Failed)
+    robustness_map_with(
+        doc,
+        scene,
+        &choices,
+        [&xa, &ya],
+        (nx as usize, ny as usize),
+        progress,
+    )
+    .map_err(MapError::Failed)
 }
 
 /// The recommendation for the scene in `doc`: every kind designed for the
 /// nominal beam, ranked by delay among those whose residual stays under
 /// `tolerance_pct` % over the uncertainty box (one or two `KEY:LO..HI`
 /// axes, `points` along each; none given is `DEFAULT_UNCERTAINTY`), and
-/// the map of the one-axis box where there is one.
+/// the map of the box; `progress` is told its points done.
 pub fn recommend(
     doc: &SceneDoc,
     scene: &Scene,
@@ -129,6 +139,7 @@ pub fn recommend(
     points: u32,
     tolerance_pct: f64,
     max_delay_s: Option<f64>,
+    progress: Progress,
 ) -> Result<(Recommendation, Option<RobustnessMap>), MapError> {
     if !(tolerance_pct.is_finite() && tolerance_pct > 0.0 && tolerance_pct < 100.0) {
         return Err(BadSetting::new(
@@ -187,6 +198,7 @@ pub fn recommend(
         grid,
         tolerance_pct,
         max_delay_s,
+        progress,
     )
     .map_err(MapError::Failed)
 }

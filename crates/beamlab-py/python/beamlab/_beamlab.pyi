@@ -174,6 +174,7 @@ def robustness(
     y: Optional[str] = None,
     grid: Optional[Tuple[int, int]] = None,
     set: Optional[Sequence[str]] = None,
+    progress: Optional[Progress] = None,
 ) -> RobustnessMap:
     """Robustness maps of the shapers designed for the scene's nominal beam."""
 
@@ -199,6 +200,7 @@ def recommend(
     points: int = 41,
     max_delay_s: Optional[float] = None,
     set: Optional[Sequence[str]] = None,
+    progress: Optional[Progress] = None,
 ) -> Recommendation:
     """Recommends a shaper for the scene's beam over an uncertainty box."""
 

@@ -13,6 +13,10 @@ use crate::scene::edit::SceneDoc;
 use crate::scene::{Scene, ShaperChoice};
 use crate::shaping::Impulse;
 
+/// Told the grid points done and their number as a map is computed, from
+/// whichever thread computed the last one.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
 /// The map of `shapers` (each designed on `nominal`) over `nx` × `ny`
 /// points of `x` and `y`.
 pub fn robustness_map(
@@ -21,6 +25,19 @@ pub fn robustness_map(
     shapers: &[ShaperChoice],
     axes: [&MapAxis; 2],
     grid: (usize, usize),
+) -> Result<RobustnessMap, String> {
+    robustness_map_with(doc, nominal, shapers, axes, grid, &|_, _| {})
+}
+
+/// `robustness_map`, telling `progress` the points done as they are (a
+/// map computed per mode at once is told done when it is).
+pub fn robustness_map_with(
+    doc: &SceneDoc,
+    nominal: &Scene,
+    shapers: &[ShaperChoice],
+    axes: [&MapAxis; 2],
+    grid: (usize, usize),
+    progress: Progress,
 ) -> Result<RobustnessMap, String> {
     let [xa, ya] = axes;
     let (nx, ny) = grid;
@@ -45,8 +62,11 @@ pub fn robustness_map(
         .collect::<Result<_, _>>()?;
     let modal = is_modal(nominal);
     let cells = match scaled_map(nominal, [&xa.key, &ya.key], &x, &y, &impulses)? {
-        Some(cells) => cells,
-        None => general_map(doc, nominal, [xa, ya], [&x, &y], &impulses)?,
+        Some(cells) => {
+            progress(nx * ny, nx * ny);
+            cells
+        }
+        None => general_map(doc, nominal, [xa, ya], [&x, &y], &impulses, progress)?,
     };
     let maps = shapers
         .iter()
@@ -77,6 +97,7 @@ fn general_map(
     axes: [&MapAxis; 2],
     values: [&[f64]; 2],
     impulses: &[[Vec<Impulse>; 2]],
+    progress: Progress,
 ) -> Result<Vec<Vec<f64>>, String> {
     let [xa, ya] = axes;
     let [x, y] = values;
@@ -84,9 +105,20 @@ fn general_map(
     let points: Vec<(usize, usize)> = (0..y.len())
         .flat_map(|j| (0..x.len()).map(move |i| (i, j)))
         .collect();
+    let total = points.len();
+    // told about two hundred times over the map, and at its end
+    let stride = (total / 200).max(1);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let tell = || {
+        let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        if d.is_multiple_of(stride) || d == total {
+            progress(d, total);
+        }
+    };
     points
         .par_iter()
         .map(|&(i, j)| {
+            let _told = Told(&tell);
             let at = |e: &dyn std::fmt::Display| {
                 format!("at {} = {}, {} = {}: {e}", xa.key, x[i], ya.key, y[j])
             };
@@ -98,4 +130,14 @@ fn general_map(
             }
         })
         .collect()
+}
+
+/// Tells its closure when dropped: a point is done whether it succeeded
+/// or not.
+struct Told<'a>(&'a (dyn Fn() + Sync));
+
+impl Drop for Told<'_> {
+    fn drop(&mut self) {
+        (self.0)();
+    }
 }

@@ -28,6 +28,6 @@ pub use grid::{
     FREQ_ERROR, MapAxis, RobustnessMap, ShaperMap, is_modal, nominal_value,
     simulated_residuals_pct, true_scene,
 };
-pub use map::robustness_map;
+pub use map::{Progress, robustness_map, robustness_map_with};
 pub use modal::modal_residuals_pct;
 pub use recommend::{Candidate, Recommendation, candidate_kinds, choice_of_kind, recommend};

@@ -6,7 +6,7 @@
 //! smallest worst case.
 
 use super::grid::{MapAxis, RobustnessMap};
-use super::map::robustness_map;
+use super::map::{Progress, robustness_map_with};
 use crate::scene::edit::SceneDoc;
 use crate::scene::{Scene, ShaperChoice};
 use crate::shaping::{ShaperKind, ShaperOptions, duration_s};
@@ -68,7 +68,7 @@ pub fn choice_of_kind(scene: &Scene, name: &str) -> Option<ShaperChoice> {
 /// `tolerance_pct`; kinds longer than `max_delay_s`, or that cannot be
 /// designed for this beam, are left out. The maps it ranked on come with it
 /// (each named by its kind, in `candidate_kinds` order), None when no kind
-/// was left.
+/// was left. `progress` is told the box's points done as the map is made.
 pub fn recommend(
     doc: &SceneDoc,
     scene: &Scene,
@@ -76,6 +76,7 @@ pub fn recommend(
     grid: (usize, usize),
     tolerance_pct: f64,
     max_delay_s: Option<f64>,
+    progress: Progress,
 ) -> Result<(Recommendation, Option<RobustnessMap>), String> {
     let mut names = Vec::new();
     let mut choices = Vec::new();
@@ -99,7 +100,9 @@ pub fn recommend(
     let mut map = if choices.is_empty() {
         None
     } else {
-        Some(robustness_map(doc, scene, &choices, axes, grid)?)
+        Some(robustness_map_with(
+            doc, scene, &choices, axes, grid, progress,
+        )?)
     };
     if let Some(m) = &mut map {
         for (shaper_map, name) in m.maps.iter_mut().zip(&names) {
