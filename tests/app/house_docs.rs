@@ -94,11 +94,12 @@ fn named_in_map(text: &str) -> Vec<String> {
 fn the_map_names_every_module_and_only_paths_that_exist() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let map = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let files = tree(root);
     let mut missing_paths = Vec::new();
     for p in named_in_map(&map) {
         // a row names its folder's files and folders from the folder
         // (`src/app/`, then `sandbox/` and `mod.rs`)
-        let exists = root.join(&p).exists() || p.contains('{') || in_tree(root, &p);
+        let exists = root.join(&p).exists() || p.contains('{') || in_tree(&files, &p);
         if !exists {
             missing_paths.push(p);
         }
@@ -127,16 +128,23 @@ fn the_map_names_every_module_and_only_paths_that_exist() {
     );
 }
 
-/// Whether a file or folder of the tree ends with `rel` (`session.rs`,
-/// `sandbox/`, `commands/render.rs`).
-fn in_tree(root: &Path, rel: &str) -> bool {
+/// Every file under the folders the map may name, relative to `root`.
+fn tree(root: &Path) -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in ["src", "crates", "tests", "benches", "docs"] {
         every_file(&root.join(dir), &mut files);
     }
+    files
+        .into_iter()
+        .map(|f| f.strip_prefix(root).unwrap_or(&f).to_path_buf())
+        .collect()
+}
+
+/// Whether a file or folder of `tree` ends with `rel` (`session.rs`,
+/// `sandbox/`, `commands/render.rs`).
+fn in_tree(tree: &[PathBuf], rel: &str) -> bool {
     let rel = rel.trim_end_matches('/');
-    files.iter().any(|f| {
-        let f = f.strip_prefix(root).unwrap_or(f);
+    tree.iter().any(|f| {
         f.ancestors()
             .any(|a| a != Path::new("") && a.ends_with(rel))
     })

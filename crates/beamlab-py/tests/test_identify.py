@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import beamlab
-from conftest import cli, cli_json, two_mode_decay, write_csv
+from conftest import cli, cli_fails, cli_json, two_mode_decay, write_csv
 
 
 def test_identify_file_gives_the_programs_report_to_the_last_digit(tmp_path: Path) -> None:
@@ -109,18 +109,11 @@ def test_refusals_are_the_cores_words_naming_the_keyword(tmp_path: Path) -> None
         beamlab.identify_file(tmp_path / "missing.csv")
     bad = tmp_path / "bad.csv"
     bad.write_text("t,y\n0,1\n0.01,oops\n0.02,3\n")
-    said = cli_fails_text(bad)
+    said = cli_fails("identify", str(bad))
     with pytest.raises(beamlab.BeamlabError) as e:
         beamlab.identify_file(bad)
     assert str(e.value) in said
     assert isinstance(e.value, ValueError)
-
-
-def cli_fails_text(path: Path) -> str:
-    """What the program says of a file it refuses."""
-    from conftest import cli_fails
-
-    return cli_fails("identify", str(path))
 
 
 def test_an_archives_runs_are_named(tmp_path: Path) -> None:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import beamlab
-from conftest import cli, cli_json
+from conftest import cli, cli_fails, cli_json
 
 
 def resonance_test(path: Path, modes: "list[tuple[float, float, float]]", seed: int = 8) -> Path:
@@ -113,14 +113,7 @@ def test_printer_refusals(tmp_path: Path, test_file: Path) -> None:
         out.write("#time,accel_x,accel_y,accel_z\n")
         for k in range(20000):
             out.write("%.6f,%.3f,%.3f,%.3f\n" % (k / 3200, *rng.normal(0, 5.0, 3)))
-    said = cli_fails_tune(quiet)
+    said = cli_fails("tune", str(quiet), "--method", "firmware")
     with pytest.raises(beamlab.BeamlabError) as e:
         beamlab.tune(quiet)
     assert str(e.value) in said
-
-
-def cli_fails_tune(path: Path) -> str:
-    """What the program says when it cannot fit."""
-    from conftest import cli_fails
-
-    return cli_fails("tune", str(path), "--method", "firmware")

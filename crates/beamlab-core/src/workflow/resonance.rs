@@ -34,9 +34,6 @@ pub struct ResonanceTest {
 /// Why a resonance test cannot be fitted.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum TuneError {
-    /// The file cannot be read as a resonance test.
-    #[error(transparent)]
-    Read(#[from] IdentError),
     /// No peak in the spectrum to fit.
     #[error(
         "{0}: no resonance to fit: the spectrum has no peak that falls to half within ±25 % of its frequency (a sweep that never reached a resonance, or only noise); nothing is recommended"
