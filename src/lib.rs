@@ -10,7 +10,9 @@
 //! points), `render` (wgpu) and `plot` (report figures) → the core: `sim`
 //! (runs) → `scene` (scene files) → `ident`, `shaping`, `motion`, `model`.
 
-pub use beamlab_core::{challenge, ident, model, motion, scene, shaping, sim, track, workflow};
+pub use beamlab_core::{
+    challenge, ident, model, motion, scene, setting, shaping, sim, track, workflow,
+};
 
 pub mod app;
 pub mod frame;

@@ -6,9 +6,11 @@
 use std::path::Path;
 
 use crate::ident::analysis::{Identification, IdentifyOptions, OutputKind, identify};
-use crate::ident::open::{OpenOptions, Opened, open_record};
+use crate::ident::open::OpenOptions;
 use crate::scene::Scene;
+use crate::setting::SaidAs;
 use crate::ui::{IdentExperiment, IdentOutcome, IdentState};
+use crate::workflow::identify::{Measured, Settings, identify_measured, open_file};
 
 /// An outcome that is only an error.
 fn failed(source: String, e: String) -> IdentOutcome {
@@ -28,16 +30,7 @@ fn outcome_of(id: &Identification, y_label: &str, source: String) -> IdentOutcom
             .iter()
             .map(|l| format!("{:.3} Hz: {}", l.freq_hz, l.reason))
             .collect(),
-        lines: id
-            .lines
-            .iter()
-            .map(|l| {
-                format!(
-                    "interference: a line at {:.2} Hz, {} — not a beam mode",
-                    l.freq_hz, l.source
-                )
-            })
-            .collect(),
+        lines: id.lines.iter().map(|l| l.describe()).collect(),
         nrmse: id.nrmse,
         poor: id.poor_reason(),
         source,
@@ -97,19 +90,23 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    let opened = match open_record(path, &OpenOptions::default()) {
+    // the same opening as `beamlab identify FILE`: a video is tracked off
+    // the UI thread by the video step, so only records come here
+    let opened = match open_file(
+        path,
+        &OpenOptions::default(),
+        &Default::default(),
+        &mut |_, _| {},
+    ) {
         Ok(o) => o,
-        Err(e) => return (failed(name, e.to_string()), Vec::new()),
+        Err(e) => return (failed(name, e.said_as(&super::said::Controls)), Vec::new()),
     };
-    let runs: Vec<String> = opened.iter().filter_map(|r| r.report.run.clone()).collect();
+    let run_of = |m: &Measured| m.report.as_ref().and_then(|r| r.run.clone());
+    let runs: Vec<String> = opened.iter().filter_map(run_of).collect();
     let r = run
-        .and_then(|want| {
-            opened
-                .iter()
-                .find(|r| r.report.run.as_deref() == Some(want))
-        })
+        .and_then(|want| opened.iter().find(|m| run_of(m).as_deref() == Some(want)))
         .unwrap_or(&opened[0]);
-    let source = match &r.report.run {
+    let source = match run_of(r) {
         Some(run) => format!("{name}, run \"{run}\""),
         None => name,
     };
@@ -120,28 +117,30 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
     (o, runs)
 }
 
-/// An opened record identified with every inference `beamlab identify`
-/// makes with no flag, and what reading it found.
-pub fn identified(r: &Opened, source: String) -> IdentOutcome {
+/// A record identified with every inference `beamlab identify` makes with
+/// no flag (the workflow's `identify_measured`), and what reading it
+/// found: a tracked clip's track first.
+pub fn identified(m: &Measured, source: String) -> IdentOutcome {
     // the panel lists every mode the analysis accepts, not the command
     // line's first two
-    let settings = crate::workflow::identify::Settings {
+    let settings = Settings {
         modes: IdentifyOptions::default().modes,
         ..Default::default()
     };
-    let opts =
-        crate::workflow::identify::options_for(r.input_is_acceleration, r.output_kind, &settings);
-    let y_label = match r.output_kind {
+    let units = m.report.as_ref().map_or("", |r| r.units.as_str());
+    let y_label = match m.output_kind {
         OutputKind::Acceleration => "a (m/s²)",
         OutputKind::Strain => "strain (as recorded)",
-        _ if r.report.units.starts_with("px") => "w (px)",
+        _ if units.starts_with("px") => "w (px)",
         _ => "w (m)",
     };
-    let mut o = match identify(&r.t_s, r.input.as_deref(), &r.output, r.rate_hz, &opts) {
+    let mut o = match identify_measured(m, &settings) {
         Ok(id) => outcome_of(&id, y_label, source),
-        Err(e) => failed(source, e.to_string()),
+        Err(e) => failed(source, e.said_as(&super::said::Controls)),
     };
-    o.read = r.report.lines();
+    let track = m.track.as_ref().map(|t| t.lines()).unwrap_or_default();
+    let read = m.report.as_ref().map(|r| r.lines()).unwrap_or_default();
+    o.read = track.into_iter().chain(read).collect();
     o
 }
 

@@ -32,6 +32,7 @@ mod panels;
 mod physics;
 mod pole_map;
 mod recorder;
+mod said;
 pub mod sandbox;
 mod session;
 mod variants;

@@ -8,10 +8,12 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError};
 
+use crate::setting::SaidAs;
 use crate::track::detect::{MarkerSpec, detect};
 use crate::track::{Scale, Track, TrackOptions, first_frame, track_path};
 use crate::ui::IdentOutcome;
 use crate::ui::video_setup::{FrameTexture, VideoSetup};
+use crate::workflow::identify::Measured;
 
 /// A capture rate the panel starts from when the clip does not say one
 /// (a phone's slow motion).
@@ -136,24 +138,12 @@ pub fn identify_track(mut track: Track) -> IdentOutcome {
         |n| n.to_string_lossy().into_owned(),
     );
     track.source_name = name.clone();
-    let track = &track;
-    let opened = match crate::track::chain::opened(track, &Default::default()) {
-        Ok(o) => o,
-        Err(e) => {
-            return IdentOutcome {
-                source: name,
-                error: Some(e.to_string()),
-                ..Default::default()
-            };
-        }
-    };
-    let mut o = super::identify::identified(&opened, format!("{name} (tracked)"));
-    if let Some(f) = &track.flicker {
-        o.lines.push(format!(
-            "interference: a line at {:.2} Hz, {} — not a beam mode",
-            f.freq_hz, f.source
-        ));
+    match Measured::of_track(track, &Default::default(), &name) {
+        Ok(m) => super::identify::identified(&m, format!("{name} (tracked)")),
+        Err(e) => IdentOutcome {
+            source: name,
+            error: Some(e.said_as(&super::said::Controls)),
+            ..Default::default()
+        },
     }
-    o.read = track.lines().into_iter().chain(o.read).collect();
-    o
 }

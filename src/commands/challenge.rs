@@ -205,7 +205,8 @@ fn run_experiment(
         Kind::parse(kind).ok_or_else(|| bad(format!("--kind {kind}: expected {}", Kind::NAMES)))?;
     let mut ch = Challenge::read(file).map_err(bad)?;
     let (used, draw) = experiment::next(&ch, file).map_err(bad)?;
-    let m = experiment::run(&ch, k, rate, duration, draw).map_err(bad)?;
+    let m =
+        experiment::run(&ch, k, rate, duration, draw).map_err(|e| crate::failure::refused(&e))?;
     write(csv, &m.to_csv(&ch, k))?;
     experiment::record_use(&mut ch, file, k, m.rate_hz).map_err(bad)?;
     let left = match ch.public.budget {

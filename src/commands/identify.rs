@@ -9,6 +9,7 @@ use beamlab::ident::analysis::{Identification, OutputKind};
 use beamlab::ident::format_rate;
 use beamlab::motion::Sweep;
 use beamlab::scene::Scene;
+use beamlab::setting::SaidAs;
 use beamlab::shaping::ShaperKind;
 use beamlab::shaping::design::ShaperOptions;
 use beamlab::sim::experiment::{Experiment, Sensor, run_experiment};
@@ -23,7 +24,7 @@ const EXPERIMENT_RATE_HZ: f64 = 100.0;
 use super::ident_figures::{FigureStyle, identification_figure, validation_figure};
 use crate::cli::{FreqAxis, IdentifyArgs, MagnitudeScale, Overrides};
 use crate::commands::load;
-use crate::failure::{BadInput, Failure};
+use crate::failure::{BadInput, Failure, Flags, refused};
 
 pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failure> {
     let bad = |m: String| Failure::from(BadInput(m));
@@ -36,9 +37,8 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
     let settings = Settings::checked(a.modes, band, a.input_kind.as_deref()).map_err(said)?;
     let output_kind = output_kind_of(a.output_kind.as_deref()).map_err(said)?;
     // a scene runs its virtual experiment; an exam file (TOML too) is records
-    let is_scene = a.experiment.is_some()
-        || (a.file.extension().is_some_and(|e| e == "toml")
-            && !beamlab::ident::bundle::is_bundle_file(&a.file));
+    use beamlab::workflow::input::{InputKind, kind_of};
+    let is_scene = a.experiment.is_some() || kind_of(&a.file) == InputKind::Scene;
     let records = if is_scene {
         vec![from_experiment(a, o, output_kind)?]
     } else {
@@ -55,8 +55,8 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
     for m in &records {
         outcomes.push(match identify_measured(m, &settings) {
             Ok(id) => Ok(run_outcome(a, o, m, id)?),
-            Err(e) if records.len() > 1 => Err(e.to_string()),
-            Err(e) => return Err(bad(e.to_string())),
+            Err(e) if records.len() > 1 => Err(e.said_as(&Flags)),
+            Err(e) => return Err(refused(&e)),
         });
     }
     if outcomes.iter().all(Result::is_err) {
@@ -288,7 +288,7 @@ fn from_file(a: &IdentifyArgs) -> Result<Vec<Measured>, Failure> {
         progress.show(done, total)
     });
     progress.finish();
-    opened.map_err(|e| bad(e.to_string()))
+    opened.map_err(|e| refused(&e))
 }
 
 /// `--design`: the shaper of that kind for the first mode identified, as
@@ -423,12 +423,7 @@ fn print_identification(
         );
     }
     for l in &id.lines {
-        println!(
-            "  interference: a line at {:.3} Hz, {} (it keeps {:.0} % of its amplitude to the record's end): not a beam mode",
-            l.freq_hz,
-            l.source,
-            100.0 * l.persistence
-        );
+        println!("  {}", l.describe());
     }
     for l in &id.left_out {
         println!(

@@ -75,7 +75,7 @@ fn run_tracker(path: &Path, opts: &TrackOptions) -> Result<Track, Failure> {
     let bar = ProgressBar::new();
     let track = track_path(path, opts, &mut |done, total| bar.show(done, total));
     bar.finish();
-    track.map_err(|e| bad(e.to_string()))
+    track.map_err(|e| crate::failure::refused(&e))
 }
 
 /// `beamlab track`.

@@ -19,7 +19,7 @@ use crate::failure::{BadInput, Failure};
 
 /// Reads the resonance test at `path`.
 fn read(path: &Path) -> Result<ResonanceTest, Failure> {
-    read_resonance_test(path).map_err(|e| BadInput(e.to_string()).into())
+    read_resonance_test(path).map_err(|e| crate::failure::refused(&e))
 }
 
 /// The axes `--axis` names: x, y, z, or all (each, and their sum).

@@ -7,11 +7,9 @@
 
 use std::path::{Path, PathBuf};
 
-/// The file name endings listed as records.
-pub const RECORD_EXTENSIONS: [&str; 6] = ["csv", "tsv", "txt", "dat", "log", "stdata"];
-
-/// The file name endings counted as a folder's frames.
-const FRAME_EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
+use crate::workflow::input::{
+    FRAME_EXTENSIONS, InputKind, RECORD_EXTENSIONS, VIDEO_EXTENSIONS, kind_by_name,
+};
 
 /// The chooser's state: the folder shown and what is in it.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,9 +77,10 @@ impl FileBrowser {
                 .unwrap_or_default();
             if path.is_dir() {
                 self.folders.push(name);
-            } else if RECORD_EXTENSIONS.contains(&ext.as_str())
-                || crate::track::open::VIDEO_EXTENSIONS.contains(&ext.as_str())
-            {
+            } else if matches!(
+                kind_by_name(&path),
+                Some(InputKind::Record | InputKind::Video)
+            ) {
                 self.files.push(name);
             } else if FRAME_EXTENSIONS.contains(&ext.as_str()) {
                 self.frames += 1;
@@ -108,7 +107,7 @@ impl FileBrowser {
                 ui.weak(format!(
                     "records: .{}; videos: .{} (or drop one on the window)",
                     RECORD_EXTENSIONS.join(", ."),
-                    crate::track::open::VIDEO_EXTENSIONS.join(", .")
+                    VIDEO_EXTENSIONS.join(", .")
                 ));
                 if let Some(e) = &self.error {
                     ui.colored_label(super::style::ERROR_COLOR, e);

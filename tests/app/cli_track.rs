@@ -171,7 +171,7 @@ fn a_slow_motion_clip_is_timed_by_its_capture_rate() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("plays at 30 fps") && err.contains("--fps 240"),
+        err.contains("plays at 30 fps") && err.contains("240 fps") && err.contains("--fps FPS"),
         "{err}"
     );
     let (f, _, _) = mode1(&beamlab(&[
@@ -255,7 +255,7 @@ fn bad_track_input_exits_2_and_says_why() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("--roi 200×100 px at (10, 10)") && err.contains("give --roi"),
+        err.contains("the region 200×100 px at (10, 10)") && err.contains("--roi X,Y,W,H"),
         "{err}"
     );
     let _ = std::fs::remove_dir_all(empty.parent().unwrap());

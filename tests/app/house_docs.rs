@@ -149,3 +149,65 @@ fn in_tree(tree: &[PathBuf], rel: &str) -> bool {
             .any(|a| a != Path::new("") && a.ends_with(rel))
     })
 }
+
+/// Every command-line flag (`--time`) written inside a string literal of
+/// `code`, comments left out: the core says what is wrong and which
+/// setting fixes it as data, and each front end names the setting.
+fn flags_in_strings(code: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for line in code.lines() {
+        let mut in_string = false;
+        let mut chars = line.char_indices().peekable();
+        while let Some((i, c)) = chars.next() {
+            match c {
+                '/' if !in_string && line[i..].starts_with("//") => break,
+                '\\' if in_string => {
+                    chars.next();
+                }
+                '"' => in_string = !in_string,
+                '-' if in_string
+                    && line[i..].starts_with("--")
+                    && line[i + 2..].starts_with(|c: char| c.is_ascii_lowercase()) =>
+                {
+                    let word: String = line[i + 2..]
+                        .chars()
+                        .take_while(|c| c.is_ascii_lowercase() || *c == '-')
+                        .collect();
+                    out.push(format!("--{word}"));
+                    chars.next();
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn no_core_message_names_a_command_line_flag() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/beamlab-core/src");
+    let mut files = Vec::new();
+    sources(&root, &mut files);
+    // the key reference's heading is a page about the command line's --set
+    let allowed = [root.join("scene/schema.rs")];
+    let mut found = Vec::new();
+    for f in files.iter().filter(|f| !allowed.contains(f)) {
+        let text = std::fs::read_to_string(f).unwrap();
+        let code = text.split("#[cfg(test)]").next().unwrap_or("");
+        for flag in flags_in_strings(code) {
+            found.push(format!("{}: {flag}", f.display()));
+        }
+    }
+    assert!(files.len() > 50, "the core's files were found");
+    assert!(
+        found.is_empty(),
+        "say the setting as data (setting::Refusal, BadSetting) and let the front end name it:\n{}",
+        found.join("\n")
+    );
+    assert_eq!(
+        flags_in_strings(
+            "let a = \"give --rate HZ\"; // not --this\nlet b = \"a \\\"--q\\\" and -- x ---\";"
+        ),
+        ["--rate", "--q"]
+    );
+}

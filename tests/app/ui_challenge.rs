@@ -219,14 +219,15 @@ fn challenge_panel_snapshot() {
     let kind = beamlab::challenge::experiment::Kind::Tap;
     let m = beamlab::challenge::experiment::run(ch, kind, None, None, 1).unwrap();
     let csv = m.to_csv(ch, kind);
-    let opened = beamlab::ident::open::open_reader(
+    let mut opened = beamlab::ident::open::open_reader(
         std::io::BufReader::new(csv.as_bytes()),
         "tap experiment 1",
         false,
         &Default::default(),
     )
     .unwrap();
-    let outcome = beamlab::app::identified(&opened[0], "tap experiment 1".into());
+    let record = beamlab::workflow::identify::Measured::of_opened(opened.swap_remove(0), "tap");
+    let outcome = beamlab::app::identified(&record, "tap experiment 1".into());
     let view = ChallengeView {
         // a fixed name: a class's is drawn from its random key
         title: "Practice challenge class-1a2b3c4d-01 (medium)".into(),

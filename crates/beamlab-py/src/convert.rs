@@ -45,6 +45,26 @@ pub fn bad_setting(e: &BadSetting) -> PyErr {
     BeamlabError::new_err(e.said_as(keyword))
 }
 
+/// This package's names for the core's settings: each by its keyword
+/// (`time=COL`), so a refusal that asks for a setting names the keyword
+/// that gives it.
+pub struct Keywords;
+
+impl beamlab_core::setting::Speaker for Keywords {
+    fn setting(&self, setting: &str) -> String {
+        keyword(setting)
+    }
+    fn ask(&self, ask: &beamlab_core::setting::Ask) -> String {
+        format!("{}={}", keyword(ask.setting), ask.value)
+    }
+}
+
+/// A core error that may ask for a setting, as a `BeamlabError` naming
+/// the keyword.
+pub fn refused(e: &dyn beamlab_core::setting::SaidAs) -> PyErr {
+    BeamlabError::new_err(e.said_as(&Keywords))
+}
+
 /// The values of an array argument as one slice: borrowed where numpy
 /// holds them in one block, else copied once.
 pub fn values<'a>(a: &'a ArrayIn<'_>) -> Cow<'a, [f64]> {

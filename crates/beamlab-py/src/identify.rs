@@ -15,7 +15,9 @@ use beamlab_core::workflow::identify::{
     output_kind_of, report_json, scale_of_unit,
 };
 
-use crate::convert::{ArrayIn, bad_setting, err, to_py, values};
+use beamlab_core::setting::SaidAs;
+
+use crate::convert::{ArrayIn, Keywords, bad_setting, err, refused, to_py, values};
 use crate::track::{Progress, track_options};
 
 /// One identified mode.
@@ -207,7 +209,7 @@ fn identify(
         let id = identify_measured(&m, &s)?;
         Ok::<_, beamlab_core::ident::IdentError>(result_of(&m, &id))
     })
-    .map_err(err)
+    .map_err(|e| refused(&e))
 }
 
 /// Identifies a beam's modes from a file: any record beamlab reads (a
@@ -281,7 +283,7 @@ fn identify_file(
     let (runs, outcome) = py
         .detach(|| {
             let records = open_file(&path, &opts, &track, &mut |d, t| progress.tell(d, t))
-                .map_err(|e| e.to_string())?;
+                .map_err(|e| e.said_as(&Keywords))?;
             let names: Vec<String> = records
                 .iter()
                 .filter_map(|m| m.report.as_ref().and_then(|r| r.run.clone()))
@@ -290,7 +292,7 @@ fn identify_file(
                 return Ok((names, None));
             }
             let m = &records[0];
-            let id = identify_measured(m, &s).map_err(|e| e.to_string())?;
+            let id = identify_measured(m, &s).map_err(|e| e.said_as(&Keywords))?;
             Ok::<_, String>((names, Some(result_of(m, &id))))
         })
         .map_err(err)?;

@@ -14,7 +14,9 @@ use beamlab_core::workflow::resonance::{
     FOLLOWS, ResonanceTest, axis_name, fit, psd_json, read_resonance_test, tune_json,
 };
 
-use crate::convert::{bad_setting, err, to_py};
+use beamlab_core::setting::SaidAs;
+
+use crate::convert::{Keywords, bad_setting, err, refused, to_py};
 use crate::shaper::Shaper;
 
 /// The firmwares whose fit `tune` makes.
@@ -86,7 +88,9 @@ impl Spectra {
 /// computes them (Welch, Kaiser β = 6, half-overlapping segments).
 #[pyfunction]
 fn psd(py: Python<'_>, path: PathBuf) -> PyResult<Spectra> {
-    let test = py.detach(|| read_resonance_test(&path)).map_err(err)?;
+    let test = py
+        .detach(|| read_resonance_test(&path))
+        .map_err(|e| refused(&e))?;
     Ok(Spectra { test })
 }
 
@@ -211,7 +215,7 @@ fn tune(
     let shown = path.display().to_string();
     let tuned = py
         .detach(|| {
-            let test = read_resonance_test(&path).map_err(|e| e.to_string())?;
+            let test = read_resonance_test(&path).map_err(|e| e.said_as(&Keywords))?;
             fit(&test.fitted, &o, &shown).map_err(|e| e.to_string())
         })
         .map_err(err)?;

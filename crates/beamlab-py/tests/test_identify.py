@@ -116,6 +116,23 @@ def test_refusals_are_the_cores_words_naming_the_keyword(tmp_path: Path) -> None
     assert isinstance(e.value, ValueError)
 
 
+def test_a_refusal_that_asks_for_a_setting_names_the_keyword_where_the_program_names_its_flag(
+    tmp_path: Path,
+) -> None:
+    # a logger's file with no time column: two bare numeric columns
+    t, y = two_mode_decay(seconds=2.0)
+    path = write_csv(tmp_path / "untimed.csv", "a,b", [y, 2 * y])
+    with pytest.raises(beamlab.BeamlabError) as e:
+        beamlab.identify_file(path)
+    ours = str(e.value)
+    assert ours.endswith("; name the time column: time=COL"), ours
+    assert "--" not in ours
+    theirs = cli_fails("identify", str(path))
+    assert theirs.strip().endswith("; name the time column: --time COL"), theirs
+    # the same problem, word for word, before each front end's name for the fix
+    assert ours.split("; name the")[0] in theirs
+
+
 def test_an_archives_runs_are_named(tmp_path: Path) -> None:
     out = tmp_path / "class"
     cli("challenge", "new", "--mode", "exam", "--count", "1", "--seed", "4", "--out", str(out))

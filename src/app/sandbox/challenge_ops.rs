@@ -35,14 +35,15 @@ fn about(standard_move: &str, rate_hz: f64, nominal_kg: Option<f64>) -> Vec<Stri
 
 /// Identifies a practice experiment's CSV record `csv`, named `name`.
 fn identify_csv(csv: &str, name: String) -> Result<IdentOutcome, String> {
-    let opened = crate::ident::open::open_reader(
+    let mut opened = crate::ident::open::open_reader(
         std::io::BufReader::new(csv.as_bytes()),
         &name,
         false,
         &Default::default(),
     )
     .map_err(|e| e.to_string())?;
-    Ok(crate::app::identify::identified(&opened[0], name))
+    let m = crate::workflow::identify::Measured::of_opened(opened.swap_remove(0), &name);
+    Ok(crate::app::identify::identified(&m, name))
 }
 
 impl Sandbox {
@@ -152,7 +153,11 @@ impl Sandbox {
                 },
             )
             .map_err(|e| e.to_string())
-            .map(|o| crate::app::identify::identified(&o[0], format!("the exam's {kind} record"))),
+            .map(|mut o| {
+                let shown = format!("the exam's {kind} record");
+                let m = crate::workflow::identify::Measured::of_opened(o.swap_remove(0), &shown);
+                crate::app::identify::identified(&m, shown)
+            }),
         };
         match result {
             Ok(o) => {

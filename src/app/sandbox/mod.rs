@@ -438,8 +438,8 @@ impl Sandbox {
 }
 
 impl Sandbox {
-    /// A file dropped on the window: a scene (.toml) opens as a scene,
-    /// anything else as a record in the identification panel.
+    /// A file dropped on the window: a scene, lesson or challenge opens as
+    /// one, a record, spectrum or clip in the identification panel.
     fn dropped_files(&mut self, ctx: &egui::Context) {
         let dropped: Vec<std::path::PathBuf> = ctx.input(|i| {
             i.raw
@@ -448,11 +448,15 @@ impl Sandbox {
                 .map(|f| f.path().to_path_buf())
                 .collect()
         });
+        use crate::workflow::input::{InputKind, kind_of};
         if let Some(path) = dropped.into_iter().next() {
-            if path.extension().is_some_and(|e| e == "toml") {
-                self.view.ask(Action::Open(path));
-            } else {
-                self.view.ask(Action::OpenRecord { path, run: None });
+            match kind_of(&path) {
+                InputKind::Scene | InputKind::Lesson | InputKind::Challenge | InputKind::Exam => {
+                    self.view.ask(Action::Open(path))
+                }
+                InputKind::Record | InputKind::Spectrum | InputKind::Video | InputKind::Frames => {
+                    self.view.ask(Action::OpenRecord { path, run: None })
+                }
             }
         }
     }

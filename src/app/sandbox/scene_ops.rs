@@ -176,7 +176,8 @@ impl Sandbox {
     /// Opens a measured record in the identification panel (the archive's
     /// `run`, else its first) and identifies it.
     pub(super) fn open_record(&mut self, path: &std::path::Path, run: Option<&str>) {
-        if crate::track::is_video_path(path) {
+        use crate::workflow::input::{InputKind, kind_of};
+        if matches!(kind_of(path), InputKind::Video | InputKind::Frames) {
             return self.open_video(path);
         }
         let (outcome, runs) = crate::app::run_record(path, run);

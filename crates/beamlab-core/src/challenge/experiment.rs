@@ -127,17 +127,20 @@ pub fn run(
     let s = ch.hidden.beam.sensor;
     let rate = rate_hz.unwrap_or(s.max_rate_hz);
     if !(rate > 0.0 && rate <= s.max_rate_hz + 1e-9) {
-        return Err(ChallengeError::Options(format!(
-            "--rate {rate}: this challenge's sensor samples at up to {} Hz",
-            s.max_rate_hz
-        )));
+        return Err(crate::setting::BadSetting::new(
+            "rate",
+            rate,
+            &format!(
+                "this challenge's sensor samples at up to {} Hz",
+                s.max_rate_hz
+            ),
+        )
+        .into());
     }
     if let Some(d) = duration_s
         && !(d > 0.5 && d <= 120.0)
     {
-        return Err(ChallengeError::Options(format!(
-            "--duration {d}: expected 0.5 to 120 s"
-        )));
+        return Err(crate::setting::BadSetting::new("duration", d, "expected 0.5 to 120 s").into());
     }
     let (dt, hub, tip) = positions(ch, kind, rate, duration_s)?;
     let every = ((1.0 / (rate * dt)).round() as usize).max(1);

@@ -47,6 +47,18 @@ pub enum ChallengeError {
     /// The simulation of the hidden beam failed.
     #[error("{0}")]
     Run(String),
+    /// A setting the challenge does not allow (a rate above its sensor's).
+    #[error(transparent)]
+    Setting(#[from] crate::setting::BadSetting),
+}
+
+impl crate::setting::SaidAs for ChallengeError {
+    fn said_as(&self, speaker: &dyn crate::setting::Speaker) -> String {
+        match self {
+            Self::Setting(s) => crate::setting::SaidAs::said_as(s, speaker),
+            _ => self.to_string(),
+        }
+    }
 }
 
 /// The text of the file at `path`, and the path as messages show it.

@@ -230,9 +230,21 @@ fn output_for_methods(
             output.iter().zip(x).map(|(a, h)| a - h).collect()
         }
         (OutputKind::Absolute, _, _) => {
-            return Err(IdentError::Record(
-                "an absolute output needs the hub position (--input COL --input-kind position) to subtract".into(),
-            ));
+            return Err(crate::setting::Refusal::all(
+                "an absolute output needs the hub's position to subtract, and the record has none",
+                "name the hub column and say it is a position",
+                &[
+                    crate::setting::Ask {
+                        setting: "input",
+                        value: "COL",
+                    },
+                    crate::setting::Ask {
+                        setting: "input_kind",
+                        value: "position",
+                    },
+                ],
+            )
+            .into());
         }
         _ => output.to_vec(),
     })

@@ -179,12 +179,16 @@ pub fn choose(
     match choice {
         AxisChoice::Axis(a) => {
             let i = axes.iter().position(|x| *x == Some(a)).ok_or_else(|| {
-                IdentError::Record(format!(
-                    "--axis {a}: the record has no {a} axis; its outputs are {}",
-                    letters.join(", ")
+                IdentError::Setting(crate::setting::BadSetting::new(
+                    "axis",
+                    a,
+                    &format!(
+                        "the record has no {a} axis; its outputs are {}",
+                        letters.join(", ")
+                    ),
                 ))
             })?;
-            Ok(axis_pick(i, "--axis"))
+            Ok(axis_pick(i, "as chosen"))
         }
         AxisChoice::Auto if energy[best] >= AUTO_AXIS_SHARE * lambda => {
             Ok(axis_pick(best, "the axis with the most oscillating energy"))
@@ -192,7 +196,7 @@ pub fn choose(
         AxisChoice::Auto | AxisChoice::Principal => {
             let v: Vector3<f64> = eig.eigenvectors.column(k).into();
             let why = if choice == AxisChoice::Principal {
-                "--axis principal".to_string()
+                "the principal direction, as chosen".to_string()
             } else {
                 format!(
                     "the best single axis, {}, holds {:.0} % of it",

@@ -31,6 +31,19 @@ pub struct Line {
     pub source: String,
 }
 
+impl Line {
+    /// The line as every report words it: where it is, what it likely is,
+    /// and why it is not taken for a mode.
+    pub fn describe(&self) -> String {
+        format!(
+            "interference: a line at {:.3} Hz, {} (it keeps {:.0} % of its amplitude to the record's end): not a beam mode",
+            self.freq_hz,
+            self.source,
+            100.0 * self.persistence
+        )
+    }
+}
+
 /// The amplitude of `y` at `freq_hz` (cycles per sample × rate) over the
 /// samples `from..to`, by a Hann-windowed single-bin DFT.
 fn amplitude_at(y: &[f64], rate_hz: f64, freq_hz: f64) -> f64 {

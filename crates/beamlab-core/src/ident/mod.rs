@@ -188,4 +188,21 @@ pub enum IdentError {
     /// A bad CSV record.
     #[error("{0}")]
     Record(String),
+    /// A record that reads once a setting says what it cannot infer (its
+    /// time column, its rate).
+    #[error(transparent)]
+    Refused(#[from] crate::setting::Refusal),
+    /// A setting the record does not allow (an axis it lacks).
+    #[error(transparent)]
+    Setting(#[from] crate::setting::BadSetting),
+}
+
+impl crate::setting::SaidAs for IdentError {
+    fn said_as(&self, speaker: &dyn crate::setting::Speaker) -> String {
+        match self {
+            Self::Refused(r) => r.said_as(speaker),
+            Self::Setting(s) => crate::setting::SaidAs::said_as(s, speaker),
+            _ => self.to_string(),
+        }
+    }
 }

@@ -12,6 +12,19 @@ use super::IdentError;
 use super::options::OutputKind;
 use super::record::{STANDARD_GRAVITY_M_S2, Selection, TimeReading, metadata_rate, unit_of};
 use super::table::{CellKind, Table};
+use crate::setting::{Ask, Refusal};
+
+/// The time column, named.
+const ASK_TIME: Ask = Ask {
+    setting: "time",
+    value: "COL",
+};
+
+/// A sample counter's rate, given (Hz).
+pub(crate) const ASK_RATE: Ask = Ask {
+    setting: "rate",
+    value: "HZ",
+};
 
 /// What the caller chose; `None` (or empty) is "infer it".
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -255,7 +268,7 @@ fn time_of(
         return Ok((
             i,
             reading(scale),
-            format!("column \"{name}\" (--time)"),
+            format!("column \"{name}\" (as chosen)"),
             counter,
         ));
     }
@@ -276,11 +289,16 @@ fn time_of(
         }
     }
     let Some(tier) = found.iter().map(|c| c.tier).min() else {
-        return Err(IdentError::Record(format!(
-            "{}: no column is a time (a name such as t, time or timestamp, date-time stamps, or a sample counter); the columns are: {}; name one with --time COL",
-            table.path,
-            table.headers().join(", ")
-        )));
+        return Err(Refusal::new(
+            format!(
+                "{}: no column is a time (a name such as t, time or timestamp, date-time stamps, or a sample counter); the columns are: {}",
+                table.path,
+                table.headers().join(", ")
+            ),
+            "name the time column",
+            &[ASK_TIME],
+        )
+        .into());
     };
     let best: Vec<&TimeCandidate> = found.iter().filter(|c| c.tier == tier).collect();
     let span = |c: &TimeCandidate| {
@@ -294,10 +312,15 @@ fn time_of(
         .skip(1)
         .find(|c| (span(c) - span(best[0])).abs() > 0.01 * span(best[0]).abs().max(1e-9))
     {
-        return Err(IdentError::Record(format!(
-            "{}: two columns could be the time, \"{}\" and \"{}\", and they disagree: choose one with --time COL",
-            table.path, table.columns[best[0].index].header, table.columns[other.index].header
-        )));
+        return Err(Refusal::new(
+            format!(
+                "{}: two columns could be the time, \"{}\" and \"{}\", and they disagree",
+                table.path, table.columns[best[0].index].header, table.columns[other.index].header
+            ),
+            "name the time column",
+            &[ASK_TIME],
+        )
+        .into());
     }
     let c = best[0];
     let mut how = c.how.clone();
@@ -305,10 +328,15 @@ fn time_of(
         match (choices.rate_hz, metadata_rate(&table.metadata)) {
             (Some(_), _) | (None, Some(_)) => {}
             (None, None) => {
-                return Err(IdentError::Record(format!(
-                    "{}: the time is the sample counter \"{}\" and the file names no rate: give it with --rate HZ",
-                    table.path, table.columns[c.index].header
-                )));
+                return Err(Refusal::new(
+                    format!(
+                        "{}: the time is the sample counter \"{}\" and the file names no rate",
+                        table.path, table.columns[c.index].header
+                    ),
+                    "give the sample rate",
+                    &[ASK_RATE],
+                )
+                .into());
             }
         }
         how.push_str(" (timed at the rate below)");
@@ -370,11 +398,19 @@ fn outputs_of(table: &Table, choices: &Choices, skip: &[usize]) -> Result<Output
         .take(3)
         .collect();
     if chosen.is_empty() {
-        return Err(IdentError::Record(format!(
-            "{}: no column is an output (an accelerometer's accel_x or \"Acceleration x (m/s^2)\", a deflection defl_…); the columns are: {}; name one with --output COL",
-            table.path,
-            table.headers().join(", ")
-        )));
+        return Err(Refusal::new(
+            format!(
+                "{}: no column is an output (an accelerometer's accel_x or \"Acceleration x (m/s^2)\", a deflection defl_…); the columns are: {}",
+                table.path,
+                table.headers().join(", ")
+            ),
+            "name the output column",
+            &[Ask {
+                setting: "output",
+                value: "COL",
+            }],
+        )
+        .into());
     }
     Ok((
         chosen.iter().map(|c| c.0).collect(),
@@ -424,7 +460,7 @@ fn units_of(
     choices: &Choices,
 ) -> (f64, String, Option<String>) {
     if let Some(s) = choices.output_scale {
-        return (s, unit_name(s, role).to_string() + " (--units)", None);
+        return (s, unit_name(s, role).to_string() + " (as given)", None);
     }
     if let (_, Some(s)) = unit_of(&table.columns[outputs[0]].header) {
         return (s, unit_name(s, role).to_string() + " (the header)", None);
@@ -454,7 +490,7 @@ fn units_of(
         }
     }
     let assumed = matches!(role, Role::Accel { .. } | Role::BareAxis)
-        .then(|| "units m/s² (the headers name none; --units says otherwise)".to_string());
+        .then(|| "units m/s² (the headers name none; a units setting says otherwise)".to_string());
     let name = unit_name(1.0, role);
     (
         1.0,
@@ -521,7 +557,7 @@ pub fn recognise(table: &Table, choices: &Choices) -> Result<Layout, IdentError>
         (None, Role::Accel { .. }) => OutputKind::Acceleration,
         (None, Role::BareAxis) => {
             assumed.push(
-                "the x, y, z columns are an accelerometer's (--output-kind says otherwise)".into(),
+                "the x, y, z columns are an accelerometer's (an output kind setting says otherwise)".into(),
             );
             OutputKind::Acceleration
         }

@@ -118,7 +118,7 @@ fn counter_time(
 ) -> Vec<f64> {
     let whole = t.iter().all(|v| v.fract() == 0.0);
     let (rate, from) = match time.rate_hz {
-        Some(r) => (r, "--rate".to_string()),
+        Some(r) => (r, "as given".to_string()),
         None if whole && unit_of(header).1.is_none() && !time.scale_given => {
             match metadata_rate(metadata) {
                 Some((r, line)) => (r, format!("the file's \"{line}\"")),
@@ -325,7 +325,7 @@ fn find_columns(headers: &[&str], cols: &CsvColumns) -> Result<Found, String> {
         None => None,
     };
     if cols.outputs.is_empty() {
-        return Err("no output column given (--output COL)".into());
+        return Err("no output column given".into());
     }
     let outs = cols
         .outputs

@@ -27,7 +27,7 @@ impl Ctx<'_> {
                 .iter()
                 .any(|o| o.trim_start().starts_with(&prefix))
             {
-                return "--set".to_string();
+                return super::error::OVERRIDE_LOCATION.to_string();
             }
         }
         match locate_key(self.text, key) {

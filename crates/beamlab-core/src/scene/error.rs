@@ -8,7 +8,7 @@ use thiserror::Error;
 pub enum SceneError {
     /// A challenge file, whose beam is sealed: no scene command reads it.
     #[error(
-        "{path}: a beamlab challenge, whose beam is sealed: probe it with `beamlab challenge experiment {path} --kind tap --csv record.csv`, then `beamlab identify record.csv`"
+        "{path}: a beamlab challenge, whose beam is sealed: probe it with the challenge's own experiments (a tap, a step, a chirp), then identify their records"
     )]
     Sealed {
         /// The path as given.
@@ -45,7 +45,8 @@ pub enum SceneError {
     /// A value of the right type but outside what is allowed.
     #[error("{location}: {key} = {value} is not allowed: expected {allowed}")]
     Invalid {
-        /// "file:line:column" where the key is, or "--set" for an override.
+        /// "file:line:column" where the key is, or `OVERRIDE_LOCATION`
+        /// for an override.
         location: String,
         /// The dotted key.
         key: String,
@@ -54,8 +55,9 @@ pub enum SceneError {
         /// What would be accepted.
         allowed: String,
     },
-    /// A `--set` argument that is not KEY=VALUE or names no known key.
-    #[error("--set {arg}: {message}")]
+    /// An override (`KEY=VALUE`) that is not KEY=VALUE or names no known
+    /// key.
+    #[error("the override {arg}: {message}")]
     Override {
         /// The argument as given.
         arg: String,
@@ -70,4 +72,28 @@ pub enum SceneError {
         /// The model's message.
         message: String,
     },
+}
+
+/// Where an overridden key's refusal says the value came from: an
+/// override, which each front end names its own way (`--set` on the
+/// command line, `set=` in Python) through `SaidAs`.
+pub const OVERRIDE_LOCATION: &str = "an override";
+
+impl crate::setting::SaidAs for SceneError {
+    fn said_as(&self, speaker: &dyn crate::setting::Speaker) -> String {
+        match self {
+            Self::Invalid { location, .. } if location == OVERRIDE_LOCATION => {
+                let said = self.to_string();
+                format!(
+                    "{}{}",
+                    speaker.setting("set"),
+                    &said[OVERRIDE_LOCATION.len()..]
+                )
+            }
+            Self::Override { arg, message } => {
+                format!("{} {arg}: {message}", speaker.setting("set"))
+            }
+            _ => self.to_string(),
+        }
+    }
 }

@@ -409,7 +409,7 @@ pub fn apply_overrides(
         let Some((key, raw)) = arg.split_once('=') else {
             return Err(SceneError::Override {
                 arg: arg.clone(),
-                message: "expected KEY=VALUE, e.g. --set beam.modes=10".into(),
+                message: "expected KEY=VALUE, e.g. beam.modes=10".into(),
             });
         };
         let key = key.trim();

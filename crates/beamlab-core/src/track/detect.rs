@@ -217,16 +217,21 @@ pub fn detect(
     if let Some(n) = points
         && found.len() < n
     {
-        return Err(TrackError::NoMarker(format!(
-            "found {} {} in {}, and --points asks for {n}; give --roi around the markers, or --marker to say what they are",
-            found.len(),
-            if found.len() == 1 {
-                "marker"
-            } else {
-                "markers"
-            },
-            where_looked(frame, roi)
-        )));
+        return Err(crate::setting::Refusal::new(
+            format!(
+                "found {} {} in {}, and {n} are asked for",
+                found.len(),
+                if found.len() == 1 {
+                    "marker"
+                } else {
+                    "markers"
+                },
+                where_looked(frame, roi)
+            ),
+            "give the region around the markers, or say what they are",
+            &[super::error::ASK_ROI, super::error::ASK_MARKER],
+        )
+        .into());
     }
     found.truncate(want);
     let mut out: Vec<Found> = found
@@ -421,7 +426,7 @@ fn where_looked(frame: &Frame, roi: Roi) -> String {
     if roi == frame.whole() {
         format!("the whole {}×{} px frame", frame.width, frame.height)
     } else {
-        format!("--roi {}", roi.describe())
+        format!("the region {}", roi.describe())
     }
 }
 
@@ -434,9 +439,16 @@ fn not_found(frame: &Frame, roi: Roi, spec: MarkerSpec) -> TrackError {
         MarkerSpec::Dark => "no dark dot",
         MarkerSpec::Tip => "no thin dark beam against a lighter background",
     };
-    TrackError::NoMarker(format!(
-        "no marker found in the first frame: looked at {} and found {what}; give --roi X,Y,W,H around the marker (px), or --marker ({})",
-        where_looked(frame, roi),
-        MarkerSpec::NAMES
-    ))
+    crate::setting::Refusal::new(
+        format!(
+            "no marker found in the first frame: looked at {} and found {what}",
+            where_looked(frame, roi)
+        ),
+        format!(
+            "give the region around the marker (px), or say what it is ({})",
+            MarkerSpec::NAMES
+        ),
+        &[super::error::ASK_ROI, super::error::ASK_MARKER],
+    )
+    .into()
 }

@@ -19,4 +19,39 @@ pub enum TrackError {
     /// A bad option.
     #[error("{0}")]
     Options(String),
+    /// A clip that tracks once a setting says what the tracker cannot
+    /// infer (the capture rate, where the marker is).
+    #[error(transparent)]
+    Refused(#[from] crate::setting::Refusal),
+    /// A setting the clip does not allow (a region outside the frame).
+    #[error(transparent)]
+    Setting(#[from] crate::setting::BadSetting),
 }
+
+impl crate::setting::SaidAs for TrackError {
+    fn said_as(&self, speaker: &dyn crate::setting::Speaker) -> String {
+        match self {
+            Self::Refused(r) => r.said_as(speaker),
+            Self::Setting(s) => crate::setting::SaidAs::said_as(s, speaker),
+            _ => self.to_string(),
+        }
+    }
+}
+
+/// The capture rate, given (frames per second).
+pub(crate) const ASK_FPS: crate::setting::Ask = crate::setting::Ask {
+    setting: "fps",
+    value: "FPS",
+};
+
+/// The region to look in, given (px).
+pub(crate) const ASK_ROI: crate::setting::Ask = crate::setting::Ask {
+    setting: "roi",
+    value: "X,Y,W,H",
+};
+
+/// What the marker is, said.
+pub(crate) const ASK_MARKER: crate::setting::Ask = crate::setting::Ask {
+    setting: "marker",
+    value: "KIND",
+};

@@ -99,7 +99,7 @@ fn timing(
             f,
             playback / f,
             format!(
-                "{} fps (--fps; the clip plays at {play} fps)",
+                "{} fps (as given; the clip plays at {play} fps)",
                 format_rate(f)
             ),
         ),
@@ -120,10 +120,17 @@ fn timing(
             ),
         ),
         (None, _) => {
-            return Err(TrackError::UnknownRate(format!(
-                "{}: the clip plays at {play} fps and its metadata gives no capture rate: if it was filmed in slow motion give the real rate, --fps 240 (or --fps {play} if it was not)",
-                path.display()
-            )));
+            return Err(crate::setting::Refusal::new(
+                format!(
+                    "{}: the clip plays at {play} fps and its metadata gives no capture rate",
+                    path.display()
+                ),
+                format!(
+                    "if it was filmed in slow motion give the real capture rate (240 fps, say), or {play} fps if it was not"
+                ),
+                &[super::error::ASK_FPS],
+            )
+            .into());
         }
     })
 }
@@ -169,8 +176,10 @@ fn probe_stream(
         .iter()
         .find_map(|k| stream[*k].as_str().and_then(rate_of))
         .ok_or_else(|| {
-            TrackError::UnknownRate(format!(
-                "{shown}: the clip does not say its frame rate; give --fps"
+            TrackError::from(crate::setting::Refusal::new(
+                format!("{shown}: the clip does not say its frame rate"),
+                "give the camera's capture rate",
+                &[super::error::ASK_FPS],
             ))
         })?;
     let (rate, factor, words) = timing(path, playback, capture_rate(&meta), fps)?;

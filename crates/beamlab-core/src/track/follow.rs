@@ -50,9 +50,13 @@ fn first_markers(
             ))
         })?;
         let mut found = detect(frame, near, opts.marker, None).map_err(|_| {
-            TrackError::NoMarker(format!(
-                "no marker found within {PICK_RADIUS_PX:.0} px of ({x:.0}, {y:.0}) px: pick the marker's centre, or say what it is with --marker ({})",
-                MarkerSpec::NAMES
+            TrackError::from(crate::setting::Refusal::new(
+                format!("no marker found within {PICK_RADIUS_PX:.0} px of ({x:.0}, {y:.0}) px"),
+                format!(
+                    "pick the marker's centre, or say what it is ({})",
+                    MarkerSpec::NAMES
+                ),
+                &[super::error::ASK_MARKER],
             ))
         })?;
         let d2 = |p: &(f64, f64)| (p.0 - x).powi(2) + (p.1 - y).powi(2);
@@ -77,11 +81,10 @@ pub fn track_source(
             h: info.height,
         },
         Some(r) => r.clip(info.width, info.height).ok_or_else(|| {
-            TrackError::Options(format!(
-                "--roi {}: outside the {}×{} px frame",
+            TrackError::from(crate::setting::BadSetting::new(
+                "roi",
                 r.describe(),
-                info.width,
-                info.height
+                &format!("outside the {}×{} px frame", info.width, info.height),
             ))
         })?,
     };

@@ -12,8 +12,8 @@ use super::error::TrackError;
 use super::frame::Frame;
 use super::source::{Feed, FrameSource, SourceInfo, decode_ahead, dropped_frames};
 
-/// The image files read, by extension.
-const IMAGE_EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
+/// The file name endings of a folder's frames, read as a clip.
+pub const FRAME_EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
 
 /// Frames decoded in parallel, and queued, at a time.
 const BATCH: usize = 8;
@@ -103,7 +103,7 @@ impl ImageFolder {
             .filter(|p| {
                 p.extension()
                     .and_then(|e| e.to_str())
-                    .is_some_and(|e| IMAGE_EXTENSIONS.contains(&e.to_lowercase().as_str()))
+                    .is_some_and(|e| FRAME_EXTENSIONS.contains(&e.to_lowercase().as_str()))
             })
             .collect();
         if files.is_empty() {
@@ -122,7 +122,7 @@ impl ImageFolder {
             (Some(f), _) => (
                 (0..files.len()).map(|k| k as f64 / f).collect::<Vec<_>>(),
                 f,
-                format!("{} fps (--fps)", crate::ident::format_rate(f)),
+                format!("{} fps (as given)", crate::ident::format_rate(f)),
             ),
             (None, Some(t)) => {
                 let t0 = t[0];
@@ -130,9 +130,14 @@ impl ImageFolder {
                 if t.windows(2)
                     .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
                 {
-                    return Err(TrackError::Source(format!(
-                        "{shown}: the times in the frames' names do not increase in the names' order; give --fps"
-                    )));
+                    return Err(crate::setting::Refusal::new(
+                        format!(
+                            "{shown}: the times in the frames' names do not increase in the names' order"
+                        ),
+                        "give the camera's capture rate",
+                        &[super::error::ASK_FPS],
+                    )
+                    .into());
                 }
                 let rate = (t.len() - 1) as f64 / t[t.len() - 1].max(1e-12);
                 (
@@ -145,9 +150,14 @@ impl ImageFolder {
                 )
             }
             (None, None) => {
-                return Err(TrackError::UnknownRate(format!(
-                    "{shown}: the frames' names carry no time (as frame_0012_50.000ms.png does) and no --fps is given: give --fps, the camera's capture rate"
-                )));
+                return Err(crate::setting::Refusal::new(
+                    format!(
+                        "{shown}: the frames' names carry no time (as frame_0012_50.000ms.png does) and no capture rate is given"
+                    ),
+                    "give the camera's capture rate",
+                    &[super::error::ASK_FPS],
+                )
+                .into());
             }
         };
         let first = decode(&files[0])?;

@@ -11,25 +11,18 @@ use super::source::{FrameSource, SourceInfo};
 /// The video files read through ffmpeg, by extension.
 pub const VIDEO_EXTENSIONS: [&str; 7] = ["mp4", "mov", "m4v", "mkv", "avi", "webm", "3gp"];
 
-/// Whether `path` names a video or a folder of frames (what `identify`
-/// hands to the tracker rather than reading as a record).
-pub fn is_video_path(path: &Path) -> bool {
-    path.is_dir()
-        || path
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| VIDEO_EXTENSIONS.contains(&e.to_lowercase().as_str()))
-}
-
 /// Opens a folder of PNG or JPEG frames, or a video file (through the
 /// system's ffmpeg); `fps` is the capture rate where the user gives it.
 pub fn open_source(path: &Path, fps: Option<f64>) -> Result<Box<dyn FrameSource>, TrackError> {
     if let Some(f) = fps
         && !(f.is_finite() && f > 0.0 && f <= 100_000.0)
     {
-        return Err(TrackError::Options(format!(
-            "--fps {f}: expected the camera's capture rate in frames per second, above 0"
-        )));
+        return Err(crate::setting::BadSetting::new(
+            "fps",
+            f,
+            "expected the camera's capture rate in frames per second, above 0",
+        )
+        .into());
     }
     let meta = std::fs::metadata(path)
         .map_err(|e| TrackError::Source(format!("{}: cannot read: {e}", path.display())))?;

@@ -91,11 +91,11 @@ impl Scale {
     pub fn describe(&self) -> String {
         match *self {
             Self::Pixels => {
-                "none: the record is in pixels (give --scale MM_PER_PX or --calibrate X1,Y1,X2,Y2,MM for mm)".into()
+                "none: the record is in pixels (give a scale in mm/px, or two points a known distance apart, for mm)".into()
             }
-            Self::MmPerPx(s) => format!("{s:.5} mm/px (--scale)"),
+            Self::MmPerPx(s) => format!("{s:.5} mm/px (as given)"),
             Self::Calibrated { from, to, mm } => format!(
-                "{:.5} mm/px ({mm} mm between ({:.1}, {:.1}) and ({:.1}, {:.1}) px, --calibrate)",
+                "{:.5} mm/px ({mm} mm between ({:.1}, {:.1}) and ({:.1}, {:.1}) px, as calibrated)",
                 self.mm_per_px().unwrap_or(f64::NAN),
                 from.0,
                 from.1,

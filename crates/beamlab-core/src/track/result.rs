@@ -203,13 +203,20 @@ fn choose_hub(paths: &[Vec<[f64; 2]>], choice: HubChoice) -> Result<Option<usize
     let n = paths.len();
     match choice {
         HubChoice::None => Ok(None),
-        HubChoice::Point(k) if k > n => Err(TrackError::Options(format!(
-            "--hub {k}: only {n} marker{} found",
-            if n == 1 { " was" } else { "s were" }
-        ))),
-        HubChoice::Point(_) if n < 2 => Err(TrackError::Options(
-            "--hub needs a second marker on the beam: only one was found".into(),
-        )),
+        HubChoice::Point(k) if k > n => Err(crate::setting::BadSetting::new(
+            "hub",
+            k,
+            &format!(
+                "only {n} marker{} found",
+                if n == 1 { " was" } else { "s were" }
+            ),
+        )
+        .into()),
+        HubChoice::Point(_) if n < 2 => Err(crate::setting::BadSetting::said(
+            "hub",
+            " needs a second marker on the beam: only one was found",
+        )
+        .into()),
         HubChoice::Point(k) => Ok(Some(k - 1)),
         HubChoice::Auto if n < 2 => Ok(None),
         HubChoice::Auto => {

@@ -65,7 +65,7 @@ impl Track {
         out.push(format!("  frames timed at {}", i.timing));
         out.extend(i.dropped.iter().map(|d| format!("  {d}")));
         if self.roi.w != i.width || self.roi.h != i.height {
-            out.push(format!("  region: {} (--roi)", self.roi.describe()));
+            out.push(format!("  region: {} (as given)", self.roi.describe()));
         }
         for (k, p) in self.points.iter().enumerate() {
             let (x, y) = p.start_px();

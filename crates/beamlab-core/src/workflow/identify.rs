@@ -13,7 +13,7 @@ use crate::ident::analysis::{Identification, IdentifyOptions, OutputKind, identi
 use crate::ident::frf::InputKind;
 use crate::ident::open::{OpenOptions, Opened, ReadReport, from_table, open_record};
 use crate::ident::table::{CellKind, Column, Table};
-use crate::track::{Track, TrackError, TrackOptions, is_video_path, track_path};
+use crate::track::{Track, TrackError, TrackOptions, track_path};
 
 /// A record to identify from: its times (s), the hub's position or
 /// acceleration if it has one, the output, the sample rate (Hz), what it
@@ -60,6 +60,18 @@ impl Measured {
     }
 }
 
+impl Measured {
+    /// The markers of `track` handed to the reader as a record (with
+    /// `opts`), shown as `file`; the track rides along, so its lighting
+    /// flicker is reported among the interference lines.
+    pub fn of_track(track: Track, opts: &OpenOptions, file: &str) -> Result<Self, IdentError> {
+        let opened = crate::track::chain::opened(&track, opts)?;
+        let mut m = Measured::of_opened(opened, file);
+        m.track = Some(Box::new(track));
+        Ok(m)
+    }
+}
+
 /// Why a file could not be opened as records.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum OpenError {
@@ -69,6 +81,15 @@ pub enum OpenError {
     /// A video or folder of frames the tracker cannot follow.
     #[error(transparent)]
     Video(#[from] TrackError),
+}
+
+impl crate::setting::SaidAs for OpenError {
+    fn said_as(&self, speaker: &dyn crate::setting::Speaker) -> String {
+        match self {
+            Self::Record(e) => e.said_as(speaker),
+            Self::Video(e) => e.said_as(speaker),
+        }
+    }
 }
 
 /// Every record in the file at `path`: its one record, an archive's runs
@@ -82,12 +103,10 @@ pub fn open_file(
     progress: &mut dyn FnMut(usize, Option<usize>),
 ) -> Result<Vec<Measured>, OpenError> {
     let shown = path.display().to_string();
-    if is_video_path(path) {
+    use super::input::{InputKind, kind_of};
+    if matches!(kind_of(path), InputKind::Video | InputKind::Frames) {
         let track = track_path(path, video, progress)?;
-        let opened = crate::track::chain::opened(&track, opts)?;
-        let mut m = Measured::of_opened(opened, &shown);
-        m.track = Some(Box::new(track));
-        return Ok(vec![m]);
+        return Ok(vec![Measured::of_track(track, opts, &shown)?]);
     }
     Ok(open_record(path, opts)?
         .into_iter()
@@ -152,10 +171,9 @@ pub fn from_arrays(
     // the report speaks of the caller's arrays, not of a file's columns
     // and the flags that chose them
     let said = |s: &str| {
-        s.replace("column \"t\" (--time)", "the array t (s)")
+        s.replace("column \"t\" (as chosen)", "the array t (s)")
             .replace("column \"signal\"", "the array y")
             .replace("\"hub\"", "the array hub")
-            .replace(" (--units)", " (as given)")
     };
     let r = &mut opened.report;
     r.time = said(&r.time);

@@ -8,6 +8,7 @@
 //! for one.
 
 pub mod identify;
+pub mod input;
 pub mod resonance;
 pub mod robustness;
 pub mod shaper;

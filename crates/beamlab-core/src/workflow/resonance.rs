@@ -12,7 +12,7 @@ use crate::ident::IdentError;
 use crate::ident::psd::{
     AxesSpectra, Spectrum, normalise_to_frequency, resonance_spectra_of_csv, resonances,
 };
-use crate::ident::spectrum_csv::{is_spectrum_csv, read_spectrum_csv};
+use crate::ident::spectrum_csv::read_spectrum_csv;
 use crate::shaping::firmware::{FitOptions, Tuned, tune};
 
 /// The firmware release whose fit `tune` reproduces, as reports name it.
@@ -58,7 +58,7 @@ pub fn read_resonance_test(path: &Path) -> Result<ResonanceTest, IdentError> {
         .take(4096)
         .read_to_end(&mut head)
         .map_err(cannot)?;
-    if is_spectrum_csv(&String::from_utf8_lossy(&head)) {
+    if super::input::kind_of_head(false, &head) == super::input::InputKind::Spectrum {
         let text = std::fs::read_to_string(path).map_err(cannot)?;
         let file = read_spectrum_csv(&text, &shown)?;
         let mut fitted = Spectrum {

@@ -363,14 +363,16 @@ fn a_usb_imu_loggers_counter_is_timed_by_its_metadata_rate() {
         r.warnings
     );
     check_record("imu logger", &r, OutputKind::Acceleration, &modes);
-    // no metadata: the counter is a time in seconds unless --rate says
+    // no metadata: the counter is a time in seconds unless a rate is given
     let bare = format!("sample,ax,ay,az,gx,gy,gz\n{body}");
     let r = read_csv(&bare, "bare.csv", &cols(None)).unwrap();
     assert!((r.rate_hz - 1.0).abs() < 1e-9, "{}", r.rate_hz);
     let r = read_csv(&bare, "bare.csv", &cols(Some(rate))).unwrap();
     assert!((r.rate_hz - rate).abs() < 1e-9);
     assert!(
-        r.warnings.iter().any(|w| w.contains("(--rate)")),
+        r.warnings
+            .iter()
+            .any(|w| w.contains("at 400 Hz (as given)")),
         "{:?}",
         r.warnings
     );

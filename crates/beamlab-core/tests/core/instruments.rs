@@ -17,6 +17,7 @@ use beamlab_core::ident::axis::AxisChoice;
 use beamlab_core::ident::frf::InputKind;
 use beamlab_core::ident::open::{OpenOptions, Opened, open_record};
 use beamlab_core::ident::recognise::Choices;
+use beamlab_core::setting::SaidAs;
 
 /// The fixtures' folder.
 fn fixtures() -> PathBuf {
@@ -245,7 +246,11 @@ fn what_cannot_be_decided_or_read_is_refused_with_what_decides_it() {
                     .collect::<String>()
             )
             .into_bytes(),
-            &["no column is a time", "left, right", "--time COL"],
+            &[
+                "no column is a time",
+                "left, right",
+                "name the time column: time=COL",
+            ],
         ),
         (
             "two-times.csv",
@@ -254,7 +259,7 @@ fn what_cannot_be_decided_or_read_is_refused_with_what_decides_it() {
                 "two columns could be the time",
                 "\"time\"",
                 "\"timestamp\"",
-                "--time COL",
+                "name the time column: time=COL",
             ],
         ),
         (
@@ -266,7 +271,7 @@ fn what_cannot_be_decided_or_read_is_refused_with_what_decides_it() {
                     .collect::<String>()
             )
             .into_bytes(),
-            &["sample counter \"sample\"", "--rate HZ"],
+            &["sample counter \"sample\"", "give the sample rate: rate=HZ"],
         ),
         (
             "words.csv",
@@ -290,10 +295,11 @@ fn what_cannot_be_decided_or_read_is_refused_with_what_decides_it() {
     for (name, bytes, needles) in cases {
         let path = temp(name);
         std::fs::write(&path, bytes).unwrap();
+        // said with the settings by their keywords, as Python names them
         let e = open_record(&path, &OpenOptions::default())
             .map(|_| ())
             .unwrap_err()
-            .to_string();
+            .said_as(&beamlab_core::setting::Keywords);
         for n in needles {
             assert!(e.contains(n), "{name}: '{n}' not in {e}");
         }

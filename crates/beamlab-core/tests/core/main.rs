@@ -13,6 +13,7 @@ mod firmware_tune;
 mod ident;
 mod ident_files;
 mod ident_world;
+mod input_kind;
 mod instruments;
 mod lessons;
 mod motion;

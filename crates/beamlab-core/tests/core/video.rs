@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use beamlab_core::ident::analysis::{IdentifyOptions, OutputKind, identify};
 use beamlab_core::ident::frf::InputKind;
 use beamlab_core::ident::open::OpenOptions;
+use beamlab_core::setting::{Keywords, SaidAs};
 use beamlab_core::track::{TrackError, TrackOptions, chain, track_path};
 
 use super::camera::{Beam, Shot};
@@ -172,10 +173,12 @@ fn bad_frames_are_refused_with_what_to_change() {
         img.save(untimed.join(format!("img{k}.png"))).unwrap();
     }
     let e = none(&untimed, &TrackOptions::default());
+    // the refusal asks for the capture rate as data, for each front end to name
     assert!(
-        matches!(e, TrackError::UnknownRate(_)) && e.to_string().contains("--fps"),
+        matches!(&e, TrackError::Refused(r) if r.asks.iter().any(|a| a.setting == "fps")),
         "{e}"
     );
+    assert!(e.said_as(&Keywords).ends_with(": fps=FPS"), "{e}");
     let sized = TrackOptions {
         fps: Some(240.0),
         ..TrackOptions::default()
@@ -198,9 +201,13 @@ fn bad_frames_are_refused_with_what_to_change() {
         img.save(blank.join(format!("f{k}.png"))).unwrap();
     }
     let e = none(&blank, &sized);
-    assert!(matches!(e, TrackError::NoMarker(_)), "{e}");
     assert!(
-        e.to_string().contains("whole 400×300 px frame") && e.to_string().contains("--roi"),
+        matches!(&e, TrackError::Refused(r) if r.asks.iter().any(|a| a.setting == "roi")),
+        "{e}"
+    );
+    assert!(
+        e.to_string().contains("whole 400×300 px frame")
+            && e.said_as(&Keywords).contains("roi=X,Y,W,H"),
         "{e}"
     );
     for d in [empty, untimed, blank] {
