@@ -202,12 +202,7 @@ impl Sandbox {
             .as_ref()
             .map(|k| k.name())
             .unwrap_or_else(|| "zv".into());
-        let edits = [
-            Edit::set("shaper.kind", kind.clone()),
-            Edit::set("shaper.freq", format!("{f}")),
-            Edit::set("shaper.damping", format!("{z}")),
-            Edit::set("shaper.modes", "1"),
-        ];
+        let edits = Edit::shaper_for_mode(&kind, f, z);
         let applied = format!("the {kind} shaper is now designed at {f:.4} Hz, ζ = {z:.5}");
         match self.apply_edits(&edits) {
             // said beside the button (apply_edits has rebuilt the status lines)

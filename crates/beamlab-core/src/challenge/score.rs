@@ -44,12 +44,7 @@ pub fn score_scene(
         )));
     }
     let mut doc = SceneDoc::new(scene.to_string(), None);
-    let edits = [
-        Edit::set("shaper.kind", format!("\"{kind}\"")),
-        Edit::set("shaper.freq", format!("{freq_hz}")),
-        Edit::set("shaper.damping", format!("{damping}")),
-        Edit::set("shaper.modes", "1"),
-    ];
+    let edits = Edit::shaper_for_mode(kind, freq_hz, damping);
     let scene = doc
         .apply(&edits)
         .map_err(|e| ChallengeError::Options(format!("shaper {kind}: {e}")))?;

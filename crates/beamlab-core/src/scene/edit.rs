@@ -46,6 +46,19 @@ impl Edit {
             .collect()
     }
 
+    /// The edits that design the scene's shaper, of kind `kind`, for one
+    /// identified mode: its frequency `freq_hz` (Hz) and damping ratio
+    /// `damping`. The one way an identification becomes a design, for the
+    /// sandbox's "Use f1, ζ1" and a challenge's score alike.
+    pub fn shaper_for_mode(kind: &str, freq_hz: f64, damping: f64) -> [Self; 4] {
+        [
+            Self::set("shaper.kind", format!("\"{kind}\"")),
+            Self::set("shaper.freq", format!("{freq_hz}")),
+            Self::set("shaper.damping", format!("{damping}")),
+            Self::set("shaper.modes", "1"),
+        ]
+    }
+
     /// `Edit::Remove` of a key.
     pub fn remove(key: &str) -> Self {
         Self::Remove(key.to_string())

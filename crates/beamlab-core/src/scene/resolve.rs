@@ -15,6 +15,7 @@ pub use super::resolve_shaper::{AutoOr, ShaperAxes, ShaperChoice};
 use std::sync::Arc;
 
 use super::camera_preset::CameraPreset;
+use super::schema::{int_or_default, number_or_default, word_or_default};
 use crate::model::galerkin::Galerkin;
 use crate::model::{BeamModel, BeamParams, Drive, Gravity, ModelKind, ModelParams};
 pub use crate::motion::MotionSpec;
@@ -226,8 +227,8 @@ pub fn resolve(
 
 /// `model.segments`: the exact model's links.
 fn segments_of(cx: &Ctx, f: &SceneFile) -> Result<usize, SceneError> {
-    use crate::model::params::{DEFAULT_SEGMENTS, SEGMENTS_RANGE};
-    let n = f.model.segments.unwrap_or(DEFAULT_SEGMENTS as i64);
+    use crate::model::params::SEGMENTS_RANGE;
+    let n = int_or_default("model.segments", f.model.segments);
     let (lo, hi) = SEGMENTS_RANGE;
     if !(lo as i64..=hi as i64).contains(&n) {
         return Err(cx.invalid("model.segments", n, format!("an integer in {lo}..={hi}")));
@@ -242,7 +243,7 @@ fn model_form(
     f: &SceneFile,
 ) -> Result<(ModelKind, Gravity, bool, usize, f64), SceneError> {
     let m = &f.model;
-    let kind = match m.kind.as_deref().unwrap_or("planar") {
+    let kind = match word_or_default("model.kind", m.kind.as_deref()) {
         "planar" => ModelKind::Planar,
         "spatial" => ModelKind::Spatial,
         "exact" => ModelKind::Exact,
@@ -250,7 +251,7 @@ fn model_form(
             return Err(cx.invalid("model.kind", other, "\"planar\", \"spatial\" or \"exact\""));
         }
     };
-    let gravity = match m.gravity.as_deref().unwrap_or("off") {
+    let gravity = match word_or_default("model.gravity", m.gravity.as_deref()) {
         "off" => Gravity::Off,
         "hanging" => Gravity::Hanging,
         "upright" => Gravity::Upright,
@@ -263,11 +264,11 @@ fn model_form(
         }
     };
     let nonlinear = m.nonlinear.unwrap_or(false);
-    let nl_modes = m.nonlinear_modes.unwrap_or(3);
+    let nl_modes = int_or_default("model.nonlinear_modes", m.nonlinear_modes);
     if !(1..=6).contains(&nl_modes) {
         return Err(cx.invalid("model.nonlinear_modes", nl_modes, "an integer in 1..=6"));
     }
-    let freq_error = f.beam.freq_error.unwrap_or(0.0);
+    let freq_error = number_or_default("beam.freq_error", f.beam.freq_error);
     if !(-0.5..=1.0).contains(&freq_error) {
         return Err(cx.invalid(
             "beam.freq_error",

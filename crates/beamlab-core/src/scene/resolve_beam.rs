@@ -4,6 +4,7 @@
 use super::context::Ctx;
 use super::error::SceneError;
 use super::file::{BeamFile, MaterialFile, SceneFile};
+use super::schema::{int_or_default, number_or_default};
 use crate::model::Damping;
 
 /// The beam's cross-section as drawn (and, with a material, as computed).
@@ -43,7 +44,7 @@ pub(crate) struct BeamPart {
 pub(crate) fn beam(cx: &Ctx, f: &SceneFile) -> Result<BeamPart, SceneError> {
     let b = &f.beam;
     let length = cx.number("beam.length", b.length)?;
-    let modes_raw = b.modes.unwrap_or(6);
+    let modes_raw = int_or_default("beam.modes", b.modes);
     if !(1..=crate::model::modes::MAX_MODES as i64).contains(&modes_raw) {
         return Err(cx.invalid(
             "beam.modes",
@@ -261,7 +262,10 @@ fn damping_of(cx: &Ctx, b: &BeamFile) -> Result<Damping, SceneError> {
 fn initial_tip(cx: &Ctx, b: &BeamFile, length: f64) -> Result<[f64; 2], SceneError> {
     let initial_tip_deflection_m = match &b.initial {
         None => [0.0; 2],
-        Some(i) => [i.tip_x.unwrap_or(0.0), i.tip_y.unwrap_or(0.0)],
+        Some(i) => [
+            number_or_default("beam.initial.tip_x", i.tip_x),
+            number_or_default("beam.initial.tip_y", i.tip_y),
+        ],
     };
     if initial_tip_deflection_m
         .iter()

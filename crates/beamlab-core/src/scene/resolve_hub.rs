@@ -4,6 +4,7 @@
 use super::context::Ctx;
 use super::error::SceneError;
 use super::file::SceneFile;
+use super::schema::{int_or_default, word_or_default};
 
 /// `[hub.controller]`'s beam-sensor gain for `sensor` ("tip": g_v in
 /// N·s/m; "root": N·s per unit strain rate), 0 when the controller has no
@@ -12,7 +13,7 @@ pub(crate) fn sensor_gain(cx: &Ctx, f: &SceneFile, sensor: &str) -> Result<f64, 
     let Some(c) = &f.hub.controller else {
         return Ok(0.0);
     };
-    let chosen = c.sensor.as_deref().unwrap_or("tip");
+    let chosen = word_or_default("hub.controller.sensor", c.sensor.as_deref());
     if !matches!(chosen, "tip" | "root") {
         return Err(cx.invalid(
             "hub.controller.sensor",
@@ -20,7 +21,7 @@ pub(crate) fn sensor_gain(cx: &Ctx, f: &SceneFile, sensor: &str) -> Result<f64, 
             "\"tip\" (the tip deflection's rate) or \"root\" (the root strain's rate)",
         ));
     }
-    match c.kind.as_deref().unwrap_or("pd") {
+    match word_or_default("hub.controller.kind", c.kind.as_deref()) {
         // PPF's gain is its own (`ppf`)
         "ppf" => Ok(0.0),
         "pd" | "lqr" => {
@@ -281,7 +282,7 @@ pub(crate) fn observer(
         }
         return Ok(None);
     }
-    let sensor = match c.sensor.as_deref().unwrap_or("tip") {
+    let sensor = match word_or_default("hub.controller.sensor", c.sensor.as_deref()) {
         "root" if root_surface_m(f) == 0.0 => {
             return Err(cx.invalid(
                 "hub.controller.sensor",
@@ -316,7 +317,9 @@ pub(crate) fn observer(
             default_sensor,
         )?,
         noisy: c.noise.unwrap_or(false),
-        seed: c.seed.unwrap_or(1),
+        seed: c
+            .seed
+            .unwrap_or(int_or_default("hub.controller.seed", None).unsigned_abs()),
     }))
 }
 
@@ -328,7 +331,7 @@ pub(crate) fn hub(cx: &Ctx, f: &SceneFile) -> Result<crate::model::HubParams, Sc
     let mass = cx.number("hub.mass", h.mass)?;
     let mass_x = cx.positive("hub.mass_x", h.mass_x, mass)?;
     let mass_y = cx.positive("hub.mass_y", h.mass_y, mass)?;
-    let drive = match h.drive.as_deref().unwrap_or("position") {
+    let drive = match word_or_default("hub.drive", h.drive.as_deref()) {
         "position" => {
             if h.servo.is_some() {
                 return Err(cx.invalid(

@@ -5,13 +5,14 @@ use super::context::Ctx;
 use super::error::SceneError;
 use super::file::{MotionFile, SceneFile};
 use super::schema;
+use super::schema::word_or_default;
 use crate::motion::{
     Corner, CurveShape, Limits, MotionField, MotionSpec, MoveProfile, Signal, Sweep, check_limit,
 };
 
 pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, SceneError> {
     let mo = &f.motion;
-    let kind = mo.kind.as_deref().unwrap_or("hold");
+    let kind = word_or_default("motion.kind", mo.kind.as_deref());
     let from = cx.point("motion.from", &mo.from, [0.0, 0.0])?;
     let start_s = cx.number("motion.start", mo.start)?;
     let limit = |field, v| check_limit(field, v).map_err(|e| cx.motion(e));
@@ -33,7 +34,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
             .collect()
     };
     check_kind_keys(cx, mo, kind)?;
-    let axis = || match mo.axis.as_deref().unwrap_or("x") {
+    let axis = || match word_or_default("motion.axis", mo.axis.as_deref()) {
         "x" => Ok(0),
         "y" => Ok(1),
         other => Err(cx.invalid("motion.axis", other, "\"x\" or \"y\"")),
@@ -41,7 +42,7 @@ pub(crate) fn resolve_motion(cx: &Ctx, f: &SceneFile) -> Result<MotionSpec, Scen
     Ok(match kind {
         "hold" => MotionSpec::Hold { at_m: from },
         "move" => {
-            let name = mo.profile.as_deref().unwrap_or("quintic");
+            let name = word_or_default("motion.profile", mo.profile.as_deref());
             let profile = MoveProfile::parse(name).ok_or_else(|| {
                 cx.invalid(
                     "motion.profile",
@@ -154,7 +155,7 @@ fn corner(cx: &Ctx, given: &Option<toml::Value>) -> Result<Corner, SceneError> {
 /// frequencies.
 fn signal(cx: &Ctx, mo: &MotionFile, kind: &str) -> Result<Signal, SceneError> {
     if kind == "chirp" {
-        let sweep = match mo.sweep.as_deref().unwrap_or("linear") {
+        let sweep = match word_or_default("motion.sweep", mo.sweep.as_deref()) {
             "linear" => Sweep::Linear,
             "exponential" => Sweep::Exponential,
             other => {

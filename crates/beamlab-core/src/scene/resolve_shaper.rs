@@ -4,6 +4,7 @@
 use super::context::Ctx;
 use super::error::SceneError;
 use super::file::{SceneFile, ShaperFile};
+use super::schema::{int_or_default, word_or_default};
 use crate::shaping::{ShaperKind, ShaperOptions};
 
 /// Frequency or damping of a shaper: the model's own, or given.
@@ -96,11 +97,11 @@ pub(crate) fn resolve_shaper(cx: &Ctx, f: &SceneFile) -> Result<ShaperChoice, Sc
     }
     let freq = auto_or(cx, "shaper.freq", &s.freq, 1e-6, 1e6)?;
     let damping = auto_or(cx, "shaper.damping", &s.damping, 0.0, 1.0)?;
-    let modes = s.modes.unwrap_or(1);
-    if !(1..=f.beam.modes.unwrap_or(6).max(1)).contains(&modes) {
+    let modes = int_or_default("shaper.modes", s.modes);
+    if !(1..=int_or_default("beam.modes", f.beam.modes).max(1)).contains(&modes) {
         return Err(cx.invalid("shaper.modes", modes, "an integer from 1 to beam.modes"));
     }
-    let axes = match s.axes.as_deref().unwrap_or("per-axis") {
+    let axes = match word_or_default("shaper.axes", s.axes.as_deref()) {
         "per-axis" => ShaperAxes::PerAxis,
         "common" => ShaperAxes::Common,
         other => return Err(cx.invalid("shaper.axes", other, "\"per-axis\" or \"common\"")),
@@ -191,7 +192,7 @@ fn shaper_kind(
     s: &ShaperFile,
     opts: &ShaperOptions,
 ) -> Result<Option<ShaperKind>, SceneError> {
-    let name = s.kind.as_deref().unwrap_or("none");
+    let name = word_or_default("shaper.kind", s.kind.as_deref());
     Ok(match name {
         "none" => None,
         "custom" => {

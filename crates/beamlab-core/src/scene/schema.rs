@@ -311,6 +311,37 @@ pub fn default_number(name: &str) -> f64 {
     }
 }
 
+/// `v` as the file gives it, else the integer key `name`'s default from the
+/// table: the resolvers read every default here, so none is restated.
+/// (Every integer key's default parses: a test reads the table.)
+pub fn int_or_default(name: &str, v: Option<i64>) -> i64 {
+    v.or_else(|| match key(name)?.default {
+        Is(d) => d.parse().ok(),
+        _ => None,
+    })
+    .unwrap_or_default()
+}
+
+/// `v` as the file gives it, else the word key `name`'s default from the
+/// table, without its TOML quotes ("" where it has none, which a test
+/// rules out for every word key).
+pub fn word_or_default<'a>(name: &str, v: Option<&'a str>) -> &'a str {
+    v.unwrap_or_else(|| match key(name).map(|k| k.default) {
+        Some(Is(d)) => d.trim_matches('"'),
+        _ => "",
+    })
+}
+
+/// A number key's default, for a resolver that reads the number without
+/// `Ctx::number`'s range check (0 where the key has none, which a test
+/// rules out for the keys read so).
+pub fn number_or_default(name: &str, v: Option<f64>) -> f64 {
+    v.unwrap_or_else(|| match default_number(name) {
+        d if d.is_finite() => d,
+        _ => 0.0,
+    })
+}
+
 /// The unit of a key whose unit depends on its context (the controller's
 /// sensor, the filter): (key, context, unit). The key's own `unit` lists
 /// them all, for the reference; a test holds the two together.

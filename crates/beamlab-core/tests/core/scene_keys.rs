@@ -142,6 +142,41 @@ fn a_scene_that_leaves_a_key_out_gets_the_schemas_default() {
 }
 
 #[test]
+fn every_default_a_resolver_reads_is_the_tables_and_is_of_its_keys_form() {
+    for k in KEYS {
+        let Fallback::Is(v) = k.default else {
+            continue;
+        };
+        match k.form {
+            Form::Integer => assert!(v.parse::<i64>().is_ok(), "{}: {v}", k.key),
+            Form::Choice(words) => assert!(
+                words.contains(&v.trim_matches('"')) && v.starts_with('"'),
+                "{}: {v} is not one of {words:?}",
+                k.key
+            ),
+            Form::Number => assert!(v.parse::<f64>().is_ok_and(f64::is_finite), "{}", k.key),
+            _ => {}
+        }
+    }
+    // the words and integers left out of an empty scene are the table's
+    let scene = beamlab_core::scene::load_str("", "empty.toml", &[]).unwrap();
+    assert_eq!(
+        scene.params.beam.modes as i64,
+        schema::int_or_default("beam.modes", None)
+    );
+    assert_eq!(schema::int_or_default("beam.modes", Some(3)), 3);
+    assert_eq!(schema::word_or_default("shaper.kind", None), "none");
+    assert_eq!(schema::word_or_default("model.kind", None), "planar");
+    assert_eq!(schema::word_or_default("motion.kind", Some("move")), "move");
+    assert_eq!(
+        schema::int_or_default("model.segments", None),
+        beamlab_core::model::params::DEFAULT_SEGMENTS as i64,
+        "the exact model's own default is the table's"
+    );
+    assert!(scene.shaper.kind.is_none());
+}
+
+#[test]
 fn a_refusal_says_what_the_schema_allows() {
     for (set, key) in [
         ("beam.length=1e-30", "beam.length"),
