@@ -211,3 +211,87 @@ fn no_core_message_names_a_command_line_flag() {
         ["--rate", "--q"]
     );
 }
+
+/// The `a::b` paths in the code spans of `text` (`sim::Stepper`,
+/// `Sandbox::apply_actions`), each as its segments.
+fn item_paths(text: &str) -> Vec<Vec<String>> {
+    let ident = |s: &str| {
+        !s.is_empty()
+            && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            && !s.starts_with(|c: char| c.is_ascii_digit())
+    };
+    text.split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|span| span.contains("::"))
+        .map(|span| span.split("::").map(str::to_string).collect::<Vec<_>>())
+        .filter(|parts| parts.iter().all(|p| ident(p)))
+        .collect()
+}
+
+/// Whether `name` is declared somewhere in `code` (an item, a module, an
+/// enum's variant, a field) or is a source file's or folder's name.
+fn declared(name: &str, code: &str, files: &[PathBuf]) -> bool {
+    let item = [
+        "fn", "struct", "enum", "trait", "const", "static", "type", "mod",
+    ]
+    .iter()
+    .any(|kw| {
+        code.match_indices(&format!("{kw} {name}")).any(|(i, m)| {
+            !code[i + m.len()..].starts_with(|c: char| c.is_alphanumeric() || c == '_')
+        })
+    });
+    let variant_or_field = code.lines().any(|l| {
+        let t = l
+            .trim_start()
+            .trim_start_matches("pub ")
+            .trim_start_matches("pub(crate) ");
+        t.strip_prefix(name)
+            .is_some_and(|rest| rest.starts_with(['(', ' ', ',', '{', ':']) || rest.is_empty())
+    });
+    let file = files.iter().any(|f| {
+        f.file_stem().is_some_and(|s| s == name)
+            || f.parent()
+                .and_then(|p| p.file_name())
+                .is_some_and(|s| s == name)
+    });
+    item || variant_or_field || file
+}
+
+#[test]
+fn the_journeys_in_the_map_name_only_items_the_code_has() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let map = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let mut files = Vec::new();
+    for dir in ["src", "crates/beamlab-core/src", "crates/beamlab-py/src"] {
+        sources(&root.join(dir), &mut files);
+    }
+    let code: String = files
+        .iter()
+        .map(|f| std::fs::read_to_string(f).unwrap())
+        .collect::<Vec<_>>()
+        .join("\n");
+    let paths = item_paths(&map);
+    assert!(
+        paths.len() > 40,
+        "the map's paths were found: {}",
+        paths.len()
+    );
+    let missing: Vec<String> = paths
+        .iter()
+        .filter(|p| p.iter().any(|seg| !declared(seg, &code, &files)))
+        .map(|p| p.join("::"))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "ARCHITECTURE.md names what the code does not have:\n{}",
+        missing.join("\n")
+    );
+    // the checker itself: a renamed function is caught
+    assert!(declared("apply_actions", &code, &files));
+    assert!(!declared("apply_every_action", &code, &files));
+    assert_eq!(
+        item_paths("see `sim::Stepper` and `a b::c`, not `x`"),
+        [vec!["sim".to_string(), "Stepper".to_string()]]
+    );
+}
