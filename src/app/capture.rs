@@ -212,10 +212,10 @@ fn apply_options(sandbox: &mut Sandbox, ctx: &egui::Context, c: &UiCapture) -> R
             "canvas" => sandbox.view.canvas.open = *open,
             _ if *open => {
                 // the window's shaper: the scene's, if it is mapped
-                sandbox.view.explore.shaper = sandbox.scene().shaper.name();
+                sandbox.explore.panel.shaper = sandbox.scene().shaper.name();
                 sandbox.explore_now();
             }
-            _ => sandbox.view.explore.open = false,
+            _ => sandbox.explore.panel.open = false,
         }
     }
     if !c.compare.is_empty() {
@@ -247,7 +247,7 @@ fn apply_options(sandbox: &mut Sandbox, ctx: &egui::Context, c: &UiCapture) -> R
     }
     if let Some((experiment, noise)) = &c.identify {
         use crate::ui::ident_panel::IdentExperiment;
-        sandbox.view.ident.experiment = match experiment.as_str() {
+        sandbox.identify.state.experiment = match experiment.as_str() {
             "decay" => IdentExperiment::Decay,
             "chirp" => IdentExperiment::Chirp,
             other => return Err(bad(format!("--identify {other}: expected decay or chirp"))),
@@ -257,8 +257,10 @@ fn apply_options(sandbox: &mut Sandbox, ctx: &egui::Context, c: &UiCapture) -> R
                 "--identify-noise {noise}: expected a fraction of the RMS in [0, 1]"
             )));
         }
-        sandbox.view.ident.noise = *noise;
-        sandbox.view.ask(Action::Identify);
+        sandbox.identify.state.noise = *noise;
+        sandbox
+            .view
+            .ask(Action::Identify(crate::ui::action::IdentifyAction::Run));
         sandbox.update();
     }
     let unknown = crate::ui::open_sections(ctx, &sections);

@@ -1,22 +1,71 @@
-//! The Explore window's work: its maps computed on a worker thread from the
-//! nominal scene (the text with the true-beam keys taken out), recomputed
-//! when that scene or the box changes, and its picks applied as the
-//! true-beam keys (`beam.freq_error`, `beam.true_tip_mass`), so the run
-//! shows the picked beam ringing under the shaper designed for the nominal one.
+//! The Explore feature, as one unit (`app::feature`): its window's state,
+//! its maps computed on a worker thread from the nominal scene (the text
+//! with the true-beam keys taken out), recomputed when that scene or the
+//! box changes, and its picks applied as the true-beam keys
+//! (`beam.freq_error`, `beam.true_tip_mass`), so the run shows the picked
+//! beam ringing under the shaper designed for the nominal one.
 
 use std::sync::mpsc::{Receiver, channel};
 
+use super::feature::{Feature, Host, Request};
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, SceneDoc};
 use crate::sim::robustness::{FREQ_ERROR, MapAxis};
+use crate::ui::action::Action;
+use crate::ui::action::ExploreAction;
 use crate::ui::explore_panel::{ExploreMaps, ExplorePanel};
 
 /// The keys that make the run's beam differ from the designed-for one.
 const TRUTH_KEYS: [&str; 2] = ["beam.freq_error", "beam.true_tip_mass"];
 
+/// The Explore feature: the window's state and its computation.
+#[derive(Default)]
+pub struct Explore {
+    /// What the window shows and the user set.
+    pub panel: ExplorePanel,
+    /// The computation under way.
+    work: ExploreWork,
+}
+
+impl Feature for Explore {
+    type Action = ExploreAction;
+
+    fn act(&mut self, action: ExploreAction, _: &Host) -> Vec<Request> {
+        match action {
+            ExploreAction::Toggle => {
+                self.panel.open = !self.panel.open;
+                Vec::new()
+            }
+            ExploreAction::Pick(at) => {
+                let (edits, said) = pick_edits(&self.panel, at);
+                vec![Request::Edits { edits, said }]
+            }
+            ExploreAction::Use(kind) => vec![Request::Edits {
+                edits: vec![Edit::set("shaper.kind", format!("\"{kind}\""))],
+                said: format!("shaper applied: {kind}"),
+            }],
+        }
+    }
+
+    fn update(&mut self, host: &Host, block: bool) -> Vec<Request> {
+        self.work
+            .update(&mut self.panel, host.doc, host.scene, host.ctx, block);
+        Vec::new()
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Action>) {
+        crate::ui::explore_panel::explore_ui(ui, &mut self.panel, out);
+    }
+
+    fn refused(&mut self, why: String) -> Option<String> {
+        self.panel.error = Some(why);
+        None
+    }
+}
+
 /// A computation under way, and what the shown maps were computed for.
 #[derive(Default)]
-pub(super) struct ExploreWork {
+struct ExploreWork {
     /// The worker's answer, when one is under way.
     rx: Option<Receiver<Result<ExploreMaps, String>>>,
     /// The nominal text and box of the last computation started.
@@ -83,7 +132,7 @@ pub fn compute_maps(doc: &SceneDoc, p: &ExplorePanel) -> Result<ExploreMaps, Str
 /// The edits that make the picked point `[e, m]` (frequency error, tip mass
 /// kg) the run's true beam, and the status line that says so; the design
 /// point itself takes the true-beam keys out.
-pub(super) fn pick_edits(p: &ExplorePanel, [e, m]: [f64; 2]) -> (Vec<Edit>, String) {
+fn pick_edits(p: &ExplorePanel, [e, m]: [f64; 2]) -> (Vec<Edit>, String) {
     let design = p.maps.as_ref().map(|m| m.design);
     let edits: Vec<Edit> = if design == Some([e, m]) {
         TRUTH_KEYS.iter().map(|k| Edit::remove(k)).collect()
@@ -104,7 +153,7 @@ impl ExploreWork {
     /// The frame's work on the Explore window: the worker's answer taken
     /// (waited for when `block`), and a computation started when the
     /// nominal scene or the box changed.
-    pub(super) fn update(
+    fn update(
         &mut self,
         p: &mut ExplorePanel,
         doc: &SceneDoc,

@@ -25,7 +25,9 @@ use winit::window::{Window, WindowId};
 
 pub mod capture;
 pub mod explore;
+mod feature;
 mod identify;
+pub mod identify_feature;
 mod keys;
 mod options;
 mod panels;

@@ -48,27 +48,14 @@ pub enum Action {
     /// Simulate the true beam with its frequencies off the design's by this
     /// much (%), the shaper kept (the mistune slider).
     Mistune(f64),
-    /// Run the identification panel's virtual experiment.
-    Identify,
-    /// Open a measured record in the identification panel (a run of an
-    /// archive, or its first).
-    OpenRecord {
-        /// The file.
-        path: std::path::PathBuf,
-        /// The archive's run, or None for the first.
-        run: Option<String>,
-    },
+    /// The Identify panel's: its experiment, a record or clip opened
+    /// (also a file dropped on the window), a clip tracked, a mode used.
+    Identify(IdentifyAction),
     /// Run this experiment (tap, chirp, step) on the open challenge's
     /// hidden beam.
     ChallengeExperiment(String),
     /// Hand in the challenge panel's shaper.
     ChallengeSubmit,
-    /// Track the clip the Identify panel has open (its picks, calibration
-    /// and rate), then identify the track.
-    TrackVideo,
-    /// Design the scene's shaper at this frequency (Hz) and damping ratio
-    /// (an identification's first mode).
-    UseIdentified(f64, f64),
     /// Make the path canvas's path the scene's motion: a drawn stroke or
     /// waypoints (m) of this motion kind; no points, and the hub holds.
     CommitPath {
@@ -81,11 +68,8 @@ pub enum Action {
     Close(CloseAnswer),
     /// The compare variants changed: restart them and redo the table.
     CompareChanged,
-    /// Make this point of the Explore map (frequency error, tip mass kg)
-    /// the true beam; the design point itself puts the design beam back.
-    ExplorePick([f64; 2]),
-    /// Make this shaper kind the scene's (Explore's recommendation).
-    ExploreUse(String),
+    /// The Explore window's: open it, a map's point picked, a shaper run.
+    Explore(ExploreAction),
     /// The window writes this frame to a PNG (F12).
     Screenshot,
     /// The window starts or stops a GIF recording.
@@ -112,4 +96,34 @@ pub enum CloseAnswer {
     Discard,
     /// Stay.
     Cancel,
+}
+
+/// What the Explore window asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExploreAction {
+    /// Open the window, or close it.
+    Toggle,
+    /// A point of a map picked: make it the run's true beam (frequency
+    /// error, tip mass kg).
+    Pick([f64; 2]),
+    /// "run it" on a shaper of the table: make it the scene's shaper.
+    Use(String),
+}
+
+/// What the Identify panel asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum IdentifyAction {
+    /// Run the virtual experiment on the scene's beam.
+    Run,
+    /// Open a record (an archive's `run`, else its first) or a clip.
+    Open {
+        /// The file or folder.
+        path: std::path::PathBuf,
+        /// The archive's run to read.
+        run: Option<String>,
+    },
+    /// Track the clip shown.
+    Track,
+    /// Design the scene's shaper at this mode: f (Hz), ζ.
+    Use(f64, f64),
 }

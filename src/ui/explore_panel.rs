@@ -5,7 +5,7 @@
 //! recommendation over the map's box. Clicking the map asks for that true
 //! beam; the app computes the maps and applies the pick (no computation here).
 
-use super::action::Action;
+use super::action::{Action, ExploreAction};
 use crate::plot::heatmap::{CAP_PCT, colour, contour_segments};
 use crate::plot::round_ticks;
 use crate::sim::robustness::Recommendation;
@@ -179,7 +179,7 @@ fn contents_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Action>) {
         return;
     };
     let (pick, plot) = map_ui(ui, maps, z, p.tolerance_pct, p.truth);
-    out.extend(pick.map(Action::ExplorePick));
+    out.extend(pick.map(|at| Action::Explore(ExploreAction::Pick(at))));
     p.plot_at = Some((
         plot,
         [maps.x[0], maps.x[maps.x.len() - 1]],
@@ -456,10 +456,10 @@ fn recommendation_ui(ui: &mut egui::Ui, p: &mut ExplorePanel, out: &mut Vec<Acti
     if let Some(s) = show {
         p.shaper = s;
     }
-    out.extend(run.map(Action::ExploreUse));
+    out.extend(run.map(|kind| Action::Explore(ExploreAction::Use(kind))));
     ui.horizontal(|ui| {
         if ui.button("back to the design beam").clicked() {
-            out.push(Action::ExplorePick(maps.design));
+            out.push(Action::Explore(ExploreAction::Pick(maps.design)));
         }
     });
 }

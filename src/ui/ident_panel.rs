@@ -5,10 +5,10 @@
 //! or the frequency response with its fit, each mode's f, ζ, SNR and the
 //! methods that found it, and hand f₁, ζ₁ to the shaper (after a question
 //! when the identification is poor). The panel edits `IdentState` and asks
-//! (`Action::Identify`, `Action::OpenRecord`, `Action::UseIdentified`); the
-//! app runs both through the same `ident` code as `beamlab identify`.
+//! (`Action::Identify` with an `IdentifyAction`); the app's Identify
+//! feature runs both through the same workflow as `beamlab identify`.
 
-use super::action::Action;
+use super::action::{Action, IdentifyAction};
 use super::file_browser::{Browsed, FileBrowser};
 
 /// Which experiment the panel runs.
@@ -151,7 +151,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
         ui.add(egui::Slider::new(&mut state.noise, 0.0..=0.05).text("sensor noise (of RMS)"));
         if ui.button("Run experiment").clicked() {
             state.applied = None;
-            out.push(Action::Identify);
+            out.push(Action::Identify(IdentifyAction::Run));
         }
         ui.separator();
         record_ui(ui, state, out);
@@ -238,7 +238,7 @@ fn use_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
         ));
         ui.horizontal(|ui| {
             if ui.button("Use anyway").clicked() {
-                out.push(Action::UseIdentified(f, z));
+                out.push(Action::Identify(IdentifyAction::Use(f, z)));
                 state.confirm_use = None;
             }
             if ui.button("Cancel").clicked() {
@@ -252,7 +252,7 @@ fn use_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
         if o.poor.is_some() {
             state.confirm_use = Some(pick);
         } else {
-            out.push(Action::UseIdentified(pick.0, pick.1));
+            out.push(Action::Identify(IdentifyAction::Use(pick.0, pick.1)));
         }
     }
 }
@@ -281,10 +281,10 @@ fn record_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
         );
         let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
         if (ui.button("Open").clicked() || enter) && !state.record_path.trim().is_empty() {
-            out.push(Action::OpenRecord {
+            out.push(Action::Identify(IdentifyAction::Open {
                 path: state.record_path.trim().into(),
                 run: None,
-            });
+            }));
         }
     });
     if state.runs.len() > 1 {
@@ -294,10 +294,10 @@ fn record_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
             .show_ui(ui, |ui| {
                 for r in &state.runs {
                     if ui.selectable_label(*r == shown, r).clicked() && *r != shown {
-                        out.push(Action::OpenRecord {
+                        out.push(Action::Identify(IdentifyAction::Open {
                             path: state.record_path.trim().into(),
                             run: Some(r.clone()),
-                        });
+                        }));
                     }
                 }
             });
@@ -309,7 +309,7 @@ fn record_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
             Browsed::Picked(path) => {
                 state.record_path = path.display().to_string();
                 state.browser = None;
-                out.push(Action::OpenRecord { path, run: None });
+                out.push(Action::Identify(IdentifyAction::Open { path, run: None }));
             }
         }
     }

@@ -53,14 +53,21 @@ pub use style::{ERROR_COLOR, OK_COLOR, SIDE_PANEL_WIDTH, SMALLEST_TEXT, WARN_COL
 pub use view_state::ViewState;
 
 /// The left side panel: picture and run controls.
-pub fn side_panel_ui(root: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
+/// The app's features draw their sections where `features` is called,
+/// after compare and before the status lines.
+pub fn side_panel_ui(
+    root: &mut egui::Ui,
+    state: &mut ViewState,
+    scene_name: &str,
+    features: &mut dyn FnMut(&mut egui::Ui, &mut Vec<Action>),
+) {
     egui::Panel::left("controls")
         .resizable(false)
         .exact_size(SIDE_PANEL_WIDTH)
         .show(root, |ui| {
             egui::ScrollArea::vertical()
                 .auto_shrink([false, false])
-                .show(ui, |ui| side_contents_ui(ui, state, scene_name));
+                .show(ui, |ui| side_contents_ui(ui, state, scene_name, features));
         });
 }
 
@@ -99,7 +106,12 @@ pub fn close_prompt_ui(ctx: &egui::Context, state: &mut ViewState) {
 /// warnings, then the shaper (beamlab's subject: its curve in sight at
 /// start in an 800-point window), the run's and the picture's controls,
 /// the beam, hub and motion, compare, identify, the status lines.
-fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
+fn side_contents_ui(
+    ui: &mut egui::Ui,
+    state: &mut ViewState,
+    scene_name: &str,
+    features: &mut dyn FnMut(&mut egui::Ui, &mut Vec<Action>),
+) {
     // a challenge shows its own panel and nothing of the beam
     if let Some(c) = &mut state.challenge {
         challenge_panel::challenge_ui(ui, c, &mut state.actions);
@@ -119,7 +131,7 @@ fn side_contents_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) 
     hub_ui(ui, &mut state.scene, out);
     motion_ui(ui, &mut state.scene, out, &mut state.canvas.open);
     compare_ui(ui, &mut state.compare, out);
-    ident_ui(ui, &mut state.ident, out);
+    features(ui, out);
     ui.separator();
     for line in &state.status {
         ui.monospace(line);
@@ -265,7 +277,7 @@ fn playback_ui(ui: &mut egui::Ui, state: &mut ViewState) {
             )
             .clicked()
         {
-            state.explore.open = !state.explore.open;
+            state.ask(Action::Explore(action::ExploreAction::Toggle));
         }
     });
     ui.add(

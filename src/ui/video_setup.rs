@@ -235,7 +235,7 @@ pub fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
         None => {
             if ui.button("Track and identify").clicked() {
                 v.error = None;
-                out.push(Action::TrackVideo);
+                out.push(Action::Identify(super::action::IdentifyAction::Track));
             }
         }
     }

@@ -5,11 +5,10 @@ use super::action::Action;
 use super::canvas::Canvas;
 use super::compare_panel::ComparePanel;
 use super::fields::ScenePanel;
-use super::ident_panel::IdentState;
 use super::notice::Notice;
 use super::plots::PlotData;
 use super::shaper_panel::ShaperPanel;
-use super::{challenge_panel, explore_panel, lesson_card};
+use super::{challenge_panel, lesson_card};
 use crate::frame::ColorBy;
 
 /// What the side panel controls.
@@ -40,8 +39,6 @@ pub struct ViewState {
     pub color_by: ColorBy,
     /// Keep the camera on the hub.
     pub follow_hub: bool,
-    /// The identification panel.
-    pub ident: IdentState,
     /// A challenge open: its panel replaces every other.
     pub challenge: Option<challenge_panel::ChallengeView>,
     /// What the plots show.
@@ -68,8 +65,6 @@ pub struct ViewState {
     pub canvas: Canvas,
     /// The compare panel.
     pub compare: ComparePanel,
-    /// The Explore panel: robustness maps, a click sets the true beam.
-    pub explore: explore_panel::ExplorePanel,
     /// A message for the banner over the 3D view: a file not opened (a
     /// problem, kept until dismissed), a screenshot written (fades).
     pub notice: Option<Notice>,
@@ -109,7 +104,6 @@ impl ViewState {
             warnings: Vec::new(),
             color_by: ColorBy::Solid,
             follow_hub: false,
-            ident: IdentState::default(),
             challenge: None,
             plots: PlotData::new(),
             shaper: ShaperPanel::default(),
@@ -123,7 +117,6 @@ impl ViewState {
             scene: ScenePanel::default(),
             canvas: Canvas::default(),
             compare: ComparePanel::default(),
-            explore: Default::default(),
             notice: None,
             can_undo_scene: false,
             close_prompt: false,

@@ -13,13 +13,13 @@ fn a_click_on_the_map_runs_that_true_beam_under_the_nominal_design() {
     let before = h.state().sandbox.view.shaper.info.clone();
     let nominal_f1 = before.mode1_hz;
     {
-        let e = &mut h.state_mut().sandbox.view.explore;
+        let e = &mut h.state_mut().sandbox.explore.panel;
         e.grid = (11, 9);
         e.open = true;
     }
-    frames_until(&mut h, |a| a.sandbox.view.explore.maps.is_some());
+    frames_until(&mut h, |a| a.sandbox.explore.panel.maps.is_some());
     h.run_steps(2);
-    let e = &h.state().sandbox.view.explore;
+    let e = &h.state().sandbox.explore.panel;
     let maps = e.maps.as_ref().unwrap();
     assert_eq!(e.shaper, "zv", "the scene's shaper is mapped first");
     // the design point is a grid point: x = 0 (the middle), tip mass 0 (the
@@ -76,12 +76,14 @@ fn a_click_on_the_map_runs_that_true_beam_under_the_nominal_design() {
         (f1 / nominal_f1 - 1.0).abs() > 0.01,
         "the true beam's mode 1 moved: {f1} Hz against {nominal_f1} Hz"
     );
-    assert_eq!(app.sandbox.view.explore.truth, [app.scene().freq_error, m]);
+    assert_eq!(app.sandbox.explore.panel.truth, [app.scene().freq_error, m]);
     // back to the design beam: the true-beam keys are gone
     h.state_mut()
         .sandbox
         .view
-        .ask(beamlab::ui::action::Action::ExplorePick([0.0, 0.0]));
+        .ask(beamlab::ui::action::Action::Explore(
+            beamlab::ui::action::ExploreAction::Pick([0.0, 0.0]),
+        ));
     h.run_steps(2);
     let app = h.state();
     assert_eq!(app.scene().freq_error, 0.0);

@@ -555,8 +555,8 @@ fn run_experiment(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcom
     h.run_steps(3);
     h.state()
         .sandbox
-        .view
-        .ident
+        .identify
+        .state
         .outcome
         .clone()
         .expect("an outcome")
@@ -570,7 +570,7 @@ fn identify_says_what_it_found_and_what_it_set() {
         .click();
     h.run_steps(3);
     // a noise-free decay: no SNR figure that means nothing
-    h.state_mut().sandbox.view.ident.noise = 0.0;
+    h.state_mut().sandbox.identify.state.noise = 0.0;
     h.run_steps(2);
     let o = run_experiment(&mut h);
     assert!(o.error.is_none(), "{:?}", o.error);
@@ -581,7 +581,7 @@ fn identify_says_what_it_found_and_what_it_set() {
             .is_some()
     );
     // a chirp with 1 % noise: the candidates left out in one line, folded
-    h.state_mut().sandbox.view.ident.noise = 0.01;
+    h.state_mut().sandbox.identify.state.noise = 0.01;
     h.get_by_label("chirp 0.5–30 Hz").click();
     h.run_steps(2);
     let o = run_experiment(&mut h);

@@ -39,8 +39,8 @@ fn truth(name: &str, run: Option<&str>) -> (f64, f64) {
 fn outcome(h: &Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
     h.state()
         .sandbox
-        .view
-        .ident
+        .identify
+        .state
         .outcome
         .clone()
         .expect("an outcome")
@@ -124,10 +124,12 @@ fn an_archive_offers_its_runs_and_a_bad_file_is_said_not_panicked() {
     h.state_mut()
         .sandbox
         .view
-        .ask(beamlab::ui::action::Action::OpenRecord {
-            path: path.clone(),
-            run: Some("tap_y".into()),
-        });
+        .ask(beamlab::ui::action::Action::Identify(
+            beamlab::ui::action::IdentifyAction::Open {
+                path: path.clone(),
+                run: Some("tap_y".into()),
+            },
+        ));
     h.run_steps(4);
     let o = outcome(&h);
     assert_eq!(o.source, "shaketune-runs.stdata, run \"tap_y\"");
@@ -136,7 +138,7 @@ fn an_archive_offers_its_runs_and_a_bad_file_is_said_not_panicked() {
         (m.freq_hz, m.damping_ratio),
         truth("shaketune-runs.stdata", Some("tap_y"))
     ));
-    assert_eq!(h.state().sandbox.view.ident.runs, ["tap_x", "tap_y"]);
+    assert_eq!(h.state().sandbox.identify.state.runs, ["tap_x", "tap_y"]);
     assert!(h.query_by_label("run of the archive").is_some());
     // a file that is no record: the reason in the panel
     let bad = std::env::temp_dir().join(format!("beamlab-ui-bad-{}.csv", std::process::id()));

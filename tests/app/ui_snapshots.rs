@@ -170,7 +170,10 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
     h.run();
     assert_eq!(
         h.state().1,
-        [Action::UseIdentified(m1.freq_hz, m1.damping_ratio)],
+        [Action::Identify(beamlab::ui::action::IdentifyAction::Use(
+            m1.freq_hz,
+            m1.damping_ratio
+        ))],
         "a good identification is used at once"
     );
     h.remove_cursor();
@@ -203,7 +206,10 @@ fn ident_panel_shows_the_values_in_use_and_asks_before_a_poor_result() {
     h.run();
     assert_eq!(
         h.state().1,
-        [Action::UseIdentified(m1.freq_hz, m1.damping_ratio)]
+        [Action::Identify(beamlab::ui::action::IdentifyAction::Use(
+            m1.freq_hz,
+            m1.damping_ratio
+        ))]
     );
 }
 

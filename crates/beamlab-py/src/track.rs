@@ -12,7 +12,7 @@ use pyo3::types::PyDict;
 use beamlab_core::track::{Track as CoreTrack, TrackOptions, track_path};
 use beamlab_core::workflow::track::{Words, options};
 
-use crate::convert::{bad_setting, err, to_py};
+use crate::convert::{bad_setting, refused, to_py};
 
 /// A Python callable told `(done, total)` as a long call goes on, from
 /// whichever thread computes; what it raises is kept and raised when the
@@ -205,7 +205,7 @@ fn track(
     let progress = Progress::new(progress);
     let track = py
         .detach(|| track_path(&path, &opts, &mut |d, t| progress.tell(d, t)))
-        .map_err(err)?;
+        .map_err(|e| refused(&e))?;
     progress.raised()?;
     Ok(Track { track })
 }

@@ -112,7 +112,10 @@ def test_refusals_are_the_cores_words_naming_the_keyword(tmp_path: Path) -> None
     said = cli_fails("identify", str(bad))
     with pytest.raises(beamlab.BeamlabError) as e:
         beamlab.identify_file(bad)
-    assert str(e.value) in said
+    # the same words, the fix's setting named as each names it
+    problem, fix = str(e.value).rsplit(": ", 1)
+    assert problem in said and fix == "output=COL", (str(e.value), said)
+    assert said.strip().endswith(": --output COL"), said
     assert isinstance(e.value, ValueError)
 
 

@@ -107,5 +107,5 @@ def test_track_refusals(clip: Path) -> None:
         beamlab.track(clip, fps=FPS, roi="1,2")
     with pytest.raises(beamlab.BeamlabError, match=r"^hub_marker left: expected auto, none"):
         beamlab.track(clip, fps=FPS, hub_marker="left")
-    with pytest.raises(beamlab.BeamlabError, match="fps"):
+    with pytest.raises(beamlab.BeamlabError, match="capture rate: fps=FPS$"):
         beamlab.track(clip)

@@ -6,20 +6,21 @@
 mod challenge_ops;
 mod challenge_session;
 mod compare;
+mod features;
 mod playback;
 mod scene_ops;
-mod video_ops;
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use crate::app::feature::{Feature, Host};
 use crate::frame::scene_camera;
 use crate::render::Camera;
 use crate::scene::Scene;
-use crate::scene::edit::{Edit, SceneDoc};
+use crate::scene::edit::SceneDoc;
 use crate::sim::Analysis;
 use crate::sim::thread::Snapshot;
-use crate::ui::action::Action;
+use crate::ui::action::{Action, IdentifyAction};
 use crate::ui::view3d::JogInput;
 use crate::ui::{ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
 
@@ -68,10 +69,10 @@ pub struct Sandbox {
     lesson: Option<crate::scene::lesson::Lesson>,
     /// The 3D view: where it is on screen, its texture and overlay text.
     pub view3d: crate::ui::view3d::View3d,
-    /// The Explore window's computation.
-    pub(super) explore_work: super::explore::ExploreWork,
-    /// A clip being tracked for the Identify panel.
-    pub(super) video_job: Option<super::video::VideoJob>,
+    /// The Explore feature: its window and its maps' computation.
+    pub explore: super::explore::Explore,
+    /// The Identify feature: its panel, and a clip being tracked.
+    pub identify: super::identify_feature::Identify,
     /// A challenge open: its hidden beam runs, its panel shows.
     pub(super) challenge: Option<challenge_session::ChallengeSession>,
     /// Where presentation mode's readouts (and the curve a lesson step
@@ -114,8 +115,8 @@ impl Sandbox {
             labels: Vec::new(),
             lesson: None,
             view3d: Default::default(),
-            explore_work: Default::default(),
-            video_job: None,
+            explore: Default::default(),
+            identify: Default::default(),
             challenge: None,
             readout_rect: None,
             card_rect: None,
@@ -254,8 +255,7 @@ impl Sandbox {
     /// physics told, this frame's snapshots taken, the status lines written.
     pub fn update(&mut self) {
         self.apply_actions();
-        self.explore(false);
-        self.poll_video();
+        self.update_features(false);
         let target = self.view.canvas.jog_target.or(self.view_jog);
         self.jog(target);
         self.take_snapshots();
@@ -316,22 +316,20 @@ impl Sandbox {
                 Action::ShaperEdited => self.shaper_edited(),
                 Action::ApplyShaper => self.apply_shaper(),
                 Action::Mistune(pct) => self.mistune(pct),
-                Action::Identify => self.identify(&scene),
-                Action::OpenRecord { path, run } => self.open_record(&path, run.as_deref()),
-                Action::TrackVideo => self.track_video(),
+                Action::Identify(a) => {
+                    let host = Host::of(&self.session, &self.ctx);
+                    let asked = self.identify.act(a, &host);
+                    self.fulfil(asked, |s| &mut s.identify);
+                }
                 Action::ChallengeExperiment(kind) => self.challenge_experiment(&kind),
                 Action::ChallengeSubmit => self.challenge_submit(),
-                Action::UseIdentified(f, z) => self.use_identified(f, z),
                 Action::CommitPath { kind, points_m } => self.commit_path(&kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),
                 Action::CompareChanged => self.restart(),
-                Action::ExplorePick(at) => {
-                    let asked = super::explore::pick_edits(&self.view.explore, at);
-                    self.explore_edits(asked);
-                }
-                Action::ExploreUse(kind) => {
-                    let edits = vec![Edit::set("shaper.kind", format!("\"{kind}\""))];
-                    self.explore_edits((edits, format!("shaper applied: {kind}")));
+                Action::Explore(a) => {
+                    let host = Host::of(&self.session, &self.ctx);
+                    let asked = self.explore.act(a, &host);
+                    self.fulfil(asked, |s| &mut s.explore);
                 }
                 // the window's: one of each is enough (without a window
                 // nobody takes them)
@@ -395,14 +393,15 @@ impl Sandbox {
             self.readout_rect = Some(left);
         } else if view.challenge.is_some() {
             // a challenge: its panel, and nothing that shows the beam's numbers
-            side_panel_ui(ui, view, scene_name);
+            side_panel_ui(ui, view, scene_name, &mut |_, _| {});
         } else {
-            side_panel_ui(ui, view, scene_name);
+            let identify = &mut self.identify;
+            side_panel_ui(ui, view, scene_name, &mut |ui, out| identify.ui(ui, out));
             if let Some(t) = plots_ui(ui, &mut view.plots) {
                 view.ask(Action::Seek(t));
             }
             canvas_ui(&ctx, &mut view.canvas, &mut view.actions);
-            crate::ui::explore_panel::explore_ui(ui, &mut view.explore, &mut view.actions);
+            self.explore.ui(ui, &mut view.actions);
         }
         if !view.present && view.challenge.is_none() {
             crate::ui::present::readout_box_ui(&ctx, self.view3d.rect, &readouts, &view.warnings);
@@ -455,7 +454,8 @@ impl Sandbox {
                     self.view.ask(Action::Open(path))
                 }
                 InputKind::Record | InputKind::Spectrum | InputKind::Video | InputKind::Frames => {
-                    self.view.ask(Action::OpenRecord { path, run: None })
+                    self.view
+                        .ask(Action::Identify(IdentifyAction::Open { path, run: None }))
                 }
             }
         }

@@ -3,7 +3,6 @@
 //! installed; what the shaper, identify and Explore panels ask for (each
 //! an `Action`, dispatched by `Sandbox::apply_actions`).
 
-use crate::app::run_ident;
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, EditError, SceneDoc};
 use crate::ui::lesson_card::LessonRequest;
@@ -91,32 +90,11 @@ impl Sandbox {
         }
     }
 
-    /// Keeps the Explore window's maps current.
-    pub(super) fn explore(&mut self, block: bool) {
-        let scene = self.session.scene().clone();
-        self.explore_work.update(
-            &mut self.view.explore,
-            self.session.doc(),
-            &scene,
-            &self.ctx,
-            block,
-        );
-    }
-
-    /// Applies an Explore pick or its "run it": the edits, and the status
-    /// line that says so (a refusal shows in the window).
-    pub(super) fn explore_edits(&mut self, (edits, status): (Vec<Edit>, String)) {
-        match self.apply_edits(&edits) {
-            Ok(()) => self.say(status),
-            Err(e) => self.view.explore.error = Some(e.to_string()),
-        }
-    }
-
     /// Opens the Explore window and waits for its maps (a headless capture:
     /// the picture shows them, whatever the machine's speed).
     pub fn explore_now(&mut self) {
-        self.view.explore.open = true;
-        self.explore(true);
+        self.explore.panel.open = true;
+        self.update_features(true);
     }
 
     /// The mistune slider: the true beam's frequencies `pct` % off the
@@ -159,11 +137,6 @@ impl Sandbox {
         }
     }
 
-    /// Runs the identification panel's experiment.
-    pub(super) fn identify(&mut self, scene: &Scene) {
-        self.view.ident.outcome = Some(run_ident(scene, &self.view.ident));
-    }
-
     /// Writes a text the panels made (a firmware export) to `path`, and
     /// says where, or why not.
     pub(super) fn save_text(&mut self, path: &std::path::Path, text: &str) {
@@ -171,48 +144,6 @@ impl Sandbox {
             Ok(()) => crate::ui::Notice::ok(format!("written: {}", path.display())),
             Err(e) => crate::ui::Notice::problem(format!("{} not written: {e}", path.display())),
         });
-    }
-
-    /// Opens a measured record in the identification panel (the archive's
-    /// `run`, else its first) and identifies it.
-    pub(super) fn open_record(&mut self, path: &std::path::Path, run: Option<&str>) {
-        use crate::workflow::input::{InputKind, kind_of};
-        if matches!(kind_of(path), InputKind::Video | InputKind::Frames) {
-            return self.open_video(path);
-        }
-        let (outcome, runs) = crate::app::run_record(path, run);
-        let ident = &mut self.view.ident;
-        ident.video = None;
-        ident.applied = None;
-        ident.confirm_use = None;
-        ident.record_path = path.display().to_string();
-        ident.run = run.map(str::to_string).or_else(|| runs.first().cloned());
-        ident.runs = runs;
-        ident.outcome = Some(outcome);
-        // the panel shows it, wherever the file came from (a drop)
-        self.view.open_once.push("identify".into());
-    }
-
-    /// Designs the scene's shaper at an identification's f (Hz) and ζ.
-    pub(super) fn use_identified(&mut self, f: f64, z: f64) {
-        let kind = self
-            .scene()
-            .shaper
-            .kind
-            .as_ref()
-            .map(|k| k.name())
-            .unwrap_or_else(|| "zv".into());
-        let edits = Edit::shaper_for_mode(&kind, f, z);
-        let applied = format!("the {kind} shaper is now designed at {f:.4} Hz, ζ = {z:.5}");
-        match self.apply_edits(&edits) {
-            // said beside the button (apply_edits has rebuilt the status lines)
-            Ok(()) => self.view.ident.applied = Some(applied),
-            Err(e) => {
-                self.view.notice = Some(crate::ui::Notice::problem(format!(
-                    "shaper not changed: {e}"
-                )))
-            }
-        }
     }
 
     /// Makes `s` (the text of `doc`, read from `path`) the scene: a fresh

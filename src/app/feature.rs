@@ -1,0 +1,83 @@
+//! What a feature of the sandbox is, so that each lives in one module: its
+//! state (the panel's and any work on a thread), the actions its panel
+//! asks for (one enum, one `ui::action::Action` variant that carries it),
+//! its panel, and what it asks of the sandbox in return (`Request`), which
+//! the sandbox fulfils in one place. A feature sees the scene through a
+//! `Host` and never reaches into the sandbox's fields, so adding one is its
+//! own module, a field of `Sandbox` and one line in each of the sandbox's
+//! three loops (actions, the frame's update, the panels); CODE_STYLE.md
+//! says how.
+
+use crate::scene::Scene;
+use crate::scene::edit::{Edit, SceneDoc};
+use crate::ui::action::Action;
+
+/// What a feature sees of the sandbox it lives in: the scene's document
+/// (its text), the resolved scene, and egui's context for a worker thread
+/// to ask for a repaint when its answer is in.
+pub(crate) struct Host<'a> {
+    /// The scene's document, as the user's text.
+    pub doc: &'a SceneDoc,
+    /// The resolved scene.
+    pub scene: &'a Scene,
+    /// egui's context (`request_repaint` from a worker thread).
+    pub ctx: &'a egui::Context,
+}
+
+impl<'a> Host<'a> {
+    /// What a feature sees of the sandbox: the session's scene text and
+    /// resolved scene, and egui's context (the sandbox's fields themselves,
+    /// so that a feature, another of its fields, can be borrowed beside
+    /// them).
+    pub(crate) fn of(session: &'a crate::app::session::Session, ctx: &'a egui::Context) -> Self {
+        Self {
+            doc: session.doc(),
+            scene: session.scene(),
+            ctx,
+        }
+    }
+}
+
+/// What a feature asks the sandbox to do.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Request {
+    /// Apply these scene edits as one undoable step; on success say
+    /// `said` in the status line, on a refusal hand it back to the feature
+    /// (`Feature::refused`) for its panel to show.
+    Edits {
+        /// The edits.
+        edits: Vec<Edit>,
+        /// What is said once they are applied (`Feature::done` says
+        /// where).
+        said: String,
+    },
+    /// Open this side-panel section at the next frame.
+    OpenSection(&'static str),
+}
+
+/// A feature of the sandbox.
+pub(crate) trait Feature {
+    /// The actions its panel asks for.
+    type Action;
+
+    /// Handles one of its actions.
+    fn act(&mut self, action: Self::Action, host: &Host) -> Vec<Request>;
+
+    /// The frame's work, before the panels are drawn: a worker's answer
+    /// taken, work started where the scene changed (waited for when
+    /// `block`, as a headless capture needs).
+    fn update(&mut self, host: &Host, block: bool) -> Vec<Request>;
+
+    /// Its panel, asking for actions in `out`.
+    fn ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Action>);
+
+    /// Its edits were applied: `said` is said in its panel, or returned
+    /// for the status line.
+    fn done(&mut self, said: String) -> Option<String> {
+        Some(said)
+    }
+
+    /// Its edits were refused: `why` is said in its panel, or returned for
+    /// the banner over the 3D view.
+    fn refused(&mut self, why: String) -> Option<String>;
+}

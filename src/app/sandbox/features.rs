@@ -1,0 +1,45 @@
+//! The sandbox's side of its features (`app::feature`): what each sees of
+//! it (`host`), the frame's work of each, and what they ask for, fulfilled
+//! here in one place. A new feature adds its line to `update_features` and
+//! to the panels and actions in `mod.rs`.
+
+use super::Sandbox;
+use crate::app::feature::{Feature, Host, Request};
+
+impl Sandbox {
+    /// Each feature's work for the frame (waited for when `block`), and
+    /// what it asks for.
+    pub(super) fn update_features(&mut self, block: bool) {
+        let host = Host::of(&self.session, &self.ctx);
+        let explore = self.explore.update(&host, block);
+        let identify = self.identify.update(&host, block);
+        self.fulfil(explore, |s| &mut s.explore);
+        self.fulfil(identify, |s| &mut s.identify);
+    }
+
+    /// Does what a feature asked, in order; a refusal goes back to the
+    /// feature `feature` picks out of the sandbox, for its panel to show.
+    pub(super) fn fulfil<F: Feature>(
+        &mut self,
+        asked: Vec<Request>,
+        feature: impl Fn(&mut Self) -> &mut F,
+    ) {
+        for request in asked {
+            match request {
+                Request::Edits { edits, said } => match self.apply_edits(&edits) {
+                    Ok(()) => {
+                        if let Some(said) = feature(self).done(said) {
+                            self.say(said);
+                        }
+                    }
+                    Err(e) => {
+                        if let Some(why) = feature(self).refused(e.to_string()) {
+                            self.view.notice = Some(crate::ui::Notice::problem(why));
+                        }
+                    }
+                },
+                Request::OpenSection(id) => self.view.open_once.push(id.into()),
+            }
+        }
+    }
+}
