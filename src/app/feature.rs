@@ -20,6 +20,9 @@ pub(crate) struct Host<'a> {
     pub doc: &'a SceneDoc,
     /// The resolved scene.
     pub scene: &'a Scene,
+    /// The scene's analysis: its modes, and the shaper in use as designed
+    /// (its design points and impulses).
+    pub analysis: &'a crate::sim::Analysis,
     /// egui's context (`request_repaint` from a worker thread).
     pub ctx: &'a egui::Context,
 }
@@ -33,6 +36,7 @@ impl<'a> Host<'a> {
         Self {
             doc: session.doc(),
             scene: session.scene(),
+            analysis: session.analysis(),
             ctx,
         }
     }
@@ -53,6 +57,13 @@ pub(crate) enum Request {
     },
     /// Open this side-panel section at the next frame.
     OpenSection(&'static str),
+    /// Write `text` to the file `path`, and say where, or why not.
+    WriteText {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Its text.
+        text: String,
+    },
 }
 
 /// A feature of the sandbox.

@@ -25,6 +25,7 @@ use winit::window::{Window, WindowId};
 
 pub mod capture;
 pub mod explore;
+pub mod export;
 mod feature;
 mod identify;
 pub mod identify_feature;

@@ -32,13 +32,8 @@ pub enum Action {
     /// Save the scene to this file (an existing other file is only
     /// replaced once the user said so).
     Save(PathBuf),
-    /// Write this text to a file (the shaper's firmware export).
-    SaveText {
-        /// The file.
-        path: PathBuf,
-        /// What to write.
-        text: String,
-    },
+    /// The firmware export window's: open it, save its text.
+    Export(ExportAction),
     /// Open a lesson, go to one of its steps, or leave it.
     Lesson(LessonRequest),
     /// The shaper panel's settings changed: redo its diagram and curves.
@@ -108,6 +103,20 @@ pub enum ExploreAction {
     Pick([f64; 2]),
     /// "run it" on a shaper of the table: make it the scene's shaper.
     Use(String),
+}
+
+/// What the firmware export window asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExportAction {
+    /// Open the window (it closes itself).
+    Open,
+    /// Write this text (the export as shown) to a file.
+    Save {
+        /// The file.
+        path: PathBuf,
+        /// What to write.
+        text: String,
+    },
 }
 
 /// What the Identify panel asks for.

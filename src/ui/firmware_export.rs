@@ -1,5 +1,5 @@
-//! "Export to firmware…" beside the shaper panel's Apply: the shaper in use, in a
-//! printer firmware's words (`shaping::export`: Klipper, RepRapFirmware,
+//! "Export to firmware…" beside the shaper panel's Apply: the shaper the
+//! run uses (the app's export feature hands it over), in a printer firmware's words (`shaping::export`: Klipper, RepRapFirmware,
 //! Marlin, or JSON), shown as it will be pasted, copied to the clipboard
 //! or saved to a file. A shaper the firmware cannot express shows the
 //! refusal, with the nearest it can and what that costs.
@@ -7,7 +7,7 @@
 use crate::shaping::Impulse;
 use crate::shaping::export::{Shaper, Target, export};
 
-use super::action::Action;
+use super::action::{Action, ExportAction};
 
 /// The targets, as the menu names them.
 pub const TARGETS: [(&str, Target); 4] = [
@@ -64,13 +64,15 @@ pub fn export_text(input: &ExportInput, target: usize) -> Result<String, String>
 }
 
 /// The button that opens the window.
-pub fn export_button_ui(ui: &mut egui::Ui, e: &mut FirmwareExport) {
+pub fn export_button_ui(ui: &mut egui::Ui, out: &mut Vec<Action>) {
     if ui
-        .selectable_label(e.open, "Export to firmware…")
-        .on_hover_text("The shaper in use as Klipper, RepRapFirmware or Marlin settings, or JSON")
+        .button("Export to firmware…")
+        .on_hover_text(
+            "The shaper the run uses as Klipper, RepRapFirmware or Marlin settings, or JSON",
+        )
         .clicked()
     {
-        e.open = !e.open;
+        out.push(Action::Export(ExportAction::Open));
     }
 }
 
@@ -79,7 +81,7 @@ pub fn export_button_ui(ui: &mut egui::Ui, e: &mut FirmwareExport) {
 pub fn export_window_ui(
     ctx: &egui::Context,
     e: &mut FirmwareExport,
-    input: Option<ExportInput>,
+    input: Option<&ExportInput>,
     out: &mut Vec<Action>,
 ) {
     if !e.open {
@@ -98,7 +100,7 @@ pub fn export_window_ui(
                     ui.selectable_value(&mut e.target, k, *name);
                 }
             });
-            let text = match &input {
+            let text = match input {
                 Some(i) => export_text(i, e.target),
                 None => Err("no shaper in use: choose one in the Shaper panel".into()),
             };
@@ -121,10 +123,10 @@ pub fn export_window_ui(
                                 .desired_width((ui.available_width() - 100.0).max(80.0)),
                         );
                         if ui.button("Save to file").clicked() && !e.path.trim().is_empty() {
-                            out.push(Action::SaveText {
+                            out.push(Action::Export(ExportAction::Save {
                                 path: e.path.trim().into(),
                                 text,
-                            });
+                            }));
                         }
                     });
                 }

@@ -116,8 +116,6 @@ pub struct ShaperPanel {
     pub enlarged: bool,
     /// Where the side panel's sensitivity curve was drawn last (points).
     pub curve_rect: Option<egui::Rect>,
-    /// "Export to firmware": the target and the file.
-    pub export: super::firmware_export::FirmwareExport,
 }
 
 impl Default for ShaperPanel {
@@ -139,7 +137,6 @@ impl Default for ShaperPanel {
             hover: None,
             enlarged: false,
             curve_rect: None,
-            export: Default::default(),
         }
     }
 }
@@ -240,7 +237,7 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             {
                 out.push(Action::ApplyShaper);
             }
-            super::firmware_export::export_button_ui(ui, &mut s.export);
+            super::firmware_export::export_button_ui(ui, out);
             if s.pending {
                 ui.colored_label(super::style::WARN_COLOR, "edited, not applied");
             }
@@ -264,31 +261,6 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             out.push(Action::Mistune(s.mistune_pct));
         }
     });
-}
-
-/// The shaper in use, for the export window (None without one).
-pub fn export_input(s: &ShaperPanel) -> Option<super::firmware_export::ExportInput> {
-    if s.kind == "none" || s.info.error.is_some() {
-        return None;
-    }
-    let (freq_hz, damping_ratio) = s.info.design.first()?.points.first().copied()?;
-    Some(super::firmware_export::ExportInput {
-        kind: s.kind.clone(),
-        freq_hz,
-        damping_ratio,
-        impulses: s
-            .info
-            .impulses
-            .iter()
-            .map(|&(t_s, amplitude)| crate::shaping::Impulse { t_s, amplitude })
-            .collect(),
-    })
-}
-
-/// The export window for the shaper in use, while its button is on.
-pub fn export_window_ui(ctx: &egui::Context, s: &mut ShaperPanel, out: &mut Vec<Action>) {
-    let input = export_input(s);
-    super::firmware_export::export_window_ui(ctx, &mut s.export, input, out);
 }
 
 /// The sensitivity curve large, in a window of its own, while the panel's
@@ -347,7 +319,6 @@ pub fn settings(s: &ShaperPanel) -> ShaperPanel {
         hover: None,
         enlarged: false,
         curve_rect: None,
-        export: Default::default(),
         ..s.clone()
     }
 }

@@ -164,11 +164,13 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
     let mut h = harness("seed-zv-shaped.toml");
     h.run_steps(3);
     h.get_by_label("Export to firmware…").click();
-    h.run_steps(2);
+    // a frame for the sandbox to take the request, one for the window's
+    // sizing pass, one to show it
+    h.run_steps(3);
     let text_for = |h: &Harness<'static, TestApp>| {
-        let s = &h.state().sandbox.view.shaper;
-        let input = beamlab::ui::shaper_panel::export_input(s).expect("a shaper in use");
-        beamlab::ui::firmware_export::export_text(&input, s.export.target).unwrap()
+        let e = &h.state().sandbox.export;
+        let input = e.input().expect("a shaper in use");
+        beamlab::ui::firmware_export::export_text(input, e.state.target).unwrap()
     };
     let text = text_for(&h);
     let (f, z) = h.state().sandbox.view.shaper.info.design[0].points[0];
@@ -207,7 +209,7 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
         .any(|c| matches!(c, egui::OutputCommand::CopyText(t) if *t == text));
     assert!(copied, "copied to the clipboard");
     let path = std::env::temp_dir().join(format!("beamlab-export-{}.g", std::process::id()));
-    h.state_mut().sandbox.view.shaper.export.path = path.display().to_string();
+    h.state_mut().sandbox.export.state.path = path.display().to_string();
     h.run_steps(1);
     h.get_by_label("Save to file").click();
     h.run_steps(3);

@@ -13,8 +13,10 @@ impl Sandbox {
         let host = Host::of(&self.session, &self.ctx);
         let explore = self.explore.update(&host, block);
         let identify = self.identify.update(&host, block);
+        let export = self.export.update(&host, block);
         self.fulfil(explore, |s| &mut s.explore);
         self.fulfil(identify, |s| &mut s.identify);
+        self.fulfil(export, |s| &mut s.export);
     }
 
     /// Does what a feature asked, in order; a refusal goes back to the
@@ -39,6 +41,7 @@ impl Sandbox {
                     }
                 },
                 Request::OpenSection(id) => self.view.open_once.push(id.into()),
+                Request::WriteText { path, text } => self.save_text(&path, &text),
             }
         }
     }

@@ -73,6 +73,8 @@ pub struct Sandbox {
     pub explore: super::explore::Explore,
     /// The Identify feature: its panel, and a clip being tracked.
     pub identify: super::identify_feature::Identify,
+    /// The firmware export: its window, and the shaper the run uses.
+    pub export: super::export::Export,
     /// A challenge open: its hidden beam runs, its panel shows.
     pub(super) challenge: Option<challenge_session::ChallengeSession>,
     /// Where presentation mode's readouts (and the curve a lesson step
@@ -117,6 +119,7 @@ impl Sandbox {
             view3d: Default::default(),
             explore: Default::default(),
             identify: Default::default(),
+            export: Default::default(),
             challenge: None,
             readout_rect: None,
             card_rect: None,
@@ -311,7 +314,11 @@ impl Sandbox {
                 Action::Camera(p) => self.frame_camera(p),
                 Action::Edit(edits) => self.panel_edits(&edits),
                 Action::Save(path) => self.save(path),
-                Action::SaveText { path, text } => self.save_text(&path, &text),
+                Action::Export(a) => {
+                    let host = Host::of(&self.session, &self.ctx);
+                    let asked = self.export.act(a, &host);
+                    self.fulfil(asked, |s| &mut s.export);
+                }
                 Action::Lesson(request) => self.lesson(request),
                 Action::ShaperEdited => self.shaper_edited(),
                 Action::ApplyShaper => self.apply_shaper(),
@@ -406,7 +413,7 @@ impl Sandbox {
         if !view.present && view.challenge.is_none() {
             crate::ui::present::readout_box_ui(&ctx, self.view3d.rect, &readouts, &view.warnings);
             crate::ui::shaper_panel::sensitivity_window_ui(&ctx, &mut view.shaper);
-            crate::ui::shaper_panel::export_window_ui(&ctx, &mut view.shaper, &mut view.actions);
+            self.export.ui(ui, &mut view.actions);
         }
         self.card_rect = crate::ui::lesson_card::lesson_card_ui(
             &ctx,
