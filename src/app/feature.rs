@@ -91,4 +91,8 @@ pub(crate) trait Feature {
     /// Its edits were refused: `why` is said in its panel, or returned for
     /// the banner over the 3D view.
     fn refused(&mut self, why: String) -> Option<String>;
+
+    /// Another scene, lesson or challenge was opened (not a lesson's next
+    /// step): what it showed of the last one goes.
+    fn scene_opened(&mut self) {}
 }

@@ -80,6 +80,19 @@ impl Feature for Identify {
     fn refused(&mut self, why: String) -> Option<String> {
         Some(format!("shaper not changed: {why}"))
     }
+
+    /// The last scene's identification and "now designed at" go; the
+    /// experiment's settings and the chooser's folder stay.
+    fn scene_opened(&mut self) {
+        let s = &mut self.state;
+        s.outcome = None;
+        s.applied = None;
+        s.confirm_use = None;
+        s.video = None;
+        s.runs.clear();
+        s.run = None;
+        self.video_job = None;
+    }
 }
 
 impl Identify {

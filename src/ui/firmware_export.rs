@@ -9,12 +9,13 @@ use crate::shaping::export::{Shaper, Target, export};
 
 use super::action::{Action, ExportAction};
 
-/// The targets, as the menu names them.
-pub const TARGETS: [(&str, Target); 4] = [
-    ("Klipper", Target::Klipper),
-    ("RepRapFirmware", Target::Rrf),
-    ("Marlin", Target::Marlin),
-    ("JSON", Target::Json),
+/// The targets, as the menu names them, each with the file "Save to file"
+/// offers (so one target's save never overwrites another's).
+pub const TARGETS: [(&str, Target, &str); 4] = [
+    ("Klipper", Target::Klipper, "shaper.cfg"),
+    ("RepRapFirmware", Target::Rrf, "shaper.g"),
+    ("Marlin", Target::Marlin, "shaper.gcode"),
+    ("JSON", Target::Json, "shaper.json"),
 ];
 
 /// The export's settings.
@@ -33,7 +34,7 @@ impl Default for FirmwareExport {
         Self {
             open: false,
             target: 0,
-            path: "shaper.cfg".into(),
+            path: TARGETS[0].2.into(),
         }
     }
 }
@@ -96,10 +97,21 @@ pub fn export_window_ui(
         .default_width(420.0)
         .show(ctx, |ui| {
             ui.horizontal(|ui| {
-                for (k, (name, _)) in TARGETS.iter().enumerate() {
-                    ui.selectable_value(&mut e.target, k, *name);
+                for (k, (name, _, file)) in TARGETS.iter().enumerate() {
+                    if ui.selectable_value(&mut e.target, k, *name).clicked()
+                        && TARGETS.iter().any(|t| t.2 == e.path.trim())
+                    {
+                        // the file follows the target, unless the user named one
+                        e.path = (*file).into();
+                    }
                 }
             });
+            if let Some(i) = input {
+                ui.weak(format!(
+                    "the shaper the run uses: {} at {:.2} Hz, ζ = {:.4}",
+                    i.kind, i.freq_hz, i.damping_ratio
+                ));
+            }
             let text = match input {
                 Some(i) => export_text(i, e.target),
                 None => Err("no shaper in use: choose one in the Shaper panel".into()),

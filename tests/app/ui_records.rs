@@ -189,6 +189,8 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
     // RepRapFirmware has no zv family: the custom list, read back here
     h.get_by_label("RepRapFirmware").click();
     h.run_steps(2);
+    // its own file, so it does not overwrite the Klipper one
+    assert_eq!(h.state().sandbox.export.state.path, "shaper.g");
     let text = text_for(&h);
     assert!(text.starts_with("M593 P\"custom\" H"), "{text}");
     let h_value: f64 = text.split_whitespace().nth(2).unwrap()[1..]
@@ -215,4 +217,41 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
     h.run_steps(3);
     assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
     std::fs::remove_file(&path).unwrap();
+}
+
+/// What Identify found belongs to the beam it was found on: opening
+/// another scene clears it, and the "now designed at" line with it.
+#[test]
+fn another_scene_opened_leaves_no_identification_of_the_last() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(2);
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::Identify(
+            beamlab::ui::action::IdentifyAction::Open {
+                path: fixture("shaketune-runs.stdata"),
+                run: Some("tap_x".into()),
+            },
+        ));
+    h.run_steps(3);
+    let m = outcome(&h).modes[0].clone();
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::Identify(
+            beamlab::ui::action::IdentifyAction::Use(m.freq_hz, m.damping_ratio),
+        ));
+    h.run_steps(2);
+    assert!(h.state().sandbox.identify.state.applied.is_some());
+    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/seed-1d-beam.toml");
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::Open(scene));
+    h.run_steps(3);
+    let s = &h.state().sandbox.identify.state;
+    assert!(s.outcome.is_none() && s.applied.is_none() && s.runs.is_empty());
+    assert!(h.query_by_label_contains("is now designed at").is_none());
+    assert!(h.query_by_label_contains("shaketune-runs").is_none());
 }

@@ -77,6 +77,7 @@ impl Sandbox {
             ..Default::default()
         });
         self.install(SceneDoc::new(ch.hidden.scene.clone(), None), scene, path);
+        self.features_scene_opened();
         self.challenge = Some(ChallengeSession {
             path: path.to_path_buf(),
             opened: Opened::Practice(Box::new(ch)),

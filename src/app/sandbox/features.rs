@@ -19,6 +19,13 @@ impl Sandbox {
         self.fulfil(export, |s| &mut s.export);
     }
 
+    /// Tells every feature that another scene, lesson or challenge opened.
+    pub(super) fn features_scene_opened(&mut self) {
+        self.explore.scene_opened();
+        self.identify.scene_opened();
+        self.export.scene_opened();
+    }
+
     /// Does what a feature asked, in order; a refusal goes back to the
     /// feature `feature` picks out of the sandbox, for its panel to show.
     pub(super) fn fulfil<F: Feature>(

@@ -188,6 +188,7 @@ impl Sandbox {
             }
             LessonRequest::Open(path) => match crate::scene::lesson::Lesson::open(&path) {
                 Ok(l) => {
+                    self.features_scene_opened();
                     self.view.lesson.title = Some(l.title.clone());
                     self.view.lesson.steps = l.steps.clone();
                     self.lesson = Some(l);
@@ -266,6 +267,7 @@ impl Sandbox {
         match SceneDoc::open(path) {
             Ok((doc, s)) => {
                 self.install(doc, s, path);
+                self.features_scene_opened();
                 self.view.scene.message = Some(format!("opened {}", path.display()));
             }
             Err(e) => {

@@ -95,8 +95,39 @@ fn files_in(dir: &Path) -> Vec<PathBuf> {
             }
         }
     }
-    out.sort();
+    out.sort_by(|a, b| natural_order(a, b));
     out
+}
+
+/// Paths in the order a reader expects: runs of digits compared as
+/// numbers, so lesson 2 comes before lesson 10 ("2-…" < "10-…").
+pub fn natural_order(a: &Path, b: &Path) -> std::cmp::Ordering {
+    /// The text as alternating runs: a number, or a piece of text.
+    fn runs(s: &str) -> Vec<(u64, String)> {
+        let mut out: Vec<(u64, String)> = Vec::new();
+        let mut digits = String::new();
+        for c in s.chars() {
+            if c.is_ascii_digit() {
+                digits.push(c);
+                continue;
+            }
+            if !digits.is_empty() {
+                out.push((digits.parse().unwrap_or(u64::MAX), String::new()));
+                digits.clear();
+            }
+            match out.last_mut() {
+                Some((_, text)) if !text.is_empty() => text.push(c),
+                _ => out.push((0, c.to_string())),
+            }
+        }
+        if !digits.is_empty() {
+            out.push((digits.parse().unwrap_or(u64::MAX), String::new()));
+        }
+        out
+    }
+    runs(&a.to_string_lossy())
+        .cmp(&runs(&b.to_string_lossy()))
+        .then_with(|| a.cmp(b))
 }
 
 /// The library folders the menus list: the shipped `scenes` (with the

@@ -219,7 +219,12 @@ pub fn export(target: Target, s: &Shaper, axes: &str) -> Result<String, ExportEr
         Target::Klipper => {
             let family = family_of(&KLIPPER, s)
                 .ok_or_else(|| nearest("Klipper", &KLIPPER, s, "it has no custom shaper"))?;
-            let mut out = String::from("[input_shaper]\n");
+            // the section goes into printer.cfg; the console command only
+            // as a comment, since a bare command line in printer.cfg is an
+            // option Klipper refuses
+            let mut out = String::from(
+                "# printer.cfg: this section, in place of any [input_shaper] there; then RESTART\n[input_shaper]\n",
+            );
             let mut cmd = String::from("SET_INPUT_SHAPER");
             for a in &letters {
                 out += &format!(
@@ -230,7 +235,9 @@ pub fn export(target: Target, s: &Shaper, axes: &str) -> Result<String, ExportEr
                     " SHAPER_TYPE_{up}={family} SHAPER_FREQ_{up}={f} DAMPING_RATIO_{up}={z}"
                 );
             }
-            Ok(format!("{out}\n{cmd}\n"))
+            Ok(format!(
+                "{out}\n# or, to try it until the next restart, at the console:\n#   {cmd}\n"
+            ))
         }
         Target::Rrf => {
             if let Some(family) = family_of(&RRF, s) {
@@ -269,8 +276,14 @@ pub fn export(target: Target, s: &Shaper, axes: &str) -> Result<String, ExportEr
                 .ok_or_else(|| nearest("Marlin", &MARLIN, s, "it has no custom shaper"))?;
             let flags: String = letters.iter().map(|c| c.to_ascii_uppercase()).collect();
             let mut out = String::new();
+            // the two are different builds of the firmware: say which is
+            // which, so the owner sends the one theirs has
             if code == "C1" {
+                out += "; Marlin 2.1 built with INPUT_SHAPING (its ZV shaper):\n";
                 out += &format!("M593 {flags} F{f} D{z}\n");
+                out += "; or, Marlin built with FT_MOTION (fixed-time motion) instead:\n";
+            } else {
+                out += "; Marlin built with FT_MOTION (fixed-time motion); its INPUT_SHAPING has only ZV:\n";
             }
             let q = if ["C5", "C6", "C7"].contains(&code) {
                 format!(" Q{}", num(super::design::EI_VTOL))

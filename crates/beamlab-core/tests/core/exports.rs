@@ -75,8 +75,23 @@ fn rrf_read(text: &str) -> (String, f64, f64, Option<Vec<Impulse>>) {
 /// Klipper's block and command read back: each axis's (type, f, ζ), and
 /// the command's, which must agree.
 fn klipper_read(text: &str) -> Vec<(char, String, f64, f64)> {
+    // every line Klipper's config reader sees is the section or an option
+    // (a bare command line there would be an option it refuses)
+    for l in text
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+    {
+        assert!(
+            l == "[input_shaper]" || (l.contains(": ") && !l.contains('=')),
+            "not a printer.cfg line: {l}"
+        );
+    }
     let mut block: BTreeMap<String, String> = BTreeMap::new();
-    let mut lines = text.lines();
+    // Klipper's config reader skips `#` comments; the console command is
+    // the one a comment gives, as the owner copies it
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.starts_with('#') || l.contains("SET_INPUT"));
     assert_eq!(lines.next(), Some("[input_shaper]"));
     for l in lines.by_ref() {
         if l.trim().is_empty() {
@@ -85,7 +100,10 @@ fn klipper_read(text: &str) -> Vec<(char, String, f64, f64)> {
         let (k, v) = l.split_once(':').unwrap();
         block.insert(k.trim().into(), v.trim().into());
     }
-    let cmd = lines.find(|l| l.starts_with("SET_INPUT_SHAPER")).unwrap();
+    let cmd = lines
+        .map(|l| l.trim_start_matches(['#', ' ']))
+        .find(|l| l.starts_with("SET_INPUT_SHAPER"))
+        .unwrap();
     let args: BTreeMap<String, String> = cmd
         .split_whitespace()
         .skip(1)
@@ -176,7 +194,7 @@ fn every_export_reads_back_as_the_shaper() {
                 assert_eq!(w[&'A'].parse::<f64>().unwrap(), f);
                 assert_eq!(w[&'I'].parse::<f64>().unwrap(), z);
                 if code == "C1" {
-                    let m593 = gcode_words(text.lines().next().unwrap());
+                    let m593 = gcode_words(text.lines().find(|l| l.starts_with("M593")).unwrap());
                     assert_eq!(m593[&'F'].parse::<f64>().unwrap(), f);
                     assert_eq!(m593[&'D'].parse::<f64>().unwrap(), z);
                 }

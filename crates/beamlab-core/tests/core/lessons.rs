@@ -222,3 +222,34 @@ fn a_bad_step_is_refused_with_the_lesson_and_the_step() {
     assert!(e.contains("bad.toml:4:1") && e.contains("titel"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_lessons_are_listed_in_their_numbers_order() {
+    let numbers: Vec<u32> = lessons()
+        .iter()
+        .map(|l| l.title.split('.').next().unwrap().trim().parse().unwrap())
+        .collect();
+    assert!(numbers.len() >= 11, "{numbers:?}");
+    assert!(numbers.windows(2).all(|w| w[0] < w[1]), "{numbers:?}");
+    // the order itself, on names a reader would write
+    use beamlab_core::scene::library::natural_order;
+    let mut names = [
+        "lesson-10.toml",
+        "lesson-2.toml",
+        "a.toml",
+        "lesson-1b.toml",
+        "lesson-1.toml",
+    ]
+    .map(std::path::PathBuf::from);
+    names.sort_by(|a, b| natural_order(a, b));
+    assert_eq!(
+        names.map(|p| p.display().to_string()),
+        [
+            "a.toml",
+            "lesson-1.toml",
+            "lesson-1b.toml",
+            "lesson-2.toml",
+            "lesson-10.toml"
+        ]
+    );
+}
