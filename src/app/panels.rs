@@ -239,7 +239,8 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
     }
     put(
         "model.gravity",
-        doc.get("model.gravity").unwrap_or_else(|| "off".into()),
+        crate::scene::schema::word_or_default("model.gravity", doc.get("model.gravity").as_deref())
+            .to_string(),
     );
     put(
         "model.kind",
@@ -251,6 +252,8 @@ pub fn scene_values(scene: &Scene, doc: &SceneDoc) -> BTreeMap<String, String> {
         .into(),
     );
     put("model.nonlinear", p.nonlinear.to_string());
+    // the exact model's links: its field shows the count in use
+    put("model.segments", p.segments.to_string());
     hub_values(p, doc, &mut put);
     put("sim.duration", num(scene.duration_s));
     let kind = doc.get("motion.kind").unwrap_or_else(|| "hold".into());

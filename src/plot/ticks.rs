@@ -41,7 +41,18 @@ pub fn round_ticks(lo: f64, hi: f64, n: f64) -> Ticks {
 /// A tick's label with the digits its step needs (0.5, not "0" for a step
 /// of 0.5), and never "-0": here, in the heatmaps and in the sandbox's plots.
 pub fn tick_label(v: f64, step: f64) -> String {
-    let digits = (-step.abs().max(1e-12).log10().floor()).max(0.0) as usize;
+    let step = step.abs();
+    if step > 0.0 && step < 1e-9 {
+        // a step too small for plain digits (a flat line's autoscaled
+        // axis before anything moves): each tick in scientific notation
+        // with the digits its step needs, so no two ticks read alike
+        if v.abs() < 1e-6 * step {
+            return "0".to_string();
+        }
+        let digits = (v.abs().log10().floor() - step.log10().floor()).max(0.0) as usize;
+        return format!("{v:.digits$e}");
+    }
+    let digits = (-step.max(1e-12).log10().floor()).max(0.0) as usize;
     let label = format!("{v:.digits$}");
     if label
         .trim_start_matches('-')
@@ -79,4 +90,26 @@ pub(crate) fn log_ticks(lo: f64, hi: f64) -> Ticks {
         .map(|(m, k)| ((m * 10f64.powi(k)).log10(), round_label(m, k)))
         .filter(|(v, _)| *v >= lo && *v <= hi)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_two_ticks_of_a_tiny_step_read_alike() {
+        // a flat line at 0 autoscales to a span of about 1e-15
+        let ticks = round_ticks(-2.1e-15, 2.1e-15, 7.0);
+        assert!(ticks.len() >= 4, "{ticks:?}");
+        let labels: Vec<&str> = ticks.iter().map(|t| t.1.as_str()).collect();
+        let mut unique = labels.clone();
+        unique.dedup();
+        assert_eq!(unique.len(), labels.len(), "{labels:?}");
+        assert!(labels.contains(&"0"), "{labels:?}");
+        assert_eq!(tick_label(1.5e-15, 5e-16), "1.5e-15");
+        // plain digits where they read
+        assert_eq!(tick_label(0.25, 0.05), "0.25");
+        assert_eq!(tick_label(-0.0, 0.5), "0");
+        assert_eq!(tick_label(3e-6, 1e-6), "0.000003");
+    }
 }

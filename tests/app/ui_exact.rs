@@ -91,3 +91,18 @@ fn a_cubic_run_past_its_range_says_so_on_the_status_line() {
         "{line}"
     );
 }
+
+#[test]
+fn the_exact_models_links_field_shows_the_links_in_use() {
+    use beamlab::scene::edit::SceneDoc;
+    for (text, links) in [
+        ("[model]\nkind = \"exact\"\n", "24"),
+        ("[model]\nkind = \"exact\"\nsegments = 10\n", "10"),
+    ] {
+        let doc = SceneDoc::new(text.to_string(), None);
+        let scene = doc.scene().unwrap();
+        let shown = beamlab::app::scene_values(&scene, &doc);
+        assert_eq!(shown["model.segments"], links, "{text}");
+        assert_eq!(scene.params.segments.to_string(), links);
+    }
+}

@@ -629,3 +629,31 @@ fn explore_docks_beside_the_view_instead_of_covering_it() {
     h.run_steps(3);
     assert_eq!(h.state().sandbox.view3d.rect, before);
 }
+
+#[test]
+fn a_lesson_from_the_menu_plays_and_another_scene_puts_its_card_away() {
+    let mut h = harness("seed-1d-beam.toml");
+    h.run_steps(2);
+    // paused, as after a run ended or the space bar
+    h.state_mut().sandbox.view.playing = false;
+    let lesson = crate::common::scene_path("lessons/1-why-a-fast-move-rings.toml");
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(Action::Lesson(LessonRequest::Open(lesson)));
+    h.run_steps(3);
+    assert!(h.state().sandbox.view.playing, "the step runs");
+    assert!(h.state().sandbox.view.lesson.active());
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(Action::Open(crate::common::scene_path(
+            "seed-zv-shaped.toml",
+        )));
+    h.run_steps(3);
+    assert!(!h.state().sandbox.view.lesson.active(), "the card goes");
+    assert!(
+        !h.state().sandbox.view.lesson.available.is_empty(),
+        "the menu keeps its lessons"
+    );
+}

@@ -220,6 +220,9 @@ impl Sandbox {
         match loaded {
             Ok((doc, s)) => {
                 self.install(doc, s, &path);
+                // a step is shown running, however it was reached (the
+                // menu, the card, a key, `--lesson`)
+                self.view.playing = true;
                 self.view.lesson.step = step;
                 let unknown = crate::ui::unknown_sections(open.iter().map(String::as_str));
                 self.view.lesson.error = (!unknown.is_empty()).then(|| {
@@ -266,6 +269,10 @@ impl Sandbox {
         self.leave_challenge();
         match SceneDoc::open(path) {
             Ok((doc, s)) => {
+                // another scene is not the lesson's: its card goes
+                if self.lesson.is_some() {
+                    self.lesson(LessonRequest::Close);
+                }
                 self.install(doc, s, path);
                 self.features_scene_opened();
                 self.view.scene.message = Some(format!("opened {}", path.display()));
