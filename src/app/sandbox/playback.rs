@@ -90,7 +90,10 @@ impl Sandbox {
             .collect();
         let wanted: Vec<(egui::Pos2, egui::Vec2)> =
             shown.iter().map(|(_, g, at)| (*at, g.size())).collect();
-        for ((name, _, _), r) in shown.iter().zip(crate::ui::labels::stack_labels(&wanted)) {
+        for ((name, _, _), r) in shown
+            .iter()
+            .zip(crate::ui::labels::stack_labels(&wanted, rect))
+        {
             painter.text(
                 r.center_bottom(),
                 egui::Align2::CENTER_BOTTOM,
