@@ -95,7 +95,10 @@ pub fn help_ui(
                                 "click to add, drag to move, right-click to delete",
                             ),
                             ("canvas: jog", "drag the hub itself; the shaper acts live"),
-                            ("fields", "type a value, Enter applies it"),
+                            (
+                                "fields",
+                                "type a value, Enter applies it (the Shaper panel's wait for \"Apply to the run\")",
+                            ),
                         ] {
                             ui.monospace(k);
                             ui.label(what);

@@ -403,3 +403,24 @@ fn the_controls_queue_actions_that_one_place_applies_and_the_windows_stay_for_it
         h.state().sandbox.view.actions
     );
 }
+
+#[test]
+fn the_readout_names_the_shaper_the_run_uses_not_an_edit_before_it_is_applied() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(3);
+    let before = h.state().sandbox.readouts().shaper;
+    assert!(before.starts_with("ZV at "), "{before}");
+    // 47.4 Hz typed into f: edited, not applied
+    let s = &mut h.state_mut().sandbox.view.shaper;
+    s.freq_auto = false;
+    s.freq_hz = 47.4;
+    h.state_mut().sandbox.view.ask(Action::ShaperEdited);
+    h.run_steps(3);
+    assert!(h.state().sandbox.view.shaper.pending, "the edit waits");
+    assert_eq!(h.state().sandbox.readouts().shaper, before);
+    assert!(h.query_by_label(&before).is_some(), "on screen: {before}");
+    // applied, the readout follows the run
+    h.state_mut().sandbox.view.ask(Action::ApplyShaper);
+    h.run_steps(3);
+    assert_eq!(h.state().sandbox.readouts().shaper, "ZV at 47.40 Hz");
+}

@@ -32,17 +32,17 @@ impl Sandbox {
             .map(|m| m.residual_pct)
             // the unshaped run is the 100 % the residual is measured against
             .or((kind == "none").then_some(100.0));
-        let s = &self.view.shaper;
-        let shaper = if s.kind == "none" {
+        // the shaper the run uses, as the scene's analysis designed it:
+        // never the shaper panel's edit before it is applied
+        let in_use = self.session.scene().shaper.name();
+        let shaper = if in_use == "none" {
             "none (unshaped)".to_string()
         } else {
+            let design = run_design(&self.session.analysis().design);
             format!(
                 "{} at {}",
-                s.kind.to_uppercase(),
-                crate::ui::shaper_panel::design_text(
-                    &s.info.design,
-                    crate::ui::shaper_panel::hz_text
-                )
+                in_use.to_uppercase(),
+                crate::ui::shaper_panel::design_text(&design, crate::ui::shaper_panel::hz_text)
             )
         };
         crate::ui::present::Readouts {
@@ -423,4 +423,28 @@ impl Sandbox {
         let params = &self.session.scene().params;
         crate::model::range::run_warning(params, snap.history_points().map(|p| p.tip_deflection_m))
     }
+}
+
+/// The run's design points per axis, as the shaper panel's `design_text`
+/// takes them: one for a common shaper (both axes alike), else each axis
+/// that has one.
+fn run_design(
+    design: &Result<[Vec<crate::sim::command::DesignPoint>; 2], crate::sim::RunError>,
+) -> Vec<crate::ui::AxisDesign> {
+    let Ok(axes) = design else {
+        return Vec::new();
+    };
+    let mut out: Vec<crate::ui::AxisDesign> = axes
+        .iter()
+        .zip(['x', 'y'])
+        .filter(|(d, _)| !d.is_empty())
+        .map(|(d, axis)| crate::ui::AxisDesign {
+            axis,
+            points: d.iter().map(|q| (q.freq_hz, q.damping_ratio)).collect(),
+        })
+        .collect();
+    if out.len() == 2 && out[0].points == out[1].points {
+        out.truncate(1);
+    }
+    out
 }
