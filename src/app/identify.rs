@@ -112,7 +112,12 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
     };
     let mut o = identified(r, source);
     if r.output_kind == OutputKind::Acceleration && runs.is_empty() {
-        o.resonance = resonance_view(path);
+        // a printer firmware's own record is a resonance test: its view opens
+        let printer = r
+            .report
+            .as_ref()
+            .is_some_and(|rep| rep.format.starts_with("printer"));
+        o.resonance = resonance_view(path, printer);
     }
     (o, runs)
 }
@@ -146,7 +151,7 @@ pub fn identified(m: &Measured, source: String) -> IdentOutcome {
 
 /// A text record's spectra and the firmware's fit, for the panel's
 /// resonance view (None where the record has none to show).
-fn resonance_view(path: &Path) -> Option<crate::ui::resonance_view::ResonanceView> {
+fn resonance_view(path: &Path, printer: bool) -> Option<crate::ui::resonance_view::ResonanceView> {
     use crate::ident::psd::resonances;
     use crate::shaping::firmware::{FitOptions, MAX_FREQ_HZ};
     use crate::workflow::resonance::{ResonanceTest, fit, read_resonance_test};
@@ -171,7 +176,9 @@ fn resonance_view(path: &Path) -> Option<crate::ui::resonance_view::ResonanceVie
     let sum = spectra.axis('a')?;
     let mut fits = Vec::new();
     let mut responses = Vec::new();
-    if let Ok(t) = fit(&fitted, &FitOptions::default(), &path.display().to_string()) {
+    let mut recommended = None;
+    let options = FitOptions::default();
+    if let Ok(t) = fit(&fitted, &options, &path.display().to_string()) {
         let mut order: Vec<usize> = (0..t.shapers.len()).collect();
         order.sort_by_key(|&k| k != t.recommended);
         for k in order {
@@ -182,15 +189,25 @@ fn resonance_view(path: &Path) -> Option<crate::ui::resonance_view::ResonanceVie
                 .zip(&s.response)
                 .map(|(f, v)| [*f, *v])
                 .collect();
+            // the firmware's name, and beamlab's where it differs (the
+            // kind menu says ei2 where the firmware says 2hump_ei)
+            let kind = crate::shaping::firmware::kind_of_family(&s.name).unwrap_or("");
+            let name = if kind.is_empty() || kind == s.name {
+                s.name.clone()
+            } else {
+                format!("{} (beamlab's {kind})", s.name)
+            };
+            if k == t.recommended && !kind.is_empty() {
+                recommended = Some((kind.to_string(), s.freq_hz, options.damping_ratio));
+            }
             responses.push((format!("{} {:.1} Hz", s.name, s.freq_hz), pts));
             fits.push(format!(
-                "{}{} at {:.1} Hz: vibrations {:.1} %, max_accel {:.0} mm/s²",
+                "{}{name} at {:.1} Hz: vibrations {:.1} %, max_accel {:.0} mm/s²",
                 if k == t.recommended {
                     "recommended: "
                 } else {
                     ""
                 },
-                s.name,
                 s.freq_hz,
                 100.0 * s.vibrations,
                 s.suggested_max_accel()
@@ -204,5 +221,7 @@ fn resonance_view(path: &Path) -> Option<crate::ui::resonance_view::ResonanceVie
         resonances_hz: resonances(&sum).iter().map(|r| r.0).collect(),
         fits,
         responses,
+        recommended,
+        printer,
     })
 }

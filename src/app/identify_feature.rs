@@ -43,6 +43,16 @@ impl Feature for Identify {
                 self.track(host.ctx);
                 Vec::new()
             }
+            IdentifyAction::UseShaper {
+                kind,
+                freq_hz,
+                damping_ratio,
+            } => vec![Request::Edits {
+                edits: Edit::shaper_for_mode(&kind, freq_hz, damping_ratio).to_vec(),
+                said: format!(
+                    "the {kind} shaper is now designed at {freq_hz:.1} Hz, ζ = {damping_ratio}, the resonance test's recommendation"
+                ),
+            }],
             IdentifyAction::Use(f, z) => {
                 let kind = host
                     .scene

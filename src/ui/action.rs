@@ -135,4 +135,13 @@ pub enum IdentifyAction {
     Track,
     /// Design the scene's shaper at this mode: f (Hz), ζ.
     Use(f64, f64),
+    /// Make this shaper the scene's (a resonance test's recommendation).
+    UseShaper {
+        /// beamlab's kind.
+        kind: String,
+        /// Its frequency (Hz).
+        freq_hz: f64,
+        /// Its damping ratio.
+        damping_ratio: f64,
+    },
 }

@@ -169,7 +169,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
                 ui.colored_label(super::style::OK_COLOR, format!("✔ {a}"));
             }
             if let Some(r) = state.outcome.as_ref().and_then(|o| o.resonance.as_ref()) {
-                super::resonance_view::resonance_ui(ui, r);
+                super::resonance_view::resonance_ui(ui, r, out);
             }
         }
     });

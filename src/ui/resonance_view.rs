@@ -18,6 +18,12 @@ pub struct ResonanceView {
     /// Each fitted family's response (name, points (Hz, 1)), the
     /// recommended one first.
     pub responses: Vec<(String, Vec<[f64; 2]>)>,
+    /// The recommended shaper as beamlab designs it: its kind (beamlab's
+    /// name), frequency (Hz) and the damping ratio the fit assumed.
+    pub recommended: Option<(String, f64, f64)>,
+    /// The record is a printer firmware's (a resonance test as such): the
+    /// section opens by itself.
+    pub printer: bool,
 }
 
 /// Each axis's colour, as the CLI's graph has it.
@@ -28,12 +34,31 @@ const COLOURS: [egui::Color32; 4] = [
     egui::Color32::from_rgb(170, 110, 210),
 ];
 
-/// The collapsible "Resonance test" section.
-pub fn resonance_ui(ui: &mut egui::Ui, v: &ResonanceView) {
+/// The collapsible "Resonance test" section, open by itself on a printer
+/// firmware's record (a resonance test as such, and this is its answer).
+/// "Use the recommended shaper" asks for it in `out`.
+pub fn resonance_ui(ui: &mut egui::Ui, v: &ResonanceView, out: &mut Vec<super::action::Action>) {
     egui::CollapsingHeader::new("Resonance test (the printer firmware's view)")
         .id_salt("resonance test")
-        .default_open(false)
+        .default_open(v.printer)
         .show(ui, |ui| {
+            if let Some((kind, f, z)) = &v.recommended
+                && ui
+                    .button(format!("Use {kind} at {f:.1} Hz, ζ {z} for the shaper"))
+                    .on_hover_text(
+                        "Makes the firmware's recommendation the run's shaper, so the export \
+                         window writes it with the printer's frequency and damping",
+                    )
+                    .clicked()
+            {
+                out.push(super::action::Action::Identify(
+                    super::action::IdentifyAction::UseShaper {
+                        kind: kind.clone(),
+                        freq_hz: *f,
+                        damping_ratio: *z,
+                    },
+                ));
+            }
             super::plots::side_plot("resonance psd", 160.0, "f (Hz)", "PSD ((mm/s²)²/Hz)")
                 .allow_drag(false)
                 .allow_zoom(false)

@@ -255,3 +255,48 @@ fn another_scene_opened_leaves_no_identification_of_the_last() {
     assert!(h.query_by_label_contains("is now designed at").is_none());
     assert!(h.query_by_label_contains("shaketune-runs").is_none());
 }
+
+/// A printer's resonance test, opened in the window: the firmware's
+/// recommendation is one click from the run's shaper, and the export then
+/// writes the printer's frequency and damping, not the sandbox beam's.
+#[test]
+fn a_resonance_tests_recommendation_becomes_the_shaper_the_export_writes() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(2);
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::Identify(
+            beamlab::ui::action::IdentifyAction::Open {
+                path: fixture("klipper-adxl345-dump.csv"),
+                run: None,
+            },
+        ));
+    h.run_steps(4);
+    let r = outcome(&h).resonance.expect("a resonance view");
+    let (kind, f, z) = r.recommended.clone().expect("a recommendation");
+    // the firmware's own fit of this file (docs/guide/printers.md)
+    assert_eq!(
+        (kind.as_str(), format!("{f:.1}"), z),
+        ("zv", "41.4".into(), 0.1)
+    );
+    h.get_by_label(&format!("Use {kind} at {f:.1} Hz, ζ {z} for the shaper"))
+        .click();
+    h.run_steps(4);
+    let s = &h.state().scene().shaper;
+    assert_eq!(s.name(), "zv");
+    let input = h
+        .state()
+        .sandbox
+        .export
+        .input()
+        .expect("a shaper in use")
+        .clone();
+    // the design goes through the scene's text and back: to the last bits
+    assert!(
+        (input.freq_hz - f).abs() < 1e-12 * f,
+        "{} vs {f}",
+        input.freq_hz
+    );
+    assert_eq!(input.damping_ratio, z);
+}

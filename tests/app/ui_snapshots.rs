@@ -283,9 +283,11 @@ fn ident_panel_shows_a_resonance_test_as_the_firmware_does() {
     h.get_by_label("Identify (experiment, record or video)")
         .click();
     h.run();
-    h.get_by_label("Resonance test (the printer firmware's view)")
-        .click();
-    h.run();
+    // open by itself: a record with a resonance test is a printer's
+    assert!(
+        h.query_by_label_contains(&format!("Use {} at {:.1} Hz", best.name, best.freq_hz))
+            .is_some()
+    );
     h.remove_cursor();
     h.run();
     h.snapshot_options("ident_panel_resonance", &options());

@@ -37,6 +37,12 @@ pub const FAMILIES: [(&str, &str, f64); 6] = [
     ("3hump_ei", "ei3", 48.0),
 ];
 
+/// beamlab's kind for a firmware family's name (`2hump_ei` is beamlab's
+/// `ei2`); None for a name the firmware lacks.
+pub fn kind_of_family(family: &str) -> Option<&'static str> {
+    FAMILIES.iter().find(|f| f.0 == family).map(|f| f.1)
+}
+
 /// beamlab's kind for a firmware family's name, and that family designed
 /// at `freq_hz` and `damping_ratio`; None for a name the firmware lacks.
 pub fn design(
