@@ -219,22 +219,28 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
     std::fs::remove_file(&path).unwrap();
 }
 
+/// Opens the instrument record `name` (an archive's `run`) in the Identify
+/// panel, as its chooser does, and lets it be read and identified.
+fn open_in_identify(h: &mut Harness<'static, TestApp>, name: &str, run: Option<&str>) {
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::Identify(
+            beamlab::ui::action::IdentifyAction::Open {
+                path: fixture(name),
+                run: run.map(str::to_string),
+            },
+        ));
+    h.run_steps(4);
+}
+
 /// What Identify found belongs to the beam it was found on: opening
 /// another scene clears it, and the "now designed at" line with it.
 #[test]
 fn another_scene_opened_leaves_no_identification_of_the_last() {
     let mut h = harness("seed-zv-shaped.toml");
     h.run_steps(2);
-    h.state_mut()
-        .sandbox
-        .view
-        .ask(beamlab::ui::action::Action::Identify(
-            beamlab::ui::action::IdentifyAction::Open {
-                path: fixture("shaketune-runs.stdata"),
-                run: Some("tap_x".into()),
-            },
-        ));
-    h.run_steps(3);
+    open_in_identify(&mut h, "shaketune-runs.stdata", Some("tap_x"));
     let m = outcome(&h).modes[0].clone();
     h.state_mut()
         .sandbox
@@ -263,16 +269,7 @@ fn another_scene_opened_leaves_no_identification_of_the_last() {
 fn a_resonance_tests_recommendation_becomes_the_shaper_the_export_writes() {
     let mut h = harness("seed-zv-shaped.toml");
     h.run_steps(2);
-    h.state_mut()
-        .sandbox
-        .view
-        .ask(beamlab::ui::action::Action::Identify(
-            beamlab::ui::action::IdentifyAction::Open {
-                path: fixture("klipper-adxl345-dump.csv"),
-                run: None,
-            },
-        ));
-    h.run_steps(4);
+    open_in_identify(&mut h, "klipper-adxl345-dump.csv", None);
     let r = outcome(&h).resonance.expect("a resonance view");
     let (kind, f, z) = r.recommended.clone().expect("a recommendation");
     // the firmware's own fit of this file (docs/guide/printers.md)
