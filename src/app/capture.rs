@@ -321,6 +321,9 @@ fn seek_all(sandbox: &mut Sandbox, t: f64) -> Result<()> {
     let (duration_s, dt_s) = (sandbox.scene().duration_s, sandbox.scene().dt_s);
     let t = t.clamp(0.0, duration_s);
     let start = Instant::now();
+    // the capture holds the clock: a playing run (a lesson step plays as
+    // it opens) would move on past `t` while this waits for it
+    sandbox.view.playing = false;
     sandbox.update();
     sandbox.physics.send(SimCommand::Seek(t));
     let half_step = 0.5 * dt_s;
