@@ -13,6 +13,9 @@ pub struct Export {
     pub state: FirmwareExport,
     /// The shaper the run uses (None without one).
     input: Option<ExportInput>,
+    /// The analysis `input` was read from: it is read again only when the
+    /// session makes a new one (an edit), not every frame.
+    read_from: Option<std::sync::Arc<crate::sim::Analysis>>,
 }
 
 impl Export {
@@ -55,7 +58,14 @@ impl Feature for Export {
     }
 
     fn update(&mut self, host: &Host, _: bool) -> Vec<Request> {
-        self.input = shaper_in_use(host);
+        if !self
+            .read_from
+            .as_ref()
+            .is_some_and(|a| std::sync::Arc::ptr_eq(a, host.analysis))
+        {
+            self.input = shaper_in_use(host);
+            self.read_from = Some(host.analysis.clone());
+        }
         Vec::new()
     }
 

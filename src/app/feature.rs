@@ -22,7 +22,8 @@ pub(crate) struct Host<'a> {
     pub scene: &'a Scene,
     /// The scene's analysis: its modes, and the shaper in use as designed
     /// (its design points and impulses).
-    pub analysis: &'a crate::sim::Analysis,
+    /// (Shared: one per valid edit, so a feature can tell a new one.)
+    pub analysis: &'a std::sync::Arc<crate::sim::Analysis>,
     /// egui's context (`request_repaint` from a worker thread).
     pub ctx: &'a egui::Context,
 }

@@ -6,9 +6,24 @@
 use super::Sandbox;
 use crate::app::feature::{Feature, Host, Request};
 
+/// Picks one feature out of the sandbox.
+type Pick<F> = fn(&mut Sandbox) -> &mut F;
+
 impl Sandbox {
+    /// Hands `action` to the feature `pick` names, and does what it asks.
+    pub(super) fn act_on<F: Feature + Default>(&mut self, action: F::Action, pick: Pick<F>) {
+        // taken out for the call (an action is rare; a frame's update
+        // borrows the fields directly), so that it and the scene it sees,
+        // other fields of the sandbox, are borrowed apart
+        let mut f = std::mem::take(pick(self));
+        let asked = f.act(action, &Host::of(&self.session, &self.ctx));
+        *pick(self) = f;
+        self.fulfil(asked, pick);
+    }
+
     /// Each feature's work for the frame (waited for when `block`), and
-    /// what it asks for.
+    /// what it asks for. (Each field borrowed beside the scene directly:
+    /// every frame, so without `act_on`'s taking out and putting back.)
     pub(super) fn update_features(&mut self, block: bool) {
         let host = Host::of(&self.session, &self.ctx);
         let explore = self.explore.update(&host, block);
@@ -28,11 +43,7 @@ impl Sandbox {
 
     /// Does what a feature asked, in order; a refusal goes back to the
     /// feature `feature` picks out of the sandbox, for its panel to show.
-    pub(super) fn fulfil<F: Feature>(
-        &mut self,
-        asked: Vec<Request>,
-        feature: impl Fn(&mut Self) -> &mut F,
-    ) {
+    fn fulfil<F: Feature>(&mut self, asked: Vec<Request>, feature: Pick<F>) {
         for request in asked {
             match request {
                 Request::Edits { edits, said } => match self.apply_edits(&edits) {

@@ -13,7 +13,7 @@ mod scene_ops;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::app::feature::{Feature, Host};
+use crate::app::feature::Feature;
 use crate::frame::scene_camera;
 use crate::render::Camera;
 use crate::scene::Scene;
@@ -314,30 +314,18 @@ impl Sandbox {
                 Action::Camera(p) => self.frame_camera(p),
                 Action::Edit(edits) => self.panel_edits(&edits),
                 Action::Save(path) => self.save(path),
-                Action::Export(a) => {
-                    let host = Host::of(&self.session, &self.ctx);
-                    let asked = self.export.act(a, &host);
-                    self.fulfil(asked, |s| &mut s.export);
-                }
+                Action::Export(a) => self.act_on(a, |s| &mut s.export),
                 Action::Lesson(request) => self.lesson(request),
                 Action::ShaperEdited => self.shaper_edited(),
                 Action::ApplyShaper => self.apply_shaper(),
                 Action::Mistune(pct) => self.mistune(pct),
-                Action::Identify(a) => {
-                    let host = Host::of(&self.session, &self.ctx);
-                    let asked = self.identify.act(a, &host);
-                    self.fulfil(asked, |s| &mut s.identify);
-                }
+                Action::Identify(a) => self.act_on(a, |s| &mut s.identify),
                 Action::ChallengeExperiment(kind) => self.challenge_experiment(&kind),
                 Action::ChallengeSubmit => self.challenge_submit(),
                 Action::CommitPath { kind, points_m } => self.commit_path(&kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),
                 Action::CompareChanged => self.restart(),
-                Action::Explore(a) => {
-                    let host = Host::of(&self.session, &self.ctx);
-                    let asked = self.explore.act(a, &host);
-                    self.fulfil(asked, |s| &mut s.explore);
-                }
+                Action::Explore(a) => self.act_on(a, |s| &mut s.explore),
                 // the window's: one of each is enough (without a window
                 // nobody takes them)
                 Action::Screenshot | Action::Record => {

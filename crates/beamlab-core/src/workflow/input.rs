@@ -83,14 +83,14 @@ pub fn kind_of(path: &Path) -> InputKind {
 
 /// What a file is by its head `head`, `toml` where its name ends `.toml`.
 pub fn kind_of_head(toml: bool, head: &[u8]) -> InputKind {
-    if crate::ident::bundle::sniff(head) {
-        return InputKind::Exam;
-    }
     let text = String::from_utf8_lossy(head);
     if toml {
         return kind_of_toml(&text);
     }
-    if crate::ident::spectrum_csv::is_spectrum_csv(&text) {
+    if crate::ident::bundle::sniff(head) {
+        // an exam file under another name is still one
+        InputKind::Exam
+    } else if crate::ident::spectrum_csv::is_spectrum_csv(&text) {
         InputKind::Spectrum
     } else {
         InputKind::Record
