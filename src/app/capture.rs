@@ -212,10 +212,10 @@ fn apply_options(sandbox: &mut Sandbox, ctx: &egui::Context, c: &UiCapture) -> R
             "canvas" => sandbox.view.canvas.open = *open,
             _ if *open => {
                 // the window's shaper: the scene's, if it is mapped
-                sandbox.explore.panel.shaper = sandbox.scene().shaper.name();
+                sandbox.features.explore.panel.shaper = sandbox.scene().shaper.name();
                 sandbox.explore_now();
             }
-            _ => sandbox.explore.panel.open = false,
+            _ => sandbox.features.explore.panel.open = false,
         }
     }
     if !c.compare.is_empty() {
@@ -247,7 +247,7 @@ fn apply_options(sandbox: &mut Sandbox, ctx: &egui::Context, c: &UiCapture) -> R
     }
     if let Some((experiment, noise)) = &c.identify {
         use crate::ui::ident_panel::IdentExperiment;
-        sandbox.identify.state.experiment = match experiment.as_str() {
+        sandbox.features.identify.state.experiment = match experiment.as_str() {
             "decay" => IdentExperiment::Decay,
             "chirp" => IdentExperiment::Chirp,
             other => return Err(bad(format!("--identify {other}: expected decay or chirp"))),
@@ -257,7 +257,7 @@ fn apply_options(sandbox: &mut Sandbox, ctx: &egui::Context, c: &UiCapture) -> R
                 "--identify-noise {noise}: expected a fraction of the RMS in [0, 1]"
             )));
         }
-        sandbox.identify.state.noise = *noise;
+        sandbox.features.identify.state.noise = *noise;
         sandbox
             .view
             .ask(Action::Identify(crate::ui::action::IdentifyAction::Run));
@@ -276,10 +276,10 @@ fn apply_options(sandbox: &mut Sandbox, ctx: &egui::Context, c: &UiCapture) -> R
             .view
             .ask(Action::Lesson(LessonRequest::Open(path.clone())));
         sandbox.update();
-        if let Some(e) = &sandbox.view.lesson.error {
+        if let Some(e) = &sandbox.features.lessons.view.error {
             return Err(bad(e.to_string()));
         }
-        let n = sandbox.view.lesson.steps.len();
+        let n = sandbox.features.lessons.view.steps.len();
         if *step >= n {
             return Err(bad(format!(
                 "--step {}: the lesson has steps 1 to {n}",

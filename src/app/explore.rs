@@ -7,7 +7,7 @@
 
 use std::sync::mpsc::{Receiver, channel};
 
-use super::feature::{Feature, Host, Request};
+use super::feature::{Acts, Feature, Host, Place, Request};
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, SceneDoc};
 use crate::sim::robustness::{FREQ_ERROR, MapAxis};
@@ -27,7 +27,7 @@ pub struct Explore {
     work: ExploreWork,
 }
 
-impl Feature for Explore {
+impl Acts for Explore {
     type Action = ExploreAction;
 
     fn act(&mut self, action: ExploreAction, _: &Host) -> Vec<Request> {
@@ -45,6 +45,12 @@ impl Feature for Explore {
                 said: format!("shaper applied: {kind}"),
             }],
         }
+    }
+}
+
+impl Feature for Explore {
+    fn place(&self) -> Place {
+        Place::Window
     }
 
     fn update(&mut self, host: &Host, block: bool) -> Vec<Request> {

@@ -2,7 +2,7 @@
 //! and the shaper it exports, which is the one the run uses (the scene's
 //! shaper as its analysis designed it), never an edit not yet applied.
 
-use super::feature::{Feature, Host, Request};
+use super::feature::{Acts, Feature, Host, Place, Request};
 use crate::ui::action::{Action, ExportAction};
 use crate::ui::firmware_export::{ExportInput, FirmwareExport, export_window_ui};
 
@@ -44,7 +44,7 @@ fn shaper_in_use(host: &Host) -> Option<ExportInput> {
     })
 }
 
-impl Feature for Export {
+impl Acts for Export {
     type Action = ExportAction;
 
     fn act(&mut self, action: ExportAction, _: &Host) -> Vec<Request> {
@@ -55,6 +55,12 @@ impl Feature for Export {
             }
             ExportAction::Save { path, text } => vec![Request::WriteText { path, text }],
         }
+    }
+}
+
+impl Feature for Export {
+    fn place(&self) -> Place {
+        Place::Window
     }
 
     fn update(&mut self, host: &Host, _: bool) -> Vec<Request> {

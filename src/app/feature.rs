@@ -4,12 +4,12 @@
 //! its panel, and what it asks of the sandbox in return (`Request`), which
 //! the sandbox fulfils in one place. A feature sees the scene through a
 //! `Host` and never reaches into the sandbox's fields, so adding one is its
-//! own module, a field of `Sandbox` and one line in each of the sandbox's
-//! three loops (actions, the frame's update, the panels); CODE_STYLE.md
-//! says how.
+//! own module, a field of `Sandbox`, its line in `apply_actions` and its
+//! entry in `sandbox/features.rs`'s list; CODE_STYLE.md says how.
 
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, SceneDoc};
+pub(crate) use crate::ui::Place;
 use crate::ui::action::Action;
 
 /// What a feature sees of the sandbox it lives in: the scene's document
@@ -44,7 +44,7 @@ impl<'a> Host<'a> {
 }
 
 /// What a feature asks the sandbox to do.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub(crate) enum Request {
     /// Apply these scene edits as one undoable step; on success say
     /// `said` in the status line, on a refusal hand it back to the feature
@@ -56,8 +56,9 @@ pub(crate) enum Request {
         /// where).
         said: String,
     },
-    /// Open this side-panel section at the next frame.
-    OpenSection(&'static str),
+    /// Open this side-panel section at the next frame (one of
+    /// `ui::SECTION_NAMES`).
+    OpenSection(String),
     /// Write `text` to the file `path`, and say where, or why not.
     WriteText {
         /// The file.
@@ -65,15 +66,36 @@ pub(crate) enum Request {
         /// Its text.
         text: String,
     },
+    /// Make `scene` (the text of `doc`, read from `path`) the sandbox's
+    /// scene: a fresh run, camera and panels, the undo history cleared.
+    /// When `another` (not a lesson's next step), every other feature is
+    /// told that another scene opened (`Feature::scene_opened`); the one
+    /// that asked is not.
+    Install {
+        /// The scene's text.
+        doc: SceneDoc,
+        /// The scene it resolves to.
+        scene: Box<Scene>,
+        /// The file it came from (what "reset to preset" opens again).
+        path: std::path::PathBuf,
+        /// Another scene, not a step of the one shown.
+        another: bool,
+    },
+    /// Play the run (a lesson step is shown running).
+    Play,
+    /// Show these compare variants beside the scene's run.
+    Compare(Vec<crate::ui::compare_panel::VariantSpec>),
+    /// Say this problem in the banner over the 3D view (kept until
+    /// dismissed).
+    Problem(String),
 }
 
-/// A feature of the sandbox.
-pub(crate) trait Feature {
-    /// The actions its panel asks for.
-    type Action;
-
-    /// Handles one of its actions.
-    fn act(&mut self, action: Self::Action, host: &Host) -> Vec<Request>;
+/// A feature of the sandbox: what the sandbox does with every feature
+/// alike, each frame and when a request of its was fulfilled. (Object
+/// safe: the sandbox holds its features as one list, `Features::all`.)
+pub(crate) trait Feature: std::any::Any {
+    /// Where its panel is drawn.
+    fn place(&self) -> Place;
 
     /// The frame's work, before the panels are drawn: a worker's answer
     /// taken, work started where the scene changed (waited for when
@@ -94,6 +116,17 @@ pub(crate) trait Feature {
     fn refused(&mut self, why: String) -> Option<String>;
 
     /// Another scene, lesson or challenge was opened (not a lesson's next
-    /// step): what it showed of the last one goes.
+    /// step, nor one this feature asked for): what it showed of the last
+    /// one goes.
     fn scene_opened(&mut self) {}
+}
+
+/// A feature's own actions: one enum, carried by one `ui::action::Action`
+/// variant, handed to it by the sandbox's `act_on`.
+pub(crate) trait Acts: Feature {
+    /// The actions its panel asks for.
+    type Action;
+
+    /// Handles one of its actions.
+    fn act(&mut self, action: Self::Action, host: &Host) -> Vec<Request>;
 }

@@ -5,12 +5,14 @@
 
 use std::path::Path;
 
-use crate::ident::analysis::{Identification, IdentifyOptions, OutputKind, identify};
+use crate::ident::analysis::{Identification, IdentifyOptions, OutputKind};
 use crate::ident::open::OpenOptions;
 use crate::scene::Scene;
 use crate::setting::SaidAs;
 use crate::ui::{IdentExperiment, IdentOutcome, IdentState};
 use crate::workflow::identify::{Measured, Settings, identify_measured, open_file};
+use crate::workflow::input::{InputKind, kind_of};
+use crate::workflow::resonance::swept_band;
 
 /// An outcome that is only an error.
 fn failed(source: String, e: String) -> IdentOutcome {
@@ -55,28 +57,23 @@ fn outcome_of(id: &Identification, y_label: &str, source: String) -> IdentOutcom
 /// The identification panel's virtual experiment on the scene's beam, and
 /// what was found (the app calls it when the panel asks; tests call it directly).
 pub fn run_ident(scene: &Scene, state: &IdentState) -> IdentOutcome {
-    use crate::sim::experiment::{Experiment, Sensor, run_experiment};
+    use crate::sim::experiment::Experiment;
+    use crate::workflow::experiment::{ExperimentSettings, virtual_record};
     let (experiment, name) = match state.experiment {
         IdentExperiment::Decay => (Experiment::Decay, "free decay"),
         IdentExperiment::Chirp => (Experiment::Chirp(crate::motion::Sweep::Linear), "chirp"),
     };
     let source = format!("a virtual experiment ({name}) on this beam");
-    let sensor = Sensor {
+    let settings = ExperimentSettings {
+        experiment,
         noise: state.noise,
         ..Default::default()
     };
-    let rec = match run_experiment(scene, experiment, &sensor, None) {
-        Ok(r) => r,
+    let m = match virtual_record(scene, &settings) {
+        Ok((m, _)) => m,
         Err(e) => return failed(source, e.to_string()),
     };
-    let out = &rec.outputs[0].1;
-    match identify(
-        &rec.t_s,
-        Some(&rec.hub_m),
-        out,
-        rec.rate_hz,
-        &IdentifyOptions::default(),
-    ) {
+    match identify_measured(&m, &Default::default()) {
         Ok(id) => outcome_of(&id, "w (m)", source),
         Err(e) => failed(source, e.to_string()),
     }
@@ -90,6 +87,10 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
+    // a resonance test is shown as one, as `beamlab identify FILE` says it
+    if kind_of(path) == InputKind::Spectrum {
+        return (resonance_test(path, name, Vec::new(), None), Vec::new());
+    }
     // the same opening as `beamlab identify FILE`: a video is tracked off
     // the UI thread by the video step, so only records come here
     let opened = match open_file(
@@ -110,6 +111,12 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
         Some(run) => format!("{name}, run \"{run}\""),
         None => name,
     };
+    if runs.is_empty()
+        && let Some(band) = swept_band(r)
+    {
+        let read = r.report.as_ref().map(|r| r.lines()).unwrap_or_default();
+        return (resonance_test(path, source, read, Some(band)), runs);
+    }
     let mut o = identified(r, source);
     if r.output_kind == OutputKind::Acceleration && runs.is_empty() {
         // a printer firmware's own record is a resonance test: its view opens
@@ -120,6 +127,35 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
         o.resonance = resonance_view(path, printer);
     }
     (o, runs)
+}
+
+/// A resonance test (a spectrum CSV, or a raw record sweeping `band`
+/// Hz), shown as one: what was read, what it is, and the resonance view
+/// open, with no free-decay fit (which would explain none of it).
+fn resonance_test(
+    path: &Path,
+    source: String,
+    read: Vec<String>,
+    band: Option<(f64, f64)>,
+) -> IdentOutcome {
+    let swept = band.map_or(String::new(), |(lo, hi)| {
+        format!(": its shaking sweeps {lo:.0}–{hi:.0} Hz")
+    });
+    let Some(view) = resonance_view(path, true) else {
+        return failed(
+            source,
+            "a resonance test whose spectra cannot be read".into(),
+        );
+    };
+    IdentOutcome {
+        source,
+        read,
+        resonance_test: Some(format!(
+            "A resonance test{swept}, not a free decay: its spectra and the printer firmware's fit are below."
+        )),
+        resonance: Some(view),
+        ..Default::default()
+    }
 }
 
 /// A record identified with every inference `beamlab identify` makes with

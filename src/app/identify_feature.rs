@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use super::feature::{Feature, Host, Request};
+use super::feature::{Acts, Feature, Host, Place, Request};
 use super::identify::{run_ident, run_record};
 use super::video::{VideoJob, identify_track, open_video, start};
 use crate::scene::edit::Edit;
@@ -25,7 +25,7 @@ pub struct Identify {
     video_job: Option<VideoJob>,
 }
 
-impl Feature for Identify {
+impl Acts for Identify {
     type Action = IdentifyAction;
 
     fn act(&mut self, action: IdentifyAction, host: &Host) -> Vec<Request> {
@@ -37,7 +37,7 @@ impl Feature for Identify {
             IdentifyAction::Open { path, run } => {
                 self.open(&path, run.as_deref(), host.ctx);
                 // the panel shows it, wherever the file came from (a drop)
-                vec![Request::OpenSection("identify")]
+                vec![Request::OpenSection("identify".into())]
             }
             IdentifyAction::Track => {
                 self.track(host.ctx);
@@ -67,6 +67,12 @@ impl Feature for Identify {
                 }]
             }
         }
+    }
+}
+
+impl Feature for Identify {
+    fn place(&self) -> Place {
+        Place::Panel
     }
 
     fn update(&mut self, _: &Host, block: bool) -> Vec<Request> {

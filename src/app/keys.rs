@@ -30,6 +30,7 @@ impl Sandbox {
         }
         let pressed = |k: egui::Key| ctx.input(|i| i.key_pressed(k) && !i.modifiers.command);
         let view = &mut self.view;
+        let lessons = &self.features.lessons.view;
         if pressed(egui::Key::Space) {
             view.playing = !view.playing;
         }
@@ -59,14 +60,14 @@ impl Sandbox {
             }
         }
         // in a lesson the arrows walk its steps; else they step the run
-        if view.lesson.active() {
+        if lessons.active() {
             if pressed(egui::Key::ArrowRight)
-                && let Some(a) = view.lesson.go_by(1)
+                && let Some(a) = lessons.go_by(1)
             {
                 view.ask(a);
             }
             if pressed(egui::Key::ArrowLeft)
-                && let Some(a) = view.lesson.go_by(-1)
+                && let Some(a) = lessons.go_by(-1)
             {
                 view.ask(a);
             }

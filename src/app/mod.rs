@@ -24,12 +24,15 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
 pub mod capture;
+pub mod challenge_feature;
 pub mod explore;
 pub mod export;
 mod feature;
+pub mod features;
 mod identify;
 pub mod identify_feature;
 mod keys;
+pub mod lessons;
 mod options;
 mod panels;
 mod physics;

@@ -7,19 +7,21 @@ use anyhow::{Context, Result};
 
 use beamlab::ident::analysis::{Identification, OutputKind};
 use beamlab::ident::format_rate;
-use beamlab::motion::Sweep;
-use beamlab::scene::Scene;
 use beamlab::setting::SaidAs;
-use beamlab::shaping::ShaperKind;
-use beamlab::shaping::design::ShaperOptions;
-use beamlab::sim::experiment::{Experiment, Sensor, run_experiment};
+use beamlab::sim::experiment::ExperimentRecord;
 use beamlab::workflow::BadSetting;
+use beamlab::workflow::experiment::{
+    ExperimentError, ExperimentSettings, Validation, experiment_of, validate, virtual_record,
+};
 use beamlab::workflow::identify::{
     Measured, Settings, Words, identify_measured, open_file, output_kind_of, report_json,
 };
+use beamlab::workflow::resonance::{read_resonance_test, swept_band, test_json, test_modes};
+use beamlab::workflow::shaper::{DesignError, design_for_mode};
 
-/// A virtual experiment's sensor rate when `--rate` does not say (Hz).
-const EXPERIMENT_RATE_HZ: f64 = 100.0;
+/// Where `--validate` compares the model with the record without `--at`:
+/// this far from the tip (m).
+const VALIDATION_FROM_TIP_M: f64 = 0.01;
 
 use super::ident_figures::{FigureStyle, identification_figure, validation_figure};
 use crate::cli::{FreqAxis, IdentifyArgs, MagnitudeScale, Overrides};
@@ -28,7 +30,6 @@ use crate::failure::{BadInput, Failure, Flags, refused};
 
 pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failure> {
     let bad = |m: String| Failure::from(BadInput(m));
-    let said = |e: BadSetting| bad(e.said_as(BadSetting::flag));
     let band = match a.band.as_slice() {
         [] => None,
         [lo, hi] => Some((*lo, *hi)),
@@ -38,12 +39,22 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
     let output_kind = output_kind_of(a.output_kind.as_deref()).map_err(said)?;
     // a scene runs its virtual experiment; an exam file (TOML too) is records
     use beamlab::workflow::input::{InputKind, kind_of};
-    let is_scene = a.experiment.is_some() || kind_of(&a.file) == InputKind::Scene;
+    let kind = kind_of(&a.file);
+    let is_scene = a.experiment.is_some() || kind == InputKind::Scene;
+    if !is_scene && kind == InputKind::Spectrum {
+        return resonance_test(a, None, None);
+    }
     let records = if is_scene {
         vec![from_experiment(a, o, output_kind)?]
     } else {
         from_file(a)?
     };
+    if let [m] = records.as_slice()
+        && !is_scene
+        && let Some(band) = swept_band(m)
+    {
+        return resonance_test(a, Some(m), Some(band));
+    }
     if records.len() > 1 && (a.plot.is_some() || a.validate.is_some() || a.design.is_some()) {
         return Err(bad(format!(
             "{}: the file holds {} runs; --plot, --validate and --design take one: choose it with --run NAME",
@@ -74,6 +85,71 @@ pub(crate) fn identify_cmd(a: &IdentifyArgs, o: &Overrides) -> Result<(), Failur
             .join("\n")));
     }
     print_outcomes(a.json, &outcomes, &records)
+}
+
+/// A resonance test, said as one (not fitted as a free decay, which would
+/// explain none of it): what it is, the band it sweeps, its modes as
+/// `beamlab tune` finds them, and `--design`'s shaper for the first.
+fn resonance_test(
+    a: &IdentifyArgs,
+    m: Option<&Measured>,
+    band_hz: Option<(f64, f64)>,
+) -> Result<(), Failure> {
+    if a.plot.is_some() || a.validate.is_some() {
+        return Err(Failure::from(BadInput(format!(
+            "{}: a resonance test; --plot and --validate take a free decay or a record with a hub column (`beamlab tune {} --png FILE` plots the test)",
+            a.file.display(),
+            a.file.display()
+        ))));
+    }
+    let test = read_resonance_test(&a.file).map_err(|e| refused(&e))?;
+    let modes = test_modes(&test);
+    let shaper = match (&a.design, modes.first()) {
+        (Some(kind), Some(m)) => Some(design_json(a, kind, m.freq_hz, m.damping_ratio)?),
+        _ => None,
+    };
+    if a.json {
+        let mut v = test_json(&test, band_hz);
+        if let Some(r) = m.and_then(|m| m.report.as_ref()) {
+            v["read"] = serde_json::to_value(r)?;
+        }
+        if let Some(s) = shaper {
+            v["shaper"] = s;
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    if let Some(m) = m {
+        print_read(m);
+    }
+    let swept = band_hz.map_or(String::new(), |(lo, hi)| {
+        format!(", its shaking sweeping {lo:.0}–{hi:.0} Hz")
+    });
+    println!(
+        "{} is a resonance test ({}{swept}), not a free decay: its modes, as `beamlab tune` finds them",
+        a.file.display(),
+        test.source
+    );
+    if modes.is_empty() {
+        println!("  no mode: the spectrum has no peak that falls to half on both sides");
+    }
+    for (k, m) in modes.iter().enumerate() {
+        println!(
+            "  mode {}  {:.2} Hz ± {:.0} %   ζ = {:.3}   (the spectrum's peak, its half-power width)",
+            k + 1,
+            m.freq_hz,
+            100.0 * m.freq_uncertainty,
+            m.damping_ratio
+        );
+    }
+    if let Some(s) = &shaper {
+        print_shaper(s);
+    }
+    println!(
+        "  the firmware's fit and a shaper for the printer: beamlab tune {}",
+        a.file.display()
+    );
+    Ok(())
 }
 
 /// Every record's outcome, as JSON (one object, or `runs` for an
@@ -146,10 +222,10 @@ fn run_outcome(
 ) -> Result<Outcome, Failure> {
     let bad = |m: String| Failure::from(BadInput(m));
     let shaper = designed_shaper(a, &id)?;
-    let validation = validation(a, o, m, m.output_kind)?;
+    let validation = validation(a, o, m)?;
     if let Some(p) = &a.plot {
         let figure = match &validation {
-            Some(((fit, sim), measured)) => validation_figure(&m.t_s, measured, sim, *fit),
+            Some(v) => validation_figure(&m.t_s, &v.measured_m, &v.simulated_m, v.fit_pct),
             None => identification_figure(
                 &id,
                 &m.label,
@@ -169,7 +245,7 @@ fn run_outcome(
     Ok(Outcome {
         id,
         shaper,
-        fit_pct: validation.as_ref().map(|((fit, _), _)| *fit),
+        fit_pct: validation.as_ref().map(|v| v.fit_pct),
     })
 }
 
@@ -180,86 +256,54 @@ fn from_experiment(
     o: &Overrides,
     output_kind: Option<OutputKind>,
 ) -> Result<Measured, Failure> {
-    let bad = |m: String| Failure::from(BadInput(m));
     let scene = load(&a.file, o)?;
-    let experiment = match a.experiment.as_deref().unwrap_or("decay") {
-        "decay" => Experiment::Decay,
-        "chirp" => Experiment::Chirp(match a.sweep.as_str() {
-            "linear" => Sweep::Linear,
-            "exponential" => Sweep::Exponential,
-            s => return Err(bad(format!("--sweep {s}: expected linear or exponential"))),
-        }),
-        "multisine" => Experiment::Multisine,
-        e => {
-            return Err(bad(format!(
-                "--experiment {e}: expected decay, chirp or multisine"
-            )));
-        }
-    };
-    let rate = a.rate.unwrap_or(EXPERIMENT_RATE_HZ);
-    if !(rate.is_finite() && rate > 0.0 && rate <= 1.0 / scene.dt_s) {
-        return Err(bad(format!(
-            "--rate {rate}: expected a rate in (0, {}] Hz (one sample per sim.dt at most)",
-            1.0 / scene.dt_s
-        )));
-    }
-    if !(a.noise.is_finite() && (0.0..=1.0).contains(&a.noise)) {
-        return Err(bad(format!(
-            "--noise {}: expected a fraction in [0, 1]",
-            a.noise
-        )));
-    }
-    let l = scene.params.beam.length_m;
-    if let Some(z) =
-        a.at.iter()
-            .find(|z| !(z.is_finite() && **z >= 0.0 && **z < l))
-    {
-        return Err(bad(format!(
-            "--at {z}: expected a distance from the tip in [0, {l}) m"
-        )));
-    }
-    if let Some(d) = a.duration
-        && !(d.is_finite() && d > 0.0 && d <= 3600.0)
-    {
-        return Err(bad(format!("--duration {d}: expected (0, 3600] s")));
-    }
-    let sensor = Sensor {
-        rate_hz: rate,
+    let settings = ExperimentSettings {
+        experiment: experiment_of(a.experiment.as_deref().unwrap_or("decay"), &a.sweep)
+            .map_err(said)?,
+        rate_hz: a.rate,
         from_tip_m: a.at.clone(),
         noise: a.noise,
         seed: a.seed,
+        duration_s: a.duration,
     };
-    let rec = run_experiment(&scene, experiment, &sensor, a.duration)?;
+    let (mut m, rec) = virtual_record(&scene, &settings).map_err(experiment_failed)?;
     if let Some(p) = &a.csv {
-        let mut w = std::io::BufWriter::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        );
-        let names: Vec<&str> = rec.outputs.iter().map(|o| o.0.as_str()).collect();
-        writeln!(w, "t,hub_x,{}", names.join(","))?;
-        for i in 0..rec.t_s.len() {
-            let vals: Vec<String> = rec.outputs.iter().map(|o| o.1[i].to_string()).collect();
-            writeln!(w, "{},{},{}", rec.t_s[i], rec.hub_m[i], vals.join(","))?;
-        }
-        w.flush()?;
+        write_csv(p, &rec)?;
     }
-    let output = rec.outputs[0].1.clone();
-    let label = format!(
-        "{} ({} experiment on the simulated beam, {} noise)",
-        scene.name,
-        a.experiment.as_deref().unwrap_or("decay"),
-        a.noise
+    if let Some(k) = output_kind {
+        m.output_kind = k;
+    }
+    Ok(m)
+}
+
+/// A virtual experiment's whole record as `--csv` writes it: t, the hub,
+/// then each measuring point.
+fn write_csv(p: &std::path::Path, rec: &ExperimentRecord) -> Result<(), Failure> {
+    let mut w = std::io::BufWriter::new(
+        std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
     );
-    Ok(Measured {
-        t_s: rec.t_s,
-        input: Some(rec.hub_m),
-        input_is_acceleration: false,
-        output,
-        output_kind: output_kind.unwrap_or_default(),
-        rate_hz: rec.rate_hz,
-        label,
-        report: None,
-        track: None,
-    })
+    let names: Vec<&str> = rec.outputs.iter().map(|o| o.0.as_str()).collect();
+    writeln!(w, "t,hub_x,{}", names.join(","))?;
+    for i in 0..rec.t_s.len() {
+        let vals: Vec<String> = rec.outputs.iter().map(|o| o.1[i].to_string()).collect();
+        writeln!(w, "{},{},{}", rec.t_s[i], rec.hub_m[i], vals.join(","))?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// A virtual experiment or a validation that failed, in the command
+/// line's words.
+fn experiment_failed(e: ExperimentError) -> Failure {
+    match e {
+        ExperimentError::Setting(b) => said(b),
+        ExperimentError::Run(r) => r.into(),
+    }
+}
+
+/// A refused setting, named by its flag.
+fn said(e: BadSetting) -> Failure {
+    Failure::from(BadInput(e.said_as(BadSetting::flag)))
 }
 
 /// The records in the file `--file`: its one record, or an archive's runs
@@ -292,7 +336,7 @@ fn from_file(a: &IdentifyArgs) -> Result<Vec<Measured>, Failure> {
 }
 
 /// `--design`: the shaper of that kind for the first mode identified, as
-/// `shaper_report`'s JSON.
+/// `shaper --json`'s report.
 fn designed_shaper(
     a: &IdentifyArgs,
     id: &Identification,
@@ -300,72 +344,46 @@ fn designed_shaper(
     let Some(kind) = &a.design else {
         return Ok(None);
     };
-    let bad = |m: String| Failure::from(BadInput(m));
     let m = &id.modes[0];
-    let k = ShaperKind::parse(kind, &ShaperOptions::default()).ok_or_else(|| {
-        bad(format!(
-            "--design {kind}: expected one of {}",
-            ShaperKind::names()
-        ))
-    })?;
-    let z = k.design_zeta(m.damping_ratio);
-    let imp = k.design(m.freq_hz, z).map_err(|e| bad(e.to_string()))?;
-    let mut report = beamlab::shaping::report::shaper_json(
-        &k.name(),
-        &imp,
-        m.freq_hz,
-        z,
-        beamlab::shaping::EI_VTOL,
-    );
-    if let Some(t) = &a.export {
-        let text = super::export::shaper_text(t, &k.name(), m.freq_hz, z, &imp, &a.for_axis)?;
-        report["export"] = serde_json::Value::String(text);
-    }
-    Ok(Some(report))
+    design_json(a, kind, m.freq_hz, m.damping_ratio).map(Some)
 }
 
-/// `--validate SCENE`: the scene's model driven by the record's hub column,
-/// its fit (%) and simulated deflection, and the measured deflection.
-type Validation = ((f64, Vec<f64>), Vec<f64>);
+/// The shaper of `kind` for a mode at `freq_hz` and `damping_ratio`, as
+/// `shaper --json`'s report, with `--export`'s text.
+fn design_json(
+    a: &IdentifyArgs,
+    kind: &str,
+    freq_hz: f64,
+    damping_ratio: f64,
+) -> Result<serde_json::Value, Failure> {
+    let d = design_for_mode(kind, freq_hz, damping_ratio).map_err(|e| match e {
+        // the kind is the one setting `--design` gives
+        DesignError::Setting(b) => Failure::from(BadInput(b.said_as(|_| "--design".into()))),
+        e => Failure::from(BadInput(e.to_string())),
+    })?;
+    let mut report = d.json();
+    if let Some(t) = &a.export {
+        let text =
+            super::export::shaper_text(t, &d.name, d.freq_hz, d.damping, &d.impulses, &a.for_axis)?;
+        report["export"] = serde_json::Value::String(text);
+    }
+    Ok(report)
+}
 
-/// The validation `--validate` asks for, if it does.
+/// `--validate SCENE`: the scene's model driven by the record's hub
+/// column, against the record, if asked.
 fn validation(
     a: &IdentifyArgs,
     o: &Overrides,
     m: &Measured,
-    output_kind: OutputKind,
 ) -> Result<Option<Validation>, Failure> {
-    let bad = |m: String| Failure::from(BadInput(m));
-    match (&a.validate, &m.input) {
-        (None, _) => Ok(None),
-        (Some(_), None) => Err(bad(
-            "--validate drives the model with the hub column: the record has none (--input none)"
-                .into(),
-        )),
-        (Some(_), Some(_))
-            if !matches!(output_kind, OutputKind::Deflection | OutputKind::Absolute) =>
-        {
-            Err(bad(format!(
-                "--validate compares deflections; the output is {output_kind:?}"
-            )))
-        }
-        (Some(scene_path), Some(hub)) => {
-            let deflection: Vec<f64> = if output_kind == OutputKind::Absolute {
-                m.output.iter().zip(hub).map(|(y, h)| y - h).collect()
-            } else {
-                m.output.clone()
-            };
-            let fit = validate(
-                &load(scene_path, o)?,
-                &m.t_s,
-                hub,
-                &deflection,
-                m.rate_hz,
-                a.at.first().copied().unwrap_or(0.01),
-            )?;
-            Ok(Some((fit, deflection)))
-        }
-    }
+    let Some(scene_path) = &a.validate else {
+        return Ok(None);
+    };
+    let from_tip_m = a.at.first().copied().unwrap_or(VALIDATION_FROM_TIP_M);
+    validate(&load(scene_path, o)?, m, from_tip_m)
+        .map(Some)
+        .map_err(experiment_failed)
 }
 
 /// The identification as text: the record, each mode with every method's
@@ -436,13 +454,18 @@ fn print_identification(
         println!("  caution: {p}");
     }
     if let Some(s) = shaper {
-        println!("  shaper {}: {}", s["kind"], s["impulses"]);
-        if let Some(e) = s["export"].as_str() {
-            print!("{e}");
-        }
+        print_shaper(s);
     }
     if let Some(fit) = fit_pct {
         println!("  model validation: fit {fit:.2} % (100 × (1 − NRMSE))");
+    }
+}
+
+/// `--design`'s shaper: its kind and impulses, and `--export`'s text.
+fn print_shaper(s: &serde_json::Value) {
+    println!("  shaper {}: {}", s["kind"], s["impulses"]);
+    if let Some(e) = s["export"].as_str() {
+        print!("{e}");
     }
 }
 
@@ -456,18 +479,4 @@ fn print_read(m: &Measured) {
             println!("{l}");
         }
     }
-}
-
-/// Drives the scene's model with the measured hub position and returns the
-/// fit (%, see `ident::fit_percent`) and the simulated deflection at `from_tip_m`.
-pub(crate) fn validate(
-    scene: &Scene,
-    t: &[f64],
-    hub: &[f64],
-    measured: &[f64],
-    rate: f64,
-    from_tip_m: f64,
-) -> Result<(f64, Vec<f64>), Failure> {
-    let sim = beamlab::sim::experiment::replay_hub(scene, t[0], rate, hub, from_tip_m)?;
-    Ok((beamlab::ident::fit_percent(measured, &sim), sim))
 }

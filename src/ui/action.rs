@@ -46,11 +46,9 @@ pub enum Action {
     /// The Identify panel's: its experiment, a record or clip opened
     /// (also a file dropped on the window), a clip tracked, a mode used.
     Identify(IdentifyAction),
-    /// Run this experiment (tap, chirp, step) on the open challenge's
-    /// hidden beam.
-    ChallengeExperiment(String),
-    /// Hand in the challenge panel's shaper.
-    ChallengeSubmit,
+    /// Challenge mode's: a challenge or exam file opened, an experiment
+    /// run, the shaper handed in.
+    Challenge(ChallengeAction),
     /// Make the path canvas's path the scene's motion: a drawn stroke or
     /// waypoints (m) of this motion kind; no points, and the hub holds.
     CommitPath {
@@ -103,6 +101,19 @@ pub enum ExploreAction {
     Pick([f64; 2]),
     /// "run it" on a shaper of the table: make it the scene's shaper.
     Use(String),
+}
+
+/// What challenge mode asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ChallengeAction {
+    /// Open this practice challenge or exam file (the sandbox's Open of a
+    /// file that is one).
+    Open(PathBuf),
+    /// Run this experiment (tap, chirp, step) on the practice challenge's
+    /// sealed beam, or identify the exam's record of this name.
+    Experiment(String),
+    /// Hand in the panel's shaper.
+    Submit,
 }
 
 /// What the firmware export window asks for.

@@ -6,9 +6,9 @@
 //! fills them from the identification) and Submit, then the card (a
 //! practice score, or an exam's "handed in"). Nothing of the hidden beam is
 //! shown: no Beam panel, no plots, no readouts; the app drops every request
-//! but these (`app::sandbox`).
+//! but these (`app::challenge_feature`).
 
-use super::action::Action;
+use super::action::{Action, ChallengeAction};
 use super::ident_panel::{IdentOutcome, outcome_ui};
 
 use crate::challenge::score::KINDS;
@@ -61,7 +61,7 @@ fn experiments_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Action
             for (label, kind) in [("Tap", "tap"), ("Chirp", "chirp"), ("Step", "step")] {
                 if ui.add_enabled(can, egui::Button::new(label)).clicked() {
                     v.error = None;
-                    out.push(Action::ChallengeExperiment(kind.into()));
+                    out.push(Action::Challenge(ChallengeAction::Experiment(kind.into())));
                 }
             }
         });
@@ -72,7 +72,7 @@ fn experiments_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Action
             // the words under the button: they wrap in the panel's width
             if ui.button(format!("Identify {name}")).clicked() {
                 v.error = None;
-                out.push(Action::ChallengeExperiment(name.clone()));
+                out.push(Action::Challenge(ChallengeAction::Experiment(name.clone())));
             }
             ui.weak(about);
         }
@@ -142,7 +142,7 @@ pub fn challenge_ui(ui: &mut egui::Ui, v: &mut ChallengeView, out: &mut Vec<Acti
     let ready = v.freq_hz > 0.0 && !v.student.trim().is_empty() && !v.out_path.trim().is_empty();
     if ui.add_enabled(ready, egui::Button::new("Submit")).clicked() {
         v.error = None;
-        out.push(Action::ChallengeSubmit);
+        out.push(Action::Challenge(ChallengeAction::Submit));
     }
     if !ready {
         ui.weak("to submit: a design frequency, your name and a file to save to");

@@ -49,6 +49,9 @@ pub struct IdentOutcome {
     pub lines: Vec<String>,
     /// An accelerometer record's spectra and the firmware's fit on them.
     pub resonance: Option<super::resonance_view::ResonanceView>,
+    /// The record is a resonance test, said in these words: no
+    /// free-decay fit is shown, the resonance view is the result.
+    pub resonance_test: Option<String>,
     /// An error instead of a result.
     pub error: Option<String>,
 }
@@ -164,7 +167,13 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
             outcome_ui(ui, o);
         }
         if state.outcome.as_ref().is_some_and(|o| o.error.is_none()) {
-            use_ui(ui, state, out);
+            if state
+                .outcome
+                .as_ref()
+                .is_some_and(|o| o.resonance_test.is_none())
+            {
+                use_ui(ui, state, out);
+            }
             if let Some(a) = &state.applied {
                 ui.colored_label(super::style::OK_COLOR, format!("✔ {a}"));
             }
@@ -185,6 +194,10 @@ pub fn outcome_ui(ui: &mut egui::Ui, o: &IdentOutcome) {
         return;
     }
     read_ui(ui, o);
+    if let Some(words) = &o.resonance_test {
+        ui.label(words);
+        return;
+    }
     response_plot(ui, o);
     ui.horizontal_wrapped(|ui| {
         let (measured, fit) = if o.log_y {

@@ -59,16 +59,39 @@ pub fn side_panel_ui(
     root: &mut egui::Ui,
     state: &mut ViewState,
     scene_name: &str,
-    features: &mut dyn FnMut(&mut egui::Ui, &mut Vec<Action>),
+    features: &mut dyn FnMut(Place, &mut egui::Ui, &mut Vec<Action>),
 ) {
+    side_panel_alone_ui(root, &mut |ui| {
+        side_contents_ui(ui, state, scene_name, features)
+    });
+}
+
+/// The side panel (scrollable) holding only what `contents` draws (a
+/// challenge's panel, in place of the scene's).
+pub fn side_panel_alone_ui(root: &mut egui::Ui, contents: &mut dyn FnMut(&mut egui::Ui)) {
     egui::Panel::left("controls")
         .resizable(false)
         .exact_size(SIDE_PANEL_WIDTH)
         .show(root, |ui| {
             egui::ScrollArea::vertical()
                 .auto_shrink([false, false])
-                .show(ui, |ui| side_contents_ui(ui, state, scene_name, features));
+                .show(ui, |ui| contents(ui));
         });
+}
+
+/// Where a feature's panel is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Place {
+    /// A section of the side panel, under the scene's name (the lessons).
+    PanelTop,
+    /// A section of the side panel, after the scene's own (Identify).
+    Panel,
+    /// A window of its own (Explore, the export), not in presentation
+    /// mode nor in a challenge.
+    Window,
+    /// The whole side panel while it is open, alone (a challenge): the
+    /// sandbox draws it in place of every other.
+    WholePanel,
 }
 
 /// The question asked when the window is closed with unsaved edits.
@@ -110,14 +133,9 @@ fn side_contents_ui(
     ui: &mut egui::Ui,
     state: &mut ViewState,
     scene_name: &str,
-    features: &mut dyn FnMut(&mut egui::Ui, &mut Vec<Action>),
+    features: &mut dyn FnMut(Place, &mut egui::Ui, &mut Vec<Action>),
 ) {
-    // a challenge shows its own panel and nothing of the beam
-    if let Some(c) = &mut state.challenge {
-        challenge_panel::challenge_ui(ui, c, &mut state.actions);
-        return;
-    }
-    file_and_theme_ui(ui, state, scene_name);
+    file_and_theme_ui(ui, state, scene_name, features);
     warnings_ui(ui, &state.warnings);
     ui.separator();
     shaper_ui(ui, &mut state.shaper, &mut state.actions);
@@ -131,7 +149,7 @@ fn side_contents_ui(
     hub_ui(ui, &mut state.scene, out);
     motion_ui(ui, &mut state.scene, out, &mut state.canvas.open);
     compare_ui(ui, &mut state.compare, out);
-    features(ui, out);
+    features(Place::Panel, ui, out);
     ui.separator();
     for line in &state.status {
         ui.monospace(line);
@@ -153,7 +171,12 @@ pub fn warnings_ui(ui: &mut egui::Ui, warnings: &[String]) {
 
 /// The scene's name, the lessons, the presets, the file controls, the theme
 /// and help.
-fn file_and_theme_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str) {
+fn file_and_theme_ui(
+    ui: &mut egui::Ui,
+    state: &mut ViewState,
+    scene_name: &str,
+    features: &mut dyn FnMut(Place, &mut egui::Ui, &mut Vec<Action>),
+) {
     ui.horizontal(|ui| {
         ui.heading("beamlab");
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
@@ -168,7 +191,7 @@ fn file_and_theme_ui(ui: &mut egui::Ui, state: &mut ViewState, scene_name: &str)
         });
     });
     ui.label(scene_name);
-    lesson_card::lessons_menu_ui(ui, &state.lesson, &mut state.actions);
+    features(Place::PanelTop, ui, &mut state.actions);
     ui.horizontal(|ui| {
         egui::ComboBox::from_label("preset")
             .selected_text("open…")

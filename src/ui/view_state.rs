@@ -8,7 +8,6 @@ use super::fields::ScenePanel;
 use super::notice::Notice;
 use super::plots::PlotData;
 use super::shaper_panel::ShaperPanel;
-use super::{challenge_panel, lesson_card};
 use crate::frame::ColorBy;
 
 /// What the side panel controls.
@@ -39,8 +38,6 @@ pub struct ViewState {
     pub color_by: ColorBy,
     /// Keep the camera on the hub.
     pub follow_hub: bool,
-    /// A challenge open: its panel replaces every other.
-    pub challenge: Option<challenge_panel::ChallengeView>,
     /// What the plots show.
     pub plots: PlotData,
     /// The shaper panel.
@@ -51,8 +48,6 @@ pub struct ViewState {
     pub scene_path: Option<std::path::PathBuf>,
     /// The help overlay (F1) is shown.
     pub help_open: bool,
-    /// The lessons menu and the open lesson's card.
-    pub lesson: lesson_card::LessonView,
     /// Presentation mode: panels hidden, large readouts (F11, `--present`).
     pub present: bool,
     /// Frames in the recording under way (none when not recording), set by the window.
@@ -104,13 +99,11 @@ impl ViewState {
             warnings: Vec::new(),
             color_by: ColorBy::Solid,
             follow_hub: false,
-            challenge: None,
             plots: PlotData::new(),
             shaper: ShaperPanel::default(),
             presets: Vec::new(),
             scene_path: None,
             help_open: false,
-            lesson: lesson_card::LessonView::default(),
             present: false,
             recording_frames: None,
             light_theme: false,

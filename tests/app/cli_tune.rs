@@ -202,3 +202,53 @@ fn recommend_exports_its_pick() {
         assert_eq!(words[1], "P\"custom\"");
     }
 }
+
+#[test]
+fn identify_calls_a_raw_resonance_test_one_and_gives_its_modes() {
+    let path = temp("swept-raw.csv");
+    std::fs::write(&path, crate::common::swept_printer_dump(42.0, 0.08)).unwrap();
+    let file = path.to_str().unwrap();
+    let o = beamlab(&["identify", file]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(text.contains("is a resonance test"), "{text}");
+    assert!(!text.contains("R²"), "no free-decay fit is shown: {text}");
+    let o = beamlab(&["identify", file, "--json", "--design", "zv"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let t = &v["resonance_test"];
+    let swept = t["swept_hz"].as_array().unwrap();
+    let (lo, hi) = (swept[0].as_f64().unwrap(), swept[1].as_f64().unwrap());
+    assert!(lo < 10.0 && hi > 90.0, "swept {lo}–{hi} Hz");
+    let m = &t["modes"][0];
+    let f = m["freq_hz"].as_f64().unwrap();
+    let zeta = m["damping_ratio"].as_f64().unwrap();
+    assert!((f - 42.0).abs() < 0.05 * 42.0, "mode 1 at {f} Hz");
+    assert!((0.04..0.16).contains(&zeta), "ζ {zeta}");
+    // the shaper is designed at that mode, as `tune` found it
+    assert_eq!(v["shaper"]["freq_hz"].as_f64().unwrap(), f);
+    assert_eq!(v["read"]["format"], "printer firmware accelerometer dump");
+    // a printer's free decay is still one (the shipped pluck record)
+    let o = beamlab(&["identify", DUMP]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        !text.contains("resonance test") && text.contains("mode 1"),
+        "{text}"
+    );
+    // a spectrum CSV written by `psd` is a resonance test too, the same modes
+    let csv = temp("swept-spectrum.csv");
+    assert!(
+        beamlab(&["psd", file, "--csv", csv.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let o = beamlab(&["identify", csv.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let fs = s["resonance_test"]["modes"][0]["freq_hz"].as_f64().unwrap();
+    assert!((fs - f).abs() < 0.03 * f, "{fs} against {f} Hz");
+    // --plot asks for a fit the test has not
+    let o = beamlab(&["identify", file, "--plot", temp("x.png").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("beamlab tune"));
+}

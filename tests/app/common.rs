@@ -150,3 +150,49 @@ pub fn temp_file(tag: &str, name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d.join(name)
 }
+
+/// A printer's raw resonance test along x, in closed form: the toolhead
+/// shaken at a(t) = 60 mm/s² per Hz × f(t), f rising 5 → 100 Hz at
+/// 5 Hz/s; slow enough that the beam answers each instant as in steady
+/// state, with the base-excitation transmissibility (1 + 2iζr) / (1 − r²
+/// + 2iζr) of one mode (`f_hz`, `zeta`); 1600 samples/s, seeded noise,
+/// gravity on z, the firmware's header.
+pub fn swept_printer_dump(f_hz: f64, zeta: f64) -> String {
+    use std::f64::consts::TAU;
+    use std::fmt::Write as _;
+    let (rate, f0, hz_per_s) = (1600.0, 5.0, 5.0);
+    let n = (19.0 * rate) as usize;
+    let mut seed = 11u64;
+    let mut noise = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        40.0 * (2.0 * ((seed >> 11) as f64 / (1u64 << 53) as f64) - 1.0)
+    };
+    let mut out = String::from("#time,accel_x,accel_y,accel_z\n");
+    for k in 0..n {
+        let t = k as f64 / rate;
+        let f = f0 + hz_per_s * t;
+        let phase = TAU * (f0 * t + 0.5 * hz_per_s * t * t);
+        let r = f / f_hz;
+        let (re, im) = (1.0 - r * r, 2.0 * zeta * r);
+        // (1 + 2iζr) / (re + i im)
+        let d = re * re + im * im;
+        let (tr, ti) = (
+            (re + 2.0 * zeta * r * im) / d,
+            (2.0 * zeta * r * re - im) / d,
+        );
+        let gain = (tr * tr + ti * ti).sqrt();
+        let x = 60.0 * f * gain * (phase + ti.atan2(tr)).sin();
+        writeln!(
+            out,
+            "{:.6},{:.3},{:.3},{:.3}",
+            50.0 + t,
+            x + noise(),
+            0.05 * x + noise(),
+            -9806.65 + noise()
+        )
+        .unwrap();
+    }
+    out
+}

@@ -76,9 +76,9 @@ fn every_label_a_lesson_quotes_is_on_screen_at_its_step() {
             h.run_steps(3);
             frames_until(&mut h, |a| a.sandbox.runs_current());
             h.run_steps(3);
-            let view = &h.state().sandbox.view;
-            assert_eq!(view.lesson.error, None, "{}", lesson.title);
-            assert_eq!(view.lesson.step, k);
+            let lessons = &h.state().sandbox.features.lessons;
+            assert_eq!(lessons.view.error, None, "{}", lesson.title);
+            assert_eq!(lessons.view.step, k);
             let words = [
                 Some(step.text.as_str()),
                 step.question.as_deref(),

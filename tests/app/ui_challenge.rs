@@ -45,7 +45,10 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
         .dropped_files
         .push(Arc::new(Dropped(file.clone())));
     h.run_steps(4);
-    assert!(h.state().sandbox.view.challenge.is_some(), "challenge mode");
+    assert!(
+        h.state().sandbox.features.challenge.is_open(),
+        "challenge mode"
+    );
     assert!(
         h.query_by_label_contains("Practice: your beam is sealed")
             .is_some()
@@ -85,7 +88,14 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     );
 
     let m = identifies(&mut h, "Tap", f1);
-    let v = h.state().sandbox.view.challenge.clone().unwrap();
+    let v = h
+        .state()
+        .sandbox
+        .features
+        .challenge
+        .view()
+        .cloned()
+        .unwrap();
     assert_eq!(v.used, 1);
     let counted = beamlab::challenge::file::Challenge::read(&file).unwrap();
     assert_eq!(counted.hidden.experiments, 1, "counted in the file itself");
@@ -93,7 +103,7 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     h.run_steps(2);
     let out = temp_file("ui-challenge", "ada.json");
     assert_eq!(
-        h.state().sandbox.view.challenge.as_ref().unwrap().freq_hz,
+        h.state().sandbox.features.challenge.view().unwrap().freq_hz,
         m.freq_hz
     );
     let sub = submit_as(&mut h, "Ada", &out);
@@ -112,7 +122,7 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
         .push(Arc::new(Dropped(scene_path("seed-1d-beam.toml"))));
     h.run_steps(4);
     assert!(
-        h.state().sandbox.view.challenge.is_none(),
+        !h.state().sandbox.features.challenge.is_open(),
         "another scene leaves the mode"
     );
     let _ = std::fs::remove_dir_all(file.parent().unwrap());
@@ -171,7 +181,14 @@ fn identifies(
 ) -> beamlab::ident::IdentifiedMode {
     h.get_by_label(button).click();
     h.run_steps(3);
-    let v = h.state().sandbox.view.challenge.clone().unwrap();
+    let v = h
+        .state()
+        .sandbox
+        .features
+        .challenge
+        .view()
+        .cloned()
+        .unwrap();
     let m = v.outcome.as_ref().expect("identified").modes[0].clone();
     println!(
         "sandbox: {button} identifies f1 {} Hz (hidden {f1_hz} Hz)",
@@ -193,7 +210,7 @@ fn submit_as(
     out: &std::path::Path,
 ) -> Submission {
     {
-        let v = h.state_mut().sandbox.view.challenge.as_mut().unwrap();
+        let v = h.state_mut().sandbox.features.challenge.view_mut().unwrap();
         v.student = student.into();
         v.out_path = out.display().to_string();
     }

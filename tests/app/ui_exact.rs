@@ -38,7 +38,8 @@ fn lesson_11_runs_the_cubic_and_linear_models_beside_the_exact_beam() {
     h.run_steps(3);
     frames_until(&mut h, |a| a.sandbox.runs_current());
     let view = &h.state().sandbox.view;
-    assert_eq!(view.lesson.error, None);
+    let lessons = &h.state().sandbox.features.lessons;
+    assert_eq!(lessons.view.error, None);
     let labels: Vec<String> = view.compare.specs().iter().map(|s| s.label()).collect();
     assert_eq!(labels, ["none", "none · cubic", "none · linear"]);
     let rows = view.compare.table.as_ref().expect("the table");

@@ -13,13 +13,13 @@ fn a_click_on_the_map_runs_that_true_beam_under_the_nominal_design() {
     let before = h.state().sandbox.view.shaper.info.clone();
     let nominal_f1 = before.mode1_hz;
     {
-        let e = &mut h.state_mut().sandbox.explore.panel;
+        let e = &mut h.state_mut().sandbox.features.explore.panel;
         e.grid = (11, 9);
         e.open = true;
     }
-    frames_until(&mut h, |a| a.sandbox.explore.panel.maps.is_some());
+    frames_until(&mut h, |a| a.sandbox.features.explore.panel.maps.is_some());
     h.run_steps(2);
-    let e = &h.state().sandbox.explore.panel;
+    let e = &h.state().sandbox.features.explore.panel;
     let maps = e.maps.as_ref().unwrap();
     assert_eq!(e.shaper, "zv", "the scene's shaper is mapped first");
     // the design point is a grid point: x = 0 (the middle), tip mass 0 (the
@@ -76,7 +76,10 @@ fn a_click_on_the_map_runs_that_true_beam_under_the_nominal_design() {
         (f1 / nominal_f1 - 1.0).abs() > 0.01,
         "the true beam's mode 1 moved: {f1} Hz against {nominal_f1} Hz"
     );
-    assert_eq!(app.sandbox.explore.panel.truth, [app.scene().freq_error, m]);
+    assert_eq!(
+        app.sandbox.features.explore.panel.truth,
+        [app.scene().freq_error, m]
+    );
     // back to the design beam: the true-beam keys are gone
     h.state_mut()
         .sandbox

@@ -436,7 +436,7 @@ fn f1_opens_start_here_with_the_lessons_and_the_docs() {
     h.get_by_label("2. ZV: two impulses cancel").click();
     h.run_steps(3);
     assert_eq!(
-        h.state().sandbox.view.lesson.title.as_deref(),
+        h.state().sandbox.features.lessons.view.title.as_deref(),
         Some("2. ZV: two impulses cancel")
     );
 }
@@ -545,7 +545,10 @@ fn presentation_mode_frames_the_beams_for_the_back_row() {
     );
     let (px, view) = framed_on_screen(&mut h);
     let sb = &h.state().sandbox;
-    let covers = [sb.readout_rect.unwrap(), sb.card_rect.expect("the card")];
+    let covers = [
+        sb.readout_rect.unwrap(),
+        sb.features.lessons.card_rect().expect("the card"),
+    ];
     assert_framed(&px, view, &covers);
 }
 
@@ -555,6 +558,7 @@ fn run_experiment(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcom
     h.run_steps(3);
     h.state()
         .sandbox
+        .features
         .identify
         .state
         .outcome
@@ -570,7 +574,7 @@ fn identify_says_what_it_found_and_what_it_set() {
         .click();
     h.run_steps(3);
     // a noise-free decay: no SNR figure that means nothing
-    h.state_mut().sandbox.identify.state.noise = 0.0;
+    h.state_mut().sandbox.features.identify.state.noise = 0.0;
     h.run_steps(2);
     let o = run_experiment(&mut h);
     assert!(o.error.is_none(), "{:?}", o.error);
@@ -581,7 +585,7 @@ fn identify_says_what_it_found_and_what_it_set() {
             .is_some()
     );
     // a chirp with 1 % noise: the candidates left out in one line, folded
-    h.state_mut().sandbox.identify.state.noise = 0.01;
+    h.state_mut().sandbox.features.identify.state.noise = 0.01;
     h.get_by_label("chirp 0.5–30 Hz").click();
     h.run_steps(2);
     let o = run_experiment(&mut h);
@@ -643,7 +647,7 @@ fn a_lesson_from_the_menu_plays_and_another_scene_puts_its_card_away() {
         .ask(Action::Lesson(LessonRequest::Open(lesson)));
     h.run_steps(3);
     assert!(h.state().sandbox.view.playing, "the step runs");
-    assert!(h.state().sandbox.view.lesson.active());
+    assert!(h.state().sandbox.features.lessons.view.active());
     h.state_mut()
         .sandbox
         .view
@@ -651,9 +655,12 @@ fn a_lesson_from_the_menu_plays_and_another_scene_puts_its_card_away() {
             "seed-zv-shaped.toml",
         )));
     h.run_steps(3);
-    assert!(!h.state().sandbox.view.lesson.active(), "the card goes");
     assert!(
-        !h.state().sandbox.view.lesson.available.is_empty(),
+        !h.state().sandbox.features.lessons.view.active(),
+        "the card goes"
+    );
+    assert!(
+        !h.state().sandbox.features.lessons.view.available.is_empty(),
         "the menu keeps its lessons"
     );
 }

@@ -39,6 +39,7 @@ fn truth(name: &str, run: Option<&str>) -> (f64, f64) {
 fn outcome(h: &Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
     h.state()
         .sandbox
+        .features
         .identify
         .state
         .outcome
@@ -138,7 +139,10 @@ fn an_archive_offers_its_runs_and_a_bad_file_is_said_not_panicked() {
         (m.freq_hz, m.damping_ratio),
         truth("shaketune-runs.stdata", Some("tap_y"))
     ));
-    assert_eq!(h.state().sandbox.identify.state.runs, ["tap_x", "tap_y"]);
+    assert_eq!(
+        h.state().sandbox.features.identify.state.runs,
+        ["tap_x", "tap_y"]
+    );
     assert!(h.query_by_label("run of the archive").is_some());
     // a file that is no record: the reason in the panel
     let bad = std::env::temp_dir().join(format!("beamlab-ui-bad-{}.csv", std::process::id()));
@@ -168,7 +172,7 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
     // sizing pass, one to show it
     h.run_steps(3);
     let text_for = |h: &Harness<'static, TestApp>| {
-        let e = &h.state().sandbox.export;
+        let e = &h.state().sandbox.features.export;
         let input = e.input().expect("a shaper in use");
         beamlab::ui::firmware_export::export_text(input, e.state.target).unwrap()
     };
@@ -190,7 +194,7 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
     h.get_by_label("RepRapFirmware").click();
     h.run_steps(2);
     // its own file, so it does not overwrite the Klipper one
-    assert_eq!(h.state().sandbox.export.state.path, "shaper.g");
+    assert_eq!(h.state().sandbox.features.export.state.path, "shaper.g");
     let text = text_for(&h);
     assert!(text.starts_with("M593 P\"custom\" H"), "{text}");
     let h_value: f64 = text.split_whitespace().nth(2).unwrap()[1..]
@@ -211,7 +215,7 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
         .any(|c| matches!(c, egui::OutputCommand::CopyText(t) if *t == text));
     assert!(copied, "copied to the clipboard");
     let path = std::env::temp_dir().join(format!("beamlab-export-{}.g", std::process::id()));
-    h.state_mut().sandbox.export.state.path = path.display().to_string();
+    h.state_mut().sandbox.features.export.state.path = path.display().to_string();
     h.run_steps(1);
     h.get_by_label("Save to file").click();
     h.run_steps(3);
@@ -249,14 +253,14 @@ fn another_scene_opened_leaves_no_identification_of_the_last() {
             beamlab::ui::action::IdentifyAction::Use(m.freq_hz, m.damping_ratio),
         ));
     h.run_steps(2);
-    assert!(h.state().sandbox.identify.state.applied.is_some());
+    assert!(h.state().sandbox.features.identify.state.applied.is_some());
     let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/seed-1d-beam.toml");
     h.state_mut()
         .sandbox
         .view
         .ask(beamlab::ui::action::Action::Open(scene));
     h.run_steps(3);
-    let s = &h.state().sandbox.identify.state;
+    let s = &h.state().sandbox.features.identify.state;
     assert!(s.outcome.is_none() && s.applied.is_none() && s.runs.is_empty());
     assert!(h.query_by_label_contains("is now designed at").is_none());
     assert!(h.query_by_label_contains("shaketune-runs").is_none());
@@ -285,6 +289,7 @@ fn a_resonance_tests_recommendation_becomes_the_shaper_the_export_writes() {
     let input = h
         .state()
         .sandbox
+        .features
         .export
         .input()
         .expect("a shaper in use")
@@ -296,4 +301,35 @@ fn a_resonance_tests_recommendation_becomes_the_shaper_the_export_writes() {
         input.freq_hz
     );
     assert_eq!(input.damping_ratio, z);
+}
+
+/// A printer's raw resonance test (a sweep, from the closed-form generator
+/// in `common`) opens as one: no free-decay fit and no "Use f1, ζ1"
+/// above it, the resonance view open with its recommendation in sight.
+#[test]
+fn a_swept_printer_dump_opens_as_a_resonance_test_not_a_failed_fit() {
+    let path = crate::common::temp_file("ui-records", "swept.csv");
+    std::fs::write(&path, crate::common::swept_printer_dump(42.0, 0.08)).unwrap();
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(2);
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(beamlab::ui::action::Action::Identify(
+            beamlab::ui::action::IdentifyAction::Open { path, run: None },
+        ));
+    h.run_steps(4);
+    let o = outcome(&h);
+    let words = o
+        .resonance_test
+        .clone()
+        .expect("said to be a resonance test");
+    assert!(words.contains("sweeps"), "{words}");
+    assert!(o.modes.is_empty() && o.measured.is_empty(), "no decay fit");
+    assert!(h.query_by_label_contains("Use f1").is_none());
+    assert!(h.query_by_label_contains("fit NRMSE").is_none());
+    let (kind, f, _) = o.resonance.unwrap().recommended.expect("a recommendation");
+    assert!((f - 42.0).abs() < 0.1 * 42.0, "{kind} at {f} Hz");
+    // the view is open by itself: its button is there to click
+    h.get_by_label_contains(&format!("Use {kind} at {f:.1} Hz"));
 }

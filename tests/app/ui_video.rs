@@ -40,12 +40,21 @@ fn track(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
     // the click's frame asks, the next one starts the thread
     h.run_steps(2);
     // the button gives way to the progress bar while the thread tracks
-    let v = h.state().sandbox.identify.state.video.as_ref().unwrap();
+    let v = h
+        .state()
+        .sandbox
+        .features
+        .identify
+        .state
+        .video
+        .as_ref()
+        .unwrap();
     assert!(v.progress.is_some(), "tracking shows its progress");
-    h.state_mut().sandbox.identify.finish_video();
+    h.state_mut().sandbox.features.identify.finish_video();
     h.run_steps(2);
     h.state()
         .sandbox
+        .features
         .identify
         .state
         .outcome
@@ -60,6 +69,7 @@ fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
     let v = h
         .state()
         .sandbox
+        .features
         .identify
         .state
         .video
@@ -107,6 +117,7 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
     let v = h
         .state()
         .sandbox
+        .features
         .identify
         .state
         .video
@@ -125,6 +136,7 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
     let picks = h
         .state()
         .sandbox
+        .features
         .identify
         .state
         .video
@@ -149,7 +161,15 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
         .collect();
     drag(&mut h, &steps);
     h.run_steps(1);
-    let v = h.state_mut().sandbox.identify.state.video.as_mut().unwrap();
+    let v = h
+        .state_mut()
+        .sandbox
+        .features
+        .identify
+        .state
+        .video
+        .as_mut()
+        .unwrap();
     let ((x1, _), (x2, _)) = v.calibration.expect("a calibration drawn");
     assert!(((x2 - x1) - 200.0).abs() < 2.0, "{x1} {x2}");
     v.calibration_mm = 50.0;

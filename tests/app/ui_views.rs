@@ -161,7 +161,7 @@ fn a_lesson_opens_from_the_menu_and_walks_its_steps() {
     h.run_steps(2);
     h.get_by_label("1. Why a fast move rings").click();
     h.run_steps(3);
-    assert_eq!(h.state().sandbox.view.lesson.error, None);
+    assert_eq!(h.state().sandbox.features.lessons.view.error, None);
     assert!(
         h.query_by_label("A quick move, no shaping").is_some(),
         "the card shows step 1"
@@ -182,17 +182,17 @@ fn a_lesson_opens_from_the_menu_and_walks_its_steps() {
     // the arrows walk the steps while a lesson is open
     h.key_press(egui::Key::ArrowRight);
     h.run_steps(3);
-    assert_eq!(h.state().sandbox.view.lesson.step, 2);
+    assert_eq!(h.state().sandbox.features.lessons.view.step, 2);
     assert!(h.query_by_label("The shape of the ringing").is_some());
     h.key_press(egui::Key::ArrowLeft);
     h.run_steps(3);
     h.get_by_label("Back").click();
     h.run_steps(3);
-    assert_eq!(h.state().sandbox.view.lesson.step, 0);
+    assert_eq!(h.state().sandbox.features.lessons.view.step, 0);
     assert!((duration(&h) - 0.1).abs() < 1e-12, "back to the quick move");
     h.get_by_label("Leave the lesson").click();
     h.run_steps(2);
-    assert!(!h.state().sandbox.view.lesson.active());
+    assert!(!h.state().sandbox.features.lessons.view.active());
     assert!(h.query_by_label("A quick move, no shaping").is_none());
 }
 

@@ -1,65 +1,103 @@
-//! The sandbox's side of its features (`app::feature`): what each sees of
-//! it (`host`), the frame's work of each, and what they ask for, fulfilled
-//! here in one place. A new feature adds its line to `update_features` and
-//! to the panels and actions in `mod.rs`.
+//! The sandbox's side of its features (`app::features`, the list): what
+//! each sees of the sandbox (`Host`), the frame's work of each, and what
+//! they ask for, fulfilled here in one place.
+
+use std::any::{Any, TypeId};
 
 use super::Sandbox;
-use crate::app::feature::{Feature, Host, Request};
+use crate::app::feature::{Acts, Feature, Host, Request};
+use crate::app::features::Features;
 
-/// Picks one feature out of the sandbox.
-type Pick<F> = fn(&mut Sandbox) -> &mut F;
+/// Which feature `f` is.
+fn id(f: &dyn Feature) -> TypeId {
+    (f as &dyn Any).type_id()
+}
+
+/// Picks one feature out of the list.
+type Pick<F> = fn(&mut Features) -> &mut F;
 
 impl Sandbox {
     /// Hands `action` to the feature `pick` names, and does what it asks.
-    pub(super) fn act_on<F: Feature + Default>(&mut self, action: F::Action, pick: Pick<F>) {
-        // taken out for the call (an action is rare; a frame's update
-        // borrows the fields directly), so that it and the scene it sees,
-        // other fields of the sandbox, are borrowed apart
-        let mut f = std::mem::take(pick(self));
-        let asked = f.act(action, &Host::of(&self.session, &self.ctx));
-        *pick(self) = f;
-        self.fulfil(asked, pick);
+    pub(super) fn act_on<F: Acts>(&mut self, action: F::Action, pick: Pick<F>) {
+        let asked = pick(&mut self.features).act(action, &Host::of(&self.session, &self.ctx));
+        self.fulfil(asked, Some(TypeId::of::<F>()));
     }
 
     /// Each feature's work for the frame (waited for when `block`), and
-    /// what it asks for. (Each field borrowed beside the scene directly:
-    /// every frame, so without `act_on`'s taking out and putting back.)
+    /// what it asks for.
     pub(super) fn update_features(&mut self, block: bool) {
         let host = Host::of(&self.session, &self.ctx);
-        let explore = self.explore.update(&host, block);
-        let identify = self.identify.update(&host, block);
-        let export = self.export.update(&host, block);
-        self.fulfil(explore, |s| &mut s.explore);
-        self.fulfil(identify, |s| &mut s.identify);
-        self.fulfil(export, |s| &mut s.export);
+        let asked: Vec<(TypeId, Vec<Request>)> = self
+            .features
+            .all()
+            .into_iter()
+            .map(|f| (id(f), f.update(&host, block)))
+            .collect();
+        for (who, a) in asked {
+            self.fulfil(a, Some(who));
+        }
     }
 
-    /// Tells every feature that another scene, lesson or challenge opened.
-    pub(super) fn features_scene_opened(&mut self) {
-        self.explore.scene_opened();
-        self.identify.scene_opened();
-        self.export.scene_opened();
+    /// Tells every feature but `asker` that another scene, lesson or
+    /// challenge opened.
+    pub(super) fn features_scene_opened(&mut self, asker: Option<TypeId>) {
+        for f in self.features.all() {
+            if Some(id(f)) != asker {
+                f.scene_opened();
+            }
+        }
     }
 
-    /// Does what a feature asked, in order; a refusal goes back to the
-    /// feature `feature` picks out of the sandbox, for its panel to show.
-    fn fulfil<F: Feature>(&mut self, asked: Vec<Request>, feature: Pick<F>) {
+    /// The feature `who`.
+    fn feature(&mut self, who: Option<TypeId>) -> Option<&mut dyn Feature> {
+        self.features
+            .all()
+            .into_iter()
+            .find(|f| Some(id(*f)) == who)
+    }
+
+    /// Does what a feature (`who`) asked, in order; what became of its
+    /// edits goes back to it, for its panel to show.
+    fn fulfil(&mut self, asked: Vec<Request>, who: Option<TypeId>) {
         for request in asked {
             match request {
-                Request::Edits { edits, said } => match self.apply_edits(&edits) {
-                    Ok(()) => {
-                        if let Some(said) = feature(self).done(said) {
-                            self.say(said);
+                Request::Edits { edits, said } => {
+                    let result = self.apply_edits(&edits);
+                    let Some(f) = self.feature(who) else { continue };
+                    match result {
+                        Ok(()) => {
+                            if let Some(said) = f.done(said) {
+                                self.say(said);
+                            }
+                        }
+                        Err(e) => {
+                            if let Some(why) = f.refused(e.to_string()) {
+                                self.view.notice = Some(crate::ui::Notice::problem(why));
+                            }
                         }
                     }
-                    Err(e) => {
-                        if let Some(why) = feature(self).refused(e.to_string()) {
-                            self.view.notice = Some(crate::ui::Notice::problem(why));
-                        }
-                    }
-                },
-                Request::OpenSection(id) => self.view.open_once.push(id.into()),
+                }
+                Request::OpenSection(id) => self.view.open_once.push(id),
                 Request::WriteText { path, text } => self.save_text(&path, &text),
+                Request::Install {
+                    doc,
+                    scene,
+                    path,
+                    another,
+                } => {
+                    self.install(doc, *scene, &path);
+                    if another {
+                        self.features_scene_opened(who);
+                    }
+                }
+                Request::Play => self.view.playing = true,
+                Request::Compare(variants) => {
+                    self.view.compare.extra = variants;
+                    self.restart();
+                }
+                Request::Problem(why) => {
+                    self.view.notice = Some(crate::ui::Notice::problem(why));
+                }
             }
         }
     }

@@ -3,8 +3,6 @@
 //! window (`app`) owns one and draws its picture and panels; the UI tests
 //! drive one through egui_kittest with no window or GPU at all.
 
-mod challenge_ops;
-mod challenge_session;
 mod compare;
 mod features;
 mod playback;
@@ -13,7 +11,7 @@ mod scene_ops;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::app::feature::Feature;
+use crate::app::feature::Place;
 use crate::frame::scene_camera;
 use crate::render::Camera;
 use crate::scene::Scene;
@@ -65,23 +63,14 @@ pub struct Sandbox {
     /// Where each variant's beam tip is in the world (m) and its shaper, for
     /// the labels drawn over the 3D view when there are several.
     labels: Vec<(String, glam::Vec3)>,
-    /// The open lesson, if any.
-    lesson: Option<crate::scene::lesson::Lesson>,
     /// The 3D view: where it is on screen, its texture and overlay text.
     pub view3d: crate::ui::view3d::View3d,
-    /// The Explore feature: its window and its maps' computation.
-    pub explore: super::explore::Explore,
-    /// The Identify feature: its panel, and a clip being tracked.
-    pub identify: super::identify_feature::Identify,
-    /// The firmware export: its window, and the shaper the run uses.
-    pub export: super::export::Export,
-    /// A challenge open: its hidden beam runs, its panel shows.
-    pub(super) challenge: Option<challenge_session::ChallengeSession>,
+    /// The features (`app::feature`): the lessons, Identify, Explore, the
+    /// firmware export, challenge mode.
+    pub features: crate::app::features::Features,
     /// Where presentation mode's readouts (and the curve a lesson step
     /// shows beside them) were drawn last (points).
     pub readout_rect: Option<egui::Rect>,
-    /// Where the lesson's card was drawn last (points).
-    pub card_rect: Option<egui::Rect>,
     /// Presentation mode was on last frame (leaving it frames the camera
     /// by its preset again).
     was_present: bool,
@@ -115,14 +104,9 @@ impl Sandbox {
             status_base: 0,
             quit: false,
             labels: Vec::new(),
-            lesson: None,
             view3d: Default::default(),
-            explore: Default::default(),
-            identify: Default::default(),
-            export: Default::default(),
-            challenge: None,
+            features: Default::default(),
             readout_rect: None,
-            card_rect: None,
             was_present: false,
         };
         sb.view.scene_path = scene_path;
@@ -144,7 +128,7 @@ impl Sandbox {
     /// in its `lessons/`) to the shipped ones in the menus.
     pub fn set_library(&mut self, extra: Vec<PathBuf>) {
         self.view.presets = scene_presets(&extra);
-        self.view.lesson.available = lesson_list(&extra);
+        self.features.lessons.view.available = lesson_list(&extra);
     }
 
     /// Frames the camera by `preset` on the scene's beam.
@@ -301,7 +285,7 @@ impl Sandbox {
     /// the window's own (a screenshot, a recording) stay queued for it.
     fn apply_actions(&mut self) {
         for action in std::mem::take(&mut self.view.actions) {
-            if self.challenge.is_some() && !challenge_session::allowed(&action) {
+            if !self.features.challenge.allows(&action) {
                 continue;
             }
             let scene = self.session.scene().clone();
@@ -314,18 +298,17 @@ impl Sandbox {
                 Action::Camera(p) => self.frame_camera(p),
                 Action::Edit(edits) => self.panel_edits(&edits),
                 Action::Save(path) => self.save(path),
-                Action::Export(a) => self.act_on(a, |s| &mut s.export),
-                Action::Lesson(request) => self.lesson(request),
+                Action::Export(a) => self.act_on(a, |f| &mut f.export),
+                Action::Lesson(a) => self.act_on(a, |f| &mut f.lessons),
                 Action::ShaperEdited => self.shaper_edited(),
                 Action::ApplyShaper => self.apply_shaper(),
                 Action::Mistune(pct) => self.mistune(pct),
-                Action::Identify(a) => self.act_on(a, |s| &mut s.identify),
-                Action::ChallengeExperiment(kind) => self.challenge_experiment(&kind),
-                Action::ChallengeSubmit => self.challenge_submit(),
+                Action::Identify(a) => self.act_on(a, |f| &mut f.identify),
+                Action::Challenge(a) => self.act_on(a, |f| &mut f.challenge),
                 Action::CommitPath { kind, points_m } => self.commit_path(&kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),
                 Action::CompareChanged => self.restart(),
-                Action::Explore(a) => self.act_on(a, |s| &mut s.explore),
+                Action::Explore(a) => self.act_on(a, |f| &mut f.explore),
                 // the window's: one of each is enough (without a window
                 // nobody takes them)
                 Action::Screenshot | Action::Record => {
@@ -367,57 +350,55 @@ impl Sandbox {
         if !view.open_once.is_empty() {
             crate::ui::open_sections_once(&ctx, &std::mem::take(&mut view.open_once));
         }
-        help_ui(&ctx, &mut view.help_open, &view.lesson, &mut view.actions);
+        let features = &mut self.features;
+        help_ui(
+            &ctx,
+            &mut view.help_open,
+            &features.lessons.view,
+            &mut view.actions,
+        );
         // beside the lesson card (as placed last frame), not over it
-        let banner_rect = match self.card_rect {
+        let banner_rect = match features.lessons.card_rect() {
             Some(c) if c.left() > self.view3d.rect.left() + 240.0 => {
                 self.view3d.rect.with_max_x(c.left() - 8.0)
             }
             _ => self.view3d.rect,
         };
         banner_ui(&ctx, banner_rect, view);
+        let challenge = features.challenge.is_open();
         if view.present {
             let mut left = crate::ui::present::present_ui(&ctx, &readouts, &view.warnings);
             // a lesson step that points at the shaper's curve shows it here
-            let step = view.lesson.steps.get(view.lesson.step);
-            if step.is_some_and(|s| s.open.iter().any(|o| o == "shaper"))
+            if features.lessons.step_opens("shaper")
                 && let Some(r) = crate::ui::shaper_panel::present_curve_ui(&ctx, &mut view.shaper)
             {
                 left = left.union(r);
             }
             self.readout_rect = Some(left);
-        } else if view.challenge.is_some() {
-            // a challenge: its panel, and nothing that shows the beam's numbers
-            side_panel_ui(ui, view, scene_name, &mut |_, _| {});
+        } else if challenge {
+            // a challenge: its panel alone, and nothing that shows the
+            // beam's numbers
+            crate::ui::side_panel_alone_ui(ui, &mut |ui| {
+                features.ui(Place::WholePanel, ui, &mut view.actions)
+            });
         } else {
-            let identify = &mut self.identify;
-            side_panel_ui(ui, view, scene_name, &mut |ui, out| identify.ui(ui, out));
+            side_panel_ui(ui, view, scene_name, &mut |place, ui, out| {
+                features.ui(place, ui, out)
+            });
             if let Some(t) = plots_ui(ui, &mut view.plots) {
                 view.ask(Action::Seek(t));
             }
             canvas_ui(&ctx, &mut view.canvas, &mut view.actions);
-            self.explore.ui(ui, &mut view.actions);
-        }
-        if !view.present && view.challenge.is_none() {
             crate::ui::present::readout_box_ui(&ctx, self.view3d.rect, &readouts, &view.warnings);
             crate::ui::shaper_panel::sensitivity_window_ui(&ctx, &mut view.shaper);
-            self.export.ui(ui, &mut view.actions);
+            features.ui(Place::Window, ui, &mut view.actions);
         }
-        self.card_rect = crate::ui::lesson_card::lesson_card_ui(
-            &ctx,
-            &view.lesson,
-            self.view3d.rect,
-            view.present,
-            &mut view.actions,
-        );
+        features
+            .lessons
+            .card_ui(&ctx, self.view3d.rect, view.present, &mut view.actions);
         crate::ui::close_prompt_ui(&ctx, view);
         // last: the central panel takes what the other panels left
-        if self
-            .view
-            .challenge
-            .as_ref()
-            .is_some_and(|c| !c.records.is_empty())
-        {
+        if features.challenge.is_exam() {
             // an exam file holds no beam: nothing to draw in the view
             crate::ui::challenge_panel::exam_view_ui(ui);
             return;

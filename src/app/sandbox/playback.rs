@@ -301,7 +301,9 @@ impl Sandbox {
             .map_or(0.05 * w, |r| r.right() - rect.left() + 0.03 * w);
         // under the lesson's card, where it would cover the beams' tips
         let card_bottom = self
-            .card_rect
+            .features
+            .lessons
+            .card_rect()
             .filter(|c| c.left() - rect.left() < 0.97 * w)
             .map_or(0.0, |c| c.bottom() - rect.top());
         let top = crate::ui::present::LABEL_ROOM * h + card_bottom;

@@ -1,11 +1,10 @@
 //! The sandbox's scene document: the panels' edits applied (and refused
-//! at their key), undone, saved, a lesson's steps and a newly opened scene
-//! installed; what the shaper, identify and Explore panels ask for (each
-//! an `Action`, dispatched by `Sandbox::apply_actions`).
+//! at their key), undone, saved, and a newly opened scene installed; what
+//! the shaper panel asks for (each an `Action`, dispatched by
+//! `Sandbox::apply_actions`).
 
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, EditError, SceneDoc};
-use crate::ui::lesson_card::LessonRequest;
 
 use super::super::panels::*;
 use super::*;
@@ -93,7 +92,7 @@ impl Sandbox {
     /// Opens the Explore window and waits for its maps (a headless capture:
     /// the picture shows them, whatever the machine's speed).
     pub fn explore_now(&mut self) {
-        self.explore.panel.open = true;
+        self.features.explore.panel.open = true;
         self.update_features(true);
     }
 
@@ -166,97 +165,8 @@ impl Sandbox {
         self.view.scene_path = Some(path.to_path_buf());
         self.view.error = None;
         self.view.notice = None;
+        self.view.scene.message = None;
         self.title = Some(format!("beamlab — {}", scene.name));
-    }
-
-    /// The lessons' requests: open a lesson at its first step, go to a
-    /// step (the base scene with the step's edits, in the user's editable
-    /// text), leave. A request that fails says why in the menu.
-    pub(super) fn lesson(&mut self, request: LessonRequest) {
-        if matches!(request, LessonRequest::Open(_)) {
-            self.leave_challenge();
-        }
-        let step = match request {
-            LessonRequest::Close => {
-                self.lesson = None;
-                let available = std::mem::take(&mut self.view.lesson.available);
-                self.view.lesson = crate::ui::lesson_card::LessonView {
-                    available,
-                    ..Default::default()
-                };
-                return;
-            }
-            LessonRequest::Open(path) => match crate::scene::lesson::Lesson::open(&path) {
-                Ok(l) => {
-                    self.features_scene_opened();
-                    self.view.lesson.title = Some(l.title.clone());
-                    self.view.lesson.steps = l.steps.clone();
-                    self.lesson = Some(l);
-                    0
-                }
-                Err(e) => {
-                    self.view.lesson.error = Some(e.to_string());
-                    return;
-                }
-            },
-            LessonRequest::Go(k) => k,
-        };
-        let Some(lesson) = &self.lesson else {
-            return;
-        };
-        let path = lesson.scene_path();
-        let edits: Vec<Edit> = Edit::from_set_pairs(&lesson.steps[step].set);
-        let (open, lesson_file) = (lesson.steps[step].open.clone(), lesson.path.clone());
-        let compare = lesson.steps[step].compare.clone();
-        let loaded = SceneDoc::open(&path)
-            .map_err(|e| e.to_string())
-            .and_then(|(mut doc, _)| {
-                let s = doc.apply(&edits).map_err(|e| e.to_string())?;
-                // the lesson's edits are the lesson's, not the user's: nothing
-                // to save until the user changes something
-                doc.modified = false;
-                Ok((doc, s))
-            });
-        match loaded {
-            Ok((doc, s)) => {
-                self.install(doc, s, &path);
-                // a step is shown running, however it was reached (the
-                // menu, the card, a key, `--lesson`)
-                self.view.playing = true;
-                self.view.lesson.step = step;
-                let unknown = crate::ui::unknown_sections(open.iter().map(String::as_str));
-                self.view.lesson.error = (!unknown.is_empty()).then(|| {
-                    format!(
-                        "{} step {}: no section {} to open (the sections: {})",
-                        lesson_file.display(),
-                        step + 1,
-                        unknown.join(", "),
-                        crate::ui::SECTION_NAMES
-                    )
-                });
-                self.view.open_once = open;
-                if !compare.is_empty() {
-                    let specs: Result<Vec<_>, String> = compare
-                        .iter()
-                        .map(|c| crate::ui::compare_panel::VariantSpec::parse(c))
-                        .collect();
-                    match specs {
-                        Ok(v) => {
-                            self.view.compare.extra = v;
-                            self.restart();
-                        }
-                        Err(e) => {
-                            self.view.lesson.error = Some(format!(
-                                "{} step {}: compare: {e}",
-                                lesson_file.display(),
-                                step + 1
-                            ))
-                        }
-                    }
-                }
-            }
-            Err(e) => self.view.lesson.error = Some(e),
-        }
     }
 
     /// Opens a scene the user picked; a file that fails to open leaves the
@@ -264,17 +174,14 @@ impl Sandbox {
     pub(super) fn open_scene(&mut self, path: &std::path::Path) {
         let text = crate::scene::library::read(path).unwrap_or_default();
         if crate::scene::is_challenge(&text) {
-            return self.open_challenge(path);
+            let open = crate::ui::action::ChallengeAction::Open(path.to_path_buf());
+            return self.act_on(open, |f| &mut f.challenge);
         }
-        self.leave_challenge();
         match SceneDoc::open(path) {
             Ok((doc, s)) => {
-                // another scene is not the lesson's: its card goes
-                if self.lesson.is_some() {
-                    self.lesson(LessonRequest::Close);
-                }
                 self.install(doc, s, path);
-                self.features_scene_opened();
+                // the lesson's card, a challenge, a feature's results go
+                self.features_scene_opened(None);
                 self.view.scene.message = Some(format!("opened {}", path.display()));
             }
             Err(e) => {

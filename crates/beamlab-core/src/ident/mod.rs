@@ -10,7 +10,8 @@
 //! `sinusoids` fits a free decay as a sum of damped sinusoids; `analysis`
 //! is the workflow that splits a record, runs the methods that apply,
 //! merges their modes, lists undamped `lines` as interference and refuses
-//! what is only noise.
+//! what is only noise; `sweep` tells a frequency sweep (a printer's
+//! resonance test) from a free decay before a decay fit is tried on it.
 //!
 //! Records come as instruments write them: `open` takes a file through
 //! `table` (text, streaming) or `stdata` (a zstd archive), `recognise`
@@ -43,6 +44,7 @@ pub mod sinusoids;
 pub mod spectrum;
 pub mod spectrum_csv;
 pub mod stdata;
+pub mod sweep;
 pub mod table;
 
 use thiserror::Error;

@@ -271,20 +271,25 @@ fn over_drive(s: &Spectrum, undo_normalisation: bool) -> Spectrum {
     out
 }
 
+/// The modes of a resonance test's spectra: from the response over the
+/// drive (`over_drive`), on the finer spectrum where the record gave one.
+pub fn test_modes(spectra: &AxesSpectra) -> Vec<SpectrumMode> {
+    let response = match &spectra.whole_sum {
+        Some(whole) => over_drive(whole, false),
+        None => over_drive(&spectra.normalised_sum(), true),
+    };
+    modes_of(&response)
+}
+
 /// The modes and ranked candidates of a resonance test's spectra: the
-/// modes from the response over the drive (`over_drive`), on the finer
-/// spectrum where the record gave one.
+/// modes as `test_modes` finds them.
 pub fn tune_model(
     spectra: &AxesSpectra,
     firmware: Option<&Tuned>,
     damping_ratio: f64,
 ) -> (Vec<SpectrumMode>, Vec<Candidate>) {
     let s = spectra.normalised_sum();
-    let response = match &spectra.whole_sum {
-        Some(whole) => over_drive(whole, false),
-        None => over_drive(&s, true),
-    };
-    let modes = modes_of(&response);
+    let modes = test_modes(spectra);
     let mut c = candidates(&s, &modes);
     // the firmware's own fits, each family at its fitted frequency: the
     // choice is never worse than the firmware's on beamlab's measures

@@ -8,12 +8,15 @@
 use std::io::Read as _;
 use std::path::Path;
 
+use super::identify::Measured;
 use crate::ident::IdentError;
+use crate::ident::analysis::OutputKind;
 use crate::ident::psd::{
     AxesSpectra, Spectrum, normalise_to_frequency, resonance_spectra_of_csv, resonances,
 };
 use crate::ident::spectrum_csv::read_spectrum_csv;
 use crate::shaping::firmware::{FitOptions, Tuned, tune};
+use crate::shaping::model_tune::SpectrumMode;
 
 /// The firmware release whose fit `tune` reproduces, as reports name it.
 pub const FOLLOWS: &str = "Klipper v0.13.0";
@@ -80,6 +83,36 @@ pub fn read_resonance_test(path: &Path) -> Result<ResonanceTest, IdentError> {
         fitted: spectra.normalised_sum(),
         spectra,
         source: "a raw accelerometer record",
+    })
+}
+
+/// The band (Hz) a record sweeps, if it is a resonance test: an
+/// accelerometer's record with no hub column whose dominant frequency
+/// rises through a wide band (`ident::sweep::swept_band`). (With a hub
+/// column, a sweep is identified from its frequency response instead.)
+pub fn swept_band(m: &Measured) -> Option<(f64, f64)> {
+    if m.input.is_some() || m.output_kind != OutputKind::Acceleration {
+        return None;
+    }
+    crate::ident::sweep::swept_band(&m.output, m.rate_hz)
+}
+
+/// A resonance test's modes as `beamlab tune` finds them: each peak of
+/// the response over the drive, ζ from its half-power width.
+pub fn test_modes(t: &ResonanceTest) -> Vec<SpectrumMode> {
+    crate::shaping::model_tune::test_modes(&t.spectra)
+}
+
+/// The JSON `beamlab identify --json` prints for a resonance test
+/// (docs/formats.md): what it is, the band it sweeps (a raw record's), and
+/// its modes.
+pub fn test_json(t: &ResonanceTest, band_hz: Option<(f64, f64)>) -> serde_json::Value {
+    serde_json::json!({
+        "resonance_test": {
+            "source": t.source,
+            "swept_hz": band_hz.map(|(lo, hi)| [lo, hi]),
+            "modes": test_modes(t),
+        }
     })
 }
 

@@ -200,6 +200,21 @@ pub fn design(r: &Request) -> Result<Designed, DesignError> {
     })
 }
 
+/// The shaper of `kind` for an identified mode at `freq_hz` and
+/// `damping_ratio`, every option at its default: designed at the mode's
+/// damping, or at ζ = 0 for the kinds designed undamped only
+/// (`ShaperKind::design_zeta`).
+pub fn design_for_mode(
+    kind: &str,
+    freq_hz: f64,
+    damping_ratio: f64,
+) -> Result<Designed, DesignError> {
+    let mut r = Request::new(kind, freq_hz, damping_ratio);
+    let k = kind_of(&r, &options(&r)?)?;
+    r.damping = k.design_zeta(damping_ratio);
+    design(&r)
+}
+
 impl Designed {
     /// The report `beamlab shaper --json` prints (docs/formats.md): the
     /// shaper's JSON, and an SI's range and worst V, and its bands where

@@ -137,3 +137,144 @@ fn a_shaper_request_is_checked_before_it_is_designed() {
         assert!((i.t_s - want).abs() < 1e-12, "ZVD: a half period apart");
     }
 }
+
+/// The seed beam as a scene (every key at its default).
+fn seed_scene() -> beamlab_core::scene::Scene {
+    beamlab_core::scene::load_str("", "seed.toml", &[]).unwrap()
+}
+
+#[test]
+fn a_virtual_decay_identifies_at_the_models_own_first_mode() {
+    use beamlab_core::workflow::experiment::{ExperimentSettings, virtual_record};
+    let scene = seed_scene();
+    let (m, rec) = virtual_record(&scene, &ExperimentSettings::default()).unwrap();
+    assert_eq!(rec.outputs.len(), 1, "the default sensor's one point");
+    assert_eq!(m.output, rec.outputs[0].1);
+    // another method: the model's eigenvalues, against the fit of its time series
+    let f1 = beamlab_core::sim::Analysis::of(&scene)
+        .mode1()
+        .expect("a first mode")
+        .freq_hz;
+    let (f, zeta) = first_mode(&m);
+    assert!(
+        (f - f1).abs() / f1 < 0.005,
+        "identified {f} Hz, modal {f1} Hz"
+    );
+    assert!(zeta > 0.0 && zeta < 0.05, "ζ {zeta}");
+}
+
+#[test]
+fn a_virtual_experiments_settings_are_each_checked() {
+    use beamlab_core::workflow::experiment::{
+        ExperimentError, ExperimentSettings, experiment_of, virtual_record,
+    };
+    let scene = seed_scene();
+    let fastest_hz = 1.0 / scene.dt_s;
+    let refused = |s: ExperimentSettings| match virtual_record(&scene, &s) {
+        Err(ExperimentError::Setting(b)) => b.setting,
+        other => panic!("not refused as a setting: {:?}", other.map(|_| ())),
+    };
+    let d = ExperimentSettings::default;
+    let cases = [
+        (
+            "rate",
+            ExperimentSettings {
+                rate_hz: Some(2.0 * fastest_hz),
+                ..d()
+            },
+        ),
+        (
+            "rate",
+            ExperimentSettings {
+                rate_hz: Some(f64::NAN),
+                ..d()
+            },
+        ),
+        ("noise", ExperimentSettings { noise: 1.5, ..d() }),
+        (
+            "at",
+            ExperimentSettings {
+                from_tip_m: vec![scene.params.beam.length_m],
+                ..d()
+            },
+        ),
+        (
+            "at",
+            ExperimentSettings {
+                from_tip_m: Vec::new(),
+                ..d()
+            },
+        ),
+        (
+            "duration",
+            ExperimentSettings {
+                duration_s: Some(0.0),
+                ..d()
+            },
+        ),
+    ];
+    for (setting, s) in cases {
+        assert_eq!(refused(s), setting);
+    }
+    assert_eq!(
+        experiment_of("hammer", "linear").unwrap_err().setting,
+        "experiment"
+    );
+    assert_eq!(experiment_of("chirp", "log").unwrap_err().setting, "sweep");
+}
+
+#[test]
+fn a_model_validated_against_its_own_record_fits_and_a_mistuned_one_less() {
+    use beamlab_core::workflow::experiment::{
+        ExperimentError, ExperimentSettings, validate, virtual_record,
+    };
+    let scene = seed_scene();
+    let chirp = ExperimentSettings {
+        experiment: experiment_of_chirp(),
+        ..Default::default()
+    };
+    let (m, _) = virtual_record(&scene, &chirp).unwrap();
+    let own = validate(&scene, &m, 0.01).unwrap();
+    assert!(own.fit_pct > 95.0, "own model fits {} %", own.fit_pct);
+    assert_eq!(own.measured_m, m.output);
+    let stiffer =
+        beamlab_core::scene::load_str("", "seed.toml", &["beam.freq_error=0.1".into()]).unwrap();
+    let off = validate(&stiffer, &m, 0.01).unwrap();
+    assert!(
+        off.fit_pct < own.fit_pct - 5.0,
+        "10 % off fits {} %, own {} %",
+        off.fit_pct,
+        own.fit_pct
+    );
+    // a record without a hub column cannot drive the model
+    let free = Measured { input: None, ..m };
+    assert!(matches!(
+        validate(&scene, &free, 0.01),
+        Err(ExperimentError::Setting(b)) if b.setting == "validate"
+    ));
+}
+
+fn experiment_of_chirp() -> beamlab_core::sim::experiment::Experiment {
+    beamlab_core::workflow::experiment::experiment_of("chirp", "linear").unwrap()
+}
+
+#[test]
+fn a_mode_designs_its_shaper_in_closed_form_and_undamped_only_kinds_at_zero() {
+    use beamlab_core::workflow::shaper::design_for_mode;
+    let (f, zeta) = (3.5, 0.02);
+    let zv = design_for_mode("zv", f, zeta).unwrap();
+    // ZV in closed form: A1 = 1/(1+K), t2 = half the damped period
+    let s = (1.0 - zeta * zeta).sqrt();
+    let k = (-zeta * std::f64::consts::PI / s).exp();
+    let t2 = 1.0 / (2.0 * f * s);
+    assert_eq!(zv.impulses.len(), 2);
+    assert!((zv.impulses[0].amplitude - 1.0 / (1.0 + k)).abs() < 1e-12);
+    assert!((zv.impulses[1].t_s - t2).abs() < 1e-12);
+    assert_eq!(zv.damping, zeta);
+    let umzv = design_for_mode("umzv", f, zeta).unwrap();
+    assert_eq!(umzv.damping, 0.0, "designed undamped");
+    assert!(matches!(
+        design_for_mode("bogus", f, zeta),
+        Err(DesignError::Setting(b)) if b.setting == "kind"
+    ));
+}
