@@ -32,7 +32,7 @@ pub(crate) struct Cli {
     /// button does (stop with the button, or it ends when the window closes).
     #[arg(long, value_name = "FILE")]
     pub(crate) record: Option<PathBuf>,
-    /// Open this lesson (a file in scenes/lessons/, shipped or your own) at its first step.
+    /// Open this lesson (a file in scenes/lessons/, shipped or your own; a shipped one also by its number, 3, or its name, 3-robustness-mistuned) at its first step.
     #[arg(long)]
     pub(crate) lesson: Option<PathBuf>,
     /// A folder of your own scenes (and lessons in its lessons/), listed
@@ -482,7 +482,7 @@ pub(crate) struct RenderArgs {
     /// Render the whole sandbox (panels, plots and 3D view), not the 3D view alone.
     #[arg(long)]
     pub(crate) ui: bool,
-    /// With --ui: open this lesson (a file in scenes/lessons/).
+    /// With --ui: open this lesson (a file in scenes/lessons/, or a shipped one's number or name).
     #[arg(long, requires = "ui")]
     pub(crate) lesson: Option<PathBuf>,
     /// With --lesson (or a lesson given as the scene): the step to show, from 1 [default: 1].

@@ -125,6 +125,7 @@ impl Challenge {
             scene: Box::new(scene),
             path: path.to_path_buf(),
             another: true,
+            context: crate::app::session::Context::Sealed,
         }]
     }
 

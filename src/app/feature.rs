@@ -80,6 +80,9 @@ pub(crate) enum Request {
         path: std::path::PathBuf,
         /// Another scene, not a step of the one shown.
         another: bool,
+        /// Where it stands: a lesson's step, a sealed beam (kept for undo
+        /// as such, or never).
+        context: crate::app::session::Context,
     },
     /// Play the run (a lesson step is shown running).
     Play,

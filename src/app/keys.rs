@@ -8,7 +8,10 @@
 //! - 1 to 4 switch the shaper to none, ZV, ZVD, EI (designed as the panel's
 //!   auto settings say);
 //! - F1 opens the help, F11 enters or leaves presentation mode, F12 writes
-//!   a screenshot of the window (beamlab-screenshot-N.png).
+//!   a screenshot of the window (beamlab-screenshot-N.png);
+//! - Ctrl+Z takes back the last scene change (an edit, a shaper key, a
+//!   scene opened or reset to its preset, a lesson's step), Ctrl+Shift+Z
+//!   or Ctrl+Y makes it again (over the path canvas: the path's own).
 
 use super::sandbox::Sandbox;
 use crate::sim::thread::SimCommand;
@@ -30,6 +33,23 @@ impl Sandbox {
         }
         let pressed = |k: egui::Key| ctx.input(|i| i.key_pressed(k) && !i.modifiers.command);
         let view = &mut self.view;
+        // Ctrl+Z and Ctrl+Shift+Z (or Ctrl+Y) take back and make again any
+        // scene change; over the path canvas, its own path's steps
+        let (undo, redo) = ctx.input(|i| {
+            let (cmd, z) = (i.modifiers.command, i.key_pressed(egui::Key::Z));
+            (
+                cmd && z && !i.modifiers.shift,
+                cmd && ((z && i.modifiers.shift) || i.key_pressed(egui::Key::Y)),
+            )
+        });
+        if !(view.canvas.open && view.canvas.hovered) {
+            if undo {
+                view.ask(Action::UndoScene);
+            }
+            if redo {
+                view.ask(Action::RedoScene);
+            }
+        }
         let lessons = &self.features.lessons.view;
         if pressed(egui::Key::Space) {
             view.playing = !view.playing;

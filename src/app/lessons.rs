@@ -7,6 +7,7 @@
 //! (`Feature::scene_opened`).
 
 use super::feature::{Acts, Feature, Host, Place, Request};
+use super::session::Context;
 use crate::scene::edit::{Edit, SceneDoc};
 use crate::scene::lesson::Lesson;
 use crate::ui::action::{Action, LessonRequest};
@@ -50,6 +51,34 @@ impl Lessons {
         out: &mut Vec<Action>,
     ) {
         self.card_rect = lesson_card_ui(ctx, &self.view, view_rect, present, out);
+    }
+
+    /// An undo or redo brought the document back to `context`: a lesson's
+    /// step shows that step's card (the lesson opened again if it was
+    /// left), anything else leaves the lesson.
+    pub fn restored(&mut self, context: &Context) {
+        let Context::Lesson { lesson, step } = context else {
+            if self.lesson.is_some() {
+                self.close();
+            }
+            return;
+        };
+        if self.lesson.as_ref().map(|l| &l.path) != Some(lesson) {
+            match Lesson::open(lesson) {
+                Ok(l) => {
+                    self.view.title = Some(l.title.clone());
+                    self.view.steps = l.steps.clone();
+                    self.lesson = Some(l);
+                }
+                Err(e) => {
+                    self.close();
+                    self.view.error = Some(e.to_string());
+                    return;
+                }
+            }
+        }
+        self.view.step = *step;
+        self.view.error = None;
     }
 
     /// Leaves the lesson; the menu keeps the lessons found.
@@ -104,6 +133,10 @@ impl Lessons {
                 scene: Box::new(scene),
                 path,
                 another: first,
+                context: Context::Lesson {
+                    lesson: lesson.path.clone(),
+                    step,
+                },
             },
             // a step is shown running, however it was reached (the menu,
             // the card, a key, `--lesson`)

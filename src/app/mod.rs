@@ -188,7 +188,9 @@ impl App {
         if let Some(path) = self.options.challenge.clone() {
             sandbox.view.ask(crate::ui::action::Action::Open(path));
         }
-        if let Some(path) = self.options.lesson.clone() {
+        if let Some(name) = &self.options.lesson {
+            // a shipped lesson by its number or name, as well as its path
+            let path = crate::scene::library::lesson_named(name);
             sandbox.view.ask(crate::ui::action::Action::Lesson(
                 crate::ui::lesson_card::LessonRequest::Open(path),
             ));

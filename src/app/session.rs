@@ -1,7 +1,8 @@
 //! The sandbox's document and what follows from it: the scene's text (a
 //! `SceneDoc`, edited key by key), the scene resolved from it, its
 //! `Analysis` (modes, closed-loop poles, the shaper's design and impulses,
-//! warnings) and the undo history. One owner, rebuilt once per valid edit:
+//! warnings) and the undo and redo history of every change: an edit, a
+//! scene opened or reset to its preset, a lesson's step. One owner, rebuilt once per valid edit:
 //! the panels, the frame builder and the physics threads read what it holds
 //! and compute none of it again.
 
@@ -12,13 +13,45 @@ use crate::scene::edit::{Edit, EditError, SceneDoc};
 use crate::sim::Analysis;
 use crate::sim::thread::Program;
 
+/// Where a document stands: a scene of the user's (a file, a preset, the
+/// edits on it), a lesson's step, or a challenge's sealed beam. An undo
+/// that goes back to a lesson's step shows that step's card again; a
+/// sealed beam is never kept in the history, so no undo after leaving a
+/// challenge brings it back into view.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Context {
+    /// A scene of the user's.
+    Scene,
+    /// Step `step` (from 0) of the lesson in the file `lesson`.
+    Lesson {
+        /// The lesson's file.
+        lesson: std::path::PathBuf,
+        /// The step.
+        step: usize,
+    },
+    /// A challenge's sealed beam.
+    Sealed,
+}
+
+/// One state of the document kept for undo or redo.
+struct Kept {
+    doc: SceneDoc,
+    context: Context,
+}
+
+/// Most states kept for undo.
+const UNDO_DEPTH: usize = 200;
+
 /// The document, its scene and the scene's analysis.
 pub struct Session {
     doc: SceneDoc,
+    context: Context,
     scene: Arc<Scene>,
     analysis: Arc<Analysis>,
-    /// Earlier texts of the scene, for "undo the last change".
-    undo: Vec<String>,
+    /// Earlier states, for undo (the last the latest).
+    undo: Vec<Kept>,
+    /// States undone, for redo (the last the next).
+    redo: Vec<Kept>,
 }
 
 impl Session {
@@ -27,9 +60,11 @@ impl Session {
         let analysis = Arc::new(Analysis::of(&scene));
         Self {
             doc,
+            context: Context::Scene,
             scene: Arc::new(scene),
             analysis,
             undo: Vec::new(),
+            redo: Vec::new(),
         }
     }
 
@@ -56,16 +91,47 @@ impl Session {
         }
     }
 
+    /// Where the document stands (a scene, a lesson's step, a sealed beam).
+    pub fn context(&self) -> &Context {
+        &self.context
+    }
+
     /// Whether there is a change to take back.
     pub fn can_undo(&self) -> bool {
         !self.undo.is_empty()
+    }
+
+    /// Whether there is an undone change to make again.
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    /// The document as it now is.
+    fn now(&self) -> Kept {
+        Kept {
+            doc: self.doc.clone(),
+            context: self.context.clone(),
+        }
+    }
+
+    /// Keeps a state the document leaves for undo (not a sealed beam's),
+    /// and forgets what was undone: a new change starts a new branch.
+    fn keep(&mut self, kept: Kept) {
+        self.redo.clear();
+        if kept.context == Context::Sealed {
+            return;
+        }
+        self.undo.push(kept);
+        if self.undo.len() > UNDO_DEPTH {
+            self.undo.remove(0);
+        }
     }
 
     /// Applies edits if they make a valid scene (else nothing changes and
     /// the refusal names its key); a motion edit that outlasts the run
     /// lengthens it. The analysis is made once, for the new scene.
     pub fn apply(&mut self, edits: &[Edit]) -> Result<(), EditError> {
-        let before = self.doc.text().to_string();
+        let before = self.now();
         let mut new = self.doc.apply(edits)?;
         if edits.iter().any(|e| e.key().starts_with("motion"))
             && let Some(d) = super::panels::duration_for(&new)
@@ -73,34 +139,75 @@ impl Session {
         {
             new = longer;
         }
-        self.undo.push(before);
+        self.keep(before);
         self.install(new);
         Ok(())
     }
 
-    /// Takes back the last change; false when there is none (or its text no
-    /// longer resolves, which leaves everything as it is).
-    pub fn undo(&mut self) -> bool {
-        let Some(text) = self.undo.pop() else {
-            return false;
-        };
-        let mut doc = SceneDoc::new(text, self.doc.path.clone());
-        doc.modified = true;
-        match doc.scene() {
-            Ok(s) => {
-                self.doc = doc;
-                self.install(s);
-                true
+    /// Takes back the last change (an edit, a scene opened, a lesson's
+    /// step); the context it goes back to, or None when there is none (or
+    /// its text no longer resolves, which leaves everything as it is).
+    pub fn undo(&mut self) -> Option<Context> {
+        let kept = self.undo.pop()?;
+        let now = self.now();
+        match self.restore(kept) {
+            Ok(()) => {
+                if now.context != Context::Sealed {
+                    self.redo.push(now);
+                }
+                Some(self.context.clone())
             }
-            Err(_) => false,
+            Err(kept) => {
+                self.undo.push(kept);
+                None
+            }
         }
     }
 
-    /// Replaces the document (a scene opened, a lesson's step); the undo
-    /// history starts again.
-    pub fn replace(&mut self, doc: SceneDoc, scene: Scene) {
+    /// Makes the last undone change again; the context it comes to, or
+    /// None when there is none.
+    pub fn redo(&mut self) -> Option<Context> {
+        let kept = self.redo.pop()?;
+        let now = self.now();
+        match self.restore(kept) {
+            Ok(()) => {
+                self.undo.push(now);
+                Some(self.context.clone())
+            }
+            Err(kept) => {
+                self.redo.push(kept);
+                None
+            }
+        }
+    }
+
+    /// Makes a kept state the document, if its text still resolves.
+    fn restore(&mut self, kept: Kept) -> Result<(), Kept> {
+        match kept.doc.scene() {
+            Ok(s) => {
+                self.doc = kept.doc;
+                self.context = kept.context;
+                self.install(s);
+                Ok(())
+            }
+            Err(_) => Err(kept),
+        }
+    }
+
+    /// Replaces the document (a scene opened, a preset reset, a lesson's
+    /// step, a sealed beam), the one before it kept for undo. A sealed
+    /// beam starts a history of its own: none before it is reachable from
+    /// it, and it is in none.
+    pub fn replace(&mut self, doc: SceneDoc, scene: Scene, context: Context) {
+        if context == Context::Sealed {
+            self.undo.clear();
+            self.redo.clear();
+        } else {
+            let before = self.now();
+            self.keep(before);
+        }
         self.doc = doc;
-        self.undo.clear();
+        self.context = context;
         self.install(scene);
     }
 

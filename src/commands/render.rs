@@ -245,6 +245,11 @@ pub(crate) fn scene_to_render(
     a: &mut RenderArgs,
 ) -> Result<(std::path::PathBuf, Vec<String>), Failure> {
     use beamlab::scene::lesson::Lesson;
+    // a lesson by its number or name, as well as by its path
+    a.lesson = a
+        .lesson
+        .as_deref()
+        .map(beamlab::scene::library::lesson_named);
     if let Some(given) = a.scene.clone() {
         if a.lesson.is_none()
             && let Ok(lesson) = Lesson::open(&given)

@@ -24,8 +24,11 @@ pub enum Action {
     Seek(f64),
     /// Open this scene file (the current one again: reset to preset).
     Open(PathBuf),
-    /// Take back the last scene change.
+    /// Take back the last scene change (an edit, a scene opened or reset
+    /// to its preset, a lesson's step): Ctrl+Z.
     UndoScene,
+    /// Make the last undone scene change again: Ctrl+Shift+Z or Ctrl+Y.
+    RedoScene,
     /// Change the scene by these edits, together (a field of the beam, hub
     /// or motion panel); a refusal is shown at the first edit's key.
     Edit(Vec<Edit>),

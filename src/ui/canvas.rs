@@ -56,6 +56,9 @@ pub struct Canvas {
     pub center_m: [f64; 2],
     /// Earlier paths, for undo.
     pub undo: Vec<Vec<[f64; 2]>>,
+    /// The pointer was over the canvas's window last frame: Ctrl+Z there
+    /// steps its path back, elsewhere the scene.
+    pub hovered: bool,
     /// Undone paths, for redo.
     pub redo: Vec<Vec<[f64; 2]>>,
     /// The jog target under the pointer while jogging (m), else `None`.
@@ -89,6 +92,7 @@ impl Default for Canvas {
             half_extent_m: 0.15,
             center_m: [0.05, 0.0],
             undo: Vec::new(),
+            hovered: false,
             redo: Vec::new(),
             jog_target: None,
             planned: Vec::new(),
@@ -209,6 +213,7 @@ pub fn canvas_ui(ctx: &egui::Context, c: &mut Canvas, out: &mut Vec<Action>) {
 
 /// The canvas's tools and drawing area, in any `Ui`.
 pub fn canvas_contents_ui(ui: &mut egui::Ui, c: &mut Canvas, out: &mut Vec<Action>) {
+    c.hovered = ui.rect_contains_pointer(ui.max_rect());
     tools_ui(ui, c, out);
     undo_keys(ui, c, out);
     let size = ui.available_size().max(egui::vec2(200.0, 200.0));
@@ -329,7 +334,7 @@ fn tools_ui(ui: &mut egui::Ui, c: &mut Canvas, out: &mut Vec<Action>) {
 /// Ctrl+Z undoes, Ctrl+Shift+Z or Ctrl+Y redoes, unless a text field has
 /// the keyboard.
 fn undo_keys(ui: &egui::Ui, c: &mut Canvas, out: &mut Vec<Action>) {
-    if !ui.ctx().egui_wants_keyboard_input() {
+    if c.hovered && !ui.ctx().egui_wants_keyboard_input() {
         let (undo, redo) = ui.input(|i| {
             let cmd = i.modifiers.command;
             let z = i.key_pressed(egui::Key::Z);

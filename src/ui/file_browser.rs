@@ -1,7 +1,9 @@
 //! A small file chooser in egui, for "Open a record or video…": the
 //! folder's sub-folders, its record files (the kinds `ident::open` reads)
-//! and videos (the kinds `track` reads through ffmpeg), a way up, and a
-//! folder of frames to track as it is. Drawn in the sandbox's own window, so it works
+//! and videos (the kinds `track` reads through ffmpeg), a way up, a path
+//! field to type or paste a folder or file into, and a folder of frames to
+//! track as it is (only where its images are a clip's: numbered alike, of
+//! one size). Drawn in the sandbox's own window, so it works
 //! the same under any desktop, in a capture and in tests (a native dialog
 //! would need a desktop portal that a lecture-hall PC or CI may lack).
 
@@ -20,8 +22,13 @@ pub struct FileBrowser {
     pub folders: Vec<String>,
     /// Its record files' and videos' names, sorted.
     pub files: Vec<String>,
-    /// How many frames (PNG, JPEG) it holds: a folder to track.
+    /// How many frames it holds as a clip's (`track::frame_sequence`:
+    /// named alike but for their numbers, of one size): a folder to track.
     pub frames: usize,
+    /// How many PNG or JPEG images it holds, a clip's or not.
+    pub images: usize,
+    /// The path field: a folder to go to or a file to open, typed.
+    pub path_text: String,
     /// Why the folder could not be read, if it could not.
     pub error: Option<String>,
 }
@@ -45,6 +52,8 @@ impl FileBrowser {
             folders: Vec::new(),
             files: Vec::new(),
             frames: 0,
+            images: 0,
+            path_text: dir.display().to_string(),
             error: None,
         };
         b.read();
@@ -56,7 +65,9 @@ impl FileBrowser {
         self.folders.clear();
         self.files.clear();
         self.frames = 0;
+        self.images = 0;
         self.error = None;
+        self.path_text = self.dir.display().to_string();
         let entries = match std::fs::read_dir(&self.dir) {
             Ok(e) => e,
             Err(e) => {
@@ -83,11 +94,14 @@ impl FileBrowser {
             ) {
                 self.files.push(name);
             } else if FRAME_EXTENSIONS.contains(&ext.as_str()) {
-                self.frames += 1;
+                self.images += 1;
             }
         }
         self.folders.sort();
         self.files.sort();
+        if self.images >= 2 {
+            self.frames = crate::track::frame_sequence(&self.dir).unwrap_or(0);
+        }
     }
 
     /// Shows the chooser as a window.
@@ -100,10 +114,29 @@ impl FileBrowser {
             .open(&mut open)
             .collapsible(false)
             .resizable(false)
-            .fixed_size([360.0, 330.0])
+            .fixed_size([380.0, 360.0])
             .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
             .show(ctx, |ui| {
-                ui.label(format!("folder: {}", self.dir.display()));
+                ui.horizontal(|ui| {
+                    let l = ui.label("path");
+                    let field = ui
+                        .add(egui::TextEdit::singleline(&mut self.path_text).desired_width(240.0))
+                        .labelled_by(l.id)
+                        .on_hover_text("A folder to go to or a file to open: type or paste it, then Enter");
+                    let entered =
+                        field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                    if ui.button("Go").clicked() || entered {
+                        let typed = PathBuf::from(self.path_text.trim());
+                        if typed.is_dir() {
+                            go = Some(typed);
+                        } else if typed.is_file() {
+                            result = Browsed::Picked(typed);
+                        } else {
+                            self.error =
+                                Some(format!("{}: no such file or folder", typed.display()));
+                        }
+                    }
+                });
                 ui.weak(format!(
                     "records: .{}; videos: .{} (or drop one on the window)",
                     RECORD_EXTENSIONS.join(", ."),
@@ -141,7 +174,13 @@ impl FileBrowser {
                         {
                             result = Browsed::Picked(self.dir.clone());
                         }
-                        if self.folders.is_empty() && self.files.is_empty() && self.frames < 2 {
+                        if self.images >= 2 && self.frames < 2 {
+                            ui.weak(format!(
+                                "{} images here, not a clip's frames (a clip's are named alike but for their numbers, all of one size)",
+                                self.images
+                            ));
+                        }
+                        if self.folders.is_empty() && self.files.is_empty() && self.images < 2 {
                             ui.weak("no folders, records or videos here");
                         }
                     });

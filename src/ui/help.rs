@@ -28,6 +28,9 @@ pub const DOCS: [(&str, &str); 4] = [
     ),
 ];
 
+/// The help window's id (where its area is kept).
+pub const HELP_WINDOW: &str = "beamlab help";
+
 /// The help window (F1): where to start, the lessons (a click opens one),
 /// the docs, and what the keys and the mouse do.
 pub fn help_ui(
@@ -36,11 +39,18 @@ pub fn help_ui(
     lessons: &lesson_card::LessonView,
     out: &mut Vec<Action>,
 ) {
+    // inside any window from 1024×700 up: no taller than the screen less
+    // a margin, its contents scrolled (the wheel scrolls them)
+    let screen = ctx.content_rect();
     egui::Window::new("Help")
+        .id(egui::Id::unique(HELP_WINDOW))
         .open(open)
         .collapsible(false)
         .resizable(false)
         .default_width(520.0)
+        .max_width((screen.width() - 40.0).max(300.0))
+        .max_height((screen.height() - 60.0).max(200.0))
+        .vscroll(true)
         .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
         .show(ctx, |ui| {
             ui.heading("Start here");
@@ -88,7 +98,10 @@ pub fn help_ui(
                                 "Shift + left drag",
                                 "grab the hub in the 3D view (live jog)",
                             ),
-                            ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo on the path canvas"),
+                            (
+                                "Ctrl+Z / Ctrl+Shift+Z",
+                                "undo / redo any change of the scene (over the path canvas: its path)",
+                            ),
                             ("canvas: draw", "press and drag a path for the hub"),
                             (
                                 "canvas: waypoints",
@@ -97,7 +110,7 @@ pub fn help_ui(
                             ("canvas: jog", "drag the hub itself; the shaper acts live"),
                             (
                                 "fields",
-                                "type a value, Enter applies it (the Shaper panel's wait for \"Apply to the run\")",
+                                "type a value, Enter applies it (a dragged Shaper value waits for \"Apply to the run\")",
                             ),
                         ] {
                             ui.monospace(k);

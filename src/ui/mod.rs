@@ -212,8 +212,30 @@ fn file_and_theme_ui(
         {
             state.ask(Action::Open(p));
         }
+        undo_redo_ui(ui, state);
     });
     file_ui(ui, &mut state.scene, &mut state.actions);
+}
+
+/// Undo and redo of every scene change: an edit, a shaper, a preset
+/// reset, a lesson's step (Ctrl+Z, Ctrl+Shift+Z).
+fn undo_redo_ui(ui: &mut egui::Ui, state: &mut ViewState) {
+    if ui
+        .add_enabled(state.can_undo_scene, egui::Button::new("undo"))
+        .on_hover_text(
+            "Takes back the last change: an edit, a shaper, a preset reset, a lesson's step (Ctrl+Z)",
+        )
+        .clicked()
+    {
+        state.ask(Action::UndoScene);
+    }
+    if ui
+        .add_enabled(state.can_redo_scene, egui::Button::new("redo"))
+        .on_hover_text("Makes the last undone change again (Ctrl+Shift+Z)")
+        .clicked()
+    {
+        state.ask(Action::RedoScene);
+    }
 }
 
 /// What the picture shows: a static mode shape, the exaggeration, the

@@ -15,10 +15,17 @@ fn start(key: &str) -> &'static str {
     starter(key).unwrap_or("")
 }
 
-/// The scene file controls: a path field, open, save.
+/// The scene file controls: a path field, open, save. Unsaved edits mark
+/// the field's label (`file*`), on the same line, so that nothing below
+/// moves when the first edit is made or the scene is saved.
 pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
-        let l = ui.label("file");
+        let l = if p.modified {
+            ui.label("file*")
+                .on_hover_text("The scene has edits that are not saved: Save writes them")
+        } else {
+            ui.label("file")
+        };
         ui.add(egui::TextEdit::singleline(&mut p.file_path).desired_width(180.0))
             .labelled_by(l.id)
             .on_hover_text("The scene file Open reads and Save writes (TOML)");
@@ -37,9 +44,6 @@ pub fn file_ui(ui: &mut egui::Ui, p: &mut ScenePanel, out: &mut Vec<Action>) {
             out.push(Action::Save(path));
         }
     });
-    if p.modified {
-        ui.label("(unsaved edits)");
-    }
     if let Some(path) = p.confirm_overwrite.clone() {
         ui.colored_label(RED, format!("{} exists. Overwrite it?", path.display()));
         ui.horizontal(|ui| {

@@ -116,6 +116,9 @@ pub struct ShaperPanel {
     pub enlarged: bool,
     /// Where the side panel's sensitivity curve was drawn last (points).
     pub curve_rect: Option<egui::Rect>,
+    /// The impulse diagram's time axis as last drawn (s): it follows the
+    /// shaper's span, every impulse in sight.
+    pub impulses_shown_s: [f64; 2],
 }
 
 impl Default for ShaperPanel {
@@ -137,6 +140,7 @@ impl Default for ShaperPanel {
             hover: None,
             enlarged: false,
             curve_rect: None,
+            impulses_shown_s: [0.0; 2],
         }
     }
 }
@@ -150,19 +154,27 @@ fn auto_or_value<'a>(
     in_use: Option<f64>,
     shown: &str,
     field: impl FnOnce(&'a mut f64) -> egui::DragValue<'a>,
-) {
+) -> bool {
     ui.horizontal(|ui| {
         let was = *auto;
         let l = ui.checkbox(auto, label);
         if *auto {
             ui.label(shown);
+            false
         } else {
             if was && let Some(v) = in_use {
                 *value = v;
             }
-            ui.add(field(value)).labelled_by(l.id);
+            let r = ui.add(field(value)).labelled_by(l.id);
+            entered(ui, &r)
         }
-    });
+    })
+    .inner
+}
+
+/// Whether a field's typed value was just committed with Enter.
+fn entered(ui: &egui::Ui, r: &egui::Response) -> bool {
+    r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter))
 }
 
 /// The scene schema's upper bound for `key` (`fallback` if it had none).
@@ -179,8 +191,9 @@ fn kind_tip(kind: &str) -> &'static str {
 
 /// The shaper section of the side panel. Choosing a kind applies it at
 /// once (with undo, as keys 1–4 do), so the run, the 3D labels and the
-/// plots always show the kind the menu shows; the design values are
-/// edited freely and applied together.
+/// plots always show the kind the menu shows; a typed design value applies
+/// on Enter; dragged ones are applied together by "Apply to the run", and
+/// until then the panel says its figures are the edit's.
 pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) {
     super::sections::section(ui, "Shaper", "shaper", true).show(ui, |ui| {
         let before = s.clone();
@@ -202,13 +215,17 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             let top = schema_upper("shaper.order", 8.0) as u32;
             ui.add(egui::Slider::new(&mut s.order, 0..=top).text("order n"));
         }
-        design_point_ui(ui, s);
-        ui.horizontal(|ui| {
-            let l = ui.label("modes");
-            ui.add(egui::DragValue::new(&mut s.modes).range(1..=6))
-                .labelled_by(l.id);
-            ui.checkbox(&mut s.common, "common to both axes");
-        });
+        let mut enter = design_point_ui(ui, s);
+        enter |= ui
+            .horizontal(|ui| {
+                let l = ui.label("modes");
+                let r = ui
+                    .add(egui::DragValue::new(&mut s.modes).range(1..=6))
+                    .labelled_by(l.id);
+                ui.checkbox(&mut s.common, "common to both axes");
+                entered(ui, &r)
+            })
+            .inner;
         ui.horizontal(|ui| {
             let l = ui.checkbox(&mut s.rounding, "round to");
             ui.add_enabled(
@@ -220,14 +237,17 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
             )
             .labelled_by(l.id);
         });
-        figures_ui(ui, s);
         let edited = settings(s) != settings(&before);
         if edited {
             out.push(Action::ShaperEdited);
         }
-        if kind_picked {
+        // a kind picked applies at once; a typed value on Enter, as the
+        // help says; a dragged one waits for "Apply to the run"
+        if kind_picked || (enter && (edited || s.pending)) {
             out.push(Action::ApplyShaper);
         }
+        // the button and the hint before the figures: a pending edit's
+        // figures are said to be of the edit, right above them
         ui.horizontal_wrapped(|ui| {
             if ui
                 .add_enabled(s.pending, egui::Button::new("Apply to the run"))
@@ -238,10 +258,17 @@ pub fn shaper_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, out: &mut Vec<Action>) 
                 out.push(Action::ApplyShaper);
             }
             super::firmware_export::export_button_ui(ui, out);
+            // on the buttons' line, so that nothing below moves as it
+            // comes and goes
             if s.pending {
-                ui.colored_label(super::style::WARN_COLOR, "edited, not applied");
+                ui.colored_label(super::style::WARN_COLOR, "edited, not applied")
+                    .on_hover_text(
+                        "The figures below are the edit's; the run keeps its shaper until \
+                         Enter in a field or \"Apply to the run\"",
+                    );
             }
         });
+        figures_ui(ui, s);
         // the true beam against the design: the shaper keeps its design,
         // the beam's frequencies move (beam.freq_error)
         // its label on a line of its own: the side panel is narrow
@@ -325,7 +352,7 @@ pub fn settings(s: &ShaperPanel) -> ShaperPanel {
 
 /// The design frequency and damping: auto shows the value in use (per axis
 /// where shaping is per axis); turning auto off starts the field from it.
-fn design_point_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
+fn design_point_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) -> bool {
     let in_use = s
         .info
         .design
@@ -334,7 +361,7 @@ fn design_point_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
         .copied();
     let shown_hz = design_text(&s.info.design, hz_text);
     let shown_zeta = design_text(&s.info.design, zeta_text);
-    auto_or_value(
+    let f_entered = auto_or_value(
         ui,
         "auto f",
         (&mut s.freq_auto, &mut s.freq_hz),
@@ -347,7 +374,7 @@ fn design_point_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
                 .suffix(" Hz")
         },
     );
-    auto_or_value(
+    let zeta_entered = auto_or_value(
         ui,
         "auto ζ",
         (&mut s.damping_auto, &mut s.damping),
@@ -355,6 +382,7 @@ fn design_point_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
         &shown_zeta,
         |v| egui::DragValue::new(v).range(0.0..=0.99).speed(0.001),
     );
+    f_entered || zeta_entered
 }
 
 /// The figures' names and tooltips: what each means, and where.
@@ -399,7 +427,7 @@ fn figures_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
                 ui.end_row();
             }
         });
-    impulses_ui(ui, &info.impulses, info.delay_s);
+    s.impulses_shown_s = impulses_ui(ui, &info.impulses, info.delay_s);
     ui.horizontal(|ui| {
         ui.strong("sensitivity");
         ui.toggle_value(&mut s.enlarged, "enlarge")
@@ -410,18 +438,22 @@ fn figures_ui(ui: &mut egui::Ui, s: &mut ShaperPanel) {
 }
 
 /// The impulse diagram: each impulse's amplitude (of the total 1) at its
-/// time, with an amplitude axis and room around the impulses.
-fn impulses_ui(ui: &mut egui::Ui, impulses: &[(f64, f64)], delay_s: f64) {
+/// time, with an amplitude axis and room around the impulses. Its bounds
+/// are the shaper's span every frame (a kind or design changed, the axis
+/// follows: the plot cannot be dragged or zoomed); returns its time axis
+/// as drawn (s).
+fn impulses_ui(ui: &mut egui::Ui, impulses: &[(f64, f64)], delay_s: f64) -> [f64; 2] {
     let top = impulses.iter().map(|i| i.1).fold(0.0_f64, f64::max);
     let bottom = impulses.iter().map(|i| i.1).fold(0.0_f64, f64::min);
     let span_s = delay_s.max(1e-3);
-    super::plots::side_plot("impulses", 110.0, "t (s)", "A (1)")
+    let shown = super::plots::side_plot("impulses", 110.0, "t (s)", "A (1)")
         .default_x_bounds(-0.1 * span_s, 1.1 * span_s)
         .default_y_bounds(1.2 * bottom, 1.2 * top.max(1e-3))
         .allow_drag(false)
         .allow_zoom(false)
         .allow_boxed_zoom(false)
         .allow_double_click_reset(false)
+        .reset()
         .label_formatter(|pos| match pos {
             // the impulse under the pointer: its time and amplitude
             egui_plot::HoverPosition::NearDataPoint { position, .. } => {
@@ -438,6 +470,8 @@ fn impulses_ui(ui: &mut egui::Ui, impulses: &[(f64, f64)], delay_s: f64) {
                 );
             }
         });
+    let b = shown.transform.bounds();
+    [b.min()[0], b.max()[0]]
 }
 
 /// A tick of the ratio axis as a person writes it: 0.25, 0.5, 1, 1.75.

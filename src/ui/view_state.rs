@@ -65,6 +65,8 @@ pub struct ViewState {
     pub notice: Option<Notice>,
     /// There is a scene change to take back.
     pub can_undo_scene: bool,
+    /// There is an undone scene change to make again.
+    pub can_redo_scene: bool,
     /// The window was asked to close with unsaved edits: ask what to do.
     pub close_prompt: bool,
     /// Side-panel sections to open at the next frame (a lesson step's).
@@ -112,6 +114,7 @@ impl ViewState {
             compare: ComparePanel::default(),
             notice: None,
             can_undo_scene: false,
+            can_redo_scene: false,
             close_prompt: false,
             open_once: Vec::new(),
         }

@@ -154,9 +154,9 @@ pub fn temp_file(tag: &str, name: &str) -> PathBuf {
 /// A printer's raw resonance test along x, in closed form: the toolhead
 /// shaken at a(t) = 60 mm/s² per Hz × f(t), f rising 5 → 100 Hz at
 /// 5 Hz/s; slow enough that the beam answers each instant as in steady
-/// state, with the base-excitation transmissibility (1 + 2iζr) / (1 − r²
-/// + 2iζr) of one mode (`f_hz`, `zeta`); 1600 samples/s, seeded noise,
-/// gravity on z, the firmware's header.
+/// state, with one mode's (`f_hz`, `zeta`) base-excitation
+/// transmissibility `(1 + 2iζr) / (1 − r² + 2iζr)`; 1600 samples/s,
+/// seeded noise, gravity on z, the firmware's header.
 pub fn swept_printer_dump(f_hz: f64, zeta: f64) -> String {
     use std::f64::consts::TAU;
     use std::fmt::Write as _;

@@ -35,5 +35,6 @@ mod ui_panels;
 mod ui_records;
 mod ui_sandbox;
 mod ui_snapshots;
+mod ui_undo;
 mod ui_video;
 mod ui_views;

@@ -214,7 +214,7 @@ fn choosing_a_kind_applies_it_with_undo_and_one_beam_per_shaper() {
     h.get_by_label("auto f").click();
     h.run_steps(3);
     assert!(h.state().sandbox.view.shaper.pending);
-    assert!(h.query_by_label("edited, not applied").is_some());
+    assert!(h.query_by_label_contains("edited, not applied").is_some());
     h.get_by_label("Apply to the run").click();
     h.run_steps(3);
     assert!(!h.state().sandbox.view.shaper.pending);

@@ -117,6 +117,57 @@ fn open_a_record_browses_to_a_file_and_a_repair_is_shown() {
     );
 }
 
+/// The chooser's path field: a folder typed (with Enter) is gone to, a
+/// file typed is opened, and a path that is neither is said so.
+#[test]
+fn the_choosers_path_field_goes_to_a_folder_and_opens_a_file() {
+    use crate::common::type_into;
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(2);
+    h.get_by_label("Identify (experiment, record or video)")
+        .click();
+    h.run_steps(2);
+    h.get_by_label("Open a record or video…").click();
+    h.run_steps(2);
+    let folder = fixture("fault-saturation.csv")
+        .parent()
+        .unwrap()
+        .to_path_buf();
+    type_into(&mut h, "path", &folder.display().to_string());
+    let b = h
+        .state()
+        .sandbox
+        .features
+        .identify
+        .state
+        .browser
+        .clone()
+        .unwrap();
+    assert_eq!(b.dir, folder);
+    assert!(
+        b.files.iter().any(|f| f == "fault-saturation.csv"),
+        "{:?}",
+        b.files
+    );
+    type_into(&mut h, "path", "/no/such/place");
+    assert!(
+        h.query_by_label_contains("no such file or folder")
+            .is_some()
+    );
+    type_into(
+        &mut h,
+        "path",
+        &fixture("fault-saturation.csv").display().to_string(),
+    );
+    h.run_steps(3);
+    let o = outcome(&h);
+    assert!(o.error.is_none(), "{:?}", o.error);
+    assert!(close(
+        (o.modes[0].freq_hz, o.modes[0].damping_ratio),
+        truth("fault-saturation.csv", None)
+    ));
+}
+
 #[test]
 fn an_archive_offers_its_runs_and_a_bad_file_is_said_not_panicked() {
     let mut h = harness("seed-zv-shaped.toml");

@@ -282,6 +282,10 @@ fn a_run_that_diverges_shows_a_banner_whose_undo_recovers() {
     frames_until(&mut h, |a| a.sandbox.view.error.is_some());
     h.run_steps(2);
     assert!(h.query_by_label_contains("The run stopped").is_some());
+    // the status says it stopped, and when, instead of a frozen deflection
+    let status = h.state().sandbox.view.status.join("\n");
+    assert!(status.contains("tip: stopped at t = "), "{status}");
+    assert!(!status.contains("tip = "), "{status}");
     // Reset runs the same scene: it fails again, still reported, nothing crashed
     h.get_by_label("Reset the run").click();
     h.run_steps(2);

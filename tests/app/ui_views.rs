@@ -424,3 +424,82 @@ fn the_readout_names_the_shaper_the_run_uses_not_an_edit_before_it_is_applied() 
     h.run_steps(3);
     assert_eq!(h.state().sandbox.readouts().shaper, "ZV at 47.40 Hz");
 }
+
+/// A design value typed into its field and committed with Enter applies
+/// at once, as the help says: the run, the readout and the panel then
+/// show the same design, and nothing waits.
+#[test]
+fn a_typed_design_value_applies_on_enter() {
+    use egui::accesskit::Role;
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(3);
+    h.get_by_label("auto f").click();
+    h.run_steps(3);
+    let field = h.get_by_role_and_label(Role::SpinButton, "auto f");
+    field.focus();
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::SpinButton, "auto f")
+        .type_text("47.4");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(4);
+    assert!(!h.state().sandbox.view.shaper.pending, "nothing waits");
+    assert_eq!(h.state().sandbox.readouts().shaper, "ZV at 47.40 Hz");
+    let designed = h.state().sandbox.analysis().design.as_ref().unwrap()[0][0].freq_hz;
+    assert_eq!(designed, 47.4, "the run's shaper is designed there");
+    assert!(h.query_by_label_contains("edited, not applied").is_none());
+}
+
+/// The help window fits the smallest window it is meant for, with its
+/// keys list opened, and scrolls the rest.
+#[test]
+fn the_help_window_fits_1024_by_700_with_everything_opened() {
+    let size = egui::vec2(1024.0, 700.0);
+    let mut h = common::harness_sized("seed-zv-shaped.toml", size);
+    h.run_steps(2);
+    h.key_press(egui::Key::F1);
+    h.run_steps(3);
+    h.get_by_label("Keys and mouse").click();
+    h.run_steps(4);
+    let rect = h
+        .ctx
+        .memory(|m| m.area_rect(egui::Id::unique(beamlab::ui::help::HELP_WINDOW)))
+        .expect("the help window");
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, size);
+    assert!(screen.contains_rect(rect), "{rect:?} in {screen:?}");
+    assert!(rect.height() < size.y, "{rect:?}");
+}
+
+/// The impulse diagram follows the shaper's span: after ZVD and EI (keys
+/// 3 and 4) every impulse is in sight, and after ZV again the axis shrinks
+/// back to ZV's half period.
+#[test]
+fn the_impulse_plot_follows_the_shapers_span() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(3);
+    let last = |h: &Harness<'static, TestApp>| {
+        h.state()
+            .sandbox
+            .view
+            .shaper
+            .info
+            .impulses
+            .last()
+            .map(|i| i.0)
+            .unwrap()
+    };
+    for key in [egui::Key::Num3, egui::Key::Num4, egui::Key::Num2] {
+        h.key_press(key);
+        h.run_steps(4);
+        let [lo, hi] = h.state().sandbox.view.shaper.impulses_shown_s;
+        let t = last(&h);
+        assert!(
+            lo <= 0.0 && t < hi,
+            "{key:?}: last impulse {t} s in [{lo}, {hi}]"
+        );
+        assert!(
+            hi < 1.5 * t,
+            "{key:?}: the axis fits the span: {hi} s for {t} s"
+        );
+    }
+}

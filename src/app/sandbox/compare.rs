@@ -77,5 +77,6 @@ impl Sandbox {
         self.view.canvas.planned = planned;
         self.view.canvas.shaped = shaped;
         self.view.can_undo_scene = self.session.can_undo();
+        self.view.can_redo_scene = self.session.can_redo();
     }
 }

@@ -84,8 +84,9 @@ impl Sandbox {
                     scene,
                     path,
                     another,
+                    context,
                 } => {
-                    self.install(doc, *scene, &path);
+                    self.install(doc, *scene, &path, context);
                     if another {
                         self.features_scene_opened(who);
                     }

@@ -8,7 +8,7 @@ mod features;
 mod playback;
 mod scene_ops;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::app::feature::Place;
@@ -115,7 +115,7 @@ impl Sandbox {
             .doc()
             .path
             .as_ref()
-            .map(|p| p.display().to_string())
+            .map(|p| crate::scene::library::own_name(p).display().to_string())
             .unwrap_or_else(|| "my-scene.toml".into());
         sb.restart();
         sb.sync_panels();
@@ -251,10 +251,7 @@ impl Sandbox {
             let snap = self.snaps[0].clone();
             self.view.status.truncate(self.status_base);
             self.view.status.push(format!("t = {:7.3} s", snap.t_s));
-            self.view.status.push(format!(
-                "tip = {:+8.3} mm",
-                snap.point.tip_deflection_m[0] * 1e3
-            ));
+            self.view.status.push(tip_line("tip", &snap));
             for (i, (v, gs)) in self
                 .physics
                 .variants
@@ -263,12 +260,8 @@ impl Sandbox {
                 .enumerate()
                 .skip(1)
             {
-                self.view.status.push(format!(
-                    "beam {} ({}) tip = {:+8.3} mm",
-                    i + 1,
-                    v.label,
-                    gs.point.tip_deflection_m[0] * 1e3
-                ));
+                let name = format!("beam {} ({}) tip", i + 1, v.label);
+                self.view.status.push(tip_line(&name, gs));
             }
             if let Some(t) = snap.jog_target_m {
                 self.view
@@ -292,6 +285,7 @@ impl Sandbox {
             match action {
                 Action::Open(path) => self.open_scene(&path),
                 Action::UndoScene => self.undo_scene(),
+                Action::RedoScene => self.redo_scene(),
                 Action::Tap => self.tap(&scene),
                 Action::Reset => self.reset_run(),
                 Action::Seek(t_s) => self.seek(t_s),
@@ -438,6 +432,16 @@ impl Sandbox {
     }
 }
 
+/// A run's status line: its tip's deflection, or, once the run has
+/// stopped, that it stopped and when (its last deflection is not a live
+/// reading).
+fn tip_line(name: &str, snap: &Snapshot) -> String {
+    if snap.error.is_some() {
+        return format!("{name}: stopped at t = {:.3} s", snap.t_s);
+    }
+    format!("{name} = {:+8.3} mm", snap.point.tip_deflection_m[0] * 1e3)
+}
+
 /// The repaint hook for physics threads: egui's `request_repaint`.
 pub(super) fn repaint_with(ctx: &egui::Context) -> impl Fn() -> Box<dyn Fn() + Send> + use<> {
     let ctx = ctx.clone();
@@ -511,7 +515,13 @@ fn scene_presets(extra: &[PathBuf]) -> Vec<(String, PathBuf)> {
                     .map(|s| s.to_string_lossy().into_owned())
                     .unwrap_or_default();
                 let name = if dir == shipped {
-                    stem
+                    // a file on disk that is not the shipped text is the
+                    // user's copy, read in its place (`scene::library::read`)
+                    if crate::scene::library::users_copy(Path::new("."), &p) {
+                        format!("{stem} (your copy in {})", dir.display())
+                    } else {
+                        stem
+                    }
                 } else {
                     format!("{stem} ({})", dir.display())
                 };

@@ -388,10 +388,15 @@ impl Sandbox {
             exaggeration,
             ..Default::default()
         };
-        let mut names = vec![self.physics.variants[0].label.clone()];
+        // a run that stopped says so on its beam, which stands where it stopped
+        let named = |label: &str, s: &Snapshot| match s.error {
+            Some(_) => format!("{label} (stopped at {:.2} s)", s.t_s),
+            None => label.to_string(),
+        };
+        let mut names = vec![named(&self.physics.variants[0].label, &snap)];
         for (i, g) in others.iter().enumerate() {
             if !g.centerline.is_empty() {
-                names.push(self.physics.variants[i + 1].label.clone());
+                names.push(named(&self.physics.variants[i + 1].label, g));
                 extras.ghosts.push((
                     BeamState {
                         centerline_rel: &g.centerline,

@@ -5,6 +5,7 @@
 
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, EditError, SceneDoc};
+use crate::scene::library::own_name;
 
 use super::super::panels::*;
 use super::*;
@@ -69,7 +70,12 @@ impl Sandbox {
         }
         match self.session.save(&path) {
             Ok(()) => {
-                self.view.scene.message = Some(format!("saved to {}", path.display()));
+                let stands_in = if crate::scene::library::shipped(&path).is_some() {
+                    ": this copy now stands in for the shipped preset of that name in the preset menu (marked \"your copy\"); delete the file to get the shipped one back"
+                } else {
+                    ""
+                };
+                self.view.scene.message = Some(format!("saved to {}{stands_in}", path.display()));
                 self.view.scene.modified = false;
                 self.view.scene_path = Some(path);
             }
@@ -80,13 +86,37 @@ impl Sandbox {
         self.view.scene.overwrite_ok = None;
     }
 
-    /// Takes back the last scene change.
+    /// Takes back the last scene change: an edit, a scene opened or reset
+    /// to its preset, a lesson's step (whose card comes back with it).
     pub(super) fn undo_scene(&mut self) {
-        if self.session.undo() {
-            self.restart();
-            self.sync_panels();
-            self.reframe();
+        match self.session.undo() {
+            Some(context) => self.restored(&context, "undone"),
+            None => self.say("nothing to undo".into()),
         }
+    }
+
+    /// Makes the last undone scene change again.
+    pub(super) fn redo_scene(&mut self) {
+        match self.session.redo() {
+            Some(context) => self.restored(&context, "redone"),
+            None => self.say("nothing to redo".into()),
+        }
+    }
+
+    /// The session went back or forth to a kept state (`context`): the run,
+    /// the panels, the file field and the lesson's card follow it.
+    fn restored(&mut self, context: &crate::app::session::Context, what: &str) {
+        self.restart();
+        self.sync_panels();
+        self.reframe();
+        let path = self.doc().path.clone();
+        if let Some(p) = &path {
+            self.view.scene.file_path = own_name(p).display().to_string();
+        }
+        self.view.scene_path = path;
+        self.features.lessons.restored(context);
+        self.title = Some(format!("beamlab — {}", self.scene().name));
+        self.say(format!("{what} (Ctrl+Z undoes, Ctrl+Shift+Z redoes)"));
     }
 
     /// Opens the Explore window and waits for its maps (a headless capture:
@@ -147,8 +177,14 @@ impl Sandbox {
 
     /// Makes `s` (the text of `doc`, read from `path`) the scene: a fresh
     /// run, camera, canvas and panels, the undo history cleared.
-    pub(super) fn install(&mut self, doc: SceneDoc, s: Scene, path: &std::path::Path) {
-        self.session.replace(doc, s);
+    pub(super) fn install(
+        &mut self,
+        doc: SceneDoc,
+        s: Scene,
+        path: &std::path::Path,
+        context: crate::app::session::Context,
+    ) {
+        self.session.replace(doc, s, context);
         let scene = self.session.scene().clone();
         self.view.compare = default_compare(&scene);
         self.restart();
@@ -161,7 +197,7 @@ impl Sandbox {
         self.view.canvas.open = open;
         self.sync_panels();
         self.view.canvas.fit_view();
-        self.view.scene.file_path = path.display().to_string();
+        self.view.scene.file_path = own_name(path).display().to_string();
         self.view.scene_path = Some(path.to_path_buf());
         self.view.error = None;
         self.view.notice = None;
@@ -179,10 +215,16 @@ impl Sandbox {
         }
         match SceneDoc::open(path) {
             Ok((doc, s)) => {
-                self.install(doc, s, path);
+                let had_edits = self.doc().modified;
+                self.install(doc, s, path, crate::app::session::Context::Scene);
                 // the lesson's card, a challenge, a feature's results go
                 self.features_scene_opened(None);
-                self.view.scene.message = Some(format!("opened {}", path.display()));
+                let back = if had_edits {
+                    " (Ctrl+Z brings the edits back)"
+                } else {
+                    ""
+                };
+                self.view.scene.message = Some(format!("opened {}{back}", path.display()));
             }
             Err(e) => {
                 self.view.notice = Some(crate::ui::Notice::problem(format!("not opened: {e}")))

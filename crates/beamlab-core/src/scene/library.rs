@@ -56,6 +56,31 @@ pub fn read(path: &Path) -> std::io::Result<String> {
     }
 }
 
+/// Whether the file `path` (relative, as the shipped table names it)
+/// under the folder `root` is a user's copy standing in for a shipped
+/// file: it is on disk there, and its text is not the shipped text.
+pub fn users_copy(root: &Path, path: &Path) -> bool {
+    let Some(own) = shipped(path) else {
+        return false;
+    };
+    std::fs::read_to_string(root.join(path)).is_ok_and(|text| text != own)
+}
+
+/// The file a scene opened from `path` is offered to be saved to: the
+/// path itself, but for a shipped preset a name of the user's own in the
+/// working folder (`my-NAME.toml`), so that saving an edited preset never
+/// puts a copy in `scenes/` that would stand in for the shipped one
+/// (`users_copy`) unasked.
+pub fn own_name(path: &Path) -> PathBuf {
+    if shipped(path).is_none() {
+        return path.to_path_buf();
+    }
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "scene".into(), |s| s.to_string_lossy().into_owned());
+    PathBuf::from(format!("my-{stem}.toml"))
+}
+
 /// Whether `path` is read from the shipped files (no such file on disk).
 pub fn is_shipped(path: &Path) -> bool {
     !path.exists() && shipped(path).is_some()
@@ -70,6 +95,28 @@ pub fn scene_files(dir: &Path) -> Vec<PathBuf> {
 /// The lesson files in `dir/lessons/`, disk and shipped, by path.
 pub fn lesson_files(dir: &Path) -> Vec<PathBuf> {
     files_in(&dir.join("lessons"))
+}
+
+/// The lesson `name` names: a file (on disk or shipped) as given, else a
+/// shipped lesson by its number (`3`) or its file's stem
+/// (`3-robustness-mistuned`, with or without `.toml`); the name unchanged
+/// when none matches, so that opening it says what is missing.
+pub fn lesson_named(name: &Path) -> PathBuf {
+    if name.exists() || shipped(name).is_some() || name.components().count() > 1 {
+        return name.to_path_buf();
+    }
+    let wanted = name.to_string_lossy();
+    let wanted = wanted.strip_suffix(".toml").unwrap_or(&wanted);
+    lesson_files(Path::new(SHIPPED_DIR))
+        .into_iter()
+        .find(|p| {
+            let stem = p
+                .file_stem()
+                .map(|s| s.to_string_lossy())
+                .unwrap_or_default();
+            stem == wanted || stem.split('-').next() == Some(wanted)
+        })
+        .unwrap_or_else(|| name.to_path_buf())
 }
 
 /// The `*.toml` files directly in `dir`: on disk, and shipped when `dir`
@@ -196,5 +243,46 @@ mod tests {
         assert_eq!(scene_files(&dir), vec![dir.join("mine.toml")]);
         assert_eq!(lesson_files(&dir), vec![dir.join("lessons/l.toml")]);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_changed_file_in_a_shipped_ones_place_is_the_users_copy() {
+        let root = std::env::temp_dir().join(format!("beamlab-copy-{}", std::process::id()));
+        std::fs::create_dir_all(root.join("scenes")).unwrap();
+        let path = Path::new("scenes/seed-zv-shaped.toml");
+        assert!(!users_copy(&root, path), "none on disk");
+        let shipped_text = shipped(path).unwrap();
+        std::fs::write(root.join(path), shipped_text).unwrap();
+        assert!(!users_copy(&root, path), "the shipped text itself");
+        std::fs::write(root.join(path), shipped_text.replace("0.45", "0.3")).unwrap();
+        assert!(users_copy(&root, path), "an edited copy");
+        assert!(
+            !users_copy(&root, Path::new("scenes/mine.toml")),
+            "not a shipped name"
+        );
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+
+    #[test]
+    fn a_lesson_is_found_by_its_number_or_its_name() {
+        let by_path = Path::new("scenes/lessons/3-robustness-mistuned.toml");
+        for name in ["3", "3-robustness-mistuned", "3-robustness-mistuned.toml"] {
+            assert_eq!(lesson_named(Path::new(name)), by_path, "{name}");
+        }
+        // 1 is lesson 1, not 10 or 11
+        assert_eq!(
+            lesson_named(Path::new("1")),
+            Path::new("scenes/lessons/1-why-a-fast-move-rings.toml")
+        );
+        assert_eq!(lesson_named(by_path), by_path);
+        assert_eq!(lesson_named(Path::new("99")), Path::new("99"));
+    }
+
+    #[test]
+    fn a_shipped_preset_is_offered_a_name_of_the_users_own() {
+        let preset = Path::new("scenes/seed-zv-shaped.toml");
+        assert_eq!(own_name(preset), Path::new("my-seed-zv-shaped.toml"));
+        let mine = Path::new("/home/me/beams/long.toml");
+        assert_eq!(own_name(mine), mine);
     }
 }

@@ -15,6 +15,42 @@ use super::source::{Feed, FrameSource, SourceInfo, decode_ahead, dropped_frames}
 /// The file name endings of a folder's frames, read as a clip.
 pub const FRAME_EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
 
+/// How many frames a folder holds, if they are a clip's: at least two
+/// PNG or JPEG files named alike but for their numbers (`frame_0001.png`,
+/// `frame_0002.png`; a time in the name is a number too), the first and
+/// the last of one size. A folder of unrelated images (screenshots of
+/// different windows, photos) is not one, though it holds images.
+pub fn frame_sequence(dir: &Path) -> Option<usize> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| FRAME_EXTENSIONS.contains(&e.to_lowercase().as_str()))
+        })
+        .collect();
+    if files.len() < 2 {
+        return None;
+    }
+    files.sort_by_cached_key(|p| natural_key(&p.file_name().unwrap_or_default().to_string_lossy()));
+    let skeleton = |p: &PathBuf| -> String {
+        p.file_name()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .chars()
+            .filter(|c| !c.is_ascii_digit())
+            .collect()
+    };
+    let first = skeleton(&files[0]);
+    if files.iter().any(|p| skeleton(p) != first) {
+        return None;
+    }
+    let size = |p: &PathBuf| image::image_dimensions(p).ok();
+    let (a, b) = (size(&files[0])?, size(&files[files.len() - 1])?);
+    (a == b).then_some(files.len())
+}
+
 /// Frames decoded in parallel, and queued, at a time.
 const BATCH: usize = 8;
 
@@ -219,5 +255,46 @@ impl FrameSource for ImageFolder {
 
     fn next_frame(&mut self) -> Option<Result<(f64, Frame), TrackError>> {
         self.frames.recv().ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Writes a grey PNG of `w`×`h` to `path`.
+    fn png(path: &Path, w: u32, h: u32) {
+        image::GrayImage::from_pixel(w, h, image::Luma([90]))
+            .save(path)
+            .unwrap();
+    }
+
+    #[test]
+    fn numbered_frames_of_one_size_are_a_clip_and_screenshots_are_not() {
+        let root = std::env::temp_dir().join(format!("beamlab-seq-{}", std::process::id()));
+        let (clip, shots, mixed) = (root.join("clip"), root.join("shots"), root.join("mixed"));
+        for d in [&clip, &shots, &mixed] {
+            std::fs::create_dir_all(d).unwrap();
+        }
+        for k in [1, 2, 10] {
+            png(
+                &clip.join(format!("frame_{k:04}_{}.000ms.png", 40 * k)),
+                32,
+                24,
+            );
+        }
+        assert_eq!(frame_sequence(&clip), Some(3));
+        // screenshots of other names and sizes
+        png(&shots.join("beamlab-screenshot-1.png"), 32, 24);
+        png(&shots.join("desktop.png"), 64, 48);
+        assert_eq!(frame_sequence(&shots), None);
+        // named alike, but the last of another size
+        png(&mixed.join("shot-1.png"), 32, 24);
+        png(&mixed.join("shot-2.png"), 40, 24);
+        assert_eq!(frame_sequence(&mixed), None);
+        // one image is no clip
+        std::fs::remove_file(mixed.join("shot-2.png")).unwrap();
+        assert_eq!(frame_sequence(&mixed), None);
+        std::fs::remove_dir_all(&root).unwrap();
     }
 }

@@ -32,7 +32,7 @@ mod write;
 pub use detect::MarkerSpec;
 pub use follow::{track_path, track_source};
 pub use frame::{Frame, Roi};
-pub use images::FRAME_EXTENSIONS;
+pub use images::{FRAME_EXTENSIONS, frame_sequence};
 pub use open::{first_frame, open_source};
 pub use options::{HubChoice, Scale, TrackOptions};
 pub use result::Track;
