@@ -7,7 +7,8 @@
 //!   and previous steps);
 //! - 1 to 4 switch the shaper to none, ZV, ZVD, EI (designed as the panel's
 //!   auto settings say);
-//! - F1 opens the help, F11 enters or leaves presentation mode, F12 writes
+//! - F1 opens the help, F3 shows or hides the frame rate, F11 enters or
+//!   leaves presentation mode, F12 writes
 //!   a screenshot of the window (beamlab-screenshot-N.png);
 //! - Ctrl+Z takes back the last scene change (an edit, a shaper key, a
 //!   scene opened or reset to its preset, a lesson's step), Ctrl+Shift+Z
@@ -59,6 +60,9 @@ impl Sandbox {
         }
         if pressed(egui::Key::F1) {
             view.help_open = !view.help_open;
+        }
+        if pressed(egui::Key::F3) {
+            view.show_frame_rate = !view.show_frame_rate;
         }
         if pressed(egui::Key::F11) {
             view.present = !view.present;

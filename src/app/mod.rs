@@ -29,6 +29,7 @@ pub mod explore;
 pub mod export;
 mod feature;
 pub mod features;
+mod frame_rate;
 mod identify;
 pub mod identify_feature;
 mod keys;

@@ -87,6 +87,7 @@ pub fn help_ui(
                             ("R", "restart the run"),
                             ("1 / 2 / 3 / 4", "shaper: none / ZV / ZVD / EI"),
                             ("F1", "this help"),
+                            ("F3", "the window's frame rate, over the 3D view"),
                             ("F11", "presentation mode (full screen, large readouts)"),
                             ("F12", "screenshot of the window (beamlab-screenshot-N.png)"),
                             ("left drag", "orbit the camera"),

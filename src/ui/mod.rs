@@ -267,7 +267,11 @@ fn picture_options_ui(ui: &mut egui::Ui, state: &mut ViewState) {
         ui.selectable_value(&mut state.color_by, ColorBy::Strain, "strain");
         ui.selectable_value(&mut state.color_by, ColorBy::Deflection, "deflection");
     });
-    ui.checkbox(&mut state.follow_hub, "camera follows the hub");
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut state.follow_hub, "camera follows the hub");
+        ui.checkbox(&mut state.show_frame_rate, "frame rate (F3)")
+            .on_hover_text("The window's measured frames per second, over the 3D view");
+    });
 }
 
 /// Play and pause, reset, recording, tapping the tip, Explore, the speed,

@@ -38,6 +38,8 @@ pub struct ViewState {
     pub color_by: ColorBy,
     /// Keep the camera on the hub.
     pub follow_hub: bool,
+    /// Show the window's measured frame rate over the 3D view (F3).
+    pub show_frame_rate: bool,
     /// What the plots show.
     pub plots: PlotData,
     /// The shaper panel.
@@ -101,6 +103,7 @@ impl ViewState {
             warnings: Vec::new(),
             color_by: ColorBy::Solid,
             follow_hub: false,
+            show_frame_rate: false,
             plots: PlotData::new(),
             shaper: ShaperPanel::default(),
             presets: Vec::new(),

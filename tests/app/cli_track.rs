@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::camera::Shot;
 use crate::common::{beamlab, temp_file};
+use beamlab_testkit::camera::Shot;
 
 /// A clip's shot: a sticker near the tip and one on the clamp.
 fn shot() -> Shot {
@@ -62,6 +62,19 @@ fn encode(dir: &Path, out: &Path, capture: Option<f64>) {
     }
     let status = c.arg(out).status().expect("ffmpeg runs");
     assert!(status.success(), "ffmpeg encodes the frames");
+}
+
+/// The clip `from` without its metadata (the capture-rate tag gone, as a
+/// clip shared through a messenger loses it), its stream copied as it is.
+fn strip_tags(from: &Path, out: &Path) {
+    let status = Command::new("ffmpeg")
+        .args(["-v", "error", "-y", "-i"])
+        .arg(from)
+        .args(["-map_metadata", "-1", "-c", "copy"])
+        .arg(out)
+        .status()
+        .expect("ffmpeg runs");
+    assert!(status.success(), "ffmpeg copies the stream");
 }
 
 /// The first mode of `identify --json`'s answer (f Hz, ζ).
@@ -151,7 +164,7 @@ fn a_slow_motion_clip_is_timed_by_its_capture_rate() {
     let tagged = temp_file("track-video", "slowmo.mp4");
     let plain = temp_file("track-video", "plain.mp4");
     encode(&dir, &tagged, Some(240.0));
-    encode(&dir, &plain, None);
+    strip_tags(&tagged, &plain);
     let (f, z, v) = mode1(&beamlab(&["identify", tagged.to_str().unwrap(), "--json"]));
     let (f0, z0) = (shot().modes[0].0, shot().modes[0].1);
     println!("H.264 8× slow motion: f1 {f} Hz (truth {f0}), ζ1 {z} (truth {z0})");

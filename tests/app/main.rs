@@ -5,9 +5,6 @@
 //! crates/beamlab-core/tests/ and need no GPU crate.
 
 mod common;
-// the independent camera of the core's video tests, shared
-#[path = "../../crates/beamlab-core/tests/core/camera.rs"]
-mod camera;
 
 mod cli;
 mod cli_challenge;

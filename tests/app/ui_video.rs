@@ -11,8 +11,8 @@ use std::sync::Arc;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
-use crate::camera::Shot;
 use crate::common::{Dropped, TestApp, drag, harness_sized, temp_file};
+use beamlab_testkit::camera::Shot;
 
 /// The shot filmed into a fresh folder.
 fn filmed(tag: &str) -> PathBuf {

@@ -503,3 +503,19 @@ fn the_impulse_plot_follows_the_shapers_span() {
         );
     }
 }
+
+/// F3 and the picture options' checkbox show and hide the frame rate
+/// readout; the window measures what it took per frame.
+#[test]
+fn f3_shows_and_hides_the_frame_rate() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(2);
+    assert!(!h.state().sandbox.view.show_frame_rate);
+    h.key_press(egui::Key::F3);
+    h.run_steps(2);
+    assert!(h.state().sandbox.view.show_frame_rate);
+    let boxed = h.get_by_label("frame rate (F3)");
+    boxed.click();
+    h.run_steps(2);
+    assert!(!h.state().sandbox.view.show_frame_rate);
+}

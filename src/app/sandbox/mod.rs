@@ -74,6 +74,8 @@ pub struct Sandbox {
     /// Presentation mode was on last frame (leaving it frames the camera
     /// by its preset again).
     was_present: bool,
+    /// The window's frame rate as measured, for its readout.
+    frame_rate: crate::app::frame_rate::FrameRate,
 }
 
 impl Sandbox {
@@ -108,6 +110,7 @@ impl Sandbox {
             features: Default::default(),
             readout_rect: None,
             was_present: false,
+            frame_rate: Default::default(),
         };
         sb.view.scene_path = scene_path;
         sb.set_library(Vec::new());
@@ -329,6 +332,7 @@ impl Sandbox {
         }
         self.keyboard(&ctx);
         self.dropped_files(&ctx);
+        self.frame_rate.frame(ctx.input(|i| i.unstable_dt));
         // presentation mode: a larger scale, the panels away, the readouts
         let zoom = if self.view.present { PRESENT_ZOOM } else { 1.0 };
         if self.was_present && !self.view.present && self.camera == self.framed.1 {
@@ -403,6 +407,9 @@ impl Sandbox {
             JogInput::Released => self.view_jog = None,
         }
         self.label_beams(ui);
+        if self.view.show_frame_rate {
+            self.frame_rate.ui(&ctx, self.view3d.rect);
+        }
     }
 }
 

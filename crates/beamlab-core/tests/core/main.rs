@@ -7,6 +7,7 @@
 mod fit;
 
 mod controllers;
+mod exact;
 mod exports;
 mod feedback;
 mod firmware_tune;
@@ -26,6 +27,3 @@ mod sim_thread;
 mod tip_force;
 mod video;
 mod workflow;
-// the independent camera the video tests film with
-mod camera;
-mod exact;

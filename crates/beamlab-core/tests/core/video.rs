@@ -11,7 +11,7 @@ use beamlab_core::ident::open::OpenOptions;
 use beamlab_core::setting::{Keywords, SaidAs};
 use beamlab_core::track::{TrackError, TrackOptions, chain, track_path};
 
-use super::camera::{Beam, Shot};
+use beamlab_testkit::camera::{Beam, Shot};
 
 /// A fresh folder for one test's frames.
 fn folder(tag: &str) -> PathBuf {

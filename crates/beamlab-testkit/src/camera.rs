@@ -16,9 +16,14 @@ use rayon::prelude::*;
 /// share of the tip's motion it makes (0: on the clamp).
 #[derive(Clone, Copy)]
 pub struct Dot {
+    /// Where it rests (px, image axes).
     pub rest: (f64, f64),
+    /// Its radius (px).
     pub radius: f64,
+    /// Its colour (RGB, levels of 255).
     pub colour: [f64; 3],
+    /// The share of the tip's motion it makes (0: on the clamp, 1: at the
+    /// tip).
     pub share: f64,
 }
 
@@ -26,21 +31,37 @@ pub struct Dot {
 /// right, `width` px thick; its tip moves with the oscillation.
 #[derive(Clone, Copy)]
 pub struct Beam {
+    /// Where it is clamped (px, image axes).
     pub root: (f64, f64),
+    /// Its length to the right (px).
     pub length: f64,
+    /// Its thickness (px).
     pub width: f64,
+}
+
+/// What the beam's centreline takes of an instant: the camera's sway
+/// (px) and the tip's motion (px).
+#[derive(Clone, Copy)]
+struct Moment {
+    sway: (f64, f64),
+    tip: f64,
 }
 
 /// What the camera films and how.
 #[derive(Clone)]
 pub struct Shot {
+    /// The frame's width (px).
     pub width: usize,
+    /// The frame's height (px).
     pub height: usize,
+    /// Frames per second.
     pub fps: f64,
     /// (f Hz, ζ, amplitude px, phase rad) of each mode, in the tip's
     /// motion across the frame (x).
     pub modes: Vec<(f64, f64, f64, f64)>,
+    /// The markers.
     pub dots: Vec<Dot>,
+    /// A beam drawn without markers, if any.
     pub beam: Option<Beam>,
     /// Perspective: the path bends by this many px of y per px² of x.
     pub curve: f64,
@@ -57,6 +78,7 @@ pub struct Shot {
     /// The hub (clamp and beam together) moves this far across the frame
     /// (px), smoothly from 0.5 to 1 s.
     pub hub_move_px: f64,
+    /// The noise generator's seed.
     pub seed: u64,
 }
 
@@ -136,13 +158,27 @@ impl Shot {
     }
 
     /// The beam's centreline y at x (px) at `t`, and whether x is on it.
-    fn beam_y(&self, b: &Beam, x: f64, t: f64) -> Option<f64> {
-        let (sx, sy) = self.sway(t);
+    /// (`at_t` is what it takes of `t`: the sway and the tip, `moment`.)
+    fn beam_y(b: &Beam, x: f64, at_t: Moment) -> Option<f64> {
+        let Moment {
+            sway: (sx, sy),
+            tip,
+        } = at_t;
         let s = x - b.root.0 - sx;
         (0.0..=b.length).contains(&s).then(|| {
             let xi = s / b.length;
-            b.root.1 + sy + self.tip(t) * 0.5 * xi * xi * (3.0 - xi)
+            b.root.1 + sy + tip * 0.5 * xi * xi * (3.0 - xi)
         })
+    }
+
+    /// The camera's sway and the tip's motion at `t`: all the beam's
+    /// centreline takes of the time, worked out once for a row of samples
+    /// (every sample of a row is read at the same instant).
+    fn moment(&self, t: f64) -> Moment {
+        Moment {
+            sway: self.sway(t),
+            tip: self.tip(t),
+        }
     }
 
     /// The frame exposed from `t` (s): RGB bytes.
@@ -185,14 +221,24 @@ impl Shot {
                 ((cy + reach) as usize).min(h - 1),
             );
             for y in y0..=y1 {
-                for x in x0..=x1 {
-                    let mut inside = 0usize;
-                    for b in 0..blur {
-                        for sy in 0..4 {
+                // the marker's centre at each sample row's instant, for
+                // each slice of the exposure: the same for every pixel of
+                // the row
+                let centres: Vec<[(f64, f64); 4]> = (0..blur)
+                    .map(|b| {
+                        std::array::from_fn(|sy| {
                             let py = y as f64 + (sy as f64 + 0.5) / 4.0;
                             let tt =
                                 row_time(py) + self.exposure_s * (b as f64 + 0.5) / blur as f64;
-                            let (mx, my) = self.centre(k, tt);
+                            self.centre(k, tt)
+                        })
+                    })
+                    .collect();
+                for x in x0..=x1 {
+                    let mut inside = 0usize;
+                    for row in &centres {
+                        for (sy, &(mx, my)) in row.iter().enumerate() {
+                            let py = y as f64 + (sy as f64 + 0.5) / 4.0;
                             for sx in 0..4 {
                                 let px = x as f64 + (sx as f64 + 0.5) / 4.0;
                                 if (px - mx).powi(2) + (py - my).powi(2) <= d.radius * d.radius {
@@ -216,14 +262,16 @@ impl Shot {
             );
             let x1 = ((b.root.0 + b.length + 4.0) as usize).min(w - 1);
             for y in y0..=y1 {
+                let rows: [Moment; 4] = std::array::from_fn(|sy| {
+                    self.moment(row_time(y as f64 + (sy as f64 + 0.5) / 4.0))
+                });
                 for x in 0..=x1 {
                     let mut inside = 0usize;
-                    for sy in 0..4 {
+                    for (sy, at_t) in rows.iter().enumerate() {
                         let py = y as f64 + (sy as f64 + 0.5) / 4.0;
                         for sx in 0..4 {
                             let px = x as f64 + (sx as f64 + 0.5) / 4.0;
-                            if self
-                                .beam_y(&b, px, row_time(py))
+                            if Self::beam_y(&b, px, *at_t)
                                 .is_some_and(|c| (py - c).abs() <= 0.5 * b.width)
                             {
                                 inside += 1;
