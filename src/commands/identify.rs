@@ -134,13 +134,7 @@ fn resonance_test(
         println!("  no mode: the spectrum has no peak that falls to half on both sides");
     }
     for (k, m) in modes.iter().enumerate() {
-        println!(
-            "  mode {}  {:.2} Hz ± {:.0} %   ζ = {:.3}   (the spectrum's peak, its half-power width)",
-            k + 1,
-            m.freq_hz,
-            100.0 * m.freq_uncertainty,
-            m.damping_ratio
-        );
+        println!("  {}", m.describe(k + 1));
     }
     if let Some(s) = &shaper {
         print_shaper(s);

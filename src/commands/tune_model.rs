@@ -152,13 +152,7 @@ pub(crate) fn model_cmd(
         a.file.display()
     );
     for (k, m) in modes.iter().enumerate() {
-        println!(
-            "  mode {}  {:.2} Hz ± {:.0} %   ζ = {:.3}   (the spectrum's peak, its half-power width)",
-            k + 1,
-            m.freq_hz,
-            100.0 * m.freq_uncertainty,
-            m.damping_ratio
-        );
+        println!("  {}", m.describe(k + 1));
     }
     println!(
         "  {:<40} {:>7} {:>7} {:>7} {:>9} {:>8} {:>8}",

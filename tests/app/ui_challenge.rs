@@ -17,6 +17,7 @@ use beamlab::challenge::{Mode, exam};
 use egui_kittest::kittest::Queryable as _;
 
 use crate::common::{Dropped, harness, scene_path, temp_file};
+use beamlab::ui::challenge_panel::ChallengeView;
 
 /// A class of one challenge at `level`, run as `mode`, on the seed paper's
 /// move.
@@ -31,6 +32,17 @@ fn one(level: Level, mode: Mode) -> Class {
         base_path: "seed-paper-shapers.toml",
     })
     .unwrap()
+}
+
+/// The open challenge's panel, as it is now.
+fn panel(h: &egui_kittest::Harness<'static, crate::common::TestApp>) -> ChallengeView {
+    h.state()
+        .sandbox
+        .features
+        .challenge
+        .view()
+        .cloned()
+        .expect("a challenge open")
 }
 
 #[test]
@@ -88,14 +100,7 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     );
 
     let m = identifies(&mut h, "Tap", f1);
-    let v = h
-        .state()
-        .sandbox
-        .features
-        .challenge
-        .view()
-        .cloned()
-        .unwrap();
+    let v = panel(&h);
     assert_eq!(v.used, 1);
     let counted = beamlab::challenge::file::Challenge::read(&file).unwrap();
     assert_eq!(counted.hidden.experiments, 1, "counted in the file itself");
@@ -181,14 +186,7 @@ fn identifies(
 ) -> beamlab::ident::IdentifiedMode {
     h.get_by_label(button).click();
     h.run_steps(3);
-    let v = h
-        .state()
-        .sandbox
-        .features
-        .challenge
-        .view()
-        .cloned()
-        .unwrap();
+    let v = panel(&h);
     let m = v.outcome.as_ref().expect("identified").modes[0].clone();
     println!(
         "sandbox: {button} identifies f1 {} Hz (hidden {f1_hz} Hz)",

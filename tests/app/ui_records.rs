@@ -88,8 +88,8 @@ fn a_dropped_record_is_read_identified_and_used_for_the_shaper() {
     assert!((p.damping_ratio - m.damping_ratio).abs() < 1e-12);
 }
 
-#[test]
-fn open_a_record_browses_to_a_file_and_a_repair_is_shown() {
+/// A sandbox with the Identify panel's chooser open.
+fn with_the_chooser_open() -> Harness<'static, TestApp> {
     let mut h = harness("seed-zv-shaped.toml");
     h.run_steps(2);
     h.get_by_label("Identify (experiment, record or video)")
@@ -97,6 +97,12 @@ fn open_a_record_browses_to_a_file_and_a_repair_is_shown() {
     h.run_steps(2);
     h.get_by_label("Open a record or video…").click();
     h.run_steps(2);
+    h
+}
+
+#[test]
+fn open_a_record_browses_to_a_file_and_a_repair_is_shown() {
+    let mut h = with_the_chooser_open();
     // the chooser starts in the working folder (the repository's, here)
     for folder in ["assets/", "records/", "instruments/"] {
         h.get_by_label(folder).click();
@@ -122,13 +128,7 @@ fn open_a_record_browses_to_a_file_and_a_repair_is_shown() {
 #[test]
 fn the_choosers_path_field_goes_to_a_folder_and_opens_a_file() {
     use crate::common::type_into;
-    let mut h = harness("seed-zv-shaped.toml");
-    h.run_steps(2);
-    h.get_by_label("Identify (experiment, record or video)")
-        .click();
-    h.run_steps(2);
-    h.get_by_label("Open a record or video…").click();
-    h.run_steps(2);
+    let mut h = with_the_chooser_open();
     let folder = fixture("fault-saturation.csv")
         .parent()
         .unwrap()

@@ -40,15 +40,7 @@ fn track(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
     // the click's frame asks, the next one starts the thread
     h.run_steps(2);
     // the button gives way to the progress bar while the thread tracks
-    let v = h
-        .state()
-        .sandbox
-        .features
-        .identify
-        .state
-        .video
-        .as_ref()
-        .unwrap();
+    let v = &video_step(&h);
     assert!(v.progress.is_some(), "tracking shows its progress");
     h.state_mut().sandbox.features.identify.finish_video();
     h.run_steps(2);
@@ -62,19 +54,23 @@ fn track(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
         .expect("an outcome")
 }
 
-#[test]
-fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
-    let dir = filmed("ui-video");
-    let mut h = opened(&dir);
-    let v = h
-        .state()
+/// The Identify panel's video step, as it is now.
+fn video_step(h: &Harness<'static, TestApp>) -> beamlab::ui::video_setup::VideoSetup {
+    h.state()
         .sandbox
         .features
         .identify
         .state
         .video
         .clone()
-        .expect("the video step");
+        .expect("the video step")
+}
+
+#[test]
+fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
+    let dir = filmed("ui-video");
+    let mut h = opened(&dir);
+    let v = video_step(&h);
     assert_eq!(v.size_px, (400, 300));
     assert_eq!(v.found.len(), 2, "both stickers found: {:?}", v.found);
     assert!(
@@ -114,15 +110,7 @@ fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
 fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
     let dir = filmed("ui-video-pick");
     let mut h = opened(&dir);
-    let v = h
-        .state()
-        .sandbox
-        .features
-        .identify
-        .state
-        .video
-        .clone()
-        .expect("the video step");
+    let v = video_step(&h);
     let rect = v.image_rect.expect("the frame is drawn");
     // click the tip's sticker only
     let tip = v
@@ -133,17 +121,7 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
         .unwrap();
     drag(&mut h, &[v.to_screen(rect, tip)]);
     h.run_steps(1);
-    let picks = h
-        .state()
-        .sandbox
-        .features
-        .identify
-        .state
-        .video
-        .as_ref()
-        .unwrap()
-        .picks
-        .clone();
+    let picks = &video_step(&h).picks.clone();
     assert_eq!(picks.len(), 1);
     assert!(
         (picks[0].0 - tip.0).abs() < 2.0 && (picks[0].1 - tip.1).abs() < 2.0,

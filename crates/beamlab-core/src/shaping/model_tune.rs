@@ -52,6 +52,20 @@ pub struct SpectrumMode {
     pub freq_uncertainty: f64,
 }
 
+impl SpectrumMode {
+    /// The mode as reports list it, numbered `number` (from 1): its
+    /// frequency, that frequency's uncertainty and its damping, with
+    /// where they come from.
+    pub fn describe(&self, number: usize) -> String {
+        format!(
+            "mode {number}  {:.2} Hz ± {:.0} %   ζ = {:.3}   (the spectrum's peak, its half-power width)",
+            self.freq_hz,
+            100.0 * self.freq_uncertainty,
+            self.damping_ratio
+        )
+    }
+}
+
 /// One candidate, measured.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Candidate {

@@ -15,14 +15,10 @@ use super::source::{Feed, FrameSource, SourceInfo, decode_ahead, dropped_frames}
 /// The file name endings of a folder's frames, read as a clip.
 pub const FRAME_EXTENSIONS: [&str; 3] = ["png", "jpg", "jpeg"];
 
-/// How many frames a folder holds, if they are a clip's: at least two
-/// PNG or JPEG files named alike but for their numbers (`frame_0001.png`,
-/// `frame_0002.png`; a time in the name is a number too), the first and
-/// the last of one size. A folder of unrelated images (screenshots of
-/// different windows, photos) is not one, though it holds images.
-pub fn frame_sequence(dir: &Path) -> Option<usize> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .ok()?
+/// The PNG and JPEG files directly in `dir`, in the order of their names
+/// (numbers compared as numbers).
+fn frame_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             p.extension()
@@ -30,10 +26,20 @@ pub fn frame_sequence(dir: &Path) -> Option<usize> {
                 .is_some_and(|e| FRAME_EXTENSIONS.contains(&e.to_lowercase().as_str()))
         })
         .collect();
+    files.sort_by_cached_key(|p| natural_key(&p.file_name().unwrap_or_default().to_string_lossy()));
+    Ok(files)
+}
+
+/// How many frames a folder holds, if they are a clip's: at least two
+/// PNG or JPEG files named alike but for their numbers (`frame_0001.png`,
+/// `frame_0002.png`; a time in the name is a number too), the first and
+/// the last of one size. A folder of unrelated images (screenshots of
+/// different windows, photos) is not one, though it holds images.
+pub fn frame_sequence(dir: &Path) -> Option<usize> {
+    let files = frame_files(dir).ok()?;
     if files.len() < 2 {
         return None;
     }
-    files.sort_by_cached_key(|p| natural_key(&p.file_name().unwrap_or_default().to_string_lossy()));
     let skeleton = |p: &PathBuf| -> String {
         p.file_name()
             .unwrap_or_default()
@@ -132,24 +138,13 @@ impl ImageFolder {
     /// Lists the folder's frames and decodes the first to learn their size.
     pub(super) fn open(dir: &Path, fps: Option<f64>) -> Result<Self, TrackError> {
         let shown = dir.display().to_string();
-        let entries = std::fs::read_dir(dir)
+        let files = frame_files(dir)
             .map_err(|e| TrackError::Source(format!("{shown}: cannot read the folder: {e}")))?;
-        let mut files: Vec<PathBuf> = entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| {
-                p.extension()
-                    .and_then(|e| e.to_str())
-                    .is_some_and(|e| FRAME_EXTENSIONS.contains(&e.to_lowercase().as_str()))
-            })
-            .collect();
         if files.is_empty() {
             return Err(TrackError::Source(format!(
                 "{shown}: the folder holds no PNG or JPEG frames (.png, .jpg, .jpeg)"
             )));
         }
-        files.sort_by_cached_key(|p| {
-            natural_key(&p.file_name().unwrap_or_default().to_string_lossy())
-        });
         let named: Option<Vec<f64>> = files
             .iter()
             .map(|p| time_in_name(&p.file_stem().unwrap_or_default().to_string_lossy()))
