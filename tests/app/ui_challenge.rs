@@ -186,7 +186,7 @@ fn identifies(
 ) -> beamlab::ident::IdentifiedMode {
     h.get_by_label(button).click();
     h.run_steps(3);
-    let v = panel(&h);
+    let v = panel(h);
     let m = v.outcome.as_ref().expect("identified").modes[0].clone();
     println!(
         "sandbox: {button} identifies f1 {} Hz (hidden {f1_hz} Hz)",

@@ -40,7 +40,7 @@ fn track(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
     // the click's frame asks, the next one starts the thread
     h.run_steps(2);
     // the button gives way to the progress bar while the thread tracks
-    let v = &video_step(&h);
+    let v = &video_step(h);
     assert!(v.progress.is_some(), "tracking shows its progress");
     h.state_mut().sandbox.features.identify.finish_video();
     h.run_steps(2);
