@@ -207,10 +207,12 @@ impl Challenge {
     /// Hands in the panel's shaper: a practice challenge's scored on its
     /// sealed beam, an exam's written for the teacher to score.
     fn submit(&mut self) {
-        let Some(Open { opened, view, .. }) = &mut self.open else {
+        let Some(Open {
+            opened, view: v, ..
+        }) = &mut self.open
+        else {
             return;
         };
-        let v = view;
         let student = v.student.trim();
         let made = match opened {
             Opened::Practice(ch) => {

@@ -65,11 +65,7 @@ impl Lessons {
         };
         if self.lesson.as_ref().map(|l| &l.path) != Some(lesson) {
             match Lesson::open(lesson) {
-                Ok(l) => {
-                    self.view.title = Some(l.title.clone());
-                    self.view.steps = l.steps.clone();
-                    self.lesson = Some(l);
-                }
+                Ok(l) => self.load(l),
                 Err(e) => {
                     self.close();
                     self.view.error = Some(e.to_string());
@@ -79,6 +75,14 @@ impl Lessons {
         }
         self.view.step = *step;
         self.view.error = None;
+    }
+
+    /// Makes `l` the open lesson: its title and steps in the menu and on
+    /// the card.
+    fn load(&mut self, l: Lesson) {
+        self.view.title = Some(l.title.clone());
+        self.view.steps = l.steps.clone();
+        self.lesson = Some(l);
     }
 
     /// Leaves the lesson; the menu keeps the lessons found.
@@ -174,10 +178,8 @@ impl Acts for Lessons {
             }
             LessonRequest::Open(path) => match Lesson::open(&path) {
                 Ok(l) => {
-                    self.view.title = Some(l.title.clone());
-                    self.view.steps = l.steps.clone();
+                    self.load(l);
                     self.view.error = None;
-                    self.lesson = Some(l);
                     self.go(0, true)
                 }
                 Err(e) => {
