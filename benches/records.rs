@@ -5,8 +5,12 @@
 //! The file is written once to the bench's target folder (its path is
 //! printed), so the whole process can be timed on it too:
 //! `cargo build --release && time target/release/beamlab identify PATH`.
-//! And the firmware's shaper fit on a 128 s resonance test at 3.2 kHz
-//! (`time target/release/beamlab tune PATH` for the whole process).
+//! And a printer's resonance test of 304,000 rows (95 s at 3.2 kHz, 3
+//! axes, 11 MB), stage by stage: its table read, its spectra, the
+//! firmware's fit on them (`time target/release/beamlab tune PATH --method
+//! firmware` for the whole process, beside `time python3
+//! scripts/calibrate_shaper.py PATH --csv OUT` of the firmware's own tree
+//! on the same file).
 
 use std::hint::black_box;
 use std::io::Write;
@@ -17,6 +21,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use beamlab::ident::analysis::{IdentifyOptions, identify};
 use beamlab::ident::open::{OpenOptions, open_record};
 use beamlab::ident::psd::resonance_spectra_of_csv;
+use beamlab::ident::table::read_table;
 use beamlab::shaping::firmware::{FitOptions, tune};
 
 /// Rows of the long record: 600 s at 3200 Hz.
@@ -61,11 +66,14 @@ fn long_record() -> PathBuf {
     path
 }
 
-/// Writes a 128 s resonance test at 3.2 kHz (the firmware's sweep from 5
-/// to 133 Hz, 1 Hz/s): the steady response of a toolhead with modes at 38
-/// and 61 Hz to a sine sweep, in closed form, with noise.
+/// Rows of the resonance test: 95 s at 3200 Hz.
+const SWEEP_ROWS: usize = 304_000;
+
+/// Writes a 95 s resonance test at 3.2 kHz (a sweep from 5 to 133 Hz):
+/// the steady response of a toolhead with modes at 38 and 61 Hz to a sine
+/// sweep, in closed form, with noise.
 fn resonance_test() -> PathBuf {
-    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("resonance-128s-3200hz.csv");
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("resonance-304000-rows-3200hz.csv");
     if path.exists() {
         return path;
     }
@@ -79,10 +87,11 @@ fn resonance_test() -> PathBuf {
         200.0 * (((seed >> 11) as f64) / (1u64 << 53) as f64 - 0.5)
     };
     let modes = [(38.0f64, 0.07f64, 0.8f64), (61.0, 0.1, 0.6)];
-    for k in 0..128 * 3200 {
+    let hz_per_s = 128.0 / 95.0;
+    for k in 0..SWEEP_ROWS {
         let t = k as f64 / 3200.0;
-        let f = 5.0 + t;
-        let phase = std::f64::consts::TAU * (5.0 * t + 0.5 * t * t);
+        let f = 5.0 + hz_per_s * t;
+        let phase = std::f64::consts::TAU * (5.0 * t + 0.5 * hz_per_s * t * t);
         // the toolhead's acceleration: the command's, and each mode's
         // base-excited response r² / (1 − r² + 2iζr)
         let (mut re, mut im) = (1.0, 0.0);
@@ -133,12 +142,18 @@ fn bench(c: &mut Criterion) {
     });
     let sweep = resonance_test();
     println!("resonance test: {}", sweep.display());
-    g.bench_function("tune a 128 s 3-axis 3.2 kHz resonance test", |b| {
-        b.iter(|| {
-            let file = std::io::BufReader::new(std::fs::File::open(&sweep).unwrap());
-            let s = resonance_spectra_of_csv(file, "sweep").unwrap();
-            tune(&s.normalised_sum(), &FitOptions::default()).unwrap()
-        })
+    let text = std::fs::read(&sweep).unwrap();
+    g.bench_function("read a 304,000-row resonance test's table", |b| {
+        b.iter(|| read_table(black_box(&text[..]), "sweep").unwrap())
+    });
+    g.bench_function("its spectra (table, recognition, assembly, Welch)", |b| {
+        b.iter(|| resonance_spectra_of_csv(black_box(&text[..]), "sweep").unwrap())
+    });
+    let s = resonance_spectra_of_csv(&text[..], "sweep")
+        .unwrap()
+        .normalised_sum();
+    g.bench_function("the firmware's fit on its spectrum (master's rules)", |b| {
+        b.iter(|| tune(black_box(&s), &FitOptions::default()).unwrap())
     });
     g.finish();
 }

@@ -104,7 +104,7 @@ pub(crate) enum Command {
     /// firmware computes it (Welch, Kaiser β = 6, 0.5 s segments).
     Psd(Box<PsdArgs>),
     /// Fit shapers to a resonance test as the printer firmware does
-    /// (Klipper v0.13.0's rules), and recommend one.
+    /// (Klipper's master, or its v0.13.0 release), and recommend one.
     Tune(Box<TuneArgs>),
     /// Track markers in a phone's slow-motion clip or a folder of frames:
     /// each marker's path to a fraction of a pixel, the clamp's motion
@@ -229,7 +229,7 @@ pub(crate) struct RecommendArgs {
 pub(crate) enum TuneMethod {
     /// beamlab's choice on the identified modes, beside the firmware's.
     Model,
-    /// The firmware's fit (Klipper v0.13.0's rules).
+    /// The firmware's fit alone (Klipper's rules: `--firmware`).
     Firmware,
 }
 
@@ -243,6 +243,11 @@ pub(crate) struct PsdArgs {
     /// The axis: x, y, z, or all (each and their sum).
     #[arg(long, default_value = "all")]
     pub(crate) axis: String,
+    /// The sample rate (Hz) of a record timed by a sample counter whose
+    /// file states none (a RepRapFirmware capture that broke off before
+    /// its "Rate" trailer).
+    #[arg(long, value_name = "HZ")]
+    pub(crate) rate: Option<f64>,
     /// Draw the spectra to this PNG.
     #[arg(long)]
     pub(crate) png: Option<PathBuf>,
@@ -264,8 +269,25 @@ pub(crate) struct PsdArgs {
 /// `beamlab tune` arguments.
 #[derive(Args, Debug)]
 pub(crate) struct TuneArgs {
-    /// A resonance test, as `psd` reads it.
-    pub(crate) file: PathBuf,
+    /// A resonance test, as `psd` reads it; several of one axis are
+    /// fitted together, as the firmware's script combines them (on
+    /// master: each candidate's vibration the worst over them).
+    #[arg(required = true, num_args = 1..)]
+    pub(crate) files: Vec<PathBuf>,
+    /// Whose rules the fit follows: klipper (its git master, which a
+    /// printer installed from git runs), klipper@master, or klipper@0.13
+    /// (the v0.13.0 release).
+    #[arg(long, default_value = "klipper")]
+    pub(crate) firmware: String,
+    /// The most remaining vibration a pick may leave (%, at least 0.1;
+    /// master's -v): a family over it gives way to one under it, whatever
+    /// the score.
+    #[arg(long)]
+    pub(crate) max_vibrations: Option<f64>,
+    /// The sample rate (Hz) of a record timed by a sample counter whose
+    /// file states none (as `psd --rate`).
+    #[arg(long, value_name = "HZ")]
+    pub(crate) rate: Option<f64>,
     /// model: beamlab's own choice (the modes identified from the record,
     /// every shaper beamlab makes ranked on the spectrum and the modes'
     /// uncertainty), beside the firmware's; firmware: the firmware's fit

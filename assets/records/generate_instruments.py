@@ -154,6 +154,28 @@ def usb_logger(rng):
     truth("usb-imu-logger.csv", f, zeta, "USB IMU logger, counter and rate metadata", axis="ay")
 
 
+def rrf_m956(rng):
+    """The printer firmware RepRapFirmware's M956 file: a 'Sample,X,Y,Z'
+    header, each row a sample number and the axes in g to three decimals
+    (a 10-bit LIS3DH's 4 mg steps, quantised), the first sample dropped as
+    the firmware drops it, and the trailer 'Rate 1344, overflows 0', the
+    only place the rate is written."""
+    f, zeta, rate = 27.2, 0.012, 1344.0
+    lines = ["Sample,X,Y,Z"]
+    q = 0.004
+    for k in range(int(3 * rate)):
+        t = (k + 1) / rate
+        ax = decay(t, f, zeta, 0.9) + rng.gauss(0, 0.003)
+        ay = 0.15 * decay(t, f, zeta, 0.9) + rng.gauss(0, 0.003)
+        az = 1.0 + rng.gauss(0, 0.003)
+        vals = [round(v / q) * q for v in (ax, ay, az)]
+        lines.append("%d,%.3f,%.3f,%.3f" % (k, *vals))
+    lines.append("Rate 1344, overflows 0")
+    write("rrf-m956.csv", "\n".join(lines) + "\n")
+    truth("rrf-m956.csv", f, zeta, "RepRapFirmware M956, rate in the trailer", axis="X",
+          format="RepRapFirmware accelerometer file (M956)")
+
+
 def phone_rows(rng, f, zeta, rate, seconds, amp, extra=lambda t: 0.0):
     """(t, x, y, z) of a phone lying flat, the beam along x."""
     rows = []
@@ -235,6 +257,7 @@ def main():
     phone_epoch(rng)
     usb_logger(rng)
     faults(rng)
+    rrf_m956(random.Random(956))
     with open(os.path.join(HERE, "manifest.json"), "w") as fh:
         json.dump({"synthetic": True, "generator": "assets/records/generate_instruments.py",
                    "records": MANIFEST}, fh, indent=1)

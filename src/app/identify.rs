@@ -193,7 +193,7 @@ fn resonance_view(path: &Path, printer: bool) -> Option<crate::ui::resonance_vie
     use crate::workflow::resonance::{ResonanceTest, fit, read_resonance_test};
     let ResonanceTest {
         spectra, fitted, ..
-    } = read_resonance_test(path).ok()?;
+    } = read_resonance_test(path, None).ok()?;
     let names = [('x', "x"), ('y', "y"), ('z', "z"), ('a', "x + y + z")];
     let axes = names
         .iter()
@@ -213,8 +213,10 @@ fn resonance_view(path: &Path, printer: bool) -> Option<crate::ui::resonance_vie
     let mut fits = Vec::new();
     let mut responses = Vec::new();
     let mut recommended = None;
+    let mut follows = String::new();
     let options = FitOptions::default();
     if let Ok(t) = fit(&fitted, &options, &path.display().to_string()) {
+        follows = t.firmware.follows();
         let mut order: Vec<usize> = (0..t.shapers.len()).collect();
         order.sort_by_key(|&k| k != t.recommended);
         for k in order {
@@ -226,8 +228,8 @@ fn resonance_view(path: &Path, printer: bool) -> Option<crate::ui::resonance_vie
                 .map(|(f, v)| [*f, *v])
                 .collect();
             // the firmware's name, and beamlab's where it differs (the
-            // kind menu says ei2 where the firmware says 2hump_ei)
-            let kind = crate::shaping::firmware::kind_of_family(&s.name).unwrap_or("");
+            // kind menu says ei2-fit where Klipper's master says 2hump_ei)
+            let kind = t.firmware.kind(&s.name).unwrap_or("");
             let name = if kind.is_empty() || kind == s.name {
                 s.name.clone()
             } else {
@@ -256,6 +258,7 @@ fn resonance_view(path: &Path, printer: bool) -> Option<crate::ui::resonance_vie
         axes,
         resonances_hz: resonances(&sum).iter().map(|r| r.0).collect(),
         fits,
+        follows,
         responses,
         recommended,
         printer,

@@ -17,7 +17,7 @@ use beamlab::workflow::identify::{
     Measured, Settings, Words, identify_measured, open_file, output_kind_of, report_json,
 };
 use beamlab::workflow::resonance::{read_resonance_test, swept_band, test_json, test_modes};
-use beamlab::workflow::shaper::{DesignError, design_for_mode};
+use beamlab::workflow::shaper::{DesignError, design, design_within, mode_request};
 
 /// Where `--validate` compares the model with the record without `--at`:
 /// this far from the tip (m).
@@ -102,7 +102,7 @@ fn resonance_test(
             a.file.display()
         ))));
     }
-    let test = read_resonance_test(&a.file).map_err(|e| refused(&e))?;
+    let test = read_resonance_test(&a.file, a.rate).map_err(|e| refused(&e))?;
     let modes = test_modes(&test);
     let shaper = match (&a.design, modes.first()) {
         (Some(kind), Some(m)) => Some(design_json(a, kind, m.freq_hz, m.damping_ratio)?),
@@ -350,17 +350,20 @@ fn design_json(
     freq_hz: f64,
     damping_ratio: f64,
 ) -> Result<serde_json::Value, Failure> {
-    let d = design_for_mode(kind, freq_hz, damping_ratio).map_err(|e| match e {
+    let refused = |e| match e {
         // the kind is the one setting `--design` gives
         DesignError::Setting(b) => Failure::from(BadInput(b.said_as(|_| "--design".into()))),
         e => Failure::from(BadInput(e.to_string())),
-    })?;
-    let mut report = d.json();
-    if let Some(t) = &a.export {
-        let text =
-            super::export::shaper_text(t, &d.name, d.freq_hz, d.damping, &d.impulses, &a.for_axis)?;
-        report["export"] = serde_json::Value::String(text);
-    }
+    };
+    let r = mode_request(kind, freq_hz, damping_ratio).map_err(refused)?;
+    // with --export, designed within what that firmware runs
+    let Some(t) = &a.export else {
+        return Ok(design(&r).map_err(refused)?.json());
+    };
+    let within = design_within(&r, t).map_err(refused)?;
+    let mut report = within.designed.json();
+    report["export"] =
+        serde_json::Value::String(super::export::within_text(t, &within, &a.for_axis)?);
     Ok(report)
 }
 

@@ -130,7 +130,7 @@ pub(crate) fn tune_figure(
     Figure {
         title: format!(
             "{file}; the firmware's fit ({}): {} at {:.1} Hz",
-            beamlab::workflow::resonance::FOLLOWS,
+            t.firmware.follows(),
             picked.name,
             picked.freq_hz
         ),

@@ -4,7 +4,7 @@ use anyhow::Result;
 
 use beamlab::shaping::{Impulse, duration_s, insensitivity, residual_vibration};
 use beamlab::workflow::BadSetting;
-use beamlab::workflow::shaper::{DesignError, Request, design};
+use beamlab::workflow::shaper::{DesignError, Request, WithinFirmware, design, design_within};
 
 use crate::cli::ShaperArgs;
 use crate::failure::{BadInput, Failure};
@@ -22,24 +22,27 @@ pub(crate) fn shaper(a: &ShaperArgs) -> Result<(), Failure> {
         times_s: a.times.clone(),
         amplitudes: a.amplitudes.clone(),
         rounding_s: a.rounding,
+        max_impulses: None,
     };
-    let d = design(&request).map_err(|e| {
+    let refused = |e: DesignError| {
         Failure::from(BadInput(match e {
             DesignError::Setting(s) => s.said_as(flag),
             DesignError::Design(e) => e.to_string(),
         }))
-    })?;
+    };
+    // with --export, designed within what that firmware runs
+    let within = match &a.export {
+        Some(t) => design_within(&request, t).map_err(refused)?,
+        None => WithinFirmware {
+            designed: design(&request).map_err(refused)?,
+            limit: None,
+        },
+    };
     let export = match &a.export {
-        Some(t) => Some(super::export::shaper_text(
-            t,
-            &d.name,
-            d.freq_hz,
-            d.damping,
-            &d.impulses,
-            &a.for_axis,
-        )?),
+        Some(t) => Some(super::export::within_text(t, &within, &a.for_axis)?),
         None => None,
     };
+    let d = within.designed;
     if let (Some(e), false) = (&export, a.json) {
         print!("{e}");
         return Ok(());

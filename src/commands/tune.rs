@@ -10,16 +10,17 @@ use beamlab::ident::psd::{AxesSpectra, Spectrum, resonances_above};
 use beamlab::shaping::firmware::{FitOptions, MAX_FREQ_HZ, Tuned};
 use beamlab::workflow::BadSetting;
 use beamlab::workflow::resonance::{
-    FOLLOWS, ResonanceTest, axis_name, fit, psd_json, read_resonance_test, tune_json,
+    ResonanceTest, axis_name, fit_tests, psd_json, read_resonance_test, tune_json,
 };
 
 use super::psd_figures::{psd_figure, tune_figure};
 use crate::cli::{PsdArgs, TuneArgs};
 use crate::failure::{BadInput, Failure};
 
-/// Reads the resonance test at `path`.
-fn read(path: &Path) -> Result<ResonanceTest, Failure> {
-    read_resonance_test(path).map_err(|e| crate::failure::refused(&e))
+/// Reads the resonance test at `path` (a sample counter timed at
+/// `rate_hz` where the file states no rate).
+fn read(path: &Path, rate_hz: Option<f64>) -> Result<ResonanceTest, Failure> {
+    read_resonance_test(path, rate_hz).map_err(|e| crate::failure::refused(&e))
 }
 
 /// The axes `--axis` names: x, y, z, or all (each, and their sum).
@@ -33,7 +34,7 @@ fn axes_of(axis: &str) -> Result<Vec<char>, Failure> {
 
 /// `beamlab psd`.
 pub(crate) fn psd_cmd(a: &PsdArgs) -> Result<(), Failure> {
-    let r = read(&a.file)?;
+    let r = read(&a.file, a.rate)?;
     let axes = axes_of(&a.axis)?;
     let shown: Vec<(char, Spectrum)> = axes
         .iter()
@@ -125,23 +126,26 @@ fn fit_options(a: &TuneArgs) -> Result<FitOptions, Failure> {
         a.scv,
         a.damping_ratio,
     )
+    .and_then(|o| o.following(Some(&a.firmware), a.max_vibrations))
     .map_err(|e| BadInput(e.said_as(BadSetting::flag)).into())
 }
 
 /// `beamlab tune`.
 pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
     let o = fit_options(a)?;
-    let r = read(&a.file)?;
-    let tuned = fit(&r.fitted, &o, &a.file.display().to_string())
-        .map_err(|e| Failure::from(BadInput(e.to_string())))?;
+    let tests = a
+        .files
+        .iter()
+        .map(|f| read(f, a.rate))
+        .collect::<Result<Vec<_>, _>>()?;
+    let names: Vec<String> = a.files.iter().map(|f| f.display().to_string()).collect();
+    let fitted: Vec<Spectrum> = tests.iter().map(|t| t.fitted.clone()).collect();
+    let tuned =
+        fit_tests(&fitted, &o, &names).map_err(|e| Failure::from(BadInput(e.to_string())))?;
+    // the graph, the model's choice and the report show the first test
+    let r = &tests[0];
     if a.png.is_some() || a.svg.is_some() {
-        let figure = tune_figure(
-            &r.spectra,
-            &r.fitted,
-            &tuned,
-            &a.file.display().to_string(),
-            a.max_psd,
-        );
+        let figure = tune_figure(&r.spectra, &r.fitted, &tuned, &names.join(", "), a.max_psd);
         for p in [&a.png, &a.svg].into_iter().flatten() {
             figure
                 .save(p)
@@ -149,11 +153,19 @@ pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
         }
     }
     if a.method == crate::cli::TuneMethod::Model {
+        if a.files.len() > 1 {
+            return Err(BadInput(format!(
+                "{}: --method model reads one resonance test; several of one axis are fitted together by --method firmware",
+                names.join(", ")
+            ))
+            .into());
+        }
         return super::tune_model::model_cmd(a, &r.spectra, &r.fitted, &tuned, o.damping_ratio);
     }
     let picked = &tuned.shapers[tuned.recommended];
     let export = match &a.export {
         Some(target) => Some(super::export::firmware_text(
+            tuned.firmware,
             target,
             &picked.name,
             picked.freq_hz,
@@ -170,7 +182,7 @@ pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
         println!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    print_tuned(a, &r, &tuned);
+    print_tuned(&names, &tests, &tuned);
     if let Some(e) = export {
         print!("{e}");
     }
@@ -178,14 +190,28 @@ pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
 }
 
 /// The fit as the firmware's script says it, line for line.
-fn print_tuned(a: &TuneArgs, r: &ResonanceTest, t: &Tuned) {
+fn print_tuned(names: &[String], tests: &[ResonanceTest], t: &Tuned) {
+    let files: Vec<String> = names
+        .iter()
+        .zip(tests)
+        .map(|(n, r)| format!("{n} ({})", r.source))
+        .collect();
     println!(
-        "the firmware's fit ({FOLLOWS}'s rules) on {} ({})",
-        a.file.display(),
-        r.source
+        "the firmware's fit (the rules of {}) on {}",
+        t.firmware.follows(),
+        files.join(", ")
     );
-    for w in &r.spectra.repairs {
-        println!("  repaired: {w}");
+    for (n, r) in names.iter().zip(tests) {
+        for w in &r.spectra.repairs {
+            println!(
+                "  repaired{}: {w}",
+                if names.len() > 1 {
+                    format!(" in {n}")
+                } else {
+                    String::new()
+                }
+            );
+        }
     }
     for s in &t.shapers {
         println!(

@@ -17,7 +17,7 @@ const SHOWN: usize = 8;
 /// The firmware's pick measured as beamlab's candidates are.
 fn firmware_row(t: &Tuned, z: f64, s: &Spectrum, modes: &[SpectrumMode]) -> Option<Candidate> {
     let p = &t.shapers[t.recommended];
-    let (_, imp) = beamlab::shaping::firmware::design(&p.name, p.freq_hz, z)?;
+    let (_, imp) = beamlab::shaping::firmware::design(t.firmware, &p.name, p.freq_hz, z)?;
     Some(Candidate {
         name: format!("{} (the firmware's)", p.name),
         freq_hz: p.freq_hz,
@@ -125,7 +125,7 @@ pub(crate) fn model_cmd(
     let (Some(ours), Some(theirs)) = (pick, firmware_row(fw, damping_ratio, fitted, &modes)) else {
         return Err(BadInput(format!(
             "{}: no mode could be identified in the spectrum; `--method firmware` gives the firmware's fit alone",
-            a.file.display()
+            a.files[0].display()
         ))
         .into());
     };
@@ -137,7 +137,7 @@ pub(crate) fn model_cmd(
             "modes": modes,
             "recommended": ours,
             "candidates": ranked,
-            "firmware": { "follows": beamlab::workflow::resonance::FOLLOWS, "recommended": theirs, "shapers": fw.shapers },
+            "firmware": { "follows": fw.firmware.follows(), "recommended": theirs, "shapers": fw.shapers },
             "why": differs,
             "passed_over": skipped,
         });
@@ -149,7 +149,7 @@ pub(crate) fn model_cmd(
     }
     println!(
         "beamlab's choice on {}, beside the firmware's",
-        a.file.display()
+        a.files[0].display()
     );
     for (k, m) in modes.iter().enumerate() {
         println!("  {}", m.describe(k + 1));

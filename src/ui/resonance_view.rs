@@ -15,6 +15,9 @@ pub struct ResonanceView {
     pub resonances_hz: Vec<f64>,
     /// The firmware's fit, a line each, the recommended one first.
     pub fits: Vec<String>,
+    /// Whose rules the fit follows ("Klipper master 84104bbbd
+    /// (2026-08-07)"), empty where there is no fit.
+    pub follows: String,
     /// Each fitted family's response (name, points (Hz, 1)), the
     /// recommended one first.
     pub responses: Vec<(String, Vec<[f64; 2]>)>,
@@ -121,6 +124,9 @@ pub fn resonance_ui(ui: &mut egui::Ui, v: &ResonanceView, out: &mut Vec<super::a
                 } else {
                     ui.label(line);
                 }
+            }
+            if !v.follows.is_empty() {
+                ui.weak(format!("by the rules of {}", v.follows));
             }
         });
 }

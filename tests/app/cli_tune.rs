@@ -187,20 +187,38 @@ fn recommend_exports_its_pick() {
     let modes = beamlab(&["modes", scene, "--json"]);
     let m: serde_json::Value = serde_json::from_slice(&modes.stdout).unwrap();
     let f1 = m["x"][0]["freq_hz"].as_f64().unwrap();
-    let words: Vec<&str> = text.split_whitespace().collect();
-    assert_eq!(words[0], "M593");
-    let f: f64 = words
-        .iter()
-        .find_map(|w| w.strip_prefix('F'))
-        .unwrap()
-        .parse()
-        .unwrap();
-    assert!((f / f1 - 1.0).abs() < 1e-9, "{f} vs {f1}");
-    if ["zvd", "zvdd", "mzv"].contains(&kind) {
-        assert_eq!(words[1], format!("P\"{kind}\""));
-    } else {
-        assert_eq!(words[1], "P\"custom\"");
+    let m593 = text.lines().find(|l| l.starts_with("M593")).unwrap();
+    let words: Vec<&str> = m593.split_whitespace().collect();
+    // the teaching beam's 3.56 Hz is under the lowest M593 F RepRapFirmware
+    // takes (5.72 Hz on a Duet 3): no family by name, its impulses instead,
+    // the timing all in T, and a comment that says why
+    assert!(f1 < 5.72, "{f1}");
+    assert!(
+        text.starts_with("; no F or S: RepRapFirmware takes F from 5.72 Hz"),
+        "{text}"
+    );
+    assert_eq!(words[1], "P\"custom\"");
+    assert!(
+        !words
+            .iter()
+            .any(|w| w.starts_with('F') || w.starts_with('S')),
+        "{m593}"
+    );
+    let list = |k: char| -> Vec<f64> {
+        let w = words.iter().find_map(|w| w.strip_prefix(k)).unwrap();
+        w.split(':').map(|v| v.parse().unwrap()).collect()
+    };
+    // the fastest pick is ZVD (the teaching beam is lightly damped): its
+    // impulses half a damped period apart, amplitudes near 1/4, 1/2, 1/4
+    assert_eq!(kind, "zvd");
+    for t in list('T') {
+        assert!((t * 2.0 * f1 - 1.0).abs() < 1e-4, "{t} s vs half of 1/{f1}");
     }
+    let h = list('H');
+    assert!(
+        (h[0] - 0.25).abs() < 0.01 && (h[1] - 0.75).abs() < 0.01,
+        "{h:?}"
+    );
 }
 
 #[test]
@@ -251,4 +269,167 @@ fn identify_calls_a_raw_resonance_test_one_and_gives_its_modes() {
     let o = beamlab(&["identify", file, "--plot", temp("x.png").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("beamlab tune"));
+}
+
+/// The same sweep as RepRapFirmware's M956 writes it: a sample number,
+/// each axis in g, the trailer with the rate; or, cut off, the firmware's
+/// words where the rows stop.
+fn as_m956(klipper_csv: &str, rate_hz: f64, cut_with: Option<&str>) -> String {
+    let rows: Vec<&str> = klipper_csv.lines().skip(1).collect();
+    let keep = if cut_with.is_some() {
+        rows.len() * 3 / 4
+    } else {
+        rows.len()
+    };
+    let mut out = String::from("Sample,X,Y,Z\n");
+    for (k, line) in rows[..keep].iter().enumerate() {
+        let g: Vec<String> = line
+            .split(',')
+            .skip(1)
+            .map(|v| format!("{:.4}", v.parse::<f64>().unwrap() / 9806.65))
+            .collect();
+        out += &format!("{k},{}\n", g.join(","));
+    }
+    match cut_with {
+        Some(words) => out += &format!("{words}\n"),
+        None => out += &format!("Rate {rate_hz}, overflows 0\n"),
+    }
+    out
+}
+
+#[test]
+fn a_reprapfirmware_capture_tunes_with_no_flag_and_a_cut_one_with_its_rate() {
+    let klipper = crate::common::swept_printer_dump(42.0, 0.08);
+    let whole = temp("m956.csv");
+    std::fs::write(&whole, as_m956(&klipper, 1600.0, None)).unwrap();
+    let theirs = temp("klipper.csv");
+    std::fs::write(&theirs, &klipper).unwrap();
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = beamlab(args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let a = json(&[
+        "tune",
+        whole.to_str().unwrap(),
+        "--method",
+        "firmware",
+        "--json",
+    ]);
+    let b = json(&[
+        "tune",
+        theirs.to_str().unwrap(),
+        "--method",
+        "firmware",
+        "--json",
+    ]);
+    assert_eq!(a["recommended"]["name"], b["recommended"]["name"]);
+    let (fa, fb) = (
+        a["recommended"]["freq_hz"].as_f64().unwrap(),
+        b["recommended"]["freq_hz"].as_f64().unwrap(),
+    );
+    assert!((fa - fb).abs() <= 0.2 + 1e-9, "{fa} vs {fb}");
+    assert!(
+        a["follows"]
+            .as_str()
+            .unwrap()
+            .starts_with("Klipper master ")
+    );
+    // cut off: refused with the firmware's words and the flag that fixes it
+    let cut = temp("m956-cut.csv");
+    std::fs::write(
+        &cut,
+        as_m956(&klipper, 1600.0, Some("Received mismatched data")),
+    )
+    .unwrap();
+    let o = beamlab(&["psd", cut.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("(\"Received mismatched data\")") && e.contains("--rate HZ"),
+        "{e}"
+    );
+    // given the rate, the rows before the cut are fitted
+    let c = json(&[
+        "tune",
+        cut.to_str().unwrap(),
+        "--method",
+        "firmware",
+        "--json",
+        "--rate",
+        "1600",
+    ]);
+    assert!(c["recommended"]["freq_hz"].as_f64().unwrap() > 30.0);
+    let o = beamlab(&["psd", cut.to_str().unwrap(), "--rate", "0"]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--rate 0: expected a rate in Hz above 0"));
+}
+
+#[test]
+fn tune_follows_the_firmware_named_and_fits_several_files_together() {
+    let o = beamlab(&[
+        "tune",
+        DUMP,
+        "--method",
+        "firmware",
+        "--firmware",
+        "klipper@0.13",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.starts_with("the firmware's fit (the rules of Klipper v0.13.0) on"),
+        "{text}"
+    );
+    // v0.13.0's script on this file: zv at 41.4 Hz; master's: mzv at 42.6 Hz
+    assert!(
+        text.contains("Recommended shaper is zv @ 41.4 Hz"),
+        "{text}"
+    );
+    let o = beamlab(&["tune", DUMP, "--method", "firmware"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.starts_with("the firmware's fit (the rules of Klipper master "),
+        "{text}"
+    );
+    assert!(
+        text.contains("Recommended shaper is mzv @ 42.6 Hz"),
+        "{text}"
+    );
+    // two files of one axis: both named, one fit
+    let sweep = temp("sweep-a.csv");
+    std::fs::write(&sweep, crate::common::swept_printer_dump(47.0, 0.06)).unwrap();
+    let o = beamlab(&[
+        "tune",
+        DUMP,
+        sweep.to_str().unwrap(),
+        "--method",
+        "firmware",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains(DUMP) && text.contains("sweep-a.csv"),
+        "{text}"
+    );
+    assert_eq!(text.matches("Fitted shaper '").count(), 5);
+    for (args, needle) in [
+        (
+            vec!["--firmware", "klipper@0.12"],
+            "--firmware klipper@0.12: expected klipper (its git master), klipper@master or klipper@0.13",
+        ),
+        (
+            vec!["--firmware", "klipper@0.13", "--max-vibrations", "2"],
+            "Klipper v0.13.0 has no cap",
+        ),
+        (
+            vec!["--max-vibrations", "0.01"],
+            "--max-vibrations 0.01: expected at least 0.1 %",
+        ),
+    ] {
+        let mut all = vec!["tune", DUMP, "--method", "firmware"];
+        all.extend(args);
+        let o = beamlab(&all);
+        assert_eq!(o.status.code(), Some(2));
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains(needle), "{e}");
+    }
 }

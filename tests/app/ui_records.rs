@@ -88,6 +88,33 @@ fn a_dropped_record_is_read_identified_and_used_for_the_shaper() {
     assert!((p.damping_ratio - m.damping_ratio).abs() < 1e-12);
 }
 
+/// RepRapFirmware's M956 capture opens in the window with no flag: its
+/// rate from the trailer, its values in g, its mode found.
+#[test]
+fn a_reprapfirmware_capture_opens_in_the_window() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(2);
+    let name = "rrf-m956.csv";
+    open_in_identify(&mut h, name, None);
+    let o = outcome(&h);
+    assert!(o.error.is_none(), "{:?}", o.error);
+    let m = &o.modes[0];
+    assert!(
+        close((m.freq_hz, m.damping_ratio), truth(name, None)),
+        "{m:?}"
+    );
+    assert!(
+        h.query_by_label_contains(
+            "read: RepRapFirmware accelerometer file (M956), 4032 samples at 1344 Hz"
+        )
+        .is_some()
+    );
+    assert!(
+        h.query_by_label_contains("RepRapFirmware's trailer \"Rate 1344, overflows 0\"")
+            .is_some()
+    );
+}
+
 /// A sandbox with the Identify panel's chooser open.
 fn with_the_chooser_open() -> Harness<'static, TestApp> {
     let mut h = harness("seed-zv-shaped.toml");
@@ -246,9 +273,19 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
     h.run_steps(2);
     // its own file, so it does not overwrite the Klipper one
     assert_eq!(h.state().sandbox.features.export.state.path, "shaper.g");
+    // the teaching beam's 3.56 Hz is under the lowest F it takes (5.72 Hz):
+    // said, and the timing left to T
     let text = text_for(&h);
-    assert!(text.starts_with("M593 P\"custom\" H"), "{text}");
-    let h_value: f64 = text.split_whitespace().nth(2).unwrap()[1..]
+    assert!(
+        text.starts_with("; no F or S: RepRapFirmware takes F from 5.72 Hz"),
+        "{text}"
+    );
+    let m593 = text.lines().find(|l| l.starts_with("M593")).unwrap();
+    assert!(
+        m593.starts_with("M593 P\"custom\" H") && !m593.contains(" F"),
+        "{m593}"
+    );
+    let h_value: f64 = m593.split_whitespace().nth(2).unwrap()[1..]
         .parse()
         .unwrap();
     let first = h.state().sandbox.view.shaper.info.impulses[0].1;
@@ -327,16 +364,17 @@ fn a_resonance_tests_recommendation_becomes_the_shaper_the_export_writes() {
     open_in_identify(&mut h, "klipper-adxl345-dump.csv", None);
     let r = outcome(&h).resonance.expect("a resonance view");
     let (kind, f, z) = r.recommended.clone().expect("a recommendation");
-    // the firmware's own fit of this file (docs/guide/printers.md)
+    // the firmware's own fit of this file (docs/guide/printers.md; its
+    // master's script says mzv at 42.6 Hz, v0.13.0's zv at 41.4 Hz)
     assert_eq!(
         (kind.as_str(), format!("{f:.1}"), z),
-        ("zv", "41.4".into(), 0.1)
+        ("mzv", "42.6".into(), 0.1)
     );
     h.get_by_label(&format!("Use {kind} at {f:.1} Hz, ζ {z} for the shaper"))
         .click();
     h.run_steps(4);
     let s = &h.state().scene().shaper;
-    assert_eq!(s.name(), "zv");
+    assert_eq!(s.name(), "mzv");
     let input = h
         .state()
         .sandbox

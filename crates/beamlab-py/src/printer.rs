@@ -9,18 +9,14 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use beamlab_core::shaping::firmware::{self, FitOptions, Tuned as CoreTuned};
-use beamlab_core::workflow::BadSetting;
 use beamlab_core::workflow::resonance::{
-    FOLLOWS, ResonanceTest, axis_name, fit, psd_json, read_resonance_test, tune_json,
+    ResonanceTest, axis_name, fit, psd_json, read_resonance_test, tune_json,
 };
 
 use beamlab_core::setting::SaidAs;
 
 use crate::convert::{Keywords, bad_setting, err, refused, to_py};
 use crate::shaper::Shaper;
-
-/// The firmwares whose fit `tune` makes.
-const FIRMWARES: [&str; 1] = ["klipper"];
 
 /// A resonance test's spectra: every axis's power spectral density.
 #[pyclass(frozen, module = "beamlab")]
@@ -89,7 +85,7 @@ impl Spectra {
 #[pyfunction]
 fn psd(py: Python<'_>, path: PathBuf) -> PyResult<Spectra> {
     let test = py
-        .detach(|| read_resonance_test(&path))
+        .detach(|| read_resonance_test(&path, None))
         .map_err(|e| refused(&e))?;
     Ok(Spectra { test })
 }
@@ -124,10 +120,11 @@ impl Tuned {
         to_py(py, &serde_json::to_value(&self.tuned.shapers).map_err(err)?)
     }
 
-    /// The release whose rules the fit follows.
+    /// The firmware version whose rules the fit follows (Klipper's
+    /// master at a named commit, or v0.13.0).
     #[getter]
-    fn follows(&self) -> &str {
-        FOLLOWS
+    fn follows(&self) -> String {
+        self.tuned.firmware.follows()
     }
 
     /// The JSON `beamlab tune --json` prints, as a dict.
@@ -156,8 +153,9 @@ impl Tuned {
                     ))
                 })?,
         };
-        let (kind, imp) = firmware::design(&f.name, f.freq_hz, self.damping_ratio)
-            .ok_or_else(|| err(format!("no firmware family {}", f.name)))?;
+        let (kind, imp) =
+            firmware::design(self.tuned.firmware, &f.name, f.freq_hz, self.damping_ratio)
+                .ok_or_else(|| err(format!("no firmware family {}", f.name)))?;
         let report = beamlab_core::shaping::report::shaper_json(
             kind,
             &imp,
@@ -176,10 +174,11 @@ impl Tuned {
 
     fn __repr__(&self) -> String {
         format!(
-            "Tuned(recommended {} at {:.1} Hz, {} families, {FOLLOWS})",
+            "Tuned(recommended {} at {:.1} Hz, {} families, {})",
             self.recommended(),
             self.freq_hz(),
-            self.tuned.shapers.len()
+            self.tuned.shapers.len(),
+            self.follows()
         )
     }
 }
@@ -187,13 +186,17 @@ impl Tuned {
 /// Fits shapers to a resonance test as the printer firmware's own script
 /// does, and recommends one.
 ///
-/// `firmware` is klipper (its v0.13.0 rules); `shapers` the families to
+/// `firmware` is klipper (its git master, as a printer installed from git
+/// runs it), klipper@master or klipper@0.13 (the v0.13.0 release);
+/// `max_vibrations` the most remaining vibration a pick may leave (%,
+/// master only); `shapers` the families to
 /// try (the firmware's names; all it tries by default without them);
 /// `max_smoothing` the smoothing to stop at; `scv_mm_s` the
 /// square-corner velocity (mm/s, default 5); `damping_ratio` what the
 /// candidates are designed at (default 0.1).
 #[pyfunction]
-#[pyo3(signature = (path, firmware="klipper", *, shapers=None, max_smoothing=None, scv_mm_s=firmware::SCV_MM_S, damping_ratio=None))]
+#[pyo3(signature = (path, firmware="klipper", *, shapers=None, max_smoothing=None, scv_mm_s=firmware::SCV_MM_S, damping_ratio=None, max_vibrations=None))]
+#[allow(clippy::too_many_arguments)] // the firmware script's options, each a keyword
 fn tune(
     py: Python<'_>,
     path: PathBuf,
@@ -202,20 +205,15 @@ fn tune(
     max_smoothing: Option<f64>,
     scv_mm_s: f64,
     damping_ratio: Option<f64>,
+    max_vibrations: Option<f64>,
 ) -> PyResult<Tuned> {
-    if !FIRMWARES.contains(&firmware) {
-        return Err(bad_setting(&BadSetting::new(
-            "firmware",
-            firmware,
-            &format!("expected {}", FIRMWARES.join(", ")),
-        )));
-    }
     let o = FitOptions::checked(shapers.as_deref(), max_smoothing, scv_mm_s, damping_ratio)
+        .and_then(|o| o.following(Some(firmware), max_vibrations))
         .map_err(|e| bad_setting(&e))?;
     let shown = path.display().to_string();
     let tuned = py
         .detach(|| {
-            let test = read_resonance_test(&path).map_err(|e| e.said_as(&Keywords))?;
+            let test = read_resonance_test(&path, None).map_err(|e| e.said_as(&Keywords))?;
             fit(&test.fitted, &o, &shown).map_err(|e| e.to_string())
         })
         .map_err(err)?;

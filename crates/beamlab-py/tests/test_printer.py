@@ -103,8 +103,10 @@ def test_printer_refusals(tmp_path: Path, test_file: Path) -> None:
         beamlab.tune(test_file, max_smoothing=0.01)
     with pytest.raises(beamlab.BeamlabError, match=r"^shapers 4hump_ei: expected some of"):
         beamlab.tune(test_file, shapers=["4hump_ei"])
-    with pytest.raises(beamlab.BeamlabError, match=r"^firmware marlin: expected klipper$"):
+    with pytest.raises(beamlab.BeamlabError, match=r"^firmware marlin: expected klipper \(its git master\), klipper@master or klipper@0.13$"):
         beamlab.tune(test_file, "marlin")
+    with pytest.raises(beamlab.BeamlabError, match=r"^max_vibrations 2: Klipper v0.13.0 has no cap"):
+        beamlab.tune(test_file, "klipper@0.13", max_vibrations=2.0)
     with pytest.raises(beamlab.BeamlabError, match=r"^name 4hump_ei: expected one of the families fitted"):
         beamlab.tune(test_file).shaper("4hump_ei")
     quiet = tmp_path / "quiet.csv"

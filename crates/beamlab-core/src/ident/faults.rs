@@ -68,12 +68,36 @@ fn flat_runs_at_extremes(y: &[f64]) -> Vec<Span> {
     runs
 }
 
+/// A channel spanning fewer quantiser steps than this is noise on a
+/// coarse converter (gravity's axis in 1 mg steps), whose extremes repeat
+/// by chance: never taken for saturation.
+const MIN_LEVELS: f64 = 32.0;
+
+/// How many of its quantiser's steps `y` spans: its range over the least
+/// gap between two of its distinct values.
+fn levels(y: &[f64]) -> f64 {
+    let mut v: Vec<f64> = y.iter().copied().filter(|x| x.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    let step = v
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
+    match (v.first(), v.last()) {
+        (Some(lo), Some(hi)) if step.is_finite() && step > 0.0 => (hi - lo) / step,
+        _ => 0.0,
+    }
+}
+
 /// Saturation in any of `channels` (names and samples), with the part of
 /// the record to keep; None when nothing is clipped.
 pub fn clipping(channels: &[(String, Vec<f64>)], t0_s: f64, rate_hz: f64) -> Option<Clipping> {
     let n = channels.first()?.1.len();
     let mut clipped: Vec<(Span, &str)> = Vec::new();
     for (name, y) in channels {
+        if levels(y) < MIN_LEVELS {
+            continue;
+        }
         let runs = flat_runs_at_extremes(y);
         if runs.len() >= MIN_CLIPPED_PEAKS {
             clipped.extend(runs.into_iter().map(|r| (r, name.as_str())));

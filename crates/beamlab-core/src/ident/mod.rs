@@ -22,14 +22,17 @@
 //! numbers out.
 
 pub mod analysis;
+mod asks;
 pub mod axis;
 pub mod bundle;
+mod cells;
 pub mod decay;
 pub mod faults;
 pub mod fit;
 pub mod frf;
 pub mod gaps;
 pub mod lines;
+pub mod m956;
 mod merge;
 pub mod open;
 pub mod options;
@@ -40,6 +43,7 @@ pub mod record;
 pub mod resample;
 mod response;
 pub mod ringing;
+mod rows;
 pub mod sinusoids;
 pub mod spectrum;
 pub mod spectrum_csv;

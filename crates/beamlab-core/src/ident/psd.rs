@@ -16,6 +16,7 @@
 //! (`normalise_to_frequency`): divided by (f + 0.1), and tapered below
 //! 10 Hz by exp(1 − (10 / (f + 0.1))²).
 
+use rayon::prelude::*;
 use rustfft::{FftPlanner, num_complex::Complex64};
 
 use super::spectrum::median;
@@ -175,15 +176,34 @@ pub struct AxesSpectra {
     pub axes: [Option<Vec<f64>>; 3],
     /// What reading the record repaired, in words.
     pub repairs: Vec<String>,
+    /// Each axis's samples (mm/s²) and their rate (Hz), for
+    /// `whole_sum`: empty for a spectrum read from a file.
+    pub series_mm: (Vec<Vec<f64>>, f64),
+}
+
+impl AxesSpectra {
     /// The sum over the axes again as one periodogram of the whole record,
     /// averaged over ±0.5 Hz: a sweep passes each frequency once, so the
     /// whole record holds its response at every frequency, where Welch's
     /// segments cut the passage apart. For identifying its modes, not for
-    /// the firmware's fit.
-    pub whole_sum: Option<Spectrum>,
-}
+    /// the firmware's fit, and worked out only when asked for (a long
+    /// record's transform costs as much as reading it); None for a
+    /// spectrum read from a file.
+    pub fn whole_sum(&self) -> Option<Spectrum> {
+        let (series, rate) = &self.series_mm;
+        let n = series.first()?.len().max(2);
+        let plan = FftPlanner::<f64>::new().plan_fft_forward(n);
+        let mut sum: Option<Spectrum> = None;
+        for x in series {
+            let whole = whole_record_planned(x, *rate, SMOOTH_HZ, plan.as_ref());
+            match &mut sum {
+                Some(t) => t.psd.iter_mut().zip(&whole.psd).for_each(|(a, b)| *a += b),
+                None => sum = Some(whole),
+            }
+        }
+        sum
+    }
 
-impl AxesSpectra {
     /// One axis's spectrum ('x', 'y', 'z'), or the sum of them all ('a').
     pub fn axis(&self, which: char) -> Option<Spectrum> {
         let psd = match which {
@@ -225,9 +245,31 @@ pub fn resonance_spectra_of_csv<R: std::io::BufRead>(
     reader: R,
     path: &str,
 ) -> Result<AxesSpectra, super::IdentError> {
+    resonance_spectra_at(reader, path, None)
+}
+
+/// As `resonance_spectra_of_csv`, with the sample rate (Hz) of a record
+/// timed by a counter whose file does not state it (a RepRapFirmware
+/// capture that broke off before its trailer).
+pub fn resonance_spectra_at<R: std::io::BufRead>(
+    reader: R,
+    path: &str,
+    rate_hz: Option<f64>,
+) -> Result<AxesSpectra, super::IdentError> {
     use super::IdentError;
+    if let Some(r) = rate_hz
+        && !(r.is_finite() && r > 0.0)
+    {
+        return Err(
+            crate::setting::BadSetting::new("rate", r, "expected a rate in Hz above 0").into(),
+        );
+    }
     let table = super::table::read_table(reader, path)?;
-    let layout = super::recognise::recognise(&table, &super::recognise::Choices::default())?;
+    let choices = super::recognise::Choices {
+        rate_hz,
+        ..super::recognise::Choices::default()
+    };
+    let layout = super::recognise::recognise(&table, &choices)?;
     if layout.output_kind != super::options::OutputKind::Acceleration {
         return Err(IdentError::Record(format!(
             "{path}: a resonance test is an accelerometer's record; this one's output is not an acceleration"
@@ -249,44 +291,55 @@ pub fn resonance_spectra_of_csv<R: std::io::BufRead>(
     let rate = firmware_rate(&t)
         .ok_or_else(|| IdentError::Record(format!("{path}: the record spans no time")))?;
     let m = segment_len(rate);
+    // each axis's spectra on a thread of its own
+    let per_axis: Vec<Result<AxisRead, IdentError>> = rec
+        .outputs
+        .par_iter()
+        .zip(layout.axes.par_iter())
+        .enumerate()
+        .map(|(k, ((name, values), letter))| {
+            let slot = letter.map_or(k, |l| (l as u8 - b'x') as usize).min(2);
+            // SI to the firmware's mm/s², from the samples as recorded
+            let (col, scale) = layout.selection.outputs[k];
+            let mm: Vec<f64> = if clean {
+                table.columns[col]
+                    .values
+                    .iter()
+                    .map(|v| v * scale * 1e3)
+                    .collect()
+            } else {
+                values.iter().map(|v| v * 1e3).collect()
+            };
+            let s = welch(&mm, rate, m).ok_or_else(|| {
+                IdentError::TooShort(format!(
+                    "{path}: {} samples of \"{name}\": a spectrum needs more than one segment of {m} ({WINDOW_S} s at {} Hz)",
+                    mm.len(),
+                    super::format_rate(rate)
+                ))
+            })?;
+            Ok((slot, s, mm))
+        })
+        .collect();
     let mut axes: [Option<Vec<f64>>; 3] = [None, None, None];
     let mut freq_hz = Vec::new();
-    let mut whole_sum: Option<Spectrum> = None;
-    for (k, ((name, values), letter)) in rec.outputs.iter().zip(&layout.axes).enumerate() {
-        let slot = letter.map_or(k, |l| (l as u8 - b'x') as usize).min(2);
-        // SI to the firmware's mm/s², from the samples as recorded
-        let (col, scale) = layout.selection.outputs[k];
-        let mm: Vec<f64> = if clean {
-            table.columns[col]
-                .values
-                .iter()
-                .map(|v| v * scale * 1e3)
-                .collect()
-        } else {
-            values.iter().map(|v| v * 1e3).collect()
-        };
-        let s = welch(&mm, rate, m).ok_or_else(|| {
-            IdentError::TooShort(format!(
-                "{path}: {} samples of \"{name}\": a spectrum needs more than one segment of {m} ({WINDOW_S} s at {} Hz)",
-                mm.len(),
-                super::format_rate(rate)
-            ))
-        })?;
+    let mut series = Vec::new();
+    for r in per_axis {
+        let (slot, s, mm) = r?;
         freq_hz = s.freq_hz;
         axes[slot] = Some(s.psd);
-        let whole = whole_record(&mm, rate, SMOOTH_HZ);
-        match &mut whole_sum {
-            Some(t) => t.psd.iter_mut().zip(&whole.psd).for_each(|(a, b)| *a += b),
-            None => whole_sum = Some(whole),
-        }
+        series.push(mm);
     }
     Ok(AxesSpectra {
         freq_hz,
         axes,
         repairs,
-        whole_sum,
+        series_mm: (series, rate),
     })
 }
+
+/// One axis read: its slot (x, y, z), its Welch spectrum, and its samples
+/// (mm/s²).
+type AxisRead = (usize, Spectrum, Vec<f64>);
 
 /// The whole record's periodogram is averaged over ± this (Hz).
 pub const SMOOTH_HZ: f64 = 0.5;
@@ -295,12 +348,23 @@ pub const SMOOTH_HZ: f64 = 0.5;
 /// sweep's frequency follows its time, and a window would weigh some
 /// frequencies less), each bin the mean over ± `smooth_hz`.
 pub fn whole_record(x: &[f64], rate_hz: f64, smooth_hz: f64) -> Spectrum {
+    let plan = FftPlanner::<f64>::new().plan_fft_forward(x.len().max(2));
+    whole_record_planned(x, rate_hz, smooth_hz, plan.as_ref())
+}
+
+/// `whole_record` with the FFT of its length planned already: a long
+/// record's plan costs as much as the transform, and three axes share it.
+fn whole_record_planned(
+    x: &[f64],
+    rate_hz: f64,
+    smooth_hz: f64,
+    fft: &dyn rustfft::Fft<f64>,
+) -> Spectrum {
     let n = x.len().max(2);
     let mean = x.iter().sum::<f64>() / n as f64;
     let mut buf: Vec<Complex64> = x.iter().map(|v| Complex64::new(v - mean, 0.0)).collect();
-    FftPlanner::<f64>::new()
-        .plan_fft_forward(n)
-        .process(&mut buf);
+    buf.resize(n, Complex64::new(0.0, 0.0));
+    fft.process(&mut buf);
     let half = n / 2 + 1;
     let raw: Vec<f64> = buf[..half]
         .iter()

@@ -9,22 +9,11 @@
 //! flag that decides, never guessed between.
 
 use super::IdentError;
+use super::asks::{ASK_RATE, ASK_TIME};
 use super::options::OutputKind;
-use super::record::{STANDARD_GRAVITY_M_S2, Selection, TimeReading, metadata_rate, unit_of};
+use super::record::{STANDARD_GRAVITY_M_S2, Selection, TimeReading, unit_of};
 use super::table::{CellKind, Table};
 use crate::setting::{Ask, Refusal};
-
-/// The time column, named.
-const ASK_TIME: Ask = Ask {
-    setting: "time",
-    value: "COL",
-};
-
-/// A sample counter's rate, given (Hz).
-pub(crate) const ASK_RATE: Ask = Ask {
-    setting: "rate",
-    value: "HZ",
-};
 
 /// What the caller chose; `None` (or empty) is "infer it".
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -325,12 +314,13 @@ fn time_of(
     let c = best[0];
     let mut how = c.how.clone();
     if tier == 3 {
-        match (choices.rate_hz, metadata_rate(&table.metadata)) {
+        match (choices.rate_hz, table.stated_rate()) {
             (Some(_), _) | (None, Some(_)) => {}
             (None, None) => {
+                let said: String = table.notes.iter().map(|n| format!("; {n}")).collect();
                 return Err(Refusal::new(
                     format!(
-                        "{}: the time is the sample counter \"{}\" and the file names no rate",
+                        "{}: the time is the sample counter \"{}\" and the file names no rate{said}",
                         table.path, table.columns[c.index].header
                     ),
                     "give the sample rate",
@@ -474,6 +464,13 @@ fn units_of(
     if bare.starts_with("gf") {
         let s = STANDARD_GRAVITY_M_S2;
         return (s, "g (a gF column)".into(), None);
+    }
+    if format == super::m956::FAMILY {
+        return (
+            STANDARD_GRAVITY_M_S2,
+            "g (RepRapFirmware's unit)".into(),
+            None,
+        );
     }
     if format.starts_with("printer") {
         // the firmware's accelerometer reports mm/s², in the dump and the archive

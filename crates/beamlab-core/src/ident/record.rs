@@ -113,18 +113,16 @@ fn counter_time(
     t: Vec<f64>,
     header: &str,
     time: &TimeReading,
-    metadata: &[(usize, String)],
+    stated: Option<(f64, String)>,
     warnings: &mut Vec<String>,
 ) -> Vec<f64> {
     let whole = t.iter().all(|v| v.fract() == 0.0);
     let (rate, from) = match time.rate_hz {
         Some(r) => (r, "as given".to_string()),
-        None if whole && unit_of(header).1.is_none() && !time.scale_given => {
-            match metadata_rate(metadata) {
-                Some((r, line)) => (r, format!("the file's \"{line}\"")),
-                None => return t,
-            }
-        }
+        None if whole && unit_of(header).1.is_none() && !time.scale_given => match stated {
+            Some((r, from)) => (r, from),
+            None => return t,
+        },
         None => return t,
     };
     warnings.push(format!(
@@ -132,38 +130,6 @@ fn counter_time(
         super::format_rate(rate)
     ));
     t.iter().map(|v| v / rate).collect()
-}
-
-/// The sample rate a `#` metadata line names ("# data rate: 400 Hz",
-/// "#ODR=1600Hz"), with the line.
-pub fn metadata_rate(metadata: &[(usize, String)]) -> Option<(f64, String)> {
-    for (_, body) in metadata {
-        let lower = body.to_lowercase();
-        if !["rate", "odr", "frequency"]
-            .iter()
-            .any(|w| lower.contains(w))
-        {
-            continue;
-        }
-        let tokens: Vec<&str> = lower
-            .split(|c: char| c.is_whitespace() || ":=,;".contains(c))
-            .filter(|t| !t.is_empty())
-            .collect();
-        for (k, tok) in tokens.iter().enumerate() {
-            let number = match tok.strip_suffix("hz") {
-                Some(n) if !n.is_empty() => n,
-                _ if tokens.get(k + 1).is_some_and(|n| n.starts_with("hz")) => tok,
-                _ => continue,
-            };
-            if let Ok(r) = number.parse::<f64>()
-                && r.is_finite()
-                && r > 0.0
-            {
-                return Some((r, format!("#{}", body.trim_end())));
-            }
-        }
-    }
-    None
 }
 
 /// How the time column is read: its scale to seconds when its header does
@@ -220,26 +186,43 @@ pub fn assemble(table: &super::table::Table, selection: &Selection) -> Result<Re
     let mut indices = vec![(ti, time.scale)];
     indices.extend(selection.input);
     indices.extend(selection.outputs.iter().copied());
-    let rows = indices
-        .iter()
-        .map(|&(i, scale)| table.cells(i, scale))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(bad)?;
     let headers = table.headers();
-    let names: Vec<&str> = indices.iter().map(|&(i, _)| headers[i]).collect();
     let mut warnings = Vec::new();
-    let repaired = super::gaps::repair(&rows, &table.lines, &names, &mut warnings).map_err(bad)?;
-    drop(rows);
-    let mut kept_lines = table.lines[repaired.first_row..].to_vec();
-    kept_lines.truncate(repaired.columns[0].len());
-    let mut columns = repaired.columns;
+    // a record with no missed read and no text needs no repair: its
+    // columns as they are (the common case, and a long record's copies
+    // are most of its assembly)
+    let whole = indices.iter().all(|&(i, _)| {
+        let c = &table.columns[i];
+        c.missed == 0 && c.first_bad.is_none()
+    });
+    let (mut columns, mut kept_lines) = if whole {
+        let columns: Vec<Vec<f64>> = indices
+            .iter()
+            .map(|&(i, scale)| table.columns[i].values.iter().map(|v| v * scale).collect())
+            .collect();
+        (columns, table.lines.clone())
+    } else {
+        let rows = indices
+            .iter()
+            .map(|&(i, scale)| table.cells(i, scale))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(bad)?;
+        let names: Vec<&str> = indices.iter().map(|&(i, _)| headers[i]).collect();
+        let repaired =
+            super::gaps::repair(&rows, &table.lines, &names, &mut warnings).map_err(bad)?;
+        drop(rows);
+        let mut kept_lines = table.lines[repaired.first_row..].to_vec();
+        kept_lines.truncate(repaired.columns[0].len());
+        (repaired.columns, kept_lines)
+    };
     columns[0] = counter_time(
         std::mem::take(&mut columns[0]),
         headers[ti],
         &time,
-        &table.metadata,
+        table.stated_rate(),
         &mut warnings,
     );
+    warnings.extend(table.notes.iter().cloned());
     super::order::in_time_order(
         &mut columns,
         &mut kept_lines,
@@ -267,7 +250,9 @@ pub fn assemble(table: &super::table::Table, selection: &Selection) -> Result<Re
         let dt_mean = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
         (t, inp, outputs, 1.0 / dt_mean)
     } else {
-        warnings.push(jitter_warning(&t, &steps, dt));
+        let mut sorted = steps;
+        sorted.sort_by(f64::total_cmp);
+        warnings.push(jitter_warning(&t, &sorted, dt));
         let n = ((t[t.len() - 1] - t[0]) / dt).floor() as usize + 1;
         let grid: Vec<f64> = (0..n).map(|k| t[0] + k as f64 * dt).collect();
         let input = inp.map(|x| resample_uniform(&t, &x, &grid));
@@ -344,8 +329,10 @@ fn find_columns(headers: &[&str], cols: &CsvColumns) -> Result<Found, String> {
 /// there).
 fn median_step(t: &[f64]) -> Result<(Vec<f64>, f64), String> {
     let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
-    steps.sort_by(f64::total_cmp);
-    let dt = steps[steps.len() / 2];
+    // the median by selection: a long record's full sort costs more than
+    // the rest of its assembly (the steps come back in no order)
+    let mid = steps.len() / 2;
+    let dt = *steps.select_nth_unstable_by(mid, f64::total_cmp).1;
     if let Some(i) = (1..t.len()).find(|&i| t[i] - t[i - 1] > MAX_GAP_STEPS * dt) {
         return Err(format!(
             "a gap of {:.6} s between t = {} s and t = {} s (data rows {} and {}) is more than {MAX_GAP_STEPS} sample periods of {:.6} s: split the record there",

@@ -98,7 +98,7 @@ pub fn read_spectrum_csv(text: &str, path: &str) -> Result<SpectrumFile, IdentEr
             freq_hz: freq,
             axes: [Some(x), Some(y), Some(z)],
             repairs: Vec::new(),
-            whole_sum: None,
+            series_mm: (Vec::new(), 0.0),
         },
         sum,
         normalised,

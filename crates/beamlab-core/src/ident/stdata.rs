@@ -75,6 +75,9 @@ pub fn read_stdata<R: Read>(r: R, path: &str) -> Result<Vec<(String, Table)>, Id
             header_line: 0,
             separator: ',',
             family: Some(FAMILY),
+            stated_rate: None,
+            trailer: Vec::new(),
+            notes: Vec::new(),
         };
         runs.push((run.name, table));
     }

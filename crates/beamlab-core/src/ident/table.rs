@@ -1,7 +1,9 @@
 //! A delimited text record read into columns of numbers, as loggers, phone
-//! apps, printer firmware and spreadsheets write them, streaming (the `csv`
-//! crate reads the data rows from a buffered reader; nothing holds the
-//! file's text).
+//! apps, printer firmware and spreadsheets write them. The text after the
+//! header is read into memory (records are capped at `open::MAX_FILE_BYTES`)
+//! and its rows parsed in parallel chunks (`rows`); a file with quoted
+//! cells or bare carriage returns goes through the `csv` crate's reader
+//! instead.
 //!
 //! Before the data come the prelude's lines: `#` metadata lines (a logger's
 //! `# data rate: 400 Hz`, a firmware's `##` status lines) and the header.
@@ -19,47 +21,13 @@
 use std::io::BufRead;
 
 use super::IdentError;
-
-/// What loggers and spreadsheets write for a read they missed (compared
-/// without case).
-pub const MISSING: [&str; 7] = ["", "nan", "-", "n/a", "na", "null", "none"];
+use super::cells::cell_number;
+use super::cells::read_cell;
+pub use super::cells::{CellKind, Column, MISSING, date_time_s};
 
 /// The most prelude lines (metadata and blank lines) read before a header
 /// must have come: a text file that never reaches one is not a record.
 const MAX_PRELUDE_LINES: usize = 10_000;
-
-/// What a column's cells are.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CellKind {
-    /// Numbers.
-    Number,
-    /// Date-time stamps, read as seconds since 1970 (UTC).
-    DateTime,
-}
-
-/// One column of a table.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Column {
-    /// Its header, as written (quotes and spaces trimmed).
-    pub header: String,
-    /// Its values, one a row; NaN where the read was missed or the cell is
-    /// not a number.
-    pub values: Vec<f64>,
-    /// What its first readable cell was.
-    pub kind: CellKind,
-    /// The first cell that is neither a number, a date-time stamp nor a
-    /// missed read: its line and its text.
-    pub first_bad: Option<(usize, String)>,
-    /// How many cells are missed reads.
-    pub missed: usize,
-}
-
-impl Column {
-    /// Whether the column holds numbers (or stamps) and nothing else.
-    pub fn is_numeric(&self) -> bool {
-        self.first_bad.is_none() && self.missed < self.values.len()
-    }
-}
 
 /// A record's text read into columns.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,11 +45,30 @@ pub struct Table {
     /// The separator.
     pub separator: char,
     /// The family of file, where its container already says (a `.stdata`
-    /// archive's runs); None for text, whose headers tell.
+    /// archive's runs) or its own lines do (RepRapFirmware's M956 file);
+    /// None for text whose headers tell.
     pub family: Option<&'static str>,
+    /// A sample rate (Hz) the file states outside `#` lines, with where it
+    /// says so in words (RepRapFirmware's trailer).
+    pub stated_rate: Option<(f64, String)>,
+    /// The firmware's own closing lines after the rows (RepRapFirmware's
+    /// `Rate …` trailer, or the words it stopped with), with their lines.
+    pub trailer: Vec<(usize, String)>,
+    /// What the file's family says of the record, in words (samples lost,
+    /// a capture that broke off), for the report.
+    pub notes: Vec<String>,
 }
 
 impl Table {
+    /// The sample rate (Hz) the file states, and where, in words: its
+    /// family's own statement (RepRapFirmware's trailer), else a `#` line
+    /// naming one (`metadata_rate`).
+    pub fn stated_rate(&self) -> Option<(f64, String)> {
+        self.stated_rate.clone().or_else(|| {
+            metadata_rate(&self.metadata).map(|(r, line)| (r, format!("the file's \"{line}\"")))
+        })
+    }
+
     /// The headers, in order.
     pub fn headers(&self) -> Vec<&str> {
         self.columns.iter().map(|c| c.header.as_str()).collect()
@@ -112,6 +99,38 @@ impl Table {
     }
 }
 
+/// The sample rate a `#` metadata line names ("# data rate: 400 Hz",
+/// "#ODR=1600Hz"), with the line.
+pub fn metadata_rate(metadata: &[(usize, String)]) -> Option<(f64, String)> {
+    for (_, body) in metadata {
+        let lower = body.to_lowercase();
+        if !["rate", "odr", "frequency"]
+            .iter()
+            .any(|w| lower.contains(w))
+        {
+            continue;
+        }
+        let tokens: Vec<&str> = lower
+            .split(|c: char| c.is_whitespace() || ":=,;".contains(c))
+            .filter(|t| !t.is_empty())
+            .collect();
+        for (k, tok) in tokens.iter().enumerate() {
+            let number = match tok.strip_suffix("hz") {
+                Some(n) if !n.is_empty() => n,
+                _ if tokens.get(k + 1).is_some_and(|n| n.starts_with("hz")) => tok,
+                _ => continue,
+            };
+            if let Ok(r) = number.parse::<f64>()
+                && r.is_finite()
+                && r > 0.0
+            {
+                return Some((r, format!("#{}", body.trim_end())));
+            }
+        }
+    }
+    None
+}
+
 /// The message for an unreadable cell: where it is and what it says.
 fn bad_cell(line: usize, index: usize, header: &str, raw: &str, sep: char, what: &str) -> String {
     let hint = if sep == ',' && raw.contains(';') {
@@ -134,62 +153,6 @@ pub fn separator_of(header: &str) -> char {
     } else {
         ','
     }
-}
-
-/// A cell's value: Some(number) (a decimal comma read as a point under
-/// the ';' separator), Some(NaN) for a missed read, None for text.
-/// Infinite values are text here (no sensor writes them).
-fn cell_number(raw: &str, sep: char) -> Option<f64> {
-    if MISSING.iter().any(|m| raw.eq_ignore_ascii_case(m)) {
-        return Some(f64::NAN);
-    }
-    let v = if sep == ';' && raw.contains(',') {
-        raw.replace(',', ".").parse::<f64>().ok()?
-    } else {
-        raw.parse::<f64>().ok()?
-    };
-    v.is_finite().then_some(v)
-}
-
-/// A date-time stamp as seconds since 1970 (UTC): `2026-12-19 17:23:55.4640`
-/// as a phone app writes it, or with a `T` and a zone offset
-/// (`2026-12-19T17:23:55.464Z`); a stamp without a zone is read as UTC
-/// (only the differences between rows matter). None when `raw` is not one.
-pub fn date_time_s(raw: &str) -> Option<f64> {
-    // a cheap test first: every stamp starts with a four-digit year and '-'
-    let b = raw.as_bytes();
-    if b.len() < 10 || !b[..4].iter().all(u8::is_ascii_digit) || b[4] != b'-' {
-        return None;
-    }
-    let nanos = if let Ok(ts) = raw.parse::<jiff::Timestamp>() {
-        ts.as_nanosecond()
-    } else {
-        let dt = raw.parse::<jiff::civil::DateTime>().ok()?;
-        jiff::tz::TimeZone::UTC
-            .to_timestamp(dt)
-            .ok()?
-            .as_nanosecond()
-    };
-    Some(nanos as f64 * 1e-9)
-}
-
-/// One cell's value for `col` (NaN for a missed read or text, whose first
-/// instance the column keeps); the column's kind is set by its first
-/// readable cell (`known`).
-fn read_cell(col: &mut Column, known: &mut bool, raw: &str, sep: char, line: usize) -> f64 {
-    if let Some(v) = cell_number(raw, sep) {
-        *known |= !v.is_nan();
-        return v;
-    }
-    if let Some(s) = date_time_s(raw) {
-        if !*known {
-            *known = true;
-            col.kind = CellKind::DateTime;
-        }
-        return s;
-    }
-    col.first_bad.get_or_insert_with(|| (line, raw.to_string()));
-    f64::NAN
 }
 
 /// Splits one line into cells as the data rows are split (quotes, the
@@ -352,47 +315,83 @@ fn memchr_all(b: &[u8]) -> impl Iterator<Item = usize> + '_ {
 /// Reads a table from `r` (`path` for messages).
 pub fn read_table<R: BufRead>(mut r: R, path: &str) -> Result<Table, IdentError> {
     let p = read_prelude(&mut r, path)?;
+    super::m956::refuse_failed_start(&p.header.1, p.header.0, path)?;
     let sep = separator_of(&p.header.1);
     let headers = split_line(&p.header.1, sep);
-    let mut columns = empty_columns(&headers);
+    // the rows' text, from the first data row (the prelude's, under a `#`
+    // header) on
+    let (mut text, first_line) = match &p.first_row {
+        Some((line, row)) => (format!("{row}\n").into_bytes(), *line),
+        None => (Vec::new(), p.lines_read + 1),
+    };
+    r.read_to_end(&mut text)
+        .map_err(|e| IdentError::Record(format!("{path}: cannot read: {e}")))?;
+    let empty = empty_columns(&headers);
+    // the common file, no quotes: its rows parsed in parallel
+    let rows = if super::rows::readable(&text) {
+        super::rows::read(&text, first_line, &empty, sep, path)?
+    } else {
+        read_quoted(&text, first_line, empty, sep, path)?
+    };
+    finish(path, rows, p, sep)
+}
+
+/// One quoted-file row's cells read into `columns` (`known`: each
+/// column's kind is settled), padded with empty cells or cut to the
+/// columns; nothing for a row of only empty cells. Err for a cell that is
+/// not UTF-8.
+fn push_cells(
+    columns: &mut [Column],
+    known: &mut [bool],
+    line: usize,
+    cells: &mut dyn Iterator<Item = Result<&str, ()>>,
+    sep: char,
+    path: &str,
+) -> Result<bool, IdentError> {
+    let mut row: Vec<Result<&str, ()>> = cells.collect();
+    if row.iter().all(|c| matches!(c, Ok(s) if s.is_empty())) {
+        return Ok(false);
+    }
+    row.resize(columns.len(), Ok(""));
+    for (k, (col, cell)) in columns.iter_mut().zip(row).enumerate() {
+        let raw = cell.map_err(|_| {
+            IdentError::Record(format!(
+                "{path}: line {line}, column {}: not text (a binary file?)",
+                k + 1
+            ))
+        })?;
+        let v = read_cell(col, &mut known[k], raw.trim_matches('"').trim(), sep, line);
+        if v.is_nan() {
+            col.missed += 1;
+        }
+        col.values.push(v);
+    }
+    Ok(true)
+}
+
+/// The rows of `text` (its first byte on line `first_line`) read by the
+/// `csv` crate, for a file with quoted cells or bare carriage returns.
+fn read_quoted(
+    text: &[u8],
+    first_line: usize,
+    mut columns: Vec<Column>,
+    sep: char,
+    path: &str,
+) -> Result<super::rows::Rows, IdentError> {
     let mut lines = Vec::new();
+    let mut trailer: Vec<(usize, String)> = Vec::new();
     let mut kinds_known = vec![false; columns.len()];
     let mut push_row = |line: usize, cells: &mut dyn Iterator<Item = Result<&str, ()>>| {
-        let mut any = false;
-        let mut row: Vec<Result<&str, ()>> = cells.collect();
-        if row.iter().all(|c| matches!(c, Ok(s) if s.is_empty())) {
-            return Ok(());
-        }
-        row.resize(columns.len(), Ok(""));
-        for (k, (col, cell)) in columns.iter_mut().zip(row).enumerate() {
-            let raw = cell.map_err(|_| {
-                IdentError::Record(format!(
-                    "{path}: line {line}, column {}: not text (a binary file?)",
-                    k + 1
-                ))
-            })?;
-            let raw = raw.trim_matches('"').trim();
-            let v = read_cell(col, &mut kinds_known[k], raw, sep, line);
-            if v.is_nan() {
-                col.missed += 1;
-            }
-            any = true;
-            col.values.push(v);
-        }
-        if any {
+        if push_cells(&mut columns, &mut kinds_known, line, cells, sep, path)? {
             lines.push(line);
         }
         Ok::<(), IdentError>(())
     };
-    if let Some((line, text)) = &p.first_row {
-        let cells = split_line(text, sep);
-        push_row(*line, &mut cells.iter().map(|c| Ok(c.as_str())))?;
-    }
     // the csv reader's own line count skips blank and comment lines: each
     // row's line comes from the newlines counted on the way in
     let newlines = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
     let counted = NewlineCounter {
-        inner: r,
+        inner: std::io::Cursor::new(text),
         offset: 0,
         newlines: newlines.clone(),
     };
@@ -408,7 +407,7 @@ pub fn read_table<R: BufRead>(mut r: R, path: &str) -> Result<Table, IdentError>
         while seen < nl.len() && nl[seen] < byte {
             seen += 1;
         }
-        p.lines_read + 1 + seen
+        first_line + seen
     };
     let mut rec = csv::ByteRecord::new();
     loop {
@@ -416,7 +415,9 @@ pub fn read_table<R: BufRead>(mut r: R, path: &str) -> Result<Table, IdentError>
             Ok(false) => break,
             Ok(true) => {}
             Err(e) => {
-                let line = e.position().map_or(0, |q| q.line() as usize + p.lines_read);
+                let line = e
+                    .position()
+                    .map_or(0, |q| q.line() as usize + first_line - 1);
                 return Err(IdentError::Record(format!(
                     "{path}: line {line}: cannot read the row: {e}"
                 )));
@@ -427,20 +428,56 @@ pub fn read_table<R: BufRead>(mut r: R, path: &str) -> Result<Table, IdentError>
         // blank line skipped before it)
         let end = reader.position().byte();
         let line = line_at(end.saturating_sub(1));
+        if let Some(first) = rec.get(0).and_then(|b| std::str::from_utf8(b).ok())
+            && super::m956::is_closing_line(first)
+        {
+            let cells: Vec<&str> = rec
+                .iter()
+                .filter_map(|b| std::str::from_utf8(b).ok())
+                .collect();
+            trailer.push((line, cells.join(&sep.to_string())));
+            continue;
+        }
         push_row(
             line,
             &mut rec.iter().map(|b| std::str::from_utf8(b).map_err(|_| ())),
         )?;
     }
-    Ok(Table {
-        path: path.to_string(),
+    Ok(super::rows::Rows {
         columns,
         lines,
+        trailer,
+        notes: Vec::new(),
+    })
+}
+
+/// The table of the rows read, its family's closing lines adopted.
+fn finish(path: &str, rows: super::rows::Rows, p: Prelude, sep: char) -> Result<Table, IdentError> {
+    let cut = rows.notes;
+    let mut table = Table {
+        path: path.to_string(),
+        columns: rows.columns,
+        lines: rows.lines,
         metadata: p.metadata,
         header_line: p.header.0,
         separator: sep,
         family: None,
-    })
+        stated_rate: None,
+        trailer: rows.trailer,
+        notes: Vec::new(),
+    };
+    let adopted = super::m956::adopt(&super::m956::Seen {
+        path,
+        headers: table.headers(),
+        header_line: table.header_line,
+        lines: &table.lines,
+        trailer: &table.trailer,
+    })?;
+    table.family = adopted.family;
+    table.stated_rate = adopted.stated_rate;
+    table.notes = cut;
+    table.notes.extend(adopted.notes);
+    Ok(table)
 }
 
 #[cfg(test)]

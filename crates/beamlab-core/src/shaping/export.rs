@@ -1,10 +1,13 @@
 //! A shaper in a printer firmware's own words, for the three firmwares
 //! that shape their input and for other programs:
 //!
-//! - **Klipper** (v0.13.0, and its forks): an `[input_shaper]` block
+//! - **Klipper** (its git master, and v0.13.0): an `[input_shaper]` block
 //!   (`shaper_type_x`, `shaper_freq_x`, `damping_ratio_x`, the same for y)
 //!   and the run-time `SET_INPUT_SHAPER` command. Its families: zv, mzv,
-//!   zvd, ei, 2hump_ei, 3hump_ei; nothing custom.
+//!   zvd, ei, 2hump_ei, 3hump_ei, as each version defines them
+//!   (`firmware_defs`; master's EI family differs from v0.13.0's, and caps
+//!   the damping ratio: ei 0.4, 2hump_ei 0.3, 3hump_ei 0.2); nothing
+//!   custom.
 //! - **RepRapFirmware** (3.5.3, `src/Movement/AxisShaper.cpp`): `M593
 //!   P"name" F… S…` for its families zvd, zvdd, zvddd, mzv, ei2, ei3 (the
 //!   curve-fitted EI), and `M593 P"custom" H… T…` for any sequence of up to
@@ -60,20 +63,21 @@ impl Target {
 /// The most impulses RepRapFirmware's custom shaper takes (4 extra).
 pub const RRF_MAX_IMPULSES: usize = 5;
 
+/// RepRapFirmware's M593 F range (Hz): from its step clock over 2 × 65535
+/// (half the shaping period is a 16-bit count of step clocks) up to 1000
+/// Hz. The step clock is 750 kHz on a Duet 3 and 937.5 kHz on a Duet 2 or
+/// Maestro, so the lowest frequency is 5.72 Hz on one and 7.15 Hz on the
+/// other.
+pub const RRF_FREQ_HZ: (f64, f64, f64) = (750e3 / 131070.0, 937.5e3 / 131070.0, 1000.0);
+
+/// RepRapFirmware's M593 S (damping ratio) range.
+pub const RRF_MAX_DAMPING: f64 = 0.99;
+
 /// Each firmware's families: its name, the beamlab kind that is the same
 /// shaper (with its options), and Marlin's M493 C code where it has one.
-/// Klipper's: the families its own fit tries (`firmware::FAMILIES`).
-const KLIPPER: [(&str, &str); 6] = {
-    let f = super::firmware::FAMILIES;
-    [
-        (f[0].0, f[0].1),
-        (f[1].0, f[1].1),
-        (f[2].0, f[2].1),
-        (f[3].0, f[3].1),
-        (f[4].0, f[4].1),
-        (f[5].0, f[5].1),
-    ]
-};
+/// Klipper's: its master's (`firmware_defs::MASTER_KINDS`; a v0.13.0
+/// family is named too, `klipper_family`).
+const KLIPPER: [(&str, &str); 6] = super::firmware_defs::MASTER_KINDS;
 const RRF: [(&str, &str); 6] = [
     ("zvd", "zvd"),
     ("zvdd", "zvdd"),
@@ -129,16 +133,39 @@ fn kind_of(name: &str) -> Option<ShaperKind> {
     )
 }
 
+/// Whether two impulse sequences are the same shaper (to 1e-9).
+fn same(a: &[Impulse], b: &[Impulse]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(a, b)| (a.t_s - b.t_s).abs() < 1e-9 && (a.amplitude - b.amplitude).abs() < 1e-9)
+}
+
 /// The family of `table` that is the very shaper `s` (same impulses at
 /// the same f and ζ, to 1e-9).
 fn family_of(table: &[(&'static str, &'static str)], s: &Shaper) -> Option<&'static str> {
     table.iter().find_map(|(name, kind)| {
         let imp = kind_of(kind)?.design(s.freq_hz, s.damping_ratio).ok()?;
-        let same = imp.len() == s.impulses.len()
-            && imp.iter().zip(s.impulses).all(|(a, b)| {
-                (a.t_s - b.t_s).abs() < 1e-9 && (a.amplitude - b.amplitude).abs() < 1e-9
-            });
-        same.then_some(*name)
+        same(&imp, s.impulses).then_some(*name)
+    })
+}
+
+/// Klipper's family that is the very shaper `s`, and whether it is so only
+/// in v0.13.0 (master's family of that name being another shaper).
+fn klipper_family(s: &Shaper) -> Option<(&'static str, bool)> {
+    use super::firmware_defs::Klipper;
+    let is = |v: Klipper, name: &str| {
+        v.design(name, s.freq_hz, s.damping_ratio)
+            .is_some_and(|imp| same(&imp, s.impulses))
+    };
+    KLIPPER.iter().find_map(|(name, _)| {
+        if is(Klipper::Master, name) {
+            Some((*name, false))
+        } else if is(Klipper::V0_13, name) {
+            Some((*name, true))
+        } else {
+            None
+        }
     })
 }
 
@@ -201,6 +228,65 @@ fn num(v: f64) -> String {
     if s == "-0" { "0".into() } else { s.to_string() }
 }
 
+/// The shaper as RepRapFirmware's M593 takes it: its family by name
+/// (within its F and S ranges), else its impulses as the custom shaper
+/// (H the running sums of the amplitudes before the last, T the times
+/// between impulses), with F and S where they are in range (the custom
+/// shaper's timing is its T; F and S only fill in what T leaves out).
+fn rrf(s: &Shaper) -> Result<String, ExportError> {
+    let (f, z) = (num(s.freq_hz), num(s.damping_ratio));
+    let (lowest, duet2, highest) = RRF_FREQ_HZ;
+    let f_ok = (lowest..=highest).contains(&s.freq_hz);
+    let z_ok = (0.0..=RRF_MAX_DAMPING).contains(&s.damping_ratio);
+    let mut said = String::new();
+    if f_ok && s.freq_hz < duet2 {
+        said +=
+            &format!("; below {duet2:.2} Hz: a Duet 3 takes it, a Duet 2 or Maestro does not\n");
+    }
+    if f_ok
+        && z_ok
+        && let Some(family) = family_of(&RRF, s)
+    {
+        return Ok(format!("{said}M593 P\"{family}\" F{f} S{z}\n"));
+    }
+    let n = s.impulses.len();
+    if !(2..=RRF_MAX_IMPULSES).contains(&n) {
+        return Err(nearest(
+            "RepRapFirmware",
+            &RRF,
+            s,
+            &format!("{n} impulses; its custom shaper takes 2 to {RRF_MAX_IMPULSES}"),
+        ));
+    }
+    let mut fs = String::new();
+    if f_ok && z_ok {
+        fs = format!(" F{f} S{z}");
+    } else {
+        said += &format!(
+            "; no F or S: RepRapFirmware takes F from {lowest:.2} Hz (a Duet 3; {duet2:.2} Hz on a Duet 2) to {highest:.0} Hz and S up to {RRF_MAX_DAMPING}, not {} Hz and {}; the custom shaper's H and T alone give it, at any frequency\n",
+            s.freq_hz, s.damping_ratio
+        );
+    }
+    let mut sum = 0.0;
+    let h: Vec<String> = s.impulses[..n - 1]
+        .iter()
+        .map(|i| {
+            sum += i.amplitude;
+            num(sum)
+        })
+        .collect();
+    let t: Vec<String> = s
+        .impulses
+        .windows(2)
+        .map(|w| num(w[1].t_s - w[0].t_s))
+        .collect();
+    Ok(format!(
+        "{said}M593 P\"custom\" H{} T{}{fs}\n",
+        h.join(":"),
+        t.join(":")
+    ))
+}
+
 /// The shaper in `target`'s words, for the printer axes `axes` ("x", "y"
 /// or "xy").
 pub fn export(target: Target, s: &Shaper, axes: &str) -> Result<String, ExportError> {
@@ -217,14 +303,26 @@ pub fn export(target: Target, s: &Shaper, axes: &str) -> Result<String, ExportEr
             Ok(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n")
         }
         Target::Klipper => {
-            let family = family_of(&KLIPPER, s)
+            let (family, release_only) = klipper_family(s)
                 .ok_or_else(|| nearest("Klipper", &KLIPPER, s, "it has no custom shaper"))?;
+            let cap = super::firmware_defs::Klipper::Master.max_damping_ratio(family);
             // the section goes into printer.cfg; the console command only
             // as a comment, since a bare command line in printer.cfg is an
             // option Klipper refuses
             let mut out = String::from(
-                "# printer.cfg: this section, in place of any [input_shaper] there; then RESTART\n[input_shaper]\n",
+                "# printer.cfg: this section, in place of any [input_shaper] there; then RESTART\n",
             );
+            if release_only {
+                out += &format!(
+                    "# this is Klipper v0.13.0's {family}; Klipper's git master (a printer installed from git) defines {family} anew and runs a shaper of its own at these settings\n"
+                );
+            }
+            if s.damping_ratio > cap {
+                out += &format!(
+                    "# Klipper's git master refuses damping_ratio above {cap} for {family} (v0.13.0 takes it)\n"
+                );
+            }
+            out += "[input_shaper]\n";
             let mut cmd = String::from("SET_INPUT_SHAPER");
             for a in &letters {
                 out += &format!(
@@ -239,38 +337,7 @@ pub fn export(target: Target, s: &Shaper, axes: &str) -> Result<String, ExportEr
                 "{out}\n# or, to try it until the next restart, at the console:\n#   {cmd}\n"
             ))
         }
-        Target::Rrf => {
-            if let Some(family) = family_of(&RRF, s) {
-                return Ok(format!("M593 P\"{family}\" F{f} S{z}\n"));
-            }
-            let n = s.impulses.len();
-            if !(2..=RRF_MAX_IMPULSES).contains(&n) {
-                return Err(nearest(
-                    "RepRapFirmware",
-                    &RRF,
-                    s,
-                    &format!("{n} impulses; its custom shaper takes 2 to {RRF_MAX_IMPULSES}"),
-                ));
-            }
-            let mut sum = 0.0;
-            let h: Vec<String> = s.impulses[..n - 1]
-                .iter()
-                .map(|i| {
-                    sum += i.amplitude;
-                    num(sum)
-                })
-                .collect();
-            let t: Vec<String> = s
-                .impulses
-                .windows(2)
-                .map(|w| num(w[1].t_s - w[0].t_s))
-                .collect();
-            Ok(format!(
-                "M593 P\"custom\" H{} T{} F{f} S{z}\n",
-                h.join(":"),
-                t.join(":")
-            ))
-        }
+        Target::Rrf => rrf(s),
         Target::Marlin => {
             let code = family_of(&MARLIN, s)
                 .ok_or_else(|| nearest("Marlin", &MARLIN, s, "it has no custom shaper"))?;

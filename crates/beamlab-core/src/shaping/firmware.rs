@@ -1,8 +1,10 @@
 //! The printer firmware's shaper auto-tune, reproduced rule for rule from
-//! Klipper v0.13.0 (`klippy/extras/shaper_calibrate.py`,
-//! `klippy/extras/shaper_defs.py`, `scripts/calibrate_shaper.py`), the
-//! newest release: so that `beamlab tune --method firmware` gives the
-//! numbers the firmware gives on the same record.
+//! Klipper (`klippy/extras/shaper_calibrate.py`,
+//! `klippy/extras/shaper_defs.py`, `scripts/calibrate_shaper.py`): its git
+//! master by default, which a printer installed from git runs, and the
+//! v0.13.0 release on request (`FitOptions::firmware`,
+//! `shaping::firmware_defs`): so that `beamlab tune --method firmware`
+//! gives the numbers the firmware gives on the same record.
 //!
 //! On a spectrum normalised to the frequency (`ident::psd`), for each
 //! family: candidate frequencies from the family's minimum to 150 Hz in
@@ -12,49 +14,42 @@
 //! to 200 Hz); its smoothing at 5000 mm/s² and a square-corner velocity of
 //! 5 mm/s; its max_accel where the smoothing reaches 0.12; its score
 //! smoothing · (v^1.5 + 0.2 v + 0.01). A family's pick: the frequency of
-//! least vibration, then the least score within 1.1 × that vibration;
-//! between families, one that improves the score by 20 %, or the score by
-//! 5 % and the smoothing by 10 %.
+//! least vibration, then the least score within 1.1 × that vibration (and
+//! 0.05 points more, on master); between families, one that improves the
+//! score by 20 %, or the score by 5 % and the smoothing by 10 %.
 //!
-//! The smoothing is `shaping::smoothing` (the same measure). The
-//! families' impulses are beamlab's own designs (`shaping::design`),
-//! which equal the firmware's: zv, mzv, zvd, ei, and the two- and
-//! three-hump EI (`ei2`, `ei3`) at V_tol = 5 %.
+//! Master adds: several records of one axis are fitted together, each
+//! candidate's vibration the worst over them (v0.13.0 averaged their
+//! spectra); an optional cap on the remaining vibration that overrides
+//! the score; a candidate of the family just fitted that leaves less
+//! vibration and less smoothing than the pick so far takes its place; and
+//! a zv pick gives way to the first other family that leaves 10 % less
+//! vibration.
+//!
+//! The smoothing is `shaping::smoothing` (the same measure).
 
 use super::analysis::smoothing;
-use super::design::{ShaperKind, ShaperOptions};
+use super::firmware_defs::Klipper;
 use super::impulse::Impulse;
 use crate::ident::psd::Spectrum;
 
-/// The firmware's families: its name, beamlab's kind, and the lowest
-/// candidate frequency (Hz).
-pub const FAMILIES: [(&str, &str, f64); 6] = [
-    ("zv", "zv", 21.0),
-    ("mzv", "mzv", 23.0),
-    ("zvd", "zvd", 29.0),
-    ("ei", "ei", 29.0),
-    ("2hump_ei", "ei2", 39.0),
-    ("3hump_ei", "ei3", 48.0),
-];
-
-/// beamlab's kind for a firmware family's name (`2hump_ei` is beamlab's
-/// `ei2`); None for a name the firmware lacks.
-pub fn kind_of_family(family: &str) -> Option<&'static str> {
-    FAMILIES.iter().find(|f| f.0 == family).map(|f| f.1)
-}
+pub use super::firmware_defs::{FAMILIES, kind_of_family};
+use super::firmware_measures::remaining;
+pub use super::firmware_measures::{
+    MAX_FREQ_HZ, TARGET_SMOOTHING, VIBRATION_REDUCTION, max_accel, response, vibrations,
+};
 
 /// beamlab's kind for a firmware family's name, and that family designed
-/// at `freq_hz` and `damping_ratio`; None for a name the firmware lacks.
+/// at `freq_hz` and `damping_ratio` as the firmware `version` defines it;
+/// None for a name the firmware lacks.
 pub fn design(
+    version: Klipper,
     family: &str,
     freq_hz: f64,
     damping_ratio: f64,
 ) -> Option<(&'static str, Vec<Impulse>)> {
-    let kind = FAMILIES.iter().find(|f| f.0 == family)?.1;
-    let imp = ShaperKind::parse(kind, &ShaperOptions::default())?
-        .design(freq_hz, damping_ratio)
-        .ok()?;
-    Some((kind, imp))
+    let kind = version.kind(family)?;
+    Some((kind, version.design(family, freq_hz, damping_ratio)?))
 }
 
 /// The families the firmware tries when none are named (not zvd).
@@ -72,21 +67,11 @@ pub const MAX_SHAPER_FREQ_HZ: f64 = 150.0;
 /// The candidates' step (Hz).
 pub const FREQ_STEP_HZ: f64 = 0.2;
 
-/// Bins up to this (Hz) count in the remaining vibration.
-pub const MAX_FREQ_HZ: f64 = 200.0;
-
-/// A shaper reduces vibration at most this many times: what lies under
-/// psd_max over it is ignored.
-pub const VIBRATION_REDUCTION: f64 = 20.0;
-
 /// The acceleration the smoothing is measured at (mm/s²).
 pub const SMOOTHING_ACCEL_MM_S2: f64 = 5000.0;
 
 /// The square-corner velocity (mm/s).
 pub const SCV_MM_S: f64 = 5.0;
-
-/// max_accel is where the smoothing reaches this.
-pub const TARGET_SMOOTHING: f64 = 0.12;
 
 /// What the fit may be told (the firmware script's options).
 #[derive(Debug, Clone, PartialEq)]
@@ -101,6 +86,12 @@ pub struct FitOptions {
     pub max_smoothing: Option<f64>,
     /// The damping ratios to pessimise over.
     pub test_damping_ratios: Vec<f64>,
+    /// The firmware version whose rules the fit follows.
+    pub firmware: Klipper,
+    /// The most remaining vibration (a fraction) a pick may leave, on
+    /// master: a family that leaves more gives way to one that leaves
+    /// less, whatever its score.
+    pub max_vibrations: Option<f64>,
 }
 
 impl Default for FitOptions {
@@ -111,6 +102,8 @@ impl Default for FitOptions {
             scv_mm_s: SCV_MM_S,
             max_smoothing: None,
             test_damping_ratios: TEST_DAMPING_RATIOS.to_vec(),
+            firmware: Klipper::default(),
+            max_vibrations: None,
         }
     }
 }
@@ -171,6 +164,41 @@ impl FitOptions {
     }
 }
 
+impl FitOptions {
+    /// These options under the firmware version named `firmware`
+    /// (`Klipper::parse`; master when None) and with a cap on the
+    /// remaining vibration in percent (at least 0.1, as the firmware's
+    /// script takes it; master only).
+    pub fn following(
+        mut self,
+        firmware: Option<&str>,
+        max_vibrations_percent: Option<f64>,
+    ) -> Result<Self, crate::setting::BadSetting> {
+        use crate::setting::BadSetting;
+        if let Some(f) = firmware {
+            self.firmware = Klipper::parse(f)?;
+        }
+        if let Some(p) = max_vibrations_percent {
+            if !(p.is_finite() && p >= 0.1) {
+                return Err(BadSetting::new(
+                    "max_vibrations",
+                    p,
+                    "expected at least 0.1 % (as the firmware's)",
+                ));
+            }
+            if self.firmware == Klipper::V0_13 {
+                return Err(BadSetting::new(
+                    "max_vibrations",
+                    p,
+                    "Klipper v0.13.0 has no cap on the remaining vibration; follow its master to use one",
+                ));
+            }
+            self.max_vibrations = Some(p / 100.0);
+        }
+        Ok(self)
+    }
+}
+
 /// One family's fitted shaper.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Fitted {
@@ -213,81 +241,8 @@ pub struct Tuned {
     pub shapers: Vec<Fitted>,
     /// The index of the recommended one.
     pub recommended: usize,
-}
-
-/// The shaper's response at each of `freqs` for a system of damping `dr`:
-/// the firmware's `_estimate_shaper` (the residual after the last impulse).
-pub fn response(imp: &[Impulse], dr: f64, freqs: &[f64]) -> Vec<f64> {
-    let sum_a: f64 = imp.iter().map(|i| i.amplitude).sum();
-    let t_end = imp.last().map_or(0.0, |i| i.t_s);
-    let root = (1.0 - dr * dr).sqrt();
-    freqs
-        .iter()
-        .map(|f| {
-            let w = std::f64::consts::TAU * f;
-            let (mut s, mut c) = (0.0, 0.0);
-            for i in imp {
-                let weight = i.amplitude * (-dr * w * (t_end - i.t_s)).exp();
-                s += weight * (w * root * i.t_s).sin();
-                c += weight * (w * root * i.t_s).cos();
-            }
-            (s * s + c * c).sqrt() / sum_a
-        })
-        .collect()
-}
-
-/// The share of the spectrum's vibration above psd_max / 20 that the
-/// shaper leaves, with its response.
-fn remaining(imp: &[Impulse], dr: f64, freqs: &[f64], psd: &[f64]) -> (f64, Vec<f64>) {
-    let vals = response(imp, dr, freqs);
-    let max = psd.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let threshold = max / VIBRATION_REDUCTION;
-    let left: f64 = vals
-        .iter()
-        .zip(psd)
-        .map(|(v, p)| (v * p - threshold).max(0.0))
-        .sum();
-    let all: f64 = psd.iter().map(|p| (p - threshold).max(0.0)).sum();
-    (left / all, vals)
-}
-
-/// The firmware's remaining vibration of `imp` on the normalised spectrum
-/// `s` (bins up to 200 Hz), the worst over `test_damping_ratios`: the
-/// measure `tune` fits by, for any shaper (beamlab's own too).
-pub fn vibrations(imp: &[Impulse], s: &Spectrum, test_damping_ratios: &[f64]) -> f64 {
-    let keep = s.freq_hz.iter().filter(|f| **f <= MAX_FREQ_HZ).count();
-    test_damping_ratios
-        .iter()
-        .map(|&dr| remaining(imp, dr, &s.freq_hz[..keep], &s.psd[..keep]).0)
-        .fold(0.0, f64::max)
-}
-
-/// The acceleration (mm/s²) at which the smoothing reaches 0.12, by the
-/// firmware's bisection (to 1e-8 of a doubling bracket).
-pub fn max_accel(imp: &[Impulse], scv: f64) -> f64 {
-    let ok = |a: f64| smoothing(imp, a, scv) <= TARGET_SMOOTHING;
-    let (mut left, mut right) = (1.0f64, 1.0f64);
-    if !ok(1e-9) {
-        return 0.0;
-    }
-    while !ok(left) {
-        right = left;
-        left *= 0.5;
-    }
-    if right == left {
-        while ok(right) {
-            right *= 2.0;
-        }
-    }
-    while right - left > 1e-8 {
-        let middle = 0.5 * (left + right);
-        if ok(middle) {
-            left = middle;
-        } else {
-            right = middle;
-        }
-    }
-    left
+    /// The firmware version whose rules gave it.
+    pub firmware: Klipper,
 }
 
 /// The candidates of a family from `min_hz`: numpy's arange(start, 150, 0.2).
@@ -297,33 +252,49 @@ fn candidates(min_hz: f64) -> Vec<f64> {
     (0..n).map(|k| start + k as f64 * FREQ_STEP_HZ).collect()
 }
 
-/// One family's fit on the normalised spectrum (bins up to 200 Hz).
-fn fit_family(
-    name: &str,
-    kind: &ShaperKind,
-    min_hz: f64,
-    freqs: &[f64],
-    psd: &[f64],
-    o: &FitOptions,
-) -> Option<Fitted> {
+/// A record's spectrum as the fit reads it: its bins up to 200 Hz.
+struct Set<'a> {
+    freqs: &'a [f64],
+    psd: &'a [f64],
+}
+
+/// Every candidate of one family, highest frequency first, and the one
+/// the family picks.
+struct FamilyFit {
+    results: Vec<Fitted>,
+    selected: usize,
+}
+
+/// One family's fit on the normalised spectra `sets` (the response for
+/// the graph on the first set's bins).
+fn fit_family(name: &str, min_hz: f64, sets: &[Set], o: &FitOptions) -> Option<FamilyFit> {
+    let master = o.firmware == Klipper::Master;
     let mut best: Option<usize> = None;
     let mut results: Vec<Fitted> = Vec::new();
     for f in candidates(min_hz).into_iter().rev() {
-        let imp = kind.design(f, o.damping_ratio).ok()?;
+        let imp = o.firmware.design(name, f, o.damping_ratio)?;
         let smooth = smoothing(&imp, SMOOTHING_ACCEL_MM_S2, o.scv_mm_s);
         if let (Some(limit), Some(b)) = (o.max_smoothing, best)
             && smooth > limit
         {
-            return Some(results.swap_remove(b));
+            // the firmware returns its least vibration here, unselected
+            return Some(FamilyFit {
+                results,
+                selected: b,
+            });
         }
         let mut vibrations = 0.0f64;
-        let mut worst = vec![0.0f64; freqs.len()];
-        for &dr in &o.test_damping_ratios {
-            let (v, vals) = remaining(&imp, dr, freqs, psd);
-            for (w, x) in worst.iter_mut().zip(vals) {
-                *w = w.max(x);
+        let mut worst = vec![0.0f64; sets[0].freqs.len()];
+        for (k, set) in sets.iter().enumerate() {
+            for &dr in &o.test_damping_ratios {
+                let (v, vals) = remaining(&imp, dr, set.freqs, set.psd);
+                if k == 0 {
+                    for (w, x) in worst.iter_mut().zip(vals) {
+                        *w = w.max(x);
+                    }
+                }
+                vibrations = vibrations.max(v);
             }
-            vibrations = vibrations.max(v);
         }
         let score = smooth * (vibrations.powf(1.5) + 0.2 * vibrations + 0.01);
         results.push(Fitted {
@@ -342,16 +313,32 @@ fn fit_family(
     }
     let best = best?;
     // the least score among those not much worse than the best, from the
-    // lowest frequency up
+    // lowest frequency up; on master, over a vibration cap the best leaves,
+    // the highest such frequency
+    let near = results[best].vibrations * 1.1 + if master { 0.0005 } else { 0.0 };
+    let over_cap = master
+        && o.max_vibrations
+            .is_some_and(|m| results[best].vibrations > m);
     let mut selected = best;
     for k in (0..results.len()).rev() {
-        if results[k].vibrations < results[best].vibrations * 1.1
-            && results[k].score < results[selected].score
+        if results[k].vibrations < near && (results[k].score < results[selected].score || over_cap)
         {
             selected = k;
         }
     }
-    Some(results.swap_remove(selected))
+    Some(FamilyFit { results, selected })
+}
+
+/// Whether the family's pick `s` takes the recommendation from `r`: a
+/// score 20 % better, or 5 % better with 10 % less smoothing; on master
+/// also less vibration where `r` leaves more than the cap.
+fn takes_over(s: &Fitted, r: &Fitted, o: &FitOptions) -> bool {
+    let capped = o.firmware == Klipper::Master
+        && o.max_vibrations.is_some_and(|m| r.vibrations > m)
+        && s.vibrations < r.vibrations;
+    s.score * 1.2 < r.score
+        || (s.score * 1.05 < r.score && s.smoothing * 1.1 < r.smoothing)
+        || capped
 }
 
 /// The firmware's fit on `spectrum` (normalised to the frequency): every
@@ -359,40 +346,155 @@ fn fit_family(
 /// fitted (no family named, or a spectrum with no vibration above its
 /// threshold).
 pub fn tune(spectrum: &Spectrum, o: &FitOptions) -> Option<Tuned> {
-    let keep = spectrum
-        .freq_hz
-        .iter()
-        .filter(|f| **f <= MAX_FREQ_HZ)
-        .count();
-    let freqs = &spectrum.freq_hz[..keep];
-    let psd = &spectrum.psd[..keep];
-    let max = psd.iter().copied().fold(0.0f64, f64::max);
-    if !(max > 0.0 && max.is_finite()) {
+    tune_records(std::slice::from_ref(spectrum), o)
+}
+
+/// The firmware's fit on several records of one axis (each normalised to
+/// the frequency), combined as the version followed combines them: on
+/// master each candidate's vibration is the worst over the records; on
+/// v0.13.0 their spectra are averaged (on the first one's bins) first.
+pub fn tune_records(spectra: &[Spectrum], o: &FitOptions) -> Option<Tuned> {
+    if spectra.is_empty() {
         return None;
     }
-    let opts = ShaperOptions::default();
-    let mut shapers: Vec<Fitted> = Vec::new();
-    let mut recommended: Option<usize> = None;
-    for (name, kind_name, min_hz) in FAMILIES {
-        if !o.shapers.iter().any(|s| s == name) {
-            continue;
-        }
-        let kind = ShaperKind::parse(kind_name, &opts)?;
-        let Some(fit) = fit_family(name, &kind, min_hz, freqs, psd, o) else {
-            continue;
-        };
-        shapers.push(fit);
-        let new = shapers.len() - 1;
-        let better = recommended.is_none_or(|b| {
-            let (s, r) = (&shapers[new], &shapers[b]);
-            s.score * 1.2 < r.score || (s.score * 1.05 < r.score && s.smoothing * 1.1 < r.smoothing)
-        });
-        if better {
-            recommended = Some(new);
+    let averaged;
+    let used: &[Spectrum] = if o.firmware == Klipper::V0_13 && spectra.len() > 1 {
+        averaged = [average(spectra)];
+        &averaged
+    } else {
+        spectra
+    };
+    let sets: Vec<Set> = used
+        .iter()
+        .map(|s| {
+            let keep = s.freq_hz.iter().filter(|f| **f <= MAX_FREQ_HZ).count();
+            Set {
+                freqs: &s.freq_hz[..keep],
+                psd: &s.psd[..keep],
+            }
+        })
+        .collect();
+    for set in &sets {
+        let max = set.psd.iter().copied().fold(0.0f64, f64::max);
+        if !(max > 0.0 && max.is_finite()) {
+            return None;
         }
     }
+    let (shapers, recommended) = match o.firmware {
+        Klipper::V0_13 => recommend_release(&sets, o),
+        Klipper::Master => recommend_master(&sets, o),
+    };
     Some(Tuned {
         shapers,
         recommended: recommended?,
+        firmware: o.firmware,
     })
+}
+
+/// The families asked for, in the order the version tries them: the
+/// firmware's own order on v0.13.0, the order named on master.
+fn families_in_order(o: &FitOptions) -> Vec<(&'static str, f64)> {
+    let known = |n: &str| FAMILIES.iter().find(|f| f.0 == n).map(|f| (f.0, f.2));
+    match o.firmware {
+        Klipper::V0_13 => FAMILIES
+            .iter()
+            .filter(|f| o.shapers.iter().any(|s| s == f.0))
+            .map(|f| (f.0, f.2))
+            .collect(),
+        Klipper::Master => o.shapers.iter().filter_map(|s| known(s)).collect(),
+    }
+}
+
+/// Every family asked for fitted, in the version's order (each on its
+/// own thread: the families are independent, the recommendation after
+/// them is not).
+fn fit_families(sets: &[Set], o: &FitOptions) -> Vec<FamilyFit> {
+    use rayon::prelude::*;
+    families_in_order(o)
+        .par_iter()
+        .filter_map(|&(name, min_hz)| fit_family(name, min_hz, sets, o))
+        .collect()
+}
+
+/// v0.13.0's recommendation: each family's pick against the best so far.
+fn recommend_release(sets: &[Set], o: &FitOptions) -> (Vec<Fitted>, Option<usize>) {
+    let mut shapers: Vec<Fitted> = Vec::new();
+    let mut recommended: Option<usize> = None;
+    for mut fit in fit_families(sets, o) {
+        shapers.push(fit.results.swap_remove(fit.selected));
+        let new = shapers.len() - 1;
+        if recommended.is_none_or(|b| takes_over(&shapers[new], &shapers[b], o)) {
+            recommended = Some(new);
+        }
+    }
+    (shapers, recommended)
+}
+
+/// Master's recommendation: as v0.13.0's, then any candidate of the
+/// family just fitted with less vibration and less smoothing than the
+/// recommendation so far becomes both the family's pick and the
+/// recommendation (lowest frequency first); a zv recommendation gives way
+/// to the first other family leaving 10 % less vibration.
+fn recommend_master(sets: &[Set], o: &FitOptions) -> (Vec<Fitted>, Option<usize>) {
+    let mut shapers: Vec<Fitted> = Vec::new();
+    let mut best: Option<Fitted> = None;
+    let mut recommended: Option<usize> = None;
+    for fit in fit_families(sets, o) {
+        let mut pick = fit.results[fit.selected].clone();
+        let mut pick_is_best = false;
+        if best.as_ref().is_none_or(|b| takes_over(&pick, b, o)) {
+            best = Some(pick.clone());
+            pick_is_best = true;
+        }
+        for s in fit.results.iter().rev() {
+            let b = best.as_ref().expect("a recommendation is set above");
+            if s.vibrations < b.vibrations && s.smoothing < b.smoothing {
+                best = Some(s.clone());
+                pick = s.clone();
+                pick_is_best = true;
+            }
+        }
+        shapers.push(pick);
+        if pick_is_best {
+            recommended = Some(shapers.len() - 1);
+        }
+    }
+    if let Some(r) = recommended
+        && shapers[r].name == "zv"
+        && let Some(k) = shapers
+            .iter()
+            .position(|s| s.name != "zv" && s.vibrations * 1.1 < shapers[r].vibrations)
+    {
+        recommended = Some(k);
+    }
+    (shapers, recommended)
+}
+
+/// The mean of several spectra on the first one's bins (each other one
+/// interpolated linearly, held at its ends), as v0.13.0 combines records.
+fn average(spectra: &[Spectrum]) -> Spectrum {
+    let bins = &spectra[0].freq_hz;
+    let mut psd = vec![0.0; bins.len()];
+    for s in spectra {
+        for (p, &f) in psd.iter_mut().zip(bins) {
+            *p += interpolate(&s.freq_hz, &s.psd, f);
+        }
+    }
+    let n = spectra.len() as f64;
+    Spectrum {
+        freq_hz: bins.clone(),
+        psd: psd.into_iter().map(|p| p / n).collect(),
+    }
+}
+
+/// numpy's interp: `ys` at `x` on the rising `xs`, held at the ends.
+fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    match xs.iter().position(|&v| v >= x) {
+        None => ys.last().copied().unwrap_or(0.0),
+        Some(0) => ys[0],
+        Some(k) => {
+            let t = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+            ys[k - 1] + t * (ys[k] - ys[k - 1])
+        }
+    }
 }

@@ -10,6 +10,8 @@ pub mod design;
 mod ei_fit;
 pub mod export;
 pub mod firmware;
+pub mod firmware_defs;
+mod firmware_measures;
 pub mod model_tune;
 pub mod ops;
 pub mod report;

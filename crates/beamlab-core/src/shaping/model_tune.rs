@@ -288,8 +288,8 @@ fn over_drive(s: &Spectrum, undo_normalisation: bool) -> Spectrum {
 /// The modes of a resonance test's spectra: from the response over the
 /// drive (`over_drive`), on the finer spectrum where the record gave one.
 pub fn test_modes(spectra: &AxesSpectra) -> Vec<SpectrumMode> {
-    let response = match &spectra.whole_sum {
-        Some(whole) => over_drive(whole, false),
+    let response = match spectra.whole_sum() {
+        Some(whole) => over_drive(&whole, false),
         None => over_drive(&spectra.normalised_sum(), true),
     };
     modes_of(&response)
@@ -307,8 +307,9 @@ pub fn tune_model(
     let mut c = candidates(&s, &modes);
     // the firmware's own fits, each family at its fitted frequency: the
     // choice is never worse than the firmware's on beamlab's measures
+    let version = firmware.map(|t| t.firmware).unwrap_or_default();
     for f in firmware.map_or(&[][..], |t| &t.shapers[..]) {
-        let Some((_, imp)) = firmware_design(&f.name, f.freq_hz, damping_ratio) else {
+        let Some((_, imp)) = firmware_design(version, &f.name, f.freq_hz, damping_ratio) else {
             continue;
         };
         let name = format!("{} at the firmware's {:.1} Hz", f.name, f.freq_hz);

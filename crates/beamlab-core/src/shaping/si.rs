@@ -213,6 +213,17 @@ pub fn design_si(
 /// together rather than convolved (so it is no longer than the convolution
 /// of the single-band designs, and usually shorter).
 pub fn design_si_bands(bands: &[Band], vtol: f64) -> Result<Vec<Impulse>, ShaperError> {
+    design_si_within(bands, vtol, usize::MAX)
+}
+
+/// As [`design_si_bands`], with at most `max_impulses` impulses (at least
+/// 3): the shortest SI a firmware that takes no more can run
+/// (RepRapFirmware's custom shaper takes five).
+pub fn design_si_within(
+    bands: &[Band],
+    vtol: f64,
+    max_impulses: usize,
+) -> Result<Vec<Impulse>, ShaperError> {
     let bad = |name: &str, value: String, allowed: &str| ShaperError::Parameter {
         name: format!("si {name}"),
         value,
@@ -233,11 +244,8 @@ pub fn design_si_bands(bands: &[Band], vtol: f64) -> Result<Vec<Impulse>, Shaper
         .expect("bands checked non-empty");
     let period = 1.0 / lowest.lo_hz;
     // more bands need a finer spacing (the highest band's period)
-    let counts: &[usize] = if bands.len() == 1 {
-        &COUNTS
-    } else {
-        &COUNTS_BANDS
-    };
+    let allowed = counts_within(bands.len(), max_impulses)?;
+    let counts = allowed.as_slice();
     // designed a hair under the tolerance, checked at the tolerance
     let target = vtol * 0.999;
     // no positive shaper shorter than half a period can reach V ≤ vtol: its
@@ -309,6 +317,20 @@ pub fn design_si_bands(bands: &[Band], vtol: f64) -> Result<Vec<Impulse>, Shaper
         ranges(),
         "bands whose design holds between its frequencies",
     ))
+}
+
+/// The impulse counts tried for `bands` bands, up to `max_impulses`.
+fn counts_within(bands: usize, max_impulses: usize) -> Result<Vec<usize>, ShaperError> {
+    let all: &[usize] = if bands == 1 { &COUNTS } else { &COUNTS_BANDS };
+    let allowed: Vec<usize> = all.iter().copied().filter(|c| *c <= max_impulses).collect();
+    if allowed.is_empty() {
+        return Err(ShaperError::Parameter {
+            name: "si impulses".into(),
+            value: max_impulses.to_string(),
+            allowed: format!("at least {}", all[0]),
+        });
+    }
+    Ok(allowed)
 }
 
 /// Refuses bands and a tolerance no SI design can take: each band finite

@@ -158,6 +158,9 @@ pub fn from_arrays(
         header_line: 1,
         separator: ',',
         family: Some(ARRAYS_FORMAT),
+        stated_rate: None,
+        trailer: Vec::new(),
+        notes: Vec::new(),
     };
     choices.time = Some("t".into());
     choices.input = Some(if hub.is_some() { "hub" } else { "none" }.into());

@@ -12,14 +12,11 @@ use super::identify::Measured;
 use crate::ident::IdentError;
 use crate::ident::analysis::OutputKind;
 use crate::ident::psd::{
-    AxesSpectra, Spectrum, normalise_to_frequency, resonance_spectra_of_csv, resonances,
+    AxesSpectra, Spectrum, normalise_to_frequency, resonance_spectra_at, resonances,
 };
 use crate::ident::spectrum_csv::read_spectrum_csv;
-use crate::shaping::firmware::{FitOptions, Tuned, tune};
+use crate::shaping::firmware::{FitOptions, Tuned, tune_records};
 use crate::shaping::model_tune::SpectrumMode;
-
-/// The firmware release whose fit `tune` reproduces, as reports name it.
-pub const FOLLOWS: &str = "Klipper v0.13.0";
 
 /// A resonance test read: its spectra, and the one the firmware fits (the
 /// sum over the axes, normalised to the frequency).
@@ -50,8 +47,9 @@ pub enum TuneError {
 }
 
 /// Reads the resonance test at `path`: the firmware's spectrum CSV, known
-/// by its header, or a raw record.
-pub fn read_resonance_test(path: &Path) -> Result<ResonanceTest, IdentError> {
+/// by its header, or a raw record (timed at `rate_hz` where its file
+/// states no rate for its sample counter).
+pub fn read_resonance_test(path: &Path, rate_hz: Option<f64>) -> Result<ResonanceTest, IdentError> {
     let shown = path.display().to_string();
     let cannot = |e: std::io::Error| IdentError::Record(format!("{shown}: cannot read: {e}"));
     crate::ident::open::check_file(path)?;
@@ -78,7 +76,7 @@ pub fn read_resonance_test(path: &Path) -> Result<ResonanceTest, IdentError> {
         });
     }
     let reader = std::io::BufReader::new(std::fs::File::open(path).map_err(cannot)?);
-    let spectra = resonance_spectra_of_csv(reader, &shown)?;
+    let spectra = resonance_spectra_at(reader, &shown, rate_hz)?;
     Ok(ResonanceTest {
         fitted: spectra.normalised_sum(),
         spectra,
@@ -120,10 +118,24 @@ pub fn test_json(t: &ResonanceTest, band_hz: Option<(f64, f64)>) -> serde_json::
 /// spectrum (`ResonanceTest::fitted`) read from the file shown as
 /// `shown`, and the one it recommends.
 pub fn fit(fitted: &Spectrum, o: &FitOptions, shown: &str) -> Result<Tuned, TuneError> {
-    if resonances(fitted).is_empty() {
-        return Err(TuneError::NoResonance(shown.into()));
+    fit_tests(std::slice::from_ref(fitted), o, &[shown.to_string()])
+}
+
+/// The firmware's fit on several resonance tests of one axis, combined as
+/// the version followed combines them (`shaping::firmware::tune_records`);
+/// `shown` names each test's file.
+pub fn fit_tests(
+    fitted: &[Spectrum],
+    o: &FitOptions,
+    shown: &[String],
+) -> Result<Tuned, TuneError> {
+    let all = shown.join(", ");
+    for (s, name) in fitted.iter().zip(shown) {
+        if resonances(s).is_empty() {
+            return Err(TuneError::NoResonance(name.clone()));
+        }
     }
-    tune(fitted, o).ok_or_else(|| TuneError::NoVibration(shown.into()))
+    tune_records(fitted, o).ok_or(TuneError::NoVibration(all))
 }
 
 /// The JSON `beamlab tune --json` prints (docs/formats.md): the method,
@@ -132,7 +144,7 @@ pub fn tune_json(t: &Tuned) -> serde_json::Value {
     let picked = &t.shapers[t.recommended];
     serde_json::json!({
         "method": "firmware",
-        "follows": FOLLOWS,
+        "follows": t.firmware.follows(),
         "recommended": { "name": picked.name, "freq_hz": picked.freq_hz },
         "shapers": t.shapers,
     })

@@ -8,9 +8,10 @@
 use super::BadSetting;
 use crate::shaping::design::{SI_RANGE, ShaperOptions};
 use crate::shaping::export::{Shaper, Target, export};
-use crate::shaping::si::{Band, design_si_bands, worst_v};
+use crate::shaping::si::{Band, design_si_within, worst_v};
 use crate::shaping::{
-    EI_VTOL, Impulse, SNA_NEGATIVE, ShaperError, ShaperKind, ZVDN_ORDER, custom, round_to_period,
+    EI_VTOL, Impulse, SNA_NEGATIVE, ShaperError, ShaperKind, ZVDN_ORDER, custom, duration_s,
+    round_to_period,
 };
 
 /// What a caller asks a shaper to be.
@@ -39,6 +40,9 @@ pub struct Request {
     pub amplitudes: Vec<f64>,
     /// The controller period the impulse times are rounded to (s).
     pub rounding_s: Option<f64>,
+    /// The most impulses an SI design may have (a firmware's limit);
+    /// None for no limit.
+    pub max_impulses: Option<usize>,
 }
 
 impl Request {
@@ -57,6 +61,7 @@ impl Request {
             times_s: Vec::new(),
             amplitudes: Vec::new(),
             rounding_s: None,
+            max_impulses: None,
         }
     }
 }
@@ -167,8 +172,9 @@ pub fn design(r: &Request) -> Result<Designed, DesignError> {
             return Err(BadSetting::said("freq2", " goes with the si shaper only").into());
         }
     }
-    let mut impulses = if bands.len() > 1 {
-        design_si_bands(&bands, r.tolerance)?
+    let si = matches!(kind, ShaperKind::Si { .. });
+    let mut impulses = if bands.len() > 1 || (si && r.max_impulses.is_some()) {
+        design_si_within(&bands, r.tolerance, r.max_impulses.unwrap_or(usize::MAX))?
     } else {
         kind.design(freq, damping)?
     };
@@ -209,10 +215,17 @@ pub fn design_for_mode(
     freq_hz: f64,
     damping_ratio: f64,
 ) -> Result<Designed, DesignError> {
+    design(&mode_request(kind, freq_hz, damping_ratio)?)
+}
+
+/// The request `design_for_mode` designs: every option at its default,
+/// the damping the kind is designed at for the mode's (for
+/// `design_within` a firmware's limits).
+pub fn mode_request(kind: &str, freq_hz: f64, damping_ratio: f64) -> Result<Request, DesignError> {
     let mut r = Request::new(kind, freq_hz, damping_ratio);
     let k = kind_of(&r, &options(&r)?)?;
     r.damping = k.design_zeta(damping_ratio);
-    design(&r)
+    Ok(r)
 }
 
 impl Designed {
@@ -241,6 +254,65 @@ impl Designed {
         }
         out
     }
+}
+
+/// A shaper designed within what a firmware runs, and what the limit
+/// cost against the design without it, in words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WithinFirmware {
+    /// The design the firmware can run.
+    pub designed: Designed,
+    /// What the firmware's limit cost, where it bound: the impulses, the
+    /// worst residual over the band in points, and the delay in ms.
+    pub limit: Option<String>,
+}
+
+/// The shaper `r` asks for, designed within what the firmware `target`
+/// runs (`Target::NAMES`): an SI with more impulses than RepRapFirmware's
+/// custom shaper takes is designed again with at most that many, and the
+/// cost against the unlimited design said. Other kinds are designed as
+/// asked (a named family, or refused with the nearest one, on export).
+pub fn design_within(r: &Request, target: &str) -> Result<WithinFirmware, DesignError> {
+    use crate::shaping::export::RRF_MAX_IMPULSES;
+    let free = design(r)?;
+    let bound = Target::parse(target) == Some(Target::Rrf)
+        && matches!(free.kind, ShaperKind::Si { .. })
+        && free.impulses.len() > RRF_MAX_IMPULSES;
+    if !bound {
+        return Ok(WithinFirmware {
+            designed: free,
+            limit: None,
+        });
+    }
+    let limited = design(&Request {
+        max_impulses: Some(RRF_MAX_IMPULSES),
+        ..r.clone()
+    })?;
+    let worst = |d: &Designed| 100.0 * d.si_bands.iter().map(|b| b.2).fold(0.0, f64::max);
+    let (lo, hi) = (
+        free.si_bands.first().map_or(0.0, |b| b.0),
+        free.si_bands.last().map_or(0.0, |b| b.1),
+    );
+    let dt_ms = 1e3 * (duration_s(&limited.impulses) - duration_s(&free.impulses));
+    // the cost in points, no "−0.00" where the two are equal to the digit
+    let points = match worst(&limited) - worst(&free) {
+        d if d.abs() < 0.005 => 0.0,
+        d => d,
+    };
+    let limit = format!(
+        "RepRapFirmware runs at most {RRF_MAX_IMPULSES} impulses: this SI has {} where beamlab's own has {}; worst residual over {lo:.2}–{hi:.2} Hz {:.2} % against {:.2} % ({:+.2} points), {:.1} ms {}",
+        limited.impulses.len(),
+        free.impulses.len(),
+        worst(&limited),
+        worst(&free),
+        points,
+        dt_ms.abs(),
+        if dt_ms < 0.0 { "shorter" } else { "longer" }
+    );
+    Ok(WithinFirmware {
+        designed: limited,
+        limit: Some(limit),
+    })
 }
 
 /// The printer axes an export is for: `x`, `y` or `xy`.

@@ -47,7 +47,8 @@ fn same(a: &[Impulse], b: &[Impulse]) -> bool {
 fn rrf_read(text: &str) -> (String, f64, f64, Option<Vec<Impulse>>) {
     let line = text.lines().find(|l| l.starts_with("M593")).unwrap();
     let w = gcode_words(line);
-    let num = |k: char| w[&k].parse::<f64>().unwrap();
+    // a custom shaper may leave F and S out (its T gives the timing)
+    let num = |k: char| w.get(&k).map_or(f64::NAN, |v| v.parse::<f64>().unwrap());
     let name = w[&'P'].clone();
     if name != "custom" {
         return (name, num('F'), num('S'), None);
@@ -144,7 +145,7 @@ type Case = (
 fn every_export_reads_back_as_the_shaper() {
     let (f, z) = (41.3, 0.07);
     // beamlab's kind (and ZVDⁿ order) → each firmware's family name, if it has one
-    let cases: [Case; 9] = [
+    let cases: [Case; 11] = [
         ("zv", 2, Some("zv"), None, Some("C1")),
         ("zvd", 2, Some("zvd"), Some("zvd"), Some("C2")),
         ("zvdd", 2, None, Some("zvdd"), Some("C3")),
@@ -153,7 +154,10 @@ fn every_export_reads_back_as_the_shaper() {
         ("ei", 2, Some("ei"), None, Some("C5")),
         ("ei2", 2, Some("2hump_ei"), None, Some("C6")),
         ("ei3", 2, Some("3hump_ei"), None, Some("C7")),
-        ("ei2-fit", 2, None, Some("ei2"), None),
+        // Klipper's master runs the curve fits under the EI names
+        ("ei-fit", 2, Some("ei"), None, None),
+        ("ei2-fit", 2, Some("2hump_ei"), Some("ei2"), None),
+        ("ei3-fit", 2, Some("3hump_ei"), Some("ei3"), None),
     ];
     for (kind, order, klipper, rrf, marlin) in cases {
         let imp = designed(kind, order, f, z);
@@ -255,4 +259,173 @@ fn a_shaper_no_family_names_is_a_custom_list_or_a_refusal_with_the_nearest() {
     };
     let e = export(Target::Rrf, &s, "x").unwrap_err().to_string();
     assert!(e.contains("12 impulses") && e.contains("2 to 5"), "{e}");
+}
+
+/// A shaper's residual vibration at `f` (Hz) for damping `z`, written
+/// here from its definition: the impulses' vectors, each decayed from its
+/// time to the last, summed, over their amplitudes' sum.
+fn residual(imp: &[Impulse], f: f64, z: f64) -> f64 {
+    let w = std::f64::consts::TAU * f;
+    let wd = w * (1.0 - z * z).sqrt();
+    let end = imp.last().unwrap().t_s;
+    let (mut c, mut s) = (0.0, 0.0);
+    for i in imp {
+        let a = i.amplitude * (-z * w * (end - i.t_s)).exp();
+        c += a * (wd * i.t_s).cos();
+        s += a * (wd * i.t_s).sin();
+    }
+    (c * c + s * s).sqrt() / imp.iter().map(|i| i.amplitude).sum::<f64>()
+}
+
+#[test]
+fn an_si_for_reprapfirmware_is_designed_within_its_five_impulses_and_says_the_cost() {
+    use beamlab_core::workflow::shaper::{Request, design, design_within};
+    // a wide band: beamlab's own SI takes seven impulses
+    let r = Request {
+        si_range: vec![0.6, 1.6],
+        ..Request::new("si", 10.0, 0.02)
+    };
+    let free = design(&r).unwrap();
+    assert!(free.impulses.len() > 5, "{}", free.impulses.len());
+    let within = design_within(&r, "rrf").unwrap();
+    let limit = within.limit.expect("the limit binds");
+    assert!(
+        limit.contains(&format!(
+            "has {} where beamlab's own has {}",
+            within.designed.impulses.len(),
+            free.impulses.len()
+        )) && limit.contains("points")
+            && limit.contains(" ms "),
+        "{limit}"
+    );
+    let d = &within.designed;
+    let text = export(
+        Target::Rrf,
+        &Shaper {
+            kind: &d.name,
+            freq_hz: d.freq_hz,
+            damping_ratio: d.damping,
+            impulses: &d.impulses,
+        },
+        "x",
+    )
+    .unwrap();
+    // read back by the firmware's syntax: at most five impulses, the very
+    // shaper, and over the band its residual (by the definition above)
+    // stays within the 5 % tolerance
+    let (name, _, _, back) = rrf_read(&text);
+    let back = back.unwrap();
+    assert_eq!(name, "custom");
+    assert!(back.len() <= 5 && same(&back, &d.impulses));
+    for k in 0..=200 {
+        let f = 6.0 + 10.0 * k as f64 / 200.0;
+        assert!(residual(&back, f, 0.02) <= 0.05 + 1e-3, "{f} Hz");
+    }
+    // a firmware with no custom shaper, or an SI that fits, is left alone
+    assert!(design_within(&r, "klipper").unwrap().limit.is_none());
+    let narrow = Request::new("si", 10.0, 0.02);
+    assert!(design_within(&narrow, "rrf").unwrap().limit.is_none());
+}
+
+#[test]
+fn klipper_master_and_the_release_differ_in_ei_and_the_export_says_which() {
+    use beamlab_core::shaping::firmware_defs::Klipper;
+    // master's ei is its own shaper: exported under its name, no remark
+    let master = Klipper::Master.design("ei", 45.0, 0.1).unwrap();
+    let release = Klipper::V0_13.design("ei", 45.0, 0.1).unwrap();
+    assert!(!same(&master, &release));
+    let text = |imp: &[Impulse], z: f64| {
+        export(
+            Target::Klipper,
+            &Shaper {
+                kind: "ei",
+                freq_hz: 45.0,
+                damping_ratio: z,
+                impulses: imp,
+            },
+            "x",
+        )
+        .unwrap()
+    };
+    let m = text(&master, 0.1);
+    assert_eq!(klipper_read(&m)[0].1, "ei");
+    assert!(!m.contains("v0.13.0"), "{m}");
+    // beamlab's ei is v0.13.0's, which master no longer runs: said
+    let r = text(&release, 0.1);
+    assert_eq!(klipper_read(&r)[0].1, "ei");
+    assert!(r.contains("Klipper v0.13.0's ei"), "{r}");
+    // master caps the damping ratio (ei's at 0.4, as beamlab's own EI
+    // design does; zv's at 0.99, where beamlab designs up to 1)
+    assert!(Klipper::Master.design("ei", 45.0, 0.45).is_none());
+    let high = Klipper::Master.design("zv", 45.0, 0.995).unwrap();
+    let said = export(
+        Target::Klipper,
+        &Shaper {
+            kind: "zv",
+            freq_hz: 45.0,
+            damping_ratio: 0.995,
+            impulses: &high,
+        },
+        "x",
+    )
+    .unwrap();
+    assert!(
+        said.contains("refuses damping_ratio above 0.99 for zv"),
+        "{said}"
+    );
+    // each family's master impulses: positive, summing to 1, and the
+    // residual at the design point within the firmware's 5 % tolerance
+    for family in ["zv", "mzv", "zvd", "ei", "2hump_ei", "3hump_ei"] {
+        let imp = Klipper::Master.design(family, 50.0, 0.1).unwrap();
+        let sum: f64 = imp.iter().map(|i| i.amplitude).sum();
+        assert!((sum - 1.0).abs() < 1e-12 && imp.iter().all(|i| i.amplitude > 0.0));
+        assert!(
+            residual(&imp, 50.0, 0.1) <= 0.05 + 1e-3,
+            "{family}: {}",
+            residual(&imp, 50.0, 0.1)
+        );
+    }
+}
+
+#[test]
+fn outside_reprapfirmwares_frequency_and_damping_ranges_a_shaper_goes_as_its_impulses() {
+    let at = |f: f64, z: f64| {
+        let imp = designed("zvd", 2, f, z);
+        export(
+            Target::Rrf,
+            &Shaper {
+                kind: "zvd",
+                freq_hz: f,
+                damping_ratio: z,
+                impulses: &imp,
+            },
+            "x",
+        )
+    };
+    // its 16-bit half period of step clocks: 750 kHz / 131070 on a Duet 3;
+    // below, the family cannot be named, and the impulses go as the
+    // custom shaper, its timing all in T, with no F or S
+    let text = at(4.0, 0.05).unwrap();
+    assert!(
+        text.contains("takes F from 5.72 Hz (a Duet 3; 7.15 Hz on a Duet 2) to 1000 Hz"),
+        "{text}"
+    );
+    let (name, f, z, back) = rrf_read(&text);
+    assert!(name == "custom" && f.is_nan() && z.is_nan(), "{text}");
+    assert!(same(&back.unwrap(), &designed("zvd", 2, 4.0, 0.05)));
+    assert!(rrf_read(&at(1200.0, 0.05).unwrap()).1.is_nan());
+    // between the two boards' limits: said, and still M593
+    let text = at(6.5, 0.05).unwrap();
+    assert!(
+        text.starts_with("; below 7.15 Hz: a Duet 3 takes it"),
+        "{text}"
+    );
+    assert_eq!(rrf_read(&text).0, "zvd");
+    assert!(!at(40.0, 0.05).unwrap().contains("Duet"));
+    // S up to 0.99; above it, the custom shaper again
+    let text = at(40.0, 0.995).unwrap();
+    assert!(
+        text.contains("S up to 0.99") && rrf_read(&text).0 == "custom",
+        "{text}"
+    );
 }

@@ -21,6 +21,7 @@ mod motion;
 mod physics_linear;
 mod physics_nonlinear;
 mod range_shapers;
+mod rrf_files;
 mod scene_keys;
 mod shaping;
 mod sim_thread;

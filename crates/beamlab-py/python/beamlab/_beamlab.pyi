@@ -244,6 +244,7 @@ def tune(
     max_smoothing: Optional[float] = None,
     scv_mm_s: float = 5.0,
     damping_ratio: Optional[float] = None,
+    max_vibrations: Optional[float] = None,
 ) -> Tuned:
     """Fits shapers to a resonance test as the printer firmware's script does."""
 
