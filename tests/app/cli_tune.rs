@@ -6,6 +6,7 @@
 //! `firmware_tune` tests.)
 
 use crate::common::beamlab;
+use beamlab_testkit::rrf::klipper_csv_as_m956 as as_m956;
 
 fn temp(name: &str) -> std::path::PathBuf {
     crate::common::temp_file("tune", name)
@@ -269,32 +270,6 @@ fn identify_calls_a_raw_resonance_test_one_and_gives_its_modes() {
     let o = beamlab(&["identify", file, "--plot", temp("x.png").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("beamlab tune"));
-}
-
-/// The same sweep as RepRapFirmware's M956 writes it: a sample number,
-/// each axis in g, the trailer with the rate; or, cut off, the firmware's
-/// words where the rows stop.
-fn as_m956(klipper_csv: &str, rate_hz: f64, cut_with: Option<&str>) -> String {
-    let rows: Vec<&str> = klipper_csv.lines().skip(1).collect();
-    let keep = if cut_with.is_some() {
-        rows.len() * 3 / 4
-    } else {
-        rows.len()
-    };
-    let mut out = String::from("Sample,X,Y,Z\n");
-    for (k, line) in rows[..keep].iter().enumerate() {
-        let g: Vec<String> = line
-            .split(',')
-            .skip(1)
-            .map(|v| format!("{:.4}", v.parse::<f64>().unwrap() / 9806.65))
-            .collect();
-        out += &format!("{k},{}\n", g.join(","));
-    }
-    match cut_with {
-        Some(words) => out += &format!("{words}\n"),
-        None => out += &format!("Rate {rate_hz}, overflows 0\n"),
-    }
-    out
 }
 
 #[test]

@@ -195,7 +195,7 @@ impl AxesSpectra {
         let plan = FftPlanner::<f64>::new().plan_fft_forward(n);
         let mut sum: Option<Spectrum> = None;
         for x in series {
-            let whole = whole_record_planned(x, *rate, SMOOTH_HZ, plan.as_ref());
+            let whole = whole_record(x, *rate, SMOOTH_HZ, plan.as_ref());
             match &mut sum {
                 Some(t) => t.psd.iter_mut().zip(&whole.psd).for_each(|(a, b)| *a += b),
                 None => sum = Some(whole),
@@ -346,20 +346,10 @@ pub const SMOOTH_HZ: f64 = 0.5;
 
 /// The one-sided periodogram of all of `x` (mean removed, no window: a
 /// sweep's frequency follows its time, and a window would weigh some
-/// frequencies less), each bin the mean over ± `smooth_hz`.
-pub fn whole_record(x: &[f64], rate_hz: f64, smooth_hz: f64) -> Spectrum {
-    let plan = FftPlanner::<f64>::new().plan_fft_forward(x.len().max(2));
-    whole_record_planned(x, rate_hz, smooth_hz, plan.as_ref())
-}
-
-/// `whole_record` with the FFT of its length planned already: a long
-/// record's plan costs as much as the transform, and three axes share it.
-fn whole_record_planned(
-    x: &[f64],
-    rate_hz: f64,
-    smooth_hz: f64,
-    fft: &dyn rustfft::Fft<f64>,
-) -> Spectrum {
+/// frequencies less), each bin the mean over ± `smooth_hz`; `fft` planned
+/// for its length (a long record's plan costs as much as the transform,
+/// and the axes share it).
+fn whole_record(x: &[f64], rate_hz: f64, smooth_hz: f64, fft: &dyn rustfft::Fft<f64>) -> Spectrum {
     let n = x.len().max(2);
     let mean = x.iter().sum::<f64>() / n as f64;
     let mut buf: Vec<Complex64> = x.iter().map(|v| Complex64::new(v - mean, 0.0)).collect();

@@ -167,10 +167,8 @@ fn split(text: &[u8]) -> Vec<&[u8]> {
     let mut out = Vec::new();
     let mut start = 0;
     while start < text.len() {
-        let mut end = (start + CHUNK_BYTES).min(text.len());
-        while end < text.len() && text[end - 1] != b'\n' {
-            end += 1;
-        }
+        let at = (start + CHUNK_BYTES).min(text.len());
+        let end = memchr::memchr(b'\n', &text[at - 1..]).map_or(text.len(), |k| at + k);
         out.push(&text[start..end]);
         start = end;
     }

@@ -287,31 +287,6 @@ fn empty_columns(headers: &[String]) -> Vec<Column> {
         .collect()
 }
 
-/// A reader that notes the offset of every newline that passes through it.
-struct NewlineCounter<R> {
-    inner: R,
-    offset: u64,
-    newlines: std::rc::Rc<std::cell::RefCell<Vec<u64>>>,
-}
-
-impl<R: std::io::Read> std::io::Read for NewlineCounter<R> {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let n = self.inner.read(buf)?;
-        let mut nl = self.newlines.borrow_mut();
-        nl.extend(memchr_all(&buf[..n]).map(|k| self.offset + k as u64));
-        self.offset += n as u64;
-        Ok(n)
-    }
-}
-
-/// The offsets of the newlines in `b`.
-fn memchr_all(b: &[u8]) -> impl Iterator<Item = usize> + '_ {
-    b.iter()
-        .enumerate()
-        .filter(|(_, c)| **c == b'\n')
-        .map(|(k, _)| k)
-}
-
 /// Reads a table from `r` (`path` for messages).
 pub fn read_table<R: BufRead>(mut r: R, path: &str) -> Result<Table, IdentError> {
     let p = read_prelude(&mut r, path)?;
@@ -388,23 +363,17 @@ fn read_quoted(
         Ok::<(), IdentError>(())
     };
     // the csv reader's own line count skips blank and comment lines: each
-    // row's line comes from the newlines counted on the way in
-    let newlines = std::rc::Rc::new(std::cell::RefCell::new(Vec::new()));
-    let counted = NewlineCounter {
-        inner: std::io::Cursor::new(text),
-        offset: 0,
-        newlines: newlines.clone(),
-    };
+    // row's line comes from the text's own newlines
+    let newlines: Vec<u64> = memchr::memchr_iter(b'\n', text).map(|k| k as u64).collect();
     let mut reader = csv::ReaderBuilder::new()
         .delimiter(sep as u8)
         .has_headers(false)
         .flexible(true)
         .comment(Some(b'#'))
-        .from_reader(counted);
+        .from_reader(text);
     let mut seen = 0usize;
     let mut line_at = |byte: u64| {
-        let nl = newlines.borrow();
-        while seen < nl.len() && nl[seen] < byte {
+        while seen < newlines.len() && newlines[seen] < byte {
             seen += 1;
         }
         first_line + seen

@@ -33,8 +33,9 @@ use super::firmware_defs::Klipper;
 use super::impulse::Impulse;
 use crate::ident::psd::Spectrum;
 
+use super::design::{ShaperKind, ShaperOptions};
 pub use super::firmware_defs::{FAMILIES, kind_of_family};
-use super::firmware_measures::remaining;
+use super::firmware_measures::Weighed;
 pub use super::firmware_measures::{
     MAX_FREQ_HZ, TARGET_SMOOTHING, VIBRATION_REDUCTION, max_accel, response, vibrations,
 };
@@ -252,12 +253,6 @@ fn candidates(min_hz: f64) -> Vec<f64> {
     (0..n).map(|k| start + k as f64 * FREQ_STEP_HZ).collect()
 }
 
-/// A record's spectrum as the fit reads it: its bins up to 200 Hz.
-struct Set<'a> {
-    freqs: &'a [f64],
-    psd: &'a [f64],
-}
-
 /// Every candidate of one family, highest frequency first, and the one
 /// the family picks.
 struct FamilyFit {
@@ -267,12 +262,13 @@ struct FamilyFit {
 
 /// One family's fit on the normalised spectra `sets` (the response for
 /// the graph on the first set's bins).
-fn fit_family(name: &str, min_hz: f64, sets: &[Set], o: &FitOptions) -> Option<FamilyFit> {
+fn fit_family(name: &str, min_hz: f64, sets: &[Weighed], o: &FitOptions) -> Option<FamilyFit> {
     let master = o.firmware == Klipper::Master;
+    let kind = ShaperKind::parse(o.firmware.kind(name)?, &ShaperOptions::default())?;
     let mut best: Option<usize> = None;
     let mut results: Vec<Fitted> = Vec::new();
     for f in candidates(min_hz).into_iter().rev() {
-        let imp = o.firmware.design(name, f, o.damping_ratio)?;
+        let imp = kind.design(f, o.damping_ratio).ok()?;
         let smooth = smoothing(&imp, SMOOTHING_ACCEL_MM_S2, o.scv_mm_s);
         if let (Some(limit), Some(b)) = (o.max_smoothing, best)
             && smooth > limit
@@ -287,7 +283,7 @@ fn fit_family(name: &str, min_hz: f64, sets: &[Set], o: &FitOptions) -> Option<F
         let mut worst = vec![0.0f64; sets[0].freqs.len()];
         for (k, set) in sets.iter().enumerate() {
             for &dr in &o.test_damping_ratios {
-                let (v, vals) = remaining(&imp, dr, set.freqs, set.psd);
+                let (v, vals) = set.remaining(&imp, dr);
                 if k == 0 {
                     for (w, x) in worst.iter_mut().zip(vals) {
                         *w = w.max(x);
@@ -364,22 +360,7 @@ pub fn tune_records(spectra: &[Spectrum], o: &FitOptions) -> Option<Tuned> {
     } else {
         spectra
     };
-    let sets: Vec<Set> = used
-        .iter()
-        .map(|s| {
-            let keep = s.freq_hz.iter().filter(|f| **f <= MAX_FREQ_HZ).count();
-            Set {
-                freqs: &s.freq_hz[..keep],
-                psd: &s.psd[..keep],
-            }
-        })
-        .collect();
-    for set in &sets {
-        let max = set.psd.iter().copied().fold(0.0f64, f64::max);
-        if !(max > 0.0 && max.is_finite()) {
-            return None;
-        }
-    }
+    let sets: Vec<Weighed> = used.iter().map(Weighed::new).collect::<Option<_>>()?;
     let (shapers, recommended) = match o.firmware {
         Klipper::V0_13 => recommend_release(&sets, o),
         Klipper::Master => recommend_master(&sets, o),
@@ -408,7 +389,7 @@ fn families_in_order(o: &FitOptions) -> Vec<(&'static str, f64)> {
 /// Every family asked for fitted, in the version's order (each on its
 /// own thread: the families are independent, the recommendation after
 /// them is not).
-fn fit_families(sets: &[Set], o: &FitOptions) -> Vec<FamilyFit> {
+fn fit_families(sets: &[Weighed], o: &FitOptions) -> Vec<FamilyFit> {
     use rayon::prelude::*;
     families_in_order(o)
         .par_iter()
@@ -417,7 +398,7 @@ fn fit_families(sets: &[Set], o: &FitOptions) -> Vec<FamilyFit> {
 }
 
 /// v0.13.0's recommendation: each family's pick against the best so far.
-fn recommend_release(sets: &[Set], o: &FitOptions) -> (Vec<Fitted>, Option<usize>) {
+fn recommend_release(sets: &[Weighed], o: &FitOptions) -> (Vec<Fitted>, Option<usize>) {
     let mut shapers: Vec<Fitted> = Vec::new();
     let mut recommended: Option<usize> = None;
     for mut fit in fit_families(sets, o) {
@@ -435,7 +416,7 @@ fn recommend_release(sets: &[Set], o: &FitOptions) -> (Vec<Fitted>, Option<usize
 /// recommendation so far becomes both the family's pick and the
 /// recommendation (lowest frequency first); a zv recommendation gives way
 /// to the first other family leaving 10 % less vibration.
-fn recommend_master(sets: &[Set], o: &FitOptions) -> (Vec<Fitted>, Option<usize>) {
+fn recommend_master(sets: &[Weighed], o: &FitOptions) -> (Vec<Fitted>, Option<usize>) {
     let mut shapers: Vec<Fitted> = Vec::new();
     let mut best: Option<Fitted> = None;
     let mut recommended: Option<usize> = None;

@@ -88,29 +88,65 @@ pub fn response(imp: &[Impulse], dr: f64, freqs: &[f64]) -> Vec<f64> {
     out
 }
 
-/// The share of the spectrum's vibration above psd_max / 20 that the
-/// shaper leaves, with its response.
-pub(super) fn remaining(imp: &[Impulse], dr: f64, freqs: &[f64], psd: &[f64]) -> (f64, Vec<f64>) {
-    let vals = response(imp, dr, freqs);
-    let max = psd.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let threshold = max / VIBRATION_REDUCTION;
-    let left: f64 = vals
-        .iter()
-        .zip(psd)
-        .map(|(v, p)| (v * p - threshold).max(0.0))
-        .sum();
-    let all: f64 = psd.iter().map(|p| (p - threshold).max(0.0)).sum();
-    (left / all, vals)
+/// A normalised spectrum as the remaining vibration weighs it: its bins up
+/// to 200 Hz, a twentieth of its peak (what lies under it is ignored), and
+/// all its density above that. Worked out once a record, not once a
+/// candidate and damping ratio.
+pub(super) struct Weighed<'a> {
+    /// Bins (Hz), up to `MAX_FREQ_HZ`.
+    pub freqs: &'a [f64],
+    /// Density at each.
+    pub psd: &'a [f64],
+    /// psd_max / 20.
+    threshold: f64,
+    /// Σ max(psd − threshold, 0).
+    above: f64,
+}
+
+impl<'a> Weighed<'a> {
+    /// `s`'s bins up to `MAX_FREQ_HZ`, weighed; None where it holds no
+    /// vibration (a peak that is not finite and above 0).
+    pub fn new(s: &'a Spectrum) -> Option<Self> {
+        let keep = s.freq_hz.iter().filter(|f| **f <= MAX_FREQ_HZ).count();
+        let (freqs, psd) = (&s.freq_hz[..keep], &s.psd[..keep]);
+        let max = psd.iter().copied().fold(0.0f64, f64::max);
+        if !(max > 0.0 && max.is_finite()) {
+            return None;
+        }
+        let threshold = max / VIBRATION_REDUCTION;
+        let above = psd.iter().map(|p| (p - threshold).max(0.0)).sum();
+        Some(Self {
+            freqs,
+            psd,
+            threshold,
+            above,
+        })
+    }
+
+    /// The share of the spectrum's vibration above its threshold that the
+    /// shaper leaves for a system of damping `dr`, with its response.
+    pub fn remaining(&self, imp: &[Impulse], dr: f64) -> (f64, Vec<f64>) {
+        let vals = response(imp, dr, self.freqs);
+        let left: f64 = vals
+            .iter()
+            .zip(self.psd)
+            .map(|(v, p)| (v * p - self.threshold).max(0.0))
+            .sum();
+        (left / self.above, vals)
+    }
 }
 
 /// The firmware's remaining vibration of `imp` on the normalised spectrum
 /// `s` (bins up to 200 Hz), the worst over `test_damping_ratios`: the
-/// measure `tune` fits by, for any shaper (beamlab's own too).
+/// measure `tune` fits by, for any shaper (beamlab's own too); 0 on a
+/// spectrum with no vibration.
 pub fn vibrations(imp: &[Impulse], s: &Spectrum, test_damping_ratios: &[f64]) -> f64 {
-    let keep = s.freq_hz.iter().filter(|f| **f <= MAX_FREQ_HZ).count();
+    let Some(w) = Weighed::new(s) else {
+        return 0.0;
+    };
     test_damping_ratios
         .iter()
-        .map(|&dr| remaining(imp, dr, &s.freq_hz[..keep], &s.psd[..keep]).0)
+        .map(|&dr| w.remaining(imp, dr).0)
         .fold(0.0, f64::max)
 }
 

@@ -512,26 +512,10 @@ fn the_formulas_give_the_numbers_of_the_firmware_documentation() {
     }
 }
 
-/// The same resonance test as RepRapFirmware's M956 writes it: a sample
-/// number, each axis in g to four decimals, and the trailer with the rate.
-fn as_m956(klipper_csv: &str, rate_hz: f64) -> String {
-    let mut out = String::from("Sample,X,Y,Z\n");
-    for (k, line) in klipper_csv.lines().skip(1).enumerate() {
-        let g: Vec<String> = line
-            .split(',')
-            .skip(1)
-            .map(|v| format!("{:.4}", v.parse::<f64>().unwrap() / 9806.65))
-            .collect();
-        writeln!(out, "{k},{}", g.join(",")).unwrap();
-    }
-    writeln!(out, "Rate {rate_hz}, overflows 0").unwrap();
-    out
-}
-
 #[test]
 fn a_reprapfirmware_capture_of_the_same_test_gives_the_same_fit() {
     let (name, text, ..) = cases().swap_remove(1);
-    let m956 = as_m956(&text, 3200.0);
+    let m956 = beamlab_testkit::rrf::klipper_csv_as_m956(&text, 3200.0, None);
     let theirs = tune(&fitted("m956", &m956), &FitOptions::default()).unwrap();
     let ours = tune(&fitted(name, &text), &FitOptions::default()).unwrap();
     for (a, b) in theirs.shapers.iter().zip(&ours.shapers) {
