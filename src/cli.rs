@@ -514,7 +514,7 @@ pub(crate) struct RenderArgs {
     #[arg(long, requires = "ui")]
     pub(crate) present: bool,
     /// With --ui: side-panel sections to open (beam, hub, motion, shaper,
-    /// compare, identify, lessons; "-name" shuts one), "canvas" for the
+    /// compare, identify, video, resonance, lessons; "-name" shuts one), "canvas" for the
     /// path canvas and "explore" for the Explore panel (its maps computed
     /// before the frame), comma-separated.
     #[arg(long, requires = "ui", value_delimiter = ',', value_name = "SECTIONS")]

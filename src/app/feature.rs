@@ -4,9 +4,10 @@
 //! its panel, and what it asks of the sandbox in return (`Request`), which
 //! the sandbox fulfils in one place. A feature sees the scene through a
 //! `Host` and never reaches into the sandbox's fields, so adding one is its
-//! own module, a field of `Sandbox`, its line in `apply_actions` and its
-//! entry in `sandbox/features.rs`'s list; CODE_STYLE.md says how.
+//! own module, its field and entry in `app::features`, and its line in
+//! `apply_actions`; CODE_STYLE.md says how.
 
+pub(crate) use super::measured::Opened;
 use crate::scene::Scene;
 use crate::scene::edit::{Edit, SceneDoc};
 pub(crate) use crate::ui::Place;
@@ -122,6 +123,13 @@ pub(crate) trait Feature: std::any::Any {
     /// step, nor one this feature asked for): what it showed of the last
     /// one goes.
     fn scene_opened(&mut self) {}
+
+    /// A measurement was opened (`Action::OpenMeasured`): the feature
+    /// shows what of it is its own, and forgets what it showed of the last
+    /// one; it asks for its section to open.
+    fn measured_opened(&mut self, _opened: &Opened) -> Vec<Request> {
+        Vec::new()
+    }
 }
 
 /// A feature's own actions: one enum, carried by one `ui::action::Action`

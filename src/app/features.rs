@@ -11,8 +11,12 @@ use crate::ui::action::Action;
 pub struct Features {
     /// The lessons: the menu, the open lesson and its card.
     pub lessons: crate::app::lessons::Lessons,
-    /// Identify: its panel, and a clip being tracked.
+    /// Identify: its panel (an experiment, a record opened).
     pub identify: crate::app::identify_feature::Identify,
+    /// The video: a clip opened, tracked and identified.
+    pub video: crate::app::video_feature::Video,
+    /// The resonance test: a record's spectra and the firmware's fit.
+    pub resonance: crate::app::resonance_feature::Resonance,
     /// Explore: its window and its maps' computation.
     pub explore: crate::app::explore::Explore,
     /// The firmware export: its window, and the shaper the run uses.
@@ -25,10 +29,12 @@ pub struct Features {
 impl Features {
     /// Every feature, in the order of the frame's work and of the panels
     /// in each place.
-    pub(crate) fn all(&mut self) -> [&mut dyn Feature; 5] {
+    pub(crate) fn all(&mut self) -> [&mut dyn Feature; 7] {
         [
             &mut self.lessons,
             &mut self.identify,
+            &mut self.video,
+            &mut self.resonance,
             &mut self.explore,
             &mut self.export,
             &mut self.challenge,

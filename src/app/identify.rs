@@ -1,7 +1,8 @@
 //! The identification panel's work: a virtual experiment on the scene's
 //! beam, or a measured record opened from a file, identified by the same
 //! `ident` code as `beamlab identify`, and what was found made ready to
-//! draw (`IdentOutcome`).
+//! draw (`IdentOutcome`); an accelerometer record's spectra beside it,
+//! for the resonance test's panel (`app::resonance`).
 
 use std::path::Path;
 
@@ -13,6 +14,9 @@ use crate::ui::{IdentExperiment, IdentOutcome, IdentState};
 use crate::workflow::identify::{Measured, Settings, identify_measured, open_file};
 use crate::workflow::input::{InputKind, kind_of};
 use crate::workflow::resonance::swept_band;
+
+use super::resonance::resonance_view;
+use crate::ui::resonance_view::ResonanceView;
 
 /// An outcome that is only an error.
 fn failed(source: String, e: String) -> IdentOutcome {
@@ -79,20 +83,34 @@ pub fn run_ident(scene: &Scene, state: &IdentState) -> IdentOutcome {
     }
 }
 
+/// A record opened from a file, ready for the features that show it.
+#[derive(Debug, Clone, Default)]
+pub struct RecordOpened {
+    /// Its identification, for the Identify panel (a resonance test's:
+    /// what was read, and that it is one, with no free-decay fit).
+    pub outcome: IdentOutcome,
+    /// The archive's runs (one name a run; empty for a text file).
+    pub runs: Vec<String>,
+    /// Its spectra and the printer firmware's fit, for the resonance
+    /// test's panel: an accelerometer record's.
+    pub resonance: Option<ResonanceView>,
+}
+
 /// The record in the file at `path` (the archive's `run`, else its
 /// first), identified with every inference `beamlab identify` makes with
-/// no flag; and the archive's runs (one name a run; empty for a text file).
-pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>) {
+/// no flag; a resonance test (a firmware's spectrum, a sweep) said to be
+/// one, with no fit.
+pub fn run_record(path: &Path, run: Option<&str>) -> RecordOpened {
     let name = path.file_name().map_or_else(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
     // a resonance test is shown as one, as `beamlab identify FILE` says it
     if kind_of(path) == InputKind::Spectrum {
-        return (resonance_test(path, name, Vec::new(), None), Vec::new());
+        return resonance_test(path, name, Vec::new(), None);
     }
     // the same opening as `beamlab identify FILE`: a video is tracked off
-    // the UI thread by the video step, so only records come here
+    // the UI thread by the video feature, so only records come here
     let opened = match open_file(
         path,
         &OpenOptions::default(),
@@ -100,7 +118,12 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
         &mut |_, _| {},
     ) {
         Ok(o) => o,
-        Err(e) => return (failed(name, e.said_as(&super::said::Controls)), Vec::new()),
+        Err(e) => {
+            return RecordOpened {
+                outcome: failed(name, e.said_as(&super::said::Controls)),
+                ..Default::default()
+            };
+        }
     };
     let run_of = |m: &Measured| m.report.as_ref().and_then(|r| r.run.clone());
     let runs: Vec<String> = opened.iter().filter_map(run_of).collect();
@@ -115,18 +138,25 @@ pub fn run_record(path: &Path, run: Option<&str>) -> (IdentOutcome, Vec<String>)
         && let Some(band) = swept_band(r)
     {
         let read = r.report.as_ref().map(|r| r.lines()).unwrap_or_default();
-        return (resonance_test(path, source, read, Some(band)), runs);
+        return resonance_test(path, source, read, Some(band));
     }
-    let mut o = identified(r, source);
-    if r.output_kind == OutputKind::Acceleration && runs.is_empty() {
-        // a printer firmware's own record is a resonance test: its view opens
-        let printer = r
-            .report
-            .as_ref()
-            .is_some_and(|rep| rep.format.starts_with("printer"));
-        o.resonance = resonance_view(path, printer);
+    let outcome = identified(r, source);
+    // an accelerometer's record has spectra to show: a printer firmware's
+    // own is a resonance test, and its section opens by itself
+    let resonance = (r.output_kind == OutputKind::Acceleration && runs.is_empty())
+        .then(|| {
+            let printer = r
+                .report
+                .as_ref()
+                .is_some_and(|rep| rep.format.starts_with("printer"));
+            resonance_view(path, printer)
+        })
+        .flatten();
+    RecordOpened {
+        outcome,
+        runs,
+        resonance,
     }
-    (o, runs)
 }
 
 /// A resonance test (a spectrum CSV, or a raw record sweeping `band`
@@ -137,24 +167,30 @@ fn resonance_test(
     source: String,
     read: Vec<String>,
     band: Option<(f64, f64)>,
-) -> IdentOutcome {
+) -> RecordOpened {
     let swept = band.map_or(String::new(), |(lo, hi)| {
         format!(": its shaking sweeps {lo:.0}–{hi:.0} Hz")
     });
     let Some(view) = resonance_view(path, true) else {
-        return failed(
-            source,
-            "a resonance test whose spectra cannot be read".into(),
-        );
+        return RecordOpened {
+            outcome: failed(
+                source,
+                "a resonance test whose spectra cannot be read".into(),
+            ),
+            ..Default::default()
+        };
     };
-    IdentOutcome {
-        source,
-        read,
-        resonance_test: Some(format!(
-            "A resonance test{swept}, not a free decay: its spectra and the printer firmware's fit are below."
-        )),
+    RecordOpened {
+        outcome: IdentOutcome {
+            source,
+            read,
+            resonance_test: Some(format!(
+                "A resonance test{swept}, not a free decay: its spectra and the printer firmware's fit are in the resonance test's section below."
+            )),
+            ..Default::default()
+        },
+        runs: Vec::new(),
         resonance: Some(view),
-        ..Default::default()
     }
 }
 
@@ -183,84 +219,4 @@ pub fn identified(m: &Measured, source: String) -> IdentOutcome {
     let read = m.report.as_ref().map(|r| r.lines()).unwrap_or_default();
     o.read = track.into_iter().chain(read).collect();
     o
-}
-
-/// A text record's spectra and the firmware's fit, for the panel's
-/// resonance view (None where the record has none to show).
-fn resonance_view(path: &Path, printer: bool) -> Option<crate::ui::resonance_view::ResonanceView> {
-    use crate::ident::psd::resonances;
-    use crate::shaping::firmware::{FitOptions, MAX_FREQ_HZ};
-    use crate::workflow::resonance::{ResonanceTest, fit, read_resonance_test};
-    let ResonanceTest {
-        spectra, fitted, ..
-    } = read_resonance_test(path, None).ok()?;
-    let names = [('x', "x"), ('y', "y"), ('z', "z"), ('a', "x + y + z")];
-    let axes = names
-        .iter()
-        .filter_map(|(c, name)| {
-            let s = spectra.axis(*c)?;
-            let pts = s
-                .freq_hz
-                .iter()
-                .zip(&s.psd)
-                .take_while(|(f, _)| **f <= MAX_FREQ_HZ)
-                .map(|(f, p)| [*f, *p])
-                .collect();
-            Some((name.to_string(), pts))
-        })
-        .collect();
-    let sum = spectra.axis('a')?;
-    let mut fits = Vec::new();
-    let mut responses = Vec::new();
-    let mut recommended = None;
-    let mut follows = String::new();
-    let options = FitOptions::default();
-    if let Ok(t) = fit(&fitted, &options, &path.display().to_string()) {
-        follows = t.firmware.follows();
-        let mut order: Vec<usize> = (0..t.shapers.len()).collect();
-        order.sort_by_key(|&k| k != t.recommended);
-        for k in order {
-            let s = &t.shapers[k];
-            let pts = fitted
-                .freq_hz
-                .iter()
-                .zip(&s.response)
-                .map(|(f, v)| [*f, *v])
-                .collect();
-            // the firmware's name, and beamlab's where it differs (the
-            // kind menu says ei2-fit where Klipper's master says 2hump_ei)
-            let kind = t.firmware.kind(&s.name).unwrap_or("");
-            let name = if kind.is_empty() || kind == s.name {
-                s.name.clone()
-            } else {
-                format!("{} (beamlab's {kind})", s.name)
-            };
-            if k == t.recommended && !kind.is_empty() {
-                recommended = Some((kind.to_string(), s.freq_hz, options.damping_ratio));
-            }
-            responses.push((format!("{} {:.1} Hz", s.name, s.freq_hz), pts));
-            fits.push(format!(
-                "{}{name} at {:.1} Hz: vibrations {:.1} %, max_accel {:.0} mm/s²",
-                if k == t.recommended {
-                    "recommended: "
-                } else {
-                    ""
-                },
-                s.freq_hz,
-                100.0 * s.vibrations,
-                s.suggested_max_accel()
-            ));
-        }
-    } else {
-        fits.push("no resonance to fit: the firmware's fit recommends nothing".into());
-    }
-    Some(crate::ui::resonance_view::ResonanceView {
-        axes,
-        resonances_hz: resonances(&sum).iter().map(|r| r.0).collect(),
-        fits,
-        follows,
-        responses,
-        recommended,
-        printer,
-    })
 }

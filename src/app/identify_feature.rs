@@ -1,28 +1,40 @@
 //! The Identify feature, as one unit (`app::feature`): the panel's state,
-//! the clip being tracked on a thread, and what its actions do: a virtual
-//! experiment on the scene's beam, a record or clip opened (and
-//! identified, `app::identify`, or tracked, `app::video`), and "Use f1,
-//! ζ1", which asks the sandbox to design the scene's shaper at the mode.
+//! and what its actions do: a virtual experiment on the scene's beam, and
+//! "Use f1, ζ1", which asks the sandbox to design the scene's shaper at
+//! the mode. A record opened (`Action::OpenMeasured`) comes to it as the
+//! identification `app::identify` made; a clip goes to the video feature,
+//! a resonance test's spectra to the resonance test's.
 
-use std::path::Path;
-
-use super::feature::{Acts, Feature, Host, Place, Request};
-use super::identify::{run_ident, run_record};
-use super::video::{VideoJob, identify_track, open_video, start};
+use super::feature::{Acts, Feature, Host, Opened, Place, Request};
+use super::identify::run_ident;
 use crate::scene::edit::Edit;
 use crate::ui::action::Action;
 use crate::ui::action::IdentifyAction;
 use crate::ui::{IdentOutcome, IdentState};
-use crate::workflow::input::{InputKind, kind_of};
 
-/// The Identify feature: what its panel shows and the user set, and the
-/// clip being tracked.
+/// The Identify feature: what its panel shows and the user set.
 #[derive(Default)]
 pub struct Identify {
-    /// The panel's state: the experiment, the record or clip, the outcome.
+    /// The panel's state: the experiment, the record, the outcome.
     pub state: IdentState,
-    /// The clip being tracked, while it is.
-    video_job: Option<VideoJob>,
+}
+
+/// The scene's shaper designed at a mode, f (Hz) and ζ: the kind in use,
+/// else ZV (the Identify and video panels' "Use f1, ζ1").
+pub(crate) fn use_mode(host: &Host, freq_hz: f64, damping_ratio: f64) -> Request {
+    let kind = host
+        .scene
+        .shaper
+        .kind
+        .as_ref()
+        .map(|k| k.name())
+        .unwrap_or_else(|| "zv".into());
+    Request::Edits {
+        edits: Edit::shaper_for_mode(&kind, freq_hz, damping_ratio).to_vec(),
+        said: format!(
+            "the {kind} shaper is now designed at {freq_hz:.4} Hz, ζ = {damping_ratio:.5}"
+        ),
+    }
 }
 
 impl Acts for Identify {
@@ -34,38 +46,7 @@ impl Acts for Identify {
                 self.state.outcome = Some(run_ident(host.scene, &self.state));
                 Vec::new()
             }
-            IdentifyAction::Open { path, run } => {
-                self.open(&path, run.as_deref(), host.ctx);
-                // the panel shows it, wherever the file came from (a drop)
-                vec![Request::OpenSection("identify".into())]
-            }
-            IdentifyAction::Track => {
-                self.track(host.ctx);
-                Vec::new()
-            }
-            IdentifyAction::UseShaper {
-                kind,
-                freq_hz,
-                damping_ratio,
-            } => vec![Request::Edits {
-                edits: Edit::shaper_for_mode(&kind, freq_hz, damping_ratio).to_vec(),
-                said: format!(
-                    "the {kind} shaper is now designed at {freq_hz:.1} Hz, ζ = {damping_ratio}, the resonance test's recommendation"
-                ),
-            }],
-            IdentifyAction::Use(f, z) => {
-                let kind = host
-                    .scene
-                    .shaper
-                    .kind
-                    .as_ref()
-                    .map(|k| k.name())
-                    .unwrap_or_else(|| "zv".into());
-                vec![Request::Edits {
-                    edits: Edit::shaper_for_mode(&kind, f, z).to_vec(),
-                    said: format!("the {kind} shaper is now designed at {f:.4} Hz, ζ = {z:.5}"),
-                }]
-            }
+            IdentifyAction::Use(f, z) => vec![use_mode(host, f, z)],
         }
     }
 }
@@ -75,11 +56,7 @@ impl Feature for Identify {
         Place::Panel
     }
 
-    fn update(&mut self, _: &Host, block: bool) -> Vec<Request> {
-        self.poll_video();
-        if block {
-            self.finish_video();
-        }
+    fn update(&mut self, _: &Host, _: bool) -> Vec<Request> {
         Vec::new()
     }
 
@@ -104,88 +81,35 @@ impl Feature for Identify {
         s.outcome = None;
         s.applied = None;
         s.confirm_use = None;
-        s.video = None;
         s.runs.clear();
         s.run = None;
-        self.video_job = None;
     }
-}
 
-impl Identify {
-    /// Opens a measured record in the panel (the archive's `run`, else its
-    /// first) and identifies it, or a clip or folder of frames to its first
-    /// frame, to pick markers and draw the calibration on.
-    fn open(&mut self, path: &Path, run: Option<&str>, ctx: &egui::Context) {
+    /// A record's identification (the archive's runs with it), or a clip
+    /// that would not open; the path stays in the panel's field whatever
+    /// it was, and the panel opens (wherever the file came from: a drop).
+    fn measured_opened(&mut self, opened: &Opened) -> Vec<Request> {
+        self.scene_opened();
         let s = &mut self.state;
-        s.applied = None;
-        s.confirm_use = None;
-        s.record_path = path.display().to_string();
-        self.video_job = None;
-        if matches!(kind_of(path), InputKind::Video | InputKind::Frames) {
-            s.runs.clear();
-            s.run = None;
-            match open_video(ctx, path) {
-                Ok(v) => {
-                    s.video = Some(v);
-                    s.outcome = None;
-                }
-                Err(e) => {
-                    s.video = None;
-                    s.outcome = Some(IdentOutcome {
-                        source: path.display().to_string(),
-                        error: Some(e),
-                        ..Default::default()
-                    });
-                }
+        s.record_path = opened.path().display().to_string();
+        match opened {
+            Opened::Record { run, record, .. } => {
+                s.outcome = Some(record.outcome.clone());
+                s.runs = record.runs.clone();
+                s.run = run.clone();
             }
-            return;
-        }
-        let (outcome, runs) = run_record(path, run);
-        s.video = None;
-        s.run = run.map(str::to_string).or_else(|| runs.first().cloned());
-        s.runs = runs;
-        s.outcome = Some(outcome);
-    }
-
-    /// Starts tracking the clip the panel shows.
-    fn track(&mut self, ctx: &egui::Context) {
-        if self.video_job.is_some() {
-            return;
-        }
-        if let Some(v) = &mut self.state.video {
-            let ctx = ctx.clone();
-            self.video_job = Some(start(v, Box::new(move || ctx.request_repaint())));
-            v.progress = Some((0, None));
-            self.state.outcome = None;
-        }
-    }
-
-    /// Waits for the tracking to finish (a headless capture, a test).
-    pub fn finish_video(&mut self) {
-        while self.video_job.is_some() {
-            std::thread::sleep(std::time::Duration::from_millis(5));
-            self.poll_video();
-        }
-    }
-
-    /// The tracking's progress into the panel, and its outcome when done.
-    fn poll_video(&mut self) {
-        let Some(job) = &self.video_job else {
-            return;
-        };
-        let s = &mut self.state;
-        let Some(v) = &mut s.video else {
-            self.video_job = None;
-            return;
-        };
-        v.progress = Some(job.progress());
-        if let Some(result) = job.poll() {
-            self.video_job = None;
-            v.progress = None;
-            match result {
-                Ok(track) => s.outcome = Some(identify_track(track)),
-                Err(e) => v.error = Some(e),
+            Opened::Clip {
+                path,
+                setup: Err(e),
+            } => {
+                s.outcome = Some(IdentOutcome {
+                    source: path.display().to_string(),
+                    error: Some(e.clone()),
+                    ..Default::default()
+                });
             }
+            Opened::Clip { setup: Ok(_), .. } => {}
         }
+        vec![Request::OpenSection("identify".into())]
     }
 }

@@ -34,19 +34,23 @@ mod identify;
 pub mod identify_feature;
 mod keys;
 pub mod lessons;
+mod measured;
 mod options;
 mod panels;
 mod physics;
 mod pole_map;
 mod recorder;
+mod resonance;
+pub mod resonance_feature;
 mod said;
 pub mod sandbox;
 mod session;
 mod variants;
 pub mod video;
+pub mod video_feature;
 pub mod view_texture;
 
-pub use identify::{identified, run_ident, run_record};
+pub use identify::{RecordOpened, identified, run_ident, run_record};
 pub use options::AppOptions;
 pub use panels::{
     command_paths, duration_for, mode_rows, panel_choice, panel_from_scene, path_edits,

@@ -12,7 +12,7 @@ pub(crate) struct Controls;
 impl Speaker for Controls {
     fn setting(&self, setting: &str) -> String {
         match setting {
-            "fps" => "the capture rate field (fps) of the video step".into(),
+            "fps" => "the capture rate field (fps) of the video panel".into(),
             "roi" | "marker" | "points" => {
                 "a click on each marker in the video's first frame".into()
             }

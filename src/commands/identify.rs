@@ -16,7 +16,9 @@ use beamlab::workflow::experiment::{
 use beamlab::workflow::identify::{
     Measured, Settings, Words, identify_measured, open_file, output_kind_of, report_json,
 };
-use beamlab::workflow::resonance::{read_resonance_test, swept_band, test_json, test_modes};
+use beamlab::workflow::resonance::{
+    read_resonance_test, swept_band, test_json, test_modes, what_test,
+};
 use beamlab::workflow::shaper::{DesignError, design, design_within, mode_request};
 
 /// Where `--validate` compares the model with the record without `--at`:
@@ -122,13 +124,10 @@ fn resonance_test(
     if let Some(m) = m {
         print_read(m);
     }
-    let swept = band_hz.map_or(String::new(), |(lo, hi)| {
-        format!(", its shaking sweeping {lo:.0}–{hi:.0} Hz")
-    });
     println!(
-        "{} is a resonance test ({}{swept}), not a free decay: its modes, as `beamlab tune` finds them",
+        "{} is {}: its modes, as `beamlab tune` finds them",
         a.file.display(),
-        test.source
+        what_test(&test, band_hz)
     );
     if modes.is_empty() {
         println!("  no mode: the spectrum has no peak that falls to half on both sides");

@@ -46,9 +46,22 @@ pub enum Action {
     /// Simulate the true beam with its frequencies off the design's by this
     /// much (%), the shaper kept (the mistune slider).
     Mistune(f64),
-    /// The Identify panel's: its experiment, a record or clip opened
-    /// (also a file dropped on the window), a clip tracked, a mode used.
+    /// Open a measurement: a record (an archive's `run`, else its first),
+    /// a firmware's spectrum, a clip or a folder of frames (the Identify
+    /// panel's Open, a file dropped on the window). Its kind says which
+    /// feature shows it: Identify, the resonance test or the video.
+    OpenMeasured {
+        /// The file or folder.
+        path: PathBuf,
+        /// The archive's run to read.
+        run: Option<String>,
+    },
+    /// The Identify panel's: its experiment run, a mode used.
     Identify(IdentifyAction),
+    /// The video panel's: its clip tracked, a mode used.
+    Video(VideoAction),
+    /// The resonance test's: its recommendation used.
+    Resonance(ResonanceAction),
     /// Challenge mode's: a challenge or exam file opened, an experiment
     /// run, the shaper handed in.
     Challenge(ChallengeAction),
@@ -138,18 +151,23 @@ pub enum ExportAction {
 pub enum IdentifyAction {
     /// Run the virtual experiment on the scene's beam.
     Run,
-    /// Open a record (an archive's `run`, else its first) or a clip.
-    Open {
-        /// The file or folder.
-        path: std::path::PathBuf,
-        /// The archive's run to read.
-        run: Option<String>,
-    },
-    /// Track the clip shown.
-    Track,
     /// Design the scene's shaper at this mode: f (Hz), ζ.
     Use(f64, f64),
-    /// Make this shaper the scene's (a resonance test's recommendation).
+}
+
+/// What the video panel asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VideoAction {
+    /// Track the clip shown, and identify its track.
+    Track,
+    /// Design the scene's shaper at this mode of the track: f (Hz), ζ.
+    Use(f64, f64),
+}
+
+/// What the resonance test's panel asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ResonanceAction {
+    /// Make this shaper the scene's (the firmware fit's recommendation).
     UseShaper {
         /// beamlab's kind.
         kind: String,

@@ -1,15 +1,18 @@
 //! The identification panel: run a virtual experiment on the current beam
-//! (free decay or chirp, with sensor noise), or open a measured record (a
-//! phone's, a logger's, a printer's; "Open a record…", a typed path, or a
-//! file dropped on the window); see what was read and repaired, the decay
-//! or the frequency response with its fit, each mode's f, ζ, SNR and the
-//! methods that found it, and hand f₁, ζ₁ to the shaper (after a question
-//! when the identification is poor). The panel edits `IdentState` and asks
-//! (`Action::Identify` with an `IdentifyAction`); the app's Identify
-//! feature runs both through the same workflow as `beamlab identify`.
+//! (free decay or chirp, with sensor noise), or open a measurement (a
+//! phone's, a logger's or a printer's record, a clip; "Open a record…", a
+//! typed path, or a file dropped on the window); see what was read and
+//! repaired, the decay or the frequency response with its fit, each mode's
+//! f, ζ, SNR and the methods that found it, and hand f₁, ζ₁ to the shaper
+//! (after a question when the identification is poor). The panel edits
+//! `IdentState` and asks (`Action::Identify`, `Action::OpenMeasured`); the
+//! app's Identify feature runs them through the same workflow as `beamlab
+//! identify`. A clip and a resonance test are shown by their own features'
+//! sections below this one (`video_setup`, `resonance_view`).
 
 use super::action::{Action, IdentifyAction};
 use super::file_browser::{Browsed, FileBrowser};
+use super::style::{ERROR_COLOR, OK_COLOR};
 
 /// Which experiment the panel runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -47,10 +50,8 @@ pub struct IdentOutcome {
     pub read: Vec<String>,
     /// Undamped lines found (mains hum, a fan), each in words.
     pub lines: Vec<String>,
-    /// An accelerometer record's spectra and the firmware's fit on them.
-    pub resonance: Option<super::resonance_view::ResonanceView>,
     /// The record is a resonance test, said in these words: no
-    /// free-decay fit is shown, the resonance view is the result.
+    /// free-decay fit is shown, the resonance test's section is the result.
     pub resonance_test: Option<String>,
     /// An error instead of a result.
     pub error: Option<String>,
@@ -77,8 +78,6 @@ pub struct IdentState {
     pub runs: Vec<String>,
     /// The run shown.
     pub run: Option<String>,
-    /// A clip opened for tracking, with its first frame.
-    pub video: Option<super::video_setup::VideoSetup>,
 }
 
 /// An SNR as the panel prints it: above `SNR_SHOWN_DB` a noise-free
@@ -158,27 +157,14 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
         }
         ui.separator();
         record_ui(ui, state, out);
-        if let Some(v) = &mut state.video {
-            ui.separator();
-            super::video_setup::video_ui(ui, v, out);
-        }
         if let Some(o) = &state.outcome {
             ui.separator();
             outcome_ui(ui, o);
-        }
-        if state.outcome.as_ref().is_some_and(|o| o.error.is_none()) {
-            if state
-                .outcome
-                .as_ref()
-                .is_some_and(|o| o.resonance_test.is_none())
-            {
-                use_ui(ui, state, out);
-            }
-            if let Some(a) = &state.applied {
-                ui.colored_label(super::style::OK_COLOR, format!("✔ {a}"));
-            }
-            if let Some(r) = state.outcome.as_ref().and_then(|o| o.resonance.as_ref()) {
-                super::resonance_view::resonance_ui(ui, r, out);
+            if o.resonance_test.is_none() {
+                let used = &mut state.confirm_use;
+                use_ui(ui, o, used, state.applied.as_deref(), out, |f, z| {
+                    Action::Identify(IdentifyAction::Use(f, z))
+                });
             }
         }
     });
@@ -190,7 +176,7 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
 pub fn outcome_ui(ui: &mut egui::Ui, o: &IdentOutcome) {
     ui.strong(format!("from {}", o.source));
     if let Some(e) = &o.error {
-        ui.colored_label(super::style::ERROR_COLOR, e);
+        ui.colored_label(ERROR_COLOR, e);
         return;
     }
     read_ui(ui, o);
@@ -240,33 +226,44 @@ pub fn outcome_ui(ui: &mut egui::Ui, o: &IdentOutcome) {
     }
 }
 
-/// "Use f1, ζ1 for the shaper", and the question before a poor one.
-fn use_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
-    let Some(o) = state.outcome.clone() else {
+/// "Use f1, ζ1 for the shaper" (asking `use_mode` of it), the question
+/// before a poor identification's (`confirm` holds its mode while it is
+/// asked), and what the last use `applied` (the Identify and video panels').
+pub fn use_ui(
+    ui: &mut egui::Ui,
+    o: &IdentOutcome,
+    confirm: &mut Option<(f64, f64)>,
+    applied: Option<&str>,
+    out: &mut Vec<Action>,
+    use_mode: fn(f64, f64) -> Action,
+) {
+    if o.error.is_some() {
         return;
-    };
-    if let Some((f, z)) = state.confirm_use {
+    }
+    if let Some((f, z)) = *confirm {
         ui.label(format!(
             "This identification is poor. Use f1 = {f:.4} Hz, ζ1 = {z:.5} for the shaper anyway?"
         ));
         ui.horizontal(|ui| {
             if ui.button("Use anyway").clicked() {
-                out.push(Action::Identify(IdentifyAction::Use(f, z)));
-                state.confirm_use = None;
+                out.push(use_mode(f, z));
+                *confirm = None;
             }
             if ui.button("Cancel").clicked() {
-                state.confirm_use = None;
+                *confirm = None;
             }
         });
     } else if let Some(m) = o.modes.first()
         && ui.button("Use f1, ζ1 for the shaper").clicked()
     {
-        let pick = (m.freq_hz, m.damping_ratio);
         if o.poor.is_some() {
-            state.confirm_use = Some(pick);
+            *confirm = Some((m.freq_hz, m.damping_ratio));
         } else {
-            out.push(Action::Identify(IdentifyAction::Use(pick.0, pick.1)));
+            out.push(use_mode(m.freq_hz, m.damping_ratio));
         }
+    }
+    if let Some(a) = applied {
+        ui.colored_label(OK_COLOR, format!("✔ {a}"));
     }
 }
 
@@ -294,10 +291,10 @@ fn record_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
         );
         let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
         if (ui.button("Open").clicked() || enter) && !state.record_path.trim().is_empty() {
-            out.push(Action::Identify(IdentifyAction::Open {
+            out.push(Action::OpenMeasured {
                 path: state.record_path.trim().into(),
                 run: None,
-            }));
+            });
         }
     });
     if state.runs.len() > 1 {
@@ -307,10 +304,10 @@ fn record_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
             .show_ui(ui, |ui| {
                 for r in &state.runs {
                     if ui.selectable_label(*r == shown, r).clicked() && *r != shown {
-                        out.push(Action::Identify(IdentifyAction::Open {
+                        out.push(Action::OpenMeasured {
                             path: state.record_path.trim().into(),
                             run: Some(r.clone()),
-                        }));
+                        });
                     }
                 }
             });
@@ -322,7 +319,7 @@ fn record_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>) {
             Browsed::Picked(path) => {
                 state.record_path = path.display().to_string();
                 state.browser = None;
-                out.push(Action::Identify(IdentifyAction::Open { path, run: None }));
+                out.push(Action::OpenMeasured { path, run: None });
             }
         }
     }

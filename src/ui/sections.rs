@@ -8,8 +8,9 @@ fn sections_id() -> egui::Id {
 }
 
 /// The side panel's sections, by the names `section` knows them by: beam,
-/// hub, motion, shaper, compare, identify, lessons.
-pub const SECTION_NAMES: &str = "beam, hub, motion, shaper, compare, identify, lessons";
+/// hub, motion, shaper, compare, identify, video, resonance, lessons.
+pub const SECTION_NAMES: &str =
+    "beam, hub, motion, shaper, compare, identify, video, resonance, lessons";
 
 /// Holds these sections of the side panel open (true) or shut (false) from
 /// now on, whatever their default (`render --ui --open`: a picture of a

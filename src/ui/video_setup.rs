@@ -1,11 +1,46 @@
-//! The Identify panel's video step: a clip's (or a folder of frames')
-//! first frame, on which the user clicks the markers to track (or keeps
-//! those found), drags the calibration length and types it in mm, sets the
-//! capture rate where the clip does not say it, and starts tracking; a
-//! progress bar while the app tracks. The panel edits `VideoSetup`; the
-//! app (`app::video`) opens it, tracks and identifies.
+//! The video panel: a clip's (or a folder of frames') first frame, on
+//! which the user clicks the markers to track (or keeps those found),
+//! drags the calibration length and types it in mm, sets the capture rate
+//! where the clip does not say it, and starts tracking; a progress bar
+//! while the app tracks; then the track's modes, and "Use f1, ζ1". The
+//! panel edits `VideoPanel`; the app's video feature (`app::video_feature`)
+//! opens the clip, tracks and identifies.
 
-use super::action::Action;
+use super::action::{Action, VideoAction};
+use super::ident_panel::{IdentOutcome, outcome_ui, use_ui};
+
+/// The video panel's state: the clip opened, and what its track gave.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct VideoPanel {
+    /// The clip opened, with its first frame; the panel is shown while
+    /// there is one.
+    pub setup: Option<VideoSetup>,
+    /// What its track's identification found.
+    pub outcome: Option<IdentOutcome>,
+    /// A poor identification's (f₁ Hz, ζ₁) waiting for the user's yes.
+    pub confirm_use: Option<(f64, f64)>,
+    /// What the last "Use f1, ζ1" set, said beside the button.
+    pub applied: Option<String>,
+}
+
+/// The video section of the side panel, while a clip is open: its setup,
+/// then what its track gave.
+pub fn video_panel_ui(ui: &mut egui::Ui, state: &mut VideoPanel, out: &mut Vec<Action>) {
+    let Some(v) = &mut state.setup else {
+        return;
+    };
+    super::sections::section(ui, "Video (a clip tracked)", "video", true).show(ui, |ui| {
+        video_ui(ui, v, out);
+        if let Some(o) = &state.outcome {
+            ui.separator();
+            outcome_ui(ui, o);
+            let used = &mut state.confirm_use;
+            use_ui(ui, o, used, state.applied.as_deref(), out, |f, z| {
+                Action::Video(VideoAction::Use(f, z))
+            });
+        }
+    });
+}
 
 /// The first frame as a texture (no `Debug` of its own).
 #[derive(Clone, PartialEq)]
@@ -151,8 +186,8 @@ fn frame_ui(ui: &mut egui::Ui, v: &mut VideoSetup) {
     }
 }
 
-/// The video step of the Identify panel.
-pub fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
+/// The clip's setup: its frame, calibration, rate and tracking.
+fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
     ui.strong(format!(
         "video: {}",
         v.path.file_name().map_or_else(
@@ -235,7 +270,7 @@ pub fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
         None => {
             if ui.button("Track and identify").clicked() {
                 v.error = None;
-                out.push(Action::Identify(super::action::IdentifyAction::Track));
+                out.push(Action::Video(VideoAction::Track));
             }
         }
     }

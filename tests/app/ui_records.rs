@@ -47,6 +47,18 @@ fn outcome(h: &Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
         .expect("an outcome")
 }
 
+/// The resonance test's view of the record opened.
+fn resonance(h: &Harness<'static, TestApp>) -> beamlab::ui::resonance_view::ResonanceView {
+    h.state()
+        .sandbox
+        .features
+        .resonance
+        .panel
+        .view
+        .clone()
+        .expect("a resonance view")
+}
+
 /// f and ζ within the tests' tolerances (0.5 %, 20 %).
 fn close(found: (f64, f64), truth: (f64, f64)) -> bool {
     (found.0 / truth.0 - 1.0).abs() < 0.005 && (found.1 / truth.1 - 1.0).abs() < 0.2
@@ -203,12 +215,10 @@ fn an_archive_offers_its_runs_and_a_bad_file_is_said_not_panicked() {
     h.state_mut()
         .sandbox
         .view
-        .ask(beamlab::ui::action::Action::Identify(
-            beamlab::ui::action::IdentifyAction::Open {
-                path: path.clone(),
-                run: Some("tap_y".into()),
-            },
-        ));
+        .ask(beamlab::ui::action::Action::OpenMeasured {
+            path: path.clone(),
+            run: Some("tap_y".into()),
+        });
     h.run_steps(4);
     let o = outcome(&h);
     assert_eq!(o.source, "shaketune-runs.stdata, run \"tap_y\"");
@@ -317,12 +327,10 @@ fn open_in_identify(h: &mut Harness<'static, TestApp>, name: &str, run: Option<&
     h.state_mut()
         .sandbox
         .view
-        .ask(beamlab::ui::action::Action::Identify(
-            beamlab::ui::action::IdentifyAction::Open {
-                path: fixture(name),
-                run: run.map(str::to_string),
-            },
-        ));
+        .ask(beamlab::ui::action::Action::OpenMeasured {
+            path: fixture(name),
+            run: run.map(str::to_string),
+        });
     h.run_steps(4);
 }
 
@@ -362,7 +370,7 @@ fn a_resonance_tests_recommendation_becomes_the_shaper_the_export_writes() {
     let mut h = harness("seed-zv-shaped.toml");
     h.run_steps(2);
     open_in_identify(&mut h, "klipper-adxl345-dump.csv", None);
-    let r = outcome(&h).resonance.expect("a resonance view");
+    let r = resonance(&h);
     let (kind, f, z) = r.recommended.clone().expect("a recommendation");
     // the firmware's own fit of this file (docs/guide/printers.md; its
     // master's script says mzv at 42.6 Hz, v0.13.0's zv at 41.4 Hz)
@@ -404,9 +412,7 @@ fn a_swept_printer_dump_opens_as_a_resonance_test_not_a_failed_fit() {
     h.state_mut()
         .sandbox
         .view
-        .ask(beamlab::ui::action::Action::Identify(
-            beamlab::ui::action::IdentifyAction::Open { path, run: None },
-        ));
+        .ask(beamlab::ui::action::Action::OpenMeasured { path, run: None });
     h.run_steps(4);
     let o = outcome(&h);
     let words = o
@@ -417,7 +423,7 @@ fn a_swept_printer_dump_opens_as_a_resonance_test_not_a_failed_fit() {
     assert!(o.modes.is_empty() && o.measured.is_empty(), "no decay fit");
     assert!(h.query_by_label_contains("Use f1").is_none());
     assert!(h.query_by_label_contains("fit NRMSE").is_none());
-    let (kind, f, _) = o.resonance.unwrap().recommended.expect("a recommendation");
+    let (kind, f, _) = resonance(&h).recommended.expect("a recommendation");
     assert!((f - 42.0).abs() < 0.1 * 42.0, "{kind} at {f} Hz");
     // the view is open by itself: its button is there to click
     h.get_by_label_contains(&format!("Use {kind} at {f:.1} Hz"));

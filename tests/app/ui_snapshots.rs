@@ -223,9 +223,10 @@ fn ident_panel_on_a_record_shows_what_was_read_and_repaired() {
     use beamlab::ui::IdentState;
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("assets/records/instruments/fault-saturation.csv");
-    let (outcome, runs) = beamlab::app::run_record(&path, None);
+    let opened = beamlab::app::run_record(&path, None);
+    let outcome = opened.outcome;
     assert!(outcome.error.is_none(), "{:?}", outcome.error);
-    assert!(runs.is_empty());
+    assert!(opened.runs.is_empty());
     let state = IdentState {
         outcome: Some(outcome),
         record_path: "assets/records/instruments/fault-saturation.csv".into(),
@@ -245,14 +246,12 @@ fn ident_panel_on_a_record_shows_what_was_read_and_repaired() {
 }
 
 #[test]
-fn ident_panel_shows_a_resonance_test_as_the_firmware_does() {
-    use beamlab::ui::IdentState;
+fn resonance_panel_shows_a_resonance_test_as_the_firmware_does() {
+    use beamlab::ui::resonance_view::{ResonancePanel, resonance_panel_ui};
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("assets/records/instruments/klipper-adxl345-dump.csv");
-    let (outcome, _) = beamlab::app::run_record(&path, None);
-    let view = outcome
+    let view = beamlab::app::run_record(&path, None)
         .resonance
-        .clone()
         .expect("an accelerometer's spectra");
     // the firmware's fit, the recommended one first, as `tune --method firmware` gives it
     let spectra = beamlab::ident::psd::resonance_spectra_of_csv(
@@ -272,16 +271,17 @@ fn ident_panel_shows_a_resonance_test_as_the_firmware_does() {
         view.fits
     );
     assert_eq!(view.axes.len(), 4);
-    let state = IdentState {
-        outcome: Some(outcome),
+    let state = ResonancePanel {
+        view: Some(view),
         ..Default::default()
     };
     let mut h = Harness::builder()
-        .with_size(egui::vec2(392.0, 1100.0))
+        .with_size(egui::vec2(392.0, 1000.0))
         .wgpu()
-        .build_ui_state(ident_with_queue, (state, Vec::new()));
-    h.get_by_label("Identify (experiment, record or video)")
-        .click();
+        .build_ui_state(
+            |ui, (s, out): &mut (ResonancePanel, Vec<Action>)| resonance_panel_ui(ui, s, out),
+            (state, Vec::new()),
+        );
     h.run();
     // open by itself: a record with a resonance test is a printer's
     assert!(
@@ -290,5 +290,5 @@ fn ident_panel_shows_a_resonance_test_as_the_firmware_does() {
     );
     h.remove_cursor();
     h.run();
-    h.snapshot_options("ident_panel_resonance", &options());
+    h.snapshot_options("resonance_panel", &options());
 }

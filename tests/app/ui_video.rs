@@ -42,26 +42,26 @@ fn track(h: &mut Harness<'static, TestApp>) -> beamlab::ui::IdentOutcome {
     // the button gives way to the progress bar while the thread tracks
     let v = &video_step(h);
     assert!(v.progress.is_some(), "tracking shows its progress");
-    h.state_mut().sandbox.features.identify.finish_video();
+    h.state_mut().sandbox.features.video.finish();
     h.run_steps(2);
     h.state()
         .sandbox
         .features
-        .identify
-        .state
+        .video
+        .panel
         .outcome
         .clone()
         .expect("an outcome")
 }
 
-/// The Identify panel's video step, as it is now.
+/// The video panel's setup, as it is now.
 fn video_step(h: &Harness<'static, TestApp>) -> beamlab::ui::video_setup::VideoSetup {
     h.state()
         .sandbox
         .features
-        .identify
-        .state
         .video
+        .panel
+        .setup
         .clone()
         .expect("the video step")
 }
@@ -143,9 +143,9 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
         .state_mut()
         .sandbox
         .features
-        .identify
-        .state
         .video
+        .panel
+        .setup
         .as_mut()
         .unwrap();
     let ((x1, _), (x2, _)) = v.calibration.expect("a calibration drawn");
@@ -175,34 +175,32 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
 }
 
 /// The panel on a tracked folder, rendered through wgpu and compared with
-/// tests/snapshots/ident_panel_video.png (the tolerance of the other
+/// tests/snapshots/video_panel.png (the tolerance of the other
 /// panels' snapshots: the frame is the camera's, drawn the same each run).
 #[test]
-fn ident_panel_video_snapshot() {
-    use beamlab::ui::IdentState;
+fn video_panel_snapshot() {
     use beamlab::ui::action::Action;
+    use beamlab::ui::video_setup::{VideoPanel, video_panel_ui};
     let dir = filmed("ui-video-snap");
     let mut h = Harness::builder()
         .with_size(egui::vec2(392.0, 1180.0))
         .wgpu()
         .build_ui_state(
-            |ui, (s, out): &mut (IdentState, Vec<Action>)| beamlab::ui::ident_ui(ui, s, out),
-            (IdentState::default(), Vec::new()),
+            |ui, (s, out): &mut (VideoPanel, Vec<Action>)| video_panel_ui(ui, s, out),
+            (VideoPanel::default(), Vec::new()),
         );
     let setup = beamlab::app::video::open_video(&h.ctx, &dir).expect("the folder opens");
     let opts = beamlab::track::TrackOptions::default();
     let track = beamlab::track::track_path(&dir, &opts, &mut |_, _| {}).expect("tracked");
     let outcome = beamlab::app::video::identify_track(track);
-    h.state_mut().0.video = Some(setup);
+    h.state_mut().0.setup = Some(setup);
     h.state_mut().0.outcome = Some(outcome);
-    h.get_by_label("Identify (experiment, record or video)")
-        .click();
     h.run();
     h.remove_cursor();
     h.run();
     let options = egui_kittest::SnapshotOptions::new()
         .threshold(0.6)
         .max_failed_pixels(8);
-    h.snapshot_options("ident_panel_video", &options);
+    h.snapshot_options("video_panel", &options);
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }

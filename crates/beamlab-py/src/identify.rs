@@ -16,6 +16,8 @@ use beamlab_core::workflow::identify::{
 };
 
 use beamlab_core::setting::SaidAs;
+use beamlab_core::workflow::input::{InputKind, kind_of};
+use beamlab_core::workflow::resonance::{read_resonance_test, swept_band, test_modes, what_test};
 
 use crate::convert::{ArrayIn, Keywords, bad_setting, err, refused, to_py, values};
 use crate::track::{Progress, track_options};
@@ -280,6 +282,9 @@ fn identify_file(
     let s = settings(modes, band_hz, hub_kind)?;
     let progress = Progress::new(progress);
     let shown = path.display().to_string();
+    if kind_of(&path) == InputKind::Spectrum {
+        return Err(err(resonance_test(&path, &shown, None, rate_hz)));
+    }
     let (runs, outcome) = py
         .detach(|| {
             let records = open_file(&path, &opts, &track, &mut |d, t| progress.tell(d, t))
@@ -292,6 +297,9 @@ fn identify_file(
                 return Ok((names, None));
             }
             let m = &records[0];
+            if let Some(band) = swept_band(m) {
+                return Err(resonance_test(&path, &shown, Some(band), rate_hz));
+            }
             let id = identify_measured(m, &s).map_err(|e| e.said_as(&Keywords))?;
             Ok::<_, String>((names, Some(result_of(m, &id))))
         })
@@ -304,6 +312,36 @@ fn identify_file(
             runs.join(", ")
         ))
     })
+}
+
+/// Why `identify_file` gives no fit of a resonance test (a firmware's
+/// spectrum, or a raw record sweeping `band_hz`): what it is, its modes as
+/// `tune` finds them, and `tune` to call instead, as `beamlab identify`
+/// says it.
+fn resonance_test(
+    path: &std::path::Path,
+    shown: &str,
+    band_hz: Option<(f64, f64)>,
+    rate_hz: Option<f64>,
+) -> String {
+    let test = match read_resonance_test(path, rate_hz) {
+        Ok(t) => t,
+        Err(e) => return e.said_as(&Keywords),
+    };
+    let modes: Vec<String> = test_modes(&test)
+        .iter()
+        .enumerate()
+        .map(|(k, m)| m.describe(k + 1))
+        .collect();
+    format!(
+        "{shown} is {}: beamlab.tune fits it as the printer firmware does; its modes, as tune finds them: {}",
+        what_test(&test, band_hz),
+        if modes.is_empty() {
+            "none".into()
+        } else {
+            modes.join("; ")
+        }
+    )
 }
 
 /// Adds this file's functions and classes to the module.

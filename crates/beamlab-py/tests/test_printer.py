@@ -119,3 +119,16 @@ def test_printer_refusals(tmp_path: Path, test_file: Path) -> None:
     with pytest.raises(beamlab.BeamlabError) as e:
         beamlab.tune(quiet)
     assert str(e.value) in said
+
+
+def test_identify_file_calls_a_resonance_test_one_and_points_at_tune(test_file: Path) -> None:
+    """A sweep is no free decay: identify_file says what it is, gives its
+    modes as the program's `identify` gives them, and names tune."""
+    with pytest.raises(beamlab.BeamlabError, match=r"is a resonance test \(a raw accelerometer record, its shaking sweeping") as e:
+        beamlab.identify_file(test_file)
+    said = str(e.value)
+    assert "beamlab.tune" in said and "not a free decay" in said
+    theirs = [m["freq_hz"] for m in cli_json("identify", str(test_file), "--json")["resonance_test"]["modes"]]
+    assert theirs and f"mode 1  {theirs[0]:.2f} Hz" in said, said
+    # the strong mode generated here is among them
+    assert any(abs(f - 52.0) < 0.05 * 52.0 for f in theirs), theirs

@@ -38,6 +38,22 @@ impl Sandbox {
         }
     }
 
+    /// Opens the measurement at `path` (the archive's `run`, else its
+    /// first) and hands it to every feature, each to show what of it is
+    /// its own (`Feature::measured_opened`).
+    pub(super) fn open_measured(&mut self, path: &std::path::Path, run: Option<&str>) {
+        let opened = crate::app::measured::open_measured(&self.ctx, path, run);
+        let asked: Vec<(TypeId, Vec<Request>)> = self
+            .features
+            .all()
+            .into_iter()
+            .map(|f| (id(f), f.measured_opened(&opened)))
+            .collect();
+        for (who, a) in asked {
+            self.fulfil(a, Some(who));
+        }
+    }
+
     /// Tells every feature but `asker` that another scene, lesson or
     /// challenge opened.
     pub(super) fn features_scene_opened(&mut self, asker: Option<TypeId>) {

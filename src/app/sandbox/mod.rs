@@ -18,7 +18,7 @@ use crate::scene::Scene;
 use crate::scene::edit::SceneDoc;
 use crate::sim::Analysis;
 use crate::sim::thread::Snapshot;
-use crate::ui::action::{Action, IdentifyAction};
+use crate::ui::action::Action;
 use crate::ui::view3d::JogInput;
 use crate::ui::{ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
 
@@ -300,7 +300,10 @@ impl Sandbox {
                 Action::ShaperEdited => self.shaper_edited(),
                 Action::ApplyShaper => self.apply_shaper(),
                 Action::Mistune(pct) => self.mistune(pct),
+                Action::OpenMeasured { path, run } => self.open_measured(&path, run.as_deref()),
                 Action::Identify(a) => self.act_on(a, |f| &mut f.identify),
+                Action::Video(a) => self.act_on(a, |f| &mut f.video),
+                Action::Resonance(a) => self.act_on(a, |f| &mut f.resonance),
                 Action::Challenge(a) => self.act_on(a, |f| &mut f.challenge),
                 Action::CommitPath { kind, points_m } => self.commit_path(&kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),
@@ -431,8 +434,7 @@ impl Sandbox {
                     self.view.ask(Action::Open(path))
                 }
                 InputKind::Record | InputKind::Spectrum | InputKind::Video | InputKind::Frames => {
-                    self.view
-                        .ask(Action::Identify(IdentifyAction::Open { path, run: None }))
+                    self.view.ask(Action::OpenMeasured { path, run: None })
                 }
             }
         }

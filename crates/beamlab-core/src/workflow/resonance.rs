@@ -95,6 +95,18 @@ pub fn swept_band(m: &Measured) -> Option<(f64, f64)> {
     crate::ident::sweep::swept_band(&m.output, m.rate_hz)
 }
 
+/// What a resonance test is, in words: its source, the band a raw
+/// record's shaking sweeps, and that it is no free decay ("a resonance
+/// test (a raw accelerometer record, its shaking sweeping 8–97 Hz), not
+/// a free decay"), as `beamlab identify` and Python's `identify_file` say
+/// it.
+pub fn what_test(t: &ResonanceTest, band_hz: Option<(f64, f64)>) -> String {
+    let swept = band_hz.map_or(String::new(), |(lo, hi)| {
+        format!(", its shaking sweeping {lo:.0}–{hi:.0} Hz")
+    });
+    format!("a resonance test ({}{swept}), not a free decay", t.source)
+}
+
 /// A resonance test's modes as `beamlab tune` finds them: each peak of
 /// the response over the drive, ζ from its half-power width.
 pub fn test_modes(t: &ResonanceTest) -> Vec<SpectrumMode> {

@@ -96,7 +96,9 @@ def identify_file(
     hub_marker: Optional[str] = None,
 ) -> Identification:
     """Identifies a beam's modes from a record file, a video or a folder
-    of frames."""
+    of frames. A resonance test (a printer firmware's spectrum, or a raw
+    record whose shaking sweeps) is refused with its modes as `tune`
+    finds them: `tune` fits it."""
 
 class Shaper:
     """An input shaper: impulses at times (s) with amplitudes summing to 1."""
