@@ -112,6 +112,11 @@ pub struct PictureExtras<'a> {
     /// The deflection's scale in the picture; None: the scene's
     /// `view.exaggeration` (the sandbox passes its slider's).
     pub exaggeration: Option<f64>,
+    /// Give no scale away (a sealed beam, whose length is the student's to
+    /// find): no floor grid and no hub path on the floor (the standard
+    /// move's length is known); the hub and rails already scale with the
+    /// beam.
+    pub no_scale: bool,
 }
 
 /// World points of a centerline with exaggeration `ex`: the hub frame's
@@ -291,7 +296,11 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             lane_y: shift[1] as f32,
         });
     }
-    let paths = paths(extras, floor_z + 0.002 * l);
+    let paths = if extras.no_scale {
+        Vec::new()
+    } else {
+        paths(extras, floor_z + 0.002 * l)
+    };
     let signed = scene.params.kind == ModelKind::Planar;
     let rails = match scene.params.kind {
         ModelKind::Planar => Rails::Planar {
@@ -310,7 +319,8 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
         section: section_shape(scene),
         hub_half,
         rails,
-        grid: (l, 0.05),
+        // no grid at all where it would measure the beam
+        grid: (if extras.no_scale { 0.0 } else { l }, 0.05),
         floor_z,
         clear_color: palette::BACKGROUND,
         paths,

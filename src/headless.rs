@@ -323,6 +323,7 @@ pub fn recorded_frame(
         trail: &trail,
         tip_marker: true,
         exaggeration: None,
+        no_scale: false,
     };
     if let Some(g) = rec.ghost.get(i) {
         extras.ghosts.push((

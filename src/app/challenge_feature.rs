@@ -214,11 +214,16 @@ impl Challenge {
             return;
         };
         let student = v.student.trim();
-        let made = match opened {
-            Opened::Practice(ch) => {
-                Submission::practice(ch, student, &v.kind, v.freq_hz, v.damping)
-            }
-            Opened::Exam(e) => Submission::exam(e, student, &v.kind, v.freq_hz, v.damping),
+        // a practice score's scale: the best its kind reaches on this beam
+        let (made, best) = match opened {
+            Opened::Practice(ch) => (
+                Submission::practice(ch, student, &v.kind, v.freq_hz, v.damping),
+                crate::challenge::score::best_of_kind(ch, &v.kind).ok(),
+            ),
+            Opened::Exam(e) => (
+                Submission::exam(e, student, &v.kind, v.freq_hz, v.damping),
+                None,
+            ),
         };
         let sub = match made {
             Ok(sub) => sub,
@@ -242,6 +247,7 @@ impl Challenge {
                     "practice score: {design}: residual {:.2} % of the unshaped move's",
                     score.residual_pct
                 ),
+                scale_line(&sub.shaper, best),
                 format!(
                     "delay {:.3} s · {} experiment(s) used",
                     score.delay_s,
@@ -254,6 +260,18 @@ impl Challenge {
                 format!("saved to {out}: hand it in; your teacher computes its score on your beam"),
             ],
         };
+    }
+}
+
+/// A practice score's scale, in words: the unshaped move is 100 %, and
+/// the best `kind` reaches `best_pct` on this beam (designed at its true
+/// mode 1, as the teacher's answers list it).
+fn scale_line(kind: &str, best_pct: Option<f64>) -> String {
+    match best_pct {
+        Some(b) => format!(
+            "scale: the unshaped move is 100 %; the best {kind} on this beam, designed at its true mode, leaves {b:.2} %"
+        ),
+        None => "scale: the unshaped move is 100 %".into(),
     }
 }
 

@@ -60,6 +60,10 @@ pub(crate) enum Request {
     /// Open this side-panel section at the next frame (one of
     /// `ui::SECTION_NAMES`).
     OpenSection(String),
+    /// Bring the side panel's controls of these labels into sight at the
+    /// next frame (scrolled to), those that are drawn (a lesson step's
+    /// quoted labels).
+    InSight(Vec<String>),
     /// Write `text` to the file `path`, and say where, or why not.
     WriteText {
         /// The file.

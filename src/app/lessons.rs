@@ -41,6 +41,16 @@ impl Lessons {
             .is_some_and(|s| s.open.iter().any(|o| o == id))
     }
 
+    /// Whether the step shown quotes the on-screen label `label` (written
+    /// in single quotes in its text, question or watch line, as lessons
+    /// name what is on screen): presentation mode then shows it.
+    pub fn step_quotes(&self, label: &str) -> bool {
+        self.view
+            .steps
+            .get(self.view.step)
+            .is_some_and(|s| s.quoted_labels().iter().any(|q| q == label))
+    }
+
     /// The step's card over the 3D view `view_rect` (points), larger in
     /// presentation mode.
     pub fn card_ui(
@@ -152,6 +162,8 @@ impl Lessons {
                 .filter(|o| !unknown.contains(o))
                 .map(|o| Request::OpenSection(o.clone())),
         );
+        // what its words name is brought into sight (scrolled to)
+        asked.push(Request::InSight(s.quoted_labels()));
         if !s.compare.is_empty() {
             let specs: Result<Vec<_>, String> = s
                 .compare

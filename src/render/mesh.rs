@@ -134,7 +134,8 @@ pub struct FrameData {
     pub hub_half: Vec3,
     /// Rails or gantry.
     pub rails: Rails,
-    /// Half size of the floor grid (m) and its spacing (m).
+    /// Half size of the floor grid (m) and its spacing (m); a half size of
+    /// 0, no grid (and no scale written).
     pub grid: (f32, f32),
     /// Height of the floor (m).
     pub floor_z: f32,
@@ -322,6 +323,9 @@ pub fn push_box(center: Vec3, half: Vec3, color: [f32; 3], alpha: f32, tris: &mu
 /// Appends the floor grid as lines (every `spacing`, a brighter line every 5)
 /// and a scale bar of one spacing with its length written beside it.
 pub fn push_grid(half: f32, spacing: f32, z: f32, lines: &mut Vec<Vertex>) {
+    if half <= 0.0 {
+        return;
+    }
     let n = (half / spacing).round() as i32;
     for i in -n..=n {
         let c = if i % 5 == 0 {
@@ -502,13 +506,15 @@ pub fn overlay_texts(frame: &FrameData, aspect: f32) -> Vec<OverlayText> {
             palette::TEXT,
         ));
     }
-    texts.push(line(
-        format!("grid {:.0} mm", frame.grid.1 * 1000.0),
-        Vec2::new(-0.96, -0.94),
-        0.0,
-        TextAnchor::BottomLeft,
-        palette::GRID_MAJOR,
-    ));
+    if frame.grid.0 > 0.0 {
+        texts.push(line(
+            format!("grid {:.0} mm", frame.grid.1 * 1000.0),
+            Vec2::new(-0.96, -0.94),
+            0.0,
+            TextAnchor::BottomLeft,
+            palette::GRID_MAJOR,
+        ));
+    }
     texts
 }
 

@@ -24,9 +24,10 @@ pub fn banner_ui(ctx: &egui::Context, view: egui::Rect, state: &mut ViewState) {
         }
     }
     if state.error.is_none() && state.notice.is_none() {
+        super::banner_room::shown(ctx, None);
         return;
     }
-    egui::Area::new(egui::Id::unique("beamlab banner"))
+    let shown = egui::Area::new(egui::Id::unique("beamlab banner"))
         .pivot(egui::Align2::CENTER_TOP)
         .fixed_pos(view.center_top() + egui::vec2(0.0, 8.0))
         .order(egui::Order::Foreground)
@@ -62,4 +63,5 @@ pub fn banner_ui(ctx: &egui::Context, view: egui::Rect, state: &mut ViewState) {
                 });
             }
         });
+    super::banner_room::shown(ctx, Some(shown.response.rect));
 }

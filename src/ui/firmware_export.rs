@@ -91,6 +91,8 @@ pub fn export_window_ui(
     let mut open = true;
     egui::Window::new("Export to firmware")
         .id(egui::Id::unique("beamlab firmware export"))
+        // never under the banner over the view, which is drawn over it
+        .constrain_to(super::banner_room::below_banner(ctx))
         .open(&mut open)
         .collapsible(false)
         .resizable(false)

@@ -44,6 +44,7 @@ pub fn help_ui(
     let screen = ctx.content_rect();
     egui::Window::new("Help")
         .id(egui::Id::unique(HELP_WINDOW))
+        .constrain_to(super::banner_room::below_banner(ctx))
         .open(open)
         .collapsible(false)
         .resizable(false)

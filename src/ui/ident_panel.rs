@@ -151,7 +151,8 @@ pub fn ident_ui(ui: &mut egui::Ui, state: &mut IdentState, out: &mut Vec<Action>
             );
         });
         ui.add(egui::Slider::new(&mut state.noise, 0.0..=0.05).text("sensor noise (of RMS)"));
-        if ui.button("Run experiment").clicked() {
+        let run = ui.button("Run experiment");
+        if in_sight(ui, run, "Run experiment").clicked() {
             state.applied = None;
             out.push(Action::Identify(IdentifyAction::Run));
         }
@@ -226,6 +227,15 @@ pub fn outcome_ui(ui: &mut egui::Ui, o: &IdentOutcome) {
     }
 }
 
+/// The use button's label, as lessons quote it.
+const USE_LABEL: &str = "Use f1, ζ1 for the shaper";
+
+/// `response`, scrolled to when a lesson's step names `label`.
+fn in_sight(ui: &egui::Ui, response: egui::Response, label: &str) -> egui::Response {
+    super::sections::keep_in_sight(ui, &response, label);
+    response
+}
+
 /// "Use f1, ζ1 for the shaper" (asking `use_mode` of it), the question
 /// before a poor identification's (`confirm` holds its mode while it is
 /// asked), and what the last use `applied` (the Identify and video panels').
@@ -253,13 +263,14 @@ pub fn use_ui(
                 *confirm = None;
             }
         });
-    } else if let Some(m) = o.modes.first()
-        && ui.button("Use f1, ζ1 for the shaper").clicked()
-    {
-        if o.poor.is_some() {
-            *confirm = Some((m.freq_hz, m.damping_ratio));
-        } else {
-            out.push(use_mode(m.freq_hz, m.damping_ratio));
+    } else if let Some(m) = o.modes.first() {
+        let button = ui.button(USE_LABEL);
+        if in_sight(ui, button, USE_LABEL).clicked() {
+            if o.poor.is_some() {
+                *confirm = Some((m.freq_hz, m.damping_ratio));
+            } else {
+                out.push(use_mode(m.freq_hz, m.damping_ratio));
+            }
         }
     }
     if let Some(a) = applied {

@@ -58,6 +58,27 @@ pub fn lessons_menu_ui(ui: &mut egui::Ui, v: &LessonView, out: &mut Vec<Action>)
     });
 }
 
+/// The card's body text in presentation mode, as a share of the window's
+/// height: read from the back row, beside readouts of `present`'s size,
+/// and small enough that the beams stand framed under the card.
+pub const PRESENT_CARD_TEXT: f32 = 0.026;
+
+/// The card's text styles sized for the back row: the body
+/// `PRESENT_CARD_TEXT` of the window's height (`window_h`, points), the
+/// heading larger, the small print smaller.
+fn back_row_text(ui: &mut egui::Ui, window_h: f32) {
+    let body = (PRESENT_CARD_TEXT * window_h).max(16.0);
+    let styles = &mut ui.style_mut().text_styles;
+    for (style, scale) in [
+        (egui::TextStyle::Body, 1.0),
+        (egui::TextStyle::Button, 1.0),
+        (egui::TextStyle::Small, 0.8),
+        (egui::TextStyle::Heading, 1.4),
+    ] {
+        styles.insert(style, egui::FontId::proportional(body * scale));
+    }
+}
+
 /// The step's card, in the top right corner of the 3D view (`view`, points):
 /// the beams stand in the view's middle, so the card leaves them and their
 /// labels in sight (presentation mode frames the beams under it). Returns
@@ -74,7 +95,7 @@ pub fn lesson_card_ui(
     };
     // in presentation mode wider and so shorter: the beams are framed under it
     let width = if present {
-        (0.55 * view.width()).clamp(300.0, 900.0)
+        (0.6 * view.width()).clamp(300.0, 1000.0)
     } else {
         (0.36 * view.width()).clamp(300.0, 560.0)
     };
@@ -82,6 +103,9 @@ pub fn lesson_card_ui(
         .pivot(egui::Align2::RIGHT_TOP)
         .fixed_pos(view.right_top() + egui::vec2(-12.0, 12.0))
         .show(ctx, |ui| {
+            if present {
+                back_row_text(ui, ctx.content_rect().height());
+            }
             egui::Frame::popup(ui.style()).show(ui, |ui| {
                 ui.set_width(width);
                 ui.weak(format!(

@@ -5,6 +5,7 @@
 
 pub mod action;
 pub mod banner;
+mod banner_room;
 pub mod canvas;
 mod canvas_view;
 pub mod challenge_panel;
@@ -47,7 +48,9 @@ pub use motion_panel::motion_ui;
 pub use notice::{NOTICE_FADE_S, Notice};
 pub use plots::{PlotData, PlotSample, plots_ui};
 pub use scene_panel::{beam_ui, file_ui, hub_ui};
-pub use sections::{SECTION_NAMES, open_sections, open_sections_once, unknown_sections};
+pub use sections::{
+    SECTION_NAMES, in_sight_once, open_sections, open_sections_once, unknown_sections,
+};
 pub use shaper_panel::{AxisDesign, ShaperInfo, ShaperPanel, shaper_ui};
 pub use style::{ERROR_COLOR, OK_COLOR, SIDE_PANEL_WIDTH, SMALLEST_TEXT, WARN_COLOR, apply_style};
 pub use view_state::ViewState;
@@ -157,6 +160,9 @@ fn side_contents_ui(
     ui.separator();
     ui.label("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · Right/Left: step · -/=: speed · R: reset · F1: help");
 }
+
+/// The tap button's label, as lessons quote it.
+const TAP_LABEL: &str = "Tap the tip";
 
 /// The analysis's warnings, each on an amber line with its sign.
 pub fn warnings_ui(ui: &mut egui::Ui, warnings: &[String]) {
@@ -308,14 +314,12 @@ fn playback_ui(ui: &mut egui::Ui, state: &mut ViewState) {
         }
     });
     ui.horizontal(|ui| {
-        if ui
-            .button("Tap the tip")
-            .on_hover_text(
-                "Knocks the beam's tip now (an impulse of its mass × 0.25 m/s): \
-                 shaping cannot stop this ringing, feedback can",
-            )
-            .clicked()
-        {
+        let tap = ui.button(TAP_LABEL).on_hover_text(
+            "Knocks the beam's tip now (an impulse of its mass × 0.25 m/s): \
+             shaping cannot stop this ringing, feedback can",
+        );
+        sections::keep_in_sight(ui, &tap, TAP_LABEL);
+        if tap.clicked() {
             state.ask(Action::Tap);
         }
         if ui

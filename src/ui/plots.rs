@@ -77,6 +77,9 @@ impl PlotData {
 /// on a one-sample surface.
 pub const CURVE_WIDTH: f32 = 2.0;
 
+/// The tip deflection plot's title, as lessons quote it.
+pub const TIP_PLOT: &str = "tip deflection";
+
 /// The curve colours, in order (distinct on the dark and the light theme).
 const COLORS: [egui::Color32; 6] = [
     egui::Color32::from_rgb(90, 150, 240),
@@ -357,7 +360,7 @@ fn time_plots(data: &PlotData) -> Vec<TimePlot> {
     }
     let mut plots = vec![
         TimePlot {
-            title: "tip deflection".into(),
+            title: TIP_PLOT.into(),
             y_label: "tip deflection (mm)".into(),
             lines: tip,
         },

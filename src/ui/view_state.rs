@@ -73,6 +73,9 @@ pub struct ViewState {
     pub close_prompt: bool,
     /// Side-panel sections to open at the next frame (a lesson step's).
     pub open_once: Vec<String>,
+    /// Labels of controls to bring into sight at the next frame (a lesson
+    /// step's quoted ones).
+    pub in_sight_once: Vec<String>,
 }
 
 impl ViewState {
@@ -120,6 +123,7 @@ impl ViewState {
             can_redo_scene: false,
             close_prompt: false,
             open_once: Vec::new(),
+            in_sight_once: Vec::new(),
         }
     }
 }

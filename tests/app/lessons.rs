@@ -1,15 +1,17 @@
 //! The lessons' words against the screen: every label a lesson quotes
 //! ('Tap the tip', 'residual') is found in the sandbox, under that label,
-//! at the step that quotes it, with only the sections that step opens; a
-//! step that says "press 'X'" gets X pressed, as a student would, before
-//! the next step is checked. Every shipped lesson, every step.
+//! at the step that quotes it, with only the sections that step opens, and
+//! in sight in a 1280×800 window: inside it (the side panel scrolled to
+//! what the step opened, not below the fold) and not under the lesson's
+//! card; a step that says "press 'X'" gets X pressed, as a student would,
+//! before the next step is checked. Every shipped lesson, every step.
 
 use beamlab::scene::lesson::Lesson;
 use beamlab::ui::action::Action;
 use beamlab::ui::lesson_card::LessonRequest;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 
-use crate::common::{frames_until, harness};
+use crate::common::{frames_until, harness_sized};
 
 /// The labels quoted in `text`: between single quotes that open after a
 /// space or a bracket and close before a space or punctuation (so the
@@ -64,7 +66,8 @@ fn every_label_a_lesson_quotes_is_on_screen_at_its_step() {
     let mut checked = 0;
     for lesson in lessons {
         let lesson: Lesson = lesson.expect("every shipped lesson opens");
-        let mut h = harness("seed-1d-beam.toml");
+        // a laptop's window: what a step names must be in sight there
+        let mut h = harness_sized("seed-1d-beam.toml", egui::vec2(1280.0, 800.0));
         h.run_steps(2);
         for (k, step) in lesson.steps.iter().enumerate() {
             let request = if k == 0 {
@@ -88,16 +91,35 @@ fn every_label_a_lesson_quotes_is_on_screen_at_its_step() {
                 for label in quoted(text) {
                     // the card itself quotes it: that is not the label
                     let quote = format!("'{label}'");
-                    assert!(
-                        h.query_all_by_label_contains(&label).any(|n| !n
-                            .accesskit_node()
-                            .label()
-                            .unwrap_or_default()
-                            .contains(&quote)),
-                        "{} step {} (\"{}\") names '{label}', which the screen does not show",
+                    let screen = h.ctx.content_rect();
+                    let card = h.state().sandbox.features.lessons.card_rect();
+                    let found: Vec<egui::Rect> = h
+                        .query_all_by_label_contains(&label)
+                        .filter(|n| {
+                            !n.accesskit_node()
+                                .label()
+                                .unwrap_or_default()
+                                .contains(&quote)
+                        })
+                        .map(|n| n.rect())
+                        .collect();
+                    let where_ = format!(
+                        "{} step {} (\"{}\") names '{label}'",
                         lesson.title,
                         k + 1,
                         step.title
+                    );
+                    assert!(
+                        !found.is_empty(),
+                        "{where_}, which the screen does not show"
+                    );
+                    // in sight: inside the window, and not under the card
+                    assert!(
+                        found
+                            .iter()
+                            .any(|r| screen.contains_rect(*r)
+                                && card.is_none_or(|c| !c.intersects(*r))),
+                        "{where_}, shown out of sight at {found:?} (window {screen:?}, card {card:?})"
                     );
                     checked += 1;
                 }

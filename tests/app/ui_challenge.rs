@@ -53,6 +53,7 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     std::fs::write(&file, ch.to_text().unwrap()).unwrap();
     let mut h = harness("seed-1d-beam.toml");
     h.run_steps(2);
+    assert!(h.state_mut().sandbox.frame().grid.0 > 0.0, "a scene's grid");
     h.input_mut()
         .dropped_files
         .push(Arc::new(Dropped(file.clone())));
@@ -64,6 +65,16 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     assert!(
         h.query_by_label_contains("Practice: your beam is sealed")
             .is_some()
+    );
+    // nothing in the picture measures the sealed beam: no floor grid, no
+    // written scale, no hub path of the standard move's known length
+    let frame = h.state_mut().sandbox.frame();
+    assert_eq!(frame.grid.0, 0.0, "no floor grid");
+    assert!(frame.paths.is_empty(), "no path on the floor");
+    let texts = beamlab::render::mesh::overlay_texts(&frame, 1.5);
+    assert!(
+        !texts.iter().any(|t| t.text.starts_with("grid")),
+        "no scale"
     );
     for gone in [
         "Identify (experiment, record or video)",
@@ -121,6 +132,14 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
         h.query_by_label_contains("practice score:").is_some(),
         "the practice card"
     );
+    // its scale: the best the kind reaches, designed at the hidden beam's
+    // true mode (the teacher's answers' figure), well under the unshaped
+    let best = beamlab::challenge::score::best_of_kind(ch, &sub.shaper).unwrap();
+    assert!((0.0..50.0).contains(&best), "{best} %");
+    h.get_by_label_contains(&format!(
+        "the best {} on this beam, designed at its true mode, leaves {best:.2} %",
+        sub.shaper
+    ));
 
     h.input_mut()
         .dropped_files

@@ -550,6 +550,19 @@ fn presentation_mode_frames_the_beams_for_the_back_row() {
         sb.features.lessons.card_rect().expect("the card"),
     ];
     assert_framed(&px, view, &covers);
+    // the card's words are sized for the back row too: its text's lines
+    // at least PRESENT_CARD_TEXT of the window's height, its title larger
+    let step = sb.features.lessons.view.steps[0].clone();
+    let content = h.ctx.content_rect().height();
+    let body = beamlab::ui::lesson_card::PRESENT_CARD_TEXT;
+    for (words, at_least) in [(&step.title, 1.3 * body), (&step.text, body)] {
+        let r = h.get_by_label(words).rect();
+        assert!(
+            r.height() >= at_least * content,
+            "{words:?}: {} high against {content}",
+            r.height()
+        );
+    }
 }
 
 /// Presses "Run experiment" and returns what it found.

@@ -249,6 +249,26 @@ fn an_archive_offers_its_runs_and_a_bad_file_is_said_not_panicked() {
     std::fs::remove_file(&bad).unwrap();
 }
 
+/// The banner over the view (a problem, kept until dismissed) never hides
+/// the export window's title and close button: the window is held below it.
+#[test]
+fn the_export_window_stays_below_the_banner() {
+    let mut h = harness("seed-zv-shaped.toml");
+    h.run_steps(3);
+    let words =
+        "a problem that stays until it is dismissed, long enough to be read across the view";
+    h.state_mut().sandbox.view.notice = Some(beamlab::ui::Notice::problem(words));
+    h.run_steps(2);
+    h.get_by_label("Export to firmware…").click();
+    h.run_steps(4);
+    let banner = h.get_by_label_contains("a problem that stays").rect();
+    let title = h.get_by_label("Export to firmware").rect();
+    assert!(
+        title.min.y > banner.max.y,
+        "the window's title at {title:?}, the banner's text at {banner:?}"
+    );
+}
+
 /// The shaper in use, in a firmware's words: shown, copied, saved; the
 /// text is `shaping::export`'s for the shaper the run uses.
 #[test]

@@ -97,6 +97,27 @@ fn plots_hide_legends_pop_out_and_export_what_is_visible() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// In presentation mode a lesson step whose words name the 'tip
+/// deflection' plot shows it below the view; the scene alone shows none.
+#[test]
+fn presentation_mode_shows_the_plot_a_lesson_step_names() {
+    use beamlab::ui::lesson_card::LessonRequest;
+    let mut h = harness("seed-1d-beam.toml");
+    h.state_mut().sandbox.view.present = true;
+    h.run_steps(3);
+    assert!(h.query_by_label("tip deflection").is_none(), "no plots");
+    let lesson = common::scene_path("lessons/1-why-a-fast-move-rings.toml");
+    h.state_mut()
+        .sandbox
+        .view
+        .ask(Action::Lesson(LessonRequest::Open(lesson)));
+    h.run_steps(4);
+    assert!(h.state().sandbox.view.present);
+    let lessons = &h.state().sandbox.features.lessons;
+    assert!(lessons.step_quotes("tip deflection"), "the step names it");
+    assert!(h.query_by_label("tip deflection").is_some(), "and it shows");
+}
+
 /// Presentation mode from the keyboard: F11 hides the panels and shows the
 /// readouts, each at least 4 % of the window's height, with the values in
 /// use; 2 switches the shaper to ZV, 1 to none; Space pauses; F11 leaves.

@@ -94,6 +94,7 @@ impl Sandbox {
                     }
                 }
                 Request::OpenSection(id) => self.view.open_once.push(id),
+                Request::InSight(labels) => self.view.in_sight_once.extend(labels),
                 Request::WriteText { path, text } => self.save_text(&path, &text),
                 Request::Install {
                     doc,

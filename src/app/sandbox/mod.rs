@@ -348,9 +348,7 @@ impl Sandbox {
         }
         let readouts = self.readouts();
         let view = &mut self.view;
-        if !view.open_once.is_empty() {
-            crate::ui::open_sections_once(&ctx, &std::mem::take(&mut view.open_once));
-        }
+        asked_once(&ctx, view);
         let features = &mut self.features;
         help_ui(
             &ctx,
@@ -376,6 +374,12 @@ impl Sandbox {
                 left = left.union(r);
             }
             self.readout_rect = Some(left);
+            // and one that names the plots shows them below the view
+            if features.lessons.step_quotes(crate::ui::plots::TIP_PLOT)
+                && let Some(t) = plots_ui(ui, &mut view.plots)
+            {
+                view.ask(Action::Seek(t));
+            }
         } else if challenge {
             // a challenge: its panel alone, and nothing that shows the
             // beam's numbers
@@ -438,6 +442,18 @@ impl Sandbox {
                 }
             }
         }
+    }
+}
+
+/// What was asked for the next frame only: sections to open (a lesson
+/// step's, a file opened), and controls a lesson step names to bring into
+/// sight.
+fn asked_once(ctx: &egui::Context, view: &mut ViewState) {
+    if !view.open_once.is_empty() {
+        crate::ui::open_sections_once(ctx, &std::mem::take(&mut view.open_once));
+    }
+    if !view.in_sight_once.is_empty() {
+        crate::ui::in_sight_once(ctx, std::mem::take(&mut view.in_sight_once));
     }
 }
 

@@ -356,6 +356,8 @@ impl Sandbox {
         let color_by = self.view.color_by;
         // the picture's exaggeration is the view's (its slider), not the file's
         let exaggeration = Some(self.view.exaggeration);
+        // a sealed beam's picture measures nothing
+        let no_scale = self.features.challenge.is_open();
         let snap: Arc<Snapshot> = self.snapshot();
         if self.view.static_shape || snap.centerline.is_empty() {
             self.labels.clear();
@@ -367,6 +369,7 @@ impl Sandbox {
             };
             let extras = PictureExtras {
                 exaggeration,
+                no_scale,
                 ..Default::default()
             };
             return picture(scene, still, &extras);
@@ -386,6 +389,7 @@ impl Sandbox {
             command_path_m: &self.view.canvas.planned,
             shaped_path_m: &self.view.canvas.shaped,
             exaggeration,
+            no_scale,
             ..Default::default()
         };
         // a run that stopped says so on its beam, which stands where it stopped

@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use super::file::Challenge;
-use super::score::{KINDS, Score, score, score_scene, true_modes};
+use super::score::{KINDS, Score, best_of_kind, score_scene, true_modes};
 use super::seal::practice_signing_key;
 use super::submission::Submission;
 use super::teacher::{Kept, Teacher};
@@ -71,7 +71,7 @@ pub fn answer(ch: &Challenge) -> Result<Answer, ChallengeError> {
     let b = &ch.hidden.beam;
     let best: Vec<f64> = KINDS
         .iter()
-        .map(|k| score(ch, k, f1, z1).map(|s| s.residual_pct))
+        .map(|k| best_of_kind(ch, k))
         .collect::<Result<_, _>>()?;
     Ok(Answer {
         number: ch.public.number,

@@ -56,6 +56,15 @@ pub fn score_scene(
     })
 }
 
+/// The score's scale for shaper `kind` on `ch`'s hidden beam: the best
+/// residual (% of the unshaped move's) that kind reaches there, designed
+/// at the true mode 1, as the teacher's answers list it (the unshaped
+/// move is 100 %).
+pub fn best_of_kind(ch: &Challenge, kind: &str) -> Result<f64, ChallengeError> {
+    let [(f1, z1), _] = true_modes(ch)?;
+    Ok(score(ch, kind, f1, z1)?.residual_pct)
+}
+
 /// The hidden beam's first two modes (f Hz, ζ).
 pub fn true_modes(ch: &Challenge) -> Result<[(f64, f64); 2], ChallengeError> {
     let scene = ch.scene()?;

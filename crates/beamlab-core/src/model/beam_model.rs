@@ -322,7 +322,7 @@ impl BeamModel {
     }
 
     /// Recomputes the cubic forces at the current state (after a reset or set-state).
-    fn refresh_nonlinear_forces(&mut self) {
+    pub(super) fn refresh_nonlinear_forces(&mut self) {
         if let Some(mut nl) = self.nonlinear.take() {
             let mut p = std::mem::take(&mut nl.p_now);
             self.eval_nonlinear(&nl, &mut p);

@@ -16,6 +16,7 @@ pub mod exact;
 pub mod feedback;
 pub mod frequencies;
 pub mod galerkin;
+mod initial_tip;
 pub mod io;
 pub mod linear_axis;
 pub mod lqr;

@@ -60,6 +60,51 @@ pub struct LessonStep {
     pub compare: Vec<String>,
 }
 
+impl LessonStep {
+    /// The on-screen labels its words quote ('Tap the tip', 'tip
+    /// deflection'), in its text, question and watch line: a quote opens
+    /// after a space or a bracket and closes before a space or
+    /// punctuation, so the apostrophes of "beam's" quote nothing.
+    pub fn quoted_labels(&self) -> Vec<String> {
+        [
+            Some(&self.text),
+            self.question.as_ref(),
+            self.watch.as_ref(),
+        ]
+        .into_iter()
+        .flatten()
+        .flat_map(|t| quoted_in(t))
+        .collect()
+    }
+}
+
+/// The labels quoted in `text` (`LessonStep::quoted_labels`).
+fn quoted_in(text: &str) -> Vec<String> {
+    let chars: Vec<char> = text.chars().collect();
+    let opens = |i: usize| {
+        chars[i] == '\'' && (i == 0 || chars[i - 1].is_whitespace() || "([".contains(chars[i - 1]))
+    };
+    let closes = |i: usize| {
+        chars[i] == '\''
+            && chars
+                .get(i + 1)
+                .is_none_or(|n| n.is_whitespace() || ",.;:)?!".contains(*n))
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        if opens(i)
+            && let Some(end) = (i + 1..chars.len()).find(|&k| closes(k))
+        {
+            out.push(chars[i + 1..end].iter().collect());
+            i = end + 1;
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
 /// A lesson as its file says.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]

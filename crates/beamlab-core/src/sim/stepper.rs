@@ -38,8 +38,7 @@ pub fn initial_model(scene: &Scene, first: &Kinematics) -> Result<BeamModel, Mod
     for axis in 0..model.axes.len() {
         let tip = scene.initial_tip_deflection_m[axis];
         if tip != 0.0 {
-            // first-mode shape: φ₁(L) = 2
-            model.set_galerkin_state(axis, &[tip / 2.0], &[]);
+            model.set_initial_tip(axis, tip);
         }
     }
     Ok(model)

@@ -52,6 +52,11 @@ pub const HISTORY_S: f64 = 60.0;
 /// How long a jog may go on past the scene's duration (s): the history of
 /// a jog is kept whole, and this bounds its memory (~60 MB).
 pub const JOG_HORIZON_S: f64 = 120.0;
+/// How long a tap's ringing runs on past the tap (s), where that is past
+/// the scene's end: a tap at the end of a run (it stands still, its move
+/// done) rings on screen instead of freezing with the run. Within the jog
+/// horizon, which bounds its history.
+pub const TAP_RING_S: f64 = 10.0;
 /// Interval of the stored centerlines in the history (s).
 const SHAPE_EVERY_S: f64 = 0.01;
 
@@ -78,7 +83,8 @@ pub enum SimCommand {
     /// with a reset or a new scene, or `JOG_HORIZON_S` past the scene's end.
     Jog([f64; 2]),
     /// A knock at the beam's tip (N·s along X and Y) at the latest computed
-    /// time, shown from there and played on, as a jog is.
+    /// time, shown from there and played on, as a jog is, for at least
+    /// `TAP_RING_S` (past the scene's end, where the run stood still).
     Tap([f64; 2]),
     /// Fault injection, for tests of the error path: the next step of the
     /// run panics with this message, as a bug in the model would.
@@ -164,6 +170,8 @@ struct Run {
     shapes: Vec<(f64, Vec<[f64; 3]>)>,
     /// Jogging since `jog.t0_s`, if the user has grabbed the hub.
     jog: Option<Jog>,
+    /// The run goes on to here at least (s): the last tap's ringing.
+    rings_until_s: f64,
 }
 
 impl Run {
@@ -249,6 +257,7 @@ impl Worker {
                 filling: Vec::with_capacity(CHUNK),
                 shapes: Vec::new(),
                 jog: None,
+                rings_until_s: 0.0,
             };
             let p = point(&run, 0.0, run.commands(0.0));
             run.push(p);
@@ -268,10 +277,14 @@ impl Worker {
 
     /// The run's last time: the scene's duration, or the jog horizon.
     fn end_s(&self) -> f64 {
-        match self.run.as_ref().and_then(|r| r.jog.as_ref()) {
+        let Some(run) = self.run.as_ref() else {
+            return self.scene.duration_s;
+        };
+        let end = match run.jog {
             Some(_) => self.scene.duration_s + JOG_HORIZON_S,
             None => self.scene.duration_s,
-        }
+        };
+        end.max(run.rings_until_s)
     }
 
     /// Simulates up to time `t_s` (or the scene's end); a panic or a divergence becomes the error.
@@ -424,7 +437,10 @@ impl Worker {
                     && let Some(run) = self.run.as_mut()
                 {
                     run.stepper.model_mut().apply_tip_impulse(impulse);
-                    self.shown_s = run.stepper.time_s();
+                    let t = run.stepper.time_s();
+                    let horizon = self.scene.duration_s + JOG_HORIZON_S;
+                    run.rings_until_s = (t + TAP_RING_S).min(horizon);
+                    self.shown_s = t;
                     self.playing = true;
                 }
             }

@@ -237,3 +237,66 @@ fn shutdown_does_not_deadlock() {
     rx.recv_timeout(Duration::from_secs(20))
         .expect("shutdown finished");
 }
+
+/// A tap at the end of a run (its move done, the run stopped) rings on:
+/// the run goes on past the scene's end, the tip swings, and its ringing
+/// is at the beam's f1 (zero crossings against the eigenvalue).
+#[test]
+fn a_tap_at_the_end_of_a_run_rings_on_at_f1() {
+    use beamlab_core::sim::thread::TAP_RING_S;
+    let s = scene(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenes/seed-1d-beam.toml"
+        ),
+        &[],
+    );
+    let f1 =
+        beamlab_core::model::frequencies::natural_modes(&s.params).unwrap()[0].modes[0].freq_hz;
+    let end = s.duration_s;
+    let t = SimThread::spawn(s.clone(), Box::new(|| {}));
+    assert!(t.send(SimCommand::Seek(end)));
+    let at_end = wait(&t, |s| (s.t_s - end).abs() < 1e-6);
+    assert!(
+        (at_end.end_s - end).abs() < 1e-9,
+        "the run ends with the scene"
+    );
+    let b = &s.params.beam;
+    assert!(t.send(SimCommand::Tap([
+        b.linear_density_kg_m * b.length_m * 0.25,
+        0.0
+    ])));
+    let tapped = wait(&t, |s| s.end_s > end + 1.0);
+    assert!(
+        (tapped.end_s - (end + TAP_RING_S)).abs() < 1e-6,
+        "{}",
+        tapped.end_s
+    );
+    // the tap plays on; held still at 6 s past the end to read the ring
+    // from 2 s on, when the higher modes it knocked have died (at the same
+    // ζ, mode 2 dies 6 times as fast)
+    assert!(t.send(SimCommand::Pause));
+    assert!(t.send(SimCommand::Seek(end + 6.0)));
+    let rung = wait(&t, |s| (s.t_s - (end + 6.0)).abs() < 1e-6);
+    let after: Vec<(f64, f64)> = rung
+        .history_points()
+        .filter(|p| p.t_s > end + 2.0)
+        .map(|p| (p.t_s, p.tip_deflection_m[0]))
+        .collect();
+    let peak = after.iter().fold(0.0f64, |m, p| m.max(p.1.abs()));
+    assert!(peak > 1e-3, "the tip swings: {peak} m");
+    // upward zero crossings, linearly placed: their mean period is 1/f1
+    let ups: Vec<f64> = after
+        .windows(2)
+        .filter(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * -w[0].1 / (w[1].1 - w[0].1))
+        .collect();
+    assert!(ups.len() >= 5, "{} crossings", ups.len());
+    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    assert!(
+        (1.0 / period / f1 - 1.0).abs() < 0.01,
+        "rings at {} Hz, f1 {f1} Hz",
+        1.0 / period
+    );
+    t.shutdown();
+}

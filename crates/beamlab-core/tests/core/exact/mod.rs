@@ -509,3 +509,33 @@ fn what_the_exact_beam_cannot_resolve_is_refused_with_what_to_change() {
     let e = refused(&["beam.gj=-1.0"]);
     assert!(e.contains("beam.gj"), "{e}");
 }
+
+/// A scene's `beam.initial.tip_x` is where the tip starts, on every model:
+/// on the exact beam too, whose coordinates are its slope's (read as the
+/// linear amplitude, a half-length bend's tip stood 6 % short).
+#[test]
+fn an_initial_tip_deflection_is_where_the_tip_starts_on_every_model() {
+    use beamlab_core::motion::Kinematics;
+    use beamlab_core::sim::stepper::initial_model;
+    for model in [
+        "model.kind=exact",
+        "model.kind=planar",
+        "model.nonlinear=true",
+    ] {
+        for tip_m in [0.225, -0.1, 0.004] {
+            let kind = if model.ends_with("true") {
+                "model.kind=spatial"
+            } else {
+                model
+            };
+            let initial = format!("beam.initial.tip_x={tip_m}");
+            let s = scene("large-whip.toml", &[kind, model, &initial]);
+            let m = initial_model(&s, &Kinematics::default()).unwrap();
+            let [x, y, _] = m.outputs().tip_deflection_m;
+            assert!(
+                (x - tip_m).abs() < 1e-8 && y.abs() < 1e-12,
+                "{model}: the tip at ({x}, {y}) m for {tip_m} m"
+            );
+        }
+    }
+}
