@@ -106,6 +106,8 @@ pub(crate) enum Command {
     /// Fit shapers to a resonance test as the printer firmware does
     /// (Klipper's master, or its v0.13.0 release), and recommend one.
     Tune(Box<TuneArgs>),
+    /// Identify each pluck of a live source as it ends, a line (or JSON object) each.
+    Live(Box<crate::cli_live::LiveArgs>),
     /// Track markers in a phone's slow-motion clip or a folder of frames:
     /// each marker's path to a fraction of a pixel, the clamp's motion
     /// subtracted, the tip's deflection in mm.
@@ -202,8 +204,7 @@ pub(crate) struct RecommendArgs {
     /// unshaped move's; "5" or "5%").
     #[arg(long, default_value = "5%")]
     pub(crate) tolerance: String,
-    /// What is uncertain: KEY:LO..HI as for robustness (one or two; default
-    /// every frequency ±10 %).
+    /// What is uncertain: KEY:LO..HI as for robustness (one or two; default every frequency ±10 %).
     #[arg(long)]
     pub(crate) uncertainty: Vec<String>,
     /// Leave out shapers longer than this (s).
@@ -257,8 +258,7 @@ pub(crate) struct PsdArgs {
     /// Write the spectra as the firmware's CSV (freq,psd_x,psd_y,psd_z,psd_xyz).
     #[arg(long)]
     pub(crate) csv: Option<PathBuf>,
-    /// The graph's density axis ends here ((mm/s²)²/Hz): a before and an
-    /// after on one scale.
+    /// The graph's density axis ends here ((mm/s²)²/Hz): a before and an after on one scale.
     #[arg(long)]
     pub(crate) max_psd: Option<f64>,
     /// Print JSON (each axis's bins, densities and peaks).
@@ -373,8 +373,7 @@ pub(crate) struct IdentifyArgs {
     /// one [default: a column named hub…, base…, stage…, if there is one].
     #[arg(long)]
     pub(crate) input: Option<String>,
-    /// Record: the output column [default: the accelerometer's axes, else
-    /// a deflection column].
+    /// Record: the output column [default: the accelerometer's axes, else a deflection column].
     #[arg(long)]
     pub(crate) output: Option<String>,
     /// Record: of a 3-axis accelerometer, the axis to use, or the principal
@@ -514,9 +513,9 @@ pub(crate) struct RenderArgs {
     #[arg(long, requires = "ui")]
     pub(crate) present: bool,
     /// With --ui: side-panel sections to open (beam, hub, motion, shaper,
-    /// compare, identify, video, resonance, lessons; "-name" shuts one), "canvas" for the
-    /// path canvas and "explore" for the Explore panel (its maps computed
-    /// before the frame), comma-separated.
+    /// compare, identify, video, resonance, lessons; "-name" shuts one),
+    /// "canvas" for the path canvas and "explore" for the Explore panel
+    /// (its maps computed before the frame), comma-separated.
     #[arg(long, requires = "ui", value_delimiter = ',', value_name = "SECTIONS")]
     pub(crate) open: Vec<String>,
     /// With --ui: the compare panel's other variants, up to three shaper

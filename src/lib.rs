@@ -11,7 +11,7 @@
 //! (runs) → `scene` (scene files) → `ident`, `shaping`, `motion`, `model`.
 
 pub use beamlab_core::{
-    challenge, ident, model, motion, scene, setting, shaping, sim, track, workflow,
+    challenge, ident, live, model, motion, scene, setting, shaping, sim, track, workflow,
 };
 
 pub mod app;

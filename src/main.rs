@@ -10,6 +10,7 @@ use beamlab::scene;
 
 mod cli;
 mod cli_challenge;
+mod cli_live;
 mod cli_track;
 mod commands;
 mod failure;
@@ -63,6 +64,20 @@ fn main() -> ExitCode {
             ExitCode::from(f.code)
         }
     }
+}
+
+/// `beamlab keys`: every scene key, as text or as Markdown.
+fn keys(markdown: bool) -> Result<(), Failure> {
+    use beamlab::scene::schema;
+    print!(
+        "{}",
+        if markdown {
+            schema::markdown()
+        } else {
+            schema::text()
+        }
+    );
+    Ok(())
 }
 
 fn dispatch(cli: Cli) -> Result<(), Failure> {
@@ -145,23 +160,13 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
         Some(Command::Identify(args)) => identify_cmd(&args, &o),
         Some(Command::Psd(args)) => commands::tune::psd_cmd(&args),
         Some(Command::Tune(args)) => commands::tune::tune_cmd(&args),
+        Some(Command::Live(args)) => commands::live::live_cmd(&args),
         Some(Command::Track(args)) => commands::track::track_cmd(&args),
         Some(Command::Challenge(args)) => commands::challenge::challenge_cmd(&args.action),
         Some(Command::CliReference) => {
             print!("{}", cli::markdown_reference());
             Ok(())
         }
-        Some(Command::Keys { markdown }) => {
-            use beamlab::scene::schema;
-            print!(
-                "{}",
-                if markdown {
-                    schema::markdown()
-                } else {
-                    schema::text()
-                }
-            );
-            Ok(())
-        }
+        Some(Command::Keys { markdown }) => keys(markdown),
     }
 }

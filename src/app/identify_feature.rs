@@ -37,6 +37,12 @@ pub(crate) fn use_mode(host: &Host, freq_hz: f64, damping_ratio: f64) -> Request
     }
 }
 
+/// A shaper's edits refused, as the banner says it (the Identify, video
+/// and resonance panels' uses of a mode).
+pub(crate) fn shaper_not_changed(why: &str) -> String {
+    format!("shaper not changed: {why}")
+}
+
 impl Acts for Identify {
     type Action = IdentifyAction;
 
@@ -71,7 +77,7 @@ impl Feature for Identify {
     }
 
     fn refused(&mut self, why: String) -> Option<String> {
-        Some(format!("shaper not changed: {why}"))
+        Some(shaper_not_changed(&why))
     }
 
     /// The last scene's identification and "now designed at" go; the

@@ -6,6 +6,7 @@
 //! damping).
 
 use super::feature::{Acts, Feature, Host, Opened, Place, Request};
+use super::identify_feature::shaper_not_changed;
 use crate::scene::edit::Edit;
 use crate::ui::action::{Action, ResonanceAction};
 use crate::ui::resonance_view::ResonancePanel;
@@ -56,7 +57,7 @@ impl Feature for Resonance {
     }
 
     fn refused(&mut self, why: String) -> Option<String> {
-        Some(format!("shaper not changed: {why}"))
+        Some(shaper_not_changed(&why))
     }
 
     /// The last record's view goes.

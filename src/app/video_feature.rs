@@ -5,7 +5,7 @@
 //! scene's shaper.
 
 use super::feature::{Acts, Feature, Host, Opened, Place, Request};
-use super::identify_feature::use_mode;
+use super::identify_feature::{shaper_not_changed, use_mode};
 use super::video::{VideoJob, identify_track, start};
 use crate::ui::action::{Action, VideoAction};
 use crate::ui::video_setup::VideoPanel;
@@ -57,7 +57,7 @@ impl Feature for Video {
     }
 
     fn refused(&mut self, why: String) -> Option<String> {
-        Some(format!("shaper not changed: {why}"))
+        Some(shaper_not_changed(&why))
     }
 
     /// The clip and its track go.

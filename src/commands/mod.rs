@@ -5,6 +5,7 @@ pub(crate) mod challenge;
 pub(crate) mod export;
 pub(crate) mod ident_figures;
 pub(crate) mod identify;
+pub(crate) mod live;
 pub(crate) mod psd_figures;
 pub(crate) mod render;
 pub(crate) mod robustness;

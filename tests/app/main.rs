@@ -10,6 +10,7 @@ mod cli;
 mod cli_challenge;
 mod cli_exam;
 mod cli_ident;
+mod cli_live;
 mod cli_shaping;
 mod cli_track;
 mod cli_tune;

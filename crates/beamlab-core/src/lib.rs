@@ -16,6 +16,7 @@
 
 pub mod challenge;
 pub mod ident;
+pub mod live;
 pub mod model;
 pub mod motion;
 pub mod scene;

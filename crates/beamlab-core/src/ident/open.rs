@@ -37,6 +37,9 @@ pub struct OpenOptions {
     pub axis: AxisChoice,
     /// Of an archive, the run to read (all of them without it).
     pub run: Option<String>,
+    /// Keep the whole record, its quiet stretches too: no cut to the
+    /// stretch that rings (a replay streams all of it).
+    pub whole: bool,
 }
 
 /// What was read, assumed and repaired, as the report's first lines say it
@@ -264,7 +267,9 @@ pub fn from_table(
     let mut used = None;
     if rec.input.is_none() {
         repairs.extend(offset_steps(&mut output, t_s[0], rec.rate_hz, unit));
-        if let Some((a, b, said)) = super::ringing::ringing(&output, t_s[0], rec.rate_hz) {
+        if let Some((a, b, said)) =
+            super::ringing::ringing(&output, t_s[0], rec.rate_hz).filter(|_| !opts.whole)
+        {
             output = output[a..b].to_vec();
             t_s = t_s[a..b].to_vec();
             used = Some(said);

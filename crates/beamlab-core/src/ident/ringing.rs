@@ -71,10 +71,11 @@ pub fn ringing(y: &[f64], t0_s: f64, rate_hz: f64) -> Option<(usize, usize, Stri
         from,
         to,
         format!(
-            "{:.3} to {:.3} s, the ringing: from the largest excursion until its envelope falls to {END_OVER_FLOOR}× the record's floor; the other {:.1} s are left out",
+            "{:.3} to {:.3} s, the ringing: from the largest excursion until its envelope falls to {END_OVER_FLOOR}× the record's floor; the other {:.1} s of the {:.1} s record are left out",
             at(from),
             at(to - 1),
-            (n - (to - from)) as f64 / rate_hz
+            (n - (to - from)) as f64 / rate_hz,
+            n as f64 / rate_hz
         ),
     ))
 }

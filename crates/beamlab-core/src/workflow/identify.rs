@@ -169,6 +169,7 @@ pub fn from_arrays(
         choices,
         axis,
         run: None,
+        whole: false,
     };
     let mut opened = from_table(&table, None, &opts)?;
     // the report speaks of the caller's arrays, not of a file's columns
@@ -292,6 +293,7 @@ impl Words {
             },
             axis,
             run: self.run.clone(),
+            whole: false,
         })
     }
 }

@@ -1,0 +1,121 @@
+//! `replay://FILE[?speed=S]`: any record beamlab reads (a phone's, a
+//! logger's, a printer's, an archive's first run), read as `beamlab
+//! identify` reads it but whole (its quiet stretches too, for the plucks
+//! between them), and played at its own rate: in real time at speed 1, S
+//! times as fast at S, at once at 0 (for tests and documentation). A demo
+//! without hardware, and the sources' common ground for tests.
+
+use std::time::{Duration, Instant};
+
+use super::address::Address;
+use super::error::LiveError;
+use super::source::{Chunk, Event, Source, Stream};
+use crate::ident::analysis::OutputKind;
+use crate::ident::open::OpenOptions;
+use crate::workflow::identify::open_file;
+
+/// How much of the record one poll hands over at most (s of record time).
+const CHUNK_S: f64 = 0.05;
+
+/// A record played back.
+pub struct Replay {
+    stream: Stream,
+    t0_s: f64,
+    values: Vec<f64>,
+    next: usize,
+    /// × real time; 0: at once.
+    speed: f64,
+    /// When the first poll was, for the pace of a real-time replay.
+    started: Option<Instant>,
+}
+
+impl Replay {
+    /// Opens the record `address` names (its target a file).
+    pub fn open(address: &Address) -> Result<Self, LiveError> {
+        address.only(&["speed"])?;
+        let speed = address.number("speed", 1.0, |s| s >= 0.0, "a speed of 0 (at once) or more")?;
+        let path = std::path::Path::new(&address.target);
+        let opts = OpenOptions {
+            whole: true,
+            ..OpenOptions::default()
+        };
+        let records = open_file(path, &opts, &Default::default(), &mut |_, _| {})
+            .map_err(|e| LiveError::Open(format!("{}: {e}", address.text)))?;
+        let m = records.into_iter().next().ok_or_else(|| {
+            LiveError::Open(format!("{}: the file holds no record", address.text))
+        })?;
+        let unit = match m.output_kind {
+            OutputKind::Acceleration => "m/s²",
+            OutputKind::Strain => "as recorded",
+            _ => "m",
+        };
+        let channel = m
+            .report
+            .as_ref()
+            .map_or_else(|| "the record".to_string(), |r| r.channel.clone());
+        let pace = if speed == 0.0 {
+            "at once".to_string()
+        } else {
+            format!("at {speed}× its own rate")
+        };
+        Ok(Self {
+            stream: Stream {
+                about: format!("a replay of {} {pace}", m.label),
+                channel,
+                unit: unit.into(),
+                output_kind: m.output_kind,
+                rate_hz: m.rate_hz,
+            },
+            t0_s: m.t_s.first().copied().unwrap_or(0.0),
+            values: m.output,
+            next: 0,
+            speed,
+            started: None,
+        })
+    }
+
+    /// Samples of the record due by now (all of them at speed 0).
+    fn due(&mut self) -> usize {
+        if self.speed == 0.0 {
+            return self.values.len();
+        }
+        let started = *self.started.get_or_insert_with(Instant::now);
+        let record_s = started.elapsed().as_secs_f64() * self.speed;
+        ((record_s * self.stream.rate_hz) as usize).min(self.values.len())
+    }
+}
+
+impl Source for Replay {
+    fn stream(&self) -> &Stream {
+        &self.stream
+    }
+
+    fn poll(&mut self, wait: Duration) -> Result<Event, LiveError> {
+        if self.next >= self.values.len() {
+            return Ok(Event::Ended(format!(
+                "{} ended: all {} samples played",
+                self.stream.about,
+                self.values.len()
+            )));
+        }
+        let rate = self.stream.rate_hz;
+        let most = ((CHUNK_S * rate).ceil() as usize).max(1);
+        let mut due = self.due();
+        if due <= self.next {
+            // the next sample's time, or the wait's end, whichever is first
+            let next_in_s = (self.next + 1 - due) as f64 / (rate * self.speed);
+            std::thread::sleep(wait.min(Duration::from_secs_f64(next_in_s)));
+            due = self.due();
+            if due <= self.next {
+                return Ok(Event::Waiting);
+            }
+        }
+        let end = due.min(self.next + most);
+        let chunk = Chunk {
+            t0_s: self.t0_s + self.next as f64 / rate,
+            values: self.values[self.next..end].to_vec(),
+        };
+        self.next = end;
+        Ok(Event::Samples(chunk))
+    }
+}
