@@ -6,7 +6,7 @@
 //! And, for `--validate`, the measured deflection against the simulated one.
 
 use beamlab::ident::analysis::{Identification, OutputKind};
-use beamlab::plot::{Figure, Marker, Panel, SIDE_PANEL_PX, Series};
+use beamlab::plot::{Figure, Marker, Panel, SIDE_PANEL_PX, Series, significant};
 use rustfft::num_complex::Complex64;
 
 /// How the frequency-domain panels are drawn.
@@ -30,15 +30,6 @@ fn series(name: &str, points: Vec<(f64, f64)>, color: [u8; 3], dots: bool) -> Se
         color,
         dots,
     }
-}
-
-/// `v` to `digits` significant digits, as a person writes it (2.630, 16.46).
-fn significant(v: f64, digits: i32) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
-    format!("{v:.decimals$}")
 }
 
 /// A marker per identified mode: "f1 2.630 Hz, ζ 0.0080".
@@ -288,18 +279,5 @@ pub(crate) fn validation_figure(t: &[f64], measured: &[f64], sim: &[f64], fit_pc
                 series("simulated", pair(sim), FITTED, false),
             ],
         )],
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::significant;
-
-    #[test]
-    fn numbers_print_to_sensible_digits() {
-        assert_eq!(significant(2.63004, 4), "2.630");
-        assert_eq!(significant(16.4599, 4), "16.46");
-        assert_eq!(significant(0.0080123, 2), "0.0080");
-        assert_eq!(significant(115.96, 4), "116.0");
     }
 }

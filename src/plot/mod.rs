@@ -18,7 +18,7 @@ pub mod text;
 mod ticks;
 
 pub use figure::{Figure, MAIN_PANEL_PX, Marker, Panel, SIDE_PANEL_PX, Series};
-pub use ticks::{round_step, round_ticks, tick_label};
+pub use ticks::{round_step, round_ticks, significant, tick_label};
 
 use std::path::Path;
 

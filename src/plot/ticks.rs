@@ -92,9 +92,27 @@ pub(crate) fn log_ticks(lo: f64, hi: f64) -> Ticks {
         .collect()
 }
 
+/// `v` to `digits` significant digits, as a person writes it (2.630,
+/// 16.46): a figure's marker labels.
+pub fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_print_to_sensible_digits() {
+        assert_eq!(significant(2.63004, 4), "2.630");
+        assert_eq!(significant(16.4599, 4), "16.46");
+        assert_eq!(significant(0.0080123, 2), "0.0080");
+        assert_eq!(significant(115.96, 4), "116.0");
+    }
 
     #[test]
     fn no_two_ticks_of_a_tiny_step_read_alike() {

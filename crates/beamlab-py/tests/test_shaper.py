@@ -66,9 +66,11 @@ def test_sensitivity_is_the_residual_formula() -> None:
 
 
 def test_report_is_the_programs() -> None:
+    # a two-band SI whose bands lie close enough for 10 impulses: the
+    # same path as any other, a fifth of the time of one needing 11
     cases: "list[tuple[list[str], tuple[str, float, float, dict[str, Any]]]]" = [
         (["zv", "--freq", "3.5642", "--damping", "0.0074608"], ("zv", 3.5642, 0.0074608, {})),
-        (["si", "--freq", "10", "--damping", "0.01", "--freq2", "31"], ("si", 10.0, 0.01, {"freq2_hz": 31.0})),
+        (["si", "--freq", "10", "--damping", "0.01", "--freq2", "25"], ("si", 10.0, 0.01, {"freq2_hz": 25.0})),
         (["zvdn", "--freq", "4", "--order", "3", "--rounding", "0.001"], ("zvdn", 4.0, 0.0, {"order": 3, "rounding_s": 0.001})),
     ]
     for args, py in cases:

@@ -2,10 +2,13 @@
 //! methods see it, each said with its time span:
 //!
 //! - saturation: a sensor driven past its range writes flat tops at the
-//!   range, peak after peak. The clipped part is left out: the record is
-//!   used from after the last clipped sample (a pluck too hard for the
-//!   sensor saturates only its first cycles), or, where clipping is spread
-//!   through it, only its longest clean stretch.
+//!   range, peak after peak; one that saturates before its converter
+//!   writes noisy tops, which are not flat but pile up at the record's
+//!   extremes, each far wider than a free crest would be there. The
+//!   clipped part is left out: the record is used from after the last
+//!   clipped sample (a pluck too hard for the sensor saturates only its
+//!   first cycles), or, where clipping is spread through it, only its
+//!   longest clean stretch.
 //! - a re-zeroed sensor: a step in the offset mid-record. The mean over two
 //!   periods of the strongest oscillation cancels the oscillation and keeps
 //!   the step; a jump there well above its own noise is a step, and the
@@ -89,16 +92,108 @@ fn levels(y: &[f64]) -> f64 {
     }
 }
 
+/// A sample this many noise deviations from the extreme is piled at it.
+const PILE_SIGMAS: f64 = 3.0;
+
+/// A swing this many noise deviations from the record's middle, at
+/// least, can pile at a rail: a channel of noise alone never does.
+const PILE_MIN_SWING: f64 = 30.0;
+
+/// A visit to the extreme this many times as long as the free crest of
+/// the record's largest swing stays there is a clipped top.
+const PILE_OVER_CREST: f64 = 3.0;
+
+/// The noise's deviation in `y`: from its second differences (which a
+/// signal slow against the sampling hardly has), by their median.
+fn noise_sigma(y: &[f64]) -> f64 {
+    let d2: Vec<f64> = y
+        .windows(3)
+        .map(|w| (w[0] - 2.0 * w[1] + w[2]).abs())
+        .collect();
+    // a second difference of white noise has 6σ² of variance
+    1.4826 * median(d2) / 6f64.sqrt()
+}
+
+/// The noisy tops piled at `y`'s maximum and minimum: the runs of samples
+/// within `PILE_SIGMAS` of the noise (or 1 % of the range) from an
+/// extreme, gaps of a noise dip closed. Saturation is `MIN_CLIPPED_PEAKS`
+/// of them at least `PILE_OVER_CREST` times as long as a free crest of
+/// the largest swing is in that band; then every visit to the band is a
+/// clipped top (as the swing decays to the range, its tops shorten to
+/// nothing). None piled: empty.
+fn piled_tops(y: &[f64]) -> Vec<Span> {
+    let n = y.len();
+    let Some(period) = dominant_period(y) else {
+        return Vec::new();
+    };
+    let centre = median(y.to_vec());
+    let (lo, hi) = y
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
+    let sigma = noise_sigma(y);
+    let band = (PILE_SIGMAS * sigma).max(0.01 * (hi - lo));
+    // gaps shorter than a twentieth of a period are the noise's dips
+    let gap = ((period / 20.0).round() as usize).max(2);
+    let mut tops = Vec::new();
+    for (rail, sign) in [(hi, 1.0), (lo, -1.0)] {
+        let swing = sign * (rail - centre);
+        // a channel of noise alone (gravity's axis) piles at nothing
+        if swing <= band || swing < PILE_MIN_SWING * sigma {
+            continue;
+        }
+        // how long a free crest of this swing stays within the band
+        let crest = period / std::f64::consts::PI * (1.0 - band / swing).acos();
+        let long = (PILE_OVER_CREST * crest).max(4.0) as usize;
+        let at = |k: usize| sign * (y[k] - rail) >= -band;
+        let mut k = 0;
+        while k < n {
+            if !at(k) {
+                k += 1;
+                continue;
+            }
+            let (from, mut last) = (k, k);
+            while k < n && k <= last + gap {
+                if at(k) {
+                    last = k;
+                }
+                k += 1;
+            }
+            tops.push((Span { from, to: last + 1 }, last + 1 - from >= long));
+        }
+    }
+    if tops.iter().filter(|t| t.1).count() < MIN_CLIPPED_PEAKS {
+        return Vec::new();
+    }
+    let mut spans: Vec<Span> = tops.into_iter().map(|t| t.0).collect();
+    spans.sort_by_key(|r| r.from);
+    spans
+}
+
 /// Saturation in any of `channels` (names and samples), with the part of
-/// the record to keep; None when nothing is clipped.
-pub fn clipping(channels: &[(String, Vec<f64>)], t0_s: f64, rate_hz: f64) -> Option<Clipping> {
+/// the record to keep; None when nothing is clipped. Noisy tops are looked
+/// for only in a free decay (`free`: no hub column), where a long stay at
+/// the extreme has no motion to explain it.
+pub fn clipping(
+    channels: &[(String, Vec<f64>)],
+    t0_s: f64,
+    rate_hz: f64,
+    free: bool,
+) -> Option<Clipping> {
     let n = channels.first()?.1.len();
     let mut clipped: Vec<(Span, &str)> = Vec::new();
+    let mut noisy = false;
     for (name, y) in channels {
         if levels(y) < MIN_LEVELS {
             continue;
         }
-        let runs = flat_runs_at_extremes(y);
+        let mut runs = flat_runs_at_extremes(y);
+        if runs.len() < MIN_CLIPPED_PEAKS && free {
+            // not flat: a sensor that saturates before its converter
+            runs = piled_tops(y);
+            noisy |= runs.len() >= MIN_CLIPPED_PEAKS;
+        }
         if runs.len() >= MIN_CLIPPED_PEAKS {
             clipped.extend(runs.into_iter().map(|r| (r, name.as_str())));
         }
@@ -142,11 +237,17 @@ pub fn clipping(channels: &[(String, Vec<f64>)], t0_s: f64, rate_hz: f64) -> Opt
     Some(Clipping {
         kept,
         said: format!(
-            "saturation: {count} samples flat at the sensor's range in {} between {:.3} and {:.3} s ({} flat tops); the record is used from {:.3} to {:.3} s",
+            "saturation: {count} samples {} at the sensor's range in {} between {:.3} and {:.3} s ({} {} tops); the record is used from {:.3} to {:.3} s",
+            if noisy {
+                "piled (noisy, not flat)"
+            } else {
+                "flat"
+            },
             names.join(", "),
             at(first),
             at(last.saturating_sub(1)),
             clipped.len(),
+            if noisy { "piled" } else { "flat" },
             at(kept.from),
             at(kept.to.saturating_sub(1))
         ),

@@ -244,7 +244,7 @@ pub fn from_table(
         time = repairs.remove(counter);
     }
     let t0 = rec.t_s[0];
-    if let Some(clip) = clipping(&rec.outputs, t0, rec.rate_hz) {
+    if let Some(clip) = clipping(&rec.outputs, t0, rec.rate_hz, rec.input.is_none()) {
         let (a, b) = (clip.kept.from, clip.kept.to);
         if b - a < 32 {
             return Err(IdentError::Record(format!(

@@ -359,3 +359,65 @@ fn a_long_quiet_record_is_cut_to_its_ringing() {
     assert_eq!(modes.len(), 1, "{modes:?}");
     assert!((modes[0].0 / f - 1.0).abs() < 0.005 && (modes[0].1 / z - 1.0).abs() < 0.2);
 }
+
+/// A 2.7 Hz decay at ζ 0.008, plucked so hard that a phone's sensor, which
+/// saturates before its converter, clips its first 3.8 s at 60 % of the
+/// first peak, its noise on the clipped tops too; 200 samples/s, 20 s,
+/// gravity on the axis. `clip` false: the same decay, never reaching the
+/// range.
+fn hard_pluck(clip: bool) -> String {
+    let (f, z, rate, a) = (2.7f64, 0.008f64, 200.0, 10.0);
+    let w = 2.0 * std::f64::consts::PI * f;
+    let wd = w * (1.0 - z * z).sqrt();
+    let range = if clip { 0.6 * a } else { 2.0 * a };
+    let mut seed = 11u64;
+    let mut normal = || {
+        (0..12)
+            .map(|_| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64
+            })
+            .sum::<f64>()
+            - 6.0
+    };
+    let mut text = String::from("t [s],acc_x [m/s^2]\n");
+    for k in 0..(20.0 * rate) as usize {
+        let t = k as f64 / rate;
+        let ring = a * (-z * w * t).exp() * (wd * t).cos();
+        let sensed = ring.clamp(-range, range) + 0.02 * normal();
+        text += &format!("{t:.3},{:.5}\n", 9.81 + sensed);
+    }
+    text
+}
+
+#[test]
+fn a_sensor_that_saturates_before_its_converter_is_found_by_its_piled_tops() {
+    let path = temp("hard-pluck.csv");
+    std::fs::write(&path, hard_pluck(true)).unwrap();
+    let r = &open_record(&path, &OpenOptions::default()).unwrap()[0];
+    let said = r.report.repairs.join("\n");
+    assert!(said.contains("piled (noisy, not flat)"), "{said}");
+    // what follows the last clipped stretch: from about 3.8 s
+    let from = r.t_s[0];
+    assert!((3.6..4.3).contains(&from), "used from {from} s: {said}");
+    let modes = all_modes(&identified(r));
+    assert!(
+        (modes[0].0 / 2.7 - 1.0).abs() < 0.005 && (modes[0].1 / 0.008 - 1.0).abs() < 0.2,
+        "{modes:?}"
+    );
+    assert!(
+        !modes.iter().any(|(f, _)| (4.0..12.0).contains(f)),
+        "no mode of the clipping's harmonics: {modes:?}"
+    );
+    // the same decay within the sensor's range: nothing to repair
+    std::fs::write(&path, hard_pluck(false)).unwrap();
+    let r = &open_record(&path, &OpenOptions::default()).unwrap()[0];
+    assert!(
+        !r.report.repairs.iter().any(|l| l.contains("saturation")),
+        "{:?}",
+        r.report.repairs
+    );
+    std::fs::remove_file(&path).unwrap();
+}
