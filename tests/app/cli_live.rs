@@ -14,29 +14,17 @@ const ZETA: f64 = 0.03;
 const STARTS_S: [f64; 3] = [2.0, 12.0, 26.0];
 
 /// The record, as a phone app exports it: 30 s at 500 samples/s, 9.81 m/s²
-/// of gravity, 4 mm/s² of noise (a seeded generator of this test's own),
+/// of gravity, 4 mm/s² of seeded noise (`beamlab_testkit::noise`),
 /// each pluck 2 m/s² at its release.
 fn plucked_ruler() -> String {
     let rate = 500.0;
     let w = 2.0 * std::f64::consts::PI * F_HZ;
     let wd = w * (1.0 - ZETA * ZETA).sqrt();
-    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut noise = || {
-        // the sum of 12 uniforms, less 6: near enough a unit normal
-        (0..12)
-            .map(|_| {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (seed >> 11) as f64 / (1u64 << 53) as f64
-            })
-            .sum::<f64>()
-            - 6.0
-    };
+    let mut noise = beamlab_testkit::noise::Noise::new(0x9e37_79b9_7f4a_7c15);
     let mut csv = String::from("t [s],acc_x [m/s^2]\n");
     for k in 0..(30.0 * rate) as usize {
         let t = k as f64 / rate;
-        let mut a = 9.81 + 0.004 * noise();
+        let mut a = 9.81 + 0.004 * noise.normal();
         for s in STARTS_S.iter().filter(|s| t >= **s) {
             a += 2.0 * (-ZETA * w * (t - s)).exp() * (wd * (t - s)).cos();
         }

@@ -7,4 +7,5 @@
 //! frames is most of a video test's time when built as the tests are.
 
 pub mod camera;
+pub mod noise;
 pub mod rrf;

@@ -370,23 +370,12 @@ fn hard_pluck(clip: bool) -> String {
     let w = 2.0 * std::f64::consts::PI * f;
     let wd = w * (1.0 - z * z).sqrt();
     let range = if clip { 0.6 * a } else { 2.0 * a };
-    let mut seed = 11u64;
-    let mut normal = || {
-        (0..12)
-            .map(|_| {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (seed >> 11) as f64 / (1u64 << 53) as f64
-            })
-            .sum::<f64>()
-            - 6.0
-    };
+    let mut noise = beamlab_testkit::noise::Noise::new(11);
     let mut text = String::from("t [s],acc_x [m/s^2]\n");
     for k in 0..(20.0 * rate) as usize {
         let t = k as f64 / rate;
         let ring = a * (-z * w * t).exp() * (wd * t).cos();
-        let sensed = ring.clamp(-range, range) + 0.02 * normal();
+        let sensed = ring.clamp(-range, range) + 0.02 * noise.normal();
         text += &format!("{t:.3},{:.5}\n", 9.81 + sensed);
     }
     text
