@@ -1,11 +1,15 @@
-//! SI shapers on a scene's beam: designed for an uncertain payload
+//! SI shapers: over one band and over two bands at once, held to the
+//! tolerance and against the EI family and the convolution of single-band
+//! designs; on a scene's beam, designed for an uncertain payload
 //! (`shaper.tip_mass_range`) and for two modes at once (`shaper.modes = 2`),
 //! checked against what beamlab does not compute: the closed-form
 //! frequency equation of a clamped cantilever carrying a tip mass.
 
 use beamlab_core::scene::edit::{Edit, SceneDoc};
+use beamlab_core::shaping::design::{ShaperKind, ShaperOptions};
+use beamlab_core::shaping::duration_s;
 use beamlab_core::shaping::residual_vibration;
-use beamlab_core::shaping::si::worst_v;
+use beamlab_core::shaping::si::{Band, design_si, design_si_bands, worst_v};
 use beamlab_core::sim::command::{design_points, impulses_for, si_bands};
 
 const SEED: &str = concat!(
@@ -142,4 +146,85 @@ fn a_payload_range_is_refused_where_it_cannot_apply() {
             "{sets:?}: {e}"
         );
     }
+}
+
+/// The shortest EI-family shaper (EI, EI2, EI3 at 5 %, any design
+/// frequency) whose V stays ≤ `vtol` over the range: its duration.
+fn ei_family_duration(lo: f64, hi: f64, zeta: f64, vtol: f64) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for name in ["ei", "ei2", "ei3"] {
+        let kind = ShaperKind::parse(name, &ShaperOptions::default()).unwrap();
+        // the design frequency scanned across and beyond the range
+        for k in 0..=200 {
+            let f = lo * 0.7 + (hi * 1.3 - lo * 0.7) * k as f64 / 200.0;
+            let Ok(imp) = kind.design(f, zeta) else {
+                continue;
+            };
+            if worst_v(&imp, lo, hi, zeta) <= vtol {
+                let d = duration_s(&imp);
+                best = Some(best.map_or(d, |b: f64| b.min(d)));
+            }
+        }
+    }
+    best
+}
+
+#[test]
+fn si_holds_the_tolerance_over_its_range_and_is_no_longer_than_ei() {
+    for (f, lo, hi, zeta) in [
+        (1.0, 0.85, 1.15, 0.0),
+        (3.5642, 0.8, 1.2, 0.0075),
+        (2.0, 0.7, 1.3, 0.02),
+    ] {
+        let (lo_hz, hi_hz) = (lo * f, hi * f);
+        let si = design_si(lo_hz, hi_hz, zeta, 0.05).unwrap();
+        let sum: f64 = si.iter().map(|i| i.amplitude).sum();
+        assert!((sum - 1.0).abs() < 1e-12);
+        assert!(si.iter().all(|i| i.amplitude > 0.0), "positive amplitudes");
+        let worst = worst_v(&si, lo_hz, hi_hz, zeta);
+        assert!(worst <= 0.05 + 1e-6, "V {worst} over {lo_hz}..{hi_hz} Hz");
+        let d = duration_s(&si);
+        if let Some(ei) = ei_family_duration(lo_hz, hi_hz, zeta, 0.05) {
+            assert!(d <= ei * (1.0 + 1e-9), "SI {d} s, EI family {ei} s");
+            eprintln!(
+                "{lo_hz:.3}..{hi_hz:.3} Hz, ζ {zeta}: SI {d:.4} s ({} impulses), EI family {ei:.4} s, {:.1} % shorter",
+                si.len(),
+                100.0 * (1.0 - d / ei)
+            );
+        }
+    }
+}
+
+#[test]
+fn a_two_band_si_covers_both_modes_and_beats_the_convolution() {
+    // a uniform cantilever's first two modes (ratio 6.267), ±15 %
+    let bands = [
+        Band {
+            lo_hz: 0.85 * 3.5642,
+            hi_hz: 1.15 * 3.5642,
+            zeta: 0.0075,
+        },
+        Band {
+            lo_hz: 0.85 * 22.34,
+            hi_hz: 1.15 * 22.34,
+            zeta: 0.0075,
+        },
+    ];
+    let two = design_si_bands(&bands, 0.05).unwrap();
+    assert!(two.iter().all(|i| i.amplitude > 0.0));
+    for b in &bands {
+        let w = worst_v(&two, b.lo_hz, b.hi_hz, b.zeta);
+        assert!(w <= 0.05 + 1e-6, "V {w} over {}..{} Hz", b.lo_hz, b.hi_hz);
+    }
+    let conv = beamlab_core::shaping::convolve(
+        &design_si(bands[0].lo_hz, bands[0].hi_hz, 0.0075, 0.05).unwrap(),
+        &design_si(bands[1].lo_hz, bands[1].hi_hz, 0.0075, 0.05).unwrap(),
+    );
+    let (d2, dc) = (duration_s(&two), duration_s(&conv));
+    assert!(d2 <= dc * (1.0 + 1e-9), "two-band {d2} s, convolved {dc} s");
+    eprintln!(
+        "two bands: {d2:.4} s ({} impulses), convolved single bands {dc:.4} s, {:.1} % shorter",
+        two.len(),
+        100.0 * (1.0 - d2 / dc)
+    );
 }
