@@ -1,17 +1,23 @@
-//! `beamlab live SOURCE`: a live source (`live::open`) read until it ends
-//! or `--duration` has streamed, each pluck identified as it ends
-//! (`live::pluck::Plucks`) and printed, a line or a JSON object each; what
-//! the stream is, and how it ended, on standard error.
+//! `beamlab live SOURCE`: a live source (`live::open`) read until it ends,
+//! `--duration` has streamed or Ctrl+C is pressed, each pluck identified
+//! as it ends (`live::pluck::Plucks`) and printed, a line or a JSON object
+//! each; what the stream is, what happens to it and how it ended, on
+//! standard error. A pluck still ringing at the end is identified on what
+//! arrived; the record (`--record`) is flushed with every batch, so it is
+//! whole however the stream ends.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
+use beamlab::ident::axis::AxisChoice;
 use beamlab::live::pluck::{Pluck, Plucks};
-use beamlab::live::{Event, open};
+use beamlab::live::{Event, OpenWith, open};
 
 use crate::cli_live::LiveArgs;
 use crate::failure::{BadInput, Failure};
 
-/// How long one poll waits for samples.
+/// How long one poll waits for samples (and so how soon Ctrl+C is seen).
 const POLL: Duration = Duration::from_millis(100);
 
 /// `beamlab live`.
@@ -21,15 +27,34 @@ pub(crate) fn live_cmd(a: &LiveArgs) -> Result<(), Failure> {
     {
         return Err(BadInput(format!("--duration {d}: expected seconds above 0")).into());
     }
-    let mut source = open(&a.source).map_err(|e| BadInput(e.to_string()))?;
+    let axis = AxisChoice::parse(&a.axis)
+        .ok_or_else(|| BadInput(format!("--axis {}: expected {}", a.axis, AxisChoice::NAMES)))?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let on_stop = stop.clone();
+    // a second Ctrl+C while ending still ends the program: the handler is
+    // only a request, and the loop checks it every poll
+    ctrlc::set_handler(move || on_stop.store(true, Ordering::SeqCst))
+        .map_err(|e| BadInput(format!("cannot watch for Ctrl+C: {e}")))?;
+    let with = OpenWith {
+        axis,
+        record: a.record.clone(),
+    };
+    let mut source = open(&a.source, &with).map_err(|e| BadInput(e.to_string()))?;
     let stream = source.stream().clone();
     eprintln!(
         "live: {}: {}, in {}, {} samples/s",
-        stream.about, stream.channel, stream.unit, stream.rate_hz
+        stream.about,
+        stream.channel,
+        stream.unit,
+        beamlab::ident::format_rate(stream.rate_hz)
     );
     let mut plucks = Plucks::new(&stream);
     let mut streamed_s = 0.0;
     loop {
+        if stop.load(Ordering::SeqCst) {
+            eprintln!("live: stopped (Ctrl+C) after {streamed_s:.2} s");
+            break;
+        }
         match source.poll(POLL).map_err(|e| BadInput(e.to_string()))? {
             Event::Samples(c) => {
                 streamed_s += c.values.len() as f64 / stream.rate_hz;
@@ -42,6 +67,7 @@ pub(crate) fn live_cmd(a: &LiveArgs) -> Result<(), Failure> {
                 }
             }
             Event::Waiting => {}
+            Event::Notice(said) => eprintln!("live: {said}"),
             Event::Ended(why) => {
                 eprintln!("live: {why}");
                 break;
@@ -58,6 +84,9 @@ pub(crate) fn live_cmd(a: &LiveArgs) -> Result<(), Failure> {
         eprintln!(
             "live: no pluck: nothing rose out of the quiet over the noise floor ({floor}); a stream that starts ringing has no quiet to start from"
         );
+    }
+    if let Some(path) = &a.record {
+        eprintln!("live: recorded to {}", path.display());
     }
     Ok(())
 }

@@ -100,7 +100,7 @@ fn a_bad_address_is_refused_in_words() {
         ("ruler.csv", "an address is scheme://target"),
         (
             "phone://10.0.0.2",
-            "no phone:// source yet; the sources are replay://FILE",
+            "no phone:// source; the sources are phyphox://HOST",
         ),
         ("replay://no/such/file.csv", "replay://no/such/file.csv: "),
         (

@@ -9,3 +9,4 @@
 pub mod camera;
 pub mod noise;
 pub mod rrf;
+pub mod ruler;

@@ -144,6 +144,13 @@ fn bad_cell(line: usize, index: usize, header: &str, raw: &str, sep: char, what:
     )
 }
 
+/// One cell's value as a data row's is read: Some(number), Some(NaN) for
+/// a missed read, None for text (a line of a live source, read as a file's
+/// row would be).
+pub fn cell_value(raw: &str, sep: char) -> Option<f64> {
+    cell_number(raw.trim(), sep)
+}
+
 /// The separator a header line uses: `;` or tab when present, else `,`.
 pub fn separator_of(header: &str) -> char {
     if header.contains(';') {

@@ -5,8 +5,10 @@
 use super::error::LiveError;
 
 /// The schemes a source takes, as a refusal lists them.
-pub const SCHEMES: &str =
-    "replay://FILE[?speed=S] (a record played at its own rate; speed 0: at once)";
+pub const SCHEMES: &str = "phyphox://HOST[:PORT] (a phone running phyphox, remote access on), \
+serial://DEVICE[?baud=B&rate=HZ] (lines of numbers from a USB sensor), \
+klipper://SOCKET[?chip=adxl345&sensor=NAME] (a printer's accelerometer through Klipper's API socket), \
+replay://FILE[?speed=S] (a record played at its own rate; speed 0: at once)";
 
 /// A parsed address.
 #[derive(Debug, Clone, PartialEq)]

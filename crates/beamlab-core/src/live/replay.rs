@@ -9,7 +9,9 @@ use std::time::{Duration, Instant};
 
 use super::address::Address;
 use super::error::LiveError;
-use super::source::{Chunk, Event, Source, Stream};
+use super::record::Recorder;
+use super::rows::{Device, Row};
+use super::source::{Chunk, Event, OpenWith, Source, Stream};
 use crate::ident::analysis::OutputKind;
 use crate::ident::open::OpenOptions;
 use crate::workflow::identify::open_file;
@@ -27,16 +29,20 @@ pub struct Replay {
     speed: f64,
     /// When the first poll was, for the pace of a real-time replay.
     started: Option<Instant>,
+    /// What is played, written as it goes, where a record was asked for.
+    recorder: Option<Recorder>,
 }
 
 impl Replay {
-    /// Opens the record `address` names (its target a file).
-    pub fn open(address: &Address) -> Result<Self, LiveError> {
+    /// Opens the record `address` names (its target a file), its axis
+    /// and record as `with` says.
+    pub fn open(address: &Address, with: &OpenWith) -> Result<Self, LiveError> {
         address.only(&["speed"])?;
         let speed = address.number("speed", 1.0, |s| s >= 0.0, "a speed of 0 (at once) or more")?;
         let path = std::path::Path::new(&address.target);
         let opts = OpenOptions {
             whole: true,
+            axis: with.axis,
             ..OpenOptions::default()
         };
         let records = open_file(path, &opts, &Default::default(), &mut |_, _| {})
@@ -58,7 +64,19 @@ impl Replay {
         } else {
             format!("at {speed}× its own rate")
         };
+        let recorder = match &with.record {
+            Some(path) => Some(Recorder::create(
+                path,
+                &Device {
+                    about: String::new(),
+                    axes: vec!['x'],
+                    output_kind: m.output_kind,
+                },
+            )?),
+            None => None,
+        };
         Ok(Self {
+            recorder,
             stream: Stream {
                 about: format!("a replay of {} {pace}", m.label),
                 channel,
@@ -116,6 +134,18 @@ impl Source for Replay {
             values: self.values[self.next..end].to_vec(),
         };
         self.next = end;
+        if let Some(r) = &mut self.recorder {
+            let rows: Vec<Row> = chunk
+                .values
+                .iter()
+                .enumerate()
+                .map(|(k, v)| Row {
+                    t_s: chunk.t0_s + k as f64 / rate,
+                    values: [*v, 0.0, 0.0],
+                })
+                .collect();
+            r.write(&rows)?;
+        }
         Ok(Event::Samples(chunk))
     }
 }

@@ -1,9 +1,21 @@
 //! What a live source yields: chunks of samples of one channel with their
-//! unit, kind and rate (`Stream`), and word when it waits or ends.
+//! unit, kind and rate (`Stream`), and word when it waits, loses samples
+//! or ends; and how one is opened beside its address (`OpenWith`).
 
+use std::path::PathBuf;
 use std::time::Duration;
 
 use super::error::LiveError;
+use crate::ident::axis::AxisChoice;
+
+/// How a source is opened, beside its address.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct OpenWith {
+    /// The axis or direction streamed, of a device with several.
+    pub axis: AxisChoice,
+    /// Where to write what comes in, as a record beamlab reads back.
+    pub record: Option<PathBuf>,
+}
 
 /// A run of samples from a source: one channel, uniform in time.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -21,6 +33,9 @@ pub enum Event {
     Samples(Chunk),
     /// Nothing arrived within the wait; the source is still there.
     Waiting,
+    /// Something the user should know, in words (a gap and what it lost,
+    /// a reconnect, samples the device dropped); streaming goes on.
+    Notice(String),
     /// The source has no more (a replayed file's end, a device closed),
     /// in words.
     Ended(String),
