@@ -96,7 +96,35 @@ def decay_spreadsheet(rng):
             f.write(f"{1e3 * i / rate:.1f};{a:.6f}".replace(".", ",") + "\r\n")
 
 
+def plucked_ruler():
+    """A phone taped to a ruler's tip, the ruler plucked three times by
+    hand: its own generator (seed 11), so the files above stay as they are.
+    Each pluck a closed-form free decay of two modes, gravity on z, a
+    phone's noise; 200 Hz, 24 s, as a phone app exports it."""
+    rng = random.Random(11)
+    rate, duration = 200.0, 24.0
+    modes = [(5.1, 0.02, 1.0), (31.6, 0.015, -0.25)]
+    plucks = [(2.0, 2.5), (9.0, 1.8), (16.5, 3.0)]
+    with open(os.path.join(HERE, "plucked-ruler.csv"), "w") as f:
+        f.write(HEADER)
+        f.write("# a phone on a ruler's tip, plucked at 2.0, 9.0 and 16.5 s; 200 Hz, 0.01 m/s^2 noise\n")
+        f.write("# modes: 5.1 Hz zeta 0.02, 31.6 Hz zeta 0.015\n")
+        f.write("time [s],acc_z [m/s^2]\n")
+        for i in range(int(duration * rate)):
+            t = i / rate
+            a = 9.81 + 0.01 * rng.gauss(0, 1)
+            for at, amp in plucks:
+                if t < at:
+                    continue
+                for fr, z, share in modes:
+                    w = 2 * math.pi * fr
+                    wd = w * math.sqrt(1 - z * z)
+                    a += amp * share * math.exp(-z * w * (t - at)) * math.cos(wd * (t - at))
+            f.write(f"{t:.3f},{a:.5f}\n")
+
+
 if __name__ == "__main__":
     rng = random.Random(7)
     move_then_decay(rng)
     decay_spreadsheet(rng)
+    plucked_ruler()

@@ -122,3 +122,47 @@ fn a_bad_address_is_refused_in_words() {
         String::from_utf8_lossy(&out.stderr).contains("--duration 0: expected seconds above 0")
     );
 }
+
+#[test]
+fn ctrl_c_ends_a_stream_cleanly_and_its_record_reads_back() {
+    let path = temp_file("cli-live-ctrl-c", "ruler.csv");
+    std::fs::write(&path, plucked_ruler()).unwrap();
+    let record = path.with_file_name("recorded.csv");
+    // four times real time: the first pluck (2 s) rings when Ctrl+C comes
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_beamlab"))
+        .args(["live", &format!("replay://{}?speed=4", path.display())])
+        .args(["--record", &record.display().to_string()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let sent = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let out = child.wait_with_output().unwrap();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{said}");
+    assert!(
+        said.contains("stopped (Ctrl+C) after") && said.contains("recorded to"),
+        "{said}"
+    );
+    let printed = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        printed.starts_with("pluck 1: ") && printed.contains("still ringing"),
+        "{printed}"
+    );
+    // the record so far, read back with no flag: the pluck's ringing
+    let back = beamlab(&["identify", &record.display().to_string(), "--json"]);
+    assert!(
+        back.status.success(),
+        "{}",
+        String::from_utf8_lossy(&back.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&back.stdout).unwrap();
+    let f = v["modes"][0]["freq_hz"].as_f64().unwrap();
+    assert!((f / F_HZ - 1.0).abs() < 0.01, "{f} Hz");
+    let _ = std::fs::remove_dir_all(path.parent().unwrap());
+}

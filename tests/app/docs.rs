@@ -28,11 +28,12 @@ fn the_console_examples_in_the_readme_and_the_guide_run_as_written() {
         "shapers",
         "feedback",
         "teaching",
+        "live",
     ]
     .iter()
     .map(|p| console_blocks(&format!("docs/guide/{p}.md")))
     .sum();
-    assert!(guide >= 14, "the guide's examples: {guide}");
+    assert!(guide >= 16, "the guide's examples: {guide}");
     trycmd::TestCases::new()
         .register_bin("beamlab", Path::new(env!("CARGO_BIN_EXE_beamlab")))
         .case("README.md")
@@ -82,6 +83,7 @@ fn the_guide_links_to_pages_that_exist() {
         "docs/guide/feedback.md",
         "docs/guide/teaching.md",
         "docs/guide/python.md",
+        "docs/guide/live.md",
     ] {
         let text = std::fs::read_to_string(repo(page)).unwrap();
         let dir = repo(page).parent().unwrap().to_path_buf();

@@ -2,7 +2,9 @@
 //! for minutes around one pluck holds seconds of decay in minutes of
 //! quiet, and a fit over all of it would weigh the quiet as much as the
 //! ringing. The strongest ringing is kept, from its largest excursion until
-//! its envelope sinks into the record's noise floor.
+//! its envelope sinks into the record's noise floor. A record that rings
+//! through most of its length is used whole, but for a quiet lead before
+//! the pluck.
 
 /// The envelope is the RMS over blocks of this long (s).
 const BLOCK_S: f64 = 0.05;
@@ -20,6 +22,12 @@ const MIN_PEAK_OVER_FLOOR: f64 = 10.0;
 /// The ringing is cut out only where it is shorter than this share of the
 /// record: a record that rings throughout is used whole.
 const MAX_SHARE: f64 = 0.5;
+
+/// A quiet lead before the pluck is left out of a record that rings
+/// through the rest when it is this many blocks long at least…
+const MIN_LEAD_BLOCKS: usize = 4;
+/// …and none of its blocks reaches this share of the loudest block's RMS.
+const LEAD_SHARE: f64 = 0.1;
 
 /// The samples `from..to` of `y` that ring, and what was done in words;
 /// None when the record rings throughout (or is too short to tell).
@@ -63,10 +71,27 @@ pub fn ringing(y: &[f64], t0_s: f64, rate_hz: f64) -> Option<(usize, usize, Stri
         .unwrap_or(rms.len());
     // a few blocks past it: the fit sees the decay reach the floor
     let to = ((end_block + 4) * block).min(n);
-    if (to - from) as f64 >= MAX_SHARE * n as f64 {
-        return None;
-    }
     let at = |k: usize| t0_s + k as f64 / rate_hz;
+    if (to - from) as f64 >= MAX_SHARE * n as f64 {
+        // it rings through most of the record, but a quiet lead before the
+        // pluck (a phone started, then the ruler plucked) is still no decay
+        let lead = &rms[..from / block];
+        let loudest = rms.iter().copied().fold(0.0, f64::max);
+        let quiet_lead =
+            lead.len() >= MIN_LEAD_BLOCKS && lead.iter().all(|r| *r < LEAD_SHARE * loudest);
+        return quiet_lead.then(|| {
+            (
+                from,
+                n,
+                format!(
+                    "{:.3} to {:.3} s, from the largest excursion (the pluck): the quiet {:.1} s before it are left out",
+                    at(from),
+                    at(n - 1),
+                    from as f64 / rate_hz
+                ),
+            )
+        });
+    }
     Some((
         from,
         to,

@@ -3,6 +3,12 @@
 //! it ends, by the same workflow as a file's free decay
 //! (`workflow::identify::identify_measured`). The floor is the stream's own
 //! (the median of its quiet blocks' RMS), so no threshold is set by hand.
+//! A ruler plucked again while it rings ends the pluck before it (the
+//! second one's rise over the ringing's envelope starts it), and each is
+//! fitted from its release, its largest excursion. A pluck that drove the
+//! sensor past its range is identified on what
+//! follows its last saturated stretch (`ident::faults::clipping`, as a
+//! file's is), and says so.
 //! Memory is bounded: while quiet only the lead-in before a pluck is kept,
 //! and a pluck is cut at `MAX_PLUCK_S`.
 
@@ -10,6 +16,7 @@ use std::collections::VecDeque;
 
 use super::source::{Chunk, Stream};
 use crate::ident::IdentifiedMode;
+use crate::ident::faults::clipping;
 use crate::workflow::identify::{Measured, Settings, identify_measured};
 
 /// The blocks the stream is judged in (s).
@@ -22,6 +29,10 @@ const START_OVER_FLOOR: f64 = 12.0;
 const END_OVER_FLOOR: f64 = 5.0;
 /// The envelope's window (s): longer than a period down to 2 Hz.
 const ENVELOPE_S: f64 = 0.5;
+/// A block whose largest excursion passes this many times the ringing's
+/// envelope so far is a new pluck (a ruler plucked again before it rang
+/// down: a decay only falls).
+const REPLUCK_OVER_ENVELOPE: f64 = 2.0;
 /// How much before its start a pluck is kept (s).
 const LEAD_IN_S: f64 = 0.1;
 /// The longest pluck (s): one still ringing then is identified as it is.
@@ -48,6 +59,9 @@ pub struct Pluck {
     pub still_ringing: bool,
     /// Its modes, lowest first (empty where identification failed).
     pub modes: Vec<IdentifiedMode>,
+    /// What was done to its samples before identifying them, in words (a
+    /// saturated stretch left out).
+    pub notes: Vec<String>,
     /// Why it could not be identified.
     pub error: Option<String>,
 }
@@ -61,6 +75,9 @@ impl Pluck {
         );
         if self.still_ringing {
             s.push_str(" (still ringing: identified on what arrived)");
+        }
+        for n in &self.notes {
+            s.push_str(&format!(" ({n})"));
         }
         match &self.error {
             Some(e) => s.push_str(&format!(": not identified: {e}")),
@@ -170,6 +187,28 @@ impl Plucks {
         let block_end = self.seen;
         let floor = self.floor();
         if let Some((start, peaks)) = &mut self.ringing {
+            let before = peaks.iter().fold(0.0f64, |m, p| m.max(*p));
+            let block_start = block_end - block.len();
+            if peak > REPLUCK_OVER_ENVELOPE * before
+                && floor.is_some_and(|f| peak > START_OVER_FLOOR * f)
+            {
+                // plucked again while it rings: the ringing so far is one
+                // pluck, and a new one starts here
+                let start = *start;
+                let mut p = self.identify(start, block_start, false);
+                let lead = (LEAD_IN_S * self.stream.rate_hz) as usize;
+                let next = block_start.saturating_sub(lead).max(self.kept_from);
+                p.notes.push(format!(
+                    "cut short by the next pluck at {:.3} s",
+                    self.t0_s.unwrap_or(0.0) + block_start as f64 / self.stream.rate_hz
+                ));
+                while self.kept_from < next {
+                    self.kept.pop_front();
+                    self.kept_from += 1;
+                }
+                self.ringing = Some((next, VecDeque::from([peak])));
+                return Some(p);
+            }
             peaks.push_back(peak);
             let window = ((ENVELOPE_S / BLOCK_S).round() as usize).max(1);
             while peaks.len() > window {
@@ -229,14 +268,36 @@ impl Plucks {
         let t0 = self.t0_s.unwrap_or(0.0);
         let from = start.max(self.kept_from) - self.kept_from;
         let to = (end - self.kept_from).min(self.kept.len());
-        let output: Vec<f64> = self
+        let mut output: Vec<f64> = self
             .kept
             .range(from..to)
             .map(|v| v - self.baseline)
             .collect();
-        let t_s: Vec<f64> = (0..output.len())
+        let mut t_s: Vec<f64> = (0..output.len())
             .map(|k| t0 + (start + k) as f64 / rate)
             .collect();
+        // a hand pluck drives a sensor past its range: what follows the
+        // last saturated stretch is used, as a file's is
+        let mut notes = Vec::new();
+        let channel = [("the stream".to_string(), output.clone())];
+        if let Some(c) = clipping(&channel, t_s.first().copied().unwrap_or(t0), rate, true)
+            && c.kept.to - c.kept.from >= 32
+        {
+            output = output[c.kept.from..c.kept.to].to_vec();
+            t_s = t_s[c.kept.from..c.kept.to].to_vec();
+            notes.push(c.said);
+        }
+        // the decay is fitted from the release on (its largest excursion,
+        // as a file's ringing is): the quiet lead-in and the onset are no
+        // free decay
+        let release = output
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .map_or(0, |(k, _)| k)
+            .min(output.len().saturating_sub(32));
+        output.drain(..release);
+        t_s.drain(..release);
         let m = Measured {
             t_s,
             input: None,
@@ -258,6 +319,7 @@ impl Plucks {
             end_s: t0 + end as f64 / rate,
             still_ringing,
             modes,
+            notes,
             error,
         }
     }

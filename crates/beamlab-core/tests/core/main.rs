@@ -19,6 +19,7 @@ mod instruments;
 mod lessons;
 mod live_klipper;
 mod live_phyphox;
+mod live_plucks;
 mod live_serial;
 mod motion;
 mod physics_linear;
