@@ -17,6 +17,8 @@ pub struct Features {
     pub video: crate::app::video_feature::Video,
     /// The resonance test: a record's spectra and the firmware's fit.
     pub resonance: crate::app::resonance_feature::Resonance,
+    /// Live: a phone, a sensor or a printer streaming, its plucks.
+    pub live: crate::app::live_feature::Live,
     /// Explore: its window and its maps' computation.
     pub explore: crate::app::explore::Explore,
     /// The firmware export: its window, and the shaper the run uses.
@@ -29,12 +31,13 @@ pub struct Features {
 impl Features {
     /// Every feature, in the order of the frame's work and of the panels
     /// in each place.
-    pub(crate) fn all(&mut self) -> [&mut dyn Feature; 7] {
+    pub(crate) fn all(&mut self) -> [&mut dyn Feature; 8] {
         [
             &mut self.lessons,
             &mut self.identify,
             &mut self.video,
             &mut self.resonance,
+            &mut self.live,
             &mut self.explore,
             &mut self.export,
             &mut self.challenge,

@@ -34,6 +34,8 @@ mod identify;
 pub mod identify_feature;
 mod keys;
 pub mod lessons;
+mod live;
+pub mod live_feature;
 mod measured;
 mod options;
 mod panels;

@@ -62,6 +62,9 @@ pub enum Action {
     Video(VideoAction),
     /// The resonance test's: its recommendation used.
     Resonance(ResonanceAction),
+    /// The Live panel's: a source connected or let go, the plucks' f1 and
+    /// ζ1 used, the record saved.
+    Live(LiveAction),
     /// Challenge mode's: a challenge or exam file opened, an experiment
     /// run, the shaper handed in.
     Challenge(ChallengeAction),
@@ -162,6 +165,20 @@ pub enum VideoAction {
     Track,
     /// Design the scene's shaper at this mode of the track: f (Hz), ζ.
     Use(f64, f64),
+}
+
+/// What the Live panel asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LiveAction {
+    /// Connect to the panel's address.
+    Connect,
+    /// Let the source go (the record so far is kept).
+    Disconnect,
+    /// Design the scene's shaper at this mode: f (Hz), ζ (the plucks'
+    /// mean).
+    Use(f64, f64),
+    /// Write what came in to this file.
+    Save(std::path::PathBuf),
 }
 
 /// What the resonance test's panel asks for.

@@ -20,6 +20,7 @@ pub mod help;
 pub mod ident_panel;
 pub mod labels;
 pub mod lesson_card;
+pub mod live_panel;
 pub mod motion_panel;
 mod notice;
 pub mod plots;

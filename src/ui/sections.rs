@@ -10,7 +10,7 @@ fn sections_id() -> egui::Id {
 /// The side panel's sections, by the names `section` knows them by: beam,
 /// hub, motion, shaper, compare, identify, video, resonance, lessons.
 pub const SECTION_NAMES: &str =
-    "beam, hub, motion, shaper, compare, identify, video, resonance, lessons";
+    "beam, hub, motion, shaper, compare, identify, video, resonance, live, lessons";
 
 /// Holds these sections of the side panel open (true) or shut (false) from
 /// now on, whatever their default (`render --ui --open`: a picture of a

@@ -29,6 +29,7 @@ mod ui_control;
 mod ui_exact;
 mod ui_explore;
 mod ui_first_hour;
+mod ui_live;
 mod ui_panels;
 mod ui_records;
 mod ui_sandbox;

@@ -304,6 +304,7 @@ impl Sandbox {
                 Action::Identify(a) => self.act_on(a, |f| &mut f.identify),
                 Action::Video(a) => self.act_on(a, |f| &mut f.video),
                 Action::Resonance(a) => self.act_on(a, |f| &mut f.resonance),
+                Action::Live(a) => self.act_on(a, |f| &mut f.live),
                 Action::Challenge(a) => self.act_on(a, |f| &mut f.challenge),
                 Action::CommitPath { kind, points_m } => self.commit_path(&kind, &points_m),
                 Action::Close(answer) => self.close_answer(answer),
