@@ -10,7 +10,9 @@
 //! firmware's fit on them (`time target/release/beamlab tune PATH --method
 //! firmware` for the whole process, beside `time python3
 //! scripts/calibrate_shaper.py PATH --csv OUT` of the firmware's own tree
-//! on the same file).
+//! on the same file). And live streams (`live.rs`, one binary with this):
+//! a pluck's end to its modes, ten minutes of a 3.2 kHz stream and the
+//! heap's peak while it runs.
 
 use std::hint::black_box;
 use std::io::Write;
@@ -18,11 +20,19 @@ use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
+#[path = "live.rs"]
+mod live;
+
 use beamlab::ident::analysis::{IdentifyOptions, identify};
 use beamlab::ident::open::{OpenOptions, open_record};
 use beamlab::ident::psd::resonance_spectra_of_csv;
 use beamlab::ident::table::read_table;
 use beamlab::shaping::firmware::{FitOptions, tune};
+
+/// The allocator, counting the heap in use and its peak (the live
+/// stream's memory is reported from it).
+#[global_allocator]
+static PEAK: peak_alloc::PeakAlloc = peak_alloc::PeakAlloc;
 
 /// Rows of the long record: 600 s at 3200 Hz.
 const ROWS: usize = 600 * 3200;
@@ -162,7 +172,7 @@ fn bench(c: &mut Criterion) {
 #[allow(missing_docs)]
 mod group {
     use super::*;
-    criterion_group!(benches, bench);
+    criterion_group!(benches, bench, live::bench);
 }
 use group::benches;
 criterion_main!(benches);

@@ -12,6 +12,7 @@ mod cli;
 mod cli_challenge;
 mod cli_live;
 mod cli_track;
+mod cli_tune;
 mod commands;
 mod failure;
 

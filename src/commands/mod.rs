@@ -14,6 +14,7 @@ pub(crate) mod shaper;
 pub(crate) mod track;
 pub(crate) mod track_figures;
 pub(crate) mod tune;
+pub(crate) mod tune_live;
 pub(crate) mod tune_model;
 
 use std::path::Path;

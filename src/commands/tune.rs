@@ -14,7 +14,8 @@ use beamlab::workflow::resonance::{
 };
 
 use super::psd_figures::{psd_figure, tune_figure};
-use crate::cli::{PsdArgs, TuneArgs};
+use crate::cli::PsdArgs;
+use crate::cli_tune::TuneArgs;
 use crate::failure::{BadInput, Failure};
 
 /// Reads the resonance test at `path` (a sample counter timed at
@@ -133,12 +134,23 @@ fn fit_options(a: &TuneArgs) -> Result<FitOptions, Failure> {
 /// `beamlab tune`.
 pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
     let o = fit_options(a)?;
-    let tests = a
-        .files
+    // a printer's address: its resonance test run and recorded first
+    let live = a.files[0].to_str().filter(|f| f.contains("://"));
+    let files = match live {
+        Some(source) if a.files.len() == 1 => vec![super::tune_live::capture(a, source)?],
+        Some(source) => {
+            return Err(BadInput(format!(
+                "{source}: a printer's resonance test is run alone, not beside files"
+            ))
+            .into());
+        }
+        None => a.files.clone(),
+    };
+    let tests = files
         .iter()
         .map(|f| read(f, a.rate))
         .collect::<Result<Vec<_>, _>>()?;
-    let names: Vec<String> = a.files.iter().map(|f| f.display().to_string()).collect();
+    let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     let fitted: Vec<Spectrum> = tests.iter().map(|t| t.fitted.clone()).collect();
     let tuned =
         fit_tests(&fitted, &o, &names).map_err(|e| Failure::from(BadInput(e.to_string())))?;
@@ -152,8 +164,8 @@ pub(crate) fn tune_cmd(a: &TuneArgs) -> Result<(), Failure> {
                 .map_err(|e| BadInput(format!("{}: {e}", p.display())))?;
         }
     }
-    if a.method == crate::cli::TuneMethod::Model {
-        if a.files.len() > 1 {
+    if a.method == crate::cli_tune::TuneMethod::Model {
+        if files.len() > 1 {
             return Err(BadInput(format!(
                 "{}: --method model reads one resonance test; several of one axis are fitted together by --method firmware",
                 names.join(", ")

@@ -8,7 +8,7 @@ use beamlab::shaping::duration_s;
 use beamlab::shaping::firmware::{TEST_DAMPING_RATIOS, Tuned, vibrations};
 use beamlab::shaping::model_tune::{BOX_VTOL, Candidate, SpectrumMode, box_residual, tune_model};
 
-use crate::cli::TuneArgs;
+use crate::cli_tune::TuneArgs;
 use crate::failure::{BadInput, Failure};
 
 /// The rows shown of the ranking.

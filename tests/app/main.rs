@@ -14,6 +14,7 @@ mod cli_live;
 mod cli_shaping;
 mod cli_track;
 mod cli_tune;
+mod cli_tune_live;
 mod docs;
 mod house;
 mod house_docs;

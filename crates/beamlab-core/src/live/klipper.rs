@@ -207,6 +207,61 @@ impl Klipper {
     }
 }
 
+/// The request id of a G-code script run while capturing.
+const SCRIPT_ID: u64 = 3;
+
+impl Klipper {
+    /// Runs the G-code `script` (a resonance test: `TEST_RESONANCES
+    /// AXIS=X`) and captures the accelerometer's rows until the printer
+    /// says it is done, waiting at most `most`: the rows, and what the
+    /// printer reported on the way (overflows, bad reads) in words. The
+    /// printer's refusal is its words.
+    pub fn capture_while(
+        &mut self,
+        script: &str,
+        most: Duration,
+    ) -> Result<(Vec<Row>, Vec<String>), LiveError> {
+        let broke =
+            |e: std::io::Error| LiveError::Open(format!("the printer's socket broke ({e})"));
+        self.send(
+            &json!({"id": SCRIPT_ID, "method": "gcode/script", "params": {"script": script}}),
+        )
+        .map_err(broke)?;
+        let until = std::time::Instant::now() + most;
+        let (mut rows, mut said) = (Vec::new(), Vec::new());
+        let mut early = std::mem::take(&mut self.early);
+        while std::time::Instant::now() < until {
+            let got = self.messages(Duration::from_millis(100)).map_err(broke)?;
+            let Some(got) = got else {
+                return Err(LiveError::Open(format!(
+                    "the printer closed its socket during \"{script}\", after {} samples",
+                    rows.len()
+                )));
+            };
+            for m in early.drain(..).chain(got) {
+                if m["id"] == json!(SCRIPT_ID) {
+                    if let Some(e) = m.get("error") {
+                        return Err(LiveError::Open(format!(
+                            "the printer refused \"{script}\": {}",
+                            e["message"].as_str().unwrap_or("no reason given")
+                        )));
+                    }
+                    return Ok((rows, said));
+                }
+                if m.get("id").is_none() {
+                    let (r, s) = self.batch(&m["params"]);
+                    rows.extend(r);
+                    said.extend(s);
+                }
+            }
+        }
+        Err(LiveError::Open(format!(
+            "\"{script}\" had not finished after {:.0} s; the printer may still be moving",
+            most.as_secs_f64()
+        )))
+    }
+}
+
 /// Where time, x, y and z are in a row, from the dump's header.
 fn columns(header: &Value) -> Result<[usize; 4], String> {
     let names: Vec<&str> = header

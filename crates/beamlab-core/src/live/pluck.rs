@@ -95,6 +95,7 @@ impl Pluck {
 }
 
 /// Finds the plucks in a stream, as its chunks arrive.
+#[derive(Clone)]
 pub struct Plucks {
     stream: Stream,
     block: usize,

@@ -32,8 +32,11 @@ pub struct Sampled {
     step_s: f64,
     pick: Pick,
     prev: Option<Row>,
-    /// The next even sample's time (device clock).
-    next_t_s: f64,
+    /// The first even sample's time (device clock), and how many were
+    /// made: the next one's time is counted, not summed, so ten minutes
+    /// at 3.2 kHz do not drift.
+    first_t_s: f64,
+    made: u64,
     /// What was read while measuring the rate, to hand on first.
     pending: VecDeque<Delivery>,
     recorder: Option<Recorder>,
@@ -102,7 +105,8 @@ impl Sampled {
             step_s,
             pick,
             prev: None,
-            next_t_s: first[0].t_s,
+            first_t_s: first[0].t_s,
+            made: 0,
             pending,
             recorder,
         })
@@ -113,10 +117,15 @@ impl Sampled {
         self.recorder.as_ref()
     }
 
+    /// The next even sample's time (device clock).
+    fn next_t_s(&self) -> f64 {
+        self.first_t_s + self.made as f64 * self.step_s
+    }
+
     /// Rows read off the device clock at the stream's step; what to say.
     fn even(&mut self, rows: &[Row]) -> (Vec<f64>, f64, Vec<String>) {
         let mut values = Vec::with_capacity(rows.len() + 1);
-        let t0 = self.next_t_s;
+        let t0 = self.next_t_s();
         let mut said = Vec::new();
         let mut out_of_order = 0;
         for &r in rows {
@@ -136,14 +145,14 @@ impl Sampled {
                     (gap / self.step_s).round() as usize - 1
                 ));
             }
-            while self.next_t_s <= r.t_s {
-                let u = (self.next_t_s - p.t_s) / gap;
+            while self.next_t_s() <= r.t_s {
+                let u = (self.next_t_s() - p.t_s) / gap;
                 let mut v = [0.0; 3];
                 for (k, x) in v.iter_mut().enumerate() {
                     *x = p.values[k] + u * (r.values[k] - p.values[k]);
                 }
                 values.push(self.pick.project(v));
-                self.next_t_s += self.step_s;
+                self.made += 1;
             }
             self.prev = Some(r);
         }
