@@ -160,6 +160,11 @@ pub fn bench(c: &mut Criterion) {
         ("a printer at 3.2 kHz, 47 Hz at ζ 0.03", 3200.0, 47.0, 0.03),
     ] {
         let (plucks, last) = before_the_end(rate, f, z);
+        // the pluck it ends is identified, at the ruler's own frequency
+        let once = plucks.clone().push(&last);
+        let m = &once[0].modes[0];
+        assert!((m.freq_hz / f - 1.0).abs() < 0.01, "{}", once[0].describe());
+        println!("{name}: {}", once[0].describe());
         g.bench_function(format!("a pluck's end to its modes: {name}"), |b| {
             b.iter_batched(
                 || plucks.clone(),
