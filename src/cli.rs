@@ -39,6 +39,11 @@ pub(crate) struct Cli {
     /// in the menus beside the shipped ones (repeatable).
     #[arg(long, value_name = "DIR")]
     pub(crate) library: Vec<PathBuf>,
+    /// Connect the Live panel to this source once the window is up (an
+    /// address as `live` takes it: phyphox://HOST, serial://DEVICE,
+    /// klipper://SOCKET, replay://FILE).
+    #[arg(long = "live", value_name = "ADDRESS")]
+    pub(crate) live_source: Option<String>,
     /// Window size WxH in pixels.
     #[arg(long, value_parser = parse_size)]
     pub(crate) size: Option<(u32, u32)>,

@@ -122,6 +122,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                     present: cli.present,
                     lesson: cli.lesson,
                     library: cli.library,
+                    live: cli.live_source,
                     size: cli.size.unwrap_or((1280, 800)),
                     msaa: cli.window_msaa.as_deref().and_then(|m| m.parse().ok()),
                     scene_path: Some(

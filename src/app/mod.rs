@@ -192,16 +192,7 @@ impl App {
         sandbox.view.present = self.options.present;
         sandbox.set_library(self.options.library.clone());
         sandbox.view3d.picture = Some(view_texture::View3dTexture::callback());
-        if let Some(path) = self.options.challenge.clone() {
-            sandbox.view.ask(crate::ui::action::Action::Open(path));
-        }
-        if let Some(name) = &self.options.lesson {
-            // a shipped lesson by its number or name, as well as its path
-            let path = crate::scene::library::lesson_named(name);
-            sandbox.view.ask(crate::ui::action::Action::Lesson(
-                crate::ui::lesson_card::LessonRequest::Open(path),
-            ));
-        }
+        self.options.ask_at_start(&mut sandbox, &egui_ctx);
         let recorder = match &self.options.record {
             Some(path) => Some(recorder::Recorder::start(path.clone())?),
             None => None,

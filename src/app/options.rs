@@ -1,4 +1,5 @@
-//! What the window is started with: the command line's options for it.
+//! What the window is started with: the command line's options for it,
+//! and what they ask of the sandbox once it is up.
 
 use std::path::PathBuf;
 
@@ -25,4 +26,32 @@ pub struct AppOptions {
     pub lesson: Option<PathBuf>,
     /// A user's library folders, listed in the menus beside the shipped scenes.
     pub library: Vec<PathBuf>,
+    /// A live source to connect the Live panel to once the window is up.
+    pub live: Option<String>,
+}
+
+impl AppOptions {
+    /// What the options ask of the sandbox once the window is up: a
+    /// challenge opened, a lesson at its first step, the Live panel
+    /// connected.
+    pub(crate) fn ask_at_start(&self, sandbox: &mut crate::app::sandbox::Sandbox, ctx: &egui::Context) {
+        use crate::ui::action::{Action, LiveAction};
+        if let Some(path) = self.challenge.clone() {
+            sandbox.view.ask(Action::Open(path));
+        }
+        if let Some(name) = &self.lesson {
+            // a shipped lesson by its number or name, as well as its path
+            let path = crate::scene::library::lesson_named(name);
+            sandbox
+                .view
+                .ask(Action::Lesson(crate::ui::lesson_card::LessonRequest::Open(
+                    path,
+                )));
+        }
+        if let Some(address) = &self.live {
+            sandbox.features.live.panel.address = address.clone();
+            crate::ui::open_sections_once(ctx, &["live".to_string()]);
+            sandbox.view.ask(Action::Live(LiveAction::Connect));
+        }
+    }
 }

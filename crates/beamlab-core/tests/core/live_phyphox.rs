@@ -42,6 +42,8 @@ struct Faults {
     drop: Option<usize>,
     /// Its experiment has no accelerometer.
     no_accelerometer: bool,
+    /// Its experiment is "Acceleration with g" (gravity on z).
+    with_g: bool,
 }
 
 /// The phone's state.
@@ -83,11 +85,16 @@ const T: &str = "t_acc";
 const AXES: [&str; 3] = ["ax_lin", "ay_lin", "az_lin"];
 
 fn config(faults: &Faults) -> String {
+    let source = if faults.with_g {
+        "accelerometer"
+    } else {
+        "linear_acceleration"
+    };
     let input = if faults.no_accelerometer {
         r#"{"source": "audio", "outputs": [{"out": "recording"}]}"#.to_string()
     } else {
         format!(
-            r#"{{"source": "linear_acceleration", "outputs": [{{"x": "{}"}}, {{"y": "{}"}}, {{"z": "{}"}}, {{"t": "{T}"}}]}}"#,
+            r#"{{"source": "{source}", "outputs": [{{"x": "{}"}}, {{"y": "{}"}}, {{"z": "{}"}}, {{"t": "{T}"}}]}}"#,
             AXES[0], AXES[1], AXES[2]
         )
     };
@@ -213,7 +220,9 @@ fn phone(faults: Faults) -> (String, Arc<Mutex<Phone>>) {
     let listener = TcpListener::bind("127.0.0.1:0").unwrap();
     let addr = listener.local_addr().unwrap();
     let mut ruler = Ruler::new(F_HZ, ZETA, &PLUCKS, [0.0, 0.0, 1.0], 0.004, 0x5eed_0001);
-    ruler.gravity = [0.0; 3];
+    if !faults.with_g {
+        ruler.gravity = [0.0; 3];
+    }
     let phone = Arc::new(Mutex::new(Phone {
         samples: Vec::new(),
         ruler,
@@ -347,4 +356,29 @@ fn a_phone_without_an_accelerometer_or_that_does_not_answer_is_refused_in_words(
         .unwrap()
         .to_string();
     assert!(e.contains("no option \"rate\""), "{e}");
+}
+
+#[test]
+fn a_phone_measuring_with_g_streams_the_ringing_without_it() {
+    let (address, _) = phone(Faults {
+        with_g: true,
+        ..Faults::default()
+    });
+    let mut source = open(&address, &OpenWith::default()).unwrap();
+    assert!(
+        source.stream().about.contains("acceleration with g"),
+        "{}",
+        source.stream().about
+    );
+    // the quiet before the first pluck: gravity is in the slow mean, not
+    // in what is streamed
+    let mut quiet = Vec::new();
+    while quiet.len() < (0.8 * RATE_HZ) as usize {
+        if let Event::Samples(c) = source.poll(Duration::from_millis(100)).unwrap() {
+            quiet.extend(c.values);
+        }
+    }
+    let tail = &quiet[quiet.len() / 2..];
+    let rms = (tail.iter().map(|v| v * v).sum::<f64>() / tail.len() as f64).sqrt();
+    assert!(rms < 0.02, "the quiet streams at {rms} m/s² RMS");
 }

@@ -225,3 +225,32 @@ fn a_wrong_baud_rate_or_a_missing_port_is_refused_in_words() {
         .to_string();
     assert!(e.contains("baud=fast: expected a baud rate"), "{e}");
 }
+
+#[test]
+fn a_sample_counter_is_timed_by_the_rate_the_address_gives() {
+    let (far, path) = pty();
+    let mut r = ruler();
+    // a sketch that counts its samples instead of stamping them
+    sketch(far, Some("sample,ax,ay,az"), move |k, t| {
+        let a = r.read(t);
+        format!("{k} {:.5} {:.5} {:.5}", a[0], a[1], a[2])
+    });
+    let (found, _, _, about) = stream_all(&format!("serial://{path}?rate=500"));
+    assert!(
+        about.contains("921600") || about.contains("115200 baud"),
+        "{about}"
+    );
+    assert_eq!(found.len(), 2, "{found:?}");
+    assert!(
+        (found[1].modes[0].freq_hz / F_HZ - 1.0).abs() < 0.005,
+        "{found:?}"
+    );
+    let e = open(&format!("serial://{path}?rate=-5"), &OpenWith::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("rate=-5: expected the sample counter's rate in Hz"),
+        "{e}"
+    );
+}
