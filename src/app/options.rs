@@ -34,7 +34,11 @@ impl AppOptions {
     /// What the options ask of the sandbox once the window is up: a
     /// challenge opened, a lesson at its first step, the Live panel
     /// connected.
-    pub(crate) fn ask_at_start(&self, sandbox: &mut crate::app::sandbox::Sandbox, ctx: &egui::Context) {
+    pub(crate) fn ask_at_start(
+        &self,
+        sandbox: &mut crate::app::sandbox::Sandbox,
+        ctx: &egui::Context,
+    ) {
         use crate::ui::action::{Action, LiveAction};
         if let Some(path) = self.challenge.clone() {
             sandbox.view.ask(Action::Open(path));

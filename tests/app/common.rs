@@ -196,3 +196,15 @@ pub fn swept_printer_dump(f_hz: f64, zeta: f64) -> String {
     }
     out
 }
+
+/// The mode (f Hz, ζ) the run's shaper is designed at now: the first
+/// design point of what the run uses.
+pub fn designed_mode(h: &Harness<'static, TestApp>) -> (f64, f64) {
+    let design = h
+        .state()
+        .sandbox
+        .analysis()
+        .design_points(&h.state().scene().shaper);
+    let p = &design.expect("a design")[0][0];
+    (p.freq_hz, p.damping_ratio)
+}

@@ -615,14 +615,9 @@ fn identify_says_what_it_found_and_what_it_set() {
     );
     assert!(h.query_by_label(&said).is_some(), "{said}");
     // and it is what the run uses
-    let design = h
-        .state()
-        .sandbox
-        .analysis()
-        .design_points(&h.state().scene().shaper);
-    let p = &design.expect("a design")[0][0];
-    assert!((p.freq_hz - m1.freq_hz).abs() < 1e-9);
-    assert!((p.damping_ratio - m1.damping_ratio).abs() < 1e-12);
+    let (f, z) = crate::common::designed_mode(&h);
+    assert!((f - m1.freq_hz).abs() < 1e-9);
+    assert!((z - m1.damping_ratio).abs() < 1e-12);
 }
 
 #[test]

@@ -66,12 +66,7 @@ fn a_replayed_ruler_streams_its_plucks_into_the_panel_and_their_mean_designs_the
     h.get_by_label(&format!("Use f1 {f:.3} Hz, ζ1 {z:.4} for the shaper"))
         .click();
     h.run_steps(3);
-    let design = h
-        .state()
-        .sandbox
-        .analysis()
-        .design_points(&h.state().scene().shaper);
-    assert!((design.expect("a design")[0][0].freq_hz - f).abs() < 1e-9);
+    assert!((crate::common::designed_mode(&h).0 - f).abs() < 1e-9);
     // what came in, saved, reads back as a record with no flag
     let saved = temp_file("ui-live", "saved.csv");
     h.state_mut().sandbox.features.live.panel.save_to = saved.display().to_string();

@@ -90,14 +90,9 @@ fn a_dropped_record_is_read_identified_and_used_for_the_shaper() {
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run_steps(3);
     // the shaper in use is designed at the record's mode 1
-    let design = h
-        .state()
-        .sandbox
-        .analysis()
-        .design_points(&h.state().scene().shaper);
-    let p = &design.expect("a design")[0][0];
-    assert!((p.freq_hz - m.freq_hz).abs() < 1e-9);
-    assert!((p.damping_ratio - m.damping_ratio).abs() < 1e-12);
+    let (f, z) = crate::common::designed_mode(&h);
+    assert!((f - m.freq_hz).abs() < 1e-9);
+    assert!((z - m.damping_ratio).abs() < 1e-12);
 }
 
 /// RepRapFirmware's M956 capture opens in the window with no flag: its

@@ -97,12 +97,7 @@ fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
     assert!(o.poor.is_none(), "{:?}", o.poor);
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run_steps(3);
-    let design = h
-        .state()
-        .sandbox
-        .analysis()
-        .design_points(&h.state().scene().shaper);
-    assert!((design.expect("a design")[0][0].freq_hz - m.freq_hz).abs() < 1e-9);
+    assert!((crate::common::designed_mode(&h).0 - m.freq_hz).abs() < 1e-9);
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 

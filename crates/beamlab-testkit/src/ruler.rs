@@ -7,6 +7,37 @@
 
 use crate::noise::Noise;
 
+/// How a live source's test streams a plucked ruler: its mode 1, its
+/// plucks (s, m/s²), the device's rate, how much faster than real time the
+/// device's clock runs in the test, and how much of its time is streamed.
+#[derive(Debug, Clone, Copy)]
+pub struct Streamed {
+    /// Mode 1 (Hz).
+    pub f_hz: f64,
+    /// Its damping ratio.
+    pub zeta: f64,
+    /// The plucks: when (s) and how hard (m/s²).
+    pub plucks: [(f64, f64); 2],
+    /// The device's rate (Hz).
+    pub rate_hz: f64,
+    /// The device's clock over real time.
+    pub speedup: f64,
+    /// The device time streamed (s).
+    pub streamed_s: f64,
+}
+
+/// A ruler plucked twice, each pluck rung down before the next, at a
+/// phone's or a microcontroller's 500 Hz, its clock run four times fast:
+/// two seconds of a test.
+pub const PLUCKED_TWICE: Streamed = Streamed {
+    f_hz: 6.5,
+    zeta: 0.04,
+    plucks: [(1.0, 2.0), (5.0, 1.5)],
+    rate_hz: 500.0,
+    speedup: 4.0,
+    streamed_s: 9.0,
+};
+
 /// A plucked ruler, and the sensor on it.
 pub struct Ruler {
     /// Its mode 1 (Hz).

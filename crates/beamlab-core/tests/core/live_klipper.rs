@@ -16,8 +16,9 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use beamlab_core::ident::open::{OpenOptions, open_record};
-use beamlab_core::live::pluck::Plucks;
-use beamlab_core::live::{Event, OpenWith, open};
+use beamlab_core::live::{OpenWith, open};
+
+use crate::live_streamed::{Streamed, read, refused};
 use beamlab_testkit::ruler::Ruler;
 use serde_json::{Value, json};
 
@@ -143,21 +144,13 @@ fn a_printer_streams_its_accelerometer_through_an_overflow_and_a_closed_socket()
         "{}",
         stream.rate_hz
     );
-    let mut plucks = Plucks::new(&stream);
-    let (mut found, mut notices, mut samples) = (Vec::new(), Vec::new(), 0);
-    let ended = loop {
-        match source.poll(Duration::from_millis(100)).unwrap() {
-            Event::Samples(c) => {
-                samples += c.values.len();
-                found.extend(plucks.push(&c));
-            }
-            Event::Notice(n) => notices.push(n),
-            Event::Waiting => {}
-            Event::Ended(why) => break why,
-        }
-    };
-    found.extend(plucks.finish());
-    let said = notices.join("\n");
+    let Streamed {
+        plucks: found,
+        said,
+        ended,
+        samples,
+    } = read(source.as_mut(), None);
+    let ended = ended.unwrap_or_default();
     assert!(
         said.contains(&format!("reports {LOST} overflows")),
         "{said}"
@@ -203,22 +196,13 @@ fn a_printer_streams_its_accelerometer_through_an_overflow_and_a_closed_socket()
 #[test]
 fn a_printer_without_that_sensor_or_without_a_socket_is_refused_in_words() {
     let path = printer("sensor");
-    let e = open(
-        &format!("klipper://{}?sensor=bed", path.display()),
-        &OpenWith::default(),
-    )
-    .err()
-    .unwrap()
-    .to_string();
+    let e = refused(&format!("klipper://{}?sensor=bed", path.display()));
     assert!(
         e.contains("the printer refused: The value 'bed' is not valid for sensor")
             && e.contains("printer.cfg"),
         "{e}"
     );
-    let e = open("klipper:///nonexistent/klippy.sock", &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused("klipper:///nonexistent/klippy.sock");
     assert!(
         e.contains("no Klipper API socket there") && e.contains("ssh -N -L"),
         "{e}"

@@ -17,21 +17,11 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use beamlab_core::ident::open::{OpenOptions, open_record};
-use beamlab_core::live::pluck::Plucks;
 use beamlab_core::live::{Event, OpenWith, open};
-use beamlab_testkit::noise::Noise;
-use beamlab_testkit::ruler::Ruler;
 
-/// The ruler's mode 1 and its plucks.
-const F_HZ: f64 = 6.5;
-const ZETA: f64 = 0.04;
-const PLUCKS: [(f64, f64); 2] = [(1.0, 2.0), (5.0, 1.5)];
-/// The phone's sensor rate (Hz) and how much faster than real time its
-/// clock runs here.
-const RATE_HZ: f64 = 500.0;
-const SPEEDUP: f64 = 4.0;
-/// The phone time streamed (s).
-const STREAMED_S: f64 = 9.0;
+use crate::live_streamed::{Streamed, assert_the_rulers_plucks, read, refused};
+use beamlab_testkit::noise::Noise;
+use beamlab_testkit::ruler::{PLUCKED_TWICE as R, Ruler};
 
 /// What the phone does wrong, and what it saw.
 #[derive(Default)]
@@ -63,11 +53,11 @@ impl Phone {
     /// Samples up to the phone's time now.
     fn catch_up(&mut self) {
         let Some(at) = self.started else { return };
-        let now = (at.elapsed().as_secs_f64() * SPEEDUP).min(STREAMED_S + 2.0);
-        while (self.samples.len() as f64) / RATE_HZ < now {
+        let now = (at.elapsed().as_secs_f64() * R.speedup).min(R.streamed_s + 2.0);
+        while (self.samples.len() as f64) / R.rate_hz < now {
             let k = self.samples.len() as f64;
             // a phone's sensor stamps jitter by a fraction of a step
-            let t = (k + 0.3 * (self.jitter.uniform() - 0.5)) / RATE_HZ;
+            let t = (k + 0.3 * (self.jitter.uniform() - 0.5)) / R.rate_hz;
             let v = self.ruler.read(t);
             self.samples.push((t, v));
         }
@@ -219,7 +209,14 @@ fn serve(phone: &Arc<Mutex<Phone>>, s: TcpStream) {
 fn phone(faults: Faults) -> (String, Arc<Mutex<Phone>>) {
     let listener = TcpListener::bind("127.0.0.1:0").unwrap();
     let addr = listener.local_addr().unwrap();
-    let mut ruler = Ruler::new(F_HZ, ZETA, &PLUCKS, [0.0, 0.0, 1.0], 0.004, 0x5eed_0001);
+    let mut ruler = Ruler::new(
+        R.f_hz,
+        R.zeta,
+        &R.plucks,
+        [0.0, 0.0, 1.0],
+        0.004,
+        0x5eed_0001,
+    );
     if !faults.with_g {
         ruler.gravity = [0.0; 3];
     }
@@ -263,37 +260,25 @@ fn a_phone_streams_its_plucks_through_a_late_reply_and_a_dropped_connection() {
         stream.about
     );
     assert!(
-        (stream.rate_hz / RATE_HZ - 1.0).abs() < 0.01,
+        (stream.rate_hz / R.rate_hz - 1.0).abs() < 0.01,
         "{}",
         stream.rate_hz
     );
     // the measurement was not running: the source started it
     assert_eq!(phone.lock().unwrap().commands, ["start"]);
-    let mut plucks = Plucks::new(&stream);
-    let (mut found, mut notices, mut samples) = (Vec::new(), Vec::new(), 0);
-    while (samples as f64) < STREAMED_S * stream.rate_hz {
-        match source.poll(Duration::from_millis(100)).unwrap() {
-            Event::Samples(c) => {
-                samples += c.values.len();
-                found.extend(plucks.push(&c));
-            }
-            Event::Notice(n) => notices.push(n),
-            Event::Waiting => {}
-            Event::Ended(why) => panic!("ended: {why}"),
-        }
-    }
-    let said = notices.join("\n");
+    let most = (R.streamed_s * stream.rate_hz) as usize;
+    let Streamed {
+        plucks: found,
+        said,
+        ended,
+        samples,
+    } = read(source.as_mut(), Some(most));
+    assert_eq!(ended, None);
     assert!(said.contains("did not answer within 2.0 s"), "{said}");
     assert!(said.contains("closed the connection"), "{said}");
     assert!(said.contains("the phone answers again"), "{said}");
     assert!(!said.contains("gap"), "nothing is lost: {said}");
-    assert_eq!(found.len(), 2, "{found:?}");
-    for (p, (at, _)) in found.iter().zip(PLUCKS) {
-        assert!((at - 0.15..=at + 0.02).contains(&p.start_s), "{p:?}");
-        let m = &p.modes[0];
-        assert!((m.freq_hz / F_HZ - 1.0).abs() < 0.005, "{m:?}");
-        assert!((m.damping_ratio / ZETA - 1.0).abs() < 0.2, "{m:?}");
-    }
+    assert_the_rulers_plucks(&found, &R);
     // what came in was written as it came, and reads back as a record with
     // no flag: the phone's three axes in m/s², each row once, its plucks
     drop(source);
@@ -319,10 +304,7 @@ fn a_phone_without_an_accelerometer_or_that_does_not_answer_is_refused_in_words(
         no_accelerometer: true,
         ..Faults::default()
     });
-    let e = open(&address, &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused(&address);
     assert!(
         e.contains("no accelerometer input (its inputs: audio)")
             && e.contains("\"Acceleration (without g)\""),
@@ -333,10 +315,7 @@ fn a_phone_without_an_accelerometer_or_that_does_not_answer_is_refused_in_words(
         .unwrap()
         .local_addr()
         .unwrap();
-    let e = open(&format!("phyphox://{free}"), &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused(&format!("phyphox://{free}"));
     assert!(
         e.contains("no connection") && e.contains("Allow remote access"),
         "{e}"
@@ -345,16 +324,10 @@ fn a_phone_without_an_accelerometer_or_that_does_not_answer_is_refused_in_words(
     let mute = TcpListener::bind("127.0.0.1:0").unwrap();
     let addr = mute.local_addr().unwrap();
     let held = std::thread::spawn(move || mute.accept().map(|(s, _)| s));
-    let e = open(&format!("phyphox://{addr}"), &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused(&format!("phyphox://{addr}"));
     assert!(e.contains("did not answer within 2.0 s"), "{e}");
     drop(held);
-    let e = open("phyphox://127.0.0.1:8080?rate=3", &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused("phyphox://127.0.0.1:8080?rate=3");
     assert!(e.contains("no option \"rate\""), "{e}");
 }
 
@@ -373,7 +346,7 @@ fn a_phone_measuring_with_g_streams_the_ringing_without_it() {
     // the quiet before the first pluck: gravity is in the slow mean, not
     // in what is streamed
     let mut quiet = Vec::new();
-    while quiet.len() < (0.8 * RATE_HZ) as usize {
+    while quiet.len() < (0.8 * R.rate_hz) as usize {
         if let Event::Samples(c) = source.poll(Duration::from_millis(100)).unwrap() {
             quiet.extend(c.values);
         }

@@ -11,18 +11,13 @@ use std::io::Write;
 use std::os::fd::RawFd;
 use std::time::Duration;
 
-use beamlab_core::live::pluck::Plucks;
-use beamlab_core::live::{Event, OpenWith, open};
+use beamlab_core::live::{OpenWith, open};
+
+use crate::live_streamed::{assert_the_rulers_plucks, read, refused};
 use beamlab_testkit::noise::Noise;
-use beamlab_testkit::ruler::Ruler;
+use beamlab_testkit::ruler::{PLUCKED_TWICE as R, Ruler};
 use nix::sys::termios::{SetArg, cfmakeraw, tcgetattr, tcsetattr};
 
-const F_HZ: f64 = 6.5;
-const ZETA: f64 = 0.04;
-const PLUCKS: [(f64, f64); 2] = [(1.0, 2.0), (5.0, 1.5)];
-const RATE_HZ: f64 = 500.0;
-const SPEEDUP: f64 = 4.0;
-const STREAMED_S: f64 = 9.0;
 const G: f64 = 9.80665;
 
 /// A pseudo-terminal's far end, written as a device writes its line.
@@ -57,7 +52,7 @@ fn pty() -> (Far, String) {
 }
 
 /// The sketch's lines, paced: `line(k)` for sample k; `faults` at the
-/// lines they name; the far end closed mid-line after `STREAMED_S`.
+/// lines they name; the far end closed mid-line after `R.streamed_s`.
 fn sketch(
     mut far: Far,
     header: Option<&'static str>,
@@ -67,10 +62,10 @@ fn sketch(
         if let Some(h) = header {
             let _ = far.write_all(format!("{h}\r\n").as_bytes());
         }
-        let n = (STREAMED_S * RATE_HZ) as usize;
-        let per_tick = (RATE_HZ * SPEEDUP * 0.01) as usize;
+        let n = (R.streamed_s * R.rate_hz) as usize;
+        let per_tick = (R.rate_hz * R.speedup * 0.01) as usize;
         for k in 0..n {
-            let t = k as f64 / RATE_HZ;
+            let t = k as f64 / R.rate_hz;
             let mut l = line(k, t);
             if k == 2000 {
                 // a line cut short, as a reset or a full buffer leaves it
@@ -102,32 +97,29 @@ fn stream_all(
 ) {
     let mut source = open(address, &OpenWith::default()).unwrap();
     let stream = source.stream().clone();
-    let mut plucks = Plucks::new(&stream);
-    let (mut found, mut notices) = (Vec::new(), Vec::new());
-    let ended = loop {
-        match source.poll(Duration::from_millis(100)).unwrap() {
-            Event::Samples(c) => found.extend(plucks.push(&c)),
-            Event::Notice(n) => notices.push(n),
-            Event::Waiting => {}
-            Event::Ended(why) => break why,
-        }
-    };
-    found.extend(plucks.finish());
+    let s = read(source.as_mut(), None);
     assert!(
-        (stream.rate_hz / RATE_HZ - 1.0).abs() < 1e-6,
+        (stream.rate_hz / R.rate_hz - 1.0).abs() < 1e-6,
         "{}",
         stream.rate_hz
     );
     (
-        found,
-        notices.join("\n"),
-        ended,
+        s.plucks,
+        s.said,
+        s.ended.unwrap_or_default(),
         format!("{}: {}", stream.about, stream.channel),
     )
 }
 
 fn ruler() -> Ruler {
-    Ruler::new(F_HZ, ZETA, &PLUCKS, [0.0, 1.0, 0.0], 0.003, 0x5e41_0001)
+    Ruler::new(
+        R.f_hz,
+        R.zeta,
+        &R.plucks,
+        [0.0, 1.0, 0.0],
+        0.003,
+        0x5e41_0001,
+    )
 }
 
 #[test]
@@ -150,13 +142,7 @@ fn a_sketch_printing_its_sensor_streams_plucks_through_a_cut_line_noise_and_a_pu
         "{said}"
     );
     assert!(ended.contains("serial line"), "{ended}");
-    assert_eq!(found.len(), 2, "{found:?}");
-    for (p, (at, _)) in found.iter().zip(PLUCKS) {
-        assert!((at - 0.15..=at + 0.02).contains(&p.start_s), "{p:?}");
-        let m = &p.modes[0];
-        assert!((m.freq_hz / F_HZ - 1.0).abs() < 0.005, "{m:?}");
-        assert!((m.damping_ratio / ZETA - 1.0).abs() < 0.2, "{m:?}");
-    }
+    assert_the_rulers_plucks(&found, &R);
 }
 
 #[test]
@@ -167,7 +153,7 @@ fn lines_without_a_header_are_read_by_their_count_and_said_so() {
         let a = r.read(t);
         format!(
             "{:.3}\t{:.5}\t{:.5}\t{:.5}",
-            k as f64 / RATE_HZ,
+            k as f64 / R.rate_hz,
             a[0],
             a[1],
             a[2]
@@ -180,7 +166,7 @@ fn lines_without_a_header_are_read_by_their_count_and_said_so() {
     );
     assert_eq!(found.len(), 2, "{found:?}");
     assert!(
-        (found[0].modes[0].freq_hz / F_HZ - 1.0).abs() < 0.005,
+        (found[0].modes[0].freq_hz / R.f_hz - 1.0).abs() < 0.005,
         "{found:?}"
     );
 }
@@ -206,23 +192,14 @@ fn a_wrong_baud_rate_or_a_missing_port_is_refused_in_words() {
         }
         std::thread::sleep(Duration::from_secs(4));
     });
-    let e = open(&format!("serial://{path}?baud=9600"), &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused(&format!("serial://{path}?baud=9600"));
     assert!(e.contains("is 9600 the device's baud rate"), "{e}");
-    let e = open("serial:///dev/ttyNOPE0", &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused("serial:///dev/ttyNOPE0");
     assert!(
         e.contains("cannot open the serial port") && e.contains("dialout"),
         "{e}"
     );
-    let e = open("serial:///dev/ttyUSB0?baud=fast", &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused("serial:///dev/ttyUSB0?baud=fast");
     assert!(e.contains("baud=fast: expected a baud rate"), "{e}");
 }
 
@@ -242,13 +219,10 @@ fn a_sample_counter_is_timed_by_the_rate_the_address_gives() {
     );
     assert_eq!(found.len(), 2, "{found:?}");
     assert!(
-        (found[1].modes[0].freq_hz / F_HZ - 1.0).abs() < 0.005,
+        (found[1].modes[0].freq_hz / R.f_hz - 1.0).abs() < 0.005,
         "{found:?}"
     );
-    let e = open(&format!("serial://{path}?rate=-5"), &OpenWith::default())
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused(&format!("serial://{path}?rate=-5"));
     assert!(
         e.contains("rate=-5: expected the sample counter's rate in Hz"),
         "{e}"

@@ -21,6 +21,7 @@ mod live_klipper;
 mod live_phyphox;
 mod live_plucks;
 mod live_serial;
+mod live_streamed;
 mod motion;
 mod physics_linear;
 mod physics_nonlinear;
