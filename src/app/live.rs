@@ -95,8 +95,12 @@ impl LiveJob {
 }
 
 impl Drop for LiveJob {
+    /// The source let go, and the session's record with it (saved or not:
+    /// it is the next Connect's to make anew, and no temporary file stays
+    /// behind).
     fn drop(&mut self) {
         self.stop();
+        let _ = std::fs::remove_file(&self.record);
     }
 }
 

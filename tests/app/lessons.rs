@@ -135,3 +135,36 @@ fn every_label_a_lesson_quotes_is_on_screen_at_its_step() {
     }
     assert!(checked >= 30, "the lessons quote their labels ({checked})");
 }
+
+#[test]
+fn in_a_small_window_the_card_leaves_every_beams_tip_in_sight() {
+    // 1024×700: the card, at its least width, would stand over the beams
+    // in the view's middle; the camera frames them beside it instead
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    for lesson in beamlab::scene::lesson::lessons_in(&dir) {
+        let lesson: Lesson = lesson.expect("every shipped lesson opens");
+        let mut h = harness_sized("seed-1d-beam.toml", egui::vec2(1024.0, 700.0));
+        h.run_steps(2);
+        h.state_mut()
+            .sandbox
+            .view
+            .ask(Action::Lesson(LessonRequest::Open(lesson.path.clone())));
+        h.run_steps(3);
+        frames_until(&mut h, |a| a.sandbox.runs_current());
+        h.run_steps(3);
+        // the window's picture of this frame, as it draws it
+        let _ = h.state_mut().sandbox.frame();
+        let sb = &h.state().sandbox;
+        let card = sb.features.lessons.card_rect().expect("the card");
+        let view = sb.view3d.rect;
+        let tips = sb.tips_on_screen();
+        assert!(!tips.is_empty(), "{}", lesson.title);
+        for tip in tips {
+            assert!(
+                view.contains(tip) && !card.expand(8.0).contains(tip),
+                "{}: a tip at {tip:?} (view {view:?}, card {card:?})",
+                lesson.title
+            );
+        }
+    }
+}

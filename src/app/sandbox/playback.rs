@@ -10,6 +10,10 @@ use crate::ui::PlotSample;
 
 use super::*;
 
+/// A lesson's card whose left edge is at least this share of the view's
+/// width from its left leaves the beams in the middle in sight.
+const CARD_FREES_THE_MIDDLE: f32 = 0.6;
+
 impl Sandbox {
     /// What presentation mode's readouts say: the tip now, the residual of
     /// the scene's shaper from the compare table, the shaper in use.
@@ -56,6 +60,18 @@ impl Sandbox {
     /// as of the last `frame`.
     pub fn beam_labels(&self) -> &[(String, glam::Vec3)] {
         &self.labels
+    }
+
+    /// Each beam's tip on screen (points), as of the last `frame`: where a
+    /// step that says "watch the tip" points.
+    pub fn tips_on_screen(&self) -> Vec<egui::Pos2> {
+        let rect = self.view3d.rect;
+        let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
+        self.labels
+            .iter()
+            .filter_map(|(_, tip)| self.camera.project(*tip, w, h))
+            .map(|(x, y)| rect.min + egui::vec2(x, y))
+            .collect()
     }
 
     /// Names each beam by its shaper, just above its tip, when several are
@@ -275,17 +291,45 @@ impl Sandbox {
     }
 
     /// The 3D picture of this instant: the scene's beam and the variants'.
+    /// Framed anew (until the user moves the camera) in presentation mode,
+    /// and beside a lesson's card that would cover the beams.
     pub fn frame(&mut self) -> crate::render::FrameData {
         let frame = self.picture();
         // presentation mode frames the beams and rails beside the readouts,
         // until the user moves the camera
-        if self.view.present && self.camera == self.framed.1 {
-            self.fit_for_presentation(&frame);
+        if self.camera == self.framed.1 {
+            if self.view.present {
+                self.fit_for_presentation(&frame);
+            } else if let Some(region) = self.beside_the_card() {
+                self.fit_region(&frame, region);
+            }
         }
         let r = self.view3d.rect;
         let aspect = r.width().max(1.0) / r.height().max(1.0);
         self.view3d.texts = crate::render::mesh::overlay_texts(&frame, aspect);
         frame
+    }
+
+    /// Where a lesson's card leaves the beams in sight, when it would cover
+    /// the middle of the view they stand in (a small window: at 1024×700
+    /// it hid the tip a step says to watch): left of it, under room for the
+    /// labels ([left, right, top, bottom], points from the view's corner).
+    /// None where the card leaves the middle free, as in a larger window.
+    fn beside_the_card(&self) -> Option<[f32; 4]> {
+        let rect = self.view3d.rect;
+        let (w, h) = (rect.width(), rect.height());
+        let card = self.features.lessons.card_rect()?;
+        let card_left = card.left() - rect.left();
+        if w < 10.0 || card_left >= CARD_FREES_THE_MIDDLE * w {
+            return None;
+        }
+        let right = card_left - 0.02 * w;
+        (right >= 0.35 * w).then_some([
+            0.03 * w,
+            right,
+            crate::ui::present::LABEL_ROOM * h,
+            0.95 * h,
+        ])
     }
 
     /// Frames the camera on `frame`'s beams and rails in the part of the
