@@ -37,6 +37,7 @@ pub mod lessons;
 mod live;
 pub mod live_feature;
 mod measured;
+mod opening;
 mod options;
 mod panels;
 mod physics;
@@ -53,6 +54,7 @@ pub mod video_feature;
 pub mod view_texture;
 
 pub use identify::{RecordOpened, identified, run_ident, run_record};
+pub use opening::BUSY_AFTER;
 pub use options::AppOptions;
 pub use panels::{
     command_paths, duration_for, mode_rows, panel_choice, panel_from_scene, path_edits,

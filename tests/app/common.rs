@@ -208,3 +208,13 @@ pub fn designed_mode(h: &Harness<'static, TestApp>) -> (f64, f64) {
     let p = &design.expect("a design")[0][0];
     (p.freq_hz, p.damping_ratio)
 }
+
+/// Lets the frame take a file asked to be opened (dropped, chosen,
+/// `Action::OpenMeasured`) and waits while it is read on its thread, as a
+/// user watching the busy sign would; then the frames that show it.
+pub fn opened(h: &mut Harness<'static, TestApp>) {
+    // a frame sees the drop or the click and asks; the next starts the read
+    h.run_steps(2);
+    h.state_mut().sandbox.finish_opening();
+    h.run_steps(3);
+}

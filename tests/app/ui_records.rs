@@ -72,7 +72,7 @@ fn a_dropped_record_is_read_identified_and_used_for_the_shaper() {
     h.input_mut()
         .dropped_files
         .push(Arc::new(Dropped(fixture(name))));
-    h.run_steps(4);
+    crate::common::opened(&mut h);
     let o = outcome(&h);
     assert!(o.error.is_none(), "{:?}", o.error);
     assert_eq!(o.source, name);
@@ -144,7 +144,7 @@ fn open_a_record_browses_to_a_file_and_a_repair_is_shown() {
     }
     let name = "fault-saturation.csv";
     h.get_by_label(name).click();
-    h.run_steps(4);
+    crate::common::opened(&mut h);
     let o = outcome(&h);
     assert!(o.error.is_none(), "{:?}", o.error);
     let m = &o.modes[0];
@@ -193,7 +193,7 @@ fn the_choosers_path_field_goes_to_a_folder_and_opens_a_file() {
         "path",
         &fixture("fault-saturation.csv").display().to_string(),
     );
-    h.run_steps(3);
+    crate::common::opened(&mut h);
     let o = outcome(&h);
     assert!(o.error.is_none(), "{:?}", o.error);
     assert!(close(
@@ -214,7 +214,7 @@ fn an_archive_offers_its_runs_and_a_bad_file_is_said_not_panicked() {
             path: path.clone(),
             run: Some("tap_y".into()),
         });
-    h.run_steps(4);
+    crate::common::opened(&mut h);
     let o = outcome(&h);
     assert_eq!(o.source, "shaketune-runs.stdata, run \"tap_y\"");
     let m = &o.modes[0];
@@ -233,7 +233,7 @@ fn an_archive_offers_its_runs_and_a_bad_file_is_said_not_panicked() {
     h.input_mut()
         .dropped_files
         .push(Arc::new(Dropped(bad.clone())));
-    h.run_steps(4);
+    crate::common::opened(&mut h);
     let o = outcome(&h);
     let e = o.error.expect("an error");
     assert!(e.contains("no column holds numbers"), "{e}");
@@ -346,7 +346,7 @@ fn open_in_identify(h: &mut Harness<'static, TestApp>, name: &str, run: Option<&
             path: fixture(name),
             run: run.map(str::to_string),
         });
-    h.run_steps(4);
+    crate::common::opened(h);
 }
 
 /// What Identify found belongs to the beam it was found on: opening
@@ -428,7 +428,7 @@ fn a_swept_printer_dump_opens_as_a_resonance_test_not_a_failed_fit() {
         .sandbox
         .view
         .ask(beamlab::ui::action::Action::OpenMeasured { path, run: None });
-    h.run_steps(4);
+    crate::common::opened(&mut h);
     let o = outcome(&h);
     let words = o
         .resonance_test

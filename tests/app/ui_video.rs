@@ -30,7 +30,7 @@ fn opened(dir: &Path) -> Harness<'static, TestApp> {
     h.input_mut()
         .dropped_files
         .push(Arc::new(Dropped(dir.to_path_buf())));
-    h.run_steps(4);
+    crate::common::opened(&mut h);
     h
 }
 

@@ -41,8 +41,27 @@ impl Sandbox {
     /// Opens the measurement at `path` (the archive's `run`, else its
     /// first) and hands it to every feature, each to show what of it is
     /// its own (`Feature::measured_opened`).
+    /// (Read on a thread: `take_opened` hands it on once it is done.)
     pub(super) fn open_measured(&mut self, path: &std::path::Path, run: Option<&str>) {
-        let opened = crate::app::measured::open_measured(&self.ctx, path, run);
+        self.opening = Some(crate::app::opening::Opening::start(&self.ctx, path, run));
+    }
+
+    /// The measurement being opened, handed to the features once it is
+    /// read (waited for when `wait`).
+    pub(super) fn take_opened(&mut self, wait: bool) {
+        if !self.opening.as_ref().is_some_and(|o| wait || o.done()) {
+            return;
+        }
+        let Some(opening) = self.opening.take() else {
+            return;
+        };
+        let opened = match opening.take() {
+            Ok(o) => o,
+            Err(why) => {
+                self.view.notice = Some(crate::ui::Notice::problem(why));
+                return;
+            }
+        };
         let asked: Vec<(TypeId, Vec<Request>)> = self
             .features
             .all()
@@ -62,6 +81,20 @@ impl Sandbox {
                 f.scene_opened();
             }
         }
+    }
+
+    /// Waits for the measurement being opened and hands it on (a test, a
+    /// headless capture: what follows reads what it gave).
+    pub fn finish_opening(&mut self) {
+        self.take_opened(true);
+    }
+
+    /// The measurement being opened, and for how long (s), once that is
+    /// past the busy sign's threshold (`app::opening::BUSY_AFTER`).
+    pub fn opening_busy(&self) -> Option<(String, f32)> {
+        let o = self.opening.as_ref()?;
+        o.busy_for()
+            .map(|t| (o.path.display().to_string(), t.as_secs_f32()))
     }
 
     /// The feature `who`.

@@ -63,6 +63,8 @@ pub struct Sandbox {
     /// Where each variant's beam tip is in the world (m) and its shaper, for
     /// the labels drawn over the 3D view when there are several.
     labels: Vec<(String, glam::Vec3)>,
+    /// A measurement being read on a thread (`Action::OpenMeasured`).
+    opening: Option<crate::app::opening::Opening>,
     /// The 3D view: where it is on screen, its texture and overlay text.
     pub view3d: crate::ui::view3d::View3d,
     /// The features (`app::feature`): the lessons, Identify, Explore, the
@@ -106,6 +108,7 @@ impl Sandbox {
             status_base: 0,
             quit: false,
             labels: Vec::new(),
+            opening: None,
             view3d: Default::default(),
             features: Default::default(),
             readout_rect: None,
@@ -245,6 +248,7 @@ impl Sandbox {
     /// physics told, this frame's snapshots taken, the status lines written.
     pub fn update(&mut self) {
         self.apply_actions();
+        self.take_opened(false);
         self.update_features(false);
         let target = self.view.canvas.jog_target.or(self.view_jog);
         self.jog(target);
@@ -348,6 +352,7 @@ impl Sandbox {
             ctx.set_zoom_factor(zoom);
         }
         let readouts = self.readouts();
+        let busy = self.opening_busy();
         let view = &mut self.view;
         asked_once(&ctx, view);
         let features = &mut self.features;
@@ -364,7 +369,7 @@ impl Sandbox {
             }
             _ => self.view3d.rect,
         };
-        banner_ui(&ctx, banner_rect, view);
+        banner_ui(&ctx, banner_rect, view, busy);
         let challenge = features.challenge.is_open();
         if view.present {
             let mut left = crate::ui::present::present_ui(&ctx, &readouts, &view.warnings);
