@@ -14,7 +14,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use crate::ident::axis::AxisChoice;
-use crate::ident::spectrum::{hann, magnitude_spectrum};
+use crate::ident::spectrum::magnitude_spectrum;
 use crate::live::pluck::Plucks;
 use crate::live::{Event, OpenWith, open};
 use crate::ui::live_panel::LiveView;
@@ -205,7 +205,8 @@ fn pictures(ring: &VecDeque<f64>, seen: usize, rate: f64) -> (Vec<[f64; 2]>, Vec
     }
     let last: Vec<f64> = ring.range(n - m..).copied().collect();
     let (f, mag) = magnitude_spectrum(&last, rate, 1);
-    let gain = 2.0 / hann(m).iter().sum::<f64>();
+    // the Hann window `magnitude_spectrum` applies sums to (m − 1)/2
+    let gain = 4.0 / (m - 1) as f64;
     let bins = f.len().div_ceil(TRACE_POINTS).max(1);
     let spectrum = f
         .chunks(bins)

@@ -65,12 +65,20 @@ impl Sandbox {
     /// Each beam's tip on screen (points), as of the last `frame`: where a
     /// step that says "watch the tip" points.
     pub fn tips_on_screen(&self) -> Vec<egui::Pos2> {
+        self.labelled_tips().into_iter().map(|(_, at)| at).collect()
+    }
+
+    /// Each beam's label and its tip on screen (points), those in front of
+    /// the camera.
+    fn labelled_tips(&self) -> Vec<(&String, egui::Pos2)> {
         let rect = self.view3d.rect;
         let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
         self.labels
             .iter()
-            .filter_map(|(_, tip)| self.camera.project(*tip, w, h))
-            .map(|(x, y)| rect.min + egui::vec2(x, y))
+            .filter_map(|(name, tip)| {
+                let (x, y) = self.camera.project(*tip, w, h)?;
+                Some((name, rect.min + egui::vec2(x, y)))
+            })
             .collect()
     }
 
@@ -81,7 +89,6 @@ impl Sandbox {
             return;
         }
         let rect = self.view3d.rect;
-        let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
         let painter = ui
             .ctx()
             .layer_painter(egui::LayerId::background())
@@ -95,13 +102,12 @@ impl Sandbox {
         let font = egui::FontId::proportional(size);
         // each label above its tip, stacked where it would cover another
         let shown: Vec<(&String, std::sync::Arc<egui::Galley>, egui::Pos2)> = self
-            .labels
-            .iter()
-            .filter_map(|(name, world)| {
-                let (x, y) = self.camera.project(*world, w, h)?;
+            .labelled_tips()
+            .into_iter()
+            .map(|(name, at)| {
                 let galley =
                     painter.layout_no_wrap(name.clone(), font.clone(), egui::Color32::WHITE);
-                Some((name, galley, rect.min + egui::vec2(x, y)))
+                (name, galley, at)
             })
             .collect();
         let wanted: Vec<(egui::Pos2, egui::Vec2)> =

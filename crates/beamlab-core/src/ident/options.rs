@@ -30,6 +30,16 @@ pub enum OutputKind {
 }
 
 impl OutputKind {
+    /// The unit a record's output of this kind is read into ("as recorded"
+    /// for a strain gauge, which has none beamlab converts to).
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Self::Acceleration => "m/s²",
+            Self::Strain => "as recorded",
+            Self::Deflection | Self::Absolute => "m",
+        }
+    }
+
     /// The names the command line takes.
     pub const NAMES: &'static str = "deflection, absolute, acceleration or strain";
 

@@ -53,6 +53,14 @@ impl Address {
         })
     }
 
+    /// The option `key` as given, if it is.
+    pub fn option(&self, key: &str) -> Option<&str> {
+        self.options
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+
     /// The option `key` as a number, `default` when absent; refused in
     /// words when it is not a number within `allowed` (said as `allows`).
     pub fn number(
@@ -62,7 +70,7 @@ impl Address {
         allowed: impl Fn(f64) -> bool,
         allows: &str,
     ) -> Result<f64, LiveError> {
-        let Some((_, v)) = self.options.iter().find(|(k, _)| k == key) else {
+        let Some(v) = self.option(key) else {
             return Ok(default);
         };
         match v.parse::<f64>() {

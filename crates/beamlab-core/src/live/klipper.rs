@@ -55,16 +55,8 @@ impl Klipper {
     pub fn open(address: &Address) -> Result<Self, LiveError> {
         address.only(&["chip", "sensor"])?;
         let open = |m: String| LiveError::Open(format!("{}: {m}", address.text));
-        let chip = address
-            .options
-            .iter()
-            .find(|(k, _)| k == "chip")
-            .map_or("adxl345", |(_, v)| v.as_str());
-        let sensor = address
-            .options
-            .iter()
-            .find(|(k, _)| k == "sensor")
-            .map_or(chip, |(_, v)| v.as_str());
+        let chip = address.option("chip").unwrap_or("adxl345");
+        let sensor = address.option("sensor").unwrap_or(chip);
         let socket = UnixStream::connect(&address.target).map_err(|e| {
             open(format!(
                 "no Klipper API socket there ({e}); klippy must run with -a {0} (Moonraker's installs use ~/printer_data/comms/klippy.sock), and from another computer forward it first: ssh -N -L /tmp/klippy.sock:{0} pi@printer",

@@ -12,7 +12,6 @@ use super::error::LiveError;
 use super::record::Recorder;
 use super::rows::{Device, Row};
 use super::source::{Chunk, Event, OpenWith, Source, Stream};
-use crate::ident::analysis::OutputKind;
 use crate::ident::open::OpenOptions;
 use crate::workflow::identify::open_file;
 
@@ -50,11 +49,7 @@ impl Replay {
         let m = records.into_iter().next().ok_or_else(|| {
             LiveError::Open(format!("{}: the file holds no record", address.text))
         })?;
-        let unit = match m.output_kind {
-            OutputKind::Acceleration => "m/s²",
-            OutputKind::Strain => "as recorded",
-            _ => "m",
-        };
+        let unit = m.output_kind.si_unit();
         let channel = m
             .report
             .as_ref()

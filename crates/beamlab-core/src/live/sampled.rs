@@ -15,7 +15,6 @@ use super::error::LiveError;
 use super::record::Recorder;
 use super::rows::{Delivery, Row, Rows};
 use super::source::{Chunk, Event, Source, Stream};
-use crate::ident::analysis::OutputKind;
 use crate::ident::axis::AxisChoice;
 
 /// Rows read before the rate is measured.
@@ -93,11 +92,7 @@ impl Sampled {
             stream: Stream {
                 about: device.about.clone(),
                 channel: pick.describe(),
-                unit: if device.output_kind == OutputKind::Acceleration {
-                    "m/s²".into()
-                } else {
-                    "m".into()
-                },
+                unit: device.output_kind.si_unit().into(),
                 output_kind: device.output_kind,
                 rate_hz,
             },

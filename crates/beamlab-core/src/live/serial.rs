@@ -106,10 +106,8 @@ impl Serial {
             "a baud rate (9600, 115200, 921600…)",
         )? as u32;
         let rate = address
-            .options
-            .iter()
-            .any(|(k, _)| k == "rate")
-            .then(|| address.number("rate", 0.0, |r| r > 0.0, "the sample counter's rate in Hz"))
+            .option("rate")
+            .map(|_| address.number("rate", 0.0, |r| r > 0.0, "the sample counter's rate in Hz"))
             .transpose()?;
         let port = serialport::new(&address.target, baud)
             .timeout(Duration::from_millis(50))
