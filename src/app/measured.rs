@@ -43,12 +43,18 @@ impl Opened {
 }
 
 /// Opens the measurement at `path` (the archive's `run`, else its first);
-/// a clip's first frame becomes a texture of `ctx`.
-pub fn open_measured(ctx: &egui::Context, path: &Path, run: Option<&str>) -> Opened {
+/// a clip's first frame becomes a texture of `ctx`, its markers taken as
+/// `marker_span_mm` apart until the user says otherwise.
+pub fn open_measured(
+    ctx: &egui::Context,
+    path: &Path,
+    run: Option<&str>,
+    marker_span_mm: f64,
+) -> Opened {
     if matches!(kind_of(path), InputKind::Video | InputKind::Frames) {
         return Opened::Clip {
             path: path.to_path_buf(),
-            setup: super::video::open_video(ctx, path).map(Box::new),
+            setup: super::video::open_video(ctx, path, marker_span_mm).map(Box::new),
         };
     }
     let record = run_record(path, run);

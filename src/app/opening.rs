@@ -23,11 +23,19 @@ pub struct Opening {
 }
 
 impl Opening {
-    /// Opens `path` (the archive's `run`) on a thread; egui is asked to
-    /// draw again when it is done.
-    pub fn start(ctx: &egui::Context, path: &std::path::Path, run: Option<&str>) -> Self {
+    /// Opens `path` (the archive's `run`; a clip's markers taken as
+    /// `marker_span_mm` apart) on a thread; egui is asked to draw again
+    /// when it is done.
+    pub fn start(
+        ctx: &egui::Context,
+        path: &std::path::Path,
+        run: Option<&str>,
+        marker_span_mm: f64,
+    ) -> Self {
         let (c, p, run) = (ctx.clone(), path.to_path_buf(), run.map(str::to_string));
-        Self::spawn(ctx, path, move || open_measured(&c, &p, run.as_deref()))
+        Self::spawn(ctx, path, move || {
+            open_measured(&c, &p, run.as_deref(), marker_span_mm)
+        })
     }
 
     /// Runs `read` on a thread for `path`.

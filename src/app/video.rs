@@ -20,8 +20,16 @@ use crate::workflow::identify::Measured;
 const ASSUMED_FPS: f64 = 240.0;
 
 /// Opens `path`'s first frame for the panel: its texture, the markers
-/// detection finds, the rate and where it comes from.
-pub fn open_video(ctx: &egui::Context, path: &Path) -> Result<VideoSetup, String> {
+/// detection finds, the rate and where it comes from, and the calibration
+/// the clip gives: the line between the two markers found farthest apart
+/// (the clamp's and the tip's), taken as `marker_span_mm` apart (the
+/// sandbox gives its scene's beam length) until the user types the length
+/// measured between them or draws another.
+pub fn open_video(
+    ctx: &egui::Context,
+    path: &Path,
+    marker_span_mm: f64,
+) -> Result<VideoSetup, String> {
     let (frame, info, rate_note) = first_frame(path, None).map_err(|e| e.to_string())?;
     let image = egui::ColorImage::from_rgb([frame.width, frame.height], &frame.to_rgb8());
     let texture = ctx.load_texture(
@@ -29,13 +37,14 @@ pub fn open_video(ctx: &egui::Context, path: &Path) -> Result<VideoSetup, String
         image,
         egui::TextureOptions::LINEAR,
     );
-    let found = detect(&frame, frame.whole(), MarkerSpec::Auto, None)
+    let found: Vec<((f64, f64), String)> = detect(&frame, frame.whole(), MarkerSpec::Auto, None)
         .map(|m| {
             m.iter()
                 .map(|(model, p)| (*p, model.kind.name().to_string()))
                 .collect()
         })
         .unwrap_or_default();
+    let calibration = farthest_apart(&found);
     let frames = info
         .frames
         .map_or(String::new(), |n| format!(", {n} frames"));
@@ -47,8 +56,10 @@ pub fn open_video(ctx: &egui::Context, path: &Path) -> Result<VideoSetup, String
         found,
         picks: Vec::new(),
         calibrating: false,
-        calibration: None,
-        calibration_mm: 100.0,
+        calibration,
+        calibration_mm: marker_span_mm,
+        calibration_from_markers: calibration.is_some(),
+        enlarged: false,
         fps: if rate_note.is_some() {
             ASSUMED_FPS
         } else {
@@ -61,6 +72,23 @@ pub fn open_video(ctx: &egui::Context, path: &Path) -> Result<VideoSetup, String
         error: None,
         image_rect: None,
     })
+}
+
+/// Two points of the frame (px).
+type Segment = ((f64, f64), (f64, f64));
+
+/// The two of `found` farthest apart, if there are two.
+fn farthest_apart(found: &[((f64, f64), String)]) -> Option<Segment> {
+    let mut best: Option<(f64, Segment)> = None;
+    for (i, (a, _)) in found.iter().enumerate() {
+        for (b, _) in &found[i + 1..] {
+            let d = (a.0 - b.0).hypot(a.1 - b.1);
+            if best.is_none_or(|(m, _)| d > m) {
+                best = Some((d, (*a, *b)));
+            }
+        }
+    }
+    best.map(|(_, pair)| pair)
 }
 
 /// A clip being tracked on its own thread.

@@ -73,6 +73,11 @@ pub struct VideoSetup {
     pub calibration: Option<((f64, f64), (f64, f64))>,
     /// Its length (mm).
     pub calibration_mm: f64,
+    /// The calibration is the line between the markers found, at the
+    /// scene's beam length, until the user draws a line or types a length.
+    pub calibration_from_markers: bool,
+    /// The first frame is shown large, in a window of its own.
+    pub enlarged: bool,
     /// The capture rate (fps), as the clip says it or the user sets it.
     pub fps: f64,
     /// The rate the clip gives itself (the first frame's source's).
@@ -87,6 +92,34 @@ pub struct VideoSetup {
     pub error: Option<String>,
     /// Where the frame was drawn last (points), for tests to click in.
     pub image_rect: Option<egui::Rect>,
+}
+
+/// The preview's width in the side panel (points).
+const PREVIEW_WIDTH_PT: f32 = 420.0;
+
+/// The first frame as large as the window holds, in a window of its own,
+/// while `enlarged`: the same picks and calibration as the preview.
+fn enlarged_ui(ctx: &egui::Context, v: &mut VideoSetup) {
+    if !v.enlarged {
+        return;
+    }
+    // as large as the window holds: 90 % of its width, 80 % of its height
+    let screen = ctx.content_rect();
+    let aspect = v.size_px.0 as f32 / v.size_px.1.max(1) as f32;
+    let width = (0.9 * screen.width()).min(0.8 * screen.height() * aspect);
+    let mut open = true;
+    egui::Window::new(format!("first frame, {}×{} px", v.size_px.0, v.size_px.1))
+        .id(egui::Id::unique("video first frame"))
+        .open(&mut open)
+        .collapsible(false)
+        .resizable(false)
+        .default_pos(screen.min + egui::vec2(40.0, 40.0))
+        .show(ctx, |ui| {
+            ui.weak("click a marker to pick it · with \"Draw the calibration length\" on, drag along a known length");
+            ui.set_min_width(width);
+            frame_ui(ui, v, width);
+        });
+    v.enlarged = open;
 }
 
 /// The picks' ring colour (amber) and the markers found's (green).
@@ -119,10 +152,10 @@ impl VideoSetup {
     }
 }
 
-/// The first frame with its rings and the calibration line; clicks add
-/// picks, drags draw the calibration.
-fn frame_ui(ui: &mut egui::Ui, v: &mut VideoSetup) {
-    let w = ui.available_width().min(420.0);
+/// The first frame, `width_pt` wide at most, with its rings and the
+/// calibration line; clicks add picks, drags draw the calibration.
+fn frame_ui(ui: &mut egui::Ui, v: &mut VideoSetup, width_pt: f32) {
+    let w = ui.available_width().min(width_pt);
     let h = w * v.size_px.1 as f32 / v.size_px.0.max(1) as f32;
     let (rect, response) = ui.allocate_exact_size(egui::vec2(w, h), egui::Sense::click_and_drag());
     v.image_rect = Some(rect);
@@ -171,6 +204,7 @@ fn frame_ui(ui: &mut egui::Ui, v: &mut VideoSetup) {
         {
             let at = v.to_frame(rect, p);
             v.calibration = Some((at, at));
+            v.calibration_from_markers = false;
         } else if response.dragged()
             && let (Some(p), Some((a, _))) = (response.interact_pointer_pos(), v.calibration)
         {
@@ -186,6 +220,37 @@ fn frame_ui(ui: &mut egui::Ui, v: &mut VideoSetup) {
     }
 }
 
+/// The calibration's length and scale, or that there is none.
+fn calibration_ui(ui: &mut egui::Ui, v: &mut VideoSetup) {
+    if v.calibration.is_some() {
+        ui.horizontal(|ui| {
+            ui.label("calibration length");
+            let typed = ui.add(
+                egui::DragValue::new(&mut v.calibration_mm)
+                    .range(0.1..=10_000.0)
+                    .speed(1.0)
+                    .suffix(" mm"),
+            );
+            if typed.changed() {
+                v.calibration_from_markers = false;
+            }
+            match v.mm_per_px() {
+                Some(s) => ui.label(format!("= {s:.4} mm/px")),
+                None => ui.colored_label(super::style::WARN_COLOR, "too short: drag a longer line"),
+            };
+        });
+        if v.calibration_from_markers {
+            ui.colored_label(
+                super::style::WARN_COLOR,
+                "assumed: the markers found (blue line), the scene's beam length apart; \
+                 type the length you measure between them, or draw another",
+            );
+        }
+    } else {
+        ui.weak("no calibration: the track is in pixels (f and ζ hold all the same)");
+    }
+}
+
 /// The clip's setup: its frame, calibration, rate and tracking.
 fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
     ui.strong(format!(
@@ -195,8 +260,19 @@ fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
             |n| n.to_string_lossy().into_owned()
         )
     ));
-    ui.weak(&v.about);
-    frame_ui(ui, v);
+    ui.horizontal(|ui| {
+        ui.weak(&v.about);
+        let label = if v.enlarged { "frame enlarged" } else { "enlarge the frame" };
+        if ui
+            .selectable_label(v.enlarged, label)
+            .on_hover_text("the first frame in a window of its own, as large as the window holds, to pick and calibrate on")
+            .clicked()
+        {
+            v.enlarged = !v.enlarged;
+        }
+    });
+    frame_ui(ui, v, PREVIEW_WIDTH_PT);
+    enlarged_ui(ui.ctx(), v);
     let what = if !v.picks.is_empty() {
         format!(
             "{} marker(s) picked: tracked from these points (click to add more)",
@@ -227,23 +303,7 @@ fn video_ui(ui: &mut egui::Ui, v: &mut VideoSetup, out: &mut Vec<Action>) {
             v.calibrating = !v.calibrating;
         }
     });
-    if v.calibration.is_some() {
-        ui.horizontal(|ui| {
-            ui.label("calibration length");
-            ui.add(
-                egui::DragValue::new(&mut v.calibration_mm)
-                    .range(0.1..=10_000.0)
-                    .speed(1.0)
-                    .suffix(" mm"),
-            );
-            match v.mm_per_px() {
-                Some(s) => ui.label(format!("= {s:.4} mm/px")),
-                None => ui.colored_label(super::style::WARN_COLOR, "too short: drag a longer line"),
-            };
-        });
-    } else {
-        ui.weak("no calibration: the track is in pixels (f and ζ hold all the same)");
-    }
+    calibration_ui(ui, v);
     ui.horizontal(|ui| {
         ui.label("capture rate");
         ui.add(

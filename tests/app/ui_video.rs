@@ -80,6 +80,18 @@ fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
         v.timing
     );
     assert!(h.query_by_label_contains("2 marker(s) found").is_some());
+    // the calibration from the clip: the line between the two stickers
+    // found, taken as the scene's beam length apart until typed
+    let ends = v.calibration.expect("a calibration from the markers");
+    let (a, b) = (v.found[0].0, v.found[1].0);
+    assert!(ends == (a, b) || ends == (b, a), "{ends:?} {:?}", v.found);
+    let l_mm = 1e3 * h.state().scene().params.beam.length_m;
+    assert!(v.calibration_from_markers && (v.calibration_mm - l_mm).abs() < 1e-9);
+    assert!(
+        h.query_by_label_contains("assumed: the markers found")
+            .is_some(),
+        "the panel says the length is assumed"
+    );
     let o = track(&mut h);
     assert!(o.error.is_none(), "{:?}", o.error);
     let m = &o.modes[0];
@@ -93,7 +105,14 @@ fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
         "{:?}",
         o.read
     );
-    assert_eq!(o.y_label, "w (px)");
+    assert_eq!(o.y_label, "w (m)");
+    assert!(
+        o.read
+            .iter()
+            .any(|l| l.contains(&format!("mm/px ({l_mm:.0} mm between"))),
+        "{:?}",
+        o.read
+    );
     assert!(o.poor.is_none(), "{:?}", o.poor);
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run_steps(3);
@@ -145,6 +164,7 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
         .unwrap();
     let ((x1, _), (x2, _)) = v.calibration.expect("a calibration drawn");
     assert!(((x2 - x1) - 200.0).abs() < 2.0, "{x1} {x2}");
+    assert!(!v.calibration_from_markers, "a drawn line is not assumed");
     v.calibration_mm = 50.0;
     let o = track(&mut h);
     assert!(o.error.is_none(), "{:?}", o.error);
@@ -169,6 +189,38 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 
+/// "enlarge" shows the first frame in a window of its own, as large as the
+/// window holds, where a click picks the marker under it as on the preview.
+#[test]
+fn the_first_frame_enlarges_to_pick_on() {
+    let dir = filmed("ui-video-enlarge");
+    let mut h = opened(&dir);
+    let preview = video_step(&h).image_rect.unwrap();
+    h.get_by_label("enlarge the frame").click();
+    // a window is invisible its first frame
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("first frame, 400×300 px")
+            .is_some()
+    );
+    let v = video_step(&h);
+    let big = v.image_rect.unwrap();
+    assert!(
+        big.width() > 2.5 * preview.width()
+            && (big.width() / big.height() - 4.0 / 3.0).abs() < 0.01,
+        "{big:?} beside the preview's {preview:?}"
+    );
+    let tip = v.found[0].0;
+    drag(&mut h, &[v.to_screen(big, tip)]);
+    h.run_steps(1);
+    let picks = video_step(&h).picks;
+    assert!(
+        picks.len() == 1 && (picks[0].0 - tip.0).abs() < 1.0 && (picks[0].1 - tip.1).abs() < 1.0,
+        "{picks:?} for {tip:?}"
+    );
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
+
 /// The panel on a tracked folder, rendered through wgpu and compared with
 /// tests/snapshots/video_panel.png (the tolerance of the other
 /// panels' snapshots: the frame is the camera's, drawn the same each run).
@@ -184,7 +236,8 @@ fn video_panel_snapshot() {
             |ui, (s, out): &mut (VideoPanel, Vec<Action>)| video_panel_ui(ui, s, out),
             (VideoPanel::default(), Vec::new()),
         );
-    let setup = beamlab::app::video::open_video(&h.ctx, &dir).expect("the folder opens");
+    // its markers taken as the seed beam's 450 mm apart, as the sandbox would
+    let setup = beamlab::app::video::open_video(&h.ctx, &dir, 450.0).expect("the folder opens");
     let opts = beamlab::track::TrackOptions::default();
     let track = beamlab::track::track_path(&dir, &opts, &mut |_, _| {}).expect("tracked");
     let outcome = beamlab::app::video::identify_track(track);

@@ -42,8 +42,13 @@ impl Sandbox {
     /// first) and hands it to every feature, each to show what of it is
     /// its own (`Feature::measured_opened`).
     /// (Read on a thread: `take_opened` hands it on once it is done.)
+    /// A clip's markers are taken as the scene's beam length apart until
+    /// the user types theirs (`app::video::open_video`).
     pub(super) fn open_measured(&mut self, path: &std::path::Path, run: Option<&str>) {
-        self.opening = Some(crate::app::opening::Opening::start(&self.ctx, path, run));
+        let span_mm = 1e3 * self.session.scene().params.beam.length_m;
+        self.opening = Some(crate::app::opening::Opening::start(
+            &self.ctx, path, run, span_mm,
+        ));
     }
 
     /// The measurement being opened, handed to the features once it is
