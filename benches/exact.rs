@@ -9,6 +9,12 @@
 //! shape at 1.2 kHz), timed over 0.1 simulated seconds. Targets: planar
 //! ≥ 500×, spatial ≥ 100× real time. The ratio of the two is the implicit
 //! step's gain.
+//!
+//! Pulling the tip aside (`BeamModel::pull_tip`, the sandbox's Ctrl+drag):
+//! one drag's step (the tip moved 2 mm, from the last shape) on the
+//! sandbox's exact beam (24 links) and on the linear model, and a pull from
+//! straight to 60 % of L in stages. The target: a drag's step within a
+//! frame (≤ 10 ms), so the pulled beam follows the pointer.
 
 use beamlab::model::{BeamModel, Damping, HubInput, ModelKind, ModelParams};
 use beamlab::motion::{Move, Profile, Trajectory};
@@ -78,6 +84,36 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    g.finish();
+    let mut g = c.benchmark_group("pull the tip aside");
+    for (name, kind, links) in [
+        ("exact planar, 24 links", ModelKind::Exact, 24),
+        ("linear planar", ModelKind::Planar, 24),
+    ] {
+        let mut p = exact();
+        p.kind = kind;
+        p.segments = links;
+        let mut m = BeamModel::new(&p, 1e-3).unwrap();
+        m.pull_tip([0.1, 0.0]).unwrap();
+        let mut to = 0.1;
+        g.bench_function(format!("{name}: a drag's 2 mm step"), |b| {
+            b.iter(|| {
+                to = if to > 0.1 { 0.1 } else { 0.102 };
+                black_box(m.pull_tip([to, 0.0]).unwrap())
+            })
+        });
+    }
+    let mut p = exact();
+    p.segments = 24;
+    let l = p.beam.length_m;
+    let straight = BeamModel::new(&p, 1e-3).unwrap();
+    g.sample_size(10);
+    g.bench_function("exact planar, 24 links: straight to 60 % of L", |b| {
+        b.iter(|| {
+            let mut m = straight.clone();
+            black_box(m.pull_tip([0.6 * l, 0.0]).unwrap())
+        })
+    });
     g.finish();
 }
 

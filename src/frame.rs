@@ -119,6 +119,16 @@ pub struct PictureExtras<'a> {
     pub no_scale: bool,
 }
 
+/// The factor a beam's deflection is drawn at: `asked` (the sandbox's
+/// slider) or the scene's `view.exaggeration`, and 1 on the exact beam,
+/// whose deflection scaled would stretch it.
+pub fn drawn_exaggeration(scene: &Scene, asked: Option<f64>) -> f32 {
+    match scene.params.kind {
+        ModelKind::Exact => 1.0,
+        _ => asked.unwrap_or(scene.view.exaggeration) as f32,
+    }
+}
+
 /// World points of a centerline with exaggeration `ex`: the hub frame's
 /// points (deflections scaled, heights not) moved to the hub.
 fn world_centerline(ex: f32, b: &BeamState, shift_m: [f64; 2]) -> (Vec<Vec3>, Vec3) {
@@ -269,11 +279,7 @@ pub fn picture(scene: &Scene, main: BeamState, extras: &PictureExtras) -> FrameD
             .map(|v| (v / scale) as f32)
             .collect()
     };
-    // the exact beam's deflection is not scaled: that would stretch it
-    let ex = match scene.params.kind {
-        ModelKind::Exact => 1.0,
-        _ => extras.exaggeration.unwrap_or(scene.view.exaggeration) as f32,
-    };
+    let ex = drawn_exaggeration(scene, extras.exaggeration);
     let (pts, hub) = world_centerline(ex, &main, [0.0; 2]);
     let mut beams = vec![BeamView {
         centerline: pts,

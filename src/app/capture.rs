@@ -186,7 +186,10 @@ impl UiRenderer {
             self.egui_renderer
                 .update_buffers(&gpu.device, &gpu.queue, &mut enc, &jobs, &screen);
         {
-            let mut pass = super::egui_pass(&mut enc, &self.target.view).forget_lifetime();
+            // its own context keeps the panels' fills: black under them
+            let mut pass =
+                super::backdrop::egui_pass(&mut enc, &self.target.view, wgpu::Color::BLACK)
+                    .forget_lifetime();
             self.egui_renderer.render(&mut pass, &jobs, &screen);
         }
         self.target.copy_to_buffer(&mut enc);

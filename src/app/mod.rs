@@ -23,6 +23,7 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowId};
 
+mod backdrop;
 pub mod capture;
 pub mod challenge_feature;
 pub mod explore;
@@ -41,6 +42,7 @@ mod opening;
 mod options;
 mod panels;
 mod physics;
+mod pointer;
 mod pole_map;
 mod recorder;
 mod resonance;
@@ -123,7 +125,11 @@ struct Live {
     egui_renderer: egui_wgpu::Renderer,
     /// Panels, physics and the scene document.
     sandbox: Sandbox,
+    /// The panels' colour, which the pass clears to (`backdrop`).
+    backdrop: backdrop::Backdrop,
     frames: u64,
+    /// When the third frame began (start-up left out) and the frames since.
+    timed: Option<(std::time::Instant, u64)>,
 }
 
 struct App {
@@ -170,6 +176,7 @@ impl App {
         let format = config.format;
         let egui_ctx = egui::Context::default();
         egui_ctx.tessellation_options_mut(|o| *o = panel_tessellation());
+        let backdrop = backdrop::Backdrop::take_panel_fill(&egui_ctx, format);
         let egui_state = egui_winit::State::new(
             egui_ctx.clone(),
             egui::ViewportId::ROOT,
@@ -211,7 +218,9 @@ impl App {
             egui_ctx,
             egui_state,
             egui_renderer,
+            backdrop,
             frames: 0,
+            timed: None,
         })
     }
 }
@@ -340,13 +349,15 @@ impl Live {
             &screen,
         );
         {
-            let mut pass = egui_pass(&mut enc, &target).forget_lifetime();
+            let clear = self.backdrop.clear(self.egui_ctx.theme());
+            let mut pass = backdrop::egui_pass(&mut enc, &target, clear).forget_lifetime();
             self.egui_renderer.render(&mut pass, &jobs, &screen);
         }
         if let Some(shot) = shot.as_ref() {
             // the same window, drawn again into a readable texture
             {
-                let mut pass = egui_pass(&mut enc, &shot.view).forget_lifetime();
+                let clear = self.backdrop.clear(self.egui_ctx.theme());
+                let mut pass = backdrop::egui_pass(&mut enc, &shot.view, clear).forget_lifetime();
                 self.egui_renderer.render(&mut pass, &jobs, &screen);
             }
             shot.copy_to_buffer(&mut enc);
@@ -444,30 +455,6 @@ fn window_icon() -> Option<winit::window::Icon> {
     winit::window::Icon::from_rgba(img.into_raw(), w, h).ok()
 }
 
-/// egui's pass over a target the picture is already drawn into.
-fn egui_pass<'a>(
-    enc: &'a mut wgpu::CommandEncoder,
-    target: &'a wgpu::TextureView,
-) -> wgpu::RenderPass<'a> {
-    enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some("egui pass"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: target,
-            depth_slice: None,
-            resolve_target: None,
-            // the panels and the 3D view's texture cover the whole target
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    })
-}
-
 impl ApplicationHandler for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.state.is_some() {
@@ -563,11 +550,17 @@ impl ApplicationHandler for App {
                     event_loop.exit();
                     return;
                 }
+                if live.frames == 2 {
+                    live.timed = Some((std::time::Instant::now(), 0));
+                } else if let Some((_, n)) = live.timed.as_mut() {
+                    *n += 1;
+                }
                 if last {
                     println!(
-                        "window: {} frames on {}",
+                        "window: {} frames on {}{}",
                         live.frames,
-                        live.gpu.adapter_summary()
+                        live.gpu.adapter_summary(),
+                        frame_time(live.timed)
                     );
                     event_loop.exit();
                     return;
@@ -576,6 +569,21 @@ impl ApplicationHandler for App {
             }
             _ => {}
         }
+    }
+}
+
+/// The window's mean frame time since its third frame, for the closing
+/// line (what `benches/window.sh` reads).
+fn frame_time(timed: Option<(std::time::Instant, u64)>) -> String {
+    match timed {
+        Some((from, n)) if n > 0 => {
+            let ms = 1e3 * from.elapsed().as_secs_f64() / n as f64;
+            format!(
+                "; {ms:.1} ms a frame ({:.1} frames/s) over the last {n}",
+                1e3 / ms
+            )
+        }
+        _ => String::new(),
     }
 }
 

@@ -5,6 +5,7 @@
 
 use super::action::Action;
 use super::fields::{PoleMap, RED, ScenePanel, choice, choice_of, field, field_as, options_ui};
+use super::plots::ShowOnPanel as _;
 use crate::scene::edit::Edit;
 use crate::scene::presets::{CONTROLLER_KINDS, OBSERVER_KEYS, controller_edits, srf_sensor_edits};
 use crate::scene::schema::unit_in;
@@ -132,9 +133,8 @@ fn pole_map_ui(ui: &mut egui::Ui, map: &PoleMap) {
         map.swept
     ));
     let unstable = map.now.iter().any(|p| p[0] > 0.0);
-    super::plots::side_plot("pole map", 170.0, "Re λ (1/s)", "damped frequency (Hz)").show(
-        ui,
-        |pu| {
+    super::plots::side_plot("pole map", 170.0, "Re λ (1/s)", "damped frequency (Hz)")
+        .show_on_panel(ui, |pu| {
             pu.vline(VLine::new("stability edge", 0.0).color(egui::Color32::from_rgb(230, 80, 70)));
             pu.points(
                 Points::new("sweep", map.path.clone())
@@ -150,6 +150,5 @@ fn pole_map_ui(ui: &mut egui::Ui, map: &PoleMap) {
                         egui::Color32::from_rgb(90, 150, 240)
                     }),
             );
-        },
-    );
+        });
 }

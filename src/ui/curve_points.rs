@@ -8,6 +8,13 @@
 /// keeps its envelope (no aliasing of a fast ringing) in about
 /// `2 * buckets` points. A software rasterizer pays per line segment.
 pub fn envelope(points: &[[f64; 2]], buckets: usize) -> Vec<[f64; 2]> {
+    let mut out = extremes(points, buckets);
+    drop_flat_interiors(&mut out);
+    out
+}
+
+/// Each bucket's lowest and highest point, in time order.
+fn extremes(points: &[[f64; 2]], buckets: usize) -> Vec<[f64; 2]> {
     if points.len() <= 2 * buckets.max(1) {
         return points.to_vec();
     }
@@ -32,6 +39,24 @@ pub fn envelope(points: &[[f64; 2]], buckets: usize) -> Vec<[f64; 2]> {
     out
 }
 
+/// Leaves out the points inside a run of equal values: a flat stretch (a
+/// zero component, a hub at rest) draws as one segment, not hundreds,
+/// and looks the same.
+fn drop_flat_interiors(points: &mut Vec<[f64; 2]>) {
+    if points.len() < 3 {
+        return;
+    }
+    let mut kept = Vec::with_capacity(points.len());
+    kept.push(points[0]);
+    for w in points.windows(3) {
+        if !(w[0][1] == w[1][1] && w[1][1] == w[2][1]) {
+            kept.push(w[1]);
+        }
+    }
+    kept.push(points[points.len() - 1]);
+    *points = kept;
+}
+
 /// The points of `pts` (in time order) within the time span `visible`
 /// widened by its own length either side; all of them without a span.
 pub fn visible_part(pts: &[[f64; 2]], visible: Option<[f64; 2]>) -> &[[f64; 2]] {
@@ -42,6 +67,26 @@ pub fn visible_part(pts: &[[f64; 2]], visible: Option<[f64; 2]>) -> &[[f64; 2]] 
     let from = pts.partition_point(|p| p[0] < t0 - span).saturating_sub(1);
     let to = (pts.partition_point(|p| p[0] <= t1 + span) + 1).min(pts.len());
     &pts[from.min(to)..to]
+}
+
+#[cfg(test)]
+mod flat_tests {
+    #[test]
+    fn a_flat_run_keeps_its_ends_and_what_moves_keeps_every_point() {
+        let mut pts: Vec<[f64; 2]> = (0..10).map(|i| [f64::from(i), 0.0]).collect();
+        pts.extend((10..20).map(|i| [f64::from(i), f64::from(i - 9)]));
+        pts.extend((20..30).map(|i| [f64::from(i), 11.0]));
+        let e = super::envelope(&pts, 1000);
+        // 0..9 at zero: ends 0 and 9; 10..19 rising: all; 20..29 at 11 after
+        // 19 at 10: 20 and 29
+        let want: Vec<f64> = [0.0, 9.0]
+            .into_iter()
+            .chain((10..=20).map(f64::from))
+            .chain([29.0])
+            .collect();
+        let got: Vec<f64> = e.iter().map(|p| p[0]).collect();
+        assert_eq!(got, want);
+    }
 }
 
 #[cfg(test)]

@@ -101,6 +101,10 @@ pub fn help_ui(
                                 "grab the hub in the 3D view (live jog)",
                             ),
                             (
+                                "Ctrl + left drag from a tip",
+                                "pull the beam's tip aside (its deflection and force shown); let go and it rings",
+                            ),
+                            (
                                 "Ctrl+Z / Ctrl+Shift+Z",
                                 "undo / redo any change of the scene (over the path canvas: its path)",
                             ),

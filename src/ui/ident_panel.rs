@@ -12,6 +12,7 @@
 
 use super::action::{Action, IdentifyAction};
 use super::file_browser::{Browsed, FileBrowser};
+use super::plots::ShowOnPanel as _;
 use super::style::{ERROR_COLOR, OK_COLOR};
 
 /// Which experiment the panel runs.
@@ -127,7 +128,7 @@ fn response_plot(ui: &mut egui::Ui, o: &IdentOutcome) {
         // the axis is log10 of the magnitude: its ticks say the magnitude
         plot = plot.y_axis_formatter(|m, _| format!("{:.0e}", 10f64.powf(m.value)));
     }
-    plot.show(ui, |p| {
+    plot.show_on_panel(ui, |p| {
         p.line(egui_plot::Line::new("measured", curve(&o.measured)).color(MEASURED_COLOR));
         p.line(egui_plot::Line::new("fit", curve(&o.fit)).color(FIT_COLOR));
     });

@@ -8,6 +8,7 @@
 //! keeps from its worker thread.
 
 use super::action::{Action, LiveAction};
+use super::plots::ShowOnPanel as _;
 use crate::live::pluck::Pluck;
 
 /// The addresses remembered, newest first.
@@ -196,7 +197,7 @@ fn plots_ui(ui: &mut egui::Ui, v: &LiveView) {
         .allow_drag(false)
         .allow_zoom(false)
         .allow_boxed_zoom(false)
-        .show(ui, |p| {
+        .show_on_panel(ui, |p| {
             p.line(egui_plot::Line::new("channel", v.trace.clone()))
         });
     if !v.spectrum.is_empty() {
@@ -209,7 +210,7 @@ fn plots_ui(ui: &mut egui::Ui, v: &LiveView) {
         .allow_drag(false)
         .allow_zoom(false)
         .allow_boxed_zoom(false)
-        .show(ui, |p| {
+        .show_on_panel(ui, |p| {
             p.line(egui_plot::Line::new("spectrum", v.spectrum.clone()))
         });
     }

@@ -159,7 +159,7 @@ fn side_contents_ui(
         ui.monospace(line);
     }
     ui.separator();
-    ui.label("drag: orbit · right-drag: pan · wheel: zoom · Space: play/pause · Right/Left: step · -/=: speed · R: reset · F1: help");
+    ui.label("drag: orbit · right-drag: pan · wheel: zoom · Ctrl+drag a tip: pluck · Space: play/pause · Right/Left: step · -/=: speed · R: reset · F1: help");
 }
 
 /// The tap button's label, as lessons quote it.

@@ -212,6 +212,36 @@ pub fn nice_steps(input: egui_plot::GridInput) -> [f64; 3] {
     nice_steps_for(5.0)(input)
 }
 
+/// egui_plot's `show`, on the panel's own colour: the plot keeps its frame
+/// and grid and leaves out its background fill. On a software rasterizer
+/// every pixel egui fills costs the window's frame rate (the plots' fills
+/// were about a sixth of the pixels egui drew at 1280×800), and the panel
+/// behind them is one flat colour already.
+pub trait ShowOnPanel<'a> {
+    /// Shows the plot as `show` does, without its background fill.
+    fn show_on_panel<R>(
+        self,
+        ui: &mut egui::Ui,
+        build: impl FnOnce(&mut egui_plot::PlotUi<'a>) -> R + 'a,
+    ) -> egui_plot::PlotResponse<R>;
+}
+
+impl<'a> ShowOnPanel<'a> for egui_plot::Plot<'a> {
+    fn show_on_panel<R>(
+        self,
+        ui: &mut egui::Ui,
+        build: impl FnOnce(&mut egui_plot::PlotUi<'a>) -> R + 'a,
+    ) -> egui_plot::PlotResponse<R> {
+        // egui_plot fills its rectangle with this colour, and the
+        // tessellator leaves a transparent fill out
+        ui.scope(|ui| {
+            ui.visuals_mut().extreme_bg_color = egui::Color32::TRANSPARENT;
+            self.show(ui, build)
+        })
+        .inner
+    }
+}
+
 /// A plot for the narrow side panel: its height, axis titles with units,
 /// three round ticks an axis (their labels keep their room) and no scroll.
 pub fn side_plot<'a>(
@@ -326,13 +356,17 @@ fn time_plot(
             .link_axis(time_axis_group(), [true, false])
             .link_cursor(time_axis_group(), [true, false])
             .allow_scroll(false)
-            .show(ui, |p| {
+            .show_on_panel(ui, |p| {
                 for (k, (name, pts)) in plot.lines.iter().enumerate() {
                     let shown = visible_part(pts, visible);
                     p.line(
                         Line::new(name.clone(), envelope(shown, buckets))
                             .color(COLORS[k % COLORS.len()])
-                            .width(CURVE_WIDTH),
+                            .width(CURVE_WIDTH)
+                            // the envelope is reduced already; egui_plot's
+                            // bands would draw a jump (a pulled tip's)
+                            // as a filled wedge back to the curve before
+                            .allow_band(false),
                     );
                 }
                 p.vline(VLine::new("now", data.t_s).color(egui::Color32::GRAY));

@@ -8,6 +8,7 @@
 //! open by itself on a printer's.
 
 use super::action::{Action, ResonanceAction};
+use super::plots::ShowOnPanel as _;
 
 /// The resonance test's panel: the view of the record opened, and what
 /// using its recommendation set.
@@ -98,7 +99,7 @@ fn resonance_ui(ui: &mut egui::Ui, v: &ResonanceView, out: &mut Vec<Action>) {
         .allow_drag(false)
         .allow_zoom(false)
         .allow_boxed_zoom(false)
-        .show(ui, |p| {
+        .show_on_panel(ui, |p| {
             for (k, (name, pts)) in v.axes.iter().enumerate() {
                 p.line(
                     egui_plot::Line::new(name.as_str(), pts.clone())
@@ -178,7 +179,7 @@ fn responses_ui(ui: &mut egui::Ui, v: &ResonanceView) {
         .allow_boxed_zoom(false)
         .include_y(0.0)
         .include_y(1.0)
-        .show(ui, |p| {
+        .show_on_panel(ui, |p| {
             for (k, (name, pts)) in v.responses.iter().enumerate() {
                 let line = egui_plot::Line::new(name.as_str(), pts.clone()).color(colour(k));
                 p.line(if k == 0 { line.width(2.5) } else { line });

@@ -6,6 +6,7 @@
 //! `ShaperPanel`; the app designs, checks and applies it.
 
 use super::action::Action;
+use super::plots::ShowOnPanel as _;
 use egui_plot::{Line, VLine};
 
 /// The shaper kinds the menu offers, in the schema's order: every value of
@@ -461,7 +462,7 @@ fn impulses_ui(ui: &mut egui::Ui, impulses: &[(f64, f64)], delay_s: f64) -> [f64
             }
             egui_plot::HoverPosition::Elsewhere { .. } => None,
         })
-        .show(ui, |p| {
+        .show_on_panel(ui, |p| {
             for &(t, a) in impulses {
                 p.line(
                     Line::new("impulse", vec![[t, 0.0], [t, a]])
@@ -526,7 +527,7 @@ fn sensitivity_ui(ui: &mut egui::Ui, s: &mut ShaperPanel, id: &str, width: f32, 
         .allow_boxed_zoom(false)
         // the readout under the curve says V; no floating label over it
         .label_formatter(|_| None)
-        .show(ui, |p| {
+        .show_on_panel(ui, |p| {
             p.line(Line::new("V", info.curve.clone()).color(curve_color));
             // every mode of the beam, with what the shaper leaves of it
             for (i, (r, v)) in info.true_ratios.iter().zip(&info.mode_v_pct).enumerate() {

@@ -7,7 +7,12 @@
 //! numbers, the grid's scale) is painted here with egui's font.
 //!
 //! - drag: orbit; right or middle drag: pan; scroll: zoom;
-//! - Shift+drag: the hub jogs to the point of its plane under the pointer.
+//! - Shift+drag: the hub jogs to the point of its plane under the pointer;
+//! - Ctrl+drag (⌘ on a Mac) from a beam's tip: the tip is pulled aside,
+//!   and let go it rings (the sandbox maps the pointer to the pull).
+//!
+//! What a drag does is decided by the modifier held when it starts, so a
+//! key pressed or let go halfway does not turn an orbit into a pull.
 
 use std::any::Any;
 use std::sync::Arc;
@@ -26,6 +31,17 @@ pub struct View3d {
     /// `app::view_texture`; none without a GPU, as in the UI tests: the
     /// panel then shows the text alone).
     pub picture: Option<Arc<dyn Any + Send + Sync>>,
+    /// What the primary drag under way does, chosen at its start.
+    drag: Option<Drag>,
+}
+
+/// What a primary-button drag in the view does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Drag {
+    Orbit,
+    Jog,
+    /// A pull, from where the press was (points).
+    Pull(egui::Pos2),
 }
 
 impl Default for View3d {
@@ -34,6 +50,7 @@ impl Default for View3d {
             rect: egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 800.0)),
             texts: Vec::new(),
             picture: None,
+            drag: None,
         }
     }
 }
@@ -47,20 +64,30 @@ impl View3d {
     }
 }
 
-/// What the pointer did to the hub this frame.
+/// What the pointer asked of the scene this frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum JogInput {
+pub enum PointerInput {
     /// Nothing.
     None,
     /// Shift+drag: jog the hub to this point (m).
-    To([f64; 2]),
-    /// The drag ended: the hub is let go.
-    Released,
+    JogTo([f64; 2]),
+    /// The jog's drag ended: the hub is let go.
+    JogReleased,
+    /// Ctrl+drag: the tip pulled toward the pointer `at`, in a drag that
+    /// started at `from` (screen points).
+    Pull {
+        /// Where the drag started.
+        from: egui::Pos2,
+        /// Where the pointer is.
+        at: egui::Pos2,
+    },
+    /// The pull's drag ended: the tip is let go.
+    PullReleased,
 }
 
 /// The central panel: the picture, its overlay text and the camera's input.
-pub fn view3d_ui(ui: &mut egui::Ui, view: &mut View3d, camera: &mut Camera) -> JogInput {
-    let mut jog = JogInput::None;
+pub fn view3d_ui(ui: &mut egui::Ui, view: &mut View3d, camera: &mut Camera) -> PointerInput {
+    let mut input = PointerInput::None;
     egui::CentralPanel::default()
         .frame(egui::Frame::NONE)
         .show(ui, |ui| {
@@ -84,18 +111,40 @@ pub fn view3d_ui(ui: &mut egui::Ui, view: &mut View3d, camera: &mut Camera) -> J
                 painter.galley(rect.min + egui::vec2(x, y), galley, egui::Color32::WHITE);
             }
             let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
-            let shift = ui.input(|i| i.modifiers.shift);
+            // decided once a drag, at its first frame (or the first one
+            // this view saw of it)
+            let primary = resp.dragged_by(egui::PointerButton::Primary);
+            if resp.drag_started_by(egui::PointerButton::Primary)
+                || (primary && view.drag.is_none())
+            {
+                let m = ui.input(|i| i.modifiers);
+                log::debug!("3D view drag with {m:?}");
+                let from = ui
+                    .input(|i| i.pointer.press_origin())
+                    .or_else(|| resp.interact_pointer_pos())
+                    .unwrap_or(rect.center());
+                view.drag = Some(if m.command {
+                    Drag::Pull(from)
+                } else if m.shift {
+                    Drag::Jog
+                } else {
+                    Drag::Orbit
+                });
+            }
             if resp.dragged_by(egui::PointerButton::Primary) {
-                if shift {
-                    if let Some(p) = resp.interact_pointer_pos() {
+                let at = resp.interact_pointer_pos();
+                match (view.drag, at) {
+                    (Some(Drag::Jog), Some(p)) => {
                         let local = p - rect.min;
                         if let Some(v) = camera.pick_plane_z(local.x, local.y, w, h, 0.0) {
-                            jog = JogInput::To([f64::from(v.x), f64::from(v.y)]);
+                            input = PointerInput::JogTo([f64::from(v.x), f64::from(v.y)]);
                         }
                     }
-                } else {
-                    let d = resp.drag_delta();
-                    camera.orbit(d.x, d.y);
+                    (Some(Drag::Pull(from)), Some(at)) => input = PointerInput::Pull { from, at },
+                    _ => {
+                        let d = resp.drag_delta();
+                        camera.orbit(d.x, d.y);
+                    }
                 }
             } else if resp.dragged_by(egui::PointerButton::Secondary)
                 || resp.dragged_by(egui::PointerButton::Middle)
@@ -104,7 +153,11 @@ pub fn view3d_ui(ui: &mut egui::Ui, view: &mut View3d, camera: &mut Camera) -> J
                 camera.pan(d.x, d.y);
             }
             if resp.drag_stopped() {
-                jog = JogInput::Released;
+                input = match view.drag.take() {
+                    Some(Drag::Pull(_)) => PointerInput::PullReleased,
+                    Some(Drag::Jog) => PointerInput::JogReleased,
+                    _ => PointerInput::None,
+                };
             }
             if resp.hovered() {
                 let scroll = ui.input(|i| i.smooth_scroll_delta.y);
@@ -113,5 +166,5 @@ pub fn view3d_ui(ui: &mut egui::Ui, view: &mut View3d, camera: &mut Camera) -> J
                 }
             }
         });
-    jog
+    input
 }

@@ -125,6 +125,44 @@ pub fn drag(h: &mut Harness<'static, TestApp>, points: &[egui::Pos2]) {
     h.step();
 }
 
+/// A Ctrl+drag through `points` (screen points), a frame each, held at the
+/// last one (not released).
+pub fn ctrl_drag(h: &mut Harness<'static, TestApp>, points: &[egui::Pos2]) {
+    let ctrl = egui::Modifiers::COMMAND;
+    h.input_mut()
+        .events
+        .push(egui::Event::PointerMoved(points[0]));
+    h.input_mut()
+        .events
+        .push(egui::Event::ModifiersChanged(ctrl));
+    h.step();
+    h.input_mut().events.push(egui::Event::PointerButton {
+        pos: points[0],
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: ctrl,
+    });
+    h.step();
+    for p in &points[1..] {
+        h.input_mut().events.push(egui::Event::PointerMoved(*p));
+        h.step();
+    }
+}
+
+/// Lets the held button go at `at`, Ctrl with it.
+pub fn release_ctrl(h: &mut Harness<'static, TestApp>, at: egui::Pos2) {
+    h.input_mut().events.push(egui::Event::PointerButton {
+        pos: at,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::COMMAND,
+    });
+    h.input_mut()
+        .events
+        .push(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    h.step();
+}
+
 /// Replaces the text of the field labelled `label` and presses Enter.
 pub fn type_into(h: &mut Harness<'static, TestApp>, label: &str, text: &str) {
     let field = h.get_by_label(label);

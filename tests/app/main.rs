@@ -32,6 +32,7 @@ mod ui_explore;
 mod ui_first_hour;
 mod ui_live;
 mod ui_panels;
+mod ui_pluck;
 mod ui_records;
 mod ui_sandbox;
 mod ui_snapshots;

@@ -71,6 +71,16 @@ fn a_challenge_opens_sealed_and_is_probed_shaped_and_submitted() {
     let frame = h.state_mut().sandbox.frame();
     assert_eq!(frame.grid.0, 0.0, "no floor grid");
     assert!(frame.paths.is_empty(), "no path on the floor");
+    // nor can its tip be pulled: the pull's force would give the beam away
+    let tip = h.state().sandbox.tips_on_screen()[0];
+    crate::common::ctrl_drag(&mut h, &[tip, tip + egui::vec2(40.0, 0.0)]);
+    h.run_steps(2);
+    assert!(h.state().sandbox.snapshot().pull.is_none());
+    assert!(
+        h.query_by_label_contains("pluck: not on a sealed beam")
+            .is_some()
+    );
+    crate::common::release_ctrl(&mut h, tip);
     let texts = beamlab::render::mesh::overlay_texts(&frame, 1.5);
     assert!(
         !texts.iter().any(|t| t.text.starts_with("grid")),

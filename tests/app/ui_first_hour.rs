@@ -116,19 +116,14 @@ fn plot_curves_are_solid_with_the_windows_tessellation() {
         assert!(pixels > 400, "the curve is in the plot ({pixels} px)");
         pieces.push(n);
     }
-    // the window's own: in one piece but where the other curves cross it
-    // (the tip's z, flat at zero, cuts it at each of its ~18 zero
-    // crossings; measured: 20 pieces); the control, unfeathered, shows the
-    // fault this guards against (measured: 266 pieces)
-    assert!(
-        pieces[0] <= 24,
-        "the window's curve is in {} pieces",
-        pieces[0]
-    );
-    assert!(
-        pieces[1] > 5 * pieces[0],
-        "unfeathered lines break up: {pieces:?}"
-    );
+    // in one piece but where the other curves cross it (the tip's z, flat
+    // at zero, cuts it at each of its ~18 zero crossings; measured: 19
+    // pieces), feathered as the window draws it and unfeathered alike:
+    // the curves are lines, not egui_plot's bands, which broke into dots
+    // unfeathered (266 pieces, measured when the plots drew bands)
+    for (n, how) in pieces.iter().zip(["feathered", "unfeathered"]) {
+        assert!(*n <= 24, "the {how} curve is in {n} pieces: {pieces:?}");
+    }
 }
 
 #[test]

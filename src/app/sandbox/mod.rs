@@ -6,6 +6,7 @@
 mod compare;
 mod features;
 mod playback;
+mod pluck;
 mod scene_ops;
 
 use std::path::{Path, PathBuf};
@@ -19,7 +20,6 @@ use crate::scene::edit::SceneDoc;
 use crate::sim::Analysis;
 use crate::sim::thread::Snapshot;
 use crate::ui::action::Action;
-use crate::ui::view3d::JogInput;
 use crate::ui::{ViewState, banner_ui, canvas_ui, help_ui, plots_ui, side_panel_ui};
 
 use super::physics::Physics;
@@ -52,8 +52,8 @@ pub struct Sandbox {
     framed: (crate::render::CameraPreset, Camera),
     /// egui's context, for the physics threads' repaint requests.
     ctx: egui::Context,
-    /// The jog target picked in the 3D view (m), while the hub is dragged there.
-    pub view_jog: Option<[f64; 2]>,
+    /// What the 3D view's pointer holds: the hub's jog, a tip pulled aside.
+    hold: crate::app::pointer::PointerHold,
     /// A new window title, when the scene changed.
     pub title: Option<String>,
     /// Status lines that describe the scene (its modes); the rest are redone each frame.
@@ -103,7 +103,7 @@ impl Sandbox {
             camera,
             framed,
             ctx,
-            view_jog: None,
+            hold: Default::default(),
             title: None,
             status_base: 0,
             quit: false,
@@ -250,7 +250,7 @@ impl Sandbox {
         self.apply_actions();
         self.take_opened(false);
         self.update_features(false);
-        let target = self.view.canvas.jog_target.or(self.view_jog);
+        let target = self.view.canvas.jog_target.or(self.hold.jog_m);
         self.jog(target);
         self.take_snapshots();
         self.advance();
@@ -274,6 +274,10 @@ impl Sandbox {
                 self.view
                     .status
                     .push(format!("jogging to ({:+.3}, {:+.3}) m", t[0], t[1]));
+            }
+            if let Some(p) = &snap.pull {
+                let words = crate::app::pointer::pull_words(p);
+                self.view.status.push(format!("{words}; let go to pluck"));
             }
             if let Some(w) = self.range_warning(&snap) {
                 self.view.status.push(format!("cubic model: {w}"));
@@ -414,12 +418,10 @@ impl Sandbox {
             crate::ui::challenge_panel::exam_view_ui(ui);
             return;
         }
-        match crate::ui::view3d::view3d_ui(ui, &mut self.view3d, &mut self.camera) {
-            JogInput::None => {}
-            JogInput::To(p) => self.view_jog = Some(p),
-            JogInput::Released => self.view_jog = None,
-        }
+        let pointer = crate::ui::view3d::view3d_ui(ui, &mut self.view3d, &mut self.camera);
+        self.pointer(pointer);
         self.label_beams(ui);
+        self.paint_pull(ui);
         if self.view.show_frame_rate {
             self.frame_rate.ui(&ctx, self.view3d.rect);
         }

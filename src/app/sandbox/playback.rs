@@ -188,9 +188,14 @@ impl Sandbox {
     /// Tells the physics threads what the panels changed.
     pub(super) fn advance(&mut self) {
         let scene = self.session.scene().clone();
+        let snap = self.snaps[0].clone();
+        if self.hold.pulling() {
+            // a held tip stops the clock: nothing to play, loop or restart
+            // until it is let go
+            return self.finish_advance(&scene, &snap);
+        }
         let ph = &mut self.physics;
         let want = self.view.playing && !self.view.static_shape;
-        let snap = self.snaps[0].clone();
         let at_end = !snap.playing && snap.t_s >= snap.end_s - scene.dt_s;
         if want && at_end {
             if ph.sent_playing && !self.view.plots.looping {
@@ -411,6 +416,7 @@ impl Sandbox {
         let snap: Arc<Snapshot> = self.snapshot();
         if self.view.static_shape || snap.centerline.is_empty() {
             self.labels.clear();
+            self.hold.note_beams(std::iter::empty(), 1.0, 0.0, 1.0);
             let line =
                 static_mode_shape(scene.params.beam.length_m, self.view.tip_deflection_m, sign);
             let still = BeamState {
@@ -467,6 +473,15 @@ impl Sandbox {
                 hub_m: snap.point.hub_m,
             },
             &extras,
+        );
+        self.hold.note_beams(
+            frame
+                .beams
+                .iter()
+                .filter_map(|b| Some((b.hub, *b.centerline.last()?))),
+            crate::frame::drawn_exaggeration(scene, exaggeration),
+            scene.params.beam.length_m as f32,
+            sign as f32,
         );
         // the scene's beam first, then the ghosts in the order they were given
         self.labels = frame

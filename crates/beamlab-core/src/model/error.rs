@@ -54,6 +54,18 @@ pub enum ModelError {
         /// The range, over L (`model::range::CUBIC_RANGE_OF_L`).
         range_of_l: f64,
     },
+    /// A tip pulled farther aside than the model holds (`model::pull`).
+    #[error(
+        "the tip cannot be pulled {tip_m:.4} m aside: this model holds to {reach_m:.4} m, {why}"
+    )]
+    PastReach {
+        /// How far it was asked (m).
+        tip_m: f64,
+        /// How far the model holds (m).
+        reach_m: f64,
+        /// Why there, in words (`model::range::pull_reach_of_l`).
+        why: &'static str,
+    },
     /// A numerical routine failed (an eigen-decomposition, a static solve).
     #[error("numerical failure: {0}")]
     Numerical(String),

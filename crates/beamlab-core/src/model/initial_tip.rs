@@ -5,6 +5,18 @@
 
 use super::beam_model::BeamModel;
 
+/// The shape of a beam bent at rest before its release (a scene's
+/// `beam.initial.shape`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum InitialShape {
+    /// The first mode's: a release that rings in mode 1 alone.
+    #[default]
+    FirstMode,
+    /// The static shape under a dead tip load (`model::pull`): a pluck,
+    /// which rings mostly in mode 1 with a little of the higher modes.
+    TipLoad,
+}
+
 /// The secant's most steps, and its tolerance (of the tip's asked
 /// deflection), placing the exact beam's initial tip.
 const INITIAL_TIP_ITERATIONS: usize = 40;

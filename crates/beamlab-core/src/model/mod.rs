@@ -28,6 +28,7 @@ pub mod param;
 pub mod params;
 pub mod physical;
 pub mod propagator;
+pub mod pull;
 pub mod quadrature;
 pub mod range;
 pub mod readout;
@@ -36,8 +37,10 @@ pub mod step_rows;
 
 pub use beam_model::{BeamModel, HubInput, Outputs};
 pub use error::ModelError;
+pub use initial_tip::InitialShape;
 pub use param::Param;
 pub use params::{
     BeamParams, BeamSensor, Damping, Drive, Gravity, HubParams, LqrWeights, ModelKind, ModelParams,
     Observer, Ppf, Servo, TipForce, TipImpulse,
 };
+pub use pull::TipPull;

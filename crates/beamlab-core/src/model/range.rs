@@ -16,6 +16,35 @@ pub const CUBIC_RANGE_OF_L: f64 = 0.35;
 /// its terms no longer bound the motion there.
 pub const CUBIC_LIMIT_OF_L: f64 = 0.5;
 
+/// How far the exact beam's tip may be pulled aside, over L: the dead-load
+/// elastica is checked to 81 % of L (docs/exact.md §4).
+pub const EXACT_PULL_OF_L: f64 = 0.8;
+
+/// How far a tip may be pulled aside or start deflected, over L, on the
+/// linear models: half the length, past which the linear picture has no
+/// meaning left.
+pub const LINEAR_PULL_OF_L: f64 = 0.5;
+
+/// How far `params`' model lets its tip be pulled aside (over L), and why
+/// there, in words.
+pub fn pull_reach_of_l(params: &super::params::ModelParams) -> (f64, &'static str) {
+    use super::params::ModelKind;
+    match (params.kind, params.nonlinear) {
+        (ModelKind::Exact, _) => (
+            EXACT_PULL_OF_L,
+            "80 % of L, as far as its elastica is checked",
+        ),
+        (_, true) => (
+            CUBIC_RANGE_OF_L,
+            "the cubic model's range; for more, use model.kind = \"exact\"",
+        ),
+        _ => (
+            LINEAR_PULL_OF_L,
+            "half its length; for large deflections, use model.kind = \"exact\"",
+        ),
+    }
+}
+
 /// The warning for a cubic run whose tip reached `tip_of_l` of L, if past
 /// its range.
 pub fn cubic_warning(tip_of_l: f64) -> Option<String> {

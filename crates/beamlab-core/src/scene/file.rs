@@ -127,7 +127,7 @@ pub struct RayleighFile {
     pub beta: f64,
 }
 
-/// `initial = { tip_x = ..., tip_y = ... }` (m, first-mode shape)
+/// `initial = { tip_x = ..., tip_y = ..., shape = ... }` (m)
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct InitialFile {
@@ -135,6 +135,8 @@ pub struct InitialFile {
     pub tip_x: Option<f64>,
     /// m
     pub tip_y: Option<f64>,
+    /// "first_mode" | "tip_load"
+    pub shape: Option<String>,
 }
 
 /// `[hub]`

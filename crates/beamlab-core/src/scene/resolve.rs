@@ -46,8 +46,10 @@ pub struct Scene {
     pub motion: MotionSpec,
     /// The shaper.
     pub shaper: ShaperChoice,
-    /// Initial tip deflection in the first-mode shape [x, y] (m).
+    /// Initial tip deflection [x, y] (m), in the shape `initial_shape`.
     pub initial_tip_deflection_m: [f64; 2],
+    /// The initially bent beam's shape (`beam.initial.shape`).
+    pub initial_shape: crate::model::InitialShape,
     /// `beam.freq_error`: the true beam's frequencies over the design's,
     /// minus 1. `params` is the true beam; `design_params` the designed-for one.
     pub freq_error: f64,
@@ -192,7 +194,6 @@ pub fn resolve(
     if let Drive::Force { servo: Some(s) } = &mut params.hub.drive {
         s.ppf = filter;
     }
-
     let motion = resolve_motion(&cx, f)?;
     let shaper = resolve_shaper(&cx, f)?;
     let (duration_s, dt_s, output_dt_s) = run_times(&cx, f, &motion, &params)?;
@@ -205,6 +206,7 @@ pub fn resolve(
         motion,
         shaper,
         initial_tip_deflection_m: bp.initial_tip_deflection_m,
+        initial_shape: bp.initial_shape,
         freq_error,
         design_tip_mass_kg: true_tip_mass.map(|_| tip_mass),
         duration_s,

@@ -4,7 +4,7 @@
 use super::context::Ctx;
 use super::error::SceneError;
 use super::file::{BeamFile, MaterialFile, SceneFile};
-use super::schema::{int_or_default, number_or_default};
+use super::schema::{int_or_default, number_or_default, word_or_default};
 use crate::model::Damping;
 
 /// The beam's cross-section as drawn (and, with a material, as computed).
@@ -38,6 +38,7 @@ pub(crate) struct BeamPart {
     pub tip_mass_kg: f64,
     pub true_tip_mass_kg: Option<f64>,
     pub initial_tip_deflection_m: [f64; 2],
+    pub initial_shape: crate::model::InitialShape,
 }
 
 /// `[beam]`.
@@ -66,6 +67,7 @@ pub(crate) fn beam(cx: &Ctx, f: &SceneFile) -> Result<BeamPart, SceneError> {
         Some(m) => Some(cx.non_negative("beam.true_tip_mass", Some(m), 0.0)?),
     };
     let initial_tip_deflection_m = initial_tip(cx, b, length)?;
+    let initial_shape = initial_shape(cx, b)?;
     Ok(BeamPart {
         length_m: length,
         modes: modes_raw as usize,
@@ -79,6 +81,7 @@ pub(crate) fn beam(cx: &Ctx, f: &SceneFile) -> Result<BeamPart, SceneError> {
         tip_mass_kg: tip_mass,
         true_tip_mass_kg: true_tip_mass,
         initial_tip_deflection_m,
+        initial_shape,
     })
 }
 
@@ -256,6 +259,21 @@ fn damping_of(cx: &Ctx, b: &BeamFile) -> Result<Damping, SceneError> {
             }
         }
     })
+}
+
+/// `beam.initial.shape`: the bent beam's shape.
+fn initial_shape(cx: &Ctx, b: &BeamFile) -> Result<crate::model::InitialShape, SceneError> {
+    use crate::model::InitialShape;
+    let given = b.initial.as_ref().and_then(|i| i.shape.as_deref());
+    match word_or_default("beam.initial.shape", given) {
+        "first_mode" => Ok(InitialShape::FirstMode),
+        "tip_load" => Ok(InitialShape::TipLoad),
+        other => Err(cx.invalid(
+            "beam.initial.shape",
+            format!("{other:?}"),
+            "\"first_mode\" or \"tip_load\"",
+        )),
+    }
 }
 
 /// `[beam.initial]`: the tip's initial deflection, within half the length.

@@ -198,9 +198,10 @@ pub const KEYS: &[Key] = &[
     k("beam.damping.rayleigh", Table, "", Derived("none"), Any, "", "Rayleigh damping C = αM + βK"),
     k("beam.damping.rayleigh.alpha", Number, "1/s", Required("0.0"), NonNegative, "beam.damping.rayleigh", "the mass-proportional coefficient α"),
     k("beam.damping.rayleigh.beta", Number, "s", Required("0.0"), NonNegative, "beam.damping.rayleigh", "the stiffness-proportional coefficient β"),
-    k("beam.initial", Table, "", Derived("straight"), Any, "", "an initial tip deflection in the first mode's shape"),
+    k("beam.initial", Table, "", Derived("straight"), Any, "", "an initial tip deflection, released at t = 0"),
     k("beam.initial.tip_x", Number, "m", Is("0.0"), Any, "beam.initial", "the initial tip deflection along X (within half the length)"),
     k("beam.initial.tip_y", Number, "m", Is("0.0"), Any, "beam.initial", "the initial tip deflection along Y (within half the length)"),
+    k("beam.initial.shape", Choice(&["first_mode", "tip_load"]), "", Is("\"first_mode\""), Any, "beam.initial", "the bent beam's shape: the first mode's, or the static shape a dead load at the tip gives it (a pluck: the elastica on the exact model)"),
     // [hub]
     k("hub.mass", Number, "kg", Is("1.5"), R.mass, "", "the hub carriage's moving mass, both axes"),
     k("hub.mass_x", Number, "kg", Derived("hub.mass"), R.mass, "", "the moving mass along X (gantries differ by axis)"),

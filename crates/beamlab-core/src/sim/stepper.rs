@@ -8,7 +8,7 @@
 //! takes the command sampled there, so every caller sees the same states at
 //! the same times.
 
-use crate::model::{BeamModel, HubInput, ModelError};
+use crate::model::{BeamModel, HubInput, InitialShape, ModelError};
 use crate::motion::{Kinematics, Trajectory};
 use crate::scene::resolve::Scene;
 
@@ -35,11 +35,19 @@ pub fn initial_model(scene: &Scene, first: &Kinematics) -> Result<BeamModel, Mod
     scene.params.validate()?;
     let mut model = BeamModel::on(&scene.params, scene.galerkin(), scene.dt_s)?;
     model.reset(0.0, to_input(*first));
-    for axis in 0..model.axes.len() {
-        let tip = scene.initial_tip_deflection_m[axis];
-        if tip != 0.0 {
-            model.set_initial_tip(axis, tip);
+    let tip_m = scene.initial_tip_deflection_m;
+    match scene.initial_shape {
+        InitialShape::FirstMode => {
+            for axis in 0..model.axes.len() {
+                if tip_m[axis] != 0.0 {
+                    model.set_initial_tip(axis, tip_m[axis]);
+                }
+            }
         }
+        InitialShape::TipLoad if tip_m != [0.0; 2] => {
+            model.pull_tip(tip_m)?;
+        }
+        InitialShape::TipLoad => {}
     }
     Ok(model)
 }

@@ -17,10 +17,12 @@ use std::time::{Duration, Instant};
 
 use arc_swap::ArcSwap;
 
+pub use super::snapshot::{HistoryPoint, Snapshot};
+
 use super::command::{scene_trajectory, shape, shaper_impulses};
+use super::held_run::{CHUNK, Run, point};
 use super::jog::Jog;
 use super::stepper::Stepper;
-use crate::motion::{Kinematics, Shaped, Trajectory};
 use crate::scene::Scene;
 use crate::shaping::Impulse;
 
@@ -86,67 +88,18 @@ pub enum SimCommand {
     /// time, shown from there and played on, as a jog is, for at least
     /// `TAP_RING_S` (past the scene's end, where the run stood still).
     Tap([f64; 2]),
+    /// The tip held aside at this deflection from the hub's axis (m, X
+    /// and Y), in the static shape of a dead tip load, at the latest
+    /// computed time; the clock stands still until `Release`.
+    Pull([f64; 2]),
+    /// The held tip let go: it rings from there, played on as a tap is.
+    Release,
     /// Fault injection, for tests of the error path: the next step of the
     /// run panics with this message, as a bug in the model would.
     InjectPanic(String),
     /// Stop the thread.
     Shutdown,
 }
-
-/// One step in the history (for plots and scrubbing).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct HistoryPoint {
-    /// s
-    pub t_s: f64,
-    /// Unshaped command (m).
-    pub cmd_m: [f64; 2],
-    /// Shaped command (m).
-    pub ref_m: [f64; 2],
-    /// Hub (m).
-    pub hub_m: [f64; 2],
-    /// Tip deflection x, y, axial (m).
-    pub tip_deflection_m: [f64; 3],
-    /// The force on the hub x, y (N): 0 on a position-driven hub.
-    pub hub_force_n: [f64; 2],
-}
-
-/// What the UI reads: the state to show and where it is in the run.
-#[derive(Debug, Clone, Default)]
-pub struct Snapshot {
-    /// Counts scene loads, so the UI knows when the run was replaced.
-    pub generation: u64,
-    /// Time shown (s).
-    pub t_s: f64,
-    /// Furthest time simulated (s).
-    pub computed_s: f64,
-    /// Playing.
-    pub playing: bool,
-    /// Playback speed.
-    pub speed: f64,
-    /// Centerline relative to the hub (m), root to tip.
-    pub centerline: Vec<[f64; 3]>,
-    /// The state at `t_s`.
-    pub point: HistoryPoint,
-    /// The run's history so far (every step), oldest first, in shared
-    /// chunks: publishing copies at most one chunk.
-    pub history: Vec<Arc<[HistoryPoint]>>,
-    /// An error that stopped the run.
-    pub error: Option<String>,
-    /// The jog target (m) while the run is jogging.
-    pub jog_target_m: Option<[f64; 2]>,
-    /// The run's last time (s): the scene's duration, or the jog horizon.
-    pub end_s: f64,
-}
-
-impl Snapshot {
-    /// Every history point, oldest first.
-    pub fn history_points(&self) -> impl Iterator<Item = &HistoryPoint> {
-        self.history.iter().flat_map(|c| c.iter())
-    }
-}
-
-/// History points per shared chunk.
-const CHUNK: usize = 1024;
 
 /// The handle the UI keeps.
 pub struct SimThread {
@@ -158,37 +111,6 @@ pub struct SimThread {
 impl std::fmt::Debug for SimThread {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SimThread").finish_non_exhaustive()
-    }
-}
-
-struct Run {
-    /// The model under its shaped command (or a jog).
-    stepper: Stepper<Shaped<Box<dyn Trajectory>>>,
-    /// Full chunks (shared with snapshots) and the chunk being filled.
-    chunks: Vec<Arc<[HistoryPoint]>>,
-    filling: Vec<HistoryPoint>,
-    shapes: Vec<(f64, Vec<[f64; 3]>)>,
-    /// Jogging since `jog.t0_s`, if the user has grabbed the hub.
-    jog: Option<Jog>,
-    /// The run goes on to here at least (s): the last tap's ringing.
-    rings_until_s: f64,
-}
-
-impl Run {
-    fn push(&mut self, p: HistoryPoint) {
-        self.filling.push(p);
-        if self.filling.len() == CHUNK {
-            let full: Arc<[HistoryPoint]> = std::mem::take(&mut self.filling).into();
-            self.chunks.push(full);
-        }
-    }
-
-    fn at(&self, k: usize) -> HistoryPoint {
-        let (c, i) = (k / CHUNK, k % CHUNK);
-        match self.chunks.get(c) {
-            Some(chunk) => chunk[i],
-            None => self.filling[i.min(self.filling.len().saturating_sub(1))],
-        }
     }
 }
 
@@ -205,39 +127,6 @@ struct Worker {
     fault: Option<String>,
     latest: Arc<ArcSwap<Snapshot>>,
     on_publish: Box<dyn Fn() + Send>,
-}
-
-impl Run {
-    /// The unshaped and the shaped command at `t_s`.
-    fn commands(&self, t_s: f64) -> (Kinematics, Kinematics) {
-        match &self.jog {
-            None => {
-                let c = self.stepper.command();
-                (c.inner.sample(t_s), c.sample(t_s))
-            }
-            Some(j) => {
-                let c = self.stepper.command();
-                (
-                    j.unshaped(c.inner.as_ref(), t_s),
-                    j.shaped(c.inner.as_ref(), &c.impulses, t_s),
-                )
-            }
-        }
-    }
-}
-
-/// The history point at `t_s` after the model reached it under `cmd` (unshaped)
-/// and `shaped` (its input): the commands are sampled once per step.
-fn point(run: &Run, t_s: f64, (cmd, shaped): (Kinematics, Kinematics)) -> HistoryPoint {
-    let o = run.stepper.model().outputs();
-    HistoryPoint {
-        t_s,
-        cmd_m: cmd.pos_m,
-        ref_m: shaped.pos_m,
-        hub_m: o.hub_m,
-        tip_deflection_m: o.tip_deflection_m,
-        hub_force_n: o.hub_force_n,
-    }
 }
 
 impl Worker {
@@ -258,6 +147,8 @@ impl Worker {
                 shapes: Vec::new(),
                 jog: None,
                 rings_until_s: 0.0,
+                pulled: None,
+                pull_refused: None,
             };
             let p = point(&run, 0.0, run.commands(0.0));
             run.push(p);
@@ -292,6 +183,10 @@ impl Worker {
         let dt = self.scene.dt_s;
         let end = self.end_s();
         let Some(run) = self.run.as_mut() else { return };
+        if run.pulled.is_some() {
+            // a held tip stops the clock
+            return;
+        }
         let target = super::stepper::steps_in(t_s.min(end), dt);
         let every = super::stepper::steps_in(SHAPE_EVERY_S, dt).max(1);
         let fault = &mut self.fault;
@@ -367,6 +262,8 @@ impl Worker {
                 snap.centerline = run.shapes[i].1.clone();
             }
             snap.jog_target_m = run.jog.as_ref().map(|j| j.target_m());
+            snap.pull = run.pulled;
+            snap.pull_refused = run.pull_refused.clone();
             snap.history = run.chunks.clone();
             if !run.filling.is_empty() {
                 snap.history.push(run.filling.as_slice().into());
@@ -444,10 +341,46 @@ impl Worker {
                     self.playing = true;
                 }
             }
+            SimCommand::Pull(tip_m) => self.pull(tip_m),
+            SimCommand::Release => {
+                if let Some(run) = self.run.as_mut()
+                    && run.pulled.take().is_some()
+                {
+                    let t = run.stepper.time_s();
+                    let horizon = self.scene.duration_s + JOG_HORIZON_S;
+                    run.rings_until_s = (t + TAP_RING_S).min(horizon);
+                    run.pull_refused = None;
+                    self.playing = true;
+                }
+            }
             SimCommand::InjectPanic(m) => self.fault = Some(m),
             SimCommand::Shutdown => return false,
         }
         true
+    }
+}
+
+impl Worker {
+    /// Holds the tip at `tip_m` at the latest computed time, the history's
+    /// last point and the picture showing it; a refusal is kept for the
+    /// snapshot and the beam stays as it was.
+    fn pull(&mut self, tip_m: [f64; 2]) {
+        if self.error.is_some() {
+            return;
+        }
+        let Some(run) = self.run.as_mut() else { return };
+        let t = run.stepper.time_s();
+        match run.stepper.model_mut().pull_tip(tip_m) {
+            Ok(p) => {
+                run.pulled = Some(p);
+                run.pull_refused = None;
+                let now = point(run, t, run.commands(t));
+                run.replace_last(now);
+            }
+            Err(e) => run.pull_refused = Some(e.to_string()),
+        }
+        self.playing = false;
+        self.shown_s = t;
     }
 }
 

@@ -25,6 +25,7 @@ mod live_streamed;
 mod motion;
 mod physics_linear;
 mod physics_nonlinear;
+mod pluck;
 mod range_shapers;
 mod rrf_files;
 mod scene_keys;

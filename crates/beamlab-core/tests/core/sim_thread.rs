@@ -300,3 +300,71 @@ fn a_tap_at_the_end_of_a_run_rings_on_at_f1() {
     );
     t.shutdown();
 }
+
+#[test]
+fn a_tip_held_aside_stops_the_clock_and_let_go_rings_from_there_at_f1() {
+    let s = crate::exact::scene("seed-1d-beam.toml", &["-motion", "motion.kind=\"hold\""]);
+    let b = &s.params.beam;
+    // the clamped–free beam's closed form, not the model's
+    let f1 = 1.875_104_068_7f64.powi(2) / (2.0 * std::f64::consts::PI)
+        * (b.ei_x_n_m2 / (b.linear_density_kg_m * b.length_m.powi(4))).sqrt();
+    let force_n = 3.0 * b.ei_x_n_m2 * 0.03 / b.length_m.powi(3);
+    let t = SimThread::spawn(s.clone(), Box::new(|| {}));
+    assert!(t.send(SimCommand::Seek(0.5)));
+    // a drag: the tip pulled out in steps, past where the model holds once
+    for x in [0.01, 0.02, 10.0, 0.03] {
+        assert!(t.send(SimCommand::Pull([x, 0.0])));
+    }
+    // markers the speed never had before: each waits for what came first
+    let held = handled(&t, 2.0);
+    let pull = held.pull.expect("held");
+    assert!(
+        (held.t_s - 0.5).abs() < 1e-9 && !held.playing,
+        "held at {} s",
+        held.t_s
+    );
+    assert!((held.point.tip_deflection_m[0] - 0.03).abs() < 1e-9);
+    let drawn_tip = held.centerline.last().unwrap()[0];
+    assert!((drawn_tip - 0.03).abs() < 1e-6, "drawn at {drawn_tip} m");
+    assert!((pull.force_n[0] / force_n - 1.0).abs() < 1e-3, "{pull:?}");
+    assert!(held.pull_refused.is_none(), "the last pull was held");
+    // past the model's reach: refused in words, the beam stays held
+    assert!(t.send(SimCommand::Pull([10.0, 0.0])));
+    let refused = handled(&t, 0.5);
+    let why = refused.pull_refused.clone().unwrap_or_default();
+    assert!(why.contains("cannot be pulled 10.0000 m aside"), "{why}");
+    assert!((refused.point.tip_deflection_m[0] - 0.03).abs() < 1e-9);
+    // playing while held does not move the clock
+    assert!(t.send(SimCommand::Play));
+    std::thread::sleep(Duration::from_millis(50));
+    let still = handled(&t, 0.25);
+    assert_eq!(still.computed_s, held.computed_s);
+    assert!(t.send(SimCommand::Release));
+    assert!(t.send(SimCommand::Pause));
+    assert!(t.send(SimCommand::Seek(3.5)));
+    let rung = wait(&t, |s| (s.t_s - 3.5).abs() < 1e-6);
+    assert!(rung.pull.is_none());
+    let after: Vec<(f64, f64)> = rung
+        .history_points()
+        .filter(|p| p.t_s >= 0.5)
+        .map(|p| (p.t_s, p.tip_deflection_m[0]))
+        .collect();
+    assert!(
+        (after[0].1 - 0.03).abs() < 1e-9,
+        "starts at {} m",
+        after[0].1
+    );
+    let ups: Vec<f64> = after
+        .windows(2)
+        .filter(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * -w[0].1 / (w[1].1 - w[0].1))
+        .collect();
+    assert!(ups.len() >= 5, "{} crossings", ups.len());
+    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    assert!(
+        (1.0 / period / f1 - 1.0).abs() < 3e-3,
+        "rings at {} Hz, f1 {f1} Hz",
+        1.0 / period
+    );
+    t.shutdown();
+}

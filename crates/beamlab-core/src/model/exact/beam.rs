@@ -239,6 +239,13 @@ impl ExactBeam {
         self.refresh_from_velocity()
     }
 
+    /// One bending direction's coordinates (0 = X, 1 = Y), as
+    /// `set_coordinates` takes them.
+    pub fn bending_coordinates(&self, group: usize) -> &[f64] {
+        let n = self.chain.n_bend;
+        &self.q[group.min(1) * n..][..n]
+    }
+
     /// A knock: the tip's momentum jumps by `impulse_n_s` (X, Y).
     pub fn apply_tip_impulse(&mut self, impulse_n_s: [f64; 2]) -> Result<(), ModelError> {
         if impulse_n_s[1] != 0.0 && !self.spatial {

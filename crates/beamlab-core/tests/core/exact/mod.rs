@@ -5,7 +5,7 @@
 //! amplitude, the heavy column's buckled shape, and energy conservation.
 
 mod hub;
-mod references;
+pub(crate) mod references;
 
 use beamlab_core::model::{
     BeamModel, Damping, Gravity, HubInput, ModelKind, ModelParams, TipForce,
