@@ -82,6 +82,17 @@ impl Sandbox {
             .collect()
     }
 
+    /// The font of what is written by a beam in the 3D view: from the back
+    /// row in presentation mode, a share of the screen.
+    pub(super) fn label_font(&self, ctx: &egui::Context) -> egui::FontId {
+        let size = if self.view.present {
+            crate::ui::present::LABEL_HEIGHT * ctx.content_rect().height()
+        } else {
+            14.0
+        };
+        egui::FontId::proportional(size)
+    }
+
     /// Names each beam by its shaper, just above its tip, when several are
     /// shown (projected onto the 3D view's rectangle, painted inside it).
     pub(super) fn label_beams(&self, ui: &egui::Ui) {
@@ -93,13 +104,7 @@ impl Sandbox {
             .ctx()
             .layer_painter(egui::LayerId::background())
             .with_clip_rect(rect);
-        // from the back row in presentation mode: a share of the screen
-        let size = if self.view.present {
-            crate::ui::present::LABEL_HEIGHT * ui.ctx().content_rect().height()
-        } else {
-            14.0
-        };
-        let font = egui::FontId::proportional(size);
+        let font = self.label_font(ui.ctx());
         // each label above its tip, stacked where it would cover another
         let shown: Vec<(&String, std::sync::Arc<egui::Galley>, egui::Pos2)> = self
             .labelled_tips()

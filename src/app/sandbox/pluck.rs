@@ -143,12 +143,7 @@ impl Sandbox {
                 egui::Id::unique("beamlab pull"),
             ))
             .with_clip_rect(rect);
-        let size = if self.view.present {
-            crate::ui::present::LABEL_HEIGHT * ui.ctx().content_rect().height()
-        } else {
-            14.0
-        };
-        let font = egui::FontId::proportional(size);
+        let font = self.label_font(ui.ctx());
         let at = rect.min + egui::vec2(x + 14.0, y);
         let mut lines = Vec::new();
         if let Some(p) = &snap.pull {

@@ -98,8 +98,9 @@ fn a_pull_past_where_the_model_holds_is_refused_with_its_reach() {
     }
 }
 
-/// The mean period (s) between upward zero crossings of `x` sampled at `t`.
-fn period_s(t: &[f64], x: &[f64]) -> f64 {
+/// The mean period (s) between upward zero crossings of `x` sampled at `t`,
+/// each placed by a straight line between its samples.
+pub(crate) fn period_s(t: &[f64], x: &[f64]) -> f64 {
     let mut ups = Vec::new();
     for k in 1..x.len() {
         if x[k - 1] < 0.0 && x[k] >= 0.0 {

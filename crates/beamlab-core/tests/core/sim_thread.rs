@@ -285,14 +285,9 @@ fn a_tap_at_the_end_of_a_run_rings_on_at_f1() {
         .collect();
     let peak = after.iter().fold(0.0f64, |m, p| m.max(p.1.abs()));
     assert!(peak > 1e-3, "the tip swings: {peak} m");
-    // upward zero crossings, linearly placed: their mean period is 1/f1
-    let ups: Vec<f64> = after
-        .windows(2)
-        .filter(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
-        .map(|w| w[0].0 + (w[1].0 - w[0].0) * -w[0].1 / (w[1].1 - w[0].1))
-        .collect();
-    assert!(ups.len() >= 5, "{} crossings", ups.len());
-    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    // upward zero crossings: their mean period is 1/f1
+    let (ts, xs): (Vec<f64>, Vec<f64>) = after.iter().copied().unzip();
+    let period = crate::pluck::period_s(&ts, &xs);
     assert!(
         (1.0 / period / f1 - 1.0).abs() < 0.01,
         "rings at {} Hz, f1 {f1} Hz",
@@ -354,13 +349,8 @@ fn a_tip_held_aside_stops_the_clock_and_let_go_rings_from_there_at_f1() {
         "starts at {} m",
         after[0].1
     );
-    let ups: Vec<f64> = after
-        .windows(2)
-        .filter(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
-        .map(|w| w[0].0 + (w[1].0 - w[0].0) * -w[0].1 / (w[1].1 - w[0].1))
-        .collect();
-    assert!(ups.len() >= 5, "{} crossings", ups.len());
-    let period = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    let (ts, xs): (Vec<f64>, Vec<f64>) = after.iter().copied().unzip();
+    let period = crate::pluck::period_s(&ts, &xs);
     assert!(
         (1.0 / period / f1 - 1.0).abs() < 3e-3,
         "rings at {} Hz, f1 {f1} Hz",
