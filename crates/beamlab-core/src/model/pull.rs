@@ -71,29 +71,27 @@ impl BeamModel {
             });
         }
         let mut pull = Pull::new(self, axes);
-        let start = pull.tip(self);
-        let length_m = self.params.beam.length_m;
-        let stages = (distance(&start, &target) / (STAGE_OF_L * length_m))
-            .ceil()
-            .max(1.0) as usize;
-        let mut force = vec![0.0; target.len()];
-        for s in 1..=stages {
-            let f = s as f64 / stages as f64;
-            let goal: Vec<f64> = start
-                .iter()
-                .zip(&target)
-                .map(|(a, b)| a + f * (b - a))
-                .collect();
-            force = pull.solve(self, &goal, &force)?;
+        let before = pull.state(self);
+        let held = pull.in_stages(self, &target);
+        match held {
+            Ok(force) => {
+                pull.place(self, &pull.c.clone());
+                self.refresh_nonlinear_forces();
+                let tip = self.outputs().tip_deflection_m;
+                let mut out = TipPull::default();
+                for (i, &a) in pull.axes.iter().enumerate() {
+                    out.tip_m[a] = tip[a];
+                    out.force_n[a] = force[i];
+                }
+                Ok(out)
+            }
+            Err(e) => {
+                // a pull that could not be held leaves the beam as it was
+                pull.restore(self, &before);
+                self.refresh_nonlinear_forces();
+                Err(e)
+            }
         }
-        pull.place(self, &pull.c.clone());
-        self.refresh_nonlinear_forces();
-        let mut out = TipPull::default();
-        for (i, &a) in pull.axes.iter().enumerate() {
-            out.tip_m[a] = self.outputs().tip_deflection_m[a];
-            out.force_n[a] = force[i];
-        }
-        Ok(out)
     }
 }
 
@@ -122,31 +120,56 @@ impl Pull {
     fn new(model: &BeamModel, axes: Vec<usize>) -> Self {
         let exact = model.exact.as_deref();
         let n = match exact {
-            Some(e) => e.bending_coordinates(0).len(),
+            Some(e) => e.bending_state(0).0.len(),
             None => model.galerkin.n(),
         };
-        let mut c = Vec::with_capacity(n * axes.len());
-        for &a in &axes {
-            match exact {
-                Some(e) => c.extend_from_slice(e.bending_coordinates(a)),
-                None => {
-                    let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
-                    model.axes[a].galerkin_state(&mut q, &mut qd);
-                    c.extend(q);
-                }
-            }
-        }
         // Galerkin coordinates are lengths (the tip is 2 q₁); the exact
         // beam's are slopes
         let scale = match exact {
             Some(_) => 1.0,
             None => model.params.beam.length_m,
         };
-        Self {
+        let mut pull = Self {
             axes,
             n,
-            c,
+            c: Vec::new(),
             h: DIFFERENCE_STEP * scale,
+        };
+        pull.c = pull.state(model).into_iter().flat_map(|(q, _)| q).collect();
+        pull
+    }
+
+    /// Each pulled axis's coordinates and rates now.
+    fn state(&self, model: &BeamModel) -> Vec<(Vec<f64>, Vec<f64>)> {
+        self.axes
+            .iter()
+            .map(|&a| match model.exact.as_deref() {
+                Some(e) => {
+                    let (q, v) = e.bending_state(a);
+                    (q.to_vec(), v.to_vec())
+                }
+                None => {
+                    let (mut q, mut qd) = (vec![0.0; self.n], vec![0.0; self.n]);
+                    model.axes[a].galerkin_state(&mut q, &mut qd);
+                    (q, qd)
+                }
+            })
+            .collect()
+    }
+
+    /// Puts the pulled axes back at `state`, coordinates and rates.
+    fn restore(&self, model: &mut BeamModel, state: &[(Vec<f64>, Vec<f64>)]) {
+        for (&a, (q, qd)) in self.axes.iter().zip(state) {
+            match model.exact.as_deref_mut() {
+                Some(e) => {
+                    // the state it had: its mass matrix was positive definite
+                    let _ = e.set_coordinates(a, q, qd);
+                }
+                None => model.axes[a].set_galerkin_state(
+                    &DVector::from_column_slice(q),
+                    &DVector::from_column_slice(qd),
+                ),
+            }
         }
     }
 
@@ -178,6 +201,27 @@ impl Pull {
             o.potential_j,
             self.axes.iter().map(|&a| o.tip_deflection_m[a]).collect(),
         )
+    }
+
+    /// From the present shape to `target` in stages short enough for
+    /// Newton's method; the loads (N).
+    fn in_stages(&mut self, model: &mut BeamModel, target: &[f64]) -> Result<Vec<f64>, ModelError> {
+        let start = self.tip(model);
+        let length_m = model.params.beam.length_m;
+        let stages = (distance(&start, target) / (STAGE_OF_L * length_m))
+            .ceil()
+            .max(1.0) as usize;
+        let mut force = vec![0.0; target.len()];
+        for s in 1..=stages {
+            let f = s as f64 / stages as f64;
+            let goal: Vec<f64> = start
+                .iter()
+                .zip(target)
+                .map(|(a, b)| a + f * (b - a))
+                .collect();
+            force = self.solve(model, &goal, &force)?;
+        }
+        Ok(force)
     }
 
     /// The pulled axes' tips now (m).
@@ -304,4 +348,40 @@ struct Derivatives {
     hess_v: DMatrix<f64>,
     hess_t: Vec<DMatrix<f64>>,
     tip: Vec<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{ModelKind, ModelParams};
+
+    /// What a pull that could not be held does: the beam is put back as it
+    /// was, moving as it was, whatever the solve tried on the way.
+    #[test]
+    fn a_restored_beam_has_its_shape_and_its_motion_back() {
+        for kind in [ModelKind::Planar, ModelKind::Exact] {
+            let mut p = ModelParams::p0_planar();
+            p.kind = kind;
+            let mut m = BeamModel::new(&p, 1e-3).unwrap();
+            m.apply_tip_impulse([0.02, 0.0]);
+            for _ in 0..30 {
+                m.step(&crate::model::HubInput::default()).unwrap();
+            }
+            let was = m.outputs();
+            let pull = Pull::new(&m, vec![0]);
+            let before = pull.state(&m);
+            let elsewhere: Vec<f64> = pull.c.iter().map(|q| 3.0 * q + 1e-3).collect();
+            pull.place(&mut m, &elsewhere);
+            assert!((m.outputs().tip_deflection_m[0] - was.tip_deflection_m[0]).abs() > 1e-4);
+            pull.restore(&mut m, &before);
+            m.refresh_nonlinear_forces();
+            let back = m.outputs();
+            assert!(
+                (back.tip_deflection_m[0] - was.tip_deflection_m[0]).abs() < 1e-12
+                    && (back.kinetic_j / was.kinetic_j - 1.0).abs() < 1e-9
+                    && was.kinetic_j > 0.0,
+                "{kind:?}: {back:?} against {was:?}"
+            );
+        }
+    }
 }

@@ -239,11 +239,12 @@ impl ExactBeam {
         self.refresh_from_velocity()
     }
 
-    /// One bending direction's coordinates (0 = X, 1 = Y), as
-    /// `set_coordinates` takes them.
-    pub fn bending_coordinates(&self, group: usize) -> &[f64] {
+    /// One bending direction's coordinates and their rates (0 = X, 1 = Y),
+    /// as `set_coordinates` takes them.
+    pub fn bending_state(&self, group: usize) -> (&[f64], &[f64]) {
         let n = self.chain.n_bend;
-        &self.q[group.min(1) * n..][..n]
+        let at = group.min(1) * n;
+        (&self.q[at..][..n], &self.v[at..][..n])
     }
 
     /// A knock: the tip's momentum jumps by `impulse_n_s` (X, Y).
