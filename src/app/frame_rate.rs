@@ -3,6 +3,7 @@
 //! frame before), kept over a second's worth of frames and averaged, for
 //! the optional readout over the 3D view (F3, or the picture options'
 //! checkbox). What it shows is what the window took, rendering and all.
+//! `RunTime` times a whole run of the window for its closing line.
 
 use std::collections::VecDeque;
 
@@ -61,6 +62,45 @@ impl FrameRate {
         let back = egui::Rect::from_min_size(at, galley.size()).expand(4.0);
         painter.rect_filled(back, 3.0, egui::Color32::from_black_alpha(170));
         painter.galley(at, galley, egui::Color32::WHITE);
+    }
+}
+
+/// The frames a window drew since its third, when start-up is over, and
+/// when that was: its mean frame time for the closing line (what
+/// `benches/window.sh` reads).
+#[derive(Debug, Clone, Default)]
+pub struct RunTime {
+    from: Option<std::time::Instant>,
+    frames: u64,
+}
+
+/// The frames a run's timing leaves out: the first two take start-up.
+const START_UP_FRAMES: u64 = 2;
+
+impl RunTime {
+    /// Counts the window's frame number `n` (from 1), drawn just now.
+    pub fn frame(&mut self, n: u64) {
+        if n == START_UP_FRAMES {
+            self.from = Some(std::time::Instant::now());
+        } else if self.from.is_some() {
+            self.frames += 1;
+        }
+    }
+
+    /// "; 36.1 ms a frame (27.7 frames/s) over the last 239", or nothing
+    /// before a frame was timed.
+    pub fn summary(&self) -> String {
+        match self.from {
+            Some(from) if self.frames > 0 => {
+                let ms = 1e3 * from.elapsed().as_secs_f64() / self.frames as f64;
+                format!(
+                    "; {ms:.1} ms a frame ({:.1} frames/s) over the last {}",
+                    1e3 / ms,
+                    self.frames
+                )
+            }
+            _ => String::new(),
+        }
     }
 }
 

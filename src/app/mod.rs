@@ -128,8 +128,8 @@ struct Live {
     /// The panels' colour, which the pass clears to (`backdrop`).
     backdrop: backdrop::Backdrop,
     frames: u64,
-    /// When the third frame began (start-up left out) and the frames since.
-    timed: Option<(std::time::Instant, u64)>,
+    /// The frames since the third (start-up left out), for the closing line.
+    timed: frame_rate::RunTime,
 }
 
 struct App {
@@ -220,7 +220,7 @@ impl App {
             egui_renderer,
             backdrop,
             frames: 0,
-            timed: None,
+            timed: Default::default(),
         })
     }
 }
@@ -550,17 +550,13 @@ impl ApplicationHandler for App {
                     event_loop.exit();
                     return;
                 }
-                if live.frames == 2 {
-                    live.timed = Some((std::time::Instant::now(), 0));
-                } else if let Some((_, n)) = live.timed.as_mut() {
-                    *n += 1;
-                }
+                live.timed.frame(live.frames);
                 if last {
                     println!(
                         "window: {} frames on {}{}",
                         live.frames,
                         live.gpu.adapter_summary(),
-                        frame_time(live.timed)
+                        live.timed.summary()
                     );
                     event_loop.exit();
                     return;
@@ -569,21 +565,6 @@ impl ApplicationHandler for App {
             }
             _ => {}
         }
-    }
-}
-
-/// The window's mean frame time since its third frame, for the closing
-/// line (what `benches/window.sh` reads).
-fn frame_time(timed: Option<(std::time::Instant, u64)>) -> String {
-    match timed {
-        Some((from, n)) if n > 0 => {
-            let ms = 1e3 * from.elapsed().as_secs_f64() / n as f64;
-            format!(
-                "; {ms:.1} ms a frame ({:.1} frames/s) over the last {n}",
-                1e3 / ms
-            )
-        }
-        _ => String::new(),
     }
 }
 

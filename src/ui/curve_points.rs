@@ -46,15 +46,19 @@ fn drop_flat_interiors(points: &mut Vec<[f64; 2]>) {
     if points.len() < 3 {
         return;
     }
-    let mut kept = Vec::with_capacity(points.len());
-    kept.push(points[0]);
-    for w in points.windows(3) {
-        if !(w[0][1] == w[1][1] && w[1][1] == w[2][1]) {
-            kept.push(w[1]);
+    // in place: a point stays unless it and both its neighbours (the one
+    // kept before it, the next) share a value
+    let n = points.len();
+    let mut kept = 1;
+    for i in 1..n - 1 {
+        let (before, p, next) = (points[kept - 1][1], points[i][1], points[i + 1][1]);
+        if !(before == p && p == next) {
+            points[kept] = points[i];
+            kept += 1;
         }
     }
-    kept.push(points[points.len() - 1]);
-    *points = kept;
+    points[kept] = points[n - 1];
+    points.truncate(kept + 1);
 }
 
 /// The points of `pts` (in time order) within the time span `visible`

@@ -8,15 +8,23 @@
 
 use egui_kittest::kittest::Queryable as _;
 
-use crate::common::{ctrl_drag, frames_until, harness, release_ctrl};
+use egui_kittest::Harness;
 
-#[test]
-fn a_ctrl_drag_from_the_tip_pulls_it_aside_and_let_go_it_rings() {
+use crate::common::{TestApp, ctrl_drag, frames_until, harness, release_ctrl};
+
+/// The seed beam's sandbox, drawn, and its tip on screen (points).
+fn seed_beam_and_its_tip() -> (Harness<'static, TestApp>, egui::Pos2) {
     let mut h = harness("seed-1d-beam.toml");
     h.run_steps(3);
     // the window draws the picture each frame, which places the tips
     h.state_mut().sandbox.frame();
     let tip = h.state().sandbox.tips_on_screen()[0];
+    (h, tip)
+}
+
+#[test]
+fn a_ctrl_drag_from_the_tip_pulls_it_aside_and_let_go_it_rings() {
+    let (mut h, tip) = seed_beam_and_its_tip();
     let to = tip + egui::vec2(70.0, 0.0);
     let yaw = h.state().sandbox.camera.yaw_rad;
     ctrl_drag(&mut h, &[tip, tip + egui::vec2(20.0, 0.0), to]);
@@ -88,11 +96,7 @@ fn a_ctrl_drag_from_the_tip_pulls_it_aside_and_let_go_it_rings() {
 
 #[test]
 fn a_ctrl_drag_away_from_the_tips_says_where_to_start_and_moves_nothing() {
-    let mut h = harness("seed-1d-beam.toml");
-    h.run_steps(3);
-    // the window draws the picture each frame, which places the tips
-    h.state_mut().sandbox.frame();
-    let tip = h.state().sandbox.tips_on_screen()[0];
+    let (mut h, tip) = seed_beam_and_its_tip();
     let away = tip + egui::vec2(0.0, 150.0);
     let yaw = h.state().sandbox.camera.yaw_rad;
     ctrl_drag(&mut h, &[away, away + egui::vec2(40.0, 0.0)]);

@@ -71,15 +71,32 @@ impl Sandbox {
     /// Each beam's label and its tip on screen (points), those in front of
     /// the camera.
     fn labelled_tips(&self) -> Vec<(&String, egui::Pos2)> {
-        let rect = self.view3d.rect;
-        let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
         self.labels
             .iter()
-            .filter_map(|(name, tip)| {
-                let (x, y) = self.camera.project(*tip, w, h)?;
-                Some((name, rect.min + egui::vec2(x, y)))
-            })
+            .filter_map(|(name, tip)| Some((name, self.on_screen(*tip)?)))
             .collect()
+    }
+
+    /// The 3D view's size in whole points, as the camera takes it.
+    fn view_size(&self) -> (u32, u32) {
+        let r = self.view3d.rect;
+        (r.width().max(1.0) as u32, r.height().max(1.0) as u32)
+    }
+
+    /// Where the world point `p` (m) is drawn on screen (points), if it is
+    /// in front of the camera.
+    pub(super) fn on_screen(&self, p: glam::Vec3) -> Option<egui::Pos2> {
+        let (w, h) = self.view_size();
+        let (x, y) = self.camera.project(p, w, h)?;
+        Some(self.view3d.rect.min + egui::vec2(x, y))
+    }
+
+    /// The world point (m) of the level plane at height `z_m` that the
+    /// screen point `at` (points) shows, if the plane is in sight there.
+    pub(super) fn on_level_plane(&self, at: egui::Pos2, z_m: f32) -> Option<glam::Vec2> {
+        let (w, h) = self.view_size();
+        let local = at - self.view3d.rect.min;
+        self.camera.pick_plane_z(local.x, local.y, w, h, z_m)
     }
 
     /// The font of what is written by a beam in the 3D view: from the back

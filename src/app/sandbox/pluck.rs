@@ -49,16 +49,11 @@ impl Sandbox {
                 ));
                 return;
             }
-            let rect = self.view3d.rect;
-            let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
             let near = self
                 .hold
                 .grips
                 .iter()
-                .filter_map(|g| {
-                    let (x, y) = self.camera.project(g.tip, w, h)?;
-                    Some((g, (rect.min + egui::vec2(x, y)).distance(from)))
-                })
+                .filter_map(|g| Some((g, self.on_screen(g.tip)?.distance(from))))
                 .filter(|(_, d)| *d <= GRAB_RADIUS_PT)
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .map(|(g, _)| *g);
@@ -85,12 +80,7 @@ impl Sandbox {
     /// The deflection (m, X and Y from the hub's axis) the pointer at `at`
     /// asks of grip `g`'s beam, within what the model holds.
     fn pointer_deflection(&self, g: &Grip, at: egui::Pos2) -> Option<[f64; 2]> {
-        let rect = self.view3d.rect;
-        let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
-        let local = at - rect.min;
-        let on_plane = self
-            .camera
-            .pick_plane_z(local.x, local.y, w, h, g.straight_tip_z_m)?;
+        let on_plane = self.on_level_plane(at, g.straight_tip_z_m)?;
         let scene = self.session.scene();
         let ex = f64::from(g.exaggeration.max(1e-6));
         let mut d = [
@@ -132,8 +122,7 @@ impl Sandbox {
             return;
         };
         let rect = self.view3d.rect;
-        let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
-        let Some((x, y)) = self.camera.project(g.tip, w, h) else {
+        let Some(tip) = self.on_screen(g.tip) else {
             return;
         };
         let painter = ui
@@ -144,7 +133,7 @@ impl Sandbox {
             ))
             .with_clip_rect(rect);
         let font = self.label_font(ui.ctx());
-        let at = rect.min + egui::vec2(x + 14.0, y);
+        let at = tip + egui::vec2(14.0, 0.0);
         let mut lines = Vec::new();
         if let Some(p) = &snap.pull {
             lines.push((pull_words(p), egui::Color32::from_gray(235)));

@@ -193,14 +193,16 @@ impl Pull {
         }
     }
 
-    /// The potential energy (J) and the tips of the pulled axes (m) at `c`.
-    fn evaluate(&self, model: &mut BeamModel, c: &[f64]) -> (f64, Vec<f64>) {
+    /// The potential energy (J) and the tips of the pulled axes (m, in
+    /// the order of `axes`; at most two) at `c`.
+    fn evaluate(&self, model: &mut BeamModel, c: &[f64]) -> (f64, [f64; 2]) {
         self.place(model, c);
         let o = model.outputs();
-        (
-            o.potential_j,
-            self.axes.iter().map(|&a| o.tip_deflection_m[a]).collect(),
-        )
+        let mut tips = [0.0; 2];
+        for (t, &a) in tips.iter_mut().zip(&self.axes) {
+            *t = o.tip_deflection_m[a];
+        }
+        (o.potential_j, tips)
     }
 
     /// From the present shape to `target` in stages short enough for
@@ -227,7 +229,7 @@ impl Pull {
     /// The pulled axes' tips now (m).
     fn tip(&self, model: &mut BeamModel) -> Vec<f64> {
         let c = self.c.clone();
-        self.evaluate(model, &c).1
+        self.evaluate(model, &c).1[..self.axes.len()].to_vec()
     }
 
     /// Newton's method on ∇V − Σ Fₐ ∇Tₐ = 0, Tₐ = goalₐ from the last
@@ -293,20 +295,25 @@ impl Pull {
         let (m, h) = (self.c.len(), self.h);
         let base = self.c.clone();
         let (v0, t0) = self.evaluate(model, &base);
-        let k = t0.len();
+        let k = self.axes.len();
+        // one scratch point, stepped and put back for each evaluation
+        let mut c = base.clone();
         let mut at = |offsets: &[(usize, f64)]| {
-            let mut c = base.clone();
             for &(i, s) in offsets {
                 c[i] += s * h;
             }
-            self.evaluate(model, &c)
+            let got = self.evaluate(model, &c);
+            for &(i, _) in offsets {
+                c[i] = base[i];
+            }
+            got
         };
         let mut d = Derivatives {
             grad_v: vec![0.0; m],
             grad_t: vec![vec![0.0; m]; k],
             hess_v: DMatrix::zeros(m, m),
             hess_t: vec![DMatrix::zeros(m, m); k],
-            tip: t0.clone(),
+            tip: t0[..k].to_vec(),
         };
         for i in 0..m {
             let (vp, tp) = at(&[(i, 1.0)]);

@@ -285,17 +285,16 @@ fn initial_tip(cx: &Ctx, b: &BeamFile, length: f64) -> Result<[f64; 2], SceneErr
             number_or_default("beam.initial.tip_y", i.tip_y),
         ],
     };
+    // as far as a linear model holds, the limit of a pull as well
+    let reach_m = crate::model::range::LINEAR_PULL_OF_L * length;
     if initial_tip_deflection_m
         .iter()
-        .any(|x| !x.is_finite() || x.abs() > 0.5 * length)
+        .any(|x| !x.is_finite() || x.abs() > reach_m)
     {
         return Err(cx.invalid(
             "beam.initial",
             format!("{initial_tip_deflection_m:?}"),
-            format!(
-                "tip deflections within ±{:.3} m (half the length)",
-                0.5 * length
-            ),
+            format!("tip deflections within ±{reach_m:.3} m (half the length)"),
         ));
     }
     Ok(initial_tip_deflection_m)
