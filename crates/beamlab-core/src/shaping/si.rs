@@ -6,7 +6,9 @@
 //! a linear programme: V(ω) = |Σ A_i e^{ζω(t_i − T)} e^{iω_d t_i}| ≤ V_tol at
 //! frequencies across the range, each modulus bound written as J half-planes
 //! (a polygon inside the circle), Σ A_i = 1, A_i ≥ 0. T is found by
-//! bisection, for each n from 3 impulses up, and the shortest wins. The
+//! bisection, for each n from 3 impulses up, and the shortest wins (a
+//! duration is first tried on every fourth frequency, which refuses most
+//! of those that fail at a quarter of the cost). The
 //! result is checked at 400 frequencies; where the check fails (between the
 //! programme's frequencies) it is designed again on a denser set.
 //!
@@ -130,6 +132,27 @@ impl Band {
 /// The amplitudes of `count` impulses equally spaced over `duration_s` that
 /// keep V ≤ `vtol` at each (frequency, damping) of `points`, if there are any.
 fn amplitudes(count: usize, duration_s: f64, points: &[(f64, f64)], vtol: f64) -> Option<Vec<f64>> {
+    // No amplitudes hold at every point where none hold at every fourth,
+    // and most durations the search tries hold nowhere: those are refused
+    // on a programme a quarter the size. The amplitudes themselves are the
+    // whole programme's.
+    if points.len() > 4 * COARSE_EVERY {
+        let coarse: Vec<(f64, f64)> = points.iter().step_by(COARSE_EVERY).copied().collect();
+        amplitudes_at(count, duration_s, &coarse, vtol)?;
+    }
+    amplitudes_at(count, duration_s, points, vtol)
+}
+
+/// Every how many of a programme's frequencies its quick refusal takes.
+const COARSE_EVERY: usize = 4;
+
+/// [`amplitudes`] from the one programme over all of `points`.
+fn amplitudes_at(
+    count: usize,
+    duration_s: f64,
+    points: &[(f64, f64)],
+    vtol: f64,
+) -> Option<Vec<f64>> {
     let times: Vec<f64> = (0..count)
         .map(|i| duration_s * i as f64 / (count - 1) as f64)
         .collect();
@@ -430,5 +453,51 @@ mod tests {
         );
         // unbounded: max x with only −x ≤ 1
         assert!(simplex_max(&[vec![-1.0]], &[1.0], &[1.0]).is_none());
+    }
+
+    #[test]
+    fn the_simplex_does_not_cycle_on_beales_programme() {
+        // Beale's example, on which the most negative reduced cost
+        // cycles and Bland's rule does not: max ¾x₁ − 20x₂ + ½x₃ − 6x₄; optimum 5/4 at (1, 0, 1, 0)
+        let a = vec![
+            vec![0.25, -8.0, -1.0, 9.0],
+            vec![0.5, -12.0, -0.5, 3.0],
+            vec![0.0, 0.0, 1.0, 0.0],
+        ];
+        let c = [0.75, -20.0, 0.5, -6.0];
+        let x = simplex_max(&a, &[0.0, 0.0, 1.0], &c).unwrap();
+        let value: f64 = x.iter().zip(&c).map(|(x, c)| x * c).sum();
+        assert!((value - 1.25).abs() < 1e-12, "{x:?}, value {value}");
+    }
+
+    #[test]
+    fn the_quick_refusal_refuses_only_what_the_whole_programme_does() {
+        // a two-band programme across durations either side of the
+        // shortest that holds: the same answer, to the bit, either way
+        let bands = [
+            Band {
+                lo_hz: 3.0,
+                hi_hz: 4.1,
+                zeta: 0.0075,
+            },
+            Band {
+                lo_hz: 19.0,
+                hi_hz: 25.7,
+                zeta: 0.0075,
+            },
+        ];
+        let points: Vec<(f64, f64)> = bands
+            .iter()
+            .flat_map(|b| b.grid(24).map(move |f| (f, b.zeta)))
+            .collect();
+        let mut held = 0;
+        for k in 1..=120 {
+            let duration_s = 0.005 * f64::from(k);
+            let quick = amplitudes(11, duration_s, &points, 0.05);
+            assert_eq!(quick, amplitudes_at(11, duration_s, &points, 0.05));
+            held += usize::from(quick.is_some());
+        }
+        // both answers occur
+        assert!(held > 0 && held < 120, "{held} of 120 durations held");
     }
 }
