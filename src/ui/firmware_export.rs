@@ -96,7 +96,8 @@ pub fn export_window_ui(
         .open(&mut open)
         .collapsible(false)
         .resizable(false)
-        .default_width(420.0)
+        // wide enough for a firmware's longest line (80 columns) unwrapped
+        .default_width(660.0)
         .show(ctx, |ui| {
             ui.horizontal(|ui| {
                 for (k, (name, _, file)) in TARGETS.iter().enumerate() {
@@ -120,13 +121,17 @@ pub fn export_window_ui(
             };
             match text {
                 Ok(text) => {
-                    // as it will be pasted, selectable
+                    // as it will be pasted, selectable, a line on screen a
+                    // line in the file: a console command wrapped would
+                    // read as a bare printer.cfg line under a comment
                     egui::Frame::group(ui.style()).show(ui, |ui| {
-                        ui.add(
-                            egui::Label::new(egui::RichText::new(&text).monospace())
-                                .selectable(true)
-                                .wrap(),
-                        );
+                        egui::ScrollArea::horizontal().show(ui, |ui| {
+                            ui.add(
+                                egui::Label::new(egui::RichText::new(&text).monospace())
+                                    .selectable(true)
+                                    .extend(),
+                            );
+                        });
                     });
                     ui.horizontal(|ui| {
                         if ui.button("Copy").clicked() {

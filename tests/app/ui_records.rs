@@ -289,9 +289,15 @@ fn the_shaper_panel_exports_the_shaper_in_use_to_a_firmware() {
         )),
         "{text} vs {f}"
     );
+    // a line of the file is a line on screen, however long: the label is
+    // as many rows high as the text has lines
+    let shown = h.get_by_label_contains("SET_INPUT_SHAPER SHAPER_TYPE_X=zv");
+    let rows = text.lines().count() as f32;
+    let row_pt = h.ctx.global_style().text_styles[&egui::TextStyle::Monospace].size * 1.5;
+    let height = shown.rect().height();
     assert!(
-        h.query_by_label_contains("SET_INPUT_SHAPER SHAPER_TYPE_X=zv")
-            .is_some()
+        height <= rows * row_pt,
+        "{height} pt for {rows} lines: wrapped ({text})"
     );
     // RepRapFirmware has no zv family: the custom list, read back here
     h.get_by_label("RepRapFirmware").click();
