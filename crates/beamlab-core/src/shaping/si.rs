@@ -132,27 +132,6 @@ impl Band {
 /// The amplitudes of `count` impulses equally spaced over `duration_s` that
 /// keep V ≤ `vtol` at each (frequency, damping) of `points`, if there are any.
 fn amplitudes(count: usize, duration_s: f64, points: &[(f64, f64)], vtol: f64) -> Option<Vec<f64>> {
-    // No amplitudes hold at every point where none hold at every fourth,
-    // and most durations the search tries hold nowhere: those are refused
-    // on a programme a quarter the size. The amplitudes themselves are the
-    // whole programme's.
-    if points.len() > 4 * COARSE_EVERY {
-        let coarse: Vec<(f64, f64)> = points.iter().step_by(COARSE_EVERY).copied().collect();
-        amplitudes_at(count, duration_s, &coarse, vtol)?;
-    }
-    amplitudes_at(count, duration_s, points, vtol)
-}
-
-/// Every how many of a programme's frequencies its quick refusal takes.
-const COARSE_EVERY: usize = 4;
-
-/// [`amplitudes`] from the one programme over all of `points`.
-fn amplitudes_at(
-    count: usize,
-    duration_s: f64,
-    points: &[(f64, f64)],
-    vtol: f64,
-) -> Option<Vec<f64>> {
     let times: Vec<f64> = (0..count)
         .map(|i| duration_s * i as f64 / (count - 1) as f64)
         .collect();
@@ -286,21 +265,22 @@ pub fn design_si_within(
             .iter()
             .flat_map(|b| b.grid(density).map(move |f| (f, b.zeta)))
             .collect();
+        let coarse = quick_points(&points);
         let scan = Scan {
             start_s,
             step_s: step,
             period_s: period,
             target,
             points: &points,
+            coarse: &coarse,
         };
-        let shortest = |count: usize, limit_s: f64| scan.shortest(count, limit_s);
         // the fewest impulses first: its length bounds the others, which are
         // then tried in parallel (no longer than it: a longer one cannot win)
-        let first = shortest(counts[0], 6.0 * period);
+        let first = scan.shortest(counts[0], 6.0 * period);
         let limit_s = first.as_ref().map_or(6.0 * period, |b| duration_s(b));
         let others: Vec<Option<Vec<Impulse>>> = counts[1..]
             .par_iter()
-            .map(|&c| shortest(c, limit_s))
+            .map(|&c| scan.shortest(c, limit_s))
             .collect();
         // the shortest wins; a tie goes to the fewer impulses
         let mut best: Option<Vec<Impulse>> = None;
@@ -385,6 +365,19 @@ fn check_bands(bands: &[Band], vtol: f64) -> Result<(), ShaperError> {
     Ok(())
 }
 
+/// Every how many of a programme's frequencies its quick refusal takes.
+const COARSE_EVERY: usize = 4;
+
+/// The frequencies a duration is first tried at (`Scan::coarse`): every
+/// fourth of `points`, or none where there are too few to gain by it.
+fn quick_points(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    if points.len() > 4 * COARSE_EVERY {
+        points.iter().step_by(COARSE_EVERY).copied().collect()
+    } else {
+        Vec::new()
+    }
+}
+
 /// The search for the shortest equally spaced impulses that hold V under
 /// `target` at `points` (frequency, damping ratio): T scanned up from
 /// `start_s` in steps of `step_s`, then bisected to 1e-4 of `period_s`.
@@ -394,12 +387,26 @@ struct Scan<'a> {
     period_s: f64,
     target: f64,
     points: &'a [(f64, f64)],
+    /// Some of `points` (`quick_points`): no amplitudes hold at all of
+    /// them where none hold at these, and most durations the search tries
+    /// hold nowhere, so those are refused on a programme a quarter the
+    /// size. The amplitudes a duration gets are the whole programme's.
+    coarse: &'a [(f64, f64)],
 }
 
 impl Scan<'_> {
+    /// The amplitudes of `count` impulses over `duration_s` that hold at
+    /// every point, if any: refused first at the coarse points.
+    fn holds(&self, count: usize, duration_s: f64) -> Option<Vec<f64>> {
+        if !self.coarse.is_empty() {
+            amplitudes(count, duration_s, self.coarse, self.target)?;
+        }
+        amplitudes(count, duration_s, self.points, self.target)
+    }
+
     /// The shortest list of `count` impulses no longer than `limit_s`.
     fn shortest(&self, count: usize, limit_s: f64) -> Option<Vec<Impulse>> {
-        let (points, target, step) = (self.points, self.target, self.step_s);
+        let step = self.step_s;
         // feasibility is not monotone in T for equally spaced impulses
         // (their spacing can alias a frequency): scan up in steps of a
         // twentieth of a period to the first feasible T, then bisect
@@ -407,7 +414,7 @@ impl Scan<'_> {
         let mut found = None;
         let mut t = self.start_s;
         while t <= limit_s + step {
-            if let Some(a) = amplitudes(count, t, points, target) {
+            if let Some(a) = self.holds(count, t) {
                 found = Some((t, a));
                 break;
             }
@@ -417,7 +424,7 @@ impl Scan<'_> {
         let mut lo = (hi - step).max(0.0);
         while hi - lo > 1e-4 * self.period_s {
             let mid = 0.5 * (lo + hi);
-            match amplitudes(count, mid, points, target) {
+            match self.holds(count, mid) {
                 Some(a) => {
                     hi = mid;
                     amps = a;
@@ -457,8 +464,9 @@ mod tests {
 
     #[test]
     fn the_simplex_does_not_cycle_on_beales_programme() {
-        // Beale's example, on which the most negative reduced cost
-        // cycles and Bland's rule does not: max ¾x₁ − 20x₂ + ½x₃ − 6x₄; optimum 5/4 at (1, 0, 1, 0)
+        // Beale's example, on which the most negative reduced cost cycles
+        // and Bland's rule does not: max ¾x₁ − 20x₂ + ½x₃ − 6x₄, whose
+        // optimum is 5/4 at (1, 0, 1, 0)
         let a = vec![
             vec![0.25, -8.0, -1.0, 9.0],
             vec![0.5, -12.0, -0.5, 3.0],
@@ -490,11 +498,21 @@ mod tests {
             .iter()
             .flat_map(|b| b.grid(24).map(move |f| (f, b.zeta)))
             .collect();
+        let coarse = quick_points(&points);
+        assert!(!coarse.is_empty());
+        let scan = Scan {
+            start_s: 0.0,
+            step_s: 0.01,
+            period_s: 0.3,
+            target: 0.05,
+            points: &points,
+            coarse: &coarse,
+        };
         let mut held = 0;
         for k in 1..=120 {
             let duration_s = 0.005 * f64::from(k);
-            let quick = amplitudes(11, duration_s, &points, 0.05);
-            assert_eq!(quick, amplitudes_at(11, duration_s, &points, 0.05));
+            let quick = scan.holds(11, duration_s);
+            assert_eq!(quick, amplitudes(11, duration_s, &points, 0.05));
             held += usize::from(quick.is_some());
         }
         // both answers occur
