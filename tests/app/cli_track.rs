@@ -41,7 +41,9 @@ fn have_ffmpeg() -> bool {
 }
 
 /// Encodes the PNG frames in `dir` as H.264 playing at 30 fps, with the
-/// phone's capture-rate tag if `capture` is given.
+/// phone's capture-rate tag if `capture` is given. x264's `veryfast`
+/// preset, nearer a phone's hardware encoder than its slow default, and
+/// the encode in half the time.
 fn encode(dir: &Path, out: &Path, capture: Option<f64>) {
     let mut c = Command::new("ffmpeg");
     c.args([
@@ -55,7 +57,8 @@ fn encode(dir: &Path, out: &Path, capture: Option<f64>) {
         "-i",
     ])
     .arg(dir.join("*.png"))
-    .args(["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18"]);
+    .args(["-c:v", "libx264", "-preset", "veryfast"])
+    .args(["-pix_fmt", "yuv420p", "-crf", "18"]);
     if let Some(fps) = capture {
         c.args(["-metadata", &format!("com.android.capture.fps={fps:.6}")])
             .args(["-movflags", "use_metadata_tags"]);

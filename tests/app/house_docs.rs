@@ -3,6 +3,7 @@
 //! ARCHITECTURE.md naming every module of the three crates and only paths
 //! that exist.
 
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use crate::house::sources;
@@ -229,33 +230,41 @@ fn item_paths(text: &str) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// Whether `name` is declared somewhere in `code` (an item, a module, an
-/// enum's variant, a field) or is a source file's or folder's name.
-fn declared(name: &str, code: &str, files: &[PathBuf]) -> bool {
-    let item = [
+/// Every name declared in `code` (an item after its keyword, a module, an
+/// enum's variant or a field at the start of its line) and every source
+/// file's and folder's name, gathered in one pass: the map's paths are
+/// then looked up, not searched for.
+fn declared_names(code: &str, files: &[PathBuf]) -> BTreeSet<String> {
+    let is_ident = |c: char| c.is_alphanumeric() || c == '_';
+    let leading = |t: &str| t[..t.find(|c: char| !is_ident(c)).unwrap_or(t.len())].to_string();
+    let mut names = BTreeSet::new();
+    for kw in [
         "fn", "struct", "enum", "trait", "const", "static", "type", "mod",
-    ]
-    .iter()
-    .any(|kw| {
-        code.match_indices(&format!("{kw} {name}")).any(|(i, m)| {
-            !code[i + m.len()..].starts_with(|c: char| c.is_alphanumeric() || c == '_')
-        })
-    });
-    let variant_or_field = code.lines().any(|l| {
+    ] {
+        for (i, m) in code.match_indices(&format!("{kw} ")) {
+            names.insert(leading(&code[i + m.len()..]));
+        }
+    }
+    for l in code.lines() {
         let t = l
             .trim_start()
             .trim_start_matches("pub ")
             .trim_start_matches("pub(crate) ");
-        t.strip_prefix(name)
-            .is_some_and(|rest| rest.starts_with(['(', ' ', ',', '{', ':']) || rest.is_empty())
-    });
-    let file = files.iter().any(|f| {
-        f.file_stem().is_some_and(|s| s == name)
-            || f.parent()
+        let name = leading(t);
+        if t[name.len()..].is_empty() || t[name.len()..].starts_with(['(', ' ', ',', '{', ':']) {
+            names.insert(name);
+        }
+    }
+    for f in files {
+        names.extend(f.file_stem().map(|s| s.to_string_lossy().into_owned()));
+        names.extend(
+            f.parent()
                 .and_then(|p| p.file_name())
-                .is_some_and(|s| s == name)
-    });
-    item || variant_or_field || file
+                .map(|s| s.to_string_lossy().into_owned()),
+        );
+    }
+    names.remove("");
+    names
 }
 
 #[test]
@@ -271,6 +280,7 @@ fn the_journeys_in_the_map_name_only_items_the_code_has() {
         .map(|f| std::fs::read_to_string(f).unwrap())
         .collect::<Vec<_>>()
         .join("\n");
+    let declared = declared_names(&code, &files);
     let paths = item_paths(&map);
     assert!(
         paths.len() > 40,
@@ -279,7 +289,7 @@ fn the_journeys_in_the_map_name_only_items_the_code_has() {
     );
     let missing: Vec<String> = paths
         .iter()
-        .filter(|p| p.iter().any(|seg| !declared(seg, &code, &files)))
+        .filter(|p| p.iter().any(|seg| !declared.contains(seg)))
         .map(|p| p.join("::"))
         .collect();
     assert!(
@@ -288,8 +298,19 @@ fn the_journeys_in_the_map_name_only_items_the_code_has() {
         missing.join("\n")
     );
     // the checker itself: a renamed function is caught
-    assert!(declared("apply_actions", &code, &files));
-    assert!(!declared("apply_every_action", &code, &files));
+    assert!(declared.contains("apply_actions"));
+    assert!(!declared.contains("apply_every_action"));
+    let toy = declared_names(
+        "pub(crate) const fn half_m() {}\nenum Kind {\n    Zv,\n    Ei(f64),\n}\nlet fnord = 1;",
+        &[PathBuf::from("src/app/live.rs")],
+    );
+    assert_eq!(
+        toy.iter().map(String::as_str).collect::<Vec<_>>(),
+        [
+            "Ei", "Kind", "Zv", "app", "const", "enum", "fn", "half_m", "let", "live"
+        ],
+        "an item after its keyword, a variant at its line's start (any line's first word counts, as a field's would), a file and its folder"
+    );
     assert_eq!(
         item_paths("see `sim::Stepper` and `a b::c`, not `x`"),
         [vec!["sim".to_string(), "Stepper".to_string()]]

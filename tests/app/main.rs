@@ -17,6 +17,7 @@ mod cli_tune;
 mod cli_tune_live;
 mod docs;
 mod house;
+mod house_build;
 mod house_docs;
 mod ident_sim;
 mod lessons;
