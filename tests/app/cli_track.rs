@@ -3,10 +3,11 @@
 //! tests): a folder of frames, an H.264 clip through ffmpeg (slow motion
 //! timed by its metadata), the figure, and each bad input's exit 2.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
+use std::sync::{Arc, Mutex, Weak};
 
-use crate::common::{beamlab, temp_file};
+use crate::common::{Frames, beamlab, shared_frames, temp_file};
 use beamlab_testkit::camera::Shot;
 
 /// A clip's shot: a sticker near the tip and one on the clamp.
@@ -16,12 +17,13 @@ fn shot() -> Shot {
     s
 }
 
-/// Frames of `shot()` in a fresh folder (4 s at 240 fps).
-fn filmed(tag: &str) -> PathBuf {
-    let dir = temp_file(tag, "frames");
-    let _ = std::fs::remove_dir_all(&dir);
-    shot().film(&dir, 960, &[], None);
-    dir
+/// Frames of `shot()` (4 s at 240 fps), filmed once for the tests that
+/// run together: they only read them.
+fn filmed() -> Arc<Frames> {
+    static SHOT: Mutex<Weak<Frames>> = Mutex::new(Weak::new());
+    shared_frames(&SHOT, "track-shot", |dir| {
+        shot().film(dir, 960, &[], None);
+    })
 }
 
 /// Whether ffmpeg is here; under CI it must be (`.ci/run` installs it).
@@ -100,7 +102,8 @@ fn mode1(out: &std::process::Output) -> (f64, f64, serde_json::Value) {
 /// marker) and a figure; `identify FOLDER` gives the shot's mode 1.
 #[test]
 fn a_folder_of_frames_is_tracked_and_identified() {
-    let dir = filmed("track-folder");
+    let frames = filmed();
+    let dir = &frames.dir;
     let csv = temp_file("track-folder", "track.csv");
     let png = temp_file("track-folder", "track.png");
     let svg = temp_file("track-folder", "track.svg");
@@ -152,7 +155,7 @@ fn a_folder_of_frames_is_tracked_and_identified() {
     );
     assert_eq!(v["track"]["markers"].as_array().unwrap().len(), 2);
     assert_eq!(v["read"]["units"], "mm (the header)");
-    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    let _ = std::fs::remove_dir_all(csv.parent().unwrap());
 }
 
 /// An H.264 clip playing at 30 fps, filmed at 240: the capture rate comes
@@ -163,10 +166,11 @@ fn a_slow_motion_clip_is_timed_by_its_capture_rate() {
     if !have_ffmpeg() {
         return;
     }
-    let dir = filmed("track-video");
+    let frames = filmed();
+    let dir = &frames.dir;
     let tagged = temp_file("track-video", "slowmo.mp4");
     let plain = temp_file("track-video", "plain.mp4");
-    encode(&dir, &tagged, Some(240.0));
+    encode(dir, &tagged, Some(240.0));
     strip_tags(&tagged, &plain);
     let (f, z, v) = mode1(&beamlab(&["identify", tagged.to_str().unwrap(), "--json"]));
     let (f0, z0) = (shot().modes[0].0, shot().modes[0].1);
@@ -220,7 +224,7 @@ fn a_slow_motion_clip_is_timed_by_its_capture_rate() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    let _ = std::fs::remove_dir_all(tagged.parent().unwrap());
 }
 
 /// Bad input exits 2 with what to change, and writes nothing.

@@ -189,6 +189,42 @@ pub fn temp_file(tag: &str, name: &str) -> PathBuf {
     d.join(name)
 }
 
+/// A folder of frames filmed once for the tests that use it at the same
+/// time, and removed when the last of them lets it go.
+pub struct Frames {
+    /// The folder of frames.
+    pub dir: PathBuf,
+}
+
+impl Drop for Frames {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(self.dir.parent().unwrap());
+    }
+}
+
+/// The frames in `slot`, or, when no test holds them now, filmed afresh
+/// by `film` into a folder of their own (`tag`, numbered). Filming a
+/// clip takes seconds, and the tests that read one shot only read it: the
+/// tests running together share one filming, and the others wait for it.
+pub fn shared_frames(
+    slot: &'static std::sync::Mutex<std::sync::Weak<Frames>>,
+    tag: &str,
+    film: impl FnOnce(&Path),
+) -> std::sync::Arc<Frames> {
+    static FILMINGS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let mut held = slot.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(frames) = held.upgrade() {
+        return frames;
+    }
+    let n = FILMINGS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = temp_file(&format!("{tag}-{n}"), "frames");
+    let _ = std::fs::remove_dir_all(&dir);
+    film(&dir);
+    let frames = std::sync::Arc::new(Frames { dir });
+    *held = std::sync::Arc::downgrade(&frames);
+    frames
+}
+
 /// A printer's raw resonance test along x, in closed form: the toolhead
 /// shaken at a(t) = 60 mm/s² per Hz × f(t), f rising 5 → 100 Hz at
 /// 5 Hz/s; slow enough that the beam answers each instant as in steady

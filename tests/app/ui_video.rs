@@ -5,21 +5,22 @@
 //! frame is tracked instead of those found, and a dragged calibration
 //! length scales the track to mm.
 
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::path::Path;
+use std::sync::{Arc, Mutex, Weak};
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 
-use crate::common::{Dropped, TestApp, drag, harness_sized, temp_file};
+use crate::common::{Dropped, Frames, TestApp, drag, harness_sized, shared_frames};
 use beamlab_testkit::camera::Shot;
 
-/// The shot filmed into a fresh folder.
-fn filmed(tag: &str) -> PathBuf {
-    let dir = temp_file(tag, "frames");
-    let _ = std::fs::remove_dir_all(&dir);
-    Shot::with_clamp().film(&dir, 720, &[], None);
-    dir
+/// The shot's frames (3 s at 240 fps), filmed once for the tests that run
+/// together: they only read them.
+fn filmed() -> Arc<Frames> {
+    static SHOT: Mutex<Weak<Frames>> = Mutex::new(Weak::new());
+    shared_frames(&SHOT, "ui-video", |dir| {
+        Shot::with_clamp().film(dir, 720, &[], None);
+    })
 }
 
 /// Opens `dir` by dropping it on a sandbox.
@@ -68,8 +69,9 @@ fn video_step(h: &Harness<'static, TestApp>) -> beamlab::ui::video_setup::VideoS
 
 #[test]
 fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
-    let dir = filmed("ui-video");
-    let mut h = opened(&dir);
+    let frames = filmed();
+    let dir = &frames.dir;
+    let mut h = opened(dir);
     let v = video_step(&h);
     assert_eq!(v.size_px, (400, 300));
     assert_eq!(v.found.len(), 2, "both stickers found: {:?}", v.found);
@@ -117,13 +119,13 @@ fn a_dropped_folder_of_frames_is_tracked_identified_and_used() {
     h.get_by_label("Use f1, ζ1 for the shaper").click();
     h.run_steps(3);
     assert!((crate::common::designed_mode(&h).0 - m.freq_hz).abs() < 1e-9);
-    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 
 #[test]
 fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
-    let dir = filmed("ui-video-pick");
-    let mut h = opened(&dir);
+    let frames = filmed();
+    let dir = &frames.dir;
+    let mut h = opened(dir);
     let v = video_step(&h);
     let rect = v.image_rect.expect("the frame is drawn");
     // click the tip's sticker only
@@ -186,15 +188,15 @@ fn a_clicked_marker_and_a_dragged_length_are_what_is_tracked() {
         o.read
     );
     assert_eq!(o.y_label, "w (m)");
-    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 
 /// "enlarge" shows the first frame in a window of its own, as large as the
 /// window holds, where a click picks the marker under it as on the preview.
 #[test]
 fn the_first_frame_enlarges_to_pick_on() {
-    let dir = filmed("ui-video-enlarge");
-    let mut h = opened(&dir);
+    let frames = filmed();
+    let dir = &frames.dir;
+    let mut h = opened(dir);
     let preview = video_step(&h).image_rect.unwrap();
     h.get_by_label("enlarge the frame").click();
     // a window is invisible its first frame
@@ -218,7 +220,6 @@ fn the_first_frame_enlarges_to_pick_on() {
         picks.len() == 1 && (picks[0].0 - tip.0).abs() < 1.0 && (picks[0].1 - tip.1).abs() < 1.0,
         "{picks:?} for {tip:?}"
     );
-    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 
 /// The panel on a tracked folder, rendered through wgpu and compared with
@@ -228,7 +229,8 @@ fn the_first_frame_enlarges_to_pick_on() {
 fn video_panel_snapshot() {
     use beamlab::ui::action::Action;
     use beamlab::ui::video_setup::{VideoPanel, video_panel_ui};
-    let dir = filmed("ui-video-snap");
+    let frames = filmed();
+    let dir = &frames.dir;
     let mut h = Harness::builder()
         .with_size(egui::vec2(392.0, 1180.0))
         .wgpu()
@@ -237,9 +239,9 @@ fn video_panel_snapshot() {
             (VideoPanel::default(), Vec::new()),
         );
     // its markers taken as the seed beam's 450 mm apart, as the sandbox would
-    let setup = beamlab::app::video::open_video(&h.ctx, &dir, 450.0).expect("the folder opens");
+    let setup = beamlab::app::video::open_video(&h.ctx, dir, 450.0).expect("the folder opens");
     let opts = beamlab::track::TrackOptions::default();
-    let track = beamlab::track::track_path(&dir, &opts, &mut |_, _| {}).expect("tracked");
+    let track = beamlab::track::track_path(dir, &opts, &mut |_, _| {}).expect("tracked");
     let outcome = beamlab::app::video::identify_track(track);
     h.state_mut().0.setup = Some(setup);
     h.state_mut().0.outcome = Some(outcome);
@@ -250,5 +252,4 @@ fn video_panel_snapshot() {
         .threshold(0.6)
         .max_failed_pixels(8);
     h.snapshot_options("video_panel", &options);
-    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
