@@ -232,8 +232,8 @@ fn item_paths(text: &str) -> Vec<Vec<String>> {
 
 /// Every name declared in `code` (an item after its keyword, a module, an
 /// enum's variant or a field at the start of its line) and every source
-/// file's and folder's name, gathered in one pass: the map's paths are
-/// then looked up, not searched for.
+/// file's and folder's name, gathered once: the map's paths are then
+/// looked up, not searched for name by name.
 fn declared_names(code: &str, files: &[PathBuf]) -> BTreeSet<String> {
     let is_ident = |c: char| c.is_alphanumeric() || c == '_';
     let leading = |t: &str| t[..t.find(|c: char| !is_ident(c)).unwrap_or(t.len())].to_string();
